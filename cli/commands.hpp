@@ -1,0 +1,14 @@
+// Subcommands of the `rasterproof` program. Each register_* adds one CLI11 subcommand whose
+// callback stores its exit code in `exit_code` (DESIGN.md §6: 0 clean, 1 verification failure,
+// 2 bad usage or bad input, 3 internal or target error).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace rasterproof::cli {
+
+void register_validate(CLI::App& app, int& exit_code);
+void register_render(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
+void register_faults(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
+
+}  // namespace rasterproof::cli

@@ -1,0 +1,33 @@
+// The `rasterproof` command: one subcommand a use (validate, render, faults, ...).
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.hpp"
+
+#ifndef RASTERPROOF_VERSION
+#define RASTERPROOF_VERSION "0.0.0"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"rasterproof: judges a rasterizer's output pixel by pixel against exact, "
+               "spec-derived oracles"};
+  app.set_version_flag("--version", std::string("rasterproof ") + RASTERPROOF_VERSION);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  rasterproof::cli::register_validate(app, exit_code);
+#ifdef RASTERPROOF_HAVE_PIPELINE
+  rasterproof::cli::register_render(app, exit_code);
+  rasterproof::cli::register_faults(app, exit_code);
+#endif
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    // --help and --version exit 0; every usage error is exit code 2 (DESIGN.md §6).
+    return rc == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rasterproof: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return exit_code;
+}

@@ -1,0 +1,227 @@
+#include "scene/image.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <memory>
+
+namespace rasterproof::image {
+
+namespace {
+namespace OIIO_ = OIIO;
+
+std::uint8_t unorm8(float v) { return static_cast<std::uint8_t>(float_to_unorm(v, 8)); }
+
+void write_pixels(const std::filesystem::path& path, int w, int h, int channels,
+                  OIIO::TypeDesc type, const void* data) {
+  auto out = OIIO_::ImageOutput::create(path.string());
+  if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO_::geterror());
+  OIIO_::ImageSpec spec(w, h, channels, type);
+  if (!out->open(path.string(), spec))
+    throw ImageError(path.string() + ": cannot open for writing: " + out->geterror());
+  if (!out->write_image(type, data))
+    throw ImageError(path.string() + ": write failed: " + out->geterror());
+  if (!out->close()) throw ImageError(path.string() + ": close failed: " + out->geterror());
+}
+
+std::string ext_of(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+struct Raw {
+  int w = 0, h = 0, channels = 0;
+  std::vector<float> px;
+};
+
+Raw read_raw(const std::filesystem::path& path) {
+  auto in = OIIO_::ImageInput::open(path.string());
+  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
+  const OIIO_::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > int(scene::kMaxTextureDim) ||
+      spec.height > int(scene::kMaxTextureDim) || spec.nchannels <= 0)
+    throw ImageError(path.string() + ": unsupported image size " + std::to_string(spec.width) +
+                     "x" + std::to_string(spec.height));
+  Raw r{spec.width, spec.height, spec.nchannels, {}};
+  r.px.resize(std::size_t(r.w) * r.h * r.channels);
+  if (!in->read_image(0, 0, 0, r.channels, OIIO::TypeDesc::FLOAT, r.px.data()))
+    throw ImageError(path.string() + ": read failed: " + in->geterror());
+  in->close();
+  return r;
+}
+
+void check_size(const Raw& r, const Framebuffer& fb, const std::filesystem::path& path) {
+  if (std::uint32_t(r.w) != fb.width || std::uint32_t(r.h) != fb.height)
+    throw ImageError(path.string() + ": image is " + std::to_string(r.w) + "x" +
+                     std::to_string(r.h) + ", framebuffer is " + std::to_string(fb.width) + "x" +
+                     std::to_string(fb.height));
+}
+}  // namespace
+
+int depth_unorm_bits(scene::DepthFormat f) {
+  switch (f) {
+    case scene::DepthFormat::d16: return 16;
+    case scene::DepthFormat::d24: return 24;
+    default: return 0;
+  }
+}
+
+std::uint32_t float_to_unorm(double v, int bits) {
+  const double maxv = double((std::uint64_t(1) << bits) - 1);
+  if (!(v > 0)) return 0;  // also NaN
+  if (v >= 1) return std::uint32_t(maxv);
+  return std::uint32_t(std::floor(v * maxv + 0.5));
+}
+
+std::uint32_t depth_encode(scene::DepthFormat f, double value) {
+  if (f == scene::DepthFormat::d32f) return std::bit_cast<std::uint32_t>(float(value));
+  return float_to_unorm(value, depth_unorm_bits(f));
+}
+
+Framebuffer Framebuffer::cleared(const scene::Framebuffer& d) {
+  Framebuffer fb;
+  fb.width = d.width;
+  fb.height = d.height;
+  fb.color_format = d.color;
+  fb.depth_format = d.depth;
+  fb.has_stencil = d.stencil;
+  const std::size_t n = fb.pixels();
+  if (d.color == scene::ColorFormat::rgba8) {
+    fb.color8.resize(n * 4);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 4; ++c) fb.color8[i * 4 + c] = unorm8(d.clear.color[c]);
+  } else {
+    fb.color32f.resize(n * 4);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 4; ++c) fb.color32f[i * 4 + c] = d.clear.color[c];
+  }
+  if (d.depth != scene::DepthFormat::none) fb.depth.assign(n, depth_encode(d.depth, d.clear.depth));
+  if (d.stencil) fb.stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
+  return fb;
+}
+
+scene::Vec4 Framebuffer::color(std::uint32_t x, std::uint32_t y) const {
+  const std::size_t i = index(x, y) * 4;
+  if (color_format == scene::ColorFormat::rgba8)
+    return {color8[i] / 255.0f, color8[i + 1] / 255.0f, color8[i + 2] / 255.0f,
+            color8[i + 3] / 255.0f};
+  return {color32f[i], color32f[i + 1], color32f[i + 2], color32f[i + 3]};
+}
+
+double Framebuffer::depth_value(std::uint32_t x, std::uint32_t y) const {
+  const std::uint32_t k = depth[index(x, y)];
+  if (depth_format == scene::DepthFormat::d32f) return std::bit_cast<float>(k);
+  const int bits = depth_unorm_bits(depth_format);
+  return double(k) / double((std::uint64_t(1) << bits) - 1);
+}
+
+void write_color(const Framebuffer& fb, const std::filesystem::path& path) {
+  const std::string e = ext_of(path);
+  if (e == ".png") {
+    std::vector<std::uint8_t> bytes;
+    const std::uint8_t* data = fb.color8.data();
+    if (fb.color_format == scene::ColorFormat::rgba32f) {
+      bytes.resize(fb.pixels() * 4);
+      for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = unorm8(fb.color32f[i]);
+      data = bytes.data();
+    }
+    write_pixels(path, int(fb.width), int(fb.height), 4, OIIO::TypeDesc::UINT8, data);
+  } else if (e == ".exr") {
+    std::vector<float> f;
+    const float* data = fb.color32f.data();
+    if (fb.color_format == scene::ColorFormat::rgba8) {
+      f.resize(fb.pixels() * 4);
+      for (std::size_t i = 0; i < f.size(); ++i) f[i] = fb.color8[i] / 255.0f;
+      data = f.data();
+    }
+    write_pixels(path, int(fb.width), int(fb.height), 4, OIIO::TypeDesc::FLOAT, data);
+  } else {
+    throw ImageError(path.string() + ": colour images are written as .png (rgba8) or .exr");
+  }
+}
+
+void write_depth(const Framebuffer& fb, const std::filesystem::path& path) {
+  if (fb.depth_format == scene::DepthFormat::none)
+    throw ImageError(path.string() + ": the framebuffer has no depth plane");
+  if (ext_of(path) != ".exr") throw ImageError(path.string() + ": depth is written as .exr");
+  // d16/d24 values k/(2^n-1) are exact in float only up to 24 bits: k itself is kept exactly
+  // because k < 2^24 converts to float exactly; the file stores k/(2^n-1) rounded to float and
+  // the reader re-quantises with round-to-nearest, which recovers k.
+  std::vector<float> v(fb.pixels());
+  for (std::uint32_t y = 0; y < fb.height; ++y)
+    for (std::uint32_t x = 0; x < fb.width; ++x)
+      v[fb.index(x, y)] = float(fb.depth_value(x, y));
+  write_pixels(path, int(fb.width), int(fb.height), 1, OIIO::TypeDesc::FLOAT, v.data());
+}
+
+void write_stencil(const Framebuffer& fb, const std::filesystem::path& path) {
+  if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
+  if (ext_of(path) != ".png") throw ImageError(path.string() + ": stencil is written as .png");
+  write_pixels(path, int(fb.width), int(fb.height), 1, OIIO::TypeDesc::UINT8, fb.stencil.data());
+}
+
+std::pair<std::uint32_t, std::uint32_t> probe_size(const std::filesystem::path& path) {
+  auto in = OIIO_::ImageInput::open(path.string());
+  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
+  const auto& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0)
+    throw ImageError(path.string() + ": image has no pixels");
+  return {std::uint32_t(spec.width), std::uint32_t(spec.height)};
+}
+
+RgbaImage read_rgba(const std::filesystem::path& path) {
+  Raw r = read_raw(path);
+  RgbaImage img{std::uint32_t(r.w), std::uint32_t(r.h), {}};
+  img.rgba.resize(std::size_t(r.w) * r.h * 4);
+  for (std::size_t i = 0; i < std::size_t(r.w) * r.h; ++i) {
+    const float* p = &r.px[i * r.channels];
+    float* q = &img.rgba[i * 4];
+    if (r.channels <= 2) {
+      q[0] = q[1] = q[2] = p[0];
+      q[3] = r.channels == 2 ? p[1] : 1.0f;
+    } else {
+      q[0] = p[0], q[1] = p[1], q[2] = p[2];
+      q[3] = r.channels >= 4 ? p[3] : 1.0f;
+    }
+  }
+  return img;
+}
+
+void read_color_into(Framebuffer& fb, const std::filesystem::path& path) {
+  RgbaImage img = read_rgba(path);
+  Raw dims{int(img.width), int(img.height), 4, {}};
+  check_size(dims, fb, path);
+  if (fb.color_format == scene::ColorFormat::rgba8) {
+    fb.color8.resize(img.rgba.size());
+    for (std::size_t i = 0; i < img.rgba.size(); ++i) fb.color8[i] = unorm8(img.rgba[i]);
+  } else {
+    fb.color32f = std::move(img.rgba);
+  }
+}
+
+void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
+  if (fb.depth_format == scene::DepthFormat::none)
+    throw ImageError(path.string() + ": the framebuffer has no depth plane");
+  Raw r = read_raw(path);
+  check_size(r, fb, path);
+  fb.depth.resize(fb.pixels());
+  for (std::size_t i = 0; i < fb.pixels(); ++i)
+    fb.depth[i] = depth_encode(fb.depth_format, r.px[i * r.channels]);
+}
+
+void read_stencil_into(Framebuffer& fb, const std::filesystem::path& path) {
+  if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
+  auto in = OIIO_::ImageInput::open(path.string());
+  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
+  const auto& spec = in->spec();
+  if (std::uint32_t(spec.width) != fb.width || std::uint32_t(spec.height) != fb.height)
+    throw ImageError(path.string() + ": stencil image size does not match the framebuffer");
+  fb.stencil.resize(fb.pixels());
+  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, fb.stencil.data()))
+    throw ImageError(path.string() + ": read failed: " + in->geterror());
+}
+
+}  // namespace rasterproof::image

@@ -1,0 +1,225 @@
+#include "scene/validate.hpp"
+
+#include <cmath>
+
+#include "scene/enums.hpp"
+#include "scene/image.hpp"
+
+namespace rasterproof::scene {
+
+namespace {
+
+std::string draw_path(std::size_t i) { return "/draws/" + std::to_string(i); }
+
+template <class M>
+std::string defined_names(const M& m) {
+  if (m.empty()) return "none are defined";
+  std::string s = "defined: ";
+  bool first = true;
+  for (const auto& [k, v] : m) {
+    if (!first) s += ", ";
+    s += '"' + k + '"';
+    first = false;
+  }
+  return s;
+}
+
+std::string whole_primitives_message(Topology t, std::size_t n) {
+  const std::string count = std::to_string(n) + " vertex reference" + (n == 1 ? "" : "s");
+  switch (t) {
+    case Topology::line_list: return count + " do not make whole lines (line_list needs a multiple of 2)";
+    case Topology::line_strip: return count + " do not make a line (line_strip needs at least 2)";
+    case Topology::triangle_list:
+      return count + " do not make whole triangles (triangle_list needs a multiple of 3)";
+    case Topology::triangle_strip:
+      return count + " do not make a triangle (triangle_strip needs at least 3)";
+    case Topology::triangle_fan:
+      return count + " do not make a triangle (triangle_fan needs at least 3)";
+    case Topology::point_list: break;
+  }
+  return count;
+}
+
+bool incomplete(Topology t, std::size_t n) {
+  if (n == 0) return false;  // an empty draw draws nothing
+  switch (t) {
+    case Topology::point_list: return false;
+    case Topology::line_list: return n % 2 != 0;
+    case Topology::line_strip: return n < 2;
+    case Topology::triangle_list: return n % 3 != 0;
+    case Topology::triangle_strip:
+    case Topology::triangle_fan: return n < 3;
+  }
+  return false;
+}
+
+std::uint64_t level_texels(const Texture& t, std::size_t level) {
+  const std::uint64_t w = std::max<std::uint64_t>(1, t.width >> level);
+  const std::uint64_t h = std::max<std::uint64_t>(1, t.height >> level);
+  return w * h;
+}
+
+std::size_t full_chain_levels(const Texture& t) {
+  std::size_t n = 1;
+  for (std::uint32_t m = std::max(t.width, t.height); m > 1; m >>= 1) ++n;
+  return n;
+}
+
+}  // namespace
+
+std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& base_dir) {
+  std::vector<Diagnostic> out;
+  auto err = [&](std::string path, std::string msg) { out.push_back({std::move(path), std::move(msg)}); };
+
+  // Framebuffer/scissor extents.
+  if (s.scissor) {
+    if (std::int64_t(s.scissor->x) + s.scissor->width > std::int64_t(INT32_MAX))
+      err("/scissor/width", "x + width overflows a 32-bit signed integer");
+    if (std::int64_t(s.scissor->y) + s.scissor->height > std::int64_t(INT32_MAX))
+      err("/scissor/height", "y + height overflows a 32-bit signed integer");
+  }
+  if (std::uint64_t(s.framebuffer.width) * s.framebuffer.height * 16 > (std::uint64_t(16) << 30))
+    err("/framebuffer", "framebuffer needs more than 16 GiB");
+
+  // Textures.
+  for (const auto& [name, t] : s.textures) {
+    const std::string p = "/textures/" + name;
+    if (t.width == 0 || t.height == 0) {
+      err(p, "texture size unknown");
+      continue;
+    }
+    std::uint64_t total = 0;
+    const std::size_t levels =
+        t.mipmaps == MipmapSource::none ? 1
+        : t.mipmaps == MipmapSource::generate ? full_chain_levels(t) : 1 + t.levels.size();
+    for (std::size_t l = 0; l < levels; ++l) total += level_texels(t, l);
+    if (total > kMaxTextureTexels)
+      err(p, "texture has " + std::to_string(total) + " texels in all levels; at most " +
+                 std::to_string(kMaxTextureTexels));
+    if (const auto* d = std::get_if<TexelData>(&t.source)) {
+      if (d->texels.size() != level_texels(t, 0))
+        err(p + "/data", "expected " + std::to_string(level_texels(t, 0)) + " texels (width*height = " +
+                             std::to_string(t.width) + "*" + std::to_string(t.height) + "), got " +
+                             std::to_string(d->texels.size()));
+    }
+    if (std::holds_alternative<TexelIds>(t.source) && t.format == TextureFormat::rgba8 &&
+        (t.width > 1024 || t.height > 1024))
+      err(p + "/generate/texel_ids", "rgba8 texel_ids encode coordinates up to 1023; use rgba32f for larger textures");
+    if (const auto* c = std::get_if<Checker>(&t.source); c && c->size == 0)
+      err(p + "/generate/checker/size", "expected a size >= 1");
+    if (t.mipmaps == MipmapSource::levels) {
+      if (t.levels.size() + 1 > full_chain_levels(t))
+        err(p + "/mipmaps", "a " + std::to_string(t.width) + "x" + std::to_string(t.height) +
+                                " texture has at most " + std::to_string(full_chain_levels(t) - 1) +
+                                " levels below the base; got " + std::to_string(t.levels.size()));
+      for (std::size_t l = 0; l < t.levels.size(); ++l)
+        if (t.levels[l].texels.size() != level_texels(t, l + 1))
+          err(p + "/mipmaps/" + std::to_string(l),
+              "level " + std::to_string(l + 1) + " expected " + std::to_string(level_texels(t, l + 1)) +
+                  " texels (" + std::to_string(std::max(1u, t.width >> (l + 1))) + "x" +
+                  std::to_string(std::max(1u, t.height >> (l + 1))) + "), got " +
+                  std::to_string(t.levels[l].texels.size()));
+    }
+    if (const auto* f = std::get_if<TexelFile>(&t.source)) {
+      const std::filesystem::path fp = base_dir / f->path;
+      try {
+        auto [w, h] = image::probe_size(fp);
+        if (w != t.width || h != t.height)
+          err(p + "/file", "image is " + std::to_string(w) + "x" + std::to_string(h) +
+                               ", the texture declares " + std::to_string(t.width) + "x" +
+                               std::to_string(t.height));
+      } catch (const image::ImageError& e) {
+        err(p + "/file", e.what());
+      }
+    }
+  }
+
+  // Draws.
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const Draw& d = s.draws[i];
+    const std::string p = draw_path(i);
+    const std::size_t nv = d.vertices.position.size();
+    auto same_count = [&](const char* key, std::size_t n) {
+      if (n != 0 && n != nv)
+        err(p + "/vertices/" + key, "expected " + std::to_string(nv) +
+                                        " entries (one per vertex, as position has), got " +
+                                        std::to_string(n));
+    };
+    same_count("color", d.vertices.color.size());
+    same_count("normal", d.vertices.normal.size());
+    same_count("uv", d.vertices.uv.size());
+    same_count("world_position", d.vertices.world_position.size());
+    if (d.space == Space::clip && d.model)
+      err(p + "/model", "model applies only to object draws (\"space\": \"object\")");
+    if (d.space == Space::object && !d.vertices.world_position.empty())
+      err(p + "/vertices/world_position", "only clip draws carry world_position; object draws compute it as model*position");
+
+    std::size_t refs = nv;
+    if (d.indices) {
+      refs = d.indices->size();
+      for (std::size_t k = 0; k < d.indices->size(); ++k) {
+        if ((*d.indices)[k] >= nv) {
+          err(p + "/indices/" + std::to_string(k),
+              "index " + std::to_string((*d.indices)[k]) + " out of range (the draw has " +
+                  std::to_string(nv) + " vertices)");
+          if (out.size() > 100) return out;
+        }
+      }
+    }
+    if (incomplete(d.topology, refs))
+      err(p + (d.indices ? "/indices" : "/vertices/position"),
+          whole_primitives_message(d.topology, refs));
+
+    if (d.shading) {
+      const Shading& sh = *d.shading;
+      if (!sh.material.empty() && !s.materials.count(sh.material))
+        err(p + "/shading/material", "no material named \"" + sh.material + "\"; " + defined_names(s.materials));
+      if (sh.model != ShadingModel::unlit) {
+        bool positional = false, directional = false;
+        for (const Light& l : s.lights) {
+          positional = positional || l.type == LightType::point || l.type == LightType::spot;
+          directional = directional || l.type == LightType::directional;
+        }
+        Material m;
+        if (auto it = s.materials.find(sh.material); it != s.materials.end()) m = it->second;
+        const bool specular = m.specular != Vec3{0, 0, 0} && (positional || directional);
+        if (d.space == Space::clip && d.vertices.world_position.empty() && (positional || specular))
+          err(p + "/vertices", "a clip draw lit by point or spot lights or with specular reflection "
+                               "needs world_position (where each vertex is lit)");
+        if (d.space == Space::object && (positional || specular) && !s.camera && specular)
+          err(p + "/shading", "specular reflection on an object draw needs a camera (the eye position)");
+        const bool needs_normals = (positional || directional) &&
+                                   (sh.model == ShadingModel::gouraud || sh.model == ShadingModel::phong);
+        if (needs_normals && sh.normals == NormalSource::given && d.vertices.normal.empty())
+          err(p + "/vertices", std::string(to_string(sh.model)) +
+                                   " shading needs vertices/normal, or \"normals\": \"average\" in shading");
+        if (sh.normals == NormalSource::average && !is_triangle(d.topology))
+          err(p + "/shading/normals", "averaged normals need a triangle topology");
+      }
+    }
+    if (d.texture) {
+      const TextureBinding& tb = *d.texture;
+      if (!s.textures.count(tb.texture))
+        err(p + "/texture/texture", "no texture named \"" + tb.texture + "\"; " + defined_names(s.textures));
+      if (!s.samplers.count(tb.sampler))
+        err(p + "/texture/sampler", "no sampler named \"" + tb.sampler + "\"; " + defined_names(s.samplers));
+      if (tb.projector.type == ProjectorType::uv && d.vertices.uv.empty())
+        err(p + "/vertices", "the uv projector needs vertices/uv");
+      if (tb.projector.type != ProjectorType::uv) {
+        if (tb.projector.input == ProjectorInput::normal && d.vertices.normal.empty())
+          err(p + "/vertices", "a projector from the normal needs vertices/normal");
+        if (tb.projector.input == ProjectorInput::position && d.space == Space::clip &&
+            d.vertices.world_position.empty())
+          err(p + "/vertices", "a projector from the position on a clip draw needs world_position");
+      }
+    }
+    if (d.state.depth && d.state.depth->test && s.framebuffer.depth == DepthFormat::none &&
+        d.state.depth->compare != CompareOp::always)
+      err(p + "/state/depth", "depth test without a depth buffer; set framebuffer.depth (d16, d24 or d32f)");
+    if (d.state.stencil && !s.framebuffer.stencil)
+      err(p + "/state/stencil", "stencil state without a stencil buffer; set framebuffer.stencil to true");
+  }
+  return out;
+}
+
+}  // namespace rasterproof::scene
