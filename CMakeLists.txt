@@ -24,6 +24,7 @@ if(RASTERPROOF_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(CTest)  # before any package config can touch BUILD_TESTING
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenImageIO REQUIRED)
@@ -51,8 +52,6 @@ find_package(rapidcheck REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SHADERC REQUIRED IMPORTED_TARGET shaderc)
 
-include(CTest)
-enable_testing()
 
 # Build-tree facts compiled into the programs.
 set(RASTERPROOF_SOURCE_DIR "${CMAKE_SOURCE_DIR}")

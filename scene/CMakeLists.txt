@@ -23,7 +23,8 @@ if(BUILD_TESTING)
   target_link_libraries(scene_tests PRIVATE rasterproof_scene rapidcheck GTest::gtest_main
                         rasterproof_warnings)
   target_compile_definitions(scene_tests PRIVATE
-    RASTERPROOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data")
+    RASTERPROOF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+    RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   include(GoogleTest)
   gtest_discover_tests(scene_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

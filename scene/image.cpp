@@ -19,6 +19,8 @@ void write_pixels(const std::filesystem::path& path, int w, int h, int channels,
   auto out = OIIO_::ImageOutput::create(path.string());
   if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO_::geterror());
   OIIO_::ImageSpec spec(w, h, channels, type);
+  // Colour and alpha are independent values here, never premultiplied.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(path.string(), spec))
     throw ImageError(path.string() + ": cannot open for writing: " + out->geterror());
   if (!out->write_image(type, data))
@@ -37,8 +39,14 @@ struct Raw {
   std::vector<float> px;
 };
 
+std::unique_ptr<OIIO_::ImageInput> open_input(const std::filesystem::path& path) {
+  OIIO_::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // keep alpha unassociated (no premultiply)
+  return OIIO_::ImageInput::open(path.string(), &config);
+}
+
 Raw read_raw(const std::filesystem::path& path) {
-  auto in = OIIO_::ImageInput::open(path.string());
+  auto in = open_input(path);
   if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
   const OIIO_::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.width > int(scene::kMaxTextureDim) ||
@@ -214,7 +222,7 @@ void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
 
 void read_stencil_into(Framebuffer& fb, const std::filesystem::path& path) {
   if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
-  auto in = OIIO_::ImageInput::open(path.string());
+  auto in = open_input(path);
   if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
   const auto& spec = in->spec();
   if (std::uint32_t(spec.width) != fb.width || std::uint32_t(spec.height) != fb.height)

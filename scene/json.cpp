@@ -169,7 +169,10 @@ class Reader {
       return false;
     }
     const double d = j.get<double>();
-    if (!std::isfinite(d) || std::fabs(d) > double(std::numeric_limits<float>::max())) {
+    // Values below FLT_MAX + half an ulp (2^103) round to a finite float (the shortest text of
+    // FLT_MAX, 3.4028235e38, lies just above FLT_MAX itself).
+    static const double kFloatLimit = double(std::numeric_limits<float>::max()) + std::ldexp(1.0, 103);
+    if (!std::isfinite(d) || std::fabs(d) >= kFloatLimit) {
       error(path, "number out of the range of a 32-bit float (|x| <= 3.4028235e38)");
       return false;
     }
