@@ -1,0 +1,23 @@
+add_library(rasterproof_pipeline
+  vertex.cpp
+  assemble.cpp
+  clip.cpp
+  viewport.cpp
+  setup.cpp
+  raster.cpp
+  interpolate.cpp
+  fragment_ops.cpp
+  faults.cpp
+  render.cpp
+)
+target_include_directories(rasterproof_pipeline PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_pipeline PUBLIC rasterproof_scene PRIVATE rasterproof_warnings)
+
+if(BUILD_TESTING)
+  file(GLOB RASTERPROOF_PIPELINE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")
+  add_executable(pipeline_tests ${RASTERPROOF_PIPELINE_TESTS})
+  target_link_libraries(pipeline_tests PRIVATE rasterproof_pipeline GTest::gtest_main
+                        rasterproof_warnings)
+  include(GoogleTest)
+  gtest_discover_tests(pipeline_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()

@@ -1,0 +1,217 @@
+#include "pipeline/fragment_ops.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace rasterproof::pipeline {
+
+using scene::BlendFactor;
+using scene::BlendOp;
+using scene::StencilOp;
+
+std::uint8_t stencil_op(StencilOp op, std::uint8_t s, std::uint8_t ref) {
+  switch (op) {
+    case StencilOp::keep: return s;
+    case StencilOp::zero: return 0;
+    case StencilOp::replace: return ref;
+    case StencilOp::increment_and_clamp: return s == 0xff ? s : std::uint8_t(s + 1);
+    case StencilOp::decrement_and_clamp: return s == 0 ? s : std::uint8_t(s - 1);
+    case StencilOp::invert: return std::uint8_t(~s);
+    case StencilOp::increment_and_wrap: return std::uint8_t(s + 1);
+    case StencilOp::decrement_and_wrap: return std::uint8_t(s - 1);
+  }
+  return s;
+}
+
+std::uint8_t stencil_write(std::uint8_t old, std::uint8_t value, std::uint8_t wm) {
+  return std::uint8_t((old & ~wm) | (value & wm));
+}
+
+double blend_factor(BlendFactor f, int c, const double s[4], const double d[4], const double k[4]) {
+  switch (f) {
+    case BlendFactor::zero: return 0;
+    case BlendFactor::one: return 1;
+    case BlendFactor::src_color: return s[c];
+    case BlendFactor::one_minus_src_color: return 1 - s[c];
+    case BlendFactor::dst_color: return d[c];
+    case BlendFactor::one_minus_dst_color: return 1 - d[c];
+    case BlendFactor::src_alpha: return s[3];
+    case BlendFactor::one_minus_src_alpha: return 1 - s[3];
+    case BlendFactor::dst_alpha: return d[3];
+    case BlendFactor::one_minus_dst_alpha: return 1 - d[3];
+    case BlendFactor::constant_color: return k[c];
+    case BlendFactor::one_minus_constant_color: return 1 - k[c];
+    case BlendFactor::constant_alpha: return k[3];
+    case BlendFactor::one_minus_constant_alpha: return 1 - k[3];
+    case BlendFactor::src_alpha_saturate: return c == 3 ? 1.0 : std::min(s[3], 1 - d[3]);
+  }
+  return 0;
+}
+
+double blend_op(BlendOp op, double s, double sf, double d, double df) {
+  switch (op) {
+    case BlendOp::add: return s * sf + d * df;
+    case BlendOp::subtract: return s * sf - d * df;
+    case BlendOp::reverse_subtract: return d * df - s * sf;
+    case BlendOp::min: return std::min(s, d);
+    case BlendOp::max: return std::max(s, d);
+  }
+  return 0;
+}
+
+void blend(const scene::Blend& b, bool unorm, const double s[4], const double d[4], double out[4]) {
+  double k[4];
+  for (int c = 0; c < 4; ++c) {
+    k[c] = b.constant[c];
+    if (unorm) k[c] = std::clamp(k[c], 0.0, 1.0);
+  }
+  for (int c = 0; c < 4; ++c) {
+    const scene::BlendEquation& eq = c == 3 ? b.alpha : b.color;
+    double sf = blend_factor(eq.src, c, s, d, k), df = blend_factor(eq.dst, c, s, d, k);
+    if (unorm) sf = std::clamp(sf, 0.0, 1.0), df = std::clamp(df, 0.0, 1.0);
+    out[c] = blend_op(eq.op, s[c], sf, d[c], df);
+  }
+}
+
+namespace {
+
+inline double clamp01(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }  // NaN -> 0
+
+// Moves fragment i to slot j (compaction after a discard).
+inline void move_fragment(FragmentBatch& f, int from, int to) {
+  f.x[to] = f.x[from];
+  f.y[to] = f.y[from];
+  f.z[to] = f.z[from];
+  for (int c = 0; c < 4; ++c) f.color[to][c] = f.color[from][c];
+}
+
+void shade_vertex_color(FragmentBatch& f) {
+  for (int i = 0; i < f.count; ++i)
+    for (int c = 0; c < 4; ++c) f.color[i][c] = f.var[i][kColorVarying + c];
+}
+
+template <bool kUnorm>
+void alpha_test_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBatch& f) {
+  int n = 0;
+  for (int i = 0; i < f.count; ++i) {
+    double a = f.color[i][3];
+    if constexpr (kUnorm) a = clamp01(a);
+    if (compare(st.alpha_compare, a, st.alpha_reference)) {
+      if (n != i) move_fragment(f, i, n);
+      ++n;
+    }
+  }
+  f.count = n;
+}
+
+enum class DepthKind { none, unorm, floating };
+
+template <DepthKind kDepth, bool kStencil>
+void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
+  const int bits = st.depth_format == scene::DepthFormat::d16 ? 16 : 24;
+  const scene::StencilFace& face = p.front ? st.stencil_front : st.stencil_back;
+  const std::uint8_t ref = std::uint8_t(face.reference), cm = std::uint8_t(face.compare_mask),
+                     wm = std::uint8_t(face.write_mask);
+  std::uint32_t* const depth = st.target.depth;
+  std::uint8_t* const stencil = st.target.stencil;
+  int n = 0;
+  for (int i = 0; i < f.count; ++i) {
+    const std::size_t idx = std::size_t(f.y[i]) * st.target.width + std::size_t(f.x[i]);
+    std::uint8_t s = 0;
+    if constexpr (kStencil) {
+      s = stencil[idx];
+      if (!compare(face.compare, ref & cm, s & cm)) {
+        stencil[idx] = stencil_write(s, stencil_op(face.fail, s, ref), wm);
+        continue;
+      }
+    }
+    bool depth_pass = true;
+    std::uint32_t stored = 0;
+    if constexpr (kDepth == DepthKind::unorm) {
+      stored = to_unorm(f.z[i], bits, st.depth_round);
+      if (st.depth_test) depth_pass = compare(st.depth_compare, double(stored), double(depth[idx]));
+    } else if constexpr (kDepth == DepthKind::floating) {
+      const float zf = float(clamp01(f.z[i]));
+      stored = std::bit_cast<std::uint32_t>(zf);
+      if (st.depth_test)
+        depth_pass = compare(st.depth_compare, zf, std::bit_cast<float>(depth[idx]));
+    }
+    if (!depth_pass) {
+      if constexpr (kStencil) stencil[idx] = stencil_write(s, stencil_op(face.depth_fail, s, ref), wm);
+      continue;
+    }
+    if constexpr (kStencil) stencil[idx] = stencil_write(s, stencil_op(face.pass, s, ref), wm);
+    if constexpr (kDepth != DepthKind::none)
+      if (st.depth_write) depth[idx] = stored;
+    if (n != i) move_fragment(f, i, n);
+    ++n;
+  }
+  f.count = n;
+}
+
+template <scene::ColorFormat kFormat, bool kBlend>
+void color_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBatch& f) {
+  constexpr bool kUnorm = kFormat == scene::ColorFormat::rgba8;
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  for (int i = 0; i < f.count; ++i) {
+    const std::size_t idx = (std::size_t(f.y[i]) * st.target.width + std::size_t(f.x[i])) * 4;
+    double out[4];
+    if constexpr (kBlend) {
+      double s[4], d[4];
+      for (int c = 0; c < 4; ++c) {
+        if constexpr (kUnorm) {
+          s[c] = clamp01(f.color[i][c]);
+          d[c] = st.target.color8[idx + c] / 255.0;
+        } else {
+          s[c] = f.color[i][c];
+          d[c] = st.target.color32f[idx + c];
+        }
+      }
+      blend(st.blend_state, kUnorm, s, d, out);
+    } else {
+      for (int c = 0; c < 4; ++c) out[c] = f.color[i][c];
+    }
+    for (int c = 0; c < 4; ++c) {
+      if constexpr (kUnorm) {
+        const std::uint8_t v = std::uint8_t(to_unorm(out[c], 8, st.color_round));
+        st.target.color8[idx + c] = mask[c] ? v : st.target.color8[idx + c];
+      } else {
+        st.target.color32f[idx + c] = mask[c] ? float(out[c]) : st.target.color32f[idx + c];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+FragmentProgram select_fragment_program(const FragmentState& st) {
+  FragmentProgram prog;
+  prog.shade = shade_vertex_color;
+  const bool unorm = st.color_format == scene::ColorFormat::rgba8;
+  if (st.alpha_test)
+    prog.stages[prog.stage_count++] = unorm ? alpha_test_stage<true> : alpha_test_stage<false>;
+  const bool depth = st.depth_format != scene::DepthFormat::none && (st.depth_test || st.depth_write);
+  const bool fdepth = st.depth_format == scene::DepthFormat::d32f;
+  if (depth || st.stencil_test) {
+    FragmentStage ds;
+    if (!depth)
+      ds = depth_stencil_stage<DepthKind::none, true>;
+    else if (fdepth)
+      ds = st.stencil_test ? depth_stencil_stage<DepthKind::floating, true>
+                           : depth_stencil_stage<DepthKind::floating, false>;
+    else
+      ds = st.stencil_test ? depth_stencil_stage<DepthKind::unorm, true>
+                           : depth_stencil_stage<DepthKind::unorm, false>;
+    prog.stages[prog.stage_count++] = ds;
+  }
+  if (unorm)
+    prog.stages[prog.stage_count++] = st.blend ? color_stage<scene::ColorFormat::rgba8, true>
+                                               : color_stage<scene::ColorFormat::rgba8, false>;
+  else
+    prog.stages[prog.stage_count++] = st.blend ? color_stage<scene::ColorFormat::rgba32f, true>
+                                               : color_stage<scene::ColorFormat::rgba32f, false>;
+  return prog;
+}
+
+}  // namespace rasterproof::pipeline

@@ -1,0 +1,92 @@
+#include "pipeline/interpolate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rasterproof::pipeline {
+
+namespace {
+
+template <bool kClamp>
+inline double finish_depth(const InterpolationState& st, double z) {
+  if constexpr (kClamp) return std::clamp(z, st.clamp_lo, st.clamp_hi);
+  return z;
+}
+
+template <scene::Interpolation kMode, bool kClamp>
+void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
+  const int nv = st.varying_count;
+  for (int i = 0; i < f.count; ++i) {
+    const double b0 = f.b[0][i], b1 = f.b[1][i], b2 = f.b[2][i];
+    f.z[i] = finish_depth<kClamp>(st, b0 * p.z[0] + b1 * p.z[1] + b2 * p.z[2] + p.depth_offset);
+    if constexpr (kMode == scene::Interpolation::perspective) {
+      const double q0 = b0 * p.inv_w[0], q1 = b1 * p.inv_w[1], q2 = b2 * p.inv_w[2];
+      const double inv = 1.0 / (q0 + q1 + q2);
+      const double r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
+      for (int k = 0; k < nv; ++k)
+        f.var[i][k] = float(r0 * p.var[0][k] + r1 * p.var[1][k] + r2 * p.var[2][k]);
+    } else if constexpr (kMode == scene::Interpolation::noperspective) {
+      for (int k = 0; k < nv; ++k)
+        f.var[i][k] = float(b0 * p.var[0][k] + b1 * p.var[1][k] + b2 * p.var[2][k]);
+    } else {
+      for (int k = 0; k < nv; ++k) f.var[i][k] = p.flat[k];
+    }
+  }
+}
+
+}  // namespace
+
+InterpolateFn select_interpolator(scene::Interpolation mode, bool clamp) {
+  using scene::Interpolation;
+  switch (mode) {
+    case Interpolation::perspective:
+      return clamp ? interpolate<Interpolation::perspective, true>
+                   : interpolate<Interpolation::perspective, false>;
+    case Interpolation::noperspective:
+      return clamp ? interpolate<Interpolation::noperspective, true>
+                   : interpolate<Interpolation::noperspective, false>;
+    case Interpolation::flat:
+      return clamp ? interpolate<Interpolation::flat, true> : interpolate<Interpolation::flat, false>;
+  }
+  return interpolate<Interpolation::perspective, false>;
+}
+
+double depth_bias_slope(const TriangleSetup& t, int bits) {
+  const double S = std::ldexp(1.0, bits);
+  const double dx1 = double(t.v[1].x - t.v[0].x) / S, dy1 = double(t.v[1].y - t.v[0].y) / S;
+  const double dx2 = double(t.v[2].x - t.v[0].x) / S, dy2 = double(t.v[2].y - t.v[0].y) / S;
+  const double dz1 = t.v[1].z - t.v[0].z, dz2 = t.v[2].z - t.v[0].z;
+  const double det = dx1 * dy2 - dx2 * dy1;
+  if (det == 0) return 0;
+  const double dzdx = (dz1 * dy2 - dz2 * dy1) / det;
+  const double dzdy = (dx1 * dz2 - dx2 * dz1) / det;
+  return std::sqrt(dzdx * dzdx + dzdy * dzdy);
+}
+
+double minimum_resolvable_difference(scene::DepthFormat f, double max_abs_z) {
+  switch (f) {
+    case scene::DepthFormat::d16: return std::ldexp(1.0, -16);
+    case scene::DepthFormat::d24: return std::ldexp(1.0, -24);
+    case scene::DepthFormat::d32f: {
+      int e = -126;  // z == 0: the smallest normal exponent
+      if (max_abs_z > 0 && std::isfinite(max_abs_z)) {
+        std::frexp(max_abs_z, &e);
+        e -= 1;  // frexp's mantissa is in [0.5, 1): IEEE exponent = e - 1
+      }
+      return std::ldexp(1.0, e - 23);
+    }
+    case scene::DepthFormat::none: return 0;
+  }
+  return 0;
+}
+
+double depth_bias(const scene::DepthBias& b, double slope, double r) {
+  double o = slope * double(b.slope) + r * double(b.constant);
+  if (!std::isfinite(o)) o = 0;  // NaN/Inf factors: no bias (documented in docs/pipeline.md)
+  const double c = b.clamp;
+  if (c > 0) return std::min(o, c);
+  if (c < 0) return std::max(o, c);
+  return o;  // 0 or NaN: no clamp
+}
+
+}  // namespace rasterproof::pipeline

@@ -1,0 +1,364 @@
+#include "pipeline/render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "pipeline/assemble.hpp"
+#include "pipeline/clip.hpp"
+#include "pipeline/fragment_ops.hpp"
+#include "pipeline/interpolate.hpp"
+#include "pipeline/setup.hpp"
+#include "pipeline/vertex.hpp"
+
+namespace rasterproof::pipeline {
+
+namespace {
+
+using scene::CompareOp;
+using scene::StencilOp;
+
+// ---- resolving a draw: state + options + faults -> the plain data the stages run on ----
+
+struct ResolvedDraw {
+  int bits = kDefaultSubpixelBits;
+  FillRule fill_rule = FillRule::top_left;
+  ViewportTransform viewport;
+  ClipState clip;
+  PixelRect rect;        // triangles and lines: framebuffer ∩ scissor ∩ viewport
+  PixelRect point_rect;  // points: framebuffer ∩ scissor
+  scene::CullMode cull = scene::CullMode::none;
+  scene::FrontFace front_face = scene::FrontFace::ccw;
+  scene::ProvokingVertex provoking = scene::ProvokingVertex::first;
+  scene::PolygonMode polygon_mode = scene::PolygonMode::fill;
+  bool depth_bias = false;
+  double bias_sign = 1;
+  scene::DepthBias bias;
+  int line_width = 1;
+  double point_size = 1;
+  InterpolationState interp;
+  InterpolateFn interpolate = nullptr;
+  FragmentState frag;
+  FragmentProgram program;
+};
+
+std::int32_t clamp_pixel(double v) {
+  if (!(v > -1e9)) return -1000000000;
+  if (!(v < 1e9)) return 1000000000;
+  return std::int32_t(v);
+}
+
+PixelRect viewport_rect(const scene::Viewport& vp) {
+  // Pixels whose centre lies in [x, x + width) x [min(y, y+h), max(y, y+h)).
+  const double x0 = vp.x, x1 = double(vp.x) + double(vp.width);
+  const double y0 = std::min(double(vp.y), double(vp.y) + double(vp.height));
+  const double y1 = std::max(double(vp.y), double(vp.y) + double(vp.height));
+  return {clamp_pixel(std::ceil(x0 - 0.5)), clamp_pixel(std::ceil(y0 - 0.5)),
+          clamp_pixel(std::ceil(x1 - 0.5)), clamp_pixel(std::ceil(y1 - 0.5))};
+}
+
+StencilOp wrap_as_clamp(StencilOp op) {
+  if (op == StencilOp::increment_and_wrap) return StencilOp::increment_and_clamp;
+  if (op == StencilOp::decrement_and_wrap) return StencilOp::decrement_and_clamp;
+  return op;
+}
+
+ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
+                          image::Framebuffer& fb) {
+  const FaultSet& F = opt.faults;
+  const scene::State& st = d.state;
+  ResolvedDraw r;
+  r.bits = F.has(Fault::subpixel_4) ? 4 : opt.subpixel_bits;
+  if (r.bits < 1 || r.bits > kMaxSubpixelBits)
+    throw std::invalid_argument("subpixel bits must be 1.." + std::to_string(kMaxSubpixelBits) +
+                                ", got " + std::to_string(r.bits));
+  r.fill_rule = F.has(Fault::fill_bottom_right) ? FillRule::bottom_right
+                : F.has(Fault::ties_both)       ? FillRule::inclusive
+                                                : opt.fill_rule;
+  const SnapRule snap = F.has(Fault::snap_truncate) ? SnapRule::truncate : opt.snap;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  r.viewport = make_viewport_transform(vp, r.bits, snap);
+
+  scene::Interpolation mode = st.interpolation;
+  if (F.has(Fault::no_perspective) && mode == scene::Interpolation::perspective)
+    mode = scene::Interpolation::noperspective;
+  r.provoking = F.has(Fault::provoking_last) ? scene::ProvokingVertex::last : st.provoking_vertex;
+
+  const bool has_depth = fb.depth_format != scene::DepthFormat::none;
+  const bool depth_clamp = st.depth && st.depth->clamp;
+  r.clip.clip_near = !depth_clamp && !F.has(Fault::no_near_clip);
+  r.clip.clip_far = !depth_clamp;
+  r.clip.guard_x = guard_band(vp.width, r.bits);
+  r.clip.guard_y = guard_band(vp.height, r.bits);
+  r.clip.noperspective = mode == scene::Interpolation::noperspective;
+  r.clip.varying_count = 4;
+
+  const PixelRect fb_rect{0, 0, std::int32_t(fb.width), std::int32_t(fb.height)};
+  const scene::Scissor sc = scene::effective_scissor(s);
+  const PixelRect sc_rect{clamp_pixel(sc.x), clamp_pixel(sc.y),
+                          clamp_pixel(double(sc.x) + double(sc.width)),
+                          clamp_pixel(double(sc.y) + double(sc.height))};
+  r.point_rect = intersect(fb_rect, sc_rect);
+  r.rect = intersect(r.point_rect, viewport_rect(vp));
+
+  r.cull = st.cull;
+  if (F.has(Fault::cull_flipped)) {
+    if (r.cull == scene::CullMode::front) r.cull = scene::CullMode::back;
+    else if (r.cull == scene::CullMode::back) r.cull = scene::CullMode::front;
+  }
+  r.front_face = st.front_face;
+  r.polygon_mode = st.polygon_mode;
+  r.depth_bias = has_depth && st.depth && st.depth->bias.has_value();
+  if (r.depth_bias) r.bias = *st.depth->bias;
+  r.bias_sign = F.has(Fault::depth_bias_sign) ? -1 : 1;
+  {
+    const float lw = std::isfinite(st.line_width) ? std::round(st.line_width) : 1.0f;
+    r.line_width = int(std::clamp(lw, 1.0f, float(kMaxLineWidth)));
+    const float ps = std::isfinite(st.point_size) && st.point_size > 0 ? st.point_size : 1.0f;
+    r.point_size = std::min(ps, kMaxPointSize);
+  }
+
+  r.interp.varying_count = r.clip.varying_count;
+  r.interp.depth_clamp = depth_clamp;
+  r.interp.clamp_lo = std::min(vp.min_depth, vp.max_depth);
+  r.interp.clamp_hi = std::max(vp.min_depth, vp.max_depth);
+  r.interpolate = select_interpolator(mode, depth_clamp);
+
+  FragmentState& f = r.frag;
+  f.target.width = fb.width;
+  f.target.color8 = fb.color8.empty() ? nullptr : fb.color8.data();
+  f.target.color32f = fb.color32f.empty() ? nullptr : fb.color32f.data();
+  f.target.depth = fb.depth.empty() ? nullptr : fb.depth.data();
+  f.target.stencil = fb.stencil.empty() ? nullptr : fb.stencil.data();
+  f.color_format = fb.color_format;
+  f.depth_format = fb.depth_format;
+  if (st.alpha_test) {
+    f.alpha_test = true;
+    f.alpha_compare = st.alpha_test->compare;
+    if (F.has(Fault::alpha_test_strict)) {
+      if (f.alpha_compare == CompareOp::greater_or_equal) f.alpha_compare = CompareOp::greater;
+      if (f.alpha_compare == CompareOp::less_or_equal) f.alpha_compare = CompareOp::less;
+    }
+    f.alpha_reference = std::clamp(st.alpha_test->reference, 0.0f, 1.0f);
+  }
+  if (has_depth && st.depth && st.depth->test) {
+    f.depth_test = true;
+    f.depth_write = st.depth->write;
+    f.depth_compare = st.depth->compare;
+    if (F.has(Fault::depth_lequal_as_less) && f.depth_compare == CompareOp::less_or_equal)
+      f.depth_compare = CompareOp::less;
+  }
+  f.depth_round =
+      (F.has(Fault::d24_truncate) && fb.depth_format == scene::DepthFormat::d24) ? 0.0 : 0.5;
+  if (fb.has_stencil && st.stencil) {
+    f.stencil_test = true;
+    f.stencil_front = st.stencil->front;
+    f.stencil_back = st.stencil->back;
+    if (F.has(Fault::stencil_wrap_as_clamp)) {
+      for (scene::StencilFace* face : {&f.stencil_front, &f.stencil_back}) {
+        face->fail = wrap_as_clamp(face->fail);
+        face->pass = wrap_as_clamp(face->pass);
+        face->depth_fail = wrap_as_clamp(face->depth_fail);
+      }
+    }
+  }
+  if (st.blend) {
+    f.blend = true;
+    f.blend_state = *st.blend;
+    if (F.has(Fault::blend_factors_swapped)) {
+      std::swap(f.blend_state.color.src, f.blend_state.color.dst);
+      std::swap(f.blend_state.alpha.src, f.blend_state.alpha.dst);
+    }
+  }
+  f.write_mask = st.write_mask;
+  f.color_round = F.has(Fault::unorm_truncate) ? 0.0 : 0.5;
+  r.program = select_fragment_program(f);
+  return r;
+}
+
+// ---- the per-draw driver: primitives -> fragments -> batches ----
+
+class DrawRenderer {
+ public:
+  DrawRenderer(const ResolvedDraw& r, const VertexOutput& vo) : r_(r), vo_(vo) {}
+
+  void triangle(const Primitive& p) {
+    const ClipVertex& a = vo_.vertices[p.v[0]];
+    const ClipVertex& b = vo_.vertices[p.v[1]];
+    const ClipVertex& c = vo_.vertices[p.v[2]];
+    ClippedVertex poly[kMaxPolygonVertices];
+    const int n = clip_triangle(a, b, c, r_.clip, poly);
+    if (n < 3) return;
+    ScreenVertex sv[kMaxPolygonVertices];
+    for (int i = 0; i < n; ++i)
+      if (!to_screen(poly[i], r_.viewport, sv[i])) return;
+    const __int128 area = twice_area(sv, n);
+    if (area == 0) return;
+    const bool positive = area > 0;
+    const bool front = is_front_facing(positive, r_.front_face);
+    if (is_culled(front, r_.cull)) return;
+    set_flat(vo_.vertices[p.provoking]);
+    attr_.front = front;
+    attr_.depth_offset = 0;
+    if (r_.depth_bias) attr_.depth_offset = polygon_bias(sv, n, positive);
+
+    if (r_.polygon_mode == scene::PolygonMode::line) {
+      for (int i = 0; i < n; ++i) segment(poly[i], sv[i], poly[(i + 1) % n], sv[(i + 1) % n]);
+      return;
+    }
+    if (r_.polygon_mode == scene::PolygonMode::point) {
+      for (int i = 0; i < n; ++i) point(poly[i], sv[i]);
+      return;
+    }
+    for (int k = 1; k + 1 < n; ++k) {
+      TriangleSetup t;
+      if (!orient_triangle(sv[0], sv[k], sv[k + 1], positive, t)) continue;
+      const int corner[3] = {0, k, k + 1};
+      for (int j = 0; j < 3; ++j) {
+        const int src = corner[t.source[j]];
+        attr_.z[j] = t.v[j].z;
+        attr_.inv_w[j] = t.v[j].inv_w;
+        std::copy_n(poly[src].varyings.data(), r_.interp.varying_count, attr_.var[j]);
+      }
+      const double inv_d = 1.0 / double(t.D);
+      rasterize_triangle(t, r_.bits, r_.fill_rule, r_.rect,
+                         [&](std::int32_t y, std::int32_t xb, std::int32_t xe,
+                             const std::int64_t* e, const std::int64_t* step) {
+                           std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
+                           for (std::int32_t x = xb; x < xe; ++x) {
+                             if (batch_.count == FragmentBatch::kCapacity) flush();
+                             const int i = batch_.count++;
+                             batch_.x[i] = x;
+                             batch_.y[i] = y;
+                             batch_.b[0][i] = double(e0) * inv_d;
+                             batch_.b[1][i] = double(e1) * inv_d;
+                             batch_.b[2][i] = double(e2) * inv_d;
+                             e0 += step[0], e1 += step[1], e2 += step[2];
+                           }
+                         });
+      flush();
+    }
+  }
+
+  void line(const Primitive& p) {
+    ClippedVertex a, b;
+    if (!clip_line(vo_.vertices[p.v[0]], vo_.vertices[p.v[1]], r_.clip, a, b)) return;
+    ScreenVertex sa, sb;
+    if (!to_screen(a, r_.viewport, sa) || !to_screen(b, r_.viewport, sb)) return;
+    set_flat(vo_.vertices[p.provoking]);
+    attr_.front = true;
+    attr_.depth_offset = 0;
+    segment(a, sa, b, sb);
+  }
+
+  void point(const Primitive& p) {
+    const ClipVertex& v = vo_.vertices[p.v[0]];
+    if (!point_inside(v, r_.clip)) return;
+    const ClippedVertex cv = to_clipped(v);
+    ScreenVertex sv;
+    if (!to_screen(cv, r_.viewport, sv)) return;
+    set_flat(v);
+    attr_.front = true;
+    attr_.depth_offset = 0;
+    point(cv, sv);
+  }
+
+ private:
+  void set_flat(const ClipVertex& v) {
+    std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat);
+  }
+
+  double polygon_bias(const ScreenVertex* sv, int n, bool positive) const {
+    double max_z = 0;
+    for (int i = 0; i < n; ++i) max_z = std::max(max_z, std::abs(sv[i].z));
+    double slope = 0;
+    for (int k = 1; k + 1 < n; ++k) {  // the polygon's plane, from its first proper fan triangle
+      TriangleSetup t;
+      if (orient_triangle(sv[0], sv[k], sv[k + 1], positive, t)) {
+        slope = depth_bias_slope(t, r_.bits);
+        break;
+      }
+    }
+    const double rmin = minimum_resolvable_difference(r_.frag.depth_format, max_z);
+    return r_.bias_sign * depth_bias(r_.bias, slope, rmin);
+  }
+
+  void segment(const ClippedVertex& a, const ScreenVertex& sa, const ClippedVertex& b,
+               const ScreenVertex& sb) {
+    const ClippedVertex* ends[3] = {&a, &b, &b};
+    const ScreenVertex* sends[3] = {&sa, &sb, &sb};
+    for (int j = 0; j < 3; ++j) {
+      attr_.z[j] = sends[j]->z;
+      attr_.inv_w[j] = sends[j]->inv_w;
+      std::copy_n(ends[j]->varyings.data(), r_.interp.varying_count, attr_.var[j]);
+    }
+    rasterize_line(sa, sb, r_.line_width, r_.bits, r_.rect,
+                   [&](std::int32_t x, std::int32_t y, double t) {
+                     if (batch_.count == FragmentBatch::kCapacity) flush();
+                     const int i = batch_.count++;
+                     batch_.x[i] = x;
+                     batch_.y[i] = y;
+                     batch_.b[0][i] = 1 - t;
+                     batch_.b[1][i] = t;
+                     batch_.b[2][i] = 0;
+                   });
+    flush();
+  }
+
+  void point(const ClippedVertex& v, const ScreenVertex& sv) {
+    for (int j = 0; j < 3; ++j) {
+      attr_.z[j] = sv.z;
+      attr_.inv_w[j] = sv.inv_w;
+      std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.var[j]);
+    }
+    rasterize_point(sv, r_.point_size, r_.bits, r_.point_rect, [&](std::int32_t x, std::int32_t y) {
+      if (batch_.count == FragmentBatch::kCapacity) flush();
+      const int i = batch_.count++;
+      batch_.x[i] = x;
+      batch_.y[i] = y;
+      batch_.b[0][i] = 1;
+      batch_.b[1][i] = 0;
+      batch_.b[2][i] = 0;
+    });
+    flush();
+  }
+
+  void flush() {
+    if (batch_.count == 0) return;
+    r_.interpolate(r_.interp, attr_, batch_);
+    r_.program.run(r_.frag, attr_, batch_);
+    batch_.count = 0;
+  }
+
+  const ResolvedDraw& r_;
+  const VertexOutput& vo_;
+  PrimitiveAttributes attr_;
+  FragmentBatch batch_;
+};
+
+}  // namespace
+
+void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
+                 image::Framebuffer& fb) {
+  const ResolvedDraw r = resolve_draw(s, d, opt, fb);
+  const VertexOutput vo = run_vertex_stage(s, d);
+  const std::vector<Primitive> prims =
+      assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
+  DrawRenderer dr(r, vo);
+  for (const Primitive& p : prims) {
+    if (p.count == 3) dr.triangle(p);
+    else if (p.count == 2) dr.line(p);
+    else dr.point(p);
+  }
+}
+
+image::Framebuffer render(const scene::Scene& s, const RenderOptions& opt) {
+  if (s.framebuffer.samples != 1)
+    throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
+                      std::to_string(s.framebuffer.samples) + ")");
+  image::Framebuffer fb = image::Framebuffer::cleared(s.framebuffer);
+  for (const scene::Draw& d : s.draws) render_draw(s, d, opt, fb);
+  return fb;
+}
+
+}  // namespace rasterproof::pipeline

@@ -1,0 +1,53 @@
+// The reference render: a Scene in, an image::Framebuffer out.
+//
+// Implements: the whole pipeline of this folder, draw by draw in scene order, onto a
+// framebuffer cleared to the scene's clear values: vertex -> assemble -> clip -> viewport
+// (divide, transform, snap) -> setup (facing, cull) -> raster -> interpolate -> fragment_ops.
+// Each draw is resolved once (resolve_draw in render.cpp): the faults in RenderOptions are
+// applied to its state there, and the fragment program and interpolator are picked for the
+// features it uses, so nothing per pixel depends on a disabled stage or on a fault flag.
+// Polygon mode line/point draws a culled-and-clipped polygon's edges with the line rasterizer
+// and its vertices with the point rasterizer (the facing and depth bias stay the polygon's).
+// Pure: no I/O, no globals; deterministic; single-threaded.
+//
+// Does not implement: samples > 1 (throws Unsupported), shading and texturing (issue 4; the
+// fragment colour is the interpolated vertex colour), anything fragment_ops.hpp lists.
+// NaN/Inf and huge inputs: a primitive with a non-finite clip position is discarded (clip.hpp);
+// a primitive with a vertex outside the snapping range after clipping is discarded
+// (viewport.hpp); non-finite colours write 0 to rgba8 and are stored as is in rgba32f; a
+// non-finite or non-positive point size draws size 1, line width likewise; depth is finite by
+// construction (z/w clamped, then [0, 1]); no input makes a loop run longer than the pixels of
+// the framebuffer allow.
+#pragma once
+
+#include <stdexcept>
+
+#include "pipeline/faults.hpp"
+#include "pipeline/raster.hpp"
+#include "pipeline/viewport.hpp"
+#include "scene/image.hpp"
+#include "scene/scene.hpp"
+
+namespace rasterproof::pipeline {
+
+// A valid scene that the reference pipeline does not render (e.g. samples > 1).
+struct Unsupported : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr float kMaxPointSize = 2048;  // pixels (pointSizeRange upper bound we model)
+inline constexpr int kMaxLineWidth = 64;      // fragments (lineWidthRange upper bound we model)
+
+struct RenderOptions {
+  int subpixel_bits = kDefaultSubpixelBits;  // 1..kMaxSubpixelBits; else std::invalid_argument
+  FillRule fill_rule = FillRule::top_left;
+  SnapRule snap = SnapRule::nearest_even;
+  FaultSet faults;
+};
+
+image::Framebuffer render(const scene::Scene& s, const RenderOptions& opt = {});
+// Renders one draw of `s` onto `fb` (which has the scene's formats and size).
+void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
+                 image::Framebuffer& fb);
+
+}  // namespace rasterproof::pipeline

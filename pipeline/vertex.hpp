@@ -1,0 +1,55 @@
+// Vertex stage: object -> world -> view -> clip.
+//
+// Implements: for `object` draws, clip = projection * view * model * position, with `model` per
+// draw (absent = identity), the camera's `view` (a matrix, or eye/target/up: a right-handed
+// look-at, view space looking down -z) and `projection` (a matrix, perspective or ortho, both
+// producing Vulkan clip space: y down, 0 <= z <= w); `clip` draws pass their positions through
+// unchanged, bit for bit. Each vertex leaves with its varyings (the vertex outputs the later
+// stages interpolate): today the RGBA colour (default white) in varyings[0..3].
+// The matrix product is composed and applied in double and rounded to float once at the end
+// (the float a GPU would see is within a few ULP of it; object-space scenes carry that bounded
+// transform error, DESIGN.md §3).
+//
+// Does not implement: lighting or any per-vertex shading (the shading stage of issue 4 adds it;
+// its varyings are appended after the colour), normals, texture coordinates, vertex fetch from
+// buffers (vertices come straight from the scene), primitive restart, instancing.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace rasterproof::pipeline {
+
+// Vertex outputs carried through clipping and interpolation. Slots 0..3: colour RGBA.
+inline constexpr int kMaxVaryings = 16;
+inline constexpr int kColorVarying = 0;
+
+struct ClipVertex {
+  scene::Vec4 position{0, 0, 0, 1};  // clip space (x, y, z, w), binary32
+  std::array<float, kMaxVaryings> varyings{};
+};
+
+struct VertexOutput {
+  std::vector<ClipVertex> vertices;  // one per scene vertex, in the draw's order
+  int varying_count = 4;             // slots in use
+};
+
+// Row-major 4x4 in double (m[row][col], p' = M * p), for composing transforms.
+using Mat4d = std::array<std::array<double, 4>, 4>;
+
+Mat4d to_double(const scene::Mat4& m);
+Mat4d multiply(const Mat4d& a, const Mat4d& b);
+// Right-handed look-at (gluLookAt): view space has the eye at the origin looking down -z.
+Mat4d look_at(const scene::LookAt& l);
+// Vulkan clip space: y flipped (framebuffer y points down), z_view = -near -> z_c = 0,
+// z_view = -far -> z_c = w.
+Mat4d perspective(const scene::Perspective& p);
+Mat4d ortho(const scene::Ortho& o);
+// projection * view of the scene's camera (identity when the scene has no camera).
+Mat4d camera_matrix(const scene::Scene& s);
+
+VertexOutput run_vertex_stage(const scene::Scene& s, const scene::Draw& d);
+
+}  // namespace rasterproof::pipeline
