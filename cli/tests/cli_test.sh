@@ -1,1 +1,57 @@
-exit 0
+#!/usr/bin/env bash
+# End-to-end tests of the rasterproof command: exit codes and messages (DESIGN.md §6).
+# Usage: cli_test.sh RASTERPROOF SOURCE_DIR
+set -uo pipefail
+rp="$1"
+src="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0
+fail=0
+
+check() {  # check NAME EXPECTED_RC PATTERN -- command...
+  local name="$1" want="$2" pattern="$3"
+  shift 4
+  local out rc
+  out=$("$@" 2>&1)
+  rc=$?
+  if [ "$rc" -ne "$want" ]; then
+    echo "FAIL $name: exit $rc, expected $want"; echo "$out" | head -20; fail=$((fail + 1)); return
+  fi
+  if [ -n "$pattern" ] && ! grep -qF -- "$pattern" <<<"$out"; then
+    echo "FAIL $name: output lacks: $pattern"; echo "$out" | head -20; fail=$((fail + 1)); return
+  fi
+  echo "ok   $name"
+  pass=$((pass + 1))
+}
+
+check "help" 0 "validate" -- "$rp" --help
+check "version" 0 "rasterproof 0." -- "$rp" --version
+check "no subcommand is a usage error" 2 "subcommand is required" -- "$rp"
+check "unknown subcommand" 2 "" -- "$rp" frobnicate
+check "unknown option" 2 "" -- "$rp" validate --bogus x.json
+check "validate needs a scene" 2 "scenes is required" -- "$rp" validate
+
+for s in "$src"/docs/scenes/*.json; do
+  check "valid: $(basename "$s")" 0 ": ok: " -- "$rp" validate "$s"
+done
+check "design example features" 0 "features: triangles camera depth_d24" -- "$rp" validate "$src/docs/scenes/design-example.json"
+
+printf '' >"$tmp/empty.json"
+check "empty file" 2 "empty input" -- "$rp" validate "$tmp/empty.json"
+printf '{"rasterproof": 1, "framebuffer": {"width": 4' >"$tmp/trunc.json"
+check "truncated" 2 "not valid JSON (truncated?)" -- "$rp" validate "$tmp/trunc.json"
+printf '{"rasterproof":1,"framebuffer":{"width":64,"height":64},"draws":[{"vertices":{"position":[[0,0,0,1],[1,0,0],[0,1,0,1]]}}]}' >"$tmp/pos.json"
+check "short position names its path" 2 "/draws/0/vertices/position/1: expected 4 numbers, got 3" -- "$rp" validate "$tmp/pos.json"
+printf '{"rasterproof":1,"framebuffer":{"width":20000,"height":64},"draws":[]}' >"$tmp/big.json"
+check "framebuffer too big" 2 "/framebuffer/width: integer out of range; expected [1, 16384], got 20000" -- "$rp" validate "$tmp/big.json"
+check "missing file" 2 "no such file" -- "$rp" validate "$tmp/nope.json"
+check "directory" 2 "is a directory" -- "$rp" validate "$tmp"
+head -c 300000 /dev/zero | tr '\0' '[' >"$tmp/deep.json"
+check "deep nesting" 2 "nesting deeper than 64 levels" -- "$rp" validate "$tmp/deep.json"
+head -c 4096 /dev/urandom >"$tmp/random.json"
+check "random bytes" 2 "" -- "$rp" validate "$tmp/random.json"
+check "mixed valid and invalid" 2 "1 valid, 1 invalid" -- "$rp" validate "$src/docs/scenes/design-example.json" "$tmp/pos.json"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
