@@ -28,21 +28,40 @@ inline bool plane_enabled(int i, const ClipState& st) {
 }
 
 // New vertex on plane `plane` between `in` (inside, distance din) and `out` (outside, dout).
+// It is interpolated from the end nearer the plane (the smaller |d|; the inside end on ties),
+// which keeps t small where the ends are huge, and depends only on the two ends, so an edge
+// shared by two triangles is cut identically in both. The plane's own coordinate is then set
+// exactly, so rounding never leaves a new vertex off its plane.
 ClippedVertex intersect(int plane, const ClippedVertex& in, double din, const ClippedVertex& out,
                         double dout, const ClipState& st) {
-  const double t = din / (din - dout);
+  const bool from_in = std::abs(din) <= std::abs(dout);
+  const ClippedVertex& p0 = from_in ? in : out;
+  const ClippedVertex& p1 = from_in ? out : in;
+  const double d0 = from_in ? din : dout, d1 = from_in ? dout : din;
+  const double t = d0 / (d0 - d1);  // from p0 towards p1
   ClippedVertex r;
-  for (int k = 0; k < 4; ++k) r.position[k] = in.position[k] + t * (out.position[k] - in.position[k]);
-  if (plane == 0) r.position[3] = kMinClipW;
-  if (plane == 1) r.position[2] = 0;
-  if (plane == 2) r.position[2] = r.position[3];
+  for (int k = 0; k < 4; ++k) r.position[k] = p0.position[k] + t * (p1.position[k] - p0.position[k]);
+  double& x = r.position[0];
+  double& y = r.position[1];
+  double& z = r.position[2];
+  double& w = r.position[3];
+  switch (plane) {
+    case 0: w = kMinClipW; break;
+    case 1: z = 0; break;
+    case 2: z = w; break;
+    case 3: x = -st.guard_x * w; break;
+    case 4: x = st.guard_x * w; break;
+    case 5: y = -st.guard_y * w; break;
+    default: y = st.guard_y * w; break;
+  }
   double s = t;
   if (st.noperspective && plane != 0) {
-    const double den = (1 - t) * in.position[3] + t * out.position[3];
-    if (den > 0) s = t * out.position[3] / den;
+    const double den = (1 - t) * p0.position[3] + t * p1.position[3];
+    if (den > 0) s = t * p1.position[3] / den;
   }
   for (int k = 0; k < st.varying_count; ++k)
-    r.varyings[k] = float(double(in.varyings[k]) + s * (double(out.varyings[k]) - double(in.varyings[k])));
+    r.varyings[k] =
+        float(double(p0.varyings[k]) + s * (double(p1.varyings[k]) - double(p0.varyings[k])));
   return r;
 }
 

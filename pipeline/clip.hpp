@@ -16,11 +16,13 @@
 // |x|, |y| <= w would give for every pixel centre not exactly on the viewport's right or bottom
 // boundary. g is chosen by the render per draw so that every window coordinate inside the band
 // is far below the int64 edge-function limit (viewport.hpp, kMaxSnappedMagnitude).
-// A new vertex is computed from the vertex inside the plane towards the one outside
-// (t = d_in / (d_in - d_out)), so an edge shared by two triangles is cut identically in both;
-// its coordinate on the plane is then set exactly (z = 0, z = w, w = kMinClipW). Its varyings
+// A new vertex is interpolated from the edge's end nearer the plane towards the other
+// (t = d_0 / (d_0 - d_1); the inside end on ties), which depends only on the two ends, so an
+// edge shared by two triangles is cut identically in both, and keeps t small when the ends are
+// huge (3e38 floats) so the cut does not cancel catastrophically; its coordinate on the plane
+// is then set exactly (z = 0, z = w, w = kMinClipW, x = +-g_x w, y = +-g_y w). Its varyings
 // are interpolated with t in clip space (perspective-correct), or with the screen-space
-// parameter s = t w_out / ((1-t) w_in + t w_out) for noperspective draws (§Clipping Shader
+// parameter s = t w_1 / ((1-t) w_0 + t w_1) for noperspective draws (§Clipping Shader
 // Outputs). Arithmetic is double.
 // NaN/Inf: a primitive with a non-finite clip coordinate is discarded here, whole.
 //
