@@ -1,0 +1,220 @@
+// The fault catalogue: names, lookup, and that every fault changes a hand-derived outcome.
+// The stage tests check each fault's exact faulty value; this file makes sure none is missed:
+// a fault added to the catalogue without a killing scenario here fails CatalogueIsCovered.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+
+#include "pipeline/faults.hpp"
+#include "pipeline/tests/test_util.hpp"
+
+namespace rasterproof::pipeline {
+namespace {
+
+using scene::CompareOp;
+using scene::Topology;
+using namespace test;
+
+TEST(Faults, CatalogueHasUniqueNamesAndLookup) {
+  const auto& cat = fault_catalogue();
+  EXPECT_GE(cat.size(), 15u);
+  EXPECT_EQ(cat.size(), kFaultCount);
+  std::set<std::string_view> names;
+  for (std::size_t i = 0; i < cat.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(cat[i].fault), i);
+    EXPECT_TRUE(names.insert(cat[i].name).second) << cat[i].name;
+    EXPECT_FALSE(cat[i].description.empty());
+    EXPECT_EQ(fault_from_name(cat[i].name), cat[i].fault);
+    EXPECT_EQ(fault_name(cat[i].fault), cat[i].name);
+  }
+  for (const char* n : {"fill-bottom-right", "ties-both", "subpixel-4", "snap-truncate",
+                        "no-perspective", "provoking-last", "depth-lequal-as-less", "d24-truncate",
+                        "depth-bias-sign", "stencil-wrap-as-clamp", "cull-flipped", "no-near-clip",
+                        "blend-factors-swapped", "unorm-truncate", "alpha-test-strict"})
+    EXPECT_TRUE(fault_from_name(n).has_value()) << n;
+  EXPECT_FALSE(fault_from_name("no-such-fault").has_value());
+}
+
+scene::Draw& full(scene::Scene& s, float z, scene::Vec4 c) {
+  return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}},
+                  {c, c, c});
+}
+
+// Each scenario: a scene and the pixel value (as a string) that tells normal from faulty, with
+// the hand-derived normal and faulty values.
+struct Scenario {
+  std::function<scene::Scene()> build;
+  std::function<std::string(const image::Framebuffer&)> probe;
+  std::string normal, faulty;
+};
+
+std::string px(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y) {
+  const auto p = rgba8(fb, x, y);
+  return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "," +
+         std::to_string(p[3]);
+}
+
+std::map<Fault, Scenario> scenarios() {
+  std::map<Fault, Scenario> m;
+  // Square [0,4]^2 split on its diagonal; the diagonal's centre (1.5,1.5) belongs to the
+  // upper-right (red) triangle under top-left, to the green one under bottom-right.
+  auto split = [] {
+    scene::Scene s = make_scene(4, 4);
+    add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, 4, 0), at(s, 4, 4)},
+             {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}});
+    add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, 4, 4), at(s, 0, 4)},
+             {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}});
+    for (auto& d : s.draws)
+      d.state.blend = scene::Blend{{scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add},
+                                   {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
+                                   {0, 0, 0, 0}};
+    return s;
+  };
+  auto diag = [](const image::Framebuffer& fb) { return px(fb, 1, 1); };
+  m[Fault::fill_bottom_right] = {split, diag, "255,0,0,255", "0,255,0,255"};
+  m[Fault::ties_both] = {split, diag, "255,0,0,255", "255,255,0,255"};
+  // Left edge at 2.5 + 1/64: column 2 out at 8 bits, in at 4 (the edge snaps onto the centre).
+  m[Fault::subpixel_4] = {[] {
+                            scene::Scene s = make_scene(8, 8);
+                            const double x = 2.5 + 1.0 / 64;
+                            add_draw(s, Topology::triangle_list, {at(s, x, 0), at(s, 8, 0), at(s, x, 8)});
+                            return s;
+                          },
+                          [](const image::Framebuffer& fb) { return px(fb, 2, 0); },
+                          "0,0,0,255", "255,255,255,255"};
+  // Right edge at 2.5 + .75/256: column 2 in when rounded (641), out when truncated (640).
+  m[Fault::snap_truncate] = {[] {
+                               scene::Scene s = make_scene(8, 8);
+                               const double x = 2.5 + 0.75 / 256;
+                               add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, x, 0), at(s, x, 8)});
+                               return s;
+                             },
+                             [](const image::Framebuffer& fb) { return px(fb, 2, 7); },
+                             "255,255,255,255", "0,0,0,255"};
+  // w = 3 at one vertex: 108 perspective-correct vs 175 affine (geometry_test.cpp derives it).
+  m[Fault::no_perspective] = {[] {
+                                scene::Scene s = make_scene(8, 8);
+                                add_draw(s, Topology::triangle_list,
+                                         {at(s, 0, 0, 0.5, 1), at(s, 8, 0, 0.5, 3), at(s, 0, 8, 0.5, 1)},
+                                         {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}});
+                                return s;
+                              },
+                              [](const image::Framebuffer& fb) { return px(fb, 5, 0); },
+                              "108,0,0,255", "175,0,0,255"};
+  m[Fault::provoking_last] = {[] {
+                                scene::Scene s = make_scene(4, 4);
+                                full(s, 0.5f, {1, 1, 1, 1}).vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+                                s.draws[0].state.interpolation = scene::Interpolation::flat;
+                                return s;
+                              },
+                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                              "255,0,0,255", "0,0,255,255"};
+  m[Fault::depth_lequal_as_less] = {[] {
+                                      scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
+                                      scene::DepthState d;
+                                      d.compare = CompareOp::less_or_equal;
+                                      full(s, 0.5f, {1, 0, 0, 1}).state.depth = d;
+                                      full(s, 0.5f, {0, 1, 0, 1}).state.depth = d;
+                                      return s;
+                                    },
+                                    [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
+                                    "0,255,0,255", "255,0,0,255"};
+  auto depth_probe = [](const image::Framebuffer& fb) { return std::to_string(fb.depth[0]); };
+  m[Fault::d24_truncate] = {[] {
+                              scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
+                              full(s, 0.5f, {1, 1, 1, 1}).state.depth = scene::DepthState{};
+                              return s;
+                            },
+                            depth_probe, "8388608", "8388607"};
+  m[Fault::depth_bias_sign] = {[] {
+                                 scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
+                                 scene::DepthState d;
+                                 d.bias = scene::DepthBias{4, 0, 0};
+                                 full(s, 0.25f, {1, 1, 1, 1}).state.depth = d;
+                                 return s;
+                               },
+                               depth_probe, "4194308", "4194300"};
+  m[Fault::stencil_wrap_as_clamp] = {[] {
+                                       scene::Scene s = make_scene(4, 4, scene::DepthFormat::none, true);
+                                       s.framebuffer.clear.stencil = 255;
+                                       scene::StencilFace f;
+                                       f.pass = scene::StencilOp::increment_and_wrap;
+                                       full(s, 0.5f, {1, 1, 1, 1}).state.stencil = scene::StencilState{f, f};
+                                       return s;
+                                     },
+                                     [](const image::Framebuffer& fb) { return std::to_string(fb.stencil[0]); },
+                                     "0", "255"};
+  m[Fault::cull_flipped] = {[] {
+                              // fullscreen triangle is clockwise on screen: back-facing (ccw front).
+                              scene::Scene s = make_scene(4, 4);
+                              full(s, 0.5f, {1, 1, 1, 1}).state.cull = scene::CullMode::front;
+                              return s;
+                            },
+                            [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
+                            "255,255,255,255", "0,0,0,255"};
+  m[Fault::no_near_clip] = {[] {
+                              scene::Scene s = make_scene(16, 16);
+                              add_draw(s, Topology::triangle_list,
+                                       {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
+                              return s;
+                            },
+                            [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); },
+                            "28", "120"};
+  m[Fault::blend_factors_swapped] = {[] {
+                                       scene::Scene s = make_scene(4, 4);
+                                       s.framebuffer.clear.color = {0, 0, 1, 1};
+                                       full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend = scene::Blend{
+                                           {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
+                                           {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
+                                           {0, 0, 0, 0}};
+                                       return s;
+                                     },
+                                     [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                                     "64,0,191,64", "191,0,64,255"};
+  m[Fault::unorm_truncate] = {[] {
+                                scene::Scene s = make_scene(4, 4);
+                                full(s, 0.5f, {0.5f, 0.25f, 1, 1});
+                                return s;
+                              },
+                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                              "128,64,255,255", "127,63,255,255"};
+  m[Fault::alpha_test_strict] = {[] {
+                                   scene::Scene s = make_scene(4, 4);
+                                   full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
+                                       scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
+                                   return s;
+                                 },
+                                 [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                                 "255,255,255,128", "0,0,0,255"};
+  return m;
+}
+
+TEST(Faults, CatalogueIsCovered) {
+  const auto m = scenarios();
+  for (const FaultInfo& f : fault_catalogue())
+    EXPECT_TRUE(m.count(f.fault)) << "fault " << f.name << " has no killing scenario";
+}
+
+TEST(Faults, EachFaultChangesItsHandDerivedOutcome) {
+  for (const auto& [fault, sc] : scenarios()) {
+    const scene::Scene s = sc.build();
+    EXPECT_EQ(sc.probe(render(s)), sc.normal) << fault_name(fault) << " (normal)";
+    EXPECT_EQ(sc.probe(render(s, with_fault(fault))), sc.faulty) << fault_name(fault);
+  }
+}
+
+TEST(Faults, FaultsLeaveUnrelatedScenesAlone) {
+  // A fault only changes what its bug touches: the flat-shaded split square is the same under
+  // d24-truncate, depth-bias-sign and stencil-wrap-as-clamp (no depth, no stencil).
+  const scene::Scene s = scenarios().at(Fault::fill_bottom_right).build();
+  const image::Framebuffer ref = render(s);
+  for (Fault f : {Fault::d24_truncate, Fault::depth_bias_sign, Fault::stencil_wrap_as_clamp,
+                  Fault::alpha_test_strict, Fault::no_near_clip})
+    EXPECT_EQ(render(s, with_fault(f)), ref) << fault_name(f);
+}
+
+}  // namespace
+}  // namespace rasterproof::pipeline
