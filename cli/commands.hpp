@@ -10,5 +10,6 @@ namespace rasterproof::cli {
 void register_validate(CLI::App& app, int& exit_code);
 void register_render(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
 void register_faults(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
+void register_check(CLI::App& app, int& exit_code);   // cli/check_cmd.cpp
 
 }  // namespace rasterproof::cli

@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   rasterproof::cli::register_render(app, exit_code);
   rasterproof::cli::register_faults(app, exit_code);
 #endif
+#ifdef RASTERPROOF_HAVE_ORACLES
+  rasterproof::cli::register_check(app, exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
