@@ -67,6 +67,16 @@ void register_render(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+    if (!o->depth.empty() && r.scene->framebuffer.depth == scene::DepthFormat::none) {
+      std::cerr << "rasterproof render: --depth: the scene's framebuffer has no depth plane\n";
+      exit_code = 2;
+      return;
+    }
+    if (!o->stencil.empty() && !r.scene->framebuffer.stencil) {
+      std::cerr << "rasterproof render: --stencil: the scene's framebuffer has no stencil plane\n";
+      exit_code = 2;
+      return;
+    }
     try {
       const image::Framebuffer fb = pipeline::render(*r.scene, opt);
       image::write_color(fb, o->color);
