@@ -112,7 +112,8 @@ TEST(Robustness, RandomWildScenesRenderDeterministically) {
     // Bitwise (rgba32f may hold NaN, which == would call unequal to itself).
     EXPECT_TRUE(a.color8 == b.color8 && a.depth == b.depth && a.stencil == b.stencil &&
                 a.color32f.size() == b.color32f.size() &&
-                std::memcmp(a.color32f.data(), b.color32f.data(), a.color32f.size() * 4) == 0)
+                (a.color32f.empty() ||
+                 std::memcmp(a.color32f.data(), b.color32f.data(), a.color32f.size() * 4) == 0))
         << "scene " << i;
   }
 }
