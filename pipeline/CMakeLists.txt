@@ -8,6 +8,9 @@ add_library(rasterproof_pipeline
   interpolate.cpp
   fragment_ops.cpp
   faults.cpp
+  shade.cpp
+  texture.cpp
+  shader.cpp
   render.cpp
 )
 target_include_directories(rasterproof_pipeline PUBLIC "${CMAKE_SOURCE_DIR}")

@@ -49,6 +49,10 @@ struct PrimitiveAttributes {
   float flat[kMaxVaryings] = {};  // the provoking vertex's varyings
   double depth_offset = 0;        // depth bias o, depth units
   bool front = true;              // front-facing (lines and points: always)
+  // Screen-space gradients of the weights b_k per pixel step in x and y (triangles; zero for
+  // lines and points), for derivatives of interpolated values (texture LOD, shader.hpp).
+  double db_dx[3] = {0, 0, 0}, db_dy[3] = {0, 0, 0};
+  double face_normal[3] = {0, 0, 0};  // unit world-space normal of the triangle (flat lighting)
 };
 
 struct InterpolationState {

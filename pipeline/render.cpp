@@ -10,6 +10,7 @@
 #include "pipeline/fragment_ops.hpp"
 #include "pipeline/interpolate.hpp"
 #include "pipeline/setup.hpp"
+#include "pipeline/shader.hpp"
 #include "pipeline/vertex.hpp"
 
 namespace rasterproof::pipeline {
@@ -41,7 +42,11 @@ struct ResolvedDraw {
   InterpolateFn interpolate = nullptr;
   FragmentState frag;
   FragmentProgram program;
+  DrawShader shader;  // lighting and texturing; inactive for unlit, untextured draws
 };
+
+// The fragment colour comes from the draw's shader (run before the fragment program).
+void shade_by_draw_shader(FragmentBatch&) {}
 
 std::int32_t clamp_pixel(double v) {
   if (!(v > -1e9)) return -1000000000;
@@ -92,7 +97,8 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   r.clip.guard_x = guard_band(vp.width, r.bits);
   r.clip.guard_y = guard_band(vp.height, r.bits);
   r.clip.noperspective = mode == scene::Interpolation::noperspective;
-  r.clip.varying_count = 4;
+  r.shader = make_draw_shader(s, d, F, mode, r.bits);
+  r.clip.varying_count = r.shader.varying_count;
 
   const PixelRect fb_rect{0, 0, std::int32_t(fb.width), std::int32_t(fb.height)};
   const scene::Scissor sc = scene::effective_scissor(s);
@@ -174,6 +180,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   f.write_mask = st.write_mask;
   f.color_round = F.has(Fault::unorm_truncate) ? 0.0 : 0.5;
   r.program = select_fragment_program(f);
+  if (r.shader.active) r.program.shade = shade_by_draw_shader;
   return r;
 }
 
@@ -202,6 +209,10 @@ class DrawRenderer {
     attr_.front = front;
     attr_.depth_offset = 0;
     if (r_.depth_bias) attr_.depth_offset = polygon_bias(sv, n, positive);
+    if (r_.shader.lit == LitModel::flat) {
+      const Vec3d fn = face_normal(r_.shader, a, b, c);
+      for (int k = 0; k < 3; ++k) attr_.face_normal[k] = fn[k];
+    }
 
     if (r_.polygon_mode == scene::PolygonMode::line) {
       for (int i = 0; i < n; ++i) segment(poly[i], sv[i], poly[(i + 1) % n], sv[(i + 1) % n]);
@@ -221,6 +232,7 @@ class DrawRenderer {
         attr_.inv_w[j] = t.v[j].inv_w;
         std::copy_n(poly[src].varyings.data(), r_.interp.varying_count, attr_.var[j]);
       }
+      if (r_.shader.textured) set_gradients(t);
       const double inv_d = 1.0 / double(t.D);
       rasterize_triangle(t, r_.bits, r_.fill_rule, r_.rect,
                          [&](std::int32_t y, std::int32_t xb, std::int32_t xe,
@@ -269,6 +281,23 @@ class DrawRenderer {
     std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat);
   }
 
+  // b_k = E_k / D with E_k(X, Y) = (x_(k+2) - x_(k+1)) (Y - y_(k+1)) - (y_(k+2) - y_(k+1))
+  // (X - x_(k+1)) in snapped units (raster.hpp): per pixel step, dE_k/dx = -(y_(k+2) - y_(k+1))
+  // 2^bits and dE_k/dy = (x_(k+2) - x_(k+1)) 2^bits.
+  void set_gradients(const TriangleSetup& t) {
+    const double scale = std::ldexp(1.0, r_.bits) / double(t.D);
+    for (int k = 0; k < 3; ++k) {
+      const ScreenVertex& p1 = t.v[(k + 1) % 3];
+      const ScreenVertex& p2 = t.v[(k + 2) % 3];
+      attr_.db_dx[k] = -double(p2.y - p1.y) * scale;
+      attr_.db_dy[k] = double(p2.x - p1.x) * scale;
+    }
+  }
+
+  void clear_gradients() {
+    for (int k = 0; k < 3; ++k) attr_.db_dx[k] = attr_.db_dy[k] = 0;
+  }
+
   double polygon_bias(const ScreenVertex* sv, int n, bool positive) const {
     double max_z = 0;
     for (int i = 0; i < n; ++i) max_z = std::max(max_z, std::abs(sv[i].z));
@@ -286,6 +315,7 @@ class DrawRenderer {
 
   void segment(const ClippedVertex& a, const ScreenVertex& sa, const ClippedVertex& b,
                const ScreenVertex& sb) {
+    clear_gradients();
     const ClippedVertex* ends[3] = {&a, &b, &b};
     const ScreenVertex* sends[3] = {&sa, &sb, &sb};
     for (int j = 0; j < 3; ++j) {
@@ -307,6 +337,7 @@ class DrawRenderer {
   }
 
   void point(const ClippedVertex& v, const ScreenVertex& sv) {
+    clear_gradients();
     for (int j = 0; j < 3; ++j) {
       attr_.z[j] = sv.z;
       attr_.inv_w[j] = sv.inv_w;
@@ -327,6 +358,7 @@ class DrawRenderer {
   void flush() {
     if (batch_.count == 0) return;
     r_.interpolate(r_.interp, attr_, batch_);
+    if (r_.shader.active) r_.shader.fragment(r_.shader, attr_, batch_);
     r_.program.run(r_.frag, attr_, batch_);
     batch_.count = 0;
   }
@@ -342,7 +374,8 @@ class DrawRenderer {
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
                  image::Framebuffer& fb) {
   const ResolvedDraw r = resolve_draw(s, d, opt, fb);
-  const VertexOutput vo = run_vertex_stage(s, d);
+  VertexOutput vo = run_vertex_stage(s, d);
+  shade_vertices(r.shader, s, d, vo);
   const std::vector<Primitive> prims =
       assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
   DrawRenderer dr(r, vo);

@@ -3,12 +3,14 @@
 // a fault added to the catalogue without a killing scenario here fails CatalogueIsCovered.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
 #include <string>
 
 #include "pipeline/faults.hpp"
+#include "pipeline/tests/shading_scenes.hpp"
 #include "pipeline/tests/test_util.hpp"
 
 namespace rasterproof::pipeline {
@@ -55,6 +57,165 @@ std::string px(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y) {
   const auto p = rgba8(fb, x, y);
   return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "," +
          std::to_string(p[3]);
+}
+
+scene::Light dir_light(scene::Vec3 dir) {
+  scene::Light l = light(scene::LightType::directional);
+  l.direction = dir;
+  return l;
+}
+
+// Lighting faults (values derived in shading_render_test.cpp and shade_test.cpp).
+void add_shading_scenarios(std::map<Fault, Scenario>& m) {
+  using scene::ShadingModel;
+  using scene::Reflection;
+  auto point_scene = [](ShadingModel model) {
+    return [model] {
+      scene::Scene s = make_scene(64, 64);
+      scene::Light l = light(scene::LightType::point);
+      l.position = {0, 0, 0.25f};
+      l.attenuation = scene::Vec3{1, 0, 1};
+      s.lights = {l};
+      s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+      quad(s, model);
+      return s;
+    };
+  };
+  auto centre = [](const image::Framebuffer& fb) { return px(fb, 32, 32); };
+  // Phong 239 at the centre; lit per vertex it is 14 (the corners are far from the light).
+  m[Fault::phong_as_gouraud] = {point_scene(ShadingModel::phong), centre, "239,239,239,255", "14,14,14,255"};
+  // Without attenuation only N.L = 0.996 remains: 254.
+  m[Fault::attenuation_ignored] = {point_scene(ShadingModel::phong), centre, "239,239,239,255", "254,254,254,255"};
+  const float c = float(std::sqrt(0.5));
+  // Blinn-Phong n = 8 at 45 degrees: 135; with H = L + V unnormalised, N.H > 1 saturates.
+  m[Fault::blinn_unnormalized_h] = {[c] {
+                                      scene::Scene s = make_scene(4, 4);
+                                      s.lights = {dir_light({-c, 0, -c})};
+                                      s.materials["m"] = material({0, 0, 0}, {0, 0, 0}, {1, 1, 1}, 8);
+                                      quad(s, ShadingModel::phong, Reflection::blinn_phong);
+                                      return s;
+                                    },
+                                    [](const image::Framebuffer& fb) { return px(fb, 1, 2); },
+                                    "135,135,135,255", "255,255,255,255"};
+  // Light below the surface (N.L = -0.6), N.H = 0.447 > 0: specular only without the guard.
+  m[Fault::specular_no_ndotl_guard] = {[] {
+                                         scene::Scene s = make_scene(4, 4);
+                                         s.lights = {dir_light({-0.8f, 0, 0.6f})};
+                                         s.materials["m"] = material({0, 0, 0}, {0, 0, 0}, {1, 1, 1}, 1);
+                                         quad(s, ShadingModel::phong, Reflection::blinn_phong);
+                                         return s;
+                                       },
+                                       [](const image::Framebuffer& fb) { return px(fb, 1, 2); },
+                                       "0,0,0,255", "114,114,114,255"};
+  // Spot exponent 2 at 24.4 degrees off axis: cos^3 -> 193; ignored: cos -> 232.
+  m[Fault::spot_exponent_ignored] = {[] {
+                                       scene::Scene s = make_scene(64, 64);
+                                       scene::Light l = light(scene::LightType::spot);
+                                       l.position = {0, 0, 1};
+                                       l.direction = {0, 0, -1};
+                                       l.exponent = 2;
+                                       l.cutoff_deg = 30;
+                                       s.lights = {l};
+                                       s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+                                       quad(s, ShadingModel::phong);
+                                       return s;
+                                     },
+                                     [](const image::Framebuffer& fb) { return px(fb, 46, 32); },
+                                     "193,193,193,255", "232,232,232,255"};
+  // model = scale(2,1,1), normal (1,1,0), light along +x: 0.447 -> 114; by the model: 0.894 -> 228.
+  m[Fault::normal_matrix_is_model] = {[] {
+                                        scene::Scene s = make_scene(4, 4);
+                                        s.lights = {dir_light({-1, 0, 0})};
+                                        s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+                                        scene::Draw d;
+                                        d.space = scene::Space::object;
+                                        scene::Mat4 model = scene::kIdentity;
+                                        model[0][0] = 2;
+                                        d.model = model;
+                                        d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {0.5f, -1, 0.5f, 1},
+                                                               {0.5f, 1, 0.5f, 1}, {-0.5f, 1, 0.5f, 1}};
+                                        d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
+                                        d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
+                                        d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m",
+                                                                   scene::NormalSource::given};
+                                        s.draws.push_back(d);
+                                        return s;
+                                      },
+                                      [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                                      "114,114,114,255", "228,228,228,255"};
+}
+
+// Texturing faults (values derived in texture_test.cpp's unit cases, at pixel centres).
+void add_texture_scenarios(std::map<Fault, Scenario>& m) {
+  using scene::AddressMode;
+  using scene::Filter;
+  auto black_white = [](std::uint32_t width) {
+    return [width] {
+      scene::Scene s = make_scene(width, 1);
+      textured_quad(s, data_texture(2, 1, {{0, 0, 0, 1}, {1, 1, 1, 1}}), sampler(AddressMode::clamp_to_edge, Filter::linear));
+      return s;
+    };
+  };
+  // 4 pixels over a black/white pair: pixel 1 at u = 0.75: alpha = 0.25 -> 64; without the
+  // -1/2, alpha = 0.75 -> 191.
+  m[Fault::texel_center_missing] = {black_white(4), [](const image::Framebuffer& fb) { return px(fb, 1, 0); },
+                                    "64,64,64,255", "191,191,191,255"};
+  // 5 pixels: pixel 1 at u = 0.6: alpha = 0.1 -> 26/256 -> 26; truncated to 4 bits 1/16 -> 16.
+  m[Fault::bilinear_truncated_weights] = {black_white(5), [](const image::Framebuffer& fb) { return px(fb, 1, 0); },
+                                          "26,26,26,255", "16,16,16,255"};
+  // s in [0, 2] over a white 4-texel row: pixel 7 is beyond the edge: edge white, or the border.
+  m[Fault::clamp_edge_as_border] = {[] {
+                                      scene::Scene s = make_scene(8, 1);
+                                      textured_quad(s, data_texture(4, 1, {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}}),
+                                                    sampler(AddressMode::clamp_to_edge), {0, 0}, {2, 1});
+                                      return s;
+                                    },
+                                    [](const image::Framebuffer& fb) { return px(fb, 7, 0); },
+                                    "255,255,255,255", "0,0,0,255"};
+  // mirrored_repeat, texel_ids row of 4, pixel 1 reads i = 1: texel 1; off by one: texel 0.
+  m[Fault::mirror_off_by_one] = {[] {
+                                   scene::Scene s = make_scene(8, 1);
+                                   textured_quad(s, texel_ids(4, 1), sampler(AddressMode::mirrored_repeat), {0, 0}, {2, 1});
+                                   return s;
+                                 },
+                                 [](const image::Framebuffer& fb) { return px(fb, 1, 0); },
+                                 "1,0,0,255", "0,0,0,255"};
+  auto biased = [](float bias) {
+    return [bias] {
+      scene::Scene s = make_scene(8, 8);
+      scene::Sampler sm = sampler();
+      sm.mip = scene::MipMode::nearest;
+      sm.lod_bias = bias;
+      textured_quad(s, texel_ids(8, 8, true), sm);
+      return s;
+    };
+  };
+  // 1:1 mapping, lambda = 0; bias 2 -> level 2 (B = 32) unless ignored (level 0).
+  m[Fault::lod_bias_ignored] = {biased(2), [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
+                                "0,0,32,255", "0,0,0,255"};
+  // bias 1.9: nearest level ceil(2.4) - 1 = 2 (B = 32); floor(1.9) = 1 (B = 16).
+  m[Fault::mip_floor] = {biased(1.9f), [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
+                         "0,0,32,255", "0,0,16,255"};
+  // Cube projector from the normal (0,0,-1): face -Z (5) of a 6-texel strip; swapped: +Z (4).
+  m[Fault::cube_face_swap] = {[] {
+                                scene::Scene s = make_scene(4, 4);
+                                scene::Draw& d = textured_quad(s, texel_ids(6, 1), sampler());
+                                d.vertices.normal = {{0, 0, -1}, {0, 0, -1}, {0, 0, -1}, {0, 0, -1}};
+                                d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::normal, scene::Axis::z};
+                                return s;
+                              },
+                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                              "5,0,0,255", "4,0,0,255"};
+  // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
+  m[Fault::wrap_precision_float] = {[] {
+                                      scene::Scene s = make_scene(4, 4);
+                                      scene::Draw& d = textured_quad(s, texel_ids(100, 1), sampler(AddressMode::repeat),
+                                                                     {300000.3125f, 0.5f}, {300000.3125f, 0.5f});
+                                      d.state.interpolation = scene::Interpolation::flat;
+                                      return s;
+                                    },
+                                    [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+                                    "31,0,0,255", "32,0,0,255"};
 }
 
 std::map<Fault, Scenario> scenarios() {
@@ -189,6 +350,8 @@ std::map<Fault, Scenario> scenarios() {
                                  },
                                  [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
                                  "255,255,255,128", "0,0,0,255"};
+  add_shading_scenarios(m);
+  add_texture_scenarios(m);
   return m;
 }
 

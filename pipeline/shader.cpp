@@ -1,0 +1,276 @@
+#include "pipeline/shader.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/assemble.hpp"
+
+namespace rasterproof::pipeline {
+
+namespace {
+
+Vec3d v3(const float* p) { return {p[0], p[1], p[2]}; }
+
+// ---- the fragment functions: one instantiation per (lighting model, texturing) ----
+
+// Lit colour of one fragment from the varyings `v` (Phong) or the flat varyings.
+template <LitModel kLit>
+Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
+  const float* c = v + kColorVarying;
+  if constexpr (kLit == LitModel::none || kLit == LitModel::gouraud) {
+    return {c[0], c[1], c[2], c[3]};
+  } else {
+    const scene::Material& m = sh.lighting.material;
+    Vec3d ka{m.ambient[0], m.ambient[1], m.ambient[2]};
+    Vec3d kd{m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+    double alpha = m.alpha;
+    if (sh.vertex_color) {
+      ka = kd = {c[0], c[1], c[2]};
+      alpha *= c[3];
+    }
+    const Vec3d P = v3(v + sh.world_slot);
+    Vec3d N;
+    if (sh.normal_slot >= 0) N = normalize(v3(v + sh.normal_slot));
+    else N = {face_n[0], face_n[1], face_n[2]};
+    const auto I = shade(sh.lighting, P, N, ka, kd);
+    return {I[0], I[1], I[2], alpha};
+  }
+}
+
+// The draw's interpolation of varying slot range [slot, slot+n) at weights b (perspective:
+// Vulkan's formula with the vertices' 1/w; noperspective: linear; flat: the provoking value).
+void eval_at(const DrawShader& sh, const PrimitiveAttributes& p, const double b[3], int slot,
+             int n, double* out) {
+  if (sh.interpolation == scene::Interpolation::flat) {
+    for (int k = 0; k < n; ++k) out[k] = p.flat[slot + k];
+    return;
+  }
+  if (sh.interpolation == scene::Interpolation::noperspective) {
+    for (int k = 0; k < n; ++k)
+      out[k] = b[0] * p.var[0][slot + k] + b[1] * p.var[1][slot + k] + b[2] * p.var[2][slot + k];
+    return;
+  }
+  const double w0 = b[0] * p.inv_w[0], w1 = b[1] * p.inv_w[1], w2 = b[2] * p.inv_w[2];
+  const double den = w0 + w1 + w2;
+  for (int k = 0; k < n; ++k)
+    out[k] = (w0 * p.var[0][slot + k] + w1 * p.var[1][slot + k] + w2 * p.var[2][slot + k]) / den;
+}
+
+std::array<double, 2> tex_coords(const DrawShader& sh, const double* in) {
+  if (sh.tex_components == 2) return {in[0], in[1]};
+  return project(sh.projector, {in[0], in[1], in[2]});
+}
+
+// (s, t) of fragment i and their fine derivatives from its 2x2 quad.
+void coords_and_derivatives(const DrawShader& sh, const PrimitiveAttributes& p,
+                            const FragmentBatch& f, int i, std::array<double, 2>& st,
+                            Derivatives& d) {
+  double in[3] = {0, 0, 0};
+  for (int k = 0; k < sh.tex_components; ++k) in[k] = f.var[i][sh.tex_slot + k];
+  st = tex_coords(sh, in);
+  const double b[3] = {f.b[0][i], f.b[1][i], f.b[2][i]};
+  if (p.db_dx[0] == 0 && p.db_dx[1] == 0 && p.db_dx[2] == 0 && p.db_dy[0] == 0 &&
+      p.db_dy[1] == 0 && p.db_dy[2] == 0)
+    return;  // lines and points: no derivatives
+  auto at = [&](int ox, int oy) {
+    double bb[3], v[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) bb[k] = b[k] + p.db_dx[k] * ox + p.db_dy[k] * oy;
+    eval_at(sh, p, bb, sh.tex_slot, sh.tex_components, v);
+    return tex_coords(sh, v);
+  };
+  // Quad columns x0 = x & ~1, x0 + 1; rows likewise (floor to even, negatives included).
+  const int ox0 = (f.x[i] & 1) ? -1 : 0, oy0 = (f.y[i] & 1) ? -1 : 0;
+  const auto a = at(ox0, 0), bx = at(ox0 + 1, 0);
+  const auto c = at(0, oy0), by = at(0, oy0 + 1);
+  d.dsdx = bx[0] - a[0];
+  d.dtdx = bx[1] - a[1];
+  d.dsdy = by[0] - c[0];
+  d.dtdy = by[1] - c[1];
+}
+
+template <LitModel kLit, bool kTextured>
+void fragment_fn(const DrawShader& sh, const PrimitiveAttributes& p, FragmentBatch& f) {
+  Vec4d flat{};
+  if constexpr (kLit == LitModel::flat) flat = lit_color<kLit>(sh, p.flat, p.face_normal);
+  for (int i = 0; i < f.count; ++i) {
+    Vec4d c;
+    if constexpr (kLit == LitModel::flat) c = flat;
+    else c = lit_color<kLit>(sh, f.var[i], p.face_normal);
+    if constexpr (kTextured) {
+      std::array<double, 2> st;
+      Derivatives d;
+      coords_and_derivatives(sh, p, f, i, st, d);
+      const Vec4d t = sample(*sh.image, sh.sampler, st[0], st[1], d);
+      c = apply_texture_function(sh.function, t, c);
+    }
+    for (int k = 0; k < 4; ++k) f.color[i][k] = float(c[k]);
+  }
+}
+
+template <bool kTextured>
+FragmentShaderFn pick(LitModel m) {
+  switch (m) {
+    case LitModel::none: return fragment_fn<LitModel::none, kTextured>;
+    case LitModel::flat: return fragment_fn<LitModel::flat, kTextured>;
+    case LitModel::gouraud: return fragment_fn<LitModel::gouraud, kTextured>;
+    case LitModel::phong: return fragment_fn<LitModel::phong, kTextured>;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F,
+                            scene::Interpolation mode, int subpixel_bits) {
+  DrawShader sh;
+  sh.interpolation = mode;
+  sh.subpixel_bits = subpixel_bits;
+  sh.vertex_color = !d.vertices.color.empty();
+  if (d.shading && d.shading->model != scene::ShadingModel::unlit) {
+    switch (d.shading->model) {
+      case scene::ShadingModel::flat: sh.lit = LitModel::flat; break;
+      case scene::ShadingModel::gouraud: sh.lit = LitModel::gouraud; break;
+      case scene::ShadingModel::phong:
+        sh.lit = F.has(Fault::phong_as_gouraud) ? LitModel::gouraud : LitModel::phong;
+        break;
+      case scene::ShadingModel::unlit: break;
+    }
+    LightingFaults lf;
+    lf.blinn_unnormalized_h = F.has(Fault::blinn_unnormalized_h);
+    lf.specular_no_ndotl_guard = F.has(Fault::specular_no_ndotl_guard);
+    lf.attenuation_ignored = F.has(Fault::attenuation_ignored);
+    lf.spot_exponent_ignored = F.has(Fault::spot_exponent_ignored);
+    sh.lighting = make_lighting_model(s, *d.shading, lf);
+    sh.normals = d.shading->normals;
+    sh.normal_matrix_is_model = F.has(Fault::normal_matrix_is_model);
+  }
+  int slot = 4;
+  if (sh.lit == LitModel::flat || sh.lit == LitModel::phong) {
+    sh.world_slot = slot;
+    slot += 3;
+    const bool has_normals = !d.vertices.normal.empty() || sh.normals == scene::NormalSource::average;
+    if (has_normals) {
+      sh.normal_slot = slot;
+      slot += 3;
+    }
+  }
+  if (d.texture) {
+    const scene::TextureBinding& tb = *d.texture;
+    sh.textured = true;
+    sh.image = std::make_shared<const scene::TextureImage>(
+        scene::build_texture(s.textures.at(tb.texture), std::filesystem::path(s.base_dir)));
+    SamplerFaults sf;
+    sf.mirror_off_by_one = F.has(Fault::mirror_off_by_one);
+    sf.clamp_edge_as_border = F.has(Fault::clamp_edge_as_border);
+    sf.texel_center_missing = F.has(Fault::texel_center_missing);
+    sf.bilinear_truncated_weights = F.has(Fault::bilinear_truncated_weights);
+    sf.lod_bias_ignored = F.has(Fault::lod_bias_ignored);
+    sf.mip_floor = F.has(Fault::mip_floor);
+    sf.wrap_precision_float = F.has(Fault::wrap_precision_float);
+    sh.sampler = make_sampler_state(s.samplers.at(tb.sampler), sf);
+    sh.projector.type = tb.projector.type;
+    sh.projector.axis = tb.projector.axis;
+    sh.projector.cube_face_swap = F.has(Fault::cube_face_swap);
+    sh.function = tb.function;
+    sh.tex_slot = slot;
+    sh.tex_components = tb.projector.type == scene::ProjectorType::uv ? 2 : 3;
+    slot += sh.tex_components;
+  }
+  sh.varying_count = slot;
+  sh.active = sh.lit != LitModel::none || sh.textured;
+  if (sh.active) sh.fragment = sh.textured ? pick<true>(sh.lit) : pick<false>(sh.lit);
+  return sh;
+}
+
+void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d,
+                    VertexOutput& vo) {
+  if (!sh.active) return;
+  vo.varying_count = sh.varying_count;
+  const std::size_t n = vo.vertices.size();
+  const bool object = d.space == scene::Space::object;
+  const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;
+  const bool lit = sh.lit != LitModel::none;
+
+  // World positions and normals (only when lighting needs them).
+  std::vector<Vec3d> world(lit ? n : 0), normal(lit ? n : 0, Vec3d{0, 0, 0});
+  if (lit) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (object) {
+        const scene::Vec4& p = d.vertices.position[i];
+        double q[4];
+        for (int r = 0; r < 4; ++r)
+          q[r] = model[r][0] * double(p[0]) + model[r][1] * double(p[1]) + model[r][2] * double(p[2]) +
+                 model[r][3] * double(p[3]);
+        const double w = q[3] != 0 ? q[3] : 1.0;
+        world[i] = {q[0] / w, q[1] / w, q[2] / w};
+      } else if (!d.vertices.world_position.empty()) {
+        const scene::Vec3& p = d.vertices.world_position[i];
+        world[i] = {p[0], p[1], p[2]};
+      }
+    }
+    if (sh.normals == scene::NormalSource::average) {
+      std::vector<std::array<std::uint32_t, 3>> tris;
+      for (const Primitive& p : assemble(d.topology, n, d.indices, scene::ProvokingVertex::first))
+        if (p.count == 3) tris.push_back({p.v[0], p.v[1], p.v[2]});
+      normal = average_normals(world, tris);
+    } else if (!d.vertices.normal.empty()) {
+      const Mat3d nm = !object ? Mat3d{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}
+                       : sh.normal_matrix_is_model ? upper3x3(model)
+                                                   : normal_matrix(model);
+      for (std::size_t i = 0; i < n; ++i) {
+        const scene::Vec3& v = d.vertices.normal[i];
+        normal[i] = normalize(transform(nm, {v[0], v[1], v[2]}));
+      }
+    }
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    ClipVertex& v = vo.vertices[i];
+    if (sh.lit == LitModel::gouraud) {
+      const scene::Material& m = sh.lighting.material;
+      Vec3d ka{m.ambient[0], m.ambient[1], m.ambient[2]};
+      Vec3d kd{m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+      double alpha = m.alpha;
+      if (sh.vertex_color) {
+        const float* c = &v.varyings[kColorVarying];
+        ka = kd = {c[0], c[1], c[2]};
+        alpha *= c[3];
+      }
+      const auto I = shade(sh.lighting, world[i], normal[i], ka, kd);
+      for (int k = 0; k < 3; ++k) v.varyings[kColorVarying + k] = float(I[k]);
+      v.varyings[kColorVarying + 3] = float(alpha);
+    }
+    if (sh.world_slot >= 0)
+      for (int k = 0; k < 3; ++k) v.varyings[sh.world_slot + k] = float(world[i][k]);
+    if (sh.normal_slot >= 0)
+      for (int k = 0; k < 3; ++k) v.varyings[sh.normal_slot + k] = float(normal[i][k]);
+    if (sh.tex_slot >= 0) {
+      if (sh.tex_components == 2) {
+        v.varyings[sh.tex_slot] = d.vertices.uv[i][0];
+        v.varyings[sh.tex_slot + 1] = d.vertices.uv[i][1];
+      } else {
+        // The projector's input: object-space position or normal (clip draws: world_position
+        // or the world normal).
+        const bool from_normal = d.texture->projector.input == scene::ProjectorInput::normal;
+        scene::Vec3 in{0, 0, 0};
+        if (from_normal) in = d.vertices.normal[i];
+        else if (object) in = {d.vertices.position[i][0], d.vertices.position[i][1], d.vertices.position[i][2]};
+        else in = d.vertices.world_position[i];
+        for (int k = 0; k < 3; ++k) v.varyings[sh.tex_slot + k] = in[k];
+      }
+    }
+  }
+  (void)s;
+}
+
+Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b,
+                  const ClipVertex& c) {
+  if (sh.world_slot < 0) return {0, 0, 0};
+  const Vec3d pa = v3(&a.varyings[sh.world_slot]), pb = v3(&b.varyings[sh.world_slot]),
+              pc = v3(&c.varyings[sh.world_slot]);
+  const Vec3d e1{pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]};
+  const Vec3d e2{pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]};
+  return normalize(cross(e1, e2));
+}
+
+}  // namespace rasterproof::pipeline

@@ -1,0 +1,79 @@
+// The programmable stages of one draw: per-vertex shading outputs and the fragment "shader".
+//
+// Implements the glue between the scene's `shading` / `texture` blocks and the fixed stages:
+// - the varying layout (slots of ClipVertex::varyings): 0..3 colour (the vertex colour, or the
+//   Gouraud-lit colour), then, only when the draw needs them, the world position (3) and world
+//   normal (3) for flat and Phong lighting, and the texture input: (s, t) for the `uv` projector
+//   or the object-space position / normal (3) that another projector maps per fragment;
+// - shade_vertices: world positions (object draws: model * position; clip draws:
+//   world_position), normals (normal matrix of model, or the given world normals, or averaged
+//   face normals), Gouraud lighting per vertex (pipeline/shade.hpp);
+// - the fragment function, picked once per draw from the features it uses (a template per
+//   combination of lighting model and texturing): unlit colour, flat lighting once per primitive
+//   (the provoking vertex's outputs with its normal, or the face normal of the primitive), Phong
+//   lighting per fragment (interpolated position and renormalised normal), then texturing:
+//   projector, LOD from 2x2-quad derivatives, sampling (pipeline/texture.hpp), texture function.
+// Derivatives come from the quad a fragment belongs to (pixels (2i, 2j) .. (2i+1, 2j+1)), as a
+// GPU's fine derivatives: d/dx = f(x0 + 1, y) - f(x0, y) on the fragment's row, d/dy likewise on
+// its column, with f the draw's interpolation evaluated at those pixel centres from the
+// primitive's barycentric gradients (helper invocations need not be covered). Lines and points
+// have no derivatives (zero: the texture is magnified).
+// Faults resolved here: phong-as-gouraud, normal-matrix-is-model and the lighting and sampler
+// faults of shade.hpp and texture.hpp, cube-face-swap.
+//
+// Does not implement: derivatives across primitives, coarse derivatives, helper invocations
+// that run texturing for pixels outside the primitive (their attributes are extrapolated).
+#pragma once
+
+#include <memory>
+
+#include "pipeline/faults.hpp"
+#include "pipeline/interpolate.hpp"
+#include "pipeline/shade.hpp"
+#include "pipeline/texture.hpp"
+#include "pipeline/vertex.hpp"
+#include "scene/scene.hpp"
+#include "scene/texture.hpp"
+
+namespace rasterproof::pipeline {
+
+enum class LitModel { none, flat, gouraud, phong };
+
+struct DrawShader;
+using FragmentShaderFn = void (*)(const DrawShader&, const PrimitiveAttributes&, FragmentBatch&);
+
+struct DrawShader {
+  bool active = false;       // false: the fragment colour is the interpolated vertex colour
+  LitModel lit = LitModel::none;
+  scene::NormalSource normals = scene::NormalSource::given;
+  bool vertex_color = false;  // the vertex colour replaces the material's k_a and k_d
+  bool normal_matrix_is_model = false;
+  LightingModel lighting;
+  // texturing
+  bool textured = false;
+  std::shared_ptr<const scene::TextureImage> image;
+  SamplerState sampler;
+  ProjectorState projector;
+  scene::TextureFunction function = scene::TextureFunction::modulate;
+  scene::Interpolation interpolation = scene::Interpolation::perspective;
+  int subpixel_bits = 8;
+  // varying layout
+  int world_slot = -1, normal_slot = -1, tex_slot = -1, tex_components = 0;
+  int varying_count = 4;
+  FragmentShaderFn fragment = nullptr;
+};
+
+// Resolves the draw's shading and texturing (faults applied). Throws scene::TextureError when a
+// texture cannot be built (e.g. its file is unreadable).
+DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& faults,
+                            scene::Interpolation mode, int subpixel_bits);
+
+// Fills the varyings past the colour, and the Gouraud colour, of every vertex.
+void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d,
+                    VertexOutput& vo);
+
+// The face normal (unit, world space) of a triangle from its vertices' world-position varyings.
+Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b,
+                  const ClipVertex& c);
+
+}  // namespace rasterproof::pipeline
