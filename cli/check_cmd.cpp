@@ -1,0 +1,125 @@
+// `rasterproof check SCENE... --target T [--inject F]... [--profile P] [--json FILE]`: render each
+// scene on a target, judge it against the oracles' envelope, print a summary per scene (pixels
+// exact / permitted / violation, the first violations with their reason, draw and primitive).
+// Exit codes (DESIGN.md §6): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene
+// errors with their JSON paths, unknown target / fault / profile); 3 target error (the target
+// failed to render, e.g. an unsupported feature).
+// The profile: `target` (default) is the target's own report (the reference target: the
+// `reference` profile); `spec` judges by the Vulkan spec's promises alone.
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "oracles/judge.hpp"
+#include "oracles/profile.hpp"
+#include "pipeline/faults.hpp"
+#include "pipeline/render.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::cli {
+
+void register_check(CLI::App& app, int& exit_code) {
+  struct Opts {
+    std::vector<std::string> scenes, inject;
+    std::string target = "reference", profile = "target", json;
+    int show = 5;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand("check", "Render scenes on a target and judge every pixel");
+  sub->add_option("scenes", o->scenes, "Scene files (JSON)")->required();
+  sub->add_option("--target", o->target, "Target to judge (reference)")->capture_default_str();
+  sub->add_option("--inject", o->inject,
+                  "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
+      ->allow_extra_args(false);
+  sub->add_option("--profile", o->profile,
+                  "Precision profile: target (the target's own), spec or reference")
+      ->capture_default_str();
+  sub->add_option("--json", o->json, "Write the verdicts and statistics as JSON to this file");
+  sub->add_option("--show", o->show, "Violations to print per scene")->capture_default_str();
+  sub->callback([o, &exit_code] {
+    if (o->target != "reference") {
+      std::cerr << "rasterproof check: unknown target '" << o->target << "' (available: reference)\n";
+      exit_code = 2;
+      return;
+    }
+    pipeline::RenderOptions target_opt;
+    for (const std::string& name : o->inject) {
+      const auto f = pipeline::fault_from_name(name);
+      if (!f) {
+        std::cerr << "rasterproof check: unknown fault '" << name
+                  << "' (`rasterproof faults` lists them)\n";
+        exit_code = 2;
+        return;
+      }
+      target_opt.faults.add(*f);
+    }
+    oracles::PrecisionProfile profile;
+    const std::string pname = o->profile == "target" ? "reference" : o->profile;
+    if (!oracles::profile_by_name(pname, target_opt.subpixel_bits, profile)) {
+      std::cerr << "rasterproof check: unknown profile '" << o->profile
+                << "' (available: target, spec, reference)\n";
+      exit_code = 2;
+      return;
+    }
+    nlohmann::json report = nlohmann::json::array();
+    int worst = 0;
+    for (const std::string& path : o->scenes) {
+      scene::LoadResult r = scene::load_scene_file(path);
+      if (!r.ok()) {
+        for (const auto& d : r.errors) std::cerr << path << ": " << d.str() << "\n";
+        worst = std::max(worst, 2);
+        report.push_back({{"scene", path}, {"status", "bad_input"}});
+        continue;
+      }
+      image::Framebuffer target, reference;
+      try {
+        target = pipeline::render(*r.scene, target_opt);
+        reference = pipeline::render(*r.scene, pipeline::RenderOptions{});
+      } catch (const std::exception& e) {
+        std::cerr << "rasterproof check: " << path << ": target error: " << e.what() << "\n";
+        worst = std::max(worst, 3);
+        report.push_back({{"scene", path}, {"status", "target_error"}, {"error", e.what()}});
+        continue;
+      }
+      const oracles::Verdict v = oracles::judge(*r.scene, target, &reference, profile);
+      std::cout << path << ": " << (v.clean() ? "PASS" : "FAIL") << " (profile " << v.profile
+                << ", target " << o->target;
+      for (const auto& f : o->inject) std::cout << " +" << f;
+      std::cout << "): " << v.exact << " exact, " << v.permitted << " permitted, " << v.violation
+                << " violation\n";
+      if (!v.unmodelled_draws.empty()) {
+        std::cout << "  note: colour of draw(s)";
+        for (int d : v.unmodelled_draws) std::cout << " " << d;
+        std::cout << " not modelled yet (lighting/texturing): judged on coverage, depth, stencil\n";
+      }
+      for (std::size_t k = 0; k < v.violations.size() && int(k) < o->show; ++k) {
+        const auto& x = v.violations[k];
+        std::cout << "  (" << x.x << "," << x.y << ") " << oracles::reason_name(x.reason)
+                  << " draw " << x.draw << " primitive " << x.primitive << ": " << x.bound << "\n";
+      }
+      if (!v.clean()) worst = std::max(worst, 1);
+      nlohmann::json j = oracles::to_json(v);
+      j["scene"] = path;
+      j["target"] = o->target;
+      j["inject"] = o->inject;
+      j["status"] = v.clean() ? "pass" : "fail";
+      report.push_back(std::move(j));
+    }
+    if (!o->json.empty()) {
+      std::ofstream out(o->json);
+      out << report.dump(1) << "\n";
+      if (!out) {
+        std::cerr << "rasterproof check: cannot write " << o->json << "\n";
+        worst = std::max(worst, 3);
+      }
+    }
+    // Bad input outranks a violation in the exit code only when nothing was judged wrong.
+    exit_code = worst == 1 ? 1 : worst;
+  });
+}
+
+}  // namespace rasterproof::cli

@@ -1,0 +1,36 @@
+# The exact core (CGAL, GMP, MPFR) is its own library so that CGAL's compile flags
+# (-frounding-math) and templates stay in one translation unit.
+add_library(rasterproof_oracles_exact STATIC exact.cpp)
+target_include_directories(rasterproof_oracles_exact PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_oracles_exact PRIVATE CGAL::CGAL gmp mpfr rasterproof_warnings)
+
+add_library(rasterproof_oracles
+  profile.cpp
+  geometry.cpp
+  envelope.cpp
+  judge.cpp
+)
+target_include_directories(rasterproof_oracles PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_oracles
+  PUBLIC rasterproof_scene
+  PRIVATE rasterproof_oracles_exact gmp mpfr rasterproof_warnings)
+
+if(BUILD_TESTING AND TARGET rasterproof_pipeline)
+  include(GoogleTest)
+  add_executable(oracles_tests
+    tests/coverage_test.cpp
+    tests/envelope_test.cpp
+    tests/faults_kill_test.cpp
+  )
+  target_link_libraries(oracles_tests PRIVATE rasterproof_oracles rasterproof_oracles_exact
+                        rasterproof_pipeline GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(oracles_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(oracles_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
+if(TARGET benchmark::benchmark AND TARGET rasterproof_pipeline)
+  add_executable(judge_bench bench/judge_bench.cpp)
+  target_link_libraries(judge_bench PRIVATE rasterproof_oracles rasterproof_pipeline
+                        benchmark::benchmark rasterproof_warnings)
+  target_compile_definitions(judge_bench PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

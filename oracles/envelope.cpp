@@ -1,0 +1,575 @@
+#include "oracles/envelope.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace rasterproof::oracles {
+
+namespace {
+
+using scene::BlendFactor;
+using scene::BlendOp;
+using scene::CompareOp;
+using scene::StencilOp;
+
+constexpr int kTile = 16;  // binning tile, pixels
+// Slack (unitless, relative to one LSB) around a rounding boundary within which the reference's
+// own double evaluation (v * (2^n - 1) + 1/2) may land on either side.
+constexpr double kReferenceRoundSlackLsb = 0x1p-20;
+constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at 1)
+
+int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 : 24; }
+
+// Can some pair (a in A, b in B) pass / fail "a OP b"? (VkCompareOp, reference OP test.)
+void compare_iv(CompareOp op, Iv a, Iv b, bool& can_pass, bool& can_fail) {
+  const bool pt = a.lo == a.hi && b.lo == b.hi && a.lo == b.lo;  // both the same single value
+  const bool overlap = a.lo <= b.hi && b.lo <= a.hi;
+  switch (op) {
+    case CompareOp::never: can_pass = false, can_fail = true; break;
+    case CompareOp::always: can_pass = true, can_fail = false; break;
+    case CompareOp::less: can_pass = a.lo < b.hi, can_fail = a.hi >= b.lo; break;
+    case CompareOp::less_or_equal: can_pass = a.lo <= b.hi, can_fail = a.hi > b.lo; break;
+    case CompareOp::greater: can_pass = a.hi > b.lo, can_fail = a.lo <= b.hi; break;
+    case CompareOp::greater_or_equal: can_pass = a.hi >= b.lo, can_fail = a.lo < b.hi; break;
+    case CompareOp::equal: can_pass = overlap, can_fail = !pt; break;
+    case CompareOp::not_equal: can_pass = !pt, can_fail = overlap; break;
+  }
+}
+
+bool compare_exact(CompareOp op, unsigned a, unsigned b) {
+  switch (op) {
+    case CompareOp::never: return false;
+    case CompareOp::less: return a < b;
+    case CompareOp::equal: return a == b;
+    case CompareOp::less_or_equal: return a <= b;
+    case CompareOp::greater: return a > b;
+    case CompareOp::not_equal: return a != b;
+    case CompareOp::greater_or_equal: return a >= b;
+    case CompareOp::always: return true;
+  }
+  return false;
+}
+
+unsigned stencil_op(StencilOp op, unsigned s, unsigned ref) {
+  switch (op) {
+    case StencilOp::keep: return s;
+    case StencilOp::zero: return 0;
+    case StencilOp::replace: return ref & 0xff;
+    case StencilOp::increment_and_clamp: return s == 0xff ? s : s + 1;
+    case StencilOp::decrement_and_clamp: return s == 0 ? s : s - 1;
+    case StencilOp::invert: return ~s & 0xff;
+    case StencilOp::increment_and_wrap: return (s + 1) & 0xff;
+    case StencilOp::decrement_and_wrap: return (s - 1) & 0xff;
+  }
+  return s;
+}
+
+std::bitset<256> apply_stencil(const std::bitset<256>& in, StencilOp op, const scene::StencilFace& f) {
+  if (op == StencilOp::keep) return in;
+  std::bitset<256> out;
+  const unsigned wm = f.write_mask & 0xff;
+  for (unsigned s = 0; s < 256; ++s)
+    if (in.test(s)) out.set((s & ~wm & 0xff) | (stencil_op(op, s, f.reference) & wm));
+  return out;
+}
+
+// Float -> stored UNORM8 / UNORMn range (SPEC-NOTES §7).
+Iv to_unorm(Iv v, int bits, UnormRounding r) {
+  const double M = double((std::uint64_t(1) << bits) - 1);
+  if (!(v.lo <= v.hi)) return {0, M};  // NaN: any value (undefined)
+  const double lo = std::clamp(v.lo, 0.0, 1.0), hi = std::clamp(v.hi, 0.0, 1.0);
+  if (r == UnormRounding::nearest) {
+    return {std::floor(lo * M + 0.5 - kReferenceRoundSlackLsb),
+            std::floor(hi * M + 0.5 + kReferenceRoundSlackLsb)};
+  }
+  return {std::max(0.0, std::floor(down(lo * M))), std::min(M, std::ceil(up(hi * M)))};
+}
+
+Iv to_float32(Iv v, UnormRounding r) {
+  if (!(v.lo <= v.hi)) return Iv::entire();
+  float lo = float(v.lo), hi = float(v.hi);  // round to nearest: monotone
+  if (r == UnormRounding::either_neighbour) {
+    lo = std::nextafter(lo, -INFINITY);
+    hi = std::nextafter(hi, INFINITY);
+  }
+  return {double(lo), double(hi)};
+}
+
+Iv blend_factor(BlendFactor f, int c, const std::array<Iv, 4>& s, const std::array<Iv, 4>& d,
+                const std::array<Iv, 4>& k) {
+  const Iv one(1);
+  switch (f) {
+    case BlendFactor::zero: return Iv(0);
+    case BlendFactor::one: return one;
+    case BlendFactor::src_color: return s[c];
+    case BlendFactor::one_minus_src_color: return one - s[c];
+    case BlendFactor::dst_color: return d[c];
+    case BlendFactor::one_minus_dst_color: return one - d[c];
+    case BlendFactor::src_alpha: return s[3];
+    case BlendFactor::one_minus_src_alpha: return one - s[3];
+    case BlendFactor::dst_alpha: return d[3];
+    case BlendFactor::one_minus_dst_alpha: return one - d[3];
+    case BlendFactor::constant_color: return k[c];
+    case BlendFactor::one_minus_constant_color: return one - k[c];
+    case BlendFactor::constant_alpha: return k[3];
+    case BlendFactor::one_minus_constant_alpha: return one - k[3];
+    case BlendFactor::src_alpha_saturate: return c == 3 ? one : min(s[3], one - d[3]);
+  }
+  return Iv(0);
+}
+
+Iv blend_op(BlendOp op, Iv s, Iv sf, Iv d, Iv df) {
+  switch (op) {
+    case BlendOp::add: return s * sf + d * df;
+    case BlendOp::subtract: return s * sf - d * df;
+    case BlendOp::reverse_subtract: return d * df - s * sf;
+    case BlendOp::min: return min(s, d);
+    case BlendOp::max: return max(s, d);
+  }
+  return Iv(0);
+}
+
+struct Scenario {
+  std::array<Iv, 4> color;
+  Iv depth;
+  std::bitset<256> stencil;
+  std::uint32_t decided = 0, value = 0;  // pairs: decided bit, 1 = the first took the sample
+};
+
+double width_sum(const Scenario& a) {
+  double w = a.depth.width();
+  for (const Iv& c : a.color) w += c.width();
+  return w;
+}
+
+Scenario merge(const Scenario& a, const Scenario& b) {
+  Scenario r;
+  for (int c = 0; c < 4; ++c) r.color[c] = hull(a.color[c], b.color[c]);
+  r.depth = hull(a.depth, b.depth);
+  r.stencil = a.stencil | b.stencil;
+  const std::uint32_t agree = ~(a.value ^ b.value);
+  r.decided = a.decided & b.decided & agree;
+  r.value = a.value & r.decided;
+  return r;
+}
+
+bool same_state(const Scenario& a, const Scenario& b) {
+  for (int c = 0; c < 4; ++c)
+    if (a.color[c].lo != b.color[c].lo || a.color[c].hi != b.color[c].hi) return false;
+  return a.depth.lo == b.depth.lo && a.depth.hi == b.depth.hi && a.stencil == b.stencil &&
+         a.decided == b.decided && a.value == b.value;
+}
+
+}  // namespace
+
+SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(s), p_(p) {
+  geo_ = build_geometry(s, p, coverage_stats);
+  for (std::size_t d = 0; d < geo_.size(); ++d) {
+    for (const Prim& t : geo_[d].prims) {
+      prims_.push_back(t);
+      prim_draw_.push_back(int(d));
+    }
+    const scene::Draw& dr = s.draws[d];
+    if (dr.shading || dr.texture) unmodelled_.push_back(int(d));
+  }
+  // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4).
+  const scene::DepthFormat df = s.framebuffer.depth;
+  for (Prim& t : prims_) {
+    const scene::Draw& dr = s.draws[std::size_t(t.draw)];
+    if (df == scene::DepthFormat::none || !dr.state.depth || !dr.state.depth->bias) continue;
+    if (t.kind != PrimKind::triangle || t.wild) continue;
+    const scene::DepthBias& b = *dr.state.depth->bias;
+    const double S = std::ldexp(1.0, p.subpixel_bits);
+    const bool box = p.positions == InterpolationPositions::snapped_or_unsnapped;
+    std::array<Iv, 3> X, Y;
+    for (int i = 0; i < 3; ++i) {
+      X[i] = Iv(double(t.v[i].xlo) / S, double(t.v[i].xhi) / S);
+      Y[i] = Iv(double(t.v[i].ylo) / S, double(t.v[i].yhi) / S);
+      if (box) X[i] = hull(X[i], t.v[i].wx), Y[i] = hull(Y[i], t.v[i].wy);
+    }
+    const Iv dx1 = X[1] - X[0], dy1 = Y[1] - Y[0], dx2 = X[2] - X[0], dy2 = Y[2] - Y[0];
+    const Iv dz1 = t.v[1].z - t.v[0].z, dz2 = t.v[2].z - t.v[0].z;
+    const Iv det = dx1 * dy2 - dx2 * dy1;
+    const Iv dzdx = (dz1 * dy2 - dz2 * dy1) / det, dzdy = (dx1 * dz2 - dx2 * dz1) / det;
+    const Iv m_exact = sqrt(dzdx * dzdx + dzdy * dzdy);
+    Iv m = m_exact;
+    if (!p.depth_bias_slope_exact) m = hull(m_exact, max(abs(dzdx), abs(dzdy)));
+    Iv r;
+    if (df == scene::DepthFormat::d32f) {
+      double zmax_lo = 0, zmax_hi = 0;
+      for (const auto& v : t.v) {
+        const double lo = v.z.lo > 0 ? v.z.lo : (v.z.hi < 0 ? -v.z.hi : 0);
+        zmax_lo = std::max(zmax_lo, lo), zmax_hi = std::max(zmax_hi, v.z.mag());
+      }
+      const auto expo = [](double z) {
+        int e = -126;
+        if (z > 0 && std::isfinite(z)) std::frexp(z, &e), e -= 1;
+        return std::max(e, -126);
+      };
+      r = Iv(std::ldexp(1.0, expo(zmax_lo) - 23), std::ldexp(1.0, expo(zmax_hi) - 23));
+    } else {
+      const double lsb = std::ldexp(1.0, -unorm_bits(df));
+      r = p.depth_bias_exact ? Iv(lsb) : Iv(lsb, 2 * lsb);  // r <= 2 * 2^-n (SPEC-NOTES §4)
+    }
+    Iv o = m * Iv(b.slope) + r * Iv(b.constant);
+    if (!o.finite()) o = p.name == "reference" ? Iv(0) : Iv::entire();
+    if (b.clamp > 0) o = min(o, Iv(b.clamp));
+    else if (b.clamp < 0) o = max(o, Iv(b.clamp));
+    t.depth_bias = o;
+  }
+  // Bins.
+  tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
+  tiles_y_ = int((s.framebuffer.height + kTile - 1) / kTile);
+  bins_.assign(std::size_t(tiles_x_) * std::size_t(tiles_y_), {});
+  for (std::size_t i = 0; i < prims_.size(); ++i) {
+    const PixelBox& b = prims_[i].bbox;
+    const int tx0 = std::max(0, b.x0 / kTile), ty0 = std::max(0, b.y0 / kTile);
+    const int tx1 = std::min(tiles_x_ - 1, (b.x1 - 1) / kTile);
+    const int ty1 = std::min(tiles_y_ - 1, (b.y1 - 1) / kTile);
+    if (b.x1 <= 0 || b.y1 <= 0) continue;
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty) * tiles_x_ + tx].push_back(int(i));
+  }
+}
+
+void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
+                            std::vector<PixelFragment>& out) {
+  out.clear();
+  if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) ||
+      y >= std::int32_t(s_.framebuffer.height))
+    return;
+  const auto& bin = bins_[std::size_t(y / kTile) * tiles_x_ + std::size_t(x / kTile)];
+  struct EdgeKey {
+    std::uint64_t from, to;
+    bool pairable;
+  };
+  std::vector<EdgeKey> keys;
+  for (int i : bin) {
+    const Prim& t = prims_[std::size_t(i)];
+    const DrawGeometry& g = geo_[std::size_t(t.draw)];
+    const PixelBox& rect = t.kind == PrimKind::point ? g.point_rect : g.rect_may;
+    const bool relaxed = relax.all_coverage_may || relax.coverage_may_prim == i;
+    SampleVerdict v;
+    bool capped = false;
+    if (!rect.contains(x, y)) {
+      if (!relaxed) continue;
+      v.cover = Cover::may;
+      capped = true;
+    } else {
+      v = classify(t, x, y, p_, coverage_stats);
+      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover == Cover::must)
+        v.cover = Cover::may, capped = true;
+    }
+    if (relaxed) {
+      if (!t.bbox.contains(x, y) && !relaxed) continue;
+      v.cover = Cover::may;
+      capped = true;
+    }
+    if (v.cover == Cover::must_not) continue;
+    PixelFragment f;
+    f.prim = i;
+    f.cover = v.cover;
+    EdgeKey k{0, 0, false};
+    if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild &&
+        !t.cap_may && std::popcount(unsigned(v.undecided_edges)) == 1) {
+      const int e = std::countr_zero(unsigned(v.undecided_edges));
+      k = {t.v[(e + 1) % 3].key, t.v[(e + 2) % 3].key, true};
+      for (std::size_t j = 0; j < out.size(); ++j) {
+        if (keys[j].pairable && out[j].pair < 0 && keys[j].from == k.to && keys[j].to == k.from) {
+          const int id = int(envelope_stats.pairs % 32);
+          // Pair ids are local to the pixel: count them here.
+          int local = 0;
+          for (const auto& o : out) local = std::max(local, o.pair + 1);
+          if (local >= 32) break;
+          (void)id;
+          out[j].pair = local, out[j].role = 0;
+          f.pair = local, f.role = 1;
+          ++envelope_stats.pairs;
+          k.pairable = false;
+          break;
+        }
+      }
+    }
+    out.push_back(f);
+    keys.push_back(k);
+  }
+  envelope_stats.fragments += out.size();
+}
+
+std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  std::array<Iv, 4> c;
+  if (d.shading || d.texture || t.wild) {
+    c.fill(Iv::entire());
+    return c;
+  }
+  const bool reference = p_.attribute_rounds_to_float;
+  if (d.state.interpolation == scene::Interpolation::flat) {
+    c = t.flat_color;
+  } else if (t.kind == PrimKind::point) {
+    c = t.v[0].color;
+  } else if (t.kind == PrimKind::line) {
+    for (int k = 0; k < 4; ++k) c[k] = widen(hull(t.v[0].color[k], t.v[1].color[k]), p_.attribute_abs_error);
+  } else {
+    const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
+    std::array<Iv, 3> r = b;
+    if (d.state.interpolation == scene::Interpolation::perspective) {
+      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+      const Iv sum = q0 + q1 + q2;
+      r = {q0 / sum, q1 / sum, q2 / sum};
+    }
+    const double S = std::ldexp(1.0, p_.subpixel_bits);
+    // |grad b_k|_1 per pixel (docs/tolerances.md: the plane-equation terms of the budget).
+    double grad[3];
+    const double Dlo = std::max(t.D.lo, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      const auto& a = t.v[(k + 1) % 3];
+      const auto& bb = t.v[(k + 2) % 3];
+      grad[k] = S * (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) +
+                     2 * S) / Dlo;
+    }
+    double wratio = 1;
+    if (d.state.interpolation == scene::Interpolation::perspective) {
+      double wmin = 1e300, wmax = 0;
+      for (const auto& v : t.v) wmin = std::min(wmin, v.inv_w.lo), wmax = std::max(wmax, v.inv_w.hi);
+      wratio = wmin > 0 ? wmax / wmin : 1e30;
+    }
+    const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+    for (int k = 0; k < 4; ++k) {
+      const Iv c0 = t.v[0].color[k];
+      Iv f = c0 + r[1] * (t.v[1].color[k] - c0) + r[2] * (t.v[2].color[k] - c0);
+      if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
+      double g = 0, fmax = 0;
+      for (int j = 0; j < 3; ++j) {
+        g += (t.v[j].color[k] - c0).mag() * grad[j];
+        fmax = std::max(fmax, t.v[j].color[k].mag());
+      }
+      const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * wratio * pos) + p_.attribute_abs_error;
+      f = widen(f, err);
+      if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
+      c[k] = f;
+    }
+  }
+  return c;
+}
+
+Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  const scene::DepthFormat df = s_.framebuffer.depth;
+  if (t.wild) return Iv(0, 1);
+  Iv z;
+  if (t.kind == PrimKind::point) {
+    z = t.v[0].z;
+    if (d.state.depth && d.state.depth->bias) return Iv::entire();  // *may* apply (SPEC-NOTES §4)
+  } else if (t.kind == PrimKind::line) {
+    z = hull(t.v[0].z, t.v[1].z);
+    if (d.state.depth && d.state.depth->bias) return Iv::entire();
+  } else {
+    const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
+    const Iv z0 = t.v[0].z;
+    z = z0 + b[1] * (t.v[1].z - z0) + b[2] * (t.v[2].z - z0);
+    if (!t.stable) z = hull(z, hull(hull(t.v[0].z, t.v[1].z), t.v[2].z));
+    // Error budget: float plane equation anchored anywhere in the framebuffer (lavapipe: pixel
+    // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
+    const double S = std::ldexp(1.0, p_.subpixel_bits);
+    const double Dlo = std::max(t.D.lo, 1.0);
+    double g = 0;
+    for (int k = 1; k < 3; ++k) {
+      const auto& a = t.v[(k + 1) % 3];
+      const auto& bb = t.v[(k + 2) % 3];
+      g += (t.v[k].z - z0).mag() * S *
+           (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
+    }
+    const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+    double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos);
+    if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
+      err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
+    else
+      err += p_.depth_lsb_error * 0x1p-24 * z.mag();
+    z = widen(z, err);
+    z = z + t.depth_bias;
+  }
+  if (d.state.depth && d.state.depth->clamp) {
+    const scene::Viewport vp = scene::effective_viewport(s_);
+    z = clamp(z, std::min(vp.min_depth, vp.max_depth), std::max(vp.min_depth, vp.max_depth));
+  }
+  return z;
+}
+
+PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax) {
+  const scene::Framebuffer& fbd = s_.framebuffer;
+  const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+  const scene::DepthFormat df = fbd.depth;
+  const bool has_depth = df != scene::DepthFormat::none;
+  // Clear values (the clear converts like a write).
+  Scenario init;
+  for (int c = 0; c < 4; ++c)
+    init.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
+  if (df == scene::DepthFormat::d32f) init.depth = Iv(double(fbd.clear.depth));
+  else if (has_depth) init.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(df), p_.unorm);
+  init.stencil.set(fbd.clear.stencil & 0xff);
+  std::vector<Scenario> cur{init}, next;
+
+  fragments(x, y, relax, scratch_);
+  const std::vector<PixelFragment> frags = scratch_;
+  for (const PixelFragment& f : frags) {
+    const Prim& t = prims_[std::size_t(f.prim)];
+    const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+    const scene::State& st = d.state;
+    const std::array<Iv, 4> color = fragment_color(f.prim, x, y);
+    const bool depth_on = has_depth && st.depth && st.depth->test;
+    const bool depth_write = depth_on && st.depth->write;
+    Iv zs;  // stored units
+    if (depth_on || depth_write) {
+      Iv z = fragment_depth(f.prim, x, y);
+      const bool out_of_range = !(z.lo >= 0 && z.hi <= 1);
+      if (df == scene::DepthFormat::d32f) {
+        if (out_of_range && !p_.depth_clamps_out_of_range) zs = Iv::entire();
+        else zs = to_float32(clamp(z, 0, 1), p_.unorm);
+      } else {
+        const int n = unorm_bits(df);
+        if (out_of_range && !p_.depth_clamps_out_of_range)
+          zs = Iv(0, double((1u << n) - 1));  // outside [0,1] on UNORM: undefined (SPEC-NOTES §4)
+        else zs = to_unorm(z, n, p_.unorm);
+      }
+    }
+    // Alpha test verdict (GL semantics, reference clamped to [0,1]); ties MAY by the intervals.
+    bool alpha_pass = true, alpha_fail = false;
+    if (st.alpha_test) {
+      Iv a = color[3];
+      if (unorm8) a = clamp(a, 0, 1);
+      if (!a.finite() && !(a.lo <= a.hi)) a = Iv::entire();
+      const double ref = std::clamp(double(st.alpha_test->reference), 0.0, 1.0);
+      compare_iv(st.alpha_test->compare, a, Iv(double(float(ref))), alpha_pass, alpha_fail);
+      if (relax.alpha_may) alpha_pass = alpha_fail = true;
+    }
+    const bool stencil_on = fbd.stencil && st.stencil.has_value();
+    next.clear();
+    for (const Scenario& sc : cur) {
+      // Coverage branches.
+      bool can_cover = true, can_skip = f.cover == Cover::may;
+      Scenario base = sc;
+      if (f.pair >= 0) {
+        const std::uint32_t bit = 1u << f.pair;
+        if (sc.decided & bit) {
+          const bool first_took = sc.value & bit;
+          const bool covers = f.role == 0 ? first_took : !first_took;
+          can_cover = covers, can_skip = !covers;
+        }
+      }
+      if (can_skip) {
+        Scenario s2 = base;
+        if (f.pair >= 0 && f.role == 0) s2.decided |= 1u << f.pair, s2.value &= ~(1u << f.pair);
+        next.push_back(s2);
+      }
+      if (!can_cover) continue;
+      if (f.pair >= 0 && f.role == 0) base.decided |= 1u << f.pair, base.value |= 1u << f.pair;
+      // Alpha test.
+      if (alpha_fail) next.push_back(base);  // discarded: unchanged (the pair is decided)
+      if (!alpha_pass) continue;
+      // Stencil test, per possible face.
+      for (int face = 0; face < 2; ++face) {
+        if (!(t.faces & (1u << face))) continue;
+        if (!stencil_on && face == 1 && (t.faces & 1)) continue;  // faces only matter to stencil
+        const scene::StencilFace* sf = nullptr;
+        std::bitset<256> pass_set = base.stencil;
+        if (stencil_on) {
+          sf = face == 0 ? &st.stencil->front : &st.stencil->back;
+          std::bitset<256> fail_set;
+          pass_set.reset();
+          const unsigned cm = sf->compare_mask & 0xff;
+          for (unsigned v = 0; v < 256; ++v) {
+            if (!base.stencil.test(v)) continue;
+            if (compare_exact(sf->compare, sf->reference & cm, v & cm)) pass_set.set(v);
+            else fail_set.set(v);
+          }
+          if (fail_set.any()) {
+            Scenario s3 = base;
+            s3.stencil = apply_stencil(fail_set, sf->fail, *sf);
+            next.push_back(s3);
+          }
+          if (pass_set.none()) continue;
+        }
+        bool dpass = true, dfail = false;
+        if (depth_on) {
+          compare_iv(st.depth->compare, zs, base.depth, dpass, dfail);
+          if (relax.depth_may) dpass = dfail = true;
+        }
+        if (dfail) {
+          Scenario s4 = base;
+          if (sf) s4.stencil = apply_stencil(pass_set, sf->depth_fail, *sf);
+          next.push_back(s4);
+        }
+        if (!dpass) continue;
+        Scenario s5 = base;
+        if (sf) s5.stencil = apply_stencil(pass_set, sf->pass, *sf);
+        if (depth_write) s5.depth = zs;
+        // Colour: blend, convert, write mask.
+        std::array<Iv, 4> out = color;
+        if (st.blend) {
+          std::array<Iv, 4> sv = color, dv, kv;
+          for (int c = 0; c < 4; ++c) {
+            dv[c] = unorm8 ? Iv(base.color[c].lo / 255, base.color[c].hi / 255) * Iv(1) : base.color[c];
+            kv[c] = Iv(st.blend->constant[c]);
+            if (unorm8) sv[c] = clamp(sv[c], 0, 1), dv[c] = clamp(dv[c], 0, 1), kv[c] = clamp(kv[c], 0, 1);
+            if (!(sv[c].lo <= sv[c].hi)) sv[c] = unorm8 ? Iv(0, 1) : Iv::entire();
+          }
+          for (int c = 0; c < 4; ++c) {
+            const scene::BlendEquation& eq = c == 3 ? st.blend->alpha : st.blend->color;
+            Iv fs = blend_factor(eq.src, c, sv, dv, kv), fd = blend_factor(eq.dst, c, sv, dv, kv);
+            if (unorm8) fs = clamp(fs, 0, 1), fd = clamp(fd, 0, 1);
+            Iv r = blend_op(eq.op, sv[c], fs, dv[c], fd);
+            r = unorm8 ? widen(r, p_.blend_lsb_error / 255) : widen(r, p_.blend_lsb_error * kFloat32Ulp * r.mag());
+            out[c] = r;
+          }
+        }
+        const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+        for (int c = 0; c < 4; ++c) {
+          if (!mask[c]) continue;
+          if (unorm8) s5.color[c] = to_unorm(out[c], 8, p_.unorm);
+          else s5.color[c] = out[c].finite() ? to_float32(out[c], p_.unorm) : Iv::entire();
+        }
+        next.push_back(s5);
+      }
+    }
+    // Deduplicate, then merge down to the cap.
+    cur.clear();
+    for (const Scenario& s : next) {
+      bool dup = false;
+      for (const Scenario& c : cur)
+        if (same_state(c, s)) {
+          dup = true;
+          break;
+        }
+      if (!dup) cur.push_back(s);
+    }
+    while (cur.size() > std::size_t(kMaxScenarios)) {
+      const Scenario last = cur.back();
+      cur.pop_back();
+      std::size_t best = 0;
+      double best_w = INFINITY;
+      for (std::size_t i = 0; i < cur.size(); ++i) {
+        const double w = width_sum(merge(cur[i], last)) - width_sum(cur[i]);
+        if (w < best_w) best_w = w, best = i;
+      }
+      cur[best] = merge(cur[best], last);
+      ++envelope_stats.scenario_merges;
+    }
+  }
+  PixelEnvelope env;
+  for (const Scenario& c : cur) env.states.push_back({c.color, c.depth, c.stencil});
+  env.color = cur[0].color;
+  env.depth = cur[0].depth;
+  env.stencil = cur[0].stencil;
+  for (std::size_t i = 1; i < cur.size(); ++i) {
+    for (int c = 0; c < 4; ++c) env.color[c] = hull(env.color[c], cur[i].color[c]);
+    env.depth = hull(env.depth, cur[i].depth);
+    env.stencil |= cur[i].stencil;
+  }
+  return env;
+}
+
+}  // namespace rasterproof::oracles

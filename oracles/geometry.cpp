@@ -1,0 +1,883 @@
+#include "oracles/geometry.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <functional>
+
+#include "oracles/exact.hpp"
+
+namespace rasterproof::oracles {
+
+SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
+                                 const PrecisionProfile& p, CoverageStats& st);
+
+namespace {
+
+using I128 = __int128;
+using M4 = std::array<std::array<double, 4>, 4>;
+
+constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
+constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
+// Relative error (unitless) of the barycentric weight of a clipped vertex as a device computes
+// it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
+constexpr double kClipLambdaErrorSpec = 0x1p-19;
+constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference clips in double
+
+M4 identity() {
+  M4 r{};
+  for (int i = 0; i < 4; ++i) r[i][i] = 1;
+  return r;
+}
+M4 mul(const M4& a, const M4& b) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) r[i][j] += a[i][k] * b[k][j];
+  return r;
+}
+M4 absm(const M4& a) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = std::abs(a[i][j]);
+  return r;
+}
+M4 from_scene(const scene::Mat4& m) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = m[i][j];
+  return r;
+}
+
+using V3 = std::array<double, 3>;
+V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 cross(V3 a, V3 b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 normalize(V3 a) {
+  const double l = std::sqrt(dot(a, a));
+  return l > 0 ? V3{a[0] / l, a[1] / l, a[2] / l} : a;
+}
+
+// The camera conventions of DESIGN.md §3 (right-handed look-at; Vulkan clip space: y down,
+// z in [0, w]); written from the definitions, not taken from the pipeline.
+M4 look_at(const scene::LookAt& l) {
+  const V3 eye{l.eye[0], l.eye[1], l.eye[2]};
+  const V3 f = normalize(sub({l.target[0], l.target[1], l.target[2]}, eye));
+  const V3 s = normalize(cross(f, {l.up[0], l.up[1], l.up[2]}));
+  const V3 u = cross(s, f);
+  M4 r = identity();
+  for (int j = 0; j < 3; ++j) r[0][j] = s[j], r[1][j] = u[j], r[2][j] = -f[j];
+  r[0][3] = -dot(s, eye);
+  r[1][3] = -dot(u, eye);
+  r[2][3] = dot(f, eye);
+  return r;
+}
+M4 perspective(const scene::Perspective& p) {
+  const double f = exact::cot_half_angle_deg(p.fovy_deg).mid();
+  const double n = p.near, fa = p.far;
+  M4 r{};
+  r[0][0] = f / double(p.aspect);
+  r[1][1] = -f;
+  r[2][2] = fa / (n - fa);
+  r[2][3] = n * fa / (n - fa);
+  r[3][2] = -1;
+  return r;
+}
+M4 ortho(const scene::Ortho& o) {
+  const double l = o.left, rt = o.right, b = o.bottom, t = o.top, n = o.near, f = o.far;
+  M4 r{};
+  r[0][0] = 2 / (rt - l);
+  r[0][3] = -(rt + l) / (rt - l);
+  r[1][1] = -2 / (t - b);
+  r[1][3] = (t + b) / (t - b);
+  r[2][2] = -1 / (f - n);
+  r[2][3] = -n / (f - n);
+  r[3][3] = 1;
+  return r;
+}
+
+struct Transform {
+  M4 m = identity(), abs_m = identity();
+};
+
+Transform draw_transform(const scene::Scene& s, const scene::Draw& d) {
+  Transform t;
+  M4 view = identity(), proj = identity();
+  if (s.camera) {
+    const auto& c = *s.camera;
+    view = std::holds_alternative<scene::LookAt>(c.view) ? look_at(std::get<scene::LookAt>(c.view))
+                                                         : from_scene(std::get<scene::Mat4>(c.view));
+    if (auto* p = std::get_if<scene::Perspective>(&c.projection)) proj = perspective(*p);
+    else if (auto* o = std::get_if<scene::Ortho>(&c.projection)) proj = ortho(*o);
+    else proj = from_scene(std::get<scene::Mat4>(c.projection));
+  }
+  const M4 model = d.model ? from_scene(*d.model) : identity();
+  t.m = mul(mul(proj, view), model);
+  t.abs_m = mul(mul(absm(proj), absm(view)), absm(model));
+  return t;
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  return h;
+}
+std::uint64_t bits_of(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+std::int32_t clamp_px(double v) {
+  if (!(v > -1e9)) return -1000000000;
+  if (!(v < 1e9)) return 1000000000;
+  return std::int32_t(v);
+}
+
+PixelBox intersect(PixelBox a, PixelBox b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+
+// Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
+// (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
+void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1,
+                  std::int32_t& must0, std::int32_t& must1) {
+  may0 = clamp_px(std::ceil(lo - m - 0.5));
+  may1 = clamp_px(std::floor(hi + m - 0.5) + 1);
+  must0 = clamp_px(std::ceil(lo + m - 0.5));
+  must1 = clamp_px(std::ceil(hi - m - 0.5));
+}
+
+struct ViewportIv {
+  Iv sx, sy, sz, ox, oy, oz;
+  bool ox_exact = false, oy_exact = false;
+};
+
+ViewportIv viewport_iv(const scene::Viewport& vp) {
+  ViewportIv v;
+  v.sx = Iv(vp.width) * Iv(0.5);
+  v.sy = Iv(vp.height) * Iv(0.5);
+  v.sz = Iv(vp.max_depth) - Iv(vp.min_depth);
+  v.ox = Iv(vp.x) + v.sx;
+  v.oy = Iv(vp.y) + v.sy;
+  v.oz = Iv(vp.min_depth);
+  v.ox_exact = is_point(v.ox);
+  v.oy_exact = is_point(v.oy);
+  return v;
+}
+
+double rne(double v) { return std::nearbyint(v); }
+
+// Snapped candidate range of one window coordinate. `w` is the window interval with the
+// device's error, `centre_minus_e`/`centre_plus_e` enclose the exact x -+ e.
+bool snap_coord(Iv w, Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo,
+                std::int64_t& hi, bool& decided) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double a0 = lower_end.lo * S, a1 = lower_end.hi * S;
+  const double b0 = upper_end.lo * S, b1 = upper_end.hi * S;
+  (void)w;
+  if (!(std::abs(a0) < kMaxWindowSubpixels) || !(std::abs(b1) < kMaxWindowSubpixels)) return false;
+  double la, lb, ha, hb;
+  if (p.snap == SnapRounding::either) {
+    la = std::floor(a0), lb = std::floor(a1), ha = std::ceil(b0), hb = std::ceil(b1);
+  } else {
+    la = rne(a0), lb = rne(a1), ha = rne(b0), hb = rne(b1);
+  }
+  decided = la == lb && ha == hb;
+  lo = std::int64_t(la);
+  hi = std::int64_t(hb);
+  return true;
+}
+
+struct VertexIn {
+  std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
+  bool exact_centre = false;    // pos is a point: the exact input (clip draws)
+  std::array<Iv, 4> color;
+  std::uint64_t key = 0;
+};
+
+// Clip -> screen vertex. False when out of the modelled range (the primitive becomes wild).
+bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p,
+               CoverageStats& st, ScreenVertex& out) {
+  const Iv W = in.pos[3];
+  if (!(W.lo > 0)) return false;
+  const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
+  const Iv cx = vp.sx * xd + vp.ox, cy = vp.sy * yd + vp.oy;
+  if (!cx.finite() || !cy.finite()) return false;
+  const double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
+  const double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
+  out.wx = widen(cx, ex);
+  out.wy = widen(cy, ey);
+  const Iv z = vp.sz * zd + vp.oz;
+  out.z = widen(z, p.window_rel_error * ((vp.sz * zd).mag() + vp.oz.mag()) + p.window_abs_error);
+  out.inv_w = Iv(1) / W;
+  out.color = in.color;
+  out.key = in.key;
+  bool dx = false, dy = false;
+  if (!snap_coord(out.wx, cx - Iv(ex), cx + Iv(ex), p, out.xlo, out.xhi, dx)) return false;
+  if (!snap_coord(out.wy, cy - Iv(ey), cy + Iv(ey), p, out.ylo, out.yhi, dy)) return false;
+  // The enclosure's ends are outward-rounded: where they straddle a rounding boundary, decide in
+  // rationals from the exact input (clip draws; the error bound is then an exact double).
+  const auto exact_fix = [&](int axis, bool& decided, std::int64_t& lo, std::int64_t& hi) {
+    if (decided) {
+      ++st.snap_fast;
+      return;
+    }
+    const bool ok_off = axis == 0 ? vp.ox_exact : vp.oy_exact;
+    if (!in.exact_centre || !ok_off || !is_point(axis == 0 ? vp.sx : vp.sy)) {
+      ++st.snap_fast;  // no exact input: the wider range stands (sound)
+      return;
+    }
+    ++st.snap_exact;
+    // The error bound: the device's, plus the enclosure's own width (which bounds how far a
+    // double evaluation of the same expression, like the reference's, can land from exact).
+    const double e = up(up(axis == 0 ? ex + cx.width() : ey + cy.width()));
+    std::int64_t l2, h2;
+    if (exact::snap_range_exact(in.pos[axis].lo, in.pos[3].lo, axis == 0 ? vp.sx.lo : vp.sy.lo,
+                                axis == 0 ? vp.ox.lo : vp.oy.lo, e, p.subpixel_bits, p.snap, l2,
+                                h2)) {
+      lo = std::max(lo, l2);
+      hi = std::min(hi, h2);
+      if (lo > hi) std::swap(lo, hi);  // cannot happen; keep the box well-formed
+    }
+  };
+  exact_fix(0, dx, out.xlo, out.xhi);
+  exact_fix(1, dy, out.ylo, out.yhi);
+  return true;
+}
+
+// twice_area(a, b, c) = (c.x-a.x)(b.y-a.y) - (b.x-a.x)(c.y-a.y) (> 0: counter-clockwise on
+// screen, Vulkan's a > 0), min and max over every candidate corner.
+void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
+                I128& mx) {
+  bool first = true;
+  for (int m = 0; m < 64; ++m) {
+    const I128 ax = (m & 1) ? a.xhi : a.xlo, ay = (m & 2) ? a.yhi : a.ylo;
+    const I128 bx = (m & 4) ? b.xhi : b.xlo, by = (m & 8) ? b.yhi : b.ylo;
+    const I128 cx = (m & 16) ? c.xhi : c.xlo, cy = (m & 32) ? c.yhi : c.ylo;
+    const I128 v = (cx - ax) * (by - ay) - (bx - ax) * (cy - ay);
+    if (first || v < mn) mn = v;
+    if (first || v > mx) mx = v;
+    first = false;
+  }
+}
+
+PixelBox bbox_of(const std::array<ScreenVertex, 3>& v, int n, int bits) {
+  const double S = std::ldexp(1.0, bits);
+  std::int64_t x0 = v[0].xlo, x1 = v[0].xhi, y0 = v[0].ylo, y1 = v[0].yhi;
+  for (int i = 1; i < n; ++i) {
+    x0 = std::min(x0, v[i].xlo), x1 = std::max(x1, v[i].xhi);
+    y0 = std::min(y0, v[i].ylo), y1 = std::max(y1, v[i].yhi);
+  }
+  // Pixel centres i + 1/2 within [x0, x1] / S.
+  return {clamp_px(std::ceil(double(x0) / S - 0.5)), clamp_px(std::ceil(double(y0) / S - 0.5)),
+          clamp_px(std::floor(double(x1) / S - 0.5) + 1), clamp_px(std::floor(double(y1) / S - 0.5) + 1)};
+}
+
+struct Assembled {
+  std::array<std::uint32_t, 3> v{};
+  std::uint32_t provoking = 0;
+  int count = 3;
+};
+
+// Primitive assembly (drawing.adoc §Triangle Lists/Strips/Fans; SPEC-NOTES §3).
+std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
+  std::vector<std::uint32_t> idx;
+  const std::size_t nv = d.vertices.position.size();
+  if (d.indices) idx = *d.indices;
+  else
+    for (std::size_t i = 0; i < nv; ++i) idx.push_back(std::uint32_t(i));
+  std::vector<Assembled> out;
+  const std::size_t n = idx.size();
+  const auto ok = [&](std::initializer_list<std::uint32_t> vs) {
+    for (auto v : vs)
+      if (v >= nv) return false;
+    return true;
+  };
+  using scene::Topology;
+  switch (d.topology) {
+    case Topology::point_list:
+      for (std::size_t i = 0; i < n; ++i) {
+        Assembled a;
+        a.v = {idx[i], 0, 0}, a.provoking = idx[i], a.count = 1;
+        out.push_back(ok({idx[i]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    case Topology::line_list:
+    case Topology::line_strip: {
+      const bool strip = d.topology == Topology::line_strip;
+      const std::size_t cnt = strip ? (n >= 2 ? n - 1 : 0) : n / 2;
+      for (std::size_t i = 0; i < cnt; ++i) {
+        const std::size_t b = strip ? i : 2 * i;
+        Assembled a;
+        a.v = {idx[b], idx[b + 1], 0}, a.count = 2;
+        a.provoking = provoking_first ? idx[b] : idx[b + 1];
+        out.push_back(ok({idx[b], idx[b + 1]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    }
+    case Topology::triangle_list:
+    case Topology::triangle_strip:
+    case Topology::triangle_fan: {
+      const std::size_t cnt = d.topology == Topology::triangle_list ? n / 3 : (n >= 3 ? n - 2 : 0);
+      for (std::size_t i = 0; i < cnt; ++i) {
+        Assembled a;
+        if (d.topology == Topology::triangle_list) {
+          a.v = {idx[3 * i], idx[3 * i + 1], idx[3 * i + 2]};
+          a.provoking = provoking_first ? a.v[0] : a.v[2];
+        } else if (d.topology == Topology::triangle_strip) {
+          a.v = {idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]};
+          a.provoking = provoking_first ? idx[i] : idx[i + 2];
+        } else {
+          a.v = {idx[i + 1], idx[i + 2], idx[0]};
+          a.provoking = provoking_first ? idx[i + 1] : idx[i + 2];
+        }
+        out.push_back(ok({a.v[0], a.v[1], a.v[2]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+bool finite4(const scene::Vec4& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
+}
+
+bool tie_inclusive_top_left(I128 dx, I128 dy) { return dy < 0 || (dy == 0 && dx > 0); }
+
+// Edge states: 0 in, 1 out, 2 undecided.
+int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y,
+               const PrecisionProfile& p, int& sign_any) {
+  bool any_in = false, any_out = false, any_tie = false;
+  bool any_pos = false, any_neg = false;
+  for (int m = 0; m < 16; ++m) {
+    const I128 ax = (m & 1) ? a.xhi : a.xlo, ay = (m & 2) ? a.yhi : a.ylo;
+    const I128 bx = (m & 4) ? b.xhi : b.xlo, by = (m & 8) ? b.yhi : b.ylo;
+    const I128 dx = bx - ax, dy = by - ay;
+    const I128 e = dx * (Y - ay) - dy * (X - ax);
+    if (e > 0) any_in = true, any_pos = true;
+    else if (e < 0) any_out = true, any_neg = true;
+    else if (p.ties == TieRule::top_left) {
+      (tie_inclusive_top_left(dx, dy) ? any_in : any_out) = true;
+    } else {
+      any_tie = true;
+    }
+  }
+  sign_any = (any_pos ? 1 : 0) | (any_neg ? 2 : 0);
+  if (any_tie || (any_in && any_out)) return 2;
+  return any_in ? 0 : 1;
+}
+
+}  // namespace
+
+Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits) {
+  Prim t;
+  t.kind = PrimKind::triangle;
+  t.v = v;
+  I128 mn = 0, mx = 0;
+  area_range(v[0], v[1], v[2], mn, mx);
+  if (mx < 0) {
+    t.stable = true;  // twice_area < 0: D = -2a > 0 in this order
+  } else if (mn > 0) {
+    t.stable = true;
+    std::swap(t.v[1], t.v[2]);
+  } else {
+    t.stable = false;
+  }
+  t.faces = mn > 0 ? 1 : mx < 0 ? 2 : 3;  // ccw convention: area > 0 front
+  const I128 amax = std::max(mx < 0 ? -mx : mx, mn < 0 ? -mn : mn);
+  const I128 amin = t.stable ? std::min(mx < 0 ? -mx : mx, mn < 0 ? -mn : mn) : -amax;
+  t.D = Iv(down(double(amin)), up(double(amax)));
+  t.bbox = bbox_of(t.v, 3, bits);
+  return t;
+}
+
+ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
+                           CoverageStats& st) {
+  // A clip-space vertex at w = 1 in a viewport whose transform is the identity on pixels is not
+  // expressible; build the screen vertex directly from the exact window position.
+  ScreenVertex v;
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double ex = p.window_rel_error * std::abs(x) + p.window_abs_error;
+  const double ey = p.window_rel_error * std::abs(y) + p.window_abs_error;
+  v.wx = widen(Iv(x), ex);
+  v.wy = widen(Iv(y), ey);
+  v.z = Iv(z);
+  v.inv_w = Iv(1);
+  v.color = {Iv(1), Iv(1), Iv(1), Iv(1)};
+  v.key = mix(bits_of(x), bits_of(y));
+  bool d = false;
+  snap_coord(v.wx, Iv(x) - Iv(ex), Iv(x) + Iv(ex), p, v.xlo, v.xhi, d);
+  snap_coord(v.wy, Iv(y) - Iv(ey), Iv(y) + Iv(ey), p, v.ylo, v.yhi, d);
+  ++st.snap_fast;
+  (void)S;
+  return v;
+}
+
+bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile&,
+                   SampleVerdict& out) {
+  if (!t.stable || t.wild || t.kind != PrimKind::triangle) return false;
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    const ScreenVertex& a = t.v[(k + 1) % 3];
+    const ScreenVertex& b = t.v[(k + 2) % 3];
+    const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
+    const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
+    const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
+    const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
+    const double ex = cx2 - cx1, ey = cy2 - cy1, u = double(Y) - cy1, w = double(X) - cx1;
+    const double e = ex * u - ey * w;
+    const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
+                     (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1;
+    const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
+    if (e + B + err < 0) {
+      out.cover = Cover::must_not;
+      out.undecided_edges = 0;
+      return true;
+    }
+    if (!(e - B - err > 0)) all_in = false;
+  }
+  if (!all_in) return false;
+  out.cover = Cover::must;
+  out.undecided_edges = 0;
+  return true;
+}
+
+SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
+                             const PrecisionProfile& p) {
+  SampleVerdict r;
+  if (t.wild) {
+    r.cover = Cover::may;
+    return r;
+  }
+  int state[3], signs[3];
+  for (int k = 0; k < 3; ++k)
+    state[k] = edge_exact(t.v[(k + 1) % 3], t.v[(k + 2) % 3], X, Y, p, signs[k]);
+  if (!t.stable) {
+    // Either orientation may be the snapped one: MUST_NOT only when both fail surely.
+    bool fail_pos = false, fail_neg = false;
+    for (int k = 0; k < 3; ++k) {
+      fail_pos |= signs[k] == 2;  // every corner strictly negative
+      fail_neg |= signs[k] == 1;  // every corner strictly positive
+    }
+    r.cover = (fail_pos && fail_neg) ? Cover::must_not : Cover::may;
+    r.undecided_edges = 7;
+    return r;
+  }
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    if (state[k] == 1) {
+      r.cover = Cover::must_not;
+      r.undecided_edges = 0;
+      return r;
+    }
+    if (state[k] == 2) all_in = false, r.undecided_edges |= std::uint8_t(1u << k);
+  }
+  r.cover = all_in ? Cover::must : Cover::may;
+  return r;
+}
+
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
+                       CoverageStats& st) {
+  SampleVerdict r = classify_unbounded(t, x, y, p, st);
+  if (t.cap_may && r.cover == Cover::must) r.cover = Cover::may;
+  return r;
+}
+
+SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
+                                 const PrecisionProfile& p, CoverageStats& st) {
+  SampleVerdict r;
+  if (!t.bbox.contains(x, y)) return r;
+  if (t.wild) {
+    r.cover = Cover::may;
+    return r;
+  }
+  if (t.kind != PrimKind::triangle) {
+    // Sound MAY envelope of lines and points (docs/oracles.md).
+    const double px = x + 0.5, py = y + 0.5;
+    const double slack = std::ldexp(1.0, -p.subpixel_bits);
+    if (t.kind == PrimKind::point) {
+      const double h = t.extent / 2 + slack + t.v[0].wx.width() + 1e-9;
+      const double hy = t.extent / 2 + slack + t.v[0].wy.width() + 1e-9;
+      if (std::abs(px - t.v[0].wx.mid()) <= h && std::abs(py - t.v[0].wy.mid()) <= hy)
+        r.cover = Cover::may;
+    } else {
+      const double ax = t.v[0].wx.mid(), ay = t.v[0].wy.mid();
+      const double bx = t.v[1].wx.mid(), by = t.v[1].wy.mid();
+      const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+      double s = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
+      s = std::clamp(s, 0.0, 1.0);
+      const double qx = ax + s * dx - px, qy = ay + s * dy - py;
+      const double reach = t.extent / 2 + 1.0 + slack + t.v[0].wx.width() + t.v[1].wx.width() +
+                           t.v[0].wy.width() + t.v[1].wy.width();
+      if (qx * qx + qy * qy <= reach * reach) r.cover = Cover::may;
+    }
+    ++st.samples_fast;
+    return r;
+  }
+  const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
+  const std::int64_t X = std::int64_t(x) * S + S / 2, Y = std::int64_t(y) * S + S / 2;
+  if (classify_fast(t, X, Y, p, r)) {
+    ++st.samples_fast;
+    return r;
+  }
+  ++st.samples_exact;
+  return classify_exact(t, X, Y, p);
+}
+
+std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
+                               const PrecisionProfile& p) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
+  const bool widen_box = p.positions == InterpolationPositions::snapped_or_unsnapped;
+  double cx[3], cy[3], hx[3], hy[3];
+  for (int i = 0; i < 3; ++i) {
+    double xl = double(t.v[i].xlo), xh = double(t.v[i].xhi);
+    double yl = double(t.v[i].ylo), yh = double(t.v[i].yhi);
+    if (widen_box) {
+      xl = std::min(xl, std::floor(t.v[i].wx.lo * S)), xh = std::max(xh, std::ceil(t.v[i].wx.hi * S));
+      yl = std::min(yl, std::floor(t.v[i].wy.lo * S)), yh = std::max(yh, std::ceil(t.v[i].wy.hi * S));
+    }
+    cx[i] = 0.5 * (xl + xh), hx[i] = 0.5 * (xh - xl);
+    cy[i] = 0.5 * (yl + yh), hy[i] = 0.5 * (yh - yl);
+  }
+  std::array<Iv, 3> E;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const double ex = cx[b] - cx[a], ey = cy[b] - cy[a], u = Y - cy[a], w = X - cx[a];
+    const double e = ex * u - ey * w;
+    const double B = (hx[a] + hx[b]) * std::abs(u) + std::abs(ex) * hy[a] + (hx[a] + hx[b]) * hy[a] +
+                     (hy[a] + hy[b]) * std::abs(w) + std::abs(ey) * hx[a] + (hy[a] + hy[b]) * hx[a];
+    const bool exact = B == 0 && std::abs(ex * u) < 0x1p52 && std::abs(ey * w) < 0x1p52;
+    E[k] = exact ? Iv(e) : widen(Iv(e), B + 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B));
+  }
+  const Iv D = E[0] + E[1] + E[2];
+  std::array<Iv, 3> b;
+  for (int k = 0; k < 3; ++k) b[k] = clamp(E[k] / D, -1e30, 1e30);
+  return b;
+}
+
+std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p,
+                                         CoverageStats& st) {
+  std::vector<DrawGeometry> out;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  const ViewportIv vpi = viewport_iv(vp);
+  const scene::Scissor sc = scene::effective_scissor(s);
+  const PixelBox fb{0, 0, std::int32_t(s.framebuffer.width), std::int32_t(s.framebuffer.height)};
+  const PixelBox scissor{clamp_px(sc.x), clamp_px(sc.y), clamp_px(double(sc.x) + double(sc.width)),
+                         clamp_px(double(sc.y) + double(sc.height))};
+  const double vx0 = vp.x, vx1 = double(vp.x) + double(vp.width);
+  const double vy0 = std::min(double(vp.y), double(vp.y) + double(vp.height));
+  const double vy1 = std::max(double(vp.y), double(vp.y) + double(vp.height));
+  // viewportSubPixelBits may be 0: only integer bounds are exact (limits.adoc).
+  const double vm_x = (vx0 == std::floor(vx0) && vx1 == std::floor(vx1)) ? 0 : 0.5;
+  const double vm_y = (vy0 == std::floor(vy0) && vy1 == std::floor(vy1)) ? 0 : 0.5;
+  PixelBox vp_may, vp_must;
+  centre_range(vx0, vx1, vm_x, vp_may.x0, vp_may.x1, vp_must.x0, vp_must.x1);
+  centre_range(vy0, vy1, vm_y, vp_may.y0, vp_may.y1, vp_must.y0, vp_must.y1);
+  // A centre exactly on the right/bottom viewport edge: clipping at x = w may keep it.
+  const PixelBox base = intersect(fb, scissor);
+  const double lambda_err =
+      p.name == "reference" ? kClipLambdaErrorReference : kClipLambdaErrorSpec;
+
+  for (std::size_t di = 0; di < s.draws.size(); ++di) {
+    const scene::Draw& d = s.draws[di];
+    DrawGeometry g;
+    g.point_rect = base;
+    g.rect_may = intersect(base, vp_may);
+    g.rect_must = intersect(base, vp_must);
+    const bool object = d.space == scene::Space::object;
+    const Transform tf = object ? draw_transform(s, d) : Transform{};
+    const std::size_t nv = d.vertices.position.size();
+    const bool has_color = d.vertices.color.size() == nv;
+    // Vertex clip positions.
+    std::vector<VertexIn> vin(nv);
+    std::vector<bool> finite(nv, true);
+    for (std::size_t i = 0; i < nv; ++i) {
+      const scene::Vec4& pos = d.vertices.position[i];
+      VertexIn& v = vin[i];
+      finite[i] = finite4(pos);
+      const scene::Vec4 c = has_color ? d.vertices.color[i] : scene::Vec4{1, 1, 1, 1};
+      for (int k = 0; k < 4; ++k) v.color[k] = Iv(c[k]);
+      if (!object) {
+        for (int k = 0; k < 4; ++k) v.pos[k] = Iv(pos[k]);
+        v.exact_centre = true;
+      } else {
+        for (int r = 0; r < 4; ++r) {
+          double acc = 0, mag = 0, am = 0;
+          for (int k = 0; k < 4; ++k) {
+            acc += tf.m[r][k] * double(pos[k]);
+            mag += tf.abs_m[r][k] * std::abs(double(pos[k]));
+            am += std::abs(tf.m[r][k] * double(pos[k]));
+          }
+          // The profile's transform error, the double evaluation here, and (reference) the
+          // final rounding of the clip position to float.
+          double e = p.transform_rel_error * mag + 0x1p-50 * am;
+          if (p.name == "reference") e += 0x1p-24 * std::abs(acc) * (1 + 0x1p-20) + 0x1p-149;
+          v.pos[r] = widen(Iv(acc), e);
+          finite[i] = finite[i] && std::isfinite(acc);
+        }
+      }
+      std::uint64_t h = 0x12345;
+      for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(v.pos[k].lo)), bits_of(v.pos[k].hi));
+      v.key = h;
+    }
+    const auto prims = assemble(d, d.state.provoking_vertex == scene::ProvokingVertex::first);
+    const bool depth_clamp = d.state.depth && d.state.depth->clamp;
+    exact::ClipPlanes planes;
+    planes.near = !depth_clamp;
+    planes.far = !depth_clamp;
+    planes.guard = kGuard;
+    const bool noperspective = d.state.interpolation == scene::Interpolation::noperspective;
+    const scene::CullMode cull = d.state.cull;
+    const bool ccw = d.state.front_face == scene::FrontFace::ccw;
+
+    const auto wild_prim = [&](int pi, PrimKind kind) {
+      Prim w;
+      w.kind = PrimKind::triangle;
+      (void)kind;
+      w.draw = int(di), w.prim = pi, w.wild = true, w.stable = false, w.faces = 3;
+      w.bbox = g.point_rect;
+      for (int k = 0; k < 4; ++k) w.flat_color[k] = Iv::entire();
+      for (auto& v : w.v) v.color = {Iv::entire(), Iv::entire(), Iv::entire(), Iv::entire()}, v.z = Iv(0, 1);
+      g.prims.push_back(w);
+    };
+
+    for (std::size_t pi = 0; pi < prims.size(); ++pi) {
+      const Assembled& a = prims[pi];
+      if (a.count == 0) continue;
+      bool all_finite = true;
+      for (int k = 0; k < a.count; ++k) all_finite = all_finite && finite[a.v[k]];
+      if (!all_finite) {  // NaN/Inf positions: undefined (SPEC-NOTES §0) -> MAY everywhere
+        wild_prim(int(pi), PrimKind::triangle);
+        continue;
+      }
+      const VertexIn& pv = vin[a.provoking];
+      if (a.count == 1 || a.count == 2) {
+        // Lines and points: MAY envelope around the (clipped) geometry.
+        std::array<ScreenVertex, 3> sv{};
+        bool ok = true, inside = true;
+        std::array<VertexIn, 2> ends{vin[a.v[0]], vin[a.v[a.count - 1]]};
+        if (a.count == 2) {
+          // Liang-Barsky on the centres (a MAY envelope tolerates the rounding).
+          double t0 = 0, t1 = 1;
+          std::array<double, 4> P0, P1;
+          for (int k = 0; k < 4; ++k) P0[k] = ends[0].pos[k].mid(), P1[k] = ends[1].pos[k].mid();
+          const auto dist = [&](int pl, const std::array<double, 4>& q) {
+            switch (pl) {
+              case 0: return q[3] - exact::kClipMinW;
+              case 1: return planes.near ? q[2] : 1.0;
+              case 2: return planes.far ? q[3] - q[2] : 1.0;
+              case 3: return q[0] + kGuard * q[3];
+              case 4: return kGuard * q[3] - q[0];
+              case 5: return q[1] + kGuard * q[3];
+              default: return kGuard * q[3] - q[1];
+            }
+          };
+          for (int pl = 0; pl < 7 && inside; ++pl) {
+            const double da = dist(pl, P0), db = dist(pl, P1);
+            if (da < 0 && db < 0) inside = false;
+            else if (da < 0) t0 = std::max(t0, da / (da - db));
+            else if (db < 0) t1 = std::min(t1, da / (da - db));
+          }
+          if (inside && t0 > t1) inside = false;
+          if (inside) {
+            VertexIn e0 = ends[0], e1 = ends[1];
+            for (int k = 0; k < 4; ++k) {
+              const double q0 = P0[k] + t0 * (P1[k] - P0[k]), q1 = P0[k] + t1 * (P1[k] - P0[k]);
+              const double err = 1e-6 * (std::abs(P0[k]) + std::abs(P1[k])) + ends[0].pos[k].width() +
+                                 ends[1].pos[k].width();
+              e0.pos[k] = widen(Iv(q0), err);
+              e1.pos[k] = widen(Iv(q1), err);
+            }
+            for (int k = 0; k < 4; ++k) {
+              const Iv h = hull(ends[0].color[k], ends[1].color[k]);
+              e0.color[k] = h, e1.color[k] = h;
+            }
+            ends = {e0, e1};
+          }
+        } else {
+          const auto& q = ends[0].pos;
+          const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag());
+          inside = q[3].hi > 0 && q[0].lo <= q[3].hi + m && -q[0].hi <= q[3].hi + m &&
+                   q[1].lo <= q[3].hi + m && -q[1].hi <= q[3].hi + m &&
+                   (!planes.near || q[2].hi >= -m) && (!planes.far || q[2].lo <= q[3].hi + m);
+        }
+        if (!inside) continue;
+        for (int k = 0; k < a.count; ++k) ok = ok && to_screen(ends[k], vpi, p, st, sv[k]);
+        if (!ok) {
+          wild_prim(int(pi), PrimKind::line);
+          continue;
+        }
+        Prim l;
+        l.kind = a.count == 1 ? PrimKind::point : PrimKind::line;
+        l.draw = int(di), l.prim = int(pi);
+        l.v = sv;
+        if (a.count == 1) l.v[1] = sv[0];
+        l.flat_color = pv.color;
+        const double S = std::ldexp(1.0, p.subpixel_bits);
+        if (l.kind == PrimKind::point) {
+          const float ps = d.state.point_size;
+          l.extent = std::isfinite(ps) && ps > 0 ? std::clamp(double(ps), 1.0, 2048.0) : 1.0;
+          if (std::isfinite(ps) && ps > 0 && ps < 1) l.extent = 1;
+        } else {
+          const float lw = d.state.line_width;
+          l.extent = std::isfinite(lw) ? std::clamp(std::round(double(lw)), 1.0, 64.0) : 1.0;
+        }
+        const double reach = l.extent / 2 + 2;
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        for (int k = 0; k < 2; ++k) {
+          x0 = std::min(x0, l.v[k].wx.lo), x1 = std::max(x1, l.v[k].wx.hi);
+          y0 = std::min(y0, l.v[k].wy.lo), y1 = std::max(y1, l.v[k].wy.hi);
+        }
+        (void)S;
+        l.bbox = {clamp_px(std::floor(x0 - reach)), clamp_px(std::floor(y0 - reach)),
+                  clamp_px(std::ceil(x1 + reach) + 1), clamp_px(std::ceil(y1 + reach) + 1)};
+        g.prims.push_back(l);
+        continue;
+      }
+
+      // Triangles: clip exactly.
+      std::array<std::array<double, 4>, 3> P;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 4; ++k) P[i][k] = vin[a.v[i]].pos[k].mid();
+      std::array<exact::ClippedPoint, exact::kMaxClipVertices> cp;
+      int n = 0;
+      const bool exact_in = vin[a.v[0]].exact_centre;
+      if (exact::inside_all_planes(P, planes)) {
+        n = 3;
+        for (int i = 0; i < 3; ++i) {
+          cp[i].original = i;
+          for (int k = 0; k < 3; ++k) cp[i].lambda[k] = Iv(k == i ? 1 : 0);
+        }
+      } else {
+        ++st.clip_exact;
+        n = exact::clip_triangle_exact(P, planes, cp);
+        if (n < 3) continue;
+      }
+      std::array<VertexIn, exact::kMaxClipVertices> pin;
+      std::array<bool, exact::kMaxClipVertices> on_far{};
+      // Per-coordinate error of the inputs (object draws: the transform's).
+      std::array<double, 4> in_err{};
+      bool inexact_input = false;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 4; ++k) {
+          in_err[k] = std::max(in_err[k], vin[a.v[i]].pos[k].width() / 2);
+          inexact_input = inexact_input || vin[a.v[i]].pos[k].width() > 0;
+        }
+      // A clipped vertex's weights as a device computes them: lambda_err, plus (inputs known
+      // only within a relative error) the same relative error carried into t = d0/(d0-d1).
+      const double dl = lambda_err + (inexact_input ? 4 * p.transform_rel_error + 0x1p-22 : 0);
+      for (int i = 0; i < n; ++i) {
+        if (cp[i].original >= 0) {
+          pin[i] = vin[a.v[cp[i].original]];
+          continue;
+        }
+        VertexIn& v = pin[i];
+        v.exact_centre = false;
+        const bool near_z = is_point(cp[i].pos[2]) && cp[i].pos[2].lo == 0;
+        on_far[i] = is_point(cp[i].pos[2]) && is_point(cp[i].pos[3]) && cp[i].pos[2].lo == cp[i].pos[3].lo;
+        for (int k = 0; k < 4; ++k) {
+          double mag = 0;
+          for (int j = 0; j < 3; ++j) mag += std::abs(P[j][k]);
+          // On the near plane the device sets z = 0 exactly (the plane's own coordinate).
+          v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp[i].pos[k], dl * mag + in_err[k]);
+        }
+        // Attributes: linear in clip space (perspective-correct); noperspective ones are
+        // linear in screen space: weights lambda_j w_j / w.
+        std::array<Iv, 3> wgt = cp[i].lambda;
+        if (noperspective) {
+          const Iv wsum = cp[i].lambda[0] * Iv(P[0][3]) + cp[i].lambda[1] * Iv(P[1][3]) +
+                          cp[i].lambda[2] * Iv(P[2][3]);
+          for (int j = 0; j < 3; ++j) wgt[j] = cp[i].lambda[j] * Iv(P[j][3]) / wsum;
+        }
+        for (int c = 0; c < 4; ++c) {
+          Iv acc(0);
+          double mag = 0;
+          for (int j = 0; j < 3; ++j) {
+            acc = acc + wgt[j] * vin[a.v[j]].color[c];
+            mag += vin[a.v[j]].color[c].mag();
+          }
+          v.color[c] = widen(acc, lambda_err * mag * 4);
+        }
+        std::uint64_t h = 0xc11;
+        for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp[i].pos[k].lo)), bits_of(cp[i].pos[k].hi));
+        for (int j = 0; j < 3; ++j) h = mix(h, vin[a.v[j]].key);
+        v.key = h;
+      }
+      (void)exact_in;
+      std::array<ScreenVertex, exact::kMaxClipVertices> sv;
+      bool ok = true;
+      for (int i = 0; i < n && ok; ++i) {
+        ok = to_screen(pin[i], vpi, p, st, sv[i]);
+        if (ok && on_far[i]) sv[i].z = widen(vpi.sz + vpi.oz, p.window_rel_error + p.window_abs_error);
+      }
+      if (!ok) {
+        wild_prim(int(pi), PrimKind::triangle);
+        continue;
+      }
+      // Facing from the polygon's area over every candidate.
+      I128 amin = 0, amax = 0;
+      for (int k = 1; k + 1 < n; ++k) {
+        I128 mn, mx;
+        area_range(sv[0], sv[k], sv[k + 1], mn, mx);
+        amin += mn, amax += mx;
+      }
+      if (amin == 0 && amax == 0) continue;  // degenerate for every candidate: covers nothing
+      std::uint8_t faces = 0;
+      if (amax > 0) faces |= ccw ? 1 : 2;  // a > 0: counter-clockwise on screen
+      if (amin < 0) faces |= ccw ? 2 : 1;
+      std::uint8_t culled = 0;
+      if (cull == scene::CullMode::front || cull == scene::CullMode::front_and_back) culled |= 1;
+      if (cull == scene::CullMode::back || cull == scene::CullMode::front_and_back) culled |= 2;
+      const std::uint8_t live = std::uint8_t(faces & ~culled);
+      if (live == 0) continue;
+      const bool cap_may = (faces & culled) != 0 || (amin <= 0 && amax >= 0);
+
+      if (d.state.polygon_mode != scene::PolygonMode::fill) {
+        const bool as_lines = d.state.polygon_mode == scene::PolygonMode::line;
+        for (int i = 0; i < n; ++i) {
+          Prim l;
+          l.kind = as_lines ? PrimKind::line : PrimKind::point;
+          l.draw = int(di), l.prim = int(pi), l.piece = i;
+          l.v[0] = sv[i];
+          l.v[1] = as_lines ? sv[(i + 1) % n] : sv[i];
+          for (int c = 0; c < 4; ++c) {
+            const Iv h = hull(l.v[0].color[c], l.v[1].color[c]);
+            l.v[0].color[c] = h, l.v[1].color[c] = h;
+          }
+          l.flat_color = pv.color;
+          l.faces = live;
+          l.extent = as_lines ? (std::isfinite(d.state.line_width)
+                                     ? std::clamp(std::round(double(d.state.line_width)), 1.0, 64.0)
+                                     : 1.0)
+                              : (std::isfinite(d.state.point_size) && d.state.point_size > 0
+                                     ? std::clamp(double(d.state.point_size), 1.0, 2048.0)
+                                     : 1.0);
+          const double reach = l.extent / 2 + 2;
+          l.bbox = {clamp_px(std::floor(std::min(l.v[0].wx.lo, l.v[1].wx.lo) - reach)),
+                    clamp_px(std::floor(std::min(l.v[0].wy.lo, l.v[1].wy.lo) - reach)),
+                    clamp_px(std::ceil(std::max(l.v[0].wx.hi, l.v[1].wx.hi) + reach) + 1),
+                    clamp_px(std::ceil(std::max(l.v[0].wy.hi, l.v[1].wy.hi) + reach) + 1)};
+          l.depth_bias = Iv(0);
+          if (d.state.depth && d.state.depth->bias) l.depth_bias = Iv::entire();  // see envelope
+          g.prims.push_back(l);
+        }
+        continue;
+      }
+      for (int k = 1; k + 1 < n; ++k) {
+        I128 mn, mx;
+        area_range(sv[0], sv[k], sv[k + 1], mn, mx);
+        if (mn == 0 && mx == 0) continue;
+        Prim t = make_triangle({sv[0], sv[k], sv[k + 1]}, p.subpixel_bits);
+        t.draw = int(di), t.prim = int(pi), t.piece = k - 1;
+        t.faces = live;
+        t.flat_color = pv.color;
+        t.cap_may = cap_may;
+        g.prims.push_back(t);
+      }
+    }
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+}  // namespace rasterproof::oracles

@@ -1,0 +1,139 @@
+// Coverage oracle: from a scene's draws to primitives with every admissible snapped position,
+// and the MUST / MAY / MUST_NOT verdict of each (sample, primitive).
+//
+// Implements (DESIGN.md §5 Coverage; SPEC-NOTES §1, §2):
+// - vertex positions: clip draws take their floats at their exact value; object draws compose
+//   projection * view * model (cot of the half field of view by MPFR) and bound the transform's
+//   float error by profile.transform_rel_error per |P||V||M||p| term;
+// - clipping, exact: triangles are clipped in rationals (exact.hpp) against w > 0, near z >= 0
+//   and far z <= w (off with depth clamp) and a guard band |x|,|y| <= 64 w (clipping there
+//   cannot change any sample inside the viewport); each clipped vertex carries its exact
+//   barycentric weights, so its depth and colour are the unclipped triangle's;
+// - window coordinates as intervals (viewport transform and perspective division with the
+//   profile's error), then the candidate box of snapped positions: for `either` rounding
+//   floor(lo * 2^bits) .. ceil(hi * 2^bits), for nearest-even the round of both ends; where the
+//   double enclosure cannot decide a bound, rationals do (counted: snap_exact);
+// - setup: a clipped polygon is fanned from its first vertex (each fan triangle is a Tri; its
+//   internal diagonals are shared edges like any other); facing from the sign of the polygon's
+//   area over every candidate (ambiguous facing: both faces possible); a triangle whose
+//   orientation is not the same for every candidate is `unstable` and never MUST;
+// - per sample: edge k of an oriented triangle runs v[k+1] -> v[k+2] with
+//     E_k = (x2 - x1)(Y - y1) - (y2 - y1)(X - x1)   (subpixel units squared, > 0 inside),
+//   first the filtered test (E at the candidate box centre, +- a bound of the box's effect and
+//   of double rounding), then, where it cannot decide, E at all 16 candidate corners exactly in
+//   __int128 (E is bilinear in each endpoint, so the corners bound it). A corner with E == 0 is
+//   inside when the profile's tie rule says so (top_left), or undecided (spec: MAY).
+//   Edge verdicts combine: any edge surely out -> MUST_NOT; all surely in -> MUST; else MAY,
+//   with the mask of undecided edges (an undecided edge shared with another primitive, in the
+//   opposite direction, makes the pair "exactly one of them": envelope.cpp).
+// - lines and points: a sound MAY envelope only (docs/oracles.md): a pixel whose centre is
+//   within width/2 + 1 pixel of the segment (or inside the point's square grown by one
+//   subpixel) MAY be covered, every other MUST_NOT.
+// Pure; no pipeline code is used (DESIGN.md §2).
+//
+// Does not implement: multisampling, exact line/point rasterization rules, user clip planes,
+// polygon-mode line/point beyond the MAY envelope of their edges and vertices.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "oracles/interval.hpp"
+#include "oracles/profile.hpp"
+#include "scene/scene.hpp"
+
+namespace rasterproof::oracles {
+
+enum class Cover : std::uint8_t { must_not, may, must };
+
+struct CoverageStats {
+  std::uint64_t samples_fast = 0;   // (sample, triangle) pairs decided by the filtered test
+  std::uint64_t samples_exact = 0;  // decided by the exact corner evaluation
+  std::uint64_t snap_fast = 0;      // vertex coordinates snapped from the double enclosure
+  std::uint64_t snap_exact = 0;     // ... that needed rationals
+  std::uint64_t clip_exact = 0;     // triangles clipped in rationals
+  CoverageStats& operator+=(const CoverageStats& o) {
+    samples_fast += o.samples_fast, samples_exact += o.samples_exact;
+    snap_fast += o.snap_fast, snap_exact += o.snap_exact, clip_exact += o.clip_exact;
+    return *this;
+  }
+};
+
+struct PixelBox {  // half-open [x0, x1) x [y0, y1)
+  std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+  bool contains(std::int32_t x, std::int32_t y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+// One screen vertex: its candidate box of snapped positions and its interpolated quantities.
+struct ScreenVertex {
+  std::int64_t xlo = 0, xhi = 0, ylo = 0, yhi = 0;  // snapped candidates, subpixel units
+  Iv wx, wy;       // window position, pixels (exact value widened by the profile's error)
+  Iv z;            // z_f, depth units
+  Iv inv_w;        // 1 / w_c
+  std::array<Iv, 4> color;  // vertex colour (clipped vertices: exact combination)
+  std::uint64_t key = 0;    // identity of the exact input position (shared edges)
+};
+
+enum class PrimKind : std::uint8_t { triangle, line, point };
+
+struct Prim {
+  PrimKind kind = PrimKind::triangle;
+  int draw = 0;   // index into scene.draws
+  int prim = 0;   // primitive index within the draw (assembly order)
+  int piece = 0;  // fan triangle of a clipped polygon
+  std::array<ScreenVertex, 3> v;  // triangle: oriented so that E_k > 0 inside
+  bool stable = true;             // orientation the same for every candidate
+  bool wild = false;              // coordinates beyond the modelled range: MAY everywhere
+  bool cap_may = false;           // never MUST (culling or zero area possible for a candidate)
+  std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
+  Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
+  PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT
+  std::array<Iv, 4> flat_color;   // the provoking vertex's colour
+  Iv depth_bias = Iv(0);          // polygon offset o, depth units
+  // lines / points: window end points, width or size (pixels)
+  double extent = 1;
+};
+
+// Per-draw constants.
+struct DrawGeometry {
+  PixelBox rect_may;   // pixels that may be inside framebuffer ∩ scissor ∩ viewport
+  PixelBox rect_must;  // pixels surely inside
+  PixelBox point_rect; // framebuffer ∩ scissor (points may spill over the viewport's edge)
+  std::vector<Prim> prims;
+};
+
+// All draws of a scene (the framebuffer must have samples == 1).
+std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p,
+                                         CoverageStats& stats);
+
+struct SampleVerdict {
+  Cover cover = Cover::must_not;
+  std::uint8_t undecided_edges = 0;  // triangles: bit k = edge k undecided
+};
+
+// The verdict of the pixel centre (x + 1/2, y + 1/2) for a primitive (not including the draw's
+// rectangle; envelope.cpp intersects). Fast path first, exact fallback, both counted.
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
+                       CoverageStats& stats);
+// The same decided by the filtered test alone; false when it cannot decide (tests).
+bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                   SampleVerdict& out);
+// The same decided by the exact corner evaluation alone (tests).
+SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
+                             const PrecisionProfile& p);
+
+// Screen-space barycentric weights of the sample for a triangle, as intervals over every
+// admissible vertex position (profile.positions), E_k / D.
+std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
+                               const PrecisionProfile& p);
+
+// Builds one triangle Prim from three screen vertices (tests and the geometry builder): orients
+// it, sets stable, D, bbox and faces (from its own area; front_face ccw).
+Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits);
+// A screen vertex at an exact window position (pixels), snapped by the profile (tests).
+ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
+                           CoverageStats& stats);
+
+}  // namespace rasterproof::oracles

@@ -1,0 +1,331 @@
+#include "oracles/judge.hpp"
+
+#include <bit>
+#include <cmath>
+#include <sstream>
+
+namespace rasterproof::oracles {
+
+namespace {
+
+constexpr int kMaxRelaxCandidates = 24;  // primitives tried one by one when explaining a pixel
+
+bool color_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i, int c) {
+  if (fb.color_format == scene::ColorFormat::rgba8) {
+    const double v = fb.color8[i * 4 + std::size_t(c)];
+    return e.color[c].lo <= v && v <= e.color[c].hi;
+  }
+  const double v = fb.color32f[i * 4 + std::size_t(c)];
+  if (std::isnan(v)) return std::isinf(e.color[c].lo) && std::isinf(e.color[c].hi);
+  return e.color[c].lo <= v && v <= e.color[c].hi;
+}
+
+double depth_stored(const image::Framebuffer& fb, std::size_t i) {
+  if (fb.depth_format == scene::DepthFormat::d32f) return double(std::bit_cast<float>(fb.depth[i]));
+  return double(fb.depth[i]);
+}
+
+bool depth_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
+  if (fb.depth_format == scene::DepthFormat::none || fb.depth.empty()) return true;
+  const double v = depth_stored(fb, i);
+  if (std::isnan(v)) return std::isinf(e.depth.lo) && std::isinf(e.depth.hi);
+  return e.depth.lo <= v && v <= e.depth.hi;
+}
+
+bool stencil_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
+  if (!fb.has_stencil || fb.stencil.empty()) return true;
+  return e.stencil.test(fb.stencil[i]);
+}
+
+bool colour_inside_all(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
+  for (int c = 0; c < 4; ++c)
+    if (!color_inside(e, fb, i, c)) return false;
+  return true;
+}
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(9);
+  o << v;
+  return o.str();
+}
+
+std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
+  for (int c = 0; c < 4; ++c) {
+    if (color_inside(e, fb, i, c)) continue;
+    const double v = fb.color_format == scene::ColorFormat::rgba8 ? fb.color8[i * 4 + std::size_t(c)]
+                                                                   : fb.color32f[i * 4 + std::size_t(c)];
+    return std::string("colour channel ") + "rgba"[c] + ": " + fmt(v) + " not in [" + fmt(e.color[c].lo) +
+           ", " + fmt(e.color[c].hi) + "]";
+  }
+  if (!depth_inside(e, fb, i))
+    return "depth: " + fmt(depth_stored(fb, i)) + " not in [" + fmt(e.depth.lo) + ", " + fmt(e.depth.hi) + "]";
+  if (!stencil_inside(e, fb, i)) {
+    std::string s = "stencil: " + std::to_string(fb.stencil[i]) + " not in {";
+    int n = 0;
+    for (unsigned v = 0; v < 256 && n < 8; ++v)
+      if (e.stencil.test(v)) {
+        if (n++) s += ",";
+        s += std::to_string(v);
+      }
+    return s + (e.stencil.count() > 8 ? ",...}" : "}");
+  }
+  return "";
+}
+
+int width_bucket(const PixelEnvelope& e, bool unorm8) {
+  double w = 0;
+  for (const Iv& c : e.color) w = std::max(w, unorm8 ? c.width() : c.width() * 255);
+  if (!std::isfinite(w) || w >= 255) return 8;
+  static constexpr double kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
+  for (int b = 0; b < 8; ++b)
+    if (w <= kEdges[b]) return b;
+  return 8;
+}
+
+}  // namespace
+
+std::string_view reason_name(Reason r) {
+  static constexpr std::string_view kNames[] = {
+#define RP_X(n) #n,
+      RP_REASONS(RP_X)
+#undef RP_X
+  };
+  return kNames[static_cast<std::size_t>(r)];
+}
+
+bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y,
+            bool judge_stencil) {
+  const std::size_t i = fb.index(x, y);
+  for (const PixelState& st : e.states)
+    if (colour_inside_all(st, fb, i) && depth_inside(st, fb, i) &&
+        (!judge_stencil || stencil_inside(st, fb, i)))
+      return true;
+  return false;
+}
+
+namespace {
+PixelState hull_state(const PixelEnvelope& e) { return {e.color, e.depth, e.stencil}; }
+// The state nearest to the target (fewest planes off): the one a violation is reported against.
+PixelState nearest_state(const PixelEnvelope& e, const image::Framebuffer& fb, std::size_t i) {
+  int best = 99;
+  PixelState r = hull_state(e);
+  for (const PixelState& st : e.states) {
+    int bad = 0;
+    for (int c = 0; c < 4; ++c) bad += !color_inside(st, fb, i, c);
+    bad += 2 * !depth_inside(st, fb, i) + 2 * !stencil_inside(st, fb, i);
+    if (bad < best) best = bad, r = st;
+  }
+  return r;
+}
+}  // namespace
+
+namespace {
+
+Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, std::int32_t y,
+                  const PixelEnvelope& full) {
+  Violation v;
+  v.x = x, v.y = y;
+  const std::size_t i = fb.index(std::uint32_t(x), std::uint32_t(y));
+  const PixelState env = nearest_state(full, fb, i);
+  v.bound = broken_bound(env, fb, i);
+  const auto& prims = o.prims();
+  const auto set_prim = [&](int pi) {
+    if (pi < 0) return;
+    v.draw = prims[std::size_t(pi)].draw;
+    v.primitive = prims[std::size_t(pi)].prim;
+  };
+  const bool colour_ok = colour_inside_all(env, fb, i), depth_ok = depth_inside(env, fb, i);
+  std::vector<PixelFragment> frags;
+  o.fragments(x, y, Relax{}, frags);
+  const auto last_with = [&](auto pred) {
+    for (auto it = frags.rbegin(); it != frags.rend(); ++it)
+      if (pred(o.scene().draws[std::size_t(prims[std::size_t(it->prim)].draw)])) return it->prim;
+    return frags.empty() ? -1 : frags.back().prim;
+  };
+  if (colour_ok && depth_ok) {
+    v.reason = Reason::stencil_value;
+    set_prim(last_with([](const scene::Draw& d) { return d.state.stencil.has_value(); }));
+    return v;
+  }
+  const auto fits = [&](const Relax& r) {
+    const PixelEnvelope e = o.evaluate(x, y, r);
+    return inside(e, fb, std::uint32_t(x), std::uint32_t(y));
+  };
+  // Coverage, one primitive at a time: candidates are every primitive binned at this pixel.
+  {
+    std::vector<PixelFragment> all;
+    Relax everything;
+    everything.all_coverage_may = true;
+    o.fragments(x, y, everything, all);
+    if (fits(everything)) {
+      std::vector<int> must_not, must;
+      for (const auto& f : all) {
+        bool present = false;
+        Cover c = Cover::must_not;
+        for (const auto& g : frags)
+          if (g.prim == f.prim) present = true, c = g.cover;
+        if (!present) must_not.push_back(f.prim);
+        else if (c == Cover::must) must.push_back(f.prim);
+      }
+      int tried = 0;
+      for (auto it = must_not.rbegin(); it != must_not.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
+        Relax r;
+        r.coverage_may_prim = *it;
+        if (fits(r)) {
+          v.reason = Reason::unexpected_coverage;
+          set_prim(*it);
+          return v;
+        }
+      }
+      tried = 0;
+      for (auto it = must.rbegin(); it != must.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
+        Relax r;
+        r.coverage_may_prim = *it;
+        if (fits(r)) {
+          v.reason = Reason::missing_coverage;
+          set_prim(*it);
+          return v;
+        }
+      }
+      if (!must_not.empty()) {
+        v.reason = Reason::unexpected_coverage;
+        set_prim(must_not.back());
+        return v;
+      }
+      if (!must.empty()) {
+        v.reason = Reason::missing_coverage;
+        set_prim(must.back());
+        return v;
+      }
+    }
+  }
+  {
+    Relax r;
+    r.depth_may = true;
+    if (fits(r)) {
+      v.reason = colour_ok ? Reason::depth_value : Reason::wrong_depth_winner;
+      // The fragment whose own colour matches the target is the one that won wrongly.
+      int who = -1;
+      for (auto it = frags.rbegin(); it != frags.rend() && who < 0; ++it) {
+        const auto c = o.fragment_color(it->prim, x, y);
+        bool match = true;
+        for (int k = 0; k < 3 && match; ++k) {
+          const double t = fb.color_format == scene::ColorFormat::rgba8
+                               ? fb.color8[i * 4 + std::size_t(k)] / 255.0
+                               : double(fb.color32f[i * 4 + std::size_t(k)]);
+          match = widen(c[k], 1.0 / 255).contains(t);
+        }
+        if (match) who = it->prim;
+      }
+      if (who < 0) who = last_with([](const scene::Draw& d) { return d.state.depth.has_value(); });
+      set_prim(who);
+      return v;
+    }
+  }
+  if (colour_ok && !depth_ok) {
+    v.reason = Reason::depth_value;
+    set_prim(last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
+    return v;
+  }
+  {
+    Relax r;
+    r.alpha_may = true;
+    if (fits(r)) {
+      v.reason = Reason::alpha_test;
+      set_prim(last_with([](const scene::Draw& d) { return d.state.alpha_test.has_value(); }));
+      return v;
+    }
+  }
+  const int last = frags.empty() ? -1 : frags.back().prim;
+  const bool blends = last >= 0 && o.scene().draws[std::size_t(prims[std::size_t(last)].draw)].state.blend;
+  v.reason = blends ? Reason::blend_out_of_bounds : Reason::shading_out_of_bounds;
+  set_prim(last);
+  return v;
+}
+
+}  // namespace
+
+Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
+              const image::Framebuffer* reference, const PrecisionProfile& p) {
+  Verdict v;
+  v.profile = p.name;
+  v.width = s.framebuffer.width;
+  v.height = s.framebuffer.height;
+  SceneOracle o(s, p);
+  v.unmodelled_draws = o.unmodelled_draws();
+  v.classes.assign(std::size_t(v.width) * v.height, PixelClass::permitted);
+  const bool unorm8 = s.framebuffer.color == scene::ColorFormat::rgba8;
+  for (std::uint32_t y = 0; y < v.height; ++y) {
+    for (std::uint32_t x = 0; x < v.width; ++x) {
+      const std::size_t i = target.index(x, y);
+      const PixelEnvelope e = o.evaluate(std::int32_t(x), std::int32_t(y));
+      ++v.width_histogram[std::size_t(width_bucket(e, unorm8))];
+      PixelClass c;
+      if (!inside(e, target, x, y)) {
+        c = PixelClass::violation;
+        ++v.violation;
+        Violation vi = explain(o, target, std::int32_t(x), std::int32_t(y), e);
+        ++v.by_reason[static_cast<std::size_t>(vi.reason)];
+        v.violations.push_back(std::move(vi));
+      } else {
+        bool same = false;
+        if (reference) {
+          same = true;
+          if (unorm8) {
+            for (int k = 0; k < 4; ++k) same &= target.color8[i * 4 + k] == reference->color8[i * 4 + k];
+          } else {
+            for (int k = 0; k < 4; ++k)
+              same &= std::bit_cast<std::uint32_t>(target.color32f[i * 4 + k]) ==
+                      std::bit_cast<std::uint32_t>(reference->color32f[i * 4 + k]);
+          }
+          if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
+          if (!target.stencil.empty()) same &= target.stencil[i] == reference->stencil[i];
+        }
+        c = same ? PixelClass::exact : PixelClass::permitted;
+        ++(same ? v.exact : v.permitted);
+      }
+      v.classes[i] = c;
+    }
+  }
+  v.coverage = o.coverage_stats;
+  v.envelope = o.envelope_stats;
+  return v;
+}
+
+nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
+  nlohmann::json j;
+  j["profile"] = v.profile;
+  j["pixels"] = {{"exact", v.exact}, {"permitted", v.permitted}, {"violation", v.violation}};
+  nlohmann::json reasons = nlohmann::json::object();
+  for (std::size_t r = 0; r < kReasonCount; ++r)
+    if (v.by_reason[r]) reasons[std::string(reason_name(Reason(r)))] = v.by_reason[r];
+  j["violations_by_reason"] = reasons;
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k = 0; k < v.violations.size() && k < max_violations; ++k) {
+    const Violation& x = v.violations[k];
+    list.push_back({{"x", x.x}, {"y", x.y}, {"reason", std::string(reason_name(x.reason))},
+                    {"draw", x.draw}, {"primitive", x.primitive}, {"bound", x.bound}});
+  }
+  j["violations"] = list;
+  const std::uint64_t fast = v.coverage.samples_fast, ex = v.coverage.samples_exact;
+  j["statistics"] = {
+      {"coverage_fast_decisions", fast},
+      {"coverage_exact_fallbacks", ex},
+      {"coverage_exact_fallback_rate", fast + ex ? double(ex) / double(fast + ex) : 0.0},
+      {"snap_fast", v.coverage.snap_fast},
+      {"snap_exact_rational", v.coverage.snap_exact},
+      {"clip_exact_rational", v.coverage.clip_exact},
+      {"fragments", v.envelope.fragments},
+      {"shared_edge_pairs", v.envelope.pairs},
+      {"scenario_merges", v.envelope.scenario_merges},
+      {"envelope_width_histogram_lsb",
+       {{"0", v.width_histogram[0]}, {"1", v.width_histogram[1]}, {"2", v.width_histogram[2]},
+        {"3-4", v.width_histogram[3]}, {"5-8", v.width_histogram[4]}, {"9-16", v.width_histogram[5]},
+        {"17-64", v.width_histogram[6]}, {"65-254", v.width_histogram[7]},
+        {"255+", v.width_histogram[8]}}}};
+  j["unmodelled_draws"] = v.unmodelled_draws;
+  return j;
+}
+
+}  // namespace rasterproof::oracles

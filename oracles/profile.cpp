@@ -1,0 +1,49 @@
+#include "oracles/profile.hpp"
+
+namespace rasterproof::oracles {
+
+PrecisionProfile spec_profile(int bits) {
+  PrecisionProfile p;
+  p.name = "spec";
+  p.subpixel_bits = bits;
+  return p;
+}
+
+PrecisionProfile reference_profile(int bits) {
+  PrecisionProfile p;
+  p.name = "reference";
+  p.subpixel_bits = bits;
+  p.snap = SnapRounding::nearest_even;
+  p.ties = TieRule::top_left;
+  p.unorm = UnormRounding::nearest;
+  p.positions = InterpolationPositions::snapped;
+  p.depth_bias_exact = true;
+  p.depth_bias_slope_exact = true;
+  p.depth_clamps_out_of_range = true;
+  // The reference computes in double (53-bit) and rounds to float where it stores: a few ULP
+  // of double on the terms.
+  p.window_rel_error = 0x1p-48;
+  p.window_abs_error = 0x1p-60;
+  p.transform_rel_error = 0x1p-48;  // plus the final rounding of clip positions to float
+  p.attribute_ulps = 0x1p-24;       // i.e. 2^-48 relative: double arithmetic
+  p.attribute_abs_error = 0x1p-60;
+  p.attribute_rounds_to_float = true;
+  p.depth_ulps = 0x1p-24;
+  p.depth_lsb_error = 0;
+  p.blend_lsb_error = 0x1p-30;
+  return p;
+}
+
+bool profile_by_name(const std::string& name, int bits, PrecisionProfile& out) {
+  if (name == "spec") {
+    out = spec_profile(bits);
+    return true;
+  }
+  if (name == "reference") {
+    out = reference_profile(bits);
+    return true;
+  }
+  return false;
+}
+
+}  // namespace rasterproof::oracles

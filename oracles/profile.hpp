@@ -1,0 +1,84 @@
+// Precision profile: the numbers a rasterizer reports about itself (DESIGN.md §4) and the
+// latitude the envelope grants from them.
+//
+// Implements: PrecisionProfile (plain data) and its two stock values:
+// - spec(bits): exactly what the Vulkan spec promises a device reporting `bits`
+//   subPixelPrecisionBits (SPEC-NOTES.md, each field cites its rule), plus the bounds this project
+//   chose where the spec names none (attribute and depth interpolation: docs/tolerances.md);
+// - reference(): the reference pipeline's own profile (pipeline/viewport.hpp, raster.hpp,
+//   fragment_ops.hpp): 8 subpixel bits, round-to-nearest-even snapping, the top-left tie rule,
+//   interpolation in double on the snapped vertices, exact round-to-nearest UNORM writes,
+//   depthBiasExact. A device profile tightens the spec only where the device reports more.
+// Every tolerance has a unit in its name or comment.
+//
+// Does not implement: reading a profile from a device (targets/ do that) or from a file.
+#pragma once
+
+#include <string>
+
+namespace rasterproof::oracles {
+
+// How window coordinates are rounded to the subpixel grid.
+enum class SnapRounding : unsigned char {
+  either,        // any neighbouring grid point (spec: rounding mode NOT FOUND, SPEC-NOTES §2)
+  nearest_even,  // round to nearest, ties to even (reference, lavapipe's cvtps2dq)
+};
+// A sample exactly on an edge.
+enum class TieRule : unsigned char {
+  shared_exactly_once,  // spec: MAY on an unshared edge, exactly one of two sharing polygons
+  top_left,             // reference and lavapipe: the top-left rule decides
+};
+// Float -> UNORM conversion (colour and depth).
+enum class UnormRounding : unsigned char {
+  either_neighbour,  // spec: one of the two nearest integers (fundamentals.adoc, SPEC-NOTES §7)
+  nearest,           // round to nearest (reference: floor(v (2^n-1) + 1/2))
+};
+// Where attribute and depth interpolation evaluate the barycentrics.
+enum class InterpolationPositions : unsigned char {
+  snapped_or_unsnapped,  // any vertex position between the exact and the snapped one (lavapipe
+                         // interpolates from the unsnapped float positions, LAVAPIPE-NOTES §3)
+  snapped,               // the snapped vertices (reference: E_k / D)
+};
+
+struct PrecisionProfile {
+  std::string name = "spec";
+  int subpixel_bits = 8;  // subPixelPrecisionBits (limits.adoc; minimum 4, 8 under Roadmap 2026)
+  SnapRounding snap = SnapRounding::either;
+  TieRule ties = TieRule::shared_exactly_once;
+  UnormRounding unorm = UnormRounding::either_neighbour;
+  InterpolationPositions positions = InterpolationPositions::snapped_or_unsnapped;
+  bool provoking_first = true;  // provokingVertexModeFirst (vertexpostproc.adoc §Flat Shading)
+  bool depth_bias_exact = false;  // depthBiasExact: r = 2^-n exactly (else r <= 2 * 2^-n)
+  bool depth_bias_slope_exact = false;  // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
+  bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
+  // Relative error (unitless) of the viewport transform and perspective division, applied to
+  // the magnitude of the terms: fundamentals.adoc §Floating-Point Computation ("1 part in 10^5"
+  // would be far looser; we use float32 arithmetic's few ULP, docs/tolerances.md).
+  double window_rel_error = 0x1p-21;
+  double window_abs_error = 0x1p-30;  // pixels
+  // Relative error of an object-space transform (per |M| |p| term), unitless.
+  double transform_rel_error = 0x1p-20;
+  // Attribute interpolation (NOT FOUND in the spec, SPEC-NOTES §3): error budget in ULP of
+  // float32 of the plane-equation terms, plus an absolute floor in attribute units.
+  double attribute_ulps = 16;
+  double attribute_abs_error = 0x1p-20;
+  bool attribute_rounds_to_float = false;  // reference: double result rounded once to float
+  // Depth interpolation (NOT FOUND in the spec): ULP of float32 of the plane-equation terms
+  // (lavapipe: anchored at pixel (0,0), LAVAPIPE-NOTES §3) plus depth_lsb_error LSB of a UNORM
+  // format (dEQP's budget for unorm depth is 1 LSB).
+  double depth_ulps = 4;
+  double depth_lsb_error = 1;
+  // Blending: extra error in LSB of the destination format before conversion ("blend precision
+  // at least the destination format's", framebuffer.adoc §Blending; lavapipe's 8-bit products
+  // err by <= 0.502 LSB each, LAVAPIPE-NOTES §4).
+  double blend_lsb_error = 1;
+};
+
+// The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.
+PrecisionProfile spec_profile(int subpixel_bits = 8);
+// The reference pipeline's profile (pipeline/, RenderOptions defaults).
+PrecisionProfile reference_profile(int subpixel_bits = 8);
+// By name: "spec" or "reference"; false when unknown.
+bool profile_by_name(const std::string& name, int subpixel_bits, PrecisionProfile& out);
+
+}  // namespace rasterproof::oracles
