@@ -32,6 +32,54 @@ E pick_enum(std::mt19937& rng, int count) {
   return static_cast<E>(std::uniform_int_distribution<int>(0, count - 1)(rng));
 }
 
+// Lighting and texturing with wild attributes, lights and coordinates (structurally valid:
+// one attribute per vertex, names that resolve, sampler values in their validated ranges).
+void add_shading_and_texture(std::mt19937& rng, scene::Scene& s, scene::Draw& d) {
+  std::uniform_int_distribution<int> coin(0, 1), small(1, 6);
+  const std::size_t nv = d.vertices.position.size();
+  for (std::size_t v = 0; v < nv; ++v) {
+    d.vertices.normal.push_back({wild_float(rng), wild_float(rng), wild_float(rng)});
+    d.vertices.uv.push_back({wild_float(rng) * 4, wild_float(rng) * 4});
+    if (d.space == scene::Space::clip)
+      d.vertices.world_position.push_back({wild_float(rng), wild_float(rng), wild_float(rng)});
+  }
+  for (int l = 0; l < small(rng); ++l) {
+    scene::Light li;
+    li.type = pick_enum<scene::LightType>(rng, 4);
+    li.color = {std::abs(wild_float(rng)), std::abs(wild_float(rng)), std::abs(wild_float(rng))};
+    li.position = {wild_float(rng), wild_float(rng), wild_float(rng)};
+    li.direction = {wild_float(rng), wild_float(rng), wild_float(rng)};
+    if (coin(rng)) li.attenuation = scene::Vec3{std::abs(wild_float(rng)), std::abs(wild_float(rng)), 1};
+    li.exponent = std::abs(wild_float(rng)) * 50;
+    li.cutoff_deg = coin(rng) ? 180.0f : 45.0f;
+    s.lights.push_back(li);
+  }
+  s.materials["m"] = scene::Material{{1, 1, 1}, {0.5f, 0.5f, 0.5f}, {1, 1, 1}, float(small(rng) * 10), 1};
+  d.shading = scene::Shading{pick_enum<scene::ShadingModel>(rng, 4), pick_enum<scene::Reflection>(rng, 3), "m",
+                             scene::is_triangle(d.topology) && coin(rng) ? scene::NormalSource::average
+                                                                         : scene::NormalSource::given};
+  if (coin(rng)) {
+    scene::Texture t;
+    t.width = std::uint32_t(small(rng));
+    t.height = std::uint32_t(small(rng));
+    t.source = scene::TexelIds{};
+    t.mipmaps = coin(rng) ? scene::MipmapSource::generate : scene::MipmapSource::none;
+    s.textures["t"] = t;
+    scene::Sampler sm;
+    sm.address = {pick_enum<scene::AddressMode>(rng, 5), pick_enum<scene::AddressMode>(rng, 5)};
+    sm.mag = pick_enum<scene::Filter>(rng, 2);
+    sm.min = pick_enum<scene::Filter>(rng, 2);
+    sm.mip = pick_enum<scene::MipMode>(rng, 3);
+    sm.lod_bias = wild_float(rng) > 0 ? 3.0f : -3.0f;
+    sm.anisotropy = coin(rng) ? 16.0f : 1.0f;
+    s.samplers["s"] = sm;
+    scene::TextureBinding tb{"t", "s", pick_enum<scene::TextureFunction>(rng, 4), {}};
+    tb.projector = {pick_enum<scene::ProjectorType>(rng, 5), pick_enum<scene::ProjectorInput>(rng, 2),
+                    pick_enum<scene::Axis>(rng, 3)};
+    d.texture = tb;
+  }
+}
+
 scene::Scene random_scene(std::mt19937& rng) {
   std::uniform_int_distribution<int> dim(1, 24), n(0, 12), coin(0, 1);
   scene::Scene s = test::make_scene(std::uint32_t(dim(rng)), std::uint32_t(dim(rng)),
@@ -93,6 +141,7 @@ scene::Scene random_scene(std::mt19937& rng) {
       d.space = scene::Space::object;
       s.camera = scene::Camera{};
     }
+    if (coin(rng)) add_shading_and_texture(rng, s, d);
     s.draws.push_back(std::move(d));
   }
   return s;
