@@ -98,9 +98,11 @@ Framebuffer Framebuffer::cleared(const scene::Framebuffer& d) {
   fb.has_stencil = d.stencil;
   const std::size_t n = fb.pixels();
   if (d.color == scene::ColorFormat::rgba8) {
+    std::uint8_t px[4];
+    for (int c = 0; c < 4; ++c) px[c] = unorm8(d.clear.color[c]);  // converted once
     fb.color8.resize(n * 4);
     for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 4; ++c) fb.color8[i * 4 + c] = unorm8(d.clear.color[c]);
+      for (int c = 0; c < 4; ++c) fb.color8[i * 4 + c] = px[c];
   } else {
     fb.color32f.resize(n * 4);
     for (std::size_t i = 0; i < n; ++i)
