@@ -4,6 +4,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
+# ccache (when installed) shares objects between clones of the repository: paths are hashed
+# relative to the source folder.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=true
 shift || true
 if [ ! -f "build/$preset/build.ninja" ]; then
   cmake --preset "$preset" >"build-$preset.configure.log" 2>&1 || {
