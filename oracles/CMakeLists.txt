@@ -26,6 +26,9 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
                         rasterproof_pipeline GTest::gtest_main rasterproof_warnings)
   target_compile_definitions(oracles_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(oracles_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+  # The property suites over generated scenes are defined in fuzz/CMakeLists.txt (after the
+  # generators exist).
 endif()
 
 if(TARGET benchmark::benchmark AND TARGET rasterproof_pipeline)

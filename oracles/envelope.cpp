@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdio>
 #include <cmath>
 
 namespace rasterproof::oracles {
@@ -14,9 +15,6 @@ using scene::CompareOp;
 using scene::StencilOp;
 
 constexpr int kTile = 16;  // binning tile, pixels
-// Slack (unitless, relative to one LSB) around a rounding boundary within which the reference's
-// own double evaluation (v * (2^n - 1) + 1/2) may land on either side.
-constexpr double kReferenceRoundSlackLsb = 0x1p-20;
 constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at 1)
 
 int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 : 24; }
@@ -80,13 +78,18 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
   if (!(v.lo <= v.hi)) return {0, M};  // NaN: any value (undefined)
   const double lo = std::clamp(v.lo, 0.0, 1.0), hi = std::clamp(v.hi, 0.0, 1.0);
   if (r == UnormRounding::nearest) {
-    return {std::floor(lo * M + 0.5 - kReferenceRoundSlackLsb),
-            std::floor(hi * M + 0.5 + kReferenceRoundSlackLsb)};
+    // floor(v (2^n - 1) + 1/2), the reference's own expression, in outward-rounded intervals
+    // (exact where the double arithmetic is exact, so ties land where the reference puts them).
+    return {std::floor((Iv(lo) * Iv(M) + Iv(0.5)).lo), std::floor((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
   }
-  return {std::max(0.0, std::floor(down(lo * M))), std::min(M, std::ceil(up(hi * M)))};
+  // Products by 2^n - 1 are exact for most values (Iv keeps exact products exact), so exact
+  // integers map exactly (0 -> 0, 1 -> 2^n - 1).
+  return {std::max(0.0, std::floor((Iv(lo) * Iv(M)).lo)), std::min(M, std::ceil((Iv(hi) * Iv(M)).hi))};
 }
 
-Iv to_float32(Iv v, UnormRounding r) {
+// Kept out of line: inlined into fragment_color, g++ 12 -O3 was seen to drop the float rounding
+// (the interval came back unrounded); the envelope tests catch a regression.
+[[gnu::noinline]] Iv to_float32(Iv v, UnormRounding r) {
   if (!(v.lo <= v.hi)) return Iv::entire();
   float lo = float(v.lo), hi = float(v.hi);  // round to nearest: monotone
   if (r == UnormRounding::either_neighbour) {
@@ -452,7 +455,9 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
       // Coverage branches.
       bool can_cover = true, can_skip = f.cover == Cover::may;
       Scenario base = sc;
-      if (f.pair >= 0) {
+      if (f.pair >= 0 && relax.pairs != 0) {
+        can_cover = relax.pairs == 1, can_skip = relax.pairs == 2;
+      } else if (f.pair >= 0) {
         const std::uint32_t bit = 1u << f.pair;
         if (sc.decided & bit) {
           const bool first_took = sc.value & bit;

@@ -67,6 +67,7 @@ struct Relax {
   bool depth_may = false;       // every depth test MAY pass or fail
   bool alpha_may = false;       // every alpha test MAY pass or fail
   bool stencil_any = false;     // the stencil plane is not judged
+  int pairs = 0;                // shared-edge pairs: 0 exactly once, 1 both cover, 2 neither
   bool operator==(const Relax&) const = default;
 };
 

@@ -152,82 +152,91 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
     const PixelEnvelope e = o.evaluate(x, y, r);
     return inside(e, fb, std::uint32_t(x), std::uint32_t(y));
   };
-  // Coverage, one primitive at a time: candidates are every primitive binned at this pixel.
+  // Candidates: every primitive binned at this pixel, split by their verdict here.
+  std::vector<int> must_not, must;
   {
     std::vector<PixelFragment> all;
     Relax everything;
     everything.all_coverage_may = true;
     o.fragments(x, y, everything, all);
-    if (fits(everything)) {
-      std::vector<int> must_not, must;
-      for (const auto& f : all) {
-        bool present = false;
-        Cover c = Cover::must_not;
-        for (const auto& g : frags)
-          if (g.prim == f.prim) present = true, c = g.cover;
-        if (!present) must_not.push_back(f.prim);
-        else if (c == Cover::must) must.push_back(f.prim);
-      }
-      int tried = 0;
-      for (auto it = must_not.rbegin(); it != must_not.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
-        Relax r;
-        r.coverage_may_prim = *it;
-        if (fits(r)) {
-          v.reason = Reason::unexpected_coverage;
-          set_prim(*it);
-          return v;
-        }
-      }
-      tried = 0;
-      for (auto it = must.rbegin(); it != must.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
-        Relax r;
-        r.coverage_may_prim = *it;
-        if (fits(r)) {
-          v.reason = Reason::missing_coverage;
-          set_prim(*it);
-          return v;
-        }
-      }
-      if (!must_not.empty()) {
-        v.reason = Reason::unexpected_coverage;
-        set_prim(must_not.back());
-        return v;
-      }
-      if (!must.empty()) {
-        v.reason = Reason::missing_coverage;
-        set_prim(must.back());
-        return v;
-      }
+    for (const auto& f : all) {
+      bool present = false;
+      Cover c = Cover::must_not;
+      for (const auto& g : frags)
+        if (g.prim == f.prim) present = true, c = g.cover;
+      if (!present) must_not.push_back(f.prim);
+      else if (c == Cover::must) must.push_back(f.prim);
     }
   }
-  {
-    Relax r;
-    r.depth_may = true;
-    if (fits(r)) {
-      v.reason = colour_ok ? Reason::depth_value : Reason::wrong_depth_winner;
-      // The fragment whose own colour matches the target is the one that won wrongly.
-      int who = -1;
-      for (auto it = frags.rbegin(); it != frags.rend() && who < 0; ++it) {
-        const auto c = o.fragment_color(it->prim, x, y);
-        bool match = true;
-        for (int k = 0; k < 3 && match; ++k) {
-          const double t = fb.color_format == scene::ColorFormat::rgba8
-                               ? fb.color8[i * 4 + std::size_t(k)] / 255.0
-                               : double(fb.color32f[i * 4 + std::size_t(k)]);
-          match = widen(c[k], 1.0 / 255).contains(t);
-        }
-        if (match) who = it->prim;
+  const auto try_each = [&](const std::vector<int>& list, Reason reason) {
+    int tried = 0;
+    for (auto it = list.rbegin(); it != list.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
+      Relax r;
+      r.coverage_may_prim = *it;
+      if (fits(r)) {
+        v.reason = reason;
+        set_prim(*it);
+        return true;
       }
-      if (who < 0) who = last_with([](const scene::Draw& d) { return d.state.depth.has_value(); });
-      set_prim(who);
+    }
+    return false;
+  };
+  // 1. A primitive that must not cover the sample explains the value: unexpected coverage; or
+  //    both primitives of a shared edge covered it (the exactly-once rule broken).
+  if (try_each(must_not, Reason::unexpected_coverage)) return v;
+  int paired = -1, paired_first = -1;
+  for (const auto& f : frags)
+    if (f.pair >= 0) (f.role == 1 ? paired : paired_first) = f.prim;
+  if (paired >= 0) {
+    Relax both;
+    both.pairs = 1;
+    if (fits(both)) {
+      v.reason = Reason::unexpected_coverage;
+      set_prim(paired);
+      return v;
+    }
+    Relax neither;
+    neither.pairs = 2;
+    if (fits(neither)) {
+      v.reason = Reason::missing_coverage;
+      set_prim(paired_first);
       return v;
     }
   }
-  if (colour_ok && !depth_ok) {
-    v.reason = Reason::depth_value;
-    set_prim(last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
-    return v;
+  // 2. Depth tests left free explain it, and the colour is that of a fragment present here:
+  //    that fragment won (or lost) the depth test wrongly.
+  const auto matching_fragment = [&]() {
+    for (auto it = frags.rbegin(); it != frags.rend(); ++it) {
+      const auto c = o.fragment_color(it->prim, x, y);
+      bool match = true;
+      for (int k = 0; k < 4 && match; ++k) {
+        const double t = fb.color_format == scene::ColorFormat::rgba8
+                             ? fb.color8[i * 4 + std::size_t(k)] / 255.0
+                             : double(fb.color32f[i * 4 + std::size_t(k)]);
+        match = widen(c[k], 1.0 / 255).contains(t) || (c[k].hi >= 1 && t >= 1) || (c[k].lo <= 0 && t <= 0);
+      }
+      if (match) return it->prim;
+    }
+    return -1;
+  };
+  const bool any_depth_test = [&] {
+    for (const auto& f : frags) {
+      const auto& d = o.scene().draws[std::size_t(prims[std::size_t(f.prim)].draw)];
+      if (d.state.depth && d.state.depth->test) return true;
+    }
+    return false;
+  }();
+  if (any_depth_test) {
+    Relax r;
+    r.depth_may = true;
+    const int who = matching_fragment();
+    if (fits(r) && (who >= 0 || colour_ok)) {
+      v.reason = colour_ok ? Reason::depth_value : Reason::wrong_depth_winner;
+      set_prim(who >= 0 ? who : last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
+      return v;
+    }
   }
+  // 3. Alpha tests left free.
   {
     Relax r;
     r.alpha_may = true;
@@ -236,6 +245,22 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
       set_prim(last_with([](const scene::Draw& d) { return d.state.alpha_test.has_value(); }));
       return v;
     }
+  }
+  // 4. A primitive that must cover the sample, allowed not to: missing coverage.
+  if (try_each(must, Reason::missing_coverage)) return v;
+  {
+    Relax r;
+    r.all_coverage_may = true;
+    if (fits(r)) {
+      v.reason = must_not.empty() ? Reason::missing_coverage : Reason::unexpected_coverage;
+      set_prim(must_not.empty() ? (must.empty() ? -1 : must.back()) : must_not.back());
+      return v;
+    }
+  }
+  if (colour_ok && !depth_ok) {
+    v.reason = Reason::depth_value;
+    set_prim(last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
+    return v;
   }
   const int last = frags.empty() ? -1 : frags.back().prim;
   const bool blends = last >= 0 && o.scene().draws[std::size_t(prims[std::size_t(last)].draw)].state.blend;

@@ -22,8 +22,11 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_clamps_out_of_range = true;
   // The reference computes in double (53-bit) and rounds to float where it stores: a few ULP
   // of double on the terms.
-  p.window_rel_error = 0x1p-48;
-  p.window_abs_error = 0x1p-60;
+  // The oracle evaluates the reference's own expressions (x / w * scale + offset) in outward-
+  // rounded intervals, which enclose both the exact value and the reference's double result:
+  // no further error.
+  p.window_rel_error = 0;
+  p.window_abs_error = 0;
   p.transform_rel_error = 0x1p-48;  // plus the final rounding of clip positions to float
   p.attribute_ulps = 0x1p-24;       // i.e. 2^-48 relative: double arithmetic
   p.attribute_abs_error = 0x1p-60;

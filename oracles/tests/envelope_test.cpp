@@ -1,1 +1,115 @@
+// Hand-worked envelope cases: UNORM conversion latitude, coplanar depth at d16 vs d32f, stencil.
 #include <gtest/gtest.h>
+
+#include "oracles/envelope.hpp"
+#include "oracles/judge.hpp"
+#include "oracles/tests/test_scenes.hpp"
+#include "pipeline/render.hpp"
+
+namespace rasterproof::oracles {
+namespace {
+
+using test::full;
+
+// 0.5 * 255 = 127.5: the spec admits either neighbour (127, 128; SPEC-NOTES §7), the reference
+// rounds to nearest with ties up: 128. The reference interpolates a constant exactly, so 1.0 and
+// 0.0 map to 255 and 0; the spec bounds interpolation only by its budget (docs/tolerances.md:
+// 2^-20 and more), so a constant 1.0 may arrive as 1 - 2^-20 (254.9997: 254 or 255) and 0.0 as
+// 2^-20 (0 or 1).
+TEST(Envelope, UnormConversionLatitude) {
+  scene::Scene s = test::make_scene(4, 4);
+  full(s, 0.5f, {0.5f, 1, 0, 1});
+  const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(1, 1);
+  EXPECT_EQ(spec.color[0].lo, 127);
+  EXPECT_EQ(spec.color[0].hi, 128);
+  EXPECT_EQ(spec.color[1].lo, 254);
+  EXPECT_EQ(spec.color[1].hi, 255);
+  EXPECT_EQ(spec.color[2].lo, 0);
+  EXPECT_EQ(spec.color[2].hi, 1);
+  const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(1, 1);
+  EXPECT_EQ(ref.color[0].lo, 128);
+  EXPECT_EQ(ref.color[0].hi, 128);
+  EXPECT_EQ(ref.color[1].lo, 255);
+  EXPECT_EQ(ref.color[1].hi, 255);
+  EXPECT_EQ(ref.color[2].hi, 0);
+}
+
+// Coplanar triangles: the second (green) is the first (red) with its vertices rotated, depth
+// test less. Their depths are equal, so under the spec either may be visible (z-fighting is
+// MAY) at d16 and at d32f. With green 0.01 nearer it must win at both formats: the spec's
+// depth latitude at the sample is 1 LSB + either neighbour at d16, plus the snapping latitude
+// (dz/dx ~ 0.3 / 16 per pixel times up to 2 subpixels of each of 3 vertices: < 1e-3), far
+// below 0.01 (655 LSB of d16). At 8 LSB of d16 the snapping latitude alone (~46 LSB) admits
+// both: the envelope treats the two triangles' snapping as independent (docs/oracles.md).
+TEST(Envelope, CoplanarTrianglesD16AndD32f) {
+  for (auto df : {scene::DepthFormat::d16, scene::DepthFormat::d32f}) {
+    for (double offset : {0.0, 0.01}) {
+      scene::Scene s = test::make_scene(8, 8, df);
+      scene::DepthState ds;
+      ds.compare = scene::CompareOp::less;
+      const scene::Vec4 r{1, 0, 0, 1}, g{0, 1, 0, 1};
+      const float z0 = 0.3f, z1 = 0.6f, z2 = 0.45f;
+      const float o = float(offset);
+      test::add_tri(s, {{-1, -1, z0, 1}, {3, -1, z1, 1}, {-1, 3, z2, 1}}, {r, r, r}).state.depth = ds;
+      test::add_tri(s, {{3, -1, z1 - o, 1}, {-1, 3, z2 - o, 1}, {-1, -1, z0 - o, 1}}, {g, g, g}).state.depth = ds;
+      const PixelEnvelope e = SceneOracle(s, spec_profile()).evaluate(3, 3);
+      bool red = false, green = false;
+      for (const PixelState& st : e.states) {
+        red |= st.color[0].contains(255) && st.color[1].contains(0);
+        green |= st.color[1].contains(255) && st.color[0].contains(0);
+      }
+      EXPECT_TRUE(green) << int(df) << " " << offset;
+      EXPECT_EQ(red, offset == 0) << int(df) << " " << offset;
+    }
+  }
+}
+
+// Stencil increment_and_wrap from 255 gives exactly {0}; clamp would give 255.
+TEST(Envelope, StencilWrapIsExact) {
+  scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::none, true);
+  s.framebuffer.clear.stencil = 255;
+  scene::StencilFace f;
+  f.pass = scene::StencilOp::increment_and_wrap;
+  full(s, 0.5f, {1, 1, 1, 1}).state.stencil = scene::StencilState{f, f};
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    const PixelEnvelope e = SceneOracle(s, p).evaluate(2, 2);
+    EXPECT_EQ(e.stencil.count(), 1u);
+    EXPECT_TRUE(e.stencil.test(0));
+  }
+}
+
+// Alpha test greater_or_equal 0.5 with alpha exactly 0.5: the reference interpolates a constant
+// exactly (double, rounded to float), so the fragment MUST pass; the spec bounds interpolation
+// only to its budget, so the tie is MAY.
+TEST(Envelope, AlphaTestTie) {
+  scene::Scene s = test::make_scene(4, 4);
+  full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
+      scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
+  const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(1, 1);
+  EXPECT_EQ(ref.color[0].lo, 255);
+  const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(1, 1);
+  EXPECT_EQ(spec.color[0].lo, 0);
+  EXPECT_EQ(spec.color[0].hi, 255);
+}
+
+// The judge on the clean reference of every hand-made scene above: no violation, and the
+// statistics add up.
+TEST(Judge, CleanReferenceAndStatistics) {
+  scene::Scene s = test::make_scene(16, 16, scene::DepthFormat::d24);
+  full(s, 0.5f, {0.2f, 0.4f, 0.6f, 1}).state.depth = scene::DepthState{};
+  const image::Framebuffer fb = pipeline::render(s);
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    const Verdict v = judge(s, fb, &fb, p);
+    EXPECT_EQ(v.violation, 0u);
+    EXPECT_EQ(v.exact, 256u);
+    EXPECT_EQ(v.profile, p.name);
+    std::uint64_t hist = 0;
+    for (auto h : v.width_histogram) hist += h;
+    EXPECT_EQ(hist, 256u);
+    const auto j = to_json(v);
+    EXPECT_EQ(j["pixels"]["exact"], 256);
+  }
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles

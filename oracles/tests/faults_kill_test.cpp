@@ -1,1 +1,206 @@
+// Fault kill table: every fault of the reference pipeline's catalogue is judged a violation on a
+// hand-made scene, with the reason code and the responsible draw the fault broke, under the
+// weakest profile that can see it. `spec`: the Vulkan spec's promises alone catch it; `reference`:
+// the fault is conformant behaviour (a rounding mode, a tie rule, a truncation the spec allows),
+// so only the target's own tighter profile can catch it.
+// Faults of lighting and texturing wait for their oracles and are listed as such; a fault added
+// to the catalogue without a row here fails CatalogueIsCovered.
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <set>
+
+#include "oracles/judge.hpp"
+#include "oracles/tests/test_scenes.hpp"
+#include "pipeline/faults.hpp"
+#include "pipeline/render.hpp"
+
+namespace rasterproof::oracles {
+namespace {
+
+using pipeline::Fault;
+using test::at;
+using test::full;
+
+struct Kill {
+  std::function<scene::Scene()> build;
+  std::string profile;          // weakest profile that catches the fault
+  std::set<Reason> reasons;     // admissible reason codes of the first violation
+  std::set<int> draws;          // admissible responsible draws
+};
+
+scene::Scene split_edge(bool blend) {
+  scene::Scene s = test::make_scene(8, 8);
+  const scene::Vec4 a{0.25f, 0, 0, 1}, b{0.5f, 0, 0, 1};
+  auto& d0 = test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)}, {a, a, a});
+  auto& d1 = test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)}, {b, b, b});
+  if (blend) {
+    scene::Blend add;
+    add.color = {scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add};
+    add.alpha = add.color;
+    d0.state.blend = add;
+    d1.state.blend = add;
+  }
+  return s;
+}
+
+std::map<Fault, Kill> kills() {
+  std::map<Fault, Kill> m;
+  // Left edge through the centres of column 3: top-left covers it; bottom-right does not.
+  m[Fault::fill_bottom_right] = {[] { return split_edge(false); }, "reference",
+                                 {Reason::missing_coverage, Reason::unexpected_coverage}, {0, 1}};
+  // Both triangles cover the shared edge: with additive blending 0.25 + 0.5 is covered twice,
+  // which the exactly-once rule forbids even under the spec.
+  m[Fault::ties_both] = {[] { return split_edge(true); }, "spec", {Reason::unexpected_coverage}, {0, 1}};
+  // Right edge at 10.5 + 1/32: 8 subpixels right of the centre of column 10 (covered); at 4
+  // bits it snaps to 10.5 (168.5 -> 168, even) and the centre is on the exclusive right edge.
+  m[Fault::subpixel_4] = {[] {
+                            scene::Scene s = test::make_scene(32, 32);
+                            const double x = 10.5 + 1.0 / 32;
+                            test::add_tri(s, {at(s, x, 2), at(s, x, 30), at(s, 1, 16)});
+                            return s;
+                          }, "spec", {Reason::missing_coverage}, {0}};
+  // Right edge at 2688.75/256: nearest gives 2689 (centre inside), truncation 2688 (on the
+  // exclusive edge). Truncation is a rounding the spec allows: reference profile.
+  m[Fault::snap_truncate] = {[] {
+                               scene::Scene s = test::make_scene(32, 32);
+                               const double x = 2688.75 / 256;
+                               test::add_tri(s, {at(s, x, 2), at(s, x, 30), at(s, 1, 16)});
+                               return s;
+                             }, "reference", {Reason::missing_coverage}, {0}};
+  // w = 1, 1, 4 with colour 0, 0, 1: affine interpolation is far from perspective-correct.
+  m[Fault::no_perspective] = {[] {
+                                scene::Scene s = test::make_scene(16, 16);
+                                test::add_tri(s, {at(s, 0, 0, 0.5, 1), at(s, 16, 0, 0.5, 1), at(s, 0, 16, 0.5, 4)},
+                                              {{0, 0, 0, 1}, {0, 0, 0, 1}, {1, 1, 1, 1}});
+                                return s;
+                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  m[Fault::provoking_last] = {[] {
+                                scene::Scene s = test::make_scene(8, 8);
+                                full(s, 0.5f, {1, 0, 0, 1}).vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
+                                s.draws[0].state.interpolation = scene::Interpolation::flat;
+                                return s;
+                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Equal depths with less_or_equal: the second must pass. Equal depths are z-fighting (MAY)
+  // under the spec's budget; the reference computes both identically: reference profile.
+  // z = 0.3f: 0.3000000119 * (2^24 - 1) = 5033164.70, far from a rounding boundary, so both
+  // store exactly 5033165 (at 0.5 the product is a tie and either k is admissible).
+  m[Fault::depth_lequal_as_less] = {[] {
+                                      scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::d24);
+                                      scene::DepthState d;
+                                      d.compare = scene::CompareOp::less_or_equal;
+                                      full(s, 0.3f, {1, 0, 0, 1}).state.depth = d;
+                                      full(s, 0.3f, {0, 1, 0, 1}).state.depth = d;
+                                      return s;
+                                    }, "reference", {Reason::wrong_depth_winner}, {0, 1}};
+  // Truncating D24 is one of the two neighbours the spec allows: reference profile.
+  m[Fault::d24_truncate] = {[] {
+                              scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::d24);
+                              full(s, 0.3f, {1, 1, 1, 1}).state.depth = scene::DepthState{};
+                              return s;
+                            }, "reference", {Reason::depth_value}, {0}};
+  // Bias -64 LSB pulls green in front of red (equal planes); subtracted, it sinks behind.
+  m[Fault::depth_bias_sign] = {[] {
+                                 scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::d24);
+                                 full(s, 0.5f, {1, 0, 0, 1}).state.depth = scene::DepthState{};
+                                 scene::DepthState d;
+                                 d.bias = scene::DepthBias{-64, 0, 0};
+                                 full(s, 0.5f, {0, 1, 0, 1}).state.depth = d;
+                                 return s;
+                               }, "spec", {Reason::wrong_depth_winner}, {0, 1}};
+  m[Fault::stencil_wrap_as_clamp] = {[] {
+                                       scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::none, true);
+                                       s.framebuffer.clear.stencil = 255;
+                                       scene::StencilFace f;
+                                       f.pass = scene::StencilOp::increment_and_wrap;
+                                       full(s, 0.5f, {1, 1, 1, 1}).state.stencil = scene::StencilState{f, f};
+                                       return s;
+                                     }, "spec", {Reason::stencil_value}, {0}};
+  // The full-screen triangle is clockwise on screen: back-facing; cull front keeps it.
+  m[Fault::cull_flipped] = {[] {
+                              scene::Scene s = test::make_scene(4, 4);
+                              full(s, 0.5f, {1, 1, 1, 1}).state.cull = scene::CullMode::front;
+                              return s;
+                            }, "spec", {Reason::missing_coverage}, {0}};
+  m[Fault::no_near_clip] = {[] {
+                              scene::Scene s = test::make_scene(16, 16);
+                              test::add_tri(s, {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
+                              return s;
+                            }, "spec", {Reason::unexpected_coverage}, {0}};
+  m[Fault::blend_factors_swapped] = {[] {
+                                       scene::Scene s = test::make_scene(4, 4);
+                                       s.framebuffer.clear.color = {0, 0, 1, 1};
+                                       scene::Blend b;
+                                       b.color = {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add};
+                                       b.alpha = {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add};
+                                       full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend = b;
+                                       return s;
+                                     }, "spec", {Reason::blend_out_of_bounds}, {0}};
+  // 0.6 * 255 = 153 exactly? no: 152.99999... in binary; use 0.5: 127.5 -> 128, truncated 127,
+  // which the spec's either-neighbour rule admits: reference profile.
+  m[Fault::unorm_truncate] = {[] {
+                                scene::Scene s = test::make_scene(4, 4);
+                                full(s, 0.5f, {0.5f, 0.5f, 0.5f, 1});
+                                return s;
+                              }, "reference", {Reason::shading_out_of_bounds}, {0}};
+  // alpha == reference == 0.5 with >=: a tie, MAY under the spec; the reference interpolates a
+  // constant exactly: reference profile.
+  m[Fault::alpha_test_strict] = {[] {
+                                   scene::Scene s = test::make_scene(4, 4);
+                                   full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
+                                       scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
+                                   return s;
+                                 }, "reference", {Reason::alpha_test}, {0}};
+  return m;
+}
+
+// Faults whose effect is lighting or texturing, which the oracles do not model yet (their draws
+// get an unbounded colour): issue 5's lighting and texture-address oracles.
+bool awaits_lighting_or_texture_oracle(std::string_view name) {
+  static const std::set<std::string_view> kNames = {
+      "phong-as-gouraud", "blinn-unnormalized-h", "specular-no-ndotl-guard", "attenuation-ignored",
+      "spot-exponent-ignored", "normal-matrix-is-model", "mirror-off-by-one", "clamp-edge-as-border",
+      "texel-center-missing", "bilinear-truncated-weights", "lod-bias-ignored", "mip-floor",
+      "cube-face-swap", "wrap-precision-float"};
+  return kNames.count(name) > 0;
+}
+
+TEST(FaultKill, CatalogueIsCovered) {
+  const auto m = kills();
+  for (const auto& f : pipeline::fault_catalogue())
+    EXPECT_TRUE(m.count(f.fault) || awaits_lighting_or_texture_oracle(f.name))
+        << f.name << ": add a kill scenario";
+}
+
+TEST(FaultKill, EveryFaultIsJudgedAViolation) {
+  for (const auto& [fault, k] : kills()) {
+    const std::string name(pipeline::fault_name(fault));
+    const scene::Scene s = k.build();
+    PrecisionProfile p;
+    ASSERT_TRUE(profile_by_name(k.profile, 8, p));
+    const image::Framebuffer clean = pipeline::render(s);
+    pipeline::RenderOptions opt;
+    opt.faults.add(fault);
+    const image::Framebuffer faulty = pipeline::render(s, opt);
+    // The clean render is judged clean under both profiles (soundness on this scene) ...
+    EXPECT_TRUE(judge(s, clean, &clean, spec_profile()).clean()) << name;
+    EXPECT_TRUE(judge(s, clean, &clean, reference_profile()).clean()) << name;
+    // ... and the faulty one a violation, for the reason the fault breaks.
+    const Verdict v = judge(s, faulty, &clean, p);
+    ASSERT_GT(v.violation, 0u) << name << " not killed under " << k.profile;
+    const Violation& first = v.violations.front();
+    EXPECT_TRUE(k.reasons.count(first.reason))
+        << name << ": reason " << reason_name(first.reason) << " at (" << first.x << "," << first.y
+        << ") " << first.bound;
+    EXPECT_TRUE(k.draws.count(first.draw)) << name << ": draw " << first.draw;
+    EXPECT_EQ(first.primitive, 0) << name;
+    // A fault that the spec profile catches is caught by the tighter reference profile too.
+    if (k.profile == "spec") {
+      EXPECT_GT(judge(s, faulty, &clean, reference_profile()).violation, 0u) << name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles

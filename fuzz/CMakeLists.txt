@@ -1,0 +1,17 @@
+add_library(rasterproof_generators generators/scene_gen.cpp)
+target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
+                      PRIVATE rasterproof_warnings)
+
+# Oracle properties over generated scenes: 500 scenes in the default suite (label property),
+# 10000 in the `slow` one.
+if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  include(GoogleTest)
+  foreach(_kind property slow)
+    add_executable(oracles_${_kind}_tests "${CMAKE_SOURCE_DIR}/oracles/tests/property_test.cpp")
+    target_link_libraries(oracles_${_kind}_tests PRIVATE rasterproof_oracles rasterproof_pipeline
+                          rasterproof_generators GTest::gtest_main rasterproof_warnings)
+    gtest_discover_tests(oracles_${_kind}_tests PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
+  endforeach()
+  target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=10000)
+endif()

@@ -1,0 +1,204 @@
+#include "fuzz/generators/scene_gen.hpp"
+
+#include <cmath>
+
+namespace rasterproof::fuzz {
+
+namespace {
+
+using namespace scene;
+
+template <class E>
+E pick_enum(int count) {
+  return static_cast<E>(*rc::gen::inRange(0, count));
+}
+
+float pick_color() {
+  if (*rc::gen::inRange(0, 3) == 0) return float(*rc::gen::inRange(0, 1001)) / 1000.0f;
+  return *rc::gen::element(0.0f, 0.25f, 0.5f, 0.75f, 1.0f);
+}
+
+Vec4 pick_rgba() {
+  Vec4 c{pick_color(), pick_color(), pick_color(), pick_color()};
+  if (*rc::gen::inRange(0, 3) == 0) c[3] = 1;
+  return c;
+}
+
+// A clip-space vertex at window position (px, py) for a W x H framebuffer, clip w, and window z.
+Vec4 at_window(double px, double py, double z, double w, std::uint32_t W, std::uint32_t H) {
+  return {float((2 * px / W - 1) * w), float((2 * py / H - 1) * w), float(z * w), float(w)};
+}
+
+Vec4 pick_clip_vertex(std::uint32_t W, std::uint32_t H) {
+  const int mode = *rc::gen::inRange(0, 10);
+  double w = 1;
+  if (mode >= 7) w = *rc::gen::element(0.5, 2.0, 1.5, 3.0);
+  // Quarter-pixel grid (ties and pixel centres) or arbitrary positions.
+  double px, py;
+  if (mode < 6) {
+    px = *rc::gen::inRange(-8, int(W) * 4 + 9) / 4.0;
+    py = *rc::gen::inRange(-8, int(H) * 4 + 9) / 4.0;
+  } else {
+    px = *rc::gen::inRange(-2000, int(W) * 1000 + 2001) / 1000.0 + 0.0001 * *rc::gen::inRange(0, 10);
+    py = *rc::gen::inRange(-2000, int(H) * 1000 + 2001) / 1000.0 + 0.0001 * *rc::gen::inRange(0, 10);
+  }
+  double z = *rc::gen::element(0.25, 0.5, 0.75, 0.0, 1.0) + (*rc::gen::inRange(0, 4) == 0 ? *rc::gen::inRange(-300, 300) / 1000.0 : 0.0);
+  Vec4 v = at_window(px, py, z, w, W, H);
+  if (*rc::gen::inRange(0, 12) == 0) v[3] = -v[3] * 0.5f, v[2] = 0.1f;  // behind the eye
+  return v;
+}
+
+StencilFace pick_stencil_face() {
+  StencilFace f;
+  f.fail = pick_enum<StencilOp>(8);
+  f.pass = pick_enum<StencilOp>(8);
+  f.depth_fail = pick_enum<StencilOp>(8);
+  f.compare = pick_enum<CompareOp>(8);
+  f.reference = std::uint32_t(*rc::gen::element(0, 1, 2, 128, 255));
+  f.compare_mask = *rc::gen::element(0xffu, 0x0fu, 0x01u);
+  f.write_mask = *rc::gen::element(0xffu, 0xf0u, 0x01u);
+  return f;
+}
+
+Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera) {
+  Draw d;
+  const int kind = *rc::gen::inRange(0, 20);
+  const int ntri = *rc::gen::inRange(1, o.max_triangles + 1);
+  if (o.lines_and_points && kind == 0) d.topology = Topology::point_list;
+  else if (o.lines_and_points && kind == 1) d.topology = *rc::gen::element(Topology::line_list, Topology::line_strip);
+  else if (kind < 5) d.topology = *rc::gen::element(Topology::triangle_strip, Topology::triangle_fan);
+  else d.topology = Topology::triangle_list;
+  const bool object = o.object_space && camera && *rc::gen::inRange(0, 4) == 0;
+  std::size_t nv = 0;
+  switch (d.topology) {
+    case Topology::point_list: nv = std::size_t(ntri); break;
+    case Topology::line_list: nv = 2 * std::size_t(ntri); break;
+    case Topology::line_strip: nv = std::size_t(ntri) + 1; break;
+    case Topology::triangle_list: nv = 3 * std::size_t(ntri); break;
+    default: nv = std::size_t(ntri) + 2; break;
+  }
+  if (object) {
+    d.space = Space::object;
+    for (std::size_t i = 0; i < nv; ++i)
+      d.vertices.position.push_back({float(*rc::gen::inRange(-200, 201) / 100.0),
+                                     float(*rc::gen::inRange(-200, 201) / 100.0),
+                                     float(*rc::gen::inRange(-300, 201) / 100.0), 1.0f});
+  } else if (d.topology == Topology::triangle_list && *rc::gen::inRange(0, 3) == 0) {
+    // Quads: two triangles sharing the diagonal (indexed), exactly-once on the shared edge.
+    std::vector<Vec4> q;
+    for (int i = 0; i < 4; ++i) q.push_back(pick_clip_vertex(fb.width, fb.height));
+    d.vertices.position = q;
+    d.indices = std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3};
+    if (*rc::gen::inRange(0, 2)) d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
+    nv = 4;
+  } else {
+    for (std::size_t i = 0; i < nv; ++i) d.vertices.position.push_back(pick_clip_vertex(fb.width, fb.height));
+  }
+  if (*rc::gen::inRange(0, 4) != 0) {
+    const bool flat_colour = *rc::gen::inRange(0, 3) == 0;
+    const Vec4 c0 = pick_rgba();
+    for (std::size_t i = 0; i < nv; ++i) d.vertices.color.push_back(flat_colour ? c0 : pick_rgba());
+  }
+  State& st = d.state;
+  st.cull = *rc::gen::inRange(0, 3) == 0 ? pick_enum<CullMode>(4) : CullMode::none;
+  st.front_face = pick_enum<FrontFace>(2);
+  st.interpolation = *rc::gen::inRange(0, 4) == 0 ? pick_enum<Interpolation>(3) : Interpolation::perspective;
+  if (*rc::gen::inRange(0, 5) == 0) st.provoking_vertex = ProvokingVertex::last;
+  if (*rc::gen::inRange(0, 12) == 0) st.polygon_mode = *rc::gen::element(PolygonMode::line, PolygonMode::point);
+  if (*rc::gen::inRange(0, 6) == 0) st.line_width = float(*rc::gen::inRange(1, 4));
+  if (*rc::gen::inRange(0, 6) == 0) st.point_size = float(*rc::gen::inRange(1, 6)) * 0.75f;
+  if (fb.depth != DepthFormat::none && *rc::gen::inRange(0, 4) != 0) {
+    DepthState ds;
+    ds.test = *rc::gen::inRange(0, 5) != 0;
+    ds.write = *rc::gen::inRange(0, 4) != 0;
+    ds.compare = *rc::gen::inRange(0, 2) ? pick_enum<CompareOp>(8) : CompareOp::less_or_equal;
+    if (*rc::gen::inRange(0, 5) == 0) {
+      DepthBias b;
+      b.constant = float(*rc::gen::inRange(-4, 5));
+      b.slope = float(*rc::gen::inRange(-2, 3)) * 0.5f;
+      if (*rc::gen::inRange(0, 3) == 0) b.clamp = *rc::gen::element(0.01f, -0.01f);
+      ds.bias = b;
+    }
+    ds.clamp = *rc::gen::inRange(0, 8) == 0;
+    st.depth = ds;
+  }
+  if (fb.stencil && *rc::gen::inRange(0, 2) == 0) st.stencil = StencilState{pick_stencil_face(), pick_stencil_face()};
+  if (*rc::gen::inRange(0, 6) == 0)
+    st.alpha_test = AlphaTest{pick_enum<CompareOp>(8), *rc::gen::element(0.0f, 0.25f, 0.5f, 1.0f, 0.3f)};
+  if (*rc::gen::inRange(0, 3) == 0) {
+    Blend b;
+    b.color = {pick_enum<BlendFactor>(15), pick_enum<BlendFactor>(15), pick_enum<BlendOp>(5)};
+    b.alpha = {pick_enum<BlendFactor>(15), pick_enum<BlendFactor>(15), pick_enum<BlendOp>(5)};
+    if (*rc::gen::inRange(0, 3) == 0) b.constant = pick_rgba();
+    st.blend = b;
+  }
+  if (*rc::gen::inRange(0, 8) == 0)
+    st.write_mask = {bool(*rc::gen::inRange(0, 2)), bool(*rc::gen::inRange(0, 2)), bool(*rc::gen::inRange(0, 2)), true};
+  return d;
+}
+
+}  // namespace
+
+rc::Gen<Scene> gen_scene(SceneGenOptions o) {
+  return rc::gen::exec([o] {
+    Scene s;
+    s.name = "generated";
+    Framebuffer& fb = s.framebuffer;
+    if (*rc::gen::inRange(0, 3)) {
+      fb.width = *rc::gen::element(8u, 16u, 32u);
+      fb.height = *rc::gen::element(8u, 16u, 32u);
+    } else {
+      fb.width = std::uint32_t(*rc::gen::inRange(1, int(o.max_size) + 1));
+      fb.height = std::uint32_t(*rc::gen::inRange(1, int(o.max_size) + 1));
+    }
+    fb.width = std::min(fb.width, o.max_size), fb.height = std::min(fb.height, o.max_size);
+    fb.color = *rc::gen::inRange(0, 6) == 0 ? ColorFormat::rgba32f : ColorFormat::rgba8;
+    fb.depth = pick_enum<DepthFormat>(4);
+    fb.stencil = *rc::gen::inRange(0, 3) == 0;
+    fb.clear.color = pick_rgba();
+    fb.clear.depth = *rc::gen::element(1.0f, 0.5f, 0.0f, 0.75f);
+    fb.clear.stencil = std::uint32_t(*rc::gen::element(0, 1, 255, 128));
+    if (*rc::gen::inRange(0, 6) == 0) {
+      Scissor sc;
+      sc.x = *rc::gen::inRange(0, int(fb.width));
+      sc.y = *rc::gen::inRange(0, int(fb.height));
+      sc.width = std::uint32_t(*rc::gen::inRange(1, int(fb.width) + 1));
+      sc.height = std::uint32_t(*rc::gen::inRange(1, int(fb.height) + 1));
+      s.scissor = sc;
+    }
+    if (*rc::gen::inRange(0, 6) == 0) {
+      Viewport vp;
+      vp.x = float(*rc::gen::inRange(-4, int(fb.width) / 2 + 1));
+      vp.y = float(*rc::gen::inRange(-4, int(fb.height) / 2 + 1));
+      vp.width = float(*rc::gen::inRange(1, int(fb.width) + 5));
+      vp.height = float(*rc::gen::inRange(1, int(fb.height) + 5)) * (*rc::gen::inRange(0, 4) == 0 ? -1.0f : 1.0f);
+      if (vp.height < 0) vp.y -= vp.height;
+      vp.min_depth = *rc::gen::element(0.0f, 0.25f);
+      vp.max_depth = *rc::gen::element(1.0f, 0.75f, 0.0f);
+      s.viewport = vp;
+    }
+    const bool camera = o.object_space && *rc::gen::inRange(0, 3) == 0;
+    if (camera) {
+      Camera c;
+      LookAt l;
+      l.eye = {float(*rc::gen::inRange(-2, 3)), float(*rc::gen::inRange(-1, 3)), float(*rc::gen::inRange(2, 6))};
+      c.view = l;
+      Perspective p;
+      p.fovy_deg = *rc::gen::element(45.0f, 60.0f, 90.0f);
+      p.aspect = float(fb.width) / float(fb.height);
+      p.near = *rc::gen::element(0.1f, 0.5f, 1.0f);
+      p.far = *rc::gen::element(10.0f, 100.0f);
+      c.projection = p;
+      s.camera = c;
+    }
+    const int nd = *rc::gen::inRange(1, o.max_draws + 1);
+    for (int i = 0; i < nd; ++i) s.draws.push_back(pick_draw(fb, o, camera));
+    return s;
+  });
+}
+
+Scene sample_scene(std::uint64_t seed, SceneGenOptions o, int size) {
+  return gen_scene(o)(rc::Random(seed), size).value();
+}
+
+}  // namespace rasterproof::fuzz

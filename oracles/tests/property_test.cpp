@@ -1,0 +1,102 @@
+// Properties over generated scenes (fuzz/generators):
+// - soundness against our own pipeline: the clean reference render is never judged a violation,
+//   under the `reference` and the `spec` profile (RASTERPROOF_SOUNDNESS_CASES scenes: 500 in the
+//   default suite, 10000 in the `slow` one);
+// - the filtered coverage test agrees with the exact corner evaluation wherever it decides
+//   (>= 100k random samples against random candidate boxes);
+// - every generated scene validates.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fuzz/generators/scene_gen.hpp"
+#include "oracles/geometry.hpp"
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
+#include "scene/json.hpp"
+#include "scene/validate.hpp"
+
+#ifndef RASTERPROOF_SOUNDNESS_CASES
+#define RASTERPROOF_SOUNDNESS_CASES 500
+#endif
+
+namespace rasterproof::oracles {
+namespace {
+
+TEST(Generators, ScenesValidate) {
+  for (std::uint64_t seed = 1; seed <= 300; ++seed) {
+    const scene::Scene s = fuzz::sample_scene(seed);
+    const auto errors = scene::validate(s);
+    EXPECT_TRUE(errors.empty()) << "seed " << seed << ": " << errors.front().str() << "\n"
+                                << scene::to_json_string(s);
+    if (!errors.empty()) break;
+  }
+}
+
+TEST(Soundness, CleanReferenceIsNeverAViolation) {
+  int failures = 0, judged = 0;
+  std::uint64_t fast = 0, exact = 0, pixels = 0;
+  for (std::uint64_t seed = 1; seed <= RASTERPROOF_SOUNDNESS_CASES && failures < 3; ++seed) {
+    const scene::Scene s = fuzz::sample_scene(seed);
+    if (!scene::validate(s).empty()) continue;
+    const image::Framebuffer fb = pipeline::render(s);
+    ++judged;
+    for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+      const Verdict v = judge(s, fb, &fb, p);
+      fast += v.coverage.samples_fast, exact += v.coverage.samples_exact;
+      pixels += v.width * v.height;
+      if (v.violation) {
+        ++failures;
+        const Violation& x = v.violations.front();
+        ADD_FAILURE() << "seed " << seed << " profile " << p.name << ": " << v.violation
+                      << " violations, first (" << x.x << "," << x.y << ") "
+                      << reason_name(x.reason) << " draw " << x.draw << " prim " << x.primitive
+                      << ": " << x.bound << "\n"
+                      << scene::to_json_string(s);
+      }
+    }
+  }
+  EXPECT_GE(judged, RASTERPROOF_SOUNDNESS_CASES * 9 / 10);
+  std::cout << "[ soundness ] " << judged << " scenes, " << pixels << " pixel judgements, coverage "
+            << fast << " fast / " << exact << " exact ("
+            << (fast + exact ? 100.0 * double(exact) / double(fast + exact) : 0) << "% fallback)\n";
+}
+
+// Random triangles with random candidate boxes (0..2 subpixels wide), random samples around
+// them: wherever the filtered test decides, the exact corner evaluation agrees.
+TEST(FastPath, AgreesWithExactOn100kSamples) {
+  std::mt19937_64 rng(12345);
+  std::uniform_int_distribution<int> coord(-64 * 256, 64 * 256), width(0, 2), near(-600, 600);
+  int decided = 0, total = 0;
+  for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+    for (int tri = 0; tri < 2000; ++tri) {
+      std::array<ScreenVertex, 3> v;
+      for (auto& sv : v) {
+        sv.xlo = coord(rng), sv.ylo = coord(rng);
+        if (tri % 3 == 0) sv.xlo = sv.xlo / 256 * 256 + 128, sv.ylo = sv.ylo / 256 * 256;  // on centres
+        sv.xhi = sv.xlo + width(rng), sv.yhi = sv.ylo + width(rng);
+      }
+      const Prim t = make_triangle(v, 8);
+      for (int k = 0; k < 30; ++k) {
+        // Samples near a vertex or an edge midpoint (where ties live), on pixel centres.
+        const auto& a = v[std::size_t(k % 3)];
+        const auto& b = v[std::size_t((k + 1) % 3)];
+        const std::int64_t mx = (k % 2) ? (a.xlo + b.xlo) / 2 : a.xlo, my = (k % 2) ? (a.ylo + b.ylo) / 2 : a.ylo;
+        const std::int64_t X = (mx + near(rng)) / 256 * 256 + 128, Y = (my + near(rng)) / 256 * 256 + 128;
+        SampleVerdict f;
+        const SampleVerdict e = classify_exact(t, X, Y, p);
+        ++total;
+        if (classify_fast(t, X, Y, p, f)) {
+          ++decided;
+          ASSERT_EQ(int(f.cover), int(e.cover)) << "tri " << tri << " sample " << X << "," << Y;
+        }
+      }
+    }
+  }
+  EXPECT_GE(total, 100000) << "samples";
+  EXPECT_GT(decided, total / 2);
+  std::cout << "[ fast path ] " << decided << " of " << total << " samples decided by the filter\n";
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
