@@ -351,6 +351,7 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
       }
       const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * wratio * pos) + p_.attribute_abs_error;
       f = widen(f, err);
+      if (t.polygon) f = hull(f, widen(t.poly_color[k], err));
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
       c[k] = f;
     }
@@ -393,6 +394,8 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     else
       err += p_.depth_lsb_error * 0x1p-24 * z.mag();
     z = widen(z, err);
+    // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's.
+    if (t.polygon) z = hull(z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()));
     z = z + t.depth_bias;
   }
   if (d.state.depth && d.state.depth->clamp) {

@@ -784,12 +784,19 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         // Attributes: linear in clip space (perspective-correct); noperspective ones are
         // linear in screen space: weights lambda_j w_j / w.
         std::array<Iv, 3> wgt = cp[i].lambda;
-        if (noperspective) {
+        // A vertex behind the eye has no framebuffer position: "linear in framebuffer space"
+        // (SPEC-NOTES §1, Clipping Shader Outputs) is undefined for it, so a noperspective
+        // output of the cut is only known to be some convex combination of the three.
+        const bool behind = P[0][3] <= 0 || P[1][3] <= 0 || P[2][3] <= 0;
+        if (noperspective && behind) {
+          for (int c = 0; c < 4; ++c)
+            v.color[c] = hull(hull(vin[a.v[0]].color[c], vin[a.v[1]].color[c]), vin[a.v[2]].color[c]);
+        } else if (noperspective) {
           const Iv wsum = cp[i].lambda[0] * Iv(P[0][3]) + cp[i].lambda[1] * Iv(P[1][3]) +
                           cp[i].lambda[2] * Iv(P[2][3]);
           for (int j = 0; j < 3; ++j) wgt[j] = cp[i].lambda[j] * Iv(P[j][3]) / wsum;
         }
-        for (int c = 0; c < 4; ++c) {
+        for (int c = 0; c < 4 && !(noperspective && behind); ++c) {
           Iv acc(0);
           double mag = 0;
           for (int j = 0; j < 3; ++j) {
@@ -872,6 +879,15 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         t.faces = live;
         t.flat_color = pv.color;
         t.cap_may = cap_may;
+        if (n > 3) {
+          t.polygon = true;
+          t.poly_z = sv[0].z;
+          t.poly_color = sv[0].color;
+          for (int i = 1; i < n; ++i) {
+            t.poly_z = hull(t.poly_z, sv[i].z);
+            for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv[i].color[c]);
+          }
+        }
         g.prims.push_back(t);
       }
     }

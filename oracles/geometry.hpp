@@ -87,6 +87,12 @@ struct Prim {
   bool stable = true;             // orientation the same for every candidate
   bool wild = false;              // coordinates beyond the modelled range: MAY everywhere
   bool cap_may = false;           // never MUST (culling or zero area possible for a candidate)
+  // A piece of a clipped polygon of more than 3 vertices: a device may triangulate it any way
+  // (SPEC-NOTES §3: any convex combination), so depth and colour are only known to lie in the
+  // hull of the polygon's vertex values (poly_z, poly_color).
+  bool polygon = false;
+  Iv poly_z;
+  std::array<Iv, 4> poly_color;
   std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
   Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
   PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT

@@ -1,1 +1,91 @@
-int main(){}
+// Judge time against reference render time, on a typical scene (the docs' perspective scene)
+// and on hard cases (a 256x256 mesh of thin triangles on the quarter-pixel grid: many edges
+// through pixel centres; a 1080p full-screen pair). Report the ratio of the two timings of the
+// same scene from one run: judge_bench --benchmark_format=console.
+#include <benchmark/benchmark.h>
+
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
+#include "scene/json.hpp"
+
+namespace {
+
+using namespace rasterproof;
+
+scene::Scene typical() {
+  auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/docs/scenes/pipeline-perspective.json");
+  return *r.scene;
+}
+
+scene::Scene hard_mesh() {
+  scene::Scene s;
+  s.framebuffer.width = s.framebuffer.height = 256;
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  scene::Draw d;
+  const int n = 32;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      d.vertices.position.push_back({float(2.0 * i / n - 1), float(2.0 * j / n - 1), 0.5f, 1});
+  std::vector<std::uint32_t> idx;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + std::uint32_t(n + 1), e = c + 1;
+      idx.insert(idx.end(), {a, b, c, c, b, e});
+    }
+  d.indices = idx;
+  for (std::size_t k = 0; k < d.vertices.position.size(); ++k)
+    d.vertices.color.push_back({float(k % 7) / 7, float(k % 5) / 5, 0.5f, 1});
+  d.state.depth = scene::DepthState{};
+  s.draws.push_back(d);
+  return s;
+}
+
+scene::Scene fullscreen_1080p() {
+  scene::Scene s;
+  s.framebuffer.width = 1920, s.framebuffer.height = 1080;
+  scene::Draw d;
+  d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}, {-1, 1, 0.5f, 1},
+                         {-1, 1, 0.5f, 1}, {1, -1, 0.5f, 1}, {1, 1, 0.5f, 1}};
+  d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}, {0, 1, 0, 1}, {1, 1, 0, 1}};
+  s.draws.push_back(d);
+  return s;
+}
+
+void judge_loop(benchmark::State& st, const scene::Scene& s, const char* profile) {
+  const image::Framebuffer fb = pipeline::render(s);
+  oracles::PrecisionProfile p;
+  oracles::profile_by_name(profile, 8, p);
+  double fallback = 0;
+  for (auto _ : st) {
+    const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
+    const double tot = double(v.coverage.samples_fast + v.coverage.samples_exact);
+    fallback = tot > 0 ? double(v.coverage.samples_exact) / tot : 0;
+    benchmark::DoNotOptimize(v.violation);
+  }
+  st.counters["exact_fallback_rate"] = fallback;
+}
+
+void register_all() {
+  const auto add = [](const char* name, scene::Scene (*make)()) {
+    benchmark::RegisterBenchmark((std::string(name) + "/render").c_str(), [make](benchmark::State& st) {
+      const scene::Scene s = make();
+      for (auto _ : st) benchmark::DoNotOptimize(pipeline::render(s));
+    })->Unit(benchmark::kMicrosecond);
+    for (const char* prof : {"reference", "spec"})
+      benchmark::RegisterBenchmark((std::string(name) + "/judge_" + prof).c_str(), [make, prof](benchmark::State& st) {
+        judge_loop(st, make(), prof);
+      })->Unit(benchmark::kMicrosecond);
+  };
+  add("typical", typical);
+  add("hard_mesh", hard_mesh);
+  add("fullscreen_1080p", fullscreen_1080p);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
