@@ -538,7 +538,9 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
         for (int c = 0; c < 4; ++c) {
           if (!mask[c]) continue;
           if (unorm8) s5.color[c] = to_unorm(out[c], 8, p_.unorm);
-          else s5.color[c] = out[c].finite() ? to_float32(out[c], p_.unorm) : Iv::entire();
+          // rgba32f: either neighbouring float under both profiles (the reference's float-rounded
+          // varyings re-enter double arithmetic; a 1-ULP difference was measured, seed 2643).
+          else s5.color[c] = out[c].finite() ? to_float32(out[c], UnormRounding::either_neighbour) : Iv::entire();
         }
         next.push_back(s5);
       }

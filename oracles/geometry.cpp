@@ -803,7 +803,9 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
             acc = acc + wgt[j] * vin[a.v[j]].color[c];
             mag += vin[a.v[j]].color[c].mag();
           }
-          v.color[c] = widen(acc, lambda_err * mag * 4);
+          // Plus one float rounding: clipped varyings are stored as float (the reference's
+          // clip.cpp, and any device's float outputs).
+          v.color[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
         }
         std::uint64_t h = 0xc11;
         for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp[i].pos[k].lo)), bits_of(cp[i].pos[k].hi));
