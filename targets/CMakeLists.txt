@@ -1,0 +1,66 @@
+# Debian's libshaderc.so leaves glslang and SPIRV-Tools symbols to libraries that are only
+# shipped as static archives; libshaderc_combined.a carries all of them.
+# Debian's libshaderc.so leaves glslang's and SPIRV-Tools' symbols to libraries Debian ships only
+# as static archives, and libshaderc_combined.a carries neither: link shaderc_combined followed
+# by glslang's and SPIRV-Tools' own CMake targets (which know their dependencies).
+# (glslang's own CMake config cannot be used: it names glslangValidator, which is not installed).
+pkg_check_modules(SHADERC_COMBINED IMPORTED_TARGET shaderc_combined)
+set(RASTERPROOF_SHADERC_DEPS "")
+set(RASTERPROOF_SHADERC_DEPS_FOUND TRUE)
+foreach(_lib SPIRV glslang MachineIndependent OSDependent GenericCodeGen OGLCompiler
+             glslang-default-resource-limits SPIRV-Tools-opt SPIRV-Tools)
+  find_library(RASTERPROOF_LIB_${_lib} NAMES lib${_lib}.a ${_lib})
+  if(RASTERPROOF_LIB_${_lib})
+    list(APPEND RASTERPROOF_SHADERC_DEPS "${RASTERPROOF_LIB_${_lib}}")
+  elseif(NOT _lib STREQUAL "OGLCompiler")
+    set(RASTERPROOF_SHADERC_DEPS_FOUND FALSE)
+  endif()
+endforeach()
+if(SHADERC_COMBINED_FOUND AND RASTERPROOF_SHADERC_DEPS_FOUND)
+  string(JOIN "," _deps ${RASTERPROOF_SHADERC_DEPS})
+  set(RASTERPROOF_SHADERC PkgConfig::SHADERC_COMBINED "$<LINK_GROUP:RESCAN,${_deps}>")
+else()
+  set(RASTERPROOF_SHADERC PkgConfig::SHADERC)
+endif()
+find_package(Threads REQUIRED)
+
+add_library(rasterproof_targets
+  target.cpp
+  vulkan_target.cpp
+  vulkan_shaders.cpp
+  exec_target.cpp
+)
+target_include_directories(rasterproof_targets PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_targets
+  PUBLIC rasterproof_pipeline rasterproof_oracles rasterproof_scene
+  PRIVATE Vulkan::Vulkan ${RASTERPROOF_SHADERC} Threads::Threads nlohmann_json::nlohmann_json rasterproof_warnings)
+
+if(BUILD_TESTING)
+  include(GoogleTest)
+  # A tiny stand-in for `rasterproof exec-adapter` so the exec tests run before the CLI wires it.
+  add_executable(targets_exec_adapter tests/exec_adapter_main.cpp
+                 "${CMAKE_SOURCE_DIR}/cli/exec_adapter_cmd.cpp")
+  target_link_libraries(targets_exec_adapter PRIVATE rasterproof_targets CLI11::CLI11
+                        rasterproof_warnings)
+  add_executable(targets_tests
+    tests/reference_target_test.cpp
+    tests/vulkan_target_test.cpp
+    tests/exec_target_test.cpp
+  )
+  target_link_libraries(targets_tests PRIVATE rasterproof_targets rasterproof_pipeline
+                        rasterproof_oracles GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(targets_tests PRIVATE
+    RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    RASTERPROOF_EXEC_ADAPTER="$<TARGET_FILE:targets_exec_adapter>")
+  add_dependencies(targets_tests targets_exec_adapter)
+  # lavapipe's LLVM JIT leaks by design under LeakSanitizer; leaks are not what these test.
+  gtest_discover_tests(targets_tests
+    PROPERTIES LABELS "unit;vulkan" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0"
+    DISCOVERY_TIMEOUT 120)
+endif()
+
+if(TARGET benchmark::benchmark)
+  add_executable(vulkan_bench bench/vulkan_bench.cpp)
+  target_link_libraries(vulkan_bench PRIVATE rasterproof_targets Vulkan::Vulkan benchmark::benchmark
+                        rasterproof_warnings)
+endif()
