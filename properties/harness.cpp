@@ -1,0 +1,140 @@
+#include "properties/harness.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include <rapidcheck/detail/Results.h>
+
+#include "scene/json.hpp"
+
+namespace rasterproof::properties {
+
+namespace {
+struct State {
+  std::unique_ptr<targets::Target> target;
+  std::string error;
+  bool made = false;
+  std::map<std::string, scene::Scene> current, last_failed;
+  std::string running;
+};
+State& state() {
+  static State s;
+  return s;
+}
+}  // namespace
+
+std::string target_spelling() {
+  const char* t = std::getenv("RASTERPROOF_TARGET");
+  return t && *t ? t : "reference";
+}
+
+targets::Target* target_under_test(std::string* why_not) {
+  State& st = state();
+  if (!st.made) {
+    st.made = true;
+    pipeline::FaultSet faults;
+    if (const char* inj = std::getenv("RASTERPROOF_INJECT"); inj && *inj) {
+      std::stringstream ss(inj);
+      std::string name;
+      while (std::getline(ss, name, ',')) {
+        if (auto f = pipeline::fault_from_name(name)) faults.add(*f);
+        else st.error = "unknown fault \"" + name + "\" in RASTERPROOF_INJECT";
+      }
+    }
+    if (st.error.empty()) st.target = targets::make_target(target_spelling(), faults, st.error);
+  }
+  if (!st.target && why_not) *why_not = st.error;
+  return st.target.get();
+}
+
+image::Framebuffer render_case(targets::Target& t, const scene::Scene& s) {
+  targets::RenderResult r = t.render(s);
+  if (r.status == targets::RenderStatus::skip) RC_DISCARD("target skips the scene: " + r.message);
+  if (!r.ok())
+    RC_FAIL("target " + t.name() + " failed to render (" + std::string(targets::to_string(r.status)) +
+            "): " + r.message);
+  return std::move(r.fb);
+}
+
+void record_case(const std::string& property, const scene::Scene& s) {
+  state().current[property] = s;
+}
+
+std::string counterexample_path(const std::string& property) {
+  const char* dir = std::getenv("RASTERPROOF_PROPERTY_OUT");
+  std::filesystem::path d = dir && *dir ? dir : (std::filesystem::temp_directory_path() / "rasterproof-counterexamples");
+  return (d / (property + ".json")).string();
+}
+
+RunResult run_property(const Property& p, targets::Target& t, int cases) {
+  State& st = state();
+  st.current.erase(p.name);
+  st.last_failed.erase(p.name);
+  auto testable = [&p, &t, &st] {
+    try {
+      p.check(t);
+    } catch (const rc::detail::CaseResult& r) {
+      if (r.type == rc::detail::CaseResult::Type::Failure && st.current.count(p.name))
+        st.last_failed[p.name] = st.current[p.name];
+      throw;
+    } catch (...) {
+      if (st.current.count(p.name)) st.last_failed[p.name] = st.current[p.name];
+      throw;
+    }
+  };
+  rc::detail::TestMetadata meta;
+  meta.id = "property/" + p.name;
+  meta.description = p.name;
+  rc::detail::TestParams params = rc::detail::configuration().testParams;
+  params.maxSuccess = std::max(params.maxSuccess, cases);
+  params.disableShrinking = false;
+  const auto result = rc::detail::checkTestable(testable, meta, params);
+  RunResult out;
+  if (result.template is<rc::detail::SuccessResult>()) {
+    out.cases = result.template get<rc::detail::SuccessResult>().numSuccess;
+    return out;
+  }
+  out.passed = false;
+  std::ostringstream ss;
+  rc::detail::printResultMessage(result, ss);
+  if (st.last_failed.count(p.name)) {
+    const std::string path = counterexample_path(p.name);
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    try {
+      scene::Scene cx = st.last_failed[p.name];
+      cx.name = "counterexample-" + p.name;
+      scene::save_scene_file(cx, path);
+      ss << "\ncounterexample scene: " << path << " (rasterproof render/check " << path
+         << " --target " << t.name() << ")";
+    } catch (const std::exception& e) {
+      ss << "\ncould not write the counterexample: " << e.what();
+    }
+  }
+  out.message = ss.str();
+  if (result.template is<rc::detail::FailureResult>())
+    out.cases = result.template get<rc::detail::FailureResult>().numSuccess;
+  return out;
+}
+
+std::array<int, 4> rgba8_at(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y) {
+  if (fb.color_format == scene::ColorFormat::rgba8) {
+    const std::size_t i = fb.index(x, y) * 4;
+    return {fb.color8[i], fb.color8[i + 1], fb.color8[i + 2], fb.color8[i + 3]};
+  }
+  const scene::Vec4 c = fb.color(x, y);
+  std::array<int, 4> r{};
+  for (int k = 0; k < 4; ++k) r[k] = int(image::float_to_unorm(c[k], 8));
+  return r;
+}
+
+const Property* find_property(const std::string& name) {
+  for (const Property& p : all_properties())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+}  // namespace rasterproof::properties

@@ -1,0 +1,70 @@
+// Property-suite harness: the target under test, rendering inside a property, counterexamples.
+//
+// Implements: the target the suites run against (environment RASTERPROOF_TARGET, any spelling
+// make_target accepts; default `reference`; RASTERPROOF_INJECT=NAME[,NAME] injects catalogue
+// faults into the reference target), the property table (name, the spec rule it rests on, and
+// whether the spec requires it: a property the spec does not require never fails a device, it
+// is reported as an observation), running a property with RapidCheck for a number of cases, and
+// writing the shrunk counterexample as a scene file whose path the failure message prints.
+//
+// Does not implement: the properties themselves (properties/*_props.cpp) or judging with the
+// oracle (the differential property uses oracles/judge.hpp).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <rapidcheck.h>
+
+#include "scene/image.hpp"
+#include "scene/scene.hpp"
+#include "targets/target.hpp"
+
+namespace rasterproof::properties {
+
+// Where a property stands with respect to the Vulkan spec.
+enum class Requirement {
+  spec,            // the spec requires it: a violation on any target is a failure
+  reference_only,  // a law of the reference pipeline (fixed point, top-left, round to nearest),
+                   // not required by Vulkan: on other targets an observation, never a failure
+};
+
+struct Property {
+  std::string name;
+  std::string rule;  // the spec section (or the reference's documented rule) it rests on
+  Requirement requirement = Requirement::spec;
+  std::function<void(targets::Target&)> check;  // one case: draws values with *gen, RC_ASSERTs
+};
+
+// All properties of the suites, in a stable order.
+const std::vector<Property>& all_properties();
+const Property* find_property(const std::string& name);
+
+// The target under test (created once from the environment; nullptr + reason when unavailable).
+targets::Target* target_under_test(std::string* why_not = nullptr);
+std::string target_spelling();
+
+// Renders inside a property: a skip (unsupported feature) discards the case (RC_DISCARD), any
+// other failure to render fails the property with the target's message.
+image::Framebuffer render_case(targets::Target& t, const scene::Scene& s);
+
+// Records the case's scene; when the case fails, the last recorded scene of the failing run is
+// the shrunk counterexample (RapidCheck's last failing evaluation is the minimal one).
+void record_case(const std::string& property, const scene::Scene& s);
+// Path the property's counterexample is written to.
+std::string counterexample_path(const std::string& property);
+
+struct RunResult {
+  bool passed = true;
+  int cases = 0;
+  std::string message;  // RapidCheck's report when it failed, with the counterexample path
+};
+// Runs `p` against `t` for at least `cases` successful cases.
+RunResult run_property(const Property& p, targets::Target& t, int cases);
+
+// Pixel helpers.
+std::array<int, 4> rgba8_at(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y);
+
+}  // namespace rasterproof::properties
