@@ -91,7 +91,7 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
   sigemptyset(&none);
   posix_spawnattr_setsigdefault(&attr, &all);
   posix_spawnattr_setsigmask(&attr, &none);
-  std::vector<std::string> argv_s = {"/bin/sh", "-c", command + " \"$@\"", "sh"};
+  std::vector<std::string> argv_s = {"/bin/sh", "-c", "exec " + command + " \"$@\"", "sh"};
   for (const auto& a : args) argv_s.push_back(a);
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());

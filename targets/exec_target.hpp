@@ -3,8 +3,8 @@
 // Implements: `COMMAND describe` (stdout: a JSON object with the precision profile and the
 // supported features, parsed by parse_describe) and `COMMAND render SCENE.json OUTDIR` (writes
 // OUTDIR/color.png, or color.exr for an rgba32f framebuffer, and optionally depth.exr and
-// stencil.png, then exits 0). COMMAND is a shell command line (run with /bin/sh -c, so it may
-// carry arguments). Each run gets its own process group; past the time limit the whole group
+// stencil.png, then exits 0). COMMAND is a simple shell command: a program and its arguments, run as
+// /bin/sh -c 'exec COMMAND "$@"' (so the program itself is the process watched). Each run gets its own process group; past the time limit the whole group
 // gets SIGKILL -> Timeout. A non-zero exit or a signal -> Crash with the tail of stderr kept
 // (the last kStderrTail bytes); exit status 77 -> Skip with stderr as the reason; missing or
 // malformed output -> Crash with the reason. Scenes are written to a fresh temporary folder
@@ -37,7 +37,7 @@ struct ProcessResult {
   std::string err_tail; // last kStderrTail bytes of stderr
   std::string error;    // why it did not start
 };
-// Runs /bin/sh -c 'COMMAND "$@"' sh ARGS... in its own process group, with a time limit.
+// Runs /bin/sh -c 'exec COMMAND "$@"' sh ARGS... in its own process group, with a time limit.
 ProcessResult run_process(const std::string& command, const std::vector<std::string>& args,
                           double timeout_s);
 

@@ -62,9 +62,9 @@ std::string lighting_function(const ShaderKey& k) {
         o << "    vec4 a = u.lights[" << i << "].params;\n"
           << "    f = min(1.0, 1.0 / (a.x + a.y * dist + a.z * dist * dist));\n";
       if (l.type == scene::LightType::spot) {
-        o << "    float c = -dot(L, u.lights[" << i << "].direction.xyz);\n";
-        if (l.cone) o << "    if (c < u.lights[" << i << "].params.w) f = 0.0; else\n";
-        o << "    f *= pow(max(c, 0.0), u.lights[" << i << "].direction.w);\n";
+        o << "    float sc = -dot(L, u.lights[" << i << "].direction.xyz);\n";
+        if (l.cone) o << "    if (sc < u.lights[" << i << "].params.w) f = 0.0; else\n";
+        o << "    f *= pow(max(sc, 0.0), u.lights[" << i << "].direction.w);\n";
       }
     }
     o << "    float ndotl = dot(N, L);\n"

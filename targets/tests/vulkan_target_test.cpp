@@ -93,9 +93,10 @@ TEST_F(VulkanTest, DepthCompareAndValuesExactForEveryFormat) {
       s.framebuffer.clear.depth = 0.75f;
       scene::DepthState ds;
       ds.compare = op;
-      scene::Draw a = rect(s, 1, 1, 10, 10, {1, 0, 0, 1}, 0.5f);
+      // Depths whose UNORM codes are far from a rounding tie (0.375 * (2^n - 1) = ...625).
+      scene::Draw a = rect(s, 1, 1, 10, 10, {1, 0, 0, 1}, 0.375f);
       scene::Draw b = rect(s, 5, 5, 15, 15, {0, 0, 1, 1}, 0.25f);
-      scene::Draw c = rect(s, 3, 7, 12, 13, {0, 1, 0, 1}, 0.5f);
+      scene::Draw c = rect(s, 3, 7, 12, 13, {0, 1, 0, 1}, 0.375f);
       for (scene::Draw* d : {&a, &b, &c}) {
         d->state.depth = ds;
         s.draws.push_back(*d);
@@ -279,7 +280,7 @@ TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
   for (int i = 0; i < 40; ++i) {
     scene::Scene s = base_scene(16 + (i % 3) * 8, 16);
     s.framebuffer.depth = i % 2 ? scene::DepthFormat::d24 : scene::DepthFormat::none;
-    scene::Draw d = rect(s, float(i % 5), 1, 12, float(4 + i % 9), {float(i) / 40, 0.5f, 1, 1}, 0.25f + 0.01f * float(i));
+    scene::Draw d = rect(s, float(i % 5), 1, 12, float(4 + i % 9), {float(i * 6) / 255, 0.5f, 1, 1}, 0.25f + 0.01f * float(i));
     if (i % 2) d.state.depth = scene::DepthState{};
     s.draws.push_back(d);
     scenes.push_back(s);
@@ -293,7 +294,10 @@ TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
     const RenderResult one = render(scenes[i]);
     ASSERT_TRUE(one.ok());
     EXPECT_EQ(many[i].fb, one.fb) << "scene " << i;
-    EXPECT_EQ(test::diff(many[i].fb, pipeline::render(scenes[i])).pixels, 0u) << "scene " << i;
+    // Colour exact; depth within the 1 LSB of float -> UNORM conversion (z is not a tie-free code).
+    const auto df = test::diff(many[i].fb, pipeline::render(scenes[i]));
+    EXPECT_EQ(df.max_color, 0) << "scene " << i << ": " << df.first;
+    EXPECT_LE(df.max_depth, 1u) << "scene " << i << ": " << df.first;
   }
 }
 
