@@ -39,9 +39,10 @@ if(BUILD_TESTING)
   include(GoogleTest)
   # A tiny stand-in for `rasterproof exec-adapter` so the exec tests run before the CLI wires it.
   add_executable(targets_exec_adapter tests/exec_adapter_main.cpp
-                 "${CMAKE_SOURCE_DIR}/cli/exec_adapter_cmd.cpp")
+                 "${CMAKE_SOURCE_DIR}/cli/exec_adapter_cmd.cpp"
+                 "${CMAKE_SOURCE_DIR}/cli/targets_cmd.cpp")
   target_link_libraries(targets_exec_adapter PRIVATE rasterproof_targets CLI11::CLI11
-                        rasterproof_warnings)
+                        nlohmann_json::nlohmann_json rasterproof_warnings)
   add_executable(targets_tests
     tests/reference_target_test.cpp
     tests/vulkan_target_test.cpp

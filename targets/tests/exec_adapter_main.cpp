@@ -1,8 +1,10 @@
-// Test-only stand-in for `rasterproof exec-adapter ...` (the CLI wires the same function).
+// Test-only stand-in for `rasterproof exec-adapter ...` and `rasterproof targets` (the CLI wires
+// the same functions).
 #include <CLI/CLI.hpp>
 
 namespace rasterproof::cli {
 void register_exec_adapter(CLI::App& app, int& exit_code);
+void register_targets(CLI::App& app, int& exit_code);
 }
 
 int main(int argc, char** argv) {
@@ -10,6 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   rasterproof::cli::register_exec_adapter(app, exit_code);
+  rasterproof::cli::register_targets(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
