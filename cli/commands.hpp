@@ -11,5 +11,7 @@ void register_validate(CLI::App& app, int& exit_code);
 void register_render(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
 void register_faults(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
 void register_check(CLI::App& app, int& exit_code);   // cli/check_cmd.cpp
+void register_targets(CLI::App& app, int& exit_code);       // cli/targets_cmd.cpp
+void register_exec_adapter(CLI::App& app, int& exit_code);  // cli/exec_adapter_cmd.cpp
 
 }  // namespace rasterproof::cli

@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
 #ifdef RASTERPROOF_HAVE_ORACLES
   rasterproof::cli::register_check(app, exit_code);
 #endif
+#ifdef RASTERPROOF_HAVE_TARGETS
+  rasterproof::cli::register_targets(app, exit_code);
+  rasterproof::cli::register_exec_adapter(app, exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

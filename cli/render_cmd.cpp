@@ -16,6 +16,9 @@
 #include "pipeline/render.hpp"
 #include "scene/image.hpp"
 #include "scene/json.hpp"
+#ifdef RASTERPROOF_HAVE_TARGETS
+#include "targets/target.hpp"
+#endif
 
 namespace rasterproof::cli {
 
@@ -28,7 +31,7 @@ void register_render(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("render", "Render a scene on a target and write its images");
   sub->add_option("scene", o->scene, "Scene file (JSON)")->required();
-  sub->add_option("--target", o->target, "Target to render on (reference)")->capture_default_str();
+  sub->add_option("--target", o->target, "Target to render on: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
   sub->add_option("--inject", o->inject,
                   "Switch on a fault of the reference target (repeatable; see `rasterproof faults`)");
   sub->add_option("-o,--output", o->color, "Colour image to write (.png or .exr)")->required();
@@ -37,12 +40,6 @@ void register_render(CLI::App& app, int& exit_code) {
   sub->add_option("--subpixel-bits", o->subpixel_bits, "Subpixel precision bits of the reference")
       ->capture_default_str();
   sub->callback([o, &exit_code] {
-    if (o->target != "reference") {
-      std::cerr << "rasterproof render: unknown target '" << o->target
-                << "' (available: reference)\n";
-      exit_code = 2;
-      return;
-    }
     pipeline::RenderOptions opt;
     opt.subpixel_bits = o->subpixel_bits;
     if (opt.subpixel_bits < 1 || opt.subpixel_bits > pipeline::kMaxSubpixelBits) {
@@ -77,8 +74,39 @@ void register_render(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+#ifdef RASTERPROOF_HAVE_TARGETS
+    std::unique_ptr<targets::Target> target;
+    if (o->target != "reference") {
+      std::string error;
+      target = targets::make_target(o->target, opt.faults, error);
+      if (!target) {
+        std::cerr << "rasterproof render: " << error << "\n";
+        exit_code = 2;
+        return;
+      }
+    }
+#else
+    if (o->target != "reference") {
+      std::cerr << "rasterproof render: unknown target '" << o->target << "' (available: reference)\n";
+      exit_code = 2;
+      return;
+    }
+#endif
     try {
-      const image::Framebuffer fb = pipeline::render(*r.scene, opt);
+      image::Framebuffer fb;
+#ifdef RASTERPROOF_HAVE_TARGETS
+      if (target) {
+        targets::RenderResult rr = target->render(*r.scene);
+        if (!rr.ok()) {
+          std::cerr << "rasterproof render: " << o->scene << ": target " << target->name() << ": "
+                    << targets::to_string(rr.status) << ": " << rr.message << "\n";
+          exit_code = 3;
+          return;
+        }
+        fb = std::move(rr.fb);
+      } else
+#endif
+        fb = pipeline::render(*r.scene, opt);
       image::write_color(fb, o->color);
       if (!o->depth.empty()) image::write_depth(fb, o->depth);
       if (!o->stencil.empty()) image::write_stencil(fb, o->stencil);

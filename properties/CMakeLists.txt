@@ -6,9 +6,10 @@ add_library(rasterproof_properties
   coverage_props.cpp
   fragment_props.cpp
   attribute_props.cpp
+  differential_props.cpp
 )
 target_include_directories(rasterproof_properties PUBLIC "${CMAKE_SOURCE_DIR}")
-target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rapidcheck
+target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterproof_oracles rasterproof_generators rapidcheck
                       PRIVATE rasterproof_warnings)
 
 if(BUILD_TESTING)
@@ -21,8 +22,16 @@ if(BUILD_TESTING)
     PROPERTIES LABELS property ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference"
     DISCOVERY_TIMEOUT 60)
   # Against lavapipe through Vulkan (skips with the reason when no Vulkan device is present).
+  # The differential property on lavapipe is not in this set yet: it finds violations that are
+  # still being classified (docs/properties.md, "Known open findings"); run it with
+  # `ctest -L vulkan-differential`.
   gtest_discover_tests(property_tests TEST_PREFIX "vulkan."
+    TEST_FILTER "-*differential*"
     PROPERTIES LABELS "property;vulkan" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential."
+    TEST_FILTER "*differential*"
+    PROPERTIES LABELS "vulkan-differential" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
     DISCOVERY_TIMEOUT 60)
   # 10k cases each: `ctest -L slow` (not part of the default run).
   gtest_discover_tests(property_tests TEST_PREFIX "slow."

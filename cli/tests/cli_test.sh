@@ -53,5 +53,22 @@ head -c 4096 /dev/urandom >"$tmp/random.json"
 check "random bytes" 2 "" -- "$rp" validate "$tmp/random.json"
 check "mixed valid and invalid" 2 "1 valid, 1 invalid" -- "$rp" validate "$src/docs/scenes/design-example.json" "$tmp/pos.json"
 
+# render and targets (the reference pipeline; lavapipe where installed)
+scene="$src/docs/scenes/pipeline-split-square.json"
+check "render reference" 0 "" -- "$rp" render "$scene" --target reference -o "$tmp/ref.png"
+check "render unknown target" 2 "unknown target" -- "$rp" render "$scene" --target bogus -o "$tmp/x.png"
+check "render unknown fault" 2 "unknown fault" -- "$rp" render "$scene" --inject no-such-fault -o "$tmp/x.png"
+check "render bad extension" 3 ".png (rgba8) or .exr" -- "$rp" render "$scene" -o "$tmp/x.bmpq"
+check "faults lists the catalogue" 0 "wrap-precision-float" -- "$rp" faults
+if "$rp" --help | grep -q "^  targets"; then
+  check "targets lists the reference" 0 "reference" -- "$rp" targets
+  if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+    check "render on lavapipe" 0 "" -- "$rp" render "$scene" --target vulkan -o "$tmp/vk.png"
+    check "faults only on the reference" 2 "" -- "$rp" render "$scene" --target vulkan --inject ties-both -o "$tmp/x.png"
+  else
+    echo "skip render on lavapipe: no lavapipe ICD (mesa-vulkan-drivers) installed"
+  fi
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
