@@ -15,3 +15,10 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   endforeach()
   target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=10000)
 endif()
+
+# Debugging aid: judge generated seeds on the clean reference (fuzz/tools/judge_seed.cpp).
+if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  add_executable(judge_seed tools/judge_seed.cpp)
+  target_link_libraries(judge_seed PRIVATE rasterproof_oracles rasterproof_pipeline
+                        rasterproof_generators rasterproof_warnings)
+endif()

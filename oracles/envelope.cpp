@@ -15,6 +15,7 @@ using scene::CompareOp;
 using scene::StencilOp;
 
 constexpr int kTile = 16;  // binning tile, pixels
+constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at 1)
 
 int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 : 24; }
@@ -162,6 +163,23 @@ bool same_state(const Scenario& a, const Scenario& b) {
     if (a.color[c].lo != b.color[c].lo || a.color[c].hi != b.color[c].hi) return false;
   return a.depth.lo == b.depth.lo && a.depth.hi == b.depth.hi && a.stencil == b.stencil &&
          a.decided == b.decided && a.value == b.value;
+}
+
+// The line parameter t of the pixel centre over every admissible end point position (the
+// window interval and the snapped box).
+Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
+  const double S = std::ldexp(1.0, bits);
+  const auto pos = [&](const ScreenVertex& v, Iv& X, Iv& Y) {
+    X = hull(v.wx, Iv(double(v.xlo) / S, double(v.xhi) / S));
+    Y = hull(v.wy, Iv(double(v.ylo) / S, double(v.yhi) / S));
+  };
+  Iv ax, ay, bx, by;
+  pos(t.v[0], ax, ay);
+  pos(t.v[1], bx, by);
+  const Iv dx = bx - ax, dy = by - ay;
+  const Iv l2 = dx * dx + dy * dy;
+  if (!(l2.lo > 0)) return Iv::entire();
+  return ((Iv(x + 0.5) - ax) * dx + (Iv(y + 0.5) - ay) * dy) / l2;
 }
 
 }  // namespace
@@ -314,7 +332,27 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
   } else if (t.kind == PrimKind::point) {
     c = t.v[0].color;
   } else if (t.kind == PrimKind::line) {
-    for (int k = 0; k < 4; ++k) c[k] = widen(hull(t.v[0].color[k], t.v[1].color[k]), p_.attribute_abs_error);
+    // t = ((p_r - p_a).(p_b - p_a)) / |p_b - p_a|^2 at the fragment centre, not clamped
+    // (primsrast.adoc §Basic Line Segment Rasterization): a fragment beyond an end point
+    // extrapolates. Inside [0, 1] the hull of the end values bounds every interpolation.
+    const Iv tt = line_parameter(t, x, y, p_.subpixel_bits);
+    const bool persp = d.state.interpolation == scene::Interpolation::perspective;
+    for (int k = 0; k < 4; ++k) {
+      const Iv h = hull(t.v[0].color[k], t.v[1].color[k]);
+      Iv f = h;
+      if (!(tt.lo >= 0 && tt.hi <= 1)) {
+        if (persp) {
+          const Iv qa = (Iv(1) - tt) * t.v[0].inv_w, qb = tt * t.v[1].inv_w;
+          f = hull(h, (qa * t.v[0].color[k] + qb * t.v[1].color[k]) / (qa + qb));
+        } else {
+          f = hull(h, t.v[0].color[k] + tt * (t.v[1].color[k] - t.v[0].color[k]));
+        }
+        if (!f.finite()) f = Iv::entire();
+        else f = widen(f, p_.attribute_ulps * 0x1p-24 * f.mag());
+      }
+      c[k] = widen(f, p_.attribute_abs_error);
+      if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
+    }
   } else {
     const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
     std::array<Iv, 3> r = b;
@@ -371,6 +409,12 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
   } else if (t.kind == PrimKind::line) {
     z = hull(t.v[0].z, t.v[1].z);
     if (d.state.depth && d.state.depth->bias) return Iv::entire();
+    // z is linear in t (primsrast.adoc §Basic Line Segment Rasterization), t unclamped.
+    const Iv tt = line_parameter(t, x, y, p_.subpixel_bits);
+    if (!(tt.lo >= 0 && tt.hi <= 1)) {
+      z = hull(z, t.v[0].z + tt * (t.v[1].z - t.v[0].z));
+      z = z.finite() ? widen(z, p_.depth_ulps * 0x1p-24 * z.mag()) : Iv::entire();
+    }
   } else {
     const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
     const Iv z0 = t.v[0].z;
@@ -421,7 +465,8 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
 
   fragments(x, y, relax, scratch_);
   const std::vector<PixelFragment> frags = scratch_;
-  for (const PixelFragment& f : frags) {
+  // One fragment through the fragment operations, every scenario of `cur` (in place).
+  const auto step = [&](const PixelFragment& f, std::vector<Scenario>& cur) {
     const Prim& t = prims_[std::size_t(f.prim)];
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const scene::State& st = d.state;
@@ -568,6 +613,52 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
       cur[best] = merge(cur[best], last);
       ++envelope_stats.scenario_merges;
     }
+  };
+  // The edges (vertices) of one polygon drawn in polygon mode line (point) are one primitive:
+  // the order in which a device rasterizes them, and so blends their fragments at a shared
+  // pixel, is not specified (primsrast.adoc §Polygon Mode names no order; seed 3718: the
+  // reference starts the clipped polygon's edge loop at another vertex). Every order of such a
+  // group is a scenario; more than kMaxUnorderedGroup fragments: anything (sound).
+  for (std::size_t i = 0; i < frags.size();) {
+    const Prim& t = prims_[std::size_t(frags[i].prim)];
+    std::size_t j = i + 1;
+    if (t.kind != PrimKind::triangle)
+      while (j < frags.size()) {
+        const Prim& u = prims_[std::size_t(frags[j].prim)];
+        if (u.draw != t.draw || u.prim != t.prim || u.kind == PrimKind::triangle) break;
+        ++j;
+      }
+    if (j - i == 1) {
+      step(frags[i], cur);
+    } else if (j - i <= std::size_t(kMaxUnorderedGroup)) {
+      std::vector<std::size_t> order(j - i);
+      for (std::size_t k = 0; k < order.size(); ++k) order[k] = i + k;
+      std::vector<Scenario> all;
+      do {
+        std::vector<Scenario> run = cur;
+        for (std::size_t k : order) step(frags[k], run);
+        all.insert(all.end(), run.begin(), run.end());
+      } while (std::next_permutation(order.begin(), order.end()));
+      cur.clear();
+      for (const Scenario& sc : all) {
+        bool dup = false;
+        for (const Scenario& c : cur) dup = dup || same_state(c, sc);
+        if (!dup) cur.push_back(sc);
+      }
+      while (cur.size() > std::size_t(kMaxScenarios)) {
+        const Scenario last = cur.back();
+        cur.pop_back();
+        cur.front() = merge(cur.front(), last);
+        ++envelope_stats.scenario_merges;
+      }
+    } else {
+      Scenario any;
+      any.color.fill(Iv::entire());
+      any.depth = Iv::entire();
+      any.stencil.set();
+      cur = {any};
+    }
+    i = j;
   }
   PixelEnvelope env;
   for (const Scenario& c : cur) env.states.push_back({c.color, c.depth, c.stencil});

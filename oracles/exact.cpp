@@ -46,6 +46,7 @@ struct QPoint {
   std::array<Q, 4> pos;
   std::array<Q, 3> lam;
   int original = -1;
+  int plane = -1;
 };
 
 Q plane_distance(int plane, const QPoint& v, const Q& guard) {
@@ -137,6 +138,7 @@ int clip_triangle_exact(const std::array<std::array<double, 4>, 3>& p, const Cli
         QPoint r;
         for (int k = 0; k < 4; ++k) r.pos[k] = poly[i].pos[k] + t * (poly[j].pos[k] - poly[i].pos[k]);
         for (int k = 0; k < 3; ++k) r.lam[k] = poly[i].lam[k] + t * (poly[j].lam[k] - poly[i].lam[k]);
+        r.plane = plane;
         next.push_back(std::move(r));
       }
     }
@@ -154,6 +156,7 @@ int clip_triangle_exact(const std::array<std::array<double, 4>, 3>& p, const Cli
       out[i].lambda[k] = Iv(iv.first, iv.second);
     }
     out[i].original = poly[i].original;
+    out[i].plane = poly[i].plane;
   }
   return int(poly.size());
 }

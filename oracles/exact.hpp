@@ -35,6 +35,7 @@ struct ClippedPoint {
   std::array<Iv, 3> lambda;  // exact barycentric weights over the input triangle
   std::array<Iv, 4> pos;     // exact clip position
   int original = -1;         // index of the input vertex when unmoved, else -1
+  int plane = -1;            // the plane that created it (0 w, 1 near, 2 far, 3-6 guard), or -1
 };
 
 struct ClipPlanes {

@@ -23,6 +23,17 @@ constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild
 // it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
 constexpr double kClipLambdaErrorSpec = 0x1p-19;
 constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference clips in double
+// A vertex that clipping creates on the guard band (or the w plane) is the device's own choice
+// of a point on the edge's line: a device clipping at a wider band (the reference: 2^19 px at 8
+// bits) puts it farther along the same ray from the edge's inside end and snaps it there, which
+// turns the edge by at most (half a subpixel) / (its distance); seen from our vertex at the
+// 64 w band that is a point within half a subpixel of ours on each axis. So such a vertex's
+// candidate box is every grid point within kGuardVertexSnapSubpixels of the exact position
+// (either rounding): a sample exactly on such an edge is then undecided (seed 805: a sample on
+// the ray from a vertex in front of the eye towards one behind it). Sound for devices whose
+// band is at least ours (64 w); a device clipping at the viewport's own planes turns the edge
+// more (docs/tolerances.md, known looseness).
+constexpr double kGuardVertexSnapSubpixels = 0.5;
 
 M4 identity() {
   M4 r{};
@@ -168,14 +179,14 @@ double rne(double v) { return std::nearbyint(v); }
 // Snapped candidate range of one window coordinate. `w` is the window interval with the
 // device's error, `centre_minus_e`/`centre_plus_e` enclose the exact x -+ e.
 bool snap_coord(Iv w, Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo,
-                std::int64_t& hi, bool& decided) {
+                std::int64_t& hi, bool& decided, SnapRounding rounding) {
   const double S = std::ldexp(1.0, p.subpixel_bits);
   const double a0 = lower_end.lo * S, a1 = lower_end.hi * S;
   const double b0 = upper_end.lo * S, b1 = upper_end.hi * S;
   (void)w;
   if (!(std::abs(a0) < kMaxWindowSubpixels) || !(std::abs(b1) < kMaxWindowSubpixels)) return false;
   double la, lb, ha, hb;
-  if (p.snap == SnapRounding::either) {
+  if (rounding == SnapRounding::either) {
     la = std::floor(a0), lb = std::floor(a1), ha = std::ceil(b0), hb = std::ceil(b1);
   } else {
     la = rne(a0), lb = rne(a1), ha = rne(b0), hb = rne(b1);
@@ -189,6 +200,7 @@ bool snap_coord(Iv w, Iv lower_end, Iv upper_end, const PrecisionProfile& p, std
 struct VertexIn {
   std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
   bool exact_centre = false;    // pos is a point: the exact input (clip draws)
+  bool guard_vertex = false;    // created by clipping at the guard band or w plane
   std::array<Iv, 4> color;
   std::uint64_t key = 0;
 };
@@ -201,8 +213,9 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
   const Iv cx = vp.sx * xd + vp.ox, cy = vp.sy * yd + vp.oy;
   if (!cx.finite() || !cy.finite()) return false;
-  const double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
-  const double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
+  double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
+  double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
+  const SnapRounding rounding = in.guard_vertex ? SnapRounding::either : p.snap;
   out.wx = widen(cx, ex);
   out.wy = widen(cy, ey);
   const Iv z = vp.sz * zd + vp.oz;
@@ -211,8 +224,9 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   out.color = in.color;
   out.key = in.key;
   bool dx = false, dy = false;
-  if (!snap_coord(out.wx, cx - Iv(ex), cx + Iv(ex), p, out.xlo, out.xhi, dx)) return false;
-  if (!snap_coord(out.wy, cy - Iv(ey), cy + Iv(ey), p, out.ylo, out.yhi, dy)) return false;
+  const double g = in.guard_vertex ? std::ldexp(kGuardVertexSnapSubpixels, -p.subpixel_bits) : 0;
+  if (!snap_coord(out.wx, cx - Iv(ex + g), cx + Iv(ex + g), p, out.xlo, out.xhi, dx, rounding)) return false;
+  if (!snap_coord(out.wy, cy - Iv(ey + g), cy + Iv(ey + g), p, out.ylo, out.yhi, dy, rounding)) return false;
   // The enclosure's ends are outward-rounded: where they straddle a rounding boundary, decide in
   // rationals from the exact input (clip draws; the error bound is then an exact double).
   const auto exact_fix = [&](int axis, bool& decided, std::int64_t& lo, std::int64_t& hi) {
@@ -405,8 +419,8 @@ ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile&
   v.color = {Iv(1), Iv(1), Iv(1), Iv(1)};
   v.key = mix(bits_of(x), bits_of(y));
   bool d = false;
-  snap_coord(v.wx, Iv(x) - Iv(ex), Iv(x) + Iv(ex), p, v.xlo, v.xhi, d);
-  snap_coord(v.wy, Iv(y) - Iv(ey), Iv(y) + Iv(ey), p, v.ylo, v.yhi, d);
+  snap_coord(v.wx, Iv(x) - Iv(ex), Iv(x) + Iv(ex), p, v.xlo, v.xhi, d, p.snap);
+  snap_coord(v.wy, Iv(y) - Iv(ey), Iv(y) + Iv(ey), p, v.ylo, v.yhi, d, p.snap);
   ++st.snap_fast;
   (void)S;
   return v;
@@ -773,6 +787,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         }
         VertexIn& v = pin[i];
         v.exact_centre = false;
+        v.guard_vertex = cp[i].plane == 0 || cp[i].plane >= 3;
         const bool near_z = is_point(cp[i].pos[2]) && cp[i].pos[2].lo == 0;
         on_far[i] = is_point(cp[i].pos[2]) && is_point(cp[i].pos[3]) && cp[i].pos[2].lo == cp[i].pos[3].lo;
         for (int k = 0; k < 4; ++k) {
