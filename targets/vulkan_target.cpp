@@ -1125,6 +1125,9 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
   VkDeviceSize rb_size = 0;
   std::vector<SceneJob> jobs;
   std::vector<TextureJob> textures;
+  VkDeviceSize last_ubo = 0;
+  std::size_t last_ubo_bytes = 0;
+  bool have_last_ubo = false;
   auto cleanup_textures = [&] {
     for (auto& t : textures) free_image(t.image);
     textures.clear();
@@ -1287,8 +1290,18 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
         }
         dj.pipeline = pipeline_for(key, d, pk.topology, *job.att);
         // Bytes: uniforms, vertices, indices.
-        dj.ubo = up.alloc(std::max<std::size_t>(ubytes, sizeof(vk::DrawUniforms)), ubo_align);
-        std::memcpy(up.bytes.data() + dj.ubo, &u, ubytes);
+        // Identical uniforms as the previous draw (the common case in a campaign): share them,
+        // so the recording binds the descriptor set once.
+        if (have_last_ubo && last_ubo_bytes == ubytes &&
+            std::memcmp(up.bytes.data() + last_ubo, &u, ubytes) == 0) {
+          dj.ubo = last_ubo;
+        } else {
+          dj.ubo = up.alloc(std::max<std::size_t>(ubytes, sizeof(vk::DrawUniforms)), ubo_align);
+          std::memcpy(up.bytes.data() + dj.ubo, &u, ubytes);
+          last_ubo = dj.ubo;
+          last_ubo_bytes = ubytes;
+          have_last_ubo = true;
+        }
         dj.vb = up.alloc(pk.v.size() * sizeof(float), 16);
         std::memcpy(up.bytes.data() + dj.vb, pk.v.data(), pk.v.size() * sizeof(float));
         if (pk.indexed) {
@@ -1308,6 +1321,7 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
     }
     if (res.status != RenderStatus::ok) {
       up.bytes.resize(up_mark);
+      have_last_ubo = have_last_ubo && last_ubo + last_ubo_bytes <= up_mark;
       for (std::size_t t = tex_mark; t < textures.size(); ++t) free_image(textures[t].image);
       textures.resize(tex_mark);
     }
@@ -1407,6 +1421,17 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
                     VK_ACCESS_SHADER_READ_BIT);
     }
     const VkPipelineStageFlags tests = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+    // Dynamic state persists through the command buffer: emit it only when it changes (what a
+    // driver would otherwise re-validate per draw).
+    struct Dyn {
+      bool valid = false;
+      float line_width = 0, bias[3] = {}, blend[4] = {};
+      std::uint32_t cmp[2] = {}, wr[2] = {}, ref[2] = {};
+    } dyn;
+    VkDescriptorSet bound_set = VK_NULL_HANDLE;
+    std::uint32_t bound_off = ~0u;
+    VkDeviceSize bound_vb = ~VkDeviceSize(0);
+    VkPipeline bound = VK_NULL_HANDLE;
     for (const SceneJob& j : jobs) {
       const Attachments& a = *j.att;
       const VkImageAspectFlags ds_aspect = (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) |
@@ -1442,35 +1467,53 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
       vkCmdBeginRendering(cmd, &ri);
       vkCmdSetViewport(cmd, 0, 1, &j.viewport);
       vkCmdSetScissor(cmd, 0, 1, &j.scissor);
-      VkPipeline bound = VK_NULL_HANDLE;
       for (const DrawJob& d : j.draws) {
         const scene::State& st = d.draw->state;
         if (d.pipeline != bound) {
           vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, d.pipeline);
           bound = d.pipeline;
         }
-        vkCmdSetLineWidth(cmd, caps.wide_lines ? st.line_width : 1.0f);
-        if (st.depth && st.depth->bias)
-          vkCmdSetDepthBias(cmd, st.depth->bias->constant, caps.depth_bias_clamp ? st.depth->bias->clamp : 0.0f,
-                            st.depth->bias->slope);
-        else
-          vkCmdSetDepthBias(cmd, 0, 0, 0);
-        const float bc[4] = {st.blend ? st.blend->constant[0] : 0, st.blend ? st.blend->constant[1] : 0,
-                             st.blend ? st.blend->constant[2] : 0, st.blend ? st.blend->constant[3] : 0};
-        vkCmdSetBlendConstants(cmd, bc);
+        const float lw = caps.wide_lines ? st.line_width : 1.0f;
+        float bias[3] = {0, 0, 0};
+        if (st.depth && st.depth->bias) {
+          bias[0] = st.depth->bias->constant;
+          bias[1] = caps.depth_bias_clamp ? st.depth->bias->clamp : 0.0f;
+          bias[2] = st.depth->bias->slope;
+        }
+        float bc[4] = {0, 0, 0, 0};
+        if (st.blend)
+          for (int k = 0; k < 4; ++k) bc[k] = st.blend->constant[k];
         const scene::StencilFace sf{}, sb{};
         const scene::StencilFace& F = st.stencil ? st.stencil->front : sf;
         const scene::StencilFace& B = st.stencil ? st.stencil->back : sb;
-        vkCmdSetStencilCompareMask(cmd, VK_STENCIL_FACE_FRONT_BIT, F.compare_mask);
-        vkCmdSetStencilCompareMask(cmd, VK_STENCIL_FACE_BACK_BIT, B.compare_mask);
-        vkCmdSetStencilWriteMask(cmd, VK_STENCIL_FACE_FRONT_BIT, F.write_mask);
-        vkCmdSetStencilWriteMask(cmd, VK_STENCIL_FACE_BACK_BIT, B.write_mask);
-        vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_FRONT_BIT, F.reference);
-        vkCmdSetStencilReference(cmd, VK_STENCIL_FACE_BACK_BIT, B.reference);
+        const std::uint32_t cmp[2] = {F.compare_mask, B.compare_mask}, wr[2] = {F.write_mask, B.write_mask},
+                            ref[2] = {F.reference, B.reference};
+        if (!dyn.valid || dyn.line_width != lw) vkCmdSetLineWidth(cmd, lw);
+        if (!dyn.valid || std::memcmp(dyn.bias, bias, sizeof bias) != 0)
+          vkCmdSetDepthBias(cmd, bias[0], bias[1], bias[2]);
+        if (!dyn.valid || std::memcmp(dyn.blend, bc, sizeof bc) != 0) vkCmdSetBlendConstants(cmd, bc);
+        for (int f = 0; f < 2; ++f) {
+          const VkStencilFaceFlags face = f ? VK_STENCIL_FACE_BACK_BIT : VK_STENCIL_FACE_FRONT_BIT;
+          if (!dyn.valid || dyn.cmp[f] != cmp[f]) vkCmdSetStencilCompareMask(cmd, face, cmp[f]);
+          if (!dyn.valid || dyn.wr[f] != wr[f]) vkCmdSetStencilWriteMask(cmd, face, wr[f]);
+          if (!dyn.valid || dyn.ref[f] != ref[f]) vkCmdSetStencilReference(cmd, face, ref[f]);
+        }
+        dyn.valid = true;
+        dyn.line_width = lw;
+        std::memcpy(dyn.bias, bias, sizeof bias);
+        std::memcpy(dyn.blend, bc, sizeof bc);
+        for (int f = 0; f < 2; ++f) dyn.cmp[f] = cmp[f], dyn.wr[f] = wr[f], dyn.ref[f] = ref[f];
         const std::uint32_t dyn_off = std::uint32_t(d.ubo);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout[d.textured ? 1 : 0], 0, 1,
-                                &d.set, 1, &dyn_off);
-        vkCmdBindVertexBuffers(cmd, 0, 1, &upload.buf, &d.vb);
+        if (d.set != bound_set || dyn_off != bound_off) {
+          vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout[d.textured ? 1 : 0], 0, 1,
+                                  &d.set, 1, &dyn_off);
+          bound_set = d.set;
+          bound_off = dyn_off;
+        }
+        if (d.vb != bound_vb) {
+          vkCmdBindVertexBuffers(cmd, 0, 1, &upload.buf, &d.vb);
+          bound_vb = d.vb;
+        }
         if (d.indexed) {
           vkCmdBindIndexBuffer(cmd, upload.buf, d.ib, VK_INDEX_TYPE_UINT32);
           vkCmdDrawIndexed(cmd, d.count, 1, 0, 0, 0);
