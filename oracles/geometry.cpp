@@ -702,8 +702,14 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
               e0.pos[k] = widen(Iv(q0), err);
               e1.pos[k] = widen(Iv(q1), err);
             }
+            // A noperspective output of a line with an end behind the eye: "linear in
+            // framebuffer space" has no framebuffer position to be linear from (SPEC-NOTES §1,
+            // Clipping Shader Outputs); the reference extends it projectively through the
+            // behind end's division by a negative w, which leaves the end values' hull (seed
+            // 5489): undefined, any value.
+            const bool behind = P0[3] <= 0 || P1[3] <= 0;
             for (int k = 0; k < 4; ++k) {
-              const Iv h = hull(ends[0].color[k], ends[1].color[k]);
+              const Iv h = noperspective && behind ? Iv::entire() : hull(ends[0].color[k], ends[1].color[k]);
               e0.color[k] = h, e1.color[k] = h;
             }
             ends = {e0, e1};
