@@ -54,10 +54,17 @@ if(BUILD_TESTING)
     RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     RASTERPROOF_EXEC_ADAPTER="$<TARGET_FILE:targets_exec_adapter>")
   add_dependencies(targets_tests targets_exec_adapter)
-  # lavapipe's LLVM JIT leaks by design under LeakSanitizer; leaks are not what these test.
-  gtest_discover_tests(targets_tests
-    PROPERTIES LABELS "unit;vulkan" ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0"
-    DISCOVERY_TIMEOUT 120)
+  # Labels "unit;vulkan" (a list cannot pass through gtest_discover_tests' PROPERTIES, so a
+  # CTest include file sets them on the discovered tests). lavapipe's LLVM JIT leaks by design
+  # under LeakSanitizer; leaks are not what these test, so detect_leaks=0 for them only.
+  gtest_discover_tests(targets_tests DISCOVERY_TIMEOUT 120)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/targets_tests_labels.cmake"
+    "if(DEFINED targets_tests_TESTS)\n"
+    "  set_tests_properties(\${targets_tests_TESTS} PROPERTIES LABELS \"unit;vulkan\"\n"
+    "                       ENVIRONMENT \"ASAN_OPTIONS=detect_leaks=0\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               "${CMAKE_CURRENT_BINARY_DIR}/targets_tests_labels.cmake")
 endif()
 
 if(TARGET benchmark::benchmark)
