@@ -3,8 +3,8 @@ target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)
 
-# Oracle properties over generated scenes: 500 scenes in the default suite (label property),
-# 10000 in the `slow` one.
+# Oracle properties over generated scenes: 2000 scenes in the default suite (label property),
+# 100000 in the `slow` one (about 35 s in Release).
 if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   include(GoogleTest)
   foreach(_kind property slow)
@@ -13,7 +13,7 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
                           rasterproof_generators GTest::gtest_main rasterproof_warnings)
     gtest_discover_tests(oracles_${_kind}_tests PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
   endforeach()
-  target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=10000)
+  target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=100000)
 endif()
 
 # Debugging aid: judge generated seeds on the clean reference (fuzz/tools/judge_seed.cpp).

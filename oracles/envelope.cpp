@@ -194,34 +194,78 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     const scene::Draw& dr = s.draws[d];
     if (dr.shading || dr.texture) unmodelled_.push_back(int(d));
   }
-  // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4).
+  // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4). For a
+  // piece of a clipped polygon the device takes m from the polygon's plane, which snapping makes
+  // non-planar: any triangle of the polygon's vertices may be the one it uses (the reference:
+  // the first proper triangle of its own fan, which starts at another vertex than ours; seed
+  // 15484), so m is the hull over every triangle of them.
   const scene::DepthFormat df = s.framebuffer.depth;
-  for (Prim& t : prims_) {
-    const scene::Draw& dr = s.draws[std::size_t(t.draw)];
-    if (df == scene::DepthFormat::none || !dr.state.depth || !dr.state.depth->bias) continue;
-    if (t.kind != PrimKind::triangle || t.wild) continue;
-    const scene::DepthBias& b = *dr.state.depth->bias;
-    const double S = std::ldexp(1.0, p.subpixel_bits);
-    const bool box = p.positions == InterpolationPositions::snapped_or_unsnapped;
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const bool box = p.positions == InterpolationPositions::snapped_or_unsnapped;
+  // m over one triangle; `proper` false when it has zero area for every candidate.
+  const auto slope = [&](const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c,
+                         bool& proper) {
+    const ScreenVertex* v[3] = {&a, &b, &c};
     std::array<Iv, 3> X, Y;
     for (int i = 0; i < 3; ++i) {
-      X[i] = Iv(double(t.v[i].xlo) / S, double(t.v[i].xhi) / S);
-      Y[i] = Iv(double(t.v[i].ylo) / S, double(t.v[i].yhi) / S);
-      if (box) X[i] = hull(X[i], t.v[i].wx), Y[i] = hull(Y[i], t.v[i].wy);
+      X[i] = Iv(double(v[i]->xlo) / S, double(v[i]->xhi) / S);
+      Y[i] = Iv(double(v[i]->ylo) / S, double(v[i]->yhi) / S);
+      if (box) X[i] = hull(X[i], v[i]->wx), Y[i] = hull(Y[i], v[i]->wy);
     }
     const Iv dx1 = X[1] - X[0], dy1 = Y[1] - Y[0], dx2 = X[2] - X[0], dy2 = Y[2] - Y[0];
-    const Iv dz1 = t.v[1].z - t.v[0].z, dz2 = t.v[2].z - t.v[0].z;
+    const Iv dz1 = v[1]->z - v[0]->z, dz2 = v[2]->z - v[0]->z;
     const Iv det = dx1 * dy2 - dx2 * dy1;
+    proper = !(det.lo == 0 && det.hi == 0);
     const Iv dzdx = (dz1 * dy2 - dz2 * dy1) / det, dzdy = (dx1 * dz2 - dx2 * dz1) / det;
     const Iv m_exact = sqrt(dzdx * dzdx + dzdy * dzdy);
-    Iv m = m_exact;
-    if (!p.depth_bias_slope_exact) m = hull(m_exact, max(abs(dzdx), abs(dzdy)));
+    return p.depth_bias_slope_exact ? m_exact : hull(m_exact, max(abs(dzdx), abs(dzdy)));
+  };
+  for (std::size_t i0 = 0; i0 < prims_.size();) {
+    // The pieces of one primitive are contiguous.
+    std::size_t i1 = i0 + 1;
+    while (i1 < prims_.size() && prims_[i1].draw == prims_[i0].draw && prims_[i1].prim == prims_[i0].prim) ++i1;
+    const Prim& t0 = prims_[i0];
+    const scene::Draw& dr = s.draws[std::size_t(t0.draw)];
+    if (df == scene::DepthFormat::none || !dr.state.depth || !dr.state.depth->bias ||
+        t0.kind != PrimKind::triangle || t0.wild) {
+      i0 = i1;
+      continue;
+    }
+    const scene::DepthBias& b = *dr.state.depth->bias;
+    // The polygon's vertices (a piece has the fan's first vertex and two neighbours).
+    std::vector<const ScreenVertex*> pv;
+    for (std::size_t i = i0; i < i1; ++i)
+      for (const ScreenVertex& v : prims_[i].v) {
+        bool seen = false;
+        for (const ScreenVertex* q : pv)
+          seen = seen || (q->xlo == v.xlo && q->xhi == v.xhi && q->ylo == v.ylo && q->yhi == v.yhi &&
+                          q->z.lo == v.z.lo && q->z.hi == v.z.hi);
+        if (!seen) pv.push_back(&v);
+      }
+    Iv m;
+    bool any = false;
+    if (!t0.polygon) {
+      bool proper = true;
+      m = slope(t0.v[0], t0.v[1], t0.v[2], proper);
+      any = true;
+    } else {
+      for (std::size_t a = 0; a < pv.size(); ++a)
+        for (std::size_t bb = a + 1; bb < pv.size(); ++bb)
+          for (std::size_t c = bb + 1; c < pv.size(); ++c) {
+            bool proper = true;
+            const Iv mi = slope(*pv[a], *pv[bb], *pv[c], proper);
+            if (!proper) continue;
+            m = any ? hull(m, mi) : mi;
+            any = true;
+          }
+      if (!any) m = Iv(0);  // no proper triangle: no slope (the reference: m = 0)
+    }
     Iv r;
     if (df == scene::DepthFormat::d32f) {
       double zmax_lo = 0, zmax_hi = 0;
-      for (const auto& v : t.v) {
-        const double lo = v.z.lo > 0 ? v.z.lo : (v.z.hi < 0 ? -v.z.hi : 0);
-        zmax_lo = std::max(zmax_lo, lo), zmax_hi = std::max(zmax_hi, v.z.mag());
+      for (const ScreenVertex* v : pv) {
+        const double lo = v->z.lo > 0 ? v->z.lo : (v->z.hi < 0 ? -v->z.hi : 0);
+        zmax_lo = std::max(zmax_lo, lo), zmax_hi = std::max(zmax_hi, v->z.mag());
       }
       const auto expo = [](double z) {
         int e = -126;
@@ -237,7 +281,8 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     if (!o.finite()) o = p.name == "reference" ? Iv(0) : Iv::entire();
     if (b.clamp > 0) o = min(o, Iv(b.clamp));
     else if (b.clamp < 0) o = max(o, Iv(b.clamp));
-    t.depth_bias = o;
+    for (std::size_t i = i0; i < i1; ++i) prims_[i].depth_bias = o;
+    i0 = i1;
   }
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);

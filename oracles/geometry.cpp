@@ -893,15 +893,38 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         }
         continue;
       }
+      // Snapping may make a clipped polygon non-convex; then triangulations differ in what
+      // they cover, and a device's fan may start at any vertex (the reference starts at its
+      // own first vertex; seed 22137). Convex for every candidate: every consecutive triple
+      // turns the same way (or is degenerate). Else every fan is a MAY envelope and none MUST.
+      bool convex = true;
+      if (n > 3) {
+        bool pos = false, neg = false;
+        for (int i = 0; i < n && convex; ++i) {
+          I128 mn, mx;
+          area_range(sv[(i + n - 1) % n], sv[i], sv[(i + 1) % n], mn, mx);
+          if (mn == 0 && mx == 0) continue;
+          if (mn > 0) pos = true;
+          else if (mx < 0) neg = true;
+          else convex = false;
+        }
+        convex = convex && !(pos && neg);
+      }
+      const int fans = convex ? 1 : n;
+      int piece = 0;
+      for (int f = 0; f < fans; ++f)
       for (int k = 1; k + 1 < n; ++k) {
+        const ScreenVertex& f0 = sv[f];
+        const ScreenVertex& f1 = sv[(f + k) % n];
+        const ScreenVertex& f2 = sv[(f + k + 1) % n];
         I128 mn, mx;
-        area_range(sv[0], sv[k], sv[k + 1], mn, mx);
+        area_range(f0, f1, f2, mn, mx);
         if (mn == 0 && mx == 0) continue;
-        Prim t = make_triangle({sv[0], sv[k], sv[k + 1]}, p.subpixel_bits);
-        t.draw = int(di), t.prim = int(pi), t.piece = k - 1;
+        Prim t = make_triangle({f0, f1, f2}, p.subpixel_bits);
+        t.draw = int(di), t.prim = int(pi), t.piece = piece++;
         t.faces = live;
         t.flat_color = pv.color;
-        t.cap_may = cap_may;
+        t.cap_may = cap_may || !convex;
         if (n > 3) {
           t.polygon = true;
           t.poly_z = sv[0].z;

@@ -75,7 +75,10 @@ int main(int argc, char** argv) {
             const auto c = o.fragment_color(int(i), px, py);
             std::cout << "     colour";
             for (const auto& ci : c) std::cout << " [" << ci.lo << "," << ci.hi << "]";
-            std::cout << "\n";
+            const auto z = o.fragment_depth(int(i), px, py);
+            std::cout << " depth [" << z.lo << "," << z.hi << "] bias [" << t.depth_bias.lo << "," << t.depth_bias.hi
+                      << "] z0 [" << t.v[0].z.lo << "," << t.v[0].z.hi << "] z1 [" << t.v[1].z.lo << ","
+                      << t.v[1].z.hi << "] z2 [" << t.v[2].z.lo << "," << t.v[2].z.hi << "]\n";
           }
           for (const auto& sv2 : t.v)
             std::cout << "     col [" << sv2.color[0].lo << "," << sv2.color[0].hi << "] x [" << sv2.xlo / 256.0 << "," << sv2.xhi / 256.0 << "] y [" << sv2.ylo / 256.0

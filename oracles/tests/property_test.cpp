@@ -1,7 +1,7 @@
 // Properties over generated scenes (fuzz/generators):
 // - soundness against our own pipeline: the clean reference render is never judged a violation,
-//   under the `reference` and the `spec` profile (RASTERPROOF_SOUNDNESS_CASES scenes: 500 in the
-//   default suite, 10000 in the `slow` one);
+//   under the `reference` and the `spec` profile (RASTERPROOF_SOUNDNESS_CASES scenes: 2000 in the
+//   default suite, 100000 in the `slow` one);
 // - the filtered coverage test agrees with the exact corner evaluation wherever it decides
 //   (>= 100k random samples against random candidate boxes);
 // - every generated scene validates.
@@ -17,7 +17,7 @@
 #include "scene/validate.hpp"
 
 #ifndef RASTERPROOF_SOUNDNESS_CASES
-#define RASTERPROOF_SOUNDNESS_CASES 500
+#define RASTERPROOF_SOUNDNESS_CASES 2000
 #endif
 
 namespace rasterproof::oracles {
