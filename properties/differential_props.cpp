@@ -1,5 +1,7 @@
 // The differential property: a target's rendering of a generated scene is never judged a
 // violation by the oracle under the target's own precision profile (DESIGN.md §5).
+#include <cmath>
+
 #include "fuzz/generators/scene_gen.hpp"
 #include "oracles/judge.hpp"
 #include "properties/harness.hpp"
@@ -9,6 +11,39 @@ namespace rasterproof::properties {
 
 namespace {
 
+// Known failures of a target, each proven by a minimal scene and the spec text it breaks
+// (docs/known-failures.md). A case whose every violation matches one is tagged, not failed.
+struct KnownFailure {
+  const char* id;
+  const char* target_prefix;
+  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&);
+};
+
+bool noperspective_crossing_w0(const scene::Scene& s) {
+  for (const scene::Draw& d : s.draws) {
+    if (d.state.interpolation != scene::Interpolation::noperspective) continue;
+    for (const auto& p : d.vertices.position)
+      if (!(p[3] > 0)) return true;
+  }
+  return false;
+}
+
+// lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
+// (docs/known-failures/lavapipe-noperspective-w0-nan.json).
+bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
+                                   const oracles::Verdict& v) {
+  if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
+  for (const oracles::Violation& x : v.violations) {
+    const scene::Vec4 c = fb.color(std::uint32_t(x.x), std::uint32_t(x.y));
+    if (!(std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2]) || std::isnan(c[3]))) return false;
+  }
+  return true;
+}
+
+constexpr KnownFailure kKnownFailures[] = {
+    {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
+};
+
 void never_a_violation(targets::Target& t) {
   fuzz::SceneGenOptions o;
   o.max_size = 24;
@@ -17,6 +52,11 @@ void never_a_violation(targets::Target& t) {
   const image::Framebuffer fb = render_case(t, s);
   const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());
   if (!v.clean()) {
+    for (const KnownFailure& k : kKnownFailures)
+      if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v)) {
+        RC_TAG(std::string("known failure: ") + k.id);
+        return;
+      }
     const oracles::Violation& first = v.violations.front();
     RC_FAIL(std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
             std::to_string(first.x) + ", " + std::to_string(first.y) + "): " +
