@@ -16,6 +16,11 @@ endif()
 
 add_library(rasterproof_warnings INTERFACE)
 target_compile_options(rasterproof_warnings INTERFACE -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict inside libstdc++'s std::string assignment at -O3, a known false
+  # positive (GCC bug 105329); it is not about our code.
+  target_compile_options(rasterproof_warnings INTERFACE -Wno-restrict)
+endif()
 if(RASTERPROOF_WERROR)
   target_compile_options(rasterproof_warnings INTERFACE -Werror)
 endif()
