@@ -284,6 +284,48 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     for (std::size_t i = i0; i < i1; ++i) prims_[i].depth_bias = o;
     i0 = i1;
   }
+  // Interpolation setup per triangle (docs/tolerances.md: the plane-equation terms).
+  setup_.resize(prims_.size());
+  for (std::size_t i = 0; i < prims_.size(); ++i) {
+    const Prim& t = prims_[i];
+    if (t.kind != PrimKind::triangle || t.wild) continue;
+    PrimSetup& su = setup_[i];
+    su.box = bary_box(t, p);
+    const scene::Draw& d = s.draws[std::size_t(t.draw)];
+    // |grad b_k|_1 per pixel.
+    double grad[3];
+    const double Dlo = std::max(t.D.lo, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      const auto& a = t.v[(k + 1) % 3];
+      const auto& bb = t.v[(k + 2) % 3];
+      grad[k] = S * (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) +
+                     2 * S) / Dlo;
+    }
+    double wratio = 1;
+    if (d.state.interpolation == scene::Interpolation::perspective) {
+      double wmin = 1e300, wmax = 0;
+      for (const auto& v : t.v) wmin = std::min(wmin, v.inv_w.lo), wmax = std::max(wmax, v.inv_w.hi);
+      wratio = wmin > 0 ? wmax / wmin : 1e30;
+    }
+    for (int k = 0; k < 4; ++k) {
+      const Iv c0 = t.v[0].color[k];
+      double g = 0, fmax = 0;
+      for (int j = 0; j < 3; ++j) {
+        g += (t.v[j].color[k] - c0).mag() * grad[j];
+        fmax = std::max(fmax, t.v[j].color[k].mag());
+      }
+      su.color_err0[k] = p.attribute_ulps * 0x1p-24 * fmax + p.attribute_abs_error;
+      su.color_err_pos[k] = p.attribute_ulps * 0x1p-24 * 2 * g * wratio;
+    }
+    double g = 0;
+    for (int k = 1; k < 3; ++k) {
+      const auto& a = t.v[(k + 1) % 3];
+      const auto& bb = t.v[(k + 2) % 3];
+      g += (t.v[k].z - t.v[0].z).mag() * S *
+           (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
+    }
+    su.depth_g = g;
+  }
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
   tiles_y_ = int((s.framebuffer.height + kTile - 1) / kTile);
@@ -306,11 +348,8 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
       y >= std::int32_t(s_.framebuffer.height))
     return;
   const auto& bin = bins_[std::size_t(y / kTile) * tiles_x_ + std::size_t(x / kTile)];
-  struct EdgeKey {
-    std::uint64_t from, to;
-    bool pairable;
-  };
-  std::vector<EdgeKey> keys;
+  std::vector<EdgeKey>& keys = keys_;
+  keys.clear();
   for (int i : bin) {
     const Prim& t = prims_[std::size_t(i)];
     const DrawGeometry& g = geo_[std::size_t(t.draw)];
@@ -363,6 +402,14 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
   envelope_stats.fragments += out.size();
 }
 
+const std::array<Iv, 3>& SceneOracle::bary(int prim, std::int32_t x, std::int32_t y) {
+  if (prim != memo_prim_ || x != memo_x_ || y != memo_y_) {
+    memo_b_ = barycentrics(setup_[std::size_t(prim)].box, x, y);
+    memo_prim_ = prim, memo_x_ = x, memo_y_ = y;
+  }
+  return memo_b_;
+}
+
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
@@ -399,40 +446,20 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
     }
   } else {
-    const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
+    const std::array<Iv, 3> b = bary(pi, x, y);
     std::array<Iv, 3> r = b;
     if (d.state.interpolation == scene::Interpolation::perspective) {
       const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
       const Iv sum = q0 + q1 + q2;
       r = {q0 / sum, q1 / sum, q2 / sum};
     }
-    const double S = std::ldexp(1.0, p_.subpixel_bits);
-    // |grad b_k|_1 per pixel (docs/tolerances.md: the plane-equation terms of the budget).
-    double grad[3];
-    const double Dlo = std::max(t.D.lo, 1.0);
-    for (int k = 0; k < 3; ++k) {
-      const auto& a = t.v[(k + 1) % 3];
-      const auto& bb = t.v[(k + 2) % 3];
-      grad[k] = S * (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) +
-                     2 * S) / Dlo;
-    }
-    double wratio = 1;
-    if (d.state.interpolation == scene::Interpolation::perspective) {
-      double wmin = 1e300, wmax = 0;
-      for (const auto& v : t.v) wmin = std::min(wmin, v.inv_w.lo), wmax = std::max(wmax, v.inv_w.hi);
-      wratio = wmin > 0 ? wmax / wmin : 1e30;
-    }
+    const PrimSetup& su = setup_[std::size_t(pi)];
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     for (int k = 0; k < 4; ++k) {
       const Iv c0 = t.v[0].color[k];
       Iv f = c0 + r[1] * (t.v[1].color[k] - c0) + r[2] * (t.v[2].color[k] - c0);
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
-      double g = 0, fmax = 0;
-      for (int j = 0; j < 3; ++j) {
-        g += (t.v[j].color[k] - c0).mag() * grad[j];
-        fmax = std::max(fmax, t.v[j].color[k].mag());
-      }
-      const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * wratio * pos) + p_.attribute_abs_error;
+      const double err = su.color_err0[k] + su.color_err_pos[k] * pos;
       f = widen(f, err);
       if (t.polygon) f = hull(f, widen(t.poly_color[k], err));
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
@@ -461,21 +488,13 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
       z = z.finite() ? widen(z, p_.depth_ulps * 0x1p-24 * z.mag()) : Iv::entire();
     }
   } else {
-    const std::array<Iv, 3> b = barycentrics(t, x, y, p_);
+    const std::array<Iv, 3> b = bary(pi, x, y);
     const Iv z0 = t.v[0].z;
     z = z0 + b[1] * (t.v[1].z - z0) + b[2] * (t.v[2].z - z0);
     if (!t.stable) z = hull(z, hull(hull(t.v[0].z, t.v[1].z), t.v[2].z));
     // Error budget: float plane equation anchored anywhere in the framebuffer (lavapipe: pixel
     // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
-    const double S = std::ldexp(1.0, p_.subpixel_bits);
-    const double Dlo = std::max(t.D.lo, 1.0);
-    double g = 0;
-    for (int k = 1; k < 3; ++k) {
-      const auto& a = t.v[(k + 1) % 3];
-      const auto& bb = t.v[(k + 2) % 3];
-      g += (t.v[k].z - z0).mag() * S *
-           (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
-    }
+    const double g = setup_[std::size_t(pi)].depth_g;
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos);
     if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
@@ -508,8 +527,8 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
   init.stencil.set(fbd.clear.stencil & 0xff);
   std::vector<Scenario> cur{init}, next;
 
-  fragments(x, y, relax, scratch_);
-  const std::vector<PixelFragment> frags = scratch_;
+  fragments(x, y, relax, frags_);
+  const std::vector<PixelFragment>& frags = frags_;
   // One fragment through the fragment operations, every scenario of `cur` (in place).
   const auto step = [&](const PixelFragment& f, std::vector<Scenario>& cur) {
     const Prim& t = prims_[std::size_t(f.prim)];

@@ -98,7 +98,23 @@ class SceneOracle {
   EnvelopeStats envelope_stats;
 
  private:
-  struct DrawInfo;
+  // Per-triangle constants of the interpolation envelope (computed once in the constructor).
+  struct PrimSetup {
+    BaryBox box;
+    std::array<double, 4> color_err0{}, color_err_pos{};  // err = err0 + err_pos (|x|+|y|)
+    double depth_g = 0;                                    // depth's gradient term
+  };
+  const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
+  std::vector<PrimSetup> setup_;
+  int memo_prim_ = -1;
+  std::int32_t memo_x_ = 0, memo_y_ = 0;
+  std::array<Iv, 3> memo_b_;
+  std::vector<PixelFragment> frags_;
+  struct EdgeKey {
+    std::uint64_t from, to;
+    bool pairable;
+  };
+  std::vector<EdgeKey> keys_;
   const scene::Scene& s_;
   PrecisionProfile p_;
   std::vector<Prim> prims_;

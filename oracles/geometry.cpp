@@ -537,12 +537,11 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
   return classify_exact(t, X, Y, p);
 }
 
-std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
-                               const PrecisionProfile& p) {
+BaryBox bary_box(const Prim& t, const PrecisionProfile& p) {
+  BaryBox r;
   const double S = std::ldexp(1.0, p.subpixel_bits);
-  const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
+  r.S = S;
   const bool widen_box = p.positions == InterpolationPositions::snapped_or_unsnapped;
-  double cx[3], cy[3], hx[3], hy[3];
   for (int i = 0; i < 3; ++i) {
     double xl = double(t.v[i].xlo), xh = double(t.v[i].xhi);
     double yl = double(t.v[i].ylo), yh = double(t.v[i].yhi);
@@ -550,9 +549,16 @@ std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
       xl = std::min(xl, std::floor(t.v[i].wx.lo * S)), xh = std::max(xh, std::ceil(t.v[i].wx.hi * S));
       yl = std::min(yl, std::floor(t.v[i].wy.lo * S)), yh = std::max(yh, std::ceil(t.v[i].wy.hi * S));
     }
-    cx[i] = 0.5 * (xl + xh), hx[i] = 0.5 * (xh - xl);
-    cy[i] = 0.5 * (yl + yh), hy[i] = 0.5 * (yh - yl);
+    r.cx[i] = 0.5 * (xl + xh), r.hx[i] = 0.5 * (xh - xl);
+    r.cy[i] = 0.5 * (yl + yh), r.hy[i] = 0.5 * (yh - yl);
   }
+  return r;
+}
+
+std::array<Iv, 3> barycentrics(const BaryBox& bb, std::int32_t x, std::int32_t y) {
+  const double S = bb.S;
+  const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
+  const double *cx = bb.cx, *cy = bb.cy, *hx = bb.hx, *hy = bb.hy;
   std::array<Iv, 3> E;
   for (int k = 0; k < 3; ++k) {
     const int a = (k + 1) % 3, b = (k + 2) % 3;
@@ -567,6 +573,11 @@ std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
   std::array<Iv, 3> b;
   for (int k = 0; k < 3; ++k) b[k] = clamp(E[k] / D, -1e30, 1e30);
   return b;
+}
+
+std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
+                               const PrecisionProfile& p) {
+  return barycentrics(bary_box(t, p), x, y);
 }
 
 std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p,

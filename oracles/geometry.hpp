@@ -134,6 +134,14 @@ SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
 // admissible vertex position (profile.positions), E_k / D.
 std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
                                const PrecisionProfile& p);
+// The same from a triangle's precomputed boxes (centre and half width of every admissible
+// vertex position per axis, subpixel units): the per-primitive setup the envelope caches.
+struct BaryBox {
+  double S = 256;
+  double cx[3] = {}, cy[3] = {}, hx[3] = {}, hy[3] = {};
+};
+BaryBox bary_box(const Prim& t, const PrecisionProfile& p);
+std::array<Iv, 3> barycentrics(const BaryBox& b, std::int32_t x, std::int32_t y);
 
 // Builds one triangle Prim from three screen vertices (tests and the geometry builder): orients
 // it, sets stable, D, bbox and faces (from its own area; front_face ccw).

@@ -7,6 +7,8 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -27,8 +29,16 @@ struct Iv {
   double mag() const { return std::max(std::abs(lo), std::abs(hi)); }
 };
 
-inline double down(double v) { return std::nextafter(v, -std::numeric_limits<double>::infinity()); }
-inline double up(double v) { return std::nextafter(v, std::numeric_limits<double>::infinity()); }
+// The neighbouring doubles (std::nextafter's results, without its libm call: the judge's hot
+// path widens every interval operation). IEEE binary64 bit patterns are ordered like the values
+// within each sign, so the next double away from zero is the pattern + 1, towards zero - 1.
+inline double up(double v) {
+  if (!(v < std::numeric_limits<double>::infinity())) return v;  // +inf, NaN
+  if (v == 0) return std::numeric_limits<double>::denorm_min();
+  const auto b = std::bit_cast<std::uint64_t>(v);
+  return std::bit_cast<double>(v > 0 ? b + 1 : b - 1);
+}
+inline double down(double v) { return -up(-v); }
 inline Iv outward(double l, double h) {
   if (std::isnan(l) || std::isnan(h)) return Iv::entire();
   return {down(l), up(h)};
