@@ -9,6 +9,7 @@ add_library(rasterproof_oracles
   geometry.cpp
   envelope.cpp
   judge.cpp
+  lighting.cpp
 )
 target_include_directories(rasterproof_oracles PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_oracles

@@ -1,5 +1,7 @@
 #include "oracles/envelope.hpp"
 
+#include "oracles/lighting.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cstdio>
@@ -192,7 +194,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       prim_draw_.push_back(int(d));
     }
     const scene::Draw& dr = s.draws[d];
-    if (dr.shading || dr.texture) unmodelled_.push_back(int(d));
+    if (dr.texture) unmodelled_.push_back(int(d));
   }
   // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4). For a
   // piece of a clipped polygon the device takes m from the polygon's plane, which snapping makes
@@ -325,6 +327,61 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
            (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
     }
     su.depth_g = g;
+    for (int k = 0; k < 3; ++k) su.grad[k] = grad[k];
+    su.wratio = wratio;
+  }
+  // Flat lighting (and Phong with flat interpolation): lit once per primitive at the
+  // provoking vertex, its normal or the face normal of its world positions (lighting.hpp).
+  {
+    const ShaderPrecision pr = shader_precision(p);
+    std::vector<std::array<Iv, 6>> inputs;
+    LightingIv lm;
+    int cur_draw = -1;
+    for (std::size_t i = 0; i < prims_.size(); ++i) {
+      const Prim& t = prims_[i];
+      const scene::Draw& d = s.draws[std::size_t(t.draw)];
+      if (!d.shading || t.wild) continue;
+      const scene::ShadingModel model = d.shading->model;
+      const bool flat = model == scene::ShadingModel::flat ||
+                        (model == scene::ShadingModel::phong && d.state.interpolation == scene::Interpolation::flat);
+      if (!flat) continue;
+      if (t.draw != cur_draw) {
+        inputs = vertex_inputs(s, d, p);
+        lm = make_lighting_iv(s, *d.shading, pr);
+        cur_draw = t.draw;
+      }
+      if (t.provoking >= inputs.size()) continue;
+      PrimSetup& su = setup_[i];
+      su.flat_lit = true;
+      const auto& in = inputs[t.provoking];
+      const Iv3 P{in[0], in[1], in[2]};
+      const bool has_normals = d.vertices.normal.size() == d.vertices.position.size() ||
+                               d.shading->normals == scene::NormalSource::average;
+      Iv3 N;
+      if (has_normals) {
+        N = normalize_iv({in[3], in[4], in[5]}, pr);
+      } else if (t.kind == PrimKind::triangle) {
+        const auto& a = inputs[t.src[0]];
+        const auto& b = inputs[t.src[1]];
+        const auto& c = inputs[t.src[2]];
+        const Iv3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        N = normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, pr);
+      } else {
+        N = {Iv(0), Iv(0), Iv(0)};  // lines, points: no face (the reference: zero)
+        if (!pr.zero_normal_is_zero) N = {Iv::entire(), Iv::entire(), Iv::entire()};
+      }
+      Iv3 ka, kd;
+      Iv alpha(lm.material.alpha);
+      for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
+      if (d.vertices.color.size() == d.vertices.position.size()) {
+        const scene::Vec4& vc = d.vertices.color[t.provoking];
+        for (int k = 0; k < 3; ++k) ka[k] = kd[k] = Iv(vc[k]);
+        alpha = alpha * Iv(vc[3]);
+      }
+      const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+      for (int k = 0; k < 3; ++k) su.lit[k] = I[k];
+      su.lit[3] = alpha;
+    }
   }
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
@@ -410,15 +467,92 @@ const std::array<Iv, 3>& SceneOracle::bary(int prim, std::int32_t x, std::int32_
   return memo_b_;
 }
 
+// Phong: world position, normal and colour interpolated at the sample (the draw's
+// interpolation, the attribute budget of docs/tolerances.md), the normal renormalised, lit.
+std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const std::array<Iv, 3> b = bary(pi, x, y);
+  std::array<Iv, 3> r = b;
+  if (d.state.interpolation == scene::Interpolation::perspective) {
+    const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+    const Iv sum = q0 + q1 + q2;
+    r = {q0 / sum, q1 / sum, q2 / sum};
+  }
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) {
+    Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
+    if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
+    const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
+    const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
+    const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
+    f = widen(f, err);
+    if (t.polygon) f = hull(f, widen(poly, err));
+    return f;
+  };
+  // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
+  std::array<Iv, 10> v;
+  for (int k = 0; k < 6; ++k) v[k] = interp(t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
+  for (int k = 0; k < 4; ++k) v[6 + k] = interp(t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k]);
+  // The reference's interpolated varyings are floats (FragmentBatch::var).
+  if (p_.attribute_rounds_to_float)
+    for (Iv& e : v)
+      if (e.finite()) e = to_float32(e, UnormRounding::nearest);
+  const ShaderPrecision pr = shader_precision(p_);
+  const LightingIv lm = make_lighting_iv(s_, *d.shading, pr);
+  const bool has_normals = d.vertices.normal.size() == d.vertices.position.size() ||
+                           d.shading->normals == scene::NormalSource::average;
+  const Iv3 P{v[0], v[1], v[2]};
+  Iv3 N;
+  if (has_normals) {
+    N = normalize_iv({v[3], v[4], v[5]}, pr);
+  } else {
+    // No normals: the face normal of the primitive's world positions.
+    const auto in = vertex_inputs(s_, d, p_);
+    const auto& a = in[t.src[0]];
+    const auto& bb = in[t.src[1]];
+    const auto& c = in[t.src[2]];
+    const Iv3 e1{bb[0] - a[0], bb[1] - a[1], bb[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    N = normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, pr);
+  }
+  Iv3 ka, kd;
+  Iv alpha(lm.material.alpha);
+  for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
+  if (d.vertices.color.size() == d.vertices.position.size()) {
+    for (int k = 0; k < 3; ++k) ka[k] = kd[k] = v[6 + std::size_t(k)];
+    alpha = alpha * v[9];
+  }
+  const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+  return {I[0], I[1], I[2], alpha};
+}
+
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   std::array<Iv, 4> c;
-  if (d.shading || d.texture || t.wild) {
+  if (d.texture || t.wild) {
     c.fill(Iv::entire());
     return c;
   }
   const bool reference = p_.attribute_rounds_to_float;
+  if (d.shading && d.shading->model != scene::ShadingModel::unlit &&
+      d.shading->model != scene::ShadingModel::gouraud) {
+    const PrimSetup& su = setup_[std::size_t(pi)];
+    if (su.flat_lit) c = su.lit;
+    else if (t.kind == PrimKind::triangle) c = phong_color(pi, x, y);
+    else {
+      // Phong on lines and points: not modelled; lit RGB is in [0, 1], alpha (material alpha
+      // times the interpolated vertex alpha, which a line may extrapolate) unbounded.
+      c = {Iv(0, 1), Iv(0, 1), Iv(0, 1), Iv::entire()};
+    }
+    // Stored as float (the fragment's output).
+    for (Iv& v : c) {
+      if (!v.finite()) continue;
+      v = to_float32(v, reference ? UnormRounding::nearest : UnormRounding::either_neighbour);
+    }
+    return c;
+  }
   if (d.state.interpolation == scene::Interpolation::flat) {
     c = t.flat_color;
   } else if (t.kind == PrimKind::point) {

@@ -82,7 +82,7 @@ class SceneOracle {
   const scene::Scene& scene() const { return s_; }
   const PrecisionProfile& profile() const { return p_; }
   const std::vector<Prim>& prims() const { return prims_; }
-  // Draw indices whose colour is not modelled yet (lighting, texturing).
+  // Draw indices whose colour is not modelled yet (texturing).
   const std::vector<int>& unmodelled_draws() const { return unmodelled_; }
 
   // Fragments at pixel (x, y) in draw order (with pairs marked).
@@ -103,7 +103,11 @@ class SceneOracle {
     BaryBox box;
     std::array<double, 4> color_err0{}, color_err_pos{};  // err = err0 + err_pos (|x|+|y|)
     double depth_g = 0;                                    // depth's gradient term
+    double grad[3] = {}, wratio = 1;                       // |grad b_k|_1, max/min 1/w
+    bool flat_lit = false;                                 // flat lighting: lit once
+    std::array<Iv, 4> lit;                                 // ... its colour
   };
+  std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   std::vector<PrimSetup> setup_;
   int memo_prim_ = -1;

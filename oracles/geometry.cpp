@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "oracles/exact.hpp"
+#include "oracles/lighting.hpp"
 
 namespace rasterproof::oracles {
 
@@ -201,6 +202,7 @@ struct VertexIn {
   std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
   bool exact_centre = false;    // pos is a point: the exact input (clip draws)
   bool guard_vertex = false;    // created by clipping at the guard band or w plane
+  std::array<Iv, 6> extra{};    // lit draws: world position, normal
   std::array<Iv, 4> color;
   std::uint64_t key = 0;
 };
@@ -222,6 +224,7 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   out.z = widen(z, p.window_rel_error * ((vp.sz * zd).mag() + vp.oz.mag()) + p.window_abs_error);
   out.inv_w = Iv(1) / W;
   out.color = in.color;
+  out.extra = in.extra;
   out.key = in.key;
   bool dx = false, dy = false;
   const double g = in.guard_vertex ? std::ldexp(kGuardVertexSnapSubpixels, -p.subpixel_bits) : 0;
@@ -645,6 +648,31 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(v.pos[k].lo)), bits_of(v.pos[k].hi));
       v.key = h;
     }
+    // Lighting inputs (lighting.hpp): world position and normal per vertex; Gouraud lights
+    // every vertex here, so clipping and interpolation carry the lit colour.
+    const bool lit = d.shading && d.shading->model != scene::ShadingModel::unlit;
+    if (lit) {
+      const auto inputs = vertex_inputs(s, d, p);
+      const ShaderPrecision pr = shader_precision(p);
+      const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
+      for (std::size_t i = 0; i < nv; ++i) {
+        vin[i].extra = inputs[i];
+        if (d.shading->model != scene::ShadingModel::gouraud) continue;
+        const Iv3 P{inputs[i][0], inputs[i][1], inputs[i][2]};
+        const Iv3 N{inputs[i][3], inputs[i][4], inputs[i][5]};
+        Iv3 ka, kd;
+        Iv alpha(lm.material.alpha);
+        for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
+        if (has_color) {
+          for (int k = 0; k < 3; ++k) ka[k] = kd[k] = vin[i].color[k];
+          alpha = alpha * vin[i].color[3];
+        }
+        const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+        // Stored as float varyings.
+        for (int k = 0; k < 3; ++k) vin[i].color[k] = widen(I[k], 0x1p-24 * I[k].mag());
+        vin[i].color[3] = widen(alpha, 0x1p-24 * alpha.mag());
+      }
+    }
     const auto prims = assemble(d, d.state.provoking_vertex == scene::ProvokingVertex::first);
     const bool depth_clamp = d.state.depth && d.state.depth->clamp;
     exact::ClipPlanes planes;
@@ -741,6 +769,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         Prim l;
         l.kind = a.count == 1 ? PrimKind::point : PrimKind::line;
         l.draw = int(di), l.prim = int(pi);
+        l.src = a.v, l.provoking = a.provoking;
         l.v = sv;
         if (a.count == 1) l.v[1] = sv[0];
         l.flat_color = pv.color;
@@ -839,6 +868,20 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           // clip.cpp, and any device's float outputs).
           v.color[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
         }
+        // The lighting varyings follow the same rules.
+        for (int c = 0; c < 6 && lit; ++c) {
+          if (noperspective && behind) {
+            v.extra[c] = hull(hull(vin[a.v[0]].extra[c], vin[a.v[1]].extra[c]), vin[a.v[2]].extra[c]);
+            continue;
+          }
+          Iv acc(0);
+          double mag = 0;
+          for (int j = 0; j < 3; ++j) {
+            acc = acc + wgt[j] * vin[a.v[j]].extra[c];
+            mag += vin[a.v[j]].extra[c].mag();
+          }
+          v.extra[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
+        }
         std::uint64_t h = 0xc11;
         for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp[i].pos[k].lo)), bits_of(cp[i].pos[k].hi));
         for (int j = 0; j < 3; ++j) h = mix(h, vin[a.v[j]].key);
@@ -879,6 +922,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           Prim l;
           l.kind = as_lines ? PrimKind::line : PrimKind::point;
           l.draw = int(di), l.prim = int(pi), l.piece = i;
+          l.src = a.v, l.provoking = a.provoking;
           l.v[0] = sv[i];
           l.v[1] = as_lines ? sv[(i + 1) % n] : sv[i];
           for (int c = 0; c < 4; ++c) {
@@ -933,6 +977,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         if (mn == 0 && mx == 0) continue;
         Prim t = make_triangle({f0, f1, f2}, p.subpixel_bits);
         t.draw = int(di), t.prim = int(pi), t.piece = piece++;
+        t.src = a.v, t.provoking = a.provoking;
         t.faces = live;
         t.flat_color = pv.color;
         t.cap_may = cap_may || !convex;
@@ -940,7 +985,9 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           t.polygon = true;
           t.poly_z = sv[0].z;
           t.poly_color = sv[0].color;
+          t.poly_extra = sv[0].extra;
           for (int i = 1; i < n; ++i) {
+            for (int c = 0; c < 6; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv[i].extra[c]);
             t.poly_z = hull(t.poly_z, sv[i].z);
             for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv[i].color[c]);
           }

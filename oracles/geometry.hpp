@@ -73,6 +73,7 @@ struct ScreenVertex {
   Iv z;            // z_f, depth units
   Iv inv_w;        // 1 / w_c
   std::array<Iv, 4> color;  // vertex colour (clipped vertices: exact combination)
+  std::array<Iv, 6> extra{};  // lit draws: world position, normal (same interpolation rules)
   std::uint64_t key = 0;    // identity of the exact input position (shared edges)
 };
 
@@ -84,6 +85,8 @@ struct Prim {
   int prim = 0;   // primitive index within the draw (assembly order)
   int piece = 0;  // fan triangle of a clipped polygon
   std::array<ScreenVertex, 3> v;  // triangle: oriented so that E_k > 0 inside
+  std::array<std::uint32_t, 3> src{};  // the assembled primitive's vertex indices (draw order)
+  std::uint32_t provoking = 0;         // its provoking vertex index
   bool stable = true;             // orientation the same for every candidate
   bool wild = false;              // coordinates beyond the modelled range: MAY everywhere
   bool cap_may = false;           // never MUST (culling or zero area possible for a candidate)
@@ -93,6 +96,7 @@ struct Prim {
   bool polygon = false;
   Iv poly_z;
   std::array<Iv, 4> poly_color;
+  std::array<Iv, 6> poly_extra{};  // lit draws: the same hull of world position and normal
   std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
   Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
   PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT

@@ -60,7 +60,61 @@ StencilFace pick_stencil_face() {
   return f;
 }
 
-Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera) {
+float pick_unit() { return float(*rc::gen::inRange(-1000, 1001)) / 1000.0f; }
+
+Vec3 pick_vec3(float scale) { return {pick_unit() * scale, pick_unit() * scale, pick_unit() * scale}; }
+
+// Lights and a material "m" (the seeds' lighting: ambient, directional, point, spot, attenuation).
+void pick_lighting(Scene& s) {
+  const int n = *rc::gen::inRange(1, 4);
+  for (int i = 0; i < n; ++i) {
+    Light l;
+    l.type = pick_enum<LightType>(4);
+    l.color = {*rc::gen::element(1.0f, 0.5f, 0.8f), *rc::gen::element(1.0f, 0.5f, 0.3f), *rc::gen::element(1.0f, 0.5f)};
+    l.position = pick_vec3(2);
+    l.position[2] = std::abs(l.position[2]) + 0.25f;
+    l.direction = pick_vec3(1);
+    if (l.direction == Vec3{0, 0, 0}) l.direction = {0, 0, -1};
+    if (*rc::gen::inRange(0, 3) == 0)
+      l.attenuation = Vec3{*rc::gen::element(1.0f, 0.5f, 2.0f), *rc::gen::element(0.0f, 0.5f), *rc::gen::element(0.0f, 0.25f)};
+    if (l.type == LightType::spot) {
+      l.exponent = *rc::gen::element(0.0f, 1.0f, 2.0f, 8.0f, 32.0f);
+      l.cutoff_deg = *rc::gen::element(180.0f, 30.0f, 45.0f, 60.0f, 90.0f);
+    }
+    s.lights.push_back(l);
+  }
+  Material m;
+  m.ambient = {pick_color(), pick_color(), pick_color()};
+  m.diffuse = {pick_color(), pick_color(), pick_color()};
+  if (*rc::gen::inRange(0, 2)) m.specular = {pick_color(), pick_color(), pick_color()};
+  m.shininess = *rc::gen::element(1.0f, 2.0f, 8.0f, 32.0f, 64.0f, 0.5f);
+  m.alpha = *rc::gen::element(1.0f, 0.5f, 0.75f);
+  s.materials["m"] = m;
+}
+
+// Lighting for a draw of a scene with lights: world positions (clip draws), normals (given or
+// averaged), a shading model and a reflection model.
+void pick_shading(Draw& d) {
+  const std::size_t nv = d.vertices.position.size();
+  const bool triangles = d.topology == Topology::triangle_list || d.topology == Topology::triangle_strip ||
+                         d.topology == Topology::triangle_fan;
+  if (d.space == Space::clip)
+    for (std::size_t i = 0; i < nv; ++i) d.vertices.world_position.push_back(pick_vec3(2));
+  Shading sh;
+  sh.model = *rc::gen::element(ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong);
+  sh.reflection = pick_enum<Reflection>(3);
+  sh.material = "m";
+  if (triangles && *rc::gen::inRange(0, 3) == 0) {
+    sh.normals = NormalSource::average;
+  } else {
+    const bool same = *rc::gen::inRange(0, 2) == 0;
+    const Vec3 n0 = pick_vec3(1);
+    for (std::size_t i = 0; i < nv; ++i) d.vertices.normal.push_back(same ? n0 : pick_vec3(1));
+  }
+  d.shading = sh;
+}
+
+Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera, bool lit) {
   Draw d;
   const int kind = *rc::gen::inRange(0, 20);
   const int ntri = *rc::gen::inRange(1, o.max_triangles + 1);
@@ -134,6 +188,7 @@ Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera) {
   }
   if (*rc::gen::inRange(0, 8) == 0)
     st.write_mask = {bool(*rc::gen::inRange(0, 2)), bool(*rc::gen::inRange(0, 2)), bool(*rc::gen::inRange(0, 2)), true};
+  if (lit && *rc::gen::inRange(0, 2) == 0) pick_shading(d);
   return d;
 }
 
@@ -191,8 +246,11 @@ rc::Gen<Scene> gen_scene(SceneGenOptions o) {
       c.projection = p;
       s.camera = c;
     }
+    // A third of the scenes are lit (half their draws shaded).
     const int nd = *rc::gen::inRange(1, o.max_draws + 1);
-    for (int i = 0; i < nd; ++i) s.draws.push_back(pick_draw(fb, o, camera));
+    const bool lit = o.lighting && *rc::gen::inRange(0, 3) == 0;
+    if (lit) pick_lighting(s);
+    for (int i = 0; i < nd; ++i) s.draws.push_back(pick_draw(fb, o, camera, lit));
     return s;
   });
 }

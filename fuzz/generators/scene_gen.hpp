@@ -10,7 +10,9 @@
 // sometimes. sample_scene draws one scene from a seed (campaigns: deterministic by seed).
 // Every scene passes scene::validate (a test checks it).
 //
-// Does not implement: lighting, texturing, multisampling (later issues extend the generators),
+// Lighting: a third of the scenes get 1-3 lights and a material; half of their draws are lit
+// (flat, Gouraud or Phong; Lambert, Phong or Blinn-Phong; given or averaged normals).
+// Does not implement: texturing, multisampling (later issues extend the generators),
 // shrinking-aware reduction of campaigns (fuzz/ campaign runner, later).
 #pragma once
 
@@ -28,6 +30,7 @@ struct SceneGenOptions {
   int max_triangles = 4;        // per draw
   bool lines_and_points = true;
   bool object_space = true;
+  bool lighting = true;         // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
 };
 
 rc::Gen<scene::Scene> gen_scene(SceneGenOptions o = {});

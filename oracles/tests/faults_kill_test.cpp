@@ -3,7 +3,7 @@
 // weakest profile that can see it. `spec`: the Vulkan spec's promises alone catch it; `reference`:
 // the fault is conformant behaviour (a rounding mode, a tie rule, a truncation the spec allows),
 // so only the target's own tighter profile can catch it.
-// Faults of lighting and texturing wait for their oracles and are listed as such; a fault added
+// Faults of texturing wait for their oracle and are listed as such; a fault added
 // to the catalogue without a row here fails CatalogueIsCovered.
 #include <gtest/gtest.h>
 
@@ -45,8 +45,93 @@ scene::Scene split_edge(bool blend) {
   return s;
 }
 
+// A full-screen triangle lit in world space: world positions equal to its clip x, y at z = 0,
+// normal (0, 0, 1), white material; no camera (V = (0, 0, 1)).
+scene::Scene lit_full(std::uint32_t size, scene::ShadingModel model, scene::Reflection refl,
+                      scene::Light light, scene::Vec3 specular = {0, 0, 0}, float shininess = 1) {
+  scene::Scene s = test::make_scene(size, size);
+  auto& d = full(s, 0.5f, {1, 1, 1, 1});
+  d.vertices.color.clear();
+  d.vertices.normal = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  d.vertices.world_position = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};
+  scene::Material mat;
+  mat.ambient = {0, 0, 0};
+  mat.diffuse = specular == scene::Vec3{0, 0, 0} ? scene::Vec3{1, 1, 1} : scene::Vec3{0, 0, 0};
+  mat.specular = specular;
+  mat.shininess = shininess;
+  s.materials["m"] = mat;
+  s.lights = {light};
+  d.shading = scene::Shading{model, refl, "m", scene::NormalSource::given};
+  return s;
+}
+
+scene::Light make_light(scene::LightType type, scene::Vec3 position, scene::Vec3 direction) {
+  scene::Light l;
+  l.type = type;
+  l.position = position;
+  l.direction = direction;
+  return l;
+}
+
 std::map<Fault, Kill> kills() {
   std::map<Fault, Kill> m;
+  using scene::LightType;
+  using scene::Reflection;
+  using scene::ShadingModel;
+  // Point light 0.2 above the plane's centre: per fragment N.L = 1 under it (255); lit at the
+  // far vertices (N.L = 0.2 / |(1, 1, 0.2)| = 0.14 and 0.06) and interpolated: about 25.
+  m[Fault::phong_as_gouraud] = {[] {
+                                  return lit_full(8, ShadingModel::phong, Reflection::lambert,
+                                                  make_light(LightType::point, {0, 0, 0.2f}, {0, 0, -1}));
+                                }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // L = (c, 0, c), V = (0, 0, 1): N.H = 0.924, ^8 = 0.53 (135); H unnormalised: 1.707^8 -> 255.
+  m[Fault::blinn_unnormalized_h] = {[] {
+                                      const float c = 0.70710678f;
+                                      return lit_full(4, ShadingModel::phong, Reflection::blinn_phong,
+                                                      make_light(LightType::directional, {}, {-c, 0, -c}), {1, 1, 1}, 8);
+                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Light below the surface (N.L = -0.6) with N.H = 0.447 > 0: no specular (0); without the
+  // guard 0.447 (114).
+  m[Fault::specular_no_ndotl_guard] = {[] {
+                                         return lit_full(4, ShadingModel::phong, Reflection::blinn_phong,
+                                                         make_light(LightType::directional, {}, {-0.8f, 0, 0.6f}), {1, 1, 1}, 1);
+                                       }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Constant attenuation 4: f_att = 1/4 (64 under the light); ignored: 255.
+  m[Fault::attenuation_ignored] = {[] {
+                                     scene::Light l = make_light(LightType::point, {0, 0, 1}, {0, 0, -1});
+                                     l.attenuation = scene::Vec3{4, 0, 0};
+                                     return lit_full(8, ShadingModel::phong, Reflection::lambert, l);
+                                   }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Spot at (0, 0, 1) pointing down, exponent 8, cut-off 60 degrees: at (0.5, 0, 0),
+  // -L.D = 0.894, ^8 = 0.41, times N.L = 0.894: 93; exponent ignored: 228.
+  m[Fault::spot_exponent_ignored] = {[] {
+                                       scene::Light l = make_light(LightType::spot, {0, 0, 1}, {0, 0, -1});
+                                       l.exponent = 8;
+                                       l.cutoff_deg = 60;
+                                       return lit_full(8, ShadingModel::phong, Reflection::lambert, l);
+                                     }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // model = scale(2, 1, 1), normal (1, 1, 0), light along +x: the normal matrix gives
+  // N = (0.5, 1, 0)/|.|, N.L = 0.447 (114); the model itself (2, 1, 0)/|.|: 0.894 (228).
+  m[Fault::normal_matrix_is_model] = {[] {
+                                        scene::Scene s = test::make_scene(4, 4);
+                                        s.lights = {make_light(LightType::directional, {}, {-1, 0, 0})};
+                                        scene::Material mat;
+                                        mat.ambient = {0, 0, 0};
+                                        s.materials["m"] = mat;
+                                        scene::Draw d;
+                                        d.space = scene::Space::object;
+                                        scene::Mat4 model = scene::kIdentity;
+                                        model[0][0] = 2;
+                                        d.model = model;
+                                        // One triangle over the framebuffer (x scaled by 2).
+                                        d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {1.5f, -1, 0.5f, 1},
+                                                               {-0.5f, 3, 0.5f, 1}};
+                                        d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
+                                        d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m",
+                                                                   scene::NormalSource::given};
+                                        s.draws.push_back(d);
+                                        return s;
+                                      }, "spec", {Reason::shading_out_of_bounds}, {0}};
   // Left edge through the centres of column 3: top-left covers it; bottom-right does not.
   m[Fault::fill_bottom_right] = {[] { return split_edge(false); }, "reference",
                                  {Reason::missing_coverage, Reason::unexpected_coverage}, {0, 1}};
@@ -155,12 +240,11 @@ std::map<Fault, Kill> kills() {
   return m;
 }
 
-// Faults whose effect is lighting or texturing, which the oracles do not model yet (their draws
-// get an unbounded colour): issue 5's lighting and texture-address oracles.
+// Faults whose effect is texturing, which the oracles do not model yet (their draws get an
+// unbounded colour): issue 5's texture-address oracle.
 bool awaits_lighting_or_texture_oracle(std::string_view name) {
   static const std::set<std::string_view> kNames = {
-      "phong-as-gouraud", "blinn-unnormalized-h", "specular-no-ndotl-guard", "attenuation-ignored",
-      "spot-exponent-ignored", "normal-matrix-is-model", "mirror-off-by-one", "clamp-edge-as-border",
+      "mirror-off-by-one", "clamp-edge-as-border",
       "texel-center-missing", "bilinear-truncated-weights", "lod-bias-ignored", "mip-floor",
       "cube-face-swap", "wrap-precision-float"};
   return kNames.count(name) > 0;

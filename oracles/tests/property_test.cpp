@@ -62,6 +62,30 @@ TEST(Soundness, CleanReferenceIsNeverAViolation) {
             << (fast + exact ? 100.0 * double(exact) / double(fast + exact) : 0) << "% fallback)\n";
 }
 
+// Seeds that once broke soundness (docs/oracles.md "Soundness fixes"), judged clean under both
+// profiles: guard-band clip vertices (805), polygon-mode edge order (3718), noperspective lines
+// behind the eye (5489, 6844, 7796, 9313, 9466), depth-bias slope of clipped polygons (15484),
+// non-convex snapped polygons (22137): scenes of the generator without lighting; lit scenes:
+// Phong on lines (21697), float varyings of Phong fragments (33174, 39107, 47725).
+TEST(Soundness, KnownSeedsStayClean) {
+  fuzz::SceneGenOptions unlit;
+  unlit.lighting = false;
+  const std::pair<std::uint64_t, bool> cases[] = {{805, false},   {3718, false},  {5489, false},
+                                                  {6844, false},  {7796, false},  {9313, false},
+                                                  {9466, false},  {15484, false}, {22137, false},
+                                                  {21697, true},  {33174, true},  {39107, true},
+                                                  {47725, true}};
+  for (const auto& [seed, lit] : cases) {
+    const scene::Scene s = lit ? fuzz::sample_scene(seed) : fuzz::sample_scene(seed, unlit);
+    ASSERT_TRUE(scene::validate(s).empty()) << seed;
+    const image::Framebuffer fb = pipeline::render(s);
+    for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+      const Verdict v = judge(s, fb, &fb, p);
+      EXPECT_EQ(v.violation, 0u) << "seed " << seed << " profile " << p.name;
+    }
+  }
+}
+
 // Random triangles with random candidate boxes (0..2 subpixels wide), random samples around
 // them: wherever the filtered test decides, the exact corner evaluation agrees.
 TEST(FastPath, AgreesWithExactOn100kSamples) {

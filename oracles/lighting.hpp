@@ -1,0 +1,86 @@
+// Lighting oracle: the lit colour of a fragment as an interval, for every admissible evaluation.
+//
+// Implements (DESIGN.md §5; the reference's semantics: docs/pipeline.md "Shading",
+// pipeline/shade.hpp): ambient, Lambert, Phong, Blinn-Phong, attenuation, spot, the lit colour
+// clamped to [0, 1], V towards the camera eye (or (0, 0, 1) without a camera), alpha = material
+// alpha * vertex alpha, a vertex colour replacing k_a and k_d. Every operation is an interval
+// operation widened by the precision the evaluation is allowed (ShaderPrecision):
+// - spec profile: a shader in fp32 (appendices/spirvenv.adoc §Precision and Operation of SPIR-V
+//   Instructions, SPEC-NOTES §9): OpFAdd/OpFSub/OpFMul correctly rounded with either neighbour
+//   (1 ULP); OpFDiv 2.5 ULP; inversesqrt 2 ULP; sqrt inherited from 1/inversesqrt;
+//   normalize inherited from x * inversesqrt(dot(x, x)); pow inherited from exp2(y log2 x) with
+//   log2 3 ULP (absolute 2^-21 inside [0.5, 2]) and exp2 3 + 2|x| ULP; max/min/clamp exact;
+//   denormals may flush (2^-126 absolute); the light constants (cos of the cut-off) are the
+//   application's floats (2^-24 relative).
+// - reference profile: double arithmetic (2^-52 relative per operation, std::pow within 2 ULP),
+//   on float varyings.
+// Shading models: flat (lit once, at the provoking vertex, its normal or the face normal from
+// the world positions), Gouraud (lit per vertex, then interpolated: geometry.cpp puts the lit
+// colours in the vertices), Phong (interpolated world position and normal at the exact sample
+// barycentrics, renormalised, then lit: envelope.cpp).
+// Inputs per vertex (vertex_inputs): world position (object draws model * p in double, rounded
+// to float; clip draws their world_position) and unit normal (the normal matrix, the given
+// world normals or averaged face normals; computed in double here, widened by the profile's
+// transform error and rounded to float).
+//
+// Does not implement: texturing (texture-address oracle), two-sided lighting.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "oracles/interval.hpp"
+#include "oracles/profile.hpp"
+#include "scene/scene.hpp"
+
+namespace rasterproof::oracles {
+
+using Iv3 = std::array<Iv, 3>;
+
+struct ShaderPrecision {
+  double ulp = 0x1p-23;        // relative spacing of the arithmetic's format at 1 (fp32: 2^-23)
+  double op_ulps = 1;          // correctly rounded add/sub/mul, either neighbour
+  double div_ulps = 2.5;       // OpFDiv
+  double rsqrt_ulps = 2;       // inversesqrt
+  double flush = 0x1p-126;     // denormal flush, absolute
+  double constant_rel = 0x1p-24;  // application constants rounded to float
+  bool fp32_pow = true;        // pow inherited from exp2(y log2 x) (else a 2-ULP pow)
+  bool zero_normal_is_zero = false;  // normalize(0) = 0 (reference); else undefined
+};
+ShaderPrecision shader_precision(const PrecisionProfile& p);
+
+struct LightIv {
+  scene::LightType type = scene::LightType::point;
+  Iv3 color, position, to_light, spot_dir;
+  bool attenuated = false;
+  Iv c1 = Iv(1), c2 = Iv(0), c3 = Iv(0);
+  double exponent = 0;
+  Iv cos_cutoff = Iv(-2);  // < -1: no cone
+};
+
+struct LightingIv {
+  scene::Reflection reflection = scene::Reflection::lambert;
+  Iv3 ambient_light{Iv(0), Iv(0), Iv(0)};
+  std::vector<LightIv> lights;
+  scene::Material material;
+  bool specular = false;
+  bool local_viewer = false;
+  Iv3 eye{Iv(0), Iv(0), Iv(0)};
+};
+
+LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, const ShaderPrecision& pr);
+
+// Lit RGB (clamped to [0, 1]) at world position P with unit normal N (callers normalise),
+// k_a / k_d per channel.
+Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd,
+             const ShaderPrecision& pr);
+
+// Unit vector (x * inversesqrt(dot(x, x))) with the profile's precision.
+Iv3 normalize_iv(const Iv3& v, const ShaderPrecision& pr);
+
+// Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
+// varyings hold them (float).
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d,
+                                             const PrecisionProfile& p);
+
+}  // namespace rasterproof::oracles
