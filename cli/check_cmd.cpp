@@ -19,6 +19,7 @@
 #include "pipeline/faults.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
+#include "targets/target.hpp"
 
 namespace rasterproof::cli {
 
@@ -31,7 +32,8 @@ void register_check(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("check", "Render scenes on a target and judge every pixel");
   sub->add_option("scenes", o->scenes, "Scene files (JSON)")->required();
-  sub->add_option("--target", o->target, "Target to judge (reference)")->capture_default_str();
+  sub->add_option("--target", o->target, "Target to judge: reference, vulkan[:NAME], exec:COMMAND")
+      ->capture_default_str();
   sub->add_option("--inject", o->inject,
                   "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);
@@ -41,11 +43,6 @@ void register_check(CLI::App& app, int& exit_code) {
   sub->add_option("--json", o->json, "Write the verdicts and statistics as JSON to this file");
   sub->add_option("--show", o->show, "Violations to print per scene")->capture_default_str();
   sub->callback([o, &exit_code] {
-    if (o->target != "reference") {
-      std::cerr << "rasterproof check: unknown target '" << o->target << "' (available: reference)\n";
-      exit_code = 2;
-      return;
-    }
     pipeline::RenderOptions target_opt;
     for (const std::string& name : o->inject) {
       const auto f = pipeline::fault_from_name(name);
@@ -57,9 +54,17 @@ void register_check(CLI::App& app, int& exit_code) {
       }
       target_opt.faults.add(*f);
     }
+    std::string error;
+    std::unique_ptr<targets::Target> tgt = targets::make_target(o->target, target_opt.faults, error);
+    if (!tgt) {
+      std::cerr << "rasterproof check: " << error << "\n";
+      exit_code = 2;
+      return;
+    }
     oracles::PrecisionProfile profile;
-    const std::string pname = o->profile == "target" ? "reference" : o->profile;
-    if (!oracles::profile_by_name(pname, target_opt.subpixel_bits, profile)) {
+    if (o->profile == "target") {
+      profile = tgt->profile();
+    } else if (!oracles::profile_by_name(o->profile, target_opt.subpixel_bits, profile)) {
       std::cerr << "rasterproof check: unknown profile '" << o->profile
                 << "' (available: target, spec, reference)\n";
       exit_code = 2;
@@ -77,7 +82,21 @@ void register_check(CLI::App& app, int& exit_code) {
       }
       image::Framebuffer target, reference;
       try {
-        target = pipeline::render(*r.scene, target_opt);
+        targets::RenderResult rr = tgt->render(*r.scene);
+        if (rr.status == targets::RenderStatus::skip) {
+          std::cout << path << ": SKIP (target " << tgt->name() << "): " << rr.message << "\n";
+          report.push_back({{"scene", path}, {"status", "skip"}, {"reason", rr.message}});
+          continue;
+        }
+        if (!rr.ok()) {
+          std::cerr << "rasterproof check: " << path << ": target " << tgt->name() << ": "
+                    << targets::to_string(rr.status) << ": " << rr.message << "\n";
+          worst = std::max(worst, 3);
+          report.push_back({{"scene", path}, {"status", std::string(targets::to_string(rr.status))},
+                            {"error", rr.message}});
+          continue;
+        }
+        target = std::move(rr.fb);
         reference = pipeline::render(*r.scene, pipeline::RenderOptions{});
       } catch (const std::exception& e) {
         std::cerr << "rasterproof check: " << path << ": target error: " << e.what() << "\n";
@@ -87,7 +106,7 @@ void register_check(CLI::App& app, int& exit_code) {
       }
       const oracles::Verdict v = oracles::judge(*r.scene, target, &reference, profile);
       std::cout << path << ": " << (v.clean() ? "PASS" : "FAIL") << " (profile " << v.profile
-                << ", target " << o->target;
+                << ", target " << tgt->name();
       for (const auto& f : o->inject) std::cout << " +" << f;
       std::cout << "): " << v.exact << " exact, " << v.permitted << " permitted, " << v.violation
                 << " violation\n";
@@ -104,7 +123,7 @@ void register_check(CLI::App& app, int& exit_code) {
       if (!v.clean()) worst = std::max(worst, 1);
       nlohmann::json j = oracles::to_json(v);
       j["scene"] = path;
-      j["target"] = o->target;
+      j["target"] = tgt->name();
       j["inject"] = o->inject;
       j["status"] = v.clean() ? "pass" : "fail";
       report.push_back(std::move(j));

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Command A of the README: the main job. Installs what is missing, builds, validates the
-# bundled demo scenes and renders them on the reference pipeline into out/.
+# bundled demo scenes, renders them on the reference pipeline into out/, and checks them
+# against lavapipe (Vulkan on the CPU), printing each verdict. Exit 1 when a scene is judged a
+# violation.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -17,4 +19,13 @@ if "$rp" --help | grep -q "^  render"; then
     "$rp" render "$s" --target reference -o "$out/$n.png"
     echo "  $out/$n.png"
   done
+fi
+if "$rp" --help | grep -q "^  check"; then
+  if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+    echo "== check docs/scenes against lavapipe"
+    "$rp" check docs/scenes/*.json --target vulkan --json "$out/check-lavapipe.json"
+    echo "  verdicts: $out/check-lavapipe.json"
+  else
+    echo "== check against lavapipe skipped: no lavapipe ICD (apt-get install mesa-vulkan-drivers)"
+  fi
 fi

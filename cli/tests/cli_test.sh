@@ -70,5 +70,22 @@ if "$rp" --help | grep -q "^  targets"; then
   fi
 fi
 
+# check: the clean reference is clean; an injected fault is a violation; bad usage is exit 2
+if "$rp" --help | grep -q "^  check"; then
+  persp="$src/docs/scenes/pipeline-perspective.json"
+  check "check clean reference" 0 "PASS" -- "$rp" check "$persp"
+  check "check spec profile with json" 0 "PASS (profile spec" -- "$rp" check "$persp" --profile spec --json "$tmp/v.json"
+  if [ -s "$tmp/v.json" ] && grep -q '"violation"' "$tmp/v.json"; then echo "ok   check json written"; pass=$((pass + 1));
+  else echo "FAIL check json written"; fail=$((fail + 1)); fi
+  check "check catches an injected fault" 1 "shading_out_of_bounds" -- "$rp" check "$src/docs/scenes/shading-spot.json" --inject spot-exponent-ignored
+  check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/docs/scenes/pipeline-split-square.json" --inject ties-both
+  check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
+  check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
+  check "check notes unmodelled texturing" 0 "not modelled yet (texturing)" -- "$rp" check "$src/docs/scenes/texture-address-repeat.json"
+  if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+    check "check on lavapipe" 0 "PASS" -- "$rp" check "$persp" --target vulkan
+  fi
+fi
+
 echo "$pass passed, $fail failed"
 [ "$fail" -eq 0 ]
