@@ -8,6 +8,9 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 pass=0
 fail=0
+# Vulkan drivers are unloaded at vkDestroyInstance; LeakSanitizer then reports the driver's
+# (JIT) allocations from an unknown module. Leak detection is off for the Vulkan commands only.
+vk_env=(env "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0")
 
 check() {  # check NAME EXPECTED_RC PATTERN -- command...
   local name="$1" want="$2" pattern="$3"
@@ -61,10 +64,10 @@ check "render unknown fault" 2 "unknown fault" -- "$rp" render "$scene" --inject
 check "render bad extension" 3 ".png (rgba8) or .exr" -- "$rp" render "$scene" -o "$tmp/x.bmpq"
 check "faults lists the catalogue" 0 "wrap-precision-float" -- "$rp" faults
 if "$rp" --help | grep -q "^  targets"; then
-  check "targets lists the reference" 0 "reference" -- "$rp" targets
+  check "targets lists the reference" 0 "reference" -- "${vk_env[@]}" "$rp" targets
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
-    check "render on lavapipe" 0 "" -- "$rp" render "$scene" --target vulkan -o "$tmp/vk.png"
-    check "faults only on the reference" 2 "" -- "$rp" render "$scene" --target vulkan --inject ties-both -o "$tmp/x.png"
+    check "render on lavapipe" 0 "" -- "${vk_env[@]}" "$rp" render "$scene" --target vulkan -o "$tmp/vk.png"
+    check "faults only on the reference" 2 "" -- "${vk_env[@]}" "$rp" render "$scene" --target vulkan --inject ties-both -o "$tmp/x.png"
   else
     echo "skip render on lavapipe: no lavapipe ICD (mesa-vulkan-drivers) installed"
   fi
@@ -83,7 +86,7 @@ if "$rp" --help | grep -q "^  check"; then
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
   check "check notes unmodelled texturing" 0 "not modelled yet (texturing)" -- "$rp" check "$src/docs/scenes/texture-address-repeat.json"
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
-    check "check on lavapipe" 0 "PASS" -- "$rp" check "$persp" --target vulkan
+    check "check on lavapipe" 0 "PASS" -- "${vk_env[@]}" "$rp" check "$persp" --target vulkan
   fi
 fi
 

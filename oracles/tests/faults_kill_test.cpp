@@ -33,14 +33,14 @@ struct Kill {
 scene::Scene split_edge(bool blend) {
   scene::Scene s = test::make_scene(8, 8);
   const scene::Vec4 a{0.25f, 0, 0, 1}, b{0.5f, 0, 0, 1};
-  auto& d0 = test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)}, {a, a, a});
-  auto& d1 = test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)}, {b, b, b});
-  if (blend) {
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)}, {a, a, a});
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)}, {b, b, b});
+  if (blend) {  // by index: the second add_tri may have moved the first draw
     scene::Blend add;
     add.color = {scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add};
     add.alpha = add.color;
-    d0.state.blend = add;
-    d1.state.blend = add;
+    s.draws[0].state.blend = add;
+    s.draws[1].state.blend = add;
   }
   return s;
 }
