@@ -113,7 +113,7 @@ void register_check(CLI::App& app, int& exit_code) {
       if (!v.unmodelled_draws.empty()) {
         std::cout << "  note: colour of draw(s)";
         for (int d : v.unmodelled_draws) std::cout << " " << d;
-        std::cout << " not modelled yet (texturing): judged on coverage, depth, stencil\n";
+        std::cout << " not modelled yet (texturing) per sample: bounded by the texel hull only\n";
       }
       for (std::size_t k = 0; k < v.violations.size() && int(k) < o->show; ++k) {
         const auto& x = v.violations[k];

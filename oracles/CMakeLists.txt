@@ -10,6 +10,7 @@ add_library(rasterproof_oracles
   envelope.cpp
   judge.cpp
   lighting.cpp
+  texture_envelope.cpp
 )
 target_include_directories(rasterproof_oracles PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_oracles
@@ -22,6 +23,7 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
     tests/coverage_test.cpp
     tests/envelope_test.cpp
     tests/faults_kill_test.cpp
+    tests/texture_test.cpp
   )
   target_link_libraries(oracles_tests PRIVATE rasterproof_oracles rasterproof_oracles_exact
                         rasterproof_pipeline GTest::gtest_main rasterproof_warnings)

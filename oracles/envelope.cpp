@@ -1,5 +1,7 @@
 #include "oracles/envelope.hpp"
 
+#include "oracles/texture_envelope.hpp"
+
 #include "oracles/lighting.hpp"
 
 #include <algorithm>
@@ -194,7 +196,11 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       prim_draw_.push_back(int(d));
     }
     const scene::Draw& dr = s.draws[d];
-    if (dr.texture) unmodelled_.push_back(int(d));
+    tex_.emplace_back();
+    if (dr.texture) {
+      unmodelled_.push_back(int(d));  // per sample: only the texel hull (texture_envelope.hpp)
+      tex_.back() = prepare_texture(s, *dr.texture);
+    }
   }
   // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4). For a
   // piece of a clipped polygon the device takes m from the polygon's plane, which snapping makes
@@ -527,11 +533,88 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   return {I[0], I[1], I[2], alpha};
 }
 
+// Textured draws: the texture function of the texel hull (texture_envelope.hpp) and the
+// untextured (lit or vertex) colour, rounded to float like the shader's output.
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  if (!d.texture || t.wild) return base_color(pi, x, y);
   std::array<Iv, 4> c;
-  if (d.texture || t.wild) {
+  const auto& th = tex_[std::size_t(t.draw)];
+  if (!th) {
+    c.fill(Iv::entire());
+    return c;
+  }
+  std::array<Iv, 4> tex = th->hull;
+  Iv ts, tt;
+  if (tex_coords(pi, x, y, ts, tt)) tex = sample_envelope(*th, ts, tt, p_);
+  std::array<Iv, 4> f = base_color(pi, x, y);
+  const bool fin = std::all_of(f.begin(), f.end(), [](Iv v) { return v.finite(); });
+  if (!fin && d.texture->function != scene::TextureFunction::replace) {
+    // A channel the fragment colour leaves unbounded stays unbounded.
+    for (Iv& v : f)
+      if (!v.finite()) v = Iv::entire();
+  }
+  c = apply_texture_function_iv(d.texture->function, tex, f);
+  const bool reference = p_.attribute_rounds_to_float;
+  for (int k = 0; k < 4; ++k) {
+    Iv& v = c[std::size_t(k)];
+    const bool depends = d.texture->function != scene::TextureFunction::replace;
+    if (!v.finite() || !(v.lo <= v.hi) || (depends && !f[std::size_t(k)].finite())) {
+      v = Iv::entire();
+      continue;
+    }
+    // The shader's float arithmetic (a few operations): a few float ulps of the magnitude.
+    v = widen(v, 0x1p-20 * (v.mag() + 1));
+    v = to_float32(v, reference ? UnormRounding::nearest : UnormRounding::either_neighbour);
+  }
+  return c;
+}
+
+// (s, t) of an unlit uv-projector triangle's fragment (extra[0..1], geometry.cpp): the
+// interpolation envelope of phong_color; false where not modelled (lines, points, flat
+// interpolation, lit draws: the caller keeps the draw's texel hull).
+bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& tc) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  if (t.kind != PrimKind::triangle || t.wild || !d.texture ||
+      d.texture->projector.type != scene::ProjectorType::uv ||
+      (d.shading && d.shading->model != scene::ShadingModel::unlit) ||
+      d.state.interpolation == scene::Interpolation::flat ||
+      d.vertices.uv.size() != d.vertices.position.size())
+    return false;
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const std::array<Iv, 3> b = bary(pi, x, y);
+  std::array<Iv, 3> r = b;
+  if (d.state.interpolation == scene::Interpolation::perspective) {
+    const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+    const Iv sum = q0 + q1 + q2;
+    r = {q0 / sum, q1 / sum, q2 / sum};
+  }
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  Iv out[2];
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Iv v0 = t.v[0].extra[k], v1 = t.v[1].extra[k], v2 = t.v[2].extra[k];
+    Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
+    if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
+    const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
+    const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
+    const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
+    f = widen(f, err);
+    if (t.polygon) f = hull(f, widen(t.poly_extra[k], err));
+    if (p_.attribute_rounds_to_float && f.finite()) f = to_float32(f, UnormRounding::nearest);
+    if (!f.finite() || !(f.lo <= f.hi)) return false;
+    out[k] = f;
+  }
+  s = out[0], tc = out[1];
+  return true;
+}
+
+std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  std::array<Iv, 4> c;
+  if (t.wild) {
     c.fill(Iv::entire());
     return c;
   }

@@ -16,19 +16,21 @@
 // blending with every factor and op (UNORM clamps), write masks, float -> UNORM either
 // neighbour (spec) or round-to-nearest (reference profile).
 //
-// Does not implement: lighting and texturing (a draw with `shading` or `texture` gets an
-// unbounded colour until the lighting/texture oracles land), multisampling, sRGB, logic ops,
-// depth bounds.
+// Lighting: lighting.hpp. Texturing: only the texel hull through the texture function
+// (texture_envelope.hpp), not per sample yet.
+// Does not implement: multisampling, sRGB, logic ops, depth bounds.
 #pragma once
 
 #include <array>
 #include <bitset>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "oracles/geometry.hpp"
 #include "oracles/interval.hpp"
 #include "oracles/profile.hpp"
+#include "oracles/texture_envelope.hpp"
 #include "scene/scene.hpp"
 
 namespace rasterproof::oracles {
@@ -82,7 +84,8 @@ class SceneOracle {
   const scene::Scene& scene() const { return s_; }
   const PrecisionProfile& profile() const { return p_; }
   const std::vector<Prim>& prims() const { return prims_; }
-  // Draw indices whose colour is not modelled yet (texturing).
+  // Textured draws: their colour is bounded only by the texel hull (texture_envelope.hpp), not
+  // modelled per sample yet.
   const std::vector<int>& unmodelled_draws() const { return unmodelled_; }
 
   // Fragments at pixel (x, y) in draw order (with pairs marked).
@@ -108,6 +111,9 @@ class SceneOracle {
     std::array<Iv, 4> lit;                                 // ... its colour
   };
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
+  std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
+  std::vector<std::optional<TextureDraw>> tex_;  // per draw (textured): texture_envelope.hpp
+  bool tex_coords(int prim, std::int32_t x, std::int32_t y, Iv& s, Iv& t);
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   std::vector<PrimSetup> setup_;
   int memo_prim_ = -1;

@@ -651,6 +651,13 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
     // Lighting inputs (lighting.hpp): world position and normal per vertex; Gouraud lights
     // every vertex here, so clipping and interpolation carry the lit colour.
     const bool lit = d.shading && d.shading->model != scene::ShadingModel::unlit;
+    // Unlit draws with the uv projector carry (s, t) in extra[0..1] (texture_envelope.hpp).
+    const bool uv_extra = !lit && d.texture && d.texture->projector.type == scene::ProjectorType::uv &&
+                          d.vertices.uv.size() == nv;
+    if (uv_extra) {
+      for (std::size_t i = 0; i < nv; ++i)
+        for (int k = 0; k < 2; ++k) vin[i].extra[std::size_t(k)] = Iv(double(d.vertices.uv[i][std::size_t(k)]));
+    }
     if (lit) {
       const auto inputs = vertex_inputs(s, d, p);
       const ShaderPrecision pr = shader_precision(p);
@@ -869,7 +876,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           v.color[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
         }
         // The lighting varyings follow the same rules.
-        for (int c = 0; c < 6 && lit; ++c) {
+        for (int c = 0; c < 6 && (lit || uv_extra); ++c) {
           if (noperspective && behind) {
             v.extra[c] = hull(hull(vin[a.v[0]].extra[c], vin[a.v[1]].extra[c]), vin[a.v[2]].extra[c]);
             continue;

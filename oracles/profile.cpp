@@ -31,6 +31,9 @@ PrecisionProfile reference_profile(int bits) {
   p.attribute_ulps = 0x1p-24;       // i.e. 2^-48 relative: double arithmetic
   p.attribute_abs_error = 0x1p-60;
   p.attribute_rounds_to_float = true;
+  p.subtexel_bits = 8;  // pipeline::kSubTexelBits
+  p.subtexel_nearest = true;
+  p.texcoord_rel_error = 0x1p-52;
   p.depth_ulps = 0x1p-24;
   p.depth_lsb_error = 0;
   p.blend_lsb_error = 0x1p-30;

@@ -72,6 +72,12 @@ struct PrecisionProfile {
   // at least the destination format's", framebuffer.adoc §Blending; lavapipe's 8-bit products
   // err by <= 0.502 LSB each, LAVAPIPE-NOTES §4).
   double blend_lsb_error = 1;
+  // Texturing (SPEC-NOTES §8, texture_envelope.hpp): subTexelPrecisionBits of the bilinear
+  // weights (spec minimum 4; the reference 8, rounded to nearest), and the relative error of the
+  // texel coordinate u = s * size (a float product: 2^-23; the reference: double).
+  int subtexel_bits = 4;
+  bool subtexel_nearest = false;  // weights rounded to nearest (else any of the two neighbours)
+  double texcoord_rel_error = 0x1p-23;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.

@@ -192,6 +192,83 @@ Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera, boo
   return d;
 }
 
+// Texturing (drawn after everything else, so a seed's untextured scene is the one it always
+// was): 1-2 small textures (checker, gradient, data, texel ids; rgba8 or rgba32f; generated
+// mipmaps sometimes) and samplers with every address mode, filter, mip mode, bias, LOD range and
+// anisotropy; each draw textured with probability 1/2, any texture function, mostly the uv
+// projector (uv on a 1/8 grid in [-2, 3], sometimes huge), else a projector from the position.
+void pick_texturing(Scene& s) {
+  const int nt = *rc::gen::inRange(1, 3);
+  for (int i = 0; i < nt; ++i) {
+    Texture t;
+    t.width = std::uint32_t(*rc::gen::element(1, 2, 3, 4, 8));
+    t.height = std::uint32_t(*rc::gen::element(1, 2, 4, 5, 8));
+    t.format = *rc::gen::inRange(0, 4) == 0 ? TextureFormat::rgba32f : TextureFormat::rgba8;
+    switch (*rc::gen::inRange(0, 4)) {
+      case 0: {
+        Checker c;
+        c.size = std::uint32_t(*rc::gen::inRange(1, 3));
+        c.a = pick_rgba(), c.b = pick_rgba();
+        t.source = c;
+        break;
+      }
+      case 1: {
+        Gradient g;
+        g.from = pick_rgba(), g.to = pick_rgba();
+        g.axis = *rc::gen::element(Axis::x, Axis::y);
+        t.source = g;
+        break;
+      }
+      case 2: {
+        TexelData d;
+        for (std::uint32_t k = 0; k < t.width * t.height; ++k) d.texels.push_back(pick_rgba());
+        t.source = d;
+        break;
+      }
+      default: t.source = TexelIds{};
+    }
+    if (*rc::gen::inRange(0, 2)) t.mipmaps = MipmapSource::generate;
+    s.textures["t" + std::to_string(i)] = t;
+    Sampler sm;
+    sm.address = {pick_enum<AddressMode>(5), pick_enum<AddressMode>(5)};
+    sm.border = *rc::gen::element(Vec4{0, 0, 0, 0}, Vec4{0, 0, 0, 1}, Vec4{1, 1, 1, 1});
+    sm.mag = pick_enum<Filter>(2), sm.min = pick_enum<Filter>(2);
+    sm.mip = pick_enum<MipMode>(3);
+    if (*rc::gen::inRange(0, 3) == 0) sm.lod_bias = float(*rc::gen::inRange(-8, 9)) * 0.5f;
+    if (*rc::gen::inRange(0, 4) == 0) sm.min_lod = float(*rc::gen::inRange(0, 5)) * 0.5f;
+    if (*rc::gen::inRange(0, 4) == 0) sm.max_lod = sm.min_lod + float(*rc::gen::inRange(0, 5)) * 0.5f;
+    if (*rc::gen::inRange(0, 4) == 0) sm.anisotropy = float(*rc::gen::element(2, 4, 16));
+    s.samplers["s" + std::to_string(i)] = sm;
+  }
+  for (Draw& d : s.draws) {
+    if (*rc::gen::inRange(0, 2)) continue;
+    TextureBinding b;
+    b.texture = "t" + std::to_string(*rc::gen::inRange(0, nt));
+    b.sampler = "s" + std::to_string(*rc::gen::inRange(0, nt));
+    b.function = pick_enum<TextureFunction>(4);
+    const std::size_t nv = d.vertices.position.size();
+    if (*rc::gen::inRange(0, 4) != 0) {
+      const bool huge = *rc::gen::inRange(0, 10) == 0;
+      for (std::size_t k = 0; k < nv; ++k) {
+        const float u = float(*rc::gen::inRange(-16, 25)) / 8.0f, v = float(*rc::gen::inRange(-16, 25)) / 8.0f;
+        d.vertices.uv.push_back(huge ? Vec2{u * 4096.0f, v} : Vec2{u, v});
+      }
+    } else {
+      b.projector.type = static_cast<ProjectorType>(*rc::gen::inRange(1, 5));
+      b.projector.input = ProjectorInput::position;
+      b.projector.axis = pick_enum<Axis>(3);
+      if (d.space == Space::clip && d.vertices.world_position.size() != nv) {
+        d.vertices.world_position.clear();
+        for (std::size_t k = 0; k < nv; ++k)
+          d.vertices.world_position.push_back({float(*rc::gen::inRange(-8, 9)) / 4.0f,
+                                               float(*rc::gen::inRange(-8, 9)) / 4.0f,
+                                               float(*rc::gen::inRange(-8, 9)) / 4.0f});
+      }
+    }
+    d.texture = b;
+  }
+}
+
 }  // namespace
 
 rc::Gen<Scene> gen_scene(SceneGenOptions o) {
@@ -251,6 +328,8 @@ rc::Gen<Scene> gen_scene(SceneGenOptions o) {
     const bool lit = o.lighting && *rc::gen::inRange(0, 3) == 0;
     if (lit) pick_lighting(s);
     for (int i = 0; i < nd; ++i) s.draws.push_back(pick_draw(fb, o, camera, lit));
+    // A quarter of the scenes are textured (last: earlier draws of a seed stay as they were).
+    if (o.texturing && *rc::gen::inRange(0, 4) == 0) pick_texturing(s);
     return s;
   });
 }

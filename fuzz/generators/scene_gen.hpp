@@ -12,7 +12,9 @@
 //
 // Lighting: a third of the scenes get 1-3 lights and a material; half of their draws are lit
 // (flat, Gouraud or Phong; Lambert, Phong or Blinn-Phong; given or averaged normals).
-// Does not implement: texturing, multisampling (later issues extend the generators),
+// Texturing: a quarter of the scenes get 1-2 small textures and samplers; half of their draws
+// are textured (uv projector mostly, else planar/cylindrical/spherical/cube from the position).
+// Does not implement: multisampling (later issues extend the generators),
 // shrinking-aware reduction of campaigns (fuzz/ campaign runner, later).
 #pragma once
 
@@ -31,6 +33,7 @@ struct SceneGenOptions {
   bool lines_and_points = true;
   bool object_space = true;
   bool lighting = true;         // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
+  bool texturing = true;        // textures, samplers, textured draws (texture envelope)
 };
 
 rc::Gen<scene::Scene> gen_scene(SceneGenOptions o = {});

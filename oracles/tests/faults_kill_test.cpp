@@ -3,12 +3,13 @@
 // weakest profile that can see it. `spec`: the Vulkan spec's promises alone catch it; `reference`:
 // the fault is conformant behaviour (a rounding mode, a tie rule, a truncation the spec allows),
 // so only the target's own tighter profile can catch it.
-// Faults of texturing wait for their oracle and are listed as such; a fault added
+// Texture faults the envelope cannot see yet are listed as such; a fault added
 // to the catalogue without a row here fails CatalogueIsCovered.
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "oracles/judge.hpp"
@@ -43,6 +44,32 @@ scene::Scene split_edge(bool blend) {
     s.draws[1].state.blend = add;
   }
   return s;
+}
+
+// A full-screen triangle textured with `t` through sampler `sm` (replace): s = k * clip x,
+// t = 0.5 (a 1-texel-high texture is constant along t), white vertex colour.
+scene::Scene textured_full(std::uint32_t w, scene::Texture t, scene::Sampler sm, float k,
+                           std::optional<scene::Vec2> constant_uv = {}) {
+  scene::Scene s = test::make_scene(w, 4);
+  s.framebuffer.clear.color = {0, 0, 1, 1};  // no grey: a wrong texel is no missing fragment
+  auto& d = full(s, 0.5f, {1, 1, 1, 1});
+  d.vertices.uv = {{-k, 0.5f}, {3 * k, 0.5f}, {-k, 0.5f}};
+  if (constant_uv) d.vertices.uv = {*constant_uv, *constant_uv, *constant_uv};
+  s.textures["t"] = std::move(t);
+  s.samplers["s"] = sm;
+  scene::TextureBinding b;
+  b.texture = "t", b.sampler = "s", b.function = scene::TextureFunction::replace;
+  d.texture = b;
+  return s;
+}
+
+scene::Texture data_row(std::vector<float> grey) {
+  scene::Texture t;
+  t.width = std::uint32_t(grey.size()), t.height = 1;
+  scene::TexelData d;
+  for (float g : grey) d.texels.push_back({g, g, g, 1});
+  t.source = d;
+  return t;
 }
 
 // A full-screen triangle lit in world space: world positions equal to its clip x, y at z = 0,
@@ -237,16 +264,54 @@ std::map<Fault, Kill> kills() {
                                        scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
                                    return s;
                                  }, "reference", {Reason::alpha_test}, {0}};
+  // Texturing (texture_envelope.hpp): clamp_to_edge beyond the edge must repeat the white edge
+  // texel; the border (opaque black) is outside every texel.
+  m[Fault::clamp_edge_as_border] = {[] {
+                                      scene::Sampler sm;
+                                      sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+                                      return textured_full(8, data_row({1, 1}), sm, 1);
+                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // mirrored_repeat, nearest, u in (-8, 8) on 4 texels 0, 1/3, 2/3, 1: texel -5 mirrors to 3,
+  // the fault reads 2.
+  m[Fault::mirror_off_by_one] = {[] {
+                                   scene::Sampler sm;
+                                   sm.address = {scene::AddressMode::mirrored_repeat, scene::AddressMode::mirrored_repeat};
+                                   return textured_full(16, data_row({0, 1.0f / 3, 2.0f / 3, 1}), sm, 2);
+                                 }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Linear magnification of a black/white pair: u = 0.75 blends 1/4 white (64), without the
+  // -1/2 3/4 (191); 4-bit weights (the spec's minimum) cannot explain it.
+  m[Fault::texel_center_missing] = {[] {
+                                      scene::Sampler sm;
+                                      sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+                                      sm.mag = sm.min = scene::Filter::linear;
+                                      return textured_full(8, data_row({0, 1}), sm, 1);
+                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Weights truncated to 4 bits: conformant for a device with subTexelPrecisionBits 4 (the
+  // spec's minimum), so only the reference profile's 8 bits rounded to nearest catch it.
+  // Pixel centres of a 10-wide framebuffer give fractions in tenths.
+  m[Fault::bilinear_truncated_weights] = {[] {
+                                            scene::Sampler sm;
+                                            sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+                                            sm.mag = sm.min = scene::Filter::linear;
+                                            return textured_full(10, data_row({0, 1}), sm, 1);
+                                          }, "reference", {Reason::shading_out_of_bounds}, {0}};
+  // s = 300000.3125 on 100 texels: u = 30000031.25 (texel 31); in float 30000032 (texel 32).
+  // The spec lets u be a float product and the interpolated s err by ulps of 300000: only the
+  // reference (double u, s exact) catches it.
+  m[Fault::wrap_precision_float] = {[] {
+                                      scene::Texture t;
+                                      t.width = 100, t.height = 1;
+                                      t.source = scene::Gradient{{0, 0, 0, 1}, {1, 1, 1, 1}, scene::Axis::x};
+                                      return textured_full(4, t, scene::Sampler{}, 1, scene::Vec2{300000.3125f, 0.5f});
+                                    }, "reference", {Reason::shading_out_of_bounds}, {0}};
   return m;
 }
 
-// Faults whose effect is texturing, which the oracles do not model yet (their draws get an
-// unbounded colour): issue 5's texture-address oracle.
+// Texture faults the texture envelope cannot see yet: it bounds no LOD (every candidate level
+// is admitted for any derivatives: lod-bias-ignored, mip-floor) and models non-uv projectors by
+// the draw's texel hull only (cube-face-swap). texture_envelope.hpp, docs/oracles.md.
 bool awaits_lighting_or_texture_oracle(std::string_view name) {
-  static const std::set<std::string_view> kNames = {
-      "mirror-off-by-one", "clamp-edge-as-border",
-      "texel-center-missing", "bilinear-truncated-weights", "lod-bias-ignored", "mip-floor",
-      "cube-face-swap", "wrap-precision-float"};
+  static const std::set<std::string_view> kNames = {"lod-bias-ignored", "mip-floor", "cube-face-swap"};
   return kNames.count(name) > 0;
 }
 

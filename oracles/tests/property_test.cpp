@@ -7,6 +7,7 @@
 // - every generated scene validates.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "fuzz/generators/scene_gen.hpp"
@@ -34,13 +35,14 @@ TEST(Generators, ScenesValidate) {
 }
 
 TEST(Soundness, CleanReferenceIsNeverAViolation) {
-  int failures = 0, judged = 0;
+  int failures = 0, judged = 0, textured = 0;
   std::uint64_t fast = 0, exact = 0, pixels = 0;
   for (std::uint64_t seed = 1; seed <= RASTERPROOF_SOUNDNESS_CASES && failures < 3; ++seed) {
     const scene::Scene s = fuzz::sample_scene(seed);
     if (!scene::validate(s).empty()) continue;
     const image::Framebuffer fb = pipeline::render(s);
     ++judged;
+    textured += std::any_of(s.draws.begin(), s.draws.end(), [](const scene::Draw& d) { return d.texture.has_value(); });
     for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
       const Verdict v = judge(s, fb, &fb, p);
       fast += v.coverage.samples_fast, exact += v.coverage.samples_exact;
@@ -57,7 +59,7 @@ TEST(Soundness, CleanReferenceIsNeverAViolation) {
     }
   }
   EXPECT_GE(judged, RASTERPROOF_SOUNDNESS_CASES * 9 / 10);
-  std::cout << "[ soundness ] " << judged << " scenes, " << pixels << " pixel judgements, coverage "
+  std::cout << "[ soundness ] " << judged << " scenes (" << textured << " textured), " << pixels << " pixel judgements, coverage "
             << fast << " fast / " << exact << " exact ("
             << (fast + exact ? 100.0 * double(exact) / double(fast + exact) : 0) << "% fallback)\n";
 }
