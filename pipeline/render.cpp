@@ -386,48 +386,11 @@ void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOption
   }
 }
 
-void clear_framebuffer(const scene::Framebuffer& d, image::Framebuffer& fb) {
-  // Same planes and values as image::Framebuffer::cleared (a test checks it), but each clear
-  // value is converted once and replicated, into the planes' existing storage when it fits.
-  fb.width = d.width;
-  fb.height = d.height;
-  fb.color_format = d.color;
-  fb.depth_format = d.depth;
-  fb.has_stencil = d.stencil;
-  const std::size_t n = fb.pixels();
-  if (d.color == scene::ColorFormat::rgba8) {
-    std::uint8_t px[4];
-    for (int c = 0; c < 4; ++c) px[c] = std::uint8_t(image::float_to_unorm(d.clear.color[c], 8));
-    fb.color8.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i) std::memcpy(fb.color8.data() + i * 4, px, 4);
-    fb.color32f.clear();
-  } else {
-    fb.color32f.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i)
-      std::copy_n(d.clear.color.data(), 4, fb.color32f.data() + i * 4);
-    fb.color8.clear();
-  }
-  if (d.depth != scene::DepthFormat::none)
-    fb.depth.assign(n, image::depth_encode(d.depth, d.clear.depth));
-  else
-    fb.depth.clear();
-  if (d.stencil)
-    fb.stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
-  else
-    fb.stencil.clear();
-}
-
-image::Framebuffer cleared_framebuffer(const scene::Framebuffer& d) {
-  image::Framebuffer fb;
-  clear_framebuffer(d, fb);
-  return fb;
-}
-
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
   if (s.framebuffer.samples != 1)
     throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
                       std::to_string(s.framebuffer.samples) + ")");
-  clear_framebuffer(s.framebuffer, fb);
+  fb.clear(s.framebuffer);
   for (const scene::Draw& d : s.draws) render_draw(s, d, opt, fb);
 }
 

@@ -49,9 +49,6 @@ image::Framebuffer render(const scene::Scene& s, const RenderOptions& opt = {});
 // The same render into `fb`, reusing its planes' storage (no allocation when the formats and
 // size are unchanged: what a benchmark or a fuzzing loop wants).
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb);
-// The framebuffer a render starts from: equal to image::Framebuffer::cleared(desc).
-image::Framebuffer cleared_framebuffer(const scene::Framebuffer& desc);
-void clear_framebuffer(const scene::Framebuffer& desc, image::Framebuffer& fb);
 // Renders one draw of `s` onto `fb` (which has the scene's formats and size).
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
                  image::Framebuffer& fb);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 namespace rasterproof::image {
@@ -91,26 +92,32 @@ std::uint32_t depth_encode(scene::DepthFormat f, double value) {
 
 Framebuffer Framebuffer::cleared(const scene::Framebuffer& d) {
   Framebuffer fb;
-  fb.width = d.width;
-  fb.height = d.height;
-  fb.color_format = d.color;
-  fb.depth_format = d.depth;
-  fb.has_stencil = d.stencil;
-  const std::size_t n = fb.pixels();
+  fb.clear(d);
+  return fb;
+}
+
+void Framebuffer::clear(const scene::Framebuffer& d) {
+  width = d.width;
+  height = d.height;
+  color_format = d.color;
+  depth_format = d.depth;
+  has_stencil = d.stencil;
+  const std::size_t n = pixels();
   if (d.color == scene::ColorFormat::rgba8) {
     std::uint8_t px[4];
     for (int c = 0; c < 4; ++c) px[c] = unorm8(d.clear.color[c]);  // converted once
-    fb.color8.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 4; ++c) fb.color8[i * 4 + c] = px[c];
+    color8.resize(n * 4);
+    for (std::size_t i = 0; i < n; ++i) std::memcpy(color8.data() + i * 4, px, 4);
+    color32f.clear();
   } else {
-    fb.color32f.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 4; ++c) fb.color32f[i * 4 + c] = d.clear.color[c];
+    color32f.resize(n * 4);
+    for (std::size_t i = 0; i < n; ++i) std::copy_n(d.clear.color.data(), 4, color32f.data() + i * 4);
+    color8.clear();
   }
-  if (d.depth != scene::DepthFormat::none) fb.depth.assign(n, depth_encode(d.depth, d.clear.depth));
-  if (d.stencil) fb.stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
-  return fb;
+  if (d.depth != scene::DepthFormat::none) depth.assign(n, depth_encode(d.depth, d.clear.depth));
+  else depth.clear();
+  if (d.stencil) stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
+  else stencil.clear();
 }
 
 scene::Vec4 Framebuffer::color(std::uint32_t x, std::uint32_t y) const {

@@ -33,6 +33,9 @@ struct Framebuffer {
   // A framebuffer of the scene's formats and size, cleared to its clear values (colour cleared
   // with the same float -> UNORM conversion as a fragment write: round to nearest).
   static Framebuffer cleared(const scene::Framebuffer& desc);
+  // The same, in place: reuses the planes' storage (no allocation when the formats and size are
+  // unchanged, as a render loop wants).
+  void clear(const scene::Framebuffer& desc);
 
   std::size_t pixels() const { return std::size_t(width) * height; }
   std::size_t index(std::uint32_t x, std::uint32_t y) const { return std::size_t(y) * width + x; }

@@ -381,18 +381,3 @@ TEST(Faults, FaultsLeaveUnrelatedScenesAlone) {
 
 }  // namespace
 }  // namespace rasterproof::pipeline
-
-namespace rasterproof::pipeline {
-namespace {
-TEST(Render, ClearedFramebufferMatchesTheImageLibrary) {
-  for (auto cf : {scene::ColorFormat::rgba8, scene::ColorFormat::rgba32f})
-    for (auto df : {scene::DepthFormat::none, scene::DepthFormat::d16, scene::DepthFormat::d24,
-                    scene::DepthFormat::d32f}) {
-      scene::Framebuffer d;
-      d.width = 5, d.height = 3, d.color = cf, d.depth = df, d.stencil = true;
-      d.clear = {{0.1f, 0.5f, 1.5f, -1}, 0.3f, 0x1ff};
-      EXPECT_EQ(cleared_framebuffer(d), image::Framebuffer::cleared(d));
-    }
-}
-}  // namespace
-}  // namespace rasterproof::pipeline

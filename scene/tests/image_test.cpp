@@ -115,3 +115,24 @@ TEST(Image, ErrorsNameTheFile) {
   image::write_color(small, tmp("small.png"));
   EXPECT_THROW(image::read_color_into(fb, tmp("small.png")), image::ImageError);  // size mismatch
 }
+
+TEST(Image, ClearInPlaceEqualsAFreshClear) {
+  // A framebuffer of other formats and size, cleared in place, is exactly a fresh clear.
+  scene::Framebuffer a;
+  a.width = 7;
+  a.height = 2;
+  a.color = scene::ColorFormat::rgba32f;
+  a.depth = scene::DepthFormat::d32f;
+  a.stencil = true;
+  a.clear = {{0.1f, 0.5f, 1.5f, -1}, 0.3f, 0x1ff};
+  Framebuffer fb = Framebuffer::cleared(a);
+  for (auto cf : {scene::ColorFormat::rgba8, scene::ColorFormat::rgba32f})
+    for (auto df : {scene::DepthFormat::none, scene::DepthFormat::d16, scene::DepthFormat::d24}) {
+      scene::Framebuffer d;
+      d.width = 5, d.height = 3, d.color = cf, d.depth = df, d.stencil = df != scene::DepthFormat::none;
+      d.clear = {{0.25f, 0.5f, 1, 0}, 0.75f, 3};
+      fb.clear(d);
+      EXPECT_EQ(fb, Framebuffer::cleared(d));
+      EXPECT_EQ(fb.color(4, 2)[1], cf == scene::ColorFormat::rgba8 ? 128 / 255.0f : 0.5f);
+    }
+}
