@@ -69,18 +69,7 @@ scene::Light dir_light(scene::Vec3 dir) {
 void add_shading_scenarios(std::map<Fault, Scenario>& m) {
   using scene::ShadingModel;
   using scene::Reflection;
-  auto point_scene = [](ShadingModel model) {
-    return [model] {
-      scene::Scene s = make_scene(64, 64);
-      scene::Light l = light(scene::LightType::point);
-      l.position = {0, 0, 0.25f};
-      l.attenuation = scene::Vec3{1, 0, 1};
-      s.lights = {l};
-      s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-      quad(s, model);
-      return s;
-    };
-  };
+  auto point_scene = [](ShadingModel model) { return [model] { return point_light_scene(model); }; };
   auto centre = [](const image::Framebuffer& fb) { return px(fb, 32, 32); };
   // Phong 239 at the centre; lit per vertex it is 14 (the corners are far from the light).
   m[Fault::phong_as_gouraud] = {point_scene(ShadingModel::phong), centre, "239,239,239,255", "14,14,14,255"};
@@ -108,39 +97,11 @@ void add_shading_scenarios(std::map<Fault, Scenario>& m) {
                                        [](const image::Framebuffer& fb) { return px(fb, 1, 2); },
                                        "0,0,0,255", "114,114,114,255"};
   // Spot exponent 2 at 24.4 degrees off axis: cos^3 -> 193; ignored: cos -> 232.
-  m[Fault::spot_exponent_ignored] = {[] {
-                                       scene::Scene s = make_scene(64, 64);
-                                       scene::Light l = light(scene::LightType::spot);
-                                       l.position = {0, 0, 1};
-                                       l.direction = {0, 0, -1};
-                                       l.exponent = 2;
-                                       l.cutoff_deg = 30;
-                                       s.lights = {l};
-                                       s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-                                       quad(s, ShadingModel::phong);
-                                       return s;
-                                     },
+  m[Fault::spot_exponent_ignored] = {spot_scene,
                                      [](const image::Framebuffer& fb) { return px(fb, 46, 32); },
                                      "193,193,193,255", "232,232,232,255"};
   // model = scale(2,1,1), normal (1,1,0), light along +x: 0.447 -> 114; by the model: 0.894 -> 228.
-  m[Fault::normal_matrix_is_model] = {[] {
-                                        scene::Scene s = make_scene(4, 4);
-                                        s.lights = {dir_light({-1, 0, 0})};
-                                        s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-                                        scene::Draw d;
-                                        d.space = scene::Space::object;
-                                        scene::Mat4 model = scene::kIdentity;
-                                        model[0][0] = 2;
-                                        d.model = model;
-                                        d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {0.5f, -1, 0.5f, 1},
-                                                               {0.5f, 1, 0.5f, 1}, {-0.5f, 1, 0.5f, 1}};
-                                        d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
-                                        d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
-                                        d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m",
-                                                                   scene::NormalSource::given};
-                                        s.draws.push_back(d);
-                                        return s;
-                                      },
+  m[Fault::normal_matrix_is_model] = {scaled_normal_scene,
                                       [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
                                       "114,114,114,255", "228,228,228,255"};
 }

@@ -54,18 +54,6 @@ TEST(ShadingRender, AmbientOnlyAndColouredLights) {
   EXPECT_EQ(rgba8(render(c), 2, 2), (std::array<int, 4>{255, 255, 0, 255}));
 }
 
-scene::Scene point_light_scene(ShadingModel m) {
-  // 64x64, point light 0.25 above the quad's centre, attenuation [1, 0, 1], k_d = 1.
-  scene::Scene s = make_scene(64, 64);
-  scene::Light l = light(LightType::point);
-  l.position = {0, 0, 0.25f};
-  l.attenuation = scene::Vec3{1, 0, 1};
-  s.lights = {l};
-  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-  quad(s, m);
-  return s;
-}
-
 TEST(ShadingRender, PointLightPhongAndGouraudAtTheCentre) {
   // Pixel (32, 32) lies at P = (1/64, 1/64, 0): d^2 = 1/16 + 2/64^2, f = 1 / (1 + d^2),
   // N.L = 0.25 / d: I = 0.93709 -> 239. Gouraud lights the corners (d^2 = 2.0625):
@@ -97,15 +85,7 @@ TEST(ShadingRender, SpotConeAndExponent) {
   // Spot at (0,0,1) pointing down, cone 30 degrees, exponent 2, k_d = 1. Pixel (46, 32):
   // P = (0.453125, 1/64, 0), cos = 1/d = 0.91076 (inside): cos^2 * N.L = cos^3 -> 193.
   // Pixel (60, 32) is 41.7 degrees off the axis: outside, 0.
-  scene::Scene s = make_scene(64, 64);
-  scene::Light l = light(LightType::spot);
-  l.position = {0, 0, 1};
-  l.direction = {0, 0, -1};
-  l.exponent = 2;
-  l.cutoff_deg = 30;
-  s.lights = {l};
-  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-  quad(s, ShadingModel::phong);
+  const scene::Scene s = spot_scene();
   const image::Framebuffer fb = render(s);
   EXPECT_EQ(red(fb, 46, 32), 193);
   EXPECT_EQ(red(fb, 60, 32), 0);
@@ -126,19 +106,7 @@ TEST(ShadingRender, FlatShadingUsesTheFaceNormal) {
 TEST(ShadingRender, NormalMatrixOfANonUniformScale) {
   // Object draw, model = scale(2, 1, 1), normals (1,1,0): N = normalize(0.5, 1, 0), light
   // along +x: N.L = 0.4472 -> 114.
-  scene::Scene s = make_scene(4, 4);
-  s.lights = {directional({-1, 0, 0})};
-  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
-  scene::Draw d;
-  d.space = scene::Space::object;
-  scene::Mat4 model = scene::kIdentity;
-  model[0][0] = 2;
-  d.model = model;
-  d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {0.5f, -1, 0.5f, 1}, {0.5f, 1, 0.5f, 1}, {-0.5f, 1, 0.5f, 1}};
-  d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
-  d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
-  d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m", scene::NormalSource::given};
-  s.draws.push_back(d);
+  const scene::Scene s = scaled_normal_scene();
   EXPECT_EQ(red(render(s), 1, 1), 114);
 }
 

@@ -85,4 +85,53 @@ inline scene::Sampler sampler(scene::AddressMode a = scene::AddressMode::clamp_t
   return sm;
 }
 
+// The hand-worked lighting scenes shared by shading_render_test.cpp and faults_test.cpp.
+
+// 64x64, point light 0.25 above the quad's centre, attenuation [1, 0, 1], k_d = 1.
+inline scene::Scene point_light_scene(scene::ShadingModel m) {
+  scene::Scene s = make_scene(64, 64);
+  scene::Light l = light(scene::LightType::point);
+  l.position = {0, 0, 0.25f};
+  l.attenuation = scene::Vec3{1, 0, 1};
+  s.lights = {l};
+  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+  quad(s, m);
+  return s;
+}
+
+// 64x64, spot at (0,0,1) pointing down, cone 30 degrees, exponent 2, k_d = 1, Phong.
+inline scene::Scene spot_scene() {
+  scene::Scene s = make_scene(64, 64);
+  scene::Light l = light(scene::LightType::spot);
+  l.position = {0, 0, 1};
+  l.direction = {0, 0, -1};
+  l.exponent = 2;
+  l.cutoff_deg = 30;
+  s.lights = {l};
+  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+  quad(s, scene::ShadingModel::phong);
+  return s;
+}
+
+// 4x4 object draw, model = scale(2, 1, 1), normals (1,1,0), light along +x, Gouraud, k_d = 1.
+inline scene::Scene scaled_normal_scene() {
+  scene::Scene s = make_scene(4, 4);
+  scene::Light l = light(scene::LightType::directional);
+  l.direction = {-1, 0, 0};
+  s.lights = {l};
+  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+  scene::Draw d;
+  d.space = scene::Space::object;
+  scene::Mat4 model = scene::kIdentity;
+  model[0][0] = 2;
+  d.model = model;
+  d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {0.5f, -1, 0.5f, 1}, {0.5f, 1, 0.5f, 1}, {-0.5f, 1, 0.5f, 1}};
+  d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
+  d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
+  d.shading = scene::Shading{scene::ShadingModel::gouraud, scene::Reflection::lambert, "m",
+                             scene::NormalSource::given};
+  s.draws.push_back(d);
+  return s;
+}
+
 }  // namespace rasterproof::pipeline::test
