@@ -1,4 +1,4 @@
-add_library(rasterproof_generators generators/scene_gen.cpp)
+add_library(rasterproof_generators generators/scene_gen.cpp generators/distributions.cpp)
 target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)
@@ -14,6 +14,30 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
     gtest_discover_tests(oracles_${_kind}_tests PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
   endforeach()
   target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=100000)
+endif()
+
+# The distributions' own tests (fuzz/tests/generator_test.cpp): validity, features == drawn,
+# defining properties, enum coverage, shrinking.
+if(BUILD_TESTING)
+  include(GoogleTest)
+  add_executable(generator_tests tests/generator_test.cpp)
+  target_link_libraries(generator_tests PRIVATE rasterproof_generators GTest::gtest_main rasterproof_warnings)
+  gtest_discover_tests(generator_tests PROPERTIES LABELS property DISCOVERY_TIMEOUT 60)
+endif()
+
+# Oracle soundness over each distribution and the mixture (fuzz/tests/soundness_test.cpp):
+# 300 scenes a distribution and 2000 of the mixture in the default suite, 20000 / 100000 in the
+# `slow` one.
+if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  foreach(_kind property slow)
+    add_executable(generator_soundness_${_kind}_tests tests/soundness_test.cpp)
+    target_link_libraries(generator_soundness_${_kind}_tests PRIVATE rasterproof_oracles rasterproof_pipeline
+                          rasterproof_generators GTest::gtest_main rasterproof_warnings)
+    gtest_discover_tests(generator_soundness_${_kind}_tests TEST_PREFIX "${_kind}." PROPERTIES LABELS ${_kind}
+                         DISCOVERY_TIMEOUT 60)
+  endforeach()
+  target_compile_definitions(generator_soundness_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=20000
+                             RASTERPROOF_SOUNDNESS_MIXTURE_CASES=100000)
 endif()
 
 # Debugging aid: judge generated seeds on the clean reference (fuzz/tools/judge_seed.cpp).

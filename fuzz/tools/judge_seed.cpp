@@ -1,7 +1,9 @@
-// judge_seed SEED... [--profile spec|reference] [--json]: samples fuzz::sample_scene(SEED), renders
+// judge_seed SEED... [--dist NAME] [--profile spec|reference] [--json]: samples
+// fuzz::sample_scene(SEED) (or the named distribution's scene of SEED, fuzz::Distribution), renders
 // it on the clean reference pipeline and judges it; prints the violations (and the scene JSON with
 // --json). A campaign / debugging aid: a failing seed of the property suites reproduces here.
 #include <cstdlib>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,11 +20,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::vector<std::string> profiles{"reference", "spec"};
   bool json = false, quiet = false;
+  std::optional<fuzz::Distribution> dist;
   int px = -1, py = -1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json") json = true;
     else if (a == "--profile" && i + 1 < argc) profiles = {argv[++i]};
+    else if (a == "--dist" && i + 1 < argc) {
+      dist = fuzz::distribution_by_name(argv[++i]);
+      if (!dist) {
+        std::cerr << "unknown distribution " << argv[i] << "\n";
+        return 2;
+      }
+    }
     else if (a == "--pixel" && i + 2 < argc) px = std::atoi(argv[++i]), py = std::atoi(argv[++i]);
     else if (a == "--range" && i + 2 < argc) {
       const std::uint64_t a0 = std::strtoull(argv[i + 1], nullptr, 10), a1 = std::strtoull(argv[i + 2], nullptr, 10);
@@ -41,7 +51,7 @@ int main(int argc, char** argv) {
       if (!r.ok()) return 2;
       s = *r.scene;
     } else {
-      s = fuzz::sample_scene(seed);
+      s = dist ? fuzz::sample_scene(seed, *dist) : fuzz::sample_scene(seed);
     }
     if (!scene::validate(s).empty()) {
       std::cout << "seed " << seed << ": invalid scene\n";
