@@ -26,7 +26,7 @@ if(BUILD_TESTING)
 endif()
 
 # Oracle soundness over each distribution and the mixture (fuzz/tests/soundness_test.cpp):
-# 300 scenes a distribution and 2000 of the mixture in the default suite, 20000 / 100000 in the
+# 2000 scenes a distribution and 2000 of the mixture in the default suite, 20000 / 100000 in the
 # `slow` one.
 if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   foreach(_kind property slow)

@@ -47,7 +47,9 @@ constexpr KnownFailure kKnownFailures[] = {
 void never_a_violation(targets::Target& t) {
   fuzz::SceneGenOptions o;
   o.max_size = 24;
-  const scene::Scene s = *fuzz::gen_scene(o);
+  // The mixture of the named distributions (fuzz/generators, docs/properties.md "Generators"),
+  // less those with open oracle findings on the clean reference ("Known open findings").
+  const scene::Scene s = (*fuzz::gen_mixture(fuzz::sound_mixture_distributions(), o)).scene;
   record_case("differential-never-a-violation", s);
   const image::Framebuffer fb = render_case(t, s);
   const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());

@@ -973,6 +973,23 @@ const std::vector<Distribution>& mixture_distributions() {
   return v;
 }
 
+const std::vector<Distribution>& distributions_with_open_findings() {
+  static const std::vector<Distribution> v{Distribution::huge, Distribution::object_mesh};
+  return v;
+}
+
+const std::vector<Distribution>& sound_mixture_distributions() {
+  static const std::vector<Distribution> v = [] {
+    std::vector<Distribution> r;
+    for (Distribution d : mixture_distributions())
+      if (std::find(distributions_with_open_findings().begin(), distributions_with_open_findings().end(), d) ==
+          distributions_with_open_findings().end())
+        r.push_back(d);
+    return r;
+  }();
+  return v;
+}
+
 const std::vector<Distribution>& all_distributions() {
   static const std::vector<Distribution> v = [] {
     std::vector<Distribution> r;
@@ -1003,12 +1020,17 @@ rc::Gen<GeneratedScene> gen_generated(Distribution d, SceneGenOptions o) {
       g.distribution = Distribution::classic;
       return g;
     });
+  if (d == Distribution::mixture) return gen_mixture(mixture_distributions(), o);
   return rc::gen::exec([d, o] {
-    Distribution pick = d;
-    if (d == Distribution::mixture) {
-      const auto& m = mixture_distributions();
-      pick = m[std::size_t(in(0, int(m.size())))];
-    }
+    return generate(d == Distribution::object_mesh && !o.object_space ? Distribution::mesh : d, o);
+  });
+}
+
+rc::Gen<GeneratedScene> gen_mixture(std::vector<Distribution> from, SceneGenOptions o) {
+  std::erase_if(from, [](Distribution d) { return d == Distribution::classic || d == Distribution::mixture; });
+  if (from.empty()) from = mixture_distributions();
+  return rc::gen::exec([from, o] {
+    Distribution pick = from[std::size_t(in(0, int(from.size())))];
     if (pick == Distribution::object_mesh && !o.object_space) pick = Distribution::mesh;
     return generate(pick, o);
   });

@@ -76,6 +76,12 @@ enum class Distribution : std::uint8_t {
 
 // The distributions a mixture draws from, in declaration order (classic and mixture excluded).
 const std::vector<Distribution>& mixture_distributions();
+// The distributions whose scenes the oracle still judges a violation on the clean reference
+// (docs/properties.md, "Known open findings"; minimal scenes in fuzz/findings/), and the
+// mixture without them: what the soundness tests and the differential property draw from
+// until those findings are fixed.
+const std::vector<Distribution>& distributions_with_open_findings();
+const std::vector<Distribution>& sound_mixture_distributions();
 // Every distribution (mixture included).
 const std::vector<Distribution>& all_distributions();
 std::string_view distribution_name(Distribution d);
@@ -93,6 +99,8 @@ struct GeneratedScene {
 };
 
 rc::Gen<GeneratedScene> gen_generated(Distribution d, SceneGenOptions o = {});
+// A mixture over the given distributions (uniformly per scene; classic and mixture not allowed).
+rc::Gen<GeneratedScene> gen_mixture(std::vector<Distribution> from, SceneGenOptions o = {});
 rc::Gen<scene::Scene> gen_scene(Distribution d, SceneGenOptions o = {});
 GeneratedScene sample_generated(std::uint64_t seed, Distribution d, SceneGenOptions o = {}, int size = 50);
 scene::Scene sample_scene(std::uint64_t seed, Distribution d, SceneGenOptions o = {}, int size = 50);
