@@ -33,6 +33,7 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
     add_executable(generator_soundness_${_kind}_tests tests/soundness_test.cpp)
     target_link_libraries(generator_soundness_${_kind}_tests PRIVATE rasterproof_oracles rasterproof_pipeline
                           rasterproof_generators GTest::gtest_main rasterproof_warnings)
+    target_compile_definitions(generator_soundness_${_kind}_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(generator_soundness_${_kind}_tests TEST_PREFIX "${_kind}." PROPERTIES LABELS ${_kind}
                          DISCOVERY_TIMEOUT 60)
   endforeach()

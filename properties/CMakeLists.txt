@@ -17,26 +17,42 @@ if(BUILD_TESTING)
   add_executable(property_tests tests/property_test.cpp)
   target_link_libraries(property_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
   set(_out "${CMAKE_BINARY_DIR}/counterexamples")
-  # Against the reference pipeline (>= 100 cases each).
-  gtest_discover_tests(property_tests TEST_PREFIX "reference."
-    PROPERTIES LABELS property ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference"
+  # Each set's labels and environment are lists, which cannot pass through gtest_discover_tests'
+  # PROPERTIES (they would be flattened: the second entry becomes a property name, so the
+  # `vulkan.*` tests ran on the reference without the `vulkan` label). The discovered test lists
+  # get theirs from a CTest include file instead, as targets/ does.
+  # - reference.*: against the reference pipeline (>= 100 cases each), label property;
+  # - vulkan.*: against lavapipe through Vulkan (skips with the reason when no Vulkan device is
+  #   present), labels property;vulkan. The differential property on lavapipe is not in this set
+  #   yet: it finds violations still being classified (docs/properties.md, "Known open
+  #   findings"); `ctest -L vulkan-differential` runs it;
+  # - slow.*: 10k cases each (`ctest -L slow`).
+  gtest_discover_tests(property_tests TEST_PREFIX "reference." TEST_LIST property_tests_reference
     DISCOVERY_TIMEOUT 60)
-  # Against lavapipe through Vulkan (skips with the reason when no Vulkan device is present).
-  # The differential property on lavapipe is not in this set yet: it finds violations that are
-  # still being classified (docs/properties.md, "Known open findings"); run it with
-  # `ctest -L vulkan-differential`.
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan."
-    TEST_FILTER "-*differential*"
-    PROPERTIES LABELS "property;vulkan" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
-    DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential."
-    TEST_FILTER "*differential*"
-    PROPERTIES LABELS "vulkan-differential" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
-    DISCOVERY_TIMEOUT 60)
-  # 10k cases each: `ctest -L slow` (not part of the default run).
-  gtest_discover_tests(property_tests TEST_PREFIX "slow."
-    PROPERTIES LABELS "property;slow" ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow"
-    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(property_tests TEST_PREFIX "vulkan." TEST_FILTER "-*differential*"
+    TEST_LIST property_tests_vulkan DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential." TEST_FILTER "*differential*"
+    TEST_LIST property_tests_vulkan_differential DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(property_tests TEST_PREFIX "slow." TEST_LIST property_tests_slow DISCOVERY_TIMEOUT 60)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake"
+    "if(DEFINED property_tests_reference)\n"
+    "  set_tests_properties(\${property_tests_reference} PROPERTIES LABELS property\n"
+    "    ENVIRONMENT \"RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference\")\n"
+    "endif()\n"
+    "if(DEFINED property_tests_vulkan)\n"
+    "  set_tests_properties(\${property_tests_vulkan} PROPERTIES LABELS \"property;vulkan\"\n"
+    "    ENVIRONMENT \"RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan\")\n"
+    "endif()\n"
+    "if(DEFINED property_tests_vulkan_differential)\n"
+    "  set_tests_properties(\${property_tests_vulkan_differential} PROPERTIES LABELS vulkan-differential\n"
+    "    ENVIRONMENT \"RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan\")\n"
+    "endif()\n"
+    "if(DEFINED property_tests_slow)\n"
+    "  set_tests_properties(\${property_tests_slow} PROPERTIES LABELS \"property;slow\"\n"
+    "    ENVIRONMENT \"RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake")
 
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
