@@ -315,8 +315,9 @@ TEST(KnownFindings, MatchTheirScenes) {
       {"huge-464", "spec-clipped-fractional-viewport"},     {"mixture-1466", "spec-clipped-fractional-viewport"},
       {"uniform-13740", "spec-clipped-fractional-viewport"}, {"object_mesh-590", "spec-clipped-fractional-viewport"},
       {"mixture-54", "spec-clipped-fractional-viewport"},   {"mixture-1277", "reference-clipped-bias-clamp-depth"},
-      {"near_crossing-19532", "reference-clipped-bias-clamp-depth"}, {"object_mesh-730", nullptr},
-      {"object_mesh-777", nullptr}};
+      {"near_crossing-19532", "reference-clipped-bias-clamp-depth"}, {"huge-4248", "reference-clipped-bias-clamp-depth"},
+      {"huge-2638", nullptr},          {"object_mesh-730", nullptr},
+      {"object_mesh-777", nullptr},    {"object_mesh-1378", nullptr}};
   for (const auto& [name, id] : files) {
     const std::string path = std::string(RASTERPROOF_SOURCE_DIR) + "/fuzz/findings/" + name + ".json";
     const auto r = scene::load_scene_file(path);
