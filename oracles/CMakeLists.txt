@@ -13,6 +13,8 @@ add_library(rasterproof_oracles
   texture_envelope.cpp
 )
 target_include_directories(rasterproof_oracles PUBLIC "${CMAKE_SOURCE_DIR}")
+# interval.hpp's error-free products need a*b + c evaluated as two roundings (never an FMA).
+target_compile_options(rasterproof_oracles PUBLIC -ffp-contract=off)
 target_link_libraries(rasterproof_oracles
   PUBLIC rasterproof_scene
   PRIVATE rasterproof_oracles_exact gmp mpfr rasterproof_warnings)

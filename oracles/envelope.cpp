@@ -78,17 +78,30 @@ std::bitset<256> apply_stencil(const std::bitset<256>& in, StencilOp op, const s
 }
 
 // Float -> stored UNORM8 / UNORMn range (SPEC-NOTES §7).
+// Fast path: a double product (or sum) whose value is more than kIntegerMargin away from every
+// integer floors (ceils) like every value within a few ULP of it, so the outward-rounded interval
+// below would give the same integer; only values near an integer take the interval path.
+constexpr double kIntegerMargin = 0x1p-20;  // >> the few ULP (<= 2^-26 below 2^24) of the expressions
+bool far_from_integer(double v) {
+  const double f = v - std::floor(v);
+  return f > kIntegerMargin && f < 1 - kIntegerMargin;
+}
+
 Iv to_unorm(Iv v, int bits, UnormRounding r) {
   const double M = double((std::uint64_t(1) << bits) - 1);
   if (!(v.lo <= v.hi)) return {0, M};  // NaN: any value (undefined)
   const double lo = std::clamp(v.lo, 0.0, 1.0), hi = std::clamp(v.hi, 0.0, 1.0);
   if (r == UnormRounding::nearest) {
+    const double a = lo * M + 0.5, b = hi * M + 0.5;
+    if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::floor(b)};
     // floor(v (2^n - 1) + 1/2), the reference's own expression, in outward-rounded intervals
     // (exact where the double arithmetic is exact, so ties land where the reference puts them).
     return {std::floor((Iv(lo) * Iv(M) + Iv(0.5)).lo), std::floor((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
   }
   // Products by 2^n - 1 are exact for most values (Iv keeps exact products exact), so exact
   // integers map exactly (0 -> 0, 1 -> 2^n - 1).
+  const double a = lo * M, b = hi * M;
+  if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::ceil(b)};
   return {std::max(0.0, std::floor((Iv(lo) * Iv(M)).lo)), std::min(M, std::ceil((Iv(hi) * Iv(M)).hi))};
 }
 
@@ -333,6 +346,9 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
            (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
     }
     su.depth_g = g;
+    for (int k = 0; k < 4; ++k)
+      su.dcolor1[k] = t.v[1].color[k] - t.v[0].color[k], su.dcolor2[k] = t.v[2].color[k] - t.v[0].color[k];
+    su.dz1 = t.v[1].z - t.v[0].z, su.dz2 = t.v[2].z - t.v[0].z;
     for (int k = 0; k < 3; ++k) su.grad[k] = grad[k];
     su.wratio = wratio;
   }
@@ -388,6 +404,17 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       for (int k = 0; k < 3; ++k) su.lit[k] = I[k];
       su.lit[3] = alpha;
     }
+  }
+  // The clear state (the clear converts like a write).
+  {
+    const scene::Framebuffer& fbd = s.framebuffer;
+    const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+    for (int c = 0; c < 4; ++c)
+      clear_.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
+    if (fbd.depth == scene::DepthFormat::d32f) clear_.depth = Iv(double(fbd.clear.depth));
+    else if (fbd.depth != scene::DepthFormat::none)
+      clear_.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(fbd.depth), p_.unorm);
+    clear_.stencil.set(fbd.clear.stencil & 0xff);
   }
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
@@ -473,19 +500,29 @@ const std::array<Iv, 3>& SceneOracle::bary(int prim, std::int32_t x, std::int32_
   return memo_b_;
 }
 
+const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int32_t y) {
+  if (prim != memo_w_prim_ || x != memo_w_x_ || y != memo_w_y_) {
+    const Prim& t = prims_[std::size_t(prim)];
+    const std::array<Iv, 3>& b = bary(prim, x, y);
+    if (s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective) {
+      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+      const Iv sum = q0 + q1 + q2;
+      memo_w_ = {q0 / sum, q1 / sum, q2 / sum};
+    } else {
+      memo_w_ = b;
+    }
+    memo_w_prim_ = prim, memo_w_x_ = x, memo_w_y_ = y;
+  }
+  return memo_w_;
+}
+
 // Phong: world position, normal and colour interpolated at the sample (the draw's
 // interpolation, the attribute budget of docs/tolerances.md), the normal renormalised, lit.
 std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::array<Iv, 3> b = bary(pi, x, y);
-  std::array<Iv, 3> r = b;
-  if (d.state.interpolation == scene::Interpolation::perspective) {
-    const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-    const Iv sum = q0 + q1 + q2;
-    r = {q0 / sum, q1 / sum, q2 / sum};
-  }
+  const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
   const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) {
     Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
@@ -663,18 +700,12 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
     }
   } else {
-    const std::array<Iv, 3> b = bary(pi, x, y);
-    std::array<Iv, 3> r = b;
-    if (d.state.interpolation == scene::Interpolation::perspective) {
-      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-      const Iv sum = q0 + q1 + q2;
-      r = {q0 / sum, q1 / sum, q2 / sum};
-    }
+    const std::array<Iv, 3>& r = weights(pi, x, y);
     const PrimSetup& su = setup_[std::size_t(pi)];
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     for (int k = 0; k < 4; ++k) {
       const Iv c0 = t.v[0].color[k];
-      Iv f = c0 + r[1] * (t.v[1].color[k] - c0) + r[2] * (t.v[2].color[k] - c0);
+      Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos;
       f = widen(f, err);
@@ -705,13 +736,13 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
       z = z.finite() ? widen(z, p_.depth_ulps * 0x1p-24 * z.mag()) : Iv::entire();
     }
   } else {
-    const std::array<Iv, 3> b = bary(pi, x, y);
-    const Iv z0 = t.v[0].z;
-    z = z0 + b[1] * (t.v[1].z - z0) + b[2] * (t.v[2].z - z0);
+    const std::array<Iv, 3>& b = bary(pi, x, y);
+    const PrimSetup& su = setup_[std::size_t(pi)];
+    z = t.v[0].z + b[1] * su.dz1 + b[2] * su.dz2;
     if (!t.stable) z = hull(z, hull(hull(t.v[0].z, t.v[1].z), t.v[2].z));
     // Error budget: float plane equation anchored anywhere in the framebuffer (lavapipe: pixel
     // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
-    const double g = setup_[std::size_t(pi)].depth_g;
+    const double g = su.depth_g;
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos);
     if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
@@ -731,21 +762,30 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
 }
 
 PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax) {
+  PixelEnvelope env;
+  evaluate(x, y, relax, env);
+  return env;
+}
+
+void SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax, PixelEnvelope& env) {
   const scene::Framebuffer& fbd = s_.framebuffer;
   const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
   const scene::DepthFormat df = fbd.depth;
   const bool has_depth = df != scene::DepthFormat::none;
-  // Clear values (the clear converts like a write).
-  Scenario init;
-  for (int c = 0; c < 4; ++c)
-    init.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
-  if (df == scene::DepthFormat::d32f) init.depth = Iv(double(fbd.clear.depth));
-  else if (has_depth) init.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(df), p_.unorm);
-  init.stencil.set(fbd.clear.stencil & 0xff);
-  std::vector<Scenario> cur{init}, next;
-
+  env.states.clear();
   fragments(x, y, relax, frags_);
   const std::vector<PixelFragment>& frags = frags_;
+  // The clear state (the clear converts like a write: constructor).
+  if (frags.empty()) {
+    env.color = clear_.color, env.depth = clear_.depth, env.stencil = clear_.stencil;
+    env.states.push_back(clear_);
+    return;
+  }
+  Scenario init;
+  init.color = clear_.color, init.depth = clear_.depth, init.stencil = clear_.stencil;
+  // Scratch scenario lists, reused from pixel to pixel (evaluate is not re-entered).
+  static thread_local std::vector<Scenario> cur, next;
+  cur.assign(1, init);
   // One fragment through the fragment operations, every scenario of `cur` (in place).
   const auto step = [&](const PixelFragment& f, std::vector<Scenario>& cur) {
     const Prim& t = prims_[std::size_t(f.prim)];
@@ -941,7 +981,6 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
     }
     i = j;
   }
-  PixelEnvelope env;
   for (const Scenario& c : cur) env.states.push_back({c.color, c.depth, c.stencil});
   env.color = cur[0].color;
   env.depth = cur[0].depth;
@@ -951,7 +990,6 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
     env.depth = hull(env.depth, cur[i].depth);
     env.stencil |= cur[i].stencil;
   }
-  return env;
 }
 
 }  // namespace rasterproof::oracles

@@ -92,6 +92,8 @@ class SceneOracle {
   void fragments(std::int32_t x, std::int32_t y, const Relax& relax,
                  std::vector<PixelFragment>& out);
   PixelEnvelope evaluate(std::int32_t x, std::int32_t y, const Relax& relax = {});
+  // The same into `out`, reusing its storage (the judge's loop).
+  void evaluate(std::int32_t x, std::int32_t y, const Relax& relax, PixelEnvelope& out);
   // The colour / depth interval (float domain / depth units after bias) of a primitive's
   // fragment at the pixel, before any fragment operation (tests, reports).
   std::array<Iv, 4> fragment_color(int prim, std::int32_t x, std::int32_t y);
@@ -107,6 +109,8 @@ class SceneOracle {
     std::array<double, 4> color_err0{}, color_err_pos{};  // err = err0 + err_pos (|x|+|y|)
     double depth_g = 0;                                    // depth's gradient term
     double grad[3] = {}, wratio = 1;                       // |grad b_k|_1, max/min 1/w
+    std::array<Iv, 4> dcolor1, dcolor2;                    // c1 - c0, c2 - c0
+    Iv dz1, dz2;                                           // z1 - z0, z2 - z0
     bool flat_lit = false;                                 // flat lighting: lit once
     std::array<Iv, 4> lit;                                 // ... its colour
   };
@@ -115,10 +119,15 @@ class SceneOracle {
   std::vector<std::optional<TextureDraw>> tex_;  // per draw (textured): texture_envelope.hpp
   bool tex_coords(int prim, std::int32_t x, std::int32_t y, Iv& s, Iv& t);
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
+  // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
+  const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
   std::vector<PrimSetup> setup_;
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;
+  int memo_w_prim_ = -1;
+  std::int32_t memo_w_x_ = 0, memo_w_y_ = 0;
+  std::array<Iv, 3> memo_w_;
   std::vector<PixelFragment> frags_;
   struct EdgeKey {
     std::uint64_t from, to;
@@ -134,6 +143,7 @@ class SceneOracle {
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<std::vector<int>> bins_;
   std::vector<PixelFragment> scratch_;
+  PixelState clear_;  // the framebuffer's clear values in stored units
 };
 
 }  // namespace rasterproof::oracles

@@ -47,6 +47,28 @@ inline Iv outward(double l, double h) {
 // Point operands whose result is exact (checked with error-free transformations) give a point:
 // exact arithmetic stays exact, which keeps identical computations identical.
 inline bool is_point(Iv a) { return a.lo == a.hi; }
+// The rounding error a*b - p of p = fl(a*b), exactly (Dekker's product with Veltkamp's split:
+// plain additions and multiplications, no libm call; the hot path of the judge). Needs
+// |a|, |b| < 2^995 (the split's constant must not overflow) and no underflow of the partial
+// products (callers require |p| >= 2^-969); outside that range it defers to std::fma. Relies on
+// a*b + c not being contracted into an FMA (the oracles are built with -ffp-contract=off).
+inline double product_error(double a, double b, double p) {
+  if (!(std::abs(a) < 0x1p995 && std::abs(b) < 0x1p995)) return std::fma(a, b, -p);
+  constexpr double kSplit = 0x1p27 + 1;
+  const double ca = kSplit * a, ah = ca - (ca - a), al = a - ah;
+  const double cb = kSplit * b, bh = cb - (cb - b), bl = b - bh;
+  return ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+}
+// Is q = fl(a / b) the exact quotient? a - q*b = (a - p) - e with p + e = q*b exactly; a - p is
+// itself exact when p is within a factor 2 of a (Sterbenz), the only case where q can be exact.
+inline bool quotient_exact(double a, double b, double q) {
+  if (q == 0) return a == 0;
+  const double p = q * b;
+  if (!std::isfinite(p) || p == 0) return false;
+  const double e = product_error(q, b, p);
+  if (!(a / 2 <= p && p <= 2 * a) && !(2 * a <= p && p <= a / 2)) return false;
+  return a - p == e;
+}
 inline bool exact_sum(double a, double b, double s) {
   if (!std::isfinite(s)) return false;
   const double bb = s - a;
@@ -65,15 +87,24 @@ inline Iv operator*(Iv a, Iv b) {
   if (is_point(a) && is_point(b)) {
     const double p = a.lo * b.lo;
     if (std::isfinite(p) && (p == 0 ? (a.lo == 0 || b.lo == 0) : std::abs(p) >= 0x1p-969) &&
-        std::fma(a.lo, b.lo, -p) == 0)
+        product_error(a.lo, b.lo, p) == 0)
       return {p, p};
   }
-  const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-  double l = p[0], h = p[0];
-  for (double v : p) {
-    if (std::isnan(v)) return Iv::entire();  // 0 * inf
-    l = std::min(l, v), h = std::max(h, v);
+  // Sign cases first (one product per bound); the general case takes all four.
+  double l, h;
+  if (a.lo >= 0 && b.lo >= 0) l = a.lo * b.lo, h = a.hi * b.hi;
+  else if (a.lo >= 0 && b.hi <= 0) l = a.hi * b.lo, h = a.lo * b.hi;
+  else if (a.hi <= 0 && b.lo >= 0) l = a.lo * b.hi, h = a.hi * b.lo;
+  else if (a.hi <= 0 && b.hi <= 0) l = a.hi * b.hi, h = a.lo * b.lo;
+  else {
+    const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
+    l = p[0], h = p[0];
+    for (double v : p) {
+      if (std::isnan(v)) return Iv::entire();  // 0 * inf
+      l = std::min(l, v), h = std::max(h, v);
+    }
   }
+  if (std::isnan(l) || std::isnan(h)) return Iv::entire();  // 0 * inf, NaN bounds
   return outward(l, h);
 }
 inline Iv operator/(Iv a, Iv b) {
@@ -81,8 +112,13 @@ inline Iv operator/(Iv a, Iv b) {
   if (is_point(a) && is_point(b)) {
     const double q = a.lo / b.lo;
     if (std::isfinite(q) && (q == 0 ? a.lo == 0 : std::abs(q) >= 0x1p-969) &&
-        std::fma(-q, b.lo, a.lo) == 0)
+        quotient_exact(a.lo, b.lo, q))
       return {q, q};
+  }
+  if (b.lo > 0 && std::isfinite(b.hi) && a.finite()) {  // the common case: two quotients
+    if (a.lo >= 0) return outward(a.lo / b.hi, a.hi / b.lo);
+    if (a.hi <= 0) return outward(a.lo / b.lo, a.hi / b.hi);
+    return outward(a.lo / b.lo, a.hi / b.lo);
   }
   return a * outward(1 / b.hi, 1 / b.lo);
 }

@@ -281,10 +281,11 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   v.unmodelled_draws = o.unmodelled_draws();
   v.classes.assign(std::size_t(v.width) * v.height, PixelClass::permitted);
   const bool unorm8 = s.framebuffer.color == scene::ColorFormat::rgba8;
+  PixelEnvelope e;
   for (std::uint32_t y = 0; y < v.height; ++y) {
     for (std::uint32_t x = 0; x < v.width; ++x) {
       const std::size_t i = target.index(x, y);
-      const PixelEnvelope e = o.evaluate(std::int32_t(x), std::int32_t(y));
+      o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
       ++v.width_histogram[std::size_t(width_bucket(e, unorm8))];
       PixelClass c;
       if (!inside(e, target, x, y)) {
