@@ -14,6 +14,9 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
     gtest_discover_tests(oracles_${_kind}_tests PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
   endforeach()
   target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=100000)
+  foreach(_kind property slow)
+    target_compile_definitions(oracles_${_kind}_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endforeach()
 endif()
 
 # Debugging aid: judge generated seeds on the clean reference (fuzz/tools/judge_seed.cpp).

@@ -288,9 +288,15 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
         const double lo = v->z.lo > 0 ? v->z.lo : (v->z.hi < 0 ? -v->z.hi : 0);
         zmax_lo = std::max(zmax_lo, lo), zmax_hi = std::max(zmax_hi, v->z.mag());
       }
+      // Cut at the guard band or w plane: a device's own cut lies anywhere from the viewport's
+      // planes to the original vertex (seed mixture-1277: the reference does not clip there and
+      // takes e from the original vertex's z).
+      for (std::size_t i = i0; i < i1; ++i)
+        if (prims_[i].guard_cut) zmax_lo = 0, zmax_hi = std::max(zmax_hi, prims_[i].zmax_unclipped);
       const auto expo = [](double z) {
         int e = -126;
-        if (z > 0 && std::isfinite(z)) std::frexp(z, &e), e -= 1;
+        if (!(z < INFINITY)) return 127;  // unbounded: the largest exponent
+        if (z > 0) std::frexp(z, &e), e -= 1;
         return std::max(e, -126);
       };
       r = Iv(std::ldexp(1.0, expo(zmax_lo) - 23), std::ldexp(1.0, expo(zmax_hi) - 23));
@@ -453,7 +459,10 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
       capped = true;
     } else {
       v = classify(t, x, y, p_, coverage_stats);
-      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover == Cover::must)
+      // Outside the surely-inside rectangle (viewport bounds the device may round, scissor) a
+      // device may drop the sample whatever the edges say: never MUST, and never one of a
+      // shared-edge pair (both sides may lose it; seed huge-188: fractional viewport edge).
+      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover != Cover::must_not)
         v.cover = Cover::may, capped = true;
     }
     if (relaxed) {

@@ -871,9 +871,10 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
             acc = acc + wgt[j] * vin[a.v[j]].color[c];
             mag += vin[a.v[j]].color[c].mag();
           }
-          // Plus one float rounding: clipped varyings are stored as float (the reference's
-          // clip.cpp, and any device's float outputs).
-          v.color[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
+          // The weights' error dl (with inexact inputs the device's t comes from its own
+          // rounded clip positions: seed object_mesh-730), plus one float rounding: clipped
+          // varyings are stored as float (the reference's clip.cpp, and any device's outputs).
+          v.color[c] = widen(acc, dl * mag * 4 + 0x1p-23 * acc.mag());
         }
         // The lighting varyings follow the same rules.
         for (int c = 0; c < 6 && (lit || uv_extra); ++c) {
@@ -887,7 +888,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
             acc = acc + wgt[j] * vin[a.v[j]].extra[c];
             mag += vin[a.v[j]].extra[c].mag();
           }
-          v.extra[c] = widen(acc, lambda_err * mag * 4 + 0x1p-23 * acc.mag());
+          v.extra[c] = widen(acc, dl * mag * 4 + 0x1p-23 * acc.mag());
         }
         std::uint64_t h = 0xc11;
         for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp[i].pos[k].lo)), bits_of(cp[i].pos[k].hi));
@@ -988,6 +989,12 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         t.faces = live;
         t.flat_color = pv.color;
         t.cap_may = cap_may || !convex;
+        for (int i = 0; i < n; ++i) t.guard_cut = t.guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
+        for (int j = 0; j < 3; ++j)
+          if (P[j][3] > 0) {
+            const Iv zf = vin[a.v[j]].pos[2] / vin[a.v[j]].pos[3];
+            t.zmax_unclipped = std::max(t.zmax_unclipped, zf.finite() ? zf.mag() * (1 + 0x1p-20) : INFINITY);
+          }
         if (n > 3) {
           t.polygon = true;
           t.poly_z = sv[0].z;

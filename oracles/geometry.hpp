@@ -102,6 +102,11 @@ struct Prim {
   PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT
   std::array<Iv, 4> flat_color;   // the provoking vertex's colour
   Iv depth_bias = Iv(0);          // polygon offset o, depth units
+  // Cut by the w plane or the guard band, where devices differ (a wider band, or none): their
+  // polygon may reach any point between our cut and the original vertex, so the largest |z_f|
+  // of their vertices (the d32f bias unit r) lies between 0 and zmax_unclipped.
+  bool guard_cut = false;
+  double zmax_unclipped = 0;      // max |z_f| of the original vertices with w > 0 (widened)
   // lines / points: window end points, width or size (pixels)
   double extent = 1;
 };

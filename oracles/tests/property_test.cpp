@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <random>
 
 #include "fuzz/generators/scene_gen.hpp"
@@ -86,6 +87,29 @@ TEST(Soundness, KnownSeedsStayClean) {
       EXPECT_EQ(v.violation, 0u) << "seed " << seed << " profile " << p.name;
     }
   }
+}
+
+// Scenes of the generator's distributions that once broke soundness, kept as files
+// (oracles/tests/soundness-scenes; docs/oracles.md "Soundness fixes"): a shared-edge pair outside
+// a fractional viewport's sure rectangle (huge-*, mixture-1466, mixture-54, object_mesh-590),
+// clipped colours of object-space draws (object_mesh-730, -777), the d32f bias unit of a triangle
+// cut at the guard band (mixture-1277). Each is judged clean under both profiles.
+TEST(Soundness, RecordedScenesStayClean) {
+  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "oracles/tests/soundness-scenes";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    const auto r = scene::load_scene_file(e.path().string());
+    ASSERT_TRUE(r.scene.has_value()) << e.path();
+    const scene::Scene& s = *r.scene;
+    const image::Framebuffer fb = pipeline::render(s);
+    for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+      const Verdict v = judge(s, fb, &fb, p);
+      EXPECT_EQ(v.violation, 0u) << e.path().filename() << " profile " << p.name;
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 9);
 }
 
 // Random triangles with random candidate boxes (0..2 subpixels wide), random samples around
