@@ -203,11 +203,17 @@ Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
 
 SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(s), p_(p) {
   geo_ = build_geometry(s, p, coverage_stats);
+  std::size_t nprims = 0;
+  for (const DrawGeometry& g : geo_) nprims += g.prims.size();
+  prims_.reserve(nprims);
+  prim_draw_.reserve(nprims);
   for (std::size_t d = 0; d < geo_.size(); ++d) {
-    for (const Prim& t : geo_[d].prims) {
-      prims_.push_back(t);
+    // Moved: the per-draw lists are not used again (only the draw's rectangles are).
+    for (Prim& t : geo_[d].prims) {
+      prims_.push_back(std::move(t));
       prim_draw_.push_back(int(d));
     }
+    geo_[d].prims = {};
     const scene::Draw& dr = s.draws[d];
     tex_.emplace_back();
     if (dr.texture) {
