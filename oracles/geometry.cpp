@@ -833,6 +833,45 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       // A clipped vertex's weights as a device computes them: lambda_err, plus (inputs known
       // only within a relative error) the same relative error carried into t = d0/(d0-d1).
       const double dl = lambda_err + (inexact_input ? 4 * p.transform_rel_error + 0x1p-22 : 0);
+      // The device's t = d_a / (d_a - d_b) on a cutting plane, from its own clip positions: each
+      // d errs by up to e (the inputs' absolute error through the plane's coefficients), which
+      // near a plane is no longer small against d (seed object_mesh-1378: a triangle nearly
+      // parallel to the far plane). dt bounds |t' - t| over the planes that cut (twice the
+      // first-order bound; undefined -> attributes are only known to lie in the vertices' hull).
+      double dt = 0;
+      if (inexact_input) {
+        static constexpr double kCoef[7][4] = {{0, 0, 0, 1},       {0, 0, 1, 0},       {0, 0, -1, 1},
+                                               {1, 0, 0, kGuard},  {-1, 0, 0, kGuard}, {0, 1, 0, kGuard},
+                                               {0, -1, 0, kGuard}};
+        const bool on[7] = {true, planes.near, planes.far, true, true, true, true};
+        for (int pl = 0; pl < 7; ++pl) {
+          if (!on[pl]) continue;
+          double dd[3], e = 0;
+          bool neg = false, pos = false;
+          for (int j = 0; j < 3; ++j) {
+            dd[j] = pl == 0 ? P[j][3] - exact::kClipMinW : 0;
+            double ej = 0;
+            for (int k = 0; k < 4; ++k) {
+              if (pl != 0) dd[j] += kCoef[pl][k] * P[j][k];
+              ej += std::abs(kCoef[pl][k]) * vin[a.v[j]].pos[k].width() / 2;
+            }
+            e = std::max(e, ej + 0x1p-50 * (std::abs(dd[j]) + 1));
+            neg = neg || dd[j] < 0, pos = pos || dd[j] > 0;
+          }
+          if (!(neg && pos)) continue;
+          double gap = INFINITY;
+          for (int j = 0; j < 3; ++j)
+            for (int k = j + 1; k < 3; ++k)
+              if ((dd[j] < 0) != (dd[k] < 0)) gap = std::min(gap, std::abs(dd[j] - dd[k]));
+          dt += gap > 4 * e ? 2 * (2 * e) / (gap - 2 * e) : INFINITY;
+        }
+      }
+      // Spread of each attribute over the triangle's vertices (the error of a cut is dt times it).
+      const auto spread = [&](auto get) {
+        Iv h = get(vin[a.v[0]]);
+        for (int j = 1; j < 3; ++j) h = hull(h, get(vin[a.v[j]]));
+        return h.width();
+      };
       for (int i = 0; i < n; ++i) {
         if (cp[i].original >= 0) {
           pin[i] = vin[a.v[cp[i].original]];
@@ -872,9 +911,12 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
             mag += vin[a.v[j]].color[c].mag();
           }
           // The weights' error dl (with inexact inputs the device's t comes from its own
-          // rounded clip positions: seed object_mesh-730), plus one float rounding: clipped
-          // varyings are stored as float (the reference's clip.cpp, and any device's outputs).
-          v.color[c] = widen(acc, dl * mag * 4 + 0x1p-23 * acc.mag());
+          // rounded clip positions: seed object_mesh-730) and dt, plus one float rounding:
+          // clipped varyings are stored as float (the reference's clip.cpp, any device's).
+          const double sp = spread([&](const VertexIn& q) { return q.color[c]; });
+          v.color[c] = dt < INFINITY
+                           ? widen(acc, dl * mag * 4 + dt * sp + 0x1p-23 * acc.mag())
+                           : hull(hull(vin[a.v[0]].color[c], vin[a.v[1]].color[c]), vin[a.v[2]].color[c]);
         }
         // The lighting varyings follow the same rules.
         for (int c = 0; c < 6 && (lit || uv_extra); ++c) {
@@ -888,7 +930,10 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
             acc = acc + wgt[j] * vin[a.v[j]].extra[c];
             mag += vin[a.v[j]].extra[c].mag();
           }
-          v.extra[c] = widen(acc, dl * mag * 4 + 0x1p-23 * acc.mag());
+          const double sp = spread([&](const VertexIn& q) { return q.extra[c]; });
+          v.extra[c] = dt < INFINITY
+                           ? widen(acc, dl * mag * 4 + dt * sp + 0x1p-23 * acc.mag())
+                           : hull(hull(vin[a.v[0]].extra[c], vin[a.v[1]].extra[c]), vin[a.v[2]].extra[c]);
         }
         std::uint64_t h = 0xc11;
         for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp[i].pos[k].lo)), bits_of(cp[i].pos[k].hi));
@@ -990,11 +1035,19 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         t.flat_color = pv.color;
         t.cap_may = cap_may || !convex;
         for (int i = 0; i < n; ++i) t.guard_cut = t.guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
-        for (int j = 0; j < 3; ++j)
-          if (P[j][3] > 0) {
+        // The largest |z_f| any device's polygon may have: with the near and far planes on, its
+        // vertices have z_f in [0, 1]; without (depth clamp), a cut lies between ours and the
+        // original vertex (w > 0), or anywhere on the ray towards w = 0 (w <= 0: unbounded;
+        // seed near_crossing-19532).
+        if (planes.near && planes.far) {
+          t.zmax_unclipped = 1;
+        } else {
+          for (int j = 0; j < 3; ++j) {
             const Iv zf = vin[a.v[j]].pos[2] / vin[a.v[j]].pos[3];
-            t.zmax_unclipped = std::max(t.zmax_unclipped, zf.finite() ? zf.mag() * (1 + 0x1p-20) : INFINITY);
+            const bool bounded = P[j][3] > 0 && zf.finite();
+            t.zmax_unclipped = std::max(t.zmax_unclipped, bounded ? zf.mag() * (1 + 0x1p-20) : INFINITY);
           }
+        }
         if (n > 3) {
           t.polygon = true;
           t.poly_z = sv[0].z;

@@ -93,7 +93,8 @@ TEST(Soundness, KnownSeedsStayClean) {
 // (oracles/tests/soundness-scenes; docs/oracles.md "Soundness fixes"): a shared-edge pair outside
 // a fractional viewport's sure rectangle (huge-*, mixture-1466, mixture-54, object_mesh-590),
 // clipped colours of object-space draws (object_mesh-730, -777), the d32f bias unit of a triangle
-// cut at the guard band (mixture-1277). Each is judged clean under both profiles.
+// cut at the guard band (mixture-1277, near_crossing-19532), cut weights of a triangle nearly
+// parallel to the far plane (object_mesh-1378). Each is judged clean under both profiles.
 TEST(Soundness, RecordedScenesStayClean) {
   const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "oracles/tests/soundness-scenes";
   int n = 0;
@@ -109,7 +110,7 @@ TEST(Soundness, RecordedScenesStayClean) {
     }
     ++n;
   }
-  EXPECT_GE(n, 9);
+  EXPECT_GE(n, 11);
 }
 
 // Random triangles with random candidate boxes (0..2 subpixels wide), random samples around
