@@ -198,7 +198,15 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     const scene::Draw& dr = s.draws[d];
     tex_.emplace_back();
     if (dr.texture) {
-      unmodelled_.push_back(int(d));  // per sample: only the texel hull (texture_envelope.hpp)
+      // Texturing is bounded per sample (texture_envelope.hpp) for triangles of unlit draws and
+      // of flat-interpolated draws, without anisotropy; elsewhere only by the draw's texel hull.
+      const bool lit = dr.shading && dr.shading->model != scene::ShadingModel::unlit;
+      const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
+                       dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
+      const auto& sm = s.samplers.find(dr.texture->sampler);
+      if (!texture_inputs_complete(dr) || !tri || (lit && dr.state.interpolation != scene::Interpolation::flat) ||
+          sm == s.samplers.end() || sm->second.anisotropy > 1)
+        unmodelled_.push_back(int(d));
       tex_.back() = prepare_texture(s, *dr.texture);
     }
   }
@@ -533,8 +541,10 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   return {I[0], I[1], I[2], alpha};
 }
 
-// Textured draws: the texture function of the texel hull (texture_envelope.hpp) and the
-// untextured (lit or vertex) colour, rounded to float like the shader's output.
+// Textured draws: the texture function of the sampler's envelope at the sample (per sample
+// where tex_coords bounds (s, t), with the LOD interval of tex_lod; else the draw's texel hull,
+// texture_envelope.hpp) and the untextured (lit or vertex) colour, rounded to float like the
+// shader's output.
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
@@ -546,8 +556,16 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
     return c;
   }
   std::array<Iv, 4> tex = th->hull;
-  Iv ts, tt;
-  if (tex_coords(pi, x, y, ts, tt)) tex = sample_envelope(*th, ts, tt, p_);
+  std::array<TexCoordBox, 6> boxes;
+  if (const int n = tex_coords(pi, x, y, false, boxes); n > 0) {
+    const Iv lambda = tex_lod(pi, x, y);
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+      const auto e = sample_envelope(*th, boxes[std::size_t(i)].s, boxes[std::size_t(i)].t, p_, lambda);
+      for (std::size_t k = 0; k < 4; ++k) tex[k] = any ? hull(tex[k], e[k]) : e[k];
+      any = true;
+    }
+  }
   std::array<Iv, 4> f = base_color(pi, x, y);
   const bool fin = std::all_of(f.begin(), f.end(), [](Iv v) { return v.finite(); });
   if (!fin && d.texture->function != scene::TextureFunction::replace) {
@@ -571,20 +589,26 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
   return c;
 }
 
-// (s, t) of an unlit uv-projector triangle's fragment (extra[0..1], geometry.cpp): the
-// interpolation envelope of phong_color; false where not modelled (lines, points, flat
-// interpolation, lit draws: the caller keeps the draw's texel hull).
-bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& tc) {
+// The texture input (uv: (s, t, 0); another projector: its object position or normal) of a
+// triangle's fragment at pixel (x, y), which may lie outside the triangle (a helper invocation
+// of the quad: the interpolation extrapolates). Flat interpolation: the provoking vertex's
+// input exactly (any draw). Smooth interpolation of unlit draws: extra[0..2] (geometry.cpp)
+// with the interpolation envelope of phong_color. False where not modelled (lines, points,
+// lit draws with smooth interpolation: the caller keeps the draw's texel hull). The reference
+// rounds the fragment's own input to float, not a quad neighbour's (pipeline/shader.cpp
+// evaluates those in double): `quad` admits both.
+bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
-  if (t.kind != PrimKind::triangle || t.wild || !d.texture ||
-      d.texture->projector.type != scene::ProjectorType::uv ||
-      (d.shading && d.shading->model != scene::ShadingModel::unlit) ||
-      d.state.interpolation == scene::Interpolation::flat ||
-      d.vertices.uv.size() != d.vertices.position.size())
-    return false;
+  if (t.kind != PrimKind::triangle || t.wild || !d.texture || !texture_inputs_complete(d)) return false;
+  if (d.state.interpolation == scene::Interpolation::flat) {
+    if (t.provoking >= d.vertices.position.size()) return false;
+    texture_input(d, t.provoking, in);
+    return true;
+  }
+  if (d.shading && d.shading->model != scene::ShadingModel::unlit) return false;
   const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::array<Iv, 3> b = bary(pi, x, y);
+  const std::array<Iv, 3> b = barycentrics(su.box, x, y);
   std::array<Iv, 3> r = b;
   if (d.state.interpolation == scene::Interpolation::perspective) {
     const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
@@ -592,8 +616,9 @@ bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& 
     r = {q0 / sum, q1 / sum, q2 / sum};
   }
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  Iv out[2];
-  for (std::size_t k = 0; k < 2; ++k) {
+  const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
+  in = {Iv(0), Iv(0), Iv(0)};
+  for (std::size_t k = 0; k < n; ++k) {
     const Iv v0 = t.v[0].extra[k], v1 = t.v[1].extra[k], v2 = t.v[2].extra[k];
     Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
     if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
@@ -602,12 +627,67 @@ bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& 
     const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
     f = widen(f, err);
     if (t.polygon) f = hull(f, widen(t.poly_extra[k], err));
-    if (p_.attribute_rounds_to_float && f.finite()) f = to_float32(f, UnormRounding::nearest);
+    if (p_.attribute_rounds_to_float && f.finite()) {
+      const Iv rounded = to_float32(f, UnormRounding::nearest);
+      f = quad ? hull(f, rounded) : rounded;
+    }
     if (!f.finite() || !(f.lo <= f.hi)) return false;
-    out[k] = f;
+    in[k] = f;
   }
-  s = out[0], tc = out[1];
   return true;
+}
+
+int SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<TexCoordBox, 6>& out) {
+  std::array<Iv, 3> in;
+  if (!tex_input(pi, x, y, quad, in)) return 0;
+  const scene::Projector& pr = s_.draws[std::size_t(prims_[std::size_t(pi)].draw)].texture->projector;
+  return project_iv(pr.type, pr.axis, in, p_, out);
+}
+
+// lambda at a fragment: its 2x2 quad (pixels (2i, 2j) .. (2i+1, 2j+1)) gives the implicit
+// derivatives, fine (per row / column) or coarse (one pair for the quad), so every difference
+// across it is admitted: ds/dx in the hull of s(x0 + 1, y') - s(x0, y') over both rows y',
+// ds/dy likewise over both columns, each from the (s, t) boxes at the quad's pixels (outside
+// the triangle too: helper invocations extrapolate), widened by the device's float subtraction
+// (shaders.adoc §Derivative Operations, textures.adoc §Scale Factor Operation). Flat inputs are
+// the same in every invocation: zero derivatives. One lambda serves the whole quad (memoised).
+Iv SceneOracle::tex_lod(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  const TextureDraw& td = *tex_[std::size_t(t.draw)];
+  if (d.state.interpolation == scene::Interpolation::flat) return lod_interval(td, {Iv(0), Iv(0), Iv(0), Iv(0)}, p_);
+  const std::int32_t x0 = x - (x & 1), y0 = y - (y & 1);
+  if (lod_memo_.empty()) lod_memo_.resize(4096);
+  const std::size_t slot = ((std::size_t(pi) * 0x9E3779B1u) ^ (std::size_t(std::uint32_t(y0)) * 0x85EBCA77u)) +
+                           std::size_t(std::uint32_t(x0) >> 1);
+  LodMemo& m = lod_memo_[slot & (lod_memo_.size() - 1)];
+  if (m.prim == pi && m.qx == x0 && m.qy == y0) return m.lambda;
+  TexCoordBox q[2][2];
+  bool ok = true;
+  for (int i = 0; i < 2 && ok; ++i)
+    for (int j = 0; j < 2 && ok; ++j) {
+      std::array<TexCoordBox, 6> b;
+      const int n = tex_coords(pi, x0 + i, y0 + j, true, b);
+      ok = n > 0;
+      for (int k = 1; k < n; ++k) b[0].s = hull(b[0].s, b[std::size_t(k)].s), b[0].t = hull(b[0].t, b[std::size_t(k)].t);
+      q[i][j] = b[0];
+    }
+  Iv lambda = Iv::entire();
+  if (ok) {
+    const double ulp = p_.attribute_rounds_to_float ? 0x1p-52 : 0x1p-23;  // the difference's rounding
+    const auto diff = [&](Iv a, Iv b, Iv c, Iv e) {
+      const Iv r = hull(a - b, c - e);
+      return widen(r, ulp * r.mag() + 0x1p-126);
+    };
+    TexDerivatives D;
+    D.dsdx = diff(q[1][0].s, q[0][0].s, q[1][1].s, q[0][1].s);
+    D.dtdx = diff(q[1][0].t, q[0][0].t, q[1][1].t, q[0][1].t);
+    D.dsdy = diff(q[0][1].s, q[0][0].s, q[1][1].s, q[1][0].s);
+    D.dtdy = diff(q[0][1].t, q[0][0].t, q[1][1].t, q[1][0].t);
+    lambda = lod_interval(td, D, p_);
+  }
+  m.prim = pi, m.qx = x0, m.qy = y0, m.lambda = lambda;
+  return lambda;
 }
 
 std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y) {

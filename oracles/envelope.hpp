@@ -113,7 +113,17 @@ class SceneOracle {
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;  // per draw (textured): texture_envelope.hpp
-  bool tex_coords(int prim, std::int32_t x, std::int32_t y, Iv& s, Iv& t);
+  // Texturing per sample (texture_envelope.hpp): the texture input at a pixel (`quad`: as a
+  // neighbour in a derivative, unrounded too), its (s, t) boxes (0: not modelled) and lambda.
+  bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
+  int tex_coords(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<TexCoordBox, 6>& out);
+  Iv tex_lod(int prim, std::int32_t x, std::int32_t y);
+  struct LodMemo {
+    int prim = -1;
+    std::int32_t qx = 0, qy = 0;
+    Iv lambda;
+  };
+  std::vector<LodMemo> lod_memo_;  // per 2x2 quad, direct-mapped
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   std::vector<PrimSetup> setup_;
   int memo_prim_ = -1;

@@ -1,5 +1,7 @@
 #include "oracles/geometry.hpp"
 
+#include "oracles/texture_envelope.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -651,12 +653,13 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
     // Lighting inputs (lighting.hpp): world position and normal per vertex; Gouraud lights
     // every vertex here, so clipping and interpolation carry the lit colour.
     const bool lit = d.shading && d.shading->model != scene::ShadingModel::unlit;
-    // Unlit draws with the uv projector carry (s, t) in extra[0..1] (texture_envelope.hpp).
-    const bool uv_extra = !lit && d.texture && d.texture->projector.type == scene::ProjectorType::uv &&
-                          d.vertices.uv.size() == nv;
-    if (uv_extra) {
-      for (std::size_t i = 0; i < nv; ++i)
-        for (int k = 0; k < 2; ++k) vin[i].extra[std::size_t(k)] = Iv(double(d.vertices.uv[i][std::size_t(k)]));
+    // Unlit textured draws carry the texture input in extra: (s, t) of the uv projector in
+    // extra[0..1], another projector's input in extra[0..2] (texture_envelope.hpp).
+    const bool uv_extra = !lit && texture_inputs_complete(d);
+    for (std::size_t i = 0; i < nv && uv_extra; ++i) {
+      std::array<Iv, 3> in;
+      texture_input(d, i, in);
+      for (std::size_t k = 0; k < 3; ++k) vin[i].extra[k] = in[k];
     }
     if (lit) {
       const auto inputs = vertex_inputs(s, d, p);

@@ -34,6 +34,11 @@ PrecisionProfile reference_profile(int bits) {
   p.subtexel_bits = 8;  // pipeline::kSubTexelBits
   p.subtexel_nearest = true;
   p.texcoord_rel_error = 0x1p-52;
+  p.mipmap_bits = 8;  // pipeline::kMipmapBits
+  p.mipmap_nearest = true;
+  p.rho_euclidean = true;
+  p.lod_abs_error = 0x1p-40;  // std::log2 in double
+  p.max_lod_bias_lo = p.max_lod_bias_hi = 16;  // pipeline::kMaxSamplerLodBias
   p.depth_ulps = 0x1p-24;
   p.depth_lsb_error = 0;
   p.blend_lsb_error = 0x1p-30;

@@ -78,6 +78,18 @@ struct PrecisionProfile {
   int subtexel_bits = 4;
   bool subtexel_nearest = false;  // weights rounded to nearest (else any of the two neighbours)
   double texcoord_rel_error = 0x1p-23;
+  // Level of detail (textures.adoc §Scale Factor Operation, §LOD Operation, §Texel Mipmap
+  // Filtering; texture_envelope.hpp): mipmapPrecisionBits of the level-blend weight delta (spec
+  // minimum 4; the reference 8, rounded to nearest), rho_x = sqrt(m_ux^2 + m_vx^2) exactly (the
+  // reference; else any f_x in the spec's bounds max(m_ux, m_vx) <= f_x <= sqrt(2)(m_ux + m_vx)),
+  // the absolute error of lambda_base = log2(rho) in LOD units (NOT FOUND in the spec: one step
+  // of the minimum mipmapPrecisionBits grid, 2^-4; the reference: double log2), and the range
+  // of maxSamplerLodBias (limits.adoc: at least 2; the reference 16) that clamps the bias.
+  int mipmap_bits = 4;
+  bool mipmap_nearest = false;
+  bool rho_euclidean = false;
+  double lod_abs_error = 0x1p-4;
+  double max_lod_bias_lo = 2, max_lod_bias_hi = 1e30;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
+#include "oracles/lighting.hpp"
 #include "oracles/profile.hpp"
 
 namespace rasterproof::oracles {
@@ -152,18 +154,262 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
 
 }  // namespace
 
-std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p) {
+namespace {
+
+// [lo, hi] clamped to [a, b] (a <= b).
+Iv clamp_to(Iv v, double a, double b) { return {std::clamp(v.lo, a, b), std::clamp(v.hi, a, b)}; }
+
+// The sampler's [min_lod, max_lod], or false when lambda is undefined (NaN, min > max).
+bool lod_range(const TextureDraw& td, double& mn, double& mx) {
+  mn = double(td.sampler.min_lod), mx = double(td.sampler.max_lod);
+  if (!(mn == mn) || !(mx == mx) || mx < mn) return false;
+  return true;
+}
+
+// lambda' clamped to the sampler's range; `mip: none` also as the Vulkan target's sampler
+// (maxLod and minLod at most 0.25, docs/decisions.md): only lambda's sign matters there.
+Iv clamp_lambda(const TextureDraw& td, Iv l) {
+  double mn, mx;
+  if (!lod_range(td, mn, mx)) return Iv::entire();
+  Iv r = clamp_to(l, mn, mx);
+  if (td.sampler.mip == scene::MipMode::none) r = hull(r, clamp_to(l, std::min(mn, 0.25), std::min(mx, 0.25)));
+  return r;
+}
+
+}  // namespace
+
+Iv lod_interval(const TextureDraw& td, const TexDerivatives& d, const PrecisionProfile& p) {
+  const double W = td.img.levels[0].width, H = td.img.levels[0].height;
+  const Iv mux = abs(d.dsdx) * Iv(W), mvx = abs(d.dtdx) * Iv(H);
+  const Iv muy = abs(d.dsdy) * Iv(W), mvy = abs(d.dtdy) * Iv(H);
+  for (const Iv& m : {mux, mvx, muy, mvy})
+    if (!(m.lo <= m.hi) || std::isnan(m.lo) || std::isnan(m.hi)) return Iv::entire();
+  const auto rho = [&](Iv mu, Iv mv) {
+    if (p.rho_euclidean) return sqrt(mu * mu + mv * mv);
+    // Any continuous f monotonic in each m within the spec's bounds (SPEC-NOTES §8).
+    return Iv(std::max(mu.lo, mv.lo), up(up(std::sqrt(2.0)) * (mu.hi + mv.hi)));
+  };
+  const Iv rmax = max(rho(mux, mvx), rho(muy, mvy));
+  constexpr double kLog2Floor = -100;  // lambda_base of a zero footprint, at most
+  const double err = p.lod_abs_error + 0x1p-40;
+  const double lo = rmax.lo > 0 ? std::log2(rmax.lo) - err : -INFINITY;
+  const double hi = !(rmax.hi < INFINITY) ? INFINITY
+                    : rmax.hi > 0         ? std::max(std::log2(rmax.hi), kLog2Floor) + err
+                                          : kLog2Floor + err;
+  // The bias, clamped by the device's maxSamplerLodBias M (any M in the profile's range).
+  const double b = double(td.sampler.lod_bias);
+  if (!(b == b)) return Iv::entire();
+  const Iv bias = hull(Iv(std::clamp(b, -p.max_lod_bias_lo, p.max_lod_bias_lo)),
+                       Iv(std::clamp(b, -p.max_lod_bias_hi, p.max_lod_bias_hi)));
+  return clamp_lambda(td, Iv(lo, hi) + bias);
+}
+
+LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const PrecisionProfile& p) {
+  LevelChoice c;
+  const int q = int(td.img.levels.size()) - 1;
+  if (td.sampler.mip == scene::MipMode::none || q == 0) return c;
+  const Iv dp = clamp_to(lambda, 0, double(q));
+  if (td.sampler.mip == scene::MipMode::nearest) {
+    // ceil(d' + 1/2) - 1 (preferred) or floor(d' + 1/2) (allowed).
+    c.lo = int(std::clamp(std::ceil(dp.lo + 0.5) - 1, 0.0, double(q)));
+    c.hi = int(std::clamp(std::floor(dp.hi + 0.5), 0.0, double(q)));
+    return c;
+  }
+  const double k0 = std::floor(dp.lo), k1 = std::floor(dp.hi);
+  c.lo = int(k0);
+  c.hi = std::min(int(k1) + 1, q);
+  if (k0 == k1) {
+    // One d_hi: delta = d' - d_hi on the mipmapPrecisionBits grid (either neighbour, or nearest).
+    const double e = std::ldexp(1.0, -p.mipmap_bits) * (p.mipmap_nearest ? 0.5 : 1.0);
+    c.blend = true;
+    c.dlo = std::clamp(down(dp.lo - k0) - e, 0.0, 1.0);
+    c.dhi = std::clamp(up(dp.hi - k0) + e, 0.0, 1.0);
+  }
+  return c;
+}
+
+std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda) {
   const scene::Sampler& sm = td.sampler;
   if (sm.anisotropy > 1) return td.hull;
+  if (!(lambda.lo <= lambda.hi)) lambda = Iv::entire();
+  lambda = clamp_lambda(td, lambda);
   std::array<Iv, 4> r;
   bool any = false;
-  // Level 0: magnification (mag filter), or minification at level 0 (min filter).
-  hull4(r, level_envelope(td, 0, sm.mag, s, t, p), any);
-  if (sm.min != sm.mag) hull4(r, level_envelope(td, 0, sm.min, s, t, p), any);
-  for (int l = std::max(td.level_lo, 1); l <= td.level_hi; ++l)
-    hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p), any);
+  // lambda <= 0: magnification (mag filter, level 0); lambda > 0: minification.
+  if (lambda.lo <= 0) hull4(r, level_envelope(td, 0, sm.mag, s, t, p), any);
+  if (lambda.hi > 0) {
+    const int q = int(td.img.levels.size()) - 1;
+    if (sm.mip == scene::MipMode::none || q == 0) {
+      hull4(r, level_envelope(td, 0, sm.min, s, t, p), any);
+    } else {
+      const LevelChoice c = lod_levels(td, Iv(std::max(lambda.lo, 0.0), lambda.hi), p);
+      if (c.blend) {
+        // tau = (1 - delta) tau_hi + delta tau_lo: linear in delta, extremes at its ends.
+        const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p);
+        const auto B = c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p);
+        for (double dl : {c.dlo, c.dhi}) {
+          std::array<Iv, 4> v;
+          for (std::size_t k = 0; k < 4; ++k) v[k] = (Iv(1) - Iv(dl)) * A[k] + Iv(dl) * B[k];
+          hull4(r, v, any);
+        }
+      } else {
+        for (int l = c.lo; l <= c.hi; ++l) hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p), any);
+      }
+    }
+  }
+  if (!any) return td.hull;
   for (Iv& c : r) c = widen(c, kFilterSlack);
   return r;
+}
+
+namespace {
+
+// GLSL float arithmetic of the projectors (spirvenv.adoc precision table via lighting's
+// ShaderPrecision): each result widened by its ULP budget.
+struct Fp {
+  ShaderPrecision pr;
+  Iv rnd(Iv r, double ulps) const {
+    if (!(r.lo <= r.hi)) return Iv::entire();
+    if (!r.finite()) return r;
+    return widen(r, ulps * pr.ulp * r.mag() + pr.flush);
+  }
+  Iv add(Iv a, Iv b) const { return rnd(a + b, pr.op_ulps); }
+  Iv sub(Iv a, Iv b) const { return rnd(a - b, pr.op_ulps); }
+  Iv mul(Iv a, Iv b) const { return rnd(a * b, pr.op_ulps); }
+  Iv div(Iv a, Iv b) const { return rnd(a / b, pr.div_ulps); }
+  Iv constant(double c) const { return widen(Iv(c), pr.constant_rel * std::abs(c)); }
+};
+constexpr double kAtan2Ulps = 4096;  // atan, atan2 (spirvenv.adoc precision table)
+
+// The angle atan2(y, x) mapped to [0, 2 pi) over a box, with the atan2 budget; [0, 2 pi] when
+// the box holds the origin or crosses the cut y = 0, x > 0.
+Iv angle_iv(Iv y, Iv x, const Fp& f) {
+  const double two_pi = 2 * std::numbers::pi;
+  if (!y.finite() || !x.finite()) return Iv(0, up(two_pi));
+  if (x.lo <= 0 && x.hi >= 0 && y.lo <= 0 && y.hi >= 0) return Iv(0, up(two_pi));
+  if (x.hi > 0 && y.lo < 0 && y.hi >= 0) return Iv(0, up(two_pi));
+  double lo = INFINITY, hi = -INFINITY, raw = 0;
+  for (double yy : {y.lo, y.hi})
+    for (double xx : {x.lo, x.hi}) {
+      const double a = std::atan2(yy, xx);
+      raw = std::max(raw, std::abs(a));
+      const double m = a < 0 ? a + two_pi : a;
+      lo = std::min(lo, m), hi = std::max(hi, m);
+    }
+  // A box in the lower half plane touching y = 0 from below at x < 0: atan2(-0, x) = -pi maps
+  // to pi, continuous with the rest. The device's atan2 (4096 ULP of its result), the + 2 pi.
+  const double e = kAtan2Ulps * f.pr.ulp * raw + f.pr.flush + 2 * 0x1p-52 * two_pi;
+  Iv r = widen(Iv(lo, hi), e);
+  if (hi > std::numbers::pi) r = widen(r, f.pr.op_ulps * f.pr.ulp * two_pi);
+  return r;
+}
+
+}  // namespace
+
+bool texture_inputs_complete(const scene::Draw& d) {
+  if (!d.texture) return false;
+  const std::size_t n = d.vertices.position.size();
+  if (d.texture->projector.type == scene::ProjectorType::uv) return d.vertices.uv.size() == n;
+  if (d.texture->projector.input == scene::ProjectorInput::normal) return d.vertices.normal.size() == n;
+  return d.space == scene::Space::object || d.vertices.world_position.size() == n;
+}
+
+void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in) {
+  const auto put = [&](float a, float b, float c) { in = {Iv(double(a)), Iv(double(b)), Iv(double(c))}; };
+  if (d.texture->projector.type == scene::ProjectorType::uv) return put(d.vertices.uv[i][0], d.vertices.uv[i][1], 0);
+  if (d.texture->projector.input == scene::ProjectorInput::normal) {
+    const scene::Vec3& v = d.vertices.normal[i];
+    return put(v[0], v[1], v[2]);
+  }
+  if (d.space == scene::Space::object) {
+    const scene::Vec4& v = d.vertices.position[i];
+    return put(v[0], v[1], v[2]);
+  }
+  const scene::Vec3& v = d.vertices.world_position[i];
+  put(v[0], v[1], v[2]);
+}
+
+int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv, 3>& in,
+               const PrecisionProfile& p, std::array<TexCoordBox, 6>& out) {
+  using scene::ProjectorType;
+  for (const Iv& v : in)
+    if (!v.finite() || !(v.lo <= v.hi)) return 0;
+  const Fp f{shader_precision(p)};
+  const Iv two_pi = f.constant(2 * std::numbers::pi), pi = f.constant(std::numbers::pi);
+  if (type == ProjectorType::uv) {
+    out[0] = {in[0], in[1]};
+    return 1;
+  }
+  if (type == ProjectorType::cube) {
+    const Iv rx = in[0], ry = in[1], rz = in[2];
+    const Iv ax = abs(rx), ay = abs(ry), az = abs(rz);
+    // Every face whose major axis may be the largest (ties admit each), each sign it may have.
+    int n = 0;
+    const auto face = [&](int id, Iv major, Iv sc, Iv tc, Iv o1, Iv o2) {
+      // Selected only when |major| >= both others: ma >= their lower bounds.
+      Iv ma = abs(major);
+      ma.lo = std::max({ma.lo, o1.lo, o2.lo});
+      if (ma.lo > ma.hi) return;
+      TexCoordBox b;
+      if (!(ma.lo > 0)) {
+        // !(ma > 0): (0, 0) in the shader; or any face coordinate.
+        b.s = Iv(0, 1), b.t = Iv(0, 1);
+        out[std::size_t(n++)] = b;
+        return;
+      }
+      const Iv one(1), half(0.5), lim(-1 - 4 * f.pr.div_ulps * f.pr.ulp, 1 + 4 * f.pr.div_ulps * f.pr.ulp);
+      // |sc|, |tc| <= ma on the selected face: the quotients stay in [-1, 1] but for rounding.
+      const auto q = [&](Iv c) {
+        Iv v = f.div(c, ma);
+        return Iv(std::max(v.lo, lim.lo), std::min(v.hi, lim.hi));
+      };
+      const Iv fs = f.mul(half, f.add(q(sc), one)), ft = f.mul(half, f.add(q(tc), one));
+      b.s = f.div(f.add(Iv(double(id)), fs), Iv(6));
+      b.t = ft;
+      out[std::size_t(n++)] = b;
+    };
+    const bool x_may = ax.hi >= ay.lo && ax.hi >= az.lo;
+    const bool y_may = ay.hi >= ax.lo && ay.hi >= az.lo;
+    const bool z_may = az.hi >= ax.lo && az.hi >= ay.lo;
+    const auto pos = [](Iv v) { return Iv(std::max(v.lo, 0.0), v.hi); };
+    const auto neg = [](Iv v) { return Iv(v.lo, std::min(v.hi, -0.0)); };
+    if (x_may && rx.hi >= 0) { const Iv r = pos(rx); face(0, r, -rz, -ry, ay, az); }
+    if (x_may && rx.lo < 0) { const Iv r = neg(rx); face(1, r, rz, -ry, ay, az); }
+    if (y_may && ry.hi >= 0) { const Iv r = pos(ry); face(2, r, rx, rz, ax, az); }
+    if (y_may && ry.lo < 0) { const Iv r = neg(ry); face(3, r, rx, -rz, ax, az); }
+    if (z_may && rz.hi >= 0) { const Iv r = pos(rz); face(4, r, rx, -ry, ax, ay); }
+    if (z_may && rz.lo < 0) { const Iv r = neg(rz); face(5, r, -rx, -ry, ax, ay); }
+    return n;
+  }
+  Iv a, b, c;
+  switch (axis) {
+    case scene::Axis::x: a = in[1], b = in[2], c = in[0]; break;
+    case scene::Axis::y: a = in[2], b = in[0], c = in[1]; break;
+    default: a = in[0], b = in[1], c = in[2];
+  }
+  if (type == ProjectorType::planar) {
+    out[0] = {a, b};
+    return 1;
+  }
+  const Iv s = f.div(angle_iv(b, a, f), two_pi);
+  if (type == ProjectorType::cylindrical) {
+    out[0] = {s, c};
+    return 1;
+  }
+  // Spherical: r = length(q) (inherited from sqrt(dot)), theta = acos(clamp(c / r, -1, 1))
+  // (inherited from atan2(sqrt(1 - x^2), x)), 0 when r = 0; t = (pi - theta) / pi.
+  const Iv dot = f.add(f.add(f.mul(a, a), f.mul(b, b)), f.mul(c, c));
+  const Iv r = f.rnd(sqrt(dot), 2 * f.pr.rsqrt_ulps + f.pr.div_ulps + 2);
+  // Any angle in [0, pi] within the atan2 budget where r may be 0 (theta = 0 or anything).
+  const Iv any_theta(0, up(std::numbers::pi * (1 + kAtan2Ulps * f.pr.ulp)) + f.pr.flush);
+  Iv theta = any_theta;
+  if (r.lo > 0) {
+    const Iv x = clamp_to(f.div(c, r), -1, 1);
+    const Iv y = f.rnd(sqrt(max(f.sub(Iv(1), f.mul(x, x)), Iv(0))), 2 * f.pr.rsqrt_ulps + f.pr.div_ulps + 2);
+    theta = angle_iv(max(y, Iv(0)), x, f);
+  }
+  out[0] = {s, f.div(f.sub(pi, theta), pi)};
+  return 1;
 }
 
 std::array<Iv, 4> apply_texture_function_iv(scene::TextureFunction f, const std::array<Iv, 4>& t,

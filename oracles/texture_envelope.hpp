@@ -9,16 +9,19 @@
 //   mode is clamp_to_border. Every filter is a convex combination of texels (nearest, bilinear
 //   at any weight precision, the mip blend at any delta, anisotropic averages at any
 //   footprint), so its result lies in that hull whatever (s, t), LOD, projector and wrap;
-// - per sample, where (s, t) is bounded (unlit triangles, uv projector, SceneOracle::
-//   tex_coords): sample_envelope below (candidate texels, bilinear weight boxes, exact wrap);
+// - per sample, where (s, t) is bounded (triangles of unlit draws, any projector, and flat
+//   interpolation of any draw, SceneOracle::tex_coords): sample_envelope below (candidate
+//   levels from the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
 // - the texture function (replace, modulate, decal, add) in interval arithmetic with the
 //   fragment's (lit or vertex) colour interval (apply_texture_function_iv).
 // Values are widened by kFilterSlack for the device's filter arithmetic.
 //
-// Does not implement (yet): LOD bounds from quad derivatives (every candidate level is
-// admitted: lod-bias-ignored and mip-floor are not caught), per-sample (s, t) for lit draws,
-// lines, points, flat interpolation and non-uv projectors (the draw's hull: cube-face-swap is
-// not caught), anisotropic footprints (the draw's hull).
+// - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
+//   tex_lod: the (s, t) boxes at the four pixels of the fragment's 2x2 quad, helpers included).
+// - projectors in interval arithmetic (project_iv).
+//
+// Does not implement (yet): per-sample (s, t) for lit draws with smooth interpolation, lines
+// and points (the draw's hull), anisotropic footprints (the draw's hull).
 #pragma once
 
 #include <array>
@@ -65,7 +68,60 @@ std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size)
 // border colour). More than 4 candidate indices on an axis, or anisotropy > 1 (a footprint the
 // oracle does not bound): the level's whole hull. Mip blending and anisotropic averaging are
 // convex combinations: the hull over the candidate levels. Widened by kFilterSlack.
-std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p);
+// lambda (after bias and clamp) in `lambda`: level 0 with the mag filter where lambda <= 0 is
+// possible, the min filter where lambda > 0 is; then the candidate levels of lambda's interval
+// (lod_levels). Iv::entire(): any lambda in [min_lod, max_lod].
+std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
+                                  Iv lambda = Iv::entire());
+
+// Bounds on the implicit derivatives of (s, t) (the finite differences across the fragment's
+// 2x2 quad, fine or coarse: any of them).
+struct TexDerivatives {
+  Iv dsdx, dtdx, dsdy, dtdy;
+};
+// lambda = clamp(lambda_base + clamp(bias, +-maxSamplerLodBias), min_lod, max_lod) over every
+// derivative in `d` (textures.adoc §Scale Factor Operation, §LOD Operation): m_ux = |ds/dx| w
+// etc. on the base level; rho_x = f_x(m_ux, m_vx) with max(m_ux, m_vx) <= f_x <= sqrt(2)(m_ux +
+// m_vx) (the spec's bounds; exactly sqrt(m_ux^2 + m_vx^2) under profile.rho_euclidean),
+// rho_max = max(rho_x, rho_y), lambda_base = log2(rho_max) within profile.lod_abs_error
+// (rho_max = 0: -inf, taken as at most -100: a log2 of 0 an implementation may return finite),
+// the bias clamped by any maxSamplerLodBias in the profile's range. Iv::entire() when the
+// derivatives or the sampler's values are not usable (NaN, min_lod > max_lod). Anisotropy is
+// not modelled here (sample_envelope gives anisotropic samplers the draw's hull).
+Iv lod_interval(const TextureDraw& td, const TexDerivatives& d, const struct PrecisionProfile& p);
+
+// Candidate mip selection for lambda in `lambda` (> 0 part; textures.adoc §Texel Mipmap
+// Filtering): d' = clamp(lambda, 0, q); nearest: d = ceil(d' + 1/2) - 1 or floor(d' + 1/2)
+// (both roundings admitted: a d' on x.5 gives both levels); linear: d_hi = floor(d'), d_lo =
+// min(d_hi + 1, q), delta = d' - d_hi within 2^-mipmap_bits (half of it when rounded to nearest).
+// Levels [lo, hi]; with linear and lo + 1 >= hi also the delta interval (else delta in [0, 1]).
+struct LevelChoice {
+  int lo = 0, hi = 0;
+  bool blend = false;  // linear with one d_hi: delta in [dlo, dhi] between levels lo and hi
+  double dlo = 0, dhi = 1;
+};
+LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const struct PrecisionProfile& p);
+
+// The texture input of vertex i of a textured draw, as the pipeline and the Vulkan target pass
+// it (pipeline/shader.cpp shade_vertices): uv: (u, v, 0); another projector: the object-space
+// normal, or the position (object draws: its x, y, z; clip draws: world_position). Every
+// vertex has one when texture_inputs_complete.
+bool texture_inputs_complete(const scene::Draw& d);
+void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in);
+
+// A texture coordinate box (s, t).
+struct TexCoordBox {
+  Iv s, t;
+};
+// The (s, t) a device's projector may compute from an input in `in` (object position or
+// normal; pipeline/texture.hpp formulas, GLSL precision of the SPIR-V precision table:
+// spirvenv.adoc §Precision and Operation of SPIR-V Instructions): planar exact; cylindrical and
+// spherical psi = atan2(b, a) (4096 ULP) mapped to [0, 2 pi) (a box on the cut b = 0, a > 0 gives
+// s in [0, 1]), theta = acos(c / |p|) inherited from atan2(sqrt(1 - x^2), x); cube: every face
+// the selection may pick (ties |x| = |y| admit both faces; textures.adoc §Cube Map Face
+// Selection), each its own box. Returns the number of boxes (0: unbounded).
+int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv, 3>& in,
+               const struct PrecisionProfile& p, std::array<TexCoordBox, 6>& out);
 
 // The texture function applied to the texel hull `tex` and the fragment colour `frag` (each
 // channel an interval), fixed-function formulas of pipeline/texture.hpp.

@@ -3,8 +3,7 @@
 // weakest profile that can see it. `spec`: the Vulkan spec's promises alone catch it; `reference`:
 // the fault is conformant behaviour (a rounding mode, a tie rule, a truncation the spec allows),
 // so only the target's own tighter profile can catch it.
-// Texture faults the envelope cannot see yet are listed as such; a fault added
-// to the catalogue without a row here fails CatalogueIsCovered.
+// A fault added to the catalogue without a row here fails CatalogueIsCovered.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -69,6 +68,17 @@ scene::Texture data_row(std::vector<float> grey) {
   scene::TexelData d;
   for (float g : grey) d.texels.push_back({g, g, g, 1});
   t.source = d;
+  return t;
+}
+
+// A 16 x 1 texture with a full chain (16, 8, 4, 2, 1 texels), each level one grey value.
+scene::Texture mip_row(std::vector<float> level_grey) {
+  scene::Texture t = data_row(std::vector<float>(16, level_grey[0]));
+  t.mipmaps = scene::MipmapSource::levels;
+  for (std::size_t l = 1; l < level_grey.size(); ++l) {
+    const float g = level_grey[l];
+    t.levels.push_back(scene::TexelData{std::vector<scene::Vec4>(std::size_t(16) >> l, scene::Vec4{g, g, g, 1})});
+  }
   return t;
 }
 
@@ -304,14 +314,40 @@ std::map<Fault, Kill> kills() {
                                       t.source = scene::Gradient{{0, 0, 0, 1}, {1, 1, 1, 1}, scene::Axis::x};
                                       return textured_full(4, t, scene::Sampler{}, 1, scene::Vec2{300000.3125f, 0.5f});
                                     }, "reference", {Reason::shading_out_of_bounds}, {0}};
+  // LOD (texture_envelope.hpp lod_interval): 16 texels on 8 pixels at s = k * clip x give
+  // ds/dx = 2k / 8, m_u = 4k texels per pixel (t constant: m_v = 0). Levels 0 and 1 black, 2..4
+  // white, nearest mip. Bias 2 at k = 1/4 (rho = 1): lambda = 2, level 2 (white); the spec
+  // admits rho in [1, sqrt 2] and a 2^-4 log2 error, lambda in [1.94, 2.56]: levels 2, 3.
+  // Ignored: lambda = 0, level 0 (black).
+  m[Fault::lod_bias_ignored] = {[] {
+                                  scene::Sampler sm;
+                                  sm.mip = scene::MipMode::nearest;
+                                  sm.lod_bias = 2;
+                                  return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.25f);
+                                }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // rho = 2^1.75 (k = 2^1.75 / 4): lambda = 1.75 rounds to level 2 (white); the spec admits
+  // [1.69, 2.31] (rho >= max(m_u, m_v) = m_u, the log2 error), still level 2 only. mip-floor
+  // takes floor(1.75) = 1 (black).
+  m[Fault::mip_floor] = {[] {
+                           scene::Sampler sm;
+                           sm.mip = scene::MipMode::nearest;
+                           return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.84089642f);
+                         }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  // Cube projector from world positions (x, y, 1) with |x|, |y| < 1 on screen: the +Z face,
+  // texel 4 (0.8) of a 6-texel strip of faces; swapped: -Z, texel 5 (1.0).
+  m[Fault::cube_face_swap] = {[] {
+                                scene::Scene s = textured_full(8, data_row({0, 0.2f, 0.4f, 0.6f, 0.8f, 1}), scene::Sampler{}, 1);
+                                scene::Draw& d = s.draws[0];
+                                d.vertices.world_position = {{-1, -1, 1}, {3, -1, 1}, {-1, 3, 1}};
+                                d.texture->projector.type = scene::ProjectorType::cube;
+                                return s;
+                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
   return m;
 }
 
-// Texture faults the texture envelope cannot see yet: it bounds no LOD (every candidate level
-// is admitted for any derivatives: lod-bias-ignored, mip-floor) and models non-uv projectors by
-// the draw's texel hull only (cube-face-swap). texture_envelope.hpp, docs/oracles.md.
+// Faults the envelope cannot see yet (none at present); a fault listed here needs no row.
 bool awaits_lighting_or_texture_oracle(std::string_view name) {
-  static const std::set<std::string_view> kNames = {"lod-bias-ignored", "mip-floor", "cube-face-swap"};
+  static const std::set<std::string_view> kNames = {};
   return kNames.count(name) > 0;
 }
 

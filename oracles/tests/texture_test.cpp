@@ -3,6 +3,9 @@
 // boundary, and the two texture faults that only the reference profile can see.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "oracles/judge.hpp"
 #include "oracles/tests/test_scenes.hpp"
 #include "oracles/texture_envelope.hpp"
@@ -133,6 +136,162 @@ TEST(TextureEnvelope, ReferenceOnlyFaults) {
   g.source = scene::Gradient{{0, 0, 0, 1}, {1, 1, 1, 1}, scene::Axis::x};
   const scene::Vec2 c{300000.3125f, 0.5f};
   expect_reference_only(textured(4, g, scene::Sampler{}, {c, c, c}), pipeline::Fault::wrap_precision_float);
+}
+
+// A 16-texel row with a full chain (16, 8, 4, 2, 1), level l all grey value level_grey[l].
+scene::Scene mip_texture(std::vector<float> level_grey, scene::Sampler sm) {
+  scene::Scene s = one_texture(std::vector<float>(16, level_grey[0]), sm);
+  scene::Texture& t = s.textures["t"];
+  t.mipmaps = scene::MipmapSource::levels;
+  for (std::size_t l = 1; l < level_grey.size(); ++l) {
+    const float g = level_grey[l];
+    t.levels.push_back(scene::TexelData{std::vector<scene::Vec4>(std::size_t(16) >> l, scene::Vec4{g, g, g, 1})});
+  }
+  return s;
+}
+
+double grey(const TextureDraw& td, std::size_t level) { return td.img.levels[level].texels[0][0]; }
+
+TEST(TextureLod, NearestOnALevelBoundaryAdmitsBothLevels) {
+  // d' = 1.5: ceil(2) - 1 = 1 (preferred) or floor(2) = 2 (allowed), SPEC-NOTES §8.
+  scene::Sampler sm;
+  sm.mip = scene::MipMode::nearest;
+  const TextureDraw td = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));
+  for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+    const LevelChoice b = lod_levels(td, Iv(1.5), p);
+    EXPECT_EQ(b.lo, 1);
+    EXPECT_EQ(b.hi, 2);
+    const LevelChoice below = lod_levels(td, Iv(1.4375), p);
+    EXPECT_EQ(below.lo, 1);
+    EXPECT_EQ(below.hi, 1);
+    const LevelChoice above = lod_levels(td, Iv(1.5625), p);
+    EXPECT_EQ(above.lo, 2);
+    EXPECT_EQ(above.hi, 2);
+  }
+  // The sampled value at lambda = 1.5 spans both levels' greys (64/255 and 128/255 as stored),
+  // not level 0 or 3.
+  const auto e = sample_envelope(td, Iv(0.3), Iv(0.5), reference_profile(), Iv(1.5));
+  EXPECT_LE(e[0].lo, grey(td, 1));
+  EXPECT_GE(e[0].hi, grey(td, 2));
+  EXPECT_GT(e[0].lo, 0.2);
+  EXPECT_LT(e[0].hi, 0.55);
+}
+
+TEST(TextureLod, LinearOnALevelBoundaryBlendsWithinMipmapBits) {
+  // d' = 1 exactly: d_hi = 1, delta = 0 within 2^-9 (reference) or 2^-4 (spec minimum bits).
+  scene::Sampler sm;
+  sm.mip = scene::MipMode::linear;
+  const TextureDraw td = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));
+  const LevelChoice r = lod_levels(td, Iv(1), reference_profile());
+  EXPECT_TRUE(r.blend);
+  EXPECT_EQ(r.lo, 1);
+  EXPECT_EQ(r.hi, 2);
+  EXPECT_EQ(r.dlo, 0);
+  EXPECT_NEAR(r.dhi, 0x1p-9, 1e-12);
+  const auto e = sample_envelope(td, Iv(0.3), Iv(0.5), reference_profile(), Iv(1));
+  const double g1 = grey(td, 1), g2 = grey(td, 2);
+  EXPECT_LE(e[0].lo, g1);
+  EXPECT_GE(e[0].hi, g1 + (g2 - g1) * 0x1p-9);
+  EXPECT_LT(e[0].hi, g1 + (g2 - g1) * 0x1p-9 + 4 * kFilterSlack);
+  const LevelChoice sp = lod_levels(td, Iv(1), spec_profile());
+  EXPECT_NEAR(sp.dhi, 0x1p-4, 1e-12);
+}
+
+TEST(TextureLod, TwiceMinifiedRequiresLevelOneAndBiasShiftsIt) {
+  // 16 texels, ds/dx = 2/16 per pixel: m_u = 2 texels per pixel, rho = 2, lambda = 1.
+  scene::Sampler sm;
+  sm.mip = scene::MipMode::nearest;
+  scene::Scene s = mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm);
+  TextureDraw td = prepared(s);
+  const TexDerivatives d{Iv(2.0 / 16), Iv(0), Iv(0), Iv(0)};
+  const Iv l = lod_interval(td, d, reference_profile());
+  EXPECT_NEAR(l.lo, 1, 1e-9);
+  EXPECT_NEAR(l.hi, 1, 1e-9);
+  LevelChoice c = lod_levels(td, l, reference_profile());
+  EXPECT_EQ(c.lo, 1);
+  EXPECT_EQ(c.hi, 1);
+  auto e = sample_envelope(td, Iv(0.3), Iv(0.5), reference_profile(), l);
+  EXPECT_NEAR(e[0].lo, grey(td, 1), 2 * kFilterSlack);
+  EXPECT_NEAR(e[0].hi, grey(td, 1), 2 * kFilterSlack);
+  // The spec: rho in [2, 2 sqrt 2] (m_v = 0), log2 within 2^-4: lambda in [0.94, 1.56];
+  // levels 1 and 2, never 0 (magnification) or 3.
+  const Iv ls = lod_interval(td, d, spec_profile());
+  EXPECT_NEAR(ls.lo, 1 - 0x1p-4, 1e-9);
+  EXPECT_NEAR(ls.hi, 1.5 + 0x1p-4, 1e-9);
+  c = lod_levels(td, ls, spec_profile());
+  EXPECT_EQ(c.lo, 1);
+  EXPECT_EQ(c.hi, 2);
+  e = sample_envelope(td, Iv(0.3), Iv(0.5), spec_profile(), ls);
+  EXPECT_GT(e[0].lo, 0.2);
+  EXPECT_LT(e[0].hi, 0.55);
+  // Bias +1: lambda = 2, level 2 only (reference).
+  s.samplers["s"].lod_bias = 1;
+  td = prepared(s);
+  const Iv lb = lod_interval(td, d, reference_profile());
+  EXPECT_NEAR(lb.lo, 2, 1e-9);
+  c = lod_levels(td, lb, reference_profile());
+  EXPECT_EQ(c.lo, 2);
+  EXPECT_EQ(c.hi, 2);
+  // Bias beyond the spec's minimum maxSamplerLodBias (2): any clamp in [2, bias] is admitted.
+  s.samplers["s"].lod_bias = 3;
+  td = prepared(s);
+  const Iv lc = lod_interval(td, d, spec_profile());
+  EXPECT_NEAR(lc.lo, 3 - 0x1p-4, 1e-9);
+  EXPECT_NEAR(lc.hi, 4 + 0.5 + 0x1p-4, 1e-9);
+  // Magnification (rho = 1/2, lambda_base = -1, clamped to min_lod = 0): level 0 only.
+  s.samplers["s"].lod_bias = 0;
+  td = prepared(s);
+  const Iv lm = lod_interval(td, {Iv(0.5 / 16), Iv(0), Iv(0), Iv(0)}, reference_profile());
+  EXPECT_EQ(lm.lo, 0);
+  EXPECT_EQ(lm.hi, 0);
+  e = sample_envelope(td, Iv(0.3), Iv(0.5), reference_profile(), lm);
+  EXPECT_NEAR(e[0].lo, 0, 0.01);
+  EXPECT_NEAR(e[0].hi, 0, 0.01);
+  // min_lod clamps: a zero footprint (flat inputs) gives lambda = min_lod.
+  s.samplers["s"].min_lod = 3;
+  td = prepared(s);
+  const Iv lz = lod_interval(td, {Iv(0), Iv(0), Iv(0), Iv(0)}, spec_profile());
+  EXPECT_EQ(lz.lo, 3);
+  EXPECT_EQ(lz.hi, 3);
+}
+
+TEST(TextureProjector, CubeTieAdmitsBothFaces) {
+  // |x| = |y| > |z|: +X (x first in the pipeline's order) or +Y (another tie order).
+  std::array<TexCoordBox, 6> b;
+  const int n = project_iv(scene::ProjectorType::cube, scene::Axis::z, {Iv(1), Iv(1), Iv(0.5)}, spec_profile(), b);
+  bool x = false, y = false;
+  for (int i = 0; i < n; ++i) {
+    const Iv s = b[std::size_t(i)].s;
+    x = x || (s.lo >= 0 && s.hi <= 1.0 / 6 + 1e-6);
+    y = y || (s.lo >= 2.0 / 6 - 1e-6 && s.hi <= 3.0 / 6 + 1e-6);
+    EXPECT_FALSE(s.lo < 4.0 / 6 && s.hi > 4.0 / 6 + 1e-3) << "+Z is not a candidate";
+  }
+  EXPECT_TRUE(x);
+  EXPECT_TRUE(y);
+  // Off the tie: +Z only, (s, t) = ((4 + 0.5 (0.25 + 1)) / 6, 0.5 (-0.5 + 1)).
+  const int m = project_iv(scene::ProjectorType::cube, scene::Axis::z, {Iv(0.25), Iv(0.5), Iv(1)}, reference_profile(), b);
+  ASSERT_EQ(m, 1);
+  EXPECT_NEAR(b[0].s.mid(), (4 + 0.625) / 6, 1e-12);
+  EXPECT_NEAR(b[0].t.mid(), 0.25, 1e-12);
+}
+
+TEST(TextureProjector, CylindricalCutAndSpherical) {
+  std::array<TexCoordBox, 6> b;
+  // psi = atan2(1, 1) = pi / 4: s = 1/8; t = c.
+  ASSERT_EQ(project_iv(scene::ProjectorType::cylindrical, scene::Axis::z, {Iv(1), Iv(1), Iv(0.3)}, spec_profile(), b), 1);
+  EXPECT_TRUE(b[0].s.contains(0.125));
+  EXPECT_LT(b[0].s.width(), 1e-3);
+  EXPECT_TRUE(b[0].t.contains(0.3));
+  // A box across the cut b = 0, a > 0: s near 0 or near 1, so [0, 1].
+  project_iv(scene::ProjectorType::cylindrical, scene::Axis::z, {Iv(1), Iv(-0.01, 0.01), Iv(0)}, spec_profile(), b);
+  EXPECT_LE(b[0].s.lo, 0);
+  EXPECT_GE(b[0].s.hi, 1);
+  // Spherical at the pole direction (0, 0, 1): theta = 0, t = 1; on the equator t = 1/2.
+  project_iv(scene::ProjectorType::spherical, scene::Axis::z, {Iv(1), Iv(0.5), Iv(0)}, spec_profile(), b);
+  EXPECT_TRUE(b[0].t.contains(0.5));
+  project_iv(scene::ProjectorType::spherical, scene::Axis::z, {Iv(0.6), Iv(0), Iv(0.8)}, reference_profile(), b);
+  EXPECT_TRUE(b[0].t.contains((std::numbers::pi - std::acos(0.8)) / std::numbers::pi));
+  EXPECT_LT(b[0].t.width(), 1e-9);
 }
 
 }  // namespace
