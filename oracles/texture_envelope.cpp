@@ -187,7 +187,7 @@ Iv lod_interval(const TextureDraw& td, const TexDerivatives& d, const PrecisionP
   const auto rho = [&](Iv mu, Iv mv) {
     if (p.rho_euclidean) return sqrt(mu * mu + mv * mv);
     // Any continuous f monotonic in each m within the spec's bounds (SPEC-NOTES §8).
-    return Iv(std::max(mu.lo, mv.lo), up(up(std::sqrt(2.0)) * (mu.hi + mv.hi)));
+    return Iv(std::max(mu.lo, mv.lo), (Iv(up(std::sqrt(2.0))) * (Iv(mu.hi) + Iv(mv.hi))).hi);
   };
   const Iv rmax = max(rho(mux, mvx), rho(muy, mvy));
   constexpr double kLog2Floor = -100;  // lambda_base of a zero footprint, at most

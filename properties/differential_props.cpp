@@ -40,8 +40,25 @@ bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuff
   return true;
 }
 
+// lavapipe: the same interpolation gives a textured noperspective draw crossing w = 0 texture
+// coordinates outside every convex combination of its vertices' (finite, so a wrong texel)
+// (docs/known-failures/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
+// draw.
+bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&,
+                                        const oracles::Verdict& v) {
+  for (const oracles::Violation& x : v.violations) {
+    if (x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::Draw& d = s.draws[std::size_t(x.draw)];
+    bool crosses = false;
+    for (const auto& p : d.vertices.position) crosses = crosses || !(p[3] > 0);
+    if (!d.texture || d.state.interpolation != scene::Interpolation::noperspective || !crosses) return false;
+  }
+  return !v.violations.empty();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
+    {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
 };
 
 void never_a_violation(targets::Target& t) {
