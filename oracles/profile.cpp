@@ -39,6 +39,7 @@ PrecisionProfile reference_profile(int bits) {
   p.rho_euclidean = true;
   p.lod_abs_error = 0x1p-40;  // std::log2 in double
   p.max_lod_bias_lo = p.max_lod_bias_hi = 16;  // pipeline::kMaxSamplerLodBias
+  p.filter_unorm8_lsb = 0;
   p.depth_ulps = 0x1p-24;
   p.depth_lsb_error = 0;
   p.blend_lsb_error = 0x1p-30;

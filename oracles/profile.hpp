@@ -90,6 +90,11 @@ struct PrecisionProfile {
   bool rho_euclidean = false;
   double lod_abs_error = 0x1p-4;
   double max_lod_bias_lo = 2, max_lod_bias_hi = 1e30;
+  // Filter arithmetic on UNORM8 textures, LSB of the texture format (NOT FOUND in the spec): a
+  // device may round each of the up to three lerps (u, v, level) to 8 bits, 0.5 LSB each
+  // (lavapipe's AoS sampler, LAVAPIPE-NOTES §5; measured 0.4 LSB off the exact blend on
+  // rgba32f targets). The reference filters in double: 0.
+  double filter_unorm8_lsb = 1.5;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.

@@ -258,7 +258,8 @@ std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const Preci
     }
   }
   if (!any) return td.hull;
-  for (Iv& c : r) c = widen(c, kFilterSlack);
+  const double slack = kFilterSlack + (td.img.format == scene::TextureFormat::rgba8 ? p.filter_unorm8_lsb / 255 : 0);
+  for (Iv& c : r) c = widen(c, slack);
   return r;
 }
 

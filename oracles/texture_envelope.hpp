@@ -14,7 +14,9 @@
 //   levels from the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
 // - the texture function (replace, modulate, decal, add) in interval arithmetic with the
 //   fragment's (lit or vertex) colour interval (apply_texture_function_iv).
-// Values are widened by kFilterSlack for the device's filter arithmetic.
+// Values are widened by kFilterSlack for the device's filter arithmetic, plus the profile's
+// filter_unorm8_lsb on UNORM8 textures (per sample; the hull needs none: rounding a convex
+// combination of k/255 values to the 8-bit grid stays within their hull).
 //
 // - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
 //   tex_lod: the (s, t) boxes at the four pixels of the fragment's 2x2 quad, helpers included).
