@@ -14,13 +14,12 @@
 //   levels from the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
 // - the texture function (replace, modulate, decal, add) in interval arithmetic with the
 //   fragment's (lit or vertex) colour interval (apply_texture_function_iv).
+// - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
+//   tex_lod: the (s, t) boxes at the four pixels of the fragment's 2x2 quad, helpers included);
+// - projectors in interval arithmetic (project_iv).
 // Values are widened by kFilterSlack for the device's filter arithmetic, plus the profile's
 // filter_unorm8_lsb on UNORM8 textures (per sample; the hull needs none: rounding a convex
 // combination of k/255 values to the 8-bit grid stays within their hull).
-//
-// - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
-//   tex_lod: the (s, t) boxes at the four pixels of the fragment's 2x2 quad, helpers included).
-// - projectors in interval arithmetic (project_iv).
 //
 // Does not implement (yet): per-sample (s, t) for lit draws with smooth interpolation, lines
 // and points (the draw's hull), anisotropic footprints (the draw's hull).
@@ -60,8 +59,10 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
 // Exact wrap of an integer texel index (textures.adoc §Wrapping Operation); -1: the border.
 std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size);
 
-// The values the sampler may return at a sample whose (s, t) lie in the intervals given, for
-// any derivatives (every candidate level, magnification and minification filter): per level,
+// The values the sampler may return at a sample whose (s, t) lie in the intervals given and
+// whose lambda (after bias and clamp) lies in `lambda`: level 0 with the mag filter where
+// lambda <= 0 is possible, the min filter where lambda > 0 is, then the candidate levels of
+// lambda's interval (lod_levels; Iv::entire(): any lambda in [min_lod, max_lod]). Per level,
 // the candidate texels of nearest (floor(u) over the u interval, u = s * size widened by the
 // profile's texcoord_rel_error: a u on a texel boundary admits both texels), and for linear the
 // candidate i0 = floor(u - 1/2) with the weight interval alpha = u - 1/2 - i0 widened by
@@ -69,10 +70,8 @@ std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size)
 // has its extremes at the box corners. Exact wrap on the integer indices (all five modes, the
 // border colour). More than 4 candidate indices on an axis, or anisotropy > 1 (a footprint the
 // oracle does not bound): the level's whole hull. Mip blending and anisotropic averaging are
-// convex combinations: the hull over the candidate levels. Widened by kFilterSlack.
-// lambda (after bias and clamp) in `lambda`: level 0 with the mag filter where lambda <= 0 is
-// possible, the min filter where lambda > 0 is; then the candidate levels of lambda's interval
-// (lod_levels). Iv::entire(): any lambda in [min_lod, max_lod].
+// convex combinations: the hull over the candidate levels, or for a linear blend of one level
+// pair the blend at both ends of delta's interval. Widened as above.
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
                                   Iv lambda = Iv::entire());
 
