@@ -84,7 +84,11 @@ if "$rp" --help | grep -q "^  check"; then
   check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/docs/scenes/pipeline-split-square.json" --inject ties-both
   check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
-  check "check notes unmodelled texturing" 0 "not modelled yet (texturing)" -- "$rp" check "$src/docs/scenes/texture-address-repeat.json"
+  # Anisotropic sampling keeps the texel hull (docs/oracles.md); unlit uv texturing is per sample.
+  check "check notes unmodelled texturing" 0 "not modelled yet (texturing)" -- "$rp" check "$src/docs/scenes/texture-anisotropic.json"
+  if "$rp" check "$src/docs/scenes/texture-address-repeat.json" | grep -q "not modelled yet"; then
+    echo "FAIL check models uv texturing per sample"; fail=$((fail + 1))
+  else echo "ok   check models uv texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
     check "check on lavapipe" 0 "PASS" -- "${vk_env[@]}" "$rp" check "$persp" --target vulkan
   fi
