@@ -78,17 +78,30 @@ std::bitset<256> apply_stencil(const std::bitset<256>& in, StencilOp op, const s
 }
 
 // Float -> stored UNORM8 / UNORMn range (SPEC-NOTES §7).
+// Fast path: a double product (or sum) whose value is more than kIntegerMargin away from every
+// integer floors (ceils) like every value within a few ULP of it, so the outward-rounded interval
+// below would give the same integer; only values near an integer take the interval path.
+constexpr double kIntegerMargin = 0x1p-20;  // >> the few ULP (<= 2^-26 below 2^24) of the expressions
+bool far_from_integer(double v) {
+  const double f = v - std::floor(v);
+  return f > kIntegerMargin && f < 1 - kIntegerMargin;
+}
+
 Iv to_unorm(Iv v, int bits, UnormRounding r) {
   const double M = double((std::uint64_t(1) << bits) - 1);
   if (!(v.lo <= v.hi)) return {0, M};  // NaN: any value (undefined)
   const double lo = std::clamp(v.lo, 0.0, 1.0), hi = std::clamp(v.hi, 0.0, 1.0);
   if (r == UnormRounding::nearest) {
+    const double a = lo * M + 0.5, b = hi * M + 0.5;
+    if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::floor(b)};
     // floor(v (2^n - 1) + 1/2), the reference's own expression, in outward-rounded intervals
     // (exact where the double arithmetic is exact, so ties land where the reference puts them).
     return {std::floor((Iv(lo) * Iv(M) + Iv(0.5)).lo), std::floor((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
   }
   // Products by 2^n - 1 are exact for most values (Iv keeps exact products exact), so exact
   // integers map exactly (0 -> 0, 1 -> 2^n - 1).
+  const double a = lo * M, b = hi * M;
+  if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::ceil(b)};
   return {std::max(0.0, std::floor((Iv(lo) * Iv(M)).lo)), std::min(M, std::ceil((Iv(hi) * Iv(M)).hi))};
 }
 
@@ -190,15 +203,29 @@ Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
 
 SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(s), p_(p) {
   geo_ = build_geometry(s, p, coverage_stats);
+  std::size_t nprims = 0;
+  for (const DrawGeometry& g : geo_) nprims += g.prims.size();
+  prims_.reserve(nprims);
+  prim_draw_.reserve(nprims);
   for (std::size_t d = 0; d < geo_.size(); ++d) {
-    for (const Prim& t : geo_[d].prims) {
-      prims_.push_back(t);
+    // Moved: the per-draw lists are not used again (only the draw's rectangles are).
+    for (Prim& t : geo_[d].prims) {
+      prims_.push_back(std::move(t));
       prim_draw_.push_back(int(d));
     }
+    geo_[d].prims = {};
     const scene::Draw& dr = s.draws[d];
     tex_.emplace_back();
     if (dr.texture) {
-      unmodelled_.push_back(int(d));  // per sample: only the texel hull (texture_envelope.hpp)
+      // Texturing is bounded per sample (texture_envelope.hpp) for triangles of unlit draws and
+      // of flat-interpolated draws, without anisotropy; elsewhere only by the draw's texel hull.
+      const bool lit = dr.shading && dr.shading->model != scene::ShadingModel::unlit;
+      const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
+                       dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
+      const auto& sm = s.samplers.find(dr.texture->sampler);
+      if (!texture_inputs_complete(dr) || !tri || (lit && dr.state.interpolation != scene::Interpolation::flat) ||
+          sm == s.samplers.end() || sm->second.anisotropy > 1)
+        unmodelled_.push_back(int(d));
       tex_.back() = prepare_texture(s, *dr.texture);
     }
   }
@@ -275,9 +302,15 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
         const double lo = v->z.lo > 0 ? v->z.lo : (v->z.hi < 0 ? -v->z.hi : 0);
         zmax_lo = std::max(zmax_lo, lo), zmax_hi = std::max(zmax_hi, v->z.mag());
       }
+      // Cut at the guard band or w plane: a device's own cut lies anywhere from the viewport's
+      // planes to the original vertex (seed mixture-1277: the reference does not clip there and
+      // takes e from the original vertex's z).
+      for (std::size_t i = i0; i < i1; ++i)
+        if (prims_[i].guard_cut) zmax_lo = 0, zmax_hi = std::max(zmax_hi, prims_[i].zmax_unclipped);
       const auto expo = [](double z) {
         int e = -126;
-        if (z > 0 && std::isfinite(z)) std::frexp(z, &e), e -= 1;
+        if (!(z < INFINITY)) return 127;  // unbounded: the largest exponent
+        if (z > 0) std::frexp(z, &e), e -= 1;
         return std::max(e, -126);
       };
       r = Iv(std::ldexp(1.0, expo(zmax_lo) - 23), std::ldexp(1.0, expo(zmax_hi) - 23));
@@ -333,6 +366,9 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
            (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) + 2 * S) / Dlo;
     }
     su.depth_g = g;
+    for (int k = 0; k < 4; ++k)
+      su.dcolor1[k] = t.v[1].color[k] - t.v[0].color[k], su.dcolor2[k] = t.v[2].color[k] - t.v[0].color[k];
+    su.dz1 = t.v[1].z - t.v[0].z, su.dz2 = t.v[2].z - t.v[0].z;
     for (int k = 0; k < 3; ++k) su.grad[k] = grad[k];
     su.wratio = wratio;
   }
@@ -389,6 +425,17 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       su.lit[3] = alpha;
     }
   }
+  // The clear state (the clear converts like a write).
+  {
+    const scene::Framebuffer& fbd = s.framebuffer;
+    const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+    for (int c = 0; c < 4; ++c)
+      clear_.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
+    if (fbd.depth == scene::DepthFormat::d32f) clear_.depth = Iv(double(fbd.clear.depth));
+    else if (fbd.depth != scene::DepthFormat::none)
+      clear_.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(fbd.depth), p_.unorm);
+    clear_.stencil.set(fbd.clear.stencil & 0xff);
+  }
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
   tiles_y_ = int((s.framebuffer.height + kTile - 1) / kTile);
@@ -426,7 +473,10 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
       capped = true;
     } else {
       v = classify(t, x, y, p_, coverage_stats);
-      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover == Cover::must)
+      // Outside the surely-inside rectangle (viewport bounds the device may round, scissor) a
+      // device may drop the sample whatever the edges say: never MUST, and never one of a
+      // shared-edge pair (both sides may lose it; seed huge-188: fractional viewport edge).
+      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover != Cover::must_not)
         v.cover = Cover::may, capped = true;
     }
     if (relaxed) {
@@ -473,19 +523,29 @@ const std::array<Iv, 3>& SceneOracle::bary(int prim, std::int32_t x, std::int32_
   return memo_b_;
 }
 
+const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int32_t y) {
+  if (prim != memo_w_prim_ || x != memo_w_x_ || y != memo_w_y_) {
+    const Prim& t = prims_[std::size_t(prim)];
+    const std::array<Iv, 3>& b = bary(prim, x, y);
+    if (s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective) {
+      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+      const Iv sum = q0 + q1 + q2;
+      memo_w_ = {q0 / sum, q1 / sum, q2 / sum};
+    } else {
+      memo_w_ = b;
+    }
+    memo_w_prim_ = prim, memo_w_x_ = x, memo_w_y_ = y;
+  }
+  return memo_w_;
+}
+
 // Phong: world position, normal and colour interpolated at the sample (the draw's
 // interpolation, the attribute budget of docs/tolerances.md), the normal renormalised, lit.
 std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::array<Iv, 3> b = bary(pi, x, y);
-  std::array<Iv, 3> r = b;
-  if (d.state.interpolation == scene::Interpolation::perspective) {
-    const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-    const Iv sum = q0 + q1 + q2;
-    r = {q0 / sum, q1 / sum, q2 / sum};
-  }
+  const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
   const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) {
     Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
@@ -533,8 +593,10 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   return {I[0], I[1], I[2], alpha};
 }
 
-// Textured draws: the texture function of the texel hull (texture_envelope.hpp) and the
-// untextured (lit or vertex) colour, rounded to float like the shader's output.
+// Textured draws: the texture function of the sampler's envelope at the sample (per sample
+// where tex_coords bounds (s, t), with the LOD interval of tex_lod; else the draw's texel hull,
+// texture_envelope.hpp) and the untextured (lit or vertex) colour, rounded to float like the
+// shader's output.
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
@@ -546,8 +608,16 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
     return c;
   }
   std::array<Iv, 4> tex = th->hull;
-  Iv ts, tt;
-  if (tex_coords(pi, x, y, ts, tt)) tex = sample_envelope(*th, ts, tt, p_);
+  std::array<TexCoordBox, 6> boxes;
+  if (const int n = tex_coords(pi, x, y, false, boxes); n > 0) {
+    const Iv lambda = tex_lod(pi, x, y);
+    bool any = false;
+    for (int i = 0; i < n; ++i) {
+      const auto e = sample_envelope(*th, boxes[std::size_t(i)].s, boxes[std::size_t(i)].t, p_, lambda);
+      for (std::size_t k = 0; k < 4; ++k) tex[k] = any ? hull(tex[k], e[k]) : e[k];
+      any = true;
+    }
+  }
   std::array<Iv, 4> f = base_color(pi, x, y);
   const bool fin = std::all_of(f.begin(), f.end(), [](Iv v) { return v.finite(); });
   if (!fin && d.texture->function != scene::TextureFunction::replace) {
@@ -571,20 +641,26 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
   return c;
 }
 
-// (s, t) of an unlit uv-projector triangle's fragment (extra[0..1], geometry.cpp): the
-// interpolation envelope of phong_color; false where not modelled (lines, points, flat
-// interpolation, lit draws: the caller keeps the draw's texel hull).
-bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& tc) {
+// The texture input (uv: (s, t, 0); another projector: its object position or normal) of a
+// triangle's fragment at pixel (x, y), which may lie outside the triangle (a helper invocation
+// of the quad: the interpolation extrapolates). Flat interpolation: the provoking vertex's
+// input exactly (any draw). Smooth interpolation of unlit draws: extra[0..2] (geometry.cpp)
+// with the interpolation envelope of phong_color. False where not modelled (lines, points,
+// lit draws with smooth interpolation: the caller keeps the draw's texel hull). The reference
+// rounds the fragment's own input to float, not a quad neighbour's (pipeline/shader.cpp
+// evaluates those in double): `quad` admits both.
+bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
-  if (t.kind != PrimKind::triangle || t.wild || !d.texture ||
-      d.texture->projector.type != scene::ProjectorType::uv ||
-      (d.shading && d.shading->model != scene::ShadingModel::unlit) ||
-      d.state.interpolation == scene::Interpolation::flat ||
-      d.vertices.uv.size() != d.vertices.position.size())
-    return false;
+  if (t.kind != PrimKind::triangle || t.wild || !d.texture || !texture_inputs_complete(d)) return false;
+  if (d.state.interpolation == scene::Interpolation::flat) {
+    if (t.provoking >= d.vertices.position.size()) return false;
+    texture_input(d, t.provoking, in);
+    return true;
+  }
+  if (d.shading && d.shading->model != scene::ShadingModel::unlit) return false;
   const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::array<Iv, 3> b = bary(pi, x, y);
+  const std::array<Iv, 3> b = barycentrics(su.box, x, y);
   std::array<Iv, 3> r = b;
   if (d.state.interpolation == scene::Interpolation::perspective) {
     const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
@@ -592,8 +668,9 @@ bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& 
     r = {q0 / sum, q1 / sum, q2 / sum};
   }
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  Iv out[2];
-  for (std::size_t k = 0; k < 2; ++k) {
+  const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
+  in = {Iv(0), Iv(0), Iv(0)};
+  for (std::size_t k = 0; k < n; ++k) {
     const Iv v0 = t.v[0].extra[k], v1 = t.v[1].extra[k], v2 = t.v[2].extra[k];
     Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
     if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
@@ -602,12 +679,67 @@ bool SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, Iv& s, Iv& 
     const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
     f = widen(f, err);
     if (t.polygon) f = hull(f, widen(t.poly_extra[k], err));
-    if (p_.attribute_rounds_to_float && f.finite()) f = to_float32(f, UnormRounding::nearest);
+    if (p_.attribute_rounds_to_float && f.finite()) {
+      const Iv rounded = to_float32(f, UnormRounding::nearest);
+      f = quad ? hull(f, rounded) : rounded;
+    }
     if (!f.finite() || !(f.lo <= f.hi)) return false;
-    out[k] = f;
+    in[k] = f;
   }
-  s = out[0], tc = out[1];
   return true;
+}
+
+int SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<TexCoordBox, 6>& out) {
+  std::array<Iv, 3> in;
+  if (!tex_input(pi, x, y, quad, in)) return 0;
+  const scene::Projector& pr = s_.draws[std::size_t(prims_[std::size_t(pi)].draw)].texture->projector;
+  return project_iv(pr.type, pr.axis, in, p_, out);
+}
+
+// lambda at a fragment: its 2x2 quad (pixels (2i, 2j) .. (2i+1, 2j+1)) gives the implicit
+// derivatives, fine (per row / column) or coarse (one pair for the quad), so every difference
+// across it is admitted: ds/dx in the hull of s(x0 + 1, y') - s(x0, y') over both rows y',
+// ds/dy likewise over both columns, each from the (s, t) boxes at the quad's pixels (outside
+// the triangle too: helper invocations extrapolate), widened by the device's float subtraction
+// (shaders.adoc §Derivative Operations, textures.adoc §Scale Factor Operation). Flat inputs are
+// the same in every invocation: zero derivatives. One lambda serves the whole quad (memoised).
+Iv SceneOracle::tex_lod(int pi, std::int32_t x, std::int32_t y) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  const TextureDraw& td = *tex_[std::size_t(t.draw)];
+  if (d.state.interpolation == scene::Interpolation::flat) return lod_interval(td, {Iv(0), Iv(0), Iv(0), Iv(0)}, p_);
+  const std::int32_t x0 = x - (x & 1), y0 = y - (y & 1);
+  if (lod_memo_.empty()) lod_memo_.resize(4096);
+  const std::size_t slot = ((std::size_t(pi) * 0x9E3779B1u) ^ (std::size_t(std::uint32_t(y0)) * 0x85EBCA77u)) +
+                           std::size_t(std::uint32_t(x0) >> 1);
+  LodMemo& m = lod_memo_[slot & (lod_memo_.size() - 1)];
+  if (m.prim == pi && m.qx == x0 && m.qy == y0) return m.lambda;
+  TexCoordBox q[2][2];
+  bool ok = true;
+  for (int i = 0; i < 2 && ok; ++i)
+    for (int j = 0; j < 2 && ok; ++j) {
+      std::array<TexCoordBox, 6> b;
+      const int n = tex_coords(pi, x0 + i, y0 + j, true, b);
+      ok = n > 0;
+      for (int k = 1; k < n; ++k) b[0].s = hull(b[0].s, b[std::size_t(k)].s), b[0].t = hull(b[0].t, b[std::size_t(k)].t);
+      q[i][j] = b[0];
+    }
+  Iv lambda = Iv::entire();
+  if (ok) {
+    const double ulp = p_.attribute_rounds_to_float ? 0x1p-52 : 0x1p-23;  // the difference's rounding
+    const auto diff = [&](Iv a, Iv b, Iv c, Iv e) {
+      const Iv r = hull(a - b, c - e);
+      return widen(r, ulp * r.mag() + 0x1p-126);
+    };
+    TexDerivatives D;
+    D.dsdx = diff(q[1][0].s, q[0][0].s, q[1][1].s, q[0][1].s);
+    D.dtdx = diff(q[1][0].t, q[0][0].t, q[1][1].t, q[0][1].t);
+    D.dsdy = diff(q[0][1].s, q[0][0].s, q[1][1].s, q[1][0].s);
+    D.dtdy = diff(q[0][1].t, q[0][0].t, q[1][1].t, q[1][0].t);
+    lambda = lod_interval(td, D, p_);
+  }
+  m.prim = pi, m.qx = x0, m.qy = y0, m.lambda = lambda;
+  return lambda;
 }
 
 std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y) {
@@ -663,18 +795,12 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
     }
   } else {
-    const std::array<Iv, 3> b = bary(pi, x, y);
-    std::array<Iv, 3> r = b;
-    if (d.state.interpolation == scene::Interpolation::perspective) {
-      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-      const Iv sum = q0 + q1 + q2;
-      r = {q0 / sum, q1 / sum, q2 / sum};
-    }
+    const std::array<Iv, 3>& r = weights(pi, x, y);
     const PrimSetup& su = setup_[std::size_t(pi)];
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     for (int k = 0; k < 4; ++k) {
       const Iv c0 = t.v[0].color[k];
-      Iv f = c0 + r[1] * (t.v[1].color[k] - c0) + r[2] * (t.v[2].color[k] - c0);
+      Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos;
       f = widen(f, err);
@@ -705,13 +831,13 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
       z = z.finite() ? widen(z, p_.depth_ulps * 0x1p-24 * z.mag()) : Iv::entire();
     }
   } else {
-    const std::array<Iv, 3> b = bary(pi, x, y);
-    const Iv z0 = t.v[0].z;
-    z = z0 + b[1] * (t.v[1].z - z0) + b[2] * (t.v[2].z - z0);
+    const std::array<Iv, 3>& b = bary(pi, x, y);
+    const PrimSetup& su = setup_[std::size_t(pi)];
+    z = t.v[0].z + b[1] * su.dz1 + b[2] * su.dz2;
     if (!t.stable) z = hull(z, hull(hull(t.v[0].z, t.v[1].z), t.v[2].z));
     // Error budget: float plane equation anchored anywhere in the framebuffer (lavapipe: pixel
     // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
-    const double g = setup_[std::size_t(pi)].depth_g;
+    const double g = su.depth_g;
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos);
     if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
@@ -731,21 +857,30 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
 }
 
 PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax) {
+  PixelEnvelope env;
+  evaluate(x, y, relax, env);
+  return env;
+}
+
+void SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax, PixelEnvelope& env) {
   const scene::Framebuffer& fbd = s_.framebuffer;
   const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
   const scene::DepthFormat df = fbd.depth;
   const bool has_depth = df != scene::DepthFormat::none;
-  // Clear values (the clear converts like a write).
-  Scenario init;
-  for (int c = 0; c < 4; ++c)
-    init.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
-  if (df == scene::DepthFormat::d32f) init.depth = Iv(double(fbd.clear.depth));
-  else if (has_depth) init.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(df), p_.unorm);
-  init.stencil.set(fbd.clear.stencil & 0xff);
-  std::vector<Scenario> cur{init}, next;
-
+  env.states.clear();
   fragments(x, y, relax, frags_);
   const std::vector<PixelFragment>& frags = frags_;
+  // The clear state (the clear converts like a write: constructor).
+  if (frags.empty()) {
+    env.color = clear_.color, env.depth = clear_.depth, env.stencil = clear_.stencil;
+    env.states.push_back(clear_);
+    return;
+  }
+  Scenario init;
+  init.color = clear_.color, init.depth = clear_.depth, init.stencil = clear_.stencil;
+  // Scratch scenario lists, reused from pixel to pixel (evaluate is not re-entered).
+  static thread_local std::vector<Scenario> cur, next;
+  cur.assign(1, init);
   // One fragment through the fragment operations, every scenario of `cur` (in place).
   const auto step = [&](const PixelFragment& f, std::vector<Scenario>& cur) {
     const Prim& t = prims_[std::size_t(f.prim)];
@@ -941,7 +1076,6 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
     }
     i = j;
   }
-  PixelEnvelope env;
   for (const Scenario& c : cur) env.states.push_back({c.color, c.depth, c.stencil});
   env.color = cur[0].color;
   env.depth = cur[0].depth;
@@ -951,7 +1085,6 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
     env.depth = hull(env.depth, cur[i].depth);
     env.stencil |= cur[i].stencil;
   }
-  return env;
 }
 
 }  // namespace rasterproof::oracles
