@@ -974,7 +974,7 @@ const std::vector<Distribution>& mixture_distributions() {
 }
 
 const std::vector<Distribution>& distributions_with_open_findings() {
-  static const std::vector<Distribution> v{Distribution::huge, Distribution::object_mesh};
+  static const std::vector<Distribution> v{};  // none open (docs/oracles.md "Soundness fixes")
   return v;
 }
 

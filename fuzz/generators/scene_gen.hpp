@@ -77,9 +77,9 @@ enum class Distribution : std::uint8_t {
 // The distributions a mixture draws from, in declaration order (classic and mixture excluded).
 const std::vector<Distribution>& mixture_distributions();
 // The distributions whose scenes the oracle still judges a violation on the clean reference
-// (docs/properties.md, "Known open findings"; minimal scenes in fuzz/findings/), and the
-// mixture without them: what the soundness tests and the differential property draw from
-// until those findings are fixed.
+// (docs/properties.md, "Known open findings"; none at present), and the mixture without them:
+// what the soundness tests and the differential property draw from, so that an open finding
+// leaves the mixture until it is fixed instead of failing the suites at random.
 const std::vector<Distribution>& distributions_with_open_findings();
 const std::vector<Distribution>& sound_mixture_distributions();
 // Every distribution (mixture included).

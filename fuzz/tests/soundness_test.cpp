@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -214,76 +213,22 @@ scene::Scene shrink_violation(std::uint64_t seed, Distribution d, const Signatur
   return s;
 }
 
-// Open oracle findings (fuzz/findings/README.md, docs/properties.md "Known open findings"): a
-// violation matching one is counted and printed, not failed.
-bool fractional(float v) { return v != std::floor(v); }
-
-bool clips(const scene::Scene& s) {
-  for (const scene::Draw& d : s.draws) {
-    if (d.space == scene::Space::object) return true;  // the camera's frustum may cut it
-    for (const scene::Vec4& p : d.vertices.position)
-      if (std::fabs(p[0]) > p[3] || std::fabs(p[1]) > p[3] || p[2] < 0 || p[2] > p[3]) return true;
-  }
-  return false;
-}
-
-// spec profile, coverage only, a custom viewport with a fractional origin or extent, a primitive
-// the view volume clips (fuzz/findings/huge-188.json, uniform-13740.json, object_mesh-590.json).
-bool spec_clipped_fractional_viewport(const scene::Scene& s, const oracles::Verdict& v) {
-  if (v.profile != "spec" || !s.viewport || !clips(s)) return false;
-  const scene::Viewport& vp = *s.viewport;
-  if (!(fractional(vp.x) || fractional(vp.y) || fractional(vp.width) || fractional(vp.height))) return false;
-  for (const oracles::Violation& x : v.violations)
-    if (x.reason != oracles::Reason::missing_coverage && x.reason != oracles::Reason::unexpected_coverage) return false;
-  return true;
-}
-
-// reference profile, depth only, on a draw with a sloped depth bias and depth clamp whose
-// primitives the view volume clips (fuzz/findings/mixture-1277.json, near_crossing-19532.json).
-bool reference_clipped_bias_clamp_depth(const scene::Scene& s, const oracles::Verdict& v) {
-  if (v.profile != "reference" || !clips(s)) return false;
-  for (const oracles::Violation& x : v.violations) {
-    if (x.bound.rfind("depth:", 0) != 0 || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
-    const auto& ds = s.draws[std::size_t(x.draw)].state.depth;
-    if (!ds || !ds->clamp || !ds->bias || ds->bias->slope == 0) return false;
-  }
-  return true;
-}
-
-struct KnownFinding {
-  const char* id;
-  bool (*matches)(const scene::Scene&, const oracles::Verdict&);
-};
-
-constexpr KnownFinding kKnownFindings[] = {
-    {"spec-clipped-fractional-viewport", spec_clipped_fractional_viewport},
-    {"reference-clipped-bias-clamp-depth", reference_clipped_bias_clamp_depth},
-};
-
 class Soundness : public ::testing::TestWithParam<Distribution> {};
 
 TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
   const Distribution dist = GetParam();
   if (has_open_finding(dist) && !std::getenv("RASTERPROOF_SOUNDNESS_ALL"))
-    GTEST_SKIP() << distribution_name(dist) << " has open oracle findings (docs/properties.md, fuzz/findings/); "
+    GTEST_SKIP() << distribution_name(dist) << " has open oracle findings (docs/properties.md, \"Known open findings\"); "
                  << "RASTERPROOF_SOUNDNESS_ALL=1 runs it";
   const int n = cases_for(dist);
   const auto t0 = std::chrono::steady_clock::now();
-  int failures = 0, judged = 0, tagged = 0;
+  int failures = 0, judged = 0;
   for (std::uint64_t seed = 1; seed <= std::uint64_t(n) && failures < 3; ++seed) {
     const GeneratedScene g = gen_for(dist)(rc::Random(seed), 50).value();
     ASSERT_TRUE(scene::validate(g.scene).empty()) << seed;
     ++judged;
     oracles::Verdict v;
     if (violated(g.scene, &v)) {
-      const KnownFinding* known = nullptr;
-      for (const KnownFinding& k : kKnownFindings)
-        if (k.matches(g.scene, v)) known = &k;
-      if (known) {
-        ++tagged;
-        std::cout << "[ known finding ] " << distribution_name(dist) << " seed " << seed << ": " << known->id << "\n";
-        continue;
-      }
       ++failures;
       const oracles::Violation& x = v.violations.front();
       std::string where;
@@ -302,36 +247,23 @@ TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "[ soundness ] " << distribution_name(dist) << ": " << judged << " scenes, " << failures
-            << " violations, " << tagged << " known findings, " << s << " s\n";
+            << " violations, " << s << " s\n";
   EXPECT_EQ(judged, failures ? judged : n);
 }
 
-// The recorded findings (fuzz/findings/): each is still a violation of the clean reference, the
-// matcher named for it tags it, and the unclassified ones are tagged by none. A finding the
-// oracle no longer flags is reported (drop it, its matcher and its distribution's exclusion).
-TEST(KnownFindings, MatchTheirScenes) {
-  const std::pair<const char*, const char*> files[] = {
-      {"huge-188", "spec-clipped-fractional-viewport"},     {"huge-254", "spec-clipped-fractional-viewport"},
-      {"huge-464", "spec-clipped-fractional-viewport"},     {"mixture-1466", "spec-clipped-fractional-viewport"},
-      {"uniform-13740", "spec-clipped-fractional-viewport"}, {"object_mesh-590", "spec-clipped-fractional-viewport"},
-      {"mixture-54", "spec-clipped-fractional-viewport"},   {"mixture-1277", "reference-clipped-bias-clamp-depth"},
-      {"near_crossing-19532", "reference-clipped-bias-clamp-depth"}, {"huge-4248", "reference-clipped-bias-clamp-depth"},
-      {"huge-2638", nullptr},          {"object_mesh-730", nullptr},
-      {"object_mesh-777", nullptr},    {"object_mesh-1378", nullptr}};
-  for (const auto& [name, id] : files) {
-    const std::string path = std::string(RASTERPROOF_SOURCE_DIR) + "/fuzz/findings/" + name + ".json";
-    const auto r = scene::load_scene_file(path);
-    ASSERT_TRUE(r.ok()) << path;
+// Scenes the distributions once found judged a violation of the clean reference and that the
+// oracle's regression set (oracles/tests/soundness-scenes) does not hold: they stay clean.
+TEST(RecordedScenes, StayClean) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/fuzz/findings")) {
+    if (e.path().extension() != ".json") continue;
+    const auto r = scene::load_scene_file(e.path());
+    ASSERT_TRUE(r.ok()) << e.path();
     oracles::Verdict v;
-    if (!violated(*r.scene, &v)) {
-      std::cout << "[ fixed ] " << name << " is no longer a violation\n";
-      continue;
-    }
-    const char* matched = nullptr;
-    for (const KnownFinding& k : kKnownFindings)
-      if (k.matches(*r.scene, v)) matched = k.id;
-    EXPECT_EQ(std::string(matched ? matched : "none"), std::string(id ? id : "none")) << name;
+    EXPECT_FALSE(violated(*r.scene, &v)) << e.path() << ": " << v.violation << " violations under " << v.profile;
+    ++n;
   }
+  EXPECT_GE(n, 3);
 }
 
 INSTANTIATE_TEST_SUITE_P(All, Soundness, ::testing::ValuesIn(all_distributions()),
