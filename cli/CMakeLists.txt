@@ -30,3 +30,16 @@ if(BUILD_TESTING)
             "${CMAKE_SOURCE_DIR}")
   set_tests_properties(cli_tests PROPERTIES LABELS "unit;cli")
 endif()
+
+# Every scene the pipeline tests render, exported (RASTERPROOF_EXPORT_SCENES) and judged by
+# `rasterproof check` on the reference and on lavapipe (pipeline/tests/check_exported_scenes.sh).
+if(BUILD_TESTING AND TARGET pipeline_tests AND TARGET rasterproof_targets)
+  foreach(_t reference vulkan)
+    add_test(NAME pipeline_scenes_check_${_t}
+      COMMAND bash "${CMAKE_SOURCE_DIR}/pipeline/tests/check_exported_scenes.sh"
+              "$<TARGET_FILE:pipeline_tests>" "$<TARGET_FILE:rasterproof>" ${_t}
+              "${CMAKE_BINARY_DIR}/exported-scenes/${_t}")
+  endforeach()
+  set_tests_properties(pipeline_scenes_check_reference PROPERTIES LABELS "cli" TIMEOUT 900)
+  set_tests_properties(pipeline_scenes_check_vulkan PROPERTIES LABELS "cli;vulkan" TIMEOUT 900)
+endif()

@@ -3,7 +3,8 @@
 // exact / permitted / violation, the first violations with their reason, draw and primitive).
 // Exit codes (DESIGN.md §6): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene
 // errors with their JSON paths, unknown target / fault / profile); 3 target error (the target
-// failed to render, e.g. an unsupported feature).
+// failed to render, e.g. an unsupported feature, or with RASTERPROOF_VK_VALIDATION=1 a Vulkan
+// validation-layer message).
 // The profile: `target` (default) is the target's own report (the reference target: the
 // `reference` profile); `spec` judges by the Vulkan spec's promises alone.
 #include <exception>
@@ -20,6 +21,7 @@
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
 #include "targets/target.hpp"
+#include "targets/vulkan_target.hpp"
 
 namespace rasterproof::cli {
 
@@ -97,6 +99,19 @@ void register_check(CLI::App& app, int& exit_code) {
           continue;
         }
         target = std::move(rr.fb);
+        // With the validation layer on (RASTERPROOF_VK_VALIDATION=1), any message is a target
+        // error of this scene: the Vulkan usage, not the rendering, is wrong.
+        if (auto* vk = dynamic_cast<targets::VulkanTarget*>(tgt.get()); vk && vk->validation_enabled()) {
+          const std::vector<std::string> msgs = vk->validation_messages();
+          vk->clear_validation_messages();
+          if (!msgs.empty()) {
+            std::cerr << "rasterproof check: " << path << ": target " << tgt->name() << ": "
+                      << msgs.size() << " validation message(s), first: " << msgs.front() << "\n";
+            worst = std::max(worst, 3);
+            report.push_back({{"scene", path}, {"status", "validation"}, {"error", msgs.front()}});
+            continue;
+          }
+        }
         reference = pipeline::render(*r.scene, pipeline::RenderOptions{});
       } catch (const std::exception& e) {
         std::cerr << "rasterproof check: " << path << ": target error: " << e.what() << "\n";

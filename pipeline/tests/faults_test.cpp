@@ -325,8 +325,8 @@ TEST(Faults, CatalogueIsCovered) {
 TEST(Faults, EachFaultChangesItsHandDerivedOutcome) {
   for (const auto& [fault, sc] : scenarios()) {
     const scene::Scene s = sc.build();
-    EXPECT_EQ(sc.probe(render(s)), sc.normal) << fault_name(fault) << " (normal)";
-    EXPECT_EQ(sc.probe(render(s, with_fault(fault))), sc.faulty) << fault_name(fault);
+    EXPECT_EQ(sc.probe(render_scene(s)), sc.normal) << fault_name(fault) << " (normal)";
+    EXPECT_EQ(sc.probe(render_scene(s, with_fault(fault))), sc.faulty) << fault_name(fault);
   }
 }
 
@@ -334,10 +334,10 @@ TEST(Faults, FaultsLeaveUnrelatedScenesAlone) {
   // A fault only changes what its bug touches: the flat-shaded split square is the same under
   // d24-truncate, depth-bias-sign and stencil-wrap-as-clamp (no depth, no stencil).
   const scene::Scene s = scenarios().at(Fault::fill_bottom_right).build();
-  const image::Framebuffer ref = render(s);
+  const image::Framebuffer ref = render_scene(s);
   for (Fault f : {Fault::d24_truncate, Fault::depth_bias_sign, Fault::stencil_wrap_as_clamp,
                   Fault::alpha_test_strict, Fault::no_near_clip})
-    EXPECT_EQ(render(s, with_fault(f)), ref) << fault_name(f);
+    EXPECT_EQ(render_scene(s, with_fault(f)), ref) << fault_name(f);
 }
 
 }  // namespace

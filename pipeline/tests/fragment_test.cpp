@@ -53,12 +53,12 @@ TEST(Depth, SeedZBufferWalkthroughNearerZWinsPerPixel) {
   b.state.depth = depth_state();
   // A alone: uncovered pixels keep infinity.
   s.draws = {a};
-  const image::Framebuffer only_a = render(s);
+  const image::Framebuffer only_a = render_scene(s);
   EXPECT_EQ(only_a.depth_value(7, 7), INFINITY);
   EXPECT_EQ(only_a.depth_value(0, 0), 0.25);
   for (int order = 0; order < 2; ++order) {
     s.draws = order == 0 ? std::vector<scene::Draw>{a, b} : std::vector<scene::Draw>{b, a};
-    const image::Framebuffer fb = render(s);
+    const image::Framebuffer fb = render_scene(s);
     for (std::uint32_t y = 0; y < 8; ++y)
       for (std::uint32_t x = 0; x < 8; ++x) {
         const bool in_a = x + y < 7;
@@ -93,28 +93,28 @@ TEST(Depth, UnormQuantisationRoundsToNearest) {
   for (const Case& c : cases) {
     scene::Scene s = make_scene(4, 4, c.f);
     fullscreen(s, float(c.z), {1, 1, 1, 1}).state.depth = depth_state(CompareOp::always);
-    EXPECT_EQ(render(s).depth[5], c.k) << c.z;
+    EXPECT_EQ(render_scene(s).depth[5], c.k) << c.z;
   }
   // d32f stores the nearest float of z_f.
   scene::Scene s = make_scene(4, 4, scene::DepthFormat::d32f);
   fullscreen(s, 0.3f, {1, 1, 1, 1}).state.depth = depth_state(CompareOp::always);
-  EXPECT_EQ(std::bit_cast<float>(render(s).depth[5]), 0.3f);
+  EXPECT_EQ(std::bit_cast<float>(render_scene(s).depth[5]), 0.3f);
   // The viewport depth range maps z_d = .5 to .25 + .5 * .5 = .5 exactly.
   s.viewport = scene::Viewport{0, 0, 4, 4, 0.25f, 0.75f};
   s.draws[0].vertices.position = {{-1, -1, 0.5f, 1}, {3, -1, 0.5f, 1}, {-1, 3, 0.5f, 1}};
-  EXPECT_EQ(std::bit_cast<float>(render(s).depth[5]), 0.5f);
+  EXPECT_EQ(std::bit_cast<float>(render_scene(s).depth[5]), 0.5f);
 }
 
 TEST(Depth, D24TruncateFault) {
   // z = .5: 8388607.5 rounds to 8388608; truncation gives 8388607.
   scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
   fullscreen(s, 0.5f, {1, 1, 1, 1}).state.depth = depth_state(CompareOp::always);
-  EXPECT_EQ(render(s).depth[0], 8388608u);
-  EXPECT_EQ(render(s, with_fault(Fault::d24_truncate)).depth[0], 8388607u);
+  EXPECT_EQ(render_scene(s).depth[0], 8388608u);
+  EXPECT_EQ(render_scene(s, with_fault(Fault::d24_truncate)).depth[0], 8388607u);
   // d16 is not affected by the d24 fault.
   scene::Scene s16 = make_scene(4, 4, scene::DepthFormat::d16);
   s16.draws = s.draws;
-  EXPECT_EQ(render(s16, with_fault(Fault::d24_truncate)).depth[0], 32768u);
+  EXPECT_EQ(render_scene(s16, with_fault(Fault::d24_truncate)).depth[0], 32768u);
 }
 
 TEST(Depth, AllCompareOps) {
@@ -140,7 +140,7 @@ TEST(Depth, AllCompareOps) {
       fullscreen(s, 0.5f, {1, 0, 0, 1}).state.depth = depth_state(CompareOp::always);
       fullscreen(s, z2[j], {0, 1, 0, 1}).state.depth = depth_state(ops[i]);
       const bool expect_green = j == 0 ? lt[i] : j == 1 ? eq[i] : gt[i];
-      const image::Framebuffer fb = render(s);
+      const image::Framebuffer fb = render_scene(s);
       EXPECT_EQ(rgba8(fb, 1, 1)[1], expect_green ? 255 : 0) << i << " " << j;
       EXPECT_EQ(fb.depth[0], expect_green ? to_unorm(z2[j], 16, 0.5) : 32768u);
     }
@@ -150,19 +150,19 @@ TEST(Depth, LequalAsLessFaultAndWriteMask) {
   scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
   fullscreen(s, 0.5f, {1, 0, 0, 1}).state.depth = depth_state(CompareOp::always);
   fullscreen(s, 0.5f, {0, 1, 0, 1}).state.depth = depth_state(CompareOp::less_or_equal);
-  EXPECT_EQ(rgba8(render(s), 0, 0), (std::array<int, 4>{0, 255, 0, 255}));
-  EXPECT_EQ(rgba8(render(s, with_fault(Fault::depth_lequal_as_less)), 0, 0),
+  EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{0, 255, 0, 255}));
+  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::depth_lequal_as_less)), 0, 0),
             (std::array<int, 4>{255, 0, 0, 255}));
   // Write off: the test still runs, the buffer keeps the first draw's value.
   s.draws[1].state.depth = depth_state(CompareOp::always, false);
   s.draws[1].vertices.position = {{-1, -1, 0.25f, 1}, {3, -1, 0.25f, 1}, {-1, 3, 0.25f, 1}};
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(fb.depth[0], 8388608u);
   EXPECT_EQ(rgba8(fb, 0, 0)[1], 255);
   // Test off: no writes at all (Vulkan), every fragment passes.
   s.draws[1].state.depth->test = false;
   s.draws[1].state.depth->write = true;
-  EXPECT_EQ(render(s).depth[0], 8388608u);
+  EXPECT_EQ(render_scene(s).depth[0], 8388608u);
 }
 
 TEST(Depth, ConstantAndSlopeBiasWithClampAndSign) {
@@ -173,11 +173,11 @@ TEST(Depth, ConstantAndSlopeBiasWithClampAndSign) {
   scene::Draw& d = fullscreen(s, 0.25f, {1, 1, 1, 1});
   d.state.depth = depth_state(CompareOp::always);
   d.state.depth->bias = scene::DepthBias{4, 0, 0};
-  EXPECT_EQ(render(s).depth[0], 4194308u);
-  EXPECT_EQ(render(s, with_fault(Fault::depth_bias_sign)).depth[0], 4194300u);
+  EXPECT_EQ(render_scene(s).depth[0], 4194308u);
+  EXPECT_EQ(render_scene(s, with_fault(Fault::depth_bias_sign)).depth[0], 4194300u);
   // Clamp 2^-24 (> 0): o = min(4 r, r) = r -> 4194304.75 -> 4194305.
   s.draws[0].state.depth->bias->clamp = float(std::ldexp(1.0, -24));
-  EXPECT_EQ(render(s).depth[0], 4194305u);
+  EXPECT_EQ(render_scene(s).depth[0], 4194305u);
   // Slope: z = x / 64 in window units over (0,0) (64,0) (0,64) of a 4x4 window: dz/dx = 1/64,
   // dz/dy = 0, m = 1/64. Slope factor 1 adds 1/64: pixel (0,0) z = .5/64 + 1/64 = 1.5/64.
   scene::Scene t = make_scene(4, 4, scene::DepthFormat::d32f);
@@ -185,8 +185,8 @@ TEST(Depth, ConstantAndSlopeBiasWithClampAndSign) {
                             {at(t, 0, 0, 0), at(t, 64, 0, 1), at(t, 0, 64, 0)});
   e.state.depth = depth_state(CompareOp::always);
   e.state.depth->bias = scene::DepthBias{0, 1, 0};
-  EXPECT_EQ(render(t).depth_value(0, 0), float(1.5 / 64));
-  EXPECT_EQ(render(t).depth_value(2, 1), float(3.5 / 64));
+  EXPECT_EQ(render_scene(t).depth_value(0, 0), float(1.5 / 64));
+  EXPECT_EQ(render_scene(t).depth_value(2, 1), float(3.5 / 64));
   // d32f constant bias: r = 2^(e - 23), e = exponent of the largest |z| = 1 (at (64,0)): 2^-23.
   EXPECT_DOUBLE_EQ(minimum_resolvable_difference(scene::DepthFormat::d32f, 1.0), std::ldexp(1.0, -23));
   EXPECT_DOUBLE_EQ(minimum_resolvable_difference(scene::DepthFormat::d32f, 0.75), std::ldexp(1.0, -24));
@@ -200,9 +200,9 @@ TEST(Depth, DepthClampClampsToTheViewportRange) {
   s.viewport = scene::Viewport{0, 0, 4, 4, 0.25f, 0.75f};
   scene::Draw& d = fullscreen(s, 2.0f, {1, 1, 1, 1});
   d.state.depth = depth_state(CompareOp::always);
-  EXPECT_EQ(count_lit(render(s)), 0);
+  EXPECT_EQ(count_lit(render_scene(s)), 0);
   s.draws[0].state.depth->clamp = true;
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(count_lit(fb), 16);
   EXPECT_EQ(fb.depth_value(0, 0), 0.75);
 }
@@ -239,23 +239,23 @@ TEST(Stencil, FrontBackFailPassDepthFailAndMasks) {
       face(StencilOp::keep, StencilOp::replace, StencilOp::keep, CompareOp::always, 3),
       face(StencilOp::keep, StencilOp::increment_and_wrap, StencilOp::keep, CompareOp::always, 7)};
   // Back state, pass: 255 + 1 wraps to 0; fault stencil-wrap-as-clamp saturates at 255.
-  EXPECT_EQ(render(s).stencil[0], 0);
-  EXPECT_EQ(render(s, with_fault(Fault::stencil_wrap_as_clamp)).stencil[0], 255);
+  EXPECT_EQ(render_scene(s).stencil[0], 0);
+  EXPECT_EQ(render_scene(s, with_fault(Fault::stencil_wrap_as_clamp)).stencil[0], 255);
   // front_face cw makes it front-facing: replace with 3.
   s.draws[0].state.front_face = scene::FrontFace::cw;
-  EXPECT_EQ(render(s).stencil[0], 3);
+  EXPECT_EQ(render_scene(s).stencil[0], 3);
   // Compare fails (ref 3 & 0x0f = 3) < (255 & 0x0f = 15)? less: 3 < 15 passes; greater fails ->
   // fail op invert: ~255 = 0, through write mask 0xf0: (255 & 0x0f) | (0 & 0xf0) = 0x0f.
   s.draws[0].state.stencil->front = face(StencilOp::invert, StencilOp::zero, StencilOp::zero,
                                          CompareOp::greater, 3, 0x0f, 0xf0);
-  image::Framebuffer fb = render(s);
+  image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(fb.stencil[0], 0x0f);
   EXPECT_EQ(count_lit(fb), 0);  // failed stencil discards
   // Depth fail: depth test never -> depth_fail op (decrement_and_clamp: 254), nothing drawn.
   s.draws[0].state.stencil->front = face(StencilOp::zero, StencilOp::zero,
                                          StencilOp::decrement_and_clamp, CompareOp::always, 0);
   s.draws[0].state.depth = depth_state(CompareOp::never);
-  fb = render(s);
+  fb = render_scene(s);
   EXPECT_EQ(fb.stencil[0], 254);
   EXPECT_EQ(count_lit(fb), 0);
 }
@@ -274,13 +274,13 @@ TEST(AlphaTest, AllOpsAndStrictFault) {
       scene::Scene s = make_scene(4, 4);
       fullscreen(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test = scene::AlphaTest{ops[i], refs[j]};
       const bool pass = j == 0 ? alpha_lt_ref[i] : j == 1 ? alpha_eq_ref[i] : alpha_gt_ref[i];
-      EXPECT_EQ(count_lit(render(s)), pass ? 16 : 0) << i << " " << j;
+      EXPECT_EQ(count_lit(render_scene(s)), pass ? 16 : 0) << i << " " << j;
     }
   scene::Scene s = make_scene(4, 4);
   fullscreen(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
       scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
-  EXPECT_EQ(count_lit(render(s)), 16);
-  EXPECT_EQ(count_lit(render(s, with_fault(Fault::alpha_test_strict))), 0);
+  EXPECT_EQ(count_lit(render_scene(s)), 16);
+  EXPECT_EQ(count_lit(render_scene(s, with_fault(Fault::alpha_test_strict))), 0);
 }
 
 TEST(Blend, EveryFactor) {
@@ -343,7 +343,7 @@ TEST(Blend, EveryOpAndMinMaxIgnoreFactors) {
         scene::Blend{{BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha, c.op},
                      {BlendFactor::one, BlendFactor::one, c.op},
                      {0, 0, 0, 0}};
-    EXPECT_EQ(rgba8(render(s), 2, 2), c.expect) << scene::to_string(c.op);
+    EXPECT_EQ(rgba8(render_scene(s), 2, 2), c.expect) << scene::to_string(c.op);
   }
 }
 
@@ -355,18 +355,18 @@ TEST(Blend, ConstantColourSaturateWriteMaskAndFloatTarget) {
       scene::Blend{{BlendFactor::constant_color, BlendFactor::zero, BlendOp::add},
                    {BlendFactor::constant_color, BlendFactor::zero, BlendOp::add},
                    {0.5f, 0.25f, 1, 0.75f}};
-  EXPECT_EQ(rgba8(render(s), 0, 0), (std::array<int, 4>{128, 64, 255, 191}));
+  EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{128, 64, 255, 191}));
   // src_alpha_saturate: f = min(A_s = .8, 1 - A_d = 1 - 51/255 = .8) = .8: r = 1 * .8 = 204; a 1 * 1.
   s.draws[0].vertices.color.assign(3, {1, 1, 1, 0.8f});
   s.draws[0].state.blend = scene::Blend{
       {BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
       {BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
       {0, 0, 0, 0}};
-  EXPECT_EQ(rgba8(render(s), 0, 0), (std::array<int, 4>{204, 204, 204, 204}));
+  EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{204, 204, 204, 204}));
   // Write mask: only g and a written (clear .2 -> 51 elsewhere).
   s.draws[0].state.blend.reset();
   s.draws[0].state.write_mask = scene::ColorWriteMask{false, true, false, true};
-  EXPECT_EQ(rgba8(render(s), 0, 0), (std::array<int, 4>{51, 255, 51, 204}));
+  EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{51, 255, 51, 204}));
   // rgba32f: no clamping: one + one of 1.5 onto .25 = 1.75.
   scene::Scene f = make_scene(4, 4);
   f.framebuffer.color = scene::ColorFormat::rgba32f;
@@ -375,7 +375,7 @@ TEST(Blend, ConstantColourSaturateWriteMaskAndFloatTarget) {
       scene::Blend{{BlendFactor::one, BlendFactor::one, BlendOp::add},
                    {BlendFactor::one, BlendFactor::one, BlendOp::add},
                    {0, 0, 0, 0}};
-  const image::Framebuffer fb = render(f);
+  const image::Framebuffer fb = render_scene(f);
   EXPECT_EQ(fb.color32f[0], 1.75f);
   EXPECT_EQ(fb.color32f[1], -0.75f);
   EXPECT_EQ(fb.color32f[2], 2.25f);
@@ -390,12 +390,12 @@ TEST(Blend, FactorsSwappedAndUnormTruncateFaults) {
       scene::Blend{{BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha, BlendOp::add},
                    {BlendFactor::one, BlendFactor::zero, BlendOp::add},
                    {0, 0, 0, 0}};
-  EXPECT_EQ(rgba8(render(s), 1, 1), (std::array<int, 4>{64, 0, 191, 64}));
+  EXPECT_EQ(rgba8(render_scene(s), 1, 1), (std::array<int, 4>{64, 0, 191, 64}));
   // Swapped alpha: src zero, dst one: alpha = clear 1 -> 255.
-  EXPECT_EQ(rgba8(render(s, with_fault(Fault::blend_factors_swapped)), 1, 1),
+  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::blend_factors_swapped)), 1, 1),
             (std::array<int, 4>{191, 0, 64, 255}));
   // unorm-truncate: 63.75 -> 63, 191.25 -> 191, alpha .25 -> 63.
-  EXPECT_EQ(rgba8(render(s, with_fault(Fault::unorm_truncate)), 1, 1),
+  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::unorm_truncate)), 1, 1),
             (std::array<int, 4>{63, 0, 191, 63}));
   // Conversion: to_unorm rounds to nearest (ties up) after clamping; NaN -> 0.
   EXPECT_EQ(to_unorm(0.5, 8, 0.5), 128u);

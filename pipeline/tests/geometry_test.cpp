@@ -74,14 +74,14 @@ TEST(Setup, StripAndFanWindingWithCulling) {
             : std::vector<scene::Vec4>{at(s, 0, 0), at(s, 0, 8), at(s, 8, 8), at(s, 8, 0)};
     scene::Draw& d = add_draw(s, t, pos);
     d.state.cull = scene::CullMode::back;
-    EXPECT_EQ(count_lit(render(s)), 64);
+    EXPECT_EQ(count_lit(render_scene(s)), 64);
     s.draws[0].state.cull = scene::CullMode::front;
-    EXPECT_EQ(count_lit(render(s)), 0);
+    EXPECT_EQ(count_lit(render_scene(s)), 0);
     s.draws[0].state.cull = scene::CullMode::back;
     s.draws[0].state.front_face = scene::FrontFace::cw;
-    EXPECT_EQ(count_lit(render(s)), 0);
+    EXPECT_EQ(count_lit(render_scene(s)), 0);
     s.draws[0].state.cull = scene::CullMode::front_and_back;
-    EXPECT_EQ(count_lit(render(s)), 0);
+    EXPECT_EQ(count_lit(render_scene(s)), 0);
   }
 }
 
@@ -102,7 +102,7 @@ TEST(Setup, VulkanFacingFormulaOnTheSpecExample) {
 TEST(Setup, ZeroAreaTriangleDrawsNothing) {
   scene::Scene s = make_scene(8, 8);
   add_draw(s, Topology::triangle_list, {at(s, 1, 1), at(s, 4, 4), at(s, 7, 7)});
-  EXPECT_EQ(count_lit(render(s)), 0);
+  EXPECT_EQ(count_lit(render_scene(s)), 0);
 }
 
 TEST(Viewport, SnapRoundsHalfToEvenAndTruncates) {
@@ -175,18 +175,19 @@ TEST(Clip, NearPlaneCutsTriangleAtZeroDepth) {
   // x >= 8. Pixels: x >= 8 (centre > 8) and x + y < 15: 7 + 6 + ... + 1 = 28.
   scene::Scene s = make_scene(16, 16);
   add_draw(s, Topology::triangle_list, {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(count_lit(fb), 28);
   EXPECT_FALSE(lit(fb, 7, 0));
   EXPECT_TRUE(lit(fb, 8, 0));
   EXPECT_TRUE(lit(fb, 14, 0));
   EXPECT_FALSE(lit(fb, 8, 7));
   // Without near clipping (fault no-near-clip) the whole triangle is drawn: x + y < 15: 120.
-  EXPECT_EQ(count_lit(render(s, with_fault(Fault::no_near_clip))), 120);
-  // Depth clamp also turns near clipping off.
+  EXPECT_EQ(count_lit(render_scene(s, with_fault(Fault::no_near_clip))), 120);
+  // Depth clamp also turns near clipping off (no depth test: the framebuffer has no depth).
   s.draws[0].state.depth = scene::DepthState{};
+  s.draws[0].state.depth->test = false;
   s.draws[0].state.depth->clamp = true;
-  EXPECT_EQ(count_lit(render(s)), 120);
+  EXPECT_EQ(count_lit(render_scene(s)), 120);
 }
 
 TEST(Clip, TriangleCrossingWZeroKeepsOnlyTheFrontPart) {
@@ -198,7 +199,7 @@ TEST(Clip, TriangleCrossingWZeroKeepsOnlyTheFrontPart) {
   scene::Scene s = make_scene(16, 16);
   add_draw(s, Topology::triangle_list,
            {{-0.5f, -0.5f, 0.5f, 1}, {0.5f, -0.5f, 0.5f, 1}, {0, -0.5f, -1.5f, -1}});
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(count_lit(fb), 40);
   EXPECT_TRUE(lit(fb, 2, 0));
   EXPECT_TRUE(lit(fb, 13, 0));
@@ -248,7 +249,7 @@ TEST(Clip, HugeAndNonFiniteInputsNeverCrash) {
   lines.state.line_width = nan;
   scene::Draw& pts = add_draw(s, Topology::point_list, {{0, 0, 0.5f, 1}});
   pts.state.point_size = INFINITY;
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   // The huge triangle covers every pixel; its NaN red channel writes 0, green 255.
   for (std::uint32_t y = 0; y < 16; ++y)
     for (std::uint32_t x = 0; x < 16; ++x) EXPECT_EQ(rgba8(fb, x, y)[1], 255);
@@ -263,16 +264,16 @@ TEST(Interpolate, PerspectiveCorrectVersusNoperspective) {
   scene::Scene s = make_scene(8, 8);
   add_draw(s, Topology::triangle_list, {at(s, 0, 0, 0.5, 1), at(s, 8, 0, 0.5, 3), at(s, 0, 8, 0.5, 1)},
            {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}});
-  EXPECT_EQ(rgba8(render(s), 5, 0)[0], 108);
-  EXPECT_EQ(rgba8(render(s, with_fault(Fault::no_perspective)), 5, 0)[0], 175);
+  EXPECT_EQ(rgba8(render_scene(s), 5, 0)[0], 108);
+  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::no_perspective)), 5, 0)[0], 175);
   s.draws[0].state.interpolation = scene::Interpolation::noperspective;
-  EXPECT_EQ(rgba8(render(s), 5, 0)[0], 175);
+  EXPECT_EQ(rgba8(render_scene(s), 5, 0)[0], 175);
   // Flat: the provoking vertex (first: v0, red 0; last: v2, red 0) -> use green to tell apart.
   s.draws[0].state.interpolation = scene::Interpolation::flat;
   s.draws[0].vertices.color = {{0, 1, 0, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}};
-  EXPECT_EQ(rgba8(render(s), 5, 0), (std::array<int, 4>{0, 255, 0, 255}));
+  EXPECT_EQ(rgba8(render_scene(s), 5, 0), (std::array<int, 4>{0, 255, 0, 255}));
   s.draws[0].state.provoking_vertex = scene::ProvokingVertex::last;
-  EXPECT_EQ(rgba8(render(s), 5, 0), (std::array<int, 4>{0, 0, 255, 255}));
+  EXPECT_EQ(rgba8(render_scene(s), 5, 0), (std::array<int, 4>{0, 0, 255, 255}));
 }
 
 TEST(Interpolate, FlatStripUsesEachTrianglesProvokingVertex) {
@@ -283,10 +284,10 @@ TEST(Interpolate, FlatStripUsesEachTrianglesProvokingVertex) {
                             {at(s, 0, 0), at(s, 0, 8), at(s, 8, 0), at(s, 8, 8)},
                             {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}});
   d.state.interpolation = scene::Interpolation::flat;
-  image::Framebuffer fb = render(s);
+  image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(rgba8(fb, 1, 1), (std::array<int, 4>{255, 0, 0, 255}));
   EXPECT_EQ(rgba8(fb, 6, 6), (std::array<int, 4>{0, 255, 0, 255}));
-  fb = render(s, with_fault(Fault::provoking_last));
+  fb = render_scene(s, with_fault(Fault::provoking_last));
   EXPECT_EQ(rgba8(fb, 1, 1), (std::array<int, 4>{0, 0, 255, 255}));
   EXPECT_EQ(rgba8(fb, 6, 6), (std::array<int, 4>{255, 255, 255, 255}));
 }
@@ -298,33 +299,33 @@ TEST(Raster, SubpixelBitsAndSnapRuleMoveEdges) {
   scene::Scene s = make_scene(8, 8);
   const double xr = 2.5 + 0.75 / 256;
   add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, xr, 0), at(s, xr, 8)});
-  EXPECT_TRUE(lit(render(s), 2, 7));
-  EXPECT_FALSE(lit(render(s, with_fault(Fault::snap_truncate)), 2, 7));
+  EXPECT_TRUE(lit(render_scene(s), 2, 7));
+  EXPECT_FALSE(lit(render_scene(s, with_fault(Fault::snap_truncate)), 2, 7));
   // Left edge at x = 2.5 + 1/64: at 8 bits the edge stays right of centre 2.5 -> column 2 not
   // covered; at 4 bits 1/64 = 0.25/16 rounds away: the edge sits on the centre, a left edge,
   // inclusive -> covered (fault subpixel-4).
   s.draws.clear();
   const double xl = 2.5 + 1.0 / 64;
   add_draw(s, Topology::triangle_list, {at(s, xl, 0), at(s, 8, 0), at(s, xl, 8)});
-  EXPECT_FALSE(lit(render(s), 2, 0));
-  EXPECT_TRUE(lit(render(s), 3, 0));
-  EXPECT_TRUE(lit(render(s, with_fault(Fault::subpixel_4)), 2, 0));
+  EXPECT_FALSE(lit(render_scene(s), 2, 0));
+  EXPECT_TRUE(lit(render_scene(s), 3, 0));
+  EXPECT_TRUE(lit(render_scene(s, with_fault(Fault::subpixel_4)), 2, 0));
   RenderOptions o;
   o.subpixel_bits = 4;
-  EXPECT_TRUE(lit(render(s, o), 2, 0));
+  EXPECT_TRUE(lit(render_scene(s, o), 2, 0));
   o.subpixel_bits = 13;
-  EXPECT_THROW(render(s, o), std::invalid_argument);
+  EXPECT_THROW(render_scene(s, o), std::invalid_argument);
 }
 
 TEST(Render, ScissorAndViewportLimitFragments) {
   scene::Scene s = make_scene(8, 8);
   add_draw(s, Topology::triangle_list, {at(s, -8, -8), at(s, 24, -8), at(s, -8, 24)});
   s.scissor = scene::Scissor{2, 3, 4, 2};
-  EXPECT_EQ(count_lit(render(s)), 8);
+  EXPECT_EQ(count_lit(render_scene(s)), 8);
   s.scissor.reset();
   // Viewport (1, 1, 4, 4): the triangle in NDC covers everything, fragments stay in [1, 5)^2.
   s.viewport = scene::Viewport{1, 1, 4, 4, 0, 1};
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(count_lit(fb), 16);
   EXPECT_TRUE(lit(fb, 1, 1));
   EXPECT_FALSE(lit(fb, 5, 5));
@@ -333,7 +334,7 @@ TEST(Render, ScissorAndViewportLimitFragments) {
 TEST(Render, MultisampleIsUnsupported) {
   scene::Scene s = make_scene(8, 8);
   s.framebuffer.samples = 4;
-  EXPECT_THROW(render(s), Unsupported);
+  EXPECT_THROW(render_scene(s), Unsupported);
 }
 
 TEST(Render, PolygonModeLineAndPoint) {
@@ -341,7 +342,7 @@ TEST(Render, PolygonModeLineAndPoint) {
   scene::Scene s = make_scene(8, 8);
   scene::Draw& d = add_draw(s, Topology::triangle_list, {at(s, 0.5, 0.5), at(s, 6.5, 0.5), at(s, 0.5, 6.5)});
   d.state.polygon_mode = scene::PolygonMode::point;
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "#.....#.\n"
             "........\n"
             "........\n"
@@ -353,7 +354,7 @@ TEST(Render, PolygonModeLineAndPoint) {
   s.draws[0].state.polygon_mode = scene::PolygonMode::line;
   // Edges: (0,0)->(6,0) row 0 columns 0..5; (6,0)->(0,6) diagonal: columns 6..1 (start
   // inclusive, end exclusive) at rows 0..5; (0,6)->(0,0) column 0 rows 6..1.
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "#######.\n"
             "#....#..\n"
             "#...#...\n"

@@ -16,7 +16,7 @@ TEST(Raster, SmallTriangleCoversExpectedCentres) {
   // x + y = 5, e.g. (4.5, 1.5), lies exactly on the hypotenuse, a bottom-right edge: out.
   scene::Scene s = make_scene(8, 8);
   add_draw(s, Topology::triangle_list, {at(s, 1, 1), at(s, 5, 1), at(s, 1, 5)});
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(picture(fb),
             "........\n"
             ".###....\n"
@@ -36,7 +36,7 @@ TEST(Raster, TopLeftEdgesThroughPixelCentresAreInclusive) {
   add_draw(s, Topology::triangle_list,
            {at(s, 1.5, 1.5), at(s, 4.5, 1.5), at(s, 4.5, 4.5), at(s, 1.5, 1.5), at(s, 4.5, 4.5),
             at(s, 1.5, 4.5)});
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(picture(fb),
             "........\n"
             ".###....\n"
@@ -70,7 +70,7 @@ TEST(Raster, SplitSquareCoversEachCentreExactlyOnce) {
     t2.vertices.color = {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}};
     s.draws.push_back(t2);
     auto expect_once = [&](const RenderOptions& opt, int expected_double, int expected_none) {
-      const image::Framebuffer fb = render(s, opt);
+      const image::Framebuffer fb = render_scene(s, opt);
       int doubles = 0, none = 0;
       for (std::uint32_t y = 0; y < 8; ++y)
         for (std::uint32_t x = 0; x < 8; ++x) {
@@ -115,13 +115,13 @@ TEST(Raster, FillRuleOwnershipOfSharedDiagonal) {
            {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}});
   add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, 4, 4), at(s, 0, 4)},
            {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}});
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   for (std::uint32_t i = 0; i < 4; ++i) {
     EXPECT_EQ(rgba8(fb, i, i), (std::array<int, 4>{255, 0, 0, 255})) << i;
   }
   EXPECT_EQ(count_lit(fb), 16);
   // fill-bottom-right hands the diagonal to the lower-left (green) triangle.
-  const image::Framebuffer br = render(s, with_fault(Fault::fill_bottom_right));
+  const image::Framebuffer br = render_scene(s, with_fault(Fault::fill_bottom_right));
   for (std::uint32_t i = 0; i < 4; ++i)
     EXPECT_EQ(rgba8(br, i, i), (std::array<int, 4>{0, 255, 0, 255})) << i;
 }
@@ -159,7 +159,7 @@ TEST(Raster, WatertightFanOfSharedEdges) {
   d.state.blend = scene::Blend{{scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add},
                                {scene::BlendFactor::zero, scene::BlendFactor::one, scene::BlendOp::add},
                                {0, 0, 0, 0}};
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   int ones = 0, more = 0;
   for (std::uint32_t y = 0; y < 16; ++y)
     for (std::uint32_t x = 0; x < 16; ++x) {
@@ -181,7 +181,7 @@ TEST(Raster, SeedLineFrom00To43) {
   // endpoint's pixel (4, 3); a strip that goes on from (4,3) draws it.
   scene::Scene s = make_scene(8, 5);
   add_draw(s, Topology::line_list, {at(s, 0.5, 0.5), at(s, 4.5, 3.5)});
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "#.......\n"
             ".#......\n"
             "..##....\n"
@@ -189,7 +189,7 @@ TEST(Raster, SeedLineFrom00To43) {
             "........\n");
   s.draws.clear();
   add_draw(s, Topology::line_strip, {at(s, 0.5, 0.5), at(s, 4.5, 3.5), at(s, 7.5, 3.5)});
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "#.......\n"
             ".#......\n"
             "..##....\n"
@@ -202,7 +202,7 @@ TEST(Raster, LineDirectionsAndMajorAxis) {
   // Reverse direction: (4.5,3.5) -> (0.5,0.5) starts at (4,3), ends before (0,0). At x centre
   // 2.5 the y is exactly 2.0 (boundary): slope 3/4 > 0 picks row 2.
   add_draw(s, Topology::line_list, {at(s, 4.5, 3.5), at(s, 0.5, 0.5)});
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "......\n"
             ".#....\n"
             "..##..\n"
@@ -212,7 +212,7 @@ TEST(Raster, LineDirectionsAndMajorAxis) {
   // y-major vertical line (2.5, 0.5) -> (2.5, 4.5): rows 0..3 in column 2.
   s.draws.clear();
   add_draw(s, Topology::line_list, {at(s, 2.5, 0.5), at(s, 2.5, 4.5)});
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "..#...\n"
             "..#...\n"
             "..#...\n"
@@ -222,7 +222,7 @@ TEST(Raster, LineDirectionsAndMajorAxis) {
   // Horizontal line along a row boundary y = 2.0: slope 0 -> the row above (1).
   s.draws.clear();
   add_draw(s, Topology::line_list, {at(s, 0.5, 2.0), at(s, 4.5, 2.0)});
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "......\n"
             "####..\n"
             "......\n"
@@ -233,7 +233,7 @@ TEST(Raster, LineDirectionsAndMajorAxis) {
   s.draws.clear();
   scene::Draw& d = add_draw(s, Topology::line_list, {at(s, 0.5, 2.5), at(s, 4.5, 2.5)});
   d.state.line_width = 3;
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "......\n"
             "####..\n"
             "####..\n"
@@ -248,7 +248,7 @@ TEST(Raster, PointsAreSquaresOfTheirSize) {
   d.state.point_size = 1;
   // Size 1 at a centre: one pixel. Size 1 at (6,6) (a pixel corner): square [5.5, 6.5)^2 holds
   // the centre (6.5, 6.5)? No: 6.5 is excluded; it holds (5.5, 5.5) only -> pixel (5,5).
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "........\n"
             "........\n"
             "..#.....\n"
@@ -260,7 +260,7 @@ TEST(Raster, PointsAreSquaresOfTheirSize) {
   d.state.point_size = 3;
   s.draws.back().state.point_size = 3;
   // Size 3 at (2.5, 2.5): centres in [1, 4): columns/rows 1..3. At (6, 6): [4.5, 7.5): 4..6.
-  EXPECT_EQ(picture(render(s)),
+  EXPECT_EQ(picture(render_scene(s)),
             "........\n"
             ".###....\n"
             ".###....\n"

@@ -155,9 +155,9 @@ TEST(Robustness, RandomWildScenesRenderDeterministically) {
     if (i % 3 == 0)
       for (const FaultInfo& f : fault_catalogue())
         if ((i / 3 + int(f.fault)) % 4 == 0) opt.faults.add(f.fault);
-    const image::Framebuffer a = render(s, opt);
+    const image::Framebuffer a = test::render_scene(s, opt);
     ASSERT_EQ(a.width, s.framebuffer.width);
-    const image::Framebuffer b = render(s, opt);
+    const image::Framebuffer b = test::render_scene(s, opt);
     // Bitwise (rgba32f may hold NaN, which == would call unequal to itself).
     EXPECT_TRUE(a.color8 == b.color8 && a.depth == b.depth && a.stencil == b.stencil &&
                 a.color32f.size() == b.color32f.size() &&

@@ -30,7 +30,7 @@ TEST(ShadingRender, LambertQuadIsTheSameUnderEveryModel) {
     s.lights = {light(LightType::ambient, {0.1f, 0.1f, 0.1f}), directional({0, 0, -1})};
     s.materials["m"] = material({1, 1, 1}, {0.5f, 0.5f, 0.5f});
     quad(s, m);
-    const image::Framebuffer fb = render(s);
+    const image::Framebuffer fb = render_scene(s);
     for (std::uint32_t y = 0; y < 8; ++y)
       for (std::uint32_t x = 0; x < 8; ++x)
         ASSERT_EQ(rgba8(fb, x, y), (std::array<int, 4>{153, 153, 153, 255})) << int(m) << " " << x << "," << y;
@@ -42,24 +42,24 @@ TEST(ShadingRender, AmbientOnlyAndColouredLights) {
   s.lights = {light(LightType::ambient, {0.5f, 0.5f, 0.5f})};
   s.materials["m"] = material({0.4f, 0.4f, 0.4f}, {1, 1, 1});
   quad(s, ShadingModel::gouraud);
-  EXPECT_EQ(red(render(s), 1, 1), 51);  // 0.4 * 0.5 = 0.2
+  EXPECT_EQ(red(render_scene(s), 1, 1), 51);  // 0.4 * 0.5 = 0.2
   // Red and green directional lights on k_d = 0.4: (102, 102, 0); the vertex colour, when
   // present, replaces k_d.
   scene::Scene c = make_scene(4, 4);
   c.lights = {directional({0, 0, -1}, {1, 0, 0}), directional({0, 0, -1}, {0, 1, 0})};
   c.materials["m"] = material({0, 0, 0}, {0.4f, 0.4f, 0.4f});
   quad(c, ShadingModel::phong);
-  EXPECT_EQ(rgba8(render(c), 2, 2), (std::array<int, 4>{102, 102, 0, 255}));
+  EXPECT_EQ(rgba8(render_scene(c), 2, 2), (std::array<int, 4>{102, 102, 0, 255}));
   c.draws[0].vertices.color = {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}};
-  EXPECT_EQ(rgba8(render(c), 2, 2), (std::array<int, 4>{255, 255, 0, 255}));
+  EXPECT_EQ(rgba8(render_scene(c), 2, 2), (std::array<int, 4>{255, 255, 0, 255}));
 }
 
 TEST(ShadingRender, PointLightPhongAndGouraudAtTheCentre) {
   // Pixel (32, 32) lies at P = (1/64, 1/64, 0): d^2 = 1/16 + 2/64^2, f = 1 / (1 + d^2),
   // N.L = 0.25 / d: I = 0.93709 -> 239. Gouraud lights the corners (d^2 = 2.0625):
   // I = 0.25 / (3.0625 * 1.43614) = 0.05684 at every vertex -> 14 everywhere.
-  EXPECT_EQ(red(render(point_light_scene(ShadingModel::phong)), 32, 32), 239);
-  EXPECT_EQ(red(render(point_light_scene(ShadingModel::gouraud)), 32, 32), 14);
+  EXPECT_EQ(red(render_scene(point_light_scene(ShadingModel::phong)), 32, 32), 239);
+  EXPECT_EQ(red(render_scene(point_light_scene(ShadingModel::gouraud)), 32, 32), 14);
 }
 
 TEST(ShadingRender, PhongHighlightsAtShininess1_8_64) {
@@ -71,14 +71,14 @@ TEST(ShadingRender, PhongHighlightsAtShininess1_8_64) {
     s.lights = {directional({-c, 0, -c})};
     s.materials["m"] = material({0, 0, 0}, {0, 0, 0}, {1, 1, 1}, n);
     quad(s, ShadingModel::phong, Reflection::phong);
-    EXPECT_EQ(red(render(s), 1, 2), want) << "n = " << n;
+    EXPECT_EQ(red(render_scene(s), 1, 2), want) << "n = " << n;
   }
   // Blinn-Phong, n = 8: cos^8(22.5) = 0.5308 -> 135.
   scene::Scene b = make_scene(4, 4);
   b.lights = {directional({-c, 0, -c})};
   b.materials["m"] = material({0, 0, 0}, {0, 0, 0}, {1, 1, 1}, 8);
   quad(b, ShadingModel::phong, Reflection::blinn_phong);
-  EXPECT_EQ(red(render(b), 1, 2), 135);
+  EXPECT_EQ(red(render_scene(b), 1, 2), 135);
 }
 
 TEST(ShadingRender, SpotConeAndExponent) {
@@ -86,7 +86,7 @@ TEST(ShadingRender, SpotConeAndExponent) {
   // P = (0.453125, 1/64, 0), cos = 1/d = 0.91076 (inside): cos^2 * N.L = cos^3 -> 193.
   // Pixel (60, 32) is 41.7 degrees off the axis: outside, 0.
   const scene::Scene s = spot_scene();
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(red(fb, 46, 32), 193);
   EXPECT_EQ(red(fb, 60, 32), 0);
 }
@@ -100,14 +100,14 @@ TEST(ShadingRender, FlatShadingUsesTheFaceNormal) {
   scene::Draw& d = add_draw(s, scene::Topology::triangle_list, {at(s, 0, 0), at(s, 8, 0), at(s, 0, 8)});
   d.vertices.world_position = {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}};
   d.shading = scene::Shading{ShadingModel::flat, Reflection::lambert, "m", scene::NormalSource::given};
-  EXPECT_EQ(red(render(s), 1, 1), 180);
+  EXPECT_EQ(red(render_scene(s), 1, 1), 180);
 }
 
 TEST(ShadingRender, NormalMatrixOfANonUniformScale) {
   // Object draw, model = scale(2, 1, 1), normals (1,1,0): N = normalize(0.5, 1, 0), light
   // along +x: N.L = 0.4472 -> 114.
   const scene::Scene s = scaled_normal_scene();
-  EXPECT_EQ(red(render(s), 1, 1), 114);
+  EXPECT_EQ(red(render_scene(s), 1, 1), 114);
 }
 
 TEST(ShadingRender, AveragedNormalsOfACoplanarQuad) {
@@ -117,13 +117,13 @@ TEST(ShadingRender, AveragedNormalsOfACoplanarQuad) {
   scene::Draw& d = quad(s, ShadingModel::gouraud);
   d.vertices.normal.clear();
   d.shading->normals = scene::NormalSource::average;
-  EXPECT_EQ(red(render(s), 3, 5), 153);
+  EXPECT_EQ(red(render_scene(s), 3, 5), 153);
 }
 
 TEST(TextureRender, NearestTexelIdsOneToOne) {
   scene::Scene s = make_scene(8, 8);
   textured_quad(s, texel_ids(8, 8), sampler());
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   for (std::uint32_t y = 0; y < 8; ++y)
     for (std::uint32_t x = 0; x < 8; ++x) {
       const auto p = rgba8(fb, x, y);
@@ -147,7 +147,7 @@ TEST(TextureRender, EachAddressModeOverTwoPeriods) {
     scene::Sampler sm = sampler(mode);
     sm.border = {0, 0, 0, 0};
     textured_quad(s, texel_ids(8, 1), sm, {0, 0}, {2, 1});
-    const image::Framebuffer fb = render(s);
+    const image::Framebuffer fb = render_scene(s);
     for (std::uint32_t x = 0; x < 16; ++x) {
       const auto p = rgba8(fb, x, 0);
       ASSERT_EQ(p[3] == 0 ? -1 : p[0], want[x]) << int(mode) << " x=" << x;
@@ -162,17 +162,17 @@ TEST(TextureRender, MinificationWithAndWithoutMipmaps) {
   scene::Sampler sm = sampler();
   sm.mip = scene::MipMode::nearest;
   textured_quad(s, texel_ids(16, 16, true), sm);
-  image::Framebuffer fb = render(s);
+  image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(rgba8(fb, 1, 2)[2], 32);
   EXPECT_EQ(rgba8(fb, 1, 2)[0], 1);
   s.samplers["s"].mip = scene::MipMode::none;
-  fb = render(s);
+  fb = render_scene(s);
   EXPECT_EQ(rgba8(fb, 1, 2)[2], 0);
   EXPECT_EQ(rgba8(fb, 1, 2)[0], 6);
   // Trilinear at lambda = 2.5 (bias 0.5): B = (32 + 48) / 2 = 40.
   s.samplers["s"].mip = scene::MipMode::linear;
   s.samplers["s"].lod_bias = 0.5f;
-  EXPECT_EQ(rgba8(render(s), 1, 2)[2], 40);
+  EXPECT_EQ(rgba8(render_scene(s), 1, 2)[2], 40);
 }
 
 TEST(TextureRender, AnisotropyKeepsTheSharperLevel) {
@@ -182,9 +182,9 @@ TEST(TextureRender, AnisotropyKeepsTheSharperLevel) {
   scene::Sampler sm = sampler();
   sm.mip = scene::MipMode::nearest;
   textured_quad(s, texel_ids(16, 16, true), sm);
-  EXPECT_EQ(rgba8(render(s), 5, 1)[2], 32);
+  EXPECT_EQ(rgba8(render_scene(s), 5, 1)[2], 32);
   s.samplers["s"].anisotropy = 4;
-  EXPECT_EQ(rgba8(render(s), 5, 1)[2], 0);
+  EXPECT_EQ(rgba8(render_scene(s), 5, 1)[2], 0);
 }
 
 TEST(TextureRender, ModulateWithLitColourAndOneTexelTexture) {
@@ -197,7 +197,7 @@ TEST(TextureRender, ModulateWithLitColourAndOneTexelTexture) {
   s.samplers["s"] = sampler(scene::AddressMode::repeat, scene::Filter::linear);
   d.texture = scene::TextureBinding{"t", "s", scene::TextureFunction::modulate, {}};
   // rgba8 texel 0.5 is stored as 128/255; 0.6 * 128/255 * 255 = 76.8 -> 77 at every pixel.
-  const image::Framebuffer fb = render(s);
+  const image::Framebuffer fb = render_scene(s);
   for (std::uint32_t y = 0; y < 8; ++y)
     for (std::uint32_t x = 0; x < 8; ++x) ASSERT_EQ(red(fb, x, y), 77);
 }
