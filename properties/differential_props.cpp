@@ -16,7 +16,8 @@ namespace {
 struct KnownFailure {
   const char* id;
   const char* target_prefix;
-  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&);
+  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&,
+                  const oracles::PrecisionProfile&);
 };
 
 bool noperspective_crossing_w0(const scene::Scene& s) {
@@ -31,7 +32,7 @@ bool noperspective_crossing_w0(const scene::Scene& s) {
 // lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
 // (docs/known-failures/lavapipe-noperspective-w0-nan.json).
 bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
-                                   const oracles::Verdict& v) {
+                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
   if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
   for (const oracles::Violation& x : v.violations) {
     const scene::Vec4 c = fb.color(std::uint32_t(x.x), std::uint32_t(x.y));
@@ -40,8 +41,26 @@ bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuff
   return true;
 }
 
+// lavapipe: fragments of a back-facing polygon drawn in polygon mode line or point take the
+// front stencil state (docs/known-failures/lavapipe-polygon-mode-back-stencil.json). The case
+// matches when the whole image is clean once every such draw's back stencil state is its front
+// one, i.e. that substitution explains every violation.
+bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
+                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+  scene::Scene front = s;
+  bool any = false;
+  for (scene::Draw& d : front.draws)
+    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
+        d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) {
+      d.state.stencil->back = d.state.stencil->front;
+      any = true;
+    }
+  return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
+    {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
 };
 
 void never_a_violation(targets::Target& t) {
@@ -53,7 +72,7 @@ void never_a_violation(targets::Target& t) {
   const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());
   if (!v.clean()) {
     for (const KnownFailure& k : kKnownFailures)
-      if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v)) {
+      if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v, t.profile())) {
         RC_TAG(std::string("known failure: ") + k.id);
         return;
       }
