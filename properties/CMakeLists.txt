@@ -14,8 +14,9 @@ target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterpr
 
 if(BUILD_TESTING)
   include(GoogleTest)
-  add_executable(property_tests tests/property_test.cpp)
+  add_executable(property_tests tests/property_test.cpp tests/known_failures_test.cpp)
   target_link_libraries(property_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(property_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set(_out "${CMAKE_BINARY_DIR}/counterexamples")
   # Against the reference pipeline (>= 100 cases each).
   gtest_discover_tests(property_tests TEST_PREFIX "reference."

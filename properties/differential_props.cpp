@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "fuzz/generators/scene_gen.hpp"
+#include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
+#include "pipeline/vertex.hpp"
 #include "properties/harness.hpp"
 #include "properties/props.hpp"
 
@@ -58,9 +60,77 @@ bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Fram
   return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
 }
 
+// lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a colour outside
+// the hull of its vertex values (-0.046 from alphas 1, 1, 0;
+// docs/known-failures/lavapipe-noperspective-w0-extrapolated.json). Such a colour can surface as
+// any reason (a blend or shading bound, or coverage when the judge explains the excess by another
+// primitive), so the case matches when every violating pixel is one that a primitive of such a
+// draw may cover.
+bool lavapipe_noperspective_w0_extrapolated(const scene::Scene& s, const image::Framebuffer&,
+                                            const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  std::vector<bool> suspect(s.draws.size(), false);
+  bool any = false;
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const scene::Draw& d = s.draws[i];
+    if (d.state.interpolation != scene::Interpolation::noperspective) continue;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
+      if (!(cv.position[3] > 0)) suspect[i] = any = true;
+  }
+  if (!any || v.violations.empty()) return false;
+  oracles::SceneOracle o(s, p);
+  for (const oracles::Violation& x : v.violations) {
+    bool touched = false;
+    for (const oracles::Prim& t : o.prims()) {
+      if (!suspect[std::size_t(t.draw)]) continue;
+      oracles::CoverageStats cs;
+      if (oracles::classify(t, x.x, x.y, p, cs).cover != oracles::Cover::must_not) {
+        touched = true;
+        break;
+      }
+    }
+    if (!touched) return false;
+  }
+  return true;
+}
+
+// lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
+// device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
+// (docs/known-failures/lavapipe-point-outside-view-volume.json). Every violating pixel centre
+// lies within such a point's square (half its size plus one pixel of rasterization latitude).
+bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&,
+                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  struct Square {
+    double x, y, half;
+  };
+  std::vector<Square> outside;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    const bool points = d.topology == scene::Topology::point_list ||
+                        (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
+    if (!points) continue;
+    const double half = (d.topology == scene::Topology::point_list ? double(d.state.point_size) : 1.0) / 2 + 1;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+      if (!(w > 0) || !(std::abs(x) > w || std::abs(y) > w)) continue;
+      outside.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2,
+                         vp.height / 2 * (y / w) + vp.y + vp.height / 2, half});
+    }
+  }
+  if (outside.empty() || v.violations.empty()) return false;
+  for (const oracles::Violation& x : v.violations) {
+    bool near = false;
+    for (const Square& q : outside)
+      near = near || (std::abs(x.x + 0.5 - q.x) <= q.half && std::abs(x.y + 0.5 - q.y) <= q.half);
+    if (!near) return false;
+  }
+  return true;
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
     {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-noperspective-w0-extrapolated", "vulkan", lavapipe_noperspective_w0_extrapolated},
+    {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
 };
 
 void never_a_violation(targets::Target& t) {
@@ -71,11 +141,10 @@ void never_a_violation(targets::Target& t) {
   const image::Framebuffer fb = render_case(t, s);
   const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());
   if (!v.clean()) {
-    for (const KnownFailure& k : kKnownFailures)
-      if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v, t.profile())) {
-        RC_TAG(std::string("known failure: ") + k.id);
-        return;
-      }
+    if (const std::string id = known_failure(t, s, fb, v); !id.empty()) {
+      RC_TAG("known failure: " + id);
+      return;
+    }
     const oracles::Violation& first = v.violations.front();
     RC_FAIL(std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
             std::to_string(first.x) + ", " + std::to_string(first.y) + "): " +
@@ -85,6 +154,14 @@ void never_a_violation(targets::Target& t) {
 }
 
 }  // namespace
+
+std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
+                          const oracles::Verdict& v) {
+  if (v.clean()) return "";
+  for (const KnownFailure& k : kKnownFailures)
+    if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v, t.profile())) return k.id;
+  return "";
+}
 
 std::vector<Property> differential_properties() {
   return {{"differential-never-a-violation",

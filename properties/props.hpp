@@ -1,7 +1,10 @@
 // The property groups (each in its own file), collected by all_properties() (harness.hpp).
 #pragma once
 
+#include <string>
 #include <vector>
+
+#include "oracles/judge.hpp"
 
 #include "properties/harness.hpp"
 
@@ -11,5 +14,10 @@ std::vector<Property> coverage_properties();     // coverage_props.cpp
 std::vector<Property> fragment_properties();     // fragment_props.cpp: depth, stencil, blend, alpha
 std::vector<Property> attribute_properties();    // attribute_props.cpp: interpolation, shading, texturing
 std::vector<Property> differential_properties();  // differential_props.cpp: judged by the oracle
+
+// The known failure of target `t` (docs/known-failures.md) that explains every violation of `v`,
+// the verdict on `fb` (t's render of `s`): its id, or "" when none does (differential_props.cpp).
+std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
+                          const oracles::Verdict& v);
 
 }  // namespace rasterproof::properties

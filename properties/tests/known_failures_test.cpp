@@ -1,0 +1,54 @@
+// The known failures of docs/known-failures.md: each minimal scene passes on the reference, and
+// on the device it was found on (lavapipe) it still fails and is recognised by its own matcher
+// (known_failure(), which the differential property uses to tag instead of failing). A scene that
+// starts passing on a newer lavapipe fails this test: the entry is then out of date.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "oracles/judge.hpp"
+#include "properties/harness.hpp"
+#include "properties/props.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::properties {
+namespace {
+
+std::vector<std::filesystem::path> known_failure_scenes() {
+  std::vector<std::filesystem::path> v;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RASTERPROOF_SOURCE_DIR) /
+                                                           "docs" / "known-failures"))
+    if (e.path().extension() == ".json") v.push_back(e.path());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
+  std::string why;
+  targets::Target* t = target_under_test(&why);
+  if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
+  const auto files = known_failure_scenes();
+  ASSERT_GE(files.size(), 4u);
+  const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    const scene::LoadResult lr = scene::load_scene_file(f);
+    ASSERT_TRUE(lr.ok());
+    targets::RenderResult r = t->render(*lr.scene);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
+    if (t->name() == "reference") {
+      EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
+    } else if (lavapipe) {
+      EXPECT_GT(v.violation, 0u) << "no longer fails on " << t->name();
+      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), f.stem().string());
+    }
+  }
+  if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
+}
+
+}  // namespace
+}  // namespace rasterproof::properties
