@@ -60,21 +60,24 @@ bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Fram
   return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
 }
 
-// lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a colour outside
-// the hull of its vertex values (-0.046 from alphas 1, 1, 0;
-// docs/known-failures/lavapipe-noperspective-w0-extrapolated.json). Such a colour can surface as
-// any reason (a blend or shading bound, or coverage when the judge explains the excess by another
-// primitive), so the case matches when every violating pixel is one that a primitive of such a
-// draw may cover.
-bool lavapipe_noperspective_w0_extrapolated(const scene::Scene& s, const image::Framebuffer&,
-                                            const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+// lavapipe: a noperspective draw that is clipped gives fragments a colour outside the hull of its
+// vertex values: -0.046 from alphas 1, 1, 0 across w = 0, NaN from equal colours cut by the near
+// plane (docs/known-failures/lavapipe-noperspective-clipped-out-of-hull*.json). Such a colour can
+// surface as any reason (a blend or shading bound, or coverage when the judge explains the
+// excess by another primitive), so the case matches when every violating pixel is one that a
+// primitive of such a draw may cover.
+bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const image::Framebuffer&,
+                                                const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
   std::vector<bool> suspect(s.draws.size(), false);
   bool any = false;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
     if (d.state.interpolation != scene::Interpolation::noperspective) continue;
-    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
-      if (!(cv.position[3] > 0)) suspect[i] = any = true;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const float x = cv.position[0], y = cv.position[1], z = cv.position[2], w = cv.position[3];
+      // Outside the view volume (vertexpostproc.adoc §Primitive Clipping): lavapipe clips it.
+      if (!(w > 0 && std::abs(x) <= w && std::abs(y) <= w && z >= 0 && z <= w)) suspect[i] = any = true;
+    }
   }
   if (!any || v.violations.empty()) return false;
   oracles::SceneOracle o(s, p);
@@ -129,7 +132,7 @@ bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Fram
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
     {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
-    {"lavapipe-noperspective-w0-extrapolated", "vulkan", lavapipe_noperspective_w0_extrapolated},
+    {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
     {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
 };
 

@@ -31,7 +31,7 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
   const auto files = known_failure_scenes();
-  ASSERT_GE(files.size(), 4u);
+  ASSERT_GE(files.size(), 5u);
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& f : files) {
     SCOPED_TRACE(f.filename().string());
@@ -44,7 +44,8 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
       EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
     } else if (lavapipe) {
       EXPECT_GT(v.violation, 0u) << "no longer fails on " << t->name();
-      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), f.stem().string());
+      const std::string stem = f.stem().string();  // ID or ID--VARIANT
+      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), stem.substr(0, stem.find("--")));
     }
   }
   if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
