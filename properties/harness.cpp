@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -94,7 +95,15 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
   const auto result = rc::detail::checkTestable(testable, meta, params);
   RunResult out;
   if (result.template is<rc::detail::SuccessResult>()) {
-    out.cases = result.template get<rc::detail::SuccessResult>().numSuccess;
+    const auto& success = result.template get<rc::detail::SuccessResult>();
+    out.cases = success.numSuccess;
+    // Tagged cases (e.g. the differential property's known failures of a target), with counts.
+    for (const auto& [tags, count] : success.distribution) {
+      if (tags.empty()) continue;
+      std::cout << "  " << count << " of " << out.cases << " cases tagged:";
+      for (const std::string& tag : tags) std::cout << " " << tag;
+      std::cout << "\n";
+    }
     return out;
   }
   out.passed = false;
