@@ -806,10 +806,23 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       std::array<std::array<double, 4>, 3> P;
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 4; ++k) P[i][k] = vin[a.v[i]].pos[k].mid();
+      // In polygon mode line / point the clipped polygon's new edges and vertices are drawn, and
+      // where they lie depends on where a device clips: at a guard band (ours, kGuard) they are
+      // out of sight; at the view volume's own x/y planes (lavapipe, LAVAPIPE-NOTES §1) they lie
+      // on the viewport's border, and a sliver cut there may face either way. Both are
+      // conformant (vertexpostproc.adoc §Primitive Clipping), so such a polygon is clipped both
+      // ways (pass 1: guard 1) and the edges / vertices of both are MAY prims.
+      const bool unfilled = d.state.polygon_mode != scene::PolygonMode::fill;
+      for (int pass = 0; pass < (unfilled ? 2 : 1); ++pass) {
+      exact::ClipPlanes pl = planes;
+      if (pass == 1) {
+        pl.guard = 1;
+        if (exact::inside_all_planes(P, pl)) break;  // inside the view volume: pass 0 is all
+      }
       std::array<exact::ClippedPoint, exact::kMaxClipVertices> cp;
       int n = 0;
       const bool exact_in = vin[a.v[0]].exact_centre;
-      if (exact::inside_all_planes(P, planes)) {
+      if (exact::inside_all_planes(P, pl)) {
         n = 3;
         for (int i = 0; i < 3; ++i) {
           cp[i].original = i;
@@ -817,7 +830,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         }
       } else {
         ++st.clip_exact;
-        n = exact::clip_triangle_exact(P, planes, cp);
+        n = exact::clip_triangle_exact(P, pl, cp);
         if (n < 3) continue;
       }
       std::array<VertexIn, exact::kMaxClipVertices> pin;
@@ -912,10 +925,15 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         area_range(sv[0], sv[k], sv[k + 1], mn, mx);
         amin += mn, amax += mx;
       }
-      if (amin == 0 && amax == 0) continue;  // degenerate for every candidate: covers nothing
+      // Degenerate for every candidate: filled, it covers nothing; in polygon mode line / point
+      // its edges / vertices are still drawn (the mode applies after culling, and "any triangle
+      // which is not front-facing is back-facing, including zero-area triangles": VkFrontFace).
+      const bool fill = d.state.polygon_mode == scene::PolygonMode::fill;
+      if (amin == 0 && amax == 0 && fill) continue;
       std::uint8_t faces = 0;
       if (amax > 0) faces |= ccw ? 1 : 2;  // a > 0: counter-clockwise on screen
       if (amin < 0) faces |= ccw ? 2 : 1;
+      if (amin <= 0 && amax >= 0 && !fill) faces |= 2;  // a zero-area candidate: back-facing
       std::uint8_t culled = 0;
       if (cull == scene::CullMode::front || cull == scene::CullMode::front_and_back) culled |= 1;
       if (cull == scene::CullMode::back || cull == scene::CullMode::front_and_back) culled |= 2;
@@ -928,7 +946,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         for (int i = 0; i < n; ++i) {
           Prim l;
           l.kind = as_lines ? PrimKind::line : PrimKind::point;
-          l.draw = int(di), l.prim = int(pi), l.piece = i;
+          l.draw = int(di), l.prim = int(pi), l.piece = pass * exact::kMaxClipVertices + i;
           l.src = a.v, l.provoking = a.provoking;
           l.v[0] = sv[i];
           l.v[1] = as_lines ? sv[(i + 1) % n] : sv[i];
@@ -1001,6 +1019,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         }
         g.prims.push_back(t);
       }
+      }  // pass
     }
     out.push_back(std::move(g));
   }
