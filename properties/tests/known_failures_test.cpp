@@ -1,7 +1,8 @@
 // The known failures of docs/known-failures.md: each minimal scene passes on the reference, and
 // on the device it was found on (lavapipe) it still fails and is recognised by its own matcher
 // (known_failure(), which the differential property uses to tag instead of failing). A scene that
-// starts passing on a newer lavapipe fails this test: the entry is then out of date.
+// starts passing on a newer lavapipe fails this test: the entry is then out of date. Also: the
+// scenes of properties/tests/scenes (oracle bugs found on lavapipe, fixed) stay clean.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,10 +18,9 @@
 namespace rasterproof::properties {
 namespace {
 
-std::vector<std::filesystem::path> known_failure_scenes() {
+std::vector<std::filesystem::path> scenes_in(const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> v;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RASTERPROOF_SOURCE_DIR) /
-                                                           "docs" / "known-failures"))
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / dir))
     if (e.path().extension() == ".json") v.push_back(e.path());
   std::sort(v.begin(), v.end());
   return v;
@@ -30,7 +30,7 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   std::string why;
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
-  const auto files = known_failure_scenes();
+  const auto files = scenes_in("docs/known-failures");
   ASSERT_GE(files.size(), 5u);
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& f : files) {
@@ -49,6 +49,25 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
     }
   }
   if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
+}
+
+// Counterexamples of the differential property on lavapipe that were the oracle's bugs (fixed;
+// docs/oracles.md, soundness fixes): judged clean on every target from now on.
+TEST(OracleFixedScenes, StayCleanOnTheTarget) {
+  std::string why;
+  targets::Target* t = target_under_test(&why);
+  if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
+  const auto files = scenes_in("properties/tests/scenes");
+  ASSERT_FALSE(files.empty());
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.filename().string());
+    const scene::LoadResult lr = scene::load_scene_file(f);
+    ASSERT_TRUE(lr.ok());
+    targets::RenderResult r = t->render(*lr.scene);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
+    EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on " << t->name();
+  }
 }
 
 }  // namespace
