@@ -260,6 +260,23 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   return true;
 }
 
+// The faces (bit 0 front, bit 1 back) a triangle with a vertex behind the eye may take from its
+// unclipped area: facing is "based on the sign of the (clipped or unclipped) polygon's area
+// computed in framebuffer coordinates" (primsrast.adoc §Basic Polygon Rasterization), and
+// dividing by a negative w can flip that sign. A w of 0 (no framebuffer position) or an area too
+// small to sign in double: both faces.
+std::uint8_t unclipped_faces(const std::array<std::array<double, 4>, 3>& P, const scene::Viewport& vp, bool ccw) {
+  double x[3], y[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!(P[i][3] != 0) || !std::isfinite(P[i][3])) return 3;
+    x[i] = P[i][0] / P[i][3] * double(vp.width), y[i] = P[i][1] / P[i][3] * double(vp.height);
+  }
+  const double A = (x[2] - x[0]) * (y[1] - y[0]) - (x[1] - x[0]) * (y[2] - y[0]);  // twice_area
+  const double mag = (std::abs(x[2] - x[0]) + std::abs(x[1] - x[0])) * (std::abs(y[1] - y[0]) + std::abs(y[2] - y[0]));
+  if (!(std::abs(A) > 0x1p-40 * mag)) return 3;
+  return A > 0 ? (ccw ? 1 : 2) : (ccw ? 2 : 1);
+}
+
 // twice_area(a, b, c) = (c.x-a.x)(b.y-a.y) - (b.x-a.x)(c.y-a.y) (> 0: counter-clockwise on
 // screen, Vulkan's a > 0), min and max over every candidate corner.
 void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
@@ -934,6 +951,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       if (amax > 0) faces |= ccw ? 1 : 2;  // a > 0: counter-clockwise on screen
       if (amin < 0) faces |= ccw ? 2 : 1;
       if (amin <= 0 && amax >= 0 && !fill) faces |= 2;  // a zero-area candidate: back-facing
+      if (P[0][3] <= 0 || P[1][3] <= 0 || P[2][3] <= 0) faces |= unclipped_faces(P, vp, ccw);
       std::uint8_t culled = 0;
       if (cull == scene::CullMode::front || cull == scene::CullMode::front_and_back) culled |= 1;
       if (cull == scene::CullMode::back || cull == scene::CullMode::front_and_back) culled |= 2;
