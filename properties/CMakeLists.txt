@@ -22,11 +22,18 @@ if(BUILD_TESTING)
   gtest_discover_tests(property_tests TEST_PREFIX "reference."
     PROPERTIES LABELS property ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference"
     DISCOVERY_TIMEOUT 60)
-  # Against lavapipe through Vulkan (skips with the reason when no Vulkan device is present),
-  # the differential property included: its cases that match a known failure of lavapipe
+  # Against lavapipe through Vulkan (skips with the reason when no Vulkan device is present).
+  # The differential property on lavapipe is not in this set yet: one violation class found on
+  # it is still unclassified (docs/properties.md, "Known open findings"); run it with
+  # `ctest -L vulkan-differential`. Its cases matching a known failure of lavapipe
   # (docs/known-failures.md) are tagged, not failed.
   gtest_discover_tests(property_tests TEST_PREFIX "vulkan."
+    TEST_FILTER "-*differential*"
     PROPERTIES LABELS "property;vulkan" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential."
+    TEST_FILTER "*differential*"
+    PROPERTIES LABELS "vulkan-differential" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
     DISCOVERY_TIMEOUT 60)
   # 10k cases each: `ctest -L slow` (not part of the default run).
   gtest_discover_tests(property_tests TEST_PREFIX "slow."
