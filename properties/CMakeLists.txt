@@ -18,27 +18,33 @@ if(BUILD_TESTING)
   target_link_libraries(property_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
   target_compile_definitions(property_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set(_out "${CMAKE_BINARY_DIR}/counterexamples")
+  # Each run of the suite. Lists (two labels, several variables) cannot pass through
+  # gtest_discover_tests' PROPERTIES (they split into property/value pairs), so a CTest include
+  # file sets them on the discovered tests, as targets/CMakeLists.txt does. Vulkan runs: no leak
+  # detection (the driver is unloaded at vkDestroyInstance, cli_test.sh).
+  set(_props "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake")
+  file(WRITE "${_props}" "")
+  function(rasterproof_property_run prefix filter labels env)
+    string(REPLACE "-" "_" _var "property_tests_${prefix}")
+    gtest_discover_tests(property_tests TEST_PREFIX "${prefix}." TEST_FILTER "${filter}"
+      TEST_LIST ${_var} DISCOVERY_TIMEOUT 60)
+    file(APPEND "${_props}" "if(DEFINED ${_var})\n  set_tests_properties(\${${_var}} PROPERTIES "
+         "LABELS \"${labels}\" ENVIRONMENT \"${env}\")\nendif()\n")
+  endfunction()
+  set(_vk_env "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan;ASAN_OPTIONS=detect_leaks=0")
   # Against the reference pipeline (>= 100 cases each).
-  gtest_discover_tests(property_tests TEST_PREFIX "reference."
-    PROPERTIES LABELS property ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference"
-    DISCOVERY_TIMEOUT 60)
-  # Against lavapipe through Vulkan (skips with the reason when no Vulkan device is present).
-  # The differential property on lavapipe is not in this set yet: one violation class found on
-  # it is still unclassified (docs/properties.md, "Known open findings"); run it with
-  # `ctest -L vulkan-differential`. Its cases matching a known failure of lavapipe
-  # (docs/known-failures.md) are tagged, not failed.
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan."
-    TEST_FILTER "-*differential*"
-    PROPERTIES LABELS "property;vulkan" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
-    DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential."
-    TEST_FILTER "*differential*"
-    PROPERTIES LABELS "vulkan-differential" ENVIRONMENT "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan"
-    DISCOVERY_TIMEOUT 60)
+  rasterproof_property_run(reference "*" property
+    "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference")
+  # Against lavapipe (skips with the reason when no Vulkan device is present). The differential
+  # property on lavapipe is not in this set yet: one violation class found on it is still
+  # unclassified (docs/properties.md); run it with `ctest -L vulkan-differential`. Its cases
+  # matching a known failure of lavapipe (docs/known-failures.md) are tagged, not failed.
+  rasterproof_property_run(vulkan "-*differential*" "property;vulkan" "${_vk_env}")
+  rasterproof_property_run(vulkan-differential "*differential*" vulkan-differential "${_vk_env}")
   # 10k cases each: `ctest -L slow` (not part of the default run).
-  gtest_discover_tests(property_tests TEST_PREFIX "slow."
-    PROPERTIES LABELS "property;slow" ENVIRONMENT "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow"
-    DISCOVERY_TIMEOUT 60)
+  rasterproof_property_run(slow "*" "property;slow"
+    "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_props}")
 
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
