@@ -64,7 +64,9 @@ std::string lighting_function(const ShaderKey& k) {
       if (l.type == scene::LightType::spot) {
         o << "    float sc = -dot(L, u.lights[" << i << "].direction.xyz);\n";
         if (l.cone) o << "    if (sc < u.lights[" << i << "].params.w) f = 0.0; else\n";
-        o << "    f *= pow(max(sc, 0.0), u.lights[" << i << "].direction.w);\n";
+        // x^0 = 1 (the reference's std::pow); GLSL leaves pow(0, y <= 0) undefined (lavapipe: 0).
+        o << "    f *= u.lights[" << i << "].direction.w == 0.0 ? 1.0 : pow(max(sc, 0.0), u.lights[" << i
+          << "].direction.w);\n";
       }
     }
     o << "    float ndotl = dot(N, L);\n"
@@ -73,10 +75,10 @@ std::string lighting_function(const ShaderKey& k) {
       o << "    if (ndotl > 0.0) {\n";
       if (k.reflection == scene::Reflection::phong)
         o << "      vec3 R = 2.0 * N * ndotl - L;\n"
-          << "      c += u.ks_n.rgb * pow(max(dot(R, V), 0.0), u.ks_n.w);\n";
+          << "      c += u.ks_n.rgb * (u.ks_n.w == 0.0 ? 1.0 : pow(max(dot(R, V), 0.0), u.ks_n.w));\n";
       else
         o << "      vec3 H = normalize(L + V);\n"
-          << "      c += u.ks_n.rgb * pow(max(dot(N, H), 0.0), u.ks_n.w);\n";
+          << "      c += u.ks_n.rgb * (u.ks_n.w == 0.0 ? 1.0 : pow(max(dot(N, H), 0.0), u.ks_n.w));\n";
       o << "    }\n";
     }
     o << "    I += f * u.lights[" << i << "].color.rgb * c;\n  }\n";

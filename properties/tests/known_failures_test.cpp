@@ -2,7 +2,7 @@
 // on the device it was found on (lavapipe) it still fails and is recognised by its own matcher
 // (known_failure(), which the differential property uses to tag instead of failing). A scene that
 // starts passing on a newer lavapipe fails this test: the entry is then out of date. Also: the
-// scenes of properties/tests/scenes (oracle bugs found on lavapipe, fixed) stay clean.
+// scenes of properties/tests/scenes (our bugs found on lavapipe, fixed) stay clean.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,9 +51,10 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
 }
 
-// Counterexamples of the differential property on lavapipe that were the oracle's bugs (fixed;
-// docs/oracles.md, soundness fixes): judged clean on every target from now on.
-TEST(OracleFixedScenes, StayCleanOnTheTarget) {
+// Counterexamples of the differential property on lavapipe that were our bugs, fixed (the
+// oracle's: docs/oracles.md, soundness fixes; the Vulkan target's: a spot exponent 0 as GLSL
+// pow(0, 0)): judged clean on every target from now on.
+TEST(FixedFindings, StayCleanOnTheTarget) {
   std::string why;
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
