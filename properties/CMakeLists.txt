@@ -37,7 +37,7 @@ if(BUILD_TESTING)
     "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference")
   # Against lavapipe (skips with the reason when no Vulkan device is present). The differential
   # property on lavapipe is not in this set yet: one violation class found on it is still
-  # unclassified (docs/properties.md); run it with `ctest -L vulkan-differential`. Its cases
+  # unclassified (docs/properties.md, "open"); run it with `ctest -L vulkan-differential`. Its cases
   # matching a known failure of lavapipe (docs/known-failures.md) are tagged, not failed.
   rasterproof_property_run(vulkan "-*differential*" "property;vulkan" "${_vk_env}")
   rasterproof_property_run(vulkan-differential "*differential*" vulkan-differential "${_vk_env}")
