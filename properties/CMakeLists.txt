@@ -14,45 +14,37 @@ target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterpr
 
 if(BUILD_TESTING)
   include(GoogleTest)
-  add_executable(property_tests tests/property_test.cpp)
+  add_executable(property_tests tests/property_test.cpp tests/known_failures_test.cpp)
   target_link_libraries(property_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(property_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set(_out "${CMAKE_BINARY_DIR}/counterexamples")
-  # Each set's labels and environment are lists, which cannot pass through gtest_discover_tests'
-  # PROPERTIES (they would be flattened: the second entry becomes a property name, so the
-  # `vulkan.*` tests ran on the reference without the `vulkan` label). The discovered test lists
-  # get theirs from a CTest include file instead, as targets/ does.
-  # - reference.*: against the reference pipeline (>= 100 cases each), label property;
-  # - vulkan.*: against lavapipe through Vulkan (skips with the reason when no Vulkan device is
-  #   present), labels property;vulkan. The differential property on lavapipe is not in this set
-  #   yet: it finds violations still being classified (docs/properties.md, "Known open
-  #   findings"); `ctest -L vulkan-differential` runs it;
-  # - slow.*: 10k cases each (`ctest -L slow`).
-  gtest_discover_tests(property_tests TEST_PREFIX "reference." TEST_LIST property_tests_reference
-    DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan." TEST_FILTER "-*differential*"
-    TEST_LIST property_tests_vulkan DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(property_tests TEST_PREFIX "vulkan-differential." TEST_FILTER "*differential*"
-    TEST_LIST property_tests_vulkan_differential DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(property_tests TEST_PREFIX "slow." TEST_LIST property_tests_slow DISCOVERY_TIMEOUT 60)
-  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake"
-    "if(DEFINED property_tests_reference)\n"
-    "  set_tests_properties(\${property_tests_reference} PROPERTIES LABELS property\n"
-    "    ENVIRONMENT \"RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference\")\n"
-    "endif()\n"
-    "if(DEFINED property_tests_vulkan)\n"
-    "  set_tests_properties(\${property_tests_vulkan} PROPERTIES LABELS \"property;vulkan\"\n"
-    "    ENVIRONMENT \"RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan\")\n"
-    "endif()\n"
-    "if(DEFINED property_tests_vulkan_differential)\n"
-    "  set_tests_properties(\${property_tests_vulkan_differential} PROPERTIES LABELS vulkan-differential\n"
-    "    ENVIRONMENT \"RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan\")\n"
-    "endif()\n"
-    "if(DEFINED property_tests_slow)\n"
-    "  set_tests_properties(\${property_tests_slow} PROPERTIES LABELS \"property;slow\"\n"
-    "    ENVIRONMENT \"RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow\")\n"
-    "endif()\n")
-  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
-               "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake")
+  # Each run of the suite. Lists (two labels, several variables) cannot pass through
+  # gtest_discover_tests' PROPERTIES (they split into property/value pairs), so a CTest include
+  # file sets them on the discovered tests, as targets/CMakeLists.txt does. Vulkan runs: no leak
+  # detection (the driver is unloaded at vkDestroyInstance, cli_test.sh).
+  set(_props "${CMAKE_CURRENT_BINARY_DIR}/property_tests_properties.cmake")
+  file(WRITE "${_props}" "")
+  function(rasterproof_property_run prefix filter labels env)
+    string(REPLACE "-" "_" _var "property_tests_${prefix}")
+    gtest_discover_tests(property_tests TEST_PREFIX "${prefix}." TEST_FILTER "${filter}"
+      TEST_LIST ${_var} DISCOVERY_TIMEOUT 60)
+    file(APPEND "${_props}" "if(DEFINED ${_var})\n  set_tests_properties(\${${_var}} PROPERTIES "
+         "LABELS \"${labels}\" ENVIRONMENT \"${env}\")\nendif()\n")
+  endfunction()
+  set(_vk_env "RASTERPROOF_TARGET=vulkan;RASTERPROOF_PROPERTY_OUT=${_out}/vulkan;ASAN_OPTIONS=detect_leaks=0")
+  # Against the reference pipeline (>= 100 cases each).
+  rasterproof_property_run(reference "*" property
+    "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference")
+  # Against lavapipe (skips with the reason when no Vulkan device is present). The differential
+  # property on lavapipe is not in this set yet: one violation class found on it is still
+  # unclassified (docs/properties.md, "open"); run it with `ctest -L vulkan-differential`. Its cases
+  # matching a known failure of lavapipe (docs/known-failures.md) are tagged, not failed.
+  rasterproof_property_run(vulkan "-*differential*" "property;vulkan" "${_vk_env}")
+  rasterproof_property_run(vulkan-differential "*differential*" vulkan-differential "${_vk_env}")
+  # 10k cases each: `ctest -L slow` (not part of the default run).
+  rasterproof_property_run(slow "*" "property;slow"
+    "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_props}")
 
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)

@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "fuzz/generators/scene_gen.hpp"
+#include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
+#include "pipeline/vertex.hpp"
 #include "properties/harness.hpp"
 #include "properties/props.hpp"
 
@@ -16,7 +18,8 @@ namespace {
 struct KnownFailure {
   const char* id;
   const char* target_prefix;
-  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&);
+  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&,
+                  const oracles::PrecisionProfile&);
 };
 
 bool noperspective_crossing_w0(const scene::Scene& s) {
@@ -31,7 +34,7 @@ bool noperspective_crossing_w0(const scene::Scene& s) {
 // lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
 // (docs/known-failures/lavapipe-noperspective-w0-nan.json).
 bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
-                                   const oracles::Verdict& v) {
+                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
   if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
   for (const oracles::Violation& x : v.violations) {
     const scene::Vec4 c = fb.color(std::uint32_t(x.x), std::uint32_t(x.y));
@@ -45,7 +48,7 @@ bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuff
 // (docs/known-failures/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
 // draw.
 bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&,
-                                        const oracles::Verdict& v) {
+                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
   for (const oracles::Violation& x : v.violations) {
     if (x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
     const scene::Draw& d = s.draws[std::size_t(x.draw)];
@@ -56,9 +59,98 @@ bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Fram
   return !v.violations.empty();
 }
 
+// lavapipe: fragments of a back-facing polygon drawn in polygon mode line or point take the
+// front stencil state (docs/known-failures/lavapipe-polygon-mode-back-stencil.json). The case
+// matches when the whole image is clean once every such draw's back stencil state is its front
+// one, i.e. that substitution explains every violation.
+bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
+                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+  scene::Scene front = s;
+  bool any = false;
+  for (scene::Draw& d : front.draws)
+    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
+        d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) {
+      d.state.stencil->back = d.state.stencil->front;
+      any = true;
+    }
+  return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
+}
+
+// lavapipe: a noperspective draw that is clipped gives fragments a colour outside the hull of its
+// vertex values: -0.046 from alphas 1, 1, 0 across w = 0, NaN from equal colours cut by the near
+// plane (docs/known-failures/lavapipe-noperspective-clipped-out-of-hull*.json). Such a colour can
+// surface as any reason (a blend or shading bound, or coverage when the judge explains the
+// excess by another primitive), so the case matches when every violating pixel is one that a
+// primitive of such a draw may cover.
+bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const image::Framebuffer&,
+                                                const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  std::vector<bool> suspect(s.draws.size(), false);
+  bool any = false;
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const scene::Draw& d = s.draws[i];
+    if (d.state.interpolation != scene::Interpolation::noperspective) continue;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const float x = cv.position[0], y = cv.position[1], z = cv.position[2], w = cv.position[3];
+      // Outside the view volume (vertexpostproc.adoc §Primitive Clipping): lavapipe clips it.
+      if (!(w > 0 && std::abs(x) <= w && std::abs(y) <= w && z >= 0 && z <= w)) suspect[i] = any = true;
+    }
+  }
+  if (!any || v.violations.empty()) return false;
+  oracles::SceneOracle o(s, p);
+  for (const oracles::Violation& x : v.violations) {
+    bool touched = false;
+    for (const oracles::Prim& t : o.prims()) {
+      if (!suspect[std::size_t(t.draw)]) continue;
+      oracles::CoverageStats cs;
+      if (oracles::classify(t, x.x, x.y, p, cs).cover != oracles::Cover::must_not) {
+        touched = true;
+        break;
+      }
+    }
+    if (!touched) return false;
+  }
+  return true;
+}
+
+// lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
+// device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
+// (docs/known-failures/lavapipe-point-outside-view-volume.json). Every violating pixel centre
+// lies within such a point's square (half its size plus one pixel of rasterization latitude).
+bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&,
+                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  struct Square {
+    double x, y, half;
+  };
+  std::vector<Square> outside;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    const bool points = d.topology == scene::Topology::point_list ||
+                        (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
+    if (!points) continue;
+    const double half = (d.topology == scene::Topology::point_list ? double(d.state.point_size) : 1.0) / 2 + 1;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+      if (!(w > 0) || !(std::abs(x) > w || std::abs(y) > w)) continue;
+      outside.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2,
+                         vp.height / 2 * (y / w) + vp.y + vp.height / 2, half});
+    }
+  }
+  if (outside.empty() || v.violations.empty()) return false;
+  for (const oracles::Violation& x : v.violations) {
+    bool near = false;
+    for (const Square& q : outside)
+      near = near || (std::abs(x.x + 0.5 - q.x) <= q.half && std::abs(x.y + 0.5 - q.y) <= q.half);
+    if (!near) return false;
+  }
+  return true;
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
     {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
+    {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
+    {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
 };
 
 void never_a_violation(targets::Target& t) {
@@ -71,11 +163,10 @@ void never_a_violation(targets::Target& t) {
   const image::Framebuffer fb = render_case(t, s);
   const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());
   if (!v.clean()) {
-    for (const KnownFailure& k : kKnownFailures)
-      if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v)) {
-        RC_TAG(std::string("known failure: ") + k.id);
-        return;
-      }
+    if (const std::string id = known_failure(t, s, fb, v); !id.empty()) {
+      RC_TAG("known failure: " + id);
+      return;
+    }
     const oracles::Violation& first = v.violations.front();
     RC_FAIL(std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
             std::to_string(first.x) + ", " + std::to_string(first.y) + "): " +
@@ -85,6 +176,14 @@ void never_a_violation(targets::Target& t) {
 }
 
 }  // namespace
+
+std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
+                          const oracles::Verdict& v) {
+  if (v.clean()) return "";
+  for (const KnownFailure& k : kKnownFailures)
+    if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v, t.profile())) return k.id;
+  return "";
+}
 
 std::vector<Property> differential_properties() {
   return {{"differential-never-a-violation",
