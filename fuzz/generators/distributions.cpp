@@ -974,7 +974,8 @@ const std::vector<Distribution>& mixture_distributions() {
 }
 
 const std::vector<Distribution>& distributions_with_open_findings() {
-  static const std::vector<Distribution> v{};  // none open (docs/oracles.md "Soundness fixes")
+  // huge: fuzz/findings/open/huge-7388.json (docs/properties.md, "Known open findings").
+  static const std::vector<Distribution> v{Distribution::huge};
   return v;
 }
 
