@@ -974,7 +974,8 @@ const std::vector<Distribution>& mixture_distributions() {
 }
 
 const std::vector<Distribution>& distributions_with_open_findings() {
-  static const std::vector<Distribution> v{};  // none open (docs/oracles.md "Soundness fixes")
+  // fuzz/findings/open/ (docs/properties.md, "Known open findings").
+  static const std::vector<Distribution> v{Distribution::huge, Distribution::object_mesh};
   return v;
 }
 
