@@ -217,14 +217,12 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     const scene::Draw& dr = s.draws[d];
     tex_.emplace_back();
     if (dr.texture) {
-      // Texturing is bounded per sample (texture_envelope.hpp) for triangles of unlit draws and
-      // of flat-interpolated draws, without anisotropy; elsewhere only by the draw's texel hull.
-      const bool lit = dr.shading && dr.shading->model != scene::ShadingModel::unlit;
+      // Texturing is bounded per sample (texture_envelope.hpp) for triangles (lit or not, any
+      // interpolation), without anisotropy; elsewhere only by the draw's texel hull.
       const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
                        dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
       const auto& sm = s.samplers.find(dr.texture->sampler);
-      if (!texture_inputs_complete(dr) || !tri || (lit && dr.state.interpolation != scene::Interpolation::flat) ||
-          sm == s.samplers.end() || sm->second.anisotropy > 1)
+      if (!texture_inputs_complete(dr) || !tri || sm == s.samplers.end() || sm->second.anisotropy > 1)
         unmodelled_.push_back(int(d));
       tex_.back() = prepare_texture(s, *dr.texture);
     }
@@ -559,7 +557,8 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   };
   // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
   std::array<Iv, 10> v;
-  for (int k = 0; k < 6; ++k) v[k] = interp(t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
+  for (std::size_t k = 0; k < kLitSlots; ++k)
+    v[k] = interp(t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
   for (int k = 0; k < 4; ++k) v[6 + k] = interp(t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k]);
   // The reference's interpolated varyings are floats (FragmentBatch::var).
   if (p_.attribute_rounds_to_float)
@@ -644,9 +643,9 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
 // The texture input (uv: (s, t, 0); another projector: its object position or normal) of a
 // triangle's fragment at pixel (x, y), which may lie outside the triangle (a helper invocation
 // of the quad: the interpolation extrapolates). Flat interpolation: the provoking vertex's
-// input exactly (any draw). Smooth interpolation of unlit draws: extra[0..2] (geometry.cpp)
-// with the interpolation envelope of phong_color. False where not modelled (lines, points,
-// lit draws with smooth interpolation: the caller keeps the draw's texel hull). The reference
+// input exactly (any draw). Smooth interpolation (lit or unlit draws): the texture slots of
+// extra (kTexSlot, geometry.hpp) with the interpolation envelope of phong_color. False where
+// not modelled (lines, points: the caller keeps the draw's texel hull). The reference
 // rounds the fragment's own input to float, not a quad neighbour's (pipeline/shader.cpp
 // evaluates those in double): `quad` admits both.
 bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
@@ -658,7 +657,6 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
     texture_input(d, t.provoking, in);
     return true;
   }
-  if (d.shading && d.shading->model != scene::ShadingModel::unlit) return false;
   const PrimSetup& su = setup_[std::size_t(pi)];
   const std::array<Iv, 3> b = barycentrics(su.box, x, y);
   std::array<Iv, 3> r = b;
@@ -671,14 +669,15 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
-    const Iv v0 = t.v[0].extra[k], v1 = t.v[1].extra[k], v2 = t.v[2].extra[k];
+    const std::size_t e = kTexSlot + k;
+    const Iv v0 = t.v[0].extra[e], v1 = t.v[1].extra[e], v2 = t.v[2].extra[e];
     Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
     if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
     const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
     const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
     const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
     f = widen(f, err);
-    if (t.polygon) f = hull(f, widen(t.poly_extra[k], err));
+    if (t.polygon) f = hull(f, widen(t.poly_extra[e], err));
     if (p_.attribute_rounds_to_float && f.finite()) {
       const Iv rounded = to_float32(f, UnormRounding::nearest);
       f = quad ? hull(f, rounded) : rounded;

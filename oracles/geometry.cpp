@@ -204,7 +204,7 @@ struct VertexIn {
   std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
   bool exact_centre = false;    // pos is a point: the exact input (clip draws)
   bool guard_vertex = false;    // created by clipping at the guard band or w plane
-  std::array<Iv, 6> extra{};    // lit draws: world position, normal
+  Extra extra{};                // lighting inputs, texture input (geometry.hpp)
   std::array<Iv, 4> color;
   std::uint64_t key = 0;
 };
@@ -653,20 +653,20 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
     // Lighting inputs (lighting.hpp): world position and normal per vertex; Gouraud lights
     // every vertex here, so clipping and interpolation carry the lit colour.
     const bool lit = d.shading && d.shading->model != scene::ShadingModel::unlit;
-    // Unlit textured draws carry the texture input in extra: (s, t) of the uv projector in
-    // extra[0..1], another projector's input in extra[0..2] (texture_envelope.hpp).
-    const bool uv_extra = !lit && texture_inputs_complete(d);
-    for (std::size_t i = 0; i < nv && uv_extra; ++i) {
+    // Textured draws (lit or not) carry the texture input in extra[kTexSlot..kTexSlot + 2]:
+    // (s, t, 0) of the uv projector, another projector's input (texture_envelope.hpp).
+    const bool tex_extra = texture_inputs_complete(d);
+    for (std::size_t i = 0; i < nv && tex_extra; ++i) {
       std::array<Iv, 3> in;
       texture_input(d, i, in);
-      for (std::size_t k = 0; k < 3; ++k) vin[i].extra[k] = in[k];
+      for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTexSlot + k] = in[k];
     }
     if (lit) {
       const auto inputs = vertex_inputs(s, d, p);
       const ShaderPrecision pr = shader_precision(p);
       const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
       for (std::size_t i = 0; i < nv; ++i) {
-        vin[i].extra = inputs[i];
+        std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
         if (d.shading->model != scene::ShadingModel::gouraud) continue;
         const Iv3 P{inputs[i][0], inputs[i][1], inputs[i][2]};
         const Iv3 N{inputs[i][3], inputs[i][4], inputs[i][5]};
@@ -921,8 +921,10 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
                            ? widen(acc, dl * mag * 4 + dt * sp + 0x1p-23 * acc.mag())
                            : hull(hull(vin[a.v[0]].color[c], vin[a.v[1]].color[c]), vin[a.v[2]].color[c]);
         }
-        // The lighting varyings follow the same rules.
-        for (int c = 0; c < 6 && (lit || uv_extra); ++c) {
+        // The lighting varyings and the texture input follow the same rules (only the slots
+        // the draw uses: geometry.hpp).
+        const std::size_t c0 = lit ? 0 : kTexSlot, c1 = tex_extra ? kExtraSlots : kLitSlots;
+        for (std::size_t c = c0; c < c1; ++c) {
           if (noperspective && behind) {
             v.extra[c] = hull(hull(vin[a.v[0]].extra[c], vin[a.v[1]].extra[c]), vin[a.v[2]].extra[c]);
             continue;
@@ -1057,7 +1059,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           t.poly_color = sv[0].color;
           t.poly_extra = sv[0].extra;
           for (int i = 1; i < n; ++i) {
-            for (int c = 0; c < 6; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv[i].extra[c]);
+            for (std::size_t c = 0; c < kExtraSlots; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv[i].extra[c]);
             t.poly_z = hull(t.poly_z, sv[i].z);
             for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv[i].color[c]);
           }

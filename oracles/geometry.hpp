@@ -66,6 +66,15 @@ struct PixelBox {  // half-open [x0, x1) x [y0, y1)
   bool contains(std::int32_t x, std::int32_t y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
 };
 
+// The per-vertex varyings beyond colour (same interpolation and clipping rules): a lit draw's
+// world position and normal in extra[0..5], a textured draw's texture input (texture_input,
+// texture_envelope.hpp: uv (s, t, 0), or a projector's object position or normal) in
+// extra[kTexSlot..kTexSlot + 2]. Slots a draw does not use stay zero.
+inline constexpr std::size_t kLitSlots = 6;
+inline constexpr std::size_t kTexSlot = 6;
+inline constexpr std::size_t kExtraSlots = 9;
+using Extra = std::array<Iv, kExtraSlots>;
+
 // One screen vertex: its candidate box of snapped positions and its interpolated quantities.
 struct ScreenVertex {
   std::int64_t xlo = 0, xhi = 0, ylo = 0, yhi = 0;  // snapped candidates, subpixel units
@@ -73,7 +82,7 @@ struct ScreenVertex {
   Iv z;            // z_f, depth units
   Iv inv_w;        // 1 / w_c
   std::array<Iv, 4> color;  // vertex colour (clipped vertices: exact combination)
-  std::array<Iv, 6> extra{};  // lit draws: world position, normal (same interpolation rules)
+  Extra extra{};             // lighting inputs and texture input (kLitSlots, kTexSlot)
   std::uint64_t key = 0;    // identity of the exact input position (shared edges)
 };
 
@@ -96,7 +105,7 @@ struct Prim {
   bool polygon = false;
   Iv poly_z;
   std::array<Iv, 4> poly_color;
-  std::array<Iv, 6> poly_extra{};  // lit draws: the same hull of world position and normal
+  Extra poly_extra{};             // the same hull of the extra slots
   std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
   Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
   PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT

@@ -138,6 +138,56 @@ TEST(TextureEnvelope, ReferenceOnlyFaults) {
   expect_reference_only(textured(4, g, scene::Sampler{}, {c, c, c}), pipeline::Fault::wrap_precision_float);
 }
 
+// Lit draws with smooth interpolation carry the texture input beside the lighting inputs
+// (geometry.hpp kTexSlot), so their texels are bounded per sample as for unlit draws. A Gouraud
+// and a Phong full-screen triangle (normal (0, 0, 1) towards a light travelling along -z, white
+// material: lit colour 1/2 ambient + 1/2 diffuse = 1 everywhere) modulate a black/white pair
+// magnified over 8 pixels (s = clip x, clamp_to_edge, linear): pixel 5 has u = 0.75, which
+// blends 1/4 white (64); texel-center-missing drops the -1/2 and gives 3/4 (191). The draw's
+// texel hull [0, 1] (its bound before, with the draw listed in unmodelled_draws) admits both.
+scene::Scene lit_textured(scene::ShadingModel model) {
+  scene::Scene s = textured(8, one_texture({0, 1}, scene::Sampler{}).textures["t"], scene::Sampler{},
+                            {{-1, 0.5f}, {3, 0.5f}, {-1, 0.5f}});
+  scene::Sampler& sm = s.samplers["s"];
+  sm.address = {AddressMode::clamp_to_edge, AddressMode::clamp_to_edge};
+  sm.mag = sm.min = scene::Filter::linear;
+  scene::Draw& d = s.draws[0];
+  d.texture->function = scene::TextureFunction::modulate;
+  d.vertices.normal = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  d.vertices.world_position = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};
+  d.vertices.color.clear();
+  scene::Shading sh;
+  sh.model = model;
+  d.shading = sh;
+  scene::Light amb;
+  amb.color = {0.5f, 0.5f, 0.5f};
+  scene::Light dir;
+  dir.type = scene::LightType::directional;
+  dir.color = {0.5f, 0.5f, 0.5f};
+  dir.direction = {0, 0, -1};
+  s.lights = {amb, dir};
+  return s;
+}
+
+TEST(TextureEnvelope, LitSmoothDrawsAreBoundedPerSample) {
+  for (const scene::ShadingModel model : {scene::ShadingModel::gouraud, scene::ShadingModel::phong}) {
+    const scene::Scene s = lit_textured(model);
+    const image::Framebuffer clean = pipeline::render(s);
+    for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+      const Verdict v = judge(s, clean, &clean, p);
+      EXPECT_TRUE(v.clean()) << p.name;
+      EXPECT_TRUE(v.unmodelled_draws.empty()) << p.name << ": texturing judged per sample";
+    }
+    pipeline::RenderOptions opt;
+    opt.faults.add(pipeline::Fault::texel_center_missing);
+    const image::Framebuffer faulty = pipeline::render(s, opt);
+    const Verdict v = judge(s, faulty, &clean, spec_profile());
+    ASSERT_GT(v.violation, 0u) << int(model);
+    EXPECT_EQ(v.violations.front().reason, Reason::shading_out_of_bounds);
+    EXPECT_EQ(v.violations.front().draw, 0);
+  }
+}
+
 // A 16-texel row with a full chain (16, 8, 4, 2, 1), level l all grey value level_grey[l].
 scene::Scene mip_texture(std::vector<float> level_grey, scene::Sampler sm) {
   scene::Scene s = one_texture(std::vector<float>(16, level_grey[0]), sm);
