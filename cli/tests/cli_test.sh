@@ -89,6 +89,10 @@ if "$rp" --help | grep -q "^  check"; then
   if "$rp" check "$src/docs/scenes/texture-address-repeat.json" | grep -q "not modelled yet"; then
     echo "FAIL check models uv texturing per sample"; fail=$((fail + 1))
   else echo "ok   check models uv texturing per sample"; pass=$((pass + 1)); fi
+  # Lit (Gouraud) textured meshes with smooth interpolation are judged per sample too.
+  if "$rp" check "$src/docs/scenes/texture-spherical-projector.json" | grep -q "not modelled yet"; then
+    echo "FAIL check models lit texturing per sample"; fail=$((fail + 1))
+  else echo "ok   check models lit texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
     check "check on lavapipe" 0 "PASS" -- "${vk_env[@]}" "$rp" check "$persp" --target vulkan
   fi
