@@ -82,8 +82,9 @@ struct ScreenVertex {
   Iv z;            // z_f, depth units
   Iv inv_w;        // 1 / w_c
   std::array<Iv, 4> color;  // vertex colour (clipped vertices: exact combination)
-  Extra extra{};             // lighting inputs and texture input (kLitSlots, kTexSlot)
   std::uint64_t key = 0;    // identity of the exact input position (shared edges)
+  Extra extra{};            // lighting inputs and texture input (kLitSlots, kTexSlot); last:
+                            // the per-sample coverage and colour reads stay together
 };
 
 enum class PrimKind : std::uint8_t { triangle, line, point };
@@ -105,7 +106,6 @@ struct Prim {
   bool polygon = false;
   Iv poly_z;
   std::array<Iv, 4> poly_color;
-  Extra poly_extra{};             // the same hull of the extra slots
   std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
   Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
   PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT
@@ -118,6 +118,7 @@ struct Prim {
   double zmax_unclipped = 0;      // max |z_f| of the original vertices with w > 0 (widened)
   // lines / points: window end points, width or size (pixels)
   double extent = 1;
+  Extra poly_extra{};             // polygon pieces: the hull of the extra slots (last, as extra)
 };
 
 // Per-draw constants.
