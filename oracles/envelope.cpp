@@ -317,7 +317,9 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       r = p.depth_bias_exact ? Iv(lsb) : Iv(lsb, 2 * lsb);  // r <= 2 * 2^-n (SPEC-NOTES §4)
     }
     Iv o = m * Iv(b.slope) + r * Iv(b.constant);
-    if (!o.finite()) o = p.name == "reference" ? Iv(0) : Iv::entire();
+    // Not finite over the candidates (a polygon triangle whose area may be 0): any offset; the
+    // device computes its own m (seed huge-7388: the reference finds a proper triangle, m finite).
+    if (!o.finite()) o = Iv::entire();
     if (b.clamp > 0) o = min(o, Iv(b.clamp));
     else if (b.clamp < 0) o = max(o, Iv(b.clamp));
     for (std::size_t i = i0; i < i1; ++i) prims_[i].depth_bias = o;

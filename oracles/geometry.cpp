@@ -832,13 +832,26 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       // on the viewport's border, and a sliver cut there may face either way. Both are
       // conformant (vertexpostproc.adoc §Primitive Clipping), so such a polygon is clipped both
       // ways (pass 1: guard 1) and the edges / vertices of both are MAY prims.
+      // A vertex within its position error of the near or far plane (an object-space triangle
+      // lying in the far plane, seed object_mesh-16024): the device's rounding decides which
+      // side it is on, so the triangle is also taken unclipped by those planes (pass 2) and
+      // every piece of it is MAY.
+      bool depth_ambiguous = false;
+      for (int j = 0; j < 3; ++j) {
+        const Iv z = vin[a.v[j]].pos[2], w = vin[a.v[j]].pos[3];
+        if (planes.near && !is_point(z) && z.lo <= 0 && z.hi >= 0) depth_ambiguous = true;
+        const Iv dfar = w - z;
+        if (planes.far && !(is_point(z) && is_point(w)) && dfar.lo <= 0 && dfar.hi >= 0) depth_ambiguous = true;
+      }
       const bool unfilled = d.state.polygon_mode != scene::PolygonMode::fill;
-      for (int pass = 0; pass < (unfilled ? 2 : 1); ++pass) {
+      for (int pass = 0; pass < 3; ++pass) {
+      if ((pass == 1 && !unfilled) || (pass == 2 && !depth_ambiguous)) continue;
       exact::ClipPlanes pl = planes;
       if (pass == 1) {
         pl.guard = 1;
-        if (exact::inside_all_planes(P, pl)) break;  // inside the view volume: pass 0 is all
+        if (exact::inside_all_planes(P, pl)) continue;  // inside the view volume: pass 0 is all
       }
+      if (pass == 2) pl.near = pl.far = false;
       std::array<exact::ClippedPoint, exact::kMaxClipVertices> cp;
       int n = 0;
       const bool exact_in = vin[a.v[0]].exact_centre;
@@ -1074,7 +1087,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         t.src = a.v, t.provoking = a.provoking;
         t.faces = live;
         t.flat_color = pv.color;
-        t.cap_may = cap_may || !convex;
+        t.cap_may = cap_may || !convex || depth_ambiguous;
         for (int i = 0; i < n; ++i) t.guard_cut = t.guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
         // The largest |z_f| any device's polygon may have: with the near and far planes on, its
         // vertices have z_f in [0, 1]; without (depth clamp), a cut lies between ours and the

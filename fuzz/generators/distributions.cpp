@@ -974,8 +974,8 @@ const std::vector<Distribution>& mixture_distributions() {
 }
 
 const std::vector<Distribution>& distributions_with_open_findings() {
-  // fuzz/findings/open/ (docs/properties.md, "Known open findings").
-  static const std::vector<Distribution> v{Distribution::huge, Distribution::object_mesh};
+  // fuzz/findings/open/ (docs/properties.md, "Known open findings"): none open at present.
+  static const std::vector<Distribution> v{};
   return v;
 }
 
