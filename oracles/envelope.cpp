@@ -772,7 +772,14 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
   if (d.state.interpolation == scene::Interpolation::flat) {
     c = t.flat_color;
   } else if (t.kind == PrimKind::point) {
-    c = t.v[0].color;
+    // The vertex's values (primsrast.adoc §Basic Point Rasterization), delivered to the fragment
+    // with the precision of any varying: the attribute budget (docs/tolerances.md; lavapipe
+    // interpolates a point's outputs like a triangle's, about one ULP off).
+    for (int k = 0; k < 4; ++k) {
+      const Iv v0 = t.v[0].color[k];
+      c[k] = v0.finite() ? widen(v0, p_.attribute_ulps * 0x1p-24 * v0.mag() + p_.attribute_abs_error) : v0;
+      if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
+    }
   } else if (t.kind == PrimKind::line) {
     // t = ((p_r - p_a).(p_b - p_a)) / |p_b - p_a|^2 at the fragment centre, not clamped
     // (primsrast.adoc §Basic Line Segment Rasterization): a fragment beyond an end point
