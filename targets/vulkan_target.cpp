@@ -1303,10 +1303,10 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
           have_last_ubo = true;
         }
         dj.vb = up.alloc(pk.v.size() * sizeof(float), 16);
-        std::memcpy(up.bytes.data() + dj.vb, pk.v.data(), pk.v.size() * sizeof(float));
+        if (!pk.v.empty()) std::memcpy(up.bytes.data() + dj.vb, pk.v.data(), pk.v.size() * sizeof(float));
         if (pk.indexed) {
           dj.ib = up.alloc(pk.indices.size() * 4, 4);
-          std::memcpy(up.bytes.data() + dj.ib, pk.indices.data(), pk.indices.size() * 4);
+          if (!pk.indices.empty()) std::memcpy(up.bytes.data() + dj.ib, pk.indices.data(), pk.indices.size() * 4);
         }
         job.draws.push_back(dj);
       }
@@ -1339,7 +1339,9 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
                   VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_INDEX_BUFFER_BIT |
                       VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
     ensure_buffer(readback, std::max<VkDeviceSize>(rb_size, 16), VK_BUFFER_USAGE_TRANSFER_DST_BIT);
-    std::memcpy(upload.map, up.bytes.data(), up.bytes.size());
+    // A batch with no vertex data (every draw empty or culled) uploads nothing: memcpy's source
+    // must not be null even for 0 bytes.
+    if (!up.bytes.empty()) std::memcpy(upload.map, up.bytes.data(), up.bytes.size());
 
     // Descriptor sets: one for the untextured draws, one per textured draw.
     std::uint32_t tex_draws = 0;
