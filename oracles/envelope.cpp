@@ -539,24 +539,30 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
   return memo_w_;
 }
 
+// One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
+// attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
+// the vertices' hull where the orientation is unstable, the polygon's hull for clipped pieces.
+Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const {
+  const Prim& t = prims_[std::size_t(pi)];
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
+  if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
+  const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
+  const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
+  const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
+  f = widen(f, err);
+  if (t.polygon) f = hull(f, widen(poly, err));
+  return f;
+}
+
 // Phong: world position, normal and colour interpolated at the sample (the draw's
 // interpolation, the attribute budget of docs/tolerances.md), the normal renormalised, lit.
 std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
-  const PrimSetup& su = setup_[std::size_t(pi)];
   const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) {
-    Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
-    if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
-    const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
-    const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
-    const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
-    f = widen(f, err);
-    if (t.polygon) f = hull(f, widen(poly, err));
-    return f;
-  };
+  const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) { return interpolate(pi, r, pos, v0, v1, v2, poly); };
   // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < kLitSlots; ++k)
@@ -659,27 +665,13 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
     texture_input(d, t.provoking, in);
     return true;
   }
-  const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::array<Iv, 3> b = barycentrics(su.box, x, y);
-  std::array<Iv, 3> r = b;
-  if (d.state.interpolation == scene::Interpolation::perspective) {
-    const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-    const Iv sum = q0 + q1 + q2;
-    r = {q0 / sum, q1 / sum, q2 / sum};
-  }
+  const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
   const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t e = kTexSlot + k;
-    const Iv v0 = t.v[0].extra[e], v1 = t.v[1].extra[e], v2 = t.v[2].extra[e];
-    Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
-    if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
-    const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
-    const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
-    const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
-    f = widen(f, err);
-    if (t.polygon) f = hull(f, widen(t.poly_extra[e], err));
+    Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e]);
     if (p_.attribute_rounds_to_float && f.finite()) {
       const Iv rounded = to_float32(f, UnormRounding::nearest);
       f = quad ? hull(f, rounded) : rounded;

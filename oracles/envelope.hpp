@@ -131,6 +131,7 @@ class SceneOracle {
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
+  Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const;
   std::vector<PrimSetup> setup_;
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
