@@ -44,6 +44,14 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
                              RASTERPROOF_SOUNDNESS_MIXTURE_CASES=100000)
 endif()
 
+# The judge's fast pass against the full evaluation (fuzz/tests/fast_pass_test.cpp).
+if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  add_executable(fast_pass_tests tests/fast_pass_test.cpp)
+  target_link_libraries(fast_pass_tests PRIVATE rasterproof_oracles rasterproof_pipeline rasterproof_generators
+                        GTest::gtest_main rasterproof_warnings)
+  gtest_discover_tests(fast_pass_tests PROPERTIES LABELS property DISCOVERY_TIMEOUT 60)
+endif()
+
 # Debugging aid: judge generated seeds on the clean reference (fuzz/tools/judge_seed.cpp).
 if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   add_executable(judge_seed tools/judge_seed.cpp)

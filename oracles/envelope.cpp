@@ -18,7 +18,7 @@ using scene::BlendOp;
 using scene::CompareOp;
 using scene::StencilOp;
 
-constexpr int kTile = 16;  // binning tile, pixels
+constexpr int kTile = kEnvelopeTile;  // binning tile, pixels
 constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at 1)
 
@@ -82,8 +82,19 @@ std::bitset<256> apply_stencil(const std::bitset<256>& in, StencilOp op, const s
 // integer floors (ceils) like every value within a few ULP of it, so the outward-rounded interval
 // below would give the same integer; only values near an integer take the interval path.
 constexpr double kIntegerMargin = 0x1p-20;  // >> the few ULP (<= 2^-26 below 2^24) of the expressions
+// floor / ceil of a value in [0, 2^52] (the arguments here: v (2^n - 1) (+ 1/2), v in [0, 1],
+// n <= 24) by integer truncation: the x86-64 baseline has no rounding instruction, and libm's
+// floor is a call on the judge's hottest path.
+inline double floor_small(double v) {
+  const double t = double(std::int64_t(v));
+  return t > v ? t - 1 : t;
+}
+inline double ceil_small(double v) {
+  const double t = double(std::int64_t(v));
+  return t < v ? t + 1 : t;
+}
 bool far_from_integer(double v) {
-  const double f = v - std::floor(v);
+  const double f = v - floor_small(v);
   return f > kIntegerMargin && f < 1 - kIntegerMargin;
 }
 
@@ -93,16 +104,53 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
   const double lo = std::clamp(v.lo, 0.0, 1.0), hi = std::clamp(v.hi, 0.0, 1.0);
   if (r == UnormRounding::nearest) {
     const double a = lo * M + 0.5, b = hi * M + 0.5;
-    if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::floor(b)};
+    if (far_from_integer(a) && far_from_integer(b)) return {floor_small(a), floor_small(b)};
     // floor(v (2^n - 1) + 1/2), the reference's own expression, in outward-rounded intervals
     // (exact where the double arithmetic is exact, so ties land where the reference puts them).
-    return {std::floor((Iv(lo) * Iv(M) + Iv(0.5)).lo), std::floor((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
+    return {floor_small((Iv(lo) * Iv(M) + Iv(0.5)).lo), floor_small((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
   }
   // Products by 2^n - 1 are exact for most values (Iv keeps exact products exact), so exact
   // integers map exactly (0 -> 0, 1 -> 2^n - 1).
+  // 0 and 1 map exactly (their products are exact integers).
   const double a = lo * M, b = hi * M;
-  if (far_from_integer(a) && far_from_integer(b)) return {std::floor(a), std::ceil(b)};
-  return {std::max(0.0, std::floor((Iv(lo) * Iv(M)).lo)), std::min(M, std::ceil((Iv(hi) * Iv(M)).hi))};
+  if ((lo == 0 || lo == 1 || far_from_integer(a)) && (hi == 0 || hi == 1 || far_from_integer(b)))
+    return {floor_small(a), ceil_small(b)};
+  return {std::max(0.0, floor_small((Iv(lo) * Iv(M)).lo)), std::min(M, ceil_small((Iv(hi) * Iv(M)).hi))};
+}
+
+// The fast pass's UNORM8 colour conversion of [L(l), U(h)] (fast_apply), inline, where each end
+// is far from a rounding boundary: the same integers as to_unorm (after to_float32 under the
+// reference profile: float rounding moves a value in [0, 1] by at most 2^-25, 255 * 2^-25 <
+// 2^-17 on the UNORM scale, far below the 2^-14 margin used then). False: not decided here.
+inline bool quick_unorm8(double l, double h, bool float_first, UnormRounding r, Iv& out) {
+  constexpr double M = 255;
+  const double margin = float_first ? 0x1p-14 : kIntegerMargin;
+  const auto far = [margin](double v) {
+    const double f = v - floor_small(v);
+    return f > margin && f < 1 - margin;
+  };
+  double lo, hi;
+  if (r == UnormRounding::nearest) {
+    if (l <= 0) lo = 0;
+    else if (l >= 1) lo = M;
+    else if (const double a = l * M + 0.5; far(a)) lo = floor_small(a);
+    else return false;
+    if (h <= 0) hi = 0;
+    else if (h >= 1) hi = M;
+    else if (const double b = h * M + 0.5; far(b)) hi = floor_small(b);
+    else return false;
+  } else {
+    if (l <= 0) lo = 0;
+    else if (l >= 1) lo = M;
+    else if (const double a = l * M; far(a)) lo = floor_small(a);
+    else return false;
+    if (h <= 0) hi = 0;
+    else if (h >= 1) hi = M;
+    else if (const double b = h * M; far(b)) hi = ceil_small(b);
+    else return false;
+  }
+  out = Iv(lo, hi);
+  return true;
 }
 
 // Kept out of line: inlined into fragment_color, g++ 12 -O3 was seen to drop the float rounding
@@ -205,13 +253,16 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
   geo_ = build_geometry(s, p, coverage_stats);
   std::size_t nprims = 0;
   for (const DrawGeometry& g : geo_) nprims += g.prims.size();
-  prims_.reserve(nprims);
   prim_draw_.reserve(nprims);
   for (std::size_t d = 0; d < geo_.size(); ++d) {
-    // Moved: the per-draw lists are not used again (only the draw's rectangles are).
-    for (Prim& t : geo_[d].prims) {
-      prims_.push_back(std::move(t));
-      prim_draw_.push_back(int(d));
+    // Moved: the per-draw lists are not used again (only the draw's rectangles are); the first
+    // non-empty one as a whole (a Prim is large: no copy of a one-draw scene's list).
+    prim_draw_.insert(prim_draw_.end(), geo_[d].prims.size(), int(d));
+    if (prims_.empty()) {
+      prims_ = std::move(geo_[d].prims);
+      prims_.reserve(nprims);
+    } else {
+      for (Prim& t : geo_[d].prims) prims_.push_back(std::move(t));
     }
     geo_[d].prims = {};
     const scene::Draw& dr = s.draws[d];
@@ -448,6 +499,311 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
     if (b.x1 <= 0 || b.y1 <= 0) continue;
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty) * tiles_x_ + tx].push_back(int(i));
+  }
+  fast_setup();
+}
+
+// The fast pass's constants (envelope.hpp, fast_band). The box-centre instance (vertices at
+// their snapped boxes' centres, vertex values at their intervals' midpoints) is one of the
+// instances every interval of evaluate() contains: barycentrics() evaluates the edge functions
+// there and widens them, and the colour and depth planes are interval expressions of the same
+// vertex values. Its values are computed in doubles with a rounding bound (slop) that the fast
+// pass takes off the error budget, so its intervals stay inside evaluate()'s. The bounds are
+// deliberately generous (2^-47 relative, about 64 double ULP, against at most a few ULP of
+// rounding in these few operations); a triangle whose bound is not tiny stays out of the class.
+void SceneOracle::fast_setup() {
+  fast_.assign(prims_.size(), {});
+  const scene::Framebuffer& fbd = s_.framebuffer;
+  const bool has_depth = fbd.depth != scene::DepthFormat::none;
+  constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
+  for (std::size_t i = 0; i < prims_.size(); ++i) {
+    const Prim& t = prims_[i];
+    if (t.kind != PrimKind::triangle || t.wild || !t.stable || t.cap_may || t.polygon) continue;
+    const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+    const scene::State& st = d.state;
+    if (d.texture || st.alpha_test || st.blend || (fbd.stencil && st.stencil)) continue;
+    const PrimSetup& su = setup_[i];
+    FastSetup& f = fast_[i];
+    std::uint8_t mode;
+    const bool shaded = d.shading && d.shading->model != scene::ShadingModel::unlit &&
+                        d.shading->model != scene::ShadingModel::gouraud;
+    if (shaded) {
+      if (!su.flat_lit) continue;  // Phong: per-sample lighting, evaluate()
+      mode = 3;
+    } else if (st.interpolation == scene::Interpolation::flat) {
+      mode = 3;
+    } else {
+      mode = st.interpolation == scene::Interpolation::perspective ? 2 : 1;
+    }
+    // Barycentrics of the centre instance as planes in the pixel indices (x, y): the edge
+    // function e_k = ex (Y - cy_a) - ey (X - cx_a) at X = S x + S/2, Y = S y + S/2, over
+    // D = e_0 + e_1 + e_2 (constant: twice the area).
+    const BaryBox& bb = su.box;
+    const double S = bb.S;
+    double c[3], cm[3], D = 0, Dmag = 0;
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const double ex = bb.cx[b] - bb.cx[a], ey = bb.cy[b] - bb.cy[a];
+      f.bu[k] = bb.hx[a] + bb.hx[b], f.bw[k] = bb.hy[a] + bb.hy[b];
+      f.b0[k] = std::abs(ex) * bb.hy[a] + f.bu[k] * bb.hy[a] + std::abs(ey) * bb.hx[a] + f.bw[k] * bb.hx[a];
+      f.bcx[k] = bb.cx[a], f.bcy[k] = bb.cy[a];
+      f.boxed = f.boxed || f.bu[k] != 0 || f.bw[k] != 0 || f.b0[k] != 0;
+      const double u = ex * (S / 2 - bb.cy[a]), w = ey * (S / 2 - bb.cx[a]);
+      c[k] = u - w, cm[k] = std::abs(u) + std::abs(w);
+      f.Bx[k] = -ey * S, f.By[k] = ex * S;
+      D += c[k], Dmag += cm[k];
+    }
+    if (!(D > 0) || !std::isfinite(Dmag)) continue;
+    const double relD = 0x1p-50 * Dmag / D;
+    if (!(relD < kTiny)) continue;
+    const double xm = std::max(std::abs(double(t.bbox.x0)), std::abs(double(t.bbox.x1))) + 1;
+    const double ym = std::max(std::abs(double(t.bbox.y0)), std::abs(double(t.bbox.y1))) + 1;
+    double M[3], delta[3];
+    bool ok = true;
+    // The box term over D, shrunk by its rounding (a few ULP) so that it stays below the
+    // widening barycentrics() applies.
+    for (int k = 0; k < 3; ++k) {
+      const double sh = (1 - 0x1p-40) / D;
+      f.bu[k] *= sh, f.bw[k] *= sh, f.b0[k] *= sh;
+    }
+    for (int k = 0; k < 3; ++k) {
+      f.A[k] = c[k] / D, f.Bx[k] /= D, f.By[k] /= D;
+      M[k] = cm[k] / D + std::abs(f.Bx[k]) * xm + std::abs(f.By[k]) * ym;
+      delta[k] = 0x1p-49 * M[k] + 2 * relD * M[k];
+      ok = ok && std::isfinite(M[k]) && delta[k] < kTiny;
+    }
+    if (!ok) continue;
+    // Depth plane (depth is interpolated affinely: fragment_depth).
+    const bool depth_used = has_depth && st.depth && st.depth->test;
+    {
+      const double z0 = t.v[0].z.mid(), dz1 = t.v[1].z.mid() - z0, dz2 = t.v[2].z.mid() - z0;
+      f.dz1 = dz1, f.dz2 = dz2;
+      f.Z0 = z0 + f.A[1] * dz1 + f.A[2] * dz2;
+      f.Zx = f.Bx[1] * dz1 + f.Bx[2] * dz2;
+      f.Zy = f.By[1] * dz1 + f.By[2] * dz2;
+      // A constant plane (dz = 0) is evaluated exactly: z0 + 0 + 0 x + 0 y.
+      f.zslop = dz1 == 0 && dz2 == 0 ? 0
+                                     : kRel * (std::abs(z0) + M[1] * std::abs(dz1) + M[2] * std::abs(dz2)) +
+                                           delta[1] * std::abs(dz1) + delta[2] * std::abs(dz2);
+      f.zbias = t.depth_bias.mid();
+      f.depth_ok = std::isfinite(f.Z0) && std::isfinite(f.Zx) && std::isfinite(f.Zy) &&
+                   std::isfinite(f.zslop) && t.depth_bias.finite();
+      if (depth_used && !f.depth_ok) continue;
+    }
+    if (mode == 3) {
+      // The fragment colour (position-independent here) in stored units, as step() writes it.
+      const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+      f.constant = base_color(int(i), t.bbox.x0, t.bbox.y0);
+      for (Iv& c : f.constant)
+        c = unorm8 ? to_unorm(c, 8, p_.unorm) : (c.finite() ? to_float32(c, UnormRounding::either_neighbour) : Iv::entire());
+    } else {
+      double q[3], qmin = INFINITY, qmax = 0;
+      for (int j = 0; j < 3; ++j) {
+        q[j] = t.v[j].inv_w.mid();
+        qmin = std::min(qmin, q[j]), qmax = std::max(qmax, q[j]);
+      }
+      double dw = 0;
+      if (mode == 2) {
+        if (!(qmin > 0) || !std::isfinite(qmax)) continue;
+        // |w' - w| for w_k = b_k q_k / sum_j b_j q_j with b_j >= 0 (a MUST sample: every edge
+        // positive for every candidate, so for the centre instance too, the edge functions
+        // being multilinear in the vertex coordinates) and sum >= qmin.
+        dw = 4 * (delta[0] * q[0] + delta[1] * q[1] + delta[2] * q[2] + 0x1p-50 * qmax * (M[0] + M[1] + M[2])) /
+             (qmin * (1 - 0x1p-20));
+        if (!(dw < kTiny)) continue;
+        for (int j = 0; j < 3; ++j) f.q[j] = q[j];
+      }
+      for (int k = 0; k < 4 && ok; ++k) {
+        const double v0 = t.v[0].color[k].mid(), d1 = t.v[1].color[k].mid() - v0, d2 = t.v[2].color[k].mid() - v0;
+        f.d1[k] = d1, f.d2[k] = d2;
+        if (mode == 1) {
+          f.F0[k] = v0 + f.A[1] * d1 + f.A[2] * d2;
+          f.Fx[k] = f.Bx[1] * d1 + f.Bx[2] * d2;
+          f.Fy[k] = f.By[1] * d1 + f.By[2] * d2;
+          f.slop[k] = kRel * (std::abs(v0) + M[1] * std::abs(d1) + M[2] * std::abs(d2)) +
+                      delta[1] * std::abs(d1) + delta[2] * std::abs(d2);
+        } else {
+          f.c0[k] = v0;
+          f.slop[k] = (std::abs(d1) + std::abs(d2)) * dw * (1 + 0x1p-20) +
+                      kRel * (std::abs(v0) + (1 + dw) * (std::abs(d1) + std::abs(d2)));
+        }
+        if (d1 == 0 && d2 == 0) f.slop[k] = 0;  // a constant channel is exact (v0 + 0 ...)
+        ok = std::isfinite(f.slop[k]) && std::isfinite(v0) && std::isfinite(d1) && std::isfinite(d2);
+      }
+      if (!ok) continue;
+    }
+    f.mode = mode;
+  }
+}
+
+// One fragment of a fast-class triangle (a MUST at a pixel of the draw's sure rectangle) on
+// the pixel's single history; false when the history cannot be followed (an undecided depth
+// test, a conversion the rounding bound leaves undecided).
+//
+// Why the history's intervals lie inside evaluate()'s: with v the instance's value computed here
+// (|v - v_exact| <= slop) and err the budget, evaluate()'s interval contains
+// [v_exact - err, v_exact + err], so it contains every value of [v - err + slop, v + err - slop]
+// and, for each conversion C to stored units (monotone, each end a function of its own input:
+// C([a, b]) = [L(a), U(b)]), C of evaluate()'s interval contains [L(v - err + slop),
+// U(v + err - slop)] (also when err < slop: then this is the set C gives every value within
+// slop of v, non-empty only where C is constant there).
+bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& px) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const scene::Framebuffer& fbd = s_.framebuffer;
+  const scene::State& st = s_.draws[std::size_t(t.draw)].state;
+  const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+  const scene::DepthFormat df = fbd.depth;
+  const double X = x, Y = y;
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  const bool depth_on = df != scene::DepthFormat::none && st.depth && st.depth->test;
+  // The barycentrics' spread over the candidate positions (box term), edges 1 and 2.
+  double H1 = 0, H2 = 0;
+  if (f.boxed) {
+    const double S = su.box.S, XS = X * S + S / 2, YS = Y * S + S / 2;
+    H1 = f.bu[1] * std::abs(YS - f.bcy[1]) + f.bw[1] * std::abs(XS - f.bcx[1]) + f.b0[1];
+    H2 = f.bu[2] * std::abs(YS - f.bcy[2]) + f.bw[2] * std::abs(XS - f.bcx[2]) + f.b0[2];
+  }
+  if (depth_on) {
+    const double z = f.Z0 + f.Zx * X + f.Zy * Y;
+    // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
+    const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
+    double err = p_.depth_ulps * 0x1p-24 * (zmag + 2 * su.depth_g * pos);
+    if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
+      err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
+    else
+      err += p_.depth_lsb_error * 0x1p-24 * zmag;
+    // fragment_depth's bias and clamp, then step()'s conversion (of one end, or of both: the
+    // same ends, the conversions being monotone).
+    const auto stored_iv = [&](double l, double h) {
+      Iv zz = Iv(l, h) + Iv(f.zbias);
+      if (st.depth->clamp) {
+        const scene::Viewport vp = scene::effective_viewport(s_);
+        zz = clamp(zz, std::min(vp.min_depth, vp.max_depth), std::max(vp.min_depth, vp.max_depth));
+      }
+      return df == scene::DepthFormat::d32f ? to_float32(clamp(zz, 0, 1), p_.unorm)
+                                            : to_unorm(zz, unorm_bits(df), p_.unorm);
+    };
+    const auto stored = [&](double v) { return stored_iv(v, v); };
+    // The depth plane over the barycentrics' spread: b_k in [b_k - H_k, b_k + H_k] (each
+    // independently, as in fragment_depth's interval expression).
+    err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
+    const double lo = z - err + f.zslop, hi = z + err - f.zslop;
+    const Iv zs = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
+    if (!(zs.lo <= zs.hi)) return false;
+    bool pass = true, fail = false;
+    compare_iv(st.depth->compare, zs, px.depth(), pass, fail);
+    if (pass && fail) return false;
+    ++envelope_stats.fast_fragments;
+    if (!pass) return true;  // fails: the pixel keeps its state
+    if (st.depth->write) px.set_depth(zs);
+  } else {
+    ++envelope_stats.fast_fragments;
+  }
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  if (f.mode == 3) {
+    for (int k = 0; k < 4; ++k)
+      if (mask[k]) px.set_color(k, f.constant[k]);
+    return true;
+  }
+  double w1 = 0, w2 = 0, m1 = H1, m2 = H2;
+  if (f.mode == 2) {
+    const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
+    const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
+    const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+    const double sum = n0 + n1 + n2;
+    w1 = n1 / sum, w2 = n2 / sum;
+    // weights()' interval contains w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is
+    // increasing and concave in r_k: K r q / (K + r q), K the other two terms), shrunk by its
+    // rounding.
+    if (f.boxed) {
+      const double K1 = n0 + n2, K2 = n0 + n1;
+      m1 = K1 * H1 * f.q[1] / ((K1 + (r1 + H1) * f.q[1]) * sum) * (1 - 0x1p-40);
+      m2 = K2 * H2 * f.q[2] / ((K2 + (r2 + H2) * f.q[2]) * sum) * (1 - 0x1p-40);
+      if (!(m1 >= 0) || !(m2 >= 0)) m1 = m2 = 0;
+    }
+  }
+  const bool reference = p_.attribute_rounds_to_float;
+  // base_color's rounding to float (reference), then step()'s conversion, for one end.
+  const auto stored_iv = [&](double l, double h) {
+    Iv c(l, h);
+    if (reference) c = to_float32(c, UnormRounding::nearest);
+    return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
+  };
+  const auto stored = [&](double v) { return stored_iv(v, v); };
+  std::array<Iv, 4> out;
+  for (int k = 0; k < 4; ++k) {
+    if (!mask[k]) continue;
+    const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
+    const double d1 = f.d1[k], d2 = f.d2[k];
+    const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(d1) + m2 * std::abs(d2);
+    const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+    if (unorm8 && quick_unorm8(lo, hi, reference, p_.unorm, out[k])) {
+      if (!(out[k].lo <= out[k].hi)) return false;
+      continue;
+    }
+    out[k] = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
+    if (!(out[k].lo <= out[k].hi)) return false;
+  }
+  for (int k = 0; k < 4; ++k)
+    if (mask[k]) px.set_color(k, out[k]);
+  return true;
+}
+
+void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
+  const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
+  out.resize(std::size_t(W) * kTile);
+  const std::int32_t y1 = std::min(H, y0 + kTile);
+  FastPixel init;
+  for (int k = 0; k < 4; ++k) init.set_color(k, clear_.color[std::size_t(k)]);
+  init.set_depth(clear_.depth);
+  for (std::int32_t y = y0; y < y1; ++y)
+    std::fill_n(out.begin() + std::ptrdiff_t(y - y0) * W, W, init);
+  if (y0 < 0 || y0 >= H) return;
+  const int ty = y0 / kTile;
+  const auto intersect = [](PixelBox a, PixelBox b) {
+    return PixelBox{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+  };
+  const auto at = [&](std::int32_t x, std::int32_t y) -> FastPixel& { return out[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)]; };
+  for (int tx = 0; tx < tiles_x_; ++tx) {
+    const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), y1};
+    for (int i : bins_[std::size_t(ty) * tiles_x_ + std::size_t(tx)]) {
+      const Prim& t = prims_[std::size_t(i)];
+      const DrawGeometry& g = geo_[std::size_t(t.draw)];
+      const PixelBox R = intersect(intersect(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
+      if (R.empty()) continue;
+      const bool fast = fast_[std::size_t(i)].mode != 0;
+      // Pixels a primitive outside the fast class may cover go to evaluate().
+      const auto visit = [&](const PixelBox& b, Cover block) {
+        if (block == Cover::must_not) return;
+        for (std::int32_t y = b.y0; y < b.y1; ++y)
+          for (std::int32_t x = b.x0; x < b.x1; ++x) {
+            FastPixel& px = at(x, y);
+            if (!px.single) continue;
+            Cover c = block;
+            if (c == Cover::may) c = classify(t, x, y, p_, coverage_stats).cover;
+            else if (fast) ++coverage_stats.samples_fast;
+            if (c == Cover::must_not) continue;
+            if (!fast || c != Cover::must || !g.rect_must.contains(x, y) || !fast_apply(i, x, y, px))
+              px.single = false;
+          }
+      };
+      if (t.kind != PrimKind::triangle) {
+        visit(R, Cover::must);  // not in the fast class: every pixel of its rectangle
+        continue;
+      }
+      const Cover whole = classify_block(t, R, p_);
+      if (whole != Cover::may) {
+        visit(R, whole);
+        continue;
+      }
+      for (std::int32_t by = R.y0; by < R.y1; by += 4)
+        for (std::int32_t bx = R.x0; bx < R.x1; bx += 4) {
+          const PixelBox b{bx, by, std::min(R.x1, bx + 4), std::min(R.y1, by + 4)};
+          visit(b, classify_block(t, b, p_));
+        }
+    }
   }
 }
 

@@ -23,6 +23,8 @@
 
 #include <array>
 #include <bitset>
+#include <cmath>
+#include <limits>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -36,6 +38,7 @@
 namespace rasterproof::oracles {
 
 inline constexpr int kMaxScenarios = 32;
+inline constexpr int kEnvelopeTile = 16;  // binning tile and fast-pass band height, pixels
 
 // One admissible final state of a pixel.
 struct PixelState {
@@ -75,6 +78,29 @@ struct Relax {
 
 struct EnvelopeStats {
   std::uint64_t fragments = 0, pairs = 0, scenario_merges = 0;
+  std::uint64_t fast_fragments = 0;  // fragments applied by the fast pass (fast_band)
+};
+
+// One admissible history of a pixel from the fast pass (SceneOracle::fast_band), in stored
+// units: integers below 2^24 (UNORM colour and depth) or float values (rgba32f, d32f), so
+// floats hold them exactly (and half the memory of doubles: the pass writes every pixel).
+struct FastPixel {
+  std::array<float, 4> clo{}, chi{};
+  float zlo = 0, zhi = 0;
+  bool single = true;  // false: the pass could not follow this pixel; evaluate() decides it
+  Iv color(int k) const { return {double(clo[std::size_t(k)]), double(chi[std::size_t(k)])}; }
+  Iv depth() const { return {double(zlo), double(zhi)}; }
+  // Rounded inwards should a value not be a float (a subset of a history stays admissible).
+  static float in_lo(double v) {
+    float f = float(v);
+    return double(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+  }
+  static float in_hi(double v) {
+    float f = float(v);
+    return double(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+  }
+  void set_color(int k, Iv v) { clo[std::size_t(k)] = in_lo(v.lo), chi[std::size_t(k)] = in_hi(v.hi); }
+  void set_depth(Iv v) { zlo = in_lo(v.lo), zhi = in_hi(v.hi); }
 };
 
 class SceneOracle {
@@ -98,6 +124,17 @@ class SceneOracle {
   // fragment at the pixel, before any fragment operation (tests, reports).
   std::array<Iv, 4> fragment_color(int prim, std::int32_t x, std::int32_t y);
   Iv fragment_depth(int prim, std::int32_t x, std::int32_t y);
+
+  // The fast pass (docs/oracles.md "Speed"). For the pixels of rows [y0, y0 + kEnvelopeTile)
+  // (out: width x kEnvelopeTile, row-major; rows past the framebuffer are left untouched), in
+  // primitive order like a renderer: where every fragment at a pixel is a MUST of a triangle in
+  // the fast class (untextured, unlit / Gouraud / flat, no blend, alpha or stencil test) and
+  // every depth test is decided, one history of the pixel with its state contained in a state
+  // of evaluate()'s envelope (the same scenario, narrower intervals: attribute and depth values
+  // of the box-centre instance in plain doubles, less their rounding bound, with the same error
+  // budget). A value inside it is inside the envelope; anything else goes to evaluate().
+  void fast_band(std::int32_t y0, std::vector<FastPixel>& out);
+  const PixelState& clear_state() const { return clear_; }
 
   CoverageStats coverage_stats;
   EnvelopeStats envelope_stats;
@@ -133,6 +170,26 @@ class SceneOracle {
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
   Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const;
   std::vector<PrimSetup> setup_;
+  // The fast pass's per-triangle constants (fast_band): barycentrics of the box-centre
+  // instance as planes in pixel indices, colour and depth planes, their rounding bounds.
+  struct FastSetup {
+    std::uint8_t mode = 0;  // 0: not in the fast class, 1: affine colour, 2: perspective, 3: constant
+    bool depth_ok = false;  // the depth plane (and bias) is evaluable
+    double A[3] = {}, Bx[3] = {}, By[3] = {};       // b_k = A + Bx x + By y
+    std::array<double, 4> F0{}, Fx{}, Fy{};         // mode 1: the colour plane
+    std::array<double, 4> c0{}, d1{}, d2{};         // mode 2: c0 + w1 d1 + w2 d2 (d1, d2: both)
+    double q[3] = {};                               // mode 2: 1 / w per vertex
+    std::array<double, 4> slop{};                   // rounding bound of the colour, per channel
+    double Z0 = 0, Zx = 0, Zy = 0, zslop = 0, zbias = 0, dz1 = 0, dz2 = 0;
+    // barycentrics()' box term of edges 1, 2 at subpixel (X, Y), over D (candidate positions):
+    // B_k = (bu |Y - cy| + bw |X - cx| + b0) / D
+    bool boxed = false;
+    double bu[3] = {}, bw[3] = {}, b0[3] = {}, bcx[3] = {}, bcy[3] = {};
+    std::array<Iv, 4> constant;                     // mode 3: the fragment colour, stored units
+  };
+  std::vector<FastSetup> fast_;
+  void fast_setup();
+  bool fast_apply(int prim, std::int32_t x, std::int32_t y, FastPixel& px);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

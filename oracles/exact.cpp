@@ -81,6 +81,100 @@ double plane_distance_d(int plane, const std::array<double, 4>& p, double g, dou
   }
 }
 
+// The same Sutherland-Hodgman clipping in outward-rounded double intervals (the filter in front
+// of the rationals, like a lazy exact number): every interval encloses the exact rational value
+// of the same expression. False when a side test is undecided (an enclosure of a distance
+// contains 0 but is not the point 0) or an output enclosure is wider than kFilteredWidth of the
+// triangle's magnitude (weights: of 1); then the rationals run.
+constexpr double kFilteredWidth = 0x1p-46;  // about 64 ULP: far below every clip error budget (>= 2^-45)
+
+struct IPoint {
+  std::array<Iv, 4> pos;
+  std::array<Iv, 3> lam;
+  int original = -1;
+  int plane = -1;
+};
+
+Iv plane_distance_iv(int plane, const IPoint& v, double g) {
+  const auto& p = v.pos;
+  switch (plane) {
+    case 0: return p[3] - Iv(kClipMinW);
+    case 1: return p[2];
+    case 2: return p[3] - p[2];
+    case 3: return p[0] + Iv(g) * p[3];
+    case 4: return Iv(g) * p[3] - p[0];
+    case 5: return p[1] + Iv(g) * p[3];
+    default: return Iv(g) * p[3] - p[1];
+  }
+}
+
+int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const ClipPlanes& pl,
+                           std::array<ClippedPoint, kMaxClipVertices>& out, bool& decided) {
+  decided = false;
+  std::array<IPoint, kMaxClipVertices + 1> a, b;
+  std::size_t n = 3;
+  double mag = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 4; ++k) {
+      if (!std::isfinite(p[i][k])) return 0;
+      a[std::size_t(i)].pos[std::size_t(k)] = Iv(p[i][k]);
+      mag = std::max(mag, std::abs(p[i][k]));
+    }
+    for (int k = 0; k < 3; ++k) a[std::size_t(i)].lam[std::size_t(k)] = Iv(k == i ? 1 : 0);
+    a[std::size_t(i)].original = i;
+  }
+  for (int plane = 0; plane < 7; ++plane) {
+    if (!plane_on(plane, pl)) continue;
+    std::array<Iv, kMaxClipVertices + 1> d;
+    bool any_out = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      d[i] = plane_distance_iv(plane, a[i], pl.guard);
+      if (d[i].lo < 0 && !(d[i].hi < 0)) return 0;  // the side is not decided
+      any_out |= d[i].hi < 0;
+    }
+    if (!any_out) continue;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const bool in_i = d[i].lo >= 0, in_j = d[j].lo >= 0;
+      if (in_i) {
+        if (m >= b.size()) return 0;
+        b[m++] = a[i];
+      }
+      if (in_i != in_j) {
+        if (m >= b.size()) return 0;
+        const Iv t = d[i] / (d[i] - d[j]);
+        IPoint& r = b[m++];
+        for (std::size_t k = 0; k < 4; ++k) r.pos[k] = a[i].pos[k] + t * (a[j].pos[k] - a[i].pos[k]);
+        for (std::size_t k = 0; k < 3; ++k) r.lam[k] = a[i].lam[k] + t * (a[j].lam[k] - a[i].lam[k]);
+        r.original = -1;
+        r.plane = plane;
+      }
+    }
+    n = m;
+    a = b;
+    if (n < 3) {
+      decided = true;
+      return 0;
+    }
+  }
+  if (n > out.size()) return 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < 4; ++k)
+      if (!(a[i].pos[k].width() <= kFilteredWidth * mag)) return 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (!(a[i].lam[k].width() <= kFilteredWidth)) return 0;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    out[i].pos = a[i].pos;
+    out[i].lambda = a[i].lam;
+    out[i].original = a[i].original;
+    out[i].plane = a[i].plane;
+  }
+  decided = true;
+  return int(n);
+}
+
 }  // namespace
 
 bool snap_range_exact(double num, double den, double scale, double offset, double e, int bits,
@@ -110,7 +204,11 @@ bool inside_all_planes(const std::array<std::array<double, 4>, 3>& p, const Clip
 }
 
 int clip_triangle_exact(const std::array<std::array<double, 4>, 3>& p, const ClipPlanes& pl,
-                        std::array<ClippedPoint, kMaxClipVertices>& out) {
+                        std::array<ClippedPoint, kMaxClipVertices>& out, bool* rationals) {
+  bool decided = false;
+  const int nf = clip_triangle_filtered(p, pl, out, decided);
+  if (rationals) *rationals = !decided;
+  if (decided) return nf;
   std::vector<QPoint> poly(3);
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < 4; ++k) poly[i].pos[k] = Q(p[i][k]);

@@ -9,7 +9,9 @@
 // - clip_triangle_exact: Sutherland-Hodgman clipping of a clip-space triangle against
 //   w >= kClipMinW, the near (z >= 0) and far (z <= w) planes and a guard band |x|,|y| <= G w,
 //   in rationals; every output vertex is returned as its exact barycentric weights over the
-//   input triangle and its exact clip position, each enclosed in the tightest double interval.
+//   input triangle and its exact clip position, each enclosed in a double interval (the
+//   tightest one where the rationals ran; the interval filter's, at most 2^-46 of the
+//   triangle's magnitude wide, where that decided).
 // - cot_half_angle_deg: cot(deg * pi / 360) enclosed by MPFR at 128 bits (perspective matrices).
 // Counters of how often each ran are the caller's (geometry.cpp).
 //
@@ -43,9 +45,12 @@ struct ClipPlanes {
   double guard = 64;  // |x|, |y| <= guard * w
 };
 
-// Returns the vertex count (0 = nothing left, else >= 3).
+// Returns the vertex count (0 = nothing left, else >= 3). Filtered: the same clipping in
+// outward-rounded double intervals first, which enclose the exact rationals; the rationals run
+// only where an interval cannot decide a side or grows wider than 2^-46 of the triangle's
+// magnitude (`rationals`, when given, says whether they ran).
 int clip_triangle_exact(const std::array<std::array<double, 4>, 3>& p, const ClipPlanes& planes,
-                        std::array<ClippedPoint, kMaxClipVertices>& out);
+                        std::array<ClippedPoint, kMaxClipVertices>& out, bool* rationals = nullptr);
 
 // True when the triangle lies inside every enabled plane (no clipping needed); cheap filter
 // first, exact when the filter cannot decide.

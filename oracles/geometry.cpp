@@ -281,18 +281,49 @@ std::uint8_t unclipped_faces(const std::array<std::array<double, 4>, 3>& P, cons
 
 // twice_area(a, b, c) = (c.x-a.x)(b.y-a.y) - (b.x-a.x)(c.y-a.y) (> 0: counter-clockwise on
 // screen, Vulkan's a > 0), min and max over every candidate corner.
-void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
-                I128& mx) {
+namespace {
+// twice_area = ax (cy - by) + bx (ay - cy) + cx (by - ay): for fixed y coordinates it is linear in
+// each x, so its extremes over the x boxes are sums of per-vertex extremes; the y corners are
+// enumerated (only those of non-degenerate boxes).
+template <class T>
+void area_range_t(const ScreenVertex* v[3], I128& mn, I128& mx) {
   bool first = true;
-  for (int m = 0; m < 64; ++m) {
-    const I128 ax = (m & 1) ? a.xhi : a.xlo, ay = (m & 2) ? a.yhi : a.ylo;
-    const I128 bx = (m & 4) ? b.xhi : b.xlo, by = (m & 8) ? b.yhi : b.ylo;
-    const I128 cx = (m & 16) ? c.xhi : c.xlo, cy = (m & 32) ? c.yhi : c.ylo;
-    const I128 v = (cx - ax) * (by - ay) - (bx - ax) * (cy - ay);
-    if (first || v < mn) mn = v;
-    if (first || v > mx) mx = v;
+  T lo = 0, hi = 0;
+  for (int m = 0; m < 8; ++m) {
+    T y[3];
+    bool skip = false;
+    for (int k = 0; k < 3; ++k) {
+      const bool up = (m >> k) & 1;
+      if (up && v[k]->yhi == v[k]->ylo) skip = true;
+      y[k] = T(up ? v[k]->yhi : v[k]->ylo);
+    }
+    if (skip) continue;
+    const T coef[3] = {y[2] - y[1], y[0] - y[2], y[1] - y[0]};
+    T l = 0, h = 0;
+    for (int k = 0; k < 3; ++k) {
+      const T p = T(v[k]->xlo) * coef[k], q = T(v[k]->xhi) * coef[k];
+      l += p < q ? p : q;
+      h += p < q ? q : p;
+    }
+    if (first || l < lo) lo = l;
+    if (first || h > hi) hi = h;
     first = false;
   }
+  mn = I128(lo), mx = I128(hi);
+}
+}  // namespace
+
+void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
+                I128& mx) {
+  const ScreenVertex* v[3] = {&a, &b, &c};
+  // x below 2^30, y below 2^29: products below 2^60, sums of three below 2^62 (else I128).
+  constexpr std::int64_t kSmall = std::int64_t(1) << 30;
+  bool small = true;
+  for (const ScreenVertex* p : v)
+    small = small && std::abs(p->xlo) < kSmall && std::abs(p->xhi) < kSmall && std::abs(p->ylo) < kSmall / 2 &&
+            std::abs(p->yhi) < kSmall / 2;
+  if (small) area_range_t<std::int64_t>(v, mn, mx);
+  else area_range_t<I128>(v, mn, mx);
 }
 
 PixelBox bbox_of(const std::array<ScreenVertex, 3>& v, int n, int bits) {
@@ -380,26 +411,46 @@ bool finite4(const scene::Vec4& p) {
 bool tie_inclusive_top_left(I128 dx, I128 dy) { return dy < 0 || (dy == 0 && dx > 0); }
 
 // Edge states: 0 in, 1 out, 2 undecided.
-int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y,
-               const PrecisionProfile& p, int& sign_any) {
+// Every candidate corner of the two end points' boxes (the distinct ones: a degenerate box has
+// one), in int64 where the products cannot overflow, else I128.
+template <class T>
+int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const PrecisionProfile& p,
+                 int& sign_any) {
   bool any_in = false, any_out = false, any_tie = false;
   bool any_pos = false, any_neg = false;
-  for (int m = 0; m < 16; ++m) {
-    const I128 ax = (m & 1) ? a.xhi : a.xlo, ay = (m & 2) ? a.yhi : a.ylo;
-    const I128 bx = (m & 4) ? b.xhi : b.xlo, by = (m & 8) ? b.yhi : b.ylo;
-    const I128 dx = bx - ax, dy = by - ay;
-    const I128 e = dx * (Y - ay) - dy * (X - ax);
-    if (e > 0) any_in = true, any_pos = true;
-    else if (e < 0) any_out = true, any_neg = true;
-    else if (p.ties == TieRule::top_left) {
-      (tie_inclusive_top_left(dx, dy) ? any_in : any_out) = true;
-    } else {
-      any_tie = true;
-    }
-  }
+  const int nax = a.xhi != a.xlo ? 2 : 1, nay = a.yhi != a.ylo ? 2 : 1;
+  const int nbx = b.xhi != b.xlo ? 2 : 1, nby = b.yhi != b.ylo ? 2 : 1;
+  for (int i = 0; i < nax; ++i)
+    for (int j = 0; j < nay; ++j)
+      for (int k = 0; k < nbx; ++k)
+        for (int l = 0; l < nby; ++l) {
+          const T ax = i ? a.xhi : a.xlo, ay = j ? a.yhi : a.ylo;
+          const T bx = k ? b.xhi : b.xlo, by = l ? b.yhi : b.ylo;
+          const T dx = bx - ax, dy = by - ay;
+          const T e = dx * (Y - ay) - dy * (X - ax);
+          if (e > 0) any_in = true, any_pos = true;
+          else if (e < 0) any_out = true, any_neg = true;
+          else if (p.ties == TieRule::top_left) {
+            (tie_inclusive_top_left(I128(dx), I128(dy)) ? any_in : any_out) = true;
+          } else {
+            any_tie = true;
+          }
+        }
   sign_any = (any_pos ? 1 : 0) | (any_neg ? 2 : 0);
   if (any_tie || (any_in && any_out)) return 2;
   return any_in ? 0 : 1;
+}
+
+int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y,
+               const PrecisionProfile& p, int& sign_any) {
+  // Coordinates below 2^30: differences below 2^31, products below 2^62, their difference
+  // below 2^63.
+  constexpr std::int64_t kSmall = std::int64_t(1) << 30;
+  const auto small = [](I128 v) { return v > -kSmall && v < kSmall; };
+  if (small(X) && small(Y) && small(a.xlo) && small(a.xhi) && small(a.ylo) && small(a.yhi) &&
+      small(b.xlo) && small(b.xhi) && small(b.ylo) && small(b.yhi))
+    return edge_exact_t<std::int64_t>(a, b, std::int64_t(X), std::int64_t(Y), p, sign_any);
+  return edge_exact_t<I128>(a, b, X, Y, p, sign_any);
 }
 
 }  // namespace
@@ -448,33 +499,62 @@ ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile&
   return v;
 }
 
+namespace {
+// The filtered test of edge k at subpixel point (X, Y) over every candidate (box) position:
+// +1 surely positive, -1 surely negative, 0 undecided.
+int edge_sure(const Prim& t, int k, double X, double Y) {
+  const ScreenVertex& a = t.v[(k + 1) % 3];
+  const ScreenVertex& b = t.v[(k + 2) % 3];
+  const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
+  const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
+  const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
+  const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
+  const double ex = cx2 - cx1, ey = cy2 - cy1, u = Y - cy1, w = X - cx1;
+  const double e = ex * u - ey * w;
+  const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
+                   (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1;
+  const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
+  if (e + B + err < 0) return -1;
+  if (e - B - err > 0) return 1;
+  return 0;
+}
+}  // namespace
+
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile&,
                    SampleVerdict& out) {
   if (!t.stable || t.wild || t.kind != PrimKind::triangle) return false;
   bool all_in = true;
   for (int k = 0; k < 3; ++k) {
-    const ScreenVertex& a = t.v[(k + 1) % 3];
-    const ScreenVertex& b = t.v[(k + 2) % 3];
-    const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
-    const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
-    const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
-    const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
-    const double ex = cx2 - cx1, ey = cy2 - cy1, u = double(Y) - cy1, w = double(X) - cx1;
-    const double e = ex * u - ey * w;
-    const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
-                     (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1;
-    const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
-    if (e + B + err < 0) {
+    const int e = edge_sure(t, k, double(X), double(Y));
+    if (e < 0) {
       out.cover = Cover::must_not;
       out.undecided_edges = 0;
       return true;
     }
-    if (!(e - B - err > 0)) all_in = false;
+    if (e == 0) all_in = false;
   }
   if (!all_in) return false;
   out.cover = Cover::must;
   out.undecided_edges = 0;
   return true;
+}
+
+Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p) {
+  if (r.empty() || !t.stable || t.wild || t.kind != PrimKind::triangle) return Cover::may;
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
+  const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    int neg = 0, pos = 0;
+    for (int c = 0; c < 4; ++c) {
+      const int e = edge_sure(t, k, X[c & 1], Y[c >> 1]);
+      neg += e < 0, pos += e > 0;
+    }
+    if (neg == 4) return Cover::must_not;
+    if (pos != 4) all_in = false;
+  }
+  return all_in && !t.cap_may ? Cover::must : Cover::may;
 }
 
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
@@ -701,6 +781,13 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       }
     }
     const auto prims = assemble(d, d.state.provoking_vertex == scene::ProvokingVertex::first);
+    g.prims.reserve(prims.size());
+    // Screen vertices of the draw's own (unclipped) vertices, computed once each (a mesh
+    // shares each vertex between several triangles): 0 not yet, 1 done, 2 out of range.
+    std::vector<ScreenVertex> screen(nv);
+    std::vector<std::uint8_t> screen_state(nv, 0);
+    std::array<VertexIn, exact::kMaxClipVertices> pin;
+    std::array<ScreenVertex, exact::kMaxClipVertices> sv;
     const bool depth_clamp = d.state.depth && d.state.depth->clamp;
     exact::ClipPlanes planes;
     planes.near = !depth_clamp;
@@ -862,11 +949,11 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           for (int k = 0; k < 3; ++k) cp[i].lambda[k] = Iv(k == i ? 1 : 0);
         }
       } else {
-        ++st.clip_exact;
-        n = exact::clip_triangle_exact(P, pl, cp);
+        bool rationals = false;
+        n = exact::clip_triangle_exact(P, pl, cp, &rationals);
+        ++(rationals ? st.clip_exact : st.clip_filtered);
         if (n < 3) continue;
       }
-      std::array<VertexIn, exact::kMaxClipVertices> pin;
       std::array<bool, exact::kMaxClipVertices> on_far{};
       // Per-coordinate error of the inputs (object draws: the transform's).
       std::array<double, 4> in_err{};
@@ -920,8 +1007,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       };
       for (int i = 0; i < n; ++i) {
         if (cp[i].original >= 0) {
-          pin[i] = vin[a.v[cp[i].original]];
-          continue;
+          continue;  // an input vertex: its screen vertex comes from `screen`
         }
         VertexIn& v = pin[i];
         v.exact_centre = false;
@@ -989,10 +1075,17 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         v.key = h;
       }
       (void)exact_in;
-      std::array<ScreenVertex, exact::kMaxClipVertices> sv;
       bool ok = true;
       for (int i = 0; i < n && ok; ++i) {
-        ok = to_screen(pin[i], vpi, p, st, sv[i]);
+        if (cp[i].original >= 0) {
+          const std::uint32_t vi = a.v[std::size_t(cp[i].original)];
+          if (screen_state[vi] == 0)
+            screen_state[vi] = to_screen(vin[vi], vpi, p, st, screen[vi]) ? 1 : 2;
+          ok = screen_state[vi] == 1;
+          if (ok) sv[i] = screen[vi];
+        } else {
+          ok = to_screen(pin[i], vpi, p, st, sv[i]);
+        }
         if (ok && on_far[i]) sv[i].z = widen(vpi.sz + vpi.oz, p.window_rel_error + p.window_abs_error);
       }
       if (!ok) {

@@ -53,9 +53,10 @@ struct CoverageStats {
   std::uint64_t snap_fast = 0;      // vertex coordinates snapped from the double enclosure
   std::uint64_t snap_exact = 0;     // ... that needed rationals
   std::uint64_t clip_exact = 0;     // triangles clipped in rationals
+  std::uint64_t clip_filtered = 0;  // ... decided by the interval filter instead
   CoverageStats& operator+=(const CoverageStats& o) {
     samples_fast += o.samples_fast, samples_exact += o.samples_exact;
-    snap_fast += o.snap_fast, snap_exact += o.snap_exact, clip_exact += o.clip_exact;
+    snap_fast += o.snap_fast, snap_exact += o.snap_exact, clip_exact += o.clip_exact, clip_filtered += o.clip_filtered;
     return *this;
   }
 };
@@ -143,6 +144,12 @@ struct SampleVerdict {
 SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
                        CoverageStats& stats);
 // The same decided by the filtered test alone; false when it cannot decide (tests).
+// Every pixel centre of rectangle r at once (the judge's fast pass, docs/oracles.md "Speed"):
+// must_not when the filtered test finds one edge surely negative at the four corner centres,
+// must when it finds every edge surely positive there (each candidate's edge function is affine,
+// so its sign at the corners holds over the rectangle; the inside of each edge, ties included,
+// is convex); else may, meaning undecided: classify each sample. Not counted in the statistics.
+Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p);
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
                    SampleVerdict& out);
 // The same decided by the exact corner evaluation alone (tests).

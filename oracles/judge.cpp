@@ -43,6 +43,35 @@ bool colour_inside_all(const PixelState& e, const image::Framebuffer& fb, std::s
   return true;
 }
 
+// Is the target's pixel i inside a fast-pass history (envelope.hpp: stored units as floats)?
+bool fast_inside_state(const FastPixel& f, const std::bitset<256>& stencil, const image::Framebuffer& fb,
+                       std::size_t i) {
+  if (fb.color_format == scene::ColorFormat::rgba8) {
+    for (std::size_t c = 0; c < 4; ++c) {
+      const float v = float(fb.color8[i * 4 + c]);
+      if (!(f.clo[c] <= v && v <= f.chi[c])) return false;
+    }
+  } else {
+    for (std::size_t c = 0; c < 4; ++c) {
+      const float v = fb.color32f[i * 4 + c];
+      if (std::isnan(v)) {
+        if (!(std::isinf(f.clo[c]) && std::isinf(f.chi[c]))) return false;
+      } else if (!(f.clo[c] <= v && v <= f.chi[c])) {
+        return false;
+      }
+    }
+  }
+  if (fb.depth_format != scene::DepthFormat::none && !fb.depth.empty()) {
+    const double v = depth_stored(fb, i);
+    if (std::isnan(v)) {
+      if (!(std::isinf(f.zlo) && std::isinf(f.zhi))) return false;
+    } else if (!(double(f.zlo) <= v && v <= double(f.zhi))) {
+      return false;
+    }
+  }
+  return !fb.has_stencil || fb.stencil.empty() || stencil.test(fb.stencil[i]);
+}
+
 std::string fmt(double v) {
   std::ostringstream o;
   o.precision(9);
@@ -73,9 +102,9 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
   return "";
 }
 
-int width_bucket(const PixelEnvelope& e, bool unorm8) {
+int width_bucket(const std::array<Iv, 4>& color, bool unorm8) {
   double w = 0;
-  for (const Iv& c : e.color) w = std::max(w, unorm8 ? c.width() : c.width() * 255);
+  for (const Iv& c : color) w = std::max(w, unorm8 ? c.width() : c.width() * 255);
   if (!std::isfinite(w) || w >= 255) return 8;
   static constexpr double kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
   for (int b = 0; b < 8; ++b)
@@ -282,13 +311,28 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   v.classes.assign(std::size_t(v.width) * v.height, PixelClass::permitted);
   const bool unorm8 = s.framebuffer.color == scene::ColorFormat::rgba8;
   PixelEnvelope e;
-  for (std::uint32_t y = 0; y < v.height; ++y) {
+  std::vector<FastPixel> band;
+  const std::bitset<256>& clear_stencil = o.clear_state().stencil;
+  for (std::uint32_t y0 = 0; y0 < v.height; y0 += kEnvelopeTile) {
+    // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
+    // inside the envelope; every other pixel is evaluated in full.
+    o.fast_band(std::int32_t(y0), band);
+    for (std::uint32_t y = y0; y < std::min(v.height, y0 + kEnvelopeTile); ++y) {
     for (std::uint32_t x = 0; x < v.width; ++x) {
       const std::size_t i = target.index(x, y);
-      o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
-      ++v.width_histogram[std::size_t(width_bucket(e, unorm8))];
+      const FastPixel& fp = band[std::size_t(y - y0) * v.width + x];
+      const bool fast_inside = fp.single && fast_inside_state(fp, clear_stencil, target, i);
       PixelClass c;
-      if (!inside(e, target, x, y)) {
+      if (fast_inside) {
+        ++v.fast_pixels;
+        std::array<Iv, 4> fc;
+        for (int k = 0; k < 4; ++k) fc[std::size_t(k)] = fp.color(k);
+        ++v.width_histogram[std::size_t(width_bucket(fc, unorm8))];
+      } else {
+        o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
+        ++v.width_histogram[std::size_t(width_bucket(e.color, unorm8))];
+      }
+      if (!fast_inside && !inside(e, target, x, y)) {
         c = PixelClass::violation;
         ++v.violation;
         Violation vi = explain(o, target, std::int32_t(x), std::int32_t(y), e);
@@ -312,6 +356,7 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
         ++(same ? v.exact : v.permitted);
       }
       v.classes[i] = c;
+    }
     }
   }
   v.coverage = o.coverage_stats;
@@ -342,9 +387,12 @@ nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
       {"snap_fast", v.coverage.snap_fast},
       {"snap_exact_rational", v.coverage.snap_exact},
       {"clip_exact_rational", v.coverage.clip_exact},
+      {"clip_interval_filter", v.coverage.clip_filtered},
       {"fragments", v.envelope.fragments},
       {"shared_edge_pairs", v.envelope.pairs},
       {"scenario_merges", v.envelope.scenario_merges},
+      {"pixels_fast_pass", v.fast_pixels},
+      {"fragments_fast_pass", v.envelope.fast_fragments},
       {"envelope_width_histogram_lsb",
        {{"0", v.width_histogram[0]}, {"1", v.width_histogram[1]}, {"2", v.width_histogram[2]},
         {"3-4", v.width_histogram[3]}, {"5-8", v.width_histogram[4]}, {"9-16", v.width_histogram[5]},

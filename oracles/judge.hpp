@@ -63,6 +63,10 @@ struct Verdict {
   std::vector<Violation> violations;    // every violating pixel, in scan order
   std::uint64_t exact = 0, permitted = 0, violation = 0;
   std::array<std::uint64_t, kReasonCount> by_reason{};
+  // Pixels whose value lies inside the fast pass's single history (SceneOracle::fast_band),
+  // not evaluated in full; their width-histogram entry is that history's width (no wider
+  // than the full envelope's).
+  std::uint64_t fast_pixels = 0;
   std::array<std::uint64_t, kWidthBuckets> width_histogram{};
   CoverageStats coverage;
   EnvelopeStats envelope;

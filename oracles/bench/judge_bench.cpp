@@ -4,6 +4,9 @@
 // same scene from one run: judge_bench --benchmark_format=console.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
+#include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
@@ -55,14 +58,17 @@ void judge_loop(benchmark::State& st, const scene::Scene& s, const char* profile
   const image::Framebuffer fb = pipeline::render(s);
   oracles::PrecisionProfile p;
   oracles::profile_by_name(profile, 8, p);
-  double fallback = 0;
+  double fallback = 0, fast = 0;
   for (auto _ : st) {
     const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
     const double tot = double(v.coverage.samples_fast + v.coverage.samples_exact);
     fallback = tot > 0 ? double(v.coverage.samples_exact) / tot : 0;
+    fast = double(v.fast_pixels) / double(std::max<std::size_t>(1, v.classes.size()));
     benchmark::DoNotOptimize(v.violation);
   }
   st.counters["exact_fallback_rate"] = fallback;
+  // Pixels the fast pass decided (the rest were evaluated in full).
+  st.counters["fast_pass_pixels"] = fast;
 }
 
 void register_all() {
@@ -70,6 +76,16 @@ void register_all() {
     benchmark::RegisterBenchmark((std::string(name) + "/render").c_str(), [make](benchmark::State& st) {
       const scene::Scene s = make();
       for (auto _ : st) benchmark::DoNotOptimize(pipeline::render(s));
+    })->Unit(benchmark::kMicrosecond);
+    // The oracle's per-scene set-up alone (geometry, snapping, per-triangle constants, bins).
+    benchmark::RegisterBenchmark((std::string(name) + "/setup_spec").c_str(), [make](benchmark::State& st) {
+      const scene::Scene s = make();
+      oracles::PrecisionProfile p;
+      oracles::profile_by_name("spec", 8, p);
+      for (auto _ : st) {
+        oracles::SceneOracle o(s, p);
+        benchmark::DoNotOptimize(o.prims().size());
+      }
     })->Unit(benchmark::kMicrosecond);
     for (const char* prof : {"reference", "spec"})
       benchmark::RegisterBenchmark((std::string(name) + "/judge_" + prof).c_str(), [make, prof](benchmark::State& st) {

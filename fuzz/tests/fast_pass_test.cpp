@@ -1,0 +1,114 @@
+// The judge's fast pass (SceneOracle::fast_band, docs/oracles.md "Speed") against the full
+// evaluation, on generated scenes of every distribution: where the pass follows a pixel, its
+// single history lies inside one state of evaluate()'s envelope (every channel, depth), so a
+// value it accepts the full envelope accepts, and the judge's verdicts are the full judge's.
+// It must also follow most pixels of simple scenes, or it is no fast path.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <iostream>
+
+#include "fuzz/generators/scene_gen.hpp"
+#include "oracles/envelope.hpp"
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
+#include "scene/validate.hpp"
+
+namespace rasterproof::fuzz {
+namespace {
+
+int cases() {
+  if (const char* c = std::getenv("RASTERPROOF_FAST_PASS_CASES"); c && std::atoi(c) > 0) return std::atoi(c);
+  return 150;
+}
+
+bool contained(const oracles::FastPixel& f, const oracles::PixelState& s) {
+  for (int k = 0; k < 4; ++k)
+    if (!(s.color[std::size_t(k)].lo <= f.color(k).lo && f.color(k).hi <= s.color[std::size_t(k)].hi)) return false;
+  return s.depth.lo <= f.depth().lo && f.depth().hi <= s.depth.hi;
+}
+
+struct Counts {
+  std::uint64_t pixels = 0, single = 0, outside = 0;
+};
+
+// Every followed pixel of scene s under profile p; the first offender is reported.
+void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Counts& n, const std::string& what) {
+  oracles::SceneOracle o(s, p);
+  std::vector<oracles::FastPixel> band;
+  const std::int32_t W = std::int32_t(s.framebuffer.width), H = std::int32_t(s.framebuffer.height);
+  for (std::int32_t y0 = 0; y0 < H; y0 += oracles::kEnvelopeTile) {
+    o.fast_band(y0, band);
+    for (std::int32_t y = y0; y < std::min(H, y0 + oracles::kEnvelopeTile); ++y)
+      for (std::int32_t x = 0; x < W; ++x) {
+        ++n.pixels;
+        const oracles::FastPixel& f = band[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)];
+        if (!f.single) continue;
+        ++n.single;
+        const oracles::PixelEnvelope e = o.evaluate(x, y);
+        bool in = false;
+        for (const auto& st : e.states) in = in || contained(f, st);
+        if (!in && n.outside++ == 0)
+          ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y
+                        << ") fast history r [" << f.clo[0] << ", " << f.chi[0] << "] depth ["
+                        << f.zlo << ", " << f.zhi << "] not inside the envelope (r [" << e.color[0].lo
+                        << ", " << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
+      }
+  }
+}
+
+class FastPass : public ::testing::TestWithParam<Distribution> {};
+
+TEST_P(FastPass, HistoriesLieInsideTheEnvelope) {
+  const Distribution dist = GetParam();
+  Counts n;
+  for (std::uint64_t seed = 1; seed <= std::uint64_t(cases()) && n.outside == 0; ++seed) {
+    const GeneratedScene g = gen_generated(dist)(rc::Random(seed), 50).value();
+    if (!scene::validate(g.scene).empty()) continue;
+    for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()})
+      check_scene(g.scene, p, n, std::string(distribution_name(dist)) + " seed " + std::to_string(seed));
+  }
+  std::cout << "[ fast pass ] " << distribution_name(dist) << ": " << n.single << " of " << n.pixels
+            << " pixels followed\n";
+  EXPECT_EQ(n.outside, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Distributions, FastPass, ::testing::ValuesIn(all_distributions()),
+                         [](const auto& info) { return std::string(distribution_name(info.param)); });
+
+// A plain Gouraud mesh with depth (the judge benchmark's hard case, smaller): the pass follows
+// every pixel a single primitive covers surely, and the verdict is clean with most pixels
+// decided by it.
+TEST(FastPass, FollowsAPlainMesh) {
+  scene::Scene s;
+  s.framebuffer.width = s.framebuffer.height = 64;
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  scene::Draw d;
+  const int m = 4;
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i <= m; ++i) {
+      d.vertices.position.push_back({float(2.0 * i / m - 1), float(2.0 * j / m - 1), 0.25f + 0.1f * float(i), 1});
+      d.vertices.color.push_back({float(i) / m, float(j) / m, 0.5f, 1});
+    }
+  std::vector<std::uint32_t> idx;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const std::uint32_t a = std::uint32_t(j * (m + 1) + i), b = a + 1, c = a + std::uint32_t(m + 1), e = c + 1;
+      idx.insert(idx.end(), {a, b, c, c, b, e});
+    }
+  d.indices = idx;
+  d.state.depth = scene::DepthState{};
+  s.draws.push_back(d);
+  const image::Framebuffer fb = pipeline::render(s);
+  for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()}) {
+    const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
+    EXPECT_EQ(v.violation, 0u) << p.name;
+    EXPECT_GT(v.fast_pixels, 64u * 64u * 3 / 4) << p.name;  // edges through pixel centres: evaluate()
+    Counts n;
+    check_scene(s, p, n, "mesh");
+    EXPECT_EQ(n.outside, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace rasterproof::fuzz
