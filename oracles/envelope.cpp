@@ -129,6 +129,7 @@ inline bool quick_unorm8(double l, double h, bool float_first, UnormRounding r, 
     const double f = v - floor_small(v);
     return f > margin && f < 1 - margin;
   };
+  if (std::isnan(l) || std::isnan(h)) return false;
   double lo, hi;
   if (r == UnormRounding::nearest) {
     if (l <= 0) lo = 0;
@@ -721,7 +722,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
       const double K1 = n0 + n2, K2 = n0 + n1;
       m1 = K1 * H1 * f.q[1] / ((K1 + (r1 + H1) * f.q[1]) * sum) * (1 - 0x1p-40);
       m2 = K2 * H2 * f.q[2] / ((K2 + (r2 + H2) * f.q[2]) * sum) * (1 - 0x1p-40);
-      if (!(m1 >= 0) || !(m2 >= 0)) m1 = m2 = 0;
+      if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
     }
   }
   const bool reference = p_.attribute_rounds_to_float;
