@@ -873,6 +873,18 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           inside = q[3].hi > 0 && q[0].lo <= q[3].hi + m && -q[0].hi <= q[3].hi + m &&
                    q[1].lo <= q[3].hi + m && -q[1].hi <= q[3].hi + m &&
                    (!planes.near || q[2].hi >= -m) && (!planes.far || q[2].lo <= q[3].hi + m);
+          // pointClippingBehavior (vertexpostproc.adoc §Primitive Clipping): under
+          // USER_CLIP_PLANES_ONLY a point is discarded only by user clip planes (none here), so
+          // one whose vertex lies outside the view volume is still drawn where it projects;
+          // behind the eye (w <= 0) that position comes from a division by w <= 0, which this
+          // model does not follow: anywhere (MAY).
+          if (!inside && p.point_clipping != PointClipping::all_clip_planes) {
+            if (!(q[3].lo > 0)) {
+              wild_prim(int(pi), PrimKind::point);
+              continue;
+            }
+            inside = true;
+          }
         }
         if (!inside) continue;
         for (int k = 0; k < a.count; ++k) ok = ok && to_screen(ends[k], vpi, p, st, sv[k]);

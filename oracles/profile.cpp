@@ -20,6 +20,7 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_bias_exact = true;
   p.depth_bias_slope_exact = true;
   p.depth_clamps_out_of_range = true;
+  p.point_clipping = PointClipping::all_clip_planes;  // pipeline/clip.cpp discards such points
   // The reference computes in double (53-bit) and rounds to float where it stores: a few ULP
   // of double on the terms.
   // The oracle evaluates the reference's own expressions (x / w * scale + offset) in outward-

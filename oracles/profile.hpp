@@ -33,6 +33,13 @@ enum class UnormRounding : unsigned char {
   either_neighbour,  // spec: one of the two nearest integers (fundamentals.adoc, SPEC-NOTES §7)
   nearest,           // round to nearest (reference: floor(v (2^n-1) + 1/2))
 };
+// pointClippingBehavior (VkPhysicalDevicePointClippingProperties; vertexpostproc.adoc §Primitive
+// Clipping): whether a point whose vertex lies outside the view volume is discarded.
+enum class PointClipping : unsigned char {
+  all_clip_planes,        // VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES: discarded
+  user_clip_planes_only,  // VK_POINT_CLIPPING_BEHAVIOR_USER_CLIP_PLANES_ONLY: drawn where it projects
+  either,                 // the spec profile: a device may report either
+};
 // Where attribute and depth interpolation evaluate the barycentrics.
 enum class InterpolationPositions : unsigned char {
   snapped_or_unsnapped,  // any vertex position between the exact and the snapped one (lavapipe
@@ -51,6 +58,7 @@ struct PrecisionProfile {
   bool depth_bias_exact = false;  // depthBiasExact: r = 2^-n exactly (else r <= 2 * 2^-n)
   bool depth_bias_slope_exact = false;  // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
+  PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
   // Relative error (unitless) of the viewport transform and perspective division, applied to
   // the magnitude of the terms: fundamentals.adoc §Floating-Point Computation ("1 part in 10^5"
   // would be far looser; we use float32 arithmetic's few ULP, docs/tolerances.md).

@@ -289,7 +289,9 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   VulkanDeviceInfo info;
   info.index = index;
   VkPhysicalDeviceDriverProperties drv{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDevicePointClippingProperties pc{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_POINT_CLIPPING_PROPERTIES};
   VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+  drv.pNext = &pc;
   p2.pNext = &drv;
   vkGetPhysicalDeviceProperties2(pd, &p2);
   const VkPhysicalDeviceProperties& p = p2.properties;
@@ -305,6 +307,11 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   info.profile = oracles::spec_profile(int(l.subPixelPrecisionBits));
   info.profile.name = "vulkan:" + info.name;
   info.profile.provoking_first = true;
+  // The device's pointClippingBehavior (Vulkan 1.1) decides what happens to points outside the
+  // view volume.
+  info.profile.point_clipping = pc.pointClippingBehavior == VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
+                                    ? oracles::PointClipping::all_clip_planes
+                                    : oracles::PointClipping::user_clip_planes_only;
   info.features = features_of(caps);
   auto add = [&](const char* k, const std::string& v) { info.limits.emplace_back(k, v); };
   add("apiVersion", info.api_version);
@@ -324,6 +331,9 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   add("maxSamplerAnisotropy", std::to_string(l.maxSamplerAnisotropy));
   add("maxSamplerLodBias", std::to_string(l.maxSamplerLodBias));
   add("maxImageDimension2D", std::to_string(l.maxImageDimension2D));
+  add("pointClippingBehavior", pc.pointClippingBehavior == VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
+                                   ? "ALL_CLIP_PLANES"
+                                   : "USER_CLIP_PLANES_ONLY");
   if (!caps.usable) add("unusable", caps.unusable_reason);
   return info;
 }

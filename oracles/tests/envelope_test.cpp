@@ -34,6 +34,32 @@ TEST(Envelope, UnormConversionLatitude) {
   EXPECT_EQ(ref.color[2].hi, 0);
 }
 
+// A point of size 4 whose vertex lies left of the view volume (x_c = -1.25 w_c) with its square
+// reaching pixel column 0 of a 4x4 target (docs/known-failures/lavapipe-point-outside-view-
+// volume.json): discarded under ALL_CLIP_PLANES (the reference profile, a device reporting it),
+// drawable under USER_CLIP_PLANES_ONLY and so under the spec profile, which admits either
+// (vertexpostproc.adoc §Primitive Clipping). Column 1 is beyond its square either way.
+TEST(Envelope, PointClippingBehaviour) {
+  scene::Scene s = test::make_scene(4, 4);
+  scene::Draw d;
+  d.topology = scene::Topology::point_list;
+  d.vertices.position = {{-1.25f, 0, 0.5f, 1}};
+  d.vertices.color = {{1, 1, 1, 1}};
+  d.state.point_size = 4;
+  s.draws.push_back(d);
+  PrecisionProfile all = spec_profile(), user = spec_profile();
+  all.point_clipping = PointClipping::all_clip_planes;
+  user.point_clipping = PointClipping::user_clip_planes_only;
+  for (const PrecisionProfile& p : {reference_profile(), all})
+    EXPECT_EQ(SceneOracle(s, p).evaluate(0, 1).color[0].hi, 0) << p.name;
+  for (const PrecisionProfile& p : {spec_profile(), user}) {
+    const PixelEnvelope e = SceneOracle(s, p).evaluate(0, 1);
+    EXPECT_EQ(e.color[0].lo, 0) << p.name;
+    EXPECT_EQ(e.color[0].hi, 255) << p.name;
+    EXPECT_EQ(SceneOracle(s, p).evaluate(2, 1).color[0].hi, 0) << p.name;
+  }
+}
+
 // Coplanar triangles: the second (green) is the first (red) with its vertices rotated, depth
 // test less. Their depths are equal, so under the spec either may be visible (z-fighting is
 // MAY) at d16 and at d32f. With green 0.01 nearer it must win at both formats: the spec's
