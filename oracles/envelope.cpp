@@ -536,6 +536,10 @@ void SceneOracle::fast_setup() {
     } else {
       mode = st.interpolation == scene::Interpolation::perspective ? 2 : 1;
     }
+    // Perspective weights with one 1/w at every vertex (and exact barycentrics: no box) are the
+    // barycentrics themselves: b_k q / (q sum b) = b_k.
+    const bool equal_w = t.v[0].inv_w.lo == t.v[1].inv_w.lo && t.v[0].inv_w.lo == t.v[2].inv_w.lo &&
+                         is_point(t.v[0].inv_w) && is_point(t.v[1].inv_w) && is_point(t.v[2].inv_w);
     // Barycentrics of the centre instance as planes in the pixel indices (x, y): the edge
     // function e_k = ex (Y - cy_a) - ey (X - cx_a) at X = S x + S/2, Y = S y + S/2, over
     // D = e_0 + e_1 + e_2 (constant: twice the area).
@@ -574,6 +578,7 @@ void SceneOracle::fast_setup() {
       ok = ok && std::isfinite(M[k]) && delta[k] < kTiny;
     }
     if (!ok) continue;
+    if (mode == 2 && equal_w && !f.boxed) mode = 1;
     // Depth plane (depth is interpolated affinely: fragment_depth).
     const bool depth_used = has_depth && st.depth && st.depth->test;
     {
@@ -713,15 +718,16 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
     const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
     const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-    const double sum = n0 + n1 + n2;
-    w1 = n1 / sum, w2 = n2 / sum;
+    const double inv = 1 / (n0 + n1 + n2);  // sum >= qmin > 0 (fast_setup)
+    w1 = n1 * inv, w2 = n2 * inv;
     // weights()' interval contains w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is
-    // increasing and concave in r_k: K r q / (K + r q), K the other two terms), shrunk by its
-    // rounding.
+    // increasing and concave in r_k: r q / (K + r q), K the other two terms), which is
+    // K H q / ((sum + H q) sum) >= K H q inv^2 (1 - H q inv) (1 / (1 + e) >= 1 - e), shrunk
+    // by its rounding.
     if (f.boxed) {
-      const double K1 = n0 + n2, K2 = n0 + n1;
-      m1 = K1 * H1 * f.q[1] / ((K1 + (r1 + H1) * f.q[1]) * sum) * (1 - 0x1p-40);
-      m2 = K2 * H2 * f.q[2] / ((K2 + (r2 + H2) * f.q[2]) * sum) * (1 - 0x1p-40);
+      const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * f.q[1] * inv, e2 = H2 * f.q[2] * inv;
+      m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
+      m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
       if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
     }
   }
