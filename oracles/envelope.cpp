@@ -200,6 +200,29 @@ Iv blend_op(BlendOp op, Iv s, Iv sf, Iv d, Iv df) {
   return Iv(0);
 }
 
+// Blending of a fragment's colour (float domain) over the stored colour `dst` (stored units):
+// every factor and op in intervals, UNORM clamps, the profile's blend error
+// (framebuffer.adoc §Blending). Inclusion-isotone: narrower inputs give a narrower result.
+std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>& color, const std::array<Iv, 4>& dst,
+                           bool unorm8, double blend_lsb_error) {
+  std::array<Iv, 4> sv = color, dv, kv, out;
+  for (int c = 0; c < 4; ++c) {
+    dv[c] = unorm8 ? Iv(dst[c].lo / 255, dst[c].hi / 255) * Iv(1) : dst[c];
+    kv[c] = Iv(b.constant[c]);
+    if (unorm8) sv[c] = clamp(sv[c], 0, 1), dv[c] = clamp(dv[c], 0, 1), kv[c] = clamp(kv[c], 0, 1);
+    if (!(sv[c].lo <= sv[c].hi)) sv[c] = unorm8 ? Iv(0, 1) : Iv::entire();
+  }
+  for (int c = 0; c < 4; ++c) {
+    const scene::BlendEquation& eq = c == 3 ? b.alpha : b.color;
+    Iv fs = blend_factor(eq.src, c, sv, dv, kv), fd = blend_factor(eq.dst, c, sv, dv, kv);
+    if (unorm8) fs = clamp(fs, 0, 1), fd = clamp(fd, 0, 1);
+    Iv r = blend_op(eq.op, sv[c], fs, dv[c], fd);
+    r = unorm8 ? widen(r, blend_lsb_error / 255) : widen(r, blend_lsb_error * kFloat32Ulp * r.mag());
+    out[c] = r;
+  }
+  return out;
+}
+
 struct Scenario {
   std::array<Iv, 4> color;
   Iv depth;
@@ -522,7 +545,7 @@ void SceneOracle::fast_setup() {
     if (t.kind != PrimKind::triangle || t.wild || !t.stable || t.cap_may || t.polygon) continue;
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const scene::State& st = d.state;
-    if (d.texture || st.alpha_test || st.blend || (fbd.stencil && st.stencil)) continue;
+    if (d.texture || st.alpha_test || (fbd.stencil && st.stencil)) continue;
     const PrimSetup& su = setup_[i];
     FastSetup& f = fast_[i];
     std::uint8_t mode;
@@ -600,6 +623,7 @@ void SceneOracle::fast_setup() {
       // The fragment colour (position-independent here) in stored units, as step() writes it.
       const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
       f.constant = base_color(int(i), t.bbox.x0, t.bbox.y0);
+      f.constant_f = f.constant;
       for (Iv& c : f.constant)
         c = unorm8 ? to_unorm(c, 8, p_.unorm) : (c.finite() ? to_float32(c, UnormRounding::either_neighbour) : Iv::entire());
     } else {
@@ -708,7 +732,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     ++envelope_stats.fast_fragments;
   }
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
-  if (f.mode == 3) {
+  if (f.mode == 3 && !st.blend) {
     for (int k = 0; k < 4; ++k)
       if (mask[k]) px.set_color(k, f.constant[k]);
     return true;
@@ -740,6 +764,30 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   };
   const auto stored = [&](double v) { return stored_iv(v, v); };
   std::array<Iv, 4> out;
+  if (st.blend) {
+    // Blending: the narrowed colour in the float domain (base_color's rounding to float under
+    // the reference) over the history's stored colour, then step()'s conversion; blend_iv is
+    // inclusion-isotone, so the result lies inside step()'s.
+    std::array<Iv, 4> src = f.constant_f, dst;
+    for (int k = 0; k < 4 && f.mode != 3; ++k) {
+      const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
+      const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+      const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+      if (!(lo <= hi)) return false;
+      src[k] = Iv(lo, hi);
+      if (reference) src[k] = to_float32(src[k], UnormRounding::nearest);
+    }
+    for (int k = 0; k < 4; ++k) dst[k] = px.color(k);
+    const std::array<Iv, 4> b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error);
+    for (int k = 0; k < 4; ++k) {
+      if (!mask[k]) continue;
+      const Iv c = unorm8 ? to_unorm(b[k], 8, p_.unorm)
+                          : (b[k].finite() ? to_float32(b[k], UnormRounding::either_neighbour) : Iv::entire());
+      if (!(c.lo <= c.hi)) return false;
+      px.set_color(k, c);
+    }
+    return true;
+  }
   for (int k = 0; k < 4; ++k) {
     if (!mask[k]) continue;
     const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
@@ -1340,24 +1388,7 @@ void SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax, P
         if (sf) s5.stencil = apply_stencil(pass_set, sf->pass, *sf);
         if (depth_write) s5.depth = zs;
         // Colour: blend, convert, write mask.
-        std::array<Iv, 4> out = color;
-        if (st.blend) {
-          std::array<Iv, 4> sv = color, dv, kv;
-          for (int c = 0; c < 4; ++c) {
-            dv[c] = unorm8 ? Iv(base.color[c].lo / 255, base.color[c].hi / 255) * Iv(1) : base.color[c];
-            kv[c] = Iv(st.blend->constant[c]);
-            if (unorm8) sv[c] = clamp(sv[c], 0, 1), dv[c] = clamp(dv[c], 0, 1), kv[c] = clamp(kv[c], 0, 1);
-            if (!(sv[c].lo <= sv[c].hi)) sv[c] = unorm8 ? Iv(0, 1) : Iv::entire();
-          }
-          for (int c = 0; c < 4; ++c) {
-            const scene::BlendEquation& eq = c == 3 ? st.blend->alpha : st.blend->color;
-            Iv fs = blend_factor(eq.src, c, sv, dv, kv), fd = blend_factor(eq.dst, c, sv, dv, kv);
-            if (unorm8) fs = clamp(fs, 0, 1), fd = clamp(fd, 0, 1);
-            Iv r = blend_op(eq.op, sv[c], fs, dv[c], fd);
-            r = unorm8 ? widen(r, p_.blend_lsb_error / 255) : widen(r, p_.blend_lsb_error * kFloat32Ulp * r.mag());
-            out[c] = r;
-          }
-        }
+        const std::array<Iv, 4> out = st.blend ? blend_iv(*st.blend, color, base.color, unorm8, p_.blend_lsb_error) : color;
         const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
         for (int c = 0; c < 4; ++c) {
           if (!mask[c]) continue;

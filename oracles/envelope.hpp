@@ -128,7 +128,7 @@ class SceneOracle {
   // The fast pass (docs/oracles.md "Speed"). For the pixels of rows [y0, y0 + kEnvelopeTile)
   // (out: width x kEnvelopeTile, row-major; rows past the framebuffer are left untouched), in
   // primitive order like a renderer: where every fragment at a pixel is a MUST of a triangle in
-  // the fast class (untextured, unlit / Gouraud / flat, no blend, alpha or stencil test) and
+  // the fast class (untextured, unlit / Gouraud / flat, no alpha or stencil test) and
   // every depth test is decided, one history of the pixel with its state contained in a state
   // of evaluate()'s envelope (the same scenario, narrower intervals: attribute and depth values
   // of the box-centre instance in plain doubles, less their rounding bound, with the same error
@@ -186,6 +186,7 @@ class SceneOracle {
     bool boxed = false;
     double bu[3] = {}, bw[3] = {}, b0[3] = {}, bcx[3] = {}, bcy[3] = {};
     std::array<Iv, 4> constant;                     // mode 3: the fragment colour, stored units
+    std::array<Iv, 4> constant_f;                   // ... before conversion (blending)
   };
   std::vector<FastSetup> fast_;
   void fast_setup();
