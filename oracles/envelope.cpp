@@ -342,11 +342,16 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       grad[k] = S * (std::abs(double(bb.xhi) - double(a.xlo)) + std::abs(double(bb.yhi) - double(a.ylo)) +
                      2 * S) / Dlo;
     }
-    double wratio = 1;
+    double wratio = 1, wgrad = 0;
     if (d.state.interpolation == scene::Interpolation::perspective) {
       double wmin = 1e300, wmax = 0;
       for (const auto& v : t.v) wmin = std::min(wmin, v.inv_w.lo), wmax = std::max(wmax, v.inv_w.hi);
       wratio = wmin > 0 ? wmax / wmin : 1e30;
+      // The 1/w plane's own terms relative to 1/w (docs/tolerances.md, perspective): a device
+      // interpolates a/w and 1/w as two float planes and divides, so even a constant attribute
+      // carries their evaluation error (|grad (1/w)|_1 (|x|+|y|) / (1/w)).
+      for (int k = 1; k < 3; ++k) wgrad += (t.v[k].inv_w - t.v[0].inv_w).mag() * grad[k];
+      wgrad = wmin > 0 ? wgrad / wmin : 1e30;
     }
     for (int k = 0; k < 4; ++k) {
       const Iv c0 = t.v[0].color[k];
@@ -356,7 +361,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
         fmax = std::max(fmax, t.v[j].color[k].mag());
       }
       su.color_err0[k] = p.attribute_ulps * 0x1p-24 * fmax + p.attribute_abs_error;
-      su.color_err_pos[k] = p.attribute_ulps * 0x1p-24 * 2 * g * wratio;
+      su.color_err_pos[k] = p.attribute_ulps * 0x1p-24 * 2 * (g * wratio + 2 * fmax * wgrad);
     }
     double g = 0;
     for (int k = 1; k < 3; ++k) {
@@ -370,7 +375,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       su.dcolor1[k] = t.v[1].color[k] - t.v[0].color[k], su.dcolor2[k] = t.v[2].color[k] - t.v[0].color[k];
     su.dz1 = t.v[1].z - t.v[0].z, su.dz2 = t.v[2].z - t.v[0].z;
     for (int k = 0; k < 3; ++k) su.grad[k] = grad[k];
-    su.wratio = wratio;
+    su.wratio = wratio, su.wgrad = wgrad;
   }
   // Flat lighting (and Phong with flat interpolation): lit once per primitive at the
   // provoking vertex, its normal or the face normal of its world positions (lighting.hpp).
@@ -549,7 +554,8 @@ Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v
   if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
   const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
   const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
-  const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * g * su.wratio * pos) + p_.attribute_abs_error;
+  const double err =
+      p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) + p_.attribute_abs_error;
   f = widen(f, err);
   if (t.polygon) f = hull(f, widen(poly, err));
   return f;
