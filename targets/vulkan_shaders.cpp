@@ -209,10 +209,12 @@ ShaderSources generate_glsl(const ShaderKey& k) {
     if (phong) o << lighting_function(k);
     o << "layout(location = 0) out vec4 o_color;\n"
          "void main() {\n";
+    // Phong without vertex colours: the material's ka and alpha are the uniforms, as the scene
+    // gives them (not interpolated varyings, whose precision at the fragment is unspecified).
     if (phong)
       o << "  vec3 N = dot(v_normal, v_normal) > 0.0 ? normalize(v_normal) : vec3(0);\n"
         << (k.vertex_color ? "  vec4 c = vec4(light(v_world, N, v_color.rgb, v_color.rgb), v_color.a);\n"
-                           : "  vec4 c = vec4(light(v_world, N, v_color.rgb, u.kd.rgb), v_color.a);\n");
+                           : "  vec4 c = vec4(light(v_world, N, u.ka_alpha.rgb, u.kd.rgb), u.ka_alpha.a);\n");
     else
       o << "  vec4 c = v_color;\n";
     if (k.textured) {
