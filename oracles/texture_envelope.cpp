@@ -76,6 +76,13 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
   bool any = true;
   for (int l = std::max(td.level_lo, 1); l <= td.level_hi; ++l) hull4(td.hull, td.level_hull[std::size_t(l)], any);
   for (Iv& c : td.hull) c = widen(c, kFilterSlack);
+  // Anisotropic sampling: "the particular scheme for anisotropic texture filtering is
+  // implementation-dependent" (textures.adoc §Texel Anisotropic Filtering, SPEC-NOTES §8), so
+  // nothing but the format bounds the result: [0, 1] for UNORM8, any value for float textures.
+  // Not a convex combination of the texels on lavapipe (EWA: a constant 0.5 texture filtered to
+  // 1, docs/tolerances.md).
+  if (sm.anisotropy > 1)
+    for (Iv& c : td.hull) c = ti->second.format == scene::TextureFormat::rgba8 ? Iv(0, 1) : Iv::entire();
   return td;
 }
 

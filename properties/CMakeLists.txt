@@ -35,12 +35,11 @@ if(BUILD_TESTING)
   # Against the reference pipeline (>= 100 cases each).
   rasterproof_property_run(reference "*" property
     "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_OUT=${_out}/reference")
-  # Against lavapipe (skips with the reason when no Vulkan device is present). The differential
-  # property on lavapipe is not in this set yet: one violation class found on it is still
-  # unclassified (docs/properties.md, "open"); run it with `ctest -L vulkan-differential`. Its cases
-  # matching a known failure of lavapipe (docs/known-failures.md) are tagged, not failed.
-  rasterproof_property_run(vulkan "-*differential*" "property;vulkan" "${_vk_env}")
-  rasterproof_property_run(vulkan-differential "*differential*" vulkan-differential "${_vk_env}")
+  # Against lavapipe (skips with the reason when no Vulkan device is present), the differential
+  # property included (100 cases): its cases matching a known failure of lavapipe
+  # (docs/known-failures.md) are tagged, not failed; every other violation fails. Alone:
+  # `ctest -R 'vulkan\..*differential'` (docs/properties.md).
+  rasterproof_property_run(vulkan "*" "property;vulkan" "${_vk_env}")
   # 10k cases each: `ctest -L slow` (not part of the default run).
   rasterproof_property_run(slow "*" "property;slow"
     "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow")

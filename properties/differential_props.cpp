@@ -1,6 +1,9 @@
 // The differential property: a target's rendering of a generated scene is never judged a
 // violation by the oracle under the target's own precision profile (DESIGN.md §5).
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "fuzz/generators/scene_gen.hpp"
 #include "oracles/envelope.hpp"
@@ -63,16 +66,24 @@ bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Fram
 // front stencil state (docs/known-failures/lavapipe-polygon-mode-back-stencil.json). The case
 // matches when the whole image is clean once every such draw's back stencil state is its front
 // one, i.e. that substitution explains every violation.
-bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
-                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+// The scene with every polygon-mode line/point draw's back stencil state replaced by its front
+// one; `any`: some draw changed.
+scene::Scene front_stencil_in_polygon_modes(const scene::Scene& s, bool& any) {
   scene::Scene front = s;
-  bool any = false;
+  any = false;
   for (scene::Draw& d : front.draws)
     if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
         d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) {
       d.state.stencil->back = d.state.stencil->front;
       any = true;
     }
+  return front;
+}
+
+bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
+                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+  bool any = false;
+  const scene::Scene front = front_stencil_in_polygon_modes(s, any);
   return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
 }
 
@@ -152,6 +163,9 @@ constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
     {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
 };
+// The whole-image matcher, applied first when a case combines several known failures.
+constexpr std::size_t kPolygonModeStencil = 2;
+static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mode_back_stencil);
 
 void never_a_violation(targets::Target& t) {
   fuzz::SceneGenOptions o;
@@ -180,9 +194,37 @@ void never_a_violation(targets::Target& t) {
 std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
                           const oracles::Verdict& v) {
   if (v.clean()) return "";
+  const auto applies = [&](const KnownFailure& k) { return t.name().rfind(k.target_prefix, 0) == 0; };
   for (const KnownFailure& k : kKnownFailures)
-    if (t.name().rfind(k.target_prefix, 0) == 0 && k.matches(s, fb, v, t.profile())) return k.id;
-  return "";
+    if (applies(k) && k.matches(s, fb, v, t.profile())) return k.id;
+  // Several known failures in one case (seeds 762288, 984460 of docs/properties.md): the
+  // polygon-mode stencil substitution first (it explains the pixels it cleans), then every
+  // remaining violation matched on its own by one of the per-pixel matchers.
+  std::vector<std::string> ids;
+  oracles::Verdict rest = v;
+  bool any = false;
+  const scene::Scene front = front_stencil_in_polygon_modes(s, any);
+  if (any && s.framebuffer.stencil && applies(kKnownFailures[kPolygonModeStencil])) {
+    oracles::Verdict w = oracles::judge(front, fb, nullptr, t.profile());
+    if (w.violation < v.violation) rest = std::move(w), ids.push_back(kKnownFailures[kPolygonModeStencil].id);
+  }
+  for (const oracles::Violation& x : rest.violations) {
+    oracles::Verdict one;
+    one.violations = {x};
+    one.violation = 1;
+    const KnownFailure* hit = nullptr;
+    for (const KnownFailure& k : kKnownFailures)
+      if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(s, fb, one, t.profile())) {
+        hit = &k;
+        break;
+      }
+    if (!hit) return "";
+    if (std::find(ids.begin(), ids.end(), hit->id) == ids.end()) ids.push_back(hit->id);
+  }
+  std::sort(ids.begin(), ids.end());
+  std::string out;
+  for (const std::string& id : ids) out += (out.empty() ? "" : " + ") + id;
+  return out;
 }
 
 std::vector<Property> differential_properties() {

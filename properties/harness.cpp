@@ -91,7 +91,8 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
   meta.description = p.name;
   rc::detail::TestParams params = rc::detail::configuration().testParams;
   params.maxSuccess = std::max(params.maxSuccess, cases);
-  params.disableShrinking = false;
+  // Shrinking follows RapidCheck's configuration (RC_PARAMS=noshrink=1 reports the first failing
+  // case as generated: shrinking on lavapipe can take many minutes).
   const auto result = rc::detail::checkTestable(testable, meta, params);
   RunResult out;
   if (result.template is<rc::detail::SuccessResult>()) {

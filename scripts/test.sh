@@ -13,7 +13,7 @@ run_suite() {
   bash scripts/build.sh "$preset"
   echo "== test ($preset)"
   ctest --test-dir "build/$preset" --output-on-failure -j "${RASTERPROOF_JOBS:-$(nproc)}" \
-    -LE "slow|vulkan-differential" ${RASTERPROOF_CTEST_ARGS:-} || status=1
+    -LE slow ${RASTERPROOF_CTEST_ARGS:-} || status=1
 }
 run_suite "$main"
 if [ "${RASTERPROOF_SKIP_ASAN:-0}" != "1" ]; then

@@ -51,6 +51,36 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
 }
 
+// Cases of the differential property on lavapipe that combine several known failures (each
+// violation explained by one of them): clean on the reference, tagged with every id on lavapipe.
+TEST(KnownFailures, CombinationsAreMatchedByEveryId) {
+  std::string why;
+  targets::Target* t = target_under_test(&why);
+  if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"lavapipe-seed-762288.json", "lavapipe-noperspective-clipped-out-of-hull + lavapipe-point-outside-view-volume"},
+      {"lavapipe-seed-984460.json", "lavapipe-point-outside-view-volume + lavapipe-polygon-mode-back-stencil"},
+  };
+  const auto files = scenes_in("properties/tests/known-failure-combinations");
+  ASSERT_EQ(files.size(), expected.size());
+  const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
+  for (const auto& [name, ids] : expected) {
+    SCOPED_TRACE(name);
+    const scene::LoadResult lr =
+        scene::load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "properties/tests/known-failure-combinations" / name);
+    ASSERT_TRUE(lr.ok());
+    targets::RenderResult r = t->render(*lr.scene);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
+    if (t->name() == "reference") {
+      EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
+    } else if (lavapipe) {
+      EXPECT_GT(v.violation, 0u) << "no longer fails on " << t->name();
+      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), ids);
+    }
+  }
+}
+
 // Counterexamples of the differential property on lavapipe that were our bugs, fixed (the
 // oracle's: docs/oracles.md, soundness fixes; the Vulkan target's: a spot exponent 0 as GLSL
 // pow(0, 0)): judged clean on every target from now on.
