@@ -138,7 +138,9 @@ bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Fram
     const bool points = d.topology == scene::Topology::point_list ||
                         (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
     if (!points) continue;
-    const double half = (d.topology == scene::Topology::point_list ? double(d.state.point_size) : 1.0) / 2 + 1;
+    // Polygon mode point draws its vertices with the draw's point size too (the Vulkan target
+    // writes PointSize for both).
+    const double half = double(d.state.point_size) / 2 + 1;
     for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
       const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
       if (!(w > 0) || !(std::abs(x) > w || std::abs(y) > w)) continue;
@@ -156,12 +158,62 @@ bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Fram
   return true;
 }
 
+// lavapipe: a polygon drawn in polygon mode point is clipped at a guard band beyond the view
+// volume's x/y planes (x = -2w here), and the vertices that clipping creates there are drawn as
+// points (docs/known-failures/lavapipe-polygon-mode-point-guard-band-vertex.json). Every
+// violating pixel centre lies within the point's half size plus one pixel both of the viewport's
+// border and of a segment between two vertices (w > 0) of a polygon-mode point draw, one of them
+// outside the x or y planes.
+bool lavapipe_polygon_mode_point_guard_band_vertex(const scene::Scene& s, const image::Framebuffer&,
+                                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  struct Segment {
+    double x0, y0, x1, y1, half;
+  };
+  std::vector<Segment> segs;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::point) continue;
+    struct W {
+      double x, y;
+      bool outside;
+    };
+    std::vector<W> ws;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+      if (!(w > 0)) continue;
+      ws.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2, vp.height / 2 * (y / w) + vp.y + vp.height / 2,
+                    std::abs(x) > w || std::abs(y) > w});
+    }
+    const double half = double(d.state.point_size) / 2 + 1;
+    for (std::size_t i = 0; i < ws.size(); ++i)
+      for (std::size_t j = i + 1; j < ws.size(); ++j)
+        if (ws[i].outside || ws[j].outside) segs.push_back({ws[i].x, ws[i].y, ws[j].x, ws[j].y, half});
+  }
+  if (segs.empty() || v.violations.empty()) return false;
+  const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
+  const double y0 = std::min(vp.y, vp.y + vp.height), y1 = std::max(vp.y, vp.y + vp.height);
+  for (const oracles::Violation& x : v.violations) {
+    const double px = x.x + 0.5, py = x.y + 0.5;
+    const double border = std::min({std::abs(px - x0), std::abs(px - x1), std::abs(py - y0), std::abs(py - y1)});
+    bool near = false;
+    for (const Segment& g : segs) {
+      if (border > g.half) continue;
+      const double dx = g.x1 - g.x0, dy = g.y1 - g.y0, l2 = dx * dx + dy * dy;
+      const double t = l2 > 0 ? std::clamp(((px - g.x0) * dx + (py - g.y0) * dy) / l2, 0.0, 1.0) : 0.0;
+      near = near || std::hypot(px - (g.x0 + t * dx), py - (g.y0 + t * dy)) <= g.half;
+    }
+    if (!near) return false;
+  }
+  return true;
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
     {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
     {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
     {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
     {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
+    {"lavapipe-polygon-mode-point-guard-band-vertex", "vulkan", lavapipe_polygon_mode_point_guard_band_vertex},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;

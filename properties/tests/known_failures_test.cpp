@@ -31,7 +31,7 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
   const auto files = scenes_in("docs/known-failures");
-  ASSERT_GE(files.size(), 5u);
+  ASSERT_GE(files.size(), 6u);
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& f : files) {
     SCOPED_TRACE(f.filename().string());
