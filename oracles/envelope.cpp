@@ -118,12 +118,12 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
   return {std::max(0.0, floor_small((Iv(lo) * Iv(M)).lo)), std::min(M, ceil_small((Iv(hi) * Iv(M)).hi))};
 }
 
-// The fast pass's UNORM8 colour conversion of [L(l), U(h)] (fast_apply), inline, where each end
-// is far from a rounding boundary: the same integers as to_unorm (after to_float32 under the
-// reference profile: float rounding moves a value in [0, 1] by at most 2^-25, 255 * 2^-25 <
-// 2^-17 on the UNORM scale, far below the 2^-14 margin used then). False: not decided here.
-inline bool quick_unorm8(double l, double h, bool float_first, UnormRounding r, Iv& out) {
-  constexpr double M = 255;
+// The fast pass's UNORM conversion of [L(l), U(h)] to 0..M (fast_apply), inline, where each end
+// is far from a rounding boundary: the same integers as to_unorm (UNORM8 colour after
+// to_float32 under the reference profile, `float_first`: float rounding moves a value in [0, 1]
+// by at most 2^-25, 255 * 2^-25 < 2^-17 on the UNORM scale, far below the 2^-14 margin used
+// then). False: not decided here.
+inline bool quick_unorm(double l, double h, double M, bool float_first, UnormRounding r, Iv& out) {
   const double margin = float_first ? 0x1p-14 : kIntegerMargin;
   const auto far = [margin](double v) {
     const double f = v - floor_small(v);
@@ -725,7 +725,11 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // independently, as in fragment_depth's interval expression).
     err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
     const double lo = z - err + f.zslop, hi = z + err - f.zslop;
-    const Iv zs = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
+    Iv zs;
+    const bool unorm_depth = df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24;
+    if (!(unorm_depth && f.zbias == 0 && !st.depth->clamp &&
+          quick_unorm(lo, hi, double((1u << unorm_bits(df)) - 1), false, p_.unorm, zs)))
+      zs = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
     if (!(zs.lo <= zs.hi)) return false;
     bool pass = true, fail = false;
     compare_iv(st.depth->compare, zs, px.depth(), pass, fail);
@@ -799,7 +803,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     const double d1 = f.d1[k], d2 = f.d2[k];
     const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(d1) + m2 * std::abs(d2);
     const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
-    if (unorm8 && quick_unorm8(lo, hi, reference, p_.unorm, out[k])) {
+    if (unorm8 && quick_unorm(lo, hi, 255, reference, p_.unorm, out[k])) {
       if (!(out[k].lo <= out[k].hi)) return false;
       continue;
     }
