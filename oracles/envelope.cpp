@@ -93,9 +93,9 @@ inline double ceil_small(double v) {
   const double t = double(std::int64_t(v));
   return t < v ? t + 1 : t;
 }
-bool far_from_integer(double v) {
+bool far_from_integer(double v, double margin = kIntegerMargin) {
   const double f = v - floor_small(v);
-  return f > kIntegerMargin && f < 1 - kIntegerMargin;
+  return f > margin && f < 1 - margin;
 }
 
 Iv to_unorm(Iv v, int bits, UnormRounding r) {
@@ -110,8 +110,7 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
     return {floor_small((Iv(lo) * Iv(M) + Iv(0.5)).lo), floor_small((Iv(hi) * Iv(M) + Iv(0.5)).hi)};
   }
   // Products by 2^n - 1 are exact for most values (Iv keeps exact products exact), so exact
-  // integers map exactly (0 -> 0, 1 -> 2^n - 1).
-  // 0 and 1 map exactly (their products are exact integers).
+  // integers map exactly (0 -> 0, 1 -> 2^n - 1: their products need no interval).
   const double a = lo * M, b = hi * M;
   if ((lo == 0 || lo == 1 || far_from_integer(a)) && (hi == 0 || hi == 1 || far_from_integer(b)))
     return {floor_small(a), ceil_small(b)};
@@ -125,10 +124,7 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
 // then). False: not decided here.
 inline bool quick_unorm(double l, double h, double M, bool float_first, UnormRounding r, Iv& out) {
   const double margin = float_first ? 0x1p-14 : kIntegerMargin;
-  const auto far = [margin](double v) {
-    const double f = v - floor_small(v);
-    return f > margin && f < 1 - margin;
-  };
+  const auto far = [margin](double v) { return far_from_integer(v, margin); };
   if (std::isnan(l) || std::isnan(h)) return false;
   double lo, hi;
   if (r == UnormRounding::nearest) {
@@ -152,6 +148,13 @@ inline bool quick_unorm(double l, double h, double M, bool float_first, UnormRou
   }
   out = Iv(lo, hi);
   return true;
+}
+
+// C([lo, hi]) for a conversion C to stored units whose ends are each a function of their own
+// input (fast_apply): [L(lo), U(hi)], also when lo > hi (then two point conversions).
+template <class Conv>
+Iv convert_ends(const Conv& conv, double lo, double hi) {
+  return lo <= hi ? conv(lo, hi) : Iv(conv(lo, lo).lo, conv(hi, hi).hi);
 }
 
 // Kept out of line: inlined into fragment_color, g++ 12 -O3 was seen to drop the float rounding
@@ -620,6 +623,10 @@ void SceneOracle::fast_setup() {
                                      : kRel * (std::abs(z0) + M[1] * std::abs(dz1) + M[2] * std::abs(dz2)) +
                                            delta[1] * std::abs(dz1) + delta[2] * std::abs(dz2);
       f.zbias = t.depth_bias.mid();
+      if (st.depth && st.depth->clamp) {
+        const scene::Viewport vp = scene::effective_viewport(s_);
+        f.zclamp_lo = std::min(vp.min_depth, vp.max_depth), f.zclamp_hi = std::max(vp.min_depth, vp.max_depth);
+      }
       f.depth_ok = std::isfinite(f.Z0) && std::isfinite(f.Zx) && std::isfinite(f.Zy) &&
                    std::isfinite(f.zslop) && t.depth_bias.finite();
       if (depth_used && !f.depth_ok) continue;
@@ -704,32 +711,27 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     const double z = f.Z0 + f.Zx * X + f.Zy * Y;
     // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
     const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
+    const bool unorm_depth = df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24;
     double err = p_.depth_ulps * 0x1p-24 * (zmag + 2 * su.depth_g * pos);
-    if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
+    if (unorm_depth)
       err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
     else
       err += p_.depth_lsb_error * 0x1p-24 * zmag;
-    // fragment_depth's bias and clamp, then step()'s conversion (of one end, or of both: the
-    // same ends, the conversions being monotone).
-    const auto stored_iv = [&](double l, double h) {
+    // fragment_depth's bias and clamp, then step()'s conversion.
+    const auto stored = [&](double l, double h) {
       Iv zz = Iv(l, h) + Iv(f.zbias);
-      if (st.depth->clamp) {
-        const scene::Viewport vp = scene::effective_viewport(s_);
-        zz = clamp(zz, std::min(vp.min_depth, vp.max_depth), std::max(vp.min_depth, vp.max_depth));
-      }
+      if (st.depth->clamp) zz = clamp(zz, f.zclamp_lo, f.zclamp_hi);
       return df == scene::DepthFormat::d32f ? to_float32(clamp(zz, 0, 1), p_.unorm)
                                             : to_unorm(zz, unorm_bits(df), p_.unorm);
     };
-    const auto stored = [&](double v) { return stored_iv(v, v); };
     // The depth plane over the barycentrics' spread: b_k in [b_k - H_k, b_k + H_k] (each
     // independently, as in fragment_depth's interval expression).
     err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
     const double lo = z - err + f.zslop, hi = z + err - f.zslop;
     Iv zs;
-    const bool unorm_depth = df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24;
     if (!(unorm_depth && f.zbias == 0 && !st.depth->clamp &&
           quick_unorm(lo, hi, double((1u << unorm_bits(df)) - 1), false, p_.unorm, zs)))
-      zs = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
+      zs = convert_ends(stored, lo, hi);
     if (!(zs.lo <= zs.hi)) return false;
     bool pass = true, fail = false;
     compare_iv(st.depth->compare, zs, px.depth(), pass, fail);
@@ -765,13 +767,18 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     }
   }
   const bool reference = p_.attribute_rounds_to_float;
-  // base_color's rounding to float (reference), then step()'s conversion, for one end.
-  const auto stored_iv = [&](double l, double h) {
+  // base_color's rounding to float (reference), then step()'s conversion.
+  const auto stored = [&](double l, double h) {
     Iv c(l, h);
     if (reference) c = to_float32(c, UnormRounding::nearest);
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
   };
-  const auto stored = [&](double v) { return stored_iv(v, v); };
+  // Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
+  const auto narrowed = [&](int k, double& lo, double& hi) {
+    const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
+    const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+    lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+  };
   std::array<Iv, 4> out;
   if (st.blend) {
     // Blending: the narrowed colour in the float domain (base_color's rounding to float under
@@ -779,9 +786,8 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // inclusion-isotone, so the result lies inside step()'s.
     std::array<Iv, 4> src = f.constant_f, dst;
     for (int k = 0; k < 4 && f.mode != 3; ++k) {
-      const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-      const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
-      const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+      double lo, hi;
+      narrowed(k, lo, hi);
       if (!(lo <= hi)) return false;
       src[k] = Iv(lo, hi);
       if (reference) src[k] = to_float32(src[k], UnormRounding::nearest);
@@ -799,15 +805,13 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   }
   for (int k = 0; k < 4; ++k) {
     if (!mask[k]) continue;
-    const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-    const double d1 = f.d1[k], d2 = f.d2[k];
-    const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(d1) + m2 * std::abs(d2);
-    const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+    double lo, hi;
+    narrowed(k, lo, hi);
     if (unorm8 && quick_unorm(lo, hi, 255, reference, p_.unorm, out[k])) {
       if (!(out[k].lo <= out[k].hi)) return false;
       continue;
     }
-    out[k] = lo <= hi ? stored_iv(lo, hi) : Iv(stored(lo).lo, stored(hi).hi);
+    out[k] = convert_ends(stored, lo, hi);
     if (!(out[k].lo <= out[k].hi)) return false;
   }
   for (int k = 0; k < 4; ++k)

@@ -182,6 +182,7 @@ class SceneOracle {
     double q[3] = {};                               // mode 2: 1 / w per vertex
     std::array<double, 4> slop{};                   // rounding bound of the colour, per channel
     double Z0 = 0, Zx = 0, Zy = 0, zslop = 0, zbias = 0, dz1 = 0, dz2 = 0;
+    double zclamp_lo = 0, zclamp_hi = 1;            // depth clamp: the viewport's depth range
     // barycentrics()' box term of edges 1, 2 at subpixel (X, Y), over D (candidate positions):
     // B_k = (bu |Y - cy| + bw |X - cx| + b0) / D
     bool boxed = false;

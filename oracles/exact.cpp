@@ -49,10 +49,11 @@ struct QPoint {
   int plane = -1;
 };
 
-Q plane_distance(int plane, const QPoint& v, const Q& guard) {
-  const auto& p = v.pos;
+// The signed distance to a clip plane (>= 0: inside), in rationals (Q) or intervals (Iv).
+template <class T>
+T plane_distance_of(int plane, const std::array<T, 4>& p, const T& guard) {
   switch (plane) {
-    case 0: return p[3] - Q(kClipMinW);
+    case 0: return p[3] - T(kClipMinW);
     case 1: return p[2];
     case 2: return p[3] - p[2];
     case 3: return p[0] + guard * p[3];
@@ -61,6 +62,8 @@ Q plane_distance(int plane, const QPoint& v, const Q& guard) {
     default: return guard * p[3] - p[1];
   }
 }
+
+Q plane_distance(int plane, const QPoint& v, const Q& guard) { return plane_distance_of(plane, v.pos, guard); }
 
 bool plane_on(int plane, const ClipPlanes& pl) {
   if (plane == 1) return pl.near;
@@ -95,18 +98,6 @@ struct IPoint {
   int plane = -1;
 };
 
-Iv plane_distance_iv(int plane, const IPoint& v, double g) {
-  const auto& p = v.pos;
-  switch (plane) {
-    case 0: return p[3] - Iv(kClipMinW);
-    case 1: return p[2];
-    case 2: return p[3] - p[2];
-    case 3: return p[0] + Iv(g) * p[3];
-    case 4: return Iv(g) * p[3] - p[0];
-    case 5: return p[1] + Iv(g) * p[3];
-    default: return Iv(g) * p[3] - p[1];
-  }
-}
 
 int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const ClipPlanes& pl,
                            std::array<ClippedPoint, kMaxClipVertices>& out, bool& decided) {
@@ -128,7 +119,7 @@ int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const 
     std::array<Iv, kMaxClipVertices + 1> d;
     bool any_out = false;
     for (std::size_t i = 0; i < n; ++i) {
-      d[i] = plane_distance_iv(plane, a[i], pl.guard);
+      d[i] = plane_distance_of(plane, a[i].pos, Iv(pl.guard));
       if (d[i].lo < 0 && !(d[i].hi < 0)) return 0;  // the side is not decided
       any_out |= d[i].hi < 0;
     }

@@ -10,14 +10,19 @@ namespace {
 
 constexpr int kMaxRelaxCandidates = 24;  // primitives tried one by one when explaining a pixel
 
+// v within [lo, hi]; a NaN only within an unbounded interval (the envelope's "anything").
+bool value_inside(double lo, double hi, double v) {
+  if (std::isnan(v)) return std::isinf(lo) && std::isinf(hi);
+  return lo <= v && v <= hi;
+}
+
+double color_stored(const image::Framebuffer& fb, std::size_t i, int c) {
+  return fb.color_format == scene::ColorFormat::rgba8 ? double(fb.color8[i * 4 + std::size_t(c)])
+                                                      : double(fb.color32f[i * 4 + std::size_t(c)]);
+}
+
 bool color_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i, int c) {
-  if (fb.color_format == scene::ColorFormat::rgba8) {
-    const double v = fb.color8[i * 4 + std::size_t(c)];
-    return e.color[c].lo <= v && v <= e.color[c].hi;
-  }
-  const double v = fb.color32f[i * 4 + std::size_t(c)];
-  if (std::isnan(v)) return std::isinf(e.color[c].lo) && std::isinf(e.color[c].hi);
-  return e.color[c].lo <= v && v <= e.color[c].hi;
+  return value_inside(e.color[c].lo, e.color[c].hi, color_stored(fb, i, c));
 }
 
 double depth_stored(const image::Framebuffer& fb, std::size_t i) {
@@ -25,16 +30,17 @@ double depth_stored(const image::Framebuffer& fb, std::size_t i) {
   return double(fb.depth[i]);
 }
 
+bool has_depth(const image::Framebuffer& fb) { return fb.depth_format != scene::DepthFormat::none && !fb.depth.empty(); }
+
 bool depth_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
-  if (fb.depth_format == scene::DepthFormat::none || fb.depth.empty()) return true;
-  const double v = depth_stored(fb, i);
-  if (std::isnan(v)) return std::isinf(e.depth.lo) && std::isinf(e.depth.hi);
-  return e.depth.lo <= v && v <= e.depth.hi;
+  return !has_depth(fb) || value_inside(e.depth.lo, e.depth.hi, depth_stored(fb, i));
 }
 
+bool stencil_inside(const std::bitset<256>& set, const image::Framebuffer& fb, std::size_t i) {
+  return !fb.has_stencil || fb.stencil.empty() || set.test(fb.stencil[i]);
+}
 bool stencil_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
-  if (!fb.has_stencil || fb.stencil.empty()) return true;
-  return e.stencil.test(fb.stencil[i]);
+  return stencil_inside(e.stencil, fb, i);
 }
 
 bool colour_inside_all(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
@@ -44,32 +50,13 @@ bool colour_inside_all(const PixelState& e, const image::Framebuffer& fb, std::s
 }
 
 // Is the target's pixel i inside a fast-pass history (envelope.hpp: stored units as floats)?
+// The same tests as a PixelState's, without building one (the clear stencil set stays shared).
 bool fast_inside_state(const FastPixel& f, const std::bitset<256>& stencil, const image::Framebuffer& fb,
                        std::size_t i) {
-  if (fb.color_format == scene::ColorFormat::rgba8) {
-    for (std::size_t c = 0; c < 4; ++c) {
-      const float v = float(fb.color8[i * 4 + c]);
-      if (!(f.clo[c] <= v && v <= f.chi[c])) return false;
-    }
-  } else {
-    for (std::size_t c = 0; c < 4; ++c) {
-      const float v = fb.color32f[i * 4 + c];
-      if (std::isnan(v)) {
-        if (!(std::isinf(f.clo[c]) && std::isinf(f.chi[c]))) return false;
-      } else if (!(f.clo[c] <= v && v <= f.chi[c])) {
-        return false;
-      }
-    }
-  }
-  if (fb.depth_format != scene::DepthFormat::none && !fb.depth.empty()) {
-    const double v = depth_stored(fb, i);
-    if (std::isnan(v)) {
-      if (!(std::isinf(f.zlo) && std::isinf(f.zhi))) return false;
-    } else if (!(double(f.zlo) <= v && v <= double(f.zhi))) {
-      return false;
-    }
-  }
-  return !fb.has_stencil || fb.stencil.empty() || stencil.test(fb.stencil[i]);
+  for (int c = 0; c < 4; ++c)
+    if (!value_inside(f.clo[std::size_t(c)], f.chi[std::size_t(c)], color_stored(fb, i, c))) return false;
+  if (has_depth(fb) && !value_inside(f.zlo, f.zhi, depth_stored(fb, i))) return false;
+  return stencil_inside(stencil, fb, i);
 }
 
 std::string fmt(double v) {
@@ -82,8 +69,7 @@ std::string fmt(double v) {
 std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
   for (int c = 0; c < 4; ++c) {
     if (color_inside(e, fb, i, c)) continue;
-    const double v = fb.color_format == scene::ColorFormat::rgba8 ? fb.color8[i * 4 + std::size_t(c)]
-                                                                   : fb.color32f[i * 4 + std::size_t(c)];
+    const double v = color_stored(fb, i, c);
     return std::string("colour channel ") + "rgba"[c] + ": " + fmt(v) + " not in [" + fmt(e.color[c].lo) +
            ", " + fmt(e.color[c].hi) + "]";
   }
