@@ -26,6 +26,22 @@ std::vector<std::filesystem::path> scenes_in(const std::filesystem::path& dir) {
   return v;
 }
 
+// A known-failure scene on the target under test: clean on the reference; on lavapipe still a
+// violation, tagged with exactly `ids` by the differential property's matchers.
+void expect_known_failure(targets::Target& t, const std::filesystem::path& path, bool lavapipe, const std::string& ids) {
+  const scene::LoadResult lr = scene::load_scene_file(path);
+  ASSERT_TRUE(lr.ok());
+  targets::RenderResult r = t.render(*lr.scene);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t.profile());
+  if (t.name() == "reference") {
+    EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
+  } else if (lavapipe) {
+    EXPECT_GT(v.violation, 0u) << "no longer fails on " << t.name();
+    EXPECT_EQ(known_failure(t, *lr.scene, r.fb, v), ids);
+  }
+}
+
 TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   std::string why;
   targets::Target* t = target_under_test(&why);
@@ -35,18 +51,8 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& f : files) {
     SCOPED_TRACE(f.filename().string());
-    const scene::LoadResult lr = scene::load_scene_file(f);
-    ASSERT_TRUE(lr.ok());
-    targets::RenderResult r = t->render(*lr.scene);
-    ASSERT_TRUE(r.ok()) << r.message;
-    const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
-    if (t->name() == "reference") {
-      EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
-    } else if (lavapipe) {
-      EXPECT_GT(v.violation, 0u) << "no longer fails on " << t->name();
-      const std::string stem = f.stem().string();  // ID or ID--VARIANT
-      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), stem.substr(0, stem.find("--")));
-    }
+    const std::string stem = f.stem().string();  // ID or ID--VARIANT
+    expect_known_failure(*t, f, lavapipe, stem.substr(0, stem.find("--")));
   }
   if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the known failures are lavapipe's; target " << t->name();
 }
@@ -66,18 +72,8 @@ TEST(KnownFailures, CombinationsAreMatchedByEveryId) {
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& [name, ids] : expected) {
     SCOPED_TRACE(name);
-    const scene::LoadResult lr =
-        scene::load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "properties/tests/known-failure-combinations" / name);
-    ASSERT_TRUE(lr.ok());
-    targets::RenderResult r = t->render(*lr.scene);
-    ASSERT_TRUE(r.ok()) << r.message;
-    const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
-    if (t->name() == "reference") {
-      EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on the reference";
-    } else if (lavapipe) {
-      EXPECT_GT(v.violation, 0u) << "no longer fails on " << t->name();
-      EXPECT_EQ(known_failure(*t, *lr.scene, r.fb, v), ids);
-    }
+    expect_known_failure(*t, std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "properties/tests/known-failure-combinations" / name,
+                         lavapipe, ids);
   }
 }
 
