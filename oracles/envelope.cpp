@@ -550,7 +550,9 @@ void SceneOracle::fast_setup() {
   constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
   for (std::size_t i = 0; i < prims_.size(); ++i) {
     const Prim& t = prims_[i];
-    if (t.kind != PrimKind::triangle || t.wild || !t.stable || t.cap_may || t.polygon) continue;
+    // A piece of a clipped polygon follows its own interpolation, inside evaluate()'s hull of the
+    // polygon's values; a triangle capped only for culling is followed as drawn (cap_cull_only).
+    if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) continue;
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const scene::State& st = d.state;
     if (d.texture || st.alpha_test || (fbd.stencil && st.stencil)) continue;
@@ -842,6 +844,9 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const PixelBox R = intersect(intersect(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
       if (R.empty()) continue;
       const bool fast = fast_[std::size_t(i)].mode != 0;
+      // A fast-class triangle capped only for culling: its history draws it where every
+      // candidate covers (each candidate's verdict, before the cap).
+      const bool uncapped = fast && t.cap_cull_only;
       // Pixels a primitive outside the fast class may cover go to evaluate().
       const auto visit = [&](const PixelBox& b, Cover block) {
         if (block == Cover::must_not) return;
@@ -850,7 +855,8 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
             FastPixel& px = at(x, y);
             if (!px.single) continue;
             Cover c = block;
-            if (c == Cover::may) c = classify(t, x, y, p_, coverage_stats).cover;
+            if (c == Cover::may)
+              c = (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
             else if (fast) ++coverage_stats.samples_fast;
             if (c == Cover::must_not) continue;
             if (!fast || c != Cover::must || !g.rect_must.contains(x, y) || !fast_apply(i, x, y, px))
@@ -861,7 +867,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
         visit(R, Cover::must);  // not in the fast class: every pixel of its rectangle
         continue;
       }
-      const Cover whole = classify_block(t, R, p_);
+      const Cover whole = classify_block(t, R, p_, uncapped);
       if (whole != Cover::may) {
         visit(R, whole);
         continue;
@@ -869,7 +875,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       for (std::int32_t by = R.y0; by < R.y1; by += 4)
         for (std::int32_t bx = R.x0; bx < R.x1; bx += 4) {
           const PixelBox b{bx, by, std::min(R.x1, bx + 4), std::min(R.y1, by + 4)};
-          visit(b, classify_block(t, b, p_));
+          visit(b, classify_block(t, b, p_, uncapped));
         }
     }
   }

@@ -12,9 +12,6 @@
 
 namespace rasterproof::oracles {
 
-SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
-                                 const PrecisionProfile& p, CoverageStats& st);
-
 namespace {
 
 using I128 = __int128;
@@ -539,7 +536,7 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
   return true;
 }
 
-Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p) {
+Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p, bool uncapped) {
   if (r.empty() || !t.stable || t.wild || t.kind != PrimKind::triangle) return Cover::may;
   const double S = std::ldexp(1.0, p.subpixel_bits);
   const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
@@ -554,7 +551,7 @@ Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p
     if (neg == 4) return Cover::must_not;
     if (pos != 4) all_in = false;
   }
-  return all_in && !t.cap_may ? Cover::must : Cover::may;
+  return all_in && (uncapped || !t.cap_may) ? Cover::must : Cover::may;
 }
 
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
@@ -1126,7 +1123,8 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       if (cull == scene::CullMode::back || cull == scene::CullMode::front_and_back) culled |= 2;
       const std::uint8_t live = std::uint8_t(faces & ~culled);
       if (live == 0) continue;
-      const bool cap_may = (faces & culled) != 0 || (amin <= 0 && amax >= 0);
+      const bool may_vanish = amin <= 0 && amax >= 0;
+      const bool cap_may = (faces & culled) != 0 || may_vanish;
 
       if (d.state.polygon_mode != scene::PolygonMode::fill) {
         const bool as_lines = d.state.polygon_mode == scene::PolygonMode::line;
@@ -1193,6 +1191,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         t.faces = live;
         t.flat_color = pv.color;
         t.cap_may = cap_may || !convex || depth_ambiguous;
+        t.cap_cull_only = t.cap_may && !may_vanish && convex && !depth_ambiguous;
         for (int i = 0; i < n; ++i) t.guard_cut = t.guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
         // The largest |z_f| any device's polygon may have: with the near and far planes on, its
         // vertices have z_f in [0, 1]; without (depth clamp), a cut lies between ours and the

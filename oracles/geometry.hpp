@@ -101,6 +101,10 @@ struct Prim {
   bool stable = true;             // orientation the same for every candidate
   bool wild = false;              // coordinates beyond the modelled range: MAY everywhere
   bool cap_may = false;           // never MUST (culling or zero area possible for a candidate)
+  // cap_may only because some candidate (or the unclipped polygon's area, primsrast.adoc
+  // §Basic Polygon Rasterization) may face a culled way, while some facing is drawn: where every
+  // candidate covers a sample, drawing it there is one admissible history (the fast pass's).
+  bool cap_cull_only = false;
   // A piece of a clipped polygon of more than 3 vertices: a device may triangulate it any way
   // (SPEC-NOTES §3: any convex combination), so depth and colour are only known to lie in the
   // hull of the polygon's vertex values (poly_z, poly_color).
@@ -149,7 +153,11 @@ SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const Prec
 // must when it finds every edge surely positive there (each candidate's edge function is affine,
 // so its sign at the corners holds over the rectangle; the inside of each edge, ties included,
 // is convex); else may, meaning undecided: classify each sample. Not counted in the statistics.
-Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p);
+// `uncapped`: every candidate's own verdict, before cap_may (the fast pass, cap_cull_only).
+Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p, bool uncapped = false);
+// The verdict before cap_may (the fast pass, cap_cull_only).
+SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
+                                 CoverageStats& stats);
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
                    SampleVerdict& out);
 // The same decided by the exact corner evaluation alone (tests).
