@@ -124,29 +124,25 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
 // then). False: not decided here.
 inline bool quick_unorm(double l, double h, double M, bool float_first, UnormRounding r, Iv& out) {
   const double margin = float_first ? 0x1p-14 : kIntegerMargin;
-  const auto far = [margin](double v) { return far_from_integer(v, margin); };
   if (std::isnan(l) || std::isnan(h)) return false;
-  double lo, hi;
+  // Clamped to [0, 1] first (SPEC-NOTES §7); the products below are then in [0, M + 1/2], where
+  // truncation is floor. Written without branches: both ends' tests are combined at the end.
+  const double lc = std::min(std::max(l, 0.0), 1.0), hc = std::min(std::max(h, 0.0), 1.0);
+  const auto far = [margin](double f) { return (f > margin) & (f < 1 - margin); };
   if (r == UnormRounding::nearest) {
-    if (l <= 0) lo = 0;
-    else if (l >= 1) lo = M;
-    else if (const double a = l * M + 0.5; far(a)) lo = floor_small(a);
-    else return false;
-    if (h <= 0) hi = 0;
-    else if (h >= 1) hi = M;
-    else if (const double b = h * M + 0.5; far(b)) hi = floor_small(b);
-    else return false;
-  } else {
-    if (l <= 0) lo = 0;
-    else if (l >= 1) lo = M;
-    else if (const double a = l * M; far(a)) lo = floor_small(a);
-    else return false;
-    if (h <= 0) hi = 0;
-    else if (h >= 1) hi = M;
-    else if (const double b = h * M; far(b)) hi = ceil_small(b);
-    else return false;
+    // floor(v M + 1/2): 0 and 1 give 1/2 and M + 1/2 (exact), far from an integer.
+    const double a = lc * M + 0.5, b = hc * M + 0.5;
+    const double ta = double(std::int64_t(a)), tb = double(std::int64_t(b));
+    if (!(far(a - ta) & far(b - tb))) return false;
+    out = Iv(ta, tb);
+    return true;
   }
-  out = Iv(lo, hi);
+  // floor(v M) and ceil(v M); 0 and 1 map exactly (0 and M).
+  const double a = lc * M, b = hc * M;
+  const double ta = double(std::int64_t(a)), tb = double(std::int64_t(b));
+  const bool oka = (lc == 0) | (lc == 1) | far(a - ta), okb = (hc == 0) | (hc == 1) | far(b - tb);
+  if (!(oka & okb)) return false;
+  out = Iv(ta, b > tb ? tb + 1 : tb);
   return true;
 }
 
@@ -677,6 +673,21 @@ void SceneOracle::fast_setup() {
       if (!ok) continue;
     }
     f.mode = mode;
+    // fast_block's case: fast_apply's arithmetic there with its constants computed once.
+    const bool unorm_depth = fbd.depth == scene::DepthFormat::d16 || fbd.depth == scene::DepthFormat::d24;
+    f.depth_on = depth_used;
+    f.block = (mode == 1 || mode == 2) && fbd.color == scene::ColorFormat::rgba8 && !st.blend &&
+              (!depth_used || (unorm_depth && f.zbias == 0 && !st.depth->clamp));
+    if (depth_used) {
+      f.depth_op = st.depth->compare, f.depth_write = st.depth->write;
+      if (unorm_depth) {
+        f.zk = p_.depth_ulps * 0x1p-24, f.zg2 = 2 * su.depth_g;
+        f.zlsb = p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(fbd.depth));
+        f.zM = double((1u << unorm_bits(fbd.depth)) - 1);
+      }
+    }
+    f.mask = std::uint8_t((st.write_mask.r ? 1 : 0) | (st.write_mask.g ? 2 : 0) | (st.write_mask.b ? 4 : 0) |
+                          (st.write_mask.a ? 8 : 0));
   }
 }
 
@@ -821,6 +832,95 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   return true;
 }
 
+// fast_apply's arithmetic, in the same order (so the same values and the same proof), for
+// FastSetup::block triangles over a block of MUST pixels: its constants hoisted, the template
+// parameters its branches. A pixel whose conversion the rounding bound leaves undecided (near a
+// rounding boundary) is left untouched and goes to fast_apply, which decides it in full.
+template <int kMode, bool kBoxed, bool kDepth>
+void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0) {
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const std::int32_t W = std::int32_t(s_.framebuffer.width);
+  const double S = su.box.S;
+  const bool reference = p_.attribute_rounds_to_float;
+  const UnormRounding rounding = p_.unorm;
+  for (std::int32_t y = b.y0; y < b.y1; ++y) {
+    FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
+    const double Y = y, ay = std::abs(y + 0.5);
+    [[maybe_unused]] const double YS = Y * S + S / 2;
+    [[maybe_unused]] double Hy1 = 0, Hy2 = 0;
+    if constexpr (kBoxed) Hy1 = f.bu[1] * std::abs(YS - f.bcy[1]), Hy2 = f.bu[2] * std::abs(YS - f.bcy[2]);
+    for (std::int32_t x = b.x0; x < b.x1; ++x) {
+      FastPixel& px = row[x];
+      if (!px.single) continue;
+      ++coverage_stats.samples_fast;
+      const double X = x;
+      const double pos = std::abs(x + 0.5) + ay;
+      double H1 = 0, H2 = 0;
+      if constexpr (kBoxed) {
+        const double XS = X * S + S / 2;
+        H1 = Hy1 + f.bw[1] * std::abs(XS - f.bcx[1]) + f.b0[1];
+        H2 = Hy2 + f.bw[2] * std::abs(XS - f.bcx[2]) + f.b0[2];
+      }
+      Iv zs;
+      bool pass = true;
+      if constexpr (kDepth) {
+        const double z = f.Z0 + f.Zx * X + f.Zy * Y;
+        const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
+        double err = f.zk * (zmag + f.zg2 * pos);
+        err += f.zlsb;
+        err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
+        const double lo = z - err + f.zslop, hi = z + err - f.zslop;
+        if (!quick_unorm(lo, hi, f.zM, false, rounding, zs) || !(zs.lo <= zs.hi)) {
+          if (!fast_apply(pi, x, y, px)) px.single = false;
+          continue;
+        }
+        bool fail = false;
+        compare_iv(f.depth_op, zs, px.depth(), pass, fail);
+        if (pass && fail) {
+          px.single = false;  // fast_apply: undecided
+          continue;
+        }
+        if (!pass) {
+          ++envelope_stats.fast_fragments;
+          continue;  // fails: the pixel keeps its state
+        }
+      }
+      double w1 = 0, w2 = 0, m1 = H1, m2 = H2;
+      if constexpr (kMode == 2) {
+        const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
+        const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
+        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+        const double inv = 1 / (n0 + n1 + n2);
+        w1 = n1 * inv, w2 = n2 * inv;
+        if constexpr (kBoxed) {
+          const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * f.q[1] * inv, e2 = H2 * f.q[2] * inv;
+          m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
+          m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
+          if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;
+        }
+      }
+      Iv out[4];
+      bool ok = true;
+      for (int k = 0; k < 4; ++k) {
+        if (!(f.mask & (1u << k))) continue;
+        const double v = kMode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
+        const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+        const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+        ok = ok && quick_unorm(lo, hi, 255, reference, rounding, out[k]) && out[k].lo <= out[k].hi;
+      }
+      if (!ok) {
+        if (!fast_apply(pi, x, y, px)) px.single = false;
+        continue;
+      }
+      ++envelope_stats.fast_fragments;
+      if (kDepth && f.depth_write) px.set_depth(zs);
+      for (int k = 0; k < 4; ++k)
+        if (f.mask & (1u << k)) px.set_color(k, out[k]);
+    }
+  }
+}
+
 void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
   const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
   out.resize(std::size_t(W) * kTile);
@@ -848,8 +948,20 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       // candidate covers (each candidate's verdict, before the cap).
       const bool uncapped = fast && t.cap_cull_only;
       // Pixels a primitive outside the fast class may cover go to evaluate().
+      const FastSetup& fs = fast_[std::size_t(i)];
       const auto visit = [&](const PixelBox& b, Cover block) {
         if (block == Cover::must_not) return;
+        if (fast && fs.block && block == Cover::must && g.rect_must.contains(b.x0, b.y0) &&
+            g.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
+          FastPixel* band = out.data();
+          if (fs.mode == 1)
+            fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0) : fast_block<1, true, false>(i, b, band, y0))
+                     : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0) : fast_block<1, false, false>(i, b, band, y0));
+          else
+            fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0) : fast_block<2, true, false>(i, b, band, y0))
+                     : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0) : fast_block<2, false, false>(i, b, band, y0));
+          return;
+        }
         for (std::int32_t y = b.y0; y < b.y1; ++y)
           for (std::int32_t x = b.x0; x < b.x1; ++x) {
             FastPixel& px = at(x, y);

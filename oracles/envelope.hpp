@@ -189,10 +189,20 @@ class SceneOracle {
     double bu[3] = {}, bw[3] = {}, b0[3] = {}, bcx[3] = {}, bcy[3] = {};
     std::array<Iv, 4> constant;                     // mode 3: the fragment colour, stored units
     std::array<Iv, 4> constant_f;                   // ... before conversion (blending)
+    // fast_block's case (modes 1 and 2, UNORM8 colour without blending, UNORM depth without bias
+    // or clamp, or no depth test) and fast_apply's constants there.
+    bool block = false, depth_on = false, depth_write = false;
+    scene::CompareOp depth_op = scene::CompareOp::always;
+    double zk = 0, zg2 = 0, zlsb = 0, zM = 0;       // depth budget: zk (|z| + zg2 pos) + zlsb; 2^n - 1
+    std::uint8_t mask = 0;                          // colour write mask, bit k: channel k
   };
   std::vector<FastSetup> fast_;
   void fast_setup();
   bool fast_apply(int prim, std::int32_t x, std::int32_t y, FastPixel& px);
+  // fast_apply over the pixels of b (each a MUST of the triangle inside the draw's sure
+  // rectangle), for FastSetup::block triangles; band: fast_band's rows from y0.
+  template <int kMode, bool kBoxed, bool kDepth>
+  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

@@ -88,14 +88,30 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
   return "";
 }
 
-int width_bucket(const std::array<Iv, 4>& color, bool unorm8) {
-  double w = 0;
-  for (const Iv& c : color) w = std::max(w, unorm8 ? c.width() : c.width() * 255);
+int width_bucket_of(double w) {
   if (!std::isfinite(w) || w >= 255) return 8;
   static constexpr double kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
   for (int b = 0; b < 8; ++b)
     if (w <= kEdges[b]) return b;
   return 8;
+}
+
+// The fast history check (fast_inside_state) for rgba8 colour with UNORM depth or none and no
+// stencil plane, on the stored integers (exact in float), and its width bucket.
+bool fast_inside_u8(const FastPixel& f, const std::uint8_t* c, const std::uint32_t* z) {
+  bool in = true;
+  for (int k = 0; k < 4; ++k) {
+    const float v = float(c[k]);
+    in &= f.clo[std::size_t(k)] <= v && v <= f.chi[std::size_t(k)];
+  }
+  if (z) in &= f.zlo <= float(*z) && float(*z) <= f.zhi;  // d16 / d24: exact in float
+  return in;
+}
+
+int width_bucket(const std::array<Iv, 4>& color, bool unorm8) {
+  double w = 0;
+  for (const Iv& c : color) w = std::max(w, unorm8 ? c.width() : c.width() * 255);
+  return width_bucket_of(w);
 }
 
 }  // namespace
@@ -299,6 +315,12 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   PixelEnvelope e;
   std::vector<FastPixel> band;
   const std::bitset<256>& clear_stencil = o.clear_state().stencil;
+  // The common formats' fast check on the stored integers (fast_inside_u8).
+  const bool depth_u = has_depth(target) && (target.depth_format == scene::DepthFormat::d16 ||
+                                              target.depth_format == scene::DepthFormat::d24);
+  const bool plain_u8 = unorm8 && target.color_format == scene::ColorFormat::rgba8 &&
+                        target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) &&
+                        !(target.has_stencil && !target.stencil.empty());
   for (std::uint32_t y0 = 0; y0 < v.height; y0 += kEnvelopeTile) {
     // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
     // inside the envelope; every other pixel is evaluated in full.
@@ -307,13 +329,17 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
     for (std::uint32_t x = 0; x < v.width; ++x) {
       const std::size_t i = target.index(x, y);
       const FastPixel& fp = band[std::size_t(y - y0) * v.width + x];
-      const bool fast_inside = fp.single && fast_inside_state(fp, clear_stencil, target, i);
+      bool fast_inside;
+      if (plain_u8)
+        fast_inside = fp.single && fast_inside_u8(fp, &target.color8[i * 4], depth_u ? &target.depth[i] : nullptr);
+      else
+        fast_inside = fp.single && fast_inside_state(fp, clear_stencil, target, i);
       PixelClass c;
       if (fast_inside) {
         ++v.fast_pixels;
-        std::array<Iv, 4> fc;
-        for (int k = 0; k < 4; ++k) fc[std::size_t(k)] = fp.color(k);
-        ++v.width_histogram[std::size_t(width_bucket(fc, unorm8))];
+        double w = 0;
+        for (int k = 0; k < 4; ++k) w = std::max(w, double(fp.chi[std::size_t(k)]) - double(fp.clo[std::size_t(k)]));
+        ++v.width_histogram[std::size_t(width_bucket_of(unorm8 ? w : w * 255))];
       } else {
         o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
         ++v.width_histogram[std::size_t(width_bucket(e.color, unorm8))];
