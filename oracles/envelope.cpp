@@ -837,7 +837,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
 // parameters its branches. A pixel whose conversion the rounding bound leaves undecided (near a
 // rounding boundary) is left untouched and goes to fast_apply, which decides it in full.
 template <int kMode, bool kBoxed, bool kDepth>
-void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0) {
+void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count) {
   const FastSetup& f = fast_[std::size_t(pi)];
   const PrimSetup& su = setup_[std::size_t(pi)];
   const std::int32_t W = std::int32_t(s_.framebuffer.width);
@@ -853,7 +853,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       FastPixel& px = row[x];
       if (!px.single) continue;
-      ++coverage_stats.samples_fast;
+      if (count) ++coverage_stats.samples_fast;
       const double X = x;
       const double pos = std::abs(x + 0.5) + ay;
       double H1 = 0, H2 = 0;
@@ -949,17 +949,20 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const bool uncapped = fast && t.cap_cull_only;
       // Pixels a primitive outside the fast class may cover go to evaluate().
       const FastSetup& fs = fast_[std::size_t(i)];
+      const auto run_block = [&](const PixelBox& b, bool count) {
+        FastPixel* band = out.data();
+        if (fs.mode == 1)
+          fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0, count) : fast_block<1, true, false>(i, b, band, y0, count))
+                   : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0, count) : fast_block<1, false, false>(i, b, band, y0, count));
+        else
+          fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0, count) : fast_block<2, true, false>(i, b, band, y0, count))
+                   : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0, count) : fast_block<2, false, false>(i, b, band, y0, count));
+      };
       const auto visit = [&](const PixelBox& b, Cover block) {
         if (block == Cover::must_not) return;
         if (fast && fs.block && block == Cover::must && g.rect_must.contains(b.x0, b.y0) &&
             g.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
-          FastPixel* band = out.data();
-          if (fs.mode == 1)
-            fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0) : fast_block<1, true, false>(i, b, band, y0))
-                     : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0) : fast_block<1, false, false>(i, b, band, y0));
-          else
-            fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0) : fast_block<2, true, false>(i, b, band, y0))
-                     : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0) : fast_block<2, false, false>(i, b, band, y0));
+          run_block(b, true);
           return;
         }
         for (std::int32_t y = b.y0; y < b.y1; ++y)
@@ -971,6 +974,10 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
               c = (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
             else if (fast) ++coverage_stats.samples_fast;
             if (c == Cover::must_not) continue;
+            if (fast && fs.block && c == Cover::must && g.rect_must.contains(x, y)) {
+              run_block(PixelBox{x, y, x + 1, y + 1}, false);  // counted above
+              continue;
+            }
             if (!fast || c != Cover::must || !g.rect_must.contains(x, y) || !fast_apply(i, x, y, px))
               px.single = false;
           }

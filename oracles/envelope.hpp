@@ -200,9 +200,10 @@ class SceneOracle {
   void fast_setup();
   bool fast_apply(int prim, std::int32_t x, std::int32_t y, FastPixel& px);
   // fast_apply over the pixels of b (each a MUST of the triangle inside the draw's sure
-  // rectangle), for FastSetup::block triangles; band: fast_band's rows from y0.
+  // rectangle), for FastSetup::block triangles; band: fast_band's rows from y0; count: add the
+  // pixels to the coverage statistics (samples_fast).
   template <int kMode, bool kBoxed, bool kDepth>
-  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0);
+  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

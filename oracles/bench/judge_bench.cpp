@@ -4,6 +4,8 @@
 // same scene from one run: judge_bench --benchmark_format=console.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 
 #include "oracles/envelope.hpp"
@@ -100,6 +102,13 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Both sides of each ratio allocate megabytes per iteration (a mesh's primitives, a 1080p
+  // framebuffer). glibc's adaptive thresholds would serve some of these from fresh mmap pages
+  // one run and from the heap the next, and a fresh page's first touch costs microseconds on this
+  // machine: keep every allocation in the heap, so the timings compare the work, not the
+  // allocator's state.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::RunSpecifiedBenchmarks();
