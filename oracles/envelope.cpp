@@ -863,7 +863,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         H2 = Hy2 + f.bw[2] * std::abs(XS - f.bcx[2]) + f.b0[2];
       }
       Iv zs;
-      bool pass = true;
+      [[maybe_unused]] bool pass = true;
       if constexpr (kDepth) {
         const double z = f.Z0 + f.Zx * X + f.Zy * Y;
         const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
