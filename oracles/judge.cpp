@@ -293,7 +293,15 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
     set_prim(last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
     return v;
   }
-  const int last = frags.empty() ? -1 : frags.back().prim;
+  // No primitive may cover this pixel, and letting one cover it explains nothing: the pixel
+  // must keep its clear state, so the value is coverage by nothing the scene draws (no draw to
+  // blame).
+  if (frags.empty()) {
+    v.reason = Reason::unexpected_coverage;
+    v.bound = "no primitive may cover this pixel; " + v.bound;
+    return v;
+  }
+  const int last = frags.back().prim;
   const bool blends = last >= 0 && o.scene().draws[std::size_t(prims[std::size_t(last)].draw)].state.blend;
   v.reason = blends ? Reason::blend_out_of_bounds : Reason::shading_out_of_bounds;
   set_prim(last);

@@ -137,5 +137,26 @@ TEST(Judge, CleanReferenceAndStatistics) {
   }
 }
 
+// A value written where no primitive may reach: unexpected coverage with no draw to blame (not
+// a shading bound of some draw), and the bound says so.
+TEST(Judge, WriteOutsideEveryPrimitiveIsUnexpectedCoverage) {
+  scene::Scene s = test::make_scene(16, 16);
+  test::add_tri(s, {test::at(s, 1, 1), test::at(s, 5, 1), test::at(s, 1, 5)},
+                {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}});
+  image::Framebuffer fb = pipeline::render(s);
+  const std::size_t i = fb.index(12, 12);
+  fb.color8[i * 4] = 200;  // red written far from the triangle
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    const Verdict v = judge(s, fb, nullptr, p);
+    ASSERT_EQ(v.violation, 1u) << p.name;
+    const Violation& vi = v.violations.front();
+    EXPECT_EQ(vi.x, 12);
+    EXPECT_EQ(vi.y, 12);
+    EXPECT_EQ(vi.reason, Reason::unexpected_coverage) << p.name;
+    EXPECT_EQ(vi.draw, -1);
+    EXPECT_NE(vi.bound.find("no primitive may cover this pixel"), std::string::npos) << vi.bound;
+  }
+}
+
 }  // namespace
 }  // namespace rasterproof::oracles
