@@ -128,7 +128,14 @@ void register_check(CLI::App& app, int& exit_code) {
       if (!v.unmodelled_draws.empty()) {
         std::cout << "  note: colour of draw(s)";
         for (int d : v.unmodelled_draws) std::cout << " " << d;
-        std::cout << " not modelled yet (texturing) per sample: bounded by the texel hull only\n";
+        std::cout << " bounded by the texel hull only (texturing not judged per sample there:"
+                     " lines, points, polygon mode, or incomplete texture inputs)\n";
+      }
+      if (!v.format_bounded_draws.empty()) {
+        std::cout << "  note: colour of draw(s)";
+        for (int d : v.format_bounded_draws) std::cout << " " << d;
+        std::cout << " bounded by the texture format's range only (anisotropic filtering is"
+                     " implementation-dependent: textures.adoc, Texel Anisotropic Filtering)\n";
       }
       for (std::size_t k = 0; k < v.violations.size() && int(k) < o->show; ++k) {
         const auto& x = v.violations[k];

@@ -296,7 +296,9 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
                        dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
       const auto& sm = s.samplers.find(dr.texture->sampler);
-      if (!texture_inputs_complete(dr) || !tri || sm == s.samplers.end() || sm->second.anisotropy > 1)
+      if (sm != s.samplers.end() && sm->second.anisotropy > 1)
+        format_bounded_.push_back(int(d));  // implementation-dependent (texture_envelope.cpp)
+      else if (!texture_inputs_complete(dr) || !tri || sm == s.samplers.end())
         unmodelled_.push_back(int(d));
       tex_.back() = prepare_texture(s, *dr.texture);
     }

@@ -113,6 +113,9 @@ class SceneOracle {
   // Textured draws: their colour is bounded only by the texel hull (texture_envelope.hpp), not
   // modelled per sample yet.
   const std::vector<int>& unmodelled_draws() const { return unmodelled_; }
+  // Textured draws with anisotropic filtering: "implementation-dependent" (textures.adoc §Texel
+  // Anisotropic Filtering), so their colour is bounded by the texture format's range alone.
+  const std::vector<int>& format_bounded_draws() const { return format_bounded_; }
 
   // Fragments at pixel (x, y) in draw order (with pairs marked).
   void fragments(std::int32_t x, std::int32_t y, const Relax& relax,
@@ -221,7 +224,7 @@ class SceneOracle {
   std::vector<Prim> prims_;
   std::vector<int> prim_draw_;
   std::vector<DrawGeometry> geo_;
-  std::vector<int> unmodelled_;
+  std::vector<int> unmodelled_, format_bounded_;
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<std::vector<int>> bins_;
   std::vector<PixelFragment> scratch_;

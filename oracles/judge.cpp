@@ -318,6 +318,7 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   v.height = s.framebuffer.height;
   SceneOracle o(s, p);
   v.unmodelled_draws = o.unmodelled_draws();
+  v.format_bounded_draws = o.format_bounded_draws();
   v.classes.assign(std::size_t(v.width) * v.height, PixelClass::permitted);
   const bool unorm8 = s.framebuffer.color == scene::ColorFormat::rgba8;
   PixelEnvelope e;
@@ -419,6 +420,7 @@ nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
         {"17-64", v.width_histogram[6]}, {"65-254", v.width_histogram[7]},
         {"255+", v.width_histogram[8]}}}};
   j["unmodelled_draws"] = v.unmodelled_draws;
+  j["format_bounded_draws"] = v.format_bounded_draws;
   return j;
 }
 

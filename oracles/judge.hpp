@@ -70,7 +70,8 @@ struct Verdict {
   std::array<std::uint64_t, kWidthBuckets> width_histogram{};
   CoverageStats coverage;
   EnvelopeStats envelope;
-  std::vector<int> unmodelled_draws;  // colour not modelled (lighting/texturing): unbounded
+  std::vector<int> unmodelled_draws;  // textured draws bounded by their texel hull only
+  std::vector<int> format_bounded_draws;  // anisotropic draws: bounded by the format's range
   bool clean() const { return violation == 0; }
 };
 

@@ -84,13 +84,14 @@ if "$rp" --help | grep -q "^  check"; then
   check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/docs/scenes/pipeline-split-square.json" --inject ties-both
   check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
-  # Anisotropic sampling keeps the texel hull (docs/oracles.md); unlit uv texturing is per sample.
-  check "check notes unmodelled texturing" 0 "not modelled yet (texturing)" -- "$rp" check "$src/docs/scenes/texture-anisotropic.json"
-  if "$rp" check "$src/docs/scenes/texture-address-repeat.json" | grep -q "not modelled yet"; then
+  # Anisotropic sampling is bounded by the format's range (implementation-dependent,
+  # docs/oracles.md); unlit uv texturing is per sample.
+  check "check notes anisotropic texturing" 0 "bounded by the texture format's range only" -- "$rp" check "$src/docs/scenes/texture-anisotropic.json"
+  if "$rp" check "$src/docs/scenes/texture-address-repeat.json" | grep -q "bounded by the"; then
     echo "FAIL check models uv texturing per sample"; fail=$((fail + 1))
   else echo "ok   check models uv texturing per sample"; pass=$((pass + 1)); fi
   # Lit (Gouraud) textured meshes with smooth interpolation are judged per sample too.
-  if "$rp" check "$src/docs/scenes/texture-spherical-projector.json" | grep -q "not modelled yet"; then
+  if "$rp" check "$src/docs/scenes/texture-spherical-projector.json" | grep -q "bounded by the"; then
     echo "FAIL check models lit texturing per sample"; fail=$((fail + 1))
   else echo "ok   check models lit texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
