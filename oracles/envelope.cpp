@@ -654,6 +654,7 @@ void SceneOracle::fast_setup() {
              (qmin * (1 - 0x1p-20));
         if (!(dw < kTiny)) continue;
         for (int j = 0; j < 3; ++j) f.q[j] = q[j];
+        f.dw = dw;
       }
       for (int k = 0; k < 4 && ok; ++k) {
         const double v0 = t.v[0].color[k].mid(), d1 = t.v[1].color[k].mid() - v0, d2 = t.v[2].color[k].mid() - v0;
@@ -675,6 +676,19 @@ void SceneOracle::fast_setup() {
       if (!ok) continue;
     }
     f.mode = mode;
+    // Radii of the vertex values (rounded down: a lower bound of evaluate()'s spread).
+    {
+      constexpr double kDown = 1 - 0x1p-40;
+      const auto rad = [](Iv v) { return std::isfinite(v.hi - v.lo) ? 0.5 * (v.hi - v.lo) * kDown : 0.0; };
+      f.zr[0] = rad(t.v[0].z), f.zr[1] = rad(t.v[1].z) + f.zr[0], f.zr[2] = rad(t.v[2].z) + f.zr[0];
+      for (int k = 0; k < 4; ++k) {
+        f.cr0[k] = rad(t.v[0].color[k]);
+        f.cr1[k] = rad(t.v[1].color[k]) + f.cr0[k], f.cr2[k] = rad(t.v[2].color[k]) + f.cr0[k];
+      }
+      for (int k = 0; k < 3; ++k) f.delta[k] = delta[k];
+      f.zspread = f.zr[1] > 0 || f.zr[2] > 0;
+      for (int k = 0; k < 4; ++k) f.cspread = f.cspread || f.cr1[k] > 0 || f.cr2[k] > 0;
+    }
     // fast_block's case: fast_apply's arithmetic there with its constants computed once.
     const bool unorm_depth = fbd.depth == scene::DepthFormat::d16 || fbd.depth == scene::DepthFormat::d24;
     f.depth_on = depth_used;
@@ -742,6 +756,9 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // The depth plane over the barycentrics' spread: b_k in [b_k - H_k, b_k + H_k] (each
     // independently, as in fragment_depth's interval expression).
     err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
+    if (f.zspread)
+      err += f.zr[0] + std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - H1) - f.delta[1], 0.0) * f.zr[1] +
+           std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - H2) - f.delta[2], 0.0) * f.zr[2];
     const double lo = z - err + f.zslop, hi = z + err - f.zslop;
     Iv zs;
     if (!(unorm_depth && f.zbias == 0 && !st.depth->clamp &&
@@ -789,9 +806,22 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
   };
   // Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
+  // The vertex values' spread (FastSetup::cr0..cr2) in evaluate()'s products r_k (c_k - c_0):
+  // over r_k in [w - m, w + m] and a difference d +- rho, each end of the product lies at least
+  // m |d| + rho ||w| - m| beyond w d (the corners whose factors' signs agree), so the budget
+  // grows by rho ||w| - m|, with w's error taken off (for depth the same with b and H).
+  double l1 = 0, l2 = 0;
+  if (!f.cspread) {
+  } else if (f.mode == 2) {
+    l1 = std::max(std::abs(std::abs(w1) - m1) - f.dw, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - f.dw, 0.0);
+  } else {
+    l1 = std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - m1) - f.delta[1], 0.0);
+    l2 = std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - m2) - f.delta[2], 0.0);
+  }
   const auto narrowed = [&](int k, double& lo, double& hi) {
     const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-    const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+    double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+    err += f.cr0[k] + l1 * f.cr1[k] + l2 * f.cr2[k];
     lo = v - err + f.slop[k], hi = v + err - f.slop[k];
   };
   std::array<Iv, 4> out;
@@ -872,6 +902,9 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         double err = f.zk * (zmag + f.zg2 * pos);
         err += f.zlsb;
         err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
+        if (f.zspread)
+          err += f.zr[0] + std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - H1) - f.delta[1], 0.0) * f.zr[1] +
+               std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - H2) - f.delta[2], 0.0) * f.zr[2];
         const double lo = z - err + f.zslop, hi = z + err - f.zslop;
         if (!quick_unorm(lo, hi, f.zM, false, rounding, zs) || !(zs.lo <= zs.hi)) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
@@ -902,12 +935,21 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
           if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;
         }
       }
+      double l1 = 0, l2 = 0;  // fast_apply's lower bounds of the weights
+      if (!f.cspread) {
+      } else if (kMode == 2) {
+        l1 = std::max(std::abs(std::abs(w1) - m1) - f.dw, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - f.dw, 0.0);
+      } else {
+        l1 = std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - m1) - f.delta[1], 0.0);
+        l2 = std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - m2) - f.delta[2], 0.0);
+      }
       Iv out[4];
       bool ok = true;
       for (int k = 0; k < 4; ++k) {
         if (!(f.mask & (1u << k))) continue;
         const double v = kMode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-        const double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+        double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
+        err += f.cr0[k] + l1 * f.cr1[k] + l2 * f.cr2[k];
         const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
         ok = ok && quick_unorm(lo, hi, 255, reference, rounding, out[k]) && out[k].lo <= out[k].hi;
       }

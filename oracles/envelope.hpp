@@ -198,6 +198,13 @@ class SceneOracle {
     scene::CompareOp depth_op = scene::CompareOp::always;
     double zk = 0, zg2 = 0, zlsb = 0, zM = 0;       // depth budget: zk (|z| + zg2 pos) + zlsb; 2^n - 1
     std::uint8_t mask = 0;                          // colour write mask, bit k: channel k
+    // The vertex values' own uncertainty that evaluate()'s interval expressions carry (their
+    // radii: v0 + b1 (v1 - v0) + b2 (v2 - v0) spans v +- (r0 + b1 r1 + b2 r2) for the
+    // instance's b): zr for depth, cr0..cr2 per colour channel; delta / dw bound the error of the
+    // instance's barycentrics / perspective weights (lower bounds of b and w use them).
+    double zr[3] = {}, delta[3] = {}, dw = 0;
+    bool zspread = false, cspread = false;          // some zr / cr nonzero
+    std::array<double, 4> cr0{}, cr1{}, cr2{};
   };
   std::vector<FastSetup> fast_;
   void fast_setup();
