@@ -707,6 +707,68 @@ void SceneOracle::fast_setup() {
   }
 }
 
+// The fast pass's shared arithmetic (envelope.hpp, FastSetup). fast_apply and fast_block both
+// use these, so the two compute the same values (and the containment argument is one).
+
+// barycentrics()' box term of edges 1 and 2 at pixel (X, Y).
+void SceneOracle::FastSetup::box_spread(double S, double X, double Y, double& H1, double& H2) const {
+  const double XS = X * S + S / 2, YS = Y * S + S / 2;
+  H1 = bu[1] * std::abs(YS - bcy[1]) + bw[1] * std::abs(XS - bcx[1]) + b0[1];
+  H2 = bu[2] * std::abs(YS - bcy[2]) + bw[2] * std::abs(XS - bcx[2]) + b0[2];
+}
+
+// The instance's perspective weights w_k = b_k q_k / sum_j b_j q_j (sum >= qmin > 0:
+// fast_setup), and with a box their spread m_k: weights()' interval contains
+// w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is increasing and concave in r_k:
+// r q / (K + r q), K the other two terms), which is K H q / ((sum + H q) sum) >=
+// K H q inv^2 (1 - H q inv) (1 / (1 + e) >= 1 - e), shrunk by its rounding.
+void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2,
+                                           double& m1, double& m2) const {
+  const double r1 = A[1] + Bx[1] * X + By[1] * Y, r2 = A[2] + Bx[2] * X + By[2] * Y;
+  const double n0 = (A[0] + Bx[0] * X + By[0] * Y) * q[0];
+  const double n1 = r1 * q[1], n2 = r2 * q[2];
+  const double inv = 1 / (n0 + n1 + n2);
+  w1 = n1 * inv, w2 = n2 * inv;
+  m1 = H1, m2 = H2;
+  if (boxed) {
+    const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * q[1] * inv, e2 = H2 * q[2] * inv;
+    m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
+    m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
+    if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
+  }
+}
+
+// The vertex values' spread in evaluate()'s products r_k (v_k - v_0): over r_k in [w - m, w + m]
+// and a difference d +- rho, each end of the product lies at least m |d| + rho ||w| - m| beyond
+// w d (the corners whose factors' signs agree); the m |d| part is the box term of the budget,
+// the rho part is this, with w's error (delta, dw) taken off, plus v_0's own radius.
+double SceneOracle::FastSetup::depth_spread(double X, double Y, double H1, double H2) const {
+  if (!zspread) return 0;
+  return zr[0] + std::max(std::abs(std::abs(A[1] + Bx[1] * X + By[1] * Y) - H1) - delta[1], 0.0) * zr[1] +
+         std::max(std::abs(std::abs(A[2] + Bx[2] * X + By[2] * Y) - H2) - delta[2], 0.0) * zr[2];
+}
+void SceneOracle::FastSetup::spread_weights(double X, double Y, double w1, double w2, double m1, double m2,
+                                            double& l1, double& l2) const {
+  l1 = l2 = 0;
+  if (!cspread) return;
+  if (mode == 2) {
+    l1 = std::max(std::abs(std::abs(w1) - m1) - dw, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - dw, 0.0);
+  } else {
+    l1 = std::max(std::abs(std::abs(A[1] + Bx[1] * X + By[1] * Y) - m1) - delta[1], 0.0);
+    l2 = std::max(std::abs(std::abs(A[2] + Bx[2] * X + By[2] * Y) - m2) - delta[2], 0.0);
+  }
+}
+
+// Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
+void SceneOracle::FastSetup::channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1,
+                                     double w2, double m1, double m2, double l1, double l2, double& lo,
+                                     double& hi) const {
+  const double v = mode == 1 ? F0[k] + Fx[k] * X + Fy[k] * Y : c0[k] + w1 * d1[k] + w2 * d2[k];
+  double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(d1[k]) + m2 * std::abs(d2[k]);
+  err += cr0[k] + l1 * cr1[k] + l2 * cr2[k];
+  lo = v - err + slop[k], hi = v + err - slop[k];
+}
+
 // One fragment of a fast-class triangle (a MUST at a pixel of the draw's sure rectangle) on
 // the pixel's single history; false when the history cannot be followed (an undecided depth
 // test, a conversion the rounding bound leaves undecided).
@@ -731,11 +793,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   const bool depth_on = df != scene::DepthFormat::none && st.depth && st.depth->test;
   // The barycentrics' spread over the candidate positions (box term), edges 1 and 2.
   double H1 = 0, H2 = 0;
-  if (f.boxed) {
-    const double S = su.box.S, XS = X * S + S / 2, YS = Y * S + S / 2;
-    H1 = f.bu[1] * std::abs(YS - f.bcy[1]) + f.bw[1] * std::abs(XS - f.bcx[1]) + f.b0[1];
-    H2 = f.bu[2] * std::abs(YS - f.bcy[2]) + f.bw[2] * std::abs(XS - f.bcx[2]) + f.b0[2];
-  }
+  if (f.boxed) f.box_spread(su.box.S, X, Y, H1, H2);
   if (depth_on) {
     const double z = f.Z0 + f.Zx * X + f.Zy * Y;
     // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
@@ -756,9 +814,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // The depth plane over the barycentrics' spread: b_k in [b_k - H_k, b_k + H_k] (each
     // independently, as in fragment_depth's interval expression).
     err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
-    if (f.zspread)
-      err += f.zr[0] + std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - H1) - f.delta[1], 0.0) * f.zr[1] +
-           std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - H2) - f.delta[2], 0.0) * f.zr[2];
+    err += f.depth_spread(X, Y, H1, H2);
     const double lo = z - err + f.zslop, hi = z + err - f.zslop;
     Iv zs;
     if (!(unorm_depth && f.zbias == 0 && !st.depth->clamp &&
@@ -780,24 +836,9 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
       if (mask[k]) px.set_color(k, f.constant[k]);
     return true;
   }
-  double w1 = 0, w2 = 0, m1 = H1, m2 = H2;
-  if (f.mode == 2) {
-    const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
-    const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
-    const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-    const double inv = 1 / (n0 + n1 + n2);  // sum >= qmin > 0 (fast_setup)
-    w1 = n1 * inv, w2 = n2 * inv;
-    // weights()' interval contains w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is
-    // increasing and concave in r_k: r q / (K + r q), K the other two terms), which is
-    // K H q / ((sum + H q) sum) >= K H q inv^2 (1 - H q inv) (1 / (1 + e) >= 1 - e), shrunk
-    // by its rounding.
-    if (f.boxed) {
-      const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * f.q[1] * inv, e2 = H2 * f.q[2] * inv;
-      m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
-      m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
-      if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
-    }
-  }
+  double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
+  if (f.mode == 2) f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
+  f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
   const bool reference = p_.attribute_rounds_to_float;
   // base_color's rounding to float (reference), then step()'s conversion.
   const auto stored = [&](double l, double h) {
@@ -805,25 +846,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     if (reference) c = to_float32(c, UnormRounding::nearest);
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
   };
-  // Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
-  // The vertex values' spread (FastSetup::cr0..cr2) in evaluate()'s products r_k (c_k - c_0):
-  // over r_k in [w - m, w + m] and a difference d +- rho, each end of the product lies at least
-  // m |d| + rho ||w| - m| beyond w d (the corners whose factors' signs agree), so the budget
-  // grows by rho ||w| - m|, with w's error taken off (for depth the same with b and H).
-  double l1 = 0, l2 = 0;
-  if (!f.cspread) {
-  } else if (f.mode == 2) {
-    l1 = std::max(std::abs(std::abs(w1) - m1) - f.dw, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - f.dw, 0.0);
-  } else {
-    l1 = std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - m1) - f.delta[1], 0.0);
-    l2 = std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - m2) - f.delta[2], 0.0);
-  }
-  const auto narrowed = [&](int k, double& lo, double& hi) {
-    const double v = f.mode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-    double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
-    err += f.cr0[k] + l1 * f.cr1[k] + l2 * f.cr2[k];
-    lo = v - err + f.slop[k], hi = v + err - f.slop[k];
-  };
+  const auto narrowed = [&](int k, double& lo, double& hi) { f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi); };
   std::array<Iv, 4> out;
   if (st.blend) {
     // Blending: the narrowed colour in the float domain (base_color's rounding to float under
@@ -879,9 +902,6 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
   for (std::int32_t y = b.y0; y < b.y1; ++y) {
     FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
     const double Y = y, ay = std::abs(y + 0.5);
-    [[maybe_unused]] const double YS = Y * S + S / 2;
-    [[maybe_unused]] double Hy1 = 0, Hy2 = 0;
-    if constexpr (kBoxed) Hy1 = f.bu[1] * std::abs(YS - f.bcy[1]), Hy2 = f.bu[2] * std::abs(YS - f.bcy[2]);
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       FastPixel& px = row[x];
       if (!px.single) continue;
@@ -889,11 +909,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       const double X = x;
       const double pos = std::abs(x + 0.5) + ay;
       double H1 = 0, H2 = 0;
-      if constexpr (kBoxed) {
-        const double XS = X * S + S / 2;
-        H1 = Hy1 + f.bw[1] * std::abs(XS - f.bcx[1]) + f.b0[1];
-        H2 = Hy2 + f.bw[2] * std::abs(XS - f.bcx[2]) + f.b0[2];
-      }
+      if constexpr (kBoxed) f.box_spread(S, X, Y, H1, H2);
       Iv zs;
       [[maybe_unused]] bool pass = true;
       if constexpr (kDepth) {
@@ -902,9 +918,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         double err = f.zk * (zmag + f.zg2 * pos);
         err += f.zlsb;
         err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
-        if (f.zspread)
-          err += f.zr[0] + std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - H1) - f.delta[1], 0.0) * f.zr[1] +
-               std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - H2) - f.delta[2], 0.0) * f.zr[2];
+        err += f.depth_spread(X, Y, H1, H2);
         const double lo = z - err + f.zslop, hi = z + err - f.zslop;
         if (!quick_unorm(lo, hi, f.zM, false, rounding, zs) || !(zs.lo <= zs.hi)) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
@@ -921,36 +935,15 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
           continue;  // fails: the pixel keeps its state
         }
       }
-      double w1 = 0, w2 = 0, m1 = H1, m2 = H2;
-      if constexpr (kMode == 2) {
-        const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
-        const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
-        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-        const double inv = 1 / (n0 + n1 + n2);
-        w1 = n1 * inv, w2 = n2 * inv;
-        if constexpr (kBoxed) {
-          const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * f.q[1] * inv, e2 = H2 * f.q[2] * inv;
-          m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
-          m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
-          if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;
-        }
-      }
-      double l1 = 0, l2 = 0;  // fast_apply's lower bounds of the weights
-      if (!f.cspread) {
-      } else if (kMode == 2) {
-        l1 = std::max(std::abs(std::abs(w1) - m1) - f.dw, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - f.dw, 0.0);
-      } else {
-        l1 = std::max(std::abs(std::abs(f.A[1] + f.Bx[1] * X + f.By[1] * Y) - m1) - f.delta[1], 0.0);
-        l2 = std::max(std::abs(std::abs(f.A[2] + f.Bx[2] * X + f.By[2] * Y) - m2) - f.delta[2], 0.0);
-      }
+      double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
+      if constexpr (kMode == 2) f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
+      f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
       Iv out[4];
       bool ok = true;
       for (int k = 0; k < 4; ++k) {
         if (!(f.mask & (1u << k))) continue;
-        const double v = kMode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-        double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(f.d1[k]) + m2 * std::abs(f.d2[k]);
-        err += f.cr0[k] + l1 * f.cr1[k] + l2 * f.cr2[k];
-        const double lo = v - err + f.slop[k], hi = v + err - f.slop[k];
+        double lo, hi;
+        f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
         ok = ok && quick_unorm(lo, hi, 255, reference, rounding, out[k]) && out[k].lo <= out[k].hi;
       }
       if (!ok) {

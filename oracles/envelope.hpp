@@ -204,6 +204,18 @@ class SceneOracle {
     // instance's barycentrics / perspective weights (lower bounds of b and w use them).
     double zr[3] = {}, delta[3] = {}, dw = 0;
     bool zspread = false, cspread = false;          // some zr / cr nonzero
+    // The pass's arithmetic shared by fast_apply and fast_block (envelope.cpp): the
+    // barycentrics' box spread H at a pixel, the perspective weights w and their spread m, the
+    // vertex values' spread in the depth budget, the lower bounds l of the weights that scale
+    // the colours' spread, and one channel's narrowed ends.
+    void box_spread(double S, double X, double Y, double& H1, double& H2) const;
+    void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1,
+                       double& m2) const;
+    double depth_spread(double X, double Y, double H1, double H2) const;
+    void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1,
+                        double& l2) const;
+    void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1,
+                 double m2, double l1, double l2, double& lo, double& hi) const;
     std::array<double, 4> cr0{}, cr1{}, cr2{};
   };
   std::vector<FastSetup> fast_;
