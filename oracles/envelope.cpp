@@ -216,7 +216,18 @@ std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>& color
     Iv fs = blend_factor(eq.src, c, sv, dv, kv), fd = blend_factor(eq.dst, c, sv, dv, kv);
     if (unorm8) fs = clamp(fs, 0, 1), fd = clamp(fd, 0, 1);
     Iv r = blend_op(eq.op, sv[c], fs, dv[c], fd);
-    r = unorm8 ? widen(r, blend_lsb_error / 255) : widen(r, blend_lsb_error * kFloat32Ulp * r.mag());
+    if (unorm8) {
+      r = widen(r, blend_lsb_error / 255);
+    } else {
+      // Float destinations: blending is carried out in floating point of at least the
+      // destination's precision (framebuffer.adoc §Blending), so each operation may round by an
+      // ULP of its own result: a factor (1 - a) and its product (2 ULP of each term s fs, d fd)
+      // and the sum (1 ULP of r). Relative to r alone, a subtraction that cancels would get
+      // far less than its operands' rounding (lavapipe, seed 44 of the differential).
+      const bool sum = eq.op == BlendOp::add || eq.op == BlendOp::subtract || eq.op == BlendOp::reverse_subtract;
+      const double terms = sum ? 2 * ((sv[c] * fs).mag() + (dv[c] * fd).mag()) : 0;
+      r = widen(r, blend_lsb_error * kFloat32Ulp * (terms + r.mag()));
+    }
     out[c] = r;
   }
   return out;
