@@ -591,6 +591,166 @@ SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
   return r;
 }
 
+namespace {
+
+// Precision of a rectangular line's corners and a point's square edges: the spec fixes only the
+// end points' precision (lineSubPixelPrecisionBits, vertexpostproc.adoc §Controlling the
+// Viewport) and gives the rest no rule, so a corner or edge computed from the snapped end point
+// may land on either neighbouring subpixel grid point: < 1 subpixel per coordinate (lavapipe
+// rounds the line's offset (w/2) n to the grid, and halves the snapped point size by truncation:
+// <= 3/4 subpixel, LAVAPIPE-NOTES §2; the reference rounds size/2: <= 1/2).
+constexpr double kLineCornerSubpixels = 1;
+constexpr double kPointEdgeSubpixels = 1;
+
+struct Range {
+  double lo, hi;
+};
+
+// The width of a rectangular line: lineWidth or the nearest supported width (primsrast.adoc
+// §Line Segments), within half the granularity.
+Range rect_width(const Prim& t, const PrecisionProfile& p) {
+  const double g = p.line_width_granularity / 2;
+  return {std::max(0.0, t.requested - g), t.requested + g};
+}
+
+// A Bresenham line's width: round(lineWidth), at least 1 (§Bresenham Line Segment Rasterization);
+// x.5 may round either way.
+Range bresenham_width(const Prim& t) {
+  const double w = t.requested;
+  double lo = std::round(w), hi = lo;
+  if (w - std::floor(w) == 0.5) lo = std::floor(w), hi = std::ceil(w);
+  return {std::clamp(lo, 1.0, 64.0), std::clamp(hi, 1.0, 64.0)};
+}
+
+// strictLines: is the centre (px, py) (pixels) inside the rectangle of every candidate?
+// The candidate ends lie in boxes of centre c_a, c_b and Euclidean radius r_a, r_b; the width
+// W' in [W.lo, W.hi]. Against the centre rectangle (c_a, c_b, W_c = mid) a candidate's corner
+// a' +- (W'/2) n' moves by at most
+//   R = max(r_a, r_b) + (W.hi / 2) |n' - n| + |W' - W_c| / 2,   |n' - n| <= 2 (r_a + r_b) / L
+// (|d'/|d'| - d/|d|| <= 2 |d' - d| / |d|), plus the corner's own rounding (kLineCornerSubpixels
+// per coordinate) and the device's clip error (line_slack). Every point of the candidate's edges
+// is the same convex combination of its corners as a point of the centre rectangle's, so moves
+// by <= R as well: a centre inside the centre rectangle at distance > R from its boundary keeps
+// winding number 1 along the whole deformation, and the candidate quadrilateral contains it
+// strictly (no tie rule is needed) as long as it is convex: its corners lie within the rounding
+// and clip error Rc of its own exact rectangle, so 4 Rc < min(W', L') keeps every side turned by
+// < 30 degrees.
+// The double evaluation errs by < 2^-40 of the magnitudes involved (a few operations of 2^-53).
+bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile& p) {
+  const double inv = std::ldexp(1.0, -p.subpixel_bits);
+  const auto box = [&](const ScreenVertex& v, double& cx, double& cy, double& r) {
+    cx = 0.5 * (double(v.xlo) + double(v.xhi)) * inv;
+    cy = 0.5 * (double(v.ylo) + double(v.yhi)) * inv;
+    r = std::hypot(0.5 * double(v.xhi - v.xlo), 0.5 * double(v.yhi - v.ylo)) * inv;
+  };
+  double ax, ay, ra, bx, by, rb;
+  box(t.v[0], ax, ay, ra);
+  box(t.v[1], bx, by, rb);
+  const Range W = rect_width(t, p);
+  const double dx = bx - ax, dy = by - ay, L = std::hypot(dx, dy);
+  if (!(L > 0) || !(W.lo > 0) || !std::isfinite(L)) return false;
+  const double ux = dx / L, uy = dy / L;
+  const double s = (px - ax) * ux + (py - ay) * uy;
+  const double q = (py - ay) * ux - (px - ax) * uy;
+  const double fp = 0x1p-40 * (std::abs(px) + std::abs(py) + std::abs(ax) + std::abs(ay) +
+                               std::abs(bx) + std::abs(by) + W.hi + 1);
+  const double Rc = std::sqrt(2.0) * kLineCornerSubpixels * inv + t.line_slack;
+  const double R = std::max(ra, rb) + W.hi * (ra + rb) / L + (W.hi - W.lo) / 4 + Rc + fp;
+  if (!(ra + rb < L / 2) || !(4 * Rc < std::min(W.lo, L - ra - rb))) return false;
+  return s > R && s < L - R && std::abs(q) < (W.lo + W.hi) / 4 - R;
+}
+
+// Diamond-exit (profile.nonstrict_lines == diamond_exit): an x-major segment (|dx| >= |dy| for
+// every candidate) produces in the column of centre c the fragment whose diamond contains the
+// segment's point at x = c, i.e. the row j with y(c) in (j, j + 1) (any tie between two rows
+// stays within the rows below), shifted by -(w-1)/2 and repeated over w rows
+// (§Bresenham Line Segment Rasterization). MUST where, for every candidate end and width, the
+// column lies at least one pixel inside both ends (away from the end fragments, where the
+// profile allows deviations) and y(c) - (w-1)/2 lies in (y - w + 1, y + 1). y-major: the same
+// with x and y exchanged. Interval arithmetic over the candidate boxes (outward-rounded).
+bool diamond_line_must(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p) {
+  const double inv = std::ldexp(1.0, -p.subpixel_bits);
+  const ScreenVertex &a = t.v[0], &b = t.v[1];
+  const Iv ax(double(a.xlo) * inv, double(a.xhi) * inv), ay(double(a.ylo) * inv, double(a.yhi) * inv);
+  const Iv bx(double(b.xlo) * inv, double(b.xhi) * inv), by(double(b.ylo) * inv, double(b.yhi) * inv);
+  const Iv dx = bx - ax, dy = by - ay;
+  const auto min_abs = [](Iv v) { return v.lo > 0 ? v.lo : v.hi < 0 ? -v.hi : 0.0; };
+  const bool x_major = min_abs(dx) >= dy.mag();
+  const bool y_major = min_abs(dy) > dx.mag();
+  if (!x_major && !y_major) return false;
+  const Iv ma = x_major ? ax : ay, mb = x_major ? bx : by;
+  const Iv na = x_major ? ay : ax, nb = x_major ? by : bx;
+  const Iv dm = mb - ma;
+  const double c = double(x_major ? x : y) + 0.5, minor = double(x_major ? y : x);
+  if (dm.lo > 0) {
+    if (!(c >= ma.hi + 1 && c <= mb.lo - 1)) return false;
+  } else if (dm.hi < 0) {
+    if (!(c >= mb.hi + 1 && c <= ma.lo - 1)) return false;
+  } else {
+    return false;
+  }
+  const Iv n = widen(na + (Iv(c) - ma) * (nb - na) / dm, 2 * t.line_slack);
+  if (!n.finite()) return false;
+  const Range W = bresenham_width(t);
+  for (const double w : {W.lo, W.hi}) {
+    const Iv shifted = n - Iv((w - 1) / 2);
+    if (!(shifted.lo > minor - w + 1 && shifted.hi < minor + 1)) return false;
+  }
+  return true;
+}
+
+// Points: the square of side PointSize centred on the snapped vertex (primsrast.adoc §Basic
+// Point Rasterization), its size within half the granularity (and at least `extent`, the one
+// pixel a device may draw for smaller sizes), its edges within kPointEdgeSubpixels. In subpixel
+// units, exact in double (|coordinates| < 2^50): MUST where the centre is farther than that
+// inside the smallest square for every candidate vertex, MUST_NOT where it is farther outside
+// the largest for every candidate; a centre on an edge is MAY (the spec names no tie rule).
+Cover point_cover(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
+                  bool must_ok) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
+  const ScreenVertex& v = t.v[0];
+  const auto farthest = [](double c, double lo, double hi) { return std::max(std::abs(c - lo), std::abs(c - hi)); };
+  const auto nearest = [](double c, double lo, double hi) { return c < lo ? lo - c : c > hi ? c - hi : 0.0; };
+  const double g = p.point_size_granularity / 2;
+  const double s_lo = std::max(0.0, t.requested - g), s_hi = std::max(t.extent, t.requested + g);
+  const double reach = s_hi * S / 2 + kPointEdgeSubpixels;
+  if (nearest(X, double(v.xlo), double(v.xhi)) > reach || nearest(Y, double(v.ylo), double(v.yhi)) > reach)
+    return Cover::must_not;
+  const double inner = s_lo * S / 2 - kPointEdgeSubpixels;
+  if (must_ok && farthest(X, double(v.xlo), double(v.xhi)) < inner &&
+      farthest(Y, double(v.ylo), double(v.yhi)) < inner)
+    return Cover::must;
+  return Cover::may;
+}
+
+// Lines and points (SPEC-NOTES §5).
+Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p) {
+  const bool must_ok = !t.cap_may && t.must_box.contains(x, y);
+  if (t.kind == PrimKind::point) return point_cover(t, x, y, p, must_ok);
+  // MAY: a pixel centre within width/2 + 1 pixel of the segment (Bresenham's deviations by one
+  // unit; the rectangle and the parallelogram lie inside), over every candidate end point.
+  const double px = x + 0.5, py = y + 0.5;
+  const double slack = std::ldexp(1.0, -p.subpixel_bits);
+  const double ax = t.v[0].wx.mid(), ay = t.v[0].wy.mid();
+  const double bx = t.v[1].wx.mid(), by = t.v[1].wy.mid();
+  const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+  double s = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
+  s = std::clamp(s, 0.0, 1.0);
+  const double qx = ax + s * dx - px, qy = ay + s * dy - py;
+  const double reach = std::max(t.extent, rect_width(t, p).hi) / 2 + 1.0 + slack +
+                       t.v[0].wx.width() + t.v[1].wx.width() + t.v[0].wy.width() +
+                       t.v[1].wy.width() + t.line_slack;
+  if (!(qx * qx + qy * qy <= reach * reach)) return Cover::must_not;
+  if (!must_ok) return Cover::may;
+  if (p.strict_lines) return rect_line_must(t, px, py, p) ? Cover::must : Cover::may;
+  if (p.nonstrict_lines == NonStrictLines::diamond_exit)
+    return diamond_line_must(t, x, y, p) ? Cover::must : Cover::may;
+  return Cover::may;
+}
+
+}  // namespace
+
 SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
                        CoverageStats& st) {
   SampleVerdict r = classify_unbounded(t, x, y, p, st);
@@ -607,25 +767,7 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
     return r;
   }
   if (t.kind != PrimKind::triangle) {
-    // Sound MAY envelope of lines and points (docs/oracles.md).
-    const double px = x + 0.5, py = y + 0.5;
-    const double slack = std::ldexp(1.0, -p.subpixel_bits);
-    if (t.kind == PrimKind::point) {
-      const double h = t.extent / 2 + slack + t.v[0].wx.width() + 1e-9;
-      const double hy = t.extent / 2 + slack + t.v[0].wy.width() + 1e-9;
-      if (std::abs(px - t.v[0].wx.mid()) <= h && std::abs(py - t.v[0].wy.mid()) <= hy)
-        r.cover = Cover::may;
-    } else {
-      const double ax = t.v[0].wx.mid(), ay = t.v[0].wy.mid();
-      const double bx = t.v[1].wx.mid(), by = t.v[1].wy.mid();
-      const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
-      double s = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
-      s = std::clamp(s, 0.0, 1.0);
-      const double qx = ax + s * dx - px, qy = ay + s * dy - py;
-      const double reach = t.extent / 2 + 1.0 + slack + t.v[0].wx.width() + t.v[1].wx.width() +
-                           t.v[0].wy.width() + t.v[1].wy.width();
-      if (qx * qx + qy * qy <= reach * reach) r.cover = Cover::may;
-    }
+    r.cover = classify_line_point(t, x, y, p);
     ++st.samples_fast;
     return r;
   }
@@ -681,6 +823,23 @@ std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
                                const PrecisionProfile& p) {
   return barycentrics(bary_box(t, p), x, y);
 }
+
+namespace {
+// Where a clip position lies for every position of its enclosure, against the view volume a
+// device clips to (its clip test in float: a margin of 1e-6 of the magnitudes): 0 possibly
+// behind the eye or outside an enabled z plane, 1 surely inside those but possibly outside an
+// x / y plane, 2 surely inside the view volume.
+int sure_inside(const std::array<Iv, 4>& q, const exact::ClipPlanes& planes) {
+  const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag()) + exact::kClipMinW;
+  if (!(q[3].lo > m)) return 0;
+  if (planes.near && !(q[2].lo > m)) return 0;
+  if (planes.far && !(q[2].hi < q[3].lo - m)) return 0;
+  const double w = q[3].lo - m;
+  return q[0].hi < w && -q[0].lo < w && q[1].hi < w && -q[1].lo < w ? 2 : 1;
+}
+
+PixelBox shrink(PixelBox b, std::int32_t k) { return {b.x0 + k, b.y0 + k, b.x1 - k, b.y1 - k}; }
+}  // namespace
 
 std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p,
                                          CoverageStats& st) {
@@ -904,9 +1063,38 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           const float ps = d.state.point_size;
           l.extent = std::isfinite(ps) && ps > 0 ? std::clamp(double(ps), 1.0, 2048.0) : 1.0;
           if (std::isfinite(ps) && ps > 0 && ps < 1) l.extent = 1;
+          l.requested = std::isfinite(ps) && ps > 0 ? std::min(double(ps), 2048.0) : 1.0;
+          // MUST needs the point drawn by every device: its vertex surely inside the view
+          // volume (else ALL_CLIP_PLANES discards it; under USER_CLIP_PLANES_ONLY such a point
+          // stays MAY, the conservative reading).
+          if (sure_inside(ends[0].pos, planes) == 2) l.must_box = g.rect_must;
         } else {
           const float lw = d.state.line_width;
           l.extent = std::isfinite(lw) ? std::clamp(std::round(double(lw)), 1.0, 64.0) : 1.0;
+          l.requested = std::isfinite(lw) ? std::clamp(double(lw), 1.0, 64.0) : 1.0;
+          // MUST needs both original ends surely in front of the eye and inside the enabled z
+          // planes (a cut there moves an end by the device's own t); an end possibly outside an
+          // x / y plane: a device may clip there (no guard band, LAVAPIPE-NOTES §1), so MUST
+          // keeps width/2 + 2 pixels inside the viewport, where the clipped segment's ends are
+          // out of reach, and allows for its clipped end's float error off our line: 2^-18 of
+          // the clip magnitudes (a few float operations of 2^-24 each, 16x over) through the
+          // division by w >= w_min and the viewport scale, in pixels.
+          const auto& q0 = vin[a.v[0]].pos;
+          const auto& q1 = vin[a.v[1]].pos;
+          const int in = std::min(sure_inside(q0, planes), sure_inside(q1, planes));
+          if (in >= 1) {
+            l.must_box = g.rect_must;
+            if (in == 1) {
+              const double wide = std::max(l.extent, l.requested + p.line_width_granularity / 2);
+              l.must_box = shrink(l.must_box, std::int32_t(std::ceil(wide / 2 + 2)));
+              const double m0 = q0[0].mag() + q0[1].mag() + q0[3].mag();
+              const double m1 = q1[0].mag() + q1[1].mag() + q1[3].mag();
+              const double wmin = std::min(q0[3].lo, q1[3].lo);
+              l.line_slack = 0x1p-18 * (m0 + m1) / wmin * (vpi.sx.mag() + vpi.sy.mag()) +
+                             0x1p-18 * (vpi.ox.mag() + vpi.oy.mag());
+              if (!(l.line_slack < 1.0 / 16)) l.must_box = PixelBox{}, l.line_slack = 0;
+            }
+          }
         }
         const double reach = l.extent / 2 + 2;
         double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -943,6 +1131,8 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         if (planes.far && !(is_point(z) && is_point(w)) && dfar.lo <= 0 && dfar.hi >= 0) depth_ambiguous = true;
       }
       const bool unfilled = d.state.polygon_mode != scene::PolygonMode::fill;
+      bool poly_inside = unfilled;
+      for (int j = 0; j < 3 && poly_inside; ++j) poly_inside = sure_inside(vin[a.v[j]].pos, planes) == 2;
       for (int pass = 0; pass < 3; ++pass) {
       if ((pass == 1 && !unfilled) || (pass == 2 && !depth_ambiguous)) continue;
       exact::ClipPlanes pl = planes;
@@ -1149,6 +1339,16 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
                               : (std::isfinite(d.state.point_size) && d.state.point_size > 0
                                      ? std::clamp(double(d.state.point_size), 1.0, 2048.0)
                                      : 1.0);
+          l.requested = as_lines ? (std::isfinite(d.state.line_width)
+                                        ? std::clamp(double(d.state.line_width), 1.0, 64.0)
+                                        : 1.0)
+                                 : (std::isfinite(d.state.point_size) && d.state.point_size > 0
+                                        ? std::min(double(d.state.point_size), 2048.0)
+                                        : 1.0);
+          // MUST only for an unclipped polygon (every vertex surely inside the view volume:
+          // both clippings keep it whole, its edges / vertices are the input's), not culled for
+          // any candidate, no zero-area candidate, and not near a z plane.
+          if (poly_inside && pass == 0 && !cap_may && !depth_ambiguous) l.must_box = g.rect_must;
           const double reach = l.extent / 2 + 2;
           l.bbox = {clamp_px(std::floor(std::min(l.v[0].wx.lo, l.v[1].wx.lo) - reach)),
                     clamp_px(std::floor(std::min(l.v[0].wy.lo, l.v[1].wy.lo) - reach)),

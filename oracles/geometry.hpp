@@ -26,13 +26,17 @@
 //   Edge verdicts combine: any edge surely out -> MUST_NOT; all surely in -> MUST; else MAY,
 //   with the mask of undecided edges (an undecided edge shared with another primitive, in the
 //   opposite direction, makes the pair "exactly one of them": envelope.cpp).
-// - lines and points: a sound MAY envelope only (docs/oracles.md): a pixel whose centre is
-//   within width/2 + 1 pixel of the segment (or inside the point's square grown by one
-//   subpixel) MAY be covered, every other MUST_NOT.
+// - lines and points (docs/oracles.md, SPEC-NOTES §5): MAY within width/2 + 1 pixel of the
+//   segment, or inside the point's square grown by its size latitude and one subpixel;
+//   MUST where every admissible rasterization covers the centre for every candidate end point
+//   (strictLines: the rectangle shrunk by a bound of the candidates' corner displacement;
+//   diamond-exit profiles: interior columns whose minor coordinate is decided; points: the
+//   square of the smallest admissible size shrunk by one subpixel). Non-strict lines under the
+//   spec have no MUST (Bresenham's "other algorithms" may move any fragment by one unit).
 // Pure; no pipeline code is used (DESIGN.md §2).
 //
-// Does not implement: multisampling, exact line/point rasterization rules, user clip planes,
-// polygon-mode line/point beyond the MAY envelope of their edges and vertices.
+// Does not implement: multisampling, a MUST for the non-strict parallelogram (no profile
+// selects it), a tight MAY for lines, user clip planes.
 #pragma once
 
 #include <array>
@@ -117,8 +121,14 @@ struct Prim {
   // of their vertices (the d32f bias unit r) lies between 0 and zmax_unclipped.
   bool guard_cut = false;
   double zmax_unclipped = 0;      // max |z_f| of the original vertices with w > 0 (widened)
-  // lines / points: window end points, width or size (pixels)
+  // lines / points: window end points, width or size (pixels): `extent` as a Bresenham line or
+  // a point of at least one pixel (the MAY reach), `requested` the draw's lineWidth / PointSize
+  // (clamped to the modelled range); `must_box`: the pixels where a MUST may stand (inside the
+  // viewport for sure, away from an end that a device may clip; empty: never MUST).
   double extent = 1;
+  double requested = 1;
+  PixelBox must_box;
+  double line_slack = 0;  // pixels: how far a device's clipped end may lie off our line
   Extra poly_extra{};             // polygon pieces: the hull of the extra slots (last, as extra)
 };
 

@@ -21,6 +21,12 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_bias_slope_exact = true;
   p.depth_clamps_out_of_range = true;
   p.point_clipping = PointClipping::all_clip_planes;  // pipeline/clip.cpp discards such points
+  // raster.hpp: Bresenham lines by a DDA that is diamond-exit except at the end fragments;
+  // points of exactly the scene's size (half of it rounded to the subpixel grid).
+  p.strict_lines = false;
+  p.nonstrict_lines = NonStrictLines::diamond_exit;
+  p.line_width_granularity = 0;
+  p.point_size_granularity = 0;
   // The reference computes in double (53-bit) and rounds to float where it stores: a few ULP
   // of double on the terms.
   // The oracle evaluates the reference's own expressions (x / w * scale + offset) in outward-

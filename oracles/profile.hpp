@@ -47,6 +47,18 @@ enum class InterpolationPositions : unsigned char {
   snapped,               // the snapped vertices (reference: E_k / D)
 };
 
+// Lines when strictLines is false (primsrast.adoc §Line Segments: "a non-strict line" under
+// VK_LINE_RASTERIZATION_MODE_DEFAULT).
+enum class NonStrictLines : unsigned char {
+  // spec: the non-strict parallelogram, or Bresenham (§Basic Line Segment Rasterization), whose
+  // §Bresenham Line Segment Rasterization lets "other line segment rasterization algorithms"
+  // move every fragment by up to one unit in x or y and add or drop one: no sample is certain.
+  parallelogram_or_bresenham,
+  // The diamond-exit rule exactly, except at the first and last fragment of the segment
+  // (reference: raster.hpp's DDA differs from diamond-exit only at an end point's diamond).
+  diamond_exit,
+};
+
 struct PrecisionProfile {
   std::string name = "spec";
   int subpixel_bits = 8;  // subPixelPrecisionBits (limits.adoc; minimum 4, 8 under Roadmap 2026)
@@ -59,6 +71,15 @@ struct PrecisionProfile {
   bool depth_bias_slope_exact = false;  // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
+  // Lines and points (primsrast.adoc §Line Segments, §Points). strictLines (limits.adoc): lines
+  // are rectangles of the line width centred on the segment; else `nonstrict_lines`. The width
+  // of a rectangular (or parallelogram) line and a point's size are the nearest supported ones
+  // (§Line Segments: "the nearest supported width"; §Points likewise), within half the
+  // granularity (lineWidthGranularity, pointSizeGranularity: at most 1, limits.adoc), in pixels.
+  bool strict_lines = false;
+  NonStrictLines nonstrict_lines = NonStrictLines::parallelogram_or_bresenham;
+  double line_width_granularity = 1;
+  double point_size_granularity = 1;
   // Relative error (unitless) of the viewport transform and perspective division, applied to
   // the magnitude of the terms: fundamentals.adoc §Floating-Point Computation ("1 part in 10^5"
   // would be far looser; we use float32 arithmetic's few ULP, docs/tolerances.md).

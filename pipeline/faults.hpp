@@ -55,7 +55,8 @@ namespace rasterproof::pipeline {
   X(mip_floor, "mip-floor", "nearest mip level floor(lambda) instead of rounding")              \
   X(cube_face_swap, "cube-face-swap", "cube projector exchanges the +Z and -Z faces")           \
   X(wrap_precision_float, "wrap-precision-float",                                               \
-    "texel coordinate s*size rounded to float before wrapping, losing texels on large s")
+    "texel coordinate s*size rounded to float before wrapping, losing texels on large s")     \
+  X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")
 
 enum class Fault : unsigned {
 #define RP_X(id, name, desc) id,

@@ -38,6 +38,7 @@ struct ResolvedDraw {
   scene::DepthBias bias;
   int line_width = 1;
   double point_size = 1;
+  bool drop_lines_points = false;  // fault lines-points-dropped
   InterpolationState interp;
   InterpolateFn interpolate = nullptr;
   FragmentState frag;
@@ -118,6 +119,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   r.depth_bias = has_depth && st.depth && st.depth->bias.has_value();
   if (r.depth_bias) r.bias = *st.depth->bias;
   r.bias_sign = F.has(Fault::depth_bias_sign) ? -1 : 1;
+  r.drop_lines_points = F.has(Fault::lines_points_dropped);
   {
     const float lw = std::isfinite(st.line_width) ? std::round(st.line_width) : 1.0f;
     r.line_width = int(std::clamp(lw, 1.0f, float(kMaxLineWidth)));
@@ -315,6 +317,7 @@ class DrawRenderer {
 
   void segment(const ClippedVertex& a, const ScreenVertex& sa, const ClippedVertex& b,
                const ScreenVertex& sb) {
+    if (r_.drop_lines_points) return;
     clear_gradients();
     const ClippedVertex* ends[3] = {&a, &b, &b};
     const ScreenVertex* sends[3] = {&sa, &sb, &sb};
@@ -337,6 +340,7 @@ class DrawRenderer {
   }
 
   void point(const ClippedVertex& v, const ScreenVertex& sv) {
+    if (r_.drop_lines_points) return;
     clear_gradients();
     for (int j = 0; j < 3; ++j) {
       attr_.z[j] = sv.z;

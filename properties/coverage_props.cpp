@@ -170,6 +170,37 @@ void snaps_to_nearest_256th(targets::Target& t) {
   RC_ASSERT((red(fb, k, 5) == 255) == (snapped <= 0));
 }
 
+// A point of size 2..6 covers the pixel that contains its position: that pixel's centre lies
+// within 1/2 pixel of it on each axis, inside the square of side PointSize even at the size's
+// latitude (half the pointSizeGranularity, at most 1/2) and a subpixel of edge precision
+// (primsrast.adoc §Basic Point Rasterization). A horizontal line through the centres of a row,
+// 4..16 pixels long, produces fragments (§Basic Line Segment Rasterization: the rectangle covers
+// the row's centres between its ends; §Bresenham Line Segment Rasterization: diamond-exit gives
+// one per column, other algorithms at most one fewer).
+void points_and_lines_drawn(targets::Target& t) {
+  const int size = *rc::gen::inRange(2, 7);
+  const double px = *rc::gen::inRange(6 * 16, 26 * 16) / 16.0, py = *rc::gen::inRange(6 * 16, 14 * 16) / 16.0;
+  const int x0 = *rc::gen::inRange(2, 14), len = *rc::gen::inRange(4, 17), row = *rc::gen::inRange(20, 30);
+  scene::Scene s = blank(kW, kH);
+  scene::Draw point;
+  point.topology = scene::Topology::point_list;
+  point.vertices.position = {clip_at(s, px, py)};
+  point.vertices.color = {{1, 0, 0, 1}};
+  point.state.point_size = float(size);
+  s.draws.push_back(point);
+  scene::Draw line;
+  line.topology = scene::Topology::line_list;
+  line.vertices.position = {clip_at(s, x0 + 0.5, row + 0.5), clip_at(s, x0 + len + 0.5, row + 0.5)};
+  line.vertices.color = {{1, 0, 0, 1}, {1, 0, 0, 1}};
+  s.draws.push_back(line);
+  record_case("coverage-points-and-lines-drawn", s);
+  const image::Framebuffer fb = render_case(t, s);
+  RC_ASSERT(red(fb, std::uint32_t(std::floor(px)), std::uint32_t(std::floor(py))) == 255);
+  int lit = 0;
+  for (std::uint32_t x = 0; x < kW; ++x) lit += red(fb, x, std::uint32_t(row)) == 255;
+  RC_ASSERT(lit >= 1);
+}
+
 }  // namespace
 
 std::vector<Property> coverage_properties() {
@@ -196,6 +227,10 @@ std::vector<Property> coverage_properties() {
       {"clip-near-plane",
        "vertexpostproc.adoc §Primitive Clipping: the view volume has 0 <= z_c <= w_c",
        Requirement::spec, behind_near_plane},
+      {"coverage-points-and-lines-drawn",
+       "primsrast.adoc §Basic Point Rasterization: a point covers the samples of its square; §Basic "
+       "and §Bresenham Line Segment Rasterization: a segment through pixel centres produces fragments",
+       Requirement::spec, points_and_lines_drawn},
       {"snap-nearest-256th",
        "reference: window coordinates snap to the nearest 1/256 pixel, ties to even (viewport.hpp); "
        "Vulkan does not fix the rounding (SPEC-NOTES §2)",

@@ -312,6 +312,11 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   info.profile.point_clipping = pc.pointClippingBehavior == VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
                                     ? oracles::PointClipping::all_clip_planes
                                     : oracles::PointClipping::user_clip_planes_only;
+  // strictLines and the width / size granularities (limits.adoc) decide the lines' and points'
+  // coverage (primsrast.adoc §Line Segments, §Points).
+  info.profile.strict_lines = l.strictLines == VK_TRUE;
+  info.profile.line_width_granularity = std::max(0.0, double(l.lineWidthGranularity));
+  info.profile.point_size_granularity = std::max(0.0, double(l.pointSizeGranularity));
   info.features = features_of(caps);
   auto add = [&](const char* k, const std::string& v) { info.limits.emplace_back(k, v); };
   add("apiVersion", info.api_version);

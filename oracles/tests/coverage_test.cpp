@@ -5,6 +5,9 @@
 #include "oracles/envelope.hpp"
 #include "oracles/exact.hpp"
 #include "oracles/geometry.hpp"
+#include "oracles/judge.hpp"
+#include "pipeline/faults.hpp"
+#include "pipeline/render.hpp"
 #include "oracles/tests/test_scenes.hpp"
 
 namespace rasterproof::oracles {
@@ -146,6 +149,149 @@ TEST(Exact, SnapRangeRational) {
   ASSERT_TRUE(exact::snap_range_exact(3, 1, 1, 0.25, 0, 1, SnapRounding::either, lo, hi));
   EXPECT_EQ(lo, 6);
   EXPECT_EQ(hi, 7);
+}
+
+// Lines and points (SPEC-NOTES §5). The cover of the only primitive at a pixel (MUST_NOT
+// when the oracle lists no fragment there).
+Cover cover_at(SceneOracle& o, std::int32_t x, std::int32_t y) {
+  std::vector<PixelFragment> f;
+  o.fragments(x, y, Relax{}, f);
+  EXPECT_LE(f.size(), 1u);
+  return f.empty() ? Cover::must_not : f[0].cover;
+}
+
+scene::Scene point_scene(double x, double y, float size) {
+  scene::Scene s = test::make_scene(32, 32);
+  scene::Draw d;
+  d.topology = scene::Topology::point_list;
+  d.vertices.position = {at(s, x, y)};
+  d.state.point_size = size;
+  s.draws.push_back(d);
+  return s;
+}
+
+scene::Scene line_scene(double x0, double y0, double x1, double y1, float width = 1) {
+  scene::Scene s = test::make_scene(32, 32);
+  scene::Draw d;
+  d.topology = scene::Topology::line_list;
+  d.vertices.position = {at(s, x0, y0), at(s, x1, y1)};
+  d.state.line_width = width;
+  s.draws.push_back(d);
+  return s;
+}
+
+// A device reporting strictLines with lavapipe's lineWidthGranularity (1/128).
+PrecisionProfile strict_profile() {
+  PrecisionProfile p = spec_profile();
+  p.strict_lines = true;
+  p.line_width_granularity = 1.0 / 128;
+  return p;
+}
+
+// A point on the centre of pixel (10, 10). Size 1: the square [10, 11]^2 holds that centre with
+// a margin of 1/2 pixel; the spec's size latitude (pointSizeGranularity <= 1: side 0.5..1.5,
+// half 0.25..0.75) and the edge and snapping latitude (a subpixel each) keep it inside: MUST.
+// The centre of pixel (11, 10) lies 1 pixel away, beyond 0.75 + 2/256: MUST_NOT. Size 3: the
+// square [9, 12]^2 holds the centres of pixels 9..11 (1 pixel from the vertex < 1.25 - 2/256:
+// MUST); pixel 12 lies 2 pixels away, beyond 1.75 + 2/256: MUST_NOT. Both profiles.
+TEST(PointCoverage, SizeOneAndThreeOnAPixelCentre) {
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    SceneOracle one(point_scene(10.5, 10.5, 1), p);
+    EXPECT_EQ(cover_at(one, 10, 10), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(one, 11, 10), Cover::must_not) << p.name;
+    EXPECT_EQ(cover_at(one, 10, 9), Cover::must_not) << p.name;
+    SceneOracle three(point_scene(10.5, 10.5, 3), p);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) EXPECT_EQ(cover_at(three, 10 + dx, 10 + dy), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(three, 12, 10), Cover::must_not) << p.name;
+    EXPECT_EQ(cover_at(three, 8, 10), Cover::must_not) << p.name;
+    EXPECT_EQ(cover_at(three, 10, 12), Cover::must_not) << p.name;
+  }
+}
+
+// Size 2 on the centre of pixel (10, 10): the square [9.5, 11.5]^2 has its edges exactly on the
+// centres of pixels 9 and 11. The spec names no tie rule for a point's edges: MAY (the
+// reference's own square is left/top inclusive, raster.hpp, so it covers 9 and not 11; both
+// are admissible). Its centre pixel stays MUST, pixel 12 MUST_NOT.
+TEST(PointCoverage, SampleExactlyOnTheSquaresEdgeIsMay) {
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    SceneOracle o(point_scene(10.5, 10.5, 2), p);
+    EXPECT_EQ(cover_at(o, 10, 10), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(o, 11, 10), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 9, 10), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 10, 11), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 11, 11), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 12, 10), Cover::must_not) << p.name;
+  }
+}
+
+// A horizontal line of width 1 from (4.5, 10.5) to (20.5, 10.5), through the centres of row 10.
+// strictLines: the rectangle [4.5, 20.5] x [10, 11] holds the centres of columns 5..19 with
+// margin (>= 1 pixel from both ends, 1/2 from the sides) beyond the corner latitude: MUST; the
+// centres of columns 4 and 20 lie on its end edges: MAY. Diamond-exit (the reference): the
+// columns 5..19 lie a pixel inside both ends and y = 10.5 is inside row 10's diamond: MUST. The
+// spec's non-strict lines (Bresenham's other algorithms may move a fragment by one unit):
+// MAY. Row 13 is 3 pixels away, beyond width/2 + 1: MUST_NOT for all.
+TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
+  for (const PrecisionProfile& p : {strict_profile(), reference_profile(), spec_profile()}) {
+    const bool must = p.strict_lines || p.nonstrict_lines == NonStrictLines::diamond_exit;
+    SceneOracle o(line_scene(4.5, 10.5, 20.5, 10.5), p);
+    for (int x = 5; x <= 19; ++x)
+      EXPECT_EQ(cover_at(o, x, 10), must ? Cover::must : Cover::may) << p.name << " x " << x;
+    EXPECT_EQ(cover_at(o, 4, 10), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 20, 10), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 12, 11), Cover::may) << p.name;  // 1 pixel off: no rule covers it surely
+    EXPECT_EQ(cover_at(o, 12, 13), Cover::must_not) << p.name;
+    EXPECT_EQ(cover_at(o, 25, 10), Cover::must_not) << p.name;
+  }
+}
+
+// A diagonal of slope 1/2 from (4.5, 4.25) to (24.5, 14.25): at the centre of column x the line
+// has y = 4.25 + (x - 4) / 2, so column 10 meets y = 7.25 and column 11 y = 7.75, both inside
+// row 7's diamond (diamond-exit: pixels (10, 7) and (11, 7)); the centres (10.5, 7.5) and
+// (11.5, 7.5) lie 0.25 vertically, 0.25 * 2 / sqrt 5 = 0.224 across, from the line, inside the
+// width-1 rectangle: both rules cover them: MUST under both profiles. (11, 8) lies 0.75
+// vertically (0.67 across) below: neither covers it surely (MAY, within width/2 + 1).
+TEST(LineCoverage, DiagonalPixelsBothRulesCover) {
+  for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
+    SceneOracle o(line_scene(4.5, 4.25, 24.5, 14.25), p);
+    EXPECT_EQ(cover_at(o, 10, 7), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(o, 11, 7), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(o, 16, 10), Cover::must) << p.name;  // y(16.5) = 10.25
+    EXPECT_EQ(cover_at(o, 11, 8), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 11, 11), Cover::must_not) << p.name;
+  }
+  // Slope 1 from (4.5, 4.5) to (14.5, 14.5) (x-major on the tie): the line runs through the
+  // centres of (k, k), k = 5..13, a pixel inside both ends: MUST under both.
+  for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
+    SceneOracle o(line_scene(4.5, 4.5, 14.5, 14.5), p);
+    for (int k = 5; k <= 13; ++k) EXPECT_EQ(cover_at(o, k, k), Cover::must) << p.name << " k " << k;
+  }
+}
+
+// A line that leaves the viewport (its end at x = 40 of 32 pixels, clipped by a device at x = w,
+// LAVAPIPE-NOTES §1, or at a guard band): MUST only width/2 + 2 pixels inside the viewport.
+TEST(LineCoverage, ClippedEndKeepsMustInside) {
+  for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
+    SceneOracle o(line_scene(4.5, 10.5, 40.5, 10.5), p);
+    EXPECT_EQ(cover_at(o, 20, 10), Cover::must) << p.name;
+    EXPECT_EQ(cover_at(o, 31, 10), Cover::may) << p.name;
+  }
+}
+
+// A dropped line is caught where diamond-exit (the reference profile) or the rectangle decides.
+TEST(LineCoverage, DroppedLineIsMissingCoverage) {
+  const scene::Scene s = line_scene(4.5, 10.5, 20.5, 10.5);
+  const image::Framebuffer clean = pipeline::render(s);
+  pipeline::RenderOptions opt;
+  opt.faults.add(pipeline::Fault::lines_points_dropped);
+  const image::Framebuffer faulty = pipeline::render(s, opt);
+  for (const PrecisionProfile& p : {reference_profile(), spec_profile()})
+    EXPECT_TRUE(judge(s, clean, &clean, p).clean()) << p.name;
+  const Verdict v = judge(s, faulty, &clean, reference_profile());
+  ASSERT_GT(v.violation, 0u);
+  EXPECT_EQ(v.violations[0].reason, Reason::missing_coverage);
+  EXPECT_EQ(judge(s, faulty, &clean, spec_profile()).violation, 0u);  // non-strict: no MUST
 }
 
 }  // namespace

@@ -308,6 +308,24 @@ std::map<Fault, Kill> kills() {
   // s = 300000.3125 on 100 texels: u = 30000031.25 (texel 31); in float 30000032 (texel 32).
   // The spec lets u be a float product and the interpolated s err by ulps of 300000: only the
   // reference (double u, s exact) catches it.
+  // A point of size 3 on the centre of pixel (4, 4): the square [3, 6]^2 covers the centres of
+  // pixels 3..5 on both axes, the middle one with a margin of 1 pixel, beyond the spec's size
+  // latitude (pointSizeGranularity <= 1: side >= 2.5) and its edge and snapping latitude: MUST
+  // under the spec. Dropped: missing coverage at the point (draw 0). The line is MUST under the
+  // reference (diamond-exit interior) only.
+  m[Fault::lines_points_dropped] = {[] {
+                                      scene::Scene s = test::make_scene(16, 16);
+                                      scene::Draw pt;
+                                      pt.topology = scene::Topology::point_list;
+                                      pt.vertices.position = {at(s, 4.5, 4.5)};
+                                      pt.state.point_size = 3;
+                                      s.draws.push_back(pt);
+                                      scene::Draw ln;
+                                      ln.topology = scene::Topology::line_list;
+                                      ln.vertices.position = {at(s, 2.5, 10.5), at(s, 13.5, 10.5)};
+                                      s.draws.push_back(ln);
+                                      return s;
+                                    }, "spec", {Reason::missing_coverage}, {0, 1}};
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Texture t;
                                       t.width = 100, t.height = 1;

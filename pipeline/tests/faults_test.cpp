@@ -311,6 +311,16 @@ std::map<Fault, Scenario> scenarios() {
                                  },
                                  [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
                                  "255,255,255,128", "0,0,0,255"};
+  // A point of size 3 on the centre of pixel (4, 4) (a 3x3 square) and a line from (2.5, 10.5)
+  // to (13.5, 10.5) through the centres of row 10 (columns 2..12: 11 fragments): 20 pixels lit.
+  m[Fault::lines_points_dropped] = {[] {
+                                      scene::Scene s = make_scene(16, 16);
+                                      add_draw(s, Topology::point_list, {at(s, 4.5, 4.5)}).state.point_size = 3;
+                                      add_draw(s, Topology::line_list, {at(s, 2.5, 10.5), at(s, 13.5, 10.5)});
+                                      return s;
+                                    },
+                                    [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); },
+                                    "20", "0"};
   add_shading_scenarios(m);
   add_texture_scenarios(m);
   return m;

@@ -41,6 +41,7 @@ const std::map<std::string, std::string>& killers() {
       {"mip-floor", "texture-lod-bias-level"},
       {"cube-face-swap", "texture-cube-face"},
       {"wrap-precision-float", "texture-large-coordinates-exact"},
+      {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };
   return m;
 }
