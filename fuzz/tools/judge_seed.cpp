@@ -1,7 +1,9 @@
-// judge_seed SEED... [--dist NAME] [--profile spec|reference] [--json]: samples
+// judge_seed SEED... [--dist NAME] [--profile spec|reference] [--inject FAULT] [--json]: samples
 // fuzz::sample_scene(SEED) (or the named distribution's scene of SEED, fuzz::Distribution), renders
-// it on the clean reference pipeline and judges it; prints the violations (and the scene JSON with
-// --json). A campaign / debugging aid: a failing seed of the property suites reproduces here.
+// it on the clean reference pipeline (with --inject: with that fault, judged against the clean
+// render) and judges it; prints the violations (and the scene JSON with --json), and with
+// --quiet a count of the seeds violated per profile (a fault's kill rate). A campaign / debugging
+// aid: a failing seed of the property suites reproduces here.
 #include <cstdlib>
 #include <optional>
 #include <iostream>
@@ -10,6 +12,7 @@
 
 #include "fuzz/generators/scene_gen.hpp"
 #include "oracles/judge.hpp"
+#include "pipeline/faults.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
 #include "scene/validate.hpp"
@@ -22,6 +25,8 @@ int main(int argc, char** argv) {
   bool json = false, quiet = false;
   std::optional<fuzz::Distribution> dist;
   int px = -1, py = -1;
+  pipeline::RenderOptions faulty;
+  bool inject = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json") json = true;
@@ -38,11 +43,21 @@ int main(int argc, char** argv) {
       const std::uint64_t a0 = std::strtoull(argv[i + 1], nullptr, 10), a1 = std::strtoull(argv[i + 2], nullptr, 10);
       for (std::uint64_t k = a0; k <= a1; ++k) seeds.push_back(k);
       i += 2;
+    } else if (a == "--inject" && i + 1 < argc) {
+      const auto f = pipeline::fault_from_name(argv[++i]);
+      if (!f) {
+        std::cerr << "unknown fault " << argv[i] << "\n";
+        return 2;
+      }
+      faulty.faults.add(*f);
+      inject = true;
     } else if (a == "--quiet") quiet = true;
     else if (a == "--scene" && i + 1 < argc) files.push_back(argv[++i]), seeds.push_back(0);
     else seeds.push_back(std::strtoull(argv[i], nullptr, 10));
   }
   int bad = 0;
+  std::vector<int> violated(profiles.size(), 0);
+  int judged = 0;
   for (std::uint64_t seed : seeds) {
     scene::Scene s;
     if (seed == 0 && !files.empty()) {
@@ -58,11 +73,15 @@ int main(int argc, char** argv) {
       continue;
     }
     if (json) std::cout << scene::to_json_string(s) << "\n";
-    const image::Framebuffer fb = pipeline::render(s);
-    for (const std::string& pn : profiles) {
+    const image::Framebuffer clean = pipeline::render(s);
+    const image::Framebuffer fb = inject ? pipeline::render(s, faulty) : clean;
+    ++judged;
+    for (std::size_t pi = 0; pi < profiles.size(); ++pi) {
+      const std::string& pn = profiles[pi];
       oracles::PrecisionProfile p;
       if (!oracles::profile_by_name(pn, 8, p)) return 2;
-      const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
+      const oracles::Verdict v = oracles::judge(s, fb, &clean, p);
+      violated[pi] += v.violation != 0;
       if (!quiet || v.violation) std::cout << "seed " << seed << " " << pn << ": " << v.violation << " violations\n";
       for (std::size_t k = 0; k < v.violations.size() && k < 8; ++k) {
         const auto& x = v.violations[k];
@@ -99,5 +118,8 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (quiet)
+    for (std::size_t pi = 0; pi < profiles.size(); ++pi)
+      std::cout << profiles[pi] << ": " << violated[pi] << " of " << judged << " scenes violated\n";
   return bad ? 1 : 0;
 }
