@@ -636,7 +636,10 @@ Range bresenham_width(const Prim& t) {
 // and clip error Rc of its own exact rectangle, so 4 Rc < min(W', L') keeps every side turned by
 // < 30 degrees.
 // The double evaluation errs by < 2^-40 of the magnitudes involved (a few operations of 2^-53).
-bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile& p) {
+// The same bound decides MUST_NOT: a centre outside the centre rectangle at distance > R has
+// winding number 0 for every candidate (`outside`), so no candidate's quadrilateral holds it.
+bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile& p,
+                    bool* outside = nullptr) {
   const double inv = std::ldexp(1.0, -p.subpixel_bits);
   const auto box = [&](const ScreenVertex& v, double& cx, double& cy, double& r) {
     cx = 0.5 * (double(v.xlo) + double(v.xhi)) * inv;
@@ -657,6 +660,7 @@ bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile&
   const double Rc = std::sqrt(2.0) * kLineCornerSubpixels * inv + t.line_slack;
   const double R = std::max(ra, rb) + W.hi * (ra + rb) / L + (W.hi - W.lo) / 4 + Rc + fp;
   if (!(ra + rb < L / 2) || !(4 * Rc < std::min(W.lo, L - ra - rb))) return false;
+  if (outside) *outside = s < -R || s > L + R || std::abs(q) > (W.lo + W.hi) / 4 + R;
   return s > R && s < L - R && std::abs(q) < (W.lo + W.hi) / 4 - R;
 }
 
@@ -742,6 +746,14 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
                        t.v[0].wx.width() + t.v[1].wx.width() + t.v[0].wy.width() +
                        t.v[1].wy.width() + t.line_slack;
   if (!(qx * qx + qy * qy <= reach * reach)) return Cover::must_not;
+  if (p.strict_lines && t.line_exact_ends) {
+    // The device's segment is ours (or, clipped at an x / y plane, a part of it within
+    // line_slack): the rectangle's bound decides MUST_NOT too.
+    bool outside = false;
+    const bool inside = rect_line_must(t, px, py, p, &outside);
+    if (outside) return Cover::must_not;
+    return inside && must_ok ? Cover::must : Cover::may;
+  }
   if (!must_ok) return Cover::may;
   if (p.strict_lines) return rect_line_must(t, px, py, p) ? Cover::must : Cover::may;
   if (p.nonstrict_lines == NonStrictLines::diamond_exit)
@@ -1083,6 +1095,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           const auto& q1 = vin[a.v[1]].pos;
           const int in = std::min(sure_inside(q0, planes), sure_inside(q1, planes));
           if (in >= 1) {
+            l.line_exact_ends = true;
             l.must_box = g.rect_must;
             if (in == 1) {
               const double wide = std::max(l.extent, l.requested + p.line_width_granularity / 2);
@@ -1092,7 +1105,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
               const double wmin = std::min(q0[3].lo, q1[3].lo);
               l.line_slack = 0x1p-18 * (m0 + m1) / wmin * (vpi.sx.mag() + vpi.sy.mag()) +
                              0x1p-18 * (vpi.ox.mag() + vpi.oy.mag());
-              if (!(l.line_slack < 1.0 / 16)) l.must_box = PixelBox{}, l.line_slack = 0;
+              if (!(l.line_slack < 1.0 / 16)) l.must_box = PixelBox{}, l.line_slack = 0, l.line_exact_ends = false;
             }
           }
         }
@@ -1348,7 +1361,10 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           // MUST only for an unclipped polygon (every vertex surely inside the view volume:
           // both clippings keep it whole, its edges / vertices are the input's), not culled for
           // any candidate, no zero-area candidate, and not near a z plane.
-          if (poly_inside && pass == 0 && !cap_may && !depth_ambiguous) l.must_box = g.rect_must;
+          if (poly_inside && pass == 0 && !depth_ambiguous) {
+            l.line_exact_ends = as_lines;
+            if (!cap_may) l.must_box = g.rect_must;
+          }
           const double reach = l.extent / 2 + 2;
           l.bbox = {clamp_px(std::floor(std::min(l.v[0].wx.lo, l.v[1].wx.lo) - reach)),
                     clamp_px(std::floor(std::min(l.v[0].wy.lo, l.v[1].wy.lo) - reach)),

@@ -129,6 +129,7 @@ struct Prim {
   double requested = 1;
   PixelBox must_box;
   double line_slack = 0;  // pixels: how far a device's clipped end may lie off our line
+  bool line_exact_ends = false;  // lines: no z / w cut, ends as a device computes them (+ slack)
   Extra poly_extra{};             // polygon pieces: the hull of the extra slots (last, as extra)
 };
 

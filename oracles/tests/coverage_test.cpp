@@ -231,7 +231,9 @@ TEST(PointCoverage, SampleExactlyOnTheSquaresEdgeIsMay) {
 // centres of columns 4 and 20 lie on its end edges: MAY. Diamond-exit (the reference): the
 // columns 5..19 lie a pixel inside both ends and y = 10.5 is inside row 10's diamond: MUST. The
 // spec's non-strict lines (Bresenham's other algorithms may move a fragment by one unit):
-// MAY. Row 13 is 3 pixels away, beyond width/2 + 1: MUST_NOT for all.
+// MAY. Row 11's centres lie 1/2 pixel outside the rectangle: MUST_NOT under strictLines, MAY
+// for Bresenham (one unit of deviation). Row 13 is 3 pixels away, beyond width/2 + 1: MUST_NOT
+// for all.
 TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile(), spec_profile()}) {
     const bool must = p.strict_lines || p.nonstrict_lines == NonStrictLines::diamond_exit;
@@ -240,7 +242,7 @@ TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
       EXPECT_EQ(cover_at(o, x, 10), must ? Cover::must : Cover::may) << p.name << " x " << x;
     EXPECT_EQ(cover_at(o, 4, 10), Cover::may) << p.name;
     EXPECT_EQ(cover_at(o, 20, 10), Cover::may) << p.name;
-    EXPECT_EQ(cover_at(o, 12, 11), Cover::may) << p.name;  // 1 pixel off: no rule covers it surely
+    EXPECT_EQ(cover_at(o, 12, 11), p.strict_lines ? Cover::must_not : Cover::may) << p.name;
     EXPECT_EQ(cover_at(o, 12, 13), Cover::must_not) << p.name;
     EXPECT_EQ(cover_at(o, 25, 10), Cover::must_not) << p.name;
   }
@@ -251,14 +253,15 @@ TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
 // row 7's diamond (diamond-exit: pixels (10, 7) and (11, 7)); the centres (10.5, 7.5) and
 // (11.5, 7.5) lie 0.25 vertically, 0.25 * 2 / sqrt 5 = 0.224 across, from the line, inside the
 // width-1 rectangle: both rules cover them: MUST under both profiles. (11, 8) lies 0.75
-// vertically (0.67 across) below: neither covers it surely (MAY, within width/2 + 1).
+// vertically (0.67 across) below: outside the rectangle (MUST_NOT under strictLines), within a
+// unit of diamond-exit's (11, 7) (MAY under the reference).
 TEST(LineCoverage, DiagonalPixelsBothRulesCover) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
     SceneOracle o(line_scene(4.5, 4.25, 24.5, 14.25), p);
     EXPECT_EQ(cover_at(o, 10, 7), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 11, 7), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 16, 10), Cover::must) << p.name;  // y(16.5) = 10.25
-    EXPECT_EQ(cover_at(o, 11, 8), Cover::may) << p.name;
+    EXPECT_EQ(cover_at(o, 11, 8), p.strict_lines ? Cover::must_not : Cover::may) << p.name;
     EXPECT_EQ(cover_at(o, 11, 11), Cover::must_not) << p.name;
   }
   // Slope 1 from (4.5, 4.5) to (14.5, 14.5) (x-major on the tie): the line runs through the
