@@ -8,6 +8,7 @@
 
 #include <filesystem>
 
+#include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
@@ -61,6 +62,10 @@ TEST_F(VulkanTest, FindsLavapipeAndReportsItsProfile) {
   EXPECT_TRUE(info.lavapipe) << info.name;
   const auto p = target_->profile();
   EXPECT_EQ(p.subpixel_bits, 8);
+  // lavapipe reports strictLines, lineWidthGranularity 1/128, pointSizeGranularity 1/8.
+  EXPECT_TRUE(p.strict_lines);
+  EXPECT_EQ(p.line_width_granularity, 1.0 / 128);
+  EXPECT_EQ(p.point_size_granularity, 1.0 / 8);
   EXPECT_TRUE(target_->validation_enabled());
   EXPECT_TRUE(target_->supported_features().has(scene::Feature::triangles));
   EXPECT_FALSE(target_->supported_features().has(scene::Feature::multisample));
@@ -219,6 +224,46 @@ TEST_F(VulkanTest, PointsAtPixelCentresExact) {
   s.draws[0].state.point_size = 3;  // a 3x3 square around each centre
   df = compare(s);
   EXPECT_EQ(df.pixels, 0u) << df.first;
+}
+
+// A wide line (width 3, slope 0.3) and a point of size 4.5: under lavapipe's profile
+// (strictLines) the oracle has MUST pixels for both (the rectangle's and the square's interior),
+// and lavapipe's render is no violation; dropping either draw's fragments is.
+TEST_F(VulkanTest, StrictLinesAndPointsMustCoverage) {
+  scene::Scene s = base_scene(32, 32);
+  scene::Draw line;
+  line.topology = scene::Topology::line_list;
+  line.vertices.position = {{-0.8f, -0.5f, 0.5f, 1}, {0.7f, -0.05f, 0.5f, 1}};
+  line.vertices.color = {{1, 0, 0, 1}, {1, 0, 0, 1}};
+  line.state.line_width = 3;
+  scene::Draw point;
+  point.topology = scene::Topology::point_list;
+  point.vertices.position = {{0.1f, 0.5f, 0.5f, 1}};
+  point.vertices.color = {{0, 1, 0, 1}};
+  point.state.point_size = 4.5f;
+  s.draws = {line, point};
+  const RenderResult r = render(s);
+  ASSERT_EQ(r.status, RenderStatus::ok) << r.message;
+  const oracles::PrecisionProfile p = target_->profile();
+  EXPECT_EQ(oracles::judge(s, r.fb, nullptr, p).violation, 0u);
+  oracles::SceneOracle o(s, p);
+  int must[2] = {0, 0};
+  std::vector<oracles::PixelFragment> f;
+  for (std::int32_t y = 0; y < 32; ++y)
+    for (std::int32_t x = 0; x < 32; ++x) {
+      o.fragments(x, y, oracles::Relax{}, f);
+      for (const auto& fr : f)
+        if (fr.cover == oracles::Cover::must) ++must[o.prims()[std::size_t(fr.prim)].draw];
+    }
+  EXPECT_GT(must[0], 40);  // ~ 3 x 24 pixels inside the rectangle
+  EXPECT_GE(must[1], 9);   // the 4x4 square's inner 3x3 at least
+  for (std::size_t drop = 0; drop < 2; ++drop) {
+    scene::Scene one = s;
+    one.draws.erase(one.draws.begin() + std::ptrdiff_t(drop));
+    const RenderResult r1 = render(one);
+    ASSERT_EQ(r1.status, RenderStatus::ok) << r1.message;
+    EXPECT_GT(oracles::judge(s, r1.fb, nullptr, p).violation, 0u) << "draw " << drop << " dropped";
+  }
 }
 
 TEST_F(VulkanTest, TexelIdsNearestExact) {
