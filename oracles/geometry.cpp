@@ -746,9 +746,10 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
                        t.v[0].wx.width() + t.v[1].wx.width() + t.v[0].wy.width() +
                        t.v[1].wy.width() + t.line_slack;
   if (!(qx * qx + qy * qy <= reach * reach)) return Cover::must_not;
-  if (p.strict_lines && t.line_exact_ends) {
+  if (p.strict_lines && t.line_exact_ends && t.requested < 64) {
     // The device's segment is ours (or, clipped at an x / y plane, a part of it within
-    // line_slack): the rectangle's bound decides MUST_NOT too.
+    // line_slack): the rectangle's bound decides MUST_NOT too (widths from 64 px on are
+    // clamped for the model: their MAY stays the reach above).
     bool outside = false;
     const bool inside = rect_line_must(t, px, py, p, &outside);
     if (outside) return Cover::must_not;
@@ -1083,7 +1084,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         } else {
           const float lw = d.state.line_width;
           l.extent = std::isfinite(lw) ? std::clamp(std::round(double(lw)), 1.0, 64.0) : 1.0;
-          l.requested = std::isfinite(lw) ? std::clamp(double(lw), 1.0, 64.0) : 1.0;
+          l.requested = std::isfinite(lw) ? std::clamp(double(lw), 0.0, 64.0) : 1.0;
           // MUST needs both original ends surely in front of the eye and inside the enabled z
           // planes (a cut there moves an end by the device's own t); an end possibly outside an
           // x / y plane: a device may clip there (no guard band, LAVAPIPE-NOTES §1), so MUST
@@ -1353,7 +1354,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
                                      ? std::clamp(double(d.state.point_size), 1.0, 2048.0)
                                      : 1.0);
           l.requested = as_lines ? (std::isfinite(d.state.line_width)
-                                        ? std::clamp(double(d.state.line_width), 1.0, 64.0)
+                                        ? std::clamp(double(d.state.line_width), 0.0, 64.0)
                                         : 1.0)
                                  : (std::isfinite(d.state.point_size) && d.state.point_size > 0
                                         ? std::min(double(d.state.point_size), 2048.0)

@@ -196,11 +196,13 @@ PrecisionProfile strict_profile() {
 // MUST); pixel 12 lies 2 pixels away, beyond 1.75 + 2/256: MUST_NOT. Both profiles.
 TEST(PointCoverage, SizeOneAndThreeOnAPixelCentre) {
   for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
-    SceneOracle one(point_scene(10.5, 10.5, 1), p);
+    const scene::Scene one_scene = point_scene(10.5, 10.5, 1);
+    SceneOracle one(one_scene, p);
     EXPECT_EQ(cover_at(one, 10, 10), Cover::must) << p.name;
     EXPECT_EQ(cover_at(one, 11, 10), Cover::must_not) << p.name;
     EXPECT_EQ(cover_at(one, 10, 9), Cover::must_not) << p.name;
-    SceneOracle three(point_scene(10.5, 10.5, 3), p);
+    const scene::Scene three_scene = point_scene(10.5, 10.5, 3);
+    SceneOracle three(three_scene, p);
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) EXPECT_EQ(cover_at(three, 10 + dx, 10 + dy), Cover::must) << p.name;
     EXPECT_EQ(cover_at(three, 12, 10), Cover::must_not) << p.name;
@@ -215,7 +217,8 @@ TEST(PointCoverage, SizeOneAndThreeOnAPixelCentre) {
 // are admissible). Its centre pixel stays MUST, pixel 12 MUST_NOT.
 TEST(PointCoverage, SampleExactlyOnTheSquaresEdgeIsMay) {
   for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
-    SceneOracle o(point_scene(10.5, 10.5, 2), p);
+    const scene::Scene o_scene = point_scene(10.5, 10.5, 2);
+    SceneOracle o(o_scene, p);
     EXPECT_EQ(cover_at(o, 10, 10), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 11, 10), Cover::may) << p.name;
     EXPECT_EQ(cover_at(o, 9, 10), Cover::may) << p.name;
@@ -237,7 +240,8 @@ TEST(PointCoverage, SampleExactlyOnTheSquaresEdgeIsMay) {
 TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile(), spec_profile()}) {
     const bool must = p.strict_lines || p.nonstrict_lines == NonStrictLines::diamond_exit;
-    SceneOracle o(line_scene(4.5, 10.5, 20.5, 10.5), p);
+    const scene::Scene o_scene = line_scene(4.5, 10.5, 20.5, 10.5);
+    SceneOracle o(o_scene, p);
     for (int x = 5; x <= 19; ++x)
       EXPECT_EQ(cover_at(o, x, 10), must ? Cover::must : Cover::may) << p.name << " x " << x;
     EXPECT_EQ(cover_at(o, 4, 10), Cover::may) << p.name;
@@ -257,7 +261,8 @@ TEST(LineCoverage, HorizontalWidthOneThroughPixelCentres) {
 // unit of diamond-exit's (11, 7) (MAY under the reference).
 TEST(LineCoverage, DiagonalPixelsBothRulesCover) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
-    SceneOracle o(line_scene(4.5, 4.25, 24.5, 14.25), p);
+    const scene::Scene o_scene = line_scene(4.5, 4.25, 24.5, 14.25);
+    SceneOracle o(o_scene, p);
     EXPECT_EQ(cover_at(o, 10, 7), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 11, 7), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 16, 10), Cover::must) << p.name;  // y(16.5) = 10.25
@@ -267,8 +272,27 @@ TEST(LineCoverage, DiagonalPixelsBothRulesCover) {
   // Slope 1 from (4.5, 4.5) to (14.5, 14.5) (x-major on the tie): the line runs through the
   // centres of (k, k), k = 5..13, a pixel inside both ends: MUST under both.
   for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
-    SceneOracle o(line_scene(4.5, 4.5, 14.5, 14.5), p);
+    const scene::Scene o_scene = line_scene(4.5, 4.5, 14.5, 14.5);
+    SceneOracle o(o_scene, p);
     for (int k = 5; k <= 13; ++k) EXPECT_EQ(cover_at(o, k, k), Cover::must) << p.name << " k " << k;
+  }
+}
+
+// strictLines use lineWidth itself, not round(lineWidth): a horizontal line at y = 10.1 passes
+// 0.4 pixel above row 10's centres. Width 1 holds them (0.4 < 1/2 by far more than the corner
+// and snapping latitude): MUST; width 0.5 does not (0.4 > 1/4 by as much): MUST_NOT. The
+// reference draws both one fragment wide (Bresenham: round(0.5) = 1 at least), row 10: MUST.
+TEST(LineCoverage, StrictWidthIsNotRounded) {
+  const scene::Scene one_scene = line_scene(4.5, 10.1, 20.5, 10.1, 1);
+  SceneOracle one(one_scene, strict_profile());
+  const scene::Scene half_scene = line_scene(4.5, 10.1, 20.5, 10.1, 0.5f);
+  SceneOracle half(half_scene, strict_profile());
+  const scene::Scene ref_scene = line_scene(4.5, 10.1, 20.5, 10.1, 0.5f);
+  SceneOracle ref(ref_scene, reference_profile());
+  for (int x = 6; x <= 18; x += 4) {
+    EXPECT_EQ(cover_at(one, x, 10), Cover::must) << x;
+    EXPECT_EQ(cover_at(half, x, 10), Cover::must_not) << x;
+    EXPECT_EQ(cover_at(ref, x, 10), Cover::must) << x;
   }
 }
 
@@ -276,7 +300,8 @@ TEST(LineCoverage, DiagonalPixelsBothRulesCover) {
 // LAVAPIPE-NOTES §1, or at a guard band): MUST only width/2 + 2 pixels inside the viewport.
 TEST(LineCoverage, ClippedEndKeepsMustInside) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
-    SceneOracle o(line_scene(4.5, 10.5, 40.5, 10.5), p);
+    const scene::Scene o_scene = line_scene(4.5, 10.5, 40.5, 10.5);
+    SceneOracle o(o_scene, p);
     EXPECT_EQ(cover_at(o, 20, 10), Cover::must) << p.name;
     EXPECT_EQ(cover_at(o, 31, 10), Cover::may) << p.name;
   }
