@@ -412,7 +412,7 @@ bool tie_inclusive_top_left(I128 dx, I128 dy) { return dy < 0 || (dy == 0 && dx 
 // one), in int64 where the products cannot overflow, else I128.
 template <class T>
 int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const PrecisionProfile& p,
-                 int& sign_any) {
+                 int slack, int& sign_any) {
   bool any_in = false, any_out = false, any_tie = false;
   bool any_pos = false, any_neg = false;
   const int nax = a.xhi != a.xlo ? 2 : 1, nay = a.yhi != a.ylo ? 2 : 1;
@@ -425,9 +425,13 @@ int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const P
           const T bx = k ? b.xhi : b.xlo, by = l ? b.yhi : b.ylo;
           const T dx = bx - ax, dy = by - ay;
           const T e = dx * (Y - ay) - dy * (X - ax);
-          if (e > 0) any_in = true, any_pos = true;
-          else if (e < 0) any_out = true, any_neg = true;
-          else if (p.ties == TieRule::top_left) {
+          // The line may move by `slack` subpixels an axis: e by slack (|dx| + |dy|).
+          const T m = slack ? T(slack) * ((dx < 0 ? -dx : dx) + (dy < 0 ? -dy : dy)) : T(0);
+          if (e > m) any_in = true, any_pos = true;
+          else if (e < -m) any_out = true, any_neg = true;
+          else if (slack) {
+            any_tie = true;
+          } else if (p.ties == TieRule::top_left) {
             (tie_inclusive_top_left(I128(dx), I128(dy)) ? any_in : any_out) = true;
           } else {
             any_tie = true;
@@ -439,15 +443,15 @@ int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const P
 }
 
 int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y,
-               const PrecisionProfile& p, int& sign_any) {
+               const PrecisionProfile& p, int slack, int& sign_any) {
   // Coordinates below 2^30: differences below 2^31, products below 2^62, their difference
   // below 2^63.
   constexpr std::int64_t kSmall = std::int64_t(1) << 30;
   const auto small = [](I128 v) { return v > -kSmall && v < kSmall; };
   if (small(X) && small(Y) && small(a.xlo) && small(a.xhi) && small(a.ylo) && small(a.yhi) &&
       small(b.xlo) && small(b.xhi) && small(b.ylo) && small(b.yhi))
-    return edge_exact_t<std::int64_t>(a, b, std::int64_t(X), std::int64_t(Y), p, sign_any);
-  return edge_exact_t<I128>(a, b, X, Y, p, sign_any);
+    return edge_exact_t<std::int64_t>(a, b, std::int64_t(X), std::int64_t(Y), p, slack, sign_any);
+  return edge_exact_t<I128>(a, b, X, Y, p, slack, sign_any);
 }
 
 }  // namespace
@@ -509,7 +513,8 @@ int edge_sure(const Prim& t, int k, double X, double Y) {
   const double ex = cx2 - cx1, ey = cy2 - cy1, u = Y - cy1, w = X - cx1;
   const double e = ex * u - ey * w;
   const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
-                   (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1;
+                   (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1 +
+                   double(t.edge_slack[std::size_t(k)]) * (std::abs(ex) + std::abs(ey));
   const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
   if (e + B + err < 0) return -1;
   if (e - B - err > 0) return 1;
@@ -563,7 +568,7 @@ SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
   }
   int state[3], signs[3];
   for (int k = 0; k < 3; ++k)
-    state[k] = edge_exact(t.v[(k + 1) % 3], t.v[(k + 2) % 3], X, Y, p, signs[k]);
+    state[k] = edge_exact(t.v[(k + 1) % 3], t.v[(k + 2) % 3], X, Y, p, t.edge_slack[std::size_t(k)], signs[k]);
   if (!t.stable) {
     // Either orientation may be the snapped one: MUST_NOT only when both fail surely.
     bool fail_pos = false, fail_neg = false;
@@ -861,6 +866,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
   const PixelBox scissor{clamp_px(sc.x), clamp_px(sc.y), clamp_px(double(sc.x) + double(sc.width)),
                          clamp_px(double(sc.y) + double(sc.height))};
   const double vx0 = vp.x, vx1 = double(vp.x) + double(vp.width);
+  const double S_sub = std::ldexp(1.0, p.subpixel_bits);  // subpixels a pixel
   const double vy0 = std::min(double(vp.y), double(vp.y) + double(vp.height));
   const double vy1 = std::max(double(vp.y), double(vp.y) + double(vp.height));
   // viewportSubPixelBits may be 0: only integer bounds are exact (limits.adoc).
@@ -1404,6 +1410,19 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         if (mn == 0 && mx == 0) continue;
         Prim t = make_triangle({f0, f1, f2}, p.subpixel_bits);
         t.draw = int(di), t.prim = int(pi), t.piece = piece++;
+        if (p.border_clip_snap) {
+          // An edge with an end that may lie outside the viewport may be cut at its border by a
+          // device and the cut snapped (both ends' snapping offsets: one subpixel an axis when
+          // rounding to nearest, two when either neighbour may be taken).
+          const std::uint8_t slack = p.snap == SnapRounding::nearest_even ? 1 : 2;
+          const auto outside = [&](const ScreenVertex& v) {
+            return double(v.xlo) <= vx0 * S_sub || double(v.xhi) >= vx1 * S_sub || double(v.ylo) <= vy0 * S_sub ||
+                   double(v.yhi) >= vy1 * S_sub;
+          };
+          for (int k = 0; k < 3; ++k)
+            if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
+              t.edge_slack[std::size_t(k)] = slack;
+        }
         t.src = a.v, t.provoking = a.provoking;
         t.faces = live;
         t.flat_color = pv.color;

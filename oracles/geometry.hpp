@@ -112,6 +112,10 @@ struct Prim {
   // A piece of a clipped polygon of more than 3 vertices: a device may triangulate it any way
   // (SPEC-NOTES §3: any convex combination), so depth and colour are only known to lie in the
   // hull of the polygon's vertex values (poly_z, poly_color).
+  // Edge k (from v[k+1] to v[k+2]): subpixels per axis its line may move where a device cuts it
+  // at the viewport's border and snaps the cut (PrecisionProfile::border_clip_snap); samples
+  // within that of the edge are undecided.
+  std::array<std::uint8_t, 3> edge_slack{};
   bool polygon = false;
   Iv poly_z;
   std::array<Iv, 4> poly_color;

@@ -21,6 +21,7 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_bias_slope_exact = true;
   p.depth_clamps_out_of_range = true;
   p.point_clipping = PointClipping::all_clip_planes;  // pipeline/clip.cpp discards such points
+  p.border_clip_snap = false;  // pipeline/clip.cpp: a guard band of 2^19 px at 8 bits
   // raster.hpp: Bresenham lines by a DDA that is diamond-exit except at the end fragments;
   // points of exactly the scene's size (half of it rounded to the subpixel grid).
   p.strict_lines = false;

@@ -71,6 +71,11 @@ struct PrecisionProfile {
   bool depth_bias_slope_exact = false;  // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
+  // A device may clip polygons at the view volume's own x / y planes (no guard band: lavapipe,
+  // LAVAPIPE-NOTES §1) and snap the vertices it creates on the viewport's border, which moves an
+  // edge entering the viewport by up to one snapping offset less another (geometry.cpp,
+  // Prim::edge_slack). The reference clips at its own wide band: false.
+  bool border_clip_snap = true;
   // Lines and points (primsrast.adoc §Line Segments, §Points). strictLines (limits.adoc): lines
   // are rectangles of the line width centred on the segment; else `nonstrict_lines`. The width
   // of a rectangular (or parallelogram) line and a point's size are the nearest supported ones
