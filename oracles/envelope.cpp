@@ -707,8 +707,8 @@ void SceneOracle::fast_setup() {
               (!depth_used || (unorm_depth && f.zbias == 0 && !st.depth->clamp));
     if (depth_used) {
       f.depth_op = st.depth->compare, f.depth_write = st.depth->write;
+      f.zk = p_.depth_ulps * 0x1p-24, f.zg2 = 2 * su.depth_g;
       if (unorm_depth) {
-        f.zk = p_.depth_ulps * 0x1p-24, f.zg2 = 2 * su.depth_g;
         f.zlsb = p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(fbd.depth));
         f.zM = double((1u << unorm_bits(fbd.depth)) - 1);
       }
@@ -810,11 +810,8 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
     const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
     const bool unorm_depth = df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24;
-    double err = p_.depth_ulps * 0x1p-24 * (zmag + 2 * su.depth_g * pos);
-    if (unorm_depth)
-      err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
-    else
-      err += p_.depth_lsb_error * 0x1p-24 * zmag;
+    double err = f.zk * (zmag + f.zg2 * pos);  // fast_setup: fragment_depth's own terms
+    err += unorm_depth ? f.zlsb : p_.depth_lsb_error * 0x1p-24 * zmag;
     // fragment_depth's bias and clamp, then step()'s conversion.
     const auto stored = [&](double l, double h) {
       Iv zz = Iv(l, h) + Iv(f.zbias);

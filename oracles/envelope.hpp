@@ -196,7 +196,7 @@ class SceneOracle {
     // or clamp, or no depth test) and fast_apply's constants there.
     bool block = false, depth_on = false, depth_write = false;
     scene::CompareOp depth_op = scene::CompareOp::always;
-    double zk = 0, zg2 = 0, zlsb = 0, zM = 0;       // depth budget: zk (|z| + zg2 pos) + zlsb; 2^n - 1
+    double zk = 0, zg2 = 0, zlsb = 0, zM = 0;       // depth budget: zk (|z| + zg2 pos) + zlsb (UNORM); 2^n - 1
     std::uint8_t mask = 0;                          // colour write mask, bit k: channel k
     // The vertex values' own uncertainty that evaluate()'s interval expressions carry (their
     // radii: v0 + b1 (v1 - v0) + b2 (v2 - v0) spans v +- (r0 + b1 r1 + b2 r2) for the
