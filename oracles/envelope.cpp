@@ -7,6 +7,10 @@
 #include <algorithm>
 #include <bit>
 #include <cstdio>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <cmath>
 
 namespace rasterproof::oracles {
@@ -542,6 +546,8 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty) * tiles_x_ + tx].push_back(int(i));
   }
   fast_setup();
+  edges_.resize(prims_.size());
+  for (std::size_t i = 0; i < prims_.size(); ++i) edges_[i] = EdgeFilter::of(prims_[i]);
 }
 
 // The fast pass's constants (envelope.hpp, fast_band). The box-centre instance (vertices at
@@ -895,75 +901,267 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   return true;
 }
 
-// fast_apply's arithmetic, in the same order (so the same values and the same proof), for
-// FastSetup::block triangles over a block of MUST pixels: its constants hoisted, the template
-// parameters its branches. A pixel whose conversion the rounding bound leaves undecided (near a
-// rounding boundary) is left untouched and goes to fast_apply, which decides it in full.
+namespace {
+// The range of a double expression over a block's integer pixels. a + bx X + by Y, evaluated as
+// written: each operation is monotone in each operand (IEEE rounding is monotone) and bx, by
+// keep their signs, so the value is monotone in X and in Y and its extremes lie at corners.
+struct Span {
+  double lo, hi;
+};
+inline Span plane_span(double a, double bx, double by, const PixelBox& b) {
+  const double X0 = b.x0, X1 = b.x1 - 1, Y0 = b.y0, Y1 = b.y1 - 1;
+  const double xl = bx >= 0 ? X0 : X1, xh = bx >= 0 ? X1 : X0;
+  const double yl = by >= 0 ? Y0 : Y1, yh = by >= 0 ? Y1 : Y0;
+  return {a + bx * xl + by * yl, a + bx * xh + by * yh};
+}
+inline double abs_lo(Span s) { return s.lo > 0 ? s.lo : (s.hi < 0 ? -s.hi : 0.0); }
+inline double abs_hi(Span s) { return std::max(std::abs(s.lo), std::abs(s.hi)); }
+// The range of a * b for a, b >= 0 ranges.
+inline Span mul_nonneg(Span a, Span b) { return {a.lo * b.lo, a.hi * b.hi}; }
+// max(| |v| - m | - d, 0) over v in V, m in M (the spread weights' form): a lower bound.
+inline double spread_lo(Span V, Span M, double d) {
+  const Span t{abs_lo(V) - M.hi, abs_hi(V) - M.lo};
+  return std::max(abs_lo(t) - d, 0.0);
+}
+
+// The narrowed conversion of [l, h] to 0..M (fast_block): [L, U] with L at or above to_unorm's
+// lower end of l and U at or below its upper end of h (nearest: floor(v M + 1/2); either
+// neighbour: floor(v M), ceil(v M)), both moved inwards by `margin` (units of the stored value),
+// which exceeds the expressions' own rounding (and, with the reference's rounding to float
+// first, that rounding's 2^-25 of [0, 1], 255 * 2^-25 < 2^-17 on the UNORM8 scale). The result
+// is a subset of the conversion's image (possibly empty near a boundary: then fast_apply decides
+// the pixel), so the containment argument of fast_apply carries over. False: a NaN end.
+inline bool narrow_unorm(double l, double h, double M, double margin, bool nearest, double& L, double& U) {
+  const double lc = std::min(std::max(l, 0.0), 1.0), hc = std::min(std::max(h, 0.0), 1.0);
+  // Both in [0, M + 1]: truncation is floor there.
+  const double a = lc * M + (nearest ? 0.5 : 0.0) + margin;
+  L = double(std::int64_t(a));
+  if (nearest) {
+    U = double(std::int64_t(hc * M + 0.5 - margin));
+  } else {
+    const double c = hc * M - margin, t = double(std::int64_t(c));  // ceil (c >= -margin)
+    U = t < c ? t + 1 : t;
+  }
+  return (l == l) & (h == h);
+}
+
+// narrow_unorm on four channels at once, with SSE2 (the x86-64 baseline; each lane the scalar
+// form's IEEE operations, in its order). Lanes whose bit of `lanes` is clear are ignored; true
+// when every other lane has no NaN end and L <= U.
+struct Quad {
+  double v[4];
+};
+#if defined(__SSE2__)
+[[gnu::always_inline]] inline bool narrow_unorm4(const Quad& l, const Quad& h, double M, double margin, bool nearest,
+                                                 int lanes, float* L, float* U) {
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), m = _mm_set1_pd(M);
+  const __m128d lo0 = _mm_loadu_pd(l.v), lo1 = _mm_loadu_pd(l.v + 2);
+  const __m128d hi0 = _mm_loadu_pd(h.v), hi1 = _mm_loadu_pd(h.v + 2);
+  // NaN: refused through `ord` (max / min would turn it into a bound).
+  const int ord = _mm_movemask_pd(_mm_cmpord_pd(lo0, hi0)) | (_mm_movemask_pd(_mm_cmpord_pd(lo1, hi1)) << 2);
+  const auto clamp01 = [&](__m128d v) { return _mm_min_pd(_mm_max_pd(v, zero), one); };
+  const __m128d add_lo = _mm_set1_pd((nearest ? 0.5 : 0.0) + margin);  // exact sum
+  // In [0, M + 1]: truncation is floor.
+  const __m128d a0 = _mm_add_pd(_mm_mul_pd(clamp01(lo0), m), add_lo);
+  const __m128d a1 = _mm_add_pd(_mm_mul_pd(clamp01(lo1), m), add_lo);
+  const __m128 Lf = _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm_cvttpd_epi32(a0), _mm_cvttpd_epi32(a1)));
+  __m128 Uf;
+  if (nearest) {
+    const __m128d add_hi = _mm_set1_pd(0.5 - margin);
+    const __m128d b0 = _mm_add_pd(_mm_mul_pd(clamp01(hi0), m), add_hi);
+    const __m128d b1 = _mm_add_pd(_mm_mul_pd(clamp01(hi1), m), add_hi);
+    Uf = _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm_cvttpd_epi32(b0), _mm_cvttpd_epi32(b1)));
+  } else {
+    // ceil(c) for c >= -margin: truncation, plus one where it lies below c.
+    const __m128d mg = _mm_set1_pd(margin);
+    const __m128d c0 = _mm_sub_pd(_mm_mul_pd(clamp01(hi0), m), mg), c1 = _mm_sub_pd(_mm_mul_pd(clamp01(hi1), m), mg);
+    __m128d t0 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c0)), t1 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c1));
+    t0 = _mm_add_pd(t0, _mm_and_pd(_mm_cmplt_pd(t0, c0), one));
+    t1 = _mm_add_pd(t1, _mm_and_pd(_mm_cmplt_pd(t1, c1), one));
+    Uf = _mm_movelh_ps(_mm_cvtpd_ps(t0), _mm_cvtpd_ps(t1));
+  }
+  const int le = _mm_movemask_ps(_mm_cmple_ps(Lf, Uf));
+  _mm_storeu_ps(L, Lf);
+  _mm_storeu_ps(U, Uf);
+  return ((le & ord) & lanes) == lanes;
+}
+#else
+inline bool narrow_unorm4(const Quad& l, const Quad& h, double M, double margin, bool nearest, int lanes, float* L,
+                          float* U) {
+  bool ok = true;
+  for (int k = 0; k < 4; ++k) {
+    double a, b;
+    const bool good = narrow_unorm(l.v[k], h.v[k], M, margin, nearest, a, b) && a <= b;
+    L[k] = float(a), U[k] = float(b);
+    ok = ok && (good || !(lanes & (1 << k)));
+  }
+  return ok;
+}
+#endif
+}  // namespace
+
+// fast_apply's budgets over a block: every term evaluated with the per-pixel expression (same
+// operations, same order) on bounds of its inputs over the block, so by the monotonicity of
+// each operation the result is at most the per-pixel value at every pixel of the block. A
+// smaller budget narrows the history to a subset, which stays admissible (envelope.hpp).
+bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const {
+  const double S = su.box.S;
+  // pos = |x + 1/2| + |y + 1/2| (exact).
+  const double pmin = abs_lo({b.x0 + 0.5, b.x1 - 1 + 0.5}) + abs_lo({b.y0 + 0.5, b.y1 - 1 + 0.5});
+  // box_spread's H_k = bu |YS - cy| + bw |XS - cx| + b0 (bu, bw, b0 >= 0).
+  Span H[3] = {{0, 0}, {0, 0}, {0, 0}};
+  if (boxed) {
+    const double XS0 = double(b.x0) * S + S / 2, XS1 = double(b.x1 - 1) * S + S / 2;
+    const double YS0 = double(b.y0) * S + S / 2, YS1 = double(b.y1 - 1) * S + S / 2;
+    for (int k = 1; k < 3; ++k) {
+      const Span dy{YS0 - bcy[k], YS1 - bcy[k]}, dx{XS0 - bcx[k], XS1 - bcx[k]};
+      H[k] = {bu[k] * abs_lo(dy) + bw[k] * abs_lo(dx) + b0[k], bu[k] * abs_hi(dy) + bw[k] * abs_hi(dx) + b0[k]};
+    }
+  }
+  const Span r1 = plane_span(A[1], Bx[1], By[1], b), r2 = plane_span(A[2], Bx[2], By[2], b);
+  if (depth_on) {
+    const Span z = plane_span(Z0, Zx, Zy, b);
+    const double zmag = std::max(abs_lo(z) - zslop, 0.0);
+    double err = zk * (zmag + zg2 * pmin);
+    err += zlsb;
+    err += H[1].lo * std::abs(dz1) + H[2].lo * std::abs(dz2);
+    if (zspread) err += zr[0] + spread_lo(r1, H[1], delta[1]) * zr[1] + spread_lo(r2, H[2], delta[2]) * zr[2];
+    out.ez = err;
+    if (!std::isfinite(err)) return false;
+  }
+  // The weights' spread m_k and the spread weights l_k.
+  double m1 = H[1].lo, m2 = H[2].lo, l1 = 0, l2 = 0;
+  if (mode == 1) {
+    if (cspread) l1 = spread_lo(r1, H[1], delta[1]), l2 = spread_lo(r2, H[2], delta[2]);
+  } else {
+    // persp_weights: n_k = r_k q_k (q_k > 0), inv = 1 / (n0 + n1 + n2), w_k = n_k inv.
+    const Span r0 = plane_span(A[0], Bx[0], By[0], b);
+    const Span n0{r0.lo * q[0], r0.hi * q[0]}, n1{r1.lo * q[1], r1.hi * q[1]}, n2{r2.lo * q[2], r2.hi * q[2]};
+    const Span sum{n0.lo + n1.lo + n2.lo, n0.hi + n1.hi + n2.hi};
+    if (!(sum.lo > 0) || !std::isfinite(sum.hi)) return false;
+    const Span inv{1 / sum.hi, 1 / sum.lo};
+    const auto weight = [&](Span n) {
+      return Span{n.lo >= 0 ? n.lo * inv.lo : n.lo * inv.hi, n.hi >= 0 ? n.hi * inv.hi : n.hi * inv.lo};
+    };
+    const Span w1 = weight(n1), w2 = weight(n2);
+    Span M1{0, 0}, M2{0, 0};
+    if (boxed) {
+      // m_k = K_k e_k inv (1 - e_k) (1 - 2^-40), e_k = H_k q_k inv, K1 = n0 + n2, K2 = n0 + n1;
+      // a pixel whose m1 or m2 leaves [0, 1] takes m1 = m2 = 0.
+      const Span K1{n0.lo + n2.lo, n0.hi + n2.hi}, K2{n0.lo + n1.lo, n0.hi + n1.hi};
+      const Span e1 = mul_nonneg({H[1].lo * q[1], H[1].hi * q[1]}, inv);
+      const Span e2 = mul_nonneg({H[2].lo * q[2], H[2].hi * q[2]}, inv);
+      bool valid = K1.lo >= 0 && K2.lo >= 0 && e1.hi <= 1 && e2.hi <= 1;
+      if (valid) {
+        const auto m = [&](Span K, Span e) {
+          const Span one_minus{1 - e.hi, 1 - e.lo};
+          const Span a = mul_nonneg(mul_nonneg(mul_nonneg(K, e), inv), one_minus);
+          return Span{a.lo * (1 - 0x1p-40), a.hi * (1 - 0x1p-40)};
+        };
+        M1 = m(K1, e1), M2 = m(K2, e2);
+        valid = M1.hi <= 1 && M2.hi <= 1;
+      }
+      if (!valid) {
+        // Zeroed at some pixels: m_k in [0, 1].
+        M1 = {0, 1}, M2 = {0, 1};
+      }
+    }
+    m1 = M1.lo, m2 = M2.lo;
+    if (cspread) l1 = spread_lo(w1, M1, dw), l2 = spread_lo(w2, M2, dw);
+  }
+  for (int k = 0; k < 4; ++k) {
+    double err = su.color_err0[k] + su.color_err_pos[k] * pmin + m1 * std::abs(d1[k]) + m2 * std::abs(d2[k]);
+    err += cr0[k] + l1 * cr1[k] + l2 * cr2[k];
+    out.ec[std::size_t(k)] = err;
+    if (!std::isfinite(err)) return false;
+  }
+  return true;
+}
+
+// The fast pass over a block of MUST pixels of a FastSetup::block triangle: fast_apply's values
+// (the same expressions, so the same rounding bounds) with the block's budgets (block_budget,
+// at most the per-pixel ones) and narrowed conversions (narrow_unorm): a subset of fast_apply's
+// history at each pixel. A pixel whose narrowed interval comes out empty goes to fast_apply.
 template <int kMode, bool kBoxed, bool kDepth>
-void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count) {
+void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
+                             std::uint16_t mask) {
   const FastSetup& f = fast_[std::size_t(pi)];
   const PrimSetup& su = setup_[std::size_t(pi)];
   const std::int32_t W = std::int32_t(s_.framebuffer.width);
-  const double S = su.box.S;
-  const bool reference = p_.attribute_rounds_to_float;
-  const UnormRounding rounding = p_.unorm;
-  for (std::int32_t y = b.y0; y < b.y1; ++y) {
-    FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
-    const double Y = y, ay = std::abs(y + 0.5);
-    for (std::int32_t x = b.x0; x < b.x1; ++x) {
-      FastPixel& px = row[x];
-      if (!px.single) continue;
-      if (count) ++coverage_stats.samples_fast;
-      const double X = x;
-      const double pos = std::abs(x + 0.5) + ay;
-      double H1 = 0, H2 = 0;
-      if constexpr (kBoxed) f.box_spread(S, X, Y, H1, H2);
-      Iv zs;
-      [[maybe_unused]] bool pass = true;
-      if constexpr (kDepth) {
-        const double z = f.Z0 + f.Zx * X + f.Zy * Y;
-        const double zmag = std::max(std::abs(z) - f.zslop, 0.0);
-        double err = f.zk * (zmag + f.zg2 * pos);
-        err += f.zlsb;
-        err += H1 * std::abs(f.dz1) + H2 * std::abs(f.dz2);
-        err += f.depth_spread(X, Y, H1, H2);
-        const double lo = z - err + f.zslop, hi = z + err - f.zslop;
-        if (!quick_unorm(lo, hi, f.zM, false, rounding, zs) || !(zs.lo <= zs.hi)) {
-          if (!fast_apply(pi, x, y, px)) px.single = false;
-          continue;
-        }
-        bool fail = false;
-        compare_iv(f.depth_op, zs, px.depth(), pass, fail);
-        if (pass && fail) {
-          px.single = false;  // fast_apply: undecided
-          continue;
-        }
-        if (!pass) {
-          ++envelope_stats.fast_fragments;
-          continue;  // fails: the pixel keeps its state
-        }
+  const auto each = [&](auto&& fn) {
+    for (std::int32_t y = b.y0; y < b.y1; ++y) {
+      FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
+      for (std::int32_t x = b.x0; x < b.x1; ++x) {
+        if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
+        if (row[x].single) fn(x, y, row[x]);
       }
-      double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
-      if constexpr (kMode == 2) f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
-      f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
-      Iv out[4];
-      bool ok = true;
-      for (int k = 0; k < 4; ++k) {
-        if (!(f.mask & (1u << k))) continue;
-        double lo, hi;
-        f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
-        ok = ok && quick_unorm(lo, hi, 255, reference, rounding, out[k]) && out[k].lo <= out[k].hi;
-      }
-      if (!ok) {
-        if (!fast_apply(pi, x, y, px)) px.single = false;
-        continue;
-      }
-      ++envelope_stats.fast_fragments;
-      if (kDepth && f.depth_write) px.set_depth(zs);
-      for (int k = 0; k < 4; ++k)
-        if (f.mask & (1u << k)) px.set_color(k, out[k]);
     }
+  };
+  FastSetup::BlockBudget bb;
+  if (!f.block_budget(su, b, bb)) {
+    each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
+      if (count) ++coverage_stats.samples_fast;
+      if (!fast_apply(pi, x, y, px)) px.single = false;
+    });
+    return;
   }
+  const bool nearest = p_.unorm == UnormRounding::nearest;
+  const double cmargin = p_.attribute_rounds_to_float ? 0x1p-14 : kIntegerMargin;
+  const int lanes = f.mask;
+  std::uint64_t n = 0, fragments = 0;
+  each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
+    ++n;
+    const double X = x, Y = y;
+    double zl = 0, zh = 0;
+    if constexpr (kDepth) {
+      const double z = f.Z0 + f.Zx * X + f.Zy * Y;
+      const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
+      if (!narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zl, zh) || !(zl <= zh)) {
+        if (!fast_apply(pi, x, y, px)) px.single = false;
+        return;
+      }
+      bool pass = true, fail = false;
+      compare_iv(f.depth_op, Iv(zl, zh), px.depth(), pass, fail);
+      if (pass && fail) {
+        px.single = false;  // undecided
+        return;
+      }
+      if (!pass) {
+        ++fragments;
+        return;  // fails: the pixel keeps its state
+      }
+    }
+    double w1 = 0, w2 = 0;
+    if constexpr (kMode == 2) {
+      const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
+      const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
+      const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+      const double inv = 1 / (n0 + n1 + n2);
+      w1 = n1 * inv, w2 = n2 * inv;
+    }
+    Quad lo, hi;
+    for (int k = 0; k < 4; ++k) {
+      const double v = kMode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
+      const double e = bb.ec[std::size_t(k)];
+      lo.v[k] = v - e + f.slop[k], hi.v[k] = v + e - f.slop[k];
+    }
+    float L[4], U[4];
+    if (!narrow_unorm4(lo, hi, 255, cmargin, nearest, lanes, L, U)) {
+      if (!fast_apply(pi, x, y, px)) px.single = false;
+      return;
+    }
+    ++fragments;
+    if (kDepth && f.depth_write) px.zlo = float(zl), px.zhi = float(zh);  // integers below 2^24: exact
+    if (f.mask == 15) {
+      std::memcpy(px.clo.data(), L, sizeof L);
+      std::memcpy(px.chi.data(), U, sizeof U);
+    } else {
+      for (int k = 0; k < 4; ++k)
+        if (f.mask & (1u << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
+    }
+  });
+  if (count) coverage_stats.samples_fast += n;
+  envelope_stats.fast_fragments += fragments;
 }
 
 void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
@@ -994,44 +1192,68 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const bool uncapped = fast && t.cap_cull_only;
       // Pixels a primitive outside the fast class may cover go to evaluate().
       const FastSetup& fs = fast_[std::size_t(i)];
-      const auto run_block = [&](const PixelBox& b, bool count) {
+      const auto run_block = [&](const PixelBox& b, bool count, std::uint16_t m) {
         FastPixel* band = out.data();
         if (fs.mode == 1)
-          fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0, count) : fast_block<1, true, false>(i, b, band, y0, count))
-                   : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0, count) : fast_block<1, false, false>(i, b, band, y0, count));
+          fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0, count, m) : fast_block<1, true, false>(i, b, band, y0, count, m))
+                   : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0, count, m) : fast_block<1, false, false>(i, b, band, y0, count, m));
         else
-          fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0, count) : fast_block<2, true, false>(i, b, band, y0, count))
-                   : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0, count) : fast_block<2, false, false>(i, b, band, y0, count));
+          fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0, count, m) : fast_block<2, true, false>(i, b, band, y0, count, m))
+                   : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0, count, m) : fast_block<2, false, false>(i, b, band, y0, count, m));
+      };
+      const EdgeFilter& ef = edges_[std::size_t(i)];
+      const double S = std::ldexp(1.0, p_.subpixel_bits);
+      // classify(_unbounded)'s verdict at a pixel, the filtered test first.
+      const auto sample_cover = [&](std::int32_t x, std::int32_t y) {
+        const Cover f = ef.sample(double(x) * S + S / 2, double(y) * S + S / 2);
+        if (f != Cover::may) {
+          ++coverage_stats.samples_fast;
+          return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
+        }
+        return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
+      };
+      const auto block_cover = [&](const PixelBox& b) {
+        if (!ef.ok) return classify_block(t, b, p_, uncapped);
+        const Cover c = ef.block(b, S);
+        return c == Cover::must && !uncapped && t.cap_may ? Cover::may : c;
       };
       const auto visit = [&](const PixelBox& b, Cover block) {
         if (block == Cover::must_not) return;
         if (fast && fs.block && block == Cover::must && g.rect_must.contains(b.x0, b.y0) &&
             g.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
-          run_block(b, true);
+          run_block(b, true, 0);
           return;
         }
+        // MUST pixels of a block of at most 4x4 go to fast_block together (one budget).
+        const bool small = b.x1 - b.x0 <= 4 && b.y1 - b.y0 <= 4;
+        std::uint16_t must = 0;
         for (std::int32_t y = b.y0; y < b.y1; ++y)
           for (std::int32_t x = b.x0; x < b.x1; ++x) {
             FastPixel& px = at(x, y);
             if (!px.single) continue;
             Cover c = block;
-            if (c == Cover::may)
-              c = (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
-            else if (fast) ++coverage_stats.samples_fast;
+            if (c == Cover::may) {
+              c = sample_cover(x, y);
+            } else if (fast) {
+              ++coverage_stats.samples_fast;
+            }
             if (c == Cover::must_not) continue;
             if (fast && fs.block && c == Cover::must && g.rect_must.contains(x, y)) {
-              run_block(PixelBox{x, y, x + 1, y + 1}, false);  // counted above
+              // Counted above.
+              if (small) must |= std::uint16_t(1u << ((y - b.y0) * 4 + (x - b.x0)));
+              else run_block(PixelBox{x, y, x + 1, y + 1}, false, 0);
               continue;
             }
             if (!fast || c != Cover::must || !g.rect_must.contains(x, y) || !fast_apply(i, x, y, px))
               px.single = false;
           }
+        if (must) run_block(b, false, must);
       };
       if (t.kind != PrimKind::triangle) {
         visit(R, Cover::must);  // not in the fast class: every pixel of its rectangle
         continue;
       }
-      const Cover whole = classify_block(t, R, p_, uncapped);
+      const Cover whole = block_cover(R);
       if (whole != Cover::may) {
         visit(R, whole);
         continue;
@@ -1039,7 +1261,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       for (std::int32_t by = R.y0; by < R.y1; by += 4)
         for (std::int32_t bx = R.x0; bx < R.x1; bx += 4) {
           const PixelBox b{bx, by, std::min(R.x1, bx + 4), std::min(R.y1, by + 4)};
-          visit(b, classify_block(t, b, p_, uncapped));
+          visit(b, block_cover(b));
         }
     }
   }

@@ -217,15 +217,27 @@ class SceneOracle {
     void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1,
                  double m2, double l1, double l2, double& lo, double& hi) const;
     std::array<double, 4> cr0{}, cr1{}, cr2{};
+    // fast_block's budgets over a block of pixels: each a lower bound of the budget the
+    // per-pixel arithmetic above computes at every pixel of the block (envelope.cpp). False:
+    // not bounded here (a non-finite term, a weight sum not surely positive).
+    struct BlockBudget {
+      double ez = 0;               // depth
+      std::array<double, 4> ec{};  // colour channels
+    };
+    bool block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const;
   };
   std::vector<FastSetup> fast_;
+  // The filtered edge tests' constants per primitive (geometry.hpp), for fast_band.
+  std::vector<EdgeFilter> edges_;
   void fast_setup();
   bool fast_apply(int prim, std::int32_t x, std::int32_t y, FastPixel& px);
-  // fast_apply over the pixels of b (each a MUST of the triangle inside the draw's sure
-  // rectangle), for FastSetup::block triangles; band: fast_band's rows from y0; count: add the
-  // pixels to the coverage statistics (samples_fast).
+  // The fast pass over the pixels of b (each a MUST of the triangle inside the draw's sure
+  // rectangle; with `mask`, only those whose bit (y - b.y0) * 4 + (x - b.x0) is set, b at most
+  // 4x4), for FastSetup::block triangles; band: fast_band's rows from y0; count: add the pixels
+  // to the coverage statistics (samples_fast).
   template <int kMode, bool kBoxed, bool kDepth>
-  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count);
+  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
+                  std::uint16_t mask);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

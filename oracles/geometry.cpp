@@ -559,6 +559,74 @@ Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p
   return all_in && (uncapped || !t.cap_may) ? Cover::must : Cover::may;
 }
 
+EdgeFilter EdgeFilter::of(const Prim& t) {
+  EdgeFilter f;
+  f.ok = t.kind == PrimKind::triangle && t.stable && !t.wild;
+  for (int k = 0; k < 3 && f.ok; ++k) {
+    // edge_sure's quantities (exact: halves of subpixel integers below 2^50).
+    const ScreenVertex& a = t.v[std::size_t((k + 1) % 3)];
+    const ScreenVertex& b = t.v[std::size_t((k + 2) % 3)];
+    const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
+    const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
+    const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
+    const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
+    f.ex[k] = cx2 - cx1, f.ey[k] = cy2 - cy1, f.cx[k] = cx1, f.cy[k] = cy1;
+    f.bu[k] = hx1 + hx2, f.bw[k] = hy1 + hy2;
+    // edge_sure's constant box terms; their nine operations' rounding (at most 2^-53 each of
+    // the sum of non-negative terms) rounded up, so that B in sure() rounds at most four times.
+    f.b0[k] = (std::abs(f.ex[k]) * hy1 + f.bu[k] * hy1 + std::abs(f.ey[k]) * hx1 + f.bw[k] * hx1 +
+               double(t.edge_slack[std::size_t(k)]) * (std::abs(f.ex[k]) + std::abs(f.ey[k]))) *
+              (1 + 0x1p-45);
+    f.ok = std::isfinite(f.b0[k]);
+  }
+  return f;
+}
+
+// edge_sure with the constants of EdgeFilter::of: +1 surely positive, -1 surely negative, 0
+// undecided, for every candidate position. e and B round at most four times each (2^-53 of the
+// sum of their terms' magnitudes a time): the allowance 2^-50 of those sums covers both.
+int EdgeFilter::sure(int k, double X, double Y) const {
+  const double u = Y - cy[k], w = X - cx[k];
+  const double eu = ex[k] * u, ew = ey[k] * w;
+  const double e = eu - ew;
+  const double B = bu[k] * std::abs(u) + bw[k] * std::abs(w) + b0[k];
+  const double err = 0x1p-50 * (std::abs(eu) + std::abs(ew) + B) + 0x1p-1000;
+  if (e + B + err < 0) return -1;
+  if (e - B - err > 0) return 1;
+  return 0;
+}
+
+// classify_block's test before the cap: e - B is concave and e + B convex in the
+// sample position, so the rectangle's corners decide every sample in it.
+Cover EdgeFilter::block(const PixelBox& r, double S) const {
+  if (r.empty() || !ok) return Cover::may;
+  const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
+  const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    int neg = 0, pos = 0;
+    for (int c = 0; c < 4; ++c) {
+      const int e = sure(k, X[c & 1], Y[c >> 1]);
+      neg += e < 0, pos += e > 0;
+    }
+    if (neg == 4) return Cover::must_not;
+    if (pos != 4) all_in = false;
+  }
+  return all_in ? Cover::must : Cover::may;
+}
+
+
+Cover EdgeFilter::sample(double X, double Y) const {
+  if (!ok) return Cover::may;
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    const int e = sure(k, X, Y);
+    if (e < 0) return Cover::must_not;
+    all_in = all_in && e > 0;
+  }
+  return all_in ? Cover::must : Cover::may;
+}
+
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
                              const PrecisionProfile& p) {
   SampleVerdict r;

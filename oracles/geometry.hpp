@@ -175,6 +175,20 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, 
                                  CoverageStats& stats);
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
                    SampleVerdict& out);
+// classify_fast's and classify_block's filtered edge test with its per-edge constants computed
+// once per triangle (the judge's fast pass): e = ex (Y - cy) - ey (X - cx) against the box term
+// B = bu |Y - cy| + bw |X - cx| + b0 (b0 rounded up) and an allowance for the rounding.
+struct EdgeFilter {
+  bool ok = false;  // a stable, modelled triangle (else every method says undecided)
+  double ex[3] = {}, ey[3] = {}, cx[3] = {}, cy[3] = {}, bu[3] = {}, bw[3] = {}, b0[3] = {};
+  static EdgeFilter of(const Prim& t);
+  // Edge k at subpixel point (X, Y): +1 surely positive, -1 surely negative, 0 undecided.
+  int sure(int k, double X, double Y) const;
+  // The sample at subpixel (X, Y): must_not, must (before cap_may) or may (undecided).
+  Cover sample(double X, double Y) const;
+  // classify_block's verdict over the pixel centres of r, before cap_may (S: subpixels a pixel).
+  Cover block(const PixelBox& r, double S) const;
+};
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
                              const PrecisionProfile& p);

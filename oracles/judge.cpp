@@ -2,6 +2,10 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <sstream>
 
 namespace rasterproof::oracles {
@@ -96,15 +100,50 @@ int width_bucket_of(double w) {
   return 8;
 }
 
+// Width buckets of the integer widths 0..255 (width_bucket_of).
+constexpr std::array<std::uint8_t, 256> kBucketU8 = [] {
+  std::array<std::uint8_t, 256> t{};
+  constexpr int kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
+  for (int w = 0; w < 256; ++w) {
+    int b = 8;
+    for (int k = 0; k < 8; ++k)
+      if (w <= kEdges[k]) {
+        b = k;
+        break;
+      }
+    t[std::size_t(w)] = std::uint8_t(b);
+  }
+  return t;
+}();
+
 // The fast history check (fast_inside_state) for rgba8 colour with UNORM depth or none and no
-// stencil plane, on the stored integers (exact in float), and its width bucket.
-bool fast_inside_u8(const FastPixel& f, const std::uint8_t* c, const std::uint32_t* z) {
-  bool in = true;
+// stencil plane, on the stored integers (exact in float); `width`: the widest channel's width
+// in LSB (the history's ends are integers in 0..255).
+bool fast_inside_u8(const FastPixel& f, const std::uint8_t* c, const std::uint32_t* z, int& width) {
+  bool in;
+  float w;
+#if defined(__SSE2__)
+  std::int32_t bytes;
+  std::memcpy(&bytes, c, 4);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128 t = _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero));
+  const __m128 lo = _mm_loadu_ps(f.clo.data()), hi = _mm_loadu_ps(f.chi.data());
+  in = _mm_movemask_ps(_mm_and_ps(_mm_cmple_ps(lo, t), _mm_cmple_ps(t, hi))) == 15;
+  __m128 d = _mm_sub_ps(hi, lo);
+  d = _mm_max_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 0, 3, 2)));
+  d = _mm_max_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 3, 0, 1)));
+  w = _mm_cvtss_f32(d);
+#else
+  in = true;
+  w = 0;
   for (int k = 0; k < 4; ++k) {
     const float v = float(c[k]);
     in &= f.clo[std::size_t(k)] <= v && v <= f.chi[std::size_t(k)];
+    w = std::max(w, f.chi[std::size_t(k)] - f.clo[std::size_t(k)]);
   }
+#endif
   if (z) in &= f.zlo <= float(*z) && float(*z) <= f.zhi;  // d16 / d24: exact in float
+  width = in ? int(w) : 0;  // inside: 0 <= w <= 255
   return in;
 }
 
@@ -338,11 +377,25 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
     for (std::uint32_t x = 0; x < v.width; ++x) {
       const std::size_t i = target.index(x, y);
       const FastPixel& fp = band[std::size_t(y - y0) * v.width + x];
+      // The common case in full here: a followed rgba8 pixel inside its history.
+      if (plain_u8 && fp.single) {
+        int width;
+        if (fast_inside_u8(fp, &target.color8[i * 4], depth_u ? &target.depth[i] : nullptr, width)) {
+          ++v.fast_pixels;
+          ++v.width_histogram[std::size_t(kBucketU8[std::size_t(width)])];
+          bool same = false;
+          if (reference) {
+            same = std::memcmp(&target.color8[i * 4], &reference->color8[i * 4], 4) == 0;
+            if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
+          }
+          v.classes[i] = same ? PixelClass::exact : PixelClass::permitted;
+          ++(same ? v.exact : v.permitted);
+          continue;
+        }
+      }
       bool fast_inside;
-      if (plain_u8)
-        fast_inside = fp.single && fast_inside_u8(fp, &target.color8[i * 4], depth_u ? &target.depth[i] : nullptr);
-      else
-        fast_inside = fp.single && fast_inside_state(fp, clear_stencil, target, i);
+      // (plain_u8: the fast check failed above.)
+      fast_inside = !plain_u8 && fp.single && fast_inside_state(fp, clear_stencil, target, i);
       PixelClass c;
       if (fast_inside) {
         ++v.fast_pixels;

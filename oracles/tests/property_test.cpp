@@ -118,7 +118,7 @@ TEST(Soundness, RecordedScenesStayClean) {
 TEST(FastPath, AgreesWithExactOn100kSamples) {
   std::mt19937_64 rng(12345);
   std::uniform_int_distribution<int> coord(-64 * 256, 64 * 256), width(0, 2), near(-600, 600);
-  int decided = 0, total = 0;
+  int decided = 0, total = 0, decided_filter = 0, decided_block = 0;
   for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
     for (int tri = 0; tri < 2000; ++tri) {
       std::array<ScreenVertex, 3> v;
@@ -127,7 +127,11 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
         if (tri % 3 == 0) sv.xlo = sv.xlo / 256 * 256 + 128, sv.ylo = sv.ylo / 256 * 256;  // on centres
         sv.xhi = sv.xlo + width(rng), sv.yhi = sv.ylo + width(rng);
       }
-      const Prim t = make_triangle(v, 8);
+      Prim t = make_triangle(v, 8);
+      // Border-clip slack on some edges (edge_slack: 0..2 subpixels).
+      if (tri % 4 == 1)
+        for (auto& sl : t.edge_slack) sl = std::uint8_t(width(rng));
+      const EdgeFilter ef = EdgeFilter::of(t);
       for (int k = 0; k < 30; ++k) {
         // Samples near a vertex or an edge midpoint (where ties live), on pixel centres.
         const auto& a = v[std::size_t(k % 3)];
@@ -141,12 +145,31 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
           ++decided;
           ASSERT_EQ(int(f.cover), int(e.cover)) << "tri " << tri << " sample " << X << "," << Y;
         }
+        // The fast pass's filter with precomputed constants: the same wherever it decides, and
+        // its block verdict over the 3x3 pixels around the sample agrees with each of them.
+        const Cover c = ef.sample(double(X), double(Y));
+        if (c != Cover::may) {
+          ++decided_filter;
+          ASSERT_EQ(int(c), int(e.cover)) << "filter, tri " << tri << " sample " << X << "," << Y;
+        }
+        const std::int32_t px = std::int32_t((X - 128) / 256), py = std::int32_t((Y - 128) / 256);
+        const Cover bc = ef.block(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256);
+        if (bc != Cover::may) {
+          ++decided_block;
+          for (std::int32_t yy = py - 1; yy <= py + 1; ++yy)
+            for (std::int32_t xx = px - 1; xx <= px + 1; ++xx)
+              ASSERT_EQ(int(bc), int(classify_exact(t, std::int64_t(xx) * 256 + 128, std::int64_t(yy) * 256 + 128, p).cover))
+                  << "block, tri " << tri << " pixel " << xx << "," << yy;
+        }
       }
     }
   }
   EXPECT_GE(total, 100000) << "samples";
   EXPECT_GT(decided, total / 2);
-  std::cout << "[ fast path ] " << decided << " of " << total << " samples decided by the filter\n";
+  EXPECT_GT(decided_filter, total / 2);
+  EXPECT_GT(decided_block, total / 10);
+  std::cout << "[ fast path ] " << decided << " of " << total << " samples decided by the filter, " << decided_filter
+            << " by the fast pass's filter, " << decided_block << " 3x3 blocks by its block test\n";
 }
 
 }  // namespace
