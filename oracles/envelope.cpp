@@ -29,7 +29,7 @@ constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at
 int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 : 24; }
 
 // Can some pair (a in A, b in B) pass / fail "a OP b"? (VkCompareOp, reference OP test.)
-void compare_iv(CompareOp op, Iv a, Iv b, bool& can_pass, bool& can_fail) {
+inline void compare_iv(CompareOp op, Iv a, Iv b, bool& can_pass, bool& can_fail) {
   const bool pt = a.lo == a.hi && b.lo == b.hi && a.lo == b.lo;  // both the same single value
   const bool overlap = a.lo <= b.hi && b.lo <= a.hi;
   switch (op) {
@@ -945,22 +945,39 @@ inline bool narrow_unorm(double l, double h, double M, double margin, bool neare
   return (l == l) & (h == h);
 }
 
-// narrow_unorm on four channels at once, with SSE2 (the x86-64 baseline; each lane the scalar
-// form's IEEE operations, in its order). Lanes whose bit of `lanes` is clear are ignored; true
-// when every other lane has no NaN end and L <= U.
-struct Quad {
-  double v[4];
+// The colour step of fast_block on four channels at once: each channel's value (mode 1: the
+// plane F0 + Fx X + Fy Y; mode 2: c0 + w1 d1 + w2 d2), its ends (v - e) + slop and (v + e) -
+// slop and their narrowed conversion (narrow_unorm), with SSE2 where there is (the x86-64
+// baseline; each lane the scalar form's IEEE operations, in its order). Lanes whose bit of
+// `lanes` is clear are ignored; true when every other lane has no NaN end and L <= U.
+struct Colour4 {
+  double a[4], b[4], c[4];  // mode 1: F0, Fx, Fy; mode 2: c0, d1, d2
+  double e[4], s[4];        // the block's budget, the rounding bound (slop)
 };
 #if defined(__SSE2__)
-[[gnu::always_inline]] inline bool narrow_unorm4(const Quad& l, const Quad& h, double M, double margin, bool nearest,
-                                                 int lanes, float* L, float* U) {
+template <int kMode>
+[[gnu::always_inline]] inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M,
+                                               double margin, bool nearest, int lanes, float* L, float* U) {
+  __m128d v0, v1;
+  if constexpr (kMode == 1) {
+    const __m128d x = _mm_set1_pd(X), y = _mm_set1_pd(Y);
+    v0 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a), _mm_mul_pd(_mm_loadu_pd(c.b), x)), _mm_mul_pd(_mm_loadu_pd(c.c), y));
+    v1 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a + 2), _mm_mul_pd(_mm_loadu_pd(c.b + 2), x)),
+                    _mm_mul_pd(_mm_loadu_pd(c.c + 2), y));
+  } else {
+    const __m128d p = _mm_set1_pd(w1), q = _mm_set1_pd(w2);
+    v0 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a), _mm_mul_pd(p, _mm_loadu_pd(c.b))), _mm_mul_pd(q, _mm_loadu_pd(c.c)));
+    v1 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a + 2), _mm_mul_pd(p, _mm_loadu_pd(c.b + 2))),
+                    _mm_mul_pd(q, _mm_loadu_pd(c.c + 2)));
+  }
+  const __m128d e0 = _mm_loadu_pd(c.e), e1 = _mm_loadu_pd(c.e + 2), s0 = _mm_loadu_pd(c.s), s1 = _mm_loadu_pd(c.s + 2);
+  const __m128d lo0 = _mm_add_pd(_mm_sub_pd(v0, e0), s0), lo1 = _mm_add_pd(_mm_sub_pd(v1, e1), s1);
+  const __m128d hi0 = _mm_sub_pd(_mm_add_pd(v0, e0), s0), hi1 = _mm_sub_pd(_mm_add_pd(v1, e1), s1);
   const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), m = _mm_set1_pd(M);
-  const __m128d lo0 = _mm_loadu_pd(l.v), lo1 = _mm_loadu_pd(l.v + 2);
-  const __m128d hi0 = _mm_loadu_pd(h.v), hi1 = _mm_loadu_pd(h.v + 2);
   // NaN: refused through `ord` (max / min would turn it into a bound).
   const int ord = _mm_movemask_pd(_mm_cmpord_pd(lo0, hi0)) | (_mm_movemask_pd(_mm_cmpord_pd(lo1, hi1)) << 2);
   const auto clamp01 = [&](__m128d v) { return _mm_min_pd(_mm_max_pd(v, zero), one); };
-  const __m128d add_lo = _mm_set1_pd((nearest ? 0.5 : 0.0) + margin);  // exact sum
+  const __m128d add_lo = _mm_set1_pd((nearest ? 0.5 : 0.0) + margin);  // an exact sum
   // In [0, M + 1]: truncation is floor.
   const __m128d a0 = _mm_add_pd(_mm_mul_pd(clamp01(lo0), m), add_lo);
   const __m128d a1 = _mm_add_pd(_mm_mul_pd(clamp01(lo1), m), add_lo);
@@ -986,13 +1003,15 @@ struct Quad {
   return ((le & ord) & lanes) == lanes;
 }
 #else
-inline bool narrow_unorm4(const Quad& l, const Quad& h, double M, double margin, bool nearest, int lanes, float* L,
-                          float* U) {
+template <int kMode>
+inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M, double margin,
+                        bool nearest, int lanes, float* L, float* U) {
   bool ok = true;
   for (int k = 0; k < 4; ++k) {
-    double a, b;
-    const bool good = narrow_unorm(l.v[k], h.v[k], M, margin, nearest, a, b) && a <= b;
-    L[k] = float(a), U[k] = float(b);
+    const double v = kMode == 1 ? c.a[k] + c.b[k] * X + c.c[k] * Y : c.a[k] + w1 * c.b[k] + w2 * c.c[k];
+    double l, u;
+    const bool good = narrow_unorm(v - c.e[k] + c.s[k], v + c.e[k] - c.s[k], M, margin, nearest, l, u) && l <= u;
+    L[k] = float(l), U[k] = float(u);
     ok = ok && (good || !(lanes & (1 << k)));
   }
   return ok;
@@ -1108,58 +1127,66 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
   const bool nearest = p_.unorm == UnormRounding::nearest;
   const double cmargin = p_.attribute_rounds_to_float ? 0x1p-14 : kIntegerMargin;
   const int lanes = f.mask;
+  Colour4 c4;
+  for (int k = 0; k < 4; ++k) {
+    c4.a[k] = kMode == 1 ? f.F0[k] : f.c0[k];
+    c4.b[k] = kMode == 1 ? f.Fx[k] : f.d1[k];
+    c4.c[k] = kMode == 1 ? f.Fy[k] : f.d2[k];
+    c4.e[k] = bb.ec[std::size_t(k)], c4.s[k] = f.slop[k];
+  }
   std::uint64_t n = 0, fragments = 0;
-  each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
-    ++n;
-    const double X = x, Y = y;
-    double zl = 0, zh = 0;
-    if constexpr (kDepth) {
-      const double z = f.Z0 + f.Zx * X + f.Zy * Y;
-      const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
-      if (!narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zl, zh) || !(zl <= zh)) {
+  for (std::int32_t y = b.y0; y < b.y1; ++y) {
+    FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
+    const double Y = y;
+    for (std::int32_t x = b.x0; x < b.x1; ++x) {
+      if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
+      FastPixel& px = row[x];
+      if (!px.single) continue;
+      ++n;
+      const double X = x;
+      double zl = 0, zh = 0;
+      if constexpr (kDepth) {
+        const double z = f.Z0 + f.Zx * X + f.Zy * Y;
+        const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
+        if (!narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zl, zh) || !(zl <= zh)) {
+          if (!fast_apply(pi, x, y, px)) px.single = false;
+          continue;
+        }
+        bool pass = true, fail = false;
+        compare_iv(f.depth_op, Iv(zl, zh), px.depth(), pass, fail);
+        if (pass && fail) {
+          px.single = false;  // undecided
+          continue;
+        }
+        if (!pass) {
+          ++fragments;
+          continue;  // fails: the pixel keeps its state
+        }
+      }
+      double w1 = 0, w2 = 0;
+      if constexpr (kMode == 2) {
+        const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
+        const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
+        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+        const double inv = 1 / (n0 + n1 + n2);
+        w1 = n1 * inv, w2 = n2 * inv;
+      }
+      float L[4], U[4];
+      if (!colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
         if (!fast_apply(pi, x, y, px)) px.single = false;
-        return;
+        continue;
       }
-      bool pass = true, fail = false;
-      compare_iv(f.depth_op, Iv(zl, zh), px.depth(), pass, fail);
-      if (pass && fail) {
-        px.single = false;  // undecided
-        return;
+      ++fragments;
+      if (kDepth && f.depth_write) px.zlo = float(zl), px.zhi = float(zh);  // integers below 2^24: exact
+      if (lanes == 15) {
+        std::memcpy(px.clo.data(), L, sizeof L);
+        std::memcpy(px.chi.data(), U, sizeof U);
+      } else {
+        for (int k = 0; k < 4; ++k)
+          if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
       }
-      if (!pass) {
-        ++fragments;
-        return;  // fails: the pixel keeps its state
-      }
     }
-    double w1 = 0, w2 = 0;
-    if constexpr (kMode == 2) {
-      const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
-      const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
-      const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-      const double inv = 1 / (n0 + n1 + n2);
-      w1 = n1 * inv, w2 = n2 * inv;
-    }
-    Quad lo, hi;
-    for (int k = 0; k < 4; ++k) {
-      const double v = kMode == 1 ? f.F0[k] + f.Fx[k] * X + f.Fy[k] * Y : f.c0[k] + w1 * f.d1[k] + w2 * f.d2[k];
-      const double e = bb.ec[std::size_t(k)];
-      lo.v[k] = v - e + f.slop[k], hi.v[k] = v + e - f.slop[k];
-    }
-    float L[4], U[4];
-    if (!narrow_unorm4(lo, hi, 255, cmargin, nearest, lanes, L, U)) {
-      if (!fast_apply(pi, x, y, px)) px.single = false;
-      return;
-    }
-    ++fragments;
-    if (kDepth && f.depth_write) px.zlo = float(zl), px.zhi = float(zh);  // integers below 2^24: exact
-    if (f.mask == 15) {
-      std::memcpy(px.clo.data(), L, sizeof L);
-      std::memcpy(px.chi.data(), U, sizeof U);
-    } else {
-      for (int k = 0; k < 4; ++k)
-        if (f.mask & (1u << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
-    }
-  });
+  }
   if (count) coverage_stats.samples_fast += n;
   envelope_stats.fast_fragments += fragments;
 }
@@ -1205,9 +1232,13 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const double S = std::ldexp(1.0, p_.subpixel_bits);
       // classify(_unbounded)'s verdict at a pixel, the filtered test first.
       const auto sample_cover = [&](std::int32_t x, std::int32_t y) {
-        const Cover f = ef.sample(double(x) * S + S / 2, double(y) * S + S / 2);
-        if (f != Cover::may) {
-          ++coverage_stats.samples_fast;
+        if (ef.ok && t.bbox.contains(x, y)) {
+          // classify_unbounded's verdict: the filter's where it decides every edge, else the
+          // exact evaluation of the edges it leaves undecided (EdgeFilter::sample_exact).
+          bool exact;
+          const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
+          const Cover f = ef.sample_exact(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, exact);
+          ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
           return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
         }
         return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;

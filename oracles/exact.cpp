@@ -5,6 +5,9 @@
 #include <gmp.h>
 #include <mpfr.h>
 
+#include <bit>
+#include <cstdint>
+
 #include <cmath>
 
 namespace rasterproof::oracles::exact {
@@ -251,6 +254,12 @@ int clip_triangle_exact(const std::array<std::array<double, 4>, 3>& p, const Cli
 }
 
 Iv cot_half_angle_deg(double deg) {
+  // Every draw of a scene asks for its camera's value: the last one is kept (per thread).
+  thread_local std::uint64_t last_bits = 0;
+  thread_local Iv last;
+  thread_local bool have = false;
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(deg);
+  if (have && bits == last_bits) return last;
   mpfr_t x, pi;
   mpfr_init2(x, 128);
   mpfr_init2(pi, 128);
@@ -263,7 +272,8 @@ Iv cot_half_angle_deg(double deg) {
   mpfr_clear(x);
   mpfr_clear(pi);
   // 128-bit evaluation: the double nearest is within half an ULP; widen by one.
-  return outward(v, v);
+  last = outward(v, v), last_bits = bits, have = true;
+  return last;
 }
 
 }  // namespace rasterproof::oracles::exact

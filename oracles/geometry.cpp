@@ -627,6 +627,35 @@ Cover EdgeFilter::sample(double X, double Y) const {
   return all_in ? Cover::must : Cover::may;
 }
 
+// The filter's +1 / -1 on an edge are the exact evaluation's "in" / "out" there (the filter is
+// sound: FastPath.AgreesWithExactOn100kSamples), so deciding those edges by the filter and the
+// rest exactly gives classify_exact's states, hence its verdict.
+Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                               bool& exact) const {
+  exact = false;
+  if (!ok) {
+    exact = true;
+    return classify_exact(t, X, Y, p).cover;
+  }
+  int undecided = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int e = sure(k, double(X), double(Y));
+    if (e < 0) return Cover::must_not;
+    if (e == 0) undecided |= 1 << k;
+  }
+  bool may = false;
+  for (int k = 0; k < 3; ++k) {
+    if (!(undecided & (1 << k))) continue;
+    exact = true;
+    int sign;
+    const int st = edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
+                              t.edge_slack[std::size_t(k)], sign);
+    if (st == 1) return Cover::must_not;
+    may = may || st == 2;
+  }
+  return may ? Cover::may : Cover::must;
+}
+
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
                              const PrecisionProfile& p) {
   SampleVerdict r;

@@ -374,6 +374,14 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
     // inside the envelope; every other pixel is evaluated in full.
     o.fast_band(std::int32_t(y0), band);
     for (std::uint32_t y = y0; y < std::min(v.height, y0 + kEnvelopeTile); ++y) {
+    // The common case's counts, kept in registers over the row (the histogram's bucket as a
+    // run: neighbours mostly share one) and added to the verdict at its end.
+    std::uint64_t row_fast = 0, row_exact = 0, run = 0;
+    std::size_t run_bucket = 0;
+    const auto flush_run = [&] {
+      v.width_histogram[run_bucket] += run;
+      run = 0;
+    };
     for (std::uint32_t x = 0; x < v.width; ++x) {
       const std::size_t i = target.index(x, y);
       const FastPixel& fp = band[std::size_t(y - y0) * v.width + x];
@@ -381,15 +389,17 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
       if (plain_u8 && fp.single) {
         int width;
         if (fast_inside_u8(fp, &target.color8[i * 4], depth_u ? &target.depth[i] : nullptr, width)) {
-          ++v.fast_pixels;
-          ++v.width_histogram[std::size_t(kBucketU8[std::size_t(width)])];
+          ++row_fast;
+          const std::size_t bucket = kBucketU8[std::size_t(width)];
+          if (bucket != run_bucket) flush_run(), run_bucket = bucket;
+          ++run;
           bool same = false;
           if (reference) {
             same = std::memcmp(&target.color8[i * 4], &reference->color8[i * 4], 4) == 0;
             if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
           }
           v.classes[i] = same ? PixelClass::exact : PixelClass::permitted;
-          ++(same ? v.exact : v.permitted);
+          row_exact += same;
           continue;
         }
       }
@@ -431,6 +441,10 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
       }
       v.classes[i] = c;
     }
+    flush_run();
+    v.fast_pixels += row_fast;
+    v.exact += row_exact;
+    v.permitted += row_fast - row_exact;
     }
   }
   v.coverage = o.coverage_stats;

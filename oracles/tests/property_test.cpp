@@ -152,6 +152,10 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
           ++decided_filter;
           ASSERT_EQ(int(c), int(e.cover)) << "filter, tri " << tri << " sample " << X << "," << Y;
         }
+        // The filter on the edges it decides, the exact evaluation on the rest: always exact's.
+        bool needed_exact;
+        ASSERT_EQ(int(ef.sample_exact(t, X, Y, p, needed_exact)), int(e.cover))
+            << "filter + exact, tri " << tri << " sample " << X << "," << Y;
         const std::int32_t px = std::int32_t((X - 128) / 256), py = std::int32_t((Y - 128) / 256);
         const Cover bc = ef.block(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256);
         if (bc != Cover::may) {
