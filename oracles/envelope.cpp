@@ -1135,18 +1135,38 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
     c4.e[k] = bb.ec[std::size_t(k)], c4.s[k] = f.slop[k];
   }
   std::uint64_t n = 0, fragments = 0;
+  // The planes a + bx X + by Y as (a + bx X) + by Y, the same operations: their column parts
+  // once a block (at most a tile wide), their row parts once a row.
+  const std::int32_t bw = b.x1 - b.x0;
+  double colz[kTile], colr[3][kTile];
+  if (bw > kTile) {
+    each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
+      if (count) ++coverage_stats.samples_fast;
+      if (!fast_apply(pi, x, y, px)) px.single = false;
+    });
+    return;
+  }
+  for (std::int32_t c = 0; c < bw; ++c) {
+    const double X = b.x0 + c;
+    if constexpr (kDepth) colz[c] = f.Z0 + f.Zx * X;
+    if constexpr (kMode == 2)
+      for (int k = 0; k < 3; ++k) colr[k][c] = f.A[k] + f.Bx[k] * X;
+  }
   for (std::int32_t y = b.y0; y < b.y1; ++y) {
     FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
     const double Y = y;
+    [[maybe_unused]] const double rowz = f.Zy * Y;
+    [[maybe_unused]] const double rowr[3] = {f.By[0] * Y, f.By[1] * Y, f.By[2] * Y};
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
       if (!px.single) continue;
       ++n;
       const double X = x;
+      [[maybe_unused]] const std::int32_t c = x - b.x0;
       double zl = 0, zh = 0;
       if constexpr (kDepth) {
-        const double z = f.Z0 + f.Zx * X + f.Zy * Y;
+        const double z = colz[c] + rowz;
         const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
         if (!narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zl, zh) || !(zl <= zh)) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
@@ -1165,8 +1185,8 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       }
       double w1 = 0, w2 = 0;
       if constexpr (kMode == 2) {
-        const double r1 = f.A[1] + f.Bx[1] * X + f.By[1] * Y, r2 = f.A[2] + f.Bx[2] * X + f.By[2] * Y;
-        const double n0 = (f.A[0] + f.Bx[0] * X + f.By[0] * Y) * f.q[0];
+        const double r1 = colr[1][c] + rowr[1], r2 = colr[2][c] + rowr[2];
+        const double n0 = (colr[0][c] + rowr[0]) * f.q[0];
         const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
         const double inv = 1 / (n0 + n1 + n2);
         w1 = n1 * inv, w2 = n2 * inv;
