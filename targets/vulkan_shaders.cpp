@@ -138,7 +138,7 @@ std::string ShaderKey::str() const {
   for (const LightKey& l : lights) o << int(l.type) << l.attenuated << l.cone;
   o << "t" << textured;
   if (textured) o << int(projector) << int(axis) << int(function);
-  o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << "p" << point_size;
+  o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << alpha_clamp << "p" << point_size;
   return o.str();
 }
 
@@ -233,7 +233,7 @@ ShaderSources generate_glsl(const ShaderKey& k) {
     if (k.alpha_test) {
       if (*k.alpha_test == scene::CompareOp::never) o << "  discard;\n";
       else if (const char* op = glsl_compare(*k.alpha_test))
-        o << "  if (!(c.a " << op << " u.misc.x)) discard;\n";
+        o << "  if (!(" << (k.alpha_clamp ? "clamp(c.a, 0.0, 1.0)" : "c.a") << " " << op << " u.misc.x)) discard;\n";
     }
     o << "  o_color = c;\n}\n";
     s.fragment = o.str();

@@ -51,6 +51,9 @@ struct ShaderKey {
   scene::TextureFunction function = scene::TextureFunction::modulate;
   scene::Interpolation interpolation = scene::Interpolation::perspective;
   std::optional<scene::CompareOp> alpha_test;  // absent: no test
+  // The alpha test on the alpha clamped to [0, 1] (a UNORM colour target: GL clamps a fragment's
+  // colour for a fixed-point buffer before the alpha test, the scene format's semantics).
+  bool alpha_clamp = false;
   bool point_size = false;  // writes gl_PointSize (points, polygon mode point)
   std::string str() const;  // unique per key: the cache key
 };

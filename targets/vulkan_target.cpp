@@ -1207,8 +1207,10 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
         key.lit = lit;
         key.vertex_color = !d.vertices.color.empty();
         key.interpolation = d.state.interpolation;
-        if (d.state.alpha_test && d.state.alpha_test->compare != scene::CompareOp::always)
+        if (d.state.alpha_test && d.state.alpha_test->compare != scene::CompareOp::always) {
           key.alpha_test = d.state.alpha_test->compare;
+          key.alpha_clamp = s.framebuffer.color == scene::ColorFormat::rgba8;
+        }
         key.point_size = d.topology == scene::Topology::point_list ||
                          (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
         const std::size_t ubytes = vk::uniform_bytes(s.lights.size());
@@ -1217,7 +1219,8 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
         to_gpu_matrix(pipeline::multiply(cam, pipeline::to_double(model)), u.mvp);
         to_gpu_matrix(pipeline::to_double(model), u.model);
         copy_matrix_identity(u.normal_matrix);
-        u.misc[0] = d.state.alpha_test ? d.state.alpha_test->reference : 0;
+        // The reference clamped to [0, 1] (GL's alpha test; the reference pipeline and the oracle).
+        u.misc[0] = d.state.alpha_test ? std::clamp(d.state.alpha_test->reference, 0.0f, 1.0f) : 0;
         u.misc[1] = d.state.point_size;
         std::size_t nlights = 0;
         if (lit != vk::Lit::none) {

@@ -79,7 +79,8 @@ TEST(KnownFailures, CombinationsAreMatchedByEveryId) {
 
 // Counterexamples of the differential property on lavapipe that were our bugs, fixed (the
 // oracle's: docs/oracles.md, soundness fixes; the Vulkan target's: a spot exponent 0 as GLSL
-// pow(0, 0)): judged clean on every target from now on.
+// pow(0, 0), an alpha test on the unclamped alpha of a UNORM target): judged clean on every
+// target from now on.
 TEST(FixedFindings, StayCleanOnTheTarget) {
   std::string why;
   targets::Target* t = target_under_test(&why);
