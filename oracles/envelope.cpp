@@ -1251,24 +1251,26 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const EdgeFilter& ef = edges_[std::size_t(i)];
       const double S = std::ldexp(1.0, p_.subpixel_bits);
       // classify(_unbounded)'s verdict at a pixel, the filtered test first.
-      const auto sample_cover = [&](std::int32_t x, std::int32_t y) {
+      const auto sample_cover = [&](std::int32_t x, std::int32_t y, unsigned edges) {
         if (ef.ok && t.bbox.contains(x, y)) {
           // classify_unbounded's verdict: the filter's where it decides every edge, else the
           // exact evaluation of the edges it leaves undecided (EdgeFilter::sample_exact).
           bool exact;
           const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
-          const Cover f = ef.sample_exact(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, exact);
+          const Cover f =
+              ef.sample_exact(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, exact, edges);
           ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
           return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
         }
         return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
       };
-      const auto block_cover = [&](const PixelBox& b) {
+      // classify_block's verdict; `edges`: those the filter leaves open over b (EdgeFilter).
+      const auto block_cover = [&](const PixelBox& b, unsigned& edges) {
         if (!ef.ok) return classify_block(t, b, p_, uncapped);
-        const Cover c = ef.block(b, S);
+        const Cover c = ef.block(b, S, edges);
         return c == Cover::must && !uncapped && t.cap_may ? Cover::may : c;
       };
-      const auto visit = [&](const PixelBox& b, Cover block) {
+      const auto visit = [&](const PixelBox& b, Cover block, unsigned edges) {
         if (block == Cover::must_not) return;
         if (fast && fs.block && block == Cover::must && g.rect_must.contains(b.x0, b.y0) &&
             g.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
@@ -1284,7 +1286,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
             if (!px.single) continue;
             Cover c = block;
             if (c == Cover::may) {
-              c = sample_cover(x, y);
+              c = sample_cover(x, y, edges);
             } else if (fast) {
               ++coverage_stats.samples_fast;
             }
@@ -1301,18 +1303,33 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
         if (must) run_block(b, false, must);
       };
       if (t.kind != PrimKind::triangle) {
-        visit(R, Cover::must);  // not in the fast class: every pixel of its rectangle
+        visit(R, Cover::must, 7);  // not in the fast class: every pixel of its rectangle
         continue;
       }
-      const Cover whole = block_cover(R);
+      // The tile, its 8x8 quarters, their 4x4 blocks: each level tests only the edges its
+      // parent left open.
+      unsigned eR = 7;
+      const Cover whole = block_cover(R, eR);
       if (whole != Cover::may) {
-        visit(R, whole);
+        visit(R, whole, eR);
         continue;
       }
-      for (std::int32_t by = R.y0; by < R.y1; by += 4)
-        for (std::int32_t bx = R.x0; bx < R.x1; bx += 4) {
-          const PixelBox b{bx, by, std::min(R.x1, bx + 4), std::min(R.y1, by + 4)};
-          visit(b, block_cover(b));
+      for (std::int32_t qy = R.y0; qy < R.y1; qy += 8)
+        for (std::int32_t qx = R.x0; qx < R.x1; qx += 8) {
+          const PixelBox q{qx, qy, std::min(R.x1, qx + 8), std::min(R.y1, qy + 8)};
+          unsigned eq = eR;
+          const Cover cq = block_cover(q, eq);
+          if (cq != Cover::may) {
+            visit(q, cq, eq);
+            continue;
+          }
+          for (std::int32_t by = q.y0; by < q.y1; by += 4)
+            for (std::int32_t bx = q.x0; bx < q.x1; bx += 4) {
+              const PixelBox b{bx, by, std::min(q.x1, bx + 4), std::min(q.y1, by + 4)};
+              unsigned eb = eq;
+              const Cover cb = block_cover(b, eb);
+              visit(b, cb, eb);
+            }
         }
     }
   }

@@ -599,22 +599,30 @@ int EdgeFilter::sure(int k, double X, double Y) const {
 // classify_block's test before the cap: e - B is concave and e + B convex in the
 // sample position, so the rectangle's corners decide every sample in it.
 Cover EdgeFilter::block(const PixelBox& r, double S) const {
+  unsigned edges = 7;
+  return block(r, S, edges);
+}
+
+// The edges outside `edges` are surely positive over a rectangle containing r (an edge surely
+// positive at its four corners is so at every pixel centre inside: the concavity above).
+Cover EdgeFilter::block(const PixelBox& r, double S, unsigned& edges) const {
   if (r.empty() || !ok) return Cover::may;
   const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
   const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
-  bool all_in = true;
+  unsigned open = 0;
   for (int k = 0; k < 3; ++k) {
+    if (!(edges & (1u << k))) continue;
     int neg = 0, pos = 0;
     for (int c = 0; c < 4; ++c) {
       const int e = sure(k, X[c & 1], Y[c >> 1]);
       neg += e < 0, pos += e > 0;
     }
     if (neg == 4) return Cover::must_not;
-    if (pos != 4) all_in = false;
+    if (pos != 4) open |= 1u << k;
   }
-  return all_in ? Cover::must : Cover::may;
+  edges = open;
+  return open ? Cover::may : Cover::must;
 }
-
 
 Cover EdgeFilter::sample(double X, double Y) const {
   if (!ok) return Cover::may;
@@ -631,7 +639,7 @@ Cover EdgeFilter::sample(double X, double Y) const {
 // sound: FastPath.AgreesWithExactOn100kSamples), so deciding those edges by the filter and the
 // rest exactly gives classify_exact's states, hence its verdict.
 Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
-                               bool& exact) const {
+                               bool& exact, unsigned edges) const {
   exact = false;
   if (!ok) {
     exact = true;
@@ -639,6 +647,7 @@ Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, co
   }
   int undecided = 0;
   for (int k = 0; k < 3; ++k) {
+    if (!(edges & (1u << k))) continue;  // surely positive here (block)
     const int e = sure(k, double(X), double(Y));
     if (e < 0) return Cover::must_not;
     if (e == 0) undecided |= 1 << k;

@@ -188,9 +188,15 @@ struct EdgeFilter {
   Cover sample(double X, double Y) const;
   // classify_block's verdict over the pixel centres of r, before cap_may (S: subpixels a pixel).
   Cover block(const PixelBox& r, double S) const;
+  // The same testing only the edges in `edges` (bit k: edge k), the others being known surely
+  // positive over r; on return `edges` holds those still not surely positive over r (for its
+  // sub-rectangles and samples).
+  Cover block(const PixelBox& r, double S, unsigned& edges) const;
   // classify_exact's verdict of the stable triangle t (this filter's own), the filter deciding
   // the edges it can and the exact corner evaluation the others; `exact`: some edge needed it.
-  Cover sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact) const;
+  // Edges outside `edges` are known surely positive at the sample (block).
+  Cover sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact,
+                     unsigned edges = 7) const;
 };
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,

@@ -369,82 +369,93 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   const bool plain_u8 = unorm8 && target.color_format == scene::ColorFormat::rgba8 &&
                         target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) &&
                         !(target.has_stencil && !target.stencil.empty());
+  // One pixel in full: `fast_inside`, its value lies inside its followed history; else the
+  // envelope is evaluated.
+  const auto judge_pixel = [&](std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside)
+                               __attribute__((noinline)) {
+    const std::size_t i = target.index(x, y);
+    PixelClass c;
+    if (fast_inside) {
+      ++v.fast_pixels;
+      double w = 0;
+      for (int k = 0; k < 4; ++k) w = std::max(w, double(fp.chi[std::size_t(k)]) - double(fp.clo[std::size_t(k)]));
+      ++v.width_histogram[std::size_t(width_bucket_of(unorm8 ? w : w * 255))];
+    } else {
+      o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
+      ++v.width_histogram[std::size_t(width_bucket(e.color, unorm8))];
+    }
+    if (!fast_inside && !inside(e, target, x, y)) {
+      c = PixelClass::violation;
+      ++v.violation;
+      Violation vi = explain(o, target, std::int32_t(x), std::int32_t(y), e);
+      ++v.by_reason[static_cast<std::size_t>(vi.reason)];
+      v.violations.push_back(std::move(vi));
+    } else {
+      bool same = false;
+      if (reference) {
+        same = true;
+        if (unorm8) {
+          for (int k = 0; k < 4; ++k) same &= target.color8[i * 4 + k] == reference->color8[i * 4 + k];
+        } else {
+          for (int k = 0; k < 4; ++k)
+            same &= std::bit_cast<std::uint32_t>(target.color32f[i * 4 + k]) ==
+                    std::bit_cast<std::uint32_t>(reference->color32f[i * 4 + k]);
+        }
+        if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
+        if (!target.stencil.empty()) same &= target.stencil[i] == reference->stencil[i];
+      }
+      c = same ? PixelClass::exact : PixelClass::permitted;
+      ++(same ? v.exact : v.permitted);
+    }
+    v.classes[i] = c;
+  };
   for (std::uint32_t y0 = 0; y0 < v.height; y0 += kEnvelopeTile) {
     // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
     // inside the envelope; every other pixel is evaluated in full.
     o.fast_band(std::int32_t(y0), band);
     for (std::uint32_t y = y0; y < std::min(v.height, y0 + kEnvelopeTile); ++y) {
-    // The common case's counts, kept in registers over the row (the histogram's bucket as a
-    // run: neighbours mostly share one) and added to the verdict at its end.
-    std::uint64_t row_fast = 0, row_exact = 0, run = 0;
-    std::size_t run_bucket = 0;
-    const auto flush_run = [&] {
-      v.width_histogram[run_bucket] += run;
-      run = 0;
-    };
-    for (std::uint32_t x = 0; x < v.width; ++x) {
-      const std::size_t i = target.index(x, y);
-      const FastPixel& fp = band[std::size_t(y - y0) * v.width + x];
-      // The common case in full here: a followed rgba8 pixel inside its history.
-      if (plain_u8 && fp.single) {
-        int width;
-        if (fast_inside_u8(fp, &target.color8[i * 4], depth_u ? &target.depth[i] : nullptr, width)) {
-          ++row_fast;
-          const std::size_t bucket = kBucketU8[std::size_t(width)];
-          if (bucket != run_bucket) flush_run(), run_bucket = bucket;
-          ++run;
-          bool same = false;
-          if (reference) {
-            same = std::memcmp(&target.color8[i * 4], &reference->color8[i * 4], 4) == 0;
-            if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
+      const FastPixel* frow = &band[std::size_t(y - y0) * v.width];
+      std::uint32_t x = 0;
+      if (plain_u8) {
+        // The common case in a tight loop: followed rgba8 pixels inside their histories, their
+        // counts kept in registers over the run (the histogram's bucket as a run: neighbours
+        // mostly share one). The first other pixel ends the run and takes the full path.
+        const std::size_t i0 = target.index(0, y);
+        const std::uint8_t* tc = target.color8.data() + i0 * 4;
+        const std::uint32_t* tz = depth_u ? target.depth.data() + i0 : nullptr;
+        const std::uint8_t* rc = reference ? reference->color8.data() + i0 * 4 : nullptr;
+        const std::uint32_t* rz = reference && !target.depth.empty() ? reference->depth.data() + i0 : nullptr;
+        const std::uint32_t* tz_any = !target.depth.empty() ? target.depth.data() + i0 : nullptr;
+        PixelClass* cls = v.classes.data() + i0;
+        while (x < v.width) {
+          std::uint64_t n_fast = 0, n_exact = 0, run = 0;
+          std::size_t run_bucket = 0;
+          for (; x < v.width; ++x) {
+            const FastPixel& fp = frow[x];
+            int width;
+            if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(x) * 4, tz ? tz + x : nullptr, width)) break;
+            ++n_fast;
+            const std::size_t bucket = kBucketU8[std::size_t(width)];
+            if (bucket != run_bucket) v.width_histogram[run_bucket] += run, run = 0, run_bucket = bucket;
+            ++run;
+            bool same = false;
+            if (rc) {
+              same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
+              if (rz) same &= tz_any[x] == rz[x];
+            }
+            cls[x] = same ? PixelClass::exact : PixelClass::permitted;
+            n_exact += same;
           }
-          v.classes[i] = same ? PixelClass::exact : PixelClass::permitted;
-          row_exact += same;
-          continue;
+          v.width_histogram[run_bucket] += run;
+          v.fast_pixels += n_fast;
+          v.exact += n_exact;
+          v.permitted += n_fast - n_exact;
+          if (x < v.width) judge_pixel(x, y, frow[x], false), ++x;
         }
+        continue;
       }
-      bool fast_inside;
-      // (plain_u8: the fast check failed above.)
-      fast_inside = !plain_u8 && fp.single && fast_inside_state(fp, clear_stencil, target, i);
-      PixelClass c;
-      if (fast_inside) {
-        ++v.fast_pixels;
-        double w = 0;
-        for (int k = 0; k < 4; ++k) w = std::max(w, double(fp.chi[std::size_t(k)]) - double(fp.clo[std::size_t(k)]));
-        ++v.width_histogram[std::size_t(width_bucket_of(unorm8 ? w : w * 255))];
-      } else {
-        o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);
-        ++v.width_histogram[std::size_t(width_bucket(e.color, unorm8))];
-      }
-      if (!fast_inside && !inside(e, target, x, y)) {
-        c = PixelClass::violation;
-        ++v.violation;
-        Violation vi = explain(o, target, std::int32_t(x), std::int32_t(y), e);
-        ++v.by_reason[static_cast<std::size_t>(vi.reason)];
-        v.violations.push_back(std::move(vi));
-      } else {
-        bool same = false;
-        if (reference) {
-          same = true;
-          if (unorm8) {
-            for (int k = 0; k < 4; ++k) same &= target.color8[i * 4 + k] == reference->color8[i * 4 + k];
-          } else {
-            for (int k = 0; k < 4; ++k)
-              same &= std::bit_cast<std::uint32_t>(target.color32f[i * 4 + k]) ==
-                      std::bit_cast<std::uint32_t>(reference->color32f[i * 4 + k]);
-          }
-          if (!target.depth.empty()) same &= target.depth[i] == reference->depth[i];
-          if (!target.stencil.empty()) same &= target.stencil[i] == reference->stencil[i];
-        }
-        c = same ? PixelClass::exact : PixelClass::permitted;
-        ++(same ? v.exact : v.permitted);
-      }
-      v.classes[i] = c;
-    }
-    flush_run();
-    v.fast_pixels += row_fast;
-    v.exact += row_exact;
-    v.permitted += row_fast - row_exact;
+      for (; x < v.width; ++x)
+        judge_pixel(x, y, frow[x], frow[x].single && fast_inside_state(frow[x], clear_stencil, target, target.index(x, y)));
     }
   }
   v.coverage = o.coverage_stats;

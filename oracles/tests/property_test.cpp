@@ -158,6 +158,18 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
             << "filter + exact, tri " << tri << " sample " << X << "," << Y;
         const std::int32_t px = std::int32_t((X - 128) / 256), py = std::int32_t((Y - 128) / 256);
         const Cover bc = ef.block(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256);
+        // The edges the block test leaves open are the only ones its samples need.
+        unsigned open = 7;
+        const Cover bo = ef.block(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256, open);
+        ASSERT_EQ(int(bo), int(bc));
+        if (bo != Cover::must_not)
+          for (std::int32_t yy = py - 1; yy <= py + 1; ++yy)
+            for (std::int32_t xx = px - 1; xx <= px + 1; ++xx) {
+              bool ex;
+              const std::int64_t SX = std::int64_t(xx) * 256 + 128, SY = std::int64_t(yy) * 256 + 128;
+              ASSERT_EQ(int(ef.sample_exact(t, SX, SY, p, ex, open)), int(classify_exact(t, SX, SY, p).cover))
+                  << "open edges " << open << ", tri " << tri << " pixel " << xx << "," << yy;
+            }
         if (bc != Cover::may) {
           ++decided_block;
           for (std::int32_t yy = py - 1; yy <= py + 1; ++yy)
