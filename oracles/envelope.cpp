@@ -1157,6 +1157,28 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
     const double Y = y;
     [[maybe_unused]] const double rowz = f.Zy * Y;
     [[maybe_unused]] const double rowr[3] = {f.By[0] * Y, f.By[1] * Y, f.By[2] * Y};
+    // The perspective weights of the whole row first (independent divisions, one loop the
+    // compiler may vectorize; each lane persp_weights' operations in its order).
+    [[maybe_unused]] double w1s[kTile], w2s[kTile];
+    if constexpr (kMode == 2) {
+      for (std::int32_t c = 0; c < bw; ++c) {
+        const double r1 = colr[1][c] + rowr[1], r2 = colr[2][c] + rowr[2];
+        const double n0 = (colr[0][c] + rowr[0]) * f.q[0];
+        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+        const double inv = 1 / (n0 + n1 + n2);
+        w1s[c] = n1 * inv, w2s[c] = n2 * inv;
+      }
+    }
+    // The depth ends of the whole row likewise (branch-free).
+    [[maybe_unused]] double zls[kTile], zhs[kTile];
+    [[maybe_unused]] bool zok[kTile];
+    if constexpr (kDepth) {
+      for (std::int32_t c = 0; c < bw; ++c) {
+        const double z = colz[c] + rowz;
+        const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
+        zok[c] = narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zls[c], zhs[c]) & (zls[c] <= zhs[c]);
+      }
+    }
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
@@ -1166,9 +1188,8 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       [[maybe_unused]] const std::int32_t c = x - b.x0;
       double zl = 0, zh = 0;
       if constexpr (kDepth) {
-        const double z = colz[c] + rowz;
-        const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
-        if (!narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zl, zh) || !(zl <= zh)) {
+        zl = zls[c], zh = zhs[c];
+        if (!zok[c]) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
           continue;
         }
@@ -1184,13 +1205,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         }
       }
       double w1 = 0, w2 = 0;
-      if constexpr (kMode == 2) {
-        const double r1 = colr[1][c] + rowr[1], r2 = colr[2][c] + rowr[2];
-        const double n0 = (colr[0][c] + rowr[0]) * f.q[0];
-        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-        const double inv = 1 / (n0 + n1 + n2);
-        w1 = n1 * inv, w2 = n2 * inv;
-      }
+      if constexpr (kMode == 2) w1 = w1s[c], w2 = w2s[c];
       float L[4], U[4];
       if (!colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
         if (!fast_apply(pi, x, y, px)) px.single = false;
@@ -1199,8 +1214,8 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       ++fragments;
       if (kDepth && f.depth_write) px.zlo = float(zl), px.zhi = float(zh);  // integers below 2^24: exact
       if (lanes == 15) {
-        std::memcpy(px.clo.data(), L, sizeof L);
-        std::memcpy(px.chi.data(), U, sizeof U);
+        std::memcpy(px.clo.data(), L, 4 * sizeof(float));
+        std::memcpy(px.chi.data(), U, 4 * sizeof(float));
       } else {
         for (int k = 0; k < 4; ++k)
           if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
