@@ -1116,8 +1116,11 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       }
     }
   };
+  // The block's columns are at most a tile wide (fast_band); each pixel in full otherwise, or
+  // where the budget is not bounded.
+  const std::int32_t bw = b.x1 - b.x0;
   FastSetup::BlockBudget bb;
-  if (!f.block_budget(su, b, bb)) {
+  if (bw > kTile || !f.block_budget(su, b, bb)) {
     each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
       if (count) ++coverage_stats.samples_fast;
       if (!fast_apply(pi, x, y, px)) px.single = false;
@@ -1136,16 +1139,8 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
   }
   std::uint64_t n = 0, fragments = 0;
   // The planes a + bx X + by Y as (a + bx X) + by Y, the same operations: their column parts
-  // once a block (at most a tile wide), their row parts once a row.
-  const std::int32_t bw = b.x1 - b.x0;
+  // once a block, their row parts once a row.
   double colz[kTile], colr[3][kTile];
-  if (bw > kTile) {
-    each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
-      if (count) ++coverage_stats.samples_fast;
-      if (!fast_apply(pi, x, y, px)) px.single = false;
-    });
-    return;
-  }
   for (std::int32_t c = 0; c < bw; ++c) {
     const double X = b.x0 + c;
     if constexpr (kDepth) colz[c] = f.Z0 + f.Zx * X;
@@ -1279,9 +1274,9 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
         }
         return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
       };
-      // classify_block's verdict; `edges`: those the filter leaves open over b (EdgeFilter).
+      // The block's verdict (EdgeFilter::block: may where the filter does not apply); `edges`:
+      // those it leaves open over b.
       const auto block_cover = [&](const PixelBox& b, unsigned& edges) {
-        if (!ef.ok) return classify_block(t, b, p_, uncapped);
         const Cover c = ef.block(b, S, edges);
         return c == Cover::must && !uncapped && t.cap_may ? Cover::may : c;
       };
@@ -1322,30 +1317,19 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
         continue;
       }
       // The tile, its 8x8 quarters, their 4x4 blocks: each level tests only the edges its
-      // parent left open.
-      unsigned eR = 7;
-      const Cover whole = block_cover(R, eR);
-      if (whole != Cover::may) {
-        visit(R, whole, eR);
-        continue;
-      }
-      for (std::int32_t qy = R.y0; qy < R.y1; qy += 8)
-        for (std::int32_t qx = R.x0; qx < R.x1; qx += 8) {
-          const PixelBox q{qx, qy, std::min(R.x1, qx + 8), std::min(R.y1, qy + 8)};
-          unsigned eq = eR;
-          const Cover cq = block_cover(q, eq);
-          if (cq != Cover::may) {
-            visit(q, cq, eq);
-            continue;
-          }
-          for (std::int32_t by = q.y0; by < q.y1; by += 4)
-            for (std::int32_t bx = q.x0; bx < q.x1; bx += 4) {
-              const PixelBox b{bx, by, std::min(q.x1, bx + 4), std::min(q.y1, by + 4)};
-              unsigned eb = eq;
-              const Cover cb = block_cover(b, eb);
-              visit(b, cb, eb);
-            }
+      // parent left open; a decided block, or a 4x4 one, is visited.
+      const auto descend = [&](auto& self, const PixelBox& r, unsigned edges, std::int32_t size) -> void {
+        const Cover c = block_cover(r, edges);
+        if (c != Cover::may || size <= 4) {
+          visit(r, c, edges);
+          return;
         }
+        const std::int32_t h = size / 2;
+        for (std::int32_t y = r.y0; y < r.y1; y += h)
+          for (std::int32_t x = r.x0; x < r.x1; x += h)
+            self(self, PixelBox{x, y, std::min(r.x1, x + h), std::min(r.y1, y + h)}, edges, h);
+      };
+      descend(descend, R, 7, kTile);
     }
   }
 }

@@ -541,24 +541,6 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
   return true;
 }
 
-Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p, bool uncapped) {
-  if (r.empty() || !t.stable || t.wild || t.kind != PrimKind::triangle) return Cover::may;
-  const double S = std::ldexp(1.0, p.subpixel_bits);
-  const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
-  const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
-  bool all_in = true;
-  for (int k = 0; k < 3; ++k) {
-    int neg = 0, pos = 0;
-    for (int c = 0; c < 4; ++c) {
-      const int e = edge_sure(t, k, X[c & 1], Y[c >> 1]);
-      neg += e < 0, pos += e > 0;
-    }
-    if (neg == 4) return Cover::must_not;
-    if (pos != 4) all_in = false;
-  }
-  return all_in && (uncapped || !t.cap_may) ? Cover::must : Cover::may;
-}
-
 EdgeFilter EdgeFilter::of(const Prim& t) {
   EdgeFilter f;
   f.ok = t.kind == PrimKind::triangle && t.stable && !t.wild;
@@ -596,8 +578,6 @@ int EdgeFilter::sure(int k, double X, double Y) const {
   return 0;
 }
 
-// classify_block's test before the cap: e - B is concave and e + B convex in the
-// sample position, so the rectangle's corners decide every sample in it.
 Cover EdgeFilter::block(const PixelBox& r, double S) const {
   unsigned edges = 7;
   return block(r, S, edges);

@@ -162,21 +162,14 @@ struct SampleVerdict {
 // rectangle; envelope.cpp intersects). Fast path first, exact fallback, both counted.
 SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
                        CoverageStats& stats);
-// The same decided by the filtered test alone; false when it cannot decide (tests).
-// Every pixel centre of rectangle r at once (the judge's fast pass, docs/oracles.md "Speed"):
-// must_not when the filtered test finds one edge surely negative at the four corner centres,
-// must when it finds every edge surely positive there (each candidate's edge function is affine,
-// so its sign at the corners holds over the rectangle; the inside of each edge, ties included,
-// is convex); else may, meaning undecided: classify each sample. Not counted in the statistics.
-// `uncapped`: every candidate's own verdict, before cap_may (the fast pass, cap_cull_only).
-Cover classify_block(const Prim& t, const PixelBox& r, const PrecisionProfile& p, bool uncapped = false);
 // The verdict before cap_may (the fast pass, cap_cull_only).
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
                                  CoverageStats& stats);
+// The same decided by the filtered test alone; false when it cannot decide (tests).
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
                    SampleVerdict& out);
-// classify_fast's and classify_block's filtered edge test with its per-edge constants computed
-// once per triangle (the judge's fast pass): e = ex (Y - cy) - ey (X - cx) against the box term
+// classify_fast's filtered edge test with its per-edge constants computed once per triangle
+// (the judge's fast pass): e = ex (Y - cy) - ey (X - cx) against the box term
 // B = bu |Y - cy| + bw |X - cx| + b0 (b0 rounded up) and an allowance for the rounding.
 struct EdgeFilter {
   bool ok = false;  // a stable, modelled triangle (else every method says undecided)
@@ -186,7 +179,10 @@ struct EdgeFilter {
   int sure(int k, double X, double Y) const;
   // The sample at subpixel (X, Y): must_not, must (before cap_may) or may (undecided).
   Cover sample(double X, double Y) const;
-  // classify_block's verdict over the pixel centres of r, before cap_may (S: subpixels a pixel).
+  // Every pixel centre of rectangle r at once (S: subpixels a pixel), before cap_may: must_not
+  // when one edge is surely negative at the four corner centres, must when every edge is surely
+  // positive there (e - B is concave and e + B convex in the sample position, so the corners
+  // decide the rectangle), else may: classify each sample. Not counted in the statistics.
   Cover block(const PixelBox& r, double S) const;
   // The same testing only the edges in `edges` (bit k: edge k), the others being known surely
   // positive over r; on return `edges` holds those still not surely positive over r (for its

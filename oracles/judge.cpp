@@ -92,27 +92,24 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
   return "";
 }
 
+// Upper ends of the width buckets 0..7 (LSB); wider: bucket 8 (judge.hpp).
+constexpr double kWidthEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
+
+constexpr int width_bucket_finite(double w) {
+  for (int b = 0; b < 8; ++b)
+    if (w <= kWidthEdges[b]) return b;
+  return 8;
+}
+
 int width_bucket_of(double w) {
   if (!std::isfinite(w) || w >= 255) return 8;
-  static constexpr double kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
-  for (int b = 0; b < 8; ++b)
-    if (w <= kEdges[b]) return b;
-  return 8;
+  return width_bucket_finite(w);
 }
 
 // Width buckets of the integer widths 0..255 (width_bucket_of).
 constexpr std::array<std::uint8_t, 256> kBucketU8 = [] {
   std::array<std::uint8_t, 256> t{};
-  constexpr int kEdges[] = {0, 1, 2, 4, 8, 16, 64, 254};
-  for (int w = 0; w < 256; ++w) {
-    int b = 8;
-    for (int k = 0; k < 8; ++k)
-      if (w <= kEdges[k]) {
-        b = k;
-        break;
-      }
-    t[std::size_t(w)] = std::uint8_t(b);
-  }
+  for (int w = 0; w < 256; ++w) t[std::size_t(w)] = std::uint8_t(w >= 255 ? 8 : width_bucket_finite(w));
   return t;
 }();
 
