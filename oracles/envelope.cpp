@@ -945,6 +945,64 @@ inline bool narrow_unorm(double l, double h, double M, double margin, bool neare
   return (l == l) & (h == h);
 }
 
+// The depth ends of a block's row (fast_block): for each column c, z = colz[c] + rowz, the ends
+// (z - e) + slop and (z + e) - slop and their narrowed conversion to 0..M (narrow_unorm's, with
+// the rounding offset and the margin added as one exact constant), as floats (integers below
+// 2^25: exact); ok[c]: no NaN end and L <= U. Two columns at a time with SSE2 (M < 2^31: the
+// 32-bit truncation suffices), the same operations in each lane as the scalar form.
+inline void depth_row(const double* colz, double rowz, int n, double e, double slop, double M, double margin,
+                      bool nearest, float* L, float* U, bool* ok) {
+  const double add_lo = (nearest ? 0.5 : 0.0) + margin, add_hi = nearest ? 0.5 - margin : -margin;
+  int c = 0;
+#if defined(__SSE2__)
+  const __m128d vrow = _mm_set1_pd(rowz), ve = _mm_set1_pd(e), vs = _mm_set1_pd(slop), vm = _mm_set1_pd(M);
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), alo = _mm_set1_pd(add_lo), ahi = _mm_set1_pd(add_hi);
+  for (; c + 2 <= n; c += 2) {
+    const __m128d z = _mm_add_pd(_mm_loadu_pd(colz + c), vrow);
+    const __m128d lo = _mm_add_pd(_mm_sub_pd(z, ve), vs), hi = _mm_sub_pd(_mm_add_pd(z, ve), vs);
+    const int ord = _mm_movemask_pd(_mm_cmpord_pd(lo, hi));
+    const __m128d lc = _mm_min_pd(_mm_max_pd(lo, zero), one), hc = _mm_min_pd(_mm_max_pd(hi, zero), one);
+    const __m128d l = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(lc, vm), alo)));
+    const __m128d b = _mm_add_pd(_mm_mul_pd(hc, vm), ahi);
+    __m128d u = _mm_cvtepi32_pd(_mm_cvttpd_epi32(b));
+    if (!nearest) u = _mm_add_pd(u, _mm_and_pd(_mm_cmplt_pd(u, b), one));  // ceil (b >= -margin)
+    const int le = _mm_movemask_pd(_mm_cmple_pd(l, u)) & ord;
+    const __m128 lf = _mm_cvtpd_ps(l), uf = _mm_cvtpd_ps(u);
+    _mm_store_ss(L + c, lf), _mm_store_ss(L + c + 1, _mm_shuffle_ps(lf, lf, 1));
+    _mm_store_ss(U + c, uf), _mm_store_ss(U + c + 1, _mm_shuffle_ps(uf, uf, 1));
+    ok[c] = le & 1, ok[c + 1] = (le >> 1) & 1;
+  }
+#endif
+  for (; c < n; ++c) {
+    const double z = colz[c] + rowz;
+    const double lo = z - e + slop, hi = z + e - slop;
+    const double lc = std::min(std::max(lo, 0.0), 1.0), hc = std::min(std::max(hi, 0.0), 1.0);
+    const double l = double(std::int32_t(lc * M + add_lo));
+    const double b = hc * M + add_hi;
+    double u = double(std::int32_t(b));
+    if (!nearest && u < b) u += 1;
+    ok[c] = (lo == lo) & (hi == hi) & (l <= u);
+    L[c] = float(l), U[c] = float(u);
+  }
+}
+
+// Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? compare_iv's tests on
+// floats (the fast pass's depth ends and histories are floats: the same comparisons).
+inline void compare_f(CompareOp op, float al, float ah, float bl, float bh, bool& can_pass, bool& can_fail) {
+  const bool pt = al == ah && bl == bh && al == bl;
+  const bool overlap = al <= bh && bl <= ah;
+  switch (op) {
+    case CompareOp::never: can_pass = false, can_fail = true; break;
+    case CompareOp::always: can_pass = true, can_fail = false; break;
+    case CompareOp::less: can_pass = al < bh, can_fail = ah >= bl; break;
+    case CompareOp::less_or_equal: can_pass = al <= bh, can_fail = ah > bl; break;
+    case CompareOp::greater: can_pass = ah > bl, can_fail = al <= bh; break;
+    case CompareOp::greater_or_equal: can_pass = ah >= bl, can_fail = al < bh; break;
+    case CompareOp::equal: can_pass = overlap, can_fail = !pt; break;
+    case CompareOp::not_equal: can_pass = !pt, can_fail = overlap; break;
+  }
+}
+
 // The colour step of fast_block on four channels at once: each channel's value (mode 1: the
 // plane F0 + Fx X + Fy Y; mode 2: c0 + w1 d1 + w2 d2), its ends (v - e) + slop and (v + e) -
 // slop and their narrowed conversion (narrow_unorm), with SSE2 where there is (the x86-64
@@ -1164,16 +1222,10 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         w1s[c] = n1 * inv, w2s[c] = n2 * inv;
       }
     }
-    // The depth ends of the whole row likewise (branch-free).
-    [[maybe_unused]] double zls[kTile], zhs[kTile];
+    // The depth ends of the whole row likewise (depth_row).
+    [[maybe_unused]] float zls[kTile], zhs[kTile];
     [[maybe_unused]] bool zok[kTile];
-    if constexpr (kDepth) {
-      for (std::int32_t c = 0; c < bw; ++c) {
-        const double z = colz[c] + rowz;
-        const double lo = z - bb.ez + f.zslop, hi = z + bb.ez - f.zslop;
-        zok[c] = narrow_unorm(lo, hi, f.zM, kIntegerMargin, nearest, zls[c], zhs[c]) & (zls[c] <= zhs[c]);
-      }
-    }
+    if constexpr (kDepth) depth_row(colz, rowz, bw, bb.ez, f.zslop, f.zM, kIntegerMargin, nearest, zls, zhs, zok);
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
@@ -1181,7 +1233,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
       ++n;
       const double X = x;
       [[maybe_unused]] const std::int32_t c = x - b.x0;
-      double zl = 0, zh = 0;
+      float zl = 0, zh = 0;
       if constexpr (kDepth) {
         zl = zls[c], zh = zhs[c];
         if (!zok[c]) {
@@ -1189,7 +1241,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
           continue;
         }
         bool pass = true, fail = false;
-        compare_iv(f.depth_op, Iv(zl, zh), px.depth(), pass, fail);
+        compare_f(f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
         if (pass && fail) {
           px.single = false;  // undecided
           continue;
@@ -1207,7 +1259,7 @@ void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::in
         continue;
       }
       ++fragments;
-      if (kDepth && f.depth_write) px.zlo = float(zl), px.zhi = float(zh);  // integers below 2^24: exact
+      if (kDepth && f.depth_write) px.zlo = zl, px.zhi = zh;  // integers below 2^25: exact
       if (lanes == 15) {
         std::memcpy(px.clo.data(), L, 4 * sizeof(float));
         std::memcpy(px.chi.data(), U, 4 * sizeof(float));

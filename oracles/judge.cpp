@@ -106,12 +106,17 @@ int width_bucket_of(double w) {
   return width_bucket_finite(w);
 }
 
-// Width buckets of the integer widths 0..255 (width_bucket_of).
-constexpr std::array<std::uint8_t, 256> kBucketU8 = [] {
-  std::array<std::uint8_t, 256> t{};
-  for (int w = 0; w < 256; ++w) t[std::size_t(w)] = std::uint8_t(w >= 255 ? 8 : width_bucket_finite(w));
+// The width buckets of the integer widths 0..255 (width_bucket_of) as increments of nine 7-bit
+// counters packed in one word (bucket b at bit 7b): the judge's rgba8 loop counts its buckets
+// without a branch a pixel, and unpacks at most every kPackedRun pixels (no counter overflows).
+constexpr int kPackedBits = 7;
+constexpr std::uint32_t kPackedRun = (1u << kPackedBits) - 1;
+constexpr std::array<std::uint64_t, 256> kBucketInc = [] {
+  std::array<std::uint64_t, 256> t{};
+  for (int w = 0; w < 256; ++w) t[std::size_t(w)] = std::uint64_t(1) << (kPackedBits * (w >= 255 ? 8 : width_bucket_finite(w)));
   return t;
 }();
+static_assert(9 * kPackedBits <= 64);
 
 // The fast history check (fast_inside_state) for rgba8 colour with UNORM depth or none and no
 // stencil plane, on the stored integers (exact in float); `width`: the widest channel's width
@@ -415,8 +420,8 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
       std::uint32_t x = 0;
       if (plain_u8) {
         // The common case in a tight loop: followed rgba8 pixels inside their histories, their
-        // counts kept in registers over the run (the histogram's bucket as a run: neighbours
-        // mostly share one). The first other pixel ends the run and takes the full path.
+        // counts kept in registers over a run of at most kPackedRun pixels (the histogram's
+        // buckets packed, kBucketInc). The first other pixel ends the run and takes the full path.
         const std::size_t i0 = target.index(0, y);
         const std::uint8_t* tc = target.color8.data() + i0 * 4;
         const std::uint32_t* tz = depth_u ? target.depth.data() + i0 : nullptr;
@@ -425,16 +430,17 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
         const std::uint32_t* tz_any = !target.depth.empty() ? target.depth.data() + i0 : nullptr;
         PixelClass* cls = v.classes.data() + i0;
         while (x < v.width) {
-          std::uint64_t n_fast = 0, n_exact = 0, run = 0;
-          std::size_t run_bucket = 0;
-          for (; x < v.width; ++x) {
+          const std::uint32_t x_start = x, x_end = std::min(v.width, x + kPackedRun);
+          std::uint64_t n_exact = 0, packed = 0;
+          bool other = false;
+          for (; x < x_end; ++x) {
             const FastPixel& fp = frow[x];
             int width;
-            if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(x) * 4, tz ? tz + x : nullptr, width)) break;
-            ++n_fast;
-            const std::size_t bucket = kBucketU8[std::size_t(width)];
-            if (bucket != run_bucket) v.width_histogram[run_bucket] += run, run = 0, run_bucket = bucket;
-            ++run;
+            if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(x) * 4, tz ? tz + x : nullptr, width)) {
+              other = true;
+              break;
+            }
+            packed += kBucketInc[std::size_t(width)];
             bool same = false;
             if (rc) {
               same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
@@ -443,11 +449,12 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
             cls[x] = same ? PixelClass::exact : PixelClass::permitted;
             n_exact += same;
           }
-          v.width_histogram[run_bucket] += run;
+          for (std::size_t b = 0; b < 9; ++b) v.width_histogram[b] += (packed >> (kPackedBits * b)) & kPackedRun;
+          const std::uint64_t n_fast = x - x_start;
           v.fast_pixels += n_fast;
           v.exact += n_exact;
           v.permitted += n_fast - n_exact;
-          if (x < v.width) judge_pixel(x, y, frow[x], false), ++x;
+          if (other) judge_pixel(x, y, frow[x], false), ++x;
         }
         continue;
       }
