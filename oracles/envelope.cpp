@@ -5,11 +5,19 @@
 #include "oracles/lighting.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cstdio>
 #include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+// The AVX2 kernel: GCC on x86-64 (its target pragma; other compilers build the baseline alone).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RP_WIDE_KERNEL 1
+#include <immintrin.h>
+#else
+#define RP_WIDE_KERNEL 0
 #endif
 #include <cmath>
 
@@ -945,136 +953,6 @@ inline bool narrow_unorm(double l, double h, double M, double margin, bool neare
   return (l == l) & (h == h);
 }
 
-// The depth ends of a block's row (fast_block): for each column c, z = colz[c] + rowz, the ends
-// (z - e) + slop and (z + e) - slop and their narrowed conversion to 0..M (narrow_unorm's, with
-// the rounding offset and the margin added as one exact constant), as floats (integers below
-// 2^25: exact); ok[c]: no NaN end and L <= U. Two columns at a time with SSE2 (M < 2^31: the
-// 32-bit truncation suffices), the same operations in each lane as the scalar form.
-inline void depth_row(const double* colz, double rowz, int n, double e, double slop, double M, double margin,
-                      bool nearest, float* L, float* U, bool* ok) {
-  const double add_lo = (nearest ? 0.5 : 0.0) + margin, add_hi = nearest ? 0.5 - margin : -margin;
-  int c = 0;
-#if defined(__SSE2__)
-  const __m128d vrow = _mm_set1_pd(rowz), ve = _mm_set1_pd(e), vs = _mm_set1_pd(slop), vm = _mm_set1_pd(M);
-  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), alo = _mm_set1_pd(add_lo), ahi = _mm_set1_pd(add_hi);
-  for (; c + 2 <= n; c += 2) {
-    const __m128d z = _mm_add_pd(_mm_loadu_pd(colz + c), vrow);
-    const __m128d lo = _mm_add_pd(_mm_sub_pd(z, ve), vs), hi = _mm_sub_pd(_mm_add_pd(z, ve), vs);
-    const int ord = _mm_movemask_pd(_mm_cmpord_pd(lo, hi));
-    const __m128d lc = _mm_min_pd(_mm_max_pd(lo, zero), one), hc = _mm_min_pd(_mm_max_pd(hi, zero), one);
-    const __m128d l = _mm_cvtepi32_pd(_mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(lc, vm), alo)));
-    const __m128d b = _mm_add_pd(_mm_mul_pd(hc, vm), ahi);
-    __m128d u = _mm_cvtepi32_pd(_mm_cvttpd_epi32(b));
-    if (!nearest) u = _mm_add_pd(u, _mm_and_pd(_mm_cmplt_pd(u, b), one));  // ceil (b >= -margin)
-    const int le = _mm_movemask_pd(_mm_cmple_pd(l, u)) & ord;
-    const __m128 lf = _mm_cvtpd_ps(l), uf = _mm_cvtpd_ps(u);
-    _mm_store_ss(L + c, lf), _mm_store_ss(L + c + 1, _mm_shuffle_ps(lf, lf, 1));
-    _mm_store_ss(U + c, uf), _mm_store_ss(U + c + 1, _mm_shuffle_ps(uf, uf, 1));
-    ok[c] = le & 1, ok[c + 1] = (le >> 1) & 1;
-  }
-#endif
-  for (; c < n; ++c) {
-    const double z = colz[c] + rowz;
-    const double lo = z - e + slop, hi = z + e - slop;
-    const double lc = std::min(std::max(lo, 0.0), 1.0), hc = std::min(std::max(hi, 0.0), 1.0);
-    const double l = double(std::int32_t(lc * M + add_lo));
-    const double b = hc * M + add_hi;
-    double u = double(std::int32_t(b));
-    if (!nearest && u < b) u += 1;
-    ok[c] = (lo == lo) & (hi == hi) & (l <= u);
-    L[c] = float(l), U[c] = float(u);
-  }
-}
-
-// Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? compare_iv's tests on
-// floats (the fast pass's depth ends and histories are floats: the same comparisons).
-inline void compare_f(CompareOp op, float al, float ah, float bl, float bh, bool& can_pass, bool& can_fail) {
-  const bool pt = al == ah && bl == bh && al == bl;
-  const bool overlap = al <= bh && bl <= ah;
-  switch (op) {
-    case CompareOp::never: can_pass = false, can_fail = true; break;
-    case CompareOp::always: can_pass = true, can_fail = false; break;
-    case CompareOp::less: can_pass = al < bh, can_fail = ah >= bl; break;
-    case CompareOp::less_or_equal: can_pass = al <= bh, can_fail = ah > bl; break;
-    case CompareOp::greater: can_pass = ah > bl, can_fail = al <= bh; break;
-    case CompareOp::greater_or_equal: can_pass = ah >= bl, can_fail = al < bh; break;
-    case CompareOp::equal: can_pass = overlap, can_fail = !pt; break;
-    case CompareOp::not_equal: can_pass = !pt, can_fail = overlap; break;
-  }
-}
-
-// The colour step of fast_block on four channels at once: each channel's value (mode 1: the
-// plane F0 + Fx X + Fy Y; mode 2: c0 + w1 d1 + w2 d2), its ends (v - e) + slop and (v + e) -
-// slop and their narrowed conversion (narrow_unorm), with SSE2 where there is (the x86-64
-// baseline; each lane the scalar form's IEEE operations, in its order). Lanes whose bit of
-// `lanes` is clear are ignored; true when every other lane has no NaN end and L <= U.
-struct Colour4 {
-  double a[4], b[4], c[4];  // mode 1: F0, Fx, Fy; mode 2: c0, d1, d2
-  double e[4], s[4];        // the block's budget, the rounding bound (slop)
-};
-#if defined(__SSE2__)
-template <int kMode>
-[[gnu::always_inline]] inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M,
-                                               double margin, bool nearest, int lanes, float* L, float* U) {
-  __m128d v0, v1;
-  if constexpr (kMode == 1) {
-    const __m128d x = _mm_set1_pd(X), y = _mm_set1_pd(Y);
-    v0 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a), _mm_mul_pd(_mm_loadu_pd(c.b), x)), _mm_mul_pd(_mm_loadu_pd(c.c), y));
-    v1 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a + 2), _mm_mul_pd(_mm_loadu_pd(c.b + 2), x)),
-                    _mm_mul_pd(_mm_loadu_pd(c.c + 2), y));
-  } else {
-    const __m128d p = _mm_set1_pd(w1), q = _mm_set1_pd(w2);
-    v0 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a), _mm_mul_pd(p, _mm_loadu_pd(c.b))), _mm_mul_pd(q, _mm_loadu_pd(c.c)));
-    v1 = _mm_add_pd(_mm_add_pd(_mm_loadu_pd(c.a + 2), _mm_mul_pd(p, _mm_loadu_pd(c.b + 2))),
-                    _mm_mul_pd(q, _mm_loadu_pd(c.c + 2)));
-  }
-  const __m128d e0 = _mm_loadu_pd(c.e), e1 = _mm_loadu_pd(c.e + 2), s0 = _mm_loadu_pd(c.s), s1 = _mm_loadu_pd(c.s + 2);
-  const __m128d lo0 = _mm_add_pd(_mm_sub_pd(v0, e0), s0), lo1 = _mm_add_pd(_mm_sub_pd(v1, e1), s1);
-  const __m128d hi0 = _mm_sub_pd(_mm_add_pd(v0, e0), s0), hi1 = _mm_sub_pd(_mm_add_pd(v1, e1), s1);
-  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0), m = _mm_set1_pd(M);
-  // NaN: refused through `ord` (max / min would turn it into a bound).
-  const int ord = _mm_movemask_pd(_mm_cmpord_pd(lo0, hi0)) | (_mm_movemask_pd(_mm_cmpord_pd(lo1, hi1)) << 2);
-  const auto clamp01 = [&](__m128d v) { return _mm_min_pd(_mm_max_pd(v, zero), one); };
-  const __m128d add_lo = _mm_set1_pd((nearest ? 0.5 : 0.0) + margin);  // an exact sum
-  // In [0, M + 1]: truncation is floor.
-  const __m128d a0 = _mm_add_pd(_mm_mul_pd(clamp01(lo0), m), add_lo);
-  const __m128d a1 = _mm_add_pd(_mm_mul_pd(clamp01(lo1), m), add_lo);
-  const __m128 Lf = _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm_cvttpd_epi32(a0), _mm_cvttpd_epi32(a1)));
-  __m128 Uf;
-  if (nearest) {
-    const __m128d add_hi = _mm_set1_pd(0.5 - margin);
-    const __m128d b0 = _mm_add_pd(_mm_mul_pd(clamp01(hi0), m), add_hi);
-    const __m128d b1 = _mm_add_pd(_mm_mul_pd(clamp01(hi1), m), add_hi);
-    Uf = _mm_cvtepi32_ps(_mm_unpacklo_epi64(_mm_cvttpd_epi32(b0), _mm_cvttpd_epi32(b1)));
-  } else {
-    // ceil(c) for c >= -margin: truncation, plus one where it lies below c.
-    const __m128d mg = _mm_set1_pd(margin);
-    const __m128d c0 = _mm_sub_pd(_mm_mul_pd(clamp01(hi0), m), mg), c1 = _mm_sub_pd(_mm_mul_pd(clamp01(hi1), m), mg);
-    __m128d t0 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c0)), t1 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c1));
-    t0 = _mm_add_pd(t0, _mm_and_pd(_mm_cmplt_pd(t0, c0), one));
-    t1 = _mm_add_pd(t1, _mm_and_pd(_mm_cmplt_pd(t1, c1), one));
-    Uf = _mm_movelh_ps(_mm_cvtpd_ps(t0), _mm_cvtpd_ps(t1));
-  }
-  const int le = _mm_movemask_ps(_mm_cmple_ps(Lf, Uf));
-  _mm_storeu_ps(L, Lf);
-  _mm_storeu_ps(U, Uf);
-  return ((le & ord) & lanes) == lanes;
-}
-#else
-template <int kMode>
-inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M, double margin,
-                        bool nearest, int lanes, float* L, float* U) {
-  bool ok = true;
-  for (int k = 0; k < 4; ++k) {
-    const double v = kMode == 1 ? c.a[k] + c.b[k] * X + c.c[k] * Y : c.a[k] + w1 * c.b[k] + w2 * c.c[k];
-    double l, u;
-    const bool good = narrow_unorm(v - c.e[k] + c.s[k], v + c.e[k] - c.s[k], M, margin, nearest, l, u) && l <= u;
-    L[k] = float(l), U[k] = float(u);
-    ok = ok && (good || !(lanes & (1 << k)));
-  }
-  return ok;
-}
-#endif
 }  // namespace
 
 // fast_apply's budgets over a block: every term evaluated with the per-pixel expression (same
@@ -1155,122 +1033,52 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
   return true;
 }
 
-// The fast pass over a block of MUST pixels of a FastSetup::block triangle: fast_apply's values
-// (the same expressions, so the same rounding bounds) with the block's budgets (block_budget,
-// at most the per-pixel ones) and narrowed conversions (narrow_unorm): a subset of fast_apply's
-// history at each pixel. A pixel whose narrowed interval comes out empty goes to fast_apply.
-template <int kMode, bool kBoxed, bool kDepth>
-void SceneOracle::fast_block(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
-                             std::uint16_t mask) {
-  const FastSetup& f = fast_[std::size_t(pi)];
-  const PrimSetup& su = setup_[std::size_t(pi)];
-  const std::int32_t W = std::int32_t(s_.framebuffer.width);
-  const auto each = [&](auto&& fn) {
-    for (std::int32_t y = b.y0; y < b.y1; ++y) {
-      FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
-      for (std::int32_t x = b.x0; x < b.x1; ++x) {
-        if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
-        if (row[x].single) fn(x, y, row[x]);
-      }
-    }
-  };
-  // The block's columns are at most a tile wide (fast_band); each pixel in full otherwise, or
-  // where the budget is not bounded.
-  const std::int32_t bw = b.x1 - b.x0;
-  FastSetup::BlockBudget bb;
-  if (bw > kTile || !f.block_budget(su, b, bb)) {
-    each([&](std::int32_t x, std::int32_t y, FastPixel& px) {
-      if (count) ++coverage_stats.samples_fast;
-      if (!fast_apply(pi, x, y, px)) px.single = false;
-    });
-    return;
-  }
-  const bool nearest = p_.unorm == UnormRounding::nearest;
-  const double cmargin = p_.attribute_rounds_to_float ? 0x1p-14 : kIntegerMargin;
-  const int lanes = f.mask;
-  Colour4 c4;
-  for (int k = 0; k < 4; ++k) {
-    c4.a[k] = kMode == 1 ? f.F0[k] : f.c0[k];
-    c4.b[k] = kMode == 1 ? f.Fx[k] : f.d1[k];
-    c4.c[k] = kMode == 1 ? f.Fy[k] : f.d2[k];
-    c4.e[k] = bb.ec[std::size_t(k)], c4.s[k] = f.slop[k];
-  }
-  std::uint64_t n = 0, fragments = 0;
-  // The planes a + bx X + by Y as (a + bx X) + by Y, the same operations: their column parts
-  // once a block, their row parts once a row.
-  double colz[kTile], colr[3][kTile];
-  for (std::int32_t c = 0; c < bw; ++c) {
-    const double X = b.x0 + c;
-    if constexpr (kDepth) colz[c] = f.Z0 + f.Zx * X;
-    if constexpr (kMode == 2)
-      for (int k = 0; k < 3; ++k) colr[k][c] = f.A[k] + f.Bx[k] * X;
-  }
-  for (std::int32_t y = b.y0; y < b.y1; ++y) {
-    FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
-    const double Y = y;
-    [[maybe_unused]] const double rowz = f.Zy * Y;
-    [[maybe_unused]] const double rowr[3] = {f.By[0] * Y, f.By[1] * Y, f.By[2] * Y};
-    // The perspective weights of the whole row first (independent divisions, one loop the
-    // compiler may vectorize; each lane persp_weights' operations in its order).
-    [[maybe_unused]] double w1s[kTile], w2s[kTile];
-    if constexpr (kMode == 2) {
-      for (std::int32_t c = 0; c < bw; ++c) {
-        const double r1 = colr[1][c] + rowr[1], r2 = colr[2][c] + rowr[2];
-        const double n0 = (colr[0][c] + rowr[0]) * f.q[0];
-        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
-        const double inv = 1 / (n0 + n1 + n2);
-        w1s[c] = n1 * inv, w2s[c] = n2 * inv;
-      }
-    }
-    // The depth ends of the whole row likewise (depth_row).
-    [[maybe_unused]] float zls[kTile], zhs[kTile];
-    [[maybe_unused]] bool zok[kTile];
-    if constexpr (kDepth) depth_row(colz, rowz, bw, bb.ez, f.zslop, f.zM, kIntegerMargin, nearest, zls, zhs, zok);
-    for (std::int32_t x = b.x0; x < b.x1; ++x) {
-      if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
-      FastPixel& px = row[x];
-      if (!px.single) continue;
-      ++n;
-      const double X = x;
-      [[maybe_unused]] const std::int32_t c = x - b.x0;
-      float zl = 0, zh = 0;
-      if constexpr (kDepth) {
-        zl = zls[c], zh = zhs[c];
-        if (!zok[c]) {
-          if (!fast_apply(pi, x, y, px)) px.single = false;
-          continue;
-        }
-        bool pass = true, fail = false;
-        compare_f(f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
-        if (pass && fail) {
-          px.single = false;  // undecided
-          continue;
-        }
-        if (!pass) {
-          ++fragments;
-          continue;  // fails: the pixel keeps its state
-        }
-      }
-      double w1 = 0, w2 = 0;
-      if constexpr (kMode == 2) w1 = w1s[c], w2 = w2s[c];
-      float L[4], U[4];
-      if (!colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
-        if (!fast_apply(pi, x, y, px)) px.single = false;
-        continue;
-      }
-      ++fragments;
-      if (kDepth && f.depth_write) px.zlo = zl, px.zhi = zh;  // integers below 2^25: exact
-      if (lanes == 15) {
-        std::memcpy(px.clo.data(), L, 4 * sizeof(float));
-        std::memcpy(px.chi.data(), U, 4 * sizeof(float));
-      } else {
-        for (int k = 0; k < 4; ++k)
-          if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
-      }
-    }
-  }
-  if (count) coverage_stats.samples_fast += n;
-  envelope_stats.fast_fragments += fragments;
+// The kernel (fast_block), compiled twice from one source: for the x86-64 baseline (SSE2) and,
+// where the compiler can target it, for AVX2 (fast_block_wide; run where the CPU has it:
+// kernel_isa()). Both compute the same values (FastPath tests compare them).
+#define RP_KERNEL_NAME fast_block
+#define RP_KERNEL_NS kernel_baseline
+#define RP_KERNEL_AVX2 0
+#include "oracles/fast_kernel.inc"
+#undef RP_KERNEL_NAME
+#undef RP_KERNEL_NS
+#undef RP_KERNEL_AVX2
+#if RP_WIDE_KERNEL
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define RP_KERNEL_NAME fast_block_wide
+#define RP_KERNEL_NS kernel_avx2
+#define RP_KERNEL_AVX2 1
+#include "oracles/fast_kernel.inc"
+#undef RP_KERNEL_NAME
+#undef RP_KERNEL_NS
+#undef RP_KERNEL_AVX2
+#pragma GCC pop_options
+#else
+template <int kMode, bool kDepth>
+void SceneOracle::fast_block_wide(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
+                                  std::uint16_t mask) {
+  fast_block<kMode, kDepth>(pi, b, band, y0, count, mask);
+}
+#endif
+
+namespace {
+bool cpu_has_avx2() {
+#if RP_WIDE_KERNEL
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+std::atomic<KernelIsa> g_kernel_isa{cpu_has_avx2() ? KernelIsa::avx2 : KernelIsa::baseline};
+}  // namespace
+
+bool kernel_isa_available(KernelIsa isa) { return isa == KernelIsa::baseline || cpu_has_avx2(); }
+KernelIsa kernel_isa() { return g_kernel_isa.load(std::memory_order_relaxed); }
+KernelIsa set_kernel_isa(KernelIsa isa) {
+  if (!kernel_isa_available(isa)) isa = KernelIsa::baseline;
+  g_kernel_isa.store(isa, std::memory_order_relaxed);
+  return isa;
 }
 
 void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
@@ -1284,6 +1092,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
     std::fill_n(out.begin() + std::ptrdiff_t(y - y0) * W, W, init);
   if (y0 < 0 || y0 >= H) return;
   const int ty = y0 / kTile;
+  const bool wide = kernel_isa() == KernelIsa::avx2;
   const auto intersect = [](PixelBox a, PixelBox b) {
     return PixelBox{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
   };
@@ -1303,13 +1112,18 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       const FastSetup& fs = fast_[std::size_t(i)];
       const auto run_block = [&](const PixelBox& b, bool count, std::uint16_t m) {
         FastPixel* band = out.data();
-        if (fs.mode == 1)
-          fs.boxed ? (fs.depth_on ? fast_block<1, true, true>(i, b, band, y0, count, m) : fast_block<1, true, false>(i, b, band, y0, count, m))
-                   : (fs.depth_on ? fast_block<1, false, true>(i, b, band, y0, count, m) : fast_block<1, false, false>(i, b, band, y0, count, m));
-        else
-          fs.boxed ? (fs.depth_on ? fast_block<2, true, true>(i, b, band, y0, count, m) : fast_block<2, true, false>(i, b, band, y0, count, m))
-                   : (fs.depth_on ? fast_block<2, false, true>(i, b, band, y0, count, m) : fast_block<2, false, false>(i, b, band, y0, count, m));
+        if (wide) {
+          if (fs.mode == 1)
+            fs.depth_on ? fast_block_wide<1, true>(i, b, band, y0, count, m) : fast_block_wide<1, false>(i, b, band, y0, count, m);
+          else
+            fs.depth_on ? fast_block_wide<2, true>(i, b, band, y0, count, m) : fast_block_wide<2, false>(i, b, band, y0, count, m);
+        } else if (fs.mode == 1) {
+          fs.depth_on ? fast_block<1, true>(i, b, band, y0, count, m) : fast_block<1, false>(i, b, band, y0, count, m);
+        } else {
+          fs.depth_on ? fast_block<2, true>(i, b, band, y0, count, m) : fast_block<2, false>(i, b, band, y0, count, m);
+        }
       };
+
       const EdgeFilter& ef = edges_[std::size_t(i)];
       const double S = std::ldexp(1.0, p_.subpixel_bits);
       // classify(_unbounded)'s verdict at a pixel, the filtered test first.

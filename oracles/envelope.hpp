@@ -103,6 +103,16 @@ struct FastPixel {
   void set_depth(Iv v) { zlo = in_lo(v.lo), zhi = in_hi(v.hi); }
 };
 
+// The fast pass's kernel (SceneOracle::fast_band) comes in two builds computing the same values:
+// the x86-64 baseline's (SSE2) and an AVX2 one (GCC on x86-64), chosen at run time where the CPU
+// has AVX2. Tests run both.
+enum class KernelIsa { baseline, avx2 };
+bool kernel_isa_available(KernelIsa isa);
+KernelIsa kernel_isa();
+// Selects the kernel for later fast passes (tests, benchmarks); an unavailable one selects the
+// baseline. Returns the one selected.
+KernelIsa set_kernel_isa(KernelIsa isa);
+
 class SceneOracle {
  public:
   SceneOracle(const scene::Scene& s, const PrecisionProfile& p);
@@ -235,9 +245,13 @@ class SceneOracle {
   // rectangle; with `mask`, only those whose bit (y - b.y0) * 4 + (x - b.x0) is set, b at most
   // 4x4), for FastSetup::block triangles; band: fast_band's rows from y0; count: add the pixels
   // to the coverage statistics (samples_fast).
-  template <int kMode, bool kBoxed, bool kDepth>
+  // fast_block_wide: the same kernel compiled for AVX2 (KernelIsa), the same values.
+  template <int kMode, bool kDepth>
   void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
                   std::uint16_t mask);
+  template <int kMode, bool kDepth>
+  void fast_block_wide(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
+                       std::uint16_t mask);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

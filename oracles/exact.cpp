@@ -117,8 +117,21 @@ int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const 
     for (int k = 0; k < 3; ++k) a[std::size_t(i)].lam[std::size_t(k)] = Iv(k == i ? 1 : 0);
     a[std::size_t(i)].original = i;
   }
+  // A plane every input vertex lies strictly inside (its distance in doubles above that
+  // distance's rounding bound) leaves the exact polygon as it is: the polygon stays within the
+  // convex hull of the inputs, which lies inside the half-space. Such planes are skipped.
+  unsigned skip = 0;
   for (int plane = 0; plane < 7; ++plane) {
-    if (!plane_on(plane, pl)) continue;
+    bool in = true;
+    for (int i = 0; i < 3 && in; ++i) {
+      double err;
+      const double dd = plane_distance_d(plane, p[std::size_t(i)], pl.guard, err);
+      in = dd > err;
+    }
+    if (in) skip |= 1u << plane;
+  }
+  for (int plane = 0; plane < 7; ++plane) {
+    if (!plane_on(plane, pl) || (skip >> plane & 1)) continue;
     std::array<Iv, kMaxClipVertices + 1> d;
     bool any_out = false;
     for (std::size_t i = 0; i < n; ++i) {

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <sstream>
 
 #include "fuzz/generators/scene_gen.hpp"
 #include "oracles/envelope.hpp"
@@ -29,16 +31,61 @@ bool contained(const oracles::FastPixel& f, const oracles::PixelState& s) {
 }
 
 struct Counts {
-  std::uint64_t pixels = 0, single = 0, outside = 0;
+  std::uint64_t pixels = 0, single = 0, outside = 0, differ = 0;
 };
 
-// Every followed pixel of scene s under profile p; the first offender is reported.
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
+  if (a.single != b.single) return false;
+  if (!a.single) return true;  // evaluate() decides it: the history is not used
+  for (int k = 0; k < 4; ++k)
+    if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
+      return false;
+  return same_bits(a.zlo, b.zlo) && same_bits(a.zhi, b.zhi);
+}
+
+std::string describe(const oracles::FastPixel& f) {
+  std::ostringstream o;
+  o << (f.single ? "" : "not followed ");
+  for (int k = 0; k < 4; ++k) o << "rgba"[k] << " [" << f.clo[std::size_t(k)] << ", " << f.chi[std::size_t(k)] << "] ";
+  o << "depth [" << f.zlo << ", " << f.zhi << "]";
+  return o.str();
+}
+
+// The kernels this CPU runs (envelope.hpp, KernelIsa): the baseline, and AVX2 where it has it.
+std::vector<oracles::KernelIsa> kernels() {
+  std::vector<oracles::KernelIsa> k{oracles::KernelIsa::baseline};
+  if (oracles::kernel_isa_available(oracles::KernelIsa::avx2)) k.push_back(oracles::KernelIsa::avx2);
+  return k;
+}
+
+// Restores the kernel in use at the end of a scope.
+struct KernelScope {
+  oracles::KernelIsa saved = oracles::kernel_isa();
+  ~KernelScope() { oracles::set_kernel_isa(saved); }
+};
+
+// Every followed pixel of scene s under profile p; the first offender is reported. The pass
+// runs with every kernel this CPU has: the first one's histories are checked against the
+// envelope, every other's must be the first's, bit for bit.
 void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Counts& n, const std::string& what) {
+  KernelScope keep;
   oracles::SceneOracle o(s, p);
-  std::vector<oracles::FastPixel> band;
+  std::vector<oracles::FastPixel> band, other;
   const std::int32_t W = std::int32_t(s.framebuffer.width), H = std::int32_t(s.framebuffer.height);
+  const std::vector<oracles::KernelIsa> isas = kernels();
   for (std::int32_t y0 = 0; y0 < H; y0 += oracles::kEnvelopeTile) {
+    oracles::set_kernel_isa(isas[0]);
     o.fast_band(y0, band);
+    for (std::size_t k = 1; k < isas.size(); ++k) {
+      oracles::set_kernel_isa(isas[k]);
+      o.fast_band(y0, other);
+      for (std::size_t i = 0; i < band.size() && i < other.size(); ++i)
+        if (!same_pixel(band[i], other[i]) && n.differ++ == 0)
+          ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << i % std::size_t(W) << ","
+                        << std::size_t(y0) + i / std::size_t(W) << "): the AVX2 kernel's history differs from the baseline's ("
+                        << describe(other[i]) << " against " << describe(band[i]) << ")";
+    }
     for (std::int32_t y = y0; y < std::min(H, y0 + oracles::kEnvelopeTile); ++y)
       for (std::int32_t x = 0; x < W; ++x) {
         ++n.pixels;
@@ -69,8 +116,12 @@ TEST_P(FastPass, HistoriesLieInsideTheEnvelope) {
       check_scene(g.scene, p, n, std::string(distribution_name(dist)) + " seed " + std::to_string(seed));
   }
   std::cout << "[ fast pass ] " << distribution_name(dist) << ": " << n.single << " of " << n.pixels
-            << " pixels followed\n";
+            << " pixels followed"
+            << (kernels().size() > 1 ? "; the AVX2 kernel agrees with the baseline's"
+                                     : "; AVX2 kernel not checked: this CPU (or build) has no AVX2")
+            << "\n";
   EXPECT_EQ(n.outside, 0u);
+  EXPECT_EQ(n.differ, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Distributions, FastPass, ::testing::ValuesIn(all_distributions()),
@@ -107,6 +158,7 @@ TEST(FastPass, FollowsAPlainMesh) {
     Counts n;
     check_scene(s, p, n, "mesh");
     EXPECT_EQ(n.outside, 0u);
+    EXPECT_EQ(n.differ, 0u);
   }
 }
 

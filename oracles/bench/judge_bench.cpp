@@ -7,6 +7,8 @@
 #include <malloc.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 
 #include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
@@ -109,6 +111,11 @@ int main(int argc, char** argv) {
   // allocator's state.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // RASTERPROOF_KERNEL_ISA=baseline: the fast pass's SSE2 kernel where the AVX2 one would run
+  // (envelope.hpp, KernelIsa), to compare the two.
+  if (const char* isa = std::getenv("RASTERPROOF_KERNEL_ISA"); isa && std::string(isa) == "baseline")
+    oracles::set_kernel_isa(oracles::KernelIsa::baseline);
+  benchmark::AddCustomContext("fast_pass_kernel", oracles::kernel_isa() == oracles::KernelIsa::avx2 ? "avx2" : "baseline");
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::RunSpecifiedBenchmarks();
