@@ -429,22 +429,23 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
         const std::uint32_t* rz = reference && !target.depth.empty() ? reference->depth.data() + i0 : nullptr;
         const std::uint32_t* tz_any = !target.depth.empty() ? target.depth.data() + i0 : nullptr;
         PixelClass* cls = v.classes.data() + i0;
-        while (x < v.width) {
+        // One copy of the loop for each combination of the optional planes (no test a pixel).
+        const auto run = [&]<bool kZ, bool kRef, bool kRefZ>() {
           const std::uint32_t x_start = x, x_end = std::min(v.width, x + kPackedRun);
           std::uint64_t n_exact = 0, packed = 0;
           bool other = false;
           for (; x < x_end; ++x) {
             const FastPixel& fp = frow[x];
             int width;
-            if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(x) * 4, tz ? tz + x : nullptr, width)) {
+            if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(x) * 4, kZ ? tz + x : nullptr, width)) {
               other = true;
               break;
             }
             packed += kBucketInc[std::size_t(width)];
             bool same = false;
-            if (rc) {
+            if constexpr (kRef) {
               same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
-              if (rz) same &= tz_any[x] == rz[x];
+              if constexpr (kRefZ) same &= tz_any[x] == rz[x];
             }
             cls[x] = same ? PixelClass::exact : PixelClass::permitted;
             n_exact += same;
@@ -454,6 +455,17 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
           v.fast_pixels += n_fast;
           v.exact += n_exact;
           v.permitted += n_fast - n_exact;
+          return other;
+        };
+        while (x < v.width) {
+          bool other;
+          if (tz) {
+            other = rc ? (rz ? run.template operator()<true, true, true>() : run.template operator()<true, true, false>())
+                       : run.template operator()<true, false, false>();
+          } else {
+            other = rc ? (rz ? run.template operator()<false, true, true>() : run.template operator()<false, true, false>())
+                       : run.template operator()<false, false, false>();
+          }
           if (other) judge_pixel(x, y, frow[x], false), ++x;
         }
         continue;
