@@ -543,15 +543,24 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
   // Bins.
   tiles_x_ = int((s.framebuffer.width + kTile - 1) / kTile);
   tiles_y_ = int((s.framebuffer.height + kTile - 1) / kTile);
-  bins_.assign(std::size_t(tiles_x_) * std::size_t(tiles_y_), {});
-  for (std::size_t i = 0; i < prims_.size(); ++i) {
+  // One flat list (bin_prims_), each tile's run of it from bin_start_ (two passes: count, fill).
+  const std::size_t tiles = std::size_t(tiles_x_) * std::size_t(tiles_y_);
+  bin_start_.assign(tiles + 1, 0);
+  const auto each_tile = [&](std::size_t i, auto&& fn) {
     const PixelBox& b = prims_[i].bbox;
+    if (b.x1 <= 0 || b.y1 <= 0) return;
     const int tx0 = std::max(0, b.x0 / kTile), ty0 = std::max(0, b.y0 / kTile);
     const int tx1 = std::min(tiles_x_ - 1, (b.x1 - 1) / kTile);
     const int ty1 = std::min(tiles_y_ - 1, (b.y1 - 1) / kTile);
-    if (b.x1 <= 0 || b.y1 <= 0) continue;
     for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty) * tiles_x_ + tx].push_back(int(i));
+      for (int tx = tx0; tx <= tx1; ++tx) fn(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
+  };
+  for (std::size_t i = 0; i < prims_.size(); ++i) each_tile(i, [&](std::size_t t) { ++bin_start_[t + 1]; });
+  for (std::size_t t = 0; t < tiles; ++t) bin_start_[t + 1] += bin_start_[t];
+  bin_prims_.resize(bin_start_[tiles]);
+  {
+    std::vector<std::uint32_t> next(bin_start_.begin(), bin_start_.end() - 1);
+    for (std::size_t i = 0; i < prims_.size(); ++i) each_tile(i, [&](std::size_t t) { bin_prims_[next[t]++] = int(i); });
   }
   fast_setup();
   edges_.resize(prims_.size());
@@ -1099,7 +1108,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
   const auto at = [&](std::int32_t x, std::int32_t y) -> FastPixel& { return out[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)]; };
   for (int tx = 0; tx < tiles_x_; ++tx) {
     const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), y1};
-    for (int i : bins_[std::size_t(ty) * tiles_x_ + std::size_t(tx)]) {
+    for (int i : bin(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx))) {
       const Prim& t = prims_[std::size_t(i)];
       const DrawGeometry& g = geo_[std::size_t(t.draw)];
       const PixelBox R = intersect(intersect(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
@@ -1206,7 +1215,7 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
   if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) ||
       y >= std::int32_t(s_.framebuffer.height))
     return;
-  const auto& bin = bins_[std::size_t(y / kTile) * tiles_x_ + std::size_t(x / kTile)];
+  const std::span<const int> bin = this->bin(std::size_t(y / kTile) * std::size_t(tiles_x_) + std::size_t(x / kTile));
   std::vector<EdgeKey>& keys = keys_;
   keys.clear();
   for (int i : bin) {

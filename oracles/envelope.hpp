@@ -27,6 +27,7 @@
 #include <limits>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "oracles/geometry.hpp"
@@ -271,7 +272,12 @@ class SceneOracle {
   std::vector<DrawGeometry> geo_;
   std::vector<int> unmodelled_, format_bounded_;
   int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<std::vector<int>> bins_;
+  // The primitives whose boxes meet tile t, in order: bin_prims_[bin_start_[t], bin_start_[t + 1]).
+  std::vector<std::uint32_t> bin_start_;
+  std::vector<int> bin_prims_;
+  std::span<const int> bin(std::size_t t) const {
+    return {bin_prims_.data() + bin_start_[t], bin_prims_.data() + bin_start_[t + 1]};
+  }
   std::vector<PixelFragment> scratch_;
   PixelState clear_;  // the framebuffer's clear values in stored units
 };
