@@ -1168,7 +1168,7 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
         for (std::int32_t y = b.y0; y < b.y1; ++y)
           for (std::int32_t x = b.x0; x < b.x1; ++x) {
             FastPixel& px = at(x, y);
-            if (!px.single) continue;
+            if (!px.single && px.may_prim < 0) continue;
             Cover c = block;
             if (c == Cover::may) {
               c = sample_cover(x, y, edges);
@@ -1176,6 +1176,17 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
               ++coverage_stats.samples_fast;
             }
             if (c == Cover::must_not) continue;
+            if (!px.single) {
+              px.may_prim = -1;  // a fragment after the pending MAY one: evaluate() decides
+              continue;
+            }
+            if (fast && c == Cover::may && g.rect_must.contains(x, y)) {
+              // The sample may or may not be covered: the history so far is the pixel's
+              // without the fragment; the judge computes the one with it (may_alternative).
+              px.single = false;
+              px.may_prim = i;
+              continue;
+            }
             if (fast && fs.block && c == Cover::must && g.rect_must.contains(x, y)) {
               // Counted above.
               if (small) must |= std::uint16_t(1u << ((y - b.y0) * 4 + (x - b.x0)));
@@ -1207,6 +1218,14 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
       descend(descend, R, 7, kTile);
     }
   }
+}
+
+bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out) {
+  if (before.may_prim < 0 || std::size_t(before.may_prim) >= prims_.size()) return false;
+  out = before;
+  out.single = true;
+  out.may_prim = -1;
+  return fast_apply(before.may_prim, x, y, out);
 }
 
 void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,

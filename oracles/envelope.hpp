@@ -89,6 +89,11 @@ struct FastPixel {
   std::array<float, 4> clo{}, chi{};
   float zlo = 0, zhi = 0;
   bool single = true;  // false: the pass could not follow this pixel; evaluate() decides it
+  // With single false: >= 0 when the pass stopped at one MAY fragment of this fast-class
+  // triangle that nothing after it reached. The history above is then the pixel's without the
+  // fragment (admissible: the sample not covered), and SceneOracle::may_alternative gives the
+  // one with it; the judge tries both before evaluate().
+  std::int32_t may_prim = -1;
   Iv color(int k) const { return {double(clo[std::size_t(k)]), double(chi[std::size_t(k)])}; }
   Iv depth() const { return {double(zlo), double(zhi)}; }
   // Rounded inwards should a value not be a float (a subset of a history stays admissible).
@@ -148,6 +153,10 @@ class SceneOracle {
   // of the box-centre instance in plain doubles, less their rounding bound, with the same error
   // budget). A value inside it is inside the envelope; anything else goes to evaluate().
   void fast_band(std::int32_t y0, std::vector<FastPixel>& out);
+  // For a band pixel with a pending MAY fragment (FastPixel::may_prim >= 0): its history with
+  // the fragment, from the one without (`before`), in `out`; false where the pass cannot follow
+  // it (then evaluate() decides the pixel).
+  bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out);
   const PixelState& clear_state() const { return clear_; }
 
   CoverageStats coverage_stats;

@@ -205,6 +205,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
       for (std::int32_t x = b.x0; x < b.x1; ++x) {
         if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
         if (row[x].single) fn(x, y, row[x]);
+        else row[x].may_prim = -1;  // a fragment after a pending MAY one: evaluate() decides
       }
     }
   };
@@ -263,7 +264,10 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
-      if (!px.single) continue;
+      if (!px.single) {
+        px.may_prim = -1;  // a fragment after a pending MAY one: evaluate() decides
+        continue;
+      }
       ++n;
       const double X = x;
       [[maybe_unused]] const std::int32_t c = x - b.x0;

@@ -373,14 +373,27 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
                         !(target.has_stencil && !target.stencil.empty());
   // One pixel in full: `fast_inside`, its value lies inside its followed history; else the
   // envelope is evaluated.
+  FastPixel alt;
   const auto judge_pixel = [&](std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside)
                                __attribute__((noinline)) {
     const std::size_t i = target.index(x, y);
     PixelClass c;
+    // A pending MAY fragment (FastPixel::may_prim): the history without it, then the one with
+    // it; the width counted is that of their hull (the envelope's two states).
+    bool alt_ok = false;
+    if (!fast_inside && fp.may_prim >= 0 && o.may_alternative(fp, std::int32_t(x), std::int32_t(y), alt)) {
+      alt_ok = true;
+      fast_inside = fast_inside_state(fp, clear_stencil, target, i) || fast_inside_state(alt, clear_stencil, target, i);
+    }
     if (fast_inside) {
       ++v.fast_pixels;
       double w = 0;
-      for (int k = 0; k < 4; ++k) w = std::max(w, double(fp.chi[std::size_t(k)]) - double(fp.clo[std::size_t(k)]));
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t kk = std::size_t(k);
+        const double hi = alt_ok ? std::max(fp.chi[kk], alt.chi[kk]) : fp.chi[kk];
+        const double lo = alt_ok ? std::min(fp.clo[kk], alt.clo[kk]) : fp.clo[kk];
+        w = std::max(w, hi - lo);
+      }
       ++v.width_histogram[std::size_t(width_bucket_of(unorm8 ? w : w * 255))];
     } else {
       o.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e);

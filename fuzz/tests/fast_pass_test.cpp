@@ -31,13 +31,13 @@ bool contained(const oracles::FastPixel& f, const oracles::PixelState& s) {
 }
 
 struct Counts {
-  std::uint64_t pixels = 0, single = 0, outside = 0, differ = 0;
+  std::uint64_t pixels = 0, single = 0, pending = 0, alternatives = 0, outside = 0, differ = 0;
 };
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
-  if (a.single != b.single) return false;
-  if (!a.single) return true;  // evaluate() decides it: the history is not used
+  if (a.single != b.single || a.may_prim != b.may_prim) return false;
+  if (!a.single && a.may_prim < 0) return true;  // evaluate() decides it: the history is not used
   for (int k = 0; k < 4; ++k)
     if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
       return false;
@@ -46,7 +46,7 @@ bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
 
 std::string describe(const oracles::FastPixel& f) {
   std::ostringstream o;
-  o << (f.single ? "" : "not followed ");
+  o << (f.single ? "" : f.may_prim >= 0 ? "pending MAY " : "not followed ");
   for (int k = 0; k < 4; ++k) o << "rgba"[k] << " [" << f.clo[std::size_t(k)] << ", " << f.chi[std::size_t(k)] << "] ";
   o << "depth [" << f.zlo << ", " << f.zhi << "]";
   return o.str();
@@ -90,16 +90,25 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
       for (std::int32_t x = 0; x < W; ++x) {
         ++n.pixels;
         const oracles::FastPixel& f = band[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)];
-        if (!f.single) continue;
-        ++n.single;
+        // Followed, or stopped at a pending MAY fragment: then both histories, without and
+        // with it, must lie inside the envelope.
+        oracles::FastPixel with;
+        const bool pending = !f.single && f.may_prim >= 0;
+        const bool alternative = pending && o.may_alternative(f, x, y, with);
+        if (!f.single && !pending) continue;
+        ++(f.single ? n.single : n.pending);
+        n.alternatives += alternative;
         const oracles::PixelEnvelope e = o.evaluate(x, y);
-        bool in = false;
-        for (const auto& st : e.states) in = in || contained(f, st);
-        if (!in && n.outside++ == 0)
-          ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y
-                        << ") fast history r [" << f.clo[0] << ", " << f.chi[0] << "] depth ["
-                        << f.zlo << ", " << f.zhi << "] not inside the envelope (r [" << e.color[0].lo
-                        << ", " << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
+        const auto check = [&](const oracles::FastPixel& h, const char* which) {
+          bool in = false;
+          for (const auto& st : e.states) in = in || contained(h, st);
+          if (!in && n.outside++ == 0)
+            ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y << ") " << which
+                          << " " << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", "
+                          << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
+        };
+        check(f, pending ? "history without the pending MAY fragment" : "fast history");
+        if (alternative) check(with, "history with the pending MAY fragment");
       }
   }
 }
@@ -116,7 +125,8 @@ TEST_P(FastPass, HistoriesLieInsideTheEnvelope) {
       check_scene(g.scene, p, n, std::string(distribution_name(dist)) + " seed " + std::to_string(seed));
   }
   std::cout << "[ fast pass ] " << distribution_name(dist) << ": " << n.single << " of " << n.pixels
-            << " pixels followed"
+            << " pixels followed, " << n.pending << " stopped at a MAY fragment (" << n.alternatives
+            << " with both histories)"
             << (kernels().size() > 1 ? "; the AVX2 kernel agrees with the baseline's"
                                      : "; AVX2 kernel not checked: this CPU (or build) has no AVX2")
             << "\n";
