@@ -1090,28 +1090,58 @@ KernelIsa set_kernel_isa(KernelIsa isa) {
   return isa;
 }
 
-void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out) {
-  const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
-  out.resize(std::size_t(W) * kTile);
-  const std::int32_t y1 = std::min(H, y0 + kTile);
+FastPixel SceneOracle::clear_history() const {
   FastPixel init;
   for (int k = 0; k < 4; ++k) init.set_color(k, clear_.color[std::size_t(k)]);
   init.set_depth(clear_.depth);
-  for (std::int32_t y = y0; y < y1; ++y)
-    std::fill_n(out.begin() + std::ptrdiff_t(y - y0) * W, W, init);
-  if (y0 < 0 || y0 >= H) return;
+  return init;
+}
+
+void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach) {
+  const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
+  out.resize(std::size_t(W) * kTile);
+  const std::int32_t y1 = std::min(H, y0 + kTile);
   const int ty = y0 / kTile;
-  const bool wide = kernel_isa() == KernelIsa::avx2;
+  const bool in_frame = y0 >= 0 && y0 < H;
   const auto intersect = [](PixelBox a, PixelBox b) {
     return PixelBox{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
   };
+  // The rectangle of each binned primitive in its tile (what the pass below visits).
+  const auto reach_of = [&](int tx, int i) {
+    const Prim& t = prims_[std::size_t(i)];
+    const DrawGeometry& g = geo_[std::size_t(t.draw)];
+    const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), y1};
+    return intersect(intersect(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
+  };
+  const FastPixel init = clear_history();
+  if (reach) {
+    // Each row's span of pixels some primitive may reach; only those are filled (and read).
+    for (std::int32_t y = y0; y < y0 + kTile; ++y) reach[y - y0] = {W, W};
+    for (int tx = 0; tx < tiles_x_ && in_frame; ++tx)
+      for (int i : bin(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx))) {
+        const PixelBox R = reach_of(tx, i);
+        if (R.empty()) continue;
+        for (std::int32_t y = R.y0; y < R.y1; ++y) {
+          RowSpan& r = reach[y - y0];
+          if (r.x0 >= r.x1) r = {R.x0, R.x1};
+          else r.x0 = std::min(r.x0, R.x0), r.x1 = std::max(r.x1, R.x1);
+        }
+      }
+    for (std::int32_t y = y0; y < y1; ++y) {
+      const RowSpan& r = reach[y - y0];
+      if (r.x0 < r.x1) std::fill(out.begin() + std::ptrdiff_t(y - y0) * W + r.x0, out.begin() + std::ptrdiff_t(y - y0) * W + r.x1, init);
+    }
+  } else {
+    for (std::int32_t y = y0; y < y1; ++y) std::fill_n(out.begin() + std::ptrdiff_t(y - y0) * W, W, init);
+  }
+  if (!in_frame) return;
+  const bool wide = kernel_isa() == KernelIsa::avx2;
   const auto at = [&](std::int32_t x, std::int32_t y) -> FastPixel& { return out[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)]; };
   for (int tx = 0; tx < tiles_x_; ++tx) {
-    const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), y1};
     for (int i : bin(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx))) {
       const Prim& t = prims_[std::size_t(i)];
       const DrawGeometry& g = geo_[std::size_t(t.draw)];
-      const PixelBox R = intersect(intersect(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
+      const PixelBox R = reach_of(tx, i);
       if (R.empty()) continue;
       const bool fast = fast_[std::size_t(i)].mode != 0;
       // A fast-class triangle capped only for culling: its history draws it where every

@@ -152,7 +152,16 @@ class SceneOracle {
   // of evaluate()'s envelope (the same scenario, narrower intervals: attribute and depth values
   // of the box-centre instance in plain doubles, less their rounding bound, with the same error
   // budget). A value inside it is inside the envelope; anything else goes to evaluate().
-  void fast_band(std::int32_t y0, std::vector<FastPixel>& out);
+  void fast_band(std::int32_t y0, std::vector<FastPixel>& out) { fast_band(y0, out, nullptr); }
+  // The same filling only, in each row y0 + k, the span reach[k] of pixels some primitive may
+  // reach (x0 >= x1: none; the rest of the row is out of every primitive's reach: the clear
+  // state, clear_history()), reach: kEnvelopeTile entries.
+  struct RowSpan {
+    std::int32_t x0 = 0, x1 = 0;
+  };
+  void fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach);
+  // The clear state as a fast-pass history.
+  FastPixel clear_history() const;
   // For a band pixel with a pending MAY fragment (FastPixel::may_prim >= 0): its history with
   // the fragment, from the one without (`before`), in `out`; false where the pass cannot follow
   // it (then evaluate() decides the pixel).

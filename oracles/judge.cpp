@@ -424,10 +424,30 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
     }
     v.classes[i] = c;
   };
+  // Pixels out of every primitive's reach keep the clear state. Where it is one value, the
+  // rgba8 loop checks them against it directly (clear_run), not through the band.
+  const FastPixel clear_fp = o.clear_history();
+  bool clear_point = plain_u8;
+  std::uint32_t clear_rgba = 0, clear_z = 0;
+  for (int k = 0; k < 4 && clear_point; ++k) {
+    const float lo = clear_fp.clo[std::size_t(k)], hi = clear_fp.chi[std::size_t(k)];
+    clear_point = lo == hi && lo >= 0 && lo <= 255 && lo == float(int(lo));
+    if (clear_point) clear_rgba |= std::uint32_t(lo) << (8 * k);  // little-endian bytes r, g, b, a
+  }
+  if (clear_point && depth_u) {
+    clear_point = clear_fp.zlo == clear_fp.zhi && clear_fp.zlo >= 0 && clear_fp.zlo == float(std::uint32_t(clear_fp.zlo));
+    clear_z = std::uint32_t(clear_fp.zlo);
+  }
+  if (std::endian::native != std::endian::little) clear_point = false;
+  FastPixel not_followed;
+  not_followed.single = false;
+  std::array<SceneOracle::RowSpan, kEnvelopeTile> reach;
   for (std::uint32_t y0 = 0; y0 < v.height; y0 += kEnvelopeTile) {
     // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
-    // inside the envelope; every other pixel is evaluated in full.
-    o.fast_band(std::int32_t(y0), band);
+    // inside the envelope; every other pixel is evaluated in full. With clear_point only the
+    // pixels some primitive may reach are in the band.
+    if (clear_point) o.fast_band(std::int32_t(y0), band, reach.data());
+    else o.fast_band(std::int32_t(y0), band);
     for (std::uint32_t y = y0; y < std::min(v.height, y0 + kEnvelopeTile); ++y) {
       const FastPixel* frow = &band[std::size_t(y - y0) * v.width];
       std::uint32_t x = 0;
@@ -443,8 +463,8 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
         const std::uint32_t* tz_any = !target.depth.empty() ? target.depth.data() + i0 : nullptr;
         PixelClass* cls = v.classes.data() + i0;
         // One copy of the loop for each combination of the optional planes (no test a pixel).
-        const auto run = [&]<bool kZ, bool kRef, bool kRefZ>() {
-          const std::uint32_t x_start = x, x_end = std::min(v.width, x + kPackedRun);
+        const auto run = [&]<bool kZ, bool kRef, bool kRefZ>(std::uint32_t end) {
+          const std::uint32_t x_start = x, x_end = std::min(end, x + kPackedRun);
           std::uint64_t n_exact = 0, packed = 0;
           bool other = false;
           for (; x < x_end; ++x) {
@@ -470,17 +490,83 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
           v.permitted += n_fast - n_exact;
           return other;
         };
-        while (x < v.width) {
+        // Pixels [x, end) out of every primitive's reach against the clear value (a pixel not
+        // equal to it: in full, where evaluate() finds the clear state alone).
+        const auto clear_run = [&]<bool kZ, bool kRef, bool kRefZ>(std::uint32_t end) {
+          std::uint64_t n = 0, n_exact = 0;
+#if defined(__SSE2__)
+          // Four pixels at a time while all four hold the clear value (the same tests).
+          const __m128i crgba = _mm_set1_epi32(std::int32_t(clear_rgba)), cz = _mm_set1_epi32(std::int32_t(clear_z));
+          while (x + 4 <= end) {
+            const __m128i t = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tc + std::size_t(x) * 4));
+            __m128i in = _mm_cmpeq_epi32(t, crgba);
+            if constexpr (kZ) in = _mm_and_si128(in, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz + x)), cz));
+            if (_mm_movemask_epi8(in) != 0xffff) break;
+            int same = 0;
+            if constexpr (kRef) {
+              __m128i eq = _mm_cmpeq_epi32(t, _mm_loadu_si128(reinterpret_cast<const __m128i*>(rc + std::size_t(x) * 4)));
+              if constexpr (kRefZ)
+                eq = _mm_and_si128(eq, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz_any + x)),
+                                                       _mm_loadu_si128(reinterpret_cast<const __m128i*>(rz + x))));
+              same = _mm_movemask_ps(_mm_castsi128_ps(eq));
+            }
+            for (int k = 0; k < 4; ++k) cls[x + std::uint32_t(k)] = (same >> k) & 1 ? PixelClass::exact : PixelClass::permitted;
+            n += 4;
+            n_exact += std::uint64_t(std::popcount(unsigned(same)));
+            x += 4;
+          }
+#endif
+          for (; x < end; ++x) {
+            std::uint32_t t;
+            std::memcpy(&t, tc + std::size_t(x) * 4, 4);
+            bool in = t == clear_rgba;
+            if constexpr (kZ) in &= tz[x] == clear_z;
+            if (!in) {
+              judge_pixel(x, y, not_followed, false);
+              continue;
+            }
+            ++n;
+            bool same = false;
+            if constexpr (kRef) {
+              same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
+              if constexpr (kRefZ) same &= tz_any[x] == rz[x];
+            }
+            cls[x] = same ? PixelClass::exact : PixelClass::permitted;
+            n_exact += same;
+          }
+          v.width_histogram[0] += n;  // a point: width 0
+          v.fast_pixels += n;
+          v.exact += n_exact;
+          v.permitted += n - n_exact;
+        };
+        const auto clear_upto = [&](std::uint32_t end) {
+          if (tz) {
+            rc ? (rz ? clear_run.template operator()<true, true, true>(end) : clear_run.template operator()<true, true, false>(end))
+               : clear_run.template operator()<true, false, false>(end);
+          } else {
+            rc ? (rz ? clear_run.template operator()<false, true, true>(end) : clear_run.template operator()<false, true, false>(end))
+               : clear_run.template operator()<false, false, false>(end);
+          }
+        };
+        std::uint32_t span_end = v.width;
+        if (clear_point) {
+          const SceneOracle::RowSpan& r = reach[y - y0];
+          const std::uint32_t s0 = r.x0 < r.x1 ? std::uint32_t(r.x0) : v.width;
+          span_end = r.x0 < r.x1 ? std::uint32_t(r.x1) : v.width;
+          clear_upto(s0);
+        }
+        while (x < span_end) {
           bool other;
           if (tz) {
-            other = rc ? (rz ? run.template operator()<true, true, true>() : run.template operator()<true, true, false>())
-                       : run.template operator()<true, false, false>();
+            other = rc ? (rz ? run.template operator()<true, true, true>(span_end) : run.template operator()<true, true, false>(span_end))
+                       : run.template operator()<true, false, false>(span_end);
           } else {
-            other = rc ? (rz ? run.template operator()<false, true, true>() : run.template operator()<false, true, false>())
-                       : run.template operator()<false, false, false>();
+            other = rc ? (rz ? run.template operator()<false, true, true>(span_end) : run.template operator()<false, true, false>(span_end))
+                       : run.template operator()<false, false, false>(span_end);
           }
           if (other) judge_pixel(x, y, frow[x], false), ++x;
         }
+        if (clear_point) clear_upto(v.width);
         continue;
       }
       for (; x < v.width; ++x)

@@ -1,6 +1,8 @@
 // Hand-worked envelope cases: UNORM conversion latitude, coplanar depth at d16 vs d32f, stencil.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "oracles/tests/test_scenes.hpp"
@@ -155,6 +157,36 @@ TEST(Judge, WriteOutsideEveryPrimitiveIsUnexpectedCoverage) {
     EXPECT_EQ(vi.reason, Reason::unexpected_coverage) << p.name;
     EXPECT_EQ(vi.draw, -1);
     EXPECT_NE(vi.bound.find("no primitive may cover this pixel"), std::string::npos) << vi.bound;
+  }
+}
+
+// Rows where a primitive reaches only some pixels: the pixels on both sides of its span keep
+// the clear state, and a colour or a depth changed there (at positions not on a multiple of
+// four) is a violation at that pixel alone; every other pixel stays exact against the reference.
+TEST(Judge, ChangesBesideAPrimitivesReachAreViolations) {
+  scene::Scene s = test::make_scene(40, 8);
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  test::add_tri(s, {test::at(s, 16, 1), test::at(s, 24, 1), test::at(s, 20, 7)},
+                {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}});
+  s.draws.back().state.depth = scene::DepthState{};
+  const image::Framebuffer ref = pipeline::render(s);
+  image::Framebuffer fb = ref;
+  fb.color8[fb.index(2, 3) * 4 + 1] = 7;     // green, left of the span
+  fb.depth[fb.index(37, 3)] -= 1;            // depth alone, right of it
+  fb.color8[fb.index(35, 5) * 4 + 3] = 254;  // alpha
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    const Verdict v = judge(s, fb, &ref, p);
+    ASSERT_EQ(v.violation, 3u) << p.name;
+    EXPECT_EQ(v.exact, 40u * 8u - 3u) << p.name;
+    std::set<std::pair<int, int>> at;
+    for (const Violation& vi : v.violations) {
+      at.insert({vi.x, vi.y});
+      EXPECT_EQ(vi.draw, -1) << p.name << " (" << vi.x << "," << vi.y << ")";
+      EXPECT_EQ(vi.reason, vi.x == 37 ? Reason::depth_value : Reason::unexpected_coverage)
+          << p.name << " (" << vi.x << "," << vi.y << ")";
+    }
+    EXPECT_EQ(at, (std::set<std::pair<int, int>>{{2, 3}, {37, 3}, {35, 5}})) << p.name;
+    EXPECT_EQ(v.classes[fb.index(37, 3)], PixelClass::violation);
   }
 }
 
