@@ -879,7 +879,30 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
     return r;
   }
   ++st.samples_exact;
-  return classify_exact(t, X, Y, p);
+  if (!t.stable) return classify_exact(t, X, Y, p);
+  // classify_exact's states with the filter deciding the edges it can (its +1 / -1 are the
+  // exact "in" / "out": FastPath.AgreesWithExactOn100kSamples) and the exact evaluation the rest.
+  SampleVerdict e;
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    int state;
+    const int f = edge_sure(t, k, double(X), double(Y));
+    if (f != 0) {
+      state = f > 0 ? 0 : 1;
+    } else {
+      int sign;
+      state = edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
+                         t.edge_slack[std::size_t(k)], sign);
+    }
+    if (state == 1) {
+      e.cover = Cover::must_not;
+      e.undecided_edges = 0;
+      return e;
+    }
+    if (state == 2) all_in = false, e.undecided_edges |= std::uint8_t(1u << k);
+  }
+  e.cover = all_in ? Cover::must : Cover::may;
+  return e;
 }
 
 BaryBox bary_box(const Prim& t, const PrecisionProfile& p) {

@@ -152,6 +152,19 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
           ++decided_filter;
           ASSERT_EQ(int(c), int(e.cover)) << "filter, tri " << tri << " sample " << X << "," << Y;
         }
+        // classify (evaluate()'s test: the filter on the edges it decides, the exact evaluation on
+        // the rest) at the pixel of this centre: exact's verdict and undecided edges.
+        if (p.subpixel_bits == 8) {
+          const std::int32_t cx = std::int32_t((X - 128) / 256), cy = std::int32_t((Y - 128) / 256);
+          if (t.bbox.contains(cx, cy)) {
+            CoverageStats st;
+            const SampleVerdict u = classify_unbounded(t, cx, cy, p, st);
+            ASSERT_EQ(int(u.cover), int(e.cover)) << "classify, tri " << tri << " sample " << X << "," << Y;
+            if (u.cover == Cover::may) {
+              ASSERT_EQ(int(u.undecided_edges), int(e.undecided_edges)) << "classify, tri " << tri << " sample " << X << "," << Y;
+            }
+          }
+        }
         // The filter on the edges it decides, the exact evaluation on the rest: always exact's.
         bool needed_exact;
         ASSERT_EQ(int(ef.sample_exact(t, X, Y, p, needed_exact)), int(e.cover))
