@@ -1074,6 +1074,8 @@ void SceneOracle::fast_block_wide(int pi, const PixelBox& b, FastPixel* band, st
 namespace {
 bool cpu_has_avx2() {
 #if RP_WIDE_KERNEL
+  // Called from a static initialiser: the CPU model may not be set up yet (GCC's manual).
+  __builtin_cpu_init();
   return __builtin_cpu_supports("avx2");
 #else
   return false;

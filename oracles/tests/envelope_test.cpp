@@ -160,6 +160,30 @@ TEST(Judge, WriteOutsideEveryPrimitiveIsUnexpectedCoverage) {
   }
 }
 
+// The fast pass's kernel choice: the baseline always, AVX2 only where the CPU has it; the
+// judge's verdict is the same with either (FastPass tests compare their histories bit for bit).
+TEST(Judge, KernelChoiceFallsBackAndKeepsTheVerdict) {
+  const KernelIsa saved = kernel_isa();
+  EXPECT_EQ(set_kernel_isa(KernelIsa::baseline), KernelIsa::baseline);
+  EXPECT_EQ(kernel_isa(), KernelIsa::baseline);
+  scene::Scene s = test::make_scene(32, 32);
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  test::add_tri(s, {test::at(s, 2, 3), test::at(s, 30, 5), test::at(s, 9, 29)},
+                {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}});
+  s.draws.back().state.depth = scene::DepthState{};
+  image::Framebuffer fb = pipeline::render(s);
+  fb.color8[fb.index(12, 12) * 4 + 2] ^= 0x40;  // inside the triangle: out of its bounds
+  const Verdict base = judge(s, fb, nullptr, spec_profile());
+  const KernelIsa wide = set_kernel_isa(KernelIsa::avx2);
+  EXPECT_EQ(wide == KernelIsa::avx2, kernel_isa_available(KernelIsa::avx2));
+  const Verdict other = judge(s, fb, nullptr, spec_profile());
+  EXPECT_EQ(base.violation, 1u);
+  EXPECT_EQ(other.violation, base.violation);
+  EXPECT_EQ(other.fast_pixels, base.fast_pixels);
+  EXPECT_EQ(other.width_histogram, base.width_histogram);
+  set_kernel_isa(saved);
+}
+
 // Rows where a primitive reaches only some pixels: the pixels on both sides of its span keep
 // the clear state, and a colour or a depth changed there (at positions not on a multiple of
 // four) is a violation at that pixel alone; every other pixel stays exact against the reference.
