@@ -512,9 +512,11 @@ int edge_sure(const Prim& t, int k, double X, double Y) {
   const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
   const double ex = cx2 - cx1, ey = cy2 - cy1, u = Y - cy1, w = X - cx1;
   const double e = ex * u - ey * w;
+  // The slack term: slack (|dx| + |dy|) of the candidate's own direction, which differs from the
+  // centres' (ex, ey) by up to the two boxes' half widths an axis.
   const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
                    (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1 +
-                   double(t.edge_slack[std::size_t(k)]) * (std::abs(ex) + std::abs(ey));
+                   double(t.edge_slack[std::size_t(k)]) * (std::abs(ex) + std::abs(ey) + hx1 + hx2 + hy1 + hy2);
   const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
   if (e + B + err < 0) return -1;
   if (e - B - err > 0) return 1;
@@ -554,10 +556,12 @@ EdgeFilter EdgeFilter::of(const Prim& t) {
     const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
     f.ex[k] = cx2 - cx1, f.ey[k] = cy2 - cy1, f.cx[k] = cx1, f.cy[k] = cy1;
     f.bu[k] = hx1 + hx2, f.bw[k] = hy1 + hy2;
-    // edge_sure's constant box terms; their nine operations' rounding (at most 2^-53 each of
-    // the sum of non-negative terms) rounded up, so that B in sure() rounds at most four times.
+    // edge_sure's constant box terms; their eleven operations' rounding (at most 2^-53 each of
+    // the sum of non-negative terms, far below the 2^-45) rounded up, so that B in sure()
+    // rounds at most four times. The slack term as edge_sure's: slack (|dx| + |dy|) over every
+    // candidate direction.
     f.b0[k] = (std::abs(f.ex[k]) * hy1 + f.bu[k] * hy1 + std::abs(f.ey[k]) * hx1 + f.bw[k] * hx1 +
-               double(t.edge_slack[std::size_t(k)]) * (std::abs(f.ex[k]) + std::abs(f.ey[k]))) *
+               double(t.edge_slack[std::size_t(k)]) * (std::abs(f.ex[k]) + std::abs(f.ey[k]) + f.bu[k] + f.bw[k])) *
               (1 + 0x1p-45);
     f.ok = std::isfinite(f.b0[k]);
   }
