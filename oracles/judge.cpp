@@ -462,6 +462,25 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
         const std::uint32_t* rz = reference && !target.depth.empty() ? reference->depth.data() + i0 : nullptr;
         const std::uint32_t* tz_any = !target.depth.empty() ? target.depth.data() + i0 : nullptr;
         PixelClass* cls = v.classes.data() + i0;
+        // Pixel x's class, exact where the target's planes equal the reference's; true if so.
+        const auto mark = [&]<bool kRef, bool kRefZ>(std::uint32_t x_at) __attribute__((always_inline)) {
+          bool same = false;
+          if constexpr (kRef) {
+            same = std::memcmp(tc + std::size_t(x_at) * 4, rc + std::size_t(x_at) * 4, 4) == 0;
+            if constexpr (kRefZ) same &= tz_any[x_at] == rz[x_at];
+          }
+          cls[x_at] = same ? PixelClass::exact : PixelClass::permitted;
+          return same;
+        };
+        // f's copy for this row's optional planes: the target's depth, the reference, its depth.
+        const auto with_planes = [&](auto&& f, std::uint32_t end) __attribute__((always_inline)) {
+          if (tz) {
+            return rc ? (rz ? f.template operator()<true, true, true>(end) : f.template operator()<true, true, false>(end))
+                      : f.template operator()<true, false, false>(end);
+          }
+          return rc ? (rz ? f.template operator()<false, true, true>(end) : f.template operator()<false, true, false>(end))
+                    : f.template operator()<false, false, false>(end);
+        };
         // One copy of the loop for each combination of the optional planes (no test a pixel).
         const auto run = [&]<bool kZ, bool kRef, bool kRefZ>(std::uint32_t end) {
           const std::uint32_t x_start = x, x_end = std::min(end, x + kPackedRun);
@@ -475,13 +494,7 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
               break;
             }
             packed += kBucketInc[std::size_t(width)];
-            bool same = false;
-            if constexpr (kRef) {
-              same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
-              if constexpr (kRefZ) same &= tz_any[x] == rz[x];
-            }
-            cls[x] = same ? PixelClass::exact : PixelClass::permitted;
-            n_exact += same;
+            n_exact += mark.template operator()<kRef, kRefZ>(x);
           }
           for (std::size_t b = 0; b < 9; ++b) v.width_histogram[b] += (packed >> (kPackedBits * b)) & kPackedRun;
           const std::uint64_t n_fast = x - x_start;
@@ -526,28 +539,14 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
               continue;
             }
             ++n;
-            bool same = false;
-            if constexpr (kRef) {
-              same = std::memcmp(tc + std::size_t(x) * 4, rc + std::size_t(x) * 4, 4) == 0;
-              if constexpr (kRefZ) same &= tz_any[x] == rz[x];
-            }
-            cls[x] = same ? PixelClass::exact : PixelClass::permitted;
-            n_exact += same;
+            n_exact += mark.template operator()<kRef, kRefZ>(x);
           }
           v.width_histogram[0] += n;  // a point: width 0
           v.fast_pixels += n;
           v.exact += n_exact;
           v.permitted += n - n_exact;
         };
-        const auto clear_upto = [&](std::uint32_t end) {
-          if (tz) {
-            rc ? (rz ? clear_run.template operator()<true, true, true>(end) : clear_run.template operator()<true, true, false>(end))
-               : clear_run.template operator()<true, false, false>(end);
-          } else {
-            rc ? (rz ? clear_run.template operator()<false, true, true>(end) : clear_run.template operator()<false, true, false>(end))
-               : clear_run.template operator()<false, false, false>(end);
-          }
-        };
+        const auto clear_upto = [&](std::uint32_t end) { with_planes(clear_run, end); };
         std::uint32_t span_end = v.width;
         if (clear_point) {
           const SceneOracle::RowSpan& r = reach[y - y0];
@@ -555,17 +554,8 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
           span_end = r.x0 < r.x1 ? std::uint32_t(r.x1) : v.width;
           clear_upto(s0);
         }
-        while (x < span_end) {
-          bool other;
-          if (tz) {
-            other = rc ? (rz ? run.template operator()<true, true, true>(span_end) : run.template operator()<true, true, false>(span_end))
-                       : run.template operator()<true, false, false>(span_end);
-          } else {
-            other = rc ? (rz ? run.template operator()<false, true, true>(span_end) : run.template operator()<false, true, false>(span_end))
-                       : run.template operator()<false, false, false>(span_end);
-          }
-          if (other) judge_pixel(x, y, frow[x], false), ++x;
-        }
+        while (x < span_end)
+          if (with_planes(run, span_end)) judge_pixel(x, y, frow[x], false), ++x;
         if (clear_point) clear_upto(v.width);
         continue;
       }
