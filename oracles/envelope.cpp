@@ -36,20 +36,25 @@ constexpr double kFloat32Ulp = 0x1p-23;  // relative spacing of binary32 (ULP at
 
 int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 : 24; }
 
-// Can some pair (a in A, b in B) pass / fail "a OP b"? (VkCompareOp, reference OP test.)
-inline void compare_iv(CompareOp op, Iv a, Iv b, bool& can_pass, bool& can_fail) {
-  const bool pt = a.lo == a.hi && b.lo == b.hi && a.lo == b.lo;  // both the same single value
-  const bool overlap = a.lo <= b.hi && b.lo <= a.hi;
+// Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? (VkCompareOp, reference
+// OP test.) T: double for the envelope's intervals, float for the fast pass's stored ends.
+template <class T>
+inline void compare_ends(CompareOp op, T al, T ah, T bl, T bh, bool& can_pass, bool& can_fail) {
+  const bool pt = al == ah && bl == bh && al == bl;  // both the same single value
+  const bool overlap = al <= bh && bl <= ah;
   switch (op) {
     case CompareOp::never: can_pass = false, can_fail = true; break;
     case CompareOp::always: can_pass = true, can_fail = false; break;
-    case CompareOp::less: can_pass = a.lo < b.hi, can_fail = a.hi >= b.lo; break;
-    case CompareOp::less_or_equal: can_pass = a.lo <= b.hi, can_fail = a.hi > b.lo; break;
-    case CompareOp::greater: can_pass = a.hi > b.lo, can_fail = a.lo <= b.hi; break;
-    case CompareOp::greater_or_equal: can_pass = a.hi >= b.lo, can_fail = a.lo < b.hi; break;
+    case CompareOp::less: can_pass = al < bh, can_fail = ah >= bl; break;
+    case CompareOp::less_or_equal: can_pass = al <= bh, can_fail = ah > bl; break;
+    case CompareOp::greater: can_pass = ah > bl, can_fail = al <= bh; break;
+    case CompareOp::greater_or_equal: can_pass = ah >= bl, can_fail = al < bh; break;
     case CompareOp::equal: can_pass = overlap, can_fail = !pt; break;
     case CompareOp::not_equal: can_pass = !pt, can_fail = overlap; break;
   }
+}
+inline void compare_iv(CompareOp op, Iv a, Iv b, bool& can_pass, bool& can_fail) {
+  compare_ends(op, a.lo, a.hi, b.lo, b.hi, can_pass, can_fail);
 }
 
 bool compare_exact(CompareOp op, unsigned a, unsigned b) {
@@ -948,17 +953,15 @@ inline double spread_lo(Span V, Span M, double d) {
 // first, that rounding's 2^-25 of [0, 1], 255 * 2^-25 < 2^-17 on the UNORM8 scale). The result
 // is a subset of the conversion's image (possibly empty near a boundary: then fast_apply decides
 // the pixel), so the containment argument of fast_apply carries over. False: a NaN end.
+// The rounding offset and the margin are added as one constant (an exact sum), the form the
+// kernel's vector lanes compute (fast_kernel.inc); M < 2^31, so 32-bit truncation suffices.
 inline bool narrow_unorm(double l, double h, double M, double margin, bool nearest, double& L, double& U) {
   const double lc = std::min(std::max(l, 0.0), 1.0), hc = std::min(std::max(h, 0.0), 1.0);
-  // Both in [0, M + 1]: truncation is floor there.
-  const double a = lc * M + (nearest ? 0.5 : 0.0) + margin;
-  L = double(std::int64_t(a));
-  if (nearest) {
-    U = double(std::int64_t(hc * M + 0.5 - margin));
-  } else {
-    const double c = hc * M - margin, t = double(std::int64_t(c));  // ceil (c >= -margin)
-    U = t < c ? t + 1 : t;
-  }
+  // Both in [-margin, M + 1]: truncation is floor there (towards zero above -1).
+  L = double(std::int32_t(lc * M + ((nearest ? 0.5 : 0.0) + margin)));
+  const double b = hc * M + (nearest ? 0.5 - margin : -margin);
+  U = double(std::int32_t(b));
+  if (!nearest && U < b) U += 1;  // ceil (b >= -margin)
   return (l == l) & (h == h);
 }
 

@@ -8,13 +8,12 @@ namespace {
 namespace RP_KERNEL_NS {
 
 // The depth ends of a block's row (fast_block): for each column c, z = colz[c] + rowz, the ends
-// (z - e) + slop and (z + e) - slop and their narrowed conversion to 0..M (narrow_unorm's, with
-// the rounding offset and the margin added as one exact constant), as floats (integers below
-// 2^25: exact); ok[c]: no NaN end and L <= U. Two columns at a time with SSE2 (M < 2^31: the
-// 32-bit truncation suffices), the same operations in each lane as the scalar form.
+// (z - e) + slop and (z + e) - slop and their narrowed conversion to 0..M (narrow_unorm), as
+// floats (integers below 2^25: exact); ok[c]: no NaN end and L <= U. Four (AVX2) or two (SSE2)
+// columns at a time, each lane narrow_unorm's operations; the rest by narrow_unorm itself.
 inline void depth_row(const double* colz, double rowz, int n, double e, double slop, double M, double margin,
                       bool nearest, float* L, float* U, bool* ok) {
-  const double add_lo = (nearest ? 0.5 : 0.0) + margin, add_hi = nearest ? 0.5 - margin : -margin;
+  [[maybe_unused]] const double add_lo = (nearest ? 0.5 : 0.0) + margin, add_hi = nearest ? 0.5 - margin : -margin;
   int c = 0;
 #if RP_KERNEL_AVX2
   {
@@ -58,31 +57,9 @@ inline void depth_row(const double* colz, double rowz, int n, double e, double s
 #endif
   for (; c < n; ++c) {
     const double z = colz[c] + rowz;
-    const double lo = z - e + slop, hi = z + e - slop;
-    const double lc = std::min(std::max(lo, 0.0), 1.0), hc = std::min(std::max(hi, 0.0), 1.0);
-    const double l = double(std::int32_t(lc * M + add_lo));
-    const double b = hc * M + add_hi;
-    double u = double(std::int32_t(b));
-    if (!nearest && u < b) u += 1;
-    ok[c] = (lo == lo) & (hi == hi) & (l <= u);
+    double l, u;
+    ok[c] = narrow_unorm(z - e + slop, z + e - slop, M, margin, nearest, l, u) & (l <= u);
     L[c] = float(l), U[c] = float(u);
-  }
-}
-
-// Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? compare_iv's tests on
-// floats (the fast pass's depth ends and histories are floats: the same comparisons).
-inline void compare_f(CompareOp op, float al, float ah, float bl, float bh, bool& can_pass, bool& can_fail) {
-  const bool pt = al == ah && bl == bh && al == bl;
-  const bool overlap = al <= bh && bl <= ah;
-  switch (op) {
-    case CompareOp::never: can_pass = false, can_fail = true; break;
-    case CompareOp::always: can_pass = true, can_fail = false; break;
-    case CompareOp::less: can_pass = al < bh, can_fail = ah >= bl; break;
-    case CompareOp::less_or_equal: can_pass = al <= bh, can_fail = ah > bl; break;
-    case CompareOp::greater: can_pass = ah > bl, can_fail = al <= bh; break;
-    case CompareOp::greater_or_equal: can_pass = ah >= bl, can_fail = al < bh; break;
-    case CompareOp::equal: can_pass = overlap, can_fail = !pt; break;
-    case CompareOp::not_equal: can_pass = !pt, can_fail = overlap; break;
   }
 }
 
@@ -279,7 +256,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
           continue;
         }
         bool pass = true, fail = false;
-        RP_KERNEL_NS::compare_f(f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
+        compare_ends(f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
         if (pass && fail) {
           px.single = false;  // undecided
           continue;

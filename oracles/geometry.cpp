@@ -649,6 +649,24 @@ Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, co
   return may ? Cover::may : Cover::must;
 }
 
+namespace {
+// A stable triangle's verdict from its edges' states (edge_exact's: 0 in, 1 out, 2 undecided).
+SampleVerdict stable_verdict(const int (&state)[3]) {
+  SampleVerdict r;
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    if (state[k] == 1) {
+      r.cover = Cover::must_not;
+      r.undecided_edges = 0;
+      return r;
+    }
+    if (state[k] == 2) all_in = false, r.undecided_edges |= std::uint8_t(1u << k);
+  }
+  r.cover = all_in ? Cover::must : Cover::may;
+  return r;
+}
+}  // namespace
+
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
                              const PrecisionProfile& p) {
   SampleVerdict r;
@@ -670,17 +688,7 @@ SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
     r.undecided_edges = 7;
     return r;
   }
-  bool all_in = true;
-  for (int k = 0; k < 3; ++k) {
-    if (state[k] == 1) {
-      r.cover = Cover::must_not;
-      r.undecided_edges = 0;
-      return r;
-    }
-    if (state[k] == 2) all_in = false, r.undecided_edges |= std::uint8_t(1u << k);
-  }
-  r.cover = all_in ? Cover::must : Cover::may;
-  return r;
+  return stable_verdict(state);
 }
 
 namespace {
@@ -886,27 +894,16 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
   if (!t.stable) return classify_exact(t, X, Y, p);
   // classify_exact's states with the filter deciding the edges it can (its +1 / -1 are the
   // exact "in" / "out": FastPath.AgreesWithExactOn100kSamples) and the exact evaluation the rest.
-  SampleVerdict e;
-  bool all_in = true;
+  int state[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    int state;
     const int f = edge_sure(t, k, double(X), double(Y));
-    if (f != 0) {
-      state = f > 0 ? 0 : 1;
-    } else {
-      int sign;
-      state = edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
-                         t.edge_slack[std::size_t(k)], sign);
-    }
-    if (state == 1) {
-      e.cover = Cover::must_not;
-      e.undecided_edges = 0;
-      return e;
-    }
-    if (state == 2) all_in = false, e.undecided_edges |= std::uint8_t(1u << k);
+    int sign;
+    state[k] = f != 0 ? (f > 0 ? 0 : 1)
+                      : edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
+                                   t.edge_slack[std::size_t(k)], sign);
+    if (state[k] == 1) break;  // must_not whatever the others
   }
-  e.cover = all_in ? Cover::must : Cover::may;
-  return e;
+  return stable_verdict(state);
 }
 
 BaryBox bary_box(const Prim& t, const PrecisionProfile& p) {

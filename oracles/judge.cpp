@@ -546,17 +546,16 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
           v.exact += n_exact;
           v.permitted += n - n_exact;
         };
-        const auto clear_upto = [&](std::uint32_t end) { with_planes(clear_run, end); };
         std::uint32_t span_end = v.width;
         if (clear_point) {
           const SceneOracle::RowSpan& r = reach[y - y0];
           const std::uint32_t s0 = r.x0 < r.x1 ? std::uint32_t(r.x0) : v.width;
           span_end = r.x0 < r.x1 ? std::uint32_t(r.x1) : v.width;
-          clear_upto(s0);
+          with_planes(clear_run, s0);
         }
         while (x < span_end)
           if (with_planes(run, span_end)) judge_pixel(x, y, frow[x], false), ++x;
-        if (clear_point) clear_upto(v.width);
+        if (clear_point) with_planes(clear_run, v.width);
         continue;
       }
       for (; x < v.width; ++x)
