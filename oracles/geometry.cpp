@@ -501,26 +501,61 @@ ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile&
 }
 
 namespace {
-// The filtered test of edge k at subpixel point (X, Y) over every candidate (box) position:
-// +1 surely positive, -1 surely negative, 0 undecided.
-int edge_sure(const Prim& t, int k, double X, double Y) {
-  const ScreenVertex& a = t.v[(k + 1) % 3];
-  const ScreenVertex& b = t.v[(k + 2) % 3];
-  const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
-  const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
-  const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
-  const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
-  const double ex = cx2 - cx1, ey = cy2 - cy1, u = Y - cy1, w = X - cx1;
-  const double e = ex * u - ey * w;
-  // The slack term: slack (|dx| + |dy|) of the candidate's own direction, which differs from the
-  // centres' (ex, ey) by up to the two boxes' half widths an axis.
-  const double B = (hx1 + hx2) * std::abs(u) + std::abs(ex) * hy1 + (hx1 + hx2) * hy1 +
-                   (hy1 + hy2) * std::abs(w) + std::abs(ey) * hx1 + (hy1 + hy2) * hx1 +
-                   double(t.edge_slack[std::size_t(k)]) * (std::abs(ex) + std::abs(ey) + hx1 + hx2 + hy1 + hy2);
-  const double err = 0x1p-50 * (std::abs(ex * u) + std::abs(ey * w) + B) + 0x1p-1000;
+// The filter's constants of edge k (from vertex a = v[k+1] to b = v[k+2]), in subpixels: a's box
+// centre (cx, cy) and the centres' difference (ex, ey), both boxes' half widths, and the
+// constant part of the box term.
+//
+// A candidate a' = a + d1, b' = b + d2 (|d1x| <= h1x, ...) changes the edge function
+// e = ex (Y - cy) - ey (X - cx) by
+//   d2x (Y - a'y) - d2y (X - a'x) - d1x (Y - by) + d1y (X - bx)
+// (expand (ex + d2x - d1x)(Y - cy - d1y) - (ey + d2y - d1y)(X - cx - d1x)), so by at most
+//   h2x |u| + h2y |w| + h1x |u - ey| + h1y |w - ex| + h2x h1y + h2y h1x
+// with u = Y - cy, w = X - cx: each box weighted by the sample's distance from the other end,
+// which is half the old bound's (hx1 + hx2) |u| + ... mid-edge and never more than it. The
+// slack term: slack (|dx| + |dy|) of the candidate's own direction, which differs from the
+// centres' by up to both boxes' half widths an axis.
+struct EdgeConsts {
+  double ex, ey, cx, cy, h1x, h1y, h2x, h2y, b0;
+};
+
+EdgeConsts edge_consts(const Prim& t, int k) {
+  // Halves of subpixel integers below 2^50: every quantity here, and u, w, u - ey, w - ex in
+  // sure_at, is exact.
+  const ScreenVertex& a = t.v[std::size_t((k + 1) % 3)];
+  const ScreenVertex& b = t.v[std::size_t((k + 2) % 3)];
+  EdgeConsts c;
+  c.cx = 0.5 * (double(a.xlo) + double(a.xhi)), c.h1x = 0.5 * double(a.xhi - a.xlo);
+  c.cy = 0.5 * (double(a.ylo) + double(a.yhi)), c.h1y = 0.5 * double(a.yhi - a.ylo);
+  const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), cy2 = 0.5 * (double(b.ylo) + double(b.yhi));
+  c.h2x = 0.5 * double(b.xhi - b.xlo), c.h2y = 0.5 * double(b.yhi - b.ylo);
+  c.ex = cx2 - c.cx, c.ey = cy2 - c.cy;
+  // Seven operations on non-negative terms, rounded up by far more than their rounding
+  // (2^-53 each of the sum), so that B in sure_at rounds at most eight times more.
+  c.b0 = (c.h2x * c.h1y + c.h2y * c.h1x +
+          double(t.edge_slack[std::size_t(k)]) * (std::abs(c.ex) + std::abs(c.ey) + c.h1x + c.h2x + c.h1y + c.h2y)) *
+         (1 + 0x1p-45);
+  return c;
+}
+
+// +1 surely positive, -1 surely negative, 0 undecided, for every candidate position. e rounds
+// at most three times and B eight (2^-53 of the sum of their terms' magnitudes a time), the
+// comparisons' sums twice more: the allowance 2^-49 of those sums covers them all.
+inline int sure_at(double ex, double ey, double cx, double cy, double h1x, double h1y, double h2x,
+                   double h2y, double b0, double X, double Y) {
+  const double u = Y - cy, w = X - cx;
+  const double eu = ex * u, ew = ey * w;
+  const double e = eu - ew;
+  const double B = h2x * std::abs(u) + h2y * std::abs(w) + h1x * std::abs(u - ey) + h1y * std::abs(w - ex) + b0;
+  const double err = 0x1p-49 * (std::abs(eu) + std::abs(ew) + B) + 0x1p-1000;
   if (e + B + err < 0) return -1;
   if (e - B - err > 0) return 1;
   return 0;
+}
+
+// The filtered test of edge k at subpixel point (X, Y) over every candidate (box) position.
+int edge_sure(const Prim& t, int k, double X, double Y) {
+  const EdgeConsts c = edge_consts(t, k);
+  return sure_at(c.ex, c.ey, c.cx, c.cy, c.h1x, c.h1y, c.h2x, c.h2y, c.b0, X, Y);
 }
 }  // namespace
 
@@ -547,39 +582,17 @@ EdgeFilter EdgeFilter::of(const Prim& t) {
   EdgeFilter f;
   f.ok = t.kind == PrimKind::triangle && t.stable && !t.wild;
   for (int k = 0; k < 3 && f.ok; ++k) {
-    // edge_sure's quantities (exact: halves of subpixel integers below 2^50).
-    const ScreenVertex& a = t.v[std::size_t((k + 1) % 3)];
-    const ScreenVertex& b = t.v[std::size_t((k + 2) % 3)];
-    const double cx1 = 0.5 * (double(a.xlo) + double(a.xhi)), hx1 = 0.5 * double(a.xhi - a.xlo);
-    const double cy1 = 0.5 * (double(a.ylo) + double(a.yhi)), hy1 = 0.5 * double(a.yhi - a.ylo);
-    const double cx2 = 0.5 * (double(b.xlo) + double(b.xhi)), hx2 = 0.5 * double(b.xhi - b.xlo);
-    const double cy2 = 0.5 * (double(b.ylo) + double(b.yhi)), hy2 = 0.5 * double(b.yhi - b.ylo);
-    f.ex[k] = cx2 - cx1, f.ey[k] = cy2 - cy1, f.cx[k] = cx1, f.cy[k] = cy1;
-    f.bu[k] = hx1 + hx2, f.bw[k] = hy1 + hy2;
-    // edge_sure's constant box terms; their eleven operations' rounding (at most 2^-53 each of
-    // the sum of non-negative terms, far below the 2^-45) rounded up, so that B in sure()
-    // rounds at most four times. The slack term as edge_sure's: slack (|dx| + |dy|) over every
-    // candidate direction.
-    f.b0[k] = (std::abs(f.ex[k]) * hy1 + f.bu[k] * hy1 + std::abs(f.ey[k]) * hx1 + f.bw[k] * hx1 +
-               double(t.edge_slack[std::size_t(k)]) * (std::abs(f.ex[k]) + std::abs(f.ey[k]) + f.bu[k] + f.bw[k])) *
-              (1 + 0x1p-45);
-    f.ok = std::isfinite(f.b0[k]);
+    const EdgeConsts c = edge_consts(t, k);
+    f.ex[k] = c.ex, f.ey[k] = c.ey, f.cx[k] = c.cx, f.cy[k] = c.cy;
+    f.h1x[k] = c.h1x, f.h1y[k] = c.h1y, f.h2x[k] = c.h2x, f.h2y[k] = c.h2y, f.b0[k] = c.b0;
+    f.ok = std::isfinite(c.b0);
   }
   return f;
 }
 
-// edge_sure with the constants of EdgeFilter::of: +1 surely positive, -1 surely negative, 0
-// undecided, for every candidate position. e and B round at most four times each (2^-53 of the
-// sum of their terms' magnitudes a time): the allowance 2^-50 of those sums covers both.
+// edge_sure with the constants of EdgeFilter::of.
 int EdgeFilter::sure(int k, double X, double Y) const {
-  const double u = Y - cy[k], w = X - cx[k];
-  const double eu = ex[k] * u, ew = ey[k] * w;
-  const double e = eu - ew;
-  const double B = bu[k] * std::abs(u) + bw[k] * std::abs(w) + b0[k];
-  const double err = 0x1p-50 * (std::abs(eu) + std::abs(ew) + B) + 0x1p-1000;
-  if (e + B + err < 0) return -1;
-  if (e - B - err > 0) return 1;
-  return 0;
+  return sure_at(ex[k], ey[k], cx[k], cy[k], h1x[k], h1y[k], h2x[k], h2y[k], b0[k], X, Y);
 }
 
 Cover EdgeFilter::block(const PixelBox& r, double S) const {

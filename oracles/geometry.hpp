@@ -170,10 +170,12 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
                    SampleVerdict& out);
 // classify_fast's filtered edge test with its per-edge constants computed once per triangle
 // (the judge's fast pass): e = ex (Y - cy) - ey (X - cx) against the box term
-// B = bu |Y - cy| + bw |X - cx| + b0 (b0 rounded up) and an allowance for the rounding.
+// B = h2x |u| + h2y |w| + h1x |u - ey| + h1y |w - ex| + b0 (u = Y - cy, w = X - cx; h1, h2: the
+// end points' box half widths; b0 rounded up) and an allowance for the rounding.
 struct EdgeFilter {
   bool ok = false;  // a stable, modelled triangle (else every method says undecided)
-  double ex[3] = {}, ey[3] = {}, cx[3] = {}, cy[3] = {}, bu[3] = {}, bw[3] = {}, b0[3] = {};
+  double ex[3] = {}, ey[3] = {}, cx[3] = {}, cy[3] = {};
+  double h1x[3] = {}, h1y[3] = {}, h2x[3] = {}, h2y[3] = {}, b0[3] = {};
   static EdgeFilter of(const Prim& t);
   // Edge k at subpixel point (X, Y): +1 surely positive, -1 surely negative, 0 undecided.
   int sure(int k, double X, double Y) const;

@@ -201,5 +201,66 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
             << " by the fast pass's filter, " << decided_block << " 3x3 blocks by its block test\n";
 }
 
+// Long edges whose ends have wide candidate boxes (clipped vertices far outside the viewport,
+// either-way snapping), samples at any subpixel within the old box term's reach of the edge
+// (where the box term decides): the filter agrees with the exact corner evaluation wherever it
+// decides, and it decides most samples farther from the edge than its own box term.
+TEST(FastPath, AgreesWithExactOnLongEdgesWithWideBoxes) {
+  std::mt19937_64 rng(2718);
+  std::uniform_int_distribution<int> coord(-(1 << 20), 1 << 20), width(0, 64), slack(0, 2);
+  std::uniform_real_distribution<double> along(0.0, 1.0), across(-1.0, 1.0);
+  const PrecisionProfile p = spec_profile();
+  int decided = 0, total = 0, far = 0, far_decided = 0;
+  for (int tri = 0; tri < 3000; ++tri) {
+    std::array<ScreenVertex, 3> v;
+    for (auto& sv : v) {
+      sv.xlo = coord(rng), sv.ylo = coord(rng);
+      sv.xhi = sv.xlo + width(rng), sv.yhi = sv.ylo + width(rng);
+    }
+    Prim t = make_triangle(v, 8);
+    if (tri % 2) for (auto& sl : t.edge_slack) sl = std::uint8_t(slack(rng));
+    const EdgeFilter ef = EdgeFilter::of(t);
+    if (!ef.ok) continue;
+    for (int k = 0; k < 3; ++k) {
+      const ScreenVertex& a = t.v[std::size_t((k + 1) % 3)];
+      const ScreenVertex& b = t.v[std::size_t((k + 2) % 3)];
+      const double ax = 0.5 * double(a.xlo + a.xhi), ay = 0.5 * double(a.ylo + a.yhi);
+      const double bx = 0.5 * double(b.xlo + b.xhi), by = 0.5 * double(b.ylo + b.yhi);
+      const double len = std::hypot(bx - ax, by - ay);
+      if (len < 1) continue;
+      // The older, wider box term's reach mid-edge: (h1 + h2) times the edge's length an axis.
+      const double reach = (double(a.xhi - a.xlo) + double(b.xhi - b.xlo) + double(a.yhi - a.ylo) +
+                            double(b.yhi - b.ylo)) + 8;
+      for (int s = 0; s < 40; ++s) {
+        const double f = along(rng), d = across(rng) * reach;
+        const std::int64_t X = std::llround(ax + f * (bx - ax) - d * (by - ay) / len);
+        const std::int64_t Y = std::llround(ay + f * (by - ay) + d * (bx - ax) / len);
+        const int e = ef.sure(k, double(X), double(Y));
+        // The exact state of this one edge, every corner of both boxes.
+        const SampleVerdict ex = classify_exact(t, X, Y, p);
+        ++total;
+        if (e != 0) {
+          ++decided;
+          // A surely negative edge excludes the sample; a surely positive one is not undecided.
+          if (e < 0) ASSERT_EQ(int(ex.cover), int(Cover::must_not)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
+          else ASSERT_FALSE(ex.undecided_edges & (1u << k)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
+        }
+        // Farther from the edge than the box term's mid-edge half (f in [1/4, 3/4]): decided.
+        const double h = 0.5 * reach * std::max(f, 1 - f);
+        if (std::abs(d) > h + 4 && f > 0.25 && f < 0.75) ++far, far_decided += e != 0;
+      }
+    }
+  }
+  EXPECT_GT(total, 300000);
+  EXPECT_GT(decided, total / 4);
+  // The bound weights each end's box by the sample's distance from the other end, so mid-edge
+  // it reaches max(f, 1 - f) of the boxes' widths: beyond that, every sample is decided but for
+  // rounding at the margin. (The older bound weighted the first end's box by 1 + f: with it
+  // about 3% of these stay undecided, and this fails.)
+  EXPECT_GT(far_decided, far * 99 / 100) << far_decided << " of " << far;
+  std::cout << "[ long edges ] " << decided << " of " << total << " samples decided, " << far_decided << " of "
+            << far << " beyond the box term's mid-edge reach\n";
+}
+
 }  // namespace
 }  // namespace rasterproof::oracles
