@@ -39,7 +39,7 @@ int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d16 ? 16 
 // Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? (VkCompareOp, reference
 // OP test.) T: double for the envelope's intervals, float for the fast pass's stored ends.
 template <class T>
-inline void compare_ends(CompareOp op, T al, T ah, T bl, T bh, bool& can_pass, bool& can_fail) {
+[[gnu::always_inline]] inline void compare_ends(CompareOp op, T al, T ah, T bl, T bh, bool& can_pass, bool& can_fail) {
   const bool pt = al == ah && bl == bh && al == bl;  // both the same single value
   const bool overlap = al <= bh && bl <= ah;
   switch (op) {
@@ -1184,6 +1184,19 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
         }
         return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
       };
+      // sample_cover's verdict from the pixel's filter state (EdgeFilter::block_states).
+      const auto state_cover = [&](std::uint8_t st, std::int32_t x, std::int32_t y) {
+        if (st & EdgeFilter::kSurelyOut) {
+          ++coverage_stats.samples_fast;
+          return Cover::must_not;
+        }
+        bool exact = false;
+        const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
+        const Cover f = st ? EdgeFilter::exact_edges(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, st, exact)
+                           : Cover::must;
+        ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
+        return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
+      };
       // The block's verdict (EdgeFilter::block: may where the filter does not apply); `edges`:
       // those it leaves open over b.
       const auto block_cover = [&](const PixelBox& b, unsigned& edges) {
@@ -1200,13 +1213,19 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
         // MUST pixels of a block of at most 4x4 go to fast_block together (one budget).
         const bool small = b.x1 - b.x0 <= 4 && b.y1 - b.y0 <= 4;
         std::uint16_t must = 0;
+        // An undecided block's filter states, all its centres at once (EdgeFilter::block_states).
+        std::uint8_t states[16];
+        const bool by_states = block == Cover::may && small && ef.ok;
+        if (by_states) ef.block_states(b, S, edges, states);
         for (std::int32_t y = b.y0; y < b.y1; ++y)
           for (std::int32_t x = b.x0; x < b.x1; ++x) {
             FastPixel& px = at(x, y);
             if (!px.single && px.may_prim < 0) continue;
             Cover c = block;
             if (c == Cover::may) {
-              c = sample_cover(x, y, edges);
+              c = by_states && t.bbox.contains(x, y)
+                      ? state_cover(states[(y - b.y0) * (b.x1 - b.x0) + (x - b.x0)], x, y)
+                      : sample_cover(x, y, edges);
             } else if (fast) {
               ++coverage_stats.samples_fast;
             }

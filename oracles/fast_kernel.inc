@@ -238,6 +238,9 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     [[maybe_unused]] float zls[kTile], zhs[kTile];
     [[maybe_unused]] bool zok[kTile];
     if constexpr (kDepth) RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.zslop, f.zM, kIntegerMargin, nearest, zls, zhs, zok);
+    // The row's pixels, the depth op a constant of each copy (the orderings; the others share
+    // one copy testing the op itself).
+    const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() {
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
@@ -256,7 +259,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
           continue;
         }
         bool pass = true, fail = false;
-        compare_ends(f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
+        compare_ends(kConstOp ? kOp : f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
         if (pass && fail) {
           px.single = false;  // undecided
           continue;
@@ -283,6 +286,12 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
           if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
       }
     }
+    };
+    using scene::CompareOp;
+    if (!kDepth) columns.template operator()<CompareOp::always, false>();
+    else if (f.depth_op == CompareOp::less) columns.template operator()<CompareOp::less, true>();
+    else if (f.depth_op == CompareOp::less_or_equal) columns.template operator()<CompareOp::less_or_equal, true>();
+    else columns.template operator()<CompareOp::always, false>();
   }
   if (count) coverage_stats.samples_fast += n;
   envelope_stats.fast_fragments += fragments;

@@ -520,7 +520,7 @@ struct EdgeConsts {
 
 EdgeConsts edge_consts(const Prim& t, int k) {
   // Halves of subpixel integers below 2^50: every quantity here, and u, w, u - ey, w - ex in
-  // sure_at, is exact.
+  // row_half and col_half, is exact.
   const ScreenVertex& a = t.v[std::size_t((k + 1) % 3)];
   const ScreenVertex& b = t.v[std::size_t((k + 2) % 3)];
   EdgeConsts c;
@@ -530,32 +530,42 @@ EdgeConsts edge_consts(const Prim& t, int k) {
   c.h2x = 0.5 * double(b.xhi - b.xlo), c.h2y = 0.5 * double(b.yhi - b.ylo);
   c.ex = cx2 - c.cx, c.ey = cy2 - c.cy;
   // Seven operations on non-negative terms, rounded up by far more than their rounding
-  // (2^-53 each of the sum), so that B in sure_at rounds at most eight times more.
+  // (2^-53 each of the sum), so that B in sure_halves rounds at most eight times more.
   c.b0 = (c.h2x * c.h1y + c.h2y * c.h1x +
           double(t.edge_slack[std::size_t(k)]) * (std::abs(c.ex) + std::abs(c.ey) + c.h1x + c.h2x + c.h1y + c.h2y)) *
          (1 + 0x1p-45);
   return c;
 }
 
-// +1 surely positive, -1 surely negative, 0 undecided, for every candidate position. e rounds
-// at most three times and B eight (2^-53 of the sum of their terms' magnitudes a time), the
-// comparisons' sums twice more: the allowance 2^-49 of those sums covers them all.
-inline int sure_at(double ex, double ey, double cx, double cy, double h1x, double h1y, double h2x,
-                   double h2y, double b0, double X, double Y) {
-  const double u = Y - cy, w = X - cx;
-  const double eu = ex * u, ew = ey * w;
-  const double e = eu - ew;
-  const double B = h2x * std::abs(u) + h2y * std::abs(w) + h1x * std::abs(u - ey) + h1y * std::abs(w - ex) + b0;
-  const double err = 0x1p-49 * (std::abs(eu) + std::abs(ew) + B) + 0x1p-1000;
-  if (e + B + err < 0) return -1;
-  if (e - B - err > 0) return 1;
+// The test below in two halves: the terms in the sample's row (u = Y - cy) and in its column
+// (w = X - cx), each computed once for a row or column of samples (EdgeFilter::block, block_states).
+struct EdgeHalf {
+  double e, B, A;  // ex u and h2x |u| + h1x |u - ey| (row); ey w and h2y |w| + h1y |w - ex| (column); |e| + B
+};
+inline EdgeHalf row_half(double ex, double ey, double cy, double h1x, double h2x, double Y) {
+  const double u = Y - cy, e = ex * u, B = h2x * std::abs(u) + h1x * std::abs(u - ey);
+  return {e, B, std::abs(e) + B};
+}
+inline EdgeHalf col_half(double ex, double ey, double cx, double h1y, double h2y, double X) {
+  const double w = X - cx, e = ey * w, B = h2y * std::abs(w) + h1y * std::abs(w - ex);
+  return {e, B, std::abs(e) + B};
+}
+// +1 surely positive, -1 surely negative, 0 undecided, for every candidate position: the edge
+// function e = ex u - ey w against B = (B_row + B_col) + b0. e rounds at most three times and B
+// eight (2^-53 of the sum of their terms' magnitudes a time), the comparisons' sums twice more:
+// the allowance 2^-49 of those sums covers them all.
+inline int sure_halves(const EdgeHalf& r, const EdgeHalf& c, double b0) {
+  const double e = r.e - c.e;
+  const double M = ((r.B + c.B) + b0) + (0x1p-49 * ((r.A + c.A) + b0) + 0x1p-1000);
+  if (e + M < 0) return -1;
+  if (e - M > 0) return 1;
   return 0;
 }
 
 // The filtered test of edge k at subpixel point (X, Y) over every candidate (box) position.
 int edge_sure(const Prim& t, int k, double X, double Y) {
   const EdgeConsts c = edge_consts(t, k);
-  return sure_at(c.ex, c.ey, c.cx, c.cy, c.h1x, c.h1y, c.h2x, c.h2y, c.b0, X, Y);
+  return sure_halves(row_half(c.ex, c.ey, c.cy, c.h1x, c.h2x, Y), col_half(c.ex, c.ey, c.cx, c.h1y, c.h2y, X), c.b0);
 }
 }  // namespace
 
@@ -592,7 +602,8 @@ EdgeFilter EdgeFilter::of(const Prim& t) {
 
 // edge_sure with the constants of EdgeFilter::of.
 int EdgeFilter::sure(int k, double X, double Y) const {
-  return sure_at(ex[k], ey[k], cx[k], cy[k], h1x[k], h1y[k], h2x[k], h2y[k], b0[k], X, Y);
+  return sure_halves(row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y), col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X),
+                     b0[k]);
 }
 
 Cover EdgeFilter::block(const PixelBox& r, double S) const {
@@ -609,16 +620,37 @@ Cover EdgeFilter::block(const PixelBox& r, double S, unsigned& edges) const {
   unsigned open = 0;
   for (int k = 0; k < 3; ++k) {
     if (!(edges & (1u << k))) continue;
-    int neg = 0, pos = 0;
-    for (int c = 0; c < 4; ++c) {
-      const int e = sure(k, X[c & 1], Y[c >> 1]);
-      neg += e < 0, pos += e > 0;
+    // sure() at the four corners, its row and column halves once each.
+    const EdgeHalf r[2] = {row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y[0]), row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y[1])};
+    const EdgeHalf c[2] = {col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X[0]), col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X[1])};
+    bool all_neg = true, all_pos = true;
+    for (int q = 0; q < 4; ++q) {
+      const int e = sure_halves(r[q >> 1], c[q & 1], b0[k]);
+      all_neg = all_neg && e < 0, all_pos = all_pos && e > 0;
     }
-    if (neg == 4) return Cover::must_not;
-    if (pos != 4) open |= 1u << k;
+    if (all_neg) return Cover::must_not;
+    if (!all_pos) open |= 1u << k;
   }
   edges = open;
   return open ? Cover::may : Cover::must;
+}
+
+void EdgeFilter::block_states(const PixelBox& r, double S, unsigned edges, std::uint8_t* st) const {
+  const std::int32_t nx = r.x1 - r.x0, ny = r.y1 - r.y0;
+  for (std::int32_t i = 0; i < nx * ny; ++i) st[i] = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (!(edges & (1u << k))) continue;
+    EdgeHalf c[4];
+    for (std::int32_t x = 0; x < nx; ++x)
+      c[x] = col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], double(r.x0 + x) * S + S / 2);
+    for (std::int32_t y = 0; y < ny; ++y) {
+      const EdgeHalf rh = row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], double(r.y0 + y) * S + S / 2);
+      for (std::int32_t x = 0; x < nx; ++x) {
+        const int e = sure_halves(rh, c[x], b0[k]);
+        st[y * nx + x] |= std::uint8_t(e < 0 ? kSurelyOut : e == 0 ? 1u << k : 0u);
+      }
+    }
+  }
 }
 
 Cover EdgeFilter::sample(double X, double Y) const {
@@ -649,9 +681,14 @@ Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, co
     if (e < 0) return Cover::must_not;
     if (e == 0) undecided |= 1 << k;
   }
+  return exact_edges(t, X, Y, p, unsigned(undecided), exact);
+}
+
+Cover EdgeFilter::exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                              unsigned undecided, bool& exact) {
   bool may = false;
   for (int k = 0; k < 3; ++k) {
-    if (!(undecided & (1 << k))) continue;
+    if (!(undecided & (1u << k))) continue;
     exact = true;
     int sign;
     const int st = edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,

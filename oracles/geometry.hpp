@@ -195,6 +195,15 @@ struct EdgeFilter {
   // Edges outside `edges` are known surely positive at the sample (block).
   Cover sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact,
                      unsigned edges = 7) const;
+  // The filter's states of the pixel centres of r (at most 4x4; row-major in st): kSurelyOut
+  // where an edge in `edges` is surely negative, else the bits of those it leaves undecided
+  // (the others in `edges` surely positive). The same decisions as sure() at each centre.
+  static constexpr std::uint8_t kSurelyOut = 0x80;
+  void block_states(const PixelBox& r, double S, unsigned edges, std::uint8_t* st) const;
+  // classify_exact's verdict of t at (X, Y) where the edges outside `undecided` are surely
+  // positive: the exact corner evaluation of the others (`exact`: set if there were any).
+  static Cover exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                           unsigned undecided, bool& exact);
 };
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,

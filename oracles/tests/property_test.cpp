@@ -175,6 +175,19 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
         unsigned open = 7;
         const Cover bo = ef.block(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256, open);
         ASSERT_EQ(int(bo), int(bc));
+        // The states of the block's centres: sure()'s decision on each open edge at each of them.
+        std::uint8_t st[9];
+        ef.block_states(PixelBox{px - 1, py - 1, px + 2, py + 2}, 256, open, st);
+        for (int q = 0; q < 9; ++q) {
+          const double SX = double(px - 1 + q % 3) * 256 + 128, SY = double(py - 1 + q / 3) * 256 + 128;
+          std::uint8_t want = 0;
+          for (int k = 0; k < 3; ++k) {
+            if (!(open & (1u << k))) continue;
+            const int e = ef.sure(k, SX, SY);
+            want |= std::uint8_t(e < 0 ? EdgeFilter::kSurelyOut : e == 0 ? 1u << k : 0u);
+          }
+          ASSERT_EQ(int(st[q]), int(want)) << "states, tri " << tri << " pixel " << q;
+        }
         if (bo != Cover::must_not)
           for (std::int32_t yy = py - 1; yy <= py + 1; ++yy)
             for (std::int32_t xx = px - 1; xx <= px + 1; ++xx) {
