@@ -1095,6 +1095,9 @@ KernelIsa set_kernel_isa(KernelIsa isa) {
   return isa;
 }
 
+// The band is written for every pixel: keep a history in 48 bytes.
+static_assert(sizeof(FastPixel) == 48);
+
 FastPixel SceneOracle::clear_history() const {
   FastPixel init;
   for (int k = 0; k < 4; ++k) init.set_color(k, clear_.color[std::size_t(k)]);
@@ -1231,7 +1234,12 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
             }
             if (c == Cover::must_not) continue;
             if (!px.single) {
-              px.may_prim = -1;  // a fragment after the pending MAY one: evaluate() decides
+              // A second MAY fragment after the pending one stays pending too (FastPixel::
+              // may_next); anything else after it: evaluate() decides.
+              if (fast && c == Cover::may && g.rect_must.contains(x, y) && px.may_next == 0 && i - px.may_prim < 32768)
+                px.may_next = std::int16_t(i - px.may_prim);
+              else
+                px.may_prim = -1;
               continue;
             }
             if (fast && c == Cover::may && g.rect_must.contains(x, y)) {
@@ -1274,12 +1282,15 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
   }
 }
 
-bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out) {
-  if (before.may_prim < 0 || std::size_t(before.may_prim) >= prims_.size()) return false;
+bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out,
+                                  int which) {
+  if (before.may_prim < 0 || (which != 0 && (which != 1 || before.may_next <= 0))) return false;
+  const std::int64_t prim = std::int64_t(before.may_prim) + (which ? before.may_next : 0);
+  if (std::size_t(prim) >= prims_.size()) return false;
   out = before;
   out.single = true;
-  out.may_prim = -1;
-  return fast_apply(before.may_prim, x, y, out);
+  out.may_prim = -1, out.may_next = 0;
+  return fast_apply(int(prim), x, y, out);
 }
 
 void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,

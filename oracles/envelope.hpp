@@ -89,10 +89,16 @@ struct FastPixel {
   std::array<float, 4> clo{}, chi{};
   float zlo = 0, zhi = 0;
   bool single = true;  // false: the pass could not follow this pixel; evaluate() decides it
+  // With may_prim >= 0 (a second pending MAY fragment): its primitive is may_prim + may_next.
+  std::int16_t may_next = 0;
   // With single false: >= 0 when the pass stopped at one MAY fragment of this fast-class
   // triangle that nothing after it reached. The history above is then the pixel's without the
   // fragment (admissible: the sample not covered), and SceneOracle::may_alternative gives the
   // one with it; the judge tries both before evaluate().
+  // With a second such fragment after it (may_next > 0) and nothing after that, the history
+  // above is the pixel's before both, and the judge tries each of them alone (may_alternative
+  // 0 and 1): exactly one of two MAY fragments covering the sample is always admissible (were
+  // they a shared edge's pair, the one way it may be), neither or both not always.
   std::int32_t may_prim = -1;
   Iv color(int k) const { return {double(clo[std::size_t(k)]), double(chi[std::size_t(k)])}; }
   Iv depth() const { return {double(zlo), double(zhi)}; }
@@ -165,7 +171,8 @@ class SceneOracle {
   // For a band pixel with a pending MAY fragment (FastPixel::may_prim >= 0): its history with
   // the fragment, from the one without (`before`), in `out`; false where the pass cannot follow
   // it (then evaluate() decides the pixel).
-  bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out);
+  // With two pending fragments (may_next > 0): `which` 0 applies the first alone, 1 the second.
+  bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out, int which = 0);
   const PixelState& clear_state() const { return clear_; }
 
   CoverageStats coverage_stats;

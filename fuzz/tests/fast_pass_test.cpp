@@ -31,12 +31,12 @@ bool contained(const oracles::FastPixel& f, const oracles::PixelState& s) {
 }
 
 struct Counts {
-  std::uint64_t pixels = 0, single = 0, pending = 0, alternatives = 0, outside = 0, differ = 0;
+  std::uint64_t pixels = 0, single = 0, pending = 0, pending2 = 0, alternatives = 0, outside = 0, differ = 0;
 };
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
-  if (a.single != b.single || a.may_prim != b.may_prim) return false;
+  if (a.single != b.single || a.may_prim != b.may_prim || a.may_next != b.may_next) return false;
   if (!a.single && a.may_prim < 0) return true;  // evaluate() decides it: the history is not used
   for (int k = 0; k < 4; ++k)
     if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
@@ -46,7 +46,7 @@ bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
 
 std::string describe(const oracles::FastPixel& f) {
   std::ostringstream o;
-  o << (f.single ? "" : f.may_prim >= 0 ? "pending MAY " : "not followed ");
+  o << (f.single ? "" : f.may_prim >= 0 ? (f.may_next > 0 ? "two pending MAY " : "pending MAY ") : "not followed ");
   for (int k = 0; k < 4; ++k) o << "rgba"[k] << " [" << f.clo[std::size_t(k)] << ", " << f.chi[std::size_t(k)] << "] ";
   o << "depth [" << f.zlo << ", " << f.zhi << "]";
   return o.str();
@@ -91,12 +91,15 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
         ++n.pixels;
         const oracles::FastPixel& f = band[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)];
         // Followed, or stopped at a pending MAY fragment: then both histories, without and
-        // with it, must lie inside the envelope.
-        oracles::FastPixel with;
+        // with it, must lie inside the envelope. At two pending ones: each alone.
+        oracles::FastPixel with, with2;
         const bool pending = !f.single && f.may_prim >= 0;
+        const bool two = pending && f.may_next > 0;
         const bool alternative = pending && o.may_alternative(f, x, y, with);
+        const bool alternative2 = two && o.may_alternative(f, x, y, with2, 1);
         if (!f.single && !pending) continue;
         ++(f.single ? n.single : n.pending);
+        n.pending2 += two;
         n.alternatives += alternative;
         const oracles::PixelEnvelope e = o.evaluate(x, y);
         const auto check = [&](const oracles::FastPixel& h, const char* which) {
@@ -107,6 +110,11 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
                           << " " << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", "
                           << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
         };
+        if (two) {
+          if (alternative) check(with, "history with the first of two pending MAY fragments alone");
+          if (alternative2) check(with2, "history with the second of two pending MAY fragments alone");
+          continue;
+        }
         check(f, pending ? "history without the pending MAY fragment" : "fast history");
         if (alternative) check(with, "history with the pending MAY fragment");
       }
@@ -126,7 +134,7 @@ TEST_P(FastPass, HistoriesLieInsideTheEnvelope) {
   }
   std::cout << "[ fast pass ] " << distribution_name(dist) << ": " << n.single << " of " << n.pixels
             << " pixels followed, " << n.pending << " stopped at a MAY fragment (" << n.alternatives
-            << " with both histories)"
+            << " with both histories; " << n.pending2 << " at two)"
             << (kernels().size() > 1 ? "; the AVX2 kernel agrees with the baseline's"
                                      : "; AVX2 kernel not checked: this CPU (or build) has no AVX2")
             << "\n";

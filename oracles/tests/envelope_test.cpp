@@ -184,6 +184,46 @@ TEST(Judge, KernelChoiceFallsBackAndKeepsTheVerdict) {
   set_kernel_isa(saved);
 }
 
+// Two triangles sharing a diagonal through pixel centres: under the spec profile either may
+// take those samples (a shared edge's pair). The fast pass keeps both fragments pending and the
+// judge tries each alone, so every pixel is followed (none is evaluated in full); the other
+// triangle's colour there is admissible, the clear colour (neither) is not.
+TEST(Judge, TwoPendingMayFragmentsAreEachTriedAlone) {
+  scene::Scene s = test::make_scene(16, 16);
+  test::add_tri(s, {test::at(s, 0, 0), test::at(s, 16, 0), test::at(s, 16, 16), test::at(s, 0, 0),
+                    test::at(s, 16, 16), test::at(s, 0, 16)},
+                {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}});
+  const PrecisionProfile p = spec_profile();
+  // The pass leaves the diagonal's pixels with two pending fragments.
+  SceneOracle o(s, p);
+  std::vector<FastPixel> band;
+  int two = 0;
+  for (std::int32_t y0 = 0; y0 < 16; y0 += kEnvelopeTile) {
+    o.fast_band(y0, band);
+    for (const FastPixel& f : band) two += !f.single && f.may_prim >= 0 && f.may_next > 0;
+  }
+  EXPECT_GE(two, 8);
+  const image::Framebuffer ref = pipeline::render(s);
+  const Verdict clean = judge(s, ref, &ref, p);
+  EXPECT_EQ(clean.violation, 0u);
+  EXPECT_EQ(clean.fast_pixels, 256u);
+  // A diagonal pixel in the other triangle's colour: still followed and admissible.
+  image::Framebuffer fb = ref;
+  const std::size_t i = fb.index(7, 7) * 4;
+  const bool red = fb.color8[i] == 255;
+  fb.color8[i] = red ? 0 : 255, fb.color8[i + 2] = red ? 255 : 0;
+  const Verdict other = judge(s, fb, &ref, p);
+  EXPECT_EQ(other.violation, 0u);
+  EXPECT_EQ(other.permitted, 1u);
+  EXPECT_EQ(other.fast_pixels, 256u);
+  // Neither triangle's: exactly one of the pair covers the sample.
+  fb.color8[i] = 0, fb.color8[i + 2] = 0;
+  const Verdict none = judge(s, fb, &ref, p);
+  ASSERT_EQ(none.violation, 1u);
+  EXPECT_EQ(none.violations.front().x, 7);
+  EXPECT_EQ(none.violations.front().y, 7);
+}
+
 // Rows where a primitive reaches only some pixels: the pixels on both sides of its span keep
 // the clear state, and a colour or a depth changed there (at positions not on a multiple of
 // four) is a violation at that pixel alone; every other pixel stays exact against the reference.
