@@ -240,7 +240,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     if constexpr (kDepth) RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.zslop, f.zM, kIntegerMargin, nearest, zls, zhs, zok);
     // The row's pixels, the depth op a constant of each copy (the orderings; the others share
     // one copy testing the op itself).
-    const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() {
+    const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() __attribute__((always_inline)) {
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
