@@ -1235,14 +1235,18 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
             if (c == Cover::must_not) continue;
             if (!px.single) {
               // A second MAY fragment after the pending one stays pending too (FastPixel::
-              // may_next); anything else after it: evaluate() decides.
-              if (fast && c == Cover::may && g.rect_must.contains(x, y) && px.may_next == 0 && i - px.may_prim < 32768)
+              // may_next); a MUST one takes the pending ones in one chosen way and the pass
+              // goes on (resolve_pending); anything else: evaluate() decides.
+              if (fast && c == Cover::may && g.rect_must.contains(x, y) && px.may_next == 0 && i - px.may_prim < 32768) {
                 px.may_next = std::int16_t(i - px.may_prim);
-              else
+                continue;
+              }
+              if (c != Cover::must || !resolve_pending(px, x, y)) {
                 px.may_prim = -1;
-              continue;
+                continue;
+              }
             }
-            if (fast && c == Cover::may && g.rect_must.contains(x, y)) {
+            if (fast && c == Cover::may && g.rect_must.contains(x, y) && !px.chosen) {
               // The sample may or may not be covered: the history so far is the pixel's
               // without the fragment; the judge computes the one with it (may_alternative).
               px.single = false;
@@ -1280,6 +1284,23 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
       descend(descend, R, 7, kTile);
     }
   }
+}
+
+bool SceneOracle::resolve_pending(FastPixel& px, std::int32_t x, std::int32_t y) {
+  if (px.single) return true;
+  if (px.may_prim < 0) return false;
+  if (px.may_next == 0) {
+    px.single = true, px.may_prim = -1, px.chosen = true;  // the fragment not covering
+    return true;
+  }
+  FastPixel first;
+  if (!may_alternative(px, x, y, first, 0)) {
+    px.may_prim = -1;
+    return false;
+  }
+  px = first;  // the first alone
+  px.chosen = true;
+  return true;
 }
 
 bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out,

@@ -89,6 +89,9 @@ struct FastPixel {
   std::array<float, 4> clo{}, chi{};
   float zlo = 0, zhi = 0;
   bool single = true;  // false: the pass could not follow this pixel; evaluate() decides it
+  // Followed past pending MAY fragments in one chosen way (SceneOracle::resolve_pending): a
+  // later MAY fragment is not left pending (it could be a chosen one's pair).
+  bool chosen = false;
   // With may_prim >= 0 (a second pending MAY fragment): its primitive is may_prim + may_next.
   std::int16_t may_next = 0;
   // With single false: >= 0 when the pass stopped at one MAY fragment of this fast-class
@@ -171,6 +174,12 @@ class SceneOracle {
   // For a band pixel with a pending MAY fragment (FastPixel::may_prim >= 0): its history with
   // the fragment, from the one without (`before`), in `out`; false where the pass cannot follow
   // it (then evaluate() decides the pixel).
+  // A pixel with pending MAY fragments that a later MUST one reaches: its history in one
+  // admissible way of taking them (one fragment: not covered; two: the first alone, exactly one
+  // being admissible whether or not they pair), single and `chosen`, which the pass then
+  // follows on (evaluate() decides should the target not lie in it); false where the pixel is
+  // not followed (then its may_prim is -1).
+  bool resolve_pending(FastPixel& px, std::int32_t x, std::int32_t y);
   // With two pending fragments (may_next > 0): `which` 0 applies the first alone, 1 the second.
   bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out, int which = 0);
   const PixelState& clear_state() const { return clear_; }

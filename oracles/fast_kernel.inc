@@ -181,8 +181,8 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
       FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
       for (std::int32_t x = b.x0; x < b.x1; ++x) {
         if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
-        if (row[x].single) fn(x, y, row[x]);
-        else row[x].may_prim = -1;  // a fragment after a pending MAY one: evaluate() decides
+        // After pending MAY fragments: followed on in a chosen way where it can be.
+        if (row[x].single || resolve_pending(row[x], x, y)) fn(x, y, row[x]);
       }
     }
   };
@@ -244,10 +244,8 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     for (std::int32_t x = b.x0; x < b.x1; ++x) {
       if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
       FastPixel& px = row[x];
-      if (!px.single) {
-        px.may_prim = -1;  // a fragment after a pending MAY one: evaluate() decides
-        continue;
-      }
+      // After pending MAY fragments: followed on in a chosen way where it can be.
+      if (!px.single && !resolve_pending(px, x, y)) continue;
       ++n;
       const double X = x;
       [[maybe_unused]] const std::int32_t c = x - b.x0;

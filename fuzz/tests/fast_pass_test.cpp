@@ -36,7 +36,7 @@ struct Counts {
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
-  if (a.single != b.single || a.may_prim != b.may_prim || a.may_next != b.may_next) return false;
+  if (a.single != b.single || a.may_prim != b.may_prim || a.may_next != b.may_next || a.chosen != b.chosen) return false;
   if (!a.single && a.may_prim < 0) return true;  // evaluate() decides it: the history is not used
   for (int k = 0; k < 4; ++k)
     if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
