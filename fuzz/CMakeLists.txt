@@ -11,7 +11,9 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
     add_executable(oracles_${_kind}_tests "${CMAKE_SOURCE_DIR}/oracles/tests/property_test.cpp")
     target_link_libraries(oracles_${_kind}_tests PRIVATE rasterproof_oracles rasterproof_pipeline
                           rasterproof_generators GTest::gtest_main rasterproof_warnings)
-    gtest_discover_tests(oracles_${_kind}_tests PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
+    # Prefixed: the two executables hold the same test names, and a label set by name would
+    # otherwise reach both (the default suite would run none of these).
+    gtest_discover_tests(oracles_${_kind}_tests TEST_PREFIX "${_kind}." PROPERTIES LABELS ${_kind} DISCOVERY_TIMEOUT 60)
   endforeach()
   target_compile_definitions(oracles_slow_tests PRIVATE RASTERPROOF_SOUNDNESS_CASES=100000)
   foreach(_kind property slow)
