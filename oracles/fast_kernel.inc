@@ -241,49 +241,49 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     // The row's pixels, the depth op a constant of each copy (the orderings; the others share
     // one copy testing the op itself).
     const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() __attribute__((always_inline)) {
-    for (std::int32_t x = b.x0; x < b.x1; ++x) {
-      if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
-      FastPixel& px = row[x];
-      // After pending MAY fragments: followed on in a chosen way where it can be.
-      if (!px.single && !resolve_pending(px, x, y)) continue;
-      ++n;
-      const double X = x;
-      [[maybe_unused]] const std::int32_t c = x - b.x0;
-      float zl = 0, zh = 0;
-      if constexpr (kDepth) {
-        zl = zls[c], zh = zhs[c];
-        if (!zok[c]) {
+      for (std::int32_t x = b.x0; x < b.x1; ++x) {
+        if (mask && !(mask & (1u << ((y - b.y0) * 4 + (x - b.x0))))) continue;
+        FastPixel& px = row[x];
+        // After pending MAY fragments: followed on in a chosen way where it can be.
+        if (!px.single && !resolve_pending(px, x, y)) continue;
+        ++n;
+        const double X = x;
+        [[maybe_unused]] const std::int32_t c = x - b.x0;
+        float zl = 0, zh = 0;
+        if constexpr (kDepth) {
+          zl = zls[c], zh = zhs[c];
+          if (!zok[c]) {
+            if (!fast_apply(pi, x, y, px)) px.single = false;
+            continue;
+          }
+          bool pass = true, fail = false;
+          compare_ends(kConstOp ? kOp : f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
+          if (pass && fail) {
+            px.single = false;  // undecided
+            continue;
+          }
+          if (!pass) {
+            ++fragments;
+            continue;  // fails: the pixel keeps its state
+          }
+        }
+        double w1 = 0, w2 = 0;
+        if constexpr (kMode == 2) w1 = w1s[c], w2 = w2s[c];
+        float L[4], U[4];
+        if (!RP_KERNEL_NS::colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
           continue;
         }
-        bool pass = true, fail = false;
-        compare_ends(kConstOp ? kOp : f.depth_op, zl, zh, px.zlo, px.zhi, pass, fail);
-        if (pass && fail) {
-          px.single = false;  // undecided
-          continue;
+        ++fragments;
+        if (kDepth && f.depth_write) px.zlo = zl, px.zhi = zh;  // integers below 2^25: exact
+        if (lanes == 15) {
+          std::memcpy(px.clo.data(), L, 4 * sizeof(float));
+          std::memcpy(px.chi.data(), U, 4 * sizeof(float));
+        } else {
+          for (int k = 0; k < 4; ++k)
+            if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
         }
-        if (!pass) {
-          ++fragments;
-          continue;  // fails: the pixel keeps its state
-        }
       }
-      double w1 = 0, w2 = 0;
-      if constexpr (kMode == 2) w1 = w1s[c], w2 = w2s[c];
-      float L[4], U[4];
-      if (!RP_KERNEL_NS::colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
-        if (!fast_apply(pi, x, y, px)) px.single = false;
-        continue;
-      }
-      ++fragments;
-      if (kDepth && f.depth_write) px.zlo = zl, px.zhi = zh;  // integers below 2^25: exact
-      if (lanes == 15) {
-        std::memcpy(px.clo.data(), L, 4 * sizeof(float));
-        std::memcpy(px.chi.data(), U, 4 * sizeof(float));
-      } else {
-        for (int k = 0; k < 4; ++k)
-          if (lanes & (1 << k)) px.clo[std::size_t(k)] = L[k], px.chi[std::size_t(k)] = U[k];
-      }
-    }
     };
     using scene::CompareOp;
     if (!kDepth) columns.template operator()<CompareOp::always, false>();
