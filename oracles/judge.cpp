@@ -1,5 +1,6 @@
 #include "oracles/judge.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,13 @@ namespace rasterproof::oracles {
 namespace {
 
 constexpr int kMaxRelaxCandidates = 24;  // primitives tried one by one when explaining a pixel
+// Explaining a pixel that a MUST fragment covers, a primitive is blamed for unexpected coverage
+// only where it may cover a pixel within this many pixels (a rasterizer's coverage errors move
+// edges by less than a pixel). Farther away, a primitive "covering" explains a value only by
+// its extrapolated colour or depth matching by chance, and a shading error of the covering
+// fragment is the likelier cause. Pixels: an explanation heuristic, not a tolerance (no verdict
+// depends on it).
+constexpr std::int32_t kBlameReachPx = 1;
 
 // v within [lo, hi]; a NaN only within an unbounded interval (the envelope's "anything").
 bool value_inside(double lo, double hi, double v) {
@@ -240,6 +248,19 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
       else if (c == Cover::must) must.push_back(f.prim);
     }
   }
+  // The must-not primitives that may be blamed (kBlameReachPx).
+  const bool covered = std::any_of(frags.begin(), frags.end(), [](const PixelFragment& f) { return f.cover == Cover::must; });
+  std::vector<int> blamable;
+  for (int pi : must_not) {
+    bool near = !covered;
+    for (std::int32_t dy = -kBlameReachPx; dy <= kBlameReachPx && !near; ++dy)
+      for (std::int32_t dx = -kBlameReachPx; dx <= kBlameReachPx && !near; ++dx) {
+        CoverageStats scratch;
+        near = (dx != 0 || dy != 0) &&
+               classify(prims[std::size_t(pi)], x + dx, y + dy, o.profile(), scratch).cover != Cover::must_not;
+      }
+    if (near) blamable.push_back(pi);
+  }
   const auto try_each = [&](const std::vector<int>& list, Reason reason) {
     int tried = 0;
     for (auto it = list.rbegin(); it != list.rend() && tried < kMaxRelaxCandidates; ++it, ++tried) {
@@ -255,7 +276,7 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
   };
   // 1. A primitive that must not cover the sample explains the value: unexpected coverage; or
   //    both primitives of a shared edge covered it (the exactly-once rule broken).
-  if (try_each(must_not, Reason::unexpected_coverage)) return v;
+  if (try_each(blamable, Reason::unexpected_coverage)) return v;
   int paired = -1, paired_first = -1;
   for (const auto& f : frags)
     if (f.pair >= 0) (f.role == 1 ? paired : paired_first) = f.prim;
@@ -320,12 +341,13 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
   }
   // 4. A primitive that must cover the sample, allowed not to: missing coverage.
   if (try_each(must, Reason::missing_coverage)) return v;
-  {
+  // Every coverage free (unless only primitives too far to blame could cover more).
+  if (must_not.empty() || !blamable.empty()) {
     Relax r;
     r.all_coverage_may = true;
     if (fits(r)) {
       v.reason = must_not.empty() ? Reason::missing_coverage : Reason::unexpected_coverage;
-      set_prim(must_not.empty() ? (must.empty() ? -1 : must.back()) : must_not.back());
+      set_prim(must_not.empty() ? (must.empty() ? -1 : must.back()) : blamable.back());
       return v;
     }
   }

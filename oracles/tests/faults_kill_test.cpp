@@ -15,6 +15,7 @@
 #include "oracles/tests/test_scenes.hpp"
 #include "pipeline/faults.hpp"
 #include "pipeline/render.hpp"
+#include "scene/json.hpp"
 
 namespace rasterproof::oracles {
 namespace {
@@ -367,6 +368,41 @@ std::map<Fault, Kill> kills() {
 bool awaits_lighting_or_texture_oracle(std::string_view name) {
   static const std::set<std::string_view> kNames = {};
   return kNames.count(name) > 0;
+}
+
+// A shading fault on the docs' perspective scene (a clipped ground with a triangle in front):
+// the violations are blamed on shading, not on coverage by a neighbouring primitive whose
+// colour, extrapolated far from where it may cover, happens to match (judge.cpp,
+// kBlameReachPx). Before that rule three quarters of them read unexpected_coverage.
+TEST(FaultKill, ShadingFaultIsNotBlamedOnFarCoverage) {
+  const auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/docs/scenes/pipeline-perspective.json");
+  ASSERT_TRUE(r.scene.has_value());
+  const scene::Scene& s = *r.scene;
+  const image::Framebuffer clean = pipeline::render(s);
+  pipeline::RenderOptions opt;
+  opt.faults.add(pipeline::Fault::no_perspective);
+  const image::Framebuffer faulty = pipeline::render(s, opt);
+  const Verdict v = judge(s, faulty, &clean, reference_profile());
+  ASSERT_GT(v.violation, 1000u);
+  const std::size_t shading = v.by_reason[static_cast<std::size_t>(Reason::shading_out_of_bounds)];
+  const std::size_t coverage = v.by_reason[static_cast<std::size_t>(Reason::unexpected_coverage)];
+  EXPECT_GT(shading, v.violation * 9 / 10) << coverage << " unexpected_coverage";
+  // Those still read as coverage lie within a pixel of where the blamed primitive may cover.
+  for (const Violation& vi : v.violations) {
+    if (vi.reason != Reason::unexpected_coverage || vi.draw < 0) continue;
+    SceneOracle o(s, reference_profile());
+    bool near = false;
+    for (const Prim& t : o.prims()) {
+      if (t.draw != vi.draw || t.prim != vi.primitive) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          CoverageStats st;
+          near = near || classify(t, vi.x + dx, vi.y + dy, o.profile(), st).cover != Cover::must_not;
+        }
+    }
+    EXPECT_TRUE(near) << "(" << vi.x << "," << vi.y << ") draw " << vi.draw << " primitive " << vi.primitive;
+    break;  // one is enough: the rule is the same for all
+  }
 }
 
 TEST(FaultKill, CatalogueIsCovered) {
