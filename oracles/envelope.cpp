@@ -1173,32 +1173,31 @@ void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpa
 
       const EdgeFilter& ef = edges_[std::size_t(i)];
       const double S = std::ldexp(1.0, p_.subpixel_bits);
+      // A filtered verdict counted and capped as classify(_unbounded)'s.
+      const auto counted = [&](Cover f, bool exact) {
+        ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
+        return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
+      };
+      const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
       // classify(_unbounded)'s verdict at a pixel, the filtered test first.
       const auto sample_cover = [&](std::int32_t x, std::int32_t y, unsigned edges) {
         if (ef.ok && t.bbox.contains(x, y)) {
           // classify_unbounded's verdict: the filter's where it decides every edge, else the
           // exact evaluation of the edges it leaves undecided (EdgeFilter::sample_exact).
           bool exact;
-          const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
           const Cover f =
               ef.sample_exact(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, exact, edges);
-          ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
-          return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
+          return counted(f, exact);
         }
         return (uncapped ? classify_unbounded(t, x, y, p_, coverage_stats) : classify(t, x, y, p_, coverage_stats)).cover;
       };
       // sample_cover's verdict from the pixel's filter state (EdgeFilter::block_states).
       const auto state_cover = [&](std::uint8_t st, std::int32_t x, std::int32_t y) {
-        if (st & EdgeFilter::kSurelyOut) {
-          ++coverage_stats.samples_fast;
-          return Cover::must_not;
-        }
+        if (st & EdgeFilter::kSurelyOut) return counted(Cover::must_not, false);
+        if (st == 0) return counted(Cover::must, false);
         bool exact = false;
-        const std::int64_t Si = std::int64_t(1) << p_.subpixel_bits;
-        const Cover f = st ? EdgeFilter::exact_edges(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, st, exact)
-                           : Cover::must;
-        ++(exact ? coverage_stats.samples_exact : coverage_stats.samples_fast);
-        return f == Cover::must && !uncapped && t.cap_may ? Cover::may : f;
+        const Cover f = EdgeFilter::exact_edges(t, std::int64_t(x) * Si + Si / 2, std::int64_t(y) * Si + Si / 2, p_, st, exact);
+        return counted(f, exact);
       };
       // The block's verdict (EdgeFilter::block: may where the filter does not apply); `edges`:
       // those it leaves open over b.

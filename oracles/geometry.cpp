@@ -562,6 +562,14 @@ inline int sure_halves(const EdgeHalf& r, const EdgeHalf& c, double b0) {
   return 0;
 }
 
+// The halves of edge k of a filter at row Y / column X.
+inline EdgeHalf row_half(const EdgeFilter& f, int k, double Y) {
+  return row_half(f.ex[k], f.ey[k], f.cy[k], f.h1x[k], f.h2x[k], Y);
+}
+inline EdgeHalf col_half(const EdgeFilter& f, int k, double X) {
+  return col_half(f.ex[k], f.ey[k], f.cx[k], f.h1y[k], f.h2y[k], X);
+}
+
 // The filtered test of edge k at subpixel point (X, Y) over every candidate (box) position.
 int edge_sure(const Prim& t, int k, double X, double Y) {
   const EdgeConsts c = edge_consts(t, k);
@@ -602,8 +610,7 @@ EdgeFilter EdgeFilter::of(const Prim& t) {
 
 // edge_sure with the constants of EdgeFilter::of.
 int EdgeFilter::sure(int k, double X, double Y) const {
-  return sure_halves(row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y), col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X),
-                     b0[k]);
+  return sure_halves(row_half(*this, k, Y), col_half(*this, k, X), b0[k]);
 }
 
 Cover EdgeFilter::block(const PixelBox& r, double S) const {
@@ -621,8 +628,8 @@ Cover EdgeFilter::block(const PixelBox& r, double S, unsigned& edges) const {
   for (int k = 0; k < 3; ++k) {
     if (!(edges & (1u << k))) continue;
     // sure() at the four corners, its row and column halves once each.
-    const EdgeHalf r[2] = {row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y[0]), row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], Y[1])};
-    const EdgeHalf c[2] = {col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X[0]), col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], X[1])};
+    const EdgeHalf r[2] = {row_half(*this, k, Y[0]), row_half(*this, k, Y[1])};
+    const EdgeHalf c[2] = {col_half(*this, k, X[0]), col_half(*this, k, X[1])};
     bool all_neg = true, all_pos = true;
     for (int q = 0; q < 4; ++q) {
       const int e = sure_halves(r[q >> 1], c[q & 1], b0[k]);
@@ -642,9 +649,9 @@ void EdgeFilter::block_states(const PixelBox& r, double S, unsigned edges, std::
     if (!(edges & (1u << k))) continue;
     EdgeHalf c[4];
     for (std::int32_t x = 0; x < nx; ++x)
-      c[x] = col_half(ex[k], ey[k], cx[k], h1y[k], h2y[k], double(r.x0 + x) * S + S / 2);
+      c[x] = col_half(*this, k, double(r.x0 + x) * S + S / 2);
     for (std::int32_t y = 0; y < ny; ++y) {
-      const EdgeHalf rh = row_half(ex[k], ey[k], cy[k], h1x[k], h2x[k], double(r.y0 + y) * S + S / 2);
+      const EdgeHalf rh = row_half(*this, k, double(r.y0 + y) * S + S / 2);
       for (std::int32_t x = 0; x < nx; ++x) {
         const int e = sure_halves(rh, c[x], b0[k]);
         st[y * nx + x] |= std::uint8_t(e < 0 ? kSurelyOut : e == 0 ? 1u << k : 0u);

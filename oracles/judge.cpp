@@ -395,35 +395,32 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
                         !(target.has_stencil && !target.stencil.empty());
   // One pixel in full: `fast_inside`, its value lies inside its followed history; else the
   // envelope is evaluated.
-  FastPixel alt, alt2;
+  FastPixel alt[2];
   const auto judge_pixel = [&](std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside)
                                __attribute__((noinline)) {
     const std::size_t i = target.index(x, y);
     PixelClass c;
     // A pending MAY fragment (FastPixel::may_prim): the history without it, then the one with
-    // it; the width counted is that of their hull (the envelope's two states).
-    // Two pending MAY fragments (may_next): each of them alone.
-    bool alt_ok = false;
-    const FastPixel* h0 = &fp;  // the first history tried
-    if (!fast_inside && fp.may_prim >= 0 && fp.may_next == 0 && o.may_alternative(fp, std::int32_t(x), std::int32_t(y), alt)) {
-      alt_ok = true;
-      fast_inside = fast_inside_state(fp, clear_stencil, target, i) || fast_inside_state(alt, clear_stencil, target, i);
-    } else if (!fast_inside && fp.may_prim >= 0 && fp.may_next > 0) {
-      const bool a0 = o.may_alternative(fp, std::int32_t(x), std::int32_t(y), alt2, 0);
-      const bool a1 = o.may_alternative(fp, std::int32_t(x), std::int32_t(y), alt, 1);
-      if (a0 && a1) h0 = &alt2, alt_ok = true;
-      else if (a0) h0 = &alt2;
-      else if (a1) h0 = &alt;
-      fast_inside = (a0 && fast_inside_state(alt2, clear_stencil, target, i)) ||
-                    (a1 && fast_inside_state(alt, clear_stencil, target, i));
+    // it; two (may_next): each of them alone. The width counted is that of the hull of the
+    // histories tried (the envelope's states).
+    const FastPixel* tried[2] = {&fp, nullptr};
+    int n_tried = 1;
+    if (!fast_inside && fp.may_prim >= 0) {
+      n_tried = 0;
+      if (fp.may_next == 0) tried[n_tried++] = &fp;
+      for (int which = 0; which < (fp.may_next > 0 ? 2 : 1); ++which)
+        if (o.may_alternative(fp, std::int32_t(x), std::int32_t(y), alt[which], which)) tried[n_tried++] = &alt[which];
+      // One pending fragment whose alternative cannot be followed: evaluate() decides.
+      if (fp.may_next == 0 && n_tried < 2) n_tried = 0;
+      for (int h = 0; h < n_tried && !fast_inside; ++h) fast_inside = fast_inside_state(*tried[h], clear_stencil, target, i);
     }
     if (fast_inside) {
       ++v.fast_pixels;
       double w = 0;
       for (int k = 0; k < 4; ++k) {
         const std::size_t kk = std::size_t(k);
-        const double hi = alt_ok ? std::max(h0->chi[kk], alt.chi[kk]) : h0->chi[kk];
-        const double lo = alt_ok ? std::min(h0->clo[kk], alt.clo[kk]) : h0->clo[kk];
+        double lo = tried[0]->clo[kk], hi = tried[0]->chi[kk];
+        for (int h = 1; h < n_tried; ++h) lo = std::min<double>(lo, tried[h]->clo[kk]), hi = std::max<double>(hi, tried[h]->chi[kk]);
         w = std::max(w, hi - lo);
       }
       ++v.width_histogram[std::size_t(width_bucket_of(unorm8 ? w : w * 255))];
