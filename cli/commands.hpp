@@ -13,5 +13,8 @@ void register_faults(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
 void register_check(CLI::App& app, int& exit_code);   // cli/check_cmd.cpp
 void register_targets(CLI::App& app, int& exit_code);       // cli/targets_cmd.cpp
 void register_exec_adapter(CLI::App& app, int& exit_code);  // cli/exec_adapter_cmd.cpp
+void register_gate(CLI::App& app, int& exit_code);          // cli/gate_cmd.cpp
+void register_gate_worker(CLI::App& app, int& exit_code);   // cli/gate_cmd.cpp
+void register_goldens(CLI::App& app, int& exit_code);       // cli/goldens_cmd.cpp
 
 }  // namespace rasterproof::cli

@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
 #ifdef RASTERPROOF_HAVE_TARGETS
   rasterproof::cli::register_targets(app, exit_code);
   rasterproof::cli::register_exec_adapter(app, exit_code);
+  rasterproof::cli::register_gate(app, exit_code);
+  rasterproof::cli::register_gate_worker(app, exit_code);
+  rasterproof::cli::register_goldens(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

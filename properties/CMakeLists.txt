@@ -15,7 +15,7 @@ target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterpr
 if(BUILD_TESTING)
   include(GoogleTest)
   add_executable(property_tests tests/property_test.cpp tests/known_failures_test.cpp)
-  target_link_libraries(property_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
+  target_link_libraries(property_tests PRIVATE rasterproof_properties rasterproof_gate GTest::gtest_main rasterproof_warnings)
   target_compile_definitions(property_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set(_out "${CMAKE_BINARY_DIR}/counterexamples")
   # Each run of the suite. Lists (two labels, several variables) cannot pass through

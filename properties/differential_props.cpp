@@ -35,7 +35,7 @@ bool noperspective_crossing_w0(const scene::Scene& s) {
 }
 
 // lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
-// (docs/known-failures/lavapipe-noperspective-w0-nan.json).
+// (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-nan.json).
 bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
                                    const oracles::Verdict& v, const oracles::PrecisionProfile&) {
   if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
@@ -48,7 +48,7 @@ bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuff
 
 // lavapipe: the same interpolation gives a textured noperspective draw crossing w = 0 texture
 // coordinates outside every convex combination of its vertices' (finite, so a wrong texel)
-// (docs/known-failures/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
+// (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
 // draw.
 bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&,
                                         const oracles::Verdict& v, const oracles::PrecisionProfile&) {
@@ -63,7 +63,7 @@ bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Fram
 }
 
 // lavapipe: fragments of a back-facing polygon drawn in polygon mode line or point take the
-// front stencil state (docs/known-failures/lavapipe-polygon-mode-back-stencil.json). The case
+// front stencil state (goldens/known-failures/lavapipe/lavapipe-polygon-mode-back-stencil.json). The case
 // matches when the whole image is clean once every such draw's back stencil state is its front
 // one, i.e. that substitution explains every violation.
 // The scene with every polygon-mode line/point draw's back stencil state replaced by its front
@@ -89,7 +89,7 @@ bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Fram
 
 // lavapipe: a noperspective draw that is clipped gives fragments a colour outside the hull of its
 // vertex values: -0.046 from alphas 1, 1, 0 across w = 0, NaN from equal colours cut by the near
-// plane (docs/known-failures/lavapipe-noperspective-clipped-out-of-hull*.json). Such a colour can
+// plane (goldens/known-failures/lavapipe/lavapipe-noperspective-clipped-out-of-hull*.json). Such a colour can
 // surface as any reason (a blend or shading bound, or coverage when the judge explains the
 // excess by another primitive), so the case matches when every violating pixel is one that a
 // primitive of such a draw may cover.
@@ -125,7 +125,7 @@ bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const ima
 
 // lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
 // device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
-// (docs/known-failures/lavapipe-point-outside-view-volume.json). Every violating pixel centre
+// (goldens/known-failures/lavapipe/lavapipe-point-outside-view-volume.json). Every violating pixel centre
 // lies within such a point's square (half its size plus one pixel of rasterization latitude).
 bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&,
                                         const oracles::Verdict& v, const oracles::PrecisionProfile&) {
@@ -160,7 +160,7 @@ bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Fram
 
 // lavapipe: a polygon drawn in polygon mode point is clipped at a guard band beyond the view
 // volume's x/y planes (x = -2w here), and the vertices that clipping creates there are drawn as
-// points (docs/known-failures/lavapipe-polygon-mode-point-guard-band-vertex.json). Every
+// points (goldens/known-failures/lavapipe/lavapipe-polygon-mode-point-guard-band-vertex.json). Every
 // violating pixel centre lies within the point's half size plus one pixel both of the viewport's
 // border and of a segment between two vertices (w > 0) of a polygon-mode point draw, one of them
 // outside the x or y planes.

@@ -10,11 +10,11 @@ bash scripts/build.sh release
 rp=build/release/cli/rasterproof
 out="${RASTERPROOF_OUT:-out}"
 mkdir -p "$out"
-echo "== validate docs/scenes"
-"$rp" validate docs/scenes/*.json
+echo "== validate goldens/demos"
+"$rp" validate goldens/demos/*.json
 if "$rp" --help | grep -q "^  render"; then
-  echo "== render docs/scenes on the reference pipeline -> $out/"
-  for s in docs/scenes/*.json; do
+  echo "== render goldens/demos on the reference pipeline -> $out/"
+  for s in goldens/demos/*.json; do
     n=$(basename "$s" .json)
     "$rp" render "$s" --target reference -o "$out/$n.png"
     echo "  $out/$n.png"
@@ -22,8 +22,8 @@ if "$rp" --help | grep -q "^  render"; then
 fi
 if "$rp" --help | grep -q "^  check"; then
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
-    echo "== check docs/scenes against lavapipe"
-    "$rp" check docs/scenes/*.json --target vulkan --json "$out/check-lavapipe.json"
+    echo "== check goldens/demos against lavapipe"
+    "$rp" check goldens/demos/*.json --target vulkan --json "$out/check-lavapipe.json"
     echo "  verdicts: $out/check-lavapipe.json"
   else
     echo "== check against lavapipe skipped: no lavapipe ICD (apt-get install mesa-vulkan-drivers)"

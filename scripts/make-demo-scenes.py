@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""Writes the shading and texturing demo scenes into docs/scenes/ (the figures of the seeds:
+"""Writes the shading and texturing demo scenes into goldens/demos/ (the figures of the seeds:
 lighting terms, shading models on a sphere, address modes, magnification, minification,
 mipmapping, anisotropy). Run from the repository root; the output is committed."""
 import json
 import math
 import os
 
-OUT = os.path.join(os.path.dirname(__file__), "..", "docs", "scenes")
+OUT = os.path.join(os.path.dirname(__file__), "..", "goldens", "demos")
 
 
 def sphere(stacks=12, slices=16, r=1.0):

@@ -35,10 +35,11 @@ check "unknown subcommand" 2 "" -- "$rp" frobnicate
 check "unknown option" 2 "" -- "$rp" validate --bogus x.json
 check "validate needs a scene" 2 "scenes is required" -- "$rp" validate
 
-for s in "$src"/docs/scenes/*.json; do
+for s in "$src"/goldens/demos/*.json; do
+  [ "$(basename "$s")" = manifest.json ] && continue
   check "valid: $(basename "$s")" 0 ": ok: " -- "$rp" validate "$s"
 done
-check "design example features" 0 "features: triangles camera depth_d24" -- "$rp" validate "$src/docs/scenes/design-example.json"
+check "design example features" 0 "features: triangles camera depth_d24" -- "$rp" validate "$src/goldens/demos/design-example.json"
 
 printf '' >"$tmp/empty.json"
 check "empty file" 2 "empty input" -- "$rp" validate "$tmp/empty.json"
@@ -54,10 +55,10 @@ head -c 300000 /dev/zero | tr '\0' '[' >"$tmp/deep.json"
 check "deep nesting" 2 "nesting deeper than 64 levels" -- "$rp" validate "$tmp/deep.json"
 head -c 4096 /dev/urandom >"$tmp/random.json"
 check "random bytes" 2 "" -- "$rp" validate "$tmp/random.json"
-check "mixed valid and invalid" 2 "1 valid, 1 invalid" -- "$rp" validate "$src/docs/scenes/design-example.json" "$tmp/pos.json"
+check "mixed valid and invalid" 2 "1 valid, 1 invalid" -- "$rp" validate "$src/goldens/demos/design-example.json" "$tmp/pos.json"
 
 # render and targets (the reference pipeline; lavapipe where installed)
-scene="$src/docs/scenes/pipeline-split-square.json"
+scene="$src/goldens/demos/pipeline-split-square.json"
 check "render reference" 0 "" -- "$rp" render "$scene" --target reference -o "$tmp/ref.png"
 check "render unknown target" 2 "unknown target" -- "$rp" render "$scene" --target bogus -o "$tmp/x.png"
 check "render unknown fault" 2 "unknown fault" -- "$rp" render "$scene" --inject no-such-fault -o "$tmp/x.png"
@@ -75,23 +76,23 @@ fi
 
 # check: the clean reference is clean; an injected fault is a violation; bad usage is exit 2
 if "$rp" --help | grep -q "^  check"; then
-  persp="$src/docs/scenes/pipeline-perspective.json"
+  persp="$src/goldens/demos/pipeline-perspective.json"
   check "check clean reference" 0 "PASS" -- "$rp" check "$persp"
   check "check spec profile with json" 0 "PASS (profile spec" -- "$rp" check "$persp" --profile spec --json "$tmp/v.json"
   if [ -s "$tmp/v.json" ] && grep -q '"violation"' "$tmp/v.json"; then echo "ok   check json written"; pass=$((pass + 1));
   else echo "FAIL check json written"; fail=$((fail + 1)); fi
-  check "check catches an injected fault" 1 "shading_out_of_bounds" -- "$rp" check "$src/docs/scenes/shading-spot.json" --inject spot-exponent-ignored
-  check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/docs/scenes/pipeline-split-square.json" --inject ties-both
+  check "check catches an injected fault" 1 "shading_out_of_bounds" -- "$rp" check "$src/goldens/demos/shading-spot.json" --inject spot-exponent-ignored
+  check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/goldens/demos/pipeline-split-square.json" --inject ties-both
   check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
   # Anisotropic sampling is bounded by the format's range (implementation-dependent,
   # docs/oracles.md); unlit uv texturing is per sample.
-  check "check notes anisotropic texturing" 0 "bounded by the texture format's range only" -- "$rp" check "$src/docs/scenes/texture-anisotropic.json"
-  if "$rp" check "$src/docs/scenes/texture-address-repeat.json" | grep -q "bounded by the"; then
+  check "check notes anisotropic texturing" 0 "bounded by the texture format's range only" -- "$rp" check "$src/goldens/demos/texture-anisotropic.json"
+  if "$rp" check "$src/goldens/demos/texture-address-repeat.json" | grep -q "bounded by the"; then
     echo "FAIL check models uv texturing per sample"; fail=$((fail + 1))
   else echo "ok   check models uv texturing per sample"; pass=$((pass + 1)); fi
   # Lit (Gouraud) textured meshes with smooth interpolation are judged per sample too.
-  if "$rp" check "$src/docs/scenes/texture-spherical-projector.json" | grep -q "bounded by the"; then
+  if "$rp" check "$src/goldens/demos/texture-spherical-projector.json" | grep -q "bounded by the"; then
     echo "FAIL check models lit texturing per sample"; fail=$((fail + 1))
   else echo "ok   check models lit texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then

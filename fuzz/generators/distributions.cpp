@@ -974,7 +974,7 @@ const std::vector<Distribution>& mixture_distributions() {
 }
 
 const std::vector<Distribution>& distributions_with_open_findings() {
-  // fuzz/findings/open/ (docs/properties.md, "Known open findings"): none open at present.
+  // goldens/regressions/fuzz-findings/open/ (docs/properties.md, "Known open findings"): none open at present.
   static const std::vector<Distribution> v{};
   return v;
 }

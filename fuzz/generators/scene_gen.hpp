@@ -77,7 +77,7 @@ enum class Distribution : std::uint8_t {
 // The distributions a mixture draws from, in declaration order (classic and mixture excluded).
 const std::vector<Distribution>& mixture_distributions();
 // The distributions whose scenes the oracle still judges a violation on the clean reference
-// (docs/properties.md, "Known open findings"; scenes in fuzz/findings/open), and the mixture
+// (docs/properties.md, "Known open findings"; scenes in goldens/regressions/fuzz-findings/open), and the mixture
 // without them:
 // what the soundness tests and the differential property draw from, so that an open finding
 // leaves the mixture until it is fixed instead of failing the suites at random.

@@ -252,11 +252,11 @@ TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
 }
 
 // Scenes the distributions once found judged a violation of the clean reference and that the
-// oracle's regression set (oracles/tests/soundness-scenes) does not hold: they stay clean.
+// oracle's regression set (goldens/regressions/oracle-soundness) does not hold: they stay clean.
 TEST(RecordedScenes, StayClean) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/fuzz/findings")) {
-    if (e.path().extension() != ".json") continue;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/regressions/fuzz-findings")) {
+    if (e.path().extension() != ".json" || e.path().filename() == "manifest.json") continue;
     const auto r = scene::load_scene_file(e.path());
     ASSERT_TRUE(r.ok()) << e.path();
     oracles::Verdict v;

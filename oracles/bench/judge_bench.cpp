@@ -20,7 +20,7 @@ namespace {
 using namespace rasterproof;
 
 scene::Scene typical() {
-  auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/docs/scenes/pipeline-perspective.json");
+  auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-perspective.json");
   return *r.scene;
 }
 

@@ -37,7 +37,7 @@ TEST(Envelope, UnormConversionLatitude) {
 }
 
 // A point of size 4 whose vertex lies left of the view volume (x_c = -1.25 w_c) with its square
-// reaching pixel column 0 of a 4x4 target (docs/known-failures/lavapipe-point-outside-view-
+// reaching pixel column 0 of a 4x4 target (goldens/known-failures/lavapipe/lavapipe-point-outside-view-
 // volume.json): discarded under ALL_CLIP_PLANES (the reference profile, a device reporting it),
 // drawable under USER_CLIP_PLANES_ONLY and so under the spec profile, which admits either
 // (vertexpostproc.adoc §Primitive Clipping). Column 1 is beyond its square either way.

@@ -375,7 +375,7 @@ bool awaits_lighting_or_texture_oracle(std::string_view name) {
 // colour, extrapolated far from where it may cover, happens to match (judge.cpp,
 // kBlameReachPx). Before that rule three quarters of them read unexpected_coverage.
 TEST(FaultKill, ShadingFaultIsNotBlamedOnFarCoverage) {
-  const auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/docs/scenes/pipeline-perspective.json");
+  const auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-perspective.json");
   ASSERT_TRUE(r.scene.has_value());
   const scene::Scene& s = *r.scene;
   const image::Framebuffer clean = pipeline::render(s);

@@ -90,16 +90,16 @@ TEST(Soundness, KnownSeedsStayClean) {
 }
 
 // Scenes of the generator's distributions that once broke soundness, kept as files
-// (oracles/tests/soundness-scenes; docs/oracles.md "Soundness fixes"): a shared-edge pair outside
+// (goldens/regressions/oracle-soundness; docs/oracles.md "Soundness fixes"): a shared-edge pair outside
 // a fractional viewport's sure rectangle (huge-*, mixture-1466, mixture-54, object_mesh-590),
 // clipped colours of object-space draws (object_mesh-730, -777), the d32f bias unit of a triangle
 // cut at the guard band (mixture-1277, near_crossing-19532), cut weights of a triangle nearly
 // parallel to the far plane (object_mesh-1378). Each is judged clean under both profiles.
 TEST(Soundness, RecordedScenesStayClean) {
-  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "oracles/tests/soundness-scenes";
+  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/regressions/oracle-soundness";
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.path().extension() != ".json") continue;
+    if (e.path().extension() != ".json" || e.path().filename() == "manifest.json") continue;
     const auto r = scene::load_scene_file(e.path().string());
     ASSERT_TRUE(r.scene.has_value()) << e.path();
     const scene::Scene& s = *r.scene;

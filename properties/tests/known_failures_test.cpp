@@ -2,14 +2,17 @@
 // on the device it was found on (lavapipe) it still fails and is recognised by its own matcher
 // (known_failure(), which the differential property uses to tag instead of failing). A scene that
 // starts passing on a newer lavapipe fails this test: the entry is then out of date. Also: the
-// scenes of properties/tests/scenes (our bugs found on lavapipe, fixed) stay clean.
+// scenes of goldens/regressions/lavapipe-fixed (our bugs found on lavapipe, fixed) stay clean.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "gate/expectations.hpp"
 #include "oracles/judge.hpp"
 #include "properties/harness.hpp"
 #include "properties/props.hpp"
@@ -21,7 +24,7 @@ namespace {
 std::vector<std::filesystem::path> scenes_in(const std::filesystem::path& dir) {
   std::vector<std::filesystem::path> v;
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / dir))
-    if (e.path().extension() == ".json") v.push_back(e.path());
+    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json") v.push_back(e.path());
   std::sort(v.begin(), v.end());
   return v;
 }
@@ -46,7 +49,7 @@ TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   std::string why;
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
-  const auto files = scenes_in("docs/known-failures");
+  const auto files = scenes_in("goldens/known-failures/lavapipe");
   ASSERT_GE(files.size(), 6u);
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& f : files) {
@@ -67,12 +70,12 @@ TEST(KnownFailures, CombinationsAreMatchedByEveryId) {
       {"lavapipe-seed-762288.json", "lavapipe-noperspective-clipped-out-of-hull + lavapipe-point-outside-view-volume"},
       {"lavapipe-seed-984460.json", "lavapipe-point-outside-view-volume + lavapipe-polygon-mode-back-stencil"},
   };
-  const auto files = scenes_in("properties/tests/known-failure-combinations");
+  const auto files = scenes_in("goldens/known-failures/lavapipe-combinations");
   ASSERT_EQ(files.size(), expected.size());
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& [name, ids] : expected) {
     SCOPED_TRACE(name);
-    expect_known_failure(*t, std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "properties/tests/known-failure-combinations" / name,
+    expect_known_failure(*t, std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/known-failures/lavapipe-combinations" / name,
                          lavapipe, ids);
   }
 }
@@ -85,7 +88,7 @@ TEST(FixedFindings, StayCleanOnTheTarget) {
   std::string why;
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
-  const auto files = scenes_in("properties/tests/scenes");
+  const auto files = scenes_in("goldens/regressions/lavapipe-fixed");
   ASSERT_FALSE(files.empty());
   for (const auto& f : files) {
     SCOPED_TRACE(f.filename().string());
@@ -96,6 +99,37 @@ TEST(FixedFindings, StayCleanOnTheTarget) {
     const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, nullptr, t->profile());
     EXPECT_TRUE(v.clean()) << v.violation << " violation(s) on " << t->name();
   }
+}
+
+
+// The lavapipe baseline of the gate (goldens/baselines/lavapipe-22.3.6.csv): every entry names
+// known failures documented in docs/known-failures.md, its scene is clean on the reference, and
+// on lavapipe it still fails and the matchers tag it with exactly the entry's IDs. A baseline
+// entry that a newer lavapipe passes, or one explained by another defect, fails here.
+TEST(KnownFailures, LavapipeBaselineEntriesAreMatchedByTheirIds) {
+  std::string why;
+  targets::Target* t = target_under_test(&why);
+  if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
+  const std::filesystem::path src(RASTERPROOF_SOURCE_DIR);
+  gate::Baseline baseline;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(gate::read_baseline(src / "goldens/baselines/lavapipe-22.3.6.csv", baseline, errors))
+      << errors.front();
+  ASSERT_GE(baseline.entries.size(), 9u);
+  std::ifstream doc(src / "docs/known-failures.md");
+  std::stringstream text;
+  text << doc.rdbuf();
+  const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
+  for (const auto& [name, entry] : baseline.entries) {
+    SCOPED_TRACE(name);
+    ASSERT_FALSE(entry.known_failure.empty()) << "no `# known failure: ID` comment";
+    std::string ids = entry.known_failure + " + ";
+    for (std::size_t p; (p = ids.find(" + ")) != std::string::npos; ids.erase(0, p + 3))
+      EXPECT_NE(text.str().find("## " + ids.substr(0, p) + " "), std::string::npos)
+          << "'" << ids.substr(0, p) << "' is not an entry of docs/known-failures.md";
+    expect_known_failure(*t, src / "goldens" / (name + ".json"), lavapipe, entry.known_failure);
+  }
+  if (t->name() != "reference" && !lavapipe) GTEST_SKIP() << "the baseline is lavapipe's; target " << t->name();
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ TEST(SceneJson, MinimalSceneTakesDocumentedDefaults) {
 }
 
 TEST(SceneJson, DesignDocumentExampleReads) {
-  LoadResult r = load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "docs/scenes/design-example.json");
+  LoadResult r = load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/demos/design-example.json");
   ASSERT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors[0].str());
   const Scene& s = *r.scene;
   EXPECT_EQ(s.name, "design-example");
@@ -141,7 +141,7 @@ TEST(SceneJson, StencilAndProjectorShorthands) {
 }
 
 TEST(SceneJson, WriteThenReadIsIdentityOnTheDesignExample) {
-  LoadResult r = load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "docs/scenes/design-example.json");
+  LoadResult r = load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/demos/design-example.json");
   ASSERT_TRUE(r.ok());
   Scene s = *r.scene;
   s.base_dir.clear();

@@ -162,7 +162,7 @@ TEST(ExecAdapter, ReproducesTheReferenceOnTheDocsScenes) {
   auto t = make_exec_target(o, err);
   ASSERT_TRUE(t) << err;
   EXPECT_EQ(t->profile().ties, oracles::reference_profile().ties);
-  const fs::path dir = fs::path(RASTERPROOF_SOURCE_DIR) / "docs" / "scenes";
+  const fs::path dir = fs::path(RASTERPROOF_SOURCE_DIR) / "goldens" / "demos";
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     // The pipeline demo scenes (every plane: colour, depth, stencil) and one of each other kind;

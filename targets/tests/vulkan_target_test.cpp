@@ -346,13 +346,13 @@ TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
   }
 }
 
-// Every demo scene in docs/scenes: renders cleanly and the judge, under the device's own
+// Every demo scene in goldens/demos: renders cleanly and the judge, under the device's own
 // profile, finds no violation (what `rasterproof check --target vulkan` runs).
 TEST_F(VulkanTest, DocsScenesRenderAndPassTheJudge) {
-  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "docs" / "scenes";
+  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens" / "demos";
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".json") files.push_back(e.path());
+    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   ASSERT_FALSE(files.empty());
   for (const auto& f : files) {

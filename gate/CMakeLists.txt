@@ -1,0 +1,8 @@
+# The CI gate: suites and their manifests, baselines, worker processes, reference images
+# (gate/gate.hpp, docs/gate.md).
+add_library(rasterproof_gate suite.cpp expectations.cpp run_case.cpp worker.cpp pool.cpp gate.cpp
+            reference_images.cpp)
+target_include_directories(rasterproof_gate PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_gate
+  PUBLIC rasterproof_reports rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
+  PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)

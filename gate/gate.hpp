@@ -1,0 +1,51 @@
+// `rasterproof gate`: a suite of scenes judged on a target and compared with what the target is
+// expected to do (docs/gate.md).
+//
+// The steps, in order: load the suite (gate/suite.hpp) and the expectation files
+// (gate/expectations.hpp); keep this shard's scenes; give Skip to those the skips list names;
+// judge the rest in worker processes (gate/pool.hpp); give each scene its status from its raw
+// outcome and the baseline (classify()); rerun an unexpected failure up to `retries` times,
+// a pass on a rerun making it a Flake; and say what regressed.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "gate/expectations.hpp"
+#include "reports/results.hpp"
+
+namespace rasterproof::gate {
+
+struct GateOptions {
+  std::filesystem::path suite;
+  std::string target = "reference", profile = "target";
+  std::vector<std::string> inject;
+  std::optional<std::filesystem::path> baseline, flakes, skips;
+  int shard_index = 1, shard_count = 1;
+  int jobs = 1;
+  double timeout_s = 60;  // per scene
+  int retries = 2;        // reruns of an unexpected failure
+  bool progress = false;  // a progress line on `progress_out` (a terminal)
+  std::string command;    // the command line, recorded in the results
+  std::string program;    // this program's path: workers run `program gate-worker ...`
+};
+
+struct GateRun {
+  reports::RunResults results;
+  std::vector<std::string> errors;  // bad usage or input found before any scene ran
+  bool interrupted = false;
+  int exit_code = 0;  // 0 nothing regressed, 1 regressions, 2 bad usage or input, 3 harness error
+};
+
+GateRun run_gate(const GateOptions& options, std::ostream& progress_out);
+
+// The status of a scene from its first outcome (Pass, Fail, Skip, Crash or Timeout), its
+// baseline entry and whether the flakes list names it; nullopt when it is an unexpected failure
+// that a rerun must decide.
+std::optional<reports::Status> classify(reports::Status outcome, const BaselineEntry* expected,
+                                        bool listed_flaky);
+
+}  // namespace rasterproof::gate

@@ -1,0 +1,90 @@
+// A pool of worker processes (gate/worker.hpp) that judge scenes in parallel, so that a target
+// which aborts, corrupts memory, loses its device or hangs costs one scene its status and never
+// the run: a worker that dies mid-scene gives that scene Crash (with its exit status or signal
+// and the tail of its standard error), one that outlives the time limit is killed and gives
+// Timeout; the pool then starts a fresh worker for the scenes still queued.
+//
+// Workers are started with posix_spawn (a fresh program image: no driver state is inherited)
+// in a process group of their own, so a Ctrl-C at the terminal reaches the gate alone, which
+// stops them itself (stop()).
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "reports/results.hpp"
+
+namespace rasterproof::gate {
+
+struct Job {
+  std::size_t id = 0;
+  std::string name, path;
+};
+
+struct Finished {
+  std::size_t id = 0;
+  reports::CaseResult result;
+};
+
+class WorkerPool {
+ public:
+  // `argv`: the worker's full command line (program first). `timeout_s`: limit per scene;
+  // `start_timeout_s`: limit for a worker to say hello (building a Vulkan device takes a while).
+  WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s = 120);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  // Starts the workers and waits for each to say hello. False with the reason when one cannot
+  // (the target or profile cannot be made: the worker's own message).
+  bool start(std::string& error);
+  const nlohmann::json& hello() const { return hello_; }
+
+  void submit(Job job) { queue_.push_back(std::move(job)); }
+  // Runs until one job is finished and returns it; nullopt when no job is queued or running,
+  // or when interrupted (interrupted() then says so).
+  std::optional<Finished> next();
+  bool interrupted() const { return interrupted_; }
+  // Kills every worker (SIGKILL to its process group) and reaps it.
+  void stop();
+
+ private:
+  struct Worker {
+    pid_t pid = -1;
+    int in = -1, out = -1, err = -1;
+    std::string out_buf, err_tail;
+    std::optional<Job> job;
+    std::chrono::steady_clock::time_point deadline;
+    bool said_hello = false;
+  };
+  bool spawn(Worker& w);
+  void dispatch();
+  bool read_out(Worker& w);
+  void read_err(Worker& w);
+  void worker_died(Worker& w, const std::string& why_if_busy, reports::Status status);
+  void close_worker(Worker& w);
+  int poll_timeout_ms() const;
+
+  std::vector<std::string> argv_;
+  double timeout_s_, start_timeout_s_;
+  std::vector<Worker> workers_;
+  std::deque<Job> queue_;
+  std::deque<Finished> done_;
+  nlohmann::json hello_;
+  std::string start_error_;
+  bool interrupted_ = false;
+};
+
+// Installs SIGINT and SIGTERM handlers that make WorkerPool::next() return (interrupted), and
+// ignores SIGPIPE (a worker that dies while the gate writes to it).
+void install_stop_handlers();
+bool stop_requested();
+
+}  // namespace rasterproof::gate

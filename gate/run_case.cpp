@@ -1,0 +1,99 @@
+#include "gate/run_case.hpp"
+
+#include <chrono>
+#include <exception>
+
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
+#include "scene/features.hpp"
+#include "scene/json.hpp"
+#include "targets/vulkan_target.hpp"
+
+namespace rasterproof::gate {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+reports::Status status_of(targets::RenderStatus s) {
+  switch (s) {
+    case targets::RenderStatus::ok: return reports::Status::pass;
+    case targets::RenderStatus::skip: return reports::Status::skip;
+    case targets::RenderStatus::timeout: return reports::Status::timeout;
+    case targets::RenderStatus::crash:
+    case targets::RenderStatus::target_error: return reports::Status::crash;
+  }
+  return reports::Status::crash;
+}
+
+// With the validation layer on (RASTERPROOF_VK_VALIDATION=1) any message makes the scene a
+// Crash: the Vulkan usage, not the rendering, is wrong. Returns the first message or "".
+std::string validation_message(targets::Target& t) {
+  auto* vk = dynamic_cast<targets::VulkanTarget*>(&t);
+  if (!vk || !vk->validation_enabled()) return "";
+  const std::vector<std::string> msgs = vk->validation_messages();
+  vk->clear_validation_messages();
+  return msgs.empty() ? "" : std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front();
+}
+
+void record_verdict(const oracles::Verdict& v, std::size_t max_violations, reports::CaseResult& c) {
+  c.exact = v.exact;
+  c.permitted = v.permitted;
+  c.violation = v.violation;
+  c.status = v.clean() ? reports::Status::pass : reports::Status::fail;
+  for (std::size_t k = 0; k < v.violations.size() && k < max_violations; ++k) {
+    const oracles::Violation& x = v.violations[k];
+    c.violations.push_back({x.x, x.y, x.draw, x.primitive, std::string(oracles::reason_name(x.reason)), x.bound});
+  }
+}
+
+}  // namespace
+
+reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
+                             const std::string& name, const std::filesystem::path& scene_file,
+                             std::size_t max_violations) {
+  reports::CaseResult c;
+  c.name = name;
+  c.path = scene_file.string();
+  c.attempts = 1;
+  const auto t0 = Clock::now();
+  scene::LoadResult lr = scene::load_scene_file(scene_file);
+  if (!lr.ok()) {
+    c.status = reports::Status::fail;
+    c.bad_input = true;
+    c.message = "bad scene: " + lr.errors.front().str();
+    if (lr.errors.size() > 1) c.message += " (and " + std::to_string(lr.errors.size() - 1) + " more)";
+    return c;
+  }
+  for (scene::Feature f : scene::features(*lr.scene).list()) c.features.emplace_back(scene::to_string(f));
+  image::Framebuffer reference;
+  targets::RenderResult rr;
+  try {
+    rr = target.render(*lr.scene);
+    c.render_seconds = since(t0);
+    if (rr.ok()) {
+      if (std::string m = validation_message(target); !m.empty()) {
+        rr.status = targets::RenderStatus::target_error;
+        rr.message = m;
+      }
+    }
+    if (rr.ok()) reference = pipeline::render(*lr.scene, pipeline::RenderOptions{});
+  } catch (const std::exception& e) {
+    rr.status = targets::RenderStatus::target_error;
+    rr.message = std::string("target error: ") + e.what();
+  }
+  if (!rr.ok()) {
+    c.status = status_of(rr.status);
+    c.message = rr.message;
+    c.seconds = since(t0);
+    return c;
+  }
+  const auto tj = Clock::now();
+  record_verdict(oracles::judge(*lr.scene, rr.fb, &reference, profile), max_violations, c);
+  c.judge_seconds = since(tj);
+  c.seconds = since(t0);
+  return c;
+}
+
+}  // namespace rasterproof::gate

@@ -1,0 +1,22 @@
+// One scene on one target, judged: load the scene, render it on the target, render the
+// reference, judge the target's image against the envelope under the profile, and say what
+// happened as a CaseResult whose status is the raw outcome (Pass, Fail, Skip or Crash; a
+// target's own timeout is Timeout). The gate's worker processes run this for every scene; the
+// baseline's expectations are applied afterwards by the gate (gate/gate.hpp).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "oracles/profile.hpp"
+#include "reports/results.hpp"
+#include "targets/target.hpp"
+
+namespace rasterproof::gate {
+
+// The first `max_violations` violations are kept in the result.
+reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
+                             const std::string& name, const std::filesystem::path& scene_file,
+                             std::size_t max_violations = 5);
+
+}  // namespace rasterproof::gate
