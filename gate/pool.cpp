@@ -152,27 +152,8 @@ bool WorkerPool::start(std::string& error) {
   }
 }
 
-// Reads what a worker wrote on its result pipe; false when it has gone (the pipe closed).
-bool WorkerPool::read_out(Worker& w) {
-  char buf[65536];
-  while (true) {
-    const ssize_t n = ::read(w.out, buf, sizeof buf);
-    if (n > 0) {
-      w.out_buf.append(buf, std::size_t(n));
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
-    // EOF or error: the worker has gone; take what it completed first.
-    for (std::size_t nl; (nl = w.out_buf.find('\n')) != std::string::npos;) w.out_buf.erase(0, nl + 1);
-    int status = 0;
-    ::waitpid(w.pid, &status, 0);
-    w.pid = -1;
-    const std::string why = describe_exit(status);
-    if (!w.said_hello && start_error_.empty()) start_error_ = why;
-    worker_died(w, why, reports::Status::crash);
-    return false;
-  }
+// Takes the complete lines a worker has sent: its hello, or its current job's result.
+void WorkerPool::take_lines(Worker& w) {
   for (std::size_t nl; (nl = w.out_buf.find('\n')) != std::string::npos;) {
     const std::string line = w.out_buf.substr(0, nl);
     w.out_buf.erase(0, nl + 1);
@@ -192,6 +173,44 @@ bool WorkerPool::read_out(Worker& w) {
     done_.push_back(std::move(f));
     w.job.reset();
   }
+}
+
+// Reads what a worker wrote on its result pipe; false when it has gone (the pipe closed).
+bool WorkerPool::read_out(Worker& w) {
+  char buf[65536];
+  bool open = true;
+  while (true) {
+    const ssize_t n = ::read(w.out, buf, sizeof buf);
+    if (n > 0) {
+      w.out_buf.append(buf, std::size_t(n));
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    open = n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+    break;
+  }
+  take_lines(w);
+  if (open) return true;
+  // EOF or error: the worker has gone, after what it completed.
+  int status = 0;
+  if (w.pid > 0) ::waitpid(w.pid, &status, 0);
+  w.pid = -1;
+  const std::string why = describe_exit(status);
+  if (!w.said_hello && start_error_.empty()) start_error_ = why;
+  worker_died(w, why, reports::Status::crash);
+  return false;
+}
+
+// A worker that has exited although its result pipe is still open (a process it started holds
+// it): its scene finishes as a Crash. True when it had exited.
+bool WorkerPool::reaped(Worker& w) {
+  int status = 0;
+  if (::waitpid(w.pid, &status, WNOHANG) != w.pid) return false;
+  w.pid = -1;
+  char buf[65536];
+  for (ssize_t n; (n = ::read(w.out, buf, sizeof buf)) > 0;) w.out_buf.append(buf, std::size_t(n));
+  take_lines(w);  // results it sent before it ended
+  worker_died(w, describe_exit(status), reports::Status::crash);
   return true;
 }
 
@@ -306,6 +325,7 @@ std::optional<Finished> WorkerPool::next() {
       if (w.pid < 0) continue;
       read_err(w);
       if (!read_out(w)) continue;
+      if (reaped(w)) continue;
       if (w.job && Clock::now() > w.deadline) {
         const double limit = timeout_s_;
         worker_died(w, "no result within " + std::to_string(limit).substr(0, std::to_string(limit).find('.') + 2) +

@@ -67,7 +67,9 @@ class WorkerPool {
   bool spawn(Worker& w);
   void dispatch();
   bool read_out(Worker& w);
+  void take_lines(Worker& w);
   void read_err(Worker& w);
+  bool reaped(Worker& w);
   void worker_died(Worker& w, const std::string& why_if_busy, reports::Status status);
   void close_worker(Worker& w);
   int poll_timeout_ms() const;

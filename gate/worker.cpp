@@ -1,5 +1,6 @@
 #include "gate/worker.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -69,6 +70,9 @@ std::vector<std::string> worker_arguments(const WorkerConfig& c) {
 }
 
 int worker_main(const WorkerConfig& config, int result_fd) {
+  // The result pipe is not for the programs a target starts (an exec adapter, a driver's
+  // helper): one that outlives this process must not hold it open.
+  ::fcntl(result_fd, F_SETFD, FD_CLOEXEC);
   oracles::PrecisionProfile profile;
   std::string error;
   std::unique_ptr<targets::Target> target = make(config, profile, error);

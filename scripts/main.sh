@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# Command A of the README: the main job. Installs what is missing, builds, validates the
-# bundled demo scenes, renders them on the reference pipeline into out/, and checks them
-# against lavapipe (Vulkan on the CPU), printing each verdict. Exit 1 when a scene is judged a
-# violation.
+# Command A of the README: the main job. Installs what is missing, builds, then gates lavapipe
+# (Vulkan on the CPU) on every golden scene with its committed baseline (docs/gate.md), writing
+# JUnit and JSON results into out/. Exit 0 when nothing regressed, 1 on regressions.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -10,22 +9,17 @@ bash scripts/build.sh release
 rp=build/release/cli/rasterproof
 out="${RASTERPROOF_OUT:-out}"
 mkdir -p "$out"
-echo "== validate goldens/demos"
-"$rp" validate goldens/demos/*.json
-if "$rp" --help | grep -q "^  render"; then
-  echo "== render goldens/demos on the reference pipeline -> $out/"
-  for s in goldens/demos/*.json; do
-    n=$(basename "$s" .json)
-    "$rp" render "$s" --target reference -o "$out/$n.png"
-    echo "  $out/$n.png"
-  done
+if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+  target=vulkan
+  baseline=(--baseline goldens/baselines/lavapipe-22.3.6.csv)
+else
+  echo "== no lavapipe ICD (apt-get install mesa-vulkan-drivers): gating the reference pipeline instead"
+  target=reference
+  baseline=()
 fi
-if "$rp" --help | grep -q "^  check"; then
-  if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
-    echo "== check goldens/demos against lavapipe"
-    "$rp" check goldens/demos/*.json --target vulkan --json "$out/check-lavapipe.json"
-    echo "  verdicts: $out/check-lavapipe.json"
-  else
-    echo "== check against lavapipe skipped: no lavapipe ICD (apt-get install mesa-vulkan-drivers)"
-  fi
-fi
+echo "== gate: goldens on $target"
+rc=0
+"$rp" gate --suite goldens --target "$target" "${baseline[@]}" \
+  --junit "$out/gate-$target.xml" --json "$out/gate-$target.json" || rc=$?
+echo "  results: $out/gate-$target.json, JUnit: $out/gate-$target.xml"
+exit $rc

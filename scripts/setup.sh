@@ -12,6 +12,8 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
+  # the gate's end-to-end tests read its JSON and JUnit
+  jq libxml2-utils
   # scene files and images
   libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libglm-dev
 )

@@ -1,0 +1,25 @@
+# The goldens as CI runs them (docs/gate.md): the gate over every golden against the reference
+# and against lavapipe with its baseline, the reference images unchanged, and every catalogue
+# fault failing at least one golden.
+if(BUILD_TESTING AND TARGET rasterproof_gate)
+  set(_rp "$<TARGET_FILE:rasterproof>")
+  set(_out "${CMAKE_BINARY_DIR}/goldens")
+  add_test(NAME goldens_gate_reference
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_goldens.sh" ${_rp} "${CMAKE_SOURCE_DIR}" reference "${_out}/reference")
+  add_test(NAME goldens_gate_lavapipe
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_goldens.sh" ${_rp} "${CMAKE_SOURCE_DIR}" vulkan "${_out}/lavapipe"
+            goldens/baselines/lavapipe-22.3.6.csv)
+  add_test(NAME goldens_reference_images COMMAND ${_rp} goldens check --suite "${CMAKE_SOURCE_DIR}/goldens")
+  # 30 gate runs: a property of the goldens and the catalogue, not of memory safety (the
+  # sanitizer build runs the same code paths in goldens_gate_reference), so not under ASan.
+  if(NOT RASTERPROOF_SANITIZE)
+    add_test(NAME goldens_faults_fail_goldens
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/faults_fail_goldens.sh" ${_rp} "${CMAKE_SOURCE_DIR}" "${_out}/faults")
+    set_tests_properties(goldens_faults_fail_goldens PROPERTIES LABELS "golden;cli" TIMEOUT 1200)
+  endif()
+  add_test(NAME goldens_cover_features
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/goldens_cover_features.sh" ${_rp} "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(goldens_gate_reference goldens_reference_images goldens_cover_features
+    PROPERTIES LABELS "golden;cli" TIMEOUT 1200)
+  set_tests_properties(goldens_gate_lavapipe PROPERTIES LABELS "golden;cli;vulkan" TIMEOUT 1200 SKIP_RETURN_CODE 77)
+endif()

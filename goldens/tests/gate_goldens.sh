@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The CI gate over goldens/ (docs/gate.md): `rasterproof gate --suite goldens` on a target with
+# its committed baseline, JUnit and JSON written to OUTDIR. Against lavapipe it exits 77 (CTest:
+# skipped) with the reason when no lavapipe ICD is installed; CI installs it, so there it runs.
+# Usage: gate_goldens.sh RASTERPROOF SOURCE_DIR TARGET OUTDIR [BASELINE]
+set -uo pipefail
+rp="$1" src="$2" target="$3" out="$4" baseline="${5:-}"
+mkdir -p "$out"
+if [ "$target" = vulkan ] && ! ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+  echo "SKIP: no lavapipe ICD in /usr/share/vulkan/icd.d (apt-get install mesa-vulkan-drivers)"
+  exit 77
+fi
+args=(gate --suite "$src/goldens" --target "$target" --junit "$out/junit.xml" --json "$out/results.json")
+[ -n "$baseline" ] && args+=(--baseline "$src/$baseline")
+# Vulkan drivers are unloaded at vkDestroyInstance; LeakSanitizer would report the driver's JIT
+# allocations from an unknown module (as in cli/tests/cli_test.sh).
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$rp" "${args[@]}"
+rc=$?
+echo "junit: $out/junit.xml, results: $out/results.json"
+exit $rc
