@@ -4,3 +4,9 @@ if(TARGET rasterproof_pipeline)
   target_link_libraries(pipeline_bench PRIVATE rasterproof_pipeline benchmark::benchmark
                         rasterproof_warnings)
 endif()
+
+# The bare render of a suite on a target, the baseline of bench/gate_vs_render.sh.
+if(TARGET rasterproof_gate)
+  add_executable(render_suite render_suite.cpp)
+  target_link_libraries(render_suite PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
+endif()

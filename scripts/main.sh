@@ -19,7 +19,8 @@ else
 fi
 echo "== gate: goldens on $target"
 rc=0
-"$rp" gate --suite goldens --target "$target" "${baseline[@]}" \
+# --timeout 300: one golden takes lavapipe about 50 s (docs/gate.md, "In CI").
+"$rp" gate --suite goldens --target "$target" "${baseline[@]}" --timeout 300 \
   --junit "$out/gate-$target.xml" --json "$out/gate-$target.json" || rc=$?
 echo "  results: $out/gate-$target.json, JUnit: $out/gate-$target.xml"
 exit $rc

@@ -64,7 +64,7 @@ if [ "\$1" = render ]; then
     echo "<b>driver</b> & co: assertion failed" >/proc/\$PPID/fd/2  # as a driver in the worker would
     kill -SEGV \$PPID; sleep 5
   fi
-  if grep -q hang-me "\$2"; then kill -STOP \$PPID; sleep 5; fi
+  if grep -q hang-me "\$2"; then touch "$tmp/hanging"; kill -STOP \$PPID; sleep 5; fi
   if grep -q '"flaky"' "\$2" && [ ! -e "$tmp/flaky-once" ]; then touch "$tmp/flaky-once"; exit 1; fi
 fi
 exec "$rp" exec-adapter "\$@"
@@ -118,6 +118,24 @@ expect "the expected failure carries its ID" \
   test "$(jq -r '.cases[] | select(.name == "b/crash-me") | .known_failure' "$tmp/green.json")" = crashing-driver
 expect "hang-me: Skip (listed)" test "$(status_of "$tmp/green.json" b/hang-me)" = Skip
 expect "flaky: Flake (listed)" test "$(status_of "$tmp/green.json" b/flaky)" = Flake
+
+# --- On a terminal, a progress line; SIGINT stops the run and keeps what was judged.
+if command -v script >/dev/null; then
+  check "a progress line on a terminal" 0 "\[5/5\] 5 pass" -- \
+    script -qec "'$rp' gate --suite '$suite' --target reference --jobs 1" /dev/null
+fi
+rm -f "$tmp/flaky-once" "$tmp/hanging"
+"$rp" gate --suite "$suite" --target "exec:$adapter" --jobs 1 --timeout 60 --retries 0 \
+  --json "$tmp/int.json" >"$tmp/int.log" 2>&1 &
+gate_pid=$!
+for _ in $(seq 300); do [ -e "$tmp/hanging" ] && break; sleep 0.1; done
+kill -INT "$gate_pid"
+wait "$gate_pid"
+rc=$?
+expect "SIGINT: exit 130" test "$rc" = 130
+expect "SIGINT: the results so far are written" test "$(jq '[.cases[] | select(.status != "Skip")] | length' "$tmp/int.json")" -ge 2
+expect "SIGINT: the scene in flight is not run" \
+  grep -q "interrupted" <<<"$(jq -r '.cases[] | select(.name == "b/hang-me") | .message' "$tmp/int.json")"
 
 # --- Shards: two shards together are the whole run.
 for i in 1 2; do

@@ -10,11 +10,20 @@ if [ "$target" = vulkan ] && ! ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/n
   echo "SKIP: no lavapipe ICD in /usr/share/vulkan/icd.d (apt-get install mesa-vulkan-drivers)"
   exit 77
 fi
-args=(gate --suite "$src/goldens" --target "$target" --junit "$out/junit.xml" --json "$out/results.json")
+# --timeout 300: lavapipe 22.3.6 takes about 50 s (here, unloaded) to render
+# regressions/lavapipe-fixed/lavapipe-anisotropic-constant-texture (anisotropic filtering of
+# texture coordinates that change by ~10^4 texels a pixel); the default 60 s is too close.
+args=(gate --suite "$src/goldens" --target "$target" --timeout 300 --junit "$out/junit.xml" --json "$out/results.json")
 [ -n "$baseline" ] && args+=(--baseline "$src/$baseline")
 # Vulkan drivers are unloaded at vkDestroyInstance; LeakSanitizer would report the driver's JIT
 # allocations from an unknown module (as in cli/tests/cli_test.sh).
 ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$rp" "${args[@]}"
 rc=$?
 echo "junit: $out/junit.xml, results: $out/results.json"
+# The JUnit file is well-formed XML with one testcase a golden scene.
+scenes=$(find "$src/goldens" -name '*.json' ! -name manifest.json | wc -l)
+if ! xmllint --noout "$out/junit.xml"; then echo "FAIL: $out/junit.xml is not well-formed"; exit 1; fi
+testcases=$(xmllint --xpath 'count(//testcase)' "$out/junit.xml")
+if [ "$testcases" != "$scenes" ]; then echo "FAIL: $testcases testcases for $scenes scenes"; exit 1; fi
+echo "junit: well-formed, $testcases testcases for $scenes golden scenes"
 exit $rc
