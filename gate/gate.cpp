@@ -182,8 +182,11 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
     }
   }
   if (o.progress) progress_out << "\n";
-  pool.stop();
   run.interrupted = pool.interrupted();
+  std::vector<std::string> worker_problems;
+  if (!run.interrupted) worker_problems = pool.finish();
+  pool.stop();
+  for (const std::string& p : worker_problems) r.warnings.push_back(p);
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (is_done[i]) {
       r.cases.push_back(std::move(finished[i]));
@@ -199,7 +202,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   if (run.interrupted) r.warnings.push_back("interrupted after " + std::to_string(done_count) + " of " +
                                             std::to_string(cases.size()) + " scenes");
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  run.exit_code = run.interrupted ? 130 : r.any_bad_input() ? 2 : r.regressions() ? 1 : 0;
+  run.exit_code = run.interrupted ? 130 : r.any_bad_input() ? 2 : r.regressions() ? 1 : !worker_problems.empty() ? 3 : 0;
   return run;
 }
 

@@ -37,7 +37,9 @@ struct GateRun {
   reports::RunResults results;
   std::vector<std::string> errors;  // bad usage or input found before any scene ran
   bool interrupted = false;
-  int exit_code = 0;  // 0 nothing regressed, 1 regressions, 2 bad usage or input, 3 harness error
+  // 0 nothing regressed, 1 regressions, 2 bad usage or input, 3 harness error (also: a worker
+  // that did not end cleanly, e.g. a sanitizer's report at its exit), 130 interrupted.
+  int exit_code = 0;
 };
 
 GateRun run_gate(const GateOptions& options, std::ostream& progress_out);

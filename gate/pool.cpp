@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "gate/fd_io.hpp"
+
 extern char** environ;
 
 namespace rasterproof::gate {
@@ -31,17 +33,6 @@ std::string describe_exit(int status) {
   }
   if (WIFEXITED(status)) return "worker exited with status " + std::to_string(WEXITSTATUS(status));
   return "worker ended";
-}
-
-bool write_all(int fd, const std::string& s) {
-  std::size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    off += std::size_t(n);
-  }
-  return true;
 }
 
 }  // namespace
@@ -333,6 +324,39 @@ std::optional<Finished> WorkerPool::next() {
       }
     }
   }
+}
+
+std::vector<std::string> WorkerPool::finish(double grace_s) {
+  std::vector<std::string> problems;
+  for (Worker& w : workers_)
+    if (w.in >= 0) {
+      ::close(w.in);
+      w.in = -1;
+    }
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
+  for (Worker& w : workers_) {
+    while (w.pid > 0) {
+      int status = 0;
+      if (::waitpid(w.pid, &status, WNOHANG) == w.pid) {
+        w.pid = -1;
+        read_err(w);
+        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
+          problems.push_back(describe_exit(status) + " at the end of the run" +
+                             (w.err_tail.empty() ? "" : "; its stderr: " + w.err_tail));
+        break;
+      }
+      if (Clock::now() > deadline) {
+        problems.push_back("a worker did not exit within " + std::to_string(int(grace_s)) +
+                           " s of the end of the run: killed");
+        break;
+      }
+      read_err(w);
+      pollfd p{w.err, POLLIN, 0};
+      ::poll(&p, w.err >= 0 ? 1 : 0, 20);
+    }
+    close_worker(w);
+  }
+  return problems;
 }
 
 void WorkerPool::stop() {

@@ -52,6 +52,10 @@ class WorkerPool {
   // or when interrupted (interrupted() then says so).
   std::optional<Finished> next();
   bool interrupted() const { return interrupted_; }
+  // Ends every worker at the end of a run: closes its input and waits up to `grace_s` for it to
+  // exit (so that its own checks at exit, such as LeakSanitizer's, run), then kills what is
+  // left. Returns one line for each worker that did not exit with status 0.
+  std::vector<std::string> finish(double grace_s = 10);
   // Kills every worker (SIGKILL to its process group) and reaps it.
   void stop();
 

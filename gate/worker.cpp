@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gate/fd_io.hpp"
 #include "gate/run_case.hpp"
 #include "oracles/profile.hpp"
 #include "pipeline/faults.hpp"
@@ -21,17 +22,7 @@ namespace rasterproof::gate {
 namespace {
 
 // Writes one line to `fd` in full; false when the gate has gone.
-bool write_line(int fd, const nlohmann::json& j) {
-  const std::string s = j.dump() + "\n";
-  std::size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    off += std::size_t(n);
-  }
-  return true;
-}
+bool write_line(int fd, const nlohmann::json& j) { return write_all(fd, j.dump() + "\n"); }
 
 // Builds the target and the profile the config names; on failure says why.
 std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionProfile& profile,

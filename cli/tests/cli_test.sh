@@ -6,27 +6,12 @@ rp="$1"
 src="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
 # Vulkan drivers are unloaded at vkDestroyInstance; LeakSanitizer then reports the driver's
 # (JIT) allocations from an unknown module. Leak detection is off for the Vulkan commands only.
 vk_env=(env "ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0")
 
-check() {  # check NAME EXPECTED_RC PATTERN -- command...
-  local name="$1" want="$2" pattern="$3"
-  shift 4
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$want" ]; then
-    echo "FAIL $name: exit $rc, expected $want"; echo "$out" | head -20; fail=$((fail + 1)); return
-  fi
-  if [ -n "$pattern" ] && ! grep -qF -- "$pattern" <<<"$out"; then
-    echo "FAIL $name: output lacks: $pattern"; echo "$out" | head -20; fail=$((fail + 1)); return
-  fi
-  echo "ok   $name"
-  pass=$((pass + 1))
-}
+# shellcheck source=check.sh
+. "$(dirname "$0")/check.sh"
 
 check "help" 0 "validate" -- "$rp" --help
 check "version" 0 "rasterproof 0." -- "$rp" --version

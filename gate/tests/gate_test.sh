@@ -10,24 +10,10 @@ rp="$1"
 src="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-pass=0
-fail=0
 
-check() {  # check NAME EXPECTED_RC PATTERN -- command...
-  local name="$1" want="$2" pattern="$3"
-  shift 4
-  local out rc
-  out=$("$@" 2>&1)
-  rc=$?
-  if [ "$rc" -ne "$want" ]; then
-    echo "FAIL $name: exit $rc, expected $want"; echo "$out" | tail -30; fail=$((fail + 1)); return
-  fi
-  if [ -n "$pattern" ] && ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL $name: output lacks: $pattern"; echo "$out" | tail -30; fail=$((fail + 1)); return
-  fi
-  echo "ok   $name"
-  pass=$((pass + 1))
-}
+CHECK_GREP=-E
+# shellcheck source=../../cli/tests/check.sh
+. "$src/cli/tests/check.sh"
 expect() {  # expect NAME COMMAND...: the command succeeds
   local name="$1"
   shift
@@ -80,7 +66,8 @@ expect "JSON has one case a scene" test "$(jq '.cases | length' "$tmp/ref.json")
 expect "the manifest's statement is in the results" \
   test "$(jq -r '.cases[] | select(.name == "a/square") | .tests' "$tmp/ref.json")" = "the split square"
 
-# --- Every status through the exec adapter.
+# --- Every status through the exec adapter. (Under AddressSanitizer the worker's SIGSEGV is
+# caught by the sanitizer, which reports and aborts: SIGABRT.)
 cat >"$tmp/baseline.csv" <<'CSV'
 # known failure: made-up-id
 a/zbuffer,Fail
@@ -90,7 +77,7 @@ check "crash, timeout, flake and unexpected pass are told apart" 1 "regression" 
   --baseline "$tmp/baseline.csv" --junit "$tmp/st.xml" --json "$tmp/st.json"
 expect "crash-me: Crash" test "$(status_of "$tmp/st.json" b/crash-me)" = Crash
 expect "the crash names the signal" \
-  grep -q "SIGSEGV" <<<"$(jq -r '.cases[] | select(.name == "b/crash-me") | .message' "$tmp/st.json")"
+  grep -qE "SIG(SEGV|ABRT)" <<<"$(jq -r '.cases[] | select(.name == "b/crash-me") | .message' "$tmp/st.json")"
 expect "the crash keeps the worker's stderr" \
   grep -q "assertion failed" <<<"$(jq -r '.cases[] | select(.name == "b/crash-me") | .stderr' "$tmp/st.json")"
 expect "hang-me: Timeout" test "$(status_of "$tmp/st.json" b/hang-me)" = Timeout
