@@ -23,7 +23,11 @@ using Clock = std::chrono::steady_clock;
 volatile sig_atomic_t g_stop = 0;
 void on_stop(int) { g_stop = 1; }
 
-constexpr std::size_t kErrTail = 4096;  // bytes of a worker's stderr kept for a crash report
+constexpr std::size_t kErrTail = 4096;
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}  // bytes of a worker's stderr kept for a crash report
 
 std::string describe_exit(int status) {
   if (WIFSIGNALED(status)) {
@@ -97,7 +101,7 @@ bool WorkerPool::spawn(Worker& w) {
   w.err = err[0];
   fcntl(w.out, F_SETFL, O_NONBLOCK);
   fcntl(w.err, F_SETFL, O_NONBLOCK);
-  w.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(start_timeout_s_));
+  w.deadline = Clock::now() + seconds(start_timeout_s_);
   return true;
 }
 
@@ -154,6 +158,8 @@ void WorkerPool::take_lines(Worker& w) {
       if (j["hello"].get<bool>()) {
         w.said_hello = true;
         if (hello_.is_null()) hello_ = j;
+        // A scene sent before the hello has its time limit from now on.
+        if (w.job) w.deadline = Clock::now() + seconds(timeout_s_);
       } else {
         start_error_ = j.value("error", "the worker could not start");
       }
@@ -269,8 +275,8 @@ void WorkerPool::dispatch() {
     Job job = std::move(queue_.front());
     queue_.pop_front();
     const nlohmann::json req = {{"id", job.id}, {"name", job.name}, {"path", job.path}};
-    const double allowance = timeout_s_ + (w.said_hello ? 0 : start_timeout_s_);
-    w.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(allowance));
+    // Until its hello a fresh worker has the start-up limit; the scene's own starts at the hello.
+    w.deadline = Clock::now() + seconds(w.said_hello ? timeout_s_ : start_timeout_s_);
     w.job = std::move(job);
     if (!write_all(w.in, req.dump() + "\n")) {
       int status = 0;
@@ -333,7 +339,7 @@ std::vector<std::string> WorkerPool::finish(double grace_s) {
       ::close(w.in);
       w.in = -1;
     }
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(grace_s));
+  const auto deadline = Clock::now() + seconds(grace_s);
   for (Worker& w : workers_) {
     while (w.pid > 0) {
       int status = 0;
