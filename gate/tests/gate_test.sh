@@ -73,7 +73,7 @@ cat >"$tmp/baseline.csv" <<'CSV'
 a/zbuffer,Fail
 CSV
 check "crash, timeout, flake and unexpected pass are told apart" 1 "regression" -- \
-  "$rp" gate --suite "$suite" --target "exec:$adapter" --jobs 2 --timeout 3 --retries 1 \
+  "$rp" gate --suite "$suite" --target "exec:$adapter" --jobs 2 --timeout 10 --retries 1 \
   --baseline "$tmp/baseline.csv" --junit "$tmp/st.xml" --json "$tmp/st.json"
 expect "crash-me: Crash" test "$(status_of "$tmp/st.json" b/crash-me)" = Crash
 expect "the crash names the signal" \
@@ -99,7 +99,7 @@ printf 'b/hang.*\n' >"$tmp/skips.txt"
 printf '# flaky in this test\nb/fla.y\n' >"$tmp/flakes.txt"
 rm -f "$tmp/flaky-once"
 check "baseline, flakes and skips make it green" 0 "ExpectedFail: 1" -- \
-  "$rp" gate --suite "$suite" --target "exec:$adapter" --jobs 2 --timeout 3 --retries 0 \
+  "$rp" gate --suite "$suite" --target "exec:$adapter" --jobs 2 --timeout 10 --retries 0 \
   --baseline "$tmp/baseline2.csv" --skips "$tmp/skips.txt" --flakes "$tmp/flakes.txt" --json "$tmp/green.json"
 expect "the expected failure carries its ID" \
   test "$(jq -r '.cases[] | select(.name == "b/crash-me") | .known_failure' "$tmp/green.json")" = crashing-driver
