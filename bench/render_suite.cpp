@@ -5,10 +5,10 @@
 // "render_suite: N scenes, S s".
 #include <chrono>
 #include <cstdio>
-#include <regex>
 #include <string>
 #include <vector>
 
+#include "gate/expectations.hpp"
 #include "gate/suite.hpp"
 #include "scene/json.hpp"
 #include "targets/target.hpp"
@@ -21,14 +21,19 @@ int main(int argc, char** argv) {
   }
   gate::Suite suite;
   std::vector<std::string> errors;
+  std::string error;
   if (!gate::load_suite(argv[1], suite, errors)) {
     for (const auto& e : errors) std::fprintf(stderr, "render_suite: %s\n", e.c_str());
     return 2;
   }
-  const std::regex skip(argc > 3 ? argv[3] : "$^");
+  gate::RegexList skip;
+  if (argc > 3 && *argv[3] && !skip.add(argv[3], error)) {
+    std::fprintf(stderr, "render_suite: bad regular expression '%s': %s\n", argv[3], error.c_str());
+    return 2;
+  }
   std::vector<scene::Scene> scenes;
   for (const gate::SuiteCase& c : suite.cases) {
-    if (std::regex_match(c.name, skip)) continue;
+    if (skip.matches(c.name)) continue;
     scene::LoadResult lr = scene::load_scene_file(c.path);
     if (!lr.ok()) {
       std::fprintf(stderr, "render_suite: %s: %s\n", c.path.c_str(), lr.errors.front().str().c_str());
@@ -37,7 +42,6 @@ int main(int argc, char** argv) {
     scenes.push_back(std::move(*lr.scene));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::string error;
   auto target = targets::make_target(argv[2], pipeline::FaultSet{}, error);
   if (!target) {
     std::fprintf(stderr, "render_suite: %s\n", error.c_str());

@@ -2,6 +2,12 @@
 # (gate/gate.hpp, docs/gate.md).
 add_library(rasterproof_gate suite.cpp expectations.cpp run_case.cpp worker.cpp pool.cpp gate.cpp
             reference_images.cpp)
+# GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s std::regex compiler at -O1 (the
+# sanitizer build), a false positive about the library's own code; the one file that compiles
+# regular expressions is built without that warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  set_source_files_properties(expectations.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+endif()
 target_include_directories(rasterproof_gate PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_gate
   PUBLIC rasterproof_reports rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene

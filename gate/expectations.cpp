@@ -37,6 +37,16 @@ bool RegexList::matches(const std::string& name) const {
   return false;
 }
 
+bool RegexList::add(const std::string& pattern, std::string& error) {
+  try {
+    patterns.emplace_back(pattern, std::regex(pattern, std::regex::ECMAScript));
+    return true;
+  } catch (const std::regex_error& e) {
+    error = e.what();
+    return false;
+  }
+}
+
 bool read_baseline(const std::filesystem::path& file, Baseline& out, std::vector<std::string>& errors) {
   std::ifstream in;
   if (!open_file(file, in, errors)) return false;
@@ -85,12 +95,9 @@ bool read_regex_list(const std::filesystem::path& file, RegexList& out, std::vec
   for (int n = 1; std::getline(in, line); ++n) {
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
-    try {
-      out.patterns.emplace_back(t, std::regex(t, std::regex::ECMAScript));
-    } catch (const std::regex_error& e) {
-      errors.push_back(file.string() + ":" + std::to_string(n) + ": bad regular expression '" + t +
-                       "': " + e.what());
-    }
+    std::string why;
+    if (!out.add(t, why))
+      errors.push_back(file.string() + ":" + std::to_string(n) + ": bad regular expression '" + t + "': " + why);
   }
   return errors.size() == before;
 }

@@ -33,6 +33,8 @@ struct Baseline {
 struct RegexList {
   std::vector<std::pair<std::string, std::regex>> patterns;
   bool matches(const std::string& name) const;
+  // Adds one pattern; false with the reason when it is not a valid regular expression.
+  bool add(const std::string& pattern, std::string& error);
 };
 
 // Each returns false with "FILE:LINE: what" messages in `errors` on a malformed file.
