@@ -3,6 +3,14 @@ target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)
 
+# The known failures of targets, matched against judged renderings (fuzz/known_failures.hpp).
+if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  add_library(rasterproof_known_failures known_failures.cpp)
+  target_include_directories(rasterproof_known_failures PUBLIC "${CMAKE_SOURCE_DIR}")
+  target_link_libraries(rasterproof_known_failures PUBLIC rasterproof_oracles rasterproof_pipeline rasterproof_scene
+                        PRIVATE rasterproof_warnings)
+endif()
+
 # Oracle properties over generated scenes: 2000 scenes in the default suite (label property),
 # 100000 in the `slow` one (about 35 s in Release).
 if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)

@@ -10,7 +10,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 target_include_directories(rasterproof_gate PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_gate
-  PUBLIC rasterproof_reports rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
+  PUBLIC rasterproof_reports rasterproof_known_failures rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
   PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
 
 if(BUILD_TESTING)

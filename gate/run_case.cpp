@@ -3,6 +3,7 @@
 #include <chrono>
 #include <exception>
 
+#include "fuzz/known_failures.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "scene/features.hpp"
@@ -90,8 +91,10 @@ reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionPr
     return c;
   }
   const auto tj = Clock::now();
-  record_verdict(oracles::judge(*lr.scene, rr.fb, &reference, profile), max_violations, c);
+  const oracles::Verdict v = oracles::judge(*lr.scene, rr.fb, &reference, profile);
+  record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
+  if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, *lr.scene, rr.fb, v);
   c.seconds = since(t0);
   return c;
 }

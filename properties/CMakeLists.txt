@@ -9,7 +9,8 @@ add_library(rasterproof_properties
   differential_props.cpp
 )
 target_include_directories(rasterproof_properties PUBLIC "${CMAKE_SOURCE_DIR}")
-target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterproof_oracles rasterproof_generators rapidcheck
+target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterproof_oracles rasterproof_generators
+                      rasterproof_known_failures rapidcheck
                       PRIVATE rasterproof_warnings)
 
 if(BUILD_TESTING)

@@ -36,6 +36,7 @@ std::string headline(const CaseResult& c) {
   std::string h = std::string(to_string(c.status));
   if (c.expected) h += " (baseline: " + std::string(to_string(*c.expected)) + ")";
   if (!c.known_failure.empty()) h += " [" + c.known_failure + "]";
+  if (!c.explained_by.empty() && c.explained_by != c.known_failure) h += " [explained by known failure " + c.explained_by + "]";
   if (!c.violations.empty()) {
     const ViolationNote& v = c.violations.front();
     h += ": " + std::to_string(c.violation) + " violation(s), first (" + std::to_string(v.x) + "," +

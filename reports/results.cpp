@@ -54,6 +54,7 @@ nlohmann::json to_json(const CaseResult& c) {
   if (!c.rule.empty()) j["rule"] = c.rule;
   if (c.expected) j["expected"] = to_string(*c.expected);
   if (!c.known_failure.empty()) j["known_failure"] = c.known_failure;
+  if (!c.explained_by.empty()) j["explained_by"] = c.explained_by;
   if (!c.message.empty()) j["message"] = c.message;
   if (!c.stderr_tail.empty()) j["stderr"] = c.stderr_tail;
   if (c.bad_input) j["bad_input"] = true;
@@ -98,6 +99,7 @@ CaseResult case_from_json(const nlohmann::json& j) {
   c.tests = j.value("tests", "");
   c.rule = j.value("rule", "");
   c.known_failure = j.value("known_failure", "");
+  c.explained_by = j.value("explained_by", "");
   c.message = j.value("message", "");
   c.stderr_tail = j.value("stderr", "");
   c.bad_input = j.value("bad_input", false);

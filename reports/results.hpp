@@ -41,6 +41,7 @@ struct CaseResult {
   Status status = Status::pass;
   std::optional<Status> expected;  // the baseline's status for this scene
   std::string known_failure;       // the baseline entry's known-failure ID
+  std::string explained_by;        // the known failures whose matchers explain its violations
   std::string message;             // skip reason, crash or timeout detail, bad input
   std::string stderr_tail;         // the last lines the worker wrote to stderr (crashes)
   bool bad_input = false;          // the scene itself is malformed

@@ -18,6 +18,7 @@ std::string fixed(double v, int decimals) {
 void print_case_line(const CaseResult& c, std::ostream& out) {
   out << "  " << to_string(c.status) << "  " << c.name;
   if (c.expected) out << " (baseline " << to_string(*c.expected) << ")";
+  if (!c.explained_by.empty()) out << " [explained by known failure " << c.explained_by << "]";
   if (!c.violations.empty()) {
     const ViolationNote& v = c.violations.front();
     out << ": " << c.violation << " violation(s), first (" << v.x << "," << v.y << ") " << v.reason

@@ -26,4 +26,8 @@ if ! xmllint --noout "$out/junit.xml"; then echo "FAIL: $out/junit.xml is not we
 testcases=$(xmllint --xpath 'count(//testcase)' "$out/junit.xml")
 if [ "$testcases" != "$scenes" ]; then echo "FAIL: $testcases testcases for $scenes scenes"; exit 1; fi
 echo "junit: well-formed, $testcases testcases for $scenes golden scenes"
+# Each expected failure is explained by the known failure its baseline entry names.
+unexplained=$(jq -r '.cases[] | select(.status == "ExpectedFail" and .explained_by != .known_failure)
+                     | "\(.name): baseline \(.known_failure), explained by \(.explained_by // "nothing")"' "$out/results.json")
+if [ -n "$unexplained" ]; then echo "FAIL: expected failures not explained by their IDs:"; echo "$unexplained"; exit 1; fi
 exit $rc

@@ -1,0 +1,256 @@
+#include "fuzz/known_failures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "oracles/envelope.hpp"
+#include "pipeline/vertex.hpp"
+
+namespace rasterproof::fuzz {
+
+namespace {
+
+// Known failures of a target, each proven by a minimal scene and the spec text it breaks
+// (docs/known-failures.md). A case whose every violation matches one is tagged, not failed.
+struct KnownFailure {
+  const char* id;
+  const char* target_prefix;
+  bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&,
+                  const oracles::PrecisionProfile&);
+};
+
+bool noperspective_crossing_w0(const scene::Scene& s) {
+  for (const scene::Draw& d : s.draws) {
+    if (d.state.interpolation != scene::Interpolation::noperspective) continue;
+    for (const auto& p : d.vertices.position)
+      if (!(p[3] > 0)) return true;
+  }
+  return false;
+}
+
+// lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
+// (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-nan.json).
+bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
+                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
+  for (const oracles::Violation& x : v.violations) {
+    const scene::Vec4 c = fb.color(std::uint32_t(x.x), std::uint32_t(x.y));
+    if (!(std::isnan(c[0]) || std::isnan(c[1]) || std::isnan(c[2]) || std::isnan(c[3]))) return false;
+  }
+  return true;
+}
+
+// lavapipe: the same interpolation gives a textured noperspective draw crossing w = 0 texture
+// coordinates outside every convex combination of its vertices' (finite, so a wrong texel)
+// (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
+// draw.
+bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&,
+                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  for (const oracles::Violation& x : v.violations) {
+    if (x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::Draw& d = s.draws[std::size_t(x.draw)];
+    bool crosses = false;
+    for (const auto& p : d.vertices.position) crosses = crosses || !(p[3] > 0);
+    if (!d.texture || d.state.interpolation != scene::Interpolation::noperspective || !crosses) return false;
+  }
+  return !v.violations.empty();
+}
+
+// lavapipe: fragments of a back-facing polygon drawn in polygon mode line or point take the
+// front stencil state (goldens/known-failures/lavapipe/lavapipe-polygon-mode-back-stencil.json). The case
+// matches when the whole image is clean once every such draw's back stencil state is its front
+// one, i.e. that substitution explains every violation.
+// The scene with every polygon-mode line/point draw's back stencil state replaced by its front
+// one; `any`: some draw changed.
+scene::Scene front_stencil_in_polygon_modes(const scene::Scene& s, bool& any) {
+  scene::Scene front = s;
+  any = false;
+  for (scene::Draw& d : front.draws)
+    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
+        d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) {
+      d.state.stencil->back = d.state.stencil->front;
+      any = true;
+    }
+  return front;
+}
+
+bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
+                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+  bool any = false;
+  const scene::Scene front = front_stencil_in_polygon_modes(s, any);
+  return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
+}
+
+// lavapipe: a noperspective draw that is clipped gives fragments a colour outside the hull of its
+// vertex values: -0.046 from alphas 1, 1, 0 across w = 0, NaN from equal colours cut by the near
+// plane (goldens/known-failures/lavapipe/lavapipe-noperspective-clipped-out-of-hull*.json). Such a colour can
+// surface as any reason (a blend or shading bound, or coverage when the judge explains the
+// excess by another primitive), so the case matches when every violating pixel is one that a
+// primitive of such a draw may cover.
+bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const image::Framebuffer&,
+                                                const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  std::vector<bool> suspect(s.draws.size(), false);
+  bool any = false;
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const scene::Draw& d = s.draws[i];
+    if (d.state.interpolation != scene::Interpolation::noperspective) continue;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const float x = cv.position[0], y = cv.position[1], z = cv.position[2], w = cv.position[3];
+      // Outside the view volume (vertexpostproc.adoc §Primitive Clipping): lavapipe clips it.
+      if (!(w > 0 && std::abs(x) <= w && std::abs(y) <= w && z >= 0 && z <= w)) suspect[i] = any = true;
+    }
+  }
+  if (!any || v.violations.empty()) return false;
+  oracles::SceneOracle o(s, p);
+  for (const oracles::Violation& x : v.violations) {
+    bool touched = false;
+    for (const oracles::Prim& t : o.prims()) {
+      if (!suspect[std::size_t(t.draw)]) continue;
+      oracles::CoverageStats cs;
+      if (oracles::classify(t, x.x, x.y, p, cs).cover != oracles::Cover::must_not) {
+        touched = true;
+        break;
+      }
+    }
+    if (!touched) return false;
+  }
+  return true;
+}
+
+// lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
+// device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
+// (goldens/known-failures/lavapipe/lavapipe-point-outside-view-volume.json). Every violating pixel centre
+// lies within such a point's square (half its size plus one pixel of rasterization latitude).
+bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&,
+                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  struct Square {
+    double x, y, half;
+  };
+  std::vector<Square> outside;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    const bool points = d.topology == scene::Topology::point_list ||
+                        (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
+    if (!points) continue;
+    // Polygon mode point draws its vertices with the draw's point size too (the Vulkan target
+    // writes PointSize for both).
+    const double half = double(d.state.point_size) / 2 + 1;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+      if (!(w > 0) || !(std::abs(x) > w || std::abs(y) > w)) continue;
+      outside.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2,
+                         vp.height / 2 * (y / w) + vp.y + vp.height / 2, half});
+    }
+  }
+  if (outside.empty() || v.violations.empty()) return false;
+  for (const oracles::Violation& x : v.violations) {
+    bool near = false;
+    for (const Square& q : outside)
+      near = near || (std::abs(x.x + 0.5 - q.x) <= q.half && std::abs(x.y + 0.5 - q.y) <= q.half);
+    if (!near) return false;
+  }
+  return true;
+}
+
+// lavapipe: a polygon drawn in polygon mode point is clipped at a guard band beyond the view
+// volume's x/y planes (x = -2w here), and the vertices that clipping creates there are drawn as
+// points (goldens/known-failures/lavapipe/lavapipe-polygon-mode-point-guard-band-vertex.json). Every
+// violating pixel centre lies within the point's half size plus one pixel both of the viewport's
+// border and of a segment between two vertices (w > 0) of a polygon-mode point draw, one of them
+// outside the x or y planes.
+bool lavapipe_polygon_mode_point_guard_band_vertex(const scene::Scene& s, const image::Framebuffer&,
+                                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  struct Segment {
+    double x0, y0, x1, y1, half;
+  };
+  std::vector<Segment> segs;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::point) continue;
+    struct W {
+      double x, y;
+      bool outside;
+    };
+    std::vector<W> ws;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+      if (!(w > 0)) continue;
+      ws.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2, vp.height / 2 * (y / w) + vp.y + vp.height / 2,
+                    std::abs(x) > w || std::abs(y) > w});
+    }
+    const double half = double(d.state.point_size) / 2 + 1;
+    for (std::size_t i = 0; i < ws.size(); ++i)
+      for (std::size_t j = i + 1; j < ws.size(); ++j)
+        if (ws[i].outside || ws[j].outside) segs.push_back({ws[i].x, ws[i].y, ws[j].x, ws[j].y, half});
+  }
+  if (segs.empty() || v.violations.empty()) return false;
+  const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
+  const double y0 = std::min(vp.y, vp.y + vp.height), y1 = std::max(vp.y, vp.y + vp.height);
+  for (const oracles::Violation& x : v.violations) {
+    const double px = x.x + 0.5, py = x.y + 0.5;
+    const double border = std::min({std::abs(px - x0), std::abs(px - x1), std::abs(py - y0), std::abs(py - y1)});
+    bool near = false;
+    for (const Segment& g : segs) {
+      if (border > g.half) continue;
+      const double dx = g.x1 - g.x0, dy = g.y1 - g.y0, l2 = dx * dx + dy * dy;
+      const double t = l2 > 0 ? std::clamp(((px - g.x0) * dx + (py - g.y0) * dy) / l2, 0.0, 1.0) : 0.0;
+      near = near || std::hypot(px - (g.x0 + t * dx), py - (g.y0 + t * dy)) <= g.half;
+    }
+    if (!near) return false;
+  }
+  return true;
+}
+
+constexpr KnownFailure kKnownFailures[] = {
+    {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
+    {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
+    {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
+    {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
+    {"lavapipe-polygon-mode-point-guard-band-vertex", "vulkan", lavapipe_polygon_mode_point_guard_band_vertex},
+};
+// The whole-image matcher, applied first when a case combines several known failures.
+constexpr std::size_t kPolygonModeStencil = 2;
+static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mode_back_stencil);
+
+}  // namespace
+
+std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile,
+                          const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v) {
+  if (v.clean()) return "";
+  const auto applies = [&](const KnownFailure& k) { return target_name.rfind(k.target_prefix, 0) == 0; };
+  for (const KnownFailure& k : kKnownFailures)
+    if (applies(k) && k.matches(s, fb, v, profile)) return k.id;
+  // Several known failures in one case (seeds 762288, 984460 of docs/properties.md): the
+  // polygon-mode stencil substitution first (it explains the pixels it cleans), then every
+  // remaining violation matched on its own by one of the per-pixel matchers.
+  std::vector<std::string> ids;
+  oracles::Verdict rest = v;
+  bool any = false;
+  const scene::Scene front = front_stencil_in_polygon_modes(s, any);
+  if (any && s.framebuffer.stencil && applies(kKnownFailures[kPolygonModeStencil])) {
+    oracles::Verdict w = oracles::judge(front, fb, nullptr, profile);
+    if (w.violation < v.violation) rest = std::move(w), ids.push_back(kKnownFailures[kPolygonModeStencil].id);
+  }
+  for (const oracles::Violation& x : rest.violations) {
+    oracles::Verdict one;
+    one.violations = {x};
+    one.violation = 1;
+    const KnownFailure* hit = nullptr;
+    for (const KnownFailure& k : kKnownFailures)
+      if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(s, fb, one, profile)) {
+        hit = &k;
+        break;
+      }
+    if (!hit) return "";
+    if (std::find(ids.begin(), ids.end(), hit->id) == ids.end()) ids.push_back(hit->id);
+  }
+  std::sort(ids.begin(), ids.end());
+  std::string out;
+  for (const std::string& id : ids) out += (out.empty() ? "" : " + ") + id;
+  return out;
+}
+
+}  // namespace rasterproof::fuzz
