@@ -1,6 +1,6 @@
 // `rasterproof gate --suite DIR --target T [--inject F]... [--profile P] [--baseline FILE]
 // [--flakes FILE] [--skips FILE] [--junit FILE] [--json FILE] [--shard I/N] [--jobs N]
-// [--timeout S] [--retries N]`: judge a suite of scenes on a target in worker processes, compare
+// [--timeout S] [--retries N] [--env NAME=VALUE]...`: judge a suite of scenes on a target in worker processes, compare
 // with the target's baseline, print a summary, write JUnit and JSON (docs/gate.md).
 // `rasterproof gate-worker ...`: the worker process the gate starts (not for users).
 // Exit codes: 0 nothing regressed; 1 regressions; 2 bad usage or input (a malformed scene,
@@ -81,6 +81,8 @@ void register_gate(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--jobs", o->g.jobs, "Worker processes (default: the number of cores)");
   sub->add_option("--timeout", o->g.timeout_s, "Seconds a scene may take before it is a Timeout")->capture_default_str();
+  sub->add_option("--env", o->g.env, "NAME=VALUE for the target's environment (repeatable; e.g. LP_NUM_THREADS=0)")
+      ->allow_extra_args(false);
   sub->add_option("--retries", o->g.retries, "Reruns of an unexpected failure (a pass on a rerun is a Flake)")
       ->capture_default_str();
   sub->callback([o, &exit_code] {
@@ -95,6 +97,12 @@ void register_gate(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
+    for (const std::string& e : g.env)
+      if (e.find('=') == std::string::npos || e.front() == '=') {
+        std::cerr << "rasterproof gate: --env '" << e << "': expected NAME=VALUE\n";
+        exit_code = 2;
+        return;
+      }
     if (!o->baseline.empty()) g.baseline = o->baseline;
     if (!o->flakes.empty()) g.flakes = o->flakes;
     if (!o->skips.empty()) g.skips = o->skips;
@@ -102,6 +110,7 @@ void register_gate(CLI::App& app, int& exit_code) {
     g.progress = ::isatty(2) != 0;
     g.command = "rasterproof gate --suite " + g.suite.string() + " --target " + g.target;
     for (const auto& f : g.inject) g.command += " --inject " + f;
+    for (const auto& e : g.env) g.command += " --env " + e;
     if (g.profile != "target") g.command += " --profile " + g.profile;
     if (g.shard_count > 1) g.command += " --shard " + o->shard;
     gate::install_stop_handlers();

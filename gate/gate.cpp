@@ -82,6 +82,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   r.target = o.target;
   r.profile = o.profile;
   r.inject = o.inject;
+  r.env = o.env;
   r.shard_index = o.shard_index;
   r.shard_count = o.shard_count;
   r.jobs = o.jobs;
@@ -109,7 +110,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   WorkerConfig wc{o.target, o.inject, o.profile, o.timeout_s};
   std::vector<std::string> argv = {o.program, "gate-worker"};
   for (std::string& a : worker_arguments(wc)) argv.push_back(std::move(a));
-  WorkerPool pool(argv, std::max(1, std::min<int>(o.jobs, int(cases.size()))), o.timeout_s);
+  WorkerPool pool(argv, std::max(1, std::min<int>(o.jobs, int(cases.size()))), o.timeout_s, 120, o.env);
   std::size_t to_run = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (ex.skips.matches(cases[i].name)) {

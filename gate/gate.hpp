@@ -28,6 +28,7 @@ struct GateOptions {
   int jobs = 1;
   double timeout_s = 60;  // per scene
   int retries = 2;        // reruns of an unexpected failure
+  std::vector<std::string> env;  // NAME=VALUE for the target (the workers' environment)
   bool progress = false;  // a progress line on `progress_out` (a terminal)
   std::string command;    // the command line, recorded in the results
   std::string program;    // this program's path: workers run `program gate-worker ...`

@@ -52,9 +52,20 @@ void install_stop_handlers() {
 
 bool stop_requested() { return g_stop != 0; }
 
-WorkerPool::WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s)
+WorkerPool::WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s,
+                       std::vector<std::string> env)
     : argv_(std::move(argv)), timeout_s_(timeout_s), start_timeout_s_(start_timeout_s),
-      workers_(std::size_t(std::max(1, jobs))) {}
+      workers_(std::size_t(std::max(1, jobs))) {
+  // The workers' environment: this process's, with the given settings replacing any of the same name.
+  std::vector<std::string> names;
+  for (const std::string& e : env) names.push_back(e.substr(0, e.find('=') + 1));
+  for (char** p = environ; *p; ++p) {
+    const std::string e(*p);
+    const bool replaced = std::any_of(names.begin(), names.end(), [&](const std::string& n) { return e.rfind(n, 0) == 0; });
+    if (!replaced) env_.push_back(e);
+  }
+  for (const std::string& e : env) env_.push_back(e);
+}
 
 WorkerPool::~WorkerPool() { stop(); }
 
@@ -84,8 +95,11 @@ bool WorkerPool::spawn(Worker& w) {
   std::vector<char*> args;
   for (std::string& a : argv_) args.push_back(a.data());
   args.push_back(nullptr);
+  std::vector<char*> envp;
+  for (std::string& e : env_) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+  const int rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
   for (int fd : {in[0], out[1], err[1]}) ::close(fd);

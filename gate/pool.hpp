@@ -37,7 +37,10 @@ class WorkerPool {
  public:
   // `argv`: the worker's full command line (program first). `timeout_s`: limit per scene;
   // `start_timeout_s`: limit for a worker to say hello (building a Vulkan device takes a while).
-  WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s = 120);
+  // `env`: NAME=VALUE settings added to (or replacing in) this process's environment for the
+  // workers, e.g. a driver's switches (LP_NUM_THREADS=0).
+  WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s = 120,
+             std::vector<std::string> env = {});
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -78,7 +81,7 @@ class WorkerPool {
   void close_worker(Worker& w);
   int poll_timeout_ms() const;
 
-  std::vector<std::string> argv_;
+  std::vector<std::string> argv_, env_;
   double timeout_s_, start_timeout_s_;
   std::vector<Worker> workers_;
   std::deque<Job> queue_;

@@ -79,6 +79,7 @@ nlohmann::json to_json(const RunResults& r) {
           {"target_name", r.target_name},
           {"profile", r.profile},
           {"inject", r.inject},
+          {"env", r.env},
           {"shard", std::to_string(r.shard_index) + "/" + std::to_string(r.shard_count)},
           {"jobs", r.jobs},
           {"wall_seconds", r.wall_seconds},
@@ -125,6 +126,7 @@ RunResults run_from_json(const nlohmann::json& j) {
   r.target_name = j.value("target_name", "");
   r.profile = j.value("profile", "");
   r.inject = j.value("inject", std::vector<std::string>{});
+  r.env = j.value("env", std::vector<std::string>{});
   const std::string shard = j.value("shard", "1/1");
   const auto slash = shard.find('/');
   if (slash != std::string::npos) {

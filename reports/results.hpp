@@ -57,6 +57,7 @@ struct RunResults {
   std::string command;  // the command line that produced the run
   std::string suite, target, target_name, profile;
   std::vector<std::string> inject;
+  std::vector<std::string> env;  // NAME=VALUE settings the target ran with
   int shard_index = 1, shard_count = 1, jobs = 1;
   double wall_seconds = 0;
   std::vector<CaseResult> cases;  // in the suite's order (by name)

@@ -36,6 +36,7 @@ void print_summary(const RunResults& r, std::ostream& out, std::size_t slowest) 
   out << "== " << r.cases.size() << " scene(s) of " << r.suite << " on " << r.target_name
       << " (profile " << r.profile;
   for (const auto& f : r.inject) out << ", +" << f;
+  for (const auto& e : r.env) out << ", " << e;
   if (r.shard_count > 1) out << ", shard " << r.shard_index << "/" << r.shard_count;
   out << ") in " << fixed(r.wall_seconds, 1) << " s with " << r.jobs << " job(s)\n";
   for (std::size_t i = 0; i < kStatusCount; ++i)

@@ -137,6 +137,19 @@ expect "shards are disjoint" test "$(jq -r '.cases[].name' "$tmp/shard1.json" "$
 check "an injected tie-rule fault fails the split square" 1 "Fail +a/square" -- \
   "$rp" gate --suite "$suite" --target reference --inject ties-both --retries 0
 
+# --- The target's environment: set for the workers and recorded.
+cat >"$tmp/env-adapter.sh" <<SH
+#!/bin/sh
+[ "\$1" = render ] && [ "\$RP_TEST_SWITCH" != on ] && exit 1
+exec "$rp" exec-adapter "\$@"
+SH
+chmod +x "$tmp/env-adapter.sh"
+check "--env reaches the target" 0 "Pass: 5" -- "$rp" gate --suite "$suite" --target "exec:$tmp/env-adapter.sh" \
+  --env RP_TEST_SWITCH=on --env RP_OTHER=1 --json "$tmp/env.json"
+expect "--env is recorded" test "$(jq -r '.env | join(" ")' "$tmp/env.json")" = "RP_TEST_SWITCH=on RP_OTHER=1"
+check "without it the target fails" 1 "Crash" -- "$rp" gate --suite "$suite" --target "exec:$tmp/env-adapter.sh" --retries 0
+check "--env needs NAME=VALUE" 2 "expected NAME=VALUE" -- "$rp" gate --suite "$suite" --env JUSTNAME
+
 # --- Bad usage and bad input.
 check "unknown target" 2 "unknown target" -- "$rp" gate --suite "$suite" --target nope
 check "unknown fault" 2 "unknown fault" -- "$rp" gate --suite "$suite" --inject nope
