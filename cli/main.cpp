@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   rasterproof::cli::register_gate(app, exit_code);
   rasterproof::cli::register_gate_worker(app, exit_code);
   rasterproof::cli::register_goldens(app, exit_code);
+  rasterproof::cli::register_fuzz(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,4 +1,4 @@
-add_library(rasterproof_generators generators/scene_gen.cpp generators/distributions.cpp)
+add_library(rasterproof_generators generators/scene_gen.cpp generators/distributions.cpp campaign_scene.cpp)
 target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)

@@ -10,8 +10,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 target_include_directories(rasterproof_gate PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_gate
-  PUBLIC rasterproof_reports rasterproof_known_failures rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
+  PUBLIC rasterproof_reports rasterproof_known_failures rasterproof_generators rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
   PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
+
+# Fuzzing campaigns run on the gate's worker processes (fuzz/campaign.hpp).
+add_library(rasterproof_campaign "${CMAKE_SOURCE_DIR}/fuzz/campaign.cpp")
+target_link_libraries(rasterproof_campaign PUBLIC rasterproof_gate PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
 
 if(BUILD_TESTING)
   add_test(NAME gate_tests

@@ -122,7 +122,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
       is_done[i] = true;
       continue;
     }
-    pool.submit({i, cases[i].name, cases[i].path.string()});
+    pool.submit({i, cases[i].name, cases[i].path.string(), {}});
     ++to_run;
   }
 
@@ -165,12 +165,12 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
         final_result = std::move(res);
       } else {
         p.first = std::move(res);
-        pool.submit({i, cases[i].name, cases[i].path.string()});
+        pool.submit({i, cases[i].name, cases[i].path.string(), {}});
       }
     } else if (res.status == Status::pass || p.attempts > o.retries) {
       final_result = decided_by_rerun(p, res.status == Status::pass);
     } else {
-      pool.submit({i, cases[i].name, cases[i].path.string()});
+      pool.submit({i, cases[i].name, cases[i].path.string(), {}});
     }
     if (!final_result) continue;
     if (final_result->attempts < p.attempts) final_result->attempts = p.attempts;

@@ -288,7 +288,10 @@ void WorkerPool::dispatch() {
     if (w.pid < 0 && !spawn(w)) continue;
     Job job = std::move(queue_.front());
     queue_.pop_front();
-    const nlohmann::json req = {{"id", job.id}, {"name", job.name}, {"path", job.path}};
+    nlohmann::json req = job.request.is_object() ? job.request : nlohmann::json::object();
+    req["id"] = job.id;
+    req["name"] = job.name;
+    req["path"] = job.path;
     // Until its hello a fresh worker has the start-up limit; the scene's own starts at the hello.
     w.deadline = Clock::now() + seconds(w.said_hello ? timeout_s_ : start_timeout_s_);
     w.job = std::move(job);

@@ -26,6 +26,7 @@ namespace rasterproof::gate {
 struct Job {
   std::size_t id = 0;
   std::string name, path;
+  nlohmann::json request;  // further keys of the request (gate/worker.hpp), e.g. a generated case's
 };
 
 struct Finished {

@@ -43,6 +43,8 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
   c.permitted = v.permitted;
   c.violation = v.violation;
   c.status = v.clean() ? reports::Status::pass : reports::Status::fail;
+  for (std::size_t r = 0; r < oracles::kReasonCount; ++r)
+    if (v.by_reason[r]) c.reasons.emplace_back(oracles::reason_name(static_cast<oracles::Reason>(r)));
   for (std::size_t k = 0; k < v.violations.size() && k < max_violations; ++k) {
     const oracles::Violation& x = v.violations[k];
     c.violations.push_back({x.x, x.y, x.draw, x.primitive, std::string(oracles::reason_name(x.reason)), x.bound});
@@ -54,24 +56,36 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
                              const std::string& name, const std::filesystem::path& scene_file,
                              std::size_t max_violations) {
-  reports::CaseResult c;
-  c.name = name;
-  c.path = scene_file.string();
-  c.attempts = 1;
   const auto t0 = Clock::now();
   scene::LoadResult lr = scene::load_scene_file(scene_file);
   if (!lr.ok()) {
+    reports::CaseResult c;
+    c.name = name;
+    c.path = scene_file.string();
+    c.attempts = 1;
     c.status = reports::Status::fail;
     c.bad_input = true;
     c.message = "bad scene: " + lr.errors.front().str();
     if (lr.errors.size() > 1) c.message += " (and " + std::to_string(lr.errors.size() - 1) + " more)";
     return c;
   }
-  for (scene::Feature f : scene::features(*lr.scene).list()) c.features.emplace_back(scene::to_string(f));
+  reports::CaseResult c = run_scene(target, profile, name, *lr.scene, max_violations);
+  c.path = scene_file.string();
+  c.seconds = since(t0);
+  return c;
+}
+
+reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
+                              const std::string& name, const scene::Scene& s, std::size_t max_violations) {
+  reports::CaseResult c;
+  c.name = name;
+  c.attempts = 1;
+  const auto t0 = Clock::now();
+  for (scene::Feature f : scene::features(s).list()) c.features.emplace_back(scene::to_string(f));
   image::Framebuffer reference;
   targets::RenderResult rr;
   try {
-    rr = target.render(*lr.scene);
+    rr = target.render(s);
     c.render_seconds = since(t0);
     if (rr.ok()) {
       if (std::string m = validation_message(target); !m.empty()) {
@@ -79,7 +93,7 @@ reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionPr
         rr.message = m;
       }
     }
-    if (rr.ok()) reference = pipeline::render(*lr.scene, pipeline::RenderOptions{});
+    if (rr.ok()) reference = pipeline::render(s, pipeline::RenderOptions{});
   } catch (const std::exception& e) {
     rr.status = targets::RenderStatus::target_error;
     rr.message = std::string("target error: ") + e.what();
@@ -91,10 +105,10 @@ reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionPr
     return c;
   }
   const auto tj = Clock::now();
-  const oracles::Verdict v = oracles::judge(*lr.scene, rr.fb, &reference, profile);
+  const oracles::Verdict v = oracles::judge(s, rr.fb, &reference, profile);
   record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
-  if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, *lr.scene, rr.fb, v);
+  if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, s, rr.fb, v);
   c.seconds = since(t0);
   return c;
 }

@@ -11,9 +11,14 @@
 
 #include "oracles/profile.hpp"
 #include "reports/results.hpp"
+#include "scene/scene.hpp"
 #include "targets/target.hpp"
 
 namespace rasterproof::gate {
+
+// The same for a scene already in memory (a generated case): `name` names it in the result.
+reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
+                              const std::string& name, const scene::Scene& s, std::size_t max_violations = 5);
 
 // The first `max_violations` violations are kept in the result.
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,

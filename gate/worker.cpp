@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gate/fd_io.hpp"
+#include "fuzz/campaign_scene.hpp"
 #include "gate/run_case.hpp"
 #include "oracles/profile.hpp"
 #include "pipeline/faults.hpp"
@@ -81,7 +83,17 @@ int worker_main(const WorkerConfig& config, int result_fd) {
       std::cerr << "gate-worker: malformed request: " << line << "\n";
       return 3;
     }
-    const reports::CaseResult r = run_case(*target, profile, req.value("name", ""), req.value("path", ""));
+    reports::CaseResult r;
+    if (req.contains("generate")) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const nlohmann::json& g = req["generate"];
+      const scene::Scene s = fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", ""));
+      const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r = run_scene(*target, profile, req.value("name", ""), s);
+      r.generate_seconds = gen_s;
+    } else {
+      r = run_case(*target, profile, req.value("name", ""), req.value("path", ""));
+    }
     if (!write_line(result_fd, {{"id", req["id"]}, {"result", reports::to_json(r)}})) return 3;
   }
   return 0;

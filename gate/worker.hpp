@@ -5,7 +5,9 @@
 //   worker -> gate, on file descriptor 3: {"hello": true, "target": NAME, "profile": NAME}, or
 //     {"hello": false, "error": WHY} (and exit 2) when the target or profile cannot be made;
 //     then for each request {"id": N, "result": CaseResult} (reports::to_json).
-//   gate -> worker, on standard input: {"id": N, "name": NAME, "path": FILE}.
+//   gate -> worker, on standard input: {"id": N, "name": NAME, "path": FILE}, or for a generated
+//     case (fuzzing campaigns) {"id": N, "name": NAME, "generate": {"seed": S, "dist": D}}: the
+//     scene is fuzz::campaign_scene(S, D), and the result carries "generate_seconds".
 // The worker exits 0 at the end of its input. Its standard output is not used (drivers may write
 // there); its standard error is kept by the gate and shown when the worker dies.
 #pragma once

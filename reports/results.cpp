@@ -50,6 +50,8 @@ nlohmann::json to_json(const CaseResult& c) {
                       {"permitted", c.permitted},
                       {"violation", c.violation},
                       {"features", c.features}};
+  if (!c.reasons.empty()) j["reasons"] = c.reasons;
+  if (c.generate_seconds > 0) j["generate_seconds"] = c.generate_seconds;
   if (!c.tests.empty()) j["tests"] = c.tests;
   if (!c.rule.empty()) j["rule"] = c.rule;
   if (c.expected) j["expected"] = to_string(*c.expected);
@@ -112,6 +114,8 @@ CaseResult case_from_json(const nlohmann::json& j) {
   c.permitted = j.value("permitted", std::uint64_t{0});
   c.violation = j.value("violation", std::uint64_t{0});
   c.features = j.value("features", std::vector<std::string>{});
+  c.reasons = j.value("reasons", std::vector<std::string>{});
+  c.generate_seconds = j.value("generate_seconds", 0.0);
   for (const auto& v : j.value("violations", nlohmann::json::array()))
     c.violations.push_back({v.value("x", 0), v.value("y", 0), v.value("draw", -1),
                             v.value("primitive", -1), v.value("reason", ""), v.value("bound", "")});

@@ -47,9 +47,10 @@ struct CaseResult {
   bool bad_input = false;          // the scene itself is malformed
   int attempts = 0;                // renders tried (reruns of unexpected failures included)
   double seconds = 0;              // first attempt: render + judge, in the worker
-  double render_seconds = 0, judge_seconds = 0;
+  double render_seconds = 0, judge_seconds = 0, generate_seconds = 0;
   std::uint64_t exact = 0, permitted = 0, violation = 0;
   std::vector<ViolationNote> violations;  // the first few, in scan order
+  std::vector<std::string> reasons;       // every reason among all the violations
   std::vector<std::string> features;
 };
 

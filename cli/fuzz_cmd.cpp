@@ -1,0 +1,80 @@
+// `rasterproof fuzz --target T [--inject F]... [--profile P] [--dist NAME] [--seed N]
+// (--cases N | --duration S) [--jobs N] [--shard I/N] [--env NAME=VALUE]... [--timeout S]
+// [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
+// Exit codes: 0 no unexplained failure; 1 new failures (OUT/failures/); 2 bad usage or input;
+// 3 harness error; 130 interrupted (what was judged is kept; --resume continues).
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "cli/commands.hpp"
+#include "fuzz/campaign.hpp"
+#include "gate/pool.hpp"
+
+namespace rasterproof::cli {
+
+void register_fuzz(CLI::App& app, int& exit_code) {
+  struct Opts {
+    fuzz::CampaignOptions c;
+    std::uint64_t cases = 0;
+    double duration = 0;
+    std::string shard = "1/1";
+  };
+  auto o = std::make_shared<Opts>();
+  o->c.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
+  CLI::App* sub = app.add_subcommand("fuzz", "Run a fuzzing campaign: generated scenes judged on a target");
+  sub->add_option("--target", o->c.target, "Target: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
+  sub->add_option("--inject", o->c.inject, "Fault of the reference target (repeatable)")->allow_extra_args(false);
+  sub->add_option("--profile", o->c.profile, "Precision profile: target, spec or reference")->capture_default_str();
+  sub->add_option("--dist", o->c.dist, "Distribution: sound (the sound mixture) or a generator's name")
+      ->capture_default_str();
+  sub->add_option("--seed", o->c.seed, "Seed of case 0 (case k has seed SEED + k)")->capture_default_str();
+  auto* n = sub->add_option("--cases", o->cases, "Cases to run (of this shard, resumed ones included)");
+  auto* d = sub->add_option("--duration", o->duration, "Seconds to run");
+  n->excludes(d);
+  sub->add_option("--jobs", o->c.jobs, "Worker processes (default: the number of cores)");
+  sub->add_option("--shard", o->shard, "Shard I of N (1-based): case k when k mod N = I - 1")->capture_default_str();
+  sub->add_option("--env", o->c.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
+  sub->add_option("--timeout", o->c.timeout_s, "Seconds a case may take before it is a Timeout")->capture_default_str();
+  sub->add_flag("--resume", o->c.resume, "Continue the campaign in --out (its cases.jsonl)");
+  sub->add_option("--out", o->c.out, "Output folder")->required();
+  sub->callback([o, n, d, &exit_code] {
+    fuzz::CampaignOptions c = o->c;
+    if (n->count() == 0 && d->count() == 0) {
+      std::cerr << "rasterproof fuzz: give --cases N or --duration S\n";
+      exit_code = 2;
+      return;
+    }
+    if (n->count()) c.cases = o->cases;
+    if (d->count()) c.duration_s = o->duration;
+    const auto slash = o->shard.find('/');
+    try {
+      c.shard_index = std::stoi(o->shard.substr(0, slash));
+      c.shard_count = std::stoi(o->shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      c.shard_count = 0;
+    }
+    if (slash == std::string::npos || c.shard_count < 1 || c.shard_index < 1 || c.shard_index > c.shard_count ||
+        c.jobs < 1 || c.timeout_s <= 0) {
+      std::cerr << "rasterproof fuzz: --shard I/N with 1 <= I <= N, --jobs >= 1, --timeout > 0\n";
+      exit_code = 2;
+      return;
+    }
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    c.program = ec ? std::string("rasterproof") : self.string();
+    c.progress = ::isatty(2) != 0;
+    c.command = "rasterproof fuzz --target " + c.target + " --dist " + c.dist + " --seed " + std::to_string(c.seed) +
+                (c.cases ? " --cases " + std::to_string(*c.cases) : " --duration " + std::to_string(*c.duration_s)) +
+                " --shard " + o->shard + " --out " + c.out.string();
+    for (const auto& f : c.inject) c.command += " --inject " + f;
+    for (const auto& e : c.env) c.command += " --env " + e;
+    gate::install_stop_handlers();
+    exit_code = fuzz::run_campaign(c, std::cerr, std::cout);
+  });
+}
+
+}  // namespace rasterproof::cli

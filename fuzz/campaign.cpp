@@ -1,0 +1,242 @@
+#include "fuzz/campaign.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "fuzz/campaign_scene.hpp"
+#include "gate/fd_io.hpp"
+#include "gate/pool.hpp"
+#include "gate/worker.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::fuzz {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using reports::Status;
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+std::string digest(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+  return b;
+}
+
+// The campaign's record of one case: the line appended to cases.jsonl.
+nlohmann::json case_line(std::uint64_t k, std::uint64_t seed, const std::string& dist, const reports::CaseResult& r) {
+  nlohmann::json j = {{"case", k},
+                      {"seed", seed},
+                      {"dist", dist},
+                      {"status", reports::to_string(r.status)},
+                      {"seconds", r.seconds},
+                      {"generate_seconds", r.generate_seconds},
+                      {"render_seconds", r.render_seconds},
+                      {"judge_seconds", r.judge_seconds}};
+  if (r.status == Status::fail || r.status == Status::crash || r.status == Status::timeout) {
+    j["signature"] = r.status == Status::fail
+                         ? failure_signature(r.reasons, r.features, r.explained_by)
+                         : std::string("status: ") + std::string(reports::to_string(r.status)) + " | features: " + joined(r.features);
+    if (!r.explained_by.empty()) j["explained_by"] = r.explained_by;
+    j["violation"] = r.violation;
+    if (!r.violations.empty()) j["first_violation"] = reports::to_json(r)["violations"][0];
+  }
+  if (!r.message.empty()) j["message"] = r.message;
+  return j;
+}
+
+// What the campaign has done so far (this run and any it resumes).
+struct Tally {
+  std::set<std::uint64_t> done;
+  std::map<std::string, std::size_t> statuses, known;
+  struct Sig {
+    std::size_t count = 0;
+    std::uint64_t first_case = 0, first_seed = 0;
+    std::string dir, dist;
+  };
+  std::map<std::string, Sig> signatures;  // unexplained failures, crashes and timeouts
+  double generate = 0, render = 0, judge = 0;
+  void add(const nlohmann::json& j) {
+    done.insert(j.value("case", std::uint64_t{0}));
+    ++statuses[j.value("status", "?")];
+    generate += j.value("generate_seconds", 0.0);
+    render += j.value("render_seconds", 0.0);
+    judge += j.value("judge_seconds", 0.0);
+    if (j.contains("explained_by")) ++known[j["explained_by"].get<std::string>()];
+    else if (j.contains("signature")) {
+      Sig& s = signatures[j["signature"].get<std::string>()];
+      if (s.count++ == 0) {
+        s.first_case = j.value("case", std::uint64_t{0});
+        s.first_seed = j.value("seed", std::uint64_t{0});
+        s.dist = j.value("dist", "");
+        s.dir = "failures/" + digest(j["signature"].get<std::string>());
+      }
+    }
+  }
+};
+
+// Reads the cases a previous run appended; a torn last line (kill -9 mid-write) is dropped.
+void resume_from(const fs::path& file, Tally& t) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (!j.is_discarded() && j.contains("case")) t.add(j);
+  }
+}
+
+// Saves the first case of a new signature: its scene, its result line and the signature.
+void save_failure(const fs::path& out, const Tally::Sig& s, const std::string& signature, const nlohmann::json& line) {
+  const fs::path dir = out / s.dir;
+  fs::create_directories(dir);
+  scene::save_scene_file(campaign_scene(s.first_seed, s.dist), dir / "scene.json");
+  std::ofstream(dir / "result.json") << line.dump(1) << "\n";
+  std::ofstream(dir / "signature.txt") << signature << "\n";
+}
+
+nlohmann::json results_json(const CampaignOptions& o, const Tally& t, double wall_s, std::size_t run_cases) {
+  nlohmann::json sigs = nlohmann::json::array();
+  for (const auto& [sig, s] : t.signatures)
+    sigs.push_back({{"signature", sig}, {"count", s.count}, {"first_case", s.first_case},
+                    {"seed", s.first_seed}, {"dist", s.dist}, {"dir", s.dir}});
+  return {{"rasterproof_campaign", 1},
+          {"command", o.command},
+          {"target", o.target},
+          {"profile", o.profile},
+          {"inject", o.inject},
+          {"env", o.env},
+          {"dist", o.dist},
+          {"seed", o.seed},
+          {"shard", std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)},
+          {"cases", t.done.size()},
+          {"statuses", t.statuses},
+          {"known_failures", t.known},
+          {"failures", sigs},
+          {"this_run", {{"cases", run_cases}, {"wall_seconds", wall_s},
+                        {"cases_per_second", wall_s > 0 ? double(run_cases) / wall_s : 0.0}}},
+          {"seconds", {{"generate", t.generate}, {"render", t.render}, {"judge", t.judge}}}};
+}
+
+void print_progress(std::ostream& out, const Tally& t, std::size_t run_cases, double elapsed, double left) {
+  char line[200];
+  std::snprintf(line, sizeof line, "\r[%zu cases] %.1f/s, %zu new signature(s), %zu known, %.0f s%s",
+                t.done.size(), elapsed > 0 ? double(run_cases) / elapsed : 0.0, t.signatures.size(),
+                [&] { std::size_t n = 0; for (const auto& [id, c] : t.known) n += c; return n; }(), elapsed,
+                left >= 0 ? (", " + std::to_string(int(left)) + " s left").c_str() : "");
+  out << line << std::flush;
+}
+
+}  // namespace
+
+std::string failure_signature(const std::vector<std::string>& reasons, const std::vector<std::string>& features,
+                              const std::string& explained_by) {
+  std::string s = "reasons: " + joined(reasons) + " | features: " + joined(features);
+  if (!explained_by.empty()) s += " | known: " + explained_by;
+  return s;
+}
+
+int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream& out) {
+  if (!campaign_distribution(o.seed, o.dist)) {
+    out << "rasterproof fuzz: unknown distribution '" << o.dist << "'\n";
+    return 2;
+  }
+  fs::create_directories(o.out);
+  const fs::path cases_file = o.out / "cases.jsonl";
+  Tally t;
+  if (o.resume) resume_from(cases_file, t);
+  else if (fs::exists(cases_file)) {
+    out << "rasterproof fuzz: " << cases_file.string() << " exists: --resume to continue it, or another --out\n";
+    return 2;
+  }
+  const int fd = ::open(cases_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    out << "rasterproof fuzz: cannot write " << cases_file.string() << "\n";
+    return 3;
+  }
+  gate::WorkerConfig wc{o.target, o.inject, o.profile, o.timeout_s};
+  std::vector<std::string> argv = {o.program, "gate-worker"};
+  for (std::string& a : gate::worker_arguments(wc)) argv.push_back(std::move(a));
+  gate::WorkerPool pool(argv, o.jobs, o.timeout_s, 120, o.env);
+  std::string error;
+  if (!pool.start(error)) {
+    ::close(fd);
+    out << "rasterproof fuzz: target " << o.target << ": " << error << "\n";
+    return pool.interrupted() ? 130 : 2;
+  }
+  const auto t0 = Clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  std::uint64_t next_k = 0, submitted = 0, run_cases = 0;
+  std::map<std::size_t, std::pair<std::uint64_t, std::string>> in_flight;  // job id -> case, dist
+  const auto want_more = [&] {
+    if (o.cases && t.done.size() + in_flight.size() >= *o.cases) return false;
+    if (o.duration_s && elapsed() >= *o.duration_s) return false;
+    return true;
+  };
+  const auto submit_next = [&] {
+    while (t.done.count(next_k) || next_k % std::uint64_t(o.shard_count) != std::uint64_t(o.shard_index - 1)) ++next_k;
+    const std::uint64_t k = next_k++;
+    const std::uint64_t seed = o.seed + k;
+    const std::string dist(distribution_name(*campaign_distribution(seed, o.dist)));
+    nlohmann::json req = {{"generate", {{"seed", seed}, {"dist", dist}}}};
+    in_flight[submitted] = {k, dist};
+    pool.submit({submitted++, "case-" + std::to_string(k), "", std::move(req)});
+  };
+  for (int i = 0; i < 2 * o.jobs && want_more(); ++i) submit_next();
+  while (auto f = pool.next()) {
+    const auto [k, dist] = in_flight.at(f->id);
+    in_flight.erase(f->id);
+    const nlohmann::json line = case_line(k, o.seed + k, dist, f->result);
+    const bool new_sig = line.contains("signature") && !line.contains("explained_by") &&
+                         !t.signatures.count(line["signature"].get<std::string>());
+    t.add(line);
+    ++run_cases;
+    if (!gate::write_all(fd, line.dump() + "\n")) {
+      out << "rasterproof fuzz: cannot append to " << cases_file.string() << "\n";
+      ::close(fd);
+      return 3;
+    }
+    if (new_sig) {
+      const std::string sig = line["signature"].get<std::string>();
+      save_failure(o.out, t.signatures.at(sig), sig, line);
+    }
+    if (o.progress)
+      print_progress(progress, t, run_cases, elapsed(), o.duration_s ? *o.duration_s - elapsed() : -1);
+    if (want_more()) submit_next();
+  }
+  if (o.progress) progress << "\n";
+  const bool interrupted = pool.interrupted();
+  if (!interrupted) pool.finish();
+  pool.stop();
+  ::close(fd);
+  const nlohmann::json res = results_json(o, t, elapsed(), run_cases);
+  std::ofstream(o.out / "results.json") << res.dump(1) << "\n";
+  out << "== " << t.done.size() << " case(s) on " << pool.hello().value("target", o.target) << " in "
+      << o.out.string() << " (" << run_cases << " this run, "
+      << res["this_run"]["cases_per_second"].get<double>() << " cases/s)\n";
+  for (const auto& [st, n] : t.statuses) out << "  " << st << ": " << n << "\n";
+  for (const auto& [id, n] : t.known) out << "  known failure " << id << ": " << n << "\n";
+  for (const auto& [sig, s] : t.signatures)
+    out << "  NEW " << s.dir << " (" << s.count << " case(s), first: case " << s.first_case << ", seed "
+        << s.first_seed << ", " << s.dist << "): " << sig << "\n";
+  if (interrupted) return 130;
+  return t.signatures.empty() ? 0 : 1;
+}
+
+}  // namespace rasterproof::fuzz

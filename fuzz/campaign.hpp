@@ -1,0 +1,48 @@
+// `rasterproof fuzz`: a fuzzing campaign (docs/fuzzing.md). Generated cases (case k has seed
+// SEED + k; fuzz/campaign_scene.hpp) are rendered on the target and judged in the gate's worker
+// processes (gate/pool.hpp: a crash or hang costs one case its status); each outcome is appended
+// to OUT/cases.jsonl as one JSON line, so a campaign killed at any point resumes (--resume)
+// losing at most the cases in flight. A failing case gets a signature: its violation reasons,
+// its feature set and the known failures that explain it. A case explained by a known failure
+// is counted under its ID; the first case of every other signature is saved in
+// OUT/failures/DIGEST/ (scene.json, result.json, signature.txt). OUT/results.json sums the
+// campaign: statuses, known failures, signatures, cases per second, the time split.
+//
+// Does not implement yet (docs/fuzzing.md, "Not yet"): reduction of failing cases, state-pair
+// coverage, merge of shards, libFuzzer entry points.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace rasterproof::fuzz {
+
+struct CampaignOptions {
+  std::string target = "reference", profile = "target", dist = "sound";
+  std::vector<std::string> inject, env;
+  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> cases;   // stop after this many cases (of this shard)
+  std::optional<double> duration_s;     // or after this long
+  int jobs = 1, shard_index = 1, shard_count = 1;
+  bool resume = false, progress = false;
+  double timeout_s = 60;
+  std::filesystem::path out;
+  std::string program;  // this program: workers run `program gate-worker ...`
+  std::string command;  // the command line, recorded
+};
+
+// Runs the campaign; returns the exit code: 0 no unexplained failure, 1 new failures (a
+// signature no known failure explains, or a Crash or Timeout), 2 bad usage or input, 3 harness
+// error, 130 interrupted (what was judged is kept).
+int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream& out);
+
+// The signature of a failing case: "reasons: a,b | features: x,y | known: ID" (known only when
+// a known failure explains it).
+std::string failure_signature(const std::vector<std::string>& reasons, const std::vector<std::string>& features,
+                              const std::string& explained_by);
+
+}  // namespace rasterproof::fuzz

@@ -1,0 +1,26 @@
+// The scene of one fuzzing-campaign case, from its seed alone (deterministic: the same seed
+// gives the same scene on every machine, in the gate's worker and in the campaign that saves a
+// failing case).
+//
+// `dist`: a distribution's name (fuzz/generators/scene_gen.hpp, distribution_name), or "sound"
+// (the default): the sound mixture, the seed choosing its distribution.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "fuzz/generators/scene_gen.hpp"
+#include "scene/scene.hpp"
+
+namespace rasterproof::fuzz {
+
+inline constexpr std::string_view kSoundMixture = "sound";
+
+// The distribution a case of `dist` with `seed` draws from; nullopt for an unknown name.
+std::optional<Distribution> campaign_distribution(std::uint64_t seed, std::string_view dist);
+// The case's scene; throws std::invalid_argument for an unknown distribution.
+scene::Scene campaign_scene(std::uint64_t seed, std::string_view dist);
+
+}  // namespace rasterproof::fuzz

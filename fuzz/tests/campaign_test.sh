@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# End-to-end tests of `rasterproof fuzz` (docs/fuzzing.md): determinism by seed, failures saved
+# by signature and reproducible from their saved scene, kill -9 then --resume, shards, usage.
+# Usage: campaign_test.sh RASTERPROOF SOURCE_DIR
+set -uo pipefail
+rp="$1"
+src="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+CHECK_GREP=-E
+# shellcheck source=../../cli/tests/check.sh
+. "$src/cli/tests/check.sh"
+expect() {  # expect NAME COMMAND...: the command succeeds
+  local name="$1"
+  shift
+  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
+}
+outcomes() { jq -r '"\(.case) \(.seed) \(.dist) \(.status) \(.signature // "")"' "$1/cases.jsonl" | sort -n; }
+
+check "a clean campaign on the reference" 0 "Pass: 300" -- "$rp" fuzz --target reference --cases 300 --seed 7 --out "$tmp/a"
+expect "one line a case" test "$(wc -l <"$tmp/a/cases.jsonl")" = 300
+expect "results.json counts them" test "$(jq .cases "$tmp/a/results.json")" = 300
+check "the same seed again" 0 "" -- "$rp" fuzz --target reference --cases 300 --seed 7 --jobs 1 --out "$tmp/b"
+expect "the same seed gives the same cases" test "$(outcomes "$tmp/a")" = "$(outcomes "$tmp/b")"
+
+check "an injected fault is found" 1 "NEW failures/" -- \
+  "$rp" fuzz --target reference --inject ties-both --cases 150 --out "$tmp/f"
+n=0
+for d in "$tmp"/f/failures/*/; do
+  n=$((n + 1))
+  [ -s "$d/signature.txt" ] && [ -s "$d/result.json" ] || { echo "FAIL $d lacks its files"; fail=$((fail + 1)); }
+  "$rp" check "$d/scene.json" --inject ties-both >/dev/null
+  a=$?
+  "$rp" check "$d/scene.json" >/dev/null
+  b=$?
+  [ "$a" = 1 ] && [ "$b" = 0 ] || { echo "FAIL $d: saved scene with the fault exit $a, without $b"; fail=$((fail + 1)); }
+done
+expect "failures are saved, one folder a signature" test "$n" = "$(jq '.failures | length' "$tmp/f/results.json")"
+expect "each saved scene fails with the fault and passes without it" test "$n" -gt 0
+
+# kill -9 mid-campaign, then --resume: every case once, the same outcomes as a run in one go.
+"$rp" fuzz --target reference --cases 4000 --seed 3 --jobs 2 --out "$tmp/r" >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 200); do [ "$( { wc -l <"$tmp/r/cases.jsonl"; } 2>/dev/null || echo 0)" -ge 300 ] && break; sleep 0.05; done
+kill -9 "$pid"
+wait "$pid" 2>/dev/null
+killed_at=$(wc -l <"$tmp/r/cases.jsonl")
+expect "killed mid-campaign ($killed_at cases written)" test "$killed_at" -lt 4000
+check "existing results need --resume" 2 "resume" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --out "$tmp/r"
+check "--resume finishes the campaign" 0 "4000 case" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --resume --out "$tmp/r"
+expect "no case twice" test "$(jq -r .case "$tmp/r/cases.jsonl" | sort | uniq -d | wc -l)" = 0
+check "the same campaign in one go" 0 "" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --out "$tmp/r1"
+expect "resumed = uninterrupted" test "$(outcomes "$tmp/r")" = "$(outcomes "$tmp/r1")"
+
+# Shards: 1/2 and 2/2 of 100 cases each are the 200 cases of one run.
+for i in 1 2; do check "shard $i/2" 0 "" -- "$rp" fuzz --target reference --cases 100 --seed 5 --shard "$i/2" --out "$tmp/s$i"; done
+check "one run of 200" 0 "" -- "$rp" fuzz --target reference --cases 200 --seed 5 --out "$tmp/s"
+expect "shards together = one run" test "$(cat "$tmp/s1/cases.jsonl" "$tmp/s2/cases.jsonl" | jq -r '"\(.case) \(.seed) \(.status)"' | sort -n)" = \
+  "$(jq -r '"\(.case) \(.seed) \(.status)"' "$tmp/s/cases.jsonl" | sort -n)"
+
+check "a duration instead of a count" 0 "Pass" -- "$rp" fuzz --target reference --duration 1 --out "$tmp/d"
+check "needs --cases or --duration" 2 "--cases N or --duration S" -- "$rp" fuzz --target reference --out "$tmp/x"
+check "unknown distribution" 2 "unknown distribution" -- "$rp" fuzz --dist nope --cases 1 --out "$tmp/y"
+check "unknown target" 2 "unknown target" -- "$rp" fuzz --target nope --cases 1 --out "$tmp/z"
+
+echo "$pass passed, $fail failed"
+[ "$fail" -eq 0 ]
