@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Command A of the README: the main job. Installs what is missing, builds, then gates lavapipe
 # (Vulkan on the CPU) on every golden scene with its committed baseline (docs/gate.md), writing
-# JUnit and JSON results into out/. Exit 0 when nothing regressed, 1 on regressions.
+# JUnit and JSON results into out/, and runs a fuzzing campaign against it (docs/fuzzing.md;
+# RASTERPROOF_FUZZ_SECONDS, default 60) into out/campaign/. Exit 0 when nothing regressed and
+# the campaign found nothing new, 1 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -23,4 +25,9 @@ rc=0
 "$rp" gate --suite goldens --target "$target" "${baseline[@]}" --timeout 300 \
   --junit "$out/gate-$target.xml" --json "$out/gate-$target.json" || rc=$?
 echo "  results: $out/gate-$target.json, JUnit: $out/gate-$target.xml"
+seconds="${RASTERPROOF_FUZZ_SECONDS:-60}"
+echo "== fuzz: $seconds s on $target -> $out/campaign/"
+rm -rf "$out/campaign"
+"$rp" fuzz --target "$target" --duration "$seconds" --out "$out/campaign" || rc=$((rc ? rc : $?))
+echo "  results: $out/campaign/results.json, new failures: $out/campaign/failures/"
 exit $rc
