@@ -3,6 +3,8 @@
 // [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
 // Exit codes: 0 no unexplained failure; 1 new failures (OUT/failures/); 2 bad usage or input;
 // 3 harness error; 130 interrupted (what was judged is kept; --resume continues).
+// `rasterproof merge DIR... --out DIR`: the shards of a campaign as one (exit 0, or 2 when the
+// folders are not of one campaign).
 #include <unistd.h>
 
 #include <iostream>
@@ -75,6 +77,18 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     gate::install_stop_handlers();
     exit_code = fuzz::run_campaign(c, std::cerr, std::cout);
   });
+}
+
+void register_merge(CLI::App& app, int& exit_code) {
+  struct Opts {
+    std::vector<std::filesystem::path> in;
+    std::filesystem::path out;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* sub = app.add_subcommand("merge", "Combine the folders of a campaign's shards into one");
+  sub->add_option("dirs", o->in, "Campaign folders (rasterproof fuzz --out)")->required();
+  sub->add_option("--out", o->out, "Output folder")->required();
+  sub->callback([o, &exit_code] { exit_code = fuzz::merge_campaigns(o->in, o->out, std::cout); });
 }
 
 }  // namespace rasterproof::cli

@@ -73,22 +73,27 @@ struct Tally {
   };
   std::map<std::string, Sig> signatures;  // unexplained failures, crashes and timeouts
   double generate = 0, render = 0, judge = 0;
-  void add(const nlohmann::json& j) {
+  // Adds a case; true when it is now the first (lowest-numbered) case of a new signature, so
+  // the signature's saved folder does not depend on the order cases finished in.
+  bool add(const nlohmann::json& j) {
     done.insert(j.value("case", std::uint64_t{0}));
     ++statuses[j.value("status", "?")];
     generate += j.value("generate_seconds", 0.0);
     render += j.value("render_seconds", 0.0);
     judge += j.value("judge_seconds", 0.0);
-    if (j.contains("explained_by")) ++known[j["explained_by"].get<std::string>()];
-    else if (j.contains("signature")) {
-      Sig& s = signatures[j["signature"].get<std::string>()];
-      if (s.count++ == 0) {
-        s.first_case = j.value("case", std::uint64_t{0});
-        s.first_seed = j.value("seed", std::uint64_t{0});
-        s.dist = j.value("dist", "");
-        s.dir = "failures/" + digest(j["signature"].get<std::string>());
-      }
+    if (j.contains("explained_by")) {
+      ++known[j["explained_by"].get<std::string>()];
+      return false;
     }
+    if (!j.contains("signature")) return false;
+    Sig& s = signatures[j["signature"].get<std::string>()];
+    const std::uint64_t k = j.value("case", std::uint64_t{0});
+    if (s.count++ > 0 && k >= s.first_case) return false;
+    s.first_case = k;
+    s.first_seed = j.value("seed", std::uint64_t{0});
+    s.dist = j.value("dist", "");
+    s.dir = "failures/" + digest(j["signature"].get<std::string>());
+    return true;
   }
 };
 
@@ -143,7 +148,67 @@ void print_progress(std::ostream& out, const Tally& t, std::size_t run_cases, do
   out << line << std::flush;
 }
 
+// The campaign a folder holds, from its results.json: the keys that must agree to merge.
+nlohmann::json campaign_identity(const fs::path& dir) {
+  std::ifstream in(dir / "results.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return nullptr;
+  return {{"target", j.value("target", "")}, {"profile", j.value("profile", "")}, {"dist", j.value("dist", "")},
+          {"seed", j.value("seed", std::uint64_t{0})}, {"inject", j.value("inject", nlohmann::json::array())},
+          {"env", j.value("env", nlohmann::json::array())}};
+}
+
 }  // namespace
+
+int merge_campaigns(const std::vector<fs::path>& in, const fs::path& out, std::ostream& msg) {
+  nlohmann::json identity;
+  std::map<std::uint64_t, nlohmann::json> cases;
+  for (const fs::path& dir : in) {
+    const nlohmann::json id = campaign_identity(dir);
+    if (id.is_null()) {
+      msg << "rasterproof merge: " << (dir / "results.json").string() << ": missing or not a campaign's results\n";
+      return 2;
+    }
+    if (identity.is_null()) identity = id;
+    else if (id != identity) {
+      msg << "rasterproof merge: " << dir.string() << " is another campaign (" << id.dump() << " vs " << identity.dump()
+          << ")\n";
+      return 2;
+    }
+    std::ifstream cin(dir / "cases.jsonl");
+    std::string line;
+    while (std::getline(cin, line)) {
+      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.contains("case")) continue;
+      cases.emplace(j["case"].get<std::uint64_t>(), j);
+    }
+  }
+  fs::create_directories(out / "failures");
+  Tally t;
+  {
+    std::ofstream o(out / "cases.jsonl");
+    for (const auto& [k, j] : cases) {
+      o << j.dump() << "\n";
+      t.add(j);
+    }
+  }
+  // Each signature's folder, from its first case (the scene is regenerated from its seed).
+  for (const auto& [sig, sg] : t.signatures) save_failure(out, sg, sig, cases.at(sg.first_case));
+  CampaignOptions o;
+  o.command = "rasterproof merge";
+  for (const fs::path& d : in) o.command += " " + d.string();
+  o.command += " --out " + out.string();
+  o.target = identity["target"];
+  o.profile = identity["profile"];
+  o.dist = identity["dist"];
+  o.seed = identity["seed"];
+  o.inject = identity["inject"].get<std::vector<std::string>>();
+  o.env = identity["env"].get<std::vector<std::string>>();
+  std::ofstream(out / "results.json") << results_json(o, t, 0, 0).dump(1) << "\n";
+  msg << "== merged " << in.size() << " folder(s): " << t.done.size() << " case(s), " << t.signatures.size()
+      << " new signature(s) -> " << out.string() << "\n";
+  return 0;
+}
 
 std::string failure_signature(const std::vector<std::string>& reasons, const std::vector<std::string>& features,
                               const std::string& explained_by) {
@@ -203,16 +268,14 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
     const auto [k, dist] = in_flight.at(f->id);
     in_flight.erase(f->id);
     const nlohmann::json line = case_line(k, o.seed + k, dist, f->result);
-    const bool new_sig = line.contains("signature") && !line.contains("explained_by") &&
-                         !t.signatures.count(line["signature"].get<std::string>());
-    t.add(line);
+    const bool first_of_signature = t.add(line);
     ++run_cases;
     if (!gate::write_all(fd, line.dump() + "\n")) {
       out << "rasterproof fuzz: cannot append to " << cases_file.string() << "\n";
       ::close(fd);
       return 3;
     }
-    if (new_sig) {
+    if (first_of_signature) {
       const std::string sig = line["signature"].get<std::string>();
       save_failure(o.out, t.signatures.at(sig), sig, line);
     }

@@ -9,7 +9,7 @@
 // campaign: statuses, known failures, signatures, cases per second, the time split.
 //
 // Does not implement yet (docs/fuzzing.md, "Not yet"): reduction of failing cases, state-pair
-// coverage, merge of shards, libFuzzer entry points.
+// coverage, libFuzzer entry points.
 #pragma once
 
 #include <cstdint>
@@ -39,6 +39,13 @@ struct CampaignOptions {
 // signature no known failure explains, or a Crash or Timeout), 2 bad usage or input, 3 harness
 // error, 130 interrupted (what was judged is kept).
 int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream& out);
+
+// `rasterproof merge DIR... --out DIR`: the shards (or any campaigns of one seed, distribution
+// and target) as one campaign: their cases (each case once, by number), the folders of their
+// new signatures, and results.json recomputed. Returns 0, or 2 with a message when the inputs
+// are not of one campaign or cannot be read.
+int merge_campaigns(const std::vector<std::filesystem::path>& in, const std::filesystem::path& out,
+                    std::ostream& msg);
 
 // The signature of a failing case: "reasons: a,b | features: x,y | known: ID" (known only when
 // a known failure explains it).

@@ -58,6 +58,23 @@ check "one run of 200" 0 "" -- "$rp" fuzz --target reference --cases 200 --seed 
 expect "shards together = one run" test "$(cat "$tmp/s1/cases.jsonl" "$tmp/s2/cases.jsonl" | jq -r '"\(.case) \(.seed) \(.status)"' | sort -n)" = \
   "$(jq -r '"\(.case) \(.seed) \(.status)"' "$tmp/s/cases.jsonl" | sort -n)"
 
+check "merge the shards" 0 "200 case" -- "$rp" merge "$tmp/s1" "$tmp/s2" --out "$tmp/m"
+expect "merged = one run (cases)" test "$(outcomes "$tmp/m")" = "$(outcomes "$tmp/s")"
+expect "merged = one run (results)" test "$(jq -c '[.cases, .statuses, .failures]' "$tmp/m/results.json")" = \
+  "$(jq -c '[.cases, .statuses, .failures]' "$tmp/s/results.json")"
+for i in 1 2; do "$rp" fuzz --target reference --inject ties-both --cases 60 --seed 9 --shard "$i/2" --out "$tmp/fs$i" >/dev/null; done
+"$rp" fuzz --target reference --inject ties-both --cases 120 --seed 9 --out "$tmp/fs" >/dev/null
+check "merge shards with failures" 0 "" -- "$rp" merge "$tmp/fs1" "$tmp/fs2" --out "$tmp/fm"
+expect "merged failures = one run's" test "$(jq -c '.failures' "$tmp/fm/results.json")" = "$(jq -c '.failures' "$tmp/fs/results.json")"
+expect "their folders are there" test "$(ls "$tmp/fm/failures" | sort)" = "$(ls "$tmp/fs/failures" | sort)"
+same_scenes=0
+for d in "$tmp"/fs/failures/*/; do
+  n=$(basename "$d")
+  cmp -s "$d/scene.json" "$tmp/fm/failures/$n/scene.json" && cmp -s "$d/signature.txt" "$tmp/fm/failures/$n/signature.txt" ||
+    same_scenes=1
+done
+expect "each signature's saved scene is its first case's, merged or not" test "$same_scenes" = 0
+check "merge refuses two campaigns" 2 "another campaign" -- "$rp" merge "$tmp/s1" "$tmp/a" --out "$tmp/m2"
 check "a duration instead of a count" 0 "Pass" -- "$rp" fuzz --target reference --duration 1 --out "$tmp/d"
 check "needs --cases or --duration" 2 "--cases N or --duration S" -- "$rp" fuzz --target reference --out "$tmp/x"
 check "unknown distribution" 2 "unknown distribution" -- "$rp" fuzz --dist nope --cases 1 --out "$tmp/y"
