@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "scene/json.hpp"
+#include "targets/spawn_attributes.hpp"
 
 extern char** environ;
 
@@ -83,14 +84,7 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
   posix_spawn_file_actions_addclose(&fa, out_pipe[1]);
   posix_spawn_file_actions_addclose(&fa, err_pipe[1]);
   posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
-  posix_spawnattr_setpgroup(&attr, 0);
-  sigset_t all, none;
-  sigfillset(&all);
-  sigemptyset(&none);
-  posix_spawnattr_setsigdefault(&attr, &all);
-  posix_spawnattr_setsigmask(&attr, &none);
+  init_child_spawn_attributes(attr);
   std::vector<std::string> argv_s = {"/bin/sh", "-c", "exec " + command + " \"$@\"", "sh"};
   for (const auto& a : args) argv_s.push_back(a);
   std::vector<char*> argv;

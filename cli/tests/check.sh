@@ -1,6 +1,7 @@
 # Shared by the command's end-to-end tests (sourced): check() runs a command and counts it
 # passed when it exits with the expected status and its output (stdout and stderr) holds the
-# pattern: a fixed string, or an extended regular expression when CHECK_GREP=-E.
+# pattern: a fixed string, or an extended regular expression when CHECK_GREP=-E; expect()
+# counts a command passed when it succeeds.
 pass=0
 fail=0
 check() {  # check NAME EXPECTED_RC PATTERN -- command...
@@ -17,4 +18,9 @@ check() {  # check NAME EXPECTED_RC PATTERN -- command...
   fi
   echo "ok   $name"
   pass=$((pass + 1))
+}
+expect() {  # expect NAME COMMAND...
+  local name="$1"
+  shift
+  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
 }

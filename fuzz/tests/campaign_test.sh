@@ -10,11 +10,6 @@ trap 'rm -rf "$tmp"' EXIT
 CHECK_GREP=-E
 # shellcheck source=../../cli/tests/check.sh
 . "$src/cli/tests/check.sh"
-expect() {  # expect NAME COMMAND...: the command succeeds
-  local name="$1"
-  shift
-  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
-}
 outcomes() { jq -r '"\(.case) \(.seed) \(.dist) \(.status) \(.signature // "")"' "$1/cases.jsonl" | sort -n; }
 
 check "a clean campaign on the reference" 0 "Pass: 300" -- "$rp" fuzz --target reference --cases 300 --seed 7 --out "$tmp/a"

@@ -14,11 +14,6 @@ trap 'rm -rf "$tmp"' EXIT
 CHECK_GREP=-E
 # shellcheck source=../../cli/tests/check.sh
 . "$src/cli/tests/check.sh"
-expect() {  # expect NAME COMMAND...: the command succeeds
-  local name="$1"
-  shift
-  if "$@"; then echo "ok   $name"; pass=$((pass + 1)); else echo "FAIL $name"; fail=$((fail + 1)); fi
-}
 status_of() {  # status_of RESULTS.json NAME
   jq -r --arg n "$2" '.cases[] | select(.name == $n) | .status' "$1"
 }
