@@ -267,7 +267,8 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   while (auto f = pool.next()) {
     const auto [k, dist] = in_flight.at(f->id);
     in_flight.erase(f->id);
-    const nlohmann::json line = case_line(k, o.seed + k, dist, f->result);
+    nlohmann::json line = case_line(k, o.seed + k, dist, f->result);
+    line["t"] = elapsed();  // seconds since this run started
     const bool first_of_signature = t.add(line);
     ++run_cases;
     if (!gate::write_all(fd, line.dump() + "\n")) {
