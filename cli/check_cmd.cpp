@@ -1,7 +1,7 @@
 // `rasterproof check SCENE... --target T [--inject F]... [--profile P] [--json FILE]`: render each
 // scene on a target, judge it against the oracles' envelope, print a summary per scene (pixels
 // exact / permitted / violation, the first violations with their reason, draw and primitive).
-// Exit codes (DESIGN.md §6): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene
+// Exit codes (README.md, exit codes): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene
 // errors with their JSON paths, unknown target / fault / profile); 3 target error (the target
 // failed to render, e.g. an unsupported feature, or with RASTERPROOF_VK_VALIDATION=1 a Vulkan
 // validation-layer message).

@@ -1,5 +1,5 @@
 // Subcommands of the `rasterproof` program. Each register_* adds one CLI11 subcommand whose
-// callback stores its exit code in `exit_code` (DESIGN.md §6: 0 clean, 1 verification failure,
+// callback stores its exit code in `exit_code` (README.md, exit codes: 0 clean, 1 verification failure,
 // 2 bad usage or bad input, 3 internal or target error).
 #pragma once
 

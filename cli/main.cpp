@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    // --help and --version exit 0; every usage error is exit code 2 (DESIGN.md §6).
+    // --help and --version exit 0; every usage error is exit code 2 (README.md, exit codes).
     return rc == 0 ? 0 : 2;
   } catch (const std::exception& e) {
     std::cerr << "rasterproof: internal error: " << e.what() << "\n";

@@ -2,7 +2,7 @@
 // [--stencil stencil.png]`: render a scene on a target and write its planes.
 // `rasterproof faults`: list the injectable faults of the reference target, one a line
 // (name, then a short description).
-// Exit codes (DESIGN.md §6): 0 written; 2 bad usage or bad input (scene errors with their JSON
+// Exit codes (README.md, exit codes): 0 written; 2 bad usage or bad input (scene errors with their JSON
 // paths, unknown target, unknown fault); 3 render or I/O error (e.g. an unsupported feature).
 #include <algorithm>
 #include <exception>

@@ -3,7 +3,7 @@
 // Implements: the Target interface (render a Scene to colour, and depth and stencil where the
 // target can; report a precision profile and the features it supports), the per-render status
 // (RenderStatus: ok, skip, crash, timeout, target_error — verdict-level statuses such as Pass or
-// Fail belong to the judge, DESIGN.md §6), and make_target(), which builds a target from its
+// Fail belong to the gate, docs/gate.md "Statuses"), and make_target(), which builds a target from its
 // command-line spelling:
 //   reference          the reference pipeline (pipeline/render.hpp); --inject applies here only
 //   vulkan             the Vulkan device of Mesa lavapipe (targets/vulkan_target.hpp)
@@ -13,7 +13,7 @@
 // (device lost, out of memory, a missing format, a shader that does not compile) reports
 // target_error with the reason, never crashes the caller.
 //
-// Does not implement: judging (oracles/judge.hpp), baselines or expectations (later issues).
+// Does not implement: judging (oracles/judge.hpp), baselines or expectations (gate/).
 #pragma once
 
 #include <memory>

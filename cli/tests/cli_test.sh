@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end tests of the rasterproof command: exit codes and messages (DESIGN.md §6).
+# End-to-end tests of the rasterproof command: exit codes and messages (README.md, exit codes).
 # Usage: cli_test.sh RASTERPROOF SOURCE_DIR
 set -uo pipefail
 rp="$1"
