@@ -13,6 +13,7 @@
 
 #include "fuzz/campaign_scene.hpp"
 #include "gate/fd_io.hpp"
+#include "gate/fnv.hpp"
 #include "gate/pool.hpp"
 #include "gate/worker.hpp"
 #include "scene/json.hpp"
@@ -30,14 +31,6 @@ std::string joined(const std::vector<std::string>& v) {
   std::string s;
   for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
   return s;
-}
-
-std::string digest(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-  return b;
 }
 
 // The campaign's record of one case: the line appended to cases.jsonl.
@@ -92,7 +85,7 @@ struct Tally {
     s.first_case = k;
     s.first_seed = j.value("seed", std::uint64_t{0});
     s.dist = j.value("dist", "");
-    s.dir = "failures/" + digest(j["signature"].get<std::string>());
+    s.dir = "failures/" + gate::hex_digest(j["signature"].get<std::string>());
     return true;
   }
 };

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "gate/fnv.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
 
@@ -13,22 +14,6 @@ namespace rasterproof::gate {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Fnv {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  }
-  template <class T>
-  void value(T v) { bytes(&v, sizeof v); }
-};
-
-std::string hex(std::uint64_t v) {
-  char b[17];
-  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
-  return b;
-}
 
 fs::path digests_file(const Suite& s) { return s.root / "reference" / "digests.txt"; }
 fs::path png_of(const Suite& s, const std::string& name) { return s.root / "reference" / (name + ".png"); }
@@ -74,7 +59,7 @@ long long pixels_differ(const image::Framebuffer& fb, const fs::path& png) {
 }  // namespace
 
 std::uint64_t framebuffer_digest(const image::Framebuffer& fb) {
-  Fnv f;
+  Fnv1a f;
   f.value(fb.width);
   f.value(fb.height);
   f.value(static_cast<int>(fb.color_format));
@@ -107,7 +92,7 @@ ReferenceImagesReport compare_reference_images(const Suite& suite, bool write, c
       rep.errors.push_back(c.path.string() + ": the reference cannot render it: " + e.what());
       continue;
     }
-    const std::string d = hex(framebuffer_digest(fb));
+    const std::string d = hex_digest(framebuffer_digest(fb));
     now[c.name] = d;
     const auto it = old.find(c.name);
     if (it == old.end()) {
