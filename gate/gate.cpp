@@ -2,7 +2,8 @@
 
 #include <chrono>
 #include <cstdio>
-#include <map>
+#include <array>
+#include <set>
 
 #include "gate/pool.hpp"
 #include "gate/suite.hpp"
@@ -34,14 +35,16 @@ bool load_expectations(const GateOptions& o, Expectations& e, std::vector<std::s
   return ok;
 }
 
-void print_progress(std::ostream& out, const reports::RunResults& r, std::size_t total, const std::string& last) {
-  const auto n = r.counts();
+using Counts = std::array<std::size_t, reports::kStatusCount>;
+
+// `n`: the finished scenes' statuses, `done` of `total`; `last`: the scene just finished.
+void print_progress(std::ostream& out, const Counts& n, std::size_t done, std::size_t total, const std::string& last) {
   std::size_t bad = 0;
   for (std::size_t i = 0; i < reports::kStatusCount; ++i)
     if (reports::is_regression(Status(i))) bad += n[i];
   char line[160];
   std::snprintf(line, sizeof line, "\r[%zu/%zu] %zu pass, %zu expected, %zu skip, %zu regressed  %-40.40s",
-                r.cases.size(), total, n[std::size_t(Status::pass)] + n[std::size_t(Status::flake)],
+                done, total, n[std::size_t(Status::pass)] + n[std::size_t(Status::flake)],
                 n[std::size_t(Status::expected_fail)], n[std::size_t(Status::skip)], bad, last.c_str());
   out << line << std::flush;
 }
@@ -96,8 +99,8 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   }
   const std::vector<SuiteCase> cases = shard(suite.cases, o.shard_index, o.shard_count);
   if (o.shard_count == 1) {
-    std::map<std::string, int> names;
-    for (const SuiteCase& c : cases) names[c.name] = 1;
+    std::set<std::string> names;
+    for (const SuiteCase& c : cases) names.insert(c.name);
     for (const auto& [name, e] : ex.baseline.entries)
       if (!names.count(name))
         r.warnings.push_back("baseline line " + std::to_string(e.line) + ": '" + name + "' is not in the suite");
@@ -141,9 +144,9 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   }
 
   std::size_t done_count = cases.size() - to_run;
-  reports::RunResults progress_view;  // what the progress line counts
+  Counts counts{};  // the statuses of the finished scenes, for the progress line
   for (std::size_t i = 0; i < cases.size(); ++i)
-    if (is_done[i]) progress_view.cases.push_back(finished[i]);
+    if (is_done[i]) ++counts[std::size_t(finished[i].status)];
   while (auto f = pool.next()) {
     const std::size_t i = f->id;
     Pending& p = pending[i];
@@ -177,10 +180,8 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
     finished[i] = std::move(*final_result);
     is_done[i] = true;
     ++done_count;
-    if (o.progress) {
-      progress_view.cases.push_back(finished[i]);
-      print_progress(progress_out, progress_view, cases.size(), cases[i].name);
-    }
+    ++counts[std::size_t(finished[i].status)];
+    if (o.progress) print_progress(progress_out, counts, done_count, cases.size(), cases[i].name);
   }
   if (o.progress) progress_out << "\n";
   run.interrupted = pool.interrupted();
