@@ -18,5 +18,6 @@ void register_gate_worker(CLI::App& app, int& exit_code);   // cli/gate_cmd.cpp
 void register_goldens(CLI::App& app, int& exit_code);       // cli/goldens_cmd.cpp
 void register_fuzz(CLI::App& app, int& exit_code);          // cli/fuzz_cmd.cpp
 void register_merge(CLI::App& app, int& exit_code);         // cli/fuzz_cmd.cpp
+void register_reduce(CLI::App& app, int& exit_code);        // cli/reduce_cmd.cpp
 
 }  // namespace rasterproof::cli

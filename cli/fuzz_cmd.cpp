@@ -1,6 +1,6 @@
 // `rasterproof fuzz --target T [--inject F]... [--profile P] [--dist NAME] [--seed N]
 // (--cases N | --duration S) [--jobs N] [--shard I/N] [--env NAME=VALUE]... [--timeout S]
-// [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
+// [--batch N] [--reduce-seconds S | --no-reduce] [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
 // Exit codes: 0 no unexplained failure; 1 new failures (OUT/failures/); 2 bad usage or input;
 // 3 harness error; 130 interrupted (what was judged is kept; --resume continues).
 // `rasterproof merge DIR... --out DIR`: the shards of a campaign as one (exit 0, or 2 when the
@@ -41,6 +41,10 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   sub->add_option("--shard", o->shard, "Shard I of N (1-based): case k when k mod N = I - 1")->capture_default_str();
   sub->add_option("--env", o->c.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->add_option("--timeout", o->c.timeout_s, "Seconds a case may take before it is a Timeout")->capture_default_str();
+  sub->add_option("--batch", o->c.batch, "Cases a worker renders in one submission")->capture_default_str();
+  sub->add_option("--reduce-seconds", o->c.reduce_seconds, "Seconds the reduction of a new failure may take")
+      ->capture_default_str();
+  sub->add_flag("!--no-reduce", o->c.reduce, "Save new failures unreduced");
   sub->add_flag("--resume", o->c.resume, "Continue the campaign in --out (its cases.jsonl)");
   sub->add_option("--out", o->c.out, "Output folder")->required();
   sub->callback([o, n, d, &exit_code] {
@@ -60,8 +64,9 @@ void register_fuzz(CLI::App& app, int& exit_code) {
       c.shard_count = 0;
     }
     if (slash == std::string::npos || c.shard_count < 1 || c.shard_index < 1 || c.shard_index > c.shard_count ||
-        c.jobs < 1 || c.timeout_s <= 0) {
-      std::cerr << "rasterproof fuzz: --shard I/N with 1 <= I <= N, --jobs >= 1, --timeout > 0\n";
+        c.jobs < 1 || c.timeout_s <= 0 || c.batch < 1 || c.reduce_seconds < 0) {
+      std::cerr << "rasterproof fuzz: --shard I/N with 1 <= I <= N, --jobs >= 1, --batch >= 1, --timeout > 0, "
+                   "--reduce-seconds >= 0\n";
       exit_code = 2;
       return;
     }

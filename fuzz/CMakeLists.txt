@@ -3,6 +3,11 @@ target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)
 
+# Reduction of failing scenes (fuzz/reduce.hpp).
+add_library(rasterproof_reduce reduce.cpp)
+target_include_directories(rasterproof_reduce PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_reduce PUBLIC rasterproof_generators rasterproof_scene PRIVATE rasterproof_warnings)
+
 # The known failures of targets, matched against judged renderings (fuzz/known_failures.hpp).
 if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   add_library(rasterproof_known_failures known_failures.cpp)
@@ -45,7 +50,7 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   foreach(_kind property slow)
     add_executable(generator_soundness_${_kind}_tests tests/soundness_test.cpp)
     target_link_libraries(generator_soundness_${_kind}_tests PRIVATE rasterproof_oracles rasterproof_pipeline
-                          rasterproof_generators GTest::gtest_main rasterproof_warnings)
+                          rasterproof_generators rasterproof_reduce GTest::gtest_main rasterproof_warnings)
     target_compile_definitions(generator_soundness_${_kind}_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(generator_soundness_${_kind}_tests TEST_PREFIX "${_kind}." PROPERTIES LABELS ${_kind}
                          DISCOVERY_TIMEOUT 60)
@@ -67,4 +72,11 @@ if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   add_executable(judge_seed tools/judge_seed.cpp)
   target_link_libraries(judge_seed PRIVATE rasterproof_oracles rasterproof_pipeline
                         rasterproof_generators rasterproof_warnings)
+endif()
+
+# The reducer (fuzz/tests/reduce_test.cpp).
+if(BUILD_TESTING)
+  add_executable(reduce_tests tests/reduce_test.cpp)
+  target_link_libraries(reduce_tests PRIVATE rasterproof_reduce GTest::gtest_main rasterproof_warnings)
+  gtest_discover_tests(reduce_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

@@ -27,12 +27,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using reports::Status;
 
-std::string joined(const std::vector<std::string>& v) {
-  std::string s;
-  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
-  return s;
-}
-
 // The campaign's record of one case: the line appended to cases.jsonl.
 nlohmann::json case_line(std::uint64_t k, std::uint64_t seed, const std::string& dist, const reports::CaseResult& r) {
   nlohmann::json j = {{"case", k},
@@ -44,9 +38,7 @@ nlohmann::json case_line(std::uint64_t k, std::uint64_t seed, const std::string&
                       {"render_seconds", r.render_seconds},
                       {"judge_seconds", r.judge_seconds}};
   if (r.status == Status::fail || r.status == Status::crash || r.status == Status::timeout) {
-    j["signature"] = r.status == Status::fail
-                         ? failure_signature(r.reasons, r.features, r.explained_by)
-                         : std::string("status: ") + std::string(reports::to_string(r.status)) + " | features: " + joined(r.features);
+    j["signature"] = reports::signature(r);
     if (!r.explained_by.empty()) j["explained_by"] = r.explained_by;
     j["violation"] = r.violation;
     if (!r.violations.empty()) j["first_violation"] = reports::to_json(r)["violations"][0];
@@ -109,11 +101,25 @@ void save_failure(const fs::path& out, const Tally::Sig& s, const std::string& s
   std::ofstream(dir / "signature.txt") << signature << "\n";
 }
 
+// A signature folder's reduction.json (written when its reduction ended), or null.
+nlohmann::json reduction_of(const fs::path& dir) {
+  std::ifstream in(dir / "reduction.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_discarded() ? nlohmann::json() : j;
+}
+
 nlohmann::json results_json(const CampaignOptions& o, const Tally& t, double wall_s, std::size_t run_cases) {
   nlohmann::json sigs = nlohmann::json::array();
-  for (const auto& [sig, s] : t.signatures)
-    sigs.push_back({{"signature", sig}, {"count", s.count}, {"first_case", s.first_case},
-                    {"seed", s.first_seed}, {"dist", s.dist}, {"dir", s.dir}});
+  double reduce_s = 0;
+  for (const auto& [sig, s] : t.signatures) {
+    nlohmann::json e = {{"signature", sig}, {"count", s.count}, {"first_case", s.first_case},
+                        {"seed", s.first_seed}, {"dist", s.dist}, {"dir", s.dir}};
+    if (nlohmann::json r = reduction_of(o.out / s.dir); !r.is_null()) {
+      reduce_s += r.value("seconds", 0.0);
+      e["reduction"] = std::move(r);
+    }
+    sigs.push_back(std::move(e));
+  }
   return {{"rasterproof_campaign", 1},
           {"command", o.command},
           {"target", o.target},
@@ -129,15 +135,17 @@ nlohmann::json results_json(const CampaignOptions& o, const Tally& t, double wal
           {"failures", sigs},
           {"this_run", {{"cases", run_cases}, {"wall_seconds", wall_s},
                         {"cases_per_second", wall_s > 0 ? double(run_cases) / wall_s : 0.0}}},
-          {"seconds", {{"generate", t.generate}, {"render", t.render}, {"judge", t.judge}}}};
+          {"seconds", {{"generate", t.generate}, {"render", t.render}, {"judge", t.judge}, {"reduce", reduce_s}}}};
 }
 
-void print_progress(std::ostream& out, const Tally& t, std::size_t run_cases, double elapsed, double left) {
-  char line[200];
-  std::snprintf(line, sizeof line, "\r[%zu cases] %.1f/s, %zu new signature(s), %zu known, %.0f s%s",
+void print_progress(std::ostream& out, const Tally& t, std::size_t run_cases, double elapsed, double left,
+                    std::size_t reducing) {
+  char line[220];
+  std::snprintf(line, sizeof line, "\r[%zu cases] %.1f/s, %zu new signature(s), %zu known, %.0f s%s%s",
                 t.done.size(), elapsed > 0 ? double(run_cases) / elapsed : 0.0, t.signatures.size(),
                 [&] { std::size_t n = 0; for (const auto& [id, c] : t.known) n += c; return n; }(), elapsed,
-                left >= 0 ? (", " + std::to_string(int(left)) + " s left").c_str() : "");
+                left >= 0 ? (", " + std::to_string(int(std::max(0.0, left))) + " s left").c_str() : "",
+                reducing ? (", reducing " + std::to_string(reducing)).c_str() : "");
   out << line << std::flush;
 }
 
@@ -149,6 +157,20 @@ nlohmann::json campaign_identity(const fs::path& dir) {
   return {{"target", j.value("target", "")}, {"profile", j.value("profile", "")}, {"dist", j.value("dist", "")},
           {"seed", j.value("seed", std::uint64_t{0})}, {"inject", j.value("inject", nlohmann::json::array())},
           {"env", j.value("env", nlohmann::json::array())}};
+}
+
+// The reduction of a signature folder (its minimal scene, result, figures and images) from the
+// first of the merged folders that has one.
+void copy_reduction(const std::vector<fs::path>& in, const fs::path& out, const std::string& dir) {
+  for (const fs::path& from : in) {
+    if (!fs::exists(from / dir / "reduction.json")) continue;
+    for (const auto& e : fs::directory_iterator(from / dir)) {
+      const std::string n = e.path().filename().string();
+      if (n != "scene.json" && n != "result.json" && n != "signature.txt")
+        fs::copy_file(e.path(), out / dir / n, fs::copy_options::overwrite_existing);
+    }
+    return;
+  }
 }
 
 }  // namespace
@@ -186,8 +208,12 @@ int merge_campaigns(const std::vector<fs::path>& in, const fs::path& out, std::o
     }
   }
   // Each signature's folder, from its first case (the scene is regenerated from its seed).
-  for (const auto& [sig, sg] : t.signatures) save_failure(out, sg, sig, cases.at(sg.first_case));
+  for (const auto& [sig, sg] : t.signatures) {
+    save_failure(out, sg, sig, cases.at(sg.first_case));
+    copy_reduction(in, out, sg.dir);
+  }
   CampaignOptions o;
+  o.out = out;
   o.command = "rasterproof merge";
   for (const fs::path& d : in) o.command += " " + d.string();
   o.command += " --out " + out.string();
@@ -203,12 +229,30 @@ int merge_campaigns(const std::vector<fs::path>& in, const fs::path& out, std::o
   return 0;
 }
 
-std::string failure_signature(const std::vector<std::string>& reasons, const std::vector<std::string>& features,
-                              const std::string& explained_by) {
-  std::string s = "reasons: " + joined(reasons) + " | features: " + joined(features);
-  if (!explained_by.empty()) s += " | known: " + explained_by;
-  return s;
+namespace {
+
+// A job the campaign has in the pool: a batch of cases (one case: a "generate" request), or the
+// reduction of a new signature's first case.
+struct Pending {
+  std::vector<std::pair<std::uint64_t, std::string>> cases;  // case number, distribution
+  std::string signature;                                     // a reduction's
+};
+
+// Saves a reduction's reply in the signature's folder: minimal.json (the reduced scene) and
+// minimal-result.json (its result) when it was reduced, and reduction.json (the reducer's figures).
+void save_reduction(const fs::path& dir, const std::string& signature, const gate::Finished& f, bool reduced) {
+  nlohmann::json figures = f.reply.is_object() ? f.reply.value("reduce", nlohmann::json::object()) : nlohmann::json::object();
+  if (!f.reply.is_object() || !f.reply.contains("reduced")) {
+    figures["error"] = "the reduction ended " + std::string(reports::to_string(f.result.status)) + ": " + f.result.message;
+  } else if (reduced) {
+    std::ofstream(dir / "minimal.json") << f.reply["reduced"].dump(2) << "\n";
+    std::ofstream(dir / "minimal-result.json") << f.reply["result"].dump(1) << "\n";
+    figures["same_signature"] = reports::signature(f.result) == signature;
+  }
+  std::ofstream(dir / "reduction.json") << figures.dump(1) << "\n";
 }
+
+}  // namespace
 
 int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream& out) {
   if (!campaign_distribution(o.seed, o.dist)) {
@@ -241,41 +285,100 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   const auto t0 = Clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   std::uint64_t next_k = 0, submitted = 0, run_cases = 0;
-  std::map<std::size_t, std::pair<std::uint64_t, std::string>> in_flight;  // job id -> case, dist
+  std::size_t cases_in_flight = 0, case_jobs = 0, reductions = 0;
+  std::map<std::size_t, Pending> in_flight;  // job id -> what it is
   const auto want_more = [&] {
-    if (o.cases && t.done.size() + in_flight.size() >= *o.cases) return false;
+    if (o.cases && t.done.size() + cases_in_flight >= *o.cases) return false;
     if (o.duration_s && elapsed() >= *o.duration_s) return false;
     return true;
   };
-  const auto submit_next = [&] {
-    while (t.done.count(next_k) || next_k % std::uint64_t(o.shard_count) != std::uint64_t(o.shard_index - 1)) ++next_k;
-    const std::uint64_t k = next_k++;
-    const std::uint64_t seed = o.seed + k;
-    const std::string dist(distribution_name(*campaign_distribution(seed, o.dist)));
-    nlohmann::json req = {{"generate", {{"seed", seed}, {"dist", dist}}}};
-    in_flight[submitted] = {k, dist};
-    pool.submit({submitted++, "case-" + std::to_string(k), "", std::move(req)});
+  const auto submit_cases = [&](std::vector<std::pair<std::uint64_t, std::string>> cs) {
+    nlohmann::json req;
+    if (cs.size() == 1) {
+      req = {{"generate", {{"seed", o.seed + cs[0].first}, {"dist", cs[0].second}}}};
+    } else {
+      req = {{"batch", nlohmann::json::array()}};
+      for (const auto& [k, dist] : cs)
+        req["batch"].push_back({{"seed", o.seed + k}, {"dist", dist}, {"name", "case-" + std::to_string(k)}});
+    }
+    cases_in_flight += cs.size();
+    ++case_jobs;
+    const std::string name = "case-" + std::to_string(cs[0].first);
+    in_flight[submitted] = {std::move(cs), ""};
+    pool.submit({submitted++, name, "", std::move(req)});
   };
-  for (int i = 0; i < 2 * o.jobs && want_more(); ++i) submit_next();
-  while (auto f = pool.next()) {
-    const auto [k, dist] = in_flight.at(f->id);
-    in_flight.erase(f->id);
-    nlohmann::json line = case_line(k, o.seed + k, dist, f->result);
+  // The next batch of this shard's cases not yet done.
+  const auto submit_next = [&] {
+    std::vector<std::pair<std::uint64_t, std::string>> cs;
+    while (cs.size() < std::size_t(std::max(1, o.batch)) && want_more()) {
+      while (t.done.count(next_k) || next_k % std::uint64_t(o.shard_count) != std::uint64_t(o.shard_index - 1)) ++next_k;
+      const std::uint64_t k = next_k++;
+      cs.emplace_back(k, std::string(distribution_name(*campaign_distribution(o.seed + k, o.dist))));
+      ++cases_in_flight;  // counted by want_more while the batch fills
+    }
+    cases_in_flight -= cs.size();
+    if (!cs.empty()) submit_cases(std::move(cs));
+  };
+  std::set<std::string> reduction_submitted;
+  const auto submit_reduction = [&](const std::string& sig) {
+    reduction_submitted.insert(sig);
+    const Tally::Sig& sg = t.signatures.at(sig);
+    fs::create_directories(o.out / sg.dir);
+    nlohmann::json q = {{"seed", sg.first_seed}, {"dist", sg.dist}, {"signature", sig},
+                        {"max_tests", o.reduce ? std::size_t(100000) : std::size_t(0)},
+                        {"max_seconds", o.reduce_seconds}, {"images", (o.out / sg.dir).string()}};
+    in_flight[submitted] = {{}, sig};
+    ++reductions;
+    pool.submit({submitted++, "reduce-" + std::to_string(sg.first_case), "", {{"reduce", q}},
+                 o.reduce_seconds + 4 * o.timeout_s});
+  };
+  // A Fail of a new signature is reduced (and its images written) once.
+  const auto needs_reduction = [&](const std::string& sig) {
+    return sig.rfind("reasons:", 0) == 0 && !reduction_submitted.count(sig) && !fs::exists(o.out / t.signatures.at(sig).dir / "reduction.json");
+  };
+  for (const auto& [sig, sg] : t.signatures)
+    if (needs_reduction(sig)) submit_reduction(sig);
+  const auto record = [&](std::uint64_t k, const std::string& dist, const reports::CaseResult& r) -> bool {
+    nlohmann::json line = case_line(k, o.seed + k, dist, r);
     line["t"] = elapsed();  // seconds since this run started
     const bool first_of_signature = t.add(line);
     ++run_cases;
-    if (!gate::write_all(fd, line.dump() + "\n")) {
-      out << "rasterproof fuzz: cannot append to " << cases_file.string() << "\n";
-      ::close(fd);
-      return 3;
-    }
+    if (!gate::write_all(fd, line.dump() + "\n")) return false;
     if (first_of_signature) {
       const std::string sig = line["signature"].get<std::string>();
       save_failure(o.out, t.signatures.at(sig), sig, line);
+      if (needs_reduction(sig)) submit_reduction(sig);
+    }
+    return true;
+  };
+  for (int i = 0; i < 2 * o.jobs && want_more(); ++i) submit_next();
+  while (auto f = pool.next()) {
+    Pending p = std::move(in_flight.at(f->id));
+    in_flight.erase(f->id);
+    if (!p.signature.empty()) {
+      --reductions;
+      const Tally::Sig& sg = t.signatures.at(p.signature);
+      save_reduction(o.out / sg.dir, p.signature, *f, o.reduce);
+    } else {
+      cases_in_flight -= p.cases.size();
+      --case_jobs;
+      const nlohmann::json* results = f->reply.is_object() && f->reply.contains("results") ? &f->reply["results"] : nullptr;
+      if (p.cases.size() > 1 && !(results && results->size() == p.cases.size())) {
+        // The batch crashed or ran out of time: each of its cases again on its own, so that the
+        // one that did it gets the status and the others their own results.
+        for (const auto& c : p.cases) submit_cases({c});
+      } else {
+        for (std::size_t i = 0; i < p.cases.size(); ++i)
+          if (!record(p.cases[i].first, p.cases[i].second, results ? reports::case_from_json((*results)[i]) : f->result)) {
+            out << "rasterproof fuzz: cannot append to " << cases_file.string() << "\n";
+            ::close(fd);
+            return 3;
+          }
+      }
     }
     if (o.progress)
-      print_progress(progress, t, run_cases, elapsed(), o.duration_s ? *o.duration_s - elapsed() : -1);
-    if (want_more()) submit_next();
+      print_progress(progress, t, run_cases, elapsed(), o.duration_s ? *o.duration_s - elapsed() : -1, reductions);
+    while (case_jobs < std::size_t(2 * o.jobs) && want_more()) submit_next();
   }
   if (o.progress) progress << "\n";
   const bool interrupted = pool.interrupted();
@@ -289,9 +392,14 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
       << res["this_run"]["cases_per_second"].get<double>() << " cases/s)\n";
   for (const auto& [st, n] : t.statuses) out << "  " << st << ": " << n << "\n";
   for (const auto& [id, n] : t.known) out << "  known failure " << id << ": " << n << "\n";
-  for (const auto& [sig, s] : t.signatures)
-    out << "  NEW " << s.dir << " (" << s.count << " case(s), first: case " << s.first_case << ", seed "
-        << s.first_seed << ", " << s.dist << "): " << sig << "\n";
+  for (const nlohmann::json& sg : res["failures"]) {
+    out << "  NEW " << sg["dir"].get<std::string>() << " (" << sg["count"] << " case(s), first: case " << sg["first_case"]
+        << ", seed " << sg["seed"] << ", " << sg["dist"].get<std::string>() << "): " << sg["signature"].get<std::string>() << "\n";
+    if (o.reduce && sg.contains("reduction") && sg["reduction"].contains("size_after"))
+      out << "      reduced: " << sg["reduction"].value("size_before", "") << " -> "
+          << sg["reduction"].value("size_after", "") << " (" << sg["reduction"].value("tests", 0) << " tests, "
+          << sg["reduction"].value("seconds", 0.0) << " s): " << (o.out / sg["dir"].get<std::string>() / "minimal.json").string() << "\n";
+  }
   if (interrupted) return 130;
   return t.signatures.empty() ? 0 : 1;
 }

@@ -28,6 +28,9 @@ struct CampaignOptions {
   std::optional<std::uint64_t> cases;   // stop after this many cases (of this shard)
   std::optional<double> duration_s;     // or after this long
   int jobs = 1, shard_index = 1, shard_count = 1;
+  int batch = 8;                // cases a worker renders in one submission
+  bool reduce = true;           // reduce the first case of each new signature
+  double reduce_seconds = 60;   // time a reduction may take
   bool resume = false, progress = false;
   double timeout_s = 60;
   std::filesystem::path out;
@@ -46,10 +49,5 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
 // are not of one campaign or cannot be read.
 int merge_campaigns(const std::vector<std::filesystem::path>& in, const std::filesystem::path& out,
                     std::ostream& msg);
-
-// The signature of a failing case: "reasons: a,b | features: x,y | known: ID" (known only when
-// a known failure explains it).
-std::string failure_signature(const std::vector<std::string>& reasons, const std::vector<std::string>& features,
-                              const std::string& explained_by);
 
 }  // namespace rasterproof::fuzz

@@ -11,6 +11,8 @@ SceneGenOptions campaign_options() {
   o.max_size = 24;
   return o;
 }
+// RapidCheck's size parameter of every case (sample_generated's default).
+constexpr int kCampaignSize = 50;
 }  // namespace
 
 std::optional<Distribution> campaign_distribution(std::uint64_t seed, std::string_view dist) {
@@ -29,7 +31,13 @@ std::optional<Distribution> campaign_distribution(std::uint64_t seed, std::strin
 scene::Scene campaign_scene(std::uint64_t seed, std::string_view dist) {
   const auto d = campaign_distribution(seed, dist);
   if (!d) throw std::invalid_argument("unknown distribution '" + std::string(dist) + "'");
-  return sample_generated(seed, *d, campaign_options()).scene;
+  return sample_generated(seed, *d, campaign_options(), kCampaignSize).scene;
+}
+
+rc::Shrinkable<GeneratedScene> campaign_shrinkable(std::uint64_t seed, std::string_view dist) {
+  const auto d = campaign_distribution(seed, dist);
+  if (!d) throw std::invalid_argument("unknown distribution '" + std::string(dist) + "'");
+  return gen_generated(*d, campaign_options())(rc::Random(seed), kCampaignSize);
 }
 
 }  // namespace rasterproof::fuzz

@@ -22,5 +22,7 @@ inline constexpr std::string_view kSoundMixture = "sound";
 std::optional<Distribution> campaign_distribution(std::uint64_t seed, std::string_view dist);
 // The case's scene; throws std::invalid_argument for an unknown distribution.
 scene::Scene campaign_scene(std::uint64_t seed, std::string_view dist);
+// The case as its generator made it, with its shrink tree (fuzz/reduce.hpp reduces along it).
+rc::Shrinkable<GeneratedScene> campaign_shrinkable(std::uint64_t seed, std::string_view dist);
 
 }  // namespace rasterproof::fuzz

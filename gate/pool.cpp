@@ -167,14 +167,15 @@ void WorkerPool::take_lines(Worker& w) {
         w.said_hello = true;
         if (hello_.is_null()) hello_ = j;
         // A scene sent before the hello has its time limit from now on.
-        if (w.job) w.deadline = Clock::now() + seconds(timeout_s_);
+        if (w.job) w.deadline = Clock::now() + seconds(job_timeout(*w.job));
       } else {
         start_error_ = j.value("error", "the worker could not start");
       }
       continue;
     }
     if (!w.job || j.value("id", std::size_t(-1)) != w.job->id) continue;
-    Finished f{w.job->id, reports::case_from_json(j.at("result"))};
+    // A batch's reply holds "results" (the campaign reads them from the reply), any other "result".
+    Finished f{w.job->id, j.contains("result") ? reports::case_from_json(j["result"]) : reports::CaseResult{}, j};
     done_.push_back(std::move(f));
     w.job.reset();
   }
@@ -287,7 +288,7 @@ void WorkerPool::dispatch() {
     req["name"] = job.name;
     req["path"] = job.path;
     // Until its hello a fresh worker has the start-up limit; the scene's own starts at the hello.
-    w.deadline = Clock::now() + seconds(w.said_hello ? timeout_s_ : start_timeout_s_);
+    w.deadline = Clock::now() + seconds(w.said_hello ? job_timeout(job) : start_timeout_s_);
     w.job = std::move(job);
     if (!write_all(w.in, req.dump() + "\n")) {
       int status = 0;
@@ -335,7 +336,7 @@ std::optional<Finished> WorkerPool::next() {
       if (!read_out(w)) continue;
       if (reaped(w)) continue;
       if (w.job && Clock::now() > w.deadline) {
-        const double limit = timeout_s_;
+        const double limit = job_timeout(*w.job);
         worker_died(w, "no result within " + std::to_string(limit).substr(0, std::to_string(limit).find('.') + 2) +
                            " s: the worker was killed", reports::Status::timeout);
       }

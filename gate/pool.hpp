@@ -27,11 +27,13 @@ struct Job {
   std::size_t id = 0;
   std::string name, path;
   nlohmann::json request;  // further keys of the request (gate/worker.hpp), e.g. a generated case's
+  double timeout_s = 0;    // this job's time limit; 0: the pool's
 };
 
 struct Finished {
   std::size_t id = 0;
   reports::CaseResult result;
+  nlohmann::json reply;  // the worker's whole reply (a reduction's scene and figures); null on a crash or timeout
 };
 
 class WorkerPool {
@@ -81,6 +83,7 @@ class WorkerPool {
   void worker_died(Worker& w, const std::string& why_if_busy, reports::Status status);
   void close_worker(Worker& w);
   int poll_timeout_ms() const;
+  double job_timeout(const Job& j) const { return j.timeout_s > 0 ? j.timeout_s : timeout_s_; }
 
   std::vector<std::string> argv_, env_;
   double timeout_s_, start_timeout_s_;

@@ -75,18 +75,23 @@ reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionPr
   return c;
 }
 
-reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
-                              const std::string& name, const scene::Scene& s, std::size_t max_violations) {
+namespace {
+
+// What a case is before it is rendered: its name, attempt and feature list.
+reports::CaseResult new_case(const std::string& name, const scene::Scene& s) {
   reports::CaseResult c;
   c.name = name;
   c.attempts = 1;
-  const auto t0 = Clock::now();
   for (scene::Feature f : scene::features(s).list()) c.features.emplace_back(scene::to_string(f));
+  return c;
+}
+
+// The rest of a case once the target has rendered it: the validation layer's say, the
+// reference render, the judge, the known failures.
+void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& profile, const scene::Scene& s,
+                    targets::RenderResult& rr, std::size_t max_violations, reports::CaseResult& c) {
   image::Framebuffer reference;
-  targets::RenderResult rr;
   try {
-    rr = target.render(s);
-    c.render_seconds = since(t0);
     if (rr.ok()) {
       if (std::string m = validation_message(target); !m.empty()) {
         rr.status = targets::RenderStatus::target_error;
@@ -101,16 +106,59 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
   if (!rr.ok()) {
     c.status = status_of(rr.status);
     c.message = rr.message;
-    c.seconds = since(t0);
-    return c;
+    return;
   }
   const auto tj = Clock::now();
   const oracles::Verdict v = oracles::judge(s, rr.fb, &reference, profile);
   record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
   if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, s, rr.fb, v);
+}
+
+}  // namespace
+
+reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
+                              const std::string& name, const scene::Scene& s, std::size_t max_violations) {
+  reports::CaseResult c = new_case(name, s);
+  const auto t0 = Clock::now();
+  targets::RenderResult rr;
+  try {
+    rr = target.render(s);
+  } catch (const std::exception& e) {
+    rr.status = targets::RenderStatus::target_error;
+    rr.message = std::string("target error: ") + e.what();
+  }
+  c.render_seconds = since(t0);
+  judge_rendered(target, profile, s, rr, max_violations, c);
   c.seconds = since(t0);
   return c;
+}
+
+std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracles::PrecisionProfile& profile,
+                                            const std::vector<std::string>& names, std::span<const scene::Scene> scenes,
+                                            std::size_t max_violations) {
+  const auto t0 = Clock::now();
+  std::vector<targets::RenderResult> rr;
+  try {
+    rr = target.render_many(scenes);
+  } catch (const std::exception& e) {
+    rr.assign(scenes.size(), {});
+    for (targets::RenderResult& r : rr) {
+      r.status = targets::RenderStatus::target_error;
+      r.message = std::string("target error: ") + e.what();
+    }
+  }
+  const double render_each = since(t0) / double(std::max<std::size_t>(1, scenes.size()));
+  std::vector<reports::CaseResult> out;
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    const auto tj = Clock::now();
+    reports::CaseResult c = new_case(names[i], scenes[i]);
+    c.render_seconds = render_each;
+    judge_rendered(target, profile, scenes[i], rr[i], max_violations, c);
+    c.seconds = render_each + since(tj);
+    out.push_back(std::move(c));
+  }
+  return out;
 }
 
 }  // namespace rasterproof::gate

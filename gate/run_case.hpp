@@ -7,7 +7,9 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "oracles/profile.hpp"
 #include "reports/results.hpp"
@@ -19,6 +21,12 @@ namespace rasterproof::gate {
 // The same for a scene already in memory (a generated case): `name` names it in the result.
 reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
                               const std::string& name, const scene::Scene& s, std::size_t max_violations = 5);
+
+// Many scenes rendered together (Target::render_many: one submission on the Vulkan target), then
+// each judged; results in the scenes' order, each with an equal share of the render time.
+std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracles::PrecisionProfile& profile,
+                                            const std::vector<std::string>& names,
+                                            std::span<const scene::Scene> scenes, std::size_t max_violations = 5);
 
 // The first `max_violations` violations are kept in the result.
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,

@@ -4,16 +4,22 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <filesystem>
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "gate/fd_io.hpp"
 #include "fuzz/campaign_scene.hpp"
+#include "gate/reduce_case.hpp"
 #include "gate/run_case.hpp"
+#include "pipeline/render.hpp"
+#include "scene/image.hpp"
+#include "scene/json.hpp"
 #include "oracles/profile.hpp"
 #include "pipeline/faults.hpp"
 #include "pipeline/viewport.hpp"
@@ -50,6 +56,83 @@ std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionP
   return t;
 }
 
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// {"generate": {"seed": S, "dist": D}}: the campaign's case S.
+reports::CaseResult run_generated(targets::Target& target, const oracles::PrecisionProfile& profile,
+                                  const std::string& name, const nlohmann::json& g) {
+  const auto t0 = Clock::now();
+  const scene::Scene s = fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", ""));
+  const double gen_s = since(t0);
+  reports::CaseResult r = run_scene(target, profile, name, s);
+  r.generate_seconds = gen_s;
+  return r;
+}
+
+// {"batch": [{"seed": S, "dist": D, "name": N}, ...]}: many generated cases rendered in one
+// submission (Target::render_many), each judged; their results in order.
+nlohmann::json run_batch(targets::Target& target, const oracles::PrecisionProfile& profile, const nlohmann::json& batch) {
+  const auto t0 = Clock::now();
+  std::vector<scene::Scene> scenes;
+  std::vector<std::string> names;
+  for (const nlohmann::json& g : batch) {
+    scenes.push_back(fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", "")));
+    names.push_back(g.value("name", ""));
+  }
+  const double gen_each = since(t0) / double(std::max<std::size_t>(1, scenes.size()));
+  nlohmann::json out = nlohmann::json::array();
+  for (reports::CaseResult& r : run_scenes(target, profile, names, scenes)) {
+    r.generate_seconds = gen_each;
+    out.push_back(reports::to_json(r));
+  }
+  return out;
+}
+
+// PREFIX-target.png and PREFIX-reference.png: the scene's colour image on the target and on the
+// reference (a target that cannot render it writes no image).
+void write_images(targets::Target& target, const scene::Scene& s, const std::filesystem::path& prefix) {
+  try {
+    const targets::RenderResult rr = target.render(s);
+    if (rr.ok()) image::write_color(rr.fb, prefix.string() + "-target.png");
+    image::write_color(pipeline::render(s, pipeline::RenderOptions{}), prefix.string() + "-reference.png");
+  } catch (const std::exception& e) {
+    std::cerr << "gate-worker: cannot write " << prefix.string() << "-*.png: " << e.what() << "\n";
+  }
+}
+
+// {"reduce": {"seed": S, "dist": D | "path": FILE, "signature": SIG, "max_tests": N,
+// "max_seconds": T}}: the case reduced to a smaller scene with the same signature
+// (gate/reduce_case.hpp); the reply carries the reduced scene and the reducer's figures.
+nlohmann::json run_reduce(targets::Target& target, const oracles::PrecisionProfile& profile, const std::string& name,
+                          const nlohmann::json& q) {
+  const auto t0 = Clock::now();
+  fuzz::ReduceBudget budget;
+  budget.max_tests = q.value("max_tests", budget.max_tests);
+  budget.max_seconds = q.value("max_seconds", budget.max_seconds);
+  std::optional<rc::Shrinkable<fuzz::GeneratedScene>> tree;
+  scene::Scene s;
+  if (q.contains("path")) {
+    scene::LoadResult lr = scene::load_scene_file(q["path"].get<std::string>());
+    if (!lr.ok()) return {{"result", reports::to_json(run_case(target, profile, name, q["path"].get<std::string>()))}};
+    s = std::move(*lr.scene);
+  } else {
+    tree = fuzz::campaign_shrinkable(q.value("seed", std::uint64_t{0}), q.value("dist", ""));
+    s = tree->value().scene;
+  }
+  const Reduction r = reduce_case(target, profile, name, s, q.value("signature", ""), budget, tree);
+  if (q.contains("images")) {
+    const std::filesystem::path dir = q["images"].get<std::string>();
+    write_images(target, s, dir / "scene");
+    if (budget.max_tests > 0) write_images(target, r.scene, dir / "minimal");
+  }
+  return {{"result", reports::to_json(r.result)},
+          {"reduced", nlohmann::json::parse(scene::to_json_string(r.scene))},
+          {"reduce", {{"tests", r.stats.tests}, {"accepted", r.stats.accepted}, {"seconds", since(t0)},
+                      {"budget_exhausted", r.stats.budget_exhausted},
+                      {"size_before", fuzz::scene_size(s).str()}, {"size_after", fuzz::scene_size(r.scene).str()}}}};
+}
+
 }  // namespace
 
 std::vector<std::string> worker_arguments(const WorkerConfig& c) {
@@ -83,18 +166,13 @@ int worker_main(const WorkerConfig& config, int result_fd) {
       std::cerr << "gate-worker: malformed request: " << line << "\n";
       return 3;
     }
-    reports::CaseResult r;
-    if (req.contains("generate")) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const nlohmann::json& g = req["generate"];
-      const scene::Scene s = fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", ""));
-      const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      r = run_scene(*target, profile, req.value("name", ""), s);
-      r.generate_seconds = gen_s;
-    } else {
-      r = run_case(*target, profile, req.value("name", ""), req.value("path", ""));
-    }
-    if (!write_line(result_fd, {{"id", req["id"]}, {"result", reports::to_json(r)}})) return 3;
+    nlohmann::json reply;
+    if (req.contains("batch")) reply = {{"results", run_batch(*target, profile, req["batch"])}};
+    else if (req.contains("reduce")) reply = run_reduce(*target, profile, req.value("name", ""), req["reduce"]);
+    else if (req.contains("generate")) reply = {{"result", reports::to_json(run_generated(*target, profile, req.value("name", ""), req["generate"]))}};
+    else reply = {{"result", reports::to_json(run_case(*target, profile, req.value("name", ""), req.value("path", "")))}};
+    reply["id"] = req["id"];
+    if (!write_line(result_fd, reply)) return 3;
   }
   return 0;
 }

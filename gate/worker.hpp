@@ -7,7 +7,14 @@
 //     then for each request {"id": N, "result": CaseResult} (reports::to_json).
 //   gate -> worker, on standard input: {"id": N, "name": NAME, "path": FILE}, or for a generated
 //     case (fuzzing campaigns) {"id": N, "name": NAME, "generate": {"seed": S, "dist": D}}: the
-//     scene is fuzz::campaign_scene(S, D), and the result carries "generate_seconds".
+//     scene is fuzz::campaign_scene(S, D), and the result carries "generate_seconds";
+//     {"id": N, "batch": [{"seed": S, "dist": D, "name": NAME}, ...]}: many generated cases in
+//     one submission, answered {"id": N, "results": [CaseResult, ...]};
+//     {"id": N, "name": NAME, "reduce": {"seed": S, "dist": D | "path": FILE, "signature": SIG,
+//     "max_tests": K, "max_seconds": T[, "images": DIR]}}: the case reduced (gate/reduce_case.hpp;
+//     with "images", DIR/{scene,minimal}-{target,reference}.png are written too), answered
+//     {"id": N, "result": ..., "reduced": SCENE, "reduce": {"tests", "accepted", "seconds",
+//     "budget_exhausted", "size_before", "size_after"}}.
 // The worker exits 0 at the end of its input. Its standard output is not used (drivers may write
 // there); its standard error is kept by the gate and shown when the worker dies.
 #pragma once

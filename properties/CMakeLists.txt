@@ -10,7 +10,7 @@ add_library(rasterproof_properties
 )
 target_include_directories(rasterproof_properties PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_properties PUBLIC rasterproof_targets rasterproof_oracles rasterproof_generators
-                      rasterproof_known_failures rapidcheck
+                      rasterproof_known_failures rasterproof_reduce rapidcheck
                       PRIVATE rasterproof_warnings)
 
 if(BUILD_TESTING)

@@ -39,6 +39,14 @@ void never_a_violation(targets::Target& t) {
   }
 }
 
+// Whether `s` is still an unexplained violation on `t` (the reducer's test).
+bool unexplained_violation(targets::Target& t, const scene::Scene& s) {
+  const targets::RenderResult r = t.render(s);
+  if (!r.ok()) return false;
+  const oracles::Verdict v = oracles::judge(s, r.fb, nullptr, t.profile());
+  return !v.clean() && fuzz::known_failure(t.name(), t.profile(), s, r.fb, v).empty();
+}
+
 }  // namespace
 
 std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
@@ -49,7 +57,7 @@ std::string known_failure(const targets::Target& t, const scene::Scene& s, const
 std::vector<Property> differential_properties() {
   return {{"differential-never-a-violation",
            "DESIGN.md §5: the envelope is sound, so a conformant target is never judged a violation",
-           Requirement::spec, never_a_violation}};
+           Requirement::spec, never_a_violation, unexplained_violation}};
 }
 
 }  // namespace rasterproof::properties

@@ -9,6 +9,7 @@
 
 #include <rapidcheck/detail/Results.h>
 
+#include "fuzz/reduce.hpp"
 #include "scene/json.hpp"
 
 namespace rasterproof::properties {
@@ -116,6 +117,11 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
     try {
       scene::Scene cx = st.last_failed[p.name];
+      if (p.still_fails) {
+        fuzz::ReduceStats rs;
+        cx = fuzz::reduce_scene(cx, [&](const scene::Scene& c) { return p.still_fails(t, c); }, {}, &rs);
+        ss << "\nreduced after shrinking: " << fuzz::scene_size(cx).str() << " (" << rs.tests << " tests)";
+      }
       cx.name = "counterexample-" + p.name;
       scene::save_scene_file(cx, path);
       ss << "\ncounterexample scene: " << path << " (rasterproof render/check " << path

@@ -5,7 +5,8 @@
 // faults into the reference target), the property table (name, the spec rule it rests on, and
 // whether the spec requires it: a property the spec does not require never fails a device, it
 // is reported as an observation), running a property with RapidCheck for a number of cases, and
-// writing the shrunk counterexample as a scene file whose path the failure message prints.
+// writing the shrunk counterexample as a scene file whose path the failure message prints (a
+// property with `still_fails` has it reduced by the campaigns' reducer first).
 //
 // Does not implement: the properties themselves (properties/*_props.cpp) or judging with the
 // oracle (the differential property uses oracles/judge.hpp).
@@ -36,6 +37,10 @@ struct Property {
   std::string rule;  // the spec section (or the reference's documented rule) it rests on
   Requirement requirement = Requirement::spec;
   std::function<void(targets::Target&)> check;  // one case: draws values with *gen, RC_ASSERTs
+  // For a property whose case is a scene alone (the differential one): whether a scene still
+  // fails it. When set, the shrunk counterexample is reduced further (fuzz/reduce.hpp) before
+  // it is written.
+  std::function<bool(targets::Target&, const scene::Scene&)> still_fails = nullptr;
 };
 
 // All properties of the suites, in a stable order.

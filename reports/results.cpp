@@ -38,6 +38,25 @@ bool RunResults::any_bad_input() const {
   return false;
 }
 
+namespace {
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+}  // namespace
+
+std::string signature(const CaseResult& c) {
+  if (c.status == Status::fail) {
+    std::string s = "reasons: " + joined(c.reasons) + " | features: " + joined(c.features);
+    if (!c.explained_by.empty()) s += " | known: " + c.explained_by;
+    return s;
+  }
+  if (c.status == Status::crash || c.status == Status::timeout)
+    return "status: " + std::string(to_string(c.status)) + " | features: " + joined(c.features);
+  return {};
+}
+
 nlohmann::json to_json(const CaseResult& c) {
   nlohmann::json j = {{"name", c.name},
                       {"path", c.path},

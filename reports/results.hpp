@@ -69,6 +69,11 @@ struct RunResults {
   bool any_bad_input() const;
 };
 
+// The signature of a case that did not pass (fuzzing campaigns deduplicate by it, docs/fuzzing.md
+// "Signatures"): a Fail's "reasons: a,b | features: x,y" plus " | known: ID" when a known failure
+// explains it; a Crash's or Timeout's "status: Crash | features: x,y". Empty for any other status.
+std::string signature(const CaseResult& c);
+
 nlohmann::json to_json(const CaseResult& c);
 nlohmann::json to_json(const RunResults& r);
 CaseResult case_from_json(const nlohmann::json& j);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end tests of `rasterproof fuzz` (docs/fuzzing.md): determinism by seed, failures saved
-# by signature and reproducible from their saved scene, kill -9 then --resume, shards, usage.
+# by signature and reproducible from their saved scene, reduced (and `rasterproof reduce`), kill -9
+# then --resume, shards and merge, usage.
 # Usage: campaign_test.sh RASTERPROOF SOURCE_DIR
 set -uo pipefail
 rp="$1"
@@ -33,6 +34,41 @@ done
 expect "failures are saved, one folder a signature" test "$n" = "$(jq '.failures | length' "$tmp/f/results.json")"
 expect "each saved scene fails with the fault and passes without it" test "$n" -gt 0
 
+# Each new failure is reduced: a smaller scene with the same signature that fails with the fault
+# and passes without it, with the images of both scenes.
+prims() { jq '[.draws[] | (.indices // .vertices.position) | length] | add' "$1"; }
+bad=0
+for d in "$tmp"/f/failures/*/; do
+  for f in minimal.json minimal-result.json reduction.json scene-target.png scene-reference.png minimal-target.png minimal-reference.png; do
+    [ -s "$d/$f" ] || { echo "  $d lacks $f"; bad=1; }
+  done
+  [ "$(jq .same_signature "$d/reduction.json")" = true ] || { echo "  $d: the reduced scene's signature differs"; bad=1; }
+  [ "$(prims "$d/minimal.json")" -le "$(prims "$d/scene.json")" ] || { echo "  $d: the reduced scene has more vertices"; bad=1; }
+  "$rp" check "$d/minimal.json" --inject ties-both >/dev/null
+  a=$?
+  "$rp" check "$d/minimal.json" >/dev/null
+  b=$?
+  [ "$a" = 1 ] && [ "$b" = 0 ] || { echo "  $d: the reduced scene with the fault exit $a, without $b"; bad=1; }
+done
+expect "each new failure is reduced to a scene that fails the same way" test "$bad" = 0
+smaller=$(for d in "$tmp"/f/failures/*/; do [ "$(prims "$d/minimal.json")" -lt "$(prims "$d/scene.json")" ] && echo y; done | wc -l)
+expect "reduction makes scenes smaller ($smaller of $n)" test "$smaller" -gt 0
+expect "results.json has the time spent reducing" test "$(jq '.seconds.reduce > 0' "$tmp/f/results.json")" = true
+check "--no-reduce saves failures unreduced" 1 "NEW failures/" -- \
+  "$rp" fuzz --target reference --inject ties-both --cases 150 --no-reduce --out "$tmp/fn"
+expect "... with their images and no minimal scene" test "$(ls "$tmp"/fn/failures/*/minimal.json 2>/dev/null | wc -l)" = 0 -a \
+  "$(ls "$tmp"/fn/failures/*/scene-target.png | wc -l)" -gt 0
+
+# rasterproof reduce: one scene, in a worker.
+d=$(ls -d "$tmp"/f/failures/*/ | head -1)
+check "rasterproof reduce" 0 "bytes -> " -- "$rp" reduce "$d/scene.json" --inject ties-both -o "$tmp/min.json"
+"$rp" check "$tmp/min.json" --inject ties-both >/dev/null
+expect "its output fails the same way" test $? = 1 -a "$(prims "$tmp/min.json")" -le "$(prims "$d/scene.json")"
+check "reduce: a scene that passes has nothing to reduce" 1 "nothing to reduce" -- "$rp" reduce "$d/scene.json" -o "$tmp/min2.json"
+echo '{"framebuffer": 3}' >"$tmp/bad.json"
+check "reduce: a malformed scene" 2 "bad scene" -- "$rp" reduce "$tmp/bad.json" -o "$tmp/min3.json"
+check "reduce: an unknown target" 3 "unknown target" -- "$rp" reduce "$d/scene.json" --target nope -o "$tmp/min4.json"
+
 # kill -9 mid-campaign, then --resume: every case once, the same outcomes as a run in one go.
 "$rp" fuzz --target reference --cases 4000 --seed 3 --jobs 2 --out "$tmp/r" >/dev/null 2>&1 &
 pid=$!
@@ -60,7 +96,11 @@ expect "merged = one run (results)" test "$(jq -c '[.cases, .statuses, .failures
 for i in 1 2; do "$rp" fuzz --target reference --inject ties-both --cases 60 --seed 9 --shard "$i/2" --out "$tmp/fs$i" >/dev/null; done
 "$rp" fuzz --target reference --inject ties-both --cases 120 --seed 9 --out "$tmp/fs" >/dev/null
 check "merge shards with failures" 0 "" -- "$rp" merge "$tmp/fs1" "$tmp/fs2" --out "$tmp/fm"
-expect "merged failures = one run's" test "$(jq -c '.failures' "$tmp/fm/results.json")" = "$(jq -c '.failures' "$tmp/fs/results.json")"
+# (Each reduction is the one its shard made, from the shard's first case of the signature.)
+expect "merged failures = one run's" test "$(jq -c '[.failures[] | del(.reduction)]' "$tmp/fm/results.json")" = \
+  "$(jq -c '[.failures[] | del(.reduction)]' "$tmp/fs/results.json")"
+expect "merged failures keep their reductions" test "$(jq '[.failures[] | select(.reduction.same_signature)] | length' "$tmp/fm/results.json")" = \
+  "$(jq '.failures | length' "$tmp/fm/results.json")"
 expect "their folders are there" test "$(ls "$tmp/fm/failures" | sort)" = "$(ls "$tmp/fs/failures" | sort)"
 same_scenes=0
 for d in "$tmp"/fs/failures/*/; do

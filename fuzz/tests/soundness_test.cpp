@@ -3,8 +3,8 @@
 // distribution (RASTERPROOF_SOUNDNESS_CASES scenes each: 2000 in the default suite, 20000 in the
 // `slow` one, the mixture 2000 / 100000; the mixture and the skipped distributions: see gen_for).
 // A failure prints the seed and the scene; with
-// RASTERPROOF_SHRINK_OUT=DIR it also shrinks the scene (RapidCheck's shrink tree, keeping a
-// candidate while it still is a violation) and writes DIR/<distribution>-<seed>.json.
+// RASTERPROOF_SHRINK_OUT=DIR it also reduces the scene (fuzz/reduce.hpp, keeping a candidate
+// while it still is the same violation) and writes DIR/<distribution>-<seed>.json.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +17,7 @@
 #include <set>
 
 #include "fuzz/generators/scene_gen.hpp"
+#include "fuzz/reduce.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
@@ -73,142 +74,11 @@ bool same_failure(const scene::Scene& s, const Signature& sig) {
   return violated(s, &v) && v.profile == sig.profile && v.violations.front().reason == sig.reason;
 }
 
-// A draw as a non-indexed list of its primitives (strip and fan order kept, provoking vertex
-// first), so single primitives can be removed.
-scene::Draw as_list(const scene::Draw& d) {
-  std::vector<std::uint32_t> refs;
-  if (d.indices) refs = *d.indices;
-  else
-    for (std::uint32_t k = 0; k < d.vertices.position.size(); ++k) refs.push_back(k);
-  std::vector<std::uint32_t> order;
-  const std::size_t n = refs.size();
-  switch (d.topology) {
-    case scene::Topology::triangle_strip:
-      for (std::size_t i = 0; i + 2 < n; ++i)
-        order.insert(order.end(), {refs[i], refs[i + 1 + i % 2], refs[i + 2 - i % 2]});
-      break;
-    case scene::Topology::triangle_fan:
-      for (std::size_t i = 1; i + 1 < n; ++i) order.insert(order.end(), {refs[i], refs[i + 1], refs[0]});
-      break;
-    case scene::Topology::line_strip:
-      for (std::size_t i = 0; i + 1 < n; ++i) order.insert(order.end(), {refs[i], refs[i + 1]});
-      break;
-    default: order = refs;
-  }
-  scene::Draw out = d;
-  out.indices.reset();
-  if (scene::is_triangle(d.topology)) out.topology = scene::Topology::triangle_list;
-  else if (scene::is_line(d.topology)) out.topology = scene::Topology::line_list;
-  auto pick = [&](auto& dst, const auto& src) {
-    dst.clear();
-    if (!src.empty())
-      for (auto r : order) dst.push_back(src[r]);
-  };
-  pick(out.vertices.position, d.vertices.position), pick(out.vertices.color, d.vertices.color);
-  pick(out.vertices.normal, d.vertices.normal), pick(out.vertices.uv, d.vertices.uv);
-  pick(out.vertices.world_position, d.vertices.world_position);
-  return out;
-}
-
-template <class V>
-void erase_range(V& v, std::size_t at, std::size_t n) {
-  if (v.size() >= at + n) v.erase(v.begin() + std::ptrdiff_t(at), v.begin() + std::ptrdiff_t(at + n));
-}
-
-// Shrinks a failing scene: RapidCheck's shrink tree first, then structural passes (drop draws,
-// expand to lists and drop primitives, drop lights and state blocks) while the failure stays.
+// Shrinks a failing scene with the campaigns' reducer (fuzz/reduce.hpp): the generator's shrink
+// tree, then scene-level delta debugging, while the failure stays the same.
 scene::Scene shrink_violation(std::uint64_t seed, Distribution d, const Signature& sig) {
-  rc::Shrinkable<GeneratedScene> cur = gen_for(d)(rc::Random(seed), 50);
-  for (bool progress = true; progress;) {
-    progress = false;
-    auto shrinks = cur.shrinks();
-    for (auto next = shrinks.next(); next; next = shrinks.next())
-      if (same_failure(next->value().scene, sig)) {
-        cur = *next, progress = true;
-        break;
-      }
-  }
-  scene::Scene s = cur.value().scene;
-  auto attempt = [&](scene::Scene t) {
-    if (!same_failure(t, sig)) return false;
-    s = std::move(t);
-    return true;
-  };
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (std::size_t i = 0; i < s.draws.size() && s.draws.size() > 1; ++i) {
-      scene::Scene t = s;
-      t.draws.erase(t.draws.begin() + std::ptrdiff_t(i));
-      if (attempt(std::move(t))) progress = true, --i;
-    }
-    for (std::size_t i = 0; i < s.draws.size(); ++i) {
-      if (s.draws[i].indices || s.draws[i].topology != scene::Topology::triangle_list) {
-        scene::Scene t = s;
-        t.draws[i] = as_list(s.draws[i]);
-        if (t.draws[i].topology == scene::Topology::point_list || t.draws[i].topology == scene::Topology::line_list ||
-            t.draws[i].topology == scene::Topology::triangle_list)
-          progress = attempt(std::move(t)) || progress;
-      }
-      const scene::Draw& dr = s.draws[i];
-      if (dr.indices) continue;
-      const std::size_t per = std::size_t(scene::vertices_per_primitive(dr.topology));
-      if ((dr.topology != scene::Topology::triangle_list && dr.topology != scene::Topology::line_list &&
-           dr.topology != scene::Topology::point_list))
-        continue;
-      for (std::size_t k = 0; s.draws[i].vertices.position.size() > per && k * per < s.draws[i].vertices.position.size(); ++k) {
-        scene::Scene t = s;
-        scene::Vertices& v = t.draws[i].vertices;
-        erase_range(v.position, k * per, per), erase_range(v.color, k * per, per), erase_range(v.normal, k * per, per);
-        erase_range(v.uv, k * per, per), erase_range(v.world_position, k * per, per);
-        if (attempt(std::move(t))) progress = true, --k;
-      }
-    }
-    for (std::size_t i = 0; i < s.lights.size() && s.lights.size() > 1; ++i) {
-      scene::Scene t = s;
-      t.lights.erase(t.lights.begin() + std::ptrdiff_t(i));
-      if (attempt(std::move(t))) progress = true, --i;
-    }
-    for (std::size_t i = 0; i < s.draws.size(); ++i) {
-      const auto edits = std::array<void (*)(scene::Draw&), 8>{
-          [](scene::Draw& x) { x.state.blend.reset(); },
-          [](scene::Draw& x) { x.state.stencil.reset(); },
-          [](scene::Draw& x) { x.state.alpha_test.reset(); },
-          [](scene::Draw& x) { x.state.depth.reset(); },
-          [](scene::Draw& x) { x.texture.reset(); },
-          [](scene::Draw& x) { x.shading.reset(); },
-          [](scene::Draw& x) { x.vertices.color.clear(); },
-          [](scene::Draw& x) { x.state.write_mask = {}; }};
-      for (auto edit : edits) {
-        scene::Scene t = s;
-        edit(t.draws[i]);
-        if (!(t == s)) progress = attempt(std::move(t)) || progress;
-      }
-    }
-    for (int k = 0; k < 2; ++k) {
-      scene::Scene t = s;
-      if (k == 0) t.scissor.reset();
-      else t.viewport.reset();
-      if (!(t == s)) progress = attempt(std::move(t)) || progress;
-    }
-  }
-  // Tidy: what no draw refers to any more.
-  {
-    scene::Scene t = s;
-    std::set<std::string> tex, smp, mat;
-    bool lit = false;
-    for (scene::Draw& dr : t.draws) {
-      if (dr.texture) tex.insert(dr.texture->texture), smp.insert(dr.texture->sampler);
-      if (dr.shading) mat.insert(dr.shading->material), lit = lit || dr.shading->model != scene::ShadingModel::unlit;
-      const bool positional = dr.texture && dr.texture->projector.type != scene::ProjectorType::uv;
-      if (!dr.shading && !positional) dr.vertices.world_position.clear(), dr.vertices.normal.clear();
-      if (!dr.texture) dr.vertices.uv.clear();
-    }
-    std::erase_if(t.textures, [&](const auto& e) { return !tex.count(e.first); });
-    std::erase_if(t.samplers, [&](const auto& e) { return !smp.count(e.first); });
-    std::erase_if(t.materials, [&](const auto& e) { return !mat.count(e.first); });
-    if (!lit) t.lights.clear();
-    attempt(std::move(t));
-  }
+  scene::Scene s = reduce_generated(gen_for(d)(rc::Random(seed), 50),
+                                    [&](const scene::Scene& t) { return same_failure(t, sig); });
   s.name = "soundness-" + std::string(distribution_name(d)) + "-" + std::to_string(seed);
   return s;
 }
