@@ -1,4 +1,5 @@
-add_library(rasterproof_generators generators/scene_gen.cpp generators/distributions.cpp campaign_scene.cpp)
+add_library(rasterproof_generators generators/scene_gen.cpp generators/distributions.cpp generators/state_space.cpp
+            campaign_scene.cpp)
 target_include_directories(rasterproof_generators PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_generators PUBLIC rasterproof_scene rapidcheck
                       PRIVATE rasterproof_warnings)
@@ -79,4 +80,16 @@ if(BUILD_TESTING)
   add_executable(reduce_tests tests/reduce_test.cpp)
   target_link_libraries(reduce_tests PRIVATE rasterproof_reduce GTest::gtest_main rasterproof_warnings)
   gtest_discover_tests(reduce_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
+# The libFuzzer targets (fuzz/libfuzzer/, docs/fuzzing.md "libFuzzer targets").
+if(RASTERPROOF_LIBFUZZER)
+  add_subdirectory(libfuzzer)
+endif()
+
+# The state space and its covering array (fuzz/tests/state_space_test.cpp).
+if(BUILD_TESTING)
+  add_executable(state_space_tests tests/state_space_test.cpp)
+  target_link_libraries(state_space_tests PRIVATE rasterproof_generators GTest::gtest_main rasterproof_warnings)
+  gtest_discover_tests(state_space_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

@@ -12,8 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz/campaign_scene.hpp"
+#include "fuzz/generators/state_space.hpp"
+#include "scene/features.hpp"
 #include "gate/fd_io.hpp"
-#include "gate/fnv.hpp"
+#include "scene/fnv.hpp"
 #include "gate/pool.hpp"
 #include "gate/worker.hpp"
 #include "scene/json.hpp"
@@ -47,8 +49,48 @@ nlohmann::json case_line(std::uint64_t k, std::uint64_t seed, const std::string&
   return j;
 }
 
+// What the campaign's cases have exercised (docs/fuzzing.md, "Coverage of the state space"):
+// features, state values and feasible pairs of values (fuzz/generators/state_space.hpp), from
+// each case's scene.
+struct Coverage {
+  std::map<std::string, std::size_t> features;
+  std::vector<std::vector<std::size_t>> values = [] {
+    std::vector<std::vector<std::size_t>> v;
+    for (const StateVariable& x : state_variables()) v.emplace_back(x.values.size(), 0);
+    return v;
+  }();
+  std::vector<char> pairs = std::vector<char>(feasible_pairs().size(), 0);
+  std::size_t pairs_covered = 0;
+
+  void add(const scene::Scene& s) {
+    for (scene::Feature f : scene::features(s).list()) ++features[std::string(scene::to_string(f))];
+    for (const DrawState& d : draw_states(s)) {
+      for (std::size_t x = 0; x < d.size(); ++x)
+        for (std::size_t v = 0; v < values[x].size(); ++v) values[x][v] += d[x] >> v & 1u;
+      for_each_pair(d, [&](std::size_t i) { pairs_covered += !pairs[i], pairs[i] = 1; });
+    }
+  }
+  nlohmann::json to_json() const {
+    std::size_t values_total = 0, values_seen = 0;
+    nlohmann::json vals = nlohmann::json::object(), missing = nlohmann::json::array();
+    for (std::size_t x = 0; x < values.size(); ++x) {
+      const StateVariable& var = state_variables()[x];
+      for (std::size_t v = 0; v < values[x].size(); ++v) {
+        ++values_total, values_seen += values[x][v] > 0;
+        vals[std::string(var.name) + "=" + std::string(var.values[v])] = values[x][v];
+      }
+    }
+    for (std::size_t i = 0; i < pairs.size() && missing.size() < 50; ++i)
+      if (!pairs[i]) missing.push_back(feasible_pairs()[i].str());
+    return {{"features", features},
+            {"values", {{"covered", values_seen}, {"total", values_total}, {"cases", vals}}},
+            {"pairs", {{"covered", pairs_covered}, {"total", pairs.size()}, {"missing_first_50", missing}}}};
+  }
+};
+
 // What the campaign has done so far (this run and any it resumes).
 struct Tally {
+  Coverage coverage;
   std::set<std::uint64_t> done;
   std::map<std::string, std::size_t> statuses, known;
   struct Sig {
@@ -62,6 +104,12 @@ struct Tally {
   // the signature's saved folder does not depend on the order cases finished in.
   bool add(const nlohmann::json& j) {
     done.insert(j.value("case", std::uint64_t{0}));
+    if (const auto d = distribution_by_name(j.value("dist", ""))) {
+      try {
+        coverage.add(campaign_scene(j.value("seed", std::uint64_t{0}), distribution_name(*d)));
+      } catch (const std::exception&) {
+      }
+    }
     ++statuses[j.value("status", "?")];
     generate += j.value("generate_seconds", 0.0);
     render += j.value("render_seconds", 0.0);
@@ -77,7 +125,7 @@ struct Tally {
     s.first_case = k;
     s.first_seed = j.value("seed", std::uint64_t{0});
     s.dist = j.value("dist", "");
-    s.dir = "failures/" + gate::hex_digest(j["signature"].get<std::string>());
+    s.dir = "failures/" + hex_digest(j["signature"].get<std::string>());
     return true;
   }
 };
@@ -135,14 +183,17 @@ nlohmann::json results_json(const CampaignOptions& o, const Tally& t, double wal
           {"failures", sigs},
           {"this_run", {{"cases", run_cases}, {"wall_seconds", wall_s},
                         {"cases_per_second", wall_s > 0 ? double(run_cases) / wall_s : 0.0}}},
+          {"coverage", t.coverage.to_json()},
           {"seconds", {{"generate", t.generate}, {"render", t.render}, {"judge", t.judge}, {"reduce", reduce_s}}}};
 }
 
 void print_progress(std::ostream& out, const Tally& t, std::size_t run_cases, double elapsed, double left,
                     std::size_t reducing) {
   char line[220];
-  std::snprintf(line, sizeof line, "\r[%zu cases] %.1f/s, %zu new signature(s), %zu known, %.0f s%s%s",
-                t.done.size(), elapsed > 0 ? double(run_cases) / elapsed : 0.0, t.signatures.size(),
+  std::snprintf(line, sizeof line, "\r[%zu cases] %.1f/s, pairs %.1f%%, %zu new signature(s), %zu known, %.0f s%s%s",
+                t.done.size(), elapsed > 0 ? double(run_cases) / elapsed : 0.0,
+                100.0 * double(t.coverage.pairs_covered) / double(std::max<std::size_t>(1, t.coverage.pairs.size())),
+                t.signatures.size(),
                 [&] { std::size_t n = 0; for (const auto& [id, c] : t.known) n += c; return n; }(), elapsed,
                 left >= 0 ? (", " + std::to_string(int(std::max(0.0, left))) + " s left").c_str() : "",
                 reducing ? (", reducing " + std::to_string(reducing)).c_str() : "");
@@ -391,6 +442,10 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
       << o.out.string() << " (" << run_cases << " this run, "
       << res["this_run"]["cases_per_second"].get<double>() << " cases/s)\n";
   for (const auto& [st, n] : t.statuses) out << "  " << st << ": " << n << "\n";
+  const nlohmann::json& cov = res["coverage"];
+  out << "  coverage: " << cov["features"].size() << " features, " << cov["values"]["covered"] << " of "
+      << cov["values"]["total"] << " state values, " << cov["pairs"]["covered"] << " of " << cov["pairs"]["total"]
+      << " pairs of state values\n";
   for (const auto& [id, n] : t.known) out << "  known failure " << id << ": " << n << "\n";
   for (const nlohmann::json& sg : res["failures"]) {
     out << "  NEW " << sg["dir"].get<std::string>() << " (" << sg["count"] << " case(s), first: case " << sg["first_case"]

@@ -9,7 +9,7 @@
 // campaign: statuses, known failures, signatures, cases per second, the time split.
 //
 // Does not implement yet (docs/fuzzing.md, "Not yet"): reduction of failing cases, state-pair
-// coverage, libFuzzer entry points.
+// coverage.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +28,7 @@ struct CampaignOptions {
   std::optional<std::uint64_t> cases;   // stop after this many cases (of this shard)
   std::optional<double> duration_s;     // or after this long
   int jobs = 1, shard_index = 1, shard_count = 1;
-  int batch = 8;                // cases a worker renders in one submission
+  int batch = 32;               // cases a worker renders in one submission
   bool reduce = true;           // reduce the first case of each new signature
   double reduce_seconds = 60;   // time a reduction may take
   bool resume = false, progress = false;

@@ -3,7 +3,10 @@
 // failing case).
 //
 // `dist`: a distribution's name (fuzz/generators/scene_gen.hpp, distribution_name), or "sound"
-// (the default): the sound mixture, the seed choosing its distribution.
+// (the default): the sound mixture, the seed choosing its distribution: every fourth seed a
+// `pairs` case, which walk the state space's covering array row by row (so a campaign covers every
+// pair of state values within its first 4 x covering_rows().size() cases), the others hashed over
+// the other distributions.
 #pragma once
 
 #include <cstdint>

@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "gate/fnv.hpp"
+#include "scene/fnv.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
 

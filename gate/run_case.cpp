@@ -87,9 +87,10 @@ reports::CaseResult new_case(const std::string& name, const scene::Scene& s) {
 }
 
 // The rest of a case once the target has rendered it: the validation layer's say, the
-// reference render, the judge, the known failures.
+// reference render (for the exact / permitted split of the passing pixels; without it every
+// passing pixel counts as permitted), the judge, the known failures.
 void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& profile, const scene::Scene& s,
-                    targets::RenderResult& rr, std::size_t max_violations, reports::CaseResult& c) {
+                    targets::RenderResult& rr, std::size_t max_violations, bool exact_split, reports::CaseResult& c) {
   image::Framebuffer reference;
   try {
     if (rr.ok()) {
@@ -98,7 +99,7 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
         rr.message = m;
       }
     }
-    if (rr.ok()) reference = pipeline::render(s, pipeline::RenderOptions{});
+    if (rr.ok() && exact_split) reference = pipeline::render(s, pipeline::RenderOptions{});
   } catch (const std::exception& e) {
     rr.status = targets::RenderStatus::target_error;
     rr.message = std::string("target error: ") + e.what();
@@ -109,7 +110,7 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
     return;
   }
   const auto tj = Clock::now();
-  const oracles::Verdict v = oracles::judge(s, rr.fb, &reference, profile);
+  const oracles::Verdict v = oracles::judge(s, rr.fb, exact_split ? &reference : nullptr, profile);
   record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
   if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, s, rr.fb, v);
@@ -129,14 +130,14 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
     rr.message = std::string("target error: ") + e.what();
   }
   c.render_seconds = since(t0);
-  judge_rendered(target, profile, s, rr, max_violations, c);
+  judge_rendered(target, profile, s, rr, max_violations, true, c);
   c.seconds = since(t0);
   return c;
 }
 
 std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracles::PrecisionProfile& profile,
                                             const std::vector<std::string>& names, std::span<const scene::Scene> scenes,
-                                            std::size_t max_violations) {
+                                            bool exact_split, std::size_t max_violations) {
   const auto t0 = Clock::now();
   std::vector<targets::RenderResult> rr;
   try {
@@ -154,7 +155,7 @@ std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracl
     const auto tj = Clock::now();
     reports::CaseResult c = new_case(names[i], scenes[i]);
     c.render_seconds = render_each;
-    judge_rendered(target, profile, scenes[i], rr[i], max_violations, c);
+    judge_rendered(target, profile, scenes[i], rr[i], max_violations, exact_split, c);
     c.seconds = render_each + since(tj);
     out.push_back(std::move(c));
   }

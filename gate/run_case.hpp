@@ -24,9 +24,12 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
 
 // Many scenes rendered together (Target::render_many: one submission on the Vulkan target), then
 // each judged; results in the scenes' order, each with an equal share of the render time.
+// `exact_split` false (campaigns) skips the reference render: the verdict is the same, but every
+// passing pixel counts as permitted (CaseResult::exact is 0).
 std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracles::PrecisionProfile& profile,
                                             const std::vector<std::string>& names,
-                                            std::span<const scene::Scene> scenes, std::size_t max_violations = 5);
+                                            std::span<const scene::Scene> scenes, bool exact_split = true,
+                                            std::size_t max_violations = 5);
 
 // The first `max_violations` violations are kept in the result.
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,

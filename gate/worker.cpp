@@ -71,7 +71,8 @@ reports::CaseResult run_generated(targets::Target& target, const oracles::Precis
 }
 
 // {"batch": [{"seed": S, "dist": D, "name": N}, ...]}: many generated cases rendered in one
-// submission (Target::render_many), each judged; their results in order.
+// submission (Target::render_many), each judged without the reference's exact / permitted split
+// (gate/run_case.hpp); their results in order.
 nlohmann::json run_batch(targets::Target& target, const oracles::PrecisionProfile& profile, const nlohmann::json& batch) {
   const auto t0 = Clock::now();
   std::vector<scene::Scene> scenes;
@@ -82,7 +83,7 @@ nlohmann::json run_batch(targets::Target& target, const oracles::PrecisionProfil
   }
   const double gen_each = since(t0) / double(std::max<std::size_t>(1, scenes.size()));
   nlohmann::json out = nlohmann::json::array();
-  for (reports::CaseResult& r : run_scenes(target, profile, names, scenes)) {
+  for (reports::CaseResult& r : run_scenes(target, profile, names, scenes, false)) {
     r.generate_seconds = gen_each;
     out.push_back(reports::to_json(r));
   }

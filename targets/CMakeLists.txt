@@ -27,7 +27,7 @@ find_package(Threads REQUIRED)
 add_library(rasterproof_targets
   target.cpp
   vulkan_target.cpp
-  vulkan_shaders.cpp
+  vulkan_shaders.cpp vulkan_disk_cache.cpp
   exec_target.cpp
 )
 target_include_directories(rasterproof_targets PUBLIC "${CMAKE_SOURCE_DIR}")
@@ -69,6 +69,6 @@ endif()
 
 if(TARGET benchmark::benchmark)
   add_executable(vulkan_bench bench/vulkan_bench.cpp)
-  target_link_libraries(vulkan_bench PRIVATE rasterproof_targets Vulkan::Vulkan benchmark::benchmark
-                        rasterproof_warnings)
+  target_link_libraries(vulkan_bench PRIVATE rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_generators Vulkan::Vulkan
+                        benchmark::benchmark rasterproof_warnings)
 endif()

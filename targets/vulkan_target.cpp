@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -20,6 +21,7 @@
 #include "pipeline/shade.hpp"
 #include "pipeline/vertex.hpp"
 #include "scene/texture.hpp"
+#include "targets/vulkan_disk_cache.hpp"
 #include "targets/vulkan_shaders.hpp"
 
 namespace rasterproof::targets {
@@ -467,7 +469,19 @@ struct VulkanTarget::Impl {
   bool lost = false;
   std::string lost_reason;
 
+  VkPhysicalDeviceProperties props{};
+  VulkanCompileStats stats;
+
   ~Impl() { destroy(); }
+
+  void save_pipeline_cache() {
+    std::size_t n = 0;
+    if (vkGetPipelineCacheData(device, pcache, &n, nullptr) != VK_SUCCESS || n == 0) return;
+    std::vector<char> data(n);
+    if (vkGetPipelineCacheData(device, pcache, &n, data.data()) != VK_SUCCESS) return;
+    data.resize(n);
+    vk::store_pipeline_cache(props, data);
+  }
 
   void destroy() {
     if (device) {
@@ -486,7 +500,10 @@ struct VulkanTarget::Impl {
         if (layout[i]) vkDestroyPipelineLayout(device, layout[i], nullptr);
         if (dsl[i]) vkDestroyDescriptorSetLayout(device, dsl[i], nullptr);
       }
-      if (pcache) vkDestroyPipelineCache(device, pcache, nullptr);
+      if (pcache) {
+        if (!pipelines.empty()) save_pipeline_cache();
+        vkDestroyPipelineCache(device, pcache, nullptr);
+      }
       if (fence) vkDestroyFence(device, fence, nullptr);
       if (pool) vkDestroyCommandPool(device, pool, nullptr);
       vkDestroyDevice(device, nullptr);
@@ -660,8 +677,18 @@ struct VulkanTarget::Impl {
     VKC(vkAllocateCommandBuffers(device, &cai, &cmd));
     VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     VKC(vkCreateFence(device, &fci, nullptr, &fence));
+    // The pipeline cache, with what an earlier run saved (targets/vulkan_disk_cache.hpp); data the
+    // driver refuses is dropped.
+    vkGetPhysicalDeviceProperties(phys, &props);
+    const std::vector<char> saved = vk::load_pipeline_cache(props);
     VkPipelineCacheCreateInfo pcci{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
-    VKC(vkCreatePipelineCache(device, &pcci, nullptr, &pcache));
+    pcci.initialDataSize = saved.size();
+    pcci.pInitialData = saved.empty() ? nullptr : saved.data();
+    if (vkCreatePipelineCache(device, &pcci, nullptr, &pcache) != VK_SUCCESS) {
+      pcci.initialDataSize = 0;
+      pcci.pInitialData = nullptr;
+      VKC(vkCreatePipelineCache(device, &pcci, nullptr, &pcache));
+    }
     for (int t = 0; t < 2; ++t) {
       VkDescriptorSetLayoutBinding b[2] = {};
       b[0].binding = 0;
@@ -737,8 +764,17 @@ struct VulkanTarget::Impl {
     const vk::ShaderSources src = vk::generate_glsl(key);
     std::string err;
     auto make = [&](const std::string& glsl, bool vert) {
-      const auto spv = vk::compile_glsl(glsl, vert, k + (vert ? ".vert" : ".frag"), err);
-      if (spv.empty()) throw std::runtime_error(err);
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<std::uint32_t> spv;
+      if (auto cached = vk::load_spirv(glsl, vert)) {
+        spv = std::move(*cached);
+        ++stats.spirv_from_disk;
+      } else {
+        spv = vk::compile_glsl(glsl, vert, k + (vert ? ".vert" : ".frag"), err);
+        if (spv.empty()) throw std::runtime_error(err);
+        vk::store_spirv(glsl, vert, spv);
+      }
+      stats.shader_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
       ci.codeSize = spv.size() * 4;
       ci.pCode = spv.data();
@@ -886,7 +922,9 @@ struct VulkanTarget::Impl {
     ci.pDynamicState = &dy;
     ci.layout = layout[key.textured ? 1 : 0];
     VkPipeline p;
+    const auto t0 = std::chrono::steady_clock::now();
     VKC(vkCreateGraphicsPipelines(device, pcache, 1, &ci, nullptr, &p));
+    stats.pipeline_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return pipelines[k] = p;
   }
 
@@ -1225,9 +1263,9 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
         std::size_t nlights = 0;
         if (lit != vk::Lit::none) {
           const pipeline::LightingModel lm = pipeline::make_lighting_model(s, *d.shading);
-          key.reflection = lm.reflection;
+          // Reflection and viewer change the shader only with a specular term.
           key.specular = lm.specular;
-          key.local_viewer = lm.local_viewer;
+          if (lm.specular) key.reflection = lm.reflection, key.local_viewer = lm.local_viewer;
           if (key.object && !pk.world_normals) {
             const pipeline::Mat3d nm = pipeline::normal_matrix(model);
             for (int r = 0; r < 3; ++r)
@@ -1658,6 +1696,7 @@ void VulkanTarget::clear_validation_messages() {
 }
 std::size_t VulkanTarget::shaders_compiled() const { return impl_->shaders.size(); }
 std::size_t VulkanTarget::pipelines_created() const { return impl_->pipelines.size(); }
+VulkanCompileStats VulkanTarget::compile_stats() const { return impl_->stats; }
 
 RenderResult VulkanTarget::render(const scene::Scene& s) {
   auto r = render_many(std::span<const scene::Scene>(&s, 1));

@@ -50,6 +50,13 @@ struct VulkanDeviceInfo {
 // no instance).
 std::vector<VulkanDeviceInfo> list_vulkan_devices(std::string& error);
 
+// Where the target's compile time went (targets/vulkan_disk_cache.hpp keeps SPIR-V between runs).
+struct VulkanCompileStats {
+  double shader_seconds = 0;    // GLSL -> SPIR-V (or reading it from the disk cache) and modules
+  double pipeline_seconds = 0;  // vkCreateGraphicsPipelines
+  std::size_t spirv_from_disk = 0;
+};
+
 class VulkanTarget final : public Target {
  public:
   struct Impl;
@@ -70,6 +77,7 @@ class VulkanTarget final : public Target {
   // Cache statistics: shader pairs compiled and pipelines created so far.
   std::size_t shaders_compiled() const;
   std::size_t pipelines_created() const;
+  VulkanCompileStats compile_stats() const;
 
  private:
   std::unique_ptr<Impl> impl_;

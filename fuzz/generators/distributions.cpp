@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "fuzz/generators/scene_gen.hpp"
+#include "fuzz/generators/state_space.hpp"
 
 namespace rasterproof::fuzz {
 
@@ -69,7 +70,20 @@ struct Ctx {
   Rates rates;
   Scene& s;
   FeatureSet& drawn;
+  // The `pairs` distribution: the covering-array row (fuzz/generators/state_space.hpp) the scene
+  // and its first draw take; null for every other distribution and for the other draws.
+  const StateRow* row = nullptr;
 };
+
+// The row's value of a state variable, or -1 (no row, or the variable is not in it).
+int forced(const Ctx& c, std::string_view var) {
+  return c.row ? (*c.row)[std::size_t(state_variable(var))] : -1;
+}
+// The row's value when it has one, else `otherwise`.
+bool forced_or(const Ctx& c, std::string_view var, bool otherwise) {
+  const int v = forced(c, var);
+  return v >= 0 ? v != 0 : otherwise;
+}
 
 std::uint32_t pow2_at_most(std::uint32_t max, std::uint32_t lo = 8) {
   std::vector<std::uint32_t> c;
@@ -90,17 +104,19 @@ void pick_target(Ctx& c, bool exact) {
     fb.width = std::uint32_t(in(1, int(max) + 1));
     fb.height = std::uint32_t(in(1, int(max) + 1));
   }
-  if (one_in(c.rates.every_enum ? 2 : 5)) fb.color = ColorFormat::rgba32f, c.drawn.add(F::color_rgba32f);
+  if (forced_or(c, "color_format", one_in(c.rates.every_enum ? 2 : 5)))
+    fb.color = ColorFormat::rgba32f, c.drawn.add(F::color_rgba32f);
   fb.depth = c.rates.every_enum || one_in(2) ? any_enum<DepthFormat>(4) : DepthFormat::none;
+  if (const int v = forced(c, "depth_format"); v >= 0) fb.depth = static_cast<DepthFormat>(v);
   if (fb.depth == DepthFormat::d16) c.drawn.add(F::depth_d16);
   if (fb.depth == DepthFormat::d24) c.drawn.add(F::depth_d24);
   if (fb.depth == DepthFormat::d32f) c.drawn.add(F::depth_d32f);
-  if (one_in(c.rates.every_enum ? 2 : 4)) fb.stencil = true, c.drawn.add(F::stencil_buffer);
+  if (forced_or(c, "stencil_buffer", one_in(c.rates.every_enum ? 2 : 4))) fb.stencil = true, c.drawn.add(F::stencil_buffer);
   fb.clear.color = rgba();
   fb.clear.depth = *rc::gen::element(1.0f, 0.5f, 0.0f, 0.75f);
   fb.clear.stencil = std::uint32_t(*rc::gen::element(0, 1, 255, 128));
 
-  if (one_in(c.rates.every_enum ? 2 : 5)) {
+  if (forced_or(c, "viewport", one_in(c.rates.every_enum ? 2 : 5))) {
     Viewport vp;
     if (exact) {
       vp.x = float(in(-2, int(fb.width) / 2 + 1));
@@ -127,7 +143,8 @@ void pick_target(Ctx& c, bool exact) {
     }
     c.s.viewport = vp;
   }
-  if ((fb.width > 1 || fb.height > 1) && one_in(c.rates.every_enum ? 2 : 6)) {
+  if (forced(c, "scissor") == 1 && fb.width == 1 && fb.height == 1 && max >= 2) fb.width = 2;
+  if ((fb.width > 1 || fb.height > 1) && forced_or(c, "scissor", one_in(c.rates.every_enum ? 2 : 6))) {
     Scissor sc;
     sc.x = in(0, int(fb.width));
     sc.y = in(0, int(fb.height));
@@ -176,6 +193,8 @@ void index(Ctx& c, Draw& d, std::vector<std::uint32_t> idx) {
 // Topology of a vertex-soup draw: triangle lists mostly, strips and fans, lines and points.
 Topology soup_topology(const Ctx& c) {
   const int k = in(0, 12);
+  if (const int t = forced(c, "topology"); t >= 0 && (c.o.lines_and_points || is_triangle(static_cast<Topology>(t))))
+    return static_cast<Topology>(t);
   if (c.o.lines_and_points && k == 10) return *rc::gen::element(Topology::line_list, Topology::line_strip);
   if (c.o.lines_and_points && k == 11) return Topology::point_list;
   if (k >= 8) return *rc::gen::element(Topology::triangle_strip, Topology::triangle_fan);
@@ -225,16 +244,19 @@ Vec4 point_vertex(Ctx& c, const Viewport& vp) {
   return clip_at(px, py, zd, w, vp);
 }
 
+// One draw of a vertex soup.
+Draw soup_draw(Ctx& c, const Viewport& vp) {
+  Draw d = bare_draw(c, soup_topology(c));
+  const int prims = in(1, c.o.max_triangles + 1);
+  const std::size_t nv = vertex_count(d.topology, prims);
+  for (std::size_t k = 0; k < nv; ++k) d.vertices.position.push_back(point_vertex(c, vp));
+  return d;
+}
+
 std::vector<Draw> point_draws(Ctx& c, const Viewport& vp) {
   std::vector<Draw> out;
   const int nd = in(1, c.o.max_draws + 1);
-  for (int i = 0; i < nd; ++i) {
-    Draw d = bare_draw(c, soup_topology(c));
-    const int prims = in(1, c.o.max_triangles + 1);
-    const std::size_t nv = vertex_count(d.topology, prims);
-    for (std::size_t k = 0; k < nv; ++k) d.vertices.position.push_back(point_vertex(c, vp));
-    out.push_back(std::move(d));
-  }
+  for (int i = 0; i < nd; ++i) out.push_back(soup_draw(c, vp));
   return out;
 }
 
@@ -603,7 +625,11 @@ void pick_state(Ctx& c, Draw& d) {
   State& st = d.state;
   const Framebuffer& fb = c.s.framebuffer;
   const bool tri = is_triangle(d.topology);
-  if (tri && one_in(2 * n)) {
+  if (tri && forced(c, "polygon_mode") >= 0) {
+    st.polygon_mode = static_cast<PolygonMode>(forced(c, "polygon_mode"));
+    if (st.polygon_mode != PolygonMode::fill)
+      f.add(st.polygon_mode == PolygonMode::line ? F::polygon_mode_line : F::polygon_mode_point);
+  } else if (tri && one_in(2 * n)) {
     st.polygon_mode = *rc::gen::element(PolygonMode::line, PolygonMode::point);
     f.add(st.polygon_mode == PolygonMode::line ? F::polygon_mode_line : F::polygon_mode_point);
   }
@@ -611,35 +637,43 @@ void pick_state(Ctx& c, Draw& d) {
   const bool points_drawn = d.topology == Topology::point_list || (tri && st.polygon_mode == PolygonMode::point);
   if (lines_drawn && one_in(n)) st.line_width = *rc::gen::element(2.0f, 3.0f, 1.5f, 4.0f), f.add(F::wide_lines);
   if (points_drawn && one_in(n)) st.point_size = *rc::gen::element(2.0f, 3.0f, 0.75f, 4.5f), f.add(F::large_points);
-  if (tri && one_in(n)) {
+  if (tri && forced(c, "cull") >= 0) {
+    st.cull = static_cast<CullMode>(forced(c, "cull"));
+    if (st.cull != CullMode::none) f.add(F::cull);
+  } else if (tri && one_in(n)) {
     st.cull = *rc::gen::element(CullMode::back, CullMode::front, CullMode::front_and_back);
     f.add(F::cull);
   }
-  if (fb.stencil && one_in(n)) {
+  const int pass = forced(c, "stencil_pass_op");
+  if (fb.stencil && (pass >= 0 ? pass > 0 : one_in(n))) {
     StencilState ss{stencil_face(c), stencil_face(c)};
-    if (!face_active(ss.front) && !face_active(ss.back)) ss.front.pass = StencilOp::replace;
+    if (pass > 0) ss.front.pass = static_cast<StencilOp>(pass - 1);
+    if (!face_active(ss.front) && !face_active(ss.back)) ss.back.pass = StencilOp::replace;
     st.stencil = ss;
     f.add(F::stencil_test);
   }
-  if (tri && (st.cull == CullMode::front || st.cull == CullMode::back || st.stencil) && one_in(2)) {
+  const bool facing_matters = st.cull == CullMode::front || st.cull == CullMode::back || st.stencil;
+  if (tri && forced_or(c, "front_face", facing_matters && one_in(2))) {
     st.front_face = FrontFace::cw;
-    f.add(F::front_face_cw);
+    if (facing_matters) f.add(F::front_face_cw);  // (scene/features.cpp counts it only then)
   }
-  if (one_in(n)) {
-    st.interpolation = *rc::gen::element(Interpolation::noperspective, Interpolation::flat);
+  if (const int v = forced(c, "interpolation"); v >= 0 ? v > 0 : one_in(n)) {
+    st.interpolation = v > 0 ? static_cast<Interpolation>(v)
+                             : *rc::gen::element(Interpolation::noperspective, Interpolation::flat);
     f.add(st.interpolation == Interpolation::flat ? F::flat_interpolation : F::noperspective);
   }
-  if (one_in(n)) st.provoking_vertex = ProvokingVertex::last, f.add(F::provoking_last);
+  if (forced_or(c, "provoking_vertex", one_in(n))) st.provoking_vertex = ProvokingVertex::last, f.add(F::provoking_last);
 
   const bool has_depth = fb.depth != DepthFormat::none;
-  const bool test = has_depth && one_in(std::max(1, n / 2));
-  const bool bias = has_depth && one_in(n);
-  const bool clamp = one_in(c.dist == Distribution::near_crossing ? 3 : 2 * n);
+  const int depth_op = forced(c, "depth_test");
+  const bool test = has_depth && (depth_op >= 0 ? depth_op > 0 : one_in(std::max(1, n / 2)));
+  const bool bias = has_depth && forced_or(c, "depth_bias", one_in(n));
+  const bool clamp = forced_or(c, "depth_clamp", one_in(c.dist == Distribution::near_crossing ? 3 : 2 * n));
   if (test || bias || clamp) {
     DepthState ds;
     ds.test = test;
-    ds.write = test && !one_in(4);
-    ds.compare = test ? compare_op(c) : CompareOp::less;
+    ds.write = test && forced_or(c, "depth_write", !one_in(4));
+    ds.compare = depth_op > 0 ? static_cast<CompareOp>(depth_op - 1) : test ? compare_op(c) : CompareOp::less;
     if (test) f.add(F::depth_test);
     if (ds.write) f.add(F::depth_write);
     if (bias) {
@@ -654,16 +688,17 @@ void pick_state(Ctx& c, Draw& d) {
     if (clamp) ds.clamp = true, f.add(F::depth_clamp);
     st.depth = ds;
   }
-  if (one_in(n)) {
+  if (const int v = forced(c, "alpha_test"); v >= 0 ? v > 0 : one_in(n)) {
     AlphaTest at;
-    at.compare = static_cast<CompareOp>(in(0, 7));  // never .. greater_or_equal
+    at.compare = v > 0 ? static_cast<CompareOp>(v - 1) : static_cast<CompareOp>(in(0, 7));  // never .. greater_or_equal
     at.reference = *rc::gen::element(0.5f, 0.0f, 0.25f, 1.0f, 0.3f);
     st.alpha_test = at;
-    f.add(F::alpha_test);
+    if (at.compare != CompareOp::always) f.add(F::alpha_test);  // an `always` test changes nothing
   }
-  if (one_in(n)) {
+  const int blend = forced(c, "blend_op");
+  if (blend >= 0 ? blend > 0 : one_in(n)) {
     Blend b;
-    const bool want_constant = one_in(3), want_minmax = one_in(3);
+    const bool want_constant = one_in(3), want_minmax = blend > 0 ? blend >= 4 : one_in(3);
     auto factor = [&] {
       if (!c.rates.every_enum && !want_constant)
         return *rc::gen::element(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha, BlendFactor::one,
@@ -679,6 +714,7 @@ void pick_state(Ctx& c, Draw& d) {
                                       BlendFactor::constant_alpha, BlendFactor::one_minus_constant_alpha);
     auto op = [&] { return any_enum<BlendOp>(want_minmax ? 5 : 3); };
     b.color.op = op(), b.alpha.op = op();
+    if (blend > 0) b.color.op = static_cast<BlendOp>(blend - 1);
     auto mm = [](BlendOp o) { return o == BlendOp::min || o == BlendOp::max; };
     if (want_minmax && !mm(b.color.op) && !mm(b.alpha.op)) b.alpha.op = *rc::gen::element(BlendOp::min, BlendOp::max);
     if (want_constant) b.constant = rgba(), f.add(F::blend_constant);
@@ -686,13 +722,13 @@ void pick_state(Ctx& c, Draw& d) {
     st.blend = b;
     f.add(F::blend);
   }
-  if (one_in(2 * n)) {
+  if (forced_or(c, "write_mask", one_in(2 * n))) {
     st.write_mask = {bool(in(0, 2)), bool(in(0, 2)), bool(in(0, 2)),
                      bool(in(0, 2))};
     if (st.write_mask.all()) st.write_mask.g = false;
     f.add(F::write_mask);
   }
-  if (one_in(2)) {
+  if (forced_or(c, "vertex_color", one_in(2))) {
     const std::size_t nv = d.vertices.position.size();
     const bool flat_colour = one_in(3);
     const Vec4 c0 = rgba();
@@ -708,6 +744,7 @@ void pick_lights(Ctx& c) {
   for (int i = 0; i < n; ++i) {
     Light l;
     l.type = any_enum<LightType>(4);
+    if (const int t = forced(c, "light"); i == 0 && t >= 0) l.type = static_cast<LightType>(t + 1);
     l.color = {*rc::gen::element(1.0f, 0.5f, 0.8f), *rc::gen::element(1.0f, 0.5f, 0.3f), *rc::gen::element(1.0f, 0.5f)};
     l.position = vec3_in(2);
     l.position[2] = std::abs(l.position[2]) + 0.5f;
@@ -738,6 +775,8 @@ void light_draw(Ctx& c, Draw& d) {
   Shading sh;
   sh.model = *rc::gen::element(ShadingModel::gouraud, ShadingModel::flat, ShadingModel::phong);
   sh.reflection = any_enum<Reflection>(3);
+  if (const int m = forced(c, "shading"); m > 0) sh.model = static_cast<ShadingModel>(m);
+  if (const int r = forced(c, "reflection"); r >= 0) sh.reflection = static_cast<Reflection>(r);
   sh.material = one_in(2) ? "m0" : "m1";
   if (is_triangle(d.topology) && one_in(3)) {
     sh.normals = NormalSource::average;
@@ -791,6 +830,7 @@ void pick_textures(Ctx& c) {
     t.width = std::uint32_t(*rc::gen::element(4, 1, 2, 3, 8, 16));
     t.height = std::uint32_t(*rc::gen::element(4, 1, 2, 5, 8, 16));
     t.format = one_in(3) ? TextureFormat::rgba32f : TextureFormat::rgba8;
+    if (const int v = forced(c, "texture_format"); v >= 0) t.format = static_cast<TextureFormat>(v);
     switch (in(0, 4)) {
       case 0: {
         Checker ch;
@@ -833,6 +873,9 @@ void pick_textures(Ctx& c) {
     sm.border = *rc::gen::element(Vec4{0, 0, 0, 1}, Vec4{0, 0, 0, 0}, Vec4{1, 1, 1, 1});
     sm.mag = any_enum<Filter>(2), sm.min = any_enum<Filter>(2);
     sm.mip = any_enum<MipMode>(3);
+    if (const int v = forced(c, "address"); v >= 0) sm.address[0] = static_cast<AddressMode>(v);
+    if (const int v = forced(c, "filter"); v >= 0) sm.mag = static_cast<Filter>(v);
+    if (const int v = forced(c, "mip"); v >= 0) sm.mip = static_cast<MipMode>(v);
     if (one_in(3)) sm.lod_bias = float(in(-8, 9)) * 0.5f;
     if (one_in(4)) sm.min_lod = float(in(0, 5)) * 0.5f;
     if (one_in(4)) sm.max_lod = sm.min_lod + float(in(0, 5)) * 0.5f;
@@ -848,8 +891,10 @@ void texture_draw(Ctx& c, Draw& d) {
   b.texture = "t" + std::to_string(in(0, nt));
   b.sampler = "s" + std::to_string(in(0, nt));
   b.function = any_enum<TextureFunction>(4);
+  if (const int v = forced(c, "texture"); v > 0) b.function = static_cast<TextureFunction>(v - 1);
   const std::size_t nv = d.vertices.position.size();
-  if (!one_in(4)) {
+  const int projector = forced(c, "projector");
+  if (projector >= 0 ? projector == 0 : !one_in(4)) {
     if (d.vertices.uv.size() != nv || one_in(3)) {
       d.vertices.uv.clear();
       const bool large = one_in(10);
@@ -859,7 +904,7 @@ void texture_draw(Ctx& c, Draw& d) {
       }
     }
   } else {
-    b.projector.type = static_cast<ProjectorType>(in(1, 5));
+    b.projector.type = static_cast<ProjectorType>(projector > 0 ? projector : in(1, 5));
     b.projector.axis = any_enum<Axis>(3);
     if (!d.vertices.normal.empty() && one_in(2)) {
       b.projector.input = ProjectorInput::normal;
@@ -889,7 +934,8 @@ void texture_draw(Ctx& c, Draw& d) {
 
 Rates rates_of(Distribution d) {
   switch (d) {
-    case Distribution::states: return {2, 4, 4, true};
+    case Distribution::states:
+    case Distribution::pairs: return {2, 4, 4, true};
     case Distribution::shading: return {6, 1, 6, false};
     case Distribution::texturing: return {6, 6, 1, false};
     case Distribution::object_mesh: return {5, 3, 3, false};
@@ -903,8 +949,12 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   Scene& s = g.scene;
   s.name = std::string("generated-") + std::string(distribution_name(dist));
   Ctx c{o, dist, rates_of(dist), s, g.drawn};
+  if (dist == Distribution::pairs) {
+    const auto& rows = covering_rows();
+    c.row = &rows[o.pairs_row ? *o.pairs_row % rows.size() : std::size_t(in(0, int(rows.size())))];
+  }
   const bool exact = dist == Distribution::subpixel_grid || dist == Distribution::pixel_centres ||
-                     dist == Distribution::snap_boundary || dist == Distribution::states ||
+                     dist == Distribution::snap_boundary || dist == Distribution::states || dist == Distribution::pairs ||
                      dist == Distribution::shading || dist == Distribution::texturing ||
                      dist == Distribution::mesh || dist == Distribution::near_crossing || dist == Distribution::tiny;
   pick_target(c, exact);
@@ -921,29 +971,52 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
     case Distribution::texturing:
       s.draws = one_in(3) ? mesh_draws(c, vp) : point_draws(c, vp);
       break;
+    case Distribution::pairs: {
+      // The first draw takes the row's topology; the others are free.
+      s.draws = {soup_draw(c, vp)};
+      const StateRow* row = c.row;
+      c.row = nullptr;
+      for (int k = in(0, o.max_draws); k > 0; --k) s.draws.push_back(soup_draw(c, vp));
+      c.row = row;
+      break;
+    }
     default: s.draws = point_draws(c, vp); break;
   }
-  for (Draw& d : s.draws) pick_state(c, d);
-  if (o.lighting && one_in(c.rates.light)) {
+  // With a row, only the first draw takes it: the row is off for the others (`with_row`).
+  const StateRow* row = c.row;
+  const auto with_row = [&](const Draw& d) { c.row = &d == &s.draws.front() ? row : nullptr; };
+  for (Draw& d : s.draws) with_row(d), pick_state(c, d);
+  c.row = row;
+  const int shading = forced(c, "shading"), texture = forced(c, "texture");
+  if (o.lighting && (shading >= 0 ? shading > 0 : one_in(c.rates.light))) {
     pick_lights(c);
     std::size_t lit = 0;
-    for (Draw& d : s.draws)
-      if (one_in(2) || (&d == &s.draws.back() && lit == 0)) light_draw(c, d), ++lit;
+    for (Draw& d : s.draws) {
+      with_row(d);
+      const bool first = &d == &s.draws.front();
+      if (row && first ? shading > 0 : one_in(2) || (&d == &s.draws.back() && lit == 0)) light_draw(c, d), ++lit;
+    }
+    c.row = row;
   }
-  if (o.texturing && one_in(c.rates.texture)) {
+  if (o.texturing && (texture >= 0 ? texture > 0 : one_in(c.rates.texture))) {
     pick_textures(c);
     std::size_t textured = 0;
-    for (Draw& d : s.draws)
-      if (one_in(2) || (&d == &s.draws.back() && textured == 0)) texture_draw(c, d), ++textured;
+    for (Draw& d : s.draws) {
+      with_row(d);
+      const bool first = &d == &s.draws.front();
+      if (row && first ? texture > 0 : one_in(2) || (&d == &s.draws.back() && textured == 0)) texture_draw(c, d), ++textured;
+    }
+    c.row = row;
   }
   // An explicit unlit shading block changes nothing (no feature): every ShadingModel value occurs.
   if (c.rates.every_enum)
     for (Draw& d : s.draws)
       if (!d.shading && one_in(4)) d.shading = Shading{};
+  c.row = nullptr;
   return g;
 }
 
-constexpr std::array<std::pair<Distribution, std::string_view>, 15> kNames{{
+constexpr std::array<std::pair<Distribution, std::string_view>, 16> kNames{{
     {Distribution::uniform, "uniform"},
     {Distribution::subpixel_grid, "subpixel_grid"},
     {Distribution::pixel_centres, "pixel_centres"},
@@ -957,6 +1030,7 @@ constexpr std::array<std::pair<Distribution, std::string_view>, 15> kNames{{
     {Distribution::states, "states"},
     {Distribution::shading, "shading"},
     {Distribution::texturing, "texturing"},
+    {Distribution::pairs, "pairs"},
     {Distribution::classic, "classic"},
     {Distribution::mixture, "mixture"},
 }};

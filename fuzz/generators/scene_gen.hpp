@@ -19,7 +19,8 @@
 // with one defining property (vertices on the 1/256-pixel grid, on pixel centres, half a
 // subpixel off the grid, slivers and needles, huge, tiny, meshes and fans sharing edges,
 // crossing the near plane or w <= 0, object-space grids and spheres under cameras, every state
-// enum, lights and materials, textures and samplers); `mixture` picks one of them per scene.
+// enum, lights and materials, textures and samplers, one row of the pairwise covering array of
+// the state space); `mixture` picks one of them per scene.
 // These generators are feature-directed: each decides first which features a draw uses, then
 // realises exactly those, and reports the set it drew (GeneratedScene::drawn), which equals
 // scene::features(scene) (a test checks it). `classic` is the original generator above,
@@ -50,6 +51,9 @@ struct SceneGenOptions {
   bool object_space = true;
   bool lighting = true;         // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
   bool texturing = true;        // textures, samplers, textured draws (texture envelope)
+  // The `pairs` distribution's covering-array row (fuzz/generators/state_space.hpp, taken modulo
+  // the number of rows); unset: a row drawn at random.
+  std::optional<std::size_t> pairs_row;
 };
 
 rc::Gen<scene::Scene> gen_scene(SceneGenOptions o = {});
@@ -70,6 +74,8 @@ enum class Distribution : std::uint8_t {
   states,         // every state enum value (depth, stencil, blend, cull, polygon mode, ...)
   shading,        // every light type, attenuation, material, shading and reflection model
   texturing,      // every texture source, format, mipmaps, sampler state, function, projector
+  pairs,          // the scene and its first draw take one row of the state space's covering array
+                  // (fuzz/generators/state_space.hpp): every pair of state values, row by row
   classic,        // the original generator (gen_scene(SceneGenOptions))
   mixture,        // one of the distributions above except classic, uniformly, per scene
 };

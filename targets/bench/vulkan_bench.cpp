@@ -7,13 +7,21 @@
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 #include <vulkan/vulkan.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <thread>
 #include <random>
 #include <stdexcept>
 #include <vector>
 
+#include "fuzz/campaign_scene.hpp"
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
 #include "targets/vulkan_shaders.hpp"
 #include "targets/vulkan_target.hpp"
 
@@ -364,8 +372,125 @@ void BM_VulkanTargetRenderMany(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kScenes);
 }
 
+// The judge of one case as a campaign's worker does it (gate/run_case.cpp): the reference render,
+// then the judge of the target's image under the target's profile.
+// Without the reference the judge still decides every pixel; only the exact/permitted split of
+// the passing pixels needs it.
+bool judge_case(const scene::Scene& s, const image::Framebuffer& fb, const oracles::PrecisionProfile& p,
+                bool with_reference = true) {
+  if (!with_reference) return oracles::judge(s, fb, nullptr, p).clean();
+  const image::Framebuffer ref = pipeline::render(s, pipeline::RenderOptions{});
+  return oracles::judge(s, fb, &ref, p).clean();
+}
+
+// Reference render + judge of each scene alone (the images from one render_many).
+void BM_JudgeOnly(benchmark::State& state) {
+  const auto scenes = make_scenes();
+  std::string err;
+  auto t = targets::make_vulkan_target({}, err);
+  if (!t) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  const auto r = t->render_many(scenes);
+  const oracles::PrecisionProfile p = t->profile();
+  std::size_t clean = 0;
+  for (auto _ : state)
+    for (std::size_t i = 0; i < scenes.size(); ++i) clean += judge_case(scenes[i], r[i].fb, p, state.range(0) != 0);
+  state.counters["clean"] = double(clean) / double(state.iterations() * kScenes);
+  state.SetItemsProcessed(state.iterations() * kScenes);
+}
+
+// End to end, as a campaign's worker pair spends its two cores: generate a batch, render it with
+// render_many (one submission), judge it on a second thread while the next batch renders.
+// Arguments: the batch size; LP_NUM_THREADS for this target's device (-1: lavapipe's default, a
+// thread a core; 0: lavapipe renders on the calling thread, leaving the other core to the judge);
+// whether the judge renders the reference (1) as the gate does, or not (0) as campaigns do.
+void BM_EndToEndGenerateRenderJudge(benchmark::State& state) {
+  const std::size_t batch = std::size_t(state.range(0));
+  const bool with_reference = state.range(2) != 0;
+  std::string err;
+  if (state.range(1) >= 0) setenv("LP_NUM_THREADS", std::to_string(state.range(1)).c_str(), 1);
+  auto t = targets::make_vulkan_target({}, err);
+  unsetenv("LP_NUM_THREADS");
+  if (!t) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  t->render_many(make_scenes());  // warm the shader and pipeline caches
+  const oracles::PrecisionProfile p = t->profile();
+  std::size_t clean = 0;
+  for (auto _ : state) {
+    std::vector<scene::Scene> next = make_scenes();  // generation: a fresh set every iteration
+    std::thread judge;
+    std::vector<scene::Scene> judged_scenes;
+    std::vector<targets::RenderResult> judged;
+    std::atomic<std::size_t> ok{0};
+    for (std::size_t at = 0; at < next.size(); at += batch) {
+      std::vector<scene::Scene> b(next.begin() + std::ptrdiff_t(at),
+                                  next.begin() + std::ptrdiff_t(std::min(next.size(), at + batch)));
+      std::vector<targets::RenderResult> r = t->render_many(b);
+      if (judge.joinable()) judge.join();
+      judged_scenes = std::move(b);
+      judged = std::move(r);
+      judge = std::thread([&] {
+        for (std::size_t i = 0; i < judged.size(); ++i) ok += judge_case(judged_scenes[i], judged[i].fb, p, with_reference);
+      });
+    }
+    if (judge.joinable()) judge.join();
+    clean += ok;
+  }
+  state.counters["clean"] = double(clean) / double(state.iterations() * kScenes);
+  state.SetItemsProcessed(state.iterations() * kScenes);
+}
+
+// The campaign's own cases (fuzz/campaign_scene.hpp: the sound mixture, seeds 1..N) rendered in
+// batches of 32 on a fresh target each iteration (a fresh worker): what shader variants and
+// pipelines cost a campaign. Argument: 0, the disk cache (targets/vulkan_disk_cache.hpp) empty
+// each time (a first run); 1, kept from an earlier run. Counters per case: shader pairs and
+// pipelines created, seconds in shader compilation and in vkCreateGraphicsPipelines.
+void BM_CampaignCasesFreshTarget(benchmark::State& state) {
+  constexpr std::uint64_t kCases = 256;
+  std::vector<scene::Scene> cases;
+  for (std::uint64_t k = 1; k <= kCases; ++k) cases.push_back(fuzz::campaign_scene(k, fuzz::kSoundMixture));
+  std::size_t shaders = 0, pipelines = 0;
+  double shader_s = 0, pipeline_s = 0;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("rasterproof-bench-cache-" + std::to_string(::getpid()));
+  setenv("RASTERPROOF_CACHE_DIR", dir.c_str(), 1);
+  if (state.range(0) == 1) {  // an earlier run fills the cache
+    std::string err;
+    if (auto t = targets::make_vulkan_target({}, err)) t->render_many(cases);
+  }
+  for (auto _ : state) {
+    if (state.range(0) == 0) std::filesystem::remove_all(dir);
+    std::string err;
+    auto t = targets::make_vulkan_target({}, err);
+    if (!t) {
+      state.SkipWithError(err.c_str());
+      return;
+    }
+    for (std::size_t at = 0; at < cases.size(); at += 32)
+      benchmark::DoNotOptimize(t->render_many(std::span(cases).subspan(at, std::min<std::size_t>(32, cases.size() - at))));
+    shaders += t->shaders_compiled();
+    pipelines += t->pipelines_created();
+    shader_s += t->compile_stats().shader_seconds;
+    pipeline_s += t->compile_stats().pipeline_seconds;
+  }
+  std::filesystem::remove_all(dir);
+  unsetenv("RASTERPROOF_CACHE_DIR");
+  const double n = double(state.iterations() * kCases);
+  state.counters["shaders_per_case"] = double(shaders) / n;
+  state.counters["pipelines_per_case"] = double(pipelines) / n;
+  state.counters["shader_ms_per_case"] = 1e3 * shader_s / n;
+  state.counters["pipeline_ms_per_case"] = 1e3 * pipeline_s / n;
+  state.SetItemsProcessed(state.iterations() * std::int64_t(kCases));
+}
+
 BENCHMARK(BM_BareSubmitReadBack)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_VulkanTargetRenderMany)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CampaignCasesFreshTarget)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_JudgeOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EndToEndGenerateRenderJudge)->Args({100, -1, 1})->Args({100, -1, 0})->Args({100, 0, 0})->Args({100, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,7 @@
-// FNV-1a, 64 bits: the digests of the goldens' reference images (gate/reference_images.hpp) and
-// of a fuzzing campaign's failure signatures (fuzz/campaign.hpp). A change detector and a folder
-// name, not a cryptographic hash.
+// FNV-1a, 64 bits: the digests of the goldens' reference images (gate/reference_images.hpp), of a
+// fuzzing campaign's failure signatures (fuzz/campaign.hpp) and the names of the Vulkan target's
+// cached SPIR-V (targets/vulkan_disk_cache.hpp). A change detector and a file name, not a
+// cryptographic hash.
 #pragma once
 
 #include <cstdint>
@@ -8,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace rasterproof::gate {
+namespace rasterproof {
 
 struct Fnv1a {
   std::uint64_t h = 0xcbf29ce484222325ull;
@@ -33,4 +34,4 @@ inline std::string hex_digest(std::string_view s) {
   return hex_digest(f.h);
 }
 
-}  // namespace rasterproof::gate
+}  // namespace rasterproof
