@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RASTERPROOF_WERROR "Treat warnings as errors (CI)" OFF)
 option(RASTERPROOF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RASTERPROOF_LIBFUZZER "Build the libFuzzer targets (clang only; fuzz/libfuzzer/, docs/fuzzing.md)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -26,6 +27,16 @@ if(RASTERPROOF_WERROR)
 endif()
 if(RASTERPROOF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RASTERPROOF_LIBFUZZER)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RASTERPROOF_LIBFUZZER needs clang (libFuzzer); use the `fuzz` preset")
+  endif()
+  # All project code carries libFuzzer's coverage instrumentation and the sanitizers; only the
+  # fuzzer executables link libFuzzer itself (fuzz/libfuzzer/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,6 +1,6 @@
 // `rasterproof fuzz --target T [--inject F]... [--profile P] [--dist NAME] [--seed N]
 // (--cases N | --duration S) [--jobs N] [--shard I/N] [--env NAME=VALUE]... [--timeout S]
-// [--batch N] [--reduce-seconds S | --no-reduce] [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
+// [--stop-after N] [--batch N] [--reduce-seconds S | --no-reduce] [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
 // Exit codes: 0 no unexplained failure; 1 new failures (OUT/failures/); 2 bad usage or input;
 // 3 harness error; 130 interrupted (what was judged is kept; --resume continues).
 // `rasterproof merge DIR... --out DIR`: the shards of a campaign as one (exit 0, or 2 when the
@@ -23,6 +23,7 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     fuzz::CampaignOptions c;
     std::uint64_t cases = 0;
     double duration = 0;
+    std::size_t stop_after = 0;
     std::string shard = "1/1";
   };
   auto o = std::make_shared<Opts>();
@@ -41,13 +42,14 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   sub->add_option("--shard", o->shard, "Shard I of N (1-based): case k when k mod N = I - 1")->capture_default_str();
   sub->add_option("--env", o->c.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->add_option("--timeout", o->c.timeout_s, "Seconds a case may take before it is a Timeout")->capture_default_str();
+  auto* stop = sub->add_option("--stop-after", o->stop_after, "Stop once this many new signatures are found");
   sub->add_option("--batch", o->c.batch, "Cases a worker renders in one submission")->capture_default_str();
   sub->add_option("--reduce-seconds", o->c.reduce_seconds, "Seconds the reduction of a new failure may take")
       ->capture_default_str();
   sub->add_flag("!--no-reduce", o->c.reduce, "Save new failures unreduced");
   sub->add_flag("--resume", o->c.resume, "Continue the campaign in --out (its cases.jsonl)");
   sub->add_option("--out", o->c.out, "Output folder")->required();
-  sub->callback([o, n, d, &exit_code] {
+  sub->callback([o, n, d, stop, &exit_code] {
     fuzz::CampaignOptions c = o->c;
     if (n->count() == 0 && d->count() == 0) {
       std::cerr << "rasterproof fuzz: give --cases N or --duration S\n";
@@ -56,6 +58,7 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     }
     if (n->count()) c.cases = o->cases;
     if (d->count()) c.duration_s = o->duration;
+    if (stop->count()) c.stop_after = o->stop_after;
     const auto slash = o->shard.find('/');
     try {
       c.shard_index = std::stoi(o->shard.substr(0, slash));

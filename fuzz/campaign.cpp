@@ -341,6 +341,7 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   const auto want_more = [&] {
     if (o.cases && t.done.size() + cases_in_flight >= *o.cases) return false;
     if (o.duration_s && elapsed() >= *o.duration_s) return false;
+    if (o.stop_after && t.signatures.size() >= *o.stop_after) return false;
     return true;
   };
   const auto submit_cases = [&](std::vector<std::pair<std::uint64_t, std::string>> cs) {

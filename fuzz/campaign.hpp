@@ -27,6 +27,7 @@ struct CampaignOptions {
   std::uint64_t seed = 1;
   std::optional<std::uint64_t> cases;   // stop after this many cases (of this shard)
   std::optional<double> duration_s;     // or after this long
+  std::optional<std::size_t> stop_after;  // or once this many new signatures are found
   int jobs = 1, shard_index = 1, shard_count = 1;
   int batch = 32;               // cases a worker renders in one submission
   bool reduce = true;           // reduce the first case of each new signature

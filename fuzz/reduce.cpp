@@ -113,10 +113,56 @@ bool drop_draws(scene::Scene& s, Oracle& o) {
   return any;
 }
 
-// Expands each draw to a list, then drops its primitives in halves, quarters, ..., singles.
+// Index lists of an indexed list draw: drops index groups (one a primitive) in halves, ...,
+// singles, keeping the draw indexed (the feature stays for the signature).
+bool drop_indexed_primitives(scene::Scene& s, std::size_t i, Oracle& o) {
+  const scene::Draw& d = s.draws[i];
+  if (!d.indices || !(d.topology == scene::Topology::triangle_list || d.topology == scene::Topology::line_list ||
+                      d.topology == scene::Topology::point_list))
+    return false;
+  bool any = false;
+  const std::size_t per = std::size_t(scene::vertices_per_primitive(d.topology));
+  const auto prims = [&] { return s.draws[i].indices->size() / per; };
+  for (std::size_t chunk = prims() / 2; chunk >= 1; chunk /= 2)
+    for (std::size_t at = 0; at < prims() && prims() > chunk;) {
+      scene::Scene t = s;
+      erase_range(*t.draws[i].indices, at * per, std::min(chunk, prims() - at) * per);
+      if (o.attempt(s, std::move(t))) any = true;
+      else at += chunk;
+    }
+  return any;
+}
+
+// Strips and fans keep their topology: the last vertices go (each ends one primitive; the
+// first would change every later primitive's winding).
+bool trim_strip(scene::Scene& s, std::size_t i, Oracle& o) {
+  const scene::Draw& d = s.draws[i];
+  if (d.indices || is_list(d)) return false;
+  const std::size_t min_vertices = scene::is_line(d.topology) ? 2 : 3;
+  if (d.vertices.position.size() <= min_vertices) return false;
+  bool any = false;
+  for (std::size_t chunk = (d.vertices.position.size() - min_vertices) / 2; chunk >= 1; chunk /= 2)
+    while (s.draws[i].vertices.position.size() >= min_vertices + chunk) {
+      const std::size_t n = s.draws[i].vertices.position.size();
+      scene::Scene t = s;
+      scene::Vertices& v = t.draws[i].vertices;
+      for (auto* a : {&v.position, &v.color}) if (a->size() == n) a->resize(n - chunk);
+      if (v.normal.size() == n) v.normal.resize(n - chunk);
+      if (v.uv.size() == n) v.uv.resize(n - chunk);
+      if (v.world_position.size() == n) v.world_position.resize(n - chunk);
+      if (!o.attempt(s, std::move(t))) break;
+      any = true;
+    }
+  return any;
+}
+
+// Expands each draw to a list, then drops its primitives in halves, quarters, ..., singles
+// (when the expansion changes the signature: drops index groups, or trims the strip or fan).
 bool drop_primitives(scene::Scene& s, Oracle& o) {
   bool any = false;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    any = drop_indexed_primitives(s, i, o) || any;
+    any = trim_strip(s, i, o) || any;
     if (!is_list(s.draws[i])) {
       scene::Scene t = s;
       t.draws[i] = as_list(s.draws[i]);

@@ -251,7 +251,7 @@ void WorkerPool::worker_died(Worker& w, const std::string& why, reports::Status 
     c.message = why;
     c.stderr_tail = w.err_tail;
     if (status == reports::Status::timeout) c.seconds = timeout_s_;
-    done_.push_back({w.job->id, std::move(c)});
+    done_.push_back({w.job->id, std::move(c), nullptr});
     w.job.reset();
   }
   close_worker(w);

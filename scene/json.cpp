@@ -602,11 +602,12 @@ class Reader {
           });
         }
         t.source = gd;
-      } else {
-        const json& ti = (*g)["texel_ids"];
-        if (!(ti.is_object() && ti.empty()) && !(ti.is_boolean() && ti.get<bool>()))
+      } else if (const json* ti = field(*g, "texel_ids")) {
+        if (!(ti->is_object() && ti->empty()) && !(ti->is_boolean() && ti->get<bool>()))
           error(at(q, "texel_ids"), "expected {} or true");
         t.source = TexelIds{};
+      } else {
+        error(q, "expected one of checker, gradient or texel_ids");
       }
     } else if (const json* d = field(j, "data")) {
       TexelData td;
@@ -1245,6 +1246,12 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
   json j;
   try {
     j = json::parse(text.begin(), text.end());
+  } catch (const json::out_of_range& e) {
+    // A number beyond double's range (nlohmann: "number overflow parsing '1e400'").
+    std::string what = e.what();
+    if (auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
+    r.errors.push_back({"", "not a usable JSON number: " + what + " (numbers must fit a double)"});
+    return r;
   } catch (const json::parse_error& e) {
     // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: ...";
     // keep what follows the position (ours is given once, below).

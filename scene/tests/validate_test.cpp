@@ -85,6 +85,10 @@ std::vector<Case> cases() {
       {"line width zero", scene_with(kFb, one_draw(tri + R"(, "state": {"line_width": 0})")), "/draws/0/state/line_width", "expected a line width > 0"},
       {"perspective fov", scene_with(kFb, "[]", R"(, "camera": {"projection": {"perspective": {"fovy_deg": 200}}})"), "/camera/projection/perspective/fovy_deg", "(0, 180) degrees"},
       {"absurd nesting", std::string(5000, '[') + std::string(5000, ']'), "", "nesting deeper than 64 levels"},
+      // Found by the scene-parser fuzzer (fuzz/libfuzzer): a number beyond double's range escaped
+      // as an exception, and a generate object without a known source read a missing key.
+      {"number beyond double", R"({"rasterproof": 1, "x": 1e400})", "", "not a usable JSON number"},
+      {"generate without a source", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 1, "height": 1, "generate": {"x": 1}}})"), "/textures/t/generate", "expected one of checker, gradient or texel_ids"},
       {"absurd nesting in a string is fine but then wrong type", R"({"rasterproof": 1, "name": "[[[[[[[[", "framebuffer": 3, "draws": []})", "/framebuffer", "expected an object, got a number"},
   };
 }
