@@ -13,6 +13,7 @@
 
 #include "fuzz/campaign_scene.hpp"
 #include "fuzz/generators/state_space.hpp"
+#include "fuzz/known_failures.hpp"
 #include "scene/features.hpp"
 #include "gate/fd_io.hpp"
 #include "scene/fnv.hpp"
@@ -390,7 +391,12 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   };
   for (const auto& [sig, sg] : t.signatures)
     if (needs_reduction(sig)) submit_reduction(sig);
-  const auto record = [&](std::uint64_t k, const std::string& dist, const reports::CaseResult& r) -> bool {
+  const std::string target_name = pool.hello().value("target", o.target);
+  const auto record = [&](std::uint64_t k, const std::string& dist, reports::CaseResult r) -> bool {
+    // A crash (or a hang: a corrupted heap can leave the process waiting on malloc's lock) that a
+    // known failure of the target's environment explains is counted under its ID.
+    if ((r.status == Status::crash || r.status == Status::timeout) && r.explained_by.empty())
+      r.explained_by = known_crash(target_name, o.env);
     nlohmann::json line = case_line(k, o.seed + k, dist, r);
     line["t"] = elapsed();  // seconds since this run started
     const bool first_of_signature = t.add(line);

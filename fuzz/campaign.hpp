@@ -1,15 +1,19 @@
 // `rasterproof fuzz`: a fuzzing campaign (docs/fuzzing.md). Generated cases (case k has seed
 // SEED + k; fuzz/campaign_scene.hpp) are rendered on the target and judged in the gate's worker
-// processes (gate/pool.hpp: a crash or hang costs one case its status); each outcome is appended
-// to OUT/cases.jsonl as one JSON line, so a campaign killed at any point resumes (--resume)
-// losing at most the cases in flight. A failing case gets a signature: its violation reasons,
-// its feature set and the known failures that explain it. A case explained by a known failure
-// is counted under its ID; the first case of every other signature is saved in
-// OUT/failures/DIGEST/ (scene.json, result.json, signature.txt). OUT/results.json sums the
-// campaign: statuses, known failures, signatures, cases per second, the time split.
+// processes, a batch of cases a request (gate/pool.hpp: a crash or hang costs one case its
+// status; a batch that crashes is sent again case by case); each outcome is appended to
+// OUT/cases.jsonl as one JSON line, so a campaign killed at any point resumes (--resume) losing
+// at most the batches in flight. A failing case gets a signature: its violation reasons, its
+// feature set and the known failures that explain it (a Crash: its status and features, or the
+// known failure of the target's environment that explains it). A case explained by a known
+// failure is counted under its ID; the first case of every other signature is saved in
+// OUT/failures/DIGEST/ (scene.json, result.json, signature.txt) and, for a Fail, reduced in a
+// worker (fuzz/reduce.hpp: minimal.json, minimal-result.json, reduction.json, the images).
+// OUT/results.json sums the campaign: statuses, known failures, signatures with their
+// reductions, the coverage of features, state values and pairs of them
+// (fuzz/generators/state_space.hpp), cases per second, the time split.
 //
-// Does not implement yet (docs/fuzzing.md, "Not yet"): reduction of failing cases, state-pair
-// coverage.
+// Does not implement (docs/fuzzing.md, "Not yet"): reduction of Crash and Timeout cases.
 #pragma once
 
 #include <cstdint>

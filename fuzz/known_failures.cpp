@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -203,6 +204,37 @@ bool lavapipe_polygon_mode_point_guard_band_vertex(const scene::Scene& s, const 
   return true;
 }
 
+// lavapipe: a triangle-list draw whose last triangle has no area (its three vertices collinear in
+// window coordinates) draws none of its triangles when it has three or more
+// (goldens/known-failures/lavapipe/lavapipe-degenerate-last-triangle.json; a plain Vulkan program:
+// docs/evidence/lavapipe-degenerate-last-triangle/). The case matches when the image is clean once
+// every such draw is taken out of the scene.
+bool ends_with_degenerate_triangle(const scene::Scene& s, const scene::Draw& d) {
+  if (d.topology != scene::Topology::triangle_list) return false;
+  const auto clip = pipeline::run_vertex_stage(s, d).vertices;
+  std::vector<std::uint32_t> order;
+  if (d.indices) order = *d.indices;
+  else
+    for (std::uint32_t k = 0; k < clip.size(); ++k) order.push_back(k);
+  if (order.size() < 9) return false;
+  const std::size_t last = order.size() / 3 * 3 - 3;
+  double x[3], y[3];
+  for (int k = 0; k < 3; ++k) {
+    if (order[last + std::size_t(k)] >= clip.size()) return false;
+    const auto& c = clip[order[last + std::size_t(k)]].position;
+    if (!(c[3] > 0)) return false;
+    x[k] = double(c[0]) / double(c[3]), y[k] = double(c[1]) / double(c[3]);
+  }
+  return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]) == 0;
+}
+
+bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Framebuffer& fb,
+                                       const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+  scene::Scene without = s;
+  std::erase_if(without.draws, [&](const scene::Draw& d) { return ends_with_degenerate_triangle(s, d); });
+  return without.draws.size() < s.draws.size() && oracles::judge(without, fb, nullptr, p).clean();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
     {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
@@ -210,6 +242,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
     {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
     {"lavapipe-polygon-mode-point-guard-band-vertex", "vulkan", lavapipe_polygon_mode_point_guard_band_vertex},
+    {"lavapipe-degenerate-last-triangle", "vulkan", lavapipe_degenerate_last_triangle},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;
@@ -251,6 +284,25 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
   std::string out;
   for (const std::string& id : ids) out += (out.empty() ? "" : " + ") + id;
   return out;
+}
+
+std::string known_crash(std::string_view target_name, const std::vector<std::string>& env) {
+  // NAME's value for the target: the last --env setting of it, else this process's.
+  const auto value = [&](std::string_view name) -> std::string {
+    std::string v;
+    bool set = false;
+    for (const std::string& e : env)
+      if (e.size() > name.size() && e.compare(0, name.size(), name) == 0 && e[name.size()] == '=')
+        v = e.substr(name.size() + 1), set = true;
+    if (set) return v;
+    const char* g = std::getenv(std::string(name).c_str());
+    return g ? g : "";
+  };
+  const std::string cache_off = value("MESA_SHADER_CACHE_DISABLE");
+  if (target_name.find("llvmpipe") != std::string_view::npos && value("LP_NATIVE_VECTOR_WIDTH") == "128" &&
+      cache_off != "true" && cache_off != "1")
+    return "lavapipe-vector-width-shader-cache-overflow";
+  return "";
 }
 
 }  // namespace rasterproof::fuzz

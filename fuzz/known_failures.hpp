@@ -11,6 +11,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "oracles/judge.hpp"
 #include "oracles/profile.hpp"
@@ -25,5 +26,13 @@ namespace rasterproof::fuzz {
 // " + ", or "" when none does.
 std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile,
                           const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v);
+
+// The known failure that explains a Crash (or a Timeout) of the target named `target_name` run
+// with the environment `env` (NAME=VALUE settings over this process's own): the ID, or "". It is
+// explained only where a known failure corrupts the whole process under a setting, with its
+// evidence (docs/known-failures.md): lavapipe with LP_NATIVE_VECTOR_WIDTH=128 and the Mesa shader
+// cache on (lavapipe-vector-width-shader-cache-overflow: glibc aborts, a segfault, or a process
+// left waiting on a heap lock the corruption broke).
+std::string known_crash(std::string_view target_name, const std::vector<std::string>& env);
 
 }  // namespace rasterproof::fuzz
