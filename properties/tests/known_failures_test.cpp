@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "fuzz/known_failures.hpp"
 #include "gate/expectations.hpp"
 #include "oracles/judge.hpp"
 #include "properties/harness.hpp"
@@ -43,6 +45,20 @@ void expect_known_failure(targets::Target& t, const std::filesystem::path& path,
     EXPECT_GT(v.violation, 0u) << "no longer fails on " << t.name();
     EXPECT_EQ(known_failure(t, *lr.scene, r.fb, v), ids);
   }
+}
+
+// Crashes and hangs of a whole process are explained only by the setting its evidence names
+// (lavapipe-vector-width-shader-cache-overflow: LP_NATIVE_VECTOR_WIDTH=128 with the shader cache on).
+TEST(KnownFailures, CrashesAreExplainedOnlyUnderTheirSetting) {
+  const std::string lvp = "vulkan:llvmpipe (LLVM 15.0.6, 128 bits)";
+  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NATIVE_VECTOR_WIDTH=128"}), "lavapipe-vector-width-shader-cache-overflow");
+  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NATIVE_VECTOR_WIDTH=128", "MESA_SHADER_CACHE_DISABLE=true"}), "");
+  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NATIVE_VECTOR_WIDTH=128", "LP_NATIVE_VECTOR_WIDTH=256"}), "");
+  EXPECT_EQ(fuzz::known_crash("reference", {"LP_NATIVE_VECTOR_WIDTH=128"}), "");
+  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NUM_THREADS=0"}), std::getenv("LP_NATIVE_VECTOR_WIDTH") &&
+                                                               std::string(std::getenv("LP_NATIVE_VECTOR_WIDTH")) == "128"
+                                                           ? "lavapipe-vector-width-shader-cache-overflow"
+                                                           : "");
 }
 
 TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {

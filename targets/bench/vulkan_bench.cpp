@@ -355,14 +355,18 @@ void BM_BareSubmitReadBack(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kScenes);
 }
 
-void BM_VulkanTargetRenderMany(benchmark::State& state) {
-  const auto scenes = make_scenes();
+// A fresh lavapipe target, or the benchmark skipped with the reason.
+std::unique_ptr<targets::VulkanTarget> target_or_skip(benchmark::State& state) {
   std::string err;
   auto t = targets::make_vulkan_target({}, err);
-  if (!t) {
-    state.SkipWithError(err.c_str());
-    return;
-  }
+  if (!t) state.SkipWithError(err.c_str());
+  return t;
+}
+
+void BM_VulkanTargetRenderMany(benchmark::State& state) {
+  const auto scenes = make_scenes();
+  auto t = target_or_skip(state);
+  if (!t) return;
   t->render_many(scenes);  // warm the shader and pipeline caches
   for (auto _ : state) {
     auto r = t->render_many(scenes);
@@ -386,12 +390,8 @@ bool judge_case(const scene::Scene& s, const image::Framebuffer& fb, const oracl
 // Reference render + judge of each scene alone (the images from one render_many).
 void BM_JudgeOnly(benchmark::State& state) {
   const auto scenes = make_scenes();
-  std::string err;
-  auto t = targets::make_vulkan_target({}, err);
-  if (!t) {
-    state.SkipWithError(err.c_str());
-    return;
-  }
+  auto t = target_or_skip(state);
+  if (!t) return;
   const auto r = t->render_many(scenes);
   const oracles::PrecisionProfile p = t->profile();
   std::size_t clean = 0;
@@ -409,14 +409,10 @@ void BM_JudgeOnly(benchmark::State& state) {
 void BM_EndToEndGenerateRenderJudge(benchmark::State& state) {
   const std::size_t batch = std::size_t(state.range(0));
   const bool with_reference = state.range(2) != 0;
-  std::string err;
   if (state.range(1) >= 0) setenv("LP_NUM_THREADS", std::to_string(state.range(1)).c_str(), 1);
-  auto t = targets::make_vulkan_target({}, err);
+  auto t = target_or_skip(state);
   unsetenv("LP_NUM_THREADS");
-  if (!t) {
-    state.SkipWithError(err.c_str());
-    return;
-  }
+  if (!t) return;
   t->render_many(make_scenes());  // warm the shader and pipeline caches
   const oracles::PrecisionProfile p = t->profile();
   std::size_t clean = 0;
