@@ -266,17 +266,19 @@ bool simplify_attribute(scene::Scene& s, std::size_t draw, std::size_t vertex, G
 
 bool simplify_coordinates(scene::Scene& s, Oracle& o) {
   bool any = false;
+  // Every accepted candidate replaces `s`, so the draw is looked up again each time (never a
+  // reference held across an attempt).
+  const auto vertices = [&](std::size_t i) -> const scene::Vertices& { return s.draws[i].vertices; };
   for (std::size_t i = 0; i < s.draws.size(); ++i)
-    for (std::size_t k = 0; k < s.draws[i].vertices.position.size(); ++k) {
-      const scene::Vertices& v = s.draws[i].vertices;
+    for (std::size_t k = 0; k < vertices(i).position.size(); ++k) {
       any = simplify_attribute<scene::Vec4>(s, i, k, [](scene::Vertices& x) -> auto& { return x.position; }, o) || any;
-      if (k < v.color.size())
+      if (k < vertices(i).color.size())
         any = simplify_attribute<scene::Vec4>(s, i, k, [](scene::Vertices& x) -> auto& { return x.color; }, o) || any;
-      if (k < v.uv.size())
+      if (k < vertices(i).uv.size())
         any = simplify_attribute<scene::Vec2>(s, i, k, [](scene::Vertices& x) -> auto& { return x.uv; }, o) || any;
-      if (k < v.normal.size())
+      if (k < vertices(i).normal.size())
         any = simplify_attribute<scene::Vec3>(s, i, k, [](scene::Vertices& x) -> auto& { return x.normal; }, o) || any;
-      if (k < v.world_position.size())
+      if (k < vertices(i).world_position.size())
         any = simplify_attribute<scene::Vec3>(s, i, k, [](scene::Vertices& x) -> auto& { return x.world_position; }, o) ||
               any;
     }

@@ -405,10 +405,13 @@ void BM_JudgeOnly(benchmark::State& state) {
 // render_many (one submission), judge it on a second thread while the next batch renders.
 // Arguments: the batch size; LP_NUM_THREADS for this target's device (-1: lavapipe's default, a
 // thread a core; 0: lavapipe renders on the calling thread, leaving the other core to the judge);
-// whether the judge renders the reference (1) as the gate does, or not (0) as campaigns do.
+// whether the judge renders the reference (1) as the gate does, or not (0) as campaigns do; the
+// judge's threads (1; or 2, each half of the batch, so that neither core waits while lavapipe
+// renders on the calling thread).
 void BM_EndToEndGenerateRenderJudge(benchmark::State& state) {
   const std::size_t batch = std::size_t(state.range(0));
   const bool with_reference = state.range(2) != 0;
+  const std::size_t judges = std::size_t(std::max<std::int64_t>(1, state.range(3)));
   if (state.range(1) >= 0) setenv("LP_NUM_THREADS", std::to_string(state.range(1)).c_str(), 1);
   auto t = target_or_skip(state);
   unsetenv("LP_NUM_THREADS");
@@ -418,22 +421,28 @@ void BM_EndToEndGenerateRenderJudge(benchmark::State& state) {
   std::size_t clean = 0;
   for (auto _ : state) {
     std::vector<scene::Scene> next = make_scenes();  // generation: a fresh set every iteration
-    std::thread judge;
+    std::vector<std::thread> judge;
     std::vector<scene::Scene> judged_scenes;
     std::vector<targets::RenderResult> judged;
     std::atomic<std::size_t> ok{0};
+    const auto join = [&] {
+      for (std::thread& j : judge) j.join();
+      judge.clear();
+    };
     for (std::size_t at = 0; at < next.size(); at += batch) {
       std::vector<scene::Scene> b(next.begin() + std::ptrdiff_t(at),
                                   next.begin() + std::ptrdiff_t(std::min(next.size(), at + batch)));
       std::vector<targets::RenderResult> r = t->render_many(b);
-      if (judge.joinable()) judge.join();
+      join();
       judged_scenes = std::move(b);
       judged = std::move(r);
-      judge = std::thread([&] {
-        for (std::size_t i = 0; i < judged.size(); ++i) ok += judge_case(judged_scenes[i], judged[i].fb, p, with_reference);
-      });
+      for (std::size_t k = 0; k < judges; ++k)
+        judge.emplace_back([&, k] {
+          for (std::size_t i = k; i < judged.size(); i += judges)
+            ok += judge_case(judged_scenes[i], judged[i].fb, p, with_reference);
+        });
     }
-    if (judge.joinable()) judge.join();
+    join();
     clean += ok;
   }
   state.counters["clean"] = double(clean) / double(state.iterations() * kScenes);
@@ -486,7 +495,13 @@ BENCHMARK(BM_BareSubmitReadBack)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_VulkanTargetRenderMany)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_CampaignCasesFreshTarget)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_JudgeOnly)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_EndToEndGenerateRenderJudge)->Args({100, -1, 1})->Args({100, -1, 0})->Args({100, 0, 0})->Args({100, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_EndToEndGenerateRenderJudge)
+    ->Args({100, -1, 1, 1})
+    ->Args({100, -1, 0, 1})
+    ->Args({100, 0, 0, 1})
+    ->Args({100, 0, 0, 2})
+    ->Args({100, 1, 0, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
