@@ -32,6 +32,9 @@ if(BUILD_TESTING)
   add_test(NAME fuzz_campaign_tests
     COMMAND bash "${CMAKE_SOURCE_DIR}/fuzz/tests/campaign_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}")
   set_tests_properties(fuzz_campaign_tests PROPERTIES LABELS "unit;cli" TIMEOUT 900)
+  add_test(NAME fuzz_campaign_lavapipe_tests
+    COMMAND bash "${CMAKE_SOURCE_DIR}/fuzz/tests/campaign_lavapipe_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}")
+  set_tests_properties(fuzz_campaign_lavapipe_tests PROPERTIES LABELS "cli;vulkan" TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
 # Every scene the pipeline tests render, exported (RASTERPROOF_EXPORT_SCENES) and judged by
