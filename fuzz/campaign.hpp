@@ -33,7 +33,7 @@ struct CampaignOptions {
   std::optional<double> duration_s;     // or after this long
   std::optional<std::size_t> stop_after;  // or once this many new signatures are found
   int jobs = 1, shard_index = 1, shard_count = 1;
-  int batch = 32;               // cases a worker renders in one submission
+  int batch = 8;                // cases a worker renders in one submission
   bool reduce = true;           // reduce the first case of each new signature
   double reduce_seconds = 60;   // time a reduction may take
   bool resume = false, progress = false;
