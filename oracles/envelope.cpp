@@ -94,7 +94,7 @@ std::bitset<256> apply_stencil(const std::bitset<256>& in, StencilOp op, const s
   return out;
 }
 
-// Float -> stored UNORM8 / UNORMn range (SPEC-NOTES §7).
+// Float -> stored UNORM8 / UNORMn range (docs/spec-rules.md §7).
 // Fast path: a double product (or sum) whose value is more than kIntegerMargin away from every
 // integer floors (ceils) like every value within a few ULP of it, so the outward-rounded interval
 // below would give the same integer; only values near an integer take the interval path.
@@ -142,7 +142,7 @@ Iv to_unorm(Iv v, int bits, UnormRounding r) {
 inline bool quick_unorm(double l, double h, double M, bool float_first, UnormRounding r, Iv& out) {
   const double margin = float_first ? 0x1p-14 : kIntegerMargin;
   if (std::isnan(l) || std::isnan(h)) return false;
-  // Clamped to [0, 1] first (SPEC-NOTES §7); the products below are then in [0, M + 1/2], where
+  // Clamped to [0, 1] first (docs/spec-rules.md §7); the products below are then in [0, M + 1/2], where
   // truncation is floor. Written without branches: both ends' tests are combined at the end.
   const double lc = std::min(std::max(l, 0.0), 1.0), hc = std::min(std::max(h, 0.0), 1.0);
   const auto far = [margin](double f) { return (f > margin) & (f < 1 - margin); };
@@ -331,7 +331,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       tex_.back() = prepare_texture(s, *dr.texture);
     }
   }
-  // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; SPEC-NOTES §4). For a
+  // Depth bias per triangle (primsrast.adoc §Depth Bias Computation; docs/spec-rules.md §4). For a
   // piece of a clipped polygon the device takes m from the polygon's plane, which snapping makes
   // non-planar: any triangle of the polygon's vertices may be the one it uses (the reference:
   // the first proper triangle of its own fan, which starts at another vertex than ours; seed
@@ -418,7 +418,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
       r = Iv(std::ldexp(1.0, expo(zmax_lo) - 23), std::ldexp(1.0, expo(zmax_hi) - 23));
     } else {
       const double lsb = std::ldexp(1.0, -unorm_bits(df));
-      r = p.depth_bias_exact ? Iv(lsb) : Iv(lsb, 2 * lsb);  // r <= 2 * 2^-n (SPEC-NOTES §4)
+      r = p.depth_bias_exact ? Iv(lsb) : Iv(lsb, 2 * lsb);  // r <= 2 * 2^-n (docs/spec-rules.md §4)
     }
     Iv o = m * Iv(b.slope) + r * Iv(b.constant);
     // Not finite over the candidates (a polygon triangle whose area may be 0): any offset; the
@@ -1683,7 +1683,7 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
   Iv z;
   if (t.kind == PrimKind::point) {
     z = t.v[0].z;
-    if (d.state.depth && d.state.depth->bias) return Iv::entire();  // *may* apply (SPEC-NOTES §4)
+    if (d.state.depth && d.state.depth->bias) return Iv::entire();  // *may* apply (docs/spec-rules.md §4)
   } else if (t.kind == PrimKind::line) {
     z = hull(t.v[0].z, t.v[1].z);
     if (d.state.depth && d.state.depth->bias) return Iv::entire();
@@ -1762,7 +1762,7 @@ void SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax, P
       } else {
         const int n = unorm_bits(df);
         if (out_of_range && !p_.depth_clamps_out_of_range)
-          zs = Iv(0, double((1u << n) - 1));  // outside [0,1] on UNORM: undefined (SPEC-NOTES §4)
+          zs = Iv(0, double((1u << n) - 1));  // outside [0,1] on UNORM: undefined (docs/spec-rules.md §4)
         else zs = to_unorm(z, n, p_.unorm);
       }
     }

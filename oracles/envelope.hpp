@@ -1,6 +1,6 @@
 // The per-pixel envelope: every value a conformant device may leave in each pixel.
 //
-// Implements (DESIGN.md §5): for one pixel, the fragments of every primitive that MAY or MUST
+// Implements (docs/oracles.md): for one pixel, the fragments of every primitive that MAY or MUST
 // cover its centre (geometry.hpp), in draw order, each with its exact-interval colour, depth and
 // alpha (vertex colour interpolation, depth plane, depth bias, the profile's error budgets:
 // docs/tolerances.md), pushed through the fragment operations on a small set of scenarios: a
@@ -9,7 +9,7 @@
 // coverage, a depth or alpha test the intervals cannot decide, or a stencil set that both passes
 // and fails, splits a scenario; two fragments whose only undecided edge is the same edge in
 // opposite directions are a pair, and each scenario lets exactly one of them cover the sample
-// (SPEC-NOTES §2). Beyond kMaxScenarios scenarios merge into their hull (sound, looser). The
+// (docs/spec-rules.md §2). Beyond kMaxScenarios scenarios merge into their hull (sound, looser). The
 // envelope is the hull of the final scenarios: per channel [lo, hi], depth [lo, hi], stencil set.
 // Operations (fragops.adoc, framebuffer.adoc): alpha test (GL semantics, ties MAY), stencil test
 // and ops with the back state for back-facing polygons, depth test with compare op and writes,

@@ -71,7 +71,7 @@ V3 normalize(V3 a) {
   return l > 0 ? V3{a[0] / l, a[1] / l, a[2] / l} : a;
 }
 
-// The camera conventions of DESIGN.md §3 (right-handed look-at; Vulkan clip space: y down,
+// The camera conventions of docs/scene-format.md (right-handed look-at; Vulkan clip space: y down,
 // z in [0, w]); written from the definitions, not taken from the pipeline.
 M4 look_at(const scene::LookAt& l) {
   const V3 eye{l.eye[0], l.eye[1], l.eye[2]};
@@ -341,7 +341,7 @@ struct Assembled {
   int count = 3;
 };
 
-// Primitive assembly (drawing.adoc §Triangle Lists/Strips/Fans; SPEC-NOTES §3).
+// Primitive assembly (drawing.adoc §Triangle Lists/Strips/Fans; docs/spec-rules.md §3).
 std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
   std::vector<std::uint32_t> idx;
   const std::size_t nv = d.vertices.position.size();
@@ -755,7 +755,7 @@ namespace {
 // Viewport) and gives the rest no rule, so a corner or edge computed from the snapped end point
 // may land on either neighbouring subpixel grid point: < 1 subpixel per coordinate (lavapipe
 // rounds the line's offset (w/2) n to the grid, and halves the snapped point size by truncation:
-// <= 3/4 subpixel, LAVAPIPE-NOTES §2; the reference rounds size/2: <= 1/2).
+// <= 3/4 subpixel, docs/lavapipe-numerics.md §2; the reference rounds size/2: <= 1/2).
 constexpr double kLineCornerSubpixels = 1;
 constexpr double kPointEdgeSubpixels = 1;
 
@@ -885,7 +885,7 @@ Cover point_cover(const Prim& t, std::int32_t x, std::int32_t y, const Precision
   return Cover::may;
 }
 
-// Lines and points (SPEC-NOTES §5).
+// Lines and points (docs/spec-rules.md §5).
 Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p) {
   const bool must_ok = !t.cap_may && t.must_box.contains(x, y);
   if (t.kind == PrimKind::point) return point_cover(t, x, y, p, must_ok);
@@ -1155,7 +1155,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       if (a.count == 0) continue;
       bool all_finite = true;
       for (int k = 0; k < a.count; ++k) all_finite = all_finite && finite[a.v[k]];
-      if (!all_finite) {  // NaN/Inf positions: undefined (SPEC-NOTES §0) -> MAY everywhere
+      if (!all_finite) {  // NaN/Inf positions: undefined (docs/spec-rules.md §0) -> MAY everywhere
         wild_prim(int(pi), PrimKind::triangle);
         continue;
       }
@@ -1198,7 +1198,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
               e1.pos[k] = widen(Iv(q1), err);
             }
             // A noperspective output of a line with an end behind the eye: "linear in
-            // framebuffer space" has no framebuffer position to be linear from (SPEC-NOTES §1,
+            // framebuffer space" has no framebuffer position to be linear from (docs/spec-rules.md §1,
             // Clipping Shader Outputs); the reference extends it projectively through the
             // behind end's division by a negative w, which leaves the end values' hull (seed
             // 5489): undefined, any value.
@@ -1257,7 +1257,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
           l.requested = std::isfinite(lw) ? std::clamp(double(lw), 0.0, 64.0) : 1.0;
           // MUST needs both original ends surely in front of the eye and inside the enabled z
           // planes (a cut there moves an end by the device's own t); an end possibly outside an
-          // x / y plane: a device may clip there (no guard band, LAVAPIPE-NOTES §1), so MUST
+          // x / y plane: a device may clip there (no guard band, docs/lavapipe-numerics.md §1), so MUST
           // keeps width/2 + 2 pixels inside the viewport, where the clipped segment's ends are
           // out of reach, and allows for its clipped end's float error off our line: 2^-18 of
           // the clip magnitudes (a few float operations of 2^-24 each, 16x over) through the
@@ -1299,7 +1299,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         for (int k = 0; k < 4; ++k) P[i][k] = vin[a.v[i]].pos[k].mid();
       // In polygon mode line / point the clipped polygon's new edges and vertices are drawn, and
       // where they lie depends on where a device clips: at a guard band (ours, kGuard) they are
-      // out of sight; at the view volume's own x/y planes (lavapipe, LAVAPIPE-NOTES §1) they lie
+      // out of sight; at the view volume's own x/y planes (lavapipe, docs/lavapipe-numerics.md §1) they lie
       // on the viewport's border, and a sliver cut there may face either way. Both are
       // conformant (vertexpostproc.adoc §Primitive Clipping), so such a polygon is clipped both
       // ways (pass 1: guard 1) and the edges / vertices of both are MAY prims.
@@ -1410,7 +1410,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         // linear in screen space: weights lambda_j w_j / w.
         std::array<Iv, 3> wgt = cp[i].lambda;
         // A vertex behind the eye has no framebuffer position: "linear in framebuffer space"
-        // (SPEC-NOTES §1, Clipping Shader Outputs) is undefined for it, so a noperspective
+        // (docs/spec-rules.md §1, Clipping Shader Outputs) is undefined for it, so a noperspective
         // output of the cut is only known to be some convex combination of the three.
         const bool behind = P[0][3] <= 0 || P[1][3] <= 0 || P[2][3] <= 0;
         if (noperspective && behind) {

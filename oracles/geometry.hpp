@@ -1,7 +1,7 @@
 // Coverage oracle: from a scene's draws to primitives with every admissible snapped position,
 // and the MUST / MAY / MUST_NOT verdict of each (sample, primitive).
 //
-// Implements (DESIGN.md §5 Coverage; SPEC-NOTES §1, §2):
+// Implements (docs/oracles.md Coverage; docs/spec-rules.md §1, §2):
 // - vertex positions: clip draws take their floats at their exact value; object draws compose
 //   projection * view * model (cot of the half field of view by MPFR) and bound the transform's
 //   float error by profile.transform_rel_error per |P||V||M||p| term;
@@ -26,14 +26,14 @@
 //   Edge verdicts combine: any edge surely out -> MUST_NOT; all surely in -> MUST; else MAY,
 //   with the mask of undecided edges (an undecided edge shared with another primitive, in the
 //   opposite direction, makes the pair "exactly one of them": envelope.cpp).
-// - lines and points (docs/oracles.md, SPEC-NOTES §5): MAY within width/2 + 1 pixel of the
+// - lines and points (docs/oracles.md, docs/spec-rules.md §5): MAY within width/2 + 1 pixel of the
 //   segment, or inside the point's square grown by its size latitude and one subpixel;
 //   MUST where every admissible rasterization covers the centre for every candidate end point
 //   (strictLines: the rectangle shrunk by a bound of the candidates' corner displacement;
 //   diamond-exit profiles: interior columns whose minor coordinate is decided; points: the
 //   square of the smallest admissible size shrunk by one subpixel). Non-strict lines under the
 //   spec have no MUST (Bresenham's "other algorithms" may move any fragment by one unit).
-// Pure; no pipeline code is used (DESIGN.md §2).
+// Pure; no pipeline code is used (the oracles are independent of the reference they judge).
 //
 // Does not implement: multisampling, a MUST for the non-strict parallelogram (no profile
 // selects it), a tight MAY for lines, user clip planes.
@@ -110,7 +110,7 @@ struct Prim {
   // candidate covers a sample, drawing it there is one admissible history (the fast pass's).
   bool cap_cull_only = false;
   // A piece of a clipped polygon of more than 3 vertices: a device may triangulate it any way
-  // (SPEC-NOTES §3: any convex combination), so depth and colour are only known to lie in the
+  // (docs/spec-rules.md §3: any convex combination), so depth and colour are only known to lie in the
   // hull of the polygon's vertex values (poly_z, poly_color).
   // Edge k (from v[k+1] to v[k+2]): subpixels per axis its line may move where a device cuts it
   // at the viewport's border and snaps the cut (PrecisionProfile::border_clip_snap); samples

@@ -1,6 +1,6 @@
 // The judge: target images + envelope -> verdict map with reasons and statistics.
 //
-// Implements (DESIGN.md §5): every pixel is `exact` (identical to the reference render, when one
+// Implements (docs/oracles.md): every pixel is `exact` (identical to the reference render, when one
 // is given), `permitted` (inside the envelope: colour channels, depth, stencil) or `violation`.
 // A violation gets a reason code found by relaxing the envelope one assumption at a time
 // (envelope.hpp Relax): a primitive that MUST_NOT cover but explains the value when allowed to

@@ -1,12 +1,12 @@
 // Lighting oracle: the lit colour of a fragment as an interval, for every admissible evaluation.
 //
-// Implements (DESIGN.md §5; the reference's semantics: docs/pipeline.md "Shading",
+// Implements (docs/oracles.md; the reference's semantics: docs/pipeline.md "Shading",
 // pipeline/shade.hpp): ambient, Lambert, Phong, Blinn-Phong, attenuation, spot, the lit colour
 // clamped to [0, 1], V towards the camera eye (or (0, 0, 1) without a camera), alpha = material
 // alpha * vertex alpha, a vertex colour replacing k_a and k_d. Every operation is an interval
 // operation widened by the precision the evaluation is allowed (ShaderPrecision):
 // - spec profile: a shader in fp32 (appendices/spirvenv.adoc §Precision and Operation of SPIR-V
-//   Instructions, SPEC-NOTES §9): OpFAdd/OpFSub/OpFMul correctly rounded with either neighbour
+//   Instructions, docs/spec-rules.md §9): OpFAdd/OpFSub/OpFMul correctly rounded with either neighbour
 //   (1 ULP); OpFDiv 2.5 ULP; inversesqrt 2 ULP; sqrt inherited from 1/inversesqrt;
 //   normalize inherited from x * inversesqrt(dot(x, x)); pow inherited from exp2(y log2 x) with
 //   log2 3 ULP (absolute 2^-21 inside [0.5, 2]) and exp2 3 + 2|x| ULP; max/min/clamp exact;

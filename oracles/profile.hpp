@@ -1,9 +1,9 @@
-// Precision profile: the numbers a rasterizer reports about itself (DESIGN.md §4) and the
+// Precision profile: the numbers a rasterizer reports about itself (docs/targets.md) and the
 // latitude the envelope grants from them.
 //
 // Implements: PrecisionProfile (plain data) and its two stock values:
 // - spec(bits): exactly what the Vulkan spec promises a device reporting `bits`
-//   subPixelPrecisionBits (SPEC-NOTES.md, each field cites its rule), plus the bounds this project
+//   subPixelPrecisionBits (docs/spec-rules.md, each field cites its rule), plus the bounds this project
 //   chose where the spec names none (attribute and depth interpolation: docs/tolerances.md);
 // - reference(): the reference pipeline's own profile (pipeline/viewport.hpp, raster.hpp,
 //   fragment_ops.hpp): 8 subpixel bits, round-to-nearest-even snapping, the top-left tie rule,
@@ -20,7 +20,7 @@ namespace rasterproof::oracles {
 
 // How window coordinates are rounded to the subpixel grid.
 enum class SnapRounding : unsigned char {
-  either,        // any neighbouring grid point (spec: rounding mode NOT FOUND, SPEC-NOTES §2)
+  either,        // any neighbouring grid point (spec: rounding mode NOT FOUND, docs/spec-rules.md §2)
   nearest_even,  // round to nearest, ties to even (reference, lavapipe's cvtps2dq)
 };
 // A sample exactly on an edge.
@@ -30,7 +30,7 @@ enum class TieRule : unsigned char {
 };
 // Float -> UNORM conversion (colour and depth).
 enum class UnormRounding : unsigned char {
-  either_neighbour,  // spec: one of the two nearest integers (fundamentals.adoc, SPEC-NOTES §7)
+  either_neighbour,  // spec: one of the two nearest integers (fundamentals.adoc, docs/spec-rules.md §7)
   nearest,           // round to nearest (reference: floor(v (2^n-1) + 1/2))
 };
 // pointClippingBehavior (VkPhysicalDevicePointClippingProperties; vertexpostproc.adoc §Primitive
@@ -43,7 +43,7 @@ enum class PointClipping : unsigned char {
 // Where attribute and depth interpolation evaluate the barycentrics.
 enum class InterpolationPositions : unsigned char {
   snapped_or_unsnapped,  // any vertex position between the exact and the snapped one (lavapipe
-                         // interpolates from the unsnapped float positions, LAVAPIPE-NOTES §3)
+                         // interpolates from the unsnapped float positions, docs/lavapipe-numerics.md §3)
   snapped,               // the snapped vertices (reference: E_k / D)
 };
 
@@ -72,7 +72,7 @@ struct PrecisionProfile {
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
   // A device may clip polygons at the view volume's own x / y planes (no guard band: lavapipe,
-  // LAVAPIPE-NOTES §1) and snap the vertices it creates on the viewport's border, which moves an
+  // docs/lavapipe-numerics.md §1) and snap the vertices it creates on the viewport's border, which moves an
   // edge entering the viewport by up to one snapping offset less another (geometry.cpp,
   // Prim::edge_slack). The reference clips at its own wide band: false.
   bool border_clip_snap = true;
@@ -92,21 +92,21 @@ struct PrecisionProfile {
   double window_abs_error = 0x1p-30;  // pixels
   // Relative error of an object-space transform (per |M| |p| term), unitless.
   double transform_rel_error = 0x1p-20;
-  // Attribute interpolation (NOT FOUND in the spec, SPEC-NOTES §3): error budget in ULP of
+  // Attribute interpolation (NOT FOUND in the spec, docs/spec-rules.md §3): error budget in ULP of
   // float32 of the plane-equation terms, plus an absolute floor in attribute units.
   double attribute_ulps = 16;
   double attribute_abs_error = 0x1p-20;
   bool attribute_rounds_to_float = false;  // reference: double result rounded once to float
   // Depth interpolation (NOT FOUND in the spec): ULP of float32 of the plane-equation terms
-  // (lavapipe: anchored at pixel (0,0), LAVAPIPE-NOTES §3) plus depth_lsb_error LSB of a UNORM
+  // (lavapipe: anchored at pixel (0,0), docs/lavapipe-numerics.md §3) plus depth_lsb_error LSB of a UNORM
   // format (dEQP's budget for unorm depth is 1 LSB).
   double depth_ulps = 4;
   double depth_lsb_error = 1;
   // Blending: extra error in LSB of the destination format before conversion ("blend precision
   // at least the destination format's", framebuffer.adoc §Blending; lavapipe's 8-bit products
-  // err by <= 0.502 LSB each, LAVAPIPE-NOTES §4).
+  // err by <= 0.502 LSB each, docs/lavapipe-numerics.md §4).
   double blend_lsb_error = 1;
-  // Texturing (SPEC-NOTES §8, texture_envelope.hpp): subTexelPrecisionBits of the bilinear
+  // Texturing (docs/spec-rules.md §8, texture_envelope.hpp): subTexelPrecisionBits of the bilinear
   // weights (spec minimum 4; the reference 8, rounded to nearest), and the relative error of the
   // texel coordinate u = s * size (a float product: 2^-23; the reference: double).
   int subtexel_bits = 4;
@@ -126,7 +126,7 @@ struct PrecisionProfile {
   double max_lod_bias_lo = 2, max_lod_bias_hi = 1e30;
   // Filter arithmetic on UNORM8 textures, LSB of the texture format (NOT FOUND in the spec): a
   // device may round each of the up to three lerps (u, v, level) to 8 bits, 0.5 LSB each
-  // (lavapipe's AoS sampler, LAVAPIPE-NOTES §5; measured 0.4 LSB off the exact blend on
+  // (lavapipe's AoS sampler, docs/lavapipe-numerics.md §5; measured 0.4 LSB off the exact blend on
   // rgba32f targets). The reference filters in double: 0.
   double filter_unorm8_lsb = 1.5;
 };

@@ -77,7 +77,7 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
   for (int l = std::max(td.level_lo, 1); l <= td.level_hi; ++l) hull4(td.hull, td.level_hull[std::size_t(l)], any);
   for (Iv& c : td.hull) c = widen(c, kFilterSlack);
   // Anisotropic sampling: "the particular scheme for anisotropic texture filtering is
-  // implementation-dependent" (textures.adoc §Texel Anisotropic Filtering, SPEC-NOTES §8), so
+  // implementation-dependent" (textures.adoc §Texel Anisotropic Filtering, docs/spec-rules.md §8), so
   // nothing but the format bounds the result: [0, 1] for UNORM8, any value for float textures.
   // Not a convex combination of the texels on lavapipe (EWA: a constant 0.5 texture filtered to
   // 1, docs/tolerances.md).
@@ -193,7 +193,7 @@ Iv lod_interval(const TextureDraw& td, const TexDerivatives& d, const PrecisionP
     if (!(m.lo <= m.hi) || std::isnan(m.lo) || std::isnan(m.hi)) return Iv::entire();
   const auto rho = [&](Iv mu, Iv mv) {
     if (p.rho_euclidean) return sqrt(mu * mu + mv * mv);
-    // Any continuous f monotonic in each m within the spec's bounds (SPEC-NOTES §8).
+    // Any continuous f monotonic in each m within the spec's bounds (docs/spec-rules.md §8).
     return Iv(std::max(mu.lo, mv.lo), (Iv(up(std::sqrt(2.0))) * (Iv(mu.hi) + Iv(mv.hi))).hi);
   };
   const Iv rmax = max(rho(mux, mvx), rho(muy, mvy));

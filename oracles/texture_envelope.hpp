@@ -1,10 +1,10 @@
 // The texture envelope: every colour a conformant device may produce for a textured fragment.
 //
-// Implements (DESIGN.md §5, SPEC-NOTES §8):
+// Implements (docs/oracles.md, docs/spec-rules.md §8):
 // - per textured draw (prepare_texture): the texel image, the candidate levels (level 0 always:
 //   magnification; `mip: none` only level 0, as a Vulkan sampler with maxLod 0.25; with
 //   mipmaps, levels floor(min_lod) - 1 .. ceil(max_lod) + 1 clamped to the chain, a superset of
-//   what nearest (either rounding of SPEC-NOTES §8) and linear mip selection pick for any lambda
+//   what nearest (either rounding of docs/spec-rules.md §8) and linear mip selection pick for any lambda
 //   in [min_lod, max_lod]) and the hull of their texels, plus the border colour when an address
 //   mode is clamp_to_border. Every filter is a convex combination of texels (nearest, bilinear
 //   at any weight precision, the mip blend at any delta, anisotropic averages at any

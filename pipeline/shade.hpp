@@ -1,6 +1,6 @@
 // Shading stage: lights, reflection models, shading models (the seeds' lighting equations).
 //
-// Implements (DESIGN.md §3, docs/scene-format.md "lights"), per colour channel, in double:
+// Implements (docs/scene-format.md, docs/scene-format.md "lights"), per colour channel, in double:
 //   I = k_a * I_a + sum over lights of f_att * spot * I_p * (k_d * max(N.L, 0) + k_s * S)
 // with I_a the sum of the ambient lights (ambient applied once), L the unit vector towards the
 // light (directional: L = -direction; point, spot: towards `position`), f_att =

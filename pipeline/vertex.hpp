@@ -8,7 +8,7 @@
 // stages interpolate): today the RGBA colour (default white) in varyings[0..3].
 // The matrix product is composed and applied in double and rounded to float once at the end
 // (the float a GPU would see is within a few ULP of it; object-space scenes carry that bounded
-// transform error, DESIGN.md §3).
+// transform error, docs/scene-format.md).
 //
 // Does not implement: lighting or any per-vertex shading (the shading stage of issue 4 adds it;
 // its varyings are appended after the colour), normals, texture coordinates, vertex fetch from

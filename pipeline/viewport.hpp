@@ -9,8 +9,8 @@
 // Fixed-point format: a snapped coordinate X is an int64 holding x_f * 2^bits, i.e. `bits`
 // fractional bits (Q(63-bits).bits); the pixel centre of pixel i is (i << bits) + (1 << (bits-1)).
 // Rounding rule: round to nearest, ties to even (std::nearbyint under the default rounding
-// mode). It is what lavapipe's cvtps2dq does (LAVAPIPE-NOTES.md §2); the spec leaves the mode
-// open (SPEC-NOTES.md §2), so the oracles admit either neighbour. SnapRule::truncate (fault
+// mode). It is what lavapipe's cvtps2dq does (docs/lavapipe-numerics.md §2); the spec leaves the mode
+// open (docs/spec-rules.md §2), so the oracles admit either neighbour. SnapRule::truncate (fault
 // snap-truncate) truncates towards zero instead, as an `(int64_t)` cast would.
 // Range: |X| must stay below kMaxSnappedMagnitude = 2^29 so that edge functions (products of
 // two coordinate differences, each < 2^30) fit int64 with room to spare; the clip stage's guard

@@ -15,7 +15,7 @@ using scene::Reflection;
 using scene::ShadingModel;
 
 // Tolerances. Vulkan fixes the interpolation and lighting formulas but not their precision
-// (SPEC-NOTES §3, §9): these budgets, in LSB of an 8-bit channel, are the project's, documented
+// (docs/spec-rules.md §3, §9): these budgets, in LSB of an 8-bit channel, are the project's, documented
 // in docs/tolerances.md and measured against lavapipe.
 constexpr int kInterpolationLsb = 2;  // perspective-correct attribute at a pixel centre
 constexpr int kShadingLsb = 2;        // a lit colour from float32 shader arithmetic
@@ -452,20 +452,20 @@ std::vector<Property> attribute_properties() {
       {"interpolation-w1-perspective-equals-linear",
        "primsrast.adoc: with equal w the perspective formula reduces to the linear one (within 1 LSB)",
        Requirement::spec, w1_perspective_equals_linear},
-      {"shading-zero-light-ambient-only", "DESIGN.md §3 lighting: a black light adds nothing; ambient k_a I_a",
+      {"shading-zero-light-ambient-only", "docs/scene-format.md lighting: a black light adds nothing; ambient k_a I_a",
        Requirement::spec, zero_light_is_ambient_only},
-      {"shading-kd-zero-no-diffuse", "DESIGN.md §3 lighting: k_d = 0 removes the diffuse term",
+      {"shading-kd-zero-no-diffuse", "docs/scene-format.md lighting: k_d = 0 removes the diffuse term",
        Requirement::spec, kd_zero_has_no_diffuse},
       {"shading-point-light-per-pixel",
-       "DESIGN.md §3: f_att = min(1, 1/(c1 + c2 d + c3 d^2)), Lambert N.L, Phong shading per pixel",
+       "docs/scene-format.md: f_att = min(1, 1/(c1 + c2 d + c3 d^2)), Lambert N.L, Phong shading per pixel",
        Requirement::spec, point_light_per_pixel},
-      {"shading-spot-factor", "DESIGN.md §3: spot factor max(-L.D, 0)^exponent inside the cone, 0 outside",
+      {"shading-spot-factor", "docs/scene-format.md: spot factor max(-L.D, 0)^exponent inside the cone, 0 outside",
        Requirement::spec, spot_factor},
       {"shading-blinn-phong-highlight",
-       "DESIGN.md §3: k_s (N.H)^n with H = normalize(L + V), only where N.L > 0",
+       "docs/scene-format.md: k_s (N.H)^n with H = normalize(L + V), only where N.L > 0",
        Requirement::spec, blinn_phong_highlight},
       {"shading-model-transform-equivalence",
-       "DESIGN.md §3: lighting in world space, normals by the inverse transpose of model's 3x3",
+       "docs/scene-format.md: lighting in world space, normals by the inverse transpose of model's 3x3",
        Requirement::spec, model_transform_equivalence},
       {"texture-nearest-exact-texel-repeat-periodic",
        "textures.adoc: nearest i = floor(u); repeat wraps i mod size (§Wrapping Operation)",

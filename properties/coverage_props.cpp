@@ -210,7 +210,7 @@ std::vector<Property> coverage_properties() {
        "covered by exactly one of them",
        Requirement::spec, partition_covers_once},
       {"coverage-top-left-rule",
-       "reference: top-left tie rule (raster.hpp); Vulkan leaves unshared edges open (SPEC-NOTES §2)",
+       "reference: top-left tie rule (raster.hpp); Vulkan leaves unshared edges open (docs/spec-rules.md §2)",
        Requirement::reference_only, top_left_ownership},
       {"coverage-winding-reversal",
        "reference: the tie rule is applied to the oriented triangle, so vertex order does not change "
@@ -222,7 +222,7 @@ std::vector<Property> coverage_properties() {
        Requirement::spec, cull_consistency},
       {"coverage-integer-translation",
        "reference: fixed-point snapping commutes with integer translation; Vulkan dropped that "
-       "invariance (appendices/invariance.adoc, SPEC-NOTES §0)",
+       "invariance (appendices/invariance.adoc, docs/spec-rules.md §0)",
        Requirement::reference_only, integer_translation},
       {"clip-near-plane",
        "vertexpostproc.adoc §Primitive Clipping: the view volume has 0 <= z_c <= w_c",
@@ -233,7 +233,7 @@ std::vector<Property> coverage_properties() {
        Requirement::spec, points_and_lines_drawn},
       {"snap-nearest-256th",
        "reference: window coordinates snap to the nearest 1/256 pixel, ties to even (viewport.hpp); "
-       "Vulkan does not fix the rounding (SPEC-NOTES §2)",
+       "Vulkan does not fix the rounding (docs/spec-rules.md §2)",
        Requirement::reference_only, snaps_to_nearest_256th},
   };
 }

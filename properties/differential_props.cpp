@@ -1,5 +1,5 @@
 // The differential property: a target's rendering of a generated scene is never judged a
-// violation by the oracle under the target's own precision profile (DESIGN.md §5).
+// violation by the oracle under the target's own precision profile (docs/oracles.md).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -56,7 +56,7 @@ std::string known_failure(const targets::Target& t, const scene::Scene& s, const
 
 std::vector<Property> differential_properties() {
   return {{"differential-never-a-violation",
-           "DESIGN.md §5: the envelope is sound, so a conformant target is never judged a violation",
+           "docs/oracles.md: the envelope is sound, so a conformant target is never judged a violation",
            Requirement::spec, never_a_violation, unexplained_violation}};
 }
 

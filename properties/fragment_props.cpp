@@ -257,7 +257,7 @@ std::vector<Property> fragment_properties() {
        Requirement::spec, depth_bias_sign},
       {"depth-unorm-round-to-nearest",
        "reference: UNORM depth k = round(z (2^n - 1)) (fragment_ops.hpp); Vulkan allows either "
-       "neighbour (SPEC-NOTES §7)",
+       "neighbour (docs/spec-rules.md §7)",
        Requirement::reference_only, depth_unorm_rounds_to_nearest},
       {"stencil-laws", "fragops.adoc §Stencil Test, VkStencilOp: keep, replace with write mask, invert, wrap, clamp",
        Requirement::spec, stencil_laws},

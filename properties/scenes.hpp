@@ -32,7 +32,7 @@ rc::Gen<double> fine_pixel(int lo, int hi);
 rc::Gen<std::vector<std::array<double, 2>>> triangle_in(int w, int h, double min_area2 = 4);
 
 // Signed twice-area of a window-space triangle (Vulkan's a, times -2: positive = clockwise on
-// screen with y down... see SPEC-NOTES §2; we return x0(y1-y2)+x1(y2-y0)+x2(y0-y1)).
+// screen with y down... see docs/spec-rules.md §2; we return x0(y1-y2)+x1(y2-y0)+x2(y0-y1)).
 double twice_area(const std::vector<std::array<double, 2>>& t);
 
 }  // namespace rasterproof::properties

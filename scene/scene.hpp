@@ -1,6 +1,6 @@
 // rasterproof scene model, version 1.
 //
-// Implements: the plain-data description of one rendering (DESIGN.md §3): framebuffer, viewport,
+// Implements: the plain-data description of one rendering (docs/scene-format.md): framebuffer, viewport,
 // scissor, camera, lights, materials, textures, samplers and draws with every pipeline state
 // block the reference pipeline, the oracles and the targets consume. No behaviour lives here:
 // a test builds a Scene in a few lines, a report prints one.
@@ -140,7 +140,7 @@ struct Camera {
   bool operator==(const Camera&) const = default;
 };
 
-// ---- lights and materials (the seeds' equations, DESIGN.md §3) ----
+// ---- lights and materials (the seeds' equations, docs/scene-format.md) ----
 struct Light {
   LightType type = LightType::ambient;
   Vec3 color{1, 1, 1};

@@ -2,7 +2,7 @@
 //
 // Implements: build_texture(texture, base_dir) -> every mip level's texels as stored by the
 // texture's format (rgba8 values are k/255 exactly, rgba32f the floats); procedural sources
-// (checker as DESIGN.md §3 defines it, gradient, texel_ids), inline data, files through
+// (checker as docs/scene-format.md defines it, gradient, texel_ids), inline data, files through
 // OpenImageIO; mip chains given in the scene or generated: each level a quarter of the area
 // (sizes halve, rounding down, at least 1), each texel the box-filtered mean of the 2x2 block
 // above it (blocks clamped at odd edges), except texel_ids, whose every level encodes its own

@@ -1,4 +1,4 @@
-// Targets: rasterizers under test behind one interface (DESIGN.md §4).
+// Targets: rasterizers under test behind one interface (docs/targets.md).
 //
 // Implements: the Target interface (render a Scene to colour, and depth and stencil where the
 // target can; report a precision profile and the features it supports), the per-render status

@@ -1,5 +1,5 @@
-// Scene generators shared by the property suites and the fuzzing campaigns (DESIGN.md §2, STYLE:
-// "write scene generators once, in fuzz/generators").
+// Scene generators shared by the property suites and the fuzzing campaigns: every generator of
+// scenes lives here, once (docs/properties.md, "Generators").
 //
 // Implements: RapidCheck generators of valid, small clip- and object-space scenes that stress
 // the oracles where rasterizers differ: vertices on the quarter-pixel grid (samples exactly on

@@ -29,7 +29,7 @@ std::pair<std::int64_t, std::int64_t> snapped_x(const scene::Scene& s, const Pre
 
 // x_f = 10.5 + 1/512 is exactly halfway between the 8-bit grid points 2688/256 and 2689/256
 // ((10.5 + 1/512) * 256 = 2688.5). Round-half-even (reference) gives 2688 only; the spec leaves
-// the rounding mode open (SPEC-NOTES §2), so both neighbours are admissible.
+// the rounding mode open (docs/spec-rules.md §2), so both neighbours are admissible.
 TEST(Snapping, VertexExactlyOnASnappingBoundary) {
   scene::Scene s = test::make_scene(64, 64);
   test::add_tri(s, {at(s, 10.5 + 1.0 / 512, 2), at(s, 40, 2), at(s, 10.5 + 1.0 / 512, 40)});
@@ -42,7 +42,7 @@ TEST(Snapping, VertexExactlyOnASnappingBoundary) {
   EXPECT_LE(spec.second - spec.first, 2);
 }
 
-// LAVAPIPE-NOTES §2: a left edge at 10.5 + 1/1024 (= 2688.25 / 256) snaps to 10.5 under
+// docs/lavapipe-numerics.md §2: a left edge at 10.5 + 1/1024 (= 2688.25 / 256) snaps to 10.5 under
 // round-to-nearest, so it runs through the centres of column 10 and, being a left edge, covers
 // them (top-left rule): MUST under the reference profile. The exact edge lies right of the
 // centre, so a device that rounds up does not cover it: MAY under the spec profile.
@@ -151,7 +151,7 @@ TEST(Exact, SnapRangeRational) {
   EXPECT_EQ(hi, 7);
 }
 
-// Lines and points (SPEC-NOTES §5). The cover of the only primitive at a pixel (MUST_NOT
+// Lines and points (docs/spec-rules.md §5). The cover of the only primitive at a pixel (MUST_NOT
 // when the oracle lists no fragment there).
 Cover cover_at(SceneOracle& o, std::int32_t x, std::int32_t y) {
   std::vector<PixelFragment> f;
@@ -297,7 +297,7 @@ TEST(LineCoverage, StrictWidthIsNotRounded) {
 }
 
 // A line that leaves the viewport (its end at x = 40 of 32 pixels, clipped by a device at x = w,
-// LAVAPIPE-NOTES §1, or at a guard band): MUST only width/2 + 2 pixels inside the viewport.
+// docs/lavapipe-numerics.md §1, or at a guard band): MUST only width/2 + 2 pixels inside the viewport.
 TEST(LineCoverage, ClippedEndKeepsMustInside) {
   for (const PrecisionProfile& p : {strict_profile(), reference_profile()}) {
     const scene::Scene o_scene = line_scene(4.5, 10.5, 40.5, 10.5);

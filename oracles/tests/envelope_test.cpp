@@ -13,7 +13,7 @@ namespace {
 
 using test::full;
 
-// 0.5 * 255 = 127.5: the spec admits either neighbour (127, 128; SPEC-NOTES §7), the reference
+// 0.5 * 255 = 127.5: the spec admits either neighbour (127, 128; docs/spec-rules.md §7), the reference
 // rounds to nearest with ties up: 128. The reference interpolates a constant exactly, so 1.0 and
 // 0.0 map to 255 and 0; the spec bounds interpolation only by its budget (docs/tolerances.md:
 // 2^-20 and more), so a constant 1.0 may arrive as 1 - 2^-20 (254.9997: 254 or 255) and 0.0 as

@@ -89,7 +89,7 @@ TEST(TextureEnvelope, BilinearWeightsWithinSubTexelBits) {
 
 TEST(TextureEnvelope, LodOnALevelBoundaryAdmitsBothLevels) {
   // lambda pinned to 1.5 (min_lod = max_lod): nearest mip d = ceil(1.5 + 1/2) - 1 = 1 or
-  // floor(1.5 + 1/2) = 2 (SPEC-NOTES §8): both levels are candidates.
+  // floor(1.5 + 1/2) = 2 (docs/spec-rules.md §8): both levels are candidates.
   scene::Sampler sm;
   sm.mip = scene::MipMode::nearest;
   sm.min_lod = sm.max_lod = 1.5f;
@@ -203,7 +203,7 @@ scene::Scene mip_texture(std::vector<float> level_grey, scene::Sampler sm) {
 double grey(const TextureDraw& td, std::size_t level) { return td.img.levels[level].texels[0][0]; }
 
 TEST(TextureLod, NearestOnALevelBoundaryAdmitsBothLevels) {
-  // d' = 1.5: ceil(2) - 1 = 1 (preferred) or floor(2) = 2 (allowed), SPEC-NOTES §8.
+  // d' = 1.5: ceil(2) - 1 = 1 (preferred) or floor(2) = 2 (allowed), docs/spec-rules.md §8.
   scene::Sampler sm;
   sm.mip = scene::MipMode::nearest;
   const TextureDraw td = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));

@@ -86,7 +86,7 @@ TEST(Setup, StripAndFanWindingWithCulling) {
 }
 
 TEST(Setup, VulkanFacingFormulaOnTheSpecExample) {
-  // SPEC-NOTES §2: (0,0),(1,0),(0,1) gives a = -1/2 (clockwise). In 8-bit fixed point: 2a = -65536.
+  // docs/spec-rules.md §2: (0,0),(1,0),(0,1) gives a = -1/2 (clockwise). In 8-bit fixed point: 2a = -65536.
   ScreenVertex a, b, c;
   a.x = 0, a.y = 0, b.x = 256, b.y = 0, c.x = 0, c.y = 256;
   EXPECT_EQ(twice_area(a, b, c), -65536);

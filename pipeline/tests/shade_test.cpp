@@ -1,5 +1,5 @@
 // Lighting equations at single points, against values worked out by hand from the seeds'
-// equations (DESIGN.md §3).
+// equations (docs/scene-format.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
