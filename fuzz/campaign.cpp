@@ -339,8 +339,9 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   std::uint64_t next_k = 0, submitted = 0, run_cases = 0;
   std::size_t cases_in_flight = 0, case_jobs = 0, reductions = 0;
   std::map<std::size_t, Pending> in_flight;  // job id -> what it is
-  const auto want_more = [&] {
-    if (o.cases && t.done.size() + cases_in_flight >= *o.cases) return false;
+  // Whether to start another case, `filling` more being already taken for the batch in hand.
+  const auto want_more = [&](std::size_t filling = 0) {
+    if (o.cases && t.done.size() + cases_in_flight + filling >= *o.cases) return false;
     if (o.duration_s && elapsed() >= *o.duration_s) return false;
     if (o.stop_after && t.signatures.size() >= *o.stop_after) return false;
     return true;
@@ -363,13 +364,11 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   // The next batch of this shard's cases not yet done.
   const auto submit_next = [&] {
     std::vector<std::pair<std::uint64_t, std::string>> cs;
-    while (cs.size() < std::size_t(std::max(1, o.batch)) && want_more()) {
+    while (cs.size() < std::size_t(std::max(1, o.batch)) && want_more(cs.size())) {
       while (t.done.count(next_k) || next_k % std::uint64_t(o.shard_count) != std::uint64_t(o.shard_index - 1)) ++next_k;
       const std::uint64_t k = next_k++;
       cs.emplace_back(k, std::string(distribution_name(*campaign_distribution(o.seed + k, o.dist))));
-      ++cases_in_flight;  // counted by want_more while the batch fills
     }
-    cases_in_flight -= cs.size();
     if (!cs.empty()) submit_cases(std::move(cs));
   };
   std::set<std::string> reduction_submitted;

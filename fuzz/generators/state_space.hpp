@@ -19,6 +19,7 @@
 // and min filters) counts each of them.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -59,12 +60,11 @@ int pair_index(int a, int va, int b, int vb);
 template <class F>
 void for_each_pair(const DrawState& d, F&& f) {
   for (std::size_t a = 0; a < d.size(); ++a)
-    for (std::size_t b = a + 1; b < d.size(); ++b)
-      for (int va = 0; va < 32; ++va)
-        if (d[a] >> va & 1u)
-          for (int vb = 0; vb < 32; ++vb)
-            if (d[b] >> vb & 1u)
-              if (const int i = pair_index(int(a), va, int(b), vb); i >= 0) f(std::size_t(i));
+    for (std::uint32_t ma = d[a]; ma; ma &= ma - 1)  // each value a has (its set bits)
+      for (std::size_t b = a + 1; b < d.size(); ++b)
+        for (std::uint32_t mb = d[b]; mb; mb &= mb - 1)
+          if (const int i = pair_index(int(a), std::countr_zero(ma), int(b), std::countr_zero(mb)); i >= 0)
+            f(std::size_t(i));
 }
 
 // The covering array: each row gives every variable one value (-1: the variable does not exist
