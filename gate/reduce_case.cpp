@@ -8,7 +8,8 @@ Reduction reduce_case(targets::Target& target, const oracles::PrecisionProfile& 
                       const scene::Scene& s, const std::string& signature, const fuzz::ReduceBudget& budget,
                       const std::optional<rc::Shrinkable<fuzz::GeneratedScene>>& generated) {
   const fuzz::StillFails same_signature = [&](const scene::Scene& candidate) {
-    return reports::signature(run_scene(target, profile, name, candidate, 1)) == signature;
+    // The signature does not need the reference render's exact / permitted split.
+    return reports::signature(run_scene(target, profile, name, candidate, 1, false)) == signature;
   };
   Reduction r;
   r.scene = generated ? fuzz::reduce_generated(*generated, same_signature, budget, &r.stats)

@@ -119,7 +119,8 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
 }  // namespace
 
 reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
-                              const std::string& name, const scene::Scene& s, std::size_t max_violations) {
+                              const std::string& name, const scene::Scene& s, std::size_t max_violations,
+                              bool exact_split) {
   reports::CaseResult c = new_case(name, s);
   const auto t0 = Clock::now();
   targets::RenderResult rr;
@@ -130,7 +131,7 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
     rr.message = std::string("target error: ") + e.what();
   }
   c.render_seconds = since(t0);
-  judge_rendered(target, profile, s, rr, max_violations, true, c);
+  judge_rendered(target, profile, s, rr, max_violations, exact_split, c);
   c.seconds = since(t0);
   return c;
 }

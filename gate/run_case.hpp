@@ -19,8 +19,10 @@
 namespace rasterproof::gate {
 
 // The same for a scene already in memory (a generated case): `name` names it in the result.
+// `exact_split` false skips the reference render (as run_scenes below).
 reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
-                              const std::string& name, const scene::Scene& s, std::size_t max_violations = 5);
+                              const std::string& name, const scene::Scene& s, std::size_t max_violations = 5,
+                              bool exact_split = true);
 
 // Many scenes rendered together (Target::render_many: one submission on the Vulkan target), then
 // each judged; results in the scenes' order, each with an equal share of the render time.

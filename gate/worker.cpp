@@ -65,7 +65,7 @@ reports::CaseResult run_generated(targets::Target& target, const oracles::Precis
   const auto t0 = Clock::now();
   const scene::Scene s = fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", ""));
   const double gen_s = since(t0);
-  reports::CaseResult r = run_scene(target, profile, name, s);
+  reports::CaseResult r = run_scene(target, profile, name, s, 5, false);  // as a batch's cases
   r.generate_seconds = gen_s;
   return r;
 }

@@ -7,7 +7,8 @@
 //     then for each request {"id": N, "result": CaseResult} (reports::to_json).
 //   gate -> worker, on standard input: {"id": N, "name": NAME, "path": FILE}, or for a generated
 //     case (fuzzing campaigns) {"id": N, "name": NAME, "generate": {"seed": S, "dist": D}}: the
-//     scene is fuzz::campaign_scene(S, D), and the result carries "generate_seconds";
+//     scene is fuzz::campaign_scene(S, D), judged without the reference render (gate/run_case.hpp),
+//     and the result carries "generate_seconds";
 //     {"id": N, "batch": [{"seed": S, "dist": D, "name": NAME}, ...]}: many generated cases in
 //     one submission, answered {"id": N, "results": [CaseResult, ...]};
 //     {"id": N, "name": NAME, "reduce": {"seed": S, "dist": D | "path": FILE, "signature": SIG,
