@@ -1,6 +1,7 @@
 // `rasterproof fuzz --target T [--inject F]... [--profile P] [--dist NAME] [--seed N]
 // (--cases N | --duration S) [--jobs N] [--shard I/N] [--env NAME=VALUE]... [--timeout S]
-// [--stop-after N] [--batch N] [--reduce-seconds S | --no-reduce] [--resume] --out DIR`: a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md).
+// [--stop-after N] [--batch N] [--reduce-seconds S | --no-reduce] [--resume] --out DIR [--report DIR]`:
+// a fuzzing campaign (fuzz/campaign.hpp, docs/fuzzing.md), and its HTML report (docs/reports.md).
 // Exit codes: 0 no unexplained failure; 1 new failures (OUT/failures/); 2 bad usage or input;
 // 3 harness error; 130 interrupted (what was judged is kept; --resume continues).
 // `rasterproof merge DIR... --out DIR`: the shards of a campaign as one (exit 0, or 2 when the
@@ -15,6 +16,7 @@
 #include "cli/commands.hpp"
 #include "fuzz/campaign.hpp"
 #include "gate/pool.hpp"
+#include "gate/report.hpp"
 
 namespace rasterproof::cli {
 
@@ -24,7 +26,7 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     std::uint64_t cases = 0;
     double duration = 0;
     std::size_t stop_after = 0;
-    std::string shard = "1/1";
+    std::string shard = "1/1", report;
   };
   auto o = std::make_shared<Opts>();
   o->c.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -49,6 +51,7 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   sub->add_flag("!--no-reduce", o->c.reduce, "Save new failures unreduced");
   sub->add_flag("--resume", o->c.resume, "Continue the campaign in --out (its cases.jsonl)");
   sub->add_option("--out", o->c.out, "Output folder")->required();
+  sub->add_option("--report", o->report, "Write the campaign's HTML report into this folder (docs/reports.md)");
   sub->callback([o, n, d, stop, &exit_code] {
     fuzz::CampaignOptions c = o->c;
     if (n->count() == 0 && d->count() == 0) {
@@ -84,6 +87,15 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     for (const auto& e : c.env) c.command += " --env " + e;
     gate::install_stop_handlers();
     exit_code = fuzz::run_campaign(c, std::cerr, std::cout);
+    if (!o->report.empty() && exit_code != 2 && std::filesystem::exists(c.out / "results.json")) {
+      gate::ReportOptions ro;
+      ro.out = o->report;
+      ro.program = c.program;
+      ro.jobs = c.jobs;
+      ro.timeout_s = std::max(c.timeout_s, 60.0);
+      const int r = gate::write_campaign_report(c.out, ro, std::cerr);
+      if (r && !exit_code) exit_code = r;
+    }
   });
 }
 

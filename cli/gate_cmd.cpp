@@ -1,7 +1,8 @@
 // `rasterproof gate --suite DIR --target T [--inject F]... [--profile P] [--baseline FILE]
 // [--flakes FILE] [--skips FILE] [--junit FILE] [--json FILE] [--shard I/N] [--jobs N]
-// [--timeout S] [--retries N] [--env NAME=VALUE]...`: judge a suite of scenes on a target in worker processes, compare
-// with the target's baseline, print a summary, write JUnit and JSON (docs/gate.md).
+// [--timeout S] [--retries N] [--env NAME=VALUE]... [--report DIR]`: judge a suite of scenes on a target in worker processes, compare
+// with the target's baseline, print a summary, write JUnit, JSON and the HTML report (docs/gate.md,
+// docs/reports.md).
 // `rasterproof gate-worker ...`: the worker process the gate starts (not for users).
 // Exit codes: 0 nothing regressed; 1 regressions; 2 bad usage or input (a malformed scene,
 // manifest, baseline or regex file, an unknown target, fault or profile); 3 harness error (a
@@ -20,6 +21,7 @@
 #include "gate/gate.hpp"
 #include "gate/pool.hpp"
 #include "gate/worker.hpp"
+#include "cli/report_options.hpp"
 #include "reports/junit.hpp"
 #include "reports/summary.hpp"
 
@@ -62,7 +64,7 @@ bool write_file(const std::string& path, F&& write) {
 void register_gate(CLI::App& app, int& exit_code) {
   struct Opts {
     gate::GateOptions g;
-    std::string baseline, flakes, skips, junit, json, shard = "1/1";
+    std::string baseline, flakes, skips, junit, json, shard = "1/1", report;
   };
   auto o = std::make_shared<Opts>();
   o->g.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -77,6 +79,7 @@ void register_gate(CLI::App& app, int& exit_code) {
   sub->add_option("--skips", o->skips, "Regular expressions of scenes not to run, one a line");
   sub->add_option("--junit", o->junit, "Write JUnit XML (one testcase a scene) to this file");
   sub->add_option("--json", o->json, "Write the results as JSON to this file");
+  sub->add_option("--report", o->report, "Write the HTML report into this folder (DIR/index.html; docs/reports.md)");
   sub->add_option("--shard", o->shard, "Run shard I of N (1-based; the k-th scene by name is in shard k mod N + 1)")
       ->capture_default_str();
   sub->add_option("--jobs", o->g.jobs, "Worker processes (default: the number of cores)");
@@ -107,6 +110,7 @@ void register_gate(CLI::App& app, int& exit_code) {
     if (!o->flakes.empty()) g.flakes = o->flakes;
     if (!o->skips.empty()) g.skips = o->skips;
     g.program = self_path();
+    if (!o->report.empty()) g.report_dir = std::filesystem::path(o->report);
     g.progress = ::isatty(2) != 0;
     g.command = "rasterproof gate --suite " + g.suite.string() + " --target " + g.target;
     for (const auto& f : g.inject) g.command += " --inject " + f;
@@ -127,6 +131,14 @@ void register_gate(CLI::App& app, int& exit_code) {
     if (!o->json.empty() &&
         !write_file(o->json, [&](std::ostream& out) { out << reports::to_json(run.results).dump(1) << "\n"; }))
       rc = rc ? rc : 3;
+    if (!o->report.empty()) {
+      gate::ReportOptions ro;
+      ro.out = o->report;
+      ro.render = gate::ReportRender::none;  // the workers wrote every case's folder
+      ro.program = g.program;
+      const int r = gate::write_report(run.results, ro, std::cerr);
+      if (r) rc = rc ? rc : r;
+    }
     exit_code = rc;
   });
 }

@@ -1,6 +1,6 @@
 # The CI gate: suites and their manifests, baselines, worker processes, reference images
 # (gate/gate.hpp, docs/gate.md).
-add_library(rasterproof_gate suite.cpp expectations.cpp run_case.cpp reduce_case.cpp worker.cpp pool.cpp gate.cpp
+add_library(rasterproof_gate suite.cpp expectations.cpp run_case.cpp reduce_case.cpp worker.cpp pool.cpp gate.cpp report.cpp
             reference_images.cpp)
 # GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s std::regex compiler at -O1 (the
 # sanitizer build), a false positive about the library's own code; the one file that compiles
@@ -10,7 +10,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 target_include_directories(rasterproof_gate PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_gate
-  PUBLIC rasterproof_reports rasterproof_reduce rasterproof_known_failures rasterproof_generators rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
+  PUBLIC rasterproof_reports rasterproof_report_html rasterproof_case_artifacts rasterproof_reduce rasterproof_known_failures rasterproof_generators rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_scene
   PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
 
 # Fuzzing campaigns run on the gate's worker processes (fuzz/campaign.hpp).

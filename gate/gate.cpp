@@ -8,6 +8,7 @@
 #include "gate/pool.hpp"
 #include "gate/suite.hpp"
 #include "gate/worker.hpp"
+#include "reports/html.hpp"
 
 namespace rasterproof::gate {
 
@@ -114,6 +115,12 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   std::vector<std::string> argv = {o.program, "gate-worker"};
   for (std::string& a : worker_arguments(wc)) argv.push_back(std::move(a));
   WorkerPool pool(argv, std::max(1, std::min<int>(o.jobs, int(cases.size()))), o.timeout_s, 120, o.env);
+  // A scene's job; with a report, its worker writes the case's folder too.
+  const auto job = [&](std::size_t i) {
+    Job j{i, cases[i].name, cases[i].path.string(), {}};
+    if (o.report_dir) j.request["artifacts"] = (*o.report_dir / "cases" / reports::case_slug(cases[i].name)).string();
+    return j;
+  };
   std::size_t to_run = 0;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (ex.skips.matches(cases[i].name)) {
@@ -125,7 +132,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
       is_done[i] = true;
       continue;
     }
-    pool.submit({i, cases[i].name, cases[i].path.string(), {}});
+    pool.submit(job(i));
     ++to_run;
   }
 
@@ -168,12 +175,12 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
         final_result = std::move(res);
       } else {
         p.first = std::move(res);
-        pool.submit({i, cases[i].name, cases[i].path.string(), {}});
+        pool.submit(job(i));
       }
     } else if (res.status == Status::pass || p.attempts > o.retries) {
       final_result = decided_by_rerun(p, res.status == Status::pass);
     } else {
-      pool.submit({i, cases[i].name, cases[i].path.string(), {}});
+      pool.submit(job(i));
     }
     if (!final_result) continue;
     if (final_result->attempts < p.attempts) final_result->attempts = p.attempts;

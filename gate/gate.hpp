@@ -32,6 +32,9 @@ struct GateOptions {
   bool progress = false;  // a progress line on `progress_out` (a terminal)
   std::string command;    // the command line, recorded in the results
   std::string program;    // this program's path: workers run `program gate-worker ...`
+  // With a report: each scene's worker writes its report folder, REPORT/cases/SLUG
+  // (reports/case_artifacts.hpp, reports::case_slug).
+  std::optional<std::filesystem::path> report_dir;
 };
 
 struct GateRun {

@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <exception>
+#include <iostream>
 
 #include "fuzz/known_failures.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
+#include "reports/case_artifacts.hpp"
 #include "scene/features.hpp"
 #include "scene/json.hpp"
 #include "targets/vulkan_target.hpp"
@@ -55,7 +57,7 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
 
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
                              const std::string& name, const std::filesystem::path& scene_file,
-                             std::size_t max_violations) {
+                             std::size_t max_violations, const std::filesystem::path* artifacts) {
   const auto t0 = Clock::now();
   scene::LoadResult lr = scene::load_scene_file(scene_file);
   if (!lr.ok()) {
@@ -69,7 +71,7 @@ reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionPr
     if (lr.errors.size() > 1) c.message += " (and " + std::to_string(lr.errors.size() - 1) + " more)";
     return c;
   }
-  reports::CaseResult c = run_scene(target, profile, name, *lr.scene, max_violations);
+  reports::CaseResult c = run_scene(target, profile, name, *lr.scene, max_violations, true, artifacts);
   c.path = scene_file.string();
   c.seconds = since(t0);
   return c;
@@ -88,9 +90,11 @@ reports::CaseResult new_case(const std::string& name, const scene::Scene& s) {
 
 // The rest of a case once the target has rendered it: the validation layer's say, the
 // reference render (for the exact / permitted split of the passing pixels; without it every
-// passing pixel counts as permitted), the judge, the known failures.
+// passing pixel counts as permitted), the judge, the known failures, the report folder.
 void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& profile, const scene::Scene& s,
-                    targets::RenderResult& rr, std::size_t max_violations, bool exact_split, reports::CaseResult& c) {
+                    targets::RenderResult& rr, std::size_t max_violations, bool exact_split, reports::CaseResult& c,
+                    const std::filesystem::path* artifacts = nullptr) {
+  exact_split = exact_split || artifacts != nullptr;
   image::Framebuffer reference;
   try {
     if (rr.ok()) {
@@ -114,13 +118,20 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
   record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
   if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, s, rr.fb, v);
+  if (artifacts) {
+    try {
+      reports::write_case_artifacts(s, rr.fb, &reference, profile, v, *artifacts);
+    } catch (const std::exception& e) {
+      std::cerr << "rasterproof: cannot write the report folder " << artifacts->string() << ": " << e.what() << "\n";
+    }
+  }
 }
 
 }  // namespace
 
 reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
                               const std::string& name, const scene::Scene& s, std::size_t max_violations,
-                              bool exact_split) {
+                              bool exact_split, const std::filesystem::path* artifacts) {
   reports::CaseResult c = new_case(name, s);
   const auto t0 = Clock::now();
   targets::RenderResult rr;
@@ -131,7 +142,7 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
     rr.message = std::string("target error: ") + e.what();
   }
   c.render_seconds = since(t0);
-  judge_rendered(target, profile, s, rr, max_violations, exact_split, c);
+  judge_rendered(target, profile, s, rr, max_violations, exact_split, c, artifacts);
   c.seconds = since(t0);
   return c;
 }

@@ -19,10 +19,12 @@
 namespace rasterproof::gate {
 
 // The same for a scene already in memory (a generated case): `name` names it in the result.
-// `exact_split` false skips the reference render (as run_scenes below).
+// `exact_split` false skips the reference render (as run_scenes below). With `artifacts`, the
+// case's report folder is written there too (reports/case_artifacts.hpp; the reference is then
+// rendered whatever `exact_split` says).
 reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionProfile& profile,
                               const std::string& name, const scene::Scene& s, std::size_t max_violations = 5,
-                              bool exact_split = true);
+                              bool exact_split = true, const std::filesystem::path* artifacts = nullptr);
 
 // Many scenes rendered together (Target::render_many: one submission on the Vulkan target), then
 // each judged; results in the scenes' order, each with an equal share of the render time.
@@ -36,6 +38,6 @@ std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracl
 // The first `max_violations` violations are kept in the result.
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
                              const std::string& name, const std::filesystem::path& scene_file,
-                             std::size_t max_violations = 5);
+                             std::size_t max_violations = 5, const std::filesystem::path* artifacts = nullptr);
 
 }  // namespace rasterproof::gate

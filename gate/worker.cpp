@@ -61,11 +61,12 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 // {"generate": {"seed": S, "dist": D}}: the campaign's case S.
 reports::CaseResult run_generated(targets::Target& target, const oracles::PrecisionProfile& profile,
-                                  const std::string& name, const nlohmann::json& g) {
+                                  const std::string& name, const nlohmann::json& g,
+                                  const std::filesystem::path* artifacts) {
   const auto t0 = Clock::now();
   const scene::Scene s = fuzz::campaign_scene(g.value("seed", std::uint64_t{0}), g.value("dist", ""));
   const double gen_s = since(t0);
-  reports::CaseResult r = run_scene(target, profile, name, s, 5, false);  // as a batch's cases
+  reports::CaseResult r = run_scene(target, profile, name, s, 5, false, artifacts);  // as a batch's cases
   r.generate_seconds = gen_s;
   return r;
 }
@@ -168,10 +169,12 @@ int worker_main(const WorkerConfig& config, int result_fd) {
       return 3;
     }
     nlohmann::json reply;
+    const std::filesystem::path dir = req.value("artifacts", "");
+    const std::filesystem::path* artifacts = dir.empty() ? nullptr : &dir;
     if (req.contains("batch")) reply = {{"results", run_batch(*target, profile, req["batch"])}};
     else if (req.contains("reduce")) reply = run_reduce(*target, profile, req.value("name", ""), req["reduce"]);
-    else if (req.contains("generate")) reply = {{"result", reports::to_json(run_generated(*target, profile, req.value("name", ""), req["generate"]))}};
-    else reply = {{"result", reports::to_json(run_case(*target, profile, req.value("name", ""), req.value("path", "")))}};
+    else if (req.contains("generate")) reply = {{"result", reports::to_json(run_generated(*target, profile, req.value("name", ""), req["generate"], artifacts))}};
+    else reply = {{"result", reports::to_json(run_case(*target, profile, req.value("name", ""), req.value("path", ""), 5, artifacts))}};
     reply["id"] = req["id"];
     if (!write_line(result_fd, reply)) return 3;
   }

@@ -16,6 +16,8 @@
 //     with "images", DIR/{scene,minimal}-{target,reference}.png are written too), answered
 //     {"id": N, "result": ..., "reduced": SCENE, "reduce": {"tests", "accepted", "seconds",
 //     "budget_exhausted", "size_before", "size_after"}}.
+//   A path or generate request with "artifacts": DIR also writes the case's report folder there
+//   (reports/case_artifacts.hpp).
 // The worker exits 0 at the end of its input. Its standard output is not used (drivers may write
 // there); its standard error is kept by the gate and shown when the worker dies.
 #pragma once

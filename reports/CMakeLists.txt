@@ -2,3 +2,21 @@
 add_library(rasterproof_reports results.cpp junit.cpp summary.cpp)
 target_include_directories(rasterproof_reports PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_reports PUBLIC nlohmann_json::nlohmann_json PRIVATE rasterproof_warnings)
+
+if(TARGET rasterproof_oracles)
+  # A case's files for the HTML report (reports/case_artifacts.hpp): they need the oracles.
+  find_package(ZLIB REQUIRED)
+  add_library(rasterproof_case_artifacts case_artifacts.cpp)
+  target_link_libraries(rasterproof_case_artifacts PUBLIC rasterproof_oracles rasterproof_scene
+                        PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json rasterproof_warnings)
+endif()
+
+# The HTML report (reports/html.hpp); its style and script are compiled in from assets/.
+set(RP_ASSETS_CPP "${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp")
+add_custom_command(OUTPUT "${RP_ASSETS_CPP}"
+  COMMAND "${CMAKE_COMMAND}" -DOUT=${RP_ASSETS_CPP} -DCSS=${CMAKE_CURRENT_SOURCE_DIR}/assets/report.css
+          -DJS=${CMAKE_CURRENT_SOURCE_DIR}/assets/report.js -P "${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake"
+  DEPENDS assets/report.css assets/report.js embed_assets.cmake
+  COMMENT "Embedding the report's style and script")
+add_library(rasterproof_report_html html.cpp "${RP_ASSETS_CPP}")
+target_link_libraries(rasterproof_report_html PUBLIC rasterproof_reports PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
