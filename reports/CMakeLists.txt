@@ -20,3 +20,21 @@ add_custom_command(OUTPUT "${RP_ASSETS_CPP}"
   COMMENT "Embedding the report's style and script")
 add_library(rasterproof_report_html html.cpp "${RP_ASSETS_CPP}")
 target_link_libraries(rasterproof_report_html PUBLIC rasterproof_reports PRIVATE nlohmann_json::nlohmann_json rasterproof_warnings)
+
+if(BUILD_TESTING AND TARGET rasterproof_case_artifacts AND TARGET rasterproof_pipeline)
+  include(GoogleTest)
+  add_executable(reports_tests tests/case_artifacts_test.cpp)
+  target_link_libraries(reports_tests PRIVATE rasterproof_case_artifacts rasterproof_report_html rasterproof_pipeline
+                        ZLIB::ZLIB GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(reports_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(reports_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
+# The report in a real browser: Debian's chromium through chromium-driver and python3-selenium
+# (docs/reports.md, "Tested in a real browser"); exit 77 (skipped) only where they are absent.
+if(BUILD_TESTING AND TARGET rasterproof_case_artifacts)
+  add_test(NAME report_browser_tests
+    COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/report_browser_test.py"
+            "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/report-browser-test")
+  set_tests_properties(report_browser_tests PROPERTIES LABELS "cli;report" TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()

@@ -14,6 +14,7 @@
 #include <zlib.h>
 
 #include "oracles/envelope.hpp"
+#include "scene/enums.hpp"
 #include "scene/json.hpp"
 
 namespace rasterproof::reports {
@@ -84,8 +85,7 @@ double depth_stored(const image::Framebuffer& fb, std::size_t i) {
   return double(fb.depth[i]);
 }
 
-// One scalar per pixel of a tile: u8 (Sub-filtered by rows: each byte less its left
-// neighbour) or little-endian f32.
+// One scalar per pixel of a tile: u8 or f32 (stored filtered: filter() below).
 struct Plane {
   std::string name;
   bool f32 = false;
@@ -97,6 +97,28 @@ struct Plane {
     bytes.insert(bytes.end(), b, b + 4);
   }
 };
+
+// Each row of a w x h byte image less its left neighbour (PNG's Sub filter), in place.
+void sub_filter(std::uint8_t* p, std::uint32_t w, std::uint32_t h) {
+  for (std::uint32_t r = 0; r < h; ++r)
+    for (std::uint32_t x = w - 1; x > 0; --x) p[r * w + x] = std::uint8_t(p[r * w + x] - p[r * w + x - 1]);
+}
+
+// A plane as it is stored: u8 Sub-filtered; f32 split into its four bytes (byte k of every
+// value, k = 0..3 little-endian), each such byte image Sub-filtered. Smooth values (depth,
+// shading) then compress about ten times better than their plain floats.
+void filter(Plane& q, std::uint32_t w, std::uint32_t h) {
+  const std::size_t n = std::size_t(w) * h;
+  if (!q.f32) {
+    sub_filter(q.bytes.data(), w, h);
+    return;
+  }
+  std::vector<std::uint8_t> split(q.bytes.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t k = 0; k < 4; ++k) split[k * n + i] = q.bytes[i * 4 + k];
+  for (std::size_t k = 0; k < 4; ++k) sub_filter(split.data() + k * n, w, h);
+  q.bytes = std::move(split);
+}
 
 struct Frame {
   const scene::Scene& s;
@@ -194,11 +216,7 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
       const int vc = pc == oracles::PixelClass::exact ? 0 : pc == oracles::PixelClass::permitted ? 1 : 2;
       std::memcpy(&f.verdict_png[i * 4], kColour[vc], 4);
     }
-  for (Plane& q : pl) {
-    if (q.f32) continue;
-    for (std::uint32_t r = 0; r < h; ++r)
-      for (std::uint32_t x = w - 1; x > 0; --x) q.bytes[r * w + x] = std::uint8_t(q.bytes[r * w + x] - q.bytes[r * w + x - 1]);
-  }
+  for (Plane& q : pl) filter(q, w, h);
   return pl;
 }
 
@@ -343,6 +361,7 @@ nlohmann::json write_case_artifacts(const scene::Scene& s, const image::Framebuf
     reason_names.push_back(oracles::reason_name(static_cast<oracles::Reason>(r)));
   nlohmann::json j = {{"width", target.width}, {"height", target.height}, {"tile", kArtifactTile},
                       {"color_format", f.rgba8 ? "rgba8" : "rgba32f"}, {"depth", f.depth}, {"stencil", f.stencil},
+                      {"depth_format", f.depth ? std::string(scene::to_string(s.framebuffer.depth)) : "none"},
                       {"profile", v.profile}, {"exact", v.exact}, {"permitted", v.permitted},
                       {"violation", v.violation}, {"by_reason", reasons}, {"reason_names", reason_names},
                       {"reference", reference != nullptr}, {"detailed", std::min(v.violations.size(), kMaxDetailedPixels)}};

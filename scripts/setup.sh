@@ -14,10 +14,12 @@ PACKAGES=(
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   # the gate's end-to-end tests read its JSON and JUnit
   jq libxml2-utils
-  # scene files and images
-  libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libglm-dev
+  # scene files and images; the report's verdict tiles are zlib-compressed
+  libopenimageio-dev openimageio-tools nlohmann-json3-dev libcli11-dev libglm-dev zlib1g-dev
+  # the HTML report's tests drive headless Chromium (reports/tests/report_browser_test.py)
+  chromium chromium-driver python3-selenium
 )
-# Report tests (headless Chromium) come with the report component.
+# More packages for a local experiment: RASTERPROOF_EXTRA_PACKAGES="a b".
 if [ -n "${RASTERPROOF_EXTRA_PACKAGES:-}" ]; then
   read -r -a extra <<<"$RASTERPROOF_EXTRA_PACKAGES"
   PACKAGES+=("${extra[@]}")

@@ -38,7 +38,14 @@
     return new Uint8Array(await new Response(stream).arrayBuffer());
   }
 
-  // A tile: planes in the header's order, each w*h values; u8 planes undo the row Sub filter.
+  // Undoes the Sub filter of a w x h byte image in place (each byte was less its left neighbour).
+  function unSub(p, w, h) {
+    for (let y = 0; y < h; ++y)
+      for (let x = 1; x < w; ++x) p[y * w + x] = (p[y * w + x] + p[y * w + x - 1]) & 255;
+  }
+
+  // A tile: planes in the header's order, each w*h values. A u8 plane is one Sub-filtered byte
+  // image; an f32 plane four, byte k of every value (little-endian), each Sub-filtered.
   async function decodeTile(h, data) {
     const bin = Uint8Array.from(atob(data), function (c) { return c.charCodeAt(0); });
     const raw = await inflate(bin);
@@ -46,12 +53,16 @@
     let off = 0;
     for (const [name, type] of h.planes) {
       if (type === 'f32') {
-        planes[name] = new Float32Array(raw.slice(off, off + 4 * n).buffer);
+        const split = raw.slice(off, off + 4 * n), bytes = new Uint8Array(4 * n);
+        for (let k = 0; k < 4; ++k) {
+          unSub(split.subarray(k * n, (k + 1) * n), h.w, h.h);
+          for (let i = 0; i < n; ++i) bytes[i * 4 + k] = split[k * n + i];
+        }
+        planes[name] = new Float32Array(bytes.buffer);
         off += 4 * n;
       } else {
         const p = raw.slice(off, off + n);
-        for (let y = 0; y < h.h; ++y)
-          for (let x = 1; x < h.w; ++x) p[y * h.w + x] = (p[y * h.w + x] + p[y * h.w + x - 1]) & 255;
+        unSub(p, h.w, h.h);
         planes[name] = p;
         off += n;
       }
@@ -133,8 +144,9 @@
       tr.appendChild(el('td', ok ? 'inside' : 'OUTSIDE'));
       table.appendChild(tr);
     };
-    for (const c of ['r', 'g', 'b', 'a']) rowOf(c, c);
-    if (info.depth) rowOf('depth', 'z');
+    for (const c of ['r', 'g', 'b', 'a']) rowOf(c + (info.color_format === 'rgba8' ? ' (0-255)' : ''), c);
+    // Stored units (the attachment's): UNORM depth as the integer k of k / (2^n - 1).
+    if (info.depth) rowOf('depth (' + info.depth_format + (info.depth_format === 'd32f' ? ')' : ' integer)'), 'z');
     if (info.stencil) rowOf('stencil', 's');
     box.appendChild(table);
     if (code >= 2) {
