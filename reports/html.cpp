@@ -386,9 +386,9 @@ std::string campaign_tables(const nlohmann::json& res, const std::map<std::strin
        kv_table({{"cases (this run)", std::to_string(run.value("cases", 0))},
                  {"wall time (this run)", num(run.value("wall_seconds", 0.0), 1) + " s"},
                  {"cases per second", num(run.value("cases_per_second", 0.0), 1)},
-                 {"time in workers", "generate " + num(sec.value("generate", 0.0), 1) + " s, render " +
-                                         num(sec.value("render", 0.0), 1) + " s, judge " + num(sec.value("judge", 0.0), 1) +
-                                         " s, reduce " + num(sec.value("reduce", 0.0), 1) + " s"}});
+                 {"time in workers", "generate " + num(sec.value("generate", 0.0), 2) + " s, render " +
+                                         num(sec.value("render", 0.0), 2) + " s, judge " + num(sec.value("judge", 0.0), 2) +
+                                         " s, reduce " + num(sec.value("reduce", 0.0), 2) + " s"}});
   const nlohmann::json& fails = res.value("failures", nlohmann::json::array());
   h += "<h2 id=\"regressions\">New signatures (" + std::to_string(fails.size()) + ")</h2>";
   if (fails.empty()) {
