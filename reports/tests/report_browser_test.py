@@ -12,8 +12,11 @@ usage: report_browser_test.py RASTERPROOF SOURCE_DIR WORK_DIR
    files. Screenshots of the index and of the case page with the inspector open are saved.
 2. The same report rebuilt from the saved JSON alone (`rasterproof report`): the failing cases'
    images are rendered again and their pages work.
-3. A short campaign with a fault injected (`rasterproof fuzz --report`): its index counts and new
-   signatures, and the first signature's case page and inspector.
+3. A target whose standard error is markup: its Crash page shows it as text, and nothing runs.
+4. `rasterproof check --report` on one scene with a fault: its page and inspector (depth too).
+5. A short campaign with a fault injected (`rasterproof fuzz --report`): its index counts and new
+   signatures, fault sensitivity, the first signature's case page and inspector, its reduced
+   scene's page.
 Exit 77 (skip) only when Chromium, chromedriver or selenium is not installed.
 """
 import json
@@ -179,6 +182,44 @@ def rebuilt_report(driver, js):
     network_clean(driver, "rebuilt report")
 
 
+def hostile_target(driver):
+    """A target whose standard error is markup: its Crash page shows it as text."""
+    from selenium.webdriver.common.by import By
+    adapter = os.path.join(WORK, "hostile-adapter.sh")
+    with open(adapter, "w") as f:
+        f.write('#!/bin/sh\nif [ "$1" = describe ]; then exec "%s" exec-adapter "$@"; fi\n'
+                "echo '<script>window.__pwned=3</script><img src=x onerror=window.__pwned=4>' >&2\nexit 3\n" % RP)
+    os.chmod(adapter, 0o755)
+    suite = os.path.join(WORK, "one-scene")
+    os.makedirs(suite)
+    shutil.copy(os.path.join(SRC, "goldens", "demos", "pipeline-split-square.json"), suite)
+    rep = os.path.join(WORK, "hostile-target-report")
+    run(["gate", "--suite", suite, "--target", "exec:" + adapter, "--retries", "0", "--report", rep], [1])
+    driver.get(url(os.path.join(rep, "index.html")))
+    check(index_counts(driver).get("Crash") == 1, "hostile target: the index counts its Crash")
+    driver.find_element(By.LINK_TEXT, "pipeline-split-square").click()
+    body = driver.find_element(By.TAG_NAME, "body").text
+    check("<script>window.__pwned=3</script>" in body, "hostile target: its standard error is shown as text")
+    check(driver.execute_script("return window.__pwned === undefined && document.querySelectorAll('img[src=\"x\"]').length === 0"),
+          "hostile target: nothing from its standard error ran or rendered")
+
+
+def check_report(driver):
+    """`rasterproof check --report`: its page and inspector."""
+    from selenium.webdriver.common.by import By
+    rep, js = os.path.join(WORK, "check-report"), os.path.join(WORK, "check.json")
+    scene = os.path.join(SRC, "goldens", "demos", "pipeline-zbuffer.json")
+    run(["check", scene, "--target", "reference", "--inject", "fill-bottom-right", "--report", rep, "--json", js], [1])
+    with open(js) as f:
+        verdict = json.load(f)[0]
+    driver.get(url(os.path.join(rep, "index.html")))
+    check(index_counts(driver).get("Fail") == 1, "check report: the index counts its Fail")
+    driver.find_element(By.PARTIAL_LINK_TEXT, "pipeline-zbuffer").click()
+    text = inspect_first_violation(driver, {"violations": verdict["violations"]}, 8)
+    check("depth (d" in text, "check report: the inspector gives the depth with its format")
+    network_clean(driver, "check report")
+
+
 def campaign_report(driver):
     from selenium.webdriver.common.by import By
     out, rep = os.path.join(WORK, "campaign"), os.path.join(WORK, "campaign-report")
@@ -222,6 +263,8 @@ def main():
     try:
         js = gate_report(driver)
         rebuilt_report(driver, js)
+        hostile_target(driver)
+        check_report(driver)
         campaign_report(driver)
         errs = [e for e in browser.console_errors(driver)]
         check(not errs, "no script errors in the console%s" % ("" if not errs else ": " + "; ".join(errs[:3])))
