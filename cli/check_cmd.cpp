@@ -38,6 +38,7 @@ void register_check(CLI::App& app, int& exit_code) {
     std::vector<std::string> scenes, inject;
     std::string target = "reference", profile = "target", json, report;
     int show = 5;
+    double timeout_s = 60;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("check", "Render scenes on a target and judge every pixel");
@@ -52,6 +53,9 @@ void register_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--json", o->json, "Write the verdicts and statistics as JSON to this file");
   sub->add_option("--show", o->show, "Violations to print per scene")->capture_default_str();
+  sub->add_option("--timeout", o->timeout_s, "Seconds an exec target may take for a scene, reading its outputs included")
+      ->check(seconds_limit())
+      ->capture_default_str();
 #ifdef RASTERPROOF_HAVE_TARGETS
   sub->add_option("--report", o->report, "Write the HTML report into this folder (DIR/index.html; docs/reports.md)");
 #endif
@@ -68,10 +72,14 @@ void register_check(CLI::App& app, int& exit_code) {
       target_opt.faults.add(*f);
     }
     std::string error;
-    std::unique_ptr<targets::Target> tgt = targets::make_target(o->target, target_opt.faults, error);
+    targets::TargetOptions topt;
+    topt.inject = target_opt.faults;
+    topt.exec_timeout_s = o->timeout_s;
+    bool target_error = false;
+    std::unique_ptr<targets::Target> tgt = targets::make_target(o->target, topt, error, &target_error);
     if (!tgt) {
       std::cerr << "rasterproof check: " << error << "\n";
-      exit_code = 2;
+      exit_code = target_error ? 3 : 2;
       return;
     }
     oracles::PrecisionProfile profile;
@@ -203,7 +211,7 @@ void register_check(CLI::App& app, int& exit_code) {
     }
     if (!o->json.empty()) {
       std::ofstream out(o->json);
-      out << report.dump(1) << "\n";
+      out << report.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
       if (!out) {
         std::cerr << "rasterproof check: cannot write " << o->json << "\n";
         worst = std::max(worst, 3);

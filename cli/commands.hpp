@@ -4,8 +4,26 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace rasterproof::cli {
+
+// A time limit in seconds: a number in [0.001, 86400] (NaN, infinities and words refused).
+inline CLI::Validator seconds_limit() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double v = 0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(s, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != s.size() || !(v >= 0.001 && v <= 86400)) return "expected seconds in [0.001, 86400], got '" + s + "'";
+        return "";
+      },
+      "SECONDS");
+}
 
 void register_validate(CLI::App& app, int& exit_code);
 void register_render(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp

@@ -83,7 +83,7 @@ void register_gate(CLI::App& app, int& exit_code) {
   sub->add_option("--shard", o->shard, "Run shard I of N (1-based; the k-th scene by name is in shard k mod N + 1)")
       ->capture_default_str();
   sub->add_option("--jobs", o->g.jobs, "Worker processes (default: the number of cores)");
-  sub->add_option("--timeout", o->g.timeout_s, "Seconds a scene may take before it is a Timeout")->capture_default_str();
+  sub->add_option("--timeout", o->g.timeout_s, "Seconds a scene may take before it is a Timeout")->check(seconds_limit())->capture_default_str();
   sub->add_option("--env", o->g.env, "NAME=VALUE for the target's environment (repeatable; e.g. LP_NUM_THREADS=0)")
       ->allow_extra_args(false);
   sub->add_option("--retries", o->g.retries, "Reruns of an unexpected failure (a pass on a rerun is a Flake)")
@@ -129,7 +129,7 @@ void register_gate(CLI::App& app, int& exit_code) {
     if (!o->junit.empty() && !write_file(o->junit, [&](std::ostream& out) { reports::write_junit(run.results, out); }))
       rc = rc ? rc : 3;
     if (!o->json.empty() &&
-        !write_file(o->json, [&](std::ostream& out) { out << reports::to_json(run.results).dump(1) << "\n"; }))
+        !write_file(o->json, [&](std::ostream& out) { out << reports::to_json(run.results).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n"; }))
       rc = rc ? rc : 3;
     if (!o->report.empty()) {
       gate::ReportOptions ro;

@@ -95,7 +95,7 @@ void register_reduce(CLI::App& app, int& exit_code) {
   sub->add_option("--env", o->env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->add_option("--max-seconds", o->max_seconds, "Seconds the reduction may take")->capture_default_str();
   sub->add_option("--max-tests", o->max_tests, "Candidate scenes it may judge")->capture_default_str();
-  sub->add_option("--timeout", o->timeout_s, "Seconds one candidate may take")->capture_default_str();
+  sub->add_option("--timeout", o->timeout_s, "Seconds one candidate may take")->check(seconds_limit())->capture_default_str();
   sub->add_option("-o,--output", o->output, "Where to write the reduced scene")->required();
   sub->callback([o, &exit_code] {
     if (o->max_seconds < 0 || o->timeout_s <= 0) {

@@ -27,6 +27,7 @@ void register_render(CLI::App& app, int& exit_code) {
     std::string scene, target = "reference", color, depth, stencil;
     std::vector<std::string> inject;
     int subpixel_bits = pipeline::kDefaultSubpixelBits;
+    double timeout_s = 60;
   };
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("render", "Render a scene on a target and write its images");
@@ -38,6 +39,9 @@ void register_render(CLI::App& app, int& exit_code) {
   sub->add_option("--depth", o->depth, "Depth image to write (.exr)");
   sub->add_option("--stencil", o->stencil, "Stencil image to write (.png)");
   sub->add_option("--subpixel-bits", o->subpixel_bits, "Subpixel precision bits of the reference")
+      ->capture_default_str();
+  sub->add_option("--timeout", o->timeout_s, "Seconds an exec target may take, reading its outputs included")
+      ->check(seconds_limit())
       ->capture_default_str();
   sub->callback([o, &exit_code] {
     pipeline::RenderOptions opt;
@@ -78,10 +82,14 @@ void register_render(CLI::App& app, int& exit_code) {
     std::unique_ptr<targets::Target> target;
     if (o->target != "reference") {
       std::string error;
-      target = targets::make_target(o->target, opt.faults, error);
+      targets::TargetOptions topt;
+      topt.inject = opt.faults;
+      topt.exec_timeout_s = o->timeout_s;
+      bool target_error = false;
+      target = targets::make_target(o->target, topt, error, &target_error);
       if (!target) {
         std::cerr << "rasterproof render: " << error << "\n";
-        exit_code = 2;
+        exit_code = target_error ? 3 : 2;
         return;
       }
     }

@@ -44,7 +44,7 @@ void register_report(CLI::App& app, int& exit_code) {
   sub->add_option("--render", o->render, "Cases without saved images to render again: failing, all or none")
       ->capture_default_str();
   sub->add_option("--jobs", o->r.jobs, "Worker processes rendering images");
-  sub->add_option("--timeout", o->r.timeout_s, "Seconds a case may take to render")->capture_default_str();
+  sub->add_option("--timeout", o->r.timeout_s, "Seconds a case may take to render")->check(seconds_limit())->capture_default_str();
   sub->add_option("--env", o->r.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->callback([o, &exit_code] {
     gate::ReportOptions r = o->r;

@@ -146,7 +146,7 @@ void save_failure(const fs::path& out, const Tally::Sig& s, const std::string& s
   const fs::path dir = out / s.dir;
   fs::create_directories(dir);
   scene::save_scene_file(campaign_scene(s.first_seed, s.dist), dir / "scene.json");
-  std::ofstream(dir / "result.json") << line.dump(1) << "\n";
+  std::ofstream(dir / "result.json") << line.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::ofstream(dir / "signature.txt") << signature << "\n";
 }
 
@@ -255,7 +255,7 @@ int merge_campaigns(const std::vector<fs::path>& in, const fs::path& out, std::o
   {
     std::ofstream o(out / "cases.jsonl");
     for (const auto& [k, j] : cases) {
-      o << j.dump() << "\n";
+      o << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
       t.add(j);
     }
   }
@@ -275,7 +275,7 @@ int merge_campaigns(const std::vector<fs::path>& in, const fs::path& out, std::o
   o.seed = identity["seed"];
   o.inject = identity["inject"].get<std::vector<std::string>>();
   o.env = identity["env"].get<std::vector<std::string>>();
-  std::ofstream(out / "results.json") << results_json(o, t, 0, 0).dump(1) << "\n";
+  std::ofstream(out / "results.json") << results_json(o, t, 0, 0).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   msg << "== merged " << in.size() << " folder(s): " << t.done.size() << " case(s), " << t.signatures.size()
       << " new signature(s) -> " << out.string() << "\n";
   return 0;
@@ -298,10 +298,10 @@ void save_reduction(const fs::path& dir, const std::string& signature, const gat
     figures["error"] = "the reduction ended " + std::string(reports::to_string(f.result.status)) + ": " + f.result.message;
   } else if (reduced) {
     std::ofstream(dir / "minimal.json") << f.reply["reduced"].dump(2) << "\n";
-    std::ofstream(dir / "minimal-result.json") << f.reply["result"].dump(1) << "\n";
+    std::ofstream(dir / "minimal-result.json") << f.reply["result"].dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     figures["same_signature"] = reports::signature(f.result) == signature;
   }
-  std::ofstream(dir / "reduction.json") << figures.dump(1) << "\n";
+  std::ofstream(dir / "reduction.json") << figures.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 }  // namespace
@@ -400,7 +400,7 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
     line["t"] = elapsed();  // seconds since this run started
     const bool first_of_signature = t.add(line);
     ++run_cases;
-    if (!gate::write_all(fd, line.dump() + "\n")) return false;
+    if (!gate::write_all(fd, line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")) return false;
     if (first_of_signature) {
       const std::string sig = line["signature"].get<std::string>();
       save_failure(o.out, t.signatures.at(sig), sig, line);
@@ -443,7 +443,7 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
   pool.stop();
   ::close(fd);
   const nlohmann::json res = results_json(o, t, elapsed(), run_cases);
-  std::ofstream(o.out / "results.json") << res.dump(1) << "\n";
+  std::ofstream(o.out / "results.json") << res.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   out << "== " << t.done.size() << " case(s) on " << pool.hello().value("target", o.target) << " in "
       << o.out.string() << " (" << run_cases << " this run, "
       << res["this_run"]["cases_per_second"].get<double>() << " cases/s)\n";

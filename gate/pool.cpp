@@ -1,5 +1,7 @@
 #include "gate/pool.hpp"
 
+#include "scene/utf8.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -144,7 +146,7 @@ bool WorkerPool::start(std::string& error) {
       read_err(w);
       if (!read_out(w) && !w.said_hello) {
         error = start_error_.empty() ? describe_exit(0) : start_error_;
-        if (!w.err_tail.empty()) error += "; its stderr: " + w.err_tail;
+        if (!w.err_tail.empty()) error += "; its stderr: " + valid_utf8(w.err_tail);
         return false;
       }
       if (!w.said_hello && Clock::now() > w.deadline) {
@@ -249,7 +251,7 @@ void WorkerPool::worker_died(Worker& w, const std::string& why, reports::Status 
     c.status = status;
     c.attempts = 1;
     c.message = why;
-    c.stderr_tail = w.err_tail;
+    c.stderr_tail = valid_utf8(w.err_tail);
     if (status == reports::Status::timeout) c.seconds = timeout_s_;
     done_.push_back({w.job->id, std::move(c), nullptr});
     w.job.reset();
@@ -290,7 +292,7 @@ void WorkerPool::dispatch() {
     // Until its hello a fresh worker has the start-up limit; the scene's own starts at the hello.
     w.deadline = Clock::now() + seconds(w.said_hello ? job_timeout(job) : start_timeout_s_);
     w.job = std::move(job);
-    if (!write_all(w.in, req.dump() + "\n")) {
+    if (!write_all(w.in, req.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n")) {
       int status = 0;
       ::waitpid(w.pid, &status, 0);
       w.pid = -1;
@@ -360,7 +362,7 @@ std::vector<std::string> WorkerPool::finish(double grace_s) {
         read_err(w);
         if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0))
           problems.push_back(describe_exit(status) + " at the end of the run" +
-                             (w.err_tail.empty() ? "" : "; its stderr: " + w.err_tail));
+                             (w.err_tail.empty() ? "" : "; its stderr: " + valid_utf8(w.err_tail)));
         break;
       }
       if (Clock::now() > deadline) {

@@ -76,7 +76,7 @@ std::vector<std::string> run_env(const std::vector<std::string>& saved, const st
 
 bool write_json(const fs::path& p, const nlohmann::json& j, std::ostream& msg) {
   std::ofstream out(p);
-  out << j.dump(1) << "\n";
+  out << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!out) msg << "rasterproof report: cannot write " << p.string() << "\n";
   return bool(out);
 }

@@ -30,7 +30,7 @@ namespace rasterproof::gate {
 namespace {
 
 // Writes one line to `fd` in full; false when the gate has gone.
-bool write_line(int fd, const nlohmann::json& j) { return write_all(fd, j.dump() + "\n"); }
+bool write_line(int fd, const nlohmann::json& j) { return write_all(fd, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"); }
 
 // Builds the target and the profile the config names; on failure says why.
 std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionProfile& profile,

@@ -3,6 +3,7 @@
 #include "oracles/texture_envelope.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <bit>
 #include <cmath>
 #include <functional>
@@ -19,6 +20,15 @@ using M4 = std::array<std::array<double, 4>, 4>;
 
 constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
 constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
+// A triangle whose every vertex has w below this fraction of its largest coordinate: some vertex
+// lies outside the view volume (|x| or |y| > w), and a device clipping it in binary32 (each
+// operation within about 1 part in 10^5, fundamentals.adoc, Floating-Point Computation) moves
+// the new vertex, which has |x| or |y| = w' <= the largest w, by about 10^-5 of the coordinates:
+// at least ten times its own w, so ten times the view volume in normalized device coordinates.
+// Whether such a triangle covers any given pixel depends on the device's arithmetic and on
+// any w threshold of its own (the reference pipeline keeps w >= FLT_MIN, the exact clipper here
+// 2^-60): it is `wild` (MAY everywhere). A ratio, dimensionless.
+constexpr double kIndeterminateClipW = 0x1p-20;
 // Relative error (unitless) of the barycentric weight of a clipped vertex as a device computes
 // it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
 constexpr double kClipLambdaErrorSpec = 0x1p-19;
@@ -205,6 +215,19 @@ struct VertexIn {
   std::array<Iv, 4> color;
   std::uint64_t key = 0;
 };
+
+// Every vertex of the triangle has 0 < w < kIndeterminateClipW times its largest coordinate
+// (w <= 0 everywhere: the exact clipper culls it, as every device must).
+template <class Assembled>
+bool indeterminate_clip(const std::vector<VertexIn>& vin, const Assembled& a) {
+  double wmax = -std::numeric_limits<double>::infinity(), cmax = 0;
+  for (int k = 0; k < 3; ++k) {
+    const VertexIn& v = vin[a.v[std::size_t(k)]];
+    wmax = std::max(wmax, v.pos[3].hi);
+    for (int c = 0; c < 3; ++c) cmax = std::max(cmax, v.pos[std::size_t(c)].mag());
+  }
+  return wmax > 0 && wmax < kIndeterminateClipW * cmax;
+}
 
 // Clip -> screen vertex. False when out of the modelled range (the primitive becomes wild).
 bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p,
@@ -1156,6 +1179,10 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
       bool all_finite = true;
       for (int k = 0; k < a.count; ++k) all_finite = all_finite && finite[a.v[k]];
       if (!all_finite) {  // NaN/Inf positions: undefined (docs/spec-rules.md §0) -> MAY everywhere
+        wild_prim(int(pi), PrimKind::triangle);
+        continue;
+      }
+      if (a.count == 3 && indeterminate_clip(vin, a)) {
         wild_prim(int(pi), PrimKind::triangle);
         continue;
       }

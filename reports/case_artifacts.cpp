@@ -289,7 +289,7 @@ void write_details(const Frame& f, const fs::path& dir) {
                    {"primitive", x.primitive}, {"bound", x.bound}, {"fragments", std::move(fr)}});
   }
   std::ofstream o(dir / "details.js");
-  o << "rasterproof_details(" << out.dump() << "," << f.v.violations.size() << ");\n";
+  o << "rasterproof_details(" << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "," << f.v.violations.size() << ");\n";
 }
 
 image::Framebuffer display(std::uint32_t w, std::uint32_t h, std::vector<std::uint8_t> rgba) {
@@ -370,7 +370,7 @@ nlohmann::json write_case_artifacts(const scene::Scene& s, const image::Framebuf
     j["diff"] = {{"max_lsb", d.max_lsb}, {"mean_lsb", d.mean_lsb}, {"psnr_db", end_json(d.psnr_db)},
                  {"differing", d.differing}, {"over_threshold", d.over_threshold}, {"threshold_lsb", kDiffThresholdLsb}};
   }
-  std::ofstream(dir / "case.json") << j.dump(1) << "\n";
+  std::ofstream(dir / "case.json") << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return j;
 }
 

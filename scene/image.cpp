@@ -7,11 +7,16 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
+
+#include <sys/stat.h>
+#include <cerrno>
 
 namespace rasterproof::image {
 
 namespace {
 namespace OIIO_ = OIIO;
+using Size = std::pair<std::uint32_t, std::uint32_t>;
 
 std::uint8_t unorm8(float v) { return static_cast<std::uint8_t>(float_to_unorm(v, 8)); }
 
@@ -40,21 +45,47 @@ struct Raw {
   std::vector<float> px;
 };
 
-std::unique_ptr<OIIO_::ImageInput> open_input(const std::filesystem::path& path) {
-  OIIO_::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // keep alpha unassociated (no premultiply)
-  return OIIO_::ImageInput::open(path.string(), &config);
+// Images are read only from regular files (a FIFO or a device such as /dev/zero never ends),
+// at most kMaxImageFileBytes, or 64 MiB plus 32 bytes a pixel of the size the caller expects.
+void require_regular_file(const std::filesystem::path& path, std::optional<Size> expect) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw ImageError(path.string() + ": cannot read image: " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw ImageError(path.string() + ": not a regular file (a FIFO, a device or a folder); images are read from files");
+  const std::uint64_t cap = expect ? (64ull << 20) + 32ull * expect->first * expect->second : kMaxImageFileBytes;
+  if (std::uint64_t(st.st_size) > cap)
+    throw ImageError(path.string() + ": " + std::to_string(st.st_size) + " bytes, more than an image of " +
+                     (expect ? std::to_string(expect->first) + "x" + std::to_string(expect->second) + " needs ("
+                             : std::string("any size the scene format admits (")) +
+                     std::to_string(cap) + " bytes)");
 }
 
-Raw read_raw(const std::filesystem::path& path) {
-  auto in = open_input(path);
+std::unique_ptr<OIIO_::ImageInput> open_input(const std::filesystem::path& path, std::optional<Size> expect) {
+  require_regular_file(path, expect);
+  OIIO_::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // keep alpha unassociated (no premultiply)
+  auto in = OIIO_::ImageInput::open(path.string(), &config);
   if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
-  const OIIO_::ImageSpec& spec = in->spec();
+  return in;
+}
+
+// The header's size against the expected one, before a pixel is decoded.
+void check_header(const OIIO_::ImageSpec& spec, std::optional<Size> expect, const std::filesystem::path& path) {
   if (spec.width <= 0 || spec.height <= 0 || spec.width > int(scene::kMaxTextureDim) ||
       spec.height > int(scene::kMaxTextureDim) || spec.nchannels <= 0)
     throw ImageError(path.string() + ": unsupported image size " + std::to_string(spec.width) +
                      "x" + std::to_string(spec.height));
-  Raw r{spec.width, spec.height, spec.nchannels, {}};
+  if (expect && (std::uint32_t(spec.width) != expect->first || std::uint32_t(spec.height) != expect->second))
+    throw ImageError(path.string() + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                     ", expected " + std::to_string(expect->first) + "x" + std::to_string(expect->second));
+}
+
+Raw read_raw(const std::filesystem::path& path, std::optional<Size> expect) {
+  auto in = open_input(path, expect);
+  const OIIO_::ImageSpec& spec = in->spec();
+  check_header(spec, expect, path);
+  Raw r{spec.width, spec.height, std::min(spec.nchannels, 4), {}};
   r.px.resize(std::size_t(r.w) * r.h * r.channels);
   if (!in->read_image(0, 0, 0, r.channels, OIIO::TypeDesc::FLOAT, r.px.data()))
     throw ImageError(path.string() + ": read failed: " + in->geterror());
@@ -62,12 +93,7 @@ Raw read_raw(const std::filesystem::path& path) {
   return r;
 }
 
-void check_size(const Raw& r, const Framebuffer& fb, const std::filesystem::path& path) {
-  if (std::uint32_t(r.w) != fb.width || std::uint32_t(r.h) != fb.height)
-    throw ImageError(path.string() + ": image is " + std::to_string(r.w) + "x" +
-                     std::to_string(r.h) + ", framebuffer is " + std::to_string(fb.width) + "x" +
-                     std::to_string(fb.height));
-}
+Size size_of(const Framebuffer& fb) { return {fb.width, fb.height}; }
 }  // namespace
 
 int depth_unorm_bits(scene::DepthFormat f) {
@@ -181,16 +207,15 @@ void write_stencil(const Framebuffer& fb, const std::filesystem::path& path) {
 }
 
 std::pair<std::uint32_t, std::uint32_t> probe_size(const std::filesystem::path& path) {
-  auto in = OIIO_::ImageInput::open(path.string());
-  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
+  auto in = open_input(path, std::nullopt);
   const auto& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0)
     throw ImageError(path.string() + ": image has no pixels");
   return {std::uint32_t(spec.width), std::uint32_t(spec.height)};
 }
 
-RgbaImage read_rgba(const std::filesystem::path& path) {
-  Raw r = read_raw(path);
+RgbaImage read_rgba(const std::filesystem::path& path, std::optional<Size> expect) {
+  Raw r = read_raw(path, expect);
   RgbaImage img{std::uint32_t(r.w), std::uint32_t(r.h), {}};
   img.rgba.resize(std::size_t(r.w) * r.h * 4);
   for (std::size_t i = 0; i < std::size_t(r.w) * r.h; ++i) {
@@ -208,9 +233,7 @@ RgbaImage read_rgba(const std::filesystem::path& path) {
 }
 
 void read_color_into(Framebuffer& fb, const std::filesystem::path& path) {
-  RgbaImage img = read_rgba(path);
-  Raw dims{int(img.width), int(img.height), 4, {}};
-  check_size(dims, fb, path);
+  RgbaImage img = read_rgba(path, size_of(fb));
   if (fb.color_format == scene::ColorFormat::rgba8) {
     fb.color8.resize(img.rgba.size());
     for (std::size_t i = 0; i < img.rgba.size(); ++i) fb.color8[i] = unorm8(img.rgba[i]);
@@ -222,8 +245,7 @@ void read_color_into(Framebuffer& fb, const std::filesystem::path& path) {
 void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
   if (fb.depth_format == scene::DepthFormat::none)
     throw ImageError(path.string() + ": the framebuffer has no depth plane");
-  Raw r = read_raw(path);
-  check_size(r, fb, path);
+  Raw r = read_raw(path, size_of(fb));
   fb.depth.resize(fb.pixels());
   for (std::size_t i = 0; i < fb.pixels(); ++i)
     fb.depth[i] = depth_encode(fb.depth_format, r.px[i * r.channels]);
@@ -231,11 +253,8 @@ void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
 
 void read_stencil_into(Framebuffer& fb, const std::filesystem::path& path) {
   if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
-  auto in = open_input(path);
-  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
-  const auto& spec = in->spec();
-  if (std::uint32_t(spec.width) != fb.width || std::uint32_t(spec.height) != fb.height)
-    throw ImageError(path.string() + ": stencil image size does not match the framebuffer");
+  auto in = open_input(path, size_of(fb));
+  check_header(in->spec(), size_of(fb), path);
   fb.stencil.resize(fb.pixels());
   if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, fb.stencil.data()))
     throw ImageError(path.string() + ": read failed: " + in->geterror());

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -68,7 +69,12 @@ void write_depth(const Framebuffer& fb, const std::filesystem::path& path);   //
 void write_stencil(const Framebuffer& fb, const std::filesystem::path& path); // .png
 // Reads an image into RGBA float (1..4 channels; grey expands, missing alpha = 1). Throws
 // ImageError.
-RgbaImage read_rgba(const std::filesystem::path& path);
+// With `expect`, the image must have that size: its header is checked before any pixel is
+// decoded. Every read takes regular files only (not a FIFO or a device), of a bounded size
+// (kMaxImageFileBytes, or 64 MiB plus 32 bytes a pixel of the expected size).
+RgbaImage read_rgba(const std::filesystem::path& path,
+                    std::optional<std::pair<std::uint32_t, std::uint32_t>> expect = std::nullopt);
+inline constexpr std::uint64_t kMaxImageFileBytes = 4ull << 30;
 // Width and height of an image file without decoding it. Throws ImageError.
 std::pair<std::uint32_t, std::uint32_t> probe_size(const std::filesystem::path& path);
 // Reads a colour file into a framebuffer's colour plane of the given format; sizes must match.

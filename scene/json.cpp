@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,6 +63,95 @@ std::string line_col(std::string_view t, std::size_t byte) {
   }
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
+
+// The parser's SAX events into a document (nlohmann's own DOM builder), keeping the JSON Pointer
+// of the value being read: a key repeated in an object, and a number nlohmann cannot hold (its
+// out_of_range 406), are reported at their pointer and position instead of the last key winning
+// or an exception without either.
+class PointerSax {
+ public:
+  explicit PointerSax(json& out) : dom_(out, false) {}
+  std::string duplicate;  // pointer of the first repeated key
+  std::string error_pointer, error_what;
+  std::size_t error_byte = 0;
+  bool failed = false;
+
+  bool null() { return element() && dom_.null(); }
+  bool boolean(bool v) { return element() && dom_.boolean(v); }
+  bool number_integer(json::number_integer_t v) { return element() && dom_.number_integer(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return element() && dom_.number_unsigned(v); }
+  bool number_float(json::number_float_t v, const std::string& t) { return element() && dom_.number_float(v, t); }
+  bool string(std::string& v) { return element() && dom_.string(v); }
+  bool binary(json::binary_t& v) { return element() && dom_.binary(v); }
+  bool start_object(std::size_t n) {
+    element();
+    levels_.push_back({true, 0, {}, {}});
+    return dom_.start_object(n);
+  }
+  bool key(std::string& k) {
+    Level& l = levels_.back();
+    if (!l.keys.insert(k).second && duplicate.empty()) duplicate = pointer(levels_.size() - 1) + "/" + escaped(k);
+    l.key = k;
+    return dom_.key(k);
+  }
+  bool end_object() {
+    levels_.pop_back();
+    return dom_.end_object();
+  }
+  bool start_array(std::size_t n) {
+    element();
+    levels_.push_back({false, 0, {}, {}});
+    return dom_.start_array(n);
+  }
+  bool end_array() {
+    levels_.pop_back();
+    return dom_.end_array();
+  }
+  bool parse_error(std::size_t byte, const std::string&, const nlohmann::detail::exception& e) {
+    failed = true;
+    error_byte = byte;
+    // The value being read: in an array, the element after the last one begun.
+    error_pointer = pointer(levels_.size());
+    if (!levels_.empty() && !levels_.back().object) error_pointer += "/" + std::to_string(levels_.back().next);
+    error_what = e.what();
+    return false;
+  }
+
+ private:
+  struct Level {
+    bool object = false;
+    std::size_t next = 0;  // arrays: the index of the next element
+    std::string key;       // objects: the key being read
+    std::set<std::string> keys;
+  };
+  // A value starts: in an array it is the next element.
+  bool element() {
+    if (!levels_.empty() && !levels_.back().object) ++levels_.back().next;
+    return true;
+  }
+  static std::string escaped(const std::string& k) {
+    std::string o;
+    for (const char c : k) o += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+    return o;
+  }
+  // The pointer through the first `depth` levels, each at the value it is reading; the last
+  // level (at depth == size) not included in full: its caller adds what it reads.
+  std::string pointer(std::size_t depth) const {
+    std::string p;
+    for (std::size_t i = 0; i < depth && i < levels_.size(); ++i) {
+      const Level& l = levels_[i];
+      if (i + 1 == depth && i + 1 == levels_.size()) {
+        if (l.object) p += "/" + escaped(l.key);
+        break;
+      }
+      if (l.object) p += "/" + escaped(l.key);
+      else if (l.next > 0) p += "/" + std::to_string(l.next - 1);
+    }
+    return p;
+  }
+  nlohmann::detail::json_sax_dom_parser<json> dom_;
+  std::vector<Level> levels_;
+};
 
 std::string type_name(const json& j) {
   switch (j.type()) {
@@ -1244,23 +1334,32 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
     return r;
   }
   json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::out_of_range& e) {
-    // A number beyond double's range (nlohmann: "number overflow parsing '1e400'").
-    std::string what = e.what();
-    if (auto k = what.find("] "); k != std::string::npos) what = what.substr(k + 2);
-    r.errors.push_back({"", "not a usable JSON number: " + what + " (numbers must fit a double)"});
-    return r;
-  } catch (const json::parse_error& e) {
+  PointerSax sax(j);
+  json::sax_parse(text.begin(), text.end(), &sax);
+  if (sax.failed) {
     // nlohmann's text: "[json.exception.parse_error.101] parse error at line L, column C: ...";
     // keep what follows the position (ours is given once, below).
-    std::string what = e.what();
-    if (auto k = what.find("column "); k != std::string::npos)
+    std::string what = sax.error_what;
+    const bool overflow = what.find("out_of_range.406") != std::string::npos;
+    if (auto k = what.find("column "); k != std::string::npos) {
       if (auto k2 = what.find(": ", k); k2 != std::string::npos) what = what.substr(k2 + 2);
-    const bool truncated = e.byte >= text.size();
-    r.errors.push_back({"", std::string("not valid JSON") + (truncated ? " (truncated?)" : "") +
-                                " at " + line_col(text, e.byte ? e.byte - 1 : 0) + ": " + what});
+    } else if (auto k3 = what.find("] "); k3 != std::string::npos) {
+      what = what.substr(k3 + 2);
+    }
+    const std::size_t at = sax.error_byte ? sax.error_byte - 1 : 0;
+    if (overflow) {
+      // A number beyond double's range (nlohmann: "number overflow parsing '1e400'").
+      r.errors.push_back({sax.error_pointer, "not a usable JSON number at " + line_col(text, at) + ": " + what +
+                                                 " (numbers must fit a double)"});
+    } else {
+      const bool truncated = sax.error_byte >= text.size();
+      r.errors.push_back({sax.error_pointer, std::string("not valid JSON") + (truncated ? " (truncated?)" : "") +
+                                                 " at " + line_col(text, at) + ": " + what});
+    }
+    return r;
+  }
+  if (!sax.duplicate.empty()) {
+    r.errors.push_back({sax.duplicate, "the key appears twice in its object (a key may appear once)"});
     return r;
   }
   Reader rd;

@@ -83,7 +83,7 @@ MipLevel base_level(const Texture& t, const std::filesystem::path& base_dir) {
         } else {
           image::RgbaImage img;
           try {
-            img = image::read_rgba(base_dir / src.path);
+            img = image::read_rgba(base_dir / src.path, std::pair{t.width, t.height});
           } catch (const image::ImageError& e) {
             throw TextureError(e.what());
           }

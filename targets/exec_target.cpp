@@ -1,5 +1,7 @@
 #include "targets/exec_target.hpp"
 
+#include "scene/utf8.hpp"
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -157,6 +159,7 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
   close(out_pipe[0]);
   close(err_pipe[0]);
   if (r.err_tail.size() > kStderrTail) r.err_tail.erase(0, r.err_tail.size() - kStderrTail);
+  r.err_tail = valid_utf8(r.err_tail);  // a tail may start inside a character; a program may write any bytes
   if (!r.timed_out) {
     if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
     else if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);

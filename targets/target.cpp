@@ -84,14 +84,15 @@ RenderResult ReferenceTarget::render(const scene::Scene& s) {
 }
 
 std::unique_ptr<Target> make_target(std::string_view spec, const pipeline::FaultSet& inject,
-                                    std::string& error) {
+                                    std::string& error, bool* target_error) {
   TargetOptions opt;
   opt.inject = inject;
-  return make_target(spec, opt, error);
+  return make_target(spec, opt, error, target_error);
 }
 
 std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& opt,
-                                    std::string& error) {
+                                    std::string& error, bool* target_error) {
+  if (target_error) *target_error = false;
   if (spec == "reference") return std::make_unique<ReferenceTarget>(opt.inject);
   if (!opt.inject.empty()) {
     error = "--inject applies to the reference target only (target '" + std::string(spec) + "')";
@@ -101,18 +102,21 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     VulkanOptions vo;
     if (spec.size() > 7) vo.device = std::string(spec.substr(7));
     vo.validation = opt.vulkan_validation;
-    return make_vulkan_target(vo, error);
+    auto t = make_vulkan_target(vo, error);
+    if (!t && target_error) *target_error = true;
+    return t;
   }
   if (spec.starts_with("exec:")) {
     ExecOptions eo;
     eo.command = std::string(spec.substr(5));
     eo.timeout_s = opt.exec_timeout_s;
-    if (const char* t = std::getenv("RASTERPROOF_EXEC_TIMEOUT")) eo.timeout_s = std::atof(t);
     if (eo.command.empty()) {
       error = "exec: needs a command (exec:COMMAND)";
       return nullptr;
     }
-    return make_exec_target(eo, error);
+    auto t = make_exec_target(eo, error);
+    if (!t && target_error) *target_error = true;
+    return t;
   }
   error = "unknown target '" + std::string(spec) +
           "' (available: reference, vulkan, vulkan:NAME, exec:COMMAND)";
