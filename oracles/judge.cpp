@@ -373,6 +373,12 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
 
 }  // namespace
 
+namespace {
+JudgeProgress g_progress;
+}  // namespace
+
+void set_judge_progress(JudgeProgress f) { g_progress = std::move(f); }
+
 Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
               const image::Framebuffer* reference, const PrecisionProfile& p) {
   Verdict v;
@@ -472,6 +478,7 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
   not_followed.single = false;
   std::array<SceneOracle::RowSpan, kEnvelopeTile> reach;
   for (std::uint32_t y0 = 0; y0 < v.height; y0 += kEnvelopeTile) {
+    if (y0 > 0 && g_progress && !g_progress(y0, v.height)) throw JudgeStopped();
     // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
     // inside the envelope; every other pixel is evaluated in full. With clear_point only the
     // pixels some primitive may reach are in the band.

@@ -17,6 +17,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -73,6 +75,15 @@ struct Verdict {
   std::vector<int> unmodelled_draws;  // textured draws bounded by their texel hull only
   std::vector<int> format_bounded_draws;  // anisotropic draws: bounded by the format's range
   bool clean() const { return violation == 0; }
+};
+
+// Told after each band of rows the judge finishes (rows done, rows in all); returning false
+// stops the judge, which then throws JudgeStopped. Process-wide (a command sets it once): for a
+// progress line on a terminal and a clean stop on SIGINT / SIGTERM. Empty: none.
+using JudgeProgress = std::function<bool(std::uint32_t rows_done, std::uint32_t rows)>;
+void set_judge_progress(JudgeProgress f);
+struct JudgeStopped : std::runtime_error {
+  JudgeStopped() : std::runtime_error("the judge was stopped") {}
 };
 
 // Judges `target` (same size and formats as the scene's framebuffer) against the envelope of

@@ -5,6 +5,7 @@ add_library(rasterproof_scene
   features.cpp
   texture.cpp
   image.cpp
+  limits.cpp
 )
 target_include_directories(rasterproof_scene PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_scene

@@ -1,5 +1,7 @@
 #include "scene/json.hpp"
 
+#include "scene/limits.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -1326,6 +1328,12 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
                                 std::to_string(kMaxSceneBytes)});
     return r;
   }
+  if (text.size() > limits().scene_bytes) {
+    r.errors.push_back({"", "scene text of " + std::to_string(text.size()) + " bytes is over the limit scene-bytes = " +
+                                std::to_string(limits().scene_bytes) +
+                                " (raise it with --limit scene-bytes=N; docs/scene-format.md, Limits)"});
+    return r;
+  }
   const DepthScan ds = scan_depth(text);
   if (ds.too_deep_at != std::string_view::npos) {
     r.errors.push_back({"", "nesting deeper than " + std::to_string(kMaxJsonDepth) +
@@ -1382,6 +1390,18 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
   if (r.errors.empty()) {
     auto more = validate(s, base_dir);
     r.errors.insert(r.errors.end(), more.begin(), more.end());
+  }
+  if (r.errors.empty()) r.errors = check_limits(s);  // before anything is allocated for it
+  // A texture file is decoded once here: a truncated or corrupt image is bad input, found by
+  // validate, not a target error later.
+  for (const auto& [name, t] : s.textures) {
+    const auto* f = std::get_if<TexelFile>(&t.source);
+    if (!f || f->path.empty() || !r.errors.empty()) continue;
+    try {
+      image::read_rgba(std::filesystem::path(s.base_dir) / f->path, std::pair{t.width, t.height});
+    } catch (const image::ImageError& e) {
+      r.errors.push_back({"/textures/" + name + "/file", e.what()});
+    }
   }
   if (r.errors.empty()) r.scene = std::move(s);
   return r;
