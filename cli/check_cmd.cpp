@@ -181,6 +181,7 @@ void Check::print(const std::string& path, const oracles::Verdict& v) const {
     std::cout << "  (" << x.x << "," << x.y << ") " << oracles::reason_name(x.reason) << " draw " << x.draw
               << " primitive " << x.primitive << ": " << x.bound << "\n";
   }
+  std::cout << std::flush;  // each scene's verdict as soon as it is known, also through a pipe
 }
 
 void Check::record(const std::string& path, const scene::Scene& s, const oracles::Verdict& v,

@@ -3,7 +3,6 @@
 #include "oracles/texture_envelope.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <bit>
 #include <cmath>
 #include <functional>
@@ -20,8 +19,9 @@ using M4 = std::array<std::array<double, 4>, 4>;
 
 constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
 constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
-// A triangle whose every vertex has w below this fraction of its largest coordinate: some vertex
-// lies outside the view volume (|x| or |y| > w), and a device clipping it in binary32 (each
+// A filled triangle each of whose vertices has w below this fraction of its own largest
+// coordinate (indeterminate_clip): every vertex lies outside the view volume (|x|, |y| or
+// |z| > w), and a device clipping it in binary32 (each
 // operation within about 1 part in 10^5, fundamentals.adoc, Floating-Point Computation) moves
 // the new vertex, which has |x| or |y| = w' <= the largest w, by about 10^-5 of the coordinates:
 // at least ten times its own w, so ten times the view volume in normalized device coordinates.
@@ -216,17 +216,21 @@ struct VertexIn {
   std::uint64_t key = 0;
 };
 
-// Every vertex of the triangle has 0 < w < kIndeterminateClipW times its largest coordinate
-// (w <= 0 everywhere: the exact clipper culls it, as every device must).
+// Every vertex of the triangle has w below kIndeterminateClipW times its own largest coordinate,
+// and some vertex has w > 0 (w <= 0 everywhere: the exact clipper culls it, as every device
+// must). Then for any two vertices the larger w is below 2^-20 of the larger coordinate, which
+// is what kIndeterminateClipW's argument needs of a clipped edge.
 template <class Assembled>
 bool indeterminate_clip(const std::vector<VertexIn>& vin, const Assembled& a) {
-  double wmax = -std::numeric_limits<double>::infinity(), cmax = 0;
+  bool some_positive = false;
   for (int k = 0; k < 3; ++k) {
     const VertexIn& v = vin[a.v[std::size_t(k)]];
-    wmax = std::max(wmax, v.pos[3].hi);
+    double cmax = 0;
     for (int c = 0; c < 3; ++c) cmax = std::max(cmax, v.pos[std::size_t(c)].mag());
+    if (!(v.pos[3].hi < kIndeterminateClipW * cmax)) return false;
+    some_positive = some_positive || v.pos[3].hi > 0;
   }
-  return wmax > 0 && wmax < kIndeterminateClipW * cmax;
+  return some_positive;
 }
 
 // Clip -> screen vertex. False when out of the modelled range (the primitive becomes wild).
@@ -1182,7 +1186,7 @@ std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionP
         wild_prim(int(pi), PrimKind::triangle);
         continue;
       }
-      if (a.count == 3 && indeterminate_clip(vin, a)) {
+      if (a.count == 3 && d.state.polygon_mode == scene::PolygonMode::fill && indeterminate_clip(vin, a)) {
         wild_prim(int(pi), PrimKind::triangle);
         continue;
       }

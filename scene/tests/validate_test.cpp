@@ -33,7 +33,7 @@ std::vector<Case> cases() {
       {"empty", "", "", "empty input"},
       {"whitespace only", "  \n\t ", "", "empty input"},
       {"not JSON", "this is not json", "", "not valid JSON"},
-      {"truncated", scene_with(kFb, one_draw(tri)).substr(0, 60), "", "not valid JSON (truncated?)"},
+      {"truncated", scene_with(kFb, one_draw(tri)).substr(0, 60), "/framebuffer/height", "not valid JSON (truncated?)"},
       {"top level array", "[1, 2]", "", "expected a scene object at the top level, got an array"},
       {"missing version", R"({"framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof", "missing; expected the format version"},
       {"future version", R"({"rasterproof": 2, "framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof", "unsupported format version 2"},
@@ -87,7 +87,11 @@ std::vector<Case> cases() {
       {"absurd nesting", std::string(5000, '[') + std::string(5000, ']'), "", "nesting deeper than 64 levels"},
       // Found by the scene-parser fuzzer (fuzz/libfuzzer): a number beyond double's range escaped
       // as an exception, and a generate object without a known source read a missing key.
-      {"number beyond double", R"({"rasterproof": 1, "x": 1e400})", "", "not a usable JSON number"},
+      {"number beyond double", R"({"rasterproof": 1, "x": 1e400})", "/x", "not a usable JSON number at line 1"},
+      {"duplicate key", R"({"rasterproof": 1, "framebuffer": {"width": 8, "width": 9}})", "/framebuffer/width",
+       "appears twice"},
+      {"number beyond double in an array", R"({"rasterproof": 1, "draws": [{"vertices": {"position": [[0, 1e999]]}}]})",
+       "/draws/0/vertices/position/0/1", "not a usable JSON number"},
       {"generate without a source", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 1, "height": 1, "generate": {"x": 1}}})"), "/textures/t/generate", "expected one of checker, gradient or texel_ids"},
       {"absurd nesting in a string is fine but then wrong type", R"({"rasterproof": 1, "name": "[[[[[[[[", "framebuffer": 3, "draws": []})", "/framebuffer", "expected an object, got a number"},
   };
