@@ -46,3 +46,16 @@ if(BUILD_TESTING AND TARGET pipeline_tests AND TARGET rasterproof_targets)
   set_tests_properties(pipeline_scenes_check_reference PROPERTIES LABELS "cli" TIMEOUT 900)
   set_tests_properties(pipeline_scenes_check_vulkan PROPERTIES LABELS "cli;vulkan" TIMEOUT 900)
 endif()
+
+# Hostile input (docs/scene-format.md, "Hostile input"): every case of cli/tests/hostile/cases.json
+# and a check stopped by SIGINT; then randomly mutated goldens, each ending with a status.
+if(BUILD_TESTING AND TARGET rasterproof_targets)
+  add_test(NAME hostile_input_tests
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/hostile_test.py" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
+            "${CMAKE_BINARY_DIR}/hostile-input-test")
+  set_tests_properties(hostile_input_tests PROPERTIES LABELS "cli" TIMEOUT 900)
+  add_test(NAME mutated_scenes_tests
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/mutate_scenes.py" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
+            "${CMAKE_BINARY_DIR}/mutated-scenes-test" --cases 80 --seed 7 --jobs 2)
+  set_tests_properties(mutated_scenes_tests PROPERTIES LABELS "cli" TIMEOUT 900)
+endif()

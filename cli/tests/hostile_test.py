@@ -3,7 +3,7 @@
 resource hog gives its expected exit code and message, without a hang (each command is killed
 after HANG_S and then fails the test); and a check interrupted by SIGINT keeps what it judged.
 
-usage: hostile_test.py RASTERPROOF SOURCE_DIR WORK_DIR [--table FILE]
+usage: hostile_test.py RASTERPROOF SOURCE_DIR WORK_DIR [--table FILE] [--hang SECONDS]
 
 --table writes a Markdown table of every case: exit code, seconds, peak memory (the child's
 maximum resident set) and the first line of its message.
@@ -21,7 +21,7 @@ import zlib
 RP, SRC, WORK = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), os.path.abspath(sys.argv[3])
 TABLE = sys.argv[sys.argv.index("--table") + 1] if "--table" in sys.argv else None
 HERE = os.path.join(SRC, "cli", "tests", "hostile")
-HANG_S = 120
+HANG_S = int(sys.argv[sys.argv.index("--hang") + 1]) if "--hang" in sys.argv else 120
 failures = []
 
 
