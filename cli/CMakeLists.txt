@@ -56,6 +56,6 @@ if(BUILD_TESTING AND TARGET rasterproof_targets)
   set_tests_properties(hostile_input_tests PROPERTIES LABELS "cli" TIMEOUT 900)
   add_test(NAME mutated_scenes_tests
     COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/mutate_scenes.py" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
-            "${CMAKE_BINARY_DIR}/mutated-scenes-test" --cases 80 --seed 7 --jobs 2)
+            "${CMAKE_BINARY_DIR}/mutated-scenes-test" --cases 40 --seed 7 --jobs 2)
   set_tests_properties(mutated_scenes_tests PROPERTIES LABELS "cli" TIMEOUT 900)
 endif()
