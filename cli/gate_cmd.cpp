@@ -117,6 +117,9 @@ void register_gate(CLI::App& app, int& exit_code) {
     for (const auto& e : g.env) g.command += " --env " + e;
     if (g.profile != "target") g.command += " --profile " + g.profile;
     if (g.shard_count > 1) g.command += " --shard " + o->shard;
+    if (!o->baseline.empty()) g.command += " --baseline " + o->baseline;
+    if (!o->flakes.empty()) g.command += " --flakes " + o->flakes;
+    if (!o->skips.empty()) g.command += " --skips " + o->skips;
     gate::install_stop_handlers();
     gate::GateRun run = gate::run_gate(g, std::cerr);
     for (const std::string& e : run.errors) std::cerr << "rasterproof gate: " << e << "\n";

@@ -349,8 +349,9 @@ void write_run_report(const RunResults& r, const fs::path& dir, const std::vecto
     ++counts[st];
     for (const std::string& f : c.features) ++by_feature[f][st];
     const auto it = page_of.find(c.name);
+    const std::string known = !c.known_failure.empty() ? c.known_failure : c.explained_by;
     rows.push_back({c.name, it == page_of.end() ? "" : "cases/" + it->second->slug + "/index.html", st,
-                    first_violation(c), "", c.seconds, c.violation});
+                    (known.empty() ? "" : "[" + known + "] ") + first_violation(c), "", c.seconds, c.violation});
   }
   std::string h = page_head("rasterproof: " + r.suite + " on " + r.target_name, "");
   h += "<h1>rasterproof report</h1>\n";
