@@ -152,7 +152,11 @@ def main():
         if c.get("needs") == "lavapipe" and not lavapipe():
             print("skip " + c["name"] + ": no lavapipe ICD (apt-get install mesa-vulkan-drivers)")
             continue
-        code, secs, kib, out = run([expand(a) for a in c["args"]], c.get("env"))
+        env = dict(c.get("env", {}))
+        if "no_leak_check" in c:  # the reason is in cases.json
+            asan = os.environ.get("ASAN_OPTIONS", "")
+            env["ASAN_OPTIONS"] = (asan + ":" if asan else "") + "detect_leaks=0"
+        code, secs, kib, out = run([expand(a) for a in c["args"]], env)
         first = next((l for l in out.splitlines() if l.strip() and not l.startswith(("libpng", "PNG "))), "")
         rows.append((c["name"], code, secs, kib, first))
         if code is None:
