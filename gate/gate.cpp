@@ -118,7 +118,12 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   // A scene's job; with a report, its worker writes the case's folder too.
   const auto job = [&](std::size_t i) {
     Job j{i, cases[i].name, cases[i].path.string(), {}};
-    if (o.report_dir) j.request["artifacts"] = (*o.report_dir / "cases" / reports::case_slug(cases[i].name)).string();
+    if (o.report_dir) {
+      j.request["artifacts"] = (*o.report_dir / "cases" / reports::case_slug(cases[i].name)).string();
+      // The folder evaluates every pixel's envelope in full, about as long again as the judge
+      // (docs/reports.md, "Size and speed"): a scene keeps its own limit for the rest.
+      j.timeout_s = 2 * o.timeout_s;
+    }
     return j;
   };
   std::size_t to_run = 0;
