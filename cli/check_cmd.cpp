@@ -34,7 +34,6 @@
 #include "scene/features.hpp"
 #include "scene/json.hpp"
 #include "targets/target.hpp"
-#include "targets/vulkan_target.hpp"
 
 namespace rasterproof::cli {
 
@@ -123,16 +122,13 @@ bool Check::render(const std::string& path, const scene::Scene& s, image::Frameb
     return false;
   }
   target = std::move(rr.fb);
-  // With the validation layer on (RASTERPROOF_VK_VALIDATION=1), any message is a target
-  // error of this scene: the Vulkan usage, not the rendering, is wrong.
-  if (auto* vk = dynamic_cast<targets::VulkanTarget*>(&tgt_); vk && vk->validation_enabled()) {
-    const std::vector<std::string> msgs = vk->validation_messages();
-    vk->clear_validation_messages();
-    if (!msgs.empty()) {
-      target_error(path, "validation", reports::Status::crash,
-                   std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front());
-      return false;
-    }
+  // Any message about the target's API use (the validation layer with
+  // RASTERPROOF_VK_VALIDATION=1) is a target error of this scene: the usage, not the rendering,
+  // is wrong.
+  if (const std::vector<std::string> msgs = tgt_.take_usage_messages(); !msgs.empty()) {
+    target_error(path, "validation", reports::Status::crash,
+                 std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front());
+    return false;
   }
   return true;
 }

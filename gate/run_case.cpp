@@ -10,7 +10,6 @@
 #include "reports/case_artifacts.hpp"
 #include "scene/features.hpp"
 #include "scene/json.hpp"
-#include "targets/vulkan_target.hpp"
 
 namespace rasterproof::gate {
 
@@ -30,13 +29,11 @@ reports::Status status_of(targets::RenderStatus s) {
   return reports::Status::crash;
 }
 
-// With the validation layer on (RASTERPROOF_VK_VALIDATION=1) any message makes the scene a
-// Crash: the Vulkan usage, not the rendering, is wrong. Returns the first message or "".
+// Any message about the target's API use (Target::take_usage_messages: the validation layer
+// with RASTERPROOF_VK_VALIDATION=1) makes the scene a Crash: the usage, not the rendering, is
+// wrong. Returns the first message or "".
 std::string validation_message(targets::Target& t) {
-  auto* vk = dynamic_cast<targets::VulkanTarget*>(&t);
-  if (!vk || !vk->validation_enabled()) return "";
-  const std::vector<std::string> msgs = vk->validation_messages();
-  vk->clear_validation_messages();
+  const std::vector<std::string> msgs = t.take_usage_messages();
   return msgs.empty() ? "" : std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front();
 }
 

@@ -55,6 +55,11 @@ class Target {
   // Renders many scenes, batched where the target can (one submission for many scenes).
   // The default renders one at a time. Results are in the order of `scenes`.
   virtual std::vector<RenderResult> render_many(std::span<const scene::Scene> scenes);
+  // Messages about the target's own use of its API since the last call, cleared by the call:
+  // the Vulkan target's validation-layer messages with RASTERPROOF_VK_VALIDATION=1. Any message
+  // makes the scene just rendered a target error (its API use, not its image, is wrong). The
+  // default has none.
+  virtual std::vector<std::string> take_usage_messages() { return {}; }
 };
 
 struct TargetOptions {

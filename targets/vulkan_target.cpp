@@ -8,6 +8,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
@@ -1693,6 +1694,10 @@ std::vector<std::string> VulkanTarget::validation_messages() const {
 void VulkanTarget::clear_validation_messages() {
   std::lock_guard<std::mutex> lock(impl_->messages.mu);
   impl_->messages.list.clear();
+}
+std::vector<std::string> VulkanTarget::take_usage_messages() {
+  std::lock_guard<std::mutex> lock(impl_->messages.mu);
+  return std::exchange(impl_->messages.list, {});
 }
 std::size_t VulkanTarget::shaders_compiled() const { return impl_->shaders.size(); }
 std::size_t VulkanTarget::pipelines_created() const { return impl_->pipelines.size(); }
