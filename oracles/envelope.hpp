@@ -16,8 +16,10 @@
 // blending with every factor and op (UNORM clamps), write masks, float -> UNORM either
 // neighbour (spec) or round-to-nearest (reference profile).
 //
-// Lighting: lighting.hpp. Texturing: only the texel hull through the texture function
-// (texture_envelope.hpp), not per sample yet.
+// Lighting: lighting.hpp. Texturing (texture_envelope.hpp): per sample on filled triangles
+// (lit or not, any projector and interpolation); the draw's texel hull through the texture
+// function for lines, points, polygon modes line and point, and incomplete texture inputs; the
+// texture format's range with anisotropic filtering (implementation-dependent).
 // Does not implement: multisampling, sRGB, logic ops, depth bounds.
 #pragma once
 
@@ -135,8 +137,8 @@ class SceneOracle {
   const scene::Scene& scene() const { return s_; }
   const PrecisionProfile& profile() const { return p_; }
   const std::vector<Prim>& prims() const { return prims_; }
-  // Textured draws: their colour is bounded only by the texel hull (texture_envelope.hpp), not
-  // modelled per sample yet.
+  // Textured draws whose colour is bounded only by the texel hull (texture_envelope.hpp): lines,
+  // points, polygon modes line and point, incomplete texture inputs.
   const std::vector<int>& unmodelled_draws() const { return unmodelled_; }
   // Textured draws with anisotropic filtering: "implementation-dependent" (textures.adoc §Texel
   // Anisotropic Filtering), so their colour is bounded by the texture format's range alone.

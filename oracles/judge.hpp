@@ -12,7 +12,9 @@
 // broke. Statistics: pixels per class, violations per reason, fast-path decisions vs exact
 // fallbacks, envelope width histogram (LSB).
 //
-// Does not implement: texel_out_of_bounds (no texture oracle yet), multisampled images.
+// Does not implement: multisampled images. texel_out_of_bounds is declared but not produced:
+// a textured fragment's colour outside its bound reads shading_out_of_bounds (or a coverage
+// reason where relaxing a primitive's coverage explains the value).
 #pragma once
 
 #include <array>

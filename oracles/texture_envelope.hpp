@@ -9,9 +9,9 @@
 //   mode is clamp_to_border. Every filter is a convex combination of texels (nearest, bilinear
 //   at any weight precision, the mip blend at any delta, anisotropic averages at any
 //   footprint), so its result lies in that hull whatever (s, t), LOD, projector and wrap;
-// - per sample, where (s, t) is bounded (triangles of unlit draws, any projector, and flat
-//   interpolation of any draw, SceneOracle::tex_coords): sample_envelope below (candidate
-//   levels from the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
+// - per sample, where (s, t) is bounded (filled triangles of any draw, lit or not, any projector
+//   and interpolation, SceneOracle::tex_coords): sample_envelope below (candidate levels from
+//   the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
 // - the texture function (replace, modulate, decal, add) in interval arithmetic with the
 //   fragment's (lit or vertex) colour interval (apply_texture_function_iv).
 // - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
@@ -21,8 +21,8 @@
 // filter_unorm8_lsb on UNORM8 textures (per sample; the hull needs none: rounding a convex
 // combination of k/255 values to the 8-bit grid stays within their hull).
 //
-// Does not implement (yet): per-sample (s, t) for lit draws with smooth interpolation, lines
-// and points (the draw's hull), anisotropic footprints (the draw's hull).
+// Does not implement: per-sample (s, t) for lines, points and polygon modes line and point (the
+// draw's hull), anisotropic footprints (the texture format's range, envelope.hpp).
 #pragma once
 
 #include <array>

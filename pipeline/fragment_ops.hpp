@@ -2,9 +2,9 @@
 //
 // Implements, in Vulkan's order (fragops.adoc §Fragment Operations; the alpha test, a GL
 // feature, sits where a shader's discard would):
-// - shading: today the fragment colour is the interpolated vertex colour (varyings 0..3). The
-//   shader is a function chosen per draw (ShadeFn), the slot where issue 4's lighting and
-//   texturing stages go.
+// - shading: the fragment colour from the draw's fragment function (ShadeFn, chosen per draw:
+//   the interpolated vertex colour for unlit untextured draws, else the lighting and texturing
+//   of pipeline/shader.hpp).
 // - alpha test (GL semantics): the fragment survives when alpha OP reference, for all eight
 //   compare ops; the reference is clamped to [0, 1] (glAlphaFunc), and so is alpha when the
 //   colour attachment is UNORM.

@@ -10,8 +10,9 @@
 // and its vertices with the point rasterizer (the facing and depth bias stay the polygon's).
 // Pure: no I/O, no globals; deterministic; single-threaded.
 //
-// Does not implement: samples > 1 (throws Unsupported), shading and texturing (issue 4; the
-// fragment colour is the interpolated vertex colour), anything fragment_ops.hpp lists.
+// Lighting and texturing are the draw's shader (pipeline/shader.hpp): per-vertex outputs after
+// the vertex stage, the fragment function before the fragment operations.
+// Does not implement: samples > 1 (throws Unsupported), anything fragment_ops.hpp lists.
 // NaN/Inf and huge inputs: a primitive with a non-finite clip position is discarded (clip.hpp);
 // a primitive with a vertex outside the snapping range after clipping is discarded
 // (viewport.hpp); non-finite colours write 0 to rgba8 and are stored as is in rgba32f; a

@@ -5,14 +5,16 @@
 // look-at, view space looking down -z) and `projection` (a matrix, perspective or ortho, both
 // producing Vulkan clip space: y down, 0 <= z <= w); `clip` draws pass their positions through
 // unchanged, bit for bit. Each vertex leaves with its varyings (the vertex outputs the later
-// stages interpolate): today the RGBA colour (default white) in varyings[0..3].
+// stages interpolate): the RGBA colour (default white) in varyings[0..3]; the draw's shader
+// (pipeline/shader.hpp) appends the lighting and texture inputs after it and may replace the
+// colour with the Gouraud-lit one.
 // The matrix product is composed and applied in double and rounded to float once at the end
 // (the float a GPU would see is within a few ULP of it; object-space scenes carry that bounded
 // transform error, docs/scene-format.md).
 //
-// Does not implement: lighting or any per-vertex shading (the shading stage of issue 4 adds it;
-// its varyings are appended after the colour), normals, texture coordinates, vertex fetch from
-// buffers (vertices come straight from the scene), primitive restart, instancing.
+// Does not implement here: lighting, normals and texture coordinates (pipeline/shader.hpp);
+// at all: vertex fetch from buffers (vertices come straight from the scene), primitive
+// restart, instancing.
 #pragma once
 
 #include <array>
