@@ -2,39 +2,24 @@
 
 #include <cmath>
 
+#include "scene/test_scenes.hpp"
+
 namespace rasterproof::properties {
 
 scene::Scene blank(std::uint32_t w, std::uint32_t h, scene::DepthFormat depth, bool stencil) {
-  scene::Scene s;
-  s.name = "property";
-  s.framebuffer.width = w;
-  s.framebuffer.height = h;
-  s.framebuffer.depth = depth;
-  s.framebuffer.stencil = stencil;
-  s.framebuffer.clear.color = {0, 0, 0, 1};
-  return s;
+  return scene::test::blank(w, h, depth, stencil, "property");
 }
 
-scene::Vec4 clip_at(const scene::Scene& s, double x, double y, double z, double w) {
-  const double W = s.framebuffer.width, H = s.framebuffer.height;
-  return {float((2 * x / W - 1) * w), float((2 * y / H - 1) * w), float(z * w), float(w)};
-}
+scene::Vec4 clip_at(const scene::Scene& s, double x, double y, double z, double w) { return scene::test::at(s, x, y, z, w); }
 
 scene::Draw& add_triangles(scene::Scene& s, const std::vector<std::array<double, 2>>& pts,
                            scene::Vec4 color, double z) {
-  scene::Draw d;
-  d.topology = scene::Topology::triangle_list;
-  for (const auto& p : pts) {
-    d.vertices.position.push_back(clip_at(s, p[0], p[1], z));
-    d.vertices.color.push_back(color);
-  }
-  s.draws.push_back(std::move(d));
-  return s.draws.back();
+  return scene::test::add_triangles(s, pts, color, z);
 }
 
 scene::Draw& add_rect(scene::Scene& s, double x0, double y0, double x1, double y1,
                       scene::Vec4 color, double z) {
-  return add_triangles(s, {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}, color, z);
+  return scene::test::add_rect(s, x0, y0, x1, y1, color, z);
 }
 
 void additive(scene::Draw& d) {

@@ -1,4 +1,5 @@
-// Small scene builders and RapidCheck generators for the property suites, in pixel units.
+// Small scene builders (the shared scene/test_scenes.hpp under the suites' names) and
+// RapidCheck generators for the property suites, in pixel units.
 #pragma once
 
 #include <cstdint>

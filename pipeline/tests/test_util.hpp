@@ -1,4 +1,5 @@
-// Helpers for the pipeline tests: small clip-space scenes addressed in window pixels.
+// Helpers for the pipeline tests: the shared scene builder (scene/test_scenes.hpp), pixel
+// predicates and pictures, and the render that exports every scene a test renders.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -16,37 +17,16 @@
 #include "scene/image.hpp"
 #include "scene/json.hpp"
 #include "scene/scene.hpp"
+#include "scene/test_scenes.hpp"
 
 namespace rasterproof::pipeline::test {
 
-// A W x H rgba8 scene (no depth) cleared to opaque black, no draws.
-inline scene::Scene make_scene(std::uint32_t w, std::uint32_t h,
-                               scene::DepthFormat depth = scene::DepthFormat::none,
+// The scenes: the shared builder (scene/test_scenes.hpp).
+using scene::test::add_draw;
+using scene::test::at;
+inline scene::Scene make_scene(std::uint32_t w, std::uint32_t h, scene::DepthFormat depth = scene::DepthFormat::none,
                                bool stencil = false) {
-  scene::Scene s;
-  s.name = "test";
-  s.framebuffer.width = w;
-  s.framebuffer.height = h;
-  s.framebuffer.depth = depth;
-  s.framebuffer.stencil = stencil;
-  s.framebuffer.clear.color = {0, 0, 0, 1};
-  return s;
-}
-
-// Window position (pixels) of a w=1 clip-space vertex in a W x H full viewport.
-inline scene::Vec4 at(const scene::Scene& s, double x, double y, double z = 0.5, double w = 1) {
-  const double W = s.framebuffer.width, H = s.framebuffer.height;
-  return {float((2 * x / W - 1) * w), float((2 * y / H - 1) * w), float(z * w), float(w)};
-}
-
-inline scene::Draw& add_draw(scene::Scene& s, scene::Topology t,
-                             std::vector<scene::Vec4> pos, std::vector<scene::Vec4> color = {}) {
-  scene::Draw d;
-  d.topology = t;
-  d.vertices.position = std::move(pos);
-  d.vertices.color = std::move(color);
-  s.draws.push_back(std::move(d));
-  return s.draws.back();
+  return scene::test::blank(w, h, depth, stencil);
 }
 
 inline bool lit(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y) {
