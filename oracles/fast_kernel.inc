@@ -68,7 +68,7 @@ inline void depth_row(const double* colz, double rowz, int n, double e, double s
 // slop and their narrowed conversion (narrow_unorm), with SSE2 where there is (the x86-64
 // baseline; each lane the scalar form's IEEE operations, in its order). Lanes whose bit of
 // `lanes` is clear are ignored; true when every other lane has no NaN end and L <= U.
-struct Colour4 {
+struct Color4 {
   double a[4], b[4], c[4];  // mode 1: F0, Fx, Fy; mode 2: c0, d1, d2
   double e[4], s[4];        // the block's budget, the rounding bound (slop)
 };
@@ -76,7 +76,7 @@ struct Colour4 {
 // The four channels in one register; floor / ceil by rounding (the SSE2 form's truncations give
 // the same integers: the arguments lie in [-margin, M + 1]; a negative zero goes to +0).
 template <int kMode>
-[[gnu::always_inline]] inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M,
+[[gnu::always_inline]] inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M,
                                                double margin, bool nearest, int lanes, float* L, float* U) {
   __m256d v;
   if constexpr (kMode == 1)
@@ -101,7 +101,7 @@ template <int kMode>
 }
 #elif defined(__SSE2__)
 template <int kMode>
-[[gnu::always_inline]] inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M,
+[[gnu::always_inline]] inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M,
                                                double margin, bool nearest, int lanes, float* L, float* U) {
   __m128d v0, v1;
   if constexpr (kMode == 1) {
@@ -149,7 +149,7 @@ template <int kMode>
 }
 #else
 template <int kMode>
-inline bool colour_step(const Colour4& c, double X, double Y, double w1, double w2, double M, double margin,
+inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M, double margin,
                         bool nearest, int lanes, float* L, float* U) {
   bool ok = true;
   for (int k = 0; k < 4; ++k) {
@@ -200,7 +200,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
   const bool nearest = p_.unorm == UnormRounding::nearest;
   const double cmargin = p_.attribute_rounds_to_float ? 0x1p-14 : kIntegerMargin;
   const int lanes = f.mask;
-  RP_KERNEL_NS::Colour4 c4;
+  RP_KERNEL_NS::Color4 c4;
   for (int k = 0; k < 4; ++k) {
     c4.a[k] = kMode == 1 ? f.F0[k] : f.c0[k];
     c4.b[k] = kMode == 1 ? f.Fx[k] : f.d1[k];
@@ -270,7 +270,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
         double w1 = 0, w2 = 0;
         if constexpr (kMode == 2) w1 = w1s[c], w2 = w2s[c];
         float L[4], U[4];
-        if (!RP_KERNEL_NS::colour_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
+        if (!RP_KERNEL_NS::color_step<kMode>(c4, X, Y, w1, w2, 255, cmargin, nearest, lanes, L, U)) {
           if (!fast_apply(pi, x, y, px)) px.single = false;
           continue;
         }

@@ -55,7 +55,7 @@ bool stencil_inside(const PixelState& e, const image::Framebuffer& fb, std::size
   return stencil_inside(e.stencil, fb, i);
 }
 
-bool colour_inside_all(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
+bool color_inside_all(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
   for (int c = 0; c < 4; ++c)
     if (!color_inside(e, fb, i, c)) return false;
   return true;
@@ -178,7 +178,7 @@ bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t 
             bool judge_stencil) {
   const std::size_t i = fb.index(x, y);
   for (const PixelState& st : e.states)
-    if (colour_inside_all(st, fb, i) && depth_inside(st, fb, i) &&
+    if (color_inside_all(st, fb, i) && depth_inside(st, fb, i) &&
         (!judge_stencil || stencil_inside(st, fb, i)))
       return true;
   return false;
@@ -215,7 +215,7 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
     v.draw = prims[std::size_t(pi)].draw;
     v.primitive = prims[std::size_t(pi)].prim;
   };
-  const bool colour_ok = colour_inside_all(env, fb, i), depth_ok = depth_inside(env, fb, i);
+  const bool color_ok = color_inside_all(env, fb, i), depth_ok = depth_inside(env, fb, i);
   std::vector<PixelFragment> frags;
   o.fragments(x, y, Relax{}, frags);
   const auto last_with = [&](auto pred) {
@@ -223,7 +223,7 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
       if (pred(o.scene().draws[std::size_t(prims[std::size_t(it->prim)].draw)])) return it->prim;
     return frags.empty() ? -1 : frags.back().prim;
   };
-  if (colour_ok && depth_ok) {
+  if (color_ok && depth_ok) {
     v.reason = Reason::stencil_value;
     set_prim(last_with([](const scene::Draw& d) { return d.state.stencil.has_value(); }));
     return v;
@@ -323,8 +323,8 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
     Relax r;
     r.depth_may = true;
     const int who = matching_fragment();
-    if (fits(r) && (who >= 0 || colour_ok)) {
-      v.reason = colour_ok ? Reason::depth_value : Reason::wrong_depth_winner;
+    if (fits(r) && (who >= 0 || color_ok)) {
+      v.reason = color_ok ? Reason::depth_value : Reason::wrong_depth_winner;
       set_prim(who >= 0 ? who : last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
       return v;
     }
@@ -351,7 +351,7 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
       return v;
     }
   }
-  if (colour_ok && !depth_ok) {
+  if (color_ok && !depth_ok) {
     v.reason = Reason::depth_value;
     set_prim(last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
     return v;

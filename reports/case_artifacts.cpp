@@ -212,9 +212,9 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
         st[1]->put_u8(f.reference && !f.reference->stencil.empty() ? f.reference->stencil[i] : 0);
         st[2]->put_u8(std::uint8_t(lo)), st[3]->put_u8(std::uint8_t(hi));
       }
-      static constexpr std::uint8_t kColour[3][4] = {{0, 0, 0, 0}, {255, 204, 0, 255}, {230, 0, 0, 255}};
+      static constexpr std::uint8_t kColor[3][4] = {{0, 0, 0, 0}, {255, 204, 0, 255}, {230, 0, 0, 255}};
       const int vc = pc == oracles::PixelClass::exact ? 0 : pc == oracles::PixelClass::permitted ? 1 : 2;
-      std::memcpy(&f.verdict_png[i * 4], kColour[vc], 4);
+      std::memcpy(&f.verdict_png[i * 4], kColor[vc], 4);
     }
   for (Plane& q : pl) filter(q, w, h);
   return pl;
@@ -300,7 +300,7 @@ image::Framebuffer display(std::uint32_t w, std::uint32_t h, std::vector<std::ui
 }
 
 // The target's or the reference's colour as shown: alpha 1 (the inspector gives the value).
-image::Framebuffer shown_colour(const image::Framebuffer& fb) {
+image::Framebuffer shown_color(const image::Framebuffer& fb) {
   std::vector<std::uint8_t> px(fb.pixels() * 4);
   const bool rgba8 = fb.color_format == scene::ColorFormat::rgba8;
   for (std::size_t i = 0; i < fb.pixels(); ++i)
@@ -347,8 +347,8 @@ nlohmann::json write_case_artifacts(const scene::Scene& s, const image::Framebuf
   f.verdict_png.assign(target.pixels() * 4, 0);
   write_tiles(f, dir);
   write_details(f, dir);
-  image::write_color(shown_colour(target), dir / "target.png");
-  if (reference) image::write_color(shown_colour(*reference), dir / "reference.png");
+  image::write_color(shown_color(target), dir / "target.png");
+  if (reference) image::write_color(shown_color(*reference), dir / "reference.png");
   image::write_color(display(target.width, target.height, std::move(f.lo_png)), dir / "envelope-lo.png");
   image::write_color(display(target.width, target.height, std::move(f.hi_png)), dir / "envelope-hi.png");
   image::write_color(display(target.width, target.height, std::move(f.verdict_png)), dir / "verdict.png");

@@ -36,13 +36,13 @@ double real_in(double lo, double hi) {
   return lo + (hi - lo) * (double(k) / double(1 << 20));
 }
 
-float colour_value() {
+float color_value() {
   if (one_in(3)) return float(in(0, 1001)) / 1000.0f;
   return *rc::gen::element(0.0f, 0.25f, 0.5f, 0.75f, 1.0f);
 }
 
 Vec4 rgba() {
-  Vec4 c{colour_value(), colour_value(), colour_value(), colour_value()};
+  Vec4 c{color_value(), color_value(), color_value(), color_value()};
   if (one_in(3)) c[3] = 1;
   return c;
 }
@@ -730,9 +730,9 @@ void pick_state(Ctx& c, Draw& d) {
   }
   if (forced_or(c, "vertex_color", one_in(2))) {
     const std::size_t nv = d.vertices.position.size();
-    const bool flat_colour = one_in(3);
+    const bool flat_color = one_in(3);
     const Vec4 c0 = rgba();
-    for (std::size_t k = 0; k < nv; ++k) d.vertices.color.push_back(flat_colour ? c0 : rgba());
+    for (std::size_t k = 0; k < nv; ++k) d.vertices.color.push_back(flat_color ? c0 : rgba());
     f.add(F::vertex_color);
   }
 }
@@ -760,9 +760,9 @@ void pick_lights(Ctx& c) {
   }
   for (const char* name : {"m0", "m1"}) {
     Material m;
-    m.ambient = {colour_value(), colour_value(), colour_value()};
-    m.diffuse = {colour_value(), colour_value(), colour_value()};
-    if (one_in(2)) m.specular = {colour_value(), colour_value(), 1.0f};
+    m.ambient = {color_value(), color_value(), color_value()};
+    m.diffuse = {color_value(), color_value(), color_value()};
+    if (one_in(2)) m.specular = {color_value(), color_value(), 1.0f};
     m.shininess = *rc::gen::element(1.0f, 2.0f, 8.0f, 32.0f, 64.0f, 0.5f);
     m.alpha = *rc::gen::element(1.0f, 0.5f, 0.75f);
     c.s.materials[name] = m;

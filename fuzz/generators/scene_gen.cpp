@@ -149,9 +149,9 @@ Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera, boo
     for (std::size_t i = 0; i < nv; ++i) d.vertices.position.push_back(pick_clip_vertex(fb.width, fb.height));
   }
   if (*rc::gen::inRange(0, 4) != 0) {
-    const bool flat_colour = *rc::gen::inRange(0, 3) == 0;
+    const bool flat_color = *rc::gen::inRange(0, 3) == 0;
     const Vec4 c0 = pick_rgba();
-    for (std::size_t i = 0; i < nv; ++i) d.vertices.color.push_back(flat_colour ? c0 : pick_rgba());
+    for (std::size_t i = 0; i < nv; ++i) d.vertices.color.push_back(flat_color ? c0 : pick_rgba());
   }
   State& st = d.state;
   st.cull = *rc::gen::inRange(0, 3) == 0 ? pick_enum<CullMode>(4) : CullMode::none;

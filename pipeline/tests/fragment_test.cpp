@@ -347,7 +347,7 @@ TEST(Blend, EveryOpAndMinMaxIgnoreFactors) {
   }
 }
 
-TEST(Blend, ConstantColourSaturateWriteMaskAndFloatTarget) {
+TEST(Blend, ConstantColorSaturateWriteMaskAndFloatTarget) {
   scene::Scene s = make_scene(4, 4);
   s.framebuffer.clear.color = {0.2f, 0.2f, 0.2f, 0.2f};
   // constant_color (.5, .25, 1, .75) times src (1,1,1,1) + zero: (128, 64, 255, 191).

@@ -77,7 +77,7 @@ TEST(Shade, LambertOfAFlatQuad) {
   EXPECT_EQ(shade(make_lighting_model(sg, shading()), kOrigin, kUp, {0, 0, 0}, {1, 1, 1})[0], 0.0);
 }
 
-TEST(Shade, ColouredLightsAreSummedPerChannel) {
+TEST(Shade, ColoredLightsAreSummedPerChannel) {
   auto s = scene_with({directional({0, 0, -1}, {1, 0, 0}), directional({0, 0, -1}, {0, 0.5f, 0})});
   const auto I = shade(make_lighting_model(s, shading()), kOrigin, kUp, {0, 0, 0}, {0.8, 0.6, 1});
   EXPECT_NEAR(I[0], 0.8, kEps);

@@ -37,7 +37,7 @@ TEST(ShadingRender, LambertQuadIsTheSameUnderEveryModel) {
   }
 }
 
-TEST(ShadingRender, AmbientOnlyAndColouredLights) {
+TEST(ShadingRender, AmbientOnlyAndColoredLights) {
   scene::Scene s = make_scene(4, 4);
   s.lights = {light(LightType::ambient, {0.5f, 0.5f, 0.5f})};
   s.materials["m"] = material({0.4f, 0.4f, 0.4f}, {1, 1, 1});
@@ -187,7 +187,7 @@ TEST(TextureRender, AnisotropyKeepsTheSharperLevel) {
   EXPECT_EQ(rgba8(render_scene(s), 5, 1)[2], 0);
 }
 
-TEST(TextureRender, ModulateWithLitColourAndOneTexelTexture) {
+TEST(TextureRender, ModulateWithLitColorAndOneTexelTexture) {
   // A 1x1 texture is constant: modulate 0.5 grey by the Lambert 153 quad -> round(0.6 * 0.5 * 255).
   scene::Scene s = make_scene(8, 8);
   s.lights = {light(LightType::ambient, {0.1f, 0.1f, 0.1f}), directional({0, 0, -1})};

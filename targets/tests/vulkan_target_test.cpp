@@ -80,7 +80,7 @@ TEST_F(VulkanTest, ConstantRectanglesExact) {
   EXPECT_EQ(d.pixels, 0u) << d.first;
 }
 
-TEST_F(VulkanTest, Rgba32fColourExact) {
+TEST_F(VulkanTest, Rgba32fColorExact) {
   scene::Scene s = base_scene();
   s.framebuffer.color = scene::ColorFormat::rgba32f;
   s.draws.push_back(rect(s, 2, 3, 11, 14, {0.3f, 1.5f, -0.25f, 1}));
