@@ -45,8 +45,8 @@ struct CasePage {
   std::vector<std::pair<std::string, std::string>> links;  // label -> href relative to the page
 };
 
-// A gate's or a check's report: every case of `r` gets a page (with images where its folder has
-// them). `reproduce(c)` gives a case's command line.
+// A gate's or a check's report: the index and list pages of every case of `r`, and a page for
+// each of `pages` (with images where its folder, DIR/cases/SLUG, has them).
 void write_run_report(const RunResults& r, const std::filesystem::path& dir,
                       const std::vector<CasePage>& pages);
 
