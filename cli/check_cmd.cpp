@@ -24,6 +24,7 @@
 #include "cli/commands.hpp"
 #include "gate/pool.hpp"
 #include "gate/report.hpp"
+#include "gate/run_case.hpp"
 #include "oracles/judge.hpp"
 #include "oracles/profile.hpp"
 #include "pipeline/faults.hpp"
@@ -75,7 +76,6 @@ class Check {
   void scene(const std::string& path);
   // --json and --report; the exit code so far.
   int finish();
-  const reports::RunResults& results() const { return run_; }
 
  private:
   reports::CaseResult& add_case(const std::string& path, reports::Status st, const std::string& message) {
@@ -189,14 +189,8 @@ void Check::record(const std::string& path, const scene::Scene& s, const oracles
   j["inject"] = o_.inject;
   j["status"] = v.clean() ? "pass" : "fail";
   report_.push_back(std::move(j));
-  reports::CaseResult& c = add_case(path, v.clean() ? reports::Status::pass : reports::Status::fail, "");
-  c.exact = v.exact, c.permitted = v.permitted, c.violation = v.violation;
-  for (std::size_t k = 0; k < oracles::kReasonCount; ++k)
-    if (v.by_reason[k]) c.reasons.emplace_back(oracles::reason_name(static_cast<oracles::Reason>(k)));
-  for (std::size_t k = 0; k < v.violations.size() && k < 20; ++k) {
-    const auto& x = v.violations[k];
-    c.violations.push_back({x.x, x.y, x.draw, x.primitive, std::string(oracles::reason_name(x.reason)), x.bound});
-  }
+  reports::CaseResult& c = add_case(path, reports::Status::pass, "");
+  gate::record_verdict(v, 20, c);
   for (scene::Feature f : scene::features(s).list()) c.features.emplace_back(scene::to_string(f));
   if (!o_.report.empty())
     reports::write_case_artifacts(s, target, &reference, profile_, v,

@@ -19,6 +19,7 @@ namespace {
 
 // A case whose folder is rendered again: a scene file or a campaign's generated case.
 struct RenderJob {
+  std::size_t page = 0;     // the page it is for
   std::string name, path;
   nlohmann::json generate;  // {"seed", "dist"} or null
   fs::path dir;
@@ -92,16 +93,16 @@ int write_report(const reports::RunResults& r, const ReportOptions& o, std::ostr
       CasePage pg{c, reports::case_slug(c.name), c.path.empty() ? "" : reports::check_command(r, c.path), {}, {}};
       const fs::path dir = o.out / "cases" / pg.slug;
       copy_saved_folder(saved_from, pg.slug, dir);
-      if (!has_folder(dir) && wants_images(c, o.render)) jobs.push_back({c.name, c.path, nullptr, dir, std::nullopt});
+      if (!has_folder(dir) && wants_images(c, o.render))
+        jobs.push_back({pages.size(), c.name, c.path, nullptr, dir, std::nullopt});
       pages.push_back(std::move(pg));
     }
     render_folders(jobs, {r.target, r.inject, r.profile.empty() ? "target" : r.profile, o.timeout_s},
                    run_env(r.env, o.env), o, msg);
-    for (CasePage& pg : pages)
-      for (const RenderJob& j : jobs)
-        if (j.name == pg.result.name && j.result)
-          pg.facts.emplace_back("images", "rendered again by `rasterproof report` (" +
-                                              std::string(reports::to_string(j.result->status)) + " this time)");
+    for (const RenderJob& j : jobs)
+      if (j.result)
+        pages[j.page].facts.emplace_back("images", "rendered again by `rasterproof report` (" +
+                                                       std::string(reports::to_string(j.result->status)) + " this time)");
     reports::write_run_report(r, o.out, pages);
     if (!write_json(o.out / "results.json", reports::to_json(r), msg)) return 3;
   } catch (const std::exception& e) {
@@ -202,7 +203,6 @@ int write_campaign_report(const fs::path& campaign, const ReportOptions& o, std:
     CampaignPage m;
     const std::string name = "case " + std::to_string(f.value("first_case", 0)) + " reduced";
     m.page.slug = reports::case_slug("case-" + std::to_string(f.value("first_case", 0)) + "-minimal");
-    m.page.result = CaseResult{};
     m.page.result.name = name;
     m.page.result.path = minimal.string();
     m.scene_path = minimal.string();
@@ -218,25 +218,23 @@ int write_campaign_report(const fs::path& campaign, const ReportOptions& o, std:
   }
   for (const auto& [id, line] : first_known) add_case(*line, {{"known failure", id}});
   std::vector<RenderJob> jobs;
-  std::vector<std::size_t> job_page;
   for (std::size_t i = 0; i < pages.size(); ++i) {
     CampaignPage& p = pages[i];
     const fs::path dir = o.out / "cases" / p.page.slug;
     if (has_folder(dir) || o.render == ReportRender::none) continue;
     const bool generated = p.scene_path.empty();
     if (generated && !wants_images(p.page.result, ReportRender::failing)) continue;
-    jobs.push_back({p.page.result.name, p.scene_path,
+    jobs.push_back({i, p.page.result.name, p.scene_path,
                     generated ? nlohmann::json{{"seed", p.line->value("seed", 0)}, {"dist", p.line->value("dist", "")}}
                               : nlohmann::json(),
                     dir, std::nullopt});
-    job_page.push_back(i);
   }
   render_folders(jobs, {run.target, run.inject, run.profile, o.timeout_s}, run_env(run.env, o.env), o, msg);
-  for (std::size_t j = 0; j < jobs.size(); ++j) {
-    if (!jobs[j].result) continue;
-    CaseResult& c = pages[job_page[j]].page.result;
+  for (RenderJob& j : jobs) {
+    if (!j.result) continue;
+    CaseResult& c = pages[j.page].page.result;
     const std::string name = c.name, path = c.path;
-    c = std::move(*jobs[j].result);
+    c = std::move(*j.result);
     c.name = name, c.path = path;
   }
   try {

@@ -37,6 +37,8 @@ std::string validation_message(targets::Target& t) {
   return msgs.empty() ? "" : std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front();
 }
 
+}  // namespace
+
 void record_verdict(const oracles::Verdict& v, std::size_t max_violations, reports::CaseResult& c) {
   c.exact = v.exact;
   c.permitted = v.permitted;
@@ -49,8 +51,6 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
     c.violations.push_back({x.x, x.y, x.draw, x.primitive, std::string(oracles::reason_name(x.reason)), x.bound});
   }
 }
-
-}  // namespace
 
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
                              const std::string& name, const std::filesystem::path& scene_file,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "oracles/judge.hpp"
 #include "oracles/profile.hpp"
 #include "reports/results.hpp"
 #include "scene/scene.hpp"
@@ -34,6 +35,10 @@ std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracl
                                             const std::vector<std::string>& names,
                                             std::span<const scene::Scene> scenes, bool exact_split = true,
                                             std::size_t max_violations = 5);
+
+// The verdict in the result: pixel counts, Pass or Fail, every reason, the first
+// `max_violations` violations.
+void record_verdict(const oracles::Verdict& v, std::size_t max_violations, reports::CaseResult& c);
 
 // The first `max_violations` violations are kept in the result.
 reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,

@@ -150,6 +150,9 @@ class SceneOracle {
   PixelEnvelope evaluate(std::int32_t x, std::int32_t y, const Relax& relax = {});
   // The same into `out`, reusing its storage (the judge's loop).
   void evaluate(std::int32_t x, std::int32_t y, const Relax& relax, PixelEnvelope& out);
+  // The fragments the last evaluate() pushed through the fragment operations (its pixel, its
+  // relaxation), in draw order: what fragments() would give there again.
+  const std::vector<PixelFragment>& evaluated_fragments() const { return frags_; }
   // The colour / depth interval (float domain / depth units after bias) of a primitive's
   // fragment at the pixel, before any fragment operation (tests, reports).
   std::array<Iv, 4> fragment_color(int prim, std::int32_t x, std::int32_t y);

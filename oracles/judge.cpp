@@ -28,24 +28,16 @@ bool value_inside(double lo, double hi, double v) {
   return lo <= v && v <= hi;
 }
 
-double color_stored(const image::Framebuffer& fb, std::size_t i, int c) {
-  return fb.color_format == scene::ColorFormat::rgba8 ? double(fb.color8[i * 4 + std::size_t(c)])
-                                                      : double(fb.color32f[i * 4 + std::size_t(c)]);
-}
 
 bool color_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i, int c) {
-  return value_inside(e.color[c].lo, e.color[c].hi, color_stored(fb, i, c));
+  return value_inside(e.color[c].lo, e.color[c].hi, image::stored_color(fb, i, c));
 }
 
-double depth_stored(const image::Framebuffer& fb, std::size_t i) {
-  if (fb.depth_format == scene::DepthFormat::d32f) return double(std::bit_cast<float>(fb.depth[i]));
-  return double(fb.depth[i]);
-}
 
 bool has_depth(const image::Framebuffer& fb) { return fb.depth_format != scene::DepthFormat::none && !fb.depth.empty(); }
 
 bool depth_inside(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
-  return !has_depth(fb) || value_inside(e.depth.lo, e.depth.hi, depth_stored(fb, i));
+  return !has_depth(fb) || value_inside(e.depth.lo, e.depth.hi, image::stored_depth(fb, i));
 }
 
 bool stencil_inside(const std::bitset<256>& set, const image::Framebuffer& fb, std::size_t i) {
@@ -66,8 +58,8 @@ bool color_inside_all(const PixelState& e, const image::Framebuffer& fb, std::si
 bool fast_inside_state(const FastPixel& f, const std::bitset<256>& stencil, const image::Framebuffer& fb,
                        std::size_t i) {
   for (int c = 0; c < 4; ++c)
-    if (!value_inside(f.clo[std::size_t(c)], f.chi[std::size_t(c)], color_stored(fb, i, c))) return false;
-  if (has_depth(fb) && !value_inside(f.zlo, f.zhi, depth_stored(fb, i))) return false;
+    if (!value_inside(f.clo[std::size_t(c)], f.chi[std::size_t(c)], image::stored_color(fb, i, c))) return false;
+  if (has_depth(fb) && !value_inside(f.zlo, f.zhi, image::stored_depth(fb, i))) return false;
   return stencil_inside(stencil, fb, i);
 }
 
@@ -81,12 +73,12 @@ std::string fmt(double v) {
 std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std::size_t i) {
   for (int c = 0; c < 4; ++c) {
     if (color_inside(e, fb, i, c)) continue;
-    const double v = color_stored(fb, i, c);
+    const double v = image::stored_color(fb, i, c);
     return std::string("colour channel ") + "rgba"[c] + ": " + fmt(v) + " not in [" + fmt(e.color[c].lo) +
            ", " + fmt(e.color[c].hi) + "]";
   }
   if (!depth_inside(e, fb, i))
-    return "depth: " + fmt(depth_stored(fb, i)) + " not in [" + fmt(e.depth.lo) + ", " + fmt(e.depth.hi) + "]";
+    return "depth: " + fmt(image::stored_depth(fb, i)) + " not in [" + fmt(e.depth.lo) + ", " + fmt(e.depth.hi) + "]";
   if (!stencil_inside(e, fb, i)) {
     std::string s = "stencil: " + std::to_string(fb.stencil[i]) + " not in {";
     int n = 0;

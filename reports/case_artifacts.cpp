@@ -72,19 +72,6 @@ std::uint8_t shown(double stored, bool rgba8) {
   return std::uint8_t(std::clamp(rgba8 ? stored : std::round(stored * 255.0), 0.0, 255.0));
 }
 
-double color_stored(const image::Framebuffer& fb, std::size_t i, int c) {
-  return fb.color_format == scene::ColorFormat::rgba8 ? double(fb.color8[i * 4 + std::size_t(c)])
-                                                      : double(fb.color32f[i * 4 + std::size_t(c)]);
-}
-double depth_stored(const image::Framebuffer& fb, std::size_t i) {
-  if (fb.depth_format == scene::DepthFormat::d32f) {
-    float f;
-    std::memcpy(&f, &fb.depth[i], 4);
-    return f;
-  }
-  return double(fb.depth[i]);
-}
-
 // One scalar per pixel of a tile: u8 or f32 (stored filtered: filter() below).
 struct Plane {
   std::string name;
@@ -154,7 +141,6 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
   };
   const bool unorm_depth = f.s.framebuffer.depth != scene::DepthFormat::d32f;
   oracles::PixelEnvelope env;
-  std::vector<oracles::PixelFragment> frags;
   Plane* col[4][4];
   for (int k = 0; k < 4; ++k)
     for (int c = 0; c < 4; ++c) col[k][c] = &plane(std::string(who[k]) + "." + kCh[c]);
@@ -172,10 +158,10 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
     for (std::uint32_t x = x0; x < x0 + w; ++x) {
       const std::size_t i = f.target.index(x, y);
       oracle.evaluate(std::int32_t(x), std::int32_t(y), {}, env);
-      oracle.fragments(std::int32_t(x), std::int32_t(y), {}, frags);
+      const std::vector<oracles::PixelFragment>& frags = oracle.evaluated_fragments();
       for (int c = 0; c < 4; ++c) {
-        const double t = color_stored(f.target, i, c);
-        const double r = f.reference ? color_stored(*f.reference, i, c) : std::nan("");
+        const double t = image::stored_color(f.target, i, c);
+        const double r = f.reference ? image::stored_color(*f.reference, i, c) : std::nan("");
         const oracles::Iv e = env.color[std::size_t(c)];
         if (f.rgba8) {
           col[0][c]->put_u8(std::uint8_t(t)), col[1][c]->put_u8(f.reference ? std::uint8_t(r) : 0);
@@ -188,8 +174,8 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
         f.hi_png[i * 4 + std::size_t(c)] = c == 3 ? 255 : shown(std::min(e.hi, f.rgba8 ? 255.0 : 1.0), f.rgba8);
       }
       if (f.depth) {
-        z[0]->put_f32(float(depth_stored(f.target, i)));
-        z[1]->put_f32(f.reference ? float(depth_stored(*f.reference, i)) : std::nanf(""));
+        z[0]->put_f32(float(image::stored_depth(f.target, i)));
+        z[1]->put_f32(f.reference ? float(image::stored_depth(*f.reference, i)) : std::nanf(""));
         z[2]->put_f32(end_lo(env.depth.lo, unorm_depth));
         z[3]->put_f32(end_hi(env.depth.hi, unorm_depth));
       }
@@ -304,7 +290,7 @@ image::Framebuffer shown_color(const image::Framebuffer& fb) {
   std::vector<std::uint8_t> px(fb.pixels() * 4);
   const bool rgba8 = fb.color_format == scene::ColorFormat::rgba8;
   for (std::size_t i = 0; i < fb.pixels(); ++i)
-    for (int c = 0; c < 4; ++c) px[i * 4 + std::size_t(c)] = c == 3 ? 255 : shown(color_stored(fb, i, c), rgba8);
+    for (int c = 0; c < 4; ++c) px[i * 4 + std::size_t(c)] = c == 3 ? 255 : shown(image::stored_color(fb, i, c), rgba8);
   return display(fb.width, fb.height, std::move(px));
 }
 
@@ -317,7 +303,7 @@ DiffStats diff_stats(const image::Framebuffer& t, const image::Framebuffer& r) {
   for (std::size_t i = 0; i < t.pixels(); ++i) {
     double worst = 0;
     for (int c = 0; c < 4; ++c) {
-      double e = std::abs(color_stored(t, i, c) - color_stored(r, i, c)) * scale;
+      double e = std::abs(image::stored_color(t, i, c) - image::stored_color(r, i, c)) * scale;
       if (std::isnan(e)) e = 255;
       worst = std::max(worst, e);
       sum += e, sq += e * e;

@@ -9,6 +9,7 @@
 // Does not implement: multisampled planes (one value per pixel; resolve happens before), sRGB.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -46,6 +47,17 @@ struct Framebuffer {
   double depth_value(std::uint32_t x, std::uint32_t y) const;
   bool operator==(const Framebuffer&) const = default;
 };
+
+// Pixel i's channel c and depth in the attachment's stored units (what the oracles bound):
+// rgba8 the integer 0..255, rgba32f the float; d16/d24 the integer k, d32f the float.
+inline double stored_color(const Framebuffer& fb, std::size_t i, int c) {
+  return fb.color_format == scene::ColorFormat::rgba8 ? double(fb.color8[i * 4 + std::size_t(c)])
+                                                      : double(fb.color32f[i * 4 + std::size_t(c)]);
+}
+inline double stored_depth(const Framebuffer& fb, std::size_t i) {
+  if (fb.depth_format == scene::DepthFormat::d32f) return double(std::bit_cast<float>(fb.depth[i]));
+  return double(fb.depth[i]);
+}
 
 // Bits of a UNORM depth format (16, 24), 0 for d32f/none.
 int depth_unorm_bits(scene::DepthFormat f);

@@ -113,8 +113,10 @@ class PointerSax {
     failed = true;
     error_byte = byte;
     // The value being read: in an array, the element after the last one begun.
-    error_pointer = pointer(levels_.size());
-    if (!levels_.empty() && !levels_.back().object) error_pointer += "/" + std::to_string(levels_.back().next);
+    if (!levels_.empty() && !levels_.back().object)
+      error_pointer = pointer(levels_.size() - 1) + "/" + std::to_string(levels_.back().next);
+    else
+      error_pointer = pointer(levels_.size());
     error_what = e.what();
     return false;
   }
@@ -136,16 +138,12 @@ class PointerSax {
     for (const char c : k) o += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
     return o;
   }
-  // The pointer through the first `depth` levels, each at the value it is reading; the last
-  // level (at depth == size) not included in full: its caller adds what it reads.
+  // The pointer through the first `depth` levels, each at the value it is reading (an object's
+  // key, an array's last element begun).
   std::string pointer(std::size_t depth) const {
     std::string p;
-    for (std::size_t i = 0; i < depth && i < levels_.size(); ++i) {
+    for (std::size_t i = 0; i < depth; ++i) {
       const Level& l = levels_[i];
-      if (i + 1 == depth && i + 1 == levels_.size()) {
-        if (l.object) p += "/" + escaped(l.key);
-        break;
-      }
       if (l.object) p += "/" + escaped(l.key);
       else if (l.next > 0) p += "/" + std::to_string(l.next - 1);
     }

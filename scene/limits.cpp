@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cstdlib>
 
+#include "scene/texture.hpp"
+
 namespace rasterproof::scene {
 
 namespace {
@@ -31,21 +33,6 @@ bool read_environment_once(std::string& error) {
   done = true;
   const char* e = std::getenv("RASTERPROOF_LIMITS");
   return !e || set_limits(e, error);
-}
-
-std::uint64_t levels_of(const Texture& t) {
-  if (t.mipmaps == MipmapSource::levels) return 1 + t.levels.size();
-  if (t.mipmaps == MipmapSource::none) return 1;
-  std::uint64_t n = 1;
-  for (std::uint32_t m = std::max(t.width, t.height); m > 1; m >>= 1) ++n;
-  return n;
-}
-
-std::uint64_t texels_of(const Texture& t) {
-  std::uint64_t total = 0;
-  for (std::uint64_t l = 0; l < levels_of(t); ++l)
-    total += std::max<std::uint64_t>(1, t.width >> l) * std::max<std::uint64_t>(1, t.height >> l);
-  return total;
 }
 
 std::uint64_t pixel_bytes(const Framebuffer& fb) {
@@ -121,7 +108,7 @@ std::uint64_t estimate_memory(const Scene& s) {
   const std::uint64_t px = std::uint64_t(s.framebuffer.width) * s.framebuffer.height;
   std::uint64_t bytes = kProcess + px * (2 * pixel_bytes(s.framebuffer) + 1);
   for (const Draw& d : s.draws) bytes += primitive_count(d) * kPerPrimitive + d.vertices.position.size() * kPerVertex;
-  for (const auto& [name, t] : s.textures) bytes += texels_of(t) * kPerTexel;
+  for (const auto& [name, t] : s.textures) bytes += declared_texels(t) * kPerTexel;
   return bytes;
 }
 
@@ -139,8 +126,8 @@ std::vector<Diagnostic> check_limits(const Scene& s, const Limits& l) {
     const std::string p = "/textures/" + name;
     if (std::max(t.width, t.height) > l.texture_size)
       out.push_back({p, over(std::max(t.width, t.height), "texels a side", "texture-size", l.texture_size)});
-    if (levels_of(t) > l.mip_levels) out.push_back({p, over(levels_of(t), "mip levels", "mip-levels", l.mip_levels)});
-    texels += texels_of(t);
+    if (declared_levels(t) > l.mip_levels) out.push_back({p, over(declared_levels(t), "mip levels", "mip-levels", l.mip_levels)});
+    texels += declared_texels(t);
   }
   if (texels > l.texels) out.push_back({"/textures", over(texels, "texels (all textures and levels)", "texels", l.texels)});
   const std::uint64_t mib = (estimate_memory(s) + (1u << 20) - 1) >> 20;

@@ -18,6 +18,22 @@ std::uint32_t full_mip_count(std::uint32_t w, std::uint32_t h) {
   return n;
 }
 
+std::uint64_t declared_levels(const Texture& t) {
+  switch (t.mipmaps) {
+    case MipmapSource::none: return 1;
+    case MipmapSource::generate: return full_mip_count(t.width, t.height);
+    case MipmapSource::levels: return 1 + t.levels.size();
+  }
+  return 1;
+}
+
+std::uint64_t declared_texels(const Texture& t) {
+  std::uint64_t total = 0;
+  for (std::uint64_t l = 0; l < declared_levels(t); ++l)
+    total += std::max<std::uint64_t>(1, t.width >> l) * std::max<std::uint64_t>(1, t.height >> l);
+  return total;
+}
+
 Vec4 texel_id(TextureFormat f, std::uint32_t x, std::uint32_t y, std::uint32_t level) {
   if (f == TextureFormat::rgba32f) return {float(x), float(y), float(level), 1.0f};
   const std::uint32_t b = 16 * level + 4 * (x >> 8) + (y >> 8);

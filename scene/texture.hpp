@@ -46,6 +46,10 @@ float store_channel(TextureFormat f, float v);
 
 // Number of levels of a full chain for a width x height base level.
 std::uint32_t full_mip_count(std::uint32_t width, std::uint32_t height);
+// The levels a texture declares (1 without mipmaps, the full chain for `generate`, 1 + the
+// given levels) and their texels, every level counted.
+std::uint64_t declared_levels(const Texture& t);
+std::uint64_t declared_texels(const Texture& t);
 
 TextureImage build_texture(const Texture& t, const std::filesystem::path& base_dir = {});
 

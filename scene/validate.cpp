@@ -4,6 +4,7 @@
 
 #include "scene/enums.hpp"
 #include "scene/image.hpp"
+#include "scene/texture.hpp"
 
 namespace rasterproof::scene {
 
@@ -59,11 +60,6 @@ std::uint64_t level_texels(const Texture& t, std::size_t level) {
   return w * h;
 }
 
-std::size_t full_chain_levels(const Texture& t) {
-  std::size_t n = 1;
-  for (std::uint32_t m = std::max(t.width, t.height); m > 1; m >>= 1) ++n;
-  return n;
-}
 
 }  // namespace
 
@@ -88,11 +84,7 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
       err(p, "texture size unknown");
       continue;
     }
-    std::uint64_t total = 0;
-    const std::size_t levels =
-        t.mipmaps == MipmapSource::none ? 1
-        : t.mipmaps == MipmapSource::generate ? full_chain_levels(t) : 1 + t.levels.size();
-    for (std::size_t l = 0; l < levels; ++l) total += level_texels(t, l);
+    const std::uint64_t total = declared_texels(t);
     if (total > kMaxTextureTexels)
       err(p, "texture has " + std::to_string(total) + " texels in all levels; at most " +
                  std::to_string(kMaxTextureTexels));
@@ -108,9 +100,9 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
     if (const auto* c = std::get_if<Checker>(&t.source); c && c->size == 0)
       err(p + "/generate/checker/size", "expected a size >= 1");
     if (t.mipmaps == MipmapSource::levels) {
-      if (t.levels.size() + 1 > full_chain_levels(t))
+      if (t.levels.size() + 1 > full_mip_count(t.width, t.height))
         err(p + "/mipmaps", "a " + std::to_string(t.width) + "x" + std::to_string(t.height) +
-                                " texture has at most " + std::to_string(full_chain_levels(t) - 1) +
+                                " texture has at most " + std::to_string(full_mip_count(t.width, t.height) - 1) +
                                 " levels below the base; got " + std::to_string(t.levels.size()));
       for (std::size_t l = 0; l < t.levels.size(); ++l)
         if (t.levels[l].texels.size() != level_texels(t, l + 1))

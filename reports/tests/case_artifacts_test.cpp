@@ -92,17 +92,6 @@ Tile read_tile(const fs::path& file) {
   return t;
 }
 
-double stored(const rp::image::Framebuffer& fb, std::size_t i, int c) {
-  return fb.color_format == rp::scene::ColorFormat::rgba8 ? double(fb.color8[i * 4 + std::size_t(c)])
-                                                          : double(fb.color32f[i * 4 + std::size_t(c)]);
-}
-double depth_stored(const rp::image::Framebuffer& fb, std::size_t i) {
-  if (fb.depth_format != rp::scene::DepthFormat::d32f) return double(fb.depth[i]);
-  float f;
-  std::memcpy(&f, &fb.depth[i], 4);
-  return f;
-}
-
 // Judges `scene` rendered with `fault` against the clean reference, writes the folder and reads
 // every tile back.
 void check_folder(const std::string& scene, const char* fault) {
@@ -149,19 +138,19 @@ void check_folder(const std::string& scene, const char* fault) {
           static const char* kCh[] = {"r", "g", "b", "a"};
           for (int c = 0; c < 4; ++c) {
             const std::string ch = kCh[c];
-            ASSERT_EQ(t.planes.at("target." + ch)[k], stored(target, i, c));
-            ASSERT_EQ(t.planes.at("reference." + ch)[k], stored(reference, i, c));
+            ASSERT_EQ(t.planes.at("target." + ch)[k], rp::image::stored_color(target, i, c));
+            ASSERT_EQ(t.planes.at("reference." + ch)[k], rp::image::stored_color(reference, i, c));
             // An accepted value lies inside the hull the tile gives.
             if (pc != rp::oracles::PixelClass::violation) {
-              ASSERT_LE(t.planes.at("lo." + ch)[k], stored(target, i, c)) << "pixel " << i << " channel " << ch;
-              ASSERT_GE(t.planes.at("hi." + ch)[k], stored(target, i, c)) << "pixel " << i << " channel " << ch;
+              ASSERT_LE(t.planes.at("lo." + ch)[k], rp::image::stored_color(target, i, c)) << "pixel " << i << " channel " << ch;
+              ASSERT_GE(t.planes.at("hi." + ch)[k], rp::image::stored_color(target, i, c)) << "pixel " << i << " channel " << ch;
             }
           }
           if (has_depth) {
-            ASSERT_EQ(t.planes.at("target.z")[k], depth_stored(target, i));
+            ASSERT_EQ(t.planes.at("target.z")[k], rp::image::stored_depth(target, i));
             if (pc != rp::oracles::PixelClass::violation) {
-              ASSERT_LE(t.planes.at("lo.z")[k], depth_stored(target, i));
-              ASSERT_GE(t.planes.at("hi.z")[k], depth_stored(target, i));
+              ASSERT_LE(t.planes.at("lo.z")[k], rp::image::stored_depth(target, i));
+              ASSERT_GE(t.planes.at("hi.z")[k], rp::image::stored_depth(target, i));
             }
           }
           ASSERT_GE(t.planes.at("must")[k] + t.planes.at("may")[k] + (pc == rp::oracles::PixelClass::exact), 0);
