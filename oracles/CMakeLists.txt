@@ -7,8 +7,14 @@ target_link_libraries(rasterproof_oracles_exact PRIVATE CGAL::CGAL gmp mpfr rast
 add_library(rasterproof_oracles
   profile.cpp
   geometry.cpp
+  primitive_setup.cpp
   envelope.cpp
+  envelope_setup.cpp
+  fast_pass.cpp
+  scenarios.cpp
   judge.cpp
+  judge_explain.cpp
+  judge_rgba8.cpp
   lighting.cpp
   texture_envelope.cpp
 )

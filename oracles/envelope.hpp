@@ -40,7 +40,7 @@
 
 namespace rasterproof::oracles {
 
-inline constexpr int kMaxScenarios = 32;
+inline constexpr int kMaxScenarios = 32;  // scenarios.hpp, cap_scenarios
 inline constexpr int kEnvelopeTile = 16;  // binning tile and fast-pass band height, pixels
 
 // One admissible final state of a pixel.
@@ -76,6 +76,7 @@ struct Relax {
   bool alpha_may = false;       // every alpha test MAY pass or fail
   bool stencil_any = false;     // the stencil plane is not judged
   int pairs = 0;                // shared-edge pairs: 0 exactly once, 1 both cover, 2 neither
+  bool texture_hull = false;    // a textured fragment's texture value: its draw's texel hull
   bool operator==(const Relax&) const = default;
 };
 
@@ -87,26 +88,19 @@ struct EnvelopeStats {
 // One admissible history of a pixel from the fast pass (SceneOracle::fast_band), in stored
 // units: integers below 2^24 (UNORM colour and depth) or float values (rgba32f, d32f), so
 // floats hold them exactly (and half the memory of doubles: the pass writes every pixel).
-struct FastPixel {
+class FastPixel {
+ public:
   std::array<float, 4> clo{}, chi{};
   float zlo = 0, zhi = 0;
-  bool single = true;  // false: the pass could not follow this pixel; evaluate() decides it
-  // Followed past pending MAY fragments in one chosen way (SceneOracle::resolve_pending): a
-  // later MAY fragment is not left pending (it could be a chosen one's pair).
-  bool chosen = false;
-  // With may_prim >= 0 (a second pending MAY fragment): its primitive is may_prim + may_next.
-  std::int16_t may_next = 0;
-  // With single false: >= 0 when the pass stopped at one MAY fragment of this fast-class
-  // triangle that nothing after it reached. The history above is then the pixel's without the
-  // fragment (admissible: the sample not covered), and SceneOracle::may_alternative gives the
-  // one with it; the judge tries both before evaluate().
-  // With a second such fragment after it (may_next > 0) and nothing after that, the history
-  // above is the pixel's before both, and the judge tries each of them alone (may_alternative
-  // 0 and 1): exactly one of two MAY fragments covering the sample is always admissible (were
-  // they a shared edge's pair, the one way it may be), neither or both not always.
-  std::int32_t may_prim = -1;
+  bool single = true;  // false: the pass could not follow this pixel (SceneOracle::fast_histories)
   Iv color(int k) const { return {double(clo[std::size_t(k)]), double(chi[std::size_t(k)])}; }
   Iv depth() const { return {double(zlo), double(zhi)}; }
+  // MAY fragments the pass left pending at this pixel (0, 1 or 2; SceneOracle::fast_histories).
+  int pending() const { return may_prim < 0 ? 0 : may_next > 0 ? 2 : 1; }
+  // The same pending fragments and choices as `o` (the two kernels' outputs are compared).
+  bool same_bookkeeping(const FastPixel& o) const {
+    return chosen == o.chosen && may_next == o.may_next && may_prim == o.may_prim;
+  }
   // Rounded inwards should a value not be a float (a subset of a history stays admissible).
   static float in_lo(double v) {
     float f = float(v);
@@ -118,6 +112,23 @@ struct FastPixel {
   }
   void set_color(int k, Iv v) { clo[std::size_t(k)] = in_lo(v.lo), chi[std::size_t(k)] = in_hi(v.hi); }
   void set_depth(Iv v) { zlo = in_lo(v.lo), zhi = in_hi(v.hi); }
+
+ private:
+  friend class SceneOracle;
+  // The pass's bookkeeping of pending MAY fragments (fast_pass.cpp).
+  // Followed past pending MAY fragments in one chosen way (SceneOracle::resolve_pending): a
+  // later MAY fragment is not left pending (it could be a chosen one's pair).
+  bool chosen = false;
+  // With may_prim >= 0 (a second pending MAY fragment): its primitive is may_prim + may_next.
+  std::int16_t may_next = 0;
+  // With single false: >= 0 when the pass stopped at one MAY fragment of this fast-class
+  // triangle that nothing after it reached. The history above is then the pixel's without the
+  // fragment (admissible: the sample not covered), and may_alternative gives the one with it.
+  // With a second such fragment after it (may_next > 0) and nothing after that, the history
+  // above is the pixel's before both, and each of them alone is admissible (may_alternative 0
+  // and 1): exactly one of two MAY fragments covering the sample is always admissible (were
+  // they a shared edge's pair, the one way it may be), neither or both not always.
+  std::int32_t may_prim = -1;
 };
 
 // The fast pass's kernel (SceneOracle::fast_band) comes in two builds computing the same values:
@@ -130,9 +141,15 @@ KernelIsa kernel_isa();
 // baseline. Returns the one selected.
 KernelIsa set_kernel_isa(KernelIsa isa);
 
+struct Scenario;       // scenarios.hpp
+struct FragmentInput;  // scenarios.hpp
+
 class SceneOracle {
  public:
   SceneOracle(const scene::Scene& s, const PrecisionProfile& p);
+  ~SceneOracle();
+  SceneOracle(const SceneOracle&) = delete;
+  SceneOracle& operator=(const SceneOracle&) = delete;
 
   const scene::Scene& scene() const { return s_; }
   const PrecisionProfile& profile() const { return p_; }
@@ -176,23 +193,34 @@ class SceneOracle {
   void fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach);
   // The clear state as a fast-pass history.
   FastPixel clear_history() const;
-  // For a band pixel with a pending MAY fragment (FastPixel::may_prim >= 0): its history with
-  // the fragment, from the one without (`before`), in `out`; false where the pass cannot follow
-  // it (then evaluate() decides the pixel).
-  // A pixel with pending MAY fragments that a later MUST one reaches: its history in one
-  // admissible way of taking them (one fragment: not covered; two: the first alone, exactly one
-  // being admissible whether or not they pair), single and `chosen`, which the pass then
-  // follows on (evaluate() decides should the target not lie in it); false where the pixel is
-  // not followed (then its may_prim is -1).
-  bool resolve_pending(FastPixel& px, std::int32_t x, std::int32_t y);
-  // With two pending fragments (may_next > 0): `which` 0 applies the first alone, 1 the second.
-  bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out, int which = 0);
+  // The histories of band pixel `px` at (x, y) that the judge tries when the target's value is
+  // not inside px itself: with pending MAY fragments (FastPixel::pending), px without them and
+  // each admissible way of taking them the pass can follow, pointed to by `out` (those it builds
+  // in `scratch`); returns how many, 0 where evaluate() must decide the pixel.
+  int fast_histories(const FastPixel& px, std::int32_t x, std::int32_t y, FastPixel (&scratch)[2],
+                     const FastPixel* (&out)[2]);
   const PixelState& clear_state() const { return clear_; }
 
   CoverageStats coverage_stats;
   EnvelopeStats envelope_stats;
 
  private:
+  // The constructor's steps, in order (envelope_setup.cpp).
+  void collect_prims();
+  void classify_textured_draws();
+  void set_depth_bias();
+  void interpolation_setup();
+  void flat_lighting();
+  void set_clear_state();
+  void bin_prims();
+  // evaluate()'s steps (envelope.cpp): one fragment's inputs to the fragment operations, the
+  // operations on every scenario, a polygon-mode group's fragments in every order.
+  FragmentInput fragment_input(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax);
+  void apply_fragment(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax,
+                      std::vector<Scenario>& cur);
+  std::size_t unordered_group_end(std::size_t i) const;
+  void apply_unordered(std::size_t i, std::size_t j, std::int32_t x, std::int32_t y, const Relax& relax,
+                       std::vector<Scenario>& cur);
   // Per-triangle constants of the interpolation envelope (computed once in the constructor).
   struct PrimSetup {
     BaryBox box;
@@ -219,68 +247,33 @@ class SceneOracle {
     Iv lambda;
   };
   std::vector<LodMemo> lod_memo_;  // per 2x2 quad, direct-mapped
+  bool texture_hull_ = false;      // evaluate()'s Relax::texture_hull, while it runs
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
   Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const;
   std::vector<PrimSetup> setup_;
-  // The fast pass's per-triangle constants (fast_band): barycentrics of the box-centre
-  // instance as planes in pixel indices, colour and depth planes, their rounding bounds.
-  struct FastSetup {
-    std::uint8_t mode = 0;  // 0: not in the fast class, 1: affine colour, 2: perspective, 3: constant
-    bool depth_ok = false;  // the depth plane (and bias) is evaluable
-    double A[3] = {}, Bx[3] = {}, By[3] = {};       // b_k = A + Bx x + By y
-    std::array<double, 4> F0{}, Fx{}, Fy{};         // mode 1: the colour plane
-    std::array<double, 4> c0{}, d1{}, d2{};         // mode 2: c0 + w1 d1 + w2 d2 (d1, d2: both)
-    double q[3] = {};                               // mode 2: 1 / w per vertex
-    std::array<double, 4> slop{};                   // rounding bound of the colour, per channel
-    double Z0 = 0, Zx = 0, Zy = 0, zslop = 0, zbias = 0, dz1 = 0, dz2 = 0;
-    double zclamp_lo = 0, zclamp_hi = 1;            // depth clamp: the viewport's depth range
-    // barycentrics()' box term of edges 1, 2 at subpixel (X, Y), over D (candidate positions):
-    // B_k = (bu |Y - cy| + bw |X - cx| + b0) / D
-    bool boxed = false;
-    double bu[3] = {}, bw[3] = {}, b0[3] = {}, bcx[3] = {}, bcy[3] = {};
-    std::array<Iv, 4> constant;                     // mode 3: the fragment colour, stored units
-    std::array<Iv, 4> constant_f;                   // ... before conversion (blending)
-    // fast_block's case (modes 1 and 2, UNORM8 colour without blending, UNORM depth without bias
-    // or clamp, or no depth test) and fast_apply's constants there.
-    bool block = false, depth_on = false, depth_write = false;
-    scene::CompareOp depth_op = scene::CompareOp::always;
-    double zk = 0, zg2 = 0, zlsb = 0, zM = 0;       // depth budget: zk (|z| + zg2 pos) + zlsb (UNORM); 2^n - 1
-    std::uint8_t mask = 0;                          // colour write mask, bit k: channel k
-    // The vertex values' own uncertainty that evaluate()'s interval expressions carry (their
-    // radii: v0 + b1 (v1 - v0) + b2 (v2 - v0) spans v +- (r0 + b1 r1 + b2 r2) for the
-    // instance's b): zr for depth, cr0..cr2 per colour channel; delta / dw bound the error of the
-    // instance's barycentrics / perspective weights (lower bounds of b and w use them).
-    double zr[3] = {}, delta[3] = {}, dw = 0;
-    bool zspread = false, cspread = false;          // some zr / cr nonzero
-    // The pass's arithmetic shared by fast_apply and fast_block (envelope.cpp): the
-    // barycentrics' box spread H at a pixel, the perspective weights w and their spread m, the
-    // vertex values' spread in the depth budget, the lower bounds l of the weights that scale
-    // the colours' spread, and one channel's narrowed ends.
-    void box_spread(double S, double X, double Y, double& H1, double& H2) const;
-    void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1,
-                       double& m2) const;
-    double depth_spread(double X, double Y, double H1, double H2) const;
-    void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1,
-                        double& l2) const;
-    void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1,
-                 double m2, double l1, double l2, double& lo, double& hi) const;
-    std::array<double, 4> cr0{}, cr1{}, cr2{};
-    // fast_block's budgets over a block of pixels: each a lower bound of the budget the
-    // per-pixel arithmetic above computes at every pixel of the block (envelope.cpp). False:
-    // not bounded here (a non-finite term, a weight sum not surely positive).
-    struct BlockBudget {
-      double ez = 0;               // depth
-      std::array<double, 4> ec{};  // colour channels
-    };
-    bool block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const;
-  };
+  // The fast pass's per-triangle constants (fast_band): fast_pass.hpp.
+  struct FastSetup;
   std::vector<FastSetup> fast_;
+  // A pixel with pending MAY fragments that a later MUST one reaches: its history in one
+  // admissible way of taking them (one fragment: not covered; two: the first alone, exactly one
+  // being admissible whether or not they pair), single and `chosen`, which the pass then
+  // follows on (evaluate() decides should the target not lie in it); false where the pixel is
+  // not followed (then its may_prim is -1).
+  bool resolve_pending(FastPixel& px, std::int32_t x, std::int32_t y);
+  // The history with pending fragment `which` (0 the first, 1 the second) applied to `before`,
+  // in `out`; false where the pass cannot follow it.
+  bool may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out, int which = 0);
   // The filtered edge tests' constants per primitive (geometry.hpp), for fast_band.
   std::vector<EdgeFilter> edges_;
   void fast_setup();
   bool fast_apply(int prim, std::int32_t x, std::int32_t y, FastPixel& px);
+  // fast_band's steps (fast_pass.cpp): the band's clear histories, a primitive's rectangle in a
+  // tile of the band, and its visit of the band.
+  void clear_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach) const;
+  PixelBox band_reach(int tx, int prim, std::int32_t y0) const;
+  class BandVisit;
   // The fast pass over the pixels of b (each a MUST of the triangle inside the draw's sure
   // rectangle; with `mask`, only those whose bit (y - b.y0) * 4 + (x - b.x0) is set, b at most
   // 4x4), for FastSetup::block triangles; band: fast_band's rows from y0; count: add the pixels

@@ -202,10 +202,10 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
   const int lanes = f.mask;
   RP_KERNEL_NS::Color4 c4;
   for (int k = 0; k < 4; ++k) {
-    c4.a[k] = kMode == 1 ? f.F0[k] : f.c0[k];
-    c4.b[k] = kMode == 1 ? f.Fx[k] : f.d1[k];
-    c4.c[k] = kMode == 1 ? f.Fy[k] : f.d2[k];
-    c4.e[k] = bb.ec[std::size_t(k)], c4.s[k] = f.slop[k];
+    c4.a[k] = kMode == 1 ? f.color0[k] : f.persp_color0[k];
+    c4.b[k] = kMode == 1 ? f.color_dx[k] : f.persp_d1[k];
+    c4.c[k] = kMode == 1 ? f.color_dy[k] : f.persp_d2[k];
+    c4.e[k] = bb.ec[std::size_t(k)], c4.s[k] = f.color_slop[k];
   }
   std::uint64_t n = 0, fragments = 0;
   // The planes a + bx X + by Y as (a + bx X) + by Y, the same operations: their column parts
@@ -213,23 +213,23 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
   double colz[kTile], colr[3][kTile];
   for (std::int32_t c = 0; c < bw; ++c) {
     const double X = b.x0 + c;
-    if constexpr (kDepth) colz[c] = f.Z0 + f.Zx * X;
+    if constexpr (kDepth) colz[c] = f.depth0 + f.depth_dx * X;
     if constexpr (kMode == 2)
-      for (int k = 0; k < 3; ++k) colr[k][c] = f.A[k] + f.Bx[k] * X;
+      for (int k = 0; k < 3; ++k) colr[k][c] = f.bary0[k] + f.bary_dx[k] * X;
   }
   for (std::int32_t y = b.y0; y < b.y1; ++y) {
     FastPixel* row = band + std::ptrdiff_t(y - y0) * W;
     const double Y = y;
-    [[maybe_unused]] const double rowz = f.Zy * Y;
-    [[maybe_unused]] const double rowr[3] = {f.By[0] * Y, f.By[1] * Y, f.By[2] * Y};
+    [[maybe_unused]] const double rowz = f.depth_dy * Y;
+    [[maybe_unused]] const double rowr[3] = {f.bary_dy[0] * Y, f.bary_dy[1] * Y, f.bary_dy[2] * Y};
     // The perspective weights of the whole row first (independent divisions, one loop the
     // compiler may vectorize; each lane persp_weights' operations in its order).
     [[maybe_unused]] double w1s[kTile], w2s[kTile];
     if constexpr (kMode == 2) {
       for (std::int32_t c = 0; c < bw; ++c) {
         const double r1 = colr[1][c] + rowr[1], r2 = colr[2][c] + rowr[2];
-        const double n0 = (colr[0][c] + rowr[0]) * f.q[0];
-        const double n1 = r1 * f.q[1], n2 = r2 * f.q[2];
+        const double n0 = (colr[0][c] + rowr[0]) * f.inv_w[0];
+        const double n1 = r1 * f.inv_w[1], n2 = r2 * f.inv_w[2];
         const double inv = 1 / (n0 + n1 + n2);
         w1s[c] = n1 * inv, w2s[c] = n2 * inv;
       }
@@ -237,7 +237,7 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     // The depth ends of the whole row likewise (depth_row).
     [[maybe_unused]] float zls[kTile], zhs[kTile];
     [[maybe_unused]] bool zok[kTile];
-    if constexpr (kDepth) RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.zslop, f.zM, kIntegerMargin, nearest, zls, zhs, zok);
+    if constexpr (kDepth) RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.depth_slop, f.depth_unorm_max, kIntegerMargin, nearest, zls, zhs, zok);
     // The row's pixels, the depth op a constant of each copy (the orderings; the others share
     // one copy testing the op itself).
     const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() __attribute__((always_inline)) {

@@ -3,7 +3,9 @@
 // Implements (docs/oracles.md): every pixel is `exact` (identical to the reference render, when one
 // is given), `permitted` (inside the envelope: colour channels, depth, stencil) or `violation`.
 // A violation gets a reason code found by relaxing the envelope one assumption at a time
-// (envelope.hpp Relax): a primitive that MUST_NOT cover but explains the value when allowed to
+// (envelope.hpp Relax; judge_explain.cpp): the last textured fragment at the pixel, whose
+// draw's texel hull explains the value and whose not covering does not ->
+// texel_out_of_bounds; a primitive that MUST_NOT cover but explains the value when allowed to
 // -> unexpected_coverage; one that MUST cover but explains it when allowed not to ->
 // missing_coverage; depth tests left free explain it -> wrong_depth_winner; the depth value
 // alone is off -> depth_value; alpha tests left free -> alpha_test; the stencil alone ->
@@ -12,9 +14,7 @@
 // broke. Statistics: pixels per class, violations per reason, fast-path decisions vs exact
 // fallbacks, envelope width histogram (LSB).
 //
-// Does not implement: multisampled images. texel_out_of_bounds is declared but not produced:
-// a textured fragment's colour outside its bound reads shading_out_of_bounds (or a coverage
-// reason where relaxing a primitive's coverage explains the value).
+// Does not implement: multisampled images.
 #pragma once
 
 #include <array>

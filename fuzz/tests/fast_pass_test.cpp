@@ -36,8 +36,8 @@ struct Counts {
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
-  if (a.single != b.single || a.may_prim != b.may_prim || a.may_next != b.may_next || a.chosen != b.chosen) return false;
-  if (!a.single && a.may_prim < 0) return true;  // evaluate() decides it: the history is not used
+  if (a.single != b.single || !a.same_bookkeeping(b)) return false;
+  if (!a.single && a.pending() == 0) return true;  // evaluate() decides it: the history is not used
   for (int k = 0; k < 4; ++k)
     if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
       return false;
@@ -46,7 +46,7 @@ bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
 
 std::string describe(const oracles::FastPixel& f) {
   std::ostringstream o;
-  o << (f.single ? "" : f.may_prim >= 0 ? (f.may_next > 0 ? "two pending MAY " : "pending MAY ") : "not followed ");
+  o << (f.single ? "" : f.pending() == 2 ? "two pending MAY " : f.pending() == 1 ? "pending MAY " : "not followed ");
   for (int k = 0; k < 4; ++k) o << "rgba"[k] << " [" << f.clo[std::size_t(k)] << ", " << f.chi[std::size_t(k)] << "] ";
   o << "depth [" << f.zlo << ", " << f.zhi << "]";
   return o.str();
@@ -90,17 +90,17 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
       for (std::int32_t x = 0; x < W; ++x) {
         ++n.pixels;
         const oracles::FastPixel& f = band[std::size_t(y - y0) * std::size_t(W) + std::size_t(x)];
-        // Followed, or stopped at a pending MAY fragment: then both histories, without and
-        // with it, must lie inside the envelope. At two pending ones: each alone.
-        oracles::FastPixel with, with2;
-        const bool pending = !f.single && f.may_prim >= 0;
-        const bool two = pending && f.may_next > 0;
-        const bool alternative = pending && o.may_alternative(f, x, y, with);
-        const bool alternative2 = two && o.may_alternative(f, x, y, with2, 1);
-        if (!f.single && !pending) continue;
+        // Followed, or stopped at pending MAY fragments: then every history the judge tries
+        // (SceneOracle::fast_histories: without and with one pending fragment; at two pending
+        // ones, each alone) must lie inside the envelope.
+        oracles::FastPixel scratch[2];
+        const oracles::FastPixel* hist[2] = {nullptr, nullptr};
+        const int pending = f.single ? 0 : f.pending();
+        if (!f.single && pending == 0) continue;
+        const int nh = pending ? o.fast_histories(f, x, y, scratch, hist) : 0;
         ++(f.single ? n.single : n.pending);
-        n.pending2 += two;
-        n.alternatives += alternative;
+        n.pending2 += pending == 2;
+        n.alternatives += pending == 2 ? std::uint64_t(nh) : std::uint64_t(nh > 0);
         const oracles::PixelEnvelope e = o.evaluate(x, y);
         const auto check = [&](const oracles::FastPixel& h, const char* which) {
           bool in = false;
@@ -110,13 +110,11 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
                           << " " << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", "
                           << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
         };
-        if (two) {
-          if (alternative) check(with, "history with the first of two pending MAY fragments alone");
-          if (alternative2) check(with2, "history with the second of two pending MAY fragments alone");
-          continue;
-        }
-        check(f, pending ? "history without the pending MAY fragment" : "fast history");
-        if (alternative) check(with, "history with the pending MAY fragment");
+        if (f.single) check(f, "fast history");
+        for (int h = 0; h < nh; ++h)
+          check(*hist[h], pending == 2 ? "history with one of two pending MAY fragments alone"
+                          : hist[h] == &f ? "history without the pending MAY fragment"
+                                          : "history with the pending MAY fragment");
       }
   }
 }

@@ -200,7 +200,7 @@ TEST(Judge, TwoPendingMayFragmentsAreEachTriedAlone) {
   int two = 0;
   for (std::int32_t y0 = 0; y0 < 16; y0 += kEnvelopeTile) {
     o.fast_band(y0, band);
-    for (const FastPixel& f : band) two += !f.single && f.may_prim >= 0 && f.may_next > 0;
+    for (const FastPixel& f : band) two += !f.single && f.pending() == 2;
   }
   EXPECT_GE(two, 8);
   const image::Framebuffer ref = pipeline::render(s);

@@ -288,7 +288,7 @@ std::map<Fault, Kill> kills() {
                                    scene::Sampler sm;
                                    sm.address = {scene::AddressMode::mirrored_repeat, scene::AddressMode::mirrored_repeat};
                                    return textured_full(16, data_row({0, 1.0f / 3, 2.0f / 3, 1}), sm, 2);
-                                 }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                 }, "spec", {Reason::texel_out_of_bounds}, {0}};
   // Linear magnification of a black/white pair: u = 0.75 blends 1/4 white (64), without the
   // -1/2 3/4 (191); 4-bit weights (the spec's minimum) cannot explain it.
   m[Fault::texel_center_missing] = {[] {
@@ -296,7 +296,7 @@ std::map<Fault, Kill> kills() {
                                       sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
                                       sm.mag = sm.min = scene::Filter::linear;
                                       return textured_full(8, data_row({0, 1}), sm, 1);
-                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                    }, "spec", {Reason::texel_out_of_bounds}, {0}};
   // Weights truncated to 4 bits: conformant for a device with subTexelPrecisionBits 4 (the
   // spec's minimum), so only the reference profile's 8 bits rounded to nearest catch it.
   // Pixel centres of a 10-wide framebuffer give fractions in tenths.
@@ -305,7 +305,7 @@ std::map<Fault, Kill> kills() {
                                             sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
                                             sm.mag = sm.min = scene::Filter::linear;
                                             return textured_full(10, data_row({0, 1}), sm, 1);
-                                          }, "reference", {Reason::shading_out_of_bounds}, {0}};
+                                          }, "reference", {Reason::texel_out_of_bounds}, {0}};
   // s = 300000.3125 on 100 texels: u = 30000031.25 (texel 31); in float 30000032 (texel 32).
   // The spec lets u be a float product and the interpolated s err by ulps of 300000: only the
   // reference (double u, s exact) catches it.
@@ -332,7 +332,7 @@ std::map<Fault, Kill> kills() {
                                       t.width = 100, t.height = 1;
                                       t.source = scene::Gradient{{0, 0, 0, 1}, {1, 1, 1, 1}, scene::Axis::x};
                                       return textured_full(4, t, scene::Sampler{}, 1, scene::Vec2{300000.3125f, 0.5f});
-                                    }, "reference", {Reason::shading_out_of_bounds}, {0}};
+                                    }, "reference", {Reason::texel_out_of_bounds}, {0}};
   // LOD (texture_envelope.hpp lod_interval): 16 texels on 8 pixels at s = k * clip x give
   // ds/dx = 2k / 8, m_u = 4k texels per pixel (t constant: m_v = 0). Levels 0 and 1 black, 2..4
   // white, nearest mip. Bias 2 at k = 1/4 (rho = 1): lambda = 2, level 2 (white); the spec
@@ -343,7 +343,7 @@ std::map<Fault, Kill> kills() {
                                   sm.mip = scene::MipMode::nearest;
                                   sm.lod_bias = 2;
                                   return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.25f);
-                                }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                }, "spec", {Reason::texel_out_of_bounds}, {0}};
   // rho = 2^1.75 (k = 2^1.75 / 4): lambda = 1.75 rounds to level 2 (white); the spec admits
   // [1.69, 2.31] (rho >= max(m_u, m_v) = m_u, the log2 error), still level 2 only. mip-floor
   // takes floor(1.75) = 1 (black).
@@ -351,7 +351,7 @@ std::map<Fault, Kill> kills() {
                            scene::Sampler sm;
                            sm.mip = scene::MipMode::nearest;
                            return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.84089642f);
-                         }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                         }, "spec", {Reason::texel_out_of_bounds}, {0}};
   // Cube projector from world positions (x, y, 1) with |x|, |y| < 1 on screen: the +Z face,
   // texel 4 (0.8) of a 6-texel strip of faces; swapped: -Z, texel 5 (1.0).
   m[Fault::cube_face_swap] = {[] {
@@ -360,7 +360,7 @@ std::map<Fault, Kill> kills() {
                                 d.vertices.world_position = {{-1, -1, 1}, {3, -1, 1}, {-1, 3, 1}};
                                 d.texture->projector.type = scene::ProjectorType::cube;
                                 return s;
-                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                              }, "spec", {Reason::texel_out_of_bounds}, {0}};
   return m;
 }
 

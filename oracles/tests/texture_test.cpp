@@ -183,7 +183,7 @@ TEST(TextureEnvelope, LitSmoothDrawsAreBoundedPerSample) {
     const image::Framebuffer faulty = pipeline::render(s, opt);
     const Verdict v = judge(s, faulty, &clean, spec_profile());
     ASSERT_GT(v.violation, 0u) << int(model);
-    EXPECT_EQ(v.violations.front().reason, Reason::shading_out_of_bounds);
+    EXPECT_EQ(v.violations.front().reason, Reason::texel_out_of_bounds);
     EXPECT_EQ(v.violations.front().draw, 0);
   }
 }

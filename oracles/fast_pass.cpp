@@ -1,0 +1,855 @@
+// The fast pass (envelope.hpp, SceneOracle::fast_band; docs/oracles.md "Speed"): for a band of
+// rows, in primitive order like a renderer, one admissible history per pixel where every
+// fragment is a MUST of a fast-class triangle and every test is decided; the set-up of its
+// per-triangle constants (fast_pass.hpp), the per-pixel step (fast_apply), the block kernel
+// (fast_kernel.inc, compiled for the baseline and AVX2), and the pending-MAY fragments a pixel
+// may end with (resolve_pending, may_alternative, fast_histories).
+#include "oracles/fast_pass.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+// The AVX2 kernel: GCC on x86-64 (its target pragma; other compilers build the baseline alone).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RP_WIDE_KERNEL 1
+#include <immintrin.h>
+#else
+#define RP_WIDE_KERNEL 0
+#endif
+
+#include "oracles/interval_fragment_ops.hpp"
+
+namespace rasterproof::oracles {
+
+namespace {
+constexpr int kTile = kEnvelopeTile;  // band height, pixels
+}  // namespace
+
+// The fast pass's constants (envelope.hpp, fast_band). The box-centre instance (vertices at
+// their snapped boxes' centres, vertex values at their intervals' midpoints) is one of the
+// instances every interval of evaluate() contains: barycentrics() evaluates the edge functions
+// there and widens them, and the colour and depth planes are interval expressions of the same
+// vertex values. Its values are computed in doubles with a rounding bound (slop) that the fast
+// pass takes off the error budget, so its intervals stay inside evaluate()'s. The bounds are
+// deliberately generous (2^-47 relative, about 64 double ULP, against at most a few ULP of
+// rounding in these few operations); a triangle whose bound is not tiny stays out of the class.
+namespace {
+
+constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
+
+// The colour mode of a triangle in the fast class (FastSetup::mode), 0 for one outside it: a
+// triangle followed as drawn (a piece of a clipped polygon follows its own interpolation, inside
+// evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
+// drawn: cap_cull_only), untextured, without alpha or stencil test, unlit, Gouraud or flat lit.
+std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
+  if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) return 0;
+  const scene::State& st = d.state;
+  if (d.texture || st.alpha_test || (stencil_buffer && st.stencil)) return 0;
+  const bool shaded =
+      d.shading && d.shading->model != scene::ShadingModel::unlit && d.shading->model != scene::ShadingModel::gouraud;
+  if (shaded) return flat_lit ? 3 : 0;  // Phong: per-sample lighting, evaluate()
+  if (st.interpolation == scene::Interpolation::flat) return 3;
+  return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
+}
+
+}  // namespace
+
+// Barycentrics of the centre instance as planes in the pixel indices (x, y): the edge function
+// e_k = ex (Y - cy_a) - ey (X - cx_a) at X = S x + S/2, Y = S y + S/2, over D = e_0 + e_1 + e_2
+// (constant: twice the area), with barycentrics()' box term; false where their rounding bound
+// is not tiny.
+bool SceneOracle::FastSetup::set_barycentrics(const Prim& t, const BaryBox& bb, Planes& pl) {
+  const double S = bb.S;
+  double c[3], cm[3], D = 0, Dmag = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    const double ex = bb.cx[b] - bb.cx[a], ey = bb.cy[b] - bb.cy[a];
+    box_row[k] = bb.hx[a] + bb.hx[b], box_col[k] = bb.hy[a] + bb.hy[b];
+    box_const[k] = std::abs(ex) * bb.hy[a] + box_row[k] * bb.hy[a] + std::abs(ey) * bb.hx[a] + box_col[k] * bb.hx[a];
+    box_cx[k] = bb.cx[a], box_cy[k] = bb.cy[a];
+    boxed = boxed || box_row[k] != 0 || box_col[k] != 0 || box_const[k] != 0;
+    const double u = ex * (S / 2 - bb.cy[a]), w = ey * (S / 2 - bb.cx[a]);
+    c[k] = u - w, cm[k] = std::abs(u) + std::abs(w);
+    bary_dx[k] = -ey * S, bary_dy[k] = ex * S;
+    D += c[k], Dmag += cm[k];
+  }
+  if (!(D > 0) || !std::isfinite(Dmag)) return false;
+  pl.relD = 0x1p-50 * Dmag / D;
+  if (!(pl.relD < kTiny)) return false;
+  const double xm = std::max(std::abs(double(t.bbox.x0)), std::abs(double(t.bbox.x1))) + 1;
+  const double ym = std::max(std::abs(double(t.bbox.y0)), std::abs(double(t.bbox.y1))) + 1;
+  bool ok = true;
+  // The box term over D, shrunk by its rounding (a few ULP) so that it stays below the widening
+  // barycentrics() applies.
+  for (int k = 0; k < 3; ++k) {
+    const double sh = (1 - 0x1p-40) / D;
+    box_row[k] *= sh, box_col[k] *= sh, box_const[k] *= sh;
+  }
+  for (int k = 0; k < 3; ++k) {
+    bary0[k] = c[k] / D, bary_dx[k] /= D, bary_dy[k] /= D;
+    pl.M[k] = cm[k] / D + std::abs(bary_dx[k]) * xm + std::abs(bary_dy[k]) * ym;
+    pl.delta[k] = 0x1p-49 * pl.M[k] + 2 * pl.relD * pl.M[k];
+    ok = ok && std::isfinite(pl.M[k]) && pl.delta[k] < kTiny;
+  }
+  return ok;
+}
+
+// The depth plane (depth is interpolated affinely: fragment_depth) with its rounding bound, the
+// bias and the clamp range; depth_ok where all are finite.
+void SceneOracle::FastSetup::set_depth_plane(const Prim& t, const scene::State& st, const scene::Scene& s,
+                                             const Planes& pl) {
+  const double z0 = t.v[0].z.mid(), dz1 = t.v[1].z.mid() - z0, dz2 = t.v[2].z.mid() - z0;
+  depth_d1 = dz1, depth_d2 = dz2;
+  depth0 = z0 + bary0[1] * dz1 + bary0[2] * dz2;
+  depth_dx = bary_dx[1] * dz1 + bary_dx[2] * dz2;
+  depth_dy = bary_dy[1] * dz1 + bary_dy[2] * dz2;
+  // A constant plane (dz = 0) is evaluated exactly: z0 + 0 + 0 x + 0 y.
+  depth_slop = dz1 == 0 && dz2 == 0 ? 0
+                                    : kRel * (std::abs(z0) + pl.M[1] * std::abs(dz1) + pl.M[2] * std::abs(dz2)) +
+                                          pl.delta[1] * std::abs(dz1) + pl.delta[2] * std::abs(dz2);
+  depth_bias = t.depth_bias.mid();
+  if (st.depth && st.depth->clamp) {
+    const scene::Viewport vp = scene::effective_viewport(s);
+    zclamp_lo = std::min(vp.min_depth, vp.max_depth), zclamp_hi = std::max(vp.min_depth, vp.max_depth);
+  }
+  depth_ok = std::isfinite(depth0) && std::isfinite(depth_dx) && std::isfinite(depth_dy) && std::isfinite(depth_slop) &&
+             t.depth_bias.finite();
+}
+
+// Mode 3: the fragment colour (position-independent here) in stored units, as the fragment
+// operations write it (scenarios.cpp).
+void SceneOracle::FastSetup::set_constant_color(const std::array<Iv, 4>& color, bool unorm8, const PrecisionProfile& p) {
+  constant = color;
+  constant_f = constant;
+  for (Iv& c : constant)
+    c = unorm8 ? to_unorm(c, 8, p.unorm) : (c.finite() ? to_float32(c, UnormRounding::either_neighbour) : Iv::entire());
+}
+
+// Modes 1 and 2: the colour planes (affine) or the perspective weights' constants, with their
+// rounding bounds; false where a bound is not tiny or a value not finite.
+bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, const Planes& pl) {
+  double q[3], qmin = INFINITY, qmax = 0;
+  for (int j = 0; j < 3; ++j) {
+    q[j] = t.v[j].inv_w.mid();
+    qmin = std::min(qmin, q[j]), qmax = std::max(qmax, q[j]);
+  }
+  double dw = 0;
+  if (m == 2) {
+    if (!(qmin > 0) || !std::isfinite(qmax)) return false;
+    // |w' - w| for w_k = b_k q_k / sum_j b_j q_j with b_j >= 0 (a MUST sample: every edge positive
+    // for every candidate, so for the centre instance too, the edge functions being multilinear in
+    // the vertex coordinates) and sum >= qmin.
+    dw = 4 * (pl.delta[0] * q[0] + pl.delta[1] * q[1] + pl.delta[2] * q[2] + 0x1p-50 * qmax * (pl.M[0] + pl.M[1] + pl.M[2])) /
+         (qmin * (1 - 0x1p-20));
+    if (!(dw < kTiny)) return false;
+    for (int j = 0; j < 3; ++j) inv_w[j] = q[j];
+    weight_error = dw;
+  }
+  bool ok = true;
+  for (int k = 0; k < 4 && ok; ++k) {
+    const double v0 = t.v[0].color[k].mid(), d1 = t.v[1].color[k].mid() - v0, d2 = t.v[2].color[k].mid() - v0;
+    persp_d1[k] = d1, persp_d2[k] = d2;
+    if (m == 1) {
+      color0[k] = v0 + bary0[1] * d1 + bary0[2] * d2;
+      color_dx[k] = bary_dx[1] * d1 + bary_dx[2] * d2;
+      color_dy[k] = bary_dy[1] * d1 + bary_dy[2] * d2;
+      color_slop[k] = kRel * (std::abs(v0) + pl.M[1] * std::abs(d1) + pl.M[2] * std::abs(d2)) +
+                      pl.delta[1] * std::abs(d1) + pl.delta[2] * std::abs(d2);
+    } else {
+      persp_color0[k] = v0;
+      color_slop[k] = (std::abs(d1) + std::abs(d2)) * dw * (1 + 0x1p-20) +
+                      kRel * (std::abs(v0) + (1 + dw) * (std::abs(d1) + std::abs(d2)));
+    }
+    if (d1 == 0 && d2 == 0) color_slop[k] = 0;  // a constant channel is exact (v0 + 0 ...)
+    ok = std::isfinite(color_slop[k]) && std::isfinite(v0) && std::isfinite(d1) && std::isfinite(d2);
+  }
+  return ok;
+}
+
+// Radii of the vertex values (rounded down: a lower bound of evaluate()'s spread) and the
+// barycentrics' error bounds.
+void SceneOracle::FastSetup::set_radii(const Prim& t, const Planes& pl) {
+  constexpr double kDown = 1 - 0x1p-40;
+  const auto rad = [](Iv v) { return std::isfinite(v.hi - v.lo) ? 0.5 * (v.hi - v.lo) * kDown : 0.0; };
+  depth_radius[0] = rad(t.v[0].z);
+  depth_radius[1] = rad(t.v[1].z) + depth_radius[0], depth_radius[2] = rad(t.v[2].z) + depth_radius[0];
+  for (int k = 0; k < 4; ++k) {
+    color_radius0[k] = rad(t.v[0].color[k]);
+    color_radius1[k] = rad(t.v[1].color[k]) + color_radius0[k], color_radius2[k] = rad(t.v[2].color[k]) + color_radius0[k];
+  }
+  for (int k = 0; k < 3; ++k) bary_error[k] = pl.delta[k];
+  depth_spreads = depth_radius[1] > 0 || depth_radius[2] > 0;
+  for (int k = 0; k < 4; ++k) color_spreads = color_spreads || color_radius1[k] > 0 || color_radius2[k] > 0;
+}
+
+// fast_block's case and fast_apply's constants there, computed once: the depth test and its
+// budget, the write mask.
+void SceneOracle::FastSetup::set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su,
+                                       const PrecisionProfile& p, bool depth_used) {
+  const bool unorm_depth = fbd.depth == scene::DepthFormat::d16 || fbd.depth == scene::DepthFormat::d24;
+  depth_on = depth_used;
+  block = (mode == 1 || mode == 2) && fbd.color == scene::ColorFormat::rgba8 && !st.blend &&
+          (!depth_used || (unorm_depth && depth_bias == 0 && !st.depth->clamp));
+  if (depth_used) {
+    depth_op = st.depth->compare, depth_write = st.depth->write;
+    depth_budget_rel = p.depth_ulps * 0x1p-24, depth_budget_grad = 2 * su.depth_g;
+    if (unorm_depth) {
+      depth_budget_lsb = p.depth_lsb_error * std::ldexp(1.0, -unorm_bits(fbd.depth));
+      depth_unorm_max = double((1u << unorm_bits(fbd.depth)) - 1);
+    }
+  }
+  mask = std::uint8_t((st.write_mask.r ? 1 : 0) | (st.write_mask.g ? 2 : 0) | (st.write_mask.b ? 4 : 0) |
+                      (st.write_mask.a ? 8 : 0));
+}
+
+void SceneOracle::fast_setup() {
+  fast_.assign(prims_.size(), {});
+  const scene::Framebuffer& fbd = s_.framebuffer;
+  const bool has_depth = fbd.depth != scene::DepthFormat::none;
+  for (std::size_t i = 0; i < prims_.size(); ++i) {
+    const Prim& t = prims_[i];
+    const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+    const scene::State& st = d.state;
+    const PrimSetup& su = setup_[i];
+    std::uint8_t mode = fast_mode(t, d, fbd.stencil, su.flat_lit);
+    if (mode == 0) continue;
+    FastSetup& f = fast_[i];
+    FastSetup::Planes pl;
+    if (!f.set_barycentrics(t, su.box, pl)) continue;
+    // Perspective weights with one 1/w at every vertex (and exact barycentrics: no box) are the
+    // barycentrics themselves: b_k q / (q sum b) = b_k.
+    const bool equal_w = t.v[0].inv_w.lo == t.v[1].inv_w.lo && t.v[0].inv_w.lo == t.v[2].inv_w.lo &&
+                         is_point(t.v[0].inv_w) && is_point(t.v[1].inv_w) && is_point(t.v[2].inv_w);
+    if (mode == 2 && equal_w && !f.boxed) mode = 1;
+    const bool depth_used = has_depth && st.depth && st.depth->test;
+    f.set_depth_plane(t, st, s_, pl);
+    if (depth_used && !f.depth_ok) continue;
+    if (mode == 3) f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
+    else if (!f.set_color_planes(t, mode, pl)) continue;
+    f.mode = mode;
+    f.set_radii(t, pl);
+    f.set_block(fbd, st, su, p_, depth_used);
+  }
+}
+
+// The fast pass's shared arithmetic (envelope.hpp, FastSetup). fast_apply and fast_block both
+// use these, so the two compute the same values (and the containment argument is one).
+
+// barycentrics()' box term of edges 1 and 2 at pixel (X, Y).
+void SceneOracle::FastSetup::box_spread(double S, double X, double Y, double& H1, double& H2) const {
+  const double XS = X * S + S / 2, YS = Y * S + S / 2;
+  H1 = box_row[1] * std::abs(YS - box_cy[1]) + box_col[1] * std::abs(XS - box_cx[1]) + box_const[1];
+  H2 = box_row[2] * std::abs(YS - box_cy[2]) + box_col[2] * std::abs(XS - box_cx[2]) + box_const[2];
+}
+
+// The instance's perspective weights w_k = b_k q_k / sum_j b_j q_j (sum >= qmin > 0:
+// fast_setup), and with a box their spread m_k: weights()' interval contains
+// w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is increasing and concave in r_k:
+// r q / (K + r q), K the other two terms), which is K H q / ((sum + H q) sum) >=
+// K H q inv^2 (1 - H q inv) (1 / (1 + e) >= 1 - e), shrunk by its rounding.
+void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2,
+                                           double& m1, double& m2) const {
+  const double r1 = bary0[1] + bary_dx[1] * X + bary_dy[1] * Y, r2 = bary0[2] + bary_dx[2] * X + bary_dy[2] * Y;
+  const double n0 = (bary0[0] + bary_dx[0] * X + bary_dy[0] * Y) * inv_w[0];
+  const double n1 = r1 * inv_w[1], n2 = r2 * inv_w[2];
+  const double inv = 1 / (n0 + n1 + n2);
+  w1 = n1 * inv, w2 = n2 * inv;
+  m1 = H1, m2 = H2;
+  if (boxed) {
+    const double K1 = n0 + n2, K2 = n0 + n1, e1 = H1 * inv_w[1] * inv, e2 = H2 * inv_w[2] * inv;
+    m1 = K1 * e1 * inv * (1 - e1) * (1 - 0x1p-40);
+    m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
+    if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
+  }
+}
+
+// The vertex values' spread in evaluate()'s products r_k (v_k - v_0): over r_k in [w - m, w + m]
+// and a difference d +- rho, each end of the product lies at least m |d| + rho ||w| - m| beyond
+// w d (the corners whose factors' signs agree); the m |d| part is the box term of the budget,
+// the rho part is this, with w's error (delta, dw) taken off, plus v_0's own radius.
+double SceneOracle::FastSetup::depth_spread(double X, double Y, double H1, double H2) const {
+  if (!depth_spreads) return 0;
+  return depth_radius[0] + std::max(std::abs(std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y) - H1) - bary_error[1], 0.0) * depth_radius[1] +
+         std::max(std::abs(std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y) - H2) - bary_error[2], 0.0) * depth_radius[2];
+}
+void SceneOracle::FastSetup::spread_weights(double X, double Y, double w1, double w2, double m1, double m2,
+                                            double& l1, double& l2) const {
+  l1 = l2 = 0;
+  if (!color_spreads) return;
+  if (mode == 2) {
+    l1 = std::max(std::abs(std::abs(w1) - m1) - weight_error, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - weight_error, 0.0);
+  } else {
+    l1 = std::max(std::abs(std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y) - m1) - bary_error[1], 0.0);
+    l2 = std::max(std::abs(std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y) - m2) - bary_error[2], 0.0);
+  }
+}
+
+// Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
+void SceneOracle::FastSetup::channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1,
+                                     double w2, double m1, double m2, double l1, double l2, double& lo,
+                                     double& hi) const {
+  const double v = mode == 1 ? color0[k] + color_dx[k] * X + color_dy[k] * Y : persp_color0[k] + w1 * persp_d1[k] + w2 * persp_d2[k];
+  double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(persp_d1[k]) + m2 * std::abs(persp_d2[k]);
+  err += color_radius0[k] + l1 * color_radius1[k] + l2 * color_radius2[k];
+  lo = v - err + color_slop[k], hi = v + err - color_slop[k];
+}
+
+// One fragment of a fast-class triangle (a MUST at a pixel of the draw's sure rectangle) on
+// the pixel's single history; false when the history cannot be followed (an undecided depth
+// test, a conversion the rounding bound leaves undecided).
+//
+// Why the history's intervals lie inside evaluate()'s: with v the instance's value computed here
+// (|v - v_exact| <= slop) and err the budget, evaluate()'s interval contains
+// [v_exact - err, v_exact + err], so it contains every value of [v - err + slop, v + err - slop]
+// and, for each conversion C to stored units (monotone, each end a function of its own input:
+// C([a, b]) = [L(a), U(b)]), C of evaluate()'s interval contains [L(v - err + slop),
+// U(v + err - slop)] (also when err < slop: then this is the set C gives every value within
+// slop of v, non-empty only where C is constant there).
+bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& px) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const scene::Framebuffer& fbd = s_.framebuffer;
+  const scene::State& st = s_.draws[std::size_t(t.draw)].state;
+  const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
+  const scene::DepthFormat df = fbd.depth;
+  const double X = x, Y = y;
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  const bool depth_on = df != scene::DepthFormat::none && st.depth && st.depth->test;
+  // The barycentrics' spread over the candidate positions (box term), edges 1 and 2.
+  double H1 = 0, H2 = 0;
+  if (f.boxed) f.box_spread(su.box.S, X, Y, H1, H2);
+  if (depth_on) {
+    const double z = f.depth0 + f.depth_dx * X + f.depth_dy * Y;
+    // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
+    const double zmag = std::max(std::abs(z) - f.depth_slop, 0.0);
+    const bool unorm_depth = df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24;
+    double err = f.depth_budget_rel * (zmag + f.depth_budget_grad * pos);  // fast_setup: fragment_depth's own terms
+    err += unorm_depth ? f.depth_budget_lsb : p_.depth_lsb_error * 0x1p-24 * zmag;
+    // fragment_depth's bias and clamp, then step()'s conversion.
+    const auto stored = [&](double l, double h) {
+      Iv zz = Iv(l, h) + Iv(f.depth_bias);
+      if (st.depth->clamp) zz = clamp(zz, f.zclamp_lo, f.zclamp_hi);
+      return df == scene::DepthFormat::d32f ? to_float32(clamp(zz, 0, 1), p_.unorm)
+                                            : to_unorm(zz, unorm_bits(df), p_.unorm);
+    };
+    // The depth plane over the barycentrics' spread: b_k in [b_k - H_k, b_k + H_k] (each
+    // independently, as in fragment_depth's interval expression).
+    err += H1 * std::abs(f.depth_d1) + H2 * std::abs(f.depth_d2);
+    err += f.depth_spread(X, Y, H1, H2);
+    const double lo = z - err + f.depth_slop, hi = z + err - f.depth_slop;
+    Iv zs;
+    if (!(unorm_depth && f.depth_bias == 0 && !st.depth->clamp &&
+          quick_unorm(lo, hi, double((1u << unorm_bits(df)) - 1), false, p_.unorm, zs)))
+      zs = convert_ends(stored, lo, hi);
+    if (!(zs.lo <= zs.hi)) return false;
+    bool pass = true, fail = false;
+    compare_iv(st.depth->compare, zs, px.depth(), pass, fail);
+    if (pass && fail) return false;
+    ++envelope_stats.fast_fragments;
+    if (!pass) return true;  // fails: the pixel keeps its state
+    if (st.depth->write) px.set_depth(zs);
+  } else {
+    ++envelope_stats.fast_fragments;
+  }
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  if (f.mode == 3 && !st.blend) {
+    for (int k = 0; k < 4; ++k)
+      if (mask[k]) px.set_color(k, f.constant[k]);
+    return true;
+  }
+  double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
+  if (f.mode == 2) f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
+  f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
+  const bool reference = p_.attribute_rounds_to_float;
+  // base_color's rounding to float (reference), then step()'s conversion.
+  const auto stored = [&](double l, double h) {
+    Iv c(l, h);
+    if (reference) c = to_float32(c, UnormRounding::nearest);
+    return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
+  };
+  const auto narrowed = [&](int k, double& lo, double& hi) { f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi); };
+  std::array<Iv, 4> out;
+  if (st.blend) {
+    // Blending: the narrowed colour in the float domain (base_color's rounding to float under
+    // the reference) over the history's stored colour, then step()'s conversion; blend_iv is
+    // inclusion-isotone, so the result lies inside step()'s.
+    std::array<Iv, 4> src = f.constant_f, dst;
+    for (int k = 0; k < 4 && f.mode != 3; ++k) {
+      double lo, hi;
+      narrowed(k, lo, hi);
+      if (!(lo <= hi)) return false;
+      src[k] = Iv(lo, hi);
+      if (reference) src[k] = to_float32(src[k], UnormRounding::nearest);
+    }
+    for (int k = 0; k < 4; ++k) dst[k] = px.color(k);
+    const std::array<Iv, 4> b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error);
+    for (int k = 0; k < 4; ++k) {
+      if (!mask[k]) continue;
+      const Iv c = unorm8 ? to_unorm(b[k], 8, p_.unorm)
+                          : (b[k].finite() ? to_float32(b[k], UnormRounding::either_neighbour) : Iv::entire());
+      if (!(c.lo <= c.hi)) return false;
+      px.set_color(k, c);
+    }
+    return true;
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (!mask[k]) continue;
+    double lo, hi;
+    narrowed(k, lo, hi);
+    if (unorm8 && quick_unorm(lo, hi, 255, reference, p_.unorm, out[k])) {
+      if (!(out[k].lo <= out[k].hi)) return false;
+      continue;
+    }
+    out[k] = convert_ends(stored, lo, hi);
+    if (!(out[k].lo <= out[k].hi)) return false;
+  }
+  for (int k = 0; k < 4; ++k)
+    if (mask[k]) px.set_color(k, out[k]);
+  return true;
+}
+
+namespace {
+// The range of a double expression over a block's integer pixels. a + bx X + by Y, evaluated as
+// written: each operation is monotone in each operand (IEEE rounding is monotone) and bx, by
+// keep their signs, so the value is monotone in X and in Y and its extremes lie at corners.
+struct Span {
+  double lo, hi;
+};
+inline Span plane_span(double a, double bx, double by, const PixelBox& b) {
+  const double X0 = b.x0, X1 = b.x1 - 1, Y0 = b.y0, Y1 = b.y1 - 1;
+  const double xl = bx >= 0 ? X0 : X1, xh = bx >= 0 ? X1 : X0;
+  const double yl = by >= 0 ? Y0 : Y1, yh = by >= 0 ? Y1 : Y0;
+  return {a + bx * xl + by * yl, a + bx * xh + by * yh};
+}
+inline double abs_lo(Span s) { return s.lo > 0 ? s.lo : (s.hi < 0 ? -s.hi : 0.0); }
+inline double abs_hi(Span s) { return std::max(std::abs(s.lo), std::abs(s.hi)); }
+// The range of a * b for a, b >= 0 ranges.
+inline Span mul_nonneg(Span a, Span b) { return {a.lo * b.lo, a.hi * b.hi}; }
+// max(| |v| - m | - d, 0) over v in V, m in M (the spread weights' form): a lower bound.
+inline double spread_lo(Span V, Span M, double d) {
+  const Span t{abs_lo(V) - M.hi, abs_hi(V) - M.lo};
+  return std::max(abs_lo(t) - d, 0.0);
+}
+
+// The narrowed conversion of [l, h] to 0..M (fast_block): [L, U] with L at or above to_unorm's
+// lower end of l and U at or below its upper end of h (nearest: floor(v M + 1/2); either
+// neighbour: floor(v M), ceil(v M)), both moved inwards by `margin` (units of the stored value),
+// which exceeds the expressions' own rounding (and, with the reference's rounding to float
+// first, that rounding's 2^-25 of [0, 1], 255 * 2^-25 < 2^-17 on the UNORM8 scale). The result
+// is a subset of the conversion's image (possibly empty near a boundary: then fast_apply decides
+// the pixel), so the containment argument of fast_apply carries over. False: a NaN end.
+// The rounding offset and the margin are added as one constant (an exact sum), the form the
+// kernel's vector lanes compute (fast_kernel.inc); M < 2^31, so 32-bit truncation suffices.
+inline bool narrow_unorm(double l, double h, double M, double margin, bool nearest, double& L, double& U) {
+  const double lc = std::min(std::max(l, 0.0), 1.0), hc = std::min(std::max(h, 0.0), 1.0);
+  // Both in [-margin, M + 1]: truncation is floor there (towards zero above -1).
+  L = double(std::int32_t(lc * M + ((nearest ? 0.5 : 0.0) + margin)));
+  const double b = hc * M + (nearest ? 0.5 - margin : -margin);
+  U = double(std::int32_t(b));
+  if (!nearest && U < b) U += 1;  // ceil (b >= -margin)
+  return (l == l) & (h == h);
+}
+
+}  // namespace
+
+// fast_apply's budgets over a block: every term evaluated with the per-pixel expression (same
+// operations, same order) on bounds of its inputs over the block, so by the monotonicity of
+// each operation the result is at most the per-pixel value at every pixel of the block. A
+// smaller budget narrows the history to a subset, which stays admissible (envelope.hpp).
+bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const {
+  const double S = su.box.S;
+  // pos = |x + 1/2| + |y + 1/2| (exact).
+  const double pmin = abs_lo({b.x0 + 0.5, b.x1 - 1 + 0.5}) + abs_lo({b.y0 + 0.5, b.y1 - 1 + 0.5});
+  // box_spread's H_k = bu |YS - cy| + bw |XS - cx| + b0 (bu, bw, b0 >= 0).
+  Span H[3] = {{0, 0}, {0, 0}, {0, 0}};
+  if (boxed) {
+    const double XS0 = double(b.x0) * S + S / 2, XS1 = double(b.x1 - 1) * S + S / 2;
+    const double YS0 = double(b.y0) * S + S / 2, YS1 = double(b.y1 - 1) * S + S / 2;
+    for (int k = 1; k < 3; ++k) {
+      const Span dy{YS0 - box_cy[k], YS1 - box_cy[k]}, dx{XS0 - box_cx[k], XS1 - box_cx[k]};
+      H[k] = {box_row[k] * abs_lo(dy) + box_col[k] * abs_lo(dx) + box_const[k], box_row[k] * abs_hi(dy) + box_col[k] * abs_hi(dx) + box_const[k]};
+    }
+  }
+  const Span r1 = plane_span(bary0[1], bary_dx[1], bary_dy[1], b), r2 = plane_span(bary0[2], bary_dx[2], bary_dy[2], b);
+  if (depth_on) {
+    const Span z = plane_span(depth0, depth_dx, depth_dy, b);
+    const double zmag = std::max(abs_lo(z) - depth_slop, 0.0);
+    double err = depth_budget_rel * (zmag + depth_budget_grad * pmin);
+    err += depth_budget_lsb;
+    err += H[1].lo * std::abs(depth_d1) + H[2].lo * std::abs(depth_d2);
+    if (depth_spreads) err += depth_radius[0] + spread_lo(r1, H[1], bary_error[1]) * depth_radius[1] + spread_lo(r2, H[2], bary_error[2]) * depth_radius[2];
+    out.ez = err;
+    if (!std::isfinite(err)) return false;
+  }
+  // The weights' spread m_k and the spread weights l_k.
+  double m1 = H[1].lo, m2 = H[2].lo, l1 = 0, l2 = 0;
+  if (mode == 1) {
+    if (color_spreads) l1 = spread_lo(r1, H[1], bary_error[1]), l2 = spread_lo(r2, H[2], bary_error[2]);
+  } else {
+    // persp_weights: n_k = r_k q_k (q_k > 0), inv = 1 / (n0 + n1 + n2), w_k = n_k inv.
+    const Span r0 = plane_span(bary0[0], bary_dx[0], bary_dy[0], b);
+    const Span n0{r0.lo * inv_w[0], r0.hi * inv_w[0]}, n1{r1.lo * inv_w[1], r1.hi * inv_w[1]}, n2{r2.lo * inv_w[2], r2.hi * inv_w[2]};
+    const Span sum{n0.lo + n1.lo + n2.lo, n0.hi + n1.hi + n2.hi};
+    if (!(sum.lo > 0) || !std::isfinite(sum.hi)) return false;
+    const Span inv{1 / sum.hi, 1 / sum.lo};
+    const auto weight = [&](Span n) {
+      return Span{n.lo >= 0 ? n.lo * inv.lo : n.lo * inv.hi, n.hi >= 0 ? n.hi * inv.hi : n.hi * inv.lo};
+    };
+    const Span w1 = weight(n1), w2 = weight(n2);
+    Span M1{0, 0}, M2{0, 0};
+    if (boxed) {
+      // m_k = K_k e_k inv (1 - e_k) (1 - 2^-40), e_k = H_k q_k inv, K1 = n0 + n2, K2 = n0 + n1;
+      // a pixel whose m1 or m2 leaves [0, 1] takes m1 = m2 = 0.
+      const Span K1{n0.lo + n2.lo, n0.hi + n2.hi}, K2{n0.lo + n1.lo, n0.hi + n1.hi};
+      const Span e1 = mul_nonneg({H[1].lo * inv_w[1], H[1].hi * inv_w[1]}, inv);
+      const Span e2 = mul_nonneg({H[2].lo * inv_w[2], H[2].hi * inv_w[2]}, inv);
+      bool valid = K1.lo >= 0 && K2.lo >= 0 && e1.hi <= 1 && e2.hi <= 1;
+      if (valid) {
+        const auto m = [&](Span K, Span e) {
+          const Span one_minus{1 - e.hi, 1 - e.lo};
+          const Span a = mul_nonneg(mul_nonneg(mul_nonneg(K, e), inv), one_minus);
+          return Span{a.lo * (1 - 0x1p-40), a.hi * (1 - 0x1p-40)};
+        };
+        M1 = m(K1, e1), M2 = m(K2, e2);
+        valid = M1.hi <= 1 && M2.hi <= 1;
+      }
+      if (!valid) {
+        // Zeroed at some pixels: m_k in [0, 1].
+        M1 = {0, 1}, M2 = {0, 1};
+      }
+    }
+    m1 = M1.lo, m2 = M2.lo;
+    if (color_spreads) l1 = spread_lo(w1, M1, weight_error), l2 = spread_lo(w2, M2, weight_error);
+  }
+  for (int k = 0; k < 4; ++k) {
+    double err = su.color_err0[k] + su.color_err_pos[k] * pmin + m1 * std::abs(persp_d1[k]) + m2 * std::abs(persp_d2[k]);
+    err += color_radius0[k] + l1 * color_radius1[k] + l2 * color_radius2[k];
+    out.ec[std::size_t(k)] = err;
+    if (!std::isfinite(err)) return false;
+  }
+  return true;
+}
+
+// The kernel (fast_block), compiled twice from one source: for the x86-64 baseline (SSE2) and,
+// where the compiler can target it, for AVX2 (fast_block_wide; run where the CPU has it:
+// kernel_isa()). Both compute the same values (FastPath tests compare them).
+#define RP_KERNEL_NAME fast_block
+#define RP_KERNEL_NS kernel_baseline
+#define RP_KERNEL_AVX2 0
+#include "oracles/fast_kernel.inc"
+#undef RP_KERNEL_NAME
+#undef RP_KERNEL_NS
+#undef RP_KERNEL_AVX2
+#if RP_WIDE_KERNEL
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#define RP_KERNEL_NAME fast_block_wide
+#define RP_KERNEL_NS kernel_avx2
+#define RP_KERNEL_AVX2 1
+#include "oracles/fast_kernel.inc"
+#undef RP_KERNEL_NAME
+#undef RP_KERNEL_NS
+#undef RP_KERNEL_AVX2
+#pragma GCC pop_options
+#else
+template <int kMode, bool kDepth>
+void SceneOracle::fast_block_wide(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
+                                  std::uint16_t mask) {
+  fast_block<kMode, kDepth>(pi, b, band, y0, count, mask);
+}
+#endif
+
+namespace {
+bool cpu_has_avx2() {
+#if RP_WIDE_KERNEL
+  // Called from a static initialiser: the CPU model may not be set up yet (GCC's manual).
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+std::atomic<KernelIsa> g_kernel_isa{cpu_has_avx2() ? KernelIsa::avx2 : KernelIsa::baseline};
+}  // namespace
+
+bool kernel_isa_available(KernelIsa isa) { return isa == KernelIsa::baseline || cpu_has_avx2(); }
+KernelIsa kernel_isa() { return g_kernel_isa.load(std::memory_order_relaxed); }
+KernelIsa set_kernel_isa(KernelIsa isa) {
+  if (!kernel_isa_available(isa)) isa = KernelIsa::baseline;
+  g_kernel_isa.store(isa, std::memory_order_relaxed);
+  return isa;
+}
+
+// The band is written for every pixel: keep a history in 48 bytes.
+static_assert(sizeof(FastPixel) == 48);
+
+FastPixel SceneOracle::clear_history() const {
+  FastPixel init;
+  for (int k = 0; k < 4; ++k) init.set_color(k, clear_.color[std::size_t(k)]);
+  init.set_depth(clear_.depth);
+  return init;
+}
+
+// One binned primitive's visit of a band (fast_band): the tile's rectangle it may reach, its 8x8
+// quarters and their 4x4 blocks, each level testing only the edges its parent left open; a
+// decided block, or a 4x4 one, is visited pixel by pixel (or, for fast_block triangles, whole).
+class SceneOracle::BandVisit {
+ public:
+  BandVisit(SceneOracle& o, int i, std::vector<FastPixel>& out, std::int32_t y0)
+      : o_(o), i_(i), t_(o.prims_[std::size_t(i)]), g_(o.geo_[std::size_t(t_.draw)]), fs_(o.fast_[std::size_t(i)]),
+        ef_(o.edges_[std::size_t(i)]), out_(out), y0_(y0), W_(std::int32_t(o.s_.framebuffer.width)),
+        fast_(fs_.mode != 0), uncapped_(fast_ && t_.cap_cull_only), wide_(kernel_isa() == KernelIsa::avx2),
+        S_(std::ldexp(1.0, o.p_.subpixel_bits)), Si_(std::int64_t(1) << o.p_.subpixel_bits) {}
+
+  void run(const PixelBox& R) {
+    if (t_.kind != PrimKind::triangle) return visit(R, Cover::must, 7);  // every pixel of its rectangle
+    descend(R, 7, kTile);
+  }
+
+ private:
+  void descend(const PixelBox& r, unsigned edges, std::int32_t size) {
+    const Cover c = block_cover(r, edges);
+    if (c != Cover::may || size <= 4) return visit(r, c, edges);
+    const std::int32_t h = size / 2;
+    for (std::int32_t y = r.y0; y < r.y1; y += h)
+      for (std::int32_t x = r.x0; x < r.x1; x += h) descend(PixelBox{x, y, std::min(r.x1, x + h), std::min(r.y1, y + h)}, edges, h);
+  }
+
+  // The block's verdict (EdgeFilter::block: may where the filter does not apply); `edges`: those
+  // it leaves open over b. A fast-class triangle capped only for culling draws where every
+  // candidate covers (each candidate's verdict, before the cap).
+  Cover block_cover(const PixelBox& b, unsigned& edges) const {
+    const Cover c = ef_.block(b, S_, edges);
+    return c == Cover::must && !uncapped_ && t_.cap_may ? Cover::may : c;
+  }
+
+  // A filtered verdict counted and capped as classify(_unbounded)'s.
+  Cover counted(Cover f, bool exact) {
+    ++(exact ? o_.coverage_stats.samples_exact : o_.coverage_stats.samples_fast);
+    return f == Cover::must && !uncapped_ && t_.cap_may ? Cover::may : f;
+  }
+
+  // classify(_unbounded)'s verdict at a pixel, the filtered test first: the filter's where it
+  // decides every edge, else the exact evaluation of the edges it leaves undecided
+  // (EdgeFilter::sample_exact).
+  Cover sample_cover(std::int32_t x, std::int32_t y, unsigned edges) {
+    if (ef_.ok && t_.bbox.contains(x, y)) {
+      bool exact;
+      const Cover f = ef_.sample_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_,
+                                       exact, edges);
+      return counted(f, exact);
+    }
+    return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats) : classify(t_, x, y, o_.p_, o_.coverage_stats))
+        .cover;
+  }
+
+  // sample_cover's verdict from the pixel's filter state (EdgeFilter::block_states).
+  Cover state_cover(std::uint8_t st, std::int32_t x, std::int32_t y) {
+    if (st & EdgeFilter::kSurelyOut) return counted(Cover::must_not, false);
+    if (st == 0) return counted(Cover::must, false);
+    bool exact = false;
+    const Cover f =
+        EdgeFilter::exact_edges(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_, st, exact);
+    return counted(f, exact);
+  }
+
+  void run_block(const PixelBox& b, bool count, std::uint16_t m) {
+    FastPixel* band = out_.data();
+    if (wide_) {
+      if (fs_.mode == 1)
+        fs_.depth_on ? o_.fast_block_wide<1, true>(i_, b, band, y0_, count, m)
+                     : o_.fast_block_wide<1, false>(i_, b, band, y0_, count, m);
+      else
+        fs_.depth_on ? o_.fast_block_wide<2, true>(i_, b, band, y0_, count, m)
+                     : o_.fast_block_wide<2, false>(i_, b, band, y0_, count, m);
+    } else if (fs_.mode == 1) {
+      fs_.depth_on ? o_.fast_block<1, true>(i_, b, band, y0_, count, m) : o_.fast_block<1, false>(i_, b, band, y0_, count, m);
+    } else {
+      fs_.depth_on ? o_.fast_block<2, true>(i_, b, band, y0_, count, m) : o_.fast_block<2, false>(i_, b, band, y0_, count, m);
+    }
+  }
+
+  FastPixel& at(std::int32_t x, std::int32_t y) {
+    return out_[std::size_t(y - y0_) * std::size_t(W_) + std::size_t(x)];
+  }
+
+  // A block with its verdict: a surely covered fast_block block inside the draw's sure rectangle
+  // whole; else pixel by pixel (the MUST pixels of a block of at most 4x4 to fast_block together,
+  // one budget). Pixels a primitive outside the fast class may cover go to evaluate().
+  void visit(const PixelBox& b, Cover block, unsigned edges) {
+    if (block == Cover::must_not) return;
+    if (fast_ && fs_.block && block == Cover::must && g_.rect_must.contains(b.x0, b.y0) &&
+        g_.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
+      run_block(b, true, 0);
+      return;
+    }
+    const bool small = b.x1 - b.x0 <= 4 && b.y1 - b.y0 <= 4;
+    std::uint16_t must = 0;
+    // An undecided block's filter states, all its centres at once (EdgeFilter::block_states).
+    std::uint8_t states[16];
+    const bool by_states = block == Cover::may && small && ef_.ok;
+    if (by_states) ef_.block_states(b, S_, edges, states);
+    for (std::int32_t y = b.y0; y < b.y1; ++y)
+      for (std::int32_t x = b.x0; x < b.x1; ++x) {
+        FastPixel& px = at(x, y);
+        if (!px.single && px.may_prim < 0) continue;
+        Cover c = block;
+        if (c == Cover::may) {
+          c = by_states && t_.bbox.contains(x, y) ? state_cover(states[(y - b.y0) * (b.x1 - b.x0) + (x - b.x0)], x, y)
+                                                  : sample_cover(x, y, edges);
+        } else if (fast_) {
+          ++o_.coverage_stats.samples_fast;
+        }
+        if (c == Cover::must_not) continue;
+        if (!visit_pixel(px, x, y, c)) continue;
+        if (small) must |= std::uint16_t(1u << ((y - b.y0) * 4 + (x - b.x0)));
+        else run_block(PixelBox{x, y, x + 1, y + 1}, false, 0);
+      }
+    if (must) run_block(b, false, must);
+  }
+
+  // The fragment at one pixel with its verdict c: kept pending, applied, or the pixel left to
+  // evaluate(). True: a MUST pixel for fast_block (the caller's to run).
+  bool visit_pixel(FastPixel& px, std::int32_t x, std::int32_t y, Cover c) {
+    const bool sure = g_.rect_must.contains(x, y);
+    if (!px.single) {
+      // A second MAY fragment after the pending one stays pending too (FastPixel::may_next); a
+      // MUST one takes the pending ones in one chosen way and the pass goes on (resolve_pending);
+      // anything else: evaluate() decides.
+      if (fast_ && c == Cover::may && sure && px.may_next == 0 && i_ - px.may_prim < 32768) {
+        px.may_next = std::int16_t(i_ - px.may_prim);
+        return false;
+      }
+      if (c != Cover::must || !o_.resolve_pending(px, x, y)) {
+        px.may_prim = -1;
+        return false;
+      }
+    }
+    if (fast_ && c == Cover::may && sure && !px.chosen) {
+      // The sample may or may not be covered: the history so far is the pixel's without the
+      // fragment; the judge computes the one with it (may_alternative).
+      px.single = false;
+      px.may_prim = i_;
+      return false;
+    }
+    if (fast_ && fs_.block && c == Cover::must && sure) return true;  // counted by visit()
+    if (!fast_ || c != Cover::must || !sure || !o_.fast_apply(i_, x, y, px)) px.single = false;
+    return false;
+  }
+
+  SceneOracle& o_;
+  const int i_;
+  const Prim& t_;
+  const DrawGeometry& g_;
+  const FastSetup& fs_;
+  const EdgeFilter& ef_;
+  std::vector<FastPixel>& out_;
+  const std::int32_t y0_, W_;
+  const bool fast_, uncapped_, wide_;
+  const double S_;
+  const std::int64_t Si_;
+};
+
+// The rectangle of primitive i in tile (tx, band from y0) that the pass visits.
+PixelBox SceneOracle::band_reach(int tx, int i, std::int32_t y0) const {
+  const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
+  const Prim& t = prims_[std::size_t(i)];
+  const DrawGeometry& g = geo_[std::size_t(t.draw)];
+  const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), std::min(H, y0 + kTile)};
+  const auto meet = [](PixelBox a, PixelBox b) {
+    return PixelBox{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+  };
+  return meet(meet(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
+}
+
+// The band's rows set to the clear history: every pixel, or with `reach` each row's span of
+// pixels some primitive may reach (only those are filled and read).
+void SceneOracle::clear_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach) const {
+  const std::int32_t W = std::int32_t(s_.framebuffer.width), H = std::int32_t(s_.framebuffer.height);
+  const std::int32_t y1 = std::min(H, y0 + kTile);
+  const int ty = y0 / kTile;
+  const FastPixel init = clear_history();
+  if (!reach) {
+    for (std::int32_t y = y0; y < y1; ++y) std::fill_n(out.begin() + std::ptrdiff_t(y - y0) * W, W, init);
+    return;
+  }
+  for (std::int32_t y = y0; y < y0 + kTile; ++y) reach[y - y0] = {W, W};
+  for (int tx = 0; tx < tiles_x_ && y0 >= 0 && y0 < H; ++tx)
+    for (int i : bin(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx))) {
+      const PixelBox R = band_reach(tx, i, y0);
+      if (R.empty()) continue;
+      for (std::int32_t y = R.y0; y < R.y1; ++y) {
+        RowSpan& r = reach[y - y0];
+        if (r.x0 >= r.x1) r = {R.x0, R.x1};
+        else r.x0 = std::min(r.x0, R.x0), r.x1 = std::max(r.x1, R.x1);
+      }
+    }
+  for (std::int32_t y = y0; y < y1; ++y) {
+    const RowSpan& r = reach[y - y0];
+    if (r.x0 < r.x1)
+      std::fill(out.begin() + std::ptrdiff_t(y - y0) * W + r.x0, out.begin() + std::ptrdiff_t(y - y0) * W + r.x1, init);
+  }
+}
+
+void SceneOracle::fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach) {
+  const std::int32_t H = std::int32_t(s_.framebuffer.height);
+  out.resize(std::size_t(s_.framebuffer.width) * kTile);
+  clear_band(y0, out, reach);
+  if (!(y0 >= 0 && y0 < H)) return;
+  // Tile by tile, each tile's primitives in order, like a renderer.
+  const int ty = y0 / kTile;
+  for (int tx = 0; tx < tiles_x_; ++tx)
+    for (int i : bin(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx))) {
+      const PixelBox R = band_reach(tx, i, y0);
+      if (!R.empty()) BandVisit(*this, i, out, y0).run(R);
+    }
+}
+
+bool SceneOracle::resolve_pending(FastPixel& px, std::int32_t x, std::int32_t y) {
+  if (px.single) return true;
+  if (px.may_prim < 0) return false;
+  if (px.may_next == 0) {
+    px.single = true, px.may_prim = -1, px.chosen = true;  // the fragment not covering
+    return true;
+  }
+  FastPixel first;
+  if (!may_alternative(px, x, y, first, 0)) {
+    px.may_prim = -1;
+    return false;
+  }
+  px = first;  // the first alone
+  px.chosen = true;
+  return true;
+}
+
+int SceneOracle::fast_histories(const FastPixel& px, std::int32_t x, std::int32_t y, FastPixel (&scratch)[2],
+                                const FastPixel* (&out)[2]) {
+  if (px.may_prim < 0) return 0;
+  int n = 0;
+  // One pending fragment: the history without it and the one with it, both or neither (then
+  // evaluate() decides). Two: each of them alone.
+  if (px.may_next == 0) out[n++] = &px;
+  for (int which = 0; which < (px.may_next > 0 ? 2 : 1); ++which)
+    if (may_alternative(px, x, y, scratch[which], which)) out[n++] = &scratch[which];
+  if (px.may_next == 0 && n < 2) return 0;
+  return n;
+}
+
+bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out,
+                                  int which) {
+  if (before.may_prim < 0 || (which != 0 && (which != 1 || before.may_next <= 0))) return false;
+  const std::int64_t prim = std::int64_t(before.may_prim) + (which ? before.may_next : 0);
+  if (std::size_t(prim) >= prims_.size()) return false;
+  out = before;
+  out.single = true;
+  out.may_prim = -1, out.may_next = 0;
+  return fast_apply(int(prim), x, y, out);
+}
+
+
+}  // namespace rasterproof::oracles

@@ -1,0 +1,95 @@
+// The fast pass's per-triangle constants (SceneOracle::fast_band, fast_pass.cpp): internal to
+// the oracle, included by envelope_setup.cpp and fast_pass.cpp only.
+//
+// The box-centre instance of a triangle (vertices at their snapped boxes' centres, vertex values
+// at their intervals' midpoints) is one of the instances every interval of evaluate() contains.
+// The pass evaluates its barycentrics, colour and depth as planes in pixel indices, in doubles,
+// and takes each value's rounding bound (`*_slop`) off the error budget, so its intervals stay
+// inside evaluate()'s (docs/oracles.md "Speed").
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "oracles/envelope.hpp"
+
+namespace rasterproof::oracles {
+
+struct SceneOracle::FastSetup {
+  // 0: not in the fast class, 1: affine colour, 2: perspective colour, 3: constant colour.
+  std::uint8_t mode = 0;
+  bool depth_ok = false;  // the depth plane (and bias) is evaluable
+  // Barycentrics of the instance: b_k = bary0[k] + bary_dx[k] x + bary_dy[k] y.
+  double bary0[3] = {}, bary_dx[3] = {}, bary_dy[3] = {};
+  // Mode 1: the colour plane color0 + color_dx x + color_dy y per channel.
+  std::array<double, 4> color0{}, color_dx{}, color_dy{};
+  // Mode 2: persp_color0 + w1 persp_d1 + w2 persp_d2 with the perspective weights w1, w2 from
+  // the barycentrics and inv_w (1 / w per vertex).
+  std::array<double, 4> persp_color0{}, persp_d1{}, persp_d2{};
+  double inv_w[3] = {};
+  std::array<double, 4> color_slop{};  // rounding bound of the colour, per channel
+  // The depth plane depth0 + depth_dx x + depth_dy y (with the bias depth_bias) and its rounding
+  // bound; depth_d1, depth_d2: z1 - z0, z2 - z0 at the instance.
+  double depth0 = 0, depth_dx = 0, depth_dy = 0, depth_slop = 0, depth_bias = 0, depth_d1 = 0, depth_d2 = 0;
+  double zclamp_lo = 0, zclamp_hi = 1;  // depth clamp: the viewport's depth range
+  // barycentrics()' box term of edges 1, 2 at subpixel (X, Y), over D (candidate positions):
+  // B_k = (box_row |Y - box_cy| + box_col |X - box_cx| + box_const) / D.
+  bool boxed = false;
+  double box_row[3] = {}, box_col[3] = {}, box_const[3] = {}, box_cx[3] = {}, box_cy[3] = {};
+  std::array<Iv, 4> constant;    // mode 3: the fragment colour, stored units
+  std::array<Iv, 4> constant_f;  // ... before conversion (blending)
+  // fast_block's case (modes 1 and 2, UNORM8 colour without blending, UNORM depth without bias
+  // or clamp, or no depth test) and fast_apply's constants there.
+  bool block = false, depth_on = false, depth_write = false;
+  scene::CompareOp depth_op = scene::CompareOp::always;
+  // The depth budget: depth_budget_rel (|z| + depth_budget_grad pos) + depth_budget_lsb (UNORM),
+  // with pos = |x| + |y|; depth_unorm_max = 2^n - 1.
+  double depth_budget_rel = 0, depth_budget_grad = 0, depth_budget_lsb = 0, depth_unorm_max = 0;
+  std::uint8_t mask = 0;  // colour write mask, bit k: channel k
+  // The vertex values' own uncertainty that evaluate()'s interval expressions carry (their radii:
+  // v0 + b1 (v1 - v0) + b2 (v2 - v0) spans v +- (r0 + b1 r1 + b2 r2) for the instance's b):
+  // depth_radius for depth, color_radius0..2 per colour channel; bary_error / weight_error bound
+  // the error of the instance's barycentrics / perspective weights (lower bounds of b and w use
+  // them).
+  double depth_radius[3] = {}, bary_error[3] = {}, weight_error = 0;
+  std::array<double, 4> color_radius0{}, color_radius1{}, color_radius2{};
+  bool depth_spreads = false, color_spreads = false;  // some depth_radius / color_radius nonzero
+
+  // The set-up's steps (SceneOracle::fast_setup, in this order): the barycentric planes (their
+  // magnitudes M and error bounds delta over the triangle's box, and D's relative error), the
+  // depth plane, the colour (constant, or planes), the radii of the vertex values, fast_block's
+  // constants. A false return leaves the triangle out of the fast class (mode 0).
+  struct Planes {
+    double M[3] = {}, delta[3] = {}, relD = 0;
+  };
+  bool set_barycentrics(const Prim& t, const BaryBox& bb, Planes& pl);
+  void set_depth_plane(const Prim& t, const scene::State& st, const scene::Scene& s, const Planes& pl);
+  void set_constant_color(const std::array<Iv, 4>& color, bool unorm8, const PrecisionProfile& p);
+  bool set_color_planes(const Prim& t, std::uint8_t mode, const Planes& pl);
+  void set_radii(const Prim& t, const Planes& pl);
+  void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
+                 bool depth_used);
+
+  // The pass's arithmetic shared by fast_apply and fast_block: the barycentrics' box spread H at
+  // a pixel, the perspective weights w and their spread m, the vertex values' spread in the depth
+  // budget, the lower bounds l of the weights that scale the colours' spread, and one channel's
+  // narrowed ends.
+  void box_spread(double S, double X, double Y, double& H1, double& H2) const;
+  void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1,
+                     double& m2) const;
+  double depth_spread(double X, double Y, double H1, double H2) const;
+  void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1,
+                      double& l2) const;
+  void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1,
+               double m2, double l1, double l2, double& lo, double& hi) const;
+  // fast_block's budgets over a block of pixels: each a lower bound of the budget the per-pixel
+  // arithmetic above computes at every pixel of the block. False: not bounded here (a non-finite
+  // term, a weight sum not surely positive).
+  struct BlockBudget {
+    double ez = 0;               // depth
+    std::array<double, 4> ec{};  // colour channels
+  };
+  bool block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const;
+};
+
+}  // namespace rasterproof::oracles

@@ -1,0 +1,209 @@
+// The judge's loop for the common formats (judge_pixels.hpp, judge_row_rgba8): rgba8 colour,
+// UNORM depth or none, no stencil plane. A followed pixel inside its fast-pass history, and a
+// pixel out of every primitive's reach holding the clear value, is counted here on the stored
+// integers (exact in float) with its class and width bucket, in runs kept in registers; the first
+// other pixel ends a run and goes to PixelJudge::judge, the verdict rule.
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "oracles/judge_pixels.hpp"
+
+namespace rasterproof::oracles {
+
+namespace {
+
+// The width buckets of the integer widths 0..255 (width_bucket_of) as increments of nine 7-bit
+// counters packed in one word (bucket b at bit 7b): the loop counts its buckets without a branch
+// a pixel, and unpacks at most every kPackedRun pixels (no counter overflows).
+constexpr int kPackedBits = 7;
+constexpr std::uint32_t kPackedRun = (1u << kPackedBits) - 1;
+constexpr std::array<std::uint64_t, 256> kBucketInc = [] {
+  std::array<std::uint64_t, 256> t{};
+  for (int w = 0; w < 256; ++w)
+    t[std::size_t(w)] = std::uint64_t(1) << (kPackedBits * (w >= 255 ? 8 : width_bucket_finite(w)));
+  return t;
+}();
+static_assert(9 * kPackedBits <= 64);
+
+// The fast history check (fast_inside_state) on the stored integers: rgba8 colour `c`, UNORM
+// depth `z` or none; `width`: the widest channel's width in LSB (the history's ends are integers
+// in 0..255).
+bool fast_inside_u8(const FastPixel& f, const std::uint8_t* c, const std::uint32_t* z, int& width) {
+  bool in;
+  float w;
+#if defined(__SSE2__)
+  std::int32_t bytes;
+  std::memcpy(&bytes, c, 4);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128 t = _mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero));
+  const __m128 lo = _mm_loadu_ps(f.clo.data()), hi = _mm_loadu_ps(f.chi.data());
+  in = _mm_movemask_ps(_mm_and_ps(_mm_cmple_ps(lo, t), _mm_cmple_ps(t, hi))) == 15;
+  __m128 d = _mm_sub_ps(hi, lo);
+  d = _mm_max_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(1, 0, 3, 2)));
+  d = _mm_max_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(2, 3, 0, 1)));
+  w = _mm_cvtss_f32(d);
+#else
+  in = true;
+  w = 0;
+  for (int k = 0; k < 4; ++k) {
+    const float v = float(c[k]);
+    in &= f.clo[std::size_t(k)] <= v && v <= f.chi[std::size_t(k)];
+    w = std::max(w, f.chi[std::size_t(k)] - f.clo[std::size_t(k)]);
+  }
+#endif
+  if (z) in &= f.zlo <= float(*z) && float(*z) <= f.zhi;  // d16 / d24: exact in float
+  width = in ? int(w) : 0;                                  // inside: 0 <= w <= 255
+  return in;
+}
+
+// One row of the target (and of the reference, if any) with its band row.
+class Rgba8Row {
+ public:
+  Rgba8Row(PixelJudge& pj, std::uint32_t y, const FastPixel* row, const ClearValue& clear)
+      : pj_(pj), v_(pj.verdict()), y_(y), row_(row), clear_(clear) {
+    const image::Framebuffer& t = pj.target();
+    i0_ = t.index(0, y);
+    tc_ = t.color8.data() + i0_ * 4;
+    tz_ = has_depth(t) ? t.depth.data() + i0_ : nullptr;
+    cls_ = v_.classes.data() + i0_;
+  }
+
+  // Followed pixels from x to `end` (at most kPackedRun); true when a pixel ended the run.
+  template <bool kZ, bool kRef>
+  bool run(std::uint32_t end) {
+    const std::uint32_t x_start = x, x_end = std::min(end, x + kPackedRun);
+    std::uint64_t n_exact = 0, packed = 0;
+    bool other = false;
+    for (; x < x_end; ++x) {
+      const FastPixel& fp = row_[x];
+      int width;
+      if (!fp.single || !fast_inside_u8(fp, tc_ + std::size_t(x) * 4, kZ ? tz_ + x : nullptr, width)) {
+        other = true;
+        break;
+      }
+      packed += kBucketInc[std::size_t(width)];
+      n_exact += mark<kRef>(x);
+    }
+    for (std::size_t b = 0; b < 9; ++b) v_.width_histogram[b] += (packed >> (kPackedBits * b)) & kPackedRun;
+    const std::uint64_t n_fast = x - x_start;
+    v_.fast_pixels += n_fast;
+    v_.exact += n_exact;
+    v_.permitted += n_fast - n_exact;
+    return other;
+  }
+
+  // Pixels [x, end) out of every primitive's reach against the clear value (a pixel not equal to
+  // it: in full, where evaluate() finds the clear state alone).
+  template <bool kZ, bool kRef>
+  void clear_run(std::uint32_t end) {
+    std::uint64_t n = 0, n_exact = 0;
+#if defined(__SSE2__)
+    // Four pixels at a time while all four hold the clear value (the same tests).
+    const __m128i crgba = _mm_set1_epi32(std::int32_t(clear_.rgba)), cz = _mm_set1_epi32(std::int32_t(clear_.z));
+    while (x + 4 <= end) {
+      const __m128i t = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tc_ + std::size_t(x) * 4));
+      __m128i in = _mm_cmpeq_epi32(t, crgba);
+      if constexpr (kZ) in = _mm_and_si128(in, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz_ + x)), cz));
+      if (_mm_movemask_epi8(in) != 0xffff) break;
+      for (std::uint32_t k = 0; k < 4; ++k) n_exact += mark<kRef>(x + k);
+      n += 4;
+      x += 4;
+    }
+#endif
+    for (; x < end; ++x) {
+      std::uint32_t t;
+      std::memcpy(&t, tc_ + std::size_t(x) * 4, 4);
+      bool in = t == clear_.rgba;
+      if constexpr (kZ) in &= tz_[x] == clear_.z;
+      if (!in) {
+        pj_.judge(x, y_, not_followed(), false);
+        continue;
+      }
+      ++n;
+      n_exact += mark<kRef>(x);
+    }
+    v_.width_histogram[0] += n;  // a point: width 0
+    v_.fast_pixels += n;
+    v_.exact += n_exact;
+    v_.permitted += n - n_exact;
+  }
+
+  std::uint32_t x = 0;  // the next pixel
+
+ private:
+  // Pixel x's class, exact where the target's planes equal the reference's; true if so.
+  template <bool kRef>
+  [[gnu::always_inline]] bool mark(std::uint32_t at) {
+    bool same = false;
+    if constexpr (kRef) same = same_as_reference(pj_.target(), *pj_.reference(), i0_ + at);
+    cls_[at] = same ? PixelClass::exact : PixelClass::permitted;
+    return same;
+  }
+  static const FastPixel& not_followed() {
+    static const FastPixel f = [] {
+      FastPixel p;
+      p.single = false;
+      return p;
+    }();
+    return f;
+  }
+
+  PixelJudge& pj_;
+  Verdict& v_;
+  const std::uint32_t y_;
+  const FastPixel* row_;
+  const ClearValue& clear_;
+  std::size_t i0_ = 0;
+  const std::uint8_t* tc_ = nullptr;
+  const std::uint32_t* tz_ = nullptr;
+  PixelClass* cls_ = nullptr;
+};
+
+// The row's loops, one copy for each combination of the optional planes (no test a pixel).
+template <bool kZ, bool kRef>
+void judge_row_planes(PixelJudge& pj, Rgba8Row& r, std::uint32_t y, const FastPixel* row, const ClearValue& clear,
+                      const SceneOracle::RowSpan* reach) {
+  const std::uint32_t width = pj.verdict().width;
+  std::uint32_t span_end = width;
+  if (clear.point) {
+    const std::uint32_t s0 = reach->x0 < reach->x1 ? std::uint32_t(reach->x0) : width;
+    span_end = reach->x0 < reach->x1 ? std::uint32_t(reach->x1) : width;
+    r.clear_run<kZ, kRef>(s0);
+  }
+  while (r.x < span_end)
+    if (r.run<kZ, kRef>(span_end)) pj.judge(r.x, y, row[r.x], false), ++r.x;
+  if (clear.point) r.clear_run<kZ, kRef>(width);
+}
+
+}  // namespace
+
+ClearValue clear_value(const FastPixel& clear, bool depth_u) {
+  ClearValue c;
+  c.point = std::endian::native == std::endian::little;
+  for (int k = 0; k < 4 && c.point; ++k) {
+    const float lo = clear.clo[std::size_t(k)], hi = clear.chi[std::size_t(k)];
+    c.point = lo == hi && lo >= 0 && lo <= 255 && lo == float(int(lo));
+    if (c.point) c.rgba |= std::uint32_t(lo) << (8 * k);  // little-endian bytes r, g, b, a
+  }
+  if (c.point && depth_u) {
+    c.point = clear.zlo == clear.zhi && clear.zlo >= 0 && clear.zlo == float(std::uint32_t(clear.zlo));
+    c.z = std::uint32_t(clear.zlo);
+  }
+  return c;
+}
+
+void judge_row_rgba8(PixelJudge& pj, std::uint32_t y, const FastPixel* row, const ClearValue& clear,
+                     const SceneOracle::RowSpan* reach) {
+  Rgba8Row r(pj, y, row, clear);
+  const bool z = has_depth(pj.target()), ref = pj.reference() != nullptr;
+  if (z) ref ? judge_row_planes<true, true>(pj, r, y, row, clear, reach)
+             : judge_row_planes<true, false>(pj, r, y, row, clear, reach);
+  else ref ? judge_row_planes<false, true>(pj, r, y, row, clear, reach)
+           : judge_row_planes<false, false>(pj, r, y, row, clear, reach);
+}
+
+}  // namespace rasterproof::oracles

@@ -1,0 +1,1271 @@
+// Primitive set-up for the coverage oracle: from a scene's draws to the prims that
+// geometry.cpp classifies, each with every admissible snapped position (docs/oracles.md
+// Coverage; docs/spec-rules.md §1-§3). In the spec's order, per draw:
+// - vertex positions: clip draws take their floats at their exact value; object draws compose
+//   projection * view * model (cot of the half field of view by MPFR) and bound the transform's
+//   float error by profile.transform_rel_error per |P||V||M||p| term; lit draws add their
+//   lighting inputs (Gouraud: the lit colour), textured draws their texture input;
+// - primitive assembly (drawing.adoc §Primitive Topologies);
+// - clipping, exact: triangles are clipped in rationals (exact.hpp) against w > 0, near z >= 0
+//   and far z <= w (off with depth clamp) and a guard band |x|,|y| <= 64 w (clipping there
+//   cannot change any sample inside the viewport); each clipped vertex carries its exact
+//   barycentric weights, widened by the error of a device's float clipping; lines are clipped
+//   by Liang-Barsky on their centres (a MAY envelope);
+// - window coordinates as intervals (viewport transform and perspective division with the
+//   profile's error), then the candidate box of snapped positions: for `either` rounding
+//   floor(lo * 2^bits) .. ceil(hi * 2^bits), for nearest-even the round of both ends; where the
+//   double enclosure cannot decide a bound, rationals do (counted: snap_exact);
+// - facing from the sign of the polygon's area over every candidate (ambiguous facing: both
+//   faces possible), culling, polygon mode (edges / vertices as line / point prims);
+// - a clipped polygon is fanned from its first vertex (each fan triangle is a Prim; its internal
+//   diagonals are shared edges like any other); a triangle whose orientation is not the same for
+//   every candidate is `unstable` and never MUST.
+// Pure; no pipeline code is used (the oracles are independent of the reference they judge).
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "oracles/exact.hpp"
+#include "oracles/geometry.hpp"
+#include "oracles/lighting.hpp"
+#include "oracles/texture_envelope.hpp"
+
+namespace rasterproof::oracles {
+
+namespace {
+
+using I128 = __int128;
+using M4 = std::array<std::array<double, 4>, 4>;
+
+constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
+constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
+// A filled triangle each of whose vertices has w below this fraction of its own largest
+// coordinate (indeterminate_clip): every vertex lies outside the view volume (|x|, |y| or
+// |z| > w), and a device clipping it in binary32 (each
+// operation within about 1 part in 10^5, fundamentals.adoc, Floating-Point Computation) moves
+// the new vertex, which has |x| or |y| = w' <= the largest w, by about 10^-5 of the coordinates:
+// at least ten times its own w, so ten times the view volume in normalized device coordinates.
+// Whether such a triangle covers any given pixel depends on the device's arithmetic and on
+// any w threshold of its own (the reference pipeline keeps w >= FLT_MIN, the exact clipper here
+// 2^-60): it is `wild` (MAY everywhere). A ratio, dimensionless.
+constexpr double kIndeterminateClipW = 0x1p-20;
+// Relative error (unitless) of the barycentric weight of a clipped vertex as a device computes
+// it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
+constexpr double kClipLambdaErrorSpec = 0x1p-19;
+constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference clips in double
+// A vertex that clipping creates on the guard band (or the w plane) is the device's own choice
+// of a point on the edge's line: a device clipping at a wider band (the reference: 2^19 px at 8
+// bits) puts it farther along the same ray from the edge's inside end and snaps it there, which
+// turns the edge by at most (half a subpixel) / (its distance); seen from our vertex at the
+// 64 w band that is a point within half a subpixel of ours on each axis. So such a vertex's
+// candidate box is every grid point within kGuardVertexSnapSubpixels of the exact position
+// (either rounding): a sample exactly on such an edge is then undecided (seed 805: a sample on
+// the ray from a vertex in front of the eye towards one behind it). Sound for devices whose
+// band is at least ours (64 w); a device clipping at the viewport's own planes turns the edge
+// more (docs/tolerances.md, known looseness).
+constexpr double kGuardVertexSnapSubpixels = 0.5;
+
+M4 identity() {
+  M4 r{};
+  for (int i = 0; i < 4; ++i) r[i][i] = 1;
+  return r;
+}
+M4 mul(const M4& a, const M4& b) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) r[i][j] += a[i][k] * b[k][j];
+  return r;
+}
+M4 absm(const M4& a) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = std::abs(a[i][j]);
+  return r;
+}
+M4 from_scene(const scene::Mat4& m) {
+  M4 r{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) r[i][j] = m[i][j];
+  return r;
+}
+
+using V3 = std::array<double, 3>;
+V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+V3 cross(V3 a, V3 b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 normalize(V3 a) {
+  const double l = std::sqrt(dot(a, a));
+  return l > 0 ? V3{a[0] / l, a[1] / l, a[2] / l} : a;
+}
+
+// The camera conventions of docs/scene-format.md (right-handed look-at; Vulkan clip space: y down,
+// z in [0, w]); written from the definitions, not taken from the pipeline.
+M4 look_at(const scene::LookAt& l) {
+  const V3 eye{l.eye[0], l.eye[1], l.eye[2]};
+  const V3 f = normalize(sub({l.target[0], l.target[1], l.target[2]}, eye));
+  const V3 s = normalize(cross(f, {l.up[0], l.up[1], l.up[2]}));
+  const V3 u = cross(s, f);
+  M4 r = identity();
+  for (int j = 0; j < 3; ++j) r[0][j] = s[j], r[1][j] = u[j], r[2][j] = -f[j];
+  r[0][3] = -dot(s, eye);
+  r[1][3] = -dot(u, eye);
+  r[2][3] = dot(f, eye);
+  return r;
+}
+M4 perspective(const scene::Perspective& p) {
+  const double f = exact::cot_half_angle_deg(p.fovy_deg).mid();
+  const double n = p.near, fa = p.far;
+  M4 r{};
+  r[0][0] = f / double(p.aspect);
+  r[1][1] = -f;
+  r[2][2] = fa / (n - fa);
+  r[2][3] = n * fa / (n - fa);
+  r[3][2] = -1;
+  return r;
+}
+M4 ortho(const scene::Ortho& o) {
+  const double l = o.left, rt = o.right, b = o.bottom, t = o.top, n = o.near, f = o.far;
+  M4 r{};
+  r[0][0] = 2 / (rt - l);
+  r[0][3] = -(rt + l) / (rt - l);
+  r[1][1] = -2 / (t - b);
+  r[1][3] = (t + b) / (t - b);
+  r[2][2] = -1 / (f - n);
+  r[2][3] = -n / (f - n);
+  r[3][3] = 1;
+  return r;
+}
+
+struct Transform {
+  M4 m = identity(), abs_m = identity();
+};
+
+Transform draw_transform(const scene::Scene& s, const scene::Draw& d) {
+  Transform t;
+  M4 view = identity(), proj = identity();
+  if (s.camera) {
+    const auto& c = *s.camera;
+    view = std::holds_alternative<scene::LookAt>(c.view) ? look_at(std::get<scene::LookAt>(c.view))
+                                                         : from_scene(std::get<scene::Mat4>(c.view));
+    if (auto* p = std::get_if<scene::Perspective>(&c.projection)) proj = perspective(*p);
+    else if (auto* o = std::get_if<scene::Ortho>(&c.projection)) proj = ortho(*o);
+    else proj = from_scene(std::get<scene::Mat4>(c.projection));
+  }
+  const M4 model = d.model ? from_scene(*d.model) : identity();
+  t.m = mul(mul(proj, view), model);
+  t.abs_m = mul(mul(absm(proj), absm(view)), absm(model));
+  return t;
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  return h;
+}
+std::uint64_t bits_of(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+std::int32_t clamp_px(double v) {
+  if (!(v > -1e9)) return -1000000000;
+  if (!(v < 1e9)) return 1000000000;
+  return std::int32_t(v);
+}
+
+PixelBox intersect(PixelBox a, PixelBox b) {
+  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
+}
+
+// Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
+// (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
+void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1,
+                  std::int32_t& must0, std::int32_t& must1) {
+  may0 = clamp_px(std::ceil(lo - m - 0.5));
+  may1 = clamp_px(std::floor(hi + m - 0.5) + 1);
+  must0 = clamp_px(std::ceil(lo + m - 0.5));
+  must1 = clamp_px(std::ceil(hi - m - 0.5));
+}
+
+struct ViewportIv {
+  Iv sx, sy, sz, ox, oy, oz;
+  bool ox_exact = false, oy_exact = false;
+};
+
+ViewportIv viewport_iv(const scene::Viewport& vp) {
+  ViewportIv v;
+  v.sx = Iv(vp.width) * Iv(0.5);
+  v.sy = Iv(vp.height) * Iv(0.5);
+  v.sz = Iv(vp.max_depth) - Iv(vp.min_depth);
+  v.ox = Iv(vp.x) + v.sx;
+  v.oy = Iv(vp.y) + v.sy;
+  v.oz = Iv(vp.min_depth);
+  v.ox_exact = is_point(v.ox);
+  v.oy_exact = is_point(v.oy);
+  return v;
+}
+
+double rne(double v) { return std::nearbyint(v); }
+
+// Snapped candidate range of one window coordinate: `lower_end` / `upper_end` enclose the exact
+// window coordinate minus / plus the device's error.
+bool snap_coord(Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo,
+                std::int64_t& hi, bool& decided, SnapRounding rounding) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double a0 = lower_end.lo * S, a1 = lower_end.hi * S;
+  const double b0 = upper_end.lo * S, b1 = upper_end.hi * S;
+  if (!(std::abs(a0) < kMaxWindowSubpixels) || !(std::abs(b1) < kMaxWindowSubpixels)) return false;
+  double la, lb, ha, hb;
+  if (rounding == SnapRounding::either) {
+    la = std::floor(a0), lb = std::floor(a1), ha = std::ceil(b0), hb = std::ceil(b1);
+  } else {
+    la = rne(a0), lb = rne(a1), ha = rne(b0), hb = rne(b1);
+  }
+  decided = la == lb && ha == hb;
+  lo = std::int64_t(la);
+  hi = std::int64_t(hb);
+  return true;
+}
+
+struct VertexIn {
+  std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
+  bool exact_centre = false;    // pos is a point: the exact input (clip draws)
+  bool guard_vertex = false;    // created by clipping at the guard band or w plane
+  Extra extra{};                // lighting inputs, texture input (geometry.hpp)
+  std::array<Iv, 4> color;
+  std::uint64_t key = 0;
+};
+
+// Every vertex of the triangle has w below kIndeterminateClipW times its own largest coordinate,
+// and some vertex has w > 0 (w <= 0 everywhere: the exact clipper culls it, as every device
+// must). Then for any two vertices the larger w is below 2^-20 of the larger coordinate, which
+// is what kIndeterminateClipW's argument needs of a clipped edge.
+template <class Assembled>
+bool indeterminate_clip(const std::vector<VertexIn>& vin, const Assembled& a) {
+  bool some_positive = false;
+  for (int k = 0; k < 3; ++k) {
+    const VertexIn& v = vin[a.v[std::size_t(k)]];
+    double cmax = 0;
+    for (int c = 0; c < 3; ++c) cmax = std::max(cmax, v.pos[std::size_t(c)].mag());
+    if (!(v.pos[3].hi < kIndeterminateClipW * cmax)) return false;
+    some_positive = some_positive || v.pos[3].hi > 0;
+  }
+  return some_positive;
+}
+
+// Clip -> screen vertex. False when out of the modelled range (the primitive becomes wild).
+bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p,
+               CoverageStats& st, ScreenVertex& out) {
+  const Iv W = in.pos[3];
+  if (!(W.lo > 0)) return false;
+  const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
+  const Iv cx = vp.sx * xd + vp.ox, cy = vp.sy * yd + vp.oy;
+  if (!cx.finite() || !cy.finite()) return false;
+  double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
+  double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
+  const SnapRounding rounding = in.guard_vertex ? SnapRounding::either : p.snap;
+  out.wx = widen(cx, ex);
+  out.wy = widen(cy, ey);
+  const Iv z = vp.sz * zd + vp.oz;
+  out.z = widen(z, p.window_rel_error * ((vp.sz * zd).mag() + vp.oz.mag()) + p.window_abs_error);
+  out.inv_w = Iv(1) / W;
+  out.color = in.color;
+  out.extra = in.extra;
+  out.key = in.key;
+  bool dx = false, dy = false;
+  const double g = in.guard_vertex ? std::ldexp(kGuardVertexSnapSubpixels, -p.subpixel_bits) : 0;
+  if (!snap_coord(cx - Iv(ex + g), cx + Iv(ex + g), p, out.xlo, out.xhi, dx, rounding)) return false;
+  if (!snap_coord(cy - Iv(ey + g), cy + Iv(ey + g), p, out.ylo, out.yhi, dy, rounding)) return false;
+  // The enclosure's ends are outward-rounded: where they straddle a rounding boundary, decide in
+  // rationals from the exact input (clip draws; the error bound is then an exact double).
+  const auto exact_fix = [&](int axis, bool& decided, std::int64_t& lo, std::int64_t& hi) {
+    if (decided) {
+      ++st.snap_fast;
+      return;
+    }
+    const bool ok_off = axis == 0 ? vp.ox_exact : vp.oy_exact;
+    if (!in.exact_centre || !ok_off || !is_point(axis == 0 ? vp.sx : vp.sy)) {
+      ++st.snap_fast;  // no exact input: the wider range stands (sound)
+      return;
+    }
+    ++st.snap_exact;
+    // The error bound: the device's, plus the enclosure's own width (which bounds how far a
+    // double evaluation of the same expression, like the reference's, can land from exact).
+    const double e = up(up(axis == 0 ? ex + cx.width() : ey + cy.width()));
+    std::int64_t l2, h2;
+    if (exact::snap_range_exact(in.pos[axis].lo, in.pos[3].lo, axis == 0 ? vp.sx.lo : vp.sy.lo,
+                                axis == 0 ? vp.ox.lo : vp.oy.lo, e, p.subpixel_bits, p.snap, l2,
+                                h2)) {
+      lo = std::max(lo, l2);
+      hi = std::min(hi, h2);
+      if (lo > hi) std::swap(lo, hi);  // cannot happen; keep the box well-formed
+    }
+  };
+  exact_fix(0, dx, out.xlo, out.xhi);
+  exact_fix(1, dy, out.ylo, out.yhi);
+  return true;
+}
+
+// The faces (bit 0 front, bit 1 back) a triangle with a vertex behind the eye may take from its
+// unclipped area: facing is "based on the sign of the (clipped or unclipped) polygon's area
+// computed in framebuffer coordinates" (primsrast.adoc §Basic Polygon Rasterization), and
+// dividing by a negative w can flip that sign. A w of 0 (no framebuffer position) or an area too
+// small to sign in double: both faces.
+std::uint8_t unclipped_faces(const std::array<std::array<double, 4>, 3>& P, const scene::Viewport& vp, bool ccw) {
+  double x[3], y[3];
+  for (int i = 0; i < 3; ++i) {
+    if (!(P[i][3] != 0) || !std::isfinite(P[i][3])) return 3;
+    x[i] = P[i][0] / P[i][3] * double(vp.width), y[i] = P[i][1] / P[i][3] * double(vp.height);
+  }
+  const double A = (x[2] - x[0]) * (y[1] - y[0]) - (x[1] - x[0]) * (y[2] - y[0]);  // twice_area
+  const double mag = (std::abs(x[2] - x[0]) + std::abs(x[1] - x[0])) * (std::abs(y[1] - y[0]) + std::abs(y[2] - y[0]));
+  if (!(std::abs(A) > 0x1p-40 * mag)) return 3;
+  return A > 0 ? (ccw ? 1 : 2) : (ccw ? 2 : 1);
+}
+
+// twice_area(a, b, c) = (c.x-a.x)(b.y-a.y) - (b.x-a.x)(c.y-a.y) (> 0: counter-clockwise on
+// screen, Vulkan's a > 0), min and max over every candidate corner.
+// twice_area = ax (cy - by) + bx (ay - cy) + cx (by - ay): for fixed y coordinates it is linear in
+// each x, so its extremes over the x boxes are sums of per-vertex extremes; the y corners are
+// enumerated (only those of non-degenerate boxes).
+template <class T>
+void area_range_t(const ScreenVertex* v[3], I128& mn, I128& mx) {
+  bool first = true;
+  T lo = 0, hi = 0;
+  for (int m = 0; m < 8; ++m) {
+    T y[3];
+    bool skip = false;
+    for (int k = 0; k < 3; ++k) {
+      const bool up = (m >> k) & 1;
+      if (up && v[k]->yhi == v[k]->ylo) skip = true;
+      y[k] = T(up ? v[k]->yhi : v[k]->ylo);
+    }
+    if (skip) continue;
+    const T coef[3] = {y[2] - y[1], y[0] - y[2], y[1] - y[0]};
+    T l = 0, h = 0;
+    for (int k = 0; k < 3; ++k) {
+      const T p = T(v[k]->xlo) * coef[k], q = T(v[k]->xhi) * coef[k];
+      l += p < q ? p : q;
+      h += p < q ? q : p;
+    }
+    if (first || l < lo) lo = l;
+    if (first || h > hi) hi = h;
+    first = false;
+  }
+  mn = I128(lo), mx = I128(hi);
+}
+
+void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
+                I128& mx) {
+  const ScreenVertex* v[3] = {&a, &b, &c};
+  // x below 2^30, y below 2^29: products below 2^60, sums of three below 2^62 (else I128).
+  constexpr std::int64_t kSmall = std::int64_t(1) << 30;
+  bool small = true;
+  for (const ScreenVertex* p : v)
+    small = small && std::abs(p->xlo) < kSmall && std::abs(p->xhi) < kSmall && std::abs(p->ylo) < kSmall / 2 &&
+            std::abs(p->yhi) < kSmall / 2;
+  if (small) area_range_t<std::int64_t>(v, mn, mx);
+  else area_range_t<I128>(v, mn, mx);
+}
+
+PixelBox bbox_of(const std::array<ScreenVertex, 3>& v, int n, int bits) {
+  const double S = std::ldexp(1.0, bits);
+  std::int64_t x0 = v[0].xlo, x1 = v[0].xhi, y0 = v[0].ylo, y1 = v[0].yhi;
+  for (int i = 1; i < n; ++i) {
+    x0 = std::min(x0, v[i].xlo), x1 = std::max(x1, v[i].xhi);
+    y0 = std::min(y0, v[i].ylo), y1 = std::max(y1, v[i].yhi);
+  }
+  // Pixel centres i + 1/2 within [x0, x1] / S.
+  return {clamp_px(std::ceil(double(x0) / S - 0.5)), clamp_px(std::ceil(double(y0) / S - 0.5)),
+          clamp_px(std::floor(double(x1) / S - 0.5) + 1), clamp_px(std::floor(double(y1) / S - 0.5) + 1)};
+}
+
+struct Assembled {
+  std::array<std::uint32_t, 3> v{};
+  std::uint32_t provoking = 0;
+  int count = 3;
+};
+
+// Primitive assembly (drawing.adoc §Triangle Lists/Strips/Fans; docs/spec-rules.md §3).
+std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
+  std::vector<std::uint32_t> idx;
+  const std::size_t nv = d.vertices.position.size();
+  if (d.indices) idx = *d.indices;
+  else
+    for (std::size_t i = 0; i < nv; ++i) idx.push_back(std::uint32_t(i));
+  std::vector<Assembled> out;
+  const std::size_t n = idx.size();
+  const auto ok = [&](std::initializer_list<std::uint32_t> vs) {
+    for (auto v : vs)
+      if (v >= nv) return false;
+    return true;
+  };
+  using scene::Topology;
+  switch (d.topology) {
+    case Topology::point_list:
+      for (std::size_t i = 0; i < n; ++i) {
+        Assembled a;
+        a.v = {idx[i], 0, 0}, a.provoking = idx[i], a.count = 1;
+        out.push_back(ok({idx[i]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    case Topology::line_list:
+    case Topology::line_strip: {
+      const bool strip = d.topology == Topology::line_strip;
+      const std::size_t cnt = strip ? (n >= 2 ? n - 1 : 0) : n / 2;
+      for (std::size_t i = 0; i < cnt; ++i) {
+        const std::size_t b = strip ? i : 2 * i;
+        Assembled a;
+        a.v = {idx[b], idx[b + 1], 0}, a.count = 2;
+        a.provoking = provoking_first ? idx[b] : idx[b + 1];
+        out.push_back(ok({idx[b], idx[b + 1]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    }
+    case Topology::triangle_list:
+    case Topology::triangle_strip:
+    case Topology::triangle_fan: {
+      const std::size_t cnt = d.topology == Topology::triangle_list ? n / 3 : (n >= 3 ? n - 2 : 0);
+      for (std::size_t i = 0; i < cnt; ++i) {
+        Assembled a;
+        if (d.topology == Topology::triangle_list) {
+          a.v = {idx[3 * i], idx[3 * i + 1], idx[3 * i + 2]};
+          a.provoking = provoking_first ? a.v[0] : a.v[2];
+        } else if (d.topology == Topology::triangle_strip) {
+          a.v = {idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]};
+          a.provoking = provoking_first ? idx[i] : idx[i + 2];
+        } else {
+          a.v = {idx[i + 1], idx[i + 2], idx[0]};
+          a.provoking = provoking_first ? idx[i + 1] : idx[i + 2];
+        }
+        out.push_back(ok({a.v[0], a.v[1], a.v[2]}) ? a : Assembled{{}, 0, 0});
+      }
+      break;
+    }
+  }
+  return out;
+}
+
+bool finite4(const scene::Vec4& p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
+}
+
+}  // namespace
+
+Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits) {
+  Prim t;
+  t.kind = PrimKind::triangle;
+  t.v = v;
+  I128 mn = 0, mx = 0;
+  area_range(v[0], v[1], v[2], mn, mx);
+  if (mx < 0) {
+    t.stable = true;  // twice_area < 0: D = -2a > 0 in this order
+  } else if (mn > 0) {
+    t.stable = true;
+    std::swap(t.v[1], t.v[2]);
+  } else {
+    t.stable = false;
+  }
+  t.faces = mn > 0 ? 1 : mx < 0 ? 2 : 3;  // ccw convention: area > 0 front
+  const I128 amax = std::max(mx < 0 ? -mx : mx, mn < 0 ? -mn : mn);
+  const I128 amin = t.stable ? std::min(mx < 0 ? -mx : mx, mn < 0 ? -mn : mn) : -amax;
+  t.D = Iv(down(double(amin)), up(double(amax)));
+  t.bbox = bbox_of(t.v, 3, bits);
+  return t;
+}
+
+ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
+                           CoverageStats& st) {
+  // A clip-space vertex at w = 1 in a viewport whose transform is the identity on pixels is not
+  // expressible; build the screen vertex directly from the exact window position.
+  ScreenVertex v;
+  const double ex = p.window_rel_error * std::abs(x) + p.window_abs_error;
+  const double ey = p.window_rel_error * std::abs(y) + p.window_abs_error;
+  v.wx = widen(Iv(x), ex);
+  v.wy = widen(Iv(y), ey);
+  v.z = Iv(z);
+  v.inv_w = Iv(1);
+  v.color = {Iv(1), Iv(1), Iv(1), Iv(1)};
+  v.key = mix(bits_of(x), bits_of(y));
+  bool d = false;
+  snap_coord(Iv(x) - Iv(ex), Iv(x) + Iv(ex), p, v.xlo, v.xhi, d, p.snap);
+  snap_coord(Iv(y) - Iv(ey), Iv(y) + Iv(ey), p, v.ylo, v.yhi, d, p.snap);
+  ++st.snap_fast;
+  return v;
+}
+
+namespace {
+// Where a clip position lies for every position of its enclosure, against the view volume a
+// device clips to (its clip test in float: a margin of 1e-6 of the magnitudes): 0 possibly
+// behind the eye or outside an enabled z plane, 1 surely inside those but possibly outside an
+// x / y plane, 2 surely inside the view volume.
+int sure_inside(const std::array<Iv, 4>& q, const exact::ClipPlanes& planes) {
+  const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag()) + exact::kClipMinW;
+  if (!(q[3].lo > m)) return 0;
+  if (planes.near && !(q[2].lo > m)) return 0;
+  if (planes.far && !(q[2].hi < q[3].lo - m)) return 0;
+  const double w = q[3].lo - m;
+  return q[0].hi < w && -q[0].lo < w && q[1].hi < w && -q[1].lo < w ? 2 : 1;
+}
+
+PixelBox shrink(PixelBox b, std::int32_t k) { return {b.x0 + k, b.y0 + k, b.x1 - k, b.y1 - k}; }
+
+// --- The scene's frame: what every draw shares -----------------------------------------------
+
+// The viewport and scissor, as the rectangles of pixel centres that may or must be inside them
+// (viewportSubPixelBits may be 0: only integer viewport bounds are exact, limits.adoc).
+struct SceneFrame {
+  scene::Viewport vp;
+  ViewportIv vpi;
+  PixelBox base;            // framebuffer ∩ scissor
+  PixelBox vp_may, vp_must;  // centres that may / must be inside the viewport
+  double vx0 = 0, vx1 = 0, vy0 = 0, vy1 = 0;  // the viewport's bounds, pixels
+  double subpixels = 1;                        // subpixels a pixel
+  double lambda_err = 0;                       // a clipped vertex's weight error (relative)
+};
+
+SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
+  SceneFrame f;
+  f.vp = scene::effective_viewport(s);
+  f.vpi = viewport_iv(f.vp);
+  const scene::Scissor sc = scene::effective_scissor(s);
+  const PixelBox fb{0, 0, std::int32_t(s.framebuffer.width), std::int32_t(s.framebuffer.height)};
+  const PixelBox scissor{clamp_px(sc.x), clamp_px(sc.y), clamp_px(double(sc.x) + double(sc.width)),
+                         clamp_px(double(sc.y) + double(sc.height))};
+  f.vx0 = f.vp.x, f.vx1 = double(f.vp.x) + double(f.vp.width);
+  f.vy0 = std::min(double(f.vp.y), double(f.vp.y) + double(f.vp.height));
+  f.vy1 = std::max(double(f.vp.y), double(f.vp.y) + double(f.vp.height));
+  f.subpixels = std::ldexp(1.0, p.subpixel_bits);
+  const double vm_x = (f.vx0 == std::floor(f.vx0) && f.vx1 == std::floor(f.vx1)) ? 0 : 0.5;
+  const double vm_y = (f.vy0 == std::floor(f.vy0) && f.vy1 == std::floor(f.vy1)) ? 0 : 0.5;
+  // A centre exactly on the right/bottom viewport edge: clipping at x = w may keep it.
+  centre_range(f.vx0, f.vx1, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
+  centre_range(f.vy0, f.vy1, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
+  f.base = intersect(fb, scissor);
+  f.lambda_err = p.name == "reference" ? kClipLambdaErrorReference : kClipLambdaErrorSpec;
+  return f;
+}
+
+// --- A draw's vertices ----------------------------------------------------------------------
+
+// The clip position of each vertex with its error (vertexpostproc.adoc): clip draws take their
+// floats at their exact value; object draws compose projection * view * model and carry the
+// profile's transform error, the double evaluation here, and (reference) the final rounding of
+// the clip position to float. `finite[i]`: the position is finite.
+std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
+                                     std::vector<bool>& finite) {
+  const bool object = d.space == scene::Space::object;
+  const Transform tf = object ? draw_transform(s, d) : Transform{};
+  const std::size_t nv = d.vertices.position.size();
+  const bool has_color = d.vertices.color.size() == nv;
+  std::vector<VertexIn> vin(nv);
+  finite.assign(nv, true);
+  for (std::size_t i = 0; i < nv; ++i) {
+    const scene::Vec4& pos = d.vertices.position[i];
+    VertexIn& v = vin[i];
+    finite[i] = finite4(pos);
+    const scene::Vec4 c = has_color ? d.vertices.color[i] : scene::Vec4{1, 1, 1, 1};
+    for (int k = 0; k < 4; ++k) v.color[k] = Iv(c[k]);
+    if (!object) {
+      for (int k = 0; k < 4; ++k) v.pos[k] = Iv(pos[k]);
+      v.exact_centre = true;
+    } else {
+      for (int r = 0; r < 4; ++r) {
+        double acc = 0, mag = 0, am = 0;
+        for (int k = 0; k < 4; ++k) {
+          acc += tf.m[r][k] * double(pos[k]);
+          mag += tf.abs_m[r][k] * std::abs(double(pos[k]));
+          am += std::abs(tf.m[r][k] * double(pos[k]));
+        }
+        double e = p.transform_rel_error * mag + 0x1p-50 * am;
+        if (p.name == "reference") e += 0x1p-24 * std::abs(acc) * (1 + 0x1p-20) + 0x1p-149;
+        v.pos[r] = widen(Iv(acc), e);
+        finite[i] = finite[i] && std::isfinite(acc);
+      }
+    }
+    std::uint64_t h = 0x12345;
+    for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(v.pos[k].lo)), bits_of(v.pos[k].hi));
+    v.key = h;
+  }
+  return vin;
+}
+
+// Textured draws (lit or not) carry the texture input in extra[kTexSlot..kTexSlot + 2]: (s, t, 0)
+// of the uv projector, another projector's input (texture_envelope.hpp).
+void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin) {
+  for (std::size_t i = 0; i < vin.size(); ++i) {
+    std::array<Iv, 3> in;
+    texture_input(d, i, in);
+    for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTexSlot + k] = in[k];
+  }
+}
+
+// Lighting inputs (lighting.hpp): world position and normal per vertex in extra[0..5]; Gouraud
+// lights every vertex here, so clipping and interpolation carry the lit colour (stored as float
+// varyings).
+void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
+                         std::vector<VertexIn>& vin) {
+  const bool has_color = d.vertices.color.size() == vin.size();
+  const auto inputs = vertex_inputs(s, d, p);
+  const ShaderPrecision pr = shader_precision(p);
+  const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
+  for (std::size_t i = 0; i < vin.size(); ++i) {
+    std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
+    if (d.shading->model != scene::ShadingModel::gouraud) continue;
+    const Iv3 P{inputs[i][0], inputs[i][1], inputs[i][2]};
+    const Iv3 N{inputs[i][3], inputs[i][4], inputs[i][5]};
+    Iv3 ka, kd;
+    Iv alpha(lm.material.alpha);
+    for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
+    if (has_color) {
+      for (int k = 0; k < 3; ++k) ka[k] = kd[k] = vin[i].color[k];
+      alpha = alpha * vin[i].color[3];
+    }
+    const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+    for (int k = 0; k < 3; ++k) vin[i].color[k] = widen(I[k], 0x1p-24 * I[k].mag());
+    vin[i].color[3] = widen(alpha, 0x1p-24 * alpha.mag());
+  }
+}
+
+// --- Line and point widths (primsrast.adoc §Points, §Line Segments) ---------------------------
+
+// `extent`: the pixels a Bresenham line or a point of at least one pixel may reach; `requested`:
+// the draw's lineWidth / PointSize, clamped to the modelled range.
+void set_point_size(Prim& l, float ps) {
+  const bool given = std::isfinite(ps) && ps > 0;
+  l.extent = given ? std::clamp(double(ps), 1.0, 2048.0) : 1.0;
+  l.requested = given ? std::min(double(ps), 2048.0) : 1.0;
+}
+
+void set_line_width(Prim& l, float lw) {
+  l.extent = std::isfinite(lw) ? std::clamp(std::round(double(lw)), 1.0, 64.0) : 1.0;
+  l.requested = std::isfinite(lw) ? std::clamp(double(lw), 0.0, 64.0) : 1.0;
+}
+
+// Pixels a line or point may touch: its ends' window boxes grown by half its extent and 2.
+PixelBox line_bbox(const Prim& l) {
+  const double reach = l.extent / 2 + 2;
+  return {clamp_px(std::floor(std::min(l.v[0].wx.lo, l.v[1].wx.lo) - reach)),
+          clamp_px(std::floor(std::min(l.v[0].wy.lo, l.v[1].wy.lo) - reach)),
+          clamp_px(std::ceil(std::max(l.v[0].wx.hi, l.v[1].wx.hi) + reach) + 1),
+          clamp_px(std::ceil(std::max(l.v[0].wy.hi, l.v[1].wy.hi) + reach) + 1)};
+}
+
+// --- Clipping a triangle ------------------------------------------------------------------------
+
+// The errors of a device's clipped vertex, from the triangle's clip positions P and their
+// enclosures (object draws carry the transform's error).
+struct ClipError {
+  std::array<double, 4> input{};  // per coordinate: the inputs' absolute error
+  double weight = 0;              // relative error of a clipped vertex's barycentric weights
+  double t = 0;                   // |t' - t| on the cutting planes (INFINITY: unbounded)
+};
+
+// The device's t = d_a / (d_a - d_b) on a cutting plane, from its own clip positions: each d errs
+// by up to e (the inputs' absolute error through the plane's coefficients), which near a plane is
+// no longer small against d (seed object_mesh-1378: a triangle nearly parallel to the far plane).
+// The bound is over the planes that cut (twice the first-order bound).
+double clip_t_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
+                    const exact::ClipPlanes& planes) {
+  static constexpr double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},       {0, 0, -1, 1},
+                                         {1, 0, 0, kGuard}, {-1, 0, 0, kGuard}, {0, 1, 0, kGuard},
+                                         {0, -1, 0, kGuard}};
+  const bool on[7] = {true, planes.near, planes.far, true, true, true, true};
+  double dt = 0;
+  for (int pl = 0; pl < 7; ++pl) {
+    if (!on[pl]) continue;
+    double dd[3], e = 0;
+    bool neg = false, pos = false;
+    for (int j = 0; j < 3; ++j) {
+      dd[j] = pl == 0 ? P[j][3] - exact::kClipMinW : 0;
+      double ej = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (pl != 0) dd[j] += kCoef[pl][k] * P[j][k];
+        ej += std::abs(kCoef[pl][k]) * v[j]->pos[k].width() / 2;
+      }
+      e = std::max(e, ej + 0x1p-50 * (std::abs(dd[j]) + 1));
+      neg = neg || dd[j] < 0, pos = pos || dd[j] > 0;
+    }
+    if (!(neg && pos)) continue;
+    double gap = INFINITY;
+    for (int j = 0; j < 3; ++j)
+      for (int k = j + 1; k < 3; ++k)
+        if ((dd[j] < 0) != (dd[k] < 0)) gap = std::min(gap, std::abs(dd[j] - dd[k]));
+    dt += gap > 4 * e ? 2 * (2 * e) / (gap - 2 * e) : INFINITY;
+  }
+  return dt;
+}
+
+ClipError clip_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
+                     const exact::ClipPlanes& planes, const PrecisionProfile& p, double lambda_err) {
+  ClipError ce;
+  bool inexact_input = false;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) {
+      ce.input[k] = std::max(ce.input[k], v[i]->pos[k].width() / 2);
+      inexact_input = inexact_input || v[i]->pos[k].width() > 0;
+    }
+  // A clipped vertex's weights as a device computes them: lambda_err, plus (inputs known only
+  // within a relative error) the same relative error carried into t = d0/(d0-d1).
+  ce.weight = lambda_err + (inexact_input ? 4 * p.transform_rel_error + 0x1p-22 : 0);
+  if (inexact_input) ce.t = clip_t_error(P, v, planes);
+  return ce;
+}
+
+// One attribute of a clipped vertex from the three original values a[j] and the weights w:
+// their combination widened by the weights' error (with inexact inputs the device's t comes from
+// its own rounded clip positions: seed object_mesh-730), the error of t times the attribute's
+// spread over the triangle, and one float rounding (clipped varyings are stored as float: the
+// reference's clip.cpp, any device's). With t unbounded: the hull of the three.
+Iv clipped_attribute(const std::array<Iv, 3>& a, const std::array<Iv, 3>& w, const ClipError& ce) {
+  const Iv h = hull(hull(a[0], a[1]), a[2]);
+  if (!(ce.t < INFINITY)) return h;
+  Iv acc(0);
+  double mag = 0;
+  for (int j = 0; j < 3; ++j) {
+    acc = acc + w[j] * a[j];
+    mag += a[j].mag();
+  }
+  return widen(acc, ce.weight * mag * 4 + ce.t * h.width() + 0x1p-23 * acc.mag());
+}
+
+// Facing of a (clipped) polygon over every candidate (primsrast.adoc §Basic Polygon
+// Rasterization) and what culling leaves of it.
+struct Facing {
+  std::uint8_t faces = 0;    // bit 0 may be front-facing, bit 1 back-facing
+  std::uint8_t live = 0;     // faces not culled
+  bool may_vanish = false;   // some candidate has zero area
+  bool cap_may = false;      // never MUST: culled for some candidate, or zero area
+  bool degenerate = false;   // zero area for every candidate
+};
+
+// --- The draw ------------------------------------------------------------------------------------
+
+// Builds one draw's prims, primitive by primitive, in the spec's order: assembly, clipping
+// (exact, with the device's error), the window transform and snapping, facing and culling,
+// polygon mode, fan triangulation.
+class DrawSetup {
+ public:
+  DrawSetup(const scene::Scene& s, const SceneFrame& f, std::size_t di, const PrecisionProfile& p,
+            CoverageStats& st)
+      : s_(s), f_(f), d_(s.draws[di]), di_(int(di)), p_(p), st_(st) {}
+
+  DrawGeometry build();
+
+ private:
+  void prepare_vertices();
+  void primitive(int pi, const Assembled& a);
+  void wild(int pi);
+
+  // Lines and points.
+  void line_or_point(int pi, const Assembled& a);
+  bool clip_line(std::array<VertexIn, 2>& ends) const;
+  bool point_visible(const std::array<Iv, 4>& q, bool& wild) const;
+  void point_must(Prim& l, const std::array<VertexIn, 2>& ends) const;
+  void line_must(Prim& l, const Assembled& a) const;
+
+  // Triangles.
+  void triangle(int pi, const Assembled& a);
+  bool depth_ambiguous(const Assembled& a) const;
+  void clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z, bool poly_inside);
+  void clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp, const ClipError& ce, VertexIn& v) const;
+  bool screen_polygon(const Assembled& a, const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp,
+                      int n, const std::array<bool, exact::kMaxClipVertices>& on_far);
+  Facing facing(const Assembled& a, int n) const;
+  void polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc, bool exact_ends);
+  bool convex(int n) const;
+  void fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
+                     const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp);
+  void border_slack(Prim& t) const;
+  double zmax_unclipped(const Assembled& a) const;
+
+  const scene::Scene& s_;
+  const SceneFrame& f_;
+  const scene::Draw& d_;
+  const int di_;
+  const PrecisionProfile& p_;
+  CoverageStats& st_;
+
+  DrawGeometry g_;
+  std::vector<VertexIn> vin_;
+  std::vector<bool> finite_;
+  bool lit_ = false, tex_extra_ = false;
+  exact::ClipPlanes planes_;
+  bool noperspective_ = false, fill_ = true;
+  // Screen vertices of the draw's own (unclipped) vertices, computed once each (a mesh shares
+  // each vertex between several triangles): 0 not yet, 1 done, 2 out of range.
+  std::vector<ScreenVertex> screen_;
+  std::vector<std::uint8_t> screen_state_;
+  // The current clipped polygon: its clip positions' centres, clipped inputs, screen vertices.
+  std::array<std::array<double, 4>, 3> P_{};
+  std::array<VertexIn, exact::kMaxClipVertices> pin_;
+  std::array<ScreenVertex, exact::kMaxClipVertices> sv_;
+};
+
+DrawGeometry DrawSetup::build() {
+  g_.point_rect = f_.base;
+  g_.rect_may = intersect(f_.base, f_.vp_may);
+  g_.rect_must = intersect(f_.base, f_.vp_must);
+  prepare_vertices();
+  const auto prims = assemble(d_, d_.state.provoking_vertex == scene::ProvokingVertex::first);
+  g_.prims.reserve(prims.size());
+  for (std::size_t pi = 0; pi < prims.size(); ++pi)
+    if (prims[pi].count != 0) primitive(int(pi), prims[pi]);
+  return std::move(g_);
+}
+
+void DrawSetup::prepare_vertices() {
+  vin_ = clip_positions(s_, d_, p_, finite_);
+  lit_ = d_.shading && d_.shading->model != scene::ShadingModel::unlit;
+  tex_extra_ = texture_inputs_complete(d_);
+  if (tex_extra_) add_texture_inputs(d_, vin_);
+  if (lit_) add_lighting_inputs(s_, d_, p_, vin_);
+  screen_.assign(vin_.size(), ScreenVertex{});
+  screen_state_.assign(vin_.size(), 0);
+  const bool depth_clamp = d_.state.depth && d_.state.depth->clamp;
+  planes_.near = !depth_clamp;
+  planes_.far = !depth_clamp;
+  planes_.guard = kGuard;
+  noperspective_ = d_.state.interpolation == scene::Interpolation::noperspective;
+  fill_ = d_.state.polygon_mode == scene::PolygonMode::fill;
+}
+
+void DrawSetup::primitive(int pi, const Assembled& a) {
+  bool all_finite = true;
+  for (int k = 0; k < a.count; ++k) all_finite = all_finite && finite_[a.v[k]];
+  if (!all_finite) return wild(pi);  // NaN/Inf positions: undefined (docs/spec-rules.md §0)
+  if (a.count == 3 && fill_ && indeterminate_clip(vin_, a)) return wild(pi);
+  if (a.count == 3) return triangle(pi, a);
+  line_or_point(pi, a);
+}
+
+// A primitive beyond the modelled range: MAY everywhere, any colour and depth.
+void DrawSetup::wild(int pi) {
+  Prim w;
+  w.kind = PrimKind::triangle;
+  w.draw = di_, w.prim = pi, w.wild = true, w.stable = false, w.faces = 3;
+  w.bbox = g_.point_rect;
+  for (int k = 0; k < 4; ++k) w.flat_color[k] = Iv::entire();
+  for (auto& v : w.v) v.color = {Iv::entire(), Iv::entire(), Iv::entire(), Iv::entire()}, v.z = Iv(0, 1);
+  g_.prims.push_back(w);
+}
+
+// --- Lines and points: a MAY envelope around the (clipped) geometry ----------------------------
+
+void DrawSetup::line_or_point(int pi, const Assembled& a) {
+  std::array<VertexIn, 2> ends{vin_[a.v[0]], vin_[a.v[a.count - 1]]};
+  if (a.count == 2) {
+    if (!clip_line(ends)) return;
+  } else {
+    bool is_wild = false;
+    if (!point_visible(ends[0].pos, is_wild)) return;
+    if (is_wild) return wild(pi);
+  }
+  std::array<ScreenVertex, 3> sv{};
+  bool ok = true;
+  for (int k = 0; k < a.count; ++k) ok = ok && to_screen(ends[k], f_.vpi, p_, st_, sv[k]);
+  if (!ok) return wild(pi);
+  Prim l;
+  l.kind = a.count == 1 ? PrimKind::point : PrimKind::line;
+  l.draw = di_, l.prim = pi;
+  l.src = a.v, l.provoking = a.provoking;
+  l.v = sv;
+  if (a.count == 1) l.v[1] = sv[0];
+  l.flat_color = vin_[a.provoking].color;
+  if (l.kind == PrimKind::point) {
+    set_point_size(l, d_.state.point_size);
+    point_must(l, ends);
+  } else {
+    set_line_width(l, d_.state.line_width);
+    line_must(l, a);
+  }
+  l.bbox = line_bbox(l);
+  g_.prims.push_back(l);
+}
+
+// Liang-Barsky on the ends' centres (a MAY envelope tolerates the rounding) against w > 0, the
+// enabled z planes and the guard band; false when nothing is left. The clipped ends carry the
+// float error of the cut, and every attribute the hull of the two ends' values.
+bool DrawSetup::clip_line(std::array<VertexIn, 2>& ends) const {
+  double t0 = 0, t1 = 1;
+  std::array<double, 4> P0, P1;
+  for (int k = 0; k < 4; ++k) P0[k] = ends[0].pos[k].mid(), P1[k] = ends[1].pos[k].mid();
+  const auto dist = [&](int pl, const std::array<double, 4>& q) {
+    switch (pl) {
+      case 0: return q[3] - exact::kClipMinW;
+      case 1: return planes_.near ? q[2] : 1.0;
+      case 2: return planes_.far ? q[3] - q[2] : 1.0;
+      case 3: return q[0] + kGuard * q[3];
+      case 4: return kGuard * q[3] - q[0];
+      case 5: return q[1] + kGuard * q[3];
+      default: return kGuard * q[3] - q[1];
+    }
+  };
+  for (int pl = 0; pl < 7; ++pl) {
+    const double da = dist(pl, P0), db = dist(pl, P1);
+    if (da < 0 && db < 0) return false;
+    if (da < 0) t0 = std::max(t0, da / (da - db));
+    else if (db < 0) t1 = std::min(t1, da / (da - db));
+  }
+  if (t0 > t1) return false;
+  VertexIn e0 = ends[0], e1 = ends[1];
+  for (int k = 0; k < 4; ++k) {
+    const double q0 = P0[k] + t0 * (P1[k] - P0[k]), q1 = P0[k] + t1 * (P1[k] - P0[k]);
+    const double err = 1e-6 * (std::abs(P0[k]) + std::abs(P1[k])) + ends[0].pos[k].width() + ends[1].pos[k].width();
+    e0.pos[k] = widen(Iv(q0), err);
+    e1.pos[k] = widen(Iv(q1), err);
+  }
+  // A noperspective output of a line with an end behind the eye: "linear in framebuffer space"
+  // has no framebuffer position to be linear from (docs/spec-rules.md §1, Clipping Shader
+  // Outputs); the reference extends it projectively through the behind end's division by a
+  // negative w, which leaves the end values' hull (seed 5489): undefined, any value.
+  const bool behind = P0[3] <= 0 || P1[3] <= 0;
+  for (int k = 0; k < 4; ++k) {
+    const Iv h = noperspective_ && behind ? Iv::entire() : hull(ends[0].color[k], ends[1].color[k]);
+    e0.color[k] = h, e1.color[k] = h;
+  }
+  ends = {e0, e1};
+  return true;
+}
+
+// Whether a point's vertex may be inside the view volume (its clip test in float: a margin of
+// 1e-6 of the magnitudes). pointClippingBehavior (vertexpostproc.adoc §Primitive Clipping):
+// under USER_CLIP_PLANES_ONLY a point is discarded only by user clip planes (none here), so one
+// whose vertex lies outside the view volume is still drawn where it projects; behind the eye
+// (w <= 0) that position comes from a division by w <= 0, which this model does not follow:
+// `wild` (MAY anywhere).
+bool DrawSetup::point_visible(const std::array<Iv, 4>& q, bool& is_wild) const {
+  const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag());
+  const bool inside = q[3].hi > 0 && q[0].lo <= q[3].hi + m && -q[0].hi <= q[3].hi + m && q[1].lo <= q[3].hi + m &&
+                      -q[1].hi <= q[3].hi + m && (!planes_.near || q[2].hi >= -m) &&
+                      (!planes_.far || q[2].lo <= q[3].hi + m);
+  if (inside) return true;
+  if (p_.point_clipping == PointClipping::all_clip_planes) return false;
+  is_wild = !(q[3].lo > 0);
+  return true;
+}
+
+// MUST needs the point drawn by every device: its vertex surely inside the view volume (else
+// ALL_CLIP_PLANES discards it; under USER_CLIP_PLANES_ONLY such a point stays MAY, the
+// conservative reading).
+void DrawSetup::point_must(Prim& l, const std::array<VertexIn, 2>& ends) const {
+  if (sure_inside(ends[0].pos, planes_) == 2) l.must_box = g_.rect_must;
+}
+
+// MUST needs both original ends surely in front of the eye and inside the enabled z planes (a cut
+// there moves an end by the device's own t); an end possibly outside an x / y plane: a device may
+// clip there (no guard band, docs/lavapipe-numerics.md §1), so MUST keeps width/2 + 2 pixels
+// inside the viewport, where the clipped segment's ends are out of reach, and allows for its
+// clipped end's float error off our line: 2^-18 of the clip magnitudes (a few float operations of
+// 2^-24 each, 16x over) through the division by w >= w_min and the viewport scale, in pixels.
+void DrawSetup::line_must(Prim& l, const Assembled& a) const {
+  const auto& q0 = vin_[a.v[0]].pos;
+  const auto& q1 = vin_[a.v[1]].pos;
+  const int in = std::min(sure_inside(q0, planes_), sure_inside(q1, planes_));
+  if (in < 1) return;
+  l.line_exact_ends = true;
+  l.must_box = g_.rect_must;
+  if (in != 1) return;
+  const double wide = std::max(l.extent, l.requested + p_.line_width_granularity / 2);
+  l.must_box = shrink(l.must_box, std::int32_t(std::ceil(wide / 2 + 2)));
+  const double m0 = q0[0].mag() + q0[1].mag() + q0[3].mag();
+  const double m1 = q1[0].mag() + q1[1].mag() + q1[3].mag();
+  const double wmin = std::min(q0[3].lo, q1[3].lo);
+  const ViewportIv& vpi = f_.vpi;
+  l.line_slack = 0x1p-18 * (m0 + m1) / wmin * (vpi.sx.mag() + vpi.sy.mag()) + 0x1p-18 * (vpi.ox.mag() + vpi.oy.mag());
+  if (!(l.line_slack < 1.0 / 16)) l.must_box = PixelBox{}, l.line_slack = 0, l.line_exact_ends = false;
+}
+
+// --- Triangles: clipped exactly ------------------------------------------------------------------
+
+// In polygon mode line / point the clipped polygon's new edges and vertices are drawn, and where
+// they lie depends on where a device clips: at a guard band (ours, kGuard) they are out of sight;
+// at the view volume's own x/y planes (lavapipe, docs/lavapipe-numerics.md §1) they lie on the
+// viewport's border, and a sliver cut there may face either way. Both are conformant
+// (vertexpostproc.adoc §Primitive Clipping), so such a polygon is clipped both ways (pass 1:
+// guard 1) and the edges / vertices of both are MAY prims. A vertex within its position error of
+// the near or far plane (depth_ambiguous): the triangle is also taken unclipped by those planes
+// (pass 2) and every piece of it is MAY.
+void DrawSetup::triangle(int pi, const Assembled& a) {
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) P_[i][k] = vin_[a.v[i]].pos[k].mid();
+  const bool ambiguous_z = depth_ambiguous(a);
+  bool poly_inside = !fill_;
+  for (int j = 0; j < 3 && poly_inside; ++j) poly_inside = sure_inside(vin_[a.v[j]].pos, planes_) == 2;
+  for (int pass = 0; pass < 3; ++pass) {
+    if ((pass == 1 && fill_) || (pass == 2 && !ambiguous_z)) continue;
+    clip_pass(pi, a, pass, ambiguous_z, poly_inside);
+  }
+}
+
+// A vertex within its position error of the near or far plane (an object-space triangle lying in
+// the far plane, seed object_mesh-16024): the device's rounding decides which side it is on.
+bool DrawSetup::depth_ambiguous(const Assembled& a) const {
+  bool ambiguous = false;
+  for (int j = 0; j < 3; ++j) {
+    const Iv z = vin_[a.v[j]].pos[2], w = vin_[a.v[j]].pos[3];
+    if (planes_.near && !is_point(z) && z.lo <= 0 && z.hi >= 0) ambiguous = true;
+    const Iv dfar = w - z;
+    if (planes_.far && !(is_point(z) && is_point(w)) && dfar.lo <= 0 && dfar.hi >= 0) ambiguous = true;
+  }
+  return ambiguous;
+}
+
+// One clipping of the triangle (pass 0: our planes; 1: the view volume's x/y planes, polygon
+// modes; 2: without the z planes), then its prims.
+void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z, bool poly_inside) {
+  exact::ClipPlanes pl = planes_;
+  if (pass == 1) {
+    pl.guard = 1;
+    if (exact::inside_all_planes(P_, pl)) return;  // inside the view volume: pass 0 is all
+  }
+  if (pass == 2) pl.near = pl.far = false;
+  std::array<exact::ClippedPoint, exact::kMaxClipVertices> cp;
+  int n = 0;
+  if (exact::inside_all_planes(P_, pl)) {
+    n = 3;
+    for (int i = 0; i < 3; ++i) {
+      cp[i].original = i;
+      for (int k = 0; k < 3; ++k) cp[i].lambda[k] = Iv(k == i ? 1 : 0);
+    }
+  } else {
+    bool rationals = false;
+    n = exact::clip_triangle_exact(P_, pl, cp, &rationals);
+    ++(rationals ? st_.clip_exact : st_.clip_filtered);
+    if (n < 3) return;
+  }
+  const std::array<const VertexIn*, 3> v3{&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
+  const ClipError ce = clip_error(P_, v3, planes_, p_, f_.lambda_err);
+  std::array<bool, exact::kMaxClipVertices> on_far{};
+  for (int i = 0; i < n; ++i) {
+    if (cp[i].original >= 0) continue;  // an input vertex: its screen vertex comes from `screen_`
+    on_far[i] = is_point(cp[i].pos[2]) && is_point(cp[i].pos[3]) && cp[i].pos[2].lo == cp[i].pos[3].lo;
+    clipped_vertex(a, cp[i], ce, pin_[i]);
+  }
+  if (!screen_polygon(a, cp, n, on_far)) return wild(pi);
+  const Facing fc = facing(a, n);
+  if (fc.degenerate && fill_) return;
+  if (fc.live == 0) return;
+  if (!fill_) return polygon_mode_prims(pi, a, pass, n, fc, poly_inside && pass == 0 && !ambiguous_z);
+  fan_triangles(pi, a, n, fc, ambiguous_z, cp);
+}
+
+// A vertex that clipping created: its position with the device's error and its attributes, linear
+// in clip space (perspective-correct) or, noperspective, in screen space (weights lambda_j w_j / w).
+void DrawSetup::clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp, const ClipError& ce,
+                               VertexIn& v) const {
+  v.exact_centre = false;
+  v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
+  const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
+  for (int k = 0; k < 4; ++k) {
+    double mag = 0;
+    for (int j = 0; j < 3; ++j) mag += std::abs(P_[j][k]);
+    // On the near plane the device sets z = 0 exactly (the plane's own coordinate).
+    v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp.pos[k], ce.weight * mag + ce.input[k]);
+  }
+  // A vertex behind the eye has no framebuffer position: "linear in framebuffer space"
+  // (docs/spec-rules.md §1, Clipping Shader Outputs) is undefined for it, so a noperspective
+  // output of the cut is only known to be some convex combination of the three.
+  const bool behind = P_[0][3] <= 0 || P_[1][3] <= 0 || P_[2][3] <= 0;
+  const VertexIn* src[3] = {&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
+  std::array<Iv, 3> wgt = cp.lambda;
+  if (noperspective_ && !behind) {
+    const Iv wsum = cp.lambda[0] * Iv(P_[0][3]) + cp.lambda[1] * Iv(P_[1][3]) + cp.lambda[2] * Iv(P_[2][3]);
+    for (int j = 0; j < 3; ++j) wgt[j] = cp.lambda[j] * Iv(P_[j][3]) / wsum;
+  }
+  const auto attribute = [&](const std::array<Iv, 3>& vals) {
+    return noperspective_ && behind ? hull(hull(vals[0], vals[1]), vals[2]) : clipped_attribute(vals, wgt, ce);
+  };
+  for (int c = 0; c < 4; ++c) v.color[c] = attribute({src[0]->color[c], src[1]->color[c], src[2]->color[c]});
+  // The lighting varyings and the texture input follow the same rules (only the slots the draw
+  // uses: geometry.hpp).
+  const std::size_t c0 = lit_ ? 0 : kTexSlot, c1 = tex_extra_ ? kExtraSlots : kLitSlots;
+  for (std::size_t c = c0; c < c1; ++c) v.extra[c] = attribute({src[0]->extra[c], src[1]->extra[c], src[2]->extra[c]});
+  std::uint64_t h = 0xc11;
+  for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp.pos[k].lo)), bits_of(cp.pos[k].hi));
+  for (int j = 0; j < 3; ++j) h = mix(h, src[j]->key);
+  v.key = h;
+}
+
+// The polygon's screen vertices (an input vertex's computed once per draw); false when one is out
+// of the modelled range. A clipped vertex on the far plane has z_f = 1 exactly, as a device's.
+bool DrawSetup::screen_polygon(const Assembled& a,
+                               const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp, int n,
+                               const std::array<bool, exact::kMaxClipVertices>& on_far) {
+  for (int i = 0; i < n; ++i) {
+    bool ok;
+    if (cp[i].original >= 0) {
+      const std::uint32_t vi = a.v[std::size_t(cp[i].original)];
+      if (screen_state_[vi] == 0) screen_state_[vi] = to_screen(vin_[vi], f_.vpi, p_, st_, screen_[vi]) ? 1 : 2;
+      ok = screen_state_[vi] == 1;
+      if (ok) sv_[i] = screen_[vi];
+    } else {
+      ok = to_screen(pin_[i], f_.vpi, p_, st_, sv_[i]);
+    }
+    if (!ok) return false;
+    if (on_far[i]) sv_[i].z = widen(f_.vpi.sz + f_.vpi.oz, p_.window_rel_error + p_.window_abs_error);
+  }
+  return true;
+}
+
+// Facing from the polygon's area over every candidate. Degenerate for every candidate: filled, it
+// covers nothing; in polygon mode line / point its edges / vertices are still drawn (the mode
+// applies after culling, and "any triangle which is not front-facing is back-facing, including
+// zero-area triangles": VkFrontFace).
+Facing DrawSetup::facing(const Assembled&, int n) const {
+  I128 amin = 0, amax = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    I128 mn, mx;
+    area_range(sv_[0], sv_[k], sv_[k + 1], mn, mx);
+    amin += mn, amax += mx;
+  }
+  const bool ccw = d_.state.front_face == scene::FrontFace::ccw;
+  Facing fc;
+  fc.degenerate = amin == 0 && amax == 0;
+  if (amax > 0) fc.faces |= ccw ? 1 : 2;  // a > 0: counter-clockwise on screen
+  if (amin < 0) fc.faces |= ccw ? 2 : 1;
+  if (amin <= 0 && amax >= 0 && !fill_) fc.faces |= 2;  // a zero-area candidate: back-facing
+  if (P_[0][3] <= 0 || P_[1][3] <= 0 || P_[2][3] <= 0) fc.faces |= unclipped_faces(P_, f_.vp, ccw);
+  const scene::CullMode cull = d_.state.cull;
+  std::uint8_t culled = 0;
+  if (cull == scene::CullMode::front || cull == scene::CullMode::front_and_back) culled |= 1;
+  if (cull == scene::CullMode::back || cull == scene::CullMode::front_and_back) culled |= 2;
+  fc.live = std::uint8_t(fc.faces & ~culled);
+  fc.may_vanish = amin <= 0 && amax >= 0;
+  fc.cap_may = (fc.faces & culled) != 0 || fc.may_vanish;
+  return fc;
+}
+
+// Polygon mode line / point: the polygon's edges or vertices as line / point prims. MUST only for
+// an unclipped polygon (`exact_ends`: every vertex surely inside the view volume, so both
+// clippings keep it whole and its edges / vertices are the input's), not culled for any candidate,
+// no zero-area candidate, and not near a z plane.
+void DrawSetup::polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc,
+                                   bool exact_ends) {
+  const bool as_lines = d_.state.polygon_mode == scene::PolygonMode::line;
+  for (int i = 0; i < n; ++i) {
+    Prim l;
+    l.kind = as_lines ? PrimKind::line : PrimKind::point;
+    l.draw = di_, l.prim = pi, l.piece = pass * exact::kMaxClipVertices + i;
+    l.src = a.v, l.provoking = a.provoking;
+    l.v[0] = sv_[i];
+    l.v[1] = as_lines ? sv_[(i + 1) % n] : sv_[i];
+    for (int c = 0; c < 4; ++c) {
+      const Iv h = hull(l.v[0].color[c], l.v[1].color[c]);
+      l.v[0].color[c] = h, l.v[1].color[c] = h;
+    }
+    l.flat_color = vin_[a.provoking].color;
+    l.faces = fc.live;
+    if (as_lines) set_line_width(l, d_.state.line_width);
+    else set_point_size(l, d_.state.point_size);
+    if (exact_ends) {
+      l.line_exact_ends = as_lines;
+      if (!fc.cap_may) l.must_box = g_.rect_must;
+    }
+    l.bbox = line_bbox(l);
+    l.depth_bias = Iv(0);
+    if (d_.state.depth && d_.state.depth->bias) l.depth_bias = Iv::entire();  // see envelope
+    g_.prims.push_back(l);
+  }
+}
+
+// Snapping may make a clipped polygon non-convex; then triangulations differ in what they cover,
+// and a device's fan may start at any vertex (the reference starts at its own first vertex; seed
+// 22137). Convex for every candidate: every consecutive triple turns the same way (or is
+// degenerate).
+bool DrawSetup::convex(int n) const {
+  if (n <= 3) return true;
+  bool pos = false, neg = false;
+  for (int i = 0; i < n; ++i) {
+    I128 mn, mx;
+    area_range(sv_[(i + n - 1) % n], sv_[i], sv_[(i + 1) % n], mn, mx);
+    if (mn == 0 && mx == 0) continue;
+    if (mn > 0) pos = true;
+    else if (mx < 0) neg = true;
+    else return false;
+  }
+  return !(pos && neg);
+}
+
+// The filled polygon as fan triangles: one fan when convex for every candidate, else every fan as
+// a MAY envelope and none MUST.
+void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
+                              const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp) {
+  const bool is_convex = convex(n);
+  const int fans = is_convex ? 1 : n;
+  bool guard_cut = false;
+  for (int i = 0; i < n; ++i) guard_cut = guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
+  const double zmax = zmax_unclipped(a);
+  int piece = 0;
+  for (int f = 0; f < fans; ++f)
+    for (int k = 1; k + 1 < n; ++k) {
+      const ScreenVertex& f0 = sv_[f];
+      const ScreenVertex& f1 = sv_[(f + k) % n];
+      const ScreenVertex& f2 = sv_[(f + k + 1) % n];
+      I128 mn, mx;
+      area_range(f0, f1, f2, mn, mx);
+      if (mn == 0 && mx == 0) continue;
+      Prim t = make_triangle({f0, f1, f2}, p_.subpixel_bits);
+      t.draw = di_, t.prim = pi, t.piece = piece++;
+      if (p_.border_clip_snap) border_slack(t);
+      t.src = a.v, t.provoking = a.provoking;
+      t.faces = fc.live;
+      t.flat_color = vin_[a.provoking].color;
+      t.cap_may = fc.cap_may || !is_convex || ambiguous_z;
+      t.cap_cull_only = t.cap_may && !fc.may_vanish && is_convex && !ambiguous_z;
+      t.guard_cut = guard_cut;
+      t.zmax_unclipped = zmax;
+      if (n > 3) {
+        t.polygon = true;
+        t.poly_z = sv_[0].z;
+        t.poly_color = sv_[0].color;
+        t.poly_extra = sv_[0].extra;
+        for (int i = 1; i < n; ++i) {
+          for (std::size_t c = 0; c < kExtraSlots; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv_[i].extra[c]);
+          t.poly_z = hull(t.poly_z, sv_[i].z);
+          for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv_[i].color[c]);
+        }
+      }
+      g_.prims.push_back(t);
+    }
+}
+
+// An edge with an end that may lie outside the viewport may be cut at its border by a device and
+// the cut snapped (both ends' snapping offsets: one subpixel an axis when rounding to nearest, two
+// when either neighbour may be taken).
+void DrawSetup::border_slack(Prim& t) const {
+  const std::uint8_t slack = p_.snap == SnapRounding::nearest_even ? 1 : 2;
+  const double S = f_.subpixels;
+  const auto outside = [&](const ScreenVertex& v) {
+    return double(v.xlo) <= f_.vx0 * S || double(v.xhi) >= f_.vx1 * S || double(v.ylo) <= f_.vy0 * S ||
+           double(v.yhi) >= f_.vy1 * S;
+  };
+  for (int k = 0; k < 3; ++k)
+    if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
+      t.edge_slack[std::size_t(k)] = slack;
+}
+
+// The largest |z_f| any device's polygon may have: with the near and far planes on, its vertices
+// have z_f in [0, 1]; without (depth clamp), a cut lies between ours and the original vertex
+// (w > 0), or anywhere on the ray towards w = 0 (w <= 0: unbounded; seed near_crossing-19532).
+double DrawSetup::zmax_unclipped(const Assembled& a) const {
+  if (planes_.near && planes_.far) return 1;
+  double zmax = 0;
+  for (int j = 0; j < 3; ++j) {
+    const Iv zf = vin_[a.v[j]].pos[2] / vin_[a.v[j]].pos[3];
+    const bool bounded = P_[j][3] > 0 && zf.finite();
+    zmax = std::max(zmax, bounded ? zf.mag() * (1 + 0x1p-20) : INFINITY);
+  }
+  return zmax;
+}
+
+}  // namespace
+
+std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p, CoverageStats& st) {
+  const SceneFrame frame = scene_frame(s, p);
+  std::vector<DrawGeometry> out;
+  out.reserve(s.draws.size());
+  for (std::size_t di = 0; di < s.draws.size(); ++di) out.push_back(DrawSetup(s, frame, di, p, st).build());
+  return out;
+}
+
+}  // namespace rasterproof::oracles

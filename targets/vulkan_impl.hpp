@@ -1,0 +1,188 @@
+// The Vulkan target's internals, shared by its source files and by nothing else: errors (VkError,
+// SkipError, VKC), the validation messages, the device's capabilities (Caps), the buffer, image and
+// attachment records, and VulkanTarget::Impl (targets/vulkan_target.hpp), whose member functions are
+// defined by concern:
+//   targets/vulkan_device.cpp     instance, capabilities, device description and selection, the
+//                                 logical device's setup and teardown, the per-scene support check;
+//   targets/vulkan_resources.cpp  memory, buffers, images, attachments (kept from batch to batch),
+//                                 shader modules, pipelines and samplers (cached);
+//   targets/vulkan_batch.cpp      one batch of scenes: CPU preparation, recording, one submission,
+//                                 read-back.
+// targets/vulkan_target.cpp is the VulkanTarget class itself, which forwards to the Impl.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "pipeline/vertex.hpp"
+#include "targets/vulkan_shaders.hpp"
+#include "targets/vulkan_target.hpp"
+
+namespace rasterproof::targets::vk {
+
+// ---- errors ----
+const char* result_name(VkResult r);
+
+struct VkError : std::runtime_error {
+  VkResult result;
+  VkError(VkResult r, const std::string& what)
+      : std::runtime_error(what + ": " + result_name(r)), result(r) {}
+};
+// A scene this device cannot render: a skip, not an error.
+struct SkipError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline void check(VkResult r, const char* what) {
+  if (r != VK_SUCCESS) throw VkError(r, what);
+}
+#define VKC(call) vk::check((call), #call)
+
+// ---- instance ----
+struct Messages {
+  std::mutex mu;
+  std::vector<std::string> list;
+};
+
+// ---- device capabilities ----
+struct Caps {
+  bool usable = true;
+  std::string unusable_reason;
+  bool fill_non_solid = false, wide_lines = false, large_points = false, depth_clamp = false;
+  bool depth_bias_clamp = false, anisotropy = false, mirror_clamp = false;
+  bool provoking_ext = false, provoking_last = false;
+  bool custom_border_ext = false, custom_border = false;
+  VkFormat ds_format[4][2] = {};  // [DepthFormat][stencil] chosen format (UNDEFINED: none)
+  bool color_rgba32f = false, blend_rgba32f = false;
+  bool tex_rgba8 = false, tex_rgba32f = false, tex_rgba32f_linear = false;
+  VkPhysicalDeviceLimits limits{};
+};
+
+// A standard border colour equal to `b`, or nullopt (needs a custom border colour).
+std::optional<VkBorderColor> standard_border(const scene::Vec4& b);
+
+// ---- resources ----
+struct Buffer {
+  VkBuffer buf = VK_NULL_HANDLE;
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  void* map = nullptr;
+  VkDeviceSize size = 0;
+};
+struct Image {
+  VkImage img = VK_NULL_HANDLE;
+  VkDeviceMemory mem = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+};
+struct Attachments {
+  std::uint32_t width = 0, height = 0;
+  Image color, ds;
+  VkFormat color_format = VK_FORMAT_UNDEFINED, ds_format = VK_FORMAT_UNDEFINED;
+  bool depth_aspect = false, stencil_aspect = false;
+  std::uint64_t last_used = 0;
+};
+
+// ---- per-batch work (targets/vulkan_batch.cpp) ----
+struct DrawJob;
+struct TextureJob;
+struct SceneJob;
+struct Batch;
+
+}  // namespace rasterproof::targets::vk
+
+namespace rasterproof::targets {
+
+// ---- the implementation ----
+struct VulkanTarget::Impl {
+  VulkanOptions opt;
+  vk::Messages messages;
+  VkInstance instance = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+  VkPhysicalDevice phys = VK_NULL_HANDLE;
+  VkPhysicalDeviceMemoryProperties memprops{};
+  vk::Caps caps;
+  VulkanDeviceInfo info;
+  VkDevice device = VK_NULL_HANDLE;
+  VkQueue queue = VK_NULL_HANDLE;
+  std::uint32_t qfam = 0;
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+  VkPipelineCache pcache = VK_NULL_HANDLE;
+  VkDescriptorSetLayout dsl[2] = {};
+  VkPipelineLayout layout[2] = {};
+  VkDescriptorPool dpool = VK_NULL_HANDLE;
+  std::uint32_t dpool_sets = 0;
+  vk::Buffer upload, readback;
+  std::map<std::string, vk::Attachments> attachments;
+  std::uint64_t batch_counter = 0;
+  std::unordered_map<std::string, std::pair<VkShaderModule, VkShaderModule>> shaders;
+  std::unordered_map<std::string, VkPipeline> pipelines;
+  std::unordered_map<std::string, VkSampler> samplers;
+  bool lost = false;
+  std::string lost_reason;
+
+  VkPhysicalDeviceProperties props{};
+  VulkanCompileStats stats;
+
+  ~Impl() { destroy(); }
+
+  // ---- setup, teardown and scene checks (targets/vulkan_device.cpp) ----
+  void save_pipeline_cache();
+  void destroy();
+  void init(VkPhysicalDevice pd, std::uint32_t index);
+  std::optional<std::string> unsupported(const scene::Scene& s) const;
+
+  // ---- resources (targets/vulkan_resources.cpp) ----
+  std::uint32_t memory_type(std::uint32_t bits, VkMemoryPropertyFlags want, VkMemoryPropertyFlags fallback);
+  vk::Buffer make_buffer(VkDeviceSize size, VkBufferUsageFlags usage);
+  void free_buffer(vk::Buffer& b);
+  void ensure_buffer(vk::Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage);
+  vk::Image make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f,
+                       VkImageUsageFlags usage, VkImageAspectFlags aspect);
+  void free_image(vk::Image& im);
+  void destroy_attachments(vk::Attachments& a);
+  std::pair<VkShaderModule, VkShaderModule> shader_pair(const vk::ShaderKey& key);
+  VkPipeline pipeline_for(const vk::ShaderKey& key, const scene::Draw& d, scene::Topology topo,
+                          const vk::Attachments& att);
+  VkSampler sampler_for(const scene::Sampler& s, std::uint32_t levels);
+  vk::Attachments& attachments_for(const scene::Framebuffer& fb);
+
+  // ---- one batch (targets/vulkan_batch.cpp), in the order of the work ----
+  std::vector<RenderResult> render_batch(std::span<const scene::Scene> scenes);
+  // CPU preparation, scene by scene: a failure affects only its own scene.
+  void prepare_scene(vk::Batch& b, std::size_t si);
+  vk::SceneJob begin_scene_job(vk::Batch& b, std::size_t si);
+  void prepare_draw(vk::Batch& b, vk::SceneJob& job, const scene::Draw& d, const pipeline::Mat4d& cam,
+                    std::map<std::string, int>& scene_textures);
+  int texture_for(vk::Batch& b, const scene::Scene& s, const scene::TextureBinding& tb,
+                  std::map<std::string, int>& scene_textures);
+  // The GPU work of the whole batch: a failure affects every scene in it.
+  void execute_batch(vk::Batch& b);
+  void upload_batch(const vk::Batch& b);
+  void allocate_descriptor_sets(vk::Batch& b);
+  void ensure_descriptor_pool(std::uint32_t need);
+  VkDescriptorSet allocate_set(int t, const vk::TextureJob* tj);
+  void record_commands(vk::Batch& b);
+  void record_texture_uploads(const vk::Batch& b);
+  void begin_scene_rendering(const vk::SceneJob& j);
+  void record_draw(vk::Batch& b, const vk::DrawJob& d);
+  void set_dynamic_state(vk::Batch& b, const scene::State& st);
+  void copy_scene_to_readback(const vk::SceneJob& j);
+  void submit_and_wait();
+  // After the fence.
+  void free_textures(vk::Batch& b);
+  void read_back(vk::Batch& b) const;
+};
+
+}  // namespace rasterproof::targets

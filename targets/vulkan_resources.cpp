@@ -1,0 +1,439 @@
+// The Vulkan target's resources (VulkanTarget::Impl): memory types, host-visible buffers, images with
+// their views, the colour and depth/stencil attachments of a framebuffer (kept from batch to batch,
+// the least recently used dropped), shader modules (cached by ShaderKey, SPIR-V from the disk cache
+// of targets/vulkan_disk_cache.hpp when it has it), graphics pipelines (cached by the state that is
+// not dynamic) and samplers (cached by their parameters).
+#include <algorithm>
+#include <chrono>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+// Vulkan structs are initialised as {sType} with the rest zero: that is the idiom, not a slip.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
+#include "targets/vulkan_disk_cache.hpp"
+#include "targets/vulkan_impl.hpp"
+#include "targets/vulkan_shaders.hpp"
+
+namespace rasterproof::targets::vk {
+
+// A standard border colour equal to `b`, or nullopt (needs a custom border colour).
+std::optional<VkBorderColor> standard_border(const scene::Vec4& b) {
+  if (b == scene::Vec4{0, 0, 0, 0}) return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+  if (b == scene::Vec4{0, 0, 0, 1}) return VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK;
+  if (b == scene::Vec4{1, 1, 1, 1}) return VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+  return std::nullopt;
+}
+
+}  // namespace rasterproof::targets::vk
+
+namespace rasterproof::targets {
+
+using namespace vk;  // the target's internals (targets/vulkan_impl.hpp)
+
+namespace {
+
+bool format_has_depth(VkFormat f) {
+  return f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D16_UNORM_S8_UINT ||
+         f == VK_FORMAT_X8_D24_UNORM_PACK32 || f == VK_FORMAT_D24_UNORM_S8_UINT ||
+         f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+}
+bool format_has_stencil(VkFormat f) {
+  return f == VK_FORMAT_S8_UINT || f == VK_FORMAT_D16_UNORM_S8_UINT ||
+         f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+}
+
+// ---- enum mappings ----
+VkCompareOp vk_compare(scene::CompareOp o) { return VkCompareOp(int(o)); }  // same order
+VkStencilOp vk_stencil(scene::StencilOp o) { return VkStencilOp(int(o)); }  // same order
+VkBlendOp vk_blend_op(scene::BlendOp o) { return VkBlendOp(int(o)); }       // same order
+VkBlendFactor vk_factor(scene::BlendFactor f) { return VkBlendFactor(int(f)); }  // same order
+static_assert(int(VK_COMPARE_OP_GREATER_OR_EQUAL) == int(scene::CompareOp::greater_or_equal));
+static_assert(int(VK_STENCIL_OP_DECREMENT_AND_WRAP) == int(scene::StencilOp::decrement_and_wrap));
+static_assert(int(VK_BLEND_OP_MAX) == int(scene::BlendOp::max));
+static_assert(int(VK_BLEND_FACTOR_SRC_ALPHA_SATURATE) == int(scene::BlendFactor::src_alpha_saturate));
+
+VkPrimitiveTopology vk_topology(scene::Topology t) {
+  switch (t) {
+    case scene::Topology::point_list: return VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+    case scene::Topology::line_list: return VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+    case scene::Topology::line_strip: return VK_PRIMITIVE_TOPOLOGY_LINE_STRIP;
+    case scene::Topology::triangle_list: return VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    case scene::Topology::triangle_strip: return VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP;
+    case scene::Topology::triangle_fan: return VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN;
+  }
+  return VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+}
+
+VkSamplerAddressMode vk_address(scene::AddressMode a) {
+  switch (a) {
+    case scene::AddressMode::repeat: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    case scene::AddressMode::mirrored_repeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+    case scene::AddressMode::clamp_to_edge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    case scene::AddressMode::clamp_to_border: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    case scene::AddressMode::mirror_clamp_to_edge: return VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE;
+  }
+  return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+}
+
+}  // namespace
+
+// ---- memory ----
+std::uint32_t VulkanTarget::Impl::memory_type(std::uint32_t bits, VkMemoryPropertyFlags want,
+                                              VkMemoryPropertyFlags fallback) {
+  for (VkMemoryPropertyFlags f : {want, fallback})
+    for (std::uint32_t i = 0; i < memprops.memoryTypeCount; ++i)
+      if ((bits & (1u << i)) && (memprops.memoryTypes[i].propertyFlags & f) == f) return i;
+  throw VkError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "no suitable memory type");
+}
+
+Buffer VulkanTarget::Impl::make_buffer(VkDeviceSize size, VkBufferUsageFlags usage) {
+  Buffer b;
+  b.size = size;
+  VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  ci.size = size;
+  ci.usage = usage;
+  VKC(vkCreateBuffer(device, &ci, nullptr, &b.buf));
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(device, b.buf, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  const VkMemoryPropertyFlags hv = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  ai.memoryTypeIndex = memory_type(req.memoryTypeBits, hv | VK_MEMORY_PROPERTY_HOST_CACHED_BIT, hv);
+  const VkResult r = vkAllocateMemory(device, &ai, nullptr, &b.mem);
+  if (r != VK_SUCCESS) {
+    vkDestroyBuffer(device, b.buf, nullptr);
+    throw VkError(r, "vkAllocateMemory (buffer of " + std::to_string(size) + " bytes)");
+  }
+  VKC(vkBindBufferMemory(device, b.buf, b.mem, 0));
+  VKC(vkMapMemory(device, b.mem, 0, VK_WHOLE_SIZE, 0, &b.map));
+  return b;
+}
+void VulkanTarget::Impl::free_buffer(Buffer& b) {
+  if (b.buf) vkDestroyBuffer(device, b.buf, nullptr);
+  if (b.mem) vkFreeMemory(device, b.mem, nullptr);
+  b = Buffer{};
+}
+void VulkanTarget::Impl::ensure_buffer(Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage) {
+  if (b.size >= size) return;
+  free_buffer(b);
+  b = make_buffer(std::max<VkDeviceSize>(size + size / 2, 1 << 20), usage);
+}
+
+Image VulkanTarget::Impl::make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f,
+                                     VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+  Image im;
+  im.format = f;
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = f;
+  ci.extent = {w, h, 1};
+  ci.mipLevels = levels;
+  ci.arrayLayers = 1;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = usage;
+  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  VKC(vkCreateImage(device, &ci, nullptr, &im.img));
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(device, im.img, &req);
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
+  const VkResult r = vkAllocateMemory(device, &ai, nullptr, &im.mem);
+  if (r != VK_SUCCESS) {
+    vkDestroyImage(device, im.img, nullptr);
+    throw VkError(r, "vkAllocateMemory (image " + std::to_string(w) + "x" + std::to_string(h) + ")");
+  }
+  VKC(vkBindImageMemory(device, im.img, im.mem, 0));
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = im.img;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = f;
+  vi.subresourceRange = {aspect, 0, levels, 0, 1};
+  VKC(vkCreateImageView(device, &vi, nullptr, &im.view));
+  return im;
+}
+void VulkanTarget::Impl::free_image(Image& im) {
+  if (im.view) vkDestroyImageView(device, im.view, nullptr);
+  if (im.img) vkDestroyImage(device, im.img, nullptr);
+  if (im.mem) vkFreeMemory(device, im.mem, nullptr);
+  im = Image{};
+}
+void VulkanTarget::Impl::destroy_attachments(Attachments& a) {
+  free_image(a.color);
+  free_image(a.ds);
+}
+
+// ---- shaders and pipelines ----
+std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const vk::ShaderKey& key) {
+  const std::string k = key.str();
+  if (auto it = shaders.find(k); it != shaders.end()) return it->second;
+  const vk::ShaderSources src = vk::generate_glsl(key);
+  std::string err;
+  auto make = [&](const std::string& glsl, bool vert) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::uint32_t> spv;
+    if (auto cached = vk::load_spirv(glsl, vert)) {
+      spv = std::move(*cached);
+      ++stats.spirv_from_disk;
+    } else {
+      spv = vk::compile_glsl(glsl, vert, k + (vert ? ".vert" : ".frag"), err);
+      if (spv.empty()) throw std::runtime_error(err);
+      vk::store_spirv(glsl, vert, spv);
+    }
+    stats.shader_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    ci.codeSize = spv.size() * 4;
+    ci.pCode = spv.data();
+    VkShaderModule m;
+    VKC(vkCreateShaderModule(device, &ci, nullptr, &m));
+    return m;
+  };
+  const VkShaderModule v = make(src.vertex, true);
+  VkShaderModule f;
+  try {
+    f = make(src.fragment, false);
+  } catch (...) {
+    vkDestroyShaderModule(device, v, nullptr);
+    throw;
+  }
+  return shaders[k] = {v, f};
+}
+
+VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scene::Draw& d,
+                                            scene::Topology topo, const Attachments& att) {
+  const scene::State& st = d.state;
+  std::ostringstream ks;
+  ks << key.str() << "|t" << int(topo) << "p" << int(st.polygon_mode) << "c" << int(st.cull) << "f"
+     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D"
+     << att.ds_format;
+  if (st.depth)
+    ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias)
+       << st.depth->clamp;
+  if (st.stencil) {
+    for (const scene::StencilFace* f : {&st.stencil->front, &st.stencil->back})
+      ks << "s" << int(f->fail) << int(f->pass) << int(f->depth_fail) << int(f->compare);
+  }
+  if (st.blend)
+    ks << "b" << int(st.blend->color.src) << int(st.blend->color.dst) << int(st.blend->color.op)
+       << int(st.blend->alpha.src) << int(st.blend->alpha.dst) << int(st.blend->alpha.op);
+  ks << "m" << st.write_mask.r << st.write_mask.g << st.write_mask.b << st.write_mask.a;
+  const std::string k = ks.str();
+  if (auto it = pipelines.find(k); it != pipelines.end()) return it->second;
+
+  const auto [vs, fs] = shader_pair(key);
+  VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+                                               {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = vs;
+  stages[0].pName = "main";
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = fs;
+  stages[1].pName = "main";
+  VkVertexInputBindingDescription bind{0, vk::kVertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attrs[6] = {
+      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0},  {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},    {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
+      {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},    {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
+  VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vi.vertexBindingDescriptionCount = 1;
+  vi.pVertexBindingDescriptions = &bind;
+  vi.vertexAttributeDescriptionCount = 6;
+  vi.pVertexAttributeDescriptions = attrs;
+  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  ia.topology = vk_topology(topo);
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  VkPipelineRasterizationProvokingVertexStateCreateInfoEXT pv{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_PROVOKING_VERTEX_STATE_CREATE_INFO_EXT};
+  if (st.provoking_vertex == scene::ProvokingVertex::last) {
+    pv.provokingVertexMode = VK_PROVOKING_VERTEX_MODE_LAST_VERTEX_EXT;
+    rs.pNext = &pv;
+  }
+  rs.depthClampEnable = st.depth && st.depth->clamp;
+  rs.polygonMode = st.polygon_mode == scene::PolygonMode::line    ? VK_POLYGON_MODE_LINE
+                   : st.polygon_mode == scene::PolygonMode::point ? VK_POLYGON_MODE_POINT
+                                                                  : VK_POLYGON_MODE_FILL;
+  rs.cullMode = VkCullModeFlags(int(st.cull));  // none, front, back, front_and_back
+  rs.frontFace = st.front_face == scene::FrontFace::ccw ? VK_FRONT_FACE_COUNTER_CLOCKWISE
+                                                        : VK_FRONT_FACE_CLOCKWISE;
+  rs.depthBiasEnable = st.depth && st.depth->bias;
+  rs.lineWidth = 1;
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  if (st.depth && st.depth->test && att.depth_aspect) {
+    ds.depthTestEnable = VK_TRUE;
+    ds.depthWriteEnable = st.depth->write;
+    ds.depthCompareOp = vk_compare(st.depth->compare);
+  }
+  if (st.stencil && att.stencil_aspect) {
+    ds.stencilTestEnable = VK_TRUE;
+    auto face = [](const scene::StencilFace& f) {
+      VkStencilOpState o{};
+      o.failOp = vk_stencil(f.fail);
+      o.passOp = vk_stencil(f.pass);
+      o.depthFailOp = vk_stencil(f.depth_fail);
+      o.compareOp = vk_compare(f.compare);
+      return o;
+    };
+    ds.front = face(st.stencil->front);
+    ds.back = face(st.stencil->back);
+  }
+  VkPipelineColorBlendAttachmentState cba{};
+  if (st.blend) {
+    cba.blendEnable = VK_TRUE;
+    cba.srcColorBlendFactor = vk_factor(st.blend->color.src);
+    cba.dstColorBlendFactor = vk_factor(st.blend->color.dst);
+    cba.colorBlendOp = vk_blend_op(st.blend->color.op);
+    cba.srcAlphaBlendFactor = vk_factor(st.blend->alpha.src);
+    cba.dstAlphaBlendFactor = vk_factor(st.blend->alpha.dst);
+    cba.alphaBlendOp = vk_blend_op(st.blend->alpha.op);
+  }
+  cba.colorWriteMask = (st.write_mask.r ? VK_COLOR_COMPONENT_R_BIT : 0) |
+                       (st.write_mask.g ? VK_COLOR_COMPONENT_G_BIT : 0) |
+                       (st.write_mask.b ? VK_COLOR_COMPONENT_B_BIT : 0) |
+                       (st.write_mask.a ? VK_COLOR_COMPONENT_A_BIT : 0);
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  cb.attachmentCount = 1;
+  cb.pAttachments = &cba;
+  const VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT,
+                                VK_DYNAMIC_STATE_SCISSOR,
+                                VK_DYNAMIC_STATE_LINE_WIDTH,
+                                VK_DYNAMIC_STATE_DEPTH_BIAS,
+                                VK_DYNAMIC_STATE_BLEND_CONSTANTS,
+                                VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK,
+                                VK_DYNAMIC_STATE_STENCIL_WRITE_MASK,
+                                VK_DYNAMIC_STATE_STENCIL_REFERENCE};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dy.dynamicStateCount = std::uint32_t(std::size(dyn));
+  dy.pDynamicStates = dyn;
+  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+  ri.colorAttachmentCount = 1;
+  ri.pColorAttachmentFormats = &att.color_format;
+  ri.depthAttachmentFormat = att.depth_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
+  ri.stencilAttachmentFormat = att.stencil_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  ci.pNext = &ri;
+  ci.stageCount = 2;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = &ms;
+  ci.pDepthStencilState = &ds;
+  ci.pColorBlendState = &cb;
+  ci.pDynamicState = &dy;
+  ci.layout = layout[key.textured ? 1 : 0];
+  VkPipeline p;
+  const auto t0 = std::chrono::steady_clock::now();
+  VKC(vkCreateGraphicsPipelines(device, pcache, 1, &ci, nullptr, &p));
+  stats.pipeline_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return pipelines[k] = p;
+}
+
+VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t levels) {
+  std::ostringstream ks;
+  ks << int(s.address[0]) << int(s.address[1]) << int(s.mag) << int(s.min) << int(s.mip) << " "
+     << s.lod_bias << " " << s.min_lod << " " << s.max_lod << " " << s.anisotropy << " "
+     << s.border[0] << " " << s.border[1] << " " << s.border[2] << " " << s.border[3] << " " << levels;
+  const std::string k = ks.str();
+  if (auto it = samplers.find(k); it != samplers.end()) return it->second;
+  VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  ci.magFilter = s.mag == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+  ci.minFilter = s.min == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+  ci.mipmapMode = s.mip == scene::MipMode::linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  ci.addressModeU = vk_address(s.address[0]);
+  ci.addressModeV = vk_address(s.address[1]);
+  ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  const float maxb = caps.limits.maxSamplerLodBias;
+  ci.mipLodBias = std::clamp(s.lod_bias, -maxb, maxb);
+  if (s.anisotropy > 1 && caps.anisotropy) {
+    ci.anisotropyEnable = VK_TRUE;
+    ci.maxAnisotropy = std::min(s.anisotropy, caps.limits.maxSamplerAnisotropy);
+  }
+  // mip none: the base level only, minification still decided by lambda (maxLod 0.25 with
+  // nearest mip selection, the spec's idiom; docs/pipeline.md "Mipmaps").
+  if (s.mip == scene::MipMode::none) {
+    ci.minLod = std::min(s.min_lod, 0.25f);
+    ci.maxLod = std::min(s.max_lod, 0.25f);
+  } else {
+    ci.minLod = s.min_lod;
+    ci.maxLod = s.max_lod;
+  }
+  VkSamplerCustomBorderColorCreateInfoEXT cbc{VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT};
+  if (auto b = standard_border(s.border)) {
+    ci.borderColor = *b;
+  } else {
+    ci.borderColor = VK_BORDER_COLOR_FLOAT_CUSTOM_EXT;
+    for (int i = 0; i < 4; ++i) cbc.customBorderColor.float32[i] = s.border[i];
+    cbc.format = VK_FORMAT_UNDEFINED;
+    ci.pNext = &cbc;
+  }
+  VkSampler smp;
+  VKC(vkCreateSampler(device, &ci, nullptr, &smp));
+  return samplers[k] = smp;
+}
+
+Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {
+  const VkFormat cf = fb.color == scene::ColorFormat::rgba32f ? VK_FORMAT_R32G32B32A32_SFLOAT
+                                                              : VK_FORMAT_R8G8B8A8_UNORM;
+  const VkFormat dsf = (fb.depth == scene::DepthFormat::none && !fb.stencil)
+                           ? VK_FORMAT_UNDEFINED
+                           : caps.ds_format[int(fb.depth)][fb.stencil ? 1 : 0];
+  if ((fb.depth != scene::DepthFormat::none || fb.stencil) && dsf == VK_FORMAT_UNDEFINED)
+    throw SkipError("no depth/stencil format for this framebuffer");
+  const std::string key = std::to_string(fb.width) + "x" + std::to_string(fb.height) + ":" +
+                          std::to_string(cf) + ":" + std::to_string(dsf);
+  auto it = attachments.find(key);
+  if (it != attachments.end()) {
+    it->second.last_used = batch_counter;
+    return it->second;
+  }
+  // Keep the cache small: drop attachments not used by this batch when there are many.
+  if (attachments.size() >= 8) {
+    for (auto i = attachments.begin(); i != attachments.end();) {
+      if (i->second.last_used != batch_counter) {
+        destroy_attachments(i->second);
+        i = attachments.erase(i);
+      } else {
+        ++i;
+      }
+    }
+  }
+  Attachments a;
+  a.width = fb.width;
+  a.height = fb.height;
+  a.color_format = cf;
+  a.ds_format = dsf;
+  a.last_used = batch_counter;
+  a.color = make_image(fb.width, fb.height, 1, cf,
+                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       VK_IMAGE_ASPECT_COLOR_BIT);
+  if (dsf != VK_FORMAT_UNDEFINED) {
+    a.depth_aspect = format_has_depth(dsf);
+    a.stencil_aspect = format_has_stencil(dsf);
+    const VkImageAspectFlags asp = (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) |
+                                   (a.stencil_aspect ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
+    try {
+      a.ds = make_image(fb.width, fb.height, 1, dsf,
+                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, asp);
+    } catch (...) {
+      free_image(a.color);
+      throw;
+    }
+  }
+  return attachments[key] = a;
+}
+
+}  // namespace rasterproof::targets
