@@ -8,6 +8,7 @@ add_library(rasterproof_oracles
   profile.cpp
   geometry.cpp
   primitive_setup.cpp
+  vertex_setup.cpp
   envelope.cpp
   envelope_setup.cpp
   fast_pass.cpp

@@ -97,7 +97,7 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const ima
   const bool plain_u8 = s.framebuffer.color == scene::ColorFormat::rgba8 &&
                         target.color_format == scene::ColorFormat::rgba8 &&
                         target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) &&
-                        !(target.has_stencil && !target.stencil.empty());
+                        target.stencil.empty();
   // Pixels out of every primitive's reach keep the clear state. Where it is one value, the rgba8
   // loop checks them against it directly, not through the band.
   ClearValue clear;

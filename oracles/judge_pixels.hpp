@@ -59,17 +59,22 @@ inline bool fast_inside_state(const FastPixel& f, const std::bitset<256>& stenci
 }
 
 // A permitted pixel is `exact` where every plane the target has holds the reference's value bit
-// for bit (colour, depth, stencil).
-inline bool same_as_reference(const image::Framebuffer& t, const image::Framebuffer& r, std::size_t i) {
-  bool same;
-  if (t.color_format == scene::ColorFormat::rgba8) {
-    same = std::memcmp(t.color8.data() + i * 4, r.color8.data() + i * 4, 4) == 0;
-  } else {
-    same = std::memcmp(t.color32f.data() + i * 4, r.color32f.data() + i * 4, 4 * sizeof(float)) == 0;
-  }
-  if (!t.depth.empty()) same &= t.depth[i] == r.depth[i];
-  if (!t.stencil.empty()) same &= t.stencil[i] == r.stencil[i];
+// for bit: colour (`color_bytes` of it), depth and stencil (null: the target has no such plane).
+// same_as_reference gives it a framebuffer's pixel; the rgba8 loop its row pointers.
+inline bool same_planes(const void* tc, const void* rc, std::size_t color_bytes, const std::uint32_t* tz,
+                        const std::uint32_t* rz, const std::uint8_t* ts, const std::uint8_t* rs) {
+  bool same = std::memcmp(tc, rc, color_bytes) == 0;
+  if (tz) same &= *tz == *rz;
+  if (ts) same &= *ts == *rs;
   return same;
+}
+
+inline bool same_as_reference(const image::Framebuffer& t, const image::Framebuffer& r, std::size_t i) {
+  const bool u8 = t.color_format == scene::ColorFormat::rgba8;
+  return same_planes(u8 ? static_cast<const void*>(t.color8.data() + i * 4) : t.color32f.data() + i * 4,
+                     u8 ? static_cast<const void*>(r.color8.data() + i * 4) : r.color32f.data() + i * 4,
+                     u8 ? 4 : 4 * sizeof(float), t.depth.empty() ? nullptr : t.depth.data() + i, r.depth.data() + i,
+                     t.stencil.empty() ? nullptr : t.stencil.data() + i, r.stencil.data() + i);
 }
 
 // Upper ends of the width buckets 0..7 (LSB); wider: bucket 8 (judge.hpp).

@@ -66,28 +66,40 @@ class Rgba8Row {
   Rgba8Row(PixelJudge& pj, std::uint32_t y, const FastPixel* row, const ClearValue& clear)
       : pj_(pj), v_(pj.verdict()), y_(y), row_(row), clear_(clear) {
     const image::Framebuffer& t = pj.target();
-    i0_ = t.index(0, y);
-    tc_ = t.color8.data() + i0_ * 4;
-    tz_ = has_depth(t) ? t.depth.data() + i0_ : nullptr;
-    cls_ = v_.classes.data() + i0_;
+    const std::size_t i0 = t.index(0, y);
+    tc_ = t.color8.data() + i0 * 4;
+    tz_ = has_depth(t) ? t.depth.data() + i0 : nullptr;
+    if (const image::Framebuffer* r = pj.reference()) {
+      rc_ = r->color8.data() + i0 * 4;
+      tz_ref_ = t.depth.empty() ? nullptr : t.depth.data() + i0;  // the planes same_planes compares
+      rz_ = tz_ref_ ? r->depth.data() + i0 : nullptr;
+    }
+    cls_ = v_.classes.data() + i0;
   }
 
-  // Followed pixels from x to `end` (at most kPackedRun); true when a pixel ended the run.
-  template <bool kZ, bool kRef>
+  // Followed pixels from x to `end` (at most kPackedRun); true when a pixel ended the run. The
+  // loop works on local copies (the class array it writes may alias members).
+  template <bool kZ, bool kRef, bool kRefZ>
   bool run(std::uint32_t end) {
     const std::uint32_t x_start = x, x_end = std::min(end, x + kPackedRun);
+    const FastPixel* row = row_;
+    const std::uint8_t* tc = tc_;
+    const std::uint32_t* tz = tz_;
+    const Marker m = marker();
     std::uint64_t n_exact = 0, packed = 0;
     bool other = false;
-    for (; x < x_end; ++x) {
-      const FastPixel& fp = row_[x];
+    std::uint32_t xx = x_start;
+    for (; xx < x_end; ++xx) {
+      const FastPixel& fp = row[xx];
       int width;
-      if (!fp.single || !fast_inside_u8(fp, tc_ + std::size_t(x) * 4, kZ ? tz_ + x : nullptr, width)) {
+      if (!fp.single || !fast_inside_u8(fp, tc + std::size_t(xx) * 4, kZ ? tz + xx : nullptr, width)) {
         other = true;
         break;
       }
       packed += kBucketInc[std::size_t(width)];
-      n_exact += mark<kRef>(x);
+      n_exact += m.mark<kRef, kRefZ>(xx);
     }
+    x = xx;
     for (std::size_t b = 0; b < 9; ++b) v_.width_histogram[b] += (packed >> (kPackedBits * b)) & kPackedRun;
     const std::uint64_t n_fast = x - x_start;
     v_.fast_pixels += n_fast;
@@ -98,8 +110,9 @@ class Rgba8Row {
 
   // Pixels [x, end) out of every primitive's reach against the clear value (a pixel not equal to
   // it: in full, where evaluate() finds the clear state alone).
-  template <bool kZ, bool kRef>
+  template <bool kZ, bool kRef, bool kRefZ>
   void clear_run(std::uint32_t end) {
+    const Marker m = marker();
     std::uint64_t n = 0, n_exact = 0;
 #if defined(__SSE2__)
     // Four pixels at a time while all four hold the clear value (the same tests).
@@ -109,7 +122,7 @@ class Rgba8Row {
       __m128i in = _mm_cmpeq_epi32(t, crgba);
       if constexpr (kZ) in = _mm_and_si128(in, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz_ + x)), cz));
       if (_mm_movemask_epi8(in) != 0xffff) break;
-      for (std::uint32_t k = 0; k < 4; ++k) n_exact += mark<kRef>(x + k);
+      for (std::uint32_t k = 0; k < 4; ++k) n_exact += m.mark<kRef, kRefZ>(x + k);
       n += 4;
       x += 4;
     }
@@ -124,7 +137,7 @@ class Rgba8Row {
         continue;
       }
       ++n;
-      n_exact += mark<kRef>(x);
+      n_exact += m.mark<kRef, kRefZ>(x);
     }
     v_.width_histogram[0] += n;  // a point: width 0
     v_.fast_pixels += n;
@@ -135,14 +148,23 @@ class Rgba8Row {
   std::uint32_t x = 0;  // the next pixel
 
  private:
-  // Pixel x's class, exact where the target's planes equal the reference's; true if so.
-  template <bool kRef>
-  [[gnu::always_inline]] bool mark(std::uint32_t at) {
-    bool same = false;
-    if constexpr (kRef) same = same_as_reference(pj_.target(), *pj_.reference(), i0_ + at);
-    cls_[at] = same ? PixelClass::exact : PixelClass::permitted;
-    return same;
-  }
+  // Pixel x's class, exact where the target's planes equal the reference's (same_planes); true
+  // if so. (No stencil plane here: judge() sends targets with one to the generic row.)
+  struct Marker {
+    PixelClass* cls;
+    const std::uint8_t *tc, *rc;
+    const std::uint32_t *tz, *rz;
+    template <bool kRef, bool kRefZ>
+    [[gnu::always_inline]] bool mark(std::uint32_t at) const {
+      bool same = false;
+      if constexpr (kRef)
+        same = same_planes(tc + std::size_t(at) * 4, rc + std::size_t(at) * 4, 4, kRefZ ? tz + at : nullptr,
+                           kRefZ ? rz + at : nullptr, nullptr, nullptr);
+      cls[at] = same ? PixelClass::exact : PixelClass::permitted;
+      return same;
+    }
+  };
+  Marker marker() const { return {cls_, tc_, rc_, tz_ref_, rz_}; }
   static const FastPixel& not_followed() {
     static const FastPixel f = [] {
       FastPixel p;
@@ -157,14 +179,16 @@ class Rgba8Row {
   const std::uint32_t y_;
   const FastPixel* row_;
   const ClearValue& clear_;
-  std::size_t i0_ = 0;
   const std::uint8_t* tc_ = nullptr;
   const std::uint32_t* tz_ = nullptr;
+  const std::uint8_t* rc_ = nullptr;        // the reference's colour row
+  const std::uint32_t* tz_ref_ = nullptr;   // the target's depth row where compared
+  const std::uint32_t* rz_ = nullptr;       // the reference's depth row
   PixelClass* cls_ = nullptr;
 };
 
 // The row's loops, one copy for each combination of the optional planes (no test a pixel).
-template <bool kZ, bool kRef>
+template <bool kZ, bool kRef, bool kRefZ>
 void judge_row_planes(PixelJudge& pj, Rgba8Row& r, std::uint32_t y, const FastPixel* row, const ClearValue& clear,
                       const SceneOracle::RowSpan* reach) {
   const std::uint32_t width = pj.verdict().width;
@@ -172,11 +196,11 @@ void judge_row_planes(PixelJudge& pj, Rgba8Row& r, std::uint32_t y, const FastPi
   if (clear.point) {
     const std::uint32_t s0 = reach->x0 < reach->x1 ? std::uint32_t(reach->x0) : width;
     span_end = reach->x0 < reach->x1 ? std::uint32_t(reach->x1) : width;
-    r.clear_run<kZ, kRef>(s0);
+    r.clear_run<kZ, kRef, kRefZ>(s0);
   }
   while (r.x < span_end)
-    if (r.run<kZ, kRef>(span_end)) pj.judge(r.x, y, row[r.x], false), ++r.x;
-  if (clear.point) r.clear_run<kZ, kRef>(width);
+    if (r.run<kZ, kRef, kRefZ>(span_end)) pj.judge(r.x, y, row[r.x], false), ++r.x;
+  if (clear.point) r.clear_run<kZ, kRef, kRefZ>(width);
 }
 
 }  // namespace
@@ -199,11 +223,17 @@ ClearValue clear_value(const FastPixel& clear, bool depth_u) {
 void judge_row_rgba8(PixelJudge& pj, std::uint32_t y, const FastPixel* row, const ClearValue& clear,
                      const SceneOracle::RowSpan* reach) {
   Rgba8Row r(pj, y, row, clear);
-  const bool z = has_depth(pj.target()), ref = pj.reference() != nullptr;
-  if (z) ref ? judge_row_planes<true, true>(pj, r, y, row, clear, reach)
-             : judge_row_planes<true, false>(pj, r, y, row, clear, reach);
-  else ref ? judge_row_planes<false, true>(pj, r, y, row, clear, reach)
-           : judge_row_planes<false, false>(pj, r, y, row, clear, reach);
+  const image::Framebuffer* ref = pj.reference();
+  const bool z = has_depth(pj.target()), rz = ref && !pj.target().depth.empty();
+  if (z) {
+    if (!ref) judge_row_planes<true, false, false>(pj, r, y, row, clear, reach);
+    else if (rz) judge_row_planes<true, true, true>(pj, r, y, row, clear, reach);
+    else judge_row_planes<true, true, false>(pj, r, y, row, clear, reach);
+  } else {
+    if (!ref) judge_row_planes<false, false, false>(pj, r, y, row, clear, reach);
+    else if (rz) judge_row_planes<false, true, true>(pj, r, y, row, clear, reach);
+    else judge_row_planes<false, true, false>(pj, r, y, row, clear, reach);
+  }
 }
 
 }  // namespace rasterproof::oracles

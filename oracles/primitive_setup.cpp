@@ -1,20 +1,18 @@
 // Primitive set-up for the coverage oracle: from a scene's draws to the prims that
 // geometry.cpp classifies, each with every admissible snapped position (docs/oracles.md
 // Coverage; docs/spec-rules.md §1-§3). In the spec's order, per draw:
-// - vertex positions: clip draws take their floats at their exact value; object draws compose
-//   projection * view * model (cot of the half field of view by MPFR) and bound the transform's
-//   float error by profile.transform_rel_error per |P||V||M||p| term; lit draws add their
-//   lighting inputs (Gouraud: the lit colour), textured draws their texture input;
+// - vertex positions (vertex_setup.cpp): clip draws take their floats at their exact value;
+//   object draws compose projection * view * model and bound the transform's float error by
+//   profile.transform_rel_error per |P||V||M||p| term; lit draws add their lighting inputs
+//   (Gouraud: the lit colour), textured draws their texture input;
 // - primitive assembly (drawing.adoc §Primitive Topologies);
 // - clipping, exact: triangles are clipped in rationals (exact.hpp) against w > 0, near z >= 0
 //   and far z <= w (off with depth clamp) and a guard band |x|,|y| <= 64 w (clipping there
 //   cannot change any sample inside the viewport); each clipped vertex carries its exact
 //   barycentric weights, widened by the error of a device's float clipping; lines are clipped
 //   by Liang-Barsky on their centres (a MAY envelope);
-// - window coordinates as intervals (viewport transform and perspective division with the
-//   profile's error), then the candidate box of snapped positions: for `either` rounding
-//   floor(lo * 2^bits) .. ceil(hi * 2^bits), for nearest-even the round of both ends; where the
-//   double enclosure cannot decide a bound, rationals do (counted: snap_exact);
+// - window coordinates as intervals and the candidate box of snapped positions of every vertex
+//   (vertex_setup.cpp, to_screen; counted: snap_exact where rationals decide);
 // - facing from the sign of the polygon's area over every candidate (ambiguous facing: both
 //   faces possible), culling, polygon mode (edges / vertices as line / point prims);
 // - a clipped polygon is fanned from its first vertex (each fan triangle is a Prim; its internal
@@ -29,211 +27,20 @@
 #include "oracles/geometry.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/texture_envelope.hpp"
+#include "oracles/vertex_setup.hpp"
 
 namespace rasterproof::oracles {
 
 namespace {
 
+using namespace setup;
+
 using I128 = __int128;
-using M4 = std::array<std::array<double, 4>, 4>;
 
-constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
-constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
-// A filled triangle each of whose vertices has w below this fraction of its own largest
-// coordinate (indeterminate_clip): every vertex lies outside the view volume (|x|, |y| or
-// |z| > w), and a device clipping it in binary32 (each
-// operation within about 1 part in 10^5, fundamentals.adoc, Floating-Point Computation) moves
-// the new vertex, which has |x| or |y| = w' <= the largest w, by about 10^-5 of the coordinates:
-// at least ten times its own w, so ten times the view volume in normalized device coordinates.
-// Whether such a triangle covers any given pixel depends on the device's arithmetic and on
-// any w threshold of its own (the reference pipeline keeps w >= FLT_MIN, the exact clipper here
-// 2^-60): it is `wild` (MAY everywhere). A ratio, dimensionless.
-constexpr double kIndeterminateClipW = 0x1p-20;
-// Relative error (unitless) of the barycentric weight of a clipped vertex as a device computes
-// it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
-constexpr double kClipLambdaErrorSpec = 0x1p-19;
-constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference clips in double
-// A vertex that clipping creates on the guard band (or the w plane) is the device's own choice
-// of a point on the edge's line: a device clipping at a wider band (the reference: 2^19 px at 8
-// bits) puts it farther along the same ray from the edge's inside end and snaps it there, which
-// turns the edge by at most (half a subpixel) / (its distance); seen from our vertex at the
-// 64 w band that is a point within half a subpixel of ours on each axis. So such a vertex's
-// candidate box is every grid point within kGuardVertexSnapSubpixels of the exact position
-// (either rounding): a sample exactly on such an edge is then undecided (seed 805: a sample on
-// the ray from a vertex in front of the eye towards one behind it). Sound for devices whose
-// band is at least ours (64 w); a device clipping at the viewport's own planes turns the edge
-// more (docs/tolerances.md, known looseness).
-constexpr double kGuardVertexSnapSubpixels = 0.5;
 
-M4 identity() {
-  M4 r{};
-  for (int i = 0; i < 4; ++i) r[i][i] = 1;
-  return r;
-}
-M4 mul(const M4& a, const M4& b) {
-  M4 r{};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) r[i][j] += a[i][k] * b[k][j];
-  return r;
-}
-M4 absm(const M4& a) {
-  M4 r{};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) r[i][j] = std::abs(a[i][j]);
-  return r;
-}
-M4 from_scene(const scene::Mat4& m) {
-  M4 r{};
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) r[i][j] = m[i][j];
-  return r;
-}
 
-using V3 = std::array<double, 3>;
-V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 cross(V3 a, V3 b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-V3 normalize(V3 a) {
-  const double l = std::sqrt(dot(a, a));
-  return l > 0 ? V3{a[0] / l, a[1] / l, a[2] / l} : a;
-}
 
-// The camera conventions of docs/scene-format.md (right-handed look-at; Vulkan clip space: y down,
-// z in [0, w]); written from the definitions, not taken from the pipeline.
-M4 look_at(const scene::LookAt& l) {
-  const V3 eye{l.eye[0], l.eye[1], l.eye[2]};
-  const V3 f = normalize(sub({l.target[0], l.target[1], l.target[2]}, eye));
-  const V3 s = normalize(cross(f, {l.up[0], l.up[1], l.up[2]}));
-  const V3 u = cross(s, f);
-  M4 r = identity();
-  for (int j = 0; j < 3; ++j) r[0][j] = s[j], r[1][j] = u[j], r[2][j] = -f[j];
-  r[0][3] = -dot(s, eye);
-  r[1][3] = -dot(u, eye);
-  r[2][3] = dot(f, eye);
-  return r;
-}
-M4 perspective(const scene::Perspective& p) {
-  const double f = exact::cot_half_angle_deg(p.fovy_deg).mid();
-  const double n = p.near, fa = p.far;
-  M4 r{};
-  r[0][0] = f / double(p.aspect);
-  r[1][1] = -f;
-  r[2][2] = fa / (n - fa);
-  r[2][3] = n * fa / (n - fa);
-  r[3][2] = -1;
-  return r;
-}
-M4 ortho(const scene::Ortho& o) {
-  const double l = o.left, rt = o.right, b = o.bottom, t = o.top, n = o.near, f = o.far;
-  M4 r{};
-  r[0][0] = 2 / (rt - l);
-  r[0][3] = -(rt + l) / (rt - l);
-  r[1][1] = -2 / (t - b);
-  r[1][3] = (t + b) / (t - b);
-  r[2][2] = -1 / (f - n);
-  r[2][3] = -n / (f - n);
-  r[3][3] = 1;
-  return r;
-}
 
-struct Transform {
-  M4 m = identity(), abs_m = identity();
-};
-
-Transform draw_transform(const scene::Scene& s, const scene::Draw& d) {
-  Transform t;
-  M4 view = identity(), proj = identity();
-  if (s.camera) {
-    const auto& c = *s.camera;
-    view = std::holds_alternative<scene::LookAt>(c.view) ? look_at(std::get<scene::LookAt>(c.view))
-                                                         : from_scene(std::get<scene::Mat4>(c.view));
-    if (auto* p = std::get_if<scene::Perspective>(&c.projection)) proj = perspective(*p);
-    else if (auto* o = std::get_if<scene::Ortho>(&c.projection)) proj = ortho(*o);
-    else proj = from_scene(std::get<scene::Mat4>(c.projection));
-  }
-  const M4 model = d.model ? from_scene(*d.model) : identity();
-  t.m = mul(mul(proj, view), model);
-  t.abs_m = mul(mul(absm(proj), absm(view)), absm(model));
-  return t;
-}
-
-std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
-  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-  return h;
-}
-std::uint64_t bits_of(double v) { return std::bit_cast<std::uint64_t>(v); }
-
-std::int32_t clamp_px(double v) {
-  if (!(v > -1e9)) return -1000000000;
-  if (!(v < 1e9)) return 1000000000;
-  return std::int32_t(v);
-}
-
-PixelBox intersect(PixelBox a, PixelBox b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-}
-
-// Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
-// (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
-void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1,
-                  std::int32_t& must0, std::int32_t& must1) {
-  may0 = clamp_px(std::ceil(lo - m - 0.5));
-  may1 = clamp_px(std::floor(hi + m - 0.5) + 1);
-  must0 = clamp_px(std::ceil(lo + m - 0.5));
-  must1 = clamp_px(std::ceil(hi - m - 0.5));
-}
-
-struct ViewportIv {
-  Iv sx, sy, sz, ox, oy, oz;
-  bool ox_exact = false, oy_exact = false;
-};
-
-ViewportIv viewport_iv(const scene::Viewport& vp) {
-  ViewportIv v;
-  v.sx = Iv(vp.width) * Iv(0.5);
-  v.sy = Iv(vp.height) * Iv(0.5);
-  v.sz = Iv(vp.max_depth) - Iv(vp.min_depth);
-  v.ox = Iv(vp.x) + v.sx;
-  v.oy = Iv(vp.y) + v.sy;
-  v.oz = Iv(vp.min_depth);
-  v.ox_exact = is_point(v.ox);
-  v.oy_exact = is_point(v.oy);
-  return v;
-}
-
-double rne(double v) { return std::nearbyint(v); }
-
-// Snapped candidate range of one window coordinate: `lower_end` / `upper_end` enclose the exact
-// window coordinate minus / plus the device's error.
-bool snap_coord(Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo,
-                std::int64_t& hi, bool& decided, SnapRounding rounding) {
-  const double S = std::ldexp(1.0, p.subpixel_bits);
-  const double a0 = lower_end.lo * S, a1 = lower_end.hi * S;
-  const double b0 = upper_end.lo * S, b1 = upper_end.hi * S;
-  if (!(std::abs(a0) < kMaxWindowSubpixels) || !(std::abs(b1) < kMaxWindowSubpixels)) return false;
-  double la, lb, ha, hb;
-  if (rounding == SnapRounding::either) {
-    la = std::floor(a0), lb = std::floor(a1), ha = std::ceil(b0), hb = std::ceil(b1);
-  } else {
-    la = rne(a0), lb = rne(a1), ha = rne(b0), hb = rne(b1);
-  }
-  decided = la == lb && ha == hb;
-  lo = std::int64_t(la);
-  hi = std::int64_t(hb);
-  return true;
-}
-
-struct VertexIn {
-  std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
-  bool exact_centre = false;    // pos is a point: the exact input (clip draws)
-  bool guard_vertex = false;    // created by clipping at the guard band or w plane
-  Extra extra{};                // lighting inputs, texture input (geometry.hpp)
-  std::array<Iv, 4> color;
-  std::uint64_t key = 0;
-};
 
 // Every vertex of the triangle has w below kIndeterminateClipW times its own largest coordinate,
 // and some vertex has w > 0 (w <= 0 everywhere: the exact clipper culls it, as every device
@@ -252,58 +59,6 @@ bool indeterminate_clip(const std::vector<VertexIn>& vin, const Assembled& a) {
   return some_positive;
 }
 
-// Clip -> screen vertex. False when out of the modelled range (the primitive becomes wild).
-bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p,
-               CoverageStats& st, ScreenVertex& out) {
-  const Iv W = in.pos[3];
-  if (!(W.lo > 0)) return false;
-  const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
-  const Iv cx = vp.sx * xd + vp.ox, cy = vp.sy * yd + vp.oy;
-  if (!cx.finite() || !cy.finite()) return false;
-  double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
-  double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
-  const SnapRounding rounding = in.guard_vertex ? SnapRounding::either : p.snap;
-  out.wx = widen(cx, ex);
-  out.wy = widen(cy, ey);
-  const Iv z = vp.sz * zd + vp.oz;
-  out.z = widen(z, p.window_rel_error * ((vp.sz * zd).mag() + vp.oz.mag()) + p.window_abs_error);
-  out.inv_w = Iv(1) / W;
-  out.color = in.color;
-  out.extra = in.extra;
-  out.key = in.key;
-  bool dx = false, dy = false;
-  const double g = in.guard_vertex ? std::ldexp(kGuardVertexSnapSubpixels, -p.subpixel_bits) : 0;
-  if (!snap_coord(cx - Iv(ex + g), cx + Iv(ex + g), p, out.xlo, out.xhi, dx, rounding)) return false;
-  if (!snap_coord(cy - Iv(ey + g), cy + Iv(ey + g), p, out.ylo, out.yhi, dy, rounding)) return false;
-  // The enclosure's ends are outward-rounded: where they straddle a rounding boundary, decide in
-  // rationals from the exact input (clip draws; the error bound is then an exact double).
-  const auto exact_fix = [&](int axis, bool& decided, std::int64_t& lo, std::int64_t& hi) {
-    if (decided) {
-      ++st.snap_fast;
-      return;
-    }
-    const bool ok_off = axis == 0 ? vp.ox_exact : vp.oy_exact;
-    if (!in.exact_centre || !ok_off || !is_point(axis == 0 ? vp.sx : vp.sy)) {
-      ++st.snap_fast;  // no exact input: the wider range stands (sound)
-      return;
-    }
-    ++st.snap_exact;
-    // The error bound: the device's, plus the enclosure's own width (which bounds how far a
-    // double evaluation of the same expression, like the reference's, can land from exact).
-    const double e = up(up(axis == 0 ? ex + cx.width() : ey + cy.width()));
-    std::int64_t l2, h2;
-    if (exact::snap_range_exact(in.pos[axis].lo, in.pos[3].lo, axis == 0 ? vp.sx.lo : vp.sy.lo,
-                                axis == 0 ? vp.ox.lo : vp.oy.lo, e, p.subpixel_bits, p.snap, l2,
-                                h2)) {
-      lo = std::max(lo, l2);
-      hi = std::min(hi, h2);
-      if (lo > hi) std::swap(lo, hi);  // cannot happen; keep the box well-formed
-    }
-  };
-  exact_fix(0, dx, out.xlo, out.xhi);
-  exact_fix(1, dy, out.ylo, out.yhi);
-  return true;
-}
 
 // The faces (bit 0 front, bit 1 back) a triangle with a vertex behind the eye may take from its
 // unclipped area: facing is "based on the sign of the (clipped or unclipped) polygon's area
@@ -445,9 +200,6 @@ std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
   return out;
 }
 
-bool finite4(const scene::Vec4& p) {
-  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]) && std::isfinite(p[3]);
-}
 
 }  // namespace
 
@@ -473,25 +225,6 @@ Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits) {
   return t;
 }
 
-ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
-                           CoverageStats& st) {
-  // A clip-space vertex at w = 1 in a viewport whose transform is the identity on pixels is not
-  // expressible; build the screen vertex directly from the exact window position.
-  ScreenVertex v;
-  const double ex = p.window_rel_error * std::abs(x) + p.window_abs_error;
-  const double ey = p.window_rel_error * std::abs(y) + p.window_abs_error;
-  v.wx = widen(Iv(x), ex);
-  v.wy = widen(Iv(y), ey);
-  v.z = Iv(z);
-  v.inv_w = Iv(1);
-  v.color = {Iv(1), Iv(1), Iv(1), Iv(1)};
-  v.key = mix(bits_of(x), bits_of(y));
-  bool d = false;
-  snap_coord(Iv(x) - Iv(ex), Iv(x) + Iv(ex), p, v.xlo, v.xhi, d, p.snap);
-  snap_coord(Iv(y) - Iv(ey), Iv(y) + Iv(ey), p, v.ylo, v.yhi, d, p.snap);
-  ++st.snap_fast;
-  return v;
-}
 
 namespace {
 // Where a clip position lies for every position of its enclosure, against the view volume a
@@ -545,86 +278,6 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   return f;
 }
 
-// --- A draw's vertices ----------------------------------------------------------------------
-
-// The clip position of each vertex with its error (vertexpostproc.adoc): clip draws take their
-// floats at their exact value; object draws compose projection * view * model and carry the
-// profile's transform error, the double evaluation here, and (reference) the final rounding of
-// the clip position to float. `finite[i]`: the position is finite.
-std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                                     std::vector<bool>& finite) {
-  const bool object = d.space == scene::Space::object;
-  const Transform tf = object ? draw_transform(s, d) : Transform{};
-  const std::size_t nv = d.vertices.position.size();
-  const bool has_color = d.vertices.color.size() == nv;
-  std::vector<VertexIn> vin(nv);
-  finite.assign(nv, true);
-  for (std::size_t i = 0; i < nv; ++i) {
-    const scene::Vec4& pos = d.vertices.position[i];
-    VertexIn& v = vin[i];
-    finite[i] = finite4(pos);
-    const scene::Vec4 c = has_color ? d.vertices.color[i] : scene::Vec4{1, 1, 1, 1};
-    for (int k = 0; k < 4; ++k) v.color[k] = Iv(c[k]);
-    if (!object) {
-      for (int k = 0; k < 4; ++k) v.pos[k] = Iv(pos[k]);
-      v.exact_centre = true;
-    } else {
-      for (int r = 0; r < 4; ++r) {
-        double acc = 0, mag = 0, am = 0;
-        for (int k = 0; k < 4; ++k) {
-          acc += tf.m[r][k] * double(pos[k]);
-          mag += tf.abs_m[r][k] * std::abs(double(pos[k]));
-          am += std::abs(tf.m[r][k] * double(pos[k]));
-        }
-        double e = p.transform_rel_error * mag + 0x1p-50 * am;
-        if (p.name == "reference") e += 0x1p-24 * std::abs(acc) * (1 + 0x1p-20) + 0x1p-149;
-        v.pos[r] = widen(Iv(acc), e);
-        finite[i] = finite[i] && std::isfinite(acc);
-      }
-    }
-    std::uint64_t h = 0x12345;
-    for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(v.pos[k].lo)), bits_of(v.pos[k].hi));
-    v.key = h;
-  }
-  return vin;
-}
-
-// Textured draws (lit or not) carry the texture input in extra[kTexSlot..kTexSlot + 2]: (s, t, 0)
-// of the uv projector, another projector's input (texture_envelope.hpp).
-void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin) {
-  for (std::size_t i = 0; i < vin.size(); ++i) {
-    std::array<Iv, 3> in;
-    texture_input(d, i, in);
-    for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTexSlot + k] = in[k];
-  }
-}
-
-// Lighting inputs (lighting.hpp): world position and normal per vertex in extra[0..5]; Gouraud
-// lights every vertex here, so clipping and interpolation carry the lit colour (stored as float
-// varyings).
-void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                         std::vector<VertexIn>& vin) {
-  const bool has_color = d.vertices.color.size() == vin.size();
-  const auto inputs = vertex_inputs(s, d, p);
-  const ShaderPrecision pr = shader_precision(p);
-  const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
-  for (std::size_t i = 0; i < vin.size(); ++i) {
-    std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
-    if (d.shading->model != scene::ShadingModel::gouraud) continue;
-    const Iv3 P{inputs[i][0], inputs[i][1], inputs[i][2]};
-    const Iv3 N{inputs[i][3], inputs[i][4], inputs[i][5]};
-    Iv3 ka, kd;
-    Iv alpha(lm.material.alpha);
-    for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
-    if (has_color) {
-      for (int k = 0; k < 3; ++k) ka[k] = kd[k] = vin[i].color[k];
-      alpha = alpha * vin[i].color[3];
-    }
-    const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
-    for (int k = 0; k < 3; ++k) vin[i].color[k] = widen(I[k], 0x1p-24 * I[k].mag());
-    vin[i].color[3] = widen(alpha, 0x1p-24 * alpha.mag());
-  }
-}
 
 // --- Line and point widths (primsrast.adoc §Points, §Line Segments) ---------------------------
 
