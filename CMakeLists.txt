@@ -97,3 +97,9 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
 endif()
 add_subdirectory(goldens)
 add_subdirectory(cli)
+
+# The sources follow .clang-format (scripts/check-format.sh; clang-format-14 from scripts/setup.sh).
+if(BUILD_TESTING)
+  add_test(NAME format_tests COMMAND bash "${CMAKE_SOURCE_DIR}/scripts/check-format.sh")
+  set_tests_properties(format_tests PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()

@@ -5,7 +5,8 @@
 //   image: render() returns it). Compare with lavapipe's 65 us for the same kind of scene
 //   (render + readback, one thread, measured on this machine; issue 3).
 // BM_SmallSceneReuse: the same into a reused framebuffer (render_into).
-// BM_FillRate1080p: 1920x1080 rgba8 + d24 (reused framebuffer, cleared each frame), two full-screen triangles with depth test (less)
+// BM_FillRate1080p: 1920x1080 rgba8 + d24 (reused framebuffer, cleared each frame), two full-screen triangles with
+// depth test (less)
 //   and per-vertex colours; items/s = pixels shaded per second.
 // BM_FillRate1080pBlend: the same with src_alpha / one_minus_src_alpha blending.
 #include <benchmark/benchmark.h>
@@ -49,12 +50,12 @@ scene::Scene fill_scene(bool blend) {
   scene::Draw d;
   d.state.depth = scene::DepthState{};
   if (blend)
-    d.state.blend = scene::Blend{
-        {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
-        {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
-        {0, 0, 0, 0}};
+    d.state.blend =
+        scene::Blend{{scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
+                     {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
+                     {0, 0, 0, 0}};
   d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1},
-                         {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1}, {-1, 1, 0.4f, 1}};
+                         {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1},  {-1, 1, 0.4f, 1}};
   d.vertices.color = {{1, 0, 0, 0.5f}, {0, 1, 0, 0.5f}, {0, 0, 1, 0.5f},
                       {1, 0, 0, 0.5f}, {0, 0, 1, 0.5f}, {1, 1, 0, 0.5f}};
   s.draws.push_back(d);

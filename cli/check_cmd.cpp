@@ -59,7 +59,8 @@ void clear_progress() {
 // results model the report is written from).
 class Check {
  public:
-  Check(const CheckOptions& o, targets::Target& t, oracles::PrecisionProfile p) : o_(o), tgt_(t), profile_(std::move(p)) {
+  Check(const CheckOptions& o, targets::Target& t, oracles::PrecisionProfile p)
+      : o_(o), tgt_(t), profile_(std::move(p)) {
     run_.suite = "check";
     run_.target = o.target;
     run_.target_name = t.name();
@@ -116,9 +117,9 @@ bool Check::render(const std::string& path, const scene::Scene& s, image::Frameb
     return false;
   }
   if (!rr.ok()) {
-    target_error(path, std::string(targets::to_string(rr.status)), rr.status == targets::RenderStatus::timeout
-                                                                     ? reports::Status::timeout
-                                                                     : reports::Status::crash, rr.message);
+    target_error(path, std::string(targets::to_string(rr.status)),
+                 rr.status == targets::RenderStatus::timeout ? reports::Status::timeout : reports::Status::crash,
+                 rr.message);
     return false;
   }
   target = std::move(rr.fb);
@@ -227,8 +228,8 @@ void watch_judge(const std::string& path, std::size_t k, std::size_t n) {
     if (tty && now - t0 > std::chrono::seconds(1) && now - last > std::chrono::milliseconds(250)) {
       last = now;
       g_progress_shown = true;
-      std::cerr << "\rrasterproof check: [" << k + 1 << "/" << n << "] " << path << ": judged " << done << " of " << rows
-                << " rows " << std::flush;
+      std::cerr << "\rrasterproof check: [" << k + 1 << "/" << n << "] " << path << ": judged " << done << " of "
+                << rows << " rows " << std::flush;
     }
     return true;
   });
@@ -264,15 +265,14 @@ void register_check(CLI::App& app, int& exit_code) {
   sub->add_option("scenes", o->scenes, "Scene files (JSON)")->required();
   sub->add_option("--target", o->target, "Target to judge: reference, vulkan[:NAME], exec:COMMAND")
       ->capture_default_str();
-  sub->add_option("--inject", o->inject,
-                  "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
+  sub->add_option("--inject", o->inject, "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);
-  sub->add_option("--profile", o->profile,
-                  "Precision profile: target (the target's own), spec or reference")
+  sub->add_option("--profile", o->profile, "Precision profile: target (the target's own), spec or reference")
       ->capture_default_str();
   sub->add_option("--json", o->json, "Write the verdicts and statistics as JSON to this file");
   sub->add_option("--show", o->show, "Violations to print per scene")->capture_default_str();
-  sub->add_option("--timeout", o->timeout_s, "Seconds an exec target may take for a scene, reading its outputs included")
+  sub->add_option("--timeout", o->timeout_s,
+                  "Seconds an exec target may take for a scene, reading its outputs included")
       ->check(seconds_limit())
       ->capture_default_str();
   sub->add_option("--report", o->report, "Write the HTML report into this folder (DIR/index.html; docs/reports.md)");

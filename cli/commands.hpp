@@ -19,16 +19,17 @@ inline CLI::Validator seconds_limit() {
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used != s.size() || !(v >= 0.001 && v <= 86400)) return "expected seconds in [0.001, 86400], got '" + s + "'";
+        if (used != s.size() || !(v >= 0.001 && v <= 86400))
+          return "expected seconds in [0.001, 86400], got '" + s + "'";
         return "";
       },
       "SECONDS");
 }
 
 void register_validate(CLI::App& app, int& exit_code);
-void register_render(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
-void register_faults(CLI::App& app, int& exit_code);  // cli/render_cmd.cpp
-void register_check(CLI::App& app, int& exit_code);   // cli/check_cmd.cpp
+void register_render(CLI::App& app, int& exit_code);        // cli/render_cmd.cpp
+void register_faults(CLI::App& app, int& exit_code);        // cli/render_cmd.cpp
+void register_check(CLI::App& app, int& exit_code);         // cli/check_cmd.cpp
 void register_targets(CLI::App& app, int& exit_code);       // cli/targets_cmd.cpp
 void register_exec_adapter(CLI::App& app, int& exit_code);  // cli/exec_adapter_cmd.cpp
 void register_gate(CLI::App& app, int& exit_code);          // cli/gate_cmd.cpp

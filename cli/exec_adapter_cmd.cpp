@@ -28,14 +28,13 @@ void register_exec_adapter(CLI::App& app, int& exit_code) {
     std::vector<std::string> inject;
   };
   auto o = std::make_shared<Opts>();
-  CLI::App* sub = app.add_subcommand(
-      "exec-adapter", "The reference pipeline behind the exec protocol (docs/exec-protocol.md)");
+  CLI::App* sub =
+      app.add_subcommand("exec-adapter", "The reference pipeline behind the exec protocol (docs/exec-protocol.md)");
   sub->require_subcommand(1);
   CLI::App* describe = sub->add_subcommand("describe", "Print the precision profile and features (JSON)");
   describe->callback([&exit_code] {
     targets::ReferenceTarget ref;
-    std::cout << targets::describe_json("rasterproof-reference", ref.profile(), ref.supported_features())
-              << "\n";
+    std::cout << targets::describe_json("rasterproof-reference", ref.profile(), ref.supported_features()) << "\n";
     exit_code = 0;
   });
   CLI::App* render = sub->add_subcommand("render", "Render SCENE into OUTDIR/color.png, depth.exr, stencil.png");

@@ -43,7 +43,9 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   sub->add_option("--jobs", o->c.jobs, "Worker processes (default: the number of cores)");
   sub->add_option("--shard", o->shard, "Shard I of N (1-based): case k when k mod N = I - 1")->capture_default_str();
   sub->add_option("--env", o->c.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
-  sub->add_option("--timeout", o->c.timeout_s, "Seconds a case may take before it is a Timeout")->check(seconds_limit())->capture_default_str();
+  sub->add_option("--timeout", o->c.timeout_s, "Seconds a case may take before it is a Timeout")
+      ->check(seconds_limit())
+      ->capture_default_str();
   auto* stop = sub->add_option("--stop-after", o->stop_after, "Stop once this many new signatures are found");
   sub->add_option("--batch", o->c.batch, "Cases a worker renders in one submission")->capture_default_str();
   sub->add_option("--reduce-seconds", o->c.reduce_seconds, "Seconds the reduction of a new failure may take")

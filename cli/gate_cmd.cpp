@@ -1,7 +1,7 @@
 // `rasterproof gate --suite DIR --target T [--inject F]... [--profile P] [--baseline FILE]
 // [--flakes FILE] [--skips FILE] [--junit FILE] [--json FILE] [--shard I/N] [--jobs N]
-// [--timeout S] [--retries N] [--env NAME=VALUE]... [--report DIR]`: judge a suite of scenes on a target in worker processes, compare
-// with the target's baseline, print a summary, write JUnit, JSON and the HTML report (docs/gate.md,
+// [--timeout S] [--retries N] [--env NAME=VALUE]... [--report DIR]`: judge a suite of scenes on a target in worker
+// processes, compare with the target's baseline, print a summary, write JUnit, JSON and the HTML report (docs/gate.md,
 // docs/reports.md).
 // `rasterproof gate-worker ...`: the worker process the gate starts (not for users).
 // Exit codes: 0 nothing regressed; 1 regressions; 2 bad usage or input (a malformed scene,
@@ -18,10 +18,10 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/report_options.hpp"
 #include "gate/gate.hpp"
 #include "gate/pool.hpp"
 #include "gate/worker.hpp"
-#include "cli/report_options.hpp"
 #include "reports/junit.hpp"
 #include "reports/summary.hpp"
 
@@ -83,7 +83,9 @@ void register_gate(CLI::App& app, int& exit_code) {
   sub->add_option("--shard", o->shard, "Run shard I of N (1-based; the k-th scene by name is in shard k mod N + 1)")
       ->capture_default_str();
   sub->add_option("--jobs", o->g.jobs, "Worker processes (default: the number of cores)");
-  sub->add_option("--timeout", o->g.timeout_s, "Seconds a scene may take before it is a Timeout")->check(seconds_limit())->capture_default_str();
+  sub->add_option("--timeout", o->g.timeout_s, "Seconds a scene may take before it is a Timeout")
+      ->check(seconds_limit())
+      ->capture_default_str();
   sub->add_option("--env", o->g.env, "NAME=VALUE for the target's environment (repeatable; e.g. LP_NUM_THREADS=0)")
       ->allow_extra_args(false);
   sub->add_option("--retries", o->g.retries, "Reruns of an unexpected failure (a pass on a rerun is a Flake)")
@@ -131,8 +133,9 @@ void register_gate(CLI::App& app, int& exit_code) {
     int rc = run.exit_code;
     if (!o->junit.empty() && !write_file(o->junit, [&](std::ostream& out) { reports::write_junit(run.results, out); }))
       rc = rc ? rc : 3;
-    if (!o->json.empty() &&
-        !write_file(o->json, [&](std::ostream& out) { out << reports::to_json(run.results).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n"; }))
+    if (!o->json.empty() && !write_file(o->json, [&](std::ostream& out) {
+          out << reports::to_json(run.results).dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+        }))
       rc = rc ? rc : 3;
     if (!o->report.empty()) {
       gate::ReportOptions ro;

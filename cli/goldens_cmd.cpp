@@ -25,15 +25,17 @@ void print_changes(const gate::ReferenceImagesReport& rep, bool written, std::os
       case gate::ImageChange::Kind::removed: out << "  removed  " << c.name << " (was " << c.old_digest << ")\n"; break;
       case gate::ImageChange::Kind::changed:
         out << "  changed  " << c.name << " (" << c.old_digest << " -> " << c.new_digest << "; ";
-        if (c.pixels_differ > 0) out << c.pixels_differ << " pixel(s) of the colour image differ";
-        else if (c.pixels_differ == 0) out << "colour image identical: depth, stencil or float bits changed";
-        else out << "no readable reference PNG to compare";
+        if (c.pixels_differ > 0)
+          out << c.pixels_differ << " pixel(s) of the colour image differ";
+        else if (c.pixels_differ == 0)
+          out << "colour image identical: depth, stencil or float bits changed";
+        else
+          out << "no readable reference PNG to compare";
         out << ")\n";
         break;
     }
   }
-  out << rep.scenes << " scene(s), " << rep.changes.size() << " change(s)"
-      << (written ? ", written" : "") << "\n";
+  out << rep.scenes << " scene(s), " << rep.changes.size() << " change(s)" << (written ? ", written" : "") << "\n";
 }
 
 }  // namespace
@@ -75,7 +77,8 @@ void register_goldens(CLI::App& app, int& exit_code) {
       const gate::ReferenceImagesReport rep = gate::compare_reference_images(suite, write, faults);
       for (const auto& e : rep.errors) std::cerr << "rasterproof goldens: " << e << "\n";
       print_changes(rep, write && rep.errors.empty(), std::cout);
-      if (!rep.errors.empty()) exit_code = 2;
+      if (!rep.errors.empty())
+        exit_code = 2;
       else if (!write && !rep.changes.empty()) {
         std::cout << "the reference output changed: review it and run `rasterproof goldens update` "
                      "(docs/gate.md, \"Updating the goldens\")\n";

@@ -1,6 +1,6 @@
 // The `rasterproof` command: one subcommand a use (validate, render, faults, ...).
-#include <exception>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <string_view>
@@ -27,9 +27,12 @@ bool apply_limits(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string_view a = argv[i];
     std::string value;
-    if (a == "--limit" && i + 1 < argc) value = argv[i + 1];
-    else if (a.starts_with("--limit=")) value = std::string(a.substr(8));
-    else continue;
+    if (a == "--limit" && i + 1 < argc)
+      value = argv[i + 1];
+    else if (a.starts_with("--limit="))
+      value = std::string(a.substr(8));
+    else
+      continue;
     if (!rasterproof::scene::set_limits(value, error)) {
       std::cerr << "rasterproof: " << error << "\n";
       return false;
@@ -43,16 +46,18 @@ bool apply_limits(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rasterproof: judges a rasterizer's output pixel by pixel against exact, "
-               "spec-derived oracles"};
+  CLI::App app{
+      "rasterproof: judges a rasterizer's output pixel by pixel against exact, "
+      "spec-derived oracles"};
   app.set_version_flag("--version", std::string("rasterproof ") + RASTERPROOF_VERSION);
   app.require_subcommand(1);
-  app.fallthrough();  // --limit after the subcommand too
+  app.fallthrough();                     // --limit after the subcommand too
   std::vector<std::string> limit_specs;  // applied by apply_limits(), listed here for --help
   std::string names;
   for (std::string_view n : rasterproof::scene::limit_names()) names += (names.empty() ? "" : ", ") + std::string(n);
-  app.add_option("--limit", limit_specs, "Raise or lower a resource limit, NAME=VALUE (repeatable; " + names +
-                                             "; docs/scene-format.md, Limits)")
+  app.add_option(
+         "--limit", limit_specs,
+         "Raise or lower a resource limit, NAME=VALUE (repeatable; " + names + "; docs/scene-format.md, Limits)")
       ->allow_extra_args(false);
   if (!apply_limits(argc, argv)) return 2;
   int exit_code = 0;

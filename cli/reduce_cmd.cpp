@@ -34,7 +34,8 @@ std::optional<gate::Finished> run_job(const ReduceOpts& o, nlohmann::json reques
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   std::vector<std::string> argv = {ec ? std::string("rasterproof") : self.string(), "gate-worker"};
-  for (std::string& a : gate::worker_arguments({o.target, o.inject, o.profile, o.timeout_s})) argv.push_back(std::move(a));
+  for (std::string& a : gate::worker_arguments({o.target, o.inject, o.profile, o.timeout_s}))
+    argv.push_back(std::move(a));
   gate::WorkerPool pool(argv, 1, o.timeout_s, 120, o.env);
   std::string error;
   if (!pool.start(error)) {
@@ -66,7 +67,8 @@ int reduce(const ReduceOpts& o) {
   }
   std::cerr << "rasterproof reduce: " << o.scene << ": " << sig << "\n";
   // 2. The reduction, in a worker of its own.
-  nlohmann::json q = {{"path", o.scene}, {"signature", sig}, {"max_tests", o.max_tests}, {"max_seconds", o.max_seconds}};
+  nlohmann::json q = {
+      {"path", o.scene}, {"signature", sig}, {"max_tests", o.max_tests}, {"max_seconds", o.max_seconds}};
   const std::optional<gate::Finished> f = run_job(o, {{"reduce", q}}, o.max_seconds + 4 * o.timeout_s);
   if (!f) return 3;
   if (!f->reply.is_object() || !f->reply.contains("reduced")) {
@@ -76,8 +78,8 @@ int reduce(const ReduceOpts& o) {
   }
   std::ofstream(o.output) << f->reply["reduced"].dump(2) << "\n";
   const nlohmann::json& fig = f->reply["reduce"];
-  std::cout << "== " << o.output << ": " << fig.value("size_before", "") << " -> " << fig.value("size_after", "") << " ("
-            << fig.value("tests", 0) << " tests, " << fig.value("seconds", 0.0) << " s"
+  std::cout << "== " << o.output << ": " << fig.value("size_before", "") << " -> " << fig.value("size_after", "")
+            << " (" << fig.value("tests", 0) << " tests, " << fig.value("seconds", 0.0) << " s"
             << (fig.value("budget_exhausted", false) ? ", budget spent" : "") << ")\n"
             << "   " << reports::signature(f->result) << "\n";
   return 0;
@@ -95,7 +97,9 @@ void register_reduce(CLI::App& app, int& exit_code) {
   sub->add_option("--env", o->env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->add_option("--max-seconds", o->max_seconds, "Seconds the reduction may take")->capture_default_str();
   sub->add_option("--max-tests", o->max_tests, "Candidate scenes it may judge")->capture_default_str();
-  sub->add_option("--timeout", o->timeout_s, "Seconds one candidate may take")->check(seconds_limit())->capture_default_str();
+  sub->add_option("--timeout", o->timeout_s, "Seconds one candidate may take")
+      ->check(seconds_limit())
+      ->capture_default_str();
   sub->add_option("-o,--output", o->output, "Where to write the reduced scene")->required();
   sub->callback([o, &exit_code] {
     if (o->max_seconds < 0 || o->timeout_s <= 0) {

@@ -32,7 +32,8 @@ void register_render(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("render", "Render a scene on a target and write its images");
   sub->add_option("scene", o->scene, "Scene file (JSON)")->required();
-  sub->add_option("--target", o->target, "Target to render on: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
+  sub->add_option("--target", o->target, "Target to render on: reference, vulkan[:NAME], exec:COMMAND")
+      ->capture_default_str();
   sub->add_option("--inject", o->inject,
                   "Switch on a fault of the reference target (repeatable; see `rasterproof faults`)");
   sub->add_option("-o,--output", o->color, "Colour image to write (.png or .exr)")->required();
@@ -47,16 +48,14 @@ void register_render(CLI::App& app, int& exit_code) {
     pipeline::RenderOptions opt;
     opt.subpixel_bits = o->subpixel_bits;
     if (opt.subpixel_bits < 1 || opt.subpixel_bits > pipeline::kMaxSubpixelBits) {
-      std::cerr << "rasterproof render: --subpixel-bits must be 1.." << pipeline::kMaxSubpixelBits
-                << "\n";
+      std::cerr << "rasterproof render: --subpixel-bits must be 1.." << pipeline::kMaxSubpixelBits << "\n";
       exit_code = 2;
       return;
     }
     for (const std::string& name : o->inject) {
       const auto f = pipeline::fault_from_name(name);
       if (!f) {
-        std::cerr << "rasterproof render: unknown fault '" << name
-                  << "' (`rasterproof faults` lists them)\n";
+        std::cerr << "rasterproof render: unknown fault '" << name << "' (`rasterproof faults` lists them)\n";
         exit_code = 2;
         return;
       }

@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "cli/commands.hpp"
-#include "gate/pool.hpp"
 #include "cli/report_options.hpp"
+#include "gate/pool.hpp"
 #include "gate/report.hpp"
 
 namespace rasterproof::cli {
@@ -23,10 +23,14 @@ std::string self_program() {
 }
 
 bool parse_render(const std::string& s, gate::ReportRender& r) {
-  if (s == "failing") r = gate::ReportRender::failing;
-  else if (s == "all") r = gate::ReportRender::all;
-  else if (s == "none") r = gate::ReportRender::none;
-  else return false;
+  if (s == "failing")
+    r = gate::ReportRender::failing;
+  else if (s == "all")
+    r = gate::ReportRender::all;
+  else if (s == "none")
+    r = gate::ReportRender::none;
+  else
+    return false;
   return true;
 }
 
@@ -44,7 +48,9 @@ void register_report(CLI::App& app, int& exit_code) {
   sub->add_option("--render", o->render, "Cases without saved images to render again: failing, all or none")
       ->capture_default_str();
   sub->add_option("--jobs", o->r.jobs, "Worker processes rendering images");
-  sub->add_option("--timeout", o->r.timeout_s, "Seconds a case may take to render")->check(seconds_limit())->capture_default_str();
+  sub->add_option("--timeout", o->r.timeout_s, "Seconds a case may take to render")
+      ->check(seconds_limit())
+      ->capture_default_str();
   sub->add_option("--env", o->r.env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->callback([o, &exit_code] {
     gate::ReportOptions r = o->r;

@@ -35,7 +35,8 @@ void print_profile(const oracles::PrecisionProfile& p, const scene::FeatureSet& 
 
 void register_targets(CLI::App& app, int& exit_code) {
   auto json = std::make_shared<bool>(false);
-  CLI::App* sub = app.add_subcommand("targets", "List the targets and Vulkan devices with their precision profiles and features");
+  CLI::App* sub =
+      app.add_subcommand("targets", "List the targets and Vulkan devices with their precision profiles and features");
   sub->add_flag("--json", *json, "Print JSON instead of text");
   sub->callback([json, &exit_code] {
     targets::ReferenceTarget ref;

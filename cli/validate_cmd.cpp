@@ -31,14 +31,13 @@ void register_validate(CLI::App& app, int& exit_code) {
       }
       if (!o->quiet) {
         const scene::Scene& s = *r.scene;
-        std::cout << f << ": ok: " << (s.name.empty() ? "(unnamed)" : s.name) << " ("
-                  << s.framebuffer.width << "x" << s.framebuffer.height << ", " << s.draws.size()
-                  << " draw" << (s.draws.size() == 1 ? "" : "s") << ")\n"
+        std::cout << f << ": ok: " << (s.name.empty() ? "(unnamed)" : s.name) << " (" << s.framebuffer.width << "x"
+                  << s.framebuffer.height << ", " << s.draws.size() << " draw" << (s.draws.size() == 1 ? "" : "s")
+                  << ")\n"
                   << "  features: " << scene::features(s).to_string() << "\n";
       }
     }
-    if (o->files.size() > 1 && !o->quiet)
-      std::cout << (o->files.size() - bad) << " valid, " << bad << " invalid\n";
+    if (o->files.size() > 1 && !o->quiet) std::cout << (o->files.size() - bad) << " valid, " << bad << " invalid\n";
     exit_code = bad ? 2 : 0;
   });
 }

@@ -29,13 +29,13 @@ struct CampaignOptions {
   std::string target = "reference", profile = "target", dist = "sound";
   std::vector<std::string> inject, env;
   std::uint64_t seed = 1;
-  std::optional<std::uint64_t> cases;   // stop after this many cases (of this shard)
-  std::optional<double> duration_s;     // or after this long
+  std::optional<std::uint64_t> cases;     // stop after this many cases (of this shard)
+  std::optional<double> duration_s;       // or after this long
   std::optional<std::size_t> stop_after;  // or once this many new signatures are found
   int jobs = 1, shard_index = 1, shard_count = 1;
-  int batch = 8;                // cases a worker renders in one submission
-  bool reduce = true;           // reduce the first case of each new signature
-  double reduce_seconds = 60;   // time a reduction may take
+  int batch = 8;               // cases a worker renders in one submission
+  bool reduce = true;          // reduce the first case of each new signature
+  double reduce_seconds = 60;  // time a reduction may take
   bool resume = false, progress = false;
   double timeout_s = 60;
   std::filesystem::path out;
@@ -52,7 +52,6 @@ int run_campaign(const CampaignOptions& o, std::ostream& progress, std::ostream&
 // and target) as one campaign: their cases (each case once, by number), the folders of their
 // new signatures, and results.json recomputed. Returns 0, or 2 with a message when the inputs
 // are not of one campaign or cannot be read.
-int merge_campaigns(const std::vector<std::filesystem::path>& in, const std::filesystem::path& out,
-                    std::ostream& msg);
+int merge_campaigns(const std::vector<std::filesystem::path>& in, const std::filesystem::path& out, std::ostream& msg);
 
 }  // namespace rasterproof::fuzz

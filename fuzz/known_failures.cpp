@@ -33,8 +33,8 @@ bool noperspective_crossing_w0(const scene::Scene& s) {
 
 // lavapipe: a noperspective draw with a primitive crossing w = 0 gives fragments a NaN colour
 // (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-nan.json).
-bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb,
-                                   const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                   const oracles::PrecisionProfile&) {
   if (!noperspective_crossing_w0(s) || fb.color_format != scene::ColorFormat::rgba32f) return false;
   for (const oracles::Violation& x : v.violations) {
     const scene::Vec4 c = fb.color(std::uint32_t(x.x), std::uint32_t(x.y));
@@ -47,8 +47,8 @@ bool lavapipe_noperspective_w0_nan(const scene::Scene& s, const image::Framebuff
 // coordinates outside every convex combination of its vertices' (finite, so a wrong texel)
 // (goldens/known-failures/lavapipe/lavapipe-noperspective-w0-texcoord.json): every violation lies in such a
 // draw.
-bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&,
-                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+bool lavapipe_noperspective_w0_texcoord(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                        const oracles::PrecisionProfile&) {
   for (const oracles::Violation& x : v.violations) {
     if (x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
     const scene::Draw& d = s.draws[std::size_t(x.draw)];
@@ -69,16 +69,16 @@ scene::Scene front_stencil_in_polygon_modes(const scene::Scene& s, bool& any) {
   scene::Scene front = s;
   any = false;
   for (scene::Draw& d : front.draws)
-    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
-        d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) {
+    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill && d.state.stencil &&
+        !(d.state.stencil->back == d.state.stencil->front)) {
       d.state.stencil->back = d.state.stencil->front;
       any = true;
     }
   return front;
 }
 
-bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb,
-                                        const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+bool lavapipe_polygon_mode_back_stencil(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+                                        const oracles::PrecisionProfile& p) {
   bool any = false;
   const scene::Scene front = front_stencil_in_polygon_modes(s, any);
   return any && s.framebuffer.stencil && oracles::judge(front, fb, nullptr, p).clean();
@@ -124,8 +124,8 @@ bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const ima
 // device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
 // (goldens/known-failures/lavapipe/lavapipe-point-outside-view-volume.json). Every violating pixel centre
 // lies within such a point's square (half its size plus one pixel of rasterization latitude).
-bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&,
-                                        const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                        const oracles::PrecisionProfile&) {
   struct Square {
     double x, y, half;
   };
@@ -141,8 +141,8 @@ bool lavapipe_point_outside_view_volume(const scene::Scene& s, const image::Fram
     for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
       const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
       if (!(w > 0) || !(std::abs(x) > w || std::abs(y) > w)) continue;
-      outside.push_back({vp.width / 2 * (x / w) + vp.x + vp.width / 2,
-                         vp.height / 2 * (y / w) + vp.y + vp.height / 2, half});
+      outside.push_back(
+          {vp.width / 2 * (x / w) + vp.x + vp.width / 2, vp.height / 2 * (y / w) + vp.y + vp.height / 2, half});
     }
   }
   if (outside.empty() || v.violations.empty()) return false;
@@ -213,7 +213,8 @@ bool ends_with_degenerate_triangle(const scene::Scene& s, const scene::Draw& d) 
   if (d.topology != scene::Topology::triangle_list) return false;
   const auto clip = pipeline::run_vertex_stage(s, d).vertices;
   std::vector<std::uint32_t> order;
-  if (d.indices) order = *d.indices;
+  if (d.indices)
+    order = *d.indices;
   else
     for (std::uint32_t k = 0; k < clip.size(); ++k) order.push_back(k);
   if (order.size() < 9) return false;
@@ -228,8 +229,8 @@ bool ends_with_degenerate_triangle(const scene::Scene& s, const scene::Draw& d) 
   return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]) == 0;
 }
 
-bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Framebuffer& fb,
-                                       const oracles::Verdict&, const oracles::PrecisionProfile& p) {
+bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+                                       const oracles::PrecisionProfile& p) {
   scene::Scene without = s;
   std::erase_if(without.draws, [&](const scene::Draw& d) { return ends_with_degenerate_triangle(s, d); });
   return without.draws.size() < s.draws.size() && oracles::judge(without, fb, nullptr, p).clean();
@@ -250,8 +251,8 @@ static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mo
 
 }  // namespace
 
-std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile,
-                          const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v) {
+std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
+                          const image::Framebuffer& fb, const oracles::Verdict& v) {
   if (v.clean()) return "";
   const auto applies = [&](const KnownFailure& k) { return target_name.rfind(k.target_prefix, 0) == 0; };
   for (const KnownFailure& k : kKnownFailures)

@@ -24,8 +24,8 @@ namespace rasterproof::fuzz {
 // name starts with its prefix: "vulkan" for lavapipe's) that explain every violation of `v`,
 // the verdict under `profile` on `fb`, the target's render of `s`: the ID or IDs joined by
 // " + ", or "" when none does.
-std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile,
-                          const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v);
+std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
+                          const image::Framebuffer& fb, const oracles::Verdict& v);
 
 // The known failure that explains a Crash (or a Timeout) of the target named `target_name` run
 // with the environment `env` (NAME=VALUE settings over this process's own): the ID, or "". It is

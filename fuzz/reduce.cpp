@@ -46,7 +46,8 @@ class Oracle {
 // primitive keeps its provoking vertex), so that single primitives can be dropped.
 scene::Draw as_list(const scene::Draw& d) {
   std::vector<std::uint32_t> refs;
-  if (d.indices) refs = *d.indices;
+  if (d.indices)
+    refs = *d.indices;
   else
     for (std::uint32_t k = 0; k < d.vertices.position.size(); ++k) refs.push_back(k);
   std::vector<std::uint32_t> order;
@@ -66,8 +67,10 @@ scene::Draw as_list(const scene::Draw& d) {
   }
   scene::Draw out = d;
   out.indices.reset();
-  if (scene::is_triangle(d.topology)) out.topology = scene::Topology::triangle_list;
-  else if (scene::is_line(d.topology)) out.topology = scene::Topology::line_list;
+  if (scene::is_triangle(d.topology))
+    out.topology = scene::Topology::triangle_list;
+  else if (scene::is_line(d.topology))
+    out.topology = scene::Topology::line_list;
   const auto pick = [&](auto& dst, const auto& src) {
     dst.clear();
     if (!src.empty())
@@ -107,8 +110,10 @@ bool drop_draws(scene::Scene& s, Oracle& o) {
       scene::Scene t = s;
       const std::size_t n = std::min(chunk, t.draws.size() - at);
       t.draws.erase(t.draws.begin() + std::ptrdiff_t(at), t.draws.begin() + std::ptrdiff_t(at + n));
-      if (o.attempt(s, std::move(t))) any = true;
-      else at += chunk;
+      if (o.attempt(s, std::move(t)))
+        any = true;
+      else
+        at += chunk;
     }
   return any;
 }
@@ -127,8 +132,10 @@ bool drop_indexed_primitives(scene::Scene& s, std::size_t i, Oracle& o) {
     for (std::size_t at = 0; at < prims() && prims() > chunk;) {
       scene::Scene t = s;
       erase_range(*t.draws[i].indices, at * per, std::min(chunk, prims() - at) * per);
-      if (o.attempt(s, std::move(t))) any = true;
-      else at += chunk;
+      if (o.attempt(s, std::move(t)))
+        any = true;
+      else
+        at += chunk;
     }
   return any;
 }
@@ -146,7 +153,8 @@ bool trim_strip(scene::Scene& s, std::size_t i, Oracle& o) {
       const std::size_t n = s.draws[i].vertices.position.size();
       scene::Scene t = s;
       scene::Vertices& v = t.draws[i].vertices;
-      for (auto* a : {&v.position, &v.color}) if (a->size() == n) a->resize(n - chunk);
+      for (auto* a : {&v.position, &v.color})
+        if (a->size() == n) a->resize(n - chunk);
       if (v.normal.size() == n) v.normal.resize(n - chunk);
       if (v.uv.size() == n) v.uv.resize(n - chunk);
       if (v.world_position.size() == n) v.world_position.resize(n - chunk);
@@ -175,8 +183,10 @@ bool drop_primitives(scene::Scene& s, Oracle& o) {
       for (std::size_t at = 0; at < prims() && prims() > chunk;) {
         scene::Scene t = s;
         t.draws[i] = without_primitives(s.draws[i], at, std::min(chunk, prims() - at));
-        if (o.attempt(s, std::move(t))) any = true;
-        else at += chunk;
+        if (o.attempt(s, std::move(t)))
+          any = true;
+        else
+          at += chunk;
       }
   }
   return any;
@@ -187,8 +197,10 @@ bool drop_lights(scene::Scene& s, Oracle& o) {
   for (std::size_t i = 0; i < s.lights.size();) {
     scene::Scene t = s;
     t.lights.erase(t.lights.begin() + std::ptrdiff_t(i));
-    if (o.attempt(s, std::move(t))) any = true;
-    else ++i;
+    if (o.attempt(s, std::move(t)))
+      any = true;
+    else
+      ++i;
   }
   return any;
 }
@@ -201,7 +213,9 @@ bool reset_draw_state(scene::Scene& s, Oracle& o) {
       [](scene::Draw& x) { x.state.stencil.reset(); },
       [](scene::Draw& x) { x.state.alpha_test.reset(); },
       [](scene::Draw& x) { x.state.depth.reset(); },
-      [](scene::Draw& x) { if (x.state.depth) x.state.depth->bias.reset(); },
+      [](scene::Draw& x) {
+        if (x.state.depth) x.state.depth->bias.reset();
+      },
       [](scene::Draw& x) { x.texture.reset(); },
       [](scene::Draw& x) { x.shading.reset(); },
       [](scene::Draw& x) { x.vertices.color.clear(); },
@@ -227,8 +241,10 @@ bool reset_scene_state(scene::Scene& s, Oracle& o) {
   bool any = false;
   for (int k = 0; k < 2; ++k) {
     scene::Scene t = s;
-    if (k == 0) t.scissor.reset();
-    else t.viewport.reset();
+    if (k == 0)
+      t.scissor.reset();
+    else
+      t.viewport.reset();
     any = o.attempt(s, std::move(t)) || any;
   }
   return any;
@@ -271,15 +287,24 @@ bool simplify_coordinates(scene::Scene& s, Oracle& o) {
   const auto vertices = [&](std::size_t i) -> const scene::Vertices& { return s.draws[i].vertices; };
   for (std::size_t i = 0; i < s.draws.size(); ++i)
     for (std::size_t k = 0; k < vertices(i).position.size(); ++k) {
-      any = simplify_attribute<scene::Vec4>(s, i, k, [](scene::Vertices& x) -> auto& { return x.position; }, o) || any;
+      any = simplify_attribute<scene::Vec4>(
+                s, i, k, [](scene::Vertices & x) -> auto& { return x.position; }, o) ||
+            any;
       if (k < vertices(i).color.size())
-        any = simplify_attribute<scene::Vec4>(s, i, k, [](scene::Vertices& x) -> auto& { return x.color; }, o) || any;
+        any = simplify_attribute<scene::Vec4>(
+                  s, i, k, [](scene::Vertices & x) -> auto& { return x.color; }, o) ||
+              any;
       if (k < vertices(i).uv.size())
-        any = simplify_attribute<scene::Vec2>(s, i, k, [](scene::Vertices& x) -> auto& { return x.uv; }, o) || any;
+        any = simplify_attribute<scene::Vec2>(
+                  s, i, k, [](scene::Vertices & x) -> auto& { return x.uv; }, o) ||
+              any;
       if (k < vertices(i).normal.size())
-        any = simplify_attribute<scene::Vec3>(s, i, k, [](scene::Vertices& x) -> auto& { return x.normal; }, o) || any;
+        any = simplify_attribute<scene::Vec3>(
+                  s, i, k, [](scene::Vertices & x) -> auto& { return x.normal; }, o) ||
+              any;
       if (k < vertices(i).world_position.size())
-        any = simplify_attribute<scene::Vec3>(s, i, k, [](scene::Vertices& x) -> auto& { return x.world_position; }, o) ||
+        any = simplify_attribute<scene::Vec3>(
+                  s, i, k, [](scene::Vertices & x) -> auto& { return x.world_position; }, o) ||
               any;
     }
   return any;
@@ -321,9 +346,7 @@ scene::Scene reduce_with(scene::Scene s, Oracle& o) {
 }  // namespace
 
 std::string SceneSize::str() const {
-  const auto n = [](std::size_t k, const char* what) {
-    return std::to_string(k) + " " + what + (k == 1 ? "" : "s");
-  };
+  const auto n = [](std::size_t k, const char* what) { return std::to_string(k) + " " + what + (k == 1 ? "" : "s"); };
   return n(draws, "draw") + ", " + n(primitives, "primitive") + ", " + n(lights, "light") + ", " +
          std::to_string(json_bytes) + " bytes";
 }
@@ -340,7 +363,8 @@ SceneSize scene_size(const scene::Scene& s) {
   return z;
 }
 
-scene::Scene reduce_scene(scene::Scene s, const StillFails& still_fails, const ReduceBudget& budget, ReduceStats* stats) {
+scene::Scene reduce_scene(scene::Scene s, const StillFails& still_fails, const ReduceBudget& budget,
+                          ReduceStats* stats) {
   ReduceStats local;
   ReduceStats& st = stats ? *stats : local;
   Oracle o(still_fails, budget, st);

@@ -1,8 +1,8 @@
 #include "gate/gate.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
-#include <array>
 #include <set>
 
 #include "gate/pool.hpp"
@@ -44,9 +44,9 @@ void print_progress(std::ostream& out, const Counts& n, std::size_t done, std::s
   for (std::size_t i = 0; i < reports::kStatusCount; ++i)
     if (reports::is_regression(Status(i))) bad += n[i];
   char line[160];
-  std::snprintf(line, sizeof line, "\r[%zu/%zu] %zu pass, %zu expected, %zu skip, %zu regressed  %-40.40s",
-                done, total, n[std::size_t(Status::pass)] + n[std::size_t(Status::flake)],
-                n[std::size_t(Status::expected_fail)], n[std::size_t(Status::skip)], bad, last.c_str());
+  std::snprintf(line, sizeof line, "\r[%zu/%zu] %zu pass, %zu expected, %zu skip, %zu regressed  %-40.40s", done, total,
+                n[std::size_t(Status::pass)] + n[std::size_t(Status::flake)], n[std::size_t(Status::expected_fail)],
+                n[std::size_t(Status::skip)], bad, last.c_str());
   out << line << std::flush;
 }
 
@@ -169,8 +169,8 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
     std::optional<reports::CaseResult> final_result;
     if (p.attempts == 1) {
       const BaselineEntry* e = ex.baseline.find(cases[i].name);
-      const std::optional<Status> st =
-          res.bad_input ? std::optional<Status>(Status::fail) : classify(res.status, e, ex.flakes.matches(cases[i].name));
+      const std::optional<Status> st = res.bad_input ? std::optional<Status>(Status::fail)
+                                                     : classify(res.status, e, ex.flakes.matches(cases[i].name));
       if (e) {
         res.expected = e->status;
         res.known_failure = e->known_failure;
@@ -213,10 +213,15 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
       r.cases.push_back(std::move(c));
     }
   }
-  if (run.interrupted) r.warnings.push_back("interrupted after " + std::to_string(done_count) + " of " +
-                                            std::to_string(cases.size()) + " scenes");
+  if (run.interrupted)
+    r.warnings.push_back("interrupted after " + std::to_string(done_count) + " of " + std::to_string(cases.size()) +
+                         " scenes");
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  run.exit_code = run.interrupted ? 130 : r.any_bad_input() ? 2 : r.regressions() ? 1 : !worker_problems.empty() ? 3 : 0;
+  run.exit_code = run.interrupted            ? 130
+                  : r.any_bad_input()        ? 2
+                  : r.regressions()          ? 1
+                  : !worker_problems.empty() ? 3
+                                             : 0;
   return run;
 }
 

@@ -26,12 +26,12 @@ struct GateOptions {
   std::optional<std::filesystem::path> baseline, flakes, skips;
   int shard_index = 1, shard_count = 1;
   int jobs = 1;
-  double timeout_s = 60;  // per scene
-  int retries = 2;        // reruns of an unexpected failure
+  double timeout_s = 60;         // per scene
+  int retries = 2;               // reruns of an unexpected failure
   std::vector<std::string> env;  // NAME=VALUE for the target (the workers' environment)
-  bool progress = false;  // a progress line on `progress_out` (a terminal)
-  std::string command;    // the command line, recorded in the results
-  std::string program;    // this program's path: workers run `program gate-worker ...`
+  bool progress = false;         // a progress line on `progress_out` (a terminal)
+  std::string command;           // the command line, recorded in the results
+  std::string program;           // this program's path: workers run `program gate-worker ...`
   // With a report: each scene's worker writes its report folder, REPORT/cases/SLUG
   // (reports/case_artifacts.hpp, reports::case_slug).
   std::optional<std::filesystem::path> report_dir;
@@ -51,7 +51,6 @@ GateRun run_gate(const GateOptions& options, std::ostream& progress_out);
 // The status of a scene from its first outcome (Pass, Fail, Skip, Crash or Timeout), its
 // baseline entry and whether the flakes list names it; nullopt when it is an unexpected failure
 // that a rerun must decide.
-std::optional<reports::Status> classify(reports::Status outcome, const BaselineEntry* expected,
-                                        bool listed_flaky);
+std::optional<reports::Status> classify(reports::Status outcome, const BaselineEntry* expected, bool listed_flaky);
 
 }  // namespace rasterproof::gate

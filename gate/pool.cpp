@@ -57,14 +57,17 @@ bool stop_requested() { return g_stop != 0; }
 
 WorkerPool::WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s, double start_timeout_s,
                        std::vector<std::string> env)
-    : argv_(std::move(argv)), timeout_s_(timeout_s), start_timeout_s_(start_timeout_s),
+    : argv_(std::move(argv)),
+      timeout_s_(timeout_s),
+      start_timeout_s_(start_timeout_s),
       workers_(std::size_t(std::max(1, jobs))) {
   // The workers' environment: this process's, with the given settings replacing any of the same name.
   std::vector<std::string> names;
   for (const std::string& e : env) names.push_back(e.substr(0, e.find('=') + 1));
   for (char** p = environ; *p; ++p) {
     const std::string e(*p);
-    const bool replaced = std::any_of(names.begin(), names.end(), [&](const std::string& n) { return e.rfind(n, 0) == 0; });
+    const bool replaced =
+        std::any_of(names.begin(), names.end(), [&](const std::string& n) { return e.rfind(n, 0) == 0; });
     if (!replaced) env_.push_back(e);
   }
   for (const std::string& e : env) env_.push_back(e);
@@ -75,7 +78,11 @@ WorkerPool::~WorkerPool() { stop(); }
 bool WorkerPool::spawn(Worker& w) {
   int in[2], out[2], err[2];
   if (pipe2(in, O_CLOEXEC) != 0) return false;
-  if (pipe2(out, O_CLOEXEC) != 0) { ::close(in[0]); ::close(in[1]); return false; }
+  if (pipe2(out, O_CLOEXEC) != 0) {
+    ::close(in[0]);
+    ::close(in[1]);
+    return false;
+  }
   if (pipe2(err, O_CLOEXEC) != 0) {
     for (int fd : {in[0], in[1], out[0], out[1]}) ::close(fd);
     return false;
@@ -339,8 +346,10 @@ std::optional<Finished> WorkerPool::next() {
       if (reaped(w)) continue;
       if (w.job && Clock::now() > w.deadline) {
         const double limit = job_timeout(*w.job);
-        worker_died(w, "no result within " + std::to_string(limit).substr(0, std::to_string(limit).find('.') + 2) +
-                           " s: the worker was killed", reports::Status::timeout);
+        worker_died(w,
+                    "no result within " + std::to_string(limit).substr(0, std::to_string(limit).find('.') + 2) +
+                        " s: the worker was killed",
+                    reports::Status::timeout);
       }
     }
   }

@@ -5,8 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include "scene/fnv.hpp"
 #include "pipeline/render.hpp"
+#include "scene/fnv.hpp"
 #include "scene/json.hpp"
 
 namespace rasterproof::gate {
@@ -98,7 +98,8 @@ ReferenceImagesReport compare_reference_images(const Suite& suite, bool write, c
     if (it == old.end()) {
       rep.changes.push_back({ImageChange::Kind::added, c.name, "", d, -1});
     } else if (it->second != d) {
-      rep.changes.push_back({ImageChange::Kind::changed, c.name, it->second, d, pixels_differ(fb, png_of(suite, c.name))});
+      rep.changes.push_back(
+          {ImageChange::Kind::changed, c.name, it->second, d, pixels_differ(fb, png_of(suite, c.name))});
     }
     std::error_code ec;
     if (write && (it == old.end() || it->second != d || !fs::exists(png_of(suite, c.name), ec))) {

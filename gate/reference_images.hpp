@@ -37,7 +37,6 @@ struct ReferenceImagesReport {
   std::size_t scenes = 0;
 };
 
-ReferenceImagesReport compare_reference_images(const Suite& suite, bool write,
-                                               const pipeline::FaultSet& inject = {});
+ReferenceImagesReport compare_reference_images(const Suite& suite, bool write, const pipeline::FaultSet& inject = {});
 
 }  // namespace rasterproof::gate

@@ -19,7 +19,7 @@ namespace {
 
 // A case whose folder is rendered again: a scene file or a campaign's generated case.
 struct RenderJob {
-  std::size_t page = 0;     // the page it is for
+  std::size_t page = 0;  // the page it is for
   std::string name, path;
   nlohmann::json generate;  // {"seed", "dist"} or null
   fs::path dir;
@@ -45,7 +45,8 @@ void render_folders(std::vector<RenderJob>& jobs, const WorkerConfig& wc, const 
     if (!jobs[i].generate.is_null()) j.request["generate"] = jobs[i].generate;
     pool.submit(std::move(j));
   }
-  msg << "rasterproof report: rendering the images of " << jobs.size() << " case(s) on " << pool.hello().value("target", wc.target) << "\n";
+  msg << "rasterproof report: rendering the images of " << jobs.size() << " case(s) on "
+      << pool.hello().value("target", wc.target) << "\n";
   while (auto f = pool.next()) jobs[f->id].result = std::move(f->result);
   if (!pool.interrupted()) pool.finish();
   pool.stop();
@@ -102,7 +103,8 @@ int write_report(const reports::RunResults& r, const ReportOptions& o, std::ostr
     for (const RenderJob& j : jobs)
       if (j.result)
         pages[j.page].facts.emplace_back("images", "rendered again by `rasterproof report` (" +
-                                                       std::string(reports::to_string(j.result->status)) + " this time)");
+                                                       std::string(reports::to_string(j.result->status)) +
+                                                       " this time)");
     reports::write_run_report(r, o.out, pages);
     if (!write_json(o.out / "results.json", reports::to_json(r), msg)) return 3;
   } catch (const std::exception& e) {
@@ -182,8 +184,9 @@ int write_campaign_report(const fs::path& campaign, const ReportOptions& o, std:
     CampaignPage p;
     p.line = &line;
     p.page.slug = reports::case_slug("case-" + std::to_string(k));
-    p.page.result = result_of_line(line, "case " + std::to_string(k) + " (seed " + std::to_string(line.value("seed", 0)) + ", " +
-                                              line.value("dist", "") + ")");
+    p.page.result =
+        result_of_line(line, "case " + std::to_string(k) + " (seed " + std::to_string(line.value("seed", 0)) + ", " +
+                                 line.value("dist", "") + ")");
     facts.emplace_back("case", std::to_string(k));
     facts.emplace_back("seed", std::to_string(line.value("seed", 0)));
     facts.emplace_back("distribution", line.value("dist", ""));
@@ -196,8 +199,9 @@ int write_campaign_report(const fs::path& campaign, const ReportOptions& o, std:
   for (const nlohmann::json& f : res.value("failures", nlohmann::json::array())) {
     const auto it = by_case.find(f.value("first_case", std::uint64_t{0}));
     if (it == by_case.end()) continue;
-    const std::size_t orig = add_case(*it->second, {{"signature", f.value("signature", "")},
-                                                    {"cases with this signature", std::to_string(f.value("count", 0))}});
+    const std::size_t orig = add_case(
+        *it->second,
+        {{"signature", f.value("signature", "")}, {"cases with this signature", std::to_string(f.value("count", 0))}});
     const fs::path minimal = campaign / f.value("dir", "") / "minimal.json";
     if (!fs::exists(minimal)) continue;
     CampaignPage m;
@@ -262,7 +266,8 @@ int report_from_saved(const fs::path& results, const ReportOptions& o, std::ostr
     msg << "rasterproof report: " << file.string() << " is not JSON\n";
     return 2;
   }
-  if (j.contains("rasterproof_campaign")) return write_campaign_report(file.parent_path().empty() ? "." : file.parent_path(), o, msg);
+  if (j.contains("rasterproof_campaign"))
+    return write_campaign_report(file.parent_path().empty() ? "." : file.parent_path(), o, msg);
   if (!j.contains("rasterproof_results")) {
     msg << "rasterproof report: " << file.string() << " is neither a gate's results (--json) nor a campaign's\n";
     return 2;

@@ -25,8 +25,8 @@ struct ReportOptions {
   std::filesystem::path out;
   ReportRender render = ReportRender::failing;
   int jobs = 1;
-  double timeout_s = 300;  // per case rendered
-  std::string program;     // this program: workers run `program gate-worker ...`
+  double timeout_s = 300;        // per case rendered
+  std::string program;           // this program: workers run `program gate-worker ...`
   std::vector<std::string> env;  // NAME=VALUE for the target (a run's own are added)
 };
 

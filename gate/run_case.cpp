@@ -52,9 +52,9 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
   }
 }
 
-reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
-                             const std::string& name, const std::filesystem::path& scene_file,
-                             std::size_t max_violations, const std::filesystem::path* artifacts) {
+reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile, const std::string& name,
+                             const std::filesystem::path& scene_file, std::size_t max_violations,
+                             const std::filesystem::path* artifacts) {
   const auto t0 = Clock::now();
   scene::LoadResult lr = scene::load_scene_file(scene_file);
   if (!lr.ok()) {

@@ -32,17 +32,16 @@ reports::CaseResult run_scene(targets::Target& target, const oracles::PrecisionP
 // `exact_split` false (campaigns) skips the reference render: the verdict is the same, but every
 // passing pixel counts as permitted (CaseResult::exact is 0).
 std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracles::PrecisionProfile& profile,
-                                            const std::vector<std::string>& names,
-                                            std::span<const scene::Scene> scenes, bool exact_split = true,
-                                            std::size_t max_violations = 5);
+                                            const std::vector<std::string>& names, std::span<const scene::Scene> scenes,
+                                            bool exact_split = true, std::size_t max_violations = 5);
 
 // The verdict in the result: pixel counts, Pass or Fail, every reason, the first
 // `max_violations` violations.
 void record_verdict(const oracles::Verdict& v, std::size_t max_violations, reports::CaseResult& c);
 
 // The first `max_violations` violations are kept in the result.
-reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile,
-                             const std::string& name, const std::filesystem::path& scene_file,
-                             std::size_t max_violations = 5, const std::filesystem::path* artifacts = nullptr);
+reports::CaseResult run_case(targets::Target& target, const oracles::PrecisionProfile& profile, const std::string& name,
+                             const std::filesystem::path& scene_file, std::size_t max_violations = 5,
+                             const std::filesystem::path* artifacts = nullptr);
 
 }  // namespace rasterproof::gate

@@ -22,7 +22,7 @@ struct SuiteCase {
 
 struct Suite {
   std::filesystem::path root;
-  std::vector<SuiteCase> cases;  // sorted by name
+  std::vector<SuiteCase> cases;     // sorted by name
   std::vector<std::string> groups;  // the folders with a manifest, with their "about" line
 };
 

@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <filesystem>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,16 +13,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "gate/fd_io.hpp"
 #include "fuzz/campaign_scene.hpp"
+#include "gate/fd_io.hpp"
 #include "gate/reduce_case.hpp"
 #include "gate/run_case.hpp"
-#include "pipeline/render.hpp"
-#include "scene/image.hpp"
-#include "scene/json.hpp"
 #include "oracles/profile.hpp"
 #include "pipeline/faults.hpp"
+#include "pipeline/render.hpp"
 #include "pipeline/viewport.hpp"
+#include "scene/image.hpp"
+#include "scene/json.hpp"
 #include "targets/target.hpp"
 
 namespace rasterproof::gate {
@@ -30,11 +30,12 @@ namespace rasterproof::gate {
 namespace {
 
 // Writes one line to `fd` in full; false when the gate has gone.
-bool write_line(int fd, const nlohmann::json& j) { return write_all(fd, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n"); }
+bool write_line(int fd, const nlohmann::json& j) {
+  return write_all(fd, j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
 
 // Builds the target and the profile the config names; on failure says why.
-std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionProfile& profile,
-                                      std::string& error) {
+std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionProfile& profile, std::string& error) {
   targets::TargetOptions opt;
   for (const std::string& name : c.inject) {
     const auto f = pipeline::fault_from_name(name);
@@ -74,7 +75,8 @@ reports::CaseResult run_generated(targets::Target& target, const oracles::Precis
 // {"batch": [{"seed": S, "dist": D, "name": N}, ...]}: many generated cases rendered in one
 // submission (Target::render_many), each judged without the reference's exact / permitted split
 // (gate/run_case.hpp); their results in order.
-nlohmann::json run_batch(targets::Target& target, const oracles::PrecisionProfile& profile, const nlohmann::json& batch) {
+nlohmann::json run_batch(targets::Target& target, const oracles::PrecisionProfile& profile,
+                         const nlohmann::json& batch) {
   const auto t0 = Clock::now();
   std::vector<scene::Scene> scenes;
   std::vector<std::string> names;
@@ -130,16 +132,19 @@ nlohmann::json run_reduce(targets::Target& target, const oracles::PrecisionProfi
   }
   return {{"result", reports::to_json(r.result)},
           {"reduced", nlohmann::json::parse(scene::to_json_string(r.scene))},
-          {"reduce", {{"tests", r.stats.tests}, {"accepted", r.stats.accepted}, {"seconds", since(t0)},
-                      {"budget_exhausted", r.stats.budget_exhausted},
-                      {"size_before", fuzz::scene_size(s).str()}, {"size_after", fuzz::scene_size(r.scene).str()}}}};
+          {"reduce",
+           {{"tests", r.stats.tests},
+            {"accepted", r.stats.accepted},
+            {"seconds", since(t0)},
+            {"budget_exhausted", r.stats.budget_exhausted},
+            {"size_before", fuzz::scene_size(s).str()},
+            {"size_after", fuzz::scene_size(r.scene).str()}}}};
 }
 
 }  // namespace
 
 std::vector<std::string> worker_arguments(const WorkerConfig& c) {
-  std::vector<std::string> a = {"--target", c.target, "--profile", c.profile, "--timeout",
-                                std::to_string(c.timeout_s)};
+  std::vector<std::string> a = {"--target", c.target, "--profile", c.profile, "--timeout", std::to_string(c.timeout_s)};
   for (const std::string& f : c.inject) {
     a.push_back("--inject");
     a.push_back(f);
@@ -158,8 +163,7 @@ int worker_main(const WorkerConfig& config, int result_fd) {
     write_line(result_fd, {{"hello", false}, {"error", error}});
     return 2;
   }
-  if (!write_line(result_fd, {{"hello", true}, {"target", target->name()}, {"profile", profile.name}}))
-    return 3;
+  if (!write_line(result_fd, {{"hello", true}, {"target", target->name()}, {"profile", profile.name}})) return 3;
   std::string line;
   while (std::getline(std::cin, line)) {
     if (line.empty()) continue;
@@ -171,10 +175,16 @@ int worker_main(const WorkerConfig& config, int result_fd) {
     nlohmann::json reply;
     const std::filesystem::path dir = req.value("artifacts", "");
     const std::filesystem::path* artifacts = dir.empty() ? nullptr : &dir;
-    if (req.contains("batch")) reply = {{"results", run_batch(*target, profile, req["batch"])}};
-    else if (req.contains("reduce")) reply = run_reduce(*target, profile, req.value("name", ""), req["reduce"]);
-    else if (req.contains("generate")) reply = {{"result", reports::to_json(run_generated(*target, profile, req.value("name", ""), req["generate"], artifacts))}};
-    else reply = {{"result", reports::to_json(run_case(*target, profile, req.value("name", ""), req.value("path", ""), 5, artifacts))}};
+    if (req.contains("batch"))
+      reply = {{"results", run_batch(*target, profile, req["batch"])}};
+    else if (req.contains("reduce"))
+      reply = run_reduce(*target, profile, req.value("name", ""), req["reduce"]);
+    else if (req.contains("generate"))
+      reply = {{"result",
+                reports::to_json(run_generated(*target, profile, req.value("name", ""), req["generate"], artifacts))}};
+    else
+      reply = {{"result", reports::to_json(
+                              run_case(*target, profile, req.value("name", ""), req.value("path", ""), 5, artifacts))}};
     reply["id"] = req["id"];
     if (!write_line(result_fd, reply)) return 3;
   }

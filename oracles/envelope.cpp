@@ -17,7 +17,7 @@ namespace rasterproof::oracles {
 
 namespace {
 
-constexpr int kTile = kEnvelopeTile;  // binning tile, pixels
+constexpr int kTile = kEnvelopeTile;   // binning tile, pixels
 constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 
 Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
@@ -61,12 +61,9 @@ void alpha_test(const scene::AlphaTest& at, Iv a, bool unorm8, const Relax& rela
 
 }  // namespace
 
-void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
-                            std::vector<PixelFragment>& out) {
+void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, std::vector<PixelFragment>& out) {
   out.clear();
-  if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) ||
-      y >= std::int32_t(s_.framebuffer.height))
-    return;
+  if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) || y >= std::int32_t(s_.framebuffer.height)) return;
   const std::span<const int> bin = this->bin(std::size_t(y / kTile) * std::size_t(tiles_x_) + std::size_t(x / kTile));
   std::vector<EdgeKey>& keys = keys_;
   keys.clear();
@@ -99,8 +96,8 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax,
     f.prim = i;
     f.cover = v.cover;
     EdgeKey k{0, 0, false};
-    if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild &&
-        !t.cap_may && std::popcount(unsigned(v.undecided_edges)) == 1) {
+    if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild && !t.cap_may &&
+        std::popcount(unsigned(v.undecided_edges)) == 1) {
       const int e = std::countr_zero(unsigned(v.undecided_edges));
       k = {t.v[(e + 1) % 3].key, t.v[(e + 2) % 3].key, true};
       for (std::size_t j = 0; j < out.size(); ++j) {
@@ -185,8 +182,8 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
       if (e.finite()) e = to_float32(e, UnormRounding::nearest);
   const ShaderPrecision pr = shader_precision(p_);
   const LightingIv lm = make_lighting_iv(s_, *d.shading, pr);
-  const bool has_normals = d.vertices.normal.size() == d.vertices.position.size() ||
-                           d.shading->normals == scene::NormalSource::average;
+  const bool has_normals =
+      d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
   const Iv3 P{v[0], v[1], v[2]};
   Iv3 N;
   if (has_normals) {
@@ -325,7 +322,8 @@ Iv SceneOracle::tex_lod(int pi, std::int32_t x, std::int32_t y) {
       std::array<TexCoordBox, 6> b;
       const int n = tex_coords(pi, x0 + i, y0 + j, true, b);
       ok = n > 0;
-      for (int k = 1; k < n; ++k) b[0].s = hull(b[0].s, b[std::size_t(k)].s), b[0].t = hull(b[0].t, b[std::size_t(k)].t);
+      for (int k = 1; k < n; ++k)
+        b[0].s = hull(b[0].s, b[std::size_t(k)].s), b[0].t = hull(b[0].t, b[std::size_t(k)].t);
       q[i][j] = b[0];
     }
   Iv lambda = Iv::entire();
@@ -355,11 +353,12 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
     return c;
   }
   const bool reference = p_.attribute_rounds_to_float;
-  if (d.shading && d.shading->model != scene::ShadingModel::unlit &&
-      d.shading->model != scene::ShadingModel::gouraud) {
+  if (d.shading && d.shading->model != scene::ShadingModel::unlit && d.shading->model != scene::ShadingModel::gouraud) {
     const PrimSetup& su = setup_[std::size_t(pi)];
-    if (su.flat_lit) c = su.lit;
-    else if (t.kind == PrimKind::triangle) c = phong_color(pi, x, y);
+    if (su.flat_lit)
+      c = su.lit;
+    else if (t.kind == PrimKind::triangle)
+      c = phong_color(pi, x, y);
     else {
       // Phong on lines and points: not modelled; lit RGB is in [0, 1], alpha (material alpha
       // times the interpolated vertex alpha, which a line may extrapolate) unbounded.
@@ -399,8 +398,10 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
         } else {
           f = hull(h, t.v[0].color[k] + tt * (t.v[1].color[k] - t.v[0].color[k]));
         }
-        if (!f.finite()) f = Iv::entire();
-        else f = widen(f, p_.attribute_ulps * 0x1p-24 * f.mag());
+        if (!f.finite())
+          f = Iv::entire();
+        else
+          f = widen(f, p_.attribute_ulps * 0x1p-24 * f.mag());
       }
       c[k] = widen(f, p_.attribute_abs_error);
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
@@ -473,8 +474,7 @@ PixelEnvelope SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax&
   return env;
 }
 
-FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x, std::int32_t y,
-                                          const Relax& relax) {
+FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax) {
   const Prim& t = prims_[std::size_t(f.prim)];
   const scene::State& st = s_.draws[std::size_t(t.draw)].state;
   const scene::Framebuffer& fbd = s_.framebuffer;
@@ -563,8 +563,10 @@ void SceneOracle::evaluate(std::int32_t x, std::int32_t y, const Relax& relax, P
   cur.assign(1, init);
   for (std::size_t i = 0; i < frags_.size();) {
     const std::size_t j = unordered_group_end(i);
-    if (j - i == 1) apply_fragment(frags_[i], x, y, relax, cur);
-    else apply_unordered(i, j, x, y, relax, cur);
+    if (j - i == 1)
+      apply_fragment(frags_[i], x, y, relax, cur);
+    else
+      apply_unordered(i, j, x, y, relax, cur);
     i = j;
   }
   texture_hull_ = false;

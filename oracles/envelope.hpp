@@ -26,8 +26,8 @@
 #include <array>
 #include <bitset>
 #include <cmath>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -64,19 +64,19 @@ struct PixelEnvelope {
 struct PixelFragment {
   int prim = 0;  // index into SceneOracle::prims()
   Cover cover = Cover::must;
-  int pair = -1;  // pair id at this pixel, or -1
+  int pair = -1;          // pair id at this pixel, or -1
   std::uint8_t role = 0;  // 0: first of its pair, 1: second
 };
 
 // What to relax when explaining a violation (judge.cpp): each relaxation admits more.
 struct Relax {
-  int coverage_may_prim = -1;   // this primitive's verdict becomes MAY (even MUST_NOT)
+  int coverage_may_prim = -1;  // this primitive's verdict becomes MAY (even MUST_NOT)
   bool all_coverage_may = false;
-  bool depth_may = false;       // every depth test MAY pass or fail
-  bool alpha_may = false;       // every alpha test MAY pass or fail
-  bool stencil_any = false;     // the stencil plane is not judged
-  int pairs = 0;                // shared-edge pairs: 0 exactly once, 1 both cover, 2 neither
-  bool texture_hull = false;    // a textured fragment's texture value: its draw's texel hull
+  bool depth_may = false;     // every depth test MAY pass or fail
+  bool alpha_may = false;     // every alpha test MAY pass or fail
+  bool stencil_any = false;   // the stencil plane is not judged
+  int pairs = 0;              // shared-edge pairs: 0 exactly once, 1 both cover, 2 neither
+  bool texture_hull = false;  // a textured fragment's texture value: its draw's texel hull
   bool operator==(const Relax&) const = default;
 };
 
@@ -162,8 +162,7 @@ class SceneOracle {
   const std::vector<int>& format_bounded_draws() const { return format_bounded_; }
 
   // Fragments at pixel (x, y) in draw order (with pairs marked).
-  void fragments(std::int32_t x, std::int32_t y, const Relax& relax,
-                 std::vector<PixelFragment>& out);
+  void fragments(std::int32_t x, std::int32_t y, const Relax& relax, std::vector<PixelFragment>& out);
   PixelEnvelope evaluate(std::int32_t x, std::int32_t y, const Relax& relax = {});
   // The same into `out`, reusing its storage (the judge's loop).
   void evaluate(std::int32_t x, std::int32_t y, const Relax& relax, PixelEnvelope& out);
@@ -225,17 +224,17 @@ class SceneOracle {
   struct PrimSetup {
     BaryBox box;
     std::array<double, 4> color_err0{}, color_err_pos{};  // err = err0 + err_pos (|x|+|y|)
-    double depth_g = 0;                                    // depth's gradient term
-    double grad[3] = {}, wratio = 1;                       // |grad b_k|_1, max/min 1/w
-    double wgrad = 0;  // sum_k |1/w_k - 1/w_0| |grad b_k|_1 / min 1/w (perspective; 0 otherwise)
-    std::array<Iv, 4> dcolor1, dcolor2;                    // c1 - c0, c2 - c0
-    Iv dz1, dz2;                                           // z1 - z0, z2 - z0
-    bool flat_lit = false;                                 // flat lighting: lit once
-    std::array<Iv, 4> lit;                                 // ... its colour
+    double depth_g = 0;                                   // depth's gradient term
+    double grad[3] = {}, wratio = 1;                      // |grad b_k|_1, max/min 1/w
+    double wgrad = 0;                    // sum_k |1/w_k - 1/w_0| |grad b_k|_1 / min 1/w (perspective; 0 otherwise)
+    std::array<Iv, 4> dcolor1, dcolor2;  // c1 - c0, c2 - c0
+    Iv dz1, dz2;                         // z1 - z0, z2 - z0
+    bool flat_lit = false;               // flat lighting: lit once
+    std::array<Iv, 4> lit;               // ... its colour
   };
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
-  std::vector<std::optional<TextureDraw>> tex_;  // per draw (textured): texture_envelope.hpp
+  std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
   // Texturing per sample (texture_envelope.hpp): the texture input at a pixel (`quad`: as a
   // neighbour in a derivative, unrounded too), its (s, t) boxes (0: not modelled) and lambda.
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
@@ -280,11 +279,9 @@ class SceneOracle {
   // to the coverage statistics (samples_fast).
   // fast_block_wide: the same kernel compiled for AVX2 (KernelIsa), the same values.
   template <int kMode, bool kDepth>
-  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
-                  std::uint16_t mask);
+  void fast_block(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count, std::uint16_t mask);
   template <int kMode, bool kDepth>
-  void fast_block_wide(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
-                       std::uint16_t mask);
+  void fast_block_wide(int prim, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count, std::uint16_t mask);
   int memo_prim_ = -1;
   std::int32_t memo_x_ = 0, memo_y_ = 0;
   std::array<Iv, 3> memo_b_;

@@ -50,8 +50,8 @@ std::vector<const ScreenVertex*> polygon_vertices(const std::vector<Prim>& prims
     for (const ScreenVertex& v : prims[i].v) {
       bool seen = false;
       for (const ScreenVertex* q : pv)
-        seen = seen || (q->xlo == v.xlo && q->xhi == v.xhi && q->ylo == v.ylo && q->yhi == v.yhi &&
-                        q->z.lo == v.z.lo && q->z.hi == v.z.hi);
+        seen = seen || (q->xlo == v.xlo && q->xhi == v.xhi && q->ylo == v.ylo && q->yhi == v.yhi && q->z.lo == v.z.lo &&
+                        q->z.hi == v.z.hi);
       if (!seen) pv.push_back(&v);
     }
   return pv;
@@ -128,8 +128,10 @@ void SceneOracle::classify_textured_draws() {
     const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
                      dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
     const auto& sm = s_.samplers.find(dr.texture->sampler);
-    if (sm != s_.samplers.end() && sm->second.anisotropy > 1) format_bounded_.push_back(int(d));
-    else if (!texture_inputs_complete(dr) || !tri || sm == s_.samplers.end()) unmodelled_.push_back(int(d));
+    if (sm != s_.samplers.end() && sm->second.anisotropy > 1)
+      format_bounded_.push_back(int(d));
+    else if (!texture_inputs_complete(dr) || !tri || sm == s_.samplers.end())
+      unmodelled_.push_back(int(d));
     tex_[d] = prepare_texture(s_, *dr.texture);
   }
 }
@@ -182,8 +184,10 @@ void SceneOracle::set_depth_bias() {
     // Not finite over the candidates (a polygon triangle whose area may be 0): any offset; the
     // device computes its own m (seed huge-7388: the reference finds a proper triangle, m finite).
     if (!o.finite()) o = Iv::entire();
-    if (b.clamp > 0) o = min(o, Iv(b.clamp));
-    else if (b.clamp < 0) o = max(o, Iv(b.clamp));
+    if (b.clamp > 0)
+      o = min(o, Iv(b.clamp));
+    else if (b.clamp < 0)
+      o = max(o, Iv(b.clamp));
     for (std::size_t i = i0; i < i1; ++i) prims_[i].depth_bias = o;
     i0 = i1;
   }
@@ -313,7 +317,8 @@ void SceneOracle::set_clear_state() {
   const bool unorm8 = fbd.color == scene::ColorFormat::rgba8;
   for (int c = 0; c < 4; ++c)
     clear_.color[c] = unorm8 ? to_unorm(Iv(fbd.clear.color[c]), 8, p_.unorm) : Iv(fbd.clear.color[c]);
-  if (fbd.depth == scene::DepthFormat::d32f) clear_.depth = Iv(double(fbd.clear.depth));
+  if (fbd.depth == scene::DepthFormat::d32f)
+    clear_.depth = Iv(double(fbd.clear.depth));
   else if (fbd.depth != scene::DepthFormat::none)
     clear_.depth = to_unorm(Iv(fbd.clear.depth), unorm_bits(fbd.depth), p_.unorm);
   clear_.stencil.set(fbd.clear.stencil & 0xff);

@@ -39,9 +39,12 @@ bool rne_q(const Q& q, std::int64_t& out) {
   if (!floor_q(q, f)) return false;
   const Q frac = q - Q(double(f));
   const Q half(1, 2);
-  if (frac < half) out = f;
-  else if (frac > half) out = f + 1;
-  else out = (f % 2 == 0) ? f : f + 1;
+  if (frac < half)
+    out = f;
+  else if (frac > half)
+    out = f + 1;
+  else
+    out = (f % 2 == 0) ? f : f + 1;
   return true;
 }
 
@@ -100,7 +103,6 @@ struct IPoint {
   int original = -1;
   int plane = -1;
 };
-
 
 int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const ClipPlanes& pl,
                            std::array<ClippedPoint, kMaxClipVertices>& out, bool& decided) {
@@ -184,8 +186,8 @@ int clip_triangle_filtered(const std::array<std::array<double, 4>, 3>& p, const 
 
 }  // namespace
 
-bool snap_range_exact(double num, double den, double scale, double offset, double e, int bits,
-                      SnapRounding rounding, std::int64_t& lo, std::int64_t& hi) {
+bool snap_range_exact(double num, double den, double scale, double offset, double e, int bits, SnapRounding rounding,
+                      std::int64_t& lo, std::int64_t& hi) {
   if (!std::isfinite(num) || !std::isfinite(den) || den == 0 || !std::isfinite(e)) return false;
   const Q S(std::ldexp(1.0, bits));
   const Q x = Q(scale) * (Q(num) / Q(den)) + Q(offset);

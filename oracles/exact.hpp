@@ -30,8 +30,8 @@ inline constexpr double kClipMinW = 0x1p-60;  // smallest w kept by clipping (cl
 inline constexpr int kMaxClipVertices = 3 + 7;
 
 // [lo, hi] in subpixel units (2^-bits pixels); false when out of int64 range or not finite.
-bool snap_range_exact(double num, double den, double scale, double offset, double e, int bits,
-                      SnapRounding rounding, std::int64_t& lo, std::int64_t& hi);
+bool snap_range_exact(double num, double den, double scale, double offset, double e, int bits, SnapRounding rounding,
+                      std::int64_t& lo, std::int64_t& hi);
 
 struct ClippedPoint {
   std::array<Iv, 3> lambda;  // exact barycentric weights over the input triangle

@@ -19,8 +19,10 @@ inline void depth_row(const double* colz, double rowz, int n, double e, double s
   {
     // Four columns at a time; floor / ceil by rounding (the truncations' values: the arguments
     // lie in [-margin, M + 1]), a negative zero taken to +0 by the max with 0.
-    const __m256d vrow = _mm256_set1_pd(rowz), ve = _mm256_set1_pd(e), vs = _mm256_set1_pd(slop), vm = _mm256_set1_pd(M);
-    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), alo = _mm256_set1_pd(add_lo), ahi = _mm256_set1_pd(add_hi);
+    const __m256d vrow = _mm256_set1_pd(rowz), ve = _mm256_set1_pd(e), vs = _mm256_set1_pd(slop),
+                  vm = _mm256_set1_pd(M);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), alo = _mm256_set1_pd(add_lo),
+                  ahi = _mm256_set1_pd(add_hi);
     for (; c + 4 <= n; c += 4) {
       const __m256d z = _mm256_add_pd(_mm256_loadu_pd(colz + c), vrow);
       const __m256d lo = _mm256_add_pd(_mm256_sub_pd(z, ve), vs), hi = _mm256_sub_pd(_mm256_add_pd(z, ve), vs);
@@ -77,7 +79,7 @@ struct Color4 {
 // the same integers: the arguments lie in [-margin, M + 1]; a negative zero goes to +0).
 template <int kMode>
 [[gnu::always_inline]] inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M,
-                                               double margin, bool nearest, int lanes, float* L, float* U) {
+                                              double margin, bool nearest, int lanes, float* L, float* U) {
   __m256d v;
   if constexpr (kMode == 1)
     v = _mm256_add_pd(_mm256_add_pd(_mm256_loadu_pd(c.a), _mm256_mul_pd(_mm256_loadu_pd(c.b), _mm256_set1_pd(X))),
@@ -90,7 +92,8 @@ template <int kMode>
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), m = _mm256_set1_pd(M);
   const int ord = _mm256_movemask_pd(_mm256_cmp_pd(lo, hi, _CMP_ORD_Q));
   const __m256d lc = _mm256_min_pd(_mm256_max_pd(lo, zero), one), hc = _mm256_min_pd(_mm256_max_pd(hi, zero), one);
-  const __m256d l = _mm256_floor_pd(_mm256_add_pd(_mm256_mul_pd(lc, m), _mm256_set1_pd((nearest ? 0.5 : 0.0) + margin)));
+  const __m256d l =
+      _mm256_floor_pd(_mm256_add_pd(_mm256_mul_pd(lc, m), _mm256_set1_pd((nearest ? 0.5 : 0.0) + margin)));
   const __m256d u =
       nearest ? _mm256_floor_pd(_mm256_add_pd(_mm256_mul_pd(hc, m), _mm256_set1_pd(0.5 - margin)))
               : _mm256_max_pd(_mm256_ceil_pd(_mm256_sub_pd(_mm256_mul_pd(hc, m), _mm256_set1_pd(margin))), zero);
@@ -102,7 +105,7 @@ template <int kMode>
 #elif defined(__SSE2__)
 template <int kMode>
 [[gnu::always_inline]] inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M,
-                                               double margin, bool nearest, int lanes, float* L, float* U) {
+                                              double margin, bool nearest, int lanes, float* L, float* U) {
   __m128d v0, v1;
   if constexpr (kMode == 1) {
     const __m128d x = _mm_set1_pd(X), y = _mm_set1_pd(Y);
@@ -149,8 +152,8 @@ template <int kMode>
 }
 #else
 template <int kMode>
-inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M, double margin,
-                        bool nearest, int lanes, float* L, float* U) {
+inline bool color_step(const Color4& c, double X, double Y, double w1, double w2, double M, double margin, bool nearest,
+                       int lanes, float* L, float* U) {
   bool ok = true;
   for (int k = 0; k < 4; ++k) {
     const double v = kMode == 1 ? c.a[k] + c.b[k] * X + c.c[k] * Y : c.a[k] + w1 * c.b[k] + w2 * c.c[k];
@@ -172,7 +175,7 @@ inline bool color_step(const Color4& c, double X, double Y, double w1, double w2
 // history at each pixel. A pixel whose narrowed interval comes out empty goes to fast_apply.
 template <int kMode, bool kDepth>
 void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std::int32_t y0, bool count,
-                             std::uint16_t mask) {
+                                 std::uint16_t mask) {
   const FastSetup& f = fast_[std::size_t(pi)];
   const PrimSetup& su = setup_[std::size_t(pi)];
   const std::int32_t W = std::int32_t(s_.framebuffer.width);
@@ -237,7 +240,9 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
     // The depth ends of the whole row likewise (depth_row).
     [[maybe_unused]] float zls[kTile], zhs[kTile];
     [[maybe_unused]] bool zok[kTile];
-    if constexpr (kDepth) RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.depth_slop, f.depth_unorm_max, kIntegerMargin, nearest, zls, zhs, zok);
+    if constexpr (kDepth)
+      RP_KERNEL_NS::depth_row(colz, rowz, bw, bb.ez, f.depth_slop, f.depth_unorm_max, kIntegerMargin, nearest, zls, zhs,
+                              zok);
     // The row's pixels, the depth op a constant of each copy (the orderings; the others share
     // one copy testing the op itself).
     const auto columns = [&]<scene::CompareOp kOp, bool kConstOp>() __attribute__((always_inline)) {
@@ -286,12 +291,15 @@ void SceneOracle::RP_KERNEL_NAME(int pi, const PixelBox& b, FastPixel* band, std
       }
     };
     using scene::CompareOp;
-    if (!kDepth) columns.template operator()<CompareOp::always, false>();
-    else if (f.depth_op == CompareOp::less) columns.template operator()<CompareOp::less, true>();
-    else if (f.depth_op == CompareOp::less_or_equal) columns.template operator()<CompareOp::less_or_equal, true>();
-    else columns.template operator()<CompareOp::always, false>();
+    if (!kDepth)
+      columns.template operator()<CompareOp::always, false>();
+    else if (f.depth_op == CompareOp::less)
+      columns.template operator()<CompareOp::less, true>();
+    else if (f.depth_op == CompareOp::less_or_equal)
+      columns.template operator()<CompareOp::less_or_equal, true>();
+    else
+      columns.template operator()<CompareOp::always, false>();
   }
   if (count) coverage_stats.samples_fast += n;
   envelope_stats.fast_fragments += fragments;
 }
-

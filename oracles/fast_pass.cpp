@@ -122,7 +122,8 @@ void SceneOracle::FastSetup::set_depth_plane(const Prim& t, const scene::State& 
 
 // Mode 3: the fragment colour (position-independent here) in stored units, as the fragment
 // operations write it (scenarios.cpp).
-void SceneOracle::FastSetup::set_constant_color(const std::array<Iv, 4>& color, bool unorm8, const PrecisionProfile& p) {
+void SceneOracle::FastSetup::set_constant_color(const std::array<Iv, 4>& color, bool unorm8,
+                                                const PrecisionProfile& p) {
   constant = color;
   constant_f = constant;
   for (Iv& c : constant)
@@ -143,7 +144,9 @@ bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, con
     // |w' - w| for w_k = b_k q_k / sum_j b_j q_j with b_j >= 0 (a MUST sample: every edge positive
     // for every candidate, so for the centre instance too, the edge functions being multilinear in
     // the vertex coordinates) and sum >= qmin.
-    dw = 4 * (pl.delta[0] * q[0] + pl.delta[1] * q[1] + pl.delta[2] * q[2] + 0x1p-50 * qmax * (pl.M[0] + pl.M[1] + pl.M[2])) /
+    dw = 4 *
+         (pl.delta[0] * q[0] + pl.delta[1] * q[1] + pl.delta[2] * q[2] +
+          0x1p-50 * qmax * (pl.M[0] + pl.M[1] + pl.M[2])) /
          (qmin * (1 - 0x1p-20));
     if (!(dw < kTiny)) return false;
     for (int j = 0; j < 3; ++j) inv_w[j] = q[j];
@@ -179,7 +182,8 @@ void SceneOracle::FastSetup::set_radii(const Prim& t, const Planes& pl) {
   depth_radius[1] = rad(t.v[1].z) + depth_radius[0], depth_radius[2] = rad(t.v[2].z) + depth_radius[0];
   for (int k = 0; k < 4; ++k) {
     color_radius0[k] = rad(t.v[0].color[k]);
-    color_radius1[k] = rad(t.v[1].color[k]) + color_radius0[k], color_radius2[k] = rad(t.v[2].color[k]) + color_radius0[k];
+    color_radius1[k] = rad(t.v[1].color[k]) + color_radius0[k],
+    color_radius2[k] = rad(t.v[2].color[k]) + color_radius0[k];
   }
   for (int k = 0; k < 3; ++k) bary_error[k] = pl.delta[k];
   depth_spreads = depth_radius[1] > 0 || depth_radius[2] > 0;
@@ -228,8 +232,10 @@ void SceneOracle::fast_setup() {
     const bool depth_used = has_depth && st.depth && st.depth->test;
     f.set_depth_plane(t, st, s_, pl);
     if (depth_used && !f.depth_ok) continue;
-    if (mode == 3) f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
-    else if (!f.set_color_planes(t, mode, pl)) continue;
+    if (mode == 3)
+      f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
+    else if (!f.set_color_planes(t, mode, pl))
+      continue;
     f.mode = mode;
     f.set_radii(t, pl);
     f.set_block(fbd, st, su, p_, depth_used);
@@ -251,8 +257,8 @@ void SceneOracle::FastSetup::box_spread(double S, double X, double Y, double& H1
 // w_k(r_k + H_k) - w_k(r_k) either side of w_k (w_k is increasing and concave in r_k:
 // r q / (K + r q), K the other two terms), which is K H q / ((sum + H q) sum) >=
 // K H q inv^2 (1 - H q inv) (1 / (1 + e) >= 1 - e), shrunk by its rounding.
-void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2,
-                                           double& m1, double& m2) const {
+void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1,
+                                           double& m2) const {
   const double r1 = bary0[1] + bary_dx[1] * X + bary_dy[1] * Y, r2 = bary0[2] + bary_dx[2] * X + bary_dy[2] * Y;
   const double n0 = (bary0[0] + bary_dx[0] * X + bary_dy[0] * Y) * inv_w[0];
   const double n1 = r1 * inv_w[1], n2 = r2 * inv_w[2];
@@ -273,15 +279,19 @@ void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double
 // the rho part is this, with w's error (delta, dw) taken off, plus v_0's own radius.
 double SceneOracle::FastSetup::depth_spread(double X, double Y, double H1, double H2) const {
   if (!depth_spreads) return 0;
-  return depth_radius[0] + std::max(std::abs(std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y) - H1) - bary_error[1], 0.0) * depth_radius[1] +
-         std::max(std::abs(std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y) - H2) - bary_error[2], 0.0) * depth_radius[2];
+  return depth_radius[0] +
+         std::max(std::abs(std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y) - H1) - bary_error[1], 0.0) *
+             depth_radius[1] +
+         std::max(std::abs(std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y) - H2) - bary_error[2], 0.0) *
+             depth_radius[2];
 }
-void SceneOracle::FastSetup::spread_weights(double X, double Y, double w1, double w2, double m1, double m2,
-                                            double& l1, double& l2) const {
+void SceneOracle::FastSetup::spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1,
+                                            double& l2) const {
   l1 = l2 = 0;
   if (!color_spreads) return;
   if (mode == 2) {
-    l1 = std::max(std::abs(std::abs(w1) - m1) - weight_error, 0.0), l2 = std::max(std::abs(std::abs(w2) - m2) - weight_error, 0.0);
+    l1 = std::max(std::abs(std::abs(w1) - m1) - weight_error, 0.0),
+    l2 = std::max(std::abs(std::abs(w2) - m2) - weight_error, 0.0);
   } else {
     l1 = std::max(std::abs(std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y) - m1) - bary_error[1], 0.0);
     l2 = std::max(std::abs(std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y) - m2) - bary_error[2], 0.0);
@@ -289,10 +299,10 @@ void SceneOracle::FastSetup::spread_weights(double X, double Y, double w1, doubl
 }
 
 // Channel k's value, narrowed by the budget less the rounding bound: [lo, hi].
-void SceneOracle::FastSetup::channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1,
-                                     double w2, double m1, double m2, double l1, double l2, double& lo,
-                                     double& hi) const {
-  const double v = mode == 1 ? color0[k] + color_dx[k] * X + color_dy[k] * Y : persp_color0[k] + w1 * persp_d1[k] + w2 * persp_d2[k];
+void SceneOracle::FastSetup::channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2,
+                                     double m1, double m2, double l1, double l2, double& lo, double& hi) const {
+  const double v =
+      mode == 1 ? color0[k] + color_dx[k] * X + color_dy[k] * Y : persp_color0[k] + w1 * persp_d1[k] + w2 * persp_d2[k];
   double err = su.color_err0[k] + su.color_err_pos[k] * pos + m1 * std::abs(persp_d1[k]) + m2 * std::abs(persp_d2[k]);
   err += color_radius0[k] + l1 * color_radius1[k] + l2 * color_radius2[k];
   lo = v - err + color_slop[k], hi = v + err - color_slop[k];
@@ -372,7 +382,9 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     if (reference) c = to_float32(c, UnormRounding::nearest);
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
   };
-  const auto narrowed = [&](int k, double& lo, double& hi) { f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi); };
+  const auto narrowed = [&](int k, double& lo, double& hi) {
+    f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
+  };
   std::array<Iv, 4> out;
   if (st.blend) {
     // Blending: the narrowed colour in the float domain (base_color's rounding to float under
@@ -472,7 +484,8 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
     const double YS0 = double(b.y0) * S + S / 2, YS1 = double(b.y1 - 1) * S + S / 2;
     for (int k = 1; k < 3; ++k) {
       const Span dy{YS0 - box_cy[k], YS1 - box_cy[k]}, dx{XS0 - box_cx[k], XS1 - box_cx[k]};
-      H[k] = {box_row[k] * abs_lo(dy) + box_col[k] * abs_lo(dx) + box_const[k], box_row[k] * abs_hi(dy) + box_col[k] * abs_hi(dx) + box_const[k]};
+      H[k] = {box_row[k] * abs_lo(dy) + box_col[k] * abs_lo(dx) + box_const[k],
+              box_row[k] * abs_hi(dy) + box_col[k] * abs_hi(dx) + box_const[k]};
     }
   }
   const Span r1 = plane_span(bary0[1], bary_dx[1], bary_dy[1], b), r2 = plane_span(bary0[2], bary_dx[2], bary_dy[2], b);
@@ -482,7 +495,9 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
     double err = depth_budget_rel * (zmag + depth_budget_grad * pmin);
     err += depth_budget_lsb;
     err += H[1].lo * std::abs(depth_d1) + H[2].lo * std::abs(depth_d2);
-    if (depth_spreads) err += depth_radius[0] + spread_lo(r1, H[1], bary_error[1]) * depth_radius[1] + spread_lo(r2, H[2], bary_error[2]) * depth_radius[2];
+    if (depth_spreads)
+      err += depth_radius[0] + spread_lo(r1, H[1], bary_error[1]) * depth_radius[1] +
+             spread_lo(r2, H[2], bary_error[2]) * depth_radius[2];
     out.ez = err;
     if (!std::isfinite(err)) return false;
   }
@@ -493,7 +508,8 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
   } else {
     // persp_weights: n_k = r_k q_k (q_k > 0), inv = 1 / (n0 + n1 + n2), w_k = n_k inv.
     const Span r0 = plane_span(bary0[0], bary_dx[0], bary_dy[0], b);
-    const Span n0{r0.lo * inv_w[0], r0.hi * inv_w[0]}, n1{r1.lo * inv_w[1], r1.hi * inv_w[1]}, n2{r2.lo * inv_w[2], r2.hi * inv_w[2]};
+    const Span n0{r0.lo * inv_w[0], r0.hi * inv_w[0]}, n1{r1.lo * inv_w[1], r1.hi * inv_w[1]},
+        n2{r2.lo * inv_w[2], r2.hi * inv_w[2]};
     const Span sum{n0.lo + n1.lo + n2.lo, n0.hi + n1.hi + n2.hi};
     if (!(sum.lo > 0) || !std::isfinite(sum.hi)) return false;
     const Span inv{1 / sum.hi, 1 / sum.lo};
@@ -527,7 +543,8 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
     if (color_spreads) l1 = spread_lo(w1, M1, weight_error), l2 = spread_lo(w2, M2, weight_error);
   }
   for (int k = 0; k < 4; ++k) {
-    double err = su.color_err0[k] + su.color_err_pos[k] * pmin + m1 * std::abs(persp_d1[k]) + m2 * std::abs(persp_d2[k]);
+    double err =
+        su.color_err0[k] + su.color_err_pos[k] * pmin + m1 * std::abs(persp_d1[k]) + m2 * std::abs(persp_d2[k]);
     err += color_radius0[k] + l1 * color_radius1[k] + l2 * color_radius2[k];
     out.ec[std::size_t(k)] = err;
     if (!std::isfinite(err)) return false;
@@ -601,10 +618,20 @@ FastPixel SceneOracle::clear_history() const {
 class SceneOracle::BandVisit {
  public:
   BandVisit(SceneOracle& o, int i, std::vector<FastPixel>& out, std::int32_t y0)
-      : o_(o), i_(i), t_(o.prims_[std::size_t(i)]), g_(o.geo_[std::size_t(t_.draw)]), fs_(o.fast_[std::size_t(i)]),
-        ef_(o.edges_[std::size_t(i)]), out_(out), y0_(y0), W_(std::int32_t(o.s_.framebuffer.width)),
-        fast_(fs_.mode != 0), uncapped_(fast_ && t_.cap_cull_only), wide_(kernel_isa() == KernelIsa::avx2),
-        S_(std::ldexp(1.0, o.p_.subpixel_bits)), Si_(std::int64_t(1) << o.p_.subpixel_bits) {}
+      : o_(o),
+        i_(i),
+        t_(o.prims_[std::size_t(i)]),
+        g_(o.geo_[std::size_t(t_.draw)]),
+        fs_(o.fast_[std::size_t(i)]),
+        ef_(o.edges_[std::size_t(i)]),
+        out_(out),
+        y0_(y0),
+        W_(std::int32_t(o.s_.framebuffer.width)),
+        fast_(fs_.mode != 0),
+        uncapped_(fast_ && t_.cap_cull_only),
+        wide_(kernel_isa() == KernelIsa::avx2),
+        S_(std::ldexp(1.0, o.p_.subpixel_bits)),
+        Si_(std::int64_t(1) << o.p_.subpixel_bits) {}
 
   void run(const PixelBox& R) {
     if (t_.kind != PrimKind::triangle) return visit(R, Cover::must, 7);  // every pixel of its rectangle
@@ -617,7 +644,8 @@ class SceneOracle::BandVisit {
     if (c != Cover::may || size <= 4) return visit(r, c, edges);
     const std::int32_t h = size / 2;
     for (std::int32_t y = r.y0; y < r.y1; y += h)
-      for (std::int32_t x = r.x0; x < r.x1; x += h) descend(PixelBox{x, y, std::min(r.x1, x + h), std::min(r.y1, y + h)}, edges, h);
+      for (std::int32_t x = r.x0; x < r.x1; x += h)
+        descend(PixelBox{x, y, std::min(r.x1, x + h), std::min(r.y1, y + h)}, edges, h);
   }
 
   // The block's verdict (EdgeFilter::block: may where the filter does not apply); `edges`: those
@@ -640,11 +668,12 @@ class SceneOracle::BandVisit {
   Cover sample_cover(std::int32_t x, std::int32_t y, unsigned edges) {
     if (ef_.ok && t_.bbox.contains(x, y)) {
       bool exact;
-      const Cover f = ef_.sample_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_,
-                                       exact, edges);
+      const Cover f =
+          ef_.sample_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_, exact, edges);
       return counted(f, exact);
     }
-    return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats) : classify(t_, x, y, o_.p_, o_.coverage_stats))
+    return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats)
+                      : classify(t_, x, y, o_.p_, o_.coverage_stats))
         .cover;
   }
 
@@ -668,9 +697,11 @@ class SceneOracle::BandVisit {
         fs_.depth_on ? o_.fast_block_wide<2, true>(i_, b, band, y0_, count, m)
                      : o_.fast_block_wide<2, false>(i_, b, band, y0_, count, m);
     } else if (fs_.mode == 1) {
-      fs_.depth_on ? o_.fast_block<1, true>(i_, b, band, y0_, count, m) : o_.fast_block<1, false>(i_, b, band, y0_, count, m);
+      fs_.depth_on ? o_.fast_block<1, true>(i_, b, band, y0_, count, m)
+                   : o_.fast_block<1, false>(i_, b, band, y0_, count, m);
     } else {
-      fs_.depth_on ? o_.fast_block<2, true>(i_, b, band, y0_, count, m) : o_.fast_block<2, false>(i_, b, band, y0_, count, m);
+      fs_.depth_on ? o_.fast_block<2, true>(i_, b, band, y0_, count, m)
+                   : o_.fast_block<2, false>(i_, b, band, y0_, count, m);
     }
   }
 
@@ -707,8 +738,10 @@ class SceneOracle::BandVisit {
         }
         if (c == Cover::must_not) continue;
         if (!visit_pixel(px, x, y, c)) continue;
-        if (small) must |= std::uint16_t(1u << ((y - b.y0) * 4 + (x - b.x0)));
-        else run_block(PixelBox{x, y, x + 1, y + 1}, false, 0);
+        if (small)
+          must |= std::uint16_t(1u << ((y - b.y0) * 4 + (x - b.x0)));
+        else
+          run_block(PixelBox{x, y, x + 1, y + 1}, false, 0);
       }
     if (must) run_block(b, false, must);
   }
@@ -785,8 +818,10 @@ void SceneOracle::clear_band(std::int32_t y0, std::vector<FastPixel>& out, RowSp
       if (R.empty()) continue;
       for (std::int32_t y = R.y0; y < R.y1; ++y) {
         RowSpan& r = reach[y - y0];
-        if (r.x0 >= r.x1) r = {R.x0, R.x1};
-        else r.x0 = std::min(r.x0, R.x0), r.x1 = std::max(r.x1, R.x1);
+        if (r.x0 >= r.x1)
+          r = {R.x0, R.x1};
+        else
+          r.x0 = std::min(r.x0, R.x0), r.x1 = std::max(r.x1, R.x1);
       }
     }
   for (std::int32_t y = y0; y < y1; ++y) {
@@ -840,8 +875,7 @@ int SceneOracle::fast_histories(const FastPixel& px, std::int32_t x, std::int32_
   return n;
 }
 
-bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out,
-                                  int which) {
+bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::int32_t y, FastPixel& out, int which) {
   if (before.may_prim < 0 || (which != 0 && (which != 1 || before.may_next <= 0))) return false;
   const std::int64_t prim = std::int64_t(before.may_prim) + (which ? before.may_next : 0);
   if (std::size_t(prim) >= prims_.size()) return false;
@@ -850,6 +884,5 @@ bool SceneOracle::may_alternative(const FastPixel& before, std::int32_t x, std::
   out.may_prim = -1, out.may_next = 0;
   return fast_apply(int(prim), x, y, out);
 }
-
 
 }  // namespace rasterproof::oracles

@@ -75,13 +75,11 @@ struct SceneOracle::FastSetup {
   // budget, the lower bounds l of the weights that scale the colours' spread, and one channel's
   // narrowed ends.
   void box_spread(double S, double X, double Y, double& H1, double& H2) const;
-  void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1,
-                     double& m2) const;
+  void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1, double& m2) const;
   double depth_spread(double X, double Y, double H1, double H2) const;
-  void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1,
-                      double& l2) const;
-  void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1,
-               double m2, double l1, double l2, double& lo, double& hi) const;
+  void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1, double& l2) const;
+  void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1, double m2,
+               double l1, double l2, double& lo, double& hi) const;
   // fast_block's budgets over a block of pixels: each a lower bound of the budget the per-pixel
   // arithmetic above computes at every pixel of the block. False: not bounded here (a non-finite
   // term, a weight sum not surely positive).

@@ -22,8 +22,8 @@ bool tie_inclusive_top_left(I128 dx, I128 dy) { return dy < 0 || (dy == 0 && dx 
 // Every candidate corner of the two end points' boxes (the distinct ones: a degenerate box has
 // one), in int64 where the products cannot overflow, else I128.
 template <class T>
-int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const PrecisionProfile& p,
-                 int slack, int& sign_any) {
+int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const PrecisionProfile& p, int slack,
+                 int& sign_any) {
   bool any_in = false, any_out = false, any_tie = false;
   bool any_pos = false, any_neg = false;
   const int nax = a.xhi != a.xlo ? 2 : 1, nay = a.yhi != a.ylo ? 2 : 1;
@@ -38,8 +38,10 @@ int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const P
           const T e = dx * (Y - ay) - dy * (X - ax);
           // The line may move by `slack` subpixels an axis: e by slack (|dx| + |dy|).
           const T m = slack ? T(slack) * ((dx < 0 ? -dx : dx) + (dy < 0 ? -dy : dy)) : T(0);
-          if (e > m) any_in = true, any_pos = true;
-          else if (e < -m) any_out = true, any_neg = true;
+          if (e > m)
+            any_in = true, any_pos = true;
+          else if (e < -m)
+            any_out = true, any_neg = true;
           else if (slack) {
             any_tie = true;
           } else if (p.ties == TieRule::top_left) {
@@ -53,14 +55,14 @@ int edge_exact_t(const ScreenVertex& a, const ScreenVertex& b, T X, T Y, const P
   return any_in ? 0 : 1;
 }
 
-int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y,
-               const PrecisionProfile& p, int slack, int& sign_any) {
+int edge_exact(const ScreenVertex& a, const ScreenVertex& b, I128 X, I128 Y, const PrecisionProfile& p, int slack,
+               int& sign_any) {
   // Coordinates below 2^30: differences below 2^31, products below 2^62, their difference
   // below 2^63.
   constexpr std::int64_t kSmall = std::int64_t(1) << 30;
   const auto small = [](I128 v) { return v > -kSmall && v < kSmall; };
-  if (small(X) && small(Y) && small(a.xlo) && small(a.xhi) && small(a.ylo) && small(a.yhi) &&
-      small(b.xlo) && small(b.xhi) && small(b.ylo) && small(b.yhi))
+  if (small(X) && small(Y) && small(a.xlo) && small(a.xhi) && small(a.ylo) && small(a.yhi) && small(b.xlo) &&
+      small(b.xhi) && small(b.ylo) && small(b.yhi))
     return edge_exact_t<std::int64_t>(a, b, std::int64_t(X), std::int64_t(Y), p, slack, sign_any);
   return edge_exact_t<I128>(a, b, X, Y, p, slack, sign_any);
 }
@@ -144,8 +146,7 @@ int edge_sure(const Prim& t, int k, double X, double Y) {
 }
 }  // namespace
 
-bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile&,
-                   SampleVerdict& out) {
+bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile&, SampleVerdict& out) {
   if (!t.stable || t.wild || t.kind != PrimKind::triangle) return false;
   bool all_in = true;
   for (int k = 0; k < 3; ++k) {
@@ -215,8 +216,7 @@ void EdgeFilter::block_states(const PixelBox& r, double S, unsigned edges, std::
   for (int k = 0; k < 3; ++k) {
     if (!(edges & (1u << k))) continue;
     EdgeHalf c[4];
-    for (std::int32_t x = 0; x < nx; ++x)
-      c[x] = col_half(*this, k, double(r.x0 + x) * S + S / 2);
+    for (std::int32_t x = 0; x < nx; ++x) c[x] = col_half(*this, k, double(r.x0 + x) * S + S / 2);
     for (std::int32_t y = 0; y < ny; ++y) {
       const EdgeHalf rh = row_half(*this, k, double(r.y0 + y) * S + S / 2);
       for (std::int32_t x = 0; x < nx; ++x) {
@@ -241,8 +241,8 @@ Cover EdgeFilter::sample(double X, double Y) const {
 // The filter's +1 / -1 on an edge are the exact evaluation's "in" / "out" there (the filter is
 // sound: FastPath.AgreesWithExactOn100kSamples), so deciding those edges by the filter and the
 // rest exactly gives classify_exact's states, hence its verdict.
-Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
-                               bool& exact, unsigned edges) const {
+Cover EdgeFilter::sample_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact,
+                               unsigned edges) const {
   exact = false;
   if (!ok) {
     exact = true;
@@ -291,8 +291,7 @@ SampleVerdict stable_verdict(const int (&state)[3]) {
 }
 }  // namespace
 
-SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
-                             const PrecisionProfile& p) {
+SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p) {
   SampleVerdict r;
   if (t.wild) {
     r.cover = Cover::may;
@@ -362,8 +361,7 @@ Range bresenham_width(const Prim& t) {
 // The double evaluation errs by < 2^-40 of the magnitudes involved (a few operations of 2^-53).
 // The same bound decides MUST_NOT: a centre outside the centre rectangle at distance > R has
 // winding number 0 for every candidate (`outside`), so no candidate's quadrilateral holds it.
-bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile& p,
-                    bool* outside = nullptr) {
+bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile& p, bool* outside = nullptr) {
   const double inv = std::ldexp(1.0, -p.subpixel_bits);
   const auto box = [&](const ScreenVertex& v, double& cx, double& cy, double& r) {
     cx = 0.5 * (double(v.xlo) + double(v.xhi)) * inv;
@@ -379,8 +377,8 @@ bool rect_line_must(const Prim& t, double px, double py, const PrecisionProfile&
   const double ux = dx / L, uy = dy / L;
   const double s = (px - ax) * ux + (py - ay) * uy;
   const double q = (py - ay) * ux - (px - ax) * uy;
-  const double fp = 0x1p-40 * (std::abs(px) + std::abs(py) + std::abs(ax) + std::abs(ay) +
-                               std::abs(bx) + std::abs(by) + W.hi + 1);
+  const double fp =
+      0x1p-40 * (std::abs(px) + std::abs(py) + std::abs(ax) + std::abs(ay) + std::abs(bx) + std::abs(by) + W.hi + 1);
   const double Rc = std::sqrt(2.0) * kLineCornerSubpixels * inv + t.line_slack;
   const double R = std::max(ra, rb) + W.hi * (ra + rb) / L + (W.hi - W.lo) / 4 + Rc + fp;
   if (!(ra + rb < L / 2) || !(4 * Rc < std::min(W.lo, L - ra - rb))) return false;
@@ -433,8 +431,7 @@ bool diamond_line_must(const Prim& t, std::int32_t x, std::int32_t y, const Prec
 // units, exact in double (|coordinates| < 2^50): MUST where the centre is farther than that
 // inside the smallest square for every candidate vertex, MUST_NOT where it is farther outside
 // the largest for every candidate; a centre on an edge is MAY (the spec names no tie rule).
-Cover point_cover(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                  bool must_ok) {
+Cover point_cover(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, bool must_ok) {
   const double S = std::ldexp(1.0, p.subpixel_bits);
   const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
   const ScreenVertex& v = t.v[0];
@@ -446,8 +443,7 @@ Cover point_cover(const Prim& t, std::int32_t x, std::int32_t y, const Precision
   if (nearest(X, double(v.xlo), double(v.xhi)) > reach || nearest(Y, double(v.ylo), double(v.yhi)) > reach)
     return Cover::must_not;
   const double inner = s_lo * S / 2 - kPointEdgeSubpixels;
-  if (must_ok && farthest(X, double(v.xlo), double(v.xhi)) < inner &&
-      farthest(Y, double(v.ylo), double(v.yhi)) < inner)
+  if (must_ok && farthest(X, double(v.xlo), double(v.xhi)) < inner && farthest(Y, double(v.ylo), double(v.yhi)) < inner)
     return Cover::must;
   return Cover::may;
 }
@@ -466,9 +462,8 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
   double s = l2 > 0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0;
   s = std::clamp(s, 0.0, 1.0);
   const double qx = ax + s * dx - px, qy = ay + s * dy - py;
-  const double reach = std::max(t.extent, rect_width(t, p).hi) / 2 + 1.0 + slack +
-                       t.v[0].wx.width() + t.v[1].wx.width() + t.v[0].wy.width() +
-                       t.v[1].wy.width() + t.line_slack;
+  const double reach = std::max(t.extent, rect_width(t, p).hi) / 2 + 1.0 + slack + t.v[0].wx.width() +
+                       t.v[1].wx.width() + t.v[0].wy.width() + t.v[1].wy.width() + t.line_slack;
   if (!(qx * qx + qy * qy <= reach * reach)) return Cover::must_not;
   if (p.strict_lines && t.line_exact_ends && t.requested < 64) {
     // The device's segment is ours (or, clipped at an x / y plane, a part of it within
@@ -488,15 +483,14 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
 
 }  // namespace
 
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                       CoverageStats& st) {
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st) {
   SampleVerdict r = classify_unbounded(t, x, y, p, st);
   if (t.cap_may && r.cover == Cover::must) r.cover = Cover::may;
   return r;
 }
 
-SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y,
-                                 const PrecisionProfile& p, CoverageStats& st) {
+SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
+                                 CoverageStats& st) {
   SampleVerdict r;
   if (!t.bbox.contains(x, y)) return r;
   if (t.wild) {
@@ -568,8 +562,7 @@ std::array<Iv, 3> barycentrics(const BaryBox& bb, std::int32_t x, std::int32_t y
   return b;
 }
 
-std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
-                               const PrecisionProfile& p) {
+std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p) {
   return barycentrics(bary_box(t, p), x, y);
 }
 

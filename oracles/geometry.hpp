@@ -83,9 +83,9 @@ using Extra = std::array<Iv, kExtraSlots>;
 // One screen vertex: its candidate box of snapped positions and its interpolated quantities.
 struct ScreenVertex {
   std::int64_t xlo = 0, xhi = 0, ylo = 0, yhi = 0;  // snapped candidates, subpixel units
-  Iv wx, wy;       // window position, pixels (exact value widened by the profile's error)
-  Iv z;            // z_f, depth units
-  Iv inv_w;        // 1 / w_c
+  Iv wx, wy;                // window position, pixels (exact value widened by the profile's error)
+  Iv z;                     // z_f, depth units
+  Iv inv_w;                 // 1 / w_c
   std::array<Iv, 4> color;  // vertex colour (clipped vertices: exact combination)
   std::uint64_t key = 0;    // identity of the exact input position (shared edges)
   Extra extra{};            // lighting inputs and texture input (kLitSlots, kTexSlot); last:
@@ -96,15 +96,15 @@ enum class PrimKind : std::uint8_t { triangle, line, point };
 
 struct Prim {
   PrimKind kind = PrimKind::triangle;
-  int draw = 0;   // index into scene.draws
-  int prim = 0;   // primitive index within the draw (assembly order)
-  int piece = 0;  // fan triangle of a clipped polygon
-  std::array<ScreenVertex, 3> v;  // triangle: oriented so that E_k > 0 inside
+  int draw = 0;                        // index into scene.draws
+  int prim = 0;                        // primitive index within the draw (assembly order)
+  int piece = 0;                       // fan triangle of a clipped polygon
+  std::array<ScreenVertex, 3> v;       // triangle: oriented so that E_k > 0 inside
   std::array<std::uint32_t, 3> src{};  // the assembled primitive's vertex indices (draw order)
   std::uint32_t provoking = 0;         // its provoking vertex index
-  bool stable = true;             // orientation the same for every candidate
-  bool wild = false;              // coordinates beyond the modelled range: MAY everywhere
-  bool cap_may = false;           // never MUST (culling or zero area possible for a candidate)
+  bool stable = true;                  // orientation the same for every candidate
+  bool wild = false;                   // coordinates beyond the modelled range: MAY everywhere
+  bool cap_may = false;                // never MUST (culling or zero area possible for a candidate)
   // cap_may only because some candidate (or the unclipped polygon's area, primsrast.adoc
   // §Basic Polygon Rasterization) may face a culled way, while some facing is drawn: where every
   // candidate covers a sample, drawing it there is one admissible history (the fast pass's).
@@ -119,16 +119,16 @@ struct Prim {
   bool polygon = false;
   Iv poly_z;
   std::array<Iv, 4> poly_color;
-  std::uint8_t faces = 1;         // bit 0: may be front-facing, bit 1: may be back-facing
-  Iv D;                           // 2 * area over the candidates (subpixel^2), > 0 when stable
-  PixelBox bbox;                  // pixels whose verdict may be other than MUST_NOT
-  std::array<Iv, 4> flat_color;   // the provoking vertex's colour
-  Iv depth_bias = Iv(0);          // polygon offset o, depth units
+  std::uint8_t faces = 1;        // bit 0: may be front-facing, bit 1: may be back-facing
+  Iv D;                          // 2 * area over the candidates (subpixel^2), > 0 when stable
+  PixelBox bbox;                 // pixels whose verdict may be other than MUST_NOT
+  std::array<Iv, 4> flat_color;  // the provoking vertex's colour
+  Iv depth_bias = Iv(0);         // polygon offset o, depth units
   // Cut by the w plane or the guard band, where devices differ (a wider band, or none): their
   // polygon may reach any point between our cut and the original vertex, so the largest |z_f|
   // of their vertices (the d32f bias unit r) lies between 0 and zmax_unclipped.
   bool guard_cut = false;
-  double zmax_unclipped = 0;      // max |z_f| of the original vertices with w > 0 (widened)
+  double zmax_unclipped = 0;  // max |z_f| of the original vertices with w > 0 (widened)
   // lines / points: window end points, width or size (pixels): `extent` as a Bresenham line or
   // a point of at least one pixel (the MAY reach), `requested` the draw's lineWidth / PointSize
   // (clamped to the modelled range); `must_box`: the pixels where a MUST may stand (inside the
@@ -136,22 +136,21 @@ struct Prim {
   double extent = 1;
   double requested = 1;
   PixelBox must_box;
-  double line_slack = 0;  // pixels: how far a device's clipped end may lie off our line
+  double line_slack = 0;         // pixels: how far a device's clipped end may lie off our line
   bool line_exact_ends = false;  // lines: no z / w cut, ends as a device computes them (+ slack)
-  Extra poly_extra{};             // polygon pieces: the hull of the extra slots (last, as extra)
+  Extra poly_extra{};            // polygon pieces: the hull of the extra slots (last, as extra)
 };
 
 // Per-draw constants.
 struct DrawGeometry {
-  PixelBox rect_may;   // pixels that may be inside framebuffer ∩ scissor ∩ viewport
-  PixelBox rect_must;  // pixels surely inside
-  PixelBox point_rect; // framebuffer ∩ scissor (points may spill over the viewport's edge)
+  PixelBox rect_may;    // pixels that may be inside framebuffer ∩ scissor ∩ viewport
+  PixelBox rect_must;   // pixels surely inside
+  PixelBox point_rect;  // framebuffer ∩ scissor (points may spill over the viewport's edge)
   std::vector<Prim> prims;
 };
 
 // All draws of a scene (the framebuffer must have samples == 1).
-std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p,
-                                         CoverageStats& stats);
+std::vector<DrawGeometry> build_geometry(const scene::Scene& s, const PrecisionProfile& p, CoverageStats& stats);
 
 struct SampleVerdict {
   Cover cover = Cover::must_not;
@@ -160,14 +159,12 @@ struct SampleVerdict {
 
 // The verdict of the pixel centre (x + 1/2, y + 1/2) for a primitive (not including the draw's
 // rectangle; envelope.cpp intersects). Fast path first, exact fallback, both counted.
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                       CoverageStats& stats);
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats);
 // The verdict before cap_may (the fast pass, cap_cull_only).
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
                                  CoverageStats& stats);
 // The same decided by the filtered test alone; false when it cannot decide (tests).
-bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
-                   SampleVerdict& out);
+bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, SampleVerdict& out);
 // classify_fast's filtered edge test with its per-edge constants computed once per triangle
 // (the judge's fast pass): e = ex (Y - cy) - ey (X - cx) against the box term
 // B = h2x |u| + h2y |w| + h1x |u - ey| + h1y |w - ex| + b0 (u = Y - cy, w = X - cx; h1, h2: the
@@ -202,17 +199,15 @@ struct EdgeFilter {
   void block_states(const PixelBox& r, double S, unsigned edges, std::uint8_t* st) const;
   // classify_exact's verdict of t at (X, Y) where the edges outside `undecided` are surely
   // positive: the exact corner evaluation of the others (`exact`: set if there were any).
-  static Cover exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
-                           unsigned undecided, bool& exact);
+  static Cover exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, unsigned undecided,
+                           bool& exact);
 };
 // The same decided by the exact corner evaluation alone (tests).
-SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y,
-                             const PrecisionProfile& p);
+SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p);
 
 // Screen-space barycentric weights of the sample for a triangle, as intervals over every
 // admissible vertex position (profile.positions), E_k / D.
-std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y,
-                               const PrecisionProfile& p);
+std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p);
 // The same from a triangle's precomputed boxes (centre and half width of every admissible
 // vertex position per axis, subpixel units): the per-primitive setup the envelope caches.
 struct BaryBox {
@@ -226,7 +221,6 @@ std::array<Iv, 3> barycentrics(const BaryBox& b, std::int32_t x, std::int32_t y)
 // it, sets stable, D, bbox and faces (from its own area; front_face ccw).
 Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits);
 // A screen vertex at an exact window position (pixels), snapped by the profile (tests).
-ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
-                           CoverageStats& stats);
+ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p, CoverageStats& stats);
 
 }  // namespace rasterproof::oracles

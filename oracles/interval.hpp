@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace rasterproof::oracles {
@@ -19,9 +19,7 @@ struct Iv {
   constexpr Iv() = default;
   constexpr Iv(double v) : lo(v), hi(v) {}  // NOLINT: implicit from a point
   constexpr Iv(double l, double h) : lo(l), hi(h) {}
-  static Iv entire() {
-    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  }
+  static Iv entire() { return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}; }
   double mid() const { return lo + (hi - lo) / 2; }
   double width() const { return hi - lo; }
   bool contains(double v) const { return lo <= v && v <= hi; }
@@ -92,10 +90,14 @@ inline Iv operator*(Iv a, Iv b) {
   }
   // Sign cases first (one product per bound); the general case takes all four.
   double l, h;
-  if (a.lo >= 0 && b.lo >= 0) l = a.lo * b.lo, h = a.hi * b.hi;
-  else if (a.lo >= 0 && b.hi <= 0) l = a.hi * b.lo, h = a.lo * b.hi;
-  else if (a.hi <= 0 && b.lo >= 0) l = a.lo * b.hi, h = a.hi * b.lo;
-  else if (a.hi <= 0 && b.hi <= 0) l = a.hi * b.hi, h = a.lo * b.lo;
+  if (a.lo >= 0 && b.lo >= 0)
+    l = a.lo * b.lo, h = a.hi * b.hi;
+  else if (a.lo >= 0 && b.hi <= 0)
+    l = a.hi * b.lo, h = a.lo * b.hi;
+  else if (a.hi <= 0 && b.lo >= 0)
+    l = a.lo * b.hi, h = a.hi * b.lo;
+  else if (a.hi <= 0 && b.hi <= 0)
+    l = a.hi * b.hi, h = a.lo * b.lo;
   else {
     const double p[4] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
     l = p[0], h = p[0];
@@ -111,8 +113,7 @@ inline Iv operator/(Iv a, Iv b) {
   if (b.lo <= 0 && b.hi >= 0) return Iv::entire();
   if (is_point(a) && is_point(b)) {
     const double q = a.lo / b.lo;
-    if (std::isfinite(q) && (q == 0 ? a.lo == 0 : std::abs(q) >= 0x1p-969) &&
-        quotient_exact(a.lo, b.lo, q))
+    if (std::isfinite(q) && (q == 0 ? a.lo == 0 : std::abs(q) >= 0x1p-969) && quotient_exact(a.lo, b.lo, q))
       return {q, q};
   }
   if (b.lo > 0 && std::isfinite(b.hi) && a.finite()) {  // the common case: two quotients
@@ -129,13 +130,9 @@ inline Iv abs(Iv a) {
   if (a.hi <= 0) return -a;
   return {0, std::max(-a.lo, a.hi)};
 }
-inline Iv sqrt(Iv a) {
-  return {a.lo > 0 ? down(std::sqrt(a.lo)) : 0.0, up(std::sqrt(std::max(a.hi, 0.0)))};
-}
+inline Iv sqrt(Iv a) { return {a.lo > 0 ? down(std::sqrt(a.lo)) : 0.0, up(std::sqrt(std::max(a.hi, 0.0)))}; }
 inline Iv max(Iv a, Iv b) { return {std::max(a.lo, b.lo), std::max(a.hi, b.hi)}; }
 inline Iv min(Iv a, Iv b) { return {std::min(a.lo, b.lo), std::min(a.hi, b.hi)}; }
-inline Iv clamp(Iv a, double l, double h) {
-  return {std::clamp(a.lo, l, h), std::clamp(a.hi, l, h)};
-}
+inline Iv clamp(Iv a, double l, double h) { return {std::clamp(a.lo, l, h), std::clamp(a.hi, l, h)}; }
 
 }  // namespace rasterproof::oracles

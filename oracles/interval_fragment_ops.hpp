@@ -26,7 +26,8 @@ inline int unorm_bits(scene::DepthFormat f) { return f == scene::DepthFormat::d1
 // Can some pair (a in [al, ah], b in [bl, bh]) pass / fail "a OP b"? (VkCompareOp, reference
 // OP test.) T: double for the envelope's intervals, float for the fast pass's stored ends.
 template <class T>
-[[gnu::always_inline]] inline void compare_ends(scene::CompareOp op, T al, T ah, T bl, T bh, bool& can_pass, bool& can_fail) {
+[[gnu::always_inline]] inline void compare_ends(scene::CompareOp op, T al, T ah, T bl, T bh, bool& can_pass,
+                                                bool& can_fail) {
   const bool pt = al == ah && bl == bh && al == bl;  // both the same single value
   const bool overlap = al <= bh && bl <= ah;
   switch (op) {
@@ -170,7 +171,7 @@ inline Iv convert_ends(const Conv& conv, double lo, double hi) {
 }
 
 inline Iv blend_factor(scene::BlendFactor f, int c, const std::array<Iv, 4>& s, const std::array<Iv, 4>& d,
-                const std::array<Iv, 4>& k) {
+                       const std::array<Iv, 4>& k) {
   const Iv one(1);
   switch (f) {
     case scene::BlendFactor::zero: return Iv(0);
@@ -207,7 +208,7 @@ inline Iv blend_op(scene::BlendOp op, Iv s, Iv sf, Iv d, Iv df) {
 // every factor and op in intervals, UNORM clamps, the profile's blend error
 // (framebuffer.adoc §Blending). Inclusion-isotone: narrower inputs give a narrower result.
 inline std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>& color, const std::array<Iv, 4>& dst,
-                           bool unorm8, double blend_lsb_error) {
+                                  bool unorm8, double blend_lsb_error) {
   std::array<Iv, 4> sv = color, dv, kv, out;
   for (int c = 0; c < 4; ++c) {
     dv[c] = unorm8 ? Iv(dst[c].lo / 255, dst[c].hi / 255) * Iv(1) : dst[c];
@@ -228,7 +229,8 @@ inline std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>
       // ULP of its own result: a factor (1 - a) and its product (2 ULP of each term s fs, d fd)
       // and the sum (1 ULP of r). Relative to r alone, a subtraction that cancels would get
       // far less than its operands' rounding (lavapipe, seed 44 of the differential).
-      const bool sum = eq.op == scene::BlendOp::add || eq.op == scene::BlendOp::subtract || eq.op == scene::BlendOp::reverse_subtract;
+      const bool sum = eq.op == scene::BlendOp::add || eq.op == scene::BlendOp::subtract ||
+                       eq.op == scene::BlendOp::reverse_subtract;
       const double terms = sum ? 2 * ((sv[c] * fs).mag() + (dv[c] * fd).mag()) : 0;
       r = widen(r, blend_lsb_error * kFloat32Ulp * (terms + r.mag()));
     }

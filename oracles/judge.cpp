@@ -22,8 +22,7 @@ bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t 
             bool judge_stencil) {
   const std::size_t i = fb.index(x, y);
   for (const PixelState& st : e.states)
-    if (color_inside_all(st, fb, i) && depth_inside(st, fb, i) &&
-        (!judge_stencil || stencil_inside(st, fb, i)))
+    if (color_inside_all(st, fb, i) && depth_inside(st, fb, i) && (!judge_stencil || stencil_inside(st, fb, i)))
       return true;
   return false;
 }
@@ -42,7 +41,8 @@ void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bo
     double w = 0;
     for (std::size_t k = 0; k < 4; ++k) {
       double lo = tried[0]->clo[k], hi = tried[0]->chi[k];
-      for (int h = 1; h < n_tried; ++h) lo = std::min<double>(lo, tried[h]->clo[k]), hi = std::max<double>(hi, tried[h]->chi[k]);
+      for (int h = 1; h < n_tried; ++h)
+        lo = std::min<double>(lo, tried[h]->clo[k]), hi = std::max<double>(hi, tried[h]->chi[k]);
       w = std::max(w, hi - lo);
     }
     ++v_.width_histogram[std::size_t(width_bucket_of(unorm8_ ? w : w * 255))];
@@ -93,11 +93,10 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const ima
   PixelJudge pj(v, o, target, reference);
   // The common formats' loop on the stored integers (judge_rgba8.cpp).
   const bool depth_u = has_depth(target) && (target.depth_format == scene::DepthFormat::d16 ||
-                                              target.depth_format == scene::DepthFormat::d24);
-  const bool plain_u8 = s.framebuffer.color == scene::ColorFormat::rgba8 &&
-                        target.color_format == scene::ColorFormat::rgba8 &&
-                        target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) &&
-                        target.stencil.empty();
+                                             target.depth_format == scene::DepthFormat::d24);
+  const bool plain_u8 =
+      s.framebuffer.color == scene::ColorFormat::rgba8 && target.color_format == scene::ColorFormat::rgba8 &&
+      target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) && target.stencil.empty();
   // Pixels out of every primitive's reach keep the clear state. Where it is one value, the rgba8
   // loop checks them against it directly, not through the band.
   ClearValue clear;
@@ -109,12 +108,16 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const ima
     // The fast pass's single histories for these rows (envelope.hpp): a value inside one is
     // inside the envelope; every other pixel is judged in full. With a clear point only the
     // pixels some primitive may reach are in the band.
-    if (clear.point) o.fast_band(std::int32_t(y0), band, reach.data());
-    else o.fast_band(std::int32_t(y0), band);
+    if (clear.point)
+      o.fast_band(std::int32_t(y0), band, reach.data());
+    else
+      o.fast_band(std::int32_t(y0), band);
     for (std::uint32_t y = y0; y < std::min(v.height, y0 + kEnvelopeTile); ++y) {
       const FastPixel* row = &band[std::size_t(y - y0) * v.width];
-      if (plain_u8) judge_row_rgba8(pj, y, row, clear, &reach[y - y0]);
-      else pj.judge_row(y, row);
+      if (plain_u8)
+        judge_row_rgba8(pj, y, row, clear, &reach[y - y0]);
+      else
+        pj.judge_row(y, row);
     }
   }
   v.coverage = o.coverage_stats;
@@ -133,33 +136,40 @@ nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t k = 0; k < v.violations.size() && k < max_violations; ++k) {
     const Violation& x = v.violations[k];
-    list.push_back({{"x", x.x}, {"y", x.y}, {"reason", std::string(reason_name(x.reason))},
-                    {"draw", x.draw}, {"primitive", x.primitive}, {"bound", x.bound}});
+    list.push_back({{"x", x.x},
+                    {"y", x.y},
+                    {"reason", std::string(reason_name(x.reason))},
+                    {"draw", x.draw},
+                    {"primitive", x.primitive},
+                    {"bound", x.bound}});
   }
   j["violations"] = list;
   const std::uint64_t fast = v.coverage.samples_fast, ex = v.coverage.samples_exact;
-  j["statistics"] = {
-      {"coverage_fast_decisions", fast},
-      {"coverage_exact_fallbacks", ex},
-      {"coverage_exact_fallback_rate", fast + ex ? double(ex) / double(fast + ex) : 0.0},
-      {"snap_fast", v.coverage.snap_fast},
-      {"snap_exact_rational", v.coverage.snap_exact},
-      {"clip_exact_rational", v.coverage.clip_exact},
-      {"clip_interval_filter", v.coverage.clip_filtered},
-      {"fragments", v.envelope.fragments},
-      {"shared_edge_pairs", v.envelope.pairs},
-      {"scenario_merges", v.envelope.scenario_merges},
-      {"pixels_fast_pass", v.fast_pixels},
-      {"fragments_fast_pass", v.envelope.fast_fragments},
-      {"envelope_width_histogram_lsb",
-       {{"0", v.width_histogram[0]}, {"1", v.width_histogram[1]}, {"2", v.width_histogram[2]},
-        {"3-4", v.width_histogram[3]}, {"5-8", v.width_histogram[4]}, {"9-16", v.width_histogram[5]},
-        {"17-64", v.width_histogram[6]}, {"65-254", v.width_histogram[7]},
-        {"255+", v.width_histogram[8]}}}};
+  j["statistics"] = {{"coverage_fast_decisions", fast},
+                     {"coverage_exact_fallbacks", ex},
+                     {"coverage_exact_fallback_rate", fast + ex ? double(ex) / double(fast + ex) : 0.0},
+                     {"snap_fast", v.coverage.snap_fast},
+                     {"snap_exact_rational", v.coverage.snap_exact},
+                     {"clip_exact_rational", v.coverage.clip_exact},
+                     {"clip_interval_filter", v.coverage.clip_filtered},
+                     {"fragments", v.envelope.fragments},
+                     {"shared_edge_pairs", v.envelope.pairs},
+                     {"scenario_merges", v.envelope.scenario_merges},
+                     {"pixels_fast_pass", v.fast_pixels},
+                     {"fragments_fast_pass", v.envelope.fast_fragments},
+                     {"envelope_width_histogram_lsb",
+                      {{"0", v.width_histogram[0]},
+                       {"1", v.width_histogram[1]},
+                       {"2", v.width_histogram[2]},
+                       {"3-4", v.width_histogram[3]},
+                       {"5-8", v.width_histogram[4]},
+                       {"9-16", v.width_histogram[5]},
+                       {"17-64", v.width_histogram[6]},
+                       {"65-254", v.width_histogram[7]},
+                       {"255+", v.width_histogram[8]}}}};
   j["unmodelled_draws"] = v.unmodelled_draws;
   j["format_bounded_draws"] = v.format_bounded_draws;
   return j;
 }
-
 
 }  // namespace rasterproof::oracles

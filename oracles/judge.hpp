@@ -35,10 +35,13 @@ namespace rasterproof::oracles {
 
 enum class PixelClass : std::uint8_t { exact, permitted, violation };
 
+// One X-macro list, laid out by hand:
+// clang-format off
 #define RP_REASONS(X)                                                                       \
   X(unexpected_coverage) X(missing_coverage) X(wrong_depth_winner) X(depth_value)           \
   X(shading_out_of_bounds) X(texel_out_of_bounds) X(blend_out_of_bounds) X(alpha_test)      \
   X(stencil_value)
+// clang-format on
 
 enum class Reason : std::uint8_t {
 #define RP_X(r) r,
@@ -63,8 +66,8 @@ inline constexpr int kWidthBuckets = 9;
 struct Verdict {
   std::string profile;
   std::uint32_t width = 0, height = 0;
-  std::vector<PixelClass> classes;      // per pixel, row-major
-  std::vector<Violation> violations;    // every violating pixel, in scan order
+  std::vector<PixelClass> classes;    // per pixel, row-major
+  std::vector<Violation> violations;  // every violating pixel, in scan order
   std::uint64_t exact = 0, permitted = 0, violation = 0;
   std::array<std::uint64_t, kReasonCount> by_reason{};
   // Pixels whose value lies inside the fast pass's single history (SceneOracle::fast_band),
@@ -74,7 +77,7 @@ struct Verdict {
   std::array<std::uint64_t, kWidthBuckets> width_histogram{};
   CoverageStats coverage;
   EnvelopeStats envelope;
-  std::vector<int> unmodelled_draws;  // textured draws bounded by their texel hull only
+  std::vector<int> unmodelled_draws;      // textured draws bounded by their texel hull only
   std::vector<int> format_bounded_draws;  // anisotropic draws: bounded by the format's range
   bool clean() const { return violation == 0; }
 };
@@ -90,8 +93,8 @@ struct JudgeStopped : std::runtime_error {
 
 // Judges `target` (same size and formats as the scene's framebuffer) against the envelope of
 // `s` under profile `p`. `reference` (optional) decides exact vs permitted.
-Verdict judge(const scene::Scene& s, const image::Framebuffer& target,
-              const image::Framebuffer* reference, const PrecisionProfile& p);
+Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
+              const PrecisionProfile& p);
 
 // Is the target's pixel inside the envelope (colour, depth, and stencil unless skipped)?
 bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y,

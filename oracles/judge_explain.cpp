@@ -33,8 +33,8 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
   for (int c = 0; c < 4; ++c) {
     if (color_inside(e, fb, i, c)) continue;
     const double v = image::stored_color(fb, i, c);
-    return std::string("colour channel ") + "rgba"[c] + ": " + fmt(v) + " not in [" + fmt(e.color[c].lo) +
-           ", " + fmt(e.color[c].hi) + "]";
+    return std::string("colour channel ") + "rgba"[c] + ": " + fmt(v) + " not in [" + fmt(e.color[c].lo) + ", " +
+           fmt(e.color[c].hi) + "]";
   }
   if (!depth_inside(e, fb, i))
     return "depth: " + fmt(image::stored_depth(fb, i)) + " not in [" + fmt(e.depth.lo) + ", " + fmt(e.depth.hi) + "]";
@@ -50,7 +50,6 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
   }
   return "";
 }
-
 
 PixelState hull_state(const PixelEnvelope& e) { return {e.color, e.depth, e.stencil}; }
 // The state nearest to the target (fewest planes off): the one a violation is reported against.
@@ -86,8 +85,8 @@ class Explainer {
   Violation run() {
     if (stencil_only() || texture_value()) return v;
     split_candidates();
-    if (coverage_by(blamable_, Reason::unexpected_coverage) || shared_edge_pair() || depth_tests() ||
-        alpha_tests() || coverage_by(must_, Reason::missing_coverage) || any_coverage() || depth_only())
+    if (coverage_by(blamable_, Reason::unexpected_coverage) || shared_edge_pair() || depth_tests() || alpha_tests() ||
+        coverage_by(must_, Reason::missing_coverage) || any_coverage() || depth_only())
       return v;
     colour();
     return v;
@@ -152,8 +151,10 @@ class Explainer {
       Cover c = Cover::must_not;
       for (const auto& g : frags_)
         if (g.prim == f.prim) present = true, c = g.cover;
-      if (!present) must_not_.push_back(f.prim);
-      else if (c == Cover::must) must_.push_back(f.prim);
+      if (!present)
+        must_not_.push_back(f.prim);
+      else if (c == Cover::must)
+        must_.push_back(f.prim);
     }
     const bool covered =
         std::any_of(frags_.begin(), frags_.end(), [](const PixelFragment& f) { return f.cover == Cover::must; });
@@ -222,15 +223,17 @@ class Explainer {
     r.depth_may = true;
     const int who = matching_fragment();
     if (!(fits(r) && (who >= 0 || color_ok_))) return false;
-    return found(color_ok_ ? Reason::depth_value : Reason::wrong_depth_winner,
-                 who >= 0 ? who : last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
+    return found(
+        color_ok_ ? Reason::depth_value : Reason::wrong_depth_winner,
+        who >= 0 ? who : last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
   }
 
   // 4. Alpha tests left free.
   bool alpha_tests() {
     Relax r;
     r.alpha_may = true;
-    return fits(r) && found(Reason::alpha_test, last_with([](const scene::Draw& d) { return d.state.alpha_test.has_value(); }));
+    return fits(r) &&
+           found(Reason::alpha_test, last_with([](const scene::Draw& d) { return d.state.alpha_test.has_value(); }));
   }
 
   // Every coverage free (unless only primitives too far to blame could cover more).
@@ -246,7 +249,8 @@ class Explainer {
   // The colour inside, the depth not: the depth value.
   bool depth_only() {
     if (!(color_ok_ && !depth_ok_)) return false;
-    return found(Reason::depth_value, last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
+    return found(Reason::depth_value,
+                 last_with([](const scene::Draw& d) { return d.state.depth && d.state.depth->write; }));
   }
 
   // Nothing relaxed explains it: the colour. No primitive may cover this pixel, and letting one

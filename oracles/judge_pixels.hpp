@@ -101,8 +101,12 @@ Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, 
 class PixelJudge {
  public:
   PixelJudge(Verdict& v, SceneOracle& o, const image::Framebuffer& target, const image::Framebuffer* reference)
-      : v_(v), o_(o), target_(target), reference_(reference),
-        unorm8_(o.scene().framebuffer.color == scene::ColorFormat::rgba8), clear_stencil_(o.clear_state().stencil) {}
+      : v_(v),
+        o_(o),
+        target_(target),
+        reference_(reference),
+        unorm8_(o.scene().framebuffer.color == scene::ColorFormat::rgba8),
+        clear_stencil_(o.clear_state().stencil) {}
 
   [[gnu::noinline]] void judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside);
   // The generic row: every pixel of row y from its history `row`.
@@ -119,8 +123,8 @@ class PixelJudge {
   const image::Framebuffer* reference_;
   const bool unorm8_;
   const std::bitset<256>& clear_stencil_;
-  PixelEnvelope e_;    // scratch of evaluate()
-  FastPixel alt_[2];   // scratch of fast_histories()
+  PixelEnvelope e_;   // scratch of evaluate()
+  FastPixel alt_[2];  // scratch of fast_histories()
 };
 
 // The judge's loop for rgba8 targets with UNORM depth or none and no stencil plane, row y of the
@@ -128,7 +132,7 @@ class PixelJudge {
 // `clear_point`, those out of every primitive's reach that hold the clear value) are counted in
 // tight loops on the stored integers; every other pixel goes to PixelJudge::judge.
 struct ClearValue {
-  bool point = false;            // the clear state is one value (rgba8, UNORM depth)
+  bool point = false;             // the clear state is one value (rgba8, UNORM depth)
   std::uint32_t rgba = 0, z = 0;  // its bytes r, g, b, a (little-endian) and depth
 };
 ClearValue clear_value(const FastPixel& clear, bool depth_u);

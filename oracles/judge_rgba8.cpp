@@ -56,7 +56,7 @@ bool fast_inside_u8(const FastPixel& f, const std::uint8_t* c, const std::uint32
   }
 #endif
   if (z) in &= f.zlo <= float(*z) && float(*z) <= f.zhi;  // d16 / d24: exact in float
-  width = in ? int(w) : 0;                                  // inside: 0 <= w <= 255
+  width = in ? int(w) : 0;                                // inside: 0 <= w <= 255
   return in;
 }
 
@@ -120,7 +120,8 @@ class Rgba8Row {
     while (x + 4 <= end) {
       const __m128i t = _mm_loadu_si128(reinterpret_cast<const __m128i*>(tc_ + std::size_t(x) * 4));
       __m128i in = _mm_cmpeq_epi32(t, crgba);
-      if constexpr (kZ) in = _mm_and_si128(in, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz_ + x)), cz));
+      if constexpr (kZ)
+        in = _mm_and_si128(in, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(tz_ + x)), cz));
       if (_mm_movemask_epi8(in) != 0xffff) break;
       for (std::uint32_t k = 0; k < 4; ++k) n_exact += m.mark<kRef, kRefZ>(x + k);
       n += 4;
@@ -181,9 +182,9 @@ class Rgba8Row {
   const ClearValue& clear_;
   const std::uint8_t* tc_ = nullptr;
   const std::uint32_t* tz_ = nullptr;
-  const std::uint8_t* rc_ = nullptr;        // the reference's colour row
-  const std::uint32_t* tz_ref_ = nullptr;   // the target's depth row where compared
-  const std::uint32_t* rz_ = nullptr;       // the reference's depth row
+  const std::uint8_t* rc_ = nullptr;       // the reference's colour row
+  const std::uint32_t* tz_ref_ = nullptr;  // the target's depth row where compared
+  const std::uint32_t* rz_ = nullptr;      // the reference's depth row
   PixelClass* cls_ = nullptr;
 };
 
@@ -226,13 +227,19 @@ void judge_row_rgba8(PixelJudge& pj, std::uint32_t y, const FastPixel* row, cons
   const image::Framebuffer* ref = pj.reference();
   const bool z = has_depth(pj.target()), rz = ref && !pj.target().depth.empty();
   if (z) {
-    if (!ref) judge_row_planes<true, false, false>(pj, r, y, row, clear, reach);
-    else if (rz) judge_row_planes<true, true, true>(pj, r, y, row, clear, reach);
-    else judge_row_planes<true, true, false>(pj, r, y, row, clear, reach);
+    if (!ref)
+      judge_row_planes<true, false, false>(pj, r, y, row, clear, reach);
+    else if (rz)
+      judge_row_planes<true, true, true>(pj, r, y, row, clear, reach);
+    else
+      judge_row_planes<true, true, false>(pj, r, y, row, clear, reach);
   } else {
-    if (!ref) judge_row_planes<false, false, false>(pj, r, y, row, clear, reach);
-    else if (rz) judge_row_planes<false, true, true>(pj, r, y, row, clear, reach);
-    else judge_row_planes<false, true, false>(pj, r, y, row, clear, reach);
+    if (!ref)
+      judge_row_planes<false, false, false>(pj, r, y, row, clear, reach);
+    else if (rz)
+      judge_row_planes<false, true, true>(pj, r, y, row, clear, reach);
+    else
+      judge_row_planes<false, true, false>(pj, r, y, row, clear, reach);
   }
 }
 

@@ -135,8 +135,8 @@ LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, con
     }
     m.lights.push_back(r);
   }
-  m.specular = sh.reflection != scene::Reflection::lambert &&
-               m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
+  m.specular =
+      sh.reflection != scene::Reflection::lambert && m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
   if (s.camera) {
     m.local_viewer = true;
     if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
@@ -165,8 +165,7 @@ LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, con
   return m;
 }
 
-Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd,
-             const ShaderPrecision& pr) {
+Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr) {
   Iv3 I;
   for (int c = 0; c < 3; ++c) I[c] = mul(ka[c], m.ambient_light[c], pr);
   const Iv3 V = m.local_viewer ? normalize_iv(sub3(m.eye, P, pr), pr) : Iv3{Iv(0), Iv(0), Iv(1)};
@@ -186,9 +185,12 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
         const Iv c = -dot(L, l.spot_dir, pr);
         const Iv inside = pow_iv(c, l.exponent, pr);
         // c >= cos_cutoff inside the cone; undecided: either.
-        if (c.lo >= l.cos_cutoff.hi) f = mul(f, inside, pr);
-        else if (c.hi < l.cos_cutoff.lo) f = Iv(0);
-        else f = hull(Iv(0), mul(f, inside, pr));
+        if (c.lo >= l.cos_cutoff.hi)
+          f = mul(f, inside, pr);
+        else if (c.hi < l.cos_cutoff.lo)
+          f = Iv(0);
+        else
+          f = hull(Iv(0), mul(f, inside, pr));
       }
     }
     const Iv ndotl = dot(N, L, pr);
@@ -217,8 +219,7 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
   return I;
 }
 
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d,
-                                             const PrecisionProfile& p) {
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p) {
   (void)s;
   const std::size_t n = d.vertices.position.size();
   const bool object = d.space == scene::Space::object;
@@ -242,7 +243,8 @@ std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene:
   if (sh.normals == scene::NormalSource::average) {
     // Unit face normals of the triangles (assembly order as drawing.adoc), summed per vertex.
     std::vector<std::uint32_t> idx;
-    if (d.indices) idx = *d.indices;
+    if (d.indices)
+      idx = *d.indices;
     else
       for (std::size_t i = 0; i < n; ++i) idx.push_back(std::uint32_t(i));
     std::vector<std::array<std::uint32_t, 3>> tris;
@@ -260,7 +262,8 @@ std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene:
       const Vec3d& a = world[t[0]];
       const Vec3d& b = world[t[1]];
       const Vec3d& c = world[t[2]];
-      const Vec3d fnorm = dnormalize(dcross({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, {c[0] - a[0], c[1] - a[1], c[2] - a[2]}));
+      const Vec3d fnorm =
+          dnormalize(dcross({b[0] - a[0], b[1] - a[1], b[2] - a[2]}, {c[0] - a[0], c[1] - a[1], c[2] - a[2]}));
       for (std::uint32_t v : t)
         for (int k = 0; k < 3; ++k) sum[v][k] += fnorm[k];
     }

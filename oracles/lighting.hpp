@@ -38,13 +38,13 @@ namespace rasterproof::oracles {
 using Iv3 = std::array<Iv, 3>;
 
 struct ShaderPrecision {
-  double ulp = 0x1p-23;        // relative spacing of the arithmetic's format at 1 (fp32: 2^-23)
-  double op_ulps = 1;          // correctly rounded add/sub/mul, either neighbour
-  double div_ulps = 2.5;       // OpFDiv
-  double rsqrt_ulps = 2;       // inversesqrt
-  double flush = 0x1p-126;     // denormal flush, absolute
-  double constant_rel = 0x1p-24;  // application constants rounded to float
-  bool fp32_pow = true;        // pow inherited from exp2(y log2 x) (else a 2-ULP pow)
+  double ulp = 0x1p-23;              // relative spacing of the arithmetic's format at 1 (fp32: 2^-23)
+  double op_ulps = 1;                // correctly rounded add/sub/mul, either neighbour
+  double div_ulps = 2.5;             // OpFDiv
+  double rsqrt_ulps = 2;             // inversesqrt
+  double flush = 0x1p-126;           // denormal flush, absolute
+  double constant_rel = 0x1p-24;     // application constants rounded to float
+  bool fp32_pow = true;              // pow inherited from exp2(y log2 x) (else a 2-ULP pow)
   bool zero_normal_is_zero = false;  // normalize(0) = 0 (reference); else undefined
 };
 ShaderPrecision shader_precision(const PrecisionProfile& p);
@@ -72,15 +72,13 @@ LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, con
 
 // Lit RGB (clamped to [0, 1]) at world position P with unit normal N (callers normalise),
 // k_a / k_d per channel.
-Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd,
-             const ShaderPrecision& pr);
+Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr);
 
 // Unit vector (x * inversesqrt(dot(x, x))) with the profile's precision.
 Iv3 normalize_iv(const Iv3& v, const ShaderPrecision& pr);
 
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d,
-                                             const PrecisionProfile& p);
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p);
 
 }  // namespace rasterproof::oracles

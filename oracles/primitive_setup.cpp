@@ -37,11 +37,6 @@ using namespace setup;
 
 using I128 = __int128;
 
-
-
-
-
-
 // Every vertex of the triangle has w below kIndeterminateClipW times its own largest coordinate,
 // and some vertex has w > 0 (w <= 0 everywhere: the exact clipper culls it, as every device
 // must). Then for any two vertices the larger w is below 2^-20 of the larger coordinate, which
@@ -58,7 +53,6 @@ bool indeterminate_clip(const std::vector<VertexIn>& vin, const Assembled& a) {
   }
   return some_positive;
 }
-
 
 // The faces (bit 0 front, bit 1 back) a triangle with a vertex behind the eye may take from its
 // unclipped area: facing is "based on the sign of the (clipped or unclipped) polygon's area
@@ -109,8 +103,7 @@ void area_range_t(const ScreenVertex* v[3], I128& mn, I128& mx) {
   mn = I128(lo), mx = I128(hi);
 }
 
-void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn,
-                I128& mx) {
+void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, I128& mn, I128& mx) {
   const ScreenVertex* v[3] = {&a, &b, &c};
   // x below 2^30, y below 2^29: products below 2^60, sums of three below 2^62 (else I128).
   constexpr std::int64_t kSmall = std::int64_t(1) << 30;
@@ -118,8 +111,10 @@ void area_range(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex
   for (const ScreenVertex* p : v)
     small = small && std::abs(p->xlo) < kSmall && std::abs(p->xhi) < kSmall && std::abs(p->ylo) < kSmall / 2 &&
             std::abs(p->yhi) < kSmall / 2;
-  if (small) area_range_t<std::int64_t>(v, mn, mx);
-  else area_range_t<I128>(v, mn, mx);
+  if (small)
+    area_range_t<std::int64_t>(v, mn, mx);
+  else
+    area_range_t<I128>(v, mn, mx);
 }
 
 PixelBox bbox_of(const std::array<ScreenVertex, 3>& v, int n, int bits) {
@@ -144,7 +139,8 @@ struct Assembled {
 std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
   std::vector<std::uint32_t> idx;
   const std::size_t nv = d.vertices.position.size();
-  if (d.indices) idx = *d.indices;
+  if (d.indices)
+    idx = *d.indices;
   else
     for (std::size_t i = 0; i < nv; ++i) idx.push_back(std::uint32_t(i));
   std::vector<Assembled> out;
@@ -200,7 +196,6 @@ std::vector<Assembled> assemble(const scene::Draw& d, bool provoking_first) {
   return out;
 }
 
-
 }  // namespace
 
 Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits) {
@@ -225,7 +220,6 @@ Prim make_triangle(const std::array<ScreenVertex, 3>& v, int bits) {
   return t;
 }
 
-
 namespace {
 // Where a clip position lies for every position of its enclosure, against the view volume a
 // device clips to (its clip test in float: a margin of 1e-6 of the magnitudes): 0 possibly
@@ -249,11 +243,11 @@ PixelBox shrink(PixelBox b, std::int32_t k) { return {b.x0 + k, b.y0 + k, b.x1 -
 struct SceneFrame {
   scene::Viewport vp;
   ViewportIv vpi;
-  PixelBox base;            // framebuffer ∩ scissor
-  PixelBox vp_may, vp_must;  // centres that may / must be inside the viewport
+  PixelBox base;                              // framebuffer ∩ scissor
+  PixelBox vp_may, vp_must;                   // centres that may / must be inside the viewport
   double vx0 = 0, vx1 = 0, vy0 = 0, vy1 = 0;  // the viewport's bounds, pixels
-  double subpixels = 1;                        // subpixels a pixel
-  double lambda_err = 0;                       // a clipped vertex's weight error (relative)
+  double subpixels = 1;                       // subpixels a pixel
+  double lambda_err = 0;                      // a clipped vertex's weight error (relative)
 };
 
 SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
@@ -277,7 +271,6 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   f.lambda_err = p.name == "reference" ? kClipLambdaErrorReference : kClipLambdaErrorSpec;
   return f;
 }
-
 
 // --- Line and point widths (primsrast.adoc §Points, §Line Segments) ---------------------------
 
@@ -319,9 +312,8 @@ struct ClipError {
 // The bound is over the planes that cut (twice the first-order bound).
 double clip_t_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
                     const exact::ClipPlanes& planes) {
-  static constexpr double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},       {0, 0, -1, 1},
-                                         {1, 0, 0, kGuard}, {-1, 0, 0, kGuard}, {0, 1, 0, kGuard},
-                                         {0, -1, 0, kGuard}};
+  static constexpr double kCoef[7][4] = {{0, 0, 0, 1},       {0, 0, 1, 0},      {0, 0, -1, 1},     {1, 0, 0, kGuard},
+                                         {-1, 0, 0, kGuard}, {0, 1, 0, kGuard}, {0, -1, 0, kGuard}};
   const bool on[7] = {true, planes.near, planes.far, true, true, true, true};
   double dt = 0;
   for (int pl = 0; pl < 7; ++pl) {
@@ -384,11 +376,11 @@ Iv clipped_attribute(const std::array<Iv, 3>& a, const std::array<Iv, 3>& w, con
 // Facing of a (clipped) polygon over every candidate (primsrast.adoc §Basic Polygon
 // Rasterization) and what culling leaves of it.
 struct Facing {
-  std::uint8_t faces = 0;    // bit 0 may be front-facing, bit 1 back-facing
-  std::uint8_t live = 0;     // faces not culled
-  bool may_vanish = false;   // some candidate has zero area
-  bool cap_may = false;      // never MUST: culled for some candidate, or zero area
-  bool degenerate = false;   // zero area for every candidate
+  std::uint8_t faces = 0;   // bit 0 may be front-facing, bit 1 back-facing
+  std::uint8_t live = 0;    // faces not culled
+  bool may_vanish = false;  // some candidate has zero area
+  bool cap_may = false;     // never MUST: culled for some candidate, or zero area
+  bool degenerate = false;  // zero area for every candidate
 };
 
 // --- The draw ------------------------------------------------------------------------------------
@@ -398,8 +390,7 @@ struct Facing {
 // polygon mode, fan triangulation.
 class DrawSetup {
  public:
-  DrawSetup(const scene::Scene& s, const SceneFrame& f, std::size_t di, const PrecisionProfile& p,
-            CoverageStats& st)
+  DrawSetup(const scene::Scene& s, const SceneFrame& f, std::size_t di, const PrecisionProfile& p, CoverageStats& st)
       : s_(s), f_(f), d_(s.draws[di]), di_(int(di)), p_(p), st_(st) {}
 
   DrawGeometry build();
@@ -421,8 +412,8 @@ class DrawSetup {
   bool depth_ambiguous(const Assembled& a) const;
   void clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z, bool poly_inside);
   void clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp, const ClipError& ce, VertexIn& v) const;
-  bool screen_polygon(const Assembled& a, const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp,
-                      int n, const std::array<bool, exact::kMaxClipVertices>& on_far);
+  bool screen_polygon(const Assembled& a, const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp, int n,
+                      const std::array<bool, exact::kMaxClipVertices>& on_far);
   Facing facing(const Assembled& a, int n) const;
   void polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc, bool exact_ends);
   bool convex(int n) const;
@@ -556,8 +547,10 @@ bool DrawSetup::clip_line(std::array<VertexIn, 2>& ends) const {
   for (int pl = 0; pl < 7; ++pl) {
     const double da = dist(pl, P0), db = dist(pl, P1);
     if (da < 0 && db < 0) return false;
-    if (da < 0) t0 = std::max(t0, da / (da - db));
-    else if (db < 0) t1 = std::min(t1, da / (da - db));
+    if (da < 0)
+      t0 = std::max(t0, da / (da - db));
+    else if (db < 0)
+      t1 = std::min(t1, da / (da - db));
   }
   if (t0 > t1) return false;
   VertexIn e0 = ends[0], e1 = ends[1];
@@ -741,9 +734,8 @@ void DrawSetup::clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp
 
 // The polygon's screen vertices (an input vertex's computed once per draw); false when one is out
 // of the modelled range. A clipped vertex on the far plane has z_f = 1 exactly, as a device's.
-bool DrawSetup::screen_polygon(const Assembled& a,
-                               const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp, int n,
-                               const std::array<bool, exact::kMaxClipVertices>& on_far) {
+bool DrawSetup::screen_polygon(const Assembled& a, const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp,
+                               int n, const std::array<bool, exact::kMaxClipVertices>& on_far) {
   for (int i = 0; i < n; ++i) {
     bool ok;
     if (cp[i].original >= 0) {
@@ -792,8 +784,7 @@ Facing DrawSetup::facing(const Assembled&, int n) const {
 // an unclipped polygon (`exact_ends`: every vertex surely inside the view volume, so both
 // clippings keep it whole and its edges / vertices are the input's), not culled for any candidate,
 // no zero-area candidate, and not near a z plane.
-void DrawSetup::polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc,
-                                   bool exact_ends) {
+void DrawSetup::polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc, bool exact_ends) {
   const bool as_lines = d_.state.polygon_mode == scene::PolygonMode::line;
   for (int i = 0; i < n; ++i) {
     Prim l;
@@ -808,8 +799,10 @@ void DrawSetup::polygon_mode_prims(int pi, const Assembled& a, int pass, int n, 
     }
     l.flat_color = vin_[a.provoking].color;
     l.faces = fc.live;
-    if (as_lines) set_line_width(l, d_.state.line_width);
-    else set_point_size(l, d_.state.point_size);
+    if (as_lines)
+      set_line_width(l, d_.state.line_width);
+    else
+      set_point_size(l, d_.state.point_size);
     if (exact_ends) {
       l.line_exact_ends = as_lines;
       if (!fc.cap_may) l.must_box = g_.rect_must;
@@ -832,9 +825,12 @@ bool DrawSetup::convex(int n) const {
     I128 mn, mx;
     area_range(sv_[(i + n - 1) % n], sv_[i], sv_[(i + 1) % n], mn, mx);
     if (mn == 0 && mx == 0) continue;
-    if (mn > 0) pos = true;
-    else if (mx < 0) neg = true;
-    else return false;
+    if (mn > 0)
+      pos = true;
+    else if (mx < 0)
+      neg = true;
+    else
+      return false;
   }
   return !(pos && neg);
 }

@@ -21,7 +21,7 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_bias_slope_exact = true;
   p.depth_clamps_out_of_range = true;
   p.point_clipping = PointClipping::all_clip_planes;  // pipeline/clip.cpp discards such points
-  p.border_clip_snap = false;  // pipeline/clip.cpp: a guard band of 2^19 px at 8 bits
+  p.border_clip_snap = false;                         // pipeline/clip.cpp: a guard band of 2^19 px at 8 bits
   // raster.hpp: Bresenham lines by a DDA that is diamond-exit except at the end fragments;
   // points of exactly the scene's size (half of it rounded to the subpixel grid).
   p.strict_lines = false;
@@ -45,7 +45,7 @@ PrecisionProfile reference_profile(int bits) {
   p.mipmap_bits = 8;  // pipeline::kMipmapBits
   p.mipmap_nearest = true;
   p.rho_euclidean = true;
-  p.lod_abs_error = 0x1p-40;  // std::log2 in double
+  p.lod_abs_error = 0x1p-40;                   // std::log2 in double
   p.max_lod_bias_lo = p.max_lod_bias_hi = 16;  // pipeline::kMaxSamplerLodBias
   p.filter_unorm8_lsb = 0;
   p.depth_ulps = 0x1p-24;

@@ -66,9 +66,9 @@ struct PrecisionProfile {
   TieRule ties = TieRule::shared_exactly_once;
   UnormRounding unorm = UnormRounding::either_neighbour;
   InterpolationPositions positions = InterpolationPositions::snapped_or_unsnapped;
-  bool provoking_first = true;  // provokingVertexModeFirst (vertexpostproc.adoc §Flat Shading)
-  bool depth_bias_exact = false;  // depthBiasExact: r = 2^-n exactly (else r <= 2 * 2^-n)
-  bool depth_bias_slope_exact = false;  // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
+  bool provoking_first = true;             // provokingVertexModeFirst (vertexpostproc.adoc §Flat Shading)
+  bool depth_bias_exact = false;           // depthBiasExact: r = 2^-n exactly (else r <= 2 * 2^-n)
+  bool depth_bias_slope_exact = false;     // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
   // A device may clip polygons at the view volume's own x / y planes (no guard band: lavapipe,

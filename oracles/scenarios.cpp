@@ -34,17 +34,18 @@ void coverage_branches(const PixelFragment& f, const Relax& relax, const Scenari
 }
 
 // Blend, convert to stored units, write mask.
-void write_color(const FragmentInput& in, bool unorm8, const PrecisionProfile& p, const Scenario& base,
-                 Scenario& out) {
+void write_color(const FragmentInput& in, bool unorm8, const PrecisionProfile& p, const Scenario& base, Scenario& out) {
   const scene::State& st = *in.state;
-  const std::array<Iv, 4> c = st.blend ? blend_iv(*st.blend, in.color, base.color, unorm8, p.blend_lsb_error) : in.color;
+  const std::array<Iv, 4> c =
+      st.blend ? blend_iv(*st.blend, in.color, base.color, unorm8, p.blend_lsb_error) : in.color;
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
   for (int k = 0; k < 4; ++k) {
     if (!mask[k]) continue;
     if (unorm8) out.color[k] = to_unorm(c[k], 8, p.unorm);
     // rgba32f: either neighbouring float under both profiles (the reference's float-rounded
     // varyings re-enter double arithmetic; a 1-ULP difference was measured, seed 2643).
-    else out.color[k] = c[k].finite() ? to_float32(c[k], UnormRounding::either_neighbour) : Iv::entire();
+    else
+      out.color[k] = c[k].finite() ? to_float32(c[k], UnormRounding::either_neighbour) : Iv::entire();
   }
 }
 
@@ -62,8 +63,10 @@ void face_operations(const FragmentInput& in, int face, const Relax& relax, bool
     const unsigned cm = sf->compare_mask & 0xff;
     for (unsigned v = 0; v < 256; ++v) {
       if (!base.stencil.test(v)) continue;
-      if (compare_exact(sf->compare, sf->reference & cm, v & cm)) pass_set.set(v);
-      else fail_set.set(v);
+      if (compare_exact(sf->compare, sf->reference & cm, v & cm))
+        pass_set.set(v);
+      else
+        fail_set.set(v);
     }
     if (fail_set.any()) {
       Scenario s = base;
@@ -106,8 +109,8 @@ Scenario merge(const Scenario& a, const Scenario& b) {
 bool same_state(const Scenario& a, const Scenario& b) {
   for (int c = 0; c < 4; ++c)
     if (a.color[c].lo != b.color[c].lo || a.color[c].hi != b.color[c].hi) return false;
-  return a.depth.lo == b.depth.lo && a.depth.hi == b.depth.hi && a.stencil == b.stencil &&
-         a.decided == b.decided && a.value == b.value;
+  return a.depth.lo == b.depth.lo && a.depth.hi == b.depth.hi && a.stencil == b.stencil && a.decided == b.decided &&
+         a.value == b.value;
 }
 
 void add_distinct(std::vector<Scenario>& list, const Scenario& s) {

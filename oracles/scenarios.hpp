@@ -41,8 +41,8 @@ void cap_scenarios(std::vector<Scenario>& list, EnvelopeStats& stats);
 struct FragmentInput {
   const Prim* prim = nullptr;
   const scene::State* state = nullptr;
-  std::array<Iv, 4> color;   // after shading and texturing, before blending (float domain)
-  Iv depth;                  // stored units, after bias and clamping (valid with depth_on / write)
+  std::array<Iv, 4> color;  // after shading and texturing, before blending (float domain)
+  Iv depth;                 // stored units, after bias and clamping (valid with depth_on / write)
   bool depth_on = false, depth_write = false, stencil_on = false;
   bool alpha_pass = true, alpha_fail = false;  // the alpha test's possible outcomes
 };

@@ -61,8 +61,8 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
     td.level_hi = int(std::clamp(std::ceil(mx) + 1, 0.0, double(q)));
     if (!(mn == mn) || !(mx == mx) || mx < mn) td.level_lo = 0, td.level_hi = q;
   }
-  td.border = sm.address[0] == scene::AddressMode::clamp_to_border ||
-              sm.address[1] == scene::AddressMode::clamp_to_border;
+  td.border =
+      sm.address[0] == scene::AddressMode::clamp_to_border || sm.address[1] == scene::AddressMode::clamp_to_border;
   td.level_hull.resize(td.img.levels.size());
   for (std::size_t l = 0; l < td.img.levels.size(); ++l) {
     bool any = false;
@@ -123,7 +123,8 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
   if (f == scene::Filter::nearest) {
     // A device may quantise u to subtexel_bits before the floor (the spec profile); the
     // reference floors the double u.
-    if (!p.subtexel_nearest) u = widen(u, std::ldexp(1.0, -p.subtexel_bits)), v = widen(v, std::ldexp(1.0, -p.subtexel_bits));
+    if (!p.subtexel_nearest)
+      u = widen(u, std::ldexp(1.0, -p.subtexel_bits)), v = widen(v, std::ldexp(1.0, -p.subtexel_bits));
     const double i0 = std::floor(u.lo), i1 = std::floor(u.hi), j0 = std::floor(v.lo), j1 = std::floor(v.hi);
     if (i1 - i0 >= kMaxCandidates || j1 - j0 >= kMaxCandidates) return td.level_hull[level];
     for (double i = i0; i <= i1; ++i)
@@ -337,8 +338,8 @@ void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in) {
   put(v[0], v[1], v[2]);
 }
 
-int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv, 3>& in,
-               const PrecisionProfile& p, std::array<TexCoordBox, 6>& out) {
+int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv, 3>& in, const PrecisionProfile& p,
+               std::array<TexCoordBox, 6>& out) {
   using scene::ProjectorType;
   for (const Iv& v : in)
     if (!v.finite() || !(v.lo <= v.hi)) return 0;
@@ -381,12 +382,30 @@ int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv,
     const bool z_may = az.hi >= ax.lo && az.hi >= ay.lo;
     const auto pos = [](Iv v) { return Iv(std::max(v.lo, 0.0), v.hi); };
     const auto neg = [](Iv v) { return Iv(v.lo, std::min(v.hi, -0.0)); };
-    if (x_may && rx.hi >= 0) { const Iv r = pos(rx); face(0, r, -rz, -ry, ay, az); }
-    if (x_may && rx.lo < 0) { const Iv r = neg(rx); face(1, r, rz, -ry, ay, az); }
-    if (y_may && ry.hi >= 0) { const Iv r = pos(ry); face(2, r, rx, rz, ax, az); }
-    if (y_may && ry.lo < 0) { const Iv r = neg(ry); face(3, r, rx, -rz, ax, az); }
-    if (z_may && rz.hi >= 0) { const Iv r = pos(rz); face(4, r, rx, -ry, ax, ay); }
-    if (z_may && rz.lo < 0) { const Iv r = neg(rz); face(5, r, -rx, -ry, ax, ay); }
+    if (x_may && rx.hi >= 0) {
+      const Iv r = pos(rx);
+      face(0, r, -rz, -ry, ay, az);
+    }
+    if (x_may && rx.lo < 0) {
+      const Iv r = neg(rx);
+      face(1, r, rz, -ry, ay, az);
+    }
+    if (y_may && ry.hi >= 0) {
+      const Iv r = pos(ry);
+      face(2, r, rx, rz, ax, az);
+    }
+    if (y_may && ry.lo < 0) {
+      const Iv r = neg(ry);
+      face(3, r, rx, -rz, ax, az);
+    }
+    if (z_may && rz.hi >= 0) {
+      const Iv r = pos(rz);
+      face(4, r, rx, -ry, ax, ay);
+    }
+    if (z_may && rz.lo < 0) {
+      const Iv r = neg(rz);
+      face(5, r, -rx, -ry, ax, ay);
+    }
     return n;
   }
   Iv a, b, c;

@@ -49,10 +49,10 @@ std::optional<std::array<Iv, 4>> texel_hull(const scene::Scene& s, const scene::
 struct TextureDraw {
   scene::TextureImage img;
   scene::Sampler sampler;
-  int level_lo = 0, level_hi = 0;         // candidate levels besides level 0
-  std::array<Iv, 4> hull;                 // every reachable value (texel_hull), widened
+  int level_lo = 0, level_hi = 0;             // candidate levels besides level 0
+  std::array<Iv, 4> hull;                     // every reachable value (texel_hull), widened
   std::vector<std::array<Iv, 4>> level_hull;  // per level: all its texels (+ border), unwidened
-  bool border = false;                    // an address mode is clamp_to_border
+  bool border = false;                        // an address mode is clamp_to_border
 };
 std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::TextureBinding& b);
 

@@ -43,9 +43,7 @@ M4 from_scene(const scene::Mat4& m) {
 
 using V3 = std::array<double, 3>;
 V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 cross(V3 a, V3 b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 normalize(V3 a) {
   const double l = std::sqrt(dot(a, a));
@@ -101,9 +99,12 @@ Transform draw_transform(const scene::Scene& s, const scene::Draw& d) {
     const auto& c = *s.camera;
     view = std::holds_alternative<scene::LookAt>(c.view) ? look_at(std::get<scene::LookAt>(c.view))
                                                          : from_scene(std::get<scene::Mat4>(c.view));
-    if (auto* p = std::get_if<scene::Perspective>(&c.projection)) proj = perspective(*p);
-    else if (auto* o = std::get_if<scene::Ortho>(&c.projection)) proj = ortho(*o);
-    else proj = from_scene(std::get<scene::Mat4>(c.projection));
+    if (auto* p = std::get_if<scene::Perspective>(&c.projection))
+      proj = perspective(*p);
+    else if (auto* o = std::get_if<scene::Ortho>(&c.projection))
+      proj = ortho(*o);
+    else
+      proj = from_scene(std::get<scene::Mat4>(c.projection));
   }
   const M4 model = d.model ? from_scene(*d.model) : identity();
   t.m = mul(mul(proj, view), model);
@@ -115,8 +116,8 @@ double rne(double v) { return std::nearbyint(v); }
 
 // Snapped candidate range of one window coordinate: `lower_end` / `upper_end` enclose the exact
 // window coordinate minus / plus the device's error.
-bool snap_coord(Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo,
-                std::int64_t& hi, bool& decided, SnapRounding rounding) {
+bool snap_coord(Iv lower_end, Iv upper_end, const PrecisionProfile& p, std::int64_t& lo, std::int64_t& hi,
+                bool& decided, SnapRounding rounding) {
   const double S = std::ldexp(1.0, p.subpixel_bits);
   const double a0 = lower_end.lo * S, a1 = lower_end.hi * S;
   const double b0 = upper_end.lo * S, b1 = upper_end.hi * S;
@@ -148,8 +149,8 @@ ViewportIv viewport_iv(const scene::Viewport& vp) {
   return v;
 }
 
-bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p,
-               CoverageStats& st, ScreenVertex& out) {
+bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile& p, CoverageStats& st,
+               ScreenVertex& out) {
   const Iv W = in.pos[3];
   if (!(W.lo > 0)) return false;
   const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
@@ -188,8 +189,7 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
     const double e = up(up(axis == 0 ? ex + cx.width() : ey + cy.width()));
     std::int64_t l2, h2;
     if (exact::snap_range_exact(in.pos[axis].lo, in.pos[3].lo, axis == 0 ? vp.sx.lo : vp.sy.lo,
-                                axis == 0 ? vp.ox.lo : vp.oy.lo, e, p.subpixel_bits, p.snap, l2,
-                                h2)) {
+                                axis == 0 ? vp.ox.lo : vp.oy.lo, e, p.subpixel_bits, p.snap, l2, h2)) {
       lo = std::max(lo, l2);
       hi = std::min(hi, h2);
       if (lo > hi) std::swap(lo, hi);  // cannot happen; keep the box well-formed
@@ -285,8 +285,7 @@ namespace rasterproof::oracles {
 
 using namespace setup;
 
-ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p,
-                           CoverageStats& st) {
+ScreenVertex screen_vertex(double x, double y, double z, const PrecisionProfile& p, CoverageStats& st) {
   // A clip-space vertex at w = 1 in a viewport whose transform is the identity on pixels is not
   // expressible; build the screen vertex directly from the exact window position.
   ScreenVertex v;

@@ -18,8 +18,8 @@
 
 namespace rasterproof::oracles::setup {
 
-inline constexpr double kGuard = 64;                  // guard band factor, NDC units (exact.hpp)
-inline constexpr double kMaxWindowSubpixels = 0x1p50; // beyond: the primitive is `wild` (MAY)
+inline constexpr double kGuard = 64;                   // guard band factor, NDC units (exact.hpp)
+inline constexpr double kMaxWindowSubpixels = 0x1p50;  // beyond: the primitive is `wild` (MAY)
 // A filled triangle each of whose vertices has w below this fraction of its own largest
 // coordinate (indeterminate_clip): every vertex lies outside the view volume (|x|, |y| or
 // |z| > w), and a device clipping it in binary32 (each
@@ -64,8 +64,8 @@ inline PixelBox intersect(PixelBox a, PixelBox b) {
 
 // Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
 // (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
-inline void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1,
-                  std::int32_t& must0, std::int32_t& must1) {
+inline void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1, std::int32_t& must0,
+                         std::int32_t& must1) {
   may0 = clamp_px(std::ceil(lo - m - 0.5));
   may1 = clamp_px(std::floor(hi + m - 0.5) + 1);
   must0 = clamp_px(std::ceil(lo + m - 0.5));
@@ -83,10 +83,10 @@ ViewportIv viewport_iv(const scene::Viewport& vp);
 
 // A vertex of a draw (or one that clipping created) before the window transform.
 struct VertexIn {
-  std::array<Iv, 4> pos;        // clip position enclosure (with transform error)
-  bool exact_centre = false;    // pos is a point: the exact input (clip draws)
-  bool guard_vertex = false;    // created by clipping at the guard band or w plane
-  Extra extra{};                // lighting inputs, texture input (geometry.hpp)
+  std::array<Iv, 4> pos;      // clip position enclosure (with transform error)
+  bool exact_centre = false;  // pos is a point: the exact input (clip draws)
+  bool guard_vertex = false;  // created by clipping at the guard band or w plane
+  Extra extra{};              // lighting inputs, texture input (geometry.hpp)
   std::array<Iv, 4> color;
   std::uint64_t key = 0;
 };

@@ -3,15 +3,12 @@
 namespace rasterproof::pipeline {
 
 std::vector<Primitive> assemble(scene::Topology t, std::size_t vertex_count,
-                                const std::optional<std::vector<std::uint32_t>>& indices,
-                                scene::ProvokingVertex pv) {
+                                const std::optional<std::vector<std::uint32_t>>& indices, scene::ProvokingVertex pv) {
   using scene::Topology;
   const std::size_t n = indices ? indices->size() : vertex_count;
   const std::size_t count = scene::primitive_count(t, n);
   const bool last = pv == scene::ProvokingVertex::last;
-  auto ref = [&](std::size_t i) -> std::uint32_t {
-    return indices ? (*indices)[i] : static_cast<std::uint32_t>(i);
-  };
+  auto ref = [&](std::size_t i) -> std::uint32_t { return indices ? (*indices)[i] : static_cast<std::uint32_t>(i); };
   std::vector<Primitive> out;
   out.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
@@ -23,9 +20,7 @@ std::vector<Primitive> assemble(scene::Topology t, std::size_t vertex_count,
       case Topology::line_list: r = {2 * i, 2 * i + 1, 0}, prov = last ? 2 * i + 1 : 2 * i, k = 2; break;
       case Topology::line_strip: r = {i, i + 1, 0}, prov = last ? i + 1 : i, k = 2; break;
       case Topology::triangle_list: r = {3 * i, 3 * i + 1, 3 * i + 2}, prov = last ? 3 * i + 2 : 3 * i; break;
-      case Topology::triangle_strip:
-        r = {i, i + 1 + i % 2, i + 2 - i % 2}, prov = last ? i + 2 : i;
-        break;
+      case Topology::triangle_strip: r = {i, i + 1 + i % 2, i + 2 - i % 2}, prov = last ? i + 2 : i; break;
       case Topology::triangle_fan: r = {i + 1, i + 2, 0}, prov = last ? i + 2 : i + 1; break;
     }
     Primitive p;

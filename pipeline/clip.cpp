@@ -32,8 +32,8 @@ inline bool plane_enabled(int i, const ClipState& st) {
 // which keeps t small where the ends are huge, and depends only on the two ends, so an edge
 // shared by two triangles is cut identically in both. The plane's own coordinate is then set
 // exactly, so rounding never leaves a new vertex off its plane.
-ClippedVertex intersect(int plane, const ClippedVertex& in, double din, const ClippedVertex& out,
-                        double dout, const ClipState& st) {
+ClippedVertex intersect(int plane, const ClippedVertex& in, double din, const ClippedVertex& out, double dout,
+                        const ClipState& st) {
   const bool from_in = std::abs(din) <= std::abs(dout);
   const ClippedVertex& p0 = from_in ? in : out;
   const ClippedVertex& p1 = from_in ? out : in;
@@ -60,8 +60,7 @@ ClippedVertex intersect(int plane, const ClippedVertex& in, double din, const Cl
     if (den > 0) s = t * p1.position[3] / den;
   }
   for (int k = 0; k < st.varying_count; ++k)
-    r.varyings[k] =
-        float(double(p0.varyings[k]) + s * (double(p1.varyings[k]) - double(p0.varyings[k])));
+    r.varyings[k] = float(double(p0.varyings[k]) + s * (double(p1.varyings[k]) - double(p0.varyings[k])));
   return r;
 }
 
@@ -78,10 +77,9 @@ ClippedVertex to_clipped(const ClipVertex& v) {
   return r;
 }
 
-int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-                  const ClipState& st, ClippedVertex* out) {
-  if (!finite_position(a.position) || !finite_position(b.position) || !finite_position(c.position))
-    return 0;
+int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const ClipState& st,
+                  ClippedVertex* out) {
+  if (!finite_position(a.position) || !finite_position(b.position) || !finite_position(c.position)) return 0;
   ClippedVertex buf[2][kMaxPolygonVertices];
   buf[0][0] = to_clipped(a);
   buf[0][1] = to_clipped(b);
@@ -119,8 +117,7 @@ int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
   return n;
 }
 
-bool clip_line(const ClipVertex& a, const ClipVertex& b, const ClipState& st, ClippedVertex& oa,
-               ClippedVertex& ob) {
+bool clip_line(const ClipVertex& a, const ClipVertex& b, const ClipState& st, ClippedVertex& oa, ClippedVertex& ob) {
   if (!finite_position(a.position) || !finite_position(b.position)) return false;
   const ClippedVertex ca = to_clipped(a), cb = to_clipped(b);
   double t0 = 0, t1 = 1;

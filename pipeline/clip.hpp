@@ -62,11 +62,10 @@ bool finite_position(const scene::Vec4& p);
 
 // Clips triangle (a, b, c) into `out` (kMaxPolygonVertices); returns the vertex count: 0
 // (discarded), or >= 3, a convex polygon in the input's winding.
-int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c,
-                  const ClipState& st, ClippedVertex* out);
+int clip_triangle(const ClipVertex& a, const ClipVertex& b, const ClipVertex& c, const ClipState& st,
+                  ClippedVertex* out);
 // Clips segment (a, b); false when nothing is left.
-bool clip_line(const ClipVertex& a, const ClipVertex& b, const ClipState& st, ClippedVertex& oa,
-               ClippedVertex& ob);
+bool clip_line(const ClipVertex& a, const ClipVertex& b, const ClipState& st, ClippedVertex& oa, ClippedVertex& ob);
 // True when the point lies in the view volume (|x|, |y| <= w, depth planes as configured).
 bool point_inside(const ClipVertex& p, const ClipState& st);
 

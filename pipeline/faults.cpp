@@ -17,8 +17,6 @@ std::optional<Fault> fault_from_name(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view fault_name(Fault f) {
-  return fault_catalogue().at(static_cast<std::size_t>(f)).name;
-}
+std::string_view fault_name(Fault f) { return fault_catalogue().at(static_cast<std::size_t>(f)).name; }
 
 }  // namespace rasterproof::pipeline

@@ -134,8 +134,7 @@ void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, 
     } else if constexpr (kDepth == DepthKind::floating) {
       const float zf = float(clamp01(f.z[i]));
       stored = std::bit_cast<std::uint32_t>(zf);
-      if (st.depth_test)
-        depth_pass = compare(st.depth_compare, zf, std::bit_cast<float>(depth[idx]));
+      if (st.depth_test) depth_pass = compare(st.depth_compare, zf, std::bit_cast<float>(depth[idx]));
     }
     if (!depth_pass) {
       if constexpr (kStencil) stencil[idx] = stencil_write(s, stencil_op(face.depth_fail, s, ref), wm);
@@ -189,8 +188,7 @@ FragmentProgram select_fragment_program(const FragmentState& st) {
   FragmentProgram prog;
   prog.shade = shade_vertex_color;
   const bool unorm = st.color_format == scene::ColorFormat::rgba8;
-  if (st.alpha_test)
-    prog.stages[prog.stage_count++] = unorm ? alpha_test_stage<true> : alpha_test_stage<false>;
+  if (st.alpha_test) prog.stages[prog.stage_count++] = unorm ? alpha_test_stage<true> : alpha_test_stage<false>;
   const bool depth = st.depth_format != scene::DepthFormat::none && (st.depth_test || st.depth_write);
   const bool fdepth = st.depth_format == scene::DepthFormat::d32f;
   if (depth || st.stencil_test) {
@@ -201,16 +199,15 @@ FragmentProgram select_fragment_program(const FragmentState& st) {
       ds = st.stencil_test ? depth_stencil_stage<DepthKind::floating, true>
                            : depth_stencil_stage<DepthKind::floating, false>;
     else
-      ds = st.stencil_test ? depth_stencil_stage<DepthKind::unorm, true>
-                           : depth_stencil_stage<DepthKind::unorm, false>;
+      ds = st.stencil_test ? depth_stencil_stage<DepthKind::unorm, true> : depth_stencil_stage<DepthKind::unorm, false>;
     prog.stages[prog.stage_count++] = ds;
   }
   if (unorm)
-    prog.stages[prog.stage_count++] = st.blend ? color_stage<scene::ColorFormat::rgba8, true>
-                                               : color_stage<scene::ColorFormat::rgba8, false>;
+    prog.stages[prog.stage_count++] =
+        st.blend ? color_stage<scene::ColorFormat::rgba8, true> : color_stage<scene::ColorFormat::rgba8, false>;
   else
-    prog.stages[prog.stage_count++] = st.blend ? color_stage<scene::ColorFormat::rgba32f, true>
-                                               : color_stage<scene::ColorFormat::rgba32f, false>;
+    prog.stages[prog.stage_count++] =
+        st.blend ? color_stage<scene::ColorFormat::rgba32f, true> : color_stage<scene::ColorFormat::rgba32f, false>;
   return prog;
 }
 

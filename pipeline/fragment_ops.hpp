@@ -45,9 +45,9 @@ namespace rasterproof::pipeline {
 // The planes a draw writes (pointers into an image::Framebuffer).
 struct FragmentTarget {
   std::uint32_t width = 0;
-  std::uint8_t* color8 = nullptr;   // rgba8
-  float* color32f = nullptr;        // rgba32f
-  std::uint32_t* depth = nullptr;   // d16/d24: k; d32f: the float's bits
+  std::uint8_t* color8 = nullptr;  // rgba8
+  float* color32f = nullptr;       // rgba32f
+  std::uint32_t* depth = nullptr;  // d16/d24: k; d32f: the float's bits
   std::uint8_t* stencil = nullptr;
 };
 
@@ -106,8 +106,7 @@ inline std::uint32_t to_unorm(double v, int bits, double round) {
   return static_cast<std::uint32_t>(c * maxv + round);
 }
 // Blend factor for channel c (0..3; 3 = alpha) given source, destination and constant.
-double blend_factor(scene::BlendFactor f, int c, const double s[4], const double d[4],
-                    const double k[4]);
+double blend_factor(scene::BlendFactor f, int c, const double s[4], const double d[4], const double k[4]);
 double blend_op(scene::BlendOp op, double s, double sf, double d, double df);
 // Blends source over destination (both already clamped when `unorm`); out = the blended RGBA.
 void blend(const scene::Blend& b, bool unorm, const double s[4], const double d[4], double out[4]);

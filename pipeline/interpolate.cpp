@@ -23,11 +23,9 @@ void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, Fra
       const double q0 = b0 * p.inv_w[0], q1 = b1 * p.inv_w[1], q2 = b2 * p.inv_w[2];
       const double inv = 1.0 / (q0 + q1 + q2);
       const double r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
-      for (int k = 0; k < nv; ++k)
-        f.var[i][k] = float(r0 * p.var[0][k] + r1 * p.var[1][k] + r2 * p.var[2][k]);
+      for (int k = 0; k < nv; ++k) f.var[i][k] = float(r0 * p.var[0][k] + r1 * p.var[1][k] + r2 * p.var[2][k]);
     } else if constexpr (kMode == scene::Interpolation::noperspective) {
-      for (int k = 0; k < nv; ++k)
-        f.var[i][k] = float(b0 * p.var[0][k] + b1 * p.var[1][k] + b2 * p.var[2][k]);
+      for (int k = 0; k < nv; ++k) f.var[i][k] = float(b0 * p.var[0][k] + b1 * p.var[1][k] + b2 * p.var[2][k]);
     } else {
       for (int k = 0; k < nv; ++k) f.var[i][k] = p.flat[k];
     }
@@ -40,11 +38,9 @@ InterpolateFn select_interpolator(scene::Interpolation mode, bool clamp) {
   using scene::Interpolation;
   switch (mode) {
     case Interpolation::perspective:
-      return clamp ? interpolate<Interpolation::perspective, true>
-                   : interpolate<Interpolation::perspective, false>;
+      return clamp ? interpolate<Interpolation::perspective, true> : interpolate<Interpolation::perspective, false>;
     case Interpolation::noperspective:
-      return clamp ? interpolate<Interpolation::noperspective, true>
-                   : interpolate<Interpolation::noperspective, false>;
+      return clamp ? interpolate<Interpolation::noperspective, true> : interpolate<Interpolation::noperspective, false>;
     case Interpolation::flat:
       return clamp ? interpolate<Interpolation::flat, true> : interpolate<Interpolation::flat, false>;
   }

@@ -35,16 +35,16 @@ struct FragmentBatch {
   static constexpr int kCapacity = 64;
   int count = 0;
   std::int32_t x[kCapacity], y[kCapacity];
-  double b[3][kCapacity];                // screen-space weights of the primitive's vertices
-  double z[kCapacity];                   // z_f after bias and depth clamp
-  float var[kCapacity][kMaxVaryings];    // interpolated varyings
-  float color[kCapacity][4];             // fragment shader output (RGBA)
+  double b[3][kCapacity];              // screen-space weights of the primitive's vertices
+  double z[kCapacity];                 // z_f after bias and depth clamp
+  float var[kCapacity][kMaxVaryings];  // interpolated varyings
+  float color[kCapacity][4];           // fragment shader output (RGBA)
 };
 
 // Per-primitive constants of interpolation (vertices in the rasterizer's oriented order).
 struct PrimitiveAttributes {
-  double z[3] = {0, 0, 0};        // z_f at each vertex
-  double inv_w[3] = {1, 1, 1};    // 1 / w_c at each vertex
+  double z[3] = {0, 0, 0};      // z_f at each vertex
+  double inv_w[3] = {1, 1, 1};  // 1 / w_c at each vertex
   float var[3][kMaxVaryings] = {};
   float flat[kMaxVaryings] = {};  // the provoking vertex's varyings
   double depth_offset = 0;        // depth bias o, depth units
@@ -61,8 +61,7 @@ struct InterpolationState {
   double clamp_lo = 0, clamp_hi = 1;  // [min(n,f), max(n,f)] of the viewport
 };
 
-using InterpolateFn = void (*)(const InterpolationState&, const PrimitiveAttributes&,
-                               FragmentBatch&);
+using InterpolateFn = void (*)(const InterpolationState&, const PrimitiveAttributes&, FragmentBatch&);
 InterpolateFn select_interpolator(scene::Interpolation mode, bool depth_clamp);
 
 // Depth bias of an oriented triangle. `r` is the minimum resolvable difference (see above).

@@ -98,8 +98,7 @@ inline EdgeFunction make_edge(const ScreenVertex& from, const ScreenVertex& to, 
 // with e[k] = E_k at pixel x_begin's centre and step[k] = E_k(x+1) - E_k(x), for the
 // non-empty run of covered pixels [x_begin, x_end) of that row inside `rect`.
 template <class SpanFn>
-void rasterize_triangle(const TriangleSetup& t, int bits, FillRule rule, const PixelRect& rect,
-                        SpanFn&& span) {
+void rasterize_triangle(const TriangleSetup& t, int bits, FillRule rule, const PixelRect& rect, SpanFn&& span) {
   const std::int64_t S = std::int64_t(1) << bits, half = S >> 1;
   const EdgeFunction e[3] = {make_edge(t.v[1], t.v[2], rule), make_edge(t.v[2], t.v[0], rule),
                              make_edge(t.v[0], t.v[1], rule)};
@@ -134,8 +133,7 @@ void rasterize_triangle(const TriangleSetup& t, int bits, FillRule rule, const P
       }
     }
     if (lo < hi) {
-      const std::int64_t ev[3] = {row[0] + lo * step[0], row[1] + lo * step[1],
-                                  row[2] + lo * step[2]};
+      const std::int64_t ev[3] = {row[0] + lo * step[0], row[1] + lo * step[1], row[2] + lo * step[2]};
       span(std::int32_t(y), std::int32_t(px0 + lo), std::int32_t(px0 + hi), ev, step);
     }
     for (int k = 0; k < 3; ++k) row[k] += e[k].b * S;
@@ -145,8 +143,8 @@ void rasterize_triangle(const TriangleSetup& t, int bits, FillRule rule, const P
 // Rasterizes a line segment a -> b (snapped) of the given width (>= 1 fragments); calls
 // frag(x, y, t) for every fragment inside `rect`.
 template <class FragFn>
-void rasterize_line(const ScreenVertex& a, const ScreenVertex& b, int width, int bits,
-                    const PixelRect& rect, FragFn&& frag) {
+void rasterize_line(const ScreenVertex& a, const ScreenVertex& b, int width, int bits, const PixelRect& rect,
+                    FragFn&& frag) {
   const std::int64_t S = std::int64_t(1) << bits, half = S >> 1;
   const std::int64_t dx = b.x - a.x, dy = b.y - a.y;
   if (dx == 0 && dy == 0) return;  // p_b lies in the only diamond the segment meets
@@ -199,8 +197,7 @@ void rasterize_line(const ScreenVertex& a, const ScreenVertex& b, int width, int
 // Rasterizes a point of side `size` pixels at p; calls frag(x, y) for every covered pixel in
 // `rect`.
 template <class FragFn>
-void rasterize_point(const ScreenVertex& p, double size, int bits, const PixelRect& rect,
-                     FragFn&& frag) {
+void rasterize_point(const ScreenVertex& p, double size, int bits, const PixelRect& rect, FragFn&& frag) {
   const std::int64_t S = std::int64_t(1) << bits, half = S >> 1;
   const std::int64_t h = std::llround(size * double(half));  // size/2 on the grid
   // Centres c = i*S + half with p - h <= c < p + h.

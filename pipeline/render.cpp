@@ -60,8 +60,8 @@ PixelRect viewport_rect(const scene::Viewport& vp) {
   const double x0 = vp.x, x1 = double(vp.x) + double(vp.width);
   const double y0 = std::min(double(vp.y), double(vp.y) + double(vp.height));
   const double y1 = std::max(double(vp.y), double(vp.y) + double(vp.height));
-  return {clamp_pixel(std::ceil(x0 - 0.5)), clamp_pixel(std::ceil(y0 - 0.5)),
-          clamp_pixel(std::ceil(x1 - 0.5)), clamp_pixel(std::ceil(y1 - 0.5))};
+  return {clamp_pixel(std::ceil(x0 - 0.5)), clamp_pixel(std::ceil(y0 - 0.5)), clamp_pixel(std::ceil(x1 - 0.5)),
+          clamp_pixel(std::ceil(y1 - 0.5))};
 }
 
 StencilOp wrap_as_clamp(StencilOp op) {
@@ -77,8 +77,8 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   ResolvedDraw r;
   r.bits = F.has(Fault::subpixel_4) ? 4 : opt.subpixel_bits;
   if (r.bits < 1 || r.bits > kMaxSubpixelBits)
-    throw std::invalid_argument("subpixel bits must be 1.." + std::to_string(kMaxSubpixelBits) +
-                                ", got " + std::to_string(r.bits));
+    throw std::invalid_argument("subpixel bits must be 1.." + std::to_string(kMaxSubpixelBits) + ", got " +
+                                std::to_string(r.bits));
   r.fill_rule = F.has(Fault::fill_bottom_right) ? FillRule::bottom_right
                 : F.has(Fault::ties_both)       ? FillRule::inclusive
                                                 : opt.fill_rule;
@@ -103,16 +103,17 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
 
   const PixelRect fb_rect{0, 0, std::int32_t(fb.width), std::int32_t(fb.height)};
   const scene::Scissor sc = scene::effective_scissor(s);
-  const PixelRect sc_rect{clamp_pixel(sc.x), clamp_pixel(sc.y),
-                          clamp_pixel(double(sc.x) + double(sc.width)),
+  const PixelRect sc_rect{clamp_pixel(sc.x), clamp_pixel(sc.y), clamp_pixel(double(sc.x) + double(sc.width)),
                           clamp_pixel(double(sc.y) + double(sc.height))};
   r.point_rect = intersect(fb_rect, sc_rect);
   r.rect = intersect(r.point_rect, viewport_rect(vp));
 
   r.cull = st.cull;
   if (F.has(Fault::cull_flipped)) {
-    if (r.cull == scene::CullMode::front) r.cull = scene::CullMode::back;
-    else if (r.cull == scene::CullMode::back) r.cull = scene::CullMode::front;
+    if (r.cull == scene::CullMode::front)
+      r.cull = scene::CullMode::back;
+    else if (r.cull == scene::CullMode::back)
+      r.cull = scene::CullMode::front;
   }
   r.front_face = st.front_face;
   r.polygon_mode = st.polygon_mode;
@@ -157,8 +158,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
     if (F.has(Fault::depth_lequal_as_less) && f.depth_compare == CompareOp::less_or_equal)
       f.depth_compare = CompareOp::less;
   }
-  f.depth_round =
-      (F.has(Fault::d24_truncate) && fb.depth_format == scene::DepthFormat::d24) ? 0.0 : 0.5;
+  f.depth_round = (F.has(Fault::d24_truncate) && fb.depth_format == scene::DepthFormat::d24) ? 0.0 : 0.5;
   if (fb.has_stencil && st.stencil) {
     f.stencil_test = true;
     f.stencil_front = st.stencil->front;
@@ -236,21 +236,21 @@ class DrawRenderer {
       }
       if (r_.shader.textured) set_gradients(t);
       const double inv_d = 1.0 / double(t.D);
-      rasterize_triangle(t, r_.bits, r_.fill_rule, r_.rect,
-                         [&](std::int32_t y, std::int32_t xb, std::int32_t xe,
-                             const std::int64_t* e, const std::int64_t* step) {
-                           std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
-                           for (std::int32_t x = xb; x < xe; ++x) {
-                             if (batch_.count == FragmentBatch::kCapacity) flush();
-                             const int i = batch_.count++;
-                             batch_.x[i] = x;
-                             batch_.y[i] = y;
-                             batch_.b[0][i] = double(e0) * inv_d;
-                             batch_.b[1][i] = double(e1) * inv_d;
-                             batch_.b[2][i] = double(e2) * inv_d;
-                             e0 += step[0], e1 += step[1], e2 += step[2];
-                           }
-                         });
+      rasterize_triangle(
+          t, r_.bits, r_.fill_rule, r_.rect,
+          [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step) {
+            std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
+            for (std::int32_t x = xb; x < xe; ++x) {
+              if (batch_.count == FragmentBatch::kCapacity) flush();
+              const int i = batch_.count++;
+              batch_.x[i] = x;
+              batch_.y[i] = y;
+              batch_.b[0][i] = double(e0) * inv_d;
+              batch_.b[1][i] = double(e1) * inv_d;
+              batch_.b[2][i] = double(e2) * inv_d;
+              e0 += step[0], e1 += step[1], e2 += step[2];
+            }
+          });
       flush();
     }
   }
@@ -279,9 +279,7 @@ class DrawRenderer {
   }
 
  private:
-  void set_flat(const ClipVertex& v) {
-    std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat);
-  }
+  void set_flat(const ClipVertex& v) { std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat); }
 
   // b_k = E_k / D with E_k(X, Y) = (x_(k+2) - x_(k+1)) (Y - y_(k+1)) - (y_(k+2) - y_(k+1))
   // (X - x_(k+1)) in snapped units (raster.hpp): per pixel step, dE_k/dx = -(y_(k+2) - y_(k+1))
@@ -315,8 +313,7 @@ class DrawRenderer {
     return r_.bias_sign * depth_bias(r_.bias, slope, rmin);
   }
 
-  void segment(const ClippedVertex& a, const ScreenVertex& sa, const ClippedVertex& b,
-               const ScreenVertex& sb) {
+  void segment(const ClippedVertex& a, const ScreenVertex& sa, const ClippedVertex& b, const ScreenVertex& sb) {
     if (r_.drop_lines_points) return;
     clear_gradients();
     const ClippedVertex* ends[3] = {&a, &b, &b};
@@ -326,16 +323,15 @@ class DrawRenderer {
       attr_.inv_w[j] = sends[j]->inv_w;
       std::copy_n(ends[j]->varyings.data(), r_.interp.varying_count, attr_.var[j]);
     }
-    rasterize_line(sa, sb, r_.line_width, r_.bits, r_.rect,
-                   [&](std::int32_t x, std::int32_t y, double t) {
-                     if (batch_.count == FragmentBatch::kCapacity) flush();
-                     const int i = batch_.count++;
-                     batch_.x[i] = x;
-                     batch_.y[i] = y;
-                     batch_.b[0][i] = 1 - t;
-                     batch_.b[1][i] = t;
-                     batch_.b[2][i] = 0;
-                   });
+    rasterize_line(sa, sb, r_.line_width, r_.bits, r_.rect, [&](std::int32_t x, std::int32_t y, double t) {
+      if (batch_.count == FragmentBatch::kCapacity) flush();
+      const int i = batch_.count++;
+      batch_.x[i] = x;
+      batch_.y[i] = y;
+      batch_.b[0][i] = 1 - t;
+      batch_.b[1][i] = t;
+      batch_.b[2][i] = 0;
+    });
     flush();
   }
 
@@ -375,18 +371,19 @@ class DrawRenderer {
 
 }  // namespace
 
-void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
-                 image::Framebuffer& fb) {
+void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb) {
   const ResolvedDraw r = resolve_draw(s, d, opt, fb);
   VertexOutput vo = run_vertex_stage(s, d);
   shade_vertices(r.shader, s, d, vo);
-  const std::vector<Primitive> prims =
-      assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
+  const std::vector<Primitive> prims = assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
   DrawRenderer dr(r, vo);
   for (const Primitive& p : prims) {
-    if (p.count == 3) dr.triangle(p);
-    else if (p.count == 2) dr.line(p);
-    else dr.point(p);
+    if (p.count == 3)
+      dr.triangle(p);
+    else if (p.count == 2)
+      dr.line(p);
+    else
+      dr.point(p);
   }
 }
 

@@ -51,7 +51,6 @@ image::Framebuffer render(const scene::Scene& s, const RenderOptions& opt = {});
 // size are unchanged: what a benchmark or a fuzzing loop wants).
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb);
 // Renders one draw of `s` onto `fb` (which has the scene's formats and size).
-void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
-                 image::Framebuffer& fb);
+void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb);
 
 }  // namespace rasterproof::pipeline

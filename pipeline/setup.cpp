@@ -27,8 +27,8 @@ bool is_culled(bool front, scene::CullMode cull) {
   return false;
 }
 
-bool orient_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c,
-                     bool polygon_positive, TriangleSetup& out) {
+bool orient_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool polygon_positive,
+                     TriangleSetup& out) {
   const std::int64_t a2 = twice_area(a, b, c);
   if (a2 == 0 || (a2 > 0) != polygon_positive) return false;
   if (a2 < 0) {  // clockwise on screen: already D > 0

@@ -44,7 +44,7 @@ struct TriangleSetup {
 
 // Orients triangle (a, b, c) whose polygon has area sign `polygon_positive`; false when its own
 // area is zero or of the other sign.
-bool orient_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c,
-                     bool polygon_positive, TriangleSetup& out);
+bool orient_triangle(const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c, bool polygon_positive,
+                     TriangleSetup& out);
 
 }  // namespace rasterproof::pipeline

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numbers>
 
-
 namespace rasterproof::pipeline {
 
 double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -49,13 +48,11 @@ Mat3d normal_matrix(const scene::Mat4& model) {
 }
 
 Vec3d transform(const Mat3d& m, const Vec3d& v) {
-  return {m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
-          m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
+  return {m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2], m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
           m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2]};
 }
 
-LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh,
-                                  const LightingFaults& faults) {
+LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh, const LightingFaults& faults) {
   LightingModel m;
   m.reflection = sh.reflection;
   if (auto it = s.materials.find(sh.material); it != s.materials.end()) m.material = it->second;
@@ -83,8 +80,8 @@ LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& s
     }
     m.lights.push_back(r);
   }
-  m.specular = sh.reflection != scene::Reflection::lambert &&
-               m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
+  m.specular =
+      sh.reflection != scene::Reflection::lambert && m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
   if (s.camera) {
     m.local_viewer = true;
     if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
@@ -103,8 +100,8 @@ LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& s
   return m;
 }
 
-std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N,
-                            const Vec3d& base_ambient, const Vec3d& base_diffuse) {
+std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                            const Vec3d& base_diffuse) {
   std::array<double, 3> I{};
   for (int c = 0; c < 3; ++c) I[c] = base_ambient[c] * m.ambient_light[c];
   const Vec3d V = m.local_viewer ? normalize(sub(m.eye, P)) : Vec3d{0, 0, 1};
@@ -135,8 +132,7 @@ std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d&
         spec = std::pow(std::max(dot(N, H), 0.0), n);
       }
     }
-    for (int c = 0; c < 3; ++c)
-      I[c] += f * l.color[c] * (base_diffuse[c] * diffuse + m.material.specular[c] * spec);
+    for (int c = 0; c < 3; ++c) I[c] += f * l.color[c] * (base_diffuse[c] * diffuse + m.material.specular[c] * spec);
   }
   for (double& x : I) x = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : (x > 0 ? 1.0 : 0.0);
   return I;

@@ -51,11 +51,11 @@ struct ResolvedLight {
 
 struct LightingModel {
   scene::Reflection reflection = scene::Reflection::lambert;
-  Vec3d ambient_light{0, 0, 0};  // sum of the ambient lights' colours
+  Vec3d ambient_light{0, 0, 0};       // sum of the ambient lights' colours
   std::vector<ResolvedLight> lights;  // directional, point, spot
   scene::Material material;
-  bool specular = false;        // k_s != 0 and a reflection with a specular term
-  bool local_viewer = false;    // V = normalize(eye - P); else V = (0, 0, 1)
+  bool specular = false;      // k_s != 0 and a reflection with a specular term
+  bool local_viewer = false;  // V = normalize(eye - P); else V = (0, 0, 1)
   Vec3d eye{0, 0, 0};
   // faults
   bool normalize_h = true;
@@ -70,13 +70,12 @@ struct LightingFaults {
 };
 
 // Resolves the scene's lights, the draw's material and the eye (camera) for one draw.
-LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh,
-                                  const LightingFaults& faults = {});
+LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh, const LightingFaults& faults = {});
 
 // Lit colour (RGB, clamped to [0, 1]) at world position P with unit normal N; base_ambient and
 // base_diffuse are k_a and k_d (the material's, or the vertex colour's RGB).
-std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N,
-                            const Vec3d& base_ambient, const Vec3d& base_diffuse);
+std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                            const Vec3d& base_diffuse);
 
 // The normal matrix of a model matrix: inverse transpose of its upper-left 3x3 (identity when
 // singular: such a model flattens the mesh and has no normal direction to preserve).

@@ -30,8 +30,10 @@ Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
     }
     const Vec3d P = v3(v + sh.world_slot);
     Vec3d N;
-    if (sh.normal_slot >= 0) N = normalize(v3(v + sh.normal_slot));
-    else N = {face_n[0], face_n[1], face_n[2]};
+    if (sh.normal_slot >= 0)
+      N = normalize(v3(v + sh.normal_slot));
+    else
+      N = {face_n[0], face_n[1], face_n[2]};
     const auto I = shade(sh.lighting, P, N, ka, kd);
     return {I[0], I[1], I[2], alpha};
   }
@@ -39,8 +41,7 @@ Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
 
 // The draw's interpolation of varying slot range [slot, slot+n) at weights b (perspective:
 // Vulkan's formula with the vertices' 1/w; noperspective: linear; flat: the provoking value).
-void eval_at(const DrawShader& sh, const PrimitiveAttributes& p, const double b[3], int slot,
-             int n, double* out) {
+void eval_at(const DrawShader& sh, const PrimitiveAttributes& p, const double b[3], int slot, int n, double* out) {
   if (sh.interpolation == scene::Interpolation::flat) {
     for (int k = 0; k < n; ++k) out[k] = p.flat[slot + k];
     return;
@@ -62,15 +63,13 @@ std::array<double, 2> tex_coords(const DrawShader& sh, const double* in) {
 }
 
 // (s, t) of fragment i and their fine derivatives from its 2x2 quad.
-void coords_and_derivatives(const DrawShader& sh, const PrimitiveAttributes& p,
-                            const FragmentBatch& f, int i, std::array<double, 2>& st,
-                            Derivatives& d) {
+void coords_and_derivatives(const DrawShader& sh, const PrimitiveAttributes& p, const FragmentBatch& f, int i,
+                            std::array<double, 2>& st, Derivatives& d) {
   double in[3] = {0, 0, 0};
   for (int k = 0; k < sh.tex_components; ++k) in[k] = f.var[i][sh.tex_slot + k];
   st = tex_coords(sh, in);
   const double b[3] = {f.b[0][i], f.b[1][i], f.b[2][i]};
-  if (p.db_dx[0] == 0 && p.db_dx[1] == 0 && p.db_dx[2] == 0 && p.db_dy[0] == 0 &&
-      p.db_dy[1] == 0 && p.db_dy[2] == 0)
+  if (p.db_dx[0] == 0 && p.db_dx[1] == 0 && p.db_dx[2] == 0 && p.db_dy[0] == 0 && p.db_dy[1] == 0 && p.db_dy[2] == 0)
     return;  // lines and points: no derivatives
   auto at = [&](int ox, int oy) {
     double bb[3], v[3] = {0, 0, 0};
@@ -94,8 +93,10 @@ void fragment_fn(const DrawShader& sh, const PrimitiveAttributes& p, FragmentBat
   if constexpr (kLit == LitModel::flat) flat = lit_color<kLit>(sh, p.flat, p.face_normal);
   for (int i = 0; i < f.count; ++i) {
     Vec4d c;
-    if constexpr (kLit == LitModel::flat) c = flat;
-    else c = lit_color<kLit>(sh, f.var[i], p.face_normal);
+    if constexpr (kLit == LitModel::flat)
+      c = flat;
+    else
+      c = lit_color<kLit>(sh, f.var[i], p.face_normal);
     if constexpr (kTextured) {
       std::array<double, 2> st;
       Derivatives d;
@@ -120,8 +121,8 @@ FragmentShaderFn pick(LitModel m) {
 
 }  // namespace
 
-DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F,
-                            scene::Interpolation mode, int subpixel_bits) {
+DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F, scene::Interpolation mode,
+                            int subpixel_bits) {
   DrawShader sh;
   sh.interpolation = mode;
   sh.subpixel_bits = subpixel_bits;
@@ -182,8 +183,7 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
   return sh;
 }
 
-void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d,
-                    VertexOutput& vo) {
+void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d, VertexOutput& vo) {
   if (!sh.active) return;
   vo.varying_count = sh.varying_count;
   const std::size_t n = vo.vertices.size();
@@ -214,7 +214,7 @@ void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Dr
         if (p.count == 3) tris.push_back({p.v[0], p.v[1], p.v[2]});
       normal = average_normals(world, tris);
     } else if (!d.vertices.normal.empty()) {
-      const Mat3d nm = !object ? Mat3d{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}
+      const Mat3d nm = !object                     ? Mat3d{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}
                        : sh.normal_matrix_is_model ? upper3x3(model)
                                                    : normal_matrix(model);
       for (std::size_t i = 0; i < n; ++i) {
@@ -253,9 +253,12 @@ void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Dr
         // or the world normal).
         const bool from_normal = d.texture->projector.input == scene::ProjectorInput::normal;
         scene::Vec3 in{0, 0, 0};
-        if (from_normal) in = d.vertices.normal[i];
-        else if (object) in = {d.vertices.position[i][0], d.vertices.position[i][1], d.vertices.position[i][2]};
-        else in = d.vertices.world_position[i];
+        if (from_normal)
+          in = d.vertices.normal[i];
+        else if (object)
+          in = {d.vertices.position[i][0], d.vertices.position[i][1], d.vertices.position[i][2]};
+        else
+          in = d.vertices.world_position[i];
         for (int k = 0; k < 3; ++k) v.varyings[sh.tex_slot + k] = in[k];
       }
     }
@@ -263,8 +266,7 @@ void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Dr
   (void)s;
 }
 
-Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b,
-                  const ClipVertex& c) {
+Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {
   if (sh.world_slot < 0) return {0, 0, 0};
   const Vec3d pa = v3(&a.varyings[sh.world_slot]), pb = v3(&b.varyings[sh.world_slot]),
               pc = v3(&c.varyings[sh.world_slot]);

@@ -43,7 +43,7 @@ struct DrawShader;
 using FragmentShaderFn = void (*)(const DrawShader&, const PrimitiveAttributes&, FragmentBatch&);
 
 struct DrawShader {
-  bool active = false;       // false: the fragment colour is the interpolated vertex colour
+  bool active = false;  // false: the fragment colour is the interpolated vertex colour
   LitModel lit = LitModel::none;
   scene::NormalSource normals = scene::NormalSource::given;
   bool vertex_color = false;  // the vertex colour replaces the material's k_a and k_d
@@ -69,11 +69,9 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
                             scene::Interpolation mode, int subpixel_bits);
 
 // Fills the varyings past the colour, and the Gouraud colour, of every vertex.
-void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d,
-                    VertexOutput& vo);
+void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d, VertexOutput& vo);
 
 // The face normal (unit, world space) of a triangle from its vertices' world-position varyings.
-Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b,
-                  const ClipVertex& c);
+Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c);
 
 }  // namespace rasterproof::pipeline

@@ -59,8 +59,7 @@ std::int64_t wrap(AddressMode mode, std::int64_t i, std::int64_t size, bool off_
     }
     case AddressMode::clamp_to_edge: return std::clamp<std::int64_t>(i, 0, size - 1);
     case AddressMode::clamp_to_border: return (i < 0 || i >= size) ? -1 : i;
-    case AddressMode::mirror_clamp_to_edge:
-      return std::clamp<std::int64_t>(mirror(i, off_by_one), 0, size - 1);
+    case AddressMode::mirror_clamp_to_edge: return std::clamp<std::int64_t>(mirror(i, off_by_one), 0, size - 1);
   }
   return 0;
 }
@@ -95,8 +94,8 @@ std::pair<std::int64_t, double> split(double x, int bits, bool truncate) {
 
 }  // namespace
 
-Vec4d sample_level(const scene::TextureImage& img, std::size_t level, Filter filter,
-                   const SamplerState& st, double s, double t) {
+Vec4d sample_level(const scene::TextureImage& img, std::size_t level, Filter filter, const SamplerState& st, double s,
+                   double t) {
   const scene::MipLevel& l = img.levels[level];
   const double u = texel_coord(s, l.width, st.address[0], st.wrap_in_float);
   const double v = texel_coord(t, l.height, st.address[1], st.wrap_in_float);
@@ -131,8 +130,7 @@ Lod compute_lod(const SamplerState& s, std::uint32_t w, std::uint32_t h, const D
 }
 
 namespace {
-Vec4d sample_at_lod(const scene::TextureImage& img, const SamplerState& st, double lambda,
-                    double s, double t) {
+Vec4d sample_at_lod(const scene::TextureImage& img, const SamplerState& st, double lambda, double s, double t) {
   if (lambda <= 0) return sample_level(img, 0, st.mag, st, s, t);
   const std::size_t q = img.levels.size() - 1;
   if (st.mip == MipMode::none || q == 0) return sample_level(img, 0, st.min, st, s, t);
@@ -154,8 +152,7 @@ Vec4d sample_at_lod(const scene::TextureImage& img, const SamplerState& st, doub
 }
 }  // namespace
 
-Vec4d sample(const scene::TextureImage& img, const SamplerState& st, double s, double t,
-             const Derivatives& d) {
+Vec4d sample(const scene::TextureImage& img, const SamplerState& st, double s, double t, const Derivatives& d) {
   const Lod lod = compute_lod(st, img.levels[0].width, img.levels[0].height, d);
   if (lod.taps <= 1) return sample_at_lod(img, st, lod.lambda, s, t);
   const double ds = lod.major_x ? d.dsdx : d.dsdy, dt = lod.major_x ? d.dtdx : d.dtdy;
@@ -211,8 +208,7 @@ Vec4d apply_texture_function(scene::TextureFunction f, const Vec4d& t, const Vec
     case scene::TextureFunction::replace: return t;
     case scene::TextureFunction::modulate: return {c[0] * t[0], c[1] * t[1], c[2] * t[2], c[3] * t[3]};
     case scene::TextureFunction::decal:
-      return {c[0] * (1 - t[3]) + t[0] * t[3], c[1] * (1 - t[3]) + t[1] * t[3],
-              c[2] * (1 - t[3]) + t[2] * t[3], c[3]};
+      return {c[0] * (1 - t[3]) + t[0] * t[3], c[1] * (1 - t[3]) + t[1] * t[3], c[2] * (1 - t[3]) + t[2] * t[3], c[3]};
     case scene::TextureFunction::add:
       return {std::min(1.0, c[0] + t[0]), std::min(1.0, c[1] + t[1]), std::min(1.0, c[2] + t[2]), c[3] * t[3]};
   }

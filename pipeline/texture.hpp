@@ -46,8 +46,8 @@
 
 namespace rasterproof::pipeline {
 
-inline constexpr int kSubTexelBits = 8;  // subTexelPrecisionBits of the reference
-inline constexpr int kMipmapBits = 8;    // mipmapPrecisionBits of the reference
+inline constexpr int kSubTexelBits = 8;           // subTexelPrecisionBits of the reference
+inline constexpr int kMipmapBits = 8;             // mipmapPrecisionBits of the reference
 inline constexpr double kMaxSamplerLodBias = 16;  // maxSamplerLodBias of the reference
 
 using Vec4d = std::array<double, 4>;
@@ -62,11 +62,11 @@ struct SamplerState {
   int subtexel_bits = kSubTexelBits;
   int mipmap_bits = kMipmapBits;
   // faults, resolved
-  double texel_offset = 0.5;     // texel-center-missing: 0
-  bool truncate_weights = false; // bilinear-truncated-weights: alpha truncated to 4 bits
-  bool mip_floor = false;        // mip-floor: d = floor(d')
+  double texel_offset = 0.5;      // texel-center-missing: 0
+  bool truncate_weights = false;  // bilinear-truncated-weights: alpha truncated to 4 bits
+  bool mip_floor = false;         // mip-floor: d = floor(d')
   bool mirror_off_by_one = false;
-  bool wrap_in_float = false;    // wrap-precision-float: u = s * size rounded to float
+  bool wrap_in_float = false;  // wrap-precision-float: u = s * size rounded to float
 };
 
 struct SamplerFaults {
@@ -78,8 +78,7 @@ struct SamplerFaults {
 SamplerState make_sampler_state(const scene::Sampler& s, const SamplerFaults& f = {});
 
 // Texel index after wrapping, or -1 for the border (clamp_to_border outside [0, size)).
-std::int64_t wrap(scene::AddressMode mode, std::int64_t i, std::int64_t size,
-                  bool mirror_off_by_one = false);
+std::int64_t wrap(scene::AddressMode mode, std::int64_t i, std::int64_t size, bool mirror_off_by_one = false);
 
 struct Derivatives {
   double dsdx = 0, dtdx = 0, dsdy = 0, dtdy = 0;
@@ -91,15 +90,13 @@ struct Lod {
   int taps = 1;
   bool major_x = true;
 };
-Lod compute_lod(const SamplerState& s, std::uint32_t base_width, std::uint32_t base_height,
-                const Derivatives& d);
+Lod compute_lod(const SamplerState& s, std::uint32_t base_width, std::uint32_t base_height, const Derivatives& d);
 
 // Filters one level at (s, t) (normalised coordinates).
-Vec4d sample_level(const scene::TextureImage& img, std::size_t level, scene::Filter filter,
-                   const SamplerState& st, double s, double t);
+Vec4d sample_level(const scene::TextureImage& img, std::size_t level, scene::Filter filter, const SamplerState& st,
+                   double s, double t);
 // The whole sampling operation: LOD, mip selection, filtering, anisotropy.
-Vec4d sample(const scene::TextureImage& img, const SamplerState& st, double s, double t,
-             const Derivatives& d);
+Vec4d sample(const scene::TextureImage& img, const SamplerState& st, double s, double t, const Derivatives& d);
 
 struct ProjectorState {
   scene::ProjectorType type = scene::ProjectorType::uv;

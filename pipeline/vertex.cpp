@@ -26,9 +26,7 @@ Mat4d multiply(const Mat4d& a, const Mat4d& b) {
 namespace {
 using V3 = std::array<double, 3>;
 V3 sub(V3 a, V3 b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V3 cross(V3 a, V3 b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
+V3 cross(V3 a, V3 b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 double dot(V3 a, V3 b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 normalize(V3 a) {
   const double l = std::sqrt(dot(a, a));
@@ -86,9 +84,8 @@ Mat4d ortho(const scene::Ortho& o) {
 Mat4d camera_matrix(const scene::Scene& s) {
   if (!s.camera) return identity();
   const scene::Camera& c = *s.camera;
-  const Mat4d view = std::holds_alternative<scene::LookAt>(c.view)
-                         ? look_at(std::get<scene::LookAt>(c.view))
-                         : to_double(std::get<scene::Mat4>(c.view));
+  const Mat4d view = std::holds_alternative<scene::LookAt>(c.view) ? look_at(std::get<scene::LookAt>(c.view))
+                                                                   : to_double(std::get<scene::Mat4>(c.view));
   Mat4d proj;
   if (auto* p = std::get_if<scene::Perspective>(&c.projection))
     proj = perspective(*p);

@@ -33,8 +33,7 @@ double guard_band(double extent, int bits) {
 bool snap(double window, int bits, SnapRule rule, std::int64_t& out) {
   const double scaled = std::ldexp(window, bits);
   if (!(std::abs(scaled) < double(kMaxSnappedMagnitude))) return false;  // also NaN
-  out = static_cast<std::int64_t>(rule == SnapRule::truncate ? std::trunc(scaled)
-                                                             : std::nearbyint(scaled));
+  out = static_cast<std::int64_t>(rule == SnapRule::truncate ? std::trunc(scaled) : std::nearbyint(scaled));
   return true;
 }
 
@@ -46,8 +45,8 @@ bool to_screen(const ClippedVertex& v, const ViewportTransform& t, ScreenVertex&
   // With depth clipping off z/w is unbounded: keep it finite (the fragment stage clamps it).
   const double zd = std::clamp(v.position[2] / w, -kMaxDepthNdc, kMaxDepthNdc);
   out.z = t.scale_z * zd + t.offset_z;
-  return snap(out.xf, t.subpixel_bits, t.snap, out.x) &&
-         snap(out.yf, t.subpixel_bits, t.snap, out.y) && std::isfinite(out.inv_w);
+  return snap(out.xf, t.subpixel_bits, t.snap, out.x) && snap(out.yf, t.subpixel_bits, t.snap, out.y) &&
+         std::isfinite(out.inv_w);
 }
 
 }  // namespace rasterproof::pipeline

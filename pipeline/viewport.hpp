@@ -44,8 +44,7 @@ struct ViewportTransform {
   SnapRule snap = SnapRule::nearest_even;
 };
 
-ViewportTransform make_viewport_transform(const scene::Viewport& vp, int subpixel_bits,
-                                          SnapRule snap);
+ViewportTransform make_viewport_transform(const scene::Viewport& vp, int subpixel_bits, SnapRule snap);
 
 // Largest guard band factor g (clip.hpp) that keeps every window coordinate within half of
 // the snapped range for this viewport (at least 1: the band always contains the viewport).

@@ -112,8 +112,13 @@ void w1_perspective_equals_linear(targets::Target& t) {
 
 // A 32x32 clip quad whose world position is its clip (x, y) at z = 0, normal +z, uv 0..1.
 scene::Draw& lit_quad(scene::Scene& s, ShadingModel m, Reflection r = Reflection::lambert) {
-  scene::Draw& d = add_triangles(s, {{0, 0}, {double(s.framebuffer.width), 0}, {double(s.framebuffer.width), double(s.framebuffer.height)},
-                                     {0, 0}, {double(s.framebuffer.width), double(s.framebuffer.height)}, {0, double(s.framebuffer.height)}},
+  scene::Draw& d = add_triangles(s,
+                                 {{0, 0},
+                                  {double(s.framebuffer.width), 0},
+                                  {double(s.framebuffer.width), double(s.framebuffer.height)},
+                                  {0, 0},
+                                  {double(s.framebuffer.width), double(s.framebuffer.height)},
+                                  {0, double(s.framebuffer.height)}},
                                  {1, 1, 1, 1});
   d.vertices.color.clear();
   d.vertices.world_position = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
@@ -143,7 +148,8 @@ void zero_light_is_ambient_only(targets::Target& t) {
   const float ia = float(*rc::gen::inRange(0, 256)) / 255.0f;
   const float ka = float(*rc::gen::inRange(0, 256)) / 255.0f;
   scene::Scene s = blank(8, 8);
-  s.lights = {make_light(LightType::ambient, {ia, ia, ia}), make_light(*rc::gen::element(LightType::directional, LightType::point), {0, 0, 0})};
+  s.lights = {make_light(LightType::ambient, {ia, ia, ia}),
+              make_light(*rc::gen::element(LightType::directional, LightType::point), {0, 0, 0})};
   s.lights[1].position = {0, 0, 1};
   s.materials["m"] = mat({ka, ka, ka}, {1, 1, 1}, {1, 1, 1}, 8);
   lit_quad(s, *rc::gen::element(ShadingModel::flat, ShadingModel::gouraud, ShadingModel::phong));
@@ -208,7 +214,7 @@ void spot_factor(targets::Target& t) {
     for (std::uint32_t x = 1; x < 32; x += 2) {
       const auto P = world_at(s, x, y);
       const double d = std::sqrt(P[0] * P[0] + P[1] * P[1] + 1);
-      const double c = 1 / d;  // -L.D = N.L
+      const double c = 1 / d;                       // -L.D = N.L
       if (std::fabs(c - cos_cut) < 2e-3) continue;  // at the cone's edge either side is fine
       const double want = c >= cos_cut ? std::pow(c, e) * c : 0.0;
       RC_ASSERT(std::abs(red(fb, x, y) - code(want)) <= kShadingLsb);
@@ -254,10 +260,14 @@ void model_transform_equivalence(targets::Target& t) {
     d.space = scene::Space::object;
     const float x0 = -0.5f / sx * 1.6f, x1 = 0.5f / sx * 1.6f;
     for (auto [x, y] : {std::pair{x0, -0.8f}, {x1, -0.8f}, {x1, 0.8f}, {x0, -0.8f}, {x1, 0.8f}, {x0, 0.8f}}) {
-      if (pre) d.vertices.position.push_back({sx * x, y, a * x + 0.5f, 1});
-      else d.vertices.position.push_back({x, y, a * x + 0.5f, 1});
-      if (pre) d.vertices.normal.push_back({-a / sx, 0, 1});
-      else d.vertices.normal.push_back({-a, 0, 1});
+      if (pre)
+        d.vertices.position.push_back({sx * x, y, a * x + 0.5f, 1});
+      else
+        d.vertices.position.push_back({x, y, a * x + 0.5f, 1});
+      if (pre)
+        d.vertices.normal.push_back({-a / sx, 0, 1});
+      else
+        d.vertices.normal.push_back({-a, 0, 1});
     }
     if (!pre) {
       scene::Mat4 m = scene::kIdentity;
@@ -276,8 +286,8 @@ void model_transform_equivalence(targets::Target& t) {
 
 // ---- texturing ----
 
-scene::Draw& tex_quad(scene::Scene& s, scene::Texture tex, scene::Sampler sm, double s0, double s1,
-                      double t0 = 0, double t1 = 1) {
+scene::Draw& tex_quad(scene::Scene& s, scene::Texture tex, scene::Sampler sm, double s0, double s1, double t0 = 0,
+                      double t1 = 1) {
   scene::Draw& d = lit_quad(s, ShadingModel::unlit);
   d.shading.reset();
   d.vertices.world_position.clear();
@@ -345,8 +355,10 @@ void clamp_and_border(targets::Target& t) {
   record_case("texture-clamp-and-border", s);
   const image::Framebuffer fb = render_case(t, s);
   for (std::uint32_t x = w; x < 2 * w; ++x) {
-    if (border) RC_ASSERT(rgba8_at(fb, x, 0) == (std::array<int, 4>{0, 0, 0, 0}));
-    else RC_ASSERT((texel_of(fb, x, 0) == std::array<int, 3>{int(w) - 1, 0, 0}));
+    if (border)
+      RC_ASSERT(rgba8_at(fb, x, 0) == (std::array<int, 4>{0, 0, 0, 0}));
+    else
+      RC_ASSERT((texel_of(fb, x, 0) == std::array<int, 3>{int(w) - 1, 0, 0}));
   }
 }
 
@@ -400,8 +412,10 @@ void lod_bias_selects_the_level(targets::Target& t) {
   tex_quad(s, ids(16, 16, true), sm, 0, 1);
   record_case("texture-lod-bias-level", s);
   const int level = texel_of(render_case(t, s), 5, 6)[2];
-  if (three_quarters) RC_ASSERT(level == k + 1);
-  else RC_ASSERT(level == k + 1 || level == k + 2);
+  if (three_quarters)
+    RC_ASSERT(level == k + 1);
+  else
+    RC_ASSERT(level == k + 1 || level == k + 2);
 }
 
 // Cube projector from a normal along a major axis reads the centre texel of that face.
@@ -462,22 +476,22 @@ std::vector<Property> attribute_properties() {
       {"shading-spot-factor", "docs/scene-format.md: spot factor max(-L.D, 0)^exponent inside the cone, 0 outside",
        Requirement::spec, spot_factor},
       {"shading-blinn-phong-highlight",
-       "docs/scene-format.md: k_s (N.H)^n with H = normalize(L + V), only where N.L > 0",
-       Requirement::spec, blinn_phong_highlight},
+       "docs/scene-format.md: k_s (N.H)^n with H = normalize(L + V), only where N.L > 0", Requirement::spec,
+       blinn_phong_highlight},
       {"shading-model-transform-equivalence",
        "docs/scene-format.md: lighting in world space, normals by the inverse transpose of model's 3x3",
        Requirement::spec, model_transform_equivalence},
       {"texture-nearest-exact-texel-repeat-periodic",
-       "textures.adoc: nearest i = floor(u); repeat wraps i mod size (§Wrapping Operation)",
-       Requirement::spec, nearest_returns_the_exact_texel},
+       "textures.adoc: nearest i = floor(u); repeat wraps i mod size (§Wrapping Operation)", Requirement::spec,
+       nearest_returns_the_exact_texel},
       {"texture-mirrored-symmetric", "textures.adoc §Wrapping Operation: mirror(n) = -(1 + n) for n < 0",
        Requirement::spec, mirrored_is_symmetric},
       {"texture-clamp-and-border",
        "textures.adoc §Wrapping Operation, §Border Replacement: clamp to edge repeats the edge texel, "
        "clamp to border gives the border colour outside",
        Requirement::spec, clamp_and_border},
-      {"texture-one-texel-constant", "textures.adoc: every wrap of a 1x1 image reads its one texel",
-       Requirement::spec, one_texel_is_constant},
+      {"texture-one-texel-constant", "textures.adoc: every wrap of a 1x1 image reads its one texel", Requirement::spec,
+       one_texel_is_constant},
       {"texture-bilinear-weights",
        "textures.adoc §Texel Linear Filtering: i0 = floor(u - 1/2), alpha = frac(u - 1/2) to "
        "subTexelPrecisionBits",

@@ -224,8 +224,7 @@ std::vector<Property> coverage_properties() {
        "reference: fixed-point snapping commutes with integer translation; Vulkan dropped that "
        "invariance (appendices/invariance.adoc, docs/spec-rules.md §0)",
        Requirement::reference_only, integer_translation},
-      {"clip-near-plane",
-       "vertexpostproc.adoc §Primitive Clipping: the view volume has 0 <= z_c <= w_c",
+      {"clip-near-plane", "vertexpostproc.adoc §Primitive Clipping: the view volume has 0 <= z_c <= w_c",
        Requirement::spec, behind_near_plane},
       {"coverage-points-and-lines-drawn",
        "primsrast.adoc §Basic Point Rasterization: a point covers the samples of its square; §Basic "

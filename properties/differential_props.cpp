@@ -33,8 +33,8 @@ void never_a_violation(targets::Target& t) {
     }
     const oracles::Violation& first = v.violations.front();
     RC_FAIL(std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
-            std::to_string(first.x) + ", " + std::to_string(first.y) + "): " +
-            std::string(oracles::reason_name(first.reason)) + ", draw " + std::to_string(first.draw) +
+            std::to_string(first.x) + ", " + std::to_string(first.y) +
+            "): " + std::string(oracles::reason_name(first.reason)) + ", draw " + std::to_string(first.draw) +
             ", primitive " + std::to_string(first.primitive) + ": " + first.bound);
   }
 }

@@ -73,10 +73,9 @@ void depth_order_independence(targets::Target& t) {
 // each lets through are disjoint and together the second rectangle's coverage. Equal depths
 // (z1 == z0, the same constant depth) are included, where ops that accept equality differ.
 void compare_complements(targets::Target& t) {
-  const auto pair = *rc::gen::element(std::pair{CompareOp::less, CompareOp::greater_or_equal},
-                                      std::pair{CompareOp::less_or_equal, CompareOp::greater},
-                                      std::pair{CompareOp::equal, CompareOp::not_equal},
-                                      std::pair{CompareOp::never, CompareOp::always});
+  const auto pair = *rc::gen::element(
+      std::pair{CompareOp::less, CompareOp::greater_or_equal}, std::pair{CompareOp::less_or_equal, CompareOp::greater},
+      std::pair{CompareOp::equal, CompareOp::not_equal}, std::pair{CompareOp::never, CompareOp::always});
   const auto fmt = *rc::gen::element(scene::DepthFormat::d16, scene::DepthFormat::d24, scene::DepthFormat::d32f);
   const Rect base = *rect(), top = *rect();
   const double z0 = *rc::gen::inRange(1, 15) / 16.0;
@@ -126,11 +125,11 @@ void depth_unorm_rounds_to_nearest(targets::Target& t) {
   const int bits = fmt == scene::DepthFormat::d16 ? 16 : 24;
   const double maxv = double((1u << bits) - 1);
   // A float depth whose scaled value is at least 1/8 code away from a rounding tie.
-  const float z = *rc::gen::suchThat(rc::gen::map(rc::gen::inRange(1, 1 << 20), [](int k) { return float(k) / float(1 << 20); }),
-                                     [maxv](float v) {
-                                       const double f = double(v) * maxv - std::floor(double(v) * maxv);
-                                       return std::fabs(f - 0.5) > 0.125;
-                                     });
+  const float z = *rc::gen::suchThat(
+      rc::gen::map(rc::gen::inRange(1, 1 << 20), [](int k) { return float(k) / float(1 << 20); }), [maxv](float v) {
+        const double f = double(v) * maxv - std::floor(double(v) * maxv);
+        return std::fabs(f - 0.5) > 0.125;
+      });
   scene::Scene s = blank(kW, kH, fmt);
   draw_rect(s, Rect{0.25, 0.25, 8.25, 8.25}, {1, 1, 1, 1}, z).state.depth = depth(CompareOp::always);
   record_case("depth-unorm-round-to-nearest", s);
@@ -199,26 +198,28 @@ void blend_laws(targets::Target& t) {
     return rgba8_at(render_case(t, s), 2, 2);
   };
   auto codes = [](scene::Vec4 c) {
-    return std::array<int, 4>{int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)),
-                              int(std::lround(c[2] * 255)), int(std::lround(c[3] * 255))};
+    return std::array<int, 4>{int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)), int(std::lround(c[2] * 255)),
+                              int(std::lround(c[3] * 255))};
   };
   RC_ASSERT(run({{src, blend(BlendFactor::one, BlendFactor::zero)}}) == codes(src));
   RC_ASSERT(run({{src, blend(BlendFactor::zero, BlendFactor::one)}}) == codes(dst));
   RC_ASSERT(run({{src, blend(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha)}}) == codes(src));
   for (BlendOp op : {BlendOp::min, BlendOp::max}) {
-    const auto ab = run({{src, blend(BlendFactor::one, BlendFactor::zero)}, {other, blend(BlendFactor::one, BlendFactor::one, op)}});
-    const auto ba = run({{other, blend(BlendFactor::one, BlendFactor::zero)}, {src, blend(BlendFactor::one, BlendFactor::one, op)}});
+    const auto ab = run(
+        {{src, blend(BlendFactor::one, BlendFactor::zero)}, {other, blend(BlendFactor::one, BlendFactor::one, op)}});
+    const auto ba = run(
+        {{other, blend(BlendFactor::one, BlendFactor::zero)}, {src, blend(BlendFactor::one, BlendFactor::one, op)}});
     RC_ASSERT(ab == ba);
   }
 }
 
 // The reference converts colour to UNORM8 by round to nearest (Vulkan allows either neighbour).
 void unorm_rounds_to_nearest(targets::Target& t) {
-  const float c = *rc::gen::suchThat(rc::gen::map(rc::gen::inRange(0, 1 << 16), [](int k) { return float(k) / 65536.0f; }),
-                                     [](float v) {
-                                       const double f = double(v) * 255 - std::floor(double(v) * 255);
-                                       return std::fabs(f - 0.5) > 0.01;
-                                     });
+  const float c = *rc::gen::suchThat(
+      rc::gen::map(rc::gen::inRange(0, 1 << 16), [](int k) { return float(k) / 65536.0f; }), [](float v) {
+        const double f = double(v) * 255 - std::floor(double(v) * 255);
+        return std::fabs(f - 0.5) > 0.01;
+      });
   scene::Scene s = blank(kW, kH);
   draw_rect(s, Rect{0.25, 0.25, 8.25, 8.25}, {c, c, c, 1});
   record_case("color-unorm-round-to-nearest", s);
@@ -229,9 +230,8 @@ void unorm_rounds_to_nearest(targets::Target& t) {
 // equality pass, the strict ones do not.
 void alpha_test_at_equality(targets::Target& t) {
   const float a = float(*rc::gen::inRange(1, 256)) / 256.0f;
-  const CompareOp op = *rc::gen::element(CompareOp::greater_or_equal, CompareOp::less_or_equal,
-                                         CompareOp::equal, CompareOp::greater, CompareOp::less,
-                                         CompareOp::not_equal);
+  const CompareOp op = *rc::gen::element(CompareOp::greater_or_equal, CompareOp::less_or_equal, CompareOp::equal,
+                                         CompareOp::greater, CompareOp::less, CompareOp::not_equal);
   scene::Scene s = blank(kW, kH);
   scene::Draw& d = draw_rect(s, Rect{0.25, 0.25, 8.25, 8.25}, {1, 1, 1, a});
   d.state.interpolation = scene::Interpolation::flat;
@@ -261,8 +261,7 @@ std::vector<Property> fragment_properties() {
        Requirement::reference_only, depth_unorm_rounds_to_nearest},
       {"stencil-laws", "fragops.adoc §Stencil Test, VkStencilOp: keep, replace with write mask, invert, wrap, clamp",
        Requirement::spec, stencil_laws},
-      {"blend-laws", "framebuffer.adoc §Blend Factors, §Blend Operations",
-       Requirement::spec, blend_laws},
+      {"blend-laws", "framebuffer.adoc §Blend Factors, §Blend Operations", Requirement::spec, blend_laws},
       {"color-unorm-round-to-nearest",
        "reference: rgba8 k = round(255 c) (fragment_ops.hpp); Vulkan allows either neighbour "
        "(fundamentals.adoc §Conversion From Floating-Point to Normalized Fixed-Point)",

@@ -42,8 +42,10 @@ targets::Target* target_under_test(std::string* why_not) {
       std::stringstream ss(inj);
       std::string name;
       while (std::getline(ss, name, ',')) {
-        if (auto f = pipeline::fault_from_name(name)) faults.add(*f);
-        else st.error = "unknown fault \"" + name + "\" in RASTERPROOF_INJECT";
+        if (auto f = pipeline::fault_from_name(name))
+          faults.add(*f);
+        else
+          st.error = "unknown fault \"" + name + "\" in RASTERPROOF_INJECT";
       }
     }
     if (st.error.empty()) st.target = targets::make_target(target_spelling(), faults, st.error);
@@ -61,13 +63,12 @@ image::Framebuffer render_case(targets::Target& t, const scene::Scene& s) {
   return std::move(r.fb);
 }
 
-void record_case(const std::string& property, const scene::Scene& s) {
-  state().current[property] = s;
-}
+void record_case(const std::string& property, const scene::Scene& s) { state().current[property] = s; }
 
 std::string counterexample_path(const std::string& property) {
   const char* dir = std::getenv("RASTERPROOF_PROPERTY_OUT");
-  std::filesystem::path d = dir && *dir ? dir : (std::filesystem::temp_directory_path() / "rasterproof-counterexamples");
+  std::filesystem::path d =
+      dir && *dir ? dir : (std::filesystem::temp_directory_path() / "rasterproof-counterexamples");
   return (d / (property + ".json")).string();
 }
 
@@ -119,13 +120,14 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
       scene::Scene cx = st.last_failed[p.name];
       if (p.still_fails) {
         fuzz::ReduceStats rs;
-        cx = fuzz::reduce_scene(cx, [&](const scene::Scene& c) { return p.still_fails(t, c); }, {}, &rs);
+        cx = fuzz::reduce_scene(
+            cx, [&](const scene::Scene& c) { return p.still_fails(t, c); }, {}, &rs);
         ss << "\nreduced after shrinking: " << fuzz::scene_size(cx).str() << " (" << rs.tests << " tests)";
       }
       cx.name = "counterexample-" + p.name;
       scene::save_scene_file(cx, path);
-      ss << "\ncounterexample scene: " << path << " (rasterproof render/check " << path
-         << " --target " << t.name() << ")";
+      ss << "\ncounterexample scene: " << path << " (rasterproof render/check " << path << " --target " << t.name()
+         << ")";
     } catch (const std::exception& e) {
       ss << "\ncould not write the counterexample: " << e.what();
     }

@@ -10,9 +10,9 @@
 
 namespace rasterproof::properties {
 
-std::vector<Property> coverage_properties();     // coverage_props.cpp
-std::vector<Property> fragment_properties();     // fragment_props.cpp: depth, stencil, blend, alpha
-std::vector<Property> attribute_properties();    // attribute_props.cpp: interpolation, shading, texturing
+std::vector<Property> coverage_properties();      // coverage_props.cpp
+std::vector<Property> fragment_properties();      // fragment_props.cpp: depth, stencil, blend, alpha
+std::vector<Property> attribute_properties();     // attribute_props.cpp: interpolation, shading, texturing
 std::vector<Property> differential_properties();  // differential_props.cpp: judged by the oracle
 
 // The known failure of target `t` (docs/known-failures.md) that explains every violation of `v`,

@@ -12,16 +12,15 @@
 namespace rasterproof::properties {
 
 // A W x H rgba8 scene cleared to opaque black.
-scene::Scene blank(std::uint32_t w, std::uint32_t h,
-                   scene::DepthFormat depth = scene::DepthFormat::none, bool stencil = false);
+scene::Scene blank(std::uint32_t w, std::uint32_t h, scene::DepthFormat depth = scene::DepthFormat::none,
+                   bool stencil = false);
 // Clip-space position (w = 1 unless given) of window position (x, y) pixels in a full viewport.
 scene::Vec4 clip_at(const scene::Scene& s, double x, double y, double z = 0.5, double w = 1);
 // A triangle list draw of the given window-space triangles, one colour.
-scene::Draw& add_triangles(scene::Scene& s, const std::vector<std::array<double, 2>>& pts,
-                           scene::Vec4 color, double z = 0.5);
+scene::Draw& add_triangles(scene::Scene& s, const std::vector<std::array<double, 2>>& pts, scene::Vec4 color,
+                           double z = 0.5);
 // An axis-aligned rectangle [x0,x1] x [y0,y1] (pixels) as two triangles.
-scene::Draw& add_rect(scene::Scene& s, double x0, double y0, double x1, double y1,
-                      scene::Vec4 color, double z = 0.5);
+scene::Draw& add_rect(scene::Scene& s, double x0, double y0, double x1, double y1, scene::Vec4 color, double z = 0.5);
 // Additive blending (one, one, add) for colour and alpha.
 void additive(scene::Draw& d);
 

@@ -266,16 +266,27 @@ void write_details(const Frame& f, const fs::path& dir) {
       const oracles::Prim& pr = oracle.prims()[std::size_t(pf.prim)];
       nlohmann::json colour = nlohmann::json::array();
       for (const oracles::Iv& c : oracle.fragment_color(pf.prim, x.x, x.y)) colour.push_back(iv_json(c));
-      fr.push_back({{"draw", pr.draw}, {"primitive", pr.prim}, {"piece", pr.piece},
-                    {"cover", pf.cover == oracles::Cover::must ? "MUST" : pf.cover == oracles::Cover::may ? "MAY" : "MUST_NOT"},
-                    {"pair", pf.pair}, {"depth", iv_json(oracle.fragment_depth(pf.prim, x.x, x.y))},
+      fr.push_back({{"draw", pr.draw},
+                    {"primitive", pr.prim},
+                    {"piece", pr.piece},
+                    {"cover", pf.cover == oracles::Cover::must  ? "MUST"
+                              : pf.cover == oracles::Cover::may ? "MAY"
+                                                                : "MUST_NOT"},
+                    {"pair", pf.pair},
+                    {"depth", iv_json(oracle.fragment_depth(pf.prim, x.x, x.y))},
                     {"colour", std::move(colour)}});
     }
-    out.push_back({{"x", x.x}, {"y", x.y}, {"reason", oracles::reason_name(x.reason)}, {"draw", x.draw},
-                   {"primitive", x.primitive}, {"bound", x.bound}, {"fragments", std::move(fr)}});
+    out.push_back({{"x", x.x},
+                   {"y", x.y},
+                   {"reason", oracles::reason_name(x.reason)},
+                   {"draw", x.draw},
+                   {"primitive", x.primitive},
+                   {"bound", x.bound},
+                   {"fragments", std::move(fr)}});
   }
   std::ofstream o(dir / "details.js");
-  o << "rasterproof_details(" << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "," << f.v.violations.size() << ");\n";
+  o << "rasterproof_details(" << out.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << ","
+    << f.v.violations.size() << ");\n";
 }
 
 image::Framebuffer display(std::uint32_t w, std::uint32_t h, std::vector<std::uint8_t> rgba) {
@@ -345,16 +356,29 @@ nlohmann::json write_case_artifacts(const scene::Scene& s, const image::Framebuf
   nlohmann::json reason_names = nlohmann::json::array();
   for (std::size_t r = 0; r < oracles::kReasonCount; ++r)
     reason_names.push_back(oracles::reason_name(static_cast<oracles::Reason>(r)));
-  nlohmann::json j = {{"width", target.width}, {"height", target.height}, {"tile", kArtifactTile},
-                      {"color_format", f.rgba8 ? "rgba8" : "rgba32f"}, {"depth", f.depth}, {"stencil", f.stencil},
+  nlohmann::json j = {{"width", target.width},
+                      {"height", target.height},
+                      {"tile", kArtifactTile},
+                      {"color_format", f.rgba8 ? "rgba8" : "rgba32f"},
+                      {"depth", f.depth},
+                      {"stencil", f.stencil},
                       {"depth_format", f.depth ? std::string(scene::to_string(s.framebuffer.depth)) : "none"},
-                      {"profile", v.profile}, {"exact", v.exact}, {"permitted", v.permitted},
-                      {"violation", v.violation}, {"by_reason", reasons}, {"reason_names", reason_names},
-                      {"reference", reference != nullptr}, {"detailed", std::min(v.violations.size(), kMaxDetailedPixels)}};
+                      {"profile", v.profile},
+                      {"exact", v.exact},
+                      {"permitted", v.permitted},
+                      {"violation", v.violation},
+                      {"by_reason", reasons},
+                      {"reason_names", reason_names},
+                      {"reference", reference != nullptr},
+                      {"detailed", std::min(v.violations.size(), kMaxDetailedPixels)}};
   if (reference) {
     const DiffStats d = diff_stats(target, *reference);
-    j["diff"] = {{"max_lsb", d.max_lsb}, {"mean_lsb", d.mean_lsb}, {"psnr_db", end_json(d.psnr_db)},
-                 {"differing", d.differing}, {"over_threshold", d.over_threshold}, {"threshold_lsb", kDiffThresholdLsb}};
+    j["diff"] = {{"max_lsb", d.max_lsb},
+                 {"mean_lsb", d.mean_lsb},
+                 {"psnr_db", end_json(d.psnr_db)},
+                 {"differing", d.differing},
+                 {"over_threshold", d.over_threshold},
+                 {"threshold_lsb", kDiffThresholdLsb}};
   }
   std::ofstream(dir / "case.json") << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   return j;

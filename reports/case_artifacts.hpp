@@ -37,7 +37,7 @@
 
 namespace rasterproof::reports {
 
-inline constexpr int kArtifactTile = 128;             // pixels a side of a per-pixel verdict tile
+inline constexpr int kArtifactTile = 128;                // pixels a side of a per-pixel verdict tile
 inline constexpr std::size_t kMaxDetailedPixels = 2000;  // violating pixels explained in details.js
 
 // idiff / FLIP-style figures of the target's colour against the reference's, in LSB of an

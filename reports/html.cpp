@@ -25,10 +25,14 @@ std::string script_json(const nlohmann::json& j) {
   std::string o;
   o.reserve(s.size());
   for (const char ch : s) {
-    if (ch == '<') o += "\\u003c";
-    else if (ch == '>') o += "\\u003e";
-    else if (ch == '&') o += "\\u0026";
-    else o += ch;
+    if (ch == '<')
+      o += "\\u003c";
+    else if (ch == '>')
+      o += "\\u003e";
+    else if (ch == '&')
+      o += "\\u0026";
+    else
+      o += ch;
   }
   return o;
 }
@@ -36,7 +40,8 @@ std::string script_json(const nlohmann::json& j) {
 std::string case_slug(std::string_view name) {
   std::string s;
   for (const char ch : name.substr(0, 60)) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '_';
+    const bool ok =
+        (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '-' || ch == '_';
     s += ok ? ch : '-';
   }
   Fnv1a h;
@@ -73,8 +78,11 @@ std::string page_head(const std::string& title, const std::string& root) {
   return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'self'; img-src 'self' data:; "
          "style-src 'self'; connect-src 'none'\">"
-         "<title>" + esc(title) + "</title><link rel=\"stylesheet\" href=\"" + root + "report.css\">"
-         "<script src=\"" + root + "report.js\"></script></head><body>\n";
+         "<title>" +
+         esc(title) + "</title><link rel=\"stylesheet\" href=\"" + root +
+         "report.css\">"
+         "<script src=\"" +
+         root + "report.js\"></script></head><body>\n";
 }
 const char* kPageEnd = "</body></html>\n";
 
@@ -117,7 +125,8 @@ std::string first_violation(const CaseResult& c) {
 std::string case_images(const nlohmann::json& art) {
   const int w = art.value("width", 0), h = art.value("height", 0);
   const bool ref = art.value("reference", false);
-  std::string x = "<div class=\"viewer\" data-width=\"" + std::to_string(w) + "\" data-height=\"" + std::to_string(h) + "\">";
+  std::string x =
+      "<div class=\"viewer\" data-width=\"" + std::to_string(w) + "\" data-height=\"" + std::to_string(h) + "\">";
   x += "<div class=\"toolbar\"><span>view:</span>"
        "<button data-mode=\"grid\" class=\"on\">side by side</button>"
        "<button data-mode=\"flicker\">flicker</button><button data-mode=\"swipe\">swipe</button>"
@@ -127,12 +136,14 @@ std::string case_images(const nlohmann::json& art) {
   for (int z : {1, 2, 4, 8, 16, 32})
     x += "<option value=\"" + std::to_string(z) + "\"" + (z == fit || (z == 1 && fit < 1) ? " selected" : "") + ">" +
          std::to_string(z) + "x</option>";
-  x += "</select></label><label><input type=\"checkbox\" class=\"grid-toggle\" checked> pixel grid (zoom 8x and up)</label>"
+  x += "</select></label><label><input type=\"checkbox\" class=\"grid-toggle\" checked> pixel grid (zoom 8x and "
+       "up)</label>"
        "</div><div class=\"viewer-body\"><div class=\"views\">";
   const auto view = [&](const char* file, const char* label, const char* extra = "") {
     return std::string("<figure class=\"view ") + extra + "\"><figcaption>" + label +
            "</figcaption><div class=\"px\"><img loading=\"lazy\" decoding=\"async\" src=\"" + file + "\" width=\"" +
-           std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" alt=\"" + label + "\"><div class=\"mark\"></div></div></figure>";
+           std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" alt=\"" + label +
+           "\"><div class=\"mark\"></div></div></figure>";
   };
   x += "<div class=\"mode mode-grid\">";
   x += view("target.png", "target");
@@ -141,20 +152,26 @@ std::string case_images(const nlohmann::json& art) {
   x += view("envelope-hi.png", "envelope high");
   x += "<figure class=\"view verdict-view\"><figcaption>verdict map: <span class=\"sw red\"></span>violation "
        "<span class=\"sw yellow\"></span>permitted <span class=\"sw clear\"></span>exact</figcaption>"
-       "<div class=\"px\"><img class=\"under\" loading=\"lazy\" src=\"target.png\" width=\"" + std::to_string(w) +
-       "\" height=\"" + std::to_string(h) + "\" alt=\"\"><img class=\"over\" loading=\"lazy\" src=\"verdict.png\" width=\"" +
-       std::to_string(w) + "\" height=\"" + std::to_string(h) + "\" alt=\"verdict map\"><div class=\"mark\"></div></div></figure>";
+       "<div class=\"px\"><img class=\"under\" loading=\"lazy\" src=\"target.png\" width=\"" +
+       std::to_string(w) + "\" height=\"" + std::to_string(h) +
+       "\" alt=\"\"><img class=\"over\" loading=\"lazy\" src=\"verdict.png\" width=\"" + std::to_string(w) +
+       "\" height=\"" + std::to_string(h) + "\" alt=\"verdict map\"><div class=\"mark\"></div></div></figure>";
   x += "</div>";
   if (ref) {
-    x += "<div class=\"mode mode-flicker\" hidden><figure class=\"view\"><figcaption>flicker: <b class=\"which\">target</b>"
-         " <button class=\"pause\">pause</button></figcaption><div class=\"px\"><img class=\"flick\" src=\"target.png\" "
-         "data-a=\"target.png\" data-b=\"reference.png\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) +
-         "\" alt=\"flicker\"><div class=\"mark\"></div></div></figure></div>";
+    x +=
+        "<div class=\"mode mode-flicker\" hidden><figure class=\"view\"><figcaption>flicker: <b "
+        "class=\"which\">target</b>"
+        " <button class=\"pause\">pause</button></figcaption><div class=\"px\"><img class=\"flick\" src=\"target.png\" "
+        "data-a=\"target.png\" data-b=\"reference.png\" width=\"" +
+        std::to_string(w) + "\" height=\"" + std::to_string(h) +
+        "\" alt=\"flicker\"><div class=\"mark\"></div></div></figure></div>";
     x += "<div class=\"mode mode-swipe\" hidden><figure class=\"view\"><figcaption>swipe: target left, reference right "
-         "<input type=\"range\" class=\"swipe-pos\" min=\"0\" max=\"100\" value=\"50\"></figcaption><div class=\"px swipe\">"
-         "<img class=\"under\" src=\"reference.png\" width=\"" + std::to_string(w) + "\" height=\"" + std::to_string(h) +
-         "\" alt=\"reference\"><img class=\"over clip\" src=\"target.png\" width=\"" + std::to_string(w) + "\" height=\"" +
-         std::to_string(h) + "\" alt=\"target\"><div class=\"mark\"></div></div></figure></div>";
+         "<input type=\"range\" class=\"swipe-pos\" min=\"0\" max=\"100\" value=\"50\"></figcaption><div class=\"px "
+         "swipe\">"
+         "<img class=\"under\" src=\"reference.png\" width=\"" +
+         std::to_string(w) + "\" height=\"" + std::to_string(h) +
+         "\" alt=\"reference\"><img class=\"over clip\" src=\"target.png\" width=\"" + std::to_string(w) +
+         "\" height=\"" + std::to_string(h) + "\" alt=\"target\"><div class=\"mark\"></div></div></figure></div>";
   }
   x += "</div><div id=\"inspector\" class=\"inspector\"><p class=\"hint\">Hover over any image to inspect a pixel; "
        "click to keep it.</p></div></div></div>\n";
@@ -165,12 +182,13 @@ std::string diff_table(const nlohmann::json& art) {
   if (!art.contains("diff")) return "<p>No reference image: no difference statistics.</p>";
   const nlohmann::json& d = art["diff"];
   const auto s = [](const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : num(v.get<double>(), 3); };
-  return kv_table({{"max error (LSB)", s(d["max_lsb"])},
-                   {"mean error (LSB)", s(d["mean_lsb"])},
-                   {"pixels differing", std::to_string(d.value("differing", 0))},
-                   {"pixels over " + num(d.value("threshold_lsb", 1.0), 0) + " LSB", std::to_string(d.value("over_threshold", 0))},
-                   {"PSNR (dB)", s(d["psnr_db"])}},
-                  "kv diff");
+  return kv_table(
+      {{"max error (LSB)", s(d["max_lsb"])},
+       {"mean error (LSB)", s(d["mean_lsb"])},
+       {"pixels differing", std::to_string(d.value("differing", 0))},
+       {"pixels over " + num(d.value("threshold_lsb", 1.0), 0) + " LSB", std::to_string(d.value("over_threshold", 0))},
+       {"PSNR (dB)", s(d["psnr_db"])}},
+      "kv diff");
 }
 
 std::string violations_table(const CaseResult& c) {
@@ -191,7 +209,8 @@ std::string scene_block(const fs::path& folder) {
   const fs::path p = folder / "scene.json";
   if (!fs::exists(p)) return "";
   const std::uintmax_t n = fs::file_size(p);
-  std::string h = "<details class=\"scene\"><summary>Scene (" + std::to_string(n) + " bytes, <a href=\"scene.json\">scene.json</a>)</summary>";
+  std::string h = "<details class=\"scene\"><summary>Scene (" + std::to_string(n) +
+                  " bytes, <a href=\"scene.json\">scene.json</a>)</summary>";
   if (n <= kInlineBytes) {
     std::ifstream in(p, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -223,7 +242,8 @@ void write_case_page(const CasePage& pg, const fs::path& dir) {
                                   std::to_string(c.violation) + " violation");
   if (!c.reasons.empty()) rows.emplace_back("reasons", joined(c.reasons));
   rows.emplace_back("features", joined(c.features));
-  rows.emplace_back("time", num(c.seconds) + " s (render " + num(c.render_seconds) + ", judge " + num(c.judge_seconds) + ")");
+  rows.emplace_back("time",
+                    num(c.seconds) + " s (render " + num(c.render_seconds) + ", judge " + num(c.judge_seconds) + ")");
   if (!c.path.empty()) rows.emplace_back("scene file", c.path);
   for (const auto& f : pg.facts) rows.push_back(f);
   h += kv_table(rows);
@@ -232,9 +252,9 @@ void write_case_page(const CasePage& pg, const fs::path& dir) {
     for (const auto& [label, href] : pg.links) h += "<a href=\"" + esc(href) + "\">" + esc(label) + "</a> ";
     h += "</p>";
   }
-  if (!pg.reproduce.empty())
-    h += "<h2>Reproduce</h2><pre class=\"cmd\">" + esc(pg.reproduce) + "</pre>\n";
-  if (!c.stderr_tail.empty()) h += "<h2>Target's standard error</h2><pre class=\"stderr\">" + esc(c.stderr_tail) + "</pre>\n";
+  if (!pg.reproduce.empty()) h += "<h2>Reproduce</h2><pre class=\"cmd\">" + esc(pg.reproduce) + "</pre>\n";
+  if (!c.stderr_tail.empty())
+    h += "<h2>Target's standard error</h2><pre class=\"stderr\">" + esc(c.stderr_tail) + "</pre>\n";
   if (art.contains("width")) {
     h += "<h2>Images</h2>" + case_images(art);
     h += "<h2>Difference from the reference</h2>" + diff_table(art);
@@ -261,7 +281,8 @@ std::string rows_table(const std::vector<const Row*>& rows, const std::string& r
   if (with_dist) h += "<th>distribution</th>";
   h += "<th>violations</th><th>seconds</th><th>first violation / signature / message</th></tr>";
   for (const Row* r : rows) {
-    const std::string name = r->href.empty() ? esc(r->name) : "<a href=\"" + root + esc(r->href) + "\">" + esc(r->name) + "</a>";
+    const std::string name =
+        r->href.empty() ? esc(r->name) : "<a href=\"" + root + esc(r->href) + "\">" + esc(r->name) + "</a>";
     h += "<tr><td>" + name + "</td>" + status_cell(r->status);
     if (with_dist) h += "<td>" + esc(r->dist) + "</td>";
     h += "<td>" + std::to_string(r->violation) + "</td><td>" + num(r->seconds) + "</td><td class=\"what\">" +
@@ -355,8 +376,11 @@ void write_run_report(const RunResults& r, const fs::path& dir, const std::vecto
   }
   std::string h = page_head("rasterproof: " + r.suite + " on " + r.target_name, "");
   h += "<h1>rasterproof report</h1>\n";
-  h += kv_table({{"suite", r.suite}, {"target", r.target + (r.target_name.empty() ? "" : " (" + r.target_name + ")")},
-                 {"profile", r.profile}, {"faults injected", joined(r.inject)}, {"environment", joined(r.env, " ")},
+  h += kv_table({{"suite", r.suite},
+                 {"target", r.target + (r.target_name.empty() ? "" : " (" + r.target_name + ")")},
+                 {"profile", r.profile},
+                 {"faults injected", joined(r.inject)},
+                 {"environment", joined(r.env, " ")},
                  {"shard", std::to_string(r.shard_index) + "/" + std::to_string(r.shard_count)},
                  {"wall time", num(r.wall_seconds, 1) + " s, " + std::to_string(r.jobs) + " job(s)"},
                  {"command", r.command}});
@@ -365,12 +389,16 @@ void write_run_report(const RunResults& r, const fs::path& dir, const std::vecto
   std::vector<const Row*> regressions, expected, all;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     all.push_back(&rows[i]);
-    if (is_regression(r.cases[i].status)) regressions.push_back(&rows[i]);
-    else if (r.cases[i].status == Status::expected_fail || r.cases[i].status == Status::flake) expected.push_back(&rows[i]);
+    if (is_regression(r.cases[i].status))
+      regressions.push_back(&rows[i]);
+    else if (r.cases[i].status == Status::expected_fail || r.cases[i].status == Status::flake)
+      expected.push_back(&rows[i]);
   }
   h += "<h2 id=\"regressions\">Regressions (" + std::to_string(regressions.size()) + ")</h2>";
   h += regressions.empty() ? "<p class=\"good\">Nothing regressed.</p>" : rows_table(regressions, "", false);
-  if (!expected.empty()) h += "<h2>Expected failures and flakes (" + std::to_string(expected.size()) + ")</h2>" + rows_table(expected, "", false);
+  if (!expected.empty())
+    h += "<h2>Expected failures and flakes (" + std::to_string(expected.size()) + ")</h2>" +
+         rows_table(expected, "", false);
   h += feature_table(by_feature);
   h += slowest(all, 10);
   h += write_list_pages(rows, dir, false);
@@ -384,18 +412,20 @@ std::string campaign_tables(const nlohmann::json& res, const std::map<std::strin
   const nlohmann::json run = res.value("this_run", nlohmann::json::object());
   const nlohmann::json sec = res.value("seconds", nlohmann::json::object());
   h += "<h2>Throughput</h2>" +
-       kv_table({{"cases (this run)", std::to_string(run.value("cases", 0))},
-                 {"wall time (this run)", num(run.value("wall_seconds", 0.0), 1) + " s"},
-                 {"cases per second", num(run.value("cases_per_second", 0.0), 1)},
-                 {"time in workers", "generate " + num(sec.value("generate", 0.0), 2) + " s, render " +
-                                         num(sec.value("render", 0.0), 2) + " s, judge " + num(sec.value("judge", 0.0), 2) +
-                                         " s, reduce " + num(sec.value("reduce", 0.0), 2) + " s"}});
+       kv_table(
+           {{"cases (this run)", std::to_string(run.value("cases", 0))},
+            {"wall time (this run)", num(run.value("wall_seconds", 0.0), 1) + " s"},
+            {"cases per second", num(run.value("cases_per_second", 0.0), 1)},
+            {"time in workers", "generate " + num(sec.value("generate", 0.0), 2) + " s, render " +
+                                    num(sec.value("render", 0.0), 2) + " s, judge " + num(sec.value("judge", 0.0), 2) +
+                                    " s, reduce " + num(sec.value("reduce", 0.0), 2) + " s"}});
   const nlohmann::json& fails = res.value("failures", nlohmann::json::array());
   h += "<h2 id=\"regressions\">New signatures (" + std::to_string(fails.size()) + ")</h2>";
   if (fails.empty()) {
     h += "<p class=\"good\">No failure that a known failure does not explain.</p>";
   } else {
-    h += "<table class=\"list signatures\"><tr><th>signature</th><th>cases</th><th>first case</th><th>reduction</th></tr>";
+    h += "<table class=\"list signatures\"><tr><th>signature</th><th>cases</th><th>first "
+         "case</th><th>reduction</th></tr>";
     for (const nlohmann::json& f : fails) {
       const std::string sig = f.value("signature", "");
       const auto it = page_of_sig.find(sig);
@@ -413,7 +443,8 @@ std::string campaign_tables(const nlohmann::json& res, const std::map<std::strin
   }
   const nlohmann::json& known = res.value("known_failures", nlohmann::json::object());
   if (!known.empty()) {
-    h += "<h2>Explained by known failures</h2><table class=\"list known\"><tr><th>known failure</th><th>cases</th><th>first case</th></tr>";
+    h += "<h2>Explained by known failures</h2><table class=\"list known\"><tr><th>known "
+         "failure</th><th>cases</th><th>first case</th></tr>";
     for (const auto& [id, n] : known.items()) {
       const auto it = page_of_sig.find("known: " + id);
       h += "<tr><td>" + esc(id) + "</td><td>" + n.dump() + "</td><td>" +
@@ -430,10 +461,11 @@ std::string coverage_table(const nlohmann::json& cov) {
   const nlohmann::json values = cov.value("values", nlohmann::json::object());
   const nlohmann::json pairs = cov.value("pairs", nlohmann::json::object());
   std::string h = "<h2>Coverage</h2>";
-  h += kv_table({{"features", std::to_string(features.size())},
-                 {"state values", std::to_string(values.value("covered", 0)) + " of " + std::to_string(values.value("total", 0))},
-                 {"pairs of state values",
-                  std::to_string(pairs.value("covered", 0)) + " of " + std::to_string(pairs.value("total", 0))}});
+  h += kv_table(
+      {{"features", std::to_string(features.size())},
+       {"state values", std::to_string(values.value("covered", 0)) + " of " + std::to_string(values.value("total", 0))},
+       {"pairs of state values",
+        std::to_string(pairs.value("covered", 0)) + " of " + std::to_string(pairs.value("total", 0))}});
   h += "<details><summary>cases per feature</summary><table class=\"list\"><tr><th>feature</th><th>cases</th></tr>";
   for (const auto& [f, n] : features.items()) h += "<tr><td>" + esc(f) + "</td><td>" + n.dump() + "</td></tr>";
   return h + "</table></details>\n";
@@ -450,11 +482,14 @@ std::string fault_sensitivity(const nlohmann::json& res, const std::vector<nlohm
     ++failing;
     if (!first || c.value("t", 0.0) < first->value("t", 0.0)) first = &c;
   }
-  std::string h = "<h2>Fault sensitivity</h2><table class=\"list faults\"><tr><th>fault injected</th><th>found</th>"
-                  "<th>unexplained failing cases</th><th>first found</th></tr>";
+  std::string h =
+      "<h2>Fault sensitivity</h2><table class=\"list faults\"><tr><th>fault injected</th><th>found</th>"
+      "<th>unexplained failing cases</th><th>first found</th></tr>";
   for (const std::string& f : inject)
-    h += "<tr><td>" + esc(f) + "</td><td>" + (first ? "yes" : "no") + "</td><td>" + std::to_string(failing) + "</td><td>" +
-         (first ? "case " + std::to_string(first->value("case", 0)) + " after " + num(first->value("t", 0.0), 2) + " s" : "") +
+    h += "<tr><td>" + esc(f) + "</td><td>" + (first ? "yes" : "no") + "</td><td>" + std::to_string(failing) +
+         "</td><td>" +
+         (first ? "case " + std::to_string(first->value("case", 0)) + " after " + num(first->value("t", 0.0), 2) + " s"
+                : "") +
          "</td></tr>";
   return h + "</table>\n";
 }
@@ -470,7 +505,8 @@ void write_campaign_report(const nlohmann::json& res, const std::vector<nlohmann
     write_case_page(p, dir);
     for (const auto& [k, v] : p.facts) {
       if (k == "signature" && !page_of_sig.count(v)) page_of_sig[v] = "cases/" + p.slug + "/index.html";
-      if (k == "known failure" && !page_of_sig.count("known: " + v)) page_of_sig["known: " + v] = "cases/" + p.slug + "/index.html";
+      if (k == "known failure" && !page_of_sig.count("known: " + v))
+        page_of_sig["known: " + v] = "cases/" + p.slug + "/index.html";
       if (k == "case") page_of_case[std::stoull(v)] = "cases/" + p.slug + "/index.html";
     }
   }
@@ -494,10 +530,14 @@ void write_campaign_report(const nlohmann::json& res, const std::vector<nlohmann
   }
   std::string h = page_head("rasterproof campaign on " + res.value("target", std::string()), "");
   h += "<h1>rasterproof campaign report</h1>\n";
-  h += kv_table({{"target", res.value("target", "")}, {"profile", res.value("profile", "")},
-                 {"distribution", res.value("dist", "")}, {"seed", std::to_string(res.value("seed", 0))},
-                 {"shard", res.value("shard", "")}, {"faults injected", joined(res.value("inject", std::vector<std::string>{}))},
-                 {"environment", joined(res.value("env", std::vector<std::string>{}), " ")}, {"command", res.value("command", "")}});
+  h += kv_table({{"target", res.value("target", "")},
+                 {"profile", res.value("profile", "")},
+                 {"distribution", res.value("dist", "")},
+                 {"seed", std::to_string(res.value("seed", 0))},
+                 {"shard", res.value("shard", "")},
+                 {"faults injected", joined(res.value("inject", std::vector<std::string>{}))},
+                 {"environment", joined(res.value("env", std::vector<std::string>{}), " ")},
+                 {"command", res.value("command", "")}});
   h += counts_cards(counts, cases.size());
   h += campaign_tables(res, page_of_sig);
   h += fault_sensitivity(res, cases);

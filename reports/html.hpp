@@ -40,15 +40,14 @@ std::string case_slug(std::string_view name);
 struct CasePage {
   CaseResult result;
   std::string slug;
-  std::string reproduce;  // the command that reproduces the case
+  std::string reproduce;                                   // the command that reproduces the case
   std::vector<std::pair<std::string, std::string>> facts;  // more rows for its summary table
   std::vector<std::pair<std::string, std::string>> links;  // label -> href relative to the page
 };
 
 // A gate's or a check's report: the index and list pages of every case of `r`, and a page for
 // each of `pages` (with images where its folder, DIR/cases/SLUG, has them).
-void write_run_report(const RunResults& r, const std::filesystem::path& dir,
-                      const std::vector<CasePage>& pages);
+void write_run_report(const RunResults& r, const std::filesystem::path& dir, const std::vector<CasePage>& pages);
 
 // A campaign's report from its results.json, its case lines (cases.jsonl) and the pages of the
 // cases it shows (the first case of each signature, known or new, and the reduced scenes).

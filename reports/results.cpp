@@ -3,8 +3,8 @@
 namespace rasterproof::reports {
 
 namespace {
-constexpr std::array<std::string_view, kStatusCount> kStatusNames = {
-    "Pass", "Fail", "ExpectedFail", "UnexpectedPass", "Flake", "Skip", "Crash", "Timeout"};
+constexpr std::array<std::string_view, kStatusCount> kStatusNames = {"Pass",  "Fail", "ExpectedFail", "UnexpectedPass",
+                                                                     "Flake", "Skip", "Crash",        "Timeout"};
 }  // namespace
 
 std::string_view to_string(Status s) { return kStatusNames[static_cast<std::size_t>(s)]; }
@@ -16,8 +16,7 @@ std::optional<Status> status_from_string(std::string_view s) {
 }
 
 bool is_regression(Status s) {
-  return s == Status::fail || s == Status::unexpected_pass || s == Status::crash ||
-         s == Status::timeout;
+  return s == Status::fail || s == Status::unexpected_pass || s == Status::crash || s == Status::timeout;
 }
 
 std::array<std::size_t, kStatusCount> RunResults::counts() const {
@@ -81,8 +80,12 @@ nlohmann::json to_json(const CaseResult& c) {
   if (c.bad_input) j["bad_input"] = true;
   nlohmann::json vs = nlohmann::json::array();
   for (const ViolationNote& v : c.violations)
-    vs.push_back({{"x", v.x}, {"y", v.y}, {"reason", v.reason}, {"draw", v.draw},
-                  {"primitive", v.primitive}, {"bound", v.bound}});
+    vs.push_back({{"x", v.x},
+                  {"y", v.y},
+                  {"reason", v.reason},
+                  {"draw", v.draw},
+                  {"primitive", v.primitive},
+                  {"bound", v.bound}});
   j["violations"] = std::move(vs);
   return j;
 }
@@ -136,8 +139,8 @@ CaseResult case_from_json(const nlohmann::json& j) {
   c.reasons = j.value("reasons", std::vector<std::string>{});
   c.generate_seconds = j.value("generate_seconds", 0.0);
   for (const auto& v : j.value("violations", nlohmann::json::array()))
-    c.violations.push_back({v.value("x", 0), v.value("y", 0), v.value("draw", -1),
-                            v.value("primitive", -1), v.value("reason", ""), v.value("bound", "")});
+    c.violations.push_back({v.value("x", 0), v.value("y", 0), v.value("draw", -1), v.value("primitive", -1),
+                            v.value("reason", ""), v.value("bound", "")});
   return c;
 }
 

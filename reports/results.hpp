@@ -17,9 +17,7 @@
 
 namespace rasterproof::reports {
 
-enum class Status : unsigned char {
-  pass, fail, expected_fail, unexpected_pass, flake, skip, crash, timeout, count_
-};
+enum class Status : unsigned char { pass, fail, expected_fail, unexpected_pass, flake, skip, crash, timeout, count_ };
 inline constexpr std::size_t kStatusCount = static_cast<std::size_t>(Status::count_);
 
 std::string_view to_string(Status s);                          // "Pass", "ExpectedFail", ...

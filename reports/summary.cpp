@@ -21,8 +21,8 @@ void print_case_line(const CaseResult& c, std::ostream& out) {
   if (!c.explained_by.empty()) out << " [explained by known failure " << c.explained_by << "]";
   if (!c.violations.empty()) {
     const ViolationNote& v = c.violations.front();
-    out << ": " << c.violation << " violation(s), first (" << v.x << "," << v.y << ") " << v.reason
-        << " draw " << v.draw << " primitive " << v.primitive << ": " << v.bound;
+    out << ": " << c.violation << " violation(s), first (" << v.x << "," << v.y << ") " << v.reason << " draw "
+        << v.draw << " primitive " << v.primitive << ": " << v.bound;
   } else if (!c.message.empty()) {
     out << ": " << c.message;
   }
@@ -33,8 +33,7 @@ void print_case_line(const CaseResult& c, std::ostream& out) {
 
 void print_summary(const RunResults& r, std::ostream& out, std::size_t slowest) {
   const auto n = r.counts();
-  out << "== " << r.cases.size() << " scene(s) of " << r.suite << " on " << r.target_name
-      << " (profile " << r.profile;
+  out << "== " << r.cases.size() << " scene(s) of " << r.suite << " on " << r.target_name << " (profile " << r.profile;
   for (const auto& f : r.inject) out << ", +" << f;
   for (const auto& e : r.env) out << ", " << e;
   if (r.shard_count > 1) out << ", shard " << r.shard_index << "/" << r.shard_count;
@@ -64,9 +63,9 @@ void print_summary(const RunResults& r, std::ostream& out, std::size_t slowest) 
   if (!by_time.empty() && slowest) {
     out << "== slowest\n";
     for (std::size_t i = 0; i < std::min(slowest, by_time.size()); ++i)
-      out << "  " << fixed(by_time[i]->seconds * 1e3, 1) << " ms  " << by_time[i]->name
-          << " (render " << fixed(by_time[i]->render_seconds * 1e3, 1) << " ms, judge "
-          << fixed(by_time[i]->judge_seconds * 1e3, 1) << " ms)\n";
+      out << "  " << fixed(by_time[i]->seconds * 1e3, 1) << " ms  " << by_time[i]->name << " (render "
+          << fixed(by_time[i]->render_seconds * 1e3, 1) << " ms, judge " << fixed(by_time[i]->judge_seconds * 1e3, 1)
+          << " ms)\n";
   }
   for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
 }

@@ -15,26 +15,24 @@ namespace rasterproof::scene {
 template <class E>
 struct EnumNames;  // specialised below: static constexpr std::array<std::string_view, N> names
 
-#define RP_ENUM_NAMES(E, ...)                                                       \
-  template <>                                                                       \
-  struct EnumNames<E> {                                                             \
-    static constexpr auto names = std::to_array<std::string_view>({__VA_ARGS__});   \
-    static constexpr std::string_view type = #E;                                    \
+#define RP_ENUM_NAMES(E, ...)                                                     \
+  template <>                                                                     \
+  struct EnumNames<E> {                                                           \
+    static constexpr auto names = std::to_array<std::string_view>({__VA_ARGS__}); \
+    static constexpr std::string_view type = #E;                                  \
   };
 
 RP_ENUM_NAMES(ColorFormat, "rgba8", "rgba32f")
 RP_ENUM_NAMES(DepthFormat, "none", "d16", "d24", "d32f")
-RP_ENUM_NAMES(Topology, "point_list", "line_list", "line_strip", "triangle_list",
-              "triangle_strip", "triangle_fan")
+RP_ENUM_NAMES(Topology, "point_list", "line_list", "line_strip", "triangle_list", "triangle_strip", "triangle_fan")
 RP_ENUM_NAMES(Space, "clip", "object")
-RP_ENUM_NAMES(CompareOp, "never", "less", "equal", "less_or_equal", "greater", "not_equal",
-              "greater_or_equal", "always")
-RP_ENUM_NAMES(StencilOp, "keep", "zero", "replace", "increment_and_clamp",
-              "decrement_and_clamp", "invert", "increment_and_wrap", "decrement_and_wrap")
-RP_ENUM_NAMES(BlendFactor, "zero", "one", "src_color", "one_minus_src_color", "dst_color",
-              "one_minus_dst_color", "src_alpha", "one_minus_src_alpha", "dst_alpha",
-              "one_minus_dst_alpha", "constant_color", "one_minus_constant_color",
-              "constant_alpha", "one_minus_constant_alpha", "src_alpha_saturate")
+RP_ENUM_NAMES(CompareOp, "never", "less", "equal", "less_or_equal", "greater", "not_equal", "greater_or_equal",
+              "always")
+RP_ENUM_NAMES(StencilOp, "keep", "zero", "replace", "increment_and_clamp", "decrement_and_clamp", "invert",
+              "increment_and_wrap", "decrement_and_wrap")
+RP_ENUM_NAMES(BlendFactor, "zero", "one", "src_color", "one_minus_src_color", "dst_color", "one_minus_dst_color",
+              "src_alpha", "one_minus_src_alpha", "dst_alpha", "one_minus_dst_alpha", "constant_color",
+              "one_minus_constant_color", "constant_alpha", "one_minus_constant_alpha", "src_alpha_saturate")
 RP_ENUM_NAMES(BlendOp, "add", "subtract", "reverse_subtract", "min", "max")
 RP_ENUM_NAMES(CullMode, "none", "front", "back", "front_and_back")
 RP_ENUM_NAMES(FrontFace, "ccw", "cw")
@@ -46,8 +44,7 @@ RP_ENUM_NAMES(ShadingModel, "unlit", "flat", "gouraud", "phong")
 RP_ENUM_NAMES(Reflection, "lambert", "phong", "blinn_phong")
 RP_ENUM_NAMES(NormalSource, "given", "average")
 RP_ENUM_NAMES(TextureFormat, "rgba8", "rgba32f")
-RP_ENUM_NAMES(AddressMode, "repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border",
-              "mirror_clamp_to_edge")
+RP_ENUM_NAMES(AddressMode, "repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border", "mirror_clamp_to_edge")
 RP_ENUM_NAMES(Filter, "nearest", "linear")
 RP_ENUM_NAMES(MipMode, "none", "nearest", "linear")
 RP_ENUM_NAMES(TextureFunction, "replace", "modulate", "decal", "add")

@@ -27,8 +27,8 @@ bool blend_uses_constant(BlendFactor f) {
 }
 
 bool stencil_face_active(const StencilFace& f) {
-  return !(f.compare == CompareOp::always && f.fail == StencilOp::keep &&
-           f.pass == StencilOp::keep && f.depth_fail == StencilOp::keep);
+  return !(f.compare == CompareOp::always && f.fail == StencilOp::keep && f.pass == StencilOp::keep &&
+           f.depth_fail == StencilOp::keep);
 }
 }  // namespace
 
@@ -62,10 +62,10 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   } else {
     f.add(F::points);
   }
-  const bool lines_drawn = is_line(d.topology) ||
-                           (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line);
-  const bool points_drawn = d.topology == Topology::point_list ||
-                            (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::point);
+  const bool lines_drawn =
+      is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line);
+  const bool points_drawn =
+      d.topology == Topology::point_list || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::point);
   if (lines_drawn && d.state.line_width != 1.0f) f.add(F::wide_lines);
   if (points_drawn && d.state.point_size != 1.0f) f.add(F::large_points);
   if (d.indices) f.add(F::indexed);
@@ -87,8 +87,7 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
       f.add(F::depth_test);
       if (ds->write) f.add(F::depth_write);
     }
-    if (has_depth && ds->bias &&
-        (ds->bias->constant != 0 || ds->bias->slope != 0)) {
+    if (has_depth && ds->bias && (ds->bias->constant != 0 || ds->bias->slope != 0)) {
       f.add(F::depth_bias);
       if (ds->bias->clamp != 0) f.add(F::depth_bias_clamp);
     }
@@ -100,8 +99,8 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   if (d.state.alpha_test && d.state.alpha_test->compare != CompareOp::always) f.add(F::alpha_test);
   if (const auto& b = d.state.blend) {
     f.add(F::blend);
-    if (blend_uses_constant(b->color.src) || blend_uses_constant(b->color.dst) ||
-        blend_uses_constant(b->alpha.src) || blend_uses_constant(b->alpha.dst))
+    if (blend_uses_constant(b->color.src) || blend_uses_constant(b->color.dst) || blend_uses_constant(b->alpha.src) ||
+        blend_uses_constant(b->alpha.dst))
       f.add(F::blend_constant);
     auto mm = [](BlendOp o) { return o == BlendOp::min || o == BlendOp::max; };
     if (mm(b->color.op) || mm(b->alpha.op)) f.add(F::blend_min_max);
@@ -184,8 +183,8 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   }
 
   const Vertices& v = d.vertices;
-  if (any_nonfinite(v.position) || any_nonfinite(v.color) || any_nonfinite(v.normal) ||
-      any_nonfinite(v.uv) || any_nonfinite(v.world_position))
+  if (any_nonfinite(v.position) || any_nonfinite(v.color) || any_nonfinite(v.normal) || any_nonfinite(v.uv) ||
+      any_nonfinite(v.world_position))
     f.add(F::nonfinite);
   if (d.model)
     for (const auto& row : *d.model)

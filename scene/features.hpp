@@ -17,6 +17,8 @@
 
 namespace rasterproof::scene {
 
+// One X-macro list, laid out by hand:
+// clang-format off
 #define RP_FEATURES(X)                                                                          \
   X(points) X(lines) X(triangles) X(indexed) X(object_space) X(camera)                         \
   X(color_rgba32f) X(depth_d16) X(depth_d24) X(depth_d32f) X(stencil_buffer) X(multisample)    \
@@ -34,6 +36,7 @@ namespace rasterproof::scene {
   X(texfunc_replace) X(texfunc_modulate) X(texfunc_decal) X(texfunc_add) X(projector_uv)        \
   X(projector_planar) X(projector_cylindrical) X(projector_spherical) X(projector_cube)         \
   X(nonfinite)
+// clang-format on
 
 enum class Feature : std::uint8_t {
 #define RP_X(f) f,
@@ -50,7 +53,10 @@ class FeatureSet {
  public:
   void add(Feature f) { bits_.set(static_cast<std::size_t>(f)); }
   bool has(Feature f) const { return bits_.test(static_cast<std::size_t>(f)); }
-  FeatureSet& operator|=(const FeatureSet& o) { bits_ |= o.bits_; return *this; }
+  FeatureSet& operator|=(const FeatureSet& o) {
+    bits_ |= o.bits_;
+    return *this;
+  }
   bool empty() const { return bits_.none(); }
   std::size_t size() const { return bits_.count(); }
   std::vector<Feature> list() const;

@@ -18,7 +18,9 @@ struct Fnv1a {
     for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
   }
   template <class T>
-  void value(T v) { bytes(&v, sizeof v); }
+  void value(T v) {
+    bytes(&v, sizeof v);
+  }
 };
 
 // 16 lowercase hex digits.

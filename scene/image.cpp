@@ -20,8 +20,8 @@ using Size = std::pair<std::uint32_t, std::uint32_t>;
 
 std::uint8_t unorm8(float v) { return static_cast<std::uint8_t>(float_to_unorm(v, 8)); }
 
-void write_pixels(const std::filesystem::path& path, int w, int h, int channels,
-                  OIIO::TypeDesc type, const void* data) {
+void write_pixels(const std::filesystem::path& path, int w, int h, int channels, OIIO::TypeDesc type,
+                  const void* data) {
   auto out = OIIO_::ImageOutput::create(path.string());
   if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO_::geterror());
   OIIO_::ImageSpec spec(w, h, channels, type);
@@ -29,8 +29,7 @@ void write_pixels(const std::filesystem::path& path, int w, int h, int channels,
   spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(path.string(), spec))
     throw ImageError(path.string() + ": cannot open for writing: " + out->geterror());
-  if (!out->write_image(type, data))
-    throw ImageError(path.string() + ": write failed: " + out->geterror());
+  if (!out->write_image(type, data)) throw ImageError(path.string() + ": write failed: " + out->geterror());
   if (!out->close()) throw ImageError(path.string() + ": close failed: " + out->geterror());
 }
 
@@ -49,8 +48,7 @@ struct Raw {
 // at most kMaxImageFileBytes, or 64 MiB plus 32 bytes a pixel of the size the caller expects.
 void require_regular_file(const std::filesystem::path& path, std::optional<Size> expect) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
-    throw ImageError(path.string() + ": cannot read image: " + std::strerror(errno));
+  if (::stat(path.c_str(), &st) != 0) throw ImageError(path.string() + ": cannot read image: " + std::strerror(errno));
   if (!S_ISREG(st.st_mode))
     throw ImageError(path.string() + ": not a regular file (a FIFO, a device or a folder); images are read from files");
   const std::uint64_t cap = expect ? (64ull << 20) + 32ull * expect->first * expect->second : kMaxImageFileBytes;
@@ -74,8 +72,8 @@ std::unique_ptr<OIIO_::ImageInput> open_input(const std::filesystem::path& path,
 void check_header(const OIIO_::ImageSpec& spec, std::optional<Size> expect, const std::filesystem::path& path) {
   if (spec.width <= 0 || spec.height <= 0 || spec.width > int(scene::kMaxTextureDim) ||
       spec.height > int(scene::kMaxTextureDim) || spec.nchannels <= 0)
-    throw ImageError(path.string() + ": unsupported image size " + std::to_string(spec.width) +
-                     "x" + std::to_string(spec.height));
+    throw ImageError(path.string() + ": unsupported image size " + std::to_string(spec.width) + "x" +
+                     std::to_string(spec.height));
   if (expect && (std::uint32_t(spec.width) != expect->first || std::uint32_t(spec.height) != expect->second))
     throw ImageError(path.string() + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                      ", expected " + std::to_string(expect->first) + "x" + std::to_string(expect->second));
@@ -140,17 +138,20 @@ void Framebuffer::clear(const scene::Framebuffer& d) {
     for (std::size_t i = 0; i < n; ++i) std::copy_n(d.clear.color.data(), 4, color32f.data() + i * 4);
     color8.clear();
   }
-  if (d.depth != scene::DepthFormat::none) depth.assign(n, depth_encode(d.depth, d.clear.depth));
-  else depth.clear();
-  if (d.stencil) stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
-  else stencil.clear();
+  if (d.depth != scene::DepthFormat::none)
+    depth.assign(n, depth_encode(d.depth, d.clear.depth));
+  else
+    depth.clear();
+  if (d.stencil)
+    stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
+  else
+    stencil.clear();
 }
 
 scene::Vec4 Framebuffer::color(std::uint32_t x, std::uint32_t y) const {
   const std::size_t i = index(x, y) * 4;
   if (color_format == scene::ColorFormat::rgba8)
-    return {color8[i] / 255.0f, color8[i + 1] / 255.0f, color8[i + 2] / 255.0f,
-            color8[i + 3] / 255.0f};
+    return {color8[i] / 255.0f, color8[i + 1] / 255.0f, color8[i + 2] / 255.0f, color8[i + 3] / 255.0f};
   return {color32f[i], color32f[i + 1], color32f[i + 2], color32f[i + 3]};
 }
 
@@ -195,8 +196,7 @@ void write_depth(const Framebuffer& fb, const std::filesystem::path& path) {
   // the reader re-quantises with round-to-nearest, which recovers k.
   std::vector<float> v(fb.pixels());
   for (std::uint32_t y = 0; y < fb.height; ++y)
-    for (std::uint32_t x = 0; x < fb.width; ++x)
-      v[fb.index(x, y)] = float(fb.depth_value(x, y));
+    for (std::uint32_t x = 0; x < fb.width; ++x) v[fb.index(x, y)] = float(fb.depth_value(x, y));
   write_pixels(path, int(fb.width), int(fb.height), 1, OIIO::TypeDesc::FLOAT, v.data());
 }
 
@@ -209,8 +209,7 @@ void write_stencil(const Framebuffer& fb, const std::filesystem::path& path) {
 std::pair<std::uint32_t, std::uint32_t> probe_size(const std::filesystem::path& path) {
   auto in = open_input(path, std::nullopt);
   const auto& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0)
-    throw ImageError(path.string() + ": image has no pixels");
+  if (spec.width <= 0 || spec.height <= 0) throw ImageError(path.string() + ": image has no pixels");
   return {std::uint32_t(spec.width), std::uint32_t(spec.height)};
 }
 
@@ -247,8 +246,7 @@ void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
     throw ImageError(path.string() + ": the framebuffer has no depth plane");
   Raw r = read_raw(path, size_of(fb));
   fb.depth.resize(fb.pixels());
-  for (std::size_t i = 0; i < fb.pixels(); ++i)
-    fb.depth[i] = depth_encode(fb.depth_format, r.px[i * r.channels]);
+  for (std::size_t i = 0; i < fb.pixels(); ++i) fb.depth[i] = depth_encode(fb.depth_format, r.px[i * r.channels]);
 }
 
 void read_stencil_into(Framebuffer& fb, const std::filesystem::path& path) {

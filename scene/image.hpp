@@ -76,9 +76,9 @@ struct RgbaImage {
   std::vector<float> rgba;  // 4 floats a pixel, row-major, top row first
 };
 
-void write_color(const Framebuffer& fb, const std::filesystem::path& path);   // .png or .exr
-void write_depth(const Framebuffer& fb, const std::filesystem::path& path);   // .exr
-void write_stencil(const Framebuffer& fb, const std::filesystem::path& path); // .png
+void write_color(const Framebuffer& fb, const std::filesystem::path& path);    // .png or .exr
+void write_depth(const Framebuffer& fb, const std::filesystem::path& path);    // .exr
+void write_stencil(const Framebuffer& fb, const std::filesystem::path& path);  // .png
 // Reads an image into RGBA float (1..4 channels; grey expands, missing alpha = 1). Throws
 // ImageError.
 // With `expect`, the image must have that size: its header is checked before any pixel is

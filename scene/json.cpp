@@ -38,12 +38,16 @@ DepthScan scan_depth(std::string_view t) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     const char c = t[i];
     if (in_string) {
-      if (escape) escape = false;
-      else if (c == '\\') escape = true;
-      else if (c == '"') in_string = false;
+      if (escape)
+        escape = false;
+      else if (c == '\\')
+        escape = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
+    if (c == '"')
+      in_string = true;
     else if (c == '[' || c == '{') {
       if (++depth > r.max_depth) r.max_depth = depth;
       if (depth > kMaxJsonDepth && r.too_deep_at == std::string_view::npos) {
@@ -60,8 +64,10 @@ DepthScan scan_depth(std::string_view t) {
 std::string line_col(std::string_view t, std::size_t byte) {
   std::size_t line = 1, col = 1;
   for (std::size_t i = 0; i < byte && i < t.size(); ++i) {
-    if (t[i] == '\n') ++line, col = 1;
-    else ++col;
+    if (t[i] == '\n')
+      ++line, col = 1;
+    else
+      ++col;
   }
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
@@ -144,8 +150,10 @@ class PointerSax {
     std::string p;
     for (std::size_t i = 0; i < depth; ++i) {
       const Level& l = levels_[i];
-      if (l.object) p += "/" + escaped(l.key);
-      else if (l.next > 0) p += "/" + std::to_string(l.next - 1);
+      if (l.object)
+        p += "/" + escaped(l.key);
+      else if (l.next > 0)
+        p += "/" + std::to_string(l.next - 1);
     }
     return p;
   }
@@ -179,9 +187,12 @@ std::string join_keys(std::initializer_list<std::string_view> keys) {
 std::string escape_pointer_token(const std::string& k) {
   std::string o;
   for (char c : k) {
-    if (c == '~') o += "~0";
-    else if (c == '/') o += "~1";
-    else o += c;
+    if (c == '~')
+      o += "~0";
+    else if (c == '/')
+      o += "~1";
+    else
+      o += c;
   }
   return o;
 }
@@ -194,7 +205,8 @@ class Reader {
   std::vector<Diagnostic> errors;
 
   void error(const std::string& path, std::string msg) {
-    if (errors.size() < kMaxDiagnostics) errors.push_back({path, std::move(msg)});
+    if (errors.size() < kMaxDiagnostics)
+      errors.push_back({path, std::move(msg)});
     else if (errors.size() == kMaxDiagnostics)
       errors.push_back({"", "too many errors; the rest are not shown"});
   }
@@ -202,9 +214,7 @@ class Reader {
   static std::string at(const std::string& path, std::string_view key) {
     return path + "/" + escape_pointer_token(std::string(key));
   }
-  static std::string at(const std::string& path, std::size_t i) {
-    return path + "/" + std::to_string(i);
-  }
+  static std::string at(const std::string& path, std::size_t i) { return path + "/" + std::to_string(i); }
 
   // An object whose keys must come from `allowed`.
   bool object(const json& j, const std::string& path, std::initializer_list<std::string_view> allowed) {
@@ -215,9 +225,7 @@ class Reader {
     for (auto it = j.begin(); it != j.end(); ++it) {
       bool ok = false;
       for (auto k : allowed) ok = ok || it.key() == k;
-      if (!ok)
-        error(at(path, it.key()), "unknown key \"" + it.key() + "\"; allowed keys: " +
-                                      join_keys(allowed));
+      if (!ok) error(at(path, it.key()), "unknown key \"" + it.key() + "\"; allowed keys: " + join_keys(allowed));
     }
     return true;
   }
@@ -240,18 +248,18 @@ class Reader {
       const std::string& s = j.get_ref<const std::string&>();
       if (s == "nan" || s == "inf" || s == "-inf") {
         if (!allow_nonfinite) {
-          error(path, "expected a finite number, got \"" + s + "\" (non-finite values are "
-                      "allowed only in vertex attributes and model matrices)");
+          error(path, "expected a finite number, got \"" + s +
+                          "\" (non-finite values are "
+                          "allowed only in vertex attributes and model matrices)");
           return false;
         }
-        out = s == "nan" ? std::numeric_limits<float>::quiet_NaN()
-                         : (s == "inf" ? std::numeric_limits<float>::infinity()
-                                       : -std::numeric_limits<float>::infinity());
+        out = s == "nan"
+                  ? std::numeric_limits<float>::quiet_NaN()
+                  : (s == "inf" ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity());
         return true;
       }
       error(path, "expected a number, got the string \"" + s.substr(0, 40) + "\"" +
-                      (allow_nonfinite ? " (the only strings allowed are \"nan\", \"inf\", \"-inf\")"
-                                       : ""));
+                      (allow_nonfinite ? " (the only strings allowed are \"nan\", \"inf\", \"-inf\")" : ""));
       return false;
     }
     if (!j.is_number()) {
@@ -270,8 +278,7 @@ class Reader {
     return true;
   }
 
-  bool number_in(const json& j, const std::string& path, float& out, double lo, double hi,
-                 const char* range_text) {
+  bool number_in(const json& j, const std::string& path, float& out, double lo, double hi, const char* range_text) {
     float v;
     if (!number(j, path, v)) return false;
     if (!(v >= lo && v <= hi)) {
@@ -285,8 +292,7 @@ class Reader {
   }
 
   template <std::size_t N>
-  bool vec(const json& j, const std::string& path, std::array<float, N>& out,
-           bool allow_nonfinite = false) {
+  bool vec(const json& j, const std::string& path, std::array<float, N>& out, bool allow_nonfinite = false) {
     if (!j.is_array()) {
       error(path, "expected " + std::to_string(N) + " numbers, got " + type_name(j));
       return false;
@@ -303,8 +309,8 @@ class Reader {
   }
 
   template <std::size_t N>
-  bool vec_range(const json& j, const std::string& path, std::array<float, N>& out, double lo,
-                 double hi, const char* range_text) {
+  bool vec_range(const json& j, const std::string& path, std::array<float, N>& out, double lo, double hi,
+                 const char* range_text) {
     std::array<float, N> v{};
     if (!vec(j, path, v)) return false;
     bool ok = true;
@@ -342,32 +348,30 @@ class Reader {
     return true;
   }
 
-  bool uinteger(const json& j, const std::string& path, std::uint64_t lo, std::uint64_t hi,
-                std::uint64_t& out) {
+  bool uinteger(const json& j, const std::string& path, std::uint64_t lo, std::uint64_t hi, std::uint64_t& out) {
     if (!j.is_number_integer() && !(j.is_number_float() && j.get<double>() == std::floor(j.get<double>()))) {
-      error(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                      "], got " + (j.is_number() ? "a fraction" : type_name(j)));
+      error(path, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                      (j.is_number() ? "a fraction" : type_name(j)));
       return false;
     }
     if (j.is_number_float()) {
       const double d = j.get<double>();
       if (!(d >= double(lo) && d <= double(hi))) {
-        error(path, "integer out of range; expected [" + std::to_string(lo) + ", " +
-                        std::to_string(hi) + "]");
+        error(path, "integer out of range; expected [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
         return false;
       }
       out = std::uint64_t(d);
       return true;
     }
     if (j.is_number_integer() && !j.is_number_unsigned() && j.get<std::int64_t>() < 0) {
-      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], got " + std::to_string(j.get<std::int64_t>()));
+      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                      std::to_string(j.get<std::int64_t>()));
       return false;
     }
     const std::uint64_t v = j.get<std::uint64_t>();
     if (v < lo || v > hi) {
-      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], got " + std::to_string(v));
+      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                      std::to_string(v));
       return false;
     }
     out = v;
@@ -382,8 +386,7 @@ class Reader {
     return true;
   }
 
-  bool sinteger(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi,
-                std::int32_t& out) {
+  bool sinteger(const json& j, const std::string& path, std::int64_t lo, std::int64_t hi, std::int32_t& out) {
     if (!j.is_number_integer()) {
       error(path, "expected an integer, got " + (j.is_number() ? std::string("a fraction") : type_name(j)));
       return false;
@@ -396,8 +399,7 @@ class Reader {
       v = j.get<std::int64_t>();
     }
     if (v < lo || v > hi) {
-      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "]");
+      error(path, "integer out of range; expected [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
       return false;
     }
     out = std::int32_t(v);
@@ -421,8 +423,8 @@ class Reader {
     }
     auto v = enum_from_string<E>(j.get_ref<const std::string&>());
     if (!v) {
-      error(path, "unknown value \"" + j.get<std::string>().substr(0, 40) + "\"; expected one of " +
-                      allowed_names<E>());
+      error(path,
+            "unknown value \"" + j.get<std::string>().substr(0, 40) + "\"; expected one of " + allowed_names<E>());
       return false;
     }
     out = *v;
@@ -439,16 +441,14 @@ class Reader {
   void framebuffer(const json& j, const std::string& p, Framebuffer& fb) {
     if (!object(j, p, {"width", "height", "color", "depth", "stencil", "samples", "clear"})) return;
     const std::string dims = "[1, " + std::to_string(kMaxFramebufferDim) + "]";
-    opt(j, p, "width", [&](const json& v, const std::string& q) {
-      uint_as(v, q, 1, kMaxFramebufferDim, fb.width);
-    });
-    opt(j, p, "height", [&](const json& v, const std::string& q) {
-      uint_as(v, q, 1, kMaxFramebufferDim, fb.height);
-    });
+    opt(j, p, "width", [&](const json& v, const std::string& q) { uint_as(v, q, 1, kMaxFramebufferDim, fb.width); });
+    opt(j, p, "height", [&](const json& v, const std::string& q) { uint_as(v, q, 1, kMaxFramebufferDim, fb.height); });
     opt(j, p, "color", [&](const json& v, const std::string& q) { enumeration(v, q, fb.color); });
     opt(j, p, "depth", [&](const json& v, const std::string& q) {
-      if (v.is_boolean()) fb.depth = v.get<bool>() ? DepthFormat::d24 : DepthFormat::none;
-      else enumeration(v, q, fb.depth);
+      if (v.is_boolean())
+        fb.depth = v.get<bool>() ? DepthFormat::d24 : DepthFormat::none;
+      else
+        enumeration(v, q, fb.depth);
     });
     opt(j, p, "stencil", [&](const json& v, const std::string& q) { boolean(v, q, fb.stencil); });
     opt(j, p, "samples", [&](const json& v, const std::string& q) {
@@ -456,7 +456,8 @@ class Reader {
       if (uint_as(v, q, 1, 64, s)) {
         if (s != 1 && s != 2 && s != 4 && s != 8 && s != 16)
           error(q, "expected 1, 2, 4, 8 or 16 samples, got " + std::to_string(s));
-        else fb.samples = s;
+        else
+          fb.samples = s;
       }
     });
     opt(j, p, "clear", [&](const json& c, const std::string& q) {
@@ -465,9 +466,7 @@ class Reader {
       opt(c, q, "depth", [&](const json& v, const std::string& r) {
         number_in(v, r, fb.clear.depth, 0.0, 1.0, "[0, 1] (VkClearDepthStencilValue)");
       });
-      opt(c, q, "stencil", [&](const json& v, const std::string& r) {
-        uint_as(v, r, 0, 255, fb.clear.stencil);
-      });
+      opt(c, q, "stencil", [&](const json& v, const std::string& r) { uint_as(v, r, 0, 255, fb.clear.stencil); });
     });
   }
 
@@ -483,16 +482,20 @@ class Reader {
     opt(j, p, "width", [&](const json& v, const std::string& q) {
       float w;
       if (number_in(v, q, w, 0, kMaxFramebufferDim, "(0, 16384]")) {
-        if (w > 0) vp.width = w;
-        else error(q, "viewport width must be greater than 0");
+        if (w > 0)
+          vp.width = w;
+        else
+          error(q, "viewport width must be greater than 0");
       }
     });
     opt(j, p, "height", [&](const json& v, const std::string& q) {
       float h;
       if (number_in(v, q, h, -double(kMaxFramebufferDim), kMaxFramebufferDim,
                     "[-16384, 16384], not 0 (negative flips y)")) {
-        if (h != 0) vp.height = h;
-        else error(q, "viewport height must not be 0");
+        if (h != 0)
+          vp.height = h;
+        else
+          error(q, "viewport height must not be 0");
       }
     });
     const char* dr = "[0, 1] (without VK_EXT_depth_range_unrestricted)";
@@ -589,29 +592,29 @@ class Reader {
         object(j, p, {"type", "color", "position", "direction", "attenuation", "exponent", "cutoff_deg"});
         break;
     }
-    opt(j, p, "color", [&](const json& v, const std::string& q) {
-      vec_range(v, q, l.color, 0, 1e6, "[0, 1e6]");
-    });
+    opt(j, p, "color", [&](const json& v, const std::string& q) { vec_range(v, q, l.color, 0, 1e6, "[0, 1e6]"); });
     opt(j, p, "position", [&](const json& v, const std::string& q) { vec(v, q, l.position); });
     opt(j, p, "direction", [&](const json& v, const std::string& q) {
-      if (vec(v, q, l.direction) && l.direction == Vec3{0, 0, 0})
-        error(q, "expected a non-zero direction");
+      if (vec(v, q, l.direction) && l.direction == Vec3{0, 0, 0}) error(q, "expected a non-zero direction");
     });
     opt(j, p, "attenuation", [&](const json& v, const std::string& q) {
       Vec3 a{};
       if (vec_range(v, q, a, 0, 1e30, "coefficients >= 0")) {
-        if (a == Vec3{0, 0, 0}) error(q, "expected at least one non-zero coefficient [c1, c2, c3]");
-        else l.attenuation = a;
+        if (a == Vec3{0, 0, 0})
+          error(q, "expected at least one non-zero coefficient [c1, c2, c3]");
+        else
+          l.attenuation = a;
       }
     });
-    opt(j, p, "exponent", [&](const json& v, const std::string& q) {
-      number_in(v, q, l.exponent, 0, 1e4, "[0, 10000]");
-    });
+    opt(j, p, "exponent",
+        [&](const json& v, const std::string& q) { number_in(v, q, l.exponent, 0, 1e4, "[0, 10000]"); });
     opt(j, p, "cutoff_deg", [&](const json& v, const std::string& q) {
       float c;
       if (number_in(v, q, c, 0, 180, "[0, 90] degrees, or 180 for no cone")) {
-        if (c > 90 && c != 180) error(q, "expected [0, 90] degrees, or 180 for no cone");
-        else l.cutoff_deg = c;
+        if (c > 90 && c != 180)
+          error(q, "expected [0, 90] degrees, or 180 for no cone");
+        else
+          l.cutoff_deg = c;
       }
     });
   }
@@ -622,9 +625,8 @@ class Reader {
     opt(j, p, "ambient", [&](const json& v, const std::string& q) { vec_range(v, q, m.ambient, 0, 1e6, r); });
     opt(j, p, "diffuse", [&](const json& v, const std::string& q) { vec_range(v, q, m.diffuse, 0, 1e6, r); });
     opt(j, p, "specular", [&](const json& v, const std::string& q) { vec_range(v, q, m.specular, 0, 1e6, r); });
-    opt(j, p, "shininess", [&](const json& v, const std::string& q) {
-      number_in(v, q, m.shininess, 0, 1e4, "[0, 10000]");
-    });
+    opt(j, p, "shininess",
+        [&](const json& v, const std::string& q) { number_in(v, q, m.shininess, 0, 1e4, "[0, 10000]"); });
     opt(j, p, "alpha", [&](const json& v, const std::string& q) { number_in(v, q, m.alpha, 0, 1, "[0, 1]"); });
   }
 
@@ -658,8 +660,7 @@ class Reader {
       if (!field(j, "height")) t.height = 0;
     }
     opt(j, p, "format", [&](const json& v, const std::string& q) { enumeration(v, q, t.format); });
-    const int sources = int(field(j, "generate") != nullptr) + int(field(j, "data") != nullptr) +
-                        int(has_file);
+    const int sources = int(field(j, "generate") != nullptr) + int(field(j, "data") != nullptr) + int(has_file);
     if (sources != 1) {
       error(p, "expected exactly one texel source: generate, data or file");
       return;
@@ -716,24 +717,22 @@ class Reader {
         if (enumeration(v, q, m)) {
           if (m == MipmapSource::levels)
             error(q, "give the levels as an array of texel arrays instead of \"levels\"");
-          else t.mipmaps = m;
+          else
+            t.mipmaps = m;
         }
       } else if (v.is_array()) {
         t.mipmaps = MipmapSource::levels;
         t.levels.resize(v.size());
         if (v.size() > 15) error(q, "too many mip levels (" + std::to_string(v.size()) + "); at most 15");
-        for (std::size_t i = 0; i < v.size() && i < 15; ++i)
-          texel_list(v[i], at(q, i), t.levels[i].texels);
+        for (std::size_t i = 0; i < v.size() && i < 15; ++i) texel_list(v[i], at(q, i), t.levels[i].texels);
       } else {
-        error(q, "expected \"none\", \"generate\" or an array of levels 1.. (texel arrays), got " +
-                     type_name(v));
+        error(q, "expected \"none\", \"generate\" or an array of levels 1.. (texel arrays), got " + type_name(v));
       }
     });
   }
 
   void sampler(const json& j, const std::string& p, Sampler& s) {
-    if (!object(j, p, {"address", "border", "mag", "min", "mip", "lod_bias", "min_lod", "max_lod",
-                       "anisotropy"}))
+    if (!object(j, p, {"address", "border", "mag", "min", "mip", "lod_bias", "min_lod", "max_lod", "anisotropy"}))
       return;
     opt(j, p, "address", [&](const json& v, const std::string& q) {
       if (v.is_string()) {
@@ -755,8 +754,10 @@ class Reader {
     opt(j, p, "lod_bias", [&](const json& v, const std::string& q) {
       number_in(v, q, s.lod_bias, -16, 16, "[-16, 16] (maxSamplerLodBias)");
     });
-    opt(j, p, "min_lod", [&](const json& v, const std::string& q) { number_in(v, q, s.min_lod, 0, 1000, "[0, 1000]"); });
-    opt(j, p, "max_lod", [&](const json& v, const std::string& q) { number_in(v, q, s.max_lod, 0, 1000, "[0, 1000]"); });
+    opt(j, p, "min_lod",
+        [&](const json& v, const std::string& q) { number_in(v, q, s.min_lod, 0, 1000, "[0, 1000]"); });
+    opt(j, p, "max_lod",
+        [&](const json& v, const std::string& q) { number_in(v, q, s.max_lod, 0, 1000, "[0, 1000]"); });
     if (s.max_lod < s.min_lod) error(at(p, "max_lod"), "expected max_lod >= min_lod");
     opt(j, p, "anisotropy", [&](const json& v, const std::string& q) {
       number_in(v, q, s.anisotropy, 1, 16, "[1, 16] (maxSamplerAnisotropy; 1 = off)");
@@ -766,8 +767,7 @@ class Reader {
   void compare(const json& j, const std::string& p, CompareOp& c) { enumeration(j, p, c); }
 
   void stencil_face(const json& j, const std::string& p, StencilFace& f) {
-    if (!object(j, p, {"fail", "pass", "depth_fail", "compare", "compare_mask", "write_mask", "reference"}))
-      return;
+    if (!object(j, p, {"fail", "pass", "depth_fail", "compare", "compare_mask", "write_mask", "reference"})) return;
     opt(j, p, "fail", [&](const json& v, const std::string& q) { enumeration(v, q, f.fail); });
     opt(j, p, "pass", [&](const json& v, const std::string& q) { enumeration(v, q, f.pass); });
     opt(j, p, "depth_fail", [&](const json& v, const std::string& q) { enumeration(v, q, f.depth_fail); });
@@ -785,9 +785,9 @@ class Reader {
   }
 
   void state(const json& j, const std::string& p, State& s) {
-    if (!object(j, p, {"cull", "front_face", "polygon_mode", "provoking_vertex", "interpolation",
-                       "line_width", "point_size", "depth", "stencil", "alpha_test", "blend",
-                       "write_mask"}))
+    if (!object(j, p,
+                {"cull", "front_face", "polygon_mode", "provoking_vertex", "interpolation", "line_width", "point_size",
+                 "depth", "stencil", "alpha_test", "blend", "write_mask"}))
       return;
     opt(j, p, "cull", [&](const json& v, const std::string& q) { enumeration(v, q, s.cull); });
     opt(j, p, "front_face", [&](const json& v, const std::string& q) { enumeration(v, q, s.front_face); });
@@ -798,15 +798,19 @@ class Reader {
     opt(j, p, "line_width", [&](const json& v, const std::string& q) {
       float w;
       if (number_in(v, q, w, 0, 64, "(0, 64] pixels (lineWidthRange)")) {
-        if (w > 0) s.line_width = w;
-        else error(q, "expected a line width > 0");
+        if (w > 0)
+          s.line_width = w;
+        else
+          error(q, "expected a line width > 0");
       }
     });
     opt(j, p, "point_size", [&](const json& v, const std::string& q) {
       float w;
       if (number_in(v, q, w, 0, 64, "(0, 64] pixels (pointSizeRange)")) {
-        if (w > 0) s.point_size = w;
-        else error(q, "expected a point size > 0");
+        if (w > 0)
+          s.point_size = w;
+        else
+          error(q, "expected a point size > 0");
       }
     });
     opt(j, p, "depth", [&](const json& v, const std::string& q) {
@@ -832,8 +836,10 @@ class Reader {
       StencilState st;
       if (object(v, q, {"front", "back"})) {
         opt(v, q, "front", [&](const json& x, const std::string& r) { stencil_face(x, r, st.front); });
-        if (field(v, "back")) stencil_face(v["back"], at(q, "back"), st.back);
-        else st.back = st.front;  // one face given: both faces use it
+        if (field(v, "back"))
+          stencil_face(v["back"], at(q, "back"), st.back);
+        else
+          st.back = st.front;  // one face given: both faces use it
       }
       s.stencil = st;
     });
@@ -841,9 +847,8 @@ class Reader {
       AlphaTest a;
       if (object(v, q, {"compare", "reference"})) {
         opt(v, q, "compare", [&](const json& x, const std::string& r) { compare(x, r, a.compare); });
-        opt(v, q, "reference", [&](const json& x, const std::string& r) {
-          number_in(x, r, a.reference, -1e30, 1e30, "a finite number");
-        });
+        opt(v, q, "reference",
+            [&](const json& x, const std::string& r) { number_in(x, r, a.reference, -1e30, 1e30, "a finite number"); });
       }
       s.alpha_test = a;
     });
@@ -851,8 +856,10 @@ class Reader {
       Blend b;
       if (object(v, q, {"color", "alpha", "constant"})) {
         opt(v, q, "color", [&](const json& x, const std::string& r) { blend_eq(x, r, b.color); });
-        if (field(v, "alpha")) blend_eq(v["alpha"], at(q, "alpha"), b.alpha);
-        else b.alpha = b.color;  // one equation given: colour and alpha use it
+        if (field(v, "alpha"))
+          blend_eq(v["alpha"], at(q, "alpha"), b.alpha);
+        else
+          b.alpha = b.color;  // one equation given: colour and alpha use it
         opt(v, q, "constant", [&](const json& x, const std::string& r) { vec(x, r, b.constant); });
       }
       s.blend = b;
@@ -874,15 +881,13 @@ class Reader {
   }
 
   template <std::size_t N>
-  void attribute(const json& j, const std::string& p, std::vector<std::array<float, N>>& out,
-                 std::size_t min_n = N) {
+  void attribute(const json& j, const std::string& p, std::vector<std::array<float, N>>& out, std::size_t min_n = N) {
     if (!j.is_array()) {
       error(p, "expected an array with one entry per vertex, got " + type_name(j));
       return;
     }
     if (j.size() > kMaxVerticesPerDraw) {
-      error(p, "too many vertices (" + std::to_string(j.size()) + "); at most " +
-                   std::to_string(kMaxVerticesPerDraw));
+      error(p, "too many vertices (" + std::to_string(j.size()) + "); at most " + std::to_string(kMaxVerticesPerDraw));
       return;
     }
     out.resize(j.size());
@@ -913,9 +918,7 @@ class Reader {
     opt(j, p, "color", [&](const json& x, const std::string& q) { attribute<4>(x, q, v.color); });
     opt(j, p, "normal", [&](const json& x, const std::string& q) { attribute<3>(x, q, v.normal); });
     opt(j, p, "uv", [&](const json& x, const std::string& q) { attribute<2>(x, q, v.uv); });
-    opt(j, p, "world_position", [&](const json& x, const std::string& q) {
-      attribute<3>(x, q, v.world_position);
-    });
+    opt(j, p, "world_position", [&](const json& x, const std::string& q) { attribute<3>(x, q, v.world_position); });
   }
 
   void shading(const json& j, const std::string& p, Shading& s) {
@@ -944,8 +947,7 @@ class Reader {
   }
 
   void draw(const json& j, const std::string& p, Draw& d) {
-    if (!object(j, p, {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture"}))
-      return;
+    if (!object(j, p, {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture"})) return;
     opt(j, p, "topology", [&](const json& v, const std::string& q) { enumeration(v, q, d.topology); });
     opt(j, p, "space", [&](const json& v, const std::string& q) { enumeration(v, q, d.space); });
     opt(j, p, "model", [&](const json& v, const std::string& q) {
@@ -1005,8 +1007,9 @@ class Reader {
       error("", "expected a scene object at the top level, got " + type_name(j));
       return;
     }
-    object(j, p, {"rasterproof", "name", "framebuffer", "viewport", "scissor", "camera", "lights",
-                  "materials", "textures", "samplers", "draws"});
+    object(j, p,
+           {"rasterproof", "name", "framebuffer", "viewport", "scissor", "camera", "lights", "materials", "textures",
+            "samplers", "draws"});
     if (require(j, p, "rasterproof", "the format version, 1 (\"rasterproof\": 1)")) {
       std::uint64_t v = 0;
       if (uinteger(j["rasterproof"], "/rasterproof", 1, 1000, v) && v != kFormatVersion)
@@ -1093,9 +1096,8 @@ json texels_json(const std::vector<Vec4>& t) {
 }
 
 json stencil_face_json(const StencilFace& f) {
-  return {{"fail", enum_json(f.fail)},       {"pass", enum_json(f.pass)},
-          {"depth_fail", enum_json(f.depth_fail)}, {"compare", enum_json(f.compare)},
-          {"compare_mask", f.compare_mask}, {"write_mask", f.write_mask},
+  return {{"fail", enum_json(f.fail)},       {"pass", enum_json(f.pass)},      {"depth_fail", enum_json(f.depth_fail)},
+          {"compare", enum_json(f.compare)}, {"compare_mask", f.compare_mask}, {"write_mask", f.write_mask},
           {"reference", f.reference}};
 }
 
@@ -1112,8 +1114,10 @@ json state_json(const State& s) {
             {"line_width", float_to_json(s.line_width)},
             {"point_size", float_to_json(s.point_size)}};
   if (s.depth) {
-    json d = {{"test", s.depth->test}, {"write", s.depth->write},
-              {"compare", enum_json(s.depth->compare)}, {"clamp", s.depth->clamp}};
+    json d = {{"test", s.depth->test},
+              {"write", s.depth->write},
+              {"compare", enum_json(s.depth->compare)},
+              {"clamp", s.depth->clamp}};
     if (s.depth->bias)
       d["bias"] = {{"constant", float_to_json(s.depth->bias->constant)},
                    {"slope", float_to_json(s.depth->bias->slope)},
@@ -1121,8 +1125,7 @@ json state_json(const State& s) {
     j["depth"] = d;
   }
   if (s.stencil)
-    j["stencil"] = {{"front", stencil_face_json(s.stencil->front)},
-                    {"back", stencil_face_json(s.stencil->back)}};
+    j["stencil"] = {{"front", stencil_face_json(s.stencil->front)}, {"back", stencil_face_json(s.stencil->back)}};
   if (s.alpha_test)
     j["alpha_test"] = {{"compare", enum_json(s.alpha_test->compare)},
                        {"reference", float_to_json(s.alpha_test->reference)}};
@@ -1150,8 +1153,8 @@ json texture_json(const Texture& t) {
         if constexpr (std::is_same_v<T, Checker>)
           j["generate"] = {{"checker", {{"size", src.size}, {"a", vec_json(src.a)}, {"b", vec_json(src.b)}}}};
         else if constexpr (std::is_same_v<T, Gradient>)
-          j["generate"] = {{"gradient", {{"from", vec_json(src.from)}, {"to", vec_json(src.to)},
-                                         {"axis", enum_json(src.axis)}}}};
+          j["generate"] = {
+              {"gradient", {{"from", vec_json(src.from)}, {"to", vec_json(src.to)}, {"axis", enum_json(src.axis)}}}};
         else if constexpr (std::is_same_v<T, TexelIds>)
           j["generate"] = {{"texel_ids", json::object()}};
         else if constexpr (std::is_same_v<T, TexelData>)
@@ -1190,24 +1193,27 @@ json to_json(const Scene& s) {
   j["rasterproof"] = kFormatVersion;
   if (!s.name.empty()) j["name"] = s.name;
   const Framebuffer& fb = s.framebuffer;
-  j["framebuffer"] = {{"width", fb.width},
-                      {"height", fb.height},
-                      {"color", enum_json(fb.color)},
-                      {"depth", enum_json(fb.depth)},
-                      {"stencil", fb.stencil},
-                      {"samples", fb.samples},
-                      {"clear", {{"color", vec_json(fb.clear.color)},
-                                 {"depth", float_to_json(fb.clear.depth)},
-                                 {"stencil", fb.clear.stencil}}}};
+  j["framebuffer"] = {
+      {"width", fb.width},
+      {"height", fb.height},
+      {"color", enum_json(fb.color)},
+      {"depth", enum_json(fb.depth)},
+      {"stencil", fb.stencil},
+      {"samples", fb.samples},
+      {"clear",
+       {{"color", vec_json(fb.clear.color)}, {"depth", float_to_json(fb.clear.depth)}, {"stencil", fb.clear.stencil}}}};
   if (s.viewport) {
     const Viewport& v = *s.viewport;
-    j["viewport"] = {{"x", float_to_json(v.x)},           {"y", float_to_json(v.y)},
-                     {"width", float_to_json(v.width)},   {"height", float_to_json(v.height)},
-                     {"min_depth", float_to_json(v.min_depth)}, {"max_depth", float_to_json(v.max_depth)}};
+    j["viewport"] = {{"x", float_to_json(v.x)},
+                     {"y", float_to_json(v.y)},
+                     {"width", float_to_json(v.width)},
+                     {"height", float_to_json(v.height)},
+                     {"min_depth", float_to_json(v.min_depth)},
+                     {"max_depth", float_to_json(v.max_depth)}};
   }
   if (s.scissor)
-    j["scissor"] = {{"x", s.scissor->x}, {"y", s.scissor->y}, {"width", s.scissor->width},
-                    {"height", s.scissor->height}};
+    j["scissor"] = {
+        {"x", s.scissor->x}, {"y", s.scissor->y}, {"width", s.scissor->width}, {"height", s.scissor->height}};
   if (s.camera) {
     json c;
     if (const auto* la = std::get_if<LookAt>(&s.camera->view))
@@ -1215,14 +1221,19 @@ json to_json(const Scene& s) {
     else
       c["view"] = {{"matrix", mat_json(std::get<Mat4>(s.camera->view))}};
     if (const auto* p = std::get_if<Perspective>(&s.camera->projection))
-      c["projection"] = {{"perspective", {{"fovy_deg", float_to_json(p->fovy_deg)},
-                                          {"aspect", float_to_json(p->aspect)},
-                                          {"near", float_to_json(p->near)},
-                                          {"far", float_to_json(p->far)}}}};
+      c["projection"] = {{"perspective",
+                          {{"fovy_deg", float_to_json(p->fovy_deg)},
+                           {"aspect", float_to_json(p->aspect)},
+                           {"near", float_to_json(p->near)},
+                           {"far", float_to_json(p->far)}}}};
     else if (const auto* o = std::get_if<Ortho>(&s.camera->projection))
-      c["projection"] = {{"ortho", {{"left", float_to_json(o->left)}, {"right", float_to_json(o->right)},
-                                    {"bottom", float_to_json(o->bottom)}, {"top", float_to_json(o->top)},
-                                    {"near", float_to_json(o->near)}, {"far", float_to_json(o->far)}}}};
+      c["projection"] = {{"ortho",
+                          {{"left", float_to_json(o->left)},
+                           {"right", float_to_json(o->right)},
+                           {"bottom", float_to_json(o->bottom)},
+                           {"top", float_to_json(o->top)},
+                           {"near", float_to_json(o->near)},
+                           {"far", float_to_json(o->far)}}}};
     else
       c["projection"] = {{"matrix", mat_json(std::get<Mat4>(s.camera->projection))}};
     j["camera"] = c;
@@ -1246,8 +1257,10 @@ json to_json(const Scene& s) {
   if (!s.materials.empty()) {
     json m = json::object();
     for (const auto& [k, v] : s.materials)
-      m[k] = {{"ambient", vec_json(v.ambient)}, {"diffuse", vec_json(v.diffuse)},
-              {"specular", vec_json(v.specular)}, {"shininess", float_to_json(v.shininess)},
+      m[k] = {{"ambient", vec_json(v.ambient)},
+              {"diffuse", vec_json(v.diffuse)},
+              {"specular", vec_json(v.specular)},
+              {"shininess", float_to_json(v.shininess)},
               {"alpha", float_to_json(v.alpha)}};
     j["materials"] = m;
   }
@@ -1260,9 +1273,13 @@ json to_json(const Scene& s) {
     json t = json::object();
     for (const auto& [k, v] : s.samplers)
       t[k] = {{"address", {enum_json(v.address[0]), enum_json(v.address[1])}},
-              {"border", vec_json(v.border)}, {"mag", enum_json(v.mag)}, {"min", enum_json(v.min)},
-              {"mip", enum_json(v.mip)}, {"lod_bias", float_to_json(v.lod_bias)},
-              {"min_lod", float_to_json(v.min_lod)}, {"max_lod", float_to_json(v.max_lod)},
+              {"border", vec_json(v.border)},
+              {"mag", enum_json(v.mag)},
+              {"min", enum_json(v.min)},
+              {"mip", enum_json(v.mip)},
+              {"lod_bias", float_to_json(v.lod_bias)},
+              {"min_lod", float_to_json(v.min_lod)},
+              {"max_lod", float_to_json(v.max_lod)},
               {"anisotropy", float_to_json(v.anisotropy)}};
     j["samplers"] = t;
   }
@@ -1296,9 +1313,10 @@ json to_json(const Scene& s) {
       o["texture"] = {{"texture", d.texture->texture},
                       {"sampler", d.texture->sampler},
                       {"function", enum_json(d.texture->function)},
-                      {"projector", {{"type", enum_json(d.texture->projector.type)},
-                                     {"input", enum_json(d.texture->projector.input)},
-                                     {"axis", enum_json(d.texture->projector.axis)}}}};
+                      {"projector",
+                       {{"type", enum_json(d.texture->projector.type)},
+                        {"input", enum_json(d.texture->projector.input)},
+                        {"axis", enum_json(d.texture->projector.axis)}}}};
     draws.push_back(o);
   }
   j["draws"] = draws;
@@ -1322,21 +1340,20 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
     return r;
   }
   if (text.size() > kMaxSceneBytes) {
-    r.errors.push_back({"", "scene text is " + std::to_string(text.size()) + " bytes; at most " +
-                                std::to_string(kMaxSceneBytes)});
+    r.errors.push_back(
+        {"", "scene text is " + std::to_string(text.size()) + " bytes; at most " + std::to_string(kMaxSceneBytes)});
     return r;
   }
   if (text.size() > limits().scene_bytes) {
-    r.errors.push_back({"", "scene text of " + std::to_string(text.size()) + " bytes is over the limit scene-bytes = " +
-                                std::to_string(limits().scene_bytes) +
+    r.errors.push_back({"", "scene text of " + std::to_string(text.size()) +
+                                " bytes is over the limit scene-bytes = " + std::to_string(limits().scene_bytes) +
                                 " (raise it with --limit scene-bytes=N; docs/scene-format.md, Limits)"});
     return r;
   }
   const DepthScan ds = scan_depth(text);
   if (ds.too_deep_at != std::string_view::npos) {
-    r.errors.push_back({"", "nesting deeper than " + std::to_string(kMaxJsonDepth) +
-                                " levels at " + line_col(text, ds.too_deep_at) +
-                                "; a scene needs at most 6"});
+    r.errors.push_back({"", "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels at " +
+                                line_col(text, ds.too_deep_at) + "; a scene needs at most 6"});
     return r;
   }
   json j;
@@ -1418,8 +1435,8 @@ LoadResult load_scene_file(const std::filesystem::path& path) {
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxSceneBytes) {
-    r.errors.push_back({"", "file is " + std::to_string(size) + " bytes; a scene is at most " +
-                                std::to_string(kMaxSceneBytes)});
+    r.errors.push_back(
+        {"", "file is " + std::to_string(size) + " bytes; a scene is at most " + std::to_string(kMaxSceneBytes)});
     return r;
   }
   std::ifstream in(path, std::ios::binary);

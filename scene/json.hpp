@@ -30,7 +30,7 @@ struct Diagnostic {
 };
 
 struct LoadResult {
-  std::optional<Scene> scene;        // set only when there are no errors
+  std::optional<Scene> scene;  // set only when there are no errors
   std::vector<Diagnostic> errors;
   bool ok() const { return scene.has_value(); }
 };

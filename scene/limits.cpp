@@ -15,10 +15,14 @@ struct Field {
   std::uint64_t Limits::*value;
 };
 constexpr Field kFields[] = {
-    {"pixels", &Limits::pixels},          {"draws", &Limits::draws},
-    {"vertices", &Limits::vertices},      {"primitives", &Limits::primitives},
-    {"texture-size", &Limits::texture_size}, {"texels", &Limits::texels},
-    {"mip-levels", &Limits::mip_levels},  {"scene-bytes", &Limits::scene_bytes},
+    {"pixels", &Limits::pixels},
+    {"draws", &Limits::draws},
+    {"vertices", &Limits::vertices},
+    {"primitives", &Limits::primitives},
+    {"texture-size", &Limits::texture_size},
+    {"texels", &Limits::texels},
+    {"mip-levels", &Limits::mip_levels},
+    {"scene-bytes", &Limits::scene_bytes},
     {"memory-mib", &Limits::memory_mib},
 };
 
@@ -41,8 +45,7 @@ std::uint64_t pixel_bytes(const Framebuffer& fb) {
 
 std::string over(std::uint64_t value, std::string_view what, std::string_view limit, std::uint64_t max) {
   return std::to_string(value) + " " + std::string(what) + " is over the limit " + std::string(limit) + " = " +
-         std::to_string(max) + " (raise it with --limit " + std::string(limit) +
-         "=N; docs/scene-format.md, Limits)";
+         std::to_string(max) + " (raise it with --limit " + std::string(limit) + "=N; docs/scene-format.md, Limits)";
 }
 
 }  // namespace
@@ -68,7 +71,8 @@ bool set_limits(std::string_view spec, std::string& error) {
     if (item.empty()) continue;
     const std::size_t eq = item.find('=');
     const std::string_view name = item.substr(0, eq);
-    const Field* f = std::find_if(std::begin(kFields), std::end(kFields), [&](const Field& x) { return x.name == name; });
+    const Field* f =
+        std::find_if(std::begin(kFields), std::end(kFields), [&](const Field& x) { return x.name == name; });
     if (eq == std::string_view::npos || f == std::end(kFields)) {
       error = "--limit '" + std::string(item) + "': expected NAME=VALUE with NAME one of";
       for (const Field& x : kFields) error += " " + std::string(x.name);
@@ -126,13 +130,14 @@ std::vector<Diagnostic> check_limits(const Scene& s, const Limits& l) {
     const std::string p = "/textures/" + name;
     if (std::max(t.width, t.height) > l.texture_size)
       out.push_back({p, over(std::max(t.width, t.height), "texels a side", "texture-size", l.texture_size)});
-    if (declared_levels(t) > l.mip_levels) out.push_back({p, over(declared_levels(t), "mip levels", "mip-levels", l.mip_levels)});
+    if (declared_levels(t) > l.mip_levels)
+      out.push_back({p, over(declared_levels(t), "mip levels", "mip-levels", l.mip_levels)});
     texels += declared_texels(t);
   }
-  if (texels > l.texels) out.push_back({"/textures", over(texels, "texels (all textures and levels)", "texels", l.texels)});
+  if (texels > l.texels)
+    out.push_back({"/textures", over(texels, "texels (all textures and levels)", "texels", l.texels)});
   const std::uint64_t mib = (estimate_memory(s) + (1u << 20) - 1) >> 20;
-  if (mib > l.memory_mib)
-    out.push_back({"", over(mib, "MiB of estimated memory", "memory-mib", l.memory_mib)});
+  if (mib > l.memory_mib) out.push_back({"", over(mib, "MiB of estimated memory", "memory-mib", l.memory_mib)});
   return out;
 }
 

@@ -21,7 +21,7 @@
 namespace rasterproof::scene {
 
 struct Limits {
-  std::uint64_t pixels = 4096ull * 4096;     // framebuffer area
+  std::uint64_t pixels = 4096ull * 4096;  // framebuffer area
   std::uint64_t draws = 4096;
   std::uint64_t vertices = 1000000;          // over all draws
   std::uint64_t primitives = 250000;         // assembled points, lines and triangles, all draws

@@ -16,8 +16,7 @@ Scissor effective_scissor(const Scene& s) {
 }
 
 bool is_triangle(Topology t) {
-  return t == Topology::triangle_list || t == Topology::triangle_strip ||
-         t == Topology::triangle_fan;
+  return t == Topology::triangle_list || t == Topology::triangle_strip || t == Topology::triangle_fan;
 }
 
 bool is_line(Topology t) { return t == Topology::line_list || t == Topology::line_strip; }

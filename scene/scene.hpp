@@ -28,15 +28,15 @@ namespace rasterproof::scene {
 inline constexpr int kFormatVersion = 1;
 
 // Limits checked by validation (bad input gets an error, never an allocation failure).
-inline constexpr std::uint32_t kMaxFramebufferDim = 16384;  // per axis, pixels
-inline constexpr std::uint32_t kMaxTextureDim = 16384;      // per axis, texels
-inline constexpr std::uint64_t kMaxTextureTexels = 1u << 26; // all levels of one texture
+inline constexpr std::uint32_t kMaxFramebufferDim = 16384;    // per axis, pixels
+inline constexpr std::uint32_t kMaxTextureDim = 16384;        // per axis, texels
+inline constexpr std::uint64_t kMaxTextureTexels = 1u << 26;  // all levels of one texture
 inline constexpr std::size_t kMaxVerticesPerDraw = 1u << 22;
 inline constexpr std::size_t kMaxIndicesPerDraw = 1u << 24;
 inline constexpr std::size_t kMaxDraws = 1u << 16;
 inline constexpr std::size_t kMaxLights = 64;
-inline constexpr int kMaxJsonDepth = 64;               // nesting levels of arrays/objects
-inline constexpr std::size_t kMaxSceneBytes = 256u << 20; // 256 MiB of JSON text
+inline constexpr int kMaxJsonDepth = 64;                   // nesting levels of arrays/objects
+inline constexpr std::size_t kMaxSceneBytes = 256u << 20;  // 256 MiB of JSON text
 
 using Vec2 = std::array<float, 2>;
 using Vec3 = std::array<float, 3>;
@@ -48,21 +48,35 @@ inline constexpr Mat4 kIdentity = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0
 // ---- enums (JSON spelling = the enumerator's name, see scene/enums.hpp) ----
 enum class ColorFormat : std::uint8_t { rgba8, rgba32f };
 enum class DepthFormat : std::uint8_t { none, d16, d24, d32f };
-enum class Topology : std::uint8_t {
-  point_list, line_list, line_strip, triangle_list, triangle_strip, triangle_fan
-};
+enum class Topology : std::uint8_t { point_list, line_list, line_strip, triangle_list, triangle_strip, triangle_fan };
 enum class Space : std::uint8_t { clip, object };
-enum class CompareOp : std::uint8_t {
-  never, less, equal, less_or_equal, greater, not_equal, greater_or_equal, always
-};
+enum class CompareOp : std::uint8_t { never, less, equal, less_or_equal, greater, not_equal, greater_or_equal, always };
 enum class StencilOp : std::uint8_t {
-  keep, zero, replace, increment_and_clamp, decrement_and_clamp, invert, increment_and_wrap,
+  keep,
+  zero,
+  replace,
+  increment_and_clamp,
+  decrement_and_clamp,
+  invert,
+  increment_and_wrap,
   decrement_and_wrap
 };
 enum class BlendFactor : std::uint8_t {
-  zero, one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha,
-  one_minus_src_alpha, dst_alpha, one_minus_dst_alpha, constant_color, one_minus_constant_color,
-  constant_alpha, one_minus_constant_alpha, src_alpha_saturate
+  zero,
+  one,
+  src_color,
+  one_minus_src_color,
+  dst_color,
+  one_minus_dst_color,
+  src_alpha,
+  one_minus_src_alpha,
+  dst_alpha,
+  one_minus_dst_alpha,
+  constant_color,
+  one_minus_constant_color,
+  constant_alpha,
+  one_minus_constant_alpha,
+  src_alpha_saturate
 };
 enum class BlendOp : std::uint8_t { add, subtract, reverse_subtract, min, max };
 enum class CullMode : std::uint8_t { none, front, back, front_and_back };
@@ -78,9 +92,7 @@ enum class Reflection : std::uint8_t { lambert, phong, blinn_phong };
 // adjacent face normals (N = N1 + N2 + ..., normalised), as the seeds describe for Gouraud.
 enum class NormalSource : std::uint8_t { given, average };
 enum class TextureFormat : std::uint8_t { rgba8, rgba32f };
-enum class AddressMode : std::uint8_t {
-  repeat, mirrored_repeat, clamp_to_edge, clamp_to_border, mirror_clamp_to_edge
-};
+enum class AddressMode : std::uint8_t { repeat, mirrored_repeat, clamp_to_edge, clamp_to_border, mirror_clamp_to_edge };
 enum class Filter : std::uint8_t { nearest, linear };
 enum class MipMode : std::uint8_t { none, nearest, linear };
 enum class TextureFunction : std::uint8_t { replace, modulate, decal, add };
@@ -144,11 +156,11 @@ struct Camera {
 struct Light {
   LightType type = LightType::ambient;
   Vec3 color{1, 1, 1};
-  Vec3 position{0, 0, 0};     // point, spot: world space
-  Vec3 direction{0, 0, -1};   // directional, spot: the direction the light travels
+  Vec3 position{0, 0, 0};           // point, spot: world space
+  Vec3 direction{0, 0, -1};         // directional, spot: the direction the light travels
   std::optional<Vec3> attenuation;  // [c1,c2,c3]: f_att = min(1, 1/(c1 + c2 d + c3 d^2))
-  float exponent = 0;         // spot: max(-L.D, 0)^exponent inside the cone
-  float cutoff_deg = 180;     // spot: half-angle of the cone, degrees
+  float exponent = 0;               // spot: max(-L.D, 0)^exponent inside the cone
+  float cutoff_deg = 180;           // spot: half-angle of the cone, degrees
   bool operator==(const Light&) const = default;
 };
 
@@ -282,7 +294,7 @@ struct Shading {
 struct Projector {
   ProjectorType type = ProjectorType::uv;
   ProjectorInput input = ProjectorInput::position;  // object-space position or normal
-  Axis axis = Axis::z;  // planar: projection axis; cylindrical: the cylinder's axis
+  Axis axis = Axis::z;                              // planar: projection axis; cylindrical: the cylinder's axis
   bool operator==(const Projector&) const = default;
 };
 

@@ -42,8 +42,8 @@ Vec4 texel_id(TextureFormat f, std::uint32_t x, std::uint32_t y, std::uint32_t l
 
 std::optional<TexelId> decode_texel_id(TextureFormat f, const Vec4& v) {
   if (f == TextureFormat::rgba32f) {
-    if (v[3] != 1.0f || v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] != std::floor(v[0]) ||
-        v[1] != std::floor(v[1]) || v[2] != std::floor(v[2]))
+    if (v[3] != 1.0f || v[0] < 0 || v[1] < 0 || v[2] < 0 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) ||
+        v[2] != std::floor(v[2]))
       return std::nullopt;
     return TexelId{std::uint32_t(v[0]), std::uint32_t(v[1]), std::uint32_t(v[2])};
   }
@@ -75,8 +75,7 @@ MipLevel base_level(const Texture& t, const std::filesystem::path& base_dir) {
         if constexpr (std::is_same_v<T, Checker>) {
           for (std::uint32_t y = 0; y < t.height; ++y)
             for (std::uint32_t x = 0; x < t.width; ++x)
-              l.texels[std::size_t(y) * t.width + x] =
-                  ((x / src.size + y / src.size) % 2 == 0) ? src.a : src.b;
+              l.texels[std::size_t(y) * t.width + x] = ((x / src.size + y / src.size) % 2 == 0) ? src.a : src.b;
         } else if constexpr (std::is_same_v<T, Gradient>) {
           const std::uint32_t n = src.axis == Axis::y ? t.height : t.width;
           for (std::uint32_t y = 0; y < t.height; ++y)
@@ -93,8 +92,8 @@ MipLevel base_level(const Texture& t, const std::filesystem::path& base_dir) {
               l.texels[std::size_t(y) * t.width + x] = texel_id(t.format, x, y, 0);
         } else if constexpr (std::is_same_v<T, TexelData>) {
           if (src.texels.size() != l.texels.size())
-            throw TextureError("texture data has " + std::to_string(src.texels.size()) +
-                               " texels, expected " + std::to_string(l.texels.size()));
+            throw TextureError("texture data has " + std::to_string(src.texels.size()) + " texels, expected " +
+                               std::to_string(l.texels.size()));
           l.texels = src.texels;
         } else {
           image::RgbaImage img;
@@ -104,9 +103,8 @@ MipLevel base_level(const Texture& t, const std::filesystem::path& base_dir) {
             throw TextureError(e.what());
           }
           if (img.width != t.width || img.height != t.height)
-            throw TextureError(src.path + ": image is " + std::to_string(img.width) + "x" +
-                               std::to_string(img.height) + ", texture declares " +
-                               std::to_string(t.width) + "x" + std::to_string(t.height));
+            throw TextureError(src.path + ": image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                               ", texture declares " + std::to_string(t.width) + "x" + std::to_string(t.height));
           for (std::size_t i = 0; i < l.texels.size(); ++i)
             for (int c = 0; c < 4; ++c) l.texels[i][c] = img.rgba[i * 4 + c];
         }
@@ -158,9 +156,8 @@ TextureImage build_texture(const Texture& t, const std::filesystem::path& base_d
       const std::uint32_t lv = std::uint32_t(i + 1);
       MipLevel l = make_level(std::max(1u, t.width >> lv), std::max(1u, t.height >> lv));
       if (t.levels[i].texels.size() != l.texels.size())
-        throw TextureError("mip level " + std::to_string(lv) + " has " +
-                           std::to_string(t.levels[i].texels.size()) + " texels, expected " +
-                           std::to_string(l.texels.size()));
+        throw TextureError("mip level " + std::to_string(lv) + " has " + std::to_string(t.levels[i].texels.size()) +
+                           " texels, expected " + std::to_string(l.texels.size()));
       l.texels = t.levels[i].texels;
       for (auto& v : l.texels)
         for (float& c : v) c = store_channel(t.format, c);

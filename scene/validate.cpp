@@ -30,12 +30,9 @@ std::string whole_primitives_message(Topology t, std::size_t n) {
   switch (t) {
     case Topology::line_list: return count + " do not make whole lines (line_list needs a multiple of 2)";
     case Topology::line_strip: return count + " do not make a line (line_strip needs at least 2)";
-    case Topology::triangle_list:
-      return count + " do not make whole triangles (triangle_list needs a multiple of 3)";
-    case Topology::triangle_strip:
-      return count + " do not make a triangle (triangle_strip needs at least 3)";
-    case Topology::triangle_fan:
-      return count + " do not make a triangle (triangle_fan needs at least 3)";
+    case Topology::triangle_list: return count + " do not make whole triangles (triangle_list needs a multiple of 3)";
+    case Topology::triangle_strip: return count + " do not make a triangle (triangle_strip needs at least 3)";
+    case Topology::triangle_fan: return count + " do not make a triangle (triangle_fan needs at least 3)";
     case Topology::point_list: break;
   }
   return count;
@@ -59,7 +56,6 @@ std::uint64_t level_texels(const Texture& t, std::size_t level) {
   const std::uint64_t h = std::max<std::uint64_t>(1, t.height >> level);
   return w * h;
 }
-
 
 }  // namespace
 
@@ -90,9 +86,9 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
                  std::to_string(kMaxTextureTexels));
     if (const auto* d = std::get_if<TexelData>(&t.source)) {
       if (d->texels.size() != level_texels(t, 0))
-        err(p + "/data", "expected " + std::to_string(level_texels(t, 0)) + " texels (width*height = " +
-                             std::to_string(t.width) + "*" + std::to_string(t.height) + "), got " +
-                             std::to_string(d->texels.size()));
+        err(p + "/data", "expected " + std::to_string(level_texels(t, 0)) +
+                             " texels (width*height = " + std::to_string(t.width) + "*" + std::to_string(t.height) +
+                             "), got " + std::to_string(d->texels.size()));
     }
     if (std::holds_alternative<TexelIds>(t.source) && t.format == TextureFormat::rgba8 &&
         (t.width > 1024 || t.height > 1024))
@@ -101,25 +97,24 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
       err(p + "/generate/checker/size", "expected a size >= 1");
     if (t.mipmaps == MipmapSource::levels) {
       if (t.levels.size() + 1 > full_mip_count(t.width, t.height))
-        err(p + "/mipmaps", "a " + std::to_string(t.width) + "x" + std::to_string(t.height) +
-                                " texture has at most " + std::to_string(full_mip_count(t.width, t.height) - 1) +
-                                " levels below the base; got " + std::to_string(t.levels.size()));
+        err(p + "/mipmaps", "a " + std::to_string(t.width) + "x" + std::to_string(t.height) + " texture has at most " +
+                                std::to_string(full_mip_count(t.width, t.height) - 1) + " levels below the base; got " +
+                                std::to_string(t.levels.size()));
       for (std::size_t l = 0; l < t.levels.size(); ++l)
         if (t.levels[l].texels.size() != level_texels(t, l + 1))
-          err(p + "/mipmaps/" + std::to_string(l),
-              "level " + std::to_string(l + 1) + " expected " + std::to_string(level_texels(t, l + 1)) +
-                  " texels (" + std::to_string(std::max(1u, t.width >> (l + 1))) + "x" +
-                  std::to_string(std::max(1u, t.height >> (l + 1))) + "), got " +
-                  std::to_string(t.levels[l].texels.size()));
+          err(p + "/mipmaps/" + std::to_string(l), "level " + std::to_string(l + 1) + " expected " +
+                                                       std::to_string(level_texels(t, l + 1)) + " texels (" +
+                                                       std::to_string(std::max(1u, t.width >> (l + 1))) + "x" +
+                                                       std::to_string(std::max(1u, t.height >> (l + 1))) + "), got " +
+                                                       std::to_string(t.levels[l].texels.size()));
     }
     if (const auto* f = std::get_if<TexelFile>(&t.source)) {
       const std::filesystem::path fp = base_dir / f->path;
       try {
         auto [w, h] = image::probe_size(fp);
         if (w != t.width || h != t.height)
-          err(p + "/file", "image is " + std::to_string(w) + "x" + std::to_string(h) +
-                               ", the texture declares " + std::to_string(t.width) + "x" +
-                               std::to_string(t.height));
+          err(p + "/file", "image is " + std::to_string(w) + "x" + std::to_string(h) + ", the texture declares " +
+                               std::to_string(t.width) + "x" + std::to_string(t.height));
       } catch (const image::ImageError& e) {
         err(p + "/file", e.what());
       }
@@ -133,9 +128,8 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
     const std::size_t nv = d.vertices.position.size();
     auto same_count = [&](const char* key, std::size_t n) {
       if (n != 0 && n != nv)
-        err(p + "/vertices/" + key, "expected " + std::to_string(nv) +
-                                        " entries (one per vertex, as position has), got " +
-                                        std::to_string(n));
+        err(p + "/vertices/" + key,
+            "expected " + std::to_string(nv) + " entries (one per vertex, as position has), got " + std::to_string(n));
     };
     same_count("color", d.vertices.color.size());
     same_count("normal", d.vertices.normal.size());
@@ -144,23 +138,23 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
     if (d.space == Space::clip && d.model)
       err(p + "/model", "model applies only to object draws (\"space\": \"object\")");
     if (d.space == Space::object && !d.vertices.world_position.empty())
-      err(p + "/vertices/world_position", "only clip draws carry world_position; object draws compute it as model*position");
+      err(p + "/vertices/world_position",
+          "only clip draws carry world_position; object draws compute it as model*position");
 
     std::size_t refs = nv;
     if (d.indices) {
       refs = d.indices->size();
       for (std::size_t k = 0; k < d.indices->size(); ++k) {
         if ((*d.indices)[k] >= nv) {
-          err(p + "/indices/" + std::to_string(k),
-              "index " + std::to_string((*d.indices)[k]) + " out of range (the draw has " +
-                  std::to_string(nv) + " vertices)");
+          err(p + "/indices/" + std::to_string(k), "index " + std::to_string((*d.indices)[k]) +
+                                                       " out of range (the draw has " + std::to_string(nv) +
+                                                       " vertices)");
           if (out.size() > 100) return out;
         }
       }
     }
     if (incomplete(d.topology, refs))
-      err(p + (d.indices ? "/indices" : "/vertices/position"),
-          whole_primitives_message(d.topology, refs));
+      err(p + (d.indices ? "/indices" : "/vertices/position"), whole_primitives_message(d.topology, refs));
 
     if (d.shading) {
       const Shading& sh = *d.shading;
@@ -176,12 +170,13 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
         if (auto it = s.materials.find(sh.material); it != s.materials.end()) m = it->second;
         const bool specular = m.specular != Vec3{0, 0, 0} && (positional || directional);
         if (d.space == Space::clip && d.vertices.world_position.empty() && (positional || specular))
-          err(p + "/vertices", "a clip draw lit by point or spot lights or with specular reflection "
-                               "needs world_position (where each vertex is lit)");
+          err(p + "/vertices",
+              "a clip draw lit by point or spot lights or with specular reflection "
+              "needs world_position (where each vertex is lit)");
         if (d.space == Space::object && (positional || specular) && !s.camera && specular)
           err(p + "/shading", "specular reflection on an object draw needs a camera (the eye position)");
-        const bool needs_normals = (positional || directional) &&
-                                   (sh.model == ShadingModel::gouraud || sh.model == ShadingModel::phong);
+        const bool needs_normals =
+            (positional || directional) && (sh.model == ShadingModel::gouraud || sh.model == ShadingModel::phong);
         if (needs_normals && sh.normals == NormalSource::given && d.vertices.normal.empty())
           err(p + "/vertices", std::string(to_string(sh.model)) +
                                    " shading needs vertices/normal, or \"normals\": \"average\" in shading");

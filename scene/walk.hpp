@@ -28,7 +28,7 @@ void floats_of_all(V& v, F& f) {
 }  // namespace detail
 
 template <class S, class F>
-  requires std::is_same_v<std::remove_const_t<S>, Scene>
+requires std::is_same_v<std::remove_const_t<S>, Scene>
 void visit_floats(S& s, F&& f) {
   using detail::floats_of;
   using detail::floats_of_all;
@@ -40,20 +40,26 @@ void visit_floats(S& s, F&& f) {
   }
   if (s.camera) {
     auto& c = *s.camera;
-    std::visit([&](auto& view) {
-      if constexpr (std::is_same_v<std::remove_const_t<std::remove_reference_t<decltype(view)>>, LookAt>) {
-        floats_of(view.eye, f), floats_of(view.target, f), floats_of(view.up, f);
-      } else {
-        floats_of_all(view, f);
-      }
-    }, c.view);
-    std::visit([&](auto& p) {
-      using P = std::remove_const_t<std::remove_reference_t<decltype(p)>>;
-      if constexpr (std::is_same_v<P, Perspective>) f(p.fovy_deg), f(p.aspect), f(p.near), f(p.far);
-      else if constexpr (std::is_same_v<P, Ortho>)
-        f(p.left), f(p.right), f(p.bottom), f(p.top), f(p.near), f(p.far);
-      else floats_of_all(p, f);
-    }, c.projection);
+    std::visit(
+        [&](auto& view) {
+          if constexpr (std::is_same_v<std::remove_const_t<std::remove_reference_t<decltype(view)>>, LookAt>) {
+            floats_of(view.eye, f), floats_of(view.target, f), floats_of(view.up, f);
+          } else {
+            floats_of_all(view, f);
+          }
+        },
+        c.view);
+    std::visit(
+        [&](auto& p) {
+          using P = std::remove_const_t<std::remove_reference_t<decltype(p)>>;
+          if constexpr (std::is_same_v<P, Perspective>)
+            f(p.fovy_deg), f(p.aspect), f(p.near), f(p.far);
+          else if constexpr (std::is_same_v<P, Ortho>)
+            f(p.left), f(p.right), f(p.bottom), f(p.top), f(p.near), f(p.far);
+          else
+            floats_of_all(p, f);
+        },
+        c.projection);
   }
   for (auto& l : s.lights) {
     floats_of(l.color, f), floats_of(l.position, f), floats_of(l.direction, f);
@@ -65,12 +71,17 @@ void visit_floats(S& s, F&& f) {
     f(m.shininess), f(m.alpha);
   }
   for (auto& [k, t] : s.textures) {
-    std::visit([&](auto& src) {
-      using T = std::remove_const_t<std::remove_reference_t<decltype(src)>>;
-      if constexpr (std::is_same_v<T, Checker>) floats_of(src.a, f), floats_of(src.b, f);
-      else if constexpr (std::is_same_v<T, Gradient>) floats_of(src.from, f), floats_of(src.to, f);
-      else if constexpr (std::is_same_v<T, TexelData>) floats_of_all(src.texels, f);
-    }, t.source);
+    std::visit(
+        [&](auto& src) {
+          using T = std::remove_const_t<std::remove_reference_t<decltype(src)>>;
+          if constexpr (std::is_same_v<T, Checker>)
+            floats_of(src.a, f), floats_of(src.b, f);
+          else if constexpr (std::is_same_v<T, Gradient>)
+            floats_of(src.from, f), floats_of(src.to, f);
+          else if constexpr (std::is_same_v<T, TexelData>)
+            floats_of_all(src.texels, f);
+        },
+        t.source);
     for (auto& l : t.levels) floats_of_all(l.texels, f);
   }
   for (auto& [k, sm] : s.samplers) {

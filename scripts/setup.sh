@@ -6,6 +6,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config clang-14
+  # the sources' layout (.clang-format, scripts/check-format.sh)
+  clang-format-14
   # Vulkan: loader, headers, lavapipe (mesa-vulkan-drivers), validation layers, shader compiler
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslc libshaderc-dev
   # exact arithmetic

@@ -62,8 +62,7 @@ const char* positions_name(oracles::InterpolationPositions p) {
 
 }  // namespace
 
-ProcessResult run_process(const std::string& command, const std::vector<std::string>& args,
-                          double timeout_s) {
+ProcessResult run_process(const std::string& command, const std::vector<std::string>& args, double timeout_s) {
   ProcessResult r;
   int out_pipe[2], err_pipe[2];
   if (pipe(out_pipe) != 0) {
@@ -107,8 +106,8 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
   r.started = true;
   fcntl(out_pipe[0], F_SETFL, O_NONBLOCK);
   fcntl(err_pipe[0], F_SETFL, O_NONBLOCK);
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::microseconds(static_cast<long long>(timeout_s * 1e6));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<long long>(timeout_s * 1e6));
   bool out_open = true, err_open = true, exited = false;
   int status = 0;
   char buf[8192];
@@ -149,20 +148,24 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
     if (out_open) p[np++] = {out_pipe[0], POLLIN, 0};
     if (err_open) p[np++] = {err_pipe[0], POLLIN, 0};
     const int wait_ms = exited ? 100 : 20;
-    if (np > 0) poll(p, nfds_t(np), wait_ms);
-    else usleep(wait_ms * 1000);
+    if (np > 0)
+      poll(p, nfds_t(np), wait_ms);
+    else
+      usleep(wait_ms * 1000);
     if (out_open) drain(out_pipe[0], out_open, true);
     if (err_open) drain(err_pipe[0], err_open, false);
-    if (exited && (out_open || err_open) && std::chrono::steady_clock::now() > deadline +
-        std::chrono::seconds(1)) break;  // a descendant escaped the group and holds a pipe
+    if (exited && (out_open || err_open) && std::chrono::steady_clock::now() > deadline + std::chrono::seconds(1))
+      break;  // a descendant escaped the group and holds a pipe
   }
   close(out_pipe[0]);
   close(err_pipe[0]);
   if (r.err_tail.size() > kStderrTail) r.err_tail.erase(0, r.err_tail.size() - kStderrTail);
   r.err_tail = valid_utf8(r.err_tail);  // a tail may start inside a character; a program may write any bytes
   if (!r.timed_out) {
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    else if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    if (WIFEXITED(status))
+      r.exit_code = WEXITSTATUS(status);
+    else if (WIFSIGNALED(status))
+      r.signal = WTERMSIG(status);
   }
   return r;
 }
@@ -223,18 +226,31 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
         throw std::runtime_error("/profile/" + k + ": unknown value '" + s + "'");
       };
       using namespace oracles;
-      if (k == "subpixel_bits") continue;
-      else if (k == "name") p.name = v.get<std::string>();
-      else if (k == "snap") pick(p.snap, {{"either", SnapRounding::either}, {"nearest_even", SnapRounding::nearest_even}});
-      else if (k == "ties") pick(p.ties, {{"shared_exactly_once", TieRule::shared_exactly_once}, {"top_left", TieRule::top_left}});
-      else if (k == "unorm") pick(p.unorm, {{"either_neighbour", UnormRounding::either_neighbour}, {"nearest", UnormRounding::nearest}});
-      else if (k == "positions") pick(p.positions, {{"snapped_or_unsnapped", InterpolationPositions::snapped_or_unsnapped}, {"snapped", InterpolationPositions::snapped}});
-      else if (k == "provoking_first") p.provoking_first = v.get<bool>();
-      else if (k == "depth_bias_exact") p.depth_bias_exact = v.get<bool>();
-      else if (k == "depth_bias_slope_exact") p.depth_bias_slope_exact = v.get<bool>();
-      else if (k == "depth_clamps_out_of_range") p.depth_clamps_out_of_range = v.get<bool>();
-      else if (k == "attribute_rounds_to_float") p.attribute_rounds_to_float = v.get<bool>();
-      else throw std::runtime_error("/profile/" + k + ": unknown key");
+      if (k == "subpixel_bits")
+        continue;
+      else if (k == "name")
+        p.name = v.get<std::string>();
+      else if (k == "snap")
+        pick(p.snap, {{"either", SnapRounding::either}, {"nearest_even", SnapRounding::nearest_even}});
+      else if (k == "ties")
+        pick(p.ties, {{"shared_exactly_once", TieRule::shared_exactly_once}, {"top_left", TieRule::top_left}});
+      else if (k == "unorm")
+        pick(p.unorm, {{"either_neighbour", UnormRounding::either_neighbour}, {"nearest", UnormRounding::nearest}});
+      else if (k == "positions")
+        pick(p.positions, {{"snapped_or_unsnapped", InterpolationPositions::snapped_or_unsnapped},
+                           {"snapped", InterpolationPositions::snapped}});
+      else if (k == "provoking_first")
+        p.provoking_first = v.get<bool>();
+      else if (k == "depth_bias_exact")
+        p.depth_bias_exact = v.get<bool>();
+      else if (k == "depth_bias_slope_exact")
+        p.depth_bias_slope_exact = v.get<bool>();
+      else if (k == "depth_clamps_out_of_range")
+        p.depth_clamps_out_of_range = v.get<bool>();
+      else if (k == "attribute_rounds_to_float")
+        p.attribute_rounds_to_float = v.get<bool>();
+      else
+        throw std::runtime_error("/profile/" + k + ": unknown key");
     }
     out.profile = p;
     out.features = scene::FeatureSet{};
@@ -320,7 +336,8 @@ RenderResult ExecTarget::render(const scene::Scene& s) {
   }
   if (p.signal) {
     r.status = RenderStatus::crash;
-    r.message = "killed by signal " + std::to_string(p.signal) + " (" + strsignal(p.signal) + "); stderr: " + p.err_tail;
+    r.message =
+        "killed by signal " + std::to_string(p.signal) + " (" + strsignal(p.signal) + "); stderr: " + p.err_tail;
     return r;
   }
   if (p.exit_code == kExecSkipStatus) {
@@ -341,14 +358,16 @@ RenderResult ExecTarget::render(const scene::Scene& s) {
     if (!fs::exists(color)) throw image::ImageError("no " + color.filename().string() + " written");
     image::read_color_into(fb, color);
     if (fb.depth_format != scene::DepthFormat::none) {
-      if (fs::exists(out / "depth.exr")) image::read_depth_into(fb, out / "depth.exr");
+      if (fs::exists(out / "depth.exr"))
+        image::read_depth_into(fb, out / "depth.exr");
       else {
         fb.depth_format = scene::DepthFormat::none;  // the program did not report depth
         fb.depth.clear();
       }
     }
     if (fb.has_stencil) {
-      if (fs::exists(out / "stencil.png")) image::read_stencil_into(fb, out / "stencil.png");
+      if (fs::exists(out / "stencil.png"))
+        image::read_stencil_into(fb, out / "stencil.png");
       else {
         fb.has_stencil = false;
         fb.stencil.clear();

@@ -4,11 +4,11 @@
 // supported features, parsed by parse_describe) and `COMMAND render SCENE.json OUTDIR` (writes
 // OUTDIR/color.png, or color.exr for an rgba32f framebuffer, and optionally depth.exr and
 // stencil.png, then exits 0). COMMAND is a simple shell command: a program and its arguments, run as
-// /bin/sh -c 'exec COMMAND "$@"' (so the program itself is the process watched). Each run gets its own process group; past the time limit the whole group
-// gets SIGKILL -> Timeout. A non-zero exit or a signal -> Crash with the tail of stderr kept
-// (the last kStderrTail bytes); exit status 77 -> Skip with stderr as the reason; missing or
-// malformed output -> Crash with the reason. Scenes are written to a fresh temporary folder
-// with texture file paths made absolute.
+// /bin/sh -c 'exec COMMAND "$@"' (so the program itself is the process watched). Each run gets its own process group;
+// past the time limit the whole group gets SIGKILL -> Timeout. A non-zero exit or a signal -> Crash with the tail of
+// stderr kept (the last kStderrTail bytes); exit status 77 -> Skip with stderr as the reason; missing or malformed
+// output -> Crash with the reason. Scenes are written to a fresh temporary folder with texture file paths made
+// absolute.
 //
 // Does not implement: keeping a program alive across scenes (one process a scene), sandboxing.
 #pragma once
@@ -25,21 +25,20 @@ inline constexpr int kExecSkipStatus = 77;        // exit status meaning "skip" 
 
 struct ExecOptions {
   std::string command;
-  double timeout_s = 10;           // per render (describe: the same limit)
+  double timeout_s = 10;  // per render (describe: the same limit)
 };
 
 struct ProcessResult {
   bool started = false;
   bool timed_out = false;
-  int exit_code = -1;   // when exited normally
-  int signal = 0;       // when killed by a signal
-  std::string out;      // stdout (describe)
-  std::string err_tail; // last kStderrTail bytes of stderr
-  std::string error;    // why it did not start
+  int exit_code = -1;    // when exited normally
+  int signal = 0;        // when killed by a signal
+  std::string out;       // stdout (describe)
+  std::string err_tail;  // last kStderrTail bytes of stderr
+  std::string error;     // why it did not start
 };
 // Runs /bin/sh -c 'exec COMMAND "$@"' sh ARGS... in its own process group, with a time limit.
-ProcessResult run_process(const std::string& command, const std::vector<std::string>& args,
-                          double timeout_s);
+ProcessResult run_process(const std::string& command, const std::vector<std::string>& args, double timeout_s);
 
 struct Description {
   std::string name;

@@ -34,8 +34,7 @@ scene::FeatureSet all_features() {
   return s;
 }
 
-std::optional<std::string> missing_feature(const scene::Scene& s,
-                                           const scene::FeatureSet& supported) {
+std::optional<std::string> missing_feature(const scene::Scene& s, const scene::FeatureSet& supported) {
   for (scene::Feature f : scene::features(s).list())
     if (!supported.has(f)) return "feature '" + std::string(scene::to_string(f)) + "' not supported";
   return std::nullopt;
@@ -83,15 +82,15 @@ RenderResult ReferenceTarget::render(const scene::Scene& s) {
   return r;
 }
 
-std::unique_ptr<Target> make_target(std::string_view spec, const pipeline::FaultSet& inject,
-                                    std::string& error, bool* target_error) {
+std::unique_ptr<Target> make_target(std::string_view spec, const pipeline::FaultSet& inject, std::string& error,
+                                    bool* target_error) {
   TargetOptions opt;
   opt.inject = inject;
   return make_target(spec, opt, error, target_error);
 }
 
-std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& opt,
-                                    std::string& error, bool* target_error) {
+std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& opt, std::string& error,
+                                    bool* target_error) {
   if (target_error) *target_error = false;
   if (spec == "reference") return std::make_unique<ReferenceTarget>(opt.inject);
   if (!opt.inject.empty()) {
@@ -118,8 +117,7 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     if (!t && target_error) *target_error = true;
     return t;
   }
-  error = "unknown target '" + std::string(spec) +
-          "' (available: reference, vulkan, vulkan:NAME, exec:COMMAND)";
+  error = "unknown target '" + std::string(spec) + "' (available: reference, vulkan, vulkan:NAME, exec:COMMAND)";
   return nullptr;
 }
 

@@ -63,24 +63,23 @@ class Target {
 };
 
 struct TargetOptions {
-  pipeline::FaultSet inject;        // reference target only
-  double exec_timeout_s = 10;       // exec target: time limit per scene (--timeout), reading its outputs included
-  bool vulkan_validation = false;   // vulkan target: enable VK_LAYER_KHRONOS_validation
-                                    // (also on when RASTERPROOF_VK_VALIDATION=1)
+  pipeline::FaultSet inject;       // reference target only
+  double exec_timeout_s = 10;      // exec target: time limit per scene (--timeout), reading its outputs included
+  bool vulkan_validation = false;  // vulkan target: enable VK_LAYER_KHRONOS_validation
+                                   // (also on when RASTERPROOF_VK_VALIDATION=1)
 };
 
 // Builds a target from its spelling (see above). On failure returns nullptr and sets `error`:
 // bad usage (an unknown spelling, faults given to a target other than reference) or, with
 // `*target_error` set, a target that exists but cannot start (its describe fails, no such
 // Vulkan device): the commands' exit codes 2 and 3.
-std::unique_ptr<Target> make_target(std::string_view spec, const pipeline::FaultSet& inject,
-                                    std::string& error, bool* target_error = nullptr);
-std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& opt,
-                                    std::string& error, bool* target_error = nullptr);
+std::unique_ptr<Target> make_target(std::string_view spec, const pipeline::FaultSet& inject, std::string& error,
+                                    bool* target_error = nullptr);
+std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& opt, std::string& error,
+                                    bool* target_error = nullptr);
 
 // The features of `s` that `supported` lacks; the skip reason for the first one, or nullopt.
-std::optional<std::string> missing_feature(const scene::Scene& s,
-                                           const scene::FeatureSet& supported);
+std::optional<std::string> missing_feature(const scene::Scene& s, const scene::FeatureSet& supported);
 // Feature by its name (scene::to_string(Feature)); nullopt when unknown.
 std::optional<scene::Feature> feature_from_name(std::string_view name);
 // Every feature (what the reference pipeline supports, less `multisample`).

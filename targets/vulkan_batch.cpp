@@ -379,12 +379,10 @@ void stage_texture_levels(Arena& up, const scene::TextureImage& img, TextureJob&
 }
 
 // A draw's bytes in the arena: uniforms, vertices, indices.
-void store_draw_bytes(Batch& b, DrawJob& dj, const vk::DrawUniforms& u, std::size_t ubytes,
-                      const PackedDraw& pk) {
+void store_draw_bytes(Batch& b, DrawJob& dj, const vk::DrawUniforms& u, std::size_t ubytes, const PackedDraw& pk) {
   // Identical uniforms as the previous draw (the common case in a campaign): share them,
   // so the recording binds the descriptor set once.
-  if (b.have_last_ubo && b.last_ubo_bytes == ubytes &&
-      std::memcmp(b.up.bytes.data() + b.last_ubo, &u, ubytes) == 0) {
+  if (b.have_last_ubo && b.last_ubo_bytes == ubytes && std::memcmp(b.up.bytes.data() + b.last_ubo, &u, ubytes) == 0) {
     dj.ubo = b.last_ubo;
   } else {
     dj.ubo = b.up.alloc(std::max<std::size_t>(ubytes, sizeof(vk::DrawUniforms)), b.ubo_align);
@@ -519,8 +517,7 @@ int VulkanTarget::Impl::texture_for(Batch& b, const scene::Scene& s, const scene
   stage_texture_levels(b.up, img, tj);
   tj.image = make_image(img.levels[0].width, img.levels[0].height, tj.levels,
                         f32 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM,
-                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                        VK_IMAGE_ASPECT_COLOR_BIT);
+                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
   tj.sampler = sampler_for(smp, tj.levels);
   b.textures.push_back(std::move(tj));
   return scene_textures.emplace(tkey, int(b.textures.size()) - 1).first->second;
@@ -582,8 +579,7 @@ void VulkanTarget::Impl::allocate_descriptor_sets(Batch& b) {
   ensure_descriptor_pool(tex_draws + 1);
   const VkDescriptorSet plain_set = allocate_set(0, nullptr);
   for (SceneJob& j : b.jobs)
-    for (DrawJob& d : j.draws)
-      d.set = d.textured ? allocate_set(1, &b.textures[std::size_t(d.texture)]) : plain_set;
+    for (DrawJob& d : j.draws) d.set = d.textured ? allocate_set(1, &b.textures[std::size_t(d.texture)]) : plain_set;
 }
 
 // A descriptor pool with room for `need` sets: a new one when the old one is too small, else the old one
@@ -651,8 +647,8 @@ void VulkanTarget::Impl::record_commands(Batch& b) {
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
   mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0,
-                       nullptr, 0, nullptr);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0,
+                       nullptr);
   VKC(vkEndCommandBuffer(cmd));
 }
 
@@ -666,8 +662,7 @@ void VulkanTarget::Impl::record_texture_uploads(const Batch& b) {
                            std::uint32_t(t.regions.size()), t.regions.data());
     image_barrier(cmd, t.image.img, VK_IMAGE_ASPECT_COLOR_BIT, t.levels, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                   VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                  VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_SHADER_READ_BIT);
+                  VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   }
 }
 
@@ -683,8 +678,7 @@ void VulkanTarget::Impl::begin_scene_rendering(const SceneJob& j) {
                 VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_READ_BIT);
   if (ds_aspect)
     image_barrier(cmd, a.ds.img, ds_aspect, 1, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
-                  kFragmentTests,
+                  VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, kFragmentTests,
                   VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
   VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   ca.imageView = a.color.view;
@@ -757,8 +751,7 @@ void VulkanTarget::Impl::set_dynamic_state(Batch& b, const scene::State& st) {
   const std::uint32_t cmp[2] = {F.compare_mask, B.compare_mask}, wr[2] = {F.write_mask, B.write_mask},
                       ref[2] = {F.reference, B.reference};
   if (!dyn.valid || dyn.line_width != lw) vkCmdSetLineWidth(cmd, lw);
-  if (!dyn.valid || std::memcmp(dyn.bias, bias, sizeof bias) != 0)
-    vkCmdSetDepthBias(cmd, bias[0], bias[1], bias[2]);
+  if (!dyn.valid || std::memcmp(dyn.bias, bias, sizeof bias) != 0) vkCmdSetDepthBias(cmd, bias[0], bias[1], bias[2]);
   if (!dyn.valid || std::memcmp(dyn.blend, bc, sizeof bc) != 0) vkCmdSetBlendConstants(cmd, bc);
   for (int f = 0; f < 2; ++f) {
     const VkStencilFaceFlags face = f ? VK_STENCIL_FACE_BACK_BIT : VK_STENCIL_FACE_FRONT_BIT;

@@ -72,8 +72,7 @@ bool env_on(const char* name) {
 // ---- instance ----
 VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                               VkDebugUtilsMessageTypeFlagsEXT,
-                                              const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                              void* user) {
+                                              const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
   auto* m = static_cast<Messages*>(user);
   std::lock_guard<std::mutex> lock(m->mu);
   std::string s = severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT ? "error: " : "warning: ";
@@ -104,10 +103,8 @@ VkInstance create_instance(bool validation, Messages* messages, VkDebugUtilsMess
     exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
   VkDebugUtilsMessengerCreateInfoEXT mci{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-  mci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
-                        VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-  mci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
-                    VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+  mci.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+  mci.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
   mci.pfnUserCallback = debug_callback;
   mci.pUserData = messages;
@@ -152,8 +149,8 @@ Caps query_caps(VkPhysicalDevice pd) {
   c.limits = props.limits;
   if (props.apiVersion < VK_API_VERSION_1_3) {
     c.usable = false;
-    c.unusable_reason = "device supports Vulkan " + std::to_string(VK_API_VERSION_MAJOR(props.apiVersion)) +
-                        "." + std::to_string(VK_API_VERSION_MINOR(props.apiVersion)) +
+    c.unusable_reason = "device supports Vulkan " + std::to_string(VK_API_VERSION_MAJOR(props.apiVersion)) + "." +
+                        std::to_string(VK_API_VERSION_MINOR(props.apiVersion)) +
                         "; the target needs 1.3 (dynamic rendering)";
     return c;
   }
@@ -198,16 +195,15 @@ Caps query_caps(VkPhysicalDevice pd) {
     return VK_FORMAT_UNDEFINED;
   };
   using D = scene::DepthFormat;
-  c.ds_format[int(D::none)][1] = pick({VK_FORMAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT,
-                                       VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D16_UNORM_S8_UINT});
+  c.ds_format[int(D::none)][1] =
+      pick({VK_FORMAT_S8_UINT, VK_FORMAT_D24_UNORM_S8_UINT, VK_FORMAT_D32_SFLOAT_S8_UINT, VK_FORMAT_D16_UNORM_S8_UINT});
   c.ds_format[int(D::d16)][0] = pick({VK_FORMAT_D16_UNORM});
   c.ds_format[int(D::d16)][1] = pick({VK_FORMAT_D16_UNORM_S8_UINT});
   c.ds_format[int(D::d24)][0] = pick({VK_FORMAT_X8_D24_UNORM_PACK32, VK_FORMAT_D24_UNORM_S8_UINT});
   c.ds_format[int(D::d24)][1] = pick({VK_FORMAT_D24_UNORM_S8_UINT});
   c.ds_format[int(D::d32f)][0] = pick({VK_FORMAT_D32_SFLOAT});
   c.ds_format[int(D::d32f)][1] = pick({VK_FORMAT_D32_SFLOAT_S8_UINT});
-  const VkFormatFeatureFlags color_need =
-      VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_TRANSFER_SRC_BIT;
+  const VkFormatFeatureFlags color_need = VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BIT | VK_FORMAT_FEATURE_TRANSFER_SRC_BIT;
   if (!format_has(pd, VK_FORMAT_R8G8B8A8_UNORM, color_need | VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT)) {
     c.usable = false;
     c.unusable_reason = "R8G8B8A8_UNORM is not a blendable colour attachment";
@@ -216,11 +212,10 @@ Caps query_caps(VkPhysicalDevice pd) {
   c.color_rgba32f = format_has(pd, VK_FORMAT_R32G32B32A32_SFLOAT, color_need);
   c.blend_rgba32f = format_has(pd, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT);
   const VkFormatFeatureFlags tex_need = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
-  c.tex_rgba8 = format_has(pd, VK_FORMAT_R8G8B8A8_UNORM,
-                           tex_need | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
+  c.tex_rgba8 = format_has(pd, VK_FORMAT_R8G8B8A8_UNORM, tex_need | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
   c.tex_rgba32f = format_has(pd, VK_FORMAT_R32G32B32A32_SFLOAT, tex_need);
-  c.tex_rgba32f_linear = format_has(pd, VK_FORMAT_R32G32B32A32_SFLOAT,
-                                    VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
+  c.tex_rgba32f_linear =
+      format_has(pd, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT);
   return c;
 }
 
@@ -257,8 +252,8 @@ scene::FeatureSet features_of(const Caps& c) {
 }
 
 std::string version_string(std::uint32_t v) {
-  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) +
-         "." + std::to_string(VK_API_VERSION_PATCH(v));
+  return std::to_string(VK_API_VERSION_MAJOR(v)) + "." + std::to_string(VK_API_VERSION_MINOR(v)) + "." +
+         std::to_string(VK_API_VERSION_PATCH(v));
 }
 
 VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const Caps& caps) {
@@ -275,8 +270,7 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   info.driver_name = drv.driverName;
   info.driver_info = drv.driverInfo;
   info.api_version = version_string(p.apiVersion);
-  info.lavapipe = drv.driverID == VK_DRIVER_ID_MESA_LLVMPIPE ||
-                  lower(info.name).find("llvmpipe") != std::string::npos;
+  info.lavapipe = drv.driverID == VK_DRIVER_ID_MESA_LLVMPIPE || lower(info.name).find("llvmpipe") != std::string::npos;
   const VkPhysicalDeviceLimits& l = p.limits;
   // The profile: the spec's promises for the device's subPixelPrecisionBits; the device reports
   // nothing that tightens the rest (no depthBiasExact, no rounding mode, no tie rule).
@@ -486,8 +480,8 @@ std::optional<std::string> VulkanTarget::Impl::unsupported(const scene::Scene& s
   if (auto m = missing_feature(s, info.features)) return m;
   const auto& L = caps.limits;
   const auto& fb = s.framebuffer;
-  if (fb.width > L.maxFramebufferWidth || fb.height > L.maxFramebufferHeight ||
-      fb.width > L.maxImageDimension2D || fb.height > L.maxImageDimension2D)
+  if (fb.width > L.maxFramebufferWidth || fb.height > L.maxFramebufferHeight || fb.width > L.maxImageDimension2D ||
+      fb.height > L.maxImageDimension2D)
     return "framebuffer " + std::to_string(fb.width) + "x" + std::to_string(fb.height) +
            " exceeds the device's maxFramebufferWidth/Height";
   if (fb.color == scene::ColorFormat::rgba32f)

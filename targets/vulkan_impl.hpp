@@ -35,8 +35,7 @@ const char* result_name(VkResult r);
 
 struct VkError : std::runtime_error {
   VkResult result;
-  VkError(VkResult r, const std::string& what)
-      : std::runtime_error(what + ": " + result_name(r)), result(r) {}
+  VkError(VkResult r, const std::string& what) : std::runtime_error(what + ": " + result_name(r)), result(r) {}
 };
 // A scene this device cannot render: a skip, not an error.
 struct SkipError : std::runtime_error {
@@ -148,8 +147,8 @@ struct VulkanTarget::Impl {
   vk::Buffer make_buffer(VkDeviceSize size, VkBufferUsageFlags usage);
   void free_buffer(vk::Buffer& b);
   void ensure_buffer(vk::Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage);
-  vk::Image make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f,
-                       VkImageUsageFlags usage, VkImageAspectFlags aspect);
+  vk::Image make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f, VkImageUsageFlags usage,
+                       VkImageAspectFlags aspect);
   void free_image(vk::Image& im);
   void destroy_attachments(vk::Attachments& a);
   std::pair<VkShaderModule, VkShaderModule> shader_pair(const vk::ShaderKey& key);

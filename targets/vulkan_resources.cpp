@@ -40,19 +40,18 @@ using namespace vk;  // the target's internals (targets/vulkan_impl.hpp)
 namespace {
 
 bool format_has_depth(VkFormat f) {
-  return f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D16_UNORM_S8_UINT ||
-         f == VK_FORMAT_X8_D24_UNORM_PACK32 || f == VK_FORMAT_D24_UNORM_S8_UINT ||
-         f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+  return f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D16_UNORM_S8_UINT || f == VK_FORMAT_X8_D24_UNORM_PACK32 ||
+         f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
 }
 bool format_has_stencil(VkFormat f) {
-  return f == VK_FORMAT_S8_UINT || f == VK_FORMAT_D16_UNORM_S8_UINT ||
-         f == VK_FORMAT_D24_UNORM_S8_UINT || f == VK_FORMAT_D32_SFLOAT_S8_UINT;
+  return f == VK_FORMAT_S8_UINT || f == VK_FORMAT_D16_UNORM_S8_UINT || f == VK_FORMAT_D24_UNORM_S8_UINT ||
+         f == VK_FORMAT_D32_SFLOAT_S8_UINT;
 }
 
 // ---- enum mappings ----
-VkCompareOp vk_compare(scene::CompareOp o) { return VkCompareOp(int(o)); }  // same order
-VkStencilOp vk_stencil(scene::StencilOp o) { return VkStencilOp(int(o)); }  // same order
-VkBlendOp vk_blend_op(scene::BlendOp o) { return VkBlendOp(int(o)); }       // same order
+VkCompareOp vk_compare(scene::CompareOp o) { return VkCompareOp(int(o)); }       // same order
+VkStencilOp vk_stencil(scene::StencilOp o) { return VkStencilOp(int(o)); }       // same order
+VkBlendOp vk_blend_op(scene::BlendOp o) { return VkBlendOp(int(o)); }            // same order
 VkBlendFactor vk_factor(scene::BlendFactor f) { return VkBlendFactor(int(f)); }  // same order
 static_assert(int(VK_COMPARE_OP_GREATER_OR_EQUAL) == int(scene::CompareOp::greater_or_equal));
 static_assert(int(VK_STENCIL_OP_DECREMENT_AND_WRAP) == int(scene::StencilOp::decrement_and_wrap));
@@ -207,16 +206,14 @@ std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const 
   return shaders[k] = {v, f};
 }
 
-VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scene::Draw& d,
-                                            scene::Topology topo, const Attachments& att) {
+VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scene::Draw& d, scene::Topology topo,
+                                            const Attachments& att) {
   const scene::State& st = d.state;
   std::ostringstream ks;
   ks << key.str() << "|t" << int(topo) << "p" << int(st.polygon_mode) << "c" << int(st.cull) << "f"
-     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D"
-     << att.ds_format;
+     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D" << att.ds_format;
   if (st.depth)
-    ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias)
-       << st.depth->clamp;
+    ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias) << st.depth->clamp;
   if (st.stencil) {
     for (const scene::StencilFace* f : {&st.stencil->front, &st.stencil->back})
       ks << "s" << int(f->fail) << int(f->pass) << int(f->depth_fail) << int(f->compare);
@@ -239,9 +236,9 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
   stages[1].pName = "main";
   VkVertexInputBindingDescription bind{0, vk::kVertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
   const VkVertexInputAttributeDescription attrs[6] = {
-      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0},  {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
-      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},    {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
-      {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},    {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
+      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},   {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
+      {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},   {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
   VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vi.vertexBindingDescriptionCount = 1;
   vi.pVertexBindingDescriptions = &bind;
@@ -264,8 +261,7 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
                    : st.polygon_mode == scene::PolygonMode::point ? VK_POLYGON_MODE_POINT
                                                                   : VK_POLYGON_MODE_FILL;
   rs.cullMode = VkCullModeFlags(int(st.cull));  // none, front, back, front_and_back
-  rs.frontFace = st.front_face == scene::FrontFace::ccw ? VK_FRONT_FACE_COUNTER_CLOCKWISE
-                                                        : VK_FRONT_FACE_CLOCKWISE;
+  rs.frontFace = st.front_face == scene::FrontFace::ccw ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
   rs.depthBiasEnable = st.depth && st.depth->bias;
   rs.lineWidth = 1;
   VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
@@ -299,21 +295,16 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
     cba.dstAlphaBlendFactor = vk_factor(st.blend->alpha.dst);
     cba.alphaBlendOp = vk_blend_op(st.blend->alpha.op);
   }
-  cba.colorWriteMask = (st.write_mask.r ? VK_COLOR_COMPONENT_R_BIT : 0) |
-                       (st.write_mask.g ? VK_COLOR_COMPONENT_G_BIT : 0) |
-                       (st.write_mask.b ? VK_COLOR_COMPONENT_B_BIT : 0) |
-                       (st.write_mask.a ? VK_COLOR_COMPONENT_A_BIT : 0);
+  cba.colorWriteMask =
+      (st.write_mask.r ? VK_COLOR_COMPONENT_R_BIT : 0) | (st.write_mask.g ? VK_COLOR_COMPONENT_G_BIT : 0) |
+      (st.write_mask.b ? VK_COLOR_COMPONENT_B_BIT : 0) | (st.write_mask.a ? VK_COLOR_COMPONENT_A_BIT : 0);
   VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
   cb.attachmentCount = 1;
   cb.pAttachments = &cba;
-  const VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT,
-                                VK_DYNAMIC_STATE_SCISSOR,
-                                VK_DYNAMIC_STATE_LINE_WIDTH,
-                                VK_DYNAMIC_STATE_DEPTH_BIAS,
-                                VK_DYNAMIC_STATE_BLEND_CONSTANTS,
-                                VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK,
-                                VK_DYNAMIC_STATE_STENCIL_WRITE_MASK,
-                                VK_DYNAMIC_STATE_STENCIL_REFERENCE};
+  const VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT,           VK_DYNAMIC_STATE_SCISSOR,
+                                VK_DYNAMIC_STATE_LINE_WIDTH,         VK_DYNAMIC_STATE_DEPTH_BIAS,
+                                VK_DYNAMIC_STATE_BLEND_CONSTANTS,    VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK,
+                                VK_DYNAMIC_STATE_STENCIL_WRITE_MASK, VK_DYNAMIC_STATE_STENCIL_REFERENCE};
   VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
   dy.dynamicStateCount = std::uint32_t(std::size(dyn));
   dy.pDynamicStates = dyn;
@@ -344,9 +335,9 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
 
 VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t levels) {
   std::ostringstream ks;
-  ks << int(s.address[0]) << int(s.address[1]) << int(s.mag) << int(s.min) << int(s.mip) << " "
-     << s.lod_bias << " " << s.min_lod << " " << s.max_lod << " " << s.anisotropy << " "
-     << s.border[0] << " " << s.border[1] << " " << s.border[2] << " " << s.border[3] << " " << levels;
+  ks << int(s.address[0]) << int(s.address[1]) << int(s.mag) << int(s.min) << int(s.mip) << " " << s.lod_bias << " "
+     << s.min_lod << " " << s.max_lod << " " << s.anisotropy << " " << s.border[0] << " " << s.border[1] << " "
+     << s.border[2] << " " << s.border[3] << " " << levels;
   const std::string k = ks.str();
   if (auto it = samplers.find(k); it != samplers.end()) return it->second;
   VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -386,15 +377,15 @@ VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t
 }
 
 Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {
-  const VkFormat cf = fb.color == scene::ColorFormat::rgba32f ? VK_FORMAT_R32G32B32A32_SFLOAT
-                                                              : VK_FORMAT_R8G8B8A8_UNORM;
+  const VkFormat cf =
+      fb.color == scene::ColorFormat::rgba32f ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R8G8B8A8_UNORM;
   const VkFormat dsf = (fb.depth == scene::DepthFormat::none && !fb.stencil)
                            ? VK_FORMAT_UNDEFINED
                            : caps.ds_format[int(fb.depth)][fb.stencil ? 1 : 0];
   if ((fb.depth != scene::DepthFormat::none || fb.stencil) && dsf == VK_FORMAT_UNDEFINED)
     throw SkipError("no depth/stencil format for this framebuffer");
-  const std::string key = std::to_string(fb.width) + "x" + std::to_string(fb.height) + ":" +
-                          std::to_string(cf) + ":" + std::to_string(dsf);
+  const std::string key =
+      std::to_string(fb.width) + "x" + std::to_string(fb.height) + ":" + std::to_string(cf) + ":" + std::to_string(dsf);
   auto it = attachments.find(key);
   if (it != attachments.end()) {
     it->second.last_used = batch_counter;
@@ -417,14 +408,14 @@ Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {
   a.color_format = cf;
   a.ds_format = dsf;
   a.last_used = batch_counter;
-  a.color = make_image(fb.width, fb.height, 1, cf,
-                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                       VK_IMAGE_ASPECT_COLOR_BIT);
+  a.color =
+      make_image(fb.width, fb.height, 1, cf, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                 VK_IMAGE_ASPECT_COLOR_BIT);
   if (dsf != VK_FORMAT_UNDEFINED) {
     a.depth_aspect = format_has_depth(dsf);
     a.stencil_aspect = format_has_stencil(dsf);
-    const VkImageAspectFlags asp = (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) |
-                                   (a.stencil_aspect ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
+    const VkImageAspectFlags asp =
+        (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) | (a.stencil_aspect ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
     try {
       a.ds = make_image(fb.width, fb.height, 1, dsf,
                         VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, asp);

@@ -47,8 +47,7 @@ std::string lighting_function(const ShaderKey& k) {
   std::ostringstream o;
   o << "vec3 light(vec3 P, vec3 N, vec3 ka, vec3 kd) {\n"
        "  vec3 I = ka * u.ambient.rgb;\n";
-  if (k.specular)
-    o << (k.local_viewer ? "  vec3 V = normalize(u.eye.xyz - P);\n" : "  vec3 V = vec3(0, 0, 1);\n");
+  if (k.specular) o << (k.local_viewer ? "  vec3 V = normalize(u.eye.xyz - P);\n" : "  vec3 V = vec3(0, 0, 1);\n");
   for (std::size_t i = 0; i < k.lights.size(); ++i) {
     const LightKey& l = k.lights[i];
     o << "  {\n    float f = 1.0;\n";
@@ -133,8 +132,8 @@ std::size_t uniform_bytes(std::size_t lights) {
 
 std::string ShaderKey::str() const {
   std::ostringstream o;
-  o << "o" << object << "l" << int(lit) << "r" << int(reflection) << "s" << specular << "v"
-    << local_viewer << "c" << vertex_color << "L";
+  o << "o" << object << "l" << int(lit) << "r" << int(reflection) << "s" << specular << "v" << local_viewer << "c"
+    << vertex_color << "L";
   for (const LightKey& l : lights) o << int(l.type) << l.attenuated << l.cone;
   o << "t" << textured;
   if (textured) o << int(projector) << int(axis) << int(function);
@@ -144,8 +143,8 @@ std::string ShaderKey::str() const {
 
 ShaderSources generate_glsl(const ShaderKey& k) {
   const bool lit = k.lit != Lit::none;
-  const bool needs_world = k.lit == Lit::phong || (lit && !k.lights.empty()) ||
-                           (k.textured && k.projector != scene::ProjectorType::uv);
+  const bool needs_world =
+      k.lit == Lit::phong || (lit && !k.lights.empty()) || (k.textured && k.projector != scene::ProjectorType::uv);
   (void)needs_world;
   const std::string q = qualifier(k.interpolation);
   const std::string color_q = k.lit == Lit::flat ? "flat " : q;
@@ -189,16 +188,17 @@ ShaderSources generate_glsl(const ShaderKey& k) {
       o << "  v_color = a_color;\n";
     }
     if (k.textured) {
-      if (k.projector == scene::ProjectorType::uv) o << "  v_tex = vec3(a_uv, 0);\n";
-      else o << "  v_tex = a_texin;\n";  // the projector input, filled per vertex on the CPU
+      if (k.projector == scene::ProjectorType::uv)
+        o << "  v_tex = vec3(a_uv, 0);\n";
+      else
+        o << "  v_tex = a_texin;\n";  // the projector input, filled per vertex on the CPU
     }
     o << "}\n";
     s.vertex = o.str();
   }
   {
     std::ostringstream o;
-    o << "#version 450\n" << uniform_block(k)
-      << "layout(location = 0) " << color_q << "in vec4 v_color;\n";
+    o << "#version 450\n" << uniform_block(k) << "layout(location = 0) " << color_q << "in vec4 v_color;\n";
     if (phong)
       o << "layout(location = 1) " << q << "in vec3 v_world;\n"
         << "layout(location = 2) " << q << "in vec3 v_normal;\n";
@@ -222,16 +222,13 @@ ShaderSources generate_glsl(const ShaderKey& k) {
       switch (k.function) {
         case scene::TextureFunction::replace: o << "  c = t;\n"; break;
         case scene::TextureFunction::modulate: o << "  c = c * t;\n"; break;
-        case scene::TextureFunction::decal:
-          o << "  c = vec4(c.rgb * (1.0 - t.a) + t.rgb * t.a, c.a);\n";
-          break;
-        case scene::TextureFunction::add:
-          o << "  c = vec4(min(vec3(1.0), c.rgb + t.rgb), c.a * t.a);\n";
-          break;
+        case scene::TextureFunction::decal: o << "  c = vec4(c.rgb * (1.0 - t.a) + t.rgb * t.a, c.a);\n"; break;
+        case scene::TextureFunction::add: o << "  c = vec4(min(vec3(1.0), c.rgb + t.rgb), c.a * t.a);\n"; break;
       }
     }
     if (k.alpha_test) {
-      if (*k.alpha_test == scene::CompareOp::never) o << "  discard;\n";
+      if (*k.alpha_test == scene::CompareOp::never)
+        o << "  discard;\n";
       else if (const char* op = glsl_compare(*k.alpha_test))
         o << "  if (!(" << (k.alpha_clamp ? "clamp(c.a, 0.0, 1.0)" : "c.a") << " " << op << " u.misc.x)) discard;\n";
     }
@@ -241,14 +238,14 @@ ShaderSources generate_glsl(const ShaderKey& k) {
   return s;
 }
 
-std::vector<std::uint32_t> compile_glsl(const std::string& source, bool vertex_stage,
-                                        const std::string& name, std::string& error) {
+std::vector<std::uint32_t> compile_glsl(const std::string& source, bool vertex_stage, const std::string& name,
+                                        std::string& error) {
   static thread_local shaderc::Compiler compiler;
   shaderc::CompileOptions opt;
   opt.SetTargetEnvironment(shaderc_target_env_vulkan, shaderc_env_version_vulkan_1_1);
   opt.SetOptimizationLevel(shaderc_optimization_level_zero);
-  const auto r = compiler.CompileGlslToSpv(
-      source, vertex_stage ? shaderc_vertex_shader : shaderc_fragment_shader, name.c_str(), opt);
+  const auto r = compiler.CompileGlslToSpv(source, vertex_stage ? shaderc_vertex_shader : shaderc_fragment_shader,
+                                           name.c_str(), opt);
   if (r.GetCompilationStatus() != shaderc_compilation_status_success) {
     error = "shader " + name + " does not compile: " + r.GetErrorMessage();
     return {};

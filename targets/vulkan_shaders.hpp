@@ -73,11 +73,11 @@ struct DrawUniforms {
   float model[16];
   float normal_matrix[16];  // 3x3 in the upper-left of a mat4
   float eye[4];
-  float ka_alpha[4];   // material ambient rgb, material alpha
+  float ka_alpha[4];  // material ambient rgb, material alpha
   float kd[4];
-  float ks_n[4];       // specular rgb, shininess
-  float ambient[4];    // sum of the ambient lights
-  float misc[4];       // alpha-test reference, point size
+  float ks_n[4];     // specular rgb, shininess
+  float ambient[4];  // sum of the ambient lights
+  float misc[4];     // alpha-test reference, point size
   GpuLight lights[kMaxShaderLights];
 };
 // Bytes of DrawUniforms a draw with n lights uses.
@@ -89,7 +89,7 @@ struct ShaderSources {
 ShaderSources generate_glsl(const ShaderKey& key);
 
 // GLSL -> SPIR-V (Vulkan 1.1 environment). Empty result and `error` set on failure.
-std::vector<std::uint32_t> compile_glsl(const std::string& source, bool vertex_stage,
-                                        const std::string& name, std::string& error);
+std::vector<std::uint32_t> compile_glsl(const std::string& source, bool vertex_stage, const std::string& name,
+                                        std::string& error);
 
 }  // namespace rasterproof::targets::vk

@@ -15,9 +15,7 @@ VulkanTarget::~VulkanTarget() = default;
 std::string VulkanTarget::name() const { return "vulkan:" + impl_->info.name; }
 oracles::PrecisionProfile VulkanTarget::profile() const { return impl_->info.profile; }
 scene::FeatureSet VulkanTarget::supported_features() const { return impl_->info.features; }
-std::optional<std::string> VulkanTarget::unsupported(const scene::Scene& s) const {
-  return impl_->unsupported(s);
-}
+std::optional<std::string> VulkanTarget::unsupported(const scene::Scene& s) const { return impl_->unsupported(s); }
 const VulkanDeviceInfo& VulkanTarget::device_info() const { return impl_->info; }
 bool VulkanTarget::validation_enabled() const { return impl_->messenger != VK_NULL_HANDLE; }
 std::vector<std::string> VulkanTarget::validation_messages() const {

@@ -76,9 +76,7 @@ struct Ctx {
 };
 
 // The row's value of a state variable, or -1 (no row, or the variable is not in it).
-int forced(const Ctx& c, std::string_view var) {
-  return c.row ? (*c.row)[std::size_t(state_variable(var))] : -1;
-}
+int forced(const Ctx& c, std::string_view var) { return c.row ? (*c.row)[std::size_t(state_variable(var))] : -1; }
 // The row's value when it has one, else `otherwise`.
 bool forced_or(const Ctx& c, std::string_view var, bool otherwise) {
   const int v = forced(c, var);
@@ -111,7 +109,8 @@ void pick_target(Ctx& c, bool exact) {
   if (fb.depth == DepthFormat::d16) c.drawn.add(F::depth_d16);
   if (fb.depth == DepthFormat::d24) c.drawn.add(F::depth_d24);
   if (fb.depth == DepthFormat::d32f) c.drawn.add(F::depth_d32f);
-  if (forced_or(c, "stencil_buffer", one_in(c.rates.every_enum ? 2 : 4))) fb.stencil = true, c.drawn.add(F::stencil_buffer);
+  if (forced_or(c, "stencil_buffer", one_in(c.rates.every_enum ? 2 : 4)))
+    fb.stencil = true, c.drawn.add(F::stencil_buffer);
   fb.clear.color = rgba();
   fb.clear.depth = *rc::gen::element(1.0f, 0.5f, 0.0f, 0.75f);
   fb.clear.stencil = std::uint32_t(*rc::gen::element(0, 1, 255, 128));
@@ -151,8 +150,10 @@ void pick_target(Ctx& c, bool exact) {
     sc.width = std::uint32_t(in(1, int(fb.width - std::uint32_t(sc.x)) + 1));
     sc.height = std::uint32_t(in(1, int(fb.height - std::uint32_t(sc.y)) + 1));
     if (sc.x == 0 && sc.y == 0 && sc.width == fb.width && sc.height == fb.height) {
-      if (fb.width > 1) sc.width -= 1;
-      else sc.height -= 1;
+      if (fb.width > 1)
+        sc.width -= 1;
+      else
+        sc.height -= 1;
     }
     c.s.scissor = sc;
     c.drawn.add(F::scissor);
@@ -179,9 +180,12 @@ Window window_of(const Ctx& c, double margin) {
 Draw bare_draw(Ctx& c, Topology t) {
   Draw d;
   d.topology = t;
-  if (is_triangle(t)) c.drawn.add(F::triangles);
-  else if (is_line(t)) c.drawn.add(F::lines);
-  else c.drawn.add(F::points);
+  if (is_triangle(t))
+    c.drawn.add(F::triangles);
+  else if (is_line(t))
+    c.drawn.add(F::lines);
+  else
+    c.drawn.add(F::points);
   return d;
 }
 
@@ -377,9 +381,12 @@ std::vector<Draw> mesh_draws(Ctx& c, const Viewport& vp) {
       std::vector<std::uint32_t> idx;
       for (int yj = 0; yj < ny; ++yj)
         for (int xi = 0; xi < nx; ++xi) {
-          const std::uint32_t a = std::uint32_t(yj * (nx + 1) + xi), b = a + 1, e = a + std::uint32_t(nx + 1), f = e + 1;
-          if (one_in(2)) idx.insert(idx.end(), {a, b, f, a, f, e});
-          else idx.insert(idx.end(), {a, b, e, b, f, e});
+          const std::uint32_t a = std::uint32_t(yj * (nx + 1) + xi), b = a + 1, e = a + std::uint32_t(nx + 1),
+                              f = e + 1;
+          if (one_in(2))
+            idx.insert(idx.end(), {a, b, f, a, f, e});
+          else
+            idx.insert(idx.end(), {a, b, e, b, f, e});
         }
       index(c, d, std::move(idx));
       out.push_back(std::move(d));
@@ -398,8 +405,7 @@ std::vector<Draw> mesh_draws(Ctx& c, const Viewport& vp) {
       }
       if (indexed) {
         std::vector<std::uint32_t> idx;
-        for (int k = 0; k < n; ++k)
-          idx.insert(idx.end(), {0u, std::uint32_t(1 + k), std::uint32_t(1 + (k + 1) % rim)});
+        for (int k = 0; k < n; ++k) idx.insert(idx.end(), {0u, std::uint32_t(1 + k), std::uint32_t(1 + (k + 1) % rim)});
         index(c, d, std::move(idx));
       }
       out.push_back(std::move(d));
@@ -409,7 +415,8 @@ std::vector<Draw> mesh_draws(Ctx& c, const Viewport& vp) {
       const double x0 = grid(real_in(-2, W / 2)), y0 = grid(real_in(-2, H)), y1 = grid(real_in(-2, H + 2));
       const double step = real_in(0.5, std::max(1.0, W / 2));
       for (int k = 0; k < n + 2; ++k)
-        d.vertices.position.push_back(clip_at(grid(x0 + step * (k / 2) + (k % 2) * step * real_in(0, 1)), k % 2 ? y1 : y0, z, w, vp));
+        d.vertices.position.push_back(
+            clip_at(grid(x0 + step * (k / 2) + (k % 2) * step * real_in(0, 1)), k % 2 ? y1 : y0, z, w, vp));
       out.push_back(std::move(d));
     }
   }
@@ -424,8 +431,10 @@ std::vector<Draw> near_draws(Ctx& c, const Viewport& vp) {
   const int nd = in(1, c.o.max_draws + 1);
   for (int i = 0; i < nd; ++i) {
     Topology t = Topology::triangle_list;
-    if (c.o.lines_and_points && one_in(6)) t = Topology::line_list;
-    else if (one_in(5)) t = Topology::triangle_strip;
+    if (c.o.lines_and_points && one_in(6))
+      t = Topology::line_list;
+    else if (one_in(5))
+      t = Topology::triangle_strip;
     Draw d = bare_draw(c, t);
     const int n = in(1, c.o.max_triangles + 1);
     const std::size_t per = std::size_t(vertices_per_primitive(t));
@@ -439,7 +448,8 @@ std::vector<Draw> near_draws(Ctx& c, const Viewport& vp) {
       }
       switch (in(0, 3)) {
         case 0:  // in front of the eye, beyond the near plane: z < 0 < w
-          d.vertices.position.push_back(clip_at(px, py, -double(in(1, 129)) / 64.0, *rc::gen::element(1.0, 2.0, 0.5), vp));
+          d.vertices.position.push_back(
+              clip_at(px, py, -double(in(1, 129)) / 64.0, *rc::gen::element(1.0, 2.0, 0.5), vp));
           break;
         case 1: {  // on the eye plane: w = 0
           Vec4 v = clip_at(px, py, 0.5, 1, vp);
@@ -658,11 +668,12 @@ void pick_state(Ctx& c, Draw& d) {
     if (facing_matters) f.add(F::front_face_cw);  // (scene/features.cpp counts it only then)
   }
   if (const int v = forced(c, "interpolation"); v >= 0 ? v > 0 : one_in(n)) {
-    st.interpolation = v > 0 ? static_cast<Interpolation>(v)
-                             : *rc::gen::element(Interpolation::noperspective, Interpolation::flat);
+    st.interpolation =
+        v > 0 ? static_cast<Interpolation>(v) : *rc::gen::element(Interpolation::noperspective, Interpolation::flat);
     f.add(st.interpolation == Interpolation::flat ? F::flat_interpolation : F::noperspective);
   }
-  if (forced_or(c, "provoking_vertex", one_in(n))) st.provoking_vertex = ProvokingVertex::last, f.add(F::provoking_last);
+  if (forced_or(c, "provoking_vertex", one_in(n)))
+    st.provoking_vertex = ProvokingVertex::last, f.add(F::provoking_last);
 
   const bool has_depth = fb.depth != DepthFormat::none;
   const int depth_op = forced(c, "depth_test");
@@ -723,8 +734,7 @@ void pick_state(Ctx& c, Draw& d) {
     f.add(F::blend);
   }
   if (forced_or(c, "write_mask", one_in(2 * n))) {
-    st.write_mask = {bool(in(0, 2)), bool(in(0, 2)), bool(in(0, 2)),
-                     bool(in(0, 2))};
+    st.write_mask = {bool(in(0, 2)), bool(in(0, 2)), bool(in(0, 2)), bool(in(0, 2))};
     if (st.write_mask.all()) st.write_mask.g = false;
     f.add(F::write_mask);
   }
@@ -751,7 +761,8 @@ void pick_lights(Ctx& c) {
     l.direction = vec3_in(1);
     if (l.direction == Vec3{0, 0, 0}) l.direction = {0, 0, -1};
     if ((l.type == LightType::point || l.type == LightType::spot) && one_in(2))
-      l.attenuation = Vec3{*rc::gen::element(1.0f, 0.5f, 2.0f), *rc::gen::element(0.0f, 0.5f), *rc::gen::element(0.0f, 0.25f)};
+      l.attenuation =
+          Vec3{*rc::gen::element(1.0f, 0.5f, 2.0f), *rc::gen::element(0.0f, 0.5f), *rc::gen::element(0.0f, 0.25f)};
     if (l.type == LightType::spot) {
       l.exponent = *rc::gen::element(0.0f, 1.0f, 2.0f, 8.0f, 32.0f);
       l.cutoff_deg = *rc::gen::element(180.0f, 30.0f, 45.0f, 60.0f, 90.0f);
@@ -795,7 +806,9 @@ void light_draw(Ctx& c, Draw& d) {
   if (d.space == Space::clip && d.vertices.world_position.size() != nv)
     for (std::size_t k = 0; k < nv; ++k) d.vertices.world_position.push_back(vec3_in(2));
   f.add(F::lighting);
-  f.add(sh.model == ShadingModel::flat ? F::shading_flat : sh.model == ShadingModel::gouraud ? F::shading_gouraud : F::shading_phong);
+  f.add(sh.model == ShadingModel::flat      ? F::shading_flat
+        : sh.model == ShadingModel::gouraud ? F::shading_gouraud
+                                            : F::shading_phong);
   bool lit_by_direction = false;
   for (const Light& l : c.s.lights) {
     const F kinds[] = {F::light_ambient, F::light_directional, F::light_point, F::light_spot};
@@ -916,7 +929,8 @@ void texture_draw(Ctx& c, Draw& d) {
   f.add(F::texture);
   const F funcs[] = {F::texfunc_replace, F::texfunc_modulate, F::texfunc_decal, F::texfunc_add};
   f.add(funcs[static_cast<int>(b.function)]);
-  const F projs[] = {F::projector_uv, F::projector_planar, F::projector_cylindrical, F::projector_spherical, F::projector_cube};
+  const F projs[] = {F::projector_uv, F::projector_planar, F::projector_cylindrical, F::projector_spherical,
+                     F::projector_cube};
   f.add(projs[static_cast<int>(b.projector.type)]);
   const Texture& t = c.s.textures.at(b.texture);
   if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
@@ -954,8 +968,8 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
     c.row = &rows[o.pairs_row ? *o.pairs_row % rows.size() : std::size_t(in(0, int(rows.size())))];
   }
   const bool exact = dist == Distribution::subpixel_grid || dist == Distribution::pixel_centres ||
-                     dist == Distribution::snap_boundary || dist == Distribution::states || dist == Distribution::pairs ||
-                     dist == Distribution::shading || dist == Distribution::texturing ||
+                     dist == Distribution::snap_boundary || dist == Distribution::states ||
+                     dist == Distribution::pairs || dist == Distribution::shading || dist == Distribution::texturing ||
                      dist == Distribution::mesh || dist == Distribution::near_crossing || dist == Distribution::tiny;
   pick_target(c, exact);
   const Viewport vp = effective_viewport(s);
@@ -968,9 +982,7 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
     case Distribution::object_mesh: s.draws = object_draws(c); break;
     case Distribution::states:
     case Distribution::shading:
-    case Distribution::texturing:
-      s.draws = one_in(3) ? mesh_draws(c, vp) : point_draws(c, vp);
-      break;
+    case Distribution::texturing: s.draws = one_in(3) ? mesh_draws(c, vp) : point_draws(c, vp); break;
     case Distribution::pairs: {
       // The first draw takes the row's topology; the others are free.
       s.draws = {soup_draw(c, vp)};
@@ -1004,7 +1016,8 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
     for (Draw& d : s.draws) {
       with_row(d);
       const bool first = &d == &s.draws.front();
-      if (row && first ? texture > 0 : one_in(2) || (&d == &s.draws.back() && textured == 0)) texture_draw(c, d), ++textured;
+      if (row && first ? texture > 0 : one_in(2) || (&d == &s.draws.back() && textured == 0))
+        texture_draw(c, d), ++textured;
     }
     c.row = row;
   }
@@ -1096,9 +1109,8 @@ rc::Gen<GeneratedScene> gen_generated(Distribution d, SceneGenOptions o) {
       return g;
     });
   if (d == Distribution::mixture) return gen_mixture(mixture_distributions(), o);
-  return rc::gen::exec([d, o] {
-    return generate(d == Distribution::object_mesh && !o.object_space ? Distribution::mesh : d, o);
-  });
+  return rc::gen::exec(
+      [d, o] { return generate(d == Distribution::object_mesh && !o.object_space ? Distribution::mesh : d, o); });
 }
 
 rc::Gen<GeneratedScene> gen_mixture(std::vector<Distribution> from, SceneGenOptions o) {

@@ -42,7 +42,8 @@ Vec4 pick_clip_vertex(std::uint32_t W, std::uint32_t H) {
     px = *rc::gen::inRange(-2000, int(W) * 1000 + 2001) / 1000.0 + 0.0001 * *rc::gen::inRange(0, 10);
     py = *rc::gen::inRange(-2000, int(H) * 1000 + 2001) / 1000.0 + 0.0001 * *rc::gen::inRange(0, 10);
   }
-  double z = *rc::gen::element(0.25, 0.5, 0.75, 0.0, 1.0) + (*rc::gen::inRange(0, 4) == 0 ? *rc::gen::inRange(-300, 300) / 1000.0 : 0.0);
+  double z = *rc::gen::element(0.25, 0.5, 0.75, 0.0, 1.0) +
+             (*rc::gen::inRange(0, 4) == 0 ? *rc::gen::inRange(-300, 300) / 1000.0 : 0.0);
   Vec4 v = at_window(px, py, z, w, W, H);
   if (*rc::gen::inRange(0, 12) == 0) v[3] = -v[3] * 0.5f, v[2] = 0.1f;  // behind the eye
   return v;
@@ -76,7 +77,8 @@ void pick_lighting(Scene& s) {
     l.direction = pick_vec3(1);
     if (l.direction == Vec3{0, 0, 0}) l.direction = {0, 0, -1};
     if (*rc::gen::inRange(0, 3) == 0)
-      l.attenuation = Vec3{*rc::gen::element(1.0f, 0.5f, 2.0f), *rc::gen::element(0.0f, 0.5f), *rc::gen::element(0.0f, 0.25f)};
+      l.attenuation =
+          Vec3{*rc::gen::element(1.0f, 0.5f, 2.0f), *rc::gen::element(0.0f, 0.5f), *rc::gen::element(0.0f, 0.25f)};
     if (l.type == LightType::spot) {
       l.exponent = *rc::gen::element(0.0f, 1.0f, 2.0f, 8.0f, 32.0f);
       l.cutoff_deg = *rc::gen::element(180.0f, 30.0f, 45.0f, 60.0f, 90.0f);
@@ -118,10 +120,14 @@ Draw pick_draw(const Framebuffer& fb, const SceneGenOptions& o, bool camera, boo
   Draw d;
   const int kind = *rc::gen::inRange(0, 20);
   const int ntri = *rc::gen::inRange(1, o.max_triangles + 1);
-  if (o.lines_and_points && kind == 0) d.topology = Topology::point_list;
-  else if (o.lines_and_points && kind == 1) d.topology = *rc::gen::element(Topology::line_list, Topology::line_strip);
-  else if (kind < 5) d.topology = *rc::gen::element(Topology::triangle_strip, Topology::triangle_fan);
-  else d.topology = Topology::triangle_list;
+  if (o.lines_and_points && kind == 0)
+    d.topology = Topology::point_list;
+  else if (o.lines_and_points && kind == 1)
+    d.topology = *rc::gen::element(Topology::line_list, Topology::line_strip);
+  else if (kind < 5)
+    d.topology = *rc::gen::element(Topology::triangle_strip, Topology::triangle_fan);
+  else
+    d.topology = Topology::triangle_list;
   const bool object = o.object_space && camera && *rc::gen::inRange(0, 4) == 0;
   std::size_t nv = 0;
   switch (d.topology) {

@@ -46,11 +46,11 @@ namespace rasterproof::fuzz {
 struct SceneGenOptions {
   std::uint32_t max_size = 32;  // framebuffer width/height, pixels
   int max_draws = 4;
-  int max_triangles = 4;        // per draw
+  int max_triangles = 4;  // per draw
   bool lines_and_points = true;
   bool object_space = true;
-  bool lighting = true;         // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
-  bool texturing = true;        // textures, samplers, textured draws (texture envelope)
+  bool lighting = true;   // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
+  bool texturing = true;  // textures, samplers, textured draws (texture envelope)
   // The `pairs` distribution's covering-array row (fuzz/generators/state_space.hpp, taken modulo
   // the number of rows); unset: a row drawn at random.
   std::optional<std::size_t> pairs_row;
@@ -95,13 +95,13 @@ std::string_view distribution_name(Distribution d);
 std::optional<Distribution> distribution_by_name(std::string_view name);
 
 // Defining bounds of the distributions (the generator test checks them).
-inline constexpr int kSubpixelBits = 8;           // the profiles' subPixelPrecisionBits
-inline constexpr double kSliverMinAspect = 12;    // longest edge / height, window space
-inline constexpr double kHugeMinNdc = 8;          // |x/w| or |y/w| of the far vertex
+inline constexpr int kSubpixelBits = 8;         // the profiles' subPixelPrecisionBits
+inline constexpr double kSliverMinAspect = 12;  // longest edge / height, window space
+inline constexpr double kHugeMinNdc = 8;        // |x/w| or |y/w| of the far vertex
 
 struct GeneratedScene {
   scene::Scene scene;
-  scene::FeatureSet drawn;  // the features the generator chose (== scene::features(scene))
+  scene::FeatureSet drawn;                            // the features the generator chose (== scene::features(scene))
   Distribution distribution = Distribution::mixture;  // the one that drew it (never mixture)
 };
 

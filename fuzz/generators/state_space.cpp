@@ -15,29 +15,57 @@ constexpr std::uint32_t all_but_first(std::size_t n) { return ((1u << n) - 1) & 
 
 // Indices of the variables (the order of kVariables).
 enum Var : int {
-  color_format, depth_format, stencil_buffer, viewport, scissor,
-  topology, polygon_mode, cull, front_face, provoking_vertex, interpolation,
-  depth_test, depth_write, depth_bias, depth_clamp, stencil_pass_op, alpha_test, blend_op, write_mask,
-  vertex_color, shading, reflection, light, texture, projector, address, filter, mip, texture_format,
+  color_format,
+  depth_format,
+  stencil_buffer,
+  viewport,
+  scissor,
+  topology,
+  polygon_mode,
+  cull,
+  front_face,
+  provoking_vertex,
+  interpolation,
+  depth_test,
+  depth_write,
+  depth_bias,
+  depth_clamp,
+  stencil_pass_op,
+  alpha_test,
+  blend_op,
+  write_mask,
+  vertex_color,
+  shading,
+  reflection,
+  light,
+  texture,
+  projector,
+  address,
+  filter,
+  mip,
+  texture_format,
   kVarCount
 };
 
-const std::vector<std::string_view> kCompare = {"never", "less", "equal", "less_or_equal", "greater",
-                                                "not_equal", "greater_or_equal", "always"};
-const std::vector<std::string_view> kOffCompare = {"off", "never", "less", "equal", "less_or_equal", "greater",
-                                                   "not_equal", "greater_or_equal", "always"};
+const std::vector<std::string_view> kCompare = {
+    "never", "less", "equal", "less_or_equal", "greater", "not_equal", "greater_or_equal", "always"};
+const std::vector<std::string_view> kOffCompare = {
+    "off", "never", "less", "equal", "less_or_equal", "greater", "not_equal", "greater_or_equal", "always"};
 constexpr std::uint32_t kTriangles = bit(3) | bit(4) | bit(5);  // triangle list, strip, fan
 
 std::vector<StateVariable> make_variables() {
   std::vector<StateVariable> v(kVarCount);
   const auto set = [&](Var i, std::string_view name, std::vector<std::string_view> values, int parent = -1,
-                       std::uint32_t parent_values = 0) { v[i] = {name, std::move(values), parent, parent_values}; };
+                       std::uint32_t parent_values = 0) {
+    v[i] = {name, std::move(values), parent, parent_values};
+  };
   set(color_format, "color_format", {"rgba8", "rgba32f"});
   set(depth_format, "depth_format", {"none", "d16", "d24", "d32f"});
   set(stencil_buffer, "stencil_buffer", {"off", "on"});
   set(viewport, "viewport", {"full", "custom"});
   set(scissor, "scissor", {"off", "on"});
-  set(topology, "topology", {"point_list", "line_list", "line_strip", "triangle_list", "triangle_strip", "triangle_fan"});
+  set(topology, "topology",
+      {"point_list", "line_list", "line_strip", "triangle_list", "triangle_strip", "triangle_fan"});
   set(polygon_mode, "polygon_mode", {"fill", "line", "point"}, topology, kTriangles);
   set(cull, "cull", {"none", "front", "back", "front_and_back"}, topology, kTriangles);
   set(front_face, "front_face", {"ccw", "cw"}, topology, kTriangles);

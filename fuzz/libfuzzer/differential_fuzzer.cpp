@@ -149,8 +149,8 @@ void write_corpus(const std::filesystem::path& dir) {
       const int mutations = seed > kCorpusSeeds ? kCorpusMutations : 0;
       char prefix[8];
       std::snprintf(prefix, sizeof prefix, "%02zu-", e);
-      const std::filesystem::path p = dir / (prefix + c.table[e] + "-seed" + std::to_string(seed) +
-                                             (mutations ? "-mutated" : ""));
+      const std::filesystem::path p =
+          dir / (prefix + c.table[e] + "-seed" + std::to_string(seed) + (mutations ? "-mutated" : ""));
       std::ofstream out(p, std::ios::binary);
       out << encode(seed, e, mutations);
       if (!out) die("cannot write " + p.string());
@@ -165,7 +165,7 @@ struct Mutation {
 };
 constexpr int kMutationOps = 10;
 
-constexpr float kConstants[] = {0.0f, 1.0f, -1.0f, 0.5f, -0.5f, 0.25f, 2.0f, -2.0f,
+constexpr float kConstants[] = {0.0f,    1.0f,     -1.0f,   0.5f,  -0.5f,       0.25f,      2.0f, -2.0f,
                                 0x1p-8f, -0x1p-8f, 0x1p-9f, 1e-7f, 0.99999994f, 1.0000001f, 3.0f, 64.0f};
 
 bool set_if_finite(float& x, double v) {
@@ -250,7 +250,8 @@ Case decode(const std::uint8_t* data, std::size_t size) {
   k.scene = rp::fuzz::campaign_scene(k.seed, k.dist);
   if (std::vector<scene::Diagnostic> v = scene::validate(k.scene); !v.empty()) {
     std::cerr << "differential_fuzzer: the generator made an invalid scene (distribution " << k.dist << ", seed "
-              << k.seed << "): " << v.front().str() << "\n" << scene::to_json_string(k.scene, -1);
+              << k.seed << "): " << v.front().str() << "\n"
+              << scene::to_json_string(k.scene, -1);
     std::abort();
   }
 
@@ -295,11 +296,10 @@ Case decode(const std::uint8_t* data, std::size_t size) {
   for (const std::string& f : c.inject) inject += " --inject " + f;
   std::ostream& e = std::cerr;
   e << "differential_fuzzer: a " << rp::reports::to_string(r.status) << " no known failure explains, target "
-    << c.target_spec << (inject.empty() ? "" : " (" + inject.substr(1) + ")") << ", profile " << c.profile_name
-    << "\n";
+    << c.target_spec << (inject.empty() ? "" : " (" + inject.substr(1) + ")") << ", profile " << c.profile_name << "\n";
   e << "signature: " << rp::reports::signature(r) << "\n";
-  e << "case: distribution " << k.dist << " (table entry " << k.entry << "), seed " << k.seed << ", "
-    << k.mutations << " byte-directed mutation(s) applied\n";
+  e << "case: distribution " << k.dist << " (table entry " << k.entry << "), seed " << k.seed << ", " << k.mutations
+    << " byte-directed mutation(s) applied\n";
   if (!r.message.empty()) e << "message: " << r.message << "\n";
   if (r.status == rp::reports::Status::fail)
     e << "pixels: " << r.exact << " exact, " << r.permitted << " permitted, " << r.violation << " violation(s)\n";
@@ -309,8 +309,8 @@ Case decode(const std::uint8_t* data, std::size_t size) {
   e << "reproduce: save the scene below as scene.json, then\n"
     << "  rasterproof check scene.json --target " << c.target_spec << inject << " --profile " << c.profile_name << "\n";
   if (k.mutations == 0)
-    e << "  or: rasterproof fuzz --target " << c.target_spec << inject << " --profile " << c.profile_name
-      << " --dist " << k.dist << " --seed " << k.seed << " --cases 1 --out DIR\n";
+    e << "  or: rasterproof fuzz --target " << c.target_spec << inject << " --profile " << c.profile_name << " --dist "
+      << k.dist << " --seed " << k.seed << " --cases 1 --out DIR\n";
   e << "scene:\n" << scene::to_json_string(k.scene, -1);
   e.flush();
   std::abort();
@@ -367,14 +367,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     r = rp::gate::run_scene(*c.target, c.profile, "libfuzzer", k.scene);
   } catch (const std::exception& e) {
     std::cerr << "differential_fuzzer: exception: " << e.what() << " (distribution " << k.dist << ", seed " << k.seed
-              << ")\nscene:\n" << scene::to_json_string(k.scene, -1);
+              << ")\nscene:\n"
+              << scene::to_json_string(k.scene, -1);
     std::abort();
   }
   using rp::reports::Status;
   if (c.verbose)
-    std::cerr << "case: distribution " << k.dist << ", seed " << k.seed << ", " << k.mutations << " mutation(s): "
-              << rp::reports::to_string(r.status) << (r.explained_by.empty() ? "" : " (known: " + r.explained_by + ")")
-              << "\n";
+    std::cerr << "case: distribution " << k.dist << ", seed " << k.seed << ", " << k.mutations
+              << " mutation(s): " << rp::reports::to_string(r.status)
+              << (r.explained_by.empty() ? "" : " (known: " + r.explained_by + ")") << "\n";
   if (r.status == Status::pass || r.status == Status::skip) return 0;
   if (r.status == Status::fail && !r.explained_by.empty()) return 0;
   report(k, r);  // an unexplained Fail; a Crash or Timeout is a new failure too, as in campaigns

@@ -55,12 +55,12 @@ void check(std::string_view text) {
   const std::string written = scene::to_json_string(s);
   scene::LoadResult back = scene::parse_scene(written);
   if (!back.ok())
-    fail("the written scene does not parse again", text, "written:\n" + written + "\nerrors:\n" + diagnostics(back.errors));
+    fail("the written scene does not parse again", text,
+         "written:\n" + written + "\nerrors:\n" + diagnostics(back.errors));
   if (!scene::bit_equal(s, *back.scene))
     fail("the written scene parses to a different scene", text, "written:\n" + written);
   if (const std::string again = scene::to_json_string(*back.scene); again != written)
-    fail("writing the round-tripped scene gives different text", text,
-         "first:\n" + written + "\nsecond:\n" + again);
+    fail("writing the round-tripped scene gives different text", text, "first:\n" + written + "\nsecond:\n" + again);
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ bool same_pixel(const oracles::FastPixel& a, const oracles::FastPixel& b) {
   if (a.single != b.single || !a.same_bookkeeping(b)) return false;
   if (!a.single && a.pending() == 0) return true;  // evaluate() decides it: the history is not used
   for (int k = 0; k < 4; ++k)
-    if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) || !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
+    if (!same_bits(a.clo[std::size_t(k)], b.clo[std::size_t(k)]) ||
+        !same_bits(a.chi[std::size_t(k)], b.chi[std::size_t(k)]))
       return false;
   return same_bits(a.zlo, b.zlo) && same_bits(a.zhi, b.zhi);
 }
@@ -83,8 +84,9 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
       for (std::size_t i = 0; i < band.size() && i < other.size(); ++i)
         if (!same_pixel(band[i], other[i]) && n.differ++ == 0)
           ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << i % std::size_t(W) << ","
-                        << std::size_t(y0) + i / std::size_t(W) << "): the AVX2 kernel's history differs from the baseline's ("
-                        << describe(other[i]) << " against " << describe(band[i]) << ")";
+                        << std::size_t(y0) + i / std::size_t(W)
+                        << "): the AVX2 kernel's history differs from the baseline's (" << describe(other[i])
+                        << " against " << describe(band[i]) << ")";
     }
     for (std::int32_t y = y0; y < std::min(H, y0 + oracles::kEnvelopeTile); ++y)
       for (std::int32_t x = 0; x < W; ++x) {
@@ -106,13 +108,13 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
           bool in = false;
           for (const auto& st : e.states) in = in || contained(h, st);
           if (!in && n.outside++ == 0)
-            ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y << ") " << which
-                          << " " << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", "
-                          << e.color[0].hi << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
+            ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y << ") " << which << " "
+                          << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", " << e.color[0].hi
+                          << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
         };
         if (f.single) check(f, "fast history");
         for (int h = 0; h < nh; ++h)
-          check(*hist[h], pending == 2 ? "history with one of two pending MAY fragments alone"
+          check(*hist[h], pending == 2    ? "history with one of two pending MAY fragments alone"
                           : hist[h] == &f ? "history without the pending MAY fragment"
                                           : "history with the pending MAY fragment");
       }

@@ -41,7 +41,8 @@ Win window(const Scene& s, const Vec4& p) {
 // The vertices of each primitive of a draw (indices resolved).
 std::vector<std::vector<Vec4>> primitives(const Draw& d) {
   std::vector<std::uint32_t> refs;
-  if (d.indices) refs = *d.indices;
+  if (d.indices)
+    refs = *d.indices;
   else
     for (std::uint32_t k = 0; k < d.vertices.position.size(); ++k) refs.push_back(k);
   std::vector<std::vector<Vec4>> out;
@@ -104,11 +105,13 @@ std::string defining_property(const GeneratedScene& g) {
       switch (g.distribution) {
         case fuzz::Distribution::subpixel_grid:
           for (const Win& v : w)
-            if (!multiple_of(v.x, 1.0 / 256) || !multiple_of(v.y, 1.0 / 256)) return fail(at + "vertex off the 2^-8 grid");
+            if (!multiple_of(v.x, 1.0 / 256) || !multiple_of(v.y, 1.0 / 256))
+              return fail(at + "vertex off the 2^-8 grid");
           break;
         case fuzz::Distribution::pixel_centres:
           for (const Win& v : w)
-            if (!multiple_of(v.x - 0.5, 1) || !multiple_of(v.y - 0.5, 1)) return fail(at + "vertex off the pixel centres");
+            if (!multiple_of(v.x - 0.5, 1) || !multiple_of(v.y - 0.5, 1))
+              return fail(at + "vertex off the pixel centres");
           break;
         case fuzz::Distribution::snap_boundary:
           for (const Win& v : w)
@@ -131,13 +134,15 @@ std::string defining_property(const GeneratedScene& g) {
         case fuzz::Distribution::huge: {
           bool far = false;
           for (const Vec4& p : prim)
-            far = far || std::fabs(double(p[0]) / double(p[3])) >= kHugeMinNdc || std::fabs(double(p[1]) / double(p[3])) >= kHugeMinNdc;
+            far = far || std::fabs(double(p[0]) / double(p[3])) >= kHugeMinNdc ||
+                  std::fabs(double(p[1]) / double(p[3])) >= kHugeMinNdc;
           if (!far) return fail(at + "no far vertex");
           break;
         }
         case fuzz::Distribution::tiny: {
           double x0 = 1e30, x1 = -1e30, y0 = 1e30, y1 = -1e30;
-          for (const Win& v : w) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+          for (const Win& v : w)
+            x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
           if (w.size() != 3 || x1 - x0 >= 1 || y1 - y0 >= 1) return fail(at + "triangle not sub-pixel");
           break;
         }
@@ -152,7 +157,8 @@ std::string defining_property(const GeneratedScene& g) {
       }
     }
     if (g.distribution == fuzz::Distribution::mesh && !shared) return fail(at + "no edge shared by two triangles");
-    if (g.distribution == fuzz::Distribution::near_crossing && !crossing) return fail(at + "no vertex with z < 0 or w <= 0");
+    if (g.distribution == fuzz::Distribution::near_crossing && !crossing)
+      return fail(at + "no vertex with z < 0 or w <= 0");
     if (g.distribution == fuzz::Distribution::object_mesh &&
         (d.space != Space::object || !d.indices || d.vertices.normal.empty() || d.vertices.uv.empty()))
       return fail(at + "not an indexed object-space mesh with normals and uv");
@@ -215,11 +221,16 @@ INSTANTIATE_TEST_SUITE_P(All, DistributionTest, ::testing::ValuesIn(all_distribu
 // The defining-property checks can fail: scenes of one distribution checked as another's.
 TEST(Distributions, DefiningPropertiesDistinguish) {
   const std::pair<Distribution, Distribution> mislabelled[] = {
-      {Distribution::uniform, Distribution::subpixel_grid}, {Distribution::subpixel_grid, Distribution::snap_boundary},
-      {Distribution::snap_boundary, Distribution::subpixel_grid}, {Distribution::subpixel_grid, Distribution::pixel_centres},
-      {Distribution::uniform, Distribution::slivers},       {Distribution::uniform, Distribution::huge},
-      {Distribution::uniform, Distribution::tiny},          {Distribution::uniform, Distribution::near_crossing},
-      {Distribution::slivers, Distribution::mesh},          {Distribution::uniform, Distribution::object_mesh}};
+      {Distribution::uniform, Distribution::subpixel_grid},
+      {Distribution::subpixel_grid, Distribution::snap_boundary},
+      {Distribution::snap_boundary, Distribution::subpixel_grid},
+      {Distribution::subpixel_grid, Distribution::pixel_centres},
+      {Distribution::uniform, Distribution::slivers},
+      {Distribution::uniform, Distribution::huge},
+      {Distribution::uniform, Distribution::tiny},
+      {Distribution::uniform, Distribution::near_crossing},
+      {Distribution::slivers, Distribution::mesh},
+      {Distribution::uniform, Distribution::object_mesh}};
   for (const auto& [drawn, checked] : mislabelled) {
     int caught = 0;
     for (std::uint64_t seed = 1; seed <= 100; ++seed) {
@@ -252,7 +263,8 @@ TEST(Distributions, ClassicIsTheOriginalGenerator) {
 TEST(Distributions, EveryEnumValueOccurs) {
   std::map<std::string, std::set<int>> seen;
   auto see = [&](const char* what, auto v) { seen[what].insert(static_cast<int>(v)); };
-  for (Distribution dist : {Distribution::states, Distribution::shading, Distribution::texturing, Distribution::object_mesh}) {
+  for (Distribution dist :
+       {Distribution::states, Distribution::shading, Distribution::texturing, Distribution::object_mesh}) {
     for (std::uint64_t seed = 1; seed <= 1500; ++seed) {
       const Scene s = sample_scene(seed, dist);
       see("ColorFormat", s.framebuffer.color);
@@ -304,14 +316,12 @@ TEST(Distributions, EveryEnumValueOccurs) {
     }
   }
   const std::map<std::string, std::size_t> expected = {
-      {"ColorFormat", 2},   {"DepthFormat", 4},   {"LightType", 4},      {"TextureFormat", 2},
-      {"MipmapSource", 3},  {"Axis", 3},          {"TextureSource", 4},  {"AddressMode", 5},
-      {"Filter", 2},        {"MipMode", 3},       {"View", 2},           {"Projection", 3},
-      {"Topology", 6},      {"Space", 2},         {"CullMode", 4},       {"FrontFace", 2},
-      {"PolygonMode", 3},   {"ProvokingVertex", 2}, {"Interpolation", 3}, {"CompareOp", 8},
-      {"StencilOp", 8},     {"BlendFactor", 15},  {"BlendOp", 5},        {"ShadingModel", 4},
-      {"Reflection", 3},    {"NormalSource", 2},  {"TextureFunction", 4}, {"ProjectorType", 5},
-      {"ProjectorInput", 2}};
+      {"ColorFormat", 2},  {"DepthFormat", 4},     {"LightType", 4},       {"TextureFormat", 2}, {"MipmapSource", 3},
+      {"Axis", 3},         {"TextureSource", 4},   {"AddressMode", 5},     {"Filter", 2},        {"MipMode", 3},
+      {"View", 2},         {"Projection", 3},      {"Topology", 6},        {"Space", 2},         {"CullMode", 4},
+      {"FrontFace", 2},    {"PolygonMode", 3},     {"ProvokingVertex", 2}, {"Interpolation", 3}, {"CompareOp", 8},
+      {"StencilOp", 8},    {"BlendFactor", 15},    {"BlendOp", 5},         {"ShadingModel", 4},  {"Reflection", 3},
+      {"NormalSource", 2}, {"TextureFunction", 4}, {"ProjectorType", 5},   {"ProjectorInput", 2}};
   for (const auto& [what, count] : expected) EXPECT_EQ(seen[what].size(), count) << what;
 }
 
@@ -345,7 +355,8 @@ TEST(Distributions, ShrinkingReducesAFailingScene) {
     bool failed_once = false;
     const auto fails = [](const Scene& s) { return primitive_total(s) > 1; };
     rc::detail::TestMetadata meta;
-    meta.description = std::string("shrinks ") + std::string(distribution_name(dist));  // no id: not listed for reproduction
+    meta.description =
+        std::string("shrinks ") + std::string(distribution_name(dist));  // no id: not listed for reproduction
     // A fixed seed: RapidCheck minimises its choices, not this size, so from some first cases
     // (a mixture shrinking to another distribution, a strip shrinking to a list) the size can
     // grow; these seeds' runs are the recorded behaviour.

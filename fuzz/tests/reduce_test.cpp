@@ -33,11 +33,14 @@ TEST(Reduce, KeepsTheFailureAndTestsOnlyValidScenes) {
   const scene::Scene s = failing_scene(seed);
   std::size_t invalid = 0, calls = 0;
   ReduceStats st;
-  const scene::Scene r = reduce_scene(s, [&](const scene::Scene& c) {
-    ++calls;
-    invalid += scene::validate(c).empty() ? 0 : 1;
-    return has_right_vertex(c);
-  }, {}, &st);
+  const scene::Scene r = reduce_scene(
+      s,
+      [&](const scene::Scene& c) {
+        ++calls;
+        invalid += scene::validate(c).empty() ? 0 : 1;
+        return has_right_vertex(c);
+      },
+      {}, &st);
   EXPECT_EQ(invalid, 0u);
   EXPECT_EQ(calls, st.tests);
   EXPECT_TRUE(has_right_vertex(r));
@@ -70,7 +73,8 @@ TEST(Reduce, NeverAcceptsWhatNoLongerFails) {
   std::uint64_t seed = 0;
   const scene::Scene s = failing_scene(seed);
   ReduceStats st;
-  const scene::Scene r = reduce_scene(s, [](const scene::Scene&) { return false; }, {}, &st);
+  const scene::Scene r = reduce_scene(
+      s, [](const scene::Scene&) { return false; }, {}, &st);
   EXPECT_EQ(st.accepted, 0u);
   EXPECT_TRUE(r == s);
 }

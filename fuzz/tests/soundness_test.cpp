@@ -77,8 +77,8 @@ bool same_failure(const scene::Scene& s, const Signature& sig) {
 // Shrinks a failing scene with the campaigns' reducer (fuzz/reduce.hpp): the generator's shrink
 // tree, then scene-level delta debugging, while the failure stays the same.
 scene::Scene shrink_violation(std::uint64_t seed, Distribution d, const Signature& sig) {
-  scene::Scene s = reduce_generated(gen_for(d)(rc::Random(seed), 50),
-                                    [&](const scene::Scene& t) { return same_failure(t, sig); });
+  scene::Scene s =
+      reduce_generated(gen_for(d)(rc::Random(seed), 50), [&](const scene::Scene& t) { return same_failure(t, sig); });
   s.name = "soundness-" + std::string(distribution_name(d)) + "-" + std::to_string(seed);
   return s;
 }
@@ -88,7 +88,8 @@ class Soundness : public ::testing::TestWithParam<Distribution> {};
 TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
   const Distribution dist = GetParam();
   if (has_open_finding(dist) && !std::getenv("RASTERPROOF_SOUNDNESS_ALL"))
-    GTEST_SKIP() << distribution_name(dist) << " has open oracle findings (docs/properties.md, \"Known open findings\"); "
+    GTEST_SKIP() << distribution_name(dist)
+                 << " has open oracle findings (docs/properties.md, \"Known open findings\"); "
                  << "RASTERPROOF_SOUNDNESS_ALL=1 runs it";
   const int n = cases_for(dist);
   const auto t0 = std::chrono::steady_clock::now();
@@ -107,11 +108,10 @@ TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
         where = std::string(dir) + "/" + std::string(distribution_name(dist)) + "-" + std::to_string(seed) + ".json";
         std::ofstream(where) << scene::to_json_string(shrink_violation(seed, dist, {v.profile, x.reason})) << "\n";
       }
-      ADD_FAILURE() << distribution_name(dist) << " seed " << seed << " (drawn by "
-                    << distribution_name(g.distribution) << ") profile " << v.profile << ": " << v.violation
-                    << " violations, first (" << x.x << "," << x.y << ") " << oracles::reason_name(x.reason)
-                    << " draw " << x.draw << " prim " << x.primitive << ": " << x.bound
-                    << (where.empty() ? "" : "\n  shrunk scene: " + where) << "\n"
+      ADD_FAILURE() << distribution_name(dist) << " seed " << seed << " (drawn by " << distribution_name(g.distribution)
+                    << ") profile " << v.profile << ": " << v.violation << " violations, first (" << x.x << "," << x.y
+                    << ") " << oracles::reason_name(x.reason) << " draw " << x.draw << " prim " << x.primitive << ": "
+                    << x.bound << (where.empty() ? "" : "\n  shrunk scene: " + where) << "\n"
                     << scene::to_json_string(g.scene);
     }
   }
@@ -125,7 +125,8 @@ TEST_P(Soundness, CleanReferenceIsNeverAViolation) {
 // oracle's regression set (goldens/regressions/oracle-soundness) does not hold: they stay clean.
 TEST(RecordedScenes, StayClean) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/regressions/fuzz-findings")) {
+  for (const auto& e : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) +
+                                                           "/goldens/regressions/fuzz-findings")) {
     if (e.path().extension() != ".json" || e.path().filename() == "manifest.json") continue;
     const auto r = scene::load_scene_file(e.path());
     ASSERT_TRUE(r.ok()) << e.path();

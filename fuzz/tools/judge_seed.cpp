@@ -5,8 +5,8 @@
 // --quiet a count of the seeds violated per profile (a fault's kill rate). A campaign / debugging
 // aid: a failing seed of the property suites reproduces here.
 #include <cstdlib>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,16 +29,18 @@ int main(int argc, char** argv) {
   bool inject = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--json") json = true;
-    else if (a == "--profile" && i + 1 < argc) profiles = {argv[++i]};
+    if (a == "--json")
+      json = true;
+    else if (a == "--profile" && i + 1 < argc)
+      profiles = {argv[++i]};
     else if (a == "--dist" && i + 1 < argc) {
       dist = fuzz::distribution_by_name(argv[++i]);
       if (!dist) {
         std::cerr << "unknown distribution " << argv[i] << "\n";
         return 2;
       }
-    }
-    else if (a == "--pixel" && i + 2 < argc) px = std::atoi(argv[++i]), py = std::atoi(argv[++i]);
+    } else if (a == "--pixel" && i + 2 < argc)
+      px = std::atoi(argv[++i]), py = std::atoi(argv[++i]);
     else if (a == "--range" && i + 2 < argc) {
       const std::uint64_t a0 = std::strtoull(argv[i + 1], nullptr, 10), a1 = std::strtoull(argv[i + 2], nullptr, 10);
       for (std::uint64_t k = a0; k <= a1; ++k) seeds.push_back(k);
@@ -51,9 +53,12 @@ int main(int argc, char** argv) {
       }
       faulty.faults.add(*f);
       inject = true;
-    } else if (a == "--quiet") quiet = true;
-    else if (a == "--scene" && i + 1 < argc) files.push_back(argv[++i]), seeds.push_back(0);
-    else seeds.push_back(std::strtoull(argv[i], nullptr, 10));
+    } else if (a == "--quiet")
+      quiet = true;
+    else if (a == "--scene" && i + 1 < argc)
+      files.push_back(argv[++i]), seeds.push_back(0);
+    else
+      seeds.push_back(std::strtoull(argv[i], nullptr, 10));
   }
   int bad = 0;
   std::vector<int> violated(profiles.size(), 0);
@@ -85,8 +90,8 @@ int main(int argc, char** argv) {
       if (!quiet || v.violation) std::cout << "seed " << seed << " " << pn << ": " << v.violation << " violations\n";
       for (std::size_t k = 0; k < v.violations.size() && k < 8; ++k) {
         const auto& x = v.violations[k];
-        std::cout << "  (" << x.x << "," << x.y << ") " << oracles::reason_name(x.reason) << " draw "
-                  << x.draw << " prim " << x.primitive << ": " << x.bound << "\n";
+        std::cout << "  (" << x.x << "," << x.y << ") " << oracles::reason_name(x.reason) << " draw " << x.draw
+                  << " prim " << x.primitive << ": " << x.bound << "\n";
       }
       bad += v.violation != 0;
       if (px >= 0) {
@@ -97,21 +102,21 @@ int main(int argc, char** argv) {
           const oracles::Prim& t = o.prims()[i];
           oracles::CoverageStats cs;
           const auto sv = oracles::classify(t, px, py, p, cs);
-          std::cout << "  prim#" << i << " draw " << t.draw << " prim " << t.prim << " piece " << t.piece
-                    << " cover " << int(sv.cover) << " und " << int(sv.undecided_edges) << " bbox ["
-                    << t.bbox.x0 << "," << t.bbox.y0 << "," << t.bbox.x1 << "," << t.bbox.y1 << ")\n";
+          std::cout << "  prim#" << i << " draw " << t.draw << " prim " << t.prim << " piece " << t.piece << " cover "
+                    << int(sv.cover) << " und " << int(sv.undecided_edges) << " bbox [" << t.bbox.x0 << "," << t.bbox.y0
+                    << "," << t.bbox.x1 << "," << t.bbox.y1 << ")\n";
           if (sv.cover != oracles::Cover::must_not) {
             const auto c = o.fragment_color(int(i), px, py);
             std::cout << "     colour";
             for (const auto& ci : c) std::cout << " [" << ci.lo << "," << ci.hi << "]";
             const auto z = o.fragment_depth(int(i), px, py);
             std::cout << " depth [" << z.lo << "," << z.hi << "] bias [" << t.depth_bias.lo << "," << t.depth_bias.hi
-                      << "] z0 [" << t.v[0].z.lo << "," << t.v[0].z.hi << "] z1 [" << t.v[1].z.lo << ","
-                      << t.v[1].z.hi << "] z2 [" << t.v[2].z.lo << "," << t.v[2].z.hi << "]\n";
+                      << "] z0 [" << t.v[0].z.lo << "," << t.v[0].z.hi << "] z1 [" << t.v[1].z.lo << "," << t.v[1].z.hi
+                      << "] z2 [" << t.v[2].z.lo << "," << t.v[2].z.hi << "]\n";
           }
           for (const auto& sv2 : t.v)
-            std::cout << "     col [" << sv2.color[0].lo << "," << sv2.color[0].hi << "] x [" << sv2.xlo / 256.0 << "," << sv2.xhi / 256.0 << "] y [" << sv2.ylo / 256.0
-                      << "," << sv2.yhi / 256.0 << "]\n";
+            std::cout << "     col [" << sv2.color[0].lo << "," << sv2.color[0].hi << "] x [" << sv2.xlo / 256.0 << ","
+                      << sv2.xhi / 256.0 << "] y [" << sv2.ylo / 256.0 << "," << sv2.yhi / 256.0 << "]\n";
         }
         const auto e = o.evaluate(px, py);
         std::cout << "  env r [" << e.color[0].lo << "," << e.color[0].hi << "] states " << e.states.size() << "\n";

@@ -52,7 +52,7 @@ scene::Scene fullscreen_1080p() {
   s.framebuffer.width = 1920, s.framebuffer.height = 1080;
   scene::Draw d;
   d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}, {-1, 1, 0.5f, 1},
-                         {-1, 1, 0.5f, 1}, {1, -1, 0.5f, 1}, {1, 1, 0.5f, 1}};
+                         {-1, 1, 0.5f, 1},  {1, -1, 0.5f, 1}, {1, 1, 0.5f, 1}};
   d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}, {0, 1, 0, 1}, {1, 1, 0, 1}};
   s.draws.push_back(d);
   return s;
@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   // (envelope.hpp, KernelIsa), to compare the two.
   if (const char* isa = std::getenv("RASTERPROOF_KERNEL_ISA"); isa && std::string(isa) == "baseline")
     oracles::set_kernel_isa(oracles::KernelIsa::baseline);
-  benchmark::AddCustomContext("fast_pass_kernel", oracles::kernel_isa() == oracles::KernelIsa::avx2 ? "avx2" : "baseline");
+  benchmark::AddCustomContext("fast_pass_kernel",
+                              oracles::kernel_isa() == oracles::KernelIsa::avx2 ? "avx2" : "baseline");
   benchmark::Initialize(&argc, argv);
   register_all();
   benchmark::RunSpecifiedBenchmarks();

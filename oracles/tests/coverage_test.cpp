@@ -6,9 +6,9 @@
 #include "oracles/exact.hpp"
 #include "oracles/geometry.hpp"
 #include "oracles/judge.hpp"
+#include "oracles/tests/test_scenes.hpp"
 #include "pipeline/faults.hpp"
 #include "pipeline/render.hpp"
-#include "oracles/tests/test_scenes.hpp"
 
 namespace rasterproof::oracles {
 namespace {
@@ -17,13 +17,12 @@ using test::at;
 
 // Window x of the single vertex 0 of draw 0's first primitive, as its candidate range.
 std::pair<std::int64_t, std::int64_t> snapped_x(const scene::Scene& s, const PrecisionProfile& p,
-                                               int vertex_x_window_index) {
+                                                int vertex_x_window_index) {
   CoverageStats st;
   const auto g = build_geometry(s, p, st);
   const Prim& t = g[0].prims[0];
   for (const auto& v : t.v)
-    if (v.wx.lo <= vertex_x_window_index + 1 && v.wx.hi >= vertex_x_window_index)
-      return {v.xlo, v.xhi};
+    if (v.wx.lo <= vertex_x_window_index + 1 && v.wx.hi >= vertex_x_window_index) return {v.xlo, v.xhi};
   return {-1, -1};
 }
 
@@ -69,8 +68,8 @@ TEST(Coverage, LeftEdgeJustRightOfPixelCentres) {
 // exclusive. The spec names no tie rule for unshared edges: MAY for both.
 TEST(Coverage, SampleExactlyOnAnEdge) {
   scene::Scene s = test::make_scene(8, 8);
-  test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)});   // right of x = 3.5
-  test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)});   // left of x = 3.5
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)});  // right of x = 3.5
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)});  // left of x = 3.5
   SceneOracle ref(s, reference_profile()), spec(s, spec_profile());
   std::vector<PixelFragment> f;
   ref.fragments(3, 4, Relax{}, f);
@@ -93,10 +92,10 @@ TEST(Coverage, SharedEdgeExactlyOnceUnderBlending) {
   scene::Blend add;
   add.color = {scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add};
   add.alpha = add.color;
-  test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)},
-                {{0.25f, 0, 0, 1}, {0.25f, 0, 0, 1}, {0.25f, 0, 0, 1}}).state.blend = add;
-  test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)},
-                {{0.5f, 0, 0, 1}, {0.5f, 0, 0, 1}, {0.5f, 0, 0, 1}}).state.blend = add;
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 8, 4), at(s, 3.5, 8)}, {{0.25f, 0, 0, 1}, {0.25f, 0, 0, 1}, {0.25f, 0, 0, 1}})
+      .state.blend = add;
+  test::add_tri(s, {at(s, 3.5, 0), at(s, 3.5, 8), at(s, 0, 4)}, {{0.5f, 0, 0, 1}, {0.5f, 0, 0, 1}, {0.5f, 0, 0, 1}})
+      .state.blend = add;
   SceneOracle o(s, spec_profile());
   const PixelEnvelope e = o.evaluate(3, 4);
   bool once_a = false, once_b = false, twice = false;

@@ -111,8 +111,7 @@ TEST(Envelope, StencilWrapIsExact) {
 // only to its budget, so the tie is MAY.
 TEST(Envelope, AlphaTestTie) {
   scene::Scene s = test::make_scene(4, 4);
-  full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
-      scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
+  full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test = scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
   const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(1, 1);
   EXPECT_EQ(ref.color[0].lo, 255);
   const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(1, 1);
@@ -190,8 +189,9 @@ TEST(Judge, KernelChoiceFallsBackAndKeepsTheVerdict) {
 // triangle's colour there is admissible, the clear colour (neither) is not.
 TEST(Judge, TwoPendingMayFragmentsAreEachTriedAlone) {
   scene::Scene s = test::make_scene(16, 16);
-  test::add_tri(s, {test::at(s, 0, 0), test::at(s, 16, 0), test::at(s, 16, 16), test::at(s, 0, 0),
-                    test::at(s, 16, 16), test::at(s, 0, 16)},
+  test::add_tri(s,
+                {test::at(s, 0, 0), test::at(s, 16, 0), test::at(s, 16, 16), test::at(s, 0, 0), test::at(s, 16, 16),
+                 test::at(s, 0, 16)},
                 {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}});
   const PrecisionProfile p = spec_profile();
   // The pass leaves the diagonal's pixels with two pending fragments.

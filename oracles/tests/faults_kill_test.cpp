@@ -26,9 +26,9 @@ using test::full;
 
 struct Kill {
   std::function<scene::Scene()> build;
-  std::string profile;          // weakest profile that catches the fault
-  std::set<Reason> reasons;     // admissible reason codes of the first violation
-  std::set<int> draws;          // admissible responsible draws
+  std::string profile;       // weakest profile that catches the fault
+  std::set<Reason> reasons;  // admissible reason codes of the first violation
+  std::set<int> draws;       // admissible responsible draws
 };
 
 scene::Scene split_edge(bool blend) {
@@ -85,8 +85,8 @@ scene::Texture mip_row(std::vector<float> level_grey) {
 
 // A full-screen triangle lit in world space: world positions equal to its clip x, y at z = 0,
 // normal (0, 0, 1), white material; no camera (V = (0, 0, 1)).
-scene::Scene lit_full(std::uint32_t size, scene::ShadingModel model, scene::Reflection refl,
-                      scene::Light light, scene::Vec3 specular = {0, 0, 0}, float shininess = 1) {
+scene::Scene lit_full(std::uint32_t size, scene::ShadingModel model, scene::Reflection refl, scene::Light light,
+                      scene::Vec3 specular = {0, 0, 0}, float shininess = 1) {
   scene::Scene s = test::make_scene(size, size);
   auto& d = full(s, 0.5f, {1, 1, 1, 1});
   d.vertices.color.clear();
@@ -121,25 +121,39 @@ std::map<Fault, Kill> kills() {
   m[Fault::phong_as_gouraud] = {[] {
                                   return lit_full(8, ShadingModel::phong, Reflection::lambert,
                                                   make_light(LightType::point, {0, 0, 0.2f}, {0, 0, -1}));
-                                }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                },
+                                "spec",
+                                {Reason::shading_out_of_bounds},
+                                {0}};
   // L = (c, 0, c), V = (0, 0, 1): N.H = 0.924, ^8 = 0.53 (135); H unnormalised: 1.707^8 -> 255.
   m[Fault::blinn_unnormalized_h] = {[] {
                                       const float c = 0.70710678f;
                                       return lit_full(4, ShadingModel::phong, Reflection::blinn_phong,
-                                                      make_light(LightType::directional, {}, {-c, 0, -c}), {1, 1, 1}, 8);
-                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                                      make_light(LightType::directional, {}, {-c, 0, -c}), {1, 1, 1},
+                                                      8);
+                                    },
+                                    "spec",
+                                    {Reason::shading_out_of_bounds},
+                                    {0}};
   // Light below the surface (N.L = -0.6) with N.H = 0.447 > 0: no specular (0); without the
   // guard 0.447 (114).
   m[Fault::specular_no_ndotl_guard] = {[] {
                                          return lit_full(4, ShadingModel::phong, Reflection::blinn_phong,
-                                                         make_light(LightType::directional, {}, {-0.8f, 0, 0.6f}), {1, 1, 1}, 1);
-                                       }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                                         make_light(LightType::directional, {}, {-0.8f, 0, 0.6f}),
+                                                         {1, 1, 1}, 1);
+                                       },
+                                       "spec",
+                                       {Reason::shading_out_of_bounds},
+                                       {0}};
   // Constant attenuation 4: f_att = 1/4 (64 under the light); ignored: 255.
   m[Fault::attenuation_ignored] = {[] {
                                      scene::Light l = make_light(LightType::point, {0, 0, 1}, {0, 0, -1});
                                      l.attenuation = scene::Vec3{4, 0, 0};
                                      return lit_full(8, ShadingModel::phong, Reflection::lambert, l);
-                                   }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                   },
+                                   "spec",
+                                   {Reason::shading_out_of_bounds},
+                                   {0}};
   // Spot at (0, 0, 1) pointing down, exponent 8, cut-off 60 degrees: at (0.5, 0, 0),
   // -L.D = 0.894, ^8 = 0.41, times N.L = 0.894: 93; exponent ignored: 228.
   m[Fault::spot_exponent_ignored] = {[] {
@@ -147,32 +161,37 @@ std::map<Fault, Kill> kills() {
                                        l.exponent = 8;
                                        l.cutoff_deg = 60;
                                        return lit_full(8, ShadingModel::phong, Reflection::lambert, l);
-                                     }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                                     },
+                                     "spec",
+                                     {Reason::shading_out_of_bounds},
+                                     {0}};
   // model = scale(2, 1, 1), normal (1, 1, 0), light along +x: the normal matrix gives
   // N = (0.5, 1, 0)/|.|, N.L = 0.447 (114); the model itself (2, 1, 0)/|.|: 0.894 (228).
-  m[Fault::normal_matrix_is_model] = {[] {
-                                        scene::Scene s = test::make_scene(4, 4);
-                                        s.lights = {make_light(LightType::directional, {}, {-1, 0, 0})};
-                                        scene::Material mat;
-                                        mat.ambient = {0, 0, 0};
-                                        s.materials["m"] = mat;
-                                        scene::Draw d;
-                                        d.space = scene::Space::object;
-                                        scene::Mat4 model = scene::kIdentity;
-                                        model[0][0] = 2;
-                                        d.model = model;
-                                        // One triangle over the framebuffer (x scaled by 2).
-                                        d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {1.5f, -1, 0.5f, 1},
-                                                               {-0.5f, 3, 0.5f, 1}};
-                                        d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
-                                        d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m",
-                                                                   scene::NormalSource::given};
-                                        s.draws.push_back(d);
-                                        return s;
-                                      }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  m[Fault::normal_matrix_is_model] = {
+      [] {
+        scene::Scene s = test::make_scene(4, 4);
+        s.lights = {make_light(LightType::directional, {}, {-1, 0, 0})};
+        scene::Material mat;
+        mat.ambient = {0, 0, 0};
+        s.materials["m"] = mat;
+        scene::Draw d;
+        d.space = scene::Space::object;
+        scene::Mat4 model = scene::kIdentity;
+        model[0][0] = 2;
+        d.model = model;
+        // One triangle over the framebuffer (x scaled by 2).
+        d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {1.5f, -1, 0.5f, 1}, {-0.5f, 3, 0.5f, 1}};
+        d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
+        d.shading = scene::Shading{ShadingModel::gouraud, Reflection::lambert, "m", scene::NormalSource::given};
+        s.draws.push_back(d);
+        return s;
+      },
+      "spec",
+      {Reason::shading_out_of_bounds},
+      {0}};
   // Left edge through the centres of column 3: top-left covers it; bottom-right does not.
-  m[Fault::fill_bottom_right] = {[] { return split_edge(false); }, "reference",
-                                 {Reason::missing_coverage, Reason::unexpected_coverage}, {0, 1}};
+  m[Fault::fill_bottom_right] = {
+      [] { return split_edge(false); }, "reference", {Reason::missing_coverage, Reason::unexpected_coverage}, {0, 1}};
   // Both triangles cover the shared edge: with additive blending 0.25 + 0.5 is covered twice,
   // which the exactly-once rule forbids even under the spec.
   m[Fault::ties_both] = {[] { return split_edge(true); }, "spec", {Reason::unexpected_coverage}, {0, 1}};
@@ -183,7 +202,10 @@ std::map<Fault, Kill> kills() {
                             const double x = 10.5 + 1.0 / 32;
                             test::add_tri(s, {at(s, x, 2), at(s, x, 30), at(s, 1, 16)});
                             return s;
-                          }, "spec", {Reason::missing_coverage}, {0}};
+                          },
+                          "spec",
+                          {Reason::missing_coverage},
+                          {0}};
   // Right edge at 2688.75/256: nearest gives 2689 (centre inside), truncation 2688 (on the
   // exclusive edge). Truncation is a rounding the spec allows: reference profile.
   m[Fault::snap_truncate] = {[] {
@@ -191,20 +213,29 @@ std::map<Fault, Kill> kills() {
                                const double x = 2688.75 / 256;
                                test::add_tri(s, {at(s, x, 2), at(s, x, 30), at(s, 1, 16)});
                                return s;
-                             }, "reference", {Reason::missing_coverage}, {0}};
+                             },
+                             "reference",
+                             {Reason::missing_coverage},
+                             {0}};
   // w = 1, 1, 4 with colour 0, 0, 1: affine interpolation is far from perspective-correct.
   m[Fault::no_perspective] = {[] {
                                 scene::Scene s = test::make_scene(16, 16);
                                 test::add_tri(s, {at(s, 0, 0, 0.5, 1), at(s, 16, 0, 0.5, 1), at(s, 0, 16, 0.5, 4)},
                                               {{0, 0, 0, 1}, {0, 0, 0, 1}, {1, 1, 1, 1}});
                                 return s;
-                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                              },
+                              "spec",
+                              {Reason::shading_out_of_bounds},
+                              {0}};
   m[Fault::provoking_last] = {[] {
                                 scene::Scene s = test::make_scene(8, 8);
                                 full(s, 0.5f, {1, 0, 0, 1}).vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
                                 s.draws[0].state.interpolation = scene::Interpolation::flat;
                                 return s;
-                              }, "spec", {Reason::shading_out_of_bounds}, {0}};
+                              },
+                              "spec",
+                              {Reason::shading_out_of_bounds},
+                              {0}};
   // Equal depths with less_or_equal: the second must pass. Equal depths are z-fighting (MAY)
   // under the spec's budget; the reference computes both identically: reference profile.
   // z = 0.3f: 0.3000000119 * (2^24 - 1) = 5033164.70, far from a rounding boundary, so both
@@ -216,13 +247,19 @@ std::map<Fault, Kill> kills() {
                                       full(s, 0.3f, {1, 0, 0, 1}).state.depth = d;
                                       full(s, 0.3f, {0, 1, 0, 1}).state.depth = d;
                                       return s;
-                                    }, "reference", {Reason::wrong_depth_winner}, {0, 1}};
+                                    },
+                                    "reference",
+                                    {Reason::wrong_depth_winner},
+                                    {0, 1}};
   // Truncating D24 is one of the two neighbours the spec allows: reference profile.
   m[Fault::d24_truncate] = {[] {
                               scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::d24);
                               full(s, 0.3f, {1, 1, 1, 1}).state.depth = scene::DepthState{};
                               return s;
-                            }, "reference", {Reason::depth_value}, {0}};
+                            },
+                            "reference",
+                            {Reason::depth_value},
+                            {0}};
   // Bias -64 LSB pulls green in front of red (equal planes); subtracted, it sinks behind.
   m[Fault::depth_bias_sign] = {[] {
                                  scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::d24);
@@ -231,7 +268,10 @@ std::map<Fault, Kill> kills() {
                                  d.bias = scene::DepthBias{-64, 0, 0};
                                  full(s, 0.5f, {0, 1, 0, 1}).state.depth = d;
                                  return s;
-                               }, "spec", {Reason::wrong_depth_winner}, {0, 1}};
+                               },
+                               "spec",
+                               {Reason::wrong_depth_winner},
+                               {0, 1}};
   m[Fault::stencil_wrap_as_clamp] = {[] {
                                        scene::Scene s = test::make_scene(4, 4, scene::DepthFormat::none, true);
                                        s.framebuffer.clear.stencil = 255;
@@ -239,73 +279,108 @@ std::map<Fault, Kill> kills() {
                                        f.pass = scene::StencilOp::increment_and_wrap;
                                        full(s, 0.5f, {1, 1, 1, 1}).state.stencil = scene::StencilState{f, f};
                                        return s;
-                                     }, "spec", {Reason::stencil_value}, {0}};
+                                     },
+                                     "spec",
+                                     {Reason::stencil_value},
+                                     {0}};
   // The full-screen triangle is clockwise on screen: back-facing; cull front keeps it.
   m[Fault::cull_flipped] = {[] {
                               scene::Scene s = test::make_scene(4, 4);
                               full(s, 0.5f, {1, 1, 1, 1}).state.cull = scene::CullMode::front;
                               return s;
-                            }, "spec", {Reason::missing_coverage}, {0}};
+                            },
+                            "spec",
+                            {Reason::missing_coverage},
+                            {0}};
   m[Fault::no_near_clip] = {[] {
                               scene::Scene s = test::make_scene(16, 16);
                               test::add_tri(s, {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
                               return s;
-                            }, "spec", {Reason::unexpected_coverage}, {0}};
-  m[Fault::blend_factors_swapped] = {[] {
-                                       scene::Scene s = test::make_scene(4, 4);
-                                       s.framebuffer.clear.color = {0, 0, 1, 1};
-                                       scene::Blend b;
-                                       b.color = {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add};
-                                       b.alpha = {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add};
-                                       full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend = b;
-                                       return s;
-                                     }, "spec", {Reason::blend_out_of_bounds}, {0}};
+                            },
+                            "spec",
+                            {Reason::unexpected_coverage},
+                            {0}};
+  m[Fault::blend_factors_swapped] = {
+      [] {
+        scene::Scene s = test::make_scene(4, 4);
+        s.framebuffer.clear.color = {0, 0, 1, 1};
+        scene::Blend b;
+        b.color = {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add};
+        b.alpha = {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add};
+        full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend = b;
+        return s;
+      },
+      "spec",
+      {Reason::blend_out_of_bounds},
+      {0}};
   // 0.6 * 255 = 153 exactly? no: 152.99999... in binary; use 0.5: 127.5 -> 128, truncated 127,
   // which the spec's either-neighbour rule admits: reference profile.
   m[Fault::unorm_truncate] = {[] {
                                 scene::Scene s = test::make_scene(4, 4);
                                 full(s, 0.5f, {0.5f, 0.5f, 0.5f, 1});
                                 return s;
-                              }, "reference", {Reason::shading_out_of_bounds}, {0}};
+                              },
+                              "reference",
+                              {Reason::shading_out_of_bounds},
+                              {0}};
   // alpha == reference == 0.5 with >=: a tie, MAY under the spec; the reference interpolates a
   // constant exactly: reference profile.
-  m[Fault::alpha_test_strict] = {[] {
-                                   scene::Scene s = test::make_scene(4, 4);
-                                   full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
-                                       scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
-                                   return s;
-                                 }, "reference", {Reason::alpha_test}, {0}};
+  m[Fault::alpha_test_strict] = {
+      [] {
+        scene::Scene s = test::make_scene(4, 4);
+        full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test = scene::AlphaTest{scene::CompareOp::greater_or_equal, 0.5f};
+        return s;
+      },
+      "reference",
+      {Reason::alpha_test},
+      {0}};
   // Texturing (texture_envelope.hpp): clamp_to_edge beyond the edge must repeat the white edge
   // texel; the border (opaque black) is outside every texel.
-  m[Fault::clamp_edge_as_border] = {[] {
-                                      scene::Sampler sm;
-                                      sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
-                                      return textured_full(8, data_row({1, 1}), sm, 1);
-                                    }, "spec", {Reason::shading_out_of_bounds}, {0}};
+  m[Fault::clamp_edge_as_border] = {
+      [] {
+        scene::Sampler sm;
+        sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+        return textured_full(8, data_row({1, 1}), sm, 1);
+      },
+      "spec",
+      {Reason::shading_out_of_bounds},
+      {0}};
   // mirrored_repeat, nearest, u in (-8, 8) on 4 texels 0, 1/3, 2/3, 1: texel -5 mirrors to 3,
   // the fault reads 2.
-  m[Fault::mirror_off_by_one] = {[] {
-                                   scene::Sampler sm;
-                                   sm.address = {scene::AddressMode::mirrored_repeat, scene::AddressMode::mirrored_repeat};
-                                   return textured_full(16, data_row({0, 1.0f / 3, 2.0f / 3, 1}), sm, 2);
-                                 }, "spec", {Reason::texel_out_of_bounds}, {0}};
+  m[Fault::mirror_off_by_one] = {
+      [] {
+        scene::Sampler sm;
+        sm.address = {scene::AddressMode::mirrored_repeat, scene::AddressMode::mirrored_repeat};
+        return textured_full(16, data_row({0, 1.0f / 3, 2.0f / 3, 1}), sm, 2);
+      },
+      "spec",
+      {Reason::texel_out_of_bounds},
+      {0}};
   // Linear magnification of a black/white pair: u = 0.75 blends 1/4 white (64), without the
   // -1/2 3/4 (191); 4-bit weights (the spec's minimum) cannot explain it.
-  m[Fault::texel_center_missing] = {[] {
-                                      scene::Sampler sm;
-                                      sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
-                                      sm.mag = sm.min = scene::Filter::linear;
-                                      return textured_full(8, data_row({0, 1}), sm, 1);
-                                    }, "spec", {Reason::texel_out_of_bounds}, {0}};
+  m[Fault::texel_center_missing] = {
+      [] {
+        scene::Sampler sm;
+        sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+        sm.mag = sm.min = scene::Filter::linear;
+        return textured_full(8, data_row({0, 1}), sm, 1);
+      },
+      "spec",
+      {Reason::texel_out_of_bounds},
+      {0}};
   // Weights truncated to 4 bits: conformant for a device with subTexelPrecisionBits 4 (the
   // spec's minimum), so only the reference profile's 8 bits rounded to nearest catch it.
   // Pixel centres of a 10-wide framebuffer give fractions in tenths.
-  m[Fault::bilinear_truncated_weights] = {[] {
-                                            scene::Sampler sm;
-                                            sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
-                                            sm.mag = sm.min = scene::Filter::linear;
-                                            return textured_full(10, data_row({0, 1}), sm, 1);
-                                          }, "reference", {Reason::texel_out_of_bounds}, {0}};
+  m[Fault::bilinear_truncated_weights] = {
+      [] {
+        scene::Sampler sm;
+        sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+        sm.mag = sm.min = scene::Filter::linear;
+        return textured_full(10, data_row({0, 1}), sm, 1);
+      },
+      "reference",
+      {Reason::texel_out_of_bounds},
+      {0}};
   // s = 300000.3125 on 100 texels: u = 30000031.25 (texel 31); in float 30000032 (texel 32).
   // The spec lets u be a float product and the interpolated s err by ulps of 300000: only the
   // reference (double u, s exact) catches it.
@@ -326,13 +401,19 @@ std::map<Fault, Kill> kills() {
                                       ln.vertices.position = {at(s, 2.5, 10.5), at(s, 13.5, 10.5)};
                                       s.draws.push_back(ln);
                                       return s;
-                                    }, "spec", {Reason::missing_coverage}, {0, 1}};
+                                    },
+                                    "spec",
+                                    {Reason::missing_coverage},
+                                    {0, 1}};
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Texture t;
                                       t.width = 100, t.height = 1;
                                       t.source = scene::Gradient{{0, 0, 0, 1}, {1, 1, 1, 1}, scene::Axis::x};
                                       return textured_full(4, t, scene::Sampler{}, 1, scene::Vec2{300000.3125f, 0.5f});
-                                    }, "reference", {Reason::texel_out_of_bounds}, {0}};
+                                    },
+                                    "reference",
+                                    {Reason::texel_out_of_bounds},
+                                    {0}};
   // LOD (texture_envelope.hpp lod_interval): 16 texels on 8 pixels at s = k * clip x give
   // ds/dx = 2k / 8, m_u = 4k texels per pixel (t constant: m_v = 0). Levels 0 and 1 black, 2..4
   // white, nearest mip. Bias 2 at k = 1/4 (rho = 1): lambda = 2, level 2 (white); the spec
@@ -343,7 +424,10 @@ std::map<Fault, Kill> kills() {
                                   sm.mip = scene::MipMode::nearest;
                                   sm.lod_bias = 2;
                                   return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.25f);
-                                }, "spec", {Reason::texel_out_of_bounds}, {0}};
+                                },
+                                "spec",
+                                {Reason::texel_out_of_bounds},
+                                {0}};
   // rho = 2^1.75 (k = 2^1.75 / 4): lambda = 1.75 rounds to level 2 (white); the spec admits
   // [1.69, 2.31] (rho >= max(m_u, m_v) = m_u, the log2 error), still level 2 only. mip-floor
   // takes floor(1.75) = 1 (black).
@@ -351,16 +435,23 @@ std::map<Fault, Kill> kills() {
                            scene::Sampler sm;
                            sm.mip = scene::MipMode::nearest;
                            return textured_full(8, mip_row({0, 0, 1, 1, 1}), sm, 0.84089642f);
-                         }, "spec", {Reason::texel_out_of_bounds}, {0}};
+                         },
+                         "spec",
+                         {Reason::texel_out_of_bounds},
+                         {0}};
   // Cube projector from world positions (x, y, 1) with |x|, |y| < 1 on screen: the +Z face,
   // texel 4 (0.8) of a 6-texel strip of faces; swapped: -Z, texel 5 (1.0).
-  m[Fault::cube_face_swap] = {[] {
-                                scene::Scene s = textured_full(8, data_row({0, 0.2f, 0.4f, 0.6f, 0.8f, 1}), scene::Sampler{}, 1);
-                                scene::Draw& d = s.draws[0];
-                                d.vertices.world_position = {{-1, -1, 1}, {3, -1, 1}, {-1, 3, 1}};
-                                d.texture->projector.type = scene::ProjectorType::cube;
-                                return s;
-                              }, "spec", {Reason::texel_out_of_bounds}, {0}};
+  m[Fault::cube_face_swap] = {
+      [] {
+        scene::Scene s = textured_full(8, data_row({0, 0.2f, 0.4f, 0.6f, 0.8f, 1}), scene::Sampler{}, 1);
+        scene::Draw& d = s.draws[0];
+        d.vertices.world_position = {{-1, -1, 1}, {3, -1, 1}, {-1, 3, 1}};
+        d.texture->projector.type = scene::ProjectorType::cube;
+        return s;
+      },
+      "spec",
+      {Reason::texel_out_of_bounds},
+      {0}};
   return m;
 }
 
@@ -375,7 +466,8 @@ bool awaits_lighting_or_texture_oracle(std::string_view name) {
 // colour, extrapolated far from where it may cover, happens to match (judge.cpp,
 // kBlameReachPx). Before that rule three quarters of them read unexpected_coverage.
 TEST(FaultKill, ShadingFaultIsNotBlamedOnFarCoverage) {
-  const auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-perspective.json");
+  const auto r =
+      scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-perspective.json");
   ASSERT_TRUE(r.scene.has_value());
   const scene::Scene& s = *r.scene;
   const image::Framebuffer clean = pipeline::render(s);
@@ -408,8 +500,7 @@ TEST(FaultKill, ShadingFaultIsNotBlamedOnFarCoverage) {
 TEST(FaultKill, CatalogueIsCovered) {
   const auto m = kills();
   for (const auto& f : pipeline::fault_catalogue())
-    EXPECT_TRUE(m.count(f.fault) || awaits_lighting_or_texture_oracle(f.name))
-        << f.name << ": add a kill scenario";
+    EXPECT_TRUE(m.count(f.fault) || awaits_lighting_or_texture_oracle(f.name)) << f.name << ": add a kill scenario";
 }
 
 TEST(FaultKill, EveryFaultIsJudgedAViolation) {
@@ -429,9 +520,8 @@ TEST(FaultKill, EveryFaultIsJudgedAViolation) {
     const Verdict v = judge(s, faulty, &clean, p);
     ASSERT_GT(v.violation, 0u) << name << " not killed under " << k.profile;
     const Violation& first = v.violations.front();
-    EXPECT_TRUE(k.reasons.count(first.reason))
-        << name << ": reason " << reason_name(first.reason) << " at (" << first.x << "," << first.y
-        << ") " << first.bound;
+    EXPECT_TRUE(k.reasons.count(first.reason)) << name << ": reason " << reason_name(first.reason) << " at (" << first.x
+                                               << "," << first.y << ") " << first.bound;
     EXPECT_TRUE(k.draws.count(first.draw)) << name << ": draw " << first.draw;
     EXPECT_EQ(first.primitive, 0) << name;
     // A fault that the spec profile catches is caught by the tighter reference profile too.

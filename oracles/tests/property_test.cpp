@@ -29,8 +29,7 @@ TEST(Generators, ScenesValidate) {
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     const scene::Scene s = fuzz::sample_scene(seed);
     const auto errors = scene::validate(s);
-    EXPECT_TRUE(errors.empty()) << "seed " << seed << ": " << errors.front().str() << "\n"
-                                << scene::to_json_string(s);
+    EXPECT_TRUE(errors.empty()) << "seed " << seed << ": " << errors.front().str() << "\n" << scene::to_json_string(s);
     if (!errors.empty()) break;
   }
 }
@@ -51,17 +50,16 @@ TEST(Soundness, CleanReferenceIsNeverAViolation) {
       if (v.violation) {
         ++failures;
         const Violation& x = v.violations.front();
-        ADD_FAILURE() << "seed " << seed << " profile " << p.name << ": " << v.violation
-                      << " violations, first (" << x.x << "," << x.y << ") "
-                      << reason_name(x.reason) << " draw " << x.draw << " prim " << x.primitive
-                      << ": " << x.bound << "\n"
+        ADD_FAILURE() << "seed " << seed << " profile " << p.name << ": " << v.violation << " violations, first ("
+                      << x.x << "," << x.y << ") " << reason_name(x.reason) << " draw " << x.draw << " prim "
+                      << x.primitive << ": " << x.bound << "\n"
                       << scene::to_json_string(s);
       }
     }
   }
   EXPECT_GE(judged, RASTERPROOF_SOUNDNESS_CASES * 9 / 10);
-  std::cout << "[ soundness ] " << judged << " scenes (" << textured << " textured), " << pixels << " pixel judgements, coverage "
-            << fast << " fast / " << exact << " exact ("
+  std::cout << "[ soundness ] " << judged << " scenes (" << textured << " textured), " << pixels
+            << " pixel judgements, coverage " << fast << " fast / " << exact << " exact ("
             << (fast + exact ? 100.0 * double(exact) / double(fast + exact) : 0) << "% fallback)\n";
 }
 
@@ -73,11 +71,9 @@ TEST(Soundness, CleanReferenceIsNeverAViolation) {
 TEST(Soundness, KnownSeedsStayClean) {
   fuzz::SceneGenOptions unlit;
   unlit.lighting = false;
-  const std::pair<std::uint64_t, bool> cases[] = {{805, false},   {3718, false},  {5489, false},
-                                                  {6844, false},  {7796, false},  {9313, false},
-                                                  {9466, false},  {15484, false}, {22137, false},
-                                                  {21697, true},  {33174, true},  {39107, true},
-                                                  {47725, true}};
+  const std::pair<std::uint64_t, bool> cases[] = {
+      {805, false},   {3718, false},  {5489, false}, {6844, false}, {7796, false}, {9313, false}, {9466, false},
+      {15484, false}, {22137, false}, {21697, true}, {33174, true}, {39107, true}, {47725, true}};
   for (const auto& [seed, lit] : cases) {
     const scene::Scene s = lit ? fuzz::sample_scene(seed) : fuzz::sample_scene(seed, unlit);
     ASSERT_TRUE(scene::validate(s).empty()) << seed;
@@ -96,7 +92,8 @@ TEST(Soundness, KnownSeedsStayClean) {
 // cut at the guard band (mixture-1277, near_crossing-19532), cut weights of a triangle nearly
 // parallel to the far plane (object_mesh-1378). Each is judged clean under both profiles.
 TEST(Soundness, RecordedScenesStayClean) {
-  const std::filesystem::path dir = std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/regressions/oracle-soundness";
+  const std::filesystem::path dir =
+      std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/regressions/oracle-soundness";
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (e.path().extension() != ".json" || e.path().filename() == "manifest.json") continue;
@@ -161,7 +158,8 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
             const SampleVerdict u = classify_unbounded(t, cx, cy, p, st);
             ASSERT_EQ(int(u.cover), int(e.cover)) << "classify, tri " << tri << " sample " << X << "," << Y;
             if (u.cover == Cover::may) {
-              ASSERT_EQ(int(u.undecided_edges), int(e.undecided_edges)) << "classify, tri " << tri << " sample " << X << "," << Y;
+              ASSERT_EQ(int(u.undecided_edges), int(e.undecided_edges))
+                  << "classify, tri " << tri << " sample " << X << "," << Y;
             }
           }
         }
@@ -200,7 +198,8 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
           ++decided_block;
           for (std::int32_t yy = py - 1; yy <= py + 1; ++yy)
             for (std::int32_t xx = px - 1; xx <= px + 1; ++xx)
-              ASSERT_EQ(int(bc), int(classify_exact(t, std::int64_t(xx) * 256 + 128, std::int64_t(yy) * 256 + 128, p).cover))
+              ASSERT_EQ(int(bc),
+                        int(classify_exact(t, std::int64_t(xx) * 256 + 128, std::int64_t(yy) * 256 + 128, p).cover))
                   << "block, tri " << tri << " pixel " << xx << "," << yy;
         }
       }
@@ -231,7 +230,8 @@ TEST(FastPath, AgreesWithExactOnLongEdgesWithWideBoxes) {
       sv.xhi = sv.xlo + width(rng), sv.yhi = sv.ylo + width(rng);
     }
     Prim t = make_triangle(v, 8);
-    if (tri % 2) for (auto& sl : t.edge_slack) sl = std::uint8_t(slack(rng));
+    if (tri % 2)
+      for (auto& sl : t.edge_slack) sl = std::uint8_t(slack(rng));
     const EdgeFilter ef = EdgeFilter::of(t);
     if (!ef.ok) continue;
     for (int k = 0; k < 3; ++k) {
@@ -242,8 +242,8 @@ TEST(FastPath, AgreesWithExactOnLongEdgesWithWideBoxes) {
       const double len = std::hypot(bx - ax, by - ay);
       if (len < 1) continue;
       // The older, wider box term's reach mid-edge: (h1 + h2) times the edge's length an axis.
-      const double reach = (double(a.xhi - a.xlo) + double(b.xhi - b.xlo) + double(a.yhi - a.ylo) +
-                            double(b.yhi - b.ylo)) + 8;
+      const double reach =
+          (double(a.xhi - a.xlo) + double(b.xhi - b.xlo) + double(a.yhi - a.ylo) + double(b.yhi - b.ylo)) + 8;
       for (int s = 0; s < 40; ++s) {
         const double f = along(rng), d = across(rng) * reach;
         const std::int64_t X = std::llround(ax + f * (bx - ax) - d * (by - ay) / len);
@@ -255,8 +255,10 @@ TEST(FastPath, AgreesWithExactOnLongEdgesWithWideBoxes) {
         if (e != 0) {
           ++decided;
           // A surely negative edge excludes the sample; a surely positive one is not undecided.
-          if (e < 0) ASSERT_EQ(int(ex.cover), int(Cover::must_not)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
-          else ASSERT_FALSE(ex.undecided_edges & (1u << k)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
+          if (e < 0)
+            ASSERT_EQ(int(ex.cover), int(Cover::must_not)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
+          else
+            ASSERT_FALSE(ex.undecided_edges & (1u << k)) << "tri " << tri << " edge " << k << " at " << X << "," << Y;
         }
         // Farther from the edge than the box term's mid-edge half (f in [1/4, 3/4]): decided.
         const double h = 0.5 * reach * std::max(f, 1 - f);
@@ -271,8 +273,8 @@ TEST(FastPath, AgreesWithExactOnLongEdgesWithWideBoxes) {
   // rounding at the margin. (The older bound weighted the first end's box by 1 + f: with it
   // about 3% of these stay undecided, and this fails.)
   EXPECT_GT(far_decided, far * 99 / 100) << far_decided << " of " << far;
-  std::cout << "[ long edges ] " << decided << " of " << total << " samples decided, " << far_decided << " of "
-            << far << " beyond the box term's mid-edge reach\n";
+  std::cout << "[ long edges ] " << decided << " of " << total << " samples decided, " << far_decided << " of " << far
+            << " beyond the box term's mid-edge reach\n";
 }
 
 }  // namespace

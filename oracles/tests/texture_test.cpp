@@ -17,7 +17,8 @@ namespace {
 
 using scene::AddressMode;
 
-scene::Scene one_texture(std::vector<float> grey, scene::Sampler sm, scene::MipmapSource mips = scene::MipmapSource::none) {
+scene::Scene one_texture(std::vector<float> grey, scene::Sampler sm,
+                         scene::MipmapSource mips = scene::MipmapSource::none) {
   scene::Scene s = test::make_scene(4, 4);
   scene::Texture t;
   t.width = std::uint32_t(grey.size()), t.height = 1;
@@ -319,7 +320,8 @@ TEST(TextureProjector, CubeTieAdmitsBothFaces) {
   EXPECT_TRUE(x);
   EXPECT_TRUE(y);
   // Off the tie: +Z only, (s, t) = ((4 + 0.5 (0.25 + 1)) / 6, 0.5 (-0.5 + 1)).
-  const int m = project_iv(scene::ProjectorType::cube, scene::Axis::z, {Iv(0.25), Iv(0.5), Iv(1)}, reference_profile(), b);
+  const int m =
+      project_iv(scene::ProjectorType::cube, scene::Axis::z, {Iv(0.25), Iv(0.5), Iv(1)}, reference_profile(), b);
   ASSERT_EQ(m, 1);
   EXPECT_NEAR(b[0].s.mid(), (4 + 0.625) / 6, 1e-12);
   EXPECT_NEAR(b[0].t.mid(), 0.25, 1e-12);
@@ -328,7 +330,8 @@ TEST(TextureProjector, CubeTieAdmitsBothFaces) {
 TEST(TextureProjector, CylindricalCutAndSpherical) {
   std::array<TexCoordBox, 6> b;
   // psi = atan2(1, 1) = pi / 4: s = 1/8; t = c.
-  ASSERT_EQ(project_iv(scene::ProjectorType::cylindrical, scene::Axis::z, {Iv(1), Iv(1), Iv(0.3)}, spec_profile(), b), 1);
+  ASSERT_EQ(project_iv(scene::ProjectorType::cylindrical, scene::Axis::z, {Iv(1), Iv(1), Iv(0.3)}, spec_profile(), b),
+            1);
   EXPECT_TRUE(b[0].s.contains(0.125));
   EXPECT_LT(b[0].s.width(), 1e-3);
   EXPECT_TRUE(b[0].t.contains(0.3));

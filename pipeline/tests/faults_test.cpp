@@ -32,17 +32,16 @@ TEST(Faults, CatalogueHasUniqueNamesAndLookup) {
     EXPECT_EQ(fault_from_name(cat[i].name), cat[i].fault);
     EXPECT_EQ(fault_name(cat[i].fault), cat[i].name);
   }
-  for (const char* n : {"fill-bottom-right", "ties-both", "subpixel-4", "snap-truncate",
-                        "no-perspective", "provoking-last", "depth-lequal-as-less", "d24-truncate",
-                        "depth-bias-sign", "stencil-wrap-as-clamp", "cull-flipped", "no-near-clip",
-                        "blend-factors-swapped", "unorm-truncate", "alpha-test-strict"})
+  for (const char* n :
+       {"fill-bottom-right", "ties-both", "subpixel-4", "snap-truncate", "no-perspective", "provoking-last",
+        "depth-lequal-as-less", "d24-truncate", "depth-bias-sign", "stencil-wrap-as-clamp", "cull-flipped",
+        "no-near-clip", "blend-factors-swapped", "unorm-truncate", "alpha-test-strict"})
     EXPECT_TRUE(fault_from_name(n).has_value()) << n;
   EXPECT_FALSE(fault_from_name("no-such-fault").has_value());
 }
 
 scene::Draw& full(scene::Scene& s, float z, scene::Vec4 c) {
-  return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}},
-                  {c, c, c});
+  return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}}, {c, c, c});
 }
 
 // Each scenario: a scene and the pixel value (as a string) that tells normal from faulty, with
@@ -55,8 +54,7 @@ struct Scenario {
 
 std::string px(const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y) {
   const auto p = rgba8(fb, x, y);
-  return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "," +
-         std::to_string(p[3]);
+  return std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "," + std::to_string(p[3]);
 }
 
 scene::Light dir_light(scene::Vec3 dir) {
@@ -67,8 +65,8 @@ scene::Light dir_light(scene::Vec3 dir) {
 
 // Lighting faults (values derived in shading_render_test.cpp and shade_test.cpp).
 void add_shading_scenarios(std::map<Fault, Scenario>& m) {
-  using scene::ShadingModel;
   using scene::Reflection;
+  using scene::ShadingModel;
   auto point_scene = [](ShadingModel model) { return [model] { return point_light_scene(model); }; };
   auto centre = [](const image::Framebuffer& fb) { return px(fb, 32, 32); };
   // Phong 239 at the centre; lit per vertex it is 14 (the corners are far from the light).
@@ -84,8 +82,8 @@ void add_shading_scenarios(std::map<Fault, Scenario>& m) {
                                       quad(s, ShadingModel::phong, Reflection::blinn_phong);
                                       return s;
                                     },
-                                    [](const image::Framebuffer& fb) { return px(fb, 1, 2); },
-                                    "135,135,135,255", "255,255,255,255"};
+                                    [](const image::Framebuffer& fb) { return px(fb, 1, 2); }, "135,135,135,255",
+                                    "255,255,255,255"};
   // Light below the surface (N.L = -0.6), N.H = 0.447 > 0: specular only without the guard.
   m[Fault::specular_no_ndotl_guard] = {[] {
                                          scene::Scene s = make_scene(4, 4);
@@ -94,15 +92,13 @@ void add_shading_scenarios(std::map<Fault, Scenario>& m) {
                                          quad(s, ShadingModel::phong, Reflection::blinn_phong);
                                          return s;
                                        },
-                                       [](const image::Framebuffer& fb) { return px(fb, 1, 2); },
-                                       "0,0,0,255", "114,114,114,255"};
+                                       [](const image::Framebuffer& fb) { return px(fb, 1, 2); }, "0,0,0,255",
+                                       "114,114,114,255"};
   // Spot exponent 2 at 24.4 degrees off axis: cos^3 -> 193; ignored: cos -> 232.
-  m[Fault::spot_exponent_ignored] = {spot_scene,
-                                     [](const image::Framebuffer& fb) { return px(fb, 46, 32); },
+  m[Fault::spot_exponent_ignored] = {spot_scene, [](const image::Framebuffer& fb) { return px(fb, 46, 32); },
                                      "193,193,193,255", "232,232,232,255"};
   // model = scale(2,1,1), normal (1,1,0), light along +x: 0.447 -> 114; by the model: 0.894 -> 228.
-  m[Fault::normal_matrix_is_model] = {scaled_normal_scene,
-                                      [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
+  m[Fault::normal_matrix_is_model] = {scaled_normal_scene, [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
                                       "114,114,114,255", "228,228,228,255"};
 }
 
@@ -113,7 +109,8 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
   auto black_white = [](std::uint32_t width) {
     return [width] {
       scene::Scene s = make_scene(width, 1);
-      textured_quad(s, data_texture(2, 1, {{0, 0, 0, 1}, {1, 1, 1, 1}}), sampler(AddressMode::clamp_to_edge, Filter::linear));
+      textured_quad(s, data_texture(2, 1, {{0, 0, 0, 1}, {1, 1, 1, 1}}),
+                    sampler(AddressMode::clamp_to_edge, Filter::linear));
       return s;
     };
   };
@@ -125,22 +122,22 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
   m[Fault::bilinear_truncated_weights] = {black_white(5), [](const image::Framebuffer& fb) { return px(fb, 1, 0); },
                                           "26,26,26,255", "16,16,16,255"};
   // s in [0, 2] over a white 4-texel row: pixel 7 is beyond the edge: edge white, or the border.
-  m[Fault::clamp_edge_as_border] = {[] {
-                                      scene::Scene s = make_scene(8, 1);
-                                      textured_quad(s, data_texture(4, 1, {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}}),
-                                                    sampler(AddressMode::clamp_to_edge), {0, 0}, {2, 1});
-                                      return s;
-                                    },
-                                    [](const image::Framebuffer& fb) { return px(fb, 7, 0); },
-                                    "255,255,255,255", "0,0,0,255"};
+  m[Fault::clamp_edge_as_border] = {
+      [] {
+        scene::Scene s = make_scene(8, 1);
+        textured_quad(s, data_texture(4, 1, {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}}),
+                      sampler(AddressMode::clamp_to_edge), {0, 0}, {2, 1});
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 7, 0); }, "255,255,255,255", "0,0,0,255"};
   // mirrored_repeat, texel_ids row of 4, pixel 1 reads i = 1: texel 1; off by one: texel 0.
-  m[Fault::mirror_off_by_one] = {[] {
-                                   scene::Scene s = make_scene(8, 1);
-                                   textured_quad(s, texel_ids(4, 1), sampler(AddressMode::mirrored_repeat), {0, 0}, {2, 1});
-                                   return s;
-                                 },
-                                 [](const image::Framebuffer& fb) { return px(fb, 1, 0); },
-                                 "1,0,0,255", "0,0,0,255"};
+  m[Fault::mirror_off_by_one] = {
+      [] {
+        scene::Scene s = make_scene(8, 1);
+        textured_quad(s, texel_ids(4, 1), sampler(AddressMode::mirrored_repeat), {0, 0}, {2, 1});
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 1, 0); }, "1,0,0,255", "0,0,0,255"};
   auto biased = [](float bias) {
     return [bias] {
       scene::Scene s = make_scene(8, 8);
@@ -152,21 +149,21 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
     };
   };
   // 1:1 mapping, lambda = 0; bias 2 -> level 2 (B = 32) unless ignored (level 0).
-  m[Fault::lod_bias_ignored] = {biased(2), [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
-                                "0,0,32,255", "0,0,0,255"};
+  m[Fault::lod_bias_ignored] = {biased(2), [](const image::Framebuffer& fb) { return px(fb, 0, 0); }, "0,0,32,255",
+                                "0,0,0,255"};
   // bias 1.9: nearest level ceil(2.4) - 1 = 2 (B = 32); floor(1.9) = 1 (B = 16).
-  m[Fault::mip_floor] = {biased(1.9f), [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
-                         "0,0,32,255", "0,0,16,255"};
+  m[Fault::mip_floor] = {biased(1.9f), [](const image::Framebuffer& fb) { return px(fb, 0, 0); }, "0,0,32,255",
+                         "0,0,16,255"};
   // Cube projector from the normal (0,0,-1): face -Z (5) of a 6-texel strip; swapped: +Z (4).
-  m[Fault::cube_face_swap] = {[] {
-                                scene::Scene s = make_scene(4, 4);
-                                scene::Draw& d = textured_quad(s, texel_ids(6, 1), sampler());
-                                d.vertices.normal = {{0, 0, -1}, {0, 0, -1}, {0, 0, -1}, {0, 0, -1}};
-                                d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::normal, scene::Axis::z};
-                                return s;
-                              },
-                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                              "5,0,0,255", "4,0,0,255"};
+  m[Fault::cube_face_swap] = {
+      [] {
+        scene::Scene s = make_scene(4, 4);
+        scene::Draw& d = textured_quad(s, texel_ids(6, 1), sampler());
+        d.vertices.normal = {{0, 0, -1}, {0, 0, -1}, {0, 0, -1}, {0, 0, -1}};
+        d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::normal, scene::Axis::z};
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "5,0,0,255", "4,0,0,255"};
   // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Scene s = make_scene(4, 4);
@@ -175,8 +172,8 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
                                       d.state.interpolation = scene::Interpolation::flat;
                                       return s;
                                     },
-                                    [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                                    "31,0,0,255", "32,0,0,255"};
+                                    [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "31,0,0,255",
+                                    "32,0,0,255"};
 }
 
 std::map<Fault, Scenario> scenarios() {
@@ -205,8 +202,7 @@ std::map<Fault, Scenario> scenarios() {
                             add_draw(s, Topology::triangle_list, {at(s, x, 0), at(s, 8, 0), at(s, x, 8)});
                             return s;
                           },
-                          [](const image::Framebuffer& fb) { return px(fb, 2, 0); },
-                          "0,0,0,255", "255,255,255,255"};
+                          [](const image::Framebuffer& fb) { return px(fb, 2, 0); }, "0,0,0,255", "255,255,255,255"};
   // Right edge at 2.5 + .75/256: column 2 in when rounded (641), out when truncated (640).
   m[Fault::snap_truncate] = {[] {
                                scene::Scene s = make_scene(8, 8);
@@ -214,8 +210,7 @@ std::map<Fault, Scenario> scenarios() {
                                add_draw(s, Topology::triangle_list, {at(s, 0, 0), at(s, x, 0), at(s, x, 8)});
                                return s;
                              },
-                             [](const image::Framebuffer& fb) { return px(fb, 2, 7); },
-                             "255,255,255,255", "0,0,0,255"};
+                             [](const image::Framebuffer& fb) { return px(fb, 2, 7); }, "255,255,255,255", "0,0,0,255"};
   // w = 3 at one vertex: 108 perspective-correct vs 175 affine (geometry_test.cpp derives it).
   m[Fault::no_perspective] = {[] {
                                 scene::Scene s = make_scene(8, 8);
@@ -224,16 +219,14 @@ std::map<Fault, Scenario> scenarios() {
                                          {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}});
                                 return s;
                               },
-                              [](const image::Framebuffer& fb) { return px(fb, 5, 0); },
-                              "108,0,0,255", "175,0,0,255"};
+                              [](const image::Framebuffer& fb) { return px(fb, 5, 0); }, "108,0,0,255", "175,0,0,255"};
   m[Fault::provoking_last] = {[] {
                                 scene::Scene s = make_scene(4, 4);
                                 full(s, 0.5f, {1, 1, 1, 1}).vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}};
                                 s.draws[0].state.interpolation = scene::Interpolation::flat;
                                 return s;
                               },
-                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                              "255,0,0,255", "0,0,255,255"};
+                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "255,0,0,255", "0,0,255,255"};
   m[Fault::depth_lequal_as_less] = {[] {
                                       scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
                                       scene::DepthState d;
@@ -242,8 +235,8 @@ std::map<Fault, Scenario> scenarios() {
                                       full(s, 0.5f, {0, 1, 0, 1}).state.depth = d;
                                       return s;
                                     },
-                                    [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
-                                    "0,255,0,255", "255,0,0,255"};
+                                    [](const image::Framebuffer& fb) { return px(fb, 0, 0); }, "0,255,0,255",
+                                    "255,0,0,255"};
   auto depth_probe = [](const image::Framebuffer& fb) { return std::to_string(fb.depth[0]); };
   m[Fault::d24_truncate] = {[] {
                               scene::Scene s = make_scene(4, 4, scene::DepthFormat::d24);
@@ -267,50 +260,47 @@ std::map<Fault, Scenario> scenarios() {
                                        full(s, 0.5f, {1, 1, 1, 1}).state.stencil = scene::StencilState{f, f};
                                        return s;
                                      },
-                                     [](const image::Framebuffer& fb) { return std::to_string(fb.stencil[0]); },
-                                     "0", "255"};
+                                     [](const image::Framebuffer& fb) { return std::to_string(fb.stencil[0]); }, "0",
+                                     "255"};
   m[Fault::cull_flipped] = {[] {
                               // fullscreen triangle is clockwise on screen: back-facing (ccw front).
                               scene::Scene s = make_scene(4, 4);
                               full(s, 0.5f, {1, 1, 1, 1}).state.cull = scene::CullMode::front;
                               return s;
                             },
-                            [](const image::Framebuffer& fb) { return px(fb, 0, 0); },
-                            "255,255,255,255", "0,0,0,255"};
-  m[Fault::no_near_clip] = {[] {
-                              scene::Scene s = make_scene(16, 16);
-                              add_draw(s, Topology::triangle_list,
-                                       {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
-                              return s;
-                            },
-                            [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); },
-                            "28", "120"};
-  m[Fault::blend_factors_swapped] = {[] {
-                                       scene::Scene s = make_scene(4, 4);
-                                       s.framebuffer.clear.color = {0, 0, 1, 1};
-                                       full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend = scene::Blend{
-                                           {scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
-                                           {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
-                                           {0, 0, 0, 0}};
-                                       return s;
-                                     },
-                                     [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                                     "64,0,191,64", "191,0,64,255"};
+                            [](const image::Framebuffer& fb) { return px(fb, 0, 0); }, "255,255,255,255", "0,0,0,255"};
+  m[Fault::no_near_clip] = {
+      [] {
+        scene::Scene s = make_scene(16, 16);
+        add_draw(s, Topology::triangle_list, {at(s, 0, 0, -1), at(s, 16, 0, 1), at(s, 0, 16, -1)});
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); }, "28", "120"};
+  m[Fault::blend_factors_swapped] = {
+      [] {
+        scene::Scene s = make_scene(4, 4);
+        s.framebuffer.clear.color = {0, 0, 1, 1};
+        full(s, 0.5f, {1, 0, 0, 0.25f}).state.blend =
+            scene::Blend{{scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
+                         {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
+                         {0, 0, 0, 0}};
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "64,0,191,64", "191,0,64,255"};
   m[Fault::unorm_truncate] = {[] {
                                 scene::Scene s = make_scene(4, 4);
                                 full(s, 0.5f, {0.5f, 0.25f, 1, 1});
                                 return s;
                               },
-                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                              "128,64,255,255", "127,63,255,255"};
-  m[Fault::alpha_test_strict] = {[] {
-                                   scene::Scene s = make_scene(4, 4);
-                                   full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
-                                       scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
-                                   return s;
-                                 },
-                                 [](const image::Framebuffer& fb) { return px(fb, 1, 1); },
-                                 "255,255,255,128", "0,0,0,255"};
+                              [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "128,64,255,255",
+                              "127,63,255,255"};
+  m[Fault::alpha_test_strict] = {
+      [] {
+        scene::Scene s = make_scene(4, 4);
+        full(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test = scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "255,255,255,128", "0,0,0,255"};
   // A point of size 3 on the centre of pixel (4, 4) (a 3x3 square) and a line from (2.5, 10.5)
   // to (13.5, 10.5) through the centres of row 10 (columns 2..12: 11 fragments): 20 pixels lit.
   m[Fault::lines_points_dropped] = {[] {
@@ -319,8 +309,8 @@ std::map<Fault, Scenario> scenarios() {
                                       add_draw(s, Topology::line_list, {at(s, 2.5, 10.5), at(s, 13.5, 10.5)});
                                       return s;
                                     },
-                                    [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); },
-                                    "20", "0"};
+                                    [](const image::Framebuffer& fb) { return std::to_string(count_lit(fb)); }, "20",
+                                    "0"};
   add_shading_scenarios(m);
   add_texture_scenarios(m);
   return m;
@@ -345,8 +335,8 @@ TEST(Faults, FaultsLeaveUnrelatedScenesAlone) {
   // d24-truncate, depth-bias-sign and stencil-wrap-as-clamp (no depth, no stencil).
   const scene::Scene s = scenarios().at(Fault::fill_bottom_right).build();
   const image::Framebuffer ref = render_scene(s);
-  for (Fault f : {Fault::d24_truncate, Fault::depth_bias_sign, Fault::stencil_wrap_as_clamp,
-                  Fault::alpha_test_strict, Fault::no_near_clip})
+  for (Fault f : {Fault::d24_truncate, Fault::depth_bias_sign, Fault::stencil_wrap_as_clamp, Fault::alpha_test_strict,
+                  Fault::no_near_clip})
     EXPECT_EQ(render_scene(s, with_fault(f)), ref) << fault_name(f);
 }
 

@@ -22,8 +22,7 @@ using namespace test;
 
 // A triangle covering the whole viewport at constant depth z (w = 1).
 scene::Draw& fullscreen(scene::Scene& s, float z, scene::Vec4 color) {
-  return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}},
-                  {color, color, color});
+  return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}}, {color, color, color});
 }
 
 scene::DepthState depth_state(CompareOp op = CompareOp::less, bool write = true) {
@@ -64,8 +63,7 @@ TEST(Depth, SeedZBufferWalkthroughNearerZWinsPerPixel) {
         const bool in_a = x + y < 7;
         const double zb = (x + 0.5) / 16;
         const bool a_wins = in_a && 0.25 < zb;
-        EXPECT_EQ(rgba8(fb, x, y), a_wins ? (std::array<int, 4>{255, 0, 0, 255})
-                                          : (std::array<int, 4>{0, 0, 255, 255}))
+        EXPECT_EQ(rgba8(fb, x, y), a_wins ? (std::array<int, 4>{255, 0, 0, 255}) : (std::array<int, 4>{0, 0, 255, 255}))
             << x << "," << y << " order " << order;
         EXPECT_EQ(fb.depth_value(x, y), a_wins ? 0.25 : zb) << x << "," << y;
       }
@@ -119,13 +117,18 @@ TEST(Depth, D24TruncateFault) {
 
 TEST(Depth, AllCompareOps) {
   // compare(op, a, b) is "a OP b" (Vulkan: reference z_f OP test z_a).
-  const CompareOp ops[] = {CompareOp::never, CompareOp::less, CompareOp::equal,
-                           CompareOp::less_or_equal, CompareOp::greater, CompareOp::not_equal,
-                           CompareOp::greater_or_equal, CompareOp::always};
+  const CompareOp ops[] = {CompareOp::never,
+                           CompareOp::less,
+                           CompareOp::equal,
+                           CompareOp::less_or_equal,
+                           CompareOp::greater,
+                           CompareOp::not_equal,
+                           CompareOp::greater_or_equal,
+                           CompareOp::always};
   //                         never  less   equal  lequal greater noteq  gequal always
-  const bool lt[8] = {false, true, false, true, false, true, false, true};   // 1 vs 2
-  const bool eq[8] = {false, false, true, true, false, false, true, true};   // 2 vs 2
-  const bool gt[8] = {false, false, false, false, true, true, true, true};   // 3 vs 2
+  const bool lt[8] = {false, true, false, true, false, true, false, true};  // 1 vs 2
+  const bool eq[8] = {false, false, true, true, false, false, true, true};  // 2 vs 2
+  const bool gt[8] = {false, false, false, false, true, true, true, true};  // 3 vs 2
   for (int i = 0; i < 8; ++i) {
     EXPECT_EQ(compare(ops[i], 1, 2), lt[i]) << i;
     EXPECT_EQ(compare(ops[i], 2, 2), eq[i]) << i;
@@ -181,8 +184,7 @@ TEST(Depth, ConstantAndSlopeBiasWithClampAndSign) {
   // Slope: z = x / 64 in window units over (0,0) (64,0) (0,64) of a 4x4 window: dz/dx = 1/64,
   // dz/dy = 0, m = 1/64. Slope factor 1 adds 1/64: pixel (0,0) z = .5/64 + 1/64 = 1.5/64.
   scene::Scene t = make_scene(4, 4, scene::DepthFormat::d32f);
-  scene::Draw& e = add_draw(t, Topology::triangle_list,
-                            {at(t, 0, 0, 0), at(t, 64, 0, 1), at(t, 0, 64, 0)});
+  scene::Draw& e = add_draw(t, Topology::triangle_list, {at(t, 0, 0, 0), at(t, 64, 0, 1), at(t, 0, 64, 0)});
   e.state.depth = depth_state(CompareOp::always);
   e.state.depth->bias = scene::DepthBias{0, 1, 0};
   EXPECT_EQ(render_scene(t).depth_value(0, 0), float(1.5 / 64));
@@ -221,8 +223,8 @@ TEST(Stencil, OpsOnTheEightBitPlane) {
   EXPECT_EQ(stencil_write(0xaa, 0x55, 0x0f), 0xa5);
 }
 
-scene::StencilFace face(StencilOp fail, StencilOp pass, StencilOp dfail, CompareOp cmp,
-                        std::uint32_t ref, std::uint32_t cmask = 0xff, std::uint32_t wmask = 0xff) {
+scene::StencilFace face(StencilOp fail, StencilOp pass, StencilOp dfail, CompareOp cmp, std::uint32_t ref,
+                        std::uint32_t cmask = 0xff, std::uint32_t wmask = 0xff) {
   scene::StencilFace f;
   f.fail = fail, f.pass = pass, f.depth_fail = dfail, f.compare = cmp;
   f.reference = ref, f.compare_mask = cmask, f.write_mask = wmask;
@@ -235,9 +237,9 @@ TEST(Stencil, FrontBackFailPassDepthFailAndMasks) {
   // Front-facing full-screen triangle? fullscreen() is (-1,-1) (3,-1) (-1,3) in clip space:
   // window (0,0) (8,0) (0,8): 2a = -64 < 0, clockwise: back-facing for front_face ccw.
   scene::Draw& d = fullscreen(s, 0.5f, {1, 1, 1, 1});
-  d.state.stencil = scene::StencilState{
-      face(StencilOp::keep, StencilOp::replace, StencilOp::keep, CompareOp::always, 3),
-      face(StencilOp::keep, StencilOp::increment_and_wrap, StencilOp::keep, CompareOp::always, 7)};
+  d.state.stencil =
+      scene::StencilState{face(StencilOp::keep, StencilOp::replace, StencilOp::keep, CompareOp::always, 3),
+                          face(StencilOp::keep, StencilOp::increment_and_wrap, StencilOp::keep, CompareOp::always, 7)};
   // Back state, pass: 255 + 1 wraps to 0; fault stencil-wrap-as-clamp saturates at 255.
   EXPECT_EQ(render_scene(s).stencil[0], 0);
   EXPECT_EQ(render_scene(s, with_fault(Fault::stencil_wrap_as_clamp)).stencil[0], 255);
@@ -246,14 +248,14 @@ TEST(Stencil, FrontBackFailPassDepthFailAndMasks) {
   EXPECT_EQ(render_scene(s).stencil[0], 3);
   // Compare fails (ref 3 & 0x0f = 3) < (255 & 0x0f = 15)? less: 3 < 15 passes; greater fails ->
   // fail op invert: ~255 = 0, through write mask 0xf0: (255 & 0x0f) | (0 & 0xf0) = 0x0f.
-  s.draws[0].state.stencil->front = face(StencilOp::invert, StencilOp::zero, StencilOp::zero,
-                                         CompareOp::greater, 3, 0x0f, 0xf0);
+  s.draws[0].state.stencil->front =
+      face(StencilOp::invert, StencilOp::zero, StencilOp::zero, CompareOp::greater, 3, 0x0f, 0xf0);
   image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(fb.stencil[0], 0x0f);
   EXPECT_EQ(count_lit(fb), 0);  // failed stencil discards
   // Depth fail: depth test never -> depth_fail op (decrement_and_clamp: 254), nothing drawn.
-  s.draws[0].state.stencil->front = face(StencilOp::zero, StencilOp::zero,
-                                         StencilOp::decrement_and_clamp, CompareOp::always, 0);
+  s.draws[0].state.stencil->front =
+      face(StencilOp::zero, StencilOp::zero, StencilOp::decrement_and_clamp, CompareOp::always, 0);
   s.draws[0].state.depth = depth_state(CompareOp::never);
   fb = render_scene(s);
   EXPECT_EQ(fb.stencil[0], 254);
@@ -262,12 +264,17 @@ TEST(Stencil, FrontBackFailPassDepthFailAndMasks) {
 
 TEST(AlphaTest, AllOpsAndStrictFault) {
   // Fragment alpha .5 against reference .5 (and .25 / .75 by moving the reference).
-  const CompareOp ops[] = {CompareOp::never, CompareOp::less, CompareOp::equal,
-                           CompareOp::less_or_equal, CompareOp::greater, CompareOp::not_equal,
-                           CompareOp::greater_or_equal, CompareOp::always};
-  const bool alpha_lt_ref[8] = {false, true, false, true, false, true, false, true};   // ref .75
-  const bool alpha_eq_ref[8] = {false, false, true, true, false, false, true, true};   // ref .5
-  const bool alpha_gt_ref[8] = {false, false, false, false, true, true, true, true};   // ref .25
+  const CompareOp ops[] = {CompareOp::never,
+                           CompareOp::less,
+                           CompareOp::equal,
+                           CompareOp::less_or_equal,
+                           CompareOp::greater,
+                           CompareOp::not_equal,
+                           CompareOp::greater_or_equal,
+                           CompareOp::always};
+  const bool alpha_lt_ref[8] = {false, true, false, true, false, true, false, true};  // ref .75
+  const bool alpha_eq_ref[8] = {false, false, true, true, false, false, true, true};  // ref .5
+  const bool alpha_gt_ref[8] = {false, false, false, false, true, true, true, true};  // ref .25
   for (int i = 0; i < 8; ++i)
     for (int j = 0; j < 3; ++j) {
       const float refs[3] = {0.75f, 0.5f, 0.25f};
@@ -277,15 +284,13 @@ TEST(AlphaTest, AllOpsAndStrictFault) {
       EXPECT_EQ(count_lit(render_scene(s)), pass ? 16 : 0) << i << " " << j;
     }
   scene::Scene s = make_scene(4, 4);
-  fullscreen(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test =
-      scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
+  fullscreen(s, 0.5f, {1, 1, 1, 0.5f}).state.alpha_test = scene::AlphaTest{CompareOp::greater_or_equal, 0.5f};
   EXPECT_EQ(count_lit(render_scene(s)), 16);
   EXPECT_EQ(count_lit(render_scene(s, with_fault(Fault::alpha_test_strict))), 0);
 }
 
 TEST(Blend, EveryFactor) {
-  const double s[4] = {0.25, 0.5, 0.75, 0.4}, d[4] = {0.1, 0.2, 0.3, 0.6},
-               k[4] = {0.9, 0.8, 0.7, 0.35};
+  const double s[4] = {0.25, 0.5, 0.75, 0.4}, d[4] = {0.1, 0.2, 0.3, 0.6}, k[4] = {0.9, 0.8, 0.7, 0.35};
   struct Case {
     BlendFactor f;
     double rgb0, alpha;  // factor for channel 0 and for alpha
@@ -330,11 +335,11 @@ TEST(Blend, EveryOpAndMinMaxIgnoreFactors) {
   // Factors src = src_alpha, dst = one_minus_src_alpha for colour, one/zero... for alpha use
   // src one, dst one (alpha .5 + 1 = 1.5 -> clamped 255, except where the op says otherwise).
   const Case cases[] = {
-      {BlendOp::add, {128, 64, 128, 255}},              // r .5, g .25 (63.75 -> 64), b .5
-      {BlendOp::subtract, {128, 64, 0, 0}},             // b: 0 - .5 -> 0; a: .5 - 1 -> 0
-      {BlendOp::reverse_subtract, {0, 0, 128, 128}},    // r: 0 - .5 -> 0; b: .5 - 0; a: 1 - .5
-      {BlendOp::min, {0, 0, 0, 128}},                   // min(src, dst) per channel
-      {BlendOp::max, {255, 128, 255, 255}},             // max(src, dst): g .5 -> 127.5 -> 128
+      {BlendOp::add, {128, 64, 128, 255}},            // r .5, g .25 (63.75 -> 64), b .5
+      {BlendOp::subtract, {128, 64, 0, 0}},           // b: 0 - .5 -> 0; a: .5 - 1 -> 0
+      {BlendOp::reverse_subtract, {0, 0, 128, 128}},  // r: 0 - .5 -> 0; b: .5 - 0; a: 1 - .5
+      {BlendOp::min, {0, 0, 0, 128}},                 // min(src, dst) per channel
+      {BlendOp::max, {255, 128, 255, 255}},           // max(src, dst): g .5 -> 127.5 -> 128
   };
   for (const Case& c : cases) {
     scene::Scene s = make_scene(4, 4);
@@ -358,10 +363,9 @@ TEST(Blend, ConstantColorSaturateWriteMaskAndFloatTarget) {
   EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{128, 64, 255, 191}));
   // src_alpha_saturate: f = min(A_s = .8, 1 - A_d = 1 - 51/255 = .8) = .8: r = 1 * .8 = 204; a 1 * 1.
   s.draws[0].vertices.color.assign(3, {1, 1, 1, 0.8f});
-  s.draws[0].state.blend = scene::Blend{
-      {BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
-      {BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
-      {0, 0, 0, 0}};
+  s.draws[0].state.blend = scene::Blend{{BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
+                                        {BlendFactor::src_alpha_saturate, BlendFactor::zero, BlendOp::add},
+                                        {0, 0, 0, 0}};
   EXPECT_EQ(rgba8(render_scene(s), 0, 0), (std::array<int, 4>{204, 204, 204, 204}));
   // Write mask: only g and a written (clear .2 -> 51 elsewhere).
   s.draws[0].state.blend.reset();
@@ -371,10 +375,9 @@ TEST(Blend, ConstantColorSaturateWriteMaskAndFloatTarget) {
   scene::Scene f = make_scene(4, 4);
   f.framebuffer.color = scene::ColorFormat::rgba32f;
   f.framebuffer.clear.color = {0.25f, 0.25f, 0.25f, 0.25f};
-  fullscreen(f, 0.5f, {1.5f, -1, 2, 1}).state.blend =
-      scene::Blend{{BlendFactor::one, BlendFactor::one, BlendOp::add},
-                   {BlendFactor::one, BlendFactor::one, BlendOp::add},
-                   {0, 0, 0, 0}};
+  fullscreen(f, 0.5f, {1.5f, -1, 2, 1}).state.blend = scene::Blend{{BlendFactor::one, BlendFactor::one, BlendOp::add},
+                                                                   {BlendFactor::one, BlendFactor::one, BlendOp::add},
+                                                                   {0, 0, 0, 0}};
   const image::Framebuffer fb = render_scene(f);
   EXPECT_EQ(fb.color32f[0], 1.75f);
   EXPECT_EQ(fb.color32f[1], -0.75f);
@@ -395,8 +398,7 @@ TEST(Blend, FactorsSwappedAndUnormTruncateFaults) {
   EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::blend_factors_swapped)), 1, 1),
             (std::array<int, 4>{191, 0, 64, 255}));
   // unorm-truncate: 63.75 -> 63, 191.25 -> 191, alpha .25 -> 63.
-  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::unorm_truncate)), 1, 1),
-            (std::array<int, 4>{63, 0, 191, 63}));
+  EXPECT_EQ(rgba8(render_scene(s, with_fault(Fault::unorm_truncate)), 1, 1), (std::array<int, 4>{63, 0, 191, 63}));
   // Conversion: to_unorm rounds to nearest (ties up) after clamping; NaN -> 0.
   EXPECT_EQ(to_unorm(0.5, 8, 0.5), 128u);
   EXPECT_EQ(to_unorm(127.49 / 255, 8, 0.5), 127u);

@@ -53,9 +53,8 @@ TEST(Assemble, FanListsLinesPointsAndIndices) {
   EXPECT_EQ(pts.size(), 3u);
   EXPECT_EQ(pts[2].count, 1);
   // Indexed: the index 9 is out of range (4 vertices): that triangle is dropped.
-  const auto idx = assemble(Topology::triangle_list, 4,
-                            std::vector<std::uint32_t>{3, 2, 1, 0, 9, 1},
-                            scene::ProvokingVertex::first);
+  const auto idx =
+      assemble(Topology::triangle_list, 4, std::vector<std::uint32_t>{3, 2, 1, 0, 9, 1}, scene::ProvokingVertex::first);
   ASSERT_EQ(idx.size(), 1u);
   EXPECT_EQ(idx[0].v, (std::array<std::uint32_t, 3>{3, 2, 1}));
   EXPECT_EQ(idx[0].provoking, 3u);
@@ -68,10 +67,9 @@ TEST(Setup, StripAndFanWindingWithCulling) {
     scene::Scene s = make_scene(8, 8);
     // strip: (0,0) (0,8) (8,0) (8,8): triangles (v0,v1,v2), (v1,v3,v2) both 2a = +64 px^2 (ccw
     // on screen). fan: (0,0) (0,8) (8,8) (8,0): (v1,v2,v0), (v2,v3,v0) both 2a = +64.
-    std::vector<scene::Vec4> pos =
-        t == Topology::triangle_strip
-            ? std::vector<scene::Vec4>{at(s, 0, 0), at(s, 0, 8), at(s, 8, 0), at(s, 8, 8)}
-            : std::vector<scene::Vec4>{at(s, 0, 0), at(s, 0, 8), at(s, 8, 8), at(s, 8, 0)};
+    std::vector<scene::Vec4> pos = t == Topology::triangle_strip
+                                       ? std::vector<scene::Vec4>{at(s, 0, 0), at(s, 0, 8), at(s, 8, 0), at(s, 8, 8)}
+                                       : std::vector<scene::Vec4>{at(s, 0, 0), at(s, 0, 8), at(s, 8, 8), at(s, 8, 0)};
     scene::Draw& d = add_draw(s, t, pos);
     d.state.cull = scene::CullMode::back;
     EXPECT_EQ(count_lit(render_scene(s)), 64);
@@ -95,7 +93,7 @@ TEST(Setup, VulkanFacingFormulaOnTheSpecExample) {
   TriangleSetup t;
   ASSERT_TRUE(orient_triangle(a, b, c, false, t));
   EXPECT_EQ(t.D, 65536);
-  EXPECT_FALSE(orient_triangle(a, b, c, true, t));  // opposite to its polygon: skipped
+  EXPECT_FALSE(orient_triangle(a, b, c, true, t));   // opposite to its polygon: skipped
   EXPECT_FALSE(orient_triangle(a, a, c, false, t));  // zero area
 }
 
@@ -128,9 +126,9 @@ TEST(Viewport, TransformWithDepthRangeAndNegativeHeight) {
   v.position = {0.5, 0.5, 0.5, 2};  // NDC (0.25, 0.25, 0.25)
   ScreenVertex sv;
   ASSERT_TRUE(to_screen(v, t, sv));
-  EXPECT_DOUBLE_EQ(sv.xf, 50 * 0.25 + 60);     // 72.5
-  EXPECT_DOUBLE_EQ(sv.yf, -25 * 0.25 - 5);     // o_y = 20 - 25 = -5 -> -11.25
-  EXPECT_DOUBLE_EQ(sv.z, 0.5 * 0.25 + 0.25);   // 0.375
+  EXPECT_DOUBLE_EQ(sv.xf, 50 * 0.25 + 60);    // 72.5
+  EXPECT_DOUBLE_EQ(sv.yf, -25 * 0.25 - 5);    // o_y = 20 - 25 = -5 -> -11.25
+  EXPECT_DOUBLE_EQ(sv.z, 0.5 * 0.25 + 0.25);  // 0.375
   EXPECT_EQ(sv.x, 72 * 256 + 128);
   EXPECT_EQ(sv.y, -11 * 256 - 64);
   EXPECT_DOUBLE_EQ(sv.inv_w, 0.5);
@@ -197,8 +195,7 @@ TEST(Clip, TriangleCrossingWZeroKeepsOnlyTheFrontPart) {
   // (4,4) (12,4) (14,0) (2,0) in a 16x16 window; its sides are x = 2 + y/2 and x = 14 - y/2.
   // Rows: y=0: centres 2.5..13.5 (12), y=1: 3.5..12.5 (10), y=2: 3.5..12.5 (10), y=3: 4.5..11.5 (8).
   scene::Scene s = make_scene(16, 16);
-  add_draw(s, Topology::triangle_list,
-           {{-0.5f, -0.5f, 0.5f, 1}, {0.5f, -0.5f, 0.5f, 1}, {0, -0.5f, -1.5f, -1}});
+  add_draw(s, Topology::triangle_list, {{-0.5f, -0.5f, 0.5f, 1}, {0.5f, -0.5f, 0.5f, 1}, {0, -0.5f, -1.5f, -1}});
   const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(count_lit(fb), 40);
   EXPECT_TRUE(lit(fb, 2, 0));
@@ -240,10 +237,18 @@ TEST(Clip, HugeAndNonFiniteInputsNeverCrash) {
   scene::Scene s = make_scene(16, 16, scene::DepthFormat::d24);
   const float big = 3e38f, nan = std::nanf("");
   add_draw(s, Topology::triangle_list,
-           {{-big, -big, 0.5f, 1}, {big, -big, 0.5f, 1}, {0, big, 0.5f, 1},   // huge: covers all
-            {nan, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1},                       // NaN: discarded
-            {0, 0, 0.5f, 0}, {1, 0, 0.5f, 0}, {0, 1, 0.5f, 0},                // w = 0: nothing
-            {0, 0, 0.5f, 1e-30f}, {1e-30f, 0, 0.5f, 1e-30f}, {0, 1e-30f, 0.5f, 1e-30f}},
+           {{-big, -big, 0.5f, 1},
+            {big, -big, 0.5f, 1},
+            {0, big, 0.5f, 1},  // huge: covers all
+            {nan, 0, 0, 1},
+            {1, 0, 0, 1},
+            {0, 1, 0, 1},  // NaN: discarded
+            {0, 0, 0.5f, 0},
+            {1, 0, 0.5f, 0},
+            {0, 1, 0.5f, 0},  // w = 0: nothing
+            {0, 0, 0.5f, 1e-30f},
+            {1e-30f, 0, 0.5f, 1e-30f},
+            {0, 1e-30f, 0.5f, 1e-30f}},
            std::vector<scene::Vec4>(12, {nan, 1, 1, 1}));
   scene::Draw& lines = add_draw(s, Topology::line_list, {{-big, 0, 0.5f, 1}, {big, 0, 0.5f, 1}});
   lines.state.line_width = nan;
@@ -280,8 +285,7 @@ TEST(Interpolate, FlatStripUsesEachTrianglesProvokingVertex) {
   // Strip (0,0) (0,8) (8,0) (8,8): triangle 1 is (v1, v3, v2); provoking first v1, last v3.
   // Pixel (6,6) lies in triangle 1, pixel (1,1) in triangle 0 (first v0, last v2).
   scene::Scene s = make_scene(8, 8);
-  scene::Draw& d = add_draw(s, Topology::triangle_strip,
-                            {at(s, 0, 0), at(s, 0, 8), at(s, 8, 0), at(s, 8, 8)},
+  scene::Draw& d = add_draw(s, Topology::triangle_strip, {at(s, 0, 0), at(s, 0, 8), at(s, 8, 0), at(s, 8, 8)},
                             {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}});
   d.state.interpolation = scene::Interpolation::flat;
   image::Framebuffer fb = render_scene(s);

@@ -34,8 +34,7 @@ TEST(Raster, TopLeftEdgesThroughPixelCentresAreInclusive) {
   // 4 / row 4 (not covered). Two triangles sharing the diagonal.
   scene::Scene s = make_scene(8, 8);
   add_draw(s, Topology::triangle_list,
-           {at(s, 1.5, 1.5), at(s, 4.5, 1.5), at(s, 4.5, 4.5), at(s, 1.5, 1.5), at(s, 4.5, 4.5),
-            at(s, 1.5, 4.5)});
+           {at(s, 1.5, 1.5), at(s, 4.5, 1.5), at(s, 4.5, 4.5), at(s, 1.5, 1.5), at(s, 4.5, 4.5), at(s, 1.5, 4.5)});
   const image::Framebuffer fb = render_scene(s);
   EXPECT_EQ(picture(fb),
             "........\n"
@@ -54,19 +53,15 @@ TEST(Raster, SplitSquareCoversEachCentreExactlyOnce) {
     scene::Scene s = make_scene(8, 8);
     s.draws.clear();
     // Square [0.5, 6.5]^2: corners at pixel centres, diagonal through centres too.
-    const scene::Vec4 a = at(s, 0.5, 0.5), b = at(s, 6.5, 0.5), c = at(s, 6.5, 6.5),
-                      d = at(s, 0.5, 6.5);
+    const scene::Vec4 a = at(s, 0.5, 0.5), b = at(s, 6.5, 0.5), c = at(s, 6.5, 6.5), d = at(s, 0.5, 6.5);
     scene::Draw& t1 = variant == 0 ? add_draw(s, Topology::triangle_list, {a, b, c})
                                    : add_draw(s, Topology::triangle_list, {a, b, d});
     t1.vertices.color = {{1, 0, 0, 1}, {1, 0, 0, 1}, {1, 0, 0, 1}};
-    t1.state.blend = scene::Blend{{scene::BlendFactor::one, scene::BlendFactor::one,
-                                   scene::BlendOp::add},
-                                  {scene::BlendFactor::one, scene::BlendFactor::one,
-                                   scene::BlendOp::add},
+    t1.state.blend = scene::Blend{{scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add},
+                                  {scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add},
                                   {0, 0, 0, 0}};
     scene::Draw t2 = t1;
-    t2.vertices.position = variant == 0 ? std::vector<scene::Vec4>{a, c, d}
-                                        : std::vector<scene::Vec4>{b, c, d};
+    t2.vertices.position = variant == 0 ? std::vector<scene::Vec4>{a, c, d} : std::vector<scene::Vec4>{b, c, d};
     t2.vertices.color = {{0, 1, 0, 1}, {0, 1, 0, 1}, {0, 1, 0, 1}};
     s.draws.push_back(t2);
     auto expect_once = [&](const RenderOptions& opt, int expected_double, int expected_none) {
@@ -91,13 +86,11 @@ TEST(Raster, SplitSquareCoversEachCentreExactlyOnce) {
     // Variant 0: the diagonal a-c is the left edge of the upper-right (red) triangle a,b,c and
     // the right edge of the lower-left (green) one: red owns its centres.
     if (variant == 0) {
-      for (std::uint32_t i = 0; i < 6; ++i)
-        EXPECT_EQ(rgba8(fb, i, i), (std::array<int, 4>{255, 0, 0, 255})) << i;
+      for (std::uint32_t i = 0; i < 6; ++i) EXPECT_EQ(rgba8(fb, i, i), (std::array<int, 4>{255, 0, 0, 255})) << i;
     } else {
       // Variant 1: diagonal b-d runs down-left; it is the bottom-right edge of a,b,d (red) and
       // the top-left edge of b,c,d (green): green owns (6-i, i)... for i = 1..5 inside 0..5.
-      for (std::uint32_t i = 1; i < 6; ++i)
-        EXPECT_EQ(rgba8(fb, 6 - i, i), (std::array<int, 4>{0, 255, 0, 255})) << i;
+      for (std::uint32_t i = 1; i < 6; ++i) EXPECT_EQ(rgba8(fb, 6 - i, i), (std::array<int, 4>{0, 255, 0, 255})) << i;
     }
     // ties-both: every edge inclusive, so the closed square's 7x7 centres are all covered and
     // the 7 centres on the shared diagonal, (i+.5, i+.5) for i = 0..6 (variant 0) or
@@ -122,8 +115,7 @@ TEST(Raster, FillRuleOwnershipOfSharedDiagonal) {
   EXPECT_EQ(count_lit(fb), 16);
   // fill-bottom-right hands the diagonal to the lower-left (green) triangle.
   const image::Framebuffer br = render_scene(s, with_fault(Fault::fill_bottom_right));
-  for (std::uint32_t i = 0; i < 4; ++i)
-    EXPECT_EQ(rgba8(br, i, i), (std::array<int, 4>{0, 255, 0, 255})) << i;
+  for (std::uint32_t i = 0; i < 4; ++i) EXPECT_EQ(rgba8(br, i, i), (std::array<int, 4>{0, 255, 0, 255})) << i;
 }
 
 TEST(Raster, EdgeFunctionInclusionRule) {
@@ -147,15 +139,13 @@ TEST(Raster, WatertightFanOfSharedEdges) {
   // exactly 1, none 2.
   scene::Scene s = make_scene(16, 16);
   const double cx = 8.25, cy = 8.1;
-  const double rim[6][2] = {{2.3, 1.7}, {13.9, 2.2}, {15.1, 9.05}, {12.4, 14.7}, {3.3, 15.2},
-                            {0.7, 7.5}};
+  const double rim[6][2] = {{2.3, 1.7}, {13.9, 2.2}, {15.1, 9.05}, {12.4, 14.7}, {3.3, 15.2}, {0.7, 7.5}};
   std::vector<scene::Vec4> pos;
   pos.push_back(at(s, cx, cy));
   for (auto& r : rim) pos.push_back(at(s, r[0], r[1]));
   pos.push_back(at(s, rim[0][0], rim[0][1]));
   const float k = 1.0f / 255;
-  scene::Draw& d = add_draw(s, Topology::triangle_fan, pos,
-                            std::vector<scene::Vec4>(pos.size(), {k, k, k, 1}));
+  scene::Draw& d = add_draw(s, Topology::triangle_fan, pos, std::vector<scene::Vec4>(pos.size(), {k, k, k, 1}));
   d.state.blend = scene::Blend{{scene::BlendFactor::one, scene::BlendFactor::one, scene::BlendOp::add},
                                {scene::BlendFactor::zero, scene::BlendFactor::one, scene::BlendOp::add},
                                {0, 0, 0, 0}};

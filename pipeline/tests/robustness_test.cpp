@@ -55,9 +55,9 @@ void add_shading_and_texture(std::mt19937& rng, scene::Scene& s, scene::Draw& d)
     s.lights.push_back(li);
   }
   s.materials["m"] = scene::Material{{1, 1, 1}, {0.5f, 0.5f, 0.5f}, {1, 1, 1}, float(small(rng) * 10), 1};
-  d.shading = scene::Shading{pick_enum<scene::ShadingModel>(rng, 4), pick_enum<scene::Reflection>(rng, 3), "m",
-                             scene::is_triangle(d.topology) && coin(rng) ? scene::NormalSource::average
-                                                                         : scene::NormalSource::given};
+  d.shading = scene::Shading{
+      pick_enum<scene::ShadingModel>(rng, 4), pick_enum<scene::Reflection>(rng, 3), "m",
+      scene::is_triangle(d.topology) && coin(rng) ? scene::NormalSource::average : scene::NormalSource::given};
   if (coin(rng)) {
     scene::Texture t;
     t.width = std::uint32_t(small(rng));
@@ -85,11 +85,11 @@ scene::Scene random_scene(std::mt19937& rng) {
   scene::Scene s = test::make_scene(std::uint32_t(dim(rng)), std::uint32_t(dim(rng)),
                                     pick_enum<scene::DepthFormat>(rng, 4), coin(rng));
   if (coin(rng)) s.framebuffer.color = scene::ColorFormat::rgba32f;
-  if (coin(rng)) s.viewport = scene::Viewport{wild_float(rng) * 8, wild_float(rng) * 8,
-                                              std::abs(wild_float(rng)) * 30, wild_float(rng) * 30,
-                                              std::abs(wild_float(rng)), std::abs(wild_float(rng))};
-  if (coin(rng)) s.scissor = scene::Scissor{dim(rng) - 5, dim(rng) - 5, std::uint32_t(dim(rng)),
-                                            std::uint32_t(dim(rng))};
+  if (coin(rng))
+    s.viewport = scene::Viewport{wild_float(rng) * 8,  wild_float(rng) * 8,       std::abs(wild_float(rng)) * 30,
+                                 wild_float(rng) * 30, std::abs(wild_float(rng)), std::abs(wild_float(rng))};
+  if (coin(rng))
+    s.scissor = scene::Scissor{dim(rng) - 5, dim(rng) - 5, std::uint32_t(dim(rng)), std::uint32_t(dim(rng))};
   const int draws = 1 + n(rng) / 3;
   for (int i = 0; i < draws; ++i) {
     scene::Draw d;
@@ -161,8 +161,7 @@ TEST(Robustness, RandomWildScenesRenderDeterministically) {
     // Bitwise (rgba32f may hold NaN, which == would call unequal to itself).
     EXPECT_TRUE(a.color8 == b.color8 && a.depth == b.depth && a.stencil == b.stencil &&
                 a.color32f.size() == b.color32f.size() &&
-                (a.color32f.empty() ||
-                 std::memcmp(a.color32f.data(), b.color32f.data(), a.color32f.size() * 4) == 0))
+                (a.color32f.empty() || std::memcmp(a.color32f.data(), b.color32f.data(), a.color32f.size() * 4) == 0))
         << "scene " << i;
   }
 }

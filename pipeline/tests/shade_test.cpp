@@ -128,15 +128,21 @@ TEST(Shade, BlinnPhongHalfVector) {
   const float c = float(std::sqrt(0.5));
   auto s = scene_with({directional({-c, 0, -c})}, m);
   const double expect = std::pow((1 + std::sqrt(0.5)) / 2, 4);
-  EXPECT_NEAR(shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0], expect, 1e-6);
+  EXPECT_NEAR(
+      shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      expect, 1e-6);
   // Fault blinn-unnormalized-h: N.(L+V) = 1 + cos 45 > 1, its 8th power saturates.
   LightingFaults f;
   f.blinn_unnormalized_h = true;
-  EXPECT_EQ(shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong), f), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0], 1.0);
+  EXPECT_EQ(
+      shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong), f), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      1.0);
   // Phong and Blinn-Phong agree where R.V and N.H coincide: light at the eye, along N.
   auto s0 = scene_with({directional({0, 0, -1})}, m);
-  EXPECT_NEAR(shade(make_lighting_model(s0, shading(scene::Reflection::phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
-              shade(make_lighting_model(s0, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0], kEps);
+  EXPECT_NEAR(
+      shade(make_lighting_model(s0, shading(scene::Reflection::phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      shade(make_lighting_model(s0, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      kEps);
 }
 
 TEST(Shade, SpecularOnlyWhereNDotLPositive) {
@@ -147,11 +153,14 @@ TEST(Shade, SpecularOnlyWhereNDotLPositive) {
   m.specular = {1, 1, 1};
   m.shininess = 1;
   auto s = scene_with({directional({-0.8f, 0, 0.6f})}, m);
-  EXPECT_EQ(shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0], 0.0);
+  EXPECT_EQ(
+      shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong)), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      0.0);
   LightingFaults f;
   f.specular_no_ndotl_guard = true;
-  EXPECT_NEAR(shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong), f), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
-              0.4 / std::sqrt(0.8), 1e-6);  // N.H = 0.4 / |(0.8, 0, 0.4)|
+  EXPECT_NEAR(
+      shade(make_lighting_model(s, shading(scene::Reflection::blinn_phong), f), kOrigin, kUp, {0, 0, 0}, {0, 0, 0})[0],
+      0.4 / std::sqrt(0.8), 1e-6);  // N.H = 0.4 / |(0.8, 0, 0.4)|
 }
 
 TEST(Shade, SpotCone) {
@@ -205,8 +214,8 @@ TEST(Shade, AveragedNormalsOfAFold) {
   const std::vector<Vec3d> p{{-1, 0, 0}, {0, 0, 0}, {0, 1, 0}, {0, 0, -1}};
   const std::vector<std::array<std::uint32_t, 3>> tris{{0, 1, 2}, {1, 3, 2}};
   const auto n = average_normals(p, tris);
-  EXPECT_NEAR(n[0][2], 1.0, kEps);                 // only the +z face
-  EXPECT_NEAR(n[3][0], 1.0, kEps);                 // only the +x face
-  EXPECT_NEAR(n[1][0], std::sqrt(0.5), kEps);      // (1, 0, 1) / sqrt 2
+  EXPECT_NEAR(n[0][2], 1.0, kEps);             // only the +z face
+  EXPECT_NEAR(n[3][0], 1.0, kEps);             // only the +x face
+  EXPECT_NEAR(n[1][0], std::sqrt(0.5), kEps);  // (1, 0, 1) / sqrt 2
   EXPECT_NEAR(n[1][2], std::sqrt(0.5), kEps);
 }

@@ -8,8 +8,8 @@
 namespace rasterproof::pipeline::test {
 
 inline scene::Draw& quad(scene::Scene& s, scene::ShadingModel model = scene::ShadingModel::phong,
-                         scene::Reflection refl = scene::Reflection::lambert,
-                         scene::Vec2 uv0 = {0, 0}, scene::Vec2 uv1 = {1, 1}) {
+                         scene::Reflection refl = scene::Reflection::lambert, scene::Vec2 uv0 = {0, 0},
+                         scene::Vec2 uv1 = {1, 1}) {
   scene::Draw d;
   d.topology = scene::Topology::triangle_list;
   d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}, {1, 1, 0.5f, 1}, {-1, 1, 0.5f, 1}};
@@ -35,8 +35,7 @@ inline scene::Light light(scene::LightType t, scene::Vec3 color = {1, 1, 1}) {
   return l;
 }
 
-inline scene::Material material(scene::Vec3 ka, scene::Vec3 kd, scene::Vec3 ks = {0, 0, 0},
-                                float n = 1) {
+inline scene::Material material(scene::Vec3 ka, scene::Vec3 kd, scene::Vec3 ks = {0, 0, 0}, float n = 1) {
   scene::Material m;
   m.ambient = ka;
   m.diffuse = kd;
@@ -128,8 +127,7 @@ inline scene::Scene scaled_normal_scene() {
   d.vertices.position = {{-0.5f, -1, 0.5f, 1}, {0.5f, -1, 0.5f, 1}, {0.5f, 1, 0.5f, 1}, {-0.5f, 1, 0.5f, 1}};
   d.vertices.normal = {{1, 1, 0}, {1, 1, 0}, {1, 1, 0}, {1, 1, 0}};
   d.indices = std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3};
-  d.shading = scene::Shading{scene::ShadingModel::gouraud, scene::Reflection::lambert, "m",
-                             scene::NormalSource::given};
+  d.shading = scene::Shading{scene::ShadingModel::gouraud, scene::Reflection::lambert, "m", scene::NormalSource::given};
   s.draws.push_back(d);
   return s;
 }

@@ -84,8 +84,7 @@ inline void export_scene(const scene::Scene& s) {
   if (!mine.insert(text).second) return;
   // A scene the scene format rejects (a test of the pipeline's robustness: NaN state, a depth
   // test without a depth buffer...) goes to DIR/invalid/: `check` must reject it as bad input.
-  const std::filesystem::path to =
-      std::filesystem::path(dir) / (scene::parse_scene(text).ok() ? "" : "invalid");
+  const std::filesystem::path to = std::filesystem::path(dir) / (scene::parse_scene(text).ok() ? "" : "invalid");
   std::error_code ec;
   std::filesystem::create_directories(to, ec);
   scene::save_scene_file(out, to / (name + "-" + std::to_string(mine.size() - 1) + ".json"));

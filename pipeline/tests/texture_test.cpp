@@ -153,8 +153,8 @@ TEST(TextureMip, NearestLevelAtBoundariesAndTrilinear) {
   EXPECT_EQ(level_at(st, std::pow(2, 1.5)), 1);  // lambda = 1.5 exactly: ceil(2) - 1 = 1 (rounds down)
   EXPECT_EQ(level_at(st, std::pow(2, 1.6)), 2);
   EXPECT_EQ(level_at(st, std::pow(2, 1.9)), 2);
-  EXPECT_EQ(level_at(st, 64), 3);                // clamped to the last level
-  EXPECT_EQ(level_at(st, 1), 0);                 // lambda = 0: magnification
+  EXPECT_EQ(level_at(st, 64), 3);  // clamped to the last level
+  EXPECT_EQ(level_at(st, 1), 0);   // lambda = 0: magnification
   SamplerFaults f;
   f.mip_floor = true;
   EXPECT_EQ(level_at(make_sampler_state(sm, f), std::pow(2, 1.9)), 1);  // floor(1.9)

@@ -33,7 +33,8 @@ std::vector<std::filesystem::path> scenes_in(const std::filesystem::path& dir) {
 
 // A known-failure scene on the target under test: clean on the reference; on lavapipe still a
 // violation, tagged with exactly `ids` by the differential property's matchers.
-void expect_known_failure(targets::Target& t, const std::filesystem::path& path, bool lavapipe, const std::string& ids) {
+void expect_known_failure(targets::Target& t, const std::filesystem::path& path, bool lavapipe,
+                          const std::string& ids) {
   const scene::LoadResult lr = scene::load_scene_file(path);
   ASSERT_TRUE(lr.ok());
   targets::RenderResult r = t.render(*lr.scene);
@@ -55,10 +56,10 @@ TEST(KnownFailures, CrashesAreExplainedOnlyUnderTheirSetting) {
   EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NATIVE_VECTOR_WIDTH=128", "MESA_SHADER_CACHE_DISABLE=true"}), "");
   EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NATIVE_VECTOR_WIDTH=128", "LP_NATIVE_VECTOR_WIDTH=256"}), "");
   EXPECT_EQ(fuzz::known_crash("reference", {"LP_NATIVE_VECTOR_WIDTH=128"}), "");
-  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NUM_THREADS=0"}), std::getenv("LP_NATIVE_VECTOR_WIDTH") &&
-                                                               std::string(std::getenv("LP_NATIVE_VECTOR_WIDTH")) == "128"
-                                                           ? "lavapipe-vector-width-shader-cache-overflow"
-                                                           : "");
+  EXPECT_EQ(fuzz::known_crash(lvp, {"LP_NUM_THREADS=0"}),
+            std::getenv("LP_NATIVE_VECTOR_WIDTH") && std::string(std::getenv("LP_NATIVE_VECTOR_WIDTH")) == "128"
+                ? "lavapipe-vector-width-shader-cache-overflow"
+                : "");
 }
 
 TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
@@ -91,8 +92,9 @@ TEST(KnownFailures, CombinationsAreMatchedByEveryId) {
   const bool lavapipe = t->name().find("llvmpipe") != std::string::npos;
   for (const auto& [name, ids] : expected) {
     SCOPED_TRACE(name);
-    expect_known_failure(*t, std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/known-failures/lavapipe-combinations" / name,
-                         lavapipe, ids);
+    expect_known_failure(
+        *t, std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens/known-failures/lavapipe-combinations" / name,
+        lavapipe, ids);
   }
 }
 
@@ -117,7 +119,6 @@ TEST(FixedFindings, StayCleanOnTheTarget) {
   }
 }
 
-
 // The lavapipe baseline of the gate (goldens/baselines/lavapipe-22.3.6.csv): every entry names
 // known failures documented in docs/known-failures.md, its scene is clean on the reference, and
 // on lavapipe it still fails and the matchers tag it with exactly the entry's IDs. A baseline
@@ -129,8 +130,7 @@ TEST(KnownFailures, LavapipeBaselineEntriesAreMatchedByTheirIds) {
   const std::filesystem::path src(RASTERPROOF_SOURCE_DIR);
   gate::Baseline baseline;
   std::vector<std::string> errors;
-  ASSERT_TRUE(gate::read_baseline(src / "goldens/baselines/lavapipe-22.3.6.csv", baseline, errors))
-      << errors.front();
+  ASSERT_TRUE(gate::read_baseline(src / "goldens/baselines/lavapipe-22.3.6.csv", baseline, errors)) << errors.front();
   ASSERT_GE(baseline.entries.size(), 9u);
   std::ifstream doc(src / "docs/known-failures.md");
   std::stringstream text;

@@ -26,7 +26,8 @@ TEST_P(PropertyTest, Holds) {
   std::string why;
   targets::Target* t = target_under_test(&why);
   if (!t) GTEST_SKIP() << "target " << target_spelling() << " unavailable: " << why;
-  std::cout << "property " << p->name << " on " << t->name() << " (" << cases() << " cases)\n  rests on: " << p->rule << "\n";
+  std::cout << "property " << p->name << " on " << t->name() << " (" << cases() << " cases)\n  rests on: " << p->rule
+            << "\n";
   const RunResult r = run_property(*p, *t, cases());
   const bool observation_only = p->requirement == Requirement::reference_only && t->name() != "reference";
   if (observation_only) {

@@ -29,8 +29,12 @@ std::vector<std::uint8_t> unbase64(const std::string& s) {
   std::uint32_t acc = 0;
   int bits = 0;
   for (const char c : s) {
-    int v = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
-            : c == '+' ? 62 : c == '/' ? 63 : -1;
+    int v = c >= 'A' && c <= 'Z'   ? c - 'A'
+            : c >= 'a' && c <= 'z' ? c - 'a' + 26
+            : c >= '0' && c <= '9' ? c - '0' + 52
+            : c == '+'             ? 62
+            : c == '/'             ? 63
+                                   : -1;
     if (v < 0) continue;
     acc = acc << 6 | std::uint32_t(v), bits += 6;
     if (bits >= 8) bits -= 8, out.push_back(std::uint8_t(acc >> bits));
@@ -142,8 +146,10 @@ void check_folder(const std::string& scene, const char* fault) {
             ASSERT_EQ(t.planes.at("reference." + ch)[k], rp::image::stored_color(reference, i, c));
             // An accepted value lies inside the hull the tile gives.
             if (pc != rp::oracles::PixelClass::violation) {
-              ASSERT_LE(t.planes.at("lo." + ch)[k], rp::image::stored_color(target, i, c)) << "pixel " << i << " channel " << ch;
-              ASSERT_GE(t.planes.at("hi." + ch)[k], rp::image::stored_color(target, i, c)) << "pixel " << i << " channel " << ch;
+              ASSERT_LE(t.planes.at("lo." + ch)[k], rp::image::stored_color(target, i, c))
+                  << "pixel " << i << " channel " << ch;
+              ASSERT_GE(t.planes.at("hi." + ch)[k], rp::image::stored_color(target, i, c))
+                  << "pixel " << i << " channel " << ch;
             }
           }
           if (has_depth) {
@@ -163,10 +169,10 @@ void check_folder(const std::string& scene, const char* fault) {
 
 TEST(CaseArtifacts, TilesDecodeToTheTargetTheVerdictAndAnEnvelopeHoldingEveryAcceptedValue) {
   check_folder("demos/pipeline-split-square", "fill-bottom-right");
-  check_folder("demos/pipeline-zbuffer", "fill-bottom-right");  // depth planes
-  check_folder("demos/pipeline-stencil", "fill-bottom-right");  // stencil planes
+  check_folder("demos/pipeline-zbuffer", "fill-bottom-right");           // depth planes
+  check_folder("demos/pipeline-stencil", "fill-bottom-right");           // stencil planes
   check_folder("features/blend-over-rgba32f", "blend-factors-swapped");  // f32 colour planes
-  check_folder("demos/shading-phong-n8", nullptr);  // clean: every pixel inside
+  check_folder("demos/shading-phong-n8", nullptr);                       // clean: every pixel inside
 }
 
 TEST(CaseArtifacts, DiffStatisticsCountWhatDiffers) {

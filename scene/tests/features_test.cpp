@@ -54,14 +54,14 @@ TEST(SceneFeatures, StateBlocksAreFlagged) {
               {"topology": "line_list", "vertices": {"position": [["nan",0,0,1],[1,1,0,1]]},
                "state": {"line_width": 2}}]})");
   const FeatureSet f = features(s);
-  for (F x : {F::triangles, F::lines, F::indexed, F::vertex_color, F::cull, F::front_face_cw,
-              F::provoking_last, F::depth_d32f, F::stencil_buffer, F::scissor, F::depth_test,
-              F::depth_write, F::depth_bias, F::depth_bias_clamp, F::stencil_test, F::alpha_test,
-              F::blend, F::blend_constant, F::blend_min_max, F::write_mask, F::wide_lines,
-              F::nonfinite})
+  for (F x : {F::triangles,     F::lines,          F::indexed,        F::vertex_color,     F::cull,
+              F::front_face_cw, F::provoking_last, F::depth_d32f,     F::stencil_buffer,   F::scissor,
+              F::depth_test,    F::depth_write,    F::depth_bias,     F::depth_bias_clamp, F::stencil_test,
+              F::alpha_test,    F::blend,          F::blend_constant, F::blend_min_max,    F::write_mask,
+              F::wide_lines,    F::nonfinite})
     EXPECT_TRUE(f.has(x)) << to_string(x);
-  for (F x : {F::points, F::lighting, F::texture, F::object_space, F::camera, F::depth_clamp,
-              F::multisample, F::large_points})
+  for (F x : {F::points, F::lighting, F::texture, F::object_space, F::camera, F::depth_clamp, F::multisample,
+              F::large_points})
     EXPECT_FALSE(f.has(x)) << to_string(x);
 }
 
@@ -75,15 +75,31 @@ TEST(SceneFeatures, LightingAndTexturing) {
                "shading": {"model": "phong", "reflection": "blinn_phong", "material": "shiny", "normals": "average"},
                "texture": {"texture": "t", "sampler": "s", "function": "decal", "projector": {"type": "spherical", "input": "position"}}}]})");
   const FeatureSet f = features(s);
-  for (F x : {F::object_space, F::camera, F::lighting, F::light_ambient, F::light_spot,
-              F::attenuation, F::reflection_lambert, F::reflection_blinn_phong, F::specular,
-              F::shading_phong, F::average_normals, F::texture, F::texture_rgba32f, F::mipmaps,
-              F::filter_linear, F::mip_linear, F::anisotropy, F::lod_bias,
-              F::address_mirror_clamp_to_edge, F::address_clamp_to_border, F::texfunc_decal,
+  for (F x : {F::object_space,
+              F::camera,
+              F::lighting,
+              F::light_ambient,
+              F::light_spot,
+              F::attenuation,
+              F::reflection_lambert,
+              F::reflection_blinn_phong,
+              F::specular,
+              F::shading_phong,
+              F::average_normals,
+              F::texture,
+              F::texture_rgba32f,
+              F::mipmaps,
+              F::filter_linear,
+              F::mip_linear,
+              F::anisotropy,
+              F::lod_bias,
+              F::address_mirror_clamp_to_edge,
+              F::address_clamp_to_border,
+              F::texfunc_decal,
               F::projector_spherical})
     EXPECT_TRUE(f.has(x)) << to_string(x);
-  for (F x : {F::reflection_phong, F::light_point, F::light_directional, F::shading_gouraud,
-              F::address_repeat, F::projector_uv, F::texture_file})
+  for (F x : {F::reflection_phong, F::light_point, F::light_directional, F::shading_gouraud, F::address_repeat,
+              F::projector_uv, F::texture_file})
     EXPECT_FALSE(f.has(x)) << to_string(x);
 }
 

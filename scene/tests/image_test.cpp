@@ -19,13 +19,13 @@ std::filesystem::path tmp(const char* name) {
 TEST(Image, UnormConversionRoundsToNearest) {
   EXPECT_EQ(image::float_to_unorm(0.0, 8), 0u);
   EXPECT_EQ(image::float_to_unorm(1.0, 8), 255u);
-  EXPECT_EQ(image::float_to_unorm(0.5, 8), 128u);             // 127.5 -> 128
+  EXPECT_EQ(image::float_to_unorm(0.5, 8), 128u);  // 127.5 -> 128
   EXPECT_EQ(image::float_to_unorm(0.5 - 1e-9, 8), 127u);
   EXPECT_EQ(image::float_to_unorm(-3.0, 8), 0u);
   EXPECT_EQ(image::float_to_unorm(7.0, 8), 255u);
   EXPECT_EQ(image::float_to_unorm(std::nan(""), 8), 0u);
   EXPECT_EQ(image::float_to_unorm(1.0, 24), 16777215u);
-  EXPECT_EQ(image::float_to_unorm(0.5, 16), 32768u);          // 32767.5 -> 32768
+  EXPECT_EQ(image::float_to_unorm(0.5, 16), 32768u);  // 32767.5 -> 32768
 }
 
 TEST(Image, ClearedFramebufferHoldsClearValues) {
@@ -59,7 +59,8 @@ TEST(Image, PngAndExrRoundTripExactly) {
 
   d.color = scene::ColorFormat::rgba32f;
   Framebuffer f = Framebuffer::cleared(d);
-  for (std::size_t i = 0; i < f.color32f.size(); ++i) f.color32f[i] = std::bit_cast<float>(0x3e000001u + std::uint32_t(i) * 977);
+  for (std::size_t i = 0; i < f.color32f.size(); ++i)
+    f.color32f[i] = std::bit_cast<float>(0x3e000001u + std::uint32_t(i) * 977);
   image::write_color(f, tmp("c.exr"));
   Framebuffer g = Framebuffer::cleared(d);
   image::read_color_into(g, tmp("c.exr"));
@@ -75,8 +76,10 @@ TEST(Image, DepthExrRecoversEveryUnormCode) {
     Framebuffer a = Framebuffer::cleared(d);
     const int bits = image::depth_unorm_bits(fmt);
     const std::uint32_t maxk = bits ? (1u << bits) - 1 : 0;
-    if (bits) a.depth = {0, 1, 2, maxk / 2, maxk / 2 + 1, maxk - 2, maxk - 1, maxk};
-    else for (std::size_t i = 0; i < 8; ++i) a.depth[i] = std::bit_cast<std::uint32_t>(float(i) / 7.0f);
+    if (bits)
+      a.depth = {0, 1, 2, maxk / 2, maxk / 2 + 1, maxk - 2, maxk - 1, maxk};
+    else
+      for (std::size_t i = 0; i < 8; ++i) a.depth[i] = std::bit_cast<std::uint32_t>(float(i) / 7.0f);
     image::write_depth(a, tmp("d.exr"));
     Framebuffer b = Framebuffer::cleared(d);
     image::read_depth_into(b, tmp("d.exr"));

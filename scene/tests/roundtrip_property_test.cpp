@@ -20,24 +20,21 @@ namespace {
 // Any float in [lo, hi]: the interval's ends, simple values, or arbitrary bit patterns folded
 // into the interval (which reaches subnormals, -0 and values that need 9 digits).
 rc::Gen<float> float_in(float lo, float hi) {
-  return rc::gen::oneOf(
-      rc::gen::element(lo, hi, 0.5f * (lo + hi)),
-      rc::gen::map(rc::gen::arbitrary<std::uint32_t>(), [lo, hi](std::uint32_t bits) {
-        float f = std::bit_cast<float>(bits);
-        if (std::isfinite(f) && f >= lo && f <= hi) return f;
-        const double t = double(bits) / 4294967295.0;
-        return float(double(lo) + (double(hi) - double(lo)) * t);
-      }));
+  return rc::gen::oneOf(rc::gen::element(lo, hi, 0.5f * (lo + hi)),
+                        rc::gen::map(rc::gen::arbitrary<std::uint32_t>(), [lo, hi](std::uint32_t bits) {
+                          float f = std::bit_cast<float>(bits);
+                          if (std::isfinite(f) && f >= lo && f <= hi) return f;
+                          const double t = double(bits) / 4294967295.0;
+                          return float(double(lo) + (double(hi) - double(lo)) * t);
+                        }));
 }
 
 // Vertex data: anything, including NaN, +-inf, -0, subnormals and the extremes.
 rc::Gen<float> any_float() {
   return rc::gen::oneOf(
-      rc::gen::element(std::numeric_limits<float>::quiet_NaN(),
-                       std::numeric_limits<float>::infinity(),
-                       -std::numeric_limits<float>::infinity(), -0.0f, 0.0f,
-                       std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::max(),
-                       -std::numeric_limits<float>::max(), 0.1f, 1.0f / 3.0f),
+      rc::gen::element(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity(), -0.0f, 0.0f, std::numeric_limits<float>::denorm_min(),
+                       std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), 0.1f, 1.0f / 3.0f),
       rc::gen::map(rc::gen::arbitrary<std::uint32_t>(), [](std::uint32_t bits) {
         float f = std::bit_cast<float>(bits);
         return std::isnan(f) ? std::numeric_limits<float>::quiet_NaN() : f;
@@ -131,14 +128,16 @@ Scene gen_scene() {
     s.viewport = v;
   }
   if (*rc::gen::arbitrary<bool>())
-    s.scissor = Scissor{*rc::gen::inRange(0, 200), *rc::gen::inRange(0, 200),
-                        *rc::gen::inRange<std::uint32_t>(0, 300), *rc::gen::inRange<std::uint32_t>(0, 300)};
+    s.scissor = Scissor{*rc::gen::inRange(0, 200), *rc::gen::inRange(0, 200), *rc::gen::inRange<std::uint32_t>(0, 300),
+                        *rc::gen::inRange<std::uint32_t>(0, 300)};
   const auto num = float_in(-1e6f, 1e6f);
   const bool camera = *rc::gen::arbitrary<bool>();
   if (camera) {
     Camera c;
-    if (*rc::gen::arbitrary<bool>()) c.view = LookAt{arr<3>(num), arr<3>(num), arr<3>(num)};
-    else c.view = Mat4{arr<4>(num), arr<4>(num), arr<4>(num), arr<4>(num)};
+    if (*rc::gen::arbitrary<bool>())
+      c.view = LookAt{arr<3>(num), arr<3>(num), arr<3>(num)};
+    else
+      c.view = Mat4{arr<4>(num), arr<4>(num), arr<4>(num), arr<4>(num)};
     switch (*rc::gen::inRange(0, 3)) {
       case 0: {
         Perspective p{*float_in(1, 179), *float_in(0.01f, 100), *float_in(0.001f, 1), 0};
@@ -168,8 +167,8 @@ Scene gen_scene() {
     }
     s.lights.push_back(l);
   }
-  s.materials["m"] = Material{arr<3>(float_in(0, 1)), arr<3>(float_in(0, 1)), arr<3>(float_in(0, 1)),
-                              *float_in(0, 256), *float_in(0, 1)};
+  s.materials["m"] = Material{arr<3>(float_in(0, 1)), arr<3>(float_in(0, 1)), arr<3>(float_in(0, 1)), *float_in(0, 256),
+                              *float_in(0, 1)};
   const bool textured = *rc::gen::arbitrary<bool>();
   if (textured) {
     s.textures["t"] = gen_texture();
@@ -232,8 +231,8 @@ Scene gen_scene() {
       st.blend = Blend{{any_enum<BlendFactor>(), any_enum<BlendFactor>(), any_enum<BlendOp>()},
                        {any_enum<BlendFactor>(), any_enum<BlendFactor>(), any_enum<BlendOp>()},
                        arr<4>(float_in(-2, 2))};
-    st.write_mask = {*rc::gen::arbitrary<bool>(), *rc::gen::arbitrary<bool>(),
-                     *rc::gen::arbitrary<bool>(), *rc::gen::arbitrary<bool>()};
+    st.write_mask = {*rc::gen::arbitrary<bool>(), *rc::gen::arbitrary<bool>(), *rc::gen::arbitrary<bool>(),
+                     *rc::gen::arbitrary<bool>()};
     if (shaded) {
       Shading sh;
       sh.model = any_enum<ShadingModel>();

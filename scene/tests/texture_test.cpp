@@ -61,8 +61,8 @@ TEST(SceneTexture, GeneratedMipChainHalvesAndBoxFilters) {
   t.width = 4;
   t.height = 2;
   t.format = TextureFormat::rgba32f;
-  t.source = TexelData{{{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}, {0, 0, 0, 1},
-                        {1, 1, 0, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}}};
+  t.source = TexelData{
+      {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}, {0, 0, 0, 1}, {1, 1, 0, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {0, 0, 1, 1}}};
   t.mipmaps = MipmapSource::generate;
   TextureImage img = build_texture(t);
   ASSERT_EQ(img.levels.size(), 3u);  // 4x2, 2x1, 1x1

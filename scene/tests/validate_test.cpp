@@ -19,8 +19,7 @@ struct Case {
 };
 
 // A valid base scene with holes to fill.
-std::string scene_with(const std::string& framebuffer, const std::string& draws,
-                       const std::string& extra = "") {
+std::string scene_with(const std::string& framebuffer, const std::string& draws, const std::string& extra = "") {
   return R"({"rasterproof": 1, "framebuffer": )" + framebuffer + extra + R"(, "draws": )" + draws + "}";
 }
 const std::string kFb = R"({"width": 16, "height": 16})";
@@ -35,55 +34,131 @@ std::vector<Case> cases() {
       {"not JSON", "this is not json", "", "not valid JSON"},
       {"truncated", scene_with(kFb, one_draw(tri)).substr(0, 60), "/framebuffer/height", "not valid JSON (truncated?)"},
       {"top level array", "[1, 2]", "", "expected a scene object at the top level, got an array"},
-      {"missing version", R"({"framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof", "missing; expected the format version"},
-      {"future version", R"({"rasterproof": 2, "framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof", "unsupported format version 2"},
-      {"unknown top key", R"({"rasterproof": 1, "framebuffer": {"width": 4, "height": 4}, "draws": [], "drawz": 1})", "/drawz", "unknown key \"drawz\"; allowed keys: rasterproof, name, framebuffer"},
-      {"missing draws", R"({"rasterproof": 1, "framebuffer": {"width": 4, "height": 4}})", "/draws", "missing; expected an array of draws"},
-      {"position 3 numbers", scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,0],[0,1,0,1]]})")), "/draws/0/vertices/position/1", "expected 4 numbers, got 3"},
-      {"position wrong type", scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,"x",1],[0,1,0,1]]})")), "/draws/0/vertices/position/1/2", "expected a number, got the string \"x\""},
-      {"position not array", scene_with(kFb, one_draw(R"("vertices": {"position": 5})")), "/draws/0/vertices/position", "expected an array with one entry per vertex, got a number"},
-      {"width wrong type", scene_with(R"({"width": "64", "height": 16})", "[]"), "/framebuffer/width", "expected an integer in [1, 16384], got a string"},
+      {"missing version", R"({"framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof",
+       "missing; expected the format version"},
+      {"future version", R"({"rasterproof": 2, "framebuffer": {"width": 4, "height": 4}, "draws": []})", "/rasterproof",
+       "unsupported format version 2"},
+      {"unknown top key", R"({"rasterproof": 1, "framebuffer": {"width": 4, "height": 4}, "draws": [], "drawz": 1})",
+       "/drawz", "unknown key \"drawz\"; allowed keys: rasterproof, name, framebuffer"},
+      {"missing draws", R"({"rasterproof": 1, "framebuffer": {"width": 4, "height": 4}})", "/draws",
+       "missing; expected an array of draws"},
+      {"position 3 numbers", scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,0],[0,1,0,1]]})")),
+       "/draws/0/vertices/position/1", "expected 4 numbers, got 3"},
+      {"position wrong type",
+       scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,"x",1],[0,1,0,1]]})")),
+       "/draws/0/vertices/position/1/2", "expected a number, got the string \"x\""},
+      {"position not array", scene_with(kFb, one_draw(R"("vertices": {"position": 5})")), "/draws/0/vertices/position",
+       "expected an array with one entry per vertex, got a number"},
+      {"width wrong type", scene_with(R"({"width": "64", "height": 16})", "[]"), "/framebuffer/width",
+       "expected an integer in [1, 16384], got a string"},
       {"width fraction", scene_with(R"({"width": 1.5, "height": 16})", "[]"), "/framebuffer/width", "got a fraction"},
-      {"framebuffer too wide", scene_with(R"({"width": 16385, "height": 16})", "[]"), "/framebuffer/width", "integer out of range; expected [1, 16384], got 16385"},
-      {"framebuffer too tall", scene_with(R"({"width": 16, "height": 100000})", "[]"), "/framebuffer/height", "out of range"},
+      {"framebuffer too wide", scene_with(R"({"width": 16385, "height": 16})", "[]"), "/framebuffer/width",
+       "integer out of range; expected [1, 16384], got 16385"},
+      {"framebuffer too tall", scene_with(R"({"width": 16, "height": 100000})", "[]"), "/framebuffer/height",
+       "out of range"},
       {"framebuffer zero", scene_with(R"({"width": 0, "height": 16})", "[]"), "/framebuffer/width", "out of range"},
       {"negative width", scene_with(R"({"width": -4, "height": 16})", "[]"), "/framebuffer/width", "got -4"},
-      {"unknown enum", scene_with(R"({"width": 16, "height": 16, "depth": "d25"})", "[]"), "/framebuffer/depth", "unknown value \"d25\"; expected one of \"none\", \"d16\", \"d24\" or \"d32f\""},
-      {"unknown state key", scene_with(kFb, one_draw(tri + R"(, "state": {"cul": "back"})")), "/draws/0/state/cul", "unknown key \"cul\"; allowed keys: cull, front_face"},
-      {"bad cull value", scene_with(kFb, one_draw(tri + R"(, "state": {"cull": "sideways"})")), "/draws/0/state/cull", "expected one of \"none\", \"front\", \"back\" or \"front_and_back\""},
-      {"samples 3", scene_with(R"({"width": 16, "height": 16, "samples": 3})", "[]"), "/framebuffer/samples", "expected 1, 2, 4, 8 or 16 samples"},
-      {"clear depth out of range", scene_with(R"({"width": 16, "height": 16, "clear": {"depth": 2}})", "[]"), "/framebuffer/clear/depth", "out of range; expected [0, 1]"},
-      {"stencil reference 256", R"({"rasterproof": 1, "framebuffer": {"width": 16, "height": 16, "stencil": true}, "draws": [{"vertices": {"position": )" + kTri + R"(}, "state": {"stencil": {"front": {"reference": 256}}}}]})", "/draws/0/state/stencil/front/reference", "expected [0, 255]"},
-      {"viewport zero height", scene_with(kFb, "[]", R"(, "viewport": {"height": 0})"), "/viewport/height", "must not be 0"},
-      {"viewport depth range", scene_with(kFb, "[]", R"(, "viewport": {"max_depth": 1.5})"), "/viewport/max_depth", "expected [0, 1]"},
-      {"nan outside vertex data", scene_with(kFb, "[]", R"(, "viewport": {"x": "nan"})"), "/viewport/x", "expected a finite number, got \"nan\""},
-      {"bad special string", scene_with(kFb, one_draw(R"("vertices": {"position": [["NaN",0,0,1]]}, "topology": "point_list")")), "/draws/0/vertices/position/0/0", "the only strings allowed are \"nan\", \"inf\", \"-inf\""},
-      {"number beyond float", scene_with(kFb, one_draw(R"("vertices": {"position": [[1e39,0,0,1]]}, "topology": "point_list")")), "/draws/0/vertices/position/0/0", "out of the range of a 32-bit float"},
-      {"dangling material", scene_with(kFb, one_draw(tri + R"(, "shading": {"model": "unlit", "material": "gold"})"), R"(, "materials": {"chalk": {}})"), "/draws/0/shading/material", "no material named \"gold\"; defined: \"chalk\""},
-      {"dangling texture", scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "t", "sampler": "s"})"), R"(, "samplers": {"s": {}})"), "/draws/0/texture/texture", "no texture named \"t\"; none are defined"},
-      {"dangling sampler", scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "t", "sampler": "q"})"), R"(, "samplers": {"s": {}}, "textures": {"t": {"width": 1, "height": 1, "generate": {"texel_ids": {}}}})"), "/draws/0/texture/sampler", "no sampler named \"q\"; defined: \"s\""},
-      {"index out of range", scene_with(kFb, one_draw(tri + R"(, "indices": [0, 1, 3])")), "/draws/0/indices/2", "index 3 out of range (the draw has 3 vertices)"},
-      {"negative index", scene_with(kFb, one_draw(tri + R"(, "indices": [0, -1, 2])")), "/draws/0/indices/1", "out of range"},
-      {"incomplete triangle list", scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,0,1],[0,1,0,1],[1,1,0,1]]})")), "/draws/0/vertices/position", "4 vertex references do not make whole triangles (triangle_list needs a multiple of 3)"},
-      {"incomplete indexed list", scene_with(kFb, one_draw(tri + R"(, "indices": [0, 1])")), "/draws/0/indices", "2 vertex references do not make whole triangles"},
-      {"strip of two", scene_with(kFb, one_draw(R"("topology": "triangle_strip", "vertices": {"position": [[0,0,0,1],[1,0,0,1]]})")), "/draws/0/vertices/position", "triangle_strip needs at least 3"},
-      {"odd line list", scene_with(kFb, one_draw(R"("topology": "line_list", "vertices": {"position": )" + kTri + "}")), "/draws/0/vertices/position", "line_list needs a multiple of 2"},
-      {"attribute count", scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "color": [[1,0,0,1],[0,1,0,1]]})")), "/draws/0/vertices/color", "expected 3 entries (one per vertex, as position has), got 2"},
-      {"model on clip draw", scene_with(kFb, one_draw(tri + R"(, "model": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")), "/draws/0/model", "model applies only to object draws"},
-      {"matrix rows", scene_with(kFb, one_draw(R"("space": "object", )" + tri + R"(, "model": [[1,0,0,0],[0,1,0,0]])")), "/draws/0/model", "expected a 4x4 matrix as 4 rows of 4 numbers, got 2 rows"},
-      {"depth without buffer", scene_with(kFb, one_draw(tri + R"(, "state": {"depth": {"test": true}})")), "/draws/0/state/depth", "depth test without a depth buffer"},
+      {"unknown enum", scene_with(R"({"width": 16, "height": 16, "depth": "d25"})", "[]"), "/framebuffer/depth",
+       "unknown value \"d25\"; expected one of \"none\", \"d16\", \"d24\" or \"d32f\""},
+      {"unknown state key", scene_with(kFb, one_draw(tri + R"(, "state": {"cul": "back"})")), "/draws/0/state/cul",
+       "unknown key \"cul\"; allowed keys: cull, front_face"},
+      {"bad cull value", scene_with(kFb, one_draw(tri + R"(, "state": {"cull": "sideways"})")), "/draws/0/state/cull",
+       "expected one of \"none\", \"front\", \"back\" or \"front_and_back\""},
+      {"samples 3", scene_with(R"({"width": 16, "height": 16, "samples": 3})", "[]"), "/framebuffer/samples",
+       "expected 1, 2, 4, 8 or 16 samples"},
+      {"clear depth out of range", scene_with(R"({"width": 16, "height": 16, "clear": {"depth": 2}})", "[]"),
+       "/framebuffer/clear/depth", "out of range; expected [0, 1]"},
+      {"stencil reference 256",
+       R"({"rasterproof": 1, "framebuffer": {"width": 16, "height": 16, "stencil": true}, "draws": [{"vertices": {"position": )" +
+           kTri + R"(}, "state": {"stencil": {"front": {"reference": 256}}}}]})",
+       "/draws/0/state/stencil/front/reference", "expected [0, 255]"},
+      {"viewport zero height", scene_with(kFb, "[]", R"(, "viewport": {"height": 0})"), "/viewport/height",
+       "must not be 0"},
+      {"viewport depth range", scene_with(kFb, "[]", R"(, "viewport": {"max_depth": 1.5})"), "/viewport/max_depth",
+       "expected [0, 1]"},
+      {"nan outside vertex data", scene_with(kFb, "[]", R"(, "viewport": {"x": "nan"})"), "/viewport/x",
+       "expected a finite number, got \"nan\""},
+      {"bad special string",
+       scene_with(kFb, one_draw(R"("vertices": {"position": [["NaN",0,0,1]]}, "topology": "point_list")")),
+       "/draws/0/vertices/position/0/0", "the only strings allowed are \"nan\", \"inf\", \"-inf\""},
+      {"number beyond float",
+       scene_with(kFb, one_draw(R"("vertices": {"position": [[1e39,0,0,1]]}, "topology": "point_list")")),
+       "/draws/0/vertices/position/0/0", "out of the range of a 32-bit float"},
+      {"dangling material",
+       scene_with(kFb, one_draw(tri + R"(, "shading": {"model": "unlit", "material": "gold"})"),
+                  R"(, "materials": {"chalk": {}})"),
+       "/draws/0/shading/material", "no material named \"gold\"; defined: \"chalk\""},
+      {"dangling texture",
+       scene_with(kFb,
+                  one_draw(R"("vertices": {"position": )" + kTri +
+                           R"(, "uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "t", "sampler": "s"})"),
+                  R"(, "samplers": {"s": {}})"),
+       "/draws/0/texture/texture", "no texture named \"t\"; none are defined"},
+      {"dangling sampler",
+       scene_with(
+           kFb,
+           one_draw(R"("vertices": {"position": )" + kTri +
+                    R"(, "uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "t", "sampler": "q"})"),
+           R"(, "samplers": {"s": {}}, "textures": {"t": {"width": 1, "height": 1, "generate": {"texel_ids": {}}}})"),
+       "/draws/0/texture/sampler", "no sampler named \"q\"; defined: \"s\""},
+      {"index out of range", scene_with(kFb, one_draw(tri + R"(, "indices": [0, 1, 3])")), "/draws/0/indices/2",
+       "index 3 out of range (the draw has 3 vertices)"},
+      {"negative index", scene_with(kFb, one_draw(tri + R"(, "indices": [0, -1, 2])")), "/draws/0/indices/1",
+       "out of range"},
+      {"incomplete triangle list",
+       scene_with(kFb, one_draw(R"("vertices": {"position": [[0,0,0,1],[1,0,0,1],[0,1,0,1],[1,1,0,1]]})")),
+       "/draws/0/vertices/position",
+       "4 vertex references do not make whole triangles (triangle_list needs a multiple of 3)"},
+      {"incomplete indexed list", scene_with(kFb, one_draw(tri + R"(, "indices": [0, 1])")), "/draws/0/indices",
+       "2 vertex references do not make whole triangles"},
+      {"strip of two",
+       scene_with(kFb, one_draw(R"("topology": "triangle_strip", "vertices": {"position": [[0,0,0,1],[1,0,0,1]]})")),
+       "/draws/0/vertices/position", "triangle_strip needs at least 3"},
+      {"odd line list", scene_with(kFb, one_draw(R"("topology": "line_list", "vertices": {"position": )" + kTri + "}")),
+       "/draws/0/vertices/position", "line_list needs a multiple of 2"},
+      {"attribute count",
+       scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "color": [[1,0,0,1],[0,1,0,1]]})")),
+       "/draws/0/vertices/color", "expected 3 entries (one per vertex, as position has), got 2"},
+      {"model on clip draw", scene_with(kFb, one_draw(tri + R"(, "model": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")),
+       "/draws/0/model", "model applies only to object draws"},
+      {"matrix rows", scene_with(kFb, one_draw(R"("space": "object", )" + tri + R"(, "model": [[1,0,0,0],[0,1,0,0]])")),
+       "/draws/0/model", "expected a 4x4 matrix as 4 rows of 4 numbers, got 2 rows"},
+      {"depth without buffer", scene_with(kFb, one_draw(tri + R"(, "state": {"depth": {"test": true}})")),
+       "/draws/0/state/depth", "depth test without a depth buffer"},
       {"light without type", scene_with(kFb, "[]", R"(, "lights": [{"color": [1,1,1]}])"), "/lights/0/type", "missing"},
-      {"ambient with position", scene_with(kFb, "[]", R"(, "lights": [{"type": "ambient", "position": [1,1,1]}])"), "/lights/0/position", "unknown key \"position\"; allowed keys: type, color"},
-      {"gouraud without normals", scene_with(kFb, one_draw(tri + R"(, "shading": {"model": "gouraud"})"), R"(, "lights": [{"type": "directional", "direction": [0,0,-1]}])"), "/draws/0/vertices", "gouraud shading needs vertices/normal"},
-      {"point light on clip draw without world position", scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "normal": [[0,0,1],[0,0,1],[0,0,1]]}, "shading": {"model": "phong"})"), R"(, "lights": [{"type": "point", "position": [0,0,1]}])"), "/draws/0/vertices", "needs world_position"},
-      {"texture data size", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 2, "height": 2, "data": [[0,0,0,1]]}})"), "/textures/t/data", "expected 4 texels (width*height = 2*2), got 1"},
-      {"texture two sources", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 2, "height": 2, "data": [], "file": "x.png"}})"), "/textures/t", "expected exactly one texel source"},
-      {"texture file missing", scene_with(kFb, "[]", R"(, "textures": {"t": {"file": "definitely-missing.png"}})"), "/textures/t/file", "definitely-missing.png"},
-      {"mip level size", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 2, "height": 2, "generate": {"texel_ids": {}}, "mipmaps": [[[0,0,0,1],[0,0,0,1]]]}})"), "/textures/t/mipmaps/0", "level 1 expected 1 texels (1x1), got 2"},
-      {"sampler lod order", scene_with(kFb, "[]", R"(, "samplers": {"s": {"min_lod": 3, "max_lod": 1}})"), "/samplers/s/max_lod", "expected max_lod >= min_lod"},
-      {"write mask letters", scene_with(kFb, one_draw(tri + R"(, "state": {"write_mask": "rgbx"})")), "/draws/0/state/write_mask", "expected a subset of \"rgba\""},
-      {"line width zero", scene_with(kFb, one_draw(tri + R"(, "state": {"line_width": 0})")), "/draws/0/state/line_width", "expected a line width > 0"},
-      {"perspective fov", scene_with(kFb, "[]", R"(, "camera": {"projection": {"perspective": {"fovy_deg": 200}}})"), "/camera/projection/perspective/fovy_deg", "(0, 180) degrees"},
+      {"ambient with position", scene_with(kFb, "[]", R"(, "lights": [{"type": "ambient", "position": [1,1,1]}])"),
+       "/lights/0/position", "unknown key \"position\"; allowed keys: type, color"},
+      {"gouraud without normals",
+       scene_with(kFb, one_draw(tri + R"(, "shading": {"model": "gouraud"})"),
+                  R"(, "lights": [{"type": "directional", "direction": [0,0,-1]}])"),
+       "/draws/0/vertices", "gouraud shading needs vertices/normal"},
+      {"point light on clip draw without world position",
+       scene_with(kFb,
+                  one_draw(R"("vertices": {"position": )" + kTri +
+                           R"(, "normal": [[0,0,1],[0,0,1],[0,0,1]]}, "shading": {"model": "phong"})"),
+                  R"(, "lights": [{"type": "point", "position": [0,0,1]}])"),
+       "/draws/0/vertices", "needs world_position"},
+      {"texture data size",
+       scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 2, "height": 2, "data": [[0,0,0,1]]}})"),
+       "/textures/t/data", "expected 4 texels (width*height = 2*2), got 1"},
+      {"texture two sources",
+       scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 2, "height": 2, "data": [], "file": "x.png"}})"),
+       "/textures/t", "expected exactly one texel source"},
+      {"texture file missing", scene_with(kFb, "[]", R"(, "textures": {"t": {"file": "definitely-missing.png"}})"),
+       "/textures/t/file", "definitely-missing.png"},
+      {"mip level size",
+       scene_with(
+           kFb, "[]",
+           R"(, "textures": {"t": {"width": 2, "height": 2, "generate": {"texel_ids": {}}, "mipmaps": [[[0,0,0,1],[0,0,0,1]]]}})"),
+       "/textures/t/mipmaps/0", "level 1 expected 1 texels (1x1), got 2"},
+      {"sampler lod order", scene_with(kFb, "[]", R"(, "samplers": {"s": {"min_lod": 3, "max_lod": 1}})"),
+       "/samplers/s/max_lod", "expected max_lod >= min_lod"},
+      {"write mask letters", scene_with(kFb, one_draw(tri + R"(, "state": {"write_mask": "rgbx"})")),
+       "/draws/0/state/write_mask", "expected a subset of \"rgba\""},
+      {"line width zero", scene_with(kFb, one_draw(tri + R"(, "state": {"line_width": 0})")),
+       "/draws/0/state/line_width", "expected a line width > 0"},
+      {"perspective fov", scene_with(kFb, "[]", R"(, "camera": {"projection": {"perspective": {"fovy_deg": 200}}})"),
+       "/camera/projection/perspective/fovy_deg", "(0, 180) degrees"},
       {"absurd nesting", std::string(5000, '[') + std::string(5000, ']'), "", "nesting deeper than 64 levels"},
       // Found by the scene-parser fuzzer (fuzz/libfuzzer): a number beyond double's range escaped
       // as an exception, and a generate object without a known source read a missing key.
@@ -92,8 +167,12 @@ std::vector<Case> cases() {
        "appears twice"},
       {"number beyond double in an array", R"({"rasterproof": 1, "draws": [{"vertices": {"position": [[0, 1e999]]}}]})",
        "/draws/0/vertices/position/0/1", "not a usable JSON number"},
-      {"generate without a source", scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 1, "height": 1, "generate": {"x": 1}}})"), "/textures/t/generate", "expected one of checker, gradient or texel_ids"},
-      {"absurd nesting in a string is fine but then wrong type", R"({"rasterproof": 1, "name": "[[[[[[[[", "framebuffer": 3, "draws": []})", "/framebuffer", "expected an object, got a number"},
+      {"generate without a source",
+       scene_with(kFb, "[]", R"(, "textures": {"t": {"width": 1, "height": 1, "generate": {"x": 1}}})"),
+       "/textures/t/generate", "expected one of checker, gradient or texel_ids"},
+      {"absurd nesting in a string is fine but then wrong type",
+       R"({"rasterproof": 1, "name": "[[[[[[[[", "framebuffer": 3, "draws": []})", "/framebuffer",
+       "expected an object, got a number"},
   };
 }
 
@@ -106,7 +185,8 @@ TEST(SceneValidation, EveryMalformedClassNamesPathAndExpectation) {
     ASSERT_FALSE(r.ok()) << "accepted: " << c.text;
     ASSERT_FALSE(r.errors.empty());
     bool found = false;
-    for (const auto& e : r.errors) found = found || (e.path == c.path && e.message.find(c.message) != std::string::npos);
+    for (const auto& e : r.errors)
+      found = found || (e.path == c.path && e.message.find(c.message) != std::string::npos);
     std::string all;
     for (const auto& e : r.errors) all += "  " + e.str() + "\n";
     EXPECT_TRUE(found) << "expected " << c.path << ": ..." << c.message << "...\ngot:\n" << all;
@@ -120,9 +200,12 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
            scene_with(kFb, one_draw(tri)),
            scene_with(kFb, one_draw(tri + R"(, "indices": [0, 1, 2])")),
            scene_with(R"({"width": 16384, "height": 1})", "[]"),
-           scene_with(kFb, one_draw(R"("topology": "point_list", "vertices": {"position": [["nan", "inf", "-inf", 1]]})")),
-           scene_with(kFb, one_draw(R"("space": "object", )" + tri + R"(, "model": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")),
-           scene_with(R"({"width": 16, "height": 16, "depth": "d16"})", one_draw(tri + R"(, "state": {"depth": {"test": true}})")),
+           scene_with(kFb,
+                      one_draw(R"("topology": "point_list", "vertices": {"position": [["nan", "inf", "-inf", 1]]})")),
+           scene_with(kFb, one_draw(R"("space": "object", )" + tri +
+                                    R"(, "model": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")),
+           scene_with(R"({"width": 16, "height": 16, "depth": "d16"})",
+                      one_draw(tri + R"(, "state": {"depth": {"test": true}})")),
        }) {
     LoadResult r = parse_scene(text);
     EXPECT_TRUE(r.ok()) << text << "\n" << (r.errors.empty() ? "" : r.errors[0].str());
@@ -130,8 +213,10 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
 }
 
 TEST(SceneValidation, EveryPrefixAndRandomCorruptionIsAnErrorNotACrash) {
-  const std::string good = scene_with(R"({"width": 16, "height": 16, "depth": "d24", "stencil": true})",
-      one_draw(R"("topology": "triangle_strip", "vertices": {"position": [[-1,-1,0,1],[1,-1,0,1],[-1,1,0,1],[1,1,0,1]], "color": [[1,0,0,1],[0,1,0,1],[0,0,1,1],[1,1,1,1]]}, "state": {"depth": {"test": true, "compare": "less_or_equal", "bias": {"constant": 1}}, "stencil": {"front": {"pass": "increment_and_wrap"}}, "blend": {"color": {"src": "one", "dst": "one", "op": "add"}}})"));
+  const std::string good = scene_with(
+      R"({"width": 16, "height": 16, "depth": "d24", "stencil": true})",
+      one_draw(
+          R"("topology": "triangle_strip", "vertices": {"position": [[-1,-1,0,1],[1,-1,0,1],[-1,1,0,1],[1,1,0,1]], "color": [[1,0,0,1],[0,1,0,1],[0,0,1,1],[1,1,1,1]]}, "state": {"depth": {"test": true, "compare": "less_or_equal", "bias": {"constant": 1}}, "stencil": {"front": {"pass": "increment_and_wrap"}}, "blend": {"color": {"src": "one", "dst": "one", "op": "add"}}})"));
   ASSERT_TRUE(parse_scene(good).ok());
   for (std::size_t n = 0; n < good.size(); ++n) {
     LoadResult r = parse_scene(good.substr(0, n));

@@ -14,9 +14,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <thread>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "fuzz/campaign_scene.hpp"
@@ -89,7 +89,8 @@ struct Bare {
     vkGetBufferMemoryRequirements(dev, b, &r);
     VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     ai.allocationSize = r.size;
-    ai.memoryTypeIndex = mem_type(r.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    ai.memoryTypeIndex =
+        mem_type(r.memoryTypeBits, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
     check(vkAllocateMemory(dev, &ai, nullptr, &m));
     check(vkBindBufferMemory(dev, b, m, 0));
     void* p;
@@ -156,7 +157,8 @@ struct Bare {
     vi.format = ii.format;
     vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     check(vkCreateImageView(dev, &vi, nullptr, &view));
-    buffer(VkDeviceSize(kScenes) * kTriangles * 3 * targets::vk::kVertexStride, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, vb, vb_mem, &vb_map);
+    buffer(VkDeviceSize(kScenes) * kTriangles * 3 * targets::vk::kVertexStride, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, vb,
+           vb_mem, &vb_map);
     buffer(VkDeviceSize(kScenes) * kSize * kSize * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, rb, rb_mem, &rb_map);
     buffer(sizeof(targets::vk::DrawUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, ub, ub_mem, nullptr);
     // The same shaders the target generates for these draws (unlit, clip space).
@@ -172,7 +174,8 @@ struct Bare {
       sci.pCode = (i ? fs : vs).data();
       check(vkCreateShaderModule(dev, &sci, nullptr, &mods[i]));
     }
-    VkDescriptorSetLayoutBinding b{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+    VkDescriptorSetLayoutBinding b{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1,
+                                   VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
     VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     dl.bindingCount = 1;
     dl.pBindings = &b;
@@ -208,9 +211,10 @@ struct Bare {
     st[1].module = mods[1];
     st[1].pName = "main";
     VkVertexInputBindingDescription bind{0, targets::vk::kVertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
-    VkVertexInputAttributeDescription at[6] = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
-                                               {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32}, {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
-                                               {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52}, {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
+    VkVertexInputAttributeDescription at[6] = {
+        {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+        {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},   {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
+        {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},   {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
     VkPipelineVertexInputStateCreateInfo vis{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vis.vertexBindingDescriptionCount = 1;
     vis.pVertexBindingDescriptions = &bind;
@@ -270,8 +274,8 @@ struct Bare {
     vkDestroyInstance(inst, nullptr);
   }
 
-  void barrier(VkImageLayout from, VkImageLayout to, VkPipelineStageFlags s, VkAccessFlags sa,
-               VkPipelineStageFlags d, VkAccessFlags da) {
+  void barrier(VkImageLayout from, VkImageLayout to, VkPipelineStageFlags s, VkAccessFlags sa, VkPipelineStageFlags d,
+               VkAccessFlags da) {
     VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
     b.srcAccessMask = sa;
     b.dstAccessMask = da;
@@ -331,7 +335,8 @@ struct Bare {
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
     mb.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0,
+                         nullptr);
     check(vkEndCommandBuffer(cmd));
     VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
     si.commandBufferCount = 1;
@@ -340,7 +345,8 @@ struct Bare {
     check(vkQueueSubmit(q, 1, &si, fence));
     check(vkWaitForFences(dev, 1, &fence, VK_TRUE, UINT64_MAX));
     const auto* p = static_cast<const std::uint8_t*>(rb_map);
-    for (int i = 0; i < kScenes; ++i) out[std::size_t(i)].assign(p + std::size_t(i) * kSize * kSize * 4, p + std::size_t(i + 1) * kSize * kSize * 4);
+    for (int i = 0; i < kScenes; ++i)
+      out[std::size_t(i)].assign(p + std::size_t(i) * kSize * kSize * 4, p + std::size_t(i + 1) * kSize * kSize * 4);
   }
 };
 
@@ -460,7 +466,8 @@ void BM_CampaignCasesFreshTarget(benchmark::State& state) {
   for (std::uint64_t k = 1; k <= kCases; ++k) cases.push_back(fuzz::campaign_scene(k, fuzz::kSoundMixture));
   std::size_t shaders = 0, pipelines = 0;
   double shader_s = 0, pipeline_s = 0;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("rasterproof-bench-cache-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("rasterproof-bench-cache-" + std::to_string(::getpid()));
   setenv("RASTERPROOF_CACHE_DIR", dir.c_str(), 1);
   if (state.range(0) == 1) {  // an earlier run fills the cache
     std::string err;
@@ -475,7 +482,8 @@ void BM_CampaignCasesFreshTarget(benchmark::State& state) {
       return;
     }
     for (std::size_t at = 0; at < cases.size(); at += 32)
-      benchmark::DoNotOptimize(t->render_many(std::span(cases).subspan(at, std::min<std::size_t>(32, cases.size() - at))));
+      benchmark::DoNotOptimize(
+          t->render_many(std::span(cases).subspan(at, std::min<std::size_t>(32, cases.size() - at))));
     shaders += t->shaders_compiled();
     pipelines += t->pipelines_created();
     shader_s += t->compile_stats().shader_seconds;
@@ -501,7 +509,8 @@ BENCHMARK(BM_EndToEndGenerateRenderJudge)
     ->Args({100, 0, 0, 1})
     ->Args({100, 0, 0, 2})
     ->Args({100, 1, 0, 1})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -5,7 +5,7 @@
 namespace rasterproof::cli {
 void register_exec_adapter(CLI::App& app, int& exit_code);
 void register_targets(CLI::App& app, int& exit_code);
-}
+}  // namespace rasterproof::cli
 
 int main(int argc, char** argv) {
   CLI::App app{"rasterproof exec adapter (test build)"};

@@ -91,8 +91,9 @@ TEST_F(ExecTest, NoOutputIsACrashWithTheReason) {
 
 TEST_F(ExecTest, NonZeroExitKeepsOnlyTheTailOfStderr) {
   // 10000 lines of noise, then the line that matters: only the last 4 KiB are kept.
-  auto t = target(script("fail.sh", "i=0; while [ $i -lt 10000 ]; do echo noise-$i >&2; i=$((i+1)); done;"
-                                    " echo 'assertion failed: edge < 0' >&2; exit 3"));
+  auto t = target(script("fail.sh",
+                         "i=0; while [ $i -lt 10000 ]; do echo noise-$i >&2; i=$((i+1)); done;"
+                         " echo 'assertion failed: edge < 0' >&2; exit 3"));
   ASSERT_TRUE(t);
   const RenderResult r = t->render(simple());
   EXPECT_EQ(r.status, RenderStatus::crash);
@@ -168,9 +169,8 @@ TEST(ExecAdapter, ReproducesTheReferenceOnTheDocsScenes) {
     // The pipeline demo scenes (every plane: colour, depth, stencil) and one of each other kind;
     // each costs a process start, so not all of them.
     const std::string fname = e.path().filename().string();
-    if (e.path().extension() != ".json" ||
-        !(fname.starts_with("pipeline-") || fname == "shading-sphere-phong.json" ||
-          fname == "texture-trilinear.json" || fname == "design-example.json"))
+    if (e.path().extension() != ".json" || !(fname.starts_with("pipeline-") || fname == "shading-sphere-phong.json" ||
+                                             fname == "texture-trilinear.json" || fname == "design-example.json"))
       continue;
     SCOPED_TRACE(e.path().filename().string());
     auto lr = scene::load_scene_file(e.path());

@@ -50,8 +50,8 @@ inline scene::Scene parse(const std::string& text) {
 }
 
 struct Diff {
-  std::size_t pixels = 0;    // pixels that differ at all
-  int max_color = 0;         // largest channel difference (rgba8 LSB)
+  std::size_t pixels = 0;  // pixels that differ at all
+  int max_color = 0;       // largest channel difference (rgba8 LSB)
   std::uint64_t max_depth = 0;
   std::size_t stencil = 0;
   std::string first;

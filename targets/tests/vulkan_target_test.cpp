@@ -114,8 +114,8 @@ TEST_F(VulkanTest, DepthCompareAndValuesExactForEveryFormat) {
 
 TEST_F(VulkanTest, StencilOpsExactFrontAndBack) {
   using SO = scene::StencilOp;
-  for (SO op : {SO::replace, SO::increment_and_clamp, SO::decrement_and_clamp, SO::invert,
-                SO::increment_and_wrap, SO::decrement_and_wrap, SO::zero}) {
+  for (SO op : {SO::replace, SO::increment_and_clamp, SO::decrement_and_clamp, SO::invert, SO::increment_and_wrap,
+                SO::decrement_and_wrap, SO::zero}) {
     scene::Scene s = base_scene();
     s.framebuffer.stencil = true;
     s.framebuffer.depth = scene::DepthFormat::d24;
@@ -325,7 +325,8 @@ TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
   for (int i = 0; i < 40; ++i) {
     scene::Scene s = base_scene(16 + (i % 3) * 8, 16);
     s.framebuffer.depth = i % 2 ? scene::DepthFormat::d24 : scene::DepthFormat::none;
-    scene::Draw d = rect(s, float(i % 5), 1, 12, float(4 + i % 9), {float(i * 6) / 255, 0.5f, 1, 1}, 0.25f + 0.01f * float(i));
+    scene::Draw d =
+        rect(s, float(i % 5), 1, 12, float(4 + i % 9), {float(i * 6) / 255, 0.5f, 1, 1}, 0.25f + 0.01f * float(i));
     if (i % 2) d.state.depth = scene::DepthState{};
     s.draws.push_back(d);
     scenes.push_back(s);
@@ -364,16 +365,19 @@ TEST_F(VulkanTest, DocsScenesRenderAndPassTheJudge) {
     const image::Framebuffer ref = pipeline::render(*lr.scene);
     const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, &ref, target_->profile());
     EXPECT_EQ(v.violation, 0u) << f.filename() << ": " << v.violation << " violation(s); first "
-                               << (v.violations.empty() ? std::string()
-                                                        : "(" + std::to_string(v.violations[0].x) + "," +
-                                                              std::to_string(v.violations[0].y) + ") " +
-                                                              std::string(oracles::reason_name(v.violations[0].reason)) +
-                                                              " " + v.violations[0].bound);
+                               << (v.violations.empty()
+                                       ? std::string()
+                                       : "(" + std::to_string(v.violations[0].x) + "," +
+                                             std::to_string(v.violations[0].y) + ") " +
+                                             std::string(oracles::reason_name(v.violations[0].reason)) + " " +
+                                             v.violations[0].bound);
     const auto df = test::diff(r.fb, ref);
-    std::printf("[ docs ] %-45s vulkan vs reference: %zu pixels differ, max %d LSB, max depth %llu; judge %llu exact %llu permitted %llu violation\n",
-                f.filename().string().c_str(), df.pixels == ~std::size_t(0) ? 0 : df.pixels, df.max_color,
-                static_cast<unsigned long long>(df.max_depth), static_cast<unsigned long long>(v.exact),
-                static_cast<unsigned long long>(v.permitted), static_cast<unsigned long long>(v.violation));
+    std::printf(
+        "[ docs ] %-45s vulkan vs reference: %zu pixels differ, max %d LSB, max depth %llu; judge %llu exact %llu "
+        "permitted %llu violation\n",
+        f.filename().string().c_str(), df.pixels == ~std::size_t(0) ? 0 : df.pixels, df.max_color,
+        static_cast<unsigned long long>(df.max_depth), static_cast<unsigned long long>(v.exact),
+        static_cast<unsigned long long>(v.permitted), static_cast<unsigned long long>(v.violation));
   }
 }
 
