@@ -3,6 +3,7 @@
 // names the reason and the responsible primitive (judge.hpp), and the state nearest to the
 // target names the bound it broke.
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -52,7 +53,31 @@ std::string broken_bound(const PixelState& e, const image::Framebuffer& fb, std:
 }
 
 PixelState hull_state(const PixelEnvelope& e) { return {e.color, e.depth, e.stencil}; }
-// The state nearest to the target (fewest planes off): the one a violation is reported against.
+
+// Which planes of the target's pixel i lie outside state st (bits 0-3 the colour channels, 4
+// depth, 5 stencil).
+unsigned planes_off(const PixelState& st, const image::Framebuffer& fb, std::size_t i) {
+  unsigned off = 0;
+  for (int c = 0; c < 4; ++c) off |= unsigned(!color_inside(st, fb, i, c)) << c;
+  off |= unsigned(!depth_inside(st, fb, i)) << 4;
+  off |= unsigned(!stencil_inside(st, fb, i)) << 5;
+  return off;
+}
+
+// How far the target's colour and depth lie outside st, in stored units (a NaN: infinitely).
+double distance_off(const PixelState& st, const image::Framebuffer& fb, std::size_t i) {
+  const auto out = [](Iv b, double v) {
+    return std::isnan(v) ? INFINITY : v < b.lo ? b.lo - v : v > b.hi ? v - b.hi : 0;
+  };
+  double d = 0;
+  for (int c = 0; c < 4; ++c) d += out(st.color[c], image::stored_color(fb, i, c));
+  if (has_depth(fb)) d += out(st.depth, image::stored_depth(fb, i));
+  return d;
+}
+
+// The state nearest to the target (fewest planes off): the one a violation is explained
+// against. Of the states with the same planes off, the message names the bounds of the one the
+// value is closest to (the value 88 against a scenario's [101, 101] rather than another's [0, 0]).
 PixelState nearest_state(const PixelEnvelope& e, const image::Framebuffer& fb, std::size_t i) {
   int best = 99;
   PixelState r = hull_state(e);
@@ -61,6 +86,19 @@ PixelState nearest_state(const PixelEnvelope& e, const image::Framebuffer& fb, s
     for (int c = 0; c < 4; ++c) bad += !color_inside(st, fb, i, c);
     bad += 2 * !depth_inside(st, fb, i) + 2 * !stencil_inside(st, fb, i);
     if (bad < best) best = bad, r = st;
+  }
+  return r;
+}
+
+PixelState closest_alike(const PixelEnvelope& e, const PixelState& nearest, const image::Framebuffer& fb,
+                         std::size_t i) {
+  const unsigned off = planes_off(nearest, fb, i);
+  PixelState r = nearest;
+  double best = distance_off(nearest, fb, i);
+  for (const PixelState& st : e.states) {
+    if (planes_off(st, fb, i) != off) continue;
+    const double d = distance_off(st, fb, i);
+    if (d < best) best = d, r = st;
   }
   return r;
 }
@@ -77,7 +115,7 @@ class Explainer {
       : o_(o), fb_(fb), x_(x), y_(y), i_(fb.index(std::uint32_t(x), std::uint32_t(y))), prims_(o.prims()) {
     v.x = x, v.y = y;
     const PixelState env = nearest_state(full, fb, i_);
-    v.bound = broken_bound(env, fb, i_);
+    v.bound = broken_bound(closest_alike(full, env, fb, i_), fb, i_);
     color_ok_ = color_inside_all(env, fb, i_), depth_ok_ = depth_inside(env, fb, i_);
     o.fragments(x, y, Relax{}, frags_);
   }

@@ -1,6 +1,10 @@
 #include "properties/harness.hpp"
 
+#include <unistd.h>
+
+#include <cctype>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -65,11 +69,33 @@ image::Framebuffer render_case(targets::Target& t, const scene::Scene& s) {
 
 void record_case(const std::string& property, const scene::Scene& s) { state().current[property] = s; }
 
-std::string counterexample_path(const std::string& property) {
+std::string counterexample_path(const std::string& property, const std::string& target) {
   const char* dir = std::getenv("RASTERPROOF_PROPERTY_OUT");
   std::filesystem::path d =
       dir && *dir ? dir : (std::filesystem::temp_directory_path() / "rasterproof-counterexamples");
-  return (d / (property + ".json")).string();
+  // The target's name as a file name (vulkan:llvmpipe (LLVM 15.0.6, 256 bits) -> vulkan-llvmpipe-LLVM-15.0.6-256-bits).
+  std::string t;
+  for (const char c : target) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_';
+    if (keep)
+      t += c;
+    else if (!t.empty() && t.back() != '-')
+      t += '-';
+  }
+  while (!t.empty() && t.back() == '-') t.pop_back();
+  // The run's time (UTC) and process, then a count: a later run, or another target's, never
+  // overwrites an earlier counterexample.
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
+  const std::string stem = property + "--" + (t.empty() ? "target" : t) + "--" + stamp + "-" + std::to_string(getpid());
+  std::error_code ec;
+  for (int n = 0;; ++n) {
+    const std::filesystem::path f = d / (stem + (n ? "-" + std::to_string(n) : "") + ".json");
+    if (!std::filesystem::exists(f, ec)) return f.string();
+  }
 }
 
 RunResult run_property(const Property& p, targets::Target& t, int cases) {
@@ -113,7 +139,7 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
   std::ostringstream ss;
   rc::detail::printResultMessage(result, ss);
   if (st.last_failed.count(p.name)) {
-    const std::string path = counterexample_path(p.name);
+    const std::string path = counterexample_path(p.name, t.name());
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
     try {

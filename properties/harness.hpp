@@ -58,8 +58,10 @@ image::Framebuffer render_case(targets::Target& t, const scene::Scene& s);
 // Records the case's scene; when the case fails, the last recorded scene of the failing run is
 // the shrunk counterexample (RapidCheck's last failing evaluation is the minimal one).
 void record_case(const std::string& property, const scene::Scene& s);
-// Path the property's counterexample is written to.
-std::string counterexample_path(const std::string& property);
+// A new path for a counterexample of `property` on `target`, in $RASTERPROOF_PROPERTY_OUT (default:
+// the temp folder's rasterproof-counterexamples): PROPERTY--TARGET--TIME-PID[-N].json, never an
+// existing file's.
+std::string counterexample_path(const std::string& property, const std::string& target);
 
 struct RunResult {
   bool passed = true;

@@ -256,3 +256,30 @@ TEST(Judge, ChangesBesideAPrimitivesReachAreViolations) {
 
 }  // namespace
 }  // namespace rasterproof::oracles
+
+namespace rasterproof::oracles {
+namespace {
+
+// A violation's message names the bounds of the scenario its value is closest to: at a pixel
+// centre on a triangle's edge (MAY under the spec profile: no tie rule) the envelope has two
+// scenarios, the clear colour (0) and the triangle's (101, within its conversion latitude); a
+// value of 88 is reported against the triangle's bound, not [0, 0].
+TEST(Judge, ViolationNamesTheClosestScenariosBound) {
+  scene::Scene s = scene::test::blank(16, 16);
+  const float g = 101.0f / 255;
+  scene::test::add_triangles(s, {{0, 0}, {16, 0}, {0, 16}}, {g, g, g, 1});
+  const PrecisionProfile p = spec_profile();
+  image::Framebuffer fb = pipeline::render(s);
+  const std::size_t i = fb.index(7, 8) * 4;  // centre (7.5, 8.5) on the edge x + y = 16
+  for (int k = 0; k < 3; ++k) fb.color8[i + std::size_t(k)] = 88;
+  fb.color8[i + 3] = 255;
+  const Verdict v = judge(s, fb, nullptr, p);
+  ASSERT_EQ(v.violation, 1u);
+  EXPECT_EQ(v.violations.front().x, 7);
+  const std::string& bound = v.violations.front().bound;
+  EXPECT_NE(bound.find("88 not in [10"), std::string::npos) << bound;
+  EXPECT_EQ(bound.find("[0, 0]"), std::string::npos) << bound;
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles

@@ -3,8 +3,11 @@
 // A property the Vulkan spec does not require is an observation on targets other than the
 // reference: its outcome is printed, never a failure.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "properties/harness.hpp"
@@ -19,6 +22,24 @@ int cases() {
 }
 
 class PropertyTest : public ::testing::TestWithParam<std::string> {};
+
+// A counterexample's file is new for every failure: named by property, target and run, with a
+// count should the name exist (an earlier failure of the same run is kept).
+TEST(Counterexample, PathsNameTheTargetAndNeverRepeat) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("rasterproof-cx-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  ::setenv("RASTERPROOF_PROPERTY_OUT", dir.c_str(), 1);
+  const std::string a = counterexample_path("blend-laws", "vulkan:llvmpipe (LLVM 15.0.6, 256 bits)");
+  EXPECT_EQ(std::filesystem::path(a).parent_path(), dir);
+  EXPECT_NE(a.find("blend-laws--vulkan-llvmpipe-LLVM-15.0.6-256-bits--"), std::string::npos) << a;
+  std::ofstream(a) << "{}";
+  const std::string b = counterexample_path("blend-laws", "vulkan:llvmpipe (LLVM 15.0.6, 256 bits)");
+  EXPECT_NE(a, b);
+  EXPECT_FALSE(std::filesystem::exists(b));
+  EXPECT_NE(counterexample_path("blend-laws", "reference"), b);
+  std::filesystem::remove_all(dir);
+}
 
 TEST_P(PropertyTest, Holds) {
   const Property* p = find_property(GetParam());
