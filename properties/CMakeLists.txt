@@ -45,6 +45,13 @@ if(BUILD_TESTING)
   rasterproof_property_run(slow "*" "property;slow"
     "RASTERPROOF_TARGET=reference;RASTERPROOF_PROPERTY_CASES=10000;RASTERPROOF_PROPERTY_OUT=${_out}/slow")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_props}")
+  # A property whose every scene needs features the target lacks is a Skip with the reason, not
+  # a failure (stencil-laws on a target of triangles alone).
+  add_test(NAME property_skip_tests
+           COMMAND property_tests --gtest_filter=All/PropertyTest.Holds/stencil_laws)
+  set_tests_properties(property_skip_tests PROPERTIES LABELS property
+    ENVIRONMENT "RASTERPROOF_TARGET=exec:${CMAKE_CURRENT_SOURCE_DIR}/tests/triangles_only_target.sh;RASTERPROOF_CLI=$<TARGET_FILE:rasterproof>;RASTERPROOF_PROPERTY_OUT=${_out}/skip"
+    PASS_REGULAR_EXPRESSION "stencil-laws does not apply to exec:.*feature 'stencil_buffer' not supported")
 
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)

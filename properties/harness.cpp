@@ -25,6 +25,10 @@ struct State {
   bool made = false;
   std::map<std::string, scene::Scene> current, last_failed;
   std::string running;
+  // The running property's cases: evaluated, and discarded because the target skips the scene
+  // (with the last skip's message).
+  int invocations = 0, skips = 0;
+  std::string last_skip;
 };
 State& state() {
   static State s;
@@ -60,7 +64,11 @@ targets::Target* target_under_test(std::string* why_not) {
 
 image::Framebuffer render_case(targets::Target& t, const scene::Scene& s) {
   targets::RenderResult r = t.render(s);
-  if (r.status == targets::RenderStatus::skip) RC_DISCARD("target skips the scene: " + r.message);
+  if (r.status == targets::RenderStatus::skip) {
+    ++state().skips;
+    state().last_skip = r.message;
+    RC_DISCARD("target skips the scene: " + r.message);
+  }
   if (!r.ok())
     RC_FAIL("target " + t.name() + " failed to render (" + std::string(targets::to_string(r.status)) +
             "): " + r.message);
@@ -102,7 +110,10 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
   State& st = state();
   st.current.erase(p.name);
   st.last_failed.erase(p.name);
+  st.invocations = st.skips = 0;
+  st.last_skip.clear();
   auto testable = [&p, &t, &st] {
+    ++st.invocations;
     try {
       p.check(t);
     } catch (const rc::detail::CaseResult& r) {
@@ -134,6 +145,20 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
       std::cout << "\n";
     }
     return out;
+  }
+  // RapidCheck gave up because most generated scenes need features the target lacks (their
+  // render is a skip, a discarded case): the property does not apply to this target.
+  if (result.template is<rc::detail::GaveUpResult>()) {
+    const int ok = result.template get<rc::detail::GaveUpResult>().numSuccess;
+    const int discarded = st.invocations - ok;
+    if (st.skips > 0 && 2 * st.skips >= discarded) {
+      out.skipped = true;
+      out.cases = ok;
+      out.message = std::to_string(st.skips) + " of " + std::to_string(st.invocations) +
+                    " generated scenes need features the target lacks (" + st.last_skip + "); " + std::to_string(ok) +
+                    " cases ran";
+      return out;
+    }
   }
   out.passed = false;
   std::ostringstream ss;

@@ -65,6 +65,9 @@ std::string counterexample_path(const std::string& property, const std::string& 
 
 struct RunResult {
   bool passed = true;
+  // Not applicable: most generated scenes need features the target lacks (RapidCheck gave up on
+  // their discarded cases); `message` says how many and the target's reason.
+  bool skipped = false;
   int cases = 0;
   std::string message;  // RapidCheck's report when it failed, with the counterexample path
 };

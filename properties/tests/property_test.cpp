@@ -50,6 +50,7 @@ TEST_P(PropertyTest, Holds) {
   std::cout << "property " << p->name << " on " << t->name() << " (" << cases() << " cases)\n  rests on: " << p->rule
             << "\n";
   const RunResult r = run_property(*p, *t, cases());
+  if (r.skipped) GTEST_SKIP() << "property " << p->name << " does not apply to " << t->name() << ": " << r.message;
   const bool observation_only = p->requirement == Requirement::reference_only && t->name() != "reference";
   if (observation_only) {
     std::cout << "  observation (not required by Vulkan): " << (r.passed ? "holds" : "does not hold") << "\n";
