@@ -68,7 +68,7 @@ struct PixelFragment {
   std::uint8_t role = 0;  // 0: first of its pair, 1: second
 };
 
-// What to relax when explaining a violation (judge.cpp): each relaxation admits more.
+// What to relax when explaining a violation (judge_explain.cpp): each relaxation admits more.
 struct Relax {
   int coverage_may_prim = -1;  // this primitive's verdict becomes MAY (even MUST_NOT)
   bool all_coverage_may = false;

@@ -5,7 +5,7 @@
 // - snap_range_exact: the admissible snapped positions of one window coordinate
 //   x = scale * (num / den) + offset (every operand a double, taken at its exact value) with an
 //   absolute error bound e: floor/ceil ("either" rounding) or round-half-even of x -+ e, decided
-//   in rationals; the fallback of the filtered test in geometry.cpp.
+//   in rationals; the fallback of the filtered test in vertex_setup.cpp.
 // - clip_triangle_exact: Sutherland-Hodgman clipping of a clip-space triangle against
 //   w >= kClipMinW, the near (z >= 0) and far (z <= w) planes and a guard band |x|,|y| <= G w,
 //   in rationals; every output vertex is returned as its exact barycentric weights over the
@@ -13,7 +13,7 @@
 //   tightest one where the rationals ran; the interval filter's, at most 2^-46 of the
 //   triangle's magnitude wide, where that decided).
 // - cot_half_angle_deg: cot(deg * pi / 360) enclosed by MPFR at 128 bits (perspective matrices).
-// Counters of how often each ran are the caller's (geometry.cpp).
+// Counters of how often each ran are the caller's (primitive_setup.cpp, vertex_setup.cpp).
 //
 // Does not implement: exact lines clipping (lines get a sound MAY envelope), user clip planes.
 #pragma once

@@ -1,4 +1,4 @@
-// The fast pass's kernel (SceneOracle::fast_block and its helpers), included by envelope.cpp
+// The fast pass's kernel (SceneOracle::fast_block and its helpers), included by fast_pass.cpp
 // once for each instruction set: RP_KERNEL_NAME names the member function, RP_KERNEL_NS the
 // helpers' namespace, RP_KERNEL_AVX2 selects the AVX2 forms (inside a target("avx2") region).
 // Every form computes the same values, lane by lane the same IEEE operations in the same order;

@@ -25,7 +25,7 @@
 //   inside when the profile's tie rule says so (top_left), or undecided (spec: MAY).
 //   Edge verdicts combine: any edge surely out -> MUST_NOT; all surely in -> MUST; else MAY,
 //   with the mask of undecided edges (an undecided edge shared with another primitive, in the
-//   opposite direction, makes the pair "exactly one of them": envelope.cpp).
+//   opposite direction, makes the pair "exactly one of them": envelope.cpp, scenarios.cpp).
 // - lines and points (docs/oracles.md, docs/spec-rules.md §5): MAY within width/2 + 1 pixel of the
 //   segment, or inside the point's square grown by its size latitude and one subpixel;
 //   MUST where every admissible rasterization covers the centre for every candidate end point
@@ -158,7 +158,7 @@ struct SampleVerdict {
 };
 
 // The verdict of the pixel centre (x + 1/2, y + 1/2) for a primitive (not including the draw's
-// rectangle; envelope.cpp intersects). Fast path first, exact fallback, both counted.
+// rectangle; envelope.cpp and fast_pass.cpp intersect). Fast path first, exact fallback, both counted.
 SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats);
 // The verdict before cap_may (the fast pass, cap_cull_only).
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,

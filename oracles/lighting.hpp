@@ -15,7 +15,7 @@
 // - reference profile: double arithmetic (2^-52 relative per operation, std::pow within 2 ULP),
 //   on float varyings.
 // Shading models: flat (lit once, at the provoking vertex, its normal or the face normal from
-// the world positions), Gouraud (lit per vertex, then interpolated: geometry.cpp puts the lit
+// the world positions), Gouraud (lit per vertex, then interpolated: vertex_setup.cpp puts the lit
 // colours in the vertices), Phong (interpolated world position and normal at the exact sample
 // barycentrics, renormalised, then lit: envelope.cpp).
 // Inputs per vertex (vertex_inputs): world position (object draws model * p in double, rounded

@@ -73,7 +73,7 @@ struct PrecisionProfile {
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
   // A device may clip polygons at the view volume's own x / y planes (no guard band: lavapipe,
   // docs/lavapipe-numerics.md §1) and snap the vertices it creates on the viewport's border, which moves an
-  // edge entering the viewport by up to one snapping offset less another (geometry.cpp,
+  // edge entering the viewport by up to one snapping offset less another (primitive_setup.cpp,
   // Prim::edge_slack). The reference clips at its own wide band: false.
   bool border_clip_snap = true;
   // Lines and points (primsrast.adoc §Line Segments, §Points). strictLines (limits.adoc): lines

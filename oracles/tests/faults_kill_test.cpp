@@ -463,7 +463,7 @@ bool awaits_lighting_or_texture_oracle(std::string_view name) {
 
 // A shading fault on the docs' perspective scene (a clipped ground with a triangle in front):
 // the violations are blamed on shading, not on coverage by a neighbouring primitive whose
-// colour, extrapolated far from where it may cover, happens to match (judge.cpp,
+// colour, extrapolated far from where it may cover, happens to match (judge_explain.cpp,
 // kBlameReachPx). Before that rule three quarters of them read unexpected_coverage.
 TEST(FaultKill, ShadingFaultIsNotBlamedOnFarCoverage) {
   const auto r =
