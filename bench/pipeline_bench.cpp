@@ -3,7 +3,7 @@
 // BM_SmallScene: a 64x64 rgba8 + d24 scene of 8 Gouraud-coloured, depth-tested triangles,
 //   rendered into a freshly cleared framebuffer per iteration (the result is the "read back"
 //   image: render() returns it). Compare with lavapipe's 65 us for the same kind of scene
-//   (render + readback, one thread, measured on this machine; issue 3).
+//   (render + readback, one thread, measured on this machine).
 // BM_SmallSceneReuse: the same into a reused framebuffer (render_into).
 // BM_FillRate1080p: 1920x1080 rgba8 + d24 (reused framebuffer, cleared each frame), two full-screen triangles with
 // depth test (less)

@@ -63,6 +63,180 @@ reports::CaseResult decided_by_rerun(Pending& p, bool passed) {
   return c;
 }
 
+// The fields of the results that the options decide.
+void record_options(const GateOptions& o, reports::RunResults& r) {
+  r.command = o.command;
+  r.suite = o.suite.string();
+  r.target = o.target;
+  r.profile = o.profile;
+  r.inject = o.inject;
+  r.env = o.env;
+  r.shard_index = o.shard_index;
+  r.shard_count = o.shard_count;
+  r.jobs = o.jobs;
+}
+
+// A warning for each baseline entry that names no scene of `cases`.
+void warn_baseline_not_in_suite(const std::vector<SuiteCase>& cases, const Baseline& baseline,
+                                std::vector<std::string>& warnings) {
+  std::set<std::string> names;
+  for (const SuiteCase& c : cases) names.insert(c.name);
+  for (const auto& [name, e] : baseline.entries)
+    if (!names.count(name))
+      warnings.push_back("baseline line " + std::to_string(e.line) + ": '" + name + "' is not in the suite");
+}
+
+// The workers' command line: this program's gate-worker for the gate's target.
+std::vector<std::string> worker_argv(const GateOptions& o) {
+  WorkerConfig wc{o.target, o.inject, o.profile, o.timeout_s};
+  std::vector<std::string> argv = {o.program, "gate-worker"};
+  for (std::string& a : worker_arguments(wc)) argv.push_back(std::move(a));
+  return argv;
+}
+
+// The shard's scenes while they are judged: the workers, what is known of each scene, and the
+// steps from submitting the scenes to collecting their results.
+struct Judging {
+  const GateOptions& o;
+  const Expectations& ex;
+  const std::vector<SuiteCase>& cases;
+  std::vector<reports::CaseResult> finished;
+  std::vector<bool> is_done;
+  std::vector<Pending> pending;
+  WorkerPool pool;
+  std::size_t to_run = 0, done_count = 0;
+  Counts counts{};  // the statuses of the finished scenes, for the progress line
+
+  Judging(const GateOptions& options, const Expectations& expectations, const std::vector<SuiteCase>& scenes)
+      : o(options),
+        ex(expectations),
+        cases(scenes),
+        finished(scenes.size()),
+        is_done(scenes.size(), false),
+        pending(scenes.size()),
+        pool(worker_argv(options), std::max(1, std::min<int>(options.jobs, int(scenes.size()))), options.timeout_s, 120,
+             options.env) {}
+
+  // A scene's job; with a report, its worker writes the case's folder too.
+  Job job(std::size_t i) const {
+    Job j{i, cases[i].name, cases[i].path.string(), {}};
+    if (o.report_dir) {
+      j.request["artifacts"] = (*o.report_dir / "cases" / reports::case_slug(cases[i].name)).string();
+      // The folder evaluates every pixel's envelope in full, about as long again as the judge
+      // (docs/reports.md, "Size and speed"): a scene keeps its own limit for the rest.
+      j.timeout_s = 2 * o.timeout_s;
+    }
+    return j;
+  }
+
+  // The scenes to run are submitted; those the skips list names are Skip.
+  void submit_or_skip() {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      if (ex.skips.matches(cases[i].name)) {
+        reports::CaseResult& c = finished[i];
+        c.name = cases[i].name;
+        c.path = cases[i].path.string();
+        c.status = Status::skip;
+        c.message = "listed in " + o.skips->string();
+        is_done[i] = true;
+        continue;
+      }
+      pool.submit(job(i));
+      ++to_run;
+    }
+  }
+
+  // The status of a scene's first outcome, with its baseline entry's expectation; nullopt when
+  // a rerun must decide it (it is submitted again).
+  std::optional<reports::CaseResult> first_attempt(std::size_t i, reports::CaseResult res) {
+    const BaselineEntry* e = ex.baseline.find(cases[i].name);
+    const std::optional<Status> st =
+        res.bad_input ? std::optional<Status>(Status::fail) : classify(res.status, e, ex.flakes.matches(cases[i].name));
+    if (e) {
+      res.expected = e->status;
+      res.known_failure = e->known_failure;
+    }
+    if (st || o.retries == 0) {
+      if (st) res.status = *st;
+      return res;
+    }
+    pending[i].first = std::move(res);
+    pool.submit(job(i));
+    return std::nullopt;
+  }
+
+  // A scene's final result from its latest attempt, or nullopt when it is submitted again.
+  std::optional<reports::CaseResult> decide(std::size_t i, reports::CaseResult res) {
+    Pending& p = pending[i];
+    ++p.attempts;
+    res.tests = cases[i].tests;
+    res.rule = cases[i].rule;
+    std::optional<reports::CaseResult> final_result;
+    if (p.attempts == 1) {
+      final_result = first_attempt(i, std::move(res));
+    } else if (res.status == Status::pass || p.attempts > o.retries) {
+      final_result = decided_by_rerun(p, res.status == Status::pass);
+    } else {
+      pool.submit(job(i));
+    }
+    if (final_result && final_result->attempts < p.attempts) final_result->attempts = p.attempts;
+    return final_result;
+  }
+
+  // Judges the submitted scenes until none is left (or the run is interrupted).
+  void judge(std::ostream& progress_out) {
+    done_count = cases.size() - to_run;
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      if (is_done[i]) ++counts[std::size_t(finished[i].status)];
+    while (auto f = pool.next()) {
+      const std::size_t i = f->id;
+      std::optional<reports::CaseResult> final_result = decide(i, std::move(f->result));
+      if (!final_result) continue;
+      finished[i] = std::move(*final_result);
+      is_done[i] = true;
+      ++done_count;
+      ++counts[std::size_t(finished[i].status)];
+      if (o.progress) print_progress(progress_out, counts, done_count, cases.size(), cases[i].name);
+    }
+  }
+
+  // Every scene's result in suite order; a scene the interruption left unjudged is Skip.
+  void collect(std::vector<reports::CaseResult>& out) {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      if (is_done[i]) {
+        out.push_back(std::move(finished[i]));
+      } else {
+        reports::CaseResult c;
+        c.name = cases[i].name;
+        c.path = cases[i].path.string();
+        c.status = Status::skip;
+        c.message = "not run: the gate was interrupted";
+        out.push_back(std::move(c));
+      }
+    }
+  }
+};
+
+// Starts the workers when there is a scene to run and records the target's name and profile;
+// false when they cannot start (the error and exit code in `run`).
+bool start_workers(const GateOptions& o, Judging& j, GateRun& run) {
+  reports::RunResults& r = run.results;
+  std::string error;
+  if (j.to_run && !j.pool.start(error)) {
+    run.errors.push_back("target " + o.target + ": " + error);
+    run.interrupted = j.pool.interrupted();
+    run.exit_code = run.interrupted ? 130 : 2;
+    return false;
+  }
+  if (j.to_run) {
+    r.target_name = j.pool.hello().value("target", o.target);
+    r.profile = j.pool.hello().value("profile", o.profile);
+  } else {
+    r.target_name = o.target;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<Status> classify(Status outcome, const BaselineEntry* expected, bool listed_flaky) {
@@ -81,15 +255,7 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   GateRun run;
   const auto t0 = Clock::now();
   reports::RunResults& r = run.results;
-  r.command = o.command;
-  r.suite = o.suite.string();
-  r.target = o.target;
-  r.profile = o.profile;
-  r.inject = o.inject;
-  r.env = o.env;
-  r.shard_index = o.shard_index;
-  r.shard_count = o.shard_count;
-  r.jobs = o.jobs;
+  record_options(o, r);
 
   Suite suite;
   Expectations ex;
@@ -99,122 +265,22 @@ GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
     return run;
   }
   const std::vector<SuiteCase> cases = shard(suite.cases, o.shard_index, o.shard_count);
-  if (o.shard_count == 1) {
-    std::set<std::string> names;
-    for (const SuiteCase& c : cases) names.insert(c.name);
-    for (const auto& [name, e] : ex.baseline.entries)
-      if (!names.count(name))
-        r.warnings.push_back("baseline line " + std::to_string(e.line) + ": '" + name + "' is not in the suite");
-  }
+  if (o.shard_count == 1) warn_baseline_not_in_suite(cases, ex.baseline, r.warnings);
 
-  // The scenes to run, and those the skips list names.
-  std::vector<reports::CaseResult> finished(cases.size());
-  std::vector<bool> is_done(cases.size(), false);
-  std::vector<Pending> pending(cases.size());
-  WorkerConfig wc{o.target, o.inject, o.profile, o.timeout_s};
-  std::vector<std::string> argv = {o.program, "gate-worker"};
-  for (std::string& a : worker_arguments(wc)) argv.push_back(std::move(a));
-  WorkerPool pool(argv, std::max(1, std::min<int>(o.jobs, int(cases.size()))), o.timeout_s, 120, o.env);
-  // A scene's job; with a report, its worker writes the case's folder too.
-  const auto job = [&](std::size_t i) {
-    Job j{i, cases[i].name, cases[i].path.string(), {}};
-    if (o.report_dir) {
-      j.request["artifacts"] = (*o.report_dir / "cases" / reports::case_slug(cases[i].name)).string();
-      // The folder evaluates every pixel's envelope in full, about as long again as the judge
-      // (docs/reports.md, "Size and speed"): a scene keeps its own limit for the rest.
-      j.timeout_s = 2 * o.timeout_s;
-    }
-    return j;
-  };
-  std::size_t to_run = 0;
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (ex.skips.matches(cases[i].name)) {
-      reports::CaseResult& c = finished[i];
-      c.name = cases[i].name;
-      c.path = cases[i].path.string();
-      c.status = Status::skip;
-      c.message = "listed in " + o.skips->string();
-      is_done[i] = true;
-      continue;
-    }
-    pool.submit(job(i));
-    ++to_run;
-  }
-
-  std::string error;
-  if (to_run && !pool.start(error)) {
-    run.errors.push_back("target " + o.target + ": " + error);
-    run.interrupted = pool.interrupted();
-    run.exit_code = run.interrupted ? 130 : 2;
-    return run;
-  }
-  if (to_run) {
-    r.target_name = pool.hello().value("target", o.target);
-    r.profile = pool.hello().value("profile", o.profile);
-  } else {
-    r.target_name = o.target;
-  }
-
-  std::size_t done_count = cases.size() - to_run;
-  Counts counts{};  // the statuses of the finished scenes, for the progress line
-  for (std::size_t i = 0; i < cases.size(); ++i)
-    if (is_done[i]) ++counts[std::size_t(finished[i].status)];
-  while (auto f = pool.next()) {
-    const std::size_t i = f->id;
-    Pending& p = pending[i];
-    ++p.attempts;
-    reports::CaseResult res = std::move(f->result);
-    res.tests = cases[i].tests;
-    res.rule = cases[i].rule;
-    std::optional<reports::CaseResult> final_result;
-    if (p.attempts == 1) {
-      const BaselineEntry* e = ex.baseline.find(cases[i].name);
-      const std::optional<Status> st = res.bad_input ? std::optional<Status>(Status::fail)
-                                                     : classify(res.status, e, ex.flakes.matches(cases[i].name));
-      if (e) {
-        res.expected = e->status;
-        res.known_failure = e->known_failure;
-      }
-      if (st || o.retries == 0) {
-        if (st) res.status = *st;
-        final_result = std::move(res);
-      } else {
-        p.first = std::move(res);
-        pool.submit(job(i));
-      }
-    } else if (res.status == Status::pass || p.attempts > o.retries) {
-      final_result = decided_by_rerun(p, res.status == Status::pass);
-    } else {
-      pool.submit(job(i));
-    }
-    if (!final_result) continue;
-    if (final_result->attempts < p.attempts) final_result->attempts = p.attempts;
-    finished[i] = std::move(*final_result);
-    is_done[i] = true;
-    ++done_count;
-    ++counts[std::size_t(finished[i].status)];
-    if (o.progress) print_progress(progress_out, counts, done_count, cases.size(), cases[i].name);
-  }
+  Judging j(o, ex, cases);
+  j.submit_or_skip();
+  if (!start_workers(o, j, run)) return run;
+  j.judge(progress_out);
   if (o.progress) progress_out << "\n";
-  run.interrupted = pool.interrupted();
+
+  run.interrupted = j.pool.interrupted();
   std::vector<std::string> worker_problems;
-  if (!run.interrupted) worker_problems = pool.finish();
-  pool.stop();
+  if (!run.interrupted) worker_problems = j.pool.finish();
+  j.pool.stop();
   for (const std::string& p : worker_problems) r.warnings.push_back(p);
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    if (is_done[i]) {
-      r.cases.push_back(std::move(finished[i]));
-    } else {
-      reports::CaseResult c;
-      c.name = cases[i].name;
-      c.path = cases[i].path.string();
-      c.status = Status::skip;
-      c.message = "not run: the gate was interrupted";
-      r.cases.push_back(std::move(c));
-    }
-  }
+  j.collect(r.cases);
   if (run.interrupted)
-    r.warnings.push_back("interrupted after " + std::to_string(done_count) + " of " + std::to_string(cases.size()) +
+    r.warnings.push_back("interrupted after " + std::to_string(j.done_count) + " of " + std::to_string(cases.size()) +
                          " scenes");
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   run.exit_code = run.interrupted            ? 130

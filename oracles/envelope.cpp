@@ -102,12 +102,10 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, 
       k = {t.v[(e + 1) % 3].key, t.v[(e + 2) % 3].key, true};
       for (std::size_t j = 0; j < out.size(); ++j) {
         if (keys[j].pairable && out[j].pair < 0 && keys[j].from == k.to && keys[j].to == k.from) {
-          const int id = int(envelope_stats.pairs % 32);
           // Pair ids are local to the pixel: count them here.
           int local = 0;
           for (const auto& o : out) local = std::max(local, o.pair + 1);
           if (local >= 32) break;
-          (void)id;
           out[j].pair = local, out[j].role = 0;
           f.pair = local, f.role = 1;
           ++envelope_stats.pairs;
@@ -190,7 +188,7 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
     N = normalize_iv({v[3], v[4], v[5]}, pr);
   } else {
     // No normals: the face normal of the primitive's world positions.
-    const auto in = vertex_inputs(s_, d, p_);
+    const auto in = vertex_inputs(d, p_);
     const auto& a = in[t.src[0]];
     const auto& bb = in[t.src[1]];
     const auto& c = in[t.src[2]];

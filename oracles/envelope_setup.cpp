@@ -287,7 +287,7 @@ void SceneOracle::flat_lighting() {
                       (model == scene::ShadingModel::phong && d.state.interpolation == scene::Interpolation::flat);
     if (!flat) continue;
     if (t.draw != cur_draw) {
-      inputs = vertex_inputs(s_, d, p_);
+      inputs = vertex_inputs(d, p_);
       lm = make_lighting_iv(s_, *d.shading, pr);
       cur_draw = t.draw;
     }

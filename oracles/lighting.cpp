@@ -219,8 +219,7 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
   return I;
 }
 
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p) {
-  (void)s;
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p) {
   const std::size_t n = d.vertices.position.size();
   const bool object = d.space == scene::Space::object;
   const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;

@@ -79,6 +79,6 @@ Iv3 normalize_iv(const Iv3& v, const ShaderPrecision& pr);
 
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p);
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p);
 
 }  // namespace rasterproof::oracles

@@ -258,7 +258,7 @@ void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin) {
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
                          std::vector<VertexIn>& vin) {
   const bool has_color = d.vertices.color.size() == vin.size();
-  const auto inputs = vertex_inputs(s, d, p);
+  const auto inputs = vertex_inputs(d, p);
   const ShaderPrecision pr = shader_precision(p);
   const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
   for (std::size_t i = 0; i < vin.size(); ++i) {

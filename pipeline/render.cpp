@@ -374,7 +374,7 @@ class DrawRenderer {
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb) {
   const ResolvedDraw r = resolve_draw(s, d, opt, fb);
   VertexOutput vo = run_vertex_stage(s, d);
-  shade_vertices(r.shader, s, d, vo);
+  shade_vertices(r.shader, d, vo);
   const std::vector<Primitive> prims = assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
   DrawRenderer dr(r, vo);
   for (const Primitive& p : prims) {

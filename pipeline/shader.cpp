@@ -183,7 +183,7 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
   return sh;
 }
 
-void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d, VertexOutput& vo) {
+void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo) {
   if (!sh.active) return;
   vo.varying_count = sh.varying_count;
   const std::size_t n = vo.vertices.size();
@@ -263,7 +263,6 @@ void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Dr
       }
     }
   }
-  (void)s;
 }
 
 Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c) {

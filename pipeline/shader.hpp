@@ -69,7 +69,7 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
                             scene::Interpolation mode, int subpixel_bits);
 
 // Fills the varyings past the colour, and the Gouraud colour, of every vertex.
-void shade_vertices(const DrawShader& sh, const scene::Scene& s, const scene::Draw& d, VertexOutput& vo);
+void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo);
 
 // The face normal (unit, world space) of a triangle from its vertices' world-position varyings.
 Vec3d face_normal(const DrawShader& sh, const ClipVertex& a, const ClipVertex& b, const ClipVertex& c);

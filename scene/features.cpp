@@ -50,9 +50,13 @@ std::string FeatureSet::to_string() const {
   return s;
 }
 
-FeatureSet draw_features(const Scene& s, const Draw& d) {
-  FeatureSet f;
-  using F = Feature;
+namespace {
+
+using F = Feature;
+
+// The primitives drawn and how: topology, polygon mode, widths and sizes, indices, space,
+// vertex colours, culling, provoking vertex and interpolation.
+void primitive_features(const Draw& d, FeatureSet& f) {
   if (is_triangle(d.topology)) {
     f.add(F::triangles);
     if (d.state.polygon_mode == PolygonMode::line) f.add(F::polygon_mode_line);
@@ -80,7 +84,10 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   if (d.state.provoking_vertex == ProvokingVertex::last) f.add(F::provoking_last);
   if (d.state.interpolation == Interpolation::noperspective) f.add(F::noperspective);
   if (d.state.interpolation == Interpolation::flat) f.add(F::flat_interpolation);
+}
 
+// The per-fragment operations that take effect: depth, stencil, alpha test, blending, write mask.
+void fragment_op_features(const Scene& s, const Draw& d, FeatureSet& f) {
   const bool has_depth = s.framebuffer.depth != DepthFormat::none;
   if (const auto& ds = d.state.depth) {
     if (has_depth && ds->test) {
@@ -106,82 +113,90 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
     if (mm(b->color.op) || mm(b->alpha.op)) f.add(F::blend_min_max);
   }
   if (!d.state.write_mask.all()) f.add(F::write_mask);
+}
 
-  if (const auto& sh = d.shading; sh && sh->model != ShadingModel::unlit) {
-    f.add(F::lighting);
-    switch (sh->model) {
-      case ShadingModel::flat: f.add(F::shading_flat); break;
-      case ShadingModel::gouraud: f.add(F::shading_gouraud); break;
-      case ShadingModel::phong: f.add(F::shading_phong); break;
-      case ShadingModel::unlit: break;
-    }
-    Material m;
-    if (auto it = s.materials.find(sh->material); it != s.materials.end()) m = it->second;
-    const bool specular = m.specular != Vec3{0, 0, 0};
-    bool any_directional_or_positional = false;
-    for (const Light& l : s.lights) {
-      switch (l.type) {
-        case LightType::ambient: f.add(F::light_ambient); break;
-        case LightType::directional: f.add(F::light_directional); break;
-        case LightType::point: f.add(F::light_point); break;
-        case LightType::spot: f.add(F::light_spot); break;
-      }
-      if (l.type != LightType::ambient) {
-        any_directional_or_positional = true;
-        if (l.attenuation && l.type != LightType::directional) f.add(F::attenuation);
-      }
-    }
-    if (any_directional_or_positional) {
-      f.add(F::reflection_lambert);
-      if (specular) {
-        f.add(F::specular);
-        if (sh->reflection == Reflection::phong) f.add(F::reflection_phong);
-        if (sh->reflection == Reflection::blinn_phong) f.add(F::reflection_blinn_phong);
-      }
-    }
-    if (sh->normals == NormalSource::average) f.add(F::average_normals);
+// A lit draw's lighting: its shading model, the scene's lights, the reflection terms, normals.
+void lighting_features(const Scene& s, const Shading& sh, FeatureSet& f) {
+  f.add(F::lighting);
+  switch (sh.model) {
+    case ShadingModel::flat: f.add(F::shading_flat); break;
+    case ShadingModel::gouraud: f.add(F::shading_gouraud); break;
+    case ShadingModel::phong: f.add(F::shading_phong); break;
+    case ShadingModel::unlit: break;
   }
-
-  if (const auto& tb = d.texture) {
-    f.add(F::texture);
-    switch (tb->function) {
-      case TextureFunction::replace: f.add(F::texfunc_replace); break;
-      case TextureFunction::modulate: f.add(F::texfunc_modulate); break;
-      case TextureFunction::decal: f.add(F::texfunc_decal); break;
-      case TextureFunction::add: f.add(F::texfunc_add); break;
+  Material m;
+  if (auto it = s.materials.find(sh.material); it != s.materials.end()) m = it->second;
+  const bool specular = m.specular != Vec3{0, 0, 0};
+  bool any_directional_or_positional = false;
+  for (const Light& l : s.lights) {
+    switch (l.type) {
+      case LightType::ambient: f.add(F::light_ambient); break;
+      case LightType::directional: f.add(F::light_directional); break;
+      case LightType::point: f.add(F::light_point); break;
+      case LightType::spot: f.add(F::light_spot); break;
     }
-    switch (tb->projector.type) {
-      case ProjectorType::uv: f.add(F::projector_uv); break;
-      case ProjectorType::planar: f.add(F::projector_planar); break;
-      case ProjectorType::cylindrical: f.add(F::projector_cylindrical); break;
-      case ProjectorType::spherical: f.add(F::projector_spherical); break;
-      case ProjectorType::cube: f.add(F::projector_cube); break;
-    }
-    if (auto it = s.textures.find(tb->texture); it != s.textures.end()) {
-      const Texture& t = it->second;
-      if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
-      if (std::holds_alternative<TexelFile>(t.source)) f.add(F::texture_file);
-      if (t.mipmaps != MipmapSource::none) f.add(F::mipmaps);
-    }
-    if (auto it = s.samplers.find(tb->sampler); it != s.samplers.end()) {
-      const Sampler& sm = it->second;
-      if (sm.mag == Filter::linear || sm.min == Filter::linear) f.add(F::filter_linear);
-      if (sm.mip == MipMode::nearest) f.add(F::mip_nearest);
-      if (sm.mip == MipMode::linear) f.add(F::mip_linear);
-      if (sm.anisotropy > 1) f.add(F::anisotropy);
-      if (sm.lod_bias != 0) f.add(F::lod_bias);
-      for (AddressMode a : sm.address) {
-        switch (a) {
-          case AddressMode::repeat: f.add(F::address_repeat); break;
-          case AddressMode::mirrored_repeat: f.add(F::address_mirrored_repeat); break;
-          case AddressMode::clamp_to_edge: f.add(F::address_clamp_to_edge); break;
-          case AddressMode::clamp_to_border: f.add(F::address_clamp_to_border); break;
-          case AddressMode::mirror_clamp_to_edge: f.add(F::address_mirror_clamp_to_edge); break;
-        }
-      }
+    if (l.type != LightType::ambient) {
+      any_directional_or_positional = true;
+      if (l.attenuation && l.type != LightType::directional) f.add(F::attenuation);
     }
   }
+  if (any_directional_or_positional) {
+    f.add(F::reflection_lambert);
+    if (specular) {
+      f.add(F::specular);
+      if (sh.reflection == Reflection::phong) f.add(F::reflection_phong);
+      if (sh.reflection == Reflection::blinn_phong) f.add(F::reflection_blinn_phong);
+    }
+  }
+  if (sh.normals == NormalSource::average) f.add(F::average_normals);
+}
 
+// A sampler's filtering, level of detail and address modes.
+void sampler_features(const Sampler& sm, FeatureSet& f) {
+  if (sm.mag == Filter::linear || sm.min == Filter::linear) f.add(F::filter_linear);
+  if (sm.mip == MipMode::nearest) f.add(F::mip_nearest);
+  if (sm.mip == MipMode::linear) f.add(F::mip_linear);
+  if (sm.anisotropy > 1) f.add(F::anisotropy);
+  if (sm.lod_bias != 0) f.add(F::lod_bias);
+  for (AddressMode a : sm.address) {
+    switch (a) {
+      case AddressMode::repeat: f.add(F::address_repeat); break;
+      case AddressMode::mirrored_repeat: f.add(F::address_mirrored_repeat); break;
+      case AddressMode::clamp_to_edge: f.add(F::address_clamp_to_edge); break;
+      case AddressMode::clamp_to_border: f.add(F::address_clamp_to_border); break;
+      case AddressMode::mirror_clamp_to_edge: f.add(F::address_mirror_clamp_to_edge); break;
+    }
+  }
+}
+
+// A textured draw's texturing: its function, its projector, the texture's format, source and
+// mipmaps, and the sampler's.
+void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
+  f.add(F::texture);
+  switch (tb.function) {
+    case TextureFunction::replace: f.add(F::texfunc_replace); break;
+    case TextureFunction::modulate: f.add(F::texfunc_modulate); break;
+    case TextureFunction::decal: f.add(F::texfunc_decal); break;
+    case TextureFunction::add: f.add(F::texfunc_add); break;
+  }
+  switch (tb.projector.type) {
+    case ProjectorType::uv: f.add(F::projector_uv); break;
+    case ProjectorType::planar: f.add(F::projector_planar); break;
+    case ProjectorType::cylindrical: f.add(F::projector_cylindrical); break;
+    case ProjectorType::spherical: f.add(F::projector_spherical); break;
+    case ProjectorType::cube: f.add(F::projector_cube); break;
+  }
+  if (auto it = s.textures.find(tb.texture); it != s.textures.end()) {
+    const Texture& t = it->second;
+    if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
+    if (std::holds_alternative<TexelFile>(t.source)) f.add(F::texture_file);
+    if (t.mipmaps != MipmapSource::none) f.add(F::mipmaps);
+  }
+  if (auto it = s.samplers.find(tb.sampler); it != s.samplers.end()) sampler_features(it->second, f);
+}
+
+// A non-finite number among the vertices' attributes or in the model matrix.
+void nonfinite_features(const Draw& d, FeatureSet& f) {
   const Vertices& v = d.vertices;
   if (any_nonfinite(v.position) || any_nonfinite(v.color) || any_nonfinite(v.normal) || any_nonfinite(v.uv) ||
       any_nonfinite(v.world_position))
@@ -190,6 +205,17 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
     for (const auto& row : *d.model)
       for (float x : row)
         if (!std::isfinite(x)) f.add(F::nonfinite);
+}
+
+}  // namespace
+
+FeatureSet draw_features(const Scene& s, const Draw& d) {
+  FeatureSet f;
+  primitive_features(d, f);
+  fragment_op_features(s, d, f);
+  if (const auto& sh = d.shading; sh && sh->model != ShadingModel::unlit) lighting_features(s, *sh, f);
+  if (const auto& tb = d.texture) texture_features(s, *tb, f);
+  nonfinite_features(d, f);
   return f;
 }
 

@@ -57,75 +57,94 @@ std::uint64_t level_texels(const Texture& t, std::size_t level) {
   return w * h;
 }
 
-}  // namespace
+// Adds the diagnostic `msg` at the JSON Pointer `path`.
+void err(std::vector<Diagnostic>& out, std::string path, std::string msg) {
+  out.push_back({std::move(path), std::move(msg)});
+}
 
-std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& base_dir) {
-  std::vector<Diagnostic> out;
-  auto err = [&](std::string path, std::string msg) { out.push_back({std::move(path), std::move(msg)}); };
-
-  // Framebuffer/scissor extents.
+// The scissor's and the framebuffer's extents.
+void check_extents(const Scene& s, std::vector<Diagnostic>& out) {
   if (s.scissor) {
     if (std::int64_t(s.scissor->x) + s.scissor->width > std::int64_t(INT32_MAX))
-      err("/scissor/width", "x + width overflows a 32-bit signed integer");
+      err(out, "/scissor/width", "x + width overflows a 32-bit signed integer");
     if (std::int64_t(s.scissor->y) + s.scissor->height > std::int64_t(INT32_MAX))
-      err("/scissor/height", "y + height overflows a 32-bit signed integer");
+      err(out, "/scissor/height", "y + height overflows a 32-bit signed integer");
   }
   if (std::uint64_t(s.framebuffer.width) * s.framebuffer.height * 16 > (std::uint64_t(16) << 30))
-    err("/framebuffer", "framebuffer needs more than 16 GiB");
+    err(out, "/framebuffer", "framebuffer needs more than 16 GiB");
+}
 
-  // Textures.
-  for (const auto& [name, t] : s.textures) {
-    const std::string p = "/textures/" + name;
-    if (t.width == 0 || t.height == 0) {
-      err(p, "texture size unknown");
-      continue;
-    }
-    const std::uint64_t total = declared_texels(t);
-    if (total > kMaxTextureTexels)
-      err(p, "texture has " + std::to_string(total) + " texels in all levels; at most " +
-                 std::to_string(kMaxTextureTexels));
-    if (const auto* d = std::get_if<TexelData>(&t.source)) {
-      if (d->texels.size() != level_texels(t, 0))
-        err(p + "/data", "expected " + std::to_string(level_texels(t, 0)) +
-                             " texels (width*height = " + std::to_string(t.width) + "*" + std::to_string(t.height) +
-                             "), got " + std::to_string(d->texels.size()));
-    }
-    if (std::holds_alternative<TexelIds>(t.source) && t.format == TextureFormat::rgba8 &&
-        (t.width > 1024 || t.height > 1024))
-      err(p + "/generate/texel_ids", "rgba8 texel_ids encode coordinates up to 1023; use rgba32f for larger textures");
-    if (const auto* c = std::get_if<Checker>(&t.source); c && c->size == 0)
-      err(p + "/generate/checker/size", "expected a size >= 1");
-    if (t.mipmaps == MipmapSource::levels) {
-      if (t.levels.size() + 1 > full_mip_count(t.width, t.height))
-        err(p + "/mipmaps", "a " + std::to_string(t.width) + "x" + std::to_string(t.height) + " texture has at most " +
-                                std::to_string(full_mip_count(t.width, t.height) - 1) + " levels below the base; got " +
-                                std::to_string(t.levels.size()));
-      for (std::size_t l = 0; l < t.levels.size(); ++l)
-        if (t.levels[l].texels.size() != level_texels(t, l + 1))
-          err(p + "/mipmaps/" + std::to_string(l), "level " + std::to_string(l + 1) + " expected " +
-                                                       std::to_string(level_texels(t, l + 1)) + " texels (" +
-                                                       std::to_string(std::max(1u, t.width >> (l + 1))) + "x" +
-                                                       std::to_string(std::max(1u, t.height >> (l + 1))) + "), got " +
-                                                       std::to_string(t.levels[l].texels.size()));
-    }
-    if (const auto* f = std::get_if<TexelFile>(&t.source)) {
-      const std::filesystem::path fp = base_dir / f->path;
-      try {
-        auto [w, h] = image::probe_size(fp);
-        if (w != t.width || h != t.height)
-          err(p + "/file", "image is " + std::to_string(w) + "x" + std::to_string(h) + ", the texture declares " +
-                               std::to_string(t.width) + "x" + std::to_string(t.height));
-      } catch (const image::ImageError& e) {
-        err(p + "/file", e.what());
-      }
-    }
+// A texture's levels below the base, when it gives them: their count and sizes.
+void check_mip_levels(const std::string& p, const Texture& t, std::vector<Diagnostic>& out) {
+  if (t.levels.size() + 1 > full_mip_count(t.width, t.height))
+    err(out, p + "/mipmaps",
+        "a " + std::to_string(t.width) + "x" + std::to_string(t.height) + " texture has at most " +
+            std::to_string(full_mip_count(t.width, t.height) - 1) + " levels below the base; got " +
+            std::to_string(t.levels.size()));
+  for (std::size_t l = 0; l < t.levels.size(); ++l)
+    if (t.levels[l].texels.size() != level_texels(t, l + 1))
+      err(out, p + "/mipmaps/" + std::to_string(l),
+          "level " + std::to_string(l + 1) + " expected " + std::to_string(level_texels(t, l + 1)) + " texels (" +
+              std::to_string(std::max(1u, t.width >> (l + 1))) + "x" +
+              std::to_string(std::max(1u, t.height >> (l + 1))) + "), got " +
+              std::to_string(t.levels[l].texels.size()));
+}
+
+// An image file's size against the texture's.
+void check_texture_file(const std::string& p, const Texture& t, const TexelFile& f,
+                        const std::filesystem::path& base_dir, std::vector<Diagnostic>& out) {
+  const std::filesystem::path fp = base_dir / f.path;
+  try {
+    auto [w, h] = image::probe_size(fp);
+    if (w != t.width || h != t.height)
+      err(out, p + "/file",
+          "image is " + std::to_string(w) + "x" + std::to_string(h) + ", the texture declares " +
+              std::to_string(t.width) + "x" + std::to_string(t.height));
+  } catch (const image::ImageError& e) {
+    err(out, p + "/file", e.what());
   }
+}
 
-  // Draws.
-  for (std::size_t i = 0; i < s.draws.size(); ++i) {
-    const Draw& d = s.draws[i];
-    const std::string p = draw_path(i);
-    const std::size_t nv = d.vertices.position.size();
+// One texture at path `p`: its size, its texels (given, generated, levels, file).
+void check_texture(const std::string& p, const Texture& t, const std::filesystem::path& base_dir,
+                   std::vector<Diagnostic>& out) {
+  if (t.width == 0 || t.height == 0) {
+    err(out, p, "texture size unknown");
+    return;
+  }
+  const std::uint64_t total = declared_texels(t);
+  if (total > kMaxTextureTexels)
+    err(out, p,
+        "texture has " + std::to_string(total) + " texels in all levels; at most " + std::to_string(kMaxTextureTexels));
+  if (const auto* d = std::get_if<TexelData>(&t.source)) {
+    if (d->texels.size() != level_texels(t, 0))
+      err(out, p + "/data",
+          "expected " + std::to_string(level_texels(t, 0)) + " texels (width*height = " + std::to_string(t.width) +
+              "*" + std::to_string(t.height) + "), got " + std::to_string(d->texels.size()));
+  }
+  if (std::holds_alternative<TexelIds>(t.source) && t.format == TextureFormat::rgba8 &&
+      (t.width > 1024 || t.height > 1024))
+    err(out, p + "/generate/texel_ids",
+        "rgba8 texel_ids encode coordinates up to 1023; use rgba32f for larger textures");
+  if (const auto* c = std::get_if<Checker>(&t.source); c && c->size == 0)
+    err(out, p + "/generate/checker/size", "expected a size >= 1");
+  if (t.mipmaps == MipmapSource::levels) check_mip_levels(p, t, out);
+  if (const auto* f = std::get_if<TexelFile>(&t.source)) check_texture_file(p, t, *f, base_dir, out);
+}
+
+// The checks of one draw at path `p`, in order: its vertices, its indices, its shading, its
+// texture and its depth and stencil state.
+struct DrawCheck {
+  const Scene& s;
+  const Draw& d;
+  const std::string p;
+  std::vector<Diagnostic>& out;
+  const std::size_t nv = d.vertices.position.size();
+
+  void err(std::string path, std::string msg) { scene::err(out, std::move(path), std::move(msg)); }
+
+  // Every attribute given per vertex, and the attributes and model the draw's space allows.
+  void vertices() {
     auto same_count = [&](const char* key, std::size_t n) {
       if (n != 0 && n != nv)
         err(p + "/vertices/" + key,
@@ -140,7 +159,10 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
     if (d.space == Space::object && !d.vertices.world_position.empty())
       err(p + "/vertices/world_position",
           "only clip draws carry world_position; object draws compute it as model*position");
+  }
 
+  // Indices in range and whole primitives; false when there are too many diagnostics to go on.
+  bool primitives() {
     std::size_t refs = nv;
     if (d.indices) {
       refs = d.indices->size();
@@ -149,63 +171,89 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
           err(p + "/indices/" + std::to_string(k), "index " + std::to_string((*d.indices)[k]) +
                                                        " out of range (the draw has " + std::to_string(nv) +
                                                        " vertices)");
-          if (out.size() > 100) return out;
+          if (out.size() > 100) return false;
         }
       }
     }
     if (incomplete(d.topology, refs))
       err(p + (d.indices ? "/indices" : "/vertices/position"), whole_primitives_message(d.topology, refs));
+    return true;
+  }
 
-    if (d.shading) {
-      const Shading& sh = *d.shading;
-      if (!sh.material.empty() && !s.materials.count(sh.material))
-        err(p + "/shading/material", "no material named \"" + sh.material + "\"; " + defined_names(s.materials));
-      if (sh.model != ShadingModel::unlit) {
-        bool positional = false, directional = false;
-        for (const Light& l : s.lights) {
-          positional = positional || l.type == LightType::point || l.type == LightType::spot;
-          directional = directional || l.type == LightType::directional;
-        }
-        Material m;
-        if (auto it = s.materials.find(sh.material); it != s.materials.end()) m = it->second;
-        const bool specular = m.specular != Vec3{0, 0, 0} && (positional || directional);
-        if (d.space == Space::clip && d.vertices.world_position.empty() && (positional || specular))
-          err(p + "/vertices",
-              "a clip draw lit by point or spot lights or with specular reflection "
-              "needs world_position (where each vertex is lit)");
-        if (d.space == Space::object && (positional || specular) && !s.camera && specular)
-          err(p + "/shading", "specular reflection on an object draw needs a camera (the eye position)");
-        const bool needs_normals =
-            (positional || directional) && (sh.model == ShadingModel::gouraud || sh.model == ShadingModel::phong);
-        if (needs_normals && sh.normals == NormalSource::given && d.vertices.normal.empty())
-          err(p + "/vertices", std::string(to_string(sh.model)) +
-                                   " shading needs vertices/normal, or \"normals\": \"average\" in shading");
-        if (sh.normals == NormalSource::average && !is_triangle(d.topology))
-          err(p + "/shading/normals", "averaged normals need a triangle topology");
-      }
+  // The material, and what lighting needs: world positions, a camera, normals.
+  void shading() {
+    const Shading& sh = *d.shading;
+    if (!sh.material.empty() && !s.materials.count(sh.material))
+      err(p + "/shading/material", "no material named \"" + sh.material + "\"; " + defined_names(s.materials));
+    if (sh.model == ShadingModel::unlit) return;
+    bool positional = false, directional = false;
+    for (const Light& l : s.lights) {
+      positional = positional || l.type == LightType::point || l.type == LightType::spot;
+      directional = directional || l.type == LightType::directional;
     }
-    if (d.texture) {
-      const TextureBinding& tb = *d.texture;
-      if (!s.textures.count(tb.texture))
-        err(p + "/texture/texture", "no texture named \"" + tb.texture + "\"; " + defined_names(s.textures));
-      if (!s.samplers.count(tb.sampler))
-        err(p + "/texture/sampler", "no sampler named \"" + tb.sampler + "\"; " + defined_names(s.samplers));
-      if (tb.projector.type == ProjectorType::uv && d.vertices.uv.empty())
-        err(p + "/vertices", "the uv projector needs vertices/uv");
-      if (tb.projector.type != ProjectorType::uv) {
-        if (tb.projector.input == ProjectorInput::normal && d.vertices.normal.empty())
-          err(p + "/vertices", "a projector from the normal needs vertices/normal");
-        if (tb.projector.input == ProjectorInput::position && d.space == Space::clip &&
-            d.vertices.world_position.empty())
-          err(p + "/vertices", "a projector from the position on a clip draw needs world_position");
-      }
+    Material m;
+    if (auto it = s.materials.find(sh.material); it != s.materials.end()) m = it->second;
+    const bool specular = m.specular != Vec3{0, 0, 0} && (positional || directional);
+    if (d.space == Space::clip && d.vertices.world_position.empty() && (positional || specular))
+      err(p + "/vertices",
+          "a clip draw lit by point or spot lights or with specular reflection "
+          "needs world_position (where each vertex is lit)");
+    if (d.space == Space::object && (positional || specular) && !s.camera && specular)
+      err(p + "/shading", "specular reflection on an object draw needs a camera (the eye position)");
+    const bool needs_normals =
+        (positional || directional) && (sh.model == ShadingModel::gouraud || sh.model == ShadingModel::phong);
+    if (needs_normals && sh.normals == NormalSource::given && d.vertices.normal.empty())
+      err(p + "/vertices",
+          std::string(to_string(sh.model)) + " shading needs vertices/normal, or \"normals\": \"average\" in shading");
+    if (sh.normals == NormalSource::average && !is_triangle(d.topology))
+      err(p + "/shading/normals", "averaged normals need a triangle topology");
+  }
+
+  // The texture and sampler named, and the attributes the projector reads.
+  void texture() {
+    const TextureBinding& tb = *d.texture;
+    if (!s.textures.count(tb.texture))
+      err(p + "/texture/texture", "no texture named \"" + tb.texture + "\"; " + defined_names(s.textures));
+    if (!s.samplers.count(tb.sampler))
+      err(p + "/texture/sampler", "no sampler named \"" + tb.sampler + "\"; " + defined_names(s.samplers));
+    if (tb.projector.type == ProjectorType::uv && d.vertices.uv.empty())
+      err(p + "/vertices", "the uv projector needs vertices/uv");
+    if (tb.projector.type != ProjectorType::uv) {
+      if (tb.projector.input == ProjectorInput::normal && d.vertices.normal.empty())
+        err(p + "/vertices", "a projector from the normal needs vertices/normal");
+      if (tb.projector.input == ProjectorInput::position && d.space == Space::clip && d.vertices.world_position.empty())
+        err(p + "/vertices", "a projector from the position on a clip draw needs world_position");
     }
+  }
+
+  // Depth and stencil state only with the buffers they use.
+  void depth_stencil() {
     if (d.state.depth && d.state.depth->test && s.framebuffer.depth == DepthFormat::none &&
         d.state.depth->compare != CompareOp::always)
       err(p + "/state/depth", "depth test without a depth buffer; set framebuffer.depth (d16, d24 or d32f)");
     if (d.state.stencil && !s.framebuffer.stencil)
       err(p + "/state/stencil", "stencil state without a stencil buffer; set framebuffer.stencil to true");
   }
+
+  // All of the draw's checks; false when validation is to stop.
+  bool run() {
+    vertices();
+    if (!primitives()) return false;
+    if (d.shading) shading();
+    if (d.texture) texture();
+    depth_stencil();
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& base_dir) {
+  std::vector<Diagnostic> out;
+  check_extents(s, out);
+  for (const auto& [name, t] : s.textures) check_texture("/textures/" + name, t, base_dir, out);
+  for (std::size_t i = 0; i < s.draws.size(); ++i)
+    if (!DrawCheck{s, s.draws[i], draw_path(i), out}.run()) return out;
   return out;
 }
 

@@ -322,6 +322,47 @@ std::vector<VkPhysicalDevice> physical_devices(VkInstance inst) {
   return v;
 }
 
+// The features and extensions the logical device enables (devsandqueues.adoc §Device Creation,
+// features.adoc): those of the capabilities the target uses, in one pNext chain; filled in place,
+// never copied.
+struct DeviceFeatures {
+  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+  VkPhysicalDeviceProvokingVertexFeaturesEXT pv{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROVOKING_VERTEX_FEATURES_EXT};
+  VkPhysicalDeviceCustomBorderColorFeaturesEXT cb{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
+  std::vector<const char*> exts;
+
+  explicit DeviceFeatures(const Caps& caps) {
+    f2.features.fillModeNonSolid = caps.fill_non_solid;
+    f2.features.wideLines = caps.wide_lines;
+    f2.features.largePoints = caps.large_points;
+    f2.features.depthClamp = caps.depth_clamp;
+    f2.features.depthBiasClamp = caps.depth_bias_clamp;
+    f2.features.samplerAnisotropy = caps.anisotropy;
+    f13.dynamicRendering = VK_TRUE;
+    f12.samplerMirrorClampToEdge = caps.mirror_clamp;
+    f12.pNext = &f13;
+    f2.pNext = &f12;
+    void** tail = &f13.pNext;
+    if (caps.provoking_last) {
+      exts.push_back(VK_EXT_PROVOKING_VERTEX_EXTENSION_NAME);
+      pv.provokingVertexLast = VK_TRUE;
+      *tail = &pv;
+      tail = &pv.pNext;
+    }
+    if (caps.custom_border) {
+      exts.push_back(VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME);
+      cb.customBorderColors = VK_TRUE;
+      cb.customBorderColorWithoutFormat = VK_TRUE;
+      *tail = &cb;
+      tail = &cb.pNext;
+    }
+  }
+  DeviceFeatures(const DeviceFeatures&) = delete;
+  DeviceFeatures& operator=(const DeviceFeatures&) = delete;
+};
+
 }  // namespace
 
 // ---- setup and teardown ----
@@ -371,15 +412,29 @@ void VulkanTarget::Impl::destroy() {
 }
 
 void VulkanTarget::Impl::init(VkPhysicalDevice pd, std::uint32_t index) {
+  adopt_physical_device(pd, index);
+  find_graphics_queue();
+  create_device();
+  create_command_objects();
+  create_pipeline_cache();
+  create_pipeline_layouts();
+}
+
+// The physical device's capabilities, description and memory types; throws when it is unusable.
+void VulkanTarget::Impl::adopt_physical_device(VkPhysicalDevice pd, std::uint32_t index) {
   phys = pd;
   caps = query_caps(pd);
   info = describe_device(pd, index, caps);
   if (!caps.usable) throw std::runtime_error(info.name + ": " + caps.unusable_reason);
   vkGetPhysicalDeviceMemoryProperties(pd, &memprops);
+}
+
+// The first queue family with graphics; throws when there is none.
+void VulkanTarget::Impl::find_graphics_queue() {
   std::uint32_t nq = 0;
-  vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, nullptr);
+  vkGetPhysicalDeviceQueueFamilyProperties(phys, &nq, nullptr);
   std::vector<VkQueueFamilyProperties> qf(nq);
-  vkGetPhysicalDeviceQueueFamilyProperties(pd, &nq, qf.data());
+  vkGetPhysicalDeviceQueueFamilyProperties(phys, &nq, qf.data());
   qfam = nq;
   for (std::uint32_t i = 0; i < nq; ++i)
     if (qf[i].queueFlags & VK_QUEUE_GRAPHICS_BIT) {
@@ -387,49 +442,28 @@ void VulkanTarget::Impl::init(VkPhysicalDevice pd, std::uint32_t index) {
       break;
     }
   if (qfam == nq) throw std::runtime_error(info.name + ": no graphics queue");
+}
+
+// The logical device with one queue of the graphics family and the features the target uses.
+void VulkanTarget::Impl::create_device() {
   float prio = 1;
   VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
   qci.queueFamilyIndex = qfam;
   qci.queueCount = 1;
   qci.pQueuePriorities = &prio;
-  VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
-  f2.features.fillModeNonSolid = caps.fill_non_solid;
-  f2.features.wideLines = caps.wide_lines;
-  f2.features.largePoints = caps.large_points;
-  f2.features.depthClamp = caps.depth_clamp;
-  f2.features.depthBiasClamp = caps.depth_bias_clamp;
-  f2.features.samplerAnisotropy = caps.anisotropy;
-  VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-  f13.dynamicRendering = VK_TRUE;
-  VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
-  f12.samplerMirrorClampToEdge = caps.mirror_clamp;
-  f12.pNext = &f13;
-  f2.pNext = &f12;
-  void** tail = &f13.pNext;
-  std::vector<const char*> exts;
-  VkPhysicalDeviceProvokingVertexFeaturesEXT pv{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROVOKING_VERTEX_FEATURES_EXT};
-  if (caps.provoking_last) {
-    exts.push_back(VK_EXT_PROVOKING_VERTEX_EXTENSION_NAME);
-    pv.provokingVertexLast = VK_TRUE;
-    *tail = &pv;
-    tail = &pv.pNext;
-  }
-  VkPhysicalDeviceCustomBorderColorFeaturesEXT cb{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
-  if (caps.custom_border) {
-    exts.push_back(VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME);
-    cb.customBorderColors = VK_TRUE;
-    cb.customBorderColorWithoutFormat = VK_TRUE;
-    *tail = &cb;
-    tail = &cb.pNext;
-  }
+  const DeviceFeatures features(caps);
   VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-  dci.pNext = &f2;
+  dci.pNext = &features.f2;
   dci.queueCreateInfoCount = 1;
   dci.pQueueCreateInfos = &qci;
-  dci.enabledExtensionCount = std::uint32_t(exts.size());
-  dci.ppEnabledExtensionNames = exts.data();
-  VKC(vkCreateDevice(pd, &dci, nullptr, &device));
+  dci.enabledExtensionCount = std::uint32_t(features.exts.size());
+  dci.ppEnabledExtensionNames = features.exts.data();
+  VKC(vkCreateDevice(phys, &dci, nullptr, &device));
   vkGetDeviceQueue(device, qfam, 0, &queue);
+}
+
+// The command pool, its one command buffer and the fence of a submission.
+void VulkanTarget::Impl::create_command_objects() {
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pci.queueFamilyIndex = qfam;
@@ -441,8 +475,11 @@ void VulkanTarget::Impl::init(VkPhysicalDevice pd, std::uint32_t index) {
   VKC(vkAllocateCommandBuffers(device, &cai, &cmd));
   VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VKC(vkCreateFence(device, &fci, nullptr, &fence));
-  // The pipeline cache, with what an earlier run saved (targets/vulkan_disk_cache.hpp); data the
-  // driver refuses is dropped.
+}
+
+// The pipeline cache, with what an earlier run saved (targets/vulkan_disk_cache.hpp); data the
+// driver refuses is dropped.
+void VulkanTarget::Impl::create_pipeline_cache() {
   vkGetPhysicalDeviceProperties(phys, &props);
   const std::vector<char> saved = vk::load_pipeline_cache(props);
   VkPipelineCacheCreateInfo pcci{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
@@ -453,6 +490,11 @@ void VulkanTarget::Impl::init(VkPhysicalDevice pd, std::uint32_t index) {
     pcci.pInitialData = nullptr;
     VKC(vkCreatePipelineCache(device, &pcci, nullptr, &pcache));
   }
+}
+
+// The descriptor set layouts and pipeline layouts: [0] the draw's uniforms, [1] those and a
+// combined image sampler.
+void VulkanTarget::Impl::create_pipeline_layouts() {
   for (int t = 0; t < 2; ++t) {
     VkDescriptorSetLayoutBinding b[2] = {};
     b[0].binding = 0;

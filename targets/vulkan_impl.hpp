@@ -140,6 +140,13 @@ struct VulkanTarget::Impl {
   void save_pipeline_cache();
   void destroy();
   void init(VkPhysicalDevice pd, std::uint32_t index);
+  // init's steps, in order.
+  void adopt_physical_device(VkPhysicalDevice pd, std::uint32_t index);
+  void find_graphics_queue();
+  void create_device();
+  void create_command_objects();
+  void create_pipeline_cache();
+  void create_pipeline_layouts();
   std::optional<std::string> unsupported(const scene::Scene& s) const;
 
   // ---- resources (targets/vulkan_resources.cpp) ----

@@ -81,6 +81,164 @@ VkSamplerAddressMode vk_address(scene::AddressMode a) {
   return VK_SAMPLER_ADDRESS_MODE_REPEAT;
 }
 
+// ---- pipeline state ----
+// The pipeline cache's key: the shader key and every state the pipeline bakes in (the rest is
+// dynamic state).
+std::string pipeline_key(const ShaderKey& key, const scene::State& st, scene::Topology topo, const Attachments& att) {
+  std::ostringstream ks;
+  ks << key.str() << "|t" << int(topo) << "p" << int(st.polygon_mode) << "c" << int(st.cull) << "f"
+     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D" << att.ds_format;
+  if (st.depth)
+    ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias) << st.depth->clamp;
+  if (st.stencil) {
+    for (const scene::StencilFace* f : {&st.stencil->front, &st.stencil->back})
+      ks << "s" << int(f->fail) << int(f->pass) << int(f->depth_fail) << int(f->compare);
+  }
+  if (st.blend)
+    ks << "b" << int(st.blend->color.src) << int(st.blend->color.dst) << int(st.blend->color.op)
+       << int(st.blend->alpha.src) << int(st.blend->alpha.dst) << int(st.blend->alpha.op);
+  ks << "m" << st.write_mask.r << st.write_mask.g << st.write_mask.b << st.write_mask.a;
+  return ks.str();
+}
+
+// The create-info structures of one graphics pipeline (pipelines.adoc §Graphics Pipelines), some
+// pointing at others: filled in place, never copied.
+struct PipelineState {
+  VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+                                               {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+  VkVertexInputBindingDescription bind{0, vk::kVertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
+  const VkVertexInputAttributeDescription attrs[6] = {
+      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
+      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},   {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
+      {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},   {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
+  VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  VkPipelineRasterizationProvokingVertexStateCreateInfoEXT pv{
+      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_PROVOKING_VERTEX_STATE_CREATE_INFO_EXT};
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  VkPipelineColorBlendAttachmentState cba{};
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  const VkDynamicState dyn[8] = {VK_DYNAMIC_STATE_VIEWPORT,           VK_DYNAMIC_STATE_SCISSOR,
+                                 VK_DYNAMIC_STATE_LINE_WIDTH,         VK_DYNAMIC_STATE_DEPTH_BIAS,
+                                 VK_DYNAMIC_STATE_BLEND_CONSTANTS,    VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK,
+                                 VK_DYNAMIC_STATE_STENCIL_WRITE_MASK, VK_DYNAMIC_STATE_STENCIL_REFERENCE};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+
+  PipelineState() = default;
+  PipelineState(const PipelineState&) = delete;
+  PipelineState& operator=(const PipelineState&) = delete;
+};
+
+void set_shader_stages(PipelineState& p, VkShaderModule vs, VkShaderModule fs) {
+  p.stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  p.stages[0].module = vs;
+  p.stages[0].pName = "main";
+  p.stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  p.stages[1].module = fs;
+  p.stages[1].pName = "main";
+}
+
+// The packed vertex (targets/vulkan_shaders.hpp, kVertexStride), the topology, one viewport and
+// one scissor (both dynamic).
+void set_vertex_input(PipelineState& p, scene::Topology topo) {
+  p.vi.vertexBindingDescriptionCount = 1;
+  p.vi.pVertexBindingDescriptions = &p.bind;
+  p.vi.vertexAttributeDescriptionCount = 6;
+  p.vi.pVertexAttributeDescriptions = p.attrs;
+  p.ia.topology = vk_topology(topo);
+  p.vp.viewportCount = 1;
+  p.vp.scissorCount = 1;
+}
+
+// Rasterization (with the provoking vertex mode when it is the last) and single sampling.
+void set_rasterization(PipelineState& p, const scene::State& st) {
+  if (st.provoking_vertex == scene::ProvokingVertex::last) {
+    p.pv.provokingVertexMode = VK_PROVOKING_VERTEX_MODE_LAST_VERTEX_EXT;
+    p.rs.pNext = &p.pv;
+  }
+  p.rs.depthClampEnable = st.depth && st.depth->clamp;
+  p.rs.polygonMode = st.polygon_mode == scene::PolygonMode::line    ? VK_POLYGON_MODE_LINE
+                     : st.polygon_mode == scene::PolygonMode::point ? VK_POLYGON_MODE_POINT
+                                                                    : VK_POLYGON_MODE_FILL;
+  p.rs.cullMode = VkCullModeFlags(int(st.cull));  // none, front, back, front_and_back
+  p.rs.frontFace = st.front_face == scene::FrontFace::ccw ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
+  p.rs.depthBiasEnable = st.depth && st.depth->bias;
+  p.rs.lineWidth = 1;
+  p.ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+}
+
+VkStencilOpState vk_stencil_face(const scene::StencilFace& f) {
+  VkStencilOpState o{};
+  o.failOp = vk_stencil(f.fail);
+  o.passOp = vk_stencil(f.pass);
+  o.depthFailOp = vk_stencil(f.depth_fail);
+  o.compareOp = vk_compare(f.compare);
+  return o;
+}
+
+// The depth and stencil tests, each where the attachments have its aspect.
+void set_depth_stencil(PipelineState& p, const scene::State& st, const Attachments& att) {
+  if (st.depth && st.depth->test && att.depth_aspect) {
+    p.ds.depthTestEnable = VK_TRUE;
+    p.ds.depthWriteEnable = st.depth->write;
+    p.ds.depthCompareOp = vk_compare(st.depth->compare);
+  }
+  if (st.stencil && att.stencil_aspect) {
+    p.ds.stencilTestEnable = VK_TRUE;
+    p.ds.front = vk_stencil_face(st.stencil->front);
+    p.ds.back = vk_stencil_face(st.stencil->back);
+  }
+}
+
+// Blending and the colour write mask of the one colour attachment.
+void set_color_blend(PipelineState& p, const scene::State& st) {
+  if (st.blend) {
+    p.cba.blendEnable = VK_TRUE;
+    p.cba.srcColorBlendFactor = vk_factor(st.blend->color.src);
+    p.cba.dstColorBlendFactor = vk_factor(st.blend->color.dst);
+    p.cba.colorBlendOp = vk_blend_op(st.blend->color.op);
+    p.cba.srcAlphaBlendFactor = vk_factor(st.blend->alpha.src);
+    p.cba.dstAlphaBlendFactor = vk_factor(st.blend->alpha.dst);
+    p.cba.alphaBlendOp = vk_blend_op(st.blend->alpha.op);
+  }
+  p.cba.colorWriteMask =
+      (st.write_mask.r ? VK_COLOR_COMPONENT_R_BIT : 0) | (st.write_mask.g ? VK_COLOR_COMPONENT_G_BIT : 0) |
+      (st.write_mask.b ? VK_COLOR_COMPONENT_B_BIT : 0) | (st.write_mask.a ? VK_COLOR_COMPONENT_A_BIT : 0);
+  p.cb.attachmentCount = 1;
+  p.cb.pAttachments = &p.cba;
+}
+
+// The dynamic states, and the attachments' formats for dynamic rendering.
+void set_dynamic_and_rendering(PipelineState& p, const Attachments& att) {
+  p.dy.dynamicStateCount = std::uint32_t(std::size(p.dyn));
+  p.dy.pDynamicStates = p.dyn;
+  p.ri.colorAttachmentCount = 1;
+  p.ri.pColorAttachmentFormats = &att.color_format;
+  p.ri.depthAttachmentFormat = att.depth_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
+  p.ri.stencilAttachmentFormat = att.stencil_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
+}
+
+VkGraphicsPipelineCreateInfo pipeline_create_info(const PipelineState& p, VkPipelineLayout layout) {
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  ci.pNext = &p.ri;
+  ci.stageCount = 2;
+  ci.pStages = p.stages;
+  ci.pVertexInputState = &p.vi;
+  ci.pInputAssemblyState = &p.ia;
+  ci.pViewportState = &p.vp;
+  ci.pRasterizationState = &p.rs;
+  ci.pMultisampleState = &p.ms;
+  ci.pDepthStencilState = &p.ds;
+  ci.pColorBlendState = &p.cb;
+  ci.pDynamicState = &p.dy;
+  ci.layout = layout;
+  return ci;
+}
+
 }  // namespace
 
 // ---- memory ----
@@ -209,123 +367,18 @@ std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const 
 VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scene::Draw& d, scene::Topology topo,
                                             const Attachments& att) {
   const scene::State& st = d.state;
-  std::ostringstream ks;
-  ks << key.str() << "|t" << int(topo) << "p" << int(st.polygon_mode) << "c" << int(st.cull) << "f"
-     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D" << att.ds_format;
-  if (st.depth)
-    ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias) << st.depth->clamp;
-  if (st.stencil) {
-    for (const scene::StencilFace* f : {&st.stencil->front, &st.stencil->back})
-      ks << "s" << int(f->fail) << int(f->pass) << int(f->depth_fail) << int(f->compare);
-  }
-  if (st.blend)
-    ks << "b" << int(st.blend->color.src) << int(st.blend->color.dst) << int(st.blend->color.op)
-       << int(st.blend->alpha.src) << int(st.blend->alpha.dst) << int(st.blend->alpha.op);
-  ks << "m" << st.write_mask.r << st.write_mask.g << st.write_mask.b << st.write_mask.a;
-  const std::string k = ks.str();
+  const std::string k = pipeline_key(key, st, topo, att);
   if (auto it = pipelines.find(k); it != pipelines.end()) return it->second;
 
   const auto [vs, fs] = shader_pair(key);
-  VkPipelineShaderStageCreateInfo stages[2] = {{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
-                                               {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vs;
-  stages[0].pName = "main";
-  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = fs;
-  stages[1].pName = "main";
-  VkVertexInputBindingDescription bind{0, vk::kVertexStride, VK_VERTEX_INPUT_RATE_VERTEX};
-  const VkVertexInputAttributeDescription attrs[6] = {
-      {0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16},
-      {2, 0, VK_FORMAT_R32G32B32_SFLOAT, 32},   {3, 0, VK_FORMAT_R32G32_SFLOAT, 44},
-      {4, 0, VK_FORMAT_R32G32B32_SFLOAT, 52},   {5, 0, VK_FORMAT_R32G32B32_SFLOAT, 64}};
-  VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vi.vertexBindingDescriptionCount = 1;
-  vi.pVertexBindingDescriptions = &bind;
-  vi.vertexAttributeDescriptionCount = 6;
-  vi.pVertexAttributeDescriptions = attrs;
-  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  ia.topology = vk_topology(topo);
-  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  VkPipelineRasterizationProvokingVertexStateCreateInfoEXT pv{
-      VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_PROVOKING_VERTEX_STATE_CREATE_INFO_EXT};
-  if (st.provoking_vertex == scene::ProvokingVertex::last) {
-    pv.provokingVertexMode = VK_PROVOKING_VERTEX_MODE_LAST_VERTEX_EXT;
-    rs.pNext = &pv;
-  }
-  rs.depthClampEnable = st.depth && st.depth->clamp;
-  rs.polygonMode = st.polygon_mode == scene::PolygonMode::line    ? VK_POLYGON_MODE_LINE
-                   : st.polygon_mode == scene::PolygonMode::point ? VK_POLYGON_MODE_POINT
-                                                                  : VK_POLYGON_MODE_FILL;
-  rs.cullMode = VkCullModeFlags(int(st.cull));  // none, front, back, front_and_back
-  rs.frontFace = st.front_face == scene::FrontFace::ccw ? VK_FRONT_FACE_COUNTER_CLOCKWISE : VK_FRONT_FACE_CLOCKWISE;
-  rs.depthBiasEnable = st.depth && st.depth->bias;
-  rs.lineWidth = 1;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  if (st.depth && st.depth->test && att.depth_aspect) {
-    ds.depthTestEnable = VK_TRUE;
-    ds.depthWriteEnable = st.depth->write;
-    ds.depthCompareOp = vk_compare(st.depth->compare);
-  }
-  if (st.stencil && att.stencil_aspect) {
-    ds.stencilTestEnable = VK_TRUE;
-    auto face = [](const scene::StencilFace& f) {
-      VkStencilOpState o{};
-      o.failOp = vk_stencil(f.fail);
-      o.passOp = vk_stencil(f.pass);
-      o.depthFailOp = vk_stencil(f.depth_fail);
-      o.compareOp = vk_compare(f.compare);
-      return o;
-    };
-    ds.front = face(st.stencil->front);
-    ds.back = face(st.stencil->back);
-  }
-  VkPipelineColorBlendAttachmentState cba{};
-  if (st.blend) {
-    cba.blendEnable = VK_TRUE;
-    cba.srcColorBlendFactor = vk_factor(st.blend->color.src);
-    cba.dstColorBlendFactor = vk_factor(st.blend->color.dst);
-    cba.colorBlendOp = vk_blend_op(st.blend->color.op);
-    cba.srcAlphaBlendFactor = vk_factor(st.blend->alpha.src);
-    cba.dstAlphaBlendFactor = vk_factor(st.blend->alpha.dst);
-    cba.alphaBlendOp = vk_blend_op(st.blend->alpha.op);
-  }
-  cba.colorWriteMask =
-      (st.write_mask.r ? VK_COLOR_COMPONENT_R_BIT : 0) | (st.write_mask.g ? VK_COLOR_COMPONENT_G_BIT : 0) |
-      (st.write_mask.b ? VK_COLOR_COMPONENT_B_BIT : 0) | (st.write_mask.a ? VK_COLOR_COMPONENT_A_BIT : 0);
-  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  cb.attachmentCount = 1;
-  cb.pAttachments = &cba;
-  const VkDynamicState dyn[] = {VK_DYNAMIC_STATE_VIEWPORT,           VK_DYNAMIC_STATE_SCISSOR,
-                                VK_DYNAMIC_STATE_LINE_WIDTH,         VK_DYNAMIC_STATE_DEPTH_BIAS,
-                                VK_DYNAMIC_STATE_BLEND_CONSTANTS,    VK_DYNAMIC_STATE_STENCIL_COMPARE_MASK,
-                                VK_DYNAMIC_STATE_STENCIL_WRITE_MASK, VK_DYNAMIC_STATE_STENCIL_REFERENCE};
-  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dy.dynamicStateCount = std::uint32_t(std::size(dyn));
-  dy.pDynamicStates = dyn;
-  VkPipelineRenderingCreateInfo ri{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-  ri.colorAttachmentCount = 1;
-  ri.pColorAttachmentFormats = &att.color_format;
-  ri.depthAttachmentFormat = att.depth_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
-  ri.stencilAttachmentFormat = att.stencil_aspect ? att.ds_format : VK_FORMAT_UNDEFINED;
-  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.pNext = &ri;
-  ci.stageCount = 2;
-  ci.pStages = stages;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = &ms;
-  ci.pDepthStencilState = &ds;
-  ci.pColorBlendState = &cb;
-  ci.pDynamicState = &dy;
-  ci.layout = layout[key.textured ? 1 : 0];
+  PipelineState ps;
+  set_shader_stages(ps, vs, fs);
+  set_vertex_input(ps, topo);
+  set_rasterization(ps, st);
+  set_depth_stencil(ps, st, att);
+  set_color_blend(ps, st);
+  set_dynamic_and_rendering(ps, att);
+  const VkGraphicsPipelineCreateInfo ci = pipeline_create_info(ps, layout[key.textured ? 1 : 0]);
   VkPipeline p;
   const auto t0 = std::chrono::steady_clock::now();
   VKC(vkCreateGraphicsPipelines(device, pcache, 1, &ci, nullptr, &p));

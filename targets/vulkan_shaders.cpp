@@ -143,9 +143,6 @@ std::string ShaderKey::str() const {
 
 ShaderSources generate_glsl(const ShaderKey& k) {
   const bool lit = k.lit != Lit::none;
-  const bool needs_world =
-      k.lit == Lit::phong || (lit && !k.lights.empty()) || (k.textured && k.projector != scene::ProjectorType::uv);
-  (void)needs_world;
   const std::string q = qualifier(k.interpolation);
   const std::string color_q = k.lit == Lit::flat ? "flat " : q;
   const bool phong = k.lit == Lit::phong;

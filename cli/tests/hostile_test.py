@@ -65,7 +65,15 @@ def fixtures():
     adapter("adapter-dev-zero.sh", 'ln -s /dev/zero "$3/color.png"; exit 0')
     adapter("adapter-huge-png.sh", 'cp "%s" "$3/color.png"; exit 0' % os.path.join(WORK, "fixture-huge.png"))
     adapter("adapter-bad-utf8.sh", "printf 'bad \\377\\376 bytes, a cut \\342\\202' >&2; exit 3")
-    adapter("adapter-hang.sh", "sleep 1000")
+    # The hanging adapter describes itself from a file (the reference's own description, taken
+    # once here): its describe answers at once however slow the binary starts (ASan, a loaded
+    # machine), so the case's short --timeout meets the render that hangs.
+    with open(os.path.join(WORK, "describe.json"), "wb") as f:
+        f.write(subprocess.run([RP, "exec-adapter", "describe"], check=True, capture_output=True).stdout)
+    with open(os.path.join(WORK, "adapter-hang.sh"), "w") as f:
+        f.write('#!/bin/sh\nif [ "$1" = describe ]; then exec cat "%s"; fi\nsleep 1000\n' %
+                os.path.join(WORK, "describe.json"))
+    os.chmod(os.path.join(WORK, "adapter-hang.sh"), 0o755)
     with open(os.path.join(WORK, "adapter-no-describe.sh"), "w") as f:
         f.write("#!/bin/sh\necho 'no describe here <b>' >&2\nexit 1\n")
     os.chmod(os.path.join(WORK, "adapter-no-describe.sh"), 0o755)

@@ -2,7 +2,7 @@
 // VulkanTarget::render_many, against a bare hand-written loop doing the same work on the same
 // device (one command buffer: per scene a clear, one pipeline bind, one draw of 24 vertices, a
 // copy of the colour attachment to a host buffer; one submission; then every image copied out
-// of the mapped buffer). The ratio of the two is what the target adds (issue 6: goal <= 1.25).
+// of the mapped buffer). The ratio of the two is what the target adds (goal: at most 1.25).
 // Run: vulkan_bench --benchmark_min_time=2
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
