@@ -99,7 +99,8 @@ add_subdirectory(goldens)
 add_subdirectory(cli)
 
 # The sources follow .clang-format (scripts/check-format.sh; clang-format-14 from scripts/setup.sh).
-if(BUILD_TESTING)
+# Once per suite run: not under the sanitizer build, which checks the same sources again.
+if(BUILD_TESTING AND NOT RASTERPROOF_SANITIZE)
   add_test(NAME format_tests COMMAND bash "${CMAKE_SOURCE_DIR}/scripts/check-format.sh")
   set_tests_properties(format_tests PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()

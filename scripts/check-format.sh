@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The C++ sources follow .clang-format: exit 0 when clang-format-14 would change nothing, 1 (with
-# the files and a diff excerpt) otherwise, 77 without clang-format-14 (a skip for CTest).
+# the files and clang-format's report) otherwise, 77 without clang-format-14 (a skip for CTest).
 # Reformat with: bash scripts/check-format.sh --fix
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,13 +15,12 @@ if [ "${1:-}" = "--fix" ]; then
   "$fmt" -i "${files[@]}"
   exit 0
 fi
-bad=0
-for f in "${files[@]}"; do
-  if ! "$fmt" "$f" | cmp -s - "$f"; then
-    echo "check-format: $f does not follow .clang-format:"
-    "$fmt" "$f" | diff "$f" - | head -8 || true
-    bad=1
-  fi
-done
-[ "$bad" = 0 ] && echo "check-format: ${#files[@]} files follow .clang-format"
-exit $bad
+# One clang-format process over every file: --dry-run --Werror reports each place it would change.
+if out=$("$fmt" --dry-run --Werror "${files[@]}" 2>&1); then
+  echo "check-format: ${#files[@]} files follow .clang-format"
+  exit 0
+fi
+echo "check-format: these files do not follow .clang-format (bash scripts/check-format.sh --fix):"
+printf '%s\n' "$out" | grep -o '^[^:]*:[0-9]*:[0-9]*: error' | cut -d: -f1 | sort -u
+printf '%s\n' "$out" | head -20
+exit 1
