@@ -17,7 +17,6 @@ namespace rasterproof::oracles {
 
 namespace {
 
-constexpr int kTile = kEnvelopeTile;   // binning tile, pixels
 constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 
 Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
@@ -64,7 +63,8 @@ void alpha_test(const scene::AlphaTest& at, Iv a, bool unorm8, const Relax& rela
 void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, std::vector<PixelFragment>& out) {
   out.clear();
   if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) || y >= std::int32_t(s_.framebuffer.height)) return;
-  const std::span<const int> bin = this->bin(std::size_t(y / kTile) * std::size_t(tiles_x_) + std::size_t(x / kTile));
+  const std::span<const int> bin =
+      this->bin(std::size_t(y / kEnvelopeTile) * std::size_t(tiles_x_) + std::size_t(x / kEnvelopeTile));
   std::vector<EdgeKey>& keys = keys_;
   keys.clear();
   for (int i : bin) {

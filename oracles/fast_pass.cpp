@@ -794,10 +794,7 @@ PixelBox SceneOracle::band_reach(int tx, int i, std::int32_t y0) const {
   const Prim& t = prims_[std::size_t(i)];
   const DrawGeometry& g = geo_[std::size_t(t.draw)];
   const PixelBox tile{tx * kTile, y0, std::min(W, tx * kTile + kTile), std::min(H, y0 + kTile)};
-  const auto meet = [](PixelBox a, PixelBox b) {
-    return PixelBox{std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-  };
-  return meet(meet(tile, t.bbox), t.kind == PrimKind::point ? g.point_rect : g.rect_may);
+  return tile.meet(t.bbox).meet(t.kind == PrimKind::point ? g.point_rect : g.rect_may);
 }
 
 // The band's rows set to the clear history: every pixel, or with `reach` each row's span of

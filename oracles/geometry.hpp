@@ -69,6 +69,9 @@ struct PixelBox {  // half-open [x0, x1) x [y0, y1)
   std::int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   bool empty() const { return x0 >= x1 || y0 >= y1; }
   bool contains(std::int32_t x, std::int32_t y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+  PixelBox meet(const PixelBox& b) const {  // the intersection
+    return {std::max(x0, b.x0), std::max(y0, b.y0), std::min(x1, b.x1), std::min(y1, b.y1)};
+  }
 };
 
 // The per-vertex varyings beyond colour (same interpolation and clipping rules): a lit draw's

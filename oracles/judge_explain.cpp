@@ -3,6 +3,7 @@
 // names the reason and the responsible primitive (judge.hpp), and the state nearest to the
 // target names the bound it broke.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -82,9 +83,9 @@ PixelState nearest_state(const PixelEnvelope& e, const image::Framebuffer& fb, s
   int best = 99;
   PixelState r = hull_state(e);
   for (const PixelState& st : e.states) {
-    int bad = 0;
-    for (int c = 0; c < 4; ++c) bad += !color_inside(st, fb, i, c);
-    bad += 2 * !depth_inside(st, fb, i) + 2 * !stencil_inside(st, fb, i);
+    // A colour channel off counts 1, the depth or the stencil 2.
+    const unsigned off = planes_off(st, fb, i);
+    const int bad = std::popcount(off & 0xfu) + 2 * int((off >> 4) & 1) + 2 * int((off >> 5) & 1);
     if (bad < best) best = bad, r = st;
   }
   return r;

@@ -71,10 +71,11 @@ inline bool same_planes(const void* tc, const void* rc, std::size_t color_bytes,
 
 inline bool same_as_reference(const image::Framebuffer& t, const image::Framebuffer& r, std::size_t i) {
   const bool u8 = t.color_format == scene::ColorFormat::rgba8;
+  const bool z = !t.depth.empty(), st = !t.stencil.empty();
   return same_planes(u8 ? static_cast<const void*>(t.color8.data() + i * 4) : t.color32f.data() + i * 4,
                      u8 ? static_cast<const void*>(r.color8.data() + i * 4) : r.color32f.data() + i * 4,
-                     u8 ? 4 : 4 * sizeof(float), t.depth.empty() ? nullptr : t.depth.data() + i, r.depth.data() + i,
-                     t.stencil.empty() ? nullptr : t.stencil.data() + i, r.stencil.data() + i);
+                     u8 ? 4 : 4 * sizeof(float), z ? t.depth.data() + i : nullptr, z ? r.depth.data() + i : nullptr,
+                     st ? t.stencil.data() + i : nullptr, st ? r.stencil.data() + i : nullptr);
 }
 
 // Upper ends of the width buckets 0..7 (LSB); wider: bucket 8 (judge.hpp).

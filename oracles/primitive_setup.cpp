@@ -267,7 +267,7 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   // A centre exactly on the right/bottom viewport edge: clipping at x = w may keep it.
   centre_range(f.vx0, f.vx1, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
   centre_range(f.vy0, f.vy1, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
-  f.base = intersect(fb, scissor);
+  f.base = fb.meet(scissor);
   f.lambda_err = p.name == "reference" ? kClipLambdaErrorReference : kClipLambdaErrorSpec;
   return f;
 }
@@ -411,10 +411,11 @@ class DrawSetup {
   void triangle(int pi, const Assembled& a);
   bool depth_ambiguous(const Assembled& a) const;
   void clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z, bool poly_inside);
-  void clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp, const ClipError& ce, VertexIn& v) const;
+  void clipped_vertex(const std::array<const VertexIn*, 3>& src, const exact::ClippedPoint& cp, const ClipError& ce,
+                      VertexIn& v) const;
   bool screen_polygon(const Assembled& a, const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp, int n,
                       const std::array<bool, exact::kMaxClipVertices>& on_far);
-  Facing facing(const Assembled& a, int n) const;
+  Facing facing(int n) const;
   void polygon_mode_prims(int pi, const Assembled& a, int pass, int n, const Facing& fc, bool exact_ends);
   bool convex(int n) const;
   void fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
@@ -447,8 +448,8 @@ class DrawSetup {
 
 DrawGeometry DrawSetup::build() {
   g_.point_rect = f_.base;
-  g_.rect_may = intersect(f_.base, f_.vp_may);
-  g_.rect_must = intersect(f_.base, f_.vp_must);
+  g_.rect_may = f_.base.meet(f_.vp_may);
+  g_.rect_must = f_.base.meet(f_.vp_must);
   prepare_vertices();
   const auto prims = assemble(d_, d_.state.provoking_vertex == scene::ProvokingVertex::first);
   g_.prims.reserve(prims.size());
@@ -685,10 +686,10 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   for (int i = 0; i < n; ++i) {
     if (cp[i].original >= 0) continue;  // an input vertex: its screen vertex comes from `screen_`
     on_far[i] = is_point(cp[i].pos[2]) && is_point(cp[i].pos[3]) && cp[i].pos[2].lo == cp[i].pos[3].lo;
-    clipped_vertex(a, cp[i], ce, pin_[i]);
+    clipped_vertex(v3, cp[i], ce, pin_[i]);
   }
   if (!screen_polygon(a, cp, n, on_far)) return wild(pi);
-  const Facing fc = facing(a, n);
+  const Facing fc = facing(n);
   if (fc.degenerate && fill_) return;
   if (fc.live == 0) return;
   if (!fill_) return polygon_mode_prims(pi, a, pass, n, fc, poly_inside && pass == 0 && !ambiguous_z);
@@ -697,8 +698,8 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
 
 // A vertex that clipping created: its position with the device's error and its attributes, linear
 // in clip space (perspective-correct) or, noperspective, in screen space (weights lambda_j w_j / w).
-void DrawSetup::clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp, const ClipError& ce,
-                               VertexIn& v) const {
+void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const exact::ClippedPoint& cp,
+                               const ClipError& ce, VertexIn& v) const {
   v.exact_centre = false;
   v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
   const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
@@ -712,7 +713,6 @@ void DrawSetup::clipped_vertex(const Assembled& a, const exact::ClippedPoint& cp
   // (docs/spec-rules.md §1, Clipping Shader Outputs) is undefined for it, so a noperspective
   // output of the cut is only known to be some convex combination of the three.
   const bool behind = P_[0][3] <= 0 || P_[1][3] <= 0 || P_[2][3] <= 0;
-  const VertexIn* src[3] = {&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
   std::array<Iv, 3> wgt = cp.lambda;
   if (noperspective_ && !behind) {
     const Iv wsum = cp.lambda[0] * Iv(P_[0][3]) + cp.lambda[1] * Iv(P_[1][3]) + cp.lambda[2] * Iv(P_[2][3]);
@@ -756,7 +756,7 @@ bool DrawSetup::screen_polygon(const Assembled& a, const std::array<exact::Clipp
 // covers nothing; in polygon mode line / point its edges / vertices are still drawn (the mode
 // applies after culling, and "any triangle which is not front-facing is back-facing, including
 // zero-area triangles": VkFrontFace).
-Facing DrawSetup::facing(const Assembled&, int n) const {
+Facing DrawSetup::facing(int n) const {
   I128 amin = 0, amax = 0;
   for (int k = 1; k + 1 < n; ++k) {
     I128 mn, mx;

@@ -58,10 +58,6 @@ inline std::int32_t clamp_px(double v) {
   return std::int32_t(v);
 }
 
-inline PixelBox intersect(PixelBox a, PixelBox b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-}
-
 // Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
 // (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
 inline void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1, std::int32_t& must0,

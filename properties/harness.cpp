@@ -146,12 +146,12 @@ RunResult run_property(const Property& p, targets::Target& t, int cases) {
     }
     return out;
   }
-  // RapidCheck gave up because most generated scenes need features the target lacks (their
-  // render is a skip, a discarded case): the property does not apply to this target.
+  // RapidCheck gave up, and every case it discarded was a scene the target skips (a feature it
+  // lacks): the property does not apply to this target.
   if (result.template is<rc::detail::GaveUpResult>()) {
     const int ok = result.template get<rc::detail::GaveUpResult>().numSuccess;
     const int discarded = st.invocations - ok;
-    if (st.skips > 0 && 2 * st.skips >= discarded) {
+    if (st.skips > 0 && st.skips == discarded) {
       out.skipped = true;
       out.cases = ok;
       out.message = std::to_string(st.skips) + " of " + std::to_string(st.invocations) +

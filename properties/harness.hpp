@@ -65,8 +65,8 @@ std::string counterexample_path(const std::string& property, const std::string& 
 
 struct RunResult {
   bool passed = true;
-  // Not applicable: most generated scenes need features the target lacks (RapidCheck gave up on
-  // their discarded cases); `message` says how many and the target's reason.
+  // Not applicable: RapidCheck gave up, every case it discarded being a scene the target skips (a
+  // feature it lacks); `message` says how many and the target's reason.
   bool skipped = false;
   int cases = 0;
   std::string message;  // RapidCheck's report when it failed, with the counterexample path

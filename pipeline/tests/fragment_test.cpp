@@ -20,6 +20,16 @@ using scene::StencilOp;
 using scene::Topology;
 using namespace test;
 
+// Every compare op, in the order of the expectation tables below.
+constexpr CompareOp kCompareOps[8] = {CompareOp::never,
+                                      CompareOp::less,
+                                      CompareOp::equal,
+                                      CompareOp::less_or_equal,
+                                      CompareOp::greater,
+                                      CompareOp::not_equal,
+                                      CompareOp::greater_or_equal,
+                                      CompareOp::always};
+
 // A triangle covering the whole viewport at constant depth z (w = 1).
 scene::Draw& fullscreen(scene::Scene& s, float z, scene::Vec4 color) {
   return add_draw(s, Topology::triangle_list, {{-1, -1, z, 1}, {3, -1, z, 1}, {-1, 3, z, 1}}, {color, color, color});
@@ -117,15 +127,7 @@ TEST(Depth, D24TruncateFault) {
 
 TEST(Depth, AllCompareOps) {
   // compare(op, a, b) is "a OP b" (Vulkan: reference z_f OP test z_a).
-  const CompareOp ops[] = {CompareOp::never,
-                           CompareOp::less,
-                           CompareOp::equal,
-                           CompareOp::less_or_equal,
-                           CompareOp::greater,
-                           CompareOp::not_equal,
-                           CompareOp::greater_or_equal,
-                           CompareOp::always};
-  //                         never  less   equal  lequal greater noteq  gequal always
+  const auto& ops = kCompareOps;
   const bool lt[8] = {false, true, false, true, false, true, false, true};  // 1 vs 2
   const bool eq[8] = {false, false, true, true, false, false, true, true};  // 2 vs 2
   const bool gt[8] = {false, false, false, false, true, true, true, true};  // 3 vs 2
@@ -264,14 +266,7 @@ TEST(Stencil, FrontBackFailPassDepthFailAndMasks) {
 
 TEST(AlphaTest, AllOpsAndStrictFault) {
   // Fragment alpha .5 against reference .5 (and .25 / .75 by moving the reference).
-  const CompareOp ops[] = {CompareOp::never,
-                           CompareOp::less,
-                           CompareOp::equal,
-                           CompareOp::less_or_equal,
-                           CompareOp::greater,
-                           CompareOp::not_equal,
-                           CompareOp::greater_or_equal,
-                           CompareOp::always};
+  const auto& ops = kCompareOps;
   const bool alpha_lt_ref[8] = {false, true, false, true, false, true, false, true};  // ref .75
   const bool alpha_eq_ref[8] = {false, false, true, true, false, false, true, true};  // ref .5
   const bool alpha_gt_ref[8] = {false, false, false, false, true, true, true, true};  // ref .25
