@@ -32,10 +32,48 @@ void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, Fra
   }
 }
 
-}  // namespace
+// The same in float (binary32) for the varyings: each operation rounds to float.
+template <scene::Interpolation kMode, bool kClamp>
+void interpolate_binary32(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
+  const int nv = st.varying_count;
+  const float iw0 = float(p.inv_w[0]), iw1 = float(p.inv_w[1]), iw2 = float(p.inv_w[2]);
+  for (int i = 0; i < f.count; ++i) {
+    const double b0 = f.b[0][i], b1 = f.b[1][i], b2 = f.b[2][i];
+    f.z[i] = finish_depth<kClamp>(st, b0 * p.z[0] + b1 * p.z[1] + b2 * p.z[2] + p.depth_offset);
+    float w0 = float(b0), w1 = float(b1), w2 = float(b2);
+    if constexpr (kMode == scene::Interpolation::perspective) {
+      const float q0 = w0 * iw0, q1 = w1 * iw1, q2 = w2 * iw2;
+      const float inv = 1.0f / (q0 + q1 + q2);
+      w0 = q0 * inv, w1 = q1 * inv, w2 = q2 * inv;
+    }
+    if constexpr (kMode == scene::Interpolation::flat) {
+      for (int k = 0; k < nv; ++k) f.var[i][k] = p.flat[k];
+    } else {
+      for (int k = 0; k < nv; ++k) {
+        const float a = w0 * p.var[0][k], b = w1 * p.var[1][k], c = w2 * p.var[2][k];
+        f.var[i][k] = (a + b) + c;
+      }
+    }
+  }
+}
 
-InterpolateFn select_interpolator(scene::Interpolation mode, bool clamp) {
+template <bool kBinary32>
+InterpolateFn pick(scene::Interpolation mode, bool clamp) {
   using scene::Interpolation;
+  if constexpr (kBinary32) {
+    switch (mode) {
+      case Interpolation::perspective:
+        return clamp ? interpolate_binary32<Interpolation::perspective, true>
+                     : interpolate_binary32<Interpolation::perspective, false>;
+      case Interpolation::noperspective:
+        return clamp ? interpolate_binary32<Interpolation::noperspective, true>
+                     : interpolate_binary32<Interpolation::noperspective, false>;
+      case Interpolation::flat:
+        return clamp ? interpolate_binary32<Interpolation::flat, true>
+                     : interpolate_binary32<Interpolation::flat, false>;
+    }
+    return interpolate_binary32<Interpolation::perspective, false>;
+  }
   switch (mode) {
     case Interpolation::perspective:
       return clamp ? interpolate<Interpolation::perspective, true> : interpolate<Interpolation::perspective, false>;
@@ -45,6 +83,12 @@ InterpolateFn select_interpolator(scene::Interpolation mode, bool clamp) {
       return clamp ? interpolate<Interpolation::flat, true> : interpolate<Interpolation::flat, false>;
   }
   return interpolate<Interpolation::perspective, false>;
+}
+
+}  // namespace
+
+InterpolateFn select_interpolator(scene::Interpolation mode, bool clamp, bool binary32) {
+  return binary32 ? pick<true>(mode, clamp) : pick<false>(mode, clamp);
 }
 
 double depth_bias_slope(const TriangleSetup& t, int bits) {

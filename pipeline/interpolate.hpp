@@ -7,7 +7,10 @@
 //   clamp is on; in double;
 // - varyings by the draw's interpolation: perspective-correct (Vulkan's formula
 //   f = sum(b_k f_k / w_k) / sum(b_k / w_k), w the clip w), noperspective (f = sum b_k f_k) or
-//   flat (the provoking vertex's value); in double, stored as float;
+//   flat (the provoking vertex's value); in double, stored as float, or (binary32, an option of
+//   RenderOptions) every step in float: the weights rounded to float, then the products, sums and
+//   the division each rounded to float, as a float shader core computes them (the spec fixes no
+//   precision, docs/spec-rules.md §3: a constant may come out one float ULP off);
 // - depth bias (primsrast.adoc §Depth Bias Computation) per triangle:
 //   o = dbclamp(m * slope + r * constant), m = sqrt((dz/dx)^2 + (dz/dy)^2) (the spec's own
 //   definition, not its max() approximation) from the snapped vertices, r = 2^-n for a UNORM
@@ -62,7 +65,8 @@ struct InterpolationState {
 };
 
 using InterpolateFn = void (*)(const InterpolationState&, const PrimitiveAttributes&, FragmentBatch&);
-InterpolateFn select_interpolator(scene::Interpolation mode, bool depth_clamp);
+// `binary32`: varyings in float arithmetic (above); depth stays in double either way.
+InterpolateFn select_interpolator(scene::Interpolation mode, bool depth_clamp, bool binary32 = false);
 
 // Depth bias of an oriented triangle. `r` is the minimum resolvable difference (see above).
 double depth_bias_slope(const TriangleSetup& t, int bits);

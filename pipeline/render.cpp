@@ -132,7 +132,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   r.interp.depth_clamp = depth_clamp;
   r.interp.clamp_lo = std::min(vp.min_depth, vp.max_depth);
   r.interp.clamp_hi = std::max(vp.min_depth, vp.max_depth);
-  r.interpolate = select_interpolator(mode, depth_clamp);
+  r.interpolate = select_interpolator(mode, depth_clamp, opt.binary32_attributes);
 
   FragmentState& f = r.frag;
   f.target.width = fb.width;
@@ -180,7 +180,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
     }
   }
   f.write_mask = st.write_mask;
-  f.color_round = F.has(Fault::unorm_truncate) ? 0.0 : 0.5;
+  f.color_round = F.has(Fault::unorm_truncate) || opt.truncate_unorm ? 0.0 : 0.5;
   r.program = select_fragment_program(f);
   if (r.shader.active) r.program.shade = shade_by_draw_shader;
   return r;

@@ -43,6 +43,14 @@ struct RenderOptions {
   int subpixel_bits = kDefaultSubpixelBits;  // 1..kMaxSubpixelBits; else std::invalid_argument
   FillRule fill_rule = FillRule::top_left;
   SnapRule snap = SnapRule::nearest_even;
+  // Varyings interpolated in float (binary32) instead of double (interpolate.hpp); a conformant
+  // device's arithmetic, off by default.
+  bool binary32_attributes = false;
+  // Colour float -> UNORM8 by truncation (the lower of the two neighbours) instead of round to
+  // nearest: the spec allows either (fundamentals.adoc §Conversion from Floating-Point to
+  // Normalized Fixed-Point), so this is a conformant device's choice, off by default (the fault
+  // unorm-truncate does the same to a render judged under the reference's own profile).
+  bool truncate_unorm = false;
   FaultSet faults;
 };
 

@@ -53,6 +53,21 @@ if(BUILD_TESTING)
     ENVIRONMENT "RASTERPROOF_TARGET=exec:${CMAKE_CURRENT_SOURCE_DIR}/tests/triangles_only_target.sh;RASTERPROOF_CLI=$<TARGET_FILE:rasterproof>;RASTERPROOF_PROPERTY_OUT=${_out}/skip"
     PASS_REGULAR_EXPRESSION "stencil-laws does not apply to exec:.*feature 'stencil_buffer' not supported")
 
+  # The spec device: `rasterproof exec-adapter --binary32-attributes --unorm-truncate`, a
+  # conformant device under the spec profile (float interpolation, UNORM truncation). Its unit
+  # tests (the 1/255 one ULP low, truncated to 0, permitted by the judge), and the properties that
+  # used to assume exact codes run against it (25 cases each; docs/properties.md).
+  add_executable(property_spec_device_tests tests/spec_device_test.cpp)
+  target_link_libraries(property_spec_device_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(property_spec_device_tests PRIVATE RASTERPROOF_CLI_PATH="$<TARGET_FILE:rasterproof>")
+  add_dependencies(property_spec_device_tests rasterproof)
+  gtest_discover_tests(property_spec_device_tests TEST_PREFIX "spec_device." PROPERTIES LABELS property
+    DISCOVERY_TIMEOUT 60)
+  add_test(NAME property_spec_device_suite
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/spec_device_suite.sh" "$<TARGET_FILE:property_tests>"
+                   "$<TARGET_FILE:rasterproof>" "${_out}/spec-device")
+  set_tests_properties(property_spec_device_suite PROPERTIES LABELS property TIMEOUT 900)
+
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)
   gtest_discover_tests(property_fault_tests TEST_PREFIX "faults." PROPERTIES LABELS property

@@ -41,19 +41,43 @@ void flat_takes_the_provoking_vertex(targets::Target& t) {
     }
 }
 
-void constant_attribute_stays_exact(targets::Target& t) {
+// A triangle of constant colour code k (red k/255) with w from 1 to 8 at its vertices.
+struct ConstantCase {
+  scene::Scene scene;
+  int k = 0;
+};
+ConstantCase constant_triangle(const char* property) {
   const auto tri = *triangle_in(16, 16, 16);
-  const int k = *rc::gen::inRange(0, 256);
-  scene::Scene s = blank(16, 16);
-  scene::Draw& d = add_triangles(s, tri, {float(k) / 255.0f, 0, 0, 1});
+  ConstantCase c;
+  c.k = *rc::gen::inRange(0, 256);
+  c.scene = blank(16, 16);
+  scene::Draw& d = add_triangles(c.scene, tri, {float(c.k) / 255.0f, 0, 0, 1});
   const float w[3] = {1.0f, float(*rc::gen::inRange(1, 9)), float(*rc::gen::inRange(1, 9))};
   for (int i = 0; i < 3; ++i)
-    for (int c = 0; c < 4; ++c) d.vertices.position[i][c] *= w[i];
-  record_case("interpolation-constant-exact", s);
-  const image::Framebuffer fb = render_case(t, s);
+    for (int j = 0; j < 4; ++j) d.vertices.position[i][j] *= w[i];
+  record_case(property, c.scene);
+  return c;
+}
+
+// The reference's law: interpolation in double, rounded once to float, returns the constant,
+// and round to nearest stores code k at every covered pixel.
+void constant_attribute_stays_exact(targets::Target& t) {
+  const ConstantCase c = constant_triangle("interpolation-constant-exact");
+  const image::Framebuffer fb = render_case(t, c.scene);
   for (std::uint32_t y = 0; y < 16; ++y)
     for (std::uint32_t x = 0; x < 16; ++x)
-      if (rgba8_at(fb, x, y)[3] == 255 && (red(fb, x, y) != 0 || k == 0)) RC_ASSERT(red(fb, x, y) == k);
+      if (rgba8_at(fb, x, y)[3] == 255 && (red(fb, x, y) != 0 || c.k == 0)) RC_ASSERT(red(fb, x, y) == c.k);
+}
+
+// The spec's law: the perspective formula of equal values is that value, within the profile's
+// interpolation budget and UNORM conversion (either neighbour on the spec profile): the oracle's
+// envelope judges the image. A case that is permitted but not the reference's image (the exact
+// codes) is tagged.
+void constant_attribute_in_envelope(targets::Target& t) {
+  const ConstantCase c = constant_triangle("interpolation-constant-in-envelope");
+  const image::Framebuffer fb = render_case(t, c.scene);
+  assert_permitted(t, c.scene, fb, "constant colour code " + std::to_string(c.k));
+  if (fb.color8 != targets::ReferenceTarget().render(c.scene).fb.color8) RC_TAG("permitted, not the exact code");
 }
 
 // Perspective-correct interpolation: f = sum(b_k f_k / w_k) / sum(b_k / w_k) with the window
@@ -456,9 +480,15 @@ std::vector<Property> attribute_properties() {
        "vertex (first) gives every fragment its value",
        Requirement::spec, flat_takes_the_provoking_vertex},
       {"interpolation-constant-exact",
-       "primsrast.adoc §Basic Polygon Rasterization: a convex combination of equal values is that value "
-       "(exact 8-bit codes stay exact)",
-       Requirement::spec, constant_attribute_stays_exact},
+       "reference: a constant varying interpolated in double and rounded once to float is the "
+       "constant, stored round to nearest as its exact 8-bit code; Vulkan fixes neither the precision "
+       "(docs/spec-rules.md §3) nor the rounding (either neighbour)",
+       Requirement::reference_only, constant_attribute_stays_exact},
+      {"interpolation-constant-in-envelope",
+       "primsrast.adoc §Basic Polygon Rasterization: a convex combination of equal values is that value, "
+       "within the profile's attribute budget (docs/tolerances.md) and UNORM conversion (fundamentals.adoc "
+       "§Conversion from Floating-Point to Normalized Fixed-Point): judged by the envelope",
+       Requirement::spec, constant_attribute_in_envelope},
       {"interpolation-perspective-correct",
        "primsrast.adoc §Basic Polygon Rasterization: f = sum(b f / w) / sum(b / w); within "
        "kInterpolationLsb (docs/tolerances.md)",

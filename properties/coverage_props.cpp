@@ -55,26 +55,39 @@ rc::Gen<Mesh> partition_mesh() {
   });
 }
 
+// The mesh drawn additively in colour code k (red k/255): every sample inside the rectangle is
+// covered exactly once. The rendering is judged by the envelope under the target's profile, so
+// on the reference (round to nearest, double arithmetic) each covered pixel holds exactly k and
+// a sample covered twice 2k, and on a spec device a one-cover value is within the conversion's
+// neighbours (fundamentals.adoc §Conversion from Floating-Point to Normalized Fixed-Point) and
+// the interpolation and blend budgets (docs/tolerances.md). k runs from 1 (where a truncating
+// device may store 0, as if uncovered) to 32: the larger codes keep no, one and two covers
+// apart by more than the spec profile's few LSB of latitude. A case whose image differs from
+// the exact codes (and is permitted) is tagged.
 void partition_covers_once(targets::Target& t) {
   const Mesh m = *partition_mesh();
   const bool separate_draws = *rc::gen::arbitrary<bool>();
+  const int k = *rc::gen::inRange(1, 33);
   scene::Scene s = blank(kW, kH);
-  const scene::Vec4 one_lsb{1.0f / 255, 0, 0, 1};
+  const scene::Vec4 colour{float(k) / 255, 0, 0, 1};
   if (separate_draws) {
-    for (const Tri& tri : m.triangles) additive(add_triangles(s, tri, one_lsb));
+    for (const Tri& tri : m.triangles) additive(add_triangles(s, tri, colour));
   } else {
     Tri all;
     for (const Tri& tri : m.triangles) all.insert(all.end(), tri.begin(), tri.end());
-    additive(add_triangles(s, all, one_lsb));
+    additive(add_triangles(s, all, colour));
   }
   record_case("coverage-partition-exactly-once", s);
   const image::Framebuffer fb = render_case(t, s);
+  assert_permitted(t, s, fb, "colour code " + std::to_string(k) + " drawn once per sample");
+  bool exact = true;
   for (std::uint32_t y = 0; y < kH; ++y)
     for (std::uint32_t x = 0; x < kW; ++x) {
       const double cxp = x + 0.5, cyp = y + 0.5;
       const bool inside = cxp > m.x0 && cxp < m.x1 && cyp > m.y0 && cyp < m.y1;
-      RC_ASSERT(red(fb, x, y) == (inside ? 1 : 0));
+      exact = exact && red(fb, x, y) == (inside ? k : 0);
     }
+  if (!exact) RC_TAG("permitted, not the exact code");
 }
 
 // Axis-aligned rectangle with its edges exactly on pixel-centre rows and columns: under the

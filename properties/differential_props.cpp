@@ -1,5 +1,6 @@
 // The differential property: a target's rendering of a generated scene is never judged a
-// violation by the oracle under the target's own precision profile (docs/oracles.md).
+// violation by the oracle under the target's own precision profile (docs/oracles.md); and the
+// same judgement of one property scene (assert_permitted, props.hpp).
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -17,6 +18,15 @@ namespace rasterproof::properties {
 
 namespace {
 
+// The first violation of `v`, for a failure message.
+std::string first_violation(const oracles::Verdict& v) {
+  const oracles::Violation& first = v.violations.front();
+  return std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
+         std::to_string(first.x) + ", " + std::to_string(first.y) +
+         "): " + std::string(oracles::reason_name(first.reason)) + ", draw " + std::to_string(first.draw) +
+         ", primitive " + std::to_string(first.primitive) + ": " + first.bound;
+}
+
 void never_a_violation(targets::Target& t) {
   fuzz::SceneGenOptions o;
   o.max_size = 24;
@@ -31,11 +41,7 @@ void never_a_violation(targets::Target& t) {
       RC_TAG("known failure: " + id);
       return;
     }
-    const oracles::Violation& first = v.violations.front();
-    RC_FAIL(std::to_string(v.violation) + " violating pixel(s) under profile " + v.profile + "; first at (" +
-            std::to_string(first.x) + ", " + std::to_string(first.y) +
-            "): " + std::string(oracles::reason_name(first.reason)) + ", draw " + std::to_string(first.draw) +
-            ", primitive " + std::to_string(first.primitive) + ": " + first.bound);
+    RC_FAIL(first_violation(v));
   }
 }
 
@@ -48,6 +54,12 @@ bool unexplained_violation(targets::Target& t, const scene::Scene& s) {
 }
 
 }  // namespace
+
+void assert_permitted(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
+                      const std::string& what) {
+  const oracles::Verdict v = oracles::judge(s, fb, nullptr, t.profile());
+  if (!v.clean()) RC_FAIL(what + ": " + first_violation(v));
+}
 
 std::string known_failure(const targets::Target& t, const scene::Scene& s, const image::Framebuffer& fb,
                           const oracles::Verdict& v) {

@@ -186,31 +186,47 @@ scene::Blend blend(BlendFactor src, BlendFactor dst, BlendOp op = BlendOp::add) 
 }
 
 // one/zero replaces, zero/one keeps, src_alpha over with alpha 1 is the source, min and max
-// commute (framebuffer.adoc §Blend Factors, §Blend Operations); exact 8-bit codes throughout.
+// commute (framebuffer.adoc §Blend Factors, §Blend Operations), on colours of exact 8-bit codes,
+// each law in its own 3 x 3 pixel square of one scene (draws in one square never reach
+// another). The image is judged by the envelope under the target's profile: on the reference
+// (exact blending, round to nearest) that is each law's exact code, so min and max drawn in
+// either order agree; on a spec device the blend precision and the UNORM conversion's either
+// neighbour (blend_lsb_error, fundamentals.adoc §Conversion from Floating-Point to Normalized
+// Fixed-Point) leave a few LSB. A case that is permitted but not the exact codes is tagged.
 void blend_laws(targets::Target& t) {
   const scene::Vec4 dst = code_color(), src = code_color(), other = code_color();
-  const Rect r = Rect{0.25, 0.25, 8.25, 8.25};
-  auto run = [&](std::vector<std::pair<scene::Vec4, scene::Blend>> draws) {
-    scene::Scene s = blank(kW, kH);
-    s.framebuffer.clear.color = dst;
-    for (const auto& [c, b] : draws) draw_rect(s, r, c).state.blend = b;
-    record_case("blend-laws", s);
-    return rgba8_at(render_case(t, s), 2, 2);
+  struct Law {
+    std::vector<std::pair<scene::Vec4, scene::Blend>> draws;
+    scene::Vec4 expected;
   };
-  auto codes = [](scene::Vec4 c) {
-    return std::array<int, 4>{int(std::lround(c[0] * 255)), int(std::lround(c[1] * 255)), int(std::lround(c[2] * 255)),
-                              int(std::lround(c[3] * 255))};
-  };
-  RC_ASSERT(run({{src, blend(BlendFactor::one, BlendFactor::zero)}}) == codes(src));
-  RC_ASSERT(run({{src, blend(BlendFactor::zero, BlendFactor::one)}}) == codes(dst));
-  RC_ASSERT(run({{src, blend(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha)}}) == codes(src));
+  std::vector<Law> laws = {{{{src, blend(BlendFactor::one, BlendFactor::zero)}}, src},
+                           {{{src, blend(BlendFactor::zero, BlendFactor::one)}}, dst},
+                           {{{src, blend(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha)}}, src}};
   for (BlendOp op : {BlendOp::min, BlendOp::max}) {
-    const auto ab = run(
-        {{src, blend(BlendFactor::one, BlendFactor::zero)}, {other, blend(BlendFactor::one, BlendFactor::one, op)}});
-    const auto ba = run(
-        {{other, blend(BlendFactor::one, BlendFactor::zero)}, {src, blend(BlendFactor::one, BlendFactor::one, op)}});
-    RC_ASSERT(ab == ba);
+    scene::Vec4 m;
+    for (std::size_t c = 0; c < 4; ++c)
+      m[c] = op == BlendOp::min ? std::min(src[c], other[c]) : std::max(src[c], other[c]);
+    laws.push_back(
+        {{{src, blend(BlendFactor::one, BlendFactor::zero)}, {other, blend(BlendFactor::one, BlendFactor::one, op)}},
+         m});
+    laws.push_back(
+        {{{other, blend(BlendFactor::one, BlendFactor::zero)}, {src, blend(BlendFactor::one, BlendFactor::one, op)}},
+         m});
   }
+  scene::Scene s = blank(4 * std::uint32_t(laws.size()), 4);
+  s.framebuffer.clear.color = dst;
+  for (std::size_t i = 0; i < laws.size(); ++i)
+    for (const auto& [c, b] : laws[i].draws)
+      draw_rect(s, Rect{4.0 * i + 0.25, 0.25, 4.0 * i + 3.25, 3.25}, c).state.blend = b;
+  record_case("blend-laws", s);
+  const image::Framebuffer fb = render_case(t, s);
+  assert_permitted(t, s, fb, "blend laws (squares: one/zero, zero/one, src_alpha, min, min, max, max)");
+  bool exact = true;
+  for (std::size_t i = 0; i < laws.size(); ++i) {
+    const auto px = rgba8_at(fb, 4 * std::uint32_t(i) + 1, 1);
+    for (std::size_t c = 0; c < 4; ++c) exact = exact && px[c] == int(std::lround(laws[i].expected[c] * 255));
+  }
+  if (!exact) RC_TAG("permitted, not the exact code");
 }
 
 // The reference converts colour to UNORM8 by round to nearest (Vulkan allows either neighbour).
