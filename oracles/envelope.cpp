@@ -254,35 +254,119 @@ std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32
   return c;
 }
 
+namespace {
+
+// An interpolated texture input component as the device's varying: the reference rounds the
+// fragment's own input to float, not a quad neighbour's (pipeline/shader.cpp evaluates those in
+// double): `quad` admits both. False when not usable.
+bool tex_varying(Iv& f, const PrecisionProfile& p, bool quad) {
+  if (p.attribute_rounds_to_float && f.finite()) {
+    const Iv rounded = to_float32(f, UnormRounding::nearest);
+    f = quad ? hull(f, rounded) : rounded;
+  }
+  return f.finite() && f.lo <= f.hi;
+}
+
+// Whether a line's ends are the unclipped segment's: no z / w plane may cut it
+// (Prim::line_exact_ends) and both ends lie within half the guard band (kGuard = 64 w) on x and y,
+// so primitive_setup.cpp's clip_line left them where they were.
+bool line_uncut(const Prim& t, const scene::Viewport& vp) {
+  if (!t.line_exact_ends) return false;
+  const double hw = std::abs(double(vp.width)) / 2, hh = std::abs(double(vp.height)) / 2;
+  const double cx = double(vp.x) + double(vp.width) / 2, cy = double(vp.y) + double(vp.height) / 2;
+  const double band = 32;
+  for (const ScreenVertex& v : {t.v[0], t.v[1]})
+    if (!(v.wx.mag() < INFINITY && std::abs(v.wx.lo - cx) < band * hw && std::abs(v.wx.hi - cx) < band * hw &&
+          std::abs(v.wy.lo - cy) < band * hh && std::abs(v.wy.hi - cy) < band * hh))
+      return false;
+  return true;
+}
+
+// One texture input component of a line at parameter tt in [0, 1] (primsrast.adoc §Basic Line
+// Segment Rasterization: perspective-correct with the ends' 1/w, or linear in t), widened by the
+// attribute budget of interpolate() with the line's terms: per-pixel gradient |b - a| / L, and
+// perspective the ends' 1/w ratio and gradient (docs/tolerances.md, the 1/w plane's terms).
+Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, Iv a, Iv b, double pos) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const auto end = [&](const ScreenVertex& v, Iv& X, Iv& Y) {
+    X = hull(v.wx, Iv(double(v.xlo) / S, double(v.xhi) / S));
+    Y = hull(v.wy, Iv(double(v.ylo) / S, double(v.yhi) / S));
+  };
+  Iv ax, ay, bx, by;
+  end(t.v[0], ax, ay);
+  end(t.v[1], bx, by);
+  const double L = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)).lo;
+  if (!(L > 0))
+    return widen(hull(a, b), p.attribute_ulps * 0x1p-24 * std::max(a.mag(), b.mag()) + p.attribute_abs_error);
+  const Iv q0 = t.v[0].inv_w, q1 = t.v[1].inv_w;
+  const double qmin = std::min(q0.lo, q1.lo), qmax = std::max(q0.hi, q1.hi);
+  Iv f = a + tt * (b - a);
+  double wratio = 1, wgrad = 0;
+  if (persp) {
+    const Iv qa = (Iv(1) - tt) * q0, qb = tt * q1;
+    f = (qa * a + qb * b) / (qa + qb);
+    wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
+  }
+  const double fmax = std::max(a.mag(), b.mag()), g = (b - a).mag() / L;
+  const double err = p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos);
+  // For t in [0, 1] the value is a convex combination of the ends'.
+  const Iv h = hull(a, b);
+  return widen(f.finite() ? clamp(f, h.lo, h.hi) : h, err + p.attribute_abs_error);
+}
+
+// The texture input of a line's or point's fragment at (x, y): a point's fragments take its
+// vertex's (primsrast.adoc §Basic Point Rasterization), widened by the attribute budget of a
+// point's colour; a line's the value at the parameter t of the centre's projection (§Basic Line
+// Segment Rasterization, line_component) where its ends are the unclipped segment's
+// (line_uncut). False (the draw's texel hull) beyond a line's ends (t extrapolates) and where a
+// clip may have moved them.
+bool line_point_input(const Prim& t, const scene::Draw& d, const scene::Viewport& vp, const PrecisionProfile& p,
+                      std::size_t n, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
+  Iv tt(0);
+  if (t.kind == PrimKind::line) {
+    tt = line_parameter(t, x, y, p.subpixel_bits);
+    if (!(tt.lo >= 0 && tt.hi <= 1) || !line_uncut(t, vp)) return false;
+  }
+  const bool persp = d.state.interpolation == scene::Interpolation::perspective;
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  in = {Iv(0), Iv(0), Iv(0)};
+  for (std::size_t k = 0; k < n; ++k) {
+    const Iv a = t.v[0].extra[kTexSlot + k], b = t.v[1].extra[kTexSlot + k];
+    if (!a.finite() || !b.finite()) return false;
+    Iv f = t.kind == PrimKind::line ? line_component(t, p, persp, tt, a, b, pos)
+                                    : widen(a, p.attribute_ulps * 0x1p-24 * a.mag() + p.attribute_abs_error);
+    if (!tex_varying(f, p, quad)) return false;
+    in[k] = f;
+  }
+  return true;
+}
+
+}  // namespace
+
 // The texture input (uv: (s, t, 0); another projector: its object position or normal) of a
-// triangle's fragment at pixel (x, y), which may lie outside the triangle (a helper invocation
-// of the quad: the interpolation extrapolates). Flat interpolation: the provoking vertex's
-// input exactly (any draw). Smooth interpolation (lit or unlit draws): the texture slots of
-// extra (kTexSlot, geometry.hpp) with the interpolation envelope of phong_color. False where
-// not modelled (lines, points: the caller keeps the draw's texel hull). The reference
-// rounds the fragment's own input to float, not a quad neighbour's (pipeline/shader.cpp
-// evaluates those in double): `quad` admits both.
+// fragment at pixel (x, y), which may lie outside its primitive (a helper invocation of the
+// quad: a triangle's interpolation extrapolates). Flat interpolation: the provoking vertex's
+// input exactly (any draw). Smooth interpolation (lit or unlit draws): a triangle's texture
+// slots of extra (kTexSlot, geometry.hpp) with the interpolation envelope of phong_color; lines
+// and points line_point_input. False where not bounded (the caller keeps the draw's texel hull).
 bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
-  if (t.kind != PrimKind::triangle || t.wild || !d.texture || !texture_inputs_complete(d)) return false;
+  if (t.wild || !d.texture || !texture_inputs_complete(d)) return false;
   if (d.state.interpolation == scene::Interpolation::flat) {
     if (t.provoking >= d.vertices.position.size()) return false;
     texture_input(d, t.provoking, in);
     return true;
   }
+  const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
+  if (t.kind != PrimKind::triangle) return line_point_input(t, d, scene::effective_viewport(s_), p_, n, x, y, quad, in);
   const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t e = kTexSlot + k;
     Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e]);
-    if (p_.attribute_rounds_to_float && f.finite()) {
-      const Iv rounded = to_float32(f, UnormRounding::nearest);
-      f = quad ? hull(f, rounded) : rounded;
-    }
-    if (!f.finite() || !(f.lo <= f.hi)) return false;
+    if (!tex_varying(f, p_, quad)) return false;
     in[k] = f;
   }
   return true;
@@ -301,12 +385,16 @@ int SceneOracle::tex_coords(int pi, std::int32_t x, std::int32_t y, bool quad, s
 // ds/dy likewise over both columns, each from the (s, t) boxes at the quad's pixels (outside
 // the triangle too: helper invocations extrapolate), widened by the device's float subtraction
 // (shaders.adoc §Derivative Operations, textures.adoc §Scale Factor Operation). Flat inputs are
-// the same in every invocation: zero derivatives. One lambda serves the whole quad (memoised).
+// the same in every invocation: zero derivatives. A point's quad shares its vertex's input
+// (differences within the attribute budget's width, line_point_input); a line's derivatives are
+// not bounded (a device may take them along the line or, as the reference, as 0): any lambda.
+// One lambda serves the whole quad (memoised).
 Iv SceneOracle::tex_lod(int pi, std::int32_t x, std::int32_t y) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const TextureDraw& td = *tex_[std::size_t(t.draw)];
   if (d.state.interpolation == scene::Interpolation::flat) return lod_interval(td, {Iv(0), Iv(0), Iv(0), Iv(0)}, p_);
+  if (t.kind == PrimKind::line) return Iv::entire();
   const std::int32_t x0 = x - (x & 1), y0 = y - (y & 1);
   if (lod_memo_.empty()) lod_memo_.resize(4096);
   const std::size_t slot = ((std::size_t(pi) * 0x9E3779B1u) ^ (std::size_t(std::uint32_t(y0)) * 0x85EBCA77u)) +

@@ -17,9 +17,10 @@
 // neighbour (spec) or round-to-nearest (reference profile).
 //
 // Lighting: lighting.hpp. Texturing (texture_envelope.hpp): per sample on filled triangles
-// (lit or not, any projector and interpolation); the draw's texel hull through the texture
-// function for lines, points, polygon modes line and point, and incomplete texture inputs; the
-// texture format's range with anisotropic filtering (implementation-dependent).
+// (lit or not, any projector and interpolation), points (polygon mode point too) and lines
+// between their ends (any lambda); the draw's texel hull through the texture function for line
+// fragments beyond the ends and incomplete texture inputs; the texture format's range with
+// anisotropic filtering (implementation-dependent).
 // Does not implement: multisampling, sRGB, logic ops, depth bounds.
 #pragma once
 
@@ -154,8 +155,10 @@ class SceneOracle {
   const scene::Scene& scene() const { return s_; }
   const PrecisionProfile& profile() const { return p_; }
   const std::vector<Prim>& prims() const { return prims_; }
-  // Textured draws whose colour is bounded only by the texel hull (texture_envelope.hpp): lines,
-  // points, polygon modes line and point, incomplete texture inputs.
+  // Textured draws whose colour is bounded by the draw's texel hull at some fragments
+  // (texture_envelope.hpp): incomplete texture inputs, and lines (polygon mode line too) beyond
+  // their ends and where an end's outputs are undefined; lines sample any lambda in [min_lod,
+  // max_lod]. Points and filled triangles are bounded per sample.
   const std::vector<int>& unmodelled_draws() const { return unmodelled_; }
   // Textured draws with anisotropic filtering: "implementation-dependent" (textures.adoc §Texel
   // Anisotropic Filtering), so their colour is bounded by the texture format's range alone.

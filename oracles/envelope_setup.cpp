@@ -118,19 +118,22 @@ void SceneOracle::collect_prims() {
 }
 
 // Texturing is bounded per sample (texture_envelope.hpp) for triangles (lit or not, any
-// interpolation), without anisotropy; with anisotropy by the format's range (implementation-
-// dependent, texture_envelope.cpp); elsewhere only by the draw's texel hull.
+// interpolation) and points, without anisotropy; with anisotropy by the format's range
+// (implementation-dependent, texture_envelope.cpp). Lines (unmodelled_draws) per sample along the
+// segment with any lambda, else by the draw's texel hull, as incomplete texture inputs.
 void SceneOracle::classify_textured_draws() {
   tex_.assign(s_.draws.size(), std::nullopt);
   for (std::size_t d = 0; d < s_.draws.size(); ++d) {
     const scene::Draw& dr = s_.draws[d];
     if (!dr.texture) continue;
-    const bool tri = dr.topology != scene::Topology::point_list && dr.topology != scene::Topology::line_list &&
-                     dr.topology != scene::Topology::line_strip && dr.state.polygon_mode == scene::PolygonMode::fill;
+    const bool point = dr.topology == scene::Topology::point_list;
+    const bool lines =
+        !point && (dr.topology == scene::Topology::line_list || dr.topology == scene::Topology::line_strip ||
+                   dr.state.polygon_mode == scene::PolygonMode::line);
     const auto& sm = s_.samplers.find(dr.texture->sampler);
     if (sm != s_.samplers.end() && sm->second.anisotropy > 1)
       format_bounded_.push_back(int(d));
-    else if (!texture_inputs_complete(dr) || !tri || sm == s_.samplers.end())
+    else if (!texture_inputs_complete(dr) || lines || sm == s_.samplers.end())
       unmodelled_.push_back(int(d));
     tex_[d] = prepare_texture(s_, *dr.texture);
   }

@@ -113,6 +113,9 @@ bool texel_coord(Iv s, std::uint32_t size, const PrecisionProfile& p, Iv& u) {
   return u.finite() && u.mag() < kMaxIndex;
 }
 
+// The values one level's filter may return at (s, t): nearest the candidate texels themselves,
+// linear the bilinear blends over the weight box (unwidened: sample_envelope adds the filter
+// arithmetic's slack).
 std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene::Filter f, Iv s, Iv t,
                                  const PrecisionProfile& p) {
   const scene::MipLevel& l = td.img.levels[level];
@@ -236,6 +239,49 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const PrecisionProfile&
   return c;
 }
 
+namespace {
+
+// A filter's values widened for its arithmetic: kFilterSlack always (the texel's conversion to
+// float and the device's filter path), and the profile's filter_unorm8_lsb on UNORM8 textures
+// only where a lerp happens (`lerp`: a linear filter or a level blend). A nearest filter with no
+// level blend returns one texel itself (textures.adoc §Texel Filtering: VK_FILTER_NEAREST
+// selects a texel; §Texel Mipmap Filtering: VK_SAMPLER_MIPMAP_MODE_NEAREST one level).
+std::array<Iv, 4> filter_widened(const TextureDraw& td, std::array<Iv, 4> v, bool lerp, const PrecisionProfile& p) {
+  const bool unorm8 = td.img.format == scene::TextureFormat::rgba8;
+  const double slack = kFilterSlack + (lerp && unorm8 ? p.filter_unorm8_lsb / 255 : 0);
+  for (Iv& c : v) c = widen(c, slack);
+  return v;
+}
+
+// The minification values (lambda > 0 part of `lambda`): the min filter at level 0 without
+// mipmaps, else at the candidate levels of lod_levels; a linear level blend of one level pair
+// tau = (1 - delta) tau_hi + delta tau_lo is linear in delta, extremes at its ends.
+std::array<Iv, 4> minified(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda) {
+  const scene::Sampler& sm = td.sampler;
+  const bool linear = sm.min == scene::Filter::linear;
+  const int q = int(td.img.levels.size()) - 1;
+  if (sm.mip == scene::MipMode::none || q == 0)
+    return filter_widened(td, level_envelope(td, 0, sm.min, s, t, p), linear, p);
+  const bool lerp = linear || sm.mip == scene::MipMode::linear;
+  const LevelChoice c = lod_levels(td, Iv(std::max(lambda.lo, 0.0), lambda.hi), p);
+  std::array<Iv, 4> r;
+  bool any = false;
+  if (c.blend) {
+    const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p);
+    const auto B = c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p);
+    for (double dl : {c.dlo, c.dhi}) {
+      std::array<Iv, 4> v;
+      for (std::size_t k = 0; k < 4; ++k) v[k] = (Iv(1) - Iv(dl)) * A[k] + Iv(dl) * B[k];
+      hull4(r, v, any);
+    }
+  } else {
+    for (int l = c.lo; l <= c.hi; ++l) hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p), any);
+  }
+  return filter_widened(td, r, lerp, p);
+}
+
+}  // namespace
+
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda) {
   const scene::Sampler& sm = td.sampler;
   if (sm.anisotropy > 1) return td.hull;
@@ -244,31 +290,12 @@ std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const Preci
   std::array<Iv, 4> r;
   bool any = false;
   // lambda <= 0: magnification (mag filter, level 0); lambda > 0: minification.
-  if (lambda.lo <= 0) hull4(r, level_envelope(td, 0, sm.mag, s, t, p), any);
-  if (lambda.hi > 0) {
-    const int q = int(td.img.levels.size()) - 1;
-    if (sm.mip == scene::MipMode::none || q == 0) {
-      hull4(r, level_envelope(td, 0, sm.min, s, t, p), any);
-    } else {
-      const LevelChoice c = lod_levels(td, Iv(std::max(lambda.lo, 0.0), lambda.hi), p);
-      if (c.blend) {
-        // tau = (1 - delta) tau_hi + delta tau_lo: linear in delta, extremes at its ends.
-        const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p);
-        const auto B = c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p);
-        for (double dl : {c.dlo, c.dhi}) {
-          std::array<Iv, 4> v;
-          for (std::size_t k = 0; k < 4; ++k) v[k] = (Iv(1) - Iv(dl)) * A[k] + Iv(dl) * B[k];
-          hull4(r, v, any);
-        }
-      } else {
-        for (int l = c.lo; l <= c.hi; ++l) hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p), any);
-      }
-    }
+  if (lambda.lo <= 0) {
+    const auto m = level_envelope(td, 0, sm.mag, s, t, p);
+    hull4(r, filter_widened(td, m, sm.mag == scene::Filter::linear, p), any);
   }
-  if (!any) return td.hull;
-  const double slack = kFilterSlack + (td.img.format == scene::TextureFormat::rgba8 ? p.filter_unorm8_lsb / 255 : 0);
-  for (Iv& c : r) c = widen(c, slack);
-  return r;
+  if (lambda.hi > 0) hull4(r, minified(td, s, t, p, lambda), any);
+  return any ? r : td.hull;
 }
 
 namespace {

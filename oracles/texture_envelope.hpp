@@ -10,19 +10,22 @@
 //   at any weight precision, the mip blend at any delta, anisotropic averages at any
 //   footprint), so its result lies in that hull whatever (s, t), LOD, projector and wrap;
 // - per sample, where (s, t) is bounded (filled triangles of any draw, lit or not, any projector
-//   and interpolation, SceneOracle::tex_coords): sample_envelope below (candidate levels from
-//   the LOD interval, candidate texels, bilinear weight boxes, exact wrap);
+//   and interpolation; points; lines between their ends: SceneOracle::tex_coords):
+//   sample_envelope below (candidate levels from the LOD interval, candidate texels, bilinear
+//   weight boxes, exact wrap);
 // - the texture function (replace, modulate, decal, add) in interval arithmetic with the
 //   fragment's (lit or vertex) colour interval (apply_texture_function_iv).
 // - LOD bounds (lod_interval, lod_levels) from bounds on the quad derivatives (SceneOracle::
 //   tex_lod: the (s, t) boxes at the four pixels of the fragment's 2x2 quad, helpers included);
 // - projectors in interval arithmetic (project_iv).
 // Values are widened by kFilterSlack for the device's filter arithmetic, plus the profile's
-// filter_unorm8_lsb on UNORM8 textures (per sample; the hull needs none: rounding a convex
-// combination of k/255 values to the 8-bit grid stays within their hull).
+// filter_unorm8_lsb on UNORM8 textures per sample where a lerp happens (a linear filter or a
+// linear level blend; a nearest filter without one returns a texel itself; the hull needs none:
+// rounding a convex combination of k/255 values to the 8-bit grid stays within their hull).
 //
-// Does not implement: per-sample (s, t) for lines, points and polygon modes line and point (the
-// draw's hull), anisotropic footprints (the texture format's range, envelope.hpp).
+// Does not implement: anisotropic footprints (the texture format's range, envelope.hpp), the
+// LOD of lines (any lambda in [min_lod, max_lod]), line fragments beyond the ends (the draw's
+// hull); alternatives (texel A or B, level l or l + 1) are hulled per channel.
 #pragma once
 
 #include <array>
@@ -71,7 +74,8 @@ std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size)
 // border colour). More than 4 candidate indices on an axis, or anisotropy > 1 (a footprint the
 // oracle does not bound): the level's whole hull. Mip blending and anisotropic averaging are
 // convex combinations: the hull over the candidate levels, or for a linear blend of one level
-// pair the blend at both ends of delta's interval. Widened as above.
+// pair the blend at both ends of delta's interval. Widened as above: filter_unorm8_lsb only on
+// the magnification / minification part whose filter or level blend is linear.
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
                                   Iv lambda = Iv::entire());
 

@@ -347,5 +347,105 @@ TEST(TextureProjector, CylindricalCutAndSpherical) {
   EXPECT_LT(b[0].t.width(), 1e-9);
 }
 
+// Nearest filtering returns one texel (textures.adoc §Texel Filtering: VK_FILTER_NEAREST
+// selects a texel), so an rgba8 texel is widened by kFilterSlack only; the profile's
+// filter_unorm8_lsb applies where a lerp happens (a linear filter or a linear level blend).
+TEST(TextureEnvelope, NearestRgba8IsOneTexelWithoutFilterLsb) {
+  scene::Sampler sm;
+  sm.address = {AddressMode::clamp_to_edge, AddressMode::clamp_to_edge};
+  const TextureDraw td = prepared(one_texture({0.4f, 0.8f}, sm));
+  const double k = td.img.levels[0].texels[1][0];
+  ASSERT_EQ(td.img.format, scene::TextureFormat::rgba8);
+  ASSERT_GT(spec_profile().filter_unorm8_lsb, 0);
+  // u = 1.5: inside texel 1, far from its edges.
+  const auto e = sample_envelope(td, Iv(0.75), Iv(0.5), spec_profile());
+  EXPECT_NEAR(e[0].lo, k - kFilterSlack, 1e-12);
+  EXPECT_NEAR(e[0].hi, k + kFilterSlack, 1e-12);
+  EXPECT_LE(e[0].width(), 2 * kFilterSlack + 1e-12);
+  // Linear at the same u (weight 0 to within 2^-4 of texel 1 and 2, clamped): the lerp's LSBs.
+  scene::Sampler lin = sm;
+  lin.mag = lin.min = scene::Filter::linear;
+  const auto l = sample_envelope(prepared(one_texture({0.4f, 0.8f}, lin)), Iv(0.75), Iv(0.5), spec_profile());
+  EXPECT_LE(l[0].lo, k - spec_profile().filter_unorm8_lsb / 255);
+  EXPECT_GE(l[0].hi, k + spec_profile().filter_unorm8_lsb / 255);
+}
+
+TEST(TextureLod, NearestFilterWithLinearLevelBlendKeepsFilterLsb) {
+  // lambda = 1: nearest texels at levels 1 and 2 blended by delta (mipmapPrecisionBits): a lerp.
+  scene::Sampler sm;
+  sm.mip = scene::MipMode::linear;
+  const TextureDraw td = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));
+  const PrecisionProfile p = spec_profile();
+  const auto e = sample_envelope(td, Iv(0.3), Iv(0.5), p, Iv(1));
+  EXPECT_LE(e[0].lo, grey(td, 1) - p.filter_unorm8_lsb / 255);
+  // Nearest mip selection at lambda = 1 (level 1 only): the texel itself.
+  sm.mip = scene::MipMode::nearest;
+  const TextureDraw tn = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));
+  const auto n = sample_envelope(tn, Iv(0.3), Iv(0.5), p, Iv(1));
+  EXPECT_NEAR(n[0].lo, grey(tn, 1) - kFilterSlack, 1e-12);
+  EXPECT_NEAR(n[0].hi, grey(tn, 1) + kFilterSlack, 1e-12);
+}
+
+// A nearest-magnified rgba8 texture (texels 102 and 204) over 8 pixels with each texture
+// function (white vertex colour, black for add: every function returns the texel's RGB). Pixel 6
+// lies inside texel 1: its envelope is the texel 204 under the reference profile (decal 203..205),
+// and 203..205 under the spec profile (the shader's float output may convert to either neighbouring UNORM value,
+// docs/tolerances.md); with the 1.5 LSB filter widening it was 202..206. The clean render is
+// judged clean.
+TEST(TextureEnvelope, NearestMagnifiedPixelIsItsTexel) {
+  scene::Sampler sm;
+  sm.address = {AddressMode::clamp_to_edge, AddressMode::clamp_to_edge};
+  for (const auto f : {scene::TextureFunction::replace, scene::TextureFunction::modulate, scene::TextureFunction::decal,
+                       scene::TextureFunction::add}) {
+    scene::Scene s = textured(8, one_texture({0.4f, 0.8f}, sm).textures["t"], sm, {{-1, 0.5f}, {3, 0.5f}, {-1, 0.5f}});
+    s.draws[0].texture->function = f;
+    if (f == scene::TextureFunction::add) s.draws[0].vertices.color.assign(3, {0, 0, 0, 1});
+    // Decal's alpha enters twice (c (1 - a) + t a): kFilterSlack on a = 1 costs 0.7 LSB there.
+    const bool decal = f == scene::TextureFunction::decal;
+    const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(6, 1);
+    EXPECT_EQ(ref.color[0].lo, decal ? 203 : 204) << int(f);
+    EXPECT_EQ(ref.color[0].hi, decal ? 205 : 204) << int(f);
+    const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(6, 1);
+    EXPECT_EQ(spec.color[0].lo, 203) << int(f);
+    EXPECT_EQ(spec.color[0].hi, 205) << int(f);
+    const image::Framebuffer clean = pipeline::render(s);
+    for (const PrecisionProfile& p : {spec_profile(), reference_profile()})
+      EXPECT_TRUE(judge(s, clean, &clean, p).clean()) << p.name << " " << int(f);
+  }
+}
+
+// Points and lines are textured per sample: a point's fragments take its vertex's (s, t), a
+// line's the value at its parameter t in [0, 1]. A black/white pair, nearest, replace: a 3 px
+// point at s = 0.25 (texel 0) and a horizontal line whose s runs 0 .. 1 over x = 0 .. 16. The
+// point's pixels and the line's pixels at x 2..5 (s < 0.4) are black within one LSB (spec) or
+// exactly (reference); the draw's texel hull (before) admitted white. A point's quad shares its
+// input, so its LOD is that of a zero footprint; a line's is any. Clean renders are clean.
+TEST(TextureEnvelope, PointsAndLinesAreBoundedPerSample) {
+  scene::Sampler sm;
+  sm.address = {AddressMode::clamp_to_edge, AddressMode::clamp_to_edge};
+  const scene::Texture tex = one_texture({0, 1}, sm).textures["t"];
+  scene::Scene pt = textured(16, tex, sm, {{0.25f, 0.5f}});
+  pt.draws[0].topology = scene::Topology::point_list;
+  pt.draws[0].vertices.position = {test::at(pt, 8, 2)};
+  pt.draws[0].vertices.color.resize(1);
+  pt.draws[0].state.point_size = 3;
+  scene::Scene ln = textured(16, tex, sm, {{0, 0.5f}, {1, 0.5f}});
+  ln.draws[0].topology = scene::Topology::line_list;
+  ln.draws[0].vertices.position = {test::at(ln, 0, 2), test::at(ln, 16, 2)};
+  ln.draws[0].vertices.color.resize(2);
+  for (const PrecisionProfile& p : {spec_profile(), reference_profile()}) {
+    const double black = p.name == "spec" ? 1 : 0;
+    for (const std::int32_t x : {7, 8}) EXPECT_LE(SceneOracle(pt, p).evaluate(x, 1).color[0].hi, black) << p.name;
+    SceneOracle lo(ln, p);
+    for (std::int32_t x = 2; x <= 5; ++x) EXPECT_LE(lo.evaluate(x, 1).color[0].hi, black) << p.name << " " << x;
+    for (const scene::Scene* s : {&pt, &ln}) {
+      const image::Framebuffer clean = pipeline::render(*s);
+      const Verdict v = judge(*s, clean, &clean, p);
+      EXPECT_TRUE(v.clean()) << p.name;
+      EXPECT_EQ(v.unmodelled_draws.empty(), s == &pt) << p.name << ": lines are listed";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rasterproof::oracles
