@@ -10,3 +10,9 @@ if(TARGET rasterproof_gate)
   add_executable(render_suite render_suite.cpp)
   target_link_libraries(render_suite PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
 endif()
+
+# The envelope's tightness per feature family over a set of scenes on a target (bench/envelope_width.sh).
+if(TARGET rasterproof_gate)
+  add_executable(envelope_width envelope_width.cpp)
+  target_link_libraries(envelope_width PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
+endif()

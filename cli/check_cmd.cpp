@@ -1,7 +1,10 @@
 // `rasterproof check SCENE... --target T [--inject F]... [--profile P] [--json FILE] [--report DIR]
-// [--timeout S]`: render each scene on a target, judge it against the oracles' envelope, print a
-// summary per scene (pixels exact / permitted / violation, the first violations with their
-// reason, draw and primitive), with --report the HTML report too (docs/reports.md).
+// [--timeout S] [--envelope-width recorded|full]`: render each scene on a target, judge it
+// against the oracles' envelope, print a summary per scene (pixels exact / permitted / violation,
+// the envelope's tightness, the first violations with their reason, draw and primitive), with
+// several scenes the tightness over all of them per family, with --report the HTML report too
+// (docs/reports.md). --envelope-width full evaluates every pixel's envelope for the widths
+// (oracles::EnvelopeWidths; docs/oracles.md, "Envelope width").
 // A scene that is bad input is reported and the others are still judged. On a terminal a
 // progress line follows a long run. SIGINT or SIGTERM stops it cleanly: the scenes judged so far
 // are written to --json and --report, and the exit code is 130.
@@ -32,6 +35,7 @@
 #include "reports/case_artifacts.hpp"
 #include "reports/html.hpp"
 #include "reports/results.hpp"
+#include "reports/summary.hpp"
 #include "scene/features.hpp"
 #include "scene/json.hpp"
 #include "targets/target.hpp"
@@ -42,7 +46,7 @@ namespace {
 
 struct CheckOptions {
   std::vector<std::string> scenes, inject;
-  std::string target = "reference", profile = "target", json, report;
+  std::string target = "reference", profile = "target", json, report, widths = "recorded";
   int show = 5;
   double timeout_s = 60;
 };
@@ -71,6 +75,7 @@ class Check {
     run_.command += " --target " + o.target;
     for (const std::string& f : o.inject) run_.command += " --inject " + f;
     if (o.profile != "target") run_.command += " --profile " + o.profile;
+    if (o.widths != "recorded") run_.command += " --envelope-width " + o.widths;
   }
 
   // Loads, renders and judges one scene; JudgeStopped (a stop was asked for) passes through.
@@ -151,7 +156,9 @@ void Check::scene(const std::string& path) {
     target_error(path, "target_error", reports::Status::crash, e.what());
     return;
   }
-  const oracles::Verdict v = oracles::judge(*r.scene, target, &reference, profile_);
+  const oracles::Verdict v =
+      oracles::judge(*r.scene, target, &reference, profile_,
+                     o_.widths == "full" ? oracles::EnvelopeWidths::full : oracles::EnvelopeWidths::recorded);
   print(path, v);
   record(path, *r.scene, v, target, reference);
 }
@@ -161,6 +168,8 @@ void Check::print(const std::string& path, const oracles::Verdict& v) const {
   std::cout << path << ": " << (v.clean() ? "PASS" : "FAIL") << " (profile " << v.profile << ", target " << tgt_.name();
   for (const auto& f : o_.inject) std::cout << " +" << f;
   std::cout << "): " << v.exact << " exact, " << v.permitted << " permitted, " << v.violation << " violation\n";
+  std::cout << "  envelope: " << reports::tightness_line(v.covered, v.tight) << " (" << oracles::family_name(v.family)
+            << ")\n";
   if (!v.unmodelled_draws.empty()) {
     std::cout << "  note: colour of draw(s)";
     for (int d : v.unmodelled_draws) std::cout << " " << d;
@@ -199,6 +208,7 @@ void Check::record(const std::string& path, const scene::Scene& s, const oracles
 }
 
 int Check::finish() {
+  if (run_.cases.size() > 1) reports::print_tightness(run_, std::cout);
   if (!o_.json.empty()) {
     std::ofstream out(o_.json);
     out << report_.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
@@ -276,6 +286,11 @@ void register_check(CLI::App& app, int& exit_code) {
       ->check(seconds_limit())
       ->capture_default_str();
   sub->add_option("--report", o->report, "Write the HTML report into this folder (DIR/index.html; docs/reports.md)");
+  sub->add_option("--envelope-width", o->widths,
+                  "Widths of the tightness statistic: recorded (the judge's own) or full (every pixel's envelope "
+                  "evaluated; slower)")
+      ->check(CLI::IsMember({"recorded", "full"}))
+      ->capture_default_str();
   sub->callback([o, &exit_code] {
     std::unique_ptr<targets::Target> tgt = make(*o, exit_code);
     if (!tgt) return;

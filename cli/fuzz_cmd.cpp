@@ -8,6 +8,7 @@
 // folders are not of one campaign).
 #include <unistd.h>
 
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,8 +18,28 @@
 #include "fuzz/campaign.hpp"
 #include "gate/pool.hpp"
 #include "gate/report.hpp"
+#include "reports/summary.hpp"
 
 namespace rasterproof::cli {
+
+namespace {
+
+// The campaign's envelope tightness (results.json "envelope"), in all and per family.
+void print_tightness(const std::filesystem::path& results) {
+  std::ifstream in(results);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("envelope")) return;
+  const auto line = [](const nlohmann::json& c) {
+    return reports::tightness_line(c.value("covered_pixels", std::uint64_t{0}),
+                                   c.value("tight_pixels", std::uint64_t{0}));
+  };
+  const nlohmann::json& e = j["envelope"];
+  std::cout << "  envelope: " << line(e) << "\n";
+  const nlohmann::json families = e.value("by_family", nlohmann::json::object());
+  for (const auto& [family, c] : families.items()) std::cout << "    " << family << ": " << line(c) << "\n";
+}
+
+}  // namespace
 
 void register_fuzz(CLI::App& app, int& exit_code) {
   struct Opts {
@@ -89,6 +110,7 @@ void register_fuzz(CLI::App& app, int& exit_code) {
     for (const auto& e : c.env) c.command += " --env " + e;
     gate::install_stop_handlers();
     exit_code = fuzz::run_campaign(c, std::cerr, std::cout);
+    if (exit_code != 2) print_tightness(c.out / "results.json");
     if (!o->report.empty() && exit_code != 2 && std::filesystem::exists(c.out / "results.json")) {
       gate::ReportOptions ro;
       ro.out = o->report;

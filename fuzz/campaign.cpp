@@ -47,6 +47,8 @@ nlohmann::json case_line(std::uint64_t k, std::uint64_t seed, const std::string&
     if (!r.violations.empty()) j["first_violation"] = reports::to_json(r)["violations"][0];
   }
   if (!r.message.empty()) j["message"] = r.message;
+  if (!r.family.empty())
+    j["envelope"] = {{"family", r.family}, {"covered_pixels", r.covered}, {"tight_pixels", r.tight}};
   return j;
 }
 
@@ -101,6 +103,7 @@ struct Tally {
   };
   std::map<std::string, Sig> signatures;  // unexplained failures, crashes and timeouts
   double generate = 0, render = 0, judge = 0;
+  reports::Tightness tightness;  // the judged cases' envelope tightness, per family
   // Adds a case; true when it is now the first (lowest-numbered) case of a new signature, so
   // the signature's saved folder does not depend on the order cases finished in.
   bool add(const nlohmann::json& j) {
@@ -114,6 +117,9 @@ struct Tally {
     generate += j.value("generate_seconds", 0.0);
     render += j.value("render_seconds", 0.0);
     judge += j.value("judge_seconds", 0.0);
+    if (const auto e = j.find("envelope"); e != j.end() && e->is_object())
+      tightness.add(e->value("family", ""), e->value("covered_pixels", std::uint64_t{0}),
+                    e->value("tight_pixels", std::uint64_t{0}));
     if (j.contains("explained_by")) {
       ++known[j["explained_by"].get<std::string>()];
       return false;
@@ -186,6 +192,7 @@ nlohmann::json results_json(const CampaignOptions& o, const Tally& t, double wal
             {"wall_seconds", wall_s},
             {"cases_per_second", wall_s > 0 ? double(run_cases) / wall_s : 0.0}}},
           {"coverage", t.coverage.to_json()},
+          {"envelope", t.tightness.to_json()},
           {"seconds", {{"generate", t.generate}, {"render", t.render}, {"judge", t.judge}, {"reduce", reduce_s}}}};
 }
 

@@ -44,6 +44,9 @@ void record_verdict(const oracles::Verdict& v, std::size_t max_violations, repor
   c.permitted = v.permitted;
   c.violation = v.violation;
   c.status = v.clean() ? reports::Status::pass : reports::Status::fail;
+  c.family = std::string(oracles::family_name(v.family));
+  c.covered = v.covered;
+  c.tight = v.tight;
   for (std::size_t r = 0; r < oracles::kReasonCount; ++r)
     if (v.by_reason[r]) c.reasons.emplace_back(oracles::reason_name(static_cast<oracles::Reason>(r)));
   for (std::size_t k = 0; k < v.violations.size() && k < max_violations; ++k) {

@@ -36,7 +36,7 @@ std::vector<reports::CaseResult> run_scenes(targets::Target& target, const oracl
                                             bool exact_split = true, std::size_t max_violations = 5);
 
 // The verdict in the result: pixel counts, Pass or Fail, every reason, the first
-// `max_violations` violations.
+// `max_violations` violations, the envelope's tightness (family, covered and tight pixels).
 void record_verdict(const oracles::Verdict& v, std::size_t max_violations, reports::CaseResult& c);
 
 // The first `max_violations` violations are kept in the result.

@@ -30,28 +30,31 @@ bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t 
 void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside) {
   const std::size_t i = target_.index(x, y);
   // 1. Inside a history of the fast pass: its own, or one it left pending. The width counted is
-  //    that of the hull of the histories tried (the envelope's states).
+  //    that of the hull of the histories tried (the envelope's states), or under
+  //    EnvelopeWidths::full the envelope's.
   const FastPixel* tried[2] = {&fp, nullptr};
   int n_tried = 1;
   if (!fast_inside && (n_tried = o_.fast_histories(fp, std::int32_t(x), std::int32_t(y), alt_, tried)) > 0)
     for (int h = 0; h < n_tried && !fast_inside; ++h)
       fast_inside = fast_inside_state(*tried[h], clear_stencil_, target_, i);
-  if (fast_inside) {
+  if (fast_inside && full_widths_) {
+    ++v_.fast_pixels;
+    count_envelope(x, y);
+  } else if (fast_inside) {
     ++v_.fast_pixels;
     double w = 0;
+    bool covered = false;
     for (std::size_t k = 0; k < 4; ++k) {
       double lo = tried[0]->clo[k], hi = tried[0]->chi[k];
       for (int h = 1; h < n_tried; ++h)
         lo = std::min<double>(lo, tried[h]->clo[k]), hi = std::max<double>(hi, tried[h]->chi[k]);
       w = std::max(w, hi - lo);
     }
-    ++v_.width_histogram[std::size_t(width_bucket_of(unorm8_ ? w : w * 255))];
+    for (int h = 0; h < n_tried; ++h) covered |= !same_history(*tried[h], clear_history_);
+    count_width(width_bucket_of(unorm8_ ? w : w * 255), covered);
   } else {
     // 2. Else inside the envelope.
-    o_.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e_);
-    double w = 0;
-    for (const Iv& c : e_.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
-    ++v_.width_histogram[std::size_t(width_bucket_of(w))];
+    count_envelope(x, y);
   }
   // 3. The class: a violation (explained), else exact where the reference's value is the same.
   PixelClass c;
@@ -69,9 +72,36 @@ void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bo
   v_.classes[i] = c;
 }
 
+void PixelJudge::count_envelope(std::uint32_t x, std::uint32_t y) {
+  o_.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e_);
+  double w = 0;
+  for (const Iv& c : e_.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
+  count_width(width_bucket_of(w), !envelope_is(e_, o_.clear_state()));
+}
+
 void PixelJudge::judge_row(std::uint32_t y, const FastPixel* row) {
   for (std::uint32_t x = 0; x < v_.width; ++x)
     judge(x, y, row[x], row[x].single && fast_inside_state(row[x], clear_stencil_, target_, target_.index(x, y)));
+}
+
+double quantisation_lsb(const PrecisionProfile& p, scene::ColorFormat f) {
+  return f == scene::ColorFormat::rgba8 && p.unorm == UnormRounding::either_neighbour ? 1 : 0;
+}
+
+// The rule of scene::draw_features for its `texture` and `lighting` features (a texture binding;
+// a shading model other than unlit), without its scan of every vertex.
+Family family_of(const scene::Scene& s) {
+  Family f = Family::unlit;
+  for (const scene::Draw& d : s.draws) {
+    if (d.texture) return Family::textured;
+    if (d.shading && d.shading->model != scene::ShadingModel::unlit) f = Family::lit;
+  }
+  return f;
+}
+
+std::string_view family_name(Family f) {
+  static constexpr std::string_view kNames[] = {"unlit", "lit", "textured"};
+  return kNames[static_cast<std::size_t>(f)];
 }
 
 namespace {
@@ -81,11 +111,14 @@ JudgeProgress g_progress;
 void set_judge_progress(JudgeProgress f) { g_progress = std::move(f); }
 
 Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
-              const PrecisionProfile& p) {
+              const PrecisionProfile& p, EnvelopeWidths widths) {
   Verdict v;
+  v.widths = widths;
   v.profile = p.name;
   v.width = s.framebuffer.width;
   v.height = s.framebuffer.height;
+  v.quantisation = quantisation_lsb(p, s.framebuffer.color);
+  v.family = family_of(s);
   SceneOracle o(s, p);
   v.unmodelled_draws = o.unmodelled_draws();
   v.format_bounded_draws = o.format_bounded_draws();
@@ -94,9 +127,10 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const ima
   // The common formats' loop on the stored integers (judge_rgba8.cpp).
   const bool depth_u = has_depth(target) && (target.depth_format == scene::DepthFormat::d16 ||
                                              target.depth_format == scene::DepthFormat::d24);
-  const bool plain_u8 =
-      s.framebuffer.color == scene::ColorFormat::rgba8 && target.color_format == scene::ColorFormat::rgba8 &&
-      target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) && target.stencil.empty();
+  const bool plain_u8 = widths == EnvelopeWidths::recorded && s.framebuffer.color == scene::ColorFormat::rgba8 &&
+                        target.color_format == scene::ColorFormat::rgba8 &&
+                        target.color8.size() == target.pixels() * 4 && (!has_depth(target) || depth_u) &&
+                        target.stencil.empty();
   // Pixels out of every primitive's reach keep the clear state. Where it is one value, the rgba8
   // loop checks them against it directly, not through the band.
   ClearValue clear;
@@ -167,6 +201,13 @@ nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
                        {"17-64", v.width_histogram[6]},
                        {"65-254", v.width_histogram[7]},
                        {"255+", v.width_histogram[8]}}}};
+  j["envelope"] = {{"family", std::string(family_name(v.family))},
+                   {"covered_pixels", v.covered},
+                   {"tight_pixels", v.tight},
+                   {"tight_share", v.covered ? nlohmann::json(v.tight_share()) : nlohmann::json()},
+                   {"widths", v.widths == EnvelopeWidths::full ? "full" : "recorded"},
+                   {"quantisation_lsb", v.quantisation},
+                   {"tight_max_width_lsb", v.quantisation + kTightSlackLsb}};
   j["unmodelled_draws"] = v.unmodelled_draws;
   j["format_bounded_draws"] = v.format_bounded_draws;
   return j;

@@ -12,7 +12,9 @@
 // stencil_value; otherwise the colour: blend_out_of_bounds when the last covering draw blends,
 // else shading_out_of_bounds. Each carries the responsible draw and primitive and the bound it
 // broke. Statistics: pixels per class, violations per reason, fast-path decisions vs exact
-// fallbacks, envelope width histogram (LSB).
+// fallbacks, envelope width histogram (LSB), and the envelope's tightness: covered pixels and
+// those whose width is at most the format's quantisation + 1 LSB (docs/oracles.md, "Envelope
+// width"), with the scene's feature family.
 //
 // Does not implement: multisampled images.
 #pragma once
@@ -22,6 +24,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -63,6 +66,29 @@ struct Violation {
 // 1/255): 0, 1, 2, 3-4, 5-8, 9-16, 17-64, 65-254, 255 or unbounded.
 inline constexpr int kWidthBuckets = 9;
 
+// The envelope's latitude above a format's own quantisation that still counts as tight, in LSB
+// (rgba32f: units of 1/255).
+inline constexpr double kTightSlackLsb = 1;
+
+// The width a single exact value takes in the stored format after the profile's conversion, in
+// LSB: rgba8 under UnormRounding::either_neighbour 1 (a non-integer value admits its two
+// neighbours), under nearest 0; rgba32f 0 (no UNORM conversion; a float's rounding is far below
+// 1/255).
+double quantisation_lsb(const PrecisionProfile& p, scene::ColorFormat f);
+
+// The widths the histogram and the tightness count. `recorded`: a pixel the fast pass decides
+// counts its history's width (no wider than the envelope's; the judge's own, no extra work);
+// `full`: every pixel's envelope is evaluated in full for its width (as slow as judging every
+// pixel without the fast pass; the verdict is the same).
+enum class EnvelopeWidths : std::uint8_t { recorded, full };
+
+// The feature family a scene's pixels are counted under: textured (some draw is textured), else
+// lit (some draw is lit), else unlit. Per scene: the fast pass does not record which draw
+// covers a pixel.
+enum class Family : std::uint8_t { unlit, lit, textured };
+Family family_of(const scene::Scene& s);
+std::string_view family_name(Family f);
+
 struct Verdict {
   std::string profile;
   std::uint32_t width = 0, height = 0;
@@ -72,9 +98,16 @@ struct Verdict {
   std::array<std::uint64_t, kReasonCount> by_reason{};
   // Pixels whose value lies inside the fast pass's single history (SceneOracle::fast_band),
   // not evaluated in full; their width-histogram entry is that history's width (no wider
-  // than the full envelope's).
+  // than the full envelope's), under EnvelopeWidths::full the envelope's.
   std::uint64_t fast_pixels = 0;
   std::array<std::uint64_t, kWidthBuckets> width_histogram{};
+  // Covered pixels: those whose fast-pass history or envelope is not the clear state alone;
+  // tight: those among them whose width (as in the histogram) is at most quantisation + 1 LSB.
+  std::uint64_t covered = 0, tight = 0;
+  double quantisation = 0;  // quantisation_lsb of the profile and colour format, LSB
+  EnvelopeWidths widths = EnvelopeWidths::recorded;
+  Family family = Family::unlit;
+  double tight_share() const { return covered ? double(tight) / double(covered) : 0.0; }  // 0: none covered
   CoverageStats coverage;
   EnvelopeStats envelope;
   std::vector<int> unmodelled_draws;      // textured draws bounded by their texel hull only
@@ -94,7 +127,7 @@ struct JudgeStopped : std::runtime_error {
 // Judges `target` (same size and formats as the scene's framebuffer) against the envelope of
 // `s` under profile `p`. `reference` (optional) decides exact vs permitted.
 Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
-              const PrecisionProfile& p);
+              const PrecisionProfile& p, EnvelopeWidths widths = EnvelopeWidths::recorded);
 
 // Is the target's pixel inside the envelope (colour, depth, and stencil unless skipped)?
 bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y,

@@ -4,6 +4,7 @@
 // judge: judge.cpp, judge_rgba8.cpp, judge_explain.cpp.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <bitset>
 #include <cmath>
@@ -92,13 +93,32 @@ inline int width_bucket_of(double w) {
   return width_bucket_finite(w);
 }
 
+// The same history: the same ends, bit for bit, in every channel and in depth (the clear
+// history's test: a pixel whose history it is counts as background in the tightness statistic,
+// judge.hpp).
+inline bool same_history(const FastPixel& a, const FastPixel& b) {
+  return std::memcmp(a.clo.data(), b.clo.data(), sizeof a.clo) == 0 &&
+         std::memcmp(a.chi.data(), b.chi.data(), sizeof a.chi) == 0 && std::memcmp(&a.zlo, &b.zlo, sizeof a.zlo) == 0 &&
+         std::memcmp(&a.zhi, &b.zhi, sizeof a.zhi) == 0;
+}
+
+// An envelope that is the state `s` alone: its hull is s in colour, depth and stencil.
+inline bool envelope_is(const PixelEnvelope& e, const PixelState& s) {
+  for (std::size_t k = 0; k < 4; ++k)
+    if (e.color[k].lo != s.color[k].lo || e.color[k].hi != s.color[k].hi) return false;
+  return e.depth.lo == s.depth.lo && e.depth.hi == s.depth.hi && e.stencil == s.stencil;
+}
+
 // Explains a violating pixel: its reason, responsible primitive and broken bound (judge_explain.cpp).
 Violation explain(SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, std::int32_t y,
                   const PixelEnvelope& full);
 
 // One pixel judged in full, recorded in the verdict: inside its fast-pass history
 // (`fast_inside`), else inside one the pass left pending (SceneOracle::fast_histories), else
-// inside the envelope evaluate() finds; a violation is explained. Then exact or permitted.
+// inside the envelope evaluate() finds; a violation is explained. Then exact or permitted. Its
+// width bucket is counted, and for a covered pixel (history or envelope not the clear state
+// alone) whether that bucket is tight (at most tight_bucket()); under EnvelopeWidths::full from
+// the envelope, whatever decided the pixel.
 class PixelJudge {
  public:
   PixelJudge(Verdict& v, SceneOracle& o, const image::Framebuffer& target, const image::Framebuffer* reference)
@@ -107,7 +127,11 @@ class PixelJudge {
         target_(target),
         reference_(reference),
         unorm8_(o.scene().framebuffer.color == scene::ColorFormat::rgba8),
-        clear_stencil_(o.clear_state().stencil) {}
+        clear_stencil_(o.clear_state().stencil),
+        clear_history_(o.clear_history()),
+        tight_bucket_(width_bucket_of(v.quantisation + kTightSlackLsb)),
+        clear_tight_(history_bucket(clear_history_) <= tight_bucket_),
+        full_widths_(v.widths == EnvelopeWidths::full) {}
 
   [[gnu::noinline]] void judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside);
   // The generic row: every pixel of row y from its history `row`.
@@ -116,16 +140,39 @@ class PixelJudge {
   Verdict& verdict() { return v_; }
   const image::Framebuffer& target() const { return target_; }
   const image::Framebuffer* reference() const { return reference_; }
+  const FastPixel& clear_history() const { return clear_history_; }
+  // The widest tight bucket: quantisation + kTightSlackLsb (0, 1 or 2 LSB) is a bucket's upper
+  // end, so a width is at most it exactly when its bucket is at most this one.
+  int tight_bucket() const { return tight_bucket_; }
+  bool clear_tight() const { return clear_tight_; }  // the clear history's bucket is tight
 
  private:
+  // The pixel's envelope evaluated (into e_), its width and coverage counted.
+  void count_envelope(std::uint32_t x, std::uint32_t y);
+  // The width bucket of a history's widest colour channel.
+  int history_bucket(const FastPixel& f) const {
+    float w = 0;
+    for (std::size_t k = 0; k < 4; ++k) w = std::max(w, f.chi[k] - f.clo[k]);
+    return width_bucket_of(unorm8_ ? w : w * 255.0);
+  }
+  void count_width(int bucket, bool covered) {
+    ++v_.width_histogram[std::size_t(bucket)];
+    v_.covered += covered;
+    v_.tight += covered && bucket <= tight_bucket_;
+  }
+
   Verdict& v_;
   SceneOracle& o_;
   const image::Framebuffer& target_;
   const image::Framebuffer* reference_;
   const bool unorm8_;
   const std::bitset<256>& clear_stencil_;
-  PixelEnvelope e_;   // scratch of evaluate()
-  FastPixel alt_[2];  // scratch of fast_histories()
+  const FastPixel clear_history_;
+  const int tight_bucket_;
+  const bool clear_tight_;
+  const bool full_widths_;  // EnvelopeWidths::full: every pixel's width from its envelope
+  PixelEnvelope e_;         // scratch of evaluate()
+  FastPixel alt_[2];        // scratch of fast_histories()
 };
 
 // The judge's loop for rgba8 targets with UNORM depth or none and no stencil plane, row y of the

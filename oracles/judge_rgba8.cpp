@@ -1,8 +1,9 @@
 // The judge's loop for the common formats (judge_pixels.hpp, judge_row_rgba8): rgba8 colour,
 // UNORM depth or none, no stencil plane. A followed pixel inside its fast-pass history, and a
 // pixel out of every primitive's reach holding the clear value, is counted here on the stored
-// integers (exact in float) with its class and width bucket, in runs kept in registers; the first
-// other pixel ends a run and goes to PixelJudge::judge, the verdict rule.
+// integers (exact in float) with its class, width bucket and tightness (a pixel whose history is
+// the clear one is not covered), in runs kept in registers; the first other pixel ends a run and
+// goes to PixelJudge::judge, the verdict rule.
 #include <algorithm>
 #include <bit>
 #include <cstring>
@@ -86,7 +87,12 @@ class Rgba8Row {
     const std::uint8_t* tc = tc_;
     const std::uint32_t* tz = tz_;
     const Marker m = marker();
-    std::uint64_t n_exact = 0, packed = 0;
+    // A pixel whose history is the clear one holds a value inside it: with a clear point, that
+    // value, so only the pixels holding it are compared with the clear history.
+    const FastPixel& ch = pj_.clear_history();
+    const bool any_value = !clear_.point;
+    const std::uint32_t clear_rgba = clear_.rgba;
+    std::uint64_t n_exact = 0, packed = 0, n_clear = 0;
     bool other = false;
     std::uint32_t xx = x_start;
     for (; xx < x_end; ++xx) {
@@ -97,11 +103,14 @@ class Rgba8Row {
         break;
       }
       packed += kBucketInc[std::size_t(width)];
+      std::uint32_t rgba;
+      std::memcpy(&rgba, tc + std::size_t(xx) * 4, 4);
+      if (any_value || rgba == clear_rgba) n_clear += same_history(fp, ch);
       n_exact += m.mark<kRef, kRefZ>(xx);
     }
     x = xx;
-    for (std::size_t b = 0; b < 9; ++b) v_.width_histogram[b] += (packed >> (kPackedBits * b)) & kPackedRun;
     const std::uint64_t n_fast = x - x_start;
+    count_widths(packed, n_fast, n_clear);
     v_.fast_pixels += n_fast;
     v_.exact += n_exact;
     v_.permitted += n_fast - n_exact;
@@ -166,6 +175,18 @@ class Rgba8Row {
     }
   };
   Marker marker() const { return {cls_, tc_, rc_, tz_ref_, rz_}; }
+  // A run's width buckets (packed counters) into the verdict, with its covered and tight pixels:
+  // all `n` less the `n_clear` whose history is the clear one (each in the clear's bucket).
+  void count_widths(std::uint64_t packed, std::uint64_t n, std::uint64_t n_clear) {
+    std::uint64_t tight = 0;
+    for (std::size_t b = 0; b < 9; ++b) {
+      const std::uint64_t k = (packed >> (kPackedBits * b)) & kPackedRun;
+      v_.width_histogram[b] += k;
+      tight += int(b) <= pj_.tight_bucket() ? k : 0;
+    }
+    v_.covered += n - n_clear;
+    v_.tight += tight - (pj_.clear_tight() ? n_clear : 0);
+  }
   static const FastPixel& not_followed() {
     static const FastPixel f = [] {
       FastPixel p;

@@ -23,7 +23,7 @@ target_link_libraries(rasterproof_report_html PUBLIC rasterproof_reports PRIVATE
 
 if(BUILD_TESTING AND TARGET rasterproof_case_artifacts AND TARGET rasterproof_pipeline)
   include(GoogleTest)
-  add_executable(reports_tests tests/case_artifacts_test.cpp)
+  add_executable(reports_tests tests/case_artifacts_test.cpp tests/tightness_test.cpp)
   target_link_libraries(reports_tests PRIVATE rasterproof_case_artifacts rasterproof_report_html rasterproof_pipeline
                         ZLIB::ZLIB GTest::gtest_main rasterproof_warnings)
   target_compile_definitions(reports_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "reports/junit.hpp"
+#include "reports/summary.hpp"
 #include "scene/fnv.hpp"
 
 namespace rasterproof::reports {
@@ -241,6 +242,7 @@ void write_case_page(const CasePage& pg, const fs::path& dir) {
   rows.emplace_back("pixels", std::to_string(c.exact) + " exact, " + std::to_string(c.permitted) + " permitted, " +
                                   std::to_string(c.violation) + " violation");
   if (!c.reasons.empty()) rows.emplace_back("reasons", joined(c.reasons));
+  if (!c.family.empty()) rows.emplace_back("envelope", tightness_line(c.covered, c.tight) + " (" + c.family + ")");
   rows.emplace_back("features", joined(c.features));
   rows.emplace_back("time",
                     num(c.seconds) + " s (render " + num(c.render_seconds) + ", judge " + num(c.judge_seconds) + ")");
@@ -342,6 +344,34 @@ std::string feature_table(const std::map<std::string, std::map<std::string, std:
   return h + "</table>\n";
 }
 
+// One family's row of the tightness figure: covered pixels, the tight share and its bar (an
+// SVG of kBarPx, the tight part filled; no inline style, which the page's policy forbids).
+std::string tightness_row(const std::string& family, const nlohmann::json& c) {
+  constexpr int kBarPx = 200;
+  const std::uint64_t covered = c.value("covered_pixels", std::uint64_t{0});
+  const double share = covered ? double(c.value("tight_pixels", std::uint64_t{0})) / double(covered) : 0.0;
+  const int filled = int(share * kBarPx + 0.5);
+  return "<tr data-family=\"" + esc(family) + "\" data-covered=\"" + std::to_string(covered) +
+         "\" data-tight-share=\"" + num(share, 4) + "\"><td>" + esc(family) + "</td><td>" + std::to_string(covered) +
+         "</td><td>" + (covered ? num(100 * share, 1) + "%" : "-") + "</td><td><svg class=\"bar\" width=\"" +
+         std::to_string(kBarPx) + "\" height=\"12\"><rect class=\"bar-all\" width=\"" + std::to_string(kBarPx) +
+         "\" height=\"12\"/><rect class=\"bar-tight\" width=\"" + std::to_string(filled) +
+         "\" height=\"12\"/></svg></td></tr>";
+}
+
+// The envelope's tightness (results' "envelope": reports::Tightness::to_json): in all and per
+// family, the share of covered pixels within 1 LSB of the format's quantisation.
+std::string tightness_figure(const nlohmann::json& e) {
+  if (!e.is_object() || e.value("by_family", nlohmann::json::object()).empty()) return "";
+  std::string h =
+      "<h2>Envelope tightness</h2><p>Covered pixels whose envelope is at most 1 LSB wider than the format's own "
+      "quantisation (docs/oracles.md, Envelope width).</p><table class=\"list tightness\"><tr><th>family</th>"
+      "<th>covered pixels</th><th>tight</th><th></th></tr>";
+  h += tightness_row("all", e);
+  for (const auto& [family, c] : e["by_family"].items()) h += tightness_row(family, c);
+  return h + "</table>\n";
+}
+
 }  // namespace
 
 std::string check_command(const RunResults& r, const std::string& scene_path) {
@@ -399,6 +429,7 @@ void write_run_report(const RunResults& r, const fs::path& dir, const std::vecto
   if (!expected.empty())
     h += "<h2>Expected failures and flakes (" + std::to_string(expected.size()) + ")</h2>" +
          rows_table(expected, "", false);
+  h += tightness_figure(tightness(r.cases).to_json());
   h += feature_table(by_feature);
   h += slowest(all, 10);
   h += write_list_pages(rows, dir, false);
@@ -540,6 +571,7 @@ void write_campaign_report(const nlohmann::json& res, const std::vector<nlohmann
                  {"command", res.value("command", "")}});
   h += counts_cards(counts, cases.size());
   h += campaign_tables(res, page_of_sig);
+  h += tightness_figure(res.value("envelope", nlohmann::json()));
   h += fault_sensitivity(res, cases);
   h += coverage_table(res.value("coverage", nlohmann::json()));
   std::vector<const Row*> all;

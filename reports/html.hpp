@@ -2,7 +2,8 @@
 // fetched from a network. It is written from the results model (reports/results.hpp) and, for
 // each case that has one, the case's folder of images and per-pixel verdicts
 // (reports/case_artifacts.hpp), which must already be in DIR/cases/SLUG/:
-//   index.html       counts per status, regressions first, a per-feature table, the slowest
+//   index.html       counts per status, regressions first, the envelope's tightness per family
+//                    (a table with bars), a per-feature table, the slowest
 //                    cases, for a campaign its throughput, known failures, new signatures with
 //                    their reductions, coverage and (with faults injected) fault sensitivity
 //   cases-N.html     every case, kCasesPerListPage a page, each linked to its page when it has one

@@ -56,6 +56,34 @@ std::string signature(const CaseResult& c) {
   return {};
 }
 
+void Tightness::add(const std::string& family, std::uint64_t covered, std::uint64_t tight) {
+  all.covered += covered, all.tight += tight;
+  Count& f = by_family[family];
+  f.covered += covered, f.tight += tight;
+}
+
+namespace {
+nlohmann::json count_json(const Tightness::Count& c) {
+  return {{"covered_pixels", c.covered},
+          {"tight_pixels", c.tight},
+          {"tight_share", c.covered ? nlohmann::json(c.share()) : nlohmann::json()}};
+}
+}  // namespace
+
+nlohmann::json Tightness::to_json() const {
+  nlohmann::json j = count_json(all), fam = nlohmann::json::object();
+  for (const auto& [name, c] : by_family) fam[name] = count_json(c);
+  j["by_family"] = std::move(fam);
+  return j;
+}
+
+Tightness tightness(const std::vector<CaseResult>& cases) {
+  Tightness t;
+  for (const CaseResult& c : cases)
+    if (!c.family.empty()) t.add(c.family, c.covered, c.tight);
+  return t;
+}
+
 nlohmann::json to_json(const CaseResult& c) {
   nlohmann::json j = {{"name", c.name},
                       {"path", c.path},
@@ -78,6 +106,8 @@ nlohmann::json to_json(const CaseResult& c) {
   if (!c.message.empty()) j["message"] = c.message;
   if (!c.stderr_tail.empty()) j["stderr"] = c.stderr_tail;
   if (c.bad_input) j["bad_input"] = true;
+  if (!c.family.empty())
+    j["envelope"] = {{"family", c.family}, {"covered_pixels", c.covered}, {"tight_pixels", c.tight}};
   nlohmann::json vs = nlohmann::json::array();
   for (const ViolationNote& v : c.violations)
     vs.push_back({{"x", v.x},
@@ -109,6 +139,7 @@ nlohmann::json to_json(const RunResults& r) {
           {"wall_seconds", r.wall_seconds},
           {"counts", std::move(counts)},
           {"regressions", r.regressions()},
+          {"envelope", tightness(r.cases).to_json()},
           {"warnings", r.warnings},
           {"cases", std::move(cases)}};
 }
@@ -138,6 +169,11 @@ CaseResult case_from_json(const nlohmann::json& j) {
   c.features = j.value("features", std::vector<std::string>{});
   c.reasons = j.value("reasons", std::vector<std::string>{});
   c.generate_seconds = j.value("generate_seconds", 0.0);
+  if (const auto e = j.find("envelope"); e != j.end() && e->is_object()) {
+    c.family = e->value("family", "");
+    c.covered = e->value("covered_pixels", std::uint64_t{0});
+    c.tight = e->value("tight_pixels", std::uint64_t{0});
+  }
   for (const auto& v : j.value("violations", nlohmann::json::array()))
     c.violations.push_back({v.value("x", 0), v.value("y", 0), v.value("draw", -1), v.value("primitive", -1),
                             v.value("reason", ""), v.value("bound", "")});

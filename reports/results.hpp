@@ -2,12 +2,14 @@
 // statuses of deqp-runner (Pass, Fail, ExpectedFail, UnexpectedPass, Flake, Skip, Crash,
 // Timeout; docs/gate.md). One model feeds every output: the text summary (reports/summary.cpp),
 // JSON (here: to_json / from_json, so a saved run can be read back) and JUnit (reports/junit.cpp).
+// Tightness sums the envelope's tightness over cases, per feature family.
 //
 // Depends on nothing but the JSON library: the gate (gate/) and later producers fill it in.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,7 +52,26 @@ struct CaseResult {
   std::vector<ViolationNote> violations;  // the first few, in scan order
   std::vector<std::string> reasons;       // every reason among all the violations
   std::vector<std::string> features;
+  // The envelope's tightness (oracles/judge.hpp, docs/oracles.md "Envelope width"): the scene's
+  // family ("unlit", "lit", "textured"; empty: not judged), its covered pixels and the tight ones.
+  std::string family;
+  std::uint64_t covered = 0, tight = 0;
 };
+
+// Covered and tight pixels summed over cases, in all and per family (the cases' `family`).
+struct Tightness {
+  struct Count {
+    std::uint64_t covered = 0, tight = 0;
+    double share() const { return covered ? double(tight) / double(covered) : 0.0; }  // 0: none covered
+  };
+  Count all;
+  std::map<std::string, Count> by_family;
+  void add(const std::string& family, std::uint64_t covered, std::uint64_t tight);
+  // {"covered_pixels", "tight_pixels", "tight_share" (null: none covered), "by_family": {F: the same}}
+  nlohmann::json to_json() const;
+};
+// The judged cases' tightness.
+Tightness tightness(const std::vector<CaseResult>& cases);
 
 struct RunResults {
   std::string command;  // the command line that produced the run

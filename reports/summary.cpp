@@ -31,6 +31,20 @@ void print_case_line(const CaseResult& c, std::ostream& out) {
 
 }  // namespace
 
+void print_tightness(const RunResults& r, std::ostream& out) {
+  const Tightness t = tightness(r.cases);
+  if (t.by_family.empty()) return;
+  out << "== envelope: " << tightness_line(t.all.covered, t.all.tight) << "\n";
+  for (const auto& [family, c] : t.by_family)
+    out << "  " << family << ": " << tightness_line(c.covered, c.tight) << "\n";
+}
+
+std::string tightness_line(std::uint64_t covered, std::uint64_t tight) {
+  if (!covered) return "no covered pixels";
+  return fixed(100.0 * double(tight) / double(covered), 1) + "% of " + std::to_string(covered) +
+         " covered pixels within 1 LSB of the format's quantisation";
+}
+
 void print_summary(const RunResults& r, std::ostream& out, std::size_t slowest) {
   const auto n = r.counts();
   out << "== " << r.cases.size() << " scene(s) of " << r.suite << " on " << r.target_name << " (profile " << r.profile;
@@ -67,6 +81,7 @@ void print_summary(const RunResults& r, std::ostream& out, std::size_t slowest) 
           << fixed(by_time[i]->render_seconds * 1e3, 1) << " ms, judge " << fixed(by_time[i]->judge_seconds * 1e3, 1)
           << " ms)\n";
   }
+  print_tightness(r, out);
   for (const std::string& w : r.warnings) out << "warning: " << w << "\n";
 }
 

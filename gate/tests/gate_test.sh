@@ -58,6 +58,13 @@ check "gate passes on the reference" 0 "Pass: 5" -- \
 expect "JUnit is well-formed" xmllint --noout "$tmp/ref.xml"
 expect "JUnit has one testcase a scene" test "$(xmllint --xpath 'count(//testcase)' "$tmp/ref.xml")" = 5
 expect "JSON has one case a scene" test "$(jq '.cases | length' "$tmp/ref.json")" = 5
+# The envelope's tightness (docs/oracles.md, "Envelope width"): each case's, summed at the top.
+expect "JSON sums the cases' covered pixels" test "$(jq '[.cases[].envelope.covered_pixels] | add' "$tmp/ref.json")" = \
+  "$(jq '.envelope.covered_pixels' "$tmp/ref.json")"
+expect "... and their tight pixels per family" test "$(jq '[.envelope.by_family[].tight_pixels] | add' "$tmp/ref.json")" = \
+  "$(jq '.envelope.tight_pixels' "$tmp/ref.json")"
+expect "... the demos here are unlit, some covered" jq -e '.envelope.by_family | keys == ["unlit"] and
+  .unlit.covered_pixels > 0 and .unlit.tight_share > 0' "$tmp/ref.json"
 expect "the manifest's statement is in the results" \
   test "$(jq -r '.cases[] | select(.name == "a/square") | .tests' "$tmp/ref.json")" = "the split square"
 

@@ -1,0 +1,201 @@
+// The envelope's tightness statistic (judge.hpp Verdict::covered / tight, docs/oracles.md
+// "Envelope width"): hand-worked scenes with a known envelope, in the rgba8 loop and the
+// generic one; both width modes against every pixel's envelope on demo scenes; the family rule;
+// the verdict JSON's fields.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <set>
+
+#include "oracles/judge.hpp"
+#include "oracles/tests/test_scenes.hpp"
+#include "pipeline/render.hpp"
+#include "scene/features.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::oracles {
+namespace {
+
+// An 8 x 8 pixel square (two triangles on integer coordinates: no pixel centre on an edge) of one
+// colour in a 16 x 16 black framebuffer: 64 covered pixels, 192 background. With a stencil
+// plane the judge takes its generic loop, without one the rgba8 loop.
+scene::Scene flat_square(scene::Vec4 color, bool stencil) {
+  scene::Scene s = test::make_scene(16, 16, scene::DepthFormat::none, stencil);
+  scene::test::add_rect(s, 4, 4, 12, 12, color);
+  return s;
+}
+
+TEST(JudgeTightness, QuantisationOfTheFormats) {
+  EXPECT_EQ(quantisation_lsb(spec_profile(), scene::ColorFormat::rgba8), 1);
+  EXPECT_EQ(quantisation_lsb(reference_profile(), scene::ColorFormat::rgba8), 0);
+  EXPECT_EQ(quantisation_lsb(spec_profile(), scene::ColorFormat::rgba32f), 0);
+}
+
+// One exact colour: the reference's envelope is the point it rounds to (width 0), the spec's the
+// two neighbours of 127.5 (width 1) and the constant's interpolation latitude keeps it there:
+// every covered pixel is tight under either profile, in either loop.
+TEST(JudgeTightness, FlatSquareIsTightEverywhere) {
+  for (bool stencil : {false, true}) {
+    const scene::Scene s = flat_square({0.5f, 0.2f, 0.6f, 1}, stencil);
+    const image::Framebuffer fb = pipeline::render(s);
+    for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+      SCOPED_TRACE(p.name + (stencil ? " generic loop" : " rgba8 loop"));
+      const Verdict v = judge(s, fb, &fb, p);
+      EXPECT_EQ(v.violation, 0u);
+      EXPECT_EQ(v.covered, 64u);
+      EXPECT_EQ(v.tight, 64u);
+      EXPECT_EQ(v.tight_share(), 1.0);
+      EXPECT_EQ(v.family, Family::unlit);
+      EXPECT_EQ(v.quantisation, quantisation_lsb(p, scene::ColorFormat::rgba8));
+    }
+  }
+}
+
+// Pixels no primitive may cover, or whose fragment leaves exactly the clear value (a square of
+// the clear colour under the reference profile), are background: none covered.
+TEST(JudgeTightness, BackgroundIsNotCovered) {
+  scene::Scene empty = test::make_scene(8, 8);
+  const Verdict e = judge(empty, pipeline::render(empty), nullptr, spec_profile());
+  EXPECT_EQ(e.covered, 0u);
+  EXPECT_EQ(e.tight_share(), 0.0);
+  EXPECT_TRUE(to_json(e)["envelope"]["tight_share"].is_null());
+  const scene::Scene same = flat_square({0, 0, 0, 1}, false);
+  EXPECT_EQ(judge(same, pipeline::render(same), nullptr, reference_profile()).covered, 0u);
+}
+
+// A black / white pair of texels magnified over 8 pixels, linear filtering: the spec's 4
+// subtexel bits (weights within 1/16) and 1.5 LSB of filter arithmetic make the interior
+// pixels' envelope about 16 LSB wide, far above 1 + 1 LSB. Textured family.
+scene::Scene linear_ramp() {
+  scene::Scene s = test::make_scene(8, 4);
+  auto& d = test::full(s, 0.5f, {1, 1, 1, 1});
+  d.vertices.uv = {{-1, 0.5f}, {3, 0.5f}, {-1, 0.5f}};
+  scene::Texture t;
+  t.width = 2, t.height = 1;
+  scene::TexelData texels;
+  texels.texels = {{0, 0, 0, 1}, {1, 1, 1, 1}};
+  t.source = texels;
+  s.textures["t"] = t;
+  scene::Sampler sm;
+  sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+  sm.mag = sm.min = scene::Filter::linear;
+  s.samplers["s"] = sm;
+  scene::TextureBinding b;
+  b.texture = "t", b.sampler = "s", b.function = scene::TextureFunction::replace;
+  d.texture = b;
+  return s;
+}
+
+TEST(JudgeTightness, LinearFilteringUnderTheSpecIsNotTight) {
+  const scene::Scene s = linear_ramp();
+  const image::Framebuffer fb = pipeline::render(s);
+  const Verdict v = judge(s, fb, &fb, spec_profile());
+  EXPECT_EQ(v.violation, 0u);
+  EXPECT_EQ(v.family, Family::textured);
+  EXPECT_EQ(v.covered, 32u);
+  EXPECT_LT(v.tight, v.covered);
+  EXPECT_GT(v.width_histogram[5] + v.width_histogram[6], 0u);  // 9-16 or 17-64 LSB
+}
+
+TEST(JudgeTightness, FamilyOfALitDraw) {
+  scene::Scene s = flat_square({1, 1, 1, 1}, false);
+  for (scene::Draw& d : s.draws) {
+    scene::Shading sh;
+    sh.model = scene::ShadingModel::gouraud;
+    d.shading = sh;
+    d.vertices.normal.assign(d.vertices.position.size(), {0, 0, 1});
+  }
+  s.lights = {scene::Light{}};
+  EXPECT_EQ(family_of(s), Family::lit);
+  EXPECT_EQ(family_name(Family::lit), "lit");
+  EXPECT_EQ(family_of(linear_ramp()), Family::textured);
+  EXPECT_EQ(family_of(test::make_scene(4, 4)), Family::unlit);
+}
+
+// Every pixel's envelope evaluated here, independently of the judge: covered where it is not
+// the clear state alone, tight where its widest channel is at most quantisation + 1 LSB.
+Verdict by_every_envelope(const scene::Scene& s, const PrecisionProfile& p) {
+  Verdict v;
+  SceneOracle o(s, p);
+  const double tight_max = quantisation_lsb(p, s.framebuffer.color) + kTightSlackLsb;
+  for (std::int32_t y = 0; y < std::int32_t(s.framebuffer.height); ++y)
+    for (std::int32_t x = 0; x < std::int32_t(s.framebuffer.width); ++x) {
+      const PixelEnvelope e = o.evaluate(x, y);
+      const PixelState& c = o.clear_state();
+      bool clear = e.depth.lo == c.depth.lo && e.depth.hi == c.depth.hi && e.stencil == c.stencil;
+      double w = 0;
+      for (std::size_t k = 0; k < 4; ++k) {
+        clear &= e.color[k].lo == c.color[k].lo && e.color[k].hi == c.color[k].hi;
+        w = std::max(w, e.color[k].width() * (s.framebuffer.color == scene::ColorFormat::rgba8 ? 1 : 255));
+      }
+      v.covered += !clear;
+      v.tight += !clear && w <= tight_max;
+    }
+  return v;
+}
+
+// Demo scenes (depth, blending, perspective, lighting, texturing, stencil) on the reference's
+// image: both width modes count the covered pixels every envelope says; the full mode's tight
+// pixels are every envelope's, the recorded mode's (fast-pass histories: narrower) at least as
+// many. On the perspective demo under the spec the two differ (snapping latitude the fast
+// pass's box-centre histories leave out).
+TEST(JudgeTightness, WidthModesAgainstEveryEnvelope) {
+  bool differ = false;
+  for (const char* name : {"pipeline-zbuffer", "pipeline-blend", "pipeline-perspective", "shading-sphere-gouraud",
+                           "texture-magnify-nearest", "pipeline-stencil"}) {
+    scene::LoadResult lr =
+        scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + name + ".json");
+    ASSERT_TRUE(lr.ok()) << name;
+    const scene::Scene& s = *lr.scene;
+    const image::Framebuffer fb = pipeline::render(s);
+    for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+      SCOPED_TRACE(std::string(name) + " " + p.name);
+      const Verdict want = by_every_envelope(s, p);
+      const Verdict full = judge(s, fb, &fb, p, EnvelopeWidths::full);
+      const Verdict rec = judge(s, fb, &fb, p);
+      EXPECT_GT(want.covered, 0u);
+      EXPECT_EQ(full.covered, want.covered);
+      EXPECT_EQ(full.tight, want.tight);
+      EXPECT_EQ(rec.covered, want.covered);
+      EXPECT_GE(rec.tight, full.tight);
+      EXPECT_EQ(full.exact, rec.exact);
+      EXPECT_EQ(full.violation, 0u);
+      EXPECT_EQ(to_json(full)["envelope"]["widths"], "full");
+      differ |= rec.tight != full.tight;
+    }
+  }
+  EXPECT_TRUE(differ);
+}
+
+// family_of follows the scene's features (scene::features: `texture`, `lighting`) on every demo.
+TEST(JudgeTightness, FamilyFollowsTheFeaturesOnEveryDemo) {
+  std::set<Family> seen;
+  for (const auto& f : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos")) {
+    if (f.path().extension() != ".json" || f.path().filename() == "manifest.json") continue;
+    scene::LoadResult lr = scene::load_scene_file(f.path());
+    ASSERT_TRUE(lr.ok()) << f.path();
+    const scene::FeatureSet fs = scene::features(*lr.scene);
+    const Family want = fs.has(scene::Feature::texture)    ? Family::textured
+                        : fs.has(scene::Feature::lighting) ? Family::lit
+                                                           : Family::unlit;
+    EXPECT_EQ(family_of(*lr.scene), want) << f.path();
+    seen.insert(want);
+  }
+  EXPECT_EQ(seen.size(), 3u);
+}
+
+TEST(JudgeTightness, JsonCarriesTheFields) {
+  const scene::Scene s = flat_square({0.5f, 0.2f, 0.6f, 1}, false);
+  const image::Framebuffer fb = pipeline::render(s);
+  const auto j = to_json(judge(s, fb, &fb, spec_profile()))["envelope"];
+  EXPECT_EQ(j["family"], "unlit");
+  EXPECT_EQ(j["covered_pixels"], 64);
+  EXPECT_EQ(j["tight_pixels"], 64);
+  EXPECT_EQ(j["tight_share"], 1.0);
+  EXPECT_EQ(j["quantisation_lsb"], 1.0);
+  EXPECT_EQ(j["tight_max_width_lsb"], 2.0);
+  EXPECT_EQ(j["widths"], "recorded");
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
