@@ -33,6 +33,7 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
     tests/envelope_test.cpp
     tests/faults_kill_test.cpp
     tests/texture_test.cpp
+    tests/view_volume_clip_test.cpp
   )
   target_link_libraries(oracles_tests PRIVATE rasterproof_oracles rasterproof_oracles_exact
                         rasterproof_pipeline GTest::gtest_main rasterproof_warnings)

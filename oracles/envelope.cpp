@@ -60,6 +60,43 @@ void alpha_test(const scene::AlphaTest& at, Iv a, bool unorm8, const Relax& rela
 
 }  // namespace
 
+// Shared-edge pairs (primsrast.adoc §Basic Polygon Rasterization: of two polygons on either side
+// of a common edge with identical end points, exactly one covers a sample on it). A MAY fragment
+// of a stable triangle pairs with an earlier one that leaves the same edge undecided in the
+// opposite direction. The end points are one vertex each (their keys: the same input position
+// in the same viewport), so a device snaps them to one grid point for both, and the two
+// triangles, stable, lie on either side of that edge for every snapping: never both cover the
+// sample. Exactly one does where the shared edge is the only undecided edge of both (the
+// sample is then inside their union); else at most one.
+void SceneOracle::pair_up(const Prim& t, std::uint8_t undecided, std::vector<PixelFragment>& out,
+                          std::vector<EdgeKey>& keys, PixelFragment& f, EdgeKey& k) {
+  for (int e = 0; e < 3; ++e) {
+    if (!(undecided & (1u << e))) continue;
+    k.from[std::size_t(k.edges)] = t.v[std::size_t((e + 1) % 3)].key;
+    k.to[std::size_t(k.edges)] = t.v[std::size_t((e + 2) % 3)].key;
+    ++k.edges;
+  }
+  k.pairable = k.edges > 0;
+  for (std::size_t j = 0; j < out.size() && k.pairable; ++j) {
+    const EdgeKey& o = keys[j];
+    if (!o.pairable || out[j].pair >= 0) continue;
+    bool shared = false;
+    for (int a = 0; a < o.edges && !shared; ++a)
+      for (int b = 0; b < k.edges && !shared; ++b)
+        shared = o.from[std::size_t(a)] == k.to[std::size_t(b)] && o.to[std::size_t(a)] == k.from[std::size_t(b)];
+    if (!shared) continue;
+    // Pair ids are local to the pixel: count them here.
+    int local = 0;
+    for (const auto& x : out) local = std::max(local, x.pair + 1);
+    if (local >= 32) return;
+    out[j].pair = local, out[j].role = 0;
+    f.pair = local, f.role = 1;
+    out[j].at_most_one = f.at_most_one = o.edges > 1 || k.edges > 1;
+    ++envelope_stats.pairs;
+    k.pairable = false;
+  }
+}
+
 void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, std::vector<PixelFragment>& out) {
   out.clear();
   if (x < 0 || y < 0 || x >= std::int32_t(s_.framebuffer.width) || y >= std::int32_t(s_.framebuffer.height)) return;
@@ -83,7 +120,7 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, 
       // Outside the surely-inside rectangle (viewport bounds the device may round, scissor) a
       // device may drop the sample whatever the edges say: never MUST, and never one of a
       // shared-edge pair (both sides may lose it; seed huge-188: fractional viewport edge).
-      if (t.kind == PrimKind::triangle && !g.rect_must.contains(x, y) && v.cover != Cover::must_not)
+      if (t.kind == PrimKind::triangle && !t.must_box.contains(x, y) && v.cover != Cover::must_not)
         v.cover = Cover::may, capped = true;
     }
     if (relaxed) {
@@ -95,25 +132,10 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, 
     PixelFragment f;
     f.prim = i;
     f.cover = v.cover;
-    EdgeKey k{0, 0, false};
-    if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild && !t.cap_may &&
-        std::popcount(unsigned(v.undecided_edges)) == 1) {
-      const int e = std::countr_zero(unsigned(v.undecided_edges));
-      k = {t.v[(e + 1) % 3].key, t.v[(e + 2) % 3].key, true};
-      for (std::size_t j = 0; j < out.size(); ++j) {
-        if (keys[j].pairable && out[j].pair < 0 && keys[j].from == k.to && keys[j].to == k.from) {
-          // Pair ids are local to the pixel: count them here.
-          int local = 0;
-          for (const auto& o : out) local = std::max(local, o.pair + 1);
-          if (local >= 32) break;
-          out[j].pair = local, out[j].role = 0;
-          f.pair = local, f.role = 1;
-          ++envelope_stats.pairs;
-          k.pairable = false;
-          break;
-        }
-      }
-    }
+    EdgeKey k{};
+    k.pairable = false;
+    if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild && !t.cap_may)
+      pair_up(t, v.undecided_edges, out, keys, f, k);
     out.push_back(f);
     keys.push_back(k);
   }
@@ -155,7 +177,8 @@ Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v
   const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
   const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   const double err =
-      p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) + p_.attribute_abs_error;
+      p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) + p_.attribute_abs_error +
+      g * su.wratio * t.clip_shift;
   f = widen(f, err);
   if (t.polygon) f = hull(f, widen(poly, err));
   return f;
@@ -500,7 +523,7 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       const Iv c0 = t.v[0].color[k];
       Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
-      const double err = su.color_err0[k] + su.color_err_pos[k] * pos;
+      const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
       f = widen(f, err);
       if (t.polygon) f = hull(f, widen(t.poly_color[k], err));
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
@@ -537,7 +560,7 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
     const double g = su.depth_g;
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-    double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos);
+    double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos) + g * t.clip_shift;
     if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
       err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
     else

@@ -67,6 +67,11 @@ struct PixelFragment {
   Cover cover = Cover::must;
   int pair = -1;          // pair id at this pixel, or -1
   std::uint8_t role = 0;  // 0: first of its pair, 1: second
+  // The pair's rule: exactly one of the two covers the sample (the shared edge is the only
+  // edge either leaves undecided, so the sample is inside the pair's union for every snapping),
+  // or at most one (another edge is undecided too: the sample may lie outside both; the two
+  // lie on either side of their common edge for every snapping of its shared vertices).
+  bool at_most_one = false;
 };
 
 // What to relax when explaining a violation (judge_explain.cpp): each relaxation admits more.
@@ -227,6 +232,7 @@ class SceneOracle {
   struct PrimSetup {
     BaryBox box;
     std::array<double, 4> color_err0{}, color_err_pos{};  // err = err0 + err_pos (|x|+|y|)
+    std::array<double, 4> color_g{};  // |grad colour|_1 per pixel (times wratio): Prim::clip_shift's factor
     double depth_g = 0;                                   // depth's gradient term
     double grad[3] = {}, wratio = 1;                      // |grad b_k|_1, max/min 1/w
     double wgrad = 0;                    // sum_k |1/w_k - 1/w_0| |grad b_k|_1 / min 1/w (perspective; 0 otherwise)
@@ -292,11 +298,15 @@ class SceneOracle {
   std::int32_t memo_w_x_ = 0, memo_w_y_ = 0;
   std::array<Iv, 3> memo_w_;
   std::vector<PixelFragment> frags_;
-  struct EdgeKey {
-    std::uint64_t from, to;
-    bool pairable;
+  struct EdgeKey {  // a fragment's undecided edges (from, to: the end points' keys)
+    std::array<std::uint64_t, 3> from{}, to{};
+    int edges = 0;  // how many
+    bool pairable;  // a candidate for a pair not yet taken
   };
   std::vector<EdgeKey> keys_;
+  // Marks f (with k, its undecided edges) and an earlier fragment of `out` as a shared-edge pair.
+  void pair_up(const Prim& t, std::uint8_t undecided, std::vector<PixelFragment>& out, std::vector<EdgeKey>& keys,
+               PixelFragment& f, EdgeKey& k);
   const scene::Scene& s_;
   PrecisionProfile p_;
   std::vector<Prim> prims_;

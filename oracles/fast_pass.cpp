@@ -622,6 +622,7 @@ class SceneOracle::BandVisit {
         i_(i),
         t_(o.prims_[std::size_t(i)]),
         g_(o.geo_[std::size_t(t_.draw)]),
+        sure_(t_.kind == PrimKind::triangle ? t_.must_box : g_.rect_must),
         fs_(o.fast_[std::size_t(i)]),
         ef_(o.edges_[std::size_t(i)]),
         out_(out),
@@ -714,8 +715,8 @@ class SceneOracle::BandVisit {
   // one budget). Pixels a primitive outside the fast class may cover go to evaluate().
   void visit(const PixelBox& b, Cover block, unsigned edges) {
     if (block == Cover::must_not) return;
-    if (fast_ && fs_.block && block == Cover::must && g_.rect_must.contains(b.x0, b.y0) &&
-        g_.rect_must.contains(b.x1 - 1, b.y1 - 1)) {
+    if (fast_ && fs_.block && block == Cover::must && sure_.contains(b.x0, b.y0) &&
+        sure_.contains(b.x1 - 1, b.y1 - 1)) {
       run_block(b, true, 0);
       return;
     }
@@ -749,7 +750,7 @@ class SceneOracle::BandVisit {
   // The fragment at one pixel with its verdict c: kept pending, applied, or the pixel left to
   // evaluate(). True: a MUST pixel for fast_block (the caller's to run).
   bool visit_pixel(FastPixel& px, std::int32_t x, std::int32_t y, Cover c) {
-    const bool sure = g_.rect_must.contains(x, y);
+    const bool sure = sure_.contains(x, y);
     if (!px.single) {
       // A second MAY fragment after the pending one stays pending too (FastPixel::may_next); a
       // MUST one takes the pending ones in one chosen way and the pass goes on (resolve_pending);
@@ -779,6 +780,7 @@ class SceneOracle::BandVisit {
   const int i_;
   const Prim& t_;
   const DrawGeometry& g_;
+  const PixelBox& sure_;  // where a MUST may stand: the triangle's must_box, else the draw's rect_must
   const FastSetup& fs_;
   const EdgeFilter& ef_;
   std::vector<FastPixel>& out_;

@@ -118,8 +118,14 @@ struct Prim {
   // Edge k (from v[k+1] to v[k+2]): subpixels per axis its line may move where a device cuts it
   // at the viewport's border and snaps the cut (PrecisionProfile::border_clip_snap); samples
   // within that of the edge are undecided.
-  std::array<std::uint8_t, 3> edge_slack{};
+  // It also carries the error of a device's float clipping at the view volume's x / y planes
+  // (primitive_setup.cpp, DrawSetup::view_volume_clip_slack).
+  std::array<std::uint16_t, 3> edge_slack{};
   bool polygon = false;
+  // Pixels a device's vertex, clipped in float at the view volume, may lie off ours
+  // (DrawSetup::view_volume_clip): interpolation from it shifts by the attributes' gradient times
+  // this (envelope.cpp adds it to each budget).
+  double clip_shift = 0;
   Iv poly_z;
   std::array<Iv, 4> poly_color;
   std::uint8_t faces = 1;        // bit 0: may be front-facing, bit 1: may be back-facing
@@ -138,7 +144,8 @@ struct Prim {
   // viewport for sure, away from an end that a device may clip; empty: never MUST).
   double extent = 1;
   double requested = 1;
-  PixelBox must_box;
+  PixelBox must_box;  // triangles: the draw's rect_must, less a border band where a device's float
+                      // clipping at the view volume may put its border edge inside the viewport
   double line_slack = 0;         // pixels: how far a device's clipped end may lie off our line
   bool line_exact_ends = false;  // lines: no z / w cut, ends as a device computes them (+ slack)
   Extra poly_extra{};            // polygon pieces: the hull of the extra slots (last, as extra)

@@ -268,7 +268,7 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   centre_range(f.vx0, f.vx1, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
   centre_range(f.vy0, f.vy1, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
   f.base = fb.meet(scissor);
-  f.lambda_err = p.name == "reference" ? kClipLambdaErrorReference : kClipLambdaErrorSpec;
+  f.lambda_err = p.clip_weight_error;
   return f;
 }
 
@@ -421,6 +421,8 @@ class DrawSetup {
   void fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
                      const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp);
   void border_slack(Prim& t) const;
+  double view_volume_clip_slack(const Assembled& a, const ClipError& ce, int n) const;
+  void view_volume_clip(Prim& t) const;
   double zmax_unclipped(const Assembled& a) const;
 
   const scene::Scene& s_;
@@ -444,6 +446,8 @@ class DrawSetup {
   std::array<std::array<double, 4>, 3> P_{};
   std::array<VertexIn, exact::kMaxClipVertices> pin_;
   std::array<ScreenVertex, exact::kMaxClipVertices> sv_;
+  // The current polygon's view_volume_clip_slack (subpixels an axis; 0 where not modelled).
+  double clip_slack_ = 0;
 };
 
 DrawGeometry DrawSetup::build() {
@@ -602,8 +606,8 @@ void DrawSetup::point_must(Prim& l, const std::array<VertexIn, 2>& ends) const {
 // there moves an end by the device's own t); an end possibly outside an x / y plane: a device may
 // clip there (no guard band, docs/lavapipe-numerics.md §1), so MUST keeps width/2 + 2 pixels
 // inside the viewport, where the clipped segment's ends are out of reach, and allows for its
-// clipped end's float error off our line: 2^-18 of the clip magnitudes (a few float operations of
-// 2^-24 each, 16x over) through the division by w >= w_min and the viewport scale, in pixels.
+// clipped end's float error off our line: 64 float_op_error of the clip magnitudes (a few
+// operations, 16x over) through the division by w >= w_min and the viewport scale, in pixels.
 void DrawSetup::line_must(Prim& l, const Assembled& a) const {
   const auto& q0 = vin_[a.v[0]].pos;
   const auto& q1 = vin_[a.v[1]].pos;
@@ -618,7 +622,9 @@ void DrawSetup::line_must(Prim& l, const Assembled& a) const {
   const double m1 = q1[0].mag() + q1[1].mag() + q1[3].mag();
   const double wmin = std::min(q0[3].lo, q1[3].lo);
   const ViewportIv& vpi = f_.vpi;
-  l.line_slack = 0x1p-18 * (m0 + m1) / wmin * (vpi.sx.mag() + vpi.sy.mag()) + 0x1p-18 * (vpi.ox.mag() + vpi.oy.mag());
+  // 64 operations' error, at least binary32's (the reference rounds its clipped ends to float).
+  const double e = 64 * std::max(p_.float_op_error, 0x1p-24);
+  l.line_slack = e * (m0 + m1) / wmin * (vpi.sx.mag() + vpi.sy.mag()) + e * (vpi.ox.mag() + vpi.oy.mag());
   if (!(l.line_slack < 1.0 / 16)) l.must_box = PixelBox{}, l.line_slack = 0, l.line_exact_ends = false;
 }
 
@@ -693,6 +699,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   if (fc.degenerate && fill_) return;
   if (fc.live == 0) return;
   if (!fill_) return polygon_mode_prims(pi, a, pass, n, fc, poly_inside && pass == 0 && !ambiguous_z);
+  clip_slack_ = p_.border_clip_snap ? view_volume_clip_slack(a, ce, n) : 0;
   fan_triangles(pi, a, n, fc, ambiguous_z, cp);
 }
 
@@ -855,6 +862,7 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
       if (mn == 0 && mx == 0) continue;
       Prim t = make_triangle({f0, f1, f2}, p_.subpixel_bits);
       t.draw = di_, t.prim = pi, t.piece = piece++;
+      t.must_box = g_.rect_must;
       if (p_.border_clip_snap) border_slack(t);
       t.src = a.v, t.provoking = a.provoking;
       t.faces = fc.live;
@@ -874,6 +882,7 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
           for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv_[i].color[c]);
         }
       }
+      if (clip_slack_ > 0) view_volume_clip(t);
       g_.prims.push_back(t);
     }
 }
@@ -891,6 +900,75 @@ void DrawSetup::border_slack(Prim& t) const {
   for (int k = 0; k < 3; ++k)
     if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
       t.edge_slack[std::size_t(k)] = slack;
+}
+
+// A device may clip a filled polygon at the view volume's own x / y planes, or at any band of its
+// own, and compute the new vertex in float as a + t (b - a) from either end
+// (vertexpostproc.adoc §Primitive Clipping; each operation within about 1 part in 10^5,
+// fundamentals.adoc §Floating-Point Computation): from a vertex far outside, the cancellation
+// moves the new vertex by up to e_k = kViewVolumeClipOps float_op_error sum_j |P_j[k]| + input_k
+// in clip coordinate k: t = d_o / (d_o - d_n) errs by four operations' error relative, and
+// t (n - o), its operands and the sum by one each, on terms below |o| + |n| (|t| <= 1; the
+// same for (1 - t) o + t n); input_k: the inputs' own error (ClipError). Seen in the window, a vertex on the
+// plane |x| = G w' moves by sx (e_x + G e_w) / w'; the edge from it to a vertex inside the view
+// volume then lies within sx (e_x + 2 e_w) / w' of ours where it crosses the viewport (for G = 1
+// at the crossing itself; for a wider band the displacement shrinks with the distance by more
+// than G grows), and so does the device's edge along the viewport's border. w' >= the least w
+// of the polygon's vertices with w > 0 (the cut lies between two of them). In subpixels, the
+// larger axis's; 0 where no vertex may lie outside an x / y plane of the view volume.
+double DrawSetup::view_volume_clip_slack(const Assembled& a, const ClipError& ce, int n) const {
+  const double S = f_.subpixels;
+  bool outside = false;  // some vertex may lie beyond an x / y plane (on it: t is 0 or 1 exactly)
+  for (int j = 0; j < 3 && !outside; ++j) {
+    const auto& q = vin_[a.v[std::size_t(j)]].pos;
+    outside = q[0].hi > q[3].lo || -q[0].lo > q[3].lo || q[1].hi > q[3].lo || -q[1].lo > q[3].lo;
+  }
+  if (!outside) return 0;
+  double wmin = INFINITY;
+  for (int j = 0; j < 3; ++j)
+    if (P_[j][3] > 0) wmin = std::min(wmin, P_[j][3]);
+  for (int i = 0; i < n; ++i) wmin = std::min(wmin, 1 / sv_[std::size_t(i)].inv_w.hi);
+  double e[4];
+  for (int k = 0; k < 4; ++k) {
+    double mag = 0;
+    for (int j = 0; j < 3; ++j) mag += std::abs(P_[j][k]);
+    e[k] = kViewVolumeClipOps * p_.float_op_error * mag + ce.input[k];
+  }
+  const double dx = f_.vpi.sx.mag() * (e[0] + 2 * e[3]) / wmin, dy = f_.vpi.sy.mag() * (e[1] + 2 * e[3]) / wmin;
+  const double slack = std::max(dx, dy) * S * (1 + 0x1p-20);
+  return std::isfinite(slack) ? slack : INFINITY;
+}
+
+// A piece of a polygon a device may clip at the view volume in float (clip_slack_, subpixels):
+// - its edges with an end that may lie outside the viewport move by the slack on top of
+//   border_slack's snapping, whose allowance exceeds the snapping offset itself (below 1/2
+//   subpixel rounding to nearest, 1 either way) by 1/2 subpixel: a slack below that is inside it;
+// - the device's edge along the viewport's border may lie inside it by the slack and the snapping
+//   (2 subpixels): centres that near the border are never MUST;
+// - the device interpolates from its moved vertex: the attributes' gradient times the slack
+//   (Prim::clip_shift) joins their budgets;
+// - beyond kMaxEdgeSlackSubpixels the piece is wild (MAY everywhere).
+void DrawSetup::view_volume_clip(Prim& t) const {
+  const double S = f_.subpixels;
+  if (!(clip_slack_ + 2 < kMaxEdgeSlackSubpixels)) {
+    t.wild = true, t.cap_may = true, t.stable = false;
+    return;
+  }
+  if (clip_slack_ >= 0.5) {
+    const auto slack = std::uint16_t(std::ceil(clip_slack_));
+    const auto outside = [&](const ScreenVertex& v) {
+      return double(v.xlo) <= f_.vx0 * S || double(v.xhi) >= f_.vx1 * S || double(v.ylo) <= f_.vy0 * S ||
+             double(v.yhi) >= f_.vy1 * S;
+    };
+    for (int k = 0; k < 3; ++k)
+      if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
+        t.edge_slack[std::size_t(k)] = std::uint16_t(t.edge_slack[std::size_t(k)] + slack);
+  }
+  const double d = (clip_slack_ + 2) / S * (1 + 0x1p-20);  // pixels
+  const PixelBox inner{clamp_px(std::ceil(f_.vx0 + d - 0.5)), clamp_px(std::ceil(f_.vy0 + d - 0.5)),
+                       clamp_px(std::floor(f_.vx1 - d - 0.5) + 1), clamp_px(std::floor(f_.vy1 - d - 0.5) + 1)};
+  t.must_box = t.must_box.meet(inner);
+  t.clip_shift = clip_slack_ / S;
 }
 
 // The largest |z_f| any device's polygon may have: with the near and far planes on, its vertices

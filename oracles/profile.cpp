@@ -9,6 +9,14 @@ PrecisionProfile spec_profile(int bits) {
   return p;
 }
 
+PrecisionProfile with_binary32(PrecisionProfile p) {
+  p.float_op_error = 0x1p-24;
+  p.window_rel_error = 0x1p-21;
+  p.clip_weight_error = 0x1p-19;
+  p.name += "+binary32";
+  return p;
+}
+
 PrecisionProfile reference_profile(int bits) {
   PrecisionProfile p;
   p.name = "reference";
@@ -33,8 +41,10 @@ PrecisionProfile reference_profile(int bits) {
   // The oracle evaluates the reference's own expressions (x / w * scale + offset) in outward-
   // rounded intervals, which enclose both the exact value and the reference's double result:
   // no further error.
+  p.float_op_error = 0x1p-53;
   p.window_rel_error = 0;
   p.window_abs_error = 0;
+  p.clip_weight_error = 0x1p-45;  // the reference clips in double
   p.transform_rel_error = 0x1p-48;  // plus the final rounding of clip positions to float
   p.attribute_ulps = 0x1p-24;       // i.e. 2^-48 relative: double arithmetic
   p.attribute_abs_error = 0x1p-60;
@@ -57,6 +67,10 @@ PrecisionProfile reference_profile(int bits) {
 bool profile_by_name(const std::string& name, int bits, PrecisionProfile& out) {
   if (name == "spec") {
     out = spec_profile(bits);
+    return true;
+  }
+  if (name == "spec+binary32") {
+    out = with_binary32(spec_profile(bits));
     return true;
   }
   if (name == "reference") {

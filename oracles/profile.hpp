@@ -85,11 +85,19 @@ struct PrecisionProfile {
   NonStrictLines nonstrict_lines = NonStrictLines::parallelogram_or_bresenham;
   double line_width_granularity = 1;
   double point_size_granularity = 1;
+  // Relative error (unitless) of one floating-point operation of the fixed-function stages
+  // (viewport transform, perspective division, clipping): fundamentals.adoc §Floating-Point
+  // Computation, "accurate to about 1 part in 10^5" (the spec profile). The tightening
+  // `binary32` (with_binary32): 2^-24, IEEE binary32 rounding, which the Vulkan targets assume.
+  // The two bounds below derive from it (docs/tolerances.md).
+  double float_op_error = 1e-5;
   // Relative error (unitless) of the viewport transform and perspective division, applied to
-  // the magnitude of the terms: fundamentals.adoc §Floating-Point Computation ("1 part in 10^5"
-  // would be far looser; we use float32 arithmetic's few ULP, docs/tolerances.md).
-  double window_rel_error = 0x1p-21;
+  // the magnitude of the terms: 8 float_op_error (three operations, rounded up).
+  double window_rel_error = 8e-5;
   double window_abs_error = 0x1p-30;  // pixels
+  // Relative error (unitless) of a clipped vertex's weights and position as a device computes
+  // them (t = d0 / (d0 - d1), then a + t (b - a), a few operations): 32 float_op_error.
+  double clip_weight_error = 32e-5;
   // Relative error of an object-space transform (per |M| |p| term), unitless.
   double transform_rel_error = 0x1p-20;
   // Attribute interpolation (NOT FOUND in the spec, docs/spec-rules.md §3): error budget in ULP of
@@ -133,9 +141,13 @@ struct PrecisionProfile {
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.
 PrecisionProfile spec_profile(int subpixel_bits = 8);
+// The tightening `binary32`: the fixed-function arithmetic rounds as IEEE binary32 (float_op_error
+// 2^-24, window_rel_error 2^-21, clip_weight_error 2^-19), a profile choice beyond the spec's
+// "about 1 part in 10^5"; the name gains "+binary32" (`--profile spec+binary32`).
+PrecisionProfile with_binary32(PrecisionProfile p);
 // The reference pipeline's profile (pipeline/, RenderOptions defaults).
 PrecisionProfile reference_profile(int subpixel_bits = 8);
-// By name: "spec" or "reference"; false when unknown.
+// By name: "spec", "spec+binary32" or "reference"; false when unknown.
 bool profile_by_name(const std::string& name, int subpixel_bits, PrecisionProfile& out);
 
 }  // namespace rasterproof::oracles

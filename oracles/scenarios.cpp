@@ -28,7 +28,8 @@ void coverage_branches(const PixelFragment& f, const Relax& relax, const Scenari
     if (sc.decided & bit) {
       const bool first_took = sc.value & bit;
       const bool covers = f.role == 0 ? first_took : !first_took;
-      can_cover = covers, can_skip = !covers;
+      // At most one: the second may also leave the sample the first left.
+      can_cover = covers, can_skip = !covers || (f.at_most_one && f.role == 1 && !first_took);
     }
   }
 }

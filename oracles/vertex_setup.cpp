@@ -166,7 +166,9 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   out.inv_w = Iv(1) / W;
   out.color = in.color;
   out.extra = in.extra;
+  // The same input position is the same window position only through the same viewport.
   out.key = in.key;
+  for (const Iv* c : {&vp.sx, &vp.sy, &vp.sz, &vp.ox, &vp.oy, &vp.oz}) out.key = mix(out.key, bits_of(c->lo));
   bool dx = false, dy = false;
   const double g = in.guard_vertex ? std::ldexp(kGuardVertexSnapSubpixels, -p.subpixel_bits) : 0;
   if (!snap_coord(cx - Iv(ex + g), cx + Iv(ex + g), p, out.xlo, out.xhi, dx, rounding)) return false;

@@ -30,10 +30,6 @@ inline constexpr double kMaxWindowSubpixels = 0x1p50;  // beyond: the primitive 
 // any w threshold of its own (the reference pipeline keeps w >= FLT_MIN, the exact clipper here
 // 2^-60): it is `wild` (MAY everywhere). A ratio, dimensionless.
 inline constexpr double kIndeterminateClipW = 0x1p-20;
-// Relative error (unitless) of the barycentric weight of a clipped vertex as a device computes
-// it in float (t = d0 / (d0 - d1), a few float ops), spec profile; docs/tolerances.md.
-inline constexpr double kClipLambdaErrorSpec = 0x1p-19;
-inline constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference clips in double
 // A vertex that clipping creates on the guard band (or the w plane) is the device's own choice
 // of a point on the edge's line: a device clipping at a wider band (the reference: 2^19 px at 8
 // bits) puts it farther along the same ray from the edge's inside end and snaps it there, which
@@ -45,6 +41,11 @@ inline constexpr double kClipLambdaErrorReference = 0x1p-45;  // the reference c
 // band is at least ours (64 w); a device clipping at the viewport's own planes turns the edge
 // more (docs/tolerances.md, known looseness).
 inline constexpr double kGuardVertexSnapSubpixels = 0.5;
+// A device's float clipping at the view volume (DrawSetup::view_volume_clip): the most an edge
+// may move, subpixels an axis; beyond, the piece is wild (MAY everywhere).
+inline constexpr double kMaxEdgeSlackSubpixels = 4096;
+// The operations' error a device's clipped vertex carries, in float_op_error of the terms.
+inline constexpr double kViewVolumeClipOps = 8;
 
 inline std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);

@@ -185,7 +185,8 @@ std::string describe_json(const std::string& name, const oracles::PrecisionProfi
                   {"depth_bias_exact", p.depth_bias_exact},
                   {"depth_bias_slope_exact", p.depth_bias_slope_exact},
                   {"depth_clamps_out_of_range", p.depth_clamps_out_of_range},
-                  {"attribute_rounds_to_float", p.attribute_rounds_to_float}};
+                  {"attribute_rounds_to_float", p.attribute_rounds_to_float},
+                  {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"}};
   nlohmann::json f = nlohmann::json::array();
   for (scene::Feature x : features.list()) f.push_back(std::string(scene::to_string(x)));
   j["features"] = f;
@@ -213,6 +214,7 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
     if (bits < 1 || bits > 16) throw std::runtime_error("/profile/subpixel_bits: expected 1..16");
     oracles::PrecisionProfile p = oracles::spec_profile(bits);
     p.name = out.name;
+    bool binary32 = false;
     for (auto it = prof.begin(); it != prof.end(); ++it) {
       const std::string& k = it.key();
       const nlohmann::json& v = it.value();
@@ -249,8 +251,15 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
         p.depth_clamps_out_of_range = v.get<bool>();
       else if (k == "attribute_rounds_to_float")
         p.attribute_rounds_to_float = v.get<bool>();
+      else if (k == "arithmetic")  // the fixed-function arithmetic: the spec's bound, or binary32
+        pick(binary32, {{"spec", false}, {"binary32", true}});
       else
         throw std::runtime_error("/profile/" + k + ": unknown key");
+    }
+    if (binary32) {
+      const std::string name = p.name;
+      p = oracles::with_binary32(p);
+      p.name = name;
     }
     out.profile = p;
     out.features = scene::FeatureSet{};

@@ -273,8 +273,10 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   info.lavapipe = drv.driverID == VK_DRIVER_ID_MESA_LLVMPIPE || lower(info.name).find("llvmpipe") != std::string::npos;
   const VkPhysicalDeviceLimits& l = p.limits;
   // The profile: the spec's promises for the device's subPixelPrecisionBits; the device reports
-  // nothing that tightens the rest (no depthBiasExact, no rounding mode, no tie rule).
-  info.profile = oracles::spec_profile(int(l.subPixelPrecisionBits));
+  // nothing that tightens the rest (no depthBiasExact, no rounding mode, no tie rule). One named
+  // tightening: its fixed-function arithmetic rounds as binary32 (oracles::with_binary32, where
+  // the spec says only "about 1 part in 10^5"; `--profile spec` judges without it).
+  info.profile = oracles::with_binary32(oracles::spec_profile(int(l.subPixelPrecisionBits)));
   info.profile.name = "vulkan:" + info.name;
   info.profile.provoking_first = true;
   // The device's pointClippingBehavior (Vulkan 1.1) decides what happens to points outside the

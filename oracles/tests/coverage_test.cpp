@@ -35,10 +35,16 @@ TEST(Snapping, VertexExactlyOnASnappingBoundary) {
   const auto ref = snapped_x(s, reference_profile(), 10);
   EXPECT_EQ(ref.first, 2688);
   EXPECT_EQ(ref.second, 2688);
-  const auto spec = snapped_x(s, spec_profile(), 10);
-  EXPECT_LE(spec.first, 2688);
-  EXPECT_GE(spec.second, 2689);
-  EXPECT_LE(spec.second - spec.first, 2);
+  for (const PrecisionProfile& p : {spec_profile(), with_binary32(spec_profile())}) {
+    const auto spec = snapped_x(s, p, 10);
+    EXPECT_LE(spec.first, 2688) << p.name;
+    EXPECT_GE(spec.second, 2689) << p.name;
+  }
+  // Binary32 arithmetic errs by far less than a subpixel here: the two neighbours and at most one
+  // more. The spec's 1 part in 10^5 per operation (8e-5 of the terms, 1.3 subpixels at x = 10.5
+  // of a 64-pixel viewport) admits more.
+  const auto b32 = snapped_x(s, with_binary32(spec_profile()), 10);
+  EXPECT_LE(b32.second - b32.first, 2);
 }
 
 // docs/lavapipe-numerics.md §2: a left edge at 10.5 + 1/1024 (= 2688.25 / 256) snaps to 10.5 under
@@ -180,8 +186,10 @@ scene::Scene line_scene(double x0, double y0, double x1, double y1, float width 
 }
 
 // A device reporting strictLines with lavapipe's lineWidthGranularity (1/128).
+// A strictLines device with binary32 arithmetic (the spec's 1 part in 10^5 would let a clipped
+// end move by more than the MUST's margin).
 PrecisionProfile strict_profile() {
-  PrecisionProfile p = spec_profile();
+  PrecisionProfile p = with_binary32(spec_profile());
   p.strict_lines = true;
   p.line_width_granularity = 1.0 / 128;
   return p;

@@ -269,7 +269,9 @@ std::map<Fault, Kill> kills() {
                                  full(s, 0.5f, {0, 1, 0, 1}).state.depth = d;
                                  return s;
                                },
-                               "spec",
+                               // 64 LSB of d24 is below the spec's own 1 part in 10^5 of z_f
+                               // (8e-5: 1342 LSB), not below binary32's.
+                               "spec+binary32",
                                {Reason::wrong_depth_winner},
                                {0, 1}};
   m[Fault::stencil_wrap_as_clamp] = {[] {
