@@ -9,6 +9,7 @@
 
 #include "fuzz/generators/scene_gen.hpp"
 #include "fuzz/generators/state_space.hpp"
+#include "scene/features.hpp"
 
 namespace rasterproof::fuzz {
 
@@ -361,7 +362,9 @@ std::vector<Draw> mesh_draws(Ctx& c, const Viewport& vp) {
   std::vector<Draw> out;
   const double W = c.s.framebuffer.width, H = c.s.framebuffer.height;
   const int nd = in(1, c.o.max_draws + 1);
-  auto grid = [](double v) { return std::round(v * 256) / 256; };
+  // shared_edges: every vertex on a pixel centre, so edges between them run through samples.
+  const bool centres = c.dist == Distribution::shared_edges;
+  auto grid = [centres](double v) { return centres ? std::floor(v) + 0.5 : std::round(v * 256) / 256; };
   for (int i = 0; i < nd; ++i) {
     const int kind = in(0, 3);
     const double z = double(in(0, 65)) / 64.0, w = *rc::gen::element(1.0, 2.0, 0.5);
@@ -421,6 +424,29 @@ std::vector<Draw> mesh_draws(Ctx& c, const Viewport& vp) {
     }
   }
   return out;
+}
+
+// shared_edges: each draw adds a constant colour (blend one + one, cull none, no depth, stencil or
+// alpha test, all channels written) over a black clear, so a pixel's value counts the covers of
+// its sample: a mesh's shared edge covered by both triangles (or neither) is a value no single
+// cover gives (primsrast.adoc §Basic Polygon Rasterization: exactly one of the two).
+void count_covers(Scene& s) {
+  s.framebuffer.clear.color = {0, 0, 0, 0};
+  for (Draw& d : s.draws) {
+    Blend b;
+    b.color = b.alpha = BlendEquation{BlendFactor::one, BlendFactor::one, BlendOp::add};
+    d.state.blend = b;
+    d.state.cull = CullMode::none;
+    d.state.depth.reset();
+    d.state.stencil.reset();
+    d.state.alpha_test.reset();
+    d.state.write_mask = ColorWriteMask{};
+    d.state.polygon_mode = PolygonMode::fill;
+    d.vertices.color.assign(d.vertices.position.size(), Vec4{0.125f, 0.25f, 0.0625f, 0.125f});
+    d.shading.reset();
+    d.texture.reset();
+  }
+  s.lights.clear();
 }
 
 // Crossing the near plane or w <= 0: each triangle has one or two vertices with z < 0 (w > 0),
@@ -970,14 +996,16 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   const bool exact = dist == Distribution::subpixel_grid || dist == Distribution::pixel_centres ||
                      dist == Distribution::snap_boundary || dist == Distribution::states ||
                      dist == Distribution::pairs || dist == Distribution::shading || dist == Distribution::texturing ||
-                     dist == Distribution::mesh || dist == Distribution::near_crossing || dist == Distribution::tiny;
+                     dist == Distribution::mesh || dist == Distribution::near_crossing || dist == Distribution::tiny ||
+                     dist == Distribution::shared_edges;
   pick_target(c, exact);
   const Viewport vp = effective_viewport(s);
   switch (dist) {
     case Distribution::slivers: s.draws = sliver_draws(c, vp); break;
     case Distribution::huge: s.draws = huge_draws(c, vp); break;
     case Distribution::tiny: s.draws = tiny_draws(c, vp); break;
-    case Distribution::mesh: s.draws = mesh_draws(c, vp); break;
+    case Distribution::mesh:
+    case Distribution::shared_edges: s.draws = mesh_draws(c, vp); break;
     case Distribution::near_crossing: s.draws = near_draws(c, vp); break;
     case Distribution::object_mesh: s.draws = object_draws(c); break;
     case Distribution::states:
@@ -1021,6 +1049,10 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
     }
     c.row = row;
   }
+  if (dist == Distribution::shared_edges) {
+    count_covers(s);
+    g.drawn = features(s);  // the states it drew are replaced
+  }
   // An explicit unlit shading block changes nothing (no feature): every ShadingModel value occurs.
   if (c.rates.every_enum)
     for (Draw& d : s.draws)
@@ -1029,7 +1061,7 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   return g;
 }
 
-constexpr std::array<std::pair<Distribution, std::string_view>, 16> kNames{{
+constexpr std::array<std::pair<Distribution, std::string_view>, 17> kNames{{
     {Distribution::uniform, "uniform"},
     {Distribution::subpixel_grid, "subpixel_grid"},
     {Distribution::pixel_centres, "pixel_centres"},
@@ -1046,6 +1078,7 @@ constexpr std::array<std::pair<Distribution, std::string_view>, 16> kNames{{
     {Distribution::pairs, "pairs"},
     {Distribution::classic, "classic"},
     {Distribution::mixture, "mixture"},
+    {Distribution::shared_edges, "shared_edges"},
 }};
 
 }  // namespace
@@ -1054,7 +1087,7 @@ const std::vector<Distribution>& mixture_distributions() {
   static const std::vector<Distribution> v = [] {
     std::vector<Distribution> r;
     for (const auto& [d, n] : kNames)
-      if (d != Distribution::classic && d != Distribution::mixture) r.push_back(d);
+      if (d != Distribution::classic && d != Distribution::mixture && d != Distribution::shared_edges) r.push_back(d);
     return r;
   }();
   return v;

@@ -78,6 +78,9 @@ enum class Distribution : std::uint8_t {
                   // (fuzz/generators/state_space.hpp): every pair of state values, row by row
   classic,        // the original generator (gen_scene(SceneGenOptions))
   mixture,        // one of the distributions above except classic, uniformly, per scene
+  shared_edges,   // the meshes on pixel centres (shared edges through samples), drawn with additive
+                  // blending: a sample covered twice or not at all is seen (exactly-once). Not in
+                  // the mixture (its states are fixed): campaigns name it (--dist shared_edges)
 };
 
 // The distributions a mixture draws from, in declaration order (classic and mixture excluded).

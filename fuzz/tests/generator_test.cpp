@@ -147,6 +147,7 @@ std::string defining_property(const GeneratedScene& g) {
           break;
         }
         case fuzz::Distribution::mesh:
+        case fuzz::Distribution::shared_edges:
           for (std::size_t k = 0; k < prim.size(); ++k) {
             auto a = prim[k], b = prim[(k + 1) % prim.size()];
             if (b < a) std::swap(a, b);
@@ -156,7 +157,12 @@ std::string defining_property(const GeneratedScene& g) {
         default: break;
       }
     }
-    if (g.distribution == fuzz::Distribution::mesh && !shared) return fail(at + "no edge shared by two triangles");
+    const bool meshes = g.distribution == fuzz::Distribution::mesh || g.distribution == fuzz::Distribution::shared_edges;
+    if (meshes && !shared) return fail(at + "no edge shared by two triangles");
+    if (g.distribution == fuzz::Distribution::shared_edges &&
+        !(d.state.blend && d.state.blend->color.src == BlendFactor::one && d.state.blend->color.dst == BlendFactor::one &&
+          !d.state.depth && !d.state.stencil))
+      return fail(at + "not drawn with additive blending alone (covers not counted)");
     if (g.distribution == fuzz::Distribution::near_crossing && !crossing)
       return fail(at + "no vertex with z < 0 or w <= 0");
     if (g.distribution == fuzz::Distribution::object_mesh &&
@@ -243,7 +249,7 @@ TEST(Distributions, DefiningPropertiesDistinguish) {
 }
 
 TEST(Distributions, NamesRoundTrip) {
-  EXPECT_EQ(all_distributions().size(), mixture_distributions().size() + 2);
+  EXPECT_EQ(all_distributions().size(), mixture_distributions().size() + 3);  // classic, mixture, shared_edges
   for (Distribution d : all_distributions()) {
     ASSERT_TRUE(distribution_by_name(distribution_name(d)).has_value()) << distribution_name(d);
     EXPECT_EQ(*distribution_by_name(distribution_name(d)), d);
