@@ -176,9 +176,8 @@ Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v
   if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
   const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
   const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
-  const double err =
-      p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) + p_.attribute_abs_error +
-      g * su.wratio * t.clip_shift;
+  const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) +
+                     p_.attribute_abs_error + g * su.wratio * t.clip_shift;
   f = widen(f, err);
   if (t.polygon) f = hull(f, widen(poly, err));
   return f;

@@ -144,8 +144,8 @@ struct Prim {
   // viewport for sure, away from an end that a device may clip; empty: never MUST).
   double extent = 1;
   double requested = 1;
-  PixelBox must_box;  // triangles: the draw's rect_must, less a border band where a device's float
-                      // clipping at the view volume may put its border edge inside the viewport
+  PixelBox must_box;             // triangles: the draw's rect_must, less a border band where a device's float
+                                 // clipping at the view volume may put its border edge inside the viewport
   double line_slack = 0;         // pixels: how far a device's clipped end may lie off our line
   bool line_exact_ends = false;  // lines: no z / w cut, ends as a device computes them (+ slack)
   Extra poly_extra{};            // polygon pieces: the hull of the extra slots (last, as extra)

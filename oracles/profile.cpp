@@ -44,7 +44,7 @@ PrecisionProfile reference_profile(int bits) {
   p.float_op_error = 0x1p-53;
   p.window_rel_error = 0;
   p.window_abs_error = 0;
-  p.clip_weight_error = 0x1p-45;  // the reference clips in double
+  p.clip_weight_error = 0x1p-45;    // the reference clips in double
   p.transform_rel_error = 0x1p-48;  // plus the final rounding of clip positions to float
   p.attribute_ulps = 0x1p-24;       // i.e. 2^-48 relative: double arithmetic
   p.attribute_abs_error = 0x1p-60;

@@ -98,6 +98,14 @@ struct PrecisionProfile {
   // Relative error (unitless) of a clipped vertex's weights and position as a device computes
   // them (t = d0 / (d0 - d1), then a + t (b - a), a few operations): 32 float_op_error.
   double clip_weight_error = 32e-5;
+  // A rasterizer that evaluates coverage in float on unsnapped positions (describe "coverage":
+  // "float", docs/exec-protocol.md) has no subpixel grid of its own: it is judged as snapping to
+  // subpixel_bits = 16 either way, its edge functions' float error taken as a vertex displacement
+  // of coverage_rel_error times the window coordinates' magnitude (16 float_op_error: the
+  // products and differences of E = (x2 - x1)(Y - y1) - (y2 - y1)(X - x1), each term within two
+  // operations' error of the coordinates, rounded up). 0: a fixed-point rasterizer (primsrast.adoc
+  // §Rasterization, subPixelPrecisionBits).
+  double coverage_rel_error = 0;
   // Relative error of an object-space transform (per |M| |p| term), unitless.
   double transform_rel_error = 0x1p-20;
   // Attribute interpolation (NOT FOUND in the spec, docs/spec-rules.md §3): error budget in ULP of

@@ -156,8 +156,11 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
   const Iv xd = in.pos[0] / W, yd = in.pos[1] / W, zd = in.pos[2] / W;
   const Iv cx = vp.sx * xd + vp.ox, cy = vp.sy * yd + vp.oy;
   if (!cx.finite() || !cy.finite()) return false;
-  double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error;
-  double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error;
+  // The window transform's error, and a float rasterizer's coverage error (coverage_rel_error)
+  // as a displacement of the vertex.
+  const double win = (vp.sx * xd).mag() + vp.ox.mag() + (vp.sy * yd).mag() + vp.oy.mag();
+  double ex = p.window_rel_error * ((vp.sx * xd).mag() + vp.ox.mag()) + p.window_abs_error + p.coverage_rel_error * win;
+  double ey = p.window_rel_error * ((vp.sy * yd).mag() + vp.oy.mag()) + p.window_abs_error + p.coverage_rel_error * win;
   const SnapRounding rounding = in.guard_vertex ? SnapRounding::either : p.snap;
   out.wx = widen(cx, ex);
   out.wy = widen(cy, ey);

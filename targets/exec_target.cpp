@@ -186,7 +186,8 @@ std::string describe_json(const std::string& name, const oracles::PrecisionProfi
                   {"depth_bias_slope_exact", p.depth_bias_slope_exact},
                   {"depth_clamps_out_of_range", p.depth_clamps_out_of_range},
                   {"attribute_rounds_to_float", p.attribute_rounds_to_float},
-                  {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"}};
+                  {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"},
+                  {"coverage", p.coverage_rel_error > 0 ? "float" : "fixed_point"}};
   nlohmann::json f = nlohmann::json::array();
   for (scene::Feature x : features.list()) f.push_back(std::string(scene::to_string(x)));
   j["features"] = f;
@@ -214,7 +215,7 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
     if (bits < 1 || bits > 16) throw std::runtime_error("/profile/subpixel_bits: expected 1..16");
     oracles::PrecisionProfile p = oracles::spec_profile(bits);
     p.name = out.name;
-    bool binary32 = false;
+    bool binary32 = false, float_coverage = false;
     for (auto it = prof.begin(); it != prof.end(); ++it) {
       const std::string& k = it.key();
       const nlohmann::json& v = it.value();
@@ -253,6 +254,8 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
         p.attribute_rounds_to_float = v.get<bool>();
       else if (k == "arithmetic")  // the fixed-function arithmetic: the spec's bound, or binary32
         pick(binary32, {{"spec", false}, {"binary32", true}});
+      else if (k == "coverage")  // fixed-point coverage on snapped positions, or float on unsnapped
+        pick(float_coverage, {{"fixed_point", false}, {"float", true}});
       else
         throw std::runtime_error("/profile/" + k + ": unknown key");
     }
@@ -260,6 +263,13 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
       const std::string name = p.name;
       p = oracles::with_binary32(p);
       p.name = name;
+    }
+    if (float_coverage) {
+      // No grid of its own: 16 bits either way, and the edge functions' float error
+      // (PrecisionProfile::coverage_rel_error).
+      if (!prof.contains("subpixel_bits")) p.subpixel_bits = 16;
+      p.snap = oracles::SnapRounding::either;
+      p.coverage_rel_error = 16 * p.float_op_error;
     }
     out.profile = p;
     out.features = scene::FeatureSet{};

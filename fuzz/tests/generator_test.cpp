@@ -157,11 +157,12 @@ std::string defining_property(const GeneratedScene& g) {
         default: break;
       }
     }
-    const bool meshes = g.distribution == fuzz::Distribution::mesh || g.distribution == fuzz::Distribution::shared_edges;
+    const bool meshes =
+        g.distribution == fuzz::Distribution::mesh || g.distribution == fuzz::Distribution::shared_edges;
     if (meshes && !shared) return fail(at + "no edge shared by two triangles");
     if (g.distribution == fuzz::Distribution::shared_edges &&
-        !(d.state.blend && d.state.blend->color.src == BlendFactor::one && d.state.blend->color.dst == BlendFactor::one &&
-          !d.state.depth && !d.state.stencil))
+        !(d.state.blend && d.state.blend->color.src == BlendFactor::one &&
+          d.state.blend->color.dst == BlendFactor::one && !d.state.depth && !d.state.stencil))
       return fail(at + "not drawn with additive blending alone (covers not counted)");
     if (g.distribution == fuzz::Distribution::near_crossing && !crossing)
       return fail(at + "no vertex with z < 0 or w <= 0");

@@ -54,8 +54,8 @@ std::vector<VT<T>> clip_view_volume(std::vector<VT<T>> p) {
 }
 
 struct Device {
-  std::vector<V> polygon;                                    // after clipping
-  std::vector<std::array<std::int64_t, 2>> snapped;          // window, 8 subpixel bits
+  std::vector<V> polygon;                            // after clipping
+  std::vector<std::array<std::int64_t, 2>> snapped;  // window, 8 subpixel bits
   image::Framebuffer render(const scene::Scene& s, const std::vector<V>& tri, float viewport_scale = 1) {
     polygon = clip_view_volume(tri);
     const float hw = float(s.framebuffer.width) / 2, hh = float(s.framebuffer.height) / 2;
@@ -109,7 +109,8 @@ double largest_vertex_offset(const std::vector<V>& device, const std::vector<V>&
   for (const V& v : device) {
     double d = INFINITY;
     for (const VT<double>& e : exact)
-      d = std::min(d, std::hypot((double(v.x) / double(v.w) - e.x / e.w) * hw, (double(v.y) / double(v.w) - e.y / e.w) * hh));
+      d = std::min(
+          d, std::hypot((double(v.x) / double(v.w) - e.x / e.w) * hw, (double(v.y) / double(v.w) - e.y / e.w) * hh));
     off = std::max(off, d);
   }
   return off;

@@ -154,6 +154,29 @@ TEST(ExecDescribe, ProfileRoundTrips) {
   EXPECT_EQ(d.profile.depth_bias_exact, p.depth_bias_exact);
 }
 
+// The arithmetic and coverage keys: the spec's 1 part in 10^5 by default, binary32 named; float
+// coverage judged on a 16-bit grid either way with its edge functions' error.
+TEST(ExecDescribe, ArithmeticAndFloatCoverage) {
+  Description d;
+  std::string err;
+  ASSERT_TRUE(parse_describe(R"({"rasterproof_exec": 1, "profile": {}})", d, err)) << err;
+  EXPECT_EQ(d.profile.float_op_error, oracles::spec_profile().float_op_error);
+  EXPECT_EQ(d.profile.coverage_rel_error, 0);
+  ASSERT_TRUE(
+      parse_describe(R"({"rasterproof_exec": 1, "profile": {"arithmetic": "binary32", "coverage": "float"}})", d, err))
+      << err;
+  EXPECT_EQ(d.profile.window_rel_error, oracles::with_binary32(oracles::spec_profile()).window_rel_error);
+  EXPECT_EQ(d.profile.subpixel_bits, 16);
+  EXPECT_EQ(d.profile.snap, oracles::SnapRounding::either);
+  EXPECT_EQ(d.profile.coverage_rel_error, 16 * 0x1p-24);
+  EXPECT_FALSE(parse_describe(R"({"rasterproof_exec": 1, "profile": {"coverage": "floating"}})", d, err));
+  EXPECT_NE(err.find("coverage"), std::string::npos) << err;
+  // Round trip.
+  Description back;
+  ASSERT_TRUE(parse_describe(describe_json("x", d.profile, {}), back, err)) << err;
+  EXPECT_EQ(back.profile.coverage_rel_error, d.profile.coverage_rel_error);
+}
+
 // End to end: the reference pipeline behind the protocol reproduces the reference exactly
 // (colour, depth, stencil) on every demo scene.
 TEST(ExecAdapter, ReproducesTheReferenceOnTheDocsScenes) {
