@@ -3,7 +3,8 @@
 # covered pixels whose envelope is at most 1 LSB wider than the format's own quantisation, over
 # the demo scenes (goldens/demos), the whole goldens suite and a generated mixture (a campaign's
 # cases of `--dist mixture`), for the reference target judged under the spec profile and for
-# lavapipe (the vulkan target) under its own profile. Two widths per pixel: the one the judge
+# lavapipe (the vulkan target) under its own profile (spec+binary32: the spec with binary32
+# arithmetic, the tightening the Vulkan targets take). Two widths per pixel: the one the judge
 # records (fast-pass pixels: their history's; what check, gate and fuzz report) and the full
 # envelope's (every pixel evaluated).
 #
@@ -17,7 +18,7 @@ bin="$build/bench/envelope_width"
 [[ -x $bin ]] || { echo "envelope_width: build $bin first (ninja -C $build envelope_width)" >&2; exit 2; }
 
 printf '%-9s %-22s %-9s %10s %10s %10s\n' set "target (profile)" family pixels recorded full
-for tp in "reference spec" "vulkan target"; do
+for tp in "reference spec" "reference spec+binary32" "vulkan target"; do
   read -r target profile <<<"$tp"
   for set in goldens/demos goldens "generated:mixture:$cases:$seed"; do
     name=${set#goldens/}

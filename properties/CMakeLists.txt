@@ -63,10 +63,14 @@ if(BUILD_TESTING)
   add_dependencies(property_spec_device_tests rasterproof)
   gtest_discover_tests(property_spec_device_tests TEST_PREFIX "spec_device." PROPERTIES LABELS property
     DISCOVERY_TIMEOUT 60)
-  add_test(NAME property_spec_device_suite
-           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/spec_device_suite.sh" "$<TARGET_FILE:property_tests>"
-                   "$<TARGET_FILE:rasterproof>" "${_out}/spec-device")
-  set_tests_properties(property_spec_device_suite PROPERTIES LABELS property TIMEOUT 900)
+  # A process a scene through the exec protocol: once per suite run, not under the sanitizer
+  # build (whose property tests run the same code against the reference in-process).
+  if(NOT RASTERPROOF_SANITIZE)
+    add_test(NAME property_spec_device_suite
+             COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/tests/spec_device_suite.sh" "$<TARGET_FILE:property_tests>"
+                     "$<TARGET_FILE:rasterproof>" "${_out}/spec-device")
+    set_tests_properties(property_spec_device_suite PROPERTIES LABELS property TIMEOUT 900)
+  endif()
 
   add_executable(property_fault_tests tests/fault_kill_test.cpp)
   target_link_libraries(property_fault_tests PRIVATE rasterproof_properties GTest::gtest_main rasterproof_warnings)

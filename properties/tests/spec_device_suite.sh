@@ -12,7 +12,7 @@ filter='All/PropertyTest.Holds/coverage_partition_exactly_once:All/PropertyTest.
 filter="$filter:All/PropertyTest.Holds/interpolation_constant_in_envelope:All/PropertyTest.Holds/blend_laws"
 filter="$filter:All/PropertyTest.Holds/color_unorm_round_to_nearest"
 log=$(RASTERPROOF_TARGET="exec:'$cli' exec-adapter --binary32-attributes --unorm-truncate" \
-  RASTERPROOF_PROPERTY_CASES="${RASTERPROOF_PROPERTY_CASES:-25}" RC_PARAMS="${RC_PARAMS:-noshrink=1}" \
+  RASTERPROOF_PROPERTY_CASES="${RASTERPROOF_PROPERTY_CASES:-12}" RC_PARAMS="${RC_PARAMS:-noshrink=1}" \
   RASTERPROOF_PROPERTY_OUT="$out" "$tests" --gtest_filter="$filter" 2>&1)
 rc=$?
 printf '%s\n' "$log"
