@@ -60,16 +60,9 @@ void alpha_test(const scene::AlphaTest& at, Iv a, bool unorm8, const Relax& rela
 
 }  // namespace
 
-// Shared-edge pairs (primsrast.adoc §Basic Polygon Rasterization: of two polygons on either side
-// of a common edge with identical end points, exactly one covers a sample on it). A MAY fragment
-// of a stable triangle pairs with an earlier one that leaves the same edge undecided in the
-// opposite direction. The end points are one vertex each (their keys: the same input position
-// in the same viewport), so a device snaps them to one grid point for both, and the two
-// triangles, stable, lie on either side of that edge for every snapping: never both cover the
-// sample. Exactly one does where the shared edge is the only undecided edge of both (the
-// sample is then inside their union); else at most one.
-void SceneOracle::pair_up(const Prim& t, std::uint8_t undecided, std::vector<PixelFragment>& out,
-                          std::vector<EdgeKey>& keys, PixelFragment& f, EdgeKey& k) {
+// A fragment's undecided edges by their end points' keys (the input position through the
+// viewport: one vertex, snapped to one grid point by every primitive that uses it).
+void SceneOracle::edge_keys(const Prim& t, std::uint8_t undecided, EdgeKey& k) {
   for (int e = 0; e < 3; ++e) {
     if (!(undecided & (1u << e))) continue;
     k.from[std::size_t(k.edges)] = t.v[std::size_t((e + 1) % 3)].key;
@@ -77,24 +70,32 @@ void SceneOracle::pair_up(const Prim& t, std::uint8_t undecided, std::vector<Pix
     ++k.edges;
   }
   k.pairable = k.edges > 0;
-  for (std::size_t j = 0; j < out.size() && k.pairable; ++j) {
-    const EdgeKey& o = keys[j];
-    if (!o.pairable || out[j].pair >= 0) continue;
-    bool shared = false;
-    for (int a = 0; a < o.edges && !shared; ++a)
-      for (int b = 0; b < k.edges && !shared; ++b)
-        shared = o.from[std::size_t(a)] == k.to[std::size_t(b)] && o.to[std::size_t(a)] == k.from[std::size_t(b)];
-    if (!shared) continue;
-    // Pair ids are local to the pixel: count them here.
-    int local = 0;
-    for (const auto& x : out) local = std::max(local, x.pair + 1);
-    if (local >= 32) return;
-    out[j].pair = local, out[j].role = 0;
-    f.pair = local, f.role = 1;
-    out[j].at_most_one = f.at_most_one = o.edges > 1 || k.edges > 1;
-    ++envelope_stats.pairs;
-    k.pairable = false;
-  }
+}
+
+// Shared-edge pairs (primsrast.adoc §Basic Polygon Rasterization: of two polygons on either side
+// of a common edge with identical end points, exactly one covers a sample on it): two MAY
+// fragments of stable triangles that leave the same edge undecided in opposite directions. The
+// two lie on either side of that edge for every snapping of its end points, so never both cover
+// the sample. Exactly one does where the shared edge is the only undecided edge of both (the
+// sample is then inside their union): those pairs first, then the others as at most one.
+void SceneOracle::pair_fragments(std::vector<PixelFragment>& out, const std::vector<EdgeKey>& keys) {
+  int next = 0;
+  for (const bool single : {true, false})
+    for (std::size_t j = 0; j < out.size(); ++j)
+      for (std::size_t i = j + 1; i < out.size() && out[j].pair < 0; ++i) {
+        const EdgeKey &a = keys[j], &b = keys[i];
+        if (!a.pairable || !b.pairable || out[i].pair >= 0 || (single && (a.edges != 1 || b.edges != 1))) continue;
+        bool shared = false;
+        for (int x = 0; x < a.edges && !shared; ++x)
+          for (int y = 0; y < b.edges && !shared; ++y)
+            shared = a.from[std::size_t(x)] == b.to[std::size_t(y)] && a.to[std::size_t(x)] == b.from[std::size_t(y)];
+        if (!shared) continue;
+        if (next >= 32) return;  // pair ids are bits of a scenario's decisions
+        out[j].pair = out[i].pair = next++;
+        out[j].role = 0, out[i].role = 1;
+        out[j].at_most_one = out[i].at_most_one = !single;
+        ++envelope_stats.pairs;
+      }
 }
 
 void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, std::vector<PixelFragment>& out) {
@@ -135,10 +136,11 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, 
     EdgeKey k{};
     k.pairable = false;
     if (v.cover == Cover::may && !capped && t.kind == PrimKind::triangle && t.stable && !t.wild && !t.cap_may)
-      pair_up(t, v.undecided_edges, out, keys, f, k);
+      edge_keys(t, v.undecided_edges, k);
     out.push_back(f);
     keys.push_back(k);
   }
+  pair_fragments(out, keys);
   envelope_stats.fragments += out.size();
 }
 

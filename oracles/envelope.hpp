@@ -304,9 +304,9 @@ class SceneOracle {
     bool pairable;  // a candidate for a pair not yet taken
   };
   std::vector<EdgeKey> keys_;
-  // Marks f (with k, its undecided edges) and an earlier fragment of `out` as a shared-edge pair.
-  void pair_up(const Prim& t, std::uint8_t undecided, std::vector<PixelFragment>& out, std::vector<EdgeKey>& keys,
-               PixelFragment& f, EdgeKey& k);
+  static void edge_keys(const Prim& t, std::uint8_t undecided, EdgeKey& k);
+  // Marks the shared-edge pairs among a pixel's fragments (their undecided edges in `keys`).
+  void pair_fragments(std::vector<PixelFragment>& out, const std::vector<EdgeKey>& keys);
   const scene::Scene& s_;
   PrecisionProfile p_;
   std::vector<Prim> prims_;
