@@ -173,8 +173,8 @@ void Check::print(const std::string& path, const oracles::Verdict& v) const {
   if (!v.unmodelled_draws.empty()) {
     std::cout << "  note: colour of draw(s)";
     for (int d : v.unmodelled_draws) std::cout << " " << d;
-    std::cout << " bounded by the texel hull only (texturing not judged per sample there:"
-                 " lines, points, polygon mode, or incomplete texture inputs)\n";
+    std::cout << " bounded by the texel hull at some fragments (line fragments beyond their ends or"
+                 " with clipped ends, or incomplete texture inputs)\n";
   }
   if (!v.format_bounded_draws.empty()) {
     std::cout << "  note: colour of draw(s)";
