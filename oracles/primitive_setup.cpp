@@ -951,7 +951,7 @@ double DrawSetup::view_volume_clip_slack(const Assembled& a, const ClipError& ce
 void DrawSetup::view_volume_clip(Prim& t) const {
   const double S = f_.subpixels;
   if (!(clip_slack_ + 2 < kMaxEdgeSlackSubpixels)) {
-    t.wild = true, t.cap_may = true, t.stable = false;
+    t.wild = true, t.cap_may = true, t.stable = false, t.bbox = g_.point_rect;  // as DrawSetup::wild
     return;
   }
   if (clip_slack_ >= 0.5) {
