@@ -963,6 +963,9 @@ void DrawSetup::view_volume_clip(Prim& t) const {
     for (int k = 0; k < 3; ++k)
       if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
         t.edge_slack[std::size_t(k)] = std::uint16_t(t.edge_slack[std::size_t(k)] + slack);
+    // The moved edges may reach beyond the candidates' box.
+    const auto grow = std::int32_t(std::ceil(clip_slack_ / S)) + 1;
+    t.bbox = PixelBox{t.bbox.x0 - grow, t.bbox.y0 - grow, t.bbox.x1 + grow, t.bbox.y1 + grow}.meet(g_.point_rect);
   }
   const double d = (clip_slack_ + 2) / S * (1 + 0x1p-20);  // pixels
   const PixelBox inner{clamp_px(std::ceil(f_.vx0 + d - 0.5)), clamp_px(std::ceil(f_.vy0 + d - 0.5)),
