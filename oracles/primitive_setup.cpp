@@ -267,6 +267,12 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   // A centre exactly on the right/bottom viewport edge: clipping at x = w may keep it.
   centre_range(f.vx0, f.vx1, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
   centre_range(f.vy0, f.vy1, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
+  // A device's clip epsilon (PrecisionProfile::clip_epsilon) may draw that far beyond the border.
+  PixelBox unused;
+  centre_range(f.vx0, f.vx1, vm_x + p.clip_epsilon * std::abs(double(f.vp.width)) / 2, f.vp_may.x0, f.vp_may.x1,
+               unused.x0, unused.x1);
+  centre_range(f.vy0, f.vy1, vm_y + p.clip_epsilon * std::abs(double(f.vp.height)) / 2, f.vp_may.y0, f.vp_may.y1,
+               unused.y0, unused.y1);
   f.base = fb.meet(scissor);
   f.lambda_err = p.clip_weight_error;
   return f;
@@ -585,7 +591,7 @@ bool DrawSetup::clip_line(std::array<VertexIn, 2>& ends) const {
 // (w <= 0) that position comes from a division by w <= 0, which this model does not follow:
 // `wild` (MAY anywhere).
 bool DrawSetup::point_visible(const std::array<Iv, 4>& q, bool& is_wild) const {
-  const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag());
+  const double m = 1e-6 * (q[3].mag() + q[0].mag() + q[1].mag() + q[2].mag()) + p_.clip_epsilon * q[3].mag();
   const bool inside = q[3].hi > 0 && q[0].lo <= q[3].hi + m && -q[0].hi <= q[3].hi + m && q[1].lo <= q[3].hi + m &&
                       -q[1].hi <= q[3].hi + m && (!planes_.near || q[2].hi >= -m) &&
                       (!planes_.far || q[2].lo <= q[3].hi + m);
@@ -659,6 +665,10 @@ bool DrawSetup::depth_ambiguous(const Assembled& a) const {
     if (planes_.near && !is_point(z) && z.lo <= 0 && z.hi >= 0) ambiguous = true;
     const Iv dfar = w - z;
     if (planes_.far && !(is_point(z) && is_point(w)) && dfar.lo <= 0 && dfar.hi >= 0) ambiguous = true;
+    // A device's clip epsilon: a vertex that near outside a z plane may be left unclipped.
+    const double e = p_.clip_epsilon * w.mag();
+    if (e > 0 && ((planes_.near && z.lo < 0 && z.lo >= -e) || (planes_.far && dfar.lo < 0 && dfar.lo >= -e)))
+      ambiguous = true;
   }
   return ambiguous;
 }

@@ -106,6 +106,13 @@ struct PrecisionProfile {
   // operations' error of the coordinates, rounded up). 0: a fixed-point rasterizer (primsrast.adoc
   // §Rasterization, subPixelPrecisionBits).
   double coverage_rel_error = 0;
+  // A rasterizer that clips only primitives beyond the view volume by more than clip_epsilon w
+  // (describe "clip_epsilon"; unitless, relative to w): it draws one that lies within that of the
+  // volume unclipped, so pixels within clip_epsilon of the viewport's half sizes beyond its border
+  // may be covered, a point whose vertex lies that near the volume may be drawn, and a vertex that
+  // near the near or far plane may be left unclipped by it (vertexpostproc.adoc §Primitive
+  // Clipping, which clips at the volume: 0, what the spec says).
+  double clip_epsilon = 0;
   // Relative error of an object-space transform (per |M| |p| term), unitless.
   double transform_rel_error = 0x1p-20;
   // Attribute interpolation (NOT FOUND in the spec, docs/spec-rules.md §3): error budget in ULP of

@@ -187,7 +187,8 @@ std::string describe_json(const std::string& name, const oracles::PrecisionProfi
                   {"depth_clamps_out_of_range", p.depth_clamps_out_of_range},
                   {"attribute_rounds_to_float", p.attribute_rounds_to_float},
                   {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"},
-                  {"coverage", p.coverage_rel_error > 0 ? "float" : "fixed_point"}};
+                  {"coverage", p.coverage_rel_error > 0 ? "float" : "fixed_point"},
+                  {"clip_epsilon", p.clip_epsilon}};
   nlohmann::json f = nlohmann::json::array();
   for (scene::Feature x : features.list()) f.push_back(std::string(scene::to_string(x)));
   j["features"] = f;
@@ -254,7 +255,11 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
         p.attribute_rounds_to_float = v.get<bool>();
       else if (k == "arithmetic")  // the fixed-function arithmetic: the spec's bound, or binary32
         pick(binary32, {{"spec", false}, {"binary32", true}});
-      else if (k == "coverage")  // fixed-point coverage on snapped positions, or float on unsnapped
+      else if (k == "clip_epsilon") {  // clips only beyond the volume by this much of w
+        p.clip_epsilon = v.get<double>();
+        if (!(p.clip_epsilon >= 0 && p.clip_epsilon <= 0.5))
+          throw std::runtime_error("/profile/clip_epsilon: expected 0..0.5 (a fraction of w)");
+      } else if (k == "coverage")  // fixed-point coverage on snapped positions, or float on unsnapped
         pick(float_coverage, {{"fixed_point", false}, {"float", true}});
       else
         throw std::runtime_error("/profile/" + k + ": unknown key");

@@ -62,6 +62,31 @@ TEST(Envelope, PointClippingBehaviour) {
   }
 }
 
+// A device that clips only beyond the view volume by more than its clip epsilon (here 1e-3 w):
+// a point of size 4 whose vertex lies 5e-4 w left of it is discarded by an exact clipper under
+// ALL_CLIP_PLANES, and may be drawn by this one; a triangle reaching 5e-4 w beyond the right
+// border of a 4000-pixel viewport (1 px) may cover the column past the border.
+TEST(Envelope, ClipEpsilonMayDrawJustOutside) {
+  scene::Scene s = test::make_scene(4, 4);
+  scene::Draw d;
+  d.topology = scene::Topology::point_list;
+  d.vertices.position = {{-1.0005f, 0, 0.5f, 1}};
+  d.vertices.color = {{1, 1, 1, 1}};
+  d.state.point_size = 4;
+  s.draws.push_back(d);
+  PrecisionProfile exact = spec_profile(), eps = spec_profile();
+  exact.point_clipping = eps.point_clipping = PointClipping::all_clip_planes;
+  eps.clip_epsilon = 1e-3;
+  EXPECT_EQ(SceneOracle(s, exact).evaluate(0, 1).color[0].hi, 0);
+  EXPECT_EQ(SceneOracle(s, eps).evaluate(0, 1).color[0].hi, 255);
+  scene::Scene t = test::make_scene(4002, 2);
+  t.viewport = scene::Viewport{0, 0, 4000, 2, 0, 1};
+  test::add_tri(t, {{0, -1, 0.5f, 1}, {1.0005f, -1, 0.5f, 1}, {1.0005f, 3, 0.5f, 1}},
+                {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}});
+  EXPECT_EQ(SceneOracle(t, exact).evaluate(4000, 0).color[0].hi, 0);
+  EXPECT_EQ(SceneOracle(t, eps).evaluate(4000, 0).color[0].hi, 255);
+}
+
 // Coplanar triangles: the second (green) is the first (red) with its vertices rotated, depth
 // test less. Their depths are equal, so under the spec either may be visible (z-fighting is
 // MAY) at d16 and at d32f. With green 0.01 nearer it must win at both formats: the spec's

@@ -171,10 +171,14 @@ TEST(ExecDescribe, ArithmeticAndFloatCoverage) {
   EXPECT_EQ(d.profile.coverage_rel_error, 16 * 0x1p-24);
   EXPECT_FALSE(parse_describe(R"({"rasterproof_exec": 1, "profile": {"coverage": "floating"}})", d, err));
   EXPECT_NE(err.find("coverage"), std::string::npos) << err;
+  ASSERT_TRUE(parse_describe(R"({"rasterproof_exec": 1, "profile": {"clip_epsilon": 0.001}})", d, err)) << err;
+  EXPECT_EQ(d.profile.clip_epsilon, 0.001);
+  EXPECT_FALSE(parse_describe(R"({"rasterproof_exec": 1, "profile": {"clip_epsilon": 2}})", d, err));
   // Round trip.
   Description back;
   ASSERT_TRUE(parse_describe(describe_json("x", d.profile, {}), back, err)) << err;
   EXPECT_EQ(back.profile.coverage_rel_error, d.profile.coverage_rel_error);
+  EXPECT_EQ(back.profile.clip_epsilon, d.profile.clip_epsilon);
 }
 
 // End to end: the reference pipeline behind the protocol reproduces the reference exactly
