@@ -19,15 +19,17 @@ namespace {
 
 constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 
+// A line end's window position over every candidate: the unsnapped interval and the snapped box.
+void line_end(const ScreenVertex& v, double S, Iv& X, Iv& Y) {
+  X = hull(v.wx, Iv(double(v.xlo) / S, double(v.xhi) / S));
+  Y = hull(v.wy, Iv(double(v.ylo) / S, double(v.yhi) / S));
+}
+
 Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits) {
   const double S = std::ldexp(1.0, bits);
-  const auto pos = [&](const ScreenVertex& v, Iv& X, Iv& Y) {
-    X = hull(v.wx, Iv(double(v.xlo) / S, double(v.xhi) / S));
-    Y = hull(v.wy, Iv(double(v.ylo) / S, double(v.yhi) / S));
-  };
   Iv ax, ay, bx, by;
-  pos(t.v[0], ax, ay);
-  pos(t.v[1], bx, by);
+  line_end(t.v[0], S, ax, ay);
+  line_end(t.v[1], S, bx, by);
   const Iv dx = bx - ax, dy = by - ay;
   const Iv l2 = dx * dx + dy * dy;
   if (!(l2.lo > 0)) return Iv::entire();
@@ -312,13 +314,9 @@ bool line_uncut(const Prim& t, const scene::Viewport& vp) {
 // perspective the ends' 1/w ratio and gradient (docs/tolerances.md, the 1/w plane's terms).
 Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, Iv a, Iv b, double pos) {
   const double S = std::ldexp(1.0, p.subpixel_bits);
-  const auto end = [&](const ScreenVertex& v, Iv& X, Iv& Y) {
-    X = hull(v.wx, Iv(double(v.xlo) / S, double(v.xhi) / S));
-    Y = hull(v.wy, Iv(double(v.ylo) / S, double(v.yhi) / S));
-  };
   Iv ax, ay, bx, by;
-  end(t.v[0], ax, ay);
-  end(t.v[1], bx, by);
+  line_end(t.v[0], S, ax, ay);
+  line_end(t.v[1], S, bx, by);
   const double L = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)).lo;
   if (!(L > 0))
     return widen(hull(a, b), p.attribute_ulps * 0x1p-24 * std::max(a.mag(), b.mag()) + p.attribute_abs_error);

@@ -36,19 +36,25 @@ TEST(Envelope, UnormConversionLatitude) {
   EXPECT_EQ(ref.color[2].hi, 0);
 }
 
+// A white point of size 4 in a 4x4 target at clip x (y = 0, w = 1).
+scene::Scene white_point(float x) {
+  scene::Scene s = test::make_scene(4, 4);
+  scene::Draw d;
+  d.topology = scene::Topology::point_list;
+  d.vertices.position = {{x, 0, 0.5f, 1}};
+  d.vertices.color = {{1, 1, 1, 1}};
+  d.state.point_size = 4;
+  s.draws.push_back(d);
+  return s;
+}
+
 // A point of size 4 whose vertex lies left of the view volume (x_c = -1.25 w_c) with its square
 // reaching pixel column 0 of a 4x4 target (goldens/known-failures/lavapipe/lavapipe-point-outside-view-
 // volume.json): discarded under ALL_CLIP_PLANES (the reference profile, a device reporting it),
 // drawable under USER_CLIP_PLANES_ONLY and so under the spec profile, which admits either
 // (vertexpostproc.adoc §Primitive Clipping). Column 1 is beyond its square either way.
 TEST(Envelope, PointClippingBehaviour) {
-  scene::Scene s = test::make_scene(4, 4);
-  scene::Draw d;
-  d.topology = scene::Topology::point_list;
-  d.vertices.position = {{-1.25f, 0, 0.5f, 1}};
-  d.vertices.color = {{1, 1, 1, 1}};
-  d.state.point_size = 4;
-  s.draws.push_back(d);
+  const scene::Scene s = white_point(-1.25f);
   PrecisionProfile all = spec_profile(), user = spec_profile();
   all.point_clipping = PointClipping::all_clip_planes;
   user.point_clipping = PointClipping::user_clip_planes_only;
@@ -67,13 +73,7 @@ TEST(Envelope, PointClippingBehaviour) {
 // ALL_CLIP_PLANES, and may be drawn by this one; a triangle reaching 5e-4 w beyond the right
 // border of a 4000-pixel viewport (1 px) may cover the column past the border.
 TEST(Envelope, ClipEpsilonMayDrawJustOutside) {
-  scene::Scene s = test::make_scene(4, 4);
-  scene::Draw d;
-  d.topology = scene::Topology::point_list;
-  d.vertices.position = {{-1.0005f, 0, 0.5f, 1}};
-  d.vertices.color = {{1, 1, 1, 1}};
-  d.state.point_size = 4;
-  s.draws.push_back(d);
+  const scene::Scene s = white_point(-1.0005f);
   PrecisionProfile exact = spec_profile(), eps = spec_profile();
   exact.point_clipping = eps.point_clipping = PointClipping::all_clip_planes;
   eps.clip_epsilon = 1e-3;
