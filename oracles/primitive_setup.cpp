@@ -265,14 +265,11 @@ SceneFrame scene_frame(const scene::Scene& s, const PrecisionProfile& p) {
   const double vm_x = (f.vx0 == std::floor(f.vx0) && f.vx1 == std::floor(f.vx1)) ? 0 : 0.5;
   const double vm_y = (f.vy0 == std::floor(f.vy0) && f.vy1 == std::floor(f.vy1)) ? 0 : 0.5;
   // A centre exactly on the right/bottom viewport edge: clipping at x = w may keep it.
-  centre_range(f.vx0, f.vx1, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
-  centre_range(f.vy0, f.vy1, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
   // A device's clip epsilon (PrecisionProfile::clip_epsilon) may draw that far beyond the border.
-  PixelBox unused;
-  centre_range(f.vx0, f.vx1, vm_x + p.clip_epsilon * std::abs(double(f.vp.width)) / 2, f.vp_may.x0, f.vp_may.x1,
-               unused.x0, unused.x1);
-  centre_range(f.vy0, f.vy1, vm_y + p.clip_epsilon * std::abs(double(f.vp.height)) / 2, f.vp_may.y0, f.vp_may.y1,
-               unused.y0, unused.y1);
+  const double ex = p.clip_epsilon * std::abs(double(f.vp.width)) / 2;
+  const double ey = p.clip_epsilon * std::abs(double(f.vp.height)) / 2;
+  centre_range(f.vx0, f.vx1, vm_x + ex, vm_x, f.vp_may.x0, f.vp_may.x1, f.vp_must.x0, f.vp_must.x1);
+  centre_range(f.vy0, f.vy1, vm_y + ey, vm_y, f.vp_may.y0, f.vp_may.y1, f.vp_must.y0, f.vp_must.y1);
   f.base = fb.meet(scissor);
   f.lambda_err = p.clip_weight_error;
   return f;
@@ -899,9 +896,13 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
 
 // An edge with an end that may lie outside the viewport may be cut at its border by a device and
 // the cut snapped (both ends' snapping offsets: one subpixel an axis when rounding to nearest, two
-// when either neighbour may be taken).
+// when either neighbour may be taken), and the cut's own float error added (clip_slack_,
+// view_volume_clip): the allowance exceeds the snapping offset itself (below 1/2 subpixel
+// rounding to nearest, 1 either way) by 1/2 subpixel, so a clip error below that is inside it.
 void DrawSetup::border_slack(Prim& t) const {
-  const std::uint8_t slack = p_.snap == SnapRounding::nearest_even ? 1 : 2;
+  const int snap = p_.snap == SnapRounding::nearest_even ? 1 : 2;
+  const bool moved = clip_slack_ >= 0.5 && clip_slack_ + 2 < kMaxEdgeSlackSubpixels;  // beyond: wild
+  const auto slack = std::uint16_t(snap + (moved ? std::ceil(clip_slack_) : 0));
   const double S = f_.subpixels;
   const auto outside = [&](const ScreenVertex& v) {
     return double(v.xlo) <= f_.vx0 * S || double(v.xhi) >= f_.vx1 * S || double(v.ylo) <= f_.vy0 * S ||
@@ -950,9 +951,8 @@ double DrawSetup::view_volume_clip_slack(const Assembled& a, const ClipError& ce
 }
 
 // A piece of a polygon a device may clip at the view volume in float (clip_slack_, subpixels):
-// - its edges with an end that may lie outside the viewport move by the slack on top of
-//   border_slack's snapping, whose allowance exceeds the snapping offset itself (below 1/2
-//   subpixel rounding to nearest, 1 either way) by 1/2 subpixel: a slack below that is inside it;
+// - its edges with an end that may lie outside the viewport move by the slack (border_slack), so
+//   its pixels may lie that far beyond the candidates' box;
 // - the device's edge along the viewport's border may lie inside it by the slack and the snapping
 //   (2 subpixels): centres that near the border are never MUST;
 // - the device interpolates from its moved vertex: the attributes' gradient times the slack
@@ -965,15 +965,6 @@ void DrawSetup::view_volume_clip(Prim& t) const {
     return;
   }
   if (clip_slack_ >= 0.5) {
-    const auto slack = std::uint16_t(std::ceil(clip_slack_));
-    const auto outside = [&](const ScreenVertex& v) {
-      return double(v.xlo) <= f_.vx0 * S || double(v.xhi) >= f_.vx1 * S || double(v.ylo) <= f_.vy0 * S ||
-             double(v.yhi) >= f_.vy1 * S;
-    };
-    for (int k = 0; k < 3; ++k)
-      if (outside(t.v[std::size_t((k + 1) % 3)]) || outside(t.v[std::size_t((k + 2) % 3)]))
-        t.edge_slack[std::size_t(k)] = std::uint16_t(t.edge_slack[std::size_t(k)] + slack);
-    // The moved edges may reach beyond the candidates' box.
     const auto grow = std::int32_t(std::ceil(clip_slack_ / S)) + 1;
     t.bbox = PixelBox{t.bbox.x0 - grow, t.bbox.y0 - grow, t.bbox.x1 + grow, t.bbox.y1 + grow}.meet(g_.point_rect);
   }

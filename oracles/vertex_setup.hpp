@@ -59,12 +59,13 @@ inline std::int32_t clamp_px(double v) {
   return std::int32_t(v);
 }
 
-// Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m <= c <= hi + m) and "must"
-// (lo + m <= c < hi - m); m is the viewport's own float error (pixels).
-inline void centre_range(double lo, double hi, double m, std::int32_t& may0, std::int32_t& may1, std::int32_t& must0,
-                         std::int32_t& must1) {
-  may0 = clamp_px(std::ceil(lo - m - 0.5));
-  may1 = clamp_px(std::floor(hi + m - 0.5) + 1);
+// Pixels whose centre c satisfies lo <= c < hi, for "may" (lo - m_may <= c <= hi + m_may) and
+// "must" (lo + m <= c < hi - m); m is the viewport's own float error, m_may that and how far
+// beyond the viewport a device may draw (pixels).
+inline void centre_range(double lo, double hi, double m_may, double m, std::int32_t& may0, std::int32_t& may1,
+                         std::int32_t& must0, std::int32_t& must1) {
+  may0 = clamp_px(std::ceil(lo - m_may - 0.5));
+  may1 = clamp_px(std::floor(hi + m_may - 0.5) + 1);
   must0 = clamp_px(std::ceil(lo + m - 0.5));
   must1 = clamp_px(std::ceil(hi - m - 0.5));
 }
