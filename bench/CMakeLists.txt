@@ -16,3 +16,24 @@ if(TARGET rasterproof_gate)
   add_executable(envelope_width envelope_width.cpp)
   target_link_libraries(envelope_width PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
 endif()
+
+# `rasterproof bench` (cli/bench_cmd.cpp, docs/bench.md): speed against error, one experiment a file.
+if(TARGET rasterproof_gate)
+  add_library(rasterproof_bench
+    lib/bench_report.cpp
+    lib/svg_plot.cpp
+    lib/runner.cpp
+    lib/exp_raster_precision.cpp
+    lib/exp_shading.cpp
+    lib/exp_texturing.cpp
+    lib/exp_oracle_modes.cpp
+    lib/exp_depth_formats.cpp
+    lib/exp_judge_cost.cpp
+    lib/exp_lavapipe.cpp
+  )
+  target_include_directories(rasterproof_bench PUBLIC "${CMAKE_SOURCE_DIR}")
+  target_link_libraries(rasterproof_bench
+    PUBLIC nlohmann_json::nlohmann_json
+    PRIVATE rasterproof_gate rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_generators
+            rasterproof_scene rasterproof_warnings)
+endif()

@@ -39,5 +39,6 @@ void register_fuzz(CLI::App& app, int& exit_code);          // cli/fuzz_cmd.cpp
 void register_merge(CLI::App& app, int& exit_code);         // cli/fuzz_cmd.cpp
 void register_reduce(CLI::App& app, int& exit_code);        // cli/reduce_cmd.cpp
 void register_report(CLI::App& app, int& exit_code);        // cli/report_cmd.cpp
+void register_bench(CLI::App& app, int& exit_code);         // cli/bench_cmd.cpp
 
 }  // namespace rasterproof::cli

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   rasterproof::cli::register_merge(app, exit_code);
   rasterproof::cli::register_reduce(app, exit_code);
   rasterproof::cli::register_report(app, exit_code);
+  rasterproof::cli::register_bench(app, exit_code);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,0 +1,106 @@
+// The judge's cost as a ratio to the reference render, scene by scene over the goldens.
+//
+// For every golden scene (gate/suite.hpp; grouped by its top folder: demos and features are the
+// typical scenes, hard the hard-case corpus, regressions the scenes of fixed bugs), the
+// reference pipeline's render time and the judge's time on that render (oracles/judge.hpp,
+// under the reference and the spec profile), each the median of repeated runs in this process.
+// The goals (docs/bench.md): the judge at most 2x the render on typical scenes, at most 20x on
+// the hard corpus.
+#include <algorithm>
+#include <map>
+
+#include "bench/lib/experiments.hpp"
+#include "gate/suite.hpp"
+#include "oracles/judge.hpp"
+#include "pipeline/render.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::bench {
+
+namespace {
+
+struct Timing {
+  std::string name;
+  double render_ms = 0, judge_ref_ms = 0, judge_spec_ms = 0;
+};
+
+std::string group_of(const std::string& name) { return name.substr(0, name.find('/')); }
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+Section judge_cost(const Options& o) {
+  Section s;
+  s.id = "judge_cost";
+  s.title = "The judge's cost against the reference render";
+  s.command = o.command(s.id);
+  gate::Suite suite;
+  std::vector<std::string> errors;
+  if (!gate::load_suite(o.goldens, suite, errors)) {
+    s.skipped = "the goldens at " + o.goldens + " do not load: " + (errors.empty() ? "" : errors.front());
+    return s;
+  }
+  const Budget b = o.quick ? Budget{0.02, 1} : Budget{0.15, 3};
+  const oracles::PrecisionProfile ref = oracles::reference_profile(), spec = oracles::spec_profile();
+  std::map<std::string, std::vector<Timing>> groups;
+  std::size_t skipped = 0;
+  for (const auto& c : suite.cases) {
+    auto loaded = scene::load_scene_file(c.path);
+    if (!loaded.ok() || loaded.scene->framebuffer.samples != 1) {
+      ++skipped;
+      continue;
+    }
+    const scene::Scene& sc = *loaded.scene;
+    Timing t;
+    t.name = c.name;
+    image::Framebuffer fb;
+    t.render_ms = median_ms([&] { fb = pipeline::render(sc); }, b);
+    t.judge_ref_ms = median_ms([&] { (void)oracles::judge(sc, fb, &fb, ref); }, b);
+    t.judge_spec_ms = median_ms([&] { (void)oracles::judge(sc, fb, &fb, spec); }, b);
+    groups[group_of(c.name)].push_back(t);
+  }
+  s.about = "Every golden scene (" + std::to_string(suite.cases.size() - skipped) +
+            " of them; multisampled ones left out): the reference render's time and the judge's time on that render "
+            "under the reference and the spec profile, the median of repeated runs each. Ratios are judge / render of "
+            "the same scene in this run. Goals: at most 2x on typical scenes (demos, features), at most 20x on the "
+            "hard corpus.";
+  Table t;
+  t.title = "Judge time / render time, per group of goldens";
+  t.columns = {"group",           "scenes",          "render, median (ms)", "judge / render, median (reference)",
+               "max (reference)", "median (spec)",   "max (spec)",          "worst scene (spec)"};
+  Plot p;
+  p.file = "judge_cost.svg";
+  p.title = "Judge (spec profile) against render, per golden scene";
+  p.x_label = "reference render (ms)";
+  p.y_label = "judge, spec profile (ms)";
+  p.log_x = p.log_y = true;
+  for (const auto& [g, ts] : groups) {
+    std::vector<double> rr, rs, rm;
+    const Timing* worst = &ts.front();
+    for (const auto& x : ts) {
+      rr.push_back(x.judge_ref_ms / x.render_ms), rs.push_back(x.judge_spec_ms / x.render_ms), rm.push_back(x.render_ms);
+      if (x.judge_spec_ms / x.render_ms > worst->judge_spec_ms / worst->render_ms) worst = &x;
+    }
+    t.rows.push_back({g, std::uint64_t(ts.size()), median_of(rm), median_of(rr), *std::max_element(rr.begin(), rr.end()),
+                      median_of(rs), *std::max_element(rs.begin(), rs.end()), worst->name});
+    Series sr{g, {}, false};
+    for (const auto& x : ts) sr.points.push_back({x.render_ms, x.judge_spec_ms, ""});
+    p.series.push_back(sr);
+  }
+  double lo = 1e300, hi = 0;
+  for (const auto& [g, ts] : groups)
+    for (const auto& x : ts) lo = std::min(lo, x.render_ms), hi = std::max(hi, x.render_ms);
+  if (hi > 0)
+    for (double k : {2.0, 20.0})
+      p.series.push_back({"judge = " + format_number(k) + " x render", {{lo, k * lo, ""}, {hi, k * hi, ""}}, true});
+  s.tables.push_back(t);
+  s.plots.push_back(p);
+  return s;
+}
+
+}  // namespace rasterproof::bench

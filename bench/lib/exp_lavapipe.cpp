@@ -1,0 +1,165 @@
+// The reference pipeline against lavapipe on the same scenes: render throughput ratios.
+//
+// Scenes: a 64x64 scene of 8 Gouraud-coloured depth-tested triangles, a 1920x1080 shaded fill
+// (two full-screen Gouraud triangles, depth test), a 1920x1080 Phong-lit sphere, and the demo
+// goldens rendered as one batch. Each is rendered by the reference target and by the Vulkan
+// target (lavapipe through the Vulkan loader, render and read-back, targets/vulkan_target.hpp)
+// with LP_NUM_THREADS=1 and with lavapipe's default thread count; the figure is the median wall
+// time of repeated renders in this process. Goal: the reference at least as fast as
+// single-threaded lavapipe.
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+
+#include "bench/lib/experiments.hpp"
+#include "gate/suite.hpp"
+#include "scene/json.hpp"
+#include "targets/target.hpp"
+
+namespace rasterproof::bench {
+
+namespace {
+
+scene::Scene small_gouraud() {
+  scene::Scene s;
+  s.framebuffer.depth = scene::DepthFormat::d24;  // 64x64
+  scene::Draw d;
+  d.state.depth = scene::DepthState{};
+  for (int i = 0; i < 8; ++i) {
+    const float a = float(i) * 0.785398f, cx = 0.3f * std::cos(a), cy = 0.3f * std::sin(a), z = 0.1f + 0.1f * float(i);
+    d.vertices.position.insert(d.vertices.position.end(),
+                               {{cx - 0.5f, cy - 0.4f, z, 1}, {cx + 0.5f, cy - 0.3f, z + 0.05f, 1}, {cx, cy + 0.6f, z - 0.05f, 1}});
+    d.vertices.color.insert(d.vertices.color.end(), {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}});
+  }
+  s.draws.push_back(d);
+  return s;
+}
+
+scene::Scene fill_1080p() {
+  scene::Scene s;
+  s.framebuffer.width = 1920, s.framebuffer.height = 1080;
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  scene::Draw d;
+  d.state.depth = scene::DepthState{};
+  d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1}, {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1}, {-1, 1, 0.4f, 1}};
+  d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}};
+  s.draws.push_back(d);
+  return s;
+}
+
+scene::Scene phong_sphere_1080p() {
+  scene::Scene s;
+  s.framebuffer.width = 1920, s.framebuffer.height = 1080;
+  s.framebuffer.depth = scene::DepthFormat::d24;
+  scene::Perspective p;
+  p.fovy_deg = 40, p.aspect = 1920.0f / 1080.0f, p.near = 0.5f, p.far = 10;
+  s.camera = scene::Camera{scene::LookAt{}, p};
+  scene::Light amb, dir;
+  amb.type = scene::LightType::ambient, amb.color = {0.1f, 0.1f, 0.1f};
+  dir.type = scene::LightType::directional, dir.color = {0.9f, 0.9f, 0.9f}, dir.direction = {-0.5f, -0.6f, -0.6f};
+  s.lights = {amb, dir};
+  scene::Material m;
+  m.diffuse = {0.8f, 0.4f, 0.2f}, m.specular = {0.5f, 0.5f, 0.5f}, m.shininess = 32;
+  s.materials["m"] = m;
+  scene::Draw d;
+  d.space = scene::Space::object;
+  const int stacks = 24, slices = 48;
+  for (int i = 0; i <= stacks; ++i)
+    for (int j = 0; j <= slices; ++j) {
+      const double th = std::numbers::pi * i / stacks, ph = 2 * std::numbers::pi * j / slices;
+      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)), z = float(std::sin(th) * std::sin(ph));
+      d.vertices.position.push_back({x, y, z, 1});
+      d.vertices.normal.push_back({x, y, z});
+    }
+  std::vector<std::uint32_t> idx;
+  for (int i = 0; i < stacks; ++i)
+    for (int j = 0; j < slices; ++j) {
+      const auto a = std::uint32_t(i * (slices + 1) + j), b = a + 1, c = a + std::uint32_t(slices + 1), e = c + 1;
+      idx.insert(idx.end(), {a, c, b, b, c, e});
+    }
+  d.indices = idx;
+  d.state.depth = scene::DepthState{};
+  d.shading = scene::Shading{scene::ShadingModel::phong, scene::Reflection::phong, "m", scene::NormalSource::given};
+  s.draws.push_back(d);
+  return s;
+}
+
+struct Workload {
+  std::string name;
+  std::vector<scene::Scene> scenes;  // rendered as one batch (render_many)
+};
+
+// A Vulkan target with LP_NUM_THREADS set (threads >= 0) or lavapipe's default (-1).
+std::unique_ptr<targets::Target> vulkan(int threads, std::string& error) {
+  if (threads >= 0) setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  auto t = targets::make_target("vulkan", pipeline::FaultSet{}, error);
+  if (threads >= 0) unsetenv("LP_NUM_THREADS");
+  return t;
+}
+
+double batch_ms(targets::Target& t, const Workload& w, const Budget& b, bool& ok) {
+  return median_ms(
+      [&] {
+        for (const auto& r : t.render_many(w.scenes)) ok = ok && r.ok();
+      },
+      b);
+}
+
+}  // namespace
+
+Section reference_vs_lavapipe(const Options& o) {
+  Section s;
+  s.id = "reference_vs_lavapipe";
+  s.title = "The reference pipeline against lavapipe";
+  s.command = o.command(s.id);
+  std::vector<Workload> work = {{"64x64, 8 Gouraud triangles", {small_gouraud()}},
+                                {"1920x1080 Gouraud fill", {fill_1080p()}},
+                                {"1920x1080 Phong sphere", {phong_sphere_1080p()}}};
+  gate::Suite demos;
+  std::vector<std::string> errors;
+  if (gate::load_suite(o.goldens + "/demos", demos, errors)) {
+    Workload w{"the demo goldens (one batch)", {}};
+    for (const auto& c : demos.cases)
+      if (auto r = scene::load_scene_file(c.path); r.ok()) w.scenes.push_back(*r.scene);
+    work.push_back(std::move(w));
+  }
+  std::string error;
+  auto ref = targets::make_target("reference", pipeline::FaultSet{}, error);
+  auto lp1 = vulkan(1, error);
+  auto lpd = lp1 ? vulkan(-1, error) : nullptr;
+  if (!ref || !lp1 || !lpd) {
+    s.skipped = "no Vulkan device: " + error;
+    return s;
+  }
+  s.about = "Render and read-back wall time, the median of repeated renders in this process: the reference target and "
+            "the Vulkan target on " +
+            lp1->name() +
+            " with LP_NUM_THREADS=1 and with lavapipe's default. Ratios above 1: the reference is faster. Goal: at least "
+            "1x single-threaded lavapipe.";
+  Table t;
+  t.title = "Render time (ms) and throughput ratios";
+  t.columns = {"scenes", "reference (ms)", "lavapipe, 1 thread (ms)", "lavapipe, default (ms)",
+               "reference / lavapipe 1 thread (speed)", "reference / lavapipe default (speed)"};
+  Plot p;
+  p.file = "reference_vs_lavapipe.svg";
+  p.title = "Render time per workload: reference and lavapipe";
+  p.x_label = "lavapipe, 1 thread (ms)";
+  p.y_label = "time (ms)";
+  p.log_x = p.log_y = true;
+  Series sr{"reference", {}, false}, sd{"lavapipe, default threads", {}, false},
+      eq{"lavapipe, 1 thread (the diagonal)", {}, true};
+  for (const auto& w : work) {
+    bool ok = true;
+    const double r = batch_ms(*ref, w, o.budget(), ok), a = batch_ms(*lp1, w, o.budget(), ok),
+                 d = batch_ms(*lpd, w, o.budget(), ok);
+    t.rows.push_back({w.name + (ok ? "" : " (some renders failed)"), r, a, d, a / r, d / r});
+    sr.points.push_back({a, r, w.name}), sd.points.push_back({a, d, ""}), eq.points.push_back({a, a, ""});
+  }
+  std::sort(eq.points.begin(), eq.points.end(), [](const Point& x, const Point& y) { return x.x < y.x; });
+  p.series = {sr, sd, eq};
+  s.tables.push_back(t);
+  s.plots.push_back(p);
+  return s;
+}
+
+}  // namespace rasterproof::bench

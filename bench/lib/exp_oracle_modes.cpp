@@ -1,0 +1,240 @@
+// The oracle's modes on hard cases: double-only, filtered (with its exact fallback) and exact
+// coverage decisions, their time and the wrong verdicts of the double-only one.
+//
+// For every (triangle, pixel centre) pair of the scenes' triangles under the spec profile, the
+// coverage verdict (must / may / must not, oracles/geometry.hpp) three ways:
+// - exact: every candidate corner's edge function in integers (classify_exact), the truth;
+// - filtered: the oracle's interval filter, the exact corners only where it cannot decide
+//   (EdgeFilter::sample_exact) -- what the judge runs;
+// - double-only: the same corner evaluation in binary64 with no error bound and no fallback,
+//   a plain floating-point oracle.
+// A double-only verdict stricter than the exact one (must or must not where the exact says may,
+// or the opposite certainty) would raise a false alarm on a conformant device; a looser one
+// (may where the exact is certain) misses a defect. The filtered verdict must equal the exact
+// one everywhere (the section reports any difference). Scenes: the hard corpus
+// (goldens/hard) where present, and generated scenes of the distributions that stress
+// coverage (fuzz/generators/scene_gen.hpp).
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "bench/lib/experiments.hpp"
+#include "fuzz/generators/scene_gen.hpp"
+#include "gate/suite.hpp"
+#include "oracles/geometry.hpp"
+#include "oracles/profile.hpp"
+#include "scene/json.hpp"
+
+namespace rasterproof::bench {
+
+namespace {
+
+using oracles::Cover;
+
+// Edge state of edge a -> b at (X, Y) over every candidate corner, in binary64: 0 in, 1 out,
+// 2 undecided (the integer evaluation's rule, oracles/geometry.cpp, with doubles).
+int edge_double(const oracles::ScreenVertex& a, const oracles::ScreenVertex& b, double X, double Y, int slack,
+                bool top_left) {
+  bool in = false, out = false, tie = false;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        for (int l = 0; l < 2; ++l) {
+          const double ax = double(i ? a.xhi : a.xlo), ay = double(j ? a.yhi : a.ylo);
+          const double bx = double(k ? b.xhi : b.xlo), by = double(l ? b.yhi : b.ylo);
+          const double dx = bx - ax, dy = by - ay, e = dx * (Y - ay) - dy * (X - ax);
+          const double m = slack * (std::abs(dx) + std::abs(dy));
+          if (e > m) in = true;
+          else if (e < -m) out = true;
+          else if (slack || !top_left) tie = true;
+          else (dy < 0 || (dy == 0 && dx > 0) ? in : out) = true;
+        }
+  if (tie || (in && out)) return 2;
+  return in ? 0 : 1;
+}
+
+Cover classify_double(const oracles::Prim& t, double X, double Y, bool top_left) {
+  bool all_in = true;
+  for (int k = 0; k < 3; ++k) {
+    const int st = edge_double(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y,
+                               t.edge_slack[std::size_t(k)], top_left);
+    if (st == 1) return Cover::must_not;
+    if (st == 2) all_in = false;
+  }
+  return all_in ? Cover::must : Cover::may;
+}
+
+struct Sample {
+  std::uint32_t prim;
+  std::int64_t X, Y;
+};
+
+struct Group {
+  oracles::PrecisionProfile profile = oracles::spec_profile();
+  std::size_t scenes = 0;
+  std::vector<oracles::Prim> prims;
+  std::vector<Sample> samples;
+};
+
+constexpr std::size_t kMaxSamplesPerScene = 1 << 16;
+
+// The stable, modelled triangles of `s` and their pixel centres (bounding box ∩ framebuffer).
+void add_scene(Group& g, const scene::Scene& s, const oracles::PrecisionProfile& p) {
+  oracles::CoverageStats stats;
+  std::vector<oracles::DrawGeometry> geo;
+  try {
+    geo = oracles::build_geometry(s, p, stats);
+  } catch (const std::exception&) {
+    return;
+  }
+  ++g.scenes;
+  const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
+  const oracles::PixelBox fb{0, 0, std::int32_t(s.framebuffer.width), std::int32_t(s.framebuffer.height)};
+  std::size_t n = 0;
+  for (const auto& d : geo)
+    for (const auto& t : d.prims) {
+      if (t.kind != oracles::PrimKind::triangle || !t.stable || t.wild || n >= kMaxSamplesPerScene) continue;
+      const oracles::PixelBox b = t.bbox.meet(fb);
+      const auto idx = std::uint32_t(g.prims.size());
+      g.prims.push_back(t);
+      for (std::int32_t y = b.y0; y < b.y1 && n < kMaxSamplesPerScene; ++y)
+        for (std::int32_t x = b.x0; x < b.x1 && n < kMaxSamplesPerScene; ++x, ++n)
+          g.samples.push_back({idx, x * S + S / 2, y * S + S / 2});
+    }
+}
+
+struct Outcome {
+  double exact_ns = 0, filtered_ns = 0, double_ns = 0, fallback_share = 0;
+  std::uint64_t stricter = 0, looser = 0, filtered_wrong = 0;
+};
+
+Outcome measure(const Group& g, const oracles::PrecisionProfile& p, const Budget& b) {
+  Outcome o;
+  std::vector<Cover> exact(g.samples.size()), filtered(g.samples.size()), dbl(g.samples.size());
+  std::vector<oracles::EdgeFilter> filters;
+  for (const auto& t : g.prims) filters.push_back(oracles::EdgeFilter::of(t));
+  std::uint64_t fallbacks = 0;
+  const double n = double(std::max<std::size_t>(1, g.samples.size()));
+  o.exact_ns = 1e6 / n * median_ms([&] {
+    for (std::size_t i = 0; i < g.samples.size(); ++i) {
+      const Sample& q = g.samples[i];
+      exact[i] = oracles::classify_exact(g.prims[q.prim], q.X, q.Y, p).cover;
+    }
+  }, b);
+  o.filtered_ns = 1e6 / n * median_ms([&] {
+    fallbacks = 0;
+    for (std::size_t i = 0; i < g.samples.size(); ++i) {
+      const Sample& q = g.samples[i];
+      bool ex = false;
+      filtered[i] = filters[q.prim].sample_exact(g.prims[q.prim], q.X, q.Y, p, ex);
+      fallbacks += ex;
+    }
+  }, b);
+  o.double_ns = 1e6 / n * median_ms([&] {
+    for (std::size_t i = 0; i < g.samples.size(); ++i) {
+      const Sample& q = g.samples[i];
+      dbl[i] = classify_double(g.prims[q.prim], double(q.X), double(q.Y), p.ties == oracles::TieRule::top_left);
+    }
+  }, b);
+  o.fallback_share = double(fallbacks) / n;
+  for (std::size_t i = 0; i < g.samples.size(); ++i) {
+    o.filtered_wrong += filtered[i] != exact[i];
+    if (dbl[i] == exact[i]) continue;
+    (dbl[i] == Cover::may ? o.looser : o.stricter) += 1;
+  }
+  return o;
+}
+
+// Triangles whose edge a -> b passes exactly through a pixel centre C while a and b lie up to
+// 2^19 px away (the guard band's reach at a 64 px viewport), at window positions on the
+// subpixel grid built directly (oracles::screen_vertex), as the judge receives them after the
+// division by w and clipping; the samples are the 8x8 pixel centres around C. Their edge
+// functions are products of 27- and 28-bit integers: beyond binary64's 53 bits.
+void add_far_edges(Group& g, int count) {
+  g.profile = oracles::reference_profile();
+  const oracles::PrecisionProfile& p = g.profile;
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::int64_t> dir(std::int64_t(1) << 26, std::int64_t(1) << 27), pix(4, 59);
+  const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
+  const double inv = 1.0 / double(S);
+  oracles::CoverageStats stats;
+  for (int i = 0; i < count; ++i) {
+    const std::int64_t cx = pix(rng) * S + S / 2, cy = pix(rng) * S + S / 2;
+    const std::int64_t dx = dir(rng) * (rng() & 1 ? 1 : -1), dy = dir(rng) * (rng() & 1 ? 1 : -1);
+    const auto at = [&](std::int64_t X, std::int64_t Y) { return oracles::screen_vertex(double(X) * inv, double(Y) * inv, 0.5, p, stats); };
+    const std::array<oracles::ScreenVertex, 3> v = {at(cx - dx, cy - dy), at(cx + dx, cy + dy),
+                                                    at(cx - dy / 4, cy + dx / 4)};
+    const oracles::Prim t = oracles::make_triangle(v, p.subpixel_bits);
+    if (!t.stable) continue;
+    const auto idx = std::uint32_t(g.prims.size());
+    g.prims.push_back(t);
+    for (std::int64_t y = -4; y < 4; ++y)
+      for (std::int64_t x = -4; x < 4; ++x) g.samples.push_back({idx, cx + x * S, cy + y * S});
+  }
+  ++g.scenes;
+}
+
+}  // namespace
+
+Section oracle_modes(const Options& o) {
+  const oracles::PrecisionProfile p = oracles::spec_profile();
+  std::map<std::string, Group> groups;
+  gate::Suite hard;
+  std::vector<std::string> errors;
+  if (gate::load_suite(o.goldens + "/hard", hard, errors))
+    for (const auto& c : hard.cases) {
+      auto r = scene::load_scene_file(c.path);
+      if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups["hard corpus"], *r.scene, p);
+    }
+  add_far_edges(groups["far vertices, edges through samples"], o.quick ? 200 : 2000);
+  const int per = o.quick ? 15 : 120;
+  for (const char* name : {"huge", "slivers", "pixel_centres", "snap_boundary", "near_crossing", "shared_edges"}) {
+    const auto d = fuzz::distribution_by_name(name);
+    if (!d) continue;
+    for (int i = 0; i < per; ++i) add_scene(groups[std::string("generated ") + name], fuzz::sample_scene(std::uint64_t(i + 1), *d), p);
+  }
+  Section s;
+  s.id = "oracle_modes";
+  s.title = "The oracle's modes: double-only, filtered, exact";
+  s.about = "Every (triangle, pixel centre) pair of the scenes below under the spec profile, decided three ways: exact "
+            "(integer edge functions at every candidate corner: the truth), filtered (the judge's interval filter, "
+            "exact only where it cannot decide) and double-only (the same corners in binary64, no error bound, no "
+            "fallback). Stricter: a double-only certainty where the exact verdict is uncertain or the other certainty "
+            "(a false alarm on a conformant device); looser: uncertain where the exact verdict is certain (a missed "
+            "defect). Generated scenes: " +
+            std::to_string(per) + " per distribution (seeds 1..); times per decision, one thread.";
+  s.command = o.command(s.id);
+  Table t;
+  t.title = "Coverage decisions per mode";
+  t.columns = {"group", "profile", "scenes",           "decisions",           "exact (ns each)",      "filtered (ns each)",
+               "double-only (ns each)", "exact fallback share", "filtered != exact", "double-only stricter",
+               "double-only looser"};
+  Plot pl;
+  pl.file = "oracle_modes.svg";
+  pl.title = "Oracle modes: time per decision against wrong verdicts";
+  pl.x_label = "time per decision (ns)";
+  pl.y_label = "wrong verdicts (stricter + looser)";
+  pl.log_x = pl.log_y = true;
+  Series sx{"exact", {}, false}, sf{"filtered (the judge)", {}, false}, sd{"double-only", {}, false};
+  for (const auto& [name, g] : groups) {
+    if (g.samples.empty()) continue;
+    const Outcome m = measure(g, g.profile, o.budget());
+    t.rows.push_back({name, g.profile.name, std::uint64_t(g.scenes), std::uint64_t(g.samples.size()), m.exact_ns, m.filtered_ns,
+                      m.double_ns, m.fallback_share, m.filtered_wrong, m.stricter, m.looser});
+    sx.points.push_back({m.exact_ns, 0, name});
+    sf.points.push_back({m.filtered_ns, double(m.filtered_wrong), name});
+    sd.points.push_back({m.double_ns, double(m.stricter + m.looser), name});
+    if (m.stricter)
+      s.findings.push_back(name + ": the double-only oracle is wrongly certain on " + std::to_string(m.stricter) +
+                           " decisions, each a false alarm where a conformant device takes the other way");
+    if (m.filtered_wrong)
+      s.findings.push_back(name + ": the filtered oracle differs from the exact one on " +
+                           std::to_string(m.filtered_wrong) + " decisions (a defect of the filter)");
+  }
+  pl.series = {sx, sf, sd};
+  s.tables.push_back(t);
+  s.plots.push_back(pl);
+  return s;
+}
+
+}  // namespace rasterproof::bench
