@@ -22,6 +22,7 @@ if(TARGET rasterproof_gate)
   add_library(rasterproof_bench
     lib/bench_report.cpp
     lib/svg_plot.cpp
+    lib/bench_html.cpp
     lib/runner.cpp
     lib/exp_raster_precision.cpp
     lib/exp_shading.cpp
@@ -36,4 +37,11 @@ if(TARGET rasterproof_gate)
     PUBLIC nlohmann_json::nlohmann_json
     PRIVATE rasterproof_gate rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_generators
             rasterproof_scene rasterproof_warnings)
+endif()
+
+if(BUILD_TESTING AND TARGET rasterproof_bench)
+  add_test(NAME bench_tests
+    COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/bench_test.py" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
+            "${CMAKE_BINARY_DIR}/bench-test")
+  set_tests_properties(bench_tests PROPERTIES LABELS "cli;vulkan" TIMEOUT 900)
 endif()

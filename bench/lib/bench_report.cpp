@@ -25,8 +25,8 @@ nlohmann::json plot_json(const Plot& p) {
     for (const auto& q : s.points) pts.push_back({{"x", q.x}, {"y", q.y}, {"label", q.label}});
     series.push_back({{"name", s.name}, {"points", pts}});
   }
-  return {{"file", p.file},       {"title", p.title}, {"x", p.x_label}, {"y", p.y_label},
-          {"log_x", p.log_x},     {"log_y", p.log_y}, {"series", series}};
+  return {{"file", p.file},   {"title", p.title}, {"x", p.x_label},  {"y", p.y_label},
+          {"log_x", p.log_x}, {"log_y", p.log_y}, {"series", series}};
 }
 
 std::string cell_text(const Cell& c) {
@@ -75,9 +75,8 @@ nlohmann::json to_json(const Run& r) {
     nlohmann::json tables = nlohmann::json::array(), plots = nlohmann::json::array();
     for (const auto& t : s.tables) tables.push_back(table_json(t));
     for (const auto& p : s.plots) plots.push_back(plot_json(p));
-    nlohmann::json j = {{"id", s.id},         {"title", s.title},   {"about", s.about},
-                        {"command", s.command}, {"tables", tables}, {"plots", plots},
-                        {"findings", s.findings}};
+    nlohmann::json j = {{"id", s.id},       {"title", s.title}, {"about", s.about},      {"command", s.command},
+                        {"tables", tables}, {"plots", plots},   {"findings", s.findings}};
     if (!s.skipped.empty()) j["skipped"] = s.skipped;
     sections.push_back(j);
   }

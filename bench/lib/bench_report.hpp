@@ -14,11 +14,11 @@ namespace rasterproof::bench {
 // A table cell: a number (printed with `digits` significant digits in Markdown) or a text.
 struct Cell {
   nlohmann::json value;
-  Cell(double v) : value(v) {}  // NOLINT: cells are written as plain values
-  Cell(int v) : value(v) {}     // NOLINT
-  Cell(std::int64_t v) : value(v) {}  // NOLINT
-  Cell(std::uint64_t v) : value(v) {}  // NOLINT
-  Cell(std::string v) : value(std::move(v)) {}  // NOLINT
+  Cell(double v) : value(v) {}                    // NOLINT: cells are written as plain values
+  Cell(int v) : value(v) {}                       // NOLINT
+  Cell(std::int64_t v) : value(v) {}              // NOLINT
+  Cell(std::uint64_t v) : value(v) {}             // NOLINT
+  Cell(std::string v) : value(std::move(v)) {}    // NOLINT
   Cell(const char* v) : value(std::string(v)) {}  // NOLINT
 };
 

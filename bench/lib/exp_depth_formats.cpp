@@ -63,8 +63,8 @@ double smallest_separation(scene::DepthFormat f, double far, double d, std::uint
 
 Section depth_formats(const Options& o) {
   const std::uint32_t size = o.quick ? 16 : 64;
-  const std::vector<double> fars = o.quick ? std::vector<double>{1e1, 1e2, 1e4, 1e6}
-                                           : std::vector<double>{1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e8, 1e10};
+  const std::vector<double> fars =
+      o.quick ? std::vector<double>{1e1, 1e2, 1e4, 1e6} : std::vector<double>{1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e8, 1e10};
   const std::pair<scene::DepthFormat, const char*> formats[] = {
       {scene::DepthFormat::d16, "d16"}, {scene::DepthFormat::d24, "d24"}, {scene::DepthFormat::d32f, "d32f"}};
   Section s;
@@ -79,8 +79,9 @@ Section depth_formats(const Options& o) {
   Table t;
   t.title = "Smallest resolved relative separation r";
   t.columns = {"far / near"};
-  for (const auto& f : formats) t.columns.push_back(std::string(f.second) + ", d = sqrt(f)"),
-                                t.columns.push_back(std::string(f.second) + ", d = f/2");
+  for (const auto& f : formats)
+    t.columns.push_back(std::string(f.second) + ", d = sqrt(f)"),
+        t.columns.push_back(std::string(f.second) + ", d = f/2");
   Plot p;
   p.file = "depth_formats.svg";
   p.title = "Z-fighting: smallest resolved separation against far/near";
@@ -104,8 +105,8 @@ Section depth_formats(const Options& o) {
   s.tables.push_back(t);
   s.plots.push_back(p);
   const auto& last = t.rows.back();
-  s.findings.push_back("at far / near = " + format_number(fars.back()) + ", d = f/2: r = " +
-                       format_number(last[2].value.get<double>()) + " (d16), " +
+  s.findings.push_back("at far / near = " + format_number(fars.back()) +
+                       ", d = f/2: r = " + format_number(last[2].value.get<double>()) + " (d16), " +
                        format_number(last[4].value.get<double>()) + " (d24), " +
                        format_number(last[6].value.get<double>()) + " (d32f)");
   return s;

@@ -71,8 +71,8 @@ Section judge_cost(const Options& o) {
             "hard corpus.";
   Table t;
   t.title = "Judge time / render time, per group of goldens";
-  t.columns = {"group",           "scenes",          "render, median (ms)", "judge / render, median (reference)",
-               "max (reference)", "median (spec)",   "max (spec)",          "worst scene (spec)"};
+  t.columns = {"group",           "scenes",        "render, median (ms)", "judge / render, median (reference)",
+               "max (reference)", "median (spec)", "max (spec)",          "worst scene (spec)"};
   Plot p;
   p.file = "judge_cost.svg";
   p.title = "Judge (spec profile) against render, per golden scene";
@@ -83,11 +83,13 @@ Section judge_cost(const Options& o) {
     std::vector<double> rr, rs, rm;
     const Timing* worst = &ts.front();
     for (const auto& x : ts) {
-      rr.push_back(x.judge_ref_ms / x.render_ms), rs.push_back(x.judge_spec_ms / x.render_ms), rm.push_back(x.render_ms);
+      rr.push_back(x.judge_ref_ms / x.render_ms), rs.push_back(x.judge_spec_ms / x.render_ms),
+          rm.push_back(x.render_ms);
       if (x.judge_spec_ms / x.render_ms > worst->judge_spec_ms / worst->render_ms) worst = &x;
     }
-    t.rows.push_back({g, std::uint64_t(ts.size()), median_of(rm), median_of(rr), *std::max_element(rr.begin(), rr.end()),
-                      median_of(rs), *std::max_element(rs.begin(), rs.end()), worst->name});
+    t.rows.push_back({g, std::uint64_t(ts.size()), median_of(rm), median_of(rr),
+                      *std::max_element(rr.begin(), rr.end()), median_of(rs), *std::max_element(rs.begin(), rs.end()),
+                      worst->name});
     Series sr{g, {}, false};
     for (const auto& x : ts) sr.points.push_back({x.render_ms, x.judge_spec_ms, ""});
     p.series.push_back(sr);
@@ -99,6 +101,15 @@ Section judge_cost(const Options& o) {
     for (double k : {2.0, 20.0})
       p.series.push_back({"judge = " + format_number(k) + " x render", {{lo, k * lo, ""}, {hi, k * hi, ""}}, true});
   s.tables.push_back(t);
+  Table each;
+  each.title = "Every scene";
+  each.columns = {"scene",        "render (ms)", "judge, reference (ms)", "judge, spec (ms)", "reference / render",
+                  "spec / render"};
+  for (const auto& [g, ts] : groups)
+    for (const auto& x : ts)
+      each.rows.push_back({x.name, x.render_ms, x.judge_ref_ms, x.judge_spec_ms, x.judge_ref_ms / x.render_ms,
+                           x.judge_spec_ms / x.render_ms});
+  s.tables.push_back(each);
   s.plots.push_back(p);
   return s;
 }

@@ -27,8 +27,9 @@ scene::Scene small_gouraud() {
   d.state.depth = scene::DepthState{};
   for (int i = 0; i < 8; ++i) {
     const float a = float(i) * 0.785398f, cx = 0.3f * std::cos(a), cy = 0.3f * std::sin(a), z = 0.1f + 0.1f * float(i);
-    d.vertices.position.insert(d.vertices.position.end(),
-                               {{cx - 0.5f, cy - 0.4f, z, 1}, {cx + 0.5f, cy - 0.3f, z + 0.05f, 1}, {cx, cy + 0.6f, z - 0.05f, 1}});
+    d.vertices.position.insert(
+        d.vertices.position.end(),
+        {{cx - 0.5f, cy - 0.4f, z, 1}, {cx + 0.5f, cy - 0.3f, z + 0.05f, 1}, {cx, cy + 0.6f, z - 0.05f, 1}});
     d.vertices.color.insert(d.vertices.color.end(), {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}});
   }
   s.draws.push_back(d);
@@ -41,7 +42,8 @@ scene::Scene fill_1080p() {
   s.framebuffer.depth = scene::DepthFormat::d24;
   scene::Draw d;
   d.state.depth = scene::DepthState{};
-  d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1}, {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1}, {-1, 1, 0.4f, 1}};
+  d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1},
+                         {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1},  {-1, 1, 0.4f, 1}};
   d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}};
   s.draws.push_back(d);
   return s;
@@ -67,7 +69,8 @@ scene::Scene phong_sphere_1080p() {
   for (int i = 0; i <= stacks; ++i)
     for (int j = 0; j <= slices; ++j) {
       const double th = std::numbers::pi * i / stacks, ph = 2 * std::numbers::pi * j / slices;
-      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)), z = float(std::sin(th) * std::sin(ph));
+      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)),
+                  z = float(std::sin(th) * std::sin(ph));
       d.vertices.position.push_back({x, y, z, 1});
       d.vertices.normal.push_back({x, y, z});
     }
@@ -131,15 +134,20 @@ Section reference_vs_lavapipe(const Options& o) {
     s.skipped = "no Vulkan device: " + error;
     return s;
   }
-  s.about = "Render and read-back wall time, the median of repeated renders in this process: the reference target and "
-            "the Vulkan target on " +
-            lp1->name() +
-            " with LP_NUM_THREADS=1 and with lavapipe's default. Ratios above 1: the reference is faster. Goal: at least "
-            "1x single-threaded lavapipe.";
+  s.about =
+      "Render and read-back wall time, the median of repeated renders in this process: the reference target and "
+      "the Vulkan target on " +
+      lp1->name() +
+      " with LP_NUM_THREADS=1 and with lavapipe's default. Ratios above 1: the reference is faster. Goal: at least "
+      "1x single-threaded lavapipe.";
   Table t;
   t.title = "Render time (ms) and throughput ratios";
-  t.columns = {"scenes", "reference (ms)", "lavapipe, 1 thread (ms)", "lavapipe, default (ms)",
-               "reference / lavapipe 1 thread (speed)", "reference / lavapipe default (speed)"};
+  t.columns = {"scenes",
+               "reference (ms)",
+               "lavapipe, 1 thread (ms)",
+               "lavapipe, default (ms)",
+               "reference / lavapipe 1 thread (speed)",
+               "reference / lavapipe default (speed)"};
   Plot p;
   p.file = "reference_vs_lavapipe.svg";
   p.title = "Render time per workload: reference and lavapipe";

@@ -44,10 +44,14 @@ int edge_double(const oracles::ScreenVertex& a, const oracles::ScreenVertex& b, 
           const double bx = double(k ? b.xhi : b.xlo), by = double(l ? b.yhi : b.ylo);
           const double dx = bx - ax, dy = by - ay, e = dx * (Y - ay) - dy * (X - ax);
           const double m = slack * (std::abs(dx) + std::abs(dy));
-          if (e > m) in = true;
-          else if (e < -m) out = true;
-          else if (slack || !top_left) tie = true;
-          else (dy < 0 || (dy == 0 && dx > 0) ? in : out) = true;
+          if (e > m)
+            in = true;
+          else if (e < -m)
+            out = true;
+          else if (slack || !top_left)
+            tie = true;
+          else
+            (dy < 0 || (dy == 0 && dx > 0) ? in : out) = true;
         }
   if (tie || (in && out)) return 2;
   return in ? 0 : 1;
@@ -115,27 +119,37 @@ Outcome measure(const Group& g, const oracles::PrecisionProfile& p, const Budget
   for (const auto& t : g.prims) filters.push_back(oracles::EdgeFilter::of(t));
   std::uint64_t fallbacks = 0;
   const double n = double(std::max<std::size_t>(1, g.samples.size()));
-  o.exact_ns = 1e6 / n * median_ms([&] {
-    for (std::size_t i = 0; i < g.samples.size(); ++i) {
-      const Sample& q = g.samples[i];
-      exact[i] = oracles::classify_exact(g.prims[q.prim], q.X, q.Y, p).cover;
-    }
-  }, b);
-  o.filtered_ns = 1e6 / n * median_ms([&] {
-    fallbacks = 0;
-    for (std::size_t i = 0; i < g.samples.size(); ++i) {
-      const Sample& q = g.samples[i];
-      bool ex = false;
-      filtered[i] = filters[q.prim].sample_exact(g.prims[q.prim], q.X, q.Y, p, ex);
-      fallbacks += ex;
-    }
-  }, b);
-  o.double_ns = 1e6 / n * median_ms([&] {
-    for (std::size_t i = 0; i < g.samples.size(); ++i) {
-      const Sample& q = g.samples[i];
-      dbl[i] = classify_double(g.prims[q.prim], double(q.X), double(q.Y), p.ties == oracles::TieRule::top_left);
-    }
-  }, b);
+  o.exact_ns = 1e6 / n *
+               median_ms(
+                   [&] {
+                     for (std::size_t i = 0; i < g.samples.size(); ++i) {
+                       const Sample& q = g.samples[i];
+                       exact[i] = oracles::classify_exact(g.prims[q.prim], q.X, q.Y, p).cover;
+                     }
+                   },
+                   b);
+  o.filtered_ns = 1e6 / n *
+                  median_ms(
+                      [&] {
+                        fallbacks = 0;
+                        for (std::size_t i = 0; i < g.samples.size(); ++i) {
+                          const Sample& q = g.samples[i];
+                          bool ex = false;
+                          filtered[i] = filters[q.prim].sample_exact(g.prims[q.prim], q.X, q.Y, p, ex);
+                          fallbacks += ex;
+                        }
+                      },
+                      b);
+  o.double_ns =
+      1e6 / n *
+      median_ms(
+          [&] {
+            for (std::size_t i = 0; i < g.samples.size(); ++i) {
+              const Sample& q = g.samples[i];
+              dbl[i] = classify_double(g.prims[q.prim], double(q.X), double(q.Y), p.ties == oracles::TieRule::top_left);
+            }
+          },
+          b);
   o.fallback_share = double(fallbacks) / n;
   for (std::size_t i = 0; i < g.samples.size(); ++i) {
     o.filtered_wrong += filtered[i] != exact[i];
@@ -145,31 +159,52 @@ Outcome measure(const Group& g, const oracles::PrecisionProfile& p, const Budget
   return o;
 }
 
-// Triangles whose edge a -> b passes exactly through a pixel centre C while a and b lie up to
-// 2^19 px away (the guard band's reach at a 64 px viewport), at window positions on the
-// subpixel grid built directly (oracles::screen_vertex), as the judge receives them after the
-// division by w and clipping; the samples are the 8x8 pixel centres around C. Their edge
-// functions are products of 27- and 28-bit integers: beyond binary64's 53 bits.
-void add_far_edges(Group& g, int count) {
+// Extended Euclid: x, y with a x + b y = gcd(a, b).
+std::int64_t ext_gcd(std::int64_t a, std::int64_t b, std::int64_t& x, std::int64_t& y) {
+  if (b == 0) return x = 1, y = 0, a;
+  std::int64_t x1 = 0, y1 = 0;
+  const std::int64_t g = ext_gcd(b, a % b, x1, y1);
+  x = y1, y = x1 - (a / b) * y1;
+  return g;
+}
+
+// Triangles with an edge a -> b as near a pixel centre C as integers allow without touching it:
+// E(C) = dx (Cy - ay) - dy (Cx - ax) = +-1 (in subpixels^2) with a = C - (u, v), (dx, dy)
+// from dx v - dy u = 1 (extended Euclid), u, v, dx, dy between 2^26 and 2^27 subpixels, so
+// the vertices lie up to 2^20 px away (inside the guard band's reach at a 64 px viewport).
+// Built directly at window positions on the subpixel grid (oracles::screen_vertex), as the
+// judge receives vertices after the division by w and clipping. E's products carry 54 bits:
+// binary64 rounds them, an integer evaluation does not. The samples: C and its 8 neighbours.
+void add_near_edges(Group& g, int count) {
   g.profile = oracles::reference_profile();
   const oracles::PrecisionProfile& p = g.profile;
   std::mt19937_64 rng(7);
-  std::uniform_int_distribution<std::int64_t> dir(std::int64_t(1) << 26, std::int64_t(1) << 27), pix(4, 59);
+  std::uniform_int_distribution<std::int64_t> big(std::int64_t(1) << 26, std::int64_t(1) << 27), pix(4, 59);
   const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
   const double inv = 1.0 / double(S);
   oracles::CoverageStats stats;
-  for (int i = 0; i < count; ++i) {
-    const std::int64_t cx = pix(rng) * S + S / 2, cy = pix(rng) * S + S / 2;
-    const std::int64_t dx = dir(rng) * (rng() & 1 ? 1 : -1), dy = dir(rng) * (rng() & 1 ? 1 : -1);
-    const auto at = [&](std::int64_t X, std::int64_t Y) { return oracles::screen_vertex(double(X) * inv, double(Y) * inv, 0.5, p, stats); };
-    const std::array<oracles::ScreenVertex, 3> v = {at(cx - dx, cy - dy), at(cx + dx, cy + dy),
-                                                    at(cx - dy / 4, cy + dx / 4)};
-    const oracles::Prim t = oracles::make_triangle(v, p.subpixel_bits);
-    if (!t.stable) continue;
+  const auto at = [&](std::int64_t X, std::int64_t Y) {
+    return oracles::screen_vertex(double(X) * inv, double(Y) * inv, 0.5, p, stats);
+  };
+  for (int made = 0; made < count;) {
+    const std::int64_t cx = pix(rng) * S + S / 2, cy = pix(rng) * S + S / 2, u = big(rng), v = big(rng);
+    std::int64_t x = 0, y = 0;
+    if (ext_gcd(v, u, x, y) != 1) continue;  // v x + u y = 1: dx = x, dy = -y
+    std::int64_t dx = x, dy = -y;
+    const std::int64_t k = (big(rng) - dx) / u;  // dx + k u, dy + k v keep dx v - dy u = 1
+    dx += k * u, dy += k * v;
+    const std::int64_t ax = cx - u, ay = cy - v, bx = ax + dx, by = ay + dy;
+    // The third vertex far on one side of the edge, so that C lies inside or outside by E = +-1.
+    const bool flip = rng() & 1;
+    const std::array<oracles::ScreenVertex, 3> tri = {at(ax, ay), at(bx, by),
+                                                      at(cx + (flip ? dy : -dy) / 2, cy + (flip ? -dx : dx) / 2)};
+    const oracles::Prim t = oracles::make_triangle(tri, p.subpixel_bits);
+    if (!t.stable || t.wild) continue;
     const auto idx = std::uint32_t(g.prims.size());
     g.prims.push_back(t);
-    for (std::int64_t y = -4; y < 4; ++y)
-      for (std::int64_t x = -4; x < 4; ++x) g.samples.push_back({idx, cx + x * S, cy + y * S});
+    for (std::int64_t oy = -1; oy <= 1; ++oy)
+      for (std::int64_t ox = -1; ox <= 1; ++ox) g.samples.push_back({idx, cx + ox * S, cy + oy * S});
+    ++made;
   }
   ++g.scenes;
 }
@@ -186,28 +221,38 @@ Section oracle_modes(const Options& o) {
       auto r = scene::load_scene_file(c.path);
       if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups["hard corpus"], *r.scene, p);
     }
-  add_far_edges(groups["far vertices, edges through samples"], o.quick ? 200 : 2000);
+  add_near_edges(groups["constructed: an edge 1 unit from a sample"], o.quick ? 300 : 3000);
   const int per = o.quick ? 15 : 120;
   for (const char* name : {"huge", "slivers", "pixel_centres", "snap_boundary", "near_crossing", "shared_edges"}) {
     const auto d = fuzz::distribution_by_name(name);
     if (!d) continue;
-    for (int i = 0; i < per; ++i) add_scene(groups[std::string("generated ") + name], fuzz::sample_scene(std::uint64_t(i + 1), *d), p);
+    for (int i = 0; i < per; ++i)
+      add_scene(groups[std::string("generated ") + name], fuzz::sample_scene(std::uint64_t(i + 1), *d), p);
   }
   Section s;
   s.id = "oracle_modes";
   s.title = "The oracle's modes: double-only, filtered, exact";
-  s.about = "Every (triangle, pixel centre) pair of the scenes below under the spec profile, decided three ways: exact "
-            "(integer edge functions at every candidate corner: the truth), filtered (the judge's interval filter, "
-            "exact only where it cannot decide) and double-only (the same corners in binary64, no error bound, no "
-            "fallback). Stricter: a double-only certainty where the exact verdict is uncertain or the other certainty "
-            "(a false alarm on a conformant device); looser: uncertain where the exact verdict is certain (a missed "
-            "defect). Generated scenes: " +
-            std::to_string(per) + " per distribution (seeds 1..); times per decision, one thread.";
+  s.about =
+      "Every (triangle, pixel centre) pair of the scenes below under the spec profile, decided three ways: exact "
+      "(integer edge functions at every candidate corner: the truth), filtered (the judge's interval filter, "
+      "exact only where it cannot decide) and double-only (the same corners in binary64, no error bound, no "
+      "fallback). Stricter: a double-only certainty where the exact verdict is uncertain or the other certainty "
+      "(a false alarm on a conformant device); looser: uncertain where the exact verdict is certain (a missed "
+      "defect). Generated scenes: " +
+      std::to_string(per) + " per distribution (seeds 1..); times per decision, one thread.";
   s.command = o.command(s.id);
   Table t;
   t.title = "Coverage decisions per mode";
-  t.columns = {"group", "profile", "scenes",           "decisions",           "exact (ns each)",      "filtered (ns each)",
-               "double-only (ns each)", "exact fallback share", "filtered != exact", "double-only stricter",
+  t.columns = {"group",
+               "profile",
+               "scenes",
+               "decisions",
+               "exact (ns each)",
+               "filtered (ns each)",
+               "double-only (ns each)",
+               "exact fallback share",
+               "filtered != exact",
+               "double-only stricter",
                "double-only looser"};
   Plot pl;
   pl.file = "oracle_modes.svg";
@@ -219,8 +264,8 @@ Section oracle_modes(const Options& o) {
   for (const auto& [name, g] : groups) {
     if (g.samples.empty()) continue;
     const Outcome m = measure(g, g.profile, o.budget());
-    t.rows.push_back({name, g.profile.name, std::uint64_t(g.scenes), std::uint64_t(g.samples.size()), m.exact_ns, m.filtered_ns,
-                      m.double_ns, m.fallback_share, m.filtered_wrong, m.stricter, m.looser});
+    t.rows.push_back({name, g.profile.name, std::uint64_t(g.scenes), std::uint64_t(g.samples.size()), m.exact_ns,
+                      m.filtered_ns, m.double_ns, m.fallback_share, m.filtered_wrong, m.stricter, m.looser});
     sx.points.push_back({m.exact_ns, 0, name});
     sf.points.push_back({m.filtered_ns, double(m.filtered_wrong), name});
     sd.points.push_back({m.double_ns, double(m.stricter + m.looser), name});

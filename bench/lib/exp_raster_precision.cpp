@@ -78,8 +78,10 @@ Mesh jittered_mesh(int cells, int size, std::uint64_t seed) {
       const auto& b = p[j * (cells + 1) + i + 1];
       const auto& c = p[(j + 1) * (cells + 1) + i];
       const auto& d = p[(j + 1) * (cells + 1) + i + 1];
-      if (diag(rng)) m.tris.push_back({{a, b, d}}), m.tris.push_back({{a, d, c}});
-      else m.tris.push_back({{a, b, c}}), m.tris.push_back({{b, d, c}});
+      if (diag(rng))
+        m.tris.push_back({{a, b, d}}), m.tris.push_back({{a, d, c}});
+      else
+        m.tris.push_back({{a, b, c}}), m.tris.push_back({{b, d, c}});
     }
   return m;
 }
@@ -96,11 +98,11 @@ void cover_fixed(const Tri& t, int bits, const pipeline::PixelRect& rect, F&& f)
   }
   pipeline::TriangleSetup ts;
   if (!pipeline::orient_triangle(s[0], s[1], s[2], pipeline::twice_area(s[0], s[1], s[2]) > 0, ts)) return;
-  pipeline::rasterize_triangle(ts, bits, pipeline::FillRule::top_left, rect,
-                               [&](std::int32_t y, std::int32_t x0, std::int32_t x1, const std::int64_t*,
-                                   const std::int64_t*) {
-                                 for (std::int32_t x = x0; x < x1; ++x) f(x, y);
-                               });
+  pipeline::rasterize_triangle(
+      ts, bits, pipeline::FillRule::top_left, rect,
+      [&](std::int32_t y, std::int32_t x0, std::int32_t x1, const std::int64_t*, const std::int64_t*) {
+        for (std::int32_t x = x0; x < x1; ++x) f(x, y);
+      });
 }
 
 // The same in binary32 without snapping, two ways a float rasterizer evaluates E_k:
@@ -151,8 +153,10 @@ struct Mode {
 
 template <class F>
 void cover(const Mode& m, const Tri& t, const pipeline::PixelRect& r, F&& f) {
-  if (m.bits <= 0) cover_float(t, m.bits < 0, r, f);
-  else cover_fixed(t, m.bits, r, f);
+  if (m.bits <= 0)
+    cover_float(t, m.bits < 0, r, f);
+  else
+    cover_fixed(t, m.bits, r, f);
 }
 
 // (triangle, sample) pairs where mode m and the exact coverage differ, and the exact count.
@@ -214,7 +218,8 @@ double frame_ms(const Mode& m, const std::vector<Tri>& tris, int size, const Bud
       [&] {
         std::fill(count.begin(), count.end(), 0);
         for (const auto& t : tris)
-          cover(m, t, rect, [&](std::int32_t x, std::int32_t y) { ++count[std::size_t(y) * std::size_t(size) + std::size_t(x)]; });
+          cover(m, t, rect,
+                [&](std::int32_t x, std::int32_t y) { ++count[std::size_t(y) * std::size_t(size) + std::size_t(x)]; });
       },
       b);
 }
@@ -225,15 +230,20 @@ Section raster_precision(const Options& o) {
   const int size = o.quick ? 256 : 1024, n = o.quick ? 2000 : 20000, cells = o.quick ? 24 : 96;
   const auto tris = random_triangles(n, size, 1);
   const Mesh mesh = jittered_mesh(cells, size, 2);
-  const std::vector<Mode> modes = {{"float, direct", 0}, {"float, incremental", -1}, {"fixed 4", 4},   {"fixed 8", 8},
-                                   {"fixed 12", 12},  {"fixed 16", 16}, {"exact (18 on the 2^-18 grid)", kExactBits}};
+  const std::vector<Mode> modes = {{"float, direct", 0},
+                                   {"float, incremental", -1},
+                                   {"fixed 4", 4},
+                                   {"fixed 8", 8},
+                                   {"fixed 12", 12},
+                                   {"fixed 16", 16},
+                                   {"exact (18 on the 2^-18 grid)", kExactBits}};
   Section s;
   s.id = "raster_precision";
   s.title = "Rasterization precision: float edge functions vs fixed point";
   s.about = "A " + std::to_string(size) + "x" + std::to_string(size) + " frame of " + std::to_string(n) +
             " random triangles (2 to 64 px across) whose vertices lie on a 2^-18 px grid, and a jittered mesh of " +
-            std::to_string(2 * cells * cells) +
-            " triangles with shared edges, once at the origin and once moved by " + std::to_string(kFarOrigin) +
+            std::to_string(2 * cells * cells) + " triangles with shared edges, once at the origin and once moved by " +
+            std::to_string(kFarOrigin) +
             " px on both axes (the far mesh). Truth: the exact coverage of the unsnapped triangles (integer edge "
             "functions on the 2^-18 grid, top-left rule). A fixed-point mode snaps to its grid (round to nearest "
             "even) and is exact from there; the float mode evaluates edge functions in binary32 on unsnapped "
@@ -241,8 +251,9 @@ Section raster_precision(const Options& o) {
   s.command = o.command(s.id);
   Table t;
   t.title = "Coverage against the exact coverage";
-  t.columns = {"mode", "time per frame (ms)", "time / fixed 8", "samples that disagree", "disagree (ppm of covered)",
-               "mesh: holes", "mesh: covered twice", "far mesh: holes", "far mesh: covered twice"};
+  t.columns = {
+      "mode",        "time per frame (ms)", "time / fixed 8",  "samples that disagree",  "disagree (ppm of covered)",
+      "mesh: holes", "mesh: covered twice", "far mesh: holes", "far mesh: covered twice"};
   Series fixed{"fixed point (4, 8, 12, 16 bits)", {}, true}, flt{"float edge functions", {}, false},
       exact{"exact", {}, false};
   double ms8 = 0;

@@ -42,7 +42,8 @@ scene::Scene lit_sphere(scene::ShadingModel model, int stacks, std::uint32_t siz
   for (int i = 0; i <= stacks; ++i)
     for (int j = 0; j <= slices; ++j) {
       const double th = std::numbers::pi * i / stacks, ph = 2 * std::numbers::pi * j / slices;
-      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)), z = float(std::sin(th) * std::sin(ph));
+      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)),
+                  z = float(std::sin(th) * std::sin(ph));
       d.vertices.position.push_back({x, y, z, 1});
       d.vertices.normal.push_back({x, y, z});
     }
@@ -118,17 +119,18 @@ Section shading_error(const Options& o) {
   Section s;
   s.id = "shading";
   s.title = "Shading: flat, Gouraud, Phong against the analytic sphere";
-  s.about = "A unit sphere tessellated into stacks x 2 stacks quads, ambient + directional light, Phong highlight of "
-            "shininess 32, " +
-            std::to_string(size) + "x" + std::to_string(size) +
-            " px on the reference pipeline. Truth: the lighting equations at the true sphere's point and normal under "
-            "each pixel centre, rounded to UNORM8; silhouette pixels left out. Error: the largest channel difference "
-            "(LSB) per pixel; time: one render.";
+  s.about =
+      "A unit sphere tessellated into stacks x 2 stacks quads, ambient + directional light, Phong highlight of "
+      "shininess 32, " +
+      std::to_string(size) + "x" + std::to_string(size) +
+      " px on the reference pipeline. Truth: the lighting equations at the true sphere's point and normal under "
+      "each pixel centre, rounded to UNORM8; silhouette pixels left out. Error: the largest channel difference "
+      "(LSB) per pixel; time: one render.";
   s.command = o.command(s.id);
   Table t;
   t.title = "Shading error against the analytic sphere";
-  t.columns = {"model", "stacks", "triangles", "time (ms)", "max error (LSB)", "mean error (LSB)", "p99 error (LSB)",
-               "pixels compared"};
+  t.columns = {"model",           "stacks",           "triangles",       "time (ms)",
+               "max error (LSB)", "mean error (LSB)", "p99 error (LSB)", "pixels compared"};
   Plot p;
   p.file = "shading.svg";
   p.title = "Shading: render time against mean error (points: tessellation stacks)";

@@ -40,7 +40,8 @@ scene::Scene floor_scene(const scene::Sampler& smp, std::uint32_t size) {
   scene::Draw d;
   d.space = scene::Space::object;
   const float x0 = -float(kHalfWidth), x1 = float(kHalfWidth), z0 = float(kFar), z1 = float(kNear);
-  d.vertices.position = {{x0, 0, z1, 1}, {x1, 0, z1, 1}, {x1, 0, z0, 1}, {x0, 0, z1, 1}, {x1, 0, z0, 1}, {x0, 0, z0, 1}};
+  d.vertices.position = {{x0, 0, z1, 1}, {x1, 0, z1, 1}, {x1, 0, z0, 1},
+                         {x0, 0, z1, 1}, {x1, 0, z0, 1}, {x0, 0, z0, 1}};
   auto uv = [](float x, float z) { return scene::Vec2{x, z}; };  // one repeat per world unit
   d.vertices.uv = {uv(x0, z1), uv(x1, z1), uv(x1, z0), uv(x0, z1), uv(x1, z0), uv(x0, z0)};
   d.texture = scene::TextureBinding{"checker", "s", scene::TextureFunction::replace, {}};
@@ -90,7 +91,8 @@ Error texture_error(const image::Framebuffer& fb, std::uint32_t size, int n) {
       if (!truth_at(x, y, size, n, view, v)) continue;
       const double want = std::nearbyint(v * 255);
       double d = 0;
-      for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(double(fb.color8[4 * (std::size_t(y) * size + x) + c]) - want));
+      for (int c = 0; c < 3; ++c)
+        d = std::max(d, std::abs(double(fb.color8[4 * (std::size_t(y) * size + x) + c]) - want));
       e.max = std::max(e.max, d), e.mean += d, ++e.pixels;
     }
   if (e.pixels) e.mean /= double(e.pixels);

@@ -13,9 +13,9 @@
 namespace rasterproof::bench {
 
 struct Options {
-  bool quick = false;          // smaller scenes and budgets: the whole run in under 2 minutes
+  bool quick = false;               // smaller scenes and budgets: the whole run in under 2 minutes
   std::string goldens = "goldens";  // the goldens folder (judge cost, oracle modes)
-  std::string program;         // how the command was invoked, for the reproduce lines
+  std::string program;              // how the command was invoked, for the reproduce lines
   Budget budget() const { return quick ? Budget{0.08, 3} : Budget{0.4, 5}; }
   // The reproduce line of one section.
   std::string command(const std::string& id) const {
@@ -31,13 +31,13 @@ struct Experiment {
 // Every experiment, in report order.
 const std::vector<Experiment>& experiments();
 
-Section raster_precision(const Options& o);     // exp_raster_precision.cpp
-Section shading_error(const Options& o);        // exp_shading.cpp
-Section texture_error(const Options& o);        // exp_texturing.cpp
-Section oracle_modes(const Options& o);         // exp_oracle_modes.cpp
-Section depth_formats(const Options& o);        // exp_depth_formats.cpp
-Section specialisation(const Options& o);       // exp_specialisation.cpp
+Section raster_precision(const Options& o);       // exp_raster_precision.cpp
+Section shading_error(const Options& o);          // exp_shading.cpp
+Section texture_error(const Options& o);          // exp_texturing.cpp
+Section oracle_modes(const Options& o);           // exp_oracle_modes.cpp
+Section depth_formats(const Options& o);          // exp_depth_formats.cpp
+Section specialisation(const Options& o);         // exp_specialisation.cpp
 Section reference_vs_lavapipe(const Options& o);  // exp_lavapipe.cpp
-Section judge_cost(const Options& o);           // exp_judge_cost.cpp
+Section judge_cost(const Options& o);             // exp_judge_cost.cpp
 
 }  // namespace rasterproof::bench

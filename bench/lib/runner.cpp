@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bench/lib/bench_html.hpp"
 #include "bench/lib/svg_plot.hpp"
 
 namespace rasterproof::bench {
@@ -74,6 +75,7 @@ void write_run(const Run& r, const std::string& dir) {
   const std::filesystem::path d(dir);
   write_file(d / "bench.json", to_json(r).dump(1) + "\n");
   write_file(d / "bench.md", to_markdown(r));
+  write_file(d / "index.html", to_html(r));
   for (const auto& s : r.sections)
     for (const auto& p : s.plots) write_file(d / p.file, svg_plot(p));
 }

@@ -12,18 +12,23 @@ namespace rasterproof::bench {
 namespace {
 
 constexpr double kWidth = 720, kHeight = 440;
-constexpr double kLeft = 84, kRight = 200, kTop = 40, kBottom = 56;  // margins (px); legend on the right
+constexpr double kLeft = 84, kRight = 230, kTop = 40, kBottom = 56;  // margins (px); legend on the right
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                     "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 
 std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -52,7 +57,9 @@ Axis make_axis(std::vector<double> vs, bool log, double p0, double p1) {
   Axis a;
   a.log = log, a.p0 = p0, a.p1 = p1;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  bool zeros = false;
   for (double v : vs) {
+    zeros = zeros || (log && v <= 0);
     if (!std::isfinite(v) || (log && v <= 0)) continue;
     lo = std::min(lo, v), hi = std::max(hi, v);
   }
@@ -61,6 +68,7 @@ Axis make_axis(std::vector<double> vs, bool log, double p0, double p1) {
     lo = std::pow(10, std::floor(std::log10(lo)));
     hi = std::pow(10, std::ceil(std::log10(hi)));
     if (hi <= lo) hi = lo * 10;
+    if (zeros) lo /= 10;  // a decade below the smallest value: the zeros' markers sit apart
   } else {
     if (lo > 0 && lo < hi * 0.5) lo = 0;
     if (hi <= lo) hi = lo + 1;
@@ -80,7 +88,8 @@ std::vector<double> ticks(const Axis& a) {
   }
   const double span = a.hi - a.lo, raw = span / 6, mag = std::pow(10, std::floor(std::log10(raw)));
   const double step = raw / mag < 2 ? 2 * mag : raw / mag < 5 ? 5 * mag : 10 * mag;
-  for (double v = std::ceil(a.lo / step) * step; v <= a.hi + step * 1e-9; v += step) t.push_back(std::abs(v) < step * 1e-9 ? 0 : v);
+  for (double v = std::ceil(a.lo / step) * step; v <= a.hi + step * 1e-9; v += step)
+    t.push_back(std::abs(v) < step * 1e-9 ? 0 : v);
   return t;
 }
 
@@ -88,8 +97,10 @@ std::string tick_text(double v, bool log) {
   char b[32];
   if (log) {
     const int e = int(std::lround(std::log10(v)));
-    if (e >= -2 && e <= 4) std::snprintf(b, sizeof b, "%g", v);
-    else std::snprintf(b, sizeof b, "1e%d", e);
+    if (e >= -2 && e <= 4)
+      std::snprintf(b, sizeof b, "%g", v);
+    else
+      std::snprintf(b, sizeof b, "1e%d", e);
   } else {
     std::snprintf(b, sizeof b, "%g", v);
   }
@@ -97,8 +108,8 @@ std::string tick_text(double v, bool log) {
 }
 
 void draw_axes(std::ostringstream& o, const Plot& p, const Axis& x, const Axis& y) {
-  o << "<rect x='" << num(kLeft) << "' y='" << num(kTop) << "' width='" << num(kWidth - kLeft - kRight)
-    << "' height='" << num(kHeight - kTop - kBottom) << "' fill='none' stroke='#444'/>\n";
+  o << "<rect x='" << num(kLeft) << "' y='" << num(kTop) << "' width='" << num(kWidth - kLeft - kRight) << "' height='"
+    << num(kHeight - kTop - kBottom) << "' fill='none' stroke='#444'/>\n";
   for (double v : ticks(x)) {
     const double px = x.px(v);
     o << "<line x1='" << num(px) << "' y1='" << num(kTop) << "' x2='" << num(px) << "' y2='" << num(kHeight - kBottom)
@@ -111,10 +122,10 @@ void draw_axes(std::ostringstream& o, const Plot& p, const Axis& x, const Axis& 
       << "' stroke='#ddd'/>\n<text x='" << num(kLeft - 6) << "' y='" << num(py + 4) << "' text-anchor='end'>"
       << tick_text(v, y.log) << "</text>\n";
   }
-  o << "<text x='" << num((kLeft + kWidth - kRight) / 2) << "' y='" << num(kHeight - 14)
-    << "' text-anchor='middle'>" << escape(p.x_label) << (x.log ? " (log)" : "") << "</text>\n";
-  o << "<text transform='translate(18," << num((kTop + kHeight - kBottom) / 2)
-    << ") rotate(-90)' text-anchor='middle'>" << escape(p.y_label) << (y.log ? " (log)" : "") << "</text>\n";
+  o << "<text x='" << num((kLeft + kWidth - kRight) / 2) << "' y='" << num(kHeight - 14) << "' text-anchor='middle'>"
+    << escape(p.x_label) << (x.log ? " (log)" : "") << "</text>\n";
+  o << "<text transform='translate(18," << num((kTop + kHeight - kBottom) / 2) << ") rotate(-90)' text-anchor='middle'>"
+    << escape(p.y_label) << (y.log ? " (log)" : "") << "</text>\n";
   o << "<text x='" << num(kWidth / 2) << "' y='22' text-anchor='middle' font-weight='bold'>" << escape(p.title)
     << "</text>\n";
 }
@@ -129,8 +140,10 @@ Placed place(const Point& q, const Axis& x, const Axis& y) {
   Placed p;
   if (!std::isfinite(q.x) || !std::isfinite(q.y) || (x.log && q.x <= 0)) return p.ok = false, p;
   p.x = x.px(q.x);
-  if (y.log && q.y <= 0) p.y = y.p0, p.floor = true;
-  else p.y = y.px(q.y);
+  if (y.log && q.y <= 0)
+    p.y = y.p0, p.floor = true;
+  else
+    p.y = y.px(q.y);
   return p;
 }
 
@@ -153,9 +166,9 @@ void draw_series(std::ostringstream& o, const Series& s, const char* colour, con
     else
       o << "<circle cx='" << num(p.x) << "' cy='" << num(p.y) << "' r='3.5' fill='" << colour << "'><title>"
         << escape(s.name) << ": " << escape(q.label) << "</title></circle>\n";
-    if (!q.label.empty())
+    if (!q.label.empty() || p.floor)
       o << "<text x='" << num(p.x + 6) << "' y='" << num(p.y - 6) << "' font-size='10' fill='" << colour << "'>"
-        << escape(q.label) << "</text>\n";
+        << escape(q.label) << (p.floor ? " (0)" : "") << "</text>\n";
   }
 }
 
@@ -183,7 +196,8 @@ std::string svg_plot(const Plot& p) {
     << "' viewBox='0 0 " << num(kWidth) << " " << num(kHeight)
     << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
   draw_axes(o, p, x, y);
-  for (std::size_t i = 0; i < p.series.size(); ++i) draw_series(o, p.series[i], kColours[i % std::size(kColours)], x, y);
+  for (std::size_t i = 0; i < p.series.size(); ++i)
+    draw_series(o, p.series[i], kColours[i % std::size(kColours)], x, y);
   draw_legend(o, p);
   o << "</svg>\n";
   return o.str();
