@@ -31,6 +31,7 @@ if(TARGET rasterproof_gate)
     lib/exp_depth_formats.cpp
     lib/exp_judge_cost.cpp
     lib/exp_lavapipe.cpp
+    lib/exp_specialisation.cpp
   )
   target_include_directories(rasterproof_bench PUBLIC "${CMAKE_SOURCE_DIR}")
   target_link_libraries(rasterproof_bench

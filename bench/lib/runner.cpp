@@ -87,6 +87,7 @@ const std::vector<Experiment>& experiments() {
       {"texturing", "texture filters vs a supersampled truth", texture_error},
       {"oracle_modes", "double-only vs filtered vs exact coverage decisions", oracle_modes},
       {"depth_formats", "d16 / d24 / d32f z-fighting vs near/far", depth_formats},
+      {"specialisation", "the specialised judge vs the general one", specialisation},
       {"reference_vs_lavapipe", "the reference pipeline vs lavapipe", reference_vs_lavapipe},
       {"judge_cost", "the judge's time vs the reference render's", judge_cost},
   };

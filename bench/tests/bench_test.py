@@ -42,8 +42,8 @@ if run.returncode != 0:
 with open(os.path.join(out, "bench.json")) as f:
     doc = json.load(f)
 sections = {s["id"]: s for s in doc["sections"]}
-expected = ["raster_precision", "shading", "texturing", "oracle_modes", "depth_formats", "reference_vs_lavapipe",
-            "judge_cost"]
+expected = ["raster_precision", "shading", "texturing", "oracle_modes", "depth_formats", "specialisation",
+            "reference_vs_lavapipe", "judge_cost"]
 check(list(sections) == expected, f"sections {list(sections)} are {expected}")
 html = open(os.path.join(out, "index.html")).read()
 md = open(os.path.join(out, "bench.md")).read()
@@ -102,6 +102,12 @@ for row in rows(sections["depth_formats"]):
         d16, d24, d32 = row[f"d16, {at}"], row[f"d24, {at}"], row[f"d32f, {at}"]
         check(0 < d24 <= d16 * 1.02 and 0 < d32 <= d24 * 1.02,
               f"far/near {row['far / near']}, {at}: d32f {d32} <= d24 {d24} <= d16 {d16}")
+
+# Specialisation: the specialised and the general judge agree on every scene, per family.
+sp = rows(sections["specialisation"])
+check({row["family"] for row in sp} == {"unlit", "lit", "textured"}, f"families {[row['family'] for row in sp]}")
+for row in sp:
+    check(row["verdicts that differ"] == 0, f"{row['family']}: specialised and general verdicts agree")
 
 # The reference against lavapipe: measured (or skipped for a missing device), every render ok.
 lv = sections["reference_vs_lavapipe"]
