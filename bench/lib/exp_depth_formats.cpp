@@ -1,4 +1,5 @@
-// Depth formats: the z-fighting error of d16, d24 and d32f against the near/far ratio.
+// Depth formats: the z-fighting error of d16, d24, d32f and reversed d32f against the near/far
+// ratio.
 //
 // Two screen-filling quads face the camera at view depths d (drawn first, red) and d (1 - r)
 // (green), depth test less, through a perspective projection with near n = 1 and far f
@@ -17,10 +18,23 @@ namespace rasterproof::bench {
 
 namespace {
 
-scene::Scene two_quads(scene::DepthFormat format, double far, double d, double r, std::uint32_t size) {
+// Reversed: the viewport's depth range 1..0 (min_depth > max_depth is allowed,
+// vertexpostproc.adoc §Controlling the Viewport), cleared to 0, compare greater: the far plane
+// maps to 0, where a float's spacing is finest.
+struct Format {
+  scene::DepthFormat format;
+  bool reversed;
+  const char* name;
+};
+
+scene::Scene two_quads(const Format& fmt, double far, double d, double r, std::uint32_t size) {
   scene::Scene s;
   s.framebuffer.width = s.framebuffer.height = size;
-  s.framebuffer.depth = format;
+  s.framebuffer.depth = fmt.format;
+  if (fmt.reversed) {
+    s.framebuffer.clear.depth = 0;
+    s.viewport = scene::Viewport{0, 0, float(size), float(size), 1, 0};
+  }
   scene::LookAt l;
   l.eye = {0, 0, 0}, l.target = {0, 0, -1}, l.up = {0, 1, 0};
   scene::Perspective p;
@@ -34,6 +48,7 @@ scene::Scene two_quads(scene::DepthFormat format, double far, double d, double r
     const scene::Vec4 c = q == 0 ? scene::Vec4{1, 0, 0, 1} : scene::Vec4{0, 1, 0, 1};
     dr.vertices.color.assign(6, c);
     dr.state.depth = scene::DepthState{};
+    if (fmt.reversed) dr.state.depth->compare = scene::CompareOp::greater;
     s.draws.push_back(dr);
   }
   return s;
@@ -48,7 +63,7 @@ bool resolved(const scene::Scene& s) {
 }
 
 // The smallest r in [1e-12, 0.5] (to 1% in log) that resolves, 0.5 when none does.
-double smallest_separation(scene::DepthFormat f, double far, double d, std::uint32_t size) {
+double smallest_separation(const Format& f, double far, double d, std::uint32_t size) {
   double lo = std::log(1e-12), hi = std::log(0.5);
   if (!resolved(two_quads(f, far, d, 0.5, size))) return 0.5;
   if (resolved(two_quads(f, far, d, 1e-12, size))) return 1e-12;
@@ -65,14 +80,17 @@ Section depth_formats(const Options& o) {
   const std::uint32_t size = o.quick ? 16 : 64;
   const std::vector<double> fars =
       o.quick ? std::vector<double>{1e1, 1e2, 1e4, 1e6} : std::vector<double>{1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e8, 1e10};
-  const std::pair<scene::DepthFormat, const char*> formats[] = {
-      {scene::DepthFormat::d16, "d16"}, {scene::DepthFormat::d24, "d24"}, {scene::DepthFormat::d32f, "d32f"}};
+  const Format formats[] = {{scene::DepthFormat::d16, false, "d16"},
+                            {scene::DepthFormat::d24, false, "d24"},
+                            {scene::DepthFormat::d32f, false, "d32f"},
+                            {scene::DepthFormat::d32f, true, "d32f reversed"}};
   Section s;
   s.id = "depth_formats";
   s.title = "Depth formats: z-fighting against the near/far ratio";
   s.about = "Two screen-filling quads at view depths d and d (1 - r), near = 1, far = f, depth test less, " +
             std::to_string(size) + "x" + std::to_string(size) +
-            " px on the reference pipeline. The figure is the smallest relative separation r at which every pixel "
+            " px on the reference pipeline; d32f reversed maps the depth range 1..0 (viewport min_depth 1, max_depth "
+            "0, clear 0, compare greater). The figure is the smallest relative separation r at which every pixel "
             "shows the nearer quad (bisection to 1% in r); smaller is better. d = sqrt(f) is the middle of the "
             "depth range in log, d = f / 2 its far half.";
   s.command = o.command(s.id);
@@ -80,8 +98,8 @@ Section depth_formats(const Options& o) {
   t.title = "Smallest resolved relative separation r";
   t.columns = {"far / near"};
   for (const auto& f : formats)
-    t.columns.push_back(std::string(f.second) + ", d = sqrt(f)"),
-        t.columns.push_back(std::string(f.second) + ", d = f/2");
+    t.columns.push_back(std::string(f.name) + ", d = sqrt(f)"),
+        t.columns.push_back(std::string(f.name) + ", d = f/2");
   Plot p;
   p.file = "depth_formats.svg";
   p.title = "Z-fighting: smallest resolved separation against far/near";
@@ -89,14 +107,14 @@ Section depth_formats(const Options& o) {
   p.y_label = "smallest resolved relative separation r";
   p.log_x = p.log_y = true;
   for (const auto& f : formats)
-    p.series.push_back({std::string(f.second) + " at sqrt(f)", {}, true}),
-        p.series.push_back({std::string(f.second) + " at f/2", {}, true});
+    p.series.push_back({std::string(f.name) + " at sqrt(f)", {}, true}),
+        p.series.push_back({std::string(f.name) + " at f/2", {}, true});
   for (double far : fars) {
     std::vector<Cell> row{format_number(far)};
-    for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t k = 0; k < std::size(formats); ++k)
       for (int at = 0; at < 2; ++at) {
         const double d = at == 0 ? std::sqrt(far) : far / 2;
-        const double r = smallest_separation(formats[k].first, far, d, size);
+        const double r = smallest_separation(formats[k], far, d, size);
         row.push_back(r);
         p.series[2 * k + std::size_t(at)].points.push_back({far, r, ""});
       }
@@ -108,7 +126,8 @@ Section depth_formats(const Options& o) {
   s.findings.push_back("at far / near = " + format_number(fars.back()) +
                        ", d = f/2: r = " + format_number(last[2].value.get<double>()) + " (d16), " +
                        format_number(last[4].value.get<double>()) + " (d24), " +
-                       format_number(last[6].value.get<double>()) + " (d32f)");
+                       format_number(last[6].value.get<double>()) + " (d32f), " +
+                       format_number(last[8].value.get<double>()) + " (d32f reversed)");
   return s;
 }
 

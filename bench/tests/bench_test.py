@@ -5,7 +5,8 @@ Runs the whole quick bench once and checks: every file is written and well forme
 XML with marks in it, the HTML page naming every section); each section's figures obey what the
 measured technique guarantees (fixed point is watertight; a finer grid disagrees less with the
 exact coverage; the filtered oracle equals the exact one; Phong beats Gouraud beats flat;
-trilinear beats nearest; d24 resolves at least as fine a separation as d16); and bad usage
+trilinear beats nearest; d24 resolves at least as fine a separation as d16, d32f as d24,
+reversed d32f as d32f); and bad usage
 exits 2. The Vulkan section may be skipped only with its reason (no Vulkan device).
 Usage: bench_test.py RASTERPROOF SOURCE_DIR WORK_DIR
 """
@@ -100,8 +101,9 @@ check(near["exact fallback share"] > 0, "the filter falls back to exact arithmet
 for row in rows(sections["depth_formats"]):
     for at in ("d = sqrt(f)", "d = f/2"):
         d16, d24, d32 = row[f"d16, {at}"], row[f"d24, {at}"], row[f"d32f, {at}"]
-        check(0 < d24 <= d16 * 1.02 and 0 < d32 <= d24 * 1.02,
-              f"far/near {row['far / near']}, {at}: d32f {d32} <= d24 {d24} <= d16 {d16}")
+        rev = row[f"d32f reversed, {at}"]
+        check(0 < d24 <= d16 * 1.02 and 0 < d32 <= d24 * 1.02 and 0 < rev <= d32 * 1.02,
+              f"far/near {row['far / near']}, {at}: d32f reversed {rev} <= d32f {d32} <= d24 {d24} <= d16 {d16}")
 
 # Specialisation: the specialised and the general judge agree on every scene, per family.
 sp = rows(sections["specialisation"])
