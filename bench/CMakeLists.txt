@@ -40,9 +40,16 @@ if(TARGET rasterproof_gate)
             rasterproof_scene rasterproof_warnings)
 endif()
 
+# The whole quick bench; under the sanitizers the sections of the bench's own geometry, plots and
+# writers only (the judge and the pipeline run under them in their own tests).
 if(BUILD_TESTING AND TARGET rasterproof_bench)
+  if(RASTERPROOF_SANITIZE)
+    set(_sections raster_precision,depth_formats,oracle_modes)
+  else()
+    set(_sections "")
+  endif()
   add_test(NAME bench_tests
     COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/bench_test.py" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
-            "${CMAKE_BINARY_DIR}/bench-test")
+            "${CMAKE_BINARY_DIR}/bench-test" ${_sections})
   set_tests_properties(bench_tests PROPERTIES LABELS "cli;vulkan" TIMEOUT 900)
 endif()

@@ -8,7 +8,8 @@ exact coverage; the filtered oracle equals the exact one; Phong beats Gouraud be
 trilinear beats nearest; d24 resolves at least as fine a separation as d16, d32f as d24,
 reversed d32f as d32f); and bad usage
 exits 2. The Vulkan section may be skipped only with its reason (no Vulkan device).
-Usage: bench_test.py RASTERPROOF SOURCE_DIR WORK_DIR
+Usage: bench_test.py RASTERPROOF SOURCE_DIR WORK_DIR [SECTION,...]
+With sections named, only those run and are checked (the sanitizer build's shorter run).
 """
 import json
 import os
@@ -18,6 +19,7 @@ import sys
 import xml.etree.ElementTree as ET
 
 rp, src, work = sys.argv[1], sys.argv[2], sys.argv[3]
+only = sys.argv[4].split(",") if len(sys.argv) > 4 else None
 failures = []
 
 
@@ -33,8 +35,8 @@ def rows(section, table=0):
 
 shutil.rmtree(work, ignore_errors=True)
 out = os.path.join(work, "out")
-run = subprocess.run([rp, "bench", "--quick", "--out", out, "--goldens", os.path.join(src, "goldens")],
-                     capture_output=True, text=True, timeout=600)
+run = subprocess.run([rp, "bench", "--quick", "--out", out, "--goldens", os.path.join(src, "goldens")] +
+                     (["--only", ",".join(only)] if only else []), capture_output=True, text=True, timeout=900)
 print(run.stderr)
 check(run.returncode == 0, f"bench --quick exits 0 (got {run.returncode})")
 if run.returncode != 0:
@@ -45,6 +47,8 @@ with open(os.path.join(out, "bench.json")) as f:
 sections = {s["id"]: s for s in doc["sections"]}
 expected = ["raster_precision", "shading", "texturing", "oracle_modes", "depth_formats", "specialisation",
             "reference_vs_lavapipe", "judge_cost"]
+if only:
+    expected = [e for e in expected if e in only]
 check(list(sections) == expected, f"sections {list(sections)} are {expected}")
 html = open(os.path.join(out, "index.html")).read()
 md = open(os.path.join(out, "bench.md")).read()
@@ -61,71 +65,79 @@ for s in doc["sections"]:
         check(p["file"] in html, f"{p['file']}: shown on the page")
 
 # Rasterization precision.
-r = {row["mode"]: row for row in rows(sections["raster_precision"])}
-fixed = [r[f"fixed {b}"] for b in (4, 8, 12, 16)]
-for row in fixed:
-    for col in ("mesh: holes", "mesh: covered twice", "far mesh: holes", "far mesh: covered twice"):
-        check(row[col] == 0, f"{row['mode']}: watertight ({col} = {row[col]})")
-counts = [row["samples that disagree"] for row in fixed]
-check(counts == sorted(counts, reverse=True) and counts[0] > counts[-1],
-      f"a finer grid disagrees less with the exact coverage: {counts}")
-exact = [row for m, row in r.items() if m.startswith("exact")][0]
-check(exact["samples that disagree"] == 0, "the exact mode agrees with itself")
+if "raster_precision" in sections:
+    r = {row["mode"]: row for row in rows(sections["raster_precision"])}
+    fixed = [r[f"fixed {b}"] for b in (4, 8, 12, 16)]
+    for row in fixed:
+        for col in ("mesh: holes", "mesh: covered twice", "far mesh: holes", "far mesh: covered twice"):
+            check(row[col] == 0, f"{row['mode']}: watertight ({col} = {row[col]})")
+    counts = [row["samples that disagree"] for row in fixed]
+    check(counts == sorted(counts, reverse=True) and counts[0] > counts[-1],
+          f"a finer grid disagrees less with the exact coverage: {counts}")
+    exact = [row for m, row in r.items() if m.startswith("exact")][0]
+    check(exact["samples that disagree"] == 0, "the exact mode agrees with itself")
 
 # Shading: per model, error falls with tessellation; at the finest, Phong < Gouraud < flat.
-sh = rows(sections["shading"])
-finest = max(row["stacks"] for row in sh)
-mean = {(row["model"], row["stacks"]): row["mean error (LSB)"] for row in sh}
-for m in ("flat", "Gouraud", "Phong"):
-    series = [mean[(m, st)] for st in sorted({row["stacks"] for row in sh})]
-    check(series[-1] < series[0], f"{m}: finer tessellation, smaller error {series}")
-check(mean[("Phong", finest)] < mean[("Gouraud", finest)] < mean[("flat", finest)],
-      f"Phong < Gouraud < flat at {finest} stacks")
+if "shading" in sections:
+    sh = rows(sections["shading"])
+    finest = max(row["stacks"] for row in sh)
+    mean = {(row["model"], row["stacks"]): row["mean error (LSB)"] for row in sh}
+    for m in ("flat", "Gouraud", "Phong"):
+        series = [mean[(m, st)] for st in sorted({row["stacks"] for row in sh})]
+        check(series[-1] < series[0], f"{m}: finer tessellation, smaller error {series}")
+    check(mean[("Phong", finest)] < mean[("Gouraud", finest)] < mean[("flat", finest)],
+          f"Phong < Gouraud < flat at {finest} stacks")
 
 # Texturing.
-tx = {row["filter"]: row["mean error (LSB)"] for row in rows(sections["texturing"])}
-check(tx["trilinear"] < tx["nearest mip"] < tx["nearest"], f"trilinear < nearest mip < nearest: {tx}")
-check(tx["bilinear"] < tx["nearest"], f"bilinear < nearest: {tx}")
-check(tx["anisotropic 16x"] <= tx["trilinear"], f"anisotropic 16x <= trilinear: {tx}")
+if "texturing" in sections:
+    tx = {row["filter"]: row["mean error (LSB)"] for row in rows(sections["texturing"])}
+    check(tx["trilinear"] < tx["nearest mip"] < tx["nearest"], f"trilinear < nearest mip < nearest: {tx}")
+    check(tx["bilinear"] < tx["nearest"], f"bilinear < nearest: {tx}")
+    check(tx["anisotropic 16x"] <= tx["trilinear"], f"anisotropic 16x <= trilinear: {tx}")
 
 # Oracle modes: the judge's filter never differs from the exact verdict; the constructed near
-# edges show the double-only oracle wrong and make the filter fall back.
-om = {row["group"]: row for row in rows(sections["oracle_modes"])}
-for g, row in om.items():
-    check(row["filtered != exact"] == 0, f"{g}: filtered == exact")
-near = [row for g, row in om.items() if g.startswith("constructed")][0]
-check(near["double-only stricter"] + near["double-only looser"] > 0, "the double-only oracle errs on near edges")
-check(near["exact fallback share"] > 0, "the filter falls back to exact arithmetic on near edges")
+if "oracle_modes" in sections:
+    # edges show the double-only oracle wrong and make the filter fall back.
+    om = {row["group"]: row for row in rows(sections["oracle_modes"])}
+    for g, row in om.items():
+        check(row["filtered != exact"] == 0, f"{g}: filtered == exact")
+    near = [row for g, row in om.items() if g.startswith("constructed")][0]
+    check(near["double-only stricter"] + near["double-only looser"] > 0, "the double-only oracle errs on near edges")
+    check(near["exact fallback share"] > 0, "the filter falls back to exact arithmetic on near edges")
 
 # Depth formats: d24 resolves at least as fine as d16 (bisection to 1 %), d32f as fine as d24.
-for row in rows(sections["depth_formats"]):
-    for at in ("d = sqrt(f)", "d = f/2"):
-        d16, d24, d32 = row[f"d16, {at}"], row[f"d24, {at}"], row[f"d32f, {at}"]
-        rev = row[f"d32f reversed, {at}"]
-        check(0 < d24 <= d16 * 1.02 and 0 < d32 <= d24 * 1.02 and 0 < rev <= d32 * 1.02,
-              f"far/near {row['far / near']}, {at}: d32f reversed {rev} <= d32f {d32} <= d24 {d24} <= d16 {d16}")
+if "depth_formats" in sections:
+    for row in rows(sections["depth_formats"]):
+        for at in ("d = sqrt(f)", "d = f/2"):
+            d16, d24, d32 = row[f"d16, {at}"], row[f"d24, {at}"], row[f"d32f, {at}"]
+            rev = row[f"d32f reversed, {at}"]
+            check(0 < d24 <= d16 * 1.02 and 0 < d32 <= d24 * 1.02 and 0 < rev <= d32 * 1.02,
+                  f"far/near {row['far / near']}, {at}: d32f reversed {rev} <= d32f {d32} <= d24 {d24} <= d16 {d16}")
 
 # Specialisation: the specialised and the general judge agree on every scene, per family.
-sp = rows(sections["specialisation"])
-check({row["family"] for row in sp} == {"unlit", "lit", "textured"}, f"families {[row['family'] for row in sp]}")
-for row in sp:
-    check(row["verdicts that differ"] == 0, f"{row['family']}: specialised and general verdicts agree")
+if "specialisation" in sections:
+    sp = rows(sections["specialisation"])
+    check({row["family"] for row in sp} == {"unlit", "lit", "textured"}, f"families {[row['family'] for row in sp]}")
+    for row in sp:
+        check(row["verdicts that differ"] == 0, f"{row['family']}: specialised and general verdicts agree")
 
 # The reference against lavapipe: measured (or skipped for a missing device), every render ok.
-lv = sections["reference_vs_lavapipe"]
-if lv.get("skipped"):
-    print("reference_vs_lavapipe not measured:", lv["skipped"])
-    check("Vulkan" in lv["skipped"], "a skip names the missing Vulkan device")
-else:
-    for row in rows(lv):
-        check("failed" not in row["scenes"], f"{row['scenes']}: every render ok")
-        check(row["reference / lavapipe 1 thread (speed)"] > 0, f"{row['scenes']}: a ratio")
+if "reference_vs_lavapipe" in sections:
+    lv = sections["reference_vs_lavapipe"]
+    if lv.get("skipped"):
+        print("reference_vs_lavapipe not measured:", lv["skipped"])
+        check("Vulkan" in lv["skipped"], "a skip names the missing Vulkan device")
+    else:
+        for row in rows(lv):
+            check("failed" not in row["scenes"], f"{row['scenes']}: every render ok")
+            check(row["reference / lavapipe 1 thread (speed)"] > 0, f"{row['scenes']}: a ratio")
 
 # The judge's cost: the typical groups are there, every ratio measured.
-jc = {row["group"]: row for row in rows(sections["judge_cost"])}
-check("demos" in jc and "features" in jc, f"judge cost groups {list(jc)}")
-for g, row in jc.items():
-    check(row["judge / render, median (reference)"] > 0 and row["median (spec)"] > 0, f"{g}: ratios")
+if "judge_cost" in sections:
+    jc = {row["group"]: row for row in rows(sections["judge_cost"])}
+    check("demos" in jc and "features" in jc, f"judge cost groups {list(jc)}")
+    for g, row in jc.items():
+        check(row["judge / render, median (reference)"] > 0 and row["median (spec)"] > 0, f"{g}: ratios")
 
 # Bad usage.
 bad = subprocess.run([rp, "bench", "--quick", "--only", "no_such_section", "--out", os.path.join(work, "bad")],
