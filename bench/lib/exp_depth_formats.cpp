@@ -98,8 +98,7 @@ Section depth_formats(const Options& o) {
   t.title = "Smallest resolved relative separation r";
   t.columns = {"far / near"};
   for (const auto& f : formats)
-    t.columns.push_back(std::string(f.name) + ", d = sqrt(f)"),
-        t.columns.push_back(std::string(f.name) + ", d = f/2");
+    t.columns.push_back(std::string(f.name) + ", d = sqrt(f)"), t.columns.push_back(std::string(f.name) + ", d = f/2");
   Plot p;
   p.file = "depth_formats.svg";
   p.title = "Z-fighting: smallest resolved separation against far/near";

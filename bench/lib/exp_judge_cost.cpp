@@ -22,6 +22,7 @@ namespace {
 struct Timing {
   std::string name;
   double render_ms = 0, judge_ref_ms = 0, judge_spec_ms = 0;
+  std::uint64_t samples = 0, exact = 0;  // the spec judge's coverage decisions, and its exact fallbacks
 };
 
 std::string group_of(const std::string& name) { return name.substr(0, name.find('/')); }
@@ -61,14 +62,18 @@ Section judge_cost(const Options& o) {
     image::Framebuffer fb;
     t.render_ms = median_ms([&] { fb = pipeline::render(sc); }, b);
     t.judge_ref_ms = median_ms([&] { (void)oracles::judge(sc, fb, &fb, ref); }, b);
-    t.judge_spec_ms = median_ms([&] { (void)oracles::judge(sc, fb, &fb, spec); }, b);
+    oracles::Verdict v;
+    t.judge_spec_ms = median_ms([&] { v = oracles::judge(sc, fb, &fb, spec); }, b);
+    t.samples = v.coverage.samples_fast + v.coverage.samples_exact, t.exact = v.coverage.samples_exact;
     groups[group_of(c.name)].push_back(t);
   }
-  s.about = "Every golden scene (" + std::to_string(suite.cases.size() - skipped) +
-            " of them; multisampled ones left out): the reference render's time and the judge's time on that render "
-            "under the reference and the spec profile, the median of repeated runs each. Ratios are judge / render of "
-            "the same scene in this run. Goals: at most 2x on typical scenes (demos, features), at most 20x on the "
-            "hard corpus.";
+  s.about =
+      "Every golden scene (" + std::to_string(suite.cases.size() - skipped) +
+      " of them; multisampled ones left out): the reference render's time and the judge's time on that render "
+      "under the reference and the spec profile, the median of repeated runs each. Ratios are judge / render of "
+      "the same scene in this run. Goals: at most 2x on typical scenes (demos, features), at most 20x on the "
+      "hard corpus. The exact fallback share: the spec judge's coverage decisions (sample, primitive) that needed "
+      "the exact evaluation, of all it made.";
   Table t;
   t.title = "Judge time / render time, per group of goldens";
   t.columns = {"group",           "scenes",        "render, median (ms)", "judge / render, median (reference)",
@@ -81,8 +86,10 @@ Section judge_cost(const Options& o) {
   p.log_x = p.log_y = true;
   for (const auto& [g, ts] : groups) {
     std::vector<double> rr, rs, rm;
+    std::uint64_t samples = 0, exact = 0;
     const Timing* worst = &ts.front();
     for (const auto& x : ts) {
+      samples += x.samples, exact += x.exact;
       rr.push_back(x.judge_ref_ms / x.render_ms), rs.push_back(x.judge_spec_ms / x.render_ms),
           rm.push_back(x.render_ms);
       if (x.judge_spec_ms / x.render_ms > worst->judge_spec_ms / worst->render_ms) worst = &x;

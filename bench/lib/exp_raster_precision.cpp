@@ -246,8 +246,11 @@ Section raster_precision(const Options& o) {
             std::to_string(kFarOrigin) +
             " px on both axes (the far mesh). Truth: the exact coverage of the unsnapped triangles (integer edge "
             "functions on the 2^-18 grid, top-left rule). A fixed-point mode snaps to its grid (round to nearest "
-            "even) and is exact from there; the float mode evaluates edge functions in binary32 on unsnapped "
-            "positions. Time: one frame of the random triangles, coverage only, one thread.";
+            "even) and is exact from there; the float modes evaluate edge functions in binary32 on unsnapped "
+            "positions (direct: from a vertex at each centre; incremental: the plane equation stepped along the row), "
+            "scanning each triangle's bounding box (as float rasterizers do), while the fixed-point modes are "
+            "the pipeline's rasterizer, which solves each row's covered span. Time: one frame of the random triangles, "
+            "coverage only, one thread.";
   s.command = o.command(s.id);
   Table t;
   t.title = "Coverage against the exact coverage";
