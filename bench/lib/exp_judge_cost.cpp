@@ -76,8 +76,9 @@ Section judge_cost(const Options& o) {
       "the exact evaluation, of all it made.";
   Table t;
   t.title = "Judge time / render time, per group of goldens";
-  t.columns = {"group",           "scenes",        "render, median (ms)", "judge / render, median (reference)",
-               "max (reference)", "median (spec)", "max (spec)",          "worst scene (spec)"};
+  t.columns = {
+      "group",         "scenes",     "render, median (ms)", "judge / render, median (reference)", "max (reference)",
+      "median (spec)", "max (spec)", "worst scene (spec)",  "exact fallback share (spec)"};
   Plot p;
   p.file = "judge_cost.svg";
   p.title = "Judge (spec profile) against render, per golden scene";
