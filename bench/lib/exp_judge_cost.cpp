@@ -97,7 +97,7 @@ Section judge_cost(const Options& o) {
     }
     t.rows.push_back({g, std::uint64_t(ts.size()), median_of(rm), median_of(rr),
                       *std::max_element(rr.begin(), rr.end()), median_of(rs), *std::max_element(rs.begin(), rs.end()),
-                      worst->name});
+                      worst->name, samples ? double(exact) / double(samples) : 0.0});
     Series sr{g, {}, false};
     for (const auto& x : ts) sr.points.push_back({x.render_ms, x.judge_spec_ms, ""});
     p.series.push_back(sr);
