@@ -1,6 +1,7 @@
 // `rasterproof bench [--quick] --out DIR [--only ID[,ID...]] [--goldens DIR]`: speed against
 // error (bench/lib/runner.hpp, docs/bench.md): every section measured in this run on this
 // machine, written as DIR/bench.json, DIR/bench.md and one SVG per plot.
+// SIGINT / SIGTERM: the section being measured finishes, the sections measured are written, exit 130.
 // Exit codes: 0 written; 2 bad usage (an unknown section, a missing goldens folder); 3 the
 // output cannot be written or an experiment failed.
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include "bench/lib/runner.hpp"
 #include "cli/commands.hpp"
+#include "gate/pool.hpp"
 
 namespace rasterproof::cli {
 
@@ -45,6 +47,8 @@ void register_bench(CLI::App& app, int& exit_code) {
     b.quick = o->quick;
     b.goldens = o->goldens;
     b.program = "rasterproof";
+    gate::install_stop_handlers();
+    b.stopped = [] { return gate::stop_requested(); };
     if (!std::filesystem::is_directory(b.goldens)) {
       std::cerr << "rasterproof bench: no goldens folder at " << b.goldens << " (--goldens DIR)\n";
       exit_code = 2;
@@ -70,9 +74,9 @@ void register_bench(CLI::App& app, int& exit_code) {
       exit_code = 3;
       return;
     }
-    std::cerr << "rasterproof bench: wrote " << o->out << "/bench.md (" << r.sections.size() << " sections, "
+    std::cerr << "rasterproof bench: wrote " << o->out << "/index.html (" << r.sections.size() << " sections, "
               << bench::format_number(r.seconds) << " s)\n";
-    exit_code = 0;
+    exit_code = r.interrupted ? 130 : 0;
   });
 }
 

@@ -76,7 +76,8 @@ std::string to_html(const Run& r) {
     << "</style></head><body>\n<h1>rasterproof bench" << (r.quick ? " --quick" : "") << "</h1>\n<p>rasterproof "
     << esc(r.version) << ", " << esc(r.date) << ", " << esc(r.machine) << "; the run took " << format_number(r.seconds)
     << " s. Every figure on this page was measured in this run; each section names the command that measures it "
-       "alone.</p>\n<ul>";
+       "alone.</p>\n"
+    << (r.interrupted ? "<p class='skip'>The run was stopped before its last section.</p>\n" : "") << "<ul>";
   for (const auto& s : r.sections) o << "<li><a href='#" << esc(s.id) << "'>" << esc(s.title) << "</a></li>";
   o << "</ul>\n";
   for (const auto& s : r.sections) {

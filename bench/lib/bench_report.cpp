@@ -80,8 +80,8 @@ nlohmann::json to_json(const Run& r) {
     if (!s.skipped.empty()) j["skipped"] = s.skipped;
     sections.push_back(j);
   }
-  return {{"rasterproof", r.version}, {"date", r.date},       {"machine", r.machine},
-          {"quick", r.quick},         {"seconds", r.seconds}, {"sections", sections}};
+  return {{"rasterproof", r.version}, {"date", r.date},       {"machine", r.machine},        {"quick", r.quick},
+          {"seconds", r.seconds},     {"sections", sections}, {"interrupted", r.interrupted}};
 }
 
 std::string to_markdown(const Run& r) {
@@ -89,6 +89,7 @@ std::string to_markdown(const Run& r) {
   o << "# rasterproof bench" << (r.quick ? " --quick" : "") << "\n\n";
   o << "rasterproof " << r.version << ", " << r.date << ", " << r.machine << "; the run took "
     << format_number(r.seconds) << " s. Every figure below was measured in this run.\n\n";
+  if (r.interrupted) o << "**The run was stopped before its last section.**\n\n";
   for (const auto& s : r.sections) {
     o << "## " << s.title << "\n\n";
     if (!s.skipped.empty()) {

@@ -59,7 +59,8 @@ struct Section {
 struct Run {
   std::string version, date, machine;
   bool quick = false;
-  double seconds = 0;  // wall time of the whole run
+  bool interrupted = false;  // stopped before its last section: the sections measured are kept
+  double seconds = 0;        // wall time of the whole run
   std::vector<Section> sections;
 };
 

@@ -16,6 +16,7 @@ struct Options {
   bool quick = false;               // smaller scenes and budgets: the whole run in under 2 minutes
   std::string goldens = "goldens";  // the goldens folder (judge cost, oracle modes)
   std::string program;              // how the command was invoked, for the reproduce lines
+  std::function<bool()> stopped;    // asked between sections: true stops the run (SIGINT, SIGTERM)
   Budget budget() const { return quick ? Budget{0.08, 3} : Budget{0.4, 5}; }
   // The reproduce line of one section.
   std::string command(const std::string& id) const {

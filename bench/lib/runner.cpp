@@ -56,6 +56,11 @@ Run run_bench(const Options& o, const std::vector<std::string>& only, std::ostre
   const auto start = std::chrono::steady_clock::now();
   for (const auto& e : experiments()) {
     if (!only.empty() && std::find(only.begin(), only.end(), e.id) == only.end()) continue;
+    if (o.stopped && o.stopped()) {
+      r.interrupted = true;
+      log << "bench: stopped; writing the " << r.sections.size() << " sections measured\n";
+      break;
+    }
     log << "bench: " << e.id << " (" << e.title << ") ..." << std::flush;
     const auto t0 = std::chrono::steady_clock::now();
     Section s = e.run(o);

@@ -3,7 +3,8 @@
 //   bench.md    the same as Markdown, with the plots as images
 //   index.html  the same as a web page (bench_html.hpp)
 //   *.svg       one file per plot
-// Progress (the section being measured and its time) goes to `log`.
+// Progress (the section being measured and its time) goes to `log`. When Options::stopped says
+// so between two sections, the run ends there and keeps the sections measured (Run::interrupted).
 #pragma once
 
 #include <ostream>

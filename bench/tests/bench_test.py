@@ -147,5 +147,21 @@ missing = subprocess.run([rp, "bench", "--quick", "--goldens", os.path.join(work
                           os.path.join(work, "bad")], capture_output=True, text=True)
 check(missing.returncode == 2, "a missing goldens folder is refused with exit 2")
 
+# SIGINT during the first section: it finishes, the run stops there, what was measured is written.
+if not only:
+    import signal
+    stopped_out = os.path.join(work, "stopped")
+    proc = subprocess.Popen([rp, "bench", "--quick", "--out", stopped_out, "--goldens", os.path.join(src, "goldens")],
+                            stderr=subprocess.PIPE, text=True)
+    first = proc.stderr.read(len("bench: raster_precision"))
+    proc.send_signal(signal.SIGINT)
+    proc.stderr.read()
+    proc.wait(timeout=600)
+    check(proc.returncode == 130, f"a stopped bench exits 130 (got {proc.returncode}; saw {first!r})")
+    with open(os.path.join(stopped_out, "bench.json")) as f:
+        partial = json.load(f)
+    check(partial["interrupted"] and 1 <= len(partial["sections"]) < len(expected),
+          f"a stopped bench keeps the sections measured ({len(partial['sections'])})")
+
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)
