@@ -140,8 +140,8 @@ if "judge_cost" in sections:
         check(row["judge / render, median (reference)"] > 0 and row["median (spec)"] > 0, f"{g}: ratios")
 
 # Bad usage.
-bad = subprocess.run([rp, "bench", "--quick", "--only", "no_such_section", "--out", os.path.join(work, "bad")],
-                     capture_output=True, text=True)
+bad = subprocess.run([rp, "bench", "--quick", "--only", "no_such_section", "--goldens", os.path.join(src, "goldens"),
+                      "--out", os.path.join(work, "bad")], capture_output=True, text=True)
 check(bad.returncode == 2 and "unknown bench section" in bad.stderr, "an unknown section is refused with exit 2")
 missing = subprocess.run([rp, "bench", "--quick", "--goldens", os.path.join(work, "nowhere"), "--out",
                           os.path.join(work, "bad")], capture_output=True, text=True)
