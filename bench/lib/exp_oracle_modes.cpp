@@ -221,7 +221,7 @@ Section oracle_modes(const Options& o) {
       auto r = scene::load_scene_file(c.path);
       if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups["hard corpus"], *r.scene, p);
     }
-  add_near_edges(groups["constructed: an edge 1 unit from a sample"], o.quick ? 300 : 3000);
+  add_near_edges(groups["constructed: edges 1 unit from a sample"], o.quick ? 300 : 3000);
   const int per = o.quick ? 15 : 120;
   for (const char* name : {"huge", "slivers", "pixel_centres", "snap_boundary", "near_crossing", "shared_edges"}) {
     const auto d = fuzz::distribution_by_name(name);

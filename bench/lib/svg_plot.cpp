@@ -147,7 +147,8 @@ Placed place(const Point& q, const Axis& x, const Axis& y) {
   return p;
 }
 
-void draw_series(std::ostringstream& o, const Series& s, const char* colour, const Axis& x, const Axis& y) {
+void draw_series(std::ostringstream& o, const Series& s, const char* colour, const Axis& x, const Axis& y,
+                 bool label_floor) {
   std::string path;
   for (const auto& q : s.points) {
     const Placed p = place(q, x, y);
@@ -166,13 +167,18 @@ void draw_series(std::ostringstream& o, const Series& s, const char* colour, con
     else
       o << "<circle cx='" << num(p.x) << "' cy='" << num(p.y) << "' r='3.5' fill='" << colour << "'><title>"
         << escape(s.name) << ": " << escape(q.label) << "</title></circle>\n";
-    if (!q.label.empty() || p.floor)
-      o << "<text x='" << num(p.x + 6) << "' y='" << num(p.y - 6) << "' font-size='10' fill='" << colour << "'>"
-        << escape(q.label) << (p.floor ? " (0)" : "") << "</text>\n";
+    // Points on the floor keep their label in the tooltip only where many zeros would overprint;
+    // a label that would run into the legend ends at its point instead.
+    const std::string text = p.floor ? q.label + " (0)" : q.label;
+    const bool left = p.x + 6 + 5.5 * double(text.size()) > kWidth - kRight;
+    if (!q.label.empty() && (!p.floor || label_floor))
+      o << "<text x='" << num(left ? p.x - 6 : p.x + 6) << "' y='" << num(p.y - 6) << "'"
+        << (left ? " text-anchor='end'" : "") << " font-size='10' fill='" << colour << "'>" << escape(text)
+        << "</text>\n";
   }
 }
 
-void draw_legend(std::ostringstream& o, const Plot& p) {
+void draw_legend(std::ostringstream& o, const Plot& p, bool floor) {
   double yy = kTop + 10;
   for (std::size_t i = 0; i < p.series.size(); ++i) {
     const char* c = kColours[i % std::size(kColours)];
@@ -181,6 +187,9 @@ void draw_legend(std::ostringstream& o, const Plot& p) {
       << "</text>\n";
     yy += 18;
   }
+  if (floor)
+    o << "<text x='" << num(kWidth - kRight + 14) << "' y='" << num(yy + 6) << "' font-size='11'>"
+      << "&#9660; on the axis: zero</text>\n";
 }
 
 }  // namespace
@@ -196,9 +205,12 @@ std::string svg_plot(const Plot& p) {
     << "' viewBox='0 0 " << num(kWidth) << " " << num(kHeight)
     << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
   draw_axes(o, p, x, y);
+  int floors = 0;
+  for (const auto& s : p.series)
+    for (const auto& q : s.points) floors += p.log_y && q.y <= 0;
   for (std::size_t i = 0; i < p.series.size(); ++i)
-    draw_series(o, p.series[i], kColours[i % std::size(kColours)], x, y);
-  draw_legend(o, p);
+    draw_series(o, p.series[i], kColours[i % std::size(kColours)], x, y, floors <= 4);
+  draw_legend(o, p, floors > 0);
   o << "</svg>\n";
   return o.str();
 }
