@@ -24,6 +24,7 @@ if(TARGET rasterproof_gate)
     lib/svg_plot.cpp
     lib/bench_html.cpp
     lib/runner.cpp
+    lib/hard_corpus.cpp
     lib/exp_raster_precision.cpp
     lib/exp_shading.cpp
     lib/exp_texturing.cpp

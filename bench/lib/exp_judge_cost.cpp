@@ -10,6 +10,7 @@
 #include <map>
 
 #include "bench/lib/experiments.hpp"
+#include "bench/lib/hard_corpus.hpp"
 #include "gate/suite.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
@@ -26,6 +27,37 @@ struct Timing {
 };
 
 std::string group_of(const std::string& name) { return name.substr(0, name.find('/')); }
+
+// The hard corpus per family: scenes, judge time (spec) and its ratio to the render, exact
+// fallback share.
+Table hard_table(const std::vector<Timing>& ts, const std::map<std::string, std::string>& families) {
+  struct Sum {
+    std::size_t scenes = 0;
+    double render = 0, judge = 0, worst = 0;
+    std::uint64_t samples = 0, exact = 0;
+  };
+  std::map<std::string, Sum> by;
+  for (const auto& x : ts) {
+    const std::string stem = x.name.substr(x.name.rfind('/') + 1);
+    const auto f = families.find(stem);
+    Sum& s = by[f == families.end() ? std::string("other") : f->second];
+    ++s.scenes, s.render += x.render_ms, s.judge += x.judge_spec_ms;
+    s.worst = std::max(s.worst, x.judge_spec_ms / x.render_ms);
+    s.samples += x.samples, s.exact += x.exact;
+  }
+  Table t;
+  t.title = "The hard corpus per family (spec profile)";
+  t.columns = {"family",
+               "scenes",
+               "judge, total (ms)",
+               "judge / render, total",
+               "judge / render, worst scene",
+               "exact fallback share"};
+  for (const auto& [f, s] : by)
+    t.rows.push_back({f, std::uint64_t(s.scenes), s.judge, s.judge / s.render, s.worst,
+                      s.samples ? double(s.exact) / double(s.samples) : 0.0});
+  return t;
+}
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -109,6 +141,7 @@ Section judge_cost(const Options& o) {
     for (double k : {2.0, 20.0})
       p.series.push_back({"judge = " + format_number(k) + " x render", {{lo, k * lo, ""}, {hi, k * hi, ""}}, true});
   s.tables.push_back(t);
+  if (groups.count("hard")) s.tables.push_back(hard_table(groups["hard"], hard_families(o.goldens)));
   Table each;
   each.title = "Every scene";
   each.columns = {"scene",        "render (ms)", "judge, reference (ms)", "judge, spec (ms)", "reference / render",

@@ -12,13 +12,14 @@
 // or the opposite certainty) would raise a false alarm on a conformant device; a looser one
 // (may where the exact is certain) misses a defect. The filtered verdict must equal the exact
 // one everywhere (the section reports any difference). Scenes: the hard corpus
-// (goldens/hard) where present, and generated scenes of the distributions that stress
+// (goldens/hard) where present, a group per family, and generated scenes of the distributions that stress
 // coverage (fuzz/generators/scene_gen.hpp).
 #include <cmath>
 #include <map>
 #include <random>
 
 #include "bench/lib/experiments.hpp"
+#include "bench/lib/hard_corpus.hpp"
 #include "fuzz/generators/scene_gen.hpp"
 #include "gate/suite.hpp"
 #include "oracles/geometry.hpp"
@@ -216,10 +217,13 @@ Section oracle_modes(const Options& o) {
   std::map<std::string, Group> groups;
   gate::Suite hard;
   std::vector<std::string> errors;
+  const auto families = hard_families(o.goldens);
   if (gate::load_suite(o.goldens + "/hard", hard, errors))
     for (const auto& c : hard.cases) {
       auto r = scene::load_scene_file(c.path);
-      if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups["hard corpus"], *r.scene, p);
+      const auto f = families.find(c.path.stem().string());
+      const std::string g = "hard: " + (f == families.end() ? std::string("other") : f->second);
+      if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups[g], *r.scene, p);
     }
   add_near_edges(groups["constructed: edges 1 unit from a sample"], o.quick ? 300 : 3000);
   const int per = o.quick ? 15 : 120;
