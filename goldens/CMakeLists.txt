@@ -22,4 +22,22 @@ if(BUILD_TESTING AND TARGET rasterproof_gate)
   set_tests_properties(goldens_gate_reference goldens_reference_images goldens_cover_features
     PROPERTIES LABELS "golden;cli" TIMEOUT 1200)
   set_tests_properties(goldens_gate_lavapipe PROPERTIES LABELS "golden;cli;vulkan" TIMEOUT 1200 SKIP_RETURN_CODE 77)
+  # The hard cases (goldens/hard, docs/gate.md "The hard cases"): the corpus gated on the reference
+  # and on lavapipe, each scene's status checked against its manifest's `expect`, and what the
+  # oracle must conclude on each (goldens_hard_expectations).
+  add_test(NAME goldens_hard_gate_reference
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_hard.sh" ${_rp} "${CMAKE_SOURCE_DIR}" reference "${_out}/hard-reference")
+  add_test(NAME goldens_hard_gate_lavapipe
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_hard.sh" ${_rp} "${CMAKE_SOURCE_DIR}" vulkan "${_out}/hard-lavapipe")
+  set_tests_properties(goldens_hard_gate_reference PROPERTIES LABELS "golden;cli" TIMEOUT 300)
+  set_tests_properties(goldens_hard_gate_lavapipe PROPERTIES LABELS "golden;cli;vulkan" TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
+if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
+  add_executable(hard_corpus_tests tests/hard_corpus_test.cpp)
+  target_link_libraries(hard_corpus_tests PRIVATE rasterproof_oracles rasterproof_oracles_exact
+                        GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(hard_corpus_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME goldens_hard_expectations COMMAND hard_corpus_tests)
+  set_tests_properties(goldens_hard_expectations PROPERTIES LABELS "golden;unit" TIMEOUT 300)
 endif()

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The hard cases (goldens/hard, docs/gate.md "The hard cases") gated on one target:
+# `rasterproof gate --suite goldens/hard` with the corpus's baseline, then each scene's status
+# against its manifest entry's `expect` for that target: "pass" must be Pass, "known failure: ID"
+# must be ExpectedFail with that ID named by the baseline and explaining the violations. Against
+# lavapipe it exits 77 (CTest: skipped) with the reason when no lavapipe ICD is installed.
+# Usage: gate_hard.sh RASTERPROOF SOURCE_DIR TARGET OUTDIR
+set -uo pipefail
+rp="$1" src="$2" target="$3" out="$4"
+suite="$src/goldens/hard" baseline="$src/goldens/baselines/lavapipe-22.3.6-hard.csv"
+mkdir -p "$out"
+case "$target" in
+  reference) key=reference ;;
+  vulkan)
+    key=lavapipe
+    if ! ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
+      echo "SKIP: no lavapipe ICD in /usr/share/vulkan/icd.d (apt-get install mesa-vulkan-drivers)"
+      exit 77
+    fi ;;
+  *) echo "gate_hard.sh: target reference or vulkan, not $target"; exit 2 ;;
+esac
+args=(gate --suite "$suite" --target "$target" --timeout 60 --junit "$out/junit.xml" --json "$out/results.json")
+[ "$target" = vulkan ] && args+=(--baseline "$baseline")
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" "$rp" "${args[@]}"
+rc=$?
+echo "junit: $out/junit.xml, results: $out/results.json"
+[ -f "$out/results.json" ] || { echo "FAIL: no results"; exit 1; }
+scenes=$(jq '.scenes | length' "$suite/manifest.json")
+cases=$(jq '.cases | length' "$out/results.json")
+if [ "$cases" != "$scenes" ]; then echo "FAIL: $cases cases for $scenes manifest entries"; exit 1; fi
+# Each scene's status as its manifest says for this target.
+wrong=$(jq -r --arg key "$key" --slurpfile m "$suite/manifest.json" '
+  .cases[] | . as $c | ($m[0].scenes[$c.name].expect[$key]) as $e
+  | if $e == "pass" then (if $c.status == "Pass" then empty else "\($c.name): \($c.status), expected Pass" end)
+    elif ($e | startswith("known failure: ")) then ($e | ltrimstr("known failure: ")) as $id
+      | (if $c.status == "ExpectedFail" and $c.known_failure == $id and $c.explained_by == $id then empty
+         else "\($c.name): \($c.status) (baseline \($c.known_failure // "none"), explained by \($c.explained_by // "nothing")), expected ExpectedFail by \($id)" end)
+    else "\($c.name): manifest expect.\($key) is \($e)" end' "$out/results.json")
+if [ -n "$wrong" ]; then echo "FAIL: statuses other than the manifest's expect.$key:"; echo "$wrong"; exit 1; fi
+echo "every one of the $cases hard cases got the status its manifest entry expects on $key"
+# Per family: scenes, exact coverage fallbacks are in `rasterproof check --json` (bench/hard_corpus.sh).
+jq -r --slurpfile m "$suite/manifest.json" '
+  [.cases[] | {f: $m[0].scenes[.name].family, j: .judge_seconds}] | group_by(.f)[]
+  | "  \(.[0].f): \(length) scenes, judge \((map(.j) | add) * 1000 | floor) ms"' "$out/results.json"
+exit $rc
