@@ -131,6 +131,21 @@ def tri_draw(s, pts, colors=(1, 1, 1, 1), z=0.5, topology="triangle_list", indic
     return d
 
 
+def clip_draw(s, pos, colors=(1, 1, 1, 1), state=None):
+    d = {"topology": "triangle_list",
+         "vertices": {"position": [[c if isinstance(c, str) else f32(c) for c in p] for p in pos]}}
+    if colors is not None:
+        d["vertices"]["color"] = [list(c) for c in (colors if isinstance(colors[0], (list, tuple)) else
+                                                    [colors] * len(pos))]
+    if state:
+        d["state"] = state
+    s["draws"].append(d)
+    return d
+
+
+DEPTH_LESS = {"test": True, "write": True, "compare": "less"}
+
+
 # ---------------------------------------------------------------- the coverage model
 
 def snap(v):
@@ -187,16 +202,17 @@ def tri_coverage(v, W, H):
 
 def coverage_model(s):
     """Per pixel, how many triangles of the scene's draws cover its centre (reference profile,
-    every draw unclipped in the view volume or clipped invisibly at the reference's guard band:
-    the scene's triangles are checked to have w = 1 everywhere)."""
+    every draw unclipped: in the view volume, or at w = 1 and clipped invisibly at the
+    reference's guard band)."""
     fb = s["framebuffer"]
     W, H = fb["width"], fb["height"]
     view = View(s)
     count = {}
     for d in s["draws"]:
         pos = d["vertices"]["position"]
-        assert all(p[3] == 1 for p in pos)
-        win = [view.window(p[0], p[1]) for p in pos]
+        assert all(p[3] > 0 and abs(p[0]) <= p[3] and abs(p[1]) <= p[3] for p in pos) or \
+            all(p[3] == 1 for p in pos)
+        win = [view.window(F(p[0]) / F(p[3]), F(p[1]) / F(p[3])) for p in pos]
         for tri in assembled(d):
             v = [(snap(win[k][0]), snap(win[k][1])) for k in tri]
             for px in tri_coverage(v, W, H):
@@ -283,8 +299,23 @@ for C in (C1, C2):
     assert aspect(A, B, C) > 1e6, aspect(A, B, C)
 tri_draw(s, [A, B, C1, B, A, C2], colors=[(1, 0, 0, 1)] * 3 + [(0, 1, 0, 1)] * 3)
 write("needle", s, f"two needles of aspect >= {min(aspect(A, B, C1), aspect(A, B, C2)):.2g} sharing their long edge, "
-      "whose ends are pixel centres: the shared edge's samples go to exactly one of them", POLY,
+      "whose ends are pixel centres: those samples lie on two edges of each needle, and the top-left rule "
+      "leaves them to neither (no sample is covered)", POLY,
       expect_coverage(s))
+
+# The same pair perspective-projected (w = 1, 4, 1/4: the window positions unchanged) with a
+# colour a vertex on an rgba32f target: the barycentrics across a needle change by 1 in 3.9e-5 px.
+s = scene("needle-lattice-pair-perspective", 128, 16, color="rgba32f")
+ws = [1, 4, F(1, 4)]
+v = View(s)
+pos = [[c * w for c in v.clip(x, y)[:3]] + [w] for (x, y), w in zip([A, B, C1, B, A, C2], ws + ws)]
+s["draws"].append({"topology": "triangle_list",
+                   "vertices": {"position": [[exact32(c) for c in p] for p in pos],
+                                "color": [[1, 0, 0, 1], [0, 1, 0, 0.5], [0, 0, 1, 0], [0, 1, 0, 0.5], [1, 0, 0, 1],
+                                          [1, 1, 1, 0.25]]}})
+write("needle", s, "the two needles of needle-lattice-pair with w = 1, 4, 1/4 and a colour a vertex on rgba32f: "
+      "perspective-correct colour across needles 3.9e-5 px wide, where a barycentric changes by 1 within "
+      "1/100 subpixel", POLY + "; docs/tolerances.md (attribute interpolation)", expect_coverage(s))
 
 # A long edge through three pixel centres (direction (50, 1) px): the middle sample lies on it.
 s = scene("needle-edge-through-centres", 128, 16)
@@ -296,7 +327,8 @@ assert abs(Cl[0] - M[0]) <= Q and abs(Cr[0] - M[0]) <= Q
 tri_draw(s, [A, B, Cl], colors=(1, 1, 0, 1))
 tri_draw(s, [B, A, Cr], colors=(0, 1, 1, 1))
 write("needle", s, f"needles of aspect {aspect(A, B, Cl):.2g} and {aspect(A, B, Cr):.2g} on either side of an edge "
-      "through three pixel centres, in two draws: each centre on it is covered once", POLY,
+      "through three pixel centres, in two draws: the middle centre goes to exactly one of them, the two "
+      "ends (vertices of both) to neither", POLY,
       expect_coverage(s))
 
 s = scene("needle-vertical", 16, 128)
@@ -355,6 +387,23 @@ d = tri_draw(s, [(-2000.5, 31.5), (32.5, -5000.25), (5000.75, 62.5)], colors=(1,
 write("fixed-point-range", s, "a triangle whose vertices lie 30 to 80 viewports outside: the device clips "
       "where it likes, the edges inside keep their line", "vertexpostproc.adoc §Primitive Clipping",
       expect_coverage(s, may_at_most=8))
+
+s = scene("range-on-view-volume", 32, 32)
+e = f32(1 + 2 ** -23)  # one binary32 ulp outside w = 1
+clip_draw(s, [[-1, -1, 0.5, 1], [-1, 1, 0.5, 1], [1, 1, 0.5, 1]], (1, 0, 0, 1))
+clip_draw(s, [[-e, -e, 0.5, 1], [e, e, 0.5, 1], [e, -e, 0.5, 1]], (0, 1, 0, 1))
+write("fixed-point-range", s, "two triangles filling the viewport: one with its vertices exactly on the view "
+      "volume's corners (x, y = +-w), one with them one binary32 ulp outside (clipped or not, at the "
+      "border): the shared diagonal through pixel centres, every sample exactly once",
+      "vertexpostproc.adoc §Primitive Clipping; " + "primsrast.adoc §Basic Polygon Rasterization",
+      expect_coverage(s, once=[0, 0, 32, 32]))
+
+s = scene("range-far-beyond-guard-band", 32, 32)
+clip_draw(s, [[-0.75, -0.75, 0.5, 1], [2 ** 20, -0.5, 0.5, 1], [-0.75, 0.75, 0.5, 1]], [(1, 1, 1, 1), (1, 0, 0, 1),
+                                                                                       (0, 0, 1, 1)])
+write("fixed-point-range", s, "a triangle with a vertex at x = 2^20 w (window x near 2^24 px, beyond any 32-bit "
+      "fixed-point grid of 8 subpixel bits): clipped, its colour interpolated from a vertex 2^19 viewports away",
+      "vertexpostproc.adoc §Primitive Clipping; vertexpostproc.adoc §Clipping Shader Outputs")
 
 # The 32-/64-bit edge switch: lavapipe rasterizes a triangle whose bounding box is at most 128
 # px with 32-bit edge functions and larger ones with 64-bit (docs/lavapipe-numerics.md §2).
@@ -540,19 +589,6 @@ write("near-collinear", s, "a triangle list whose last triangle is a sliver of a
 
 # ================================================================ w near 0, near plane
 
-def clip_draw(s, pos, colors=(1, 1, 1, 1), state=None):
-    d = {"topology": "triangle_list",
-         "vertices": {"position": [[c if isinstance(c, str) else f32(c) for c in p] for p in pos]}}
-    if colors is not None:
-        d["vertices"]["color"] = [list(c) for c in (colors if isinstance(colors[0], (list, tuple)) else
-                                                    [colors] * len(pos))]
-    if state:
-        d["state"] = state
-    s["draws"].append(d)
-    return d
-
-
-DEPTH_LESS = {"test": True, "write": True, "compare": "less"}
 
 s = scene("w-tiny-positive", 32, 32, depth="d24")
 clip_draw(s, [[-0.8, -0.8, 0.5, 1], [0.8, -0.6, 0.5, 1], [1e-7, 2e-7, 5e-8, 1e-7]],
@@ -666,6 +702,16 @@ for mode in ("repeat", "mirrored_repeat", "clamp_to_edge"):
     write("texcoord-range", s, f"texture coordinates at +1e6 (nearest) and -1e6 (linear), {mode}: a binary32 "
           "s there has an ulp of 1/16, a quarter texel of the 4-texel checker", "textures.adoc §Wrapping "
           "Operation; textures.adoc §Texel Selection; docs/tolerances.md (u = s * size)")
+
+s = scene("texcoord-1e6-mipmapped", 16, 16)
+s["textures"] = {"t": {"width": 64, "height": 64, "mipmaps": "generate",
+                       "generate": {"checker": {"size": 2, "a": [1, 0.5, 0, 1], "b": [0, 0.25, 1, 1]}}}}
+s["samplers"] = {"tri": {"address": "repeat", "mag": "linear", "min": "linear", "mip": "linear"}}
+textured(s, 0, 0, 16, 16, (1e6, -1e6), (1e6 + 4, -1e6 + 4), "tri")
+write("texcoord-range", s, "trilinear filtering of a mipmapped checker at s, t near +-1e6 (a binary32 ulp of "
+      "1/16, the derivatives a quarter texel a pixel): the level of detail from differences of large "
+      "coordinates", "textures.adoc §Scale Factor Operation; textures.adoc §LOD Operation; shaders.adoc "
+      "§Derivative Operations")
 
 s = scene("texcoord-on-texel-boundaries", 16, 16)
 s["textures"] = {"t": IDS}
