@@ -579,6 +579,26 @@ write("near-collinear", s, "a triangle list of three whose last triangle has thr
       "pixel centres (zero area): it covers nothing, and the other two are drawn", POLY + "; drawing.adoc "
       "§Triangle Lists", expect_coverage(s, once=[2, 2, 14, 14]))
 
+# The same list with the last triangle's vertices on one row (y = 13.5, a row of pixel centres),
+# on one column, and all at one point: lavapipe 22.3.6 then draws none of the list's triangles
+# when the zero-area last triangle is horizontal or a point, and all of them when it is vertical
+# or diagonal (docs/known-failures.md, lavapipe-degenerate-last-triangle).
+for tag, last, lvp in (("horizontal", [(F(1.5), F(13.5)), (F(14.5), F(13.5)), (F(8.5), F(13.5))], True),
+                       ("vertical", [(F(13.5), F(1.5)), (F(13.5), F(14.5)), (F(13.5), F(8.5))], False),
+                       ("point", [(F(8.5), F(13.5))] * 3, True)):
+    s = scene(f"collinear-{tag}-last", 16, 16)
+    tri_draw(s, [(F(1.5), F(1.5)), (F(14.5), F(1.5)), (F(1.5), F(14.5)),
+                 (F(14.5), F(1.5)), (F(14.5), F(14.5)), (F(1.5), F(14.5))] + last,
+             colors=[(1, 0, 0, 1)] * 3 + [(0, 1, 0, 1)] * 3 + [(1, 1, 1, 1)] * 3)
+    what = {"horizontal": "on one row of pixel centres", "vertical": "on one column of pixel centres",
+            "point": "at one pixel centre"}[tag]
+    e = expect_coverage(s, once=[2, 2, 14, 14])
+    if lvp:
+        e["lavapipe"] = "known failure: lavapipe-degenerate-last-triangle"
+    write("near-collinear", s, f"a triangle list of three whose last triangle has its three vertices {what} "
+          "(zero area): it covers nothing, and the other two are drawn", POLY + "; drawing.adoc §Triangle Lists",
+          e)
+
 s = scene("collinear-sliver-last", 16, 16)
 tri_draw(s, [(F(1.5), F(1.5)), (F(14.5), F(1.5)), (F(1.5), F(14.5)),
              (F(2.5), F(2.5)), (F(8.5), F(8.5)), (F(14.5), F(14.5) + Q)],

@@ -38,6 +38,17 @@ wrong=$(jq -r --arg key "$key" --slurpfile m "$suite/manifest.json" '
     else "\($c.name): manifest expect.\($key) is \($e)" end' "$out/results.json")
 if [ -n "$wrong" ]; then echo "FAIL: statuses other than the manifest's expect.$key:"; echo "$wrong"; exit 1; fi
 echo "every one of the $cases hard cases got the status its manifest entry expects on $key"
+# The whole goldens suite's baseline names the same known failures for these scenes (hard/NAME).
+if [ "$key" = lavapipe ]; then
+  main=$(awk '/^# known failure: /{id=substr($0, 18); next} /^$/{id=""; next} /^hard\//{split($0, a, ","); print substr(a[1], 6) "=" id}' \
+           "$src/goldens/baselines/lavapipe-22.3.6.csv" | sort)
+  want=$(jq -r '.scenes | to_entries[] | select(.value.expect.lavapipe | startswith("known failure: "))
+                | "\(.key)=\(.value.expect.lavapipe | ltrimstr("known failure: "))"' "$suite/manifest.json" | sort)
+  if [ "$main" != "$want" ]; then
+    echo "FAIL: goldens/baselines/lavapipe-22.3.6.csv's hard/ entries differ from the manifest's known failures:"
+    diff <(echo "$want") <(echo "$main"); exit 1
+  fi
+fi
 # Per family: scenes, exact coverage fallbacks are in `rasterproof check --json` (bench/hard_corpus.sh).
 jq -r --slurpfile m "$suite/manifest.json" '
   [.cases[] | {f: $m[0].scenes[.name].family, j: .judge_seconds}] | group_by(.f)[]
