@@ -240,6 +240,13 @@ def expect_coverage(s, once=None, may_at_most=None):
     return {"coverage": e}
 
 
+def catches(e, **by_profile):
+    """`expect.catches`: faults of the reference target (`rasterproof faults`) that the scene
+    must catch when judged under a profile, by design: {profile: [fault, ...]}."""
+    e["catches"] = {k.replace("_", "+"): v for k, v in by_profile.items()}
+    return e
+
+
 def aspect(a, b, c):
     """The longest edge over the height on it (pixels / pixels)."""
     a, b, c = [tuple(map(F, p)) for p in (a, b, c)]
@@ -301,7 +308,7 @@ tri_draw(s, [A, B, C1, B, A, C2], colors=[(1, 0, 0, 1)] * 3 + [(0, 1, 0, 1)] * 3
 write("needle", s, f"two needles of aspect >= {min(aspect(A, B, C1), aspect(A, B, C2)):.2g} sharing their long edge, "
       "whose ends are pixel centres: those samples lie on two edges of each needle, and the top-left rule "
       "leaves them to neither (no sample is covered)", POLY,
-      expect_coverage(s))
+      catches(expect_coverage(s), reference=["ties-both"]))
 
 # The same pair perspective-projected (w = 1, 4, 1/4: the window positions unchanged) with a
 # colour a vertex on an rgba32f target: the barycentrics across a needle change by 1 in 3.9e-5 px.
@@ -329,7 +336,7 @@ tri_draw(s, [B, A, Cr], colors=(0, 1, 1, 1))
 write("needle", s, f"needles of aspect {aspect(A, B, Cl):.2g} and {aspect(A, B, Cr):.2g} on either side of an edge "
       "through three pixel centres, in two draws: the middle centre goes to exactly one of them, the two "
       "ends (vertices of both) to neither", POLY,
-      expect_coverage(s))
+      catches(expect_coverage(s), reference=["ties-both", "fill-bottom-right"]))
 
 s = scene("needle-vertical", 16, 128)
 A, B = (F(5.5), F(10.5)), (F(6.5), F(110.5))
@@ -429,7 +436,7 @@ pts = [(2.5, 2.5), (29.5, 2.5), (2.5, 29.5), (29.5, 2.5), (29.5, 29.5), (2.5, 29
 tri_draw(s, pts, colors=[(1, 0, 0, 1)] * 3 + [(0, 1, 0, 1)] * 3)
 write("pixel-centres", s, "a square of two triangles, every vertex on a pixel centre: the border samples "
       "lie on the edges, the top-left rule takes exactly the top and left ones", POLY,
-      expect_coverage(s, once=[3, 3, 29, 29]))
+      catches(expect_coverage(s, once=[3, 3, 29, 29]), reference=["ties-both", "fill-bottom-right"]))
 
 s = scene("centres-mesh", 32, 32)
 pos, idx, N = [], [], 7
@@ -466,7 +473,7 @@ for j in range(4):
 tri_draw(s, pts, colors=(1, 1, 1, 1))
 write("pixel-centres", s, "16 triangles of one subpixel^2 / 2 with a vertex on a pixel centre, in the four "
       "orientations: the top-left rule covers the centre only from the triangle to its bottom right", POLY,
-      expect_coverage(s))
+      catches(expect_coverage(s), reference=["ties-both", "fill-bottom-right"]))
 
 # ================================================================ subpixel rounding boundaries
 
@@ -498,7 +505,8 @@ for k, sgn in enumerate((1, -1)):
     y0 = F(1.5) + 7 * k
     tri_draw(s, [(xf, y0), (xf, y0 + 5), (xf + 12, y0)], colors=(1, 0.5, 0.5, 1))
 write("subpixel-boundaries", s, "left edges 2^-19 px either side of a half-subpixel tie: decided, "
-      "not a tie, whatever a device's rounding of ties", SNAP, expect_coverage(s))
+      "not a tie, whatever a device's rounding of ties (truncation takes the one above the tie down)", SNAP,
+      catches(expect_coverage(s), reference=["snap-truncate"]))
 
 # ================================================================ fans of 1000 triangles
 
@@ -533,6 +541,38 @@ tri_draw(s, pts, colors=cols)
 write("fan", s, "1000 separate triangles around a point half a subpixel off the grid on both axes (a tie), "
       "alternating winding: exactly once inside, whichever way the shared centre snaps", POLY,
       expect_coverage(s, once=[12, 11, 53, 52]))
+
+# The same, drawn additively (one / one): a sample two triangles covered would be twice as
+# bright and one none covered black, so the image itself shows every sample exactly once.
+ADD = {"blend": {"color": {"src": "one", "dst": "one"}}}
+s = scene("fan-1000-additive", 64, 64)
+c = (F(32.5), F(32.5))
+rim = [grid(p) for p in fan_points(32.5, 32.5, 28, 1000, 0.0005)]
+pts = []
+for k in range(1000):
+    a, b = rim[k], rim[(k + 1) % 1000]
+    pts += [c, a, b] if k % 2 else [c, b, a]
+tri_draw(s, pts, colors=(0.25, 0.25, 0.25, 1), state=ADD)
+write("fan", s, "1000 separate triangles around a pixel centre, both windings, blended additively (one, one) "
+      "with colour 0.25: every sample inside is 0.25 exactly once (0.5 if covered twice, 0 if missed)",
+      POLY + "; framebuffer.adoc §Blending",
+      catches(expect_coverage(s, once=[14, 14, 52, 52]), spec=["ties-both"], reference=["ties-both"]))
+
+s = scene("centres-mesh-additive", 32, 32)
+pos, idx, N = [], [], 7
+for j in range(N + 1):
+    for i in range(N + 1):
+        pos.append((F(1.5) + 4 * i, F(1.5) + 4 * j))
+for j in range(N):
+    for i in range(N):
+        a = j * (N + 1) + i
+        idx += ([a, a + N + 1, a + 1, a + 1, a + N + 1, a + N + 2] if (i + j) % 2 else
+                [a, a + N + 2, a + 1, a, a + N + 1, a + N + 2])
+tri_draw(s, pos, colors=(0.25, 0.25, 0.25, 1), indices=idx, state=ADD)
+s["draws"][0]["topology"] = "triangle_list"
+write("pixel-centres", s, "the mesh of centres-mesh blended additively (one, one) with colour 0.25: a sample on "
+      "a shared edge or vertex covered twice would show 0.5, one missed 0", POLY + "; framebuffer.adoc §Blending",
+      catches(expect_coverage(s, once=[2, 2, 29, 29]), spec=["ties-both"], reference=["ties-both"]))
 
 s = scene("fan-1000-tiny", 16, 16)
 c = (F(8.5), F(8.5))

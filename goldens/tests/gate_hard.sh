@@ -4,6 +4,8 @@
 # against its manifest entry's `expect` for that target: "pass" must be Pass, "known failure: ID"
 # must be ExpectedFail with that ID named by the baseline and explaining the violations. Against
 # lavapipe it exits 77 (CTest: skipped) with the reason when no lavapipe ICD is installed.
+# On the reference it also injects each fault a scene's `expect.catches` names and checks that the
+# scene then fails under that profile.
 # Usage: gate_hard.sh RASTERPROOF SOURCE_DIR TARGET OUTDIR
 set -uo pipefail
 rp="$1" src="$2" target="$3" out="$4"
@@ -38,6 +40,19 @@ wrong=$(jq -r --arg key "$key" --slurpfile m "$suite/manifest.json" '
     else "\($c.name): manifest expect.\($key) is \($e)" end' "$out/results.json")
 if [ -n "$wrong" ]; then echo "FAIL: statuses other than the manifest's expect.$key:"; echo "$wrong"; exit 1; fi
 echo "every one of the $cases hard cases got the status its manifest entry expects on $key"
+# On the reference: each fault a scene's expect.catches names, injected, fails it under that profile.
+if [ "$key" = reference ]; then
+  missed=0 caught=0
+  while IFS=$'\t' read -r name profile fault; do
+    "$rp" check "$suite/$name.json" --target reference --profile "$profile" --inject "$fault" >/dev/null 2>&1
+    r=$?
+    if [ "$r" -ne 1 ]; then echo "MISSED: $name under $profile with $fault injected: exit $r, expected 1"; missed=1;
+    else caught=$((caught + 1)); fi
+  done < <(jq -r '.scenes | to_entries[] | .key as $n | (.value.expect.catches // {}) | to_entries[]
+                  | .key as $p | .value[] | "\($n)\t\($p)\t\(.)"' "$suite/manifest.json")
+  [ "$missed" -eq 0 ] || { echo "FAIL: a scene missed a fault its manifest says it catches"; exit 1; }
+  echo "each of the $caught (scene, profile, fault) triples of expect.catches fails as it should"
+fi
 # The whole goldens suite's baseline names the same known failures for these scenes (hard/NAME).
 if [ "$key" = lavapipe ]; then
   main=$(awk '/^# known failure: /{id=substr($0, 18); next} /^$/{id=""; next} /^hard\//{split($0, a, ","); print substr(a[1], 6) "=" id}' \

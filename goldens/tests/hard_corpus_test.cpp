@@ -132,8 +132,8 @@ TEST(HardCorpus, OracleCoverageIsWhatTheExactModelSays) {
         const int lo = spec.at(spec.must, int(xx), int(y)), hi = lo + spec.at(spec.may, int(xx), int(y));
         if (n < lo || n > hi) {
           if (outside++ < 5)
-            ADD_FAILURE() << "pixel (" << xx << "," << y << "): reference " << n << " not in the spec's [" << lo
-                          << ", " << hi << "]";
+            ADD_FAILURE() << "pixel (" << xx << "," << y << "): reference " << n << " not in the spec's [" << lo << ", "
+                          << hi << "]";
         }
       }
     EXPECT_EQ(outside, 0);
@@ -147,8 +147,8 @@ TEST(HardCorpus, OracleCoverageIsWhatTheExactModelSays) {
           const int sm = spec.at(spec.must, xx, y), sy = spec.at(spec.may, xx, y);
           if (!ref_once || sm > 1 || sm + sy < 1) {
             if (bad++ < 5)
-              ADD_FAILURE() << "pixel (" << xx << "," << y << "): reference MUST " << ref.at(ref.must, xx, y)
-                            << " MAY " << ref.at(ref.may, xx, y) << ", spec MUST " << sm << " MAY " << sy;
+              ADD_FAILURE() << "pixel (" << xx << "," << y << "): reference MUST " << ref.at(ref.must, xx, y) << " MAY "
+                            << ref.at(ref.may, xx, y) << ", spec MUST " << sm << " MAY " << sy;
           }
         }
       EXPECT_EQ(bad, 0);
