@@ -412,6 +412,17 @@ write("fixed-point-range", s, "a triangle with a vertex at x = 2^20 w (window x 
       "fixed-point grid of 8 subpixel bits): clipped, its colour interpolated from a vertex 2^19 viewports away",
       "vertexpostproc.adoc §Primitive Clipping; vertexpostproc.adoc §Clipping Shader Outputs")
 
+# A noperspective triangle (every w > 0) cut at the viewport's corner: x >= -w makes two vertices
+# on NDC x = -1 (one of them a binary32 ulp inside), and y <= w then cuts the edge between them.
+s = scene("range-noperspective-corner-clip", 32, 32, color="rgba32f")
+clip_draw(s, [[0.9, -1.06, 0.35, 1], [-1.81, 1.49, 0.11, 2], [-3.33, 5.17, 0.63, 2]],
+          [(0, 0, 0, 1), (1, 0, 0, 1), (0, 1, 0, 1)], {"interpolation": "noperspective"})
+write("fixed-point-range", s, "a noperspective triangle, every w > 0, clipped at the viewport's top-left corner: "
+      "the vertex the y <= w plane makes lies on an edge whose ends both lie on NDC x = -1 (to a binary32 ulp), "
+      "so its colour must come from its position along that edge, not from their x", "vertexpostproc.adoc "
+      "§Clipping Shader Outputs; primsrast.adoc §Basic Polygon Rasterization",
+      {"lavapipe": "known failure: lavapipe-noperspective-clipped-out-of-hull"})
+
 # The 32-/64-bit edge switch: lavapipe rasterizes a triangle whose bounding box is at most 128
 # px with 32-bit edge functions and larger ones with 64-bit (docs/lavapipe-numerics.md §2).
 for tag, size in (("127", F(127)), ("128-minus", F(128) - Q), ("128", F(128)),
