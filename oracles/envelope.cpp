@@ -589,6 +589,15 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   FragmentInput in;
   in.prim = &t, in.state = &st;
   in.color = fragment_color(f.prim, x, y);
+  // A shader may flush a denormal input or result to zero unless it declares DenormPreserve,
+  // which no target's shader does (spirvenv.adoc §Precision and Operation of SPIR-V
+  // Instructions; docs/spec-rules.md §9). So a channel that may hold a
+  // non-zero value below the least normal float in magnitude may also be 0 (lavapipe flushes:
+  // goldens/hard/alpha-denormal-flat-rgba32f.json). Lit and interpolated colours carry this in
+  // their own budgets already; a flat colour is otherwise exact.
+  if (shader_flush_)
+    for (Iv& c : in.color)
+      if (c.lo < kFloatMinNormal && c.hi > -kFloatMinNormal) c = hull(c, Iv(0));
   in.depth_on = fbd.depth != scene::DepthFormat::none && st.depth && st.depth->test;
   in.depth_write = in.depth_on && st.depth->write;
   if (in.depth_on || in.depth_write) in.depth = stored_depth(fragment_depth(f.prim, x, y), fbd.depth, p_);

@@ -298,6 +298,9 @@ class SceneOracle {
   std::int32_t memo_w_x_ = 0, memo_w_y_ = 0;
   std::array<Iv, 3> memo_w_;
   std::vector<PixelFragment> frags_;
+  // The profile's shaders may flush denormals to zero (ShaderPrecision::flush, lighting.hpp):
+  // fragment_input widens the fragment colour by it.
+  bool shader_flush_ = false;
   struct EdgeKey {  // a fragment's undecided edges (from, to: the end points' keys)
     std::array<std::uint64_t, 3> from{}, to{};
     int edges = 0;  // how many

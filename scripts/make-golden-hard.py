@@ -880,6 +880,22 @@ for color_fmt in ("rgba8", "rgba32f"):
           f"alpha-tested against 0 ({color_fmt}): a device may flush the subnormal to 0",
           "fundamentals.adoc §Floating-Point Computation (denormals may be flushed); framebuffer.adoc §Blending")
 
+s = scene("alpha-denormal-flat-rgba32f", 16, 16, color="rgba32f")
+tri_draw(s, [(0, 0), (0, 8), (16, 8), (0, 0), (16, 8), (16, 0)],
+         colors=[(DENORMAL, 1, 0, DENORMAL)] * 6, state={"interpolation": "flat"})
+lit = tri_draw(s, [(0, 8), (0, 16), (16, 16), (0, 8), (16, 16), (16, 8)],
+               colors=[(DENORMAL, 1, 0, DENORMAL)] * 6, state={"interpolation": "flat"})
+lit["vertices"]["normal"] = [[0, 0, 1]] * 6
+lit["shading"] = {"model": "flat", "material": "m"}
+s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [1, 1, 1], "alpha": 1}}
+s["lights"] = [{"type": "ambient", "color": [1, 1, 1]}, {"type": "directional", "direction": [0, 0, -1]}]
+write("alpha-extremes", s, "flat colours whose red and alpha are binary32 subnormals (1e-40) on an rgba32f "
+      "target, no blending: passed through unlit (top) and flat-lit, the alpha the material's 1 times the "
+      "vertex's (bottom). A shader may flush a subnormal input or result to 0 (lavapipe keeps the unlit "
+      "ones and flushes the lit products), so 0 and 1e-40 both pass",
+      "spirvenv.adoc §Precision and Operation of SPIR-V Instructions (denormals may be flushed to 0); "
+      "docs/spec-rules.md §9")
+
 # ================================================================ NaN / Inf attributes
 
 s = scene("nonfinite-colour", 16, 16, color="rgba32f")

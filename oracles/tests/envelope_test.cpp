@@ -36,6 +36,28 @@ TEST(Envelope, UnormConversionLatitude) {
   EXPECT_EQ(ref.color[2].hi, 0);
 }
 
+// A flat colour whose red and alpha are binary32 subnormals (1e-40) on an rgba32f target: a
+// shader may flush a denormal input or result to 0 (spirvenv.adoc §Precision and Operation of
+// SPIR-V Instructions), so the spec profile admits 0 there as well as 1e-40 (lavapipe flushes the
+// product of a flat-lit alpha: goldens/hard/alpha-denormal-flat-rgba32f.json); the reference,
+// which keeps them, admits 1e-40 alone; a normal value (green 0.5) is not widened.
+TEST(Envelope, ShaderMayFlushDenormalColours) {
+  scene::Scene s = test::make_scene(4, 4);
+  s.framebuffer.color = scene::ColorFormat::rgba32f;
+  full(s, 0.5f, {1e-40f, 0.5f, 0, 1e-40f}).state.interpolation = scene::Interpolation::flat;
+  const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(1, 1);
+  for (int k : {0, 3}) {
+    EXPECT_LE(spec.color[std::size_t(k)].lo, 0) << k;
+    EXPECT_GE(spec.color[std::size_t(k)].hi, double(1e-40f)) << k;
+  }
+  EXPECT_GT(spec.color[1].lo, 0.49);
+  const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(1, 1);
+  for (int k : {0, 3}) {
+    EXPECT_GT(ref.color[std::size_t(k)].lo, 0) << k;
+    EXPECT_GE(ref.color[std::size_t(k)].hi, double(1e-40f)) << k;
+  }
+}
+
 // A white point of size 4 in a 4x4 target at clip x (y = 0, w = 1).
 scene::Scene white_point(float x) {
   scene::Scene s = test::make_scene(4, 4);
