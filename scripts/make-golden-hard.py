@@ -255,6 +255,13 @@ def aspect(a, b, c):
     return math.inf if area2 == 0 else L * L / float(area2)
 
 
+def stored_aspects(s, d):
+    """The aspect of each triangle of draw d as stored (its binary32 clip positions, exactly)."""
+    view = View(s)
+    win = [view.window(F(p[0]) / F(p[3]), F(p[1]) / F(p[3])) for p in d["vertices"]["position"]]
+    return [aspect(*(win[k] for k in t)) for t in assembled(d)]
+
+
 def tri_area(a, b, c):
     a, b, c = [tuple(map(F, p)) for p in (a, b, c)]
     return abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) / 2
@@ -291,8 +298,9 @@ Q = 1 / 256  # one subpixel, px
 s = scene("needle-snaps-to-zero-area", 64, 16)
 a, b, c = (2.5, 8.5), (61.5, 8.5), (32, 8.5 + 2 ** -20)
 assert aspect(a, b, c) > 1e6
-tri_draw(s, [a, b, c], exact=False)
-write("needle", s, f"a needle of aspect {aspect(a, b, c):.2g} along a row of pixel centres (apex 2^-20 px "
+d = tri_draw(s, [a, b, c], exact=False)
+assert min(stored_aspects(s, d)) > 1e6
+write("needle", s, f"a needle of aspect {min(stored_aspects(s, d)):.2g} (as stored in binary32) along a row of pixel centres (apex 2^-20 px "
       "off the base): snapped it has no area and covers nothing", SNAP, expect_coverage(s))
 
 # On-grid needles need a slanted base: a lattice triangle of area 1/2 subpixel^2 (the least) has
@@ -354,10 +362,12 @@ n = (-(b[1] - a[1]), b[0] - a[0])
 L = math.hypot(*n)
 c = (a[0] + t * (b[0] - a[0]) + n[0] / L * 5e-6, a[1] + t * (b[1] - a[1]) + n[1] / L * 5e-6)
 assert aspect(a, b, c) > 1e6
-tri_draw(s, [a, b, c], exact=False, colors=(1, 1, 1, 1))
+d1 = tri_draw(s, [a, b, c], exact=False, colors=(1, 1, 1, 1))
 c2 = (a[0] + 0.61 * (b[0] - a[0]) - n[0] / L * 3e-6, a[1] + 0.61 * (b[1] - a[1]) - n[1] / L * 3e-6)
-tri_draw(s, [b, a, c2], exact=False, colors=(1, 0, 0, 1))
-write("needle", s, "two off-grid needles of aspect > 1e7 either side of a diagonal (binary32 clip "
+d2 = tri_draw(s, [b, a, c2], exact=False, colors=(1, 0, 0, 1))
+asp = stored_aspects(s, d1) + stored_aspects(s, d2)
+assert min(asp) > 1e6, asp
+write("needle", s, f"two off-grid needles of aspect {min(asp):.2g} and {max(asp):.2g} (as stored) either side of a diagonal (binary32 clip "
       "coordinates, not on the subpixel grid): snapping decides everything", SNAP)
 
 # ================================================================ fixed-point / viewport range
@@ -617,9 +627,14 @@ for k in range(5):
     c = (a[0] + t * (b[0] - a[0]) + 1e-7 * (k + 1), a[1] + t * (b[1] - a[1]))
     assert tri_area(a, b, c) < F(1, 2 ** 16)
     pts += [a, b, c]
-tri_draw(s, pts, exact=False, colors=(1, 1, 0, 1))
-write("near-collinear", s, "five off-grid triangles of area below 2^-16 px^2 (apex 1e-7 px off the line): "
-      "each snaps to no area or to a sliver of the grid", SNAP)
+d = tri_draw(s, pts, exact=False, colors=(1, 1, 0, 1))
+view = View(s)
+win = [view.window(F(p[0]), F(p[1])) for p in d["vertices"]["position"]]
+areas = [tri_area(*win[k:k + 3]) for k in range(0, len(win), 3)]
+assert max(areas) < F(1, 2 ** 16)
+write("near-collinear", s, f"five off-grid triangles of area {float(min(areas)):.1e} to {float(max(areas)):.1e} px^2 "
+      "as stored (below 2^-16 px^2; the apex 1e-7 px off the line before binary32 rounding): each snaps to no "
+      "area or to a sliver of the grid", SNAP)
 
 s = scene("collinear-exact-zero-area", 16, 16)
 tri_draw(s, [(F(1.5), F(1.5)), (F(14.5), F(1.5)), (F(1.5), F(14.5)),
@@ -664,8 +679,9 @@ write("near-collinear", s, "a triangle list whose last triangle is a sliver of a
 s = scene("w-tiny-positive", 32, 32, depth="d24")
 clip_draw(s, [[-0.8, -0.8, 0.5, 1], [0.8, -0.6, 0.5, 1], [1e-7, 2e-7, 5e-8, 1e-7]],
           [(1, 0, 0, 1), (0, 1, 0, 1), (0, 0, 1, 1)], {"depth": DEPTH_LESS})
-write("w-near-zero", s, "a triangle with a vertex at w = 1e-7 (window coordinates 10^7 px away, the "
-      "direction defined): clipping or the guard band decides what is left", "vertexpostproc.adoc "
+write("w-near-zero", s, "a triangle with a vertex at w = 1e-7 whose x, y, z are as small (NDC (1, 2, 0.5): "
+      "on the right border, half a viewport below): its clip coordinates 10^7 times smaller than the others', "
+      "cut by y <= w", "vertexpostproc.adoc "
       "§Primitive Clipping; vertexpostproc.adoc §Clipping Shader Outputs")
 
 s = scene("w-zero", 32, 32, depth="d24")
@@ -693,8 +709,8 @@ s = scene("near-plane-just-outside", 32, 32, depth="d32f")
 clip_draw(s, [[-0.9, -0.9, -1e-7, 1], [0.9, -0.9, -1e-7, 1], [0, 0.9, 0.5, 1],
               [-0.9, 0.9, 0.0, 1], [0.9, 0.9, 0.0, 1], [0, -0.9, 0.5, 1]],
           [(1, 0, 0, 1)] * 3 + [(0, 1, 0, 1)] * 3, {"depth": DEPTH_LESS})
-write("w-near-zero", s, "a triangle with two vertices 1e-7 w in front of the near plane (clipped: a cut "
-      "one part in 10^7 from them) and one with two vertices on it (z = 0: kept)", "vertexpostproc.adoc "
+write("w-near-zero", s, "a triangle with two vertices 1e-7 w outside the near plane (z = -1e-7 w: clipped, "
+      "the cut 2e-7 of the way from them) and one with two vertices on it (z = 0: kept)", "vertexpostproc.adoc "
       "§Primitive Clipping (z_m <= z_c)")
 
 s = scene("near-plane-crossing-steep", 32, 32, depth="d24")
