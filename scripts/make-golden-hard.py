@@ -600,7 +600,7 @@ c = (F(8.5), F(8.5))
 rim = [grid(p) for p in fan_points(8.5, 8.5, 1.75, 1000)]
 tri_draw(s, [c] + rim + [rim[0]], topology="triangle_fan", colors=(1, 1, 1, 1))
 write("fan", s, "a fan of 1000 triangles of radius 1.75 px around a pixel centre (most of them a few "
-      "subpixels wide at the rim, many snapped to no area): the centre and its neighbours exactly once", POLY,
+      "subpixels wide at the rim, 2 to 5 subpixels apart): the centre and its neighbours exactly once", POLY,
       expect_coverage(s, once=[7, 7, 10, 10]))
 
 # ================================================================ near-collinear (area < 2^-16 px^2)
@@ -669,8 +669,9 @@ s = scene("collinear-sliver-last", 16, 16)
 tri_draw(s, [(F(1.5), F(1.5)), (F(14.5), F(1.5)), (F(1.5), F(14.5)),
              (F(2.5), F(2.5)), (F(8.5), F(8.5)), (F(14.5), F(14.5) + Q)],
          colors=(1, 1, 1, 1))
-write("near-collinear", s, "a triangle list whose last triangle is a sliver of area 3/2 subpixel^2 (2^-16.4 "
-      "px^2) along a diagonal of pixel centres: the first triangle and the sliver's samples are drawn", POLY,
+write("near-collinear", s, "a triangle list whose last triangle is a sliver one subpixel off collinear (area "
+      "3/256 px^2, 1.4e-3 px high) along a diagonal of pixel centres: the first triangle and the sliver's "
+      "samples are drawn", POLY,
       expect_coverage(s))
 
 # ================================================================ w near 0, near plane
@@ -795,9 +796,9 @@ s["textures"] = {"t": {"width": 64, "height": 64, "mipmaps": "generate",
                        "generate": {"checker": {"size": 2, "a": [1, 0.5, 0, 1], "b": [0, 0.25, 1, 1]}}}}
 s["samplers"] = {"tri": {"address": "repeat", "mag": "linear", "min": "linear", "mip": "linear"}}
 textured(s, 0, 0, 16, 16, (1e6, -1e6), (1e6 + 4, -1e6 + 4), "tri")
-write("texcoord-range", s, "trilinear filtering of a mipmapped checker at s, t near +-1e6 (a binary32 ulp of "
-      "1/16, the derivatives a quarter texel a pixel): the level of detail from differences of large "
-      "coordinates", "textures.adoc §Scale Factor Operation; textures.adoc §LOD Operation; shaders.adoc "
+write("texcoord-range", s, "trilinear filtering of a mipmapped 64-texel checker at s, t near +-1e6 (a binary32 "
+      "ulp of 1/16 there, 4 texels; the derivatives 16 texels a pixel, lambda about 4): the level of detail "
+      "from differences of large coordinates", "textures.adoc §Scale Factor Operation; textures.adoc §LOD Operation; shaders.adoc "
       "§Derivative Operations")
 
 s = scene("texcoord-on-texel-boundaries", 16, 16)
@@ -918,7 +919,7 @@ s = scene("nonfinite-colour", 16, 16, color="rgba32f")
 tri_draw(s, [(1, 1), (1, 15), (15, 15)], colors=[("nan", 0, 0, 1), (0, "inf", 0, 1), (0, 0, 1, "-inf")])
 tri_draw(s, [(1, 1), (15, 15), (15, 1)], colors=(0, 1, 0, 1))
 write("nonfinite", s, "NaN, +Inf and -Inf vertex colours on an rgba32f target beside a finite triangle: "
-      "any value where they reach, the finite triangle exact", "fundamentals.adoc §General Requirements "
+      "any value where they reach, the finite triangle bounded as any other", "fundamentals.adoc §General Requirements "
       "(unspecified, not a crash); docs/spec-rules.md §0")
 
 s = scene("nonfinite-position", 16, 16)
