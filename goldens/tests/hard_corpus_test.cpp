@@ -18,7 +18,8 @@
 //   docs/spec-rules.md §0; w too small to clip in binary32, docs/tolerances.md
 //   kIndeterminateClipW), under both profiles.
 // - `reference`, `lavapipe`: "pass", or "known failure: ID" with ID a docs/known-failures.md
-//   entry (the gate tests check those against the baseline).
+//   entry (the gate tests check those against the baseline); `catches`: {profile: [fault]} with
+//   known profiles (gate_hard.sh injects the faults).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +96,12 @@ TEST(HardCorpus, ManifestNamesAFamilyAndAnExpectationForEveryScene) {
       EXPECT_TRUE(v == "pass" || v.rfind("known failure: ", 0) == 0) << target << ": " << v;
     }
     EXPECT_EQ(e["expect"]["reference"], "pass");  // the reference pipeline is conformant
+    if (e["expect"].contains("catches"))
+      for (const auto& [profile, faults] : e["expect"]["catches"].items()) {
+        oracles::PrecisionProfile p;
+        EXPECT_TRUE(oracles::profile_by_name(profile, 8, p)) << "expect.catches: unknown profile " << profile;
+        EXPECT_TRUE(faults.is_array() && !faults.empty()) << profile;
+      }
     const scene::LoadResult r = scene::load_scene_file(kHard / (name + ".json"));
     EXPECT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors.front().str());
   }
