@@ -1,7 +1,7 @@
 # Micro-benchmarks (Google Benchmark). Benchmarks are not tests: nothing here is run by CTest.
-if(TARGET rasterproof_pipeline)
+if(TARGET rasterproof_targets)
   add_executable(pipeline_bench pipeline_bench.cpp)
-  target_link_libraries(pipeline_bench PRIVATE rasterproof_pipeline benchmark::benchmark
+  target_link_libraries(pipeline_bench PRIVATE rasterproof_pipeline rasterproof_targets benchmark::benchmark
                         rasterproof_warnings)
 endif()
 

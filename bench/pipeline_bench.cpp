@@ -1,23 +1,35 @@
-// Reference pipeline speed (single thread).
+// Reference pipeline speed against lavapipe: the same scenes rendered by both in one run.
 //
-// BM_SmallScene: a 64x64 rgba8 + d24 scene of 8 Gouraud-coloured, depth-tested triangles,
-//   rendered into a freshly cleared framebuffer per iteration (the result is the "read back"
-//   image: render() returns it). Compare with lavapipe's 65 us for the same kind of scene
-//   (render + readback, one thread, measured on this machine).
-// BM_SmallSceneReuse: the same into a reused framebuffer (render_into).
-// BM_FillRate1080p: 1920x1080 rgba8 + d24 (reused framebuffer, cleared each frame), two full-screen triangles with
-// depth test (less)
-//   and per-vertex colours; items/s = pixels shaded per second.
-// BM_FillRate1080pBlend: the same with src_alpha / one_minus_src_alpha blending.
+// Scenes (argument `scene`):
+//   0 small: 64x64 rgba8 + d24, 8 Gouraud-coloured, depth-tested (less) triangles;
+//   1 fill:  1920x1080 rgba8 + d24, two full-screen triangles, depth less, per-vertex colours;
+//   2 lit:   the fill scene Phong-lit per fragment (a point light and ambient, Blinn-Phong).
+// BM_Reference/scene/threads: pipeline::render_into a reused framebuffer (cleared each frame);
+//   threads = 1 (the pipeline renders on one thread).
+// BM_Lavapipe/scene/lp_threads: VulkanTarget::render (lavapipe through the Vulkan loader: upload,
+//   draw, read-back of colour and depth into a fresh image::Framebuffer) with LP_NUM_THREADS =
+//   lp_threads (-1: lavapipe's default, a thread a core).
+// Times are wall-clock (lavapipe renders on its own threads). After the runs a table gives, per
+// scene, lavapipe's time over the reference's: > 1 means the reference is faster.
+// Run: build/release/bench/pipeline_bench --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
 
 #include "pipeline/render.hpp"
+#include "targets/vulkan_target.hpp"
 
 namespace {
 
 using namespace rasterproof;
+
+enum SceneId { kSmall = 0, kFill = 1, kLit = 2 };
+const char* const kSceneNames[] = {"small 64x64", "fill 1080p", "lit 1080p"};
 
 scene::Scene small_scene() {
   scene::Scene s;
@@ -25,7 +37,6 @@ scene::Scene small_scene() {
   s.framebuffer.height = 64;
   s.framebuffer.depth = scene::DepthFormat::d24;
   scene::Draw d;
-  d.topology = scene::Topology::triangle_list;
   d.state.depth = scene::DepthState{};
   // 8 overlapping triangles around the centre, each about 1/4 of the framebuffer.
   for (int i = 0; i < 8; ++i) {
@@ -42,65 +53,128 @@ scene::Scene small_scene() {
   return s;
 }
 
-scene::Scene fill_scene(bool blend) {
+scene::Scene fill_scene() {
   scene::Scene s;
   s.framebuffer.width = 1920;
   s.framebuffer.height = 1080;
   s.framebuffer.depth = scene::DepthFormat::d24;
   scene::Draw d;
   d.state.depth = scene::DepthState{};
-  if (blend)
-    d.state.blend =
-        scene::Blend{{scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
-                     {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
-                     {0, 0, 0, 0}};
   d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1},
                          {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1},  {-1, 1, 0.4f, 1}};
-  d.vertices.color = {{1, 0, 0, 0.5f}, {0, 1, 0, 0.5f}, {0, 0, 1, 0.5f},
-                      {1, 0, 0, 0.5f}, {0, 0, 1, 0.5f}, {1, 1, 0, 0.5f}};
+  d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}};
   s.draws.push_back(d);
   return s;
 }
 
-void BM_SmallScene(benchmark::State& state) {
-  const scene::Scene s = small_scene();
-  std::int64_t pixels = 0;
-  for (auto _ : state) {
-    image::Framebuffer fb = pipeline::render(s);
-    benchmark::DoNotOptimize(fb.color8.data());
-    pixels = std::int64_t(fb.pixels());
+scene::Scene lit_scene() {
+  scene::Scene s = fill_scene();
+  scene::Draw& d = s.draws[0];
+  for (const scene::Vec4& p : d.vertices.position) {
+    d.vertices.world_position.push_back({p[0], p[1], 0});
+    d.vertices.normal.push_back({0.3f * p[0], 0.3f * p[1], 1});
   }
-  state.SetItemsProcessed(state.iterations());  // scenes per second
-  state.counters["fb_pixels"] = double(pixels);
+  d.shading = scene::Shading{scene::ShadingModel::phong, scene::Reflection::blinn_phong, "shiny", {}};
+  s.materials["shiny"] = scene::Material{{0.2f, 0.2f, 0.2f}, {0.8f, 0.6f, 0.4f}, {0.5f, 0.5f, 0.5f}, 16, 1};
+  scene::Light ambient;
+  ambient.color = {0.3f, 0.3f, 0.3f};
+  scene::Light point;
+  point.type = scene::LightType::point;
+  point.position = {0.2f, -0.3f, 1.5f};
+  s.lights = {ambient, point};
+  return s;
 }
-BENCHMARK(BM_SmallScene)->Unit(benchmark::kMicrosecond);
 
-// The same scene rendered into a reused framebuffer (no allocation per frame).
-void BM_SmallSceneReuse(benchmark::State& state) {
-  const scene::Scene s = small_scene();
-  image::Framebuffer fb;
-  for (auto _ : state) {
-    pipeline::render_into(s, {}, fb);
-    benchmark::DoNotOptimize(fb.color8.data());
-  }
-  state.SetItemsProcessed(state.iterations());
+scene::Scene make_scene(std::int64_t id) {
+  if (id == kFill) return fill_scene();
+  if (id == kLit) return lit_scene();
+  return small_scene();
 }
-BENCHMARK(BM_SmallSceneReuse)->Unit(benchmark::kMicrosecond);
 
-void fill(benchmark::State& state, bool blend) {
-  const scene::Scene s = fill_scene(blend);
-  image::Framebuffer fb;  // reused: the page faults of a fresh 16 MB framebuffer are not fill
+void BM_Reference(benchmark::State& state) {
+  const scene::Scene s = make_scene(state.range(0));
+  pipeline::RenderOptions opt;
+  image::Framebuffer fb;  // reused: the page faults of a fresh 16 MB framebuffer are not rendering
   for (auto _ : state) {
-    pipeline::render_into(s, {}, fb);
+    pipeline::render_into(s, opt, fb);
     benchmark::DoNotOptimize(fb.color8.data());
   }
-  state.SetItemsProcessed(state.iterations() * 1920 * 1080);  // pixels per second
+  state.SetItemsProcessed(state.iterations() * std::int64_t(fb.pixels()));  // framebuffer pixels per second
 }
-void BM_FillRate1080p(benchmark::State& state) { fill(state, false); }
-void BM_FillRate1080pBlend(benchmark::State& state) { fill(state, true); }
-BENCHMARK(BM_FillRate1080p)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FillRate1080pBlend)->Unit(benchmark::kMillisecond);
+
+void BM_Lavapipe(benchmark::State& state) {
+  const scene::Scene s = make_scene(state.range(0));
+  if (state.range(1) >= 0) setenv("LP_NUM_THREADS", std::to_string(state.range(1)).c_str(), 1);
+  std::string err;
+  std::unique_ptr<targets::VulkanTarget> t = targets::make_vulkan_target({}, err);
+  unsetenv("LP_NUM_THREADS");
+  if (!t) {
+    state.SkipWithError(err.c_str());
+    return;
+  }
+  t->render(s);  // warm the shader and pipeline caches
+  for (auto _ : state) {
+    targets::RenderResult r = t->render(s);
+    if (!r.ok()) state.SkipWithError(r.message.c_str());
+    benchmark::DoNotOptimize(r.fb.color8.data());
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(s.framebuffer.width) * s.framebuffer.height);
+}
+
+void scenes_by(benchmark::internal::Benchmark* b, const char* second, std::initializer_list<std::int64_t> values) {
+  b->ArgNames({"scene", second})->Unit(benchmark::kMicrosecond)->UseRealTime();
+  for (std::int64_t sc : {kSmall, kFill, kLit})
+    for (std::int64_t v : values) b->Args({sc, v});
+}
+
+void reference_args(benchmark::internal::Benchmark* b) { scenes_by(b, "threads", {1}); }
+void lavapipe_args(benchmark::internal::Benchmark* b) { scenes_by(b, "lp_threads", {1, -1}); }
+BENCHMARK(BM_Reference)->Apply(reference_args);
+BENCHMARK(BM_Lavapipe)->Apply(lavapipe_args);
+
+// The console report, then lavapipe's time over the reference's per scene (medians when the run
+// has repetitions, else the single measurement).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      const bool median = r.run_type == Run::RT_Aggregate && r.aggregate_name == "median";
+      if (r.run_type == Run::RT_Iteration && r.repetitions > 1) continue;
+      if (r.run_type == Run::RT_Aggregate && !median) continue;
+      if (r.error_occurred) continue;
+      times_[r.run_name.str()] = r.GetAdjustedRealTime();
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\nlavapipe time / reference time (> 1: the reference is faster)\n");
+    std::printf("%-12s %12s %12s %12s %12s\n", "scene", "ref1/lvp1", "ref1/lvpdef", "refdef/lvp1", "refdef/lvpdef");
+    for (int sc = 0; sc < 3; ++sc) {
+      const std::string n = std::to_string(sc);
+      const double r1 = time("BM_Reference/scene:" + n + "/threads:1");
+      const double r0 = r1;
+      const double l1 = time("BM_Lavapipe/scene:" + n + "/lp_threads:1");
+      const double l0 = time("BM_Lavapipe/scene:" + n + "/lp_threads:-1");
+      std::printf("%-12s %12.2f %12.2f %12.2f %12.2f\n", kSceneNames[sc], l1 / r1, l0 / r1, l1 / r0, l0 / r0);
+    }
+  }
+
+ private:
+  double time(const std::string& name) const {
+    const auto it = times_.find(name + "/real_time");
+    return it == times_.end() ? std::nan("") : it->second;
+  }
+  std::map<std::string, double> times_;
+};
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
