@@ -5,7 +5,7 @@
 //   1 fill:  1920x1080 rgba8 + d24, two full-screen triangles, depth less, per-vertex colours;
 //   2 lit:   the fill scene Phong-lit per fragment (a point light and ambient, Blinn-Phong).
 // BM_Reference/scene/threads: pipeline::render_into a reused framebuffer (cleared each frame);
-//   threads = 1 (the pipeline renders on one thread).
+//   threads = RenderOptions::threads (1: one thread; 0: the default, both cores here for 1080p).
 // BM_Lavapipe/scene/lp_threads: VulkanTarget::render (lavapipe through the Vulkan loader: upload,
 //   draw, read-back of colour and depth into a fresh image::Framebuffer) with LP_NUM_THREADS =
 //   lp_threads (-1: lavapipe's default, a thread a core).
@@ -94,6 +94,7 @@ scene::Scene make_scene(std::int64_t id) {
 void BM_Reference(benchmark::State& state) {
   const scene::Scene s = make_scene(state.range(0));
   pipeline::RenderOptions opt;
+  opt.threads = int(state.range(1));
   image::Framebuffer fb;  // reused: the page faults of a fresh 16 MB framebuffer are not rendering
   for (auto _ : state) {
     pipeline::render_into(s, opt, fb);
@@ -127,7 +128,7 @@ void scenes_by(benchmark::internal::Benchmark* b, const char* second, std::initi
     for (std::int64_t v : values) b->Args({sc, v});
 }
 
-void reference_args(benchmark::internal::Benchmark* b) { scenes_by(b, "threads", {1}); }
+void reference_args(benchmark::internal::Benchmark* b) { scenes_by(b, "threads", {1, 0}); }
 void lavapipe_args(benchmark::internal::Benchmark* b) { scenes_by(b, "lp_threads", {1, -1}); }
 BENCHMARK(BM_Reference)->Apply(reference_args);
 BENCHMARK(BM_Lavapipe)->Apply(lavapipe_args);
@@ -153,7 +154,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (int sc = 0; sc < 3; ++sc) {
       const std::string n = std::to_string(sc);
       const double r1 = time("BM_Reference/scene:" + n + "/threads:1");
-      const double r0 = r1;
+      const double r0 = time("BM_Reference/scene:" + n + "/threads:0");
       const double l1 = time("BM_Lavapipe/scene:" + n + "/lp_threads:1");
       const double l0 = time("BM_Lavapipe/scene:" + n + "/lp_threads:-1");
       std::printf("%-12s %12.2f %12.2f %12.2f %12.2f\n", kSceneNames[sc], l1 / r1, l0 / r1, l1 / r0, l0 / r0);

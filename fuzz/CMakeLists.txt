@@ -93,3 +93,13 @@ if(BUILD_TESTING)
   target_link_libraries(state_space_tests PRIVATE rasterproof_generators GTest::gtest_main rasterproof_warnings)
   gtest_discover_tests(state_space_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
+
+# The banded (multithreaded) reference render against the one-band render on the goldens and
+# campaign scenes (fuzz/tests/banded_render_test.cpp).
+if(BUILD_TESTING AND TARGET rasterproof_pipeline)
+  add_executable(banded_render_tests tests/banded_render_test.cpp)
+  target_link_libraries(banded_render_tests PRIVATE rasterproof_pipeline rasterproof_generators GTest::gtest_main
+                        rasterproof_warnings)
+  target_compile_definitions(banded_render_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(banded_render_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()

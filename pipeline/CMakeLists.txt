@@ -11,10 +11,12 @@ add_library(rasterproof_pipeline
   shade.cpp
   texture.cpp
   shader.cpp
+  bands.cpp
   render.cpp
 )
 target_include_directories(rasterproof_pipeline PUBLIC "${CMAKE_SOURCE_DIR}")
-target_link_libraries(rasterproof_pipeline PUBLIC rasterproof_scene PRIVATE rasterproof_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(rasterproof_pipeline PUBLIC rasterproof_scene PRIVATE Threads::Threads rasterproof_warnings)
 
 if(BUILD_TESTING)
   file(GLOB RASTERPROOF_PIPELINE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipeline/assemble.hpp"
+#include "pipeline/bands.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/fragment_ops.hpp"
 #include "pipeline/interpolate.hpp"
@@ -190,7 +191,9 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
 
 class DrawRenderer {
  public:
-  DrawRenderer(const ResolvedDraw& r, const VertexOutput& vo) : r_(r), vo_(vo) {}
+  // Writes only the pixels inside `band`.
+  DrawRenderer(const ResolvedDraw& r, const VertexOutput& vo, const PixelRect& band)
+      : r_(r), vo_(vo), rect_(intersect(r.rect, band)), point_rect_(intersect(r.point_rect, band)) {}
 
   void triangle(const Primitive& p) {
     const ClipVertex& a = vo_.vertices[p.v[0]];
@@ -237,7 +240,7 @@ class DrawRenderer {
       if (r_.shader.textured) set_gradients(t);
       const double inv_d = 1.0 / double(t.D);
       rasterize_triangle(
-          t, r_.bits, r_.fill_rule, r_.rect,
+          t, r_.bits, r_.fill_rule, rect_,
           [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step) {
             std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
             for (std::int32_t x = xb; x < xe; ++x) {
@@ -323,7 +326,7 @@ class DrawRenderer {
       attr_.inv_w[j] = sends[j]->inv_w;
       std::copy_n(ends[j]->varyings.data(), r_.interp.varying_count, attr_.var[j]);
     }
-    rasterize_line(sa, sb, r_.line_width, r_.bits, r_.rect, [&](std::int32_t x, std::int32_t y, double t) {
+    rasterize_line(sa, sb, r_.line_width, r_.bits, rect_, [&](std::int32_t x, std::int32_t y, double t) {
       if (batch_.count == FragmentBatch::kCapacity) flush();
       const int i = batch_.count++;
       batch_.x[i] = x;
@@ -343,7 +346,7 @@ class DrawRenderer {
       attr_.inv_w[j] = sv.inv_w;
       std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.var[j]);
     }
-    rasterize_point(sv, r_.point_size, r_.bits, r_.point_rect, [&](std::int32_t x, std::int32_t y) {
+    rasterize_point(sv, r_.point_size, r_.bits, point_rect_, [&](std::int32_t x, std::int32_t y) {
       if (batch_.count == FragmentBatch::kCapacity) flush();
       const int i = batch_.count++;
       batch_.x[i] = x;
@@ -365,33 +368,64 @@ class DrawRenderer {
 
   const ResolvedDraw& r_;
   const VertexOutput& vo_;
+  const PixelRect rect_, point_rect_;
   PrimitiveAttributes attr_;
   FragmentBatch batch_;
 };
 
+// A draw up to rasterization: resolved, its vertices transformed and shaded, its primitives
+// assembled; shared read-only by the bands.
+struct PreparedDraw {
+  ResolvedDraw r;
+  VertexOutput vo;
+  std::vector<Primitive> prims;
+};
+
+PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
+                          image::Framebuffer& fb) {
+  PreparedDraw p{resolve_draw(s, d, opt, fb), run_vertex_stage(s, d), {}};
+  shade_vertices(p.r.shader, d, p.vo);
+  p.prims = assemble(d.topology, p.vo.vertices.size(), d.indices, p.r.provoking);
+  return p;
+}
+
+void draw_in_band(const PreparedDraw& p, const PixelRect& band) {
+  DrawRenderer dr(p.r, p.vo, band);
+  for (const Primitive& prim : p.prims) {
+    if (prim.count == 3)
+      dr.triangle(prim);
+    else if (prim.count == 2)
+      dr.line(prim);
+    else
+      dr.point(prim);
+  }
+}
+
+// Every draw prepared once, then each band runs them all in scene order on its own thread.
+void render_banded(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb, int bands) {
+  std::vector<PreparedDraw> draws;
+  draws.reserve(s.draws.size());
+  for (const scene::Draw& d : s.draws) draws.push_back(prepare_draw(s, d, opt, fb));
+  for_each_band(bands, [&](int i) {
+    const PixelRect band = band_rect(i, bands, fb.width, fb.height);
+    for (const PreparedDraw& p : draws) draw_in_band(p, band);
+  });
+}
+
 }  // namespace
 
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb) {
-  const ResolvedDraw r = resolve_draw(s, d, opt, fb);
-  VertexOutput vo = run_vertex_stage(s, d);
-  shade_vertices(r.shader, d, vo);
-  const std::vector<Primitive> prims = assemble(d.topology, vo.vertices.size(), d.indices, r.provoking);
-  DrawRenderer dr(r, vo);
-  for (const Primitive& p : prims) {
-    if (p.count == 3)
-      dr.triangle(p);
-    else if (p.count == 2)
-      dr.line(p);
-    else
-      dr.point(p);
-  }
+  draw_in_band(prepare_draw(s, d, opt, fb), PixelRect{0, 0, std::int32_t(fb.width), std::int32_t(fb.height)});
 }
 
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
   if (s.framebuffer.samples != 1)
     throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
                       std::to_string(s.framebuffer.samples) + ")");
+  if (opt.threads < 0) throw std::invalid_argument("threads must be >= 0, got " + std::to_string(opt.threads));
   fb.clear(s.framebuffer);
+  const int bands = band_count(opt.threads, fb.width, fb.height);
+  if (bands > 1) return render_banded(s, opt, fb, bands);
   for (const scene::Draw& d : s.draws) render_draw(s, d, opt, fb);
 }
 

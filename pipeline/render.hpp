@@ -8,7 +8,9 @@
 // features it uses, so nothing per pixel depends on a disabled stage or on a fault flag.
 // Polygon mode line/point draws a culled-and-clipped polygon's edges with the line rasterizer
 // and its vertices with the point rasterizer (the facing and depth bias stay the polygon's).
-// Pure: no I/O, no globals; deterministic; single-threaded.
+// Pure: no I/O, no globals; deterministic. A large frame is split into row bands rendered on
+// threads of their own (RenderOptions::threads, pipeline/bands.hpp), each running every draw in
+// scene order over its band; the image is bit for bit the one-thread image.
 //
 // Lighting and texturing are the draw's shader (pipeline/shader.hpp): per-vertex outputs after
 // the vertex stage, the fragment function before the fragment operations.
@@ -51,6 +53,11 @@ struct RenderOptions {
   // Normalized Fixed-Point), so this is a conformant device's choice, off by default (the fault
   // unorm-truncate does the same to a render judged under the reference's own profile).
   bool truncate_unorm = false;
+  // Row bands rendered on threads of their own (pipeline/bands.hpp): 0 the default (one a
+  // hardware thread, at most kMaxRenderThreads, for a framebuffer of at least kBandedMinPixels;
+  // one below), n > 0: n (at most kMaxRenderThreads, at most one a row). The image is the same for every value.
+  // Negative: std::invalid_argument.
+  int threads = 0;
   FaultSet faults;
 };
 
@@ -58,7 +65,7 @@ image::Framebuffer render(const scene::Scene& s, const RenderOptions& opt = {});
 // The same render into `fb`, reusing its planes' storage (no allocation when the formats and
 // size are unchanged: what a benchmark or a fuzzing loop wants).
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb);
-// Renders one draw of `s` onto `fb` (which has the scene's formats and size).
+// Renders one draw of `s` onto `fb` (which has the scene's formats and size), on the calling thread.
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb);
 
 }  // namespace rasterproof::pipeline
