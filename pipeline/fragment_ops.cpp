@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace rasterproof::pipeline {
 
@@ -76,7 +81,10 @@ void blend(const scene::Blend& b, bool unorm, const double s[4], const double d[
 
 namespace {
 
-inline double clamp01(double v) { return v > 0 ? (v < 1 ? v : 1) : 0; }  // NaN -> 0
+inline double clamp01(double v) {  // NaN -> 0
+  const double lo = v > 0 ? v : 0;
+  return lo < 1 ? lo : 1;
+}
 
 // Moves fragment i to slot j (compaction after a discard).
 inline void move_fragment(FragmentBatch& f, int from, int to) {
@@ -107,6 +115,22 @@ void alpha_test_stage(const FragmentState& st, const PrimitiveAttributes&, Fragm
 
 enum class DepthKind { none, unorm, floating };
 
+// The d16/d24 codes of the batch's depths, to_unorm(z, bits, round) each; with SSE2 two an
+// instruction (the same double operations, as unorm8_pixel), else one at a time.
+void unorm_depth_codes(const FragmentBatch& f, int bits, double round, std::uint32_t* out) {
+  int i = 0;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1), r = _mm_set1_pd(round);
+  const __m128d scale = _mm_set1_pd(double((std::uint32_t(1) << bits) - 1));
+  for (; i + 2 <= f.count; i += 2) {
+    const __m128d z = _mm_min_pd(_mm_max_pd(_mm_loadu_pd(f.z + i), zero), one);
+    const __m128i k = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(z, scale), r));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + i), k);
+  }
+#endif
+  for (; i < f.count; ++i) out[i] = to_unorm(f.z[i], bits, round);
+}
+
 template <DepthKind kDepth, bool kStencil>
 void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
   const int bits = st.depth_format == scene::DepthFormat::d16 ? 16 : 24;
@@ -115,6 +139,9 @@ void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, 
                      wm = std::uint8_t(face.write_mask);
   std::uint32_t* const depth = st.target.depth;
   std::uint8_t* const stencil = st.target.stencil;
+  const std::uint8_t depth_mask = compare_mask(st.depth_compare);
+  std::uint32_t codes[FragmentBatch::kCapacity];
+  if constexpr (kDepth == DepthKind::unorm) unorm_depth_codes(f, bits, st.depth_round, codes);
   int n = 0;
   for (int i = 0; i < f.count; ++i) {
     const std::size_t idx = std::size_t(f.y[i]) * st.target.width + std::size_t(f.x[i]);
@@ -129,8 +156,8 @@ void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, 
     bool depth_pass = true;
     std::uint32_t stored = 0;
     if constexpr (kDepth == DepthKind::unorm) {
-      stored = to_unorm(f.z[i], bits, st.depth_round);
-      if (st.depth_test) depth_pass = compare(st.depth_compare, double(stored), double(depth[idx]));
+      stored = codes[i];
+      if (st.depth_test) depth_pass = compare_u32(depth_mask, stored, depth[idx]);
     } else if constexpr (kDepth == DepthKind::floating) {
       const float zf = float(clamp01(f.z[i]));
       stored = std::bit_cast<std::uint32_t>(zf);
@@ -149,35 +176,77 @@ void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, 
   f.count = n;
 }
 
+// The fragment's output colour: blended with the destination, or the shader's colour.
+template <bool kUnorm, bool kBlend>
+inline void output_color(const FragmentState& st, const FragmentBatch& f, int i, std::size_t idx, double out[4]) {
+  if constexpr (kBlend) {
+    double s[4], d[4];
+    for (int c = 0; c < 4; ++c) {
+      if constexpr (kUnorm) {
+        s[c] = clamp01(f.color[i][c]);
+        d[c] = st.target.color8[idx + c] / 255.0;
+      } else {
+        s[c] = f.color[i][c];
+        d[c] = st.target.color32f[idx + c];
+      }
+    }
+    blend(st.blend_state, kUnorm, s, d, out);
+  } else {
+    for (int c = 0; c < 4; ++c) out[c] = f.color[i][c];
+  }
+}
+
+// The four rgba8 codes of a colour, to_unorm(c, 8, round) each; with SSE2 two channels an
+// instruction (the same double operations: max(c, 0) maps NaN to 0, then min(., 1), * 255, +
+// round, truncation), else one at a time.
+inline void unorm8_pixel(const float c[4], double round, std::uint8_t out[4]) {
+#if defined(__SSE2__)
+  const __m128 v = _mm_loadu_ps(c);
+  const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1), scale = _mm_set1_pd(255), r = _mm_set1_pd(round);
+  const auto convert = [&](__m128d d) {
+    d = _mm_min_pd(_mm_max_pd(d, zero), one);
+    return _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(d, scale), r));
+  };
+  const __m128i lo = convert(_mm_cvtps_pd(v)), hi = convert(_mm_cvtps_pd(_mm_movehl_ps(v, v)));
+  const __m128i k = _mm_unpacklo_epi64(lo, hi);
+  const std::uint32_t bytes = std::uint32_t(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(k, k), k)));
+  std::memcpy(out, &bytes, 4);
+#else
+  for (int ch = 0; ch < 4; ++ch) out[ch] = std::uint8_t(to_unorm(c[ch], 8, round));
+#endif
+}
+
+// rgba8 without blending: each pixel written whole, or merged through the write mask.
+void unorm8_color_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBatch& f) {
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  const bool all = mask[0] && mask[1] && mask[2] && mask[3];
+  for (int i = 0; i < f.count; ++i) {
+    std::uint8_t* const dst = st.target.color8 + (std::size_t(f.y[i]) * st.target.width + std::size_t(f.x[i])) * 4;
+    std::uint8_t px[4];
+    unorm8_pixel(f.color[i], st.color_round, px);
+    if (!all)
+      for (int c = 0; c < 4; ++c) px[c] = mask[c] ? px[c] : dst[c];
+    std::memcpy(dst, px, 4);
+  }
+}
+
 template <scene::ColorFormat kFormat, bool kBlend>
 void color_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBatch& f) {
   constexpr bool kUnorm = kFormat == scene::ColorFormat::rgba8;
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  const bool all = mask[0] && mask[1] && mask[2] && mask[3];
   for (int i = 0; i < f.count; ++i) {
     const std::size_t idx = (std::size_t(f.y[i]) * st.target.width + std::size_t(f.x[i])) * 4;
     double out[4];
-    if constexpr (kBlend) {
-      double s[4], d[4];
-      for (int c = 0; c < 4; ++c) {
-        if constexpr (kUnorm) {
-          s[c] = clamp01(f.color[i][c]);
-          d[c] = st.target.color8[idx + c] / 255.0;
-        } else {
-          s[c] = f.color[i][c];
-          d[c] = st.target.color32f[idx + c];
-        }
-      }
-      blend(st.blend_state, kUnorm, s, d, out);
+    output_color<kUnorm, kBlend>(st, f, i, idx, out);
+    if constexpr (kUnorm) {
+      std::uint8_t px[4];
+      for (int c = 0; c < 4; ++c) px[c] = std::uint8_t(to_unorm(out[c], 8, st.color_round));
+      if (!all)
+        for (int c = 0; c < 4; ++c) px[c] = mask[c] ? px[c] : st.target.color8[idx + c];
+      std::memcpy(st.target.color8 + idx, px, 4);
     } else {
-      for (int c = 0; c < 4; ++c) out[c] = f.color[i][c];
-    }
-    for (int c = 0; c < 4; ++c) {
-      if constexpr (kUnorm) {
-        const std::uint8_t v = std::uint8_t(to_unorm(out[c], 8, st.color_round));
-        st.target.color8[idx + c] = mask[c] ? v : st.target.color8[idx + c];
-      } else {
-        st.target.color32f[idx + c] = mask[c] ? float(out[c]) : st.target.color32f[idx + c];
-      }
+      for (int c = 0; c < 4; ++c) st.target.color32f[idx + c] = mask[c] ? float(out[c]) : st.target.color32f[idx + c];
     }
   }
 }
@@ -203,8 +272,7 @@ FragmentProgram select_fragment_program(const FragmentState& st) {
     prog.stages[prog.stage_count++] = ds;
   }
   if (unorm)
-    prog.stages[prog.stage_count++] =
-        st.blend ? color_stage<scene::ColorFormat::rgba8, true> : color_stage<scene::ColorFormat::rgba8, false>;
+    prog.stages[prog.stage_count++] = st.blend ? color_stage<scene::ColorFormat::rgba8, true> : unorm8_color_stage;
   else
     prog.stages[prog.stage_count++] =
         st.blend ? color_stage<scene::ColorFormat::rgba32f, true> : color_stage<scene::ColorFormat::rgba32f, false>;

@@ -91,18 +91,27 @@ FragmentProgram select_fragment_program(const FragmentState& st);
 
 // ---- the arithmetic of each operation, exposed for tests and later stages ----
 // a OP b (Vulkan's "reference OP test"); unordered (NaN) operands pass only not_equal and always.
+// The outcomes under which OP passes: bit 0 a < b, bit 1 a == b, bit 2 a > b, bit 3 unordered.
+constexpr std::uint8_t compare_mask(scene::CompareOp op) {
+  constexpr std::uint8_t kMask[8] = {0x0, 0x1, 0x2, 0x3, 0x4, 0xd, 0x6, 0xf};
+  return kMask[static_cast<int>(op)];
+}
 inline bool compare(scene::CompareOp op, double a, double b) {
-  // Bit 0: a < b, bit 1: a == b, bit 2: a > b, bit 3: unordered.
-  static constexpr std::uint8_t kMask[8] = {0x0, 0x1, 0x2, 0x3, 0x4, 0xd, 0x6, 0xf};
   const int ord = a < b ? 0 : a == b ? 1 : a > b ? 2 : 3;
-  return (kMask[static_cast<int>(op)] >> ord) & 1;
+  return (compare_mask(op) >> ord) & 1;
+}
+// The same for integers (never unordered), without branches.
+inline bool compare_u32(std::uint8_t mask, std::uint32_t a, std::uint32_t b) {
+  const unsigned outcome = unsigned(a < b) | unsigned(a == b) << 1 | unsigned(a > b) << 2;
+  return (mask & outcome) != 0;
 }
 std::uint8_t stencil_op(scene::StencilOp op, std::uint8_t s, std::uint8_t reference);
 std::uint8_t stencil_write(std::uint8_t old, std::uint8_t value, std::uint8_t write_mask);
 // float -> n-bit UNORM: clamp to [0, 1] (NaN -> 0), floor(v (2^n - 1) + round).
 inline std::uint32_t to_unorm(double v, int bits, double round) {
   const double maxv = double((std::uint64_t(1) << bits) - 1);
-  const double c = v > 0 ? (v < 1 ? v : 1) : 0;
+  const double lo = v > 0 ? v : 0;  // NaN -> 0
+  const double c = lo < 1 ? lo : 1;
   return static_cast<std::uint32_t>(c * maxv + round);
 }
 // Blend factor for channel c (0..3; 3 = alpha) given source, destination and constant.

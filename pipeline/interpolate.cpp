@@ -13,23 +13,40 @@ inline double finish_depth(const InterpolationState& st, double z) {
   return z;
 }
 
-template <scene::Interpolation kMode, bool kClamp>
+// kVaryings > 0: the draw's varying count, known at compile time (the colour alone of an unlit,
+// untextured draw); 0: st.varying_count.
+template <scene::Interpolation kMode, bool kClamp, int kVaryings>
 void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
-  const int nv = st.varying_count;
+  const int nv = kVaryings > 0 ? kVaryings : st.varying_count;
+  const double z0 = p.z[0], z1 = p.z[1], z2 = p.z[2], offset = p.depth_offset;
   for (int i = 0; i < f.count; ++i) {
     const double b0 = f.b[0][i], b1 = f.b[1][i], b2 = f.b[2][i];
-    f.z[i] = finish_depth<kClamp>(st, b0 * p.z[0] + b1 * p.z[1] + b2 * p.z[2] + p.depth_offset);
-    if constexpr (kMode == scene::Interpolation::perspective) {
-      const double q0 = b0 * p.inv_w[0], q1 = b1 * p.inv_w[1], q2 = b2 * p.inv_w[2];
-      const double inv = 1.0 / (q0 + q1 + q2);
-      const double r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
-      for (int k = 0; k < nv; ++k) f.var[i][k] = float(r0 * p.var[0][k] + r1 * p.var[1][k] + r2 * p.var[2][k]);
-    } else if constexpr (kMode == scene::Interpolation::noperspective) {
-      for (int k = 0; k < nv; ++k) f.var[i][k] = float(b0 * p.var[0][k] + b1 * p.var[1][k] + b2 * p.var[2][k]);
-    } else {
-      for (int k = 0; k < nv; ++k) f.var[i][k] = p.flat[k];
-    }
+    f.z[i] = finish_depth<kClamp>(st, b0 * z0 + b1 * z1 + b2 * z2 + offset);
   }
+  if constexpr (kMode == scene::Interpolation::flat) {
+    for (int i = 0; i < f.count; ++i) std::copy_n(p.flat, nv, f.var[i]);
+    return;
+  }
+  // The vertices' varyings and 1/w, read once (the batch's stores cannot change them).
+  double v0[kMaxVaryings], v1[kMaxVaryings], v2[kMaxVaryings];
+  for (int k = 0; k < nv; ++k) v0[k] = p.var[0][k], v1[k] = p.var[1][k], v2[k] = p.var[2][k];
+  const double iw0 = p.inv_w[0], iw1 = p.inv_w[1], iw2 = p.inv_w[2];
+  for (int i = 0; i < f.count; ++i) {
+    double r0 = f.b[0][i], r1 = f.b[1][i], r2 = f.b[2][i];
+    if constexpr (kMode == scene::Interpolation::perspective) {
+      const double q0 = r0 * iw0, q1 = r1 * iw1, q2 = r2 * iw2;
+      const double inv = 1.0 / (q0 + q1 + q2);
+      r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
+    }
+    float* const out = f.var[i];
+    for (int k = 0; k < nv; ++k) out[k] = float(r0 * v0[k] + r1 * v1[k] + r2 * v2[k]);
+  }
+}
+
+template <scene::Interpolation kMode, bool kClamp>
+void interpolate_any(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
+  if (st.varying_count == 4) return interpolate<kMode, kClamp, 4>(st, p, f);
+  interpolate<kMode, kClamp, 0>(st, p, f);
 }
 
 // The same in float (binary32) for the varyings: each operation rounds to float.
@@ -76,13 +93,15 @@ InterpolateFn pick(scene::Interpolation mode, bool clamp) {
   }
   switch (mode) {
     case Interpolation::perspective:
-      return clamp ? interpolate<Interpolation::perspective, true> : interpolate<Interpolation::perspective, false>;
+      return clamp ? interpolate_any<Interpolation::perspective, true>
+                   : interpolate_any<Interpolation::perspective, false>;
     case Interpolation::noperspective:
-      return clamp ? interpolate<Interpolation::noperspective, true> : interpolate<Interpolation::noperspective, false>;
+      return clamp ? interpolate_any<Interpolation::noperspective, true>
+                   : interpolate_any<Interpolation::noperspective, false>;
     case Interpolation::flat:
-      return clamp ? interpolate<Interpolation::flat, true> : interpolate<Interpolation::flat, false>;
+      return clamp ? interpolate_any<Interpolation::flat, true> : interpolate_any<Interpolation::flat, false>;
   }
-  return interpolate<Interpolation::perspective, false>;
+  return interpolate_any<Interpolation::perspective, false>;
 }
 
 }  // namespace

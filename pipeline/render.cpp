@@ -239,21 +239,9 @@ class DrawRenderer {
       }
       if (r_.shader.textured) set_gradients(t);
       const double inv_d = 1.0 / double(t.D);
-      rasterize_triangle(
-          t, r_.bits, r_.fill_rule, rect_,
-          [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step) {
-            std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
-            for (std::int32_t x = xb; x < xe; ++x) {
-              if (batch_.count == FragmentBatch::kCapacity) flush();
-              const int i = batch_.count++;
-              batch_.x[i] = x;
-              batch_.y[i] = y;
-              batch_.b[0][i] = double(e0) * inv_d;
-              batch_.b[1][i] = double(e1) * inv_d;
-              batch_.b[2][i] = double(e2) * inv_d;
-              e0 += step[0], e1 += step[1], e2 += step[2];
-            }
-          });
+      rasterize_triangle(t, r_.bits, r_.fill_rule, rect_,
+                         [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e,
+                             const std::int64_t* step) { span(y, xb, xe, e, step, inv_d); });
       flush();
     }
   }
@@ -282,6 +270,29 @@ class DrawRenderer {
   }
 
  private:
+  // The covered run [xb, xe) of row y: weights b_k = E_k / D from the edge functions at xb,
+  // stepped exactly in int64, in batches of at most kCapacity fragments.
+  void span(std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step,
+            double inv_d) {
+    std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
+    for (std::int32_t x = xb; x < xe;) {
+      if (batch_.count == FragmentBatch::kCapacity) flush();
+      const int first = batch_.count;
+      const int n = int(std::min<std::int64_t>(FragmentBatch::kCapacity - first, std::int64_t(xe) - x));
+      for (int j = 0; j < n; ++j) {
+        const int i = first + j;
+        batch_.x[i] = x + j;
+        batch_.y[i] = y;
+        batch_.b[0][i] = double(e0) * inv_d;
+        batch_.b[1][i] = double(e1) * inv_d;
+        batch_.b[2][i] = double(e2) * inv_d;
+        e0 += step[0], e1 += step[1], e2 += step[2];
+      }
+      batch_.count = first + n;
+      x += n;
+    }
+  }
+
   void set_flat(const ClipVertex& v) { std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat); }
 
   // b_k = E_k / D with E_k(X, Y) = (x_(k+2) - x_(k+1)) (Y - y_(k+1)) - (y_(k+2) - y_(k+1))
