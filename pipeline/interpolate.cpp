@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rasterproof::pipeline {
 
 namespace {
@@ -13,40 +17,52 @@ inline double finish_depth(const InterpolationState& st, double z) {
   return z;
 }
 
-// kVaryings > 0: the draw's varying count, known at compile time (the colour alone of an unlit,
-// untextured draw); 0: st.varying_count.
-template <scene::Interpolation kMode, bool kClamp, int kVaryings>
+// f.var[i][k] = float(w0 f_0k + w1 f_1k + w2 f_2k) for every fragment i and varying k < nv, with
+// the fragment's weights w[.][i]; with SSE2 two varyings an instruction (the same double
+// operations in the same order), else one at a time.
+void weighted_varyings(const PrimitiveAttributes& p, int nv, const double (*w)[FragmentBatch::kCapacity],
+                       FragmentBatch& f) {
+  // The vertices' varyings, read once (the batch's stores cannot change them).
+  alignas(16) double v[3][kMaxVaryings];
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < nv; ++k) v[j][k] = p.var[j][k];
+  for (int i = 0; i < f.count; ++i) {
+    float* const out = f.var[i];
+    int k = 0;
+#if defined(__SSE2__)
+    const __m128d w0 = _mm_set1_pd(w[0][i]), w1 = _mm_set1_pd(w[1][i]), w2 = _mm_set1_pd(w[2][i]);
+    for (; k + 2 <= nv; k += 2) {
+      const __m128d a = _mm_add_pd(_mm_mul_pd(w0, _mm_load_pd(v[0] + k)), _mm_mul_pd(w1, _mm_load_pd(v[1] + k)));
+      const __m128 r = _mm_cvtpd_ps(_mm_add_pd(a, _mm_mul_pd(w2, _mm_load_pd(v[2] + k))));
+      _mm_storel_pi(reinterpret_cast<__m64*>(out + k), r);
+    }
+#endif
+    for (; k < nv; ++k) out[k] = float(w[0][i] * v[0][k] + w[1][i] * v[1][k] + w[2][i] * v[2][k]);
+  }
+}
+
+template <scene::Interpolation kMode, bool kClamp>
 void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
-  const int nv = kVaryings > 0 ? kVaryings : st.varying_count;
   const double z0 = p.z[0], z1 = p.z[1], z2 = p.z[2], offset = p.depth_offset;
   for (int i = 0; i < f.count; ++i) {
     const double b0 = f.b[0][i], b1 = f.b[1][i], b2 = f.b[2][i];
     f.z[i] = finish_depth<kClamp>(st, b0 * z0 + b1 * z1 + b2 * z2 + offset);
   }
   if constexpr (kMode == scene::Interpolation::flat) {
-    for (int i = 0; i < f.count; ++i) std::copy_n(p.flat, nv, f.var[i]);
-    return;
-  }
-  // The vertices' varyings and 1/w, read once (the batch's stores cannot change them).
-  double v0[kMaxVaryings], v1[kMaxVaryings], v2[kMaxVaryings];
-  for (int k = 0; k < nv; ++k) v0[k] = p.var[0][k], v1[k] = p.var[1][k], v2[k] = p.var[2][k];
-  const double iw0 = p.inv_w[0], iw1 = p.inv_w[1], iw2 = p.inv_w[2];
-  for (int i = 0; i < f.count; ++i) {
-    double r0 = f.b[0][i], r1 = f.b[1][i], r2 = f.b[2][i];
-    if constexpr (kMode == scene::Interpolation::perspective) {
-      const double q0 = r0 * iw0, q1 = r1 * iw1, q2 = r2 * iw2;
+    for (int i = 0; i < f.count; ++i) std::copy_n(p.flat, st.varying_count, f.var[i]);
+  } else if constexpr (kMode == scene::Interpolation::noperspective) {
+    weighted_varyings(p, st.varying_count, f.b, f);
+  } else {
+    // r_k = q_k / (q0 + q1 + q2) with q_k = b_k / w_k (the weights of f = sum r_k f_k).
+    double r[3][FragmentBatch::kCapacity];
+    const double iw0 = p.inv_w[0], iw1 = p.inv_w[1], iw2 = p.inv_w[2];
+    for (int i = 0; i < f.count; ++i) {
+      const double q0 = f.b[0][i] * iw0, q1 = f.b[1][i] * iw1, q2 = f.b[2][i] * iw2;
       const double inv = 1.0 / (q0 + q1 + q2);
-      r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
+      r[0][i] = q0 * inv, r[1][i] = q1 * inv, r[2][i] = q2 * inv;
     }
-    float* const out = f.var[i];
-    for (int k = 0; k < nv; ++k) out[k] = float(r0 * v0[k] + r1 * v1[k] + r2 * v2[k]);
+    weighted_varyings(p, st.varying_count, r, f);
   }
-}
-
-template <scene::Interpolation kMode, bool kClamp>
-void interpolate_any(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
-  if (st.varying_count == 4) return interpolate<kMode, kClamp, 4>(st, p, f);
-  interpolate<kMode, kClamp, 0>(st, p, f);
 }
 
 // The same in float (binary32) for the varyings: each operation rounds to float.
@@ -93,15 +109,13 @@ InterpolateFn pick(scene::Interpolation mode, bool clamp) {
   }
   switch (mode) {
     case Interpolation::perspective:
-      return clamp ? interpolate_any<Interpolation::perspective, true>
-                   : interpolate_any<Interpolation::perspective, false>;
+      return clamp ? interpolate<Interpolation::perspective, true> : interpolate<Interpolation::perspective, false>;
     case Interpolation::noperspective:
-      return clamp ? interpolate_any<Interpolation::noperspective, true>
-                   : interpolate_any<Interpolation::noperspective, false>;
+      return clamp ? interpolate<Interpolation::noperspective, true> : interpolate<Interpolation::noperspective, false>;
     case Interpolation::flat:
-      return clamp ? interpolate_any<Interpolation::flat, true> : interpolate_any<Interpolation::flat, false>;
+      return clamp ? interpolate<Interpolation::flat, true> : interpolate<Interpolation::flat, false>;
   }
-  return interpolate_any<Interpolation::perspective, false>;
+  return interpolate<Interpolation::perspective, false>;
 }
 
 }  // namespace

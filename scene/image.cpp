@@ -120,6 +120,18 @@ Framebuffer Framebuffer::cleared(const scene::Framebuffer& d) {
   return fb;
 }
 
+namespace {
+
+// Fills dst[0, size) with the `unit` bytes of `pattern` repeated (size a multiple of unit):
+// one unit, then copies of what is filled so far, doubling.
+void fill_pattern(std::uint8_t* dst, const std::uint8_t* pattern, std::size_t unit, std::size_t size) {
+  if (size == 0) return;
+  std::memcpy(dst, pattern, unit);
+  for (std::size_t done = unit; done < size; done *= 2) std::memcpy(dst + done, dst, std::min(done, size - done));
+}
+
+}  // namespace
+
 void Framebuffer::clear(const scene::Framebuffer& d) {
   width = d.width;
   height = d.height;
@@ -131,7 +143,7 @@ void Framebuffer::clear(const scene::Framebuffer& d) {
     std::uint8_t px[4];
     for (int c = 0; c < 4; ++c) px[c] = unorm8(d.clear.color[c]);  // converted once
     color8.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i) std::memcpy(color8.data() + i * 4, px, 4);
+    fill_pattern(color8.data(), px, 4, n * 4);
     color32f.clear();
   } else {
     color32f.resize(n * 4);
