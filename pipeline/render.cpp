@@ -271,26 +271,38 @@ class DrawRenderer {
 
  private:
   // The covered run [xb, xe) of row y: weights b_k = E_k / D from the edge functions at xb,
-  // stepped exactly in int64, in batches of at most kCapacity fragments.
+  // in batches of at most kCapacity fragments.
   void span(std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step,
             double inv_d) {
-    std::int64_t e0 = e[0], e1 = e[1], e2 = e[2];
+    std::int64_t ek[3] = {e[0], e[1], e[2]};
     for (std::int32_t x = xb; x < xe;) {
       if (batch_.count == FragmentBatch::kCapacity) flush();
       const int first = batch_.count;
       const int n = int(std::min<std::int64_t>(FragmentBatch::kCapacity - first, std::int64_t(xe) - x));
-      for (int j = 0; j < n; ++j) {
-        const int i = first + j;
-        batch_.x[i] = x + j;
-        batch_.y[i] = y;
-        batch_.b[0][i] = double(e0) * inv_d;
-        batch_.b[1][i] = double(e1) * inv_d;
-        batch_.b[2][i] = double(e2) * inv_d;
-        e0 += step[0], e1 += step[1], e2 += step[2];
+      for (int j = 0; j < n; ++j) batch_.x[first + j] = x + j, batch_.y[first + j] = y;
+      for (int k = 0; k < 3; ++k) {
+        run_weights(ek[k], step[k], n, inv_d, batch_.b[k] + first);
+        ek[k] += std::int64_t(n) * step[k];
       }
       batch_.count = first + n;
       x += n;
     }
+  }
+
+  // b[j] = double(E + j step) / D for j < n (n <= kCapacity). Where every E of the run is below
+  // 2^53 in magnitude (any triangle less than about 2^17 pixels across at 8 subpixel bits), E is
+  // stepped in double: integers below 2^53 are exact, so each double is the one converted from
+  // int64; else E is stepped in int64.
+  static void run_weights(std::int64_t e, std::int64_t step, int n, double inv_d, double* b) {
+    constexpr std::int64_t kExact = std::int64_t(1) << 53;
+    bool exact = std::abs(step) <= kExact / FragmentBatch::kCapacity && std::abs(e) < kExact;
+    if (exact) exact = std::abs(e + std::int64_t(n - 1) * step) < kExact;  // E is linear along the run
+    if (exact) {
+      const double e0 = double(e), s = double(step);
+      for (int j = 0; j < n; ++j) b[j] = (e0 + double(j) * s) * inv_d;
+      return;
+    }
+    for (int j = 0; j < n; ++j, e += step) b[j] = double(e) * inv_d;
   }
 
   void set_flat(const ClipVertex& v) { std::copy_n(v.varyings.data(), r_.interp.varying_count, attr_.flat); }
