@@ -424,13 +424,15 @@ void draw_in_band(const PreparedDraw& p, const PixelRect& band) {
   }
 }
 
-// Every draw prepared once, then each band runs them all in scene order on its own thread.
+// Every draw prepared once, then each band, on its own thread, clears its rows and runs every
+// draw over them in scene order.
 void render_banded(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb, int bands) {
   std::vector<PreparedDraw> draws;
   draws.reserve(s.draws.size());
   for (const scene::Draw& d : s.draws) draws.push_back(prepare_draw(s, d, opt, fb));
   for_each_band(bands, [&](int i) {
     const PixelRect band = band_rect(i, bands, fb.width, fb.height);
+    fb.clear_rows(s.framebuffer, std::uint32_t(band.y0), std::uint32_t(band.y1));
     for (const PreparedDraw& p : draws) draw_in_band(p, band);
   });
 }
@@ -446,9 +448,10 @@ void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebu
     throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
                       std::to_string(s.framebuffer.samples) + ")");
   if (opt.threads < 0) throw std::invalid_argument("threads must be >= 0, got " + std::to_string(opt.threads));
-  fb.clear(s.framebuffer);
+  fb.reshape(s.framebuffer);
   const int bands = band_count(opt.threads, fb.width, fb.height);
   if (bands > 1) return render_banded(s, opt, fb, bands);
+  fb.clear_rows(s.framebuffer, 0, fb.height);
   for (const scene::Draw& d : s.draws) render_draw(s, d, opt, fb);
 }
 

@@ -133,31 +133,34 @@ void fill_pattern(std::uint8_t* dst, const std::uint8_t* pattern, std::size_t un
 }  // namespace
 
 void Framebuffer::clear(const scene::Framebuffer& d) {
+  reshape(d);
+  clear_rows(d, 0, height);
+}
+
+void Framebuffer::reshape(const scene::Framebuffer& d) {
   width = d.width;
   height = d.height;
   color_format = d.color;
   depth_format = d.depth;
   has_stencil = d.stencil;
   const std::size_t n = pixels();
-  if (d.color == scene::ColorFormat::rgba8) {
+  color8.resize(d.color == scene::ColorFormat::rgba8 ? n * 4 : 0);
+  color32f.resize(d.color == scene::ColorFormat::rgba32f ? n * 4 : 0);
+  depth.resize(d.depth != scene::DepthFormat::none ? n : 0);
+  stencil.resize(d.stencil ? n : 0);
+}
+
+void Framebuffer::clear_rows(const scene::Framebuffer& d, std::uint32_t y0, std::uint32_t y1) {
+  const std::size_t from = std::size_t(y0) * width, n = std::size_t(y1 - y0) * width;
+  if (!color8.empty()) {
     std::uint8_t px[4];
     for (int c = 0; c < 4; ++c) px[c] = unorm8(d.clear.color[c]);  // converted once
-    color8.resize(n * 4);
-    fill_pattern(color8.data(), px, 4, n * 4);
-    color32f.clear();
-  } else {
-    color32f.resize(n * 4);
-    for (std::size_t i = 0; i < n; ++i) std::copy_n(d.clear.color.data(), 4, color32f.data() + i * 4);
-    color8.clear();
+    fill_pattern(color8.data() + from * 4, px, 4, n * 4);
   }
-  if (d.depth != scene::DepthFormat::none)
-    depth.assign(n, depth_encode(d.depth, d.clear.depth));
-  else
-    depth.clear();
-  if (d.stencil)
-    stencil.assign(n, std::uint8_t(d.clear.stencil & 0xff));
-  else
-    stencil.clear();
+  for (std::size_t i = 0; i < (color32f.empty() ? 0 : n); ++i)
+    std::copy_n(d.clear.color.data(), 4, color32f.data() + (from + i) * 4);
+  if (!depth.empty()) std::fill_n(depth.data() + from, n, depth_encode(d.depth, d.clear.depth));
+  if (!stencil.empty()) std::fill_n(stencil.data() + from, n, std::uint8_t(d.clear.stencil & 0xff));
 }
 
 scene::Vec4 Framebuffer::color(std::uint32_t x, std::uint32_t y) const {

@@ -38,6 +38,11 @@ struct Framebuffer {
   // The same, in place: reuses the planes' storage (no allocation when the formats and size are
   // unchanged, as a render loop wants).
   void clear(const scene::Framebuffer& desc);
+  // clear() in two steps: the planes sized for the scene's formats and size (contents left as
+  // they were, new pixels zero), then rows [y0, y1) cleared to the clear values (bands of a frame
+  // cleared by threads of their own).
+  void reshape(const scene::Framebuffer& desc);
+  void clear_rows(const scene::Framebuffer& desc, std::uint32_t y0, std::uint32_t y1);
 
   std::size_t pixels() const { return std::size_t(width) * height; }
   std::size_t index(std::uint32_t x, std::uint32_t y) const { return std::size_t(y) * width + x; }
