@@ -3,7 +3,8 @@
 // Scenes (argument `scene`):
 //   0 small: 64x64 rgba8 + d24, 8 Gouraud-coloured, depth-tested (less) triangles;
 //   1 fill:  1920x1080 rgba8 + d24, two full-screen triangles, depth less, per-vertex colours;
-//   2 lit:   the fill scene Phong-lit per fragment (a point light and ambient, Blinn-Phong).
+//   2 lit:   the fill scene Phong-lit per fragment (a point light and ambient, Blinn-Phong);
+//   3 blend: the fill scene at alpha 1/2, blended src_alpha / one_minus_src_alpha.
 // BM_Reference/scene/threads: pipeline::render_into a reused framebuffer (cleared each frame);
 //   threads = RenderOptions::threads (1: one thread; 0: the default, both cores here for 1080p).
 // BM_Lavapipe/scene/lp_threads: VulkanTarget::render (lavapipe through the Vulkan loader: upload,
@@ -28,8 +29,8 @@ namespace {
 
 using namespace rasterproof;
 
-enum SceneId { kSmall = 0, kFill = 1, kLit = 2 };
-const char* const kSceneNames[] = {"small 64x64", "fill 1080p", "lit 1080p"};
+enum SceneId { kSmall = 0, kFill = 1, kLit = 2, kBlend = 3, kScenes = 4 };
+const char* const kSceneNames[] = {"small 64x64", "fill 1080p", "lit 1080p", "blend 1080p"};
 
 scene::Scene small_scene() {
   scene::Scene s;
@@ -85,8 +86,20 @@ scene::Scene lit_scene() {
   return s;
 }
 
+scene::Scene blend_scene() {
+  scene::Scene s = fill_scene();
+  scene::Draw& d = s.draws[0];
+  for (scene::Vec4& c : d.vertices.color) c[3] = 0.5f;
+  d.state.blend =
+      scene::Blend{{scene::BlendFactor::src_alpha, scene::BlendFactor::one_minus_src_alpha, scene::BlendOp::add},
+                   {scene::BlendFactor::one, scene::BlendFactor::zero, scene::BlendOp::add},
+                   {0, 0, 0, 0}};
+  return s;
+}
+
 scene::Scene make_scene(std::int64_t id) {
   if (id == kFill) return fill_scene();
+  if (id == kBlend) return blend_scene();
   if (id == kLit) return lit_scene();
   return small_scene();
 }
@@ -124,7 +137,7 @@ void BM_Lavapipe(benchmark::State& state) {
 
 void scenes_by(benchmark::internal::Benchmark* b, const char* second, std::initializer_list<std::int64_t> values) {
   b->ArgNames({"scene", second})->Unit(benchmark::kMicrosecond)->UseRealTime();
-  for (std::int64_t sc : {kSmall, kFill, kLit})
+  for (std::int64_t sc = 0; sc < kScenes; ++sc)
     for (std::int64_t v : values) b->Args({sc, v});
 }
 
@@ -151,7 +164,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     std::printf("\nlavapipe time / reference time (> 1: the reference is faster)\n");
     std::printf("%-12s %12s %12s %12s %12s\n", "scene", "ref1/lvp1", "ref1/lvpdef", "refdef/lvp1", "refdef/lvpdef");
-    for (int sc = 0; sc < 3; ++sc) {
+    for (int sc = 0; sc < kScenes; ++sc) {
       const std::string n = std::to_string(sc);
       const double r1 = time("BM_Reference/scene:" + n + "/threads:1");
       const double r0 = time("BM_Reference/scene:" + n + "/threads:0");

@@ -5,9 +5,10 @@
 // kBandedMinPixels pixels and 1 below; never more bands than rows), band i of n (equal runs of
 // whole rows, top to bottom, the last band taking the remainder), and for_each_band, which runs
 // a function for every band, band 0 on the calling thread and each other band on a thread of its
-// own (on the calling thread when no thread can be started), and rethrows the first band's exception (by band order)
-// after all have finished. A band owns its pixels: every draw in scene order writes inside its band only, so the banded
-// image equals the one-band image bit for bit (every fragment operation is per pixel).
+// own (on the calling thread when no thread can be started), and rethrows the first band's
+// exception (by band order) after all have finished. A band owns its pixels: every draw in scene
+// order writes inside its band only, so the banded image equals the one-band image bit for bit
+// (every fragment operation is per pixel; no state crosses pixels).
 //
 // Does not implement: tiles, work stealing or a thread pool (threads start per render).
 #pragma once

@@ -27,7 +27,9 @@
 //   (round to nearest, ties up; NaN -> 0), rgba32f stores the float.
 // Each stage is a function picked once per draw (select_fragment_program); a disabled stage is
 // not in the program at all, so no fragment branches on it. A batch is compacted as fragments
-// are discarded.
+// are discarded. The d16/d24 codes of a batch are converted in one pass and compared as
+// integers; an rgba8 pixel without blending is converted whole and written as 4 bytes; with SSE2
+// both conversions take two values an instruction, the same double operations as to_unorm.
 //
 // Does not implement: depth bounds, sample masks, alpha-to-coverage, dual-source blending
 // (src1 factors), logic ops, sRGB, occlusion queries, early fragment tests (all tests run after

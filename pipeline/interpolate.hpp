@@ -18,7 +18,9 @@
 //   the primitive's z_f; dbclamp(x) = x (clamp 0 or NaN), min(x, clamp) (> 0), max(x, clamp)
 //   (< 0). Lines and points get no bias (the spec says it *may* apply to them).
 // The interpolator is chosen once per draw (select_interpolator): no per-fragment branch on the
-// mode.
+// mode. A batch's depths, then its weights (perspective: r_k = q_k / sum q), then its varyings
+// are computed in passes over the batch; with SSE2 two varyings an instruction, the same double
+// operations in the same order as one at a time, so the values are the same on every machine.
 //
 // Does not implement: centroid or sample interpolation, derivatives, FragCoord.w, per-sample
 // depth; integer varyings (all are float).

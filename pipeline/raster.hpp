@@ -37,7 +37,8 @@
 //   names no tie rule), size/2 rounded to the subpixel grid.
 //
 // Does not implement: multisampling, conservative rasterization, smooth or stippled lines,
-// rectangular (non-Bresenham) wide lines, point sprite coordinates, tiling or threads.
+// rectangular (non-Bresenham) wide lines, point sprite coordinates, tiling or threads (a
+// render's row bands, pipeline/bands.hpp, are rectangles passed in as `rect`).
 #pragma once
 
 #include <algorithm>

@@ -55,8 +55,8 @@ struct RenderOptions {
   bool truncate_unorm = false;
   // Row bands rendered on threads of their own (pipeline/bands.hpp): 0 the default (one a
   // hardware thread, at most kMaxRenderThreads, for a framebuffer of at least kBandedMinPixels;
-  // one below), n > 0: n (at most kMaxRenderThreads, at most one a row). The image is the same for every value.
-  // Negative: std::invalid_argument.
+  // one below), n > 0: n (at most kMaxRenderThreads, at most one a row). The image is the same
+  // for every value. Negative: std::invalid_argument.
   int threads = 0;
   FaultSet faults;
 };
