@@ -1,6 +1,7 @@
 #include "pipeline/fragment_ops.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -177,6 +178,13 @@ void depth_stencil_stage(const FragmentState& st, const PrimitiveAttributes& p, 
 }
 
 // The fragment's output colour: blended with the destination, or the shader's colour.
+// k / 255 for every rgba8 code k (the destination of a blend), divided once at compile time.
+constexpr std::array<double, 256> kUnorm8Value = [] {
+  std::array<double, 256> v{};
+  for (int k = 0; k < 256; ++k) v[std::size_t(k)] = k / 255.0;
+  return v;
+}();
+
 template <bool kUnorm, bool kBlend>
 inline void output_color(const FragmentState& st, const FragmentBatch& f, int i, std::size_t idx, double out[4]) {
   if constexpr (kBlend) {
@@ -184,7 +192,7 @@ inline void output_color(const FragmentState& st, const FragmentBatch& f, int i,
     for (int c = 0; c < 4; ++c) {
       if constexpr (kUnorm) {
         s[c] = clamp01(f.color[i][c]);
-        d[c] = st.target.color8[idx + c] / 255.0;
+        d[c] = kUnorm8Value[st.target.color8[idx + c]];
       } else {
         s[c] = f.color[i][c];
         d[c] = st.target.color32f[idx + c];
@@ -199,22 +207,30 @@ inline void output_color(const FragmentState& st, const FragmentBatch& f, int i,
 // The four rgba8 codes of a colour, to_unorm(c, 8, round) each; with SSE2 two channels an
 // instruction (the same double operations: max(c, 0) maps NaN to 0, then min(., 1), * 255, +
 // round, truncation), else one at a time.
-inline void unorm8_pixel(const float c[4], double round, std::uint8_t out[4]) {
 #if defined(__SSE2__)
-  const __m128 v = _mm_loadu_ps(c);
+inline void unorm8_pixel(__m128d rg, __m128d ba, double round, std::uint8_t out[4]) {
   const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1), scale = _mm_set1_pd(255), r = _mm_set1_pd(round);
   const auto convert = [&](__m128d d) {
     d = _mm_min_pd(_mm_max_pd(d, zero), one);
     return _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(d, scale), r));
   };
-  const __m128i lo = convert(_mm_cvtps_pd(v)), hi = convert(_mm_cvtps_pd(_mm_movehl_ps(v, v)));
-  const __m128i k = _mm_unpacklo_epi64(lo, hi);
+  const __m128i k = _mm_unpacklo_epi64(convert(rg), convert(ba));
   const std::uint32_t bytes = std::uint32_t(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(k, k), k)));
   std::memcpy(out, &bytes, 4);
-#else
-  for (int ch = 0; ch < 4; ++ch) out[ch] = std::uint8_t(to_unorm(c[ch], 8, round));
-#endif
 }
+inline void unorm8_pixel(const float c[4], double round, std::uint8_t out[4]) {
+  const __m128 v = _mm_loadu_ps(c);
+  unorm8_pixel(_mm_cvtps_pd(v), _mm_cvtps_pd(_mm_movehl_ps(v, v)), round, out);
+}
+inline void unorm8_pixel(const double c[4], double round, std::uint8_t out[4]) {
+  unorm8_pixel(_mm_loadu_pd(c), _mm_loadu_pd(c + 2), round, out);
+}
+#else
+template <class T>
+inline void unorm8_pixel(const T c[4], double round, std::uint8_t out[4]) {
+  for (int ch = 0; ch < 4; ++ch) out[ch] = std::uint8_t(to_unorm(c[ch], 8, round));
+}
+#endif
 
 // rgba8 without blending: each pixel written whole, or merged through the write mask.
 void unorm8_color_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBatch& f) {
@@ -241,7 +257,7 @@ void color_stage(const FragmentState& st, const PrimitiveAttributes&, FragmentBa
     output_color<kUnorm, kBlend>(st, f, i, idx, out);
     if constexpr (kUnorm) {
       std::uint8_t px[4];
-      for (int c = 0; c < 4; ++c) px[c] = std::uint8_t(to_unorm(out[c], 8, st.color_round));
+      unorm8_pixel(out, st.color_round, px);
       if (!all)
         for (int c = 0; c < 4; ++c) px[c] = mask[c] ? px[c] : st.target.color8[idx + c];
       std::memcpy(st.target.color8 + idx, px, 4);
