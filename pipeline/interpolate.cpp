@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rasterproof::pipeline {
 
 namespace {
@@ -13,22 +17,51 @@ inline double finish_depth(const InterpolationState& st, double z) {
   return z;
 }
 
+// f.var[i][k] = float(w0 f_0k + w1 f_1k + w2 f_2k) for every fragment i and varying k < nv, with
+// the fragment's weights w[.][i]; with SSE2 two varyings an instruction (the same double
+// operations in the same order), else one at a time.
+void weighted_varyings(const PrimitiveAttributes& p, int nv, const double (*w)[FragmentBatch::kCapacity],
+                       FragmentBatch& f) {
+  // The vertices' varyings, read once (the batch's stores cannot change them).
+  alignas(16) double v[3][kMaxVaryings];
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < nv; ++k) v[j][k] = p.var[j][k];
+  for (int i = 0; i < f.count; ++i) {
+    float* const out = f.var[i];
+    int k = 0;
+#if defined(__SSE2__)
+    const __m128d w0 = _mm_set1_pd(w[0][i]), w1 = _mm_set1_pd(w[1][i]), w2 = _mm_set1_pd(w[2][i]);
+    for (; k + 2 <= nv; k += 2) {
+      const __m128d a = _mm_add_pd(_mm_mul_pd(w0, _mm_load_pd(v[0] + k)), _mm_mul_pd(w1, _mm_load_pd(v[1] + k)));
+      const __m128 r = _mm_cvtpd_ps(_mm_add_pd(a, _mm_mul_pd(w2, _mm_load_pd(v[2] + k))));
+      _mm_storel_pi(reinterpret_cast<__m64*>(out + k), r);
+    }
+#endif
+    for (; k < nv; ++k) out[k] = float(w[0][i] * v[0][k] + w[1][i] * v[1][k] + w[2][i] * v[2][k]);
+  }
+}
+
 template <scene::Interpolation kMode, bool kClamp>
 void interpolate(const InterpolationState& st, const PrimitiveAttributes& p, FragmentBatch& f) {
-  const int nv = st.varying_count;
+  const double z0 = p.z[0], z1 = p.z[1], z2 = p.z[2], offset = p.depth_offset;
   for (int i = 0; i < f.count; ++i) {
     const double b0 = f.b[0][i], b1 = f.b[1][i], b2 = f.b[2][i];
-    f.z[i] = finish_depth<kClamp>(st, b0 * p.z[0] + b1 * p.z[1] + b2 * p.z[2] + p.depth_offset);
-    if constexpr (kMode == scene::Interpolation::perspective) {
-      const double q0 = b0 * p.inv_w[0], q1 = b1 * p.inv_w[1], q2 = b2 * p.inv_w[2];
+    f.z[i] = finish_depth<kClamp>(st, b0 * z0 + b1 * z1 + b2 * z2 + offset);
+  }
+  if constexpr (kMode == scene::Interpolation::flat) {
+    for (int i = 0; i < f.count; ++i) std::copy_n(p.flat, st.varying_count, f.var[i]);
+  } else if constexpr (kMode == scene::Interpolation::noperspective) {
+    weighted_varyings(p, st.varying_count, f.b, f);
+  } else {
+    // r_k = q_k / (q0 + q1 + q2) with q_k = b_k / w_k (the weights of f = sum r_k f_k).
+    double r[3][FragmentBatch::kCapacity];
+    const double iw0 = p.inv_w[0], iw1 = p.inv_w[1], iw2 = p.inv_w[2];
+    for (int i = 0; i < f.count; ++i) {
+      const double q0 = f.b[0][i] * iw0, q1 = f.b[1][i] * iw1, q2 = f.b[2][i] * iw2;
       const double inv = 1.0 / (q0 + q1 + q2);
-      const double r0 = q0 * inv, r1 = q1 * inv, r2 = q2 * inv;
-      for (int k = 0; k < nv; ++k) f.var[i][k] = float(r0 * p.var[0][k] + r1 * p.var[1][k] + r2 * p.var[2][k]);
-    } else if constexpr (kMode == scene::Interpolation::noperspective) {
-      for (int k = 0; k < nv; ++k) f.var[i][k] = float(b0 * p.var[0][k] + b1 * p.var[1][k] + b2 * p.var[2][k]);
-    } else {
-      for (int k = 0; k < nv; ++k) f.var[i][k] = p.flat[k];
+      r[0][i] = q0 * inv, r[1][i] = q1 * inv, r[2][i] = q2 * inv;
     }
+    weighted_varyings(p, st.varying_count, r, f);
   }
 }
 
