@@ -2,17 +2,17 @@
 //
 // Scenes: a 64x64 scene of 8 Gouraud-coloured depth-tested triangles, a 1920x1080 shaded fill
 // (two full-screen Gouraud triangles, depth test), a 1920x1080 Phong-lit sphere, and the demo
-// goldens rendered as one batch. Each is rendered by the reference target and by the Vulkan
-// target (lavapipe through the Vulkan loader, render and read-back, targets/vulkan_target.hpp)
-// with LP_NUM_THREADS=1 and with lavapipe's default thread count; the figure is the median wall
-// time of repeated renders in this process. Goal: the reference at least as fast as
-// single-threaded lavapipe.
+// goldens rendered as one batch. Each is rendered by the reference pipeline (one thread, and its
+// default threads) and by the Vulkan target (lavapipe through the Vulkan loader, render and read-back,
+// targets/vulkan_target.hpp) with LP_NUM_THREADS=1 and with lavapipe's default thread count; the figure is the median
+// wall time of repeated renders in this process. Goal: the reference at least as fast as single-threaded lavapipe.
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
 
 #include "bench/lib/experiments.hpp"
 #include "gate/suite.hpp"
+#include "pipeline/render.hpp"
 #include "scene/json.hpp"
 #include "targets/target.hpp"
 
@@ -100,6 +100,17 @@ std::unique_ptr<targets::Target> vulkan(int threads, std::string& error) {
   return t;
 }
 
+// The reference pipeline on `threads` threads (0: its default, pipeline/render.hpp).
+double reference_ms(const Workload& w, int threads, const Budget& b) {
+  pipeline::RenderOptions opt;
+  opt.threads = threads;
+  return median_ms(
+      [&] {
+        for (const auto& sc : w.scenes) (void)pipeline::render(sc, opt);
+      },
+      b);
+}
+
 double batch_ms(targets::Target& t, const Workload& w, const Budget& b, bool& ok) {
   return median_ms(
       [&] {
@@ -127,44 +138,46 @@ Section reference_vs_lavapipe(const Options& o) {
     work.push_back(std::move(w));
   }
   std::string error;
-  auto ref = targets::make_target("reference", pipeline::FaultSet{}, error);
   auto lp1 = vulkan(1, error);
   auto lpd = lp1 ? vulkan(-1, error) : nullptr;
-  if (!ref || !lp1 || !lpd) {
+  if (!lp1 || !lpd) {
     s.skipped = "no Vulkan device: " + error;
     return s;
   }
   s.about =
-      "Render and read-back wall time, the median of repeated renders in this process: the reference target and "
-      "the Vulkan target on " +
+      "Render and read-back wall time, the median of repeated renders in this process: the reference pipeline "
+      "on one thread and on its default (row bands on a thread a core for frames of 512x512 and more, "
+      "pipeline/bands.hpp) and the Vulkan target on " +
       lp1->name() +
       " with LP_NUM_THREADS=1 and with lavapipe's default. Ratios above 1: the reference is faster. Goal: at least "
       "1x single-threaded lavapipe.";
   Table t;
   t.title = "Render time (ms) and throughput ratios";
   t.columns = {"scenes",
-               "reference (ms)",
+               "reference, 1 thread (ms)",
+               "reference, default (ms)",
                "lavapipe, 1 thread (ms)",
                "lavapipe, default (ms)",
-               "reference / lavapipe 1 thread (speed)",
-               "reference / lavapipe default (speed)"};
+               "reference 1 thread / lavapipe 1 thread (speed)",
+               "reference default / lavapipe default (speed)"};
   Plot p;
   p.file = "reference_vs_lavapipe.svg";
   p.title = "Render time per workload: reference and lavapipe";
   p.x_label = "lavapipe, 1 thread (ms)";
   p.y_label = "time (ms)";
   p.log_x = p.log_y = true;
-  Series sr{"reference", {}, false}, sd{"lavapipe, default threads", {}, false},
-      eq{"lavapipe, 1 thread (the diagonal)", {}, true};
+  Series r1{"reference, 1 thread", {}, false}, rd{"reference, default threads", {}, false},
+      sd{"lavapipe, default threads", {}, false}, eq{"lavapipe, 1 thread (the diagonal)", {}, true};
   for (const auto& w : work) {
     bool ok = true;
-    const double r = batch_ms(*ref, w, o.budget(), ok), a = batch_ms(*lp1, w, o.budget(), ok),
-                 d = batch_ms(*lpd, w, o.budget(), ok);
-    t.rows.push_back({w.name + (ok ? "" : " (some renders failed)"), r, a, d, a / r, d / r});
-    sr.points.push_back({a, r, w.name}), sd.points.push_back({a, d, ""}), eq.points.push_back({a, a, ""});
+    const double a1 = reference_ms(w, 1, o.budget()), ad = reference_ms(w, 0, o.budget());
+    const double l1 = batch_ms(*lp1, w, o.budget(), ok), ld = batch_ms(*lpd, w, o.budget(), ok);
+    t.rows.push_back({w.name + (ok ? "" : " (some renders failed)"), a1, ad, l1, ld, l1 / a1, ld / ad});
+    r1.points.push_back({l1, a1, w.name}), rd.points.push_back({l1, ad, ""}), sd.points.push_back({l1, ld, ""});
+    eq.points.push_back({l1, l1, ""});
   }
   std::sort(eq.points.begin(), eq.points.end(), [](const Point& x, const Point& y) { return x.x < y.x; });
-  p.series = {sr, sd, eq};
+  p.series = {r1, rd, sd, eq};
   s.tables.push_back(t);
   s.plots.push_back(p);
   return s;

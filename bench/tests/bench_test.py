@@ -130,7 +130,7 @@ if "reference_vs_lavapipe" in sections:
     else:
         for row in rows(lv):
             check("failed" not in row["scenes"], f"{row['scenes']}: every render ok")
-            check(row["reference / lavapipe 1 thread (speed)"] > 0, f"{row['scenes']}: a ratio")
+            check(row["reference 1 thread / lavapipe 1 thread (speed)"] > 0, f"{row['scenes']}: a ratio")
 
 # The judge's cost: the typical groups are there, every ratio measured.
 if "judge_cost" in sections:
