@@ -9,8 +9,26 @@ add_library(rasterproof_scene
 )
 target_include_directories(rasterproof_scene PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_scene
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE OpenImageIO::OpenImageIO rasterproof_warnings)
+  PUBLIC nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+  PRIVATE rasterproof_warnings)
+
+# OpenImageIO (and the ~250 libraries it pulls in) lives in a module that scene/image.cpp loads
+# when a program first reads or writes an image file, so a process that does not touch image files
+# never maps them (docs/decisions.md, "Image I/O in a module loaded on first use"). The module sits
+# next to `rasterproof` (build/<preset>/cli/); the programs look there and then at its build-tree
+# path compiled in (scene/image_io_module.hpp).
+add_library(rasterproof_image_io MODULE image_io_module.cpp)
+target_include_directories(rasterproof_image_io PRIVATE "${CMAKE_SOURCE_DIR}")
+target_link_libraries(rasterproof_image_io PRIVATE OpenImageIO::OpenImageIO rasterproof_warnings)
+set_target_properties(rasterproof_image_io PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/cli"
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_compile_definitions(rasterproof_scene PRIVATE
+  RASTERPROOF_IMAGE_IO_MODULE_NAME="$<TARGET_FILE_NAME:rasterproof_image_io>"
+  RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH="$<TARGET_FILE:rasterproof_image_io>")
+# Every program that links the scene library finds the module built.
+add_dependencies(rasterproof_scene rasterproof_image_io)
 
 if(BUILD_TESTING)
   add_executable(scene_tests

@@ -1,36 +1,94 @@
 #include "scene/image.hpp"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
-#include <memory>
 #include <optional>
 
-#include <sys/stat.h>
-#include <cerrno>
+#include "scene/image_io_module.hpp"
+
+#ifndef RASTERPROOF_IMAGE_IO_MODULE_NAME
+#define RASTERPROOF_IMAGE_IO_MODULE_NAME "librasterproof_image_io.so"
+#endif
 
 namespace rasterproof::image {
 
 namespace {
-namespace OIIO_ = OIIO;
+
+// One place to look for the module: loads it into `m` or adds why not to m.error.
+bool try_load(const std::string& path, ImageIoModule& m) {
+  m.tried.push_back(path);
+  auto why = [&](std::string reason) {
+    // dlerror() starts with the path itself; the message names it once.
+    if (reason.starts_with(path + ": ")) reason.erase(0, path.size() + 2);
+    m.error += (m.error.empty() ? "" : "; ") + path + " (" + reason + ")";
+    return false;
+  };
+  void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    const char* e = ::dlerror();
+    return why(e ? e : "cannot be loaded");
+  }
+  auto entry = reinterpret_cast<RpImageIoEntry>(::dlsym(h, RASTERPROOF_IMAGE_IO_ENTRY));
+  if (!entry) {
+    ::dlclose(h);
+    return why("no symbol " RASTERPROOF_IMAGE_IO_ENTRY ": not the image I/O module");
+  }
+  const RpImageIo* io = entry();
+  if (!io || io->abi != RASTERPROOF_IMAGE_IO_ABI) {
+    ::dlclose(h);
+    return why("interface version " + std::to_string(io ? io->abi : 0) + ", this program needs " +
+               std::to_string(RASTERPROOF_IMAGE_IO_ABI));
+  }
+  m.io = io;  // never unloaded: OpenImageIO keeps state until the process ends
+  m.path = path;
+  return true;
+}
+
+ImageIoModule load_module() {
+  ImageIoModule m;
+  if (const char* env = std::getenv("RASTERPROOF_IMAGE_IO_MODULE"); env && *env) {
+    try_load(env, m);
+    return m;
+  }
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && try_load((exe.parent_path() / RASTERPROOF_IMAGE_IO_MODULE_NAME).string(), m)) return m;
+#ifdef RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH
+  if (std::find(m.tried.begin(), m.tried.end(), RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH) == m.tried.end())
+    try_load(RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH, m);
+#endif
+  return m;
+}
+
+// The module's table, or an ImageError about `path` naming every place tried and why it failed.
+const RpImageIo& io_for(const std::filesystem::path& path, const char* verb) {
+  const ImageIoModule& m = image_io_module();
+  if (!m.io)
+    throw ImageModuleError(path.string() + ": cannot " + verb +
+                           " image: the image I/O module (OpenImageIO) did not load; tried " + m.error +
+                           " (it belongs next to the rasterproof binary, or RASTERPROOF_IMAGE_IO_MODULE names it;"
+                           " README.md, \"Image I/O module\")");
+  return *m.io;
+}
+
+// The callback that keeps the module's error message.
+void keep_error(void* ctx, const char* message) { *static_cast<std::string*>(ctx) = message; }
+
 using Size = std::pair<std::uint32_t, std::uint32_t>;
 
 std::uint8_t unorm8(float v) { return static_cast<std::uint8_t>(float_to_unorm(v, 8)); }
 
-void write_pixels(const std::filesystem::path& path, int w, int h, int channels, OIIO::TypeDesc type,
-                  const void* data) {
-  auto out = OIIO_::ImageOutput::create(path.string());
-  if (!out) throw ImageError(path.string() + ": cannot write: " + OIIO_::geterror());
-  OIIO_::ImageSpec spec(w, h, channels, type);
-  // Colour and alpha are independent values here, never premultiplied.
-  spec.attribute("oiio:UnassociatedAlpha", 1);
-  if (!out->open(path.string(), spec))
-    throw ImageError(path.string() + ": cannot open for writing: " + out->geterror());
-  if (!out->write_image(type, data)) throw ImageError(path.string() + ": write failed: " + out->geterror());
-  if (!out->close()) throw ImageError(path.string() + ": close failed: " + out->geterror());
+void write_pixels(const std::filesystem::path& path, int w, int h, int channels, RpPixelType type, const void* data) {
+  const RpImageIo& io = io_for(path, "write");
+  std::string error;
+  if (io.write(path.c_str(), w, h, channels, type, data, keep_error, &error) != 0) throw ImageError(error);
 }
 
 std::string ext_of(const std::filesystem::path& p) {
@@ -59,40 +117,57 @@ void require_regular_file(const std::filesystem::path& path, std::optional<Size>
                      std::to_string(cap) + " bytes)");
 }
 
-std::unique_ptr<OIIO_::ImageInput> open_input(const std::filesystem::path& path, std::optional<Size> expect) {
-  require_regular_file(path, expect);
-  OIIO_::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);  // keep alpha unassociated (no premultiply)
-  auto in = OIIO_::ImageInput::open(path.string(), &config);
-  if (!in) throw ImageError(path.string() + ": cannot read image: " + OIIO_::geterror());
-  return in;
-}
+// An open image file (the module's handle, closed with the object) and its header.
+class Input {
+ public:
+  Input(const std::filesystem::path& path, std::optional<Size> expect) {
+    require_regular_file(path, expect);
+    io_ = &io_for(path, "read");
+    std::string error;
+    in_ = io_->open(path.c_str(), &width, &height, &channels, keep_error, &error);
+    if (!in_) throw ImageError(error);
+  }
+  Input(const Input&) = delete;
+  Input& operator=(const Input&) = delete;
+  ~Input() { io_->close(in_); }
+  void read(int nchannels, RpPixelType type, void* data) {
+    std::string error;
+    if (io_->read(in_, nchannels, type, data, keep_error, &error) != 0) throw ImageError(error);
+  }
+  int width = 0, height = 0, channels = 0;
+
+ private:
+  const RpImageIo* io_ = nullptr;
+  RpImageInput* in_ = nullptr;
+};
 
 // The header's size against the expected one, before a pixel is decoded.
-void check_header(const OIIO_::ImageSpec& spec, std::optional<Size> expect, const std::filesystem::path& path) {
-  if (spec.width <= 0 || spec.height <= 0 || spec.width > int(scene::kMaxTextureDim) ||
-      spec.height > int(scene::kMaxTextureDim) || spec.nchannels <= 0)
-    throw ImageError(path.string() + ": unsupported image size " + std::to_string(spec.width) + "x" +
-                     std::to_string(spec.height));
-  if (expect && (std::uint32_t(spec.width) != expect->first || std::uint32_t(spec.height) != expect->second))
-    throw ImageError(path.string() + ": image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+void check_header(const Input& in, std::optional<Size> expect, const std::filesystem::path& path) {
+  if (in.width <= 0 || in.height <= 0 || in.width > int(scene::kMaxTextureDim) ||
+      in.height > int(scene::kMaxTextureDim) || in.channels <= 0)
+    throw ImageError(path.string() + ": unsupported image size " + std::to_string(in.width) + "x" +
+                     std::to_string(in.height));
+  if (expect && (std::uint32_t(in.width) != expect->first || std::uint32_t(in.height) != expect->second))
+    throw ImageError(path.string() + ": image is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
                      ", expected " + std::to_string(expect->first) + "x" + std::to_string(expect->second));
 }
 
 Raw read_raw(const std::filesystem::path& path, std::optional<Size> expect) {
-  auto in = open_input(path, expect);
-  const OIIO_::ImageSpec& spec = in->spec();
-  check_header(spec, expect, path);
-  Raw r{spec.width, spec.height, std::min(spec.nchannels, 4), {}};
+  Input in(path, expect);
+  check_header(in, expect, path);
+  Raw r{in.width, in.height, std::min(in.channels, 4), {}};
   r.px.resize(std::size_t(r.w) * r.h * r.channels);
-  if (!in->read_image(0, 0, 0, r.channels, OIIO::TypeDesc::FLOAT, r.px.data()))
-    throw ImageError(path.string() + ": read failed: " + in->geterror());
-  in->close();
+  in.read(r.channels, rp_pixel_float, r.px.data());
   return r;
 }
 
 Size size_of(const Framebuffer& fb) { return {fb.width, fb.height}; }
 }  // namespace
+
+const ImageIoModule& image_io_module() {
+  static const ImageIoModule m = load_module();  // thread-safe, once
+  return m;
+}
 
 int depth_unorm_bits(scene::DepthFormat f) {
   switch (f) {
@@ -172,7 +247,7 @@ void write_color(const Framebuffer& fb, const std::filesystem::path& path) {
       for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = unorm8(fb.color32f[i]);
       data = bytes.data();
     }
-    write_pixels(path, int(fb.width), int(fb.height), 4, OIIO::TypeDesc::UINT8, data);
+    write_pixels(path, int(fb.width), int(fb.height), 4, rp_pixel_uint8, data);
   } else if (e == ".exr") {
     std::vector<float> f;
     const float* data = fb.color32f.data();
@@ -181,7 +256,7 @@ void write_color(const Framebuffer& fb, const std::filesystem::path& path) {
       for (std::size_t i = 0; i < f.size(); ++i) f[i] = fb.color8[i] / 255.0f;
       data = f.data();
     }
-    write_pixels(path, int(fb.width), int(fb.height), 4, OIIO::TypeDesc::FLOAT, data);
+    write_pixels(path, int(fb.width), int(fb.height), 4, rp_pixel_float, data);
   } else {
     throw ImageError(path.string() + ": colour images are written as .png (rgba8) or .exr");
   }
@@ -197,20 +272,19 @@ void write_depth(const Framebuffer& fb, const std::filesystem::path& path) {
   std::vector<float> v(fb.pixels());
   for (std::uint32_t y = 0; y < fb.height; ++y)
     for (std::uint32_t x = 0; x < fb.width; ++x) v[fb.index(x, y)] = float(fb.depth_value(x, y));
-  write_pixels(path, int(fb.width), int(fb.height), 1, OIIO::TypeDesc::FLOAT, v.data());
+  write_pixels(path, int(fb.width), int(fb.height), 1, rp_pixel_float, v.data());
 }
 
 void write_stencil(const Framebuffer& fb, const std::filesystem::path& path) {
   if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
   if (ext_of(path) != ".png") throw ImageError(path.string() + ": stencil is written as .png");
-  write_pixels(path, int(fb.width), int(fb.height), 1, OIIO::TypeDesc::UINT8, fb.stencil.data());
+  write_pixels(path, int(fb.width), int(fb.height), 1, rp_pixel_uint8, fb.stencil.data());
 }
 
 std::pair<std::uint32_t, std::uint32_t> probe_size(const std::filesystem::path& path) {
-  auto in = open_input(path, std::nullopt);
-  const auto& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0) throw ImageError(path.string() + ": image has no pixels");
-  return {std::uint32_t(spec.width), std::uint32_t(spec.height)};
+  Input in(path, std::nullopt);
+  if (in.width <= 0 || in.height <= 0) throw ImageError(path.string() + ": image has no pixels");
+  return {std::uint32_t(in.width), std::uint32_t(in.height)};
 }
 
 RgbaImage read_rgba(const std::filesystem::path& path, std::optional<Size> expect) {
@@ -251,11 +325,10 @@ void read_depth_into(Framebuffer& fb, const std::filesystem::path& path) {
 
 void read_stencil_into(Framebuffer& fb, const std::filesystem::path& path) {
   if (!fb.has_stencil) throw ImageError(path.string() + ": the framebuffer has no stencil plane");
-  auto in = open_input(path, size_of(fb));
-  check_header(in->spec(), size_of(fb), path);
+  Input in(path, size_of(fb));
+  check_header(in, size_of(fb), path);
   fb.stencil.resize(fb.pixels());
-  if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::UINT8, fb.stencil.data()))
-    throw ImageError(path.string() + ": read failed: " + in->geterror());
+  in.read(1, rp_pixel_uint8, fb.stencil.data());
 }
 
 }  // namespace rasterproof::image

@@ -5,6 +5,8 @@
 // (d16/d24 as the stored unsigned integer k, meaning k / (2^n - 1); d32f as the float's bits) and
 // an optional 8-bit stencil plane; reading and writing them with OpenImageIO: PNG for rgba8 colour
 // and for stencil, EXR (32-bit float) for rgba32f colour and for depth (as its float value).
+// OpenImageIO is reached through the module librasterproof_image_io.so, loaded on the first read
+// or write (scene/image_io_module.hpp); a program that touches no image file never loads it.
 //
 // Does not implement: multisampled planes (one value per pixel; resolve happens before), sRGB.
 #pragma once
@@ -68,6 +70,11 @@ std::uint32_t depth_encode(scene::DepthFormat f, double value);  // clear values
 // Errors carry the file and what went wrong (missing, unreadable, unsupported channels).
 struct ImageError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+// The image I/O module could not be loaded: the message names the file, every path tried and the
+// loader's reason for each. An ImageError, so every caller that reports a bad image reports this.
+struct ImageModuleError : ImageError {
+  using ImageError::ImageError;
 };
 
 // Plain RGBA float image (texture files, comparisons).

@@ -196,7 +196,7 @@ struct TexelData {
   std::vector<Vec4> texels;
   bool operator==(const TexelData&) const = default;
 };
-// file: read with OpenImageIO; path relative to the scene file's folder.
+// file: read with OpenImageIO (scene/image.hpp); path relative to the scene file's folder.
 struct TexelFile {
   std::string path;
   bool operator==(const TexelFile&) const = default;

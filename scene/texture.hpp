@@ -3,10 +3,10 @@
 // Implements: build_texture(texture, base_dir) -> every mip level's texels as stored by the
 // texture's format (rgba8 values are k/255 exactly, rgba32f the floats); procedural sources
 // (checker as docs/scene-format.md defines it, gradient, texel_ids), inline data, files through
-// OpenImageIO; mip chains given in the scene or generated: each level a quarter of the area
-// (sizes halve, rounding down, at least 1), each texel the box-filtered mean of the 2x2 block
-// above it (blocks clamped at odd edges), except texel_ids, whose every level encodes its own
-// texel coordinates and level index.
+// OpenImageIO (scene/image.hpp: its module, loaded on the first file read); mip chains given in
+// the scene or generated: each level a quarter of the area (sizes halve, rounding down, at least
+// 1), each texel the box-filtered mean of the 2x2 block above it (blocks clamped at odd edges),
+// except texel_ids, whose every level encodes its own texel coordinates and level index.
 //
 // texel_ids encoding: rgba8: R = x mod 256, G = y mod 256, B = 16*level + 4*(x div 256) +
 // (y div 256), A = 255 (so x, y < 1024, level < 16); rgba32f: R = x, G = y, B = level, A = 1.

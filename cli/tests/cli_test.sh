@@ -49,6 +49,43 @@ check "render unknown target" 2 "unknown target" -- "$rp" render "$scene" --targ
 check "render unknown fault" 2 "unknown fault" -- "$rp" render "$scene" --inject no-such-fault -o "$tmp/x.png"
 check "render bad extension" 3 ".png (rgba8) or .exr" -- "$rp" render "$scene" -o "$tmp/x.bmpq"
 check "faults lists the catalogue" 0 "wrap-precision-float" -- "$rp" faults
+
+# Image files go through the module librasterproof_image_io.so (docs/decisions.md, "Image I/O in
+# a module loaded on first use"): a command that touches no image file never loads OpenImageIO;
+# one that does loads the module next to the binary, else the one of the build tree; when no
+# module loads, the read or write fails naming every path tried.
+module=$(realpath "$(dirname "$rp")/librasterproof_image_io.so")
+fence="$src/goldens/features/texture-file-fence.json"
+loaded() {  # loaded PATTERN command...: the dynamic loader opened a file matching PATTERN
+  local pattern="$1"
+  shift
+  local out
+  out=$(LD_DEBUG=files "$@" 2>&1 >/dev/null)
+  grep -q -- "file=$pattern" <<<"$out"
+}
+if loaded ".*libOpenImageIO" "$rp" validate "$scene"; then
+  echo "FAIL validate loads no OpenImageIO"; fail=$((fail + 1))
+else echo "ok   validate loads no OpenImageIO"; pass=$((pass + 1)); fi
+expect "render -o loads the module next to the binary" loaded "$module" "$rp" render "$scene" -o "$tmp/m.png"
+check "a file texture is read through the module" 0 "PASS" -- "$rp" check "$fence"
+check "depth and stencil written through the module" 0 "" -- \
+  "$rp" render "$src/goldens/features/stencil-fail-depth-fail.json" -o "$tmp/s.png" --depth "$tmp/s.exr" --stencil "$tmp/st.png"
+expect "the written images exist" test -s "$tmp/s.png" -a -s "$tmp/s.exr" -a -s "$tmp/st.png"
+mkdir -p "$tmp/pair" "$tmp/alone"
+cp "$rp" "$tmp/pair/rasterproof" && cp "$module" "$tmp/pair/" && cp "$rp" "$tmp/alone/rasterproof"
+expect "a copied binary loads the module beside it" \
+  loaded "$tmp/pair/librasterproof_image_io.so" "$tmp/pair/rasterproof" render "$scene" -o "$tmp/p.png"
+expect "a copied binary alone falls back to the build tree's module" \
+  loaded "$module" "$tmp/alone/rasterproof" render "$scene" -o "$tmp/a.png"
+check "no module: the write fails naming the path" 3 "$tmp/none.so (cannot open shared object file" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/none.so" "$rp" render "$scene" -o "$tmp/x.png"
+printf 'not a library\n' >"$tmp/text.so"
+check "not a library: the read fails naming the path" 2 "$fence: /textures/fence/file: " -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/text.so" "$rp" check "$fence"
+check "not a library: the reason names the path" 2 "did not load; tried $tmp/text.so (" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/text.so" "$rp" check "$fence"
+check "no module: a scene without image files still checks" 0 "PASS" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/none.so" "$rp" check "$scene"
 if "$rp" --help | grep -q "^  targets"; then
   check "targets lists the reference" 0 "reference" -- "${vk_env[@]}" "$rp" targets
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "scene/image.hpp"
+#include "scene/image_io_module.hpp"
 
 using namespace rasterproof;
 using image::Framebuffer;
@@ -138,4 +139,20 @@ TEST(Image, ClearInPlaceEqualsAFreshClear) {
       EXPECT_EQ(fb, Framebuffer::cleared(d));
       EXPECT_EQ(fb.color(4, 2)[1], cf == scene::ColorFormat::rgba8 ? 128 / 255.0f : 0.5f);
     }
+}
+
+TEST(Image, FilesGoThroughTheLoadedModule) {
+  // The module is the build tree's (the test program's folder holds none), loaded once and kept.
+  scene::Framebuffer d;
+  d.width = 2;
+  d.height = 2;
+  image::write_color(Framebuffer::cleared(d), tmp("m.png"));
+  const image::ImageIoModule& m = image::image_io_module();
+  ASSERT_NE(m.io, nullptr) << m.error;
+  EXPECT_EQ(m.io->abi, RASTERPROOF_IMAGE_IO_ABI);
+  EXPECT_EQ(std::filesystem::path(m.path).filename(), "librasterproof_image_io.so");
+  ASSERT_FALSE(m.tried.empty());
+  EXPECT_EQ(m.tried.back(), m.path);
+  EXPECT_EQ(&image::image_io_module(), &m);
+  EXPECT_EQ(image::probe_size(tmp("m.png")), (std::pair<std::uint32_t, std::uint32_t>{2, 2}));
 }
