@@ -5,23 +5,32 @@
 // several scenes the tightness over all of them per family, with --report the HTML report too
 // (docs/reports.md). --envelope-width full evaluates every pixel's envelope for the widths
 // (oracles::EnvelopeWidths; docs/oracles.md, "Envelope width").
-// A scene that is bad input is reported and the others are still judged. On a terminal a
-// progress line follows a long run. SIGINT or SIGTERM stops it cleanly: the scenes judged so far
-// are written to --json and --report, and the exit code is 130.
-// Exit codes (README.md, exit codes): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene
-// errors with their JSON paths, unknown target / fault / profile); 3 target error (the target
-// cannot start or failed to render, e.g. an unsupported feature, or with
-// RASTERPROOF_VK_VALIDATION=1 a Vulkan validation-layer message); 130 interrupted.
-// The profile: `target` (default) is the target's own report (the reference target: the
-// `reference` profile); `spec` judges by the Vulkan spec's promises alone.
+// A scene that is bad input is reported and the others are still judged. The scenes are
+// rendered ahead of the judge on a second thread: on a target that batches (the Vulkan target,
+// Target::batches) up to kBatchScenes scenes in one render_many submission, on any other one
+// scene at a time, while the judge works on the scenes before them; verdicts are printed in the
+// command line's order. A batch whose render had a target error or a validation message is
+// rendered again scene by scene, so that each scene gets its own error. The reference target
+// without --inject renders each scene once: its image is the reference
+// (Target::image_is_reference). On a terminal a progress line follows a long run. SIGINT or SIGTERM stops it cleanly:
+// the scenes judged so far are written to --json and --report, and the exit code is 130. Exit codes (README.md, exit
+// codes): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene errors with their JSON paths, unknown
+// target / fault / profile); 3 target error (the target cannot start or failed to render, e.g. an unsupported feature,
+// or with RASTERPROOF_VK_VALIDATION=1 a Vulkan validation-layer message); 130 interrupted. The profile: `target`
+// (default) is the target's own report (the reference target: the `reference` profile); `spec` judges by the Vulkan
+// spec's promises alone.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <fstream>
+#include <future>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/commands.hpp"
@@ -59,6 +68,62 @@ void clear_progress() {
   g_progress_shown = false;
 }
 
+// At most this many scenes, and (past the first) at most kBatchPixels pixels, go to a target
+// that batches in one render_many call; check renders the next batch while it judges this one.
+constexpr std::size_t kBatchScenes = 16;
+constexpr std::size_t kBatchPixels = std::size_t(1) << 22;
+
+// What the target gave for one scene: its result and the usage messages about that render, or
+// what it threw.
+struct Rendered {
+  targets::RenderResult rr;
+  std::vector<std::string> messages;
+  std::optional<std::string> thrown;
+};
+
+// Scene files [begin, begin + loaded.size()) of the command line: what loading each gave, the
+// scenes that loaded (moved out, in order; slot[k] is file k's index among them, or -1) and,
+// once the render job has run, the target's result for each of them.
+struct Batch {
+  std::size_t begin = 0;
+  std::vector<scene::LoadResult> loaded;
+  std::vector<int> slot;
+  std::vector<scene::Scene> scenes;
+  std::vector<Rendered> rendered;
+};
+
+// Renders a batch's scenes on the target (the render thread's job; the target is used by this
+// thread alone while it runs). A batch of many that had a target error, threw, or left usage
+// messages is rendered again scene by scene, each render with its own messages, as a single
+// render would have had them.
+void render_batch(targets::Target& t, Batch& b) {
+  b.rendered.assign(b.scenes.size(), {});
+  if (b.scenes.size() > 1) {
+    try {
+      std::vector<targets::RenderResult> rr = t.render_many(b.scenes);
+      const bool each_its_own = rr.size() == b.scenes.size() && t.take_usage_messages().empty() &&
+                                std::all_of(rr.begin(), rr.end(), [](const targets::RenderResult& r) {
+                                  return r.ok() || r.status == targets::RenderStatus::skip;
+                                });
+      if (each_its_own) {
+        for (std::size_t i = 0; i < rr.size(); ++i) b.rendered[i].rr = std::move(rr[i]);
+        return;
+      }
+    } catch (const std::exception&) {
+      // rendered again one by one below, where each scene gets its own error
+    }
+  }
+  for (std::size_t i = 0; i < b.scenes.size(); ++i) {
+    Rendered& r = b.rendered[i];
+    try {
+      r.rr = t.render(b.scenes[i]);
+      r.messages = t.take_usage_messages();
+    } catch (const std::exception& e) {
+      r.thrown = e.what();
+    }
+  }
+}
+
 // One run of check: the target, the profile, and what each scene gave (the --json array and the
 // results model the report is written from).
 class Check {
@@ -78,8 +143,9 @@ class Check {
     if (o.widths != "recorded") run_.command += " --envelope-width " + o.widths;
   }
 
-  // Loads, renders and judges one scene; JudgeStopped (a stop was asked for) passes through.
-  void scene(const std::string& path);
+  // Loads, renders and judges every scene, in order, until a stop is asked for; the number of
+  // scenes judged.
+  std::size_t run();
   // --json and --report; the exit code so far.
   int finish();
 
@@ -99,7 +165,11 @@ class Check {
     report_.push_back({{"scene", path}, {"status", status}, {"error", msg}});
     add_case(path, st, msg);
   }
-  bool render(const std::string& path, const scene::Scene& s, image::Framebuffer& target);
+  // The scene files from `begin` on that make the next batch, loaded.
+  Batch load(std::size_t begin) const;
+  // Judges file k of a rendered batch (JudgeStopped, a stop asked for, passes through).
+  void scene(Batch& b, std::size_t k);
+  bool rendered(const std::string& path, Rendered& r);
   void print(const std::string& path, const oracles::Verdict& v) const;
   void record(const std::string& path, const scene::Scene& s, const oracles::Verdict& v,
               const image::Framebuffer& target, const image::Framebuffer& reference);
@@ -112,9 +182,33 @@ class Check {
   int worst_ = 0;
 };
 
-// The target's image of the scene; false (recorded) when it skipped it or failed.
-bool Check::render(const std::string& path, const scene::Scene& s, image::Framebuffer& target) {
-  targets::RenderResult rr = tgt_.render(s);
+Batch Check::load(std::size_t begin) const {
+  Batch b;
+  b.begin = begin;
+  const std::size_t max_scenes = tgt_.batches() ? kBatchScenes : 1;
+  std::size_t pixels = 0;
+  for (std::size_t i = begin; i < o_.scenes.size() && b.scenes.size() < max_scenes && pixels < kBatchPixels; ++i) {
+    scene::LoadResult r = scene::load_scene_file(o_.scenes[i]);
+    if (r.ok()) {
+      b.slot.push_back(int(b.scenes.size()));
+      pixels += std::size_t(r.scene->framebuffer.width) * r.scene->framebuffer.height;
+      b.scenes.push_back(std::move(*r.scene));
+      r.scene.reset();
+    } else {
+      b.slot.push_back(-1);
+    }
+    b.loaded.push_back(std::move(r));
+  }
+  return b;
+}
+
+// The target's image of a scene; false (recorded) when it skipped it, failed, or threw.
+bool Check::rendered(const std::string& path, Rendered& r) {
+  if (r.thrown) {
+    target_error(path, "target_error", reports::Status::crash, *r.thrown);
+    return false;
+  }
+  targets::RenderResult& rr = r.rr;
   if (rr.status == targets::RenderStatus::skip) {
     std::cout << path << ": SKIP (target " << tgt_.name() << "): " << rr.message << "\n";
     report_.push_back({{"scene", path}, {"status", "skip"}, {"reason", rr.message}});
@@ -127,40 +221,46 @@ bool Check::render(const std::string& path, const scene::Scene& s, image::Frameb
                  rr.message);
     return false;
   }
-  target = std::move(rr.fb);
   // Any message about the target's API use (the validation layer with
   // RASTERPROOF_VK_VALIDATION=1) is a target error of this scene: the usage, not the rendering,
   // is wrong.
-  if (const std::vector<std::string> msgs = tgt_.take_usage_messages(); !msgs.empty()) {
+  if (!r.messages.empty()) {
     target_error(path, "validation", reports::Status::crash,
-                 std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front());
+                 std::to_string(r.messages.size()) + " validation message(s), first: " + r.messages.front());
     return false;
   }
   return true;
 }
 
-void Check::scene(const std::string& path) {
-  scene::LoadResult r = scene::load_scene_file(path);
-  if (!r.ok()) {
+void Check::scene(Batch& b, std::size_t k) {
+  const std::string& path = o_.scenes[b.begin + k];
+  const scene::LoadResult& r = b.loaded[k];
+  if (b.slot[k] < 0) {
     for (const auto& d : r.errors) std::cerr << path << ": " << d.str() << "\n";
     worst_ = std::max(worst_, 2);
     report_.push_back({{"scene", path}, {"status", "bad_input"}, {"error", r.errors.front().str()}});
     add_case(path, reports::Status::fail, "bad scene: " + r.errors.front().str()).bad_input = true;
     return;
   }
-  image::Framebuffer target, reference;
-  try {
-    if (!render(path, *r.scene, target)) return;
-    reference = pipeline::render(*r.scene, pipeline::RenderOptions{});
-  } catch (const std::exception& e) {
-    target_error(path, "target_error", reports::Status::crash, e.what());
-    return;
+  const scene::Scene& s = b.scenes[std::size_t(b.slot[k])];
+  Rendered& rd = b.rendered[std::size_t(b.slot[k])];
+  if (!rendered(path, rd)) return;
+  const image::Framebuffer& target = rd.rr.fb;
+  image::Framebuffer reference;
+  if (!tgt_.image_is_reference()) {
+    try {
+      reference = pipeline::render(s, pipeline::RenderOptions{});
+    } catch (const std::exception& e) {
+      target_error(path, "target_error", reports::Status::crash, e.what());
+      return;
+    }
   }
+  const image::Framebuffer& ref = tgt_.image_is_reference() ? target : reference;
   const oracles::Verdict v =
-      oracles::judge(*r.scene, target, &reference, profile_,
+      oracles::judge(s, target, &ref, profile_,
                      o_.widths == "full" ? oracles::EnvelopeWidths::full : oracles::EnvelopeWidths::recorded);
   print(path, v);
-  record(path, *r.scene, v, target, reference);
+  record(path, s, v, target, ref);
 }
 
 void Check::print(const std::string& path, const oracles::Verdict& v) const {
@@ -245,6 +345,38 @@ void watch_judge(const std::string& path, std::size_t k, std::size_t n) {
   });
 }
 
+std::size_t Check::run() {
+  const std::size_t n = o_.scenes.size();
+  const auto start = [this](Batch& b) { return std::async(std::launch::async, [this, &b] { render_batch(tgt_, b); }); };
+  std::size_t done = 0;
+  if (n == 0 || gate::stop_requested()) return done;
+  std::unique_ptr<Batch> cur = std::make_unique<Batch>(load(0));
+  std::future<void> cur_render = start(*cur);
+  for (;;) {
+    // The next batch is loaded while this one renders, and rendered while this one is judged;
+    // a return waits for a render still running (the future's destructor).
+    std::unique_ptr<Batch> next;
+    const std::size_t next_begin = cur->begin + cur->loaded.size();
+    if (next_begin < n && !gate::stop_requested()) next = std::make_unique<Batch>(load(next_begin));
+    cur_render.get();
+    std::future<void> next_render;
+    if (next && !gate::stop_requested()) next_render = start(*next);
+    for (std::size_t k = 0; k < cur->loaded.size(); ++k) {
+      if (gate::stop_requested()) return done;
+      watch_judge(o_.scenes[cur->begin + k], cur->begin + k, n);
+      try {
+        scene(*cur, k);
+      } catch (const oracles::JudgeStopped&) {
+        return done;
+      }
+      ++done;
+    }
+    if (!next_render.valid()) return done;
+    cur = std::move(next);
+    cur_render = std::move(next_render);
+  }
+}
+
 std::unique_ptr<targets::Target> make(const CheckOptions& o, int& exit_code) {
   targets::TargetOptions topt;
   for (const std::string& name : o.inject) {
@@ -304,15 +436,7 @@ void register_check(CLI::App& app, int& exit_code) {
     }
     Check check(*o, *tgt, profile);
     gate::install_stop_handlers();
-    std::size_t done = 0;
-    for (; done < o->scenes.size() && !gate::stop_requested(); ++done) {
-      watch_judge(o->scenes[done], done, o->scenes.size());
-      try {
-        check.scene(o->scenes[done]);
-      } catch (const oracles::JudgeStopped&) {
-        break;
-      }
-    }
+    const std::size_t done = check.run();
     oracles::set_judge_progress({});
     clear_progress();
     const int rc = check.finish();

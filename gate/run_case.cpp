@@ -90,11 +90,14 @@ reports::CaseResult new_case(const std::string& name, const scene::Scene& s) {
 
 // The rest of a case once the target has rendered it: the validation layer's say, the
 // reference render (for the exact / permitted split of the passing pixels; without it every
-// passing pixel counts as permitted), the judge, the known failures, the report folder.
+// passing pixel counts as permitted; a target whose image is the reference,
+// Target::image_is_reference, is not rendered again), the judge, the known failures, the report
+// folder.
 void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& profile, const scene::Scene& s,
                     targets::RenderResult& rr, std::size_t max_violations, bool exact_split, reports::CaseResult& c,
                     const std::filesystem::path* artifacts = nullptr) {
   exact_split = exact_split || artifacts != nullptr;
+  const bool own_reference = target.image_is_reference();
   image::Framebuffer reference;
   try {
     if (rr.ok()) {
@@ -103,7 +106,7 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
         rr.message = m;
       }
     }
-    if (rr.ok() && exact_split) reference = pipeline::render(s, pipeline::RenderOptions{});
+    if (rr.ok() && exact_split && !own_reference) reference = pipeline::render(s, pipeline::RenderOptions{});
   } catch (const std::exception& e) {
     rr.status = targets::RenderStatus::target_error;
     rr.message = std::string("target error: ") + e.what();
@@ -114,13 +117,14 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
     return;
   }
   const auto tj = Clock::now();
-  const oracles::Verdict v = oracles::judge(s, rr.fb, exact_split ? &reference : nullptr, profile);
+  const image::Framebuffer* ref = own_reference ? &rr.fb : &reference;
+  const oracles::Verdict v = oracles::judge(s, rr.fb, exact_split ? ref : nullptr, profile);
   record_verdict(v, max_violations, c);
   c.judge_seconds = since(tj);
   if (!v.clean()) c.explained_by = fuzz::known_failure(target.name(), profile, s, rr.fb, v);
   if (artifacts) {
     try {
-      reports::write_case_artifacts(s, rr.fb, &reference, profile, v, *artifacts);
+      reports::write_case_artifacts(s, rr.fb, ref, profile, v, *artifacts);
     } catch (const std::exception& e) {
       std::cerr << "rasterproof: cannot write the report folder " << artifacts->string() << ": " << e.what() << "\n";
     }

@@ -99,7 +99,10 @@ void write_images(targets::Target& target, const scene::Scene& s, const std::fil
   try {
     const targets::RenderResult rr = target.render(s);
     if (rr.ok()) image::write_color(rr.fb, prefix.string() + "-target.png");
-    image::write_color(pipeline::render(s, pipeline::RenderOptions{}), prefix.string() + "-reference.png");
+    if (rr.ok() && target.image_is_reference())
+      image::write_color(rr.fb, prefix.string() + "-reference.png");
+    else
+      image::write_color(pipeline::render(s, pipeline::RenderOptions{}), prefix.string() + "-reference.png");
   } catch (const std::exception& e) {
     std::cerr << "gate-worker: cannot write " << prefix.string() << "-*.png: " << e.what() << "\n";
   }

@@ -5,7 +5,8 @@
 // (RenderStatus: ok, skip, crash, timeout, target_error — verdict-level statuses such as Pass or
 // Fail belong to the gate, docs/gate.md "Statuses"), and make_target(), which builds a target from its
 // command-line spelling:
-//   reference          the reference pipeline (pipeline/render.hpp); --inject applies here only
+//   reference          the reference pipeline (pipeline/render.hpp); --inject applies here only;
+//                      without a fault its image is the reference (Target::image_is_reference)
 //   vulkan             the Vulkan device of Mesa lavapipe (targets/vulkan_target.hpp)
 //   vulkan:NAME        the Vulkan device whose name, driver name or index matches NAME
 //   exec:COMMAND       an external program speaking docs/exec-protocol.md (targets/exec_target.hpp)
@@ -55,6 +56,14 @@ class Target {
   // Renders many scenes, batched where the target can (one submission for many scenes).
   // The default renders one at a time. Results are in the order of `scenes`.
   virtual std::vector<RenderResult> render_many(std::span<const scene::Scene> scenes);
+  // True when render_many() renders many scenes together (the Vulkan target: one submission);
+  // false when it renders them one at a time (the default).
+  virtual bool batches() const { return false; }
+  // True when render() gives exactly the reference pipeline's image of every scene it renders,
+  // pipeline::render(s, pipeline::RenderOptions{}): the reference target without injected
+  // faults. A caller that judges against the reference then takes the target's image as the
+  // reference instead of rendering the scene again. The default is false.
+  virtual bool image_is_reference() const { return false; }
   // Messages about the target's own use of its API since the last call, cleared by the call:
   // the Vulkan target's validation-layer messages with RASTERPROOF_VK_VALIDATION=1. Any message
   // makes the scene just rendered a target error (its API use, not its image, is wrong). The
@@ -93,6 +102,7 @@ class ReferenceTarget final : public Target {
   oracles::PrecisionProfile profile() const override { return oracles::reference_profile(); }
   scene::FeatureSet supported_features() const override;
   RenderResult render(const scene::Scene& s) override;
+  bool image_is_reference() const override { return faults_.empty(); }
 
  private:
   pipeline::FaultSet faults_;

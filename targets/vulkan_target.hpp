@@ -68,6 +68,7 @@ class VulkanTarget final : public Target {
   std::optional<std::string> unsupported(const scene::Scene& s) const override;
   RenderResult render(const scene::Scene& s) override;
   std::vector<RenderResult> render_many(std::span<const scene::Scene> scenes) override;
+  bool batches() const override { return true; }
   std::vector<std::string> take_usage_messages() override;
 
   const VulkanDeviceInfo& device_info() const;

@@ -105,6 +105,21 @@ if "$rp" --help | grep -q "^  check"; then
   else echo "FAIL check json written"; fail=$((fail + 1)); fi
   check "check catches an injected fault" 1 "shading_out_of_bounds" -- "$rp" check "$src/goldens/demos/shading-spot.json" --inject spot-exponent-ignored
   check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/goldens/demos/pipeline-split-square.json" --inject ties-both
+  # The reference target without a fault renders each scene once, its image being the reference;
+  # with a fault the reference is rendered apart, so the faulty pixels that the spec allows are
+  # permitted, not exact.
+  lit="$src/goldens/demos/shading-ambient-diffuse.json"
+  check "check reference: every pixel exact" 0 "PASS (profile reference, target reference): 9216 exact, 0 permitted, 0 violation" -- \
+    "$rp" check "$lit" --target reference
+  check "check an allowed fault: permitted, not exact" 0 \
+    "PASS (profile spec, target reference +unorm-truncate): 7231 exact, 1985 permitted, 0 violation" -- \
+    "$rp" check "$lit" --target reference --inject unorm-truncate --profile spec
+  check "check a fault the profile forbids: violations" 1 \
+    "FAIL (profile reference, target reference +unorm-truncate): 7231 exact, 0 permitted, 1985 violation" -- \
+    "$rp" check "$lit" --target reference --inject unorm-truncate
+  CHECK_GREP=-E check "check reference: several scenes in order" 0 \
+    "pipeline-perspective.json: PASS.*shading-ambient-diffuse.json: PASS.*pipeline-perspective.json: PASS" -- \
+    bash -c '"$0" check "$1" "$2" "$1" | tr "\n" " "' "$rp" "$persp" "$lit"
   check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
   # Anisotropic sampling is bounded by the format's range (implementation-dependent,
@@ -119,6 +134,22 @@ if "$rp" --help | grep -q "^  check"; then
   else echo "ok   check models lit texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
     check "check on lavapipe" 0 "PASS" -- "${vk_env[@]}" "$rp" check "$persp" --target vulkan
+    # Many scenes go to lavapipe in batches (render_many), rendered ahead of the judge: the
+    # verdicts, their order and the bad scene among them are what each scene gives on its own.
+    many=()
+    for s in "$src"/goldens/demos/*.json; do [ "$(basename "$s")" = manifest.json ] || many+=("$s"); done
+    many=("${many[@]:0:12}" "$tmp/pos.json" "${many[@]:12:12}")
+    "${vk_env[@]}" "$rp" check "${many[@]}" --target vulkan --json "$tmp/many.json" >"$tmp/many.out" 2>"$tmp/many.err"
+    expect "check on lavapipe: many scenes, bad input among them" test $? -eq 2
+    : >"$tmp/one.out"
+    for s in "${many[@]}"; do
+      "${vk_env[@]}" "$rp" check "$s" --target vulkan --json "$tmp/one-$(basename "$s")" >>"$tmp/one.out" 2>/dev/null
+    done
+    sed -i '/^== envelope/,$d' "$tmp/many.out"  # the summary of several scenes
+    expect "... printed as one at a time" cmp -s "$tmp/many.out" "$tmp/one.out"
+    expect "... the same verdicts" test "$(jq -c '.' "$tmp/many.json")" = \
+      "$(for s in "${many[@]}"; do cat "$tmp/one-$(basename "$s")"; done | jq -c -s 'map(.[0])')"
+    expect "... the bad scene named" grep -q "pos.json: /draws/0/vertices/position/1" "$tmp/many.err"
   fi
 fi
 

@@ -139,6 +139,18 @@ expect "shards are disjoint" test "$(jq -r '.cases[].name' "$tmp/shard1.json" "$
 check "an injected tie-rule fault fails the split square" 1 "Fail +a/square" -- \
   "$rp" gate --suite "$suite" --target reference --inject ties-both --retries 0
 
+# --- The reference target's image is the reference (rendered once); with a fault injected the
+# reference is rendered apart: a truncating UNORM conversion, which the spec allows, is permitted,
+# not exact, where it differs from the reference.
+mkdir -p "$tmp/lit/a"
+cp "$src/goldens/demos/shading-ambient-diffuse.json" "$tmp/lit/a/lit.json"
+check "the reference on a lit scene" 0 "Pass: 1" -- "$rp" gate --suite "$tmp/lit" --target reference --json "$tmp/lit.json"
+expect "... every pixel exact" jq -e '.cases[0] | .exact == 9216 and .permitted == 0 and .violation == 0' "$tmp/lit.json"
+check "a truncating UNORM conversion under the spec profile" 0 "Pass: 1" -- "$rp" gate --suite "$tmp/lit" \
+  --target reference --inject unorm-truncate --profile spec --json "$tmp/lit-trunc.json"
+expect "... the truncated pixels permitted, not exact" \
+  jq -e '.cases[0] | .exact == 7231 and .permitted == 1985 and .violation == 0' "$tmp/lit-trunc.json"
+
 # --- The target's environment: set for the workers and recorded.
 cat >"$tmp/env-adapter.sh" <<SH
 #!/bin/sh
