@@ -5,11 +5,11 @@
 // several scenes the tightness over all of them per family, with --report the HTML report too
 // (docs/reports.md). --envelope-width full evaluates every pixel's envelope for the widths
 // (oracles::EnvelopeWidths; docs/oracles.md, "Envelope width").
-// A scene that is bad input is reported and the others are still judged. The scenes are
-// rendered ahead of the judge on a second thread: on a target that batches (the Vulkan target,
-// Target::batches) up to kBatchScenes scenes in one render_many submission, on any other one
-// scene at a time, while the judge works on the scenes before them; verdicts are printed in the
-// command line's order. A batch whose render had a target error or a validation message is
+// A scene that is bad input is reported and the others are still judged. On a target that
+// batches (the Vulkan target, Target::batches) up to kBatchScenes scenes go into one render_many
+// submission, rendered on a second thread while the judge works on the batch before; any other
+// target renders one scene at a time, each when the judge comes to it. Verdicts are printed in
+// the command line's order. A batch whose render had a target error or a validation message is
 // rendered again scene by scene, so that each scene gets its own error. The reference target
 // without --inject renders each scene once: its image is the reference
 // (Target::image_is_reference). On a terminal a progress line follows a long run. SIGINT or SIGTERM stops it cleanly:
@@ -70,6 +70,7 @@ void clear_progress() {
 
 // At most this many scenes, and (past the first) at most kBatchPixels pixels, go to a target
 // that batches in one render_many call; check renders the next batch while it judges this one.
+// Any other target gets batches of one scene.
 constexpr std::size_t kBatchScenes = 16;
 constexpr std::size_t kBatchPixels = std::size_t(1) << 22;
 
@@ -92,8 +93,8 @@ struct Batch {
   std::vector<Rendered> rendered;
 };
 
-// Renders a batch's scenes on the target (the render thread's job; the target is used by this
-// thread alone while it runs). A batch of many that had a target error, threw, or left usage
+// Renders a batch's scenes on the target (the render job; while it runs, no other thread uses
+// the target). A batch of many that had a target error, threw, or left usage
 // messages is rendered again scene by scene, each render with its own messages, as a single
 // render would have had them.
 void render_batch(targets::Target& t, Batch& b) {
@@ -347,14 +348,19 @@ void watch_judge(const std::string& path, std::size_t k, std::size_t n) {
 
 std::size_t Check::run() {
   const std::size_t n = o_.scenes.size();
-  const auto start = [this](Batch& b) { return std::async(std::launch::async, [this, &b] { render_batch(tgt_, b); }); };
+  // A target that batches renders on a second thread, a batch ahead of the judge; any other
+  // renders each scene when the judge needs it, on this thread (deferred): a hand-over between
+  // threads for every scene costs more than the overlap saves.
+  const std::launch policy = tgt_.batches() ? std::launch::async : std::launch::deferred;
+  const auto start = [this, policy](Batch& b) { return std::async(policy, [this, &b] { render_batch(tgt_, b); }); };
   std::size_t done = 0;
   if (n == 0 || gate::stop_requested()) return done;
   std::unique_ptr<Batch> cur = std::make_unique<Batch>(load(0));
   std::future<void> cur_render = start(*cur);
   for (;;) {
     // The next batch is loaded while this one renders, and rendered while this one is judged;
-    // a return waits for a render still running (the future's destructor).
+    // a return waits for a render still running (the future's destructor; a deferred one never
+    // starts).
     std::unique_ptr<Batch> next;
     const std::size_t next_begin = cur->begin + cur->loaded.size();
     if (next_begin < n && !gate::stop_requested()) next = std::make_unique<Batch>(load(next_begin));
