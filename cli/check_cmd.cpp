@@ -12,13 +12,15 @@
 // the command line's order. A batch whose render had a target error or a validation message is
 // rendered again scene by scene, so that each scene gets its own error. The reference target
 // without --inject renders each scene once: its image is the reference
-// (Target::image_is_reference). On a terminal a progress line follows a long run. SIGINT or SIGTERM stops it cleanly:
-// the scenes judged so far are written to --json and --report, and the exit code is 130. Exit codes (README.md, exit
-// codes): 0 every scene clean; 1 a violation; 2 bad usage or bad input (scene errors with their JSON paths, unknown
-// target / fault / profile); 3 target error (the target cannot start or failed to render, e.g. an unsupported feature,
-// or with RASTERPROOF_VK_VALIDATION=1 a Vulkan validation-layer message); 130 interrupted. The profile: `target`
-// (default) is the target's own report (the reference target: the `reference` profile); `spec` judges by the Vulkan
-// spec's promises alone.
+// (Target::image_is_reference).
+// On a terminal a progress line follows a long run. SIGINT or SIGTERM stops it cleanly: the
+// scenes judged so far are written to --json and --report, and the exit code is 130.
+// Exit codes (README.md, exit codes): 0 every scene clean; 1 a violation; 2 bad usage or bad
+// input (scene errors with their JSON paths, unknown target / fault / profile); 3 target error
+// (the target cannot start or failed to render, e.g. an unsupported feature, or with
+// RASTERPROOF_VK_VALIDATION=1 a Vulkan validation-layer message); 130 interrupted.
+// The profile: `target` (default) is the target's own report (the reference target: the
+// `reference` profile); `spec` judges by the Vulkan spec's promises alone.
 #include <unistd.h>
 
 #include <algorithm>
@@ -94,9 +96,9 @@ struct Batch {
 };
 
 // Renders a batch's scenes on the target (the render job; while it runs, no other thread uses
-// the target). A batch of many that had a target error, threw, or left usage
-// messages is rendered again scene by scene, each render with its own messages, as a single
-// render would have had them.
+// the target). A batch of many that had a target error, threw, or left usage messages is
+// rendered again scene by scene, each render with its own messages, as a single render would
+// have had them.
 void render_batch(targets::Target& t, Batch& b) {
   b.rendered.assign(b.scenes.size(), {});
   if (b.scenes.size() > 1) {
