@@ -49,6 +49,43 @@ check "render unknown target" 2 "unknown target" -- "$rp" render "$scene" --targ
 check "render unknown fault" 2 "unknown fault" -- "$rp" render "$scene" --inject no-such-fault -o "$tmp/x.png"
 check "render bad extension" 3 ".png (rgba8) or .exr" -- "$rp" render "$scene" -o "$tmp/x.bmpq"
 check "faults lists the catalogue" 0 "wrap-precision-float" -- "$rp" faults
+
+# Image files go through the module librasterproof_image_io.so (docs/decisions.md, "Image I/O in
+# a module loaded on first use"): a command that touches no image file never loads OpenImageIO;
+# one that does loads the module next to the binary, else the one of the build tree; when no
+# module loads, the read or write fails naming every path tried.
+module=$(realpath "$(dirname "$rp")/librasterproof_image_io.so")
+fence="$src/goldens/features/texture-file-fence.json"
+loaded() {  # loaded PATTERN command...: the dynamic loader opened a file matching PATTERN
+  local pattern="$1"
+  shift
+  local out
+  out=$(LD_DEBUG=files "$@" 2>&1 >/dev/null)
+  grep -q -- "file=$pattern" <<<"$out"
+}
+if loaded ".*libOpenImageIO" "$rp" validate "$scene"; then
+  echo "FAIL validate loads no OpenImageIO"; fail=$((fail + 1))
+else echo "ok   validate loads no OpenImageIO"; pass=$((pass + 1)); fi
+expect "render -o loads the module next to the binary" loaded "$module" "$rp" render "$scene" -o "$tmp/m.png"
+check "a file texture is read through the module" 0 "PASS" -- "$rp" check "$fence"
+check "depth and stencil written through the module" 0 "" -- \
+  "$rp" render "$src/goldens/features/stencil-fail-depth-fail.json" -o "$tmp/s.png" --depth "$tmp/s.exr" --stencil "$tmp/st.png"
+expect "the written images exist" test -s "$tmp/s.png" -a -s "$tmp/s.exr" -a -s "$tmp/st.png"
+mkdir -p "$tmp/pair" "$tmp/alone"
+cp "$rp" "$tmp/pair/rasterproof" && cp "$module" "$tmp/pair/" && cp "$rp" "$tmp/alone/rasterproof"
+expect "a copied binary loads the module beside it" \
+  loaded "$tmp/pair/librasterproof_image_io.so" "$tmp/pair/rasterproof" render "$scene" -o "$tmp/p.png"
+expect "a copied binary alone falls back to the build tree's module" \
+  loaded "$module" "$tmp/alone/rasterproof" render "$scene" -o "$tmp/a.png"
+check "no module: the write fails naming the path" 3 "$tmp/none.so (cannot open shared object file" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/none.so" "$rp" render "$scene" -o "$tmp/x.png"
+printf 'not a library\n' >"$tmp/text.so"
+check "not a library: the read fails naming the path" 2 "$fence: /textures/fence/file: " -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/text.so" "$rp" check "$fence"
+check "not a library: the reason names the path" 2 "did not load; tried $tmp/text.so (" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/text.so" "$rp" check "$fence"
+check "no module: a scene without image files still checks" 0 "PASS" -- \
+  env RASTERPROOF_IMAGE_IO_MODULE="$tmp/none.so" "$rp" check "$scene"
 if "$rp" --help | grep -q "^  targets"; then
   check "targets lists the reference" 0 "reference" -- "${vk_env[@]}" "$rp" targets
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
@@ -68,6 +105,21 @@ if "$rp" --help | grep -q "^  check"; then
   else echo "FAIL check json written"; fail=$((fail + 1)); fi
   check "check catches an injected fault" 1 "shading_out_of_bounds" -- "$rp" check "$src/goldens/demos/shading-spot.json" --inject spot-exponent-ignored
   check "check catches a tie-rule fault" 1 "FAIL" -- "$rp" check "$src/goldens/demos/pipeline-split-square.json" --inject ties-both
+  # The reference target without a fault renders each scene once, its image being the reference;
+  # with a fault the reference is rendered apart, so the faulty pixels that the spec allows are
+  # permitted, not exact.
+  lit="$src/goldens/demos/shading-ambient-diffuse.json"
+  check "check reference: every pixel exact" 0 "PASS (profile reference, target reference): 9216 exact, 0 permitted, 0 violation" -- \
+    "$rp" check "$lit" --target reference
+  check "check an allowed fault: permitted, not exact" 0 \
+    "PASS (profile spec, target reference +unorm-truncate): 7231 exact, 1985 permitted, 0 violation" -- \
+    "$rp" check "$lit" --target reference --inject unorm-truncate --profile spec
+  check "check a fault the profile forbids: violations" 1 \
+    "FAIL (profile reference, target reference +unorm-truncate): 7231 exact, 0 permitted, 1985 violation" -- \
+    "$rp" check "$lit" --target reference --inject unorm-truncate
+  CHECK_GREP=-E check "check reference: several scenes in order" 0 \
+    "pipeline-perspective.json: PASS.*shading-ambient-diffuse.json: PASS.*pipeline-perspective.json: PASS" -- \
+    bash -c '"$0" check "$1" "$2" "$1" | tr "\n" " "' "$rp" "$persp" "$lit"
   check "check unknown profile" 2 "unknown profile" -- "$rp" check "$persp" --profile bogus
   check "check bad scene" 2 "" -- "$rp" check "$tmp/pos.json"
   # Anisotropic sampling is bounded by the format's range (implementation-dependent,
@@ -82,6 +134,22 @@ if "$rp" --help | grep -q "^  check"; then
   else echo "ok   check models lit texturing per sample"; pass=$((pass + 1)); fi
   if ls /usr/share/vulkan/icd.d/lvp_icd.*.json >/dev/null 2>&1; then
     check "check on lavapipe" 0 "PASS" -- "${vk_env[@]}" "$rp" check "$persp" --target vulkan
+    # Many scenes go to lavapipe in batches (render_many), rendered ahead of the judge: the
+    # verdicts, their order and the bad scene among them are what each scene gives on its own.
+    many=()
+    for s in "$src"/goldens/demos/*.json; do [ "$(basename "$s")" = manifest.json ] || many+=("$s"); done
+    many=("${many[@]:0:12}" "$tmp/pos.json" "${many[@]:12:12}")
+    "${vk_env[@]}" "$rp" check "${many[@]}" --target vulkan --json "$tmp/many.json" >"$tmp/many.out" 2>"$tmp/many.err"
+    expect "check on lavapipe: many scenes, bad input among them" test $? -eq 2
+    : >"$tmp/one.out"
+    for s in "${many[@]}"; do
+      "${vk_env[@]}" "$rp" check "$s" --target vulkan --json "$tmp/one-$(basename "$s")" >>"$tmp/one.out" 2>/dev/null
+    done
+    sed -i '/^== envelope/,$d' "$tmp/many.out"  # the summary of several scenes
+    expect "... printed as one at a time" cmp -s "$tmp/many.out" "$tmp/one.out"
+    expect "... the same verdicts" test "$(jq -c '.' "$tmp/many.json")" = \
+      "$(for s in "${many[@]}"; do cat "$tmp/one-$(basename "$s")"; done | jq -c -s 'map(.[0])')"
+    expect "... the bad scene named" grep -q "pos.json: /draws/0/vertices/position/1" "$tmp/many.err"
   fi
 fi
 
