@@ -204,23 +204,13 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   if (p_.attribute_rounds_to_float)
     for (Iv& e : v)
       if (e.finite()) e = to_float32(e, UnormRounding::nearest);
-  const ShaderPrecision pr = shader_precision(p_);
-  const LightingIv lm = make_lighting_iv(s_, *d.shading, pr);
+  const ShaderPrecision& pr = shader_pr_;
+  const LightingIv& lm = lighting_[std::size_t(t.draw)];
   const bool has_normals =
       d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
   const Iv3 P{v[0], v[1], v[2]};
-  Iv3 N;
-  if (has_normals) {
-    N = normalize_iv({v[3], v[4], v[5]}, pr);
-  } else {
-    // No normals: the face normal of the primitive's world positions.
-    const auto in = vertex_inputs(d, p_);
-    const auto& a = in[t.src[0]];
-    const auto& bb = in[t.src[1]];
-    const auto& c = in[t.src[2]];
-    const Iv3 e1{bb[0] - a[0], bb[1] - a[1], bb[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    N = normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, pr);
-  }
+  // No normals: the face normal of the primitive's world positions (lighting_setup).
+  const Iv3 N = has_normals ? normalize_iv({v[3], v[4], v[5]}, pr) : setup_[std::size_t(pi)].face_normal;
   Iv3 ka, kd;
   Iv alpha(lm.material.alpha);
   for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);

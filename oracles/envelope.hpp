@@ -35,6 +35,7 @@
 
 #include "oracles/geometry.hpp"
 #include "oracles/interval.hpp"
+#include "oracles/lighting.hpp"
 #include "oracles/profile.hpp"
 #include "oracles/texture_envelope.hpp"
 #include "scene/scene.hpp"
@@ -217,7 +218,7 @@ class SceneOracle {
   void classify_textured_draws();
   void set_depth_bias();
   void interpolation_setup();
-  void flat_lighting();
+  void lighting_setup();
   void set_clear_state();
   void bin_prims();
   // evaluate()'s steps (envelope.cpp): one fragment's inputs to the fragment operations, the
@@ -240,8 +241,13 @@ class SceneOracle {
     Iv dz1, dz2;                         // z1 - z0, z2 - z0
     bool flat_lit = false;               // flat lighting: lit once
     std::array<Iv, 4> lit;               // ... its colour
+    Iv3 face_normal;                     // Phong without vertex normals: the unit face normal
   };
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
+  // Lit draws' constants (lighting_setup): the shader's precision, each lit draw's lights and
+  // material (empty for other draws).
+  ShaderPrecision shader_pr_;
+  std::vector<LightingIv> lighting_;
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
   // Texturing per sample (texture_envelope.hpp): the texture input at a pixel (`quad`: as a

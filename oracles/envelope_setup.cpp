@@ -87,7 +87,7 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
   classify_textured_draws();
   set_depth_bias();
   interpolation_setup();
-  flat_lighting();
+  lighting_setup();
   set_clear_state();
   bin_prims();
   fast_setup();
@@ -252,35 +252,45 @@ void SceneOracle::interpolation_setup() {
 
 namespace {
 
+// Whether a lit draw's vertices carry normals (given or averaged).
+bool has_vertex_normals(const scene::Draw& d) {
+  return d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
+}
+
+// The unit normal of a triangle's world positions (its source vertices' inputs).
+Iv3 face_normal(const Prim& t, const std::vector<std::array<Iv, 6>>& inputs, const ShaderPrecision& pr) {
+  const auto& a = inputs[t.src[0]];
+  const auto& b = inputs[t.src[1]];
+  const auto& c = inputs[t.src[2]];
+  const Iv3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  return normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, pr);
+}
+
 // The normal a flat-lit primitive is lit with (lighting.hpp): the provoking vertex's, or the face
 // normal of its world positions; lines and points without normals have no face (the reference:
 // zero, a profile may leave it undefined).
 Iv3 flat_normal(const scene::Draw& d, const Prim& t, const std::vector<std::array<Iv, 6>>& inputs,
                 const ShaderPrecision& pr) {
   const auto& in = inputs[t.provoking];
-  const bool has_normals =
-      d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
-  if (has_normals) return normalize_iv({in[3], in[4], in[5]}, pr);
-  if (t.kind == PrimKind::triangle) {
-    const auto& a = inputs[t.src[0]];
-    const auto& b = inputs[t.src[1]];
-    const auto& c = inputs[t.src[2]];
-    const Iv3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    return normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]},
-                        pr);
-  }
+  if (has_vertex_normals(d)) return normalize_iv({in[3], in[4], in[5]}, pr);
+  if (t.kind == PrimKind::triangle) return face_normal(t, inputs, pr);
   if (!pr.zero_normal_is_zero) return {Iv::entire(), Iv::entire(), Iv::entire()};
   return {Iv(0), Iv(0), Iv(0)};
 }
 
 }  // namespace
 
-// Flat lighting (and Phong with flat interpolation): lit once per primitive at the provoking
-// vertex (lighting.hpp), with the material or the vertex colour.
-void SceneOracle::flat_lighting() {
-  const ShaderPrecision pr = shader_precision(p_);
+// Lighting (lighting.hpp): each lit draw's lights and material, once a draw (lighting_); flat
+// lighting (and Phong with flat interpolation) lit once per primitive at the provoking vertex,
+// with the material or the vertex colour; Phong triangles without vertex normals: their face
+// normal, once a primitive (phong_color lights every sample with it).
+void SceneOracle::lighting_setup() {
+  shader_pr_ = shader_precision(p_);
+  const ShaderPrecision& pr = shader_pr_;
+  lighting_.assign(s_.draws.size(), LightingIv{});
+  for (std::size_t di = 0; di < s_.draws.size(); ++di)
+    if (s_.draws[di].shading) lighting_[di] = make_lighting_iv(s_, *s_.draws[di].shading, pr);
   std::vector<std::array<Iv, 6>> inputs;
-  LightingIv lm;
   int cur_draw = -1;
   for (std::size_t i = 0; i < prims_.size(); ++i) {
     const Prim& t = prims_[i];
@@ -289,14 +299,18 @@ void SceneOracle::flat_lighting() {
     const scene::ShadingModel model = d.shading->model;
     const bool flat = model == scene::ShadingModel::flat ||
                       (model == scene::ShadingModel::phong && d.state.interpolation == scene::Interpolation::flat);
-    if (!flat) continue;
+    const bool face = model != scene::ShadingModel::unlit && model != scene::ShadingModel::gouraud &&
+                      t.kind == PrimKind::triangle && !has_vertex_normals(d);
+    if (!flat && !face) continue;
     if (t.draw != cur_draw) {
       inputs = vertex_inputs(d, p_);
-      lm = make_lighting_iv(s_, *d.shading, pr);
       cur_draw = t.draw;
     }
-    if (t.provoking >= inputs.size()) continue;
     PrimSetup& su = setup_[i];
+    if (face) su.face_normal = face_normal(t, inputs, pr);
+    if (!flat) continue;
+    if (t.provoking >= inputs.size()) continue;
+    const LightingIv& lm = lighting_[std::size_t(t.draw)];
     su.flat_lit = true;
     const auto& in = inputs[t.provoking];
     const Iv3 P{in[0], in[1], in[2]};

@@ -483,6 +483,38 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
 
 }  // namespace
 
+namespace {
+// classify_exact's verdict of an unstable triangle (MUST_NOT where some edge fails every
+// candidate surely negative and some edge surely positive, else MAY), the filtered test deciding
+// each edge it can: its -1 / +1 mean every corner strictly beyond the slack on that side, which
+// is what edge_exact's signs say then (2: negative, none positive; 1: positive, none negative);
+// the exact corner evaluation the edges it leaves undecided, where the others do not already
+// give MUST_NOT.
+SampleVerdict classify_unstable(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                                CoverageStats& st) {
+  bool fail_pos = false, fail_neg = false, exact = false;
+  unsigned undecided = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int f = edge_sure(t, k, double(X), double(Y));
+    fail_pos |= f < 0, fail_neg |= f > 0;
+    if (f == 0) undecided |= 1u << k;
+  }
+  for (int k = 0; k < 3 && !(fail_pos && fail_neg); ++k) {
+    if (!(undecided & (1u << k))) continue;
+    exact = true;
+    int sign;
+    edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p, t.edge_slack[std::size_t(k)],
+               sign);
+    fail_pos |= sign == 2, fail_neg |= sign == 1;
+  }
+  ++(exact ? st.samples_exact : st.samples_fast);
+  SampleVerdict r;
+  r.cover = fail_pos && fail_neg ? Cover::must_not : Cover::may;
+  r.undecided_edges = 7;
+  return r;
+}
+}  // namespace
+
 SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st) {
   SampleVerdict r = classify_unbounded(t, x, y, p, st);
   if (t.cap_may && r.cover == Cover::must) r.cover = Cover::may;
@@ -504,12 +536,12 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, 
   }
   const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
   const std::int64_t X = std::int64_t(x) * S + S / 2, Y = std::int64_t(y) * S + S / 2;
+  if (!t.stable) return classify_unstable(t, X, Y, p, st);
   if (classify_fast(t, X, Y, p, r)) {
     ++st.samples_fast;
     return r;
   }
   ++st.samples_exact;
-  if (!t.stable) return classify_exact(t, X, Y, p);
   // classify_exact's states with the filter deciding the edges it can (its +1 / -1 are the
   // exact "in" / "out": FastPath.AgreesWithExactOn100kSamples) and the exact evaluation the rest.
   int state[3] = {0, 0, 0};

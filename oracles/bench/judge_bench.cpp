@@ -1,5 +1,5 @@
-// Judge time against reference render time, on a typical scene (the docs' perspective scene)
-// and on hard cases (a 256x256 mesh of thin triangles on the quarter-pixel grid: many edges
+// Judge time against reference render time, on typical scenes (the docs' perspective scene, a
+// Phong-lit sphere, a textured quad: goldens/demos) and on hard cases (a 256x256 mesh of thin triangles on the quarter-pixel grid: many edges
 // through pixel centres; a 1080p full-screen pair). Report the ratio of the two timings of the
 // same scene from one run: judge_bench --benchmark_format=console.
 #include <benchmark/benchmark.h>
@@ -19,10 +19,13 @@ namespace {
 
 using namespace rasterproof;
 
-scene::Scene typical() {
-  auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-perspective.json");
+scene::Scene demo(const char* name) {
+  auto r = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + name + ".json");
   return *r.scene;
 }
+scene::Scene typical() { return demo("pipeline-perspective"); }
+scene::Scene lit() { return demo("shading-ambient-diffuse"); }
+scene::Scene textured() { return demo("texture-magnify-linear"); }
 
 scene::Scene hard_mesh() {
   scene::Scene s;
@@ -97,6 +100,8 @@ void register_all() {
       })->Unit(benchmark::kMicrosecond);
   };
   add("typical", typical);
+  add("lit", lit);
+  add("textured", textured);
   add("hard_mesh", hard_mesh);
   add("fullscreen_1080p", fullscreen_1080p);
 }
