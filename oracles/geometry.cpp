@@ -166,14 +166,58 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
 
 EdgeFilter EdgeFilter::of(const Prim& t) {
   EdgeFilter f;
-  f.ok = t.kind == PrimKind::triangle && t.stable && !t.wild;
-  for (int k = 0; k < 3 && f.ok; ++k) {
+  bool valid = t.kind == PrimKind::triangle && !t.wild;
+  for (int k = 0; k < 3 && valid; ++k) {
     const EdgeConsts c = edge_consts(t, k);
     f.ex[k] = c.ex, f.ey[k] = c.ey, f.cx[k] = c.cx, f.cy[k] = c.cy;
     f.h1x[k] = c.h1x, f.h1y[k] = c.h1y, f.h2x[k] = c.h2x, f.h2y[k] = c.h2y, f.b0[k] = c.b0;
-    f.ok = std::isfinite(c.b0);
+    valid = std::isfinite(c.b0);
   }
+  f.ok = valid && t.stable;
+  f.unstable = valid && !t.stable;
   return f;
+}
+
+Cover EdgeFilter::unstable_block(const PixelBox& r, double S) const {
+  if (r.empty() || !unstable) return Cover::may;
+  const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
+  const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
+  bool any_neg = false, any_pos = false;
+  for (int k = 0; k < 3 && !(any_neg && any_pos); ++k) {
+    const EdgeHalf rh[2] = {row_half(*this, k, Y[0]), row_half(*this, k, Y[1])};
+    const EdgeHalf ch[2] = {col_half(*this, k, X[0]), col_half(*this, k, X[1])};
+    bool all_neg = true, all_pos = true;
+    for (int q = 0; q < 4; ++q) {
+      const int e = sure_halves(rh[q >> 1], ch[q & 1], b0[k]);
+      all_neg = all_neg && e < 0, all_pos = all_pos && e > 0;
+    }
+    any_neg |= all_neg, any_pos |= all_pos;
+  }
+  return any_neg && any_pos ? Cover::must_not : Cover::may;
+}
+
+// The filter's -1 / +1 on an edge mean every corner strictly beyond the slack on that side,
+// which is what edge_exact's signs say then (2: negative, none positive; 1: positive, none
+// negative): classify_exact's fail_pos / fail_neg of that edge.
+Cover EdgeFilter::unstable_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                                 bool& exact) const {
+  bool fail_pos = false, fail_neg = false;
+  unsigned undecided = unstable ? 0 : 7;
+  for (int k = 0; k < 3 && unstable; ++k) {
+    const int f = sure(k, double(X), double(Y));
+    fail_pos |= f < 0, fail_neg |= f > 0;
+    if (f == 0) undecided |= 1u << k;
+  }
+  exact = false;
+  for (int k = 0; k < 3 && !(fail_pos && fail_neg); ++k) {
+    if (!(undecided & (1u << k))) continue;
+    exact = true;
+    int sign;
+    edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p, t.edge_slack[std::size_t(k)],
+               sign);
+    fail_pos |= sign == 2, fail_neg |= sign == 1;
+  }
+  return fail_pos && fail_neg ? Cover::must_not : Cover::may;
 }
 
 // edge_sure with the constants of EdgeFilter::of.
@@ -484,33 +528,14 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
 }  // namespace
 
 namespace {
-// classify_exact's verdict of an unstable triangle (MUST_NOT where some edge fails every
-// candidate surely negative and some edge surely positive, else MAY), the filtered test deciding
-// each edge it can: its -1 / +1 mean every corner strictly beyond the slack on that side, which
-// is what edge_exact's signs say then (2: negative, none positive; 1: positive, none negative);
-// the exact corner evaluation the edges it leaves undecided, where the others do not already
-// give MUST_NOT.
+// classify_exact's verdict of an unstable triangle (EdgeFilter::unstable_exact), counted.
 SampleVerdict classify_unstable(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
                                 CoverageStats& st) {
-  bool fail_pos = false, fail_neg = false, exact = false;
-  unsigned undecided = 0;
-  for (int k = 0; k < 3; ++k) {
-    const int f = edge_sure(t, k, double(X), double(Y));
-    fail_pos |= f < 0, fail_neg |= f > 0;
-    if (f == 0) undecided |= 1u << k;
-  }
-  for (int k = 0; k < 3 && !(fail_pos && fail_neg); ++k) {
-    if (!(undecided & (1u << k))) continue;
-    exact = true;
-    int sign;
-    edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p, t.edge_slack[std::size_t(k)],
-               sign);
-    fail_pos |= sign == 2, fail_neg |= sign == 1;
-  }
-  ++(exact ? st.samples_exact : st.samples_fast);
+  bool exact;
   SampleVerdict r;
-  r.cover = fail_pos && fail_neg ? Cover::must_not : Cover::may;
+  r.cover = EdgeFilter::of(t).unstable_exact(t, X, Y, p, exact);
   r.undecided_edges = 7;
+  ++(exact ? st.samples_exact : st.samples_fast);
   return r;
 }
 }  // namespace

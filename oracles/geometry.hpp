@@ -181,6 +181,9 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
 // end points' box half widths; b0 rounded up) and an allowance for the rounding.
 struct EdgeFilter {
   bool ok = false;  // a stable, modelled triangle (else every method says undecided)
+  // An unstable modelled triangle (either orientation may be the snapped one): the constants are
+  // set, and only unstable_block and unstable_exact apply.
+  bool unstable = false;
   double ex[3] = {}, ey[3] = {}, cx[3] = {}, cy[3] = {};
   double h1x[3] = {}, h1y[3] = {}, h2x[3] = {}, h2y[3] = {}, b0[3] = {};
   static EdgeFilter of(const Prim& t);
@@ -211,6 +214,15 @@ struct EdgeFilter {
   // positive: the exact corner evaluation of the others (`exact`: set if there were any).
   static Cover exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, unsigned undecided,
                            bool& exact);
+  // An unstable triangle's rectangle r at once: must_not when one edge is surely negative and
+  // one surely positive at the four corner centres (each candidate's edge function less its
+  // slack is affine, so the corners decide the rectangle), else may.
+  Cover unstable_block(const PixelBox& r, double S) const;
+  // classify_exact's verdict of the unstable triangle t (this filter's own; any triangle where
+  // `unstable` is false, all edges exactly): the filter deciding the edges it can, the exact
+  // corner evaluation the others where those do not already give must_not; `exact`: some edge
+  // needed it.
+  Cover unstable_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact) const;
 };
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p);
