@@ -119,7 +119,7 @@ void SceneOracle::fragments(std::int32_t x, std::int32_t y, const Relax& relax, 
       v.cover = Cover::may;
       capped = true;
     } else {
-      v = classify(t, x, y, p_, coverage_stats);
+      v = classify(t, x, y, p_, coverage_stats, &edges_[std::size_t(i)]);
       // Outside the surely-inside rectangle (viewport bounds the device may round, scissor) a
       // device may drop the sample whatever the edges say: never MUST, and never one of a
       // shared-edge pair (both sides may lose it; seed huge-188: fractional viewport edge).

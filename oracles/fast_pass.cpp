@@ -679,8 +679,8 @@ class SceneOracle::BandVisit {
       const Cover f = ef_.unstable_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_, exact);
       return counted(f, exact);
     }
-    return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats)
-                      : classify(t_, x, y, o_.p_, o_.coverage_stats))
+    return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats, &ef_)
+                      : classify(t_, x, y, o_.p_, o_.coverage_stats, &ef_))
         .cover;
   }
 

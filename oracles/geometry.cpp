@@ -530,24 +530,25 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
 namespace {
 // classify_exact's verdict of an unstable triangle (EdgeFilter::unstable_exact), counted.
 SampleVerdict classify_unstable(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
-                                CoverageStats& st) {
+                                CoverageStats& st, const EdgeFilter* f) {
   bool exact;
   SampleVerdict r;
-  r.cover = EdgeFilter::of(t).unstable_exact(t, X, Y, p, exact);
+  r.cover = (f ? *f : EdgeFilter::of(t)).unstable_exact(t, X, Y, p, exact);
   r.undecided_edges = 7;
   ++(exact ? st.samples_exact : st.samples_fast);
   return r;
 }
 }  // namespace
 
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st) {
-  SampleVerdict r = classify_unbounded(t, x, y, p, st);
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st,
+                       const EdgeFilter* f) {
+  SampleVerdict r = classify_unbounded(t, x, y, p, st, f);
   if (t.cap_may && r.cover == Cover::must) r.cover = Cover::may;
   return r;
 }
 
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                                 CoverageStats& st) {
+                                 CoverageStats& st, const EdgeFilter* f) {
   SampleVerdict r;
   if (!t.bbox.contains(x, y)) return r;
   if (t.wild) {
@@ -561,8 +562,15 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, 
   }
   const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
   const std::int64_t X = std::int64_t(x) * S + S / 2, Y = std::int64_t(y) * S + S / 2;
-  if (!t.stable) return classify_unstable(t, X, Y, p, st);
-  if (classify_fast(t, X, Y, p, r)) {
+  if (!t.stable) return classify_unstable(t, X, Y, p, st, f && f->unstable ? f : nullptr);
+  if (f && !f->ok) f = nullptr;
+  // The filter's sample() decides as classify_fast, with the constants computed once.
+  if (const Cover c = f ? f->sample(double(X), double(Y)) : Cover::may; c != Cover::may) {
+    r.cover = c;
+    ++st.samples_fast;
+    return r;
+  }
+  if (!f && classify_fast(t, X, Y, p, r)) {
     ++st.samples_fast;
     return r;
   }
@@ -571,9 +579,9 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, 
   // exact "in" / "out": FastPath.AgreesWithExactOn100kSamples) and the exact evaluation the rest.
   int state[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    const int f = edge_sure(t, k, double(X), double(Y));
+    const int e = f ? f->sure(k, double(X), double(Y)) : edge_sure(t, k, double(X), double(Y));
     int sign;
-    state[k] = f != 0 ? (f > 0 ? 0 : 1)
+    state[k] = e != 0 ? (e > 0 ? 0 : 1)
                       : edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
                                    t.edge_slack[std::size_t(k)], sign);
     if (state[k] == 1) break;  // must_not whatever the others

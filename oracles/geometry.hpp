@@ -169,10 +169,13 @@ struct SampleVerdict {
 
 // The verdict of the pixel centre (x + 1/2, y + 1/2) for a primitive (not including the draw's
 // rectangle; envelope.cpp and fast_pass.cpp intersect). Fast path first, exact fallback, both counted.
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats);
+// `filter`: t's EdgeFilter::of where the caller keeps it (the same decisions, its constants once).
+struct EdgeFilter;
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats,
+                       const EdgeFilter* filter = nullptr);
 // The verdict before cap_may (the fast pass, cap_cull_only).
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                                 CoverageStats& stats);
+                                 CoverageStats& stats, const EdgeFilter* filter = nullptr);
 // The same decided by the filtered test alone; false when it cannot decide (tests).
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, SampleVerdict& out);
 // classify_fast's filtered edge test with its per-edge constants computed once per triangle
