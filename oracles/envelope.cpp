@@ -174,16 +174,27 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
 // attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
 // the vertices' hull where the orientation is unstable, the polygon's hull for clipped pieces.
 Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const {
-  const Prim& t = prims_[std::size_t(pi)];
+  return interpolate(pi, attr_plane(pi, v0, v1, v2, poly), r, pos);
+}
+
+SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly) const {
   const PrimSetup& su = setup_[std::size_t(pi)];
-  Iv f = v0 + r[1] * (v1 - v0) + r[2] * (v2 - v0);
-  if (!t.stable) f = hull(f, hull(hull(v0, v1), v2));
-  const double g = (v1 - v0).mag() * su.grad[1] + (v2 - v0).mag() * su.grad[2];
-  const double fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
-  const double err = p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * su.wratio + 2 * fmax * su.wgrad) * pos) +
-                     p_.attribute_abs_error + g * su.wratio * t.clip_shift;
+  AttrPlane a;
+  a.v0 = v0, a.d1 = v1 - v0, a.d2 = v2 - v0, a.hull = hull(hull(v0, v1), v2), a.poly = poly;
+  const double g = a.d1.mag() * su.grad[1] + a.d2.mag() * su.grad[2];
+  a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
+  a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
+  a.tail = g * su.wratio * prims_[std::size_t(pi)].clip_shift;
+  return a;
+}
+
+Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>& r, double pos) const {
+  const Prim& t = prims_[std::size_t(pi)];
+  Iv f = a.v0 + r[1] * a.d1 + r[2] * a.d2;
+  if (!t.stable) f = hull(f, a.hull);
+  const double err = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error + a.tail;
   f = widen(f, err);
-  if (t.polygon) f = hull(f, widen(poly, err));
+  if (t.polygon) f = hull(f, widen(a.poly, err));
   return f;
 }
 
@@ -194,12 +205,10 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  const auto interp = [&](Iv v0, Iv v1, Iv v2, Iv poly) { return interpolate(pi, r, pos, v0, v1, v2, poly); };
   // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
+  const std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(pi)];
   std::array<Iv, 10> v;
-  for (std::size_t k = 0; k < kLitSlots; ++k)
-    v[k] = interp(t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
-  for (int k = 0; k < 4; ++k) v[6 + k] = interp(t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k]);
+  for (std::size_t k = 0; k < 10; ++k) v[k] = interpolate(pi, planes[k], r, pos);
   // The reference's interpolated varyings are floats (FragmentBatch::var).
   if (p_.attribute_rounds_to_float)
     for (Iv& e : v)

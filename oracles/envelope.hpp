@@ -219,6 +219,7 @@ class SceneOracle {
   void set_depth_bias();
   void interpolation_setup();
   void lighting_setup();
+  void phong_setup(int prim);
   void set_clear_state();
   void bin_prims();
   // evaluate()'s steps (envelope.cpp): one fragment's inputs to the fragment operations, the
@@ -266,6 +267,17 @@ class SceneOracle {
   // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
   Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const;
+  // One attribute's per-triangle terms of interpolate(): the vertex differences, the vertices'
+  // hull, and the parts of the error budget that do not depend on the pixel.
+  struct AttrPlane {
+    Iv v0, d1, d2, hull, poly;
+    double fmax = 0, G = 0, tail = 0;
+  };
+  AttrPlane attr_plane(int prim, Iv v0, Iv v1, Iv v2, Iv poly) const;
+  Iv interpolate(int prim, const AttrPlane& a, const std::array<Iv, 3>& r, double pos) const;
+  // Phong triangles' ten attributes (kLitSlots world position and normal, then the colour),
+  // once a triangle (lighting_setup); empty where the scene has none.
+  std::vector<std::array<AttrPlane, 10>> phong_planes_;
   std::vector<PrimSetup> setup_;
   // The fast pass's per-triangle constants (fast_band): fast_pass.hpp.
   struct FastSetup;

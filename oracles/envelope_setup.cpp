@@ -299,8 +299,10 @@ void SceneOracle::lighting_setup() {
     const scene::ShadingModel model = d.shading->model;
     const bool flat = model == scene::ShadingModel::flat ||
                       (model == scene::ShadingModel::phong && d.state.interpolation == scene::Interpolation::flat);
-    const bool face = model != scene::ShadingModel::unlit && model != scene::ShadingModel::gouraud &&
-                      t.kind == PrimKind::triangle && !has_vertex_normals(d);
+    const bool phong = model != scene::ShadingModel::unlit && model != scene::ShadingModel::gouraud &&
+                       t.kind == PrimKind::triangle;
+    const bool face = phong && !has_vertex_normals(d);
+    if (phong) phong_setup(int(i));
     if (!flat && !face) continue;
     if (t.draw != cur_draw) {
       inputs = vertex_inputs(d, p_);
@@ -327,6 +329,18 @@ void SceneOracle::lighting_setup() {
     for (int k = 0; k < 3; ++k) su.lit[k] = I[k];
     su.lit[3] = alpha;
   }
+}
+
+// A Phong triangle's attribute planes (phong_planes_): world position and normal (extra's lit
+// slots), then the vertex colour, each with the polygon's hull for clipped pieces.
+void SceneOracle::phong_setup(int i) {
+  if (phong_planes_.empty()) phong_planes_.resize(prims_.size());
+  const Prim& t = prims_[std::size_t(i)];
+  std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(i)];
+  for (std::size_t k = 0; k < kLitSlots; ++k)
+    planes[k] = attr_plane(i, t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
+  for (std::size_t k = 0; k < 4; ++k)
+    planes[6 + k] = attr_plane(i, t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k]);
 }
 
 // The clear state in stored units (the clear converts like a write).
