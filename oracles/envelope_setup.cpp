@@ -263,7 +263,8 @@ Iv3 face_normal(const Prim& t, const std::vector<std::array<Iv, 6>>& inputs, con
   const auto& b = inputs[t.src[1]];
   const auto& c = inputs[t.src[2]];
   const Iv3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  return normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]}, pr);
+  return normalize_iv({e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]},
+                      pr);
 }
 
 // The normal a flat-lit primitive is lit with (lighting.hpp): the provoking vertex's, or the face
@@ -299,8 +300,8 @@ void SceneOracle::lighting_setup() {
     const scene::ShadingModel model = d.shading->model;
     const bool flat = model == scene::ShadingModel::flat ||
                       (model == scene::ShadingModel::phong && d.state.interpolation == scene::Interpolation::flat);
-    const bool phong = model != scene::ShadingModel::unlit && model != scene::ShadingModel::gouraud &&
-                       t.kind == PrimKind::triangle;
+    const bool phong =
+        model != scene::ShadingModel::unlit && model != scene::ShadingModel::gouraud && t.kind == PrimKind::triangle;
     const bool face = phong && !has_vertex_normals(d);
     if (phong) phong_setup(int(i));
     if (!flat && !face) continue;

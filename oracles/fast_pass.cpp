@@ -650,8 +650,8 @@ class SceneOracle::BandVisit {
   }
 
   // The block's verdict (EdgeFilter::block, unstable_block for an unstable triangle: may where
-  // the filter does not apply); `edges`: those it leaves open over b. A fast-class triangle capped only for culling draws where every
-  // candidate covers (each candidate's verdict, before the cap).
+  // the filter does not apply); `edges`: those it leaves open over b. A fast-class triangle capped only for culling
+  // draws where every candidate covers (each candidate's verdict, before the cap).
   Cover block_cover(const PixelBox& b, unsigned& edges) const {
     if (ef_.unstable) return ef_.unstable_block(b, S_);
     const Cover c = ef_.block(b, S_, edges);
@@ -676,7 +676,8 @@ class SceneOracle::BandVisit {
     }
     if (ef_.unstable && t_.bbox.contains(x, y)) {
       bool exact;
-      const Cover f = ef_.unstable_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_, exact);
+      const Cover f =
+          ef_.unstable_exact(t_, std::int64_t(x) * Si_ + Si_ / 2, std::int64_t(y) * Si_ + Si_ / 2, o_.p_, exact);
       return counted(f, exact);
     }
     return (uncapped_ ? classify_unbounded(t_, x, y, o_.p_, o_.coverage_stats, &ef_)

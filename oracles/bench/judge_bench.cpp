@@ -1,7 +1,7 @@
 // Judge time against reference render time, on typical scenes (the docs' perspective scene, a
-// Phong-lit sphere, a textured quad: goldens/demos) and on hard cases (a 256x256 mesh of thin triangles on the quarter-pixel grid: many edges
-// through pixel centres; a 1080p full-screen pair). Report the ratio of the two timings of the
-// same scene from one run: judge_bench --benchmark_format=console.
+// Phong-lit sphere, a textured quad: goldens/demos) and on hard cases (a 256x256 mesh of thin triangles on the
+// quarter-pixel grid: many edges through pixel centres; a 1080p full-screen pair). Report the ratio of the two timings
+// of the same scene from one run: judge_bench --benchmark_format=console.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>

@@ -213,6 +213,64 @@ TEST(FastPath, AgreesWithExactOn100kSamples) {
             << " by the fast pass's filter, " << decided_block << " 3x3 blocks by its block test\n";
 }
 
+// Unstable triangles (slivers whose candidates may face either way, wide boxes, border slack):
+// the filtered verdict (classify, EdgeFilter::unstable_exact) is classify_exact's at every
+// sample, and a rectangle unstable_block calls MUST_NOT is so at each of its centres.
+TEST(FastPath, UnstableTrianglesAgreeWithExact) {
+  std::mt19937_64 rng(777);
+  std::uniform_int_distribution<int> coord(-64 * 256, 64 * 256), width(0, 64), off(-300, 300), slack(0, 3),
+      near(-3000, 3000);
+  int unstable = 0, samples = 0, filtered = 0, blocks = 0;
+  for (const PrecisionProfile& p : {reference_profile(), spec_profile()}) {
+    for (int tri = 0; tri < 4000 && unstable < 3000; ++tri) {
+      std::array<ScreenVertex, 3> v;
+      v[0].xlo = coord(rng), v[0].ylo = coord(rng), v[1].xlo = coord(rng), v[1].ylo = coord(rng);
+      v[2].xlo = (v[0].xlo + v[1].xlo) / 2 + off(rng), v[2].ylo = (v[0].ylo + v[1].ylo) / 2 + off(rng);
+      for (auto& sv : v) sv.xhi = sv.xlo + width(rng), sv.yhi = sv.ylo + width(rng);
+      Prim t = make_triangle(v, 8);
+      if (t.stable) continue;
+      ++unstable;
+      if (tri % 2) {
+        for (auto& sl : t.edge_slack) sl = std::uint16_t(slack(rng));
+      }
+      const EdgeFilter ef = EdgeFilter::of(t);
+      ASSERT_TRUE(ef.unstable && !ef.ok);
+      for (int k = 0; k < 12; ++k) {
+        const std::int32_t px = std::int32_t((v[std::size_t(k % 3)].xlo + near(rng)) >> 8);
+        const std::int32_t py = std::int32_t((v[std::size_t(k % 3)].ylo + near(rng)) >> 8);
+        const std::int64_t X = std::int64_t(px) * 256 + 128, Y = std::int64_t(py) * 256 + 128;
+        const SampleVerdict e = classify_exact(t, X, Y, p);
+        ++samples;
+        bool ex;
+        ASSERT_EQ(int(ef.unstable_exact(t, X, Y, p, ex)), int(e.cover)) << "tri " << tri << " " << X << "," << Y;
+        filtered += !ex;
+        if (t.bbox.contains(px, py)) {
+          CoverageStats st;
+          for (const EdgeFilter* f : {static_cast<const EdgeFilter*>(nullptr), &ef}) {
+            const SampleVerdict u = classify_unbounded(t, px, py, p, st, f);
+            ASSERT_EQ(int(u.cover), int(e.cover)) << "classify, tri " << tri;
+            ASSERT_EQ(int(u.undecided_edges), int(e.undecided_edges)) << "classify, tri " << tri;
+          }
+        }
+        const PixelBox b{px - 2, py - 2, px + 3, py + 3};
+        if (ef.unstable_block(b, 256) == Cover::must_not) {
+          ++blocks;
+          for (std::int32_t yy = b.y0; yy < b.y1; ++yy)
+            for (std::int32_t xx = b.x0; xx < b.x1; ++xx)
+              ASSERT_EQ(int(classify_exact(t, std::int64_t(xx) * 256 + 128, std::int64_t(yy) * 256 + 128, p).cover),
+                        int(Cover::must_not))
+                  << "block, tri " << tri << " pixel " << xx << "," << yy;
+        }
+      }
+    }
+  }
+  EXPECT_GE(unstable, 1000);
+  EXPECT_GT(filtered, samples / 4);
+  EXPECT_GT(blocks, samples / 20);
+  std::cout << "[ unstable ] " << unstable << " triangles, " << filtered << " of " << samples
+            << " samples decided by the filter alone, " << blocks << " 5x5 blocks MUST_NOT\n";
+}
+
 // Long edges whose ends have wide candidate boxes (clipped vertices far outside the viewport,
 // either-way snapping), samples at any subpixel within the old box term's reach of the edge
 // (where the box term decides): the filter agrees with the exact corner evaluation wherever it
