@@ -149,13 +149,13 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
       const auto t10 = fetch(td, l, std::int64_t(i) + 1, std::int64_t(j));
       const auto t01 = fetch(td, l, std::int64_t(i), std::int64_t(j) + 1);
       const auto t11 = fetch(td, l, std::int64_t(i) + 1, std::int64_t(j) + 1);
-      // Bilinear in (a, b): extremes at the corners of the weight box.
-      for (double a : A)
-        for (double b : B) {
+      // Bilinear in (a, b): extremes at the corners of the weight box (a degenerate side once).
+      for (int ia = 0; ia < (alo == ahi ? 1 : 2); ++ia)
+        for (int ib = 0; ib < (blo == bhi ? 1 : 2); ++ib) {
+          const Iv a(A[std::size_t(ia)]), b(B[std::size_t(ib)]);
+          const Iv w00 = (Iv(1) - a) * (Iv(1) - b), w10 = a * (Iv(1) - b), w01 = (Iv(1) - a) * b, w11 = a * b;
           std::array<Iv, 4> c;
-          for (std::size_t k = 0; k < 4; ++k)
-            c[k] = (Iv(1) - Iv(a)) * (Iv(1) - Iv(b)) * t00[k] + Iv(a) * (Iv(1) - Iv(b)) * t10[k] +
-                   (Iv(1) - Iv(a)) * Iv(b) * t01[k] + Iv(a) * Iv(b) * t11[k];
+          for (std::size_t k = 0; k < 4; ++k) c[k] = w00 * t00[k] + w10 * t10[k] + w01 * t01[k] + w11 * t11[k];
           hull4(r, c, any);
         }
     }
