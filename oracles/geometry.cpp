@@ -205,7 +205,8 @@ Cover EdgeFilter::unstable_exact(const Prim& t, std::int64_t X, std::int64_t Y, 
   unsigned undecided = unstable ? 0 : 7;
   for (int k = 0; k < 3 && unstable; ++k) {
     const int f = sure(k, double(X), double(Y));
-    fail_pos |= f<0, fail_neg |= f> 0;
+    if (f < 0) fail_pos = true;
+    if (f > 0) fail_neg = true;
     if (f == 0) undecided |= 1u << k;
   }
   exact = false;
