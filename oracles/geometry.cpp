@@ -166,14 +166,59 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
 
 EdgeFilter EdgeFilter::of(const Prim& t) {
   EdgeFilter f;
-  f.ok = t.kind == PrimKind::triangle && t.stable && !t.wild;
-  for (int k = 0; k < 3 && f.ok; ++k) {
+  bool valid = t.kind == PrimKind::triangle && !t.wild;
+  for (int k = 0; k < 3 && valid; ++k) {
     const EdgeConsts c = edge_consts(t, k);
     f.ex[k] = c.ex, f.ey[k] = c.ey, f.cx[k] = c.cx, f.cy[k] = c.cy;
     f.h1x[k] = c.h1x, f.h1y[k] = c.h1y, f.h2x[k] = c.h2x, f.h2y[k] = c.h2y, f.b0[k] = c.b0;
-    f.ok = std::isfinite(c.b0);
+    valid = std::isfinite(c.b0);
   }
+  f.ok = valid && t.stable;
+  f.unstable = valid && !t.stable;
   return f;
+}
+
+Cover EdgeFilter::unstable_block(const PixelBox& r, double S) const {
+  if (r.empty() || !unstable) return Cover::may;
+  const double X[2] = {double(r.x0) * S + S / 2, double(r.x1 - 1) * S + S / 2};
+  const double Y[2] = {double(r.y0) * S + S / 2, double(r.y1 - 1) * S + S / 2};
+  bool any_neg = false, any_pos = false;
+  for (int k = 0; k < 3 && !(any_neg && any_pos); ++k) {
+    const EdgeHalf rh[2] = {row_half(*this, k, Y[0]), row_half(*this, k, Y[1])};
+    const EdgeHalf ch[2] = {col_half(*this, k, X[0]), col_half(*this, k, X[1])};
+    bool all_neg = true, all_pos = true;
+    for (int q = 0; q < 4; ++q) {
+      const int e = sure_halves(rh[q >> 1], ch[q & 1], b0[k]);
+      all_neg = all_neg && e < 0, all_pos = all_pos && e > 0;
+    }
+    any_neg |= all_neg, any_pos |= all_pos;
+  }
+  return any_neg && any_pos ? Cover::must_not : Cover::may;
+}
+
+// The filter's -1 / +1 on an edge mean every corner strictly beyond the slack on that side,
+// which is what edge_exact's signs say then (2: negative, none positive; 1: positive, none
+// negative): classify_exact's fail_pos / fail_neg of that edge.
+Cover EdgeFilter::unstable_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                                 bool& exact) const {
+  bool fail_pos = false, fail_neg = false;
+  unsigned undecided = unstable ? 0 : 7;
+  for (int k = 0; k < 3 && unstable; ++k) {
+    const int f = sure(k, double(X), double(Y));
+    if (f < 0) fail_pos = true;
+    if (f > 0) fail_neg = true;
+    if (f == 0) undecided |= 1u << k;
+  }
+  exact = false;
+  for (int k = 0; k < 3 && !(fail_pos && fail_neg); ++k) {
+    if (!(undecided & (1u << k))) continue;
+    exact = true;
+    int sign;
+    edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p, t.edge_slack[std::size_t(k)],
+               sign);
+    fail_pos |= sign == 2, fail_neg |= sign == 1;
+  }
+  return fail_pos && fail_neg ? Cover::must_not : Cover::may;
 }
 
 // edge_sure with the constants of EdgeFilter::of.
@@ -483,14 +528,28 @@ Cover classify_line_point(const Prim& t, std::int32_t x, std::int32_t y, const P
 
 }  // namespace
 
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st) {
-  SampleVerdict r = classify_unbounded(t, x, y, p, st);
+namespace {
+// classify_exact's verdict of an unstable triangle (EdgeFilter::unstable_exact), counted.
+SampleVerdict classify_unstable(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p,
+                                CoverageStats& st, const EdgeFilter* f) {
+  bool exact;
+  SampleVerdict r;
+  r.cover = (f ? *f : EdgeFilter::of(t)).unstable_exact(t, X, Y, p, exact);
+  r.undecided_edges = 7;
+  ++(exact ? st.samples_exact : st.samples_fast);
+  return r;
+}
+}  // namespace
+
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& st,
+                       const EdgeFilter* f) {
+  SampleVerdict r = classify_unbounded(t, x, y, p, st, f);
   if (t.cap_may && r.cover == Cover::must) r.cover = Cover::may;
   return r;
 }
 
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                                 CoverageStats& st) {
+                                 CoverageStats& st, const EdgeFilter* f) {
   SampleVerdict r;
   if (!t.bbox.contains(x, y)) return r;
   if (t.wild) {
@@ -504,19 +563,26 @@ SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, 
   }
   const std::int64_t S = std::int64_t(1) << p.subpixel_bits;
   const std::int64_t X = std::int64_t(x) * S + S / 2, Y = std::int64_t(y) * S + S / 2;
-  if (classify_fast(t, X, Y, p, r)) {
+  if (!t.stable) return classify_unstable(t, X, Y, p, st, f && f->unstable ? f : nullptr);
+  if (f && !f->ok) f = nullptr;
+  // The filter's sample() decides as classify_fast, with the constants computed once.
+  if (const Cover c = f ? f->sample(double(X), double(Y)) : Cover::may; c != Cover::may) {
+    r.cover = c;
+    ++st.samples_fast;
+    return r;
+  }
+  if (!f && classify_fast(t, X, Y, p, r)) {
     ++st.samples_fast;
     return r;
   }
   ++st.samples_exact;
-  if (!t.stable) return classify_exact(t, X, Y, p);
   // classify_exact's states with the filter deciding the edges it can (its +1 / -1 are the
   // exact "in" / "out": FastPath.AgreesWithExactOn100kSamples) and the exact evaluation the rest.
   int state[3] = {0, 0, 0};
   for (int k = 0; k < 3; ++k) {
-    const int f = edge_sure(t, k, double(X), double(Y));
+    const int e = f ? f->sure(k, double(X), double(Y)) : edge_sure(t, k, double(X), double(Y));
     int sign;
-    state[k] = f != 0 ? (f > 0 ? 0 : 1)
+    state[k] = e != 0 ? (e > 0 ? 0 : 1)
                       : edge_exact(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y, p,
                                    t.edge_slack[std::size_t(k)], sign);
     if (state[k] == 1) break;  // must_not whatever the others

@@ -169,10 +169,13 @@ struct SampleVerdict {
 
 // The verdict of the pixel centre (x + 1/2, y + 1/2) for a primitive (not including the draw's
 // rectangle; envelope.cpp and fast_pass.cpp intersect). Fast path first, exact fallback, both counted.
-SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats);
+// `filter`: t's EdgeFilter::of where the caller keeps it (the same decisions, its constants once).
+struct EdgeFilter;
+SampleVerdict classify(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p, CoverageStats& stats,
+                       const EdgeFilter* filter = nullptr);
 // The verdict before cap_may (the fast pass, cap_cull_only).
 SampleVerdict classify_unbounded(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p,
-                                 CoverageStats& stats);
+                                 CoverageStats& stats, const EdgeFilter* filter = nullptr);
 // The same decided by the filtered test alone; false when it cannot decide (tests).
 bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, SampleVerdict& out);
 // classify_fast's filtered edge test with its per-edge constants computed once per triangle
@@ -181,6 +184,9 @@ bool classify_fast(const Prim& t, std::int64_t X, std::int64_t Y, const Precisio
 // end points' box half widths; b0 rounded up) and an allowance for the rounding.
 struct EdgeFilter {
   bool ok = false;  // a stable, modelled triangle (else every method says undecided)
+  // An unstable modelled triangle (either orientation may be the snapped one): the constants are
+  // set, and only unstable_block and unstable_exact apply.
+  bool unstable = false;
   double ex[3] = {}, ey[3] = {}, cx[3] = {}, cy[3] = {};
   double h1x[3] = {}, h1y[3] = {}, h2x[3] = {}, h2y[3] = {}, b0[3] = {};
   static EdgeFilter of(const Prim& t);
@@ -211,6 +217,15 @@ struct EdgeFilter {
   // positive: the exact corner evaluation of the others (`exact`: set if there were any).
   static Cover exact_edges(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, unsigned undecided,
                            bool& exact);
+  // An unstable triangle's rectangle r at once: must_not when one edge is surely negative and
+  // one surely positive at the four corner centres (each candidate's edge function less its
+  // slack is affine, so the corners decide the rectangle), else may.
+  Cover unstable_block(const PixelBox& r, double S) const;
+  // classify_exact's verdict of the unstable triangle t (this filter's own; any triangle where
+  // `unstable` is false, all edges exactly): the filter deciding the edges it can, the exact
+  // corner evaluation the others where those do not already give must_not; `exact`: some edge
+  // needed it.
+  Cover unstable_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p, bool& exact) const;
 };
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p);
