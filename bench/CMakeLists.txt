@@ -1,7 +1,7 @@
 # Micro-benchmarks (Google Benchmark). Benchmarks are not tests: nothing here is run by CTest.
 if(TARGET rasterproof_targets)
   add_executable(pipeline_bench pipeline_bench.cpp)
-  target_link_libraries(pipeline_bench PRIVATE rasterproof_pipeline rasterproof_targets benchmark::benchmark
+  target_link_libraries(pipeline_bench PRIVATE rasterproof_pipeline rasterproof_targets rasterproof_bench benchmark::benchmark
                         rasterproof_warnings)
 endif()
 
@@ -24,7 +24,8 @@ if(TARGET rasterproof_gate)
     lib/svg_plot.cpp
     lib/bench_html.cpp
     lib/runner.cpp
-    lib/hard_corpus.cpp
+    lib/goldens.cpp
+    lib/bench_scenes.cpp
     lib/exp_raster_precision.cpp
     lib/exp_shading.cpp
     lib/exp_texturing.cpp

@@ -1,8 +1,8 @@
 // Reference pipeline speed against lavapipe: the same scenes rendered by both in one run.
 //
 // Scenes (argument `scene`):
-//   0 small: 64x64 rgba8 + d24, 8 Gouraud-coloured, depth-tested (less) triangles;
-//   1 fill:  1920x1080 rgba8 + d24, two full-screen triangles, depth less, per-vertex colours;
+//   0 small: bench::small_gouraud (bench/lib/bench_scenes.hpp);
+//   1 fill:  bench::fill_1080p;
 //   2 lit:   the fill scene Phong-lit per fragment (a point light and ambient, Blinn-Phong);
 //   3 blend: the fill scene at alpha 1/2, blended src_alpha / one_minus_src_alpha.
 // BM_Reference/scene/threads: pipeline::render_into a reused framebuffer (cleared each frame);
@@ -22,6 +22,7 @@
 #include <memory>
 #include <string>
 
+#include "bench/lib/bench_scenes.hpp"
 #include "pipeline/render.hpp"
 #include "targets/vulkan_target.hpp"
 
@@ -32,41 +33,8 @@ using namespace rasterproof;
 enum SceneId { kSmall = 0, kFill = 1, kLit = 2, kBlend = 3, kScenes = 4 };
 const char* const kSceneNames[] = {"small 64x64", "fill 1080p", "lit 1080p", "blend 1080p"};
 
-scene::Scene small_scene() {
-  scene::Scene s;
-  s.framebuffer.width = 64;
-  s.framebuffer.height = 64;
-  s.framebuffer.depth = scene::DepthFormat::d24;
-  scene::Draw d;
-  d.state.depth = scene::DepthState{};
-  // 8 overlapping triangles around the centre, each about 1/4 of the framebuffer.
-  for (int i = 0; i < 8; ++i) {
-    const float a = float(i) * 0.785398f;
-    const float cx = 0.3f * std::cos(a), cy = 0.3f * std::sin(a), z = 0.1f + 0.1f * float(i);
-    d.vertices.position.push_back({cx - 0.5f, cy - 0.4f, z, 1});
-    d.vertices.position.push_back({cx + 0.5f, cy - 0.3f, z + 0.05f, 1});
-    d.vertices.position.push_back({cx, cy + 0.6f, z - 0.05f, 1});
-    d.vertices.color.push_back({1, 0, 0, 1});
-    d.vertices.color.push_back({0, 1, 0, 1});
-    d.vertices.color.push_back({0, 0, 1, 1});
-  }
-  s.draws.push_back(d);
-  return s;
-}
-
-scene::Scene fill_scene() {
-  scene::Scene s;
-  s.framebuffer.width = 1920;
-  s.framebuffer.height = 1080;
-  s.framebuffer.depth = scene::DepthFormat::d24;
-  scene::Draw d;
-  d.state.depth = scene::DepthState{};
-  d.vertices.position = {{-1, -1, 0.5f, 1}, {1, -1, 0.4f, 1}, {1, 1, 0.3f, 1},
-                         {-1, -1, 0.5f, 1}, {1, 1, 0.3f, 1},  {-1, 1, 0.4f, 1}};
-  d.vertices.color = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 0, 0, 1}, {0, 0, 1, 1}, {1, 1, 0, 1}};
-  s.draws.push_back(d);
-  return s;
-}
+scene::Scene small_scene() { return bench::small_gouraud(); }
+scene::Scene fill_scene() { return bench::fill_1080p(); }
 
 scene::Scene lit_scene() {
   scene::Scene s = fill_scene();

@@ -53,6 +53,23 @@ void markdown_table(std::ostringstream& o, const Table& t) {
 
 }  // namespace
 
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
+  }
+  return o;
+}
+
 std::string format_number(double v, int digits) {
   if (!std::isfinite(v)) return v != v ? "NaN" : (v > 0 ? "inf" : "-inf");
   if (v == std::floor(v) && std::abs(v) < 1e9) {

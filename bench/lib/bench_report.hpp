@@ -69,5 +69,7 @@ nlohmann::json to_json(const Run& r);
 std::string to_markdown(const Run& r);
 // A number in Markdown: `digits` significant digits, no exponent between 1e-3 and 1e6.
 std::string format_number(double v, int digits = 3);
+// Text for XML and HTML: < > & " escaped.
+std::string xml_escape(const std::string& s);
 
 }  // namespace rasterproof::bench

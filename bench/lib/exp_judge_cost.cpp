@@ -10,7 +10,7 @@
 #include <map>
 
 #include "bench/lib/experiments.hpp"
-#include "bench/lib/hard_corpus.hpp"
+#include "bench/lib/goldens.hpp"
 #include "gate/suite.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
@@ -73,11 +73,7 @@ Section judge_cost(const Options& o) {
   s.title = "The judge's cost against the reference render";
   s.command = o.command(s.id);
   gate::Suite suite;
-  std::vector<std::string> errors;
-  if (!gate::load_suite(o.goldens, suite, errors)) {
-    s.skipped = "the goldens at " + o.goldens + " do not load: " + (errors.empty() ? "" : errors.front());
-    return s;
-  }
+  if (!load_goldens(o.goldens, suite, s.skipped)) return s;
   const Budget b = o.quick ? Budget{0.02, 1} : Budget{0.15, 3};
   const oracles::PrecisionProfile ref = oracles::reference_profile(), spec = oracles::spec_profile();
   std::map<std::string, std::vector<Timing>> groups;

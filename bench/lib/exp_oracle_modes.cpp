@@ -19,7 +19,7 @@
 #include <random>
 
 #include "bench/lib/experiments.hpp"
-#include "bench/lib/hard_corpus.hpp"
+#include "bench/lib/goldens.hpp"
 #include "fuzz/generators/scene_gen.hpp"
 #include "gate/suite.hpp"
 #include "oracles/geometry.hpp"

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "bench/lib/bench_scenes.hpp"
 #include "bench/lib/experiments.hpp"
 #include "pipeline/render.hpp"
 #include "pipeline/shade.hpp"
@@ -20,49 +21,9 @@ namespace rasterproof::bench {
 
 namespace {
 
-constexpr float kFovyDeg = 40;
-
-scene::Scene lit_sphere(scene::ShadingModel model, int stacks, std::uint32_t size) {
-  scene::Scene s;
-  s.framebuffer.width = s.framebuffer.height = size;
-  s.framebuffer.depth = scene::DepthFormat::d24;
-  scene::Perspective p;
-  p.fovy_deg = kFovyDeg, p.near = 0.5f, p.far = 10;
-  s.camera = scene::Camera{scene::LookAt{}, p};  // eye (0, 0, 3) looking at the origin
-  scene::Light amb, dir;
-  amb.type = scene::LightType::ambient, amb.color = {0.1f, 0.1f, 0.1f};
-  dir.type = scene::LightType::directional, dir.color = {0.9f, 0.9f, 0.9f}, dir.direction = {-0.5f, -0.6f, -0.6f};
-  s.lights = {amb, dir};
-  scene::Material m;
-  m.diffuse = {0.8f, 0.4f, 0.2f}, m.specular = {0.5f, 0.5f, 0.5f}, m.shininess = 32;
-  s.materials["m"] = m;
-  scene::Draw d;
-  d.space = scene::Space::object;
-  const int slices = 2 * stacks;
-  for (int i = 0; i <= stacks; ++i)
-    for (int j = 0; j <= slices; ++j) {
-      const double th = std::numbers::pi * i / stacks, ph = 2 * std::numbers::pi * j / slices;
-      const float x = float(std::sin(th) * std::cos(ph)), y = float(std::cos(th)),
-                  z = float(std::sin(th) * std::sin(ph));
-      d.vertices.position.push_back({x, y, z, 1});
-      d.vertices.normal.push_back({x, y, z});
-    }
-  std::vector<std::uint32_t> idx;
-  for (int i = 0; i < stacks; ++i)
-    for (int j = 0; j < slices; ++j) {
-      const auto a = std::uint32_t(i * (slices + 1) + j), b = a + 1, c = a + std::uint32_t(slices + 1), e = c + 1;
-      idx.insert(idx.end(), {a, c, b, b, c, e});
-    }
-  d.indices = idx;
-  d.state.depth = scene::DepthState{};
-  d.shading = scene::Shading{model, scene::Reflection::phong, "m", scene::NormalSource::given};
-  s.draws.push_back(d);
-  return s;
-}
-
 // The ray through pixel centre (x, y) against the unit sphere: the nearer hit, if any.
 bool sphere_hit(double x, double y, std::uint32_t size, pipeline::Vec3d& P) {
-  const double t = std::tan(kFovyDeg * std::numbers::pi / 360);
+  const double t = std::tan(kSphereFovyDeg * std::numbers::pi / 360);
   const double xd = 2 * x / size - 1, yd = 2 * y / size - 1;
   const pipeline::Vec3d o{0, 0, 3}, d{xd * t, -yd * t, -1};  // Vulkan clip space: y down
   const double a = pipeline::dot(d, d), b = 2 * pipeline::dot(o, d), c = pipeline::dot(o, o) - 1;
@@ -140,7 +101,7 @@ Section shading_error(const Options& o) {
   for (const auto& [model, name] : models) {
     Series sr{name, {}, true};
     for (int st : stacks) {
-      const scene::Scene sc = lit_sphere(model, st, size);
+      const scene::Scene sc = lit_sphere(model, st, size, size);
       const double ms = median_ms([&] { (void)pipeline::render(sc); }, o.budget());
       const Error e = shading_error(sc, pipeline::render(sc));
       t.rows.push_back({name, st, 4 * st * st, ms, e.max, e.mean, e.p99, std::uint64_t(e.pixels)});

@@ -13,6 +13,7 @@
 #include <map>
 
 #include "bench/lib/experiments.hpp"
+#include "bench/lib/goldens.hpp"
 #include "gate/suite.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
@@ -26,11 +27,7 @@ Section specialisation(const Options& o) {
   s.title = "Model only what a scene needs: the specialised judge against the general one";
   s.command = o.command(s.id);
   gate::Suite suite;
-  std::vector<std::string> errors;
-  if (!gate::load_suite(o.goldens, suite, errors)) {
-    s.skipped = "the goldens at " + o.goldens + " do not load: " + (errors.empty() ? "" : errors.front());
-    return s;
-  }
+  if (!load_goldens(o.goldens, suite, s.skipped)) return s;
   const Budget b = o.quick ? Budget{0.02, 1} : Budget{0.15, 3};
   const oracles::PrecisionProfile p = oracles::spec_profile();
   struct Sum {

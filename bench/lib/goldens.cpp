@@ -1,9 +1,16 @@
-#include "bench/lib/hard_corpus.hpp"
+#include "bench/lib/goldens.hpp"
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace rasterproof::bench {
+
+bool load_goldens(const std::string& goldens, gate::Suite& suite, std::string& why) {
+  std::vector<std::string> errors;
+  if (gate::load_suite(goldens, suite, errors)) return true;
+  why = "the goldens at " + goldens + " do not load: " + (errors.empty() ? std::string("no scenes") : errors.front());
+  return false;
+}
 
 std::map<std::string, std::string> hard_families(const std::string& goldens) {
   std::map<std::string, std::string> out;
