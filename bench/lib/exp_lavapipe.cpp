@@ -33,20 +33,28 @@ std::unique_ptr<targets::Target> vulkan(int threads, std::string& error) {
   return t;
 }
 
-// The reference pipeline on `threads` threads (0: its default, pipeline/render.hpp).
+// The reference pipeline on `threads` threads (0: its default, pipeline/render.hpp), into one
+// reused framebuffer (cleared by each render), as bench/pipeline_bench does: the figure is the
+// rendering, not the allocator's fresh pages.
 double reference_ms(const Workload& w, int threads, const Budget& b) {
   pipeline::RenderOptions opt;
   opt.threads = threads;
+  image::Framebuffer fb;
   return median_ms(
       [&] {
-        for (const auto& sc : w.scenes) (void)pipeline::render(sc, opt);
+        for (const auto& sc : w.scenes) pipeline::render_into(sc, opt, fb);
       },
       b);
 }
 
+// The Vulkan target: one scene with render(), many with render_many() (one submission).
 double batch_ms(targets::Target& t, const Workload& w, const Budget& b, bool& ok) {
   return median_ms(
       [&] {
+        if (w.scenes.size() == 1) {
+          ok = ok && t.render(w.scenes[0]).ok();
+          return;
+        }
         for (const auto& r : t.render_many(w.scenes)) ok = ok && r.ok();
       },
       b);

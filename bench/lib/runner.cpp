@@ -1,5 +1,6 @@
 #include "bench/lib/runner.hpp"
 
+#include <malloc.h>
 #include <sys/utsname.h>
 
 #include <algorithm>
@@ -42,6 +43,11 @@ void write_file(const std::filesystem::path& p, const std::string& text) {
 }  // namespace
 
 Run run_bench(const Options& o, const std::vector<std::string>& only, std::ostream& log) {
+  // Keep every allocation in the heap, as judge_bench does (docs/decisions.md, "Benchmarks keep
+  // allocations in the heap"): a 1080p framebuffer served from fresh pages each render would
+  // time the allocator's state (measured: lavapipe's 1080p render 50 ms instead of 7 ms).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   for (const auto& id : only) {
     bool known = false;
     for (const auto& e : experiments()) known = known || e.id == id;

@@ -15,7 +15,8 @@
 
 namespace rasterproof::bench {
 
-// Unknown ids in `only` are refused (std::invalid_argument naming the known ones); empty: all.
+// The process keeps its allocations in the heap from then on (mallopt), as the project's
+// benchmarks do. Unknown ids in `only` are refused (std::invalid_argument naming the known ones); empty: all.
 Run run_bench(const Options& o, const std::vector<std::string>& only, std::ostream& log);
 // Writes bench.json, bench.md, index.html and the plots into `dir` (created); std::runtime_error on failure.
 void write_run(const Run& r, const std::string& dir);
