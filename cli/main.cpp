@@ -1,4 +1,6 @@
 // The `rasterproof` command: one subcommand a use (validate, render, faults, ...).
+#include <malloc.h>
+
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -46,6 +48,10 @@ bool apply_limits(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Framebuffers of large scenes stay in the heap between scenes instead of coming back as fresh
+  // pages each time (docs/decisions.md, "The CLI keeps its allocations in the heap").
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{
       "rasterproof: judges a rasterizer's output pixel by pixel against exact, "
       "spec-derived oracles"};
