@@ -336,15 +336,18 @@ SampleVerdict stable_verdict(const int (&state)[3]) {
 }
 }  // namespace
 
-SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p) {
+namespace {
+// A triangle's verdict from `edge(k, sign)`, edge k's state (edge_exact's: 0 in, 1 out, 2
+// undecided) and the signs its corners took.
+template <class EdgeState>
+SampleVerdict corner_verdict(const Prim& t, EdgeState&& edge) {
   SampleVerdict r;
   if (t.wild) {
     r.cover = Cover::may;
     return r;
   }
   int state[3], signs[3];
-  for (int k = 0; k < 3; ++k)
-    state[k] = edge_exact(t.v[(k + 1) % 3], t.v[(k + 2) % 3], X, Y, p, t.edge_slack[std::size_t(k)], signs[k]);
+  for (int k = 0; k < 3; ++k) state[k] = edge(k, signs[k]);
   if (!t.stable) {
     // Either orientation may be the snapped one: MUST_NOT only when both fail surely.
     bool fail_pos = false, fail_neg = false;
@@ -357,6 +360,20 @@ SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, cons
     return r;
   }
   return stable_verdict(state);
+}
+}  // namespace
+
+SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p) {
+  return corner_verdict(t, [&](int k, int& sign) {
+    return edge_exact(t.v[(k + 1) % 3], t.v[(k + 2) % 3], X, Y, p, t.edge_slack[std::size_t(k)], sign);
+  });
+}
+
+SampleVerdict classify_binary64(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p) {
+  return corner_verdict(t, [&](int k, int& sign) {
+    return edge_exact_t<double>(t.v[(k + 1) % 3], t.v[(k + 2) % 3], double(X), double(Y), p,
+                                t.edge_slack[std::size_t(k)], sign);
+  });
 }
 
 namespace {

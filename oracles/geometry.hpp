@@ -229,6 +229,10 @@ struct EdgeFilter {
 };
 // The same decided by the exact corner evaluation alone (tests).
 SampleVerdict classify_exact(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p);
+// The same corner evaluation in binary64, with no error bound and no exact fallback: a plain
+// floating-point oracle, wrong where an edge function's products need more than 53 bits
+// (`rasterproof bench`'s oracle_modes counts how often; never used to judge).
+SampleVerdict classify_binary64(const Prim& t, std::int64_t X, std::int64_t Y, const PrecisionProfile& p);
 
 // Screen-space barycentric weights of the sample for a triangle, as intervals over every
 // admissible vertex position (profile.positions), E_k / D.

@@ -11,10 +11,8 @@
 
 #include "bench/lib/experiments.hpp"
 #include "bench/lib/goldens.hpp"
-#include "gate/suite.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
-#include "scene/json.hpp"
 
 namespace rasterproof::bench {
 
@@ -59,12 +57,6 @@ Table hard_table(const std::vector<Timing>& ts, const std::map<std::string, std:
   return t;
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 Section judge_cost(const Options& o) {
@@ -72,31 +64,25 @@ Section judge_cost(const Options& o) {
   s.id = "judge_cost";
   s.title = "The judge's cost against the reference render";
   s.command = o.command(s.id);
-  gate::Suite suite;
-  if (!load_goldens(o.goldens, suite, s.skipped)) return s;
-  const Budget b = o.quick ? Budget{0.02, 1} : Budget{0.15, 3};
+  std::vector<GoldenScene> goldens;
+  if (!golden_scenes(o.goldens, goldens, s.skipped)) return s;
+  const Budget b = o.scene_budget();
   const oracles::PrecisionProfile ref = oracles::reference_profile(), spec = oracles::spec_profile();
   std::map<std::string, std::vector<Timing>> groups;
-  std::size_t skipped = 0;
-  for (const auto& c : suite.cases) {
-    auto loaded = scene::load_scene_file(c.path);
-    if (!loaded.ok() || loaded.scene->framebuffer.samples != 1) {
-      ++skipped;
-      continue;
-    }
-    const scene::Scene& sc = *loaded.scene;
+  for (const auto& g : goldens) {
+    const scene::Scene& sc = g.scene;
     Timing t;
-    t.name = c.name;
+    t.name = g.name;
     image::Framebuffer fb;
     t.render_ms = median_ms([&] { fb = pipeline::render(sc); }, b);
     t.judge_ref_ms = median_ms([&] { (void)oracles::judge(sc, fb, &fb, ref); }, b);
     oracles::Verdict v;
     t.judge_spec_ms = median_ms([&] { v = oracles::judge(sc, fb, &fb, spec); }, b);
     t.samples = v.coverage.samples_fast + v.coverage.samples_exact, t.exact = v.coverage.samples_exact;
-    groups[group_of(c.name)].push_back(t);
+    groups[group_of(g.name)].push_back(t);
   }
   s.about =
-      "Every golden scene (" + std::to_string(suite.cases.size() - skipped) +
+      "Every golden scene (" + std::to_string(goldens.size()) +
       " of them; multisampled ones left out): the reference render's time and the judge's time on that render "
       "under the reference and the spec profile, the median of repeated runs each. Ratios are judge / render of "
       "the same scene in this run. Goals: at most 2x on typical scenes (demos, features), at most 20x on the "
@@ -123,9 +109,9 @@ Section judge_cost(const Options& o) {
           rm.push_back(x.render_ms);
       if (x.judge_spec_ms / x.render_ms > worst->judge_spec_ms / worst->render_ms) worst = &x;
     }
-    t.rows.push_back({g, std::uint64_t(ts.size()), median_of(rm), median_of(rr),
-                      *std::max_element(rr.begin(), rr.end()), median_of(rs), *std::max_element(rs.begin(), rs.end()),
-                      worst->name, samples ? double(exact) / double(samples) : 0.0});
+    t.rows.push_back({g, std::uint64_t(ts.size()), median(rm), median(rr), *std::max_element(rr.begin(), rr.end()),
+                      median(rs), *std::max_element(rs.begin(), rs.end()), worst->name,
+                      samples ? double(exact) / double(samples) : 0.0});
     Series sr{g, {}, false};
     for (const auto& x : ts) sr.points.push_back({x.render_ms, x.judge_spec_ms, ""});
     p.series.push_back(sr);

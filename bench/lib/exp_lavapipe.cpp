@@ -11,9 +11,8 @@
 
 #include "bench/lib/bench_scenes.hpp"
 #include "bench/lib/experiments.hpp"
-#include "gate/suite.hpp"
+#include "bench/lib/goldens.hpp"
 #include "pipeline/render.hpp"
-#include "scene/json.hpp"
 #include "targets/target.hpp"
 
 namespace rasterproof::bench {
@@ -70,12 +69,11 @@ Section reference_vs_lavapipe(const Options& o) {
   std::vector<Workload> work = {{"64x64, 8 Gouraud triangles", {small_gouraud()}},
                                 {"1920x1080 Gouraud fill", {fill_1080p()}},
                                 {"1920x1080 Phong sphere", {lit_sphere(scene::ShadingModel::phong, 24, 1920, 1080)}}};
-  gate::Suite demos;
-  std::vector<std::string> errors;
-  if (gate::load_suite(o.goldens + "/demos", demos, errors)) {
+  std::vector<GoldenScene> demos;
+  std::string why;
+  if (golden_scenes(o.goldens + "/demos", demos, why)) {
     Workload w{"the demo goldens (one batch)", {}};
-    for (const auto& c : demos.cases)
-      if (auto r = scene::load_scene_file(c.path); r.ok()) w.scenes.push_back(*r.scene);
+    for (auto& g : demos) w.scenes.push_back(std::move(g.scene));
     work.push_back(std::move(w));
   }
   std::string error;

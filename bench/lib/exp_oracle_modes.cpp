@@ -6,8 +6,8 @@
 // - exact: every candidate corner's edge function in integers (classify_exact), the truth;
 // - filtered: the oracle's interval filter, the exact corners only where it cannot decide
 //   (EdgeFilter::sample_exact) -- what the judge runs;
-// - double-only: the same corner evaluation in binary64 with no error bound and no fallback,
-//   a plain floating-point oracle.
+// - double-only: the same corner evaluation in binary64 with no error bound and no fallback
+//   (classify_binary64), a plain floating-point oracle.
 // A double-only verdict stricter than the exact one (must or must not where the exact says may,
 // or the opposite certainty) would raise a false alarm on a conformant device; a looser one
 // (may where the exact is certain) misses a defect. The filtered verdict must equal the exact
@@ -21,53 +21,14 @@
 #include "bench/lib/experiments.hpp"
 #include "bench/lib/goldens.hpp"
 #include "fuzz/generators/scene_gen.hpp"
-#include "gate/suite.hpp"
 #include "oracles/geometry.hpp"
 #include "oracles/profile.hpp"
-#include "scene/json.hpp"
 
 namespace rasterproof::bench {
 
 namespace {
 
 using oracles::Cover;
-
-// Edge state of edge a -> b at (X, Y) over every candidate corner, in binary64: 0 in, 1 out,
-// 2 undecided (the integer evaluation's rule, oracles/geometry.cpp, with doubles).
-int edge_double(const oracles::ScreenVertex& a, const oracles::ScreenVertex& b, double X, double Y, int slack,
-                bool top_left) {
-  bool in = false, out = false, tie = false;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k)
-        for (int l = 0; l < 2; ++l) {
-          const double ax = double(i ? a.xhi : a.xlo), ay = double(j ? a.yhi : a.ylo);
-          const double bx = double(k ? b.xhi : b.xlo), by = double(l ? b.yhi : b.ylo);
-          const double dx = bx - ax, dy = by - ay, e = dx * (Y - ay) - dy * (X - ax);
-          const double m = slack * (std::abs(dx) + std::abs(dy));
-          if (e > m)
-            in = true;
-          else if (e < -m)
-            out = true;
-          else if (slack || !top_left)
-            tie = true;
-          else
-            (dy < 0 || (dy == 0 && dx > 0) ? in : out) = true;
-        }
-  if (tie || (in && out)) return 2;
-  return in ? 0 : 1;
-}
-
-Cover classify_double(const oracles::Prim& t, double X, double Y, bool top_left) {
-  bool all_in = true;
-  for (int k = 0; k < 3; ++k) {
-    const int st = edge_double(t.v[std::size_t((k + 1) % 3)], t.v[std::size_t((k + 2) % 3)], X, Y,
-                               t.edge_slack[std::size_t(k)], top_left);
-    if (st == 1) return Cover::must_not;
-    if (st == 2) all_in = false;
-  }
-  return all_in ? Cover::must : Cover::may;
-}
 
 struct Sample {
   std::uint32_t prim;
@@ -141,16 +102,15 @@ Outcome measure(const Group& g, const oracles::PrecisionProfile& p, const Budget
                         }
                       },
                       b);
-  o.double_ns =
-      1e6 / n *
-      median_ms(
-          [&] {
-            for (std::size_t i = 0; i < g.samples.size(); ++i) {
-              const Sample& q = g.samples[i];
-              dbl[i] = classify_double(g.prims[q.prim], double(q.X), double(q.Y), p.ties == oracles::TieRule::top_left);
-            }
-          },
-          b);
+  o.double_ns = 1e6 / n *
+                median_ms(
+                    [&] {
+                      for (std::size_t i = 0; i < g.samples.size(); ++i) {
+                        const Sample& q = g.samples[i];
+                        dbl[i] = oracles::classify_binary64(g.prims[q.prim], q.X, q.Y, p).cover;
+                      }
+                    },
+                    b);
   o.fallback_share = double(fallbacks) / n;
   for (std::size_t i = 0; i < g.samples.size(); ++i) {
     o.filtered_wrong += filtered[i] != exact[i];
@@ -215,15 +175,13 @@ void add_near_edges(Group& g, int count) {
 Section oracle_modes(const Options& o) {
   const oracles::PrecisionProfile p = oracles::spec_profile();
   std::map<std::string, Group> groups;
-  gate::Suite hard;
-  std::vector<std::string> errors;
+  std::vector<GoldenScene> hard;
+  std::string why;  // no hard corpus: the other groups only
   const auto families = hard_families(o.goldens);
-  if (gate::load_suite(o.goldens + "/hard", hard, errors))
-    for (const auto& c : hard.cases) {
-      auto r = scene::load_scene_file(c.path);
-      const auto f = families.find(c.path.stem().string());
-      const std::string g = "hard: " + (f == families.end() ? std::string("other") : f->second);
-      if (r.ok() && r.scene->framebuffer.samples == 1) add_scene(groups[g], *r.scene, p);
+  if (golden_scenes(o.goldens + "/hard", hard, why))
+    for (const auto& h : hard) {
+      const auto f = families.find(h.stem);
+      add_scene(groups["hard: " + (f == families.end() ? std::string("other") : f->second)], h.scene, p);
     }
   add_near_edges(groups["constructed: edges 1 unit from a sample"], o.quick ? 300 : 3000);
   const int per = o.quick ? 15 : 120;

@@ -14,10 +14,8 @@
 
 #include "bench/lib/experiments.hpp"
 #include "bench/lib/goldens.hpp"
-#include "gate/suite.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
-#include "scene/json.hpp"
 
 namespace rasterproof::bench {
 
@@ -26,9 +24,9 @@ Section specialisation(const Options& o) {
   s.id = "specialisation";
   s.title = "Model only what a scene needs: the specialised judge against the general one";
   s.command = o.command(s.id);
-  gate::Suite suite;
-  if (!load_goldens(o.goldens, suite, s.skipped)) return s;
-  const Budget b = o.quick ? Budget{0.02, 1} : Budget{0.15, 3};
+  std::vector<GoldenScene> goldens;
+  if (!golden_scenes(o.goldens, goldens, s.skipped)) return s;
+  const Budget b = o.scene_budget();
   const oracles::PrecisionProfile p = oracles::spec_profile();
   struct Sum {
     std::size_t scenes = 0, differ = 0;
@@ -44,11 +42,9 @@ Section specialisation(const Options& o) {
   pl.log_x = pl.log_y = true;
   std::map<std::string, Series> series;
   double lo = 1e300, hi = 0;
-  for (const auto& c : suite.cases) {
-    if (c.name.rfind("demos/", 0) != 0 && c.name.rfind("features/", 0) != 0) continue;
-    auto loaded = scene::load_scene_file(c.path);
-    if (!loaded.ok() || loaded.scene->framebuffer.samples != 1) continue;
-    const scene::Scene& sc = *loaded.scene;
+  for (const auto& g : goldens) {
+    if (g.name.rfind("demos/", 0) != 0 && g.name.rfind("features/", 0) != 0) continue;
+    const scene::Scene& sc = g.scene;
     const image::Framebuffer fb = pipeline::render(sc);
     oracles::Verdict vs, vg;
     const double ms_s = median_ms([&] { vs = oracles::judge(sc, fb, &fb, p, oracles::EnvelopeWidths::recorded); }, b);
@@ -81,9 +77,8 @@ Section specialisation(const Options& o) {
                "general / specialised, median scene",
                "verdicts that differ"};
   for (auto& [f, sum] : fam) {
-    std::sort(sum.ratios.begin(), sum.ratios.end());
     t.rows.push_back({f, std::uint64_t(sum.scenes), sum.render, sum.specialised, sum.general,
-                      sum.general / sum.specialised, sum.ratios[sum.ratios.size() / 2], std::uint64_t(sum.differ)});
+                      sum.general / sum.specialised, median(sum.ratios), std::uint64_t(sum.differ)});
     if (sum.differ)
       s.findings.push_back(f + ": the specialised and the general judge differ on " + std::to_string(sum.differ) +
                            " scenes (a defect of the specialisation)");

@@ -18,6 +18,8 @@ struct Options {
   std::string program;              // how the command was invoked, for the reproduce lines
   std::function<bool()> stopped;    // asked between sections: true stops the run (SIGINT, SIGTERM)
   Budget budget() const { return quick ? Budget{0.08, 3} : Budget{0.4, 5}; }
+  // Per scene of a suite (many measurements in one section).
+  Budget scene_budget() const { return quick ? Budget{0.02, 1} : Budget{0.15, 3}; }
   // The reproduce line of one section.
   std::string command(const std::string& id) const {
     return program + " bench" + (quick ? " --quick" : "") + " --only " + id + " --out DIR";

@@ -1,15 +1,26 @@
 #include "bench/lib/goldens.hpp"
 
+#include "gate/suite.hpp"
+#include "scene/json.hpp"
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace rasterproof::bench {
 
-bool load_goldens(const std::string& goldens, gate::Suite& suite, std::string& why) {
+bool golden_scenes(const std::string& dir, std::vector<GoldenScene>& out, std::string& why) {
+  gate::Suite suite;
   std::vector<std::string> errors;
-  if (gate::load_suite(goldens, suite, errors)) return true;
-  why = "the goldens at " + goldens + " do not load: " + (errors.empty() ? std::string("no scenes") : errors.front());
-  return false;
+  if (!gate::load_suite(dir, suite, errors)) {
+    why = "the goldens at " + dir + " do not load: " + (errors.empty() ? std::string("no scenes") : errors.front());
+    return false;
+  }
+  for (const auto& c : suite.cases) {
+    scene::LoadResult r = scene::load_scene_file(c.path);
+    if (r.ok() && r.scene->framebuffer.samples == 1)
+      out.push_back({c.name, c.path.stem().string(), std::move(*r.scene)});
+  }
+  return true;
 }
 
 std::map<std::string, std::string> hard_families(const std::string& goldens) {

@@ -17,6 +17,13 @@ struct Budget {
   int min_runs = 3;
 };
 
+// The median of `v` (the upper one of an even count); 0 when empty.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 template <class F>
 double median_ms(F&& work, const Budget& b) {
   using clock = std::chrono::steady_clock;
@@ -29,8 +36,7 @@ double median_ms(F&& work, const Budget& b) {
     ms.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
     if (ms.size() >= 10000) break;
   }
-  std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
-  return ms[ms.size() / 2];
+  return median(std::move(ms));
 }
 
 }  // namespace rasterproof::bench
