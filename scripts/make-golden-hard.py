@@ -19,6 +19,8 @@ import os
 import struct
 from fractions import Fraction as F
 
+import golden_json
+
 OUT = os.path.join(os.path.dirname(__file__), "..", "goldens", "hard")
 
 ABOUT = ("Hard cases of numerical stability, one scene a case in named families (each entry's "
@@ -32,32 +34,7 @@ SUBPX = 256  # the reference profile's subpixel grid (8 bits)
 
 # ---------------------------------------------------------------- output
 
-def fmt(v, indent=0):
-    """JSON with arrays of scalars (and arrays of such arrays, when short) on one line."""
-    pad = " " * indent
-    if isinstance(v, dict):
-        if not v:
-            return "{}"
-        items = [pad + " " + json.dumps(k) + ": " + fmt(x, indent + 1) for k, x in v.items()]
-        return "{\n" + ",\n".join(items) + "\n" + pad + "}"
-    if isinstance(v, list):
-        if all(not isinstance(x, (list, dict)) for x in v):
-            return "[" + ", ".join(fmt(x) for x in v) + "]"
-        if all(isinstance(x, list) and all(not isinstance(y, (list, dict)) for y in x) for x in v):
-            line = "[" + ", ".join(fmt(x) for x in v) + "]"
-            if len(line) <= 100:
-                return line
-            return "[\n" + ",\n".join(pad + " " + fmt(x) for x in v) + "\n" + pad + "]"
-        return "[\n" + ",\n".join(pad + " " + fmt(x, indent + 1) for x in v) + "\n" + pad + "]"
-    if isinstance(v, F):
-        return fmt(float(v))
-    if isinstance(v, float):
-        if v != v:
-            raise ValueError("NaN: write it as the string \"nan\"")
-        if v == int(v) and abs(v) < 1e15:
-            return str(int(v))
-        return repr(v)
-    return json.dumps(v)
+fmt = golden_json.fmt
 
 
 def write(family, scene, tests, rule, expect=None):
