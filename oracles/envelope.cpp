@@ -172,19 +172,26 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
 
 // One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
 // attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
-// the vertices' hull where the orientation is unstable, the polygon's hull for clipped pieces.
-Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const {
-  return interpolate(pi, attr_plane(pi, v0, v1, v2, poly), r, pos);
+// the vertices' hull where the orientation is unstable, the polygon's values for clipped pieces
+// (the hull, or for a triangulated piece the piece's own widened: Prim::triangulated).
+Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly,
+                            double poly_err) const {
+  return interpolate(pi, attr_plane(pi, v0, v1, v2, poly, poly_err), r, pos);
 }
 
-SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly) const {
+// A triangulated piece's widening: the polygon's widest vertex interval of the value, and the
+// value's gradient bound G (twice: the shifted point may lie just outside the piece) times the
+// widest vertex latitude (primitive_setup.cpp, DrawSetup::polygon_values).
+SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const {
   const PrimSetup& su = setup_[std::size_t(pi)];
+  const Prim& t = prims_[std::size_t(pi)];
   AttrPlane a;
   a.v0 = v0, a.d1 = v1 - v0, a.d2 = v2 - v0, a.hull = hull(hull(v0, v1), v2), a.poly = poly;
   const double g = a.d1.mag() * su.grad[1] + a.d2.mag() * su.grad[2];
   a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
-  a.tail = g * su.wratio * prims_[std::size_t(pi)].clip_shift;
+  a.tail = g * su.wratio * t.clip_shift;
+  if (t.triangulated) a.poly_err = poly_err + 2 * a.G * t.poly_shift;
   return a;
 }
 
@@ -194,7 +201,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   if (!t.stable) f = hull(f, a.hull);
   const double err = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error + a.tail;
   f = widen(f, err);
-  if (t.polygon) f = hull(f, widen(a.poly, err));
+  if (t.polygon) f = t.triangulated ? widen(f, a.poly_err) : hull(f, widen(a.poly, err));
   return f;
 }
 
@@ -205,7 +212,7 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
+  // Pieces of clipped polygons: the polygon's values (interpolate, Prim::triangulated).
   const std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(pi)];
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) v[k] = interpolate(pi, planes[k], r, pos);
@@ -386,7 +393,8 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t e = kTexSlot + k;
-    Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e]);
+    Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
+                       t.poly_extra_err[e]);
     if (!tex_varying(f, p_, quad)) return false;
     in[k] = f;
   }
@@ -523,7 +531,10 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
       f = widen(f, err);
-      if (t.polygon) f = hull(f, widen(t.poly_color[k], err));
+      if (t.triangulated)
+        f = widen(f, t.poly_color_err[k] + 2 * su.color_g[k] * t.poly_shift);
+      else if (t.polygon)
+        f = hull(f, widen(t.poly_color[k], err));
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
       c[k] = f;
     }
@@ -564,8 +575,12 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     else
       err += p_.depth_lsb_error * 0x1p-24 * z.mag();
     z = widen(z, err);
-    // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's.
-    if (t.polygon) z = hull(z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()));
+    // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
+    // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
+    if (t.triangulated)
+      z = widen(z, t.poly_z_err + 2 * g * t.poly_shift);
+    else if (t.polygon)
+      z = hull(z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()));
     z = z + t.depth_bias;
   }
   if (d.state.depth && d.state.depth->clamp) {

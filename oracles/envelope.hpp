@@ -266,14 +266,16 @@ class SceneOracle {
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
-  Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const;
+  Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const;
   // One attribute's per-triangle terms of interpolate(): the vertex differences, the vertices'
   // hull, and the parts of the error budget that do not depend on the pixel.
+  // Pieces of clipped polygons: `poly` the polygon's hull of the value, or, for a triangulated
+  // piece (Prim::triangulated), `poly_err` its widening.
   struct AttrPlane {
     Iv v0, d1, d2, hull, poly;
-    double fmax = 0, G = 0, tail = 0;
+    double fmax = 0, G = 0, tail = 0, poly_err = 0;
   };
-  AttrPlane attr_plane(int prim, Iv v0, Iv v1, Iv v2, Iv poly) const;
+  AttrPlane attr_plane(int prim, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const;
   Iv interpolate(int prim, const AttrPlane& a, const std::array<Iv, 3>& r, double pos) const;
   // Phong triangles' ten attributes (kLitSlots world position and normal, then the colour),
   // once a triangle (lighting_setup); empty where the scene has none.

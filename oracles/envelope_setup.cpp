@@ -208,6 +208,7 @@ void SceneOracle::interpolation_setup() {
     if (t.kind != PrimKind::triangle || t.wild) continue;
     PrimSetup& su = setup_[i];
     su.box = bary_box(t, p_);
+    su.box.linearised = true;
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const double Dlo = std::max(t.D.lo, 1.0);
     // Edge k's extent over the candidates, subpixels: |grad b_k|_1 per pixel is S extent / D.
@@ -334,15 +335,16 @@ void SceneOracle::lighting_setup() {
 }
 
 // A Phong triangle's attribute planes (phong_planes_): world position and normal (extra's lit
-// slots), then the vertex colour, each with the polygon's hull for clipped pieces.
+// slots), then the vertex colour, each with the polygon's values for clipped pieces.
 void SceneOracle::phong_setup(int i) {
   if (phong_planes_.empty()) phong_planes_.resize(prims_.size());
   const Prim& t = prims_[std::size_t(i)];
   std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(i)];
   for (std::size_t k = 0; k < kLitSlots; ++k)
-    planes[k] = attr_plane(i, t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k]);
+    planes[k] = attr_plane(i, t.v[0].extra[k], t.v[1].extra[k], t.v[2].extra[k], t.poly_extra[k], t.poly_extra_err[k]);
   for (std::size_t k = 0; k < 4; ++k)
-    planes[6 + k] = attr_plane(i, t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k]);
+    planes[6 + k] =
+        attr_plane(i, t.v[0].color[k], t.v[1].color[k], t.v[2].color[k], t.poly_color[k], t.poly_color_err[k]);
 }
 
 // The clear state in stored units (the clear converts like a write).

@@ -91,10 +91,14 @@ bool SceneOracle::FastSetup::set_barycentrics(const Prim& t, const BaryBox& bb, 
   }
   for (int k = 0; k < 3; ++k) {
     bary0[k] = c[k] / D, bary_dx[k] /= D, bary_dy[k] /= D;
+    for (int j = 0; j < 3; ++j)
+      lin_w[k][j] = (std::abs(bary_dx[k]) * bb.hx[j] + std::abs(bary_dy[k]) * bb.hy[j]) / S * (1 - 0x1p-30);
     pl.M[k] = cm[k] / D + std::abs(bary_dx[k]) * xm + std::abs(bary_dy[k]) * ym;
     pl.delta[k] = 0x1p-49 * pl.M[k] + 2 * pl.relD * pl.M[k];
     ok = ok && std::isfinite(pl.M[k]) && pl.delta[k] < kTiny;
   }
+  const double mmax = std::max({pl.M[0], pl.M[1], pl.M[2]});
+  for (int k = 0; k < 3; ++k) lin_slack[k] = 0x1p-40 * (lin_w[k][0] + lin_w[k][1] + lin_w[k][2]) * (mmax + 1);
   return ok;
 }
 
@@ -245,11 +249,17 @@ void SceneOracle::fast_setup() {
 // The fast pass's shared arithmetic (envelope.hpp, FastSetup). fast_apply and fast_block both
 // use these, so the two compute the same values (and the containment argument is one).
 
-// barycentrics()' box term of edges 1 and 2 at pixel (X, Y).
+// barycentrics()' spread of edges 1 and 2 at pixel (X, Y): the smaller of its box term and the
+// linearised bound's first-order part (lin_w), both at most what barycentrics() widens by.
 void SceneOracle::FastSetup::box_spread(double S, double X, double Y, double& H1, double& H2) const {
   const double XS = X * S + S / 2, YS = Y * S + S / 2;
   H1 = box_row[1] * std::abs(YS - box_cy[1]) + box_col[1] * std::abs(XS - box_cx[1]) + box_const[1];
   H2 = box_row[2] * std::abs(YS - box_cy[2]) + box_col[2] * std::abs(XS - box_cx[2]) + box_const[2];
+  const double b0 = std::abs(bary0[0] + bary_dx[0] * X + bary_dy[0] * Y);
+  const double b1 = std::abs(bary0[1] + bary_dx[1] * X + bary_dy[1] * Y);
+  const double b2 = std::abs(bary0[2] + bary_dx[2] * X + bary_dy[2] * Y);
+  H1 = std::min(H1, std::max(0.0, b0 * lin_w[1][0] + b1 * lin_w[1][1] + b2 * lin_w[1][2] - lin_slack[1]));
+  H2 = std::min(H2, std::max(0.0, b0 * lin_w[2][0] + b1 * lin_w[2][1] + b2 * lin_w[2][2] - lin_slack[2]));
 }
 
 // The instance's perspective weights w_k = b_k q_k / sum_j b_j q_j (sum >= qmin > 0:
@@ -482,10 +492,16 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
   if (boxed) {
     const double XS0 = double(b.x0) * S + S / 2, XS1 = double(b.x1 - 1) * S + S / 2;
     const double YS0 = double(b.y0) * S + S / 2, YS1 = double(b.y1 - 1) * S + S / 2;
+    Span bs[3];
+    for (int j = 0; j < 3; ++j) bs[j] = plane_span(bary0[j], bary_dx[j], bary_dy[j], b);
     for (int k = 1; k < 3; ++k) {
       const Span dy{YS0 - box_cy[k], YS1 - box_cy[k]}, dx{XS0 - box_cx[k], XS1 - box_cx[k]};
       H[k] = {box_row[k] * abs_lo(dy) + box_col[k] * abs_lo(dx) + box_const[k],
               box_row[k] * abs_hi(dy) + box_col[k] * abs_hi(dx) + box_const[k]};
+      // box_spread's linearised part over the block, and the smaller of the two.
+      double lo = 0, hi = 0;
+      for (int j = 0; j < 3; ++j) lo += abs_lo(bs[j]) * lin_w[k][j], hi += abs_hi(bs[j]) * lin_w[k][j];
+      H[k] = {std::min(H[k].lo, std::max(0.0, lo - lin_slack[k])), std::min(H[k].hi, std::max(0.0, hi - lin_slack[k]))};
     }
   }
   const Span r1 = plane_span(bary0[1], bary_dx[1], bary_dy[1], b), r2 = plane_span(bary0[2], bary_dx[2], bary_dy[2], b);

@@ -149,6 +149,16 @@ struct Prim {
   double line_slack = 0;         // pixels: how far a device's clipped end may lie off our line
   bool line_exact_ends = false;  // lines: no z / w cut, ends as a device computes them (+ slack)
   Extra poly_extra{};            // polygon pieces: the hull of the extra slots (last, as extra)
+  // Polygon pieces under PrecisionProfile::clipped_polygons == triangulated (no guard band or w
+  // cut; primitive_setup.cpp, DrawSetup::polygon_values): values are the piece's own
+  // interpolation, widened by the polygon's widest vertex interval per value and by the
+  // value's gradient times poly_shift (pixels, the widest vertex latitude) plus clip_shift,
+  // instead of the polygon's hull.
+  bool triangulated = false;
+  double poly_shift = 0;
+  double poly_z_err = 0;
+  std::array<double, 4> poly_color_err{};
+  std::array<double, kExtraSlots> poly_extra_err{};
 };
 
 // Per-draw constants.
@@ -239,9 +249,14 @@ SampleVerdict classify_binary64(const Prim& t, std::int64_t X, std::int64_t Y, c
 std::array<Iv, 3> barycentrics(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p);
 // The same from a triangle's precomputed boxes (centre and half width of every admissible
 // vertex position per axis, subpixel units): the per-primitive setup the envelope caches.
+// `linearised`: each b_k also bounded by its exact first-order change over the boxes plus the
+// second-order rest (barycentrics_linearised, geometry.cpp), which keeps the correlation of E_k
+// with D and is far tighter on small triangles; the envelope sets it (the fast pass's spread is
+// the smaller of the two bounds' lower bounds: fast_pass.cpp, FastSetup::box_spread).
 struct BaryBox {
   double S = 256;
   double cx[3] = {}, cy[3] = {}, hx[3] = {}, hy[3] = {};
+  bool linearised = false;
 };
 BaryBox bary_box(const Prim& t, const PrecisionProfile& p);
 std::array<Iv, 3> barycentrics(const BaryBox& b, std::int32_t x, std::int32_t y);

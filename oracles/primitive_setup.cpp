@@ -423,6 +423,7 @@ class DrawSetup {
   bool convex(int n) const;
   void fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
                      const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp);
+  void polygon_values(Prim& t, int n, bool guard_cut) const;
   void border_slack(Prim& t) const;
   double view_volume_clip_slack(const Assembled& a, const ClipError& ce, int n) const;
   void view_volume_clip(Prim& t) const;
@@ -878,20 +879,45 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
       t.cap_cull_only = t.cap_may && !fc.may_vanish && is_convex && !ambiguous_z;
       t.guard_cut = guard_cut;
       t.zmax_unclipped = zmax;
-      if (n > 3) {
-        t.polygon = true;
-        t.poly_z = sv_[0].z;
-        t.poly_color = sv_[0].color;
-        t.poly_extra = sv_[0].extra;
-        for (int i = 1; i < n; ++i) {
-          for (std::size_t c = 0; c < kExtraSlots; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv_[i].extra[c]);
-          t.poly_z = hull(t.poly_z, sv_[i].z);
-          for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv_[i].color[c]);
-        }
-      }
+      if (n > 3) polygon_values(t, n, guard_cut);
       if (clip_slack_ > 0) view_volume_clip(t);
       g_.prims.push_back(t);
     }
+}
+
+// What a piece of a clipped polygon of n > 3 vertices may take as values (primsrast.adoc §Basic
+// Polygon Rasterization): the spec allows any convex combination of the polygon's vertex values,
+// so the hull of them (poly_z, poly_color, poly_extra). A device that draws the polygon as
+// triangles of its vertices (PrecisionProfile::clipped_polygons, `triangulated`) interpolates
+// the primitive's own plane in every triangulation, since every vertex the clip makes lies on it
+// (vertexpostproc.adoc §Clipping Shader Outputs): its value at a pixel is the plane's at a point
+// within one vertex's latitude of it, off by at most one vertex's error. So the piece keeps its
+// own interpolation, widened by the widest vertex interval of the polygon (poly_*_err) and by the
+// gradient times the widest vertex latitude (poly_shift, pixels). A polygon cut by the w plane or
+// the guard band keeps the hull: a device with another band makes other vertices, far off.
+void DrawSetup::polygon_values(Prim& t, int n, bool guard_cut) const {
+  t.polygon = true;
+  t.poly_z = sv_[0].z;
+  t.poly_color = sv_[0].color;
+  t.poly_extra = sv_[0].extra;
+  for (int i = 1; i < n; ++i) {
+    for (std::size_t c = 0; c < kExtraSlots; ++c) t.poly_extra[c] = hull(t.poly_extra[c], sv_[i].extra[c]);
+    t.poly_z = hull(t.poly_z, sv_[i].z);
+    for (int c = 0; c < 4; ++c) t.poly_color[c] = hull(t.poly_color[c], sv_[i].color[c]);
+  }
+  if (guard_cut || p_.clipped_polygons != ClippedPolygonValues::triangulated) return;
+  t.triangulated = true;
+  const double unit = std::ldexp(1.0, -p_.subpixel_bits);
+  for (int i = 0; i < n; ++i) {
+    const ScreenVertex& v = sv_[i];
+    const double lx = std::max(double(v.xhi) * unit, v.wx.hi) - std::min(double(v.xlo) * unit, v.wx.lo);
+    const double ly = std::max(double(v.yhi) * unit, v.wy.hi) - std::min(double(v.ylo) * unit, v.wy.lo);
+    t.poly_shift = std::max({t.poly_shift, lx, ly});
+    t.poly_z_err = std::max(t.poly_z_err, v.z.width());
+    for (int c = 0; c < 4; ++c) t.poly_color_err[c] = std::max(t.poly_color_err[c], v.color[c].width());
+    for (std::size_t c = 0; c < kExtraSlots; ++c)
+      t.poly_extra_err[c] = std::max(t.poly_extra_err[c], v.extra[c].width());
+  }
 }
 
 // An edge with an end that may lie outside the viewport may be cut at its border by a device and

@@ -1,5 +1,7 @@
 #include "oracles/profile.hpp"
 
+#include <algorithm>
+
 namespace rasterproof::oracles {
 
 PrecisionProfile spec_profile(int bits) {
@@ -17,6 +19,12 @@ PrecisionProfile with_binary32(PrecisionProfile p) {
   return p;
 }
 
+PrecisionProfile with_triangulated(PrecisionProfile p) {
+  p.clipped_polygons = ClippedPolygonValues::triangulated;
+  p.name += "+triangulated";
+  return p;
+}
+
 PrecisionProfile reference_profile(int bits) {
   PrecisionProfile p;
   p.name = "reference";
@@ -28,8 +36,9 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_bias_exact = true;
   p.depth_bias_slope_exact = true;
   p.depth_clamps_out_of_range = true;
-  p.point_clipping = PointClipping::all_clip_planes;  // pipeline/clip.cpp discards such points
-  p.border_clip_snap = false;                         // pipeline/clip.cpp: a guard band of 2^19 px at 8 bits
+  p.point_clipping = PointClipping::all_clip_planes;        // pipeline/clip.cpp discards such points
+  p.clipped_polygons = ClippedPolygonValues::triangulated;  // pipeline/clip.cpp: a fan of the polygon
+  p.border_clip_snap = false;                               // pipeline/clip.cpp: a guard band of 2^19 px at 8 bits
   // raster.hpp: Bresenham lines by a DDA that is diamond-exit except at the end fragments;
   // points of exactly the scene's size (half of it rounded to the subpixel grid).
   p.strict_lines = false;
@@ -65,19 +74,26 @@ PrecisionProfile reference_profile(int bits) {
 }
 
 bool profile_by_name(const std::string& name, int bits, PrecisionProfile& out) {
-  if (name == "spec") {
-    out = spec_profile(bits);
-    return true;
-  }
-  if (name == "spec+binary32") {
-    out = with_binary32(spec_profile(bits));
-    return true;
-  }
   if (name == "reference") {
     out = reference_profile(bits);
     return true;
   }
-  return false;
+  if (name.rfind("spec", 0) != 0) return false;
+  PrecisionProfile p = spec_profile(bits);
+  bool binary32 = false, triangulated = false;
+  for (std::size_t at = 4; at < name.size();) {
+    if (name[at] != '+') return false;
+    const std::size_t end = std::min(name.find('+', at + 1), name.size());
+    const std::string t = name.substr(at + 1, end - at - 1);
+    bool& seen = t == "binary32" ? binary32 : triangulated;
+    if ((t != "binary32" && t != "triangulated") || seen) return false;
+    seen = true;
+    at = end;
+  }
+  if (binary32) p = with_binary32(p);
+  if (triangulated) p = with_triangulated(p);
+  out = p;
+  return true;
 }
 
 }  // namespace rasterproof::oracles

@@ -59,6 +59,18 @@ enum class NonStrictLines : unsigned char {
   diamond_exit,
 };
 
+// The values of a clipped polygon of more than three vertices (primsrast.adoc §Basic Polygon
+// Rasterization).
+enum class ClippedPolygonValues : unsigned char {
+  any_convex_combination,  // spec: any convex combination of the vertices' values, per fragment
+  // The tightening `triangulated` (with_triangulated): the device draws the polygon as triangles
+  // of its vertices (any triangulation), each interpolated like a triangle; every vertex the clip
+  // makes lies on the primitive's plane, so every triangulation gives the primitive's own values
+  // (within the vertices' error and latitude: primitive_setup.cpp, DrawSetup::polygon_values).
+  // The reference (pipeline/clip.cpp fans its polygon) and the Vulkan targets.
+  triangulated,
+};
+
 struct PrecisionProfile {
   std::string name = "spec";
   int subpixel_bits = 8;  // subPixelPrecisionBits (limits.adoc; minimum 4, 8 under Roadmap 2026)
@@ -71,6 +83,7 @@ struct PrecisionProfile {
   bool depth_bias_slope_exact = false;     // m = sqrt(dzdx^2+dzdy^2) exactly (else max() allowed)
   bool depth_clamps_out_of_range = false;  // z outside [0,1] on UNORM: clamped (else undefined)
   PointClipping point_clipping = PointClipping::either;  // pointClippingBehavior
+  ClippedPolygonValues clipped_polygons = ClippedPolygonValues::any_convex_combination;
   // A device may clip polygons at the view volume's own x / y planes (no guard band: lavapipe,
   // docs/lavapipe-numerics.md §1) and snap the vertices it creates on the viewport's border, which moves an
   // edge entering the viewport by up to one snapping offset less another (primitive_setup.cpp,
@@ -160,9 +173,13 @@ PrecisionProfile spec_profile(int subpixel_bits = 8);
 // 2^-24, window_rel_error 2^-21, clip_weight_error 2^-19), a profile choice beyond the spec's
 // "about 1 part in 10^5"; the name gains "+binary32" (`--profile spec+binary32`).
 PrecisionProfile with_binary32(PrecisionProfile p);
+// The tightening `triangulated`: clipped polygons are drawn as triangles of their vertices
+// (ClippedPolygonValues::triangulated); the name gains "+triangulated".
+PrecisionProfile with_triangulated(PrecisionProfile p);
 // The reference pipeline's profile (pipeline/, RenderOptions defaults).
 PrecisionProfile reference_profile(int subpixel_bits = 8);
-// By name: "spec", "spec+binary32" or "reference"; false when unknown.
+// By name: "reference", or "spec" followed by tightenings in any order, each "+NAME":
+// "+binary32", "+triangulated" (e.g. "spec+binary32+triangulated"); false when unknown.
 bool profile_by_name(const std::string& name, int subpixel_bits, PrecisionProfile& out);
 
 }  // namespace rasterproof::oracles

@@ -175,20 +175,23 @@ std::string describe_json(const std::string& name, const oracles::PrecisionProfi
   nlohmann::json j;
   j["rasterproof_exec"] = 1;
   j["name"] = name;
-  j["profile"] = {{"name", p.name},
-                  {"subpixel_bits", p.subpixel_bits},
-                  {"snap", snap_name(p.snap)},
-                  {"ties", ties_name(p.ties)},
-                  {"unorm", unorm_name(p.unorm)},
-                  {"positions", positions_name(p.positions)},
-                  {"provoking_first", p.provoking_first},
-                  {"depth_bias_exact", p.depth_bias_exact},
-                  {"depth_bias_slope_exact", p.depth_bias_slope_exact},
-                  {"depth_clamps_out_of_range", p.depth_clamps_out_of_range},
-                  {"attribute_rounds_to_float", p.attribute_rounds_to_float},
-                  {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"},
-                  {"coverage", p.coverage_rel_error > 0 ? "float" : "fixed_point"},
-                  {"clip_epsilon", p.clip_epsilon}};
+  j["profile"] = {
+      {"name", p.name},
+      {"subpixel_bits", p.subpixel_bits},
+      {"snap", snap_name(p.snap)},
+      {"ties", ties_name(p.ties)},
+      {"unorm", unorm_name(p.unorm)},
+      {"positions", positions_name(p.positions)},
+      {"provoking_first", p.provoking_first},
+      {"depth_bias_exact", p.depth_bias_exact},
+      {"depth_bias_slope_exact", p.depth_bias_slope_exact},
+      {"depth_clamps_out_of_range", p.depth_clamps_out_of_range},
+      {"attribute_rounds_to_float", p.attribute_rounds_to_float},
+      {"arithmetic", p.float_op_error <= 0x1p-24 ? "binary32" : "spec"},
+      {"coverage", p.coverage_rel_error > 0 ? "float" : "fixed_point"},
+      {"clip_epsilon", p.clip_epsilon},
+      {"clipped_polygons",
+       p.clipped_polygons == oracles::ClippedPolygonValues::triangulated ? "triangulated" : "any_convex_combination"}};
   nlohmann::json f = nlohmann::json::array();
   for (scene::Feature x : features.list()) f.push_back(std::string(scene::to_string(x)));
   j["features"] = f;
@@ -259,7 +262,10 @@ bool parse_describe(const std::string& text, Description& out, std::string& erro
         p.clip_epsilon = v.get<double>();
         if (!(p.clip_epsilon >= 0 && p.clip_epsilon <= 0.5))
           throw std::runtime_error("/profile/clip_epsilon: expected 0..0.5 (a fraction of w)");
-      } else if (k == "coverage")  // fixed-point coverage on snapped positions, or float on unsnapped
+      } else if (k == "clipped_polygons")  // any convex combination (the spec), or drawn as triangles
+        pick(p.clipped_polygons, {{"any_convex_combination", ClippedPolygonValues::any_convex_combination},
+                                  {"triangulated", ClippedPolygonValues::triangulated}});
+      else if (k == "coverage")  // fixed-point coverage on snapped positions, or float on unsnapped
         pick(float_coverage, {{"fixed_point", false}, {"float", true}});
       else
         throw std::runtime_error("/profile/" + k + ": unknown key");

@@ -272,11 +272,17 @@ VulkanDeviceInfo describe_device(VkPhysicalDevice pd, std::uint32_t index, const
   info.api_version = version_string(p.apiVersion);
   info.lavapipe = drv.driverID == VK_DRIVER_ID_MESA_LLVMPIPE || lower(info.name).find("llvmpipe") != std::string::npos;
   const VkPhysicalDeviceLimits& l = p.limits;
-  // The profile: the spec's promises for the device's subPixelPrecisionBits; the device reports
-  // nothing that tightens the rest (no depthBiasExact, no rounding mode, no tie rule). One named
-  // tightening: its fixed-function arithmetic rounds as binary32 (oracles::with_binary32, where
-  // the spec says only "about 1 part in 10^5"; `--profile spec` judges without it).
-  info.profile = oracles::with_binary32(oracles::spec_profile(int(l.subPixelPrecisionBits)));
+  // The profile: the spec's promises for the device's subPixelPrecisionBits,
+  // subTexelPrecisionBits and mipmapPrecisionBits (limits.adoc); the device reports nothing that
+  // tightens the rest (no depthBiasExact, no rounding mode, no tie rule). Two named tightenings:
+  // its fixed-function arithmetic rounds as binary32 (oracles::with_binary32, where the spec says
+  // only "about 1 part in 10^5"), and it draws a clipped polygon as triangles of its vertices
+  // (oracles::with_triangulated, where the spec allows any convex combination of their values);
+  // `--profile spec` judges without either.
+  info.profile =
+      oracles::with_triangulated(oracles::with_binary32(oracles::spec_profile(int(l.subPixelPrecisionBits))));
+  info.profile.subtexel_bits = std::max(info.profile.subtexel_bits, int(l.subTexelPrecisionBits));
+  info.profile.mipmap_bits = std::max(info.profile.mipmap_bits, int(l.mipmapPrecisionBits));
   info.profile.name = "vulkan:" + info.name;
   info.profile.provoking_first = true;
   // The device's pointClippingBehavior (Vulkan 1.1) decides what happens to points outside the

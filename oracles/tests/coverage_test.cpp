@@ -2,6 +2,8 @@
 // exact clipping. Every expectation is derived by hand in the comment above it.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "oracles/envelope.hpp"
 #include "oracles/exact.hpp"
 #include "oracles/geometry.hpp"
@@ -327,6 +329,77 @@ TEST(LineCoverage, DroppedLineIsMissingCoverage) {
   ASSERT_GT(v.violation, 0u);
   EXPECT_EQ(v.violations[0].reason, Reason::missing_coverage);
   EXPECT_EQ(judge(s, faulty, &clean, spec_profile()).violation, 0u);  // non-strict: no MUST
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
+
+namespace rasterproof::oracles {
+namespace {
+
+// The exact barycentrics of pixel (x, y)'s centre for vertices at subpixel positions (vx, vy).
+std::array<double, 3> exact_bary(const double vx[3], const double vy[3], std::int32_t x, std::int32_t y, double S) {
+  const double X = x * S + S / 2, Y = y * S + S / 2;
+  std::array<double, 3> e;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    e[k] = (vx[b] - vx[a]) * (Y - vy[a]) - (vy[b] - vy[a]) * (X - vx[a]);
+  }
+  const double D = e[0] + e[1] + e[2];
+  return {e[0] / D, e[1] / D, e[2] / D};
+}
+
+// The linearised barycentrics (BaryBox::linearised) contain the barycentrics of every vertex
+// position in the boxes: checked at the boxes' corners and at random points, on small and large
+// triangles and pixels inside and outside them; and they are tighter than the plain box term on a
+// 10-pixel triangle whose vertices may lie anywhere in a 2 x 2 subpixel box (either rounding).
+TEST(Barycentrics, LinearisedBoundContainsEveryPositionAndIsTighter) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0, 1);
+  const double S = 256;
+  int tighter = 0, trials = 0;
+  for (double size : {3.0, 10.0, 200.0}) {
+    for (int tri = 0; tri < 40; ++tri) {
+      BaryBox bb;
+      bb.S = S;
+      for (int i = 0; i < 3; ++i) {
+        bb.cx[i] = std::round((20 + size * u01(rng)) * S), bb.cy[i] = std::round((20 + size * u01(rng)) * S);
+        bb.hx[i] = std::round(4 * u01(rng)) / 2, bb.hy[i] = std::round(4 * u01(rng)) / 2;
+      }
+      const double D = (bb.cx[1] - bb.cx[0]) * (bb.cy[2] - bb.cy[0]) - (bb.cy[1] - bb.cy[0]) * (bb.cx[2] - bb.cx[0]);
+      if (D < 0) std::swap(bb.cx[1], bb.cx[2]), std::swap(bb.cy[1], bb.cy[2]);
+      if ((bb.cx[1] - bb.cx[0]) * (bb.cy[2] - bb.cy[0]) - (bb.cy[1] - bb.cy[0]) * (bb.cx[2] - bb.cx[0]) < 64 * S)
+        continue;
+      BaryBox lin = bb;
+      lin.linearised = true;
+      for (int px = 0; px < 8; ++px) {
+        const std::int32_t x = std::int32_t(18 + (size + 4) * u01(rng)), y = std::int32_t(18 + (size + 4) * u01(rng));
+        const std::array<Iv, 3> plain = barycentrics(bb, x, y), tight = barycentrics(lin, x, y);
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE(tight[k].lo >= plain[k].lo && tight[k].hi <= plain[k].hi);
+        for (int sample = 0; sample < 64 + 64; ++sample) {
+          double vx[3], vy[3];
+          for (int i = 0; i < 3; ++i) {
+            // The first 64: corners of the six-dimensional box; then random points in it.
+            const double sx = sample < 64 ? ((sample >> (2 * i)) & 1 ? 1 : -1) : 2 * u01(rng) - 1;
+            const double sy = sample < 64 ? ((sample >> (2 * i + 1)) & 1 ? 1 : -1) : 2 * u01(rng) - 1;
+            vx[i] = bb.cx[i] + sx * bb.hx[i], vy[i] = bb.cy[i] + sy * bb.hy[i];
+          }
+          const std::array<double, 3> b = exact_bary(vx, vy, x, y, S);
+          for (int k = 0; k < 3; ++k)
+            ASSERT_TRUE(b[k] >= tight[k].lo - 1e-15 && b[k] <= tight[k].hi + 1e-15)
+                << "triangle size " << size << " pixel " << x << "," << y << " b" << k << " = " << b[k] << " not in ["
+                << tight[k].lo << ", " << tight[k].hi << "]";
+        }
+        if (size == 10.0) {
+          ++trials;
+          tighter += tight[1].width() < 0.5 * plain[1].width();
+        }
+      }
+    }
+  }
+  // On 10-pixel triangles the linearised bound is at least twice as tight in most cases.
+  ASSERT_GT(trials, 100);
+  EXPECT_GT(tighter, trials * 3 / 4);
 }
 
 }  // namespace
