@@ -113,6 +113,14 @@ bool texel_coord(Iv s, std::uint32_t size, const PrecisionProfile& p, Iv& u) {
   return u.finite() && u.mag() < kMaxIndex;
 }
 
+// x quantised to the 2^-bits grid, as an interval of grid values: either neighbour of every
+// value in x (a device's rounding unknown: floor or ceil), or the nearest one (ties both ways).
+Iv quantise(Iv x, int bits, bool nearest) {
+  const double N = std::ldexp(1.0, bits);
+  if (nearest) return Iv(std::ceil(x.lo * N - 0.5) / N, std::floor(x.hi * N + 0.5) / N);
+  return Iv(std::floor(x.lo * N) / N, std::ceil(x.hi * N) / N);
+}
+
 // The values one level's filter may return at (s, t): nearest the candidate texels themselves,
 // linear the bilinear blends over the weight box (unwidened: sample_envelope adds the filter
 // arithmetic's slack).
@@ -126,8 +134,7 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
   if (f == scene::Filter::nearest) {
     // A device may quantise u to subtexel_bits before the floor (the spec profile); the
     // reference floors the double u.
-    if (!p.subtexel_nearest)
-      u = widen(u, std::ldexp(1.0, -p.subtexel_bits)), v = widen(v, std::ldexp(1.0, -p.subtexel_bits));
+    if (!p.subtexel_nearest) u = quantise(u, p.subtexel_bits, false), v = quantise(v, p.subtexel_bits, false);
     const double i0 = std::floor(u.lo), i1 = std::floor(u.hi), j0 = std::floor(v.lo), j1 = std::floor(v.hi);
     if (i1 - i0 >= kMaxCandidates || j1 - j0 >= kMaxCandidates) return td.level_hull[level];
     for (double i = i0; i <= i1; ++i)
@@ -135,8 +142,8 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
     return r;
   }
   // Linear: u' = u - 1/2 quantised to subtexel_bits (either neighbour, or nearest).
-  const double q = std::ldexp(1.0, -p.subtexel_bits) * (p.subtexel_nearest ? 0.5 : 1.0);
-  const Iv up = widen(u - Iv(0.5), q), vp = widen(v - Iv(0.5), q);
+  const Iv up = quantise(u - Iv(0.5), p.subtexel_bits, p.subtexel_nearest);
+  const Iv vp = quantise(v - Iv(0.5), p.subtexel_bits, p.subtexel_nearest);
   const double i0 = std::floor(up.lo), i1 = std::floor(up.hi), j0 = std::floor(vp.lo), j1 = std::floor(vp.hi);
   if (i1 - i0 >= kMaxCandidates || j1 - j0 >= kMaxCandidates) return td.level_hull[level];
   for (double i = i0; i <= i1; ++i) {
@@ -231,10 +238,10 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const PrecisionProfile&
   c.hi = std::min(int(k1) + 1, q);
   if (k0 == k1) {
     // One d_hi: delta = d' - d_hi on the mipmapPrecisionBits grid (either neighbour, or nearest).
-    const double e = std::ldexp(1.0, -p.mipmap_bits) * (p.mipmap_nearest ? 0.5 : 1.0);
+    const Iv delta = quantise(dp - Iv(k0), p.mipmap_bits, p.mipmap_nearest);
     c.blend = true;
-    c.dlo = std::clamp(down(dp.lo - k0) - e, 0.0, 1.0);
-    c.dhi = std::clamp(up(dp.hi - k0) + e, 0.0, 1.0);
+    c.dlo = std::clamp(delta.lo, 0.0, 1.0);
+    c.dhi = std::clamp(delta.hi, 0.0, 1.0);
   }
   return c;
 }

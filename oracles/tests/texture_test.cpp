@@ -229,7 +229,8 @@ TEST(TextureLod, NearestOnALevelBoundaryAdmitsBothLevels) {
 }
 
 TEST(TextureLod, LinearOnALevelBoundaryBlendsWithinMipmapBits) {
-  // d' = 1 exactly: d_hi = 1, delta = 0 within 2^-9 (reference) or 2^-4 (spec minimum bits).
+  // d' = 1 exactly: d_hi = 1 and delta = d' - d_hi = 0 lies on the mipmapPrecisionBits grid, so
+  // it is 0 under either rounding (reference: nearest at 8 bits; spec: either neighbour at 4).
   scene::Sampler sm;
   sm.mip = scene::MipMode::linear;
   const TextureDraw td = prepared(mip_texture({0, 0.25f, 0.5f, 0.75f, 1}, sm));
@@ -238,14 +239,24 @@ TEST(TextureLod, LinearOnALevelBoundaryBlendsWithinMipmapBits) {
   EXPECT_EQ(r.lo, 1);
   EXPECT_EQ(r.hi, 2);
   EXPECT_EQ(r.dlo, 0);
-  EXPECT_NEAR(r.dhi, 0x1p-9, 1e-12);
+  EXPECT_EQ(r.dhi, 0);
   const auto e = sample_envelope(td, Iv(0.3), Iv(0.5), reference_profile(), Iv(1));
   const double g1 = grey(td, 1), g2 = grey(td, 2);
   EXPECT_LE(e[0].lo, g1);
-  EXPECT_GE(e[0].hi, g1 + (g2 - g1) * 0x1p-9);
-  EXPECT_LT(e[0].hi, g1 + (g2 - g1) * 0x1p-9 + 4 * kFilterSlack);
+  EXPECT_GE(e[0].hi, g1);
+  EXPECT_LT(e[0].hi, g1 + 4 * kFilterSlack);
   const LevelChoice sp = lod_levels(td, Iv(1), spec_profile());
-  EXPECT_NEAR(sp.dhi, 0x1p-4, 1e-12);
+  EXPECT_EQ(sp.dlo, 0);
+  EXPECT_EQ(sp.dhi, 0);
+  // d' = 1 + 0.3 / 256, off the grid: the reference rounds 0.3 / 256 to 0 at 8 bits; the spec
+  // profile admits either neighbour at 4 bits, 0 or 1/16.
+  const Iv off(1 + 0.3 / 256);
+  const LevelChoice r2 = lod_levels(td, off, reference_profile());
+  EXPECT_EQ(r2.dlo, 0);
+  EXPECT_EQ(r2.dhi, 0);
+  const LevelChoice sp2 = lod_levels(td, off, spec_profile());
+  EXPECT_EQ(sp2.dlo, 0);
+  EXPECT_EQ(sp2.dhi, 0x1p-4);
 }
 
 TEST(TextureLod, TwiceMinifiedRequiresLevelOneAndBiasShiftsIt) {
