@@ -3,12 +3,19 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <optional>
 #include <set>
 
 #include "gate/pool.hpp"
+#include "gate/run_case.hpp"
 #include "gate/suite.hpp"
 #include "gate/worker.hpp"
+#include "oracles/profile.hpp"
+#include "pipeline/viewport.hpp"
 #include "reports/html.hpp"
+#include "targets/target.hpp"
 
 namespace rasterproof::gate {
 
@@ -94,8 +101,57 @@ std::vector<std::string> worker_argv(const GateOptions& o) {
   return argv;
 }
 
-// The shard's scenes while they are judged: the workers, what is known of each scene, and the
-// steps from submitting the scenes to collecting their results.
+// Where the scenes are judged: jobs go in, results come out in the order they finish.
+class Judges {
+ public:
+  virtual ~Judges() = default;
+  virtual void submit(Job job) = 0;
+  // The next finished job; nullopt when none is left or the run was interrupted.
+  virtual std::optional<Finished> next() = 0;
+  virtual bool interrupted() const = 0;
+};
+
+// Worker processes (gate/pool.hpp) that build the target the options name.
+class WorkerJudges final : public Judges {
+ public:
+  WorkerJudges(const GateOptions& o, std::size_t scenes)
+      : pool(worker_argv(o), std::max(1, std::min<int>(o.jobs, int(scenes))), o.timeout_s, 120, o.env) {}
+  void submit(Job job) override { pool.submit(std::move(job)); }
+  std::optional<Finished> next() override { return pool.next(); }
+  bool interrupted() const override { return pool.interrupted(); }
+  WorkerPool pool;
+};
+
+// The caller's target in this process: one job at a time, when the next result is asked for.
+class InProcessJudges final : public Judges {
+ public:
+  InProcessJudges(targets::Target& t, oracles::PrecisionProfile p) : target_(t), profile_(std::move(p)) {}
+  void submit(Job job) override { queue_.push_back(std::move(job)); }
+  std::optional<Finished> next() override {
+    if (queue_.empty()) return std::nullopt;
+    if (stop_requested()) {
+      interrupted_ = true;
+      return std::nullopt;
+    }
+    Job job = std::move(queue_.front());
+    queue_.pop_front();
+    const std::filesystem::path artifacts = job.request.value("artifacts", "");
+    Finished f;
+    f.id = job.id;
+    f.result = run_case(target_, profile_, job.name, job.path, 5, artifacts.empty() ? nullptr : &artifacts);
+    return f;
+  }
+  bool interrupted() const override { return interrupted_; }
+
+ private:
+  targets::Target& target_;
+  oracles::PrecisionProfile profile_;
+  std::deque<Job> queue_;
+  bool interrupted_ = false;
+};
+
+// The shard's scenes while they are judged: what is known of each scene, and the steps from
+// submitting the scenes to collecting their results.
 struct Judging {
   const GateOptions& o;
   const Expectations& ex;
@@ -103,19 +159,19 @@ struct Judging {
   std::vector<reports::CaseResult> finished;
   std::vector<bool> is_done;
   std::vector<Pending> pending;
-  WorkerPool pool;
+  Judges& judges;
   std::size_t to_run = 0, done_count = 0;
   Counts counts{};  // the statuses of the finished scenes, for the progress line
 
-  Judging(const GateOptions& options, const Expectations& expectations, const std::vector<SuiteCase>& scenes)
+  Judging(const GateOptions& options, const Expectations& expectations, const std::vector<SuiteCase>& scenes,
+          Judges& where)
       : o(options),
         ex(expectations),
         cases(scenes),
         finished(scenes.size()),
         is_done(scenes.size(), false),
         pending(scenes.size()),
-        pool(worker_argv(options), std::max(1, std::min<int>(options.jobs, int(scenes.size()))), options.timeout_s, 120,
-             options.env) {}
+        judges(where) {}
 
   // A scene's job; with a report, its worker writes the case's folder too.
   Job job(std::size_t i) const {
@@ -141,7 +197,7 @@ struct Judging {
         is_done[i] = true;
         continue;
       }
-      pool.submit(job(i));
+      judges.submit(job(i));
       ++to_run;
     }
   }
@@ -161,7 +217,7 @@ struct Judging {
       return res;
     }
     pending[i].first = std::move(res);
-    pool.submit(job(i));
+    judges.submit(job(i));
     return std::nullopt;
   }
 
@@ -177,7 +233,7 @@ struct Judging {
     } else if (res.status == Status::pass || p.attempts > o.retries) {
       final_result = decided_by_rerun(p, res.status == Status::pass);
     } else {
-      pool.submit(job(i));
+      judges.submit(job(i));
     }
     if (final_result && final_result->attempts < p.attempts) final_result->attempts = p.attempts;
     return final_result;
@@ -188,7 +244,7 @@ struct Judging {
     done_count = cases.size() - to_run;
     for (std::size_t i = 0; i < cases.size(); ++i)
       if (is_done[i]) ++counts[std::size_t(finished[i].status)];
-    while (auto f = pool.next()) {
+    while (auto f = judges.next()) {
       const std::size_t i = f->id;
       std::optional<reports::CaseResult> final_result = decide(i, std::move(f->result));
       if (!final_result) continue;
@@ -219,22 +275,53 @@ struct Judging {
 
 // Starts the workers when there is a scene to run and records the target's name and profile;
 // false when they cannot start (the error and exit code in `run`).
-bool start_workers(const GateOptions& o, Judging& j, GateRun& run) {
+bool start_workers(const GateOptions& o, const Judging& j, WorkerPool& pool, GateRun& run) {
   reports::RunResults& r = run.results;
   std::string error;
-  if (j.to_run && !j.pool.start(error)) {
+  if (j.to_run && !pool.start(error)) {
     run.errors.push_back("target " + o.target + ": " + error);
-    run.interrupted = j.pool.interrupted();
+    run.interrupted = pool.interrupted();
     run.exit_code = run.interrupted ? 130 : 2;
     return false;
   }
   if (j.to_run) {
-    r.target_name = j.pool.hello().value("target", o.target);
-    r.profile = j.pool.hello().value("profile", o.profile);
+    r.target_name = pool.hello().value("target", o.target);
+    r.profile = pool.hello().value("profile", o.profile);
   } else {
     r.target_name = o.target;
   }
   return true;
+}
+
+// The suite's shard and the expectation files, loaded; false (errors and exit code 2 in `run`)
+// when one is malformed.
+bool load_run(const GateOptions& o, GateRun& run, Expectations& ex, std::vector<SuiteCase>& cases) {
+  Suite suite;
+  const bool suite_ok = load_suite(o.suite, suite, run.errors);
+  if (!load_expectations(o, ex, run.errors) || !suite_ok) {
+    run.exit_code = 2;
+    return false;
+  }
+  cases = shard(suite.cases, o.shard_index, o.shard_count);
+  if (o.shard_count == 1) warn_baseline_not_in_suite(cases, ex.baseline, run.results.warnings);
+  return true;
+}
+
+// The end of a run: every scene's result, the interruption's warning, the wall time and the exit
+// code (`harness_problems`: lines about workers that did not end cleanly, exit code 3).
+void end_run(Judging& j, const std::vector<std::string>& harness_problems, Clock::time_point t0, GateRun& run) {
+  reports::RunResults& r = run.results;
+  for (const std::string& p : harness_problems) r.warnings.push_back(p);
+  j.collect(r.cases);
+  if (run.interrupted)
+    r.warnings.push_back("interrupted after " + std::to_string(j.done_count) + " of " + std::to_string(j.cases.size()) +
+                         " scenes");
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  run.exit_code = run.interrupted             ? 130
+                  : r.any_bad_input()         ? 2
+                  : r.regressions()           ? 1
+                  : !harness_problems.empty() ? 3
+                                              : 0;
 }
 
 }  // namespace
@@ -254,40 +341,55 @@ std::optional<Status> classify(Status outcome, const BaselineEntry* expected, bo
 GateRun run_gate(const GateOptions& o, std::ostream& progress_out) {
   GateRun run;
   const auto t0 = Clock::now();
-  reports::RunResults& r = run.results;
-  record_options(o, r);
-
-  Suite suite;
+  record_options(o, run.results);
   Expectations ex;
-  const bool suite_ok = load_suite(o.suite, suite, run.errors);
-  if (!load_expectations(o, ex, run.errors) || !suite_ok) {
-    run.exit_code = 2;
-    return run;
-  }
-  const std::vector<SuiteCase> cases = shard(suite.cases, o.shard_index, o.shard_count);
-  if (o.shard_count == 1) warn_baseline_not_in_suite(cases, ex.baseline, r.warnings);
+  std::vector<SuiteCase> cases;
+  if (!load_run(o, run, ex, cases)) return run;
 
-  Judging j(o, ex, cases);
+  WorkerJudges workers(o, cases.size());
+  Judging j(o, ex, cases, workers);
   j.submit_or_skip();
-  if (!start_workers(o, j, run)) return run;
+  if (!start_workers(o, j, workers.pool, run)) return run;
   j.judge(progress_out);
   if (o.progress) progress_out << "\n";
 
-  run.interrupted = j.pool.interrupted();
+  run.interrupted = workers.interrupted();
   std::vector<std::string> worker_problems;
-  if (!run.interrupted) worker_problems = j.pool.finish();
-  j.pool.stop();
-  for (const std::string& p : worker_problems) r.warnings.push_back(p);
-  j.collect(r.cases);
-  if (run.interrupted)
-    r.warnings.push_back("interrupted after " + std::to_string(j.done_count) + " of " + std::to_string(cases.size()) +
-                         " scenes");
-  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  run.exit_code = run.interrupted            ? 130
-                  : r.any_bad_input()        ? 2
-                  : r.regressions()          ? 1
-                  : !worker_problems.empty() ? 3
-                                             : 0;
+  if (!run.interrupted) worker_problems = workers.pool.finish();
+  workers.pool.stop();
+  end_run(j, worker_problems, t0, run);
+  return run;
+}
+
+GateRun run_gate(const GateOptions& o, targets::Target& target, std::ostream& progress_out) {
+  GateRun run;
+  const auto t0 = Clock::now();
+  reports::RunResults& r = run.results;
+  record_options(o, r);
+  r.target = r.target_name = target.name();
+  r.inject.clear();
+  r.env.clear();
+  r.jobs = 1;
+  oracles::PrecisionProfile profile;
+  if (o.profile == "target") {
+    profile = target.profile();
+  } else if (!oracles::profile_by_name(o.profile, pipeline::kDefaultSubpixelBits, profile)) {
+    run.errors.push_back("unknown profile '" + o.profile + "' (available: target, spec, reference)");
+    run.exit_code = 2;
+    return run;
+  }
+  r.profile = profile.name;
+  Expectations ex;
+  std::vector<SuiteCase> cases;
+  if (!load_run(o, run, ex, cases)) return run;
+
+  InProcessJudges here(target, profile);
+  Judging j(o, ex, cases, here);
+  j.submit_or_skip();
+  j.judge(progress_out);
+  if (o.progress) progress_out << "\n";
+  run.interrupted = here.interrupted();
+  end_run(j, {}, t0, run);
   return run;
 }
 

@@ -6,6 +6,12 @@
 // judge the rest in worker processes (gate/pool.hpp); give each scene its status from its raw
 // outcome and the baseline (classify()); rerun an unexpected failure up to `retries` times,
 // a pass on a rerun making it a Flake; and say what regressed.
+//
+// Two ways to judge: run_gate(options, out) builds the target `options.target` names in worker
+// processes (gate/pool.hpp), so a target that crashes or hangs costs one scene its status;
+// run_gate(options, target, out) judges on a target the caller made, in the calling process, one
+// scene at a time (a rasterizer that links the toolkit gates itself this way, docs/in-process.md).
+// Both share every other step: the suite, the expectations, the shard, the statuses and reruns.
 #pragma once
 
 #include <filesystem>
@@ -16,6 +22,10 @@
 
 #include "gate/expectations.hpp"
 #include "reports/results.hpp"
+
+namespace rasterproof::targets {
+class Target;
+}
 
 namespace rasterproof::gate {
 
@@ -47,6 +57,18 @@ struct GateRun {
 };
 
 GateRun run_gate(const GateOptions& options, std::ostream& progress_out);
+
+// The same run on `target`, in this process: each scene is loaded, rendered on `target`, judged
+// (gate/run_case.hpp) and given its status here, one after another. `options.profile` is
+// "target" (target.profile()), "spec" or "reference". The results name target.name() as the
+// target. Used from the options: suite, profile, baseline, flakes, skips, shard, retries,
+// progress, command and report_dir (each case's folder; the caller writes the report itself,
+// gate/report.hpp). Not used: target, inject, jobs, env, program, and timeout_s: nothing here
+// can stop a render that does not return, and a target that crashes ends the caller. A render
+// that throws is a Crash with the exception's message (Target::render should not throw).
+// After install_stop_handlers() (gate/pool.hpp), SIGINT or SIGTERM ends the run after the scene
+// being judged (exit code 130).
+GateRun run_gate(const GateOptions& options, targets::Target& target, std::ostream& progress_out);
 
 // The status of a scene from its first outcome (Pass, Fail, Skip, Crash or Timeout), its
 // baseline entry and whether the flakes list names it; nullopt when it is an unexpected failure
