@@ -98,6 +98,11 @@ endif()
 add_subdirectory(goldens)
 add_subdirectory(cli)
 
+# The installed CMake package (find_package(rasterproof), docs/in-process.md).
+if(TARGET rasterproof_gate)
+  include(cmake/package.cmake)
+endif()
+
 # The sources follow .clang-format (scripts/check-format.sh; clang-format-14 from scripts/setup.sh).
 # Once per suite run: not under the sanitizer build, which checks the same sources again.
 if(BUILD_TESTING AND NOT RASTERPROOF_SANITIZE)

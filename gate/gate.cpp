@@ -135,7 +135,8 @@ class InProcessJudges final : public Judges {
     }
     Job job = std::move(queue_.front());
     queue_.pop_front();
-    const std::filesystem::path artifacts = job.request.value("artifacts", "");
+    const std::filesystem::path artifacts =
+        job.request.is_object() ? job.request.value("artifacts", std::string()) : std::string();
     Finished f;
     f.id = job.id;
     f.result = run_case(target_, profile_, job.name, job.path, 5, artifacts.empty() ? nullptr : &artifacts);

@@ -2,7 +2,9 @@
 # (-frounding-math) and templates stay in one translation unit.
 add_library(rasterproof_oracles_exact STATIC exact.cpp)
 target_include_directories(rasterproof_oracles_exact PUBLIC "${CMAKE_SOURCE_DIR}")
-target_link_libraries(rasterproof_oracles_exact PRIVATE CGAL::CGAL gmp mpfr rasterproof_warnings)
+# CGAL is header-only and needed to compile exact.cpp alone: the installed library links GMP and
+# MPFR and needs no CGAL (cmake/package.cmake).
+target_link_libraries(rasterproof_oracles_exact PRIVATE $<BUILD_INTERFACE:CGAL::CGAL> gmp mpfr rasterproof_warnings)
 
 add_library(rasterproof_oracles
   profile.cpp

@@ -1,6 +1,7 @@
 #include "scene/image.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -48,6 +49,10 @@ bool try_load(const std::string& path, ImageIoModule& m) {
   }
   m.io = io;  // never unloaded: OpenImageIO keeps state until the process ends
   m.path = path;
+  // A bare name was found by the dynamic loader's search: keep the file it found.
+  if (const link_map* lm = nullptr;
+      path.find('/') == std::string::npos && ::dlinfo(h, RTLD_DI_LINKMAP, &lm) == 0 && lm && lm->l_name && *lm->l_name)
+    m.path = lm->l_name;
   return true;
 }
 
@@ -60,6 +65,9 @@ ImageIoModule load_module() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec && try_load((exe.parent_path() / RASTERPROOF_IMAGE_IO_MODULE_NAME).string(), m)) return m;
+  // The program's RUNPATH first: an installed package's targets give the programs that link them
+  // its module folder there (docs/in-process.md, "The image I/O module").
+  if (try_load(RASTERPROOF_IMAGE_IO_MODULE_NAME, m)) return m;
 #ifdef RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH
   if (std::find(m.tried.begin(), m.tried.end(), RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH) == m.tried.end())
     try_load(RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH, m);
