@@ -98,3 +98,14 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/rasterproof-config
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/rasterproof-config.cmake"
               "${CMAKE_CURRENT_BINARY_DIR}/rasterproof-config-version.cmake"
   DESTINATION "${RASTERPROOF_INSTALL_CMAKEDIR}")
+
+# The package as a rasterizer's project uses it: installed to a fresh prefix, the example built
+# against that prefix alone and run on the installed goldens (examples/tests/inprocess_target_test.sh).
+# Not under the sanitizers: their libraries would need the example built with them too.
+if(BUILD_TESTING AND NOT RASTERPROOF_SANITIZE AND NOT RASTERPROOF_LIBFUZZER)
+  add_test(NAME installed_package_tests
+    COMMAND bash "${PROJECT_SOURCE_DIR}/examples/tests/inprocess_target_test.sh" "${CMAKE_COMMAND}"
+            "${CMAKE_MAKE_PROGRAM}" "${CMAKE_CXX_COMPILER}" "${CMAKE_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
+            "${CMAKE_BINARY_DIR}/installed-package-test")
+  set_tests_properties(installed_package_tests PROPERTIES LABELS "cli;package" TIMEOUT 300)
+endif()
