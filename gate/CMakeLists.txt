@@ -22,3 +22,12 @@ if(BUILD_TESTING)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}")
   set_tests_properties(gate_tests PROPERTIES LABELS "unit;cli;golden" TIMEOUT 600)
 endif()
+
+# The gate on a caller's target in this process (gate/tests/in_process_test.cpp).
+if(BUILD_TESTING)
+  include(GoogleTest)
+  add_executable(gate_in_process_tests tests/in_process_test.cpp)
+  target_link_libraries(gate_in_process_tests PRIVATE rasterproof_gate GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(gate_in_process_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gate_in_process_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()

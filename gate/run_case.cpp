@@ -3,13 +3,16 @@
 #include <chrono>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "fuzz/known_failures.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "reports/case_artifacts.hpp"
+#include "scene/enums.hpp"
 #include "scene/features.hpp"
 #include "scene/json.hpp"
+#include "scene/scene.hpp"
 
 namespace rasterproof::gate {
 
@@ -35,6 +38,31 @@ reports::Status status_of(targets::RenderStatus s) {
 std::string validation_message(targets::Target& t) {
   const std::vector<std::string> msgs = t.take_usage_messages();
   return msgs.empty() ? "" : std::to_string(msgs.size()) + " validation message(s), first: " + msgs.front();
+}
+
+// "WxH, colour C, depth D, stencil yes|no": a framebuffer's shape, for a message.
+std::string shape(std::uint32_t w, std::uint32_t h, scene::ColorFormat c, scene::DepthFormat d, bool stencil) {
+  return std::to_string(w) + "x" + std::to_string(h) + ", colour " +
+         std::string(scene::to_string<scene::ColorFormat>(c)) + ", depth " +
+         std::string(scene::to_string<scene::DepthFormat>(d)) + ", stencil " + (stencil ? "yes" : "no");
+}
+
+// Why the target's image cannot be judged against the scene's framebuffer `d` (another size or
+// format, or a plane of another length than image::Framebuffer::reshape gives), or "".
+std::string shape_mismatch(const scene::Framebuffer& d, const image::Framebuffer& fb) {
+  const std::string want = shape(d.width, d.height, d.color, d.depth, d.stencil);
+  const std::string got = shape(fb.width, fb.height, fb.color_format, fb.depth_format, fb.has_stencil);
+  if (want != got) return "the target's image is " + got + "; the scene's framebuffer is " + want;
+  const std::size_t n = fb.pixels();
+  const bool planes_ok = fb.color8.size() == (d.color == scene::ColorFormat::rgba8 ? 4 * n : 0) &&
+                         fb.color32f.size() == (d.color == scene::ColorFormat::rgba32f ? 4 * n : 0) &&
+                         fb.depth.size() == (d.depth != scene::DepthFormat::none ? n : 0) &&
+                         fb.stencil.size() == (d.stencil ? n : 0);
+  if (!planes_ok)
+    return "the target's image has planes of " + std::to_string(fb.color8.size()) + " rgba8 bytes, " +
+           std::to_string(fb.color32f.size()) + " rgba32f floats, " + std::to_string(fb.depth.size()) + " depth and " +
+           std::to_string(fb.stencil.size()) + " stencil values for " + want + " (image::Framebuffer::reshape)";
+  return "";
 }
 
 }  // namespace
@@ -104,6 +132,9 @@ void judge_rendered(targets::Target& target, const oracles::PrecisionProfile& pr
       if (std::string m = validation_message(target); !m.empty()) {
         rr.status = targets::RenderStatus::target_error;
         rr.message = m;
+      } else if (std::string why = shape_mismatch(s.framebuffer, rr.fb); !why.empty()) {
+        rr.status = targets::RenderStatus::target_error;
+        rr.message = why;
       }
     }
     if (rr.ok() && exact_split && !own_reference) reference = pipeline::render(s, pipeline::RenderOptions{});

@@ -2,9 +2,11 @@
 // reference (unless the target's image is the reference: the reference target without faults,
 // Target::image_is_reference), judge the target's image against the envelope under the profile,
 // and say what happened as a CaseResult whose status is the raw outcome (Pass, Fail, Skip or
-// Crash; a target's own timeout is Timeout). A failure carries the known failures that explain it
-// (fuzz/known_failures.hpp), if any. The gate's worker processes run this for every scene; the
-// baseline's expectations are applied afterwards by the gate (gate/gate.hpp).
+// Crash; a target's own timeout is Timeout). A render that throws, or whose image has another
+// size, format or plane length than the scene's framebuffer, is a Crash that says so. A failure
+// carries the known failures that explain it (fuzz/known_failures.hpp), if any. The gate's
+// worker processes run this for every scene; the baseline's expectations are applied afterwards
+// by the gate (gate/gate.hpp).
 #pragma once
 
 #include <filesystem>
