@@ -71,6 +71,10 @@ pkg_check_modules(SHADERC REQUIRED IMPORTED_TARGET shaderc)
 
 # Build-tree facts compiled into the programs.
 set(RASTERPROOF_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+# Where `cmake --install` puts the image I/O module (cmake/package.cmake); the programs look for
+# it there relative to their own folder (scene/image_io_module.hpp).
+include(GNUInstallDirs)
+set(RASTERPROOF_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/rasterproof")
 
 add_subdirectory(scene)
 if(EXISTS "${CMAKE_SOURCE_DIR}/pipeline/CMakeLists.txt")

@@ -6,7 +6,7 @@
 #                             ::oracles, ::targets, ::gate, ..., ::rasterproof (all of them) and
 #                             ::cli (the command));
 #   lib/rasterproof/          the image I/O module (scene/image_io_module.hpp);
-#   bin/rasterproof           the command, which finds the module through its RUNPATH;
+#   bin/rasterproof           the command, which finds the module at ../lib/rasterproof/;
 #   share/rasterproof/goldens the golden scenes, baselines and reference images.
 # The package is relocatable: every path in it is relative to the prefix it is installed to.
 # Included by the top-level CMakeLists.txt after every library is defined.
@@ -15,7 +15,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(RASTERPROOF_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/rasterproof")
-set(RASTERPROOF_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/rasterproof")
+# RASTERPROOF_INSTALL_MODULEDIR: the top-level CMakeLists.txt (scene/ compiles it in).
 set(RASTERPROOF_INSTALL_GOLDENSDIR "${CMAKE_INSTALL_DATADIR}/rasterproof/goldens")
 
 # `target` exported as rasterproof::`name`, with the same alias in the build tree. Its headers'
@@ -59,11 +59,10 @@ install(TARGETS ${_exported} EXPORT rasterproof-targets
   ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}")
 
-# The command, exported as rasterproof::cli; it looks for the module in its RUNPATH
-# (scene/image_io_module.hpp, step 3).
-set_target_properties(rasterproof PROPERTIES
-  EXPORT_NAME cli
-  INSTALL_RPATH "$ORIGIN/../${RASTERPROOF_INSTALL_MODULEDIR}")
+# The command, exported as rasterproof::cli; it finds the module at its path relative to the
+# command's folder (scene/image_io_module.hpp, step 3). No RUNPATH: the build tree's copy would
+# carry CMake's padding for it, empty entries that the dynamic loader reads as the current folder.
+set_target_properties(rasterproof PROPERTIES EXPORT_NAME cli)
 install(TARGETS rasterproof EXPORT rasterproof-targets RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 install(TARGETS rasterproof_image_io LIBRARY DESTINATION "${RASTERPROOF_INSTALL_MODULEDIR}")
 

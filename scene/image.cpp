@@ -65,8 +65,13 @@ ImageIoModule load_module() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec && try_load((exe.parent_path() / RASTERPROOF_IMAGE_IO_MODULE_NAME).string(), m)) return m;
-  // The program's RUNPATH first: an installed package's targets give the programs that link them
-  // its module folder there (docs/in-process.md, "The image I/O module").
+#ifdef RASTERPROOF_IMAGE_IO_MODULE_FROM_BINDIR
+  const std::filesystem::path installed =
+      exe.parent_path() / RASTERPROOF_IMAGE_IO_MODULE_FROM_BINDIR / RASTERPROOF_IMAGE_IO_MODULE_NAME;
+  if (!ec && try_load(installed.lexically_normal().string(), m)) return m;
+#endif
+  // Then where the dynamic loader looks: an installed package gives the programs that link it its
+  // module folder as their RUNPATH (docs/in-process.md, "The image I/O module").
   if (try_load(RASTERPROOF_IMAGE_IO_MODULE_NAME, m)) return m;
 #ifdef RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH
   if (std::find(m.tried.begin(), m.tried.end(), RASTERPROOF_IMAGE_IO_MODULE_BUILD_PATH) == m.tried.end())

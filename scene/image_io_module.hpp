@@ -49,13 +49,15 @@ namespace rasterproof::image {
 // the places held a loadable module of this ABI). Loaded once, on the first call, and kept:
 //   1. $RASTERPROOF_IMAGE_IO_MODULE when set (and then only there);
 //   2. librasterproof_image_io.so next to the running executable (/proc/self/exe);
-//   3. librasterproof_image_io.so by name, where the dynamic loader looks: the program's
-//      RUNPATH (the installed `rasterproof` and the programs that link the installed package
-//      name the package's module folder there), LD_LIBRARY_PATH, the loader's cache;
-//   4. the module's path in the build tree, compiled in.
+//   3. where `cmake --install` puts it relative to the program's folder, bin/../lib/rasterproof/
+//      (the installed `rasterproof`);
+//   4. librasterproof_image_io.so by name, where the dynamic loader looks: the program's
+//      RUNPATH (the programs that link the installed package have the package's module folder
+//      there), LD_LIBRARY_PATH, the loader's cache;
+//   5. the module's path in the build tree, compiled in.
 struct ImageIoModule {
   const RpImageIo* io = nullptr;
-  std::string path;                // the file loaded (for 3., the file the loader found)
+  std::string path;                // the file loaded (for 4., the file the loader found)
   std::vector<std::string> tried;  // every path tried, in order
   std::string error;               // why none loaded: each path with the loader's reason
 };

@@ -77,7 +77,7 @@ run "faulty target: a baseline listing its failures makes them ExpectedFail" 0 "
 run "an unknown fault is bad usage" 2 "unknown fault 'no-such-fault'" -- "$example" --inject no-such-fault
 run "a missing suite is bad input" 2 "inprocess-target: " -- "$example" "$work/no-such-suite"
 
-# The installed command finds the installed module through its own RUNPATH.
+# The installed command finds the installed module at ../lib/rasterproof/ from its folder.
 run "the installed command reads a file texture through the installed module" 0 \
   "calling init: $prefix/(bin/\.\./)?lib/rasterproof/librasterproof_image_io.so" -- \
   env LD_DEBUG=files "$prefix/bin/rasterproof" check "$goldens/features/texture-file-fence.json"
