@@ -71,7 +71,7 @@ run "the installed module reads the file texture" 0 "calling init: $module" -- \
 
 run "faulty target: the fault is found" 1 "Fail  demos/pipeline-split-square: [0-9]+ violation" -- \
   "$example" "$goldens" --inject ties-both
-grep -Eo "^  Fail  [^:]+" <<<"$LAST_OUTPUT" | sed -E 's/^  Fail  (.*)$/\1,Fail/' >"$work/baseline.csv"
+{ grep -Eo "^  Fail  [^:]+" <<<"$LAST_OUTPUT" || true; } | sed -E 's/^  Fail  (.*)$/\1,Fail/' >"$work/baseline.csv"
 run "faulty target: a baseline listing its failures makes them ExpectedFail" 0 "^  ExpectedFail: $(wc -l <"$work/baseline.csv")$" -- \
   "$example" "$goldens" --inject ties-both --baseline "$work/baseline.csv"
 run "an unknown fault is bad usage" 2 "unknown fault 'no-such-fault'" -- "$example" --inject no-such-fault
