@@ -170,6 +170,21 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
   return memo_w_;
 }
 
+namespace {
+
+// A piece of a clipped polygon: its own interpolated value f with the polygon's hull (widened by
+// the budget): the spec's convex combination. A triangulated piece (Prim::triangulated) is also
+// within `tri_err` of f; both bounds hold, so the value lies in their intersection (which holds
+// f, and is never wider than the hull alone).
+Iv polygon_value(const Prim& t, Iv f, Iv poly_widened, double tri_err) {
+  const Iv h = hull(f, poly_widened);
+  if (!t.triangulated) return h;
+  const Iv w = widen(f, tri_err);
+  return Iv(std::max(w.lo, h.lo), std::min(w.hi, h.hi));
+}
+
+}  // namespace
+
 // One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
 // attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
 // the vertices' hull where the orientation is unstable, the polygon's values for clipped pieces
@@ -201,7 +216,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   if (!t.stable) f = hull(f, a.hull);
   const double err = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error + a.tail;
   f = widen(f, err);
-  if (t.polygon) f = t.triangulated ? widen(f, a.poly_err) : hull(f, widen(a.poly, err));
+  if (t.polygon) f = polygon_value(t, f, widen(a.poly, err), a.poly_err);
   return f;
 }
 
@@ -531,10 +546,8 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
       f = widen(f, err);
-      if (t.triangulated)
-        f = widen(f, t.poly_color_err[k] + 2 * su.color_g[k] * t.poly_shift);
-      else if (t.polygon)
-        f = hull(f, widen(t.poly_color[k], err));
+      if (t.polygon)
+        f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k] + 2 * su.color_g[k] * t.poly_shift);
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
       c[k] = f;
     }
@@ -577,10 +590,8 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     z = widen(z, err);
     // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
     // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
-    if (t.triangulated)
-      z = widen(z, t.poly_z_err + 2 * g * t.poly_shift);
-    else if (t.polygon)
-      z = hull(z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()));
+    if (t.polygon)
+      z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err + 2 * g * t.poly_shift);
     z = z + t.depth_bias;
   }
   if (d.state.depth && d.state.depth->clamp) {
