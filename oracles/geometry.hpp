@@ -153,7 +153,7 @@ struct Prim {
   // cut; primitive_setup.cpp, DrawSetup::polygon_values): values are the piece's own
   // interpolation, widened by the polygon's widest vertex interval per value and by the
   // value's gradient times poly_shift (pixels, the widest vertex latitude) plus clip_shift,
-  // instead of the polygon's hull.
+  // within the polygon's hull (envelope.cpp, polygon_value).
   bool triangulated = false;
   double poly_shift = 0;
   double poly_z_err = 0;

@@ -330,3 +330,45 @@ TEST(Judge, ViolationNamesTheClosestScenariosBound) {
 
 }  // namespace
 }  // namespace rasterproof::oracles
+
+namespace rasterproof::oracles {
+namespace {
+
+// A clip-space triangle cut by the near plane (z = 0): its vertex at z = -1 is replaced by two on
+// the plane, a 4-vertex polygon inside the guard band, drawn as two fan pieces. Its red channel
+// runs from 0 to 1 across the triangle. Under the spec any convex combination of the polygon's
+// values is allowed (the red hull, about [0, 1]); under `triangulated` the pieces keep the
+// primitive's own plane: with binary32 arithmetic the stored red is one of at most three values, with
+// the spec's 1 part in 10^5 (its clipped vertices' error) within 32 LSB; always inside the hull,
+// and the reference render is permitted under each.
+TEST(Envelope, TriangulatedClippedPolygonKeepsItsPlane) {
+  scene::Scene s = test::make_scene(32, 32);
+  test::add_tri(s, {{-0.9f, -0.9f, -1, 1}, {0.9f, -0.9f, 1, 1}, {-0.9f, 0.9f, 1, 1}},
+                {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 0, 0, 1}});
+  const image::Framebuffer fb = pipeline::render(s);
+  const PrecisionProfile spec = with_binary32(spec_profile()), tri = with_triangulated(spec);
+  SceneOracle os(s, spec), ot(s, tri), ots(s, with_triangulated(spec_profile()));
+  int polygon_pieces = 0;
+  for (const Prim& p : ot.prims()) polygon_pieces += p.polygon && p.triangulated;
+  ASSERT_EQ(polygon_pieces, 2);
+  for (const Prim& p : os.prims()) EXPECT_FALSE(p.triangulated);
+  int compared = 0;
+  for (std::int32_t y = 4; y < 28; y += 3)
+    for (std::int32_t x = 4; x < 28; x += 3) {
+      const PixelEnvelope es = os.evaluate(x, y), et = ot.evaluate(x, y);
+      if (os.evaluated_fragments().size() != 1 || os.evaluated_fragments()[0].cover != Cover::must) continue;
+      ++compared;
+      const double red = fb.color(std::uint32_t(x), std::uint32_t(y))[0] * 255;
+      EXPECT_TRUE(et.color[0].lo <= red && red <= et.color[0].hi) << x << "," << y;
+      EXPECT_TRUE(es.color[0].lo <= et.color[0].lo && et.color[0].hi <= es.color[0].hi) << x << "," << y;
+      EXPECT_LE(et.color[0].width(), 3) << x << "," << y;  // stored red: at most three values
+      EXPECT_GE(es.color[0].width(), 200) << x << "," << y;
+      const PixelEnvelope e3 = ots.evaluate(x, y);
+      EXPECT_TRUE(e3.color[0].lo <= red && red <= e3.color[0].hi) << x << "," << y;
+      EXPECT_LE(e3.color[0].width(), 32) << x << "," << y;
+    }
+  EXPECT_GT(compared, 20);
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
