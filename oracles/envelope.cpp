@@ -161,7 +161,7 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
     if (s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective) {
       const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
       const Iv sum = q0 + q1 + q2;
-      memo_w_ = {q0 / sum, q1 / sum, q2 / sum};
+      memo_w_ = {share_of_sum(q0, q1 + q2, sum), share_of_sum(q1, q0 + q2, sum), share_of_sum(q2, q0 + q1, sum)};
     } else {
       memo_w_ = b;
     }

@@ -135,4 +135,18 @@ inline Iv max(Iv a, Iv b) { return {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
 inline Iv min(Iv a, Iv b) { return {std::min(a.lo, b.lo), std::min(a.hi, b.hi)}; }
 inline Iv clamp(Iv a, double l, double h) { return {std::clamp(a.lo, l, h), std::clamp(a.hi, l, h)}; }
 
+// w = n / (n + K) for n, K independent intervals (perspective weights: n = b_k / w_k, K the other
+// two terms; sum = n + K in intervals): n / sum
+// in intervals, and where n + K > 0 and K >= 0 throughout, also the exact range of the quotient,
+// which is then increasing in n (dw/dn = K / (n + K)^2) and monotonic in K (dw/dK = -n / (n +
+// K)^2): its bounds lie at n's ends and K's corners. Both hold; the result is their intersection.
+inline Iv share_of_sum(Iv n, Iv K, Iv sum) {
+  const Iv plain = n / sum;
+  if (!(sum.lo > 0) || !(K.lo >= 0) || !n.finite() || !K.finite()) return plain;
+  const auto at = [](double nn, double kk) { return Iv(nn) / (Iv(nn) + Iv(kk)); };
+  const double lo = std::min(at(n.lo, K.lo).lo, at(n.lo, K.hi).lo);
+  const double hi = std::max(at(n.hi, K.lo).hi, at(n.hi, K.hi).hi);
+  return Iv(std::max(lo, plain.lo), std::min(hi, plain.hi));
+}
+
 }  // namespace rasterproof::oracles

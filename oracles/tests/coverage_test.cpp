@@ -404,3 +404,35 @@ TEST(Barycentrics, LinearisedBoundContainsEveryPositionAndIsTighter) {
 
 }  // namespace
 }  // namespace rasterproof::oracles
+
+namespace rasterproof::oracles {
+namespace {
+
+// share_of_sum (the perspective weights' quotient): every n / (n + K) with n and K in their
+// intervals lies inside it (a grid over both, negative n included), it is never wider than
+// n / (n + K) in plain intervals, and with n in the numerator and the sum it is far tighter.
+TEST(Intervals, ShareOfSumContainsEveryQuotientAndIsTighter) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.2, 2);
+  int tighter = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    double a = u(rng), b = u(rng), c = std::abs(u(rng)), d = std::abs(u(rng));
+    const Iv n(std::min(a, b), std::max(a, b)), K(std::min(c, d) + 0.01, std::max(c, d) + 0.01);
+    const Iv sum = n + K;
+    if (!(sum.lo > 0)) continue;
+    const Iv w = share_of_sum(n, K, sum), plain = n / sum;
+    EXPECT_TRUE(w.lo >= plain.lo && w.hi <= plain.hi);
+    tighter += w.width() < 0.9 * plain.width();
+    for (int i = 0; i <= 16; ++i)
+      for (int j = 0; j <= 16; ++j) {
+        const double nn = n.lo + (n.hi - n.lo) * i / 16, kk = K.lo + (K.hi - K.lo) * j / 16;
+        const double q = nn / (nn + kk);
+        ASSERT_TRUE(q >= w.lo && q <= w.hi)
+            << nn << " / (" << nn << " + " << kk << ") not in [" << w.lo << ", " << w.hi << "]";
+      }
+  }
+  EXPECT_GT(tighter, 100);
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
