@@ -208,7 +208,7 @@ void SceneOracle::interpolation_setup() {
     if (t.kind != PrimKind::triangle || t.wild) continue;
     PrimSetup& su = setup_[i];
     su.box = bary_box(t, p_);
-    su.box.linearised = true;
+    set_linearised(su.box);
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const double Dlo = std::max(t.D.lo, 1.0);
     // Edge k's extent over the candidates, subpixels: |grad b_k|_1 per pixel is S extent / D.

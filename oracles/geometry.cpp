@@ -625,53 +625,48 @@ BaryBox bary_box(const Prim& t, const PrecisionProfile& p) {
   return r;
 }
 
+void set_linearised(BaryBox& bb) {
+  const double *cx = bb.cx, *cy = bb.cy, *hx = bb.hx, *hy = bb.hy;
+  bb.linearised = true;
+  bb.QD = bb.LD = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int a = (k + 1) % 3, c = (k + 2) % 3;
+    const double ex = cx[c] - cx[a], ey = cy[c] - cy[a];
+    bb.qk[k] = hx[a] * hy[c] + hy[a] * hx[c];
+    bb.QD += bb.qk[k];
+    for (int j = 0; j < 3; ++j) bb.W[k][j] = std::abs(ey) * hx[j] + std::abs(ex) * hy[j];
+    // dD/dcx_k = cy_a - cy_c, dD/dcy_k = cx_c - cx_a (D = (c_1 - c_0) x (c_2 - c_0)).
+    bb.LD += std::abs(ey) * hx[k] + std::abs(ex) * hy[k];
+  }
+}
+
 namespace {
 
 // b_k = E_k / D over vertices v_i = c_i + d_i, |d_ix| <= hx_i, |d_iy| <= hy_i. With edge k from
-// a to b, e = (c_b - c_a) x (P - c_a): E_k = e_k + L_k(d) + Q_k(d), where L_k = d_ax (ey - u) +
-// d_ay (w - ex) + d_bx u - d_by w is linear (ex, ey the edge, u = Y - c_ay, w = X - c_ax) and
-// Q_k = d_a x d_b; D = sum E_k likewise (L_D, Q_D). Then exactly
+// a to b, E_k = e_k + L_k(d) + Q_k(d), L linear and Q_k = d_a x d_b; D = sum E_k likewise (L_D,
+// Q_D). Then exactly
 //   b_k' - b_k = (L_k - b_k L_D + Q_k - b_k Q_D) / (D + L_D + Q_D),
-// and over the boxes |L_k - b_k L_D| <= sum_i |coefficient| h (a linear form's exact range),
-// |Q| <= hx_a hy_b + hy_a hx_b, the denominator >= D - max |L_D| - max |Q_D|. The products are
-// doubles: every bound is rounded up by a relative 2^-40 and the terms' magnitudes times 2^-50.
-// Returns false where the denominator's lower bound is not positive (the plain box bound then).
-bool barycentrics_linearised(const BaryBox& bb, double X, double Y, std::array<double, 3>& b,
+// where L_k - b_k L_D = sum_j b_j (ey_k d_jx - ex_k d_jy) (delta b_k = -sum_j b_j grad b_k . d_j
+// to first order), whose range over the boxes is sum_j |b_j| W_kj with W_kj = |ey_k| hx_j +
+// |ex_k| hy_j; |Q_k| <= hx_a hy_b + hy_a hx_b; the denominator >= D - max |L_D| - max |Q_D|.
+// The per-triangle terms are set_linearised's. The products are doubles: every bound is rounded
+// up by a relative 2^-40, plus the terms' magnitudes times 2^-50 (`round`) where e_k, D and the
+// b_j that weight W carry it. False where the denominator's bound is not positive.
+bool barycentrics_linearised(const BaryBox& bb, const double e[3], double mag, std::array<double, 3>& b,
                              std::array<double, 3>& err) {
-  const double *cx = bb.cx, *cy = bb.cy, *hx = bb.hx, *hy = bb.hy;
-  double e[3], mag = 0, cxk[3][3] = {}, cyk[3][3] = {}, qk[3];
-  for (int k = 0; k < 3; ++k) {
-    const int a = (k + 1) % 3, c = (k + 2) % 3;
-    const double ex = cx[c] - cx[a], ey = cy[c] - cy[a], u = Y - cy[a], w = X - cx[a];
-    e[k] = ex * u - ey * w;
-    mag += std::abs(ex * u) + std::abs(ey * w);
-    cxk[k][a] = ey - u, cyk[k][a] = w - ex, cxk[k][c] = u, cyk[k][c] = -w;
-    qk[k] = hx[a] * hy[c] + hy[a] * hx[c];
-  }
   const double D = e[0] + e[1] + e[2];
   if (!(D > 0) || !std::isfinite(mag)) return false;
-  double LD = 0, QD = qk[0] + qk[1] + qk[2];
-  for (int i = 0; i < 3; ++i)
-    LD += std::abs(cxk[0][i] + cxk[1][i] + cxk[2][i]) * hx[i] + std::abs(cyk[0][i] + cyk[1][i] + cyk[2][i]) * hy[i];
-  const double round = 0x1p-50 * (mag + LD + QD);
-  const double den = (D - (LD + QD) * (1 + 0x1p-40) - round) * (1 - 0x1p-40);
+  const double round = 0x1p-50 * (mag + bb.LD + bb.QD);
+  const double den = (D - (bb.LD + bb.QD) * (1 + 0x1p-40) - round) * (1 - 0x1p-40);
   if (!(den > 0)) return false;
+  for (int k = 0; k < 3; ++k) b[k] = e[k] / D;
   for (int k = 0; k < 3; ++k) {
-    b[k] = e[k] / D;
-    double lin = 0, linmag = 0;
-    for (int i = 0; i < 3; ++i) {
-      const double sx = cxk[0][i] + cxk[1][i] + cxk[2][i], sy = cyk[0][i] + cyk[1][i] + cyk[2][i];
-      const double gx = cxk[k][i] - b[k] * sx, gy = cyk[k][i] - b[k] * sy;
-      lin += std::abs(gx) * hx[i] + std::abs(gy) * hy[i];
-      // The coefficients' own rounding (they may cancel): a few ULP of their terms.
-      for (int j = 0; j < 3; ++j)
-        linmag += (std::abs(cxk[j][i]) * hx[i] + std::abs(cyk[j][i]) * hy[i]) *
-                  (j == k ? 1 + std::abs(b[k]) : std::abs(b[k]));
-    }
-    const double num =
-        (lin + qk[k] + std::abs(b[k]) * QD) * (1 + 0x1p-40) + 0x1p-48 * linmag + (1 + std::abs(b[k])) * round;
+    double lin = 0, wsum = 0;
+    for (int j = 0; j < 3; ++j) lin += std::abs(b[j]) * bb.W[k][j], wsum += (1 + std::abs(b[j])) * bb.W[k][j];
+    const double bk = std::abs(b[k]);
+    const double num = (lin + bb.qk[k] + bk * bb.QD) * (1 + 0x1p-40) + (wsum / D + 1 + bk) * round;
     // b[k] itself: e_k / D with e_k and D each within `round` of their exact values.
-    err[k] = num / den + (1 + std::abs(b[k])) * round / den * 2;
+    err[k] = num / den + 2 * (1 + bk) * round / den;
   }
   return true;
 }
@@ -683,10 +678,12 @@ std::array<Iv, 3> barycentrics(const BaryBox& bb, std::int32_t x, std::int32_t y
   const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
   const double *cx = bb.cx, *cy = bb.cy, *hx = bb.hx, *hy = bb.hy;
   std::array<Iv, 3> E;
+  double ec[3], mag = 0;
   for (int k = 0; k < 3; ++k) {
     const int a = (k + 1) % 3, b = (k + 2) % 3;
     const double ex = cx[b] - cx[a], ey = cy[b] - cy[a], u = Y - cy[a], w = X - cx[a];
     const double e = ex * u - ey * w;
+    ec[k] = e, mag += std::abs(ex * u) + std::abs(ey * w);
     const double B = (hx[a] + hx[b]) * std::abs(u) + std::abs(ex) * hy[a] + (hx[a] + hx[b]) * hy[a] +
                      (hy[a] + hy[b]) * std::abs(w) + std::abs(ey) * hx[a] + (hy[a] + hy[b]) * hx[a];
     const bool exact = B == 0 && std::abs(ex * u) < 0x1p52 && std::abs(ey * w) < 0x1p52;
@@ -696,7 +693,7 @@ std::array<Iv, 3> barycentrics(const BaryBox& bb, std::int32_t x, std::int32_t y
   std::array<Iv, 3> b;
   for (int k = 0; k < 3; ++k) b[k] = clamp(E[k] / D, -1e30, 1e30);
   std::array<double, 3> c, err;
-  if (bb.linearised && barycentrics_linearised(bb, X, Y, c, err))
+  if (bb.linearised && barycentrics_linearised(bb, ec, mag, c, err))
     for (int k = 0; k < 3; ++k) {
       const Iv t = widen(Iv(c[k]), err[k]);
       // Both bounds hold: their intersection (never empty; the plain one where it is).

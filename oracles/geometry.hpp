@@ -257,8 +257,13 @@ struct BaryBox {
   double S = 256;
   double cx[3] = {}, cy[3] = {}, hx[3] = {}, hy[3] = {};
   bool linearised = false;
+  // set_linearised's per-triangle terms: W[k][j] = |ey_k| hx_j + |ex_k| hy_j (edge k's extent),
+  // qk[k] the second-order bound of edge k, QD their sum, LD max |L_D| over the boxes.
+  double W[3][3] = {}, qk[3] = {}, QD = 0, LD = 0;
 };
 BaryBox bary_box(const Prim& t, const PrecisionProfile& p);
+// Switches on the linearised bound and computes its per-triangle terms.
+void set_linearised(BaryBox& bb);
 std::array<Iv, 3> barycentrics(const BaryBox& b, std::int32_t x, std::int32_t y);
 
 // Builds one triangle Prim from three screen vertices (tests and the geometry builder): orients

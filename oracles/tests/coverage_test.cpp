@@ -371,7 +371,7 @@ TEST(Barycentrics, LinearisedBoundContainsEveryPositionAndIsTighter) {
       if ((bb.cx[1] - bb.cx[0]) * (bb.cy[2] - bb.cy[0]) - (bb.cy[1] - bb.cy[0]) * (bb.cx[2] - bb.cx[0]) < 64 * S)
         continue;
       BaryBox lin = bb;
-      lin.linearised = true;
+      set_linearised(lin);
       for (int px = 0; px < 8; ++px) {
         const std::int32_t x = std::int32_t(18 + (size + 4) * u01(rng)), y = std::int32_t(18 + (size + 4) * u01(rng));
         const std::array<Iv, 3> plain = barycentrics(bb, x, y), tight = barycentrics(lin, x, y);
