@@ -75,6 +75,12 @@ if(TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
                         rasterproof_generators rasterproof_warnings)
 endif()
 
+# Debugging aid: digests of the reference render of generated scenes (fuzz/tools/render_digests.cpp).
+if(TARGET rasterproof_pipeline)
+  add_executable(render_digests tools/render_digests.cpp)
+  target_link_libraries(render_digests PRIVATE rasterproof_pipeline rasterproof_generators rasterproof_warnings)
+endif()
+
 # The reducer (fuzz/tests/reduce_test.cpp).
 if(BUILD_TESTING)
   add_executable(reduce_tests tests/reduce_test.cpp)
@@ -102,4 +108,10 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
                         rasterproof_warnings)
   target_compile_definitions(banded_render_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(banded_render_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  # The fused span kernel against the staged path (fuzz/tests/span_kernel_test.cpp).
+  add_executable(span_kernel_tests tests/span_kernel_test.cpp)
+  target_link_libraries(span_kernel_tests PRIVATE rasterproof_pipeline rasterproof_generators GTest::gtest_main
+                        rasterproof_warnings)
+  target_compile_definitions(span_kernel_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(span_kernel_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

@@ -7,6 +7,7 @@ add_library(rasterproof_pipeline
   raster.cpp
   interpolate.cpp
   fragment_ops.cpp
+  span_kernel.cpp
   faults.cpp
   shade.cpp
   texture.cpp
@@ -17,6 +18,9 @@ add_library(rasterproof_pipeline
 target_include_directories(rasterproof_pipeline PUBLIC "${CMAKE_SOURCE_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(rasterproof_pipeline PUBLIC rasterproof_scene PRIVATE Threads::Threads rasterproof_warnings)
+# The images are defined by IEEE double operations one at a time: no multiply-add contraction
+# (a target or -march with FMA would otherwise fuse a * b + c and change roundings).
+target_compile_options(rasterproof_pipeline PRIVATE -ffp-contract=off)
 
 if(BUILD_TESTING)
   file(GLOB RASTERPROOF_PIPELINE_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")

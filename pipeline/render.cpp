@@ -12,6 +12,7 @@
 #include "pipeline/interpolate.hpp"
 #include "pipeline/setup.hpp"
 #include "pipeline/shader.hpp"
+#include "pipeline/span_kernel.hpp"
 #include "pipeline/vertex.hpp"
 
 namespace rasterproof::pipeline {
@@ -44,7 +45,8 @@ struct ResolvedDraw {
   InterpolateFn interpolate = nullptr;
   FragmentState frag;
   FragmentProgram program;
-  DrawShader shader;  // lighting and texturing; inactive for unlit, untextured draws
+  SpanKernel span_kernel = nullptr;  // triangles' covered runs in one pass (span_kernel.hpp), or batches
+  DrawShader shader;                 // lighting and texturing; inactive for unlit, untextured draws
 };
 
 // The fragment colour comes from the draw's shader (run before the fragment program).
@@ -184,6 +186,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   f.color_round = F.has(Fault::unorm_truncate) || opt.truncate_unorm ? 0.0 : 0.5;
   r.program = select_fragment_program(f);
   if (r.shader.active) r.program.shade = shade_by_draw_shader;
+  r.span_kernel = select_span_kernel(mode, r.interp, f, r.shader.active, opt.binary32_attributes, opt.fused_spans);
   return r;
 }
 
@@ -239,6 +242,14 @@ class DrawRenderer {
       }
       if (r_.shader.textured) set_gradients(t);
       const double inv_d = 1.0 / double(t.D);
+      if (r_.span_kernel) {
+        rasterize_triangle(
+            t, r_.bits, r_.fill_rule, rect_,
+            [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e, const std::int64_t* step) {
+              r_.span_kernel(r_.frag, r_.interp, attr_, SpanRun{y, xb, xe, e, step, inv_d});
+            });
+        continue;
+      }
       rasterize_triangle(t, r_.bits, r_.fill_rule, rect_,
                          [&](std::int32_t y, std::int32_t xb, std::int32_t xe, const std::int64_t* e,
                              const std::int64_t* step) { span(y, xb, xe, e, step, inv_d); });

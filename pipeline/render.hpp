@@ -27,6 +27,7 @@
 
 #include "pipeline/faults.hpp"
 #include "pipeline/raster.hpp"
+#include "pipeline/span_kernel.hpp"
 #include "pipeline/viewport.hpp"
 #include "scene/image.hpp"
 #include "scene/scene.hpp"
@@ -58,6 +59,10 @@ struct RenderOptions {
   // one below), n > 0: n (at most kMaxRenderThreads, at most one a row). The image is the same
   // for every value. Negative: std::invalid_argument.
   int threads = 0;
+  // The path of a triangle's covered runs (pipeline/span_kernel.hpp): the fused kernel in the
+  // widest form the CPU runs (the default), its baseline form, or batches through the staged
+  // fragment program (off). The image is the same for every value.
+  FusedSpans fused_spans = FusedSpans::best;
   FaultSet faults;
 };
 
