@@ -100,10 +100,64 @@ LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& s
   return m;
 }
 
-std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                            const Vec3d& base_diffuse) {
-  std::array<double, 3> I{};
-  for (int c = 0; c < 3; ++c) I[c] = base_ambient[c] * m.ambient_light[c];
+namespace {
+inline PowerBounds exact_power(double x, double n) {
+  const double p = std::pow(x, n);
+  return {p, p};
+}
+
+}  // namespace
+
+// x^n for an integer n in [2, kMaxBracketedPower] and x in (0, 1) by binary powering in double:
+// each product rounds once and the errors compound to a relative error below (n - 1) 2^-53
+// (1 + 2^-40), so with std::pow within 4 ULP (8 2^-53 relative; glibc's is below 1 ULP) and
+// the two bound products rounding once each, [r (1 - eps), r (1 + eps)] with
+// eps = (2n + 16) 2^-53 holds std::pow(x, n). Anything else (x = 0 or 1, x > 1, n fractional or
+// large, a result near the subnormal range, where relative bounds fail): std::pow itself.
+constexpr int kMaxBracketedPower = 1024;
+PowerBounds specular_power_bounds(double x, double n) {
+  if (!(x > 0 && x < 1) || !(n >= 2 && n <= kMaxBracketedPower) || n != std::floor(n)) return exact_power(x, n);
+  double r = 1, b = x;
+  for (int k = int(n);; b *= b) {
+    if (k & 1) r *= b;
+    if ((k >>= 1) == 0) break;
+  }
+  if (!(r >= 0x1p-900)) return exact_power(x, n);
+  const double eps = (2 * n + 16) * 0x1p-53;
+  return {r * (1 - eps), r * (1 + eps)};
+}
+
+namespace {
+
+template <bool kBracketed>
+inline PowerBounds power(double x, double n) {
+  if constexpr (kBracketed)
+    return specular_power_bounds(x, n);
+  else
+    return exact_power(x, n);
+}
+
+// The clamp of the lit colour: [0, 1], +Inf -> 1, -Inf and NaN -> 0.
+double clamp_lit(double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : (x > 0 ? 1.0 : 0.0); }
+
+// The lighting equations (shade.hpp) with every specular power taken from `power`: `lo` and
+// `hi` are the clamped colour with each power at its lower and upper bound (the same colour,
+// computed twice, where no bound is an interval: `bracketed` false). `monotone` stays true
+// where the colour cannot decrease as a bracketed power grows (f_att I_p >= 0 and k_s >= 0 for
+// every channel): from the power to the clamped colour every IEEE operation is then
+// non-decreasing in it, and every value finite (a bracketed power is below 1 + 2^-40; f_att, I_p,
+// k_d, k_s are finite), so the colour of any power inside the bounds lies between `lo` and `hi`.
+struct LitBounds {
+  std::array<double, 3> lo, hi;
+  bool bracketed = false, monotone = true;
+};
+
+template <bool kBracketed>
+LitBounds lit_bounds(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                     const Vec3d& base_diffuse) {
+  std::array<double, 3> lo, hi;
+  bool bracketed = false, monotone = true;
+  for (int c = 0; c < 3; ++c) lo[c] = hi[c] = base_ambient[c] * m.ambient_light[c];
   const Vec3d V = m.local_viewer ? normalize(sub(m.eye, P)) : Vec3d{0, 0, 1};
   const double n = m.material.shininess;
   for (const ResolvedLight& l : m.lights) {
@@ -121,21 +175,49 @@ std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d&
     }
     const double ndotl = dot(N, L);
     const double diffuse = std::max(ndotl, 0.0);
-    double spec = 0;
+    PowerBounds spec;
     if (m.specular && (ndotl > 0 || !m.ndotl_guard)) {
       if (m.reflection == scene::Reflection::phong) {
         const Vec3d R{2 * N[0] * ndotl - L[0], 2 * N[1] * ndotl - L[1], 2 * N[2] * ndotl - L[2]};
-        spec = std::pow(std::max(dot(R, V), 0.0), n);
+        spec = power<kBracketed>(std::max(dot(R, V), 0.0), n);
       } else {
         const Vec3d h = add(L, V);
         const Vec3d H = m.normalize_h ? normalize(h) : h;
-        spec = std::pow(std::max(dot(N, H), 0.0), n);
+        spec = power<kBracketed>(std::max(dot(N, H), 0.0), n);
       }
     }
-    for (int c = 0; c < 3; ++c) I[c] += f * l.color[c] * (base_diffuse[c] * diffuse + m.material.specular[c] * spec);
+    if (spec.lo != spec.hi) bracketed = true;
+    for (int c = 0; c < 3; ++c) {
+      const double fi = f * l.color[c], kd = base_diffuse[c] * diffuse, ks = m.material.specular[c];
+      if (spec.lo != spec.hi && !(fi >= 0 && ks >= 0)) monotone = false;
+      lo[c] += fi * (kd + ks * spec.lo);
+      hi[c] += fi * (kd + ks * spec.hi);
+    }
   }
-  for (double& x : I) x = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : (x > 0 ? 1.0 : 0.0);
-  return I;
+  for (int c = 0; c < 3; ++c) lo[c] = clamp_lit(lo[c]), hi[c] = clamp_lit(hi[c]);
+  return {lo, hi, bracketed, monotone};
+}
+
+}  // namespace
+
+std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                            const Vec3d& base_diffuse) {
+  return lit_bounds<false>(m, P, N, base_ambient, base_diffuse).lo;
+}
+
+std::array<float, 3> shade_float(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                                 const Vec3d& base_diffuse) {
+  const LitBounds b = lit_bounds<true>(m, P, N, base_ambient, base_diffuse);
+  const std::array<float, 3> f{float(b.lo[0]), float(b.lo[1]), float(b.lo[2])};
+  if (!b.bracketed) return f;  // every power was std::pow's: lo is shade()'s colour
+  // Decided: the bounds round to one non-zero float per channel, which the colour between them
+  // (a float's rounding is monotone) rounds to as well; a zero, whose sign the order does not
+  // fix, is left to the exact powers.
+  bool decided = b.monotone;
+  for (int c = 0; c < 3; ++c) decided = decided && f[c] == float(b.hi[c]) && f[c] != 0;
+  if (decided) return f;
+  const std::array<double, 3> I = shade(m, P, N, base_ambient, base_diffuse);
+  return {float(I[0]), float(I[1]), float(I[2])};
 }
 
 std::vector<Vec3d> average_normals(const std::vector<Vec3d>& positions,

@@ -76,6 +76,21 @@ LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& s
 // base_diffuse are k_a and k_d (the material's, or the vertex colour's RGB).
 std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
                             const Vec3d& base_diffuse);
+// A specular power x^n as an interval [lo, hi] that holds std::pow(x, n) (lo == hi: that
+// value, std::pow's): for an integer n in 2..1024 and x in (0, 1), binary powering in double
+// and a relative bound (shade.cpp); else std::pow itself.
+struct PowerBounds {
+  double lo = 0, hi = 0;
+};
+PowerBounds specular_power_bounds(double x, double n);
+
+// float(shade(...)) per channel, the same floats, faster: an integer specular power x^n (x in
+// (0, 1), n in 2..1024) is bracketed by binary powering (a relative error bound that holds
+// std::pow within 4 ULP) instead of calling std::pow; where the colour at both ends of the
+// bracket rounds to the same non-zero float, that is the float of std::pow's colour (every step
+// is monotone in the power), else shade() runs with std::pow.
+std::array<float, 3> shade_float(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
+                                 const Vec3d& base_diffuse);
 
 // The normal matrix of a model matrix: inverse transpose of its upper-left 3x3 (identity when
 // singular: such a model flattens the mesh and has no normal direction to preserve).

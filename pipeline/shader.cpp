@@ -13,29 +13,41 @@ Vec3d v3(const float* p) { return {p[0], p[1], p[2]}; }
 
 // ---- the fragment functions: one instantiation per (lighting model, texturing) ----
 
+// What lighting a fragment needs, from the varyings `v` (Phong) or the flat varyings.
+struct LitInputs {
+  Vec3d P, N, ka, kd;
+  double alpha;
+};
+
+LitInputs lit_inputs(const DrawShader& sh, const float* v, const double* face_n) {
+  const float* c = v + kColorVarying;
+  const scene::Material& m = sh.lighting.material;
+  LitInputs in;
+  in.ka = {m.ambient[0], m.ambient[1], m.ambient[2]};
+  in.kd = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  in.alpha = m.alpha;
+  if (sh.vertex_color) {
+    in.ka = in.kd = {c[0], c[1], c[2]};
+    in.alpha *= c[3];
+  }
+  in.P = v3(v + sh.world_slot);
+  if (sh.normal_slot >= 0)
+    in.N = normalize(v3(v + sh.normal_slot));
+  else
+    in.N = {face_n[0], face_n[1], face_n[2]};
+  return in;
+}
+
 // Lit colour of one fragment from the varyings `v` (Phong) or the flat varyings.
 template <LitModel kLit>
 Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
-  const float* c = v + kColorVarying;
   if constexpr (kLit == LitModel::none || kLit == LitModel::gouraud) {
+    const float* c = v + kColorVarying;
     return {c[0], c[1], c[2], c[3]};
   } else {
-    const scene::Material& m = sh.lighting.material;
-    Vec3d ka{m.ambient[0], m.ambient[1], m.ambient[2]};
-    Vec3d kd{m.diffuse[0], m.diffuse[1], m.diffuse[2]};
-    double alpha = m.alpha;
-    if (sh.vertex_color) {
-      ka = kd = {c[0], c[1], c[2]};
-      alpha *= c[3];
-    }
-    const Vec3d P = v3(v + sh.world_slot);
-    Vec3d N;
-    if (sh.normal_slot >= 0)
-      N = normalize(v3(v + sh.normal_slot));
-    else
-      N = {face_n[0], face_n[1], face_n[2]};
-    const auto I = shade(sh.lighting, P, N, ka, kd);
-    return {I[0], I[1], I[2], alpha};
+    const LitInputs in = lit_inputs(sh, v, face_n);
+    const auto I = shade(sh.lighting, in.P, in.N, in.ka, in.kd);
+    return {I[0], I[1], I[2], in.alpha};
   }
 }
 
@@ -92,6 +104,14 @@ void fragment_fn(const DrawShader& sh, const PrimitiveAttributes& p, FragmentBat
   Vec4d flat{};
   if constexpr (kLit == LitModel::flat) flat = lit_color<kLit>(sh, p.flat, p.face_normal);
   for (int i = 0; i < f.count; ++i) {
+    if constexpr (kLit == LitModel::phong && !kTextured) {
+      // The fragment's colour is the lit colour as floats: shade_float's, without std::pow.
+      const LitInputs in = lit_inputs(sh, f.var[i], p.face_normal);
+      const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
+      for (int k = 0; k < 3; ++k) f.color[i][k] = I[std::size_t(k)];
+      f.color[i][3] = float(in.alpha);
+      continue;
+    }
     Vec4d c;
     if constexpr (kLit == LitModel::flat)
       c = flat;
@@ -236,8 +256,8 @@ void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo
         ka = kd = {c[0], c[1], c[2]};
         alpha *= c[3];
       }
-      const auto I = shade(sh.lighting, world[i], normal[i], ka, kd);
-      for (int k = 0; k < 3; ++k) v.varyings[kColorVarying + k] = float(I[k]);
+      const std::array<float, 3> I = shade_float(sh.lighting, world[i], normal[i], ka, kd);
+      for (int k = 0; k < 3; ++k) v.varyings[kColorVarying + k] = I[std::size_t(k)];
       v.varyings[kColorVarying + 3] = float(alpha);
     }
     if (sh.world_slot >= 0)

@@ -2,7 +2,11 @@
 // equations (docs/scene-format.md).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <random>
 
 #include "pipeline/shade.hpp"
 
@@ -218,4 +222,77 @@ TEST(Shade, AveragedNormalsOfAFold) {
   EXPECT_NEAR(n[3][0], 1.0, kEps);             // only the +x face
   EXPECT_NEAR(n[1][0], std::sqrt(0.5), kEps);  // (1, 0, 1) / sqrt 2
   EXPECT_NEAR(n[1][2], std::sqrt(0.5), kEps);
+}
+
+// shade_float (the specular power bracketed, std::pow only where the bracket leaves the float
+// open) gives float(shade(...)) bit for bit: random lights of every type, both reflections,
+// integer and fractional shininess, local and non-local viewers, the lighting faults.
+TEST(Shade, ShadeFloatIsTheFloatOfShade) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<float> unit(0, 1), sym(-1, 1);
+  const float shininess[] = {2, 3, 5, 8, 16, 17, 32, 64, 100, 128, 1000, 1024, 1025, 1, 0.5f, 7.25f, 0};
+  int evaluations = 0;
+  for (int config = 0; config < 400; ++config) {
+    std::vector<scene::Light> lights{ambient({0.2f * unit(rng), 0.2f * unit(rng), 0.2f * unit(rng)})};
+    for (int i = 0; i < 1 + config % 3; ++i) {
+      scene::Light l;
+      l.type = i == 0 ? scene::LightType::point : i == 1 ? scene::LightType::directional : scene::LightType::spot;
+      l.position = {2 * sym(rng), 2 * sym(rng), 1 + unit(rng)};
+      l.direction = {sym(rng), sym(rng), -1};
+      l.color = {unit(rng), unit(rng), config % 7 == 0 ? -unit(rng) : unit(rng)};  // a negative channel: no bracket
+      if (config % 4 == 1) l.attenuation = scene::Vec3{1, unit(rng), unit(rng)};
+      l.exponent = 4 * unit(rng);
+      l.cutoff_deg = 20 + 60 * unit(rng);
+      lights.push_back(l);
+    }
+    scene::Material m{{0.1f, 0.1f, 0.1f},
+                      {unit(rng), unit(rng), unit(rng)},
+                      {unit(rng), config % 5 == 0 ? 0.0f : unit(rng), unit(rng)},
+                      shininess[config % std::size(shininess)],
+                      1};
+    scene::Scene s = scene_with(lights, m);
+    if (config % 2) s.camera = scene::Camera{scene::LookAt{}, scene::Perspective{}};
+    const scene::Reflection reflection = config % 3 == 0 ? scene::Reflection::phong : scene::Reflection::blinn_phong;
+    LightingFaults faults;
+    faults.blinn_unnormalized_h = config % 11 == 3;
+    faults.specular_no_ndotl_guard = config % 13 == 4;
+    const LightingModel lm =
+        make_lighting_model(s, scene::Shading{scene::ShadingModel::phong, reflection, "m", {}}, faults);
+    for (int i = 0; i < 500; ++i, ++evaluations) {
+      const Vec3d P{sym(rng), sym(rng), 0.2 * sym(rng)};
+      const Vec3d N = normalize({0.5 * sym(rng), 0.5 * sym(rng), 1});
+      const Vec3d k{unit(rng), unit(rng), unit(rng)};
+      const std::array<double, 3> I = shade(lm, P, N, k, k);
+      const std::array<float, 3> F = shade_float(lm, P, N, k, k);
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(F[c]), std::bit_cast<std::uint32_t>(float(I[c])))
+            << "config " << config << " sample " << i << " channel " << c;
+    }
+  }
+  EXPECT_EQ(evaluations, 200000);
+}
+
+// The bracket holds std::pow for every integer power it takes, and is an interval only there.
+TEST(Shade, SpecularPowerBoundsHoldStdPow) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  int intervals = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const double x = i % 3 == 0 ? 1 - std::ldexp(unit(rng), -20) : unit(rng);  // near 1, where x^n is largest
+    const double n = i % 101 == 0 ? 1024.5 : double(2 + i % 1023);
+    const double p = std::pow(x, n);
+    const PowerBounds b = specular_power_bounds(x, n);
+    ASSERT_LE(b.lo, p) << x << "^" << n;
+    ASSERT_GE(b.hi, p) << x << "^" << n;
+    if (b.lo != b.hi) {
+      ++intervals;
+      EXPECT_LE(b.hi - b.lo, (4 * n + 40) * 0x1p-53 * p) << x << "^" << n;
+    }
+  }
+  EXPECT_GT(intervals, 300000);
+  for (double x : {0.0, -0.0, 1.0, 1.5}) {
+    const PowerBounds b = specular_power_bounds(x, 16);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(b.lo), std::bit_cast<std::uint64_t>(std::pow(x, 16.0))) << x;
+    EXPECT_EQ(b.lo, b.hi);
+  }
 }
