@@ -108,10 +108,10 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
                         rasterproof_warnings)
   target_compile_definitions(banded_render_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(banded_render_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
-  # The fused span kernel against the staged path (fuzz/tests/span_kernel_test.cpp).
-  add_executable(span_kernel_tests tests/span_kernel_test.cpp)
-  target_link_libraries(span_kernel_tests PRIVATE rasterproof_pipeline rasterproof_generators GTest::gtest_main
+  # The lane kernels against the scalar code (fuzz/tests/lane_kernels_test.cpp).
+  add_executable(lane_kernels_tests tests/lane_kernels_test.cpp)
+  target_link_libraries(lane_kernels_tests PRIVATE rasterproof_pipeline rasterproof_generators GTest::gtest_main
                         rasterproof_warnings)
-  target_compile_definitions(span_kernel_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(span_kernel_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  target_compile_definitions(lane_kernels_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(lane_kernels_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()

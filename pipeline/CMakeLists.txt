@@ -7,7 +7,9 @@ add_library(rasterproof_pipeline
   raster.cpp
   interpolate.cpp
   fragment_ops.cpp
+  lanes.cpp
   span_kernel.cpp
+  phong_kernel.cpp
   faults.cpp
   shade.cpp
   texture.cpp

@@ -101,7 +101,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   r.clip.guard_x = guard_band(vp.width, r.bits);
   r.clip.guard_y = guard_band(vp.height, r.bits);
   r.clip.noperspective = mode == scene::Interpolation::noperspective;
-  r.shader = make_draw_shader(s, d, F, mode, r.bits);
+  r.shader = make_draw_shader(s, d, F, mode, r.bits, opt.kernels);
   r.clip.varying_count = r.shader.varying_count;
 
   const PixelRect fb_rect{0, 0, std::int32_t(fb.width), std::int32_t(fb.height)};
@@ -186,7 +186,7 @@ ResolvedDraw resolve_draw(const scene::Scene& s, const scene::Draw& d, const Ren
   f.color_round = F.has(Fault::unorm_truncate) || opt.truncate_unorm ? 0.0 : 0.5;
   r.program = select_fragment_program(f);
   if (r.shader.active) r.program.shade = shade_by_draw_shader;
-  r.span_kernel = select_span_kernel(mode, r.interp, f, r.shader.active, opt.binary32_attributes, opt.fused_spans);
+  r.span_kernel = select_span_kernel(mode, r.interp, f, r.shader.active, opt.binary32_attributes, opt.kernels);
   return r;
 }
 

@@ -26,8 +26,8 @@
 #include <stdexcept>
 
 #include "pipeline/faults.hpp"
+#include "pipeline/lanes.hpp"
 #include "pipeline/raster.hpp"
-#include "pipeline/span_kernel.hpp"
 #include "pipeline/viewport.hpp"
 #include "scene/image.hpp"
 #include "scene/scene.hpp"
@@ -59,10 +59,10 @@ struct RenderOptions {
   // one below), n > 0: n (at most kMaxRenderThreads, at most one a row). The image is the same
   // for every value. Negative: std::invalid_argument.
   int threads = 0;
-  // The path of a triangle's covered runs (pipeline/span_kernel.hpp): the fused kernel in the
-  // widest form the CPU runs (the default), its baseline form, or batches through the staged
-  // fragment program (off). The image is the same for every value.
-  FusedSpans fused_spans = FusedSpans::best;
+  // The lane kernels (pipeline/lanes.hpp: unlit triangles' covered runs, Phong-lit fragments)
+  // in the widest form the CPU runs (the default), in their baseline form, or off (the scalar
+  // code alone). The image is the same for every value.
+  Kernels kernels = Kernels::best;
   FaultSet faults;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/assemble.hpp"
+#include "pipeline/phong_kernel.hpp"
 
 namespace rasterproof::pipeline {
 
@@ -105,11 +106,7 @@ void fragment_fn(const DrawShader& sh, const PrimitiveAttributes& p, FragmentBat
   if constexpr (kLit == LitModel::flat) flat = lit_color<kLit>(sh, p.flat, p.face_normal);
   for (int i = 0; i < f.count; ++i) {
     if constexpr (kLit == LitModel::phong && !kTextured) {
-      // The fragment's colour is the lit colour as floats: shade_float's, without std::pow.
-      const LitInputs in = lit_inputs(sh, f.var[i], p.face_normal);
-      const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
-      for (int k = 0; k < 3; ++k) f.color[i][k] = I[std::size_t(k)];
-      f.color[i][3] = float(in.alpha);
+      phong_fragment_color(sh, f.var[i], p.face_normal, f.color[i]);
       continue;
     }
     Vec4d c;
@@ -141,8 +138,15 @@ FragmentShaderFn pick(LitModel m) {
 
 }  // namespace
 
+void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]) {
+  const LitInputs in = lit_inputs(sh, varyings, face_normal);
+  const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
+  for (int k = 0; k < 3; ++k) color[k] = I[std::size_t(k)];
+  color[3] = float(in.alpha);
+}
+
 DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F, scene::Interpolation mode,
-                            int subpixel_bits) {
+                            int subpixel_bits, Kernels kernels) {
   DrawShader sh;
   sh.interpolation = mode;
   sh.subpixel_bits = subpixel_bits;
@@ -200,6 +204,8 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
   sh.varying_count = slot;
   sh.active = sh.lit != LitModel::none || sh.textured;
   if (sh.active) sh.fragment = sh.textured ? pick<true>(sh.lit) : pick<false>(sh.lit);
+  if (sh.lit == LitModel::phong && !sh.textured)
+    if (const FragmentShaderFn lanes = select_phong_kernel(kernels)) sh.fragment = lanes;
   return sh;
 }
 

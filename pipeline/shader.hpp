@@ -29,6 +29,7 @@
 
 #include "pipeline/faults.hpp"
 #include "pipeline/interpolate.hpp"
+#include "pipeline/lanes.hpp"
 #include "pipeline/shade.hpp"
 #include "pipeline/texture.hpp"
 #include "pipeline/vertex.hpp"
@@ -65,8 +66,15 @@ struct DrawShader {
 
 // Resolves the draw's shading and texturing (faults applied). Throws scene::TextureError when a
 // texture cannot be built (e.g. its file is unreadable).
+// `kernels`: the form of the lane kernel for Phong-lit, untextured draws (phong_kernel.hpp; off:
+// the scalar fragment function).
 DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& faults,
-                            scene::Interpolation mode, int subpixel_bits);
+                            scene::Interpolation mode, int subpixel_bits, Kernels kernels = Kernels::best);
+
+// The colour of a Phong-lit, untextured fragment from its varyings (the normal: the normal
+// varyings renormalised, or `face_normal` where the draw has none): the lit colour as floats,
+// shade_float's, and the material's alpha times the vertex alpha.
+void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]);
 
 // Fills the varyings past the colour, and the Gouraud colour, of every vertex.
 void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo);

@@ -25,48 +25,38 @@ namespace rasterproof::pipeline {
 #if RP_SPAN_KERNEL
 namespace {
 
-#define RP_SPAN_NS span_baseline
-#define RP_SPAN_AVX2 0
+namespace span_baseline {
+#define RP_LANES_AVX2 0
+#include "pipeline/lanes.inc"
 #include "pipeline/span_kernel.inc"
-#undef RP_SPAN_NS
-#undef RP_SPAN_AVX2
+#undef RP_LANES_AVX2
+}  // namespace span_baseline
 
 #if RP_SPAN_WIDE
 #pragma GCC push_options
 #pragma GCC target("avx2")
-#define RP_SPAN_NS span_avx2
-#define RP_SPAN_AVX2 1
+namespace span_avx2 {
+#define RP_LANES_AVX2 1
+#include "pipeline/lanes.inc"
 #include "pipeline/span_kernel.inc"
-#undef RP_SPAN_NS
-#undef RP_SPAN_AVX2
+#undef RP_LANES_AVX2
+}  // namespace span_avx2
 #pragma GCC pop_options
 #endif
 
 }  // namespace
 #endif
 
-bool span_kernel_avx2_available() {
-#if RP_SPAN_WIDE
-  static const bool available = [] {
-    __builtin_cpu_init();  // may run before the CPU model is set up (GCC's manual)
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return available;
-#else
-  return false;
-#endif
-}
-
 SpanKernel select_span_kernel(scene::Interpolation mode, const InterpolationState& interp, const FragmentState& frag,
-                              bool shaded, bool binary32, FusedSpans path) {
+                              bool shaded, bool binary32, Kernels path) {
 #if RP_SPAN_KERNEL
-  if (path == FusedSpans::off || shaded || binary32) return nullptr;
+  if (path == Kernels::off || shaded || binary32) return nullptr;
   if (frag.alpha_test || frag.stencil_test || frag.color_format != scene::ColorFormat::rgba8) return nullptr;
   const bool unorm_depth = frag.depth_format == scene::DepthFormat::d16 || frag.depth_format == scene::DepthFormat::d24;
   if (frag.depth_test && !unorm_depth) return nullptr;
   if (frag.depth_write && !frag.depth_test) return nullptr;  // resolve_draw writes only behind the test
 #if RP_SPAN_WIDE
-  if (path == FusedSpans::best && span_kernel_avx2_available())
+  if (path == Kernels::best && avx2_available())
     return span_avx2::pick(mode, frag.depth_test, interp.depth_clamp, frag.blend);
 #endif
   return span_baseline::pick(mode, frag.depth_test, interp.depth_clamp, frag.blend);

@@ -12,9 +12,9 @@
 // staged path (interpolate.hpp, then the fragment program of fragment_ops.hpp) computes: the
 // same IEEE double operations in the same order, lane by lane, no fused multiply-add; a
 // fragment that fails the depth test is not shaded (its colour is discarded there too).
-// The kernel is compiled twice from one source (span_kernel.inc): for the x86-64 baseline (two
-// pixels an SSE2 instruction) and, with GCC, for AVX2 (four), chosen where the CPU has it.
-// `fused_spans_agree` tests compare both with the staged path bit for bit.
+// A lane kernel (lanes.hpp), span_kernel.inc: two pixels an SSE2 instruction, four with AVX2;
+// `LaneKernels` tests (fuzz/tests/lane_kernels_test.cpp) compare both forms with the staged
+// path bit for bit.
 //
 // Does not implement: lines and points, lit or textured draws, alpha test, stencil, d32f depth
 // with the test on, rgba32f colour, binary32 attributes (all take the staged path).
@@ -24,16 +24,10 @@
 
 #include "pipeline/fragment_ops.hpp"
 #include "pipeline/interpolate.hpp"
+#include "pipeline/lanes.hpp"
 #include "scene/scene.hpp"
 
 namespace rasterproof::pipeline {
-
-// Which path a triangle's covered runs take (RenderOptions::fused_spans).
-enum class FusedSpans : std::uint8_t {
-  off,       // every fragment through batches and the fragment program
-  baseline,  // the fused kernel, x86-64 baseline (SSE2) form
-  best,      // the fused kernel in the widest form the CPU runs (AVX2 where it has it)
-};
 
 // One covered run: e[k] = E_k at pixel xb's centre, step[k] = E_k(x + 1) - E_k(x), inv_d = 1 / D.
 struct SpanRun {
@@ -49,9 +43,6 @@ using SpanKernel = void (*)(const FragmentState&, const InterpolationState&, con
 // The fused kernel for a draw, or nullptr where the draw needs the staged path (see above).
 // `shaded`: the draw has a fragment function (lighting or texturing, shader.hpp).
 SpanKernel select_span_kernel(scene::Interpolation mode, const InterpolationState& interp, const FragmentState& frag,
-                              bool shaded, bool binary32, FusedSpans path);
-
-// Whether the CPU runs the AVX2 form (what `best` picks).
-bool span_kernel_avx2_available();
+                              bool shaded, bool binary32, Kernels path);
 
 }  // namespace rasterproof::pipeline

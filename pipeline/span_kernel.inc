@@ -1,61 +1,6 @@
-// The fused span kernel (span_kernel.hpp), included by span_kernel.cpp once for each instruction
-// set: RP_SPAN_NS names its namespace, RP_SPAN_AVX2 selects the AVX2 lanes (inside a
-// target("avx2") region; no "fma" target, so no multiply-add is contracted). Every form
-// computes, lane by lane, the IEEE double operations of the staged path in the same order.
-namespace RP_SPAN_NS {
-
-// ---- lanes: kW pixels' doubles (D) and their 32-bit integers (I, in a __m128i) ----
-#if RP_SPAN_AVX2
-constexpr int kW = 4;
-using D = __m256d;
-inline D set1(double v) { return _mm256_set1_pd(v); }
-inline D iota() { return _mm256_setr_pd(0, 1, 2, 3); }
-inline D add(D a, D b) { return _mm256_add_pd(a, b); }
-inline D sub(D a, D b) { return _mm256_sub_pd(a, b); }
-inline D mul(D a, D b) { return _mm256_mul_pd(a, b); }
-inline D div(D a, D b) { return _mm256_div_pd(a, b); }
-inline D vmin(D a, D b) { return _mm256_min_pd(a, b); }  // a < b ? a : b
-inline D vmax(D a, D b) { return _mm256_max_pd(a, b); }  // a > b ? a : b
-inline D less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
-inline D select(D m, D a, D b) { return _mm256_blendv_pd(b, a, m); }
-inline D load(const double* p) { return _mm256_loadu_pd(p); }
-inline __m128i truncate(D v) { return _mm256_cvttpd_epi32(v); }
-inline D through_float(D v) { return _mm256_cvtps_pd(_mm256_cvtpd_ps(v)); }
-inline D from_int(__m128i v) { return _mm256_cvtepi32_pd(v); }
-inline __m128i load_u32(const void* p) { return _mm_loadu_si128(static_cast<const __m128i*>(p)); }
-inline void store_u32(void* p, __m128i v) { _mm_storeu_si128(static_cast<__m128i*>(p), v); }
-inline int any_lane(__m128i m) { return _mm_movemask_ps(_mm_castsi128_ps(m)); }
-#else
-constexpr int kW = 2;
-using D = __m128d;
-inline D set1(double v) { return _mm_set1_pd(v); }
-inline D iota() { return _mm_setr_pd(0, 1); }
-inline D add(D a, D b) { return _mm_add_pd(a, b); }
-inline D sub(D a, D b) { return _mm_sub_pd(a, b); }
-inline D mul(D a, D b) { return _mm_mul_pd(a, b); }
-inline D div(D a, D b) { return _mm_div_pd(a, b); }
-inline D vmin(D a, D b) { return _mm_min_pd(a, b); }
-inline D vmax(D a, D b) { return _mm_max_pd(a, b); }
-inline D less(D a, D b) { return _mm_cmplt_pd(a, b); }
-inline D select(D m, D a, D b) { return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b)); }
-inline D load(const double* p) { return _mm_loadu_pd(p); }
-inline __m128i truncate(D v) { return _mm_cvttpd_epi32(v); }
-inline D through_float(D v) { return _mm_cvtps_pd(_mm_cvtpd_ps(v)); }
-inline D from_int(__m128i v) { return _mm_cvtepi32_pd(v); }
-inline __m128i load_u32(const void* p) { return _mm_loadl_epi64(static_cast<const __m128i*>(p)); }
-inline void store_u32(void* p, __m128i v) { _mm_storel_epi64(static_cast<__m128i*>(p), v); }
-inline int any_lane(__m128i m) { return _mm_movemask_ps(_mm_castsi128_ps(m)) & 0x3; }
-#endif
-
-inline __m128i select_i(__m128i m, __m128i a, __m128i b) {
-  return _mm_or_si128(_mm_and_si128(m, a), _mm_andnot_si128(m, b));
-}
-// to_unorm's clamp: max(v, 0) maps NaN to 0, then min(., 1).
-inline D clamp01(D v) { return vmin(vmax(v, set1(0)), set1(1)); }
-// std::clamp(v, lo, hi): v < lo ? lo : (hi < v ? hi : v).
-inline D clamp_range(D v, D lo, D hi) { return select(less(v, lo), lo, select(less(hi, v), hi, v)); }
-// floor(clamp01(v) * scale + round) as 32-bit integers (to_unorm).
-inline __m128i unorm(D v, D scale, D round) { return truncate(add(mul(clamp01(v), scale), round)); }
+// The fused span kernel (span_kernel.hpp), included by span_kernel.cpp once for each form, after
+// pipeline/lanes.inc, inside the form's namespace. Every form computes, lane by lane, the IEEE
+// double operations of the staged path in the same order.
 
 // E_k of successive groups of kW pixels as doubles, each the int64 value converted: stepped in
 // double where every value of the run is an integer below 2^53 (exact), else in int64.
@@ -272,5 +217,3 @@ SpanKernel pick(scene::Interpolation mode, bool depth, bool clamp, bool blend) {
   }
   return nullptr;
 }
-
-}  // namespace RP_SPAN_NS
