@@ -13,7 +13,10 @@
 // scene order over its band; the image is bit for bit the one-thread image.
 //
 // Lighting and texturing are the draw's shader (pipeline/shader.hpp): per-vertex outputs after
-// the vertex stage, the fragment function before the fragment operations.
+// the vertex stage, the fragment function before the fragment operations. The covered runs of
+// an unlit, untextured triangle (no alpha test, no stencil) go through the fused span kernel
+// (pipeline/span_kernel.hpp) instead of batches, Phong-lit fragments through the Phong kernel
+// (pipeline/phong_kernel.hpp): the same images (RenderOptions::kernels).
 // Does not implement: samples > 1 (throws Unsupported), anything fragment_ops.hpp lists.
 // NaN/Inf and huge inputs: a primitive with a non-finite clip position is discarded (clip.hpp);
 // a primitive with a vertex outside the snapping range after clipping is discarded
