@@ -36,6 +36,7 @@ inline __m128i load_u32(const void* p) { return _mm_loadu_si128(static_cast<cons
 inline void store_u32(void* p, __m128i v) { _mm_storeu_si128(static_cast<__m128i*>(p), v); }
 inline void store_floats(float* p, __m128 v) { _mm_storeu_ps(p, v); }
 inline int any_lane(__m128i m) { return _mm_movemask_ps(_mm_castsi128_ps(m)); }
+inline bool all_bits(__m128i m) { return _mm_movemask_epi8(m) == 0xffff; }  // every bit of the kW integers
 #else
 constexpr int kW = 2;
 using D = __m128d;
@@ -68,6 +69,7 @@ inline __m128i load_u32(const void* p) { return _mm_loadl_epi64(static_cast<cons
 inline void store_u32(void* p, __m128i v) { _mm_storel_epi64(static_cast<__m128i*>(p), v); }
 inline void store_floats(float* p, __m128 v) { _mm_storel_pi(reinterpret_cast<__m64*>(p), v); }
 inline int any_lane(__m128i m) { return _mm_movemask_ps(_mm_castsi128_ps(m)) & 0x3; }
+inline bool all_bits(__m128i m) { return (_mm_movemask_epi8(m) & 0xff) == 0xff; }
 #endif
 
 inline __m128i select_i(__m128i m, __m128i a, __m128i b) {

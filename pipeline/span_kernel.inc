@@ -120,6 +120,14 @@ inline __m128i depth_pass(const SpanConstants& c, __m128i code, __m128i stored) 
                       _mm_and_si128(gt, c.depth_gt));
 }
 
+// The rgba8 codes of kW pixels (to_unorm of each channel), one 32-bit integer a pixel.
+inline __m128i rgba8(const SpanConstants& c, const D* colour) {
+  __m128i px = unorm(colour[0], c.color_scale, c.color_round);
+  for (int ch = 1; ch < 4; ++ch)
+    px = _mm_or_si128(px, _mm_slli_epi32(unorm(colour[ch], c.color_scale, c.color_round), 8 * ch));
+  return px;
+}
+
 // kW pixels with weights b[3]: depth test and write at `depth`, colour at `color` (kW each).
 template <scene::Interpolation kMode, bool kDepth, bool kClamp, bool kBlend>
 inline void pixels(const FragmentState& st, const SpanConstants& c, const D* b, std::uint32_t* depth,
@@ -148,8 +156,9 @@ inline void pixels(const FragmentState& st, const SpanConstants& c, const D* b, 
     else
       colour[ch] = through_float(add(add(mul(r[0], c.v[0][ch]), mul(r[1], c.v[1][ch])), mul(r[2], c.v[2][ch])));
   }
-  const __m128i old = load_u32(color);
+  const __m128i written = _mm_and_si128(pass, c.channel_mask);  // the bits of each pixel that change
   if constexpr (kBlend) {
+    const __m128i old = load_u32(color);
     D s[4], d[4];
     for (int ch = 0; ch < 4; ++ch) {
       s[ch] = clamp01(colour[ch]);
@@ -163,11 +172,12 @@ inline void pixels(const FragmentState& st, const SpanConstants& c, const D* b, 
       const D df = clamp_range(blend_factor_lanes(eq.dst, ch, s, d, c.k), zero, one);
       colour[ch] = blend_op_lanes(eq.op, s[ch], sf, d[ch], df);
     }
+    store_u32(color, select_i(written, rgba8(c, colour), old));
+  } else {
+    // Without blending the destination is read only where some of its bits are kept.
+    const __m128i px = rgba8(c, colour);
+    store_u32(color, all_bits(written) ? px : select_i(written, px, load_u32(color)));
   }
-  __m128i px = unorm(colour[0], c.color_scale, c.color_round);
-  for (int ch = 1; ch < 4; ++ch)
-    px = _mm_or_si128(px, _mm_slli_epi32(unorm(colour[ch], c.color_scale, c.color_round), 8 * ch));
-  store_u32(color, select_i(_mm_and_si128(pass, c.channel_mask), px, old));
 }
 
 template <scene::Interpolation kMode, bool kDepth, bool kClamp, bool kBlend>
