@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "pipeline/assemble.hpp"
+#include "pipeline/phong_kernel.hpp"
 
 namespace rasterproof::pipeline {
 
@@ -13,29 +14,41 @@ Vec3d v3(const float* p) { return {p[0], p[1], p[2]}; }
 
 // ---- the fragment functions: one instantiation per (lighting model, texturing) ----
 
+// What lighting a fragment needs, from the varyings `v` (Phong) or the flat varyings.
+struct LitInputs {
+  Vec3d P, N, ka, kd;
+  double alpha;
+};
+
+LitInputs lit_inputs(const DrawShader& sh, const float* v, const double* face_n) {
+  const float* c = v + kColorVarying;
+  const scene::Material& m = sh.lighting.material;
+  LitInputs in;
+  in.ka = {m.ambient[0], m.ambient[1], m.ambient[2]};
+  in.kd = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+  in.alpha = m.alpha;
+  if (sh.vertex_color) {
+    in.ka = in.kd = {c[0], c[1], c[2]};
+    in.alpha *= c[3];
+  }
+  in.P = v3(v + sh.world_slot);
+  if (sh.normal_slot >= 0)
+    in.N = normalize(v3(v + sh.normal_slot));
+  else
+    in.N = {face_n[0], face_n[1], face_n[2]};
+  return in;
+}
+
 // Lit colour of one fragment from the varyings `v` (Phong) or the flat varyings.
 template <LitModel kLit>
 Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
-  const float* c = v + kColorVarying;
   if constexpr (kLit == LitModel::none || kLit == LitModel::gouraud) {
+    const float* c = v + kColorVarying;
     return {c[0], c[1], c[2], c[3]};
   } else {
-    const scene::Material& m = sh.lighting.material;
-    Vec3d ka{m.ambient[0], m.ambient[1], m.ambient[2]};
-    Vec3d kd{m.diffuse[0], m.diffuse[1], m.diffuse[2]};
-    double alpha = m.alpha;
-    if (sh.vertex_color) {
-      ka = kd = {c[0], c[1], c[2]};
-      alpha *= c[3];
-    }
-    const Vec3d P = v3(v + sh.world_slot);
-    Vec3d N;
-    if (sh.normal_slot >= 0)
-      N = normalize(v3(v + sh.normal_slot));
-    else
-      N = {face_n[0], face_n[1], face_n[2]};
-    const auto I = shade(sh.lighting, P, N, ka, kd);
-    return {I[0], I[1], I[2], alpha};
+    const LitInputs in = lit_inputs(sh, v, face_n);
+    const auto I = shade(sh.lighting, in.P, in.N, in.ka, in.kd);
+    return {I[0], I[1], I[2], in.alpha};
   }
 }
 
@@ -92,6 +105,10 @@ void fragment_fn(const DrawShader& sh, const PrimitiveAttributes& p, FragmentBat
   Vec4d flat{};
   if constexpr (kLit == LitModel::flat) flat = lit_color<kLit>(sh, p.flat, p.face_normal);
   for (int i = 0; i < f.count; ++i) {
+    if constexpr (kLit == LitModel::phong && !kTextured) {
+      phong_fragment_color(sh, f.var[i], p.face_normal, f.color[i]);
+      continue;
+    }
     Vec4d c;
     if constexpr (kLit == LitModel::flat)
       c = flat;
@@ -121,8 +138,15 @@ FragmentShaderFn pick(LitModel m) {
 
 }  // namespace
 
+void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]) {
+  const LitInputs in = lit_inputs(sh, varyings, face_normal);
+  const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
+  for (int k = 0; k < 3; ++k) color[k] = I[std::size_t(k)];
+  color[3] = float(in.alpha);
+}
+
 DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F, scene::Interpolation mode,
-                            int subpixel_bits) {
+                            int subpixel_bits, Kernels kernels) {
   DrawShader sh;
   sh.interpolation = mode;
   sh.subpixel_bits = subpixel_bits;
@@ -180,6 +204,8 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
   sh.varying_count = slot;
   sh.active = sh.lit != LitModel::none || sh.textured;
   if (sh.active) sh.fragment = sh.textured ? pick<true>(sh.lit) : pick<false>(sh.lit);
+  if (sh.lit == LitModel::phong && !sh.textured)
+    if (const FragmentShaderFn lanes = select_phong_kernel(kernels)) sh.fragment = lanes;
   return sh;
 }
 
@@ -236,8 +262,8 @@ void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo
         ka = kd = {c[0], c[1], c[2]};
         alpha *= c[3];
       }
-      const auto I = shade(sh.lighting, world[i], normal[i], ka, kd);
-      for (int k = 0; k < 3; ++k) v.varyings[kColorVarying + k] = float(I[k]);
+      const std::array<float, 3> I = shade_float(sh.lighting, world[i], normal[i], ka, kd);
+      for (int k = 0; k < 3; ++k) v.varyings[kColorVarying + k] = I[std::size_t(k)];
       v.varyings[kColorVarying + 3] = float(alpha);
     }
     if (sh.world_slot >= 0)
