@@ -139,14 +139,16 @@ inline Iv clamp(Iv a, double l, double h) { return {std::clamp(a.lo, l, h), std:
 // two terms; sum = n + K in intervals): n / sum
 // in intervals, and where n + K > 0 and K >= 0 throughout, also the exact range of the quotient,
 // which is then increasing in n (dw/dn = K / (n + K)^2) and monotonic in K (dw/dK = -n / (n +
-// K)^2): its bounds lie at n's ends and K's corners. Both hold; the result is their intersection.
+// K)^2): its bounds lie at n's ends and K's corners. Each quotient rounds twice: the sum (exact
+// where it cancels, by Sterbenz's lemma, else within 2^-52 of it) and the division, at most 3
+// ULP in all, so four neighbouring doubles outwards bound it. The exact range lies inside
+// n / sum; where it does not apply, n / sum.
 inline Iv share_of_sum(Iv n, Iv K, Iv sum) {
-  const Iv plain = n / sum;
-  if (!(sum.lo > 0) || !(K.lo >= 0) || !n.finite() || !K.finite()) return plain;
-  const auto at = [](double nn, double kk) { return Iv(nn) / (Iv(nn) + Iv(kk)); };
-  const double lo = std::min(at(n.lo, K.lo).lo, at(n.lo, K.hi).lo);
-  const double hi = std::max(at(n.hi, K.lo).hi, at(n.hi, K.hi).hi);
-  return Iv(std::max(lo, plain.lo), std::min(hi, plain.hi));
+  if (!(sum.lo > 0) || !(K.lo >= 0) || !n.finite() || !K.finite()) return n / sum;
+  const auto at = [](double nn, double kk) { return nn / (nn + kk); };
+  const double lo = down(down(down(down(std::min(at(n.lo, K.lo), at(n.lo, K.hi))))));
+  const double hi = up(up(up(up(std::max(at(n.hi, K.lo), at(n.hi, K.hi))))));
+  return Iv(lo, hi);
 }
 
 }  // namespace rasterproof::oracles

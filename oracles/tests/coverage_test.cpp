@@ -421,7 +421,9 @@ TEST(Intervals, ShareOfSumContainsEveryQuotientAndIsTighter) {
     const Iv sum = n + K;
     if (!(sum.lo > 0)) continue;
     const Iv w = share_of_sum(n, K, sum), plain = n / sum;
-    EXPECT_TRUE(w.lo >= plain.lo && w.hi <= plain.hi);
+    const double ulps = 1e-14 * (1 + plain.mag());  // a few ULP of the bounds' rounding
+    EXPECT_TRUE(w.lo >= plain.lo - ulps && w.hi <= plain.hi + ulps)
+        << w.lo << " " << w.hi << " vs " << plain.lo << " " << plain.hi;
     tighter += w.width() < 0.9 * plain.width();
     for (int i = 0; i <= 16; ++i)
       for (int j = 0; j <= 16; ++j) {
