@@ -146,8 +146,10 @@ inline Iv clamp(Iv a, double l, double h) { return {std::clamp(a.lo, l, h), std:
 inline Iv share_of_sum(Iv n, Iv K, Iv sum) {
   if (!(sum.lo > 0) || !(K.lo >= 0) || !n.finite() || !K.finite()) return n / sum;
   const auto at = [](double nn, double kk) { return nn / (nn + kk); };
-  const double lo = down(down(down(down(std::min(at(n.lo, K.lo), at(n.lo, K.hi))))));
-  const double hi = up(up(up(up(std::max(at(n.hi, K.lo), at(n.hi, K.hi))))));
+  // With n >= 0 the quotient decreases in K: the lower end at K.hi, the upper at K.lo.
+  const double l = n.lo >= 0 ? at(n.lo, K.hi) : std::min(at(n.lo, K.lo), at(n.lo, K.hi));
+  const double h = n.hi >= 0 ? at(n.hi, K.lo) : std::max(at(n.hi, K.lo), at(n.hi, K.hi));
+  const double lo = down(down(down(down(l)))), hi = up(up(up(up(h))));
   return Iv(lo, hi);
 }
 
