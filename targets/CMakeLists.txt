@@ -27,7 +27,7 @@ find_package(Threads REQUIRED)
 add_library(rasterproof_targets
   target.cpp
   vulkan_target.cpp vulkan_device.cpp vulkan_resources.cpp vulkan_batch.cpp
-  vulkan_shaders.cpp vulkan_disk_cache.cpp
+  shader_source.cpp draw_prep.cpp vulkan_shaders.cpp vulkan_disk_cache.cpp
   exec_target.cpp
 )
 target_include_directories(rasterproof_targets PUBLIC "${CMAKE_SOURCE_DIR}")

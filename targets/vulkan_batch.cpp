@@ -22,10 +22,9 @@
 // Vulkan structs are initialised as {sType} with the rest zero: that is the idiom, not a slip.
 #pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 
-#include "pipeline/assemble.hpp"
-#include "pipeline/shade.hpp"
 #include "pipeline/vertex.hpp"
 #include "scene/texture.hpp"
+#include "targets/draw_prep.hpp"
 #include "targets/vulkan_impl.hpp"
 #include "targets/vulkan_shaders.hpp"
 
@@ -156,220 +155,17 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
 // ---- 1. CPU preparation ----
 namespace {
 
-void to_gpu_matrix(const pipeline::Mat4d& m, float* out) {  // column-major
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) out[c * 4 + r] = float(m[r][c]);
-}
-
 std::uint32_t depth_texel_bytes(VkFormat f) {
   return (f == VK_FORMAT_D16_UNORM || f == VK_FORMAT_D16_UNORM_S8_UINT) ? 2 : 4;
-}
-
-// Packs one draw's vertices (kVertexStride bytes each) and indices.
-struct PackedDraw {
-  std::vector<float> v;  // 20 floats a vertex
-  std::vector<std::uint32_t> indices;
-  scene::Topology topology = scene::Topology::triangle_list;
-  bool indexed = false;
-  bool world_normals = false;  // normals computed on the CPU in world space
-};
-
-pipeline::Vec3d world_of(const scene::Draw& d, std::size_t i) {
-  if (d.space == scene::Space::object) {
-    const scene::Mat4 m = d.model ? *d.model : scene::kIdentity;
-    const scene::Vec4& p = d.vertices.position[i];
-    double q[4];
-    for (int r = 0; r < 4; ++r)
-      q[r] = m[r][0] * double(p[0]) + m[r][1] * double(p[1]) + m[r][2] * double(p[2]) + m[r][3] * double(p[3]);
-    const double w = q[3] != 0 ? q[3] : 1.0;
-    return {q[0] / w, q[1] / w, q[2] / w};
-  }
-  if (!d.vertices.world_position.empty()) {
-    const auto& p = d.vertices.world_position[i];
-    return {p[0], p[1], p[2]};
-  }
-  return {0, 0, 0};
-}
-
-PackedDraw pack_draw(const scene::Draw& d, vk::Lit lit) {
-  PackedDraw out;
-  const std::size_t n = d.vertices.position.size();
-  const auto& V = d.vertices;
-  std::vector<pipeline::Vec3d> normals;  // world-space normals computed here (average / face)
-  const bool average = lit != vk::Lit::none && d.shading && d.shading->normals == scene::NormalSource::average;
-  const bool face = lit == vk::Lit::flat && !average && V.normal.empty() && scene::is_triangle(d.topology);
-  if (average) {
-    std::vector<pipeline::Vec3d> world(n);
-    for (std::size_t i = 0; i < n; ++i) world[i] = world_of(d, i);
-    std::vector<std::array<std::uint32_t, 3>> tris;
-    for (const auto& p : pipeline::assemble(d.topology, n, d.indices, scene::ProvokingVertex::first))
-      if (p.count == 3) tris.push_back({p.v[0], p.v[1], p.v[2]});
-    normals = pipeline::average_normals(world, tris);
-    out.world_normals = true;
-  }
-  auto emit = [&](std::size_t i, const pipeline::Vec3d* n_override) {
-    float f[20] = {};
-    for (int k = 0; k < 4; ++k) f[k] = V.position[i][k];
-    for (int k = 0; k < 4; ++k) f[4 + k] = V.color.empty() ? 1.0f : V.color[i][k];
-    if (n_override) {
-      for (int k = 0; k < 3; ++k) f[8 + k] = float((*n_override)[k]);
-    } else if (!normals.empty()) {
-      for (int k = 0; k < 3; ++k) f[8 + k] = float(normals[i][k]);
-    } else if (!V.normal.empty()) {
-      for (int k = 0; k < 3; ++k) f[8 + k] = V.normal[i][k];
-    }
-    if (!V.uv.empty()) f[11] = V.uv[i][0], f[12] = V.uv[i][1];
-    if (!V.world_position.empty())
-      for (int k = 0; k < 3; ++k) f[13 + k] = V.world_position[i][k];
-    if (d.texture && d.texture->projector.type != scene::ProjectorType::uv) {
-      scene::Vec3 in{0, 0, 0};
-      if (d.texture->projector.input == scene::ProjectorInput::normal) {
-        if (!V.normal.empty()) in = V.normal[i];
-      } else if (d.space == scene::Space::object) {
-        in = {V.position[i][0], V.position[i][1], V.position[i][2]};
-      } else if (!V.world_position.empty()) {
-        in = V.world_position[i];
-      }
-      for (int k = 0; k < 3; ++k) f[16 + k] = in[k];
-    }
-    out.v.insert(out.v.end(), f, f + 20);
-  };
-  if (face) {
-    // Flat shading without normals: every triangle gets its face normal (world space) on its
-    // three vertices, de-indexed into a list, rotated so that the provoking vertex keeps its
-    // place (first: position 0, last: position 2; rotation keeps the winding).
-    out.topology = scene::Topology::triangle_list;
-    out.world_normals = true;
-    for (const auto& p : pipeline::assemble(d.topology, n, d.indices, d.state.provoking_vertex)) {
-      if (p.count != 3) continue;
-      const auto a = world_of(d, p.v[0]), b = world_of(d, p.v[1]), c = world_of(d, p.v[2]);
-      const pipeline::Vec3d e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      const pipeline::Vec3d e2{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-      const pipeline::Vec3d fn = pipeline::normalize(pipeline::cross(e1, e2));
-      int pk = 0;
-      for (int k = 0; k < 3; ++k)
-        if (p.v[k] == p.provoking) pk = k;
-      const int want = d.state.provoking_vertex == scene::ProvokingVertex::first ? 0 : 2;
-      for (int k = 0; k < 3; ++k) emit(p.v[(pk - want + k + 3) % 3], &fn);
-    }
-    return out;
-  }
-  out.topology = d.topology;
-  for (std::size_t i = 0; i < n; ++i) emit(i, nullptr);
-  if (d.indices) {
-    out.indexed = true;
-    out.indices = *d.indices;
-  }
-  return out;
-}
-
-vk::Lit lit_of(const scene::Draw& d) {
-  if (!d.shading) return vk::Lit::none;
-  switch (d.shading->model) {
-    case scene::ShadingModel::unlit: return vk::Lit::none;
-    case scene::ShadingModel::flat: return vk::Lit::flat;
-    case scene::ShadingModel::gouraud: return vk::Lit::gouraud;
-    case scene::ShadingModel::phong: return vk::Lit::phong;
-  }
-  return vk::Lit::none;
-}
-
-void copy_matrix_identity(float* out) {
-  for (int i = 0; i < 16; ++i) out[i] = (i % 5 == 0) ? 1.0f : 0.0f;
-}
-
-// The draw's shader features but its lighting (add_lighting) and texturing (prepare_draw).
-vk::ShaderKey base_shader_key(const scene::Scene& s, const scene::Draw& d, vk::Lit lit) {
-  vk::ShaderKey key;
-  key.object = d.space == scene::Space::object;
-  key.lit = lit;
-  key.vertex_color = !d.vertices.color.empty();
-  key.interpolation = d.state.interpolation;
-  if (d.state.alpha_test && d.state.alpha_test->compare != scene::CompareOp::always) {
-    key.alpha_test = d.state.alpha_test->compare;
-    key.alpha_clamp = s.framebuffer.color == scene::ColorFormat::rgba8;
-  }
-  key.point_size = d.topology == scene::Topology::point_list ||
-                   (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
-  return key;
-}
-
-// The draw's matrices (the normal matrix the identity: add_lighting sets it), alpha-test reference and
-// point size.
-vk::DrawUniforms base_uniforms(const scene::Draw& d, const pipeline::Mat4d& cam) {
-  vk::DrawUniforms u{};
-  const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;
-  to_gpu_matrix(pipeline::multiply(cam, pipeline::to_double(model)), u.mvp);
-  to_gpu_matrix(pipeline::to_double(model), u.model);
-  copy_matrix_identity(u.normal_matrix);
-  // The reference clamped to [0, 1] (GL's alpha test; the reference pipeline and the oracle).
-  u.misc[0] = d.state.alpha_test ? std::clamp(d.state.alpha_test->reference, 0.0f, 1.0f) : 0;
-  u.misc[1] = d.state.point_size;
-  return u;
-}
-
-// A lit draw's lighting in its key and uniforms: the specular terms, the normal matrix (object draws
-// whose normals are not computed on the CPU), eye, material, ambient light and the lights (at most
-// kMaxShaderLights).
-void add_lighting(const scene::Scene& s, const scene::Draw& d, bool world_normals, vk::ShaderKey& key,
-                  vk::DrawUniforms& u) {
-  const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;
-  std::size_t nlights = 0;
-  const pipeline::LightingModel lm = pipeline::make_lighting_model(s, *d.shading);
-  // Reflection and viewer change the shader only with a specular term.
-  key.specular = lm.specular;
-  if (lm.specular) key.reflection = lm.reflection, key.local_viewer = lm.local_viewer;
-  if (key.object && !world_normals) {
-    const pipeline::Mat3d nm = pipeline::normal_matrix(model);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) u.normal_matrix[c * 4 + r] = float(nm[r][c]);
-  }
-  for (int k = 0; k < 3; ++k) {
-    u.eye[k] = float(lm.eye[k]);
-    u.ka_alpha[k] = lm.material.ambient[k];
-    u.kd[k] = lm.material.diffuse[k];
-    u.ks_n[k] = lm.material.specular[k];
-    u.ambient[k] = float(lm.ambient_light[k]);
-  }
-  u.ka_alpha[3] = lm.material.alpha;
-  u.ks_n[3] = lm.material.shininess;
-  for (const pipeline::ResolvedLight& l : lm.lights) {
-    if (nlights >= std::size_t(vk::kMaxShaderLights)) break;
-    vk::LightKey lk;
-    lk.type = l.type;
-    lk.attenuated = l.attenuated;
-    lk.cone = l.type == scene::LightType::spot && l.cos_cutoff > -1.5;
-    key.lights.push_back(lk);
-    vk::GpuLight& g = u.lights[nlights++];
-    for (int k = 0; k < 3; ++k) {
-      g.color[k] = float(l.color[k]);
-      g.position[k] = float(l.position[k]);
-      g.direction[k] = float(l.type == scene::LightType::directional ? l.to_light[k] : l.spot_dir[k]);
-    }
-    g.direction[3] = float(l.exponent);
-    g.params[0] = float(l.c1);
-    g.params[1] = float(l.c2);
-    g.params[2] = float(l.c3);
-    g.params[3] = float(l.cos_cutoff);
-  }
 }
 
 // The texture's first tj.levels levels into the arena, texel for texel (rgba8 as UNORM codes), with
 // their copy regions.
 void stage_texture_levels(Arena& up, const scene::TextureImage& img, TextureJob& tj) {
-  const bool f32 = img.format == scene::TextureFormat::rgba32f;
   for (std::uint32_t L = 0; L < tj.levels; ++L) {
     const scene::MipLevel& lv = img.levels[L];
-    const std::size_t bytes = lv.texels.size() * (f32 ? 16 : 4);
-    const VkDeviceSize off = up.alloc(bytes, 16);
-    unsigned char* dst = up.bytes.data() + off;
-    if (f32) {
-      std::memcpy(dst, lv.texels.data(), bytes);
-    } else {
-      for (std::size_t t = 0; t < lv.texels.size(); ++t)
-        for (int k = 0; k < 4; ++k)
-          dst[t * 4 + k] = static_cast<unsigned char>(image::float_to_unorm(lv.texels[t][k], 8));
-    }
+    const VkDeviceSize off = up.alloc(lv.texels.size() * prep::texel_bytes(img.format), 16);
+    prep::level_bytes(lv, img.format, up.bytes.data() + off);
     VkBufferImageCopy r{};
     r.bufferOffset = off;
     r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, L, 0, 1};
@@ -379,7 +175,8 @@ void stage_texture_levels(Arena& up, const scene::TextureImage& img, TextureJob&
 }
 
 // A draw's bytes in the arena: uniforms, vertices, indices.
-void store_draw_bytes(Batch& b, DrawJob& dj, const vk::DrawUniforms& u, std::size_t ubytes, const PackedDraw& pk) {
+void store_draw_bytes(Batch& b, DrawJob& dj, const vk::DrawUniforms& u, std::size_t ubytes,
+                      const prep::PackedDraw& pk) {
   // Identical uniforms as the previous draw (the common case in a campaign): share them,
   // so the recording binds the descriptor set once.
   if (b.have_last_ubo && b.last_ubo_bytes == ubytes && std::memcmp(b.up.bytes.data() + b.last_ubo, &u, ubytes) == 0) {
@@ -454,14 +251,9 @@ SceneJob VulkanTarget::Impl::begin_scene_job(Batch& b, std::size_t si) {
     job.rb_stencil = align_up(b.rb_size, 16);
     b.rb_size = job.rb_stencil + px;
   }
-  // Clear values: rgba8 colour as the exact UNORM code the reference clears to (clears are
-  // set-up, not rasterization: the scene's clear must not depend on a driver's rounding).
-  if (fb.color == scene::ColorFormat::rgba8) {
-    for (int k = 0; k < 4; ++k)
-      job.clear_color.color.float32[k] = float(image::float_to_unorm(fb.clear.color[k], 8)) / 255.0f;
-  } else {
-    for (int k = 0; k < 4; ++k) job.clear_color.color.float32[k] = fb.clear.color[k];
-  }
+  // Clear values: rgba8 colour as the exact UNORM code the reference clears to (prep::clear_color).
+  const std::array<float, 4> cc = prep::clear_color(fb);
+  for (int k = 0; k < 4; ++k) job.clear_color.color.float32[k] = cc[std::size_t(k)];
   job.clear_ds.depthStencil = {fb.clear.depth, fb.clear.stencil};
   const scene::Viewport vp = scene::effective_viewport(s);
   job.viewport = {vp.x, vp.y, vp.width, vp.height, vp.min_depth, vp.max_depth};
@@ -475,30 +267,19 @@ SceneJob VulkanTarget::Impl::begin_scene_job(Batch& b, std::size_t si) {
 void VulkanTarget::Impl::prepare_draw(Batch& b, SceneJob& job, const scene::Draw& d, const pipeline::Mat4d& cam,
                                       std::map<std::string, int>& scene_textures) {
   const scene::Scene& s = b.scenes[job.index];
-  const vk::Lit lit = lit_of(d);
-  PackedDraw pk = pack_draw(d, lit);
-  const std::size_t count = pk.indexed ? pk.indices.size() : pk.v.size() / 20;
+  const prep::PreparedDraw p = prep::prepare_draw(s, d, cam);
+  const std::size_t count = p.packed.count();
   if (count == 0) return;
   DrawJob dj;
   dj.draw = &d;
   dj.count = std::uint32_t(count);
-  dj.indexed = pk.indexed;
-  // Shader key and uniforms.
-  vk::ShaderKey key = base_shader_key(s, d, lit);
-  const std::size_t ubytes = vk::uniform_bytes(s.lights.size());
-  vk::DrawUniforms u = base_uniforms(d, cam);
-  if (lit != vk::Lit::none) add_lighting(s, d, pk.world_normals, key, u);
+  dj.indexed = p.packed.indexed;
   if (d.texture) {
-    const scene::TextureBinding& tb = *d.texture;
-    key.textured = true;
-    key.projector = tb.projector.type;
-    key.axis = tb.projector.axis;
-    key.function = tb.function;
-    dj.texture = texture_for(b, s, tb, scene_textures);
+    dj.texture = texture_for(b, s, *d.texture, scene_textures);
     dj.textured = true;
   }
-  dj.pipeline = pipeline_for(key, d, pk.topology, *job.att);
-  store_draw_bytes(b, dj, u, ubytes, pk);
+  dj.pipeline = pipeline_for(p.key, d, p.packed.topology, *job.att);
+  store_draw_bytes(b, dj, p.uniforms, p.uniform_bytes, p.packed);
   job.draws.push_back(dj);
 }
 

@@ -1,92 +1,28 @@
-// GLSL for one draw of a scene, generated with only the terms the draw uses, and its SPIR-V.
+// The Vulkan target's shaders: the GLSL of targets/shader_source.hpp (Vulkan dialect) compiled to
+// SPIR-V with shaderc at run time, and the generator's names in the target's namespace.
 //
-// Implements: ShaderKey (the features of a draw that change its shaders: space, lighting model,
-// reflection, the list of lights with their attenuation and cone, texturing with its projector
-// and function, interpolation decoration, alpha test, point size), the vertex and fragment GLSL
-// for a key (docs/pipeline.md "Shading" and "Texturing" are what they reproduce: lit colour
-// clamped to [0, 1], V = normalize(eye - P) or (0, 0, 1), flat = lit once at the provoking vertex
-// (a `flat` output of the per-vertex lighting), Gouraud per vertex, Phong per fragment, the
-// uv/planar/cylindrical/spherical/cube projectors, replace/modulate/decal/add, alpha test by
-// discard), the uniform block both share (DrawUniforms, std140), and compilation to SPIR-V
-// with shaderc at run time.
-// Vertex input (binding 0, 80 bytes a vertex): location 0 position vec4 @0, 1 colour vec4 @16,
-// 2 normal vec3 @32, 3 uv vec2 @44, 4 world position vec3 @52, 5 projector input vec3 @64 (the
-// object-space position or normal, or world_position / normal on clip draws). Normals arrive in world space
-// after `normal_matrix` (object draws: the inverse transpose of model's 3x3; face normals and
-// averaged normals are computed on the CPU in world space and get the identity).
-//
-// Does not implement: caching (the Vulkan target caches modules by key().str()), anything the
-// scene model does not have (two-sided lighting, emission, explicit LOD).
+// Does not implement: the GLSL itself (targets/shader_source.hpp), caching (the Vulkan target
+// caches modules by ShaderKey::str(), SPIR-V on disk in targets/vulkan_disk_cache.hpp).
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "scene/scene.hpp"
+#include "targets/shader_source.hpp"
 
 namespace rasterproof::targets::vk {
 
-enum class Lit : unsigned char { none, flat, gouraud, phong };
-
-struct LightKey {
-  scene::LightType type = scene::LightType::directional;  // never ambient (summed on the CPU)
-  bool attenuated = false;
-  bool cone = false;  // spot with a cutoff below 180 degrees
-  bool operator==(const LightKey&) const = default;
-};
-
-struct ShaderKey {
-  bool object = false;  // object-space positions (mvp, model) vs clip-space pass-through
-  Lit lit = Lit::none;
-  scene::Reflection reflection = scene::Reflection::lambert;
-  bool specular = false;
-  bool local_viewer = false;
-  bool vertex_color = false;  // a vertex colour replaces k_a and k_d
-  std::vector<LightKey> lights;
-  bool textured = false;
-  scene::ProjectorType projector = scene::ProjectorType::uv;
-  scene::Axis axis = scene::Axis::z;
-  scene::TextureFunction function = scene::TextureFunction::modulate;
-  scene::Interpolation interpolation = scene::Interpolation::perspective;
-  std::optional<scene::CompareOp> alpha_test;  // absent: no test
-  // The alpha test on the alpha clamped to [0, 1] (a UNORM colour target: GL clamps a fragment's
-  // colour for a fixed-point buffer before the alpha test, the scene format's semantics).
-  bool alpha_clamp = false;
-  bool point_size = false;  // writes gl_PointSize (points, polygon mode point)
-  std::string str() const;  // unique per key: the cache key
-};
-
-inline constexpr std::uint32_t kVertexStride = 80;  // bytes
-inline constexpr int kMaxShaderLights = 64;
-
-// std140 layout of the uniform block (set 0, binding 0), matrices column-major.
-struct GpuLight {
-  float color[4];      // rgb
-  float position[4];   // xyz (point, spot)
-  float direction[4];  // directional: L (unit, towards the light); spot: D (unit), w = exponent
-  float params[4];     // c1, c2, c3, cos(cutoff)
-};
-struct DrawUniforms {
-  float mvp[16];
-  float model[16];
-  float normal_matrix[16];  // 3x3 in the upper-left of a mat4
-  float eye[4];
-  float ka_alpha[4];  // material ambient rgb, material alpha
-  float kd[4];
-  float ks_n[4];     // specular rgb, shininess
-  float ambient[4];  // sum of the ambient lights
-  float misc[4];     // alpha-test reference, point size
-  GpuLight lights[kMaxShaderLights];
-};
-// Bytes of DrawUniforms a draw with n lights uses.
-std::size_t uniform_bytes(std::size_t lights);
-
-struct ShaderSources {
-  std::string vertex, fragment;
-};
-ShaderSources generate_glsl(const ShaderKey& key);
+using shader::DrawUniforms;
+using shader::generate_glsl;
+using shader::GpuLight;
+using shader::kMaxShaderLights;
+using shader::kVertexStride;
+using shader::LightKey;
+using shader::Lit;
+using shader::ShaderKey;
+using shader::ShaderSources;
+using shader::uniform_bytes;
 
 // GLSL -> SPIR-V (Vulkan 1.1 environment). Empty result and `error` set on failure.
 std::vector<std::uint32_t> compile_glsl(const std::string& source, bool vertex_stage, const std::string& name,
