@@ -23,17 +23,21 @@ else()
   set(RASTERPROOF_SHADERC PkgConfig::SHADERC)
 endif()
 find_package(Threads REQUIRED)
+# The OpenGL targets: EGL (libegl-dev) and the GL headers (libgl-dev); GL entry points are loaded
+# through eglGetProcAddress, so only libEGL is linked.
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 
 add_library(rasterproof_targets
   target.cpp
   vulkan_target.cpp vulkan_device.cpp vulkan_resources.cpp vulkan_batch.cpp
   shader_source.cpp draw_prep.cpp vulkan_shaders.cpp vulkan_disk_cache.cpp
+  gl_context.cpp gl_shaders.cpp gl_target.cpp
   exec_target.cpp
 )
 target_include_directories(rasterproof_targets PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(rasterproof_targets
   PUBLIC rasterproof_pipeline rasterproof_oracles rasterproof_scene
-  PRIVATE Vulkan::Vulkan ${RASTERPROOF_SHADERC} Threads::Threads nlohmann_json::nlohmann_json rasterproof_warnings)
+  PRIVATE Vulkan::Vulkan PkgConfig::EGL ${RASTERPROOF_SHADERC} Threads::Threads nlohmann_json::nlohmann_json rasterproof_warnings)
 
 if(BUILD_TESTING)
   include(GoogleTest)

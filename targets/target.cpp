@@ -5,6 +5,7 @@
 
 #include "pipeline/render.hpp"
 #include "targets/exec_target.hpp"
+#include "targets/gl_target.hpp"
 #include "targets/vulkan_target.hpp"
 
 namespace rasterproof::targets {
@@ -105,6 +106,13 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     if (!t && target_error) *target_error = true;
     return t;
   }
+  if (spec == "gl" || spec.starts_with("gl:")) {
+    GlOptions go;
+    if (spec.size() > 3) go.driver = std::string(spec.substr(3));
+    auto t = make_gl_target(go, error);
+    if (!t && target_error) *target_error = true;
+    return t;
+  }
   if (spec.starts_with("exec:")) {
     ExecOptions eo;
     eo.command = std::string(spec.substr(5));
@@ -117,7 +125,8 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     if (!t && target_error) *target_error = true;
     return t;
   }
-  error = "unknown target '" + std::string(spec) + "' (available: reference, vulkan, vulkan:NAME, exec:COMMAND)";
+  error = "unknown target '" + std::string(spec) +
+          "' (available: reference, vulkan, vulkan:NAME, gl, gl:softpipe, gl:llvmpipe, gl:zink, exec:COMMAND)";
   return nullptr;
 }
 

@@ -9,6 +9,8 @@
 //                      without a fault its image is the reference (Target::image_is_reference)
 //   vulkan             the Vulkan device of Mesa lavapipe (targets/vulkan_target.hpp)
 //   vulkan:NAME        the Vulkan device whose name, driver name or index matches NAME
+//   gl                 OpenGL on Mesa llvmpipe through EGL, headless (targets/gl_target.hpp)
+//   gl:DRIVER          OpenGL on the Gallium software driver DRIVER: softpipe, llvmpipe, zink
 //   exec:COMMAND       an external program speaking docs/exec-protocol.md (targets/exec_target.hpp)
 // An unsupported feature is a skip with a reason, never a failure; a target that fails to render
 // (device lost, out of memory, a missing format, a shader that does not compile) reports

@@ -1,0 +1,74 @@
+#include "targets/gl_shaders.hpp"
+
+#include <vector>
+
+namespace rasterproof::targets::gl {
+
+std::optional<shader::GlslDialect> dialect_for(const Context& c) {
+  if (c.at_least(4, 5)) return shader::GlslDialect::gl450;
+  if (c.has_extension("GL_ARB_shading_language_420pack") && c.has_extension("GL_ARB_separate_shader_objects"))
+    return shader::GlslDialect::gl330;
+  return std::nullopt;
+}
+
+namespace {
+
+// One compiled stage; 0 and `error` (the info log) when it does not compile.
+GLuint compile(const Functions& gl, GLenum stage, const std::string& source, const std::string& name,
+               std::string& error) {
+  const GLuint s = gl.glCreateShader(stage);
+  const char* text = source.c_str();
+  gl.glShaderSource(s, 1, &text, nullptr);
+  gl.glCompileShader(s);
+  GLint ok = 0;
+  gl.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (ok) return s;
+  GLint n = 0;
+  gl.glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
+  std::vector<char> log(std::size_t(std::max(n, 1)));
+  gl.glGetShaderInfoLog(s, GLsizei(log.size()), nullptr, log.data());
+  error = "shader " + name + " does not compile: " + log.data();
+  gl.glDeleteShader(s);
+  return 0;
+}
+
+}  // namespace
+
+GLuint Programs::program(const shader::ShaderKey& key, std::string& error) {
+  const std::string k = key.str();
+  if (auto it = programs_.find(k); it != programs_.end()) return it->second;
+  const Functions& gl = ctx_.gl();
+  const shader::ShaderSources src = shader::generate_glsl(key, dialect_);
+  const GLuint vs = compile(gl, GL_VERTEX_SHADER, src.vertex, k + ".vert", error);
+  if (!vs) return 0;
+  const GLuint fs = compile(gl, GL_FRAGMENT_SHADER, src.fragment, k + ".frag", error);
+  if (!fs) {
+    gl.glDeleteShader(vs);
+    return 0;
+  }
+  const GLuint p = gl.glCreateProgram();
+  gl.glAttachShader(p, vs);
+  gl.glAttachShader(p, fs);
+  gl.glLinkProgram(p);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
+  GLint ok = 0;
+  gl.glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint n = 0;
+    gl.glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
+    std::vector<char> log(std::size_t(std::max(n, 1)));
+    gl.glGetProgramInfoLog(p, GLsizei(log.size()), nullptr, log.data());
+    error = "program " + k + " does not link: " + log.data();
+    gl.glDeleteProgram(p);
+    return 0;
+  }
+  return programs_[k] = p;
+}
+
+Programs::~Programs() {
+  // The context is current (the target makes it current to tear down).
+  for (auto& [k, p] : programs_) ctx_.gl().glDeleteProgram(p);
+}
+
+}  // namespace rasterproof::targets::gl

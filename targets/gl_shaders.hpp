@@ -1,0 +1,38 @@
+// The OpenGL targets' shaders: the GLSL of targets/shader_source.hpp in the context's dialect
+// (GLSL 4.50 core on GL 4.5, else 3.30 core with ARB_shading_language_420pack and
+// ARB_separate_shader_objects), compiled and linked by the driver, one program a ShaderKey.
+//
+// Does not implement: the GLSL itself (targets/shader_source.hpp), a cache on disk.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <unordered_map>
+
+#include "targets/gl_context.hpp"
+#include "targets/shader_source.hpp"
+
+namespace rasterproof::targets::gl {
+
+// The dialect for a context: nullopt when it has neither GLSL 4.50 nor 3.30 with the two
+// extensions the layouts need.
+std::optional<shader::GlslDialect> dialect_for(const Context& c);
+
+class Programs {
+ public:
+  Programs(const Context& c, shader::GlslDialect d) : ctx_(c), dialect_(d) {}
+  ~Programs();
+  Programs(const Programs&) = delete;
+  Programs& operator=(const Programs&) = delete;
+  // The linked program of `key` (compiled on first use, the context current); 0 and `error` set
+  // when the driver rejects it (its info log).
+  GLuint program(const shader::ShaderKey& key, std::string& error);
+  std::size_t size() const { return programs_.size(); }
+
+ private:
+  const Context& ctx_;
+  shader::GlslDialect dialect_;
+  std::unordered_map<std::string, GLuint> programs_;
+};
+
+}  // namespace rasterproof::targets::gl
