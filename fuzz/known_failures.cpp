@@ -15,9 +15,13 @@ namespace {
 
 // Known failures of a target, each proven by a minimal scene and the spec text it breaks
 // (docs/known-failures.md). A case whose every violation matches one is tagged, not failed.
+// `targets`: the target-name prefixes the defect is shown on (its minimal scene fails there): a
+// lavapipe defect in code Mesa's Gallium drivers share (the draw module's clipper and unfilled
+// stage, llvmpipe's rasterizer) also applies to the OpenGL targets that run that code; zink runs
+// on lavapipe, so it shows lavapipe's.
 struct KnownFailure {
   const char* id;
-  const char* target_prefix;
+  const char* targets[4];
   bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&,
                   const oracles::PrecisionProfile&);
 };
@@ -236,14 +240,37 @@ bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Frame
   return without.draws.size() < s.draws.size() && oracles::judge(without, fb, nullptr, p).clean();
 }
 
+// softpipe: with GL_DEPTH_CLAMP enabled a fragment's depth is written unclamped (-0.5 on D32F;
+// on UNORM formats a wrapped code) instead of clamped to the depth range
+// (goldens/known-failures/softpipe/softpipe-depth-clamp-ignored.json): every violation is a depth
+// value of a draw with depth clamping on.
+bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                  const oracles::PrecisionProfile&) {
+  for (const oracles::Violation& x : v.violations) {
+    if (x.reason != oracles::Reason::depth_value || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::State& st = s.draws[std::size_t(x.draw)].state;
+    if (!st.depth || !st.depth->clamp) return false;
+  }
+  return !v.violations.empty();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
-    {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
-    {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
-    {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
-    {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
-    {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
-    {"lavapipe-polygon-mode-point-guard-band-vertex", "vulkan", lavapipe_polygon_mode_point_guard_band_vertex},
-    {"lavapipe-degenerate-last-triangle", "vulkan", lavapipe_degenerate_last_triangle},
+    {"lavapipe-noperspective-w0-nan",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_noperspective_w0_nan},
+    {"lavapipe-noperspective-w0-texcoord", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_noperspective_w0_texcoord},
+    {"lavapipe-polygon-mode-back-stencil",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-noperspective-clipped-out-of-hull",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_noperspective_clipped_out_of_hull},
+    {"lavapipe-point-outside-view-volume", {"vulkan", "gl:zink"}, lavapipe_point_outside_view_volume},
+    {"lavapipe-polygon-mode-point-guard-band-vertex",
+     {"vulkan", "gl:zink"},
+     lavapipe_polygon_mode_point_guard_band_vertex},
+    {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
+    {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;
@@ -254,7 +281,11 @@ static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mo
 std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
                           const image::Framebuffer& fb, const oracles::Verdict& v) {
   if (v.clean()) return "";
-  const auto applies = [&](const KnownFailure& k) { return target_name.rfind(k.target_prefix, 0) == 0; };
+  const auto applies = [&](const KnownFailure& k) {
+    for (const char* t : k.targets)
+      if (t && target_name.rfind(t, 0) == 0) return true;
+    return false;
+  };
   for (const KnownFailure& k : kKnownFailures)
     if (applies(k) && k.matches(s, fb, v, profile)) return k.id;
   // Several known failures in one case (seeds 762288, 984460 of docs/properties.md): the

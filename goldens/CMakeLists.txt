@@ -9,6 +9,19 @@ if(BUILD_TESTING AND TARGET rasterproof_gate)
   add_test(NAME goldens_gate_lavapipe
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_goldens.sh" ${_rp} "${CMAKE_SOURCE_DIR}" vulkan "${_out}/lavapipe"
             goldens/baselines/lavapipe-22.3.6.csv)
+  # The OpenGL drivers (docs/targets.md "gl"), each with its baseline; about 3 s (softpipe), 17 s
+  # (llvmpipe) and 25 s (zink) with 2 jobs, most of it one anisotropic scene
+  # (regressions/lavapipe-fixed/lavapipe-anisotropic-constant-texture).
+  foreach(_drv llvmpipe softpipe zink)
+    set(_extra "")
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/baselines/gl-${_drv}-22.3.6-flakes.txt")
+      set(_extra goldens/baselines/gl-${_drv}-22.3.6-flakes.txt)
+    endif()
+    add_test(NAME goldens_gate_gl_${_drv}
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/gate_goldens.sh" ${_rp} "${CMAKE_SOURCE_DIR}" gl:${_drv}
+              "${_out}/gl-${_drv}" goldens/baselines/gl-${_drv}-22.3.6.csv ${_extra})
+    set_tests_properties(goldens_gate_gl_${_drv} PROPERTIES LABELS "golden;cli;gl" TIMEOUT 600 SKIP_RETURN_CODE 77)
+  endforeach()
   add_test(NAME goldens_reference_images COMMAND ${_rp} goldens check --suite "${CMAKE_SOURCE_DIR}/goldens")
   # 30 gate runs: a property of the goldens and the catalogue, not of memory safety (the
   # sanitizer build runs the same code paths in goldens_gate_reference), so not under ASan.

@@ -58,6 +58,20 @@ if(BUILD_TESTING)
     RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     RASTERPROOF_EXEC_ADAPTER="$<TARGET_FILE:targets_exec_adapter>")
   add_dependencies(targets_tests targets_exec_adapter)
+  # The OpenGL targets' tests: one process each (gtest_discover_tests), so each starts its own
+  # driver on EGL's one surfaceless display. Labels "unit;gl".
+  add_executable(gl_target_tests tests/gl_target_test.cpp)
+  target_link_libraries(gl_target_tests PRIVATE rasterproof_targets rasterproof_pipeline
+                        rasterproof_oracles GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(gl_target_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(gl_target_tests DISCOVERY_TIMEOUT 120)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/gl_target_tests_labels.cmake"
+    "if(DEFINED gl_target_tests_TESTS)\n"
+    "  set_tests_properties(\${gl_target_tests_TESTS} PROPERTIES LABELS \"unit;gl\"\n"
+    "                       ENVIRONMENT \"ASAN_OPTIONS=detect_leaks=0\")\n"
+    "endif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+               "${CMAKE_CURRENT_BINARY_DIR}/gl_target_tests_labels.cmake")
   # Labels "unit;vulkan" (a list cannot pass through gtest_discover_tests' PROPERTIES, so a
   # CTest include file sets them on the discovered tests). lavapipe's LLVM JIT leaks by design
   # under LeakSanitizer; leaks are not what these test, so detect_leaks=0 for them only.
