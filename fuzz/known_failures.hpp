@@ -22,9 +22,9 @@ namespace rasterproof::fuzz {
 
 // The known failure(s) of the target named `target_name` (a matcher applies to the targets whose
 // name starts with one of its prefixes: "vulkan" for lavapipe's, "gl:llvmpipe" and the other
-// OpenGL drivers where the same Mesa code shows the defect, docs/known-failures.md) that explain every violation of `v`,
-// the verdict under `profile` on `fb`, the target's render of `s`: the ID or IDs joined by
-// " + ", or "" when none does.
+// OpenGL drivers where the same Mesa code shows the defect, docs/known-failures.md) that explain every violation of
+// `v`, the verdict under `profile` on `fb`, the target's render of `s`: the ID or IDs joined by " + ", or "" when none
+// does.
 std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
                           const image::Framebuffer& fb, const oracles::Verdict& v);
 
