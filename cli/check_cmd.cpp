@@ -413,7 +413,7 @@ void register_check(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* sub = app.add_subcommand("check", "Render scenes on a target and judge every pixel");
   sub->add_option("scenes", o->scenes, "Scene files (JSON)")->required();
-  sub->add_option("--target", o->target, "Target to judge: reference, vulkan[:NAME], exec:COMMAND")
+  sub->add_option("--target", o->target, "Target to judge: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
       ->capture_default_str();
   sub->add_option("--inject", o->inject, "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);

@@ -52,7 +52,8 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   o->c.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* sub = app.add_subcommand("fuzz", "Run a fuzzing campaign: generated scenes judged on a target");
-  sub->add_option("--target", o->c.target, "Target: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
+  sub->add_option("--target", o->c.target, "Target: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
+      ->capture_default_str();
   sub->add_option("--inject", o->c.inject, "Fault of the reference target (repeatable)")->allow_extra_args(false);
   sub->add_option("--profile", o->c.profile, "Precision profile: target, spec or reference")->capture_default_str();
   sub->add_option("--dist", o->c.dist, "Distribution: sound (the sound mixture) or a generator's name")

@@ -70,7 +70,8 @@ void register_gate(CLI::App& app, int& exit_code) {
   o->g.jobs = int(std::max(1u, std::thread::hardware_concurrency()));
   CLI::App* sub = app.add_subcommand("gate", "Judge a suite of scenes on a target against its baseline (CI gate)");
   sub->add_option("--suite", o->g.suite, "Folder of scenes (e.g. goldens)")->required();
-  sub->add_option("--target", o->g.target, "Target: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
+  sub->add_option("--target", o->g.target, "Target: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
+      ->capture_default_str();
   sub->add_option("--inject", o->g.inject, "Fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);
   sub->add_option("--profile", o->g.profile, "Precision profile: target, spec or reference")->capture_default_str();

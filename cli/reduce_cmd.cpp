@@ -91,7 +91,8 @@ void register_reduce(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReduceOpts>();
   CLI::App* sub = app.add_subcommand("reduce", "Reduce a failing scene to a smaller one that fails the same way");
   sub->add_option("scene", o->scene, "Scene file (JSON)")->required();
-  sub->add_option("--target", o->target, "Target: reference, vulkan[:NAME], exec:COMMAND")->capture_default_str();
+  sub->add_option("--target", o->target, "Target: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
+      ->capture_default_str();
   sub->add_option("--inject", o->inject, "Fault of the reference target (repeatable)")->allow_extra_args(false);
   sub->add_option("--profile", o->profile, "Precision profile: target, spec or reference")->capture_default_str();
   sub->add_option("--env", o->env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);

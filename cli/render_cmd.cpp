@@ -32,7 +32,7 @@ void register_render(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   CLI::App* sub = app.add_subcommand("render", "Render a scene on a target and write its images");
   sub->add_option("scene", o->scene, "Scene file (JSON)")->required();
-  sub->add_option("--target", o->target, "Target to render on: reference, vulkan[:NAME], exec:COMMAND")
+  sub->add_option("--target", o->target, "Target to render on: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
       ->capture_default_str();
   sub->add_option("--inject", o->inject,
                   "Switch on a fault of the reference target (repeatable; see `rasterproof faults`)");

@@ -10,6 +10,9 @@ PACKAGES=(
   clang-format-14
   # Vulkan: loader, headers, lavapipe (mesa-vulkan-drivers), validation layers, shader compiler
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools glslc libshaderc-dev
+  # OpenGL through EGL (the gl targets): EGL and GL headers and libEGL, Mesa's EGL and its Gallium
+  # drivers (softpipe, llvmpipe, zink)
+  libegl-dev libgl1-mesa-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   # exact arithmetic
   libcgal-dev libgmp-dev libmpfr-dev
   # tests and benchmarks

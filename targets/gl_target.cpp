@@ -73,25 +73,25 @@ std::string unusable_reason(const Caps& k) {
 // with the project's one tightening of the Vulkan targets (binary32 fixed-function arithmetic).
 oracles::PrecisionProfile profile_of(const gl::Context& c, const Caps& k) {
   // GL_SUBPIXEL_BITS ("an estimate of the number of bits of subpixel resolution that are used to
-  // position rasterized geometry in window coordinates", §14.? state tables): Vulkan's
+  // position rasterized geometry in window coordinates", OpenGL 4.6 core §State Tables): Vulkan's
   // subPixelPrecisionBits, snapped either way (GL names no rounding either). At least 1.
   oracles::PrecisionProfile p = oracles::with_binary32(oracles::spec_profile(std::max(1, int(k.subpixel_bits))));
   p.name = "gl:" + c.driver();
   p.provoking_first = true;  // glProvokingVertex(GL_FIRST_VERTEX_CONVENTION) (GL 3.2)
-  // §13.7 Primitive Clipping: "If the primitive under consideration is a point, then clipping
+  // OpenGL 4.6 core §Primitive Clipping: "If the primitive under consideration is a point, then clipping
   // passes it unchanged if it lies within the clip volume; otherwise, it is discarded":
   // VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES.
   p.point_clipping = oracles::PointClipping::all_clip_planes;
-  // §14.5.1 Basic Line Segment Rasterization: the diamond-exit rule, "other line segment
+  // OpenGL 4.6 core §Basic Line Segment Rasterization: the diamond-exit rule, "other line segment
   // rasterization algorithms are allowed" within one unit in x or y and one fragment more or less:
   // Vulkan's Bresenham rule (primsrast.adoc §Bresenham Line Segment Rasterization), not its strict
-  // lines. §14.5.2.1 Wide Lines: non-antialiased lines are columns (rows) of fragments of the
+  // lines. §Wide Lines: non-antialiased lines are columns (rows) of fragments of the
   // width "rounded to the nearest integer": Vulkan's non-strict parallelogram, at a width within
   // half a unit of the scene's (granularity 1).
   p.strict_lines = false;
   p.nonstrict_lines = oracles::NonStrictLines::parallelogram_or_bresenham;
   p.line_width_granularity = 1;
-  // §14.4 Points: a square of the point size centred on the vertex; sizes within half of
+  // OpenGL 4.6 core §Points: a square of the point size centred on the vertex; sizes within half of
   // GL_POINT_SIZE_GRANULARITY of the scene's.
   p.point_size_granularity = std::clamp(double(k.point_granularity), 0.0, 1.0);
   return p;
@@ -337,7 +337,7 @@ std::optional<std::string> GlTarget::Impl::unsupported(const scene::Scene& s) co
     return "framebuffer " + std::to_string(fb.width) + "x" + std::to_string(fb.height) +
            " exceeds GL_MAX_RENDERBUFFER_SIZE";
   const scene::Viewport vp = scene::effective_viewport(s);
-  // GL clamps the viewport (§13.8.1 Controlling the Viewport): its size to GL_MAX_VIEWPORT_DIMS,
+  // GL clamps the viewport (OpenGL 4.6 core §Controlling the Viewport): its size to GL_MAX_VIEWPORT_DIMS,
   // its corner to GL_VIEWPORT_BOUNDS_RANGE; a clamped viewport is another viewport.
   const double h = std::abs(double(vp.height)), y0 = vp.height < 0 ? double(vp.y) + vp.height : double(vp.y);
   if (vp.width > float(caps.max_viewport[0]) || h > double(caps.max_viewport[1]))
@@ -479,7 +479,7 @@ void GlTarget::Impl::set_state(const scene::Scene& s, const scene::Draw& d) {
                                                                                      : GL_FILL);
   gl.glLineWidth(st.line_width);
   const bool has_depth = s.framebuffer.depth != scene::DepthFormat::none;
-  // Depth bias (Vulkan's constant and slope factors are GL's units and factor, §14.6.5 Depth
+  // Depth bias (Vulkan's constant and slope factors are GL's units and factor, OpenGL 4.6 core §Depth
   // Offset) on the polygon modes' own enables.
   const bool bias = st.depth && st.depth->bias;
   for (GLenum e : {GL_POLYGON_OFFSET_FILL, GL_POLYGON_OFFSET_LINE, GL_POLYGON_OFFSET_POINT})

@@ -152,7 +152,7 @@ TEST_P(GlTest, CullingExactForBothViewportOrientations) {
 
 // The 8x8 square split on its diagonal (two triangles sharing the edge through 8 pixel centres,
 // blended additively, one red and one green): every pixel exactly once (primsrast.adoc §Basic
-// Polygon Rasterization; OpenGL 4.6 §14.6.1: "exactly one of the polygons results in the
+// Polygon Rasterization; OpenGL 4.6 core §Basic Polygon Rasterization: "exactly one of the polygons results in the
 // production of the fragment"), the diagonal wholly to one side, and the judge's exactly-once
 // rule accepts it under the driver's profile whichever side that is.
 TEST_P(GlTest, SplitSquareCoveredExactlyOnce) {
@@ -186,7 +186,8 @@ TEST_P(GlTest, SplitSquareCoveredExactlyOnce) {
   EXPECT_TRUE((red == 28 && green == 36) || (red == 36 && green == 28)) << red << "/" << green;
   const oracles::Verdict v = oracles::judge(s, r.fb, nullptr, target_->profile());
   EXPECT_EQ(v.violation, 0u) << first_violation(v);
-  std::printf("[ gl ] %s: split square halves %d/%d (red: the triangle below the diagonal)\n", GetParam(), red, green);
+  std::printf("[ gl ] %s: split square halves %d/%d (red: the triangle above the diagonal, upper right)\n", GetParam(),
+              red, green);
 }
 
 TEST_P(GlTest, UnsupportedFeatureIsASkip) {
