@@ -243,15 +243,58 @@ bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Frame
 // softpipe: with GL_DEPTH_CLAMP enabled a fragment's depth is written unclamped (-0.5 on D32F;
 // on UNORM formats a wrapped code) instead of clamped to the depth range
 // (goldens/known-failures/softpipe/softpipe-depth-clamp-ignored.json): every violation is a depth
-// value of a draw with depth clamping on.
+// value of a draw with depth clamping on (or, on D24 with stencil, its stencil value).
 bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                   const oracles::PrecisionProfile&) {
+  // On D24 with stencil (one GL_DEPTH24_STENCIL8) the unclamped negative depth's code reaches the
+  // stencil bits too: a stencil value of the draw.
+  const bool packed = s.framebuffer.depth == scene::DepthFormat::d24 && s.framebuffer.stencil;
   for (const oracles::Violation& x : v.violations) {
-    if (x.reason != oracles::Reason::depth_value || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const bool depth =
+        x.reason == oracles::Reason::depth_value || (packed && x.reason == oracles::Reason::stencil_value);
+    if (!depth || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
     const scene::State& st = s.draws[std::size_t(x.draw)].state;
     if (!st.depth || !st.depth->clamp) return false;
   }
   return !v.violations.empty();
+}
+
+// softpipe: fragments of lines and points take the facing of the last triangle softpipe set up before
+// them (in this draw, an earlier one, or an earlier scene of the same context), so after a
+// back-facing triangle they use the back stencil state
+// (goldens/known-failures/softpipe/softpipe-line-point-stale-facing*.json); polygon-mode lines and
+// points are lines and points to softpipe's setup, so they take it too, whatever their polygon's
+// facing. The case matches when the image is clean once each such draw uses one of its two
+// stencil states for all its fragments.
+bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+                                      const oracles::PrecisionProfile& p) {
+  if (!s.framebuffer.stencil) return false;
+  // The draws whose fragments softpipe sets up as lines or points, with two stencil states.
+  std::vector<std::size_t> lp;
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const scene::Draw& d = s.draws[i];
+    const bool lines_points = !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill;
+    if (lines_points && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) lp.push_back(i);
+  }
+  if (lp.empty()) return false;
+  // Each such draw takes one facing for all its fragments (the last triangle set up before it):
+  // every assignment of front or back for up to 4 draws, else all front or all back.
+  constexpr std::size_t kMaxDraws = 4;
+  const std::uint32_t n = std::uint32_t(lp.size());
+  const std::uint32_t assignments = n <= kMaxDraws ? 1u << n : 2u;
+  for (std::uint32_t a = 0; a < assignments; ++a) {
+    const std::uint32_t bits = n <= kMaxDraws ? a : (a ? ~0u : 0u);
+    scene::Scene t = s;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      scene::StencilState& st = *t.draws[lp[k]].state.stencil;
+      if (bits >> k & 1)
+        st.front = st.back;
+      else
+        st.back = st.front;
+    }
+    if (oracles::judge(t, fb, nullptr, p).clean()) return true;
+  }
+  return false;
 }
 
 constexpr KnownFailure kKnownFailures[] = {
@@ -259,9 +302,7 @@ constexpr KnownFailure kKnownFailures[] = {
      {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
      lavapipe_noperspective_w0_nan},
     {"lavapipe-noperspective-w0-texcoord", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_noperspective_w0_texcoord},
-    {"lavapipe-polygon-mode-back-stencil",
-     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
-     lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-polygon-mode-back-stencil", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_polygon_mode_back_stencil},
     {"lavapipe-noperspective-clipped-out-of-hull",
      {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
      lavapipe_noperspective_clipped_out_of_hull},
@@ -271,6 +312,7 @@ constexpr KnownFailure kKnownFailures[] = {
      lavapipe_polygon_mode_point_guard_band_vertex},
     {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
+    {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;
