@@ -297,6 +297,24 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
   return false;
 }
 
+// zink: a polygon's depth bias on D16 and D24 is 4 LSB a unit of the constant factor, twice
+// lavapipe's own r (zink doubles GL's units for Vulkan, whose r lavapipe already makes 2 LSB)
+// (goldens/known-failures/zink/zink-depth-bias-doubled*.json): every violation is a depth of a draw
+// with depth bias on a UNORM depth format.
+bool zink_depth_bias_doubled(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                             const oracles::PrecisionProfile&) {
+  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  for (const oracles::Violation& x : v.violations) {
+    // The judge names a depth outside every candidate's bound either way (`depth: ...`).
+    const bool depth = x.reason == oracles::Reason::depth_value ||
+                       (x.reason == oracles::Reason::unexpected_coverage && x.bound.rfind("depth:", 0) == 0);
+    if (!depth || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::State& st = s.draws[std::size_t(x.draw)].state;
+    if (!st.depth || !st.depth->bias) return false;
+  }
+  return !v.violations.empty();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-noperspective-w0-nan",
      {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
@@ -313,6 +331,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
     {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
+    {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;
