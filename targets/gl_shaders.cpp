@@ -1,5 +1,6 @@
 #include "targets/gl_shaders.hpp"
 
+#include <algorithm>
 #include <vector>
 
 namespace rasterproof::targets::gl {
@@ -13,6 +14,16 @@ std::optional<shader::GlslDialect> dialect_for(const Context& c) {
 
 namespace {
 
+// The info log of a shader or program object (glGetShaderiv / glGetProgramiv and their log calls).
+template <typename GetIv, typename GetLog>
+std::string info_log(GLuint id, GetIv getiv, GetLog getlog) {
+  GLint n = 0;
+  getiv(id, GL_INFO_LOG_LENGTH, &n);
+  std::vector<char> log(std::size_t(std::max(n, 1)));
+  getlog(id, GLsizei(log.size()), nullptr, log.data());
+  return log.data();
+}
+
 // One compiled stage; 0 and `error` (the info log) when it does not compile.
 GLuint compile(const Functions& gl, GLenum stage, const std::string& source, const std::string& name,
                std::string& error) {
@@ -23,11 +34,7 @@ GLuint compile(const Functions& gl, GLenum stage, const std::string& source, con
   GLint ok = 0;
   gl.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
   if (ok) return s;
-  GLint n = 0;
-  gl.glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
-  std::vector<char> log(std::size_t(std::max(n, 1)));
-  gl.glGetShaderInfoLog(s, GLsizei(log.size()), nullptr, log.data());
-  error = "shader " + name + " does not compile: " + log.data();
+  error = "shader " + name + " does not compile: " + info_log(s, gl.glGetShaderiv, gl.glGetShaderInfoLog);
   gl.glDeleteShader(s);
   return 0;
 }
@@ -55,11 +62,7 @@ GLuint Programs::program(const shader::ShaderKey& key, std::string& error) {
   GLint ok = 0;
   gl.glGetProgramiv(p, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint n = 0;
-    gl.glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
-    std::vector<char> log(std::size_t(std::max(n, 1)));
-    gl.glGetProgramInfoLog(p, GLsizei(log.size()), nullptr, log.data());
-    error = "program " + k + " does not link: " + log.data();
+    error = "program " + k + " does not link: " + info_log(p, gl.glGetProgramiv, gl.glGetProgramInfoLog);
     gl.glDeleteProgram(p);
     return 0;
   }
