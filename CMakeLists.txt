@@ -71,6 +71,10 @@ pkg_check_modules(SHADERC REQUIRED IMPORTED_TARGET shaderc)
 
 # Build-tree facts compiled into the programs.
 set(RASTERPROOF_SOURCE_DIR "${CMAKE_SOURCE_DIR}")
+# Where `cmake --install` puts the image I/O module (cmake/package.cmake); the programs look for
+# it there relative to their own folder (scene/image_io_module.hpp).
+include(GNUInstallDirs)
+set(RASTERPROOF_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/rasterproof")
 
 add_subdirectory(scene)
 if(EXISTS "${CMAKE_SOURCE_DIR}/pipeline/CMakeLists.txt")
@@ -97,6 +101,11 @@ if(EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt")
 endif()
 add_subdirectory(goldens)
 add_subdirectory(cli)
+
+# The installed CMake package (find_package(rasterproof), docs/in-process.md).
+if(TARGET rasterproof_gate)
+  include(cmake/package.cmake)
+endif()
 
 # The sources follow .clang-format (scripts/check-format.sh; clang-format-14 from scripts/setup.sh).
 # Once per suite run: not under the sanitizer build, which checks the same sources again.

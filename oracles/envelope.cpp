@@ -161,7 +161,7 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
     if (s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective) {
       const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
       const Iv sum = q0 + q1 + q2;
-      memo_w_ = {q0 / sum, q1 / sum, q2 / sum};
+      memo_w_ = {share_of_sum(q0, q1 + q2, sum), share_of_sum(q1, q0 + q2, sum), share_of_sum(q2, q0 + q1, sum)};
     } else {
       memo_w_ = b;
     }
@@ -170,21 +170,43 @@ const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int
   return memo_w_;
 }
 
-// One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
-// attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
-// the vertices' hull where the orientation is unstable, the polygon's hull for clipped pieces.
-Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly) const {
-  return interpolate(pi, attr_plane(pi, v0, v1, v2, poly), r, pos);
+namespace {
+
+// A piece of a clipped polygon: its own interpolated value f with the polygon's hull (widened by
+// the budget): the spec's convex combination. A triangulated piece (Prim::triangulated) is also
+// within `tri_err` of f; both bounds hold, so the value lies in their intersection (which holds
+// f, and is never wider than the hull alone).
+Iv polygon_value(const Prim& t, Iv f, Iv poly_widened, double tri_err) {
+  const Iv h = hull(f, poly_widened);
+  if (!t.triangulated) return h;
+  const Iv w = widen(f, tri_err);
+  return Iv(std::max(w.lo, h.lo), std::min(w.hi, h.hi));
 }
 
-SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly) const {
+}  // namespace
+
+// One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
+// attribute_ulps of the largest value and of the position-scaled gradient, the absolute error),
+// the vertices' hull where the orientation is unstable, the polygon's values for clipped pieces
+// (the hull, or for a triangulated piece the piece's own widened: Prim::triangulated).
+Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly,
+                            double poly_err) const {
+  return interpolate(pi, attr_plane(pi, v0, v1, v2, poly, poly_err), r, pos);
+}
+
+// A triangulated piece's widening: the polygon's widest vertex interval of the value, and the
+// value's gradient bound G (twice: the shifted point may lie just outside the piece) times the
+// widest vertex latitude (primitive_setup.cpp, DrawSetup::polygon_values).
+SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const {
   const PrimSetup& su = setup_[std::size_t(pi)];
+  const Prim& t = prims_[std::size_t(pi)];
   AttrPlane a;
   a.v0 = v0, a.d1 = v1 - v0, a.d2 = v2 - v0, a.hull = hull(hull(v0, v1), v2), a.poly = poly;
   const double g = a.d1.mag() * su.grad[1] + a.d2.mag() * su.grad[2];
   a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
-  a.tail = g * su.wratio * prims_[std::size_t(pi)].clip_shift;
+  a.tail = g * su.wratio * t.clip_shift;
+  if (t.triangulated) a.poly_err = poly_err + 2 * a.G * t.poly_shift;
   return a;
 }
 
@@ -194,7 +216,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   if (!t.stable) f = hull(f, a.hull);
   const double err = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error + a.tail;
   f = widen(f, err);
-  if (t.polygon) f = hull(f, widen(a.poly, err));
+  if (t.polygon) f = polygon_value(t, f, widen(a.poly, err), a.poly_err);
   return f;
 }
 
@@ -205,7 +227,7 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const std::array<Iv, 3> r = weights(pi, x, y);
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  // Pieces of clipped polygons: any triangulation, so the polygon's hull (poly_extra).
+  // Pieces of clipped polygons: the polygon's values (interpolate, Prim::triangulated).
   const std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(pi)];
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) v[k] = interpolate(pi, planes[k], r, pos);
@@ -386,7 +408,8 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t e = kTexSlot + k;
-    Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e]);
+    Iv f = interpolate(pi, r, pos, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
+                       t.poly_extra_err[e]);
     if (!tex_varying(f, p_, quad)) return false;
     in[k] = f;
   }
@@ -523,7 +546,8 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
       f = widen(f, err);
-      if (t.polygon) f = hull(f, widen(t.poly_color[k], err));
+      if (t.polygon)
+        f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k] + 2 * su.color_g[k] * t.poly_shift);
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
       c[k] = f;
     }
@@ -564,8 +588,10 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     else
       err += p_.depth_lsb_error * 0x1p-24 * z.mag();
     z = widen(z, err);
-    // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's.
-    if (t.polygon) z = hull(z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()));
+    // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
+    // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
+    if (t.polygon)
+      z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err + 2 * g * t.poly_shift);
     z = z + t.depth_bias;
   }
   if (d.state.depth && d.state.depth->clamp) {
