@@ -70,12 +70,15 @@ std::string unusable_reason(const Caps& k) {
 }
 
 // The profile: what the OpenGL 4.6 core specification promises a context reporting these values,
-// with the project's one tightening of the Vulkan targets (binary32 fixed-function arithmetic).
+// with the two tightenings of the Vulkan targets: binary32 fixed-function arithmetic, and clipped
+// polygons drawn as triangles of their vertices (Mesa's drivers clip in gallium's draw module, the
+// Vulkan target's lavapipe's own).
 oracles::PrecisionProfile profile_of(const gl::Context& c, const Caps& k) {
   // GL_SUBPIXEL_BITS ("an estimate of the number of bits of subpixel resolution that are used to
   // position rasterized geometry in window coordinates", OpenGL 4.6 core §State Tables): Vulkan's
   // subPixelPrecisionBits, snapped either way (GL names no rounding either). At least 1.
-  oracles::PrecisionProfile p = oracles::with_binary32(oracles::spec_profile(std::max(1, int(k.subpixel_bits))));
+  oracles::PrecisionProfile p =
+      oracles::with_triangulated(oracles::with_binary32(oracles::spec_profile(std::max(1, int(k.subpixel_bits)))));
   p.name = "gl:" + c.driver();
   p.provoking_first = true;  // glProvokingVertex(GL_FIRST_VERTEX_CONVENTION) (GL 3.2)
   // OpenGL 4.6 core §Primitive Clipping: "If the primitive under consideration is a point, then clipping
