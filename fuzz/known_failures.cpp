@@ -15,9 +15,13 @@ namespace {
 
 // Known failures of a target, each proven by a minimal scene and the spec text it breaks
 // (docs/known-failures.md). A case whose every violation matches one is tagged, not failed.
+// `targets`: the target-name prefixes the defect is shown on (its minimal scene fails there): a
+// lavapipe defect in code Mesa's Gallium drivers share (the draw module's clipper and unfilled
+// stage, llvmpipe's rasterizer) also applies to the OpenGL targets that run that code; zink runs
+// on lavapipe, so it shows lavapipe's.
 struct KnownFailure {
   const char* id;
-  const char* target_prefix;
+  const char* targets[4];
   bool (*matches)(const scene::Scene&, const image::Framebuffer&, const oracles::Verdict&,
                   const oracles::PrecisionProfile&);
 };
@@ -236,14 +240,98 @@ bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Frame
   return without.draws.size() < s.draws.size() && oracles::judge(without, fb, nullptr, p).clean();
 }
 
+// softpipe: with GL_DEPTH_CLAMP enabled a fragment's depth is written unclamped (-0.5 on D32F;
+// on UNORM formats a wrapped code) instead of clamped to the depth range
+// (goldens/known-failures/softpipe/softpipe-depth-clamp-ignored.json): every violation is a depth
+// value of a draw with depth clamping on (or, on D24 with stencil, its stencil value).
+bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                  const oracles::PrecisionProfile&) {
+  // On D24 with stencil (one GL_DEPTH24_STENCIL8) the unclamped negative depth's code reaches the
+  // stencil bits too: a stencil value of the draw.
+  const bool packed = s.framebuffer.depth == scene::DepthFormat::d24 && s.framebuffer.stencil;
+  for (const oracles::Violation& x : v.violations) {
+    const bool depth =
+        x.reason == oracles::Reason::depth_value || (packed && x.reason == oracles::Reason::stencil_value);
+    if (!depth || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::State& st = s.draws[std::size_t(x.draw)].state;
+    if (!st.depth || !st.depth->clamp) return false;
+  }
+  return !v.violations.empty();
+}
+
+// softpipe: fragments of lines and points take the facing of the last triangle softpipe set up before
+// them (in this draw, an earlier one, or an earlier scene of the same context), so after a
+// back-facing triangle they use the back stencil state
+// (goldens/known-failures/softpipe/softpipe-line-point-stale-facing*.json); polygon-mode lines and
+// points are lines and points to softpipe's setup, so they take it too, whatever their polygon's
+// facing. The case matches when the image is clean once each such draw uses one of its two
+// stencil states for all its fragments.
+bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+                                      const oracles::PrecisionProfile& p) {
+  if (!s.framebuffer.stencil) return false;
+  // The draws whose fragments softpipe sets up as lines or points, with two stencil states.
+  std::vector<std::size_t> lp;
+  for (std::size_t i = 0; i < s.draws.size(); ++i) {
+    const scene::Draw& d = s.draws[i];
+    const bool lines_points = !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill;
+    if (lines_points && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) lp.push_back(i);
+  }
+  if (lp.empty()) return false;
+  // Each such draw takes one facing for all its fragments (the last triangle set up before it):
+  // every assignment of front or back for up to 4 draws, else all front or all back.
+  constexpr std::size_t kMaxDraws = 4;
+  const std::uint32_t n = std::uint32_t(lp.size());
+  const std::uint32_t assignments = n <= kMaxDraws ? 1u << n : 2u;
+  for (std::uint32_t a = 0; a < assignments; ++a) {
+    const std::uint32_t bits = n <= kMaxDraws ? a : (a ? ~0u : 0u);
+    scene::Scene t = s;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      scene::StencilState& st = *t.draws[lp[k]].state.stencil;
+      if (bits >> k & 1)
+        st.front = st.back;
+      else
+        st.back = st.front;
+    }
+    if (oracles::judge(t, fb, nullptr, p).clean()) return true;
+  }
+  return false;
+}
+
+// zink: a polygon's depth bias on D16 and D24 is 4 LSB a unit of the constant factor, twice
+// lavapipe's own r (zink doubles GL's units for Vulkan, whose r lavapipe already makes 2 LSB)
+// (goldens/known-failures/zink/zink-depth-bias-doubled*.json): every violation is a depth of a draw
+// with depth bias on a UNORM depth format.
+bool zink_depth_bias_doubled(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                             const oracles::PrecisionProfile&) {
+  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  for (const oracles::Violation& x : v.violations) {
+    // The judge names a depth outside every candidate's bound either way (`depth: ...`).
+    const bool depth = x.reason == oracles::Reason::depth_value ||
+                       (x.reason == oracles::Reason::unexpected_coverage && x.bound.rfind("depth:", 0) == 0);
+    if (!depth || x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
+    const scene::State& st = s.draws[std::size_t(x.draw)].state;
+    if (!st.depth || !st.depth->bias) return false;
+  }
+  return !v.violations.empty();
+}
+
 constexpr KnownFailure kKnownFailures[] = {
-    {"lavapipe-noperspective-w0-nan", "vulkan", lavapipe_noperspective_w0_nan},
-    {"lavapipe-noperspective-w0-texcoord", "vulkan", lavapipe_noperspective_w0_texcoord},
-    {"lavapipe-polygon-mode-back-stencil", "vulkan", lavapipe_polygon_mode_back_stencil},
-    {"lavapipe-noperspective-clipped-out-of-hull", "vulkan", lavapipe_noperspective_clipped_out_of_hull},
-    {"lavapipe-point-outside-view-volume", "vulkan", lavapipe_point_outside_view_volume},
-    {"lavapipe-polygon-mode-point-guard-band-vertex", "vulkan", lavapipe_polygon_mode_point_guard_band_vertex},
-    {"lavapipe-degenerate-last-triangle", "vulkan", lavapipe_degenerate_last_triangle},
+    {"lavapipe-noperspective-w0-nan",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_noperspective_w0_nan},
+    {"lavapipe-noperspective-w0-texcoord", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_noperspective_w0_texcoord},
+    {"lavapipe-polygon-mode-back-stencil", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_polygon_mode_back_stencil},
+    {"lavapipe-noperspective-clipped-out-of-hull",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_noperspective_clipped_out_of_hull},
+    {"lavapipe-point-outside-view-volume", {"vulkan", "gl:zink"}, lavapipe_point_outside_view_volume},
+    {"lavapipe-polygon-mode-point-guard-band-vertex",
+     {"vulkan", "gl:zink"},
+     lavapipe_polygon_mode_point_guard_band_vertex},
+    {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
+    {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
+    {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
+    {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
 };
 // The whole-image matcher, applied first when a case combines several known failures.
 constexpr std::size_t kPolygonModeStencil = 2;
@@ -254,7 +342,11 @@ static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mo
 std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
                           const image::Framebuffer& fb, const oracles::Verdict& v) {
   if (v.clean()) return "";
-  const auto applies = [&](const KnownFailure& k) { return target_name.rfind(k.target_prefix, 0) == 0; };
+  const auto applies = [&](const KnownFailure& k) {
+    for (const char* t : k.targets)
+      if (t && target_name.rfind(t, 0) == 0) return true;
+    return false;
+  };
   for (const KnownFailure& k : kKnownFailures)
     if (applies(k) && k.matches(s, fb, v, profile)) return k.id;
   // Several known failures in one case (seeds 762288, 984460 of docs/properties.md): the
