@@ -245,6 +245,7 @@ TEST(TextureLod, LinearOnALevelBoundaryBlendsWithinMipmapBits) {
   EXPECT_LE(e[0].lo, g1);
   EXPECT_GE(e[0].hi, g1);
   EXPECT_LT(e[0].hi, g1 + 4 * kFilterSlack);
+  EXPECT_LT(e[0].hi, g1 + (g2 - g1) * 0x1p-8);  // no share of level 2's grey
   const LevelChoice sp = lod_levels(td, Iv(1), spec_profile());
   EXPECT_EQ(sp.dlo, 0);
   EXPECT_EQ(sp.dhi, 0);
