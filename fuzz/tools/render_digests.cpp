@@ -11,22 +11,17 @@
 
 #include "fuzz/campaign_scene.hpp"
 #include "pipeline/render.hpp"
+#include "scene/fnv.hpp"
 
 namespace {
 
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* b = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-  }
-  template <class V>
-  void plane(const V& v) {
-    const std::uint64_t n = v.size();
-    bytes(&n, sizeof n);
-    if (n) bytes(v.data(), n * sizeof(v[0]));
-  }
-};
+// A framebuffer plane's length and bytes into the digest.
+template <class V>
+void plane(rasterproof::Fnv1a& f, const V& v) {
+  const std::uint64_t n = v.size();
+  f.bytes(&n, sizeof n);
+  if (n) f.bytes(v.data(), n * sizeof(v[0]));
+}
 
 }  // namespace
 
@@ -43,13 +38,13 @@ int main(int argc, char** argv) {
     try {
       const rasterproof::scene::Scene s = rasterproof::fuzz::campaign_scene(seed, dist);
       const rasterproof::image::Framebuffer fb = rasterproof::pipeline::render(s, opt);
-      Fnv f;
+      rasterproof::Fnv1a f;
       f.bytes(&fb.width, sizeof fb.width);
       f.bytes(&fb.height, sizeof fb.height);
-      f.plane(fb.color8);
-      f.plane(fb.color32f);
-      f.plane(fb.depth);
-      f.plane(fb.stencil);
+      plane(f, fb.color8);
+      plane(f, fb.color32f);
+      plane(f, fb.depth);
+      plane(f, fb.stencil);
       std::printf("%llu %016llx\n", static_cast<unsigned long long>(seed), static_cast<unsigned long long>(f.h));
     } catch (const std::exception& e) {
       const std::string what = e.what();
