@@ -417,7 +417,9 @@ void register_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--inject", o->inject, "Switch on a fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);
-  sub->add_option("--profile", o->profile, "Precision profile: target (the target's own), spec or reference")
+  sub->add_option("--profile", o->profile,
+                  "Precision profile: target (the target's own), reference, or spec with tightenings (spec+binary32, "
+                  "spec+triangulated, spec+binary32+triangulated: docs/tolerances.md)")
       ->capture_default_str();
   sub->add_option("--json", o->json, "Write the verdicts and statistics as JSON to this file");
   sub->add_option("--show", o->show, "Violations to print per scene")->capture_default_str();

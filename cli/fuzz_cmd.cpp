@@ -55,7 +55,9 @@ void register_fuzz(CLI::App& app, int& exit_code) {
   sub->add_option("--target", o->c.target, "Target: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
       ->capture_default_str();
   sub->add_option("--inject", o->c.inject, "Fault of the reference target (repeatable)")->allow_extra_args(false);
-  sub->add_option("--profile", o->c.profile, "Precision profile: target, spec or reference")->capture_default_str();
+  sub->add_option("--profile", o->c.profile,
+                  "Precision profile: target, reference, or spec[+binary32][+triangulated] (docs/tolerances.md)")
+      ->capture_default_str();
   sub->add_option("--dist", o->c.dist, "Distribution: sound (the sound mixture) or a generator's name")
       ->capture_default_str();
   sub->add_option("--seed", o->c.seed, "Seed of case 0 (case k has seed SEED + k)")->capture_default_str();

@@ -74,7 +74,9 @@ void register_gate(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   sub->add_option("--inject", o->g.inject, "Fault of the reference target (repeatable; `rasterproof faults`)")
       ->allow_extra_args(false);
-  sub->add_option("--profile", o->g.profile, "Precision profile: target, spec or reference")->capture_default_str();
+  sub->add_option("--profile", o->g.profile,
+                  "Precision profile: target, reference, or spec[+binary32][+triangulated] (docs/tolerances.md)")
+      ->capture_default_str();
   sub->add_option("--baseline", o->baseline, "Expected failures, `name,Status` a line (deqp-runner's form)");
   sub->add_option("--flakes", o->flakes, "Regular expressions of scenes known to be flaky, one a line");
   sub->add_option("--skips", o->skips, "Regular expressions of scenes not to run, one a line");

@@ -94,7 +94,9 @@ void register_reduce(CLI::App& app, int& exit_code) {
   sub->add_option("--target", o->target, "Target: reference, vulkan[:NAME], gl[:DRIVER], exec:COMMAND")
       ->capture_default_str();
   sub->add_option("--inject", o->inject, "Fault of the reference target (repeatable)")->allow_extra_args(false);
-  sub->add_option("--profile", o->profile, "Precision profile: target, spec or reference")->capture_default_str();
+  sub->add_option("--profile", o->profile,
+                  "Precision profile: target, reference, or spec[+binary32][+triangulated] (docs/tolerances.md)")
+      ->capture_default_str();
   sub->add_option("--env", o->env, "NAME=VALUE for the target's environment (repeatable)")->allow_extra_args(false);
   sub->add_option("--max-seconds", o->max_seconds, "Seconds the reduction may take")->capture_default_str();
   sub->add_option("--max-tests", o->max_tests, "Candidate scenes it may judge")->capture_default_str();
