@@ -440,7 +440,8 @@ void register_check(CLI::App& app, int& exit_code) {
     if (o->profile == "target") {
       profile = tgt->profile();
     } else if (!oracles::profile_by_name(o->profile, pipeline::kDefaultSubpixelBits, profile)) {
-      std::cerr << "rasterproof check: unknown profile '" << o->profile << "' (available: target, spec, reference)\n";
+      std::cerr << "rasterproof check: unknown profile '" << o->profile
+                << "' (available: target, reference, spec[+binary32][+triangulated])\n";
       exit_code = 2;
       return;
     }

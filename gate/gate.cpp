@@ -375,7 +375,8 @@ GateRun run_gate(const GateOptions& o, targets::Target& target, std::ostream& pr
   if (o.profile == "target") {
     profile = target.profile();
   } else if (!oracles::profile_by_name(o.profile, pipeline::kDefaultSubpixelBits, profile)) {
-    run.errors.push_back("unknown profile '" + o.profile + "' (available: target, spec, reference)");
+    run.errors.push_back("unknown profile '" + o.profile +
+                         "' (available: target, reference, spec[+binary32][+triangulated])");
     run.exit_code = 2;
     return run;
   }

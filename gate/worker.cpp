@@ -51,7 +51,7 @@ std::unique_ptr<targets::Target> make(const WorkerConfig& c, oracles::PrecisionP
   if (c.profile == "target") {
     profile = t->profile();
   } else if (!oracles::profile_by_name(c.profile, pipeline::kDefaultSubpixelBits, profile)) {
-    error = "unknown profile '" + c.profile + "' (available: target, spec, reference)";
+    error = "unknown profile '" + c.profile + "' (available: target, reference, spec[+binary32][+triangulated])";
     return nullptr;
   }
   return t;
