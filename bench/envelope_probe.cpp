@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/target_args.hpp"
 #include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "scene/image.hpp"
@@ -64,17 +65,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: envelope_probe TARGET PROFILE SCENE [X Y | WIDTH]\n");
     return 2;
   }
-  std::string error;
-  std::unique_ptr<targets::Target> t = targets::make_target(argv[1], pipeline::FaultSet{}, error);
-  if (!t) {
-    std::fprintf(stderr, "envelope_probe: %s\n", error.c_str());
-    return 3;
-  }
-  oracles::PrecisionProfile p = t->profile();
-  if (std::string(argv[2]) != "target" && !oracles::profile_by_name(argv[2], p.subpixel_bits, p)) {
-    std::fprintf(stderr, "envelope_probe: unknown profile %s\n", argv[2]);
-    return 2;
-  }
+  std::unique_ptr<targets::Target> t;
+  oracles::PrecisionProfile p;
+  if (const int rc = bench::target_and_profile("envelope_probe", argv[1], argv[2], t, p)) return rc;
   scene::LoadResult lr = scene::load_scene_file(argv[3]);
   if (!lr.ok()) {
     std::fprintf(stderr, "envelope_probe: %s\n",

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/target_args.hpp"
 #include "fuzz/campaign_scene.hpp"
 #include "gate/suite.hpp"
 #include "oracles/judge.hpp"
@@ -88,17 +89,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: envelope_width TARGET target|spec|reference SUITE-DIR|generated:DIST:N[:SEED]\n");
     return 2;
   }
-  std::string error;
-  std::unique_ptr<targets::Target> t = targets::make_target(argv[1], pipeline::FaultSet{}, error);
-  if (!t) {
-    std::fprintf(stderr, "envelope_width: %s\n", error.c_str());
-    return 3;
-  }
-  oracles::PrecisionProfile p = t->profile();
-  if (std::string(argv[2]) != "target" && !oracles::profile_by_name(argv[2], p.subpixel_bits, p)) {
-    std::fprintf(stderr, "envelope_width: unknown profile %s\n", argv[2]);
-    return 2;
-  }
+  std::unique_ptr<targets::Target> t;
+  oracles::PrecisionProfile p;
+  if (const int rc = bench::target_and_profile("envelope_width", argv[1], argv[2], t, p)) return rc;
   Tally tally;
   const std::string set = argv[3];
   const bool ok = set.rfind("generated:", 0) == 0 ? add_generated(set, *t, p, tally) : add_suite(set, *t, p, tally);
