@@ -3,12 +3,12 @@
 // bit for bit as with one; and the band split itself.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "fuzz/campaign_scene.hpp"
+#include "fuzz/tests/render_compare.hpp"
 #include "pipeline/bands.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
@@ -16,48 +16,17 @@
 namespace rasterproof {
 namespace {
 
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
 // Empty when both renders agree (or both throw the same message), else what differs.
 std::string banded_difference(const scene::Scene& s, int bands) {
   pipeline::RenderOptions one, many;
   one.threads = 1;
   many.threads = bands;
-  image::Framebuffer a, b;
-  std::string ea, eb;
-  try {
-    a = pipeline::render(s, one);
-  } catch (const std::exception& e) {
-    ea = e.what();
-  }
-  try {
-    b = pipeline::render(s, many);
-  } catch (const std::exception& e) {
-    eb = e.what();
-  }
-  if (ea != eb) return "errors differ: '" + ea + "' vs '" + eb + "'";
-  if (!same_bytes(a.color8, b.color8)) return "rgba8 colour differs";
-  if (!same_bytes(a.color32f, b.color32f)) return "rgba32f colour differs";
-  if (!same_bytes(a.depth, b.depth)) return "depth differs";
-  if (!same_bytes(a.stencil, b.stencil)) return "stencil differs";
-  return {};
-}
-
-std::vector<std::filesystem::path> golden_scenes() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(RASTERPROOF_SOURCE_DIR "/goldens"))
-    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json" &&
-        e.path().string().find("/reference/") == std::string::npos)
-      out.push_back(e.path());
-  return out;
+  return test::outcome_difference(test::render_outcome(s, one), test::render_outcome(s, many));
 }
 
 TEST(BandedRender, EveryGoldenIsTheSameOnAnyBandCount) {
   int scenes = 0;
-  for (const std::filesystem::path& p : golden_scenes()) {
+  for (const std::filesystem::path& p : test::golden_scenes()) {
     const scene::LoadResult r = scene::load_scene_file(p);
     if (!r.ok()) continue;  // the goldens of invalid scenes
     ++scenes;

@@ -4,13 +4,13 @@
 // (AVX2 where the CPU has it) give the same planes bit for bit.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "fuzz/campaign_scene.hpp"
+#include "fuzz/tests/render_compare.hpp"
 #include "pipeline/render.hpp"
 #include "pipeline/span_kernel.hpp"
 #include "scene/json.hpp"
@@ -20,57 +20,27 @@ namespace {
 
 using pipeline::Kernels;
 
-template <class T>
-bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-struct Outcome {
-  image::Framebuffer fb;
-  std::string error;
-};
-
-Outcome render_with(const scene::Scene& s, Kernels path, pipeline::FaultSet faults = {}) {
+test::RenderOutcome render_with(const scene::Scene& s, Kernels path, pipeline::FaultSet faults = {}) {
   pipeline::RenderOptions opt;
   opt.threads = 1;
   opt.kernels = path;
   opt.faults = faults;
-  Outcome o;
-  try {
-    o.fb = pipeline::render(s, opt);
-  } catch (const std::exception& e) {
-    o.error = e.what();
-  }
-  return o;
+  return test::render_outcome(s, opt);
 }
 
 // Empty when the fused paths agree with the staged one, else what differs.
 std::string fused_difference(const scene::Scene& s, pipeline::FaultSet faults = {}) {
-  const Outcome staged = render_with(s, Kernels::off, faults);
+  const test::RenderOutcome staged = render_with(s, Kernels::off, faults);
   for (Kernels path : {Kernels::baseline, Kernels::best}) {
-    const Outcome o = render_with(s, path, faults);
-    const std::string name = path == Kernels::baseline ? "baseline: " : "best: ";
-    if (o.error != staged.error) return name + "errors differ: '" + staged.error + "' vs '" + o.error + "'";
-    if (!same_bytes(staged.fb.color8, o.fb.color8)) return name + "rgba8 colour differs";
-    if (!same_bytes(staged.fb.color32f, o.fb.color32f)) return name + "rgba32f colour differs";
-    if (!same_bytes(staged.fb.depth, o.fb.depth)) return name + "depth differs";
-    if (!same_bytes(staged.fb.stencil, o.fb.stencil)) return name + "stencil differs";
+    const std::string d = test::outcome_difference(staged, render_with(s, path, faults));
+    if (!d.empty()) return (path == Kernels::baseline ? "baseline: " : "best: ") + d;
   }
   return {};
 }
 
-std::vector<std::filesystem::path> golden_scenes() {
-  std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(RASTERPROOF_SOURCE_DIR "/goldens"))
-    if (e.path().extension() == ".json" && e.path().filename() != "manifest.json" &&
-        e.path().string().find("/reference/") == std::string::npos)
-      out.push_back(e.path());
-  return out;
-}
-
 TEST(LaneKernels, EveryGoldenIsTheSameOnEveryPath) {
   int scenes = 0;
-  for (const std::filesystem::path& p : golden_scenes()) {
+  for (const std::filesystem::path& p : test::golden_scenes()) {
     const scene::LoadResult r = scene::load_scene_file(p);
     if (!r.ok()) continue;  // the goldens of invalid scenes
     ++scenes;
