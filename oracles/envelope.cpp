@@ -174,12 +174,14 @@ namespace {
 
 // A piece of a clipped polygon: its own interpolated value f with the polygon's hull (widened by
 // the budget): the spec's convex combination. A triangulated piece (Prim::triangulated) is also
-// within `tri_err` of f; both bounds hold, so the value lies in their intersection (which holds
-// f, and is never wider than the hull alone).
-Iv polygon_value(const Prim& t, Iv f, Iv poly_widened, double tri_err) {
+// within the polygon's widest vertex error of the value plus its gradient bound `grad` (twice:
+// the shifted point may lie just outside the piece) times the widest vertex latitude
+// (primitive_setup.cpp, DrawSetup::polygon_values) of f; both bounds hold, so the value lies in
+// their intersection (which holds f, and is never wider than the hull alone).
+Iv polygon_value(const Prim& t, Iv f, Iv poly_widened, double vertex_err, double grad) {
   const Iv h = hull(f, poly_widened);
   if (!t.triangulated) return h;
-  const Iv w = widen(f, tri_err);
+  const Iv w = widen(f, vertex_err + 2 * grad * t.poly_shift);
   return Iv(std::max(w.lo, h.lo), std::min(w.hi, h.hi));
 }
 
@@ -194,9 +196,6 @@ Iv SceneOracle::interpolate(int pi, const std::array<Iv, 3>& r, double pos, Iv v
   return interpolate(pi, attr_plane(pi, v0, v1, v2, poly, poly_err), r, pos);
 }
 
-// A triangulated piece's widening: the polygon's widest vertex interval of the value, and the
-// value's gradient bound G (twice: the shifted point may lie just outside the piece) times the
-// widest vertex latitude (primitive_setup.cpp, DrawSetup::polygon_values).
 SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const {
   const PrimSetup& su = setup_[std::size_t(pi)];
   const Prim& t = prims_[std::size_t(pi)];
@@ -206,7 +205,7 @@ SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv p
   a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
   a.tail = g * su.wratio * t.clip_shift;
-  if (t.triangulated) a.poly_err = poly_err + 2 * a.G * t.poly_shift;
+  a.poly_err = poly_err;
   return a;
 }
 
@@ -216,7 +215,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   if (!t.stable) f = hull(f, a.hull);
   const double err = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error + a.tail;
   f = widen(f, err);
-  if (t.polygon) f = polygon_value(t, f, widen(a.poly, err), a.poly_err);
+  if (t.polygon) f = polygon_value(t, f, widen(a.poly, err), a.poly_err, a.G);
   return f;
 }
 
@@ -546,8 +545,7 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
       f = widen(f, err);
-      if (t.polygon)
-        f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k] + 2 * su.color_g[k] * t.poly_shift);
+      if (t.polygon) f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k], su.color_g[k]);
       if (reference && f.finite()) f = to_float32(f, UnormRounding::nearest);
       c[k] = f;
     }
@@ -590,8 +588,7 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     z = widen(z, err);
     // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
     // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
-    if (t.polygon)
-      z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err + 2 * g * t.poly_shift);
+    if (t.polygon) z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err, g);
     z = z + t.depth_bias;
   }
   if (d.state.depth && d.state.depth->clamp) {

@@ -269,8 +269,8 @@ class SceneOracle {
   Iv interpolate(int prim, const std::array<Iv, 3>& r, double pos, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err) const;
   // One attribute's per-triangle terms of interpolate(): the vertex differences, the vertices'
   // hull, and the parts of the error budget that do not depend on the pixel.
-  // Pieces of clipped polygons: `poly` the polygon's hull of the value, or, for a triangulated
-  // piece (Prim::triangulated), `poly_err` its widening.
+  // Pieces of clipped polygons: `poly` the polygon's hull of the value and `poly_err` its widest
+  // vertex error (a triangulated piece's widening: envelope.cpp, polygon_value).
   struct AttrPlane {
     Iv v0, d1, d2, hull, poly;
     double fmax = 0, G = 0, tail = 0, poly_err = 0;

@@ -91,8 +91,7 @@ bool SceneOracle::FastSetup::set_barycentrics(const Prim& t, const BaryBox& bb, 
   }
   for (int k = 0; k < 3; ++k) {
     bary0[k] = c[k] / D, bary_dx[k] /= D, bary_dy[k] /= D;
-    for (int j = 0; j < 3; ++j)
-      lin_w[k][j] = (std::abs(bary_dx[k]) * bb.hx[j] + std::abs(bary_dy[k]) * bb.hy[j]) / S * (1 - 0x1p-30);
+    for (int j = 0; j < 3; ++j) lin_w[k][j] = bb.W[k][j] / D * (1 - 0x1p-30);
     pl.M[k] = cm[k] / D + std::abs(bary_dx[k]) * xm + std::abs(bary_dy[k]) * ym;
     pl.delta[k] = 0x1p-49 * pl.M[k] + 2 * pl.relD * pl.M[k];
     ok = ok && std::isfinite(pl.M[k]) && pl.delta[k] < kTiny;
@@ -489,11 +488,13 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
   const double pmin = abs_lo({b.x0 + 0.5, b.x1 - 1 + 0.5}) + abs_lo({b.y0 + 0.5, b.y1 - 1 + 0.5});
   // box_spread's H_k = bu |YS - cy| + bw |XS - cx| + b0 (bu, bw, b0 >= 0).
   Span H[3] = {{0, 0}, {0, 0}, {0, 0}};
+  // The instance's barycentrics over the block.
+  Span bs[3];
+  for (int j = 0; j < 3; ++j) bs[j] = plane_span(bary0[j], bary_dx[j], bary_dy[j], b);
+  const Span r0 = bs[0], r1 = bs[1], r2 = bs[2];
   if (boxed) {
     const double XS0 = double(b.x0) * S + S / 2, XS1 = double(b.x1 - 1) * S + S / 2;
     const double YS0 = double(b.y0) * S + S / 2, YS1 = double(b.y1 - 1) * S + S / 2;
-    Span bs[3];
-    for (int j = 0; j < 3; ++j) bs[j] = plane_span(bary0[j], bary_dx[j], bary_dy[j], b);
     for (int k = 1; k < 3; ++k) {
       const Span dy{YS0 - box_cy[k], YS1 - box_cy[k]}, dx{XS0 - box_cx[k], XS1 - box_cx[k]};
       H[k] = {box_row[k] * abs_lo(dy) + box_col[k] * abs_lo(dx) + box_const[k],
@@ -504,7 +505,6 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
       H[k] = {std::min(H[k].lo, std::max(0.0, lo - lin_slack[k])), std::min(H[k].hi, std::max(0.0, hi - lin_slack[k]))};
     }
   }
-  const Span r1 = plane_span(bary0[1], bary_dx[1], bary_dy[1], b), r2 = plane_span(bary0[2], bary_dx[2], bary_dy[2], b);
   if (depth_on) {
     const Span z = plane_span(depth0, depth_dx, depth_dy, b);
     const double zmag = std::max(abs_lo(z) - depth_slop, 0.0);
@@ -523,7 +523,6 @@ bool SceneOracle::FastSetup::block_budget(const PrimSetup& su, const PixelBox& b
     if (color_spreads) l1 = spread_lo(r1, H[1], bary_error[1]), l2 = spread_lo(r2, H[2], bary_error[2]);
   } else {
     // persp_weights: n_k = r_k q_k (q_k > 0), inv = 1 / (n0 + n1 + n2), w_k = n_k inv.
-    const Span r0 = plane_span(bary0[0], bary_dx[0], bary_dy[0], b);
     const Span n0{r0.lo * inv_w[0], r0.hi * inv_w[0]}, n1{r1.lo * inv_w[1], r1.hi * inv_w[1]},
         n2{r2.lo * inv_w[2], r2.hi * inv_w[2]};
     const Span sum{n0.lo + n1.lo + n2.lo, n0.hi + n1.hi + n2.hi};

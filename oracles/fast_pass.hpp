@@ -37,8 +37,8 @@ struct SceneOracle::FastSetup {
   bool boxed = false;
   double box_row[3] = {}, box_col[3] = {}, box_const[3] = {}, box_cx[3] = {}, box_cy[3] = {};
   // The linearised bound's first-order part (BaryBox::linearised, geometry.cpp), a lower bound
-  // of it: sum_j |b_j| lin_w[k][j] with lin_w[k][j] = |db_k/dX| hx_j + |db_k/dY| hy_j (per
-  // subpixel), shrunk by its rounding; the spread is the smaller of the two.
+  // of it: sum_j |b_j| lin_w[k][j] with lin_w[k][j] = W[k][j] / D (= |db_k/dX| hx_j + |db_k/dY|
+  // hy_j, per subpixel), shrunk by its rounding; the spread is the smaller of the two.
   // lin_slack[k]: the rounding of the sum (2^-40 of its terms' magnitudes), taken off it.
   double lin_w[3][3] = {}, lin_slack[3] = {};
   std::array<Iv, 4> constant;    // mode 3: the fragment colour, stored units
