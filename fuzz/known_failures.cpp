@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "oracles/envelope.hpp"
+#include "pipeline/assemble.hpp"
+#include "pipeline/clip.hpp"
 #include "pipeline/vertex.hpp"
 
 namespace rasterproof::fuzz {
@@ -400,6 +402,70 @@ bool softpipe_unorm_depth_step_truncated(const scene::Scene& s, const image::Fra
   return oracles::judge(s, fb, nullptr, wide).clean();
 }
 
+// softpipe-depth-bias-vertex-clamp: the largest r (the minimum resolvable difference) of any
+// depth format, D16's 2^-16 doubled as softpipe's constant term doubles it.
+constexpr double kSoftpipeBiasUnitMax = 0x1p-15;
+
+// True when softpipe's per-vertex clamp changes a depth of draw d: a piece of one of its
+// triangles, clipped at the view volume and fanned from its first vertex as softpipe's clipper
+// emits it, has a vertex whose window z plus the piece's offset lies outside [0, 1]. The offset is
+// slope * m, m = max(|dz/dx|, |dz/dy|) of the piece, plus constant * r for r in [0, 2^-15],
+// clamped by the bias clamp.
+bool bias_clamped_at_a_vertex(const scene::Scene& s, const scene::Draw& d) {
+  if (!scene::is_triangle(d.topology) || !d.state.depth || !d.state.depth->bias) return false;
+  const scene::DepthBias& b = *d.state.depth->bias;
+  const scene::Viewport vp = scene::effective_viewport(s);
+  const std::vector<pipeline::ClipVertex> cv = pipeline::run_vertex_stage(s, d).vertices;
+  pipeline::ClipState st;
+  st.clip_near = st.clip_far = !d.state.depth->clamp;
+  const auto offset = [&](double m, double r) {
+    double o = double(b.slope) * m + double(b.constant) * r;
+    if (b.clamp > 0) o = std::min(o, double(b.clamp));
+    if (b.clamp < 0) o = std::max(o, double(b.clamp));
+    return o;
+  };
+  for (const pipeline::Primitive& p : pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
+    pipeline::ClippedVertex poly[pipeline::kMaxPolygonVertices];
+    const int n = pipeline::clip_triangle(cv[p.v[0]], cv[p.v[1]], cv[p.v[2]], st, poly);
+    std::array<double, 3> w[pipeline::kMaxPolygonVertices];
+    for (int i = 0; i < n; ++i) {
+      const auto& q = poly[i].position;
+      const auto xy = window_xy(vp, q[0], q[1], q[3]);
+      w[i] = {xy[0], xy[1], vp.min_depth + (vp.max_depth - vp.min_depth) * (q[2] / q[3])};
+    }
+    for (int i = 2; i < n; ++i) {
+      const std::array<double, 3>& a = w[0], &e = w[i - 1], &f = w[i];
+      const double det = (e[0] - a[0]) * (f[1] - a[1]) - (f[0] - a[0]) * (e[1] - a[1]);
+      if (det == 0) continue;
+      const double dzdx = ((e[2] - a[2]) * (f[1] - a[1]) - (f[2] - a[2]) * (e[1] - a[1])) / det;
+      const double dzdy = ((e[0] - a[0]) * (f[2] - a[2]) - (f[0] - a[0]) * (e[2] - a[2])) / det;
+      const double m = std::max(std::abs(dzdx), std::abs(dzdy));
+      for (const double r : {0.0, kSoftpipeBiasUnitMax})
+        for (const std::array<double, 3>* v : {&a, &e, &f}) {
+          const double z = (*v)[2] + offset(m, r);
+          if (z > 1 || z < 0) return true;
+        }
+    }
+  }
+  return false;
+}
+
+// softpipe: depth bias is added to the vertices' depths of each triangle it sets up (after
+// clipping) and each sum clamped to [0, 1] there, then interpolated, instead of added to each
+// fragment's interpolated depth and clamped per fragment; a vertex whose biased depth passes 1
+// (or 0) tilts the whole triangle's biased plane
+// (goldens/known-failures/softpipe/softpipe-depth-bias-vertex-clamp.json). Every violation is a
+// depth value or a depth-test outcome of a draw for which bias_clamped_at_a_vertex holds.
+bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile&) {
+  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
+    const bool depth = x.reason == oracles::Reason::depth_value || x.reason == oracles::Reason::unexpected_coverage ||
+                       x.reason == oracles::Reason::missing_coverage ||
+                       x.reason == oracles::Reason::wrong_depth_winner;
+    return depth && bias_clamped_at_a_vertex(s, d);
+  });
+}
+
 // softpipe: a linear filter under mirrored_repeat whose coordinate lands exactly on a texel centre
 // in an odd (mirrored) period returns the next texel instead of that one: its weight for the
 // texel is frac(1 - x), which is 0 there, not 1
@@ -613,6 +679,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},
+    {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
     {"softpipe-clipped-polygon-inner-edge-gap", {"gl:softpipe"}, softpipe_clipped_polygon_inner_edge_gap},
