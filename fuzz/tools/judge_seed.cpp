@@ -1,5 +1,7 @@
-// judge_seed SEED... [--dist NAME] [--profile spec|reference] [--inject FAULT] [--json]: samples
-// fuzz::sample_scene(SEED) (or the named distribution's scene of SEED, fuzz::Distribution), renders
+// judge_seed SEED... [--dist NAME] [--campaign] [--profile spec|reference] [--inject FAULT] [--json]:
+// samples fuzz::sample_scene(SEED) (or the named distribution's scene of SEED, fuzz::Distribution;
+// with --campaign the scene `rasterproof fuzz` renders for the case of seed SEED, under --dist or
+// the sound mixture: fuzz::campaign_scene), renders
 // it on the clean reference pipeline (with --inject: with that fault, judged against the clean
 // render) and judges it; prints the violations (and the scene JSON with --json), and with
 // --quiet a count of the seeds violated per profile (a fault's kill rate). A campaign / debugging
@@ -10,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/campaign_scene.hpp"
 #include "fuzz/generators/scene_gen.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/faults.hpp"
@@ -22,8 +25,9 @@ int main(int argc, char** argv) {
   std::vector<std::uint64_t> seeds;
   std::vector<std::string> files;
   std::vector<std::string> profiles{"reference", "spec"};
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, campaign = false;
   std::optional<fuzz::Distribution> dist;
+  std::string dist_name;
   int px = -1, py = -1;
   pipeline::RenderOptions faulty;
   bool inject = false;
@@ -34,8 +38,9 @@ int main(int argc, char** argv) {
     else if (a == "--profile" && i + 1 < argc)
       profiles = {argv[++i]};
     else if (a == "--dist" && i + 1 < argc) {
-      dist = fuzz::distribution_by_name(argv[++i]);
-      if (!dist) {
+      dist_name = argv[++i];
+      dist = fuzz::distribution_by_name(dist_name);
+      if (!dist && dist_name != "sound") {
         std::cerr << "unknown distribution " << argv[i] << "\n";
         return 2;
       }
@@ -55,6 +60,8 @@ int main(int argc, char** argv) {
       inject = true;
     } else if (a == "--quiet")
       quiet = true;
+    else if (a == "--campaign")
+      campaign = true;
     else if (a == "--scene" && i + 1 < argc)
       files.push_back(argv[++i]), seeds.push_back(0);
     else
@@ -71,7 +78,9 @@ int main(int argc, char** argv) {
       if (!r.ok()) return 2;
       s = *r.scene;
     } else {
-      s = dist ? fuzz::sample_scene(seed, *dist) : fuzz::sample_scene(seed);
+      s = campaign ? fuzz::campaign_scene(seed, dist_name)
+          : dist   ? fuzz::sample_scene(seed, *dist)
+                   : fuzz::sample_scene(seed);
     }
     if (!scene::validate(s).empty()) {
       std::cout << "seed " << seed << ": invalid scene\n";
