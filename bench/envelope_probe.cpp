@@ -49,12 +49,24 @@ void print_pixel(oracles::SceneOracle& o, const image::Framebuffer& fb, std::int
                 p.draw, p.prim, p.piece, cover_name(f.cover), f.pair >= 0 ? " (paired)" : "", z.lo, z.hi,
                 p.polygon ? " polygon" : "", p.stable ? "" : " unstable", p.wild ? " wild" : "", p.clip_shift,
                 unsigned(p.edge_slack[0]), unsigned(p.edge_slack[1]), unsigned(p.edge_slack[2]));
+    std::printf("    triangulated %d guard_cut %d cut_index %d poly_shift %.3g px\n", int(p.triangulated), int(p.guard_cut),
+                int(p.cut_index), p.poly_shift);
     for (const oracles::ScreenVertex& v : p.v)
       std::printf("    vertex (%.4f, %.4f) +- (%.2g, %.2g) px, 1/w [%.6g, %.6g], colour [%.4f %.4f %.4f %.4f]\n",
                   v.wx.mid(), v.wy.mid(), v.wx.width() / 2, v.wy.width() / 2, v.inv_w.lo, v.inv_w.hi, v.color[0].mid(),
                   v.color[1].mid(), v.color[2].mid(), v.color[3].mid());
     for (int k = 0; k < 4; ++k)
       std::printf("    colour %d: [%.7f, %.7f] width %.3f LSB8\n", k, c[k].lo, c[k].hi, 255 * (c[k].hi - c[k].lo));
+    // A textured draw's (s, t) boxes at the sample and its quad's lambda.
+    std::array<oracles::TexCoordBox, 6> b;
+    const int n = o.tex_coords(f.prim, x, y, false, b);
+    for (int k = 0; k < n; ++k)
+      std::printf("    texcoord %d: s [%.7g, %.7g] t [%.7g, %.7g]\n", k, b[std::size_t(k)].s.lo, b[std::size_t(k)].s.hi,
+                  b[std::size_t(k)].t.lo, b[std::size_t(k)].t.hi);
+    if (n > 0) {
+      const oracles::Iv l = o.tex_lod(f.prim, x, y);
+      std::printf("    lambda [%.5g, %.5g]\n", l.lo, l.hi);
+    }
   }
 }
 

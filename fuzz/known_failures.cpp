@@ -43,6 +43,50 @@ bool every_violation(const scene::Scene& s, const oracles::Verdict& v, Fits&& fi
   return true;
 }
 
+// The pixels the judge finds violating in the target's own scene and profile, once a
+// known_failure() call (the matchers of one case share it: the call resets the memo).
+struct OriginalViolations {
+  const scene::Scene* scene = nullptr;
+  const image::Framebuffer* fb = nullptr;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pixels;
+};
+thread_local OriginalViolations g_original;
+
+const std::vector<std::pair<std::int32_t, std::int32_t>>& original_violations(const scene::Scene& s,
+                                                                               const image::Framebuffer& fb,
+                                                                               const oracles::PrecisionProfile& p) {
+  if (g_original.scene != &s || g_original.fb != &fb) {
+    g_original.scene = &s, g_original.fb = &fb, g_original.pixels.clear();
+    for (const oracles::Violation& x : oracles::judge(s, fb, nullptr, p).violations)
+      g_original.pixels.emplace_back(x.x, x.y);
+  }
+  return g_original.pixels;
+}
+
+// True when v (violations of scene s judged under p) has violations and judging `emulated` —
+// s with a defect's substitution (a state a defect uses instead, a draw it drops), or s itself —
+// under q (p, or a copy that emulates the defect: PrecisionProfile's defect_* fields, a wider
+// budget) leaves none at v's pixels and none where the original judge found none: the defect
+// explains each of them, with every consequence it has (depth tests, later draws), and
+// contradicts no pixel.
+bool clean_at(const scene::Scene& emulated, const scene::Scene& s, const image::Framebuffer& fb,
+              const oracles::Verdict& v, const oracles::PrecisionProfile& p, const oracles::PrecisionProfile& q) {
+  if (v.violations.empty()) return false;
+  const auto& before = original_violations(s, fb, p);
+  for (const oracles::Violation& y : oracles::judge(emulated, fb, nullptr, q).violations) {
+    for (const oracles::Violation& x : v.violations)
+      if (x.x == y.x && x.y == y.y) return false;
+    if (std::find(before.begin(), before.end(), std::pair{y.x, y.y}) == before.end()) return false;
+  }
+  return true;
+}
+
+// clean_at for a profile emulation on the scene itself.
+bool clean_under(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                 const oracles::PrecisionProfile& p, const oracles::PrecisionProfile& q) {
+  return clean_at(s, s, fb, v, p, q);
+}
+
 // The window position of a clip position with w > 0 (the viewport transform).
 std::array<double, 2> window_xy(const scene::Viewport& vp, double x, double y, double w) {
   return {vp.width / 2 * (x / w) + vp.x + vp.width / 2, vp.height / 2 * (y / w) + vp.y + vp.height / 2};
@@ -241,8 +285,8 @@ bool lavapipe_polygon_mode_point_guard_band_vertex(const scene::Scene& s, const 
 // lavapipe: a triangle-list draw whose last triangle has no area (its three vertices collinear in
 // window coordinates) draws none of its triangles when it has three or more
 // (goldens/known-failures/lavapipe/lavapipe-degenerate-last-triangle.json; a plain Vulkan program:
-// docs/evidence/lavapipe-degenerate-last-triangle/). The case matches when the image is clean once
-// every such draw is taken out of the scene.
+// docs/evidence/lavapipe-degenerate-last-triangle/). The case matches when the violations' pixels
+// are clean, and no other pixel breaks, once every such draw is taken out of the scene (clean_at).
 bool ends_with_degenerate_triangle(const scene::Scene& s, const scene::Draw& d) {
   if (d.topology != scene::Topology::triangle_list) return false;
   const auto clip = pipeline::run_vertex_stage(s, d).vertices;
@@ -263,11 +307,11 @@ bool ends_with_degenerate_triangle(const scene::Scene& s, const scene::Draw& d) 
   return (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]) == 0;
 }
 
-bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+bool lavapipe_degenerate_last_triangle(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                        const oracles::PrecisionProfile& p) {
   scene::Scene without = s;
   std::erase_if(without.draws, [&](const scene::Draw& d) { return ends_with_degenerate_triangle(s, d); });
-  return without.draws.size() < s.draws.size() && oracles::judge(without, fb, nullptr, p).clean();
+  return without.draws.size() < s.draws.size() && clean_at(without, s, fb, v, p, p);
 }
 
 // softpipe: with GL_DEPTH_CLAMP enabled a fragment's depth is written unclamped (-0.5 on D32F;
@@ -306,14 +350,36 @@ bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffe
   return !v.violations.empty();
 }
 
+// The same defect where the unclamped depth reaches pixels and draws the explanation does not
+// name (a later draw's depth test, a fragment blamed on another primitive): a draw with depth
+// clamping on has a vertex outside 0 <= z <= w, and the violations' pixels are clean once every
+// depth-clamped draw's depth is left unclamped, a depth outside [0, 1] stored as any value
+// (defect_depth_clamp_skipped).
+bool softpipe_depth_clamp_unclamped_reach(const scene::Scene& s, const image::Framebuffer& fb,
+                                          const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  bool outside = false;
+  for (const scene::Draw& d : s.draws) {
+    if (!d.state.depth || !d.state.depth->clamp) continue;
+    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+      const double z = cv.position[2], w = cv.position[3];
+      outside = outside || !(z >= 0 && z <= w);
+    }
+  }
+  if (!outside) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_depth_clamp_skipped = true;
+  q.depth_clamps_out_of_range = false;
+  return clean_under(s, fb, v, p, q);
+}
+
 // softpipe: fragments of lines and points take the facing of the last triangle softpipe set up before
 // them (in this draw, an earlier one, or an earlier scene of the same context), so after a
 // back-facing triangle they use the back stencil state
 // (goldens/known-failures/softpipe/softpipe-line-point-stale-facing*.json); polygon-mode lines and
 // points are lines and points to softpipe's setup, so they take it too, whatever their polygon's
-// facing. The case matches when the image is clean once each such draw uses one of its two
-// stencil states for all its fragments.
-bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+// facing. The case matches when the violations' pixels are clean, and no other pixel breaks, once
+// each such draw uses one of its two stencil states for all its fragments (clean_at).
+bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                       const oracles::PrecisionProfile& p) {
   if (!s.framebuffer.stencil) return false;
   // The draws whose fragments softpipe sets up as lines or points, with two stencil states.
@@ -339,7 +405,7 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
       else
         st.back = st.front;
     }
-    if (oracles::judge(t, fb, nullptr, p).clean()) return true;
+    if (clean_at(t, s, fb, v, p, p)) return true;
   }
   return false;
 }
@@ -348,10 +414,11 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
 // take the facing of that quad's winding, which follows the line's direction (one drawn left to
 // right gets the back stencil state, right to left the front one, front_face ccw)
 // (goldens/known-failures/softpipe/softpipe-wide-line-winding-facing.json); so do polygon-mode
-// lines, edge by edge. Every violation is a stencil or depth value, or coverage (unexpected or
-// missing: the stencil test passed or failed by the wrong state), at a pixel that a primitive of
-// such a draw (a line topology or polygon mode line, lineWidth rounding to 2 or more, two
-// different stencil states) may cover.
+// lines, edge by edge. Every violation is a stencil or depth value, coverage (unexpected or
+// missing: the stencil test passed or failed by the wrong state) or a colour (the fragment the
+// wrong state let through, which the judge may hold against another fragment's bounds there), at
+// a pixel that a primitive of such a draw (a line topology or polygon mode line, lineWidth
+// rounding to 2 or more, two different stencil states) may cover.
 bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                        const oracles::PrecisionProfile& p) {
   if (!s.framebuffer.stencil || v.violations.empty()) return false;
@@ -371,7 +438,10 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
     // depth, or a fragment present or missing where the other state's test passed or failed.
     const bool value = x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
                        x.reason == oracles::Reason::unexpected_coverage ||
-                       x.reason == oracles::Reason::missing_coverage;
+                       x.reason == oracles::Reason::missing_coverage ||
+                       x.reason == oracles::Reason::shading_out_of_bounds ||
+                       x.reason == oracles::Reason::texel_out_of_bounds ||
+                       x.reason == oracles::Reason::blend_out_of_bounds;
     if (!value) return false;
     bool touched = false;
     for (const oracles::Prim& t : o.prims()) {
@@ -392,14 +462,14 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
 // falls below the primitive's plane by up to 15 LSB along the run and is exact again at the next
 // (a sawtooth of period 16; goldens/known-failures/softpipe/softpipe-unorm-depth-step-truncated.json).
 // Depth differences then reach the depth test's outcome too (features/depth-zfight-d16). The case
-// matches when the image is clean once the depth budget is 15 LSB wider (the run's 15 steps, each
-// losing less than 1 LSB).
-bool softpipe_unorm_depth_step_truncated(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict&,
+// matches when the violations' pixels are clean once the depth budget is 15 LSB wider (the run's
+// 15 steps, each losing less than 1 LSB).
+bool softpipe_unorm_depth_step_truncated(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                          const oracles::PrecisionProfile& p) {
   if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
   oracles::PrecisionProfile wide = p;
   wide.depth_lsb_error += kSoftpipeDepthRunSteps;
-  return oracles::judge(s, fb, nullptr, wide).clean();
+  return clean_under(s, fb, v, p, wide);
 }
 
 // softpipe-depth-bias-vertex-clamp: the largest r (the minimum resolvable difference) of any
@@ -454,26 +524,28 @@ bool bias_clamped_at_a_vertex(const scene::Scene& s, const scene::Draw& d) {
 // clipping) and each sum clamped to [0, 1] there, then interpolated, instead of added to each
 // fragment's interpolated depth and clamped per fragment; a vertex whose biased depth passes 1
 // (or 0) tilts the whole triangle's biased plane
-// (goldens/known-failures/softpipe/softpipe-depth-bias-vertex-clamp.json). Every violation is a
-// depth value or a depth-test outcome of a draw for which bias_clamped_at_a_vertex holds.
-bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
-                                      const oracles::PrecisionProfile&) {
-  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
-    const bool depth = x.reason == oracles::Reason::depth_value || x.reason == oracles::Reason::unexpected_coverage ||
-                       x.reason == oracles::Reason::missing_coverage ||
-                       x.reason == oracles::Reason::wrong_depth_winner;
-    return depth && bias_clamped_at_a_vertex(s, d);
-  });
+// (goldens/known-failures/softpipe/softpipe-depth-bias-vertex-clamp.json). Each fragment's depth
+// then lies between its unbiased and its biased plane. Matched when some draw's biased sum
+// leaves [0, 1] at a vertex (bias_clamped_at_a_vertex) and the violations' pixels are clean
+// once every bias may apply as any fraction of itself (defect_bias_any_fraction).
+bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile& p) {
+  if (std::none_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) { return bias_clamped_at_a_vertex(s, d); }))
+    return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_bias_any_fraction = true;
+  return clean_under(s, fb, v, p, q);
 }
 
 // softpipe: a linear filter under mirrored_repeat whose coordinate lands exactly on a texel centre
 // in an odd (mirrored) period returns the next texel instead of that one: its weight for the
 // texel is frac(1 - x), which is 0 there, not 1
 // (goldens/known-failures/softpipe/softpipe-mirror-repeat-texel-centre.json). Such coordinates
-// are exact at points, whose fragments take their vertex's. Every violation is a texel of a draw
-// of points (a point list, or polygon mode point) whose sampler filters linearly with
-// mirrored_repeat on an axis where some vertex's texture coordinate s (its uv) lies in an odd
-// period with frac(s) size - 1/2 an integer, size the base level's.
+// are exact where a fragment takes a vertex's own: at points, and in flat-interpolated draws (the
+// provoking vertex's). Every violation is a texel of a draw of points (a point list, or polygon
+// mode point) or a flat-interpolated draw whose sampler filters linearly with mirrored_repeat on
+// an axis where some vertex's texture coordinate s (its uv) lies in an odd period with
+// frac(s) size - 1/2 an integer, size the base level's.
 bool mirror_centre(const scene::Scene& s, const scene::Draw& d) {
   const scene::Sampler* sm = sampler_of(s, d);
   if (!sm || d.texture->projector.type != scene::ProjectorType::uv) return false;
@@ -493,7 +565,8 @@ bool mirror_centre(const scene::Scene& s, const scene::Draw& d) {
 bool softpipe_mirror_repeat_texel_centre(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                          const oracles::PrecisionProfile&) {
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
-    return x.reason == oracles::Reason::texel_out_of_bounds && draws_points(d) && mirror_centre(s, d);
+    const bool exact_input = draws_points(d) || d.state.interpolation == scene::Interpolation::flat;
+    return x.reason == oracles::Reason::texel_out_of_bounds && exact_input && mirror_centre(s, d);
   });
 }
 
@@ -674,6 +747,7 @@ constexpr KnownFailure kKnownFailures[] = {
      lavapipe_polygon_mode_point_guard_band_vertex},
     {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
+    {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_unclamped_reach},
     {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
     {"softpipe-wide-line-winding-facing", {"gl:softpipe"}, softpipe_wide_line_winding_facing},
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
@@ -695,6 +769,7 @@ static_assert(kKnownFailures[kPolygonModeStencil].matches == lavapipe_polygon_mo
 std::string known_failure(std::string_view target_name, const oracles::PrecisionProfile& profile, const scene::Scene& s,
                           const image::Framebuffer& fb, const oracles::Verdict& v) {
   if (v.clean()) return "";
+  g_original = {};
   const auto applies = [&](const KnownFailure& k) {
     for (const char* t : k.targets)
       if (t && target_name.rfind(t, 0) == 0) return true;

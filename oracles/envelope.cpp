@@ -74,6 +74,9 @@ Iv stored_depth(Iv z, scene::DepthFormat df, const PrecisionProfile& p) {
     return to_float32(clamp(z, 0, 1), p.unorm);
   }
   const int n = unorm_bits(df);
+  // Under the emulation of softpipe-depth-clamp-ignored the test compares the unclamped value's
+  // wrapped code as a 32-bit integer, which may lie beyond the format's range either way.
+  if (out_of_range && p.defect_depth_clamp_skipped) return Iv(-1, double(1u << n));
   if (out_of_range && !p.depth_clamps_out_of_range) return Iv(0, double((1u << n) - 1));
   return to_unorm(z, n, p.unorm);
 }
@@ -688,9 +691,9 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
     // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
     if (t.polygon) z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err, g, true);
-    z = z + t.depth_bias;
+    z = z + (p_.defect_bias_any_fraction ? hull(t.depth_bias, Iv(0)) : t.depth_bias);
   }
-  if (d.state.depth && d.state.depth->clamp) {
+  if (d.state.depth && d.state.depth->clamp && !p_.defect_depth_clamp_skipped) {
     const scene::Viewport vp = scene::effective_viewport(s_);
     z = clamp(z, std::min(vp.min_depth, vp.max_depth), std::max(vp.min_depth, vp.max_depth));
   }

@@ -209,6 +209,11 @@ class SceneOracle {
   int fast_histories(const FastPixel& px, std::int32_t x, std::int32_t y, FastPixel (&scratch)[2],
                      const FastPixel* (&out)[2]);
   const PixelState& clear_state() const { return clear_; }
+  // Texturing per sample (texture_envelope.hpp) of primitive `prim` at pixel (x, y) (`quad`: as a
+  // neighbour in a derivative, unrounded too): its (s, t) boxes (returns how many; 0: not
+  // modelled, the draw's texel hull) and its quad's lambda.
+  int tex_coords(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<TexCoordBox, 6>& out);
+  Iv tex_lod(int prim, std::int32_t x, std::int32_t y);
 
   CoverageStats coverage_stats;
   EnvelopeStats envelope_stats;
@@ -253,11 +258,8 @@ class SceneOracle {
   std::vector<LightingIv> lighting_;
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
-  // Texturing per sample (texture_envelope.hpp): the texture input at a pixel (`quad`: as a
-  // neighbour in a derivative, unrounded too), its (s, t) boxes (0: not modelled) and lambda.
+  // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
-  int tex_coords(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<TexCoordBox, 6>& out);
-  Iv tex_lod(int prim, std::int32_t x, std::int32_t y);
   struct LodMemo {
     int prim = -1;
     std::int32_t qx = 0, qy = 0;

@@ -165,6 +165,14 @@ struct PrecisionProfile {
   // (lavapipe's AoS sampler, docs/lavapipe-numerics.md §5; measured 0.4 LSB off the exact blend on
   // rgba32f targets). The reference filters in double: 0.
   double filter_unorm8_lsb = 1.5;
+  // Emulations of a known defect, set only by the matchers of fuzz/known_failures.cpp on a copy
+  // of a target's profile (never a target's own): a triangle's depth bias o applied as any
+  // fraction of itself, hull(0, o) (softpipe-depth-bias-vertex-clamp: its per-vertex clamp puts
+  // every fragment's depth between the unbiased and the biased plane), and a depth-clamped
+  // draw's depth left unclamped (softpipe-depth-clamp-ignored; with depth_clamps_out_of_range
+  // off, a depth outside [0, 1] may then be stored as any value).
+  bool defect_bias_any_fraction = false;
+  bool defect_depth_clamp_skipped = false;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.
