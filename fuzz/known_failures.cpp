@@ -53,8 +53,8 @@ struct OriginalViolations {
 thread_local OriginalViolations g_original;
 
 const std::vector<std::pair<std::int32_t, std::int32_t>>& original_violations(const scene::Scene& s,
-                                                                               const image::Framebuffer& fb,
-                                                                               const oracles::PrecisionProfile& p) {
+                                                                              const image::Framebuffer& fb,
+                                                                              const oracles::PrecisionProfile& p) {
   if (g_original.scene != &s || g_original.fb != &fb) {
     g_original.scene = &s, g_original.fb = &fb, g_original.pixels.clear();
     for (const oracles::Violation& x : oracles::judge(s, fb, nullptr, p).violations)
@@ -436,12 +436,11 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
   for (const oracles::Violation& x : v.violations) {
     // The stencil test's outcome decides whether the fragment writes depth and colour too: a
     // depth, or a fragment present or missing where the other state's test passed or failed.
-    const bool value = x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
-                       x.reason == oracles::Reason::unexpected_coverage ||
-                       x.reason == oracles::Reason::missing_coverage ||
-                       x.reason == oracles::Reason::shading_out_of_bounds ||
-                       x.reason == oracles::Reason::texel_out_of_bounds ||
-                       x.reason == oracles::Reason::blend_out_of_bounds;
+    const bool value =
+        x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
+        x.reason == oracles::Reason::unexpected_coverage || x.reason == oracles::Reason::missing_coverage ||
+        x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds ||
+        x.reason == oracles::Reason::blend_out_of_bounds;
     if (!value) return false;
     bool touched = false;
     for (const oracles::Prim& t : o.prims()) {
@@ -504,7 +503,7 @@ bool bias_clamped_at_a_vertex(const scene::Scene& s, const scene::Draw& d) {
       w[i] = {xy[0], xy[1], vp.min_depth + (vp.max_depth - vp.min_depth) * (q[2] / q[3])};
     }
     for (int i = 2; i < n; ++i) {
-      const std::array<double, 3>& a = w[0], &e = w[i - 1], &f = w[i];
+      const std::array<double, 3>&a = w[0], &e = w[i - 1], &f = w[i];
       const double det = (e[0] - a[0]) * (f[1] - a[1]) - (f[0] - a[0]) * (e[1] - a[1]);
       if (det == 0) continue;
       const double dzdx = ((e[2] - a[2]) * (f[1] - a[1]) - (f[2] - a[2]) * (e[1] - a[1])) / det;
@@ -530,7 +529,8 @@ bool bias_clamped_at_a_vertex(const scene::Scene& s, const scene::Draw& d) {
 // once every bias may apply as any fraction of itself (defect_bias_any_fraction).
 bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                       const oracles::PrecisionProfile& p) {
-  if (std::none_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) { return bias_clamped_at_a_vertex(s, d); }))
+  if (std::none_of(s.draws.begin(), s.draws.end(),
+                   [&](const scene::Draw& d) { return bias_clamped_at_a_vertex(s, d); }))
     return false;
   oracles::PrecisionProfile q = p;
   q.defect_bias_any_fraction = true;
@@ -684,6 +684,22 @@ bool llvmpipe_line_t_major_axis(const scene::Scene& s, const image::Framebuffer&
   return true;
 }
 
+// The same defect where the major-axis t reaches a line's depth, and through the depth test the
+// colours of later fragments: some draw has lines with smooth interpolation, and the violations'
+// pixels are clean once every line's t may also be the major axis' (defect_line_t_major_axis).
+bool llvmpipe_line_t_major_axis_reach(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile& p) {
+  const bool lines = std::any_of(s.draws.begin(), s.draws.end(), [](const scene::Draw& d) {
+    const bool l = !scene::is_triangle(d.topology) ? d.topology != scene::Topology::point_list
+                                                   : d.state.polygon_mode == scene::PolygonMode::line;
+    return l && d.state.interpolation != scene::Interpolation::flat;
+  });
+  if (!lines) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_line_t_major_axis = true;
+  return clean_under(s, fb, v, p, q);
+}
+
 // softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
 // planes cut is left out when it lies on the edge between two of the triangles softpipe draws
 // the clipped polygon as (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap.json).
@@ -722,13 +738,17 @@ bool zink_mip_none_max_lod_ignored(const scene::Scene& s, const image::Framebuff
 // TEXTURE_MIN_LOD is above 0 there (the OpenGL target passes min(min_lod, 0.25)), so lambda is
 // at least that and the texture is minified (goldens/known-failures/zink/zink-mip-none-min-lod-ignored.json).
 // Every violation is a texel of a textured draw whose sampler has mip none, min_lod > 0 and
-// different min and mag filters.
+// different min and mag filters, or coverage (missing or unexpected) that the judge holds against
+// such a draw's fragment: a texel none of the pixel's scenarios gives, explained by its absence or
+// presence.
 bool zink_mip_none_min_lod_ignored(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                    const oracles::PrecisionProfile&) {
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
     const scene::Sampler* sm = sampler_of(s, d);
-    return x.reason == oracles::Reason::texel_out_of_bounds && sm && sm->mip == scene::MipMode::none &&
-           sm->min_lod > 0 && sm->min != sm->mag;
+    const bool texel = x.reason == oracles::Reason::texel_out_of_bounds ||
+                       x.reason == oracles::Reason::missing_coverage ||
+                       x.reason == oracles::Reason::unexpected_coverage;
+    return texel && sm && sm->mip == scene::MipMode::none && sm->min_lod > 0 && sm->min != sm->mag;
   });
 }
 
@@ -756,6 +776,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
+    {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis_reach},
     {"softpipe-clipped-polygon-inner-edge-gap", {"gl:softpipe"}, softpipe_clipped_polygon_inner_edge_gap},
     {"zink-mip-none-max-lod-ignored", {"gl:zink"}, zink_mip_none_max_lod_ignored},
     {"zink-mip-none-min-lod-ignored", {"gl:zink"}, zink_mip_none_min_lod_ignored},

@@ -49,19 +49,29 @@ double replica_reach(const Prim& t, const PrecisionProfile& p) {
 // candidate end (primsrast.adoc, OpenGL 4.6 core §Basic Line Segment Rasterization), and at
 // every point p_r + s e_minor, |s| <= `reach` (replica_reach): t moves by s (e_minor . d) / |d|^2,
 // and |e_minor . d| = min(|dx|, |dy|) for every candidate (the minor axis is the one of the
-// smaller difference), so by at most reach min(|dx|, |dy|) / |d|^2.
-Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, int bits, double reach) {
-  const double S = std::ldexp(1.0, bits);
+// smaller difference), so by at most reach min(|dx|, |dy|) / |d|^2. Under the profile's
+// emulation of llvmpipe-line-t-major-axis (PrecisionProfile::defect_line_t_major_axis) also t
+// along either axis whose difference may be the larger: (x_f - x_a) / dx or (y_f - y_a) / dy.
+Iv line_parameter(const Prim& t, std::int32_t x, std::int32_t y, const PrecisionProfile& p) {
+  const double S = std::ldexp(1.0, p.subpixel_bits);
+  const double reach = replica_reach(t, p);
   Iv ax, ay, bx, by;
   line_end(t.v[0], S, ax, ay);
   line_end(t.v[1], S, bx, by);
   const Iv dx = bx - ax, dy = by - ay;
   const Iv l2 = dx * dx + dy * dy;
   if (!(l2.lo > 0)) return Iv::entire();
-  const Iv tt = ((Iv(x + 0.5) - ax) * dx + (Iv(y + 0.5) - ay) * dy) / l2;
-  if (!(reach > 0)) return tt;
-  const Iv shift = Iv(reach) * Iv(std::min(dx.mag(), dy.mag())) / l2;
-  return hull(tt - shift, tt + shift);
+  Iv tt = ((Iv(x + 0.5) - ax) * dx + (Iv(y + 0.5) - ay) * dy) / l2;
+  if (reach > 0) {
+    const Iv shift = Iv(reach) * Iv(std::min(dx.mag(), dy.mag())) / l2;
+    tt = hull(tt - shift, tt + shift);
+  }
+  if (p.defect_line_t_major_axis) {
+    const Iv adx = abs(dx), ady = abs(dy);
+    if (adx.hi >= ady.lo) tt = dx.lo > 0 || dx.hi < 0 ? hull(tt, (Iv(x + 0.5) - ax) / dx) : Iv::entire();
+    if (ady.hi >= adx.lo) tt = dy.lo > 0 || dy.hi < 0 ? hull(tt, (Iv(y + 0.5) - ay) / dy) : Iv::entire();
+  }
+  return tt;
 }
 
 // A fragment's depth in the attachment's stored units: d32f the float value, UNORM the integer
@@ -243,6 +253,47 @@ SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv p
   return a;
 }
 
+double SceneOracle::sliver_grad(int pi, std::int32_t x, std::int32_t y, double& reach) const {
+  double g = 0;
+  reach = 0;
+  const double px = x + 0.5, py = y + 0.5;
+  for (const PrimSetup::Sliver& sl : setup_[std::size_t(pi)].slivers) {
+    if (!(sl.grad > g)) continue;
+    // The centre within sl.margin of the piece: each edge's signed distance, oriented inwards.
+    const double det = (sl.xy[2] - sl.xy[0]) * (sl.xy[5] - sl.xy[1]) - (sl.xy[4] - sl.xy[0]) * (sl.xy[3] - sl.xy[1]);
+    const double sign = det < 0 ? -1 : 1;
+    bool in = true;
+    for (std::size_t k = 0; k < 3 && in; ++k) {
+      const double ax = sl.xy[2 * k], ay = sl.xy[2 * k + 1];
+      const double bx = sl.xy[2 * ((k + 1) % 3)], by = sl.xy[2 * ((k + 1) % 3) + 1];
+      const double e = sign * ((bx - ax) * (py - ay) - (by - ay) * (px - ax));
+      in = e >= -sl.margin * (std::hypot(bx - ax, by - ay) + 1e-300) - 1e-9;
+    }
+    if (in) g = sl.grad, reach = sl.reach;
+  }
+  return g;
+}
+
+// The plane-fit term of a sliver that may hold the sample (sliver_grad), as a budget of
+// attribute_ulps (or `ulps`) ULP of its terms: range sum_k |grad b_k|_1 over the farther of the
+// sample's |x| + |y| and the piece's reach, twice (two products a term), relative to 1/w for a
+// perspective value (the a/w plane's range, fmax wratio, and the 1/w plane's, fmax times its
+// range over its least value).
+double SceneOracle::sliver_budget(int pi, std::int32_t x, std::int32_t y, double range, double fmax, bool perspective,
+                                  double ulps) const {
+  if (setup_[std::size_t(pi)].slivers.empty()) return 0;
+  double reach = 0;
+  const double g = sliver_grad(pi, x, y, reach);
+  if (g == 0) return 0;
+  if (!std::isfinite(g)) return INFINITY;
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  const double pos = std::max(std::abs(x + 0.5) + std::abs(y + 0.5), reach);
+  double terms = range;
+  if (perspective)
+    terms = fmax * su.wratio + range * su.wratio + fmax * (su.inv_w_min > 0 ? su.inv_w_range / su.inv_w_min : INFINITY);
+  return ulps * 0x1p-24 * 2 * 2 * terms * g * pos;
+}
+
 // A piece with Prim::cut_index takes its primitive's own value at the sample (cut_value) in place
 // of its interpolation over its own vertices, whose far boxes it need not carry, nor the float
 // clipping's move (clip_shift): cut_polygon_shift holds both.
@@ -256,7 +307,8 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
     return polygon_value(t, widen(f, budget), widen(a.poly, budget), a.poly_err, 0);
   f = a.v0 + r[1] * a.d1 + r[2] * a.d2;
   if (!t.stable) f = hull(f, a.hull);
-  const double err = budget + a.tail;
+  const bool persp = s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective;
+  const double err = budget + a.tail + sliver_budget(pi, x, y, a.hull.width(), a.fmax, persp, p_.attribute_ulps);
   f = widen(f, err);
   if (t.polygon) f = polygon_value(t, f, widen(a.poly, err), a.poly_err, a.G);
   return f;
@@ -460,7 +512,7 @@ bool line_point_input(const Prim& t, const scene::Draw& d, const scene::Viewport
                       std::size_t n, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
   Iv tt(0);
   if (t.kind == PrimKind::line) {
-    tt = line_parameter(t, x, y, p.subpixel_bits, replica_reach(t, p));
+    tt = line_parameter(t, x, y, p);
     if (!(tt.lo >= 0 && tt.hi <= 1) || !line_uncut(t, vp)) return false;
   }
   const bool persp = d.state.interpolation == scene::Interpolation::perspective;
@@ -609,7 +661,7 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
     // Bresenham line, at its replicas' sources: replica_reach), not clamped (primsrast.adoc
     // §Basic Line Segment Rasterization): a fragment beyond an end point extrapolates. Inside
     // [0, 1] the hull of the end values bounds every interpolation.
-    const Iv tt = line_parameter(t, x, y, p_.subpixel_bits, replica_reach(t, p_));
+    const Iv tt = line_parameter(t, x, y, p_);
     const bool persp = d.state.interpolation == scene::Interpolation::perspective;
     for (int k = 0; k < 4; ++k) {
       const Iv h = hull(t.v[0].color[k], t.v[1].color[k]);
@@ -637,7 +689,10 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       const Iv c0 = t.v[0].color[k];
       Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
-      const double err = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift;
+      const double err =
+          su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift +
+          sliver_budget(pi, x, y, su.color_range[std::size_t(k)], c0.mag() + su.color_range[std::size_t(k)],
+                        d.state.interpolation == scene::Interpolation::perspective, p_.attribute_ulps);
       f = widen(f, err);
       Iv own;
       if (t.cut_index >= 0 && cut_value(pi, kCutColourSlot + k, x, y, own)) {
@@ -668,7 +723,7 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     if (d.state.depth && d.state.depth->bias) return Iv::entire();
     // z is linear in t (primsrast.adoc §Basic Line Segment Rasterization), t unclamped (and
     // widened for a wide Bresenham line's replicas: line_parameter).
-    const Iv tt = line_parameter(t, x, y, p_.subpixel_bits, replica_reach(t, p_));
+    const Iv tt = line_parameter(t, x, y, p_);
     if (!(tt.lo >= 0 && tt.hi <= 1)) {
       z = hull(z, t.v[0].z + tt * (t.v[1].z - t.v[0].z));
       z = z.finite() ? widen(z, p_.depth_ulps * 0x1p-24 * z.mag()) : Iv::entire();
@@ -682,7 +737,8 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     // (0,0)): depth_ulps ULP of |z| + |dz/dx x| + |dz/dy y|, plus depth_lsb_error LSB.
     const double g = su.depth_g;
     const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-    double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos) + g * t.clip_shift;
+    double err = p_.depth_ulps * 0x1p-24 * (z.mag() + 2 * g * pos) + g * t.clip_shift +
+                 sliver_budget(pi, x, y, su.z_range, 0, false, p_.depth_ulps);
     if (df == scene::DepthFormat::d16 || df == scene::DepthFormat::d24)
       err += p_.depth_lsb_error * std::ldexp(1.0, -unorm_bits(df));
     else

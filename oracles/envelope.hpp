@@ -250,7 +250,31 @@ class SceneOracle {
     bool flat_lit = false;               // flat lighting: lit once
     std::array<Iv, 4> lit;               // ... its colour
     Iv3 face_normal;                     // Phong without vertex normals: the unit face normal
+    // Pieces a device that clips at the view volume's x / y planes may draw this triangle as
+    // (sliver_setup): triangles of three vertices of the triangle's polygon inside the viewport
+    // whose barycentric gradients exceed the triangle's own. A device fits its attribute planes
+    // to such a piece, and the fit's float rounding grows with sum_k |grad b_k|_1 of the piece
+    // (docs/tolerances.md, "Slivers of a polygon clipped at the view volume").
+    struct Sliver {
+      std::array<double, 6> xy{};  // window positions of the three vertices, pixels
+      double margin = 0;           // pixels: how far a device's piece may lie from xy
+      double grad = 0;             // sum_k |grad b_k|_1 per pixel (infinite: may be degenerate)
+      double reach = 0;            // |x| + |y| of its farthest vertex (a plane's origin)
+    };
+    std::vector<Sliver> slivers;
+    std::array<double, 4> color_range{};  // max - min of each colour channel over the vertices
+    double inv_w_range = 0, inv_w_min = 1;
+    double z_range = 0;
   };
+  // The largest Sliver::grad of `prim`'s slivers that may hold pixel (x, y)'s centre (0: none),
+  // and its reach.
+  double sliver_grad(int prim, std::int32_t x, std::int32_t y, double& reach) const;
+  // The widening that sliver's plane fit needs for a value whose vertex values span `range`
+  // (largest magnitude fmax), in ULP `ulps` (sliver_grad's budget; 0 where no sliver holds the
+  // sample, infinite where one may be degenerate).
+  double sliver_budget(int prim, std::int32_t x, std::int32_t y, double range, double fmax, bool perspective,
+                       double ulps) const;
+  void sliver_setup(std::size_t prim, PrimSetup& su);
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
   // Lit draws' constants (lighting_setup): the shader's precision, each lit draw's lights and
   // material (empty for other draws).

@@ -5,6 +5,7 @@
 // (fast_pass.cpp) and the filtered edge tests.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "oracles/envelope.hpp"
 #include "oracles/fast_pass.hpp"
@@ -251,7 +252,108 @@ void SceneOracle::interpolation_setup() {
     su.dz1 = t.v[1].z - t.v[0].z, su.dz2 = t.v[2].z - t.v[0].z;
     for (int k = 0; k < 3; ++k) su.grad[k] = grad[k];
     su.wratio = wratio, su.wgrad = wgrad;
+    sliver_setup(i, su);
   }
+}
+
+namespace {
+
+// The convex polygon of window-space triangle `tri` inside the rectangle [x0, x1] x [y0, y1]
+// (Sutherland-Hodgman, in double): the polygon a device that clips at the view volume's x / y
+// planes draws (those planes are the viewport's edges in window space).
+std::vector<std::array<double, 2>> clip_to_rect(const std::array<std::array<double, 2>, 3>& tri, double x0, double x1,
+                                                double y0, double y1) {
+  std::vector<std::array<double, 2>> poly(tri.begin(), tri.end());
+  const auto cut = [&](int axis, double bound, bool keep_below) {
+    std::vector<std::array<double, 2>> out;
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& a = poly[i];
+      const auto& b = poly[(i + 1) % n];
+      const double da = keep_below ? bound - a[std::size_t(axis)] : a[std::size_t(axis)] - bound;
+      const double db = keep_below ? bound - b[std::size_t(axis)] : b[std::size_t(axis)] - bound;
+      if (da >= 0) out.push_back(a);
+      // A new vertex where the edge crosses strictly (an end on the line is kept as it is).
+      if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
+        const double t = da / (da - db);
+        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+      }
+    }
+    poly = std::move(out);
+  };
+  cut(0, x0, false), cut(0, x1, true), cut(1, y0, false), cut(1, y1, true);
+  return poly;
+}
+
+}  // namespace
+
+// A triangle that leaves the viewport, under a profile whose devices may clip at the view
+// volume (PrecisionProfile::border_clip_snap), whole (not a piece of our own clipping): every
+// triangle of three vertices of its polygon inside the viewport may be a piece a device draws
+// (any triangulation of the clipped polygon). Those whose sum_k |grad b_k|_1 exceeds the
+// triangle's own are kept, with their positions' latitude (the vertices' boxes and a snap of
+// 2^-8 px) taken out of |det| and into the edges: a piece whose |det| may be 0 has no bound;
+// three vertices on one line make none.
+void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
+  const Prim& t = prims_[i];
+  for (int k = 0; k < 4; ++k) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& v : t.v)
+      lo = std::min(lo, v.color[std::size_t(k)].lo), hi = std::max(hi, v.color[std::size_t(k)].hi);
+    su.color_range[std::size_t(k)] = hi - lo;
+  }
+  double wlo = 1e300, whi = 0, zlo = 1e300, zhi = -1e300;
+  for (const auto& v : t.v)
+    wlo = std::min(wlo, v.inv_w.lo), whi = std::max(whi, v.inv_w.hi), zlo = std::min(zlo, v.z.lo),
+    zhi = std::max(zhi, v.z.hi);
+  su.inv_w_range = whi - wlo, su.inv_w_min = wlo, su.z_range = zhi - zlo;
+  if (!p_.border_clip_snap || t.polygon || t.guard_cut || t.cut_index >= 0) return;
+  const scene::Viewport vp = scene::effective_viewport(s_);
+  const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
+  const double y0 = std::min(vp.y, vp.y + vp.height), y1 = std::max(vp.y, vp.y + vp.height);
+  std::array<std::array<double, 2>, 3> tri;
+  double margin = 0x1p-8;
+  bool inside = true;
+  for (std::size_t k = 0; k < 3; ++k) {
+    tri[k] = {t.v[k].wx.mid(), t.v[k].wy.mid()};
+    if (!std::isfinite(tri[k][0]) || !std::isfinite(tri[k][1])) return;
+    margin = std::max({margin, t.v[k].wx.width() / 2 + 0x1p-8, t.v[k].wy.width() / 2 + 0x1p-8});
+    inside = inside && tri[k][0] >= x0 && tri[k][0] <= x1 && tri[k][1] >= y0 && tri[k][1] <= y1;
+  }
+  if (inside) return;
+  const std::vector<std::array<double, 2>> q = clip_to_rect(tri, x0, x1, y0, y1);
+  const double own = su.grad[0] + su.grad[1] + su.grad[2];
+  const std::size_t n = q.size();
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = a + 1; b < n; ++b)
+      for (std::size_t c = b + 1; c < n; ++c) {
+        const std::array<std::array<double, 2>, 3> v = {q[a], q[b], q[c]};
+        const double det = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
+        // Three vertices on one line (an end on a viewport edge, a polygon edge through a
+        // corner: to the double arithmetic of clip_to_rect, 2^-30 of the squared size) make no
+        // piece: a device culls a triangle of no area.
+        const double size = std::abs(v[1][0] - v[0][0]) + std::abs(v[1][1] - v[0][1]) + std::abs(v[2][0] - v[0][0]) +
+                            std::abs(v[2][1] - v[0][1]);
+        if (!(std::abs(det) > 0x1p-30 * size * size)) continue;
+        // |grad b_k|_1 = (|dx| + |dy|) of the opposite edge / |det|; moving a vertex by up to
+        // `margin` (each coordinate) moves det by at most sqrt(2) margin times the opposite
+        // edge's length, and the three moves together by their sum plus 3 (2 margin)^2.
+        double edges = 0, perimeter = 0, reach = 0;
+        for (std::size_t k = 0; k < 3; ++k) {
+          const auto& e0 = v[(k + 1) % 3];
+          const auto& e1 = v[(k + 2) % 3];
+          edges += std::abs(e1[0] - e0[0]) + std::abs(e1[1] - e0[1]) + 4 * margin;
+          perimeter += std::hypot(e1[0] - e0[0], e1[1] - e0[1]);
+          reach = std::max(reach, std::abs(v[k][0]) + std::abs(v[k][1]) + 2 * margin);
+        }
+        const double det_lo = std::abs(det) - std::sqrt(2.0) * margin * perimeter - 12 * margin * margin;
+        const double g = det_lo > 0 ? edges / det_lo : INFINITY;
+        if (!(g > own)) continue;
+        PrimSetup::Sliver sl;
+        for (std::size_t k = 0; k < 3; ++k) sl.xy[2 * k] = v[k][0], sl.xy[2 * k + 1] = v[k][1];
+        sl.margin = margin, sl.grad = g, sl.reach = reach;
+        su.slivers.push_back(sl);
+      }
 }
 
 namespace {

@@ -173,6 +173,9 @@ struct PrecisionProfile {
   // off, a depth outside [0, 1] may then be stored as any value).
   bool defect_bias_any_fraction = false;
   bool defect_depth_clamp_skipped = false;
+  // llvmpipe-line-t-major-axis: a line's t also along its major axis (envelope.cpp,
+  // line_parameter).
+  bool defect_line_t_major_axis = false;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.

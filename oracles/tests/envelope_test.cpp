@@ -465,3 +465,47 @@ TEST(Envelope, WideBresenhamLineReplicaTakesItsSourcesParameter) {
 
 }  // namespace
 }  // namespace rasterproof::oracles
+
+namespace rasterproof::oracles {
+namespace {
+
+// A thin triangle whose vertex lies 0.06 px past the viewport's bottom edge (goldens/regressions/
+// gl-fixed/sliver-constant-colour.json): a device that clips at the view volume's y = w plane
+// draws the polygon (0.77, 2.88), (11.5507, 16), (11.5567, 16), (0, 0) in window coordinates,
+// and a fan from its first vertex has the sliver (0.77, 2.88), (11.5507, 16), (11.5567, 16),
+// 0.04 px^2 in area, which holds pixel (9,13)'s centre. Fitting the constant colour 0.057's a/w
+// and 1/w planes to it in binary32 (softpipe's setup, reproduced operation by operation) gives
+// 0.057008266 there, 0.0145% high: conformant (every operation rounds as binary32), and outside
+// the triangle's own interpolation budget (+-5.4e-6). Under a profile whose devices may clip at
+// the view volume the envelope admits it; under the reference profile (a guard band: no such
+// piece) it does not.
+TEST(Envelope, SliverOfAViewVolumeClipAdmitsItsPlaneFit) {
+  scene::Scene s = test::make_scene(16, 16);
+  s.framebuffer.color = scene::ColorFormat::rgba32f;
+  test::add_tri(s, {{-0.9038086f, -0.64f, 0, 1}, {1.8f, 4.03f, 0, 4}, {-1, -1, 0, 1}},
+                {{0.057f, 0, 0, 1}, {0.057f, 0, 0, 1}, {0.057f, 0, 0, 1}});
+  const PrecisionProfile spec = with_triangulated(with_binary32(spec_profile()));
+  PrecisionProfile guard = reference_profile();
+  ASSERT_TRUE(spec.border_clip_snap);
+  ASSERT_FALSE(guard.border_clip_snap);
+  SceneOracle os(s, spec), og(s, guard);
+  const double fit = 0.057008266;
+  const PixelEnvelope es = os.evaluate(9, 13), eg = og.evaluate(9, 13);
+  EXPECT_TRUE(es.color[0].lo <= fit && fit <= es.color[0].hi) << es.color[0].lo << " " << es.color[0].hi;
+  EXPECT_FALSE(eg.color[0].lo <= fit && fit <= eg.color[0].hi) << eg.color[0].lo << " " << eg.color[0].hi;
+  // Only the sliver's own pixels widen (here its one pixel, unbounded: within the snapping's
+  // 2^-8 px its area may vanish); every other pixel keeps the triangle's own budget.
+  int wide = 0, covered = 0;
+  for (std::int32_t y = 0; y < 16; ++y)
+    for (std::int32_t x = 0; x < 16; ++x) {
+      const PixelEnvelope e = os.evaluate(x, y);
+      if (!(e.color[0].hi > 0.05)) continue;
+      ++covered;
+      wide += e.color[0].width() > 1e-4;
+    }
+  EXPECT_GE(covered, 8);
+  EXPECT_LE(wide, 1);
+}
+
+}  // namespace
+}  // namespace rasterproof::oracles
