@@ -350,6 +350,16 @@ bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffe
   return !v.violations.empty();
 }
 
+// True when draw d has depth clamping on and a vertex outside 0 <= z <= w: its clamp matters.
+bool depth_clamp_matters(const scene::Scene& s, const scene::Draw& d) {
+  if (!d.state.depth || !d.state.depth->clamp) return false;
+  for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+    const double z = cv.position[2], w = cv.position[3];
+    if (!(z >= 0 && z <= w)) return true;
+  }
+  return false;
+}
+
 // The same defect where the unclamped depth reaches pixels and draws the explanation does not
 // name (a later draw's depth test, a fragment blamed on another primitive): a draw with depth
 // clamping on has a vertex outside 0 <= z <= w, and the violations' pixels are clean once every
@@ -357,15 +367,8 @@ bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffe
 // (defect_depth_clamp_skipped).
 bool softpipe_depth_clamp_unclamped_reach(const scene::Scene& s, const image::Framebuffer& fb,
                                           const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
-  bool outside = false;
-  for (const scene::Draw& d : s.draws) {
-    if (!d.state.depth || !d.state.depth->clamp) continue;
-    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
-      const double z = cv.position[2], w = cv.position[3];
-      outside = outside || !(z >= 0 && z <= w);
-    }
-  }
-  if (!outside) return false;
+  if (std::none_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) { return depth_clamp_matters(s, d); }))
+    return false;
   oracles::PrecisionProfile q = p;
   q.defect_depth_clamp_skipped = true;
   q.depth_clamps_out_of_range = false;
@@ -440,7 +443,7 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
         x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
         x.reason == oracles::Reason::unexpected_coverage || x.reason == oracles::Reason::missing_coverage ||
         x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds ||
-        x.reason == oracles::Reason::blend_out_of_bounds;
+        x.reason == oracles::Reason::blend_out_of_bounds || x.reason == oracles::Reason::alpha_test;
     if (!value) return false;
     bool touched = false;
     for (const oracles::Prim& t : o.prims()) {
@@ -534,6 +537,23 @@ bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Frameb
     return false;
   oracles::PrecisionProfile q = p;
   q.defect_bias_any_fraction = true;
+  return clean_under(s, fb, v, p, q);
+}
+
+// Both of softpipe's depth defects at one pixel (a biased draw with depth clamping on): matched
+// when each one's precondition holds and the violations' pixels are clean, with no other pixel
+// broken, under both emulations at once.
+bool softpipe_depth_bias_and_clamp(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                   const oracles::PrecisionProfile& p) {
+  bool bias = false, clamp = false;
+  for (const scene::Draw& d : s.draws) {
+    bias = bias || bias_clamped_at_a_vertex(s, d);
+    clamp = clamp || depth_clamp_matters(s, d);
+  }
+  if (!bias || !clamp) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_bias_any_fraction = q.defect_depth_clamp_skipped = true;
+  q.depth_clamps_out_of_range = false;
   return clean_under(s, fb, v, p, q);
 }
 
@@ -774,6 +794,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},
     {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
+    {"softpipe-depth-bias-vertex-clamp + softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_bias_and_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis_reach},
@@ -801,13 +822,16 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
   // Several known failures in one case (seeds 762288, 984460 of docs/properties.md): the
   // polygon-mode stencil substitution first (it explains the pixels it cleans), then every
   // remaining violation matched on its own by one of the per-pixel matchers.
+  // The remaining violations are matched in the scene the substitution leaves (`world`).
   std::vector<std::string> ids;
   oracles::Verdict rest = v;
   bool any = false;
   const scene::Scene front = front_stencil_in_polygon_modes(s, any);
+  const scene::Scene* world = &s;
   if (any && s.framebuffer.stencil && applies(kKnownFailures[kPolygonModeStencil])) {
     oracles::Verdict w = oracles::judge(front, fb, nullptr, profile);
-    if (w.violation < v.violation) rest = std::move(w), ids.push_back(kKnownFailures[kPolygonModeStencil].id);
+    if (w.violation < v.violation)
+      rest = std::move(w), ids.push_back(kKnownFailures[kPolygonModeStencil].id), world = &front;
   }
   for (const oracles::Violation& x : rest.violations) {
     oracles::Verdict one;
@@ -815,7 +839,7 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
     one.violation = 1;
     const KnownFailure* hit = nullptr;
     for (const KnownFailure& k : kKnownFailures)
-      if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(s, fb, one, profile)) {
+      if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(*world, fb, one, profile)) {
         hit = &k;
         break;
       }
