@@ -590,6 +590,25 @@ bool softpipe_mirror_repeat_texel_centre(const scene::Scene& s, const image::Fra
   });
 }
 
+// The same defect at an interpolated or projected coordinate (a triangle's texture coordinates on
+// pixel centres, a planar projector at points): some textured draw filters linearly with
+// mirrored_repeat on an axis, and the violations' pixels are clean, with no other pixel broken,
+// once every such coordinate on a texel centre in an odd period may read the next texel
+// (defect_mirror_texel_centre).
+bool softpipe_mirror_repeat_texel_centre_reach(const scene::Scene& s, const image::Framebuffer& fb,
+                                               const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  const bool any = std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
+    const scene::Sampler* sm = sampler_of(s, d);
+    return sm && (sm->mag == scene::Filter::linear || sm->min == scene::Filter::linear) &&
+           (sm->address[0] == scene::AddressMode::mirrored_repeat ||
+            sm->address[1] == scene::AddressMode::mirrored_repeat);
+  });
+  if (!any) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_mirror_texel_centre = true;
+  return clean_under(s, fb, v, p, q);
+}
+
 // softpipe: a line wider than one pixel is drawn as a quad of its end vertices, moved half a
 // pixel along the major axis against the line's direction with their attributes unchanged, so a
 // fragment takes the values of the segment's point half a pixel further along it
@@ -793,6 +812,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},
+    {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre_reach},
     {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
     {"softpipe-depth-bias-vertex-clamp + softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_bias_and_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},

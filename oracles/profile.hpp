@@ -170,12 +170,16 @@ struct PrecisionProfile {
   // fraction of itself, hull(0, o) (softpipe-depth-bias-vertex-clamp: its per-vertex clamp puts
   // every fragment's depth between the unbiased and the biased plane), and a depth-clamped
   // draw's depth left unclamped (softpipe-depth-clamp-ignored; with depth_clamps_out_of_range
-  // off, a depth outside [0, 1] may then be stored as any value).
+  // off, a depth outside [0, 1] may then be stored as any value, and on D24 with stencil the
+  // stencil it writes with it too).
   bool defect_bias_any_fraction = false;
   bool defect_depth_clamp_skipped = false;
   // llvmpipe-line-t-major-axis: a line's t also along its major axis (envelope.cpp,
   // line_parameter).
   bool defect_line_t_major_axis = false;
+  // softpipe-mirror-repeat-texel-centre: a linear mirrored_repeat coordinate on a texel centre in
+  // an odd period reads the next texel (texture_envelope.cpp, mirror_centre_readings).
+  bool defect_mirror_texel_centre = false;
 };
 
 // The spec's promises for a device with `subpixel_bits` subPixelPrecisionBits.

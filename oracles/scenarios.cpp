@@ -90,6 +90,7 @@ void face_operations(const FragmentInput& in, int face, const Relax& relax, bool
   Scenario s = base;
   if (sf) s.stencil = apply_stencil(pass_set, sf->pass, *sf);
   if (in.depth_write) s.depth = in.depth;
+  if (in.depth_write && in.depth_write_any_stencil) s.stencil.set();
   write_color(in, unorm8, p, base, s);
   next.push_back(s);
 }

@@ -45,6 +45,9 @@ struct FragmentInput {
   Iv depth;                 // stored units, after bias and clamping (valid with depth_on / write)
   bool depth_on = false, depth_write = false, stencil_on = false;
   bool alpha_pass = true, alpha_fail = false;  // the alpha test's possible outcomes
+  // Under the emulation of softpipe-depth-clamp-ignored on D24 with stencil: the unclamped
+  // depth's code written reaches the stencil bits, which may then hold any value.
+  bool depth_write_any_stencil = false;
 };
 
 // The fragment operations on one scenario: appends to `next` every scenario the fragment may

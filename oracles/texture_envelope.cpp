@@ -121,6 +121,32 @@ Iv quantise(Iv x, int bits, bool nearest) {
   return Iv(std::floor(x.lo * N) / N, std::ceil(x.hi * N) / N);
 }
 
+// Under the emulation of softpipe-mirror-repeat-texel-centre (PrecisionProfile::
+// defect_mirror_texel_centre): on a mirrored_repeat axis, where u' = u - 1/2 may be an integer k in
+// an odd period (k div size odd), softpipe gives all the weight to the index k - 1 (the next
+// texel in the mirrored direction); the other axis blends as usual over its candidates.
+void mirror_centre_readings(const TextureDraw& td, const scene::MipLevel& l, Iv up, Iv vp, double i0, double i1,
+                            double j0, double j1, std::array<Iv, 4>& r, std::array<Iv, 4>& texels, bool& any,
+                            bool& any_texel) {
+  const auto odd = [](double k, std::uint32_t size) {
+    return floor_mod(std::int64_t(k), 2 * std::int64_t(size)) >= std::int64_t(size);
+  };
+  if (td.sampler.address[0] == scene::AddressMode::mirrored_repeat)
+    for (double k = std::ceil(up.lo); k <= up.hi && k <= i1 + 1; ++k)
+      if (odd(k, l.width))
+        for (double j = j0; j <= j1 + 1; ++j) {
+          const auto t = fetch(td, l, std::int64_t(k) - 1, std::int64_t(j));
+          hull4(r, t, any), hull4(texels, t, any_texel);
+        }
+  if (td.sampler.address[1] == scene::AddressMode::mirrored_repeat)
+    for (double k = std::ceil(vp.lo); k <= vp.hi && k <= j1 + 1; ++k)
+      if (odd(k, l.height))
+        for (double i = i0; i <= i1 + 1; ++i) {
+          const auto t = fetch(td, l, std::int64_t(i), std::int64_t(k) - 1);
+          hull4(r, t, any), hull4(texels, t, any_texel);
+        }
+}
+
 // The values one level's filter may return at (s, t): nearest the candidate texels themselves,
 // linear the bilinear blends over the weight box (unwidened: sample_envelope adds the filter
 // arithmetic's slack). `texels` gains the hull of every texel the filter may read.
@@ -186,6 +212,7 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
         }
     }
   }
+  if (p.defect_mirror_texel_centre) mirror_centre_readings(td, l, up, vp, i0, i1, j0, j1, r, texels, any, any_texel);
   return r;
 }
 
