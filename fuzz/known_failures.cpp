@@ -723,15 +723,16 @@ bool llvmpipe_line_t_major_axis(const scene::Scene& s, const image::Framebuffer&
   return true;
 }
 
-// The same defect where the major-axis t reaches a line's depth, and through the depth test the
-// colours of later fragments: some draw has lines with smooth interpolation, and the violations'
-// pixels are clean once every line's t may also be the major axis' (defect_line_t_major_axis).
+// The same defect where the major-axis t reaches a line's depth (interpolated whatever the draw's
+// interpolation), and through the depth test the colours of later fragments: some draw has lines,
+// and the violations' pixels are clean once every line's t may also be the major axis'
+// (defect_line_t_major_axis).
 bool llvmpipe_line_t_major_axis_reach(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                       const oracles::PrecisionProfile& p) {
   const bool lines = std::any_of(s.draws.begin(), s.draws.end(), [](const scene::Draw& d) {
     const bool l = !scene::is_triangle(d.topology) ? d.topology != scene::Topology::point_list
                                                    : d.state.polygon_mode == scene::PolygonMode::line;
-    return l && d.state.interpolation != scene::Interpolation::flat;
+    return l;
   });
   if (!lines) return false;
   oracles::PrecisionProfile q = p;
