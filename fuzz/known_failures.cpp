@@ -609,6 +609,44 @@ bool softpipe_mirror_repeat_texel_centre_reach(const scene::Scene& s, const imag
   return clean_under(s, fb, v, p, q);
 }
 
+// softpipe: on an rgba8 target a draw without blending keeps its fragments' colour unclamped
+// (softpipe holds colour tiles in float), so a later draw that blends over it reads a destination
+// above 1 or below 0 instead of the stored value (goldens/known-failures/softpipe/
+// softpipe-blend-unclamped-destination.json). Every violation is a colour or coverage at a pixel
+// that an unblended draw may cover with a colour channel outside [0, 1] and a later blended draw
+// may cover, or a stencil value there (the judge holds the stencil against the scenario the
+// colour fits, in which the blended draw did not cover).
+bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                          const oracles::PrecisionProfile& p) {
+  if (s.framebuffer.color != scene::ColorFormat::rgba8 || v.violations.empty()) return false;
+  oracles::SceneOracle o(s, p);
+  const auto& prims = o.prims();
+  for (const oracles::Violation& x : v.violations) {
+    const bool colour =
+        x.reason == oracles::Reason::blend_out_of_bounds || x.reason == oracles::Reason::shading_out_of_bounds ||
+        x.reason == oracles::Reason::texel_out_of_bounds || x.reason == oracles::Reason::unexpected_coverage ||
+        x.reason == oracles::Reason::missing_coverage || x.reason == oracles::Reason::stencil_value;
+    if (!colour) return false;
+    int first_unclamped = -1;  // the earliest unblended draw that may write an unclamped colour here
+    bool blended_after = false;
+    for (std::size_t i = 0; i < prims.size(); ++i) {
+      const oracles::Prim& t = prims[i];
+      oracles::CoverageStats cs;
+      if (oracles::classify(t, x.x, x.y, p, cs).cover == oracles::Cover::must_not) continue;
+      const bool blends = s.draws[std::size_t(t.draw)].state.blend.has_value();
+      if (!blends) {
+        bool out = false;
+        for (const oracles::Iv& c : o.fragment_color(int(i), x.x, x.y)) out = out || c.hi > 1 || c.lo < 0;
+        if (out && (first_unclamped < 0 || t.draw < first_unclamped)) first_unclamped = t.draw;
+      } else if (first_unclamped >= 0 && t.draw > first_unclamped) {
+        blended_after = true;
+      }
+    }
+    if (!blended_after) return false;
+  }
+  return true;
+}
+
 // softpipe: a line wider than one pixel is drawn as a quad of its end vertices, moved half a
 // pixel along the major axis against the line's direction with their attributes unchanged, so a
 // fragment takes the values of the segment's point half a pixel further along it
@@ -813,6 +851,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},
+    {"softpipe-blend-unclamped-destination", {"gl:softpipe"}, softpipe_blend_unclamped_destination},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre_reach},
     {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
     {"softpipe-depth-bias-vertex-clamp + softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_bias_and_clamp},
