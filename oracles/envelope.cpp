@@ -783,8 +783,8 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   if (in.depth_on || in.depth_write) {
     const Iv z = fragment_depth(f.prim, x, y);
     in.depth = stored_depth(z, fbd.depth, p_);
-    in.depth_write_any_stencil = p_.defect_depth_clamp_skipped && fbd.depth == scene::DepthFormat::d24 &&
-                                 fbd.stencil && !(z.lo >= 0 && z.hi <= 1);
+    in.depth_write_any_stencil = p_.defect_depth_clamp_skipped && fbd.depth == scene::DepthFormat::d24 && fbd.stencil &&
+                                 !(z.lo >= 0 && z.hi <= 1);
   }
   if (st.alpha_test)
     alpha_test(*st.alpha_test, in.color[3], fbd.color == scene::ColorFormat::rgba8, relax, in.alpha_pass,
