@@ -778,6 +778,28 @@ bool llvmpipe_line_t_major_axis_reach(const scene::Scene& s, const image::Frameb
   return clean_under(s, fb, v, p, q);
 }
 
+// llvmpipe: under a viewport of negative height (the OpenGL target's GL_UPPER_LEFT clip origin)
+// a point writes a fragment outside the scissor rectangle
+// (goldens/known-failures/llvmpipe/llvmpipe-point-scissor-upper-left.json). Every violation is a
+// colour or coverage at a pixel outside the scissor, in a scene whose viewport has a negative
+// height and which draws points (a point list, or polygon mode point).
+bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                       const oracles::PrecisionProfile&) {
+  if (!(scene::effective_viewport(s).height < 0) || v.violations.empty() ||
+      std::none_of(s.draws.begin(), s.draws.end(), draws_points))
+    return false;
+  const scene::Scissor sc = scene::effective_scissor(s);
+  for (const oracles::Violation& x : v.violations) {
+    const bool outside = x.x < sc.x || x.y < sc.y || std::int64_t(x.x) >= std::int64_t(sc.x) + sc.width ||
+                         std::int64_t(x.y) >= std::int64_t(sc.y) + sc.height;
+    const bool colour =
+        x.reason == oracles::Reason::unexpected_coverage || x.reason == oracles::Reason::shading_out_of_bounds ||
+        x.reason == oracles::Reason::texel_out_of_bounds || x.reason == oracles::Reason::blend_out_of_bounds;
+    if (!outside || !colour) return false;
+  }
+  return true;
+}
+
 // softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
 // planes cut is left out when it lies on the edge between two of the triangles softpipe draws
 // the clipped polygon as (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap.json).
@@ -858,6 +880,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis_reach},
+    {"llvmpipe-point-scissor-upper-left", {"gl:llvmpipe"}, llvmpipe_point_scissor_upper_left},
     {"softpipe-clipped-polygon-inner-edge-gap", {"gl:softpipe"}, softpipe_clipped_polygon_inner_edge_gap},
     {"zink-mip-none-max-lod-ignored", {"gl:zink"}, zink_mip_none_max_lod_ignored},
     {"zink-mip-none-min-lod-ignored", {"gl:zink"}, zink_mip_none_min_lod_ignored},
