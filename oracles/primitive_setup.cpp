@@ -465,15 +465,17 @@ DrawGeometry DrawSetup::build() {
   g_.rect_may = f_.base.meet(f_.vp_may);
   g_.rect_must = f_.base.meet(f_.vp_must);
   g_.line_rect = g_.rect_may;
-  if (!p_.strict_lines && !g_.rect_may.empty()) {
+  if (!p_.strict_lines && !f_.vp_may.empty()) {
     // classify_line_point's reach (half the widest width, one unit of Bresenham deviation, the
     // snapping and clip slack) bounds how far a pixel centre of the clipped segment's fragments
-    // lies from the viewport: whole pixels, rounded up, plus one for the centre.
+    // lies from the viewport: whole pixels, rounded up, plus one for the centre. Grown from the
+    // viewport's own reach, not from its part inside the scissor: a scissor wholly outside the
+    // viewport still meets those fragments.
     const float lw = d_.state.line_width;
     const double width = std::isfinite(lw) ? std::clamp(std::round(double(lw)), 1.0, 64.0) : 1.0;
     const double requested = std::isfinite(lw) ? std::clamp(double(lw), 0.0, 64.0) : 1.0;
     const auto grow = std::int32_t(std::ceil(std::max(width, requested + p_.line_width_granularity / 2) / 2 + 1) + 1);
-    const PixelBox& m = g_.rect_may;
+    const PixelBox& m = f_.vp_may;
     g_.line_rect = PixelBox{m.x0 - grow, m.y0 - grow, m.x1 + grow, m.y1 + grow}.meet(g_.point_rect);
   }
   prepare_vertices();

@@ -1,4 +1,5 @@
-// judge_seed SEED... [--dist NAME] [--campaign] [--profile spec|reference] [--inject FAULT] [--json]:
+// judge_seed SEED... [--dist NAME] [--campaign] [--profile spec|reference] [--subpixel-bits N]
+// [--inject FAULT] [--json]:
 // samples fuzz::sample_scene(SEED) (or the named distribution's scene of SEED, fuzz::Distribution;
 // with --campaign the scene `rasterproof fuzz` renders for the case of seed SEED, under --dist or
 // the sound mixture: fuzz::campaign_scene), renders
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::vector<std::string> profiles{"reference", "spec"};
   bool json = false, quiet = false, campaign = false;
+  int subpixel_bits = 8;
   std::optional<fuzz::Distribution> dist;
   std::string dist_name;
   int px = -1, py = -1;
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
       quiet = true;
     else if (a == "--campaign")
       campaign = true;
+    else if (a == "--subpixel-bits" && i + 1 < argc)
+      subpixel_bits = std::atoi(argv[++i]);
     else if (a == "--scene" && i + 1 < argc)
       files.push_back(argv[++i]), seeds.push_back(0);
     else
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
     for (std::size_t pi = 0; pi < profiles.size(); ++pi) {
       const std::string& pn = profiles[pi];
       oracles::PrecisionProfile p;
-      if (!oracles::profile_by_name(pn, 8, p)) return 2;
+      if (!oracles::profile_by_name(pn, subpixel_bits, p)) return 2;
       const oracles::Verdict v = oracles::judge(s, fb, &clean, p);
       violated[pi] += v.violation != 0;
       if (!quiet || v.violation) std::cout << "seed " << seed << " " << pn << ": " << v.violation << " violations\n";

@@ -380,6 +380,13 @@ TEST(LineCoverage, NonStrictFragmentsBeyondTheViewportBorder) {
     SceneOracle ov(v, p);
     EXPECT_EQ(cover_at(ov, 4, 24), p.strict_lines ? Cover::must_not : Cover::may) << p.name;
     EXPECT_EQ(cover_at(ov, 4, 28), Cover::must_not) << p.name;
+    // The same with a scissor of row 24 alone, wholly outside the viewport (the OpenGL campaigns'
+    // softpipe seed 7241342): the deviated fragment is still there to meet it.
+    scene::Scene hs = h;
+    hs.scissor = scene::Scissor{0, 24, 32, 1};
+    SceneOracle os(hs, p);
+    EXPECT_EQ(cover_at(os, 12, 24), p.strict_lines ? Cover::must_not : Cover::may) << p.name;
+    EXPECT_EQ(cover_at(os, 12, 23), Cover::must_not) << p.name;  // outside the scissor
   }
 }
 
