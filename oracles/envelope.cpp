@@ -747,7 +747,18 @@ Iv SceneOracle::fragment_depth(int pi, std::int32_t x, std::int32_t y) {
     // Pieces of clipped polygons: any triangulation (snapped differently) may be the device's:
     // the piece's own plane widened (Prim::triangulated), or the polygon's hull.
     if (t.polygon) z = polygon_value(t, z, widen(t.poly_z, err + 0x1p-12 * t.poly_z.width()), t.poly_z_err, g, true);
-    z = z + (p_.defect_bias_any_fraction ? hull(t.depth_bias, Iv(0)) : t.depth_bias);
+    if (p_.defect_bias_any_fraction) {
+      // softpipe-depth-bias-vertex-clamp: sum_k b_k clamp01(z_k + o) over the device's vertices,
+      // within the hull of the clamped vertex sums (any vertex of the polygon's is a convex
+      // combination of ours, clamp01 monotonic) and, where no clamp bites, between the unbiased
+      // and the biased plane.
+      Iv v = clamp(t.v[0].z + t.depth_bias, 0, 1);
+      for (int k = 1; k < 3; ++k) v = hull(v, clamp(t.v[std::size_t(k)].z + t.depth_bias, 0, 1));
+      if (t.polygon) v = hull(v, clamp(t.poly_z + t.depth_bias, 0, 1));
+      z = hull(z + hull(t.depth_bias, Iv(0)), v);
+    } else {
+      z = z + t.depth_bias;
+    }
   }
   if (d.state.depth && d.state.depth->clamp && !p_.defect_depth_clamp_skipped) {
     const scene::Viewport vp = scene::effective_viewport(s_);

@@ -167,8 +167,9 @@ struct PrecisionProfile {
   double filter_unorm8_lsb = 1.5;
   // Emulations of a known defect, set only by the matchers of fuzz/known_failures.cpp on a copy
   // of a target's profile (never a target's own): a triangle's depth bias o applied as any
-  // fraction of itself, hull(0, o) (softpipe-depth-bias-vertex-clamp: its per-vertex clamp puts
-  // every fragment's depth between the unbiased and the biased plane), and a depth-clamped
+  // fraction of itself, hull(0, o), or any value between its vertices' clamped sums
+  // (softpipe-depth-bias-vertex-clamp: softpipe interpolates the vertex sums clamped to [0, 1]),
+  // and a depth-clamped
   // draw's depth left unclamped (softpipe-depth-clamp-ignored; with depth_clamps_out_of_range
   // off, a depth outside [0, 1] may then be stored as any value, and on D24 with stencil the
   // stencil it writes with it too).
