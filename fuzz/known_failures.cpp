@@ -98,6 +98,23 @@ bool draws_points(const scene::Draw& d) {
          (scene::is_triangle(d.topology) && d.state.polygon_mode == scene::PolygonMode::point);
 }
 
+// A draw rasterized as lines: a line topology, or triangles in polygon mode line.
+bool draws_lines(const scene::Draw& d) {
+  return scene::is_triangle(d.topology) ? d.state.polygon_mode == scene::PolygonMode::line
+                                        : d.topology != scene::Topology::point_list;
+}
+
+// A violation of a fragment's colour: its shading, texel or blend bound.
+bool colour_reason(oracles::Reason r) {
+  return r == oracles::Reason::shading_out_of_bounds || r == oracles::Reason::texel_out_of_bounds ||
+         r == oracles::Reason::blend_out_of_bounds;
+}
+
+// A violation of a fragment's presence: coverage unexpected or missing.
+bool coverage_reason(oracles::Reason r) {
+  return r == oracles::Reason::unexpected_coverage || r == oracles::Reason::missing_coverage;
+}
+
 // The sampler a textured draw names, or null.
 const scene::Sampler* sampler_of(const scene::Scene& s, const scene::Draw& d) {
   if (!d.texture) return nullptr;
@@ -341,10 +358,8 @@ bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffe
         const double z = cv.position[2], w = cv.position[3];
         outside = outside || (w > 0 && (z < 0 || z > w));
       }
-    const bool colour =
-        x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds ||
-        x.reason == oracles::Reason::blend_out_of_bounds || x.reason == oracles::Reason::unexpected_coverage ||
-        x.reason == oracles::Reason::wrong_depth_winner;
+    const bool colour = colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage ||
+                        x.reason == oracles::Reason::wrong_depth_winner;
     if (!depth && !(colour && outside)) return false;
   }
   return !v.violations.empty();
@@ -429,9 +444,8 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
   bool any = false;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
-    const bool lines = scene::is_triangle(d.topology) ? d.state.polygon_mode == scene::PolygonMode::line
-                                                      : d.topology != scene::Topology::point_list;
-    if (lines && d.state.line_width >= 1.5f && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front))
+    if (draws_lines(d) && d.state.line_width >= 1.5f && d.state.stencil &&
+        !(d.state.stencil->back == d.state.stencil->front))
       suspect[i] = any = true;
   }
   if (!any) return false;
@@ -439,11 +453,8 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
   for (const oracles::Violation& x : v.violations) {
     // The stencil test's outcome decides whether the fragment writes depth and colour too: a
     // depth, or a fragment present or missing where the other state's test passed or failed.
-    const bool value =
-        x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
-        x.reason == oracles::Reason::unexpected_coverage || x.reason == oracles::Reason::missing_coverage ||
-        x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds ||
-        x.reason == oracles::Reason::blend_out_of_bounds || x.reason == oracles::Reason::alpha_test;
+    const bool value = x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value ||
+                       coverage_reason(x.reason) || colour_reason(x.reason) || x.reason == oracles::Reason::alpha_test;
     if (!value) return false;
     bool touched = false;
     for (const oracles::Prim& t : o.prims()) {
@@ -527,9 +538,9 @@ bool bias_clamped_at_a_vertex(const scene::Scene& s, const scene::Draw& d) {
 // fragment's interpolated depth and clamped per fragment; a vertex whose biased depth passes 1
 // (or 0) tilts the whole triangle's biased plane
 // (goldens/known-failures/softpipe/softpipe-depth-bias-vertex-clamp.json). Each fragment's depth
-// then lies between its unbiased and its biased plane. Matched when some draw's biased sum
-// leaves [0, 1] at a vertex (bias_clamped_at_a_vertex) and the violations' pixels are clean
-// once every bias may apply as any fraction of itself (defect_bias_any_fraction).
+// then lies between its unbiased and its biased plane, or between its vertices' clamped sums.
+// Matched when some draw's biased sum leaves [0, 1] at a vertex (bias_clamped_at_a_vertex) and
+// the violations' pixels are clean once the bias is emulated so (defect_bias_any_fraction).
 bool softpipe_depth_bias_vertex_clamp(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                       const oracles::PrecisionProfile& p) {
   if (std::none_of(s.draws.begin(), s.draws.end(),
@@ -622,11 +633,8 @@ bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Fr
   oracles::SceneOracle o(s, p);
   const auto& prims = o.prims();
   for (const oracles::Violation& x : v.violations) {
-    const bool colour =
-        x.reason == oracles::Reason::blend_out_of_bounds || x.reason == oracles::Reason::shading_out_of_bounds ||
-        x.reason == oracles::Reason::texel_out_of_bounds || x.reason == oracles::Reason::unexpected_coverage ||
-        x.reason == oracles::Reason::missing_coverage || x.reason == oracles::Reason::stencil_value;
-    if (!colour) return false;
+    if (!colour_reason(x.reason) && !coverage_reason(x.reason) && x.reason != oracles::Reason::stencil_value)
+      return false;
     int first_unclamped = -1;  // the earliest unblended draw that may write an unclamped colour here
     bool blended_after = false;
     for (std::size_t i = 0; i < prims.size(); ++i) {
@@ -637,7 +645,7 @@ bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Fr
       if (!blends) {
         bool out = false;
         for (const oracles::Iv& c : o.fragment_color(int(i), x.x, x.y)) out = out || c.hi > 1 || c.lo < 0;
-        if (out && (first_unclamped < 0 || t.draw < first_unclamped)) first_unclamped = t.draw;
+        if (out && first_unclamped < 0) first_unclamped = t.draw;  // prims come in draw order
       } else if (first_unclamped >= 0 && t.draw > first_unclamped) {
         blended_after = true;
       }
@@ -660,9 +668,8 @@ bool softpipe_wide_line_attribute_shift(const scene::Scene& s, const image::Fram
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
     const bool value =
         x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds;
-    const bool lines = scene::is_triangle(d.topology) ? d.state.polygon_mode == scene::PolygonMode::line
-                                                      : d.topology != scene::Topology::point_list;
-    if (!value || !lines || !(d.state.line_width >= 1.5f) || d.state.interpolation == scene::Interpolation::flat)
+    if (!value || !draws_lines(d) || !(d.state.line_width >= 1.5f) ||
+        d.state.interpolation == scene::Interpolation::flat)
       return false;
     std::vector<std::array<double, 2>> ws;
     for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
@@ -715,9 +722,7 @@ bool llvmpipe_line_t_major_axis(const scene::Scene& s, const image::Framebuffer&
   const scene::Viewport vp = scene::effective_viewport(s);
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
-    const bool lines = !scene::is_triangle(d.topology) ? d.topology != scene::Topology::point_list
-                                                       : d.state.polygon_mode == scene::PolygonMode::line;
-    if (!lines || d.state.interpolation == scene::Interpolation::flat) continue;
+    if (!draws_lines(d) || d.state.interpolation == scene::Interpolation::flat) continue;
     struct W {
       double x, y;
       bool ok;
@@ -767,12 +772,7 @@ bool llvmpipe_line_t_major_axis(const scene::Scene& s, const image::Framebuffer&
 // (defect_line_t_major_axis).
 bool llvmpipe_line_t_major_axis_reach(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                       const oracles::PrecisionProfile& p) {
-  const bool lines = std::any_of(s.draws.begin(), s.draws.end(), [](const scene::Draw& d) {
-    const bool l = !scene::is_triangle(d.topology) ? d.topology != scene::Topology::point_list
-                                                   : d.state.polygon_mode == scene::PolygonMode::line;
-    return l;
-  });
-  if (!lines) return false;
+  if (std::none_of(s.draws.begin(), s.draws.end(), draws_lines)) return false;
   oracles::PrecisionProfile q = p;
   q.defect_line_t_major_axis = true;
   return clean_under(s, fb, v, p, q);
@@ -792,10 +792,7 @@ bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Frame
   for (const oracles::Violation& x : v.violations) {
     const bool outside = x.x < sc.x || x.y < sc.y || std::int64_t(x.x) >= std::int64_t(sc.x) + sc.width ||
                          std::int64_t(x.y) >= std::int64_t(sc.y) + sc.height;
-    const bool colour =
-        x.reason == oracles::Reason::unexpected_coverage || x.reason == oracles::Reason::shading_out_of_bounds ||
-        x.reason == oracles::Reason::texel_out_of_bounds || x.reason == oracles::Reason::blend_out_of_bounds;
-    if (!outside || !colour) return false;
+    if (!outside || !(colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage)) return false;
   }
   return true;
 }
@@ -845,9 +842,7 @@ bool zink_mip_none_min_lod_ignored(const scene::Scene& s, const image::Framebuff
                                    const oracles::PrecisionProfile&) {
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
     const scene::Sampler* sm = sampler_of(s, d);
-    const bool texel = x.reason == oracles::Reason::texel_out_of_bounds ||
-                       x.reason == oracles::Reason::missing_coverage ||
-                       x.reason == oracles::Reason::unexpected_coverage;
+    const bool texel = x.reason == oracles::Reason::texel_out_of_bounds || coverage_reason(x.reason);
     return texel && sm && sm->mip == scene::MipMode::none && sm->min_lod > 0 && sm->min != sm->mag;
   });
 }

@@ -262,7 +262,9 @@ class SceneOracle {
       double reach = 0;            // |x| + |y| of its farthest vertex (a plane's origin)
     };
     std::vector<Sliver> slivers;
-    std::array<double, 4> color_range{};  // max - min of each colour channel over the vertices
+    // With slivers: the ranges over the vertices of each colour channel, of 1/w (and its least
+    // value) and of z.
+    std::array<double, 4> color_range{};
     double inv_w_range = 0, inv_w_min = 1;
     double z_range = 0;
   };

@@ -296,17 +296,6 @@ std::vector<std::array<double, 2>> clip_to_rect(const std::array<std::array<doub
 // three vertices on one line make none.
 void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
   const Prim& t = prims_[i];
-  for (int k = 0; k < 4; ++k) {
-    double lo = 1e300, hi = -1e300;
-    for (const auto& v : t.v)
-      lo = std::min(lo, v.color[std::size_t(k)].lo), hi = std::max(hi, v.color[std::size_t(k)].hi);
-    su.color_range[std::size_t(k)] = hi - lo;
-  }
-  double wlo = 1e300, whi = 0, zlo = 1e300, zhi = -1e300;
-  for (const auto& v : t.v)
-    wlo = std::min(wlo, v.inv_w.lo), whi = std::max(whi, v.inv_w.hi), zlo = std::min(zlo, v.z.lo),
-    zhi = std::max(zhi, v.z.hi);
-  su.inv_w_range = whi - wlo, su.inv_w_min = wlo, su.z_range = zhi - zlo;
   if (!p_.border_clip_snap || t.polygon || t.guard_cut || t.cut_index >= 0) return;
   const scene::Viewport vp = scene::effective_viewport(s_);
   const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
@@ -354,6 +343,19 @@ void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
         sl.margin = margin, sl.grad = g, sl.reach = reach;
         su.slivers.push_back(sl);
       }
+  if (su.slivers.empty()) return;
+  // The values' ranges over the vertices that sliver_budget takes.
+  for (int k = 0; k < 4; ++k) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& v : t.v)
+      lo = std::min(lo, v.color[std::size_t(k)].lo), hi = std::max(hi, v.color[std::size_t(k)].hi);
+    su.color_range[std::size_t(k)] = hi - lo;
+  }
+  double wlo = 1e300, whi = 0, zlo = 1e300, zhi = -1e300;
+  for (const auto& v : t.v)
+    wlo = std::min(wlo, v.inv_w.lo), whi = std::max(whi, v.inv_w.hi), zlo = std::min(zlo, v.z.lo),
+    zhi = std::max(zhi, v.z.hi);
+  su.inv_w_range = whi - wlo, su.inv_w_min = wlo, su.z_range = zhi - zlo;
 }
 
 namespace {

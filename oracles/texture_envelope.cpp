@@ -128,23 +128,20 @@ Iv quantise(Iv x, int bits, bool nearest) {
 void mirror_centre_readings(const TextureDraw& td, const scene::MipLevel& l, Iv up, Iv vp, double i0, double i1,
                             double j0, double j1, std::array<Iv, 4>& r, std::array<Iv, 4>& texels, bool& any,
                             bool& any_texel) {
-  const auto odd = [](double k, std::uint32_t size) {
-    return floor_mod(std::int64_t(k), 2 * std::int64_t(size)) >= std::int64_t(size);
-  };
-  if (td.sampler.address[0] == scene::AddressMode::mirrored_repeat)
-    for (double k = std::ceil(up.lo); k <= up.hi && k <= i1 + 1; ++k)
-      if (odd(k, l.width))
-        for (double j = j0; j <= j1 + 1; ++j) {
-          const auto t = fetch(td, l, std::int64_t(k) - 1, std::int64_t(j));
-          hull4(r, t, any), hull4(texels, t, any_texel);
-        }
-  if (td.sampler.address[1] == scene::AddressMode::mirrored_repeat)
-    for (double k = std::ceil(vp.lo); k <= vp.hi && k <= j1 + 1; ++k)
-      if (odd(k, l.height))
-        for (double i = i0; i <= i1 + 1; ++i) {
-          const auto t = fetch(td, l, std::int64_t(i), std::int64_t(k) - 1);
-          hull4(r, t, any), hull4(texels, t, any_texel);
-        }
+  for (int axis = 0; axis < 2; ++axis) {
+    if (td.sampler.address[std::size_t(axis)] != scene::AddressMode::mirrored_repeat) continue;
+    const Iv c = axis == 0 ? up : vp;
+    const double last = axis == 0 ? i1 : j1, o0 = axis == 0 ? j0 : i0, o1 = axis == 0 ? j1 : i1;
+    const std::int64_t size = axis == 0 ? l.width : l.height;
+    for (double k = std::ceil(c.lo); k <= c.hi && k <= last + 1; ++k) {
+      if (floor_mod(std::int64_t(k), 2 * size) < size) continue;  // an even period
+      for (double o = o0; o <= o1 + 1; ++o) {
+        const std::int64_t mk = std::int64_t(k) - 1, ok = std::int64_t(o);
+        const auto t = axis == 0 ? fetch(td, l, mk, ok) : fetch(td, l, ok, mk);
+        hull4(r, t, any), hull4(texels, t, any_texel);
+      }
+    }
+  }
 }
 
 // The values one level's filter may return at (s, t): nearest the candidate texels themselves,
