@@ -385,31 +385,53 @@ bool softpipe_depth_clamp_unclamped_reach(const scene::Scene& s, const image::Fr
   if (std::none_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) { return depth_clamp_matters(s, d); }))
     return false;
   oracles::PrecisionProfile q = p;
-  q.defect_depth_clamp_skipped = true;
+  q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
   q.depth_clamps_out_of_range = false;
   return clean_under(s, fb, v, p, q);
 }
 
-// softpipe: fragments of lines and points take the facing of the last triangle softpipe set up before
-// them (in this draw, an earlier one, or an earlier scene of the same context), so after a
-// back-facing triangle they use the back stencil state
-// (goldens/known-failures/softpipe/softpipe-line-point-stale-facing*.json); polygon-mode lines and
-// points are lines and points to softpipe's setup, so they take it too, whatever their polygon's
-// facing. The case matches when the violations' pixels are clean, and no other pixel breaks, once
-// each such draw uses one of its two stencil states for all its fragments (clean_at).
-bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
-                                      const oracles::PrecisionProfile& p) {
-  if (!s.framebuffer.stencil) return false;
-  // The draws whose fragments softpipe sets up as lines or points, with two stencil states.
+// softpipe: a fragment's depth outside [0, 1] is converted to a D16 or D24 code without the
+// conversion's clamp, and the depth test compares that code as a 32-bit integer: above 1 it lies
+// beyond the format's largest code, below 0 it wraps to one, so both pass `greater` against a
+// buffer at 1 (goldens/known-failures/softpipe/softpipe-depth-unorm-unclamped*.json: a line's
+// first fragment, whose centre projects before the start at z = 0). Matched when the framebuffer
+// has a UNORM depth buffer that some draw tests, and the violations' pixels are clean, with no
+// other pixel broken, once such a depth is compared as a code beyond the format's range
+// (PrecisionProfile::defect_depth_unorm_unclamped).
+bool softpipe_depth_unorm_unclamped(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                    const oracles::PrecisionProfile& p) {
+  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  if (std::none_of(s.draws.begin(), s.draws.end(),
+                   [](const scene::Draw& d) { return d.state.depth && d.state.depth->test; }))
+    return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_depth_unorm_unclamped = true;
+  q.depth_clamps_out_of_range = false;
+  return clean_under(s, fb, v, p, q);
+}
+
+// True when draw d has two different stencil states and a line of width 2 or more (a line
+// topology, or polygon mode line): softpipe's quad winding then picks its state.
+bool wide_line_two_states(const scene::Draw& d) {
+  return draws_lines(d) && d.state.line_width >= 1.5f && d.state.stencil &&
+         !(d.state.stencil->back == d.state.stencil->front);
+}
+
+// softpipe-line-point-stale-facing's emulation under q: each draw that softpipe sets up as lines
+// or points with two stencil states (but wide lines where q emulates their winding) uses one of
+// its two states for all its fragments, every assignment for up to 4 such draws, else all front
+// or all back; true when one leaves the violations' pixels clean and breaks no other (clean_at).
+// With no such draw, q alone on the scene, when `alone` allows it.
+bool clean_with_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                             const oracles::PrecisionProfile& p, const oracles::PrecisionProfile& q, bool alone) {
   std::vector<std::size_t> lp;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
     const bool lines_points = !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill;
+    if (q.defect_wide_line_winding_facing && wide_line_two_states(d)) continue;
     if (lines_points && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) lp.push_back(i);
   }
-  if (lp.empty()) return false;
-  // Each such draw takes one facing for all its fragments (the last triangle set up before it):
-  // every assignment of front or back for up to 4 draws, else all front or all back.
+  if (lp.empty()) return alone && clean_under(s, fb, v, p, q);
   constexpr std::size_t kMaxDraws = 4;
   const std::uint32_t n = std::uint32_t(lp.size());
   const std::uint32_t assignments = n <= kMaxDraws ? 1u << n : 2u;
@@ -423,9 +445,44 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
       else
         st.back = st.front;
     }
-    if (clean_at(t, s, fb, v, p, p)) return true;
+    if (clean_at(t, s, fb, v, p, q)) return true;
   }
   return false;
+}
+
+// softpipe: fragments of lines and points take the facing of the last triangle softpipe set up before
+// them (in this draw, an earlier one, or an earlier scene of the same context), so after a
+// back-facing triangle they use the back stencil state
+// (goldens/known-failures/softpipe/softpipe-line-point-stale-facing*.json); polygon-mode lines and
+// points are lines and points to softpipe's setup, so they take it too, whatever their polygon's
+// facing. The case matches when the violations' pixels are clean, and no other pixel breaks, once
+// each such draw uses one of its two stencil states for all its fragments (clean_with_stale_facing).
+bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile& p) {
+  return s.framebuffer.stencil && clean_with_stale_facing(s, fb, v, p, p, false);
+}
+
+// softpipe-wide-line-winding-facing emulated: some draw has wide lines and two stencil states,
+// and the violations' pixels are clean, with no other pixel broken, once each wide line takes
+// the state its direction gives (PrecisionProfile::defect_wide_line_winding_facing). With
+// `stale`, the other line and point draws with two stencil states also take one state each
+// (softpipe-line-point-stale-facing: after a wide line, the facing of its last quad).
+bool wide_line_winding_emulated(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                const oracles::PrecisionProfile& p, bool stale) {
+  if (!s.framebuffer.stencil || std::none_of(s.draws.begin(), s.draws.end(), wide_line_two_states)) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_wide_line_winding_facing = true;
+  return stale ? clean_with_stale_facing(s, fb, v, p, q, false) : clean_under(s, fb, v, p, q);
+}
+
+bool softpipe_wide_line_winding_exact(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile& p) {
+  return wide_line_winding_emulated(s, fb, v, p, false);
+}
+
+bool softpipe_wide_line_winding_stale_facing(const scene::Scene& s, const image::Framebuffer& fb,
+                                             const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
+  return wide_line_winding_emulated(s, fb, v, p, true);
 }
 
 // softpipe: a line wider than one pixel is drawn as two triangles of a quad, and its fragments
@@ -444,9 +501,7 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
   bool any = false;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
-    if (draws_lines(d) && d.state.line_width >= 1.5f && d.state.stencil &&
-        !(d.state.stencil->back == d.state.stencil->front))
-      suspect[i] = any = true;
+    if (wide_line_two_states(d)) suspect[i] = any = true;
   }
   if (!any) return false;
   oracles::SceneOracle o(s, p);
@@ -563,7 +618,7 @@ bool softpipe_depth_bias_and_clamp(const scene::Scene& s, const image::Framebuff
   }
   if (!bias || !clamp) return false;
   oracles::PrecisionProfile q = p;
-  q.defect_bias_any_fraction = q.defect_depth_clamp_skipped = true;
+  q.defect_bias_any_fraction = q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
   q.depth_clamps_out_of_range = false;
   return clean_under(s, fb, v, p, q);
 }
@@ -863,8 +918,13 @@ constexpr KnownFailure kKnownFailures[] = {
     {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_unclamped_reach},
+    {"softpipe-depth-unorm-unclamped", {"gl:softpipe"}, softpipe_depth_unorm_unclamped},
     {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
     {"softpipe-wide-line-winding-facing", {"gl:softpipe"}, softpipe_wide_line_winding_facing},
+    {"softpipe-wide-line-winding-facing", {"gl:softpipe"}, softpipe_wide_line_winding_exact},
+    {"softpipe-wide-line-winding-facing + softpipe-line-point-stale-facing",
+     {"gl:softpipe"},
+     softpipe_wide_line_winding_stale_facing},
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},

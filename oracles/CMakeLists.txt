@@ -32,6 +32,7 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
   include(GoogleTest)
   add_executable(oracles_tests
     tests/coverage_test.cpp
+    tests/defect_emulation_test.cpp
     tests/envelope_test.cpp
     tests/faults_kill_test.cpp
     tests/texture_test.cpp

@@ -84,9 +84,9 @@ Iv stored_depth(Iv z, scene::DepthFormat df, const PrecisionProfile& p) {
     return to_float32(clamp(z, 0, 1), p.unorm);
   }
   const int n = unorm_bits(df);
-  // Under the emulation of softpipe-depth-clamp-ignored the test compares the unclamped value's
+  // Under the emulation of softpipe-depth-unorm-unclamped the test compares the unclamped value's
   // wrapped code as a 32-bit integer, which may lie beyond the format's range either way.
-  if (out_of_range && p.defect_depth_clamp_skipped) return Iv(-1, double(1u << n));
+  if (out_of_range && p.defect_depth_unorm_unclamped) return Iv(-1, double(1u << n));
   if (out_of_range && !p.depth_clamps_out_of_range) return Iv(0, double((1u << n) - 1));
   return to_unorm(z, n, p.unorm);
 }
@@ -794,8 +794,8 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   if (in.depth_on || in.depth_write) {
     const Iv z = fragment_depth(f.prim, x, y);
     in.depth = stored_depth(z, fbd.depth, p_);
-    in.depth_write_any_stencil = p_.defect_depth_clamp_skipped && fbd.depth == scene::DepthFormat::d24 && fbd.stencil &&
-                                 !(z.lo >= 0 && z.hi <= 1);
+    in.depth_write_any_stencil = p_.defect_depth_unorm_unclamped && fbd.depth == scene::DepthFormat::d24 &&
+                                 fbd.stencil && !(z.lo >= 0 && z.hi <= 1);
   }
   if (st.alpha_test)
     alpha_test(*st.alpha_test, in.color[3], fbd.color == scene::ColorFormat::rgba8, relax, in.alpha_pass,

@@ -290,6 +290,20 @@ void set_line_width(Prim& l, float lw) {
   l.requested = std::isfinite(lw) ? std::clamp(double(lw), 0.0, 64.0) : 1.0;
 }
 
+// The faces softpipe's fragments of a wide line take (softpipe-wide-line-winding-facing, observed
+// on Mesa 22.3.6: goldens/known-failures/softpipe/softpipe-wide-line-winding-facing.json): the
+// back face where an x-major line runs towards +x or a y-major one towards -y (framebuffer y
+// down), the front face otherwise, whatever front_face says. A direction or major axis the
+// window error leaves open: both.
+std::uint8_t wide_line_winding_faces(const Prim& l) {
+  const Iv dx = l.v[1].wx - l.v[0].wx, dy = l.v[1].wy - l.v[0].wy;
+  const Iv ax = abs(dx), ay = abs(dy);
+  std::uint8_t faces = 0;
+  if (ax.hi >= ay.lo) faces |= std::uint8_t((dx.hi > 0 ? 2 : 0) | (dx.lo <= 0 ? 1 : 0));  // may be x-major
+  if (ay.hi >= ax.lo) faces |= std::uint8_t((dy.lo < 0 ? 2 : 0) | (dy.hi >= 0 ? 1 : 0));  // may be y-major
+  return faces;
+}
+
 // Pixels a line or point may touch: its ends' window boxes grown by half its extent and 2.
 PixelBox line_bbox(const Prim& l) {
   const double reach = l.extent / 2 + 2;
@@ -553,6 +567,7 @@ void DrawSetup::line_or_point(int pi, const Assembled& a) {
     point_must(l, ends);
   } else {
     set_line_width(l, d_.state.line_width);
+    if (p_.defect_wide_line_winding_facing && l.extent >= 2) l.faces = wide_line_winding_faces(l);
     line_must(l, a);
   }
   l.bbox = line_bbox(l);
@@ -839,9 +854,10 @@ void DrawSetup::polygon_mode_prims(int pi, const Assembled& a, int pass, int n, 
     }
     l.flat_color = vin_[a.provoking].color;
     l.faces = fc.live;
-    if (as_lines)
+    if (as_lines) {
       set_line_width(l, d_.state.line_width);
-    else
+      if (p_.defect_wide_line_winding_facing && l.extent >= 2) l.faces = wide_line_winding_faces(l);
+    } else
       set_point_size(l, d_.state.point_size);
     if (exact_ends) {
       l.line_exact_ends = as_lines;

@@ -170,11 +170,18 @@ struct PrecisionProfile {
   // fraction of itself, hull(0, o), or any value between its vertices' clamped sums
   // (softpipe-depth-bias-vertex-clamp: softpipe interpolates the vertex sums clamped to [0, 1]),
   // and a depth-clamped
-  // draw's depth left unclamped (softpipe-depth-clamp-ignored; with depth_clamps_out_of_range
-  // off, a depth outside [0, 1] may then be stored as any value, and on D24 with stencil the
-  // stencil it writes with it too).
+  // draw's depth left unclamped (softpipe-depth-clamp-ignored).
   bool defect_bias_any_fraction = false;
   bool defect_depth_clamp_skipped = false;
+  // softpipe-depth-unorm-unclamped: a depth outside [0, 1] converted to a UNORM code without the
+  // conversion's clamp, its code compared as a 32-bit integer (envelope.cpp, stored_depth): it
+  // may lie beyond the format's range either way, and on D24 with stencil its write may leave
+  // any stencil value. softpipe-depth-clamp-ignored's emulation sets it too.
+  bool defect_depth_unorm_unclamped = false;
+  // softpipe-wide-line-winding-facing: a line of width 2 or more (a line topology's, or a polygon
+  // mode line's edge) takes the stencil state its quad's winding gives, from its direction alone
+  // (primitive_setup.cpp, wide_line_winding_faces).
+  bool defect_wide_line_winding_facing = false;
   // llvmpipe-line-t-major-axis: a line's t also along its major axis (envelope.cpp,
   // line_parameter).
   bool defect_line_t_major_axis = false;
