@@ -411,7 +411,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
       if (reference) src[k] = to_float32(src[k], UnormRounding::nearest);
     }
     for (int k = 0; k < 4; ++k) dst[k] = px.color(k);
-    const std::array<Iv, 4> b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error);
+    const std::array<Iv, 4> b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error, p_.blend_flushes_denormals);
     for (int k = 0; k < 4; ++k) {
       if (!mask[k]) continue;
       const Iv c = unorm8 ? to_unorm(b[k], 8, p_.unorm)

@@ -27,6 +27,11 @@ struct Iv {
   double mag() const { return std::max(std::abs(lo), std::abs(hi)); }
 };
 
+// The least normal binary32 value: below it a shader (spirvenv.adoc §Precision and Operation of
+// SPIR-V Instructions) or a fixed-function float operation (blending: interval_fragment_ops.hpp)
+// may flush a value to zero.
+inline constexpr double kFloatMinNormal = 0x1p-126;
+
 // The neighbouring doubles (std::nextafter's results, without its libm call: the judge's hot
 // path widens every interval operation). IEEE binary64 bit patterns are ordered like the values
 // within each sign, so the next double away from zero is the pattern + 1, towards zero - 1.

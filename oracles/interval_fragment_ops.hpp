@@ -204,16 +204,26 @@ inline Iv blend_op(scene::BlendOp op, Iv s, Iv sf, Iv d, Iv df) {
   return Iv(0);
 }
 
+// A float value that may lie below the least normal binary32 in magnitude may also be read as
+// 0 (a denormal flushed).
+inline Iv may_flush(Iv v) { return v.lo < kFloatMinNormal && v.hi > -kFloatMinNormal ? hull(v, Iv(0)) : v; }
+
 // Blending of a fragment's colour (float domain) over the stored colour `dst` (stored units):
 // every factor and op in intervals, UNORM clamps, the profile's blend error
-// (framebuffer.adoc §Blending). Inclusion-isotone: narrower inputs give a narrower result.
+// (framebuffer.adoc §Blending); with `flush`, a float destination's denormals flushed.
+// Inclusion-isotone: narrower inputs give a narrower result.
 inline std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>& color, const std::array<Iv, 4>& dst,
-                                  bool unorm8, double blend_lsb_error) {
+                                  bool unorm8, double blend_lsb_error, bool flush) {
   std::array<Iv, 4> sv = color, dv, kv, out;
   for (int c = 0; c < 4; ++c) {
     dv[c] = unorm8 ? Iv(dst[c].lo / 255, dst[c].hi / 255) * Iv(1) : dst[c];
     kv[c] = Iv(b.constant[c]);
     if (unorm8) sv[c] = clamp(sv[c], 0, 1), dv[c] = clamp(dv[c], 0, 1), kv[c] = clamp(kv[c], 0, 1);
+    // Float blending is fixed-function arithmetic, bound only by fundamentals.adoc §Floating-Point
+    // Computation (about 1 part in 10^5, a range of at least 2^32, nothing below the normal
+    // range): its inputs and results may flush denormals to zero (softpipe does; a destination
+    // alpha squared by dst_color blends reaches 2.9e-39).
+    if (!unorm8 && flush) sv[c] = may_flush(sv[c]), dv[c] = may_flush(dv[c]), kv[c] = may_flush(kv[c]);
     if (!(sv[c].lo <= sv[c].hi)) sv[c] = unorm8 ? Iv(0, 1) : Iv::entire();
   }
   for (int c = 0; c < 4; ++c) {
@@ -232,7 +242,8 @@ inline std::array<Iv, 4> blend_iv(const scene::Blend& b, const std::array<Iv, 4>
       const bool sum = eq.op == scene::BlendOp::add || eq.op == scene::BlendOp::subtract ||
                        eq.op == scene::BlendOp::reverse_subtract;
       const double terms = sum ? 2 * ((sv[c] * fs).mag() + (dv[c] * fd).mag()) : 0;
-      r = widen(r, blend_lsb_error * kFloat32Ulp * (terms + r.mag()));
+      // A product or the result flushed: within the least normal value of its exact value each.
+      r = widen(r, blend_lsb_error * kFloat32Ulp * (terms + r.mag()) + (flush && sum ? 3 * kFloatMinNormal : 0));
     }
     out[c] = r;
   }

@@ -37,9 +37,6 @@ namespace rasterproof::oracles {
 
 using Iv3 = std::array<Iv, 3>;
 
-// The least normal binary32 value: below it a shader may flush to zero.
-inline constexpr double kFloatMinNormal = 0x1p-126;
-
 struct ShaderPrecision {
   double ulp = 0x1p-23;              // relative spacing of the arithmetic's format at 1 (fp32: 2^-23)
   double op_ulps = 1;                // correctly rounded add/sub/mul, either neighbour

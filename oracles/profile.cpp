@@ -70,6 +70,7 @@ PrecisionProfile reference_profile(int bits) {
   p.depth_ulps = 0x1p-24;
   p.depth_lsb_error = 0;
   p.blend_lsb_error = 0x1p-30;
+  p.blend_flushes_denormals = false;
   return p;
 }
 

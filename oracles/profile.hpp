@@ -142,6 +142,10 @@ struct PrecisionProfile {
   // at least the destination format's", framebuffer.adoc §Blending; lavapipe's 8-bit products
   // err by <= 0.502 LSB each, docs/lavapipe-numerics.md §4).
   double blend_lsb_error = 1;
+  // Float blending may flush denormal inputs and results to zero (fundamentals.adoc
+  // §Floating-Point Computation asks for nothing below the normal range; interval_fragment_ops.hpp
+  // blend_iv). The reference blends in double: off.
+  bool blend_flushes_denormals = true;
   // Texturing (docs/spec-rules.md §8, texture_envelope.hpp): subTexelPrecisionBits of the bilinear
   // weights (spec minimum 4; the reference 8, rounded to nearest), and the relative error of the
   // texel coordinate u = s * size (a float product: 2^-23; the reference: double).

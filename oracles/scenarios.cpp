@@ -38,7 +38,8 @@ void coverage_branches(const PixelFragment& f, const Relax& relax, const Scenari
 void write_color(const FragmentInput& in, bool unorm8, const PrecisionProfile& p, const Scenario& base, Scenario& out) {
   const scene::State& st = *in.state;
   const std::array<Iv, 4> c =
-      st.blend ? blend_iv(*st.blend, in.color, base.color, unorm8, p.blend_lsb_error) : in.color;
+      st.blend ? blend_iv(*st.blend, in.color, base.color, unorm8, p.blend_lsb_error, p.blend_flushes_denormals)
+               : in.color;
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
   for (int k = 0; k < 4; ++k) {
     if (!mask[k]) continue;

@@ -58,6 +58,30 @@ TEST(Envelope, ShaderMayFlushDenormalColours) {
   }
 }
 
+// Float blending on rgba32f: a destination alpha of 2^-63 times itself (alpha factor dst_color
+// over src zero) is 2^-126 / 8, a denormal. Fixed-function float arithmetic need not keep
+// denormals (fundamentals.adoc §Floating-Point Computation), so under the spec profile the blend
+// may read or return 0 (softpipe flushes: the campaign's case of docs/targets.md); the reference,
+// which blends in double, keeps the product alone. A normal product (green: 0.5 * 0.5) is not
+// widened to 0.
+TEST(Envelope, FloatBlendMayFlushDenormals) {
+  scene::Scene s = test::make_scene(4, 4);
+  s.framebuffer.color = scene::ColorFormat::rgba32f;
+  s.framebuffer.clear.color = {0, 0.5f, 0, 0x1p-63f};
+  scene::Blend b;
+  b.color = {scene::BlendFactor::dst_color, scene::BlendFactor::zero, scene::BlendOp::add};
+  b.alpha = {scene::BlendFactor::zero, scene::BlendFactor::dst_color, scene::BlendOp::add};
+  full(s, 0.5f, {0, 0.5f, 0, 1}).state.blend = b;
+  const double product = 0x1p-126 / 8;
+  const PixelEnvelope spec = SceneOracle(s, spec_profile()).evaluate(1, 1);
+  EXPECT_LE(spec.color[3].lo, 0);
+  EXPECT_GE(spec.color[3].hi, product);
+  EXPECT_GT(spec.color[1].lo, 0.24);
+  const PixelEnvelope ref = SceneOracle(s, reference_profile()).evaluate(1, 1);
+  EXPECT_GT(ref.color[3].lo, 0);
+  EXPECT_GE(ref.color[3].hi, product);
+}
+
 // A white point of size 4 in a 4x4 target at clip x (y = 0, w = 1).
 scene::Scene white_point(float x) {
   scene::Scene s = test::make_scene(4, 4);
