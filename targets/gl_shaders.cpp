@@ -43,7 +43,23 @@ GLuint compile(const Functions& gl, GLenum stage, const std::string& source, con
 
 GLuint Programs::program(const shader::ShaderKey& key, std::string& error) {
   const std::string k = key.str();
-  if (auto it = programs_.find(k); it != programs_.end()) return it->second;
+  if (auto it = programs_.find(k); it != programs_.end()) {
+    recent_.splice(recent_.begin(), recent_, it->second);
+    return it->second->second;
+  }
+  const GLuint p = link(key, k, error);
+  if (!p) return 0;
+  if (recent_.size() >= kMaxPrograms) {
+    ctx_.gl().glDeleteProgram(recent_.back().second);
+    programs_.erase(recent_.back().first);
+    recent_.pop_back();
+  }
+  recent_.emplace_front(k, p);
+  programs_[k] = recent_.begin();
+  return p;
+}
+
+GLuint Programs::link(const shader::ShaderKey& key, const std::string& k, std::string& error) {
   const Functions& gl = ctx_.gl();
   const shader::ShaderSources src = shader::generate_glsl(key, dialect_);
   const GLuint vs = compile(gl, GL_VERTEX_SHADER, src.vertex, k + ".vert", error);
@@ -66,12 +82,12 @@ GLuint Programs::program(const shader::ShaderKey& key, std::string& error) {
     gl.glDeleteProgram(p);
     return 0;
   }
-  return programs_[k] = p;
+  return p;
 }
 
 Programs::~Programs() {
   // The context is current (the target makes it current to tear down).
-  for (auto& [k, p] : programs_) ctx_.gl().glDeleteProgram(p);
+  for (auto& [k, p] : recent_) ctx_.gl().glDeleteProgram(p);
 }
 
 }  // namespace rasterproof::targets::gl

@@ -12,6 +12,7 @@
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
+#include "targets/gl_shaders.hpp"
 #include "targets/gl_target.hpp"
 #include "targets/tests/test_util.hpp"
 
@@ -214,6 +215,34 @@ TEST_P(GlTest, DemoGoldensPassTheJudge) {
     const oracles::Verdict v = oracles::judge(*lr.scene, r.fb, &ref, target_->profile());
     EXPECT_EQ(v.violation, 0u) << name << ": " << v.violation << " violation(s); first " << first_violation(v);
   }
+}
+
+// More shader keys than the target keeps linked (alpha test ops, colour formats, interpolations,
+// points or triangles): the linked programs stay at gl::Programs::kMaxPrograms, and the first
+// scene, whose program was deleted since, renders the same again.
+TEST_P(GlTest, LinkedProgramsStayBounded) {
+  std::vector<scene::Scene> scenes;
+  for (auto interp :
+       {scene::Interpolation::perspective, scene::Interpolation::noperspective, scene::Interpolation::flat})
+    for (int op = -1; op < 8; ++op)
+      for (auto cf : {scene::ColorFormat::rgba8, scene::ColorFormat::rgba32f})
+        for (bool points : {false, true}) {
+          scene::Scene s = base_scene(8, 8);
+          s.framebuffer.color = cf;
+          scene::Draw d = rect(s, 1, 1, 7, 7, {1, 0, 0, 0.75f});
+          if (points) d.topology = scene::Topology::point_list;
+          d.state.interpolation = interp;
+          if (op >= 0) d.state.alpha_test = scene::AlphaTest{scene::CompareOp(op), 0.5f};
+          s.draws.push_back(d);
+          scenes.push_back(s);
+        }
+  const RenderResult first = render(scenes[0]);
+  ASSERT_EQ(first.status, RenderStatus::ok) << first.message;
+  for (std::size_t i = 1; i < scenes.size(); ++i) ASSERT_EQ(render(scenes[i]).status, RenderStatus::ok) << i;
+  EXPECT_EQ(target_->programs_linked(), gl::Programs::kMaxPrograms);
+  const RenderResult again = render(scenes[0]);
+  ASSERT_EQ(again.status, RenderStatus::ok) << again.message;
+  EXPECT_TRUE(again.fb == first.fb);
 }
 
 INSTANTIATE_TEST_SUITE_P(Drivers, GlTest, ::testing::Values("softpipe", "llvmpipe", "zink"),
