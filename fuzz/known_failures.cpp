@@ -852,23 +852,83 @@ bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Frame
   return true;
 }
 
+// The window-space polygon left of clip triangle P once clipped at the view volume's x and y
+// planes and w > 0 (Sutherland-Hodgman in double); empty when nothing is left or nothing is cut.
+std::vector<std::array<double, 2>> cut_polygon(const std::array<scene::Vec4, 3>& P, const scene::Viewport& vp) {
+  using V = std::array<double, 4>;
+  std::vector<V> poly;
+  for (const scene::Vec4& q : P) poly.push_back({q[0], q[1], q[2], q[3]});
+  bool cut = false;
+  const auto dist = [](int plane, const V& q) {
+    switch (plane) {
+      case 0: return q[3] - 1e-30;
+      case 1: return q[3] - q[0];
+      case 2: return q[3] + q[0];
+      case 3: return q[3] - q[1];
+      default: return q[3] + q[1];
+    }
+  };
+  for (int plane = 0; plane < 5 && !poly.empty(); ++plane) {
+    std::vector<V> out;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const V& a = poly[i];
+      const V& b = poly[(i + 1) % poly.size()];
+      const double da = dist(plane, a), db = dist(plane, b);
+      if (da >= 0) out.push_back(a);
+      if ((da >= 0) != (db >= 0)) {
+        const double t = da / (da - db);
+        V c;
+        for (int k = 0; k < 4; ++k) c[std::size_t(k)] = a[std::size_t(k)] + t * (b[std::size_t(k)] - a[std::size_t(k)]);
+        out.push_back(c);
+      }
+      cut = cut || da < 0;
+    }
+    poly = std::move(out);
+  }
+  std::vector<std::array<double, 2>> w;
+  if (!cut) return w;
+  for (const V& q : poly) w.push_back(window_xy(vp, q[0], q[1], q[3]));
+  return w;
+}
+
+// True when (px, py) lies within `eps` px of a diagonal of polygon w (a segment between two
+// vertices that are not neighbours): an inner edge of some fan of it.
+bool on_a_diagonal(const std::vector<std::array<double, 2>>& w, double px, double py, double eps) {
+  const std::size_t n = w.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      const double dx = w[j][0] - w[i][0], dy = w[j][1] - w[i][1], l2 = dx * dx + dy * dy;
+      if (!(l2 > 0)) continue;
+      const double t = ((px - w[i][0]) * dx + (py - w[i][1]) * dy) / l2;
+      if (t <= 0 || t >= 1) continue;
+      if (std::abs((px - w[i][0]) * dy - (py - w[i][1]) * dx) / std::sqrt(l2) <= eps) return true;
+    }
+  return false;
+}
+
 // softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
-// planes cut is left out when it lies on the edge between two of the triangles softpipe draws
-// the clipped polygon as (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap.json).
-// Every violation is missing coverage of a triangle draw (polygon mode fill) with a vertex
-// outside the view volume's x or y planes (w > 0).
+// planes cut, on the edge between two of the triangles softpipe draws the clipped polygon as, is
+// produced by neither of them or by both
+// (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap*.json: missing; the
+// `--double-hit` scene: blended twice). Every violation lies at a pixel whose centre is within
+// 1/256 px of a diagonal of such a cut polygon of a filled triangle draw, and is its missing
+// coverage or, where the draw blends, a colour the second blend made.
 bool softpipe_clipped_polygon_inner_edge_gap(const scene::Scene& s, const image::Framebuffer&,
                                              const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  const scene::Viewport vp = scene::effective_viewport(s);
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
-    if (x.reason != oracles::Reason::missing_coverage || !scene::is_triangle(d.topology) ||
-        d.state.polygon_mode != scene::PolygonMode::fill)
-      return false;
-    bool cut = false;
-    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
-      const double px = cv.position[0], py = cv.position[1], w = cv.position[3];
-      cut = cut || (w > 0 && (std::abs(px) > w || std::abs(py) > w));
+    const bool reason =
+        x.reason == oracles::Reason::missing_coverage ||
+        (d.state.blend && (colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage));
+    if (!reason || !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill) return false;
+    const auto cv = pipeline::run_vertex_stage(s, d).vertices;
+    for (const pipeline::Primitive& p :
+         pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
+      const auto w = cut_polygon({cv[p.v[0]].position, cv[p.v[1]].position, cv[p.v[2]].position}, vp);
+      if (w.size() >= 4 && on_a_diagonal(w, x.x + 0.5, x.y + 0.5, 0x1p-8)) return true;
     }
-    return cut;
+    return false;
   });
 }
 
