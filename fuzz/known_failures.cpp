@@ -404,8 +404,10 @@ bool softpipe_depth_unorm_unclamped(const scene::Scene& s, const image::Framebuf
   if (std::none_of(s.draws.begin(), s.draws.end(),
                    [](const scene::Draw& d) { return d.state.depth && d.state.depth->test; }))
     return false;
+  // softpipe ignores depth clamping as well (softpipe-depth-clamp-ignored): a clamped draw's
+  // depth below 0 at a line's extrapolated end wraps too.
   oracles::PrecisionProfile q = p;
-  q.defect_depth_unorm_unclamped = true;
+  q.defect_depth_unorm_unclamped = q.defect_depth_clamp_skipped = true;
   q.depth_clamps_out_of_range = false;
   return clean_under(s, fb, v, p, q);
 }
