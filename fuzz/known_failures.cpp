@@ -889,7 +889,16 @@ std::vector<std::array<double, 2>> cut_polygon(const std::array<scene::Vec4, 3>&
   }
   std::vector<std::array<double, 2>> w;
   if (!cut) return w;
-  for (const V& q : poly) w.push_back(window_xy(vp, q[0], q[1], q[3]));
+  // Cuts at a corner of the view volume repeat a vertex: kept once (else an edge would pass for
+  // a diagonal).
+  const auto same = [](const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) <= 1e-9 * (1 + std::abs(a[0]) + std::abs(a[1]));
+  };
+  for (const V& q : poly) {
+    const std::array<double, 2> p = window_xy(vp, q[0], q[1], q[3]);
+    if (w.empty() || !same(w.back(), p)) w.push_back(p);
+  }
+  while (w.size() > 1 && same(w.front(), w.back())) w.pop_back();
   return w;
 }
 
@@ -909,28 +918,35 @@ bool on_a_diagonal(const std::vector<std::array<double, 2>>& w, double px, doubl
   return false;
 }
 
-// softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
-// planes cut, on the edge between two of the triangles softpipe draws the clipped polygon as, is
-// produced by neither of them or by both
-// (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap*.json: missing; the
-// `--double-hit` scene: blended twice). Every violation lies at a pixel whose centre is within
-// 1/256 px of a diagonal of such a cut polygon of a filled triangle draw, and is its missing
-// coverage or, where the draw blends, a colour the second blend made.
-bool softpipe_clipped_polygon_inner_edge_gap(const scene::Scene& s, const image::Framebuffer&,
-                                             const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+// True when (px, py) lies within 1/256 px of a diagonal of a polygon that clipping at the view
+// volume's x/y planes cut from a triangle of a filled triangle draw of s.
+bool on_a_cut_diagonal(const scene::Scene& s, double px, double py) {
   const scene::Viewport vp = scene::effective_viewport(s);
-  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
-    const bool reason =
-        x.reason == oracles::Reason::missing_coverage ||
-        (d.state.blend && (colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage));
-    if (!reason || !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill) return false;
+  for (const scene::Draw& d : s.draws) {
+    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill) continue;
     const auto cv = pipeline::run_vertex_stage(s, d).vertices;
     for (const pipeline::Primitive& p :
          pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
       const auto w = cut_polygon({cv[p.v[0]].position, cv[p.v[1]].position, cv[p.v[2]].position}, vp);
-      if (w.size() >= 4 && on_a_diagonal(w, x.x + 0.5, x.y + 0.5, 0x1p-8)) return true;
+      if (w.size() >= 4 && on_a_diagonal(w, px, py, 0x1p-8)) return true;
     }
-    return false;
+  }
+  return false;
+}
+
+// softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
+// planes cut, on the edge between two of the triangles softpipe draws the clipped polygon as, is
+// produced by neither of them or by both
+// (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap*.json: missing; the
+// `--double-hit` scene: blended twice). Every violation is a fragment's presence, an alpha test's
+// outcome or a colour (the missing or second fragment, and what later draws make of it; the judge
+// may name another draw) at a pixel whose centre is within 1/256 px of a diagonal of such a cut
+// polygon (on_a_cut_diagonal).
+bool softpipe_clipped_polygon_inner_edge_gap(const scene::Scene& s, const image::Framebuffer&,
+                                             const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
+    const bool reason = coverage_reason(x.reason) || colour_reason(x.reason) || x.reason == oracles::Reason::alpha_test;
+    return reason && on_a_cut_diagonal(s, x.x + 0.5, x.y + 0.5);
   });
 }
 
