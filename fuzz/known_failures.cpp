@@ -712,35 +712,42 @@ bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Fr
   return true;
 }
 
+// True when (px, py) lies within width / 2 + 1.5 pixels of a segment of draw d (w > 0 ends).
+bool near_a_segment(const scene::Scene& s, const scene::Draw& d, double px, double py) {
+  const scene::Viewport vp = scene::effective_viewport(s);
+  std::vector<std::array<double, 2>> ws;
+  for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
+    if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
+  const double reach = double(d.state.line_width) / 2 + 1.5;
+  for (std::size_t a = 0; a < ws.size(); ++a)
+    for (std::size_t b = a + 1; b < ws.size(); ++b) {
+      const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
+      if (!(l2 > 0)) continue;
+      const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
+      if (std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= reach) return true;
+    }
+  return false;
+}
+
 // softpipe: a line wider than one pixel is drawn as a quad of its end vertices, moved half a
 // pixel along the major axis against the line's direction with their attributes unchanged, so a
 // fragment takes the values of the segment's point half a pixel further along it
 // (goldens/known-failures/softpipe/softpipe-wide-line-attribute-shift.json). Every violation is a
-// colour or texel of such a draw (a line topology or polygon mode line, lineWidth rounding to 2
-// or more, not flat), at a pixel whose centre lies within width / 2 + 1.5 pixels of one of its
-// segments (w > 0 ends).
+// colour, texel, blend or alpha test at a pixel whose centre lies within width / 2 + 1.5 pixels of a segment of such
+// a draw (a line topology or polygon mode line, lineWidth rounding to 2 or more, not flat): the
+// draw the violation names, or another one the judge blamed for the shifted value (a later
+// triangle's bounds where the line's fragment survives).
 bool softpipe_wide_line_attribute_shift(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                         const oracles::PrecisionProfile&) {
-  const scene::Viewport vp = scene::effective_viewport(s);
-  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw& d) {
-    const bool value =
-        x.reason == oracles::Reason::shading_out_of_bounds || x.reason == oracles::Reason::texel_out_of_bounds;
-    if (!value || !draws_lines(d) || !(d.state.line_width >= 1.5f) ||
-        d.state.interpolation == scene::Interpolation::flat)
-      return false;
-    std::vector<std::array<double, 2>> ws;
-    for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
-      if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
-    const double px = x.x + 0.5, py = x.y + 0.5, reach = double(d.state.line_width) / 2 + 1.5;
-    bool near = false;
-    for (std::size_t a = 0; a < ws.size() && !near; ++a)
-      for (std::size_t b = a + 1; b < ws.size() && !near; ++b) {
-        const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
-        if (!(l2 > 0)) continue;
-        const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
-        near = std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= reach;
-      }
-    return near;
+  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
+    // A later draw blending over the shifted value, or alpha-tested where it survives, shows it
+    // as its own blend bound or alpha test.
+    const bool value = colour_reason(x.reason) || x.reason == oracles::Reason::alpha_test;
+    if (!value) return false;
+    return std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
+      return draws_lines(d) && d.state.line_width >= 1.5f && d.state.interpolation != scene::Interpolation::flat &&
+             near_a_segment(s, d, x.x + 0.5, x.y + 0.5);
+    });
   });
 }
 
