@@ -682,15 +682,16 @@ bool softpipe_mirror_repeat_texel_centre_reach(const scene::Scene& s, const imag
 // above 1 or below 0 instead of the stored value (goldens/known-failures/softpipe/
 // softpipe-blend-unclamped-destination.json). Every violation is a colour or coverage at a pixel
 // that an unblended draw may cover with a colour channel outside [0, 1] and a later blended draw
-// may cover, or a stencil value there (the judge holds the stencil against the scenario the
-// colour fits, in which the blended draw did not cover).
+// may cover, or a stencil value or an alpha test's outcome there (the judge holds them against
+// the scenario the colour fits, in which the blended draw did not cover).
 bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                           const oracles::PrecisionProfile& p) {
   if (s.framebuffer.color != scene::ColorFormat::rgba8 || v.violations.empty()) return false;
   oracles::SceneOracle o(s, p);
   const auto& prims = o.prims();
   for (const oracles::Violation& x : v.violations) {
-    if (!colour_reason(x.reason) && !coverage_reason(x.reason) && x.reason != oracles::Reason::stencil_value)
+    if (!colour_reason(x.reason) && !coverage_reason(x.reason) && x.reason != oracles::Reason::stencil_value &&
+        x.reason != oracles::Reason::alpha_test)
       return false;
     int first_unclamped = -1;  // the earliest unblended draw that may write an unclamped colour here
     bool blended_after = false;
