@@ -846,7 +846,7 @@ bool llvmpipe_line_t_major_axis_reach(const scene::Scene& s, const image::Frameb
 // llvmpipe: under a viewport of negative height (the OpenGL target's GL_UPPER_LEFT clip origin)
 // a point writes a fragment outside the scissor rectangle
 // (goldens/known-failures/llvmpipe/llvmpipe-point-scissor-upper-left.json). Every violation is a
-// colour or coverage at a pixel outside the scissor, in a scene whose viewport has a negative
+// colour, coverage, stencil or depth value at a pixel outside the scissor, in a scene whose viewport has a negative
 // height and which draws points (a point list, or polygon mode point).
 bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                        const oracles::PrecisionProfile&) {
@@ -857,7 +857,10 @@ bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Frame
   for (const oracles::Violation& x : v.violations) {
     const bool outside = x.x < sc.x || x.y < sc.y || std::int64_t(x.x) >= std::int64_t(sc.x) + sc.width ||
                          std::int64_t(x.y) >= std::int64_t(sc.y) + sc.height;
-    if (!outside || !(colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage)) return false;
+    // The fragment writes stencil and depth as well as colour there.
+    const bool written = colour_reason(x.reason) || x.reason == oracles::Reason::unexpected_coverage ||
+                         x.reason == oracles::Reason::stencil_value || x.reason == oracles::Reason::depth_value;
+    if (!outside || !written) return false;
   }
   return true;
 }
