@@ -217,6 +217,34 @@ bool lavapipe_noperspective_clipped_out_of_hull(const scene::Scene& s, const ima
   return true;
 }
 
+// True when a vertex of draw d lies outside the view volume's x or y planes (w > 0): clipping
+// there cuts its primitives.
+bool cut_at_x_or_y(const scene::Scene& s, const scene::Draw& d) {
+  for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices) {
+    const double x = cv.position[0], y = cv.position[1], w = cv.position[3];
+    if (w > 0 && (std::abs(x) > w || std::abs(y) > w)) return true;
+  }
+  return false;
+}
+
+// lavapipe (gallium's draw module: every Mesa driver here): a triangle drawn in polygon mode line
+// or point whose face is culled is drawn all the same once clipping at the view volume's x/y
+// planes cuts it (goldens/known-failures/lavapipe/lavapipe-polygon-mode-cut-culled.json). Matched
+// when the violations' pixels are clean, with no other pixel broken, once such draws (polygon
+// mode line or point, a cull mode, a vertex outside the x/y planes) cull nothing (clean_at).
+bool lavapipe_polygon_mode_cut_culled(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                      const oracles::PrecisionProfile& p) {
+  scene::Scene t = s;
+  bool any = false;
+  for (scene::Draw& d : t.draws)
+    if (scene::is_triangle(d.topology) && d.state.polygon_mode != scene::PolygonMode::fill &&
+        d.state.cull != scene::CullMode::none && cut_at_x_or_y(s, d)) {
+      d.state.cull = scene::CullMode::none;
+      any = true;
+    }
+  return any && clean_at(t, s, fb, v, p, p);
+}
+
 // lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
 // device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
 // (goldens/known-failures/lavapipe/lavapipe-point-outside-view-volume.json). Every violating pixel centre
@@ -1005,6 +1033,9 @@ constexpr KnownFailure kKnownFailures[] = {
      {"vulkan", "gl:zink"},
      lavapipe_polygon_mode_point_guard_band_vertex},
     {"lavapipe-degenerate-last-triangle", {"vulkan", "gl:llvmpipe", "gl:zink"}, lavapipe_degenerate_last_triangle},
+    {"lavapipe-polygon-mode-cut-culled",
+     {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
+     lavapipe_polygon_mode_cut_culled},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_ignored},
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_unclamped_reach},
     {"softpipe-depth-unorm-unclamped", {"gl:softpipe"}, softpipe_depth_unorm_unclamped},
