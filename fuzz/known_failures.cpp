@@ -795,6 +795,23 @@ bool zink_depth_bias_doubled(const scene::Scene& s, const image::Framebuffer&, c
   });
 }
 
+// The same defect where its depth reaches other draws and pixels (a later draw's depth test, a
+// depth the judge holds against another primitive): the violations' pixels are clean, with no
+// other pixel broken, once every biased draw's constant factor is doubled, as zink doubles it
+// (clean_at).
+bool zink_depth_bias_doubled_reach(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                   const oracles::PrecisionProfile& p) {
+  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  scene::Scene t = s;
+  bool any = false;
+  for (scene::Draw& d : t.draws)
+    if (d.state.depth && d.state.depth->bias && d.state.depth->bias->constant != 0) {
+      d.state.depth->bias->constant *= 2;
+      any = true;
+    }
+  return any && clean_at(t, s, fb, v, p, p);
+}
+
 // llvmpipe: a line's attributes are interpolated with t along the major axis, t = (x_f - x_a) /
 // (x_b - x_a) for an x-major line, not with the projection of the fragment's centre onto the
 // segment (goldens/known-failures/llvmpipe/llvmpipe-line-t-major-axis*.json). The two differ at a
@@ -1053,6 +1070,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-depth-bias-vertex-clamp", {"gl:softpipe"}, softpipe_depth_bias_vertex_clamp},
     {"softpipe-depth-bias-vertex-clamp + softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_bias_and_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
+    {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled_reach},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis_reach},
     {"llvmpipe-point-scissor-upper-left", {"gl:llvmpipe"}, llvmpipe_point_scissor_upper_left},
