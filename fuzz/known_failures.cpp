@@ -812,6 +812,43 @@ bool zink_depth_bias_doubled_reach(const scene::Scene& s, const image::Framebuff
   return any && clean_at(t, s, fb, v, p, p);
 }
 
+// zink: the points of a triangle without area (its window vertices collinear or repeated) drawn
+// in polygon mode point get depth 0 instead of their vertices' z
+// (goldens/known-failures/zink/zink-polygon-mode-point-degenerate-depth.json). Every violation is
+// a depth value, coverage or colour (the depth test that 0 passed or failed) at a pixel whose
+// centre lies within half the point size plus one pixel of a vertex of such a triangle of a
+// polygon-mode point draw (w > 0).
+bool zink_polygon_mode_point_degenerate_depth(const scene::Scene& s, const image::Framebuffer&,
+                                              const oracles::Verdict& v, const oracles::PrecisionProfile&) {
+  std::vector<std::array<double, 3>> points;  // x, y, reach
+  const scene::Viewport vp = scene::effective_viewport(s);
+  for (const scene::Draw& d : s.draws) {
+    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::point) continue;
+    const auto cv = pipeline::run_vertex_stage(s, d).vertices;
+    for (const pipeline::Primitive& p :
+         pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
+      std::array<std::array<double, 2>, 3> w;
+      bool ok = true;
+      for (int k = 0; k < 3; ++k) {
+        const scene::Vec4& q = cv[p.v[std::size_t(k)]].position;
+        ok = ok && q[3] > 0;
+        w[std::size_t(k)] = window_xy(vp, q[0], q[1], q[3]);
+      }
+      const double area = (w[1][0] - w[0][0]) * (w[2][1] - w[0][1]) - (w[2][0] - w[0][0]) * (w[1][1] - w[0][1]);
+      if (!ok || std::abs(area) > 1e-9) continue;
+      for (const auto& q : w) points.push_back({q[0], q[1], double(d.state.point_size) / 2 + 1});
+    }
+  }
+  if (points.empty()) return false;
+  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
+    if (x.reason != oracles::Reason::depth_value && !coverage_reason(x.reason) && !colour_reason(x.reason))
+      return false;
+    return std::any_of(points.begin(), points.end(), [&](const std::array<double, 3>& q) {
+      return std::abs(x.x + 0.5 - q[0]) <= q[2] && std::abs(x.y + 0.5 - q[1]) <= q[2];
+    });
+  });
+}
+
 // llvmpipe: a line's attributes are interpolated with t along the major axis, t = (x_f - x_a) /
 // (x_b - x_a) for an x-major line, not with the projection of the fragment's centre onto the
 // segment (goldens/known-failures/llvmpipe/llvmpipe-line-t-major-axis*.json). The two differ at a
@@ -1071,6 +1108,7 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-depth-bias-vertex-clamp + softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_bias_and_clamp},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled},
     {"zink-depth-bias-doubled", {"gl:zink"}, zink_depth_bias_doubled_reach},
+    {"zink-polygon-mode-point-degenerate-depth", {"gl:zink"}, zink_polygon_mode_point_degenerate_depth},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis},
     {"llvmpipe-line-t-major-axis", {"gl:llvmpipe", "gl:zink"}, llvmpipe_line_t_major_axis_reach},
     {"llvmpipe-point-scissor-upper-left", {"gl:llvmpipe"}, llvmpipe_point_scissor_upper_left},
