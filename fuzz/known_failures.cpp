@@ -948,7 +948,8 @@ bool llvmpipe_point_scissor_upper_left(const scene::Scene& s, const image::Frame
 }
 
 // The window-space polygon left of clip triangle P once clipped at the view volume's x and y
-// planes and w > 0 (Sutherland-Hodgman in double); empty when nothing is left or nothing is cut.
+// planes and w > 0 (Sutherland-Hodgman in double, a vertex repeated where a cut passes through a
+// corner); empty when nothing is left or nothing is cut.
 std::vector<std::array<double, 2>> cut_polygon(const std::array<scene::Vec4, 3>& P, const scene::Viewport& vp) {
   using V = std::array<double, 4>;
   std::vector<V> poly;
@@ -982,16 +983,10 @@ std::vector<std::array<double, 2>> cut_polygon(const std::array<scene::Vec4, 3>&
   }
   std::vector<std::array<double, 2>> w;
   if (!cut) return w;
-  // Cuts at a corner of the view volume repeat a vertex: kept once (else an edge would pass for
-  // a diagonal).
-  const auto same = [](const std::array<double, 2>& a, const std::array<double, 2>& b) {
-    return std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) <= 1e-9 * (1 + std::abs(a[0]) + std::abs(a[1]));
-  };
-  for (const V& q : poly) {
-    const std::array<double, 2> p = window_xy(vp, q[0], q[1], q[3]);
-    if (w.empty() || !same(w.back(), p)) w.push_back(p);
-  }
-  while (w.size() > 1 && same(w.front(), w.back())) w.pop_back();
+  // A cut through a corner of the view volume repeats a vertex, as softpipe's clipper does: the
+  // edges next to it then count as diagonals (the fan's degenerate triangle lies along them: the
+  // `--corner-cut` scene).
+  for (const V& q : poly) w.push_back(window_xy(vp, q[0], q[1], q[3]));
   return w;
 }
 
@@ -1029,11 +1024,12 @@ bool on_a_cut_diagonal(const scene::Scene& s, double px, double py) {
 
 // softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
 // planes cut, on the edge between two of the triangles softpipe draws the clipped polygon as, is
-// produced by neither of them or by both
+// produced by neither of them or by both, or, on an edge next to a vertex the clipper repeats at
+// a corner of the view volume, with a value off the polygon's
 // (goldens/known-failures/softpipe/softpipe-clipped-polygon-inner-edge-gap*.json: missing; the
-// `--double-hit` scene: blended twice). Every violation is a fragment's presence, an alpha test's
-// outcome or a colour (the missing or second fragment, and what later draws make of it; the judge
-// may name another draw) at a pixel whose centre is within 1/256 px of a diagonal of such a cut
+// `--double-hit` scene: blended twice; the `--corner-cut` scene: values along the edge). Every violation is a
+// fragment's presence, an alpha test's outcome or a colour (the missing or second fragment, and what later draws make
+// of it; the judge may name another draw) at a pixel whose centre is within 1/256 px of a diagonal of such a cut
 // polygon (on_a_cut_diagonal).
 bool softpipe_clipped_polygon_inner_edge_gap(const scene::Scene& s, const image::Framebuffer&,
                                              const oracles::Verdict& v, const oracles::PrecisionProfile&) {
