@@ -812,6 +812,19 @@ bool zink_depth_bias_doubled_reach(const scene::Scene& s, const image::Framebuff
   return any && clean_at(t, s, fb, v, p, p);
 }
 
+// Calls f(draw, its triangle's three clip positions) for every triangle of the triangle draws
+// of s in polygon mode `mode`; stops and returns true when f does.
+template <class F>
+bool any_triangle(const scene::Scene& s, scene::PolygonMode mode, F&& f) {
+  for (const scene::Draw& d : s.draws) {
+    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != mode) continue;
+    const auto cv = pipeline::run_vertex_stage(s, d).vertices;
+    for (const pipeline::Primitive& p : pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex))
+      if (f(d, std::array<scene::Vec4, 3>{cv[p.v[0]].position, cv[p.v[1]].position, cv[p.v[2]].position})) return true;
+  }
+  return false;
+}
+
 // zink: the points of a triangle without area (its window vertices collinear or repeated) drawn
 // in polygon mode point get depth 0 instead of their vertices' z
 // (goldens/known-failures/zink/zink-polygon-mode-point-degenerate-depth.json). Every violation is
@@ -822,23 +835,17 @@ bool zink_polygon_mode_point_degenerate_depth(const scene::Scene& s, const image
                                               const oracles::Verdict& v, const oracles::PrecisionProfile&) {
   std::vector<std::array<double, 3>> points;  // x, y, reach
   const scene::Viewport vp = scene::effective_viewport(s);
-  for (const scene::Draw& d : s.draws) {
-    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::point) continue;
-    const auto cv = pipeline::run_vertex_stage(s, d).vertices;
-    for (const pipeline::Primitive& p :
-         pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
-      std::array<std::array<double, 2>, 3> w;
-      bool ok = true;
-      for (int k = 0; k < 3; ++k) {
-        const scene::Vec4& q = cv[p.v[std::size_t(k)]].position;
-        ok = ok && q[3] > 0;
-        w[std::size_t(k)] = window_xy(vp, q[0], q[1], q[3]);
-      }
-      const double area = (w[1][0] - w[0][0]) * (w[2][1] - w[0][1]) - (w[2][0] - w[0][0]) * (w[1][1] - w[0][1]);
-      if (!ok || std::abs(area) > 1e-9) continue;
-      for (const auto& q : w) points.push_back({q[0], q[1], double(d.state.point_size) / 2 + 1});
+  any_triangle(s, scene::PolygonMode::point, [&](const scene::Draw& d, const std::array<scene::Vec4, 3>& P) {
+    std::array<std::array<double, 2>, 3> w;
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(P[k][3] > 0)) return false;
+      w[k] = window_xy(vp, P[k][0], P[k][1], P[k][3]);
     }
-  }
+    const double area = (w[1][0] - w[0][0]) * (w[2][1] - w[0][1]) - (w[2][0] - w[0][0]) * (w[1][1] - w[0][1]);
+    if (std::abs(area) <= 1e-9)
+      for (const auto& q : w) points.push_back({q[0], q[1], double(d.state.point_size) / 2 + 1});
+    return false;
+  });
   if (points.empty()) return false;
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
     if (x.reason != oracles::Reason::depth_value && !coverage_reason(x.reason) && !colour_reason(x.reason))
@@ -1010,16 +1017,10 @@ bool on_a_diagonal(const std::vector<std::array<double, 2>>& w, double px, doubl
 // volume's x/y planes cut from a triangle of a filled triangle draw of s.
 bool on_a_cut_diagonal(const scene::Scene& s, double px, double py) {
   const scene::Viewport vp = scene::effective_viewport(s);
-  for (const scene::Draw& d : s.draws) {
-    if (!scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill) continue;
-    const auto cv = pipeline::run_vertex_stage(s, d).vertices;
-    for (const pipeline::Primitive& p :
-         pipeline::assemble(d.topology, cv.size(), d.indices, d.state.provoking_vertex)) {
-      const auto w = cut_polygon({cv[p.v[0]].position, cv[p.v[1]].position, cv[p.v[2]].position}, vp);
-      if (w.size() >= 4 && on_a_diagonal(w, px, py, 0x1p-8)) return true;
-    }
-  }
-  return false;
+  return any_triangle(s, scene::PolygonMode::fill, [&](const scene::Draw&, const std::array<scene::Vec4, 3>& P) {
+    const auto w = cut_polygon(P, vp);
+    return w.size() >= 4 && on_a_diagonal(w, px, py, 0x1p-8);
+  });
 }
 
 // softpipe: a fragment whose centre lies inside a polygon that clipping at the view volume's x/y
