@@ -123,6 +123,7 @@ std::vector<RenderResult> VulkanTarget::Impl::render_batch(std::span<const scene
   Batch b;
   b.scenes = scenes;
   b.results.resize(scenes.size());
+  trim_caches();
   ++batch_counter;
   b.ubo_align = std::max<VkDeviceSize>(caps.limits.minUniformBufferOffsetAlignment, 16);
   // Phase A: everything on the CPU side, pipelines and texture images; a failure affects only

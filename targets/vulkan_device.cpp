@@ -386,12 +386,12 @@ void VulkanTarget::Impl::save_pipeline_cache() {
 void VulkanTarget::Impl::destroy() {
   if (device) {
     vkDeviceWaitIdle(device);
-    for (auto& [k, p] : pipelines) vkDestroyPipeline(device, p, nullptr);
+    for (auto& [k, p] : pipelines) vkDestroyPipeline(device, p.value, nullptr);
     for (auto& [k, s] : shaders) {
-      vkDestroyShaderModule(device, s.first, nullptr);
-      vkDestroyShaderModule(device, s.second, nullptr);
+      vkDestroyShaderModule(device, s.value.first, nullptr);
+      vkDestroyShaderModule(device, s.value.second, nullptr);
     }
-    for (auto& [k, s] : samplers) vkDestroySampler(device, s, nullptr);
+    for (auto& [k, s] : samplers) vkDestroySampler(device, s.value, nullptr);
     for (auto& [k, a] : attachments) destroy_attachments(a);
     free_buffer(upload);
     free_buffer(readback);

@@ -125,9 +125,19 @@ struct VulkanTarget::Impl {
   vk::Buffer upload, readback;
   std::map<std::string, vk::Attachments> attachments;
   std::uint64_t batch_counter = 0;
-  std::unordered_map<std::string, std::pair<VkShaderModule, VkShaderModule>> shaders;
-  std::unordered_map<std::string, VkPipeline> pipelines;
-  std::unordered_map<std::string, VkSampler> samplers;
+  // Each cache keeps the batch that last used an entry. A campaign's scenes draw an unbounded
+  // number of keys (light lists, pipeline states, sampler parameters) and lavapipe keeps each
+  // pipeline's compiled code (a worker grew by 15 MB a second); between batches, when no
+  // submitted work uses them, trim_caches() keeps each within its bound.
+  static constexpr std::size_t kMaxPipelines = kMaxCachedPipelines, kMaxShaders = 256, kMaxSamplers = 256;
+  template <class T>
+  struct Cached {
+    T value;
+    std::uint64_t batch = 0;
+  };
+  std::unordered_map<std::string, Cached<std::pair<VkShaderModule, VkShaderModule>>> shaders;
+  std::unordered_map<std::string, Cached<VkPipeline>> pipelines;
+  std::unordered_map<std::string, Cached<VkSampler>> samplers;
   bool lost = false;
   std::string lost_reason;
 
@@ -162,6 +172,9 @@ struct VulkanTarget::Impl {
   VkPipeline pipeline_for(const vk::ShaderKey& key, const scene::Draw& d, scene::Topology topo,
                           const vk::Attachments& att);
   VkSampler sampler_for(const scene::Sampler& s, std::uint32_t levels);
+  // Past a cache's bound, destroys its least recently used entries down to half the bound; called
+  // before a batch is prepared (the previous batch's work has finished).
+  void trim_caches();
   vk::Attachments& attachments_for(const scene::Framebuffer& fb);
 
   // ---- one batch (targets/vulkan_batch.cpp), in the order of the work ----

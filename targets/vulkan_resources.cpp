@@ -328,10 +328,43 @@ void VulkanTarget::Impl::destroy_attachments(Attachments& a) {
   free_image(a.ds);
 }
 
+// ---- the caches' bounds ----
+namespace {
+
+// Destroys the least recently used entries of m (by the batch that last used them) down to
+// cap / 2 once it holds more than cap.
+template <class Map, class Destroy>
+void trim(Map& m, std::size_t cap, Destroy destroy) {
+  if (m.size() <= cap) return;
+  std::vector<std::pair<std::uint64_t, std::string>> order;
+  order.reserve(m.size());
+  for (const auto& [k, c] : m) order.emplace_back(c.batch, k);
+  std::sort(order.begin(), order.end());
+  for (std::size_t i = 0; i < order.size() - cap / 2; ++i) {
+    auto it = m.find(order[i].second);
+    destroy(it->second.value);
+    m.erase(it);
+  }
+}
+
+}  // namespace
+
+void VulkanTarget::Impl::trim_caches() {
+  trim(pipelines, kMaxPipelines, [&](VkPipeline p) { vkDestroyPipeline(device, p, nullptr); });
+  trim(shaders, kMaxShaders, [&](const std::pair<VkShaderModule, VkShaderModule>& m) {
+    vkDestroyShaderModule(device, m.first, nullptr);
+    vkDestroyShaderModule(device, m.second, nullptr);
+  });
+  trim(samplers, kMaxSamplers, [&](VkSampler smp) { vkDestroySampler(device, smp, nullptr); });
+}
+
 // ---- shaders and pipelines ----
 std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const vk::ShaderKey& key) {
   const std::string k = key.str();
-  if (auto it = shaders.find(k); it != shaders.end()) return it->second;
+  if (auto it = shaders.find(k); it != shaders.end()) {
+    it->second.batch = batch_counter;
+    return it->second.value;
+  }
   const vk::ShaderSources src = vk::generate_glsl(key);
   std::string err;
   auto make = [&](const std::string& glsl, bool vert) {
@@ -361,14 +394,18 @@ std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const 
     vkDestroyShaderModule(device, v, nullptr);
     throw;
   }
-  return shaders[k] = {v, f};
+  shaders[k] = {{v, f}, batch_counter};
+  return {v, f};
 }
 
 VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scene::Draw& d, scene::Topology topo,
                                             const Attachments& att) {
   const scene::State& st = d.state;
   const std::string k = pipeline_key(key, st, topo, att);
-  if (auto it = pipelines.find(k); it != pipelines.end()) return it->second;
+  if (auto it = pipelines.find(k); it != pipelines.end()) {
+    it->second.batch = batch_counter;
+    return it->second.value;
+  }
 
   const auto [vs, fs] = shader_pair(key);
   PipelineState ps;
@@ -383,7 +420,8 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
   const auto t0 = std::chrono::steady_clock::now();
   VKC(vkCreateGraphicsPipelines(device, pcache, 1, &ci, nullptr, &p));
   stats.pipeline_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return pipelines[k] = p;
+  pipelines[k] = {p, batch_counter};
+  return p;
 }
 
 VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t levels) {
@@ -392,7 +430,10 @@ VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t
      << s.min_lod << " " << s.max_lod << " " << s.anisotropy << " " << s.border[0] << " " << s.border[1] << " "
      << s.border[2] << " " << s.border[3] << " " << levels;
   const std::string k = ks.str();
-  if (auto it = samplers.find(k); it != samplers.end()) return it->second;
+  if (auto it = samplers.find(k); it != samplers.end()) {
+    it->second.batch = batch_counter;
+    return it->second.value;
+  }
   VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   ci.magFilter = s.mag == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
   ci.minFilter = s.min == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
@@ -426,7 +467,8 @@ VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t
   }
   VkSampler smp;
   VKC(vkCreateSampler(device, &ci, nullptr, &smp));
-  return samplers[k] = smp;
+  samplers[k] = {smp, batch_counter};
+  return smp;
 }
 
 Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {

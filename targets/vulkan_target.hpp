@@ -76,7 +76,9 @@ class VulkanTarget final : public Target {
   std::vector<std::string> validation_messages() const;
   void clear_validation_messages();
   bool validation_enabled() const;
-  // Cache statistics: shader pairs compiled and pipelines created so far.
+  // Cache statistics: shader pairs and pipelines held now (at most kMaxCachedPipelines after a
+  // batch's own, targets/vulkan_impl.hpp trim_caches).
+  static constexpr std::size_t kMaxCachedPipelines = 256;
   std::size_t shaders_compiled() const;
   std::size_t pipelines_created() const;
   VulkanCompileStats compile_stats() const;

@@ -347,6 +347,38 @@ TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
   }
 }
 
+// More pipeline states than the target keeps (every pair of blend factors, with and without
+// culling): the cache stays within VulkanTarget::kMaxCachedPipelines plus the batch's own, and a
+// scene whose pipeline was destroyed since renders the same again.
+TEST_F(VulkanTest, PipelineCacheStaysBounded) {
+  std::vector<scene::Scene> scenes;
+  for (int src = 0; src < 15; ++src)
+    for (int dst = 0; dst < 15; ++dst)
+      for (auto cull : {scene::CullMode::none, scene::CullMode::front}) {
+        scene::Scene s = base_scene(8, 8);
+        scene::Draw d = rect(s, 1, 1, 7, 7, {0.75f, 0.5f, 0.25f, 0.5f});
+        d.state.cull = cull;
+        scene::Blend b;
+        b.color = {scene::BlendFactor(src), scene::BlendFactor(dst), scene::BlendOp::add};
+        b.alpha = b.color;
+        d.state.blend = b;
+        s.draws.push_back(d);
+        scenes.push_back(s);
+      }
+  const RenderResult first = render(scenes[0]);
+  ASSERT_TRUE(first.ok()) << first.message;
+  std::size_t most = 0;
+  for (std::size_t i = 1; i < scenes.size(); ++i) {
+    ASSERT_TRUE(render(scenes[i]).ok()) << i;
+    most = std::max(most, target_->pipelines_created());
+  }
+  EXPECT_LE(most, VulkanTarget::kMaxCachedPipelines + 1);
+  EXPECT_GE(most, VulkanTarget::kMaxCachedPipelines);
+  const RenderResult again = render(scenes[0]);
+  ASSERT_TRUE(again.ok()) << again.message;
+  EXPECT_EQ(again.fb, first.fb);
+}
+
 // Every demo scene in goldens/demos: renders cleanly and the judge, under the device's own
 // profile, finds no violation (what `rasterproof check --target vulkan` runs).
 TEST_F(VulkanTest, DocsScenesRenderAndPassTheJudge) {
