@@ -14,7 +14,8 @@
 // without --inject renders each scene once: its image is the reference
 // (Target::image_is_reference).
 // On a terminal a progress line follows a long run. SIGINT or SIGTERM stops it cleanly: the
-// scenes judged so far are written to --json and --report, and the exit code is 130.
+// scenes judged so far are written to --json and --report, and the exit code is 130. The stop
+// waits for the render in progress; a second signal exits at once (130, nothing written).
 // Exit codes (README.md, exit codes): 0 every scene clean; 1 a violation; 2 bad usage or bad
 // input (scene errors with their JSON paths, unknown target / fault / profile); 3 target error
 // (the target cannot start or failed to render, e.g. an unsupported feature, or with

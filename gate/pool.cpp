@@ -24,7 +24,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 volatile sig_atomic_t g_stop = 0;
-void on_stop(int) { g_stop = 1; }
+// The first SIGINT / SIGTERM asks the run to stop where it can keep what it has; a second one,
+// while a render or a judge that cannot be interrupted still runs (a driver busy for minutes),
+// ends the process at once with status 130.
+void on_stop(int) {
+  if (g_stop) _exit(130);
+  g_stop = 1;
+}
 
 constexpr std::size_t kErrTail = 4096;
 

@@ -96,7 +96,9 @@ class WorkerPool {
 };
 
 // Installs SIGINT and SIGTERM handlers that make WorkerPool::next() return (interrupted), and
-// ignores SIGPIPE (a worker that dies while the gate writes to it).
+// ignores SIGPIPE (a worker that dies while the gate writes to it). A second signal ends the
+// process at once (status 130), for a render in this process that does not return (check on an
+// OpenGL driver busy for minutes); the workers see their input close.
 void install_stop_handlers();
 bool stop_requested();
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Hostile input (cli/tests/hostile/cases.json): every bad scene, misbehaving exec adapter and
 resource hog gives its expected exit code and message, without a hang (each command is killed
-after HANG_S and then fails the test); and a check interrupted by SIGINT keeps what it judged.
+after HANG_S and then fails the test); and a check interrupted by SIGINT keeps what it judged, a second SIGINT ending it at once.
 
 usage: hostile_test.py RASTERPROOF SOURCE_DIR WORK_DIR [--table FILE] [--hang SECONDS]
 
@@ -149,6 +149,30 @@ def interrupted_check():
           "interrupted check: --json holds what was judged (%d scene(s))" % len(res))
 
 
+def twice_interrupted_check():
+    """A render that does not return (an exec target that never answers): the first SIGINT waits
+    for it, a second one ends check at once with exit 130."""
+    first = os.path.join(SRC, "goldens", "demos", "pipeline-split-square.json")
+    hang = "exec:" + os.path.join(WORK, "adapter-hang.sh")  # answers describe, then sleeps
+    p = subprocess.Popen([RP, "check", first, "--target", hang, "--timeout", "90"], cwd=WORK,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    time.sleep(0.5)
+    still = p.poll() is None
+    p.send_signal(signal.SIGINT)
+    t0 = time.time()
+    try:
+        p.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        check(False, "twice-interrupted check exits within 10 s of the second SIGINT")
+        return
+    check(still, "interrupted check waits for the render in progress after one SIGINT")
+    check(p.returncode == 130, "twice-interrupted check exits 130 (got %s)" % p.returncode)
+    check(time.time() - t0 < 5, "twice-interrupted check exits at once (%.1f s)" % (time.time() - t0))
+
+
 def main():
     if os.path.exists(WORK):
         shutil.rmtree(WORK)
@@ -186,6 +210,7 @@ def main():
             except (OSError, ValueError) as e:
                 check(False, "%s: --json is written and readable (%s)" % (c["name"], e))
     interrupted_check()
+    twice_interrupted_check()
     if TABLE:
         with open(TABLE, "w") as f:
             f.write("| case | exit | seconds | peak MiB | message |\n| --- | --- | --- | --- | --- |\n")
