@@ -26,9 +26,12 @@ using Clock = std::chrono::steady_clock;
 volatile sig_atomic_t g_stop = 0;
 // The first SIGINT / SIGTERM asks the run to stop where it can keep what it has; a second one,
 // while a render or a judge that cannot be interrupted still runs (a driver busy for minutes),
-// ends the process at once with status 130.
+// ends the process at once with status 130, and the exec target's programs with it.
 void on_stop(int) {
-  if (g_stop) _exit(130);
+  if (g_stop) {
+    targets::kill_child_groups();  // an exec target's program this process waits for
+    _exit(130);
+  }
   g_stop = 1;
 }
 

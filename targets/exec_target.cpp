@@ -104,6 +104,7 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
     return r;
   }
   r.started = true;
+  add_child_group(pid);
   fcntl(out_pipe[0], F_SETFL, O_NONBLOCK);
   fcntl(err_pipe[0], F_SETFL, O_NONBLOCK);
   const auto deadline =
@@ -157,6 +158,7 @@ ProcessResult run_process(const std::string& command, const std::vector<std::str
     if (exited && (out_open || err_open) && std::chrono::steady_clock::now() > deadline + std::chrono::seconds(1))
       break;  // a descendant escaped the group and holds a pipe
   }
+  remove_child_group(pid);
   close(out_pipe[0]);
   close(err_pipe[0]);
   if (r.err_tail.size() > kStderrTail) r.err_tail.erase(0, r.err_tail.size() - kStderrTail);

@@ -154,9 +154,8 @@ def twice_interrupted_check():
     for it, a second one ends check at once with exit 130."""
     first = os.path.join(SRC, "goldens", "demos", "pipeline-split-square.json")
     hang = "exec:" + os.path.join(WORK, "adapter-hang.sh")  # answers describe, then sleeps
-    # A session of its own: the adapter that check leaves behind is killed with it below.
     p = subprocess.Popen([RP, "check", first, "--target", hang, "--timeout", "90"], cwd=WORK,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(1.0)
     p.send_signal(signal.SIGINT)
     time.sleep(0.5)
@@ -169,10 +168,9 @@ def twice_interrupted_check():
         p.kill()
         check(False, "twice-interrupted check exits within 10 s of the second SIGINT")
         return
-    try:
-        os.killpg(p.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
+    time.sleep(0.5)
+    left = subprocess.run(["pgrep", "-f", os.path.join(WORK, "adapter-hang.sh")], capture_output=True, text=True).stdout
+    check(not left.strip(), "twice-interrupted check leaves no adapter running (%s)" % left.strip())
     check(still, "interrupted check waits for the render in progress after one SIGINT")
     check(p.returncode == 130, "twice-interrupted check exits 130 (got %s)" % p.returncode)
     check(time.time() - t0 < 5, "twice-interrupted check exits at once (%.1f s)" % (time.time() - t0))
