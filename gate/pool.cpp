@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 #include "gate/fd_io.hpp"
 #include "targets/spawn_attributes.hpp"
@@ -70,6 +72,8 @@ WorkerPool::WorkerPool(std::vector<std::string> argv, int jobs, double timeout_s
       timeout_s_(timeout_s),
       start_timeout_s_(start_timeout_s),
       workers_(std::size_t(std::max(1, jobs))) {
+  if (const char* mb = std::getenv("RASTERPROOF_WORKER_MEMORY_MB"); mb && std::atof(mb) > 0)
+    memory_limit_bytes_ = std::size_t(std::atof(mb) * (1 << 20));
   // The workers' environment: this process's, with the given settings replacing any of the same name.
   std::vector<std::string> names;
   for (const std::string& e : env) names.push_back(e.substr(0, e.find('=') + 1));
@@ -293,6 +297,15 @@ void WorkerPool::close_worker(Worker& w) {
   w.said_hello = false;
 }
 
+// The worker's resident set (/proc/PID/statm, its second field in pages) above the memory limit;
+// false when it cannot be read.
+bool WorkerPool::over_memory_limit(const Worker& w) const {
+  std::ifstream statm("/proc/" + std::to_string(w.pid) + "/statm");
+  std::size_t pages = 0, resident = 0;
+  if (!(statm >> pages >> resident)) return false;
+  return resident * std::size_t(::sysconf(_SC_PAGESIZE)) > memory_limit_bytes_;
+}
+
 // Sends queued jobs to idle workers, starting a fresh worker in place of a dead one.
 void WorkerPool::dispatch() {
   for (Worker& w : workers_) {
@@ -353,6 +366,11 @@ std::optional<Finished> WorkerPool::next() {
       read_err(w);
       if (!read_out(w)) continue;
       if (reaped(w)) continue;
+      // Between jobs: a worker grown past the limit is replaced (dispatch starts a fresh one).
+      if (!w.job && over_memory_limit(w)) {
+        close_worker(w);
+        continue;
+      }
       if (w.job && Clock::now() > w.deadline) {
         const double limit = job_timeout(*w.job);
         worker_died(w,

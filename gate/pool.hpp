@@ -38,6 +38,12 @@ struct Finished {
 
 class WorkerPool {
  public:
+  // A worker whose resident memory exceeds this after a job is replaced by a fresh one: a driver
+  // may keep what every scene compiled (zink on lavapipe grew by 9 MB a second in a campaign,
+  // docs/targets.md), and a campaign runs for hours. RASTERPROOF_WORKER_MEMORY_MB sets another
+  // limit (docs/gate.md).
+  static constexpr std::size_t kWorkerMemoryLimitBytes = std::size_t(2) << 30;
+
   // `argv`: the worker's full command line (program first). `timeout_s`: limit per scene;
   // `start_timeout_s`: limit for a worker to say hello (building a Vulkan device takes a while).
   // `env`: NAME=VALUE settings added to (or replacing in) this process's environment for the
@@ -82,11 +88,13 @@ class WorkerPool {
   bool reaped(Worker& w);
   void worker_died(Worker& w, const std::string& why_if_busy, reports::Status status);
   void close_worker(Worker& w);
+  bool over_memory_limit(const Worker& w) const;
   int poll_timeout_ms() const;
   double job_timeout(const Job& j) const { return j.timeout_s > 0 ? j.timeout_s : timeout_s_; }
 
   std::vector<std::string> argv_, env_;
   double timeout_s_, start_timeout_s_;
+  std::size_t memory_limit_bytes_ = kWorkerMemoryLimitBytes;
   std::vector<Worker> workers_;
   std::deque<Job> queue_;
   std::deque<Finished> done_;

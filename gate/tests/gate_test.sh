@@ -68,6 +68,25 @@ expect "... the demos here are unlit, some covered" jq -e '.envelope.by_family |
 expect "the manifest's statement is in the results" \
   test "$(jq -r '.cases[] | select(.name == "a/square") | .tests' "$tmp/ref.json")" = "the split square"
 
+# --- A worker past the memory limit is replaced between jobs (RASTERPROOF_WORKER_MEMORY_MB): with
+# a limit of 1 MB every scene gets a fresh worker, and the results are the same.
+pids="$tmp/worker-pids"
+cat >"$tmp/pid-adapter.sh" <<SH
+#!/bin/sh
+[ "\$1" = render ] && echo \$PPID >>"$pids"
+exec "$rp" exec-adapter "\$@"
+SH
+chmod +x "$tmp/pid-adapter.sh"
+mkdir -p "$tmp/pidsuite"
+cp "$suite/a/square.json" "$suite/a/zbuffer.json" "$suite/b/flaky.json" "$tmp/pidsuite/"
+check "one worker renders every scene" 0 "Pass: 3" -- \
+  "$rp" gate --suite "$tmp/pidsuite" --target "exec:$tmp/pid-adapter.sh" --jobs 1
+expect "... one worker process" test "$(sort -u "$pids" | wc -l)" = 1
+rm -f "$pids"
+check "under a 1-MB limit each scene gets a fresh worker" 0 "Pass: 3" -- \
+  env RASTERPROOF_WORKER_MEMORY_MB=1 "$rp" gate --suite "$tmp/pidsuite" --target "exec:$tmp/pid-adapter.sh" --jobs 1
+expect "... three worker processes" test "$(sort -u "$pids" | wc -l)" = 3
+
 # --- Every status through the exec adapter. (Under AddressSanitizer the worker's SIGSEGV is
 # caught by the sanitizer, which reports and aborts: SIGABRT.)
 cat >"$tmp/baseline.csv" <<'CSV'
