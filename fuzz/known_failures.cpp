@@ -492,6 +492,24 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
   return s.framebuffer.stencil && clean_with_stale_facing(s, fb, v, p, p, false);
 }
 
+// softpipe-line-point-stale-facing with softpipe's depth defects (softpipe-depth-clamp-ignored,
+// softpipe-depth-unorm-unclamped): a line or point draw with the stale back state whose depth
+// test fails where the clamped depth would pass, so its depth_fail op writes the stencil. Matched
+// when some draw has depth clamping on or a UNORM depth buffer is tested, and the stale-facing
+// assignments clean the violations' pixels under the depth emulations.
+bool softpipe_stale_facing_and_depth(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
+                                     const oracles::PrecisionProfile& p) {
+  const bool unorm = s.framebuffer.depth == scene::DepthFormat::d16 || s.framebuffer.depth == scene::DepthFormat::d24;
+  const bool depth = std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
+    return d.state.depth && d.state.depth->test && (d.state.depth->clamp || unorm);
+  });
+  if (!s.framebuffer.stencil || !depth) return false;
+  oracles::PrecisionProfile q = p;
+  q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
+  q.depth_clamps_out_of_range = false;
+  return clean_with_stale_facing(s, fb, v, p, q, false);
+}
+
 // softpipe-wide-line-winding-facing emulated: some draw has wide lines and two stencil states,
 // and the violations' pixels are clean, with no other pixel broken, once each wide line takes
 // the state its direction gives (PrecisionProfile::defect_wide_line_winding_facing). With
@@ -1091,6 +1109,9 @@ constexpr KnownFailure kKnownFailures[] = {
     {"softpipe-depth-clamp-ignored", {"gl:softpipe"}, softpipe_depth_clamp_unclamped_reach},
     {"softpipe-depth-unorm-unclamped", {"gl:softpipe"}, softpipe_depth_unorm_unclamped},
     {"softpipe-line-point-stale-facing", {"gl:softpipe"}, softpipe_line_point_stale_facing},
+    {"softpipe-line-point-stale-facing + softpipe-depth-clamp-ignored",
+     {"gl:softpipe"},
+     softpipe_stale_facing_and_depth},
     {"softpipe-wide-line-winding-facing", {"gl:softpipe"}, softpipe_wide_line_winding_facing},
     {"softpipe-wide-line-winding-facing", {"gl:softpipe"}, softpipe_wide_line_winding_exact},
     {"softpipe-wide-line-winding-facing + softpipe-line-point-stale-facing",
