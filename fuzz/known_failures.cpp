@@ -776,6 +776,35 @@ bool near_a_segment(const scene::Scene& s, const scene::Draw& d, double px, doub
   return false;
 }
 
+// softpipe: a line whose window x is negative near one end gets a fragment up to two columns
+// right of its diamond-exit fragment, at framebuffer column 0 or 1 (observed: the same line 4 px
+// further right is drawn right; goldens/known-failures/softpipe/softpipe-line-negative-x-shift.json).
+// Every violation is a fragment's presence or colour at a pixel of column 0 or 1 whose centre lies
+// within 2.5 px of a segment, with an end at window x < 0, of a draw drawn as lines.
+bool softpipe_line_negative_x_shift(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                    const oracles::PrecisionProfile&) {
+  const scene::Viewport vp = scene::effective_viewport(s);
+  return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
+    if (x.x > 1 || !(coverage_reason(x.reason) || colour_reason(x.reason))) return false;
+    const double px = x.x + 0.5, py = x.y + 0.5;
+    for (const scene::Draw& d : s.draws) {
+      if (!draws_lines(d)) continue;
+      std::vector<std::array<double, 2>> ws;
+      for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
+        if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
+      for (std::size_t a = 0; a < ws.size(); ++a)
+        for (std::size_t b = a + 1; b < ws.size(); ++b) {
+          if (!(std::min(ws[a][0], ws[b][0]) < 0)) continue;
+          const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
+          if (!(l2 > 0)) continue;
+          const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
+          if (std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= 2.5) return true;
+        }
+    }
+    return false;
+  });
+}
+
 // softpipe: a line wider than one pixel is drawn as a quad of its end vertices, moved half a
 // pixel along the major axis against the line's direction with their attributes unchanged, so a
 // fragment takes the values of the segment's point half a pixel further along it
@@ -1118,6 +1147,7 @@ constexpr KnownFailure kKnownFailures[] = {
      {"gl:softpipe"},
      softpipe_wide_line_winding_stale_facing},
     {"softpipe-wide-line-attribute-shift", {"gl:softpipe"}, softpipe_wide_line_attribute_shift},
+    {"softpipe-line-negative-x-shift", {"gl:softpipe"}, softpipe_line_negative_x_shift},
     {"softpipe-unorm-depth-step-truncated", {"gl:softpipe"}, softpipe_unorm_depth_step_truncated},
     {"softpipe-mirror-repeat-texel-centre", {"gl:softpipe"}, softpipe_mirror_repeat_texel_centre},
     {"softpipe-blend-unclamped-destination", {"gl:softpipe"}, softpipe_blend_unclamped_destination},
