@@ -115,6 +115,46 @@ bool coverage_reason(oracles::Reason r) {
   return r == oracles::Reason::unexpected_coverage || r == oracles::Reason::missing_coverage;
 }
 
+// A UNORM depth buffer (D16, D24): its codes are integers, converted from the fragment's depth.
+bool unorm_depth(const scene::Scene& s) {
+  return s.framebuffer.depth == scene::DepthFormat::d16 || s.framebuffer.depth == scene::DepthFormat::d24;
+}
+
+// p with softpipe's two depth defects emulated: depth clamping left out
+// (softpipe-depth-clamp-ignored) and a depth outside [0, 1] compared as a code beyond the
+// format's range (softpipe-depth-unorm-unclamped).
+oracles::PrecisionProfile softpipe_depth_emulation(const oracles::PrecisionProfile& p) {
+  oracles::PrecisionProfile q = p;
+  q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
+  q.depth_clamps_out_of_range = false;
+  return q;
+}
+
+// The window positions of draw d's vertices with w > 0, in the draw's order.
+std::vector<std::array<double, 2>> window_vertices(const scene::Scene& s, const scene::Draw& d) {
+  const scene::Viewport vp = scene::effective_viewport(s);
+  std::vector<std::array<double, 2>> ws;
+  for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
+    if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
+  return ws;
+}
+
+// True when (px, py) lies within `reach` px of a segment between two of draw d's window vertices
+// (w > 0) that keep(a, b) accepts.
+template <class Keep>
+bool near_a_segment(const scene::Scene& s, const scene::Draw& d, double px, double py, double reach, Keep&& keep) {
+  const auto ws = window_vertices(s, d);
+  for (std::size_t a = 0; a < ws.size(); ++a)
+    for (std::size_t b = a + 1; b < ws.size(); ++b) {
+      if (!keep(ws[a], ws[b])) continue;
+      const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
+      if (!(l2 > 0)) continue;
+      const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
+      if (std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= reach) return true;
+    }
+  return false;
+}
+
 // The sampler a textured draw names, or null.
 const scene::Sampler* sampler_of(const scene::Scene& s, const scene::Draw& d) {
   if (!d.texture) return nullptr;
@@ -368,7 +408,7 @@ bool softpipe_depth_clamp_ignored(const scene::Scene& s, const image::Framebuffe
   // On D24 with stencil (one GL_DEPTH24_STENCIL8) the unclamped negative depth's code reaches the
   // stencil bits too: a stencil value of the draw.
   const bool packed = s.framebuffer.depth == scene::DepthFormat::d24 && s.framebuffer.stencil;
-  const bool unorm = s.framebuffer.depth == scene::DepthFormat::d16 || s.framebuffer.depth == scene::DepthFormat::d24;
+  const bool unorm = unorm_depth(s);
   for (const oracles::Violation& x : v.violations) {
     if (x.draw < 0 || std::size_t(x.draw) >= s.draws.size()) return false;
     const scene::Draw& d = s.draws[std::size_t(x.draw)];
@@ -412,10 +452,7 @@ bool softpipe_depth_clamp_unclamped_reach(const scene::Scene& s, const image::Fr
                                           const oracles::Verdict& v, const oracles::PrecisionProfile& p) {
   if (std::none_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) { return depth_clamp_matters(s, d); }))
     return false;
-  oracles::PrecisionProfile q = p;
-  q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
-  q.depth_clamps_out_of_range = false;
-  return clean_under(s, fb, v, p, q);
+  return clean_under(s, fb, v, p, softpipe_depth_emulation(p));
 }
 
 // softpipe: a fragment's depth outside [0, 1] is converted to a D16 or D24 code without the
@@ -428,16 +465,13 @@ bool softpipe_depth_clamp_unclamped_reach(const scene::Scene& s, const image::Fr
 // (PrecisionProfile::defect_depth_unorm_unclamped).
 bool softpipe_depth_unorm_unclamped(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                     const oracles::PrecisionProfile& p) {
-  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  if (!unorm_depth(s)) return false;
   if (std::none_of(s.draws.begin(), s.draws.end(),
                    [](const scene::Draw& d) { return d.state.depth && d.state.depth->test; }))
     return false;
   // softpipe ignores depth clamping as well (softpipe-depth-clamp-ignored): a clamped draw's
   // depth below 0 at a line's extrapolated end wraps too.
-  oracles::PrecisionProfile q = p;
-  q.defect_depth_unorm_unclamped = q.defect_depth_clamp_skipped = true;
-  q.depth_clamps_out_of_range = false;
-  return clean_under(s, fb, v, p, q);
+  return clean_under(s, fb, v, p, softpipe_depth_emulation(p));
 }
 
 // True when draw d has two different stencil states and a line of width 2 or more (a line
@@ -457,9 +491,9 @@ bool clean_with_stale_facing(const scene::Scene& s, const image::Framebuffer& fb
   std::vector<std::size_t> lp;
   for (std::size_t i = 0; i < s.draws.size(); ++i) {
     const scene::Draw& d = s.draws[i];
-    const bool lines_points = !scene::is_triangle(d.topology) || d.state.polygon_mode != scene::PolygonMode::fill;
     if (q.defect_wide_line_winding_facing && wide_line_two_states(d)) continue;
-    if (lines_points && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front)) lp.push_back(i);
+    if ((draws_lines(d) || draws_points(d)) && d.state.stencil && !(d.state.stencil->back == d.state.stencil->front))
+      lp.push_back(i);
   }
   if (lp.empty()) return alone && clean_under(s, fb, v, p, q);
   constexpr std::size_t kMaxDraws = 4;
@@ -499,15 +533,12 @@ bool softpipe_line_point_stale_facing(const scene::Scene& s, const image::Frameb
 // assignments clean the violations' pixels under the depth emulations.
 bool softpipe_stale_facing_and_depth(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                      const oracles::PrecisionProfile& p) {
-  const bool unorm = s.framebuffer.depth == scene::DepthFormat::d16 || s.framebuffer.depth == scene::DepthFormat::d24;
+  const bool unorm = unorm_depth(s);
   const bool depth = std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
     return d.state.depth && d.state.depth->test && (d.state.depth->clamp || unorm);
   });
   if (!s.framebuffer.stencil || !depth) return false;
-  oracles::PrecisionProfile q = p;
-  q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
-  q.depth_clamps_out_of_range = false;
-  return clean_with_stale_facing(s, fb, v, p, q, false);
+  return clean_with_stale_facing(s, fb, v, p, softpipe_depth_emulation(p), false);
 }
 
 // softpipe-wide-line-winding-facing emulated: some draw has wide lines and two stencil states,
@@ -582,7 +613,7 @@ bool softpipe_wide_line_winding_facing(const scene::Scene& s, const image::Frame
 // 15 steps, each losing less than 1 LSB).
 bool softpipe_unorm_depth_step_truncated(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                          const oracles::PrecisionProfile& p) {
-  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  if (!unorm_depth(s)) return false;
   oracles::PrecisionProfile wide = p;
   wide.depth_lsb_error += kSoftpipeDepthRunSteps;
   return clean_under(s, fb, v, p, wide);
@@ -665,9 +696,8 @@ bool softpipe_depth_bias_and_clamp(const scene::Scene& s, const image::Framebuff
     clamp = clamp || depth_clamp_matters(s, d);
   }
   if (!bias || !clamp) return false;
-  oracles::PrecisionProfile q = p;
-  q.defect_bias_any_fraction = q.defect_depth_clamp_skipped = q.defect_depth_unorm_unclamped = true;
-  q.depth_clamps_out_of_range = false;
+  oracles::PrecisionProfile q = softpipe_depth_emulation(p);
+  q.defect_bias_any_fraction = true;
   return clean_under(s, fb, v, p, q);
 }
 
@@ -759,23 +789,6 @@ bool softpipe_blend_unclamped_destination(const scene::Scene& s, const image::Fr
   return true;
 }
 
-// True when (px, py) lies within width / 2 + 1.5 pixels of a segment of draw d (w > 0 ends).
-bool near_a_segment(const scene::Scene& s, const scene::Draw& d, double px, double py) {
-  const scene::Viewport vp = scene::effective_viewport(s);
-  std::vector<std::array<double, 2>> ws;
-  for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
-    if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
-  const double reach = double(d.state.line_width) / 2 + 1.5;
-  for (std::size_t a = 0; a < ws.size(); ++a)
-    for (std::size_t b = a + 1; b < ws.size(); ++b) {
-      const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
-      if (!(l2 > 0)) continue;
-      const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
-      if (std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= reach) return true;
-    }
-  return false;
-}
-
 // softpipe: a line whose window x is negative near one end gets a fragment up to two columns
 // right of its diamond-exit fragment, at framebuffer column 0 or 1 (observed: the same line 4 px
 // further right is drawn right; goldens/known-failures/softpipe/softpipe-line-negative-x-shift.json).
@@ -783,25 +796,14 @@ bool near_a_segment(const scene::Scene& s, const scene::Draw& d, double px, doub
 // within 2.5 px of a segment, with an end at window x < 0, of a draw drawn as lines.
 bool softpipe_line_negative_x_shift(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                                     const oracles::PrecisionProfile&) {
-  const scene::Viewport vp = scene::effective_viewport(s);
+  const auto negative_x_end = [](const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    return std::min(a[0], b[0]) < 0;
+  };
   return every_violation(s, v, [&](const oracles::Violation& x, const scene::Draw&) {
     if (x.x > 1 || !(coverage_reason(x.reason) || colour_reason(x.reason))) return false;
-    const double px = x.x + 0.5, py = x.y + 0.5;
-    for (const scene::Draw& d : s.draws) {
-      if (!draws_lines(d)) continue;
-      std::vector<std::array<double, 2>> ws;
-      for (const auto& cv : pipeline::run_vertex_stage(s, d).vertices)
-        if (cv.position[3] > 0) ws.push_back(window_xy(vp, cv.position[0], cv.position[1], cv.position[3]));
-      for (std::size_t a = 0; a < ws.size(); ++a)
-        for (std::size_t b = a + 1; b < ws.size(); ++b) {
-          if (!(std::min(ws[a][0], ws[b][0]) < 0)) continue;
-          const double dx = ws[b][0] - ws[a][0], dy = ws[b][1] - ws[a][1], l2 = dx * dx + dy * dy;
-          if (!(l2 > 0)) continue;
-          const double t = std::clamp(((px - ws[a][0]) * dx + (py - ws[a][1]) * dy) / l2, 0.0, 1.0);
-          if (std::hypot(px - (ws[a][0] + t * dx), py - (ws[a][1] + t * dy)) <= 2.5) return true;
-        }
-    }
-    return false;
+    return std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
+      return draws_lines(d) && near_a_segment(s, d, x.x + 0.5, x.y + 0.5, 2.5, negative_x_end);
+    });
   });
 }
 
@@ -822,7 +824,8 @@ bool softpipe_wide_line_attribute_shift(const scene::Scene& s, const image::Fram
     if (!value) return false;
     return std::any_of(s.draws.begin(), s.draws.end(), [&](const scene::Draw& d) {
       return draws_lines(d) && d.state.line_width >= 1.5f && d.state.interpolation != scene::Interpolation::flat &&
-             near_a_segment(s, d, x.x + 0.5, x.y + 0.5);
+             near_a_segment(s, d, x.x + 0.5, x.y + 0.5, double(d.state.line_width) / 2 + 1.5,
+                            [](const auto&, const auto&) { return true; });
     });
   });
 }
@@ -833,7 +836,7 @@ bool softpipe_wide_line_attribute_shift(const scene::Scene& s, const image::Fram
 // with depth bias on a UNORM depth format.
 bool zink_depth_bias_doubled(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
                              const oracles::PrecisionProfile&) {
-  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  if (!unorm_depth(s)) return false;
   return every_violation(s, v, [](const oracles::Violation& x, const scene::Draw& d) {
     // The judge names a depth outside every candidate's bound either way (`depth: ...`).
     const bool depth = x.reason == oracles::Reason::depth_value ||
@@ -848,7 +851,7 @@ bool zink_depth_bias_doubled(const scene::Scene& s, const image::Framebuffer&, c
 // (clean_at).
 bool zink_depth_bias_doubled_reach(const scene::Scene& s, const image::Framebuffer& fb, const oracles::Verdict& v,
                                    const oracles::PrecisionProfile& p) {
-  if (s.framebuffer.depth != scene::DepthFormat::d16 && s.framebuffer.depth != scene::DepthFormat::d24) return false;
+  if (!unorm_depth(s)) return false;
   scene::Scene t = s;
   bool any = false;
   for (scene::Draw& d : t.draws)

@@ -175,6 +175,8 @@ struct VulkanTarget::Impl {
   // Past a cache's bound, destroys its least recently used entries down to half the bound; called
   // before a batch is prepared (the previous batch's work has finished).
   void trim_caches();
+  template <class Map>
+  auto* cached(Map& m, const std::string& k);
   vk::Attachments& attachments_for(const scene::Framebuffer& fb);
 
   // ---- one batch (targets/vulkan_batch.cpp), in the order of the work ----

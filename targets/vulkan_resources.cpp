@@ -349,6 +349,15 @@ void trim(Map& m, std::size_t cap, Destroy destroy) {
 
 }  // namespace
 
+// The cached value of key k, marked as used by this batch; null when there is none.
+template <class Map>
+auto* VulkanTarget::Impl::cached(Map& m, const std::string& k) {
+  const auto it = m.find(k);
+  if (it == m.end()) return static_cast<decltype(&it->second.value)>(nullptr);
+  it->second.batch = batch_counter;
+  return &it->second.value;
+}
+
 void VulkanTarget::Impl::trim_caches() {
   trim(pipelines, kMaxPipelines, [&](VkPipeline p) { vkDestroyPipeline(device, p, nullptr); });
   trim(shaders, kMaxShaders, [&](const std::pair<VkShaderModule, VkShaderModule>& m) {
@@ -361,10 +370,7 @@ void VulkanTarget::Impl::trim_caches() {
 // ---- shaders and pipelines ----
 std::pair<VkShaderModule, VkShaderModule> VulkanTarget::Impl::shader_pair(const vk::ShaderKey& key) {
   const std::string k = key.str();
-  if (auto it = shaders.find(k); it != shaders.end()) {
-    it->second.batch = batch_counter;
-    return it->second.value;
-  }
+  if (const auto* c = cached(shaders, k)) return *c;
   const vk::ShaderSources src = vk::generate_glsl(key);
   std::string err;
   auto make = [&](const std::string& glsl, bool vert) {
@@ -402,10 +408,7 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
                                             const Attachments& att) {
   const scene::State& st = d.state;
   const std::string k = pipeline_key(key, st, topo, att);
-  if (auto it = pipelines.find(k); it != pipelines.end()) {
-    it->second.batch = batch_counter;
-    return it->second.value;
-  }
+  if (const auto* c = cached(pipelines, k)) return *c;
 
   const auto [vs, fs] = shader_pair(key);
   PipelineState ps;
@@ -430,10 +433,7 @@ VkSampler VulkanTarget::Impl::sampler_for(const scene::Sampler& s, std::uint32_t
      << s.min_lod << " " << s.max_lod << " " << s.anisotropy << " " << s.border[0] << " " << s.border[1] << " "
      << s.border[2] << " " << s.border[3] << " " << levels;
   const std::string k = ks.str();
-  if (auto it = samplers.find(k); it != samplers.end()) {
-    it->second.batch = batch_counter;
-    return it->second.value;
-  }
+  if (const auto* c = cached(samplers, k)) return *c;
   VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   ci.magFilter = s.mag == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
   ci.minFilter = s.min == scene::Filter::linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
