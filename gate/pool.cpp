@@ -364,10 +364,11 @@ std::optional<Finished> WorkerPool::next() {
     for (Worker& w : workers_) {
       if (w.pid < 0) continue;
       read_err(w);
+      const bool had_job = bool(w.job);
       if (!read_out(w)) continue;
       if (reaped(w)) continue;
-      // Between jobs: a worker grown past the limit is replaced (dispatch starts a fresh one).
-      if (!w.job && over_memory_limit(w)) {
+      // A job just finished: a worker grown past the limit is replaced (dispatch starts a fresh one).
+      if (had_job && !w.job && over_memory_limit(w)) {
         close_worker(w);
         continue;
       }
