@@ -5,7 +5,9 @@
 // target's own), `spec` or `reference`. Each scene is rendered once and judged twice, with the
 // widths the judge records and with every pixel's envelope evaluated (oracles::EnvelopeWidths).
 // Prints a line per family and one for all, tab-separated: family, covered pixels, tight
-// pixels (recorded), tight pixels (full); then "# scenes N judged J skipped K".
+// pixels (recorded), tight pixels (full); then "# scenes N judged J skipped K". With `--scenes`
+// (a fifth argument) each judged scene's own line comes first: "scene", its name, its family and
+// the same three counts, so the scenes that keep a family wide can be found.
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -30,6 +32,7 @@ struct Count {
 struct Tally {
   std::map<std::string, Count> by_family;
   std::size_t scenes = 0, judged = 0, skipped = 0;
+  bool per_scene = false;
 
   void add(targets::Target& t, const oracles::PrecisionProfile& p, const scene::Scene& s) {
     ++scenes;
@@ -50,6 +53,9 @@ struct Tally {
       Count& c = by_family[*f ? f : std::string(oracles::family_name(rec.family))];
       c.covered += full.covered, c.tight_recorded += rec.tight, c.tight_full += full.tight;
     }
+    if (per_scene)
+      std::printf("scene\t%s\t%s\t%llu\t%llu\t%llu\n", s.name.c_str(), std::string(oracles::family_name(rec.family)).c_str(),
+                  (unsigned long long)full.covered, (unsigned long long)rec.tight, (unsigned long long)full.tight);
   }
 };
 
@@ -85,14 +91,16 @@ bool add_generated(const std::string& spec, targets::Target& t, const oracles::P
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: envelope_width TARGET target|spec|reference SUITE-DIR|generated:DIST:N[:SEED]\n");
+  const bool per_scene = argc == 5 && std::string(argv[4]) == "--scenes";
+  if (argc != 4 && !per_scene) {
+    std::fprintf(stderr, "usage: envelope_width TARGET target|spec|reference SUITE-DIR|generated:DIST:N[:SEED] [--scenes]\n");
     return 2;
   }
   std::unique_ptr<targets::Target> t;
   oracles::PrecisionProfile p;
   if (const int rc = bench::target_and_profile("envelope_width", argv[1], argv[2], t, p)) return rc;
   Tally tally;
+  tally.per_scene = per_scene;
   const std::string set = argv[3];
   const bool ok = set.rfind("generated:", 0) == 0 ? add_generated(set, *t, p, tally) : add_suite(set, *t, p, tally);
   if (!ok) {

@@ -30,7 +30,7 @@ bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t 
 void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bool fast_inside) {
   const std::size_t i = target_.index(x, y);
   // 1. Inside a history of the fast pass: its own, or one it left pending. The width counted is
-  //    that of the hull of the histories tried (the envelope's states), or under
+  //    that of the widest history tried (each is one of the envelope's states), or under
   //    EnvelopeWidths::full the envelope's.
   const FastPixel* tried[2] = {&fp, nullptr};
   int n_tried = 1;
@@ -42,16 +42,13 @@ void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bo
     count_envelope(x, y);
   } else if (fast_inside) {
     ++v_.fast_pixels;
-    double w = 0;
+    int bucket = 0;
     bool covered = false;
-    for (std::size_t k = 0; k < 4; ++k) {
-      double lo = tried[0]->clo[k], hi = tried[0]->chi[k];
-      for (int h = 1; h < n_tried; ++h)
-        lo = std::min<double>(lo, tried[h]->clo[k]), hi = std::max<double>(hi, tried[h]->chi[k]);
-      w = std::max(w, hi - lo);
+    for (int h = 0; h < n_tried; ++h) {
+      bucket = std::max(bucket, history_bucket(*tried[h]));
+      covered |= !same_history(*tried[h], clear_history_);
     }
-    for (int h = 0; h < n_tried; ++h) covered |= !same_history(*tried[h], clear_history_);
-    count_width(width_bucket_of(unorm8_ ? w : w * 255), covered);
+    count_width(bucket, covered);
   } else {
     // 2. Else inside the envelope.
     count_envelope(x, y);
@@ -74,8 +71,14 @@ void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bo
 
 void PixelJudge::count_envelope(std::uint32_t x, std::uint32_t y) {
   o_.evaluate(std::int32_t(x), std::int32_t(y), Relax{}, e_);
+  // The widest state's widest channel: the judge accepts a value that fits one state, so two
+  // discrete alternatives (covered or not, which of two fragments is on top) are each as narrow
+  // as their own interval, not their hull (docs/oracles.md, "Envelope width").
   double w = 0;
-  for (const Iv& c : e_.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
+  for (const PixelState& st : e_.states)
+    for (const Iv& c : st.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
+  if (e_.states.empty())
+    for (const Iv& c : e_.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
   count_width(width_bucket_of(w), !envelope_is(e_, o_.clear_state()));
 }
 

@@ -97,6 +97,36 @@ TEST(JudgeTightness, LinearFilteringUnderTheSpecIsNotTight) {
   EXPECT_GT(v.width_histogram[5] + v.width_histogram[6], 0u);  // 9-16 or 17-64 LSB
 }
 
+// A red and a blue triangle sharing the diagonal of an 8 x 8 square, which passes through the
+// centres of its 8 pixels: under the spec the snapping latitude leaves the tie undecided there,
+// and the tie rule gives the sample to exactly one of them, red or blue (two states, each
+// exact), no value between. The width counted is the widest state's, so those pixels are as
+// tight as the rest although their hull is 255 LSB wide. (The reference profile decides the tie:
+// one state.)
+TEST(JudgeTightness, DiscreteStatesCountTheirOwnWidth) {
+  scene::Scene s = test::make_scene(16, 16);
+  scene::test::add_triangles(s, {{4, 4}, {12, 4}, {12, 12}}, {1, 0, 0, 1});
+  scene::test::add_triangles(s, {{4, 4}, {12, 12}, {4, 12}}, {0, 0, 1, 1});
+  image::Framebuffer fb = pipeline::render(s);
+  for (const PrecisionProfile& p : {reference_profile(), spec_profile()})
+    for (const EnvelopeWidths w : {EnvelopeWidths::recorded, EnvelopeWidths::full}) {
+      SCOPED_TRACE(p.name + (w == EnvelopeWidths::full ? " full" : " recorded"));
+      SceneOracle o(s, p);
+      const PixelEnvelope e = o.evaluate(7, 7);
+      const bool spec = p.name == spec_profile().name;
+      EXPECT_EQ(e.states.size(), spec ? 2u : 1u);
+      EXPECT_EQ(e.color[0].width(), spec ? 255 : 0);
+      const Verdict v = judge(s, fb, &fb, p, w);
+      EXPECT_EQ(v.violation, 0u);
+      EXPECT_EQ(v.covered, 64u);
+      EXPECT_EQ(v.tight, 64u);
+    }
+  // A value between the two states (their hull's middle) is a violation.
+  const std::size_t i = fb.index(7, 7);
+  fb.color8[4 * i + 0] = fb.color8[4 * i + 2] = 128;
+  EXPECT_EQ(judge(s, fb, nullptr, spec_profile()).violation, 1u);
+}
+
 TEST(JudgeTightness, FamilyOfALitDraw) {
   scene::Scene s = flat_square({1, 1, 1, 1}, false);
   for (scene::Draw& d : s.draws) {
@@ -113,7 +143,8 @@ TEST(JudgeTightness, FamilyOfALitDraw) {
 }
 
 // Every pixel's envelope evaluated here, independently of the judge: covered where it is not
-// the clear state alone, tight where its widest channel is at most quantisation + 1 LSB.
+// the clear state alone, tight where its widest state's widest channel is at most
+// quantisation + 1 LSB.
 Verdict by_every_envelope(const scene::Scene& s, const PrecisionProfile& p) {
   Verdict v;
   SceneOracle o(s, p);
@@ -123,11 +154,11 @@ Verdict by_every_envelope(const scene::Scene& s, const PrecisionProfile& p) {
       const PixelEnvelope e = o.evaluate(x, y);
       const PixelState& c = o.clear_state();
       bool clear = e.depth.lo == c.depth.lo && e.depth.hi == c.depth.hi && e.stencil == c.stencil;
+      const double unit = s.framebuffer.color == scene::ColorFormat::rgba8 ? 1 : 255;
       double w = 0;
-      for (std::size_t k = 0; k < 4; ++k) {
-        clear &= e.color[k].lo == c.color[k].lo && e.color[k].hi == c.color[k].hi;
-        w = std::max(w, e.color[k].width() * (s.framebuffer.color == scene::ColorFormat::rgba8 ? 1 : 255));
-      }
+      for (std::size_t k = 0; k < 4; ++k) clear &= e.color[k].lo == c.color[k].lo && e.color[k].hi == c.color[k].hi;
+      for (const PixelState& st : e.states)
+        for (const Iv& ch : st.color) w = std::max(w, ch.width() * unit);
       v.covered += !clear;
       v.tight += !clear && w <= tight_max;
     }
