@@ -17,7 +17,7 @@ if(TARGET rasterproof_gate)
   target_link_libraries(envelope_width PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
   # Why one pixel's envelope is as wide as it is: its fragments' intervals (envelope_probe.cpp).
   add_executable(envelope_probe envelope_probe.cpp)
-  target_link_libraries(envelope_probe PRIVATE rasterproof_gate rasterproof_targets rasterproof_warnings)
+  target_link_libraries(envelope_probe PRIVATE rasterproof_generators rasterproof_gate rasterproof_targets rasterproof_warnings)
 endif()
 
 # `rasterproof bench` (cli/bench_cmd.cpp, docs/bench.md): speed against error, one experiment a file.

@@ -1,7 +1,9 @@
 // Why a pixel's envelope is as wide as it is: `envelope_probe TARGET PROFILE SCENE [X Y | WIDTH]`.
-// Renders SCENE on TARGET once and, for pixel (X, Y) (or, without them, the ten widest covered
-// pixels, or with WIDTH ten pixels of that hull width), prints the target's value, the envelope's per-channel hull and
-// state count, and each fragment that may reach the pixel before any fragment operation (oracles/envelope.hpp,
+// SCENE is a scene file or `generated:DIST:SEED` (a campaign's case, fuzz/campaign_scene.hpp).
+// Renders SCENE on TARGET once and, for pixel (X, Y) (or, without them, ten of the widest
+// covered pixels, or with WIDTH ten pixels of that width), prints the target's value, the
+// envelope's per-channel hull, its state count and its widest state's width (the width the
+// tightness statistic counts), and each fragment that may reach the pixel before any fragment operation (oracles/envelope.hpp,
 // SceneOracle::fragment_color and fragment_depth): its draw, primitive, coverage verdict and
 // colour / depth intervals with their widths in stored units. PROFILE is `target` (the target's
 // own), `spec`, `spec+binary32` or `reference`. The widths are those of docs/oracles.md,
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "bench/target_args.hpp"
+#include "fuzz/campaign_scene.hpp"
 #include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "scene/image.hpp"
@@ -33,13 +36,20 @@ double width(const std::array<oracles::Iv, 4>& c) {
   return w;
 }
 
+// The widest state's widest channel, in stored units (docs/oracles.md, "Envelope width").
+double state_width(const oracles::PixelEnvelope& e) {
+  double w = 0;
+  for (const oracles::PixelState& st : e.states) w = std::max(w, width(st.color));
+  return e.states.empty() ? width(e.color) : w;
+}
+
 void print_pixel(oracles::SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, std::int32_t y) {
   const oracles::PixelEnvelope e = o.evaluate(x, y);
   const std::vector<oracles::PixelFragment> frags = o.evaluated_fragments();
   const std::size_t i = fb.index(std::uint32_t(x), std::uint32_t(y));
-  std::printf("pixel (%d, %d): target [%g %g %g %g], %zu states, hull width %.3f\n", x, y,
+  std::printf("pixel (%d, %d): target [%g %g %g %g], %zu states, hull width %.3f, widest state %.3f\n", x, y,
               image::stored_color(fb, i, 0), image::stored_color(fb, i, 1), image::stored_color(fb, i, 2),
-              image::stored_color(fb, i, 3), e.states.size(), width(e.color));
+              image::stored_color(fb, i, 3), e.states.size(), width(e.color), state_width(e));
   for (int k = 0; k < 4; ++k) std::printf("  channel %d: [%.4f, %.4f]\n", k, e.color[k].lo, e.color[k].hi);
   for (const oracles::PixelFragment& f : frags) {
     const oracles::Prim& p = o.prims()[std::size_t(f.prim)];
@@ -80,7 +90,18 @@ int main(int argc, char** argv) {
   std::unique_ptr<targets::Target> t;
   oracles::PrecisionProfile p;
   if (const int rc = bench::target_and_profile("envelope_probe", argv[1], argv[2], t, p)) return rc;
-  scene::LoadResult lr = scene::load_scene_file(argv[3]);
+  const std::string name = argv[3];
+  scene::LoadResult lr;
+  if (name.rfind("generated:", 0) == 0) {
+    const std::size_t a = name.find(':', 10);
+    if (a == std::string::npos) {
+      std::fprintf(stderr, "envelope_probe: want generated:DIST:SEED\n");
+      return 2;
+    }
+    lr.scene = fuzz::campaign_scene(std::stoull(name.substr(a + 1)), name.substr(10, a - 10));
+  } else {
+    lr = scene::load_scene_file(name);
+  }
   if (!lr.ok()) {
     std::fprintf(stderr, "envelope_probe: %s\n",
                  lr.errors.empty() ? "cannot load the scene" : lr.errors[0].str().c_str());
@@ -104,10 +125,10 @@ int main(int argc, char** argv) {
   for (std::int32_t y = 0; y < std::int32_t(rr.fb.height); ++y)
     for (std::int32_t x = 0; x < std::int32_t(rr.fb.width); ++x) {
       const oracles::PixelEnvelope e = o.evaluate(x, y);
-      if (!o.evaluated_fragments().empty()) wide.push_back({width(e.color), x, y});
+      if (!o.evaluated_fragments().empty()) wide.push_back({state_width(e), x, y});
     }
   std::sort(wide.begin(), wide.end(), [](const Wide& a, const Wide& b) { return a.w > b.w; });
-  // WIDTH: pixels of that hull width (in (WIDTH - 1, WIDTH]) instead of the widest.
+  // WIDTH: pixels of that width (in (WIDTH - 1, WIDTH]) instead of the widest.
   if (argc == 5) {
     const double w = std::stod(argv[4]);
     std::erase_if(wide, [&](const Wide& e) { return !(e.w > w - 1 && e.w <= w); });

@@ -84,7 +84,11 @@ bool add_generated(const std::string& spec, targets::Target& t, const oracles::P
   const std::string dist = spec.substr(a + 1, b - a - 1);
   const std::uint64_t n = std::stoull(spec.substr(b + 1, c - b - 1));
   const std::uint64_t seed = c == std::string::npos ? 1 : std::stoull(spec.substr(c + 1));
-  for (std::uint64_t k = 0; k < n; ++k) tally.add(t, p, fuzz::campaign_scene(seed + k, dist));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    scene::Scene s = fuzz::campaign_scene(seed + k, dist);
+    s.name = "generated:" + dist + ":" + std::to_string(seed + k) + " (" + s.name + ")";
+    tally.add(t, p, s);
+  }
   return true;
 }
 
