@@ -3,9 +3,10 @@
 // Renders SCENE on TARGET once and, for pixel (X, Y) (or, without them, ten of the widest
 // covered pixels, or with WIDTH ten pixels of that width), prints the target's value, the
 // envelope's per-channel hull, its state count and its widest state's width (the width the
-// tightness statistic counts), and each fragment that may reach the pixel before any fragment operation (oracles/envelope.hpp,
-// SceneOracle::fragment_color and fragment_depth): its draw, primitive, coverage verdict and
-// colour / depth intervals with their widths in stored units. PROFILE is `target` (the target's
+// tightness statistic counts), and each fragment that may reach the pixel before any fragment
+// operation (oracles/envelope.hpp, SceneOracle::fragment_color and fragment_depth): its draw,
+// primitive, coverage verdict and colour / depth intervals with their widths in stored units.
+// PROFILE is `target` (the target's
 // own), `spec`, `spec+binary32` or `reference`. The widths are those of docs/oracles.md,
 // "Envelope width"; this tool only prints them.
 #include <algorithm>

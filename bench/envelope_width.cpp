@@ -54,8 +54,9 @@ struct Tally {
       c.covered += full.covered, c.tight_recorded += rec.tight, c.tight_full += full.tight;
     }
     if (per_scene)
-      std::printf("scene\t%s\t%s\t%llu\t%llu\t%llu\n", s.name.c_str(), std::string(oracles::family_name(rec.family)).c_str(),
-                  (unsigned long long)full.covered, (unsigned long long)rec.tight, (unsigned long long)full.tight);
+      std::printf("scene\t%s\t%s\t%llu\t%llu\t%llu\n", s.name.c_str(),
+                  std::string(oracles::family_name(rec.family)).c_str(), (unsigned long long)full.covered,
+                  (unsigned long long)rec.tight, (unsigned long long)full.tight);
   }
 };
 
@@ -97,7 +98,8 @@ bool add_generated(const std::string& spec, targets::Target& t, const oracles::P
 int main(int argc, char** argv) {
   const bool per_scene = argc == 5 && std::string(argv[4]) == "--scenes";
   if (argc != 4 && !per_scene) {
-    std::fprintf(stderr, "usage: envelope_width TARGET target|spec|reference SUITE-DIR|generated:DIST:N[:SEED] [--scenes]\n");
+    std::fprintf(stderr,
+                 "usage: envelope_width TARGET target|spec|reference SUITE-DIR|generated:DIST:N[:SEED] [--scenes]\n");
     return 2;
   }
   std::unique_ptr<targets::Target> t;

@@ -65,6 +65,7 @@ if(BUILD_TESTING AND TARGET rasterproof_oracles AND TARGET rasterproof_pipeline)
   add_executable(fast_pass_tests tests/fast_pass_test.cpp)
   target_link_libraries(fast_pass_tests PRIVATE rasterproof_oracles rasterproof_pipeline rasterproof_generators
                         GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(fast_pass_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(fast_pass_tests PROPERTIES LABELS property DISCOVERY_TIMEOUT 60)
 endif()
 

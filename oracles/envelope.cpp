@@ -366,15 +366,23 @@ bool SceneOracle::cut_weights(const Prim& t, const DrawGeometry::CutSource& c, s
 }
 
 // Phong: world position, normal and colour interpolated at the sample (the draw's
-// interpolation, the attribute budget of docs/tolerances.md), the normal renormalised, lit.
+// interpolation, the attribute budget of docs/tolerances.md), then lit (phong_lit).
 std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t y) {
-  const Prim& t = prims_[std::size_t(pi)];
-  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const std::array<Iv, 3> r = weights(pi, x, y);
   // Pieces of clipped polygons: the polygon's values (interpolate, Prim::triangulated).
   const std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(pi)];
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) v[k] = interpolate(pi, planes[k], r, x, y);
+  return phong_lit(pi, v);
+}
+
+// The ten interpolated varyings (world position, normal, colour) of a Phong fragment lit: the
+// normal renormalised, the lights applied (shade_iv), alpha the material's times the colour's.
+// Every step is an interval function that is inclusion-isotone, so narrower varyings give a
+// colour inside this one's (the fast pass's Phong histories, fast_pass.cpp).
+std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v) const {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   // The reference's interpolated varyings are floats (FragmentBatch::var).
   if (p_.attribute_rounds_to_float)
     for (Iv& e : v)
@@ -395,6 +403,15 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   }
   const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
   return {I[0], I[1], I[2], alpha};
+}
+
+// A lit colour as the fragment shader outputs it: each finite channel rounded to float (to
+// nearest for the reference, else either neighbour).
+std::array<Iv, 4> SceneOracle::lit_output(std::array<Iv, 4> c) const {
+  const UnormRounding r = p_.attribute_rounds_to_float ? UnormRounding::nearest : UnormRounding::either_neighbour;
+  for (Iv& v : c)
+    if (v.finite()) v = to_float32(v, r);
+  return c;
 }
 
 // Textured draws: the texture function of the sampler's envelope at the sample (per sample
@@ -638,12 +655,7 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       // times the interpolated vertex alpha, which a line may extrapolate) unbounded.
       c = {Iv(0, 1), Iv(0, 1), Iv(0, 1), Iv::entire()};
     }
-    // Stored as float (the fragment's output).
-    for (Iv& v : c) {
-      if (!v.finite()) continue;
-      v = to_float32(v, reference ? UnormRounding::nearest : UnormRounding::either_neighbour);
-    }
-    return c;
+    return lit_output(c);  // stored as float (the fragment's output)
   }
   if (d.state.interpolation == scene::Interpolation::flat) {
     c = t.flat_color;

@@ -278,6 +278,10 @@ class SceneOracle {
                        double ulps) const;
   void sliver_setup(std::size_t prim, PrimSetup& su);
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
+  // phong_color's lighting of its ten varyings, and a lit colour rounded to the shader's float
+  // output (envelope.cpp).
+  std::array<Iv, 4> phong_lit(int prim, std::array<Iv, 10> v) const;
+  std::array<Iv, 4> lit_output(std::array<Iv, 4> c) const;
   // Lit draws' constants (lighting_setup): the shader's precision, each lit draw's lights and
   // material (empty for other draws).
   ShaderPrecision shader_pr_;
@@ -336,6 +340,16 @@ class SceneOracle {
   // The fast pass's per-triangle constants (fast_band): fast_pass.hpp.
   struct FastSetup;
   std::vector<FastSetup> fast_;
+  // Phong-lit triangles of the fast class (FastSetup::phong indexes it): fast_pass.hpp.
+  struct PhongFast;
+  std::vector<PhongFast> phong_fast_;
+  // The lit colour of a Phong-lit fast-class triangle's MUST fragment at (x, y) from its
+  // narrowed varyings, as base_color outputs it; false where they cannot be narrowed.
+  bool fast_phong_color(int prim, std::int32_t x, std::int32_t y, std::array<Iv, 4>& out) const;
+  // A fast-class fragment's colour (float domain, base_color's output) written on the history:
+  // the blend over the history's colour where the draw blends, then step()'s conversion, under
+  // the write mask; false where a channel is empty.
+  bool fast_write(FastPixel& px, const scene::State& st, const std::array<Iv, 4>& src) const;
   // A pixel with pending MAY fragments that a later MUST one reaches: its history in one
   // admissible way of taking them (one fragment: not covered; two: the first alone, exactly one
   // being admissible whether or not they pair), single and `chosen`, which the pass then

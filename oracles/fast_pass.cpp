@@ -44,7 +44,8 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // The colour mode of a triangle in the fast class (FastSetup::mode), 0 for one outside it: a
 // triangle followed as drawn (a piece of a clipped polygon follows its own interpolation, inside
 // evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
-// drawn: cap_cull_only), untextured, without alpha or stencil test, unlit, Gouraud or flat lit.
+// drawn: cap_cull_only), untextured, without alpha or stencil test, unlit, Gouraud, flat or
+// Phong lit.
 // A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is not:
 // its interpolation is not evaluate()'s.
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
@@ -54,7 +55,7 @@ std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer,
   if (d.texture || st.alpha_test || (stencil_buffer && st.stencil)) return 0;
   const bool shaded =
       d.shading && d.shading->model != scene::ShadingModel::unlit && d.shading->model != scene::ShadingModel::gouraud;
-  if (shaded) return flat_lit ? 3 : 0;  // Phong: per-sample lighting, evaluate()
+  if (shaded) return flat_lit ? 3 : 4;  // Phong: lit per sample (PhongFast)
   if (st.interpolation == scene::Interpolation::flat) return 3;
   return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
 }
@@ -138,26 +139,31 @@ void SceneOracle::FastSetup::set_constant_color(const std::array<Iv, 4>& color, 
 
 // Modes 1 and 2: the colour planes (affine) or the perspective weights' constants, with their
 // rounding bounds; false where a bound is not tiny or a value not finite.
-bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, const Planes& pl) {
+// The perspective weights' constants: 1/w per vertex of the instance and the weights' error
+// bound (weight_error); false where it is not tiny.
+bool SceneOracle::FastSetup::set_weights(const Prim& t, const Planes& pl) {
   double q[3], qmin = INFINITY, qmax = 0;
   for (int j = 0; j < 3; ++j) {
     q[j] = t.v[j].inv_w.mid();
     qmin = std::min(qmin, q[j]), qmax = std::max(qmax, q[j]);
   }
-  double dw = 0;
-  if (m == 2) {
-    if (!(qmin > 0) || !std::isfinite(qmax)) return false;
-    // |w' - w| for w_k = b_k q_k / sum_j b_j q_j with b_j >= 0 (a MUST sample: every edge positive
-    // for every candidate, so for the centre instance too, the edge functions being multilinear in
-    // the vertex coordinates) and sum >= qmin.
-    dw = 4 *
-         (pl.delta[0] * q[0] + pl.delta[1] * q[1] + pl.delta[2] * q[2] +
-          0x1p-50 * qmax * (pl.M[0] + pl.M[1] + pl.M[2])) /
-         (qmin * (1 - 0x1p-20));
-    if (!(dw < kTiny)) return false;
-    for (int j = 0; j < 3; ++j) inv_w[j] = q[j];
-    weight_error = dw;
-  }
+  if (!(qmin > 0) || !std::isfinite(qmax)) return false;
+  // |w' - w| for w_k = b_k q_k / sum_j b_j q_j with b_j >= 0 (a MUST sample: every edge positive
+  // for every candidate, so for the centre instance too, the edge functions being multilinear in
+  // the vertex coordinates) and sum >= qmin.
+  const double dw =
+      4 *
+      (pl.delta[0] * q[0] + pl.delta[1] * q[1] + pl.delta[2] * q[2] + 0x1p-50 * qmax * (pl.M[0] + pl.M[1] + pl.M[2])) /
+      (qmin * (1 - 0x1p-20));
+  if (!(dw < kTiny)) return false;
+  for (int j = 0; j < 3; ++j) inv_w[j] = q[j];
+  weight_error = dw;
+  return true;
+}
+
+bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, const Planes& pl) {
+  if (m == 2 && !set_weights(t, pl)) return false;
+  const double dw = m == 2 ? weight_error : 0;
   bool ok = true;
   for (int k = 0; k < 4 && ok; ++k) {
     const double v0 = t.v[0].color[k].mid(), d1 = t.v[1].color[k].mid() - v0, d2 = t.v[2].color[k].mid() - v0;
@@ -177,6 +183,33 @@ bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, con
     ok = std::isfinite(color_slop[k]) && std::isfinite(v0) && std::isfinite(d1) && std::isfinite(d2);
   }
   return ok;
+}
+
+bool SceneOracle::FastSetup::set_phong(const Prim& t, const std::array<AttrPlane, 10>& planes, bool perspective,
+                                       const Planes& pl, PhongFast& ph) {
+  if (perspective && !set_weights(t, pl)) return false;
+  // The weights' error: perspective weight_error, else the barycentrics' (b_k's rounding).
+  const double ew = perspective ? weight_error : std::max(pl.delta[1], pl.delta[2]);
+  ph.perspective = perspective;
+  for (std::size_t k = 0; k < 10; ++k) {
+    const AttrPlane& a = planes[k];
+    const double v0 = a.v0.mid(), d1 = a.d1.mid(), d2 = a.d2.mid();
+    // The weights lie in [0, 1] (a MUST sample); two products and two sums, each within 2^-53
+    // of its result, and the weights' error times the differences.
+    ph.v0[k] = v0, ph.d1[k] = d1, ph.d2[k] = d2;
+    ph.slop[k] =
+        (std::abs(d1) + std::abs(d2)) * ew * (1 + 0x1p-20) + kRel * (std::abs(v0) + std::abs(d1) + std::abs(d2));
+    ph.fmax[k] = a.fmax, ph.G[k] = a.G;
+    if (!std::isfinite(ph.slop[k]) || !std::isfinite(a.fmax) || !std::isfinite(a.G)) return false;
+  }
+  return true;
+}
+
+bool SceneOracle::PhongFast::budget_exceeds_slop(const PixelBox& box, const PrecisionProfile& p) const {
+  const double pos = std::max(std::abs(box.x0), std::abs(box.x1)) + std::max(std::abs(box.y0), std::abs(box.y1)) + 1;
+  for (std::size_t k = 0; k < 10; ++k)
+    if (!(p.attribute_ulps * 0x1p-24 * (fmax[k] + 2 * G[k] * pos) + p.attribute_abs_error > slop[k])) return false;
+  return true;
 }
 
 // Radii of the vertex values (rounded down: a lower bound of evaluate()'s spread) and the
@@ -218,6 +251,7 @@ void SceneOracle::FastSetup::set_block(const scene::Framebuffer& fbd, const scen
 
 void SceneOracle::fast_setup() {
   fast_.assign(prims_.size(), {});
+  phong_fast_.clear();
   const scene::Framebuffer& fbd = s_.framebuffer;
   const bool has_depth = fbd.depth != scene::DepthFormat::none;
   for (std::size_t i = 0; i < prims_.size(); ++i) {
@@ -238,10 +272,19 @@ void SceneOracle::fast_setup() {
     const bool depth_used = has_depth && st.depth && st.depth->test;
     f.set_depth_plane(t, st, s_, pl);
     if (depth_used && !f.depth_ok) continue;
-    if (mode == 3)
+    if (mode == 3) {
       f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
-    else if (!f.set_color_planes(t, mode, pl))
+    } else if (mode == 4) {
+      PhongFast ph;
+      if (i >= phong_planes_.size() ||
+          !f.set_phong(t, phong_planes_[i], st.interpolation == scene::Interpolation::perspective, pl, ph) ||
+          !ph.budget_exceeds_slop(t.bbox, p_))
+        continue;
+      f.phong = int(phong_fast_.size());
+      phong_fast_.push_back(ph);
+    } else if (!f.set_color_planes(t, mode, pl)) {
       continue;
+    }
     f.mode = mode;
     f.set_radii(t, pl);
     f.set_block(fbd, st, su, p_, depth_used);
@@ -378,6 +421,10 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   } else {
     ++envelope_stats.fast_fragments;
   }
+  if (f.mode == 4) {
+    std::array<Iv, 4> c;
+    return fast_phong_color(pi, x, y, c) && fast_write(px, st, c);
+  }
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
   if (f.mode == 3 && !st.blend) {
     for (int k = 0; k < 4; ++k)
@@ -402,7 +449,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     // Blending: the narrowed colour in the float domain (base_color's rounding to float under
     // the reference) over the history's stored colour, then step()'s conversion; blend_iv is
     // inclusion-isotone, so the result lies inside step()'s.
-    std::array<Iv, 4> src = f.constant_f, dst;
+    std::array<Iv, 4> src = f.constant_f;
     for (int k = 0; k < 4 && f.mode != 3; ++k) {
       double lo, hi;
       narrowed(k, lo, hi);
@@ -410,16 +457,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
       src[k] = Iv(lo, hi);
       if (reference) src[k] = to_float32(src[k], UnormRounding::nearest);
     }
-    for (int k = 0; k < 4; ++k) dst[k] = px.color(k);
-    const std::array<Iv, 4> b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error, p_.blend_flushes_denormals);
-    for (int k = 0; k < 4; ++k) {
-      if (!mask[k]) continue;
-      const Iv c = unorm8 ? to_unorm(b[k], 8, p_.unorm)
-                          : (b[k].finite() ? to_float32(b[k], UnormRounding::either_neighbour) : Iv::entire());
-      if (!(c.lo <= c.hi)) return false;
-      px.set_color(k, c);
-    }
-    return true;
+    return fast_write(px, st, src);
   }
   for (int k = 0; k < 4; ++k) {
     if (!mask[k]) continue;
@@ -434,6 +472,63 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   }
   for (int k = 0; k < 4; ++k)
     if (mask[k]) px.set_color(k, out[k]);
+  return true;
+}
+
+bool SceneOracle::fast_write(FastPixel& px, const scene::State& st, const std::array<Iv, 4>& src) const {
+  const bool unorm8 = s_.framebuffer.color == scene::ColorFormat::rgba8;
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  std::array<Iv, 4> b = src;
+  if (st.blend) {
+    // blend_iv is inclusion-isotone, so the result lies inside step()'s.
+    std::array<Iv, 4> dst;
+    for (int k = 0; k < 4; ++k) dst[k] = px.color(k);
+    b = blend_iv(*st.blend, src, dst, unorm8, p_.blend_lsb_error, p_.blend_flushes_denormals);
+  }
+  std::array<Iv, 4> out;
+  for (int k = 0; k < 4; ++k) {
+    if (!mask[k]) continue;
+    out[k] = unorm8 ? to_unorm(b[k], 8, p_.unorm)
+                    : (b[k].finite() ? to_float32(b[k], UnormRounding::either_neighbour) : Iv::entire());
+    if (!(out[k].lo <= out[k].hi)) return false;
+  }
+  for (int k = 0; k < 4; ++k)
+    if (mask[k]) px.set_color(k, out[k]);
+  return true;
+}
+
+// PhongFast's narrowed varyings at (x, y), lit (phong_lit) and output (lit_output): each
+// varying is v_k +- (budget - slop), rounded inwards, with interpolate()'s budget computed as it
+// computes it and shrunk by 2^-50 of itself for the rounding of this copy.
+bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::array<Iv, 4>& out) const {
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const PhongFast& ph = phong_fast_[std::size_t(f.phong)];
+  const double X = x, Y = y;
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  double w1, w2;
+  if (ph.perspective) {
+    double m1, m2;
+    f.persp_weights(X, Y, 0, 0, w1, w2, m1, m2);
+  } else {
+    w1 = f.bary0[1] + f.bary_dx[1] * X + f.bary_dy[1] * Y;
+    w2 = f.bary0[2] + f.bary_dx[2] * X + f.bary_dy[2] * Y;
+  }
+  if (!(w1 >= -kTiny && w2 >= -kTiny && w1 <= 1 + kTiny && w2 <= 1 + kTiny)) return false;
+  std::array<Iv, 10> v;
+  for (std::size_t k = 0; k < 10; ++k) {
+    const double budget = p_.attribute_ulps * 0x1p-24 * (ph.fmax[k] + 2 * ph.G[k] * pos) + p_.attribute_abs_error;
+    const double h = budget * (1 - 0x1p-50) - ph.slop[k];
+    if (!(h >= 0)) return false;
+    const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];
+    const double lo = up(c - h), hi = down(c + h);
+    if (!(lo <= hi)) return false;
+    v[k] = Iv(lo, hi);
+  }
+  // normalize(0) differs from a wider argument's (normalize_iv): leave that to evaluate().
+  if (v[3].lo == 0 && v[3].hi == 0 && v[4].lo == 0 && v[4].hi == 0 && v[5].lo == 0 && v[5].hi == 0) return false;
+  out = lit_output(phong_lit(pi, v));
+  for (const Iv& c : out)
+    if (!(c.lo <= c.hi)) return false;
   return true;
 }
 

@@ -16,8 +16,10 @@
 namespace rasterproof::oracles {
 
 struct SceneOracle::FastSetup {
-  // 0: not in the fast class, 1: affine colour, 2: perspective colour, 3: constant colour.
+  // 0: not in the fast class, 1: affine colour, 2: perspective colour, 3: constant colour,
+  // 4: Phong-lit (phong_fast_[phong]).
   std::uint8_t mode = 0;
+  int phong = -1;
   bool depth_ok = false;  // the depth plane (and bias) is evaluable
   // Barycentrics of the instance: b_k = bary0[k] + bary_dx[k] x + bary_dy[k] y.
   double bary0[3] = {}, bary_dx[3] = {}, bary_dy[3] = {};
@@ -68,9 +70,14 @@ struct SceneOracle::FastSetup {
     double M[3] = {}, delta[3] = {}, relD = 0;
   };
   bool set_barycentrics(const Prim& t, const BaryBox& bb, Planes& pl);
+  bool set_weights(const Prim& t, const Planes& pl);
   void set_depth_plane(const Prim& t, const scene::State& st, const scene::Scene& s, const Planes& pl);
   void set_constant_color(const std::array<Iv, 4>& color, bool unorm8, const PrecisionProfile& p);
   bool set_color_planes(const Prim& t, std::uint8_t mode, const Planes& pl);
+  // Mode 4: the perspective weights' constants (as set_color_planes for mode 2) and the ten
+  // varyings' instance planes in `ph`; false where a weight or a value is not finite or tiny.
+  bool set_phong(const Prim& t, const std::array<AttrPlane, 10>& planes, bool perspective, const Planes& pl,
+                 PhongFast& ph);
   void set_radii(const Prim& t, const Planes& pl);
   void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
                  bool depth_used);
@@ -93,6 +100,23 @@ struct SceneOracle::FastSetup {
     std::array<double, 4> ec{};  // colour channels
   };
   bool block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const;
+};
+
+// A Phong-lit triangle's ten varyings (world position, normal, colour: phong_planes_) at the
+// box-centre instance: v_k = v0[k] + w1 d1[k] + w2 d2[k] with the instance's interpolation
+// weights (perspective: FastSetup::persp_weights; else the barycentrics), within slop[k] of the
+// exact instance value (the weights' error times |d1| + |d2|, and the products' rounding).
+// interpolate()'s interval holds the exact value widened by its budget
+// attribute_ulps 2^-24 (fmax + 2 G pos) + attribute_abs_error, so it holds v_k widened by the
+// budget less the slop; lit by phong_lit, those narrowed varyings give a colour inside
+// evaluate()'s (every step is inclusion-isotone).
+struct SceneOracle::PhongFast {
+  bool perspective = false;
+  std::array<double, 10> v0{}, d1{}, d2{}, slop{}, fmax{}, G{};
+  // Whether some pixel of `box` may narrow every varying: the budget, largest at the box's
+  // farthest corner from the origin, above the slop (the reference profile's budget, 2^-48 of
+  // the values, is not: its Phong triangles stay out of the fast class).
+  bool budget_exceeds_slop(const PixelBox& box, const PrecisionProfile& p) const;
 };
 
 }  // namespace rasterproof::oracles

@@ -14,6 +14,7 @@
 #include "oracles/envelope.hpp"
 #include "oracles/judge.hpp"
 #include "pipeline/render.hpp"
+#include "scene/json.hpp"
 #include "scene/validate.hpp"
 
 namespace rasterproof::fuzz {
@@ -177,6 +178,35 @@ TEST(FastPass, FollowsAPlainMesh) {
     check_scene(s, p, n, "mesh");
     EXPECT_EQ(n.outside, 0u);
     EXPECT_EQ(n.differ, 0u);
+  }
+}
+
+// Phong-lit demos (per-sample lighting: point, spot and attenuated lights, Phong and Blinn-Phong
+// highlights, a sphere): under the spec profiles the pass follows the lit triangles' MUST pixels
+// (FastSetup mode 4, PhongFast), their histories lie inside the envelope, and the judge decides
+// most pixels from them with a clean verdict. (The reference profile's interpolation budget,
+// 2^-48 of the values, is below the pass's rounding bound of a double evaluation: evaluate()
+// lights its pixels.)
+TEST(FastPass, FollowsPhongLitTriangles) {
+  for (const char* name : {"shading-phong-n8", "shading-blinn-phong-n32", "shading-spot",
+                           "shading-attenuation-quadratic", "shading-sphere-phong", "shading-multiple-lights"}) {
+    scene::LoadResult lr =
+        scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + name + ".json");
+    ASSERT_TRUE(lr.ok()) << name;
+    const scene::Scene& s = *lr.scene;
+    const image::Framebuffer fb = pipeline::render(s);
+    for (const auto& p : {oracles::spec_profile(), oracles::with_binary32(oracles::spec_profile())}) {
+      SCOPED_TRACE(std::string(name) + " " + p.name);
+      const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
+      EXPECT_EQ(v.violation, 0u);
+      EXPECT_GT(v.fast_pixels, fb.pixels() * 3 / 4);
+      EXPECT_LT(v.envelope.fragments, fb.pixels() / 4);  // the pixels evaluate() still lights
+      Counts n;
+      check_scene(s, p, n, name);
+      EXPECT_GT(n.single, fb.pixels() * 3 / 4);
+      EXPECT_EQ(n.outside, 0u);
+      EXPECT_EQ(n.differ, 0u);
+    }
   }
 }
 
