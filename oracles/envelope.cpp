@@ -558,6 +558,9 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   if (t.wild || !d.texture || !texture_inputs_complete(d)) return false;
+  if (d.texture->projector.type != scene::ProjectorType::uv &&
+      d.texture->projector.input == scene::ProjectorInput::reflection)
+    return reflection_input(pi, x, y, quad, in);
   if (d.state.interpolation == scene::Interpolation::flat) {
     if (t.provoking >= d.vertices.position.size()) return false;
     texture_input(d, t.provoking, in);
@@ -574,6 +577,27 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
     if (!tex_varying(f, p_, quad)) return false;
     in[k] = f;
   }
+  return true;
+}
+
+// An environment map's input at (x, y): the reflection vector (lighting.hpp, reflection_iv) of the
+// world position and normal interpolated as tex_input interpolates (the lighting slots of extra,
+// kLitSlots), the reference's rounded to float like its varyings. Triangles with smooth
+// interpolation only; false elsewhere (the draw's texel hull).
+bool SceneOracle::reflection_input(int pi, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in) {
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  if (t.kind != PrimKind::triangle || d.state.interpolation == scene::Interpolation::flat) return false;
+  const std::array<Iv, 3> r = weights(pi, x, y);
+  std::array<Iv, kLitSlots> v;
+  for (std::size_t e = 0; e < kLitSlots; ++e) {
+    v[e] = interpolate(pi, x, y, r, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
+                       t.poly_extra_err[e], int(e));
+    if (!tex_varying(v[e], p_, quad)) return false;
+  }
+  in = reflection_iv({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, local_viewer_, eye_, shader_pr_);
+  for (const Iv& c : in)
+    if (!c.finite() || !(c.lo <= c.hi)) return false;
   return true;
 }
 

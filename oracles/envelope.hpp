@@ -290,6 +290,9 @@ class SceneOracle {
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
+  bool reflection_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
+  bool local_viewer_ = false;  // the scene's eye (eye_iv), for environment maps' reflection vector
+  Iv3 eye_{Iv(0), Iv(0), Iv(0)};
   struct LodMemo {
     int prim = -1;
     std::int32_t qx = 0, qy = 0;

@@ -395,6 +395,7 @@ Iv3 flat_normal(const scene::Draw& d, const Prim& t, const std::vector<std::arra
 // normal, once a primitive (phong_color lights every sample with it).
 void SceneOracle::lighting_setup() {
   shader_pr_ = shader_precision(p_);
+  local_viewer_ = eye_iv(s_, eye_);
   const ShaderPrecision& pr = shader_pr_;
   lighting_.assign(s_.draws.size(), LightingIv{});
   for (std::size_t di = 0; di < s_.draws.size(); ++di)

@@ -137,32 +137,42 @@ LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, con
   }
   m.specular =
       sh.reflection != scene::Reflection::lambert && m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
-  if (s.camera) {
-    m.local_viewer = true;
-    if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
-      m.eye = to_iv3(la->eye);
-    } else {
-      // eye = -A^-1 t for a view matrix [A t]: an application constant, in double here.
-      const scene::Mat4& v = std::get<scene::Mat4>(s.camera->view);
-      double a[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) a[i][j] = v[i][j];
-      double c[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-          c[i][j] = a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1];
-        }
-      const double det = a[0][0] * c[0][0] + a[0][1] * c[0][1] + a[0][2] * c[0][2];
-      const bool ok = std::fabs(det) > 0 && std::isfinite(det);
-      for (int i = 0; i < 3; ++i) {
-        double e = 0;
-        for (int k = 0; k < 3; ++k) e -= (ok ? c[k][i] / det : (k == i ? 1.0 : 0.0)) * v[k][3];
-        m.eye[i] = widen(Iv(e), 0x1p-40 * (std::abs(e) + 1));
-      }
-    }
-  }
+  m.local_viewer = eye_iv(s, m.eye);
   return m;
+}
+
+bool eye_iv(const scene::Scene& s, Iv3& eye) {
+  if (!s.camera) return false;
+  if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
+    eye = to_iv3(la->eye);
+    return true;
+  }
+  // eye = -A^-1 t for a view matrix [A t]: an application constant, in double here.
+  const scene::Mat4& v = std::get<scene::Mat4>(s.camera->view);
+  double a[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) a[i][j] = v[i][j];
+  double c[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      c[i][j] = a[i1][j1] * a[i2][j2] - a[i1][j2] * a[i2][j1];
+    }
+  const double det = a[0][0] * c[0][0] + a[0][1] * c[0][1] + a[0][2] * c[0][2];
+  const bool ok = std::fabs(det) > 0 && std::isfinite(det);
+  for (int i = 0; i < 3; ++i) {
+    double e = 0;
+    for (int k = 0; k < 3; ++k) e -= (ok ? c[k][i] / det : (k == i ? 1.0 : 0.0)) * v[k][3];
+    eye[i] = widen(Iv(e), 0x1p-40 * (std::abs(e) + 1));
+  }
+  return true;
+}
+
+Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye, const ShaderPrecision& pr) {
+  const Iv3 N = normalize_iv(n, pr);
+  const Iv3 V = local_viewer ? normalize_iv(sub3(eye, P, pr), pr) : Iv3{Iv(0), Iv(0), Iv(1)};
+  const Iv nv2 = mul(Iv(2), dot(N, V, pr), pr);
+  return {sub(mul(nv2, N[0], pr), V[0], pr), sub(mul(nv2, N[1], pr), V[1], pr), sub(mul(nv2, N[2], pr), V[2], pr)};
 }
 
 Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr) {

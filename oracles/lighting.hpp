@@ -77,6 +77,15 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
 // Unit vector (x * inversesqrt(dot(x, x))) with the profile's precision.
 Iv3 normalize_iv(const Iv3& v, const ShaderPrecision& pr);
 
+// The scene's eye in world space (the camera's; an application constant computed in double):
+// false without a camera.
+bool eye_iv(const scene::Scene& s, Iv3& eye);
+
+// An environment map's lookup direction: the reflection vector R = 2 (N.V) N - V of the view
+// direction V = normalize(eye - P) (`local_viewer`; else (0, 0, 1), lighting's viewer) about the
+// renormalised normal N = normalize(n), each operation with the shader's precision.
+Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye, const ShaderPrecision& pr);
+
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).
 std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p);

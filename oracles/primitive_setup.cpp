@@ -457,6 +457,7 @@ class DrawSetup {
   std::vector<VertexIn> vin_;
   std::vector<bool> finite_;
   bool lit_ = false, tex_extra_ = false;
+  bool world_extra_ = false;  // extra's lighting slots carried: lit, or an environment map's reflection
   exact::ClipPlanes planes_;
   bool noperspective_ = false, fill_ = true;
   // Screen vertices of the draw's own (unclipped) vertices, computed once each (a mesh shares
@@ -504,8 +505,14 @@ void DrawSetup::prepare_vertices() {
   vin_ = clip_positions(s_, d_, p_, finite_);
   lit_ = d_.shading && d_.shading->model != scene::ShadingModel::unlit;
   tex_extra_ = texture_inputs_complete(d_);
+  const bool reflection = tex_extra_ && d_.texture->projector.type != scene::ProjectorType::uv &&
+                          d_.texture->projector.input == scene::ProjectorInput::reflection;
+  world_extra_ = lit_ || reflection;
   if (tex_extra_) add_texture_inputs(d_, vin_);
-  if (lit_) add_lighting_inputs(s_, d_, p_, vin_);
+  if (lit_)
+    add_lighting_inputs(s_, d_, p_, vin_);
+  else if (reflection)
+    add_world_inputs(d_, p_, vin_);
   screen_.assign(vin_.size(), ScreenVertex{});
   screen_state_.assign(vin_.size(), 0);
   const bool depth_clamp = d_.state.depth && d_.state.depth->clamp;
@@ -779,7 +786,7 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   for (int c = 0; c < 4; ++c) v.color[c] = attribute({src[0]->color[c], src[1]->color[c], src[2]->color[c]});
   // The lighting varyings and the texture input follow the same rules (only the slots the draw
   // uses: geometry.hpp).
-  const std::size_t c0 = lit_ ? 0 : kTexSlot, c1 = tex_extra_ ? kExtraSlots : kLitSlots;
+  const std::size_t c0 = world_extra_ ? 0 : kTexSlot, c1 = tex_extra_ ? kExtraSlots : kLitSlots;
   for (std::size_t c = c0; c < c1; ++c) v.extra[c] = attribute({src[0]->extra[c], src[1]->extra[c], src[2]->extra[c]});
   std::uint64_t h = 0xc11;
   for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp.pos[k].lo)), bits_of(cp.pos[k].hi));

@@ -411,7 +411,9 @@ bool texture_inputs_complete(const scene::Draw& d) {
   if (!d.texture) return false;
   const std::size_t n = d.vertices.position.size();
   if (d.texture->projector.type == scene::ProjectorType::uv) return d.vertices.uv.size() == n;
-  if (d.texture->projector.input == scene::ProjectorInput::normal) return d.vertices.normal.size() == n;
+  if (d.texture->projector.input == scene::ProjectorInput::normal ||
+      d.texture->projector.input == scene::ProjectorInput::reflection)
+    return d.vertices.normal.size() == n;
   return d.space == scene::Space::object || d.vertices.world_position.size() == n;
 }
 
@@ -422,6 +424,9 @@ void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in) {
     const scene::Vec3& v = d.vertices.normal[i];
     return put(v[0], v[1], v[2]);
   }
+  // The reflection vector is a fragment's (SceneOracle::tex_input), from the world position and
+  // normal slots.
+  if (d.texture->projector.input == scene::ProjectorInput::reflection) return put(0, 0, 0);
   if (d.space == scene::Space::object) {
     const scene::Vec4& v = d.vertices.position[i];
     return put(v[0], v[1], v[2]);

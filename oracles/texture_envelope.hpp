@@ -110,8 +110,9 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const struct PrecisionP
 
 // The texture input of vertex i of a textured draw, as the pipeline and the Vulkan target pass
 // it (pipeline/shader.cpp shade_vertices): uv: (u, v, 0); another projector: the object-space
-// normal, or the position (object draws: its x, y, z; clip draws: world_position). Every
-// vertex has one when texture_inputs_complete.
+// normal, or the position (object draws: its x, y, z; clip draws: world_position); the
+// reflection vector is a fragment's (SceneOracle::reflection_input), here 0. Every vertex has one
+// when texture_inputs_complete (the reflection vector: a normal).
 bool texture_inputs_complete(const scene::Draw& d);
 void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in);
 
@@ -120,8 +121,9 @@ struct TexCoordBox {
   Iv s, t;
 };
 // The (s, t) a device's projector may compute from an input in `in` (object position or
-// normal; pipeline/texture.hpp formulas, GLSL precision of the SPIR-V precision table:
-// spirvenv.adoc §Precision and Operation of SPIR-V Instructions): planar exact; cylindrical and
+// normal, or an environment map's reflection vector; pipeline/texture.hpp formulas, GLSL
+// precision of the SPIR-V precision table: spirvenv.adoc §Precision and Operation of SPIR-V
+// Instructions): planar exact; cylindrical and
 // spherical psi = atan2(b, a) (4096 ULP) mapped to [0, 2 pi) (a box on the cut b = 0, a > 0 gives
 // s in [0, 1]), theta = acos(c / |p|) inherited from atan2(sqrt(1 - x^2), x); cube: every face
 // the selection may pick (ties |x| = |y| admit both faces; textures.adoc §Cube Map Face

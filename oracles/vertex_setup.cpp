@@ -257,6 +257,11 @@ void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin) {
   }
 }
 
+void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin) {
+  const auto inputs = vertex_inputs(d, p);
+  for (std::size_t i = 0; i < vin.size(); ++i) std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
+}
+
 // Lighting inputs (lighting.hpp): world position and normal per vertex in extra[0..5]; Gouraud
 // lights every vertex here, so clipping and interpolation carry the lit colour (stored as float
 // varyings).

@@ -53,6 +53,8 @@ namespace rasterproof::pipeline {
   X(lod_bias_ignored, "lod-bias-ignored", "sampler LOD bias ignored")                                            \
   X(mip_floor, "mip-floor", "nearest mip level floor(lambda) instead of rounding")                               \
   X(cube_face_swap, "cube-face-swap", "cube projector exchanges the +Z and -Z faces")                            \
+  X(reflection_face_normal, "reflection-face-normal",                                                            \
+    "environment maps reflect about the triangle's face normal, not the interpolated normal")                    \
   X(wrap_precision_float, "wrap-precision-float",                                                                \
     "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                        \
   X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")

@@ -217,7 +217,7 @@ class DrawRenderer {
     attr_.front = front;
     attr_.depth_offset = 0;
     if (r_.depth_bias) attr_.depth_offset = polygon_bias(sv, n, positive);
-    if (r_.shader.lit == LitModel::flat) {
+    if (r_.shader.lit == LitModel::flat || r_.shader.reflection_face_normal) {
       const Vec3d fn = face_normal(r_.shader, a, b, c);
       for (int k = 0; k < 3; ++k) attr_.face_normal[k] = fn[k];
     }

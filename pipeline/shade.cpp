@@ -52,6 +52,21 @@ Vec3d transform(const Mat3d& m, const Vec3d& v) {
           m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2]};
 }
 
+bool scene_eye(const scene::Scene& s, Vec3d& eye) {
+  if (!s.camera) return false;
+  if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
+    eye = to3(la->eye);
+  } else {
+    // The eye is the point the view matrix [A t] sends to the origin: eye = -A^-1 t, with
+    // A^-1 the transpose of A's inverse transpose.
+    const scene::Mat4& v = std::get<scene::Mat4>(s.camera->view);
+    const Mat3d it = normal_matrix(v);
+    const Vec3d t{v[0][3], v[1][3], v[2][3]};
+    for (int i = 0; i < 3; ++i) eye[i] = -(it[0][i] * t[0] + it[1][i] * t[1] + it[2][i] * t[2]);
+  }
+  return true;
+}
+
 LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh, const LightingFaults& faults) {
   LightingModel m;
   m.reflection = sh.reflection;
@@ -82,19 +97,7 @@ LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& s
   }
   m.specular =
       sh.reflection != scene::Reflection::lambert && m.material.specular != scene::Vec3{0, 0, 0} && !m.lights.empty();
-  if (s.camera) {
-    m.local_viewer = true;
-    if (const auto* la = std::get_if<scene::LookAt>(&s.camera->view)) {
-      m.eye = to3(la->eye);
-    } else {
-      // The eye is the point the view matrix [A t] sends to the origin: eye = -A^-1 t, with
-      // A^-1 the transpose of A's inverse transpose.
-      const scene::Mat4& v = std::get<scene::Mat4>(s.camera->view);
-      const Mat3d it = normal_matrix(v);
-      const Vec3d t{v[0][3], v[1][3], v[2][3]};
-      for (int i = 0; i < 3; ++i) m.eye[i] = -(it[0][i] * t[0] + it[1][i] * t[1] + it[2][i] * t[2]);
-    }
-  }
+  m.local_viewer = scene_eye(s, m.eye);
   m.normalize_h = !faults.blinn_unnormalized_h;
   m.ndotl_guard = !faults.specular_no_ndotl_guard;
   return m;

@@ -69,6 +69,10 @@ struct LightingFaults {
   bool spot_exponent_ignored = false;
 };
 
+// The scene's eye in world space (the camera's look-at eye, or the point its view matrix sends to
+// the origin); false without a camera.
+bool scene_eye(const scene::Scene& s, Vec3d& eye);
+
 // Resolves the scene's lights, the draw's material and the eye (camera) for one draw.
 LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh, const LightingFaults& faults = {});
 

@@ -75,11 +75,35 @@ std::array<double, 2> tex_coords(const DrawShader& sh, const double* in) {
   return project(sh.projector, {in[0], in[1], in[2]});
 }
 
+// The reflection vector R = 2 (N.V) N - V at world position P with normal n (renormalised; 0
+// for a zero normal), V towards the eye (or (0, 0, 1) without a camera).
+void reflection_vector(const DrawShader& sh, const Vec3d& P, const Vec3d& n, double* R) {
+  const Vec3d N = normalize(n);
+  const Vec3d V =
+      sh.local_viewer ? normalize(Vec3d{sh.eye[0] - P[0], sh.eye[1] - P[1], sh.eye[2] - P[2]}) : Vec3d{0, 0, 1};
+  const double nv = N[0] * V[0] + N[1] * V[1] + N[2] * V[2];
+  for (int k = 0; k < 3; ++k) R[k] = 2 * nv * N[k] - V[k];
+}
+
+// The projector's input of a fragment from its varyings `var` (the reflection vector from the
+// world position and normal, or the interpolated input itself).
+template <typename T>
+void tex_input(const DrawShader& sh, const PrimitiveAttributes& p, const T* var, double* in) {
+  if (sh.reflection) {
+    const Vec3d n = sh.reflection_face_normal
+                        ? Vec3d{p.face_normal[0], p.face_normal[1], p.face_normal[2]}
+                        : Vec3d{var[sh.normal_slot], var[sh.normal_slot + 1], var[sh.normal_slot + 2]};
+    reflection_vector(sh, {var[sh.world_slot], var[sh.world_slot + 1], var[sh.world_slot + 2]}, n, in);
+    return;
+  }
+  for (int k = 0; k < sh.tex_components; ++k) in[k] = var[sh.tex_slot + k];
+}
+
 // (s, t) of fragment i and their fine derivatives from its 2x2 quad.
 void coords_and_derivatives(const DrawShader& sh, const PrimitiveAttributes& p, const FragmentBatch& f, int i,
                             std::array<double, 2>& st, Derivatives& d) {
   double in[3] = {0, 0, 0};
-  for (int k = 0; k < sh.tex_components; ++k) in[k] = f.var[i][sh.tex_slot + k];
+  tex_input(sh, p, f.var[i], in);
   st = tex_coords(sh, in);
   const double b[3] = {f.b[0][i], f.b[1][i], f.b[2][i]};
   if (p.db_dx[0] == 0 && p.db_dx[1] == 0 && p.db_dx[2] == 0 && p.db_dy[0] == 0 && p.db_dy[1] == 0 && p.db_dy[2] == 0)
@@ -87,7 +111,14 @@ void coords_and_derivatives(const DrawShader& sh, const PrimitiveAttributes& p, 
   auto at = [&](int ox, int oy) {
     double bb[3], v[3] = {0, 0, 0};
     for (int k = 0; k < 3; ++k) bb[k] = b[k] + p.db_dx[k] * ox + p.db_dy[k] * oy;
-    eval_at(sh, p, bb, sh.tex_slot, sh.tex_components, v);
+    if (sh.reflection) {
+      double var[kMaxVaryings] = {};  // the world position and normal at the neighbour
+      eval_at(sh, p, bb, sh.world_slot, 3, var + sh.world_slot);
+      eval_at(sh, p, bb, sh.normal_slot, 3, var + sh.normal_slot);
+      tex_input(sh, p, var, v);
+    } else {
+      eval_at(sh, p, bb, sh.tex_slot, sh.tex_components, v);
+    }
     return tex_coords(sh, v);
   };
   // Quad columns x0 = x & ~1, x0 + 1; rows likewise (floor to even, negatives included).
@@ -170,7 +201,9 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
     sh.normal_matrix_is_model = F.has(Fault::normal_matrix_is_model);
   }
   int slot = 4;
-  if (sh.lit == LitModel::flat || sh.lit == LitModel::phong) {
+  sh.reflection = d.texture && d.texture->projector.type != scene::ProjectorType::uv &&
+                  d.texture->projector.input == scene::ProjectorInput::reflection;
+  if (sh.lit == LitModel::flat || sh.lit == LitModel::phong || sh.reflection) {
     sh.world_slot = slot;
     slot += 3;
     const bool has_normals = !d.vertices.normal.empty() || sh.normals == scene::NormalSource::average;
@@ -178,6 +211,10 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
       sh.normal_slot = slot;
       slot += 3;
     }
+  }
+  if (sh.reflection) {
+    sh.local_viewer = scene_eye(s, sh.eye);
+    sh.reflection_face_normal = F.has(Fault::reflection_face_normal);
   }
   if (d.texture) {
     const scene::TextureBinding& tb = *d.texture;
@@ -197,9 +234,11 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
     sh.projector.axis = tb.projector.axis;
     sh.projector.cube_face_swap = F.has(Fault::cube_face_swap);
     sh.function = tb.function;
-    sh.tex_slot = slot;
     sh.tex_components = tb.projector.type == scene::ProjectorType::uv ? 2 : 3;
-    slot += sh.tex_components;
+    if (!sh.reflection) {  // the reflection vector is computed per fragment (tex_input)
+      sh.tex_slot = slot;
+      slot += sh.tex_components;
+    }
   }
   sh.varying_count = slot;
   sh.active = sh.lit != LitModel::none || sh.textured;
@@ -215,9 +254,9 @@ void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo
   const std::size_t n = vo.vertices.size();
   const bool object = d.space == scene::Space::object;
   const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;
-  const bool lit = sh.lit != LitModel::none;
+  const bool lit = sh.lit != LitModel::none || sh.reflection;
 
-  // World positions and normals (only when lighting needs them).
+  // World positions and normals (only when lighting or a reflection vector needs them).
   std::vector<Vec3d> world(lit ? n : 0), normal(lit ? n : 0, Vec3d{0, 0, 0});
   if (lit) {
     for (std::size_t i = 0; i < n; ++i) {

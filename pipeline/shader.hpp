@@ -55,6 +55,11 @@ struct DrawShader {
   std::shared_ptr<const scene::TextureImage> image;
   SamplerState sampler;
   ProjectorState projector;
+  // The projector's input is the reflection vector (an environment map): R = 2 (N.V) N - V of
+  // the fragment's world normal and view direction, V = normalize(eye - P) with a camera, else
+  // (0, 0, 1); with the fault reflection-face-normal, N is the triangle's face normal.
+  bool reflection = false, reflection_face_normal = false, local_viewer = false;
+  Vec3d eye{0, 0, 0};
   scene::TextureFunction function = scene::TextureFunction::modulate;
   scene::Interpolation interpolation = scene::Interpolation::perspective;
   int subpixel_bits = 8;

@@ -456,6 +456,28 @@ void cube_face_of_an_axis(targets::Target& t) {
   RC_ASSERT(texel_of(render_case(t, s), 1, 2)[0] == face);
 }
 
+// An environment map: a cube lookup by the reflection vector R = 2 (N.V) N - V of the view
+// direction V = (0, 0, 1) (no camera) about a constant normal N reads the face of R's major axis
+// (any N whose R has a clear major axis: every other component at most 0.9 of it).
+void environment_reflection_face(targets::Target& t) {
+  const int a = *rc::gen::inRange(-4, 5), b = *rc::gen::inRange(-4, 5), c = *rc::gen::inRange(1, 5);
+  const double l = std::sqrt(double(a * a + b * b + c * c));
+  const double N[3] = {a / l, b / l, c / l};
+  const double R[3] = {2 * N[2] * N[0], 2 * N[2] * N[1], 2 * N[2] * N[2] - 1};
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(R[k]) > std::abs(R[axis])) axis = k;
+  for (int k = 0; k < 3; ++k) RC_PRE(k == axis || std::abs(R[k]) <= 0.9 * std::abs(R[axis]));
+  const int face = 2 * axis + (R[axis] >= 0 ? 0 : 1);
+  scene::Scene s = blank(4, 4);
+  scene::Draw& d = tex_quad(s, ids(6, 1), sampler(scene::AddressMode::clamp_to_edge), 0, 1);
+  d.vertices.normal.assign(d.vertices.position.size(), {float(a), float(b), float(c)});
+  for (const scene::Vec4& p : d.vertices.position) d.vertices.world_position.push_back({p[0], p[1], 0});
+  d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::reflection, scene::Axis::z};
+  record_case("texture-environment-reflection", s);
+  RC_ASSERT(texel_of(render_case(t, s), 1, 2)[0] == face);
+}
+
 // The reference computes u = s * size exactly (double), so a repeat texel is exact however large
 // s is; Vulkan only asks sampling for about 1 part in 10^5 (fundamentals.adoc).
 void large_coordinates_are_exact(targets::Target& t) {
@@ -532,6 +554,10 @@ std::vector<Property> attribute_properties() {
        Requirement::spec, lod_bias_selects_the_level},
       {"texture-cube-face", "textures.adoc §Cube Map Face Selection (docs/pipeline.md: faces side by side)",
        Requirement::spec, cube_face_of_an_axis},
+      {"texture-environment-reflection",
+       "textures.adoc §Cube Map Face Selection of the reflection vector R = 2 (N.V) N - V "
+       "(docs/scene-format.md §texture, projector input reflection)",
+       Requirement::spec, environment_reflection_face},
       {"texture-large-coordinates-exact",
        "reference: u = s * size in double (texture.hpp); Vulkan asks only ~1e-5 relative accuracy",
        Requirement::reference_only, large_coordinates_are_exact},

@@ -49,7 +49,7 @@ RP_ENUM_NAMES(Filter, "nearest", "linear")
 RP_ENUM_NAMES(MipMode, "none", "nearest", "linear")
 RP_ENUM_NAMES(TextureFunction, "replace", "modulate", "decal", "add")
 RP_ENUM_NAMES(ProjectorType, "uv", "planar", "cylindrical", "spherical", "cube")
-RP_ENUM_NAMES(ProjectorInput, "position", "normal")
+RP_ENUM_NAMES(ProjectorInput, "position", "normal", "reflection")
 RP_ENUM_NAMES(Axis, "x", "y", "z")
 RP_ENUM_NAMES(MipmapSource, "none", "generate", "levels")
 #undef RP_ENUM_NAMES

@@ -186,6 +186,8 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
     case ProjectorType::spherical: f.add(F::projector_spherical); break;
     case ProjectorType::cube: f.add(F::projector_cube); break;
   }
+  if (tb.projector.type != ProjectorType::uv && tb.projector.input == ProjectorInput::reflection)
+    f.add(F::environment_map);
   if (auto it = s.textures.find(tb.texture); it != s.textures.end()) {
     const Texture& t = it->second;
     if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);

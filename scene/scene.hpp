@@ -97,7 +97,7 @@ enum class Filter : std::uint8_t { nearest, linear };
 enum class MipMode : std::uint8_t { none, nearest, linear };
 enum class TextureFunction : std::uint8_t { replace, modulate, decal, add };
 enum class ProjectorType : std::uint8_t { uv, planar, cylindrical, spherical, cube };
-enum class ProjectorInput : std::uint8_t { position, normal };
+enum class ProjectorInput : std::uint8_t { position, normal, reflection };
 enum class Axis : std::uint8_t { x, y, z };
 
 // ---- framebuffer, viewport, scissor ----
@@ -293,8 +293,9 @@ struct Shading {
 
 struct Projector {
   ProjectorType type = ProjectorType::uv;
-  ProjectorInput input = ProjectorInput::position;  // object-space position or normal
-  Axis axis = Axis::z;                              // planar: projection axis; cylindrical: the cylinder's axis
+  // object-space position or normal, or the world-space reflection vector (environment maps)
+  ProjectorInput input = ProjectorInput::position;
+  Axis axis = Axis::z;  // planar: projection axis; cylindrical: the cylinder's axis
   bool operator==(const Projector&) const = default;
 };
 

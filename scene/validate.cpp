@@ -223,6 +223,13 @@ struct DrawCheck {
         err(p + "/vertices", "a projector from the normal needs vertices/normal");
       if (tb.projector.input == ProjectorInput::position && d.space == Space::clip && d.vertices.world_position.empty())
         err(p + "/vertices", "a projector from the position on a clip draw needs world_position");
+      // The reflection vector: the world normal, and with a camera (the eye) the world position.
+      if (tb.projector.input == ProjectorInput::reflection && d.vertices.normal.empty())
+        err(p + "/vertices", "a projector from the reflection vector needs vertices/normal");
+      if (tb.projector.input == ProjectorInput::reflection && s.camera && d.space == Space::clip &&
+          d.vertices.world_position.empty())
+        err(p + "/vertices",
+            "a projector from the reflection vector on a clip draw with a camera needs world_position");
     }
   }
 

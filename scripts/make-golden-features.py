@@ -829,6 +829,42 @@ write(s, "cube projection from the object normal of a rotated sphere: six faces 
       "(+X, -X, +Y, -Y, +Z, -Z, each its own colour), the face of the major axis, +Z in front",
       "textures.adoc §Cube Map Face Selection; docs/pipeline.md §Texturing (Projectors: cube)")
 
+# Environment maps: the texture looked up by the reflection vector R = 2 (N.V) N - V of the view
+# direction about the interpolated, renormalised world normal (docs/scene-format.md §texture).
+s = scene("texture-environment-cube", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0, 0, 3.5), fovy=40)
+s["textures"] = {"t": {"width": 24, "height": 4, "data": CUBE}}
+s["samplers"] = {"s": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
+s["draws"].append(sphere_draw(matmul(rot_x(25), rot_y(-30)), None,
+                              {"texture": "t", "sampler": "s", "function": "replace",
+                               "projector": {"type": "cube", "input": "reflection"}}, stacks=10, slices=12))
+write(s, "a cube environment map on a coarse sphere: each fragment looks the six-face strip up by "
+      "the reflection of the view direction about its interpolated normal, so the faces behind "
+      "the eye (+Z) fill the centre and the others ring the rim (reflect about the face normal "
+      "instead and the lookup jumps at every triangle)",
+      "textures.adoc §Cube Map Face Selection; docs/scene-format.md §texture (projector input "
+      "reflection); docs/pipeline.md §Texturing (Environment maps)")
+
+ENV = []
+for y in range(16):
+    for x in range(32):
+        band = [0.9, 0.6, 0.3][y * 3 // 16]
+        k = 1.0 if (x // 4) % 2 == 0 else 0.55
+        ENV.append([round(band * k, 4), round(0.4 * k, 4), round((1 - band) * k, 4), 1])
+s = scene("texture-environment-sphere", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0.4, 0.6, 3.4), fovy=40)
+s["textures"] = {"t": {"width": 32, "height": 16, "data": ENV}}
+s["samplers"] = {"s": {"address": ["repeat", "clamp_to_edge"], "mag": "linear", "min": "linear"}}
+s["draws"].append(sphere_draw(rot_y(20), None,
+                              {"texture": "t", "sampler": "s", "function": "replace",
+                               "projector": {"type": "spherical", "input": "reflection", "axis": "y"}},
+                              stacks=12, slices=16))
+write(s, "a spherical (latitude / longitude) environment map about y on a sphere seen from above "
+      "the equator, linear filtering: the reflection vector's longitude and latitude pick the texel, "
+      "the longitude seam behind the eye",
+      "docs/scene-format.md §texture (projector input reflection); docs/pipeline.md §Texturing "
+      "(Projectors: spherical; Environment maps)")
+
 
 def solid(n, c):
     return [list(c) + [1]] * (n * n)

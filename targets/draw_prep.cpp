@@ -197,6 +197,22 @@ void add_lighting(const scene::Scene& s, const scene::Draw& d, bool world_normal
   }
 }
 
+// An environment map's reflection vector in the key and the uniforms: the eye (with a camera) and,
+// for an object draw whose normals are not computed on the CPU, the normal matrix (as a lit
+// draw's, add_lighting).
+void add_reflection(const scene::Scene& s, const scene::Draw& d, bool world_normals, shader::ShaderKey& key,
+                    shader::DrawUniforms& u) {
+  key.env_reflection = true;
+  pipeline::Vec3d eye{0, 0, 0};
+  key.env_local_viewer = pipeline::scene_eye(s, eye);
+  for (int k = 0; k < 3; ++k) u.eye[k] = float(eye[k]);
+  if (key.object && !world_normals) {
+    const pipeline::Mat3d nm = pipeline::normal_matrix(d.model ? *d.model : scene::kIdentity);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) u.normal_matrix[c * 4 + r] = float(nm[r][c]);
+  }
+}
+
 }  // namespace
 
 PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pipeline::Mat4d& cam) {
@@ -212,6 +228,9 @@ PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pip
     p.key.projector = d.texture->projector.type;
     p.key.axis = d.texture->projector.axis;
     p.key.function = d.texture->function;
+    if (d.texture->projector.type != scene::ProjectorType::uv &&
+        d.texture->projector.input == scene::ProjectorInput::reflection)
+      add_reflection(s, d, p.packed.world_normals, p.key, p.uniforms);
   }
   return p;
 }

@@ -154,7 +154,7 @@ std::string ShaderKey::str() const {
     << vertex_color << "L";
   for (const LightKey& l : lights) o << int(l.type) << l.attenuated << l.cone;
   o << "t" << textured;
-  if (textured) o << int(projector) << int(axis) << int(function);
+  if (textured) o << int(projector) << int(axis) << int(function) << "e" << env_reflection << env_local_viewer;
   o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << alpha_clamp << "p" << point_size;
   return o.str();
 }
@@ -164,6 +164,8 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
   const std::string q = qualifier(k.interpolation);
   const std::string color_q = k.lit == Lit::flat ? "flat " : q;
   const bool phong = k.lit == Lit::phong;
+  // World position and normal varyings: Phong lighting, or an environment map's reflection vector.
+  const bool world_varyings = phong || (k.textured && k.env_reflection);
   ShaderSources s;
   {
     std::ostringstream o;
@@ -175,15 +177,15 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
          "layout(location = 4) in vec3 a_world;\n"
          "layout(location = 5) in vec3 a_texin;\n"
       << uniform_block(k, dialect) << "layout(location = 0) " << color_q << "out vec4 v_color;\n";
-    if (phong)
+    if (world_varyings)
       o << "layout(location = 1) " << q << "out vec3 v_world;\n"
         << "layout(location = 2) " << q << "out vec3 v_normal;\n";
-    if (k.textured) o << "layout(location = 3) " << q << "out vec3 v_tex;\n";
+    if (k.textured && !k.env_reflection) o << "layout(location = 3) " << q << "out vec3 v_tex;\n";
     if (k.lit == Lit::flat || k.lit == Lit::gouraud) o << lighting_function(k);
     o << "void main() {\n";
     o << (k.object ? "  gl_Position = u.mvp * a_position;\n" : "  gl_Position = a_position;\n");
     if (k.point_size) o << "  gl_PointSize = u.misc.y;\n";
-    if (lit) {
+    if (lit || world_varyings) {
       if (k.object)
         o << "  vec4 q = u.model * a_position;\n"
              "  vec3 world = q.xyz / (q.w != 0.0 ? q.w : 1.0);\n";
@@ -191,6 +193,9 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
         o << "  vec3 world = a_world;\n";
       o << "  vec3 n = mat3(u.normal_matrix) * a_normal;\n"
            "  vec3 N = dot(n, n) > 0.0 ? normalize(n) : vec3(0);\n";
+      if (world_varyings && !phong) o << "  v_world = world;\n  v_normal = N;\n";
+    }
+    if (lit) {
       o << (k.vertex_color ? "  vec3 ka = a_color.rgb, kd = a_color.rgb;\n"
                              "  float alpha = u.ka_alpha.a * a_color.a;\n"
                            : "  vec3 ka = u.ka_alpha.rgb, kd = u.kd.rgb;\n"
@@ -202,7 +207,7 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
     } else {
       o << "  v_color = a_color;\n";
     }
-    if (k.textured) {
+    if (k.textured && !k.env_reflection) {
       if (k.projector == scene::ProjectorType::uv)
         o << "  v_tex = vec3(a_uv, 0);\n";
       else
@@ -215,13 +220,11 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
     std::ostringstream o;
     o << version_line(dialect) << uniform_block(k, dialect) << "layout(location = 0) " << color_q
       << "in vec4 v_color;\n";
-    if (phong)
+    if (world_varyings)
       o << "layout(location = 1) " << q << "in vec3 v_world;\n"
         << "layout(location = 2) " << q << "in vec3 v_normal;\n";
-    if (k.textured)
-      o << "layout(location = 3) " << q << "in vec3 v_tex;\n"
-        << "layout(" << resource(dialect, 1) << ") uniform sampler2D tex;\n"
-        << projector_function(k);
+    if (k.textured && !k.env_reflection) o << "layout(location = 3) " << q << "in vec3 v_tex;\n";
+    if (k.textured) o << "layout(" << resource(dialect, 1) << ") uniform sampler2D tex;\n" << projector_function(k);
     if (phong) o << lighting_function(k);
     o << "layout(location = 0) out vec4 o_color;\n"
          "void main() {\n";
@@ -233,8 +236,15 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
                            : "  vec4 c = vec4(light(v_world, N, u.ka_alpha.rgb, u.kd.rgb), u.ka_alpha.a);\n");
     else
       o << "  vec4 c = v_color;\n";
+    if (k.textured && k.env_reflection) {
+      // The reflection vector of the view direction about the renormalised normal.
+      o << "  vec3 Nr = dot(v_normal, v_normal) > 0.0 ? normalize(v_normal) : vec3(0);\n"
+        << (k.env_local_viewer ? "  vec3 Vr = normalize(u.eye.xyz - v_world);\n" : "  vec3 Vr = vec3(0, 0, 1);\n")
+        << "  vec3 R = 2.0 * dot(Nr, Vr) * Nr - Vr;\n"
+        << "  vec4 t = texture(tex, project(R));\n";
+    }
     if (k.textured) {
-      o << "  vec4 t = texture(tex, project(v_tex));\n";
+      if (!k.env_reflection) o << "  vec4 t = texture(tex, project(v_tex));\n";
       switch (k.function) {
         case scene::TextureFunction::replace: o << "  c = t;\n"; break;
         case scene::TextureFunction::modulate: o << "  c = c * t;\n"; break;

@@ -53,6 +53,10 @@ struct ShaderKey {
   scene::ProjectorType projector = scene::ProjectorType::uv;
   scene::Axis axis = scene::Axis::z;
   scene::TextureFunction function = scene::TextureFunction::modulate;
+  // The projector's input is the reflection vector (an environment map): R = 2 (N.V) N - V of the
+  // interpolated world normal, V = normalize(eye - P) with a camera (env_local_viewer), else
+  // (0, 0, 1).
+  bool env_reflection = false, env_local_viewer = false;
   scene::Interpolation interpolation = scene::Interpolation::perspective;
   std::optional<scene::CompareOp> alpha_test;  // absent: no test
   // The alpha test on the alpha clamped to [0, 1] (a UNORM colour target: GL clamps a fragment's

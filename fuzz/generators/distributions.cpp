@@ -946,7 +946,11 @@ void texture_draw(Ctx& c, Draw& d) {
     b.projector.type = static_cast<ProjectorType>(projector > 0 ? projector : in(1, 5));
     b.projector.axis = any_enum<Axis>(3);
     if (!d.vertices.normal.empty() && one_in(2)) {
-      b.projector.input = ProjectorInput::normal;
+      // From the normal, or an environment map's reflection vector of the world normal.
+      b.projector.input = one_in(2) ? ProjectorInput::normal : ProjectorInput::reflection;
+      if (b.projector.input == ProjectorInput::reflection && d.space == Space::clip &&
+          d.vertices.world_position.size() != nv)
+        for (std::size_t k = 0; k < nv; ++k) d.vertices.world_position.push_back(vec3_in(2));
     } else if (d.space == Space::clip && d.vertices.world_position.size() != nv) {
       for (std::size_t k = 0; k < nv; ++k) d.vertices.world_position.push_back(vec3_in(2));
     }
@@ -958,6 +962,8 @@ void texture_draw(Ctx& c, Draw& d) {
   const F projs[] = {F::projector_uv, F::projector_planar, F::projector_cylindrical, F::projector_spherical,
                      F::projector_cube};
   f.add(projs[static_cast<int>(b.projector.type)]);
+  if (b.projector.type != ProjectorType::uv && b.projector.input == ProjectorInput::reflection)
+    f.add(F::environment_map);
   const Texture& t = c.s.textures.at(b.texture);
   if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
   if (t.mipmaps != MipmapSource::none) f.add(F::mipmaps);

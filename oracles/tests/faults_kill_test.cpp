@@ -454,6 +454,21 @@ std::map<Fault, Kill> kills() {
       "spec",
       {Reason::texel_out_of_bounds},
       {0}};
+  // An environment map (cube, the reflection vector) on a plane z = 0 whose vertex normals are
+  // (1, 0, 1): R = 2 (N.V) N - V = (1, 0, 0) with V = (0, 0, 1), face +X, texel 0 (0); about the
+  // face normal (0, 0, 1) R = (0, 0, 1), face +Z, texel 4 (0.8).
+  m[Fault::reflection_face_normal] = {
+      [] {
+        scene::Scene s = textured_full(8, data_row({0, 0.2f, 0.4f, 0.6f, 0.8f, 1}), scene::Sampler{}, 1);
+        scene::Draw& d = s.draws[0];
+        d.vertices.world_position = {{-1, -1, 0}, {3, -1, 0}, {-1, 3, 0}};
+        d.vertices.normal = {{1, 0, 1}, {1, 0, 1}, {1, 0, 1}};
+        d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::reflection, scene::Axis::z};
+        return s;
+      },
+      "spec",
+      {Reason::texel_out_of_bounds},
+      {0}};
   return m;
 }
 

@@ -164,6 +164,20 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
         return s;
       },
       [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "5,0,0,255", "4,0,0,255"};
+  // Environment map (cube, reflection vector) on the plane z = 0 with vertex normals (1, 0, 1):
+  // R = 2 (N.V) N - V = (1, 0, 0) for V = (0, 0, 1), face +X (0); about the face normal (0, 0, 1):
+  // R = (0, 0, 1), face +Z (4).
+  m[Fault::reflection_face_normal] = {
+      [] {
+        scene::Scene s = make_scene(4, 4);
+        scene::Draw& d = textured_quad(s, texel_ids(6, 1), sampler());
+        d.vertices.normal.assign(d.vertices.position.size(), {1, 0, 1});
+        d.vertices.world_position.clear();
+        for (const scene::Vec4& p : d.vertices.position) d.vertices.world_position.push_back({p[0], p[1], 0});
+        d.texture->projector = {scene::ProjectorType::cube, scene::ProjectorInput::reflection, scene::Axis::z};
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "0,0,0,255", "4,0,0,255"};
   // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Scene s = make_scene(4, 4);

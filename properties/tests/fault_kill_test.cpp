@@ -40,6 +40,7 @@ const std::map<std::string, std::string>& killers() {
       {"lod-bias-ignored", "texture-lod-bias-level"},
       {"mip-floor", "texture-lod-bias-level"},
       {"cube-face-swap", "texture-cube-face"},
+      {"reflection-face-normal", "texture-environment-reflection"},
       {"wrap-precision-float", "texture-large-coordinates-exact"},
       {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };
