@@ -945,12 +945,20 @@ void texture_draw(Ctx& c, Draw& d) {
   } else {
     b.projector.type = static_cast<ProjectorType>(projector > 0 ? projector : in(1, 5));
     b.projector.axis = any_enum<Axis>(3);
-    if (!d.vertices.normal.empty() && one_in(2)) {
-      // From the normal, or an environment map's reflection vector of the world normal.
-      b.projector.input = one_in(2) ? ProjectorInput::normal : ProjectorInput::reflection;
-      if (b.projector.input == ProjectorInput::reflection && d.space == Space::clip &&
-          d.vertices.world_position.size() != nv)
+    if (one_in(3)) {
+      // An environment map: the reflection vector of the world normal (given here if the draw
+      // has none), and world positions on clip draws.
+      b.projector.input = ProjectorInput::reflection;
+      if (d.vertices.normal.size() != nv) {
+        d.vertices.normal.clear();
+        for (std::size_t k = 0; k < nv; ++k) d.vertices.normal.push_back(vec3_in(2));
+      }
+      if (d.space == Space::clip && d.vertices.world_position.size() != nv) {
+        d.vertices.world_position.clear();
         for (std::size_t k = 0; k < nv; ++k) d.vertices.world_position.push_back(vec3_in(2));
+      }
+    } else if (!d.vertices.normal.empty() && one_in(2)) {
+      b.projector.input = ProjectorInput::normal;
     } else if (d.space == Space::clip && d.vertices.world_position.size() != nv) {
       for (std::size_t k = 0; k < nv; ++k) d.vertices.world_position.push_back(vec3_in(2));
     }
