@@ -419,34 +419,67 @@ std::array<Iv, 4> SceneOracle::lit_output(std::array<Iv, 4> c) const {
 // texture_envelope.hpp) and the untextured (lit or vertex) colour, rounded to float like the
 // shader's output.
 std::array<Iv, 4> SceneOracle::fragment_color(int pi, std::int32_t x, std::int32_t y) {
+  std::array<std::array<Iv, 4>, TexelCandidates::kMax> c;
+  const int n = fragment_colors(pi, x, y, c);
+  for (int i = 1; i < n; ++i)
+    for (std::size_t k = 0; k < 4; ++k) c[0][k] = hull(c[0][k], c[std::size_t(i)][k]);
+  return c[0];
+}
+
+// fragment_color's colours, one per discrete texel value where the texture's sample has them
+// (TexelCandidates: nearest filters, no level blend), else the one colour of the texture's hull.
+int SceneOracle::fragment_colors(int pi, std::int32_t x, std::int32_t y,
+                                 std::array<std::array<Iv, 4>, TexelCandidates::kMax>& out) {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
-  if (!d.texture || t.wild) return base_color(pi, x, y);
-  std::array<Iv, 4> c;
+  if (!d.texture || t.wild) {
+    out[0] = base_color(pi, x, y);
+    return 1;
+  }
   const auto& th = tex_[std::size_t(t.draw)];
   if (!th) {
-    c.fill(Iv::entire());
-    return c;
+    out[0].fill(Iv::entire());
+    return 1;
   }
   std::array<Iv, 4> tex = th->hull;
+  TexelCandidates cands;
+  cands.discrete = false;
   std::array<TexCoordBox, 6> boxes;
   if (const int n = texture_hull_ ? 0 : tex_coords(pi, x, y, false, boxes); n > 0) {
     const Iv lambda = tex_lod(pi, x, y);
+    cands.discrete = true;
     bool any = false;
     for (int i = 0; i < n; ++i) {
-      const auto e = sample_envelope(*th, boxes[std::size_t(i)].s, boxes[std::size_t(i)].t, p_, lambda);
+      const auto e = sample_envelope(*th, boxes[std::size_t(i)].s, boxes[std::size_t(i)].t, p_, lambda, &cands);
       for (std::size_t k = 0; k < 4; ++k) tex[k] = any ? hull(tex[k], e[k]) : e[k];
       any = true;
     }
   }
-  std::array<Iv, 4> f = base_color(pi, x, y);
+  const std::array<Iv, 4> f = base_color(pi, x, y);
+  if (!cands.discrete || cands.n < 2) {
+    out[0] = textured_output(d, tex, f);
+    return 1;
+  }
+  // Each texel value as the filter gives it (kFilterSlack: sample_envelope's nearest widening).
+  for (int i = 0; i < cands.n; ++i) {
+    std::array<Iv, 4> v = cands.value[std::size_t(i)];
+    for (Iv& c : v) c = widen(c, kFilterSlack);
+    out[std::size_t(i)] = textured_output(d, v, f);
+  }
+  return cands.n;
+}
+
+// The texture function of a texture value `tex` and the untextured colour `f`, with the shader's
+// float arithmetic, rounded to float like the shader's output.
+std::array<Iv, 4> SceneOracle::textured_output(const scene::Draw& d, const std::array<Iv, 4>& tex,
+                                               std::array<Iv, 4> f) const {
   const bool fin = std::all_of(f.begin(), f.end(), [](Iv v) { return v.finite(); });
   if (!fin && d.texture->function != scene::TextureFunction::replace) {
     // A channel the fragment colour leaves unbounded stays unbounded.
     for (Iv& v : f)
       if (!v.finite()) v = Iv::entire();
   }
-  c = apply_texture_function_iv(d.texture->function, tex, f);
+  std::array<Iv, 4> c = apply_texture_function_iv(d.texture->function, tex, f);
   const bool reference = p_.attribute_rounds_to_float;
   for (int k = 0; k < 4; ++k) {
     Iv& v = c[std::size_t(k)];
@@ -815,7 +848,7 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   const scene::Framebuffer& fbd = s_.framebuffer;
   FragmentInput in;
   in.prim = &t, in.state = &st;
-  in.color = fragment_color(f.prim, x, y);
+  in.colors = fragment_colors(f.prim, x, y, in.color_candidates);
   // A shader may flush a denormal input or result to zero unless it declares DenormPreserve,
   // which no target's shader does (spirvenv.adoc §Precision and Operation of SPIR-V
   // Instructions; docs/spec-rules.md §9). So a channel that may hold a
@@ -823,8 +856,12 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   // goldens/hard/alpha-denormal-flat-rgba32f.json). Lit and interpolated colours carry this in
   // their own budgets already; a flat colour is otherwise exact.
   if (shader_flush_)
-    for (Iv& c : in.color)
-      if (c.lo < kFloatMinNormal && c.hi > -kFloatMinNormal) c = hull(c, Iv(0));
+    for (int i = 0; i < in.colors; ++i)
+      for (Iv& c : in.color_candidates[std::size_t(i)])
+        if (c.lo < kFloatMinNormal && c.hi > -kFloatMinNormal) c = hull(c, Iv(0));
+  in.color = in.color_candidates[0];  // the candidates' hull
+  for (int i = 1; i < in.colors; ++i)
+    for (std::size_t k = 0; k < 4; ++k) in.color[k] = hull(in.color[k], in.color_candidates[std::size_t(i)][k]);
   in.depth_on = fbd.depth != scene::DepthFormat::none && st.depth && st.depth->test;
   in.depth_write = in.depth_on && st.depth->write;
   if (in.depth_on || in.depth_write) {
@@ -840,13 +877,21 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
   return in;
 }
 
+// The fragment's operations on every scenario, once a candidate colour where its texture sample
+// is one of a few discrete texel values (fragment_colors): each candidate is its own scenario,
+// its alpha test taken on its own alpha.
 void SceneOracle::apply_fragment(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax,
                                  std::vector<Scenario>& cur) {
-  const FragmentInput in = fragment_input(f, x, y, relax);
+  FragmentInput in = fragment_input(f, x, y, relax);
   const bool unorm8 = s_.framebuffer.color == scene::ColorFormat::rgba8;
   static thread_local std::vector<Scenario> next;  // scratch (apply_fragment is not re-entered)
   next.clear();
-  for (const Scenario& sc : cur) fragment_operations(in, f, relax, unorm8, p_, sc, next);
+  for (int i = 0; i < in.colors; ++i) {
+    in.color = in.color_candidates[std::size_t(i)];
+    if (in.colors > 1 && in.state->alpha_test)
+      alpha_test(*in.state->alpha_test, in.color[3], unorm8, relax, in.alpha_pass, in.alpha_fail);
+    for (const Scenario& sc : cur) fragment_operations(in, f, relax, unorm8, p_, sc, next);
+  }
   cur.clear();
   for (const Scenario& s : next) add_distinct(cur, s);
   cap_scenarios(cur, envelope_stats);

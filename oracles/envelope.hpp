@@ -182,6 +182,10 @@ class SceneOracle {
   // The colour / depth interval (float domain / depth units after bias) of a primitive's
   // fragment at the pixel, before any fragment operation (tests, reports).
   std::array<Iv, 4> fragment_color(int prim, std::int32_t x, std::int32_t y);
+  // The same, one colour per discrete texel value the sample may take (at most
+  // TexelCandidates::kMax; their hull is fragment_color's); the count.
+  int fragment_colors(int prim, std::int32_t x, std::int32_t y,
+                      std::array<std::array<Iv, 4>, TexelCandidates::kMax>& out);
   Iv fragment_depth(int prim, std::int32_t x, std::int32_t y);
 
   // The fast pass (docs/oracles.md "Speed"). For the pixels of rows [y0, y0 + kEnvelopeTile)
@@ -282,6 +286,7 @@ class SceneOracle {
   // output (envelope.cpp).
   std::array<Iv, 4> phong_lit(int prim, std::array<Iv, 10> v) const;
   std::array<Iv, 4> lit_output(std::array<Iv, 4> c) const;
+  std::array<Iv, 4> textured_output(const scene::Draw& d, const std::array<Iv, 4>& tex, std::array<Iv, 4> f) const;
   // Lit draws' constants (lighting_setup): the shader's precision, each lit draw's lights and
   // material (empty for other draws).
   ShaderPrecision shader_pr_;

@@ -42,7 +42,11 @@ struct FragmentInput {
   const Prim* prim = nullptr;
   const scene::State* state = nullptr;
   std::array<Iv, 4> color;  // after shading and texturing, before blending (float domain)
-  Iv depth;                 // stored units, after bias and clamping (valid with depth_on / write)
+  // The discrete colours the fragment may have (SceneOracle::fragment_colors: one a texel value
+  // of a nearest-filtered sample), `colors` of them; apply_fragment runs each as `color`.
+  int colors = 1;
+  std::array<std::array<Iv, 4>, TexelCandidates::kMax> color_candidates;
+  Iv depth;  // stored units, after bias and clamping (valid with depth_on / write)
   bool depth_on = false, depth_write = false, stencil_on = false;
   bool alpha_pass = true, alpha_fail = false;  // the alpha test's possible outcomes
   // Under the emulation of softpipe-depth-clamp-ignored on D24 with stencil: the unclamped

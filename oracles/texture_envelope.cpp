@@ -148,11 +148,13 @@ void mirror_centre_readings(const TextureDraw& td, const scene::MipLevel& l, Iv 
 // linear the bilinear blends over the weight box (unwidened: sample_envelope adds the filter
 // arithmetic's slack). `texels` gains the hull of every texel the filter may read.
 std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene::Filter f, Iv s, Iv t,
-                                 const PrecisionProfile& p, std::array<Iv, 4>& texels, bool& any_texel) {
+                                 const PrecisionProfile& p, std::array<Iv, 4>& texels, bool& any_texel,
+                                 TexelCandidates* cands) {
   const scene::MipLevel& l = td.img.levels[level];
   Iv u, v;
   if (!texel_coord(s, l.width, p, u) || !texel_coord(t, l.height, p, v)) {
     hull4(texels, td.level_hull[level], any_texel);
+    if (cands) cands->discrete = false;
     return td.level_hull[level];
   }
   std::array<Iv, 4> r;
@@ -164,13 +166,19 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
     const double i0 = std::floor(u.lo), i1 = std::floor(u.hi), j0 = std::floor(v.lo), j1 = std::floor(v.hi);
     if (i1 - i0 >= kMaxCandidates || j1 - j0 >= kMaxCandidates) {
       hull4(texels, td.level_hull[level], any_texel);
+      if (cands) cands->discrete = false;
       return td.level_hull[level];
     }
     for (double i = i0; i <= i1; ++i)
-      for (double j = j0; j <= j1; ++j) hull4(r, fetch(td, l, std::int64_t(i), std::int64_t(j)), any);
+      for (double j = j0; j <= j1; ++j) {
+        const auto texel = fetch(td, l, std::int64_t(i), std::int64_t(j));
+        hull4(r, texel, any);
+        if (cands) cands->add(texel);
+      }
     hull4(texels, r, any_texel);
     return r;
   }
+  if (cands) cands->discrete = false;  // a blend of texels
   // Linear: u' = u - 1/2 quantised to subtexel_bits (either neighbour, or nearest).
   const Iv up = quantise(u - Iv(0.5), p.subtexel_bits, p.subtexel_nearest);
   const Iv vp = quantise(v - Iv(0.5), p.subtexel_bits, p.subtexel_nearest);
@@ -314,23 +322,27 @@ std::array<Iv, 4> filter_widened(const TextureDraw& td, std::array<Iv, 4> v, boo
 // The minification values (lambda > 0 part of `lambda`): the min filter at level 0 without
 // mipmaps, else at the candidate levels of lod_levels; a linear level blend of one level pair
 // tau = (1 - delta) tau_hi + delta tau_lo is linear in delta, extremes at its ends.
-std::array<Iv, 4> minified(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda) {
+std::array<Iv, 4> minified(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda,
+                           TexelCandidates* cands) {
   const scene::Sampler& sm = td.sampler;
   const bool linear = sm.min == scene::Filter::linear;
   const int q = int(td.img.levels.size()) - 1;
   std::array<Iv, 4> texels;
   bool any_texel = false;
   if (sm.mip == scene::MipMode::none || q == 0) {
-    const auto v = level_envelope(td, 0, sm.min, s, t, p, texels, any_texel);
+    const auto v = level_envelope(td, 0, sm.min, s, t, p, texels, any_texel, cands);
     return filter_widened(td, v, linear, p, texels);
   }
   const bool lerp = linear || sm.mip == scene::MipMode::linear;
+  if (cands && lerp) cands->discrete = false;  // texels or levels blended: no discrete values
   const LevelChoice c = lod_levels(td, Iv(std::max(lambda.lo, 0.0), lambda.hi), p);
   std::array<Iv, 4> r;
   bool any = false;
   if (c.blend) {
-    const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p, texels, any_texel);
-    const auto B = c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p, texels, any_texel);
+    if (cands) cands->discrete = false;  // a blend of levels
+    const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p, texels, any_texel, nullptr);
+    const auto B =
+        c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p, texels, any_texel, nullptr);
     for (double dl : {c.dlo, c.dhi}) {
       std::array<Iv, 4> v;
       for (std::size_t k = 0; k < 4; ++k) v[k] = (Iv(1) - Iv(dl)) * A[k] + Iv(dl) * B[k];
@@ -338,16 +350,34 @@ std::array<Iv, 4> minified(const TextureDraw& td, Iv s, Iv t, const PrecisionPro
     }
   } else {
     for (int l = c.lo; l <= c.hi; ++l)
-      hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p, texels, any_texel), any);
+      hull4(r, level_envelope(td, std::size_t(l), sm.min, s, t, p, texels, any_texel, cands), any);
   }
   return filter_widened(td, r, lerp, p, texels);
 }
 
 }  // namespace
 
-std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda) {
+void TexelCandidates::add(const std::array<Iv, 4>& v) {
+  for (int i = 0; i < n; ++i) {
+    bool same = true;
+    for (std::size_t k = 0; k < 4; ++k)
+      same = same && value[std::size_t(i)][k].lo == v[k].lo && value[std::size_t(i)][k].hi == v[k].hi;
+    if (same) return;
+  }
+  if (n == kMax) {
+    discrete = false;
+    return;
+  }
+  value[std::size_t(n++)] = v;
+}
+
+std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const PrecisionProfile& p, Iv lambda,
+                                  TexelCandidates* cands) {
   const scene::Sampler& sm = td.sampler;
-  if (sm.anisotropy > 1) return td.hull;
+  if (sm.anisotropy > 1) {
+    if (cands) cands->discrete = false;
+    return td.hull;
+  }
   if (!(lambda.lo <= lambda.hi)) lambda = Iv::entire();
   lambda = clamp_lambda(td, lambda);
   std::array<Iv, 4> r;
@@ -356,10 +386,11 @@ std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const Preci
   if (lambda.lo <= 0) {
     std::array<Iv, 4> texels;
     bool any_texel = false;
-    const auto m = level_envelope(td, 0, sm.mag, s, t, p, texels, any_texel);
+    const auto m = level_envelope(td, 0, sm.mag, s, t, p, texels, any_texel, cands);
     hull4(r, filter_widened(td, m, sm.mag == scene::Filter::linear, p, texels), any);
   }
-  if (lambda.hi > 0) hull4(r, minified(td, s, t, p, lambda), any);
+  if (lambda.hi > 0) hull4(r, minified(td, s, t, p, lambda, cands), any);
+  if (!any && cands) cands->discrete = false;
   return any ? r : td.hull;
 }
 

@@ -77,8 +77,23 @@ std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size)
 // convex combinations: the hull over the candidate levels, or for a linear blend of one level
 // pair the blend at both ends of delta's interval. Widened as above: filter_unorm8_lsb only on
 // the magnification / minification part whose filter or level blend is linear.
+//
+// With `cands`, also the sample's discrete values where it has them: where every filter it may
+// use is nearest with no level blend and no anisotropy, the device returns one texel (or the
+// border colour) of one candidate level itself (textures.adoc §Texel Filtering: NEAREST selects a
+// texel; §Texel Mipmap Filtering: MIPMAP_MODE_NEAREST one level), so the sample is one of the
+// candidate texels, not any value of their hull. `cands` gains each (distinct) one; it is marked
+// not discrete where a linear filter, a level blend, anisotropy or a level's hull may apply, or
+// past TexelCandidates::kMax values.
+struct TexelCandidates {
+  static constexpr int kMax = 8;
+  bool discrete = true;
+  int n = 0;
+  std::array<std::array<Iv, 4>, kMax> value;
+  void add(const std::array<Iv, 4>& v);
+};
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
-                                  Iv lambda = Iv::entire());
+                                  Iv lambda = Iv::entire(), TexelCandidates* cands = nullptr);
 
 // Bounds on the implicit derivatives of (s, t) (the finite differences across the fragment's
 // 2x2 quad, fine or coarse: any of them).

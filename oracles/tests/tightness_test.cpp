@@ -127,6 +127,58 @@ TEST(JudgeTightness, DiscreteStatesCountTheirOwnWidth) {
   EXPECT_EQ(judge(s, fb, nullptr, spec_profile()).violation, 1u);
 }
 
+// Nearest filtering with every pixel centre on a texel boundary of alternating black and white
+// texels (u = (x + 1/2) / 8 on 16 texels): each pixel is texel 2x or 2x + 1 (the spec admits
+// either where u is on a boundary), so its envelope is two exact states, tight, and a grey
+// between them is a violation. With a linear level blend the value is a blend: not discrete.
+scene::Scene boundary_checker(scene::MipMode mip) {
+  scene::Scene s = test::make_scene(8, 2);
+  auto& d = test::full(s, 0.5f, {1, 1, 1, 1});
+  d.vertices.uv = {{0, 0.5f}, {2, 0.5f}, {0, 0.5f}};
+  scene::Texture t;
+  t.width = 16, t.height = 1;
+  scene::TexelData texels;
+  for (int i = 0; i < 16; ++i) texels.texels.push_back(i % 2 ? scene::Vec4{1, 1, 1, 1} : scene::Vec4{0, 0, 0, 1});
+  t.source = texels;
+  if (mip != scene::MipMode::none) t.mipmaps = scene::MipmapSource::generate;
+  s.textures["t"] = t;
+  scene::Sampler sm;
+  sm.address = {scene::AddressMode::repeat, scene::AddressMode::repeat};
+  sm.mag = sm.min = scene::Filter::nearest;
+  sm.mip = mip;
+  s.samplers["s"] = sm;
+  scene::TextureBinding b;
+  b.texture = "t", b.sampler = "s", b.function = scene::TextureFunction::replace;
+  d.texture = b;
+  return s;
+}
+
+TEST(JudgeTightness, NearestTexelAlternativesStayDiscrete) {
+  const scene::Scene s = boundary_checker(scene::MipMode::none);
+  image::Framebuffer fb = pipeline::render(s);
+  const PrecisionProfile p = spec_profile();
+  SceneOracle o(s, p);
+  const PixelEnvelope e = o.evaluate(3, 1);
+  ASSERT_EQ(e.states.size(), 2u);
+  EXPECT_EQ(e.color[0].width(), 255);
+  const Verdict v = judge(s, fb, &fb, p, EnvelopeWidths::full);
+  EXPECT_EQ(v.violation, 0u);
+  EXPECT_EQ(v.tight, v.covered);
+  // Black and white are each admitted; grey is not.
+  const std::size_t i = fb.index(3, 1);
+  for (std::uint8_t k : {std::uint8_t(0), std::uint8_t(255)}) {
+    fb.color8[4 * i] = fb.color8[4 * i + 1] = fb.color8[4 * i + 2] = k;
+    EXPECT_EQ(judge(s, fb, nullptr, p).violation, 0u) << int(k);
+  }
+  fb.color8[4 * i] = fb.color8[4 * i + 1] = fb.color8[4 * i + 2] = 128;
+  EXPECT_EQ(judge(s, fb, nullptr, p).violation, 1u);
+  // A linear level blend (lambda near 1: the quad's u steps by 2 texels a pixel) mixes levels:
+  // one state, grey admitted where the levels' values span it.
+  const scene::Scene blend = boundary_checker(scene::MipMode::linear);
+  SceneOracle ob(blend, p);
+  EXPECT_EQ(ob.evaluate(3, 1).states.size(), 1u);
+}
+
 TEST(JudgeTightness, FamilyOfALitDraw) {
   scene::Scene s = flat_square({1, 1, 1, 1}, false);
   for (scene::Draw& d : s.draws) {
