@@ -546,6 +546,16 @@ int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv,
     out[0] = {a, b};
     return 1;
   }
+  if (type == ProjectorType::sphere_map) {
+    // m = 2 sqrt(a^2 + b^2 + (c + 1)^2) (sqrt inherited from 1 / inversesqrt), s = a / m + 1/2,
+    // t = b / m + 1/2; where m may be 0 the shader's branch (1/2, 1/2) or any quotient: unbounded.
+    const Iv c1 = f.add(c, Iv(1));
+    const Iv sum = f.add(f.add(f.mul(a, a), f.mul(b, b)), f.mul(c1, c1));
+    if (!(sum.lo > 0x1p-60)) return 0;
+    const Iv m = f.mul(Iv(2), f.rnd(sqrt(sum), 2 * f.pr.rsqrt_ulps + f.pr.div_ulps + 2));
+    out[0] = {f.add(f.div(a, m), Iv(0.5)), f.add(f.div(b, m), Iv(0.5))};
+    return out[0].s.finite() && out[0].t.finite() ? 1 : 0;
+  }
   const Iv s = f.div(angle_iv(b, a, f), two_pi);
   if (type == ProjectorType::cylindrical) {
     out[0] = {s, c};

@@ -142,7 +142,8 @@ struct TexCoordBox {
 // spherical psi = atan2(b, a) (4096 ULP) mapped to [0, 2 pi) (a box on the cut b = 0, a > 0 gives
 // s in [0, 1]), theta = acos(c / |p|) inherited from atan2(sqrt(1 - x^2), x); cube: every face
 // the selection may pick (ties |x| = |y| admit both faces; textures.adoc §Cube Map Face
-// Selection), each its own box. Returns the number of boxes (0: unbounded).
+// Selection), each its own box; sphere_map (a / m + 1/2, b / m + 1/2), m = 2 |(a, b, c + 1)|,
+// unbounded where m may be 0. Returns the number of boxes (0: unbounded).
 int project_iv(scene::ProjectorType type, scene::Axis axis, const std::array<Iv, 3>& in,
                const struct PrecisionProfile& p, std::array<TexCoordBox, 6>& out);
 

@@ -194,6 +194,13 @@ std::array<double, 2> project(const ProjectorState& p, const std::array<double, 
     default: a = in[0], b = in[1], c = in[2];
   }
   if (p.type == ProjectorType::planar) return {a, b};
+  if (p.type == ProjectorType::sphere_map) {
+    // The sphere map of a direction (a, b, c) seen along c: m = 2 |(a, b, c + 1)|, (a / m + 1/2,
+    // b / m + 1/2); (1/2, 1/2) where m = 0.
+    const double m = 2 * std::sqrt(a * a + b * b + (c + 1) * (c + 1));
+    if (!(m > 0)) return {0.5, 0.5};
+    return {a / m + 0.5, b / m + 0.5};
+  }
   double psi = std::atan2(b, a);
   if (psi < 0) psi += 2 * std::numbers::pi;
   const double s = psi / (2 * std::numbers::pi);

@@ -103,7 +103,9 @@ struct ProjectorState {
   scene::Axis axis = scene::Axis::z;
   bool cube_face_swap = false;  // fault: +Z and -Z faces exchanged
 };
-// (s, t) from a projector input (object position or normal). For `uv` returns (p[0], p[1]).
+// (s, t) from a projector input (object position or normal, or a reflection vector). For `uv`
+// returns (p[0], p[1]); `sphere_map`: (a / m + 1/2, b / m + 1/2) with m = 2 |(a, b, c + 1)| of
+// the input in the axis's order (a, b, c) (c the viewing axis).
 std::array<double, 2> project(const ProjectorState& p, const std::array<double, 3>& in);
 
 Vec4d apply_texture_function(scene::TextureFunction f, const Vec4d& tex, const Vec4d& frag);

@@ -48,7 +48,7 @@ RP_ENUM_NAMES(AddressMode, "repeat", "mirrored_repeat", "clamp_to_edge", "clamp_
 RP_ENUM_NAMES(Filter, "nearest", "linear")
 RP_ENUM_NAMES(MipMode, "none", "nearest", "linear")
 RP_ENUM_NAMES(TextureFunction, "replace", "modulate", "decal", "add")
-RP_ENUM_NAMES(ProjectorType, "uv", "planar", "cylindrical", "spherical", "cube")
+RP_ENUM_NAMES(ProjectorType, "uv", "planar", "cylindrical", "spherical", "cube", "sphere_map")
 RP_ENUM_NAMES(ProjectorInput, "position", "normal", "reflection")
 RP_ENUM_NAMES(Axis, "x", "y", "z")
 RP_ENUM_NAMES(MipmapSource, "none", "generate", "levels")

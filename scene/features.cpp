@@ -185,6 +185,7 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
     case ProjectorType::cylindrical: f.add(F::projector_cylindrical); break;
     case ProjectorType::spherical: f.add(F::projector_spherical); break;
     case ProjectorType::cube: f.add(F::projector_cube); break;
+    case ProjectorType::sphere_map: f.add(F::projector_sphere_map); break;
   }
   if (tb.projector.type != ProjectorType::uv && tb.projector.input == ProjectorInput::reflection)
     f.add(F::environment_map);

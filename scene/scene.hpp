@@ -96,7 +96,7 @@ enum class AddressMode : std::uint8_t { repeat, mirrored_repeat, clamp_to_edge, 
 enum class Filter : std::uint8_t { nearest, linear };
 enum class MipMode : std::uint8_t { none, nearest, linear };
 enum class TextureFunction : std::uint8_t { replace, modulate, decal, add };
-enum class ProjectorType : std::uint8_t { uv, planar, cylindrical, spherical, cube };
+enum class ProjectorType : std::uint8_t { uv, planar, cylindrical, spherical, cube, sphere_map };
 enum class ProjectorInput : std::uint8_t { position, normal, reflection };
 enum class Axis : std::uint8_t { x, y, z };
 

@@ -865,6 +865,30 @@ write(s, "a spherical (latitude / longitude) environment map about y on a sphere
       "docs/scene-format.md §texture (projector input reflection); docs/pipeline.md §Texturing "
       "(Projectors: spherical; Environment maps)")
 
+SPH = []
+for y in range(32):
+    for x in range(32):
+        dx, dy = (x + 0.5) / 16 - 1, (y + 0.5) / 16 - 1
+        r = math.sqrt(dx * dx + dy * dy)
+        ring = int(r * 6) % 2
+        quad = (dx >= 0) + 2 * (dy >= 0)
+        c = [[0.9, 0.4, 0.2], [0.2, 0.8, 0.3], [0.3, 0.4, 0.9], [0.9, 0.8, 0.2]][quad]
+        k = 1.0 if ring == 0 else 0.45
+        SPH.append([round(c[0] * k, 4), round(c[1] * k, 4), round(c[2] * k, 4), 1])
+s = scene("texture-environment-sphere-map", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["textures"] = {"t": {"width": 32, "height": 32, "data": SPH}}
+s["samplers"] = {"s": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
+s["camera"] = camera(eye=(0, 0, 3.5), fovy=40)
+s["draws"].append(sphere_draw(matmul(rot_x(20), rot_y(35)), None,
+                              {"texture": "t", "sampler": "s", "function": "replace",
+                               "projector": {"type": "sphere_map", "input": "reflection"}},
+                              stacks=12, slices=16))
+write(s, "a sphere map (the mirror-ball image of fixed-function OpenGL: s = R_x / m + 1/2, t = R_y / m + 1/2, "
+      "m = 2 |(R_x, R_y, R_z + 1)|) looked up by the reflection vector: rings and quadrants of the "
+      "map follow the sphere's normals, the map's rim (R towards -z) at the silhouette",
+      "docs/scene-format.md §texture (projector sphere_map, input reflection); docs/pipeline.md "
+      "§Texturing (Environment maps)")
+
 
 def solid(n, c):
     return [list(c) + [1]] * (n * n)

@@ -130,6 +130,11 @@ std::string projector_function(const ShaderKey& k) {
     o << "  return q.xy;\n}\n";
     return o.str();
   }
+  if (k.projector == scene::ProjectorType::sphere_map) {
+    o << "  float m = 2.0 * sqrt(q.x * q.x + q.y * q.y + (q.z + 1.0) * (q.z + 1.0));\n"
+         "  return m > 0.0 ? vec2(q.x / m + 0.5, q.y / m + 0.5) : vec2(0.5);\n}\n";
+    return o.str();
+  }
   o << "  float psi = atan(q.y, q.x);\n  if (psi < 0.0) psi += 2.0 * PI;\n"
        "  float s = psi / (2.0 * PI);\n";
   if (k.projector == scene::ProjectorType::cylindrical) {

@@ -943,7 +943,7 @@ void texture_draw(Ctx& c, Draw& d) {
       }
     }
   } else {
-    b.projector.type = static_cast<ProjectorType>(projector > 0 ? projector : in(1, 5));
+    b.projector.type = static_cast<ProjectorType>(projector > 0 ? projector : in(1, 6));
     b.projector.axis = any_enum<Axis>(3);
     if (one_in(3)) {
       // An environment map: the reflection vector of the world normal (given here if the draw
@@ -967,8 +967,8 @@ void texture_draw(Ctx& c, Draw& d) {
   f.add(F::texture);
   const F funcs[] = {F::texfunc_replace, F::texfunc_modulate, F::texfunc_decal, F::texfunc_add};
   f.add(funcs[static_cast<int>(b.function)]);
-  const F projs[] = {F::projector_uv, F::projector_planar, F::projector_cylindrical, F::projector_spherical,
-                     F::projector_cube};
+  const F projs[] = {F::projector_uv,        F::projector_planar, F::projector_cylindrical,
+                     F::projector_spherical, F::projector_cube,   F::projector_sphere_map};
   f.add(projs[static_cast<int>(b.projector.type)]);
   if (b.projector.type != ProjectorType::uv && b.projector.input == ProjectorInput::reflection)
     f.add(F::environment_map);

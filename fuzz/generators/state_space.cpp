@@ -87,7 +87,8 @@ std::vector<StateVariable> make_variables() {
   set(reflection, "reflection", {"lambert", "phong", "blinn_phong"}, shading, all_but_first(4));
   set(light, "light", {"directional", "point", "spot"}, shading, all_but_first(4));
   set(texture, "texture", {"off", "replace", "modulate", "decal", "add"});
-  set(projector, "projector", {"uv", "planar", "cylindrical", "spherical", "cube"}, texture, all_but_first(5));
+  set(projector, "projector", {"uv", "planar", "cylindrical", "spherical", "cube", "sphere_map"}, texture,
+      all_but_first(5));
   set(address, "address", {"repeat", "mirrored_repeat", "clamp_to_edge", "clamp_to_border", "mirror_clamp_to_edge"},
       texture, all_but_first(5));
   set(filter, "filter", {"nearest", "linear"}, texture, all_but_first(5));

@@ -328,7 +328,7 @@ TEST(Distributions, EveryEnumValueOccurs) {
       {"View", 2},         {"Projection", 3},      {"Topology", 6},        {"Space", 2},         {"CullMode", 4},
       {"FrontFace", 2},    {"PolygonMode", 3},     {"ProvokingVertex", 2}, {"Interpolation", 3}, {"CompareOp", 8},
       {"StencilOp", 8},    {"BlendFactor", 15},    {"BlendOp", 5},         {"ShadingModel", 4},  {"Reflection", 3},
-      {"NormalSource", 2}, {"TextureFunction", 4}, {"ProjectorType", 5},   {"ProjectorInput", 3}};
+      {"NormalSource", 2}, {"TextureFunction", 4}, {"ProjectorType", 6},   {"ProjectorInput", 3}};
   for (const auto& [what, count] : expected) EXPECT_EQ(seen[what].size(), count) << what;
 }
 

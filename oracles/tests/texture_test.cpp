@@ -357,6 +357,15 @@ TEST(TextureProjector, CylindricalCutAndSpherical) {
   project_iv(scene::ProjectorType::spherical, scene::Axis::z, {Iv(0.6), Iv(0), Iv(0.8)}, reference_profile(), b);
   EXPECT_TRUE(b[0].t.contains((std::numbers::pi - std::acos(0.8)) / std::numbers::pi));
   EXPECT_LT(b[0].t.width(), 1e-9);
+  // Sphere map: (1, 0, 0) to s = 1 / (2 sqrt 2) + 1/2, t = 1/2, within the fp32 budget; a box
+  // that may hold (0, 0, -1) (m = 0) is unbounded.
+  ASSERT_EQ(project_iv(scene::ProjectorType::sphere_map, scene::Axis::z, {Iv(1), Iv(0), Iv(0)}, spec_profile(), b), 1);
+  EXPECT_TRUE(b[0].s.contains(0.5 + 1 / (2 * std::sqrt(2.0))));
+  EXPECT_LT(b[0].s.width(), 1e-5);
+  EXPECT_TRUE(b[0].t.contains(0.5));
+  EXPECT_EQ(
+      project_iv(scene::ProjectorType::sphere_map, scene::Axis::z, {Iv(-0.01, 0.01), Iv(0), Iv(-1)}, spec_profile(), b),
+      0);
 }
 
 // Nearest filtering returns one texel (textures.adoc §Texel Filtering: VK_FILTER_NEAREST

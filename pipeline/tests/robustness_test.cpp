@@ -74,7 +74,7 @@ void add_shading_and_texture(std::mt19937& rng, scene::Scene& s, scene::Draw& d)
     sm.anisotropy = coin(rng) ? 16.0f : 1.0f;
     s.samplers["s"] = sm;
     scene::TextureBinding tb{"t", "s", pick_enum<scene::TextureFunction>(rng, 4), {}};
-    tb.projector = {pick_enum<scene::ProjectorType>(rng, 5), pick_enum<scene::ProjectorInput>(rng, 3),
+    tb.projector = {pick_enum<scene::ProjectorType>(rng, 6), pick_enum<scene::ProjectorInput>(rng, 3),
                     pick_enum<scene::Axis>(rng, 3)};
     d.texture = tb;
   }

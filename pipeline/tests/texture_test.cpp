@@ -208,6 +208,18 @@ TEST(TextureProjector, SphericalCylindricalPlanarCube) {
   p.cube_face_swap = true;
   st = project(p, {0, 0, -2});
   EXPECT_DOUBLE_EQ(st[0], 4.5 / 6);
+  // Sphere map (axis z): (0, 0, 1) at the centre; (1, 0, 0): m = 2 sqrt 2, s = 1 / m + 1/2; the
+  // direction (0, 0, -1) (m = 0) at the centre too.
+  p = ProjectorState{};
+  p.type = scene::ProjectorType::sphere_map;
+  st = project(p, {0, 0, 1});
+  EXPECT_EQ(st[0], 0.5);
+  EXPECT_EQ(st[1], 0.5);
+  st = project(p, {1, 0, 0});
+  EXPECT_NEAR(st[0], 0.5 + 1 / (2 * std::sqrt(2.0)), 1e-15);
+  EXPECT_EQ(st[1], 0.5);
+  st = project(p, {0, 0, -1});
+  EXPECT_EQ(st[0], 0.5);
 }
 
 TEST(TextureFunction, ReplaceModulateDecalAdd) {
