@@ -26,7 +26,7 @@ cat "$tmp/a.txt"
 expect "256 cases on lavapipe, no new signature (exit $rc)" test "$rc" = 0 -a "$(jq .cases "$tmp/a/results.json")" = 256
 unexplained=$(jq -s '[.[] | select((.status == "Fail" or .status == "Crash" or .status == "Timeout") and (.explained_by // "") == "")] | length' "$tmp/a/cases.jsonl")
 expect "every failure is a known failure ($unexplained not)" test "$unexplained" = 0
-expect "coverage measured: pairs of state values" test "$(jq '.coverage.pairs.covered > 1000 and .coverage.pairs.total == 5383' "$tmp/a/results.json")" = true
+expect "coverage measured: pairs of state values" test "$(jq '.coverage.pairs.covered > 1000 and .coverage.pairs.total == 5484' "$tmp/a/results.json")" = true
 "$rp" fuzz --target vulkan --cases 256 --batch 1 --out "$tmp/b" >/dev/null 2>&1
 expect "the same cases one a batch: the same statuses" test "$(statuses "$tmp/a")" = "$(statuses "$tmp/b")"
 
