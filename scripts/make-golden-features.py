@@ -818,26 +818,28 @@ for y in range(4):
         c = face_cols[x // 4]
         k = 1.0 if ((x % 4) // 2 + y // 2) % 2 == 0 else 0.7
         CUBE.append([round(c[0] * k, 4), round(c[1] * k, 4), round(c[2] * k, 4), 1])
-s = scene("texture-projector-cube", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
-s["camera"] = camera(eye=(0, 0, 3.5), fovy=40)
-s["textures"] = {"t": {"width": 24, "height": 4, "data": CUBE}}
-s["samplers"] = {"s": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
-s["draws"].append(sphere_draw(matmul(rot_x(25), rot_y(-30)), None,
-                              {"texture": "t", "sampler": "s", "function": "replace",
-                               "projector": {"type": "cube", "input": "normal"}}, stacks=10, slices=12))
+
+
+def cube_sphere(name, projector_input):
+    """The rotated coarse sphere textured by the six-face strip CUBE through the cube projector."""
+    s = scene(name, 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+    s["camera"] = camera(eye=(0, 0, 3.5), fovy=40)
+    s["textures"] = {"t": {"width": 24, "height": 4, "data": CUBE}}
+    s["samplers"] = {"s": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
+    s["draws"].append(sphere_draw(matmul(rot_x(25), rot_y(-30)), None,
+                                  {"texture": "t", "sampler": "s", "function": "replace",
+                                   "projector": {"type": "cube", "input": projector_input}}, stacks=10, slices=12))
+    return s
+
+
+s = cube_sphere("texture-projector-cube", "normal")
 write(s, "cube projection from the object normal of a rotated sphere: six faces side by side "
       "(+X, -X, +Y, -Y, +Z, -Z, each its own colour), the face of the major axis, +Z in front",
       "textures.adoc §Cube Map Face Selection; docs/pipeline.md §Texturing (Projectors: cube)")
 
 # Environment maps: the texture looked up by the reflection vector R = 2 (N.V) N - V of the view
 # direction about the interpolated, renormalised world normal (docs/scene-format.md §texture).
-s = scene("texture-environment-cube", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
-s["camera"] = camera(eye=(0, 0, 3.5), fovy=40)
-s["textures"] = {"t": {"width": 24, "height": 4, "data": CUBE}}
-s["samplers"] = {"s": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
-s["draws"].append(sphere_draw(matmul(rot_x(25), rot_y(-30)), None,
-                              {"texture": "t", "sampler": "s", "function": "replace",
-                               "projector": {"type": "cube", "input": "reflection"}}, stacks=10, slices=12))
+s = cube_sphere("texture-environment-cube", "reflection")
 write(s, "a cube environment map on a coarse sphere: each fragment looks the six-face strip up by "
       "the reflection of the view direction about its interpolated normal, so the faces behind "
       "the eye (+Z) fill the centre and the others ring the rim (reflect about the face normal "

@@ -66,24 +66,38 @@ TEST(JudgeTightness, BackgroundIsNotCovered) {
 // A black / white pair of texels magnified over 8 pixels, linear filtering: the spec's 4
 // subtexel bits (weights within 1/16) and 1.5 LSB of filter arithmetic make the interior
 // pixels' envelope about 16 LSB wide, far above 1 + 1 LSB. Textured family.
-scene::Scene linear_ramp() {
-  scene::Scene s = test::make_scene(8, 4);
+// A full-screen triangle of a w x h scene textured by `texels` (a row) with the texture
+// coordinates `uv` at its vertices, `replace`, under sampler `sm`.
+scene::Scene textured_row(std::uint32_t w, std::uint32_t h, std::vector<scene::Vec4> texels,
+                          std::vector<scene::Vec2> uv, const scene::Sampler& sm, bool mipmaps = false) {
+  scene::Scene s = test::make_scene(w, h);
   auto& d = test::full(s, 0.5f, {1, 1, 1, 1});
-  d.vertices.uv = {{-1, 0.5f}, {3, 0.5f}, {-1, 0.5f}};
+  d.vertices.uv = std::move(uv);
   scene::Texture t;
-  t.width = 2, t.height = 1;
-  scene::TexelData texels;
-  texels.texels = {{0, 0, 0, 1}, {1, 1, 1, 1}};
-  t.source = texels;
+  t.width = std::uint32_t(texels.size()), t.height = 1;
+  scene::TexelData data;
+  data.texels = std::move(texels);
+  t.source = data;
+  if (mipmaps) t.mipmaps = scene::MipmapSource::generate;
   s.textures["t"] = t;
-  scene::Sampler sm;
-  sm.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
-  sm.mag = sm.min = scene::Filter::linear;
   s.samplers["s"] = sm;
   scene::TextureBinding b;
   b.texture = "t", b.sampler = "s", b.function = scene::TextureFunction::replace;
   d.texture = b;
   return s;
+}
+
+scene::Sampler sampler_of(scene::AddressMode a, scene::Filter f, scene::MipMode mip = scene::MipMode::none) {
+  scene::Sampler sm;
+  sm.address = {a, a};
+  sm.mag = sm.min = f;
+  sm.mip = mip;
+  return sm;
+}
+
+scene::Scene linear_ramp() {
+  return textured_row(8, 4, {{0, 0, 0, 1}, {1, 1, 1, 1}}, {{-1, 0.5f}, {3, 0.5f}, {-1, 0.5f}},
+                      sampler_of(scene::AddressMode::clamp_to_edge, scene::Filter::linear));
 }
 
 TEST(JudgeTightness, LinearFilteringUnderTheSpecIsNotTight) {
@@ -132,25 +146,10 @@ TEST(JudgeTightness, DiscreteStatesCountTheirOwnWidth) {
 // either where u is on a boundary), so its envelope is two exact states, tight, and a grey
 // between them is a violation. With a linear level blend the value is a blend: not discrete.
 scene::Scene boundary_checker(scene::MipMode mip) {
-  scene::Scene s = test::make_scene(8, 2);
-  auto& d = test::full(s, 0.5f, {1, 1, 1, 1});
-  d.vertices.uv = {{0, 0.5f}, {2, 0.5f}, {0, 0.5f}};
-  scene::Texture t;
-  t.width = 16, t.height = 1;
-  scene::TexelData texels;
-  for (int i = 0; i < 16; ++i) texels.texels.push_back(i % 2 ? scene::Vec4{1, 1, 1, 1} : scene::Vec4{0, 0, 0, 1});
-  t.source = texels;
-  if (mip != scene::MipMode::none) t.mipmaps = scene::MipmapSource::generate;
-  s.textures["t"] = t;
-  scene::Sampler sm;
-  sm.address = {scene::AddressMode::repeat, scene::AddressMode::repeat};
-  sm.mag = sm.min = scene::Filter::nearest;
-  sm.mip = mip;
-  s.samplers["s"] = sm;
-  scene::TextureBinding b;
-  b.texture = "t", b.sampler = "s", b.function = scene::TextureFunction::replace;
-  d.texture = b;
-  return s;
+  std::vector<scene::Vec4> texels;
+  for (int i = 0; i < 16; ++i) texels.push_back(i % 2 ? scene::Vec4{1, 1, 1, 1} : scene::Vec4{0, 0, 0, 1});
+  return textured_row(8, 2, std::move(texels), {{0, 0.5f}, {2, 0.5f}, {0, 0.5f}},
+                      sampler_of(scene::AddressMode::repeat, scene::Filter::nearest, mip), mip != scene::MipMode::none);
 }
 
 TEST(JudgeTightness, NearestTexelAlternativesStayDiscrete) {
