@@ -17,7 +17,9 @@
 // neighbour (spec) or round-to-nearest (reference profile).
 //
 // Lighting: lighting.hpp. Texturing (texture_envelope.hpp): per sample on filled triangles
-// (lit or not, any projector and interpolation), points (polygon mode point too) and lines
+// (lit or not, any projector and interpolation; an environment map's reflection vector:
+// reflection_input), a nearest-filtered sample's candidate texels each a colour and scenario of
+// its own (fragment_colors), points (polygon mode point too) and lines
 // between their ends (any lambda); the draw's texel hull through the texture function for line
 // fragments beyond the ends and incomplete texture inputs; the texture format's range with
 // anisotropic filtering (implementation-dependent).

@@ -5,7 +5,8 @@
 // at their intervals' midpoints) is one of the instances every interval of evaluate() contains.
 // The pass evaluates its barycentrics, colour and depth as planes in pixel indices, in doubles,
 // and takes each value's rounding bound (`*_slop`) off the error budget, so its intervals stay
-// inside evaluate()'s (docs/oracles.md "Speed").
+// inside evaluate()'s (docs/oracles.md "Speed"); a Phong-lit triangle's varyings the same way,
+// then lit by evaluate()'s own interval lighting (PhongFast).
 #pragma once
 
 #include <array>
