@@ -27,8 +27,15 @@ if(BUILD_TESTING)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh" "$<TARGET_FILE:rasterproof>"
             "${CMAKE_SOURCE_DIR}")
   set_tests_properties(cli_tests PROPERTIES LABELS "unit;cli")
+  # The kill-and-resume campaign: 4000 cases, 1500 under the sanitizers (slower cases).
+  if(RASTERPROOF_SANITIZE)
+    set(_resume_cases 1500)
+  else()
+    set(_resume_cases 4000)
+  endif()
   add_test(NAME fuzz_campaign_tests
-    COMMAND bash "${CMAKE_SOURCE_DIR}/fuzz/tests/campaign_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}")
+    COMMAND bash "${CMAKE_SOURCE_DIR}/fuzz/tests/campaign_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}"
+            ${_resume_cases})
   set_tests_properties(fuzz_campaign_tests PROPERTIES LABELS "unit;cli" TIMEOUT 900)
   add_test(NAME fuzz_campaign_lavapipe_tests
     COMMAND bash "${CMAKE_SOURCE_DIR}/fuzz/tests/campaign_lavapipe_test.sh" "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}")

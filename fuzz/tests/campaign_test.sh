@@ -2,10 +2,13 @@
 # End-to-end tests of `rasterproof fuzz` (docs/fuzzing.md): determinism by seed, failures saved
 # by signature and reproducible from their saved scene, reduced (and `rasterproof reduce`), kill -9
 # then --resume, shards and merge, usage.
-# Usage: campaign_test.sh RASTERPROOF SOURCE_DIR
+# Usage: campaign_test.sh RASTERPROOF SOURCE_DIR [RESUME_CASES (4000)]
+# RESUME_CASES: the kill-and-resume campaign's size (the sanitizer build passes a smaller one: its
+# cases are slower, and the campaign still runs past the 300 cases at which it is killed).
 set -uo pipefail
 rp="$1"
 src="$2"
+resume_cases="${3:-4000}"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 CHECK_GREP=-E
@@ -70,17 +73,17 @@ check "reduce: a malformed scene" 2 "bad scene" -- "$rp" reduce "$tmp/bad.json" 
 check "reduce: an unknown target" 3 "unknown target" -- "$rp" reduce "$d/scene.json" --target nope -o "$tmp/min4.json"
 
 # kill -9 mid-campaign, then --resume: every case once, the same outcomes as a run in one go.
-"$rp" fuzz --target reference --cases 4000 --seed 3 --jobs 2 --out "$tmp/r" >/dev/null 2>&1 &
+"$rp" fuzz --target reference --cases "$resume_cases" --seed 3 --jobs 2 --out "$tmp/r" >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 200); do [ "$( { wc -l <"$tmp/r/cases.jsonl"; } 2>/dev/null || echo 0)" -ge 300 ] && break; sleep 0.05; done
 kill -9 "$pid"
 wait "$pid" 2>/dev/null
 killed_at=$(wc -l <"$tmp/r/cases.jsonl")
-expect "killed mid-campaign ($killed_at cases written)" test "$killed_at" -lt 4000
-check "existing results need --resume" 2 "resume" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --out "$tmp/r"
-check "--resume finishes the campaign" 0 "4000 case" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --resume --out "$tmp/r"
+expect "killed mid-campaign ($killed_at cases written)" test "$killed_at" -lt "$resume_cases"
+check "existing results need --resume" 2 "resume" -- "$rp" fuzz --target reference --cases "$resume_cases" --seed 3 --out "$tmp/r"
+check "--resume finishes the campaign" 0 "$resume_cases case" -- "$rp" fuzz --target reference --cases "$resume_cases" --seed 3 --resume --out "$tmp/r"
 expect "no case twice" test "$(jq -r .case "$tmp/r/cases.jsonl" | sort | uniq -d | wc -l)" = 0
-check "the same campaign in one go" 0 "" -- "$rp" fuzz --target reference --cases 4000 --seed 3 --out "$tmp/r1"
+check "the same campaign in one go" 0 "" -- "$rp" fuzz --target reference --cases "$resume_cases" --seed 3 --out "$tmp/r1"
 expect "resumed = uninterrupted" test "$(outcomes "$tmp/r")" = "$(outcomes "$tmp/r1")"
 
 # Shards: 1/2 and 2/2 of 100 cases each are the 200 cases of one run.
