@@ -41,7 +41,7 @@ double width(const std::array<oracles::Iv, 4>& c) {
 double state_width(const oracles::PixelEnvelope& e) {
   double w = 0;
   for (const oracles::PixelState& st : e.states) w = std::max(w, width(st.color));
-  return e.states.empty() ? width(e.color) : w;
+  return w;
 }
 
 void print_pixel(oracles::SceneOracle& o, const image::Framebuffer& fb, std::int32_t x, std::int32_t y) {

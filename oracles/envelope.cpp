@@ -301,7 +301,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
                             std::int32_t y) const {
   const Prim& t = prims_[std::size_t(pi)];
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  const double budget = p_.attribute_ulps * 0x1p-24 * (a.fmax + 2 * a.G * pos) + p_.attribute_abs_error;
+  const double budget = attribute_budget(a.fmax, a.G, pos);
   Iv f;
   if (a.slot >= 0 && t.cut_index >= 0 && cut_value(pi, a.slot, x, y, f))
     return polygon_value(t, widen(f, budget), widen(a.poly, budget), a.poly_err, 0);
@@ -591,9 +591,7 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   if (t.wild || !d.texture || !texture_inputs_complete(d)) return false;
-  if (d.texture->projector.type != scene::ProjectorType::uv &&
-      d.texture->projector.input == scene::ProjectorInput::reflection)
-    return reflection_input(pi, x, y, quad, in);
+  if (scene::is_environment_map(d.texture->projector)) return reflection_input(pi, x, y, quad, in);
   if (d.state.interpolation == scene::Interpolation::flat) {
     if (t.provoking >= d.vertices.position.size()) return false;
     texture_input(d, t.provoking, in);
@@ -859,9 +857,6 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
     for (int i = 0; i < in.colors; ++i)
       for (Iv& c : in.color_candidates[std::size_t(i)])
         if (c.lo < kFloatMinNormal && c.hi > -kFloatMinNormal) c = hull(c, Iv(0));
-  in.color = in.color_candidates[0];  // the candidates' hull
-  for (int i = 1; i < in.colors; ++i)
-    for (std::size_t k = 0; k < 4; ++k) in.color[k] = hull(in.color[k], in.color_candidates[std::size_t(i)][k]);
   in.depth_on = fbd.depth != scene::DepthFormat::none && st.depth && st.depth->test;
   in.depth_write = in.depth_on && st.depth->write;
   if (in.depth_on || in.depth_write) {
@@ -870,11 +865,15 @@ FragmentInput SceneOracle::fragment_input(const PixelFragment& f, std::int32_t x
     in.depth_write_any_stencil = p_.defect_depth_unorm_unclamped && fbd.depth == scene::DepthFormat::d24 &&
                                  fbd.stencil && !(z.lo >= 0 && z.hi <= 1);
   }
-  if (st.alpha_test)
-    alpha_test(*st.alpha_test, in.color[3], fbd.color == scene::ColorFormat::rgba8, relax, in.alpha_pass,
-               in.alpha_fail);
   in.stencil_on = fbd.stencil && st.stencil.has_value();
+  take_candidate(in, 0, fbd.color == scene::ColorFormat::rgba8, relax);
   return in;
+}
+
+// Candidate colour i as the fragment's colour, with its alpha test's outcomes.
+void SceneOracle::take_candidate(FragmentInput& in, int i, bool unorm8, const Relax& relax) {
+  in.color = in.color_candidates[std::size_t(i)];
+  if (in.state->alpha_test) alpha_test(*in.state->alpha_test, in.color[3], unorm8, relax, in.alpha_pass, in.alpha_fail);
 }
 
 // The fragment's operations on every scenario, once a candidate colour where its texture sample
@@ -887,9 +886,7 @@ void SceneOracle::apply_fragment(const PixelFragment& f, std::int32_t x, std::in
   static thread_local std::vector<Scenario> next;  // scratch (apply_fragment is not re-entered)
   next.clear();
   for (int i = 0; i < in.colors; ++i) {
-    in.color = in.color_candidates[std::size_t(i)];
-    if (in.colors > 1 && in.state->alpha_test)
-      alpha_test(*in.state->alpha_test, in.color[3], unorm8, relax, in.alpha_pass, in.alpha_fail);
+    if (i > 0) take_candidate(in, i, unorm8, relax);
     for (const Scenario& sc : cur) fragment_operations(in, f, relax, unorm8, p_, sc, next);
   }
   cur.clear();

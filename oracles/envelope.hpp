@@ -237,6 +237,7 @@ class SceneOracle {
   // evaluate()'s steps (envelope.cpp): one fragment's inputs to the fragment operations, the
   // operations on every scenario, a polygon-mode group's fragments in every order.
   FragmentInput fragment_input(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax);
+  static void take_candidate(FragmentInput& in, int i, bool unorm8, const Relax& relax);
   void apply_fragment(const PixelFragment& f, std::int32_t x, std::int32_t y, const Relax& relax,
                       std::vector<Scenario>& cur);
   std::size_t unordered_group_end(std::size_t i) const;
@@ -327,6 +328,12 @@ class SceneOracle {
   static constexpr int kCutColourSlot = 16;
   AttrPlane attr_plane(int prim, Iv v0, Iv v1, Iv v2, Iv poly, double poly_err, int slot) const;
   Iv interpolate(int prim, const AttrPlane& a, const std::array<Iv, 3>& r, std::int32_t x, std::int32_t y) const;
+  // interpolate()'s least widening of a value of magnitude up to `fmax` and gradient sum `G` at
+  // pos = |x| + |y| (the attribute budget, docs/tolerances.md); the fast pass's Phong histories
+  // take it from here too, so both compute it alike.
+  double attribute_budget(double fmax, double G, double pos) const {
+    return p_.attribute_ulps * 0x1p-24 * (fmax + 2 * G * pos) + p_.attribute_abs_error;
+  }
   // The primitive's own perspective-correct value `slot` within Prim::poly_shift of the centre of
   // pixel (x, y), from the original vertices of a piece with Prim::cut_index; false where it is
   // not bounded.

@@ -206,10 +206,10 @@ bool SceneOracle::FastSetup::set_phong(const Prim& t, const std::array<AttrPlane
   return true;
 }
 
-bool SceneOracle::PhongFast::budget_exceeds_slop(const PixelBox& box, const PrecisionProfile& p) const {
+bool SceneOracle::PhongFast::budget_exceeds_slop(const SceneOracle& o, const PixelBox& box) const {
   const double pos = std::max(std::abs(box.x0), std::abs(box.x1)) + std::max(std::abs(box.y0), std::abs(box.y1)) + 1;
   for (std::size_t k = 0; k < 10; ++k)
-    if (!(p.attribute_ulps * 0x1p-24 * (fmax[k] + 2 * G[k] * pos) + p.attribute_abs_error > slop[k])) return false;
+    if (!(o.attribute_budget(fmax[k], G[k], pos) > slop[k])) return false;
   return true;
 }
 
@@ -279,7 +279,7 @@ void SceneOracle::fast_setup() {
       PhongFast ph;
       if (i >= phong_planes_.size() ||
           !f.set_phong(t, phong_planes_[i], st.interpolation == scene::Interpolation::perspective, pl, ph) ||
-          !ph.budget_exceeds_slop(t.bbox, p_))
+          !ph.budget_exceeds_slop(*this, t.bbox))
         continue;
       f.phong = int(phong_fast_.size());
       phong_fast_.push_back(ph);
@@ -517,7 +517,7 @@ bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::
   if (!(w1 >= -kTiny && w2 >= -kTiny && w1 <= 1 + kTiny && w2 <= 1 + kTiny)) return false;
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) {
-    const double budget = p_.attribute_ulps * 0x1p-24 * (ph.fmax[k] + 2 * ph.G[k] * pos) + p_.attribute_abs_error;
+    const double budget = attribute_budget(ph.fmax[k], ph.G[k], pos);
     const double h = budget * (1 - 0x1p-50) - ph.slop[k];
     if (!(h >= 0)) return false;
     const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];

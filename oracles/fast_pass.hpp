@@ -117,7 +117,7 @@ struct SceneOracle::PhongFast {
   // Whether some pixel of `box` may narrow every varying: the budget, largest at the box's
   // farthest corner from the origin, above the slop (the reference profile's budget, 2^-48 of
   // the values, is not: its Phong triangles stay out of the fast class).
-  bool budget_exceeds_slop(const PixelBox& box, const PrecisionProfile& p) const;
+  bool budget_exceeds_slop(const SceneOracle& o, const PixelBox& box) const;
 };
 
 }  // namespace rasterproof::oracles

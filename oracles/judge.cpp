@@ -77,8 +77,6 @@ void PixelJudge::count_envelope(std::uint32_t x, std::uint32_t y) {
   double w = 0;
   for (const PixelState& st : e_.states)
     for (const Iv& c : st.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
-  if (e_.states.empty())
-    for (const Iv& c : e_.color) w = std::max(w, unorm8_ ? c.width() : c.width() * 255);
   count_width(width_bucket_of(w), !envelope_is(e_, o_.clear_state()));
 }
 

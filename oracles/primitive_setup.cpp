@@ -505,8 +505,7 @@ void DrawSetup::prepare_vertices() {
   vin_ = clip_positions(s_, d_, p_, finite_);
   lit_ = d_.shading && d_.shading->model != scene::ShadingModel::unlit;
   tex_extra_ = texture_inputs_complete(d_);
-  const bool reflection = tex_extra_ && d_.texture->projector.type != scene::ProjectorType::uv &&
-                          d_.texture->projector.input == scene::ProjectorInput::reflection;
+  const bool reflection = tex_extra_ && scene::is_environment_map(d_.texture->projector);
   world_extra_ = lit_ || reflection;
   if (tex_extra_) add_texture_inputs(d_, vin_);
   if (lit_)

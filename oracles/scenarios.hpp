@@ -41,9 +41,11 @@ void cap_scenarios(std::vector<Scenario>& list, EnvelopeStats& stats);
 struct FragmentInput {
   const Prim* prim = nullptr;
   const scene::State* state = nullptr;
-  std::array<Iv, 4> color;  // after shading and texturing, before blending (float domain)
-  // The discrete colours the fragment may have (SceneOracle::fragment_colors: one a texel value
-  // of a nearest-filtered sample), `colors` of them; apply_fragment runs each as `color`.
+  // After shading and texturing, before blending (float domain): the candidate colour the
+  // fragment operations run on, of the `colors` discrete ones it may have
+  // (SceneOracle::fragment_colors: one a texel value of a nearest-filtered sample), each with its
+  // own alpha test outcomes below (SceneOracle::take_candidate).
+  std::array<Iv, 4> color;
   int colors = 1;
   std::array<std::array<Iv, 4>, TexelCandidates::kMax> color_candidates;
   Iv depth;  // stored units, after bias and clamping (valid with depth_on / write)

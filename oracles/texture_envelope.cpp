@@ -339,7 +339,6 @@ std::array<Iv, 4> minified(const TextureDraw& td, Iv s, Iv t, const PrecisionPro
   std::array<Iv, 4> r;
   bool any = false;
   if (c.blend) {
-    if (cands) cands->discrete = false;  // a blend of levels
     const auto A = level_envelope(td, std::size_t(c.lo), sm.min, s, t, p, texels, any_texel, nullptr);
     const auto B =
         c.hi == c.lo ? A : level_envelope(td, std::size_t(c.hi), sm.min, s, t, p, texels, any_texel, nullptr);

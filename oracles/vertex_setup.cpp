@@ -267,15 +267,15 @@ void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vect
 // varyings).
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
                          std::vector<VertexIn>& vin) {
+  add_world_inputs(d, p, vin);
+  if (d.shading->model != scene::ShadingModel::gouraud) return;
   const bool has_color = d.vertices.color.size() == vin.size();
-  const auto inputs = vertex_inputs(d, p);
   const ShaderPrecision pr = shader_precision(p);
   const LightingIv lm = make_lighting_iv(s, *d.shading, pr);
   for (std::size_t i = 0; i < vin.size(); ++i) {
-    std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
-    if (d.shading->model != scene::ShadingModel::gouraud) continue;
-    const Iv3 P{inputs[i][0], inputs[i][1], inputs[i][2]};
-    const Iv3 N{inputs[i][3], inputs[i][4], inputs[i][5]};
+    const Extra& in = vin[i].extra;
+    const Iv3 P{in[0], in[1], in[2]};
+    const Iv3 N{in[3], in[4], in[5]};
     Iv3 ka, kd;
     Iv alpha(lm.material.alpha);
     for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);

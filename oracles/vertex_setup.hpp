@@ -111,7 +111,8 @@ std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d
 void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin);
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
                          std::vector<VertexIn>& vin);
-// The world position and normal (extra[0..5]) alone: an unlit draw's environment map.
+// The world position and normal per vertex (extra[0..5]): the lighting inputs, and an
+// environment map's for its reflection vector.
 void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin);
 
 }  // namespace rasterproof::oracles::setup

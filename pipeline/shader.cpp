@@ -201,8 +201,7 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
     sh.normal_matrix_is_model = F.has(Fault::normal_matrix_is_model);
   }
   int slot = 4;
-  sh.reflection = d.texture && d.texture->projector.type != scene::ProjectorType::uv &&
-                  d.texture->projector.input == scene::ProjectorInput::reflection;
+  sh.reflection = d.texture && scene::is_environment_map(d.texture->projector);
   if (sh.lit == LitModel::flat || sh.lit == LitModel::phong || sh.reflection) {
     sh.world_slot = slot;
     slot += 3;

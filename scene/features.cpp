@@ -187,8 +187,7 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
     case ProjectorType::cube: f.add(F::projector_cube); break;
     case ProjectorType::sphere_map: f.add(F::projector_sphere_map); break;
   }
-  if (tb.projector.type != ProjectorType::uv && tb.projector.input == ProjectorInput::reflection)
-    f.add(F::environment_map);
+  if (is_environment_map(tb.projector)) f.add(F::environment_map);
   if (auto it = s.textures.find(tb.texture); it != s.textures.end()) {
     const Texture& t = it->second;
     if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);

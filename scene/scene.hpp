@@ -299,6 +299,11 @@ struct Projector {
   bool operator==(const Projector&) const = default;
 };
 
+// An environment map: a projector (not uv, which reads vertices/uv) of the reflection vector.
+inline bool is_environment_map(const Projector& p) {
+  return p.type != ProjectorType::uv && p.input == ProjectorInput::reflection;
+}
+
 struct TextureBinding {
   std::string texture, sampler;  // keys of Scene::textures / Scene::samplers
   TextureFunction function = TextureFunction::modulate;

@@ -228,8 +228,7 @@ PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pip
     p.key.projector = d.texture->projector.type;
     p.key.axis = d.texture->projector.axis;
     p.key.function = d.texture->function;
-    if (d.texture->projector.type != scene::ProjectorType::uv &&
-        d.texture->projector.input == scene::ProjectorInput::reflection)
+    if (scene::is_environment_map(d.texture->projector))
       add_reflection(s, d, p.packed.world_normals, p.key, p.uniforms);
   }
   return p;

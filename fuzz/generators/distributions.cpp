@@ -970,8 +970,7 @@ void texture_draw(Ctx& c, Draw& d) {
   const F projs[] = {F::projector_uv,        F::projector_planar, F::projector_cylindrical,
                      F::projector_spherical, F::projector_cube,   F::projector_sphere_map};
   f.add(projs[static_cast<int>(b.projector.type)]);
-  if (b.projector.type != ProjectorType::uv && b.projector.input == ProjectorInput::reflection)
-    f.add(F::environment_map);
+  if (is_environment_map(b.projector)) f.add(F::environment_map);
   const Texture& t = c.s.textures.at(b.texture);
   if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
   if (t.mipmaps != MipmapSource::none) f.add(F::mipmaps);
