@@ -594,7 +594,7 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   if (scene::is_environment_map(d.texture->projector)) return reflection_input(pi, x, y, quad, in);
   if (d.state.interpolation == scene::Interpolation::flat) {
     if (t.provoking >= d.vertices.position.size()) return false;
-    texture_input(d, t.provoking, in);
+    texture_input(d, t.provoking, in, geo_[std::size_t(t.draw)].moved);
     return true;
   }
   const std::size_t n = d.texture->projector.type == scene::ProjectorType::uv ? 2 : 3;

@@ -415,7 +415,7 @@ void SceneOracle::lighting_setup() {
     if (phong) phong_setup(int(i));
     if (!flat && !face) continue;
     if (t.draw != cur_draw) {
-      inputs = vertex_inputs(d, p_);
+      inputs = vertex_inputs(d, p_, geo_[std::size_t(t.draw)].moved);
       cur_draw = t.draw;
     }
     PrimSetup& su = setup_[i];

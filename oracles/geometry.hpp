@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "oracles/displacement.hpp"
 #include "oracles/interval.hpp"
 #include "oracles/profile.hpp"
 #include "scene/scene.hpp"
@@ -178,6 +179,8 @@ struct DrawGeometry {
   // segment, so a line clipped at the viewport's border may have fragments beyond it.
   PixelBox line_rect;
   std::vector<Prim> prims;
+  // A displacement map's object positions of the draw's vertices (displacement.hpp; empty: none).
+  ObjectPositions moved;
   // The original vertices of primitives whose pieces are triangulated and cut by the guard band
   // or the w plane (Prim::cut_index): their edge functions' coefficients and their values.
   struct CutSource {

@@ -229,20 +229,36 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
   return I;
 }
 
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p) {
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p,
+                                             const ObjectPositions& moved) {
   const std::size_t n = d.vertices.position.size();
   const bool object = d.space == scene::Space::object;
   const scene::Mat4 model = d.model ? *d.model : scene::kIdentity;
   std::vector<Vec3d> world(n, Vec3d{0, 0, 0}), normal(n, Vec3d{0, 0, 0});
+  std::vector<double> spread(n, 0.0);  // a displaced vertex: how far its world position may move
   for (std::size_t i = 0; i < n; ++i) {
     if (object) {
       const scene::Vec4& q = d.vertices.position[i];
-      double r[4];
-      for (int k = 0; k < 4; ++k)
-        r[k] = model[k][0] * double(q[0]) + model[k][1] * double(q[1]) + model[k][2] * double(q[2]) +
-               model[k][3] * double(q[3]);
+      double c[4] = {q[0], q[1], q[2], q[3]}, rad[4] = {0, 0, 0, 0};
+      if (i < moved.size())
+        for (std::size_t k = 0; k < 4; ++k) {
+          c[k] = moved[i][k].mid();
+          rad[k] = moved[i][k].finite() ? std::max(moved[i][k].hi - c[k], c[k] - moved[i][k].lo) : INFINITY;
+        }
+      double r[4], dr[4];
+      for (int k = 0; k < 4; ++k) {
+        r[k] = model[k][0] * c[0] + model[k][1] * c[1] + model[k][2] * c[2] + model[k][3] * c[3];
+        dr[k] = 0;
+        for (int j = 0; j < 4; ++j) dr[k] += std::abs(model[k][j]) * rad[j];
+      }
       const double w = r[3] != 0 ? r[3] : 1.0;
       world[i] = {r[0] / w, r[1] / w, r[2] / w};
+      // (r + dr) / (w + dw) - r / w = (dr - world dw) / (w + dw): at most (|dr| + |world| |dw|) / (|w| - |dw|).
+      if (i < moved.size()) {
+        const double wm = std::max({std::abs(world[i][0]), std::abs(world[i][1]), std::abs(world[i][2])});
+        const double drm = std::max({dr[0], dr[1], dr[2]});
+        spread[i] = dr[3] < std::abs(w) ? (drm + wm * dr[3]) / (std::abs(w) - dr[3]) * (1 + 0x1p-40) : INFINITY;
+      }
     } else if (d.vertices.world_position.size() == n) {
       const scene::Vec3& q = d.vertices.world_position[i];
       world[i] = {q[0], q[1], q[2]};
@@ -306,7 +322,7 @@ std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const Precisi
   for (std::size_t i = 0; i < n; ++i) {
     const double wm = std::max({std::abs(world[i][0]), std::abs(world[i][1]), std::abs(world[i][2])});
     for (int k = 0; k < 3; ++k) {
-      Iv w = widen(Iv(world[i][k]), rel * wm);
+      Iv w = widen(Iv(world[i][k]), rel * wm + spread[i]);
       Iv nn = widen(Iv(normal[i][k]), rel);
       // float varyings: round to nearest (either neighbour under the spec).
       const auto f32 = [&](Iv v) {

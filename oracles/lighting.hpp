@@ -29,6 +29,7 @@
 #include <array>
 #include <vector>
 
+#include "oracles/displacement.hpp"
 #include "oracles/interval.hpp"
 #include "oracles/profile.hpp"
 #include "scene/scene.hpp"
@@ -88,6 +89,9 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
 
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).
-std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p);
+// `moved`: a displacement map's object positions (displacement.hpp; empty: the draw's own), whose
+// boxes widen the world positions.
+std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const PrecisionProfile& p,
+                                             const ObjectPositions& moved = {});
 
 }  // namespace rasterproof::oracles

@@ -502,16 +502,17 @@ DrawGeometry DrawSetup::build() {
 }
 
 void DrawSetup::prepare_vertices() {
-  vin_ = clip_positions(s_, d_, p_, finite_);
+  g_.moved = displaced_positions(s_, d_, p_);
+  vin_ = clip_positions(s_, d_, p_, g_.moved, finite_);
   lit_ = d_.shading && d_.shading->model != scene::ShadingModel::unlit;
   tex_extra_ = texture_inputs_complete(d_);
   const bool reflection = tex_extra_ && scene::is_environment_map(d_.texture->projector);
   world_extra_ = lit_ || reflection;
-  if (tex_extra_) add_texture_inputs(d_, vin_);
+  if (tex_extra_) add_texture_inputs(d_, g_.moved, vin_);
   if (lit_)
-    add_lighting_inputs(s_, d_, p_, vin_);
+    add_lighting_inputs(s_, d_, p_, g_.moved, vin_);
   else if (reflection)
-    add_world_inputs(d_, p_, vin_);
+    add_world_inputs(d_, p_, g_.moved, vin_);
   screen_.assign(vin_.size(), ScreenVertex{});
   screen_state_.assign(vin_.size(), 0);
   const bool depth_clamp = d_.state.depth && d_.state.depth->clamp;

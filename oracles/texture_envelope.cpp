@@ -447,7 +447,7 @@ bool texture_inputs_complete(const scene::Draw& d) {
   return d.space == scene::Space::object || d.vertices.world_position.size() == n;
 }
 
-void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in) {
+void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in, const ObjectPositions& moved) {
   const auto put = [&](float a, float b, float c) { in = {Iv(double(a)), Iv(double(b)), Iv(double(c))}; };
   if (d.texture->projector.type == scene::ProjectorType::uv) return put(d.vertices.uv[i][0], d.vertices.uv[i][1], 0);
   if (d.texture->projector.input == scene::ProjectorInput::normal) {
@@ -457,6 +457,10 @@ void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in) {
   // The reflection vector is a fragment's (SceneOracle::tex_input), from the world position and
   // normal slots.
   if (d.texture->projector.input == scene::ProjectorInput::reflection) return put(0, 0, 0);
+  if (d.space == scene::Space::object && i < moved.size()) {
+    in = {moved[i][0], moved[i][1], moved[i][2]};
+    return;
+  }
   if (d.space == scene::Space::object) {
     const scene::Vec4& v = d.vertices.position[i];
     return put(v[0], v[1], v[2]);

@@ -34,6 +34,7 @@
 #include <optional>
 #include <vector>
 
+#include "oracles/displacement.hpp"
 #include "oracles/interval.hpp"
 #include "scene/scene.hpp"
 #include "scene/texture.hpp"
@@ -129,7 +130,8 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const struct PrecisionP
 // reflection vector is a fragment's (SceneOracle::reflection_input), here 0. Every vertex has one
 // when texture_inputs_complete (the reflection vector: a normal).
 bool texture_inputs_complete(const scene::Draw& d);
-void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in);
+// `moved`: a displacement map's object positions (displacement.hpp; empty: the draw's own).
+void texture_input(const scene::Draw& d, std::size_t i, std::array<Iv, 3>& in, const ObjectPositions& moved = {});
 
 // A texture coordinate box (s, t).
 struct TexCoordBox {

@@ -210,7 +210,7 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
 // profile's transform error, the double evaluation here, and (reference) the final rounding of
 // the clip position to float. `finite[i]`: the position is finite.
 std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                                     std::vector<bool>& finite) {
+                                     const ObjectPositions& moved, std::vector<bool>& finite) {
   const bool object = d.space == scene::Space::object;
   const Transform tf = object ? draw_transform(s, d) : Transform{};
   const std::size_t nv = d.vertices.position.size();
@@ -227,14 +227,23 @@ std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d
       for (int k = 0; k < 4; ++k) v.pos[k] = Iv(pos[k]);
       v.exact_centre = true;
     } else {
-      for (int r = 0; r < 4; ++r) {
-        double acc = 0, mag = 0, am = 0;
-        for (int k = 0; k < 4; ++k) {
-          acc += tf.m[r][k] * double(pos[k]);
-          mag += tf.abs_m[r][k] * std::abs(double(pos[k]));
-          am += std::abs(tf.m[r][k] * double(pos[k]));
+      // A displaced vertex: the box's centre, its half-width carried through the matrix.
+      std::array<double, 4> c{pos[0], pos[1], pos[2], pos[3]}, rad{0, 0, 0, 0};
+      if (i < moved.size())
+        for (std::size_t k = 0; k < 4; ++k) {
+          c[k] = moved[i][k].mid();
+          rad[k] = std::max(moved[i][k].hi - c[k], c[k] - moved[i][k].lo);
+          finite[i] = finite[i] && moved[i][k].finite();
         }
-        double e = p.transform_rel_error * mag + 0x1p-50 * am;
+      for (int r = 0; r < 4; ++r) {
+        double acc = 0, mag = 0, am = 0, spread = 0;
+        for (std::size_t k = 0; k < 4; ++k) {
+          acc += tf.m[r][k] * c[k];
+          mag += tf.abs_m[r][k] * (std::abs(c[k]) + rad[k]);
+          am += std::abs(tf.m[r][k] * c[k]);
+          spread += std::abs(tf.m[r][k]) * rad[k];
+        }
+        double e = p.transform_rel_error * mag + 0x1p-50 * am + spread * (1 + 0x1p-50);
         if (p.name == "reference") e += 0x1p-24 * std::abs(acc) * (1 + 0x1p-20) + 0x1p-149;
         v.pos[r] = widen(Iv(acc), e);
         finite[i] = finite[i] && std::isfinite(acc);
@@ -249,16 +258,17 @@ std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d
 
 // Textured draws (lit or not) carry the texture input in extra[kTexSlot..kTexSlot + 2]: (s, t, 0)
 // of the uv projector, another projector's input (texture_envelope.hpp).
-void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin) {
+void add_texture_inputs(const scene::Draw& d, const ObjectPositions& moved, std::vector<VertexIn>& vin) {
   for (std::size_t i = 0; i < vin.size(); ++i) {
     std::array<Iv, 3> in;
-    texture_input(d, i, in);
+    texture_input(d, i, in, moved);
     for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTexSlot + k] = in[k];
   }
 }
 
-void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin) {
-  const auto inputs = vertex_inputs(d, p);
+void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, const ObjectPositions& moved,
+                      std::vector<VertexIn>& vin) {
+  const auto inputs = vertex_inputs(d, p, moved);
   for (std::size_t i = 0; i < vin.size(); ++i) std::copy(inputs[i].begin(), inputs[i].end(), vin[i].extra.begin());
 }
 
@@ -266,8 +276,8 @@ void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vect
 // lights every vertex here, so clipping and interpolation carry the lit colour (stored as float
 // varyings).
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                         std::vector<VertexIn>& vin) {
-  add_world_inputs(d, p, vin);
+                         const ObjectPositions& moved, std::vector<VertexIn>& vin) {
+  add_world_inputs(d, p, moved, vin);
   if (d.shading->model != scene::ShadingModel::gouraud) return;
   const bool has_color = d.vertices.color.size() == vin.size();
   const ShaderPrecision pr = shader_precision(p);

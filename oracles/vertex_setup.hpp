@@ -104,15 +104,17 @@ bool to_screen(const VertexIn& in, const ViewportIv& vp, const PrecisionProfile&
                ScreenVertex& out);
 
 // The clip position of each vertex with its error (vertex_setup.cpp); `finite[i]`: finite.
+// `moved`: a displacement map's object positions (displacement.hpp; empty: the draw's own).
 std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                                     std::vector<bool>& finite);
+                                     const ObjectPositions& moved, std::vector<bool>& finite);
 // The texture input (extra[kTexSlot..]) and the lighting inputs (extra[0..5]; Gouraud: the lit
 // colour) of every vertex.
-void add_texture_inputs(const scene::Draw& d, std::vector<VertexIn>& vin);
+void add_texture_inputs(const scene::Draw& d, const ObjectPositions& moved, std::vector<VertexIn>& vin);
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
-                         std::vector<VertexIn>& vin);
+                         const ObjectPositions& moved, std::vector<VertexIn>& vin);
 // The world position and normal per vertex (extra[0..5]): the lighting inputs, and an
 // environment map's for its reflection vector.
-void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin);
+void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, const ObjectPositions& moved,
+                      std::vector<VertexIn>& vin);
 
 }  // namespace rasterproof::oracles::setup

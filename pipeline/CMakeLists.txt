@@ -1,5 +1,6 @@
 add_library(rasterproof_pipeline
   vertex.cpp
+  displacement.cpp
   assemble.cpp
   clip.cpp
   viewport.cpp

@@ -19,44 +19,45 @@
 
 namespace rasterproof::pipeline {
 
-#define RP_FAULTS(X)                                                                                             \
-  X(fill_bottom_right, "fill-bottom-right",                                                                      \
-    "tie rule mirrored: samples on bottom and right edges are covered, top and left are not")                    \
-  X(ties_both, "ties-both", "no tie rule: a sample on an edge is covered by both triangles")                     \
-  X(subpixel_4, "subpixel-4", "vertices snapped to 4 subpixel bits instead of 8")                                \
-  X(snap_truncate, "snap-truncate", "snapping truncates towards zero instead of rounding")                       \
-  X(no_perspective, "no-perspective", "attributes interpolated affinely in screen space")                        \
-  X(provoking_last, "provoking-last", "flat attributes taken from the last vertex, not the first")               \
-  X(depth_lequal_as_less, "depth-lequal-as-less", "depth compare less_or_equal treated as less")                 \
-  X(d24_truncate, "d24-truncate", "D24 depth quantised by truncation instead of rounding")                       \
-  X(depth_bias_sign, "depth-bias-sign", "depth bias subtracted instead of added")                                \
-  X(stencil_wrap_as_clamp, "stencil-wrap-as-clamp",                                                              \
-    "stencil increment/decrement_and_wrap saturate instead of wrapping")                                         \
-  X(cull_flipped, "cull-flipped", "culling uses the opposite facing (front culls back faces)")                   \
-  X(no_near_clip, "no-near-clip", "no clipping against the near plane z = 0")                                    \
-  X(blend_factors_swapped, "blend-factors-swapped", "source and destination blend factors swapped")              \
-  X(unorm_truncate, "unorm-truncate", "colour float -> UNORM8 conversion truncates instead of rounding")         \
-  X(alpha_test_strict, "alpha-test-strict", "alpha test greater_or_equal/less_or_equal behave as greater/less")  \
-  X(phong_as_gouraud, "phong-as-gouraud", "Phong shading lit per vertex and interpolated (Gouraud)")             \
-  X(blinn_unnormalized_h, "blinn-unnormalized-h", "Blinn-Phong half vector L+V not normalised")                  \
-  X(specular_no_ndotl_guard, "specular-no-ndotl-guard",                                                          \
-    "specular term also where N.L <= 0 (light behind the surface)")                                              \
-  X(attenuation_ignored, "attenuation-ignored", "point and spot light attenuation ignored")                      \
-  X(spot_exponent_ignored, "spot-exponent-ignored", "spot light exponent ignored (factor 1 inside the cone)")    \
-  X(normal_matrix_is_model, "normal-matrix-is-model",                                                            \
-    "normals transformed by the model's 3x3 instead of its inverse transpose")                                   \
-  X(mirror_off_by_one, "mirror-off-by-one", "mirror(n) = -n instead of -(1+n) for negative n")                   \
-  X(clamp_edge_as_border, "clamp-edge-as-border", "clamp_to_edge samples the border colour outside the texture") \
-  X(texel_center_missing, "texel-center-missing", "linear filtering without the -1/2 texel centre offset")       \
-  X(bilinear_truncated_weights, "bilinear-truncated-weights",                                                    \
-    "bilinear weights truncated to 4 fraction bits instead of rounded to subTexelPrecisionBits")                 \
-  X(lod_bias_ignored, "lod-bias-ignored", "sampler LOD bias ignored")                                            \
-  X(mip_floor, "mip-floor", "nearest mip level floor(lambda) instead of rounding")                               \
-  X(cube_face_swap, "cube-face-swap", "cube projector exchanges the +Z and -Z faces")                            \
-  X(reflection_face_normal, "reflection-face-normal",                                                            \
-    "environment maps reflect about the triangle's face normal, not the interpolated normal")                    \
-  X(wrap_precision_float, "wrap-precision-float",                                                                \
-    "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                        \
+#define RP_FAULTS(X)                                                                                                  \
+  X(fill_bottom_right, "fill-bottom-right",                                                                           \
+    "tie rule mirrored: samples on bottom and right edges are covered, top and left are not")                         \
+  X(ties_both, "ties-both", "no tie rule: a sample on an edge is covered by both triangles")                          \
+  X(subpixel_4, "subpixel-4", "vertices snapped to 4 subpixel bits instead of 8")                                     \
+  X(snap_truncate, "snap-truncate", "snapping truncates towards zero instead of rounding")                            \
+  X(no_perspective, "no-perspective", "attributes interpolated affinely in screen space")                             \
+  X(provoking_last, "provoking-last", "flat attributes taken from the last vertex, not the first")                    \
+  X(depth_lequal_as_less, "depth-lequal-as-less", "depth compare less_or_equal treated as less")                      \
+  X(d24_truncate, "d24-truncate", "D24 depth quantised by truncation instead of rounding")                            \
+  X(depth_bias_sign, "depth-bias-sign", "depth bias subtracted instead of added")                                     \
+  X(stencil_wrap_as_clamp, "stencil-wrap-as-clamp",                                                                   \
+    "stencil increment/decrement_and_wrap saturate instead of wrapping")                                              \
+  X(cull_flipped, "cull-flipped", "culling uses the opposite facing (front culls back faces)")                        \
+  X(no_near_clip, "no-near-clip", "no clipping against the near plane z = 0")                                         \
+  X(blend_factors_swapped, "blend-factors-swapped", "source and destination blend factors swapped")                   \
+  X(unorm_truncate, "unorm-truncate", "colour float -> UNORM8 conversion truncates instead of rounding")              \
+  X(alpha_test_strict, "alpha-test-strict", "alpha test greater_or_equal/less_or_equal behave as greater/less")       \
+  X(phong_as_gouraud, "phong-as-gouraud", "Phong shading lit per vertex and interpolated (Gouraud)")                  \
+  X(blinn_unnormalized_h, "blinn-unnormalized-h", "Blinn-Phong half vector L+V not normalised")                       \
+  X(specular_no_ndotl_guard, "specular-no-ndotl-guard",                                                               \
+    "specular term also where N.L <= 0 (light behind the surface)")                                                   \
+  X(attenuation_ignored, "attenuation-ignored", "point and spot light attenuation ignored")                           \
+  X(spot_exponent_ignored, "spot-exponent-ignored", "spot light exponent ignored (factor 1 inside the cone)")         \
+  X(normal_matrix_is_model, "normal-matrix-is-model",                                                                 \
+    "normals transformed by the model's 3x3 instead of its inverse transpose")                                        \
+  X(mirror_off_by_one, "mirror-off-by-one", "mirror(n) = -n instead of -(1+n) for negative n")                        \
+  X(clamp_edge_as_border, "clamp-edge-as-border", "clamp_to_edge samples the border colour outside the texture")      \
+  X(texel_center_missing, "texel-center-missing", "linear filtering without the -1/2 texel centre offset")            \
+  X(bilinear_truncated_weights, "bilinear-truncated-weights",                                                         \
+    "bilinear weights truncated to 4 fraction bits instead of rounded to subTexelPrecisionBits")                      \
+  X(lod_bias_ignored, "lod-bias-ignored", "sampler LOD bias ignored")                                                 \
+  X(mip_floor, "mip-floor", "nearest mip level floor(lambda) instead of rounding")                                    \
+  X(cube_face_swap, "cube-face-swap", "cube projector exchanges the +Z and -Z faces")                                 \
+  X(reflection_face_normal, "reflection-face-normal",                                                                 \
+    "environment maps reflect about the triangle's face normal, not the interpolated normal")                         \
+  X(displacement_inward, "displacement-inward", "displacement maps move vertices against their normal, not along it") \
+  X(wrap_precision_float, "wrap-precision-float",                                                                     \
+    "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                             \
   X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")
 
 enum class Fault : unsigned {

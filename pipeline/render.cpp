@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 
 #include "pipeline/assemble.hpp"
 #include "pipeline/bands.hpp"
 #include "pipeline/clip.hpp"
+#include "pipeline/displacement.hpp"
 #include "pipeline/fragment_ops.hpp"
 #include "pipeline/interpolate.hpp"
 #include "pipeline/setup.hpp"
@@ -415,8 +417,12 @@ struct PreparedDraw {
   std::vector<Primitive> prims;
 };
 
-PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt,
+PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& given, const RenderOptions& opt,
                           image::Framebuffer& fb) {
+  // The vertex stage's first step: a displacement map moves the positions (displacement.hpp).
+  const std::optional<scene::Draw> moved =
+      given.displacement ? std::optional<scene::Draw>(displaced_draw(s, given, opt.faults)) : std::nullopt;
+  const scene::Draw& d = moved ? *moved : given;
   PreparedDraw p{resolve_draw(s, d, opt, fb), run_vertex_stage(s, d), {}};
   shade_vertices(p.r.shader, d, p.vo);
   p.prims = assemble(d.topology, p.vo.vertices.size(), d.indices, p.r.provoking);

@@ -176,6 +176,18 @@ void phong_fragment_color(const DrawShader& sh, const float* varyings, const dou
   color[3] = float(in.alpha);
 }
 
+SamplerFaults sampler_faults(const FaultSet& F) {
+  SamplerFaults sf;
+  sf.mirror_off_by_one = F.has(Fault::mirror_off_by_one);
+  sf.clamp_edge_as_border = F.has(Fault::clamp_edge_as_border);
+  sf.texel_center_missing = F.has(Fault::texel_center_missing);
+  sf.bilinear_truncated_weights = F.has(Fault::bilinear_truncated_weights);
+  sf.lod_bias_ignored = F.has(Fault::lod_bias_ignored);
+  sf.mip_floor = F.has(Fault::mip_floor);
+  sf.wrap_precision_float = F.has(Fault::wrap_precision_float);
+  return sf;
+}
+
 DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const FaultSet& F, scene::Interpolation mode,
                             int subpixel_bits, Kernels kernels) {
   DrawShader sh;
@@ -220,15 +232,7 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
     sh.textured = true;
     sh.image = std::make_shared<const scene::TextureImage>(
         scene::build_texture(s.textures.at(tb.texture), std::filesystem::path(s.base_dir)));
-    SamplerFaults sf;
-    sf.mirror_off_by_one = F.has(Fault::mirror_off_by_one);
-    sf.clamp_edge_as_border = F.has(Fault::clamp_edge_as_border);
-    sf.texel_center_missing = F.has(Fault::texel_center_missing);
-    sf.bilinear_truncated_weights = F.has(Fault::bilinear_truncated_weights);
-    sf.lod_bias_ignored = F.has(Fault::lod_bias_ignored);
-    sf.mip_floor = F.has(Fault::mip_floor);
-    sf.wrap_precision_float = F.has(Fault::wrap_precision_float);
-    sh.sampler = make_sampler_state(s.samplers.at(tb.sampler), sf);
+    sh.sampler = make_sampler_state(s.samplers.at(tb.sampler), sampler_faults(F));
     sh.projector.type = tb.projector.type;
     sh.projector.axis = tb.projector.axis;
     sh.projector.cube_face_swap = F.has(Fault::cube_face_swap);

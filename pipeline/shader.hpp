@@ -69,6 +69,9 @@ struct DrawShader {
   FragmentShaderFn fragment = nullptr;
 };
 
+// The sampler faults of a fault set (texture.hpp), for every sampler a draw uses.
+SamplerFaults sampler_faults(const FaultSet& faults);
+
 // Resolves the draw's shading and texturing (faults applied). Throws scene::TextureError when a
 // texture cannot be built (e.g. its file is unreadable).
 // `kernels`: the form of the lane kernel for Phong-lit, untextured draws (phong_kernel.hpp; off:

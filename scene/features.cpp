@@ -197,6 +197,17 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
   if (auto it = s.samplers.find(tb.sampler); it != s.samplers.end()) sampler_features(it->second, f);
 }
 
+// A displacement map: the feature, its texture's format and source and its sampler's.
+void displacement_features(const Scene& s, const Displacement& m, FeatureSet& f) {
+  f.add(F::displacement_map);
+  if (auto it = s.textures.find(m.texture); it != s.textures.end()) {
+    if (it->second.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
+    if (std::holds_alternative<TexelFile>(it->second.source)) f.add(F::texture_file);
+    if (it->second.mipmaps != MipmapSource::none) f.add(F::mipmaps);
+  }
+  if (auto it = s.samplers.find(m.sampler); it != s.samplers.end()) sampler_features(it->second, f);
+}
+
 // A non-finite number among the vertices' attributes or in the model matrix.
 void nonfinite_features(const Draw& d, FeatureSet& f) {
   const Vertices& v = d.vertices;
@@ -217,6 +228,7 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   fragment_op_features(s, d, f);
   if (const auto& sh = d.shading; sh && sh->model != ShadingModel::unlit) lighting_features(s, *sh, f);
   if (const auto& tb = d.texture) texture_features(s, *tb, f);
+  if (const auto& m = d.displacement) displacement_features(s, *m, f);
   nonfinite_features(d, f);
   return f;
 }

@@ -946,8 +946,18 @@ class Reader {
     });
   }
 
+  void displacement(const json& j, const std::string& p, Displacement& d) {
+    if (!object(j, p, {"texture", "sampler", "scale"})) return;
+    if (require(j, p, "texture", "the name of a texture")) string(j["texture"], at(p, "texture"), d.texture);
+    if (require(j, p, "sampler", "the name of a sampler")) string(j["sampler"], at(p, "sampler"), d.sampler);
+    opt(j, p, "scale",
+        [&](const json& v, const std::string& q) { number_in(v, q, d.scale, -1e3, 1e3, "[-1000, 1000]"); });
+  }
+
   void draw(const json& j, const std::string& p, Draw& d) {
-    if (!object(j, p, {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture"})) return;
+    if (!object(j, p,
+                {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture", "displacement"}))
+      return;
     opt(j, p, "topology", [&](const json& v, const std::string& q) { enumeration(v, q, d.topology); });
     opt(j, p, "space", [&](const json& v, const std::string& q) { enumeration(v, q, d.space); });
     opt(j, p, "model", [&](const json& v, const std::string& q) {
@@ -980,6 +990,11 @@ class Reader {
       TextureBinding t;
       texture_binding(v, q, t);
       d.texture = t;
+    });
+    opt(j, p, "displacement", [&](const json& v, const std::string& q) {
+      Displacement m;
+      displacement(v, q, m);
+      d.displacement = m;
     });
   }
 
@@ -1317,6 +1332,10 @@ json to_json(const Scene& s) {
                        {{"type", enum_json(d.texture->projector.type)},
                         {"input", enum_json(d.texture->projector.input)},
                         {"axis", enum_json(d.texture->projector.axis)}}}};
+    if (d.displacement)
+      o["displacement"] = {{"texture", d.displacement->texture},
+                           {"sampler", d.displacement->sampler},
+                           {"scale", float_to_json(d.displacement->scale)}};
     draws.push_back(o);
   }
   j["draws"] = draws;

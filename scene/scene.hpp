@@ -311,6 +311,15 @@ struct TextureBinding {
   bool operator==(const TextureBinding&) const = default;
 };
 
+// A displacement map (object draws): each vertex moves along its unit object-space normal by
+// `scale` times the red channel of its texture sampled at the vertex's uv at level of detail 0,
+// before the vertex transform (docs/scene-format.md, "displacement").
+struct Displacement {
+  std::string texture, sampler;  // keys of Scene::textures / Scene::samplers
+  float scale = 1;
+  bool operator==(const Displacement&) const = default;
+};
+
 // Vertex attributes; each present array has one entry per vertex.
 struct Vertices {
   std::vector<Vec4> position;        // clip: (x,y,z,w); object: (x,y,z[,1])
@@ -330,6 +339,7 @@ struct Draw {
   State state;
   std::optional<Shading> shading;
   std::optional<TextureBinding> texture;
+  std::optional<Displacement> displacement;
   bool operator==(const Draw&) const = default;
 };
 

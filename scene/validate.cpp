@@ -233,6 +233,32 @@ struct DrawCheck {
     }
   }
 
+  // A displacement map: its texture and sampler, an object draw (the normal is object space), the
+  // normal it moves along and the uv it samples at.
+  void displacement() {
+    const Displacement& m = *d.displacement;
+    if (!s.textures.count(m.texture))
+      err(p + "/displacement/texture", "no texture named \"" + m.texture + "\"; " + defined_names(s.textures));
+    if (!s.samplers.count(m.sampler))
+      err(p + "/displacement/sampler", "no sampler named \"" + m.sampler + "\"; " + defined_names(s.samplers));
+    if (d.space != Space::object)
+      err(p + "/displacement", "a displacement map needs an object draw (\"space\": \"object\")");
+    if (d.vertices.normal.empty() || d.vertices.uv.empty())
+      err(p + "/vertices",
+          "a displacement map needs vertices/normal (the direction) and vertices/uv (where it samples)");
+    if (d.shading && d.shading->normals == NormalSource::average)
+      err(p + "/shading/normals",
+          "a displacement map moves vertices along vertices/normal; averaged normals are not modelled with it");
+    // The base level with the magnification filter: lambda = 0 after bias and clamp.
+    if (auto it = s.samplers.find(m.sampler); it != s.samplers.end()) {
+      const Sampler& sm = it->second;
+      if (sm.mip != MipMode::none || sm.lod_bias != 0 || sm.min_lod != 0 || sm.anisotropy != 1)
+        err(p + "/displacement/sampler",
+            "a displacement map samples the base level: its sampler needs mip none, lod_bias 0, min_lod 0, anisotropy "
+            "1");
+    }
+  }
+
   // Depth and stencil state only with the buffers they use.
   void depth_stencil() {
     if (d.state.depth && d.state.depth->test && s.framebuffer.depth == DepthFormat::none &&
@@ -248,6 +274,7 @@ struct DrawCheck {
     if (!primitives()) return false;
     if (d.shading) shading();
     if (d.texture) texture();
+    if (d.displacement) displacement();
     depth_stencil();
     return true;
   }

@@ -231,6 +231,12 @@ PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pip
     if (scene::is_environment_map(d.texture->projector))
       add_reflection(s, d, p.packed.world_normals, p.key, p.uniforms);
   }
+  if (d.displacement) {
+    p.key.displaced = true;
+    p.key.displaced_texin = d.texture && d.texture->projector.type != scene::ProjectorType::uv &&
+                            d.texture->projector.input == scene::ProjectorInput::position;
+    p.uniforms.misc[2] = d.displacement->scale;
+  }
   return p;
 }
 

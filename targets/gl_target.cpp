@@ -591,6 +591,13 @@ void GlTarget::Impl::draw(const scene::Scene& s, const scene::Draw& d, const pip
     gl.glActiveTexture(GL_TEXTURE1);  // layout(binding = 1) (targets/shader_source.hpp)
     gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, *d.texture, textures));
   }
+  if (d.displacement) {
+    scene::TextureBinding disp;
+    disp.texture = d.displacement->texture;
+    disp.sampler = d.displacement->sampler;
+    gl.glActiveTexture(GL_TEXTURE2);  // layout(binding = 2): the vertex stage's displacement map
+    gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, disp, textures));
+  }
   set_state(s, d);
   gl.glBindBuffer(GL_UNIFORM_BUFFER, ubo);
   gl.glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(sizeof(shader::DrawUniforms)), &p.uniforms, GL_STREAM_DRAW);

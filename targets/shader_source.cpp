@@ -161,6 +161,7 @@ std::string ShaderKey::str() const {
   o << "t" << textured;
   if (textured) o << int(projector) << int(axis) << int(function) << "e" << env_reflection << env_local_viewer;
   o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << alpha_clamp << "p" << point_size;
+  if (displaced) o << "d" << displaced_texin;
   return o.str();
 }
 
@@ -182,18 +183,25 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
          "layout(location = 4) in vec3 a_world;\n"
          "layout(location = 5) in vec3 a_texin;\n"
       << uniform_block(k, dialect) << "layout(location = 0) " << color_q << "out vec4 v_color;\n";
+    if (k.displaced) o << "layout(" << resource(dialect, 2) << ") uniform sampler2D disp;\n";
     if (world_varyings)
       o << "layout(location = 1) " << q << "out vec3 v_world;\n"
         << "layout(location = 2) " << q << "out vec3 v_normal;\n";
     if (k.textured && !k.env_reflection) o << "layout(location = 3) " << q << "out vec3 v_tex;\n";
     if (k.lit == Lit::flat || k.lit == Lit::gouraud) o << lighting_function(k);
     o << "void main() {\n";
-    o << (k.object ? "  gl_Position = u.mvp * a_position;\n" : "  gl_Position = a_position;\n");
+    // The displacement map first: every later use of the position sees the moved one.
+    const char* P = k.displaced ? "pos" : "a_position";
+    if (k.displaced)
+      o << "  vec4 pos = a_position;\n"
+           "  if (dot(a_normal, a_normal) > 0.0)\n"
+           "    pos.xyz += pos.w * (u.misc.z * textureLod(disp, a_uv, 0.0).r) * normalize(a_normal);\n";
+    o << (k.object ? std::string("  gl_Position = u.mvp * ") + P + ";\n" : "  gl_Position = a_position;\n");
     if (k.point_size) o << "  gl_PointSize = u.misc.y;\n";
     if (lit || world_varyings) {
       if (k.object)
-        o << "  vec4 q = u.model * a_position;\n"
-             "  vec3 world = q.xyz / (q.w != 0.0 ? q.w : 1.0);\n";
+        o << "  vec4 q = u.model * " << P << ";\n"
+          << "  vec3 world = q.xyz / (q.w != 0.0 ? q.w : 1.0);\n";
       else
         o << "  vec3 world = a_world;\n";
       o << "  vec3 n = mat3(u.normal_matrix) * a_normal;\n"
@@ -215,6 +223,8 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
     if (k.textured && !k.env_reflection) {
       if (k.projector == scene::ProjectorType::uv)
         o << "  v_tex = vec3(a_uv, 0);\n";
+      else if (k.displaced_texin)
+        o << "  v_tex = pos.xyz;\n";  // the moved object position
       else
         o << "  v_tex = a_texin;\n";  // the projector input, filled per vertex on the CPU
     }

@@ -11,7 +11,8 @@
 // uv/planar/cylindrical/spherical/cube projectors, replace/modulate/decal/add, alpha test by
 // discard), and the uniform block both share (DrawUniforms, std140). The dialect (GlslDialect)
 // changes only the version line and the resource layout qualifiers: Vulkan GLSL names descriptor
-// set 0 (binding 0: the uniforms, 1: the sampler); OpenGL GLSL names bindings alone (GLSL 4.50, or
+// set 0 (binding 0: the uniforms, 1: the sampler, 2: the displacement map's sampler, read in the
+// vertex stage); OpenGL GLSL names bindings alone (GLSL 4.50, or
 // 3.30 with ARB_shading_language_420pack and ARB_separate_shader_objects for `binding` and the
 // outputs' `location`). Every term of a shader is the same in both.
 // Vertex input (binding 0, 80 bytes a vertex): location 0 position vec4 @0, 1 colour vec4 @16,
@@ -63,8 +64,16 @@ struct ShaderKey {
   // colour for a fixed-point buffer before the alpha test, the scene format's semantics).
   bool alpha_clamp = false;
   bool point_size = false;  // writes gl_PointSize (points, polygon mode point)
+  // A displacement map (object draws): the vertex shader moves the position along the unit
+  // object normal by misc.z * textureLod(disp, a_uv, 0).r times w, the sampler at binding 2;
+  // `displaced_texin`: the projector's input is that moved object position.
+  bool displaced = false, displaced_texin = false;
   std::string str() const;  // unique per key: the cache key
 };
+
+// The descriptor set layout a key's shaders use: bit 0 the texture (binding 1), bit 1 the
+// displacement map (binding 2).
+inline int descriptor_layout(const ShaderKey& k) { return (k.textured ? 1 : 0) | (k.displaced ? 2 : 0); }
 
 inline constexpr std::uint32_t kVertexStride = 80;  // bytes
 inline constexpr int kMaxShaderLights = 64;
@@ -85,7 +94,7 @@ struct DrawUniforms {
   float kd[4];
   float ks_n[4];     // specular rgb, shininess
   float ambient[4];  // sum of the ambient lights
-  float misc[4];     // alpha-test reference, point size
+  float misc[4];     // alpha-test reference, point size, displacement scale
   GpuLight lights[kMaxShaderLights];
 };
 // Bytes of DrawUniforms a draw with n lights uses.

@@ -58,7 +58,9 @@ struct Dyn {
 struct DrawJob {
   VkPipeline pipeline = VK_NULL_HANDLE;
   bool textured = false;
-  int texture = -1;  // index into Batch::textures
+  int texture = -1;       // index into Batch::textures
+  int displacement = -1;  // a displacement map's, into Batch::textures
+  int layout = 0;         // descriptor_layout() of its shader key
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkDeviceSize vb = 0, ib = 0, ubo = 0;
   std::uint32_t count = 0;
@@ -279,6 +281,13 @@ void VulkanTarget::Impl::prepare_draw(Batch& b, SceneJob& job, const scene::Draw
     dj.texture = texture_for(b, s, *d.texture, scene_textures);
     dj.textured = true;
   }
+  if (d.displacement) {
+    scene::TextureBinding disp;
+    disp.texture = d.displacement->texture;
+    disp.sampler = d.displacement->sampler;
+    dj.displacement = texture_for(b, s, disp, scene_textures);
+  }
+  dj.layout = descriptor_layout(p.key);
   dj.pipeline = pipeline_for(p.key, d, p.packed.topology, *job.att);
   store_draw_bytes(b, dj, p.uniforms, p.uniform_bytes, p.packed);
   job.draws.push_back(dj);
@@ -353,15 +362,18 @@ void VulkanTarget::Impl::upload_batch(const Batch& b) {
   if (!b.up.bytes.empty()) std::memcpy(upload.map, b.up.bytes.data(), b.up.bytes.size());
 }
 
-// Descriptor sets: one for the untextured draws, one per textured draw.
+// Descriptor sets: one for the draws without a sampler, one per draw with a texture or a
+// displacement map.
 void VulkanTarget::Impl::allocate_descriptor_sets(Batch& b) {
   std::uint32_t tex_draws = 0;
   for (const SceneJob& j : b.jobs)
-    for (const DrawJob& d : j.draws) tex_draws += d.textured;
+    for (const DrawJob& d : j.draws) tex_draws += d.layout != 0;
   ensure_descriptor_pool(tex_draws + 1);
-  const VkDescriptorSet plain_set = allocate_set(0, nullptr);
+  const VkDescriptorSet plain_set = allocate_set(0, nullptr, nullptr);
+  const auto job = [&](int i) { return i >= 0 ? &b.textures[std::size_t(i)] : nullptr; };
   for (SceneJob& j : b.jobs)
-    for (DrawJob& d : j.draws) d.set = d.textured ? allocate_set(1, &b.textures[std::size_t(d.texture)]) : plain_set;
+    for (DrawJob& d : j.draws)
+      d.set = d.layout != 0 ? allocate_set(d.layout, job(d.texture), job(d.displacement)) : plain_set;
 }
 
 // A descriptor pool with room for `need` sets: a new one when the old one is too small, else the old one
@@ -384,8 +396,9 @@ void VulkanTarget::Impl::ensure_descriptor_pool(std::uint32_t need) {
   }
 }
 
-// A set of layout `t`: the uniforms (a dynamic offset a draw), and the texture of `tj` when there is one.
-VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const TextureJob* tj) {
+// A set of layout `t`: the uniforms (a dynamic offset a draw), the texture of `tj` (binding 1)
+// and the displacement map of `dj` (binding 2) where the draw has them.
+VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const TextureJob* tj, const TextureJob* dj) {
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   ai.descriptorPool = dpool;
   ai.descriptorSetCount = 1;
@@ -393,22 +406,27 @@ VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const TextureJob* tj) {
   VkDescriptorSet set;
   VKC(vkAllocateDescriptorSets(device, &ai, &set));
   VkDescriptorBufferInfo bi{upload.buf, 0, sizeof(vk::DrawUniforms)};
-  VkDescriptorImageInfo ii{};
-  VkWriteDescriptorSet w[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
-  w[0].dstSet = set;
-  w[0].dstBinding = 0;
-  w[0].descriptorCount = 1;
-  w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
-  w[0].pBufferInfo = &bi;
-  if (tj) {
-    ii = {tj->sampler, tj->image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    w[1].dstSet = set;
-    w[1].dstBinding = 1;
-    w[1].descriptorCount = 1;
-    w[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    w[1].pImageInfo = &ii;
+  VkDescriptorImageInfo ii[2] = {};
+  VkWriteDescriptorSet w[3] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET},
+                               {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET},
+                               {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
+  std::uint32_t n = 0;
+  w[n].dstSet = set;
+  w[n].dstBinding = 0;
+  w[n].descriptorCount = 1;
+  w[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
+  w[n++].pBufferInfo = &bi;
+  const TextureJob* image[2] = {tj, dj};
+  for (std::uint32_t k = 0; k < 2; ++k) {
+    if (!image[k]) continue;
+    ii[k] = {image[k]->sampler, image[k]->image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    w[n].dstSet = set;
+    w[n].dstBinding = 1 + k;
+    w[n].descriptorCount = 1;
+    w[n].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    w[n++].pImageInfo = &ii[k];
   }
-  vkUpdateDescriptorSets(device, tj ? 2 : 1, w, 0, nullptr);
+  vkUpdateDescriptorSets(device, n, w, 0, nullptr);
   return set;
 }
 
@@ -442,9 +460,10 @@ void VulkanTarget::Impl::record_texture_uploads(const Batch& b) {
                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
     vkCmdCopyBufferToImage(cmd, upload.buf, t.image.img, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                            std::uint32_t(t.regions.size()), t.regions.data());
-    image_barrier(cmd, t.image.img, VK_IMAGE_ASPECT_COLOR_BIT, t.levels, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT,
-                  VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
+    image_barrier(
+        cmd, t.image.img, VK_IMAGE_ASPECT_COLOR_BIT, t.levels, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+        VK_PIPELINE_STAGE_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, VK_ACCESS_SHADER_READ_BIT);
   }
 }
 
@@ -496,8 +515,7 @@ void VulkanTarget::Impl::record_draw(Batch& b, const DrawJob& d) {
   set_dynamic_state(b, d.draw->state);
   const std::uint32_t dyn_off = std::uint32_t(d.ubo);
   if (d.set != b.bound_set || dyn_off != b.bound_off) {
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout[d.textured ? 1 : 0], 0, 1, &d.set, 1,
-                            &dyn_off);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout[d.layout], 0, 1, &d.set, 1, &dyn_off);
     b.bound_set = d.set;
     b.bound_off = dyn_off;
   }

@@ -396,7 +396,7 @@ void VulkanTarget::Impl::destroy() {
     free_buffer(upload);
     free_buffer(readback);
     if (dpool) vkDestroyDescriptorPool(device, dpool, nullptr);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 4; ++i) {
       if (layout[i]) vkDestroyPipelineLayout(device, layout[i], nullptr);
       if (dsl[i]) vkDestroyDescriptorSetLayout(device, dsl[i], nullptr);
     }
@@ -500,21 +500,26 @@ void VulkanTarget::Impl::create_pipeline_cache() {
   }
 }
 
-// The descriptor set layouts and pipeline layouts: [0] the draw's uniforms, [1] those and a
-// combined image sampler.
+// The descriptor set layouts and pipeline layouts, indexed by descriptor_layout(): the draw's
+// uniforms (binding 0), with bit 0 the texture's combined image sampler (binding 1, fragment
+// stage), with bit 1 a displacement map's (binding 2, vertex stage).
 void VulkanTarget::Impl::create_pipeline_layouts() {
-  for (int t = 0; t < 2; ++t) {
-    VkDescriptorSetLayoutBinding b[2] = {};
-    b[0].binding = 0;
-    b[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
-    b[0].descriptorCount = 1;
-    b[0].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    b[1].binding = 1;
-    b[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    b[1].descriptorCount = 1;
-    b[1].stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+  for (int t = 0; t < 4; ++t) {
+    VkDescriptorSetLayoutBinding b[3] = {};
+    std::uint32_t n = 0;
+    b[n].binding = 0;
+    b[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
+    b[n].descriptorCount = 1;
+    b[n++].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    for (std::uint32_t binding = 1; binding <= 2; ++binding) {
+      if (!(t & int(binding))) continue;
+      b[n].binding = binding;
+      b[n].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+      b[n].descriptorCount = 1;
+      b[n++].stageFlags = binding == 1 ? VK_SHADER_STAGE_FRAGMENT_BIT : VK_SHADER_STAGE_VERTEX_BIT;
+    }
     VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    dl.bindingCount = t == 0 ? 1 : 2;
+    dl.bindingCount = n;
     dl.pBindings = b;
     VKC(vkCreateDescriptorSetLayout(device, &dl, nullptr, &dsl[t]));
     VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};

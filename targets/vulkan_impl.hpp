@@ -118,8 +118,10 @@ struct VulkanTarget::Impl {
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   VkFence fence = VK_NULL_HANDLE;
   VkPipelineCache pcache = VK_NULL_HANDLE;
-  VkDescriptorSetLayout dsl[2] = {};
-  VkPipelineLayout layout[2] = {};
+  // Indexed by descriptor_layout(): bit 0 the draw's texture (binding 1), bit 1 a displacement map
+  // (binding 2, the vertex stage).
+  VkDescriptorSetLayout dsl[4] = {};
+  VkPipelineLayout layout[4] = {};
   VkDescriptorPool dpool = VK_NULL_HANDLE;
   std::uint32_t dpool_sets = 0;
   vk::Buffer upload, readback;
@@ -193,7 +195,7 @@ struct VulkanTarget::Impl {
   void upload_batch(const vk::Batch& b);
   void allocate_descriptor_sets(vk::Batch& b);
   void ensure_descriptor_pool(std::uint32_t need);
-  VkDescriptorSet allocate_set(int t, const vk::TextureJob* tj);
+  VkDescriptorSet allocate_set(int t, const vk::TextureJob* tj, const vk::TextureJob* dj);
   void record_commands(vk::Batch& b);
   void record_texture_uploads(const vk::Batch& b);
   void begin_scene_rendering(const vk::SceneJob& j);

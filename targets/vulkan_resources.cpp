@@ -418,7 +418,7 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
   set_depth_stencil(ps, st, att);
   set_color_blend(ps, st);
   set_dynamic_and_rendering(ps, att);
-  const VkGraphicsPipelineCreateInfo ci = pipeline_create_info(ps, layout[key.textured ? 1 : 0]);
+  const VkGraphicsPipelineCreateInfo ci = pipeline_create_info(ps, layout[descriptor_layout(key)]);
   VkPipeline p;
   const auto t0 = std::chrono::steady_clock::now();
   VKC(vkCreateGraphicsPipelines(device, pcache, 1, &ci, nullptr, &p));

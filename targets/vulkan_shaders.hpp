@@ -13,6 +13,7 @@
 
 namespace rasterproof::targets::vk {
 
+using shader::descriptor_layout;
 using shader::DrawUniforms;
 using shader::generate_glsl;
 using shader::GpuLight;
