@@ -766,10 +766,16 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
   const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
   for (int k = 0; k < 4; ++k) {
-    double mag = 0;
-    for (int j = 0; j < 3; ++j) mag += std::abs(P_[j][k]);
+    double mag = 0, extent = 0;
+    for (int j = 0; j < 3; ++j) {
+      mag += std::abs(P_[j][k]);
+      extent = std::max(extent, std::abs(P_[j][k] - P_[(j + 1) % 3][k]));
+    }
+    // The device's t errs by up to ce.t: the cut point slides along its edge by ce.t times the
+    // edge's extent (a wide input box on an edge nearly parallel to the plane moves it far).
+    const double slide = ce.t > 0 && extent > 0 ? ce.t * extent : 0;
     // On the near plane the device sets z = 0 exactly (the plane's own coordinate).
-    v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp.pos[k], ce.weight * mag + ce.input[k]);
+    v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp.pos[k], ce.weight * mag + ce.input[k] + slide);
   }
   // A vertex behind the eye has no framebuffer position: "linear in framebuffer space"
   // (docs/spec-rules.md §1, Clipping Shader Outputs) is undefined for it, so a noperspective

@@ -478,6 +478,31 @@ void environment_reflection_face(targets::Target& t) {
   RC_ASSERT(texel_of(render_case(t, s), 1, 2)[0] == face);
 }
 
+// A displacement map moves each vertex along its unit normal by scale * h: a quad over pixel
+// columns [4, 12) of 16 (no camera: object space is clip space), normals along +-x of any length,
+// a one-texel height map of 1 and scale m / 8 shift its edges by m pixels (to pixel edges, far from
+// the sample centres), whichever way the normal points.
+void displacement_moves_along_the_normal(targets::Target& t) {
+  const int m = *rc::gen::inRange(1, 5);
+  const float dir = *rc::gen::element(-1.0f, 1.0f);
+  const float len = *rc::gen::element(0.5f, 1.0f, 3.0f);
+  scene::Scene s = blank(16, 4);
+  scene::Draw& d = add_rect(s, 4, 0, 12, 4, {1, 1, 1, 1});
+  d.space = scene::Space::object;
+  d.vertices.normal.assign(d.vertices.position.size(), {dir * len, 0, 0});
+  d.vertices.uv.assign(d.vertices.position.size(), {0.5f, 0.5f});
+  scene::Texture h;
+  h.source = scene::TexelData{{{1, 0, 0, 1}}};
+  s.textures["h"] = h;
+  s.samplers["n"] = sampler(scene::AddressMode::clamp_to_edge);
+  d.displacement = scene::Displacement{"h", "n", float(m) / 8};
+  record_case("texture-displacement-along-normal", s);
+  const image::Framebuffer fb = render_case(t, s);
+  const int shift = dir > 0 ? m : -m;
+  for (int x = 0; x < 16; ++x)
+    RC_ASSERT((rgba8_at(fb, std::uint32_t(x), 1)[1] == 255) == (x >= 4 + shift && x < 12 + shift));
+}
+
 // The reference computes u = s * size exactly (double), so a repeat texel is exact however large
 // s is; Vulkan only asks sampling for about 1 part in 10^5 (fundamentals.adoc).
 void large_coordinates_are_exact(targets::Target& t) {
@@ -558,6 +583,10 @@ std::vector<Property> attribute_properties() {
        "textures.adoc §Cube Map Face Selection of the reflection vector R = 2 (N.V) N - V "
        "(docs/scene-format.md §texture, projector input reflection)",
        Requirement::spec, environment_reflection_face},
+      {"texture-displacement-along-normal",
+       "docs/scene-format.md §displacement: each vertex moves by scale * h along its unit normal "
+       "(textures.adoc §Texel Filtering: lambda 0 reads the base level)",
+       Requirement::spec, displacement_moves_along_the_normal},
       {"texture-large-coordinates-exact",
        "reference: u = s * size in double (texture.hpp); Vulkan asks only ~1e-5 relative accuracy",
        Requirement::reference_only, large_coordinates_are_exact},

@@ -892,6 +892,108 @@ write(s, "a sphere map (the mirror-ball image of fixed-function OpenGL: s = R_x 
       "§Texturing (Environment maps)")
 
 
+# Displacement maps: each vertex moves along its unit object normal by scale * h, h the red
+# channel of the displacement texture at the vertex's uv, level 0 (docs/scene-format.md
+# §displacement); a vertex-stage fetch on the Vulkan and OpenGL targets.
+def grid(n, size=1.0, uv_offset=0.0):
+    """An indexed n x n quad grid over [-size, size]^2 at z = 0, normal +z, uv over [0, 1]^2 (plus
+    uv_offset: vertices off the texel edges of a texture of n / 2 texels a side)."""
+    pos, nrm, uv, idx = [], [], [], []
+    for i in range(n + 1):
+        for j in range(n + 1):
+            u, v = j / n, i / n
+            pos.append([round(size * (2 * u - 1), 6), round(size * (2 * v - 1), 6), 0])
+            nrm.append([0, 0, 1])
+            uv.append([round(u + uv_offset, 6), round(v + uv_offset, 6)])
+    for i in range(n):
+        for j in range(n):
+            a = i * (n + 1) + j
+            b = a + n + 1
+            idx += [a, a + 1, b, a + 1, b + 1, b]
+    return pos, nrm, uv, idx
+
+
+def grid_draw(n, displacement, texture=None, shading=None, model_m=None, uv_offset=0.0):
+    pos, nrm, uv, idx = grid(n, uv_offset=uv_offset)
+    d = {"topology": "triangle_list", "space": "object",
+         "vertices": {"position": pos, "normal": nrm, "uv": uv}, "indices": idx,
+         "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+         "displacement": displacement}
+    if model_m is not None:
+        d["model"] = rounded(model_m)
+    if texture:
+        d["texture"] = texture
+    if shading:
+        d["shading"] = shading
+    return d
+
+
+TERRAIN = []
+for y in range(8):
+    for x in range(8):
+        h = [0.0, 0.25, 0.5, 1.0][((x // 2) + 2 * (y // 2) + (x * y) % 3) % 4]
+        TERRAIN.append([h, round(0.35 + 0.5 * h, 4), round(1 - h, 4), 1])
+s = scene("displacement-terrain-nearest", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0, -2.6, 2.2), fovy=45)
+s["textures"] = {"h": {"width": 8, "height": 8, "data": TERRAIN}}
+s["samplers"] = {"n": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
+s["draws"].append(grid_draw(16, {"texture": "h", "sampler": "n", "scale": 0.4},
+                            {"texture": "h", "sampler": "n", "function": "replace"}, uv_offset=1 / 32))
+write(s, "a 16 x 16 grid lifted along its normal by an 8 x 8 height texture sampled nearest at each "
+      "vertex (terraces, steep where a texel edge falls between two vertices) and coloured by the "
+      "same texture per fragment: the vertex-stage fetch and the fragment-stage one agree",
+      "docs/scene-format.md §displacement; docs/pipeline.md §Displacement maps; textures.adoc §Texel "
+      "Filtering (lambda 0: the magnification filter)")
+
+RIDGES = []
+for x in range(20):
+    RIDGES.append([round(0.5 + 0.5 * math.cos(2 * math.pi * x / 4), 4), 0, 0, 1])
+s = scene("displacement-sphere-linear-lit", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0, 0, 3.6), fovy=40)
+s["lights"] = [AMB, {"type": "directional", "direction": [-0.4, -0.5, -0.75], "color": [0.9, 0.9, 0.9]}]
+s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [0.8, 0.6, 0.4], "specular": [0.6, 0.6, 0.6],
+                        "shininess": 16}}
+s["textures"] = {"r": {"width": 20, "height": 1, "data": RIDGES}}
+s["samplers"] = {"l": {"address": ["repeat", "clamp_to_edge"], "mag": "linear", "min": "linear"}}
+pos, nrm, idx = sphere(12, 40)
+uv = []
+for i in range(13):
+    for j in range(41):
+        uv.append([round(j / 40, 6), round(i / 12, 6)])
+s["draws"].append({"topology": "triangle_list", "space": "object", "model": rounded(matmul(rot_x(70), rot_y(15))),
+                   "vertices": {"position": pos, "normal": nrm, "uv": uv}, "indices": idx,
+                   "state": {"cull": "back", "depth": {"test": True, "write": True, "compare": "less"}},
+                   "shading": {"model": "phong", "reflection": "phong", "material": "m"},
+                   "displacement": {"texture": "r", "sampler": "l", "scale": 0.18}})
+write(s, "a Phong-lit sphere whose vertices move out along their normals by a linearly filtered "
+      "ridge profile repeating five times in longitude, seen from near its pole: a scalloped silhouette, the shading of the undisplaced "
+      "normals (displacement does not recompute them)",
+      "docs/scene-format.md §displacement; textures.adoc §Texel Linear Filtering (at each vertex's uv)")
+
+BANDS = []
+for y in range(8):
+    c = [[0.1, 0.3, 0.8], [0.2, 0.7, 0.9], [0.3, 0.8, 0.3], [0.8, 0.8, 0.3],
+         [0.8, 0.5, 0.2], [0.7, 0.3, 0.2], [0.9, 0.9, 0.9], [1, 1, 1]][y]
+    BANDS.append(c + [1])
+HILL = []
+for y in range(8):
+    for x in range(8):
+        dx, dy = (x - 3.5) / 3.5, (y - 3.5) / 3.5
+        HILL.append([round(max(0.0, 1 - (dx * dx + dy * dy)), 4), 0, 0, 1])
+s = scene("displacement-contours-planar", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0.3, -2.4, 2.4), fovy=45)
+s["textures"] = {"hill": {"width": 8, "height": 8, "data": HILL}, "bands": {"width": 1, "height": 8, "data": BANDS}}
+s["samplers"] = {"l": {"address": "clamp_to_edge", "mag": "linear", "min": "linear"},
+                 "n": {"address": "clamp_to_edge", "mag": "nearest", "min": "nearest"}}
+s["draws"].append(grid_draw(16, {"texture": "hill", "sampler": "l", "scale": 0.8},
+                            {"texture": "bands", "sampler": "n", "function": "replace",
+                             "projector": {"type": "planar", "input": "position", "axis": "x"}}))
+write(s, "a hill lifted from a flat grid by a bilinear height texture, coloured by a planar projector "
+      "of the moved object position (axis x: the height picks the band), so the colour bands are "
+      "contour lines of the displaced surface",
+      "docs/scene-format.md §displacement (later steps see the moved position), §texture (planar projector)")
+
+
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
 

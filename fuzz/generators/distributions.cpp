@@ -985,6 +985,29 @@ void texture_draw(Ctx& c, Draw& d) {
   for (AddressMode a : sm.address) f.add(modes[static_cast<int>(a)]);
 }
 
+// A displacement map on an object draw with normals and uv (one in four of them): one of the
+// scene's textures through a sampler of its own that reads the base level (mip none, no bias,
+// min_lod 0, no anisotropy: docs/scene-format.md §displacement), scale in [-1/2, 1/2].
+void displacement_draw(Ctx& c, Draw& d) {
+  const std::size_t nv = d.vertices.position.size();
+  if (d.space != Space::object || d.vertices.normal.size() != nv || d.vertices.uv.size() != nv) return;
+  if ((d.shading && d.shading->normals == NormalSource::average) || !one_in(4)) return;
+  Sampler sm;
+  sm.address = {any_enum<AddressMode>(5), any_enum<AddressMode>(5)};
+  sm.mag = any_enum<Filter>(2), sm.min = any_enum<Filter>(2);
+  const std::string name = "sd" + std::to_string(c.s.samplers.size());
+  c.s.samplers[name] = sm;
+  d.displacement = Displacement{"t" + std::to_string(in(0, int(c.s.textures.size()))), name, float(in(-4, 5)) / 8};
+  c.drawn.add(F::displacement_map);
+  const Texture& t = c.s.textures.at(d.displacement->texture);
+  if (t.format == TextureFormat::rgba32f) c.drawn.add(F::texture_rgba32f);
+  if (t.mipmaps != MipmapSource::none) c.drawn.add(F::mipmaps);
+  if (sm.mag == Filter::linear || sm.min == Filter::linear) c.drawn.add(F::filter_linear);
+  const F modes[] = {F::address_repeat, F::address_mirrored_repeat, F::address_clamp_to_edge,
+                     F::address_clamp_to_border, F::address_mirror_clamp_to_edge};
+  for (AddressMode a : sm.address) c.drawn.add(modes[static_cast<int>(a)]);
+}
+
 Rates rates_of(Distribution d) {
   switch (d) {
     case Distribution::states:
@@ -1059,6 +1082,7 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
       const bool first = &d == &s.draws.front();
       if (row && first ? texture > 0 : one_in(2) || (&d == &s.draws.back() && textured == 0))
         texture_draw(c, d), ++textured;
+      displacement_draw(c, d);
     }
     c.row = row;
   }

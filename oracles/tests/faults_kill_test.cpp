@@ -469,6 +469,27 @@ std::map<Fault, Kill> kills() {
       "spec",
       {Reason::texel_out_of_bounds},
       {0}};
+  // A quad over x in [0, 1] with normals (-1, 0, 0) displaced by 0.5 (a one-texel height map of
+  // 1): every position the oracle admits has x in [-0.5, 0.5], pixels 2..5 of 8; moved inward
+  // (x in [0.5, 1.5]) the first of them, (2, 0) in the first triangle, is missing.
+  m[Fault::displacement_inward] = {[] {
+                                     scene::Scene s = test::make_scene(8, 4);
+                                     s.framebuffer.clear.color = {0, 0, 1, 1};
+                                     auto& d = scene::test::add_draw(
+                                         s, scene::Topology::triangle_strip,
+                                         {{0, -1, 0.5f, 1}, {1, -1, 0.5f, 1}, {0, 1, 0.5f, 1}, {1, 1, 0.5f, 1}},
+                                         {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}});
+                                     d.space = scene::Space::object;
+                                     d.vertices.normal.assign(4, {-1, 0, 0});
+                                     d.vertices.uv.assign(4, {0.5f, 0.5f});
+                                     s.textures["h"] = data_row({1});
+                                     s.samplers["n"] = scene::Sampler{};
+                                     d.displacement = scene::Displacement{"h", "n", 0.5f};
+                                     return s;
+                                   },
+                                   "spec",
+                                   {Reason::missing_coverage},
+                                   {0}};
   return m;
 }
 

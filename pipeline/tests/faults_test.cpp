@@ -178,6 +178,24 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
         return s;
       },
       [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "0,0,0,255", "4,0,0,255"};
+  // A quad over x in [-1, 0] (object space = clip space without a camera) with normals (1, 0, 0),
+  // displaced by 0.5 * 1 (a one-texel height map of 1): x in [-0.5, 0.5] covers pixel 2 of 4 (its
+  // centre at x = 0.25); moved inward, x in [-1.5, -0.5] does not.
+  m[Fault::displacement_inward] = {
+      [] {
+        scene::Scene s = make_scene(4, 4);
+        scene::Draw& d = add_draw(s, Topology::triangle_strip,
+                                  {{-1, -1, 0.5f, 1}, {0, -1, 0.5f, 1}, {-1, 1, 0.5f, 1}, {0, 1, 0.5f, 1}},
+                                  {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}});
+        d.space = scene::Space::object;
+        d.vertices.normal.assign(4, {1, 0, 0});
+        d.vertices.uv.assign(4, {0.5f, 0.5f});
+        s.textures["h"] = data_texture(1, 1, {{1, 0, 0, 1}});
+        s.samplers["n"] = sampler();
+        d.displacement = scene::Displacement{"h", "n", 0.5f};
+        return s;
+      },
+      [](const image::Framebuffer& fb) { return px(fb, 2, 1); }, "255,255,255,255", "0,0,0,255"};
   // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Scene s = make_scene(4, 4);

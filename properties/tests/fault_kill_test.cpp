@@ -42,6 +42,7 @@ const std::map<std::string, std::string>& killers() {
       {"cube-face-swap", "texture-cube-face"},
       {"reflection-face-normal", "texture-environment-reflection"},
       {"wrap-precision-float", "texture-large-coordinates-exact"},
+      {"displacement-inward", "texture-displacement-along-normal"},
       {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };
   return m;

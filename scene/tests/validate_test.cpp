@@ -26,9 +26,34 @@ const std::string kFb = R"({"width": 16, "height": 16})";
 const std::string kTri = R"([[-1,-1,0,1],[1,-1,0,1],[0,1,0,1]])";
 std::string one_draw(const std::string& body) { return "[{" + body + "}]"; }
 
+// An object draw with normals and uv, and a texture and two samplers for a displacement map.
+const std::string kDispTri = R"("space": "object", "vertices": {"position": [[-1,-1,0],[1,-1,0],[0,1,0]], )"
+                             R"("normal": [[0,0,1],[0,0,1],[0,0,1]], "uv": [[0,0],[1,0],[0,1]]})";
+const std::string kDispRes = R"(, "textures": {"h": {"width": 2, "height": 2, "generate": {"checker": {}}}}, )"
+                             R"("samplers": {"n": {}, "m": {"mip": "nearest"}})";
+
 std::vector<Case> cases() {
   const std::string tri = R"("vertices": {"position": )" + kTri + "}";
   return {
+      {"displacement texture unknown",
+       scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "x", "sampler": "n"})"), kDispRes),
+       "/draws/0/displacement/texture", "no texture named \"x\""},
+      {"displacement on a clip draw",
+       scene_with(kFb, one_draw(tri + R"(, "displacement": {"texture": "h", "sampler": "n"})"), kDispRes),
+       "/draws/0/displacement", "needs an object draw"},
+      {"displacement without uv",
+       scene_with(kFb,
+                  one_draw(R"("space": "object", "vertices": {"position": [[-1,-1,0],[1,-1,0],[0,1,0]], )"
+                           R"("normal": [[0,0,1],[0,0,1],[0,0,1]]}, "displacement": {"texture": "h", "sampler": "n"})"),
+                  kDispRes),
+       "/draws/0/vertices", "needs vertices/normal (the direction) and vertices/uv"},
+      {"displacement sampler with mipmaps",
+       scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "h", "sampler": "m"})"), kDispRes),
+       "/draws/0/displacement/sampler", "samples the base level"},
+      {"displacement scale range",
+       scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "h", "sampler": "n", "scale": 1e6})"),
+                  kDispRes),
+       "/draws/0/displacement/scale", "[-1000, 1000]"},
       {"empty", "", "", "empty input"},
       {"whitespace only", "  \n\t ", "", "empty input"},
       {"not JSON", "this is not json", "", "not valid JSON"},
@@ -206,6 +231,8 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
                                     R"(, "model": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]])")),
            scene_with(R"({"width": 16, "height": 16, "depth": "d16"})",
                       one_draw(tri + R"(, "state": {"depth": {"test": true}})")),
+           scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "h", "sampler": "n", "scale": -2})"),
+                      kDispRes),
        }) {
     LoadResult r = parse_scene(text);
     EXPECT_TRUE(r.ok()) << text << "\n" << (r.errors.empty() ? "" : r.errors[0].str());
