@@ -40,6 +40,14 @@ if(RASTERPROOF_LIBFUZZER)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The measuring programs (Google Benchmark runners, the bench/ tools) are not built under the
+# sanitizers: no test runs them, and timings under ASan mean nothing.
+if(RASTERPROOF_SANITIZE)
+  set(RASTERPROOF_BENCH_TOOLS OFF)
+else()
+  set(RASTERPROOF_BENCH_TOOLS ON)
+endif()
+
 include(CTest)  # before any package config can touch BUILD_TESTING
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -12,7 +12,13 @@ if(BUILD_TESTING AND TARGET rasterproof_gate)
   # The OpenGL drivers (docs/targets.md "gl"), each with its baseline; about 3 s (softpipe), 17 s
   # (llvmpipe) and 25 s (zink) with 2 jobs, most of it one anisotropic scene
   # (regressions/lavapipe-fixed/lavapipe-anisotropic-constant-texture).
-  foreach(_drv llvmpipe softpipe zink)
+  # Under the sanitizers llvmpipe only: softpipe and zink drive the same target code (targets/
+  # gl_target.cpp) through other drivers, which the release suite gates.
+  set(_gl_drivers llvmpipe softpipe zink)
+  if(RASTERPROOF_SANITIZE)
+    set(_gl_drivers llvmpipe)
+  endif()
+  foreach(_drv IN LISTS _gl_drivers)
     set(_extra "")
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/baselines/gl-${_drv}-22.3.6-flakes.txt")
       set(_extra goldens/baselines/gl-${_drv}-22.3.6-flakes.txt)

@@ -49,7 +49,7 @@ if(BUILD_TESTING AND TARGET rasterproof_pipeline)
   # generators exist).
 endif()
 
-if(TARGET benchmark::benchmark AND TARGET rasterproof_pipeline)
+if(RASTERPROOF_BENCH_TOOLS AND TARGET benchmark::benchmark AND TARGET rasterproof_pipeline)
   add_executable(judge_bench bench/judge_bench.cpp)
   target_link_libraries(judge_bench PRIVATE rasterproof_oracles rasterproof_pipeline
                         benchmark::benchmark rasterproof_warnings)

@@ -32,7 +32,9 @@ endif()
 
 # The report in a real browser: Debian's chromium through chromium-driver and python3-selenium
 # (docs/reports.md, "Tested in a real browser"); exit 77 (skipped) only where they are absent.
-if(BUILD_TESTING AND TARGET rasterproof_case_artifacts)
+# Once per suite run: not under the sanitizer build, where the browser's time is most of it and
+# the report's own code runs in reports_tests and the gate tests.
+if(BUILD_TESTING AND TARGET rasterproof_case_artifacts AND NOT RASTERPROOF_SANITIZE)
   add_test(NAME report_browser_tests
     COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/tests/report_browser_test.py"
             "$<TARGET_FILE:rasterproof>" "${CMAKE_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/report-browser-test")

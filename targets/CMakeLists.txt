@@ -85,7 +85,7 @@ if(BUILD_TESTING)
                "${CMAKE_CURRENT_BINARY_DIR}/targets_tests_labels.cmake")
 endif()
 
-if(TARGET benchmark::benchmark)
+if(RASTERPROOF_BENCH_TOOLS AND TARGET benchmark::benchmark)
   add_executable(vulkan_bench bench/vulkan_bench.cpp)
   target_link_libraries(vulkan_bench PRIVATE rasterproof_targets rasterproof_oracles rasterproof_pipeline rasterproof_generators Vulkan::Vulkan
                         benchmark::benchmark rasterproof_warnings)
