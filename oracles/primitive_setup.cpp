@@ -758,6 +758,37 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   fan_triangles(pi, a, n, fc, ambiguous_z, cp);
 }
 
+// How far a point that plane `cp.plane` (w, near or far) cut on one input edge (a, b) may slide
+// along it, per coordinate, where a device's clip positions err by the inputs' half-widths hw:
+// its t = d_a / (d_a - d_b) errs by at most (e_a + e_b) / (g - e_a - e_b), g = |d_a - d_b|, e the
+// plane distance's error at each end, and the point by that times (|P_b - P_a| + hw_a + hw_b).
+// False where the point is not on one input edge (cut again by a second plane), or a guard
+// plane cut it (ClipError::t bounds those).
+bool edge_slide(const exact::ClippedPoint& cp, const std::array<std::array<double, 4>, 3>& P,
+                const std::array<const VertexIn*, 3>& v, std::array<double, 4>& slide) {
+  static constexpr double kCoef[3][4] = {{0, 0, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
+  if (cp.plane < 0 || cp.plane > 2) return false;
+  int a = -1, b = -1, nonzero = 0;
+  for (int j = 0; j < 3; ++j)
+    if (!(cp.lambda[std::size_t(j)].lo == 0 && cp.lambda[std::size_t(j)].hi == 0)) (a < 0 ? a : b) = j, ++nonzero;
+  if (nonzero != 2) return false;
+  double da = 0, db = 0, ea = 0, eb = 0;
+  for (int k = 0; k < 4; ++k) {
+    const double c = kCoef[cp.plane][k];
+    da += c * P[std::size_t(a)][std::size_t(k)], db += c * P[std::size_t(b)][std::size_t(k)];
+    ea += std::abs(c) * v[std::size_t(a)]->pos[std::size_t(k)].width() / 2;
+    eb += std::abs(c) * v[std::size_t(b)]->pos[std::size_t(k)].width() / 2;
+  }
+  const double g = std::abs(da - db), e = (ea + eb) * (1 + 0x1p-40) + 0x1p-50 * (std::abs(da) + std::abs(db));
+  const double dt = g > 2 * e ? e / (g - e) * (1 + 0x1p-40) : INFINITY;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double reach = std::abs(P[std::size_t(b)][k] - P[std::size_t(a)][k]) + v[std::size_t(a)]->pos[k].width() / 2 +
+                         v[std::size_t(b)]->pos[k].width() / 2;
+    slide[k] = dt > 0 && reach > 0 ? dt * reach : 0;
+  }
+  return true;
+}
+
 // A vertex that clipping created: its position with the device's error and its attributes, linear
 // in clip space (perspective-correct) or, noperspective, in screen space (weights lambda_j w_j / w).
 void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const exact::ClippedPoint& cp,
@@ -765,17 +796,20 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   v.exact_centre = false;
   v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
   const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
+  // The device's t errs: the cut point slides along its edge (a wide input box on an edge nearly
+  // parallel to the plane moves it far). On one input edge by edge_slide, else by ClipError::t
+  // times the triangle's extent.
+  std::array<double, 4> slide{};
+  const bool on_edge = ce.t > 0 && edge_slide(cp, P_, src, slide);
   for (int k = 0; k < 4; ++k) {
     double mag = 0, extent = 0;
     for (int j = 0; j < 3; ++j) {
       mag += std::abs(P_[j][k]);
       extent = std::max(extent, std::abs(P_[j][k] - P_[(j + 1) % 3][k]));
     }
-    // The device's t errs by up to ce.t: the cut point slides along its edge by ce.t times the
-    // edge's extent (a wide input box on an edge nearly parallel to the plane moves it far).
-    const double slide = ce.t > 0 && extent > 0 ? ce.t * extent : 0;
+    if (!on_edge) slide[std::size_t(k)] = ce.t > 0 && extent > 0 ? ce.t * extent : 0;
     // On the near plane the device sets z = 0 exactly (the plane's own coordinate).
-    v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp.pos[k], ce.weight * mag + ce.input[k] + slide);
+    v.pos[k] = (k == 2 && near_z) ? Iv(0) : widen(cp.pos[k], ce.weight * mag + ce.input[k] + slide[std::size_t(k)]);
   }
   // A vertex behind the eye has no framebuffer position: "linear in framebuffer space"
   // (docs/spec-rules.md §1, Clipping Shader Outputs) is undefined for it, so a noperspective
