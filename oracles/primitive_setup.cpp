@@ -470,6 +470,7 @@ class DrawSetup {
   std::array<ScreenVertex, exact::kMaxClipVertices> sv_;
   // The current polygon's view_volume_clip_slack (subpixels an axis; 0 where not modelled).
   double clip_slack_ = 0;
+  double cut_guard_ = kGuard;  // the guard band of the clipping pass that made the cut points
   // The current polygon's clip error (clip_pass) and its entry in cut_sources (-1: none yet).
   ClipError ce_;
   std::int32_t cut_source_ = -1;
@@ -736,6 +737,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
     }
   } else {
     bool rationals = false;
+    cut_guard_ = pl.guard;
     n = exact::clip_triangle_exact(P_, pl, cp, &rationals);
     ++(rationals ? st_.clip_exact : st_.clip_filtered);
     if (n < 3) return;
@@ -758,16 +760,17 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   fan_triangles(pi, a, n, fc, ambiguous_z, cp);
 }
 
-// How far a point that plane `cp.plane` (w, near or far) cut on one input edge (a, b) may slide
-// along it, per coordinate, where a device's clip positions err by the inputs' half-widths hw:
-// its t = d_a / (d_a - d_b) errs by at most (e_a + e_b) / (g - e_a - e_b), g = |d_a - d_b|, e the
-// plane distance's error at each end, and the point by that times (|P_b - P_a| + hw_a + hw_b).
-// False where the point is not on one input edge (cut again by a second plane), or a guard
-// plane cut it (ClipError::t bounds those).
+// How far a point that plane `cp.plane` (w, near, far or a guard plane |x|, |y| <= guard w) cut on
+// one input edge (a, b) may slide along it, per coordinate, where a device's clip positions err by
+// the inputs' half-widths hw: its t = d_a / (d_a - d_b) errs by at most (e_a + e_b) / (g - e_a -
+// e_b), g = |d_a - d_b|, e the plane distance's error at each end, and the point by that times
+// (|P_b - P_a| + hw_a + hw_b). False where the point is not on one input edge (cut again by a
+// second plane: ClipError::t bounds those).
 bool edge_slide(const exact::ClippedPoint& cp, const std::array<std::array<double, 4>, 3>& P,
-                const std::array<const VertexIn*, 3>& v, std::array<double, 4>& slide) {
-  static constexpr double kCoef[3][4] = {{0, 0, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
-  if (cp.plane < 0 || cp.plane > 2) return false;
+                const std::array<const VertexIn*, 3>& v, double guard, std::array<double, 4>& slide) {
+  const double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},     {0, 0, -1, 1},    {1, 0, 0, guard},
+                              {-1, 0, 0, guard}, {0, 1, 0, guard}, {0, -1, 0, guard}};
+  if (cp.plane < 0 || cp.plane > 6) return false;
   int a = -1, b = -1, nonzero = 0;
   for (int j = 0; j < 3; ++j)
     if (!(cp.lambda[std::size_t(j)].lo == 0 && cp.lambda[std::size_t(j)].hi == 0)) (a < 0 ? a : b) = j, ++nonzero;
@@ -797,10 +800,10 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
   const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
   // The device's t errs: the cut point slides along its edge (a wide input box on an edge nearly
-  // parallel to the plane moves it far). On one input edge by edge_slide, else by ClipError::t
-  // times the triangle's extent.
+  // parallel to the plane moves it far). On one input edge by edge_slide, else (cut twice) by
+  // ClipError::t times the triangle's extent.
   std::array<double, 4> slide{};
-  const bool on_edge = ce.t > 0 && edge_slide(cp, P_, src, slide);
+  const bool on_edge = ce.t > 0 && edge_slide(cp, P_, src, cut_guard_, slide);
   for (int k = 0; k < 4; ++k) {
     double mag = 0, extent = 0;
     for (int j = 0; j < 3; ++j) {
