@@ -792,6 +792,75 @@ bool edge_slide(const exact::ClippedPoint& cp, const std::array<std::array<doubl
   return true;
 }
 
+// How far a point cut by two planes may move. It lies where the first plane's cut line (the
+// segment between the first plane's crossings c_a, c_b of two input edges) meets the second
+// plane, whatever order a device clips in: a cut of that segment. Each crossing carries its ends'
+// half-widths and its own slide (as edge_slide's); the second cut's t errs by (e_a + e_b) / (g -
+// e_a - e_b) on the segment (g = |d2(c_a) - d2(c_b)|, e the second plane distance's error at each
+// crossing), and the point by that times the segment's reach plus the crossings' errors. The first
+// plane is the one other than cp.plane the exact point lies on. False where none or several do,
+// or the first plane does not cross two edges.
+bool twice_cut_slide(const exact::ClippedPoint& cp, const std::array<std::array<double, 4>, 3>& P,
+                     const std::array<const VertexIn*, 3>& v, double guard, std::array<double, 4>& slide) {
+  const double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},     {0, 0, -1, 1},    {1, 0, 0, guard},
+                              {-1, 0, 0, guard}, {0, 1, 0, guard}, {0, -1, 0, guard}};
+  if (cp.plane < 0 || cp.plane > 6) return false;
+  const auto dist = [&](int pl, const std::array<double, 4>& q) {
+    double d = pl == 0 ? -exact::kClipMinW : 0;
+    for (std::size_t k = 0; k < 4; ++k) d += kCoef[pl][k] * q[k];
+    return d;
+  };
+  const auto err = [&](int pl, const std::array<double, 4>& hw) {
+    double e = 0;
+    for (std::size_t k = 0; k < 4; ++k) e += std::abs(kCoef[pl][k]) * hw[k];
+    return e;
+  };
+  std::array<double, 4> c{};
+  double scale = 0;
+  for (std::size_t k = 0; k < 4; ++k) c[k] = cp.pos[k].mid(), scale += std::abs(c[k]);
+  int first = -1;
+  for (int pl = 0; pl < 7; ++pl)
+    if (pl != cp.plane && std::abs(dist(pl, c)) <= 0x1p-30 * (scale + 1)) {
+      if (first >= 0) return false;
+      first = pl;
+    }
+  if (first < 0) return false;
+  // The first plane's crossings of the input edges, each with its error half-widths.
+  std::array<std::array<double, 4>, 2> x{}, xe{};
+  int found = 0;
+  for (std::size_t a = 0; a < 3 && found <= 2; ++a) {
+    const std::size_t b = (a + 1) % 3;
+    const double da = dist(first, P[a]), db = dist(first, P[b]);
+    if (!((da < 0 && db > 0) || (da > 0 && db < 0))) continue;
+    if (found == 2) return false;
+    std::array<double, 4> hwa{}, hwb{};
+    for (std::size_t k = 0; k < 4; ++k) hwa[k] = v[a]->pos[k].width() / 2, hwb[k] = v[b]->pos[k].width() / 2;
+    const double e = (err(first, hwa) + err(first, hwb)) * (1 + 0x1p-40) + 0x1p-50 * (std::abs(da) + std::abs(db));
+    const double g = std::abs(da - db);
+    if (!(g > 2 * e)) return false;
+    const double t = da / (da - db), dt = e / (g - e) * (1 + 0x1p-40);
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double reach = std::abs(P[b][k] - P[a][k]);
+      x[std::size_t(found)][k] = P[a][k] + t * (P[b][k] - P[a][k]);
+      xe[std::size_t(found)][k] = (std::max(hwa[k], hwb[k]) + dt * (reach + hwa[k] + hwb[k])) * (1 + 0x1p-40) +
+                                  0x1p-50 * (std::abs(P[a][k]) + std::abs(P[b][k]));
+    }
+    ++found;
+  }
+  if (found != 2) return false;
+  // The second plane's cut of the segment between them.
+  const double d0 = dist(cp.plane, x[0]), d1 = dist(cp.plane, x[1]);
+  const double e =
+      (err(cp.plane, xe[0]) + err(cp.plane, xe[1])) * (1 + 0x1p-40) + 0x1p-50 * (std::abs(d0) + std::abs(d1));
+  const double g = std::abs(d0 - d1);
+  if (!(g > 2 * e)) return false;
+  const double dt = e / (g - e) * (1 + 0x1p-40);
+  for (std::size_t k = 0; k < 4; ++k)
+    slide[k] =
+        (std::max(xe[0][k], xe[1][k]) + dt * (std::abs(x[1][k] - x[0][k]) + xe[0][k] + xe[1][k])) * (1 + 0x1p-40);
+  return true;
+}
+
 // A vertex that clipping created: its position with the device's error and its attributes, linear
 // in clip space (perspective-correct) or, noperspective, in screen space (weights lambda_j w_j / w).
 void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const exact::ClippedPoint& cp,
@@ -800,10 +869,11 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   v.guard_vertex = cp.plane == 0 || cp.plane >= 3;
   const bool near_z = is_point(cp.pos[2]) && cp.pos[2].lo == 0;
   // The device's t errs: the cut point slides along its edge (a wide input box on an edge nearly
-  // parallel to the plane moves it far). On one input edge by edge_slide, else (cut twice) by
-  // ClipError::t times the triangle's extent.
+  // parallel to the plane moves it far). On one input edge by edge_slide, cut by two planes by
+  // twice_cut_slide, else by ClipError::t times the triangle's extent.
   std::array<double, 4> slide{};
-  const bool on_edge = ce.t > 0 && edge_slide(cp, P_, src, cut_guard_, slide);
+  const bool on_edge =
+      ce.t > 0 && (edge_slide(cp, P_, src, cut_guard_, slide) || twice_cut_slide(cp, P_, src, cut_guard_, slide));
   for (int k = 0; k < 4; ++k) {
     double mag = 0, extent = 0;
     for (int j = 0; j < 3; ++j) {

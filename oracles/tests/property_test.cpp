@@ -90,7 +90,8 @@ TEST(Soundness, KnownSeedsStayClean) {
 // a fractional viewport's sure rectangle (huge-*, mixture-1466, mixture-54, object_mesh-590),
 // clipped colours of object-space draws (object_mesh-730, -777), the d32f bias unit of a triangle
 // cut at the guard band (mixture-1277, near_crossing-19532), cut weights of a triangle nearly
-// parallel to the far plane (object_mesh-1378), a polygon-mode-point triangle made wild whose
+// parallel to the far plane (object_mesh-1378), a displaced triangle whose far-plane cuts slide
+// along their edges (object_mesh-2563), a polygon-mode-point triangle made wild whose
 // point spills past the viewport (near_crossing-3010), an unstable piece with a corner on its
 // edge (mixture-50634), a guard-band cut whose device sample square reaches the primitive's
 // horizon (huge-1139). Each is judged clean under both profiles and under the Vulkan targets'
@@ -112,7 +113,7 @@ TEST(Soundness, RecordedScenesStayClean) {
     }
     ++n;
   }
-  EXPECT_GE(n, 14);
+  EXPECT_GE(n, 15);
 }
 
 // Random triangles with random candidate boxes (0..2 subpixels wide), random samples around
