@@ -27,9 +27,10 @@ if(BUILD_TESTING)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/cli_test.sh" "$<TARGET_FILE:rasterproof>"
             "${CMAKE_SOURCE_DIR}")
   set_tests_properties(cli_tests PROPERTIES LABELS "unit;cli")
-  # The kill-and-resume campaign: 4000 cases, 1500 under the sanitizers (slower cases).
+  # The kill-and-resume campaign: 4000 cases, 1000 under the sanitizers (slower cases; it is killed
+  # after 300).
   if(RASTERPROOF_SANITIZE)
-    set(_resume_cases 1500)
+    set(_resume_cases 1000)
   else()
     set(_resume_cases 4000)
   endif()
