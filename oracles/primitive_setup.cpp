@@ -329,8 +329,9 @@ struct ClipError {
 // The bound is over the planes that cut (twice the first-order bound).
 double clip_t_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
                     const exact::ClipPlanes& planes) {
-  static constexpr double kCoef[7][4] = {{0, 0, 0, 1},       {0, 0, 1, 0},      {0, 0, -1, 1},     {1, 0, 0, kGuard},
-                                         {-1, 0, 0, kGuard}, {0, 1, 0, kGuard}, {0, -1, 0, kGuard}};
+  const double G = planes.guard;
+  const double kCoef[7][4] = {{0, 0, 0, 1},  {0, 0, 1, 0}, {0, 0, -1, 1}, {1, 0, 0, G},
+                              {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}};
   const bool on[7] = {true, planes.near, planes.far, true, true, true, true};
   double dt = 0;
   for (int pl = 0; pl < 7; ++pl) {
@@ -743,7 +744,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
     if (n < 3) return;
   }
   const std::array<const VertexIn*, 3> v3{&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
-  const ClipError ce = clip_error(P_, v3, planes_, p_, f_.lambda_err);
+  const ClipError ce = clip_error(P_, v3, pl, p_, f_.lambda_err);  // the planes this pass cut by
   std::array<bool, exact::kMaxClipVertices> on_far{};
   for (int i = 0; i < n; ++i) {
     if (cp[i].original >= 0) continue;  // an input vertex: its screen vertex comes from `screen_`
