@@ -323,15 +323,21 @@ struct ClipError {
   double t = 0;                   // |t' - t| on the cutting planes (INFINITY: unbounded)
 };
 
+// The clip planes' distance coefficients (d = c . P, and w - kClipMinW for plane 0), in the
+// order of exact::ClippedPoint::plane: w, near (z >= 0), far (z <= w), then x >= -G w, x <= G w,
+// y >= -G w, y <= G w for the clipping pass's guard band G.
+using ClipPlaneCoefficients = std::array<std::array<double, 4>, 7>;
+ClipPlaneCoefficients clip_plane_coefficients(double G) {
+  return {{{0, 0, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}, {1, 0, 0, G}, {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}}};
+}
+
 // The device's t = d_a / (d_a - d_b) on a cutting plane, from its own clip positions: each d errs
 // by up to e (the inputs' absolute error through the plane's coefficients), which near a plane is
 // no longer small against d (seed object_mesh-1378: a triangle nearly parallel to the far plane).
 // The bound is over the planes that cut (twice the first-order bound).
 double clip_t_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
                     const exact::ClipPlanes& planes) {
-  const double G = planes.guard;
-  const double kCoef[7][4] = {{0, 0, 0, 1},  {0, 0, 1, 0}, {0, 0, -1, 1}, {1, 0, 0, G},
-                              {-1, 0, 0, G}, {0, 1, 0, G}, {0, -1, 0, G}};
+  const ClipPlaneCoefficients kCoef = clip_plane_coefficients(planes.guard);
   const bool on[7] = {true, planes.near, planes.far, true, true, true, true};
   double dt = 0;
   for (int pl = 0; pl < 7; ++pl) {
@@ -769,8 +775,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
 // second plane: ClipError::t bounds those).
 bool edge_slide(const exact::ClippedPoint& cp, const std::array<std::array<double, 4>, 3>& P,
                 const std::array<const VertexIn*, 3>& v, double guard, std::array<double, 4>& slide) {
-  const double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},     {0, 0, -1, 1},    {1, 0, 0, guard},
-                              {-1, 0, 0, guard}, {0, 1, 0, guard}, {0, -1, 0, guard}};
+  const ClipPlaneCoefficients kCoef = clip_plane_coefficients(guard);
   if (cp.plane < 0 || cp.plane > 6) return false;
   int a = -1, b = -1, nonzero = 0;
   for (int j = 0; j < 3; ++j)
@@ -803,8 +808,7 @@ bool edge_slide(const exact::ClippedPoint& cp, const std::array<std::array<doubl
 // or the first plane does not cross two edges.
 bool twice_cut_slide(const exact::ClippedPoint& cp, const std::array<std::array<double, 4>, 3>& P,
                      const std::array<const VertexIn*, 3>& v, double guard, std::array<double, 4>& slide) {
-  const double kCoef[7][4] = {{0, 0, 0, 1},      {0, 0, 1, 0},     {0, 0, -1, 1},    {1, 0, 0, guard},
-                              {-1, 0, 0, guard}, {0, 1, 0, guard}, {0, -1, 0, guard}};
+  const ClipPlaneCoefficients kCoef = clip_plane_coefficients(guard);
   if (cp.plane < 0 || cp.plane > 6) return false;
   const auto dist = [&](int pl, const std::array<double, 4>& q) {
     double d = pl == 0 ? -exact::kClipMinW : 0;
