@@ -78,7 +78,7 @@ scene::Draw as_list(const scene::Draw& d) {
   };
   pick(out.vertices.position, d.vertices.position), pick(out.vertices.color, d.vertices.color);
   pick(out.vertices.normal, d.vertices.normal), pick(out.vertices.uv, d.vertices.uv);
-  pick(out.vertices.world_position, d.vertices.world_position);
+  pick(out.vertices.world_position, d.vertices.world_position), pick(out.vertices.tangent, d.vertices.tangent);
   return out;
 }
 
@@ -98,7 +98,7 @@ scene::Draw without_primitives(scene::Draw d, std::size_t first, std::size_t n) 
   scene::Vertices& v = d.vertices;
   erase_range(v.position, first * per, n * per), erase_range(v.color, first * per, n * per);
   erase_range(v.normal, first * per, n * per), erase_range(v.uv, first * per, n * per);
-  erase_range(v.world_position, first * per, n * per);
+  erase_range(v.world_position, first * per, n * per), erase_range(v.tangent, first * per, n * per);
   return d;
 }
 
@@ -158,6 +158,7 @@ bool trim_strip(scene::Scene& s, std::size_t i, Oracle& o) {
       if (v.normal.size() == n) v.normal.resize(n - chunk);
       if (v.uv.size() == n) v.uv.resize(n - chunk);
       if (v.world_position.size() == n) v.world_position.resize(n - chunk);
+      if (v.tangent.size() == n) v.tangent.resize(n - chunk);
       if (!o.attempt(s, std::move(t))) break;
       any = true;
     }
@@ -306,6 +307,10 @@ bool simplify_coordinates(scene::Scene& s, Oracle& o) {
         any = simplify_attribute<scene::Vec3>(
                   s, i, k, [](scene::Vertices & x) -> auto& { return x.world_position; }, o) ||
               any;
+      if (k < vertices(i).tangent.size())
+        any = simplify_attribute<scene::Vec3>(
+                  s, i, k, [](scene::Vertices & x) -> auto& { return x.tangent; }, o) ||
+              any;
     }
   return any;
 }
@@ -318,10 +323,14 @@ void tidy(scene::Scene& s, Oracle& o) {
   bool lit = false;
   for (scene::Draw& dr : t.draws) {
     if (dr.texture) tex.insert(dr.texture->texture), smp.insert(dr.texture->sampler);
+    for (const auto* m : {&dr.displacement, &dr.bump})
+      if (*m) tex.insert((*m)->texture), smp.insert((*m)->sampler);
     if (dr.shading) mat.insert(dr.shading->material), lit = lit || dr.shading->model != scene::ShadingModel::unlit;
     const bool positional = dr.texture && dr.texture->projector.type != scene::ProjectorType::uv;
-    if (!dr.shading && !positional) dr.vertices.world_position.clear(), dr.vertices.normal.clear();
-    if (!dr.texture) dr.vertices.uv.clear();
+    if (!dr.shading && !positional) dr.vertices.world_position.clear();
+    if (!dr.shading && !positional && !dr.displacement) dr.vertices.normal.clear();
+    if (!dr.texture && !dr.displacement && !dr.bump) dr.vertices.uv.clear();
+    if (!dr.bump) dr.vertices.tangent.clear();
   }
   std::erase_if(t.textures, [&](const auto& e) { return !tex.count(e.first); });
   std::erase_if(t.samplers, [&](const auto& e) { return !smp.count(e.first); });

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "oracles/bump.hpp"
 #include "oracles/interval_fragment_ops.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/scenarios.hpp"
@@ -17,6 +18,8 @@
 namespace rasterproof::oracles {
 
 namespace {
+
+bool tex_varying(Iv& f, const PrecisionProfile& p, bool quad);
 
 constexpr int kMaxUnorderedGroup = 4;  // polygon-mode pieces of one primitive at one pixel
 
@@ -373,6 +376,19 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
   const std::array<AttrPlane, 10>& planes = phong_planes_[std::size_t(pi)];
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) v[k] = interpolate(pi, planes[k], r, x, y);
+  const Prim& t = prims_[std::size_t(pi)];
+  if (s_.draws[std::size_t(t.draw)].bump && !bump_.empty()) {
+    // A bump map's uv and tangent, interpolated as the texture input is (tex_input).
+    constexpr std::array<std::size_t, 5> slots{kTexSlot, kTexSlot + 1, kTangentSlot, kTangentSlot + 1,
+                                               kTangentSlot + 2};
+    std::array<Iv, 5> b;
+    for (std::size_t k = 0; k < 5; ++k) {
+      const std::size_t e = slots[k];
+      b[k] = interpolate(pi, x, y, r, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
+                         t.poly_extra_err[e], int(e));
+    }
+    return phong_lit(pi, v, &b);
+  }
   return phong_lit(pi, v);
 }
 
@@ -380,7 +396,7 @@ std::array<Iv, 4> SceneOracle::phong_color(int pi, std::int32_t x, std::int32_t 
 // normal renormalised, the lights applied (shade_iv), alpha the material's times the colour's.
 // Every step is an interval function that is inclusion-isotone, so narrower varyings give a
 // colour inside this one's (the fast pass's Phong histories, fast_pass.cpp).
-std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v) const {
+std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v, const std::array<Iv, 5>* bump) const {
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   // The reference's interpolated varyings are floats (FragmentBatch::var).
@@ -393,7 +409,8 @@ std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v) const {
       d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
   const Iv3 P{v[0], v[1], v[2]};
   // No normals: the face normal of the primitive's world positions (lighting_setup).
-  const Iv3 N = has_normals ? normalize_iv({v[3], v[4], v[5]}, pr) : setup_[std::size_t(pi)].face_normal;
+  Iv3 N = has_normals ? normalize_iv({v[3], v[4], v[5]}, pr) : setup_[std::size_t(pi)].face_normal;
+  if (bump) N = bumped_normal(t.draw, N, *bump);
   Iv3 ka, kd;
   Iv alpha(lm.material.alpha);
   for (int k = 0; k < 3; ++k) ka[k] = Iv(lm.material.ambient[k]), kd[k] = Iv(lm.material.diffuse[k]);
@@ -403,6 +420,20 @@ std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v) const {
   }
   const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
   return {I[0], I[1], I[2], alpha};
+}
+
+// A bump map's tilt of the unit normal N (bump.hpp, lighting.hpp bump_normal_iv) at the
+// interpolated uv and tangent `b` (s, t, T; the reference's rounded to float like its varyings).
+// Inputs not bounded (infinite, or a texture that cannot be built): any unit vector.
+Iv3 SceneOracle::bumped_normal(int draw, const Iv3& N, std::array<Iv, 5> b) const {
+  const std::optional<TextureDraw>& td = bump_[std::size_t(draw)];
+  bool ok = td.has_value();
+  for (Iv& e : b) ok = ok && tex_varying(e, p_, false);
+  if (!ok) return {Iv(-1, 1), Iv(-1, 1), Iv(-1, 1)};
+  const scene::HeightMap& m = *s_.draws[std::size_t(draw)].bump;
+  const std::array<float, 2> step = scene::texel_step(s_.textures.at(m.texture));
+  const std::array<Iv, 4> h = bump_heights(*td, b[0], b[1], step, p_, shader_pr_);
+  return bump_normal_iv(N, {b[2], b[3], b[4]}, h, m.scale, shader_pr_);
 }
 
 // A lit colour as the fragment shader outputs it: each finite channel rounded to float (to

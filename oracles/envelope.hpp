@@ -285,9 +285,10 @@ class SceneOracle {
                        double ulps) const;
   void sliver_setup(std::size_t prim, PrimSetup& su);
   std::array<Iv, 4> phong_color(int prim, std::int32_t x, std::int32_t y);
-  // phong_color's lighting of its ten varyings, and a lit colour rounded to the shader's float
-  // output (envelope.cpp).
-  std::array<Iv, 4> phong_lit(int prim, std::array<Iv, 10> v) const;
+  // phong_color's lighting of its ten varyings (and a bump-mapped draw's uv and tangent, `bump`:
+  // s, t, T), and a lit colour rounded to the shader's float output (envelope.cpp).
+  std::array<Iv, 4> phong_lit(int prim, std::array<Iv, 10> v, const std::array<Iv, 5>* bump = nullptr) const;
+  Iv3 bumped_normal(int draw, const Iv3& N, std::array<Iv, 5> b) const;
   std::array<Iv, 4> lit_output(std::array<Iv, 4> c) const;
   std::array<Iv, 4> textured_output(const scene::Draw& d, const std::array<Iv, 4>& tex, std::array<Iv, 4> f) const;
   // Lit draws' constants (lighting_setup): the shader's precision, each lit draw's lights and
@@ -296,6 +297,7 @@ class SceneOracle {
   std::vector<LightingIv> lighting_;
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
+  std::vector<std::optional<TextureDraw>> bump_;                           // per draw (bump-mapped): bump.hpp
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
   bool reflection_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);

@@ -126,8 +126,13 @@ void SceneOracle::collect_prims() {
 // segment with any lambda, else by the draw's texel hull, as incomplete texture inputs.
 void SceneOracle::classify_textured_draws() {
   tex_.assign(s_.draws.size(), std::nullopt);
+  bump_.assign(s_.draws.size(), std::nullopt);
   for (std::size_t d = 0; d < s_.draws.size(); ++d) {
     const scene::Draw& dr = s_.draws[d];
+    // A bump map's heights (bump.hpp): Phong-lit draws with complete inputs; else (none) the
+    // normal is any unit vector (bumped_normal).
+    if (dr.bump && dr.shading && dr.shading->model == scene::ShadingModel::phong && setup::bump_inputs_complete(dr))
+      bump_[d] = prepare_texture(s_, scene::height_map_binding(*dr.bump));
     if (!dr.texture) continue;
     const bool point = dr.topology == scene::Topology::point_list;
     const bool lines =

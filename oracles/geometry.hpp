@@ -78,10 +78,13 @@ struct PixelBox {  // half-open [x0, x1) x [y0, y1)
 // The per-vertex varyings beyond colour (same interpolation and clipping rules): a lit draw's
 // world position and normal in extra[0..5], a textured draw's texture input (texture_input,
 // texture_envelope.hpp: uv (s, t, 0), or a projector's object position or normal) in
-// extra[kTexSlot..kTexSlot + 2]. Slots a draw does not use stay zero.
+// extra[kTexSlot..kTexSlot + 2] (a bump-mapped draw's uv there too), a bump-mapped draw's world
+// tangent (bump.hpp) in extra[kTangentSlot..kTangentSlot + 2]. Slots a draw does not use stay
+// zero.
 inline constexpr std::size_t kLitSlots = 6;
 inline constexpr std::size_t kTexSlot = 6;
-inline constexpr std::size_t kExtraSlots = 9;
+inline constexpr std::size_t kTangentSlot = 9;
+inline constexpr std::size_t kExtraSlots = 12;
 using Extra = std::array<Iv, kExtraSlots>;
 
 // One screen vertex: its candidate box of snapped positions and its interpolated quantities.

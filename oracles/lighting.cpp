@@ -175,6 +175,22 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
   return {sub(mul(nv2, N[0], pr), V[0], pr), sub(mul(nv2, N[1], pr), V[1], pr), sub(mul(nv2, N[2], pr), V[2], pr)};
 }
 
+Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr) { return add(a, b, pr); }
+
+Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, double scale, const ShaderPrecision& pr) {
+  // Step 1: the frame.
+  const Iv3 Tn = normalize_iv(T, pr);
+  const Iv3 B{sub(mul(N[1], Tn[2], pr), mul(N[2], Tn[1], pr), pr), sub(mul(N[2], Tn[0], pr), mul(N[0], Tn[2], pr), pr),
+              sub(mul(N[0], Tn[1], pr), mul(N[1], Tn[0], pr), pr)};
+  // Step 2: the central differences (the halving is exact but for a flush).
+  const Iv hs = mul(sub(h[0], h[1], pr), Iv(0.5), pr), ht = mul(sub(h[2], h[3], pr), Iv(0.5), pr);
+  // Step 3: down the gradient, renormalised.
+  const Iv k{double(float(scale))};
+  Iv3 n;
+  for (std::size_t c = 0; c < 3; ++c) n[c] = sub(N[c], mul(k, add(mul(hs, Tn[c], pr), mul(ht, B[c], pr), pr), pr), pr);
+  return normalize_iv(n, pr);
+}
+
 Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr) {
   Iv3 I;
   for (int c = 0; c < 3; ++c) I[c] = mul(ka[c], m.ambient_light[c], pr);

@@ -87,6 +87,14 @@ bool eye_iv(const scene::Scene& s, Iv3& eye);
 // renormalised normal N = normalize(n), each operation with the shader's precision.
 Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye, const ShaderPrecision& pr);
 
+// A bump map's tilted normal (docs/pipeline.md "Bump maps"): normalize(N - scale (hs Tn + ht B))
+// with Tn = normalize(T), B = cross(N, Tn), hs = (h[0] - h[1]) / 2, ht = (h[2] - h[3]) / 2 (the
+// heights at s + step, s - step, t + step, t - step), each operation with the shader's precision;
+Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, double scale, const ShaderPrecision& pr);
+
+// One shader addition a + b, correctly rounded with either neighbour (the profile's precision).
+Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr);
+
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).
 // `moved`: a displacement map's object positions (displacement.hpp; empty: the draw's own), whose

@@ -463,7 +463,7 @@ class DrawSetup {
   DrawGeometry g_;
   std::vector<VertexIn> vin_;
   std::vector<bool> finite_;
-  bool lit_ = false, tex_extra_ = false;
+  bool lit_ = false, tex_extra_ = false, bump_extra_ = false;
   bool world_extra_ = false;  // extra's lighting slots carried: lit, or an environment map's reflection
   exact::ClipPlanes planes_;
   bool noperspective_ = false, fill_ = true;
@@ -517,6 +517,8 @@ void DrawSetup::prepare_vertices() {
   const bool reflection = tex_extra_ && scene::is_environment_map(d_.texture->projector);
   world_extra_ = lit_ || reflection;
   if (tex_extra_) add_texture_inputs(d_, g_.moved, vin_);
+  bump_extra_ = bump_inputs_complete(d_);
+  if (bump_extra_) add_bump_inputs(d_, p_, vin_);
   if (lit_)
     add_lighting_inputs(s_, d_, p_, g_.moved, vin_);
   else if (reflection)
@@ -904,7 +906,8 @@ void DrawSetup::clipped_vertex(const std::array<const VertexIn*, 3>& src, const 
   for (int c = 0; c < 4; ++c) v.color[c] = attribute({src[0]->color[c], src[1]->color[c], src[2]->color[c]});
   // The lighting varyings and the texture input follow the same rules (only the slots the draw
   // uses: geometry.hpp).
-  const std::size_t c0 = world_extra_ ? 0 : kTexSlot, c1 = tex_extra_ ? kExtraSlots : kLitSlots;
+  const std::size_t c0 = world_extra_ ? 0 : kTexSlot;
+  const std::size_t c1 = bump_extra_ ? kExtraSlots : tex_extra_ ? kTangentSlot : kLitSlots;
   for (std::size_t c = c0; c < c1; ++c) v.extra[c] = attribute({src[0]->extra[c], src[1]->extra[c], src[2]->extra[c]});
   std::uint64_t h = 0xc11;
   for (int k = 0; k < 4; ++k) h = mix(mix(h, bits_of(cp.pos[k].lo)), bits_of(cp.pos[k].hi));

@@ -6,6 +6,7 @@
 // the round of both ends; where the double enclosure cannot decide a bound, rationals do).
 #include "oracles/vertex_setup.hpp"
 
+#include "oracles/bump.hpp"
 #include "oracles/exact.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/texture_envelope.hpp"
@@ -263,6 +264,21 @@ void add_texture_inputs(const scene::Draw& d, const ObjectPositions& moved, std:
     std::array<Iv, 3> in;
     texture_input(d, i, in, moved);
     for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTexSlot + k] = in[k];
+  }
+}
+
+bool bump_inputs_complete(const scene::Draw& d) {
+  const std::size_t n = d.vertices.position.size();
+  return d.bump && d.vertices.tangent.size() == n && d.vertices.uv.size() == n &&
+         (!d.texture || d.texture->projector.type == scene::ProjectorType::uv);
+}
+
+void add_bump_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin) {
+  const std::vector<Iv3> tangent = tangent_inputs(d, p);
+  for (std::size_t i = 0; i < vin.size(); ++i) {
+    for (std::size_t k = 0; k < 3; ++k) vin[i].extra[kTangentSlot + k] = tangent[i][k];
+    if (!d.texture)
+      for (std::size_t k = 0; k < 2; ++k) vin[i].extra[kTexSlot + k] = Iv(double(d.vertices.uv[i][k]));
   }
 }
 

@@ -112,6 +112,10 @@ std::vector<VertexIn> clip_positions(const scene::Scene& s, const scene::Draw& d
 void add_texture_inputs(const scene::Draw& d, const ObjectPositions& moved, std::vector<VertexIn>& vin);
 void add_lighting_inputs(const scene::Scene& s, const scene::Draw& d, const PrecisionProfile& p,
                          const ObjectPositions& moved, std::vector<VertexIn>& vin);
+// A bump map's inputs (bump.hpp): the world tangent in extra[kTangentSlot..], and the uv in
+// extra[kTexSlot..] where the draw has no texture (a texture's own is the uv: validation).
+bool bump_inputs_complete(const scene::Draw& d);
+void add_bump_inputs(const scene::Draw& d, const PrecisionProfile& p, std::vector<VertexIn>& vin);
 // The world position and normal per vertex (extra[0..5]): the lighting inputs, and an
 // environment map's for its reflection vector.
 void add_world_inputs(const scene::Draw& d, const PrecisionProfile& p, const ObjectPositions& moved,

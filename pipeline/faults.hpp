@@ -56,6 +56,8 @@ namespace rasterproof::pipeline {
   X(reflection_face_normal, "reflection-face-normal",                                                                 \
     "environment maps reflect about the triangle's face normal, not the interpolated normal")                         \
   X(displacement_inward, "displacement-inward", "displacement maps move vertices against their normal, not along it") \
+  X(bump_uphill, "bump-uphill",                                                                                       \
+    "bump maps tilt the normal up the height's gradient, not down it (bumps shade as dents)")                         \
   X(wrap_precision_float, "wrap-precision-float",                                                                     \
     "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                             \
   X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")

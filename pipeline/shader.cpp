@@ -36,6 +36,7 @@ LitInputs lit_inputs(const DrawShader& sh, const float* v, const double* face_n)
     in.N = normalize(v3(v + sh.normal_slot));
   else
     in.N = {face_n[0], face_n[1], face_n[2]};
+  if (sh.bumped) in.N = bump_normal(sh, v, in.N);
   return in;
 }
 
@@ -169,12 +170,55 @@ FragmentShaderFn pick(LitModel m) {
 
 }  // namespace
 
+Vec3d bump_normal(const DrawShader& sh, const float* v, const Vec3d& N) {
+  // Step 1: the frame: the renormalised tangent and B = cross(N, T).
+  const Vec3d T = normalize(v3(v + sh.tangent_slot));
+  const Vec3d B = cross(N, T);
+  // Step 2: the height's central differences, one texel step either side of (s, t).
+  const double s = v[sh.uv_slot], t = v[sh.uv_slot + 1];
+  const auto h = [&](double ds, double dt) {
+    return sample_level(*sh.bump_image, 0, sh.bump_sampler.mag, sh.bump_sampler, s + ds, t + dt)[0];
+  };
+  const double hs = (h(sh.bump_step[0], 0) - h(-sh.bump_step[0], 0)) * 0.5;
+  const double ht = (h(0, sh.bump_step[1]) - h(0, -sh.bump_step[1])) * 0.5;
+  // Step 3: the normal tilts down the gradient (against it).
+  const double k = sh.bump_uphill ? -sh.bump_scale : sh.bump_scale;
+  Vec3d n;
+  for (int c = 0; c < 3; ++c) n[c] = N[c] - k * (hs * T[c] + ht * B[c]);
+  return normalize(n);
+}
+
 void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]) {
   const LitInputs in = lit_inputs(sh, varyings, face_normal);
   const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
   for (int k = 0; k < 3; ++k) color[k] = I[std::size_t(k)];
   color[3] = float(in.alpha);
 }
+
+namespace {
+
+// A bump map's image, sampler, scale and texel step, and its varyings: the world tangent, and the
+// uv unless the texture's slots hold it.
+void add_bump(const scene::Scene& s, const scene::HeightMap& m, const FaultSet& F, DrawShader& sh, int& slot) {
+  sh.bumped = true;
+  sh.bump_uphill = F.has(Fault::bump_uphill);
+  sh.bump_image = std::make_shared<const scene::TextureImage>(
+      scene::build_texture(s.textures.at(m.texture), std::filesystem::path(s.base_dir)));
+  sh.bump_sampler = make_sampler_state(s.samplers.at(m.sampler), sampler_faults(F));
+  sh.bump_scale = m.scale;
+  const std::array<float, 2> step = scene::texel_step(s.textures.at(m.texture));
+  sh.bump_step = {step[0], step[1]};
+  sh.tangent_slot = slot;
+  slot += 3;
+  if (sh.tex_slot >= 0 && sh.tex_components == 2) {
+    sh.uv_slot = sh.tex_slot;
+  } else {
+    sh.uv_slot = slot;
+    slot += 2;
+  }
+}
+
+}  // namespace
 
 SamplerFaults sampler_faults(const FaultSet& F) {
   SamplerFaults sf;
@@ -243,10 +287,11 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
       slot += sh.tex_components;
     }
   }
+  if (d.bump && sh.lit == LitModel::phong) add_bump(s, *d.bump, F, sh, slot);
   sh.varying_count = slot;
   sh.active = sh.lit != LitModel::none || sh.textured;
   if (sh.active) sh.fragment = sh.textured ? pick<true>(sh.lit) : pick<false>(sh.lit);
-  if (sh.lit == LitModel::phong && !sh.textured)
+  if (sh.lit == LitModel::phong && !sh.textured && !sh.bumped)
     if (const FragmentShaderFn lanes = select_phong_kernel(kernels)) sh.fragment = lanes;
   return sh;
 }
@@ -312,6 +357,15 @@ void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo
       for (int k = 0; k < 3; ++k) v.varyings[sh.world_slot + k] = float(world[i][k]);
     if (sh.normal_slot >= 0)
       for (int k = 0; k < 3; ++k) v.varyings[sh.normal_slot + k] = float(normal[i][k]);
+    if (sh.tangent_slot >= 0) {
+      const scene::Vec3& t = d.vertices.tangent[i];
+      const Vec3d T = normalize(object ? transform(upper3x3(model), {t[0], t[1], t[2]}) : Vec3d{t[0], t[1], t[2]});
+      for (int k = 0; k < 3; ++k) v.varyings[sh.tangent_slot + k] = float(T[k]);
+    }
+    if (sh.uv_slot >= 0 && sh.uv_slot != sh.tex_slot) {
+      v.varyings[sh.uv_slot] = d.vertices.uv[i][0];
+      v.varyings[sh.uv_slot + 1] = d.vertices.uv[i][1];
+    }
     if (sh.tex_slot >= 0) {
       if (sh.tex_components == 2) {
         v.varyings[sh.tex_slot] = d.vertices.uv[i][0];

@@ -12,14 +12,15 @@
 //   combination of lighting model and texturing): unlit colour, flat lighting once per primitive
 //   (the provoking vertex's outputs with its normal, or the face normal of the primitive), Phong
 //   lighting per fragment (interpolated position and renormalised normal), then texturing:
-//   projector, LOD from 2x2-quad derivatives, sampling (pipeline/texture.hpp), texture function.
+//   projector, LOD from 2x2-quad derivatives, sampling (pipeline/texture.hpp), texture function;
+//   a bump map tilts the Phong normal first (bump_normal: docs/pipeline.md "Bump maps").
 // Derivatives come from the quad a fragment belongs to (pixels (2i, 2j) .. (2i+1, 2j+1)), as a
 // GPU's fine derivatives: d/dx = f(x0 + 1, y) - f(x0, y) on the fragment's row, d/dy likewise on
 // its column, with f the draw's interpolation evaluated at those pixel centres from the
 // primitive's barycentric gradients (helper invocations need not be covered). Lines and points
 // have no derivatives (zero: the texture is magnified).
 // Faults resolved here: phong-as-gouraud, normal-matrix-is-model and the lighting and sampler
-// faults of shade.hpp and texture.hpp, cube-face-swap.
+// faults of shade.hpp and texture.hpp, cube-face-swap, reflection-face-normal, bump-uphill.
 //
 // Does not implement: derivatives across primitives, coarse derivatives, helper invocations
 // that run texturing for pixels outside the primitive (their attributes are extrapolated).
@@ -61,6 +62,16 @@ struct DrawShader {
   bool reflection = false, reflection_face_normal = false, local_viewer = false;
   Vec3d eye{0, 0, 0};
   scene::TextureFunction function = scene::TextureFunction::modulate;
+  // A bump map (Phong lighting): the fragment's unit normal N tilts to
+  // normalize(N - scale (ds T + dt B)), T the renormalised tangent varying, B = cross(N, T), ds and
+  // dt half the differences of the height (red, level 0) one texel step (`bump_step`, float)
+  // either side of the fragment's uv; the fault bump-uphill adds the term.
+  bool bumped = false, bump_uphill = false;
+  std::shared_ptr<const scene::TextureImage> bump_image;
+  SamplerState bump_sampler;
+  double bump_scale = 0;
+  std::array<double, 2> bump_step{0, 0};
+  int tangent_slot = -1, uv_slot = -1;
   scene::Interpolation interpolation = scene::Interpolation::perspective;
   int subpixel_bits = 8;
   // varying layout
@@ -83,6 +94,9 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
 // varyings renormalised, or `face_normal` where the draw has none): the lit colour as floats,
 // shade_float's, and the material's alpha times the vertex alpha.
 void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]);
+
+// A bump map's tilted unit normal of a fragment with unit normal N and varyings `v`.
+Vec3d bump_normal(const DrawShader& sh, const float* v, const Vec3d& N);
 
 // Fills the varyings past the colour, and the Gouraud colour, of every vertex.
 void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo);

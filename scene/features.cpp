@@ -197,9 +197,10 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
   if (auto it = s.samplers.find(tb.sampler); it != s.samplers.end()) sampler_features(it->second, f);
 }
 
-// A displacement map: the feature, its texture's format and source and its sampler's.
-void displacement_features(const Scene& s, const Displacement& m, FeatureSet& f) {
-  f.add(F::displacement_map);
+// A height map (a displacement or bump map): its feature, its texture's format and source and its
+// sampler's.
+void height_map_features(const Scene& s, const HeightMap& m, Feature which, FeatureSet& f) {
+  f.add(which);
   if (auto it = s.textures.find(m.texture); it != s.textures.end()) {
     if (it->second.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
     if (std::holds_alternative<TexelFile>(it->second.source)) f.add(F::texture_file);
@@ -212,7 +213,7 @@ void displacement_features(const Scene& s, const Displacement& m, FeatureSet& f)
 void nonfinite_features(const Draw& d, FeatureSet& f) {
   const Vertices& v = d.vertices;
   if (any_nonfinite(v.position) || any_nonfinite(v.color) || any_nonfinite(v.normal) || any_nonfinite(v.uv) ||
-      any_nonfinite(v.world_position))
+      any_nonfinite(v.world_position) || any_nonfinite(v.tangent))
     f.add(F::nonfinite);
   if (d.model)
     for (const auto& row : *d.model)
@@ -228,7 +229,8 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   fragment_op_features(s, d, f);
   if (const auto& sh = d.shading; sh && sh->model != ShadingModel::unlit) lighting_features(s, *sh, f);
   if (const auto& tb = d.texture) texture_features(s, *tb, f);
-  if (const auto& m = d.displacement) displacement_features(s, *m, f);
+  if (const auto& m = d.displacement) height_map_features(s, *m, F::displacement_map, f);
+  if (const auto& m = d.bump) height_map_features(s, *m, F::bump_map, f);
   nonfinite_features(d, f);
   return f;
 }

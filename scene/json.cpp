@@ -912,13 +912,14 @@ class Reader {
   }
 
   void vertices(const json& j, const std::string& p, Vertices& v, Space space) {
-    if (!object(j, p, {"position", "color", "normal", "uv", "world_position"})) return;
+    if (!object(j, p, {"position", "color", "normal", "uv", "world_position", "tangent"})) return;
     if (!require(j, p, "position", "an array of positions")) return;
     attribute<4>(j["position"], at(p, "position"), v.position, space == Space::object ? 3 : 4);
     opt(j, p, "color", [&](const json& x, const std::string& q) { attribute<4>(x, q, v.color); });
     opt(j, p, "normal", [&](const json& x, const std::string& q) { attribute<3>(x, q, v.normal); });
     opt(j, p, "uv", [&](const json& x, const std::string& q) { attribute<2>(x, q, v.uv); });
     opt(j, p, "world_position", [&](const json& x, const std::string& q) { attribute<3>(x, q, v.world_position); });
+    opt(j, p, "tangent", [&](const json& x, const std::string& q) { attribute<3>(x, q, v.tangent); });
   }
 
   void shading(const json& j, const std::string& p, Shading& s) {
@@ -946,7 +947,7 @@ class Reader {
     });
   }
 
-  void displacement(const json& j, const std::string& p, Displacement& d) {
+  void height_map(const json& j, const std::string& p, HeightMap& d) {
     if (!object(j, p, {"texture", "sampler", "scale"})) return;
     if (require(j, p, "texture", "the name of a texture")) string(j["texture"], at(p, "texture"), d.texture);
     if (require(j, p, "sampler", "the name of a sampler")) string(j["sampler"], at(p, "sampler"), d.sampler);
@@ -956,7 +957,8 @@ class Reader {
 
   void draw(const json& j, const std::string& p, Draw& d) {
     if (!object(j, p,
-                {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture", "displacement"}))
+                {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture", "displacement",
+                 "bump"}))
       return;
     opt(j, p, "topology", [&](const json& v, const std::string& q) { enumeration(v, q, d.topology); });
     opt(j, p, "space", [&](const json& v, const std::string& q) { enumeration(v, q, d.space); });
@@ -992,9 +994,14 @@ class Reader {
       d.texture = t;
     });
     opt(j, p, "displacement", [&](const json& v, const std::string& q) {
-      Displacement m;
-      displacement(v, q, m);
+      HeightMap m;
+      height_map(v, q, m);
       d.displacement = m;
+    });
+    opt(j, p, "bump", [&](const json& v, const std::string& q) {
+      HeightMap m;
+      height_map(v, q, m);
+      d.bump = m;
     });
   }
 
@@ -1316,6 +1323,7 @@ json to_json(const Scene& s) {
     attr("normal", d.vertices.normal);
     attr("uv", d.vertices.uv);
     attr("world_position", d.vertices.world_position);
+    attr("tangent", d.vertices.tangent);
     o["vertices"] = v;
     if (d.indices) o["indices"] = *d.indices;
     o["state"] = state_json(d.state);
@@ -1332,10 +1340,11 @@ json to_json(const Scene& s) {
                        {{"type", enum_json(d.texture->projector.type)},
                         {"input", enum_json(d.texture->projector.input)},
                         {"axis", enum_json(d.texture->projector.axis)}}}};
-    if (d.displacement)
-      o["displacement"] = {{"texture", d.displacement->texture},
-                           {"sampler", d.displacement->sampler},
-                           {"scale", float_to_json(d.displacement->scale)}};
+    const auto height_map_json = [](const HeightMap& m) -> json {
+      return {{"texture", m.texture}, {"sampler", m.sampler}, {"scale", float_to_json(m.scale)}};
+    };
+    if (d.displacement) o["displacement"] = height_map_json(*d.displacement);
+    if (d.bump) o["bump"] = height_map_json(*d.bump);
     draws.push_back(o);
   }
   j["draws"] = draws;

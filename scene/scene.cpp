@@ -2,6 +2,17 @@
 
 namespace rasterproof::scene {
 
+TextureBinding height_map_binding(const HeightMap& m) {
+  TextureBinding b;
+  b.texture = m.texture;
+  b.sampler = m.sampler;
+  return b;
+}
+
+std::array<float, 2> texel_step(const Texture& t) {
+  return {float(1.0 / double(t.width)), float(1.0 / double(t.height))};
+}
+
 Viewport effective_viewport(const Scene& s) {
   if (s.viewport) return *s.viewport;
   Viewport v;

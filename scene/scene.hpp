@@ -311,14 +311,26 @@ struct TextureBinding {
   bool operator==(const TextureBinding&) const = default;
 };
 
-// A displacement map (object draws): each vertex moves along its unit object-space normal by
-// `scale` times the red channel of its texture sampled at the vertex's uv at level of detail 0,
-// before the vertex transform (docs/scene-format.md, "displacement").
-struct Displacement {
+// A height map: the red channel of a texture, sampled at level of detail 0, times `scale`.
+// - A displacement map (object draws): each vertex moves along its unit object-space normal by
+//   scale * h at the vertex's uv, before the vertex transform (docs/scene-format.md,
+//   "displacement").
+// - A bump map (Phong-lit draws): each fragment's unit normal tilts against the height's central
+//   differences one texel either side of its uv, along the tangent and bitangent
+//   (docs/scene-format.md, "bump").
+struct HeightMap {
   std::string texture, sampler;  // keys of Scene::textures / Scene::samplers
   float scale = 1;
-  bool operator==(const Displacement&) const = default;
+  bool operator==(const HeightMap&) const = default;
 };
+using Displacement = HeightMap;
+
+// The texture binding a height map samples through (the uv projector, modulate).
+TextureBinding height_map_binding(const HeightMap& m);
+
+// One texel of a texture's base level in normalised coordinates, as floats: (float(1 / width),
+// float(1 / height)) (a bump map's difference step).
+std::array<float, 2> texel_step(const Texture& t);
 
 // Vertex attributes; each present array has one entry per vertex.
 struct Vertices {
@@ -327,6 +339,7 @@ struct Vertices {
   std::vector<Vec3> normal;          // object space (object draws) or world space (clip draws)
   std::vector<Vec2> uv;              // texture coordinates (s, t)
   std::vector<Vec3> world_position;  // clip draws only: where the vertex is lit
+  std::vector<Vec3> tangent;         // bump maps: the direction of increasing s (object or world space, as normal)
   bool operator==(const Vertices&) const = default;
 };
 
@@ -340,6 +353,7 @@ struct Draw {
   std::optional<Shading> shading;
   std::optional<TextureBinding> texture;
   std::optional<Displacement> displacement;
+  std::optional<HeightMap> bump;
   bool operator==(const Draw&) const = default;
 };
 

@@ -154,6 +154,7 @@ struct DrawCheck {
     same_count("normal", d.vertices.normal.size());
     same_count("uv", d.vertices.uv.size());
     same_count("world_position", d.vertices.world_position.size());
+    same_count("tangent", d.vertices.tangent.size());
     if (d.space == Space::clip && d.model)
       err(p + "/model", "model applies only to object draws (\"space\": \"object\")");
     if (d.space == Space::object && !d.vertices.world_position.empty())
@@ -233,14 +234,28 @@ struct DrawCheck {
     }
   }
 
-  // A displacement map: its texture and sampler, an object draw (the normal is object space), the
-  // normal it moves along and the uv it samples at.
-  void displacement() {
-    const Displacement& m = *d.displacement;
+  // A height map's texture and sampler (`key`: "displacement" or "bump"): both named, and a
+  // sampler that reads the base level with the magnification filter (lambda = 0 after bias and
+  // clamp).
+  void height_map(const HeightMap& m, const char* key, const char* what) {
+    const std::string q = p + "/" + key;
     if (!s.textures.count(m.texture))
-      err(p + "/displacement/texture", "no texture named \"" + m.texture + "\"; " + defined_names(s.textures));
+      err(q + "/texture", "no texture named \"" + m.texture + "\"; " + defined_names(s.textures));
     if (!s.samplers.count(m.sampler))
-      err(p + "/displacement/sampler", "no sampler named \"" + m.sampler + "\"; " + defined_names(s.samplers));
+      err(q + "/sampler", "no sampler named \"" + m.sampler + "\"; " + defined_names(s.samplers));
+    if (auto it = s.samplers.find(m.sampler); it != s.samplers.end()) {
+      const Sampler& sm = it->second;
+      if (sm.mip != MipMode::none || sm.lod_bias != 0 || sm.min_lod != 0 || sm.anisotropy != 1)
+        err(q + "/sampler", std::string(what) +
+                                " samples the base level: its sampler needs mip none, lod_bias 0, min_lod 0, "
+                                "anisotropy 1");
+    }
+  }
+
+  // A displacement map: an object draw (the normal is object space), the normal it moves along and
+  // the uv it samples at.
+  void displacement() {
+    height_map(*d.displacement, "displacement", "a displacement map");
     if (d.space != Space::object)
       err(p + "/displacement", "a displacement map needs an object draw (\"space\": \"object\")");
     if (d.vertices.normal.empty() || d.vertices.uv.empty())
@@ -249,14 +264,27 @@ struct DrawCheck {
     if (d.shading && d.shading->normals == NormalSource::average)
       err(p + "/shading/normals",
           "a displacement map moves vertices along vertices/normal; averaged normals are not modelled with it");
-    // The base level with the magnification filter: lambda = 0 after bias and clamp.
-    if (auto it = s.samplers.find(m.sampler); it != s.samplers.end()) {
-      const Sampler& sm = it->second;
-      if (sm.mip != MipMode::none || sm.lod_bias != 0 || sm.min_lod != 0 || sm.anisotropy != 1)
-        err(p + "/displacement/sampler",
-            "a displacement map samples the base level: its sampler needs mip none, lod_bias 0, min_lod 0, anisotropy "
-            "1");
-    }
+  }
+
+  // A bump map: Phong lighting (the normal it tilts is a fragment's), the normal, tangent and uv it
+  // reads, interpolated per fragment, and a texture (if any) that shares the uv.
+  void bump() {
+    height_map(*d.bump, "bump", "a bump map");
+    if (!d.shading || d.shading->model != ShadingModel::phong)
+      err(p + "/bump", "a bump map tilts the normal Phong lighting uses per fragment: it needs shading/model phong");
+    if (d.vertices.normal.empty() || d.vertices.tangent.empty() || d.vertices.uv.empty())
+      err(p + "/vertices",
+          "a bump map needs vertices/normal and vertices/tangent (the frame it tilts) and vertices/uv (where it "
+          "samples)");
+    if (d.shading && d.shading->normals == NormalSource::average)
+      err(p + "/shading/normals",
+          "a bump map tilts vertices/normal in the frame of vertices/tangent; averaged normals are not modelled with "
+          "it");
+    if (d.state.interpolation == Interpolation::flat)
+      err(p + "/state/interpolation",
+          "a bump map samples at each fragment's own uv: flat interpolation is not modelled");
+    if (d.texture && d.texture->projector.type != ProjectorType::uv)
+      err(p + "/texture/projector", "a bump-mapped draw's texture uses the uv projector (the two share vertices/uv)");
   }
 
   // Depth and stencil state only with the buffers they use.
@@ -275,6 +303,7 @@ struct DrawCheck {
     if (d.shading) shading();
     if (d.texture) texture();
     if (d.displacement) displacement();
+    if (d.bump) bump();
     depth_stencil();
     return true;
   }

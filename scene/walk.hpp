@@ -95,6 +95,9 @@ void visit_floats(S& s, F&& f) {
     floats_of_all(d.vertices.normal, f);
     floats_of_all(d.vertices.uv, f);
     floats_of_all(d.vertices.world_position, f);
+    floats_of_all(d.vertices.tangent, f);
+    if (d.displacement) f(d.displacement->scale);
+    if (d.bump) f(d.bump->scale);
     auto& st = d.state;
     f(st.line_width), f(st.point_size);
     if (st.depth && st.depth->bias) f(st.depth->bias->constant), f(st.depth->bias->slope), f(st.depth->bias->clamp);

@@ -994,6 +994,82 @@ write(s, "a hill lifted from a flat grid by a bilinear height texture, coloured 
       "docs/scene-format.md §displacement (later steps see the moved position), §texture (planar projector)")
 
 
+# Bump maps: a Phong fragment's unit normal N tilts to normalize(N - scale (hs T + ht B)), hs and
+# ht half the height's differences one texel either side of its uv, T the tangent, B = N x T
+# (docs/scene-format.md §bump; docs/pipeline.md §Bump maps).
+BUMPS = []
+for y in range(8):
+    for x in range(8):
+        dx, dy = (x % 4) - 1.5, (y % 4) - 1.5
+        BUMPS.append([round(max(0.0, 1 - (dx * dx + dy * dy) / 4.5), 4), 0, 0, 1])
+s = scene("bump-dimples-nearest", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
+s["lights"] = [AMB, {"type": "directional", "direction": [0.5, 0.6, -0.6], "color": [0.9, 0.9, 0.9]}]
+s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [0.75, 0.7, 0.6]}}
+s["textures"] = {"h": {"width": 8, "height": 8, "data": BUMPS}}
+s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"}}
+pos, nrm, uv, idx = grid(4)
+s["draws"].append({"topology": "triangle_list", "space": "object",
+                   "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": [[1, 0, 0]] * len(pos)},
+                   "indices": idx, "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                   "shading": {"model": "phong", "material": "m"},
+                   "bump": {"texture": "h", "sampler": "n", "scale": 2.0}})
+write(s, "a flat Lambert-lit grid bump-mapped by four round domes of a nearest-sampled 8 x 8 height "
+      "texture: each dome's side facing the light is brighter, its far side darker, the tops and "
+      "the flat floor the unbumped colour (the differences one texel either side are 0 there)",
+      "docs/scene-format.md §bump; docs/pipeline.md §Bump maps; textures.adoc §Texel Filtering (lambda 0)")
+
+s = scene("bump-sphere-ridges-linear", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0, 0, 3.6), fovy=40)
+s["lights"] = [AMB, {"type": "directional", "direction": [-0.4, -0.5, -0.75], "color": [0.9, 0.9, 0.9]}]
+s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [0.8, 0.6, 0.4], "specular": [0.6, 0.6, 0.6],
+                        "shininess": 16}}
+s["textures"] = {"r": {"width": 20, "height": 1, "data": RIDGES}}
+s["samplers"] = {"l": {"address": ["repeat", "clamp_to_edge"], "mag": "linear", "min": "linear"}}
+pos, nrm, idx = sphere(12, 40)
+uv, tan = [], []
+for i in range(13):
+    for j in range(41):
+        uv.append([round(j / 40, 6), round(i / 12, 6)])
+        ph = 2 * math.pi * j / 40
+        tan.append([round(-math.sin(ph), 6), 0, round(math.cos(ph), 6)])
+s["draws"].append({"topology": "triangle_list", "space": "object", "model": rounded(matmul(rot_x(20), rot_y(15))),
+                   "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": tan}, "indices": idx,
+                   "state": {"cull": "back", "depth": {"test": True, "write": True, "compare": "less"}},
+                   "shading": {"model": "phong", "reflection": "phong", "material": "m"},
+                   "bump": {"texture": "r", "sampler": "l", "scale": 4.0}})
+write(s, "a Phong-lit sphere bump-mapped by a linearly filtered ridge profile repeating five times "
+      "in longitude (the tangent along increasing longitude): fluted shading and broken specular "
+      "highlight on a round silhouette (a bump map does not move the geometry)",
+      "docs/scene-format.md §bump; textures.adoc §Texel Linear Filtering (at the four offsets)")
+
+BRICK, MORTAR = [], []
+for y in range(16):
+    for x in range(16):
+        off = 4 if (y // 4) % 2 else 0
+        joint = y % 4 == 0 or (x + off) % 8 == 0
+        BRICK.append([0.85, 0.85, 0.8, 1] if joint else [0.7, 0.3 + 0.05 * ((x + off) // 8 % 2), 0.2, 1])
+        MORTAR.append([0.0 if joint else 1.0, 0, 0, 1])
+s = scene("bump-bricks-textured", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["camera"] = camera(eye=(0.4, -1.6, 2.8), fovy=45)
+s["lights"] = [AMB, {"type": "point", "position": [-1.2, 1.0, 1.0], "color": [1, 1, 1]}]
+s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [1, 1, 1]}}
+s["textures"] = {"bricks": {"width": 16, "height": 16, "data": BRICK},
+                 "relief": {"width": 16, "height": 16, "data": MORTAR}}
+s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"},
+                 "l": {"address": "repeat", "mag": "linear", "min": "linear"}}
+pos, nrm, uv, idx = grid(4)
+s["draws"].append({"topology": "triangle_list", "space": "object",
+                   "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": [[1, 0, 0]] * len(pos)},
+                   "indices": idx, "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                   "shading": {"model": "phong", "material": "m"},
+                   "texture": {"texture": "bricks", "sampler": "n", "function": "modulate"},
+                   "bump": {"texture": "relief", "sampler": "l", "scale": 1.5}})
+write(s, "a brick texture modulating a wall lit by a point light, bump-mapped by its mortar relief "
+      "(bricks high, joints low, bilinear): the two textures share the uv, the joints' edges shade "
+      "towards and away from the light",
+      "docs/scene-format.md §bump (with a texture: the uv projector); docs/pipeline.md §Bump maps")
+
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
 

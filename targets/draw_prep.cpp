@@ -75,6 +75,8 @@ PackedDraw pack_draw(const scene::Draw& d, shader::Lit lit) {
       }
       for (int k = 0; k < 3; ++k) f[16 + k] = in[k];
     }
+    if (d.bump && !V.tangent.empty())  // a bump-mapped draw's texture, if any, is uv: the slot is free
+      for (int k = 0; k < 3; ++k) f[16 + k] = V.tangent[i][k];
     out.v.insert(out.v.end(), f, f + 20);
   };
   if (face) {
@@ -236,6 +238,13 @@ PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pip
     p.key.displaced_texin = d.texture && d.texture->projector.type != scene::ProjectorType::uv &&
                             d.texture->projector.input == scene::ProjectorInput::position;
     p.uniforms.misc[2] = d.displacement->scale;
+  }
+  if (d.bump && lit == shader::Lit::phong) {
+    p.key.bumped = true;
+    const std::array<float, 2> step = scene::texel_step(s.textures.at(d.bump->texture));
+    p.uniforms.bump[0] = step[0];
+    p.uniforms.bump[1] = step[1];
+    p.uniforms.bump[2] = d.bump->scale;
   }
   return p;
 }

@@ -592,11 +592,12 @@ void GlTarget::Impl::draw(const scene::Scene& s, const scene::Draw& d, const pip
     gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, *d.texture, textures));
   }
   if (d.displacement) {
-    scene::TextureBinding disp;
-    disp.texture = d.displacement->texture;
-    disp.sampler = d.displacement->sampler;
     gl.glActiveTexture(GL_TEXTURE2);  // layout(binding = 2): the vertex stage's displacement map
-    gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, disp, textures));
+    gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, scene::height_map_binding(*d.displacement), textures));
+  }
+  if (p.key.bumped) {
+    gl.glActiveTexture(GL_TEXTURE3);  // layout(binding = 3): the bump map
+    gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, scene::height_map_binding(*d.bump), textures));
   }
   set_state(s, d);
   gl.glBindBuffer(GL_UNIFORM_BUFFER, ubo);

@@ -54,7 +54,7 @@ std::string uniform_block(const ShaderKey& k, GlslDialect d) {
     << resource(d, 0)
     << ", std140) uniform U {\n"
        "  mat4 mvp; mat4 model; mat4 normal_matrix; vec4 eye; vec4 ka_alpha; vec4 kd;\n"
-       "  vec4 ks_n; vec4 ambient; vec4 misc;\n"
+       "  vec4 ks_n; vec4 ambient; vec4 misc; vec4 bump;\n"
        "  Light lights["
     << (k.lights.empty() ? 1 : k.lights.size()) << "];\n} u;\n";
   return o.str();
@@ -102,6 +102,20 @@ std::string lighting_function(const ShaderKey& k) {
   }
   o << "  return clamp(I, 0.0, 1.0);\n}\n";
   return o.str();
+}
+
+// A bump map's tilted normal (ShaderKey::bumped).
+const char* bump_function() {
+  return "vec3 bump_normal(vec3 N, vec3 T, vec2 uv) {\n"
+         "  vec3 Tn = dot(T, T) > 0.0 ? normalize(T) : vec3(0);\n"
+         "  vec3 B = cross(N, Tn);\n"
+         "  float hs = (textureLod(bump, vec2(uv.x + u.bump.x, uv.y), 0.0).r -\n"
+         "              textureLod(bump, vec2(uv.x - u.bump.x, uv.y), 0.0).r) * 0.5;\n"
+         "  float ht = (textureLod(bump, vec2(uv.x, uv.y + u.bump.y), 0.0).r -\n"
+         "              textureLod(bump, vec2(uv.x, uv.y - u.bump.y), 0.0).r) * 0.5;\n"
+         "  vec3 n = N - u.bump.z * (hs * Tn + ht * B);\n"
+         "  return dot(n, n) > 0.0 ? normalize(n) : vec3(0);\n"
+         "}\n";
 }
 
 std::string projector_function(const ShaderKey& k) {
@@ -162,6 +176,7 @@ std::string ShaderKey::str() const {
   if (textured) o << int(projector) << int(axis) << int(function) << "e" << env_reflection << env_local_viewer;
   o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << alpha_clamp << "p" << point_size;
   if (displaced) o << "d" << displaced_texin;
+  if (bumped) o << "b";
   return o.str();
 }
 
@@ -172,6 +187,9 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
   const bool phong = k.lit == Lit::phong;
   // World position and normal varyings: Phong lighting, or an environment map's reflection vector.
   const bool world_varyings = phong || (k.textured && k.env_reflection);
+  const bool bumped = phong && k.bumped;
+  // A bump map's uv: the texture's input where the draw has a (uv) texture, else its own varying.
+  const bool bump_uv = bumped && !k.textured;
   ShaderSources s;
   {
     std::ostringstream o;
@@ -188,6 +206,8 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
       o << "layout(location = 1) " << q << "out vec3 v_world;\n"
         << "layout(location = 2) " << q << "out vec3 v_normal;\n";
     if (k.textured && !k.env_reflection) o << "layout(location = 3) " << q << "out vec3 v_tex;\n";
+    if (bumped) o << "layout(location = 4) " << q << "out vec3 v_tangent;\n";
+    if (bump_uv) o << "layout(location = 5) " << q << "out vec2 v_uv;\n";
     if (k.lit == Lit::flat || k.lit == Lit::gouraud) o << lighting_function(k);
     o << "void main() {\n";
     // The displacement map first: every later use of the position sees the moved one.
@@ -228,6 +248,10 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
       else
         o << "  v_tex = a_texin;\n";  // the projector input, filled per vertex on the CPU
     }
+    if (bumped)
+      o << "  vec3 tg = " << (k.object ? "mat3(u.model) * a_texin" : "a_texin") << ";\n"
+        << "  v_tangent = dot(tg, tg) > 0.0 ? normalize(tg) : vec3(0);\n";
+    if (bump_uv) o << "  v_uv = a_uv;\n";
     o << "}\n";
     s.vertex = o.str();
   }
@@ -239,7 +263,10 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
       o << "layout(location = 1) " << q << "in vec3 v_world;\n"
         << "layout(location = 2) " << q << "in vec3 v_normal;\n";
     if (k.textured && !k.env_reflection) o << "layout(location = 3) " << q << "in vec3 v_tex;\n";
+    if (bumped) o << "layout(location = 4) " << q << "in vec3 v_tangent;\n";
+    if (bump_uv) o << "layout(location = 5) " << q << "in vec2 v_uv;\n";
     if (k.textured) o << "layout(" << resource(dialect, 1) << ") uniform sampler2D tex;\n" << projector_function(k);
+    if (bumped) o << "layout(" << resource(dialect, 3) << ") uniform sampler2D bump;\n" << bump_function();
     if (phong) o << lighting_function(k);
     o << "layout(location = 0) out vec4 o_color;\n"
          "void main() {\n";
@@ -247,6 +274,9 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
     // gives them (not interpolated varyings, whose precision at the fragment is unspecified).
     if (phong)
       o << "  vec3 N = dot(v_normal, v_normal) > 0.0 ? normalize(v_normal) : vec3(0);\n"
+        << (bumped ? (bump_uv ? "  N = bump_normal(N, v_tangent, v_uv);\n"
+                              : "  N = bump_normal(N, v_tangent, v_tex.xy);\n")
+                   : "")
         << (k.vertex_color ? "  vec4 c = vec4(light(v_world, N, v_color.rgb, v_color.rgb), v_color.a);\n"
                            : "  vec4 c = vec4(light(v_world, N, u.ka_alpha.rgb, u.kd.rgb), u.ka_alpha.a);\n");
     else

@@ -12,12 +12,13 @@
 // discard), and the uniform block both share (DrawUniforms, std140). The dialect (GlslDialect)
 // changes only the version line and the resource layout qualifiers: Vulkan GLSL names descriptor
 // set 0 (binding 0: the uniforms, 1: the sampler, 2: the displacement map's sampler, read in the
-// vertex stage); OpenGL GLSL names bindings alone (GLSL 4.50, or
+// vertex stage, 3: the bump map's); OpenGL GLSL names bindings alone (GLSL 4.50, or
 // 3.30 with ARB_shading_language_420pack and ARB_separate_shader_objects for `binding` and the
 // outputs' `location`). Every term of a shader is the same in both.
 // Vertex input (binding 0, 80 bytes a vertex): location 0 position vec4 @0, 1 colour vec4 @16,
 // 2 normal vec3 @32, 3 uv vec2 @44, 4 world position vec3 @52, 5 projector input vec3 @64 (the
-// object-space position or normal, or world_position / normal on clip draws). Normals arrive in world space
+// object-space position or normal, or world_position / normal on clip draws; a bump-mapped draw's
+// tangent, whose texture if any uses the uv projector). Normals arrive in world space
 // after `normal_matrix` (object draws: the inverse transpose of model's 3x3; face normals and
 // averaged normals are computed on the CPU in world space and get the identity).
 //
@@ -68,12 +69,20 @@ struct ShaderKey {
   // object normal by misc.z * textureLod(disp, a_uv, 0).r times w, the sampler at binding 2;
   // `displaced_texin`: the projector's input is that moved object position.
   bool displaced = false, displaced_texin = false;
+  // A bump map (Phong): the fragment tilts its unit normal N to normalize(N - bump.z (ds T + dt B))
+  // with T the renormalised tangent varying (the vertex's a_texin: object draws through model's
+  // 3x3), B = cross(N, T), ds, dt half the differences of textureLod(bump, uv +- one texel step
+  // (bump.xy), 0).r; the sampler at binding 3.
+  bool bumped = false;
   std::string str() const;  // unique per key: the cache key
 };
 
 // The descriptor set layout a key's shaders use: bit 0 the texture (binding 1), bit 1 the
-// displacement map (binding 2).
-inline int descriptor_layout(const ShaderKey& k) { return (k.textured ? 1 : 0) | (k.displaced ? 2 : 0); }
+// displacement map (binding 2), bit 2 the bump map (binding 3).
+inline int descriptor_layout(const ShaderKey& k) {
+  return (k.textured ? 1 : 0) | (k.displaced ? 2 : 0) | (k.bumped ? 4 : 0);
+}
+inline constexpr int kDescriptorLayouts = 8;
 
 inline constexpr std::uint32_t kVertexStride = 80;  // bytes
 inline constexpr int kMaxShaderLights = 64;
@@ -95,6 +104,7 @@ struct DrawUniforms {
   float ks_n[4];     // specular rgb, shininess
   float ambient[4];  // sum of the ambient lights
   float misc[4];     // alpha-test reference, point size, displacement scale
+  float bump[4];     // a bump map's texel step (s, t) and scale
   GpuLight lights[kMaxShaderLights];
 };
 // Bytes of DrawUniforms a draw with n lights uses.

@@ -60,6 +60,7 @@ struct DrawJob {
   bool textured = false;
   int texture = -1;       // index into Batch::textures
   int displacement = -1;  // a displacement map's, into Batch::textures
+  int bump = -1;          // a bump map's, into Batch::textures
   int layout = 0;         // descriptor_layout() of its shader key
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkDeviceSize vb = 0, ib = 0, ubo = 0;
@@ -281,12 +282,8 @@ void VulkanTarget::Impl::prepare_draw(Batch& b, SceneJob& job, const scene::Draw
     dj.texture = texture_for(b, s, *d.texture, scene_textures);
     dj.textured = true;
   }
-  if (d.displacement) {
-    scene::TextureBinding disp;
-    disp.texture = d.displacement->texture;
-    disp.sampler = d.displacement->sampler;
-    dj.displacement = texture_for(b, s, disp, scene_textures);
-  }
+  if (d.displacement) dj.displacement = texture_for(b, s, scene::height_map_binding(*d.displacement), scene_textures);
+  if (p.key.bumped) dj.bump = texture_for(b, s, scene::height_map_binding(*d.bump), scene_textures);
   dj.layout = descriptor_layout(p.key);
   dj.pipeline = pipeline_for(p.key, d, p.packed.topology, *job.att);
   store_draw_bytes(b, dj, p.uniforms, p.uniform_bytes, p.packed);
@@ -362,18 +359,18 @@ void VulkanTarget::Impl::upload_batch(const Batch& b) {
   if (!b.up.bytes.empty()) std::memcpy(upload.map, b.up.bytes.data(), b.up.bytes.size());
 }
 
-// Descriptor sets: one for the draws without a sampler, one per draw with a texture or a
-// displacement map.
+// Descriptor sets: one for the draws without a sampler, one per draw with a texture, a
+// displacement map or a bump map.
 void VulkanTarget::Impl::allocate_descriptor_sets(Batch& b) {
   std::uint32_t tex_draws = 0;
   for (const SceneJob& j : b.jobs)
     for (const DrawJob& d : j.draws) tex_draws += d.layout != 0;
   ensure_descriptor_pool(tex_draws + 1);
-  const VkDescriptorSet plain_set = allocate_set(0, nullptr, nullptr);
+  const VkDescriptorSet plain_set = allocate_set(0, {nullptr, nullptr, nullptr});
   const auto job = [&](int i) { return i >= 0 ? &b.textures[std::size_t(i)] : nullptr; };
   for (SceneJob& j : b.jobs)
     for (DrawJob& d : j.draws)
-      d.set = d.layout != 0 ? allocate_set(d.layout, job(d.texture), job(d.displacement)) : plain_set;
+      d.set = d.layout != 0 ? allocate_set(d.layout, {job(d.texture), job(d.displacement), job(d.bump)}) : plain_set;
 }
 
 // A descriptor pool with room for `need` sets: a new one when the old one is too small, else the old one
@@ -396,9 +393,9 @@ void VulkanTarget::Impl::ensure_descriptor_pool(std::uint32_t need) {
   }
 }
 
-// A set of layout `t`: the uniforms (a dynamic offset a draw), the texture of `tj` (binding 1)
-// and the displacement map of `dj` (binding 2) where the draw has them.
-VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const TextureJob* tj, const TextureJob* dj) {
+// A set of layout `t`: the uniforms (a dynamic offset a draw) and each image the draw has at its
+// binding (1 + k: the texture, the displacement map, the bump map).
+VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const std::array<const TextureJob*, 3>& image) {
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   ai.descriptorPool = dpool;
   ai.descriptorSetCount = 1;
@@ -406,18 +403,16 @@ VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const TextureJob* tj, co
   VkDescriptorSet set;
   VKC(vkAllocateDescriptorSets(device, &ai, &set));
   VkDescriptorBufferInfo bi{upload.buf, 0, sizeof(vk::DrawUniforms)};
-  VkDescriptorImageInfo ii[2] = {};
-  VkWriteDescriptorSet w[3] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET},
-                               {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET},
-                               {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
+  VkDescriptorImageInfo ii[3] = {};
+  VkWriteDescriptorSet w[4] = {};
+  for (VkWriteDescriptorSet& e : w) e.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
   std::uint32_t n = 0;
   w[n].dstSet = set;
   w[n].dstBinding = 0;
   w[n].descriptorCount = 1;
   w[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
   w[n++].pBufferInfo = &bi;
-  const TextureJob* image[2] = {tj, dj};
-  for (std::uint32_t k = 0; k < 2; ++k) {
+  for (std::uint32_t k = 0; k < 3; ++k) {
     if (!image[k]) continue;
     ii[k] = {image[k]->sampler, image[k]->image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     w[n].dstSet = set;

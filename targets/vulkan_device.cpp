@@ -396,7 +396,7 @@ void VulkanTarget::Impl::destroy() {
     free_buffer(upload);
     free_buffer(readback);
     if (dpool) vkDestroyDescriptorPool(device, dpool, nullptr);
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < shader::kDescriptorLayouts; ++i) {
       if (layout[i]) vkDestroyPipelineLayout(device, layout[i], nullptr);
       if (dsl[i]) vkDestroyDescriptorSetLayout(device, dsl[i], nullptr);
     }
@@ -502,21 +502,22 @@ void VulkanTarget::Impl::create_pipeline_cache() {
 
 // The descriptor set layouts and pipeline layouts, indexed by descriptor_layout(): the draw's
 // uniforms (binding 0), with bit 0 the texture's combined image sampler (binding 1, fragment
-// stage), with bit 1 a displacement map's (binding 2, vertex stage).
+// stage), bit 1 a displacement map's (binding 2, vertex stage), bit 2 a bump map's (binding 3,
+// fragment stage).
 void VulkanTarget::Impl::create_pipeline_layouts() {
-  for (int t = 0; t < 4; ++t) {
-    VkDescriptorSetLayoutBinding b[3] = {};
+  for (int t = 0; t < shader::kDescriptorLayouts; ++t) {
+    VkDescriptorSetLayoutBinding b[4] = {};
     std::uint32_t n = 0;
     b[n].binding = 0;
     b[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
     b[n].descriptorCount = 1;
     b[n++].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    for (std::uint32_t binding = 1; binding <= 2; ++binding) {
-      if (!(t & int(binding))) continue;
+    for (std::uint32_t binding = 1; binding <= 3; ++binding) {
+      if (!(t & (1 << (binding - 1)))) continue;
       b[n].binding = binding;
       b[n].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
       b[n].descriptorCount = 1;
-      b[n++].stageFlags = binding == 1 ? VK_SHADER_STAGE_FRAGMENT_BIT : VK_SHADER_STAGE_VERTEX_BIT;
+      b[n++].stageFlags = binding == 2 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
     }
     VkDescriptorSetLayoutCreateInfo dl{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
     dl.bindingCount = n;

@@ -11,6 +11,7 @@
 // targets/vulkan_target.cpp is the VulkanTarget class itself, which forwards to the Impl.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -119,9 +120,9 @@ struct VulkanTarget::Impl {
   VkFence fence = VK_NULL_HANDLE;
   VkPipelineCache pcache = VK_NULL_HANDLE;
   // Indexed by descriptor_layout(): bit 0 the draw's texture (binding 1), bit 1 a displacement map
-  // (binding 2, the vertex stage).
-  VkDescriptorSetLayout dsl[4] = {};
-  VkPipelineLayout layout[4] = {};
+  // (binding 2, the vertex stage), bit 2 a bump map (binding 3).
+  VkDescriptorSetLayout dsl[shader::kDescriptorLayouts] = {};
+  VkPipelineLayout layout[shader::kDescriptorLayouts] = {};
   VkDescriptorPool dpool = VK_NULL_HANDLE;
   std::uint32_t dpool_sets = 0;
   vk::Buffer upload, readback;
@@ -195,7 +196,8 @@ struct VulkanTarget::Impl {
   void upload_batch(const vk::Batch& b);
   void allocate_descriptor_sets(vk::Batch& b);
   void ensure_descriptor_pool(std::uint32_t need);
-  VkDescriptorSet allocate_set(int t, const vk::TextureJob* tj, const vk::TextureJob* dj);
+  // images[k]: the sampler at binding 1 + k (the texture, the displacement map, the bump map), or null.
+  VkDescriptorSet allocate_set(int t, const std::array<const vk::TextureJob*, 3>& images);
   void record_commands(vk::Batch& b);
   void record_texture_uploads(const vk::Batch& b);
   void begin_scene_rendering(const vk::SceneJob& j);
