@@ -503,6 +503,45 @@ void displacement_moves_along_the_normal(targets::Target& t) {
     RC_ASSERT((rgba8_at(fb, std::uint32_t(x), 1)[1] == 255) == (x >= 4 + shift && x < 12 + shift));
 }
 
+// A bump map tilts the normal down the height's gradient: an 8-texel ramp h(i) = i g (nearest,
+// so hs = g over the interior texels 1..6) on the Lambert quad (normal +z, tangent +-x of any
+// length, scale k / g, k in [1/4, 1]) shades brighter than the flat quad under a light from the
+// downhill side (L ~ (-T, 0, 1): (1 + k) / sqrt(1 + k^2) > 1) and darker under one from the uphill
+// side ((1 - k) / sqrt(1 + k^2) < 1), by 38 LSB or more.
+void bump_tilts_downhill(targets::Target& t) {
+  const int g8 = *rc::gen::element(8, 16, 24);
+  const float k = *rc::gen::element(0.25f, 0.5f, 1.0f);
+  const float dir = *rc::gen::element(-1.0f, 1.0f);
+  const float len = *rc::gen::element(0.5f, 1.0f, 3.0f);
+  const auto lit = [&](float light_x, bool bumped) {
+    scene::Scene s = blank(8, 8);
+    scene::Light l = make_light(LightType::directional);
+    l.direction = {light_x, 0, -1};
+    s.lights = {l};
+    s.materials["m"] = mat({0, 0, 0}, {1, 1, 1});
+    scene::Draw& d = lit_quad(s, ShadingModel::phong);
+    d.vertices.tangent.assign(d.vertices.position.size(), {dir * len, 0, 0});
+    scene::Texture h;
+    h.width = 8, h.height = 1;
+    scene::TexelData ramp;
+    for (int i = 0; i < 8; ++i) ramp.texels.push_back({float(i * g8) / 255, 0, 0, 1});
+    h.source = ramp;
+    s.textures["h"] = h;
+    s.samplers["n"] = sampler(scene::AddressMode::clamp_to_edge);
+    if (bumped) d.bump = scene::HeightMap{"h", "n", k * 255 / float(g8)};
+    return s;
+  };
+  // The light travels along `direction`: towards -T (downhill) it comes from +T's opposite side.
+  const scene::Scene flat = lit(dir, false), down = lit(dir, true), up = lit(-dir, true);
+  record_case("shading-bump-tilts-downhill", down);
+  const image::Framebuffer f = render_case(t, flat), dn = render_case(t, down), u = render_case(t, up);
+  for (std::uint32_t y = 0; y < 8; ++y)
+    for (std::uint32_t x = 1; x < 7; ++x) {
+      RC_ASSERT(red(dn, x, y) > red(f, x, y));
+      RC_ASSERT(red(u, x, y) < red(f, x, y));
+    }
+}
+
 // The reference computes u = s * size exactly (double), so a repeat texel is exact however large
 // s is; Vulkan only asks sampling for about 1 part in 10^5 (fundamentals.adoc).
 void large_coordinates_are_exact(targets::Target& t) {
@@ -587,6 +626,10 @@ std::vector<Property> attribute_properties() {
        "docs/scene-format.md §displacement: each vertex moves by scale * h along its unit normal "
        "(textures.adoc §Texel Filtering: lambda 0 reads the base level)",
        Requirement::spec, displacement_moves_along_the_normal},
+      {"shading-bump-tilts-downhill",
+       "docs/scene-format.md §bump: N' = normalize(N - scale (hs T + ht B)), the height's central "
+       "differences one texel either side (textures.adoc §Texel Filtering: lambda 0 reads the base level)",
+       Requirement::spec, bump_tilts_downhill},
       {"texture-large-coordinates-exact",
        "reference: u = s * size in double (texture.hpp); Vulkan asks only ~1e-5 relative accuracy",
        Requirement::reference_only, large_coordinates_are_exact},

@@ -490,6 +490,29 @@ std::map<Fault, Kill> kills() {
                                    "spec",
                                    {Reason::missing_coverage},
                                    {0}};
+  // A Phong plane facing +z (tangent +x) lit from L = (1, 0, 1) / sqrt 2, bump-mapped by a 3-texel
+  // ramp 0, 1/2, 1 in s = (x + 1) / 2 (nearest, scale 2): over the middle texel (pixels 2 and 3 of
+  // 6) s +- 1/3 reads texels 0 and 2, hs = 1/2, N' = normalize(-1, 0, 1) is perpendicular to L and
+  // the oracle admits black only; uphill N' = L gives white.
+  m[Fault::bump_uphill] = {[] {
+                             scene::Scene s = lit_full(6, ShadingModel::phong, Reflection::lambert,
+                                                       make_light(LightType::directional, {}, {-1, 0, -1}));
+                             scene::Draw& d = s.draws[0];
+                             d.vertices.uv = {{0, 0}, {2, 0}, {0, 2}};
+                             d.vertices.tangent.assign(3, {1, 0, 0});
+                             scene::Texture h;
+                             h.width = 3, h.height = 1;
+                             h.source = scene::TexelData{{{0, 0, 0, 1}, {0.5f, 0, 0, 1}, {1, 0, 0, 1}}};
+                             s.textures["h"] = h;
+                             scene::Sampler n;
+                             n.address = {scene::AddressMode::clamp_to_edge, scene::AddressMode::clamp_to_edge};
+                             s.samplers["n"] = n;
+                             d.bump = scene::HeightMap{"h", "n", 2.0f};
+                             return s;
+                           },
+                           "spec",
+                           {Reason::shading_out_of_bounds},
+                           {0}};
   return m;
 }
 

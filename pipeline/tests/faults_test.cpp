@@ -196,6 +196,24 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
         return s;
       },
       [](const image::Framebuffer& fb) { return px(fb, 2, 1); }, "255,255,255,255", "0,0,0,255"};
+  // A Phong quad facing +z (tangent +x) lit from L = (1, 0, 1) / sqrt 2, bump-mapped by a 3-texel
+  // ramp 0, 1/2, 1 in s (nearest, scale 2): at pixel 1 (s = 0.375, the middle texel; s +- 1/3
+  // reads texels 2 and 0) hs = 1/2, so N' = normalize((0, 0, 1) - (1, 0, 0)) is perpendicular to L:
+  // black; uphill N' = normalize(1, 0, 1) = L: white.
+  m[Fault::bump_uphill] = {[] {
+                             scene::Scene s = make_scene(4, 4);
+                             scene::Light l = light(scene::LightType::directional);
+                             l.direction = {-1, 0, -1};
+                             s.lights.push_back(l);
+                             s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+                             scene::Draw& d = quad(s);
+                             d.vertices.tangent.assign(d.vertices.position.size(), {1, 0, 0});
+                             s.textures["h"] = data_texture(3, 1, {{0, 0, 0, 1}, {0.5f, 0, 0, 1}, {1, 0, 0, 1}});
+                             s.samplers["n"] = sampler(AddressMode::clamp_to_edge);
+                             d.bump = scene::HeightMap{"h", "n", 2.0f};
+                             return s;
+                           },
+                           [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "0,0,0,255", "255,255,255,255"};
   // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Scene s = make_scene(4, 4);

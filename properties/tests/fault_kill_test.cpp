@@ -43,6 +43,7 @@ const std::map<std::string, std::string>& killers() {
       {"reflection-face-normal", "texture-environment-reflection"},
       {"wrap-precision-float", "texture-large-coordinates-exact"},
       {"displacement-inward", "texture-displacement-along-normal"},
+      {"bump-uphill", "shading-bump-tilts-downhill"},
       {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };
   return m;

@@ -32,9 +32,39 @@ const std::string kDispTri = R"("space": "object", "vertices": {"position": [[-1
 const std::string kDispRes = R"(, "textures": {"h": {"width": 2, "height": 2, "generate": {"checker": {}}}}, )"
                              R"("samplers": {"n": {}, "m": {"mip": "nearest"}})";
 
+// A Phong-lit object draw with normals, tangents and uv, and a texture and samplers for a bump map.
+const std::string kBumpVerts = R"("space": "object", "vertices": {"position": [[-1,-1,0],[1,-1,0],[0,1,0]], )"
+                               R"("normal": [[0,0,1],[0,0,1],[0,0,1]], "uv": [[0,0],[1,0],[0,1]], )"
+                               R"("tangent": [[1,0,0],[1,0,0],[1,0,0]]})";
+const std::string kBumpTri = kBumpVerts + R"(, "shading": {"model": "phong"})";
+const std::string kBump = R"(, "bump": {"texture": "h", "sampler": "n", "scale": 2})";
+
 std::vector<Case> cases() {
   const std::string tri = R"("vertices": {"position": )" + kTri + "}";
   return {
+      {"bump texture unknown",
+       scene_with(kFb, one_draw(kBumpTri + R"(, "bump": {"texture": "x", "sampler": "n"})"), kDispRes),
+       "/draws/0/bump/texture", "no texture named \"x\""},
+      {"bump without Phong", scene_with(kFb, one_draw(kBumpVerts + kBump), kDispRes), "/draws/0/bump",
+       "needs shading/model phong"},
+      {"bump without tangent",
+       scene_with(kFb, one_draw(kDispTri + R"(, "shading": {"model": "phong"})" + kBump), kDispRes),
+       "/draws/0/vertices", "vertices/tangent"},
+      {"tangent count",
+       scene_with(kFb, one_draw(R"("vertices": {"position": )" + kTri + R"(, "tangent": [[1,0,0]]})"), ""),
+       "/draws/0/vertices/tangent", "expected 3 entries"},
+      {"bump with flat interpolation",
+       scene_with(kFb, one_draw(kBumpTri + kBump + R"(, "state": {"interpolation": "flat"})"), kDispRes),
+       "/draws/0/state/interpolation", "flat interpolation is not modelled"},
+      {"bump with a planar texture",
+       scene_with(kFb,
+                  one_draw(kBumpTri + kBump +
+                           R"(, "texture": {"texture": "h", "sampler": "n", "projector": {"type": "planar"}})"),
+                  kDispRes),
+       "/draws/0/texture/projector", "uses the uv projector"},
+      {"bump sampler with mipmaps",
+       scene_with(kFb, one_draw(kBumpTri + R"(, "bump": {"texture": "h", "sampler": "m"})"), kDispRes),
+       "/draws/0/bump/sampler", "samples the base level"},
       {"displacement texture unknown",
        scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "x", "sampler": "n"})"), kDispRes),
        "/draws/0/displacement/texture", "no texture named \"x\""},
@@ -233,6 +263,7 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
                       one_draw(tri + R"(, "state": {"depth": {"test": true}})")),
            scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "h", "sampler": "n", "scale": -2})"),
                       kDispRes),
+           scene_with(kFb, one_draw(kBumpTri + kBump + R"(, "texture": {"texture": "h", "sampler": "n"})"), kDispRes),
        }) {
     LoadResult r = parse_scene(text);
     EXPECT_TRUE(r.ok()) << text << "\n" << (r.errors.empty() ? "" : r.errors[0].str());
