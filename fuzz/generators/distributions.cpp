@@ -985,27 +985,55 @@ void texture_draw(Ctx& c, Draw& d) {
   for (AddressMode a : sm.address) f.add(modes[static_cast<int>(a)]);
 }
 
-// A displacement map on an object draw with normals and uv (one in four of them): one of the
-// scene's textures through a sampler of its own that reads the base level (mip none, no bias,
-// min_lod 0, no anisotropy: docs/scene-format.md §displacement), scale in [-1/2, 1/2].
-void displacement_draw(Ctx& c, Draw& d) {
-  const std::size_t nv = d.vertices.position.size();
-  if (d.space != Space::object || d.vertices.normal.size() != nv || d.vertices.uv.size() != nv) return;
-  if ((d.shading && d.shading->normals == NormalSource::average) || !one_in(4)) return;
+// A height map (a displacement or bump map): one of the scene's textures through a sampler of its
+// own (named prefix + number) that reads the base level (mip none, no bias, min_lod 0, no
+// anisotropy: docs/scene-format.md §displacement, §bump), `scale`; the features it draws.
+HeightMap height_map(Ctx& c, const char* prefix, float scale, F feature) {
   Sampler sm;
   sm.address = {any_enum<AddressMode>(5), any_enum<AddressMode>(5)};
   sm.mag = any_enum<Filter>(2), sm.min = any_enum<Filter>(2);
-  const std::string name = "sd" + std::to_string(c.s.samplers.size());
+  const std::string name = prefix + std::to_string(c.s.samplers.size());
   c.s.samplers[name] = sm;
-  d.displacement = Displacement{"t" + std::to_string(in(0, int(c.s.textures.size()))), name, float(in(-4, 5)) / 8};
-  c.drawn.add(F::displacement_map);
-  const Texture& t = c.s.textures.at(d.displacement->texture);
+  const HeightMap m{"t" + std::to_string(in(0, int(c.s.textures.size()))), name, scale};
+  c.drawn.add(feature);
+  const Texture& t = c.s.textures.at(m.texture);
   if (t.format == TextureFormat::rgba32f) c.drawn.add(F::texture_rgba32f);
   if (t.mipmaps != MipmapSource::none) c.drawn.add(F::mipmaps);
   if (sm.mag == Filter::linear || sm.min == Filter::linear) c.drawn.add(F::filter_linear);
   const F modes[] = {F::address_repeat, F::address_mirrored_repeat, F::address_clamp_to_edge,
                      F::address_clamp_to_border, F::address_mirror_clamp_to_edge};
   for (AddressMode a : sm.address) c.drawn.add(modes[static_cast<int>(a)]);
+  return m;
+}
+
+// A displacement map on an object draw with normals and uv (one in four of them), scale in
+// [-1/2, 1/2].
+void displacement_draw(Ctx& c, Draw& d) {
+  const std::size_t nv = d.vertices.position.size();
+  if (d.space != Space::object || d.vertices.normal.size() != nv || d.vertices.uv.size() != nv) return;
+  if ((d.shading && d.shading->normals == NormalSource::average) || !one_in(4)) return;
+  d.displacement = height_map(c, "sd", float(in(-4, 5)) / 8, F::displacement_map);
+}
+
+// A bump map on a Phong-lit draw with given normals, smooth interpolation and no texture or a uv
+// one (one in three of them): uv where the draw has none, tangents one direction for the draw (one
+// in four: each vertex its own), scale in [-4, 4].
+void bump_draw(Ctx& c, Draw& d) {
+  const std::size_t nv = d.vertices.position.size();
+  if (!d.shading || d.shading->model != ShadingModel::phong || d.shading->normals != NormalSource::given ||
+      d.vertices.normal.size() != nv || d.state.interpolation == Interpolation::flat)
+    return;
+  if ((d.texture && d.texture->projector.type != ProjectorType::uv) || !one_in(3)) return;
+  if (d.vertices.uv.size() != nv) {
+    d.vertices.uv.clear();
+    for (std::size_t k = 0; k < nv; ++k) d.vertices.uv.push_back({float(in(-8, 17)) / 8, float(in(-8, 17)) / 8});
+  }
+  d.vertices.tangent.clear();
+  const bool each = one_in(4);
+  Vec3 t0 = vec3_in(1);
+  if (t0 == Vec3{0, 0, 0}) t0 = {1, 0, 0};
+  for (std::size_t k = 0; k < nv; ++k) d.vertices.tangent.push_back(each ? vec3_in(1) : t0);
+  d.bump = height_map(c, "sb", float(in(-16, 17)) / 4, F::bump_map);
 }
 
 Rates rates_of(Distribution d) {
@@ -1083,6 +1111,7 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
       if (row && first ? texture > 0 : one_in(2) || (&d == &s.draws.back() && textured == 0))
         texture_draw(c, d), ++textured;
       displacement_draw(c, d);
+      bump_draw(c, d);
     }
     c.row = row;
   }
