@@ -445,6 +445,8 @@ void count_covers(Scene& s) {
     d.vertices.color.assign(d.vertices.position.size(), Vec4{0.125f, 0.25f, 0.0625f, 0.125f});
     d.shading.reset();
     d.texture.reset();
+    d.displacement.reset();
+    d.bump.reset();
   }
   s.lights.clear();
 }
