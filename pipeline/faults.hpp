@@ -58,6 +58,8 @@ namespace rasterproof::pipeline {
   X(displacement_inward, "displacement-inward", "displacement maps move vertices against their normal, not along it") \
   X(bump_uphill, "bump-uphill",                                                                                       \
     "bump maps tilt the normal up the height's gradient, not down it (bumps shade as dents)")                         \
+  X(pass_output_stale, "pass-output-stale",                                                                           \
+    "a pass's output is sampled as its framebuffer was cleared (before the pass rendered: a missing barrier)")        \
   X(wrap_precision_float, "wrap-precision-float",                                                                     \
     "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                             \
   X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")

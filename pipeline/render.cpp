@@ -16,6 +16,7 @@
 #include "pipeline/shader.hpp"
 #include "pipeline/span_kernel.hpp"
 #include "pipeline/vertex.hpp"
+#include "scene/passes.hpp"
 
 namespace rasterproof::pipeline {
 
@@ -454,6 +455,21 @@ void render_banded(const scene::Scene& s, const RenderOptions& opt, image::Frame
   });
 }
 
+// A multi-pass scene (scene/passes.hpp) as the scene of its own draws: each pass rendered as a
+// scene of its own, in order, its colour substituted for the textures that name it. Fault
+// pass-output-stale: a pass's textures read its framebuffer as cleared (as if sampled before the
+// pass rendered).
+scene::Scene resolve_passes(const scene::Scene& s, const RenderOptions& opt) {
+  scene::Scene out = s;
+  for (std::size_t i = 0; i < s.passes.size(); ++i) {
+    const scene::Scene st = scene::stage(out, i);
+    const image::Framebuffer fb =
+        opt.faults.has(Fault::pass_output_stale) ? image::Framebuffer::cleared(st.framebuffer) : render(st, opt);
+    scene::resolve_pass(out, s.passes[i].name, fb);
+  }
+  return scene::stage(out, s.passes.size());
+}
+
 }  // namespace
 
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb) {
@@ -461,6 +477,7 @@ void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOption
 }
 
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
+  if (!s.passes.empty()) return render_into(resolve_passes(s, opt), opt, fb);
   if (s.framebuffer.samples != 1)
     throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
                       std::to_string(s.framebuffer.samples) + ")");

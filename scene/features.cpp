@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include "scene/passes.hpp"
+
 namespace rasterproof::scene {
 
 namespace {
@@ -192,6 +194,7 @@ void texture_features(const Scene& s, const TextureBinding& tb, FeatureSet& f) {
     const Texture& t = it->second;
     if (t.format == TextureFormat::rgba32f) f.add(F::texture_rgba32f);
     if (std::holds_alternative<TexelFile>(t.source)) f.add(F::texture_file);
+    if (std::holds_alternative<PassOutput>(t.source)) f.add(F::pass_texture);
     if (t.mipmaps != MipmapSource::none) f.add(F::mipmaps);
   }
   if (auto it = s.samplers.find(tb.sampler); it != s.samplers.end()) sampler_features(it->second, f);
@@ -266,6 +269,9 @@ FeatureSet features(const Scene& s) {
   if (!std::isfinite(s.framebuffer.clear.depth)) f.add(F::nonfinite);
   for (float c : s.framebuffer.clear.color)
     if (!std::isfinite(c)) f.add(F::nonfinite);
+  // A multi-pass scene uses what each of its passes uses (each a scene of its own: passes.hpp).
+  if (!s.passes.empty()) f.add(F::multi_pass);
+  for (std::size_t i = 0; i < s.passes.size(); ++i) f |= features(stage(s, i));
   return f;
 }
 

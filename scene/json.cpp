@@ -647,22 +647,24 @@ class Reader {
   }
 
   void texture(const json& j, const std::string& p, Texture& t) {
-    if (!object(j, p, {"width", "height", "format", "generate", "data", "file", "mipmaps"})) return;
-    const bool has_file = field(j, "file") != nullptr;
+    if (!object(j, p, {"width", "height", "format", "generate", "data", "file", "pass", "mipmaps"})) return;
+    // File and pass textures take their size from the file or the pass when it is not declared.
+    const bool has_file = field(j, "file") != nullptr || field(j, "pass") != nullptr;
     opt(j, p, "width", [&](const json& v, const std::string& q) { uint_as(v, q, 1, kMaxTextureDim, t.width); });
     opt(j, p, "height", [&](const json& v, const std::string& q) { uint_as(v, q, 1, kMaxTextureDim, t.height); });
     if (!has_file) {
       if (!field(j, "width")) error(at(p, "width"), "missing; expected the width in texels");
       if (!field(j, "height")) error(at(p, "height"), "missing; expected the height in texels");
     } else {
-      // File textures take their size from the file; 0 = not declared (validate fills it in).
+      // 0 = not declared (parse_scene fills it in).
       if (!field(j, "width")) t.width = 0;
       if (!field(j, "height")) t.height = 0;
     }
     opt(j, p, "format", [&](const json& v, const std::string& q) { enumeration(v, q, t.format); });
-    const int sources = int(field(j, "generate") != nullptr) + int(field(j, "data") != nullptr) + int(has_file);
+    const int sources = int(field(j, "generate") != nullptr) + int(field(j, "data") != nullptr) +
+                        int(field(j, "file") != nullptr) + int(field(j, "pass") != nullptr);
     if (sources != 1) {
-      error(p, "expected exactly one texel source: generate, data or file");
+      error(p, "expected exactly one texel source: generate, data, file or pass");
       return;
     }
     if (const json* g = field(j, "generate")) {
@@ -704,6 +706,9 @@ class Reader {
       TexelData td;
       texel_list(*d, at(p, "data"), td.texels);
       t.source = std::move(td);
+    } else if (const json* ps = field(j, "pass")) {
+      std::string name;
+      if (string(*ps, at(p, "pass"), name)) t.source = PassOutput{name};
     } else {
       std::string path;
       if (string(j["file"], at(p, "file"), path)) {
@@ -1031,7 +1036,7 @@ class Reader {
     }
     object(j, p,
            {"rasterproof", "name", "framebuffer", "viewport", "scissor", "camera", "lights", "materials", "textures",
-            "samplers", "draws"});
+            "samplers", "passes", "draws"});
     if (require(j, p, "rasterproof", "the format version, 1 (\"rasterproof\": 1)")) {
       std::uint64_t v = 0;
       if (uinteger(j["rasterproof"], "/rasterproof", 1, 1000, v) && v != kFormatVersion)
@@ -1040,21 +1045,7 @@ class Reader {
     opt(j, p, "name", [&](const json& v, const std::string& q) { string(v, q, s.name); });
     if (require(j, p, "framebuffer", "an object with at least width and height"))
       framebuffer(j["framebuffer"], "/framebuffer", s.framebuffer);
-    opt(j, p, "viewport", [&](const json& v, const std::string& q) {
-      Viewport vp;
-      viewport(v, q, vp, s.framebuffer);
-      s.viewport = vp;
-    });
-    opt(j, p, "scissor", [&](const json& v, const std::string& q) {
-      Scissor sc;
-      scissor(v, q, sc, s.framebuffer);
-      s.scissor = sc;
-    });
-    opt(j, p, "camera", [&](const json& v, const std::string& q) {
-      Camera c;
-      camera(v, q, c);
-      s.camera = c;
-    });
+    view(j, p, s.framebuffer, s.viewport, s.scissor, s.camera);
     opt(j, p, "lights", [&](const json& v, const std::string& q) {
       if (!v.is_array()) {
         error(q, "expected an array of lights, got " + type_name(v));
@@ -1076,18 +1067,60 @@ class Reader {
     opt(j, p, "samplers", [&](const json& v, const std::string& q) {
       named_map(v, q, s.samplers, [&](const json& x, const std::string& r, Sampler& m) { sampler(x, r, m); });
     });
-    if (require(j, p, "draws", "an array of draws")) {
-      const json& d = j["draws"];
-      if (!d.is_array()) {
-        error("/draws", "expected an array of draws, got " + type_name(d));
-      } else if (d.size() > kMaxDraws) {
-        error("/draws", "too many draws (" + std::to_string(d.size()) + "); at most " + std::to_string(kMaxDraws));
-      } else {
-        s.draws.resize(d.size());
-        for (std::size_t i = 0; i < d.size() && errors.size() < kMaxDiagnostics; ++i)
-          draw(d[i], at(std::string("/draws"), i), s.draws[i]);
+    opt(j, p, "passes", [&](const json& v, const std::string& q) {
+      if (!v.is_array()) {
+        error(q, "expected an array of passes, got " + type_name(v));
+        return;
       }
+      if (v.size() > kMaxPasses) {
+        error(q, "too many passes (" + std::to_string(v.size()) + "); at most " + std::to_string(kMaxPasses));
+        return;
+      }
+      s.passes.resize(v.size());
+      for (std::size_t i = 0; i < v.size() && errors.size() < kMaxDiagnostics; ++i) pass(v[i], at(q, i), s.passes[i]);
+    });
+    if (require(j, p, "draws", "an array of draws")) draw_list(j["draws"], "/draws", s.draws);
+  }
+
+  // The viewport, scissor and camera of a scene or a pass (`fb` its framebuffer).
+  void view(const json& j, const std::string& p, const Framebuffer& fb, std::optional<Viewport>& vp_out,
+            std::optional<Scissor>& sc_out, std::optional<Camera>& cam_out) {
+    opt(j, p, "viewport", [&](const json& v, const std::string& q) {
+      Viewport vp;
+      viewport(v, q, vp, fb);
+      vp_out = vp;
+    });
+    opt(j, p, "scissor", [&](const json& v, const std::string& q) {
+      Scissor sc;
+      scissor(v, q, sc, fb);
+      sc_out = sc;
+    });
+    opt(j, p, "camera", [&](const json& v, const std::string& q) {
+      Camera c;
+      camera(v, q, c);
+      cam_out = c;
+    });
+  }
+
+  void draw_list(const json& d, const std::string& p, std::vector<Draw>& out) {
+    if (!d.is_array()) {
+      error(p, "expected an array of draws, got " + type_name(d));
+    } else if (d.size() > kMaxDraws) {
+      error(p, "too many draws (" + std::to_string(d.size()) + "); at most " + std::to_string(kMaxDraws));
+    } else {
+      out.resize(d.size());
+      for (std::size_t i = 0; i < d.size() && errors.size() < kMaxDiagnostics; ++i) draw(d[i], at(p, i), out[i]);
     }
+  }
+
+  void pass(const json& j, const std::string& p, Pass& ps) {
+    if (!object(j, p, {"name", "framebuffer", "viewport", "scissor", "camera", "draws"})) return;
+    if (require(j, p, "name", "the pass's name (textures name it as their \"pass\")"))
+      string(j["name"], at(p, "name"), ps.name);
+    if (require(j, p, "framebuffer", "an object with at least width and height"))
+      framebuffer(j["framebuffer"], at(p, "framebuffer"), ps.framebuffer);
+    view(j, p, ps.framebuffer, ps.viewport, ps.scissor, ps.camera);
+    if (require(j, p, "draws", "an array of draws")) draw_list(j["draws"], at(p, "draws"), ps.draws);
   }
 };
 
@@ -1166,9 +1199,10 @@ json state_json(const State& s) {
 
 json texture_json(const Texture& t) {
   json j = {{"format", enum_json(t.format)}};
-  const bool file = std::holds_alternative<TexelFile>(t.source);
-  if (!file || t.width) j["width"] = t.width;
-  if (!file || t.height) j["height"] = t.height;
+  const bool sized_elsewhere =
+      std::holds_alternative<TexelFile>(t.source) || std::holds_alternative<PassOutput>(t.source);
+  if (!sized_elsewhere || t.width) j["width"] = t.width;
+  if (!sized_elsewhere || t.height) j["height"] = t.height;
   std::visit(
       [&](const auto& src) {
         using T = std::decay_t<decltype(src)>;
@@ -1181,8 +1215,10 @@ json texture_json(const Texture& t) {
           j["generate"] = {{"texel_ids", json::object()}};
         else if constexpr (std::is_same_v<T, TexelData>)
           j["data"] = texels_json(src.texels);
-        else
+        else if constexpr (std::is_same_v<T, TexelFile>)
           j["file"] = src.path;
+        else
+          j["pass"] = src.pass;
       },
       t.source);
   if (t.mipmaps == MipmapSource::levels) {
@@ -1210,12 +1246,10 @@ json float_to_json(float f) {
   return static_cast<double>(f);
 }
 
-json to_json(const Scene& s) {
-  json j;
-  j["rasterproof"] = kFormatVersion;
-  if (!s.name.empty()) j["name"] = s.name;
-  const Framebuffer& fb = s.framebuffer;
-  j["framebuffer"] = {
+namespace {
+
+json framebuffer_json(const Framebuffer& fb) {
+  return {
       {"width", fb.width},
       {"height", fb.height},
       {"color", enum_json(fb.color)},
@@ -1224,8 +1258,13 @@ json to_json(const Scene& s) {
       {"samples", fb.samples},
       {"clear",
        {{"color", vec_json(fb.clear.color)}, {"depth", float_to_json(fb.clear.depth)}, {"stencil", fb.clear.stencil}}}};
-  if (s.viewport) {
-    const Viewport& v = *s.viewport;
+}
+
+// A scene's or a pass's viewport, scissor and camera, where given.
+void view_json(const std::optional<Viewport>& viewport, const std::optional<Scissor>& scissor,
+               const std::optional<Camera>& camera, json& j) {
+  if (viewport) {
+    const Viewport& v = *viewport;
     j["viewport"] = {{"x", float_to_json(v.x)},
                      {"y", float_to_json(v.y)},
                      {"width", float_to_json(v.width)},
@@ -1233,22 +1272,21 @@ json to_json(const Scene& s) {
                      {"min_depth", float_to_json(v.min_depth)},
                      {"max_depth", float_to_json(v.max_depth)}};
   }
-  if (s.scissor)
-    j["scissor"] = {
-        {"x", s.scissor->x}, {"y", s.scissor->y}, {"width", s.scissor->width}, {"height", s.scissor->height}};
-  if (s.camera) {
+  if (scissor)
+    j["scissor"] = {{"x", scissor->x}, {"y", scissor->y}, {"width", scissor->width}, {"height", scissor->height}};
+  if (camera) {
     json c;
-    if (const auto* la = std::get_if<LookAt>(&s.camera->view))
+    if (const auto* la = std::get_if<LookAt>(&camera->view))
       c["view"] = {{"eye", vec_json(la->eye)}, {"target", vec_json(la->target)}, {"up", vec_json(la->up)}};
     else
-      c["view"] = {{"matrix", mat_json(std::get<Mat4>(s.camera->view))}};
-    if (const auto* p = std::get_if<Perspective>(&s.camera->projection))
+      c["view"] = {{"matrix", mat_json(std::get<Mat4>(camera->view))}};
+    if (const auto* p = std::get_if<Perspective>(&camera->projection))
       c["projection"] = {{"perspective",
                           {{"fovy_deg", float_to_json(p->fovy_deg)},
                            {"aspect", float_to_json(p->aspect)},
                            {"near", float_to_json(p->near)},
                            {"far", float_to_json(p->far)}}}};
-    else if (const auto* o = std::get_if<Ortho>(&s.camera->projection))
+    else if (const auto* o = std::get_if<Ortho>(&camera->projection))
       c["projection"] = {{"ortho",
                           {{"left", float_to_json(o->left)},
                            {"right", float_to_json(o->right)},
@@ -1257,9 +1295,70 @@ json to_json(const Scene& s) {
                            {"near", float_to_json(o->near)},
                            {"far", float_to_json(o->far)}}}};
     else
-      c["projection"] = {{"matrix", mat_json(std::get<Mat4>(s.camera->projection))}};
+      c["projection"] = {{"matrix", mat_json(std::get<Mat4>(camera->projection))}};
     j["camera"] = c;
   }
+}
+
+json draw_json(const Draw& d) {
+  json o = {{"topology", enum_json(d.topology)}, {"space", enum_json(d.space)}};
+  if (d.model) o["model"] = mat_json(*d.model);
+  json v;
+  json pos = json::array();
+  for (const auto& p : d.vertices.position) pos.push_back(vec_json(p));
+  v["position"] = pos;
+  auto attr = [&](const char* key, const auto& arr) {
+    if (arr.empty()) return;
+    json a = json::array();
+    for (const auto& e : arr) a.push_back(vec_json(e));
+    v[key] = a;
+  };
+  attr("color", d.vertices.color);
+  attr("normal", d.vertices.normal);
+  attr("uv", d.vertices.uv);
+  attr("world_position", d.vertices.world_position);
+  attr("tangent", d.vertices.tangent);
+  o["vertices"] = v;
+  if (d.indices) o["indices"] = *d.indices;
+  o["state"] = state_json(d.state);
+  if (d.shading)
+    o["shading"] = {{"model", enum_json(d.shading->model)},
+                    {"reflection", enum_json(d.shading->reflection)},
+                    {"material", d.shading->material},
+                    {"normals", enum_json(d.shading->normals)}};
+  if (d.texture)
+    o["texture"] = {{"texture", d.texture->texture},
+                    {"sampler", d.texture->sampler},
+                    {"function", enum_json(d.texture->function)},
+                    {"projector",
+                     {{"type", enum_json(d.texture->projector.type)},
+                      {"input", enum_json(d.texture->projector.input)},
+                      {"axis", enum_json(d.texture->projector.axis)}}}};
+  const auto height_map_json = [](const HeightMap& m) -> json {
+    return {{"texture", m.texture}, {"sampler", m.sampler}, {"scale", float_to_json(m.scale)}};
+  };
+  if (d.displacement) o["displacement"] = height_map_json(*d.displacement);
+  if (d.bump) o["bump"] = height_map_json(*d.bump);
+  return o;
+}
+
+json pass_json(const Pass& ps) {
+  json j = {{"name", ps.name}, {"framebuffer", framebuffer_json(ps.framebuffer)}};
+  view_json(ps.viewport, ps.scissor, ps.camera, j);
+  json draws = json::array();
+  for (const Draw& d : ps.draws) draws.push_back(draw_json(d));
+  j["draws"] = draws;
+  return j;
+}
+
+}  // namespace
+
+json to_json(const Scene& s) {
+  json j;
+  j["rasterproof"] = kFormatVersion;
+  if (!s.name.empty()) j["name"] = s.name;
+  j["framebuffer"] = framebuffer_json(s.framebuffer);
+  view_json(s.viewport, s.scissor, s.camera, j);
   if (!s.lights.empty()) {
     json a = json::array();
     for (const Light& l : s.lights) {
@@ -1305,48 +1404,13 @@ json to_json(const Scene& s) {
               {"anisotropy", float_to_json(v.anisotropy)}};
     j["samplers"] = t;
   }
-  json draws = json::array();
-  for (const Draw& d : s.draws) {
-    json o = {{"topology", enum_json(d.topology)}, {"space", enum_json(d.space)}};
-    if (d.model) o["model"] = mat_json(*d.model);
-    json v;
-    json pos = json::array();
-    for (const auto& p : d.vertices.position) pos.push_back(vec_json(p));
-    v["position"] = pos;
-    auto attr = [&](const char* key, const auto& arr) {
-      if (arr.empty()) return;
-      json a = json::array();
-      for (const auto& e : arr) a.push_back(vec_json(e));
-      v[key] = a;
-    };
-    attr("color", d.vertices.color);
-    attr("normal", d.vertices.normal);
-    attr("uv", d.vertices.uv);
-    attr("world_position", d.vertices.world_position);
-    attr("tangent", d.vertices.tangent);
-    o["vertices"] = v;
-    if (d.indices) o["indices"] = *d.indices;
-    o["state"] = state_json(d.state);
-    if (d.shading)
-      o["shading"] = {{"model", enum_json(d.shading->model)},
-                      {"reflection", enum_json(d.shading->reflection)},
-                      {"material", d.shading->material},
-                      {"normals", enum_json(d.shading->normals)}};
-    if (d.texture)
-      o["texture"] = {{"texture", d.texture->texture},
-                      {"sampler", d.texture->sampler},
-                      {"function", enum_json(d.texture->function)},
-                      {"projector",
-                       {{"type", enum_json(d.texture->projector.type)},
-                        {"input", enum_json(d.texture->projector.input)},
-                        {"axis", enum_json(d.texture->projector.axis)}}}};
-    const auto height_map_json = [](const HeightMap& m) -> json {
-      return {{"texture", m.texture}, {"sampler", m.sampler}, {"scale", float_to_json(m.scale)}};
-    };
-    if (d.displacement) o["displacement"] = height_map_json(*d.displacement);
-    if (d.bump) o["bump"] = height_map_json(*d.bump);
-    draws.push_back(o);
+  if (!s.passes.empty()) {
+    json a = json::array();
+    for (const Pass& ps : s.passes) a.push_back(pass_json(ps));
+    j["passes"] = a;
   }
+  json draws = json::array();
+  for (const Draw& d : s.draws) draws.push_back(draw_json(d));
   j["draws"] = draws;
   return j;
 }
@@ -1418,6 +1482,14 @@ LoadResult parse_scene(std::string_view text, const std::filesystem::path& base_
   rd.scene(j, s);
   r.errors = std::move(rd.errors);
   s.base_dir = base_dir.string();
+  // Pass textures without a declared size take their pass's framebuffer's.
+  for (auto& [name, t] : s.textures)
+    if (const auto* po = std::get_if<PassOutput>(&t.source))
+      for (const Pass& ps : s.passes)
+        if (ps.name == po->pass) {
+          if (!t.width) t.width = ps.framebuffer.width;
+          if (!t.height) t.height = ps.framebuffer.height;
+        }
   // File textures without a declared size take the file's.
   for (auto& [name, t] : s.textures) {
     const auto* f = std::get_if<TexelFile>(&t.source);

@@ -104,14 +104,25 @@ std::uint64_t primitive_count(const Draw& d) {
   return n;
 }
 
+namespace {
+
+// The memory of one stage (the scene's own draws or a pass's): its framebuffers and primitives.
+std::uint64_t stage_memory(const Framebuffer& fb, const std::vector<Draw>& draws) {
+  constexpr std::uint64_t kPerPrimitive = 4096;  // the oracle's primitive and its setup, measured
+  constexpr std::uint64_t kPerVertex = 256;      // attributes as read, transformed and lit
+  const std::uint64_t px = std::uint64_t(fb.width) * fb.height;
+  std::uint64_t bytes = px * (2 * pixel_bytes(fb) + 1);
+  for (const Draw& d : draws) bytes += primitive_count(d) * kPerPrimitive + d.vertices.position.size() * kPerVertex;
+  return bytes;
+}
+
+}  // namespace
+
 std::uint64_t estimate_memory(const Scene& s) {
   constexpr std::uint64_t kProcess = 160ull << 20;  // the program and its libraries, measured
-  constexpr std::uint64_t kPerPrimitive = 4096;     // the oracle's primitive and its setup, measured
-  constexpr std::uint64_t kPerVertex = 256;         // attributes as read, transformed and lit
   constexpr std::uint64_t kPerTexel = 16;           // RGBA floats
-  const std::uint64_t px = std::uint64_t(s.framebuffer.width) * s.framebuffer.height;
-  std::uint64_t bytes = kProcess + px * (2 * pixel_bytes(s.framebuffer) + 1);
-  for (const Draw& d : s.draws) bytes += primitive_count(d) * kPerPrimitive + d.vertices.position.size() * kPerVertex;
+  std::uint64_t bytes = kProcess + stage_memory(s.framebuffer, s.draws);
+  for (const Pass& ps : s.passes) bytes += stage_memory(ps.framebuffer, ps.draws);
   for (const auto& [name, t] : s.textures) bytes += declared_texels(t) * kPerTexel;
   return bytes;
 }
@@ -125,6 +136,18 @@ std::vector<Diagnostic> check_limits(const Scene& s, const Limits& l) {
   for (const Draw& d : s.draws) vertices += d.vertices.position.size(), prims += primitive_count(d);
   if (vertices > l.vertices) out.push_back({"/draws", over(vertices, "vertices", "vertices", l.vertices)});
   if (prims > l.primitives) out.push_back({"/draws", over(prims, "primitives", "primitives", l.primitives)});
+  // Each pass is a framebuffer and draws of its own.
+  for (std::size_t i = 0; i < s.passes.size(); ++i) {
+    const Pass& ps = s.passes[i];
+    const std::string p = "/passes/" + std::to_string(i);
+    const std::uint64_t ppx = std::uint64_t(ps.framebuffer.width) * ps.framebuffer.height;
+    if (ppx > l.pixels) out.push_back({p + "/framebuffer", over(ppx, "pixels (framebuffer area)", "pixels", l.pixels)});
+    if (ps.draws.size() > l.draws) out.push_back({p + "/draws", over(ps.draws.size(), "draws", "draws", l.draws)});
+    std::uint64_t pv = 0, pp = 0;
+    for (const Draw& d : ps.draws) pv += d.vertices.position.size(), pp += primitive_count(d);
+    if (pv > l.vertices) out.push_back({p + "/draws", over(pv, "vertices", "vertices", l.vertices)});
+    if (pp > l.primitives) out.push_back({p + "/draws", over(pp, "primitives", "primitives", l.primitives)});
+  }
   std::uint64_t texels = 0;
   for (const auto& [name, t] : s.textures) {
     const std::string p = "/textures/" + name;

@@ -34,6 +34,7 @@ inline constexpr std::uint64_t kMaxTextureTexels = 1u << 26;  // all levels of o
 inline constexpr std::size_t kMaxVerticesPerDraw = 1u << 22;
 inline constexpr std::size_t kMaxIndicesPerDraw = 1u << 24;
 inline constexpr std::size_t kMaxDraws = 1u << 16;
+inline constexpr std::size_t kMaxPasses = 16;
 inline constexpr std::size_t kMaxLights = 64;
 inline constexpr int kMaxJsonDepth = 64;                   // nesting levels of arrays/objects
 inline constexpr std::size_t kMaxSceneBytes = 256u << 20;  // 256 MiB of JSON text
@@ -201,13 +202,19 @@ struct TexelFile {
   std::string path;
   bool operator==(const TexelFile&) const = default;
 };
+// pass: the colour attachment of one of the scene's passes as that pass leaves it (its size and
+// format are the pass framebuffer's; docs/scene-format.md "passes").
+struct PassOutput {
+  std::string pass;
+  bool operator==(const PassOutput&) const = default;
+};
 
 enum class MipmapSource : std::uint8_t { none, generate, levels };
 
 struct Texture {
   std::uint32_t width = 1, height = 1;
   TextureFormat format = TextureFormat::rgba8;
-  std::variant<Checker, Gradient, TexelIds, TexelData, TexelFile> source = Checker{};
+  std::variant<Checker, Gradient, TexelIds, TexelData, TexelFile, PassOutput> source = Checker{};
   MipmapSource mipmaps = MipmapSource::none;
   std::vector<TexelData> levels;  // levels 1.. when mipmaps == levels
   bool operator==(const Texture&) const = default;
@@ -357,6 +364,20 @@ struct Draw {
   bool operator==(const Draw&) const = default;
 };
 
+// A pass: a rendering of its own draws into its own framebuffer before the scene's draws, with
+// the scene's lights, materials, samplers and textures; its colour attachment is the texture of
+// the scene's textures whose source is PassOutput{name} (later passes and the scene's draws
+// sample it).
+struct Pass {
+  std::string name;
+  Framebuffer framebuffer;
+  std::optional<Viewport> viewport;
+  std::optional<Scissor> scissor;
+  std::optional<Camera> camera;
+  std::vector<Draw> draws;
+  bool operator==(const Pass&) const = default;
+};
+
 struct Scene {
   std::string name;
   Framebuffer framebuffer;
@@ -367,6 +388,7 @@ struct Scene {
   std::map<std::string, Material> materials;
   std::map<std::string, Texture> textures;
   std::map<std::string, Sampler> samplers;
+  std::vector<Pass> passes;  // rendered in order before `draws`
   std::vector<Draw> draws;
   // Folder that relative texture file paths resolve against (the scene file's folder). Not part
   // of the document: never written to JSON.

@@ -95,6 +95,8 @@ MipLevel base_level(const Texture& t, const std::filesystem::path& base_dir) {
             throw TextureError("texture data has " + std::to_string(src.texels.size()) + " texels, expected " +
                                std::to_string(l.texels.size()));
           l.texels = src.texels;
+        } else if constexpr (std::is_same_v<T, PassOutput>) {
+          throw TextureError("the output of pass \"" + src.pass + "\" is known only once that pass has rendered");
         } else {
           image::RgbaImage img;
           try {

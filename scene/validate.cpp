@@ -4,6 +4,7 @@
 
 #include "scene/enums.hpp"
 #include "scene/image.hpp"
+#include "scene/passes.hpp"
 #include "scene/texture.hpp"
 
 namespace rasterproof::scene {
@@ -62,16 +63,76 @@ void err(std::vector<Diagnostic>& out, std::string path, std::string msg) {
   out.push_back({std::move(path), std::move(msg)});
 }
 
-// The scissor's and the framebuffer's extents.
-void check_extents(const Scene& s, std::vector<Diagnostic>& out) {
-  if (s.scissor) {
-    if (std::int64_t(s.scissor->x) + s.scissor->width > std::int64_t(INT32_MAX))
-      err(out, "/scissor/width", "x + width overflows a 32-bit signed integer");
-    if (std::int64_t(s.scissor->y) + s.scissor->height > std::int64_t(INT32_MAX))
-      err(out, "/scissor/height", "y + height overflows a 32-bit signed integer");
+// The scissor's and the framebuffer's extents of the scene or a pass (`p`: "" or "/passes/i").
+void check_extents(const Framebuffer& fb, const std::optional<Scissor>& scissor, const std::string& p,
+                   std::vector<Diagnostic>& out) {
+  if (scissor) {
+    if (std::int64_t(scissor->x) + scissor->width > std::int64_t(INT32_MAX))
+      err(out, p + "/scissor/width", "x + width overflows a 32-bit signed integer");
+    if (std::int64_t(scissor->y) + scissor->height > std::int64_t(INT32_MAX))
+      err(out, p + "/scissor/height", "y + height overflows a 32-bit signed integer");
   }
-  if (std::uint64_t(s.framebuffer.width) * s.framebuffer.height * 16 > (std::uint64_t(16) << 30))
-    err(out, "/framebuffer", "framebuffer needs more than 16 GiB");
+  if (std::uint64_t(fb.width) * fb.height * 16 > (std::uint64_t(16) << 30))
+    err(out, p + "/framebuffer", "framebuffer needs more than 16 GiB");
+}
+
+// The index of the pass named `name`, or passes.size().
+std::size_t pass_index(const Scene& s, const std::string& name) {
+  std::size_t i = 0;
+  while (i < s.passes.size() && s.passes[i].name != name) ++i;
+  return i;
+}
+
+// The passes' names (unique, not empty) and each pass texture's pass, size, format and levels.
+void check_passes(const Scene& s, std::vector<Diagnostic>& out) {
+  for (std::size_t i = 0; i < s.passes.size(); ++i) {
+    const std::string p = "/passes/" + std::to_string(i);
+    if (s.passes[i].name.empty()) err(out, p + "/name", "expected a non-empty name");
+    if (pass_index(s, s.passes[i].name) != i)
+      err(out, p + "/name", "another pass has the name \"" + s.passes[i].name + "\"");
+  }
+  for (const auto& [name, t] : s.textures) {
+    const auto* po = std::get_if<PassOutput>(&t.source);
+    if (!po) continue;
+    const std::string p = "/textures/" + name;
+    const std::size_t i = pass_index(s, po->pass);
+    if (i == s.passes.size()) {
+      err(out, p + "/pass", "no pass named \"" + po->pass + "\"");
+      continue;
+    }
+    const Framebuffer& fb = s.passes[i].framebuffer;
+    if (t.width != fb.width || t.height != fb.height)
+      err(out, p,
+          "the texture is pass \"" + po->pass + "\"'s output, " + std::to_string(fb.width) + "x" +
+              std::to_string(fb.height) + "; it declares " + std::to_string(t.width) + "x" + std::to_string(t.height));
+    const bool f32 = fb.color == ColorFormat::rgba32f;
+    if ((t.format == TextureFormat::rgba32f) != f32)
+      err(out, p + "/format",
+          std::string("the texture is pass \"") + po->pass + "\"'s output: its format is " +
+              (f32 ? "rgba32f" : "rgba8"));
+    if (t.mipmaps != MipmapSource::none) err(out, p + "/mipmaps", "a pass's output has one level: mipmaps none");
+  }
+}
+
+// The textures a draw samples (its texture, displacement and bump maps).
+std::vector<std::string> sampled_textures(const Draw& d) {
+  std::vector<std::string> out;
+  if (d.texture) out.push_back(d.texture->texture);
+  if (d.displacement) out.push_back(d.displacement->texture);
+  if (d.bump) out.push_back(d.bump->texture);
+  return out;
+}
+
+// A draw of pass `i` samples only earlier passes' outputs.
+void check_pass_order(const Scene& s, std::size_t i, const Draw& d, const std::string& p,
+                      std::vector<Diagnostic>& out) {
+  for (const std::string& name : sampled_textures(d)) {
+    const auto it = s.textures.find(name);
+    if (it == s.textures.end()) continue;
+    const auto* po = std::get_if<PassOutput>(&it->second.source);
+    if (po && pass_index(s, po->pass) >= i && pass_index(s, po->pass) < s.passes.size())
+      err(out, p, "texture \"" + name + "\" is pass \"" + po->pass + "\"'s output, which this pass renders before");
+  }
 }
 
 // A texture's levels below the base, when it gives them: their count and sizes.
@@ -313,8 +374,19 @@ struct DrawCheck {
 
 std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& base_dir) {
   std::vector<Diagnostic> out;
-  check_extents(s, out);
-  for (const auto& [name, t] : s.textures) check_texture("/textures/" + name, t, base_dir, out);
+  check_extents(s.framebuffer, s.scissor, "", out);
+  check_passes(s, out);
+  for (const auto& [name, t] : s.textures)
+    if (!std::holds_alternative<PassOutput>(t.source) || t.width) check_texture("/textures/" + name, t, base_dir, out);
+  for (std::size_t i = 0; i < s.passes.size(); ++i) {
+    const std::string p = "/passes/" + std::to_string(i);
+    const Scene st = stage(s, i);
+    check_extents(st.framebuffer, st.scissor, p, out);
+    for (std::size_t k = 0; k < st.draws.size(); ++k) {
+      check_pass_order(s, i, st.draws[k], p + draw_path(k), out);
+      if (!DrawCheck{st, st.draws[k], p + draw_path(k), out}.run()) return out;
+    }
+  }
   for (std::size_t i = 0; i < s.draws.size(); ++i)
     if (!DrawCheck{s, s.draws[i], draw_path(i), out}.run()) return out;
   return out;

@@ -1070,6 +1070,82 @@ write(s, "a brick texture modulating a wall lit by a point light, bump-mapped by
       "towards and away from the light",
       "docs/scene-format.md §bump (with a texture: the uv projector); docs/pipeline.md §Bump maps")
 
+# Multi-pass rendering: each pass renders its draws into a framebuffer of its own, in order; a
+# texture whose source is a pass is that pass's colour (docs/scene-format.md §passes).
+def pass_of(name, ps):
+    """A pass from a scene dict made with scene(): its framebuffer, camera and draws."""
+    out = {"name": name, "framebuffer": ps["framebuffer"], "draws": ps["draws"]}
+    if "camera" in ps:
+        out["camera"] = ps["camera"]
+    return out
+
+
+ps = scene("pinwheel", 16, 16, clear=(0.1, 0.1, 0.3, 1))
+tri_draw(ps, [(8, 8), (16, 0), (16, 8)], [1, 0.2, 0.2, 1])
+tri_draw(ps, [(8, 8), (16, 16), (8, 16)], [0.2, 1, 0.2, 1])
+tri_draw(ps, [(8, 8), (0, 16), (0, 8)], [1, 1, 0.2, 1])
+tri_draw(ps, [(8, 8), (0, 0), (8, 0)], [0.2, 0.6, 1, 1])
+s = scene("pass-render-to-texture", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["passes"] = [pass_of("pinwheel", ps)]
+s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
+s["textures"] = {"p": {"pass": "pinwheel"}}
+s["samplers"] = {"l": {"address": "repeat", "mag": "linear", "min": "linear"}}
+pos, nrm, uv, idx = grid(2)
+s["draws"].append({"topology": "triangle_list", "space": "object",
+                   "vertices": {"position": pos, "uv": [[2 * u, 2 * v] for u, v in uv]}, "indices": idx,
+                   "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                   "texture": {"texture": "p", "sampler": "l", "function": "replace"}})
+write(s, "a pass renders a four-colour pinwheel into a 16 x 16 texture; the scene's floor in "
+      "perspective samples it, repeated twice each way with bilinear filtering: the pass's output "
+      "as a texture",
+      "docs/scene-format.md §passes (a texture's `pass` source); textures.adoc §Texel Filtering")
+
+spots = scene("spots", 16, 16, clear=(0.15, 0.15, 0.15, 1))
+spots["lights"] = [AMB, {"type": "point", "position": [-0.4, -0.4, 0.35], "color": [1, 0.9, 0.7]},
+                   {"type": "point", "position": [0.5, 0.45, 0.3], "color": [0.5, 0.7, 1]}]
+spots["materials"] = {"w": {"ambient": [1, 1, 1], "diffuse": [1, 1, 1]}}
+d = tri_draw(spots, rect(0, 0, 16, 16))
+d["vertices"]["world_position"] = [[(2 * x / 16 - 1), (2 * y / 16 - 1), 0] for x, y in rect(0, 0, 16, 16)]
+d["vertices"]["normal"] = [[0, 0, 1]] * 6
+d["shading"] = {"model": "phong", "material": "w"}
+s = scene("pass-light-map", 32, 32)
+s["passes"] = [pass_of("lightmap", spots)]
+s["lights"] = spots["lights"]
+s["materials"] = spots["materials"]
+s["textures"] = {"base": {"width": 8, "height": 8, "generate": {"checker": {"size": 2, "a": [0.9, 0.8, 0.6, 1],
+                                                                             "b": [0.6, 0.45, 0.3, 1]}}},
+                 "light": {"pass": "lightmap"}}
+s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"},
+                 "l": {"address": "clamp_to_edge", "mag": "linear", "min": "linear"}}
+textured_quad(s, 0, 0, 32, 32, (0, 0), (1, 1), "base", "n", "replace")
+textured_quad(s, 0, 0, 32, 32, (0, 0), (1, 1), "light", "l", "replace",
+              state={"blend": {"color": {"src": "dst_color", "dst": "zero", "op": "add"},
+                               "alpha": {"src": "zero", "dst": "one", "op": "add"}}})
+write(s, "a light map: a pass lights a plane with two point lights (Phong) into a 16 x 16 texture; "
+      "the scene draws a checker, then the light map magnified bilinearly and blended over it "
+      "(dst * src): the seed's light-map example, lighting computed once into a texture",
+      "docs/scene-format.md §passes; framebuffer.adoc §Blend Factors (DST_COLOR, ZERO)")
+
+a = scene("checks", 16, 16)
+a["textures"] = {"c": {"width": 4, "height": 4, "generate": {"checker": {"size": 1, "a": [1, 1, 1, 1],
+                                                                          "b": [0.1, 0.2, 0.8, 1]}}}}
+a["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"}}
+textured_quad(a, 0, 0, 16, 16, (0, 0), (1, 1), "c", "n")
+b = scene("half", 8, 8)
+textured_quad(b, 0, 0, 8, 8, (0.0625, 0.0625), (1.0625, 1.0625), "a", "l")
+s = scene("pass-chain-downsample", 32, 32)
+s["passes"] = [pass_of("a", a), pass_of("b", b)]
+s["textures"] = {"c": a["textures"]["c"], "a": {"pass": "a"}, "b": {"pass": "b"}}
+s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"},
+                 "l": {"address": "clamp_to_edge", "mag": "linear", "min": "linear"}}
+textured_quad(s, 0, 0, 32, 32, (0, 0), (1, 1), "b", "n")
+write(s, "two passes in a chain: the first draws a 4 x 4 checker at 16 x 16, the second samples the "
+      "first's output at 8 x 8 with bilinear filtering one source pixel off (each of its pixels the "
+      "mean of two source pixels: mixed where they straddle a cell edge), the scene shows the "
+      "second's output magnified (nearest): a later pass samples an earlier one",
+      "docs/scene-format.md §passes (a pass samples only earlier passes); textures.adoc §Texel "
+      "Linear Filtering")
+
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
 

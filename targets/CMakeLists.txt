@@ -28,7 +28,7 @@ find_package(Threads REQUIRED)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 
 add_library(rasterproof_targets
-  target.cpp
+  target.cpp pass_chain.cpp
   vulkan_target.cpp vulkan_device.cpp vulkan_resources.cpp vulkan_batch.cpp
   shader_source.cpp draw_prep.cpp vulkan_shaders.cpp vulkan_disk_cache.cpp
   gl_context.cpp gl_shaders.cpp gl_target.cpp

@@ -6,6 +6,7 @@
 #include "pipeline/render.hpp"
 #include "targets/exec_target.hpp"
 #include "targets/gl_target.hpp"
+#include "targets/pass_chain.hpp"
 #include "targets/vulkan_target.hpp"
 
 namespace rasterproof::targets {
@@ -104,14 +105,14 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     vo.validation = opt.vulkan_validation;
     auto t = make_vulkan_target(vo, error);
     if (!t && target_error) *target_error = true;
-    return t;
+    return with_passes(std::move(t));
   }
   if (spec == "gl" || spec.starts_with("gl:")) {
     GlOptions go;
     if (spec.size() > 3) go.driver = std::string(spec.substr(3));
     auto t = make_gl_target(go, error);
     if (!t && target_error) *target_error = true;
-    return t;
+    return with_passes(std::move(t));
   }
   if (spec.starts_with("exec:")) {
     ExecOptions eo;
@@ -123,7 +124,7 @@ std::unique_ptr<Target> make_target(std::string_view spec, const TargetOptions& 
     }
     auto t = make_exec_target(eo, error);
     if (!t && target_error) *target_error = true;
-    return t;
+    return with_passes(std::move(t));
   }
   error = "unknown target '" + std::string(spec) +
           "' (available: reference, vulkan, vulkan:NAME, gl, gl:softpipe, gl:llvmpipe, gl:zink, exec:COMMAND)";

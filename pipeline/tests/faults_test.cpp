@@ -214,6 +214,28 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
                              return s;
                            },
                            [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "0,0,0,255", "255,255,255,255"};
+  // A pass clears a 2x2 framebuffer to black and fills it white; the scene shows its output: white,
+  // or the pass as cleared (black) when its output is read stale.
+  m[Fault::pass_output_stale] = {[] {
+                                   scene::Scene s = make_scene(4, 4);
+                                   scene::Pass ps;
+                                   ps.name = "p";
+                                   ps.framebuffer.width = ps.framebuffer.height = 2;
+                                   ps.framebuffer.clear.color = {0, 0, 0, 1};
+                                   scene::Scene inner = make_scene(2, 2);
+                                   add_draw(inner, Topology::triangle_strip,
+                                            {{-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}, {-1, 1, 0.5f, 1}, {1, 1, 0.5f, 1}},
+                                            {{1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}, {1, 1, 1, 1}});
+                                   ps.draws = inner.draws;
+                                   s.passes.push_back(ps);
+                                   scene::Texture t;
+                                   t.width = t.height = 2;
+                                   t.source = scene::PassOutput{"p"};
+                                   textured_quad(s, t, sampler());
+                                   return s;
+                                 },
+                                 [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "255,255,255,255",
+                                 "0,0,0,255"};
   // Flat s = 300000.3125 on a 100-texel row: u = 30000031.25 -> texel 31; in float 30000032.
   m[Fault::wrap_precision_float] = {[] {
                                       scene::Scene s = make_scene(4, 4);
