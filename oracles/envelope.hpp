@@ -58,6 +58,10 @@ struct PixelState {
 // The envelope of a pixel: the hull of its admissible states (what reports show), and the
 // states themselves (what the judge checks: a value must fit one of them, which keeps the
 // exactly-once rule of shared edges).
+// The envelope of each pass's colour of `s`, pass by pass (each pass's oracle sees the earlier
+// passes' texels): per pixel the hull of its envelope's colour, in texel units.
+PassTexels pass_envelopes(const scene::Scene& s, const PrecisionProfile& p);
+
 struct PixelEnvelope {
   std::array<Iv, 4> color;
   Iv depth;
@@ -156,7 +160,10 @@ struct FragmentInput;  // scenarios.hpp
 
 class SceneOracle {
  public:
-  SceneOracle(const scene::Scene& s, const PrecisionProfile& p);
+  // A scene with passes (scene/passes.hpp): the envelope of its own draws, each pass texture's
+  // texels the envelope of its pass's colour, pixel by pixel (pass_envelopes; `passes`: given by
+  // the caller, as the pass oracles of pass_envelopes are).
+  SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes = nullptr);
   ~SceneOracle();
   SceneOracle(const SceneOracle&) = delete;
   SceneOracle& operator=(const SceneOracle&) = delete;
@@ -298,6 +305,8 @@ class SceneOracle {
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
   std::vector<std::optional<TextureDraw>> bump_;                           // per draw (bump-mapped): bump.hpp
+  PassTexels own_passes_;                                                  // the scene's passes' texels
+  const PassTexels* passes_ = nullptr;                                     // own_passes_ or the caller's
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
   bool reflection_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);

@@ -12,6 +12,7 @@
 #include "oracles/interval_fragment_ops.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/texture_envelope.hpp"
+#include "scene/passes.hpp"
 
 namespace rasterproof::oracles {
 
@@ -83,7 +84,12 @@ Iv d32f_bias_unit(const std::vector<Prim>& prims, std::size_t i0, std::size_t i1
 
 }  // namespace
 
-SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(s), p_(p) {
+SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes)
+    : s_(s), p_(p), passes_(passes) {
+  if (!passes_ && !s.passes.empty()) {
+    own_passes_ = pass_envelopes(s, p);
+    passes_ = &own_passes_;
+  }
   shader_flush_ = shader_precision(p).flush >= kFloatMinNormal;
   cut_viewport_ = setup::viewport_iv(scene::effective_viewport(s_));
   collect_prims();
@@ -99,6 +105,26 @@ SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p) : s_(
 }
 
 SceneOracle::~SceneOracle() = default;
+
+PassTexels pass_envelopes(const scene::Scene& s, const PrecisionProfile& p) {
+  PassTexels out;
+  for (std::size_t i = 0; i < s.passes.size(); ++i) {
+    const scene::Scene st = scene::stage(s, i);
+    SceneOracle o(st, p, &out);
+    const bool unorm8 = st.framebuffer.color == scene::ColorFormat::rgba8;
+    std::vector<std::array<Iv, 4>> texels(std::size_t(st.framebuffer.width) * st.framebuffer.height);
+    for (std::uint32_t y = 0; y < st.framebuffer.height; ++y)
+      for (std::uint32_t x = 0; x < st.framebuffer.width; ++x) {
+        const PixelEnvelope e = o.evaluate(std::int32_t(x), std::int32_t(y));
+        for (std::size_t k = 0; k < 4; ++k) {
+          const Iv c = e.color[k];
+          texels[std::size_t(y) * st.framebuffer.width + x][k] = unorm8 ? outward(c.lo / 255, c.hi / 255) : c;
+        }
+      }
+    out[s.passes[i].name] = std::move(texels);
+  }
+  return out;
+}
 
 // The coverage oracle's primitives of every draw, in draw order, as one list. Moved: the per-draw
 // lists are not used again (only the draws' rectangles are); the first non-empty one as a whole
@@ -143,7 +169,7 @@ void SceneOracle::classify_textured_draws() {
       format_bounded_.push_back(int(d));
     else if (!texture_inputs_complete(dr) || lines || sm == s_.samplers.end())
       unmodelled_.push_back(int(d));
-    tex_[d] = prepare_texture(s_, *dr.texture);
+    tex_[d] = prepare_texture(s_, *dr.texture, passes_);
   }
 }
 

@@ -40,15 +40,40 @@ std::int64_t wrap_index(scene::AddressMode mode, std::int64_t i, std::int64_t si
   return 0;
 }
 
-std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::TextureBinding& b) {
+namespace {
+
+// A pass's output as a one-level image: the texels' intervals, and their midpoints as the level
+// (its size for every step that reads one); false when the pass's texels are not known.
+bool pass_image(const scene::Texture& t, const scene::PassOutput& po, const PassTexels* passes, TextureDraw& td) {
+  if (!passes) return false;
+  const auto it = passes->find(po.pass);
+  if (it == passes->end() || it->second.size() != std::size_t(t.width) * t.height) return false;
+  td.iv_texels = it->second;
+  scene::MipLevel l;
+  l.width = t.width, l.height = t.height;
+  for (const auto& v : td.iv_texels)
+    l.texels.push_back({float(v[0].mid()), float(v[1].mid()), float(v[2].mid()), float(v[3].mid())});
+  td.img.format = t.format;
+  td.img.levels = {std::move(l)};
+  return true;
+}
+
+}  // namespace
+
+std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::TextureBinding& b,
+                                           const PassTexels* passes) {
   const auto ti = s.textures.find(b.texture);
   const auto si = s.samplers.find(b.sampler);
   if (ti == s.textures.end() || si == s.samplers.end()) return std::nullopt;
   TextureDraw td;
-  try {
-    td.img = scene::build_texture(ti->second, std::filesystem::path(s.base_dir));
-  } catch (...) {
-    return std::nullopt;
+  if (const auto* po = std::get_if<scene::PassOutput>(&ti->second.source)) {
+    if (!pass_image(ti->second, *po, passes, td)) return std::nullopt;
+  } else {
+    try {
+      td.img = scene::build_texture(ti->second, std::filesystem::path(s.base_dir));
+    } catch (...) {
+      return std::nullopt;
+    }
   }
   if (td.img.levels.empty()) return std::nullopt;
   td.sampler = si->second;
@@ -66,7 +91,10 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
   td.level_hull.resize(td.img.levels.size());
   for (std::size_t l = 0; l < td.img.levels.size(); ++l) {
     bool any = false;
-    for (const scene::Vec4& v : td.img.levels[l].texels) hull4(td.level_hull[l], point4(v), any);
+    if (l == 0 && !td.iv_texels.empty())
+      for (const auto& v : td.iv_texels) hull4(td.level_hull[l], v, any);
+    else
+      for (const scene::Vec4& v : td.img.levels[l].texels) hull4(td.level_hull[l], point4(v), any);
     if (td.border) hull4(td.level_hull[l], point4(sm.border), any);
     if (!any) return std::nullopt;
     for (const Iv& c : td.level_hull[l])
@@ -102,6 +130,8 @@ std::array<Iv, 4> fetch(const TextureDraw& td, const scene::MipLevel& l, std::in
   const std::int64_t x = wrap_index(td.sampler.address[0], i, l.width);
   const std::int64_t y = wrap_index(td.sampler.address[1], j, l.height);
   if (x < 0 || y < 0) return point4(td.sampler.border);
+  // A pass's output: its texel intervals (the one level).
+  if (!td.iv_texels.empty() && &l == &td.img.levels[0]) return td.iv_texels[std::size_t(y) * l.width + std::size_t(x)];
   return point4(l.at(std::uint32_t(x), std::uint32_t(y)));
 }
 
@@ -199,19 +229,25 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
       const auto t11 = fetch(td, l, std::int64_t(i) + 1, std::int64_t(j) + 1);
       for (const auto& tx : {t00, t10, t01, t11}) hull4(texels, tx, any_texel);
       // Bilinear in (a, b): extremes at the corners of the weight box (a degenerate side once),
-      // each blend in plain doubles: with a, b in [0, 1] and point texels, the seven roundings of
+      // each blend in plain doubles: with a, b in [0, 1], the seven roundings of
       // the weights and the four-term sum err by less than 8 2^-53 of sum |w t|; widened by 2^-48
       // of it (kFilterSlack, far larger, follows in sample_envelope).
       for (int ia = 0; ia < (alo == ahi ? 1 : 2); ++ia)
         for (int ib = 0; ib < (blo == bhi ? 1 : 2); ++ib) {
           const double a = A[std::size_t(ia)], b = B[std::size_t(ib)];
           const double w00 = (1 - a) * (1 - b), w10 = a * (1 - b), w01 = (1 - a) * b, w11 = a * b;
+          // Interval texels (a pass's output): the weights are >= 0, so the blend of the lower
+          // ends bounds it below and of the upper ends above.
           std::array<Iv, 4> c;
           for (std::size_t k = 0; k < 4; ++k) {
-            const double p00 = w00 * t00[k].lo, p10 = w10 * t10[k].lo, p01 = w01 * t01[k].lo, p11 = w11 * t11[k].lo;
-            const double v = (p00 + p10) + (p01 + p11);
-            const double e = 0x1p-48 * (std::abs(p00) + std::abs(p10) + std::abs(p01) + std::abs(p11)) + 0x1p-1000;
-            c[k] = std::isfinite(v) && std::isfinite(e) ? Iv(v - e, v + e) : Iv::entire();
+            const auto blend = [&](double a00, double a10, double a01, double a11, double sign) {
+              const double p00 = w00 * a00, p10 = w10 * a10, p01 = w01 * a01, p11 = w11 * a11;
+              const double v = (p00 + p10) + (p01 + p11);
+              return v + sign * (0x1p-48 * (std::abs(p00) + std::abs(p10) + std::abs(p01) + std::abs(p11)) + 0x1p-1000);
+            };
+            const double lo = blend(t00[k].lo, t10[k].lo, t01[k].lo, t11[k].lo, -1);
+            const double hi = blend(t00[k].hi, t10[k].hi, t01[k].hi, t11[k].hi, 1);
+            c[k] = std::isfinite(lo) && std::isfinite(hi) ? Iv(lo, hi) : Iv::entire();
           }
           hull4(r, c, any);
         }

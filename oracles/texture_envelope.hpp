@@ -31,7 +31,9 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "oracles/displacement.hpp"
@@ -49,17 +51,26 @@ inline constexpr double kFilterSlack = 0x1p-10;
 // be built (the colour stays unbounded).
 std::optional<std::array<Iv, 4>> texel_hull(const scene::Scene& s, const scene::TextureBinding& b);
 
+// The envelope of each pass's colour (scene/passes.hpp), pixel by pixel (row-major, top row
+// first), in texel units (rgba8: code / 255): the texels of a texture whose source is the pass,
+// each an interval (SceneOracle computes them from the pass's own envelope).
+using PassTexels = std::map<std::string, std::vector<std::array<Iv, 4>>>;
+
 // A textured draw's sampling, prepared once: the image, the sampler, the candidate levels and
 // their texel hulls.
 struct TextureDraw {
-  scene::TextureImage img;
+  scene::TextureImage img;                   // a pass's output: one level of the texels' midpoints (its size)
+  std::vector<std::array<Iv, 4>> iv_texels;  // a pass's output: its texels (level 0), else empty
   scene::Sampler sampler;
   int level_lo = 0, level_hi = 0;             // candidate levels besides level 0
   std::array<Iv, 4> hull;                     // every reachable value (texel_hull), widened
   std::vector<std::array<Iv, 4>> level_hull;  // per level: all its texels (+ border), unwidened
   bool border = false;                        // an address mode is clamp_to_border
 };
-std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::TextureBinding& b);
+// `passes`: the texels of pass textures (nullptr or a pass not in it: such a texture is not
+// prepared).
+std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::TextureBinding& b,
+                                           const PassTexels* passes = nullptr);
 
 // Exact wrap of an integer texel index (textures.adoc §Wrapping Operation); -1: the border.
 std::int64_t wrap_index(scene::AddressMode m, std::int64_t i, std::int64_t size);

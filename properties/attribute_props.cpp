@@ -542,6 +542,33 @@ void bump_tilts_downhill(targets::Target& t) {
     }
 }
 
+// A pass's output is what the pass rendered: a pass of random size fills its framebuffer with one
+// colour c (an exact 8-bit value) over another clear, and the scene shows the pass's texture on a
+// full quad (nearest, clamp to edge): every pixel is c exactly (a texel, then its own code).
+void pass_output_is_sampled(targets::Target& t) {
+  const std::uint32_t w = std::uint32_t(*rc::gen::inRange(1, 9)), h = std::uint32_t(*rc::gen::inRange(1, 9));
+  const auto code8 = [] { return float(*rc::gen::inRange(0, 256)) / 255; };
+  const scene::Vec4 c{code8(), code8(), code8(), 1};
+  scene::Scene inner = blank(w, h);
+  add_rect(inner, 0, 0, double(w), double(h), c);
+  scene::Pass ps;
+  ps.name = "p";
+  ps.framebuffer = inner.framebuffer;
+  ps.framebuffer.clear.color = {1 - c[0], 1 - c[1], 1 - c[2], 1};
+  ps.draws = inner.draws;
+  scene::Scene s = blank(8, 8);
+  s.passes.push_back(ps);
+  scene::Texture tex;
+  tex.width = w, tex.height = h;
+  tex.source = scene::PassOutput{"p"};
+  tex_quad(s, tex, sampler(scene::AddressMode::clamp_to_edge), 0, 1, 0, 1);
+  record_case("texture-pass-output-sampled", s);
+  const image::Framebuffer fb = render_case(t, s);
+  for (std::uint32_t y = 0; y < 8; ++y)
+    for (std::uint32_t x = 0; x < 8; ++x)
+      for (int k = 0; k < 3; ++k) RC_ASSERT(rgba8_at(fb, x, y)[k] == int(std::lround(c[k] * 255)));
+}
+
 // The reference computes u = s * size exactly (double), so a repeat texel is exact however large
 // s is; Vulkan only asks sampling for about 1 part in 10^5 (fundamentals.adoc).
 void large_coordinates_are_exact(targets::Target& t) {
@@ -630,6 +657,10 @@ std::vector<Property> attribute_properties() {
        "docs/scene-format.md §bump: N' = normalize(N - scale (hs T + ht B)), the height's central "
        "differences one texel either side (textures.adoc §Texel Filtering: lambda 0 reads the base level)",
        Requirement::spec, bump_tilts_downhill},
+      {"texture-pass-output-sampled",
+       "docs/scene-format.md §passes: a pass's texture is the colour the pass rendered (textures.adoc "
+       "§Texel Filtering: nearest selects a texel)",
+       Requirement::spec, pass_output_is_sampled},
       {"texture-large-coordinates-exact",
        "reference: u = s * size in double (texture.hpp); Vulkan asks only ~1e-5 relative accuracy",
        Requirement::reference_only, large_coordinates_are_exact},

@@ -490,6 +490,26 @@ std::map<Fault, Kill> kills() {
                                    "spec",
                                    {Reason::missing_coverage},
                                    {0}};
+  // A pass fills a 2x2 framebuffer grey (0.6) over a black clear; the scene shows it through a
+  // nearest-sampled full quad: the oracle admits the pass's grey (153 +- 1); read stale, black.
+  m[Fault::pass_output_stale] = {[] {
+                                   scene::Scene inner = test::make_scene(2, 2);
+                                   full(inner, 0.5f, {0.6f, 0.6f, 0.6f, 1});
+                                   scene::Pass ps;
+                                   ps.name = "p";
+                                   ps.framebuffer = inner.framebuffer;
+                                   ps.framebuffer.clear.color = {0, 0, 0, 1};
+                                   ps.draws = inner.draws;
+                                   scene::Texture t;
+                                   t.width = t.height = 2;
+                                   t.source = scene::PassOutput{"p"};
+                                   scene::Scene s = textured_full(8, t, scene::Sampler{}, 1);
+                                   s.passes.push_back(ps);
+                                   return s;
+                                 },
+                                 "spec",
+                                 {Reason::texel_out_of_bounds, Reason::shading_out_of_bounds},
+                                 {0}};
   // A Phong plane facing +z (tangent +x) lit from L = (1, 0, 1) / sqrt 2, bump-mapped by a 3-texel
   // ramp 0, 1/2, 1 in s = (x + 1) / 2 (nearest, scale 2): over the middle texel (pixels 2 and 3 of
   // 6) s +- 1/3 reads texels 0 and 2, hs = 1/2, N' = normalize(-1, 0, 1) is perpendicular to L and

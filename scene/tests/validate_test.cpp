@@ -39,9 +39,33 @@ const std::string kBumpVerts = R"("space": "object", "vertices": {"position": [[
 const std::string kBumpTri = kBumpVerts + R"(, "shading": {"model": "phong"})";
 const std::string kBump = R"(, "bump": {"texture": "h", "sampler": "n", "scale": 2})";
 
+// A scene with one pass "a" (8x8) and a texture of its output.
+std::string pass_scene(const std::string& pass_draws, const std::string& texture, const std::string& draws,
+                       const std::string& more_passes = "") {
+  return R"({"rasterproof": 1, "framebuffer": {"width": 16, "height": 16}, "samplers": {"n": {}}, "textures": {"p": )" +
+         texture + R"(}, "passes": [{"name": "a", "framebuffer": {"width": 8, "height": 8}, "draws": )" + pass_draws +
+         "}" + more_passes + R"(], "draws": )" + draws + "}";
+}
+const std::string kPassTex = R"({"pass": "a"})";
+const std::string kTexturedTri = R"([{"vertices": {"position": [[-1,-1,0,1],[1,-1,0,1],[0,1,0,1]], )"
+                                 R"("uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "p", "sampler": "n"}}])";
+const std::string kPlainTri = R"([{"vertices": {"position": [[-1,-1,0,1],[1,-1,0,1],[0,1,0,1]]}}])";
+
 std::vector<Case> cases() {
   const std::string tri = R"("vertices": {"position": )" + kTri + "}";
   return {
+      {"pass texture of no pass", pass_scene(kPlainTri, R"({"pass": "b"})", kTexturedTri), "/textures/p/pass",
+       "no pass named \"b\""},
+      {"pass samples its own output", pass_scene(kTexturedTri, kPassTex, kTexturedTri), "/passes/0/draws/0",
+       "which this pass renders before"},
+      {"pass names repeat",
+       pass_scene(kPlainTri, kPassTex, kTexturedTri,
+                  R"(, {"name": "a", "framebuffer": {"width": 8, "height": 8}, "draws": []})"),
+       "/passes/1/name", "another pass has the name \"a\""},
+      {"pass texture format", pass_scene(kPlainTri, R"({"pass": "a", "format": "rgba32f"})", kTexturedTri),
+       "/textures/p/format", "its format is rgba8"},
+      {"pass texture size", pass_scene(kPlainTri, R"({"pass": "a", "width": 4, "height": 8})", kTexturedTri),
+       "/textures/p", "pass \"a\"'s output, 8x8; it declares 4x8"},
       {"bump texture unknown",
        scene_with(kFb, one_draw(kBumpTri + R"(, "bump": {"texture": "x", "sampler": "n"})"), kDispRes),
        "/draws/0/bump/texture", "no texture named \"x\""},
@@ -264,6 +288,7 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
            scene_with(kFb, one_draw(kDispTri + R"(, "displacement": {"texture": "h", "sampler": "n", "scale": -2})"),
                       kDispRes),
            scene_with(kFb, one_draw(kBumpTri + kBump + R"(, "texture": {"texture": "h", "sampler": "n"})"), kDispRes),
+           pass_scene(kPlainTri, kPassTex, kTexturedTri),
        }) {
     LoadResult r = parse_scene(text);
     EXPECT_TRUE(r.ok()) << text << "\n" << (r.errors.empty() ? "" : r.errors[0].str());
