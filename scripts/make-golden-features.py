@@ -997,6 +997,19 @@ write(s, "a hill lifted from a flat grid by a bilinear height texture, coloured 
 # Bump maps: a Phong fragment's unit normal N tilts to normalize(N - scale (hs T + ht B)), hs and
 # ht half the height's differences one texel either side of its uv, T the tangent, B = N x T
 # (docs/scene-format.md §bump; docs/pipeline.md §Bump maps).
+def bump_grid(bump, texture=None):
+    """A 4 x 4 grid facing +z (tangent +x), Phong-lit with material m, depth-tested, bump-mapped."""
+    pos, nrm, uv, idx = grid(4)
+    d = {"topology": "triangle_list", "space": "object",
+         "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": [[1, 0, 0]] * len(pos)},
+         "indices": idx, "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+         "shading": {"model": "phong", "material": "m"}}
+    if texture:
+        d["texture"] = texture
+    d["bump"] = bump
+    return d
+
+
 BUMPS = []
 for y in range(8):
     for x in range(8):
@@ -1008,12 +1021,7 @@ s["lights"] = [AMB, {"type": "directional", "direction": [0.5, 0.6, -0.6], "colo
 s["materials"] = {"m": {"ambient": [1, 1, 1], "diffuse": [0.75, 0.7, 0.6]}}
 s["textures"] = {"h": {"width": 8, "height": 8, "data": BUMPS}}
 s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"}}
-pos, nrm, uv, idx = grid(4)
-s["draws"].append({"topology": "triangle_list", "space": "object",
-                   "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": [[1, 0, 0]] * len(pos)},
-                   "indices": idx, "state": {"depth": {"test": True, "write": True, "compare": "less"}},
-                   "shading": {"model": "phong", "material": "m"},
-                   "bump": {"texture": "h", "sampler": "n", "scale": 2.0}})
+s["draws"].append(bump_grid({"texture": "h", "sampler": "n", "scale": 2.0}))
 write(s, "a flat Lambert-lit grid bump-mapped by four round domes of a nearest-sampled 8 x 8 height "
       "texture: each dome's side facing the light is brighter, its far side darker, the tops and "
       "the flat floor the unbumped colour (the differences one texel either side are 0 there)",
@@ -1058,13 +1066,8 @@ s["textures"] = {"bricks": {"width": 16, "height": 16, "data": BRICK},
                  "relief": {"width": 16, "height": 16, "data": MORTAR}}
 s["samplers"] = {"n": {"address": "repeat", "mag": "nearest", "min": "nearest"},
                  "l": {"address": "repeat", "mag": "linear", "min": "linear"}}
-pos, nrm, uv, idx = grid(4)
-s["draws"].append({"topology": "triangle_list", "space": "object",
-                   "vertices": {"position": pos, "normal": nrm, "uv": uv, "tangent": [[1, 0, 0]] * len(pos)},
-                   "indices": idx, "state": {"depth": {"test": True, "write": True, "compare": "less"}},
-                   "shading": {"model": "phong", "material": "m"},
-                   "texture": {"texture": "bricks", "sampler": "n", "function": "modulate"},
-                   "bump": {"texture": "relief", "sampler": "l", "scale": 1.5}})
+s["draws"].append(bump_grid({"texture": "relief", "sampler": "l", "scale": 1.5},
+                            {"texture": "bricks", "sampler": "n", "function": "modulate"}))
 write(s, "a brick texture modulating a wall lit by a point light, bump-mapped by its mortar relief "
       "(bricks high, joints low, bilinear): the two textures share the uv, the joints' edges shade "
       "towards and away from the light",
