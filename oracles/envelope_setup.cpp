@@ -84,8 +84,7 @@ Iv d32f_bias_unit(const std::vector<Prim>& prims, std::size_t i0, std::size_t i1
 
 }  // namespace
 
-SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes)
-    : s_(s), p_(p) {
+SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes) : s_(s), p_(p) {
   passes_ = passes;
   if (!passes_ && !s.passes.empty()) {
     own_passes_ = pass_envelopes(s, p);

@@ -17,6 +17,14 @@ scene::Scene with_placeholders(const scene::Scene& s, std::size_t i) {
   return st;
 }
 
+// Stage i of `s` as the target receives it: a valid scene of its own, so the textures of passes
+// not yet rendered (which the stage does not sample) are left out.
+scene::Scene target_stage(const scene::Scene& s, std::size_t i) {
+  scene::Scene st = scene::stage(s, i);
+  std::erase_if(st.textures, [](const auto& e) { return std::holds_alternative<scene::PassOutput>(e.second.source); });
+  return st;
+}
+
 class PassChainTarget final : public Target {
  public:
   explicit PassChainTarget(std::unique_ptr<Target> inner) : inner_(std::move(inner)) {}
@@ -42,14 +50,14 @@ class PassChainTarget final : public Target {
     if (s.passes.empty()) return inner_->render(s);
     scene::Scene out = s;
     for (std::size_t i = 0; i < s.passes.size(); ++i) {
-      RenderResult r = inner_->render(scene::stage(out, i));
+      RenderResult r = inner_->render(target_stage(out, i));
       if (!r.ok()) {
         r.message = "pass \"" + s.passes[i].name + "\": " + r.message;
         return r;
       }
       scene::resolve_pass(out, s.passes[i].name, r.fb);
     }
-    return inner_->render(scene::stage(out, s.passes.size()));
+    return inner_->render(target_stage(out, s.passes.size()));
   }
 
   // The scenes without passes in one batch of the inner target, the others one by one.

@@ -12,6 +12,7 @@
 #include "pipeline/render.hpp"
 #include "scene/json.hpp"
 #include "targets/exec_target.hpp"
+#include "targets/pass_chain.hpp"
 #include "targets/tests/test_util.hpp"
 
 namespace rasterproof::targets {
@@ -215,6 +216,31 @@ TEST(ExecAdapter, ReproducesTheReferenceOnTheDocsScenes) {
   auto t2 = make_exec_target(o, err);
   ASSERT_TRUE(t2);
   EXPECT_EQ(t2->render(s).status, RenderStatus::skip);
+}
+
+// A scene with passes reaches the program as its stages (targets/pass_chain.hpp): each a valid
+// scene of its own, each pass's colour the next stage's texture data; the result is the
+// reference's image of the whole scene.
+TEST(ExecAdapter, PassScenesArriveAsStagesAndReproduceTheReference) {
+  std::string err;
+  ExecOptions o;
+  o.command = std::string("'") + RASTERPROOF_EXEC_ADAPTER + "' exec-adapter";
+  const auto t = with_passes(make_exec_target(o, err));
+  ASSERT_TRUE(t) << err;
+  int n = 0;
+  for (const char* name : {"pass-render-to-texture", "pass-light-map", "pass-chain-downsample"}) {
+    SCOPED_TRACE(name);
+    auto lr = scene::load_scene_file(fs::path(RASTERPROOF_SOURCE_DIR) / "goldens" / "features" /
+                                     (std::string(name) + ".json"));
+    ASSERT_TRUE(lr.ok());
+    ASSERT_FALSE(lr.scene->passes.empty());
+    EXPECT_FALSE(t->unsupported(*lr.scene)) << *t->unsupported(*lr.scene);
+    const RenderResult r = t->render(*lr.scene);
+    ASSERT_EQ(r.status, RenderStatus::ok) << r.message;
+    EXPECT_EQ(r.fb, pipeline::render(*lr.scene));
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
 }
 
 }  // namespace
