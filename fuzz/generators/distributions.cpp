@@ -1038,6 +1038,32 @@ void bump_draw(Ctx& c, Draw& d) {
   d.bump = height_map(c, "sb", float(in(-16, 17)) / 4, F::bump_map);
 }
 
+// A pass for a textured scene (one in six of them, not shared_edges): texture t0 becomes the
+// colour of pass "p0", whose draws are an unlit, untextured scene of the uniform distribution (so
+// the scene's lights, materials and samplers serve it unchanged) rendered at t0's size and
+// format: the oracle's pass envelopes and interval texels (docs/scene-format.md §passes).
+GeneratedScene generate(Distribution dist, const SceneGenOptions& o);
+
+void pass_texture(Scene& s, const SceneGenOptions& o) {
+  const auto t = s.textures.find("t0");
+  if (t == s.textures.end() || !one_in(6)) return;
+  SceneGenOptions po = o;
+  po.lighting = po.texturing = false;
+  const Scene inner = generate(Distribution::uniform, po).scene;
+  Pass ps;
+  ps.name = "p0";
+  ps.framebuffer = inner.framebuffer;
+  ps.framebuffer.width = t->second.width, ps.framebuffer.height = t->second.height;
+  ps.framebuffer.color = t->second.format == TextureFormat::rgba32f ? ColorFormat::rgba32f : ColorFormat::rgba8;
+  ps.camera = inner.camera;
+  ps.draws = inner.draws;
+  for (Draw& d : ps.draws) d.state.blend.reset();  // a blend the new colour format may not support
+  s.passes.push_back(std::move(ps));
+  t->second.source = PassOutput{"p0"};
+  t->second.mipmaps = MipmapSource::none;
+  t->second.levels.clear();
+}
+
 Rates rates_of(Distribution d) {
   switch (d) {
     case Distribution::states:
@@ -1120,6 +1146,9 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   if (dist == Distribution::shared_edges) {
     count_covers(s);
     g.drawn = features(s);  // the states it drew are replaced
+  } else if (o.texturing && !s.textures.empty()) {
+    pass_texture(s, o);
+    if (!s.passes.empty()) g.drawn = features(s);  // the pass's features and t0's new source
   }
   // An explicit unlit shading block changes nothing (no feature): every ShadingModel value occurs.
   if (c.rates.every_enum)
