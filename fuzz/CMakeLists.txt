@@ -86,6 +86,7 @@ endif()
 if(BUILD_TESTING)
   add_executable(reduce_tests tests/reduce_test.cpp)
   target_link_libraries(reduce_tests PRIVATE rasterproof_reduce GTest::gtest_main rasterproof_warnings)
+  target_compile_definitions(reduce_tests PRIVATE RASTERPROOF_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(reduce_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <variant>
 
 #include "scene/json.hpp"
 #include "scene/validate.hpp"
@@ -315,13 +316,13 @@ bool simplify_coordinates(scene::Scene& s, Oracle& o) {
   return any;
 }
 
-// Textures, samplers and materials no draw names, the lights of a scene nothing is lit in, and
-// the attributes no draw reads.
+// Textures, samplers and materials no draw names, passes no kept texture shows, the lights of a
+// scene nothing is lit in, and the attributes no draw reads.
 void tidy(scene::Scene& s, Oracle& o) {
   scene::Scene t = s;
   std::set<std::string> tex, smp, mat;
   bool lit = false;
-  for (scene::Draw& dr : t.draws) {
+  const auto tidy_draw = [&](scene::Draw& dr) {
     if (dr.texture) tex.insert(dr.texture->texture), smp.insert(dr.texture->sampler);
     for (const auto* m : {&dr.displacement, &dr.bump})
       if (*m) tex.insert((*m)->texture), smp.insert((*m)->sampler);
@@ -331,6 +332,21 @@ void tidy(scene::Scene& s, Oracle& o) {
     if (!dr.shading && !positional && !dr.displacement) dr.vertices.normal.clear();
     if (!dr.texture && !dr.displacement && !dr.bump) dr.vertices.uv.clear();
     if (!dr.bump) dr.vertices.tangent.clear();
+  };
+  for (scene::Draw& dr : t.draws) tidy_draw(dr);
+  // Last pass first: a pass samples only earlier ones, so what it names is known before them.
+  const auto shown = [&](const std::string& pass) {
+    for (const std::string& name : tex)
+      if (const auto it = t.textures.find(name); it != t.textures.end())
+        if (const auto* po = std::get_if<scene::PassOutput>(&it->second.source); po && po->pass == pass) return true;
+    return false;
+  };
+  for (std::size_t i = t.passes.size(); i-- > 0;) {
+    if (!shown(t.passes[i].name)) {
+      t.passes.erase(t.passes.begin() + std::ptrdiff_t(i));
+      continue;
+    }
+    for (scene::Draw& dr : t.passes[i].draws) tidy_draw(dr);
   }
   std::erase_if(t.textures, [&](const auto& e) { return !tex.count(e.first); });
   std::erase_if(t.samplers, [&](const auto& e) { return !smp.count(e.first); });

@@ -322,9 +322,11 @@ TEST(Distributions, EveryEnumValueOccurs) {
       }
     }
   }
+  // TextureSource: every texel source but a file (generated scenes carry no files); a pass's
+  // output included.
   const std::map<std::string, std::size_t> expected = {
       {"ColorFormat", 2},  {"DepthFormat", 4},     {"LightType", 4},       {"TextureFormat", 2}, {"MipmapSource", 3},
-      {"Axis", 3},         {"TextureSource", 4},   {"AddressMode", 5},     {"Filter", 2},        {"MipMode", 3},
+      {"Axis", 3},         {"TextureSource", 5},   {"AddressMode", 5},     {"Filter", 2},        {"MipMode", 3},
       {"View", 2},         {"Projection", 3},      {"Topology", 6},        {"Space", 2},         {"CullMode", 4},
       {"FrontFace", 2},    {"PolygonMode", 3},     {"ProvokingVertex", 2}, {"Interpolation", 3}, {"CompareOp", 8},
       {"StencilOp", 8},    {"BlendFactor", 15},    {"BlendOp", 5},         {"ShadingModel", 4},  {"Reflection", 3},

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "fuzz/generators/scene_gen.hpp"
 #include "fuzz/reduce.hpp"
+#include "scene/json.hpp"
 #include "scene/validate.hpp"
 
 namespace rasterproof::fuzz {
@@ -55,6 +57,31 @@ TEST(Reduce, KeepsTheFailureAndTestsOnlyValidScenes) {
   // Coordinates moved to values with at most two decimal digits.
   for (const scene::Vec4& p : r.draws[0].vertices.position)
     for (float c : p) EXPECT_NEAR(c * 100, std::round(c * 100), 1e-3) << c;
+}
+
+// A pass whose texture the failing draw does not sample goes; one it samples stays, with what
+// its own draws sample (the golden pass-chain-downsample's chain: scene -> pass b -> pass a ->
+// texture c).
+TEST(Reduce, DropsPassesNothingShowsAndKeepsTheChainThatIs) {
+  auto lr = scene::load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) / "goldens" / "features" /
+                                   "pass-chain-downsample.json");
+  ASSERT_TRUE(lr.ok());
+  scene::Scene s = *lr.scene;
+  // An unused third pass and its texture.
+  scene::Pass extra = s.passes[0];
+  extra.name = "unused";
+  s.passes.push_back(extra);
+  scene::Texture t = s.textures.at("a");
+  t.source = scene::PassOutput{"unused"};
+  s.textures["u"] = t;
+  ASSERT_TRUE(scene::validate(s).empty());
+  const scene::Scene r = reduce_scene(s, [](const scene::Scene& c) { return !c.draws.empty() && c.draws[0].texture; });
+  EXPECT_TRUE(scene::validate(r).empty());
+  ASSERT_EQ(r.passes.size(), 2u);
+  EXPECT_EQ(r.passes[0].name, "a");
+  EXPECT_EQ(r.passes[1].name, "b");
+  EXPECT_FALSE(r.textures.count("u"));
+  EXPECT_TRUE(r.textures.count("a") && r.textures.count("b") && r.textures.count("c"));
 }
 
 TEST(Reduce, StopsAtItsBudget) {
