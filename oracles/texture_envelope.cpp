@@ -42,19 +42,41 @@ std::int64_t wrap_index(scene::AddressMode mode, std::int64_t i, std::int64_t si
 
 namespace {
 
-// A pass's output as a one-level image: the texels' intervals, and their midpoints as the level
-// (its size for every step that reads one); false when the pass's texels are not known.
+// A pass's output as an image: the texels' intervals per level, their midpoints as the levels
+// (their sizes for every step that reads one); false when the pass's texels are not known. A
+// generated chain (mipmaps generate) is the texture's own box filter and storage rounding of the
+// lower ends and of the upper ends: each level is monotone in the level above it.
 bool pass_image(const scene::Texture& t, const scene::PassOutput& po, const PassTexels* passes, TextureDraw& td) {
   if (!passes) return false;
   const auto it = passes->find(po.pass);
   if (it == passes->end() || it->second.size() != std::size_t(t.width) * t.height) return false;
-  td.iv_texels = it->second;
-  scene::MipLevel l;
-  l.width = t.width, l.height = t.height;
-  for (const auto& v : td.iv_texels)
-    l.texels.push_back({float(v[0].mid()), float(v[1].mid()), float(v[2].mid()), float(v[3].mid())});
-  td.img.format = t.format;
-  td.img.levels = {std::move(l)};
+  scene::Texture lo = t, hi = t;
+  scene::TexelData dlo, dhi;
+  for (const auto& v : it->second) {
+    dlo.texels.push_back({float(v[0].lo), float(v[1].lo), float(v[2].lo), float(v[3].lo)});
+    dhi.texels.push_back({float(v[0].hi), float(v[1].hi), float(v[2].hi), float(v[3].hi)});
+    for (const Iv& c : v)
+      if (!c.finite()) return false;
+  }
+  lo.source = std::move(dlo), hi.source = std::move(dhi);
+  scene::TextureImage ilo, ihi;
+  try {
+    ilo = scene::build_texture(lo, {}), ihi = scene::build_texture(hi, {});
+  } catch (...) {
+    return false;
+  }
+  td.img = ilo;
+  td.iv_levels.resize(ilo.levels.size());
+  for (std::size_t l = 0; l < ilo.levels.size(); ++l) {
+    auto& out = td.iv_levels[l];
+    for (std::size_t k = 0; k < ilo.levels[l].texels.size(); ++k) {
+      std::array<Iv, 4> v;
+      for (std::size_t c = 0; c < 4; ++c)
+        v[c] = l == 0 ? it->second[k][c] : hull(Iv(ilo.levels[l].texels[k][c]), Iv(ihi.levels[l].texels[k][c]));
+      out.push_back(v);
+      for (std::size_t c = 0; c < 4; ++c) td.img.levels[l].texels[k][c] = float(v[c].mid());
+    }
+  }
   return true;
 }
 
@@ -91,8 +113,8 @@ std::optional<TextureDraw> prepare_texture(const scene::Scene& s, const scene::T
   td.level_hull.resize(td.img.levels.size());
   for (std::size_t l = 0; l < td.img.levels.size(); ++l) {
     bool any = false;
-    if (l == 0 && !td.iv_texels.empty())
-      for (const auto& v : td.iv_texels) hull4(td.level_hull[l], v, any);
+    if (l < td.iv_levels.size())
+      for (const auto& v : td.iv_levels[l]) hull4(td.level_hull[l], v, any);
     else
       for (const scene::Vec4& v : td.img.levels[l].texels) hull4(td.level_hull[l], point4(v), any);
     if (td.border) hull4(td.level_hull[l], point4(sm.border), any);
@@ -130,8 +152,11 @@ std::array<Iv, 4> fetch(const TextureDraw& td, const scene::MipLevel& l, std::in
   const std::int64_t x = wrap_index(td.sampler.address[0], i, l.width);
   const std::int64_t y = wrap_index(td.sampler.address[1], j, l.height);
   if (x < 0 || y < 0) return point4(td.sampler.border);
-  // A pass's output: its texel intervals (the one level).
-  if (!td.iv_texels.empty() && &l == &td.img.levels[0]) return td.iv_texels[std::size_t(y) * l.width + std::size_t(x)];
+  // A pass's output: its texel intervals.
+  if (!td.iv_levels.empty()) {
+    const std::size_t level = std::size_t(&l - td.img.levels.data());
+    return td.iv_levels[level][std::size_t(y) * l.width + std::size_t(x)];
+  }
   return point4(l.at(std::uint32_t(x), std::uint32_t(y)));
 }
 

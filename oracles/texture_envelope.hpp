@@ -59,8 +59,9 @@ using PassTexels = std::map<std::string, std::vector<std::array<Iv, 4>>>;
 // A textured draw's sampling, prepared once: the image, the sampler, the candidate levels and
 // their texel hulls.
 struct TextureDraw {
-  scene::TextureImage img;                   // a pass's output: one level of the texels' midpoints (its size)
-  std::vector<std::array<Iv, 4>> iv_texels;  // a pass's output: its texels (level 0), else empty
+  scene::TextureImage img;  // a pass's output: the levels of the texels' midpoints (their sizes)
+  // A pass's output: the texels of each level as intervals, else empty.
+  std::vector<std::vector<std::array<Iv, 4>>> iv_levels;
   scene::Sampler sampler;
   int level_lo = 0, level_hi = 0;             // candidate levels besides level 0
   std::array<Iv, 4> hull;                     // every reachable value (texel_hull), widened

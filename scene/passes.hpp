@@ -7,7 +7,7 @@
 // textures that name it (`resolve_pass`), so a renderer without passes renders each stage as an
 // ordinary scene: stage 0 .. passes - 1 are the passes, stage `passes.size()` the scene's draws.
 //
-// Does not implement: a pass's depth or stencil as a texture, mipmaps of a pass's output.
+// Does not implement: a pass's depth or stencil as a texture.
 #pragma once
 
 #include <cstddef>

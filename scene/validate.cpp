@@ -110,7 +110,8 @@ void check_passes(const Scene& s, std::vector<Diagnostic>& out) {
       err(out, p + "/format",
           std::string("the texture is pass \"") + po->pass + "\"'s output: its format is " +
               (f32 ? "rgba32f" : "rgba8"));
-    if (t.mipmaps != MipmapSource::none) err(out, p + "/mipmaps", "a pass's output has one level: mipmaps none");
+    if (t.mipmaps == MipmapSource::levels)
+      err(out, p + "/mipmaps", "a pass's output gives its base level only: mipmaps none or generate");
   }
 }
 

@@ -1149,6 +1149,27 @@ write(s, "two passes in a chain: the first draws a 4 x 4 checker at 16 x 16, the
       "docs/scene-format.md §passes (a pass samples only earlier passes); textures.adoc §Texel "
       "Linear Filtering")
 
+ck = scene("tiles", 32, 32)
+for j in range(4):
+    for i in range(4):
+        c = [[0.95, 0.9, 0.8, 1], [0.2, 0.3, 0.6, 1], [0.8, 0.3, 0.2, 1], [0.2, 0.6, 0.3, 1]][(i + 2 * j) % 4]
+        tri_draw(ck, rect(8 * i, 8 * j, 8 * i + 8, 8 * j + 8), c)
+s = scene("pass-mipmapped-minify", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["passes"] = [pass_of("tiles", ck)]
+s["camera"] = camera(eye=(0, -3.2, 1.2), fovy=45)
+s["textures"] = {"p": {"pass": "tiles", "mipmaps": "generate"}}
+s["samplers"] = {"t": {"address": "repeat", "mag": "linear", "min": "linear", "mip": "linear"}}
+pos, nrm, uv, idx = grid(2, size=2.0)
+s["draws"].append({"topology": "triangle_list", "space": "object",
+                   "vertices": {"position": pos, "uv": [[4 * u, 4 * v] for u, v in uv]}, "indices": idx,
+                   "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                   "texture": {"texture": "p", "sampler": "t", "function": "replace"}})
+write(s, "a pass renders 4 x 4 coloured tiles into a 32 x 32 texture whose mip chain is generated from "
+      "it; a long floor seen at a grazing angle samples it trilinearly, repeated four times: far "
+      "away the levels blend the tiles towards their mean",
+      "docs/scene-format.md §passes (mipmaps generate from a pass), §textures; textures.adoc §Texel "
+      "Mipmap Filtering")
+
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
 

@@ -1041,7 +1041,8 @@ void bump_draw(Ctx& c, Draw& d) {
 // A pass for a textured scene (one in six of them, not shared_edges): texture t0 becomes the
 // colour of pass "p0", whose draws are an unlit, untextured scene of the uniform distribution (so
 // the scene's lights, materials and samplers serve it unchanged) rendered at t0's size and
-// format: the oracle's pass envelopes and interval texels (docs/scene-format.md §passes).
+// format, t0's generated mipmaps kept (given levels become generated ones): the oracle's pass
+// envelopes and interval texels (docs/scene-format.md §passes).
 GeneratedScene generate(Distribution dist, const SceneGenOptions& o);
 
 void pass_texture(Scene& s, const SceneGenOptions& o) {
@@ -1060,7 +1061,7 @@ void pass_texture(Scene& s, const SceneGenOptions& o) {
   for (Draw& d : ps.draws) d.state.blend.reset();  // a blend the new colour format may not support
   s.passes.push_back(std::move(ps));
   t->second.source = PassOutput{"p0"};
-  t->second.mipmaps = MipmapSource::none;
+  if (t->second.mipmaps == MipmapSource::levels) t->second.mipmaps = MipmapSource::generate;
   t->second.levels.clear();
 }
 
