@@ -8,7 +8,9 @@
 // features it uses, so nothing per pixel depends on a disabled stage or on a fault flag.
 // Polygon mode line/point draws a culled-and-clipped polygon's edges with the line rasterizer
 // and its vertices with the point rasterizer (the facing and depth bias stay the polygon's).
-// Pure: no I/O, no globals; deterministic. A large frame is split into row bands rendered on
+// A scene with passes (scene/passes.hpp) renders each pass first, as a scene of its own, and
+// substitutes its colour for the textures that name it (fault pass-output-stale: the pass as
+// cleared). Pure: no I/O, no globals; deterministic. A large frame is split into row bands rendered on
 // threads of their own (RenderOptions::threads, pipeline/bands.hpp), each running every draw in
 // scene order over its band; the image is bit for bit the one-thread image.
 //

@@ -1,12 +1,14 @@
 // rasterproof scene model, version 1.
 //
 // Implements: the plain-data description of one rendering (docs/scene-format.md): framebuffer, viewport,
-// scissor, camera, lights, materials, textures, samplers and draws with every pipeline state
-// block the reference pipeline, the oracles and the targets consume. No behaviour lives here:
+// scissor, camera, lights, materials, textures, samplers, passes and draws with every pipeline
+// state block the reference pipeline, the oracles and the targets consume. No behaviour lives here
+// (but height_map_binding and texel_step, two one-line derivations):
 // a test builds a Scene in a few lines, a report prints one.
 //
 // Does not implement: parsing (scene/json.hpp), semantic validation (scene/validate.hpp),
-// texel generation (scene/texture.hpp), the derived feature set (scene/features.hpp).
+// texel generation (scene/texture.hpp), the derived feature set (scene/features.hpp), the
+// unrolling of passes (scene/passes.hpp).
 //
 // Conventions (Vulkan's): clip z in [0, w]; framebuffer origin top-left, y down; pixel centres at
 // +0.5; provoking vertex first unless stated; compare ops and blend factors by Vulkan's names.
