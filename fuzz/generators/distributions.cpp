@@ -1039,7 +1039,8 @@ void bump_draw(Ctx& c, Draw& d) {
 }
 
 // A pass for a textured scene (one in six of them, not shared_edges): texture t0 becomes the
-// colour of pass "p0", whose draws are an unlit, untextured scene of the uniform distribution (so
+// colour of pass "p0", whose draws are the filled triangles of an unlit, untextured scene of the
+// uniform distribution (so
 // the scene's lights, materials and samplers serve it unchanged) rendered at t0's size and
 // format, t0's generated mipmaps kept (given levels become generated ones): the oracle's pass
 // envelopes and interval texels (docs/scene-format.md §passes).
@@ -1057,8 +1058,17 @@ void pass_texture(Scene& s, const SceneGenOptions& o) {
   ps.framebuffer.width = t->second.width, ps.framebuffer.height = t->second.height;
   ps.framebuffer.color = t->second.format == TextureFormat::rgba32f ? ColorFormat::rgba32f : ColorFormat::rgba8;
   ps.camera = inner.camera;
-  ps.draws = inner.draws;
-  for (Draw& d : ps.draws) d.state.blend.reset();  // a blend the new colour format may not support
+  // Filled, perspective-interpolated triangles without blending: a blend the new colour format
+  // may not support is left out, and so are lines, points, polygon modes and noperspective, which
+  // the known defects of Mesa's rasterizers strike (docs/known-failures.md) and which a pass would
+  // hide from their matchers (they judge the scene's image only: docs/fuzzing.md).
+  for (Draw d : inner.draws) {
+    if (!is_triangle(d.topology)) continue;
+    d.state.blend.reset();
+    d.state.polygon_mode = PolygonMode::fill;
+    d.state.interpolation = Interpolation::perspective;
+    ps.draws.push_back(std::move(d));
+  }
   s.passes.push_back(std::move(ps));
   t->second.source = PassOutput{"p0"};
   if (t->second.mipmaps == MipmapSource::levels) t->second.mipmaps = MipmapSource::generate;
