@@ -1,22 +1,7 @@
 // The bump-map oracle (bump.hpp).
 #include "oracles/bump.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 namespace rasterproof::oracles {
-
-namespace {
-
-using Vec3d = std::array<double, 3>;
-
-Vec3d unit(const Vec3d& v) {
-  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
-  return {v[0] / l, v[1] / l, v[2] / l};
-}
-
-}  // namespace
 
 std::vector<Iv3> tangent_inputs(const scene::Draw& d, const PrecisionProfile& p) {
   const std::size_t n = d.vertices.tangent.size();
@@ -27,18 +12,12 @@ std::vector<Iv3> tangent_inputs(const scene::Draw& d, const PrecisionProfile& p)
   std::vector<Iv3> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     const scene::Vec3& t = d.vertices.tangent[i];
-    Vec3d w{t[0], t[1], t[2]};
+    std::array<double, 3> w{t[0], t[1], t[2]};
     if (object)
       for (std::size_t r = 0; r < 3; ++r)
         w[r] = m[r][0] * double(t[0]) + m[r][1] * double(t[1]) + m[r][2] * double(t[2]);
-    const Vec3d u = unit(w);
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Iv v = widen(Iv(u[k]), rel);
-      // A float varying: round to nearest (either neighbour under the spec); both, as normals.
-      float lo = float(v.lo), hi = float(v.hi);
-      if (!reference) lo = std::nextafter(lo, -INFINITY), hi = std::nextafter(hi, INFINITY);
-      out[i][k] = hull(v, Iv(double(lo), double(hi)));
-    }
+    const std::array<double, 3> u = dnormalize(w);
+    for (std::size_t k = 0; k < 3; ++k) out[i][k] = float_varying(widen(Iv(u[k]), rel), reference);
   }
   return out;
 }

@@ -426,14 +426,12 @@ std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v, const std
 // interpolated uv and tangent `b` (s, t, T; the reference's rounded to float like its varyings).
 // Inputs not bounded (infinite, or a texture that cannot be built): any unit vector.
 Iv3 SceneOracle::bumped_normal(int draw, const Iv3& N, std::array<Iv, 5> b) const {
-  const std::optional<TextureDraw>& td = bump_[std::size_t(draw)];
-  bool ok = td.has_value();
+  const std::optional<BumpDraw>& bd = bump_[std::size_t(draw)];
+  bool ok = bd.has_value();
   for (Iv& e : b) ok = ok && tex_varying(e, p_, false);
   if (!ok) return {Iv(-1, 1), Iv(-1, 1), Iv(-1, 1)};
-  const scene::HeightMap& m = *s_.draws[std::size_t(draw)].bump;
-  const std::array<float, 2> step = scene::texel_step(s_.textures.at(m.texture));
-  const std::array<Iv, 4> h = bump_heights(*td, b[0], b[1], step, p_, shader_pr_);
-  return bump_normal_iv(N, {b[2], b[3], b[4]}, h, m.scale, shader_pr_);
+  const std::array<Iv, 4> h = bump_heights(bd->heights, b[0], b[1], bd->step, p_, shader_pr_);
+  return bump_normal_iv(N, {b[2], b[3], b[4]}, h, bd->scale, shader_pr_);
 }
 
 // A lit colour as the fragment shader outputs it: each finite channel rounded to float (to

@@ -304,9 +304,15 @@ class SceneOracle {
   std::vector<LightingIv> lighting_;
   std::array<Iv, 4> base_color(int prim, std::int32_t x, std::int32_t y);  // untextured
   std::vector<std::optional<TextureDraw>> tex_;                            // per draw (textured): texture_envelope.hpp
-  std::vector<std::optional<TextureDraw>> bump_;                           // per draw (bump-mapped): bump.hpp
-  PassTexels own_passes_;                                                  // the scene's passes' texels
-  const PassTexels* passes_ = nullptr;                                     // own_passes_ or the caller's
+  // A bump-mapped draw's heights, texel step and scale (bump.hpp), set up once.
+  struct BumpDraw {
+    TextureDraw heights;
+    std::array<float, 2> step{};
+    double scale = 0;
+  };
+  std::vector<std::optional<BumpDraw>> bump_;  // per draw (bump-mapped)
+  PassTexels own_passes_;                      // the scene's passes' texels
+  const PassTexels* passes_ = nullptr;         // own_passes_ or the caller's
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
   bool reflection_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);

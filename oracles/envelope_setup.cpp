@@ -158,7 +158,8 @@ void SceneOracle::classify_textured_draws() {
     // A bump map's heights (bump.hpp): Phong-lit draws with complete inputs; else (none) the
     // normal is any unit vector (bumped_normal).
     if (dr.bump && dr.shading && dr.shading->model == scene::ShadingModel::phong && setup::bump_inputs_complete(dr))
-      bump_[d] = prepare_texture(s_, scene::height_map_binding(*dr.bump));
+      if (auto td = prepare_texture(s_, scene::height_map_binding(*dr.bump)))
+        bump_[d] = BumpDraw{std::move(*td), scene::texel_step(s_.textures.at(dr.bump->texture)), dr.bump->scale};
     if (!dr.texture) continue;
     const bool point = dr.topology == scene::Topology::point_list;
     const bool lines =

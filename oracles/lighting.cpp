@@ -58,11 +58,6 @@ Iv pow_iv(Iv x, double n, const ShaderPrecision& pr) {
 Iv3 to_iv3(const scene::Vec3& v) { return {Iv(v[0]), Iv(v[1]), Iv(v[2])}; }
 
 using Vec3d = std::array<double, 3>;
-Vec3d dnormalize(const Vec3d& v) {
-  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
-  return {v[0] / l, v[1] / l, v[2] / l};
-}
 Vec3d dcross(const Vec3d& a, const Vec3d& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
@@ -176,6 +171,19 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
 }
 
 Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr) { return add(a, b, pr); }
+
+Iv float_varying(Iv v, bool reference) {
+  if (!v.finite()) return v;
+  float lo = float(v.lo), hi = float(v.hi);
+  if (!reference) lo = std::nextafter(lo, -INFINITY), hi = std::nextafter(hi, INFINITY);
+  return hull(v, Iv(double(lo), double(hi)));
+}
+
+std::array<double, 3> dnormalize(const std::array<double, 3>& v) {
+  const double l = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (!(l > 0) || !std::isfinite(l)) return {0, 0, 0};
+  return {v[0] / l, v[1] / l, v[2] / l};
+}
 
 Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, double scale, const ShaderPrecision& pr) {
   // Step 1: the frame.
@@ -338,20 +346,10 @@ std::vector<std::array<Iv, 6>> vertex_inputs(const scene::Draw& d, const Precisi
   for (std::size_t i = 0; i < n; ++i) {
     const double wm = std::max({std::abs(world[i][0]), std::abs(world[i][1]), std::abs(world[i][2])});
     for (int k = 0; k < 3; ++k) {
-      Iv w = widen(Iv(world[i][k]), rel * wm + spread[i]);
-      Iv nn = widen(Iv(normal[i][k]), rel);
-      // float varyings: round to nearest (either neighbour under the spec).
-      const auto f32 = [&](Iv v) {
-        float lo = float(v.lo), hi = float(v.hi);
-        if (!reference) lo = std::nextafter(lo, -INFINITY), hi = std::nextafter(hi, INFINITY);
-        return Iv(double(lo), double(hi));
-      };
       // The reference lights Gouraud vertices from the double values, flat and Phong
       // fragments from the float varyings: both.
-      if (w.finite()) w = hull(w, f32(w));
-      if (nn.finite()) nn = hull(nn, f32(nn));
-      out[i][std::size_t(k)] = w;
-      out[i][std::size_t(3 + k)] = nn;
+      out[i][std::size_t(k)] = float_varying(widen(Iv(world[i][k]), rel * wm + spread[i]), reference);
+      out[i][std::size_t(3 + k)] = float_varying(widen(Iv(normal[i][k]), rel), reference);
     }
   }
   return out;

@@ -92,6 +92,13 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
 // heights at s + step, s - step, t + step, t - step), each operation with the shader's precision;
 Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, double scale, const ShaderPrecision& pr);
 
+// A per-vertex quantity as a float varying holds it: `v` and its rounding to float (to nearest
+// for the reference, either neighbour otherwise), hulled (non-finite values stay as they are).
+Iv float_varying(Iv v, bool reference);
+
+// The unit vector of v in double (0 for a zero or non-finite length).
+std::array<double, 3> dnormalize(const std::array<double, 3>& v);
+
 // One shader addition a + b, correctly rounded with either neighbour (the profile's precision).
 Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr);
 

@@ -242,6 +242,7 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
     hull4(texels, td.level_hull[level], any_texel);
     return td.level_hull[level];
   }
+  const bool intervals = !td.iv_levels.empty();
   for (double i = i0; i <= i1; ++i) {
     const double alo = std::clamp((up - Iv(i)).lo, 0.0, 1.0), ahi = std::clamp((up - Iv(i)).hi, 0.0, 1.0);
     const auto A = std::array<double, 2>{alo, ahi};
@@ -262,17 +263,21 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
           const double a = A[std::size_t(ia)], b = B[std::size_t(ib)];
           const double w00 = (1 - a) * (1 - b), w10 = a * (1 - b), w01 = (1 - a) * b, w11 = a * b;
           // Interval texels (a pass's output): the weights are >= 0, so the blend of the lower
-          // ends bounds it below and of the upper ends above.
+          // ends bounds it below and of the upper ends above; point texels blend once.
           std::array<Iv, 4> c;
           for (std::size_t k = 0; k < 4; ++k) {
-            const auto blend = [&](double a00, double a10, double a01, double a11, double sign) {
+            const auto blend = [&](double a00, double a10, double a01, double a11, double& e) {
               const double p00 = w00 * a00, p10 = w10 * a10, p01 = w01 * a01, p11 = w11 * a11;
-              const double v = (p00 + p10) + (p01 + p11);
-              return v + sign * (0x1p-48 * (std::abs(p00) + std::abs(p10) + std::abs(p01) + std::abs(p11)) + 0x1p-1000);
+              e = 0x1p-48 * (std::abs(p00) + std::abs(p10) + std::abs(p01) + std::abs(p11)) + 0x1p-1000;
+              return (p00 + p10) + (p01 + p11);
             };
-            const double lo = blend(t00[k].lo, t10[k].lo, t01[k].lo, t11[k].lo, -1);
-            const double hi = blend(t00[k].hi, t10[k].hi, t01[k].hi, t11[k].hi, 1);
-            c[k] = std::isfinite(lo) && std::isfinite(hi) ? Iv(lo, hi) : Iv::entire();
+            double elo = 0, ehi = 0;
+            const double lo = blend(t00[k].lo, t10[k].lo, t01[k].lo, t11[k].lo, elo);
+            const double hi = intervals ? blend(t00[k].hi, t10[k].hi, t01[k].hi, t11[k].hi, ehi) : lo;
+            if (!intervals) ehi = elo;
+            c[k] = std::isfinite(lo) && std::isfinite(hi) && std::isfinite(elo) && std::isfinite(ehi)
+                       ? Iv(lo - elo, hi + ehi)
+                       : Iv::entire();
           }
           hull4(r, c, any);
         }
