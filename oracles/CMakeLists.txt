@@ -22,6 +22,7 @@ add_library(rasterproof_oracles
   texture_envelope.cpp
   displacement.cpp
   bump.cpp
+  shadow.cpp
 )
 target_include_directories(rasterproof_oracles PUBLIC "${CMAKE_SOURCE_DIR}")
 # interval.hpp's error-free products need a*b + c evaluated as two roundings (never an FMA).

@@ -418,7 +418,8 @@ std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v, const std
     for (int k = 0; k < 3; ++k) ka[k] = kd[k] = v[6 + std::size_t(k)];
     alpha = alpha * v[9];
   }
-  const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+  const Iv vis = d.shadow ? shadow_visibility(t.draw, P) : Iv(1);
+  const Iv3 I = shade_iv(lm, P, N, ka, kd, pr, vis);
   return {I[0], I[1], I[2], alpha};
 }
 
@@ -432,6 +433,14 @@ Iv3 SceneOracle::bumped_normal(int draw, const Iv3& N, std::array<Iv, 5> b) cons
   if (!ok) return {Iv(-1, 1), Iv(-1, 1), Iv(-1, 1)};
   const std::array<Iv, 4> h = bump_heights(bd->heights, b[0], b[1], bd->step, p_, shader_pr_);
   return bump_normal_iv(N, {b[2], b[3], b[4]}, h, bd->scale, shader_pr_);
+}
+
+// A shadow map's visibility at world position P (shadow.hpp; the reference's position rounded to
+// float like its varyings, phong_lit); no depth texture prepared: either.
+Iv SceneOracle::shadow_visibility(int draw, const Iv3& P) const {
+  const std::optional<ShadowDraw>& sd = shadow_[std::size_t(draw)];
+  if (!sd) return Iv(0, 1);
+  return shadow_visibility_iv(*sd, P, p_, shader_pr_);
 }
 
 // A lit colour as the fragment shader outputs it: each finite channel rounded to float (to

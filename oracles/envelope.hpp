@@ -39,6 +39,7 @@
 #include "oracles/interval.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/profile.hpp"
+#include "oracles/shadow.hpp"
 #include "oracles/texture_envelope.hpp"
 #include "oracles/vertex_setup.hpp"
 #include "scene/scene.hpp"
@@ -311,6 +312,10 @@ class SceneOracle {
     double scale = 0;
   };
   std::vector<std::optional<BumpDraw>> bump_;  // per draw (bump-mapped)
+  // A shadow-mapped draw's depth texture, matrix and bias (shadow.hpp), set up once; none: the
+  // visibility is either (shadow_visibility).
+  std::vector<std::optional<ShadowDraw>> shadow_;  // per draw (shadow-mapped)
+  Iv shadow_visibility(int draw, const Iv3& P) const;
   PassTexels own_passes_;                      // the scene's passes' texels
   const PassTexels* passes_ = nullptr;         // own_passes_ or the caller's
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).

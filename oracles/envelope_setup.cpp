@@ -82,6 +82,23 @@ Iv d32f_bias_unit(const std::vector<Prim>& prims, std::size_t i0, std::size_t i1
   return Iv(std::ldexp(1.0, expo(zmax_lo) - 23), std::ldexp(1.0, expo(zmax_hi) - 23));
 }
 
+// The lighting's light that is the scene's light `light` (the lights less the ambient ones)
+// marked as the shadow map's.
+void mark_shadowed_light(const scene::Scene& s, std::size_t light, LightingIv& lm) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < light && i < s.lights.size(); ++i)
+    if (s.lights[i].type != scene::LightType::ambient) ++k;
+  if (k < lm.lights.size()) lm.lights[k].shadowed = true;
+}
+
+// A depth envelope in stored units as the depth texture's texel: d16/d24 float(k / (2^n - 1)) of
+// each end (the conversion is monotone), d32f the float.
+Iv depth_texel(Iv k, scene::DepthFormat f) {
+  if (f == scene::DepthFormat::d32f || !k.finite()) return k;
+  const double scale = double((std::uint64_t(1) << unorm_bits(f)) - 1);
+  return Iv(double(float(k.lo / scale)), double(float(k.hi / scale)));
+}
+
 }  // namespace
 
 SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes) : s_(s), p_(p) {
@@ -111,17 +128,22 @@ PassTexels pass_envelopes(const scene::Scene& s, const PrecisionProfile& p) {
   for (std::size_t i = 0; i < s.passes.size(); ++i) {
     const scene::Scene st = scene::stage(s, i);
     SceneOracle o(st, p, &out);
-    const bool unorm8 = st.framebuffer.color == scene::ColorFormat::rgba8;
-    std::vector<std::array<Iv, 4>> texels(std::size_t(st.framebuffer.width) * st.framebuffer.height);
-    for (std::uint32_t y = 0; y < st.framebuffer.height; ++y)
-      for (std::uint32_t x = 0; x < st.framebuffer.width; ++x) {
+    const scene::Framebuffer& fb = st.framebuffer;
+    const bool unorm8 = fb.color == scene::ColorFormat::rgba8;
+    PassImage img;
+    img.color.resize(std::size_t(fb.width) * fb.height);
+    if (fb.depth != scene::DepthFormat::none) img.depth.resize(img.color.size());
+    for (std::uint32_t y = 0; y < fb.height; ++y)
+      for (std::uint32_t x = 0; x < fb.width; ++x) {
         const PixelEnvelope e = o.evaluate(std::int32_t(x), std::int32_t(y));
+        const std::size_t i = std::size_t(y) * fb.width + x;
         for (std::size_t k = 0; k < 4; ++k) {
           const Iv c = e.color[k];
-          texels[std::size_t(y) * st.framebuffer.width + x][k] = unorm8 ? outward(c.lo / 255, c.hi / 255) : c;
+          img.color[i][k] = unorm8 ? outward(c.lo / 255, c.hi / 255) : c;
         }
+        if (!img.depth.empty()) img.depth[i] = {depth_texel(e.depth, fb.depth), Iv(0), Iv(0), Iv(1)};
       }
-    out[s.passes[i].name] = std::move(texels);
+    out[s.passes[i].name] = std::move(img);
   }
   return out;
 }
@@ -153,8 +175,13 @@ void SceneOracle::collect_prims() {
 void SceneOracle::classify_textured_draws() {
   tex_.assign(s_.draws.size(), std::nullopt);
   bump_.assign(s_.draws.size(), std::nullopt);
+  shadow_.assign(s_.draws.size(), std::nullopt);
   for (std::size_t d = 0; d < s_.draws.size(); ++d) {
     const scene::Draw& dr = s_.draws[d];
+    // A shadow map's depth (shadow.hpp): a pass's depth envelope, or the texture's texels.
+    if (dr.shadow && dr.shading && dr.shading->model == scene::ShadingModel::phong)
+      if (auto td = prepare_texture(s_, scene::shadow_binding(*dr.shadow), passes_))
+        shadow_[d] = ShadowDraw{std::move(*td), scene::shadow_matrix_of(s_, *dr.shadow), dr.shadow->bias};
     // A bump map's heights (bump.hpp): Phong-lit draws with complete inputs; else (none) the
     // normal is any unit vector (bumped_normal).
     if (dr.bump && dr.shading && dr.shading->model == scene::ShadingModel::phong && setup::bump_inputs_complete(dr))
@@ -431,7 +458,10 @@ void SceneOracle::lighting_setup() {
   const ShaderPrecision& pr = shader_pr_;
   lighting_.assign(s_.draws.size(), LightingIv{});
   for (std::size_t di = 0; di < s_.draws.size(); ++di)
-    if (s_.draws[di].shading) lighting_[di] = make_lighting_iv(s_, *s_.draws[di].shading, pr);
+    if (s_.draws[di].shading) {
+      lighting_[di] = make_lighting_iv(s_, *s_.draws[di].shading, pr);
+      if (const auto& sm = s_.draws[di].shadow) mark_shadowed_light(s_, sm->light, lighting_[di]);
+    }
   std::vector<std::array<Iv, 6>> inputs;
   int cur_draw = -1;
   for (std::size_t i = 0; i < prims_.size(); ++i) {
@@ -467,7 +497,8 @@ void SceneOracle::lighting_setup() {
       for (int k = 0; k < 3; ++k) ka[k] = kd[k] = Iv(vc[k]);
       alpha = alpha * Iv(vc[3]);
     }
-    const Iv3 I = shade_iv(lm, P, N, ka, kd, pr);
+    const Iv vis = d.shadow ? shadow_visibility(t.draw, P) : Iv(1);
+    const Iv3 I = shade_iv(lm, P, N, ka, kd, pr, vis);
     for (int k = 0; k < 3; ++k) su.lit[k] = I[k];
     su.lit[3] = alpha;
   }

@@ -277,8 +277,9 @@ void SceneOracle::fast_setup() {
       f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
     } else if (mode == 4) {
       PhongFast ph;
-      // A bump-mapped draw's normal tilts per sample with its heights: evaluate()'s.
-      if (i >= phong_planes_.size() || s_.draws[std::size_t(t.draw)].bump ||
+      // A bump-mapped draw's normal tilts per sample with its heights, a shadow-mapped draw's
+      // light counts per sample by its compare: evaluate()'s.
+      if (i >= phong_planes_.size() || s_.draws[std::size_t(t.draw)].bump || s_.draws[std::size_t(t.draw)].shadow ||
           !f.set_phong(t, phong_planes_[i], st.interpolation == scene::Interpolation::perspective, pl, ph) ||
           !ph.budget_exceeds_slop(*this, t.bbox))
         continue;

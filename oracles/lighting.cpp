@@ -171,6 +171,9 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
 }
 
 Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr) { return add(a, b, pr); }
+Iv shader_sub(Iv a, Iv b, const ShaderPrecision& pr) { return sub(a, b, pr); }
+Iv shader_mul(Iv a, Iv b, const ShaderPrecision& pr) { return mul(a, b, pr); }
+Iv shader_div(Iv a, Iv b, const ShaderPrecision& pr) { return div(a, b, pr); }
 
 Iv float_varying(Iv v, bool reference) {
   if (!v.finite()) return v;
@@ -199,7 +202,8 @@ Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, doubl
   return normalize_iv(n, pr);
 }
 
-Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr) {
+Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr,
+             Iv visibility) {
   Iv3 I;
   for (int c = 0; c < 3; ++c) I[c] = mul(ka[c], m.ambient_light[c], pr);
   const Iv3 V = m.local_viewer ? normalize_iv(sub3(m.eye, P, pr), pr) : Iv3{Iv(0), Iv(0), Iv(1)};
@@ -227,6 +231,7 @@ Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, con
           f = hull(Iv(0), mul(f, inside, pr));
       }
     }
+    if (l.shadowed) f = f * visibility;  // visibility 0 or 1: the product is exact
     const Iv ndotl = dot(N, L, pr);
     const Iv diffuse = max(ndotl, Iv(0));
     Iv spec(0);

@@ -57,6 +57,7 @@ struct LightIv {
   Iv c1 = Iv(1), c2 = Iv(0), c3 = Iv(0);
   double exponent = 0;
   Iv cos_cutoff = Iv(-2);  // < -1: no cone
+  bool shadowed = false;   // a shadow map's light: its terms times the fragment's visibility
 };
 
 struct LightingIv {
@@ -72,8 +73,9 @@ struct LightingIv {
 LightingIv make_lighting_iv(const scene::Scene& s, const scene::Shading& sh, const ShaderPrecision& pr);
 
 // Lit RGB (clamped to [0, 1]) at world position P with unit normal N (callers normalise),
-// k_a / k_d per channel.
-Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr);
+// k_a / k_d per channel; `visibility` scales the shadowed light's terms (shadow.hpp).
+Iv3 shade_iv(const LightingIv& m, const Iv3& P, const Iv3& N, const Iv3& ka, const Iv3& kd, const ShaderPrecision& pr,
+             Iv visibility = Iv(1));
 
 // Unit vector (x * inversesqrt(dot(x, x))) with the profile's precision.
 Iv3 normalize_iv(const Iv3& v, const ShaderPrecision& pr);
@@ -99,8 +101,12 @@ Iv float_varying(Iv v, bool reference);
 // The unit vector of v in double (0 for a zero or non-finite length).
 std::array<double, 3> dnormalize(const std::array<double, 3>& v);
 
-// One shader addition a + b, correctly rounded with either neighbour (the profile's precision).
+// One shader addition a + b, correctly rounded with either neighbour (the profile's precision);
+// likewise a subtraction and a multiplication; a division within div_ulps.
 Iv shader_add(Iv a, Iv b, const ShaderPrecision& pr);
+Iv shader_sub(Iv a, Iv b, const ShaderPrecision& pr);
+Iv shader_mul(Iv a, Iv b, const ShaderPrecision& pr);
+Iv shader_div(Iv a, Iv b, const ShaderPrecision& pr);
 
 // Per-vertex world positions (0..2) and unit normals (3..5) of a shaded draw, as the draw's
 // varyings hold them (float).

@@ -49,10 +49,13 @@ namespace {
 bool pass_image(const scene::Texture& t, const scene::PassOutput& po, const PassTexels* passes, TextureDraw& td) {
   if (!passes) return false;
   const auto it = passes->find(po.pass);
-  if (it == passes->end() || it->second.size() != std::size_t(t.width) * t.height) return false;
+  if (it == passes->end()) return false;
+  const std::vector<std::array<Iv, 4>>& texels =
+      po.aspect == scene::PassAspect::depth ? it->second.depth : it->second.color;
+  if (texels.size() != std::size_t(t.width) * t.height) return false;
   scene::Texture lo = t, hi = t;
   scene::TexelData dlo, dhi;
-  for (const auto& v : it->second) {
+  for (const auto& v : texels) {
     dlo.texels.push_back({float(v[0].lo), float(v[1].lo), float(v[2].lo), float(v[3].lo)});
     dhi.texels.push_back({float(v[0].hi), float(v[1].hi), float(v[2].hi), float(v[3].hi)});
     for (const Iv& c : v)
@@ -72,7 +75,7 @@ bool pass_image(const scene::Texture& t, const scene::PassOutput& po, const Pass
     for (std::size_t k = 0; k < ilo.levels[l].texels.size(); ++k) {
       std::array<Iv, 4> v;
       for (std::size_t c = 0; c < 4; ++c)
-        v[c] = l == 0 ? it->second[k][c] : hull(Iv(ilo.levels[l].texels[k][c]), Iv(ihi.levels[l].texels[k][c]));
+        v[c] = l == 0 ? texels[k][c] : hull(Iv(ilo.levels[l].texels[k][c]), Iv(ihi.levels[l].texels[k][c]));
       out.push_back(v);
       for (std::size_t c = 0; c < 4; ++c) td.img.levels[l].texels[k][c] = float(v[c].mid());
     }

@@ -51,10 +51,15 @@ inline constexpr double kFilterSlack = 0x1p-10;
 // be built (the colour stays unbounded).
 std::optional<std::array<Iv, 4>> texel_hull(const scene::Scene& s, const scene::TextureBinding& b);
 
-// The envelope of each pass's colour (scene/passes.hpp), pixel by pixel (row-major, top row
-// first), in texel units (rgba8: code / 255): the texels of a texture whose source is the pass,
-// each an interval (SceneOracle computes them from the pass's own envelope).
-using PassTexels = std::map<std::string, std::vector<std::array<Iv, 4>>>;
+// The envelope of a pass's colour and depth (scene/passes.hpp), pixel by pixel (row-major, top row
+// first), in texel units (rgba8: code / 255; depth (d, 0, 0, 1) with d as the depth texture holds
+// it, scene::PassOutput): the texels of a texture whose source is the pass, each an interval
+// (SceneOracle computes them from the pass's own envelope). `depth` is empty without a depth
+// attachment.
+struct PassImage {
+  std::vector<std::array<Iv, 4>> color, depth;
+};
+using PassTexels = std::map<std::string, PassImage>;
 
 // A textured draw's sampling, prepared once: the image, the sampler, the candidate levels and
 // their texel hulls.

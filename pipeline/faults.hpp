@@ -58,6 +58,8 @@ namespace rasterproof::pipeline {
   X(displacement_inward, "displacement-inward", "displacement maps move vertices against their normal, not along it") \
   X(bump_uphill, "bump-uphill",                                                                                       \
     "bump maps tilt the normal up the height's gradient, not down it (bumps shade as dents)")                         \
+  X(shadow_bias_sign, "shadow-bias-sign",                                                                             \
+    "shadow maps add the bias to the fragment's light depth instead of subtracting it (acne)")                        \
   X(pass_output_stale, "pass-output-stale",                                                                           \
     "a pass's output is sampled as its framebuffer was cleared (before the pass rendered: a missing barrier)")        \
   X(wrap_precision_float, "wrap-precision-float",                                                                     \

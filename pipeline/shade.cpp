@@ -157,7 +157,7 @@ struct LitBounds {
 
 template <bool kBracketed>
 LitBounds lit_bounds(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                     const Vec3d& base_diffuse) {
+                     const Vec3d& base_diffuse, double visibility) {
   std::array<double, 3> lo, hi;
   bool bracketed = false, monotone = true;
   for (int c = 0; c < 3; ++c) lo[c] = hi[c] = base_ambient[c] * m.ambient_light[c];
@@ -176,6 +176,7 @@ LitBounds lit_bounds(const LightingModel& m, const Vec3d& P, const Vec3d& N, con
         f *= c >= l.cos_cutoff ? std::pow(std::max(c, 0.0), l.exponent) : 0.0;
       }
     }
+    if (l.shadowed) f *= visibility;
     const double ndotl = dot(N, L);
     const double diffuse = std::max(ndotl, 0.0);
     PowerBounds spec;
@@ -204,13 +205,13 @@ LitBounds lit_bounds(const LightingModel& m, const Vec3d& P, const Vec3d& N, con
 }  // namespace
 
 std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                            const Vec3d& base_diffuse) {
-  return lit_bounds<false>(m, P, N, base_ambient, base_diffuse).lo;
+                            const Vec3d& base_diffuse, double visibility) {
+  return lit_bounds<false>(m, P, N, base_ambient, base_diffuse, visibility).lo;
 }
 
 std::array<float, 3> shade_float(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                                 const Vec3d& base_diffuse) {
-  const LitBounds b = lit_bounds<true>(m, P, N, base_ambient, base_diffuse);
+                                 const Vec3d& base_diffuse, double visibility) {
+  const LitBounds b = lit_bounds<true>(m, P, N, base_ambient, base_diffuse, visibility);
   const std::array<float, 3> f{float(b.lo[0]), float(b.lo[1]), float(b.lo[2])};
   if (!b.bracketed) return f;  // every power was std::pow's: lo is shade()'s colour
   // Decided: the bounds round to one non-zero float per channel, which the colour between them
@@ -219,7 +220,7 @@ std::array<float, 3> shade_float(const LightingModel& m, const Vec3d& P, const V
   bool decided = b.monotone;
   for (int c = 0; c < 3; ++c) decided = decided && f[c] == float(b.hi[c]) && f[c] != 0;
   if (decided) return f;
-  const std::array<double, 3> I = shade(m, P, N, base_ambient, base_diffuse);
+  const std::array<double, 3> I = shade(m, P, N, base_ambient, base_diffuse, visibility);
   return {float(I[0]), float(I[1]), float(I[2])};
 }
 

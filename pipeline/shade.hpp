@@ -23,7 +23,7 @@
 // normal-matrix-is-model (normals by model's 3x3 itself), phong-as-gouraud (render.cpp).
 //
 // Does not implement: two-sided lighting, emission, light colours per term (one I_p per light),
-// shadows, the half-vector of a non-local viewer in eye space (lighting is in world space).
+// the shadow compare itself (pipeline/shader.hpp: the visibility arrives here), the half-vector of a non-local viewer in eye space (lighting is in world space).
 #pragma once
 
 #include <array>
@@ -47,6 +47,7 @@ struct ResolvedLight {
   double c1 = 1, c2 = 0, c3 = 0;
   double exponent = 0;
   double cos_cutoff = -1;  // -1: no cone
+  bool shadowed = false;   // a shadow map's light: its terms times the fragment's visibility
 };
 
 struct LightingModel {
@@ -77,9 +78,10 @@ bool scene_eye(const scene::Scene& s, Vec3d& eye);
 LightingModel make_lighting_model(const scene::Scene& s, const scene::Shading& sh, const LightingFaults& faults = {});
 
 // Lit colour (RGB, clamped to [0, 1]) at world position P with unit normal N; base_ambient and
-// base_diffuse are k_a and k_d (the material's, or the vertex colour's RGB).
+// base_diffuse are k_a and k_d (the material's, or the vertex colour's RGB); `visibility` scales
+// the shadowed light's terms (a shadow map's compare: 1 lit, 0 in shadow).
 std::array<double, 3> shade(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                            const Vec3d& base_diffuse);
+                            const Vec3d& base_diffuse, double visibility = 1);
 // A specular power x^n as an interval [lo, hi] that holds std::pow(x, n) (lo == hi: that
 // value, std::pow's): for an integer n in 2..1024 and x in (0, 1), binary powering in double
 // and a relative bound (shade.cpp); else std::pow itself.
@@ -94,7 +96,7 @@ PowerBounds specular_power_bounds(double x, double n);
 // bracket rounds to the same non-zero float, that is the float of std::pow's colour (every step
 // is monotone in the power), else shade() runs with std::pow.
 std::array<float, 3> shade_float(const LightingModel& m, const Vec3d& P, const Vec3d& N, const Vec3d& base_ambient,
-                                 const Vec3d& base_diffuse);
+                                 const Vec3d& base_diffuse, double visibility = 1);
 
 // The normal matrix of a model matrix: inverse transpose of its upper-left 3x3 (identity when
 // singular: such a model flattens the mesh and has no normal direction to preserve).

@@ -18,6 +18,7 @@ Vec3d v3(const float* p) { return {p[0], p[1], p[2]}; }
 struct LitInputs {
   Vec3d P, N, ka, kd;
   double alpha;
+  double visibility = 1;  // a shadow map's compare
 };
 
 LitInputs lit_inputs(const DrawShader& sh, const float* v, const double* face_n) {
@@ -37,6 +38,7 @@ LitInputs lit_inputs(const DrawShader& sh, const float* v, const double* face_n)
   else
     in.N = {face_n[0], face_n[1], face_n[2]};
   if (sh.bumped) in.N = bump_normal(sh, v, in.N);
+  if (sh.shadowed) in.visibility = shadow_visibility(sh, in.P);
   return in;
 }
 
@@ -48,7 +50,7 @@ Vec4d lit_color(const DrawShader& sh, const float* v, const double* face_n) {
     return {c[0], c[1], c[2], c[3]};
   } else {
     const LitInputs in = lit_inputs(sh, v, face_n);
-    const auto I = shade(sh.lighting, in.P, in.N, in.ka, in.kd);
+    const auto I = shade(sh.lighting, in.P, in.N, in.ka, in.kd, in.visibility);
     return {I[0], I[1], I[2], in.alpha};
   }
 }
@@ -188,9 +190,21 @@ Vec3d bump_normal(const DrawShader& sh, const float* v, const Vec3d& N) {
   return normalize(n);
 }
 
+double shadow_visibility(const DrawShader& sh, const Vec3d& P) {
+  // Step 1: the shadow texture's coordinates and the light's depth: c = M (P, 1), c.xyz / c.w.
+  double c[4];
+  for (std::size_t r = 0; r < 4; ++r)
+    c[r] = sh.shadow_matrix[r][0] * P[0] + sh.shadow_matrix[r][1] * P[1] + sh.shadow_matrix[r][2] * P[2] +
+           sh.shadow_matrix[r][3];
+  const double s = c[0] / c[3], t = c[1] / c[3], z = c[2] / c[3];
+  // Step 2: the stored depth there (red, level 0) and the compare with the biased depth.
+  const double stored = sample_level(*sh.shadow_image, 0, sh.shadow_sampler.mag, sh.shadow_sampler, s, t)[0];
+  return z - sh.shadow_bias <= stored ? 1.0 : 0.0;
+}
+
 void phong_fragment_color(const DrawShader& sh, const float* varyings, const double* face_normal, float color[4]) {
   const LitInputs in = lit_inputs(sh, varyings, face_normal);
-  const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd);
+  const std::array<float, 3> I = shade_float(sh.lighting, in.P, in.N, in.ka, in.kd, in.visibility);
   for (int k = 0; k < 3; ++k) color[k] = I[std::size_t(k)];
   color[3] = float(in.alpha);
 }
@@ -216,6 +230,21 @@ void add_bump(const scene::Scene& s, const scene::HeightMap& m, const FaultSet& 
     sh.uv_slot = slot;
     slot += 2;
   }
+}
+
+// A shadow map's image, sampler, matrix and bias, and its light marked in the lighting model (the
+// scene's light index among the lights that are not ambient).
+void add_shadow(const scene::Scene& s, const scene::Shadow& m, const FaultSet& F, DrawShader& sh) {
+  sh.shadowed = true;
+  sh.shadow_image = std::make_shared<const scene::TextureImage>(
+      scene::build_texture(s.textures.at(m.texture), std::filesystem::path(s.base_dir)));
+  sh.shadow_sampler = make_sampler_state(s.samplers.at(m.sampler), sampler_faults(F));
+  sh.shadow_matrix = to_double(m.matrix ? *m.matrix : scene::kIdentity);
+  sh.shadow_bias = F.has(Fault::shadow_bias_sign) ? -double(m.bias) : double(m.bias);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < m.light && i < s.lights.size(); ++i)
+    if (s.lights[i].type != scene::LightType::ambient) ++k;
+  if (k < sh.lighting.lights.size()) sh.lighting.lights[k].shadowed = true;
 }
 
 }  // namespace
@@ -288,10 +317,11 @@ DrawShader make_draw_shader(const scene::Scene& s, const scene::Draw& d, const F
     }
   }
   if (d.bump && sh.lit == LitModel::phong) add_bump(s, *d.bump, F, sh, slot);
+  if (d.shadow && sh.lit == LitModel::phong) add_shadow(s, *d.shadow, F, sh);
   sh.varying_count = slot;
   sh.active = sh.lit != LitModel::none || sh.textured;
   if (sh.active) sh.fragment = sh.textured ? pick<true>(sh.lit) : pick<false>(sh.lit);
-  if (sh.lit == LitModel::phong && !sh.textured && !sh.bumped)
+  if (sh.lit == LitModel::phong && !sh.textured && !sh.bumped && !sh.shadowed)
     if (const FragmentShaderFn lanes = select_phong_kernel(kernels)) sh.fragment = lanes;
   return sh;
 }

@@ -13,14 +13,17 @@
 //   (the provoking vertex's outputs with its normal, or the face normal of the primitive), Phong
 //   lighting per fragment (interpolated position and renormalised normal), then texturing:
 //   projector, LOD from 2x2-quad derivatives, sampling (pipeline/texture.hpp), texture function;
-//   a bump map tilts the Phong normal first (bump_normal: docs/pipeline.md "Bump maps").
+//   a bump map tilts the Phong normal first (bump_normal: docs/pipeline.md "Bump maps"), and a
+//   shadow map's compare decides whether one light counts (shadow_visibility: docs/pipeline.md
+//   "Shadow maps").
 // Derivatives come from the quad a fragment belongs to (pixels (2i, 2j) .. (2i+1, 2j+1)), as a
 // GPU's fine derivatives: d/dx = f(x0 + 1, y) - f(x0, y) on the fragment's row, d/dy likewise on
 // its column, with f the draw's interpolation evaluated at those pixel centres from the
 // primitive's barycentric gradients (helper invocations need not be covered). Lines and points
 // have no derivatives (zero: the texture is magnified).
 // Faults resolved here: phong-as-gouraud, normal-matrix-is-model and the lighting and sampler
-// faults of shade.hpp and texture.hpp, cube-face-swap, reflection-face-normal, bump-uphill.
+// faults of shade.hpp and texture.hpp, cube-face-swap, reflection-face-normal, bump-uphill,
+// shadow-bias-sign.
 //
 // Does not implement: derivatives across primitives, coarse derivatives, helper invocations
 // that run texturing for pixels outside the primitive (their attributes are extrapolated).
@@ -72,6 +75,15 @@ struct DrawShader {
   double bump_scale = 0;
   std::array<double, 2> bump_step{0, 0};
   int tangent_slot = -1, uv_slot = -1;
+  // A shadow map (Phong lighting): c = shadow_matrix * (P, 1) of the fragment's world position,
+  // (s, t, z) = c.xyz / c.w; the shadowed light (LightingModel::lights' `shadowed`) counts where
+  // z - bias <= the red channel of `shadow_image` sampled at (s, t), level 0 (shadow_visibility);
+  // the fault shadow-bias-sign adds the bias.
+  bool shadowed = false;
+  std::shared_ptr<const scene::TextureImage> shadow_image;
+  SamplerState shadow_sampler;
+  Mat4d shadow_matrix{};
+  double shadow_bias = 0;
   scene::Interpolation interpolation = scene::Interpolation::perspective;
   int subpixel_bits = 8;
   // varying layout
@@ -97,6 +109,9 @@ void phong_fragment_color(const DrawShader& sh, const float* varyings, const dou
 
 // A bump map's tilted unit normal of a fragment with unit normal N and varyings `v`.
 Vec3d bump_normal(const DrawShader& sh, const float* v, const Vec3d& N);
+
+// A shadow map's visibility of world position P: 1 lit, 0 in shadow.
+double shadow_visibility(const DrawShader& sh, const Vec3d& P);
 
 // Fills the varyings past the colour, and the Gouraud colour, of every vertex.
 void shade_vertices(const DrawShader& sh, const scene::Draw& d, VertexOutput& vo);

@@ -20,6 +20,7 @@
 #include <array>
 #include <vector>
 
+#include "scene/camera.hpp"
 #include "scene/scene.hpp"
 
 namespace rasterproof::pipeline {
@@ -38,19 +39,14 @@ struct VertexOutput {
   int varying_count = 4;             // slots in use
 };
 
-// Row-major 4x4 in double (m[row][col], p' = M * p), for composing transforms.
-using Mat4d = std::array<std::array<double, 4>, 4>;
-
-Mat4d to_double(const scene::Mat4& m);
-Mat4d multiply(const Mat4d& a, const Mat4d& b);
-// Right-handed look-at (gluLookAt): view space has the eye at the origin looking down -z.
-Mat4d look_at(const scene::LookAt& l);
-// Vulkan clip space: y flipped (framebuffer y points down), z_view = -near -> z_c = 0,
-// z_view = -far -> z_c = w.
-Mat4d perspective(const scene::Perspective& p);
-Mat4d ortho(const scene::Ortho& o);
-// projection * view of the scene's camera (identity when the scene has no camera).
-Mat4d camera_matrix(const scene::Scene& s);
+// The camera's transforms (scene/camera.hpp), under the names this stage has always used.
+using scene::camera_matrix;
+using scene::look_at;
+using scene::Mat4d;
+using scene::multiply;
+using scene::ortho;
+using scene::perspective;
+using scene::to_double;
 
 VertexOutput run_vertex_stage(const scene::Scene& s, const scene::Draw& d);
 

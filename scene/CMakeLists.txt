@@ -1,5 +1,6 @@
 add_library(rasterproof_scene
   scene.cpp
+  camera.cpp
   passes.cpp
   json.cpp
   validate.cpp

@@ -51,6 +51,7 @@ RP_ENUM_NAMES(TextureFunction, "replace", "modulate", "decal", "add")
 RP_ENUM_NAMES(ProjectorType, "uv", "planar", "cylindrical", "spherical", "cube", "sphere_map")
 RP_ENUM_NAMES(ProjectorInput, "position", "normal", "reflection")
 RP_ENUM_NAMES(Axis, "x", "y", "z")
+RP_ENUM_NAMES(PassAspect, "color", "depth")
 RP_ENUM_NAMES(MipmapSource, "none", "generate", "levels")
 #undef RP_ENUM_NAMES
 

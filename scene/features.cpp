@@ -234,6 +234,11 @@ FeatureSet draw_features(const Scene& s, const Draw& d) {
   if (const auto& tb = d.texture) texture_features(s, *tb, f);
   if (const auto& m = d.displacement) height_map_features(s, *m, F::displacement_map, f);
   if (const auto& m = d.bump) height_map_features(s, *m, F::bump_map, f);
+  if (const auto& m = d.shadow) {
+    height_map_features(s, HeightMap{m->texture, m->sampler, 1}, F::shadow_map, f);
+    if (auto it = s.textures.find(m->texture); it != s.textures.end())
+      if (std::holds_alternative<PassOutput>(it->second.source)) f.add(F::pass_texture);
+  }
   nonfinite_features(d, f);
   return f;
 }

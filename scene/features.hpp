@@ -35,7 +35,8 @@ namespace rasterproof::scene {
   X(address_clamp_to_edge) X(address_clamp_to_border) X(address_mirror_clamp_to_edge)           \
   X(texfunc_replace) X(texfunc_modulate) X(texfunc_decal) X(texfunc_add) X(projector_uv)        \
   X(projector_planar) X(projector_cylindrical) X(projector_spherical) X(projector_cube)         \
-  X(projector_sphere_map) X(environment_map) X(displacement_map) X(bump_map) X(multi_pass) X(pass_texture) X(nonfinite)
+  X(projector_sphere_map) X(environment_map) X(displacement_map) X(bump_map) X(shadow_map)         \
+  X(multi_pass) X(pass_texture) X(nonfinite)
 // clang-format on
 
 enum class Feature : std::uint8_t {

@@ -647,7 +647,7 @@ class Reader {
   }
 
   void texture(const json& j, const std::string& p, Texture& t) {
-    if (!object(j, p, {"width", "height", "format", "generate", "data", "file", "pass", "mipmaps"})) return;
+    if (!object(j, p, {"width", "height", "format", "generate", "data", "file", "pass", "aspect", "mipmaps"})) return;
     // File and pass textures take their size from the file or the pass when it is not declared.
     const bool has_file = field(j, "file") != nullptr || field(j, "pass") != nullptr;
     opt(j, p, "width", [&](const json& v, const std::string& q) { uint_as(v, q, 1, kMaxTextureDim, t.width); });
@@ -708,7 +708,10 @@ class Reader {
       t.source = std::move(td);
     } else if (const json* ps = field(j, "pass")) {
       std::string name;
-      if (string(*ps, at(p, "pass"), name)) t.source = PassOutput{name};
+      PassOutput po;
+      if (string(*ps, at(p, "pass"), name)) po.pass = name;
+      opt(j, p, "aspect", [&](const json& v, const std::string& q) { enumeration(v, q, po.aspect); });
+      t.source = std::move(po);
     } else {
       std::string path;
       if (string(j["file"], at(p, "file"), path)) {
@@ -960,10 +963,22 @@ class Reader {
         [&](const json& v, const std::string& q) { number_in(v, q, d.scale, -1e3, 1e3, "[-1000, 1000]"); });
   }
 
+  void shadow(const json& j, const std::string& p, Shadow& d) {
+    if (!object(j, p, {"texture", "sampler", "light", "bias", "matrix"})) return;
+    if (require(j, p, "texture", "the name of a texture")) string(j["texture"], at(p, "texture"), d.texture);
+    if (require(j, p, "sampler", "the name of a sampler")) string(j["sampler"], at(p, "sampler"), d.sampler);
+    opt(j, p, "light", [&](const json& v, const std::string& q) { uint_as(v, q, 0, kMaxLights - 1, d.light); });
+    opt(j, p, "bias", [&](const json& v, const std::string& q) { number_in(v, q, d.bias, -1, 1, "[-1, 1]"); });
+    opt(j, p, "matrix", [&](const json& v, const std::string& q) {
+      Mat4 m = kIdentity;
+      if (mat4(v, q, m, false)) d.matrix = m;
+    });
+  }
+
   void draw(const json& j, const std::string& p, Draw& d) {
     if (!object(j, p,
                 {"topology", "space", "model", "vertices", "indices", "state", "shading", "texture", "displacement",
-                 "bump"}))
+                 "bump", "shadow"}))
       return;
     opt(j, p, "topology", [&](const json& v, const std::string& q) { enumeration(v, q, d.topology); });
     opt(j, p, "space", [&](const json& v, const std::string& q) { enumeration(v, q, d.space); });
@@ -1007,6 +1022,11 @@ class Reader {
       HeightMap m;
       height_map(v, q, m);
       d.bump = m;
+    });
+    opt(j, p, "shadow", [&](const json& v, const std::string& q) {
+      Shadow m;
+      shadow(v, q, m);
+      d.shadow = m;
     });
   }
 
@@ -1217,8 +1237,10 @@ json texture_json(const Texture& t) {
           j["data"] = texels_json(src.texels);
         else if constexpr (std::is_same_v<T, TexelFile>)
           j["file"] = src.path;
-        else
+        else {
           j["pass"] = src.pass;
+          if (src.aspect != PassAspect::color) j["aspect"] = enum_json(src.aspect);
+        }
       },
       t.source);
   if (t.mipmaps == MipmapSource::levels) {
@@ -1339,6 +1361,13 @@ json draw_json(const Draw& d) {
   };
   if (d.displacement) o["displacement"] = height_map_json(*d.displacement);
   if (d.bump) o["bump"] = height_map_json(*d.bump);
+  if (d.shadow) {
+    json& sh = o["shadow"] = {{"texture", d.shadow->texture},
+                              {"sampler", d.shadow->sampler},
+                              {"light", d.shadow->light},
+                              {"bias", float_to_json(d.shadow->bias)}};
+    if (d.shadow->matrix) sh["matrix"] = mat_json(*d.shadow->matrix);
+  }
   return o;
 }
 

@@ -9,6 +9,14 @@ TextureBinding height_map_binding(const HeightMap& m) {
   return b;
 }
 
+TextureBinding shadow_binding(const Shadow& m) {
+  TextureBinding b;
+  b.texture = m.texture;
+  b.sampler = m.sampler;
+  b.function = TextureFunction::replace;
+  return b;
+}
+
 std::array<float, 2> texel_step(const Texture& t) {
   return {float(1.0 / double(t.width)), float(1.0 / double(t.height))};
 }

@@ -102,6 +102,7 @@ enum class TextureFunction : std::uint8_t { replace, modulate, decal, add };
 enum class ProjectorType : std::uint8_t { uv, planar, cylindrical, spherical, cube, sphere_map };
 enum class ProjectorInput : std::uint8_t { position, normal, reflection };
 enum class Axis : std::uint8_t { x, y, z };
+enum class PassAspect : std::uint8_t { color, depth };
 
 // ---- framebuffer, viewport, scissor ----
 struct Clear {
@@ -205,9 +206,12 @@ struct TexelFile {
   bool operator==(const TexelFile&) const = default;
 };
 // pass: the colour attachment of one of the scene's passes as that pass leaves it (its size and
-// format are the pass framebuffer's; docs/scene-format.md "passes").
+// format are the pass framebuffer's; docs/scene-format.md "passes"), or (aspect depth) its depth
+// attachment as an rgba32f texture of texels (d, 0, 0, 1): d16/d24 float(k / (2^n - 1)), d32f the
+// float (a shadow map, docs/scene-format.md "shadow").
 struct PassOutput {
   std::string pass;
+  PassAspect aspect = PassAspect::color;
   bool operator==(const PassOutput&) const = default;
 };
 
@@ -341,6 +345,23 @@ TextureBinding height_map_binding(const HeightMap& m);
 // float(1 / height)) (a bump map's difference step).
 std::array<float, 2> texel_step(const Texture& t);
 
+// A shadow map (Phong-lit draws): light `light`'s diffuse and specular terms count only where the
+// fragment is lit: with c = matrix * (P, 1) of its world position P, (s, t, z) = c.xyz / c.w,
+// lit when z - bias <= the red channel of `texture` sampled with `sampler` at (s, t), level of
+// detail 0 (docs/scene-format.md "shadow").
+// `matrix` maps world space to the shadow texture's (s w, t w, z w, w); absent, it is the shadow
+// texture's pass's (a depth pass output: shadow_matrix), which stage() fills in.
+struct Shadow {
+  std::string texture, sampler;  // keys of Scene::textures / Scene::samplers
+  std::uint32_t light = 0;       // index into Scene::lights (not an ambient light)
+  float bias = 0;                // depth units
+  std::optional<Mat4> matrix;
+  bool operator==(const Shadow&) const = default;
+};
+
+// The texture binding a shadow map samples through (the uv projector, replace).
+TextureBinding shadow_binding(const Shadow& m);
+
 // Vertex attributes; each present array has one entry per vertex.
 struct Vertices {
   std::vector<Vec4> position;        // clip: (x,y,z,w); object: (x,y,z[,1])
@@ -363,6 +384,7 @@ struct Draw {
   std::optional<TextureBinding> texture;
   std::optional<Displacement> displacement;
   std::optional<HeightMap> bump;
+  std::optional<Shadow> shadow;
   bool operator==(const Draw&) const = default;
 };
 

@@ -105,8 +105,14 @@ void check_passes(const Scene& s, std::vector<Diagnostic>& out) {
       err(out, p,
           "the texture is pass \"" + po->pass + "\"'s output, " + std::to_string(fb.width) + "x" +
               std::to_string(fb.height) + "; it declares " + std::to_string(t.width) + "x" + std::to_string(t.height));
+    if (po->aspect == PassAspect::depth) {
+      if (fb.depth == DepthFormat::none)
+        err(out, p + "/aspect", "pass \"" + po->pass + "\" has no depth attachment (its framebuffer's depth is none)");
+      if (t.format != TextureFormat::rgba32f)
+        err(out, p + "/format", "a pass's depth is a float texture: its format is rgba32f");
+    }
     const bool f32 = fb.color == ColorFormat::rgba32f;
-    if ((t.format == TextureFormat::rgba32f) != f32)
+    if (po->aspect == PassAspect::color && (t.format == TextureFormat::rgba32f) != f32)
       err(out, p + "/format",
           std::string("the texture is pass \"") + po->pass + "\"'s output: its format is " +
               (f32 ? "rgba32f" : "rgba8"));
@@ -121,6 +127,7 @@ std::vector<std::string> sampled_textures(const Draw& d) {
   if (d.texture) out.push_back(d.texture->texture);
   if (d.displacement) out.push_back(d.displacement->texture);
   if (d.bump) out.push_back(d.bump->texture);
+  if (d.shadow) out.push_back(d.shadow->texture);
   return out;
 }
 
@@ -349,6 +356,29 @@ struct DrawCheck {
       err(p + "/texture/projector", "a bump-mapped draw's texture uses the uv projector (the two share vertices/uv)");
   }
 
+  // A shadow map: Phong lighting (the compare is per fragment, at its world position), a light that
+  // is not ambient, and a matrix, given or its depth texture's pass's.
+  void shadow() {
+    const Shadow& sm = *d.shadow;
+    height_map(HeightMap{sm.texture, sm.sampler, 1}, "shadow", "a shadow map");
+    if (!d.shading || d.shading->model != ShadingModel::phong)
+      err(p + "/shadow", "a shadow map darkens Phong lighting per fragment: it needs shading/model phong");
+    if (sm.light >= s.lights.size())
+      err(p + "/shadow/light", "light " + std::to_string(sm.light) + " does not exist (the scene has " +
+                                   std::to_string(s.lights.size()) + " lights)");
+    else if (s.lights[sm.light].type == LightType::ambient)
+      err(p + "/shadow/light", "an ambient light casts no shadow; name a directional, point or spot light");
+    if (d.space == Space::clip && d.vertices.world_position.empty())
+      err(p + "/vertices", "a shadow map on a clip draw needs world_position (where each fragment is compared)");
+    if (!sm.matrix) {
+      const auto it = s.textures.find(sm.texture);
+      const auto* po = it == s.textures.end() ? nullptr : std::get_if<PassOutput>(&it->second.source);
+      if (it != s.textures.end() && (!po || po->aspect != PassAspect::depth))
+        err(p + "/shadow/matrix",
+            "a shadow map on a texture that is not a pass's depth needs its matrix (world to the texture's s, t, z)");
+    }
+  }
+
   // Depth and stencil state only with the buffers they use.
   void depth_stencil() {
     if (d.state.depth && d.state.depth->test && s.framebuffer.depth == DepthFormat::none &&
@@ -366,6 +396,7 @@ struct DrawCheck {
     if (d.texture) texture();
     if (d.displacement) displacement();
     if (d.bump) bump();
+    if (d.shadow) shadow();
     depth_stencil();
     return true;
   }

@@ -1170,6 +1170,76 @@ write(s, "a pass renders 4 x 4 coloured tiles into a 32 x 32 texture whose mip c
       "docs/scene-format.md §passes (mipmaps generate from a pass), §textures; textures.adoc §Texel "
       "Mipmap Filtering")
 
+# Shadow maps: a pass renders the scene's depth from the light; the scene's draws compare each
+# fragment's light-space depth, biased, with it (docs/scene-format.md §shadow).
+def lit_mesh(pos, nrm, idx, material, model_m=None, shadow=None):
+    d = {"topology": "triangle_list", "space": "object", "vertices": {"position": pos, "normal": nrm},
+         "indices": idx, "state": {"depth": DEPTH_LESS}}
+    if model_m is not None:
+        d["model"] = rounded(model_m)
+    if material:
+        d["shading"] = {"model": "phong", "material": material}
+    if shadow:
+        d["shadow"] = shadow
+    return d
+
+
+def shadow_scene(name, light, light_camera, shadow_fb, occluders, sampler, bias):
+    """A floor and floating squares (model matrices `occluders`), Phong-lit by `light`, shadowed by
+    the depth of pass "light" (camera `light_camera`, framebuffer `shadow_fb`)."""
+    fpos, fnrm, _, fidx = grid(4)
+    opos, onrm, _, oidx = grid(1, size=0.3)
+    depth_pass = {"name": "light", "framebuffer": shadow_fb, "camera": light_camera,
+                  "draws": [lit_mesh(fpos, fnrm, fidx, None)] + [lit_mesh(opos, onrm, oidx, None, m)
+                                                                 for m in occluders]}
+    s = scene(name, 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+    s["passes"] = [depth_pass]
+    s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
+    s["lights"] = [AMB, light]
+    s["materials"] = {"floor": {"ambient": [1, 1, 1], "diffuse": [0.9, 0.85, 0.7]},
+                      "box": {"ambient": [0.4, 0.6, 1], "diffuse": [0.4, 0.6, 1]}}
+    s["textures"] = {"sm": {"pass": "light", "aspect": "depth", "format": "rgba32f"}}
+    s["samplers"] = {"sm": sampler}
+    sh = {"texture": "sm", "sampler": "sm", "light": 1, "bias": bias}
+    s["draws"].append(lit_mesh(fpos, fnrm, fidx, "floor", shadow=sh))
+    for m in occluders:
+        s["draws"].append(lit_mesh(opos, onrm, oidx, "box", m, shadow=sh))
+    return s
+
+
+def translate(x, y, z):
+    return [[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, z], [0, 0, 0, 1]]
+
+
+s = shadow_scene("shadow-directional-ortho",
+                 {"type": "directional", "direction": [0.35, 0.25, -1], "color": [1, 1, 1]},
+                 {"view": {"eye": [-1.05, -0.75, 3.0], "target": [0, 0, 0], "up": [0, 1, 0]},
+                  "projection": {"ortho": {"left": -1.6, "right": 1.6, "bottom": -1.6, "top": 1.6,
+                                           "near": 0.5, "far": 6}}},
+                 {"width": 32, "height": 32, "depth": "d32f"}, [translate(-0.35, -0.1, 0.6)],
+                 {"address": "clamp_to_border", "border": [1, 1, 1, 1], "mag": "nearest", "min": "nearest"},
+                 0.01)
+write(s, "a directional light's shadow map: a pass renders the floor and a floating square from the "
+      "light (ortho, d32f) and the scene compares each fragment's light depth less the bias with it "
+      "(nearest, border depth 1 outside the map): the square's shadow falls on the floor beyond it, "
+      "lit by ambient light only",
+      "docs/scene-format.md §shadow (a pass's depth as a texture, the shadow matrix); "
+      "vertex.adoc §Coordinate Transformations (the viewport transform the matrix holds)")
+
+s = shadow_scene("shadow-point-perspective-linear",
+                 {"type": "point", "position": [0.4, 0.5, 2.6], "color": [1, 0.95, 0.85]},
+                 {"view": {"eye": [0.4, 0.5, 2.6], "target": [0, 0, 0], "up": [0, 1, 0]},
+                  "projection": {"perspective": {"fovy_deg": 80, "aspect": 1, "near": 0.8, "far": 6}}},
+                 {"width": 24, "height": 24, "depth": "d24"},
+                 [translate(-0.3, -0.35, 0.5), translate(0.55, 0.25, 0.8)],
+                 {"address": "clamp_to_edge", "mag": "linear", "min": "linear"}, 0.004)
+write(s, "a point light's shadow map through a perspective light camera (d24 depth, its pass's codes "
+      "as floats), sampled bilinearly (the compare of one filtered depth): two squares at different "
+      "heights cast shadows that spread with distance from the light; undecided compares near the "
+      "shadow edges may go either way",
+      "docs/scene-format.md §shadow; textures.adoc §Texel Linear Filtering (of the depth texels); "
+      "docs/oracles.md §Shadow maps (ties MAY)")
+
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
 

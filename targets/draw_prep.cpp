@@ -7,6 +7,7 @@
 #include "pipeline/assemble.hpp"
 #include "pipeline/shade.hpp"
 #include "scene/image.hpp"
+#include "scene/passes.hpp"
 
 namespace rasterproof::targets::prep {
 
@@ -215,6 +216,21 @@ void add_reflection(const scene::Scene& s, const scene::Draw& d, bool world_norm
   }
 }
 
+// A shadow map in the key (its light marked: the scene's index among the lights that are not
+// ambient) and the uniforms (its matrix column-major, its bias).
+void add_shadow(const scene::Scene& s, const scene::Shadow& m, shader::ShaderKey& key, shader::DrawUniforms& u) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < m.light && i < s.lights.size(); ++i)
+    if (s.lights[i].type != scene::LightType::ambient) ++k;
+  if (k >= key.lights.size()) return;  // no such light in the shader: nothing to shadow
+  key.shadowed = true;
+  key.lights[k].shadowed = true;
+  const scene::Mat4 mat = scene::shadow_matrix_of(s, m);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) u.shadow[c * 4 + r] = mat[std::size_t(r)][std::size_t(c)];
+  u.shadow_params[0] = m.bias;
+}
+
 }  // namespace
 
 PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pipeline::Mat4d& cam) {
@@ -246,6 +262,7 @@ PreparedDraw prepare_draw(const scene::Scene& s, const scene::Draw& d, const pip
     p.uniforms.bump[1] = step[1];
     p.uniforms.bump[2] = d.bump->scale;
   }
+  if (d.shadow && lit == shader::Lit::phong) add_shadow(s, *d.shadow, p.key, p.uniforms);
   return p;
 }
 

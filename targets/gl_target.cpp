@@ -599,6 +599,10 @@ void GlTarget::Impl::draw(const scene::Scene& s, const scene::Draw& d, const pip
     gl.glActiveTexture(GL_TEXTURE3);  // layout(binding = 3): the bump map
     gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, scene::height_map_binding(*d.bump), textures));
   }
+  if (p.key.shadowed) {
+    gl.glActiveTexture(GL_TEXTURE4);  // layout(binding = 4): the shadow map
+    gl.glBindTexture(GL_TEXTURE_2D, texture_for(s, scene::shadow_binding(*d.shadow), textures));
+  }
   set_state(s, d);
   gl.glBindBuffer(GL_UNIFORM_BUFFER, ubo);
   gl.glBufferData(GL_UNIFORM_BUFFER, GLsizeiptr(sizeof(shader::DrawUniforms)), &p.uniforms, GL_STREAM_DRAW);

@@ -54,7 +54,7 @@ std::string uniform_block(const ShaderKey& k, GlslDialect d) {
     << resource(d, 0)
     << ", std140) uniform U {\n"
        "  mat4 mvp; mat4 model; mat4 normal_matrix; vec4 eye; vec4 ka_alpha; vec4 kd;\n"
-       "  vec4 ks_n; vec4 ambient; vec4 misc; vec4 bump;\n"
+       "  vec4 ks_n; vec4 ambient; vec4 misc; vec4 bump; mat4 shadow; vec4 shadow_params;\n"
        "  Light lights["
     << (k.lights.empty() ? 1 : k.lights.size()) << "];\n} u;\n";
   return o.str();
@@ -86,6 +86,7 @@ std::string lighting_function(const ShaderKey& k) {
           << "].direction.w);\n";
       }
     }
+    if (l.shadowed) o << "    f *= shadow_visibility(P);\n";
     o << "    float ndotl = dot(N, L);\n"
       << "    vec3 c = kd * max(ndotl, 0.0);\n";
     if (k.specular) {
@@ -102,6 +103,15 @@ std::string lighting_function(const ShaderKey& k) {
   }
   o << "  return clamp(I, 0.0, 1.0);\n}\n";
   return o.str();
+}
+
+// A shadow map's compare (ShaderKey::shadowed).
+const char* shadow_function() {
+  return "float shadow_visibility(vec3 P) {\n"
+         "  vec4 c = u.shadow * vec4(P, 1.0);\n"
+         "  vec3 q = c.xyz / c.w;\n"
+         "  return q.z - u.shadow_params.x <= textureLod(shadow_map, q.xy, 0.0).r ? 1.0 : 0.0;\n"
+         "}\n";
 }
 
 // A bump map's tilted normal (ShaderKey::bumped).
@@ -171,7 +181,7 @@ std::string ShaderKey::str() const {
   std::ostringstream o;
   o << "o" << object << "l" << int(lit) << "r" << int(reflection) << "s" << specular << "v" << local_viewer << "c"
     << vertex_color << "L";
-  for (const LightKey& l : lights) o << int(l.type) << l.attenuated << l.cone;
+  for (const LightKey& l : lights) o << int(l.type) << l.attenuated << l.cone << (l.shadowed ? "h" : "");
   o << "t" << textured;
   if (textured) o << int(projector) << int(axis) << int(function) << "e" << env_reflection << env_local_viewer;
   o << "i" << int(interpolation) << "a" << (alpha_test ? int(*alpha_test) : -1) << alpha_clamp << "p" << point_size;
@@ -267,6 +277,8 @@ ShaderSources generate_glsl(const ShaderKey& k, GlslDialect dialect) {
     if (bump_uv) o << "layout(location = 5) " << q << "in vec2 v_uv;\n";
     if (k.textured) o << "layout(" << resource(dialect, 1) << ") uniform sampler2D tex;\n" << projector_function(k);
     if (bumped) o << "layout(" << resource(dialect, 3) << ") uniform sampler2D bump;\n" << bump_function();
+    if (phong && k.shadowed)
+      o << "layout(" << resource(dialect, 4) << ") uniform sampler2D shadow_map;\n" << shadow_function();
     if (phong) o << lighting_function(k);
     o << "layout(location = 0) out vec4 o_color;\n"
          "void main() {\n";

@@ -12,7 +12,7 @@
 // discard), and the uniform block both share (DrawUniforms, std140). The dialect (GlslDialect)
 // changes only the version line and the resource layout qualifiers: Vulkan GLSL names descriptor
 // set 0 (binding 0: the uniforms, 1: the sampler, 2: the displacement map's sampler, read in the
-// vertex stage, 3: the bump map's); OpenGL GLSL names bindings alone (GLSL 4.50, or
+// vertex stage, 3: the bump map's, 4: the shadow map's); OpenGL GLSL names bindings alone (GLSL 4.50, or
 // 3.30 with ARB_shading_language_420pack and ARB_separate_shader_objects for `binding` and the
 // outputs' `location`). Every term of a shader is the same in both.
 // Vertex input (binding 0, 80 bytes a vertex): location 0 position vec4 @0, 1 colour vec4 @16,
@@ -40,6 +40,7 @@ struct LightKey {
   scene::LightType type = scene::LightType::directional;  // never ambient (summed on the CPU)
   bool attenuated = false;
   bool cone = false;  // spot with a cutoff below 180 degrees
+  bool shadowed = false;  // a shadow map's light: its terms times shadow_visibility(P)
   bool operator==(const LightKey&) const = default;
 };
 
@@ -74,15 +75,20 @@ struct ShaderKey {
   // 3x3), B = cross(N, T), ds, dt half the differences of textureLod(bump, uv +- one texel step
   // (bump.xy), 0).r; the sampler at binding 3.
   bool bumped = false;
+  // A shadow map (Phong): the shadowed light's f times shadow_visibility(P): c = u.shadow * (P, 1),
+  // q = c.xyz / c.w, 1 where q.z - shadow_params.x <= textureLod(shadow_map, q.xy, 0).r, else 0;
+  // the sampler at binding 4.
+  bool shadowed = false;
   std::string str() const;  // unique per key: the cache key
 };
 
 // The descriptor set layout a key's shaders use: bit 0 the texture (binding 1), bit 1 the
-// displacement map (binding 2), bit 2 the bump map (binding 3).
+// displacement map (binding 2), bit 2 the bump map (binding 3), bit 3 the shadow map (binding 4).
 inline int descriptor_layout(const ShaderKey& k) {
-  return (k.textured ? 1 : 0) | (k.displaced ? 2 : 0) | (k.bumped ? 4 : 0);
+  return (k.textured ? 1 : 0) | (k.displaced ? 2 : 0) | (k.bumped ? 4 : 0) | (k.shadowed ? 8 : 0);
 }
-inline constexpr int kDescriptorLayouts = 8;
+inline constexpr int kDescriptorLayouts = 16;
+inline constexpr int kSampledBindings = 4;  // bindings 1 .. 4
 
 inline constexpr std::uint32_t kVertexStride = 80;  // bytes
 inline constexpr int kMaxShaderLights = 64;
@@ -105,6 +111,8 @@ struct DrawUniforms {
   float ambient[4];  // sum of the ambient lights
   float misc[4];     // alpha-test reference, point size, displacement scale
   float bump[4];     // a bump map's texel step (s, t) and scale
+  float shadow[16];  // a shadow map's matrix (world to s w, t w, z w, w)
+  float shadow_params[4];  // its bias
   GpuLight lights[kMaxShaderLights];
 };
 // Bytes of DrawUniforms a draw with n lights uses.

@@ -61,6 +61,7 @@ struct DrawJob {
   int texture = -1;       // index into Batch::textures
   int displacement = -1;  // a displacement map's, into Batch::textures
   int bump = -1;          // a bump map's, into Batch::textures
+  int shadow = -1;        // a shadow map's, into Batch::textures
   int layout = 0;         // descriptor_layout() of its shader key
   VkDescriptorSet set = VK_NULL_HANDLE;
   VkDeviceSize vb = 0, ib = 0, ubo = 0;
@@ -284,6 +285,7 @@ void VulkanTarget::Impl::prepare_draw(Batch& b, SceneJob& job, const scene::Draw
   }
   if (d.displacement) dj.displacement = texture_for(b, s, scene::height_map_binding(*d.displacement), scene_textures);
   if (p.key.bumped) dj.bump = texture_for(b, s, scene::height_map_binding(*d.bump), scene_textures);
+  if (p.key.shadowed) dj.shadow = texture_for(b, s, scene::shadow_binding(*d.shadow), scene_textures);
   dj.layout = descriptor_layout(p.key);
   dj.pipeline = pipeline_for(p.key, d, p.packed.topology, *job.att);
   store_draw_bytes(b, dj, p.uniforms, p.uniform_bytes, p.packed);
@@ -360,17 +362,17 @@ void VulkanTarget::Impl::upload_batch(const Batch& b) {
 }
 
 // Descriptor sets: one for the draws without a sampler, one per draw with a texture, a
-// displacement map or a bump map.
+// displacement map, a bump map or a shadow map.
 void VulkanTarget::Impl::allocate_descriptor_sets(Batch& b) {
   std::uint32_t tex_draws = 0;
   for (const SceneJob& j : b.jobs)
     for (const DrawJob& d : j.draws) tex_draws += d.layout != 0;
   ensure_descriptor_pool(tex_draws + 1);
-  const VkDescriptorSet plain_set = allocate_set(0, {nullptr, nullptr, nullptr});
+  const VkDescriptorSet plain_set = allocate_set(0, {nullptr, nullptr, nullptr, nullptr});
   const auto job = [&](int i) { return i >= 0 ? &b.textures[std::size_t(i)] : nullptr; };
   for (SceneJob& j : b.jobs)
     for (DrawJob& d : j.draws)
-      d.set = d.layout != 0 ? allocate_set(d.layout, {job(d.texture), job(d.displacement), job(d.bump)}) : plain_set;
+      d.set = d.layout != 0 ? allocate_set(d.layout, {job(d.texture), job(d.displacement), job(d.bump), job(d.shadow)}) : plain_set;
 }
 
 // A descriptor pool with room for `need` sets: a new one when the old one is too small, else the old one
@@ -394,8 +396,9 @@ void VulkanTarget::Impl::ensure_descriptor_pool(std::uint32_t need) {
 }
 
 // A set of layout `t`: the uniforms (a dynamic offset a draw) and each image the draw has at its
-// binding (1 + k: the texture, the displacement map, the bump map).
-VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const std::array<const TextureJob*, 3>& image) {
+// binding (1 + k: the texture, the displacement map, the bump map, the shadow map).
+VkDescriptorSet VulkanTarget::Impl::allocate_set(int t,
+                                                 const std::array<const TextureJob*, shader::kSampledBindings>& image) {
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   ai.descriptorPool = dpool;
   ai.descriptorSetCount = 1;
@@ -403,8 +406,8 @@ VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const std::array<const T
   VkDescriptorSet set;
   VKC(vkAllocateDescriptorSets(device, &ai, &set));
   VkDescriptorBufferInfo bi{upload.buf, 0, sizeof(vk::DrawUniforms)};
-  VkDescriptorImageInfo ii[3] = {};
-  VkWriteDescriptorSet w[4] = {};
+  VkDescriptorImageInfo ii[shader::kSampledBindings] = {};
+  VkWriteDescriptorSet w[shader::kSampledBindings + 1] = {};
   for (VkWriteDescriptorSet& e : w) e.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
   std::uint32_t n = 0;
   w[n].dstSet = set;
@@ -412,7 +415,7 @@ VkDescriptorSet VulkanTarget::Impl::allocate_set(int t, const std::array<const T
   w[n].descriptorCount = 1;
   w[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
   w[n++].pBufferInfo = &bi;
-  for (std::uint32_t k = 0; k < 3; ++k) {
+  for (std::uint32_t k = 0; k < shader::kSampledBindings; ++k) {
     if (!image[k]) continue;
     ii[k] = {image[k]->sampler, image[k]->image.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     w[n].dstSet = set;

@@ -503,16 +503,16 @@ void VulkanTarget::Impl::create_pipeline_cache() {
 // The descriptor set layouts and pipeline layouts, indexed by descriptor_layout(): the draw's
 // uniforms (binding 0), with bit 0 the texture's combined image sampler (binding 1, fragment
 // stage), bit 1 a displacement map's (binding 2, vertex stage), bit 2 a bump map's (binding 3,
-// fragment stage).
+// fragment stage), bit 3 a shadow map's (binding 4, fragment stage).
 void VulkanTarget::Impl::create_pipeline_layouts() {
   for (int t = 0; t < shader::kDescriptorLayouts; ++t) {
-    VkDescriptorSetLayoutBinding b[4] = {};
+    VkDescriptorSetLayoutBinding b[shader::kSampledBindings + 1] = {};
     std::uint32_t n = 0;
     b[n].binding = 0;
     b[n].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC;
     b[n].descriptorCount = 1;
     b[n++].stageFlags = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-    for (std::uint32_t binding = 1; binding <= 3; ++binding) {
+    for (std::uint32_t binding = 1; binding <= std::uint32_t(shader::kSampledBindings); ++binding) {
       if (!(t & (1 << (binding - 1)))) continue;
       b[n].binding = binding;
       b[n].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;

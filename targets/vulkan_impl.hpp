@@ -120,7 +120,7 @@ struct VulkanTarget::Impl {
   VkFence fence = VK_NULL_HANDLE;
   VkPipelineCache pcache = VK_NULL_HANDLE;
   // Indexed by descriptor_layout(): bit 0 the draw's texture (binding 1), bit 1 a displacement map
-  // (binding 2, the vertex stage), bit 2 a bump map (binding 3).
+  // (binding 2, the vertex stage), bit 2 a bump map (binding 3), bit 3 a shadow map (binding 4).
   VkDescriptorSetLayout dsl[shader::kDescriptorLayouts] = {};
   VkPipelineLayout layout[shader::kDescriptorLayouts] = {};
   VkDescriptorPool dpool = VK_NULL_HANDLE;
@@ -196,8 +196,9 @@ struct VulkanTarget::Impl {
   void upload_batch(const vk::Batch& b);
   void allocate_descriptor_sets(vk::Batch& b);
   void ensure_descriptor_pool(std::uint32_t need);
-  // images[k]: the sampler at binding 1 + k (the texture, the displacement map, the bump map), or null.
-  VkDescriptorSet allocate_set(int t, const std::array<const vk::TextureJob*, 3>& images);
+  // images[k]: the sampler at binding 1 + k (the texture, the displacement map, the bump map, the
+  // shadow map), or null.
+  VkDescriptorSet allocate_set(int t, const std::array<const vk::TextureJob*, shader::kSampledBindings>& images);
   void record_commands(vk::Batch& b);
   void record_texture_uploads(const vk::Batch& b);
   void begin_scene_rendering(const vk::SceneJob& j);
