@@ -569,6 +569,50 @@ void pass_output_is_sampled(targets::Target& t) {
       for (int k = 0; k < 3; ++k) RC_ASSERT(rgba8_at(fb, x, y)[k] == int(std::lround(c[k] * 255)));
 }
 
+// A shadow map darkens exactly what its occluder covers: a depth pass (8m x 8m, d32f) draws the
+// receiver at depth zq over the whole map, then a rectangle at depth zo < zq - bias over pass
+// pixels [a m, b m) x [c m, d m); the scene's Phong quad at world z = zq, lit head-on (white),
+// compares through its pass's matrix (no camera: s = (x + 1) / 2, t = (y + 1) / 2, z = world z).
+// Pixel (i, j)'s centre reads texel (i m + m / 2, j m + m / 2), half a texel or more from any
+// edge: in shadow (black) inside [a, b) x [c, d); outside it reads its own depth, lit because
+// zq - bias <= zq (the bias is what keeps a surface out of its own shadow).
+void shadow_occluder_darkens(targets::Target& t) {
+  const int m = *rc::gen::inRange(1, 3);
+  const int a = *rc::gen::inRange(0, 7), c = *rc::gen::inRange(0, 7);
+  const int b = *rc::gen::inRange(a + 1, 9), d = *rc::gen::inRange(c + 1, 9);
+  const double zo = *rc::gen::element(0.1, 0.3, 0.55);
+  const float zq = *rc::gen::element(0.7f, 0.85f);
+  scene::Scene inner = blank(std::uint32_t(8 * m), std::uint32_t(8 * m), scene::DepthFormat::d32f);
+  scene::DepthState ds;
+  ds.compare = scene::CompareOp::less;
+  add_rect(inner, 0, 0, 8 * m, 8 * m, {1, 1, 1, 1}, zq).state.depth = ds;  // the receiver itself
+  add_rect(inner, a * m, c * m, b * m, d * m, {1, 1, 1, 1}, zo).state.depth = ds;
+  scene::Pass ps;
+  ps.name = "light";
+  ps.framebuffer = inner.framebuffer;
+  ps.draws = inner.draws;
+  scene::Scene s = blank(8, 8);
+  s.passes.push_back(ps);
+  s.lights = {make_light(LightType::directional)};
+  s.lights[0].direction = {0, 0, -1};
+  s.materials["m"] = mat({0, 0, 0}, {1, 1, 1});
+  scene::Draw& q = lit_quad(s, ShadingModel::phong);
+  for (scene::Vec3& w : q.vertices.world_position) w[2] = zq;
+  scene::Texture sm;
+  sm.format = scene::TextureFormat::rgba32f;
+  sm.source = scene::PassOutput{"light", scene::PassAspect::depth};
+  s.textures["sm"] = sm;
+  s.samplers["n"] = sampler(scene::AddressMode::clamp_to_edge);
+  q.shadow = scene::Shadow{"sm", "n", 0, 0.01f, std::nullopt};
+  record_case("shading-shadow-occluder-darkens", s);
+  const image::Framebuffer fb = render_case(t, s);
+  for (std::uint32_t y = 0; y < 8; ++y)
+    for (std::uint32_t x = 0; x < 8; ++x) {
+      const bool inside = int(x) >= a && int(x) < b && int(y) >= c && int(y) < d;
+      RC_ASSERT(red(fb, x, y) == (inside ? 0 : 255));
+    }
+}
+
 // The reference computes u = s * size exactly (double), so a repeat texel is exact however large
 // s is; Vulkan only asks sampling for about 1 part in 10^5 (fundamentals.adoc).
 void large_coordinates_are_exact(targets::Target& t) {
@@ -657,6 +701,11 @@ std::vector<Property> attribute_properties() {
        "docs/scene-format.md §bump: N' = normalize(N - scale (hs T + ht B)), the height's central "
        "differences one texel either side (textures.adoc §Texel Filtering: lambda 0 reads the base level)",
        Requirement::spec, bump_tilts_downhill},
+      {"shading-shadow-occluder-darkens",
+       "docs/scene-format.md §shadow: lit where z - bias <= the stored depth, the matrix its pass's "
+       "(vertex.adoc §Coordinate Transformations); a depth pass's depth is its texture "
+       "(docs/scene-format.md §passes)",
+       Requirement::spec, shadow_occluder_darkens},
       {"texture-pass-output-sampled",
        "docs/scene-format.md §passes: a pass's texture is the colour the pass rendered (textures.adoc "
        "§Texel Filtering: nearest selects a texel)",

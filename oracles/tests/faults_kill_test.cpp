@@ -533,6 +533,25 @@ std::map<Fault, Kill> kills() {
                            "spec",
                            {Reason::shading_out_of_bounds},
                            {0}};
+  // A Phong plane at world z = 0 facing +z, lit head-on (N.L = 1: white), shadow-mapped through the
+  // identity matrix (light depth z = 0) by a 1-texel map of depth 0.1 with bias 0.25: -0.25 <= 0.1
+  // is lit and the oracle admits white only; the bias added, 0.25 > 0.1 is in shadow: black (over
+  // a blue clear, which no missing coverage explains).
+  m[Fault::shadow_bias_sign] = {[] {
+                                  scene::Scene s = lit_full(6, ShadingModel::phong, Reflection::lambert,
+                                                            make_light(LightType::directional, {}, {0, 0, -1}));
+                                  s.framebuffer.clear.color = {0, 0, 1, 1};
+                                  scene::Texture sm;
+                                  sm.format = scene::TextureFormat::rgba32f;
+                                  sm.source = scene::TexelData{{{0.1f, 0, 0, 1}}};
+                                  s.textures["sm"] = sm;
+                                  s.samplers["n"] = scene::Sampler{};
+                                  s.draws[0].shadow = scene::Shadow{"sm", "n", 0, 0.25f, scene::kIdentity};
+                                  return s;
+                                },
+                                "spec",
+                                {Reason::shading_out_of_bounds},
+                                {0}};
   return m;
 }
 

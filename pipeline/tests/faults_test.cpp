@@ -214,6 +214,23 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
                              return s;
                            },
                            [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "0,0,0,255", "255,255,255,255"};
+  // A Phong quad at world z = 0 lit head-on (white), shadow-mapped through the identity matrix
+  // (light depth 0) by a 1-texel map of depth 0.1 with bias 0.25: lit; the bias added
+  // (0.25 > 0.1): in shadow, black.
+  m[Fault::shadow_bias_sign] = {[] {
+                                  scene::Scene s = make_scene(4, 4);
+                                  s.lights.push_back(light(scene::LightType::directional));
+                                  s.materials["m"] = material({0, 0, 0}, {1, 1, 1});
+                                  scene::Draw& d = quad(s);
+                                  scene::Texture sm = data_texture(1, 1, {{0.1f, 0, 0, 1}});
+                                  sm.format = scene::TextureFormat::rgba32f;
+                                  s.textures["sm"] = sm;
+                                  s.samplers["n"] = sampler();
+                                  d.shadow = scene::Shadow{"sm", "n", 0, 0.25f, scene::kIdentity};
+                                  return s;
+                                },
+                                [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "255,255,255,255",
+                                "0,0,0,255"};
   // A pass clears a 2x2 framebuffer to black and fills it white; the scene shows its output: white,
   // or the pass as cleared (black) when its output is read stale.
   m[Fault::pass_output_stale] = {[] {

@@ -44,6 +44,7 @@ const std::map<std::string, std::string>& killers() {
       {"wrap-precision-float", "texture-large-coordinates-exact"},
       {"displacement-inward", "texture-displacement-along-normal"},
       {"bump-uphill", "shading-bump-tilts-downhill"},
+      {"shadow-bias-sign", "shading-shadow-occluder-darkens"},
       {"pass-output-stale", "texture-pass-output-sampled"},
       {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };
