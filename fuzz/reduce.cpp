@@ -326,6 +326,7 @@ void tidy(scene::Scene& s, Oracle& o) {
     if (dr.texture) tex.insert(dr.texture->texture), smp.insert(dr.texture->sampler);
     for (const auto* m : {&dr.displacement, &dr.bump})
       if (*m) tex.insert((*m)->texture), smp.insert((*m)->sampler);
+    if (dr.shadow) tex.insert(dr.shadow->texture), smp.insert(dr.shadow->sampler);
     if (dr.shading) mat.insert(dr.shading->material), lit = lit || dr.shading->model != scene::ShadingModel::unlit;
     const bool positional = dr.texture && dr.texture->projector.type != scene::ProjectorType::uv;
     if (!dr.shading && !positional) dr.vertices.world_position.clear();

@@ -1075,6 +1075,70 @@ void pass_texture(Scene& s, const SceneGenOptions& o) {
   t->second.levels.clear();
 }
 
+// A shadow map for a lit scene (one in four of those with a Phong draw that has world positions
+// and a light that is not ambient): pass "light" renders the scene's filled triangles, unlit and
+// untextured, depth-tested, into a depth attachment (d16, d24 or d32f, 8 to 32 pixels a side) from
+// the first such light (a look-at from its position, or from 4 units against its direction, with a
+// perspective or ortho projection); every such draw compares with its depth (nearest or linear,
+// clamp to edge or to a border of depth 0 or 1, bias in [-1/64, 1/16]): the shadow oracle
+// (docs/scene-format.md §shadow).
+void shadow_pass(Scene& s) {
+  std::size_t light = s.lights.size();
+  for (std::size_t i = 0; i < s.lights.size() && light == s.lights.size(); ++i)
+    if (s.lights[i].type != LightType::ambient) light = i;
+  const auto receives = [&](const Draw& d) {
+    return d.shading && d.shading->model == ShadingModel::phong &&
+           (d.space == Space::object || d.vertices.world_position.size() == d.vertices.position.size());
+  };
+  if (light == s.lights.size() || std::none_of(s.draws.begin(), s.draws.end(), receives) || !one_in(4)) return;
+  const Light& l = s.lights[light];
+  Pass ps;
+  ps.name = "light";
+  const std::uint32_t size = std::uint32_t(8 * in(1, 5));
+  ps.framebuffer.width = ps.framebuffer.height = size;
+  ps.framebuffer.depth = std::array{DepthFormat::d16, DepthFormat::d24, DepthFormat::d32f}[std::size_t(in(0, 3))];
+  LookAt view;
+  const double len = std::hypot(double(l.direction[0]), double(l.direction[1]), double(l.direction[2]));
+  const double k = len > 0 ? -4 / len : 0;
+  view.eye = l.type == LightType::directional
+                 ? Vec3{float(k * l.direction[0]), float(k * l.direction[1]), float(k * l.direction[2] + (len > 0 ? 0 : 4))}
+                 : l.position;
+  view.target = {0, 0, 0};
+  if (std::fabs(view.eye[0]) + std::fabs(view.eye[2]) < 1e-3f) view.up = {1, 0, 0};
+  Camera cam;
+  cam.view = view;
+  if (one_in(2)) cam.projection = Perspective{float(in(60, 101)), 1, 0.1f, 20};
+  else cam.projection = Ortho{-2, 2, -2, 2, 0.1f, 20};
+  ps.camera = cam;
+  for (Draw d : s.draws) {
+    if (!is_triangle(d.topology)) continue;
+    d.shading.reset(), d.texture.reset(), d.bump.reset(), d.displacement.reset(), d.shadow.reset();
+    d.vertices.color.clear(), d.vertices.tangent.clear();
+    d.state.blend.reset(), d.state.alpha_test.reset(), d.state.stencil.reset();
+    d.state.polygon_mode = PolygonMode::fill;
+    d.state.interpolation = Interpolation::perspective;
+    DepthState depth;
+    depth.compare = CompareOp::less;
+    d.state.depth = depth;
+    ps.draws.push_back(std::move(d));
+  }
+  s.passes.push_back(std::move(ps));
+  Texture t;
+  t.width = t.height = size;
+  t.format = TextureFormat::rgba32f;
+  t.source = PassOutput{"light", PassAspect::depth};
+  s.textures["ts"] = t;
+  Sampler sm;
+  sm.mag = sm.min = one_in(2) ? Filter::nearest : Filter::linear;
+  const AddressMode a = one_in(2) ? AddressMode::clamp_to_edge : AddressMode::clamp_to_border;
+  sm.address = {a, a};
+  sm.border = one_in(2) ? Vec4{1, 0, 0, 1} : Vec4{0, 0, 0, 1};
+  s.samplers["ss"] = sm;
+  const float bias = float(in(-1, 5)) / 64;
+  for (Draw& d : s.draws)
+    if (receives(d)) d.shadow = Shadow{"ts", "ss", std::uint32_t(light), bias, std::nullopt};
+}
+
 Rates rates_of(Distribution d) {
   switch (d) {
     case Distribution::states:
@@ -1157,9 +1221,10 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   if (dist == Distribution::shared_edges) {
     count_covers(s);
     g.drawn = features(s);  // the states it drew are replaced
-  } else if (o.texturing && !s.textures.empty()) {
-    pass_texture(s, o);
-    if (!s.passes.empty()) g.drawn = features(s);  // the pass's features and t0's new source
+  } else {
+    if (o.texturing && !s.textures.empty()) pass_texture(s, o);
+    if (o.lighting && o.texturing) shadow_pass(s);
+    if (!s.passes.empty()) g.drawn = features(s);  // the passes' features, t0's new source, shadows
   }
   // An explicit unlit shading block changes nothing (no feature): every ShadingModel value occurs.
   if (c.rates.every_enum)
