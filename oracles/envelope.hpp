@@ -316,8 +316,8 @@ class SceneOracle {
   // visibility is either (shadow_visibility).
   std::vector<std::optional<ShadowDraw>> shadow_;  // per draw (shadow-mapped)
   Iv shadow_visibility(int draw, const Iv3& P) const;
-  PassTexels own_passes_;                      // the scene's passes' texels
-  const PassTexels* passes_ = nullptr;         // own_passes_ or the caller's
+  PassTexels own_passes_;               // the scene's passes' texels
+  const PassTexels* passes_ = nullptr;  // own_passes_ or the caller's
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
   bool tex_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);
   bool reflection_input(int prim, std::int32_t x, std::int32_t y, bool quad, std::array<Iv, 3>& in);

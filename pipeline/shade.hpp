@@ -23,7 +23,8 @@
 // normal-matrix-is-model (normals by model's 3x3 itself), phong-as-gouraud (render.cpp).
 //
 // Does not implement: two-sided lighting, emission, light colours per term (one I_p per light),
-// the shadow compare itself (pipeline/shader.hpp: the visibility arrives here), the half-vector of a non-local viewer in eye space (lighting is in world space).
+// the shadow compare itself (pipeline/shader.hpp: the visibility arrives here), the half-vector of a non-local viewer
+// in eye space (lighting is in world space).
 #pragma once
 
 #include <array>

@@ -39,6 +39,7 @@ if(BUILD_TESTING)
   add_executable(scene_tests
     tests/json_test.cpp
     tests/validate_test.cpp
+    tests/passes_test.cpp
     tests/features_test.cpp
     tests/texture_test.cpp
     tests/image_test.cpp

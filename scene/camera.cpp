@@ -86,8 +86,8 @@ Mat4d ortho(const Ortho& o) {
 Mat4d camera_matrix(const std::optional<Camera>& camera) {
   if (!camera) return identity_d();
   const Camera& c = *camera;
-  const Mat4d view = std::holds_alternative<LookAt>(c.view) ? look_at(std::get<LookAt>(c.view))
-                                                                   : to_double(std::get<Mat4>(c.view));
+  const Mat4d view =
+      std::holds_alternative<LookAt>(c.view) ? look_at(std::get<LookAt>(c.view)) : to_double(std::get<Mat4>(c.view));
   Mat4d proj;
   if (auto* p = std::get_if<Perspective>(&c.projection))
     proj = perspective(*p);

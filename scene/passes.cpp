@@ -1,6 +1,7 @@
 // Multi-pass scenes (passes.hpp).
 #include "scene/passes.hpp"
 
+#include <stdexcept>
 #include <variant>
 
 #include "scene/camera.hpp"
@@ -88,6 +89,8 @@ void resolve_pass(Scene& s, const std::string& name, const image::Framebuffer& f
     const auto* po = std::get_if<PassOutput>(&t.source);
     if (!po || po->pass != name) continue;
     const bool depth = po->aspect == PassAspect::depth;
+    if (depth && fb.depth.size() != fb.pixels())
+      throw std::invalid_argument("pass \"" + name + "\" has no depth plane for texture \"" + key + "\"");
     TexelData d;
     d.texels.reserve(fb.pixels());
     for (std::uint32_t y = 0; y < fb.height; ++y)

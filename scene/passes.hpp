@@ -42,7 +42,8 @@ Mat4 shadow_matrix_of(const Scene& s, const Shadow& m);
 // Every texture of `s` whose source is pass `name`'s output takes `fb`'s colour as its texels
 // (rgba8: k / 255; rgba32f: the floats), and every texture whose source is its depth takes `fb`'s
 // depth (d, 0, 0, 1) (d16/d24: float(k / (2^n - 1)); d32f: the float). Shadow maps on its depth
-// keep its matrix.
+// keep its matrix. Throws std::invalid_argument when a texture samples the depth and `fb` has no
+// depth plane.
 void resolve_pass(Scene& s, const std::string& name, const image::Framebuffer& fb);
 
 }  // namespace rasterproof::scene

@@ -1,6 +1,7 @@
 // Multi-pass scenes on a target (pass_chain.hpp).
 #include "targets/pass_chain.hpp"
 
+#include <stdexcept>
 #include <variant>
 
 #include "scene/passes.hpp"
@@ -55,7 +56,11 @@ class PassChainTarget final : public Target {
         r.message = "pass \"" + s.passes[i].name + "\": " + r.message;
         return r;
       }
-      scene::resolve_pass(out, s.passes[i].name, r.fb);
+      try {
+        scene::resolve_pass(out, s.passes[i].name, r.fb);
+      } catch (const std::invalid_argument& e) {  // a target that gave no depth for a depth texture
+        return RenderResult{RenderStatus::target_error, {}, std::string(e.what())};
+      }
     }
     return inner_->render(target_stage(out, s.passes.size()));
   }

@@ -5,8 +5,8 @@
 //
 // Implements: Target over another target (make_target wraps the Vulkan, OpenGL and exec targets;
 // the reference target renders passes itself, pipeline/render.hpp), with the features
-// multi_pass and pass_texture added (shadow maps on a pass's depth too); a stage the target skips or fails is the scene's result,
-// its message naming the pass; render_many batches the scenes without passes.
+// multi_pass and pass_texture added (shadow maps on a pass's depth too); a stage the target skips or fails is the
+// scene's result, its message naming the pass; render_many batches the scenes without passes.
 //
 // Does not implement: a pass's output kept on the device (every pass is read back and its colour
 // uploaded as the next stage's texture data: the same texels, through the host).

@@ -39,7 +39,7 @@ enum class Lit : unsigned char { none, flat, gouraud, phong };
 struct LightKey {
   scene::LightType type = scene::LightType::directional;  // never ambient (summed on the CPU)
   bool attenuated = false;
-  bool cone = false;  // spot with a cutoff below 180 degrees
+  bool cone = false;      // spot with a cutoff below 180 degrees
   bool shadowed = false;  // a shadow map's light: its terms times shadow_visibility(P)
   bool operator==(const LightKey&) const = default;
 };
@@ -107,11 +107,11 @@ struct DrawUniforms {
   float eye[4];
   float ka_alpha[4];  // material ambient rgb, material alpha
   float kd[4];
-  float ks_n[4];     // specular rgb, shininess
-  float ambient[4];  // sum of the ambient lights
-  float misc[4];     // alpha-test reference, point size, displacement scale
-  float bump[4];     // a bump map's texel step (s, t) and scale
-  float shadow[16];  // a shadow map's matrix (world to s w, t w, z w, w)
+  float ks_n[4];           // specular rgb, shininess
+  float ambient[4];        // sum of the ambient lights
+  float misc[4];           // alpha-test reference, point size, displacement scale
+  float bump[4];           // a bump map's texel step (s, t) and scale
+  float shadow[16];        // a shadow map's matrix (world to s w, t w, z w, w)
   float shadow_params[4];  // its bias
   GpuLight lights[kMaxShaderLights];
 };

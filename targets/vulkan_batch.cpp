@@ -372,7 +372,8 @@ void VulkanTarget::Impl::allocate_descriptor_sets(Batch& b) {
   const auto job = [&](int i) { return i >= 0 ? &b.textures[std::size_t(i)] : nullptr; };
   for (SceneJob& j : b.jobs)
     for (DrawJob& d : j.draws)
-      d.set = d.layout != 0 ? allocate_set(d.layout, {job(d.texture), job(d.displacement), job(d.bump), job(d.shadow)}) : plain_set;
+      d.set = d.layout != 0 ? allocate_set(d.layout, {job(d.texture), job(d.displacement), job(d.bump), job(d.shadow)})
+                            : plain_set;
 }
 
 // A descriptor pool with room for `need` sets: a new one when the old one is too small, else the old one

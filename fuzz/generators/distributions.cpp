@@ -1100,15 +1100,17 @@ void shadow_pass(Scene& s) {
   LookAt view;
   const double len = std::hypot(double(l.direction[0]), double(l.direction[1]), double(l.direction[2]));
   const double k = len > 0 ? -4 / len : 0;
-  view.eye = l.type == LightType::directional
-                 ? Vec3{float(k * l.direction[0]), float(k * l.direction[1]), float(k * l.direction[2] + (len > 0 ? 0 : 4))}
-                 : l.position;
+  view.eye = l.type == LightType::directional ? Vec3{float(k * l.direction[0]), float(k * l.direction[1]),
+                                                     float(k * l.direction[2] + (len > 0 ? 0 : 4))}
+                                              : l.position;
   view.target = {0, 0, 0};
   if (std::fabs(view.eye[0]) + std::fabs(view.eye[2]) < 1e-3f) view.up = {1, 0, 0};
   Camera cam;
   cam.view = view;
-  if (one_in(2)) cam.projection = Perspective{float(in(60, 101)), 1, 0.1f, 20};
-  else cam.projection = Ortho{-2, 2, -2, 2, 0.1f, 20};
+  if (one_in(2))
+    cam.projection = Perspective{float(in(60, 101)), 1, 0.1f, 20};
+  else
+    cam.projection = Ortho{-2, 2, -2, 2, 0.1f, 20};
   ps.camera = cam;
   for (Draw d : s.draws) {
     if (!is_triangle(d.topology)) continue;

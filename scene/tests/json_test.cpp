@@ -153,3 +153,21 @@ TEST(SceneJson, WriteThenReadIsIdentityOnTheDesignExample) {
   EXPECT_TRUE(bit_equal(s, *back.scene));
   std::filesystem::remove(tmp);
 }
+
+TEST(SceneJson, ShadowMapsAndDepthTexturesRoundTrip) {
+  // The golden's shadow (no matrix: its pass's) and depth texture, then one with its own matrix.
+  LoadResult r =
+      load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/features/shadow-directional-ortho.json");
+  ASSERT_TRUE(r.ok()) << (r.errors.empty() ? "" : r.errors[0].str());
+  Scene s = *r.scene;
+  ASSERT_TRUE(s.draws[0].shadow.has_value());
+  EXPECT_EQ(s.draws[0].shadow->light, 1u);
+  EXPECT_FALSE(s.draws[0].shadow->matrix.has_value());
+  EXPECT_EQ(std::get<PassOutput>(s.textures.at("sm").source).aspect, PassAspect::depth);
+  s.draws[0].shadow->matrix = Mat4{{{0.5f, 0, 0, 0.5f}, {0, 0.5f, 0, 0.5f}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
+  s.draws[0].shadow->bias = -0.125f;
+  LoadResult back = parse_scene(to_json_string(s));
+  ASSERT_TRUE(back.ok()) << (back.errors.empty() ? "" : back.errors[0].str());
+  back.scene->base_dir = s.base_dir;
+  EXPECT_EQ(*back.scene, s);
+}

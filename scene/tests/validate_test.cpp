@@ -51,6 +51,23 @@ const std::string kTexturedTri = R"([{"vertices": {"position": [[-1,-1,0,1],[1,-
                                  R"("uv": [[0,0],[1,0],[0,1]]}, "texture": {"texture": "p", "sampler": "n"}}])";
 const std::string kPlainTri = R"([{"vertices": {"position": [[-1,-1,0,1],[1,-1,0,1],[0,1,0,1]]}}])";
 
+// A scene with a depth pass "a" (8x8, d24), its depth as texture "p" (unless given), a data
+// texture "d", and one Phong-lit object draw with the shadow map `shadow`.
+const std::string kDepthTex = R"({"pass": "a", "aspect": "depth", "format": "rgba32f"})";
+std::string shadow_scene(const std::string& shadow, const std::string& texture = kDepthTex,
+                         const std::string& lights = R"([{"type": "directional"}])", const std::string& model = "phong",
+                         const std::string& pass_depth = "d24") {
+  return R"({"rasterproof": 1, "framebuffer": {"width": 16, "height": 16}, "lights": )" + lights +
+         R"(, "samplers": {"n": {}, "m": {"mip": "nearest"}}, "textures": {"p": )" + texture +
+         R"(, "d": {"width": 2, "height": 2, "format": "rgba32f", "generate": {"checker": {}}}}, )"
+         R"("passes": [{"name": "a", "framebuffer": {"width": 8, "height": 8, "depth": ")" +
+         pass_depth + R"("}, "draws": )" + kPlainTri +
+         R"(}], "draws": [{"space": "object", "vertices": {"position": [[-1,-1,0],[1,-1,0],[0,1,0]], )"
+         R"("normal": [[0,0,1],[0,0,1],[0,0,1]]}, "shading": {"model": ")" +
+         model + R"("}, "shadow": )" + shadow + "}]}";
+}
+const std::string kShadow = R"({"texture": "p", "sampler": "n", "bias": 0.01})";
+
 std::vector<Case> cases() {
   const std::string tri = R"("vertices": {"position": )" + kTri + "}";
   return {
@@ -66,6 +83,25 @@ std::vector<Case> cases() {
        "/textures/p/format", "its format is rgba8"},
       {"pass texture size", pass_scene(kPlainTri, R"({"pass": "a", "width": 4, "height": 8})", kTexturedTri),
        "/textures/p", "pass \"a\"'s output, 8x8; it declares 4x8"},
+      {"shadow without Phong", shadow_scene(kShadow, kDepthTex, R"([{"type": "directional"}])", "gouraud"),
+       "/draws/0/shadow", "needs shading/model phong"},
+      {"shadow of an ambient light", shadow_scene(kShadow, kDepthTex, R"([{"type": "ambient"}])"),
+       "/draws/0/shadow/light", "an ambient light casts no shadow"},
+      {"shadow light out of range", shadow_scene(R"({"texture": "p", "sampler": "n", "light": 3})"),
+       "/draws/0/shadow/light", "light 3 does not exist"},
+      {"shadow matrix missing", shadow_scene(R"({"texture": "d", "sampler": "n"})"), "/draws/0/shadow/matrix",
+       "needs its matrix"},
+      {"shadow sampler with mipmaps", shadow_scene(R"({"texture": "p", "sampler": "m"})"), "/draws/0/shadow/sampler",
+       "samples the base level"},
+      {"shadow bias range", shadow_scene(R"({"texture": "p", "sampler": "n", "bias": 2})"), "/draws/0/shadow/bias",
+       "[-1, 1]"},
+      {"depth texture not float", shadow_scene(kShadow, R"({"pass": "a", "aspect": "depth"})"), "/textures/p/format",
+       "a pass's depth is a float texture"},
+      {"depth texture of a pass without depth",
+       shadow_scene(kShadow, kDepthTex, R"([{"type": "directional"}])", "phong", "none"), "/textures/p/aspect",
+       "has no depth attachment"},
+      {"depth texture aspect unknown", shadow_scene(kShadow, R"({"pass": "a", "aspect": "stencil"})"),
+       "/textures/p/aspect", "expected one of"},
       {"bump texture unknown",
        scene_with(kFb, one_draw(kBumpTri + R"(, "bump": {"texture": "x", "sampler": "n"})"), kDispRes),
        "/draws/0/bump/texture", "no texture named \"x\""},
@@ -289,6 +325,8 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
                       kDispRes),
            scene_with(kFb, one_draw(kBumpTri + kBump + R"(, "texture": {"texture": "h", "sampler": "n"})"), kDispRes),
            pass_scene(kPlainTri, kPassTex, kTexturedTri),
+           shadow_scene(kShadow),
+           shadow_scene(R"({"texture": "d", "sampler": "n", "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})"),
        }) {
     LoadResult r = parse_scene(text);
     EXPECT_TRUE(r.ok()) << text << "\n" << (r.errors.empty() ? "" : r.errors[0].str());
