@@ -18,6 +18,7 @@ add_library(rasterproof_oracles
   judge.cpp
   judge_explain.cpp
   judge_rgba8.cpp
+  judge_multisample.cpp
   lighting.cpp
   texture_envelope.cpp
   displacement.cpp

@@ -250,7 +250,8 @@ SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv p
   const double g = a.d1.mag() * su.grad[1] + a.d2.mag() * su.grad[2];
   a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
-  a.tail = g * su.wratio * t.clip_shift;
+  a.tail = g * su.wratio * (t.clip_shift + latitude_);
+  a.latitude = g * su.wratio * latitude_;
   a.poly_err = poly_err;
   a.slot = slot;
   return a;
@@ -307,7 +308,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   const double budget = attribute_budget(a.fmax, a.G, pos);
   Iv f;
   if (a.slot >= 0 && t.cut_index >= 0 && cut_value(pi, a.slot, x, y, f))
-    return polygon_value(t, widen(f, budget), widen(a.poly, budget), a.poly_err, 0);
+    return polygon_value(t, widen(f, budget + a.latitude), widen(a.poly, budget + a.latitude), a.poly_err, 0);
   f = a.v0 + r[1] * a.d1 + r[2] * a.d2;
   if (!t.stable) f = hull(f, a.hull);
   const bool persp = s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective;
@@ -795,14 +796,14 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err =
-          su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift +
+          su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * (t.clip_shift + latitude_) +
           sliver_budget(pi, x, y, su.color_range[std::size_t(k)], c0.mag() + su.color_range[std::size_t(k)],
                         d.state.interpolation == scene::Interpolation::perspective, p_.attribute_ulps);
       f = widen(f, err);
       Iv own;
       if (t.cut_index >= 0 && cut_value(pi, kCutColourSlot + k, x, y, own)) {
         // The primitive's own value (interpolate): the budget without the piece's clip move.
-        const double budget = su.color_err0[k] + su.color_err_pos[k] * pos;
+        const double budget = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * latitude_;
         f = polygon_value(t, widen(own, budget), widen(t.poly_color[k], budget), t.poly_color_err[k], 0);
       } else if (t.polygon) {
         f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k], su.color_grad[k]);

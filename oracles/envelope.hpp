@@ -164,7 +164,12 @@ class SceneOracle {
   // A scene with passes (scene/passes.hpp): the envelope of its own draws, each pass texture's
   // texels the envelope of its pass's colour, pixel by pixel (pass_envelopes; `passes`: given by
   // the caller, as the pass oracles of pass_envelopes are).
-  SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes = nullptr);
+  // `latitude`: how far (pixels, each axis) from the sample a device may evaluate a fragment's
+  // attributes: a multisampled scene's sample oracles take 1 (without sample shading an input may
+  // be interpolated anywhere within the pixel, shaders.adoc §Interpolation Decorations;
+  // judge_multisample.cpp), every other oracle 0 (one sample: its centre).
+  SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes = nullptr,
+              double latitude = 0);
   ~SceneOracle();
   SceneOracle(const SceneOracle&) = delete;
   SceneOracle& operator=(const SceneOracle&) = delete;
@@ -316,6 +321,7 @@ class SceneOracle {
   // visibility is either (shadow_visibility).
   std::vector<std::optional<ShadowDraw>> shadow_;  // per draw (shadow-mapped)
   Iv shadow_visibility(int draw, const Iv3& P) const;
+  double latitude_ = 0;                 // attribute evaluation latitude, pixels (constructor)
   PassTexels own_passes_;               // the scene's passes' texels
   const PassTexels* passes_ = nullptr;  // own_passes_ or the caller's
   // Texturing per sample: the texture input at a pixel (public: tex_coords, tex_lod).
@@ -345,6 +351,7 @@ class SceneOracle {
   struct AttrPlane {
     Iv v0, d1, d2, hull, poly;
     double fmax = 0, G = 0, tail = 0, poly_err = 0;
+    double latitude = 0;  // the gradient times latitude_ (part of tail)
     int slot = -1;
   };
   static constexpr int kCutColourSlot = 16;

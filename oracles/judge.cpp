@@ -113,6 +113,7 @@ void set_judge_progress(JudgeProgress f) { g_progress = std::move(f); }
 
 Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
               const PrecisionProfile& p, EnvelopeWidths widths) {
+  if (s.framebuffer.samples > 1) return judge_multisample(s, target, reference, p);
   Verdict v;
   v.widths = widths;
   v.profile = p.name;

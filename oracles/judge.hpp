@@ -16,7 +16,7 @@
 // those whose width is at most the format's quantisation + 1 LSB (docs/oracles.md, "Envelope
 // width"), with the scene's feature family.
 //
-// Does not implement: multisampled images.
+// Multisampled scenes: judge_multisample.
 #pragma once
 
 #include <array>
@@ -128,6 +128,11 @@ struct JudgeStopped : std::runtime_error {
 // `s` under profile `p`. `reference` (optional) decides exact vs permitted.
 Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
               const PrecisionProfile& p, EnvelopeWidths widths = EnvelopeWidths::recorded);
+
+// A multisampled scene's judge (judge_multisample.cpp; judge() calls it for samples > 1): the
+// resolved image against the resolve of its samples' envelopes, every pixel in full.
+Verdict judge_multisample(const scene::Scene& s, const image::Framebuffer& target, const image::Framebuffer* reference,
+                          const PrecisionProfile& p);
 
 // Is the target's pixel inside the envelope (colour, depth, and stencil unless skipped)?
 bool inside(const PixelEnvelope& e, const image::Framebuffer& fb, std::uint32_t x, std::uint32_t y,

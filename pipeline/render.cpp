@@ -16,6 +16,7 @@
 #include "pipeline/shader.hpp"
 #include "pipeline/span_kernel.hpp"
 #include "pipeline/vertex.hpp"
+#include "scene/multisample.hpp"
 #include "scene/passes.hpp"
 
 namespace rasterproof::pipeline {
@@ -470,6 +471,35 @@ scene::Scene resolve_passes(const scene::Scene& s, const RenderOptions& opt) {
   return scene::stage(out, s.passes.size());
 }
 
+// A multisampled scene (scene/multisample.hpp): each sample rendered as the single-sample scene
+// whose pixel centres are its locations (the fault sample-locations-shifted moves every location
+// by 1/8 pixel right and down, wrapped into the pixel), then resolved: colour the mean of the
+// samples (rgba8: of the codes / 255, stored round to nearest; rgba32f: the float of the mean),
+// depth and stencil sample 0's (VK_RESOLVE_MODE_SAMPLE_ZERO_BIT).
+void render_multisampled(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
+  const auto where = scene::standard_sample_locations(s.framebuffer.samples);
+  if (where.empty())
+    throw Unsupported("the reference pipeline renders 1, 2, 4 or 8 samples (scene has samples = " +
+                      std::to_string(s.framebuffer.samples) + ")");
+  std::vector<double> sum;
+  for (std::size_t k = 0; k < where.size(); ++k) {
+    std::array<float, 2> at = where[k];
+    if (opt.faults.has(Fault::sample_locations_shifted))
+      for (float& c : at) c = c + 0.125f >= 1 ? c + 0.125f - 1 : c + 0.125f;
+    const image::Framebuffer one = render(scene::sample_stage(s, at), opt);
+    if (k == 0) fb = one, sum.assign(one.pixels() * 4, 0.0);
+    for (std::size_t i = 0; i < sum.size(); ++i)
+      sum[i] += one.color_format == scene::ColorFormat::rgba8 ? double(one.color8[i]) / 255 : double(one.color32f[i]);
+  }
+  const double n = double(where.size());
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    if (fb.color_format == scene::ColorFormat::rgba8)
+      fb.color8[i] = std::uint8_t(image::float_to_unorm(sum[i] / n, 8));
+    else
+      fb.color32f[i] = float(sum[i] / n);
+  }
+}
+
 }  // namespace
 
 void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOptions& opt, image::Framebuffer& fb) {
@@ -478,9 +508,7 @@ void render_draw(const scene::Scene& s, const scene::Draw& d, const RenderOption
 
 void render_into(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
   if (!s.passes.empty()) return render_into(resolve_passes(s, opt), opt, fb);
-  if (s.framebuffer.samples != 1)
-    throw Unsupported("the reference pipeline renders samples = 1 only (scene has samples = " +
-                      std::to_string(s.framebuffer.samples) + ")");
+  if (s.framebuffer.samples != 1) return render_multisampled(s, opt, fb);
   if (opt.threads < 0) throw std::invalid_argument("threads must be >= 0, got " + std::to_string(opt.threads));
   fb.reshape(s.framebuffer);
   const int bands = band_count(opt.threads, fb.width, fb.height);

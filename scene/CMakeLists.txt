@@ -1,6 +1,7 @@
 add_library(rasterproof_scene
   scene.cpp
   camera.cpp
+  multisample.cpp
   passes.cpp
   json.cpp
   validate.cpp

@@ -4,6 +4,7 @@
 
 #include "scene/enums.hpp"
 #include "scene/image.hpp"
+#include "scene/multisample.hpp"
 #include "scene/passes.hpp"
 #include "scene/texture.hpp"
 
@@ -74,6 +75,26 @@ void check_extents(const Framebuffer& fb, const std::optional<Scissor>& scissor,
   }
   if (std::uint64_t(fb.width) * fb.height * 16 > (std::uint64_t(16) << 30))
     err(out, p + "/framebuffer", "framebuffer needs more than 16 GiB");
+}
+
+// A multisampled framebuffer (multisample.hpp): standard locations exist for its count, and its
+// draws have no lines (a multisampled line is a rectangle, primsrast.adoc §Lines, which the
+// reference does not rasterize); a pass renders single-sampled.
+void check_samples(const Scene& s, std::vector<Diagnostic>& out) {
+  for (std::size_t i = 0; i < s.passes.size(); ++i)
+    if (s.passes[i].framebuffer.samples != 1)
+      err(out, "/passes/" + std::to_string(i) + "/framebuffer/samples",
+          "a pass renders with one sample (its colour is a texture); multisampled passes are not modelled");
+  if (s.framebuffer.samples == 1) return;
+  if (standard_sample_locations(s.framebuffer.samples).empty())
+    err(out, "/framebuffer/samples",
+        std::to_string(s.framebuffer.samples) + " samples: the standard sample locations are modelled for 1, 2, 4 and 8");
+  for (std::size_t k = 0; k < s.draws.size(); ++k) {
+    const Draw& d = s.draws[k];
+    if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line))
+      err(out, "/draws/" + std::to_string(k),
+          "lines with samples > 1 are rasterized as rectangles (primsrast.adoc §Lines), which is not modelled");
+  }
 }
 
 // The index of the pass named `name`, or passes.size().
@@ -408,6 +429,7 @@ std::vector<Diagnostic> validate(const Scene& s, const std::filesystem::path& ba
   std::vector<Diagnostic> out;
   check_extents(s.framebuffer, s.scissor, "", out);
   check_passes(s, out);
+  check_samples(s, out);
   for (const auto& [name, t] : s.textures)
     if (!std::holds_alternative<PassOutput>(t.source) || t.width) check_texture("/textures/" + name, t, base_dir, out);
   for (std::size_t i = 0; i < s.passes.size(); ++i) {

@@ -54,12 +54,9 @@ std::vector<RenderResult> Target::render_many(std::span<const scene::Scene> scen
 }
 
 scene::FeatureSet ReferenceTarget::supported_features() const {
-  // Everything but multisampling (pipeline/render.hpp throws Unsupported for samples > 1).
+  // Everything (multisampling: 1, 2, 4 or 8 samples, pipeline/render.hpp).
   scene::FeatureSet all;
-  for (std::size_t i = 0; i < scene::kFeatureCount; ++i) {
-    const auto f = static_cast<scene::Feature>(i);
-    if (f != scene::Feature::multisample) all.add(f);
-  }
+  for (std::size_t i = 0; i < scene::kFeatureCount; ++i) all.add(static_cast<scene::Feature>(i));
   return all;
 }
 

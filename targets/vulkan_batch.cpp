@@ -480,18 +480,39 @@ void VulkanTarget::Impl::begin_scene_rendering(const SceneJob& j) {
     image_barrier(cmd, a.ds.img, ds_aspect, 1, VK_IMAGE_LAYOUT_UNDEFINED,
                   VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, kFragmentTests,
                   VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+  const bool ms = a.samples > 1;
+  if (ms) {  // the resolve images, written at the end of rendering (the resolve is a colour write)
+    image_barrier(cmd, a.color_resolve.img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+                  VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
+    if (ds_aspect)
+      image_barrier(cmd, a.ds_resolve.img, ds_aspect, 1, VK_IMAGE_LAYOUT_UNDEFINED,
+                    VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+                    VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | kFragmentTests,
+                    VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT);
+  }
   VkRenderingAttachmentInfo ca{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   ca.imageView = a.color.view;
   ca.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
   ca.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   ca.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   ca.clearValue = j.clear_color;
+  if (ms) {  // VK_RESOLVE_MODE_AVERAGE_BIT: the mean of the samples (docs/scene-format.md "framebuffer")
+    ca.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+    ca.resolveImageView = a.color_resolve.view;
+    ca.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  }
   VkRenderingAttachmentInfo da{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   da.imageView = a.ds.view;
   da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
   da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   da.clearValue = j.clear_ds;
+  if (ms) {  // sample 0's depth and stencil (SAMPLE_ZERO: every device supports it)
+    da.resolveMode = VK_RESOLVE_MODE_SAMPLE_ZERO_BIT;
+    da.resolveImageView = a.ds_resolve.view;
+    da.resolveImageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  }
   VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
   ri.renderArea = {{0, 0}, {a.width, a.height}};
   ri.layerCount = 1;
@@ -569,27 +590,30 @@ void VulkanTarget::Impl::set_dynamic_state(Batch& b, const scene::State& st) {
 void VulkanTarget::Impl::copy_scene_to_readback(const SceneJob& j) {
   const Attachments& a = *j.att;
   const VkImageAspectFlags ds_aspect = ds_aspect_of(a);
-  image_barrier(cmd, a.color.img, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+  // A multisampled scene's image is its resolve.
+  const VkImage color = a.samples > 1 ? a.color_resolve.img : a.color.img;
+  const VkImage ds = a.samples > 1 ? a.ds_resolve.img : a.ds.img;
+  image_barrier(cmd, color, VK_IMAGE_ASPECT_COLOR_BIT, 1, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
   VkBufferImageCopy r{};
   r.imageExtent = {a.width, a.height, 1};
   r.bufferOffset = j.rb_color;
   r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  vkCmdCopyImageToBuffer(cmd, a.color.img, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
+  vkCmdCopyImageToBuffer(cmd, color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
   if (ds_aspect) {
-    image_barrier(cmd, a.ds.img, ds_aspect, 1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+    image_barrier(cmd, ds, ds_aspect, 1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, kFragmentTests, VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                   VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
     if (a.depth_aspect) {
       r.bufferOffset = j.rb_depth;
       r.imageSubresource = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, 1};
-      vkCmdCopyImageToBuffer(cmd, a.ds.img, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
+      vkCmdCopyImageToBuffer(cmd, ds, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
     }
     if (a.stencil_aspect) {
       r.bufferOffset = j.rb_stencil;
       r.imageSubresource = {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0, 1};
-      vkCmdCopyImageToBuffer(cmd, a.ds.img, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
+      vkCmdCopyImageToBuffer(cmd, ds, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buf, 1, &r);
     }
   }
 }

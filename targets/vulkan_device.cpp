@@ -147,6 +147,9 @@ Caps query_caps(VkPhysicalDevice pd) {
   VkPhysicalDeviceProperties props{};
   vkGetPhysicalDeviceProperties(pd, &props);
   c.limits = props.limits;
+  c.standard_samples = props.limits.standardSampleLocations == VK_TRUE;
+  c.sample_counts = props.limits.framebufferColorSampleCounts & props.limits.framebufferDepthSampleCounts &
+                    props.limits.framebufferStencilSampleCounts;
   if (props.apiVersion < VK_API_VERSION_1_3) {
     c.usable = false;
     c.unusable_reason = "device supports Vulkan " + std::to_string(VK_API_VERSION_MAJOR(props.apiVersion)) + "." +
@@ -227,7 +230,11 @@ scene::FeatureSet features_of(const Caps& c) {
   for (Feature f : s.list()) {
     bool ok = true;
     switch (f) {
-      case Feature::multisample: ok = false; break;
+      // The oracle knows the standard locations only (scene/multisample.hpp).
+      case Feature::multisample:
+        ok = c.standard_samples &&
+             (c.sample_counts & (VK_SAMPLE_COUNT_2_BIT | VK_SAMPLE_COUNT_4_BIT | VK_SAMPLE_COUNT_8_BIT));
+        break;
       case Feature::polygon_mode_line:
       case Feature::polygon_mode_point: ok = c.fill_non_solid; break;
       case Feature::wide_lines: ok = c.wide_lines; break;
@@ -540,6 +547,8 @@ std::optional<std::string> VulkanTarget::Impl::unsupported(const scene::Scene& s
       fb.height > L.maxImageDimension2D)
     return "framebuffer " + std::to_string(fb.width) + "x" + std::to_string(fb.height) +
            " exceeds the device's maxFramebufferWidth/Height";
+  if (fb.samples > 1 && !(caps.sample_counts & fb.samples))
+    return std::to_string(fb.samples) + " samples: not among the device's framebuffer sample counts";
   if (fb.color == scene::ColorFormat::rgba32f)
     for (const auto& d : s.draws)
       if (d.state.blend && !caps.blend_rgba32f) return "R32G32B32A32_SFLOAT does not blend on this device";

@@ -65,6 +65,10 @@ struct Caps {
   VkFormat ds_format[4][2] = {};  // [DepthFormat][stencil] chosen format (UNDEFINED: none)
   bool color_rgba32f = false, blend_rgba32f = false;
   bool tex_rgba8 = false, tex_rgba32f = false, tex_rgba32f_linear = false;
+  // Multisampling: the standard sample locations, and the counts every attachment kind takes
+  // (framebufferColorSampleCounts & framebufferDepthSampleCounts & framebufferStencilSampleCounts).
+  bool standard_samples = false;
+  VkSampleCountFlags sample_counts = VK_SAMPLE_COUNT_1_BIT;
   VkPhysicalDeviceLimits limits{};
 };
 
@@ -84,9 +88,13 @@ struct Image {
   VkImageView view = VK_NULL_HANDLE;
   VkFormat format = VK_FORMAT_UNDEFINED;
 };
+// A scene's attachments; with samples > 1 `color` and `ds` are multisampled and the scene's
+// image is their resolve into `color_resolve` (average) and `ds_resolve` (sample 0).
 struct Attachments {
   std::uint32_t width = 0, height = 0;
+  std::uint32_t samples = 1;
   Image color, ds;
+  Image color_resolve, ds_resolve;
   VkFormat color_format = VK_FORMAT_UNDEFINED, ds_format = VK_FORMAT_UNDEFINED;
   bool depth_aspect = false, stencil_aspect = false;
   std::uint64_t last_used = 0;
@@ -168,7 +176,7 @@ struct VulkanTarget::Impl {
   void free_buffer(vk::Buffer& b);
   void ensure_buffer(vk::Buffer& b, VkDeviceSize size, VkBufferUsageFlags usage);
   vk::Image make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f, VkImageUsageFlags usage,
-                       VkImageAspectFlags aspect);
+                       VkImageAspectFlags aspect, std::uint32_t samples = 1);
   void free_image(vk::Image& im);
   void destroy_attachments(vk::Attachments& a);
   std::pair<VkShaderModule, VkShaderModule> shader_pair(const vk::ShaderKey& key);

@@ -87,7 +87,8 @@ VkSamplerAddressMode vk_address(scene::AddressMode a) {
 std::string pipeline_key(const ShaderKey& key, const scene::State& st, scene::Topology topo, const Attachments& att) {
   std::ostringstream ks;
   ks << key.str() << "|t" << int(topo) << "p" << int(st.polygon_mode) << "c" << int(st.cull) << "f"
-     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D" << att.ds_format;
+     << int(st.front_face) << "v" << int(st.provoking_vertex) << "F" << att.color_format << "D" << att.ds_format << "S"
+     << att.samples;
   if (st.depth)
     ks << "d" << st.depth->test << st.depth->write << int(st.depth->compare) << bool(st.depth->bias) << st.depth->clamp;
   if (st.stencil) {
@@ -154,7 +155,8 @@ void set_vertex_input(PipelineState& p, scene::Topology topo) {
   p.vp.scissorCount = 1;
 }
 
-// Rasterization (with the provoking vertex mode when it is the last) and single sampling.
+// Rasterization (with the provoking vertex mode when it is the last), single sampling until the
+// attachments say otherwise (pipeline_for).
 void set_rasterization(PipelineState& p, const scene::State& st) {
   if (st.provoking_vertex == scene::ProvokingVertex::last) {
     p.pv.provokingVertexMode = VK_PROVOKING_VERTEX_MODE_LAST_VERTEX_EXT;
@@ -284,7 +286,7 @@ void VulkanTarget::Impl::ensure_buffer(Buffer& b, VkDeviceSize size, VkBufferUsa
 }
 
 Image VulkanTarget::Impl::make_image(std::uint32_t w, std::uint32_t h, std::uint32_t levels, VkFormat f,
-                                     VkImageUsageFlags usage, VkImageAspectFlags aspect) {
+                                     VkImageUsageFlags usage, VkImageAspectFlags aspect, std::uint32_t samples) {
   Image im;
   im.format = f;
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
@@ -293,7 +295,7 @@ Image VulkanTarget::Impl::make_image(std::uint32_t w, std::uint32_t h, std::uint
   ci.extent = {w, h, 1};
   ci.mipLevels = levels;
   ci.arrayLayers = 1;
-  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.samples = VkSampleCountFlagBits(samples);
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = usage;
   ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
@@ -326,6 +328,8 @@ void VulkanTarget::Impl::free_image(Image& im) {
 void VulkanTarget::Impl::destroy_attachments(Attachments& a) {
   free_image(a.color);
   free_image(a.ds);
+  free_image(a.color_resolve);
+  free_image(a.ds_resolve);
 }
 
 // ---- the caches' bounds ----
@@ -415,6 +419,7 @@ VkPipeline VulkanTarget::Impl::pipeline_for(const vk::ShaderKey& key, const scen
   set_shader_stages(ps, vs, fs);
   set_vertex_input(ps, topo);
   set_rasterization(ps, st);
+  ps.ms.rasterizationSamples = VkSampleCountFlagBits(att.samples);
   set_depth_stencil(ps, st, att);
   set_color_blend(ps, st);
   set_dynamic_and_rendering(ps, att);
@@ -479,8 +484,8 @@ Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {
                            : caps.ds_format[int(fb.depth)][fb.stencil ? 1 : 0];
   if ((fb.depth != scene::DepthFormat::none || fb.stencil) && dsf == VK_FORMAT_UNDEFINED)
     throw SkipError("no depth/stencil format for this framebuffer");
-  const std::string key =
-      std::to_string(fb.width) + "x" + std::to_string(fb.height) + ":" + std::to_string(cf) + ":" + std::to_string(dsf);
+  const std::string key = std::to_string(fb.width) + "x" + std::to_string(fb.height) + ":" + std::to_string(cf) + ":" +
+                          std::to_string(dsf) + ":" + std::to_string(fb.samples);
   auto it = attachments.find(key);
   if (it != attachments.end()) {
     it->second.last_used = batch_counter;
@@ -503,21 +508,24 @@ Attachments& VulkanTarget::Impl::attachments_for(const scene::Framebuffer& fb) {
   a.color_format = cf;
   a.ds_format = dsf;
   a.last_used = batch_counter;
-  a.color =
-      make_image(fb.width, fb.height, 1, cf, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
-                 VK_IMAGE_ASPECT_COLOR_BIT);
-  if (dsf != VK_FORMAT_UNDEFINED) {
-    a.depth_aspect = format_has_depth(dsf);
-    a.stencil_aspect = format_has_stencil(dsf);
-    const VkImageAspectFlags asp =
-        (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) | (a.stencil_aspect ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
-    try {
-      a.ds = make_image(fb.width, fb.height, 1, dsf,
-                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, asp);
-    } catch (...) {
-      free_image(a.color);
-      throw;
+  a.samples = fb.samples;
+  const bool ms = fb.samples > 1;
+  const VkImageUsageFlags color_use = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const VkImageUsageFlags ds_use = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  try {
+    a.color = make_image(fb.width, fb.height, 1, cf, color_use, VK_IMAGE_ASPECT_COLOR_BIT, fb.samples);
+    if (ms) a.color_resolve = make_image(fb.width, fb.height, 1, cf, color_use, VK_IMAGE_ASPECT_COLOR_BIT);
+    if (dsf != VK_FORMAT_UNDEFINED) {
+      a.depth_aspect = format_has_depth(dsf);
+      a.stencil_aspect = format_has_stencil(dsf);
+      const VkImageAspectFlags asp =
+          (a.depth_aspect ? VK_IMAGE_ASPECT_DEPTH_BIT : 0) | (a.stencil_aspect ? VK_IMAGE_ASPECT_STENCIL_BIT : 0);
+      a.ds = make_image(fb.width, fb.height, 1, dsf, ds_use, asp, fb.samples);
+      if (ms) a.ds_resolve = make_image(fb.width, fb.height, 1, dsf, ds_use, asp);
     }
+  } catch (...) {
+    destroy_attachments(a);
+    throw;
   }
   return attachments[key] = a;
 }
