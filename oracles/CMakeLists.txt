@@ -19,6 +19,7 @@ add_library(rasterproof_oracles
   judge_explain.cpp
   judge_rgba8.cpp
   judge_multisample.cpp
+  multisample.cpp
   lighting.cpp
   texture_envelope.cpp
   displacement.cpp

@@ -479,7 +479,7 @@ scene::Scene resolve_passes(const scene::Scene& s, const RenderOptions& opt) {
 void render_multisampled(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
   const auto where = scene::standard_sample_locations(s.framebuffer.samples);
   if (where.empty())
-    throw Unsupported("the reference pipeline renders 1, 2, 4 or 8 samples (scene has samples = " +
+    throw Unsupported("multisampling: the reference pipeline renders 1, 2, 4 or 8 samples (scene has samples = " +
                       std::to_string(s.framebuffer.samples) + ")");
   std::vector<double> sum;
   for (std::size_t k = 0; k < where.size(); ++k) {

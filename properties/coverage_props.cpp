@@ -5,6 +5,7 @@
 #include "properties/harness.hpp"
 #include "properties/props.hpp"
 #include "properties/scenes.hpp"
+#include "scene/multisample.hpp"
 
 namespace rasterproof::properties {
 
@@ -214,6 +215,32 @@ void points_and_lines_drawn(targets::Target& t) {
   RC_ASSERT(lit >= 1);
 }
 
+// A multisampled pixel resolves to the share of its samples a primitive covers: a white rectangle
+// over x in [0, k + m/32] (m odd: 1/32 px or more from every standard location, which are
+// multiples of 1/16) on black, 2, 4 or 8 samples: columns left of k are white, right of it black,
+// and column k holds c / n white, c the standard locations (scene/multisample.hpp) with x below
+// m/32, stored as either 8-bit neighbour.
+void multisample_resolve_counts(targets::Target& t) {
+  const std::uint32_t n = *rc::gen::element(2u, 4u, 8u);
+  const int k = *rc::gen::inRange(1, 7), m = 2 * *rc::gen::inRange(0, 16) + 1;
+  const double f = m / 32.0;
+  scene::Scene s = blank(8, 4);
+  s.framebuffer.samples = n;
+  add_rect(s, 0, 0, k + f, 4, {1, 1, 1, 1});
+  record_case("coverage-multisample-resolve-counts", s);
+  const image::Framebuffer fb = render_case(t, s);
+  int c = 0;
+  for (const auto& at : scene::standard_sample_locations(n)) c += at[0] < f;
+  const double share = 255.0 * c / n;
+  for (std::uint32_t y = 0; y < 4; ++y)
+    for (std::uint32_t x = 0; x < 8; ++x) {
+      const int v = red(fb, x, y);
+      if (int(x) < k) RC_ASSERT(v == 255);
+      if (int(x) > k) RC_ASSERT(v == 0);
+      if (int(x) == k) RC_ASSERT(v == int(std::floor(share)) || v == int(std::ceil(share)));
+    }
+}
+
 }  // namespace
 
 std::vector<Property> coverage_properties() {
@@ -239,6 +266,11 @@ std::vector<Property> coverage_properties() {
        Requirement::reference_only, integer_translation},
       {"clip-near-plane", "vertexpostproc.adoc §Primitive Clipping: the view volume has 0 <= z_c <= w_c",
        Requirement::spec, behind_near_plane},
+      {"coverage-multisample-resolve-counts",
+       "primsrast.adoc §Multisampling (the standard sample locations, coverage per sample); "
+       "VK_RESOLVE_MODE_AVERAGE_BIT (the mean of the samples); fundamentals.adoc §Conversion from "
+       "Floating-Point to Normalized Fixed-Point (either neighbour)",
+       Requirement::spec, multisample_resolve_counts},
       {"coverage-points-and-lines-drawn",
        "primsrast.adoc §Basic Point Rasterization: a point covers the samples of its square; §Basic "
        "and §Bresenham Line Segment Rasterization: a segment through pixel centres produces fragments",

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -14,6 +15,7 @@
 #include <zlib.h>
 
 #include "oracles/envelope.hpp"
+#include "oracles/multisample.hpp"
 #include "scene/enums.hpp"
 #include "scene/json.hpp"
 
@@ -118,9 +120,37 @@ struct Frame {
   std::vector<std::uint8_t> lo_png, hi_png, verdict_png;  // display images, rgba8
 };
 
+// The oracle a tile reads: the scene's, or for a multisampled scene the resolve of its samples'
+// (oracles/multisample.hpp) with sample 0's fragments.
+class TileOracle {
+ public:
+  TileOracle(const scene::Scene& s, const oracles::PrecisionProfile& p) {
+    if (s.framebuffer.samples > 1)
+      ms_ = std::make_unique<oracles::MultisampleOracle>(s, p);
+    else
+      one_ = std::make_unique<oracles::SceneOracle>(s, p);
+  }
+  // The pixel's envelope into `env`; its fragments after it (sample 0's when multisampled).
+  void evaluate(std::int32_t x, std::int32_t y, oracles::PixelEnvelope& env) {
+    if (one_) return one_->evaluate(x, y, {}, env);
+    env = ms_->resolve(x, y);
+    ms_->sample(0).evaluate(x, y, {}, scratch_);
+  }
+  const std::vector<oracles::PixelFragment>& fragments() const {
+    return one_ ? one_->evaluated_fragments() : ms_->sample(0).evaluated_fragments();
+  }
+  // The oracle a violation's fragments come from (sample 0's when multisampled).
+  oracles::SceneOracle& fragment_oracle() { return one_ ? *one_ : ms_->sample(0); }
+
+ private:
+  std::unique_ptr<oracles::SceneOracle> one_;
+  std::unique_ptr<oracles::MultisampleOracle> ms_;
+  oracles::PixelEnvelope scratch_;
+};
+
 // The planes of the tile at (x0, y0), in the order the header lists them (f32 planes first).
-std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint32_t x0, std::uint32_t y0,
-                               std::uint32_t w, std::uint32_t h) {
+std::vector<Plane> tile_planes(Frame& f, TileOracle& oracle, std::uint32_t x0, std::uint32_t y0, std::uint32_t w,
+                               std::uint32_t h) {
   std::vector<Plane> pl;
   const auto add = [&](std::string name, bool f32) { pl.push_back({std::move(name), f32, {}}); };
   static constexpr const char* kCh[] = {"r", "g", "b", "a"};
@@ -157,8 +187,8 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
   for (std::uint32_t y = y0; y < y0 + h; ++y)
     for (std::uint32_t x = x0; x < x0 + w; ++x) {
       const std::size_t i = f.target.index(x, y);
-      oracle.evaluate(std::int32_t(x), std::int32_t(y), {}, env);
-      const std::vector<oracles::PixelFragment>& frags = oracle.evaluated_fragments();
+      oracle.evaluate(std::int32_t(x), std::int32_t(y), env);
+      const std::vector<oracles::PixelFragment>& frags = oracle.fragments();
       for (int c = 0; c < 4; ++c) {
         const double t = image::stored_color(f.target, i, c);
         const double r = f.reference ? image::stored_color(*f.reference, i, c) : std::nan("");
@@ -206,7 +236,7 @@ std::vector<Plane> tile_planes(Frame& f, oracles::SceneOracle& oracle, std::uint
   return pl;
 }
 
-void write_tile(Frame& f, oracles::SceneOracle& oracle, std::uint32_t tx, std::uint32_t ty, const fs::path& dir) {
+void write_tile(Frame& f, TileOracle& oracle, std::uint32_t tx, std::uint32_t ty, const fs::path& dir) {
   const std::uint32_t x0 = tx * kArtifactTile, y0 = ty * kArtifactTile;
   const std::uint32_t w = std::min<std::uint32_t>(kArtifactTile, f.target.width - x0);
   const std::uint32_t h = std::min<std::uint32_t>(kArtifactTile, f.target.height - y0);
@@ -232,7 +262,7 @@ void write_tiles(Frame& f, const fs::path& dir) {
   std::atomic<bool> any_failed{false};
   const auto run = [&] {
     try {
-      oracles::SceneOracle oracle(f.s, f.p);
+      TileOracle oracle(f.s, f.p);
       for (std::uint32_t t = next++; t < n && !any_failed; t = next++) write_tile(f, oracle, t % nx, t / nx, dir);
     } catch (...) {
       if (!any_failed.exchange(true)) failed = std::current_exception();
@@ -253,9 +283,11 @@ nlohmann::json end_json(double v) {
 }
 nlohmann::json iv_json(oracles::Iv v) { return nlohmann::json::array({end_json(v.lo), end_json(v.hi)}); }
 
-// The first kMaxDetailedPixels violating pixels with every fragment there.
+// The first kMaxDetailedPixels violating pixels with every fragment there (a multisampled scene's:
+// sample 0's).
 void write_details(const Frame& f, const fs::path& dir) {
-  oracles::SceneOracle oracle(f.s, f.p);
+  TileOracle tiles(f.s, f.p);
+  oracles::SceneOracle& oracle = tiles.fragment_oracle();
   std::vector<oracles::PixelFragment> frags;
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t k = 0; k < f.v.violations.size() && k < kMaxDetailedPixels; ++k) {

@@ -533,6 +533,18 @@ std::map<Fault, Kill> kills() {
                            "spec",
                            {Reason::shading_out_of_bounds},
                            {0}};
+  // 4 samples; a white rectangle over x in [0, 1.3125]: in pixel column 1 only the standard
+  // location x = 0.125 is covered (the others lie 0.0625 px or more right of the edge), so the
+  // oracle admits the resolve 1/4 (63 or 64); shifted by 1/8 two locations are: 128.
+  m[Fault::sample_locations_shifted] = {[] {
+                                          scene::Scene s = test::make_scene(4, 4);
+                                          s.framebuffer.samples = 4;
+                                          scene::test::add_rect(s, 0, 0, 1.3125, 4, {1, 1, 1, 1});
+                                          return s;
+                                        },
+                                        "spec",
+                                        {Reason::unexpected_coverage},
+                                        {0}};
   // A Phong plane at world z = 0 facing +z, lit head-on (N.L = 1: white), shadow-mapped through the
   // identity matrix (light depth z = 0) by a 1-texel map of depth 0.1 with bias 0.25: -0.25 <= 0.1
   // is lit and the oracle admits white only; the bias added, 0.25 > 0.1 is in shadow: black (over

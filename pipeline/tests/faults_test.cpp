@@ -231,6 +231,17 @@ void add_texture_scenarios(std::map<Fault, Scenario>& m) {
                                 },
                                 [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "255,255,255,255",
                                 "0,0,0,255"};
+  // 4 samples; a white rectangle over x in [0, 1.3125]: in pixel column 1 one standard location
+  // (x = 0.125) lies left of 0.3125, the resolve is 1/4 white (64); shifted by 1/8 two do
+  // (0 and 0.25): 128.
+  m[Fault::sample_locations_shifted] = {[] {
+                                          scene::Scene s = make_scene(4, 4);
+                                          s.framebuffer.samples = 4;
+                                          scene::test::add_rect(s, 0, 0, 1.3125, 4, {1, 1, 1, 1});
+                                          return s;
+                                        },
+                                        [](const image::Framebuffer& fb) { return px(fb, 1, 1); }, "64,64,64,255",
+                                        "128,128,128,255"};
   // A pass clears a 2x2 framebuffer to black and fills it white; the scene shows its output: white,
   // or the pass as cleared (black) when its output is read stale.
   m[Fault::pass_output_stale] = {[] {

@@ -335,10 +335,26 @@ TEST(Render, ScissorAndViewportLimitFragments) {
   EXPECT_FALSE(lit(fb, 5, 5));
 }
 
-TEST(Render, MultisampleIsUnsupported) {
+TEST(Render, SixteenSamplesAreUnsupported) {
   scene::Scene s = make_scene(8, 8);
-  s.framebuffer.samples = 4;
+  s.framebuffer.samples = 16;
   EXPECT_THROW(render_scene(s), Unsupported);
+}
+
+TEST(Render, MultisampledPixelsResolveToTheirCoveredShare) {
+  // A white rectangle over x in [0, 2.5]: in column 2 the standard locations left of 0.5 are
+  // covered (2 of 4: x = 0.375, 0.125; 1 of 2: x = 0.25; 4 of 8), so the resolve is half white.
+  for (std::uint32_t n : {2u, 4u, 8u}) {
+    scene::Scene s = make_scene(4, 2, scene::DepthFormat::d24);
+    s.framebuffer.samples = n;
+    scene::test::add_rect(s, 0, 0, 2.5, 2, {1, 1, 1, 1}, 0.25).state.depth = scene::DepthState{};
+    const image::Framebuffer fb = render_scene(s);
+    EXPECT_EQ(fb.color8[fb.index(1, 0) * 4], 255) << n;
+    EXPECT_EQ(fb.color8[fb.index(2, 0) * 4], 128) << n;  // 127.5 stored round half up: 128
+    EXPECT_EQ(fb.color8[fb.index(3, 0) * 4], 0) << n;
+    // Depth is sample 0's: covered for 4 samples (x = 0.375), not for 2 (0.75) or 8 (0.5625).
+    EXPECT_EQ(fb.depth[fb.index(2, 0)] != fb.depth[fb.index(3, 0)], n == 4) << n;
+  }
 }
 
 TEST(Render, PolygonModeLineAndPoint) {

@@ -45,6 +45,7 @@ const std::map<std::string, std::string>& killers() {
       {"displacement-inward", "texture-displacement-along-normal"},
       {"bump-uphill", "shading-bump-tilts-downhill"},
       {"shadow-bias-sign", "shading-shadow-occluder-darkens"},
+      {"sample-locations-shifted", "coverage-multisample-resolve-counts"},
       {"pass-output-stale", "texture-pass-output-sampled"},
       {"lines-points-dropped", "coverage-points-and-lines-drawn"},
   };

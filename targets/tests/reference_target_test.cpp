@@ -32,14 +32,14 @@ TEST(ReferenceTarget, InjectedFaultChangesTheImage) {
   EXPECT_NE(r.fb, pipeline::render(s));
 }
 
-TEST(ReferenceTarget, MultisampleIsASkipWithAReason) {
+TEST(ReferenceTarget, SixteenSamplesAreASkipWithAReason) {
   scene::Scene s = test::base_scene();
-  s.framebuffer.samples = 4;
+  s.framebuffer.samples = 16;
   s.draws.push_back(test::rect(s, 2, 2, 10, 12, {1, 0, 0, 1}));
   ReferenceTarget t;
   const RenderResult r = t.render(s);
   EXPECT_EQ(r.status, RenderStatus::skip);
-  EXPECT_NE(r.message.find("multisample"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("multisampling"), std::string::npos) << r.message;
 }
 
 TEST(MakeTarget, UnknownSpellingAndInjectElsewhereAreErrors) {
