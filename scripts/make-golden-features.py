@@ -3,8 +3,7 @@
 of the scene model that goldens/demos does not already show (rasterization rules, clipping,
 viewport and scissor state, depth, stencil, blending, shading, texturing), the PNG texture one of
 them reads, and goldens/features/manifest.json (what each scene tests and the rule it rests on).
-Together with goldens/demos they use every feature of scene/features.hpp except `multisample`,
-and every fault of `rasterproof faults` is judged a violation on at least one of them.
+Together with goldens/demos they use every feature of scene/features.hpp, and every fault of `rasterproof faults` is judged a violation on at least one of them.
 Run from the repository root; the output is committed and the script is deterministic."""
 import json
 import math
@@ -18,7 +17,7 @@ OUT = os.path.join(os.path.dirname(__file__), "..", "goldens", "features")
 
 ABOUT = ("Curated feature goldens: one small scene per scene-model feature and seed figure not "
          "shown by goldens/demos, each clean on the reference and on lavapipe; together with the "
-         "demos they use every feature but multisample and catch every injectable fault.")
+         "demos they use every feature and catch every injectable fault.")
 
 os.makedirs(OUT, exist_ok=True)
 MANIFEST = {}
@@ -1088,6 +1087,7 @@ tri_draw(ps, [(8, 8), (16, 0), (16, 8)], [1, 0.2, 0.2, 1])
 tri_draw(ps, [(8, 8), (16, 16), (8, 16)], [0.2, 1, 0.2, 1])
 tri_draw(ps, [(8, 8), (0, 16), (0, 8)], [1, 1, 0.2, 1])
 tri_draw(ps, [(8, 8), (0, 0), (8, 0)], [0.2, 0.6, 1, 1])
+ps_pinwheel = ps
 s = scene("pass-render-to-texture", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
 s["passes"] = [pass_of("pinwheel", ps)]
 s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
@@ -1239,6 +1239,37 @@ write(s, "a point light's shadow map through a perspective light camera (d24 dep
       "shadow edges may go either way",
       "docs/scene-format.md §shadow; textures.adoc §Texel Linear Filtering (of the depth texels); "
       "docs/oracles.md §Shadow maps (ties MAY)")
+
+# Multisampling: 4 samples at the standard locations, each with its own coverage, depth and
+# stencil; the image is their resolve (colour the mean, depth and stencil sample 0's).
+s = scene("msaa-4x-edges-depth", 24, 24, depth="d24", clear=(0.1, 0.1, 0.2, 1))
+s["framebuffer"]["samples"] = 4
+tri_draw(s, [(2, 3), (21, 7), (6, 22)], [[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], state={"depth": DEPTH_LESS})
+d = tri_draw(s, [(10, 1), (23, 15), (12, 20)], [1, 1, 0, 1], state={"depth": DEPTH_LESS})
+d["vertices"]["position"][1][2] = 0.7  # tilted through the first: the depth test decides per sample
+d["vertices"]["position"][0][2] = d["vertices"]["position"][2][2] = 0.3
+write(s, "4x multisampling: a vertex-coloured triangle and a yellow one tilted through it in depth; "
+      "edges and the intersection line resolve to the share of the four standard locations each "
+      "side covers, depth is sample 0's",
+      "primsrast.adoc §Multisampling (standard sample locations); VK_RESOLVE_MODE_AVERAGE_BIT, "
+      "VK_RESOLVE_MODE_SAMPLE_ZERO_BIT; docs/scene-format.md §framebuffer (samples)")
+
+s = scene("msaa-4x-pass-floor", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s["framebuffer"]["samples"] = 4
+s["passes"] = [pass_of("pinwheel", ps_pinwheel)]
+s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
+s["textures"] = {"p": {"pass": "pinwheel"}}
+s["samplers"] = {"l": {"address": "repeat", "mag": "linear", "min": "linear"}}
+pos, nrm, uv, idx = grid(2)
+s["draws"].append({"topology": "triangle_list", "space": "object",
+                   "vertices": {"position": pos, "uv": [[2 * u, 2 * v] for u, v in uv]}, "indices": idx,
+                   "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                   "texture": {"texture": "p", "sampler": "l", "function": "replace"}})
+write(s, "4x multisampling of a textured floor in perspective (the pinwheel pass, single-sampled, "
+      "as its texture): the floor's edges resolve, and each pixel's texture coordinates may be "
+      "taken anywhere within the pixel (no sample shading)",
+      "primsrast.adoc §Multisampling; shaders.adoc §Interpolation Decorations (interpolated "
+      "anywhere within the fragment); docs/scene-format.md §framebuffer (samples)")
 
 def solid(n, c):
     return [list(c) + [1]] * (n * n)
