@@ -285,6 +285,25 @@ bool lavapipe_polygon_mode_cut_culled(const scene::Scene& s, const image::Frameb
   return any && clean_at(t, s, fb, v, p, p);
 }
 
+// lavapipe: with more than one sample, samples of the pixels just left of and just above the
+// scissor rectangle are drawn (goldens/known-failures/lavapipe/lavapipe-multisample-scissor-edge.json):
+// every violating pixel lies in the column left of the scissor or the row above it (over the
+// rectangle's extent plus the corner), of a multisampled scene whose scissor starts inside the
+// framebuffer.
+bool lavapipe_multisample_scissor_edge(const scene::Scene& s, const image::Framebuffer&, const oracles::Verdict& v,
+                                       const oracles::PrecisionProfile&) {
+  if (s.framebuffer.samples < 2 || !s.scissor || v.violations.empty()) return false;
+  const scene::Scissor c = scene::effective_scissor(s);
+  if (c.x <= 0 && c.y <= 0) return false;
+  const std::int64_t x0 = c.x, y0 = c.y, x1 = x0 + c.width, y1 = y0 + c.height;
+  for (const oracles::Violation& x : v.violations) {
+    const bool left = x.x == x0 - 1 && x.y >= y0 - 1 && x.y < y1;
+    const bool above = x.y == y0 - 1 && x.x >= x0 - 1 && x.x < x1;
+    if (!left && !above) return false;
+  }
+  return true;
+}
+
 // lavapipe: a point whose vertex lies outside the view volume's x/y planes is drawn, although the
 // device reports VK_POINT_CLIPPING_BEHAVIOR_ALL_CLIP_PLANES
 // (goldens/known-failures/lavapipe/lavapipe-point-outside-view-volume.json). Every violating pixel centre
@@ -1130,6 +1149,7 @@ constexpr KnownFailure kKnownFailures[] = {
      {"vulkan", "gl:llvmpipe", "gl:zink", "gl:softpipe"},
      lavapipe_noperspective_clipped_out_of_hull},
     {"lavapipe-point-outside-view-volume", {"vulkan", "gl:zink"}, lavapipe_point_outside_view_volume},
+    {"lavapipe-multisample-scissor-edge", {"vulkan"}, lavapipe_multisample_scissor_edge},
     {"lavapipe-polygon-mode-point-guard-band-vertex",
      {"vulkan", "gl:zink"},
      lavapipe_polygon_mode_point_guard_band_vertex},

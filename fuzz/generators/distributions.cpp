@@ -1050,7 +1050,7 @@ void pass_texture(Scene& s, const SceneGenOptions& o) {
   const auto t = s.textures.find("t0");
   if (t == s.textures.end() || !one_in(6)) return;
   SceneGenOptions po = o;
-  po.lighting = po.texturing = false;
+  po.lighting = po.texturing = po.multisampling = false;  // a pass renders with one sample
   const Scene inner = generate(Distribution::uniform, po).scene;
   Pass ps;
   ps.name = "p0";
@@ -1141,6 +1141,16 @@ void shadow_pass(Scene& s) {
     if (receives(d)) d.shadow = Shadow{"ts", "ss", std::uint32_t(light), bias, std::nullopt};
 }
 
+// Multisampling for one scene in eight without lines (they are rectangles when multisampled,
+// which the reference does not rasterize): 4 samples three times in five (lavapipe's only count
+// above 1), else 2 or 8 (docs/scene-format.md §framebuffer).
+void multisample(Scene& s) {
+  for (const Draw& d : s.draws)
+    if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line)) return;
+  if (!one_in(8)) return;
+  s.framebuffer.samples = *rc::gen::element(4u, 4u, 4u, 2u, 8u);
+}
+
 Rates rates_of(Distribution d) {
   switch (d) {
     case Distribution::states:
@@ -1226,7 +1236,9 @@ GeneratedScene generate(Distribution dist, const SceneGenOptions& o) {
   } else {
     if (o.texturing && !s.textures.empty()) pass_texture(s, o);
     if (o.lighting && o.texturing) shadow_pass(s);
-    if (!s.passes.empty()) g.drawn = features(s);  // the passes' features, t0's new source, shadows
+    if (o.multisampling) multisample(s);
+    // The passes' features, t0's new source, shadows, samples.
+    if (!s.passes.empty() || s.framebuffer.samples > 1) g.drawn = features(s);
   }
   // An explicit unlit shading block changes nothing (no feature): every ShadingModel value occurs.
   if (c.rates.every_enum)

@@ -51,6 +51,7 @@ struct SceneGenOptions {
   bool object_space = true;
   bool lighting = true;   // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
   bool texturing = true;  // textures, samplers, textured draws (texture envelope)
+  bool multisampling = true;  // framebuffers of 2, 4 or 8 samples (one scene in eight)
   // The `pairs` distribution's covering-array row (fuzz/generators/state_space.hpp, taken modulo
   // the number of rows); unset: a row drawn at random.
   std::optional<std::size_t> pairs_row;
