@@ -23,7 +23,9 @@
 // between their ends (any lambda); the draw's texel hull through the texture function for line
 // fragments beyond the ends and incomplete texture inputs; the texture format's range with
 // anisotropic filtering (implementation-dependent).
-// Does not implement: multisampling, sRGB, logic ops, depth bounds.
+// Does not implement: multisampling itself (one sample: a multisampled scene is the resolve of
+// its samples' oracles, multisample.hpp, each built with the attribute latitude), sRGB, logic ops,
+// depth bounds.
 #pragma once
 
 #include <array>

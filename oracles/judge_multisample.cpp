@@ -75,8 +75,8 @@ Violation explain_resolved(MultisampleOracle& mj, const PixelEnvelope& r, const 
   coverage_free.all_coverage_may = true;
   if (color_in(mj.resolve(x, y, coverage_free), fb, i)) {
     const double clear = mj.sample(0).clear_state().color[std::size_t(c)].mid();
-    v.reason = std::abs(got - clear) < std::abs(bound.mid() - clear) ? Reason::missing_coverage
-                                                                     : Reason::unexpected_coverage;
+    v.reason =
+        std::abs(got - clear) < std::abs(bound.mid() - clear) ? Reason::missing_coverage : Reason::unexpected_coverage;
     return v;
   }
   Relax hull;

@@ -63,7 +63,7 @@ namespace rasterproof::pipeline {
   X(pass_output_stale, "pass-output-stale",                                                                           \
     "a pass's output is sampled as its framebuffer was cleared (before the pass rendered: a missing barrier)")        \
   X(sample_locations_shifted, "sample-locations-shifted",                                                             \
-    "multisampled coverage, depth and stencil taken 1/8 pixel right and down of the standard sample locations")      \
+    "multisampled coverage, depth and stencil taken 1/8 pixel right and down of the standard sample locations")       \
   X(wrap_precision_float, "wrap-precision-float",                                                                     \
     "texel coordinate s*size rounded to float before wrapping, losing texels on large s")                             \
   X(lines_points_dropped, "lines-points-dropped", "line segments and points produce no fragments")

@@ -19,7 +19,9 @@
 // an unlit, untextured triangle (no alpha test, no stencil) go through the fused span kernel
 // (pipeline/span_kernel.hpp) instead of batches, Phong-lit fragments through the Phong kernel
 // (pipeline/phong_kernel.hpp): the same images (RenderOptions::kernels).
-// Does not implement: samples > 1 (throws Unsupported), anything fragment_ops.hpp lists.
+// Multisampled scenes render sample by sample and resolve (scene/multisample.hpp; render.cpp
+// render_multisampled).
+// Does not implement: 16 samples (throws Unsupported), anything fragment_ops.hpp lists.
 // NaN/Inf and huge inputs: a primitive with a non-finite clip position is discarded (clip.hpp);
 // a primitive with a vertex outside the snapping range after clipping is discarded
 // (viewport.hpp); non-finite colours write 0 to rgba8 and are stored as is in rgba32f; a

@@ -7,7 +7,8 @@ namespace {
 
 constexpr std::array<std::array<float, 2>, 1> k1{{{0.5f, 0.5f}}};
 constexpr std::array<std::array<float, 2>, 2> k2{{{0.75f, 0.75f}, {0.25f, 0.25f}}};
-constexpr std::array<std::array<float, 2>, 4> k4{{{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}}};
+constexpr std::array<std::array<float, 2>, 4> k4{
+    {{0.375f, 0.125f}, {0.875f, 0.375f}, {0.125f, 0.625f}, {0.625f, 0.875f}}};
 constexpr std::array<std::array<float, 2>, 8> k8{{{0.5625f, 0.3125f},
                                                   {0.4375f, 0.6875f},
                                                   {0.8125f, 0.5625f},

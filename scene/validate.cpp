@@ -88,7 +88,8 @@ void check_samples(const Scene& s, std::vector<Diagnostic>& out) {
   if (s.framebuffer.samples == 1) return;
   if (standard_sample_locations(s.framebuffer.samples).empty())
     err(out, "/framebuffer/samples",
-        std::to_string(s.framebuffer.samples) + " samples: the standard sample locations are modelled for 1, 2, 4 and 8");
+        std::to_string(s.framebuffer.samples) +
+            " samples: the standard sample locations are modelled for 1, 2, 4 and 8");
   for (std::size_t k = 0; k < s.draws.size(); ++k) {
     const Draw& d = s.draws[k];
     if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line))

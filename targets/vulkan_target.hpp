@@ -21,7 +21,9 @@
 // Errors: device lost, out of memory, a format or feature the device lacks -> target_error or skip
 // with the reason; the target never throws out of render().
 //
-// Does not implement: multisampling (samples > 1 is a skip), sRGB, anything the scene model lacks.
+// Multisampling: multisampled attachments resolved by dynamic rendering (colour average, depth and
+// stencil sample zero) where the device has standardSampleLocations and the count (else a skip).
+// Does not implement: sRGB, anything the scene model lacks.
 #pragma once
 
 #include <memory>

@@ -49,8 +49,8 @@ struct SceneGenOptions {
   int max_triangles = 4;  // per draw
   bool lines_and_points = true;
   bool object_space = true;
-  bool lighting = true;   // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
-  bool texturing = true;  // textures, samplers, textured draws (texture envelope)
+  bool lighting = true;       // lights, materials, flat/Gouraud/Phong draws (lighting oracle)
+  bool texturing = true;      // textures, samplers, textured draws (texture envelope)
   bool multisampling = true;  // framebuffers of 2, 4 or 8 samples (one scene in eight)
   // The `pairs` distribution's covering-array row (fuzz/generators/state_space.hpp, taken modulo
   // the number of rows); unset: a row drawn at random.
