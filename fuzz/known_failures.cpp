@@ -11,6 +11,7 @@
 #include "pipeline/assemble.hpp"
 #include "pipeline/clip.hpp"
 #include "pipeline/vertex.hpp"
+#include "scene/multisample.hpp"
 
 namespace rasterproof::fuzz {
 
@@ -1218,16 +1219,28 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
     if (w.violation < v.violation)
       rest = std::move(w), ids.push_back(kKnownFailures[kPolygonModeStencil].id), world = &front;
   }
+  // A multisampled scene's violation is also matched in each sample's scene (scene/multisample.hpp:
+  // the single-sample scene whose pixel centres are that sample): a defect that strikes one
+  // sample shows in the resolve at its pixel.
+  std::vector<scene::Scene> samples;
+  for (const auto& at : scene::standard_sample_locations(world->framebuffer.samples))
+    if (world->framebuffer.samples > 1) samples.push_back(scene::sample_stage(*world, at));
   for (const oracles::Violation& x : rest.violations) {
     oracles::Verdict one;
     one.violations = {x};
     one.violation = 1;
     const KnownFailure* hit = nullptr;
-    for (const KnownFailure& k : kKnownFailures)
-      if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(*world, fb, one, profile)) {
-        hit = &k;
-        break;
-      }
+    const auto match_in = [&](const scene::Scene& where) {
+      for (const KnownFailure& k : kKnownFailures)
+        if (&k != &kKnownFailures[kPolygonModeStencil] && applies(k) && k.matches(where, fb, one, profile)) {
+          hit = &k;
+          return true;
+        }
+      return false;
+    };
+    if (!match_in(*world))
+      for (const scene::Scene& st : samples)
+        if (match_in(st)) break;
     if (!hit) return "";
     if (std::find(ids.begin(), ids.end(), hit->id) == ids.end()) ids.push_back(hit->id);
   }

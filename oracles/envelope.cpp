@@ -201,17 +201,45 @@ const std::array<Iv, 3>& SceneOracle::bary(int prim, std::int32_t x, std::int32_
 const std::array<Iv, 3>& SceneOracle::weights(int prim, std::int32_t x, std::int32_t y) {
   if (prim != memo_w_prim_ || x != memo_w_x_ || y != memo_w_y_) {
     const Prim& t = prims_[std::size_t(prim)];
-    const std::array<Iv, 3>& b = bary(prim, x, y);
-    if (s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective) {
-      const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
-      const Iv sum = q0 + q1 + q2;
-      memo_w_ = {share_of_sum(q0, q1 + q2, sum), share_of_sum(q1, q0 + q2, sum), share_of_sum(q2, q0 + q1, sum)};
-    } else {
-      memo_w_ = b;
-    }
+    const bool perspective = s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective;
+    memo_w_ = latitude_ > 0 ? weights_over_square(prim, x, y, perspective)
+                            : interpolation_weights(t, bary(prim, x, y), perspective, nullptr);
     memo_w_prim_ = prim, memo_w_x_ = x, memo_w_y_ = y;
   }
   return memo_w_;
+}
+
+// The interpolation weights of barycentrics b: b itself (noperspective), or b_k / w_k over their
+// sum (perspective; `sum`, where given, receives the sum).
+std::array<Iv, 3> SceneOracle::interpolation_weights(const Prim& t, const std::array<Iv, 3>& b, bool perspective,
+                                                     Iv* sum_out) const {
+  if (!perspective) return b;
+  const Iv q0 = b[0] * t.v[0].inv_w, q1 = b[1] * t.v[1].inv_w, q2 = b[2] * t.v[2].inv_w;
+  const Iv sum = q0 + q1 + q2;
+  if (sum_out) *sum_out = sum;
+  return {share_of_sum(q0, q1 + q2, sum), share_of_sum(q1, q0 + q2, sum), share_of_sum(q2, q0 + q1, sum)};
+}
+
+// The weights anywhere in the square of half side latitude_ around the sample (a multisampled
+// scene's inputs may be interpolated anywhere within the pixel): each is affine (noperspective)
+// or a ratio of affine functions (perspective) of the position, so over the square it ranges
+// between its values at the corners, where the perspective sum keeps one strict sign at all four
+// (it is affine: no zero, no pole, inside); else any weight.
+std::array<Iv, 3> SceneOracle::weights_over_square(int prim, std::int32_t x, std::int32_t y, bool perspective) const {
+  const Prim& t = prims_[std::size_t(prim)];
+  const BaryBox& box = setup_[std::size_t(prim)].box;
+  std::array<Iv, 3> out;
+  bool positive = true;
+  for (int corner = 0; corner < 4; ++corner) {
+    const double px = x + 0.5 + (corner & 1 ? latitude_ : -latitude_);
+    const double py = y + 0.5 + (corner & 2 ? latitude_ : -latitude_);
+    Iv sum(1);
+    const std::array<Iv, 3> w = interpolation_weights(t, barycentrics_at(box, px, py), perspective, &sum);
+    if (corner == 0) positive = sum.lo > 0;
+    if (!(positive ? sum.lo > 0 : sum.hi < 0)) return {Iv::entire(), Iv::entire(), Iv::entire()};
+    for (std::size_t k = 0; k < 3; ++k) out[k] = corner == 0 ? w[k] : hull(out[k], w[k]);
+  }
+  return out;
 }
 
 namespace {
@@ -250,8 +278,7 @@ SceneOracle::AttrPlane SceneOracle::attr_plane(int pi, Iv v0, Iv v1, Iv v2, Iv p
   const double g = a.d1.mag() * su.grad[1] + a.d2.mag() * su.grad[2];
   a.fmax = std::max({v0.mag(), v1.mag(), v2.mag()});
   a.G = g * su.wratio + 2 * a.fmax * su.wgrad;
-  a.tail = g * su.wratio * (t.clip_shift + latitude_);
-  a.latitude = g * su.wratio * latitude_;
+  a.tail = g * su.wratio * t.clip_shift;
   a.poly_err = poly_err;
   a.slot = slot;
   return a;
@@ -308,7 +335,7 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   const double budget = attribute_budget(a.fmax, a.G, pos);
   Iv f;
   if (a.slot >= 0 && t.cut_index >= 0 && cut_value(pi, a.slot, x, y, f))
-    return polygon_value(t, widen(f, budget + a.latitude), widen(a.poly, budget + a.latitude), a.poly_err, 0);
+    return polygon_value(t, widen(f, budget), widen(a.poly, budget), a.poly_err, 0);
   f = a.v0 + r[1] * a.d1 + r[2] * a.d2;
   if (!t.stable) f = hull(f, a.hull);
   const bool persp = s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective;
@@ -356,7 +383,9 @@ bool SceneOracle::cut_weights(const Prim& t, const DrawGeometry::CutSource& c, s
   std::array<std::array<Iv, 3>, 4> e;
   std::array<Iv, 4> sum;
   for (std::size_t corner = 0; corner < 4; ++corner) {
-    const double sx = corner & 1 ? t.poly_shift : -t.poly_shift, sy = corner & 2 ? t.poly_shift : -t.poly_shift;
+    // The device's sample point, and with a latitude anywhere within the pixel around it.
+    const double half = t.poly_shift + latitude_;
+    const double sx = corner & 1 ? half : -half, sy = corner & 2 ? half : -half;
     const Iv qx = (Iv(double(x) + 0.5 + sx) - vp.ox) / vp.sx, qy = (Iv(double(y) + 0.5 + sy) - vp.oy) / vp.sy;
     for (std::size_t j = 0; j < 3; ++j) e[corner][j] = edge[j][0] * qx + edge[j][1] * qy + edge[j][2];
     sum[corner] = e[corner][0] + e[corner][1] + e[corner][2];
@@ -796,14 +825,14 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
       Iv f = c0 + r[1] * su.dcolor1[k] + r[2] * su.dcolor2[k];
       if (!t.stable) f = hull(f, hull(hull(t.v[0].color[k], t.v[1].color[k]), t.v[2].color[k]));
       const double err =
-          su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * (t.clip_shift + latitude_) +
+          su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * t.clip_shift +
           sliver_budget(pi, x, y, su.color_range[std::size_t(k)], c0.mag() + su.color_range[std::size_t(k)],
                         d.state.interpolation == scene::Interpolation::perspective, p_.attribute_ulps);
       f = widen(f, err);
       Iv own;
       if (t.cut_index >= 0 && cut_value(pi, kCutColourSlot + k, x, y, own)) {
         // The primitive's own value (interpolate): the budget without the piece's clip move.
-        const double budget = su.color_err0[k] + su.color_err_pos[k] * pos + su.color_g[k] * latitude_;
+        const double budget = su.color_err0[k] + su.color_err_pos[k] * pos;
         f = polygon_value(t, widen(own, budget), widen(t.poly_color[k], budget), t.poly_color_err[k], 0);
       } else if (t.polygon) {
         f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k], su.color_grad[k]);

@@ -167,9 +167,10 @@ class SceneOracle {
   // texels the envelope of its pass's colour, pixel by pixel (pass_envelopes; `passes`: given by
   // the caller, as the pass oracles of pass_envelopes are).
   // `latitude`: how far (pixels, each axis) from the sample a device may evaluate a fragment's
-  // attributes: a multisampled scene's sample oracles take 1 (without sample shading an input may
-  // be interpolated anywhere within the pixel, shaders.adoc §Interpolation Decorations;
-  // judge_multisample.cpp), every other oracle 0 (one sample: its centre).
+  // attributes: a multisampled scene's sample oracles take the pixel's reach from the sample
+  // (without sample shading an input may be interpolated anywhere within the pixel, shaders.adoc
+  // §Interpolation Decorations; multisample.hpp): the interpolation weights range over that
+  // square (weights_over_square), every other oracle 0 (one sample: its centre).
   SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes = nullptr,
               double latitude = 0);
   ~SceneOracle();
@@ -341,6 +342,8 @@ class SceneOracle {
   const std::array<Iv, 3>& bary(int prim, std::int32_t x, std::int32_t y);
   // The interpolation weights: bary, or perspective-corrected for perspective draws (memoized).
   const std::array<Iv, 3>& weights(int prim, std::int32_t x, std::int32_t y);
+  std::array<Iv, 3> interpolation_weights(const Prim& t, const std::array<Iv, 3>& b, bool perspective, Iv* sum) const;
+  std::array<Iv, 3> weights_over_square(int prim, std::int32_t x, std::int32_t y, bool perspective) const;
   Iv interpolate(int prim, std::int32_t x, std::int32_t y, const std::array<Iv, 3>& r, Iv v0, Iv v1, Iv v2, Iv poly,
                  double poly_err, int slot) const;
   // One attribute's per-triangle terms of interpolate(): the vertex differences, the vertices'
@@ -353,7 +356,6 @@ class SceneOracle {
   struct AttrPlane {
     Iv v0, d1, d2, hull, poly;
     double fmax = 0, G = 0, tail = 0, poly_err = 0;
-    double latitude = 0;  // the gradient times latitude_ (part of tail)
     int slot = -1;
   };
   static constexpr int kCutColourSlot = 16;

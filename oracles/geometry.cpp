@@ -676,8 +676,14 @@ bool barycentrics_linearised(const BaryBox& bb, const double e[3], double mag, s
 }  // namespace
 
 std::array<Iv, 3> barycentrics(const BaryBox& bb, std::int32_t x, std::int32_t y) {
-  const double S = bb.S;
-  const double X = double(x) * S + S / 2, Y = double(y) * S + S / 2;
+  return barycentrics_scaled(bb, double(x) * bb.S + bb.S / 2, double(y) * bb.S + bb.S / 2);
+}
+
+std::array<Iv, 3> barycentrics_at(const BaryBox& bb, double px, double py) {
+  return barycentrics_scaled(bb, px * bb.S, py * bb.S);
+}
+
+std::array<Iv, 3> barycentrics_scaled(const BaryBox& bb, double X, double Y) {
   const double *cx = bb.cx, *cy = bb.cy, *hx = bb.hx, *hy = bb.hy;
   std::array<Iv, 3> E;
   double ec[3], mag = 0;

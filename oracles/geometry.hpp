@@ -296,6 +296,9 @@ BaryBox bary_box(const Prim& t, const PrecisionProfile& p);
 // Switches on the linearised bound and computes its per-triangle terms.
 void set_linearised(BaryBox& bb);
 std::array<Iv, 3> barycentrics(const BaryBox& b, std::int32_t x, std::int32_t y);
+// The same at any window point (px, py) (pixels), and at (X, Y) in the box's units (pixels * S).
+std::array<Iv, 3> barycentrics_at(const BaryBox& b, double px, double py);
+std::array<Iv, 3> barycentrics_scaled(const BaryBox& b, double X, double Y);
 
 // Builds one triangle Prim from three screen vertices (tests and the geometry builder): orients
 // it, sets stable, D, bbox and faces (from its own area; front_face ccw).

@@ -3,8 +3,9 @@
 //
 // Implements: one SceneOracle per standard sample location (scene/multisample.hpp
 // `sample_stage`: a single-sample scene whose pixel centres sit on the sample), each with the
-// attribute latitude of the pixel's extent from its sample (without sample shading a fragment's
-// inputs may be interpolated anywhere within the pixel, shaders.adoc §Interpolation Decorations);
+// attribute latitude of the pixel's reach from its sample, max(x, 1 - x, y, 1 - y) (without
+// sample shading a fragment's inputs may be interpolated anywhere within the pixel, shaders.adoc
+// §Interpolation Decorations: the interpolation weights range over that square);
 // a pixel's resolved envelope: colour per channel the mean of the samples' envelopes
 // (VK_RESOLVE_MODE_AVERAGE_BIT; their hulls, so the samples count as independent: sound, looser
 // than their joint history), converted to the format as a fragment write is (rgba8 either
