@@ -83,6 +83,20 @@ std::vector<Case> cases() {
        "/textures/p/format", "its format is rgba8"},
       {"pass texture size", pass_scene(kPlainTri, R"({"pass": "a", "width": 4, "height": 8})", kTexturedTri),
        "/textures/p", "pass \"a\"'s output, 8x8; it declares 4x8"},
+      {"sixteen samples", scene_with(R"({"width": 16, "height": 16, "samples": 16})", "[]"), "/framebuffer/samples",
+       "modelled for 1, 2, 4 and 8"},
+      {"multisampled lines",
+       scene_with(R"({"width": 16, "height": 16, "samples": 4})",
+                  one_draw(R"("topology": "line_list", "vertices": {"position": [[-1,-1,0,1],[1,1,0,1]]})")),
+       "/draws/0", "rasterized as rectangles"},
+      {"multisampled polygon mode line",
+       scene_with(R"({"width": 16, "height": 16, "samples": 2})",
+                  one_draw(R"("vertices": {"position": )" + kTri + R"(}, "state": {"polygon_mode": "line"})")),
+       "/draws/0", "rasterized as rectangles"},
+      {"multisampled pass",
+       R"({"rasterproof": 1, "framebuffer": {"width": 8, "height": 8}, "passes": [{"name": "a", )"
+       R"("framebuffer": {"width": 8, "height": 8, "samples": 4}, "draws": []}], "draws": []})",
+       "/passes/0/framebuffer/samples", "a pass renders with one sample"},
       {"shadow without Phong", shadow_scene(kShadow, kDepthTex, R"([{"type": "directional"}])", "gouraud"),
        "/draws/0/shadow", "needs shading/model phong"},
       {"shadow of an ambient light", shadow_scene(kShadow, kDepthTex, R"([{"type": "ambient"}])"),
@@ -326,6 +340,7 @@ TEST(SceneValidation, ValidVariantsOfTheCasesAreAccepted) {
            scene_with(kFb, one_draw(kBumpTri + kBump + R"(, "texture": {"texture": "h", "sampler": "n"})"), kDispRes),
            pass_scene(kPlainTri, kPassTex, kTexturedTri),
            shadow_scene(kShadow),
+           scene_with(R"({"width": 16, "height": 16, "samples": 8})", one_draw(tri)),
            shadow_scene(R"({"texture": "d", "sampler": "n", "matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]})"),
        }) {
     LoadResult r = parse_scene(text);
