@@ -11,11 +11,12 @@ namespace rasterproof::oracles {
 
 MultisampleOracle::MultisampleOracle(const scene::Scene& s, const PrecisionProfile& p)
     : p_(p), unorm8_(s.framebuffer.color == scene::ColorFormat::rgba8) {
+  if (!s.passes.empty()) passes_ = pass_envelopes(s, p);
   for (const auto& at : scene::standard_sample_locations(s.framebuffer.samples)) {
     stages_.push_back(scene::sample_stage(s, at));
     // Anywhere within the pixel: up to max(x, 1 - x, y, 1 - y) from the sample along an axis.
     const double reach = std::max({at[0], 1 - at[0], at[1], 1 - at[1]});
-    oracles_.push_back(std::make_unique<SceneOracle>(stages_.back(), p, nullptr, reach));
+    oracles_.push_back(std::make_unique<SceneOracle>(stages_.back(), p, &passes_, reach));
   }
 }
 

@@ -11,6 +11,7 @@
 // than their joint history), converted to the format as a fragment write is (rgba8 either
 // neighbour, nearest for the reference profile; rgba32f the mean within one float rounding a
 // sample); depth and stencil sample 0's (VK_RESOLVE_MODE_SAMPLE_ZERO_BIT); one state, the hull.
+// The scene's passes (single-sampled) are bounded once, for every sample.
 //
 // Does not implement: the samples' joint histories (shared edges across samples), sample
 // masks, alpha to coverage, sample shading.
@@ -39,6 +40,7 @@ class MultisampleOracle {
  private:
   const PrecisionProfile& p_;
   bool unorm8_;
+  PassTexels passes_;                 // the passes' texels, shared by the samples' oracles
   std::deque<scene::Scene> stages_;  // the oracles keep references: a deque does not move them
   std::vector<std::unique_ptr<SceneOracle>> oracles_;
   PixelEnvelope e_;
