@@ -1088,16 +1088,24 @@ tri_draw(ps, [(8, 8), (16, 16), (8, 16)], [0.2, 1, 0.2, 1])
 tri_draw(ps, [(8, 8), (0, 16), (0, 8)], [1, 1, 0.2, 1])
 tri_draw(ps, [(8, 8), (0, 0), (8, 0)], [0.2, 0.6, 1, 1])
 ps_pinwheel = ps
-s = scene("pass-render-to-texture", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
-s["passes"] = [pass_of("pinwheel", ps)]
-s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
-s["textures"] = {"p": {"pass": "pinwheel"}}
-s["samplers"] = {"l": {"address": "repeat", "mag": "linear", "min": "linear"}}
-pos, nrm, uv, idx = grid(2)
-s["draws"].append({"topology": "triangle_list", "space": "object",
-                   "vertices": {"position": pos, "uv": [[2 * u, 2 * v] for u, v in uv]}, "indices": idx,
-                   "state": {"depth": {"test": True, "write": True, "compare": "less"}},
-                   "texture": {"texture": "p", "sampler": "l", "function": "replace"}})
+
+
+def pinwheel_floor(name):
+    """A floor in perspective textured (bilinear, repeated twice) by the pinwheel pass's output."""
+    s = scene(name, 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+    s["passes"] = [pass_of("pinwheel", ps_pinwheel)]
+    s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
+    s["textures"] = {"p": {"pass": "pinwheel"}}
+    s["samplers"] = {"l": {"address": "repeat", "mag": "linear", "min": "linear"}}
+    pos, nrm, uv, idx = grid(2)
+    s["draws"].append({"topology": "triangle_list", "space": "object",
+                       "vertices": {"position": pos, "uv": [[2 * u, 2 * v] for u, v in uv]}, "indices": idx,
+                       "state": {"depth": {"test": True, "write": True, "compare": "less"}},
+                       "texture": {"texture": "p", "sampler": "l", "function": "replace"}})
+    return s
+
+
+s = pinwheel_floor("pass-render-to-texture")
 write(s, "a pass renders a four-colour pinwheel into a 16 x 16 texture; the scene's floor in "
       "perspective samples it, repeated twice each way with bilinear filtering: the pass's output "
       "as a texture",
@@ -1254,17 +1262,8 @@ write(s, "4x multisampling: a vertex-coloured triangle and a yellow one tilted t
       "primsrast.adoc §Multisampling (standard sample locations); VK_RESOLVE_MODE_AVERAGE_BIT, "
       "VK_RESOLVE_MODE_SAMPLE_ZERO_BIT; docs/scene-format.md §framebuffer (samples)")
 
-s = scene("msaa-4x-pass-floor", 48, 48, depth="d24", clear=(0.05, 0.05, 0.1, 1))
+s = pinwheel_floor("msaa-4x-pass-floor")
 s["framebuffer"]["samples"] = 4
-s["passes"] = [pass_of("pinwheel", ps_pinwheel)]
-s["camera"] = camera(eye=(0, -2.2, 2.6), fovy=45)
-s["textures"] = {"p": {"pass": "pinwheel"}}
-s["samplers"] = {"l": {"address": "repeat", "mag": "linear", "min": "linear"}}
-pos, nrm, uv, idx = grid(2)
-s["draws"].append({"topology": "triangle_list", "space": "object",
-                   "vertices": {"position": pos, "uv": [[2 * u, 2 * v] for u, v in uv]}, "indices": idx,
-                   "state": {"depth": {"test": True, "write": True, "compare": "less"}},
-                   "texture": {"texture": "p", "sampler": "l", "function": "replace"}})
 write(s, "4x multisampling of a textured floor in perspective (the pinwheel pass, single-sampled, "
       "as its texture): the floor's edges resolve, and each pixel's texture coordinates may be "
       "taken anywhere within the pixel (no sample shading)",
