@@ -10,7 +10,6 @@
 #include "oracles/exact.hpp"
 #include "oracles/lighting.hpp"
 #include "oracles/texture_envelope.hpp"
-#include "scene/camera.hpp"
 
 namespace rasterproof::oracles::setup {
 
@@ -77,6 +76,19 @@ M4 perspective(const scene::Perspective& p) {
   r[3][2] = -1;
   return r;
 }
+M4 ortho(const scene::Ortho& o) {
+  const double l = o.left, rt = o.right, b = o.bottom, t = o.top, n = o.near, f = o.far;
+  M4 r{};
+  r[0][0] = 2 / (rt - l);
+  r[0][3] = -(rt + l) / (rt - l);
+  r[1][1] = -2 / (t - b);
+  r[1][3] = (t + b) / (t - b);
+  r[2][2] = -1 / (f - n);
+  r[2][3] = -n / (f - n);
+  r[3][3] = 1;
+  return r;
+}
+
 struct Transform {
   M4 m = identity(), abs_m = identity();
 };
@@ -91,7 +103,7 @@ Transform draw_transform(const scene::Scene& s, const scene::Draw& d) {
     if (auto* p = std::get_if<scene::Perspective>(&c.projection))
       proj = perspective(*p);
     else if (auto* o = std::get_if<scene::Ortho>(&c.projection))
-      proj = scene::ortho(*o);  // exact but for rounding: no transcendental
+      proj = ortho(*o);
     else
       proj = from_scene(std::get<scene::Mat4>(c.projection));
   }
