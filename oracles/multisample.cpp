@@ -2,6 +2,7 @@
 #include "oracles/multisample.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "oracles/interval_fragment_ops.hpp"
 #include "oracles/judge_pixels.hpp"
@@ -20,6 +21,13 @@ MultisampleOracle::MultisampleOracle(const scene::Scene& s, const PrecisionProfi
   }
 }
 
+// The stored code of a mean of codes: the conversion of the value mean / 255 (v * 255 = mean,
+// exactly), either neighbour, or half up for the reference profile (its k = floor(255 v + 1/2)).
+Iv MultisampleOracle::resolve_code(Iv mean) const {
+  if (p_.unorm == UnormRounding::nearest) return Iv(std::floor(mean.lo + 0.5), std::floor(mean.hi + 0.5));
+  return Iv(std::floor(mean.lo), std::ceil(mean.hi));
+}
+
 PixelEnvelope MultisampleOracle::resolve(std::int32_t x, std::int32_t y, const Relax& relax) {
   PixelEnvelope r;
   std::array<Iv, 4> sum{Iv(0), Iv(0), Iv(0), Iv(0)};
@@ -32,9 +40,9 @@ PixelEnvelope MultisampleOracle::resolve(std::int32_t x, std::int32_t y, const R
   }
   const double n = double(oracles_.size());
   for (std::size_t c = 0; c < 4; ++c) {
-    const Iv mean(sum[c].lo / n, sum[c].hi / n);
+    const Iv mean(sum[c].lo / n, sum[c].hi / n);  // exact: n is a power of two
     if (unorm8_)
-      r.color[c] = mean.finite() ? to_unorm(Iv(mean.lo / 255, mean.hi / 255), 8, p_.unorm) : Iv(0, 255);
+      r.color[c] = mean.finite() ? resolve_code(mean) : Iv(0, 255);
     else
       r.color[c] = mean.finite() ? widen(mean, n * 0x1p-23 * mean.mag()) : mean;
   }

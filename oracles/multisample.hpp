@@ -38,6 +38,8 @@ class MultisampleOracle {
   bool covered() const { return covered_; }
 
  private:
+  Iv resolve_code(Iv mean) const;
+
   const PrecisionProfile& p_;
   bool unorm8_;
   PassTexels passes_;                 // the passes' texels, shared by the samples' oracles

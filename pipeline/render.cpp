@@ -474,7 +474,7 @@ scene::Scene resolve_passes(const scene::Scene& s, const RenderOptions& opt) {
 // A multisampled scene (scene/multisample.hpp): each sample rendered as the single-sample scene
 // whose pixel centres are its locations (the fault sample-locations-shifted moves every location
 // by 1/8 pixel right and down, wrapped into the pixel), then resolved: colour the mean of the
-// samples (rgba8: of the codes / 255, stored round to nearest; rgba32f: the float of the mean),
+// samples (rgba8: of the codes, rounded half up; rgba32f: the float of the mean),
 // depth and stencil sample 0's (VK_RESOLVE_MODE_SAMPLE_ZERO_BIT).
 void render_multisampled(const scene::Scene& s, const RenderOptions& opt, image::Framebuffer& fb) {
   const auto where = scene::standard_sample_locations(s.framebuffer.samples);
@@ -489,12 +489,14 @@ void render_multisampled(const scene::Scene& s, const RenderOptions& opt, image:
     const image::Framebuffer one = render(scene::sample_stage(s, at), opt);
     if (k == 0) fb = one, sum.assign(one.pixels() * 4, 0.0);
     for (std::size_t i = 0; i < sum.size(); ++i)
-      sum[i] += one.color_format == scene::ColorFormat::rgba8 ? double(one.color8[i]) / 255 : double(one.color32f[i]);
+      sum[i] += one.color_format == scene::ColorFormat::rgba8 ? double(one.color8[i]) : double(one.color32f[i]);
   }
+  // rgba8: the mean of the codes (exact: n is a power of two), rounded half up as a fragment
+  // write's k = floor(255 v + 1/2) would round the mean of the values k_i / 255.
   const double n = double(where.size());
   for (std::size_t i = 0; i < sum.size(); ++i) {
     if (fb.color_format == scene::ColorFormat::rgba8)
-      fb.color8[i] = std::uint8_t(image::float_to_unorm(sum[i] / n, 8));
+      fb.color8[i] = std::uint8_t(std::floor(sum[i] / n + 0.5));
     else
       fb.color32f[i] = float(sum[i] / n);
   }

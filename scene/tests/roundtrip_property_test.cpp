@@ -249,6 +249,10 @@ Scene gen_scene() {
     }
     s.draws.push_back(std::move(d));
   }
+  // Multisampled scenes draw no lines (validation: a multisampled line is a rectangle).
+  for (const Draw& d : s.draws)
+    if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line))
+      fb.samples = 1;
   return s;
 }
 

@@ -209,13 +209,15 @@ TEST(ExecAdapter, ReproducesTheReferenceOnTheDocsScenes) {
     ++n;
   }
   EXPECT_GT(n, 10);
-  // A scene the reference does not render: the adapter exits 77 and the target skips.
+  // A multisampled scene goes through the protocol as any other: the resolve comes back.
   scene::Scene s = test::base_scene();
   s.framebuffer.samples = 4;
-  s.draws.push_back(test::rect(s, 1, 1, 5, 5, {1, 1, 1, 1}));
+  s.draws.push_back(test::rect(s, 1.5, 1, 5, 5, {1, 1, 1, 1}));
   auto t2 = make_exec_target(o, err);
   ASSERT_TRUE(t2);
-  EXPECT_EQ(t2->render(s).status, RenderStatus::skip);
+  const RenderResult r = t2->render(s);
+  ASSERT_EQ(r.status, RenderStatus::ok) << r.message;
+  EXPECT_EQ(r.fb, pipeline::render(s));
 }
 
 // A scene with passes reaches the program as its stages (targets/pass_chain.hpp): each a valid

@@ -68,7 +68,8 @@ TEST_F(VulkanTest, FindsLavapipeAndReportsItsProfile) {
   EXPECT_EQ(p.point_size_granularity, 1.0 / 8);
   EXPECT_TRUE(target_->validation_enabled());
   EXPECT_TRUE(target_->supported_features().has(scene::Feature::triangles));
-  EXPECT_FALSE(target_->supported_features().has(scene::Feature::multisample));
+  // lavapipe has standardSampleLocations and 4 samples for every attachment.
+  EXPECT_TRUE(target_->supported_features().has(scene::Feature::multisample));
 }
 
 TEST_F(VulkanTest, ConstantRectanglesExact) {
@@ -311,13 +312,31 @@ TEST_F(VulkanTest, CullingExact) {
   }
 }
 
-TEST_F(VulkanTest, UnsupportedFeatureIsASkip) {
+TEST_F(VulkanTest, UnsupportedSampleCountIsASkip) {
+  // lavapipe's framebuffer sample counts are 1 and 4.
   scene::Scene s = base_scene();
-  s.framebuffer.samples = 4;
+  s.framebuffer.samples = 8;
   s.draws.push_back(rect(s, 1, 1, 8, 8, {1, 0, 0, 1}));
   const RenderResult r = render(s);
   EXPECT_EQ(r.status, RenderStatus::skip);
-  EXPECT_NE(r.message.find("multisample"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("8 samples"), std::string::npos) << r.message;
+}
+
+TEST_F(VulkanTest, MultisampledSceneIsItsResolve) {
+  // A red rectangle over x in [1, 2.5]: column 2 holds two of its four standard locations
+  // (x = 0.375, 0.125), so the resolve is half red there (127 or 128), red in column 1, and the
+  // image is inside the envelope (judged against the reference's resolve).
+  scene::Scene s = base_scene();
+  s.framebuffer.samples = 4;
+  s.draws.push_back(rect(s, 1, 1, 2.5, 8, {1, 0, 0, 1}));
+  const RenderResult r = render(s);
+  ASSERT_EQ(r.status, RenderStatus::ok) << r.message;
+  EXPECT_EQ(r.fb.color8[r.fb.index(1, 4) * 4], 255);
+  const int half = r.fb.color8[r.fb.index(2, 4) * 4];
+  EXPECT_TRUE(half == 127 || half == 128) << half;
+  EXPECT_EQ(r.fb.color8[r.fb.index(3, 4) * 4], 0);
+  const image::Framebuffer ref = pipeline::render(s);
+  EXPECT_TRUE(oracles::judge(s, r.fb, &ref, target_->profile()).clean());
 }
 
 TEST_F(VulkanTest, RenderManyEqualsRenderOneAndReusesPipelines) {
