@@ -42,7 +42,7 @@ class MultisampleOracle {
 
   const PrecisionProfile& p_;
   bool unorm8_;
-  PassTexels passes_;                 // the passes' texels, shared by the samples' oracles
+  PassTexels passes_;                // the passes' texels, shared by the samples' oracles
   std::deque<scene::Scene> stages_;  // the oracles keep references: a deque does not move them
   std::vector<std::unique_ptr<SceneOracle>> oracles_;
   PixelEnvelope e_;

@@ -251,8 +251,7 @@ Scene gen_scene() {
   }
   // Multisampled scenes draw no lines (validation: a multisampled line is a rectangle).
   for (const Draw& d : s.draws)
-    if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line))
-      fb.samples = 1;
+    if (is_line(d.topology) || (is_triangle(d.topology) && d.state.polygon_mode == PolygonMode::line)) fb.samples = 1;
   return s;
 }
 
