@@ -102,7 +102,8 @@ Iv depth_texel(Iv k, scene::DepthFormat f) {
 }  // namespace
 
 SceneOracle::SceneOracle(const scene::Scene& s, const PrecisionProfile& p, const PassTexels* passes, double latitude)
-    : s_(s), p_(p), latitude_(latitude) {
+    : s_(s), p_(p) {
+  latitude_ = latitude;
   passes_ = passes;
   if (!passes_ && !s.passes.empty()) {
     own_passes_ = pass_envelopes(s, p);
