@@ -436,6 +436,15 @@ struct Campaign {
            !fs::exists(o.out / t.signatures.at(sig).dir / "reduction.json");
   }
 
+  // The known failure that explains case k's Timeout (its scene from its seed), or "".
+  std::string timeout_explained(std::uint64_t k, const std::string& dist) const {
+    try {
+      return known_timeout(target_name, campaign_scene(o.seed + k, dist));
+    } catch (const std::exception&) {
+      return "";
+    }
+  }
+
   // Appends a finished case to cases.jsonl and the tally; the first case of a new signature is
   // saved (and a Fail's reduction submitted). False when the line cannot be appended.
   bool record(std::uint64_t k, const std::string& dist, reports::CaseResult r) {
@@ -443,6 +452,9 @@ struct Campaign {
     // known failure of the target's environment explains is counted under its ID.
     if ((r.status == Status::crash || r.status == Status::timeout) && r.explained_by.empty())
       r.explained_by = known_crash(target_name, o.env);
+    // A timeout that a known performance defect of the target explains (its scene regenerated from
+    // the case's seed) is counted under its ID too.
+    if (r.status == Status::timeout && r.explained_by.empty()) r.explained_by = timeout_explained(k, dist);
     nlohmann::json line = case_line(k, o.seed + k, dist, r);
     line["t"] = elapsed();  // seconds since this run started
     const bool first_of_signature = t.add(line);

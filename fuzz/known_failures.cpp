@@ -1250,6 +1250,22 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
   return out;
 }
 
+std::string known_timeout(std::string_view target_name, const scene::Scene& s) {
+  const bool gallivm = target_name.rfind("vulkan", 0) == 0 || target_name.rfind("gl:llvmpipe", 0) == 0 ||
+                       target_name.rfind("gl:zink", 0) == 0;
+  if (!gallivm) return "";
+  const auto anisotropic = [&](const std::vector<scene::Draw>& draws) {
+    for (const scene::Draw& d : draws)
+      if (d.texture)
+        if (auto it = s.samplers.find(d.texture->sampler); it != s.samplers.end() && it->second.anisotropy > 1)
+          return true;
+    return false;
+  };
+  bool any = anisotropic(s.draws);
+  for (const scene::Pass& ps : s.passes) any = any || anisotropic(ps.draws);
+  return any ? "lavapipe-anisotropic-unbounded-footprint" : "";
+}
+
 std::string known_crash(std::string_view target_name, const std::vector<std::string>& env) {
   // NAME's value for the target: the last --env setting of it, else this process's.
   const auto value = [&](std::string_view name) -> std::string {

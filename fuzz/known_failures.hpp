@@ -36,4 +36,11 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
 // left waiting on a heap lock the corruption broke).
 std::string known_crash(std::string_view target_name, const std::vector<std::string>& env);
 
+// The known failure that explains a Timeout of the target named `target_name` on scene `s`: the
+// ID, or "". On lavapipe, gl:llvmpipe and gl:zink a textured draw (of the scene or a pass) with
+// anisotropic filtering (a sampler anisotropy above 1) explains it: their anisotropic filtering
+// scans a footprint without bound, 10 to 70 s for a small scene
+// (lavapipe-anisotropic-unbounded-footprint, docs/known-failures.md).
+std::string known_timeout(std::string_view target_name, const scene::Scene& s);
+
 }  // namespace rasterproof::fuzz

@@ -62,6 +62,37 @@ TEST(KnownFailures, CrashesAreExplainedOnlyUnderTheirSetting) {
                 : "");
 }
 
+// A Timeout is explained by lavapipe-anisotropic-unbounded-footprint on the gallivm targets only,
+// and only for a scene (or a pass of it) with an anisotropic textured draw: the regression golden
+// of that defect, and the same scene with anisotropy off.
+TEST(KnownFailures, TimeoutsOfAnisotropicScenesAreTheUnboundedFootprint) {
+  const scene::LoadResult lr =
+      scene::load_scene_file(std::filesystem::path(RASTERPROOF_SOURCE_DIR) /
+                             "goldens/regressions/lavapipe-fixed/lavapipe-anisotropic-constant-texture.json");
+  ASSERT_TRUE(lr.ok());
+  const std::string id = "lavapipe-anisotropic-unbounded-footprint";
+  EXPECT_EQ(fuzz::known_timeout("vulkan:llvmpipe (LLVM 15.0.6, 256 bits)", *lr.scene), id);
+  EXPECT_EQ(fuzz::known_timeout("gl:llvmpipe", *lr.scene), id);
+  EXPECT_EQ(fuzz::known_timeout("gl:zink", *lr.scene), id);
+  EXPECT_EQ(fuzz::known_timeout("gl:softpipe", *lr.scene), "");
+  EXPECT_EQ(fuzz::known_timeout("reference", *lr.scene), "");
+  scene::Scene iso = *lr.scene;
+  for (auto& [name, sm] : iso.samplers) sm.anisotropy = 1;
+  EXPECT_EQ(fuzz::known_timeout("vulkan:llvmpipe (LLVM 15.0.6, 256 bits)", iso), "");
+  // In a pass: only the pass's draws sample anisotropically (a sampler of their own).
+  scene::Scene in_pass = iso;
+  scene::Pass ps;
+  ps.name = "p";
+  ps.draws = lr.scene->draws;
+  for (scene::Draw& d : ps.draws)
+    if (d.texture) {
+      in_pass.samplers["aniso"] = lr.scene->samplers.at(d.texture->sampler);
+      d.texture->sampler = "aniso";
+    }
+  in_pass.passes.push_back(ps);
+  EXPECT_EQ(fuzz::known_timeout("vulkan:llvmpipe (LLVM 15.0.6, 256 bits)", in_pass), id);
+}
+
 TEST(KnownFailures, EachSceneFailsOnItsDeviceAndIsMatchedByItsId) {
   std::string why;
   targets::Target* t = target_under_test(&why);
