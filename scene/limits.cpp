@@ -107,12 +107,17 @@ std::uint64_t primitive_count(const Draw& d) {
 namespace {
 
 // The memory of one stage (the scene's own draws or a pass's): its framebuffers and primitives.
+// Multisampled: the oracle's primitives once a sample (one oracle each), and the reference's one
+// sample's image and the resolve's sums (4 doubles a pixel) besides.
 std::uint64_t stage_memory(const Framebuffer& fb, const std::vector<Draw>& draws) {
   constexpr std::uint64_t kPerPrimitive = 4096;  // the oracle's primitive and its setup, measured
   constexpr std::uint64_t kPerVertex = 256;      // attributes as read, transformed and lit
   const std::uint64_t px = std::uint64_t(fb.width) * fb.height;
+  const std::uint64_t samples = std::max<std::uint64_t>(fb.samples, 1);
   std::uint64_t bytes = px * (2 * pixel_bytes(fb) + 1);
-  for (const Draw& d : draws) bytes += primitive_count(d) * kPerPrimitive + d.vertices.position.size() * kPerVertex;
+  if (samples > 1) bytes += px * (pixel_bytes(fb) + 32);
+  for (const Draw& d : draws)
+    bytes += primitive_count(d) * kPerPrimitive * samples + d.vertices.position.size() * kPerVertex;
   return bytes;
 }
 
