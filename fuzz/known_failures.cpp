@@ -1223,8 +1223,9 @@ std::string known_failure(std::string_view target_name, const oracles::Precision
   // the single-sample scene whose pixel centres are that sample): a defect that strikes one
   // sample shows in the resolve at its pixel.
   std::vector<scene::Scene> samples;
-  for (const auto& at : scene::standard_sample_locations(world->framebuffer.samples))
-    if (world->framebuffer.samples > 1) samples.push_back(scene::sample_stage(*world, at));
+  if (world->framebuffer.samples > 1)
+    for (const auto& at : scene::standard_sample_locations(world->framebuffer.samples))
+      samples.push_back(scene::sample_stage(*world, at));
   for (const oracles::Violation& x : rest.violations) {
     oracles::Verdict one;
     one.violations = {x};

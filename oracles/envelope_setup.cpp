@@ -84,10 +84,8 @@ Iv d32f_bias_unit(const std::vector<Prim>& prims, std::size_t i0, std::size_t i1
 
 // The lighting's light that is the scene's light `light` (the lights less the ambient ones)
 // marked as the shadow map's.
-void mark_shadowed_light(const scene::Scene& s, std::size_t light, LightingIv& lm) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < light && i < s.lights.size(); ++i)
-    if (s.lights[i].type != scene::LightType::ambient) ++k;
+void mark_shadowed_light(const scene::Scene& s, std::uint32_t light, LightingIv& lm) {
+  const std::size_t k = scene::non_ambient_index(s, light);
   if (k < lm.lights.size()) lm.lights[k].shadowed = true;
 }
 

@@ -5,6 +5,7 @@
 
 #include "pipeline/assemble.hpp"
 #include "pipeline/phong_kernel.hpp"
+#include "scene/passes.hpp"
 
 namespace rasterproof::pipeline {
 
@@ -239,11 +240,9 @@ void add_shadow(const scene::Scene& s, const scene::Shadow& m, const FaultSet& F
   sh.shadow_image = std::make_shared<const scene::TextureImage>(
       scene::build_texture(s.textures.at(m.texture), std::filesystem::path(s.base_dir)));
   sh.shadow_sampler = make_sampler_state(s.samplers.at(m.sampler), sampler_faults(F));
-  sh.shadow_matrix = to_double(m.matrix ? *m.matrix : scene::kIdentity);
+  sh.shadow_matrix = to_double(scene::shadow_matrix_of(s, m));
   sh.shadow_bias = F.has(Fault::shadow_bias_sign) ? -double(m.bias) : double(m.bias);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < m.light && i < s.lights.size(); ++i)
-    if (s.lights[i].type != scene::LightType::ambient) ++k;
+  const std::size_t k = scene::non_ambient_index(s, m.light);
   if (k < sh.lighting.lights.size()) sh.lighting.lights[k].shadowed = true;
 }
 

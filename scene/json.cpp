@@ -719,6 +719,7 @@ class Reader {
         t.source = TexelFile{path};
       }
     }
+    if (field(j, "aspect") && !field(j, "pass")) error(at(p, "aspect"), "aspect applies to a pass texture only");
     opt(j, p, "mipmaps", [&](const json& v, const std::string& q) {
       if (v.is_string()) {
         MipmapSource m;

@@ -17,6 +17,13 @@ TextureBinding shadow_binding(const Shadow& m) {
   return b;
 }
 
+std::size_t non_ambient_index(const Scene& s, std::uint32_t light) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < light && i < s.lights.size(); ++i)
+    if (s.lights[i].type != LightType::ambient) ++k;
+  return k;
+}
+
 std::array<float, 2> texel_step(const Texture& t) {
   return {float(1.0 / double(t.width)), float(1.0 / double(t.height))};
 }

@@ -420,6 +420,10 @@ struct Scene {
   bool operator==(const Scene&) const = default;
 };
 
+// Where scene light `light` sits among the lights that are not ambient (the order every
+// renderer's list of directional, point and spot lights keeps): the shadowed light's index there.
+std::size_t non_ambient_index(const Scene& s, std::uint32_t light);
+
 // The viewport and scissor in effect: the scene's, or the whole framebuffer.
 Viewport effective_viewport(const Scene& s);
 Scissor effective_scissor(const Scene& s);

@@ -219,9 +219,7 @@ void add_reflection(const scene::Scene& s, const scene::Draw& d, bool world_norm
 // A shadow map in the key (its light marked: the scene's index among the lights that are not
 // ambient) and the uniforms (its matrix column-major, its bias).
 void add_shadow(const scene::Scene& s, const scene::Shadow& m, shader::ShaderKey& key, shader::DrawUniforms& u) {
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < m.light && i < s.lights.size(); ++i)
-    if (s.lights[i].type != scene::LightType::ambient) ++k;
+  const std::size_t k = scene::non_ambient_index(s, m.light);
   if (k >= key.lights.size()) return;  // no such light in the shader: nothing to shadow
   key.shadowed = true;
   key.lights[k].shadowed = true;
