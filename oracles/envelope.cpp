@@ -313,15 +313,18 @@ double SceneOracle::sliver_grad(int pi, std::int32_t x, std::int32_t y, double& 
 double SceneOracle::sliver_budget(int pi, std::int32_t x, std::int32_t y, double range, double fmax, bool perspective,
                                   double ulps) const {
   if (setup_[std::size_t(pi)].slivers.empty()) return 0;
+  const PrimSetup& su = setup_[std::size_t(pi)];
+  // Equal vertex values (and, perspective, equal 1/w) fit planes of zero gradient on any piece of
+  // non-zero area: exactly.
+  if (range == 0 && (!perspective || su.inv_w_range == 0)) return 0;
+  double terms = range;
+  if (perspective)
+    terms = fmax * su.wratio + range * su.wratio + fmax * (su.inv_w_min > 0 ? su.inv_w_range / su.inv_w_min : INFINITY);
   double reach = 0;
   const double g = sliver_grad(pi, x, y, reach);
   if (g == 0) return 0;
   if (!std::isfinite(g)) return INFINITY;
-  const PrimSetup& su = setup_[std::size_t(pi)];
   const double pos = std::max(std::abs(x + 0.5) + std::abs(y + 0.5), reach);
-  double terms = range;
-  if (perspective)
-    terms = fmax * su.wratio + range * su.wratio + fmax * (su.inv_w_min > 0 ? su.inv_w_range / su.inv_w_min : INFINITY);
   return ulps * 0x1p-24 * 2 * 2 * terms * g * pos;
 }
 
@@ -591,32 +594,39 @@ bool line_uncut(const Prim& t, const scene::Viewport& vp) {
   return true;
 }
 
-// One texture input component of a line at parameter tt in [0, 1] (primsrast.adoc §Basic Line
-// Segment Rasterization: perspective-correct with the ends' 1/w, or linear in t), widened by the
-// attribute budget of interpolate() with the line's terms: per-pixel gradient |b - a| / L, and
-// perspective the ends' 1/w ratio and gradient (docs/tolerances.md, the 1/w plane's terms).
-Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, Iv a, Iv b, double pos) {
+// The attribute budget of interpolate() with a line's terms, for a value whose ends are a and b
+// at pos = |x| + |y| (docs/tolerances.md, line attributes): a device interpolates along the line
+// (a wide line's rectangle included) with float planes, so even within the ends' hull a value
+// carries it: per-pixel gradient |b - a| / L, and perspective the ends' 1/w ratio and gradient
+// (the 1/w plane's terms).
+double line_budget(const Prim& t, const PrecisionProfile& p, bool persp, Iv a, Iv b, double pos) {
   const double S = std::ldexp(1.0, p.subpixel_bits);
   Iv ax, ay, bx, by;
   line_end(t.v[0], S, ax, ay);
   line_end(t.v[1], S, bx, by);
   const double L = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)).lo;
-  if (!(L > 0))
-    return widen(hull(a, b), p.attribute_ulps * 0x1p-24 * std::max(a.mag(), b.mag()) + p.attribute_abs_error);
+  const double fmax = std::max(a.mag(), b.mag());
+  if (!(L > 0)) return p.attribute_ulps * 0x1p-24 * fmax + p.attribute_abs_error;
   const Iv q0 = t.v[0].inv_w, q1 = t.v[1].inv_w;
   const double qmin = std::min(q0.lo, q1.lo), qmax = std::max(q0.hi, q1.hi);
-  Iv f = a + tt * (b - a);
   double wratio = 1, wgrad = 0;
+  if (persp) wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
+  const double g = (b - a).mag() / L;
+  return p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos) + p.attribute_abs_error;
+}
+
+// One texture input component of a line at parameter tt in [0, 1] (primsrast.adoc §Basic Line
+// Segment Rasterization: perspective-correct with the ends' 1/w, or linear in t), within the ends'
+// hull, widened by line_budget.
+Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, Iv a, Iv b, double pos) {
+  Iv f = a + tt * (b - a);
   if (persp) {
-    const Iv qa = (Iv(1) - tt) * q0, qb = tt * q1;
+    const Iv qa = (Iv(1) - tt) * t.v[0].inv_w, qb = tt * t.v[1].inv_w;
     f = (qa * a + qb * b) / (qa + qb);
-    wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
   }
-  const double fmax = std::max(a.mag(), b.mag()), g = (b - a).mag() / L;
-  const double err = p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos);
   // For t in [0, 1] the value is a convex combination of the ends'.
   const Iv h = hull(a, b);
-  return widen(f.finite() ? clamp(f, h.lo, h.hi) : h, err + p.attribute_abs_error);
+  return widen(f.finite() ? clamp(f, h.lo, h.hi) : h, line_budget(t, p, persp, a, b, pos));
 }
 
 // The texture input of a line's or point's fragment at (x, y): a point's fragments take its
@@ -813,7 +823,8 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
         else
           f = widen(f, p_.attribute_ulps * 0x1p-24 * f.mag());
       }
-      c[k] = widen(f, p_.attribute_abs_error);
+      const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+      c[k] = f.finite() ? widen(f, line_budget(t, p_, persp, t.v[0].color[k], t.v[1].color[k], pos)) : f;
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
     }
   } else {

@@ -317,90 +317,138 @@ void SceneOracle::interpolation_setup() {
 
 namespace {
 
-// The convex polygon of window-space triangle `tri` inside the rectangle [x0, x1] x [y0, y1]
-// (Sutherland-Hodgman, in double): the polygon a device that clips at the view volume's x / y
-// planes draws (those planes are the viewport's edges in window space).
-std::vector<std::array<double, 2>> clip_to_rect(const std::array<std::array<double, 2>, 3>& tri, double x0, double x1,
-                                                double y0, double y1) {
-  std::vector<std::array<double, 2>> poly(tri.begin(), tri.end());
+// A vertex of the polygon a device draws where it clips a triangle at the view volume's x / y
+// planes (the viewport's edges in window space): the centre of its latitude box, and the box's
+// half sides (pixels).
+struct ClipVertex {
+  double x = 0, y = 0, mx = 0, my = 0;
+  double margin() const { return std::max(mx, my); }
+};
+
+// The convex polygon of triangle `v` inside the rectangle [x0, x1] x [y0, y1] (Sutherland-Hodgman
+// on the vertices' window boxes wx, wy, each vertex inside or outside a side as its box's centre
+// is): the polygon a device that clips at the view volume's x / y planes draws, each vertex with
+// the box its device's counterpart lies in. A crossing of an edge with a side is computed in
+// interval arithmetic from the end nearer the side, t = (X - a_x) / (b_x - a_x) in [0, 1],
+// y = a_y + t (b_y - a_y) within the ends, over every position of the ends (a shallow edge slides
+// its crossing far along the side); the device computes it in float, so `shift`
+// (Prim::clip_shift) joins its box, and every vertex's box takes a snap of 2^-8 px. A polygon of other vertices (an
+// end within its box of a side, an edge within its latitude of a corner) is not followed.
+std::vector<ClipVertex> clip_to_rect(const std::array<ScreenVertex, 3>& v, double x0, double x1, double y0, double y1,
+                                     double shift) {
+  constexpr double kSnap = 0x1p-8;
+  std::vector<ClipVertex> poly;
+  for (const ScreenVertex& p : v) poly.push_back({p.wx.mid(), p.wy.mid(), p.wx.width() / 2, p.wy.width() / 2});
   const auto cut = [&](int axis, double bound, bool keep_below) {
-    std::vector<std::array<double, 2>> out;
+    const auto coord = [axis](const ClipVertex& c, bool along) { return (axis == 0) != along ? c.x : c.y; };
+    const auto box = [&](const ClipVertex& c, bool along) {
+      return widen(Iv(coord(c, along)), (axis == 0) != along ? c.mx : c.my);
+    };
+    std::vector<ClipVertex> out;
     const std::size_t n = poly.size();
     for (std::size_t i = 0; i < n; ++i) {
-      const auto& a = poly[i];
-      const auto& b = poly[(i + 1) % n];
-      const double da = keep_below ? bound - a[std::size_t(axis)] : a[std::size_t(axis)] - bound;
-      const double db = keep_below ? bound - b[std::size_t(axis)] : b[std::size_t(axis)] - bound;
+      const ClipVertex& a = poly[i];
+      const ClipVertex& b = poly[(i + 1) % n];
+      const double da = keep_below ? bound - coord(a, false) : coord(a, false) - bound;
+      const double db = keep_below ? bound - coord(b, false) : coord(b, false) - bound;
       if (da >= 0) out.push_back(a);
-      // A new vertex where the edge crosses strictly (an end on the line is kept as it is).
-      if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
-        const double t = da / (da - db);
-        out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+      // A new vertex where the edge crosses strictly (an end on the line is kept as it is), at
+      // the centres' crossing, its box from the ends' boxes.
+      if (!((da > 0 && db < 0) || (da < 0 && db > 0))) continue;
+      const double t = da / (da - db);
+      const double centre = coord(a, true) + t * (coord(b, true) - coord(a, true));
+      const ClipVertex& n0 = std::abs(da) <= std::abs(db) ? a : b;  // the nearer end
+      const ClipVertex& n1 = &n0 == &a ? b : a;
+      Iv c = hull(box(a, true), box(b, true));
+      const Iv du = box(n1, false) - box(n0, false);
+      if (du.lo > 0 || du.hi < 0) {
+        const Iv ti = (Iv(bound) - box(n0, false)) / du;
+        const Iv tc(std::max(ti.lo, 0.0), std::min(ti.hi, 1.0));
+        if (tc.lo <= tc.hi) {
+          const Iv w = box(n0, true) + tc * (box(n1, true) - box(n0, true));
+          c = Iv(std::max(c.lo, w.lo), std::min(c.hi, w.hi));
+        }
       }
+      const double m = std::max({std::abs(c.hi - centre), std::abs(centre - c.lo), 0.0}) + shift;
+      out.push_back(axis == 0 ? ClipVertex{bound, centre, shift, m} : ClipVertex{centre, bound, m, shift});
     }
     poly = std::move(out);
   };
   cut(0, x0, false), cut(0, x1, true), cut(1, y0, false), cut(1, y1, true);
+  // The device snaps each vertex it rasterizes.
+  for (ClipVertex& c : poly) c.mx += kSnap, c.my += kSnap;
   return poly;
+}
+
+// One possible piece of sliver_setup, with its vertices' latitude, gradient bound and reach;
+// false where it makes no piece or its bound does not exceed the triangle's own (`own`).
+struct SliverPiece {
+  std::array<double, 6> xy{};
+  double margin = 0, grad = 0, reach = 0;
+};
+
+bool sliver_piece(const std::array<ClipVertex, 3>& v, double own, SliverPiece& sl) {
+  const double det = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+  // Three vertices on one line (an end on a viewport edge, a polygon edge through a corner: to
+  // the double arithmetic, 2^-30 of the squared size) make no piece: a device culls a triangle
+  // of no area.
+  const double size =
+      std::abs(v[1].x - v[0].x) + std::abs(v[1].y - v[0].y) + std::abs(v[2].x - v[0].x) + std::abs(v[2].y - v[0].y);
+  if (!(std::abs(det) > 0x1p-30 * size * size)) return false;
+  const double margin = std::max({v[0].margin(), v[1].margin(), v[2].margin()});
+  // |grad b_k|_1 = (|dx| + |dy|) of the opposite edge / |det|; moving a vertex by up to
+  // `margin` (each coordinate) moves det by at most sqrt(2) margin times the opposite edge's
+  // length, and the three moves together by their sum plus 3 (2 margin)^2.
+  double edges = 0, perimeter = 0, reach = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ClipVertex& e0 = v[(k + 1) % 3];
+    const ClipVertex& e1 = v[(k + 2) % 3];
+    edges += std::abs(e1.x - e0.x) + std::abs(e1.y - e0.y) + 4 * margin;
+    perimeter += std::hypot(e1.x - e0.x, e1.y - e0.y);
+    reach = std::max(reach, std::abs(v[k].x) + std::abs(v[k].y) + 2 * margin);
+  }
+  const double det_lo = std::abs(det) - std::sqrt(2.0) * margin * perimeter - 12 * margin * margin;
+  const double g = det_lo > 0 ? edges / det_lo : INFINITY;
+  if (!(g > own)) return false;
+  for (std::size_t k = 0; k < 3; ++k) sl.xy[2 * k] = v[k].x, sl.xy[2 * k + 1] = v[k].y;
+  sl.margin = margin, sl.grad = g, sl.reach = reach;
+  return true;
 }
 
 }  // namespace
 
 // A triangle that leaves the viewport, under a profile whose devices may clip at the view
 // volume (PrecisionProfile::border_clip_snap), whole (not a piece of our own clipping): every
-// triangle of three vertices of its polygon inside the viewport may be a piece a device draws
-// (any triangulation of the clipped polygon). Those whose sum_k |grad b_k|_1 exceeds the
-// triangle's own are kept, with their positions' latitude (the vertices' boxes and a snap of
-// 2^-8 px) taken out of |det| and into the edges: a piece whose |det| may be 0 has no bound;
-// three vertices on one line make none.
+// triangle of three vertices of its polygon inside the viewport (clip_to_rect) may be a piece a
+// device draws (any triangulation of the clipped polygon). Those whose sum_k |grad b_k|_1 exceeds
+// the triangle's own are kept, with their vertices' latitude (the largest box of the three)
+// taken out of |det| and into the edges: a piece whose |det| may be 0 has no bound; three
+// vertices on one line make none.
 void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
   const Prim& t = prims_[i];
   if (!p_.border_clip_snap || t.polygon || t.guard_cut || t.cut_index >= 0) return;
   const scene::Viewport vp = scene::effective_viewport(s_);
   const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
   const double y0 = std::min(vp.y, vp.y + vp.height), y1 = std::max(vp.y, vp.y + vp.height);
-  std::array<std::array<double, 2>, 3> tri;
-  double margin = 0x1p-8;
   bool inside = true;
-  for (std::size_t k = 0; k < 3; ++k) {
-    tri[k] = {t.v[k].wx.mid(), t.v[k].wy.mid()};
-    if (!std::isfinite(tri[k][0]) || !std::isfinite(tri[k][1])) return;
-    margin = std::max({margin, t.v[k].wx.width() / 2 + 0x1p-8, t.v[k].wy.width() / 2 + 0x1p-8});
-    inside = inside && tri[k][0] >= x0 && tri[k][0] <= x1 && tri[k][1] >= y0 && tri[k][1] <= y1;
+  for (const ScreenVertex& p : t.v) {
+    const double x = p.wx.mid(), y = p.wy.mid();
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(p.wx.width()) || !std::isfinite(p.wy.width())) return;
+    inside = inside && x >= x0 && x <= x1 && y >= y0 && y <= y1;
   }
   if (inside) return;
-  const std::vector<std::array<double, 2>> q = clip_to_rect(tri, x0, x1, y0, y1);
+  const std::vector<ClipVertex> q = clip_to_rect(t.v, x0, x1, y0, y1, t.clip_shift);
+  for (const ClipVertex& c : q)
+    if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.margin())) return;
   const double own = su.grad[0] + su.grad[1] + su.grad[2];
   const std::size_t n = q.size();
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b)
       for (std::size_t c = b + 1; c < n; ++c) {
-        const std::array<std::array<double, 2>, 3> v = {q[a], q[b], q[c]};
-        const double det = (v[1][0] - v[0][0]) * (v[2][1] - v[0][1]) - (v[2][0] - v[0][0]) * (v[1][1] - v[0][1]);
-        // Three vertices on one line (an end on a viewport edge, a polygon edge through a
-        // corner: to the double arithmetic of clip_to_rect, 2^-30 of the squared size) make no
-        // piece: a device culls a triangle of no area.
-        const double size = std::abs(v[1][0] - v[0][0]) + std::abs(v[1][1] - v[0][1]) + std::abs(v[2][0] - v[0][0]) +
-                            std::abs(v[2][1] - v[0][1]);
-        if (!(std::abs(det) > 0x1p-30 * size * size)) continue;
-        // |grad b_k|_1 = (|dx| + |dy|) of the opposite edge / |det|; moving a vertex by up to
-        // `margin` (each coordinate) moves det by at most sqrt(2) margin times the opposite
-        // edge's length, and the three moves together by their sum plus 3 (2 margin)^2.
-        double edges = 0, perimeter = 0, reach = 0;
-        for (std::size_t k = 0; k < 3; ++k) {
-          const auto& e0 = v[(k + 1) % 3];
-          const auto& e1 = v[(k + 2) % 3];
-          edges += std::abs(e1[0] - e0[0]) + std::abs(e1[1] - e0[1]) + 4 * margin;
-          perimeter += std::hypot(e1[0] - e0[0], e1[1] - e0[1]);
-          reach = std::max(reach, std::abs(v[k][0]) + std::abs(v[k][1]) + 2 * margin);
-        }
-        const double det_lo = std::abs(det) - std::sqrt(2.0) * margin * perimeter - 12 * margin * margin;
-        const double g = det_lo > 0 ? edges / det_lo : INFINITY;
-        if (!(g > own)) continue;
-        PrimSetup::Sliver sl;
-        for (std::size_t k = 0; k < 3; ++k) sl.xy[2 * k] = v[k][0], sl.xy[2 * k + 1] = v[k][1];
-        sl.margin = margin, sl.grad = g, sl.reach = reach;
-        su.slivers.push_back(sl);
+        SliverPiece p;
+        if (!sliver_piece({q[a], q[b], q[c]}, own, p)) continue;
+        PrimSetup::Sliver& sl = su.slivers.emplace_back();
+        sl.xy = p.xy, sl.margin = p.margin, sl.grad = p.grad, sl.reach = p.reach;
       }
   if (su.slivers.empty()) return;
   // The values' ranges over the vertices that sliver_budget takes.
