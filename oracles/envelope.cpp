@@ -610,9 +610,14 @@ double line_budget(const Prim& t, const PrecisionProfile& p, bool persp, Iv a, I
   const Iv q0 = t.v[0].inv_w, q1 = t.v[1].inv_w;
   const double qmin = std::min(q0.lo, q1.lo), qmax = std::max(q0.hi, q1.hi);
   double wratio = 1, wgrad = 0;
-  if (persp) wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
+  if (persp) {
+    if (!(qmin > 0)) return INFINITY;  // an end at or behind the eye: no 1/w plane bounds it
+    wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
+  }
   const double g = (b - a).mag() / L;
-  return p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos) + p.attribute_abs_error;
+  const double e =
+      p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos) + p.attribute_abs_error;
+  return std::isfinite(e) ? e : INFINITY;
 }
 
 // One texture input component of a line at parameter tt in [0, 1] (primsrast.adoc §Basic Line

@@ -89,7 +89,8 @@ Section reference_vs_lavapipe(const Options& o) {
       "pipeline/bands.hpp) and the Vulkan target on " +
       lp1->name() +
       " with LP_NUM_THREADS=1 and with lavapipe's default. Ratios above 1: the reference is faster. Goal: at least "
-      "1x single-threaded lavapipe.";
+      "1x single-threaded lavapipe, both cores used where a frame is large (the last column: the reference on its "
+      "default threads against lavapipe on one).";
   Table t;
   t.title = "Render time (ms) and throughput ratios";
   t.columns = {"scenes",
@@ -98,7 +99,8 @@ Section reference_vs_lavapipe(const Options& o) {
                "lavapipe, 1 thread (ms)",
                "lavapipe, default (ms)",
                "reference 1 thread / lavapipe 1 thread (speed)",
-               "reference default / lavapipe default (speed)"};
+               "reference default / lavapipe default (speed)",
+               "reference default / lavapipe 1 thread (speed: the goal)"};
   Plot p;
   p.file = "reference_vs_lavapipe.svg";
   p.title = "Render time per workload: reference and lavapipe";
@@ -111,7 +113,7 @@ Section reference_vs_lavapipe(const Options& o) {
     bool ok = true;
     const double a1 = reference_ms(w, 1, o.budget()), ad = reference_ms(w, 0, o.budget());
     const double l1 = batch_ms(*lp1, w, o.budget(), ok), ld = batch_ms(*lpd, w, o.budget(), ok);
-    t.rows.push_back({w.name + (ok ? "" : " (some renders failed)"), a1, ad, l1, ld, l1 / a1, ld / ad});
+    t.rows.push_back({w.name + (ok ? "" : " (some renders failed)"), a1, ad, l1, ld, l1 / a1, ld / ad, l1 / ad});
     r1.points.push_back({l1, a1, w.name}), rd.points.push_back({l1, ad, ""}), sd.points.push_back({l1, ld, ""});
     eq.points.push_back({l1, l1, ""});
   }

@@ -131,6 +131,9 @@ if "reference_vs_lavapipe" in sections:
         for row in rows(lv):
             check("failed" not in row["scenes"], f"{row['scenes']}: every render ok")
             check(row["reference 1 thread / lavapipe 1 thread (speed)"] > 0, f"{row['scenes']}: a ratio")
+            goal = row["reference default / lavapipe 1 thread (speed: the goal)"]
+            check(abs(goal - row["lavapipe, 1 thread (ms)"] / row["reference, default (ms)"]) <= 1e-9 * goal,
+                  f"{row['scenes']}: the goal's ratio is lavapipe's one-thread time over the reference's default")
 
 # The judge's cost: the typical groups are there, every ratio measured.
 if "judge_cost" in sections:
