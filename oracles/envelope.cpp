@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "oracles/bump.hpp"
 #include "oracles/interval_fragment_ops.hpp"
@@ -312,8 +313,8 @@ double SceneOracle::sliver_grad(int pi, std::int32_t x, std::int32_t y, double& 
 // range over its least value).
 double SceneOracle::sliver_budget(int pi, std::int32_t x, std::int32_t y, double range, double fmax, bool perspective,
                                   double ulps) const {
-  if (setup_[std::size_t(pi)].slivers.empty()) return 0;
   const PrimSetup& su = setup_[std::size_t(pi)];
+  if (su.slivers.empty()) return 0;
   // Equal vertex values (and, perspective, equal 1/w) fit planes of zero gradient on any piece of
   // non-zero area: exactly.
   if (range == 0 && (!perspective || su.inv_w_range == 0)) return 0;
@@ -594,36 +595,44 @@ bool line_uncut(const Prim& t, const scene::Viewport& vp) {
   return true;
 }
 
-// The attribute budget of interpolate() with a line's terms, for a value whose ends are a and b
-// at pos = |x| + |y| (docs/tolerances.md, line attributes): a device interpolates along the line
-// (a wide line's rectangle included) with float planes, so even within the ends' hull a value
-// carries it: per-pixel gradient |b - a| / L, and perspective the ends' 1/w ratio and gradient
-// (the 1/w plane's terms).
-double line_budget(const Prim& t, const PrecisionProfile& p, bool persp, Iv a, Iv b, double pos) {
-  const double S = std::ldexp(1.0, p.subpixel_bits);
-  Iv ax, ay, bx, by;
-  line_end(t.v[0], S, ax, ay);
-  line_end(t.v[1], S, bx, by);
-  const double L = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)).lo;
-  const double fmax = std::max(a.mag(), b.mag());
-  if (!(L > 0)) return p.attribute_ulps * 0x1p-24 * fmax + p.attribute_abs_error;
-  const Iv q0 = t.v[0].inv_w, q1 = t.v[1].inv_w;
-  const double qmin = std::min(q0.lo, q1.lo), qmax = std::max(q0.hi, q1.hi);
-  double wratio = 1, wgrad = 0;
-  if (persp) {
-    if (!(qmin > 0)) return INFINITY;  // an end at or behind the eye: no 1/w plane bounds it
-    wratio = qmax / qmin, wgrad = (q1 - q0).mag() / L / qmin;
+// The attribute budget of interpolate() with a line's terms (docs/tolerances.md, line
+// attributes): a device interpolates along the line (a wide line's rectangle included) with
+// float planes, so even within the ends' hull a value carries it. The line's terms are set once
+// a fragment: per-pixel gradient |b - a| / L, and perspective the ends' 1/w ratio and gradient
+// (the 1/w plane's terms); budget() takes a value's ends a and b at pos = |x| + |y|.
+struct LineBudget {
+  LineBudget(const Prim& t, const PrecisionProfile& p, bool persp) : p_(p) {
+    const double S = std::ldexp(1.0, p.subpixel_bits);
+    Iv ax, ay, bx, by;
+    line_end(t.v[0], S, ax, ay);
+    line_end(t.v[1], S, bx, by);
+    L_ = sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay)).lo;
+    if (!persp || !(L_ > 0)) return;
+    const Iv q0 = t.v[0].inv_w, q1 = t.v[1].inv_w;
+    const double qmin = std::min(q0.lo, q1.lo), qmax = std::max(q0.hi, q1.hi);
+    unbounded_ = !(qmin > 0);  // an end at or behind the eye: no 1/w plane bounds it
+    wratio_ = qmax / qmin, wgrad_ = (q1 - q0).mag() / L_ / qmin;
   }
-  const double g = (b - a).mag() / L;
-  const double e =
-      p.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio + 2 * fmax * wgrad) * pos) + p.attribute_abs_error;
-  return std::isfinite(e) ? e : INFINITY;
-}
+  double budget(Iv a, Iv b, double pos) const {
+    const double fmax = std::max(a.mag(), b.mag());
+    if (!(L_ > 0)) return p_.attribute_ulps * 0x1p-24 * fmax + p_.attribute_abs_error;
+    if (unbounded_) return INFINITY;
+    const double g = (b - a).mag() / L_;
+    const double e =
+        p_.attribute_ulps * 0x1p-24 * (fmax + 2 * (g * wratio_ + 2 * fmax * wgrad_) * pos) + p_.attribute_abs_error;
+    return std::isfinite(e) ? e : INFINITY;
+  }
+
+ private:
+  const PrecisionProfile& p_;
+  double L_ = 0, wratio_ = 1, wgrad_ = 0;
+  bool unbounded_ = false;
+};
 
 // One texture input component of a line at parameter tt in [0, 1] (primsrast.adoc §Basic Line
 // Segment Rasterization: perspective-correct with the ends' 1/w, or linear in t), within the ends'
-// hull, widened by line_budget.
-Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, Iv a, Iv b, double pos) {
+// hull, widened by the line's budget `lb`.
+Iv line_component(const Prim& t, const LineBudget& lb, bool persp, Iv tt, Iv a, Iv b, double pos) {
   Iv f = a + tt * (b - a);
   if (persp) {
     const Iv qa = (Iv(1) - tt) * t.v[0].inv_w, qb = tt * t.v[1].inv_w;
@@ -631,7 +640,7 @@ Iv line_component(const Prim& t, const PrecisionProfile& p, bool persp, Iv tt, I
   }
   // For t in [0, 1] the value is a convex combination of the ends'.
   const Iv h = hull(a, b);
-  return widen(f.finite() ? clamp(f, h.lo, h.hi) : h, line_budget(t, p, persp, a, b, pos));
+  return widen(f.finite() ? clamp(f, h.lo, h.hi) : h, lb.budget(a, b, pos));
 }
 
 // The texture input of a line's or point's fragment at (x, y): a point's fragments take its
@@ -650,12 +659,14 @@ bool line_point_input(const Prim& t, const scene::Draw& d, const scene::Viewport
   }
   const bool persp = d.state.interpolation == scene::Interpolation::perspective;
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  const std::optional<LineBudget> lb =
+      t.kind == PrimKind::line ? std::optional<LineBudget>(std::in_place, t, p, persp) : std::nullopt;
   in = {Iv(0), Iv(0), Iv(0)};
   for (std::size_t k = 0; k < n; ++k) {
     const Iv a = t.v[0].extra[kTexSlot + k], b = t.v[1].extra[kTexSlot + k];
     if (!a.finite() || !b.finite()) return false;
-    Iv f = t.kind == PrimKind::line ? line_component(t, p, persp, tt, a, b, pos)
-                                    : widen(a, p.attribute_ulps * 0x1p-24 * a.mag() + p.attribute_abs_error);
+    Iv f = lb ? line_component(t, *lb, persp, tt, a, b, pos)
+              : widen(a, p.attribute_ulps * 0x1p-24 * a.mag() + p.attribute_abs_error);
     if (!tex_varying(f, p, quad)) return false;
     in[k] = f;
   }
@@ -810,9 +821,12 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
     // t = ((p_r - p_a).(p_b - p_a)) / |p_b - p_a|^2 at the fragment centre (or, for a wide
     // Bresenham line, at its replicas' sources: replica_reach), not clamped (primsrast.adoc
     // §Basic Line Segment Rasterization): a fragment beyond an end point extrapolates. Inside
-    // [0, 1] the hull of the end values bounds every interpolation.
+    // [0, 1] the hull of the end values bounds every interpolation in exact arithmetic; every
+    // value carries the line's budget (LineBudget).
     const Iv tt = line_parameter(t, x, y, p_);
     const bool persp = d.state.interpolation == scene::Interpolation::perspective;
+    const LineBudget lb(t, p_, persp);
+    const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
     for (int k = 0; k < 4; ++k) {
       const Iv h = hull(t.v[0].color[k], t.v[1].color[k]);
       Iv f = h;
@@ -828,8 +842,7 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
         else
           f = widen(f, p_.attribute_ulps * 0x1p-24 * f.mag());
       }
-      const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-      c[k] = f.finite() ? widen(f, line_budget(t, p_, persp, t.v[0].color[k], t.v[1].color[k], pos)) : f;
+      c[k] = f.finite() ? widen(f, lb.budget(t.v[0].color[k], t.v[1].color[k], pos)) : f;
       if (reference && c[k].finite()) c[k] = to_float32(c[k], UnormRounding::nearest);
     }
   } else {

@@ -332,8 +332,9 @@ struct ClipVertex {
 // interval arithmetic from the end nearer the side, t = (X - a_x) / (b_x - a_x) in [0, 1],
 // y = a_y + t (b_y - a_y) within the ends, over every position of the ends (a shallow edge slides
 // its crossing far along the side); the device computes it in float, so `shift`
-// (Prim::clip_shift) joins its box, and every vertex's box takes a snap of 2^-8 px. A polygon of other vertices (an
-// end within its box of a side, an edge within its latitude of a corner) is not followed.
+// (Prim::clip_shift) joins its box, and every vertex's box takes a snap of 2^-8 px. A polygon of
+// other vertices (an end within its box of a side, an edge within its latitude of a corner) is
+// not followed.
 std::vector<ClipVertex> clip_to_rect(const std::array<ScreenVertex, 3>& v, double x0, double x1, double y0, double y1,
                                      double shift) {
   constexpr double kSnap = 0x1p-8;
@@ -380,14 +381,11 @@ std::vector<ClipVertex> clip_to_rect(const std::array<ScreenVertex, 3>& v, doubl
   return poly;
 }
 
-// One possible piece of sliver_setup, with its vertices' latitude, gradient bound and reach;
-// false where it makes no piece or its bound does not exceed the triangle's own (`own`).
-struct SliverPiece {
-  std::array<double, 6> xy{};
-  double margin = 0, grad = 0, reach = 0;
-};
-
-bool sliver_piece(const std::array<ClipVertex, 3>& v, double own, SliverPiece& sl) {
+// One possible piece of sliver_setup (`sl`: a PrimSetup::Sliver), with its vertices' latitude,
+// gradient bound and reach; false where it makes no piece or its bound does not exceed the
+// triangle's own (`own`).
+template <class Sliver>
+bool sliver_piece(const std::array<ClipVertex, 3>& v, double own, Sliver& sl) {
   const double det = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
   // Three vertices on one line (an end on a viewport edge, a polygon edge through a corner: to
   // the double arithmetic, 2^-30 of the squared size) make no piece: a device culls a triangle
@@ -433,7 +431,7 @@ void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
   bool inside = true;
   for (const ScreenVertex& p : t.v) {
     const double x = p.wx.mid(), y = p.wy.mid();
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(p.wx.width()) || !std::isfinite(p.wy.width())) return;
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
     inside = inside && x >= x0 && x <= x1 && y >= y0 && y <= y1;
   }
   if (inside) return;
@@ -445,10 +443,8 @@ void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b)
       for (std::size_t c = b + 1; c < n; ++c) {
-        SliverPiece p;
-        if (!sliver_piece({q[a], q[b], q[c]}, own, p)) continue;
-        PrimSetup::Sliver& sl = su.slivers.emplace_back();
-        sl.xy = p.xy, sl.margin = p.margin, sl.grad = p.grad, sl.reach = p.reach;
+        PrimSetup::Sliver sl;
+        if (sliver_piece({q[a], q[b], q[c]}, own, sl)) su.slivers.push_back(sl);
       }
   if (su.slivers.empty()) return;
   // The values' ranges over the vertices that sliver_budget takes.
