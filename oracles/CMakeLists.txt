@@ -21,6 +21,7 @@ add_library(rasterproof_oracles
   judge_multisample.cpp
   multisample.cpp
   lighting.cpp
+  lighting_point.cpp
   texture_envelope.cpp
   displacement.cpp
   bump.cpp

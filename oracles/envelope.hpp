@@ -100,6 +100,9 @@ struct Relax {
 struct EnvelopeStats {
   std::uint64_t fragments = 0, pairs = 0, scenario_merges = 0;
   std::uint64_t fast_fragments = 0;  // fragments applied by the fast pass (fast_band)
+  // ... of them, Phong-lit ones whose colour is the instance's own codes (fast_phong_point)
+  std::uint64_t fast_lit_instances = 0;
+  std::uint64_t fast_tex_instances = 0;  // ... textured ones sampled as the instance (fast_tex_point)
 };
 
 // One admissible history of a pixel from the fast pass (SceneOracle::fast_band), in stored
@@ -224,6 +227,10 @@ class SceneOracle {
   void fast_band(std::int32_t y0, std::vector<FastPixel>& out, RowSpan* reach);
   // The clear state as a fast-pass history.
   FastPixel clear_history() const;
+  // The target's colours, RGBA8 row-major at the scene's width (null: none), which later fast
+  // passes aim at where they may choose among subsets of the envelope (a Phong-lit fragment's
+  // instance, fast_phong_point). Kept by pointer: it must outlive the passes.
+  void set_fast_hint(const std::uint8_t* rgba8) { hint8_ = rgba8; }
   // The histories of band pixel `px` at (x, y) that the judge tries when the target's value is
   // not inside px itself: with pending MAY fragments (FastPixel::pending), px without them and
   // each admissible way of taking them the pass can follow, pointed to by `out` (those it builds
@@ -391,11 +398,23 @@ class SceneOracle {
   struct FastSetup;
   std::vector<FastSetup> fast_;
   // Phong-lit triangles of the fast class (FastSetup::phong indexes it): fast_pass.hpp.
-  struct PhongFast;
-  std::vector<PhongFast> phong_fast_;
+  struct FastVaryings;
+  std::vector<FastVaryings> varyings_fast_;
   // The lit colour of a Phong-lit fast-class triangle's MUST fragment at (x, y) from its
   // narrowed varyings, as base_color outputs it; false where they cannot be narrowed.
   bool fast_phong_color(int prim, std::int32_t x, std::int32_t y, std::array<Iv, 4>& out) const;
+  // The same triangle's instance lit in doubles (lighting_point.hpp) and converted to UNORM8
+  // without blending: the codes every value within its error bound converts to, set on `px`
+  // where they hold the hint's value at (x, y); false otherwise (px untouched).
+  bool fast_phong_point(int prim, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const;
+  // A textured fast-class triangle's instance sampled in doubles (sample_point), the same way.
+  bool fast_tex_point(int prim, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const;
+  // Their common end: an instance's output colour, each channel within its radius, as codes.
+  bool fast_instance_codes(const std::array<Mr, 4>& out, std::int32_t x, std::int32_t y, const scene::State& st,
+                           FastPixel& px) const;
+  // The target's UNORM8 colours (set_fast_hint): the fast pass aims the subsets it may choose at
+  // them. Any subset of evaluate()'s envelope is admissible, so the hint changes no verdict.
+  const std::uint8_t* hint8_ = nullptr;
   // A fast-class fragment's colour (float domain, base_color's output) written on the history:
   // the blend over the history's colour where the draw blends, then step()'s conversion, under
   // the write mask; false where a channel is empty.

@@ -23,6 +23,7 @@
 #endif
 
 #include "oracles/interval_fragment_ops.hpp"
+#include "oracles/lighting_point.hpp"
 
 namespace rasterproof::oracles {
 
@@ -45,18 +46,26 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // The colour mode of a triangle in the fast class (FastSetup::mode), 0 for one outside it: a
 // triangle followed as drawn (a piece of a clipped polygon follows its own interpolation, inside
 // evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
-// drawn: cap_cull_only), untextured, without alpha or stencil test, unlit, Gouraud, flat or
-// Phong lit.
+// drawn: cap_cull_only), without alpha or stencil test, unlit, Gouraud, flat or Phong lit, or
+// textured (replace).
 // A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is not:
 // its interpolation is not evaluate()'s.
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only) || t.cut_index >= 0)
     return 0;
   const scene::State& st = d.state;
-  if (d.texture || st.alpha_test || (stencil_buffer && st.stencil)) return 0;
+  if (st.alpha_test || (stencil_buffer && st.stencil)) return 0;
+  // Textured: the replace function of a uv projector's (s, t), interpolated smoothly (5; the
+  // sampler's kind: fast_setup).
+  if (d.texture)
+    return d.texture->function == scene::TextureFunction::replace &&
+                   d.texture->projector.type == scene::ProjectorType::uv &&
+                   st.interpolation != scene::Interpolation::flat && texture_inputs_complete(d)
+               ? 5
+               : 0;
   const bool shaded =
       d.shading && d.shading->model != scene::ShadingModel::unlit && d.shading->model != scene::ShadingModel::gouraud;
-  if (shaded) return flat_lit ? 3 : 4;  // Phong: lit per sample (PhongFast)
+  if (shaded) return flat_lit ? 3 : 4;  // Phong: lit per sample (FastVaryings)
   if (st.interpolation == scene::Interpolation::flat) return 3;
   return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
 }
@@ -186,13 +195,14 @@ bool SceneOracle::FastSetup::set_color_planes(const Prim& t, std::uint8_t m, con
   return ok;
 }
 
-bool SceneOracle::FastSetup::set_phong(const Prim& t, const std::array<AttrPlane, 10>& planes, bool perspective,
-                                       const Planes& pl, PhongFast& ph) {
+bool SceneOracle::FastSetup::set_varyings(const Prim& t, const AttrPlane* planes, std::size_t n, bool perspective,
+                                          const Planes& pl, FastVaryings& ph) {
   if (perspective && !set_weights(t, pl)) return false;
   // The weights' error: perspective weight_error, else the barycentrics' (b_k's rounding).
   const double ew = perspective ? weight_error : std::max(pl.delta[1], pl.delta[2]);
   ph.perspective = perspective;
-  for (std::size_t k = 0; k < 10; ++k) {
+  ph.n = n;
+  for (std::size_t k = 0; k < n; ++k) {
     const AttrPlane& a = planes[k];
     const double v0 = a.v0.mid(), d1 = a.d1.mid(), d2 = a.d2.mid();
     // The weights lie in [0, 1] (a MUST sample); two products and two sums, each within 2^-53
@@ -206,9 +216,9 @@ bool SceneOracle::FastSetup::set_phong(const Prim& t, const std::array<AttrPlane
   return true;
 }
 
-bool SceneOracle::PhongFast::budget_exceeds_slop(const SceneOracle& o, const PixelBox& box) const {
+bool SceneOracle::FastVaryings::budget_exceeds_slop(const SceneOracle& o, const PixelBox& box) const {
   const double pos = std::max(std::abs(box.x0), std::abs(box.x1)) + std::max(std::abs(box.y0), std::abs(box.y1)) + 1;
-  for (std::size_t k = 0; k < 10; ++k)
+  for (std::size_t k = 0; k < n; ++k)
     if (!(o.attribute_budget(fmax[k], G[k], pos) > slop[k])) return false;
   return true;
 }
@@ -252,7 +262,7 @@ void SceneOracle::FastSetup::set_block(const scene::Framebuffer& fbd, const scen
 
 void SceneOracle::fast_setup() {
   fast_.assign(prims_.size(), {});
-  phong_fast_.clear();
+  varyings_fast_.clear();
   const scene::Framebuffer& fbd = s_.framebuffer;
   const bool has_depth = fbd.depth != scene::DepthFormat::none;
   for (std::size_t i = 0; i < prims_.size(); ++i) {
@@ -276,15 +286,31 @@ void SceneOracle::fast_setup() {
     if (mode == 3) {
       f.set_constant_color(base_color(int(i), t.bbox.x0, t.bbox.y0), fbd.color == scene::ColorFormat::rgba8, p_);
     } else if (mode == 4) {
-      PhongFast ph;
+      FastVaryings ph;
       // A bump-mapped draw's normal tilts per sample with its heights, a shadow-mapped draw's
       // light counts per sample by its compare: evaluate()'s.
       if (i >= phong_planes_.size() || s_.draws[std::size_t(t.draw)].bump || s_.draws[std::size_t(t.draw)].shadow ||
-          !f.set_phong(t, phong_planes_[i], st.interpolation == scene::Interpolation::perspective, pl, ph) ||
-          !ph.budget_exceeds_slop(*this, t.bbox))
+          !f.set_varyings(t, phong_planes_[i].data(), 10, st.interpolation == scene::Interpolation::perspective, pl,
+                          ph))
         continue;
-      f.phong = int(phong_fast_.size());
-      phong_fast_.push_back(ph);
+      ph.narrows = ph.budget_exceeds_slop(*this, t.bbox);
+      f.varyings = int(varyings_fast_.size());
+      varyings_fast_.push_back(ph);
+    } else if (mode == 5) {
+      // (s, t) as tex_input interpolates them; a sampler sample_point models.
+      const std::optional<TextureDraw>& td = tex_[std::size_t(t.draw)];
+      if (!td || !samples_one_filter_one_level(*td, p_)) continue;
+      std::array<AttrPlane, 2> st_planes;
+      for (std::size_t k = 0; k < 2; ++k) {
+        const std::size_t e = kTexSlot + k;
+        st_planes[k] = attr_plane(int(i), t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
+                                  t.poly_extra_err[e], int(e));
+      }
+      FastVaryings ph;
+      if (!f.set_varyings(t, st_planes.data(), 2, st.interpolation == scene::Interpolation::perspective, pl, ph))
+        continue;
+      f.varyings = int(varyings_fast_.size());
+      varyings_fast_.push_back(ph);
     } else if (!f.set_color_planes(t, mode, pl)) {
       continue;
     }
@@ -425,8 +451,20 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     ++envelope_stats.fast_fragments;
   }
   if (f.mode == 4) {
+    // The instance's own codes where they hold the target's value (the hint), else the
+    // narrowed varyings lit in intervals.
+    if (hint8_ && unorm8 && !st.blend && fast_phong_point(pi, x, y, st, px)) {
+      ++envelope_stats.fast_lit_instances;
+      return true;
+    }
     std::array<Iv, 4> c;
     return fast_phong_color(pi, x, y, c) && fast_write(px, st, c);
+  }
+  if (f.mode == 5) {
+    // Textured: the instance's own codes where they hold the target's value, else evaluate().
+    if (!(hint8_ && unorm8 && !st.blend && fast_tex_point(pi, x, y, st, px))) return false;
+    ++envelope_stats.fast_tex_instances;
+    return true;
   }
   const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
   if (f.mode == 3 && !st.blend) {
@@ -500,23 +538,26 @@ bool SceneOracle::fast_write(FastPixel& px, const scene::State& st, const std::a
   return true;
 }
 
-// PhongFast's narrowed varyings at (x, y), lit (phong_lit) and output (lit_output): each
+// FastVaryings's narrowed varyings at (x, y), lit (phong_lit) and output (lit_output): each
 // varying is v_k +- (budget - slop), rounded inwards, with interpolate()'s budget computed as it
 // computes it and shrunk by 2^-50 of itself for the rounding of this copy.
-bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::array<Iv, 4>& out) const {
-  const FastSetup& f = fast_[std::size_t(pi)];
-  const PhongFast& ph = phong_fast_[std::size_t(f.phong)];
-  const double X = x, Y = y;
-  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
-  double w1, w2;
-  if (ph.perspective) {
+bool SceneOracle::FastVaryings::weights(const FastSetup& f, double X, double Y, double& w1, double& w2) const {
+  if (perspective) {
     double m1, m2;
     f.persp_weights(X, Y, 0, 0, w1, w2, m1, m2);
   } else {
     w1 = f.bary0[1] + f.bary_dx[1] * X + f.bary_dy[1] * Y;
     w2 = f.bary0[2] + f.bary_dx[2] * X + f.bary_dy[2] * Y;
   }
-  if (!(w1 >= -kTiny && w2 >= -kTiny && w1 <= 1 + kTiny && w2 <= 1 + kTiny)) return false;
+  return w1 >= -kTiny && w2 >= -kTiny && w1 <= 1 + kTiny && w2 <= 1 + kTiny;
+}
+
+bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::array<Iv, 4>& out) const {
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
+  const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
+  double w1, w2;
+  if (!ph.narrows || !ph.weights(f, x, y, w1, w2)) return false;
   std::array<Iv, 10> v;
   for (std::size_t k = 0; k < 10; ++k) {
     const double budget = attribute_budget(ph.fmax[k], ph.G[k], pos);
@@ -532,6 +573,96 @@ bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::
   out = lit_output(phong_lit(pi, v));
   for (const Iv& c : out)
     if (!(c.lo <= c.hi)) return false;
+  return true;
+}
+
+// FastVaryings's instance at (x, y): each varying the instance's value within its slop (the
+// reference's rounded to float, phong_lit), lit as phong_lit lights it (normal, k_a / k_d,
+// alpha) in doubles (shade_point), then lit_output's rounding and the UNORM8 conversion
+// (fast_write without blending) of every value within the result's error bound: with
+// C([a, b]) = [L(a), U(b)] monotone, C(z) contains [L(b), U(a)] for every z in [a, b], so this
+// set of codes lies inside what evaluate() converts (docs/oracles.md "Speed").
+bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st,
+                                   FastPixel& px) const {
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
+  double w1, w2;
+  if (!ph.weights(f, x, y, w1, w2)) return false;
+  const bool reference = p_.attribute_rounds_to_float;
+  std::array<Mr, 10> v;
+  for (std::size_t k = 0; k < 10; ++k) {
+    const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];
+    v[k] = {c, ph.slop[k]};
+    if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
+  }
+  const Prim& t = prims_[std::size_t(pi)];
+  const scene::Draw& d = s_.draws[std::size_t(t.draw)];
+  const LightingIv& lm = lighting_[std::size_t(t.draw)];
+  const bool has_normals =
+      d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
+  Mr3 N;
+  if (has_normals) {
+    if (!normalize_point({v[3], v[4], v[5]}, N)) return false;
+  } else {
+    const Iv3& fn = setup_[std::size_t(pi)].face_normal;
+    N = {pick_mr(fn[0]), pick_mr(fn[1]), pick_mr(fn[2])};
+  }
+  Mr3 ka, kd;
+  Mr alpha{double(lm.material.alpha), 0};
+  for (std::size_t k = 0; k < 3; ++k)
+    ka[k] = {double(lm.material.ambient[k]), 0}, kd[k] = {double(lm.material.diffuse[k]), 0};
+  if (d.vertices.color.size() == d.vertices.position.size()) {
+    for (std::size_t k = 0; k < 3; ++k) ka[k] = kd[k] = v[6 + k];
+    alpha = mr::mul(alpha, v[9]);
+  }
+  Mr3 I;
+  if (!shade_point(lm, {v[0], v[1], v[2]}, N, ka, kd, I)) return false;
+  return fast_instance_codes({I[0], I[1], I[2], alpha}, x, y, st, px);
+}
+
+// The instance's (s, t) at (x, y) (each within its slop; the reference's rounded to float:
+// tex_varying), sampled (sample_point) and replaced (apply_texture_function_iv), then output and
+// converted as fast_instance_codes does.
+bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const {
+  const FastSetup& f = fast_[std::size_t(pi)];
+  const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
+  double w1, w2;
+  if (!ph.weights(f, x, y, w1, w2)) return false;
+  const bool reference = p_.attribute_rounds_to_float;
+  std::array<Mr, 2> v;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];
+    v[k] = {c, ph.slop[k]};
+    if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
+  }
+  std::array<Mr, 4> tex;
+  if (!sample_point(*tex_[std::size_t(prims_[std::size_t(pi)].draw)], v[0], v[1], p_, tex)) return false;
+  return fast_instance_codes(tex, x, y, st, px);
+}
+
+// An instance's output colour `out` (the shader's output rounded to float: to nearest for the
+// reference, else either neighbour: lit_output, textured_output) converted to UNORM8 without
+// blending (fast_write): with C([a, b]) = [L(a), U(b)] monotone, C(z) contains [L(b), U(a)] for
+// every z in [a, b] = [v - r, v + r], so those codes lie inside what evaluate() converts (docs/
+// oracles.md "Speed"). Set on `px` where they hold the hint's value at (x, y), every written
+// channel; false otherwise (px untouched).
+bool SceneOracle::fast_instance_codes(const std::array<Mr, 4>& out, std::int32_t x, std::int32_t y,
+                                      const scene::State& st, FastPixel& px) const {
+  const bool reference = p_.attribute_rounds_to_float;
+  const UnormRounding rr = reference ? UnormRounding::nearest : UnormRounding::either_neighbour;
+  const auto code = [&](double z) { return to_unorm(to_float32(Iv(z), rr), 8, p_.unorm); };
+  const bool mask[4] = {st.write_mask.r, st.write_mask.g, st.write_mask.b, st.write_mask.a};
+  const std::uint8_t* h = hint8_ + 4 * (std::size_t(y) * s_.framebuffer.width + std::size_t(x));
+  std::array<Iv, 4> codes;
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!mask[k]) continue;
+    if (!(std::isfinite(out[k].v) && std::isfinite(out[k].r))) return false;
+    const double a = mr::lower(out[k]), b = mr::upper(out[k]);
+    if (!quick_unorm(b, a, 255, true, p_.unorm, codes[k])) codes[k] = Iv(code(b).lo, code(a).hi);
+    if (!(codes[k].lo <= double(h[k]) && double(h[k]) <= codes[k].hi)) return false;
+  }
+  for (std::size_t k = 0; k < 4; ++k)
+    if (mask[k]) px.set_color(int(k), codes[k]);
   return true;
 }
 

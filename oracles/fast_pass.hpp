@@ -6,7 +6,8 @@
 // The pass evaluates its barycentrics, colour and depth as planes in pixel indices, in doubles,
 // and takes each value's rounding bound (`*_slop`) off the error budget, so its intervals stay
 // inside evaluate()'s (docs/oracles.md "Speed"); a Phong-lit triangle's varyings the same way,
-// then lit by evaluate()'s own interval lighting (PhongFast).
+// then lit by evaluate()'s own interval lighting or, as the instance, in doubles with an error
+// bound; a textured triangle's (s, t), sampled as the instance (FastVaryings).
 #pragma once
 
 #include <array>
@@ -18,9 +19,11 @@ namespace rasterproof::oracles {
 
 struct SceneOracle::FastSetup {
   // 0: not in the fast class, 1: affine colour, 2: perspective colour, 3: constant colour,
-  // 4: Phong-lit (phong_fast_[phong]).
+  // 4: Phong-lit, 5: textured (one filter and level: sample_point; replace).
+  // Modes 4 and 5 follow the varyings of varyings_fast_[varyings]; mode 5 only as the instance,
+  // where the judge's hint holds it (fast_tex_point).
   std::uint8_t mode = 0;
-  int phong = -1;
+  int varyings = -1;      // modes 4 and 5: varyings_fast_[varyings]
   bool depth_ok = false;  // the depth plane (and bias) is evaluable
   // Barycentrics of the instance: b_k = bary0[k] + bary_dx[k] x + bary_dy[k] y.
   double bary0[3] = {}, bary_dx[3] = {}, bary_dy[3] = {};
@@ -75,10 +78,10 @@ struct SceneOracle::FastSetup {
   void set_depth_plane(const Prim& t, const scene::State& st, const scene::Scene& s, const Planes& pl);
   void set_constant_color(const std::array<Iv, 4>& color, bool unorm8, const PrecisionProfile& p);
   bool set_color_planes(const Prim& t, std::uint8_t mode, const Planes& pl);
-  // Mode 4: the perspective weights' constants (as set_color_planes for mode 2) and the ten
-  // varyings' instance planes in `ph`; false where a weight or a value is not finite or tiny.
-  bool set_phong(const Prim& t, const std::array<AttrPlane, 10>& planes, bool perspective, const Planes& pl,
-                 PhongFast& ph);
+  // Modes 4 and 5: the perspective weights' constants (as set_color_planes for mode 2) and the
+  // n varyings' instance planes in `ph`; false where a weight or a value is not finite or tiny.
+  bool set_varyings(const Prim& t, const AttrPlane* planes, std::size_t n, bool perspective, const Planes& pl,
+                    FastVaryings& ph);
   void set_radii(const Prim& t, const Planes& pl);
   void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
                  bool depth_used);
@@ -103,7 +106,8 @@ struct SceneOracle::FastSetup {
   bool block_budget(const PrimSetup& su, const PixelBox& b, BlockBudget& out) const;
 };
 
-// A Phong-lit triangle's ten varyings (world position, normal, colour: phong_planes_) at the
+// A Phong-lit triangle's ten varyings (world position, normal, colour: phong_planes_), or a
+// textured one's two (s, t: the texture slots, as tex_input interpolates them), at the
 // box-centre instance: v_k = v0[k] + w1 d1[k] + w2 d2[k] with the instance's interpolation
 // weights (perspective: FastSetup::persp_weights; else the barycentrics), within slop[k] of the
 // exact instance value (the weights' error times |d1| + |d2|, and the products' rounding).
@@ -111,13 +115,19 @@ struct SceneOracle::FastSetup {
 // attribute_ulps 2^-24 (fmax + 2 G pos) + attribute_abs_error, so it holds v_k widened by the
 // budget less the slop; lit by phong_lit, those narrowed varyings give a colour inside
 // evaluate()'s (every step is inclusion-isotone).
-struct SceneOracle::PhongFast {
+struct SceneOracle::FastVaryings {
   bool perspective = false;
+  std::size_t n = 0;  // varyings in use (10 or 2)
   std::array<double, 10> v0{}, d1{}, d2{}, slop{}, fmax{}, G{};
   // Whether some pixel of `box` may narrow every varying: the budget, largest at the box's
   // farthest corner from the origin, above the slop (the reference profile's budget, 2^-48 of
-  // the values, is not: its Phong triangles stay out of the fast class).
+  // the values, is not: its Phong triangles are followed by the instance's lit colour alone,
+  // fast_phong_point, where the judge's hint holds it).
   bool budget_exceeds_slop(const SceneOracle& o, const PixelBox& box) const;
+  bool narrows = false;  // budget_exceeds_slop over the triangle's box
+  // The instance's weights w1, w2 at pixel (x, y) (perspective or affine, as the draw
+  // interpolates); false outside [0, 1] by more than a rounding.
+  bool weights(const FastSetup& f, double X, double Y, double& w1, double& w2) const;
 };
 
 }  // namespace rasterproof::oracles

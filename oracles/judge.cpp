@@ -122,6 +122,11 @@ Verdict judge(const scene::Scene& s, const image::Framebuffer& target, const ima
   v.quantisation = quantisation_lsb(p, s.framebuffer.color);
   v.family = family_of(s);
   SceneOracle o(s, p);
+  // The fast pass aims its choices at the target's colours (envelope.hpp, set_fast_hint).
+  if (s.framebuffer.color == scene::ColorFormat::rgba8 && target.color_format == scene::ColorFormat::rgba8 &&
+      target.width == s.framebuffer.width && target.height == s.framebuffer.height &&
+      target.color8.size() == target.pixels() * 4)
+    o.set_fast_hint(target.color8.data());
   v.unmodelled_draws = o.unmodelled_draws();
   v.format_bounded_draws = o.format_bounded_draws();
   v.classes.assign(std::size_t(v.width) * v.height, PixelClass::permitted);

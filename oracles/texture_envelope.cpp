@@ -292,6 +292,43 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
 
 }  // namespace
 
+bool samples_one_filter_one_level(const TextureDraw& td, const PrecisionProfile& p) {
+  const scene::Sampler& sm = td.sampler;
+  return sm.anisotropy <= 1 && sm.mag == sm.min && (sm.mip == scene::MipMode::none || td.img.levels.size() == 1) &&
+         td.iv_levels.empty() && !td.img.levels.empty() && !p.defect_mirror_texel_centre;
+}
+
+bool sample_point(const TextureDraw& td, Mr s, Mr t, const PrecisionProfile& p, std::array<Mr, 4>& out) {
+  const scene::Sampler& sm = td.sampler;
+  if (!samples_one_filter_one_level(td, p)) return false;
+  const scene::MipLevel& l = td.img.levels[0];
+  const auto texel = [&](double i, double j) {
+    const auto v = fetch(td, l, std::int64_t(i), std::int64_t(j));
+    return std::array<Mr, 4>{Mr{v[0].lo, 0}, Mr{v[1].lo, 0}, Mr{v[2].lo, 0}, Mr{v[3].lo, 0}};
+  };
+  const bool linear = sm.mag == scene::Filter::linear;
+  Mr u = mr::mul(s, {double(l.width), 0}), v = mr::mul(t, {double(l.height), 0});
+  if (linear) u = mr::sub(u, {0.5, 0}), v = mr::sub(v, {0.5, 0});
+  double i0, j0;
+  if (!finite(u) || !finite(v) || std::abs(u.v) > kMaxIndex || std::abs(v.v) > kMaxIndex || !mr::floor_decided(u, i0) ||
+      !mr::floor_decided(v, j0))
+    return false;
+  if (!linear) {
+    out = texel(i0, j0);
+    return true;
+  }
+  // Weights a = u' - i0, b = v' - j0 in [0, 1] (exact subtractions of an integer but for the
+  // radii's growth), the blend (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
+  const Mr a = mr::clamp01(mr::sub(u, {i0, 0})), b = mr::clamp01(mr::sub(v, {j0, 0}));
+  const Mr a1 = mr::sub({1, 0}, a), b1 = mr::sub({1, 0}, b);
+  const Mr w00 = mr::mul(a1, b1), w10 = mr::mul(a, b1), w01 = mr::mul(a1, b), w11 = mr::mul(a, b);
+  const auto t00 = texel(i0, j0), t10 = texel(i0 + 1, j0), t01 = texel(i0, j0 + 1), t11 = texel(i0 + 1, j0 + 1);
+  for (std::size_t k = 0; k < 4; ++k)
+    out[k] = mr::add(mr::add(mr::mul(w00, t00[k]), mr::mul(w10, t10[k])),
+                     mr::add(mr::mul(w01, t01[k]), mr::mul(w11, t11[k])));
+  return true;
+}
+
 namespace {
 
 // [lo, hi] clamped to [a, b] (a <= b).

@@ -38,6 +38,7 @@
 
 #include "oracles/displacement.hpp"
 #include "oracles/interval.hpp"
+#include "oracles/midrad.hpp"
 #include "scene/scene.hpp"
 #include "scene/texture.hpp"
 
@@ -112,6 +113,19 @@ struct TexelCandidates {
 };
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
                                   Iv lambda = Iv::entire(), TexelCandidates* cands = nullptr);
+
+// The sampler's value at one instance (s, t) (the fast pass's textured pixels, docs/oracles.md
+// "Speed"), in midpoint-radius arithmetic (midrad.hpp): where the sampler has one filter for
+// magnification and minification, one level (mip none, or a chain of one) and no anisotropy, and
+// the texture is an image (not a pass's intervals), every lambda reads level 0 with that filter,
+// so the exact filter at the exact (s, t) (nearest: texel floor(u); linear: the bilinear blend
+// with exact weights) is one of sample_envelope's values: its u interval holds the exact s times
+// the size, its weight boxes the exact weights, and a blend lies in the hull of its texels.
+// False where the sampler is not of that kind, or a texel index is left open by the radii (u,
+// or u - 1/2 for linear, within them of an integer).
+bool sample_point(const TextureDraw& td, Mr s, Mr t, const struct PrecisionProfile& p, std::array<Mr, 4>& out);
+// Whether sample_point models the draw's sampler (the kind above).
+bool samples_one_filter_one_level(const TextureDraw& td, const struct PrecisionProfile& p);
 
 // Bounds on the implicit derivatives of (s, t) (the finite differences across the fragment's
 // 2x2 quad, fine or coarse: any of them).

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -33,6 +34,8 @@ bool contained(const oracles::FastPixel& f, const oracles::PixelState& s) {
 
 struct Counts {
   std::uint64_t pixels = 0, single = 0, pending = 0, pending2 = 0, alternatives = 0, outside = 0, differ = 0;
+  std::uint64_t lit_instances = 0;  // EnvelopeStats::fast_lit_instances of the first kernel's passes
+  std::uint64_t tex_instances = 0;  // ... fast_tex_instances
 };
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -69,16 +72,22 @@ struct KernelScope {
 
 // Every followed pixel of scene s under profile p; the first offender is reported. The pass
 // runs with every kernel this CPU has: the first one's histories are checked against the
-// envelope, every other's must be the first's, bit for bit.
-void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Counts& n, const std::string& what) {
+// envelope, every other's must be the first's, bit for bit. `hint`: the target colours the pass
+// aims at (SceneOracle::set_fast_hint), or none.
+void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Counts& n, const std::string& what,
+                 const std::uint8_t* hint = nullptr) {
   KernelScope keep;
   oracles::SceneOracle o(s, p);
+  o.set_fast_hint(hint);
   std::vector<oracles::FastPixel> band, other;
   const std::int32_t W = std::int32_t(s.framebuffer.width), H = std::int32_t(s.framebuffer.height);
   const std::vector<oracles::KernelIsa> isas = kernels();
   for (std::int32_t y0 = 0; y0 < H; y0 += oracles::kEnvelopeTile) {
     oracles::set_kernel_isa(isas[0]);
+    const std::uint64_t lit = o.envelope_stats.fast_lit_instances, tex = o.envelope_stats.fast_tex_instances;
     o.fast_band(y0, band);
+    n.lit_instances += o.envelope_stats.fast_lit_instances - lit;
+    n.tex_instances += o.envelope_stats.fast_tex_instances - tex;
     for (std::size_t k = 1; k < isas.size(); ++k) {
       oracles::set_kernel_isa(isas[k]);
       o.fast_band(y0, other);
@@ -124,18 +133,36 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
 
 class FastPass : public ::testing::TestWithParam<Distribution> {};
 
+// The reference pipeline's colours with every fifth pixel's channels moved by one step (up or
+// down by the pixel's parity): a hint the instance's codes hold at most pixels and miss at some,
+// so that both of the pass's ways of lighting a Phong fragment are checked.
+std::vector<std::uint8_t> perturbed_render(const scene::Scene& s) {
+  image::Framebuffer fb = pipeline::render(s);
+  if (fb.color_format != scene::ColorFormat::rgba8) return {};
+  for (std::size_t i = 0; i < fb.pixels(); i += 5)
+    for (std::size_t k = 0; k < 4; ++k) {
+      std::uint8_t& c = fb.color8[4 * i + k];
+      c = (i / 5) % 2 ? std::uint8_t(c == 255 ? 254 : c + 1) : std::uint8_t(c == 0 ? 1 : c - 1);
+    }
+  return fb.color8;
+}
+
 TEST_P(FastPass, HistoriesLieInsideTheEnvelope) {
   const Distribution dist = GetParam();
   Counts n;
   for (std::uint64_t seed = 1; seed <= std::uint64_t(cases()) && n.outside == 0; ++seed) {
     const GeneratedScene g = gen_generated(dist)(rc::Random(seed), 50).value();
     if (!scene::validate(g.scene).empty()) continue;
+    // Even seeds: with a hint (the reference's colours, some moved), odd ones without.
+    const std::vector<std::uint8_t> hint = seed % 2 == 0 ? perturbed_render(g.scene) : std::vector<std::uint8_t>{};
     for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()})
-      check_scene(g.scene, p, n, std::string(distribution_name(dist)) + " seed " + std::to_string(seed));
+      check_scene(g.scene, p, n, std::string(distribution_name(dist)) + " seed " + std::to_string(seed),
+                  hint.empty() ? nullptr : hint.data());
   }
   std::cout << "[ fast pass ] " << distribution_name(dist) << ": " << n.single << " of " << n.pixels
             << " pixels followed, " << n.pending << " stopped at a MAY fragment (" << n.alternatives
-            << " with both histories; " << n.pending2 << " at two)"
+            << " with both histories; " << n.pending2 << " at two), " << n.lit_instances << " Phong fragments lit and "
+            << n.tex_instances << " textured ones sampled as the instance"
             << (kernels().size() > 1 ? "; the AVX2 kernel agrees with the baseline's"
                                      : "; AVX2 kernel not checked: this CPU (or build) has no AVX2")
             << "\n";
@@ -182,11 +209,13 @@ TEST(FastPass, FollowsAPlainMesh) {
 }
 
 // Phong-lit demos (per-sample lighting: point, spot and attenuated lights, Phong and Blinn-Phong
-// highlights, a sphere): under the spec profiles the pass follows the lit triangles' MUST pixels
-// (FastSetup mode 4, PhongFast), their histories lie inside the envelope, and the judge decides
-// most pixels from them with a clean verdict. (The reference profile's interpolation budget,
-// 2^-48 of the values, is below the pass's rounding bound of a double evaluation: evaluate()
-// lights its pixels.)
+// highlights, a sphere): the pass follows the lit triangles' MUST pixels (FastSetup mode 4,
+// FastVaryings), their histories lie inside the envelope, and the judge decides most pixels from
+// them with a clean verdict. With the target's colours as the hint, every profile: the
+// instance's own codes (fast_phong_point). Without a hint, the spec profiles alone: their
+// narrowed varyings lit in intervals (the reference profile's interpolation budget, 2^-48 of
+// the values, is below the pass's rounding bound of a double evaluation: evaluate() lights its
+// pixels then).
 TEST(FastPass, FollowsPhongLitTriangles) {
   for (const char* name : {"shading-phong-n8", "shading-blinn-phong-n32", "shading-spot",
                            "shading-attenuation-quadratic", "shading-sphere-phong", "shading-multiple-lights"}) {
@@ -195,19 +224,111 @@ TEST(FastPass, FollowsPhongLitTriangles) {
     ASSERT_TRUE(lr.ok()) << name;
     const scene::Scene& s = *lr.scene;
     const image::Framebuffer fb = pipeline::render(s);
-    for (const auto& p : {oracles::spec_profile(), oracles::with_binary32(oracles::spec_profile())}) {
+    for (const auto& p :
+         {oracles::spec_profile(), oracles::with_binary32(oracles::spec_profile()), oracles::reference_profile()}) {
       SCOPED_TRACE(std::string(name) + " " + p.name);
       const oracles::Verdict v = oracles::judge(s, fb, &fb, p);
       EXPECT_EQ(v.violation, 0u);
       EXPECT_GT(v.fast_pixels, fb.pixels() * 3 / 4);
       EXPECT_LT(v.envelope.fragments, fb.pixels() / 4);  // the pixels evaluate() still lights
-      Counts n;
-      check_scene(s, p, n, name);
-      EXPECT_GT(n.single, fb.pixels() * 3 / 4);
-      EXPECT_EQ(n.outside, 0u);
-      EXPECT_EQ(n.differ, 0u);
+      const bool narrows = p.name != oracles::reference_profile().name;
+      for (const std::uint8_t* hint : {fb.color8.data(), static_cast<const std::uint8_t*>(nullptr)}) {
+        if (!hint && !narrows) continue;
+        SCOPED_TRACE(hint ? "hint" : "no hint");
+        Counts n;
+        check_scene(s, p, n, name, hint);
+        EXPECT_GT(n.single, fb.pixels() * 3 / 4);
+        if (hint) {
+          EXPECT_GT(n.lit_instances, fb.pixels() / 3);  // the sphere covers about half the frame
+        }
+        EXPECT_EQ(n.outside, 0u);
+        EXPECT_EQ(n.differ, 0u);
+      }
     }
   }
+}
+
+// The hard corpus's lighting (shininess 1e4, grazing N.L, a point light on the surface,
+// unnormalised, zero and non-finite normals) and every Phong-lit demo, with the reference's
+// colours as the hint, some moved: every instance the pass lights lies inside the envelope.
+TEST(FastPass, LitInstancesOfHardLightingLieInsideTheEnvelope) {
+  std::vector<std::string> names{"hard/light-grazing",
+                                 "hard/light-point-on-surface",
+                                 "hard/light-shininess-1e4-phong",
+                                 "hard/light-unnormalised-normals-phong",
+                                 "hard/light-zero-normals",
+                                 "hard/nonfinite-uv-normal"};
+  for (const auto& f : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos"))
+    if (f.path().filename().string().rfind("shading-", 0) == 0) names.push_back("demos/" + f.path().stem().string());
+  std::uint64_t lit = 0;
+  for (const std::string& name : names) {
+    scene::LoadResult lr = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/" + name + ".json");
+    ASSERT_TRUE(lr.ok()) << name;
+    const std::vector<std::uint8_t> hint = perturbed_render(*lr.scene);
+    for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()}) {
+      Counts n;
+      check_scene(*lr.scene, p, n, name, hint.data());
+      EXPECT_EQ(n.outside, 0u) << name << " " << p.name;
+      lit += n.lit_instances;
+    }
+  }
+  EXPECT_GT(lit, 10000u);
+}
+
+// Every textured golden (demos, features, the hard corpus's texture coordinates at +-1e6 and on
+// texel and mirror boundaries) with the reference's colours as the hint, some moved: every
+// instance the pass samples (one filter, one level: sample_point) lies inside the envelope, and
+// the pass samples most pixels of the demos' magnified quads.
+TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
+  std::vector<std::string> names;
+  for (const char* dir : {"demos", "features", "hard"})
+    for (const auto& f : std::filesystem::directory_iterator(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/" + dir)) {
+      const std::string stem = f.path().stem().string();
+      if (f.path().extension() == ".json" && (stem.rfind("texture", 0) == 0 || stem.rfind("texcoord", 0) == 0))
+        names.push_back(std::string(dir) + "/" + stem);
+    }
+  ASSERT_GT(names.size(), 20u);
+  std::uint64_t sampled = 0, magnified = 0;
+  for (const std::string& name : names) {
+    scene::LoadResult lr = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/" + name + ".json");
+    ASSERT_TRUE(lr.ok()) << name;
+    if (lr.scene->framebuffer.samples > 1) continue;
+    const std::vector<std::uint8_t> hint = perturbed_render(*lr.scene);
+    if (hint.empty()) continue;
+    for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()}) {
+      Counts n;
+      check_scene(*lr.scene, p, n, name, hint.data());
+      EXPECT_EQ(n.outside, 0u) << name << " " << p.name;
+      sampled += n.tex_instances;
+      if (name == "demos/texture-magnify-linear" || name == "demos/texture-magnify-nearest")
+        magnified += n.tex_instances;
+    }
+  }
+  std::cout << "[ fast pass ] " << names.size() << " textured goldens: " << sampled
+            << " fragments sampled as the instance\n";
+  // The magnified quads: 64 x 64 pixels, every fifth one's hint moved, two demos, two profiles.
+  EXPECT_GT(magnified, 4u * 64 * 64 * 3 / 4);
+}
+
+// A hint the instance's codes miss everywhere (every channel of the reference's colours moved by
+// 3 steps, beyond any lit pixel's codes here) falls back to the interval lighting where it
+// narrows (the spec profile): the pass follows as many pixels as with no hint, inside the
+// envelope.
+TEST(FastPass, AMissedHintFallsBackToIntervals) {
+  scene::LoadResult lr =
+      scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/shading-sphere-phong.json");
+  ASSERT_TRUE(lr.ok());
+  const scene::Scene& s = *lr.scene;
+  const image::Framebuffer fb = pipeline::render(s);
+  std::vector<std::uint8_t> moved = fb.color8;
+  for (std::uint8_t& c : moved) c = std::uint8_t(c >= 128 ? c - 3 : c + 3);
+  const oracles::PrecisionProfile p = oracles::spec_profile();
+  Counts with, without;
+  check_scene(s, p, with, "moved hint", moved.data());
+  check_scene(s, p, without, "no hint");
+  EXPECT_EQ(with.single, without.single);
+  EXPECT_EQ(with.lit_instances, 0u);
+  EXPECT_EQ(with.outside, 0u);
 }
 
 }  // namespace
