@@ -273,7 +273,10 @@ void Check::print(const std::string& path, const oracles::Verdict& v) const {
   for (const auto& f : o_.inject) std::cout << " +" << f;
   std::cout << "): " << v.exact << " exact, " << v.permitted << " permitted, " << v.violation << " violation\n";
   std::cout << "  envelope: " << reports::tightness_line(v.covered, v.tight) << " (" << oracles::family_name(v.family)
-            << ")\n";
+            << ")";
+  if (v.unmeasured)
+    std::cout << "; " << v.unmeasured << " pixels decided as an instance, width not measured (--envelope-width full)";
+  std::cout << "\n";
   if (!v.unmodelled_draws.empty()) {
     std::cout << "  note: colour of draw(s)";
     for (int d : v.unmodelled_draws) std::cout << " " << d;

@@ -112,7 +112,10 @@ class FastPixel {
  public:
   std::array<float, 4> clo{}, chi{};
   float zlo = 0, zhi = 0;
-  bool single = true;  // false: the pass could not follow this pixel (SceneOracle::fast_histories)
+  bool single : 1 = true;  // false: the pass could not follow this pixel (SceneOracle::fast_histories)
+  // Some fragment's colour is an instance's own codes (SceneOracle::fast_instance_codes): the
+  // history's width says nothing of the envelope's (the judge leaves it out of the recorded widths).
+  bool instance : 1 = false;
   Iv color(int k) const { return {double(clo[std::size_t(k)]), double(chi[std::size_t(k)])}; }
   Iv depth() const { return {double(zlo), double(zhi)}; }
   // MAY fragments the pass left pending at this pixel (0, 1 or 2; SceneOracle::fast_histories).
@@ -408,10 +411,11 @@ class SceneOracle {
   // where they hold the hint's value at (x, y); false otherwise (px untouched).
   bool fast_phong_point(int prim, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const;
   // A textured fast-class triangle's instance sampled in doubles (sample_point), the same way.
-  bool fast_tex_point(int prim, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const;
-  // Their common end: an instance's output colour, each channel within its radius, as codes.
-  bool fast_instance_codes(const std::array<Mr, 4>& out, std::int32_t x, std::int32_t y, const scene::State& st,
-                           FastPixel& px) const;
+  bool fast_tex_point(int prim, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px);
+  // Their common end: an instance's output colour, each channel admitted between an upper bound
+  // zl of its least value and a lower bound zh of its greatest, as codes.
+  bool fast_instance_codes(const std::array<double, 4>& zl, const std::array<double, 4>& zh, std::int32_t x,
+                           std::int32_t y, const scene::State& st, FastPixel& px) const;
   // The target's UNORM8 colours (set_fast_hint): the fast pass aims the subsets it may choose at
   // them. Any subset of evaluate()'s envelope is admissible, so the hint changes no verdict.
   const std::uint8_t* hint8_ = nullptr;

@@ -297,9 +297,9 @@ void SceneOracle::fast_setup() {
       f.varyings = int(varyings_fast_.size());
       varyings_fast_.push_back(ph);
     } else if (mode == 5) {
-      // (s, t) as tex_input interpolates them; a sampler sample_point models.
+      // (s, t) as tex_input interpolates them; a sampling sample_point models.
       const std::optional<TextureDraw>& td = tex_[std::size_t(t.draw)];
-      if (!td || !samples_one_filter_one_level(*td, p_)) continue;
+      if (!td || !samples_at_an_instance(*td, p_)) continue;
       std::array<AttrPlane, 2> st_planes;
       for (std::size_t k = 0; k < 2; ++k) {
         const std::size_t e = kTexSlot + k;
@@ -617,13 +617,16 @@ bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const
   }
   Mr3 I;
   if (!shade_point(lm, {v[0], v[1], v[2]}, N, ka, kd, I)) return false;
-  return fast_instance_codes({I[0], I[1], I[2], alpha}, x, y, st, px);
+  const std::array<Mr, 4> out{I[0], I[1], I[2], alpha};
+  std::array<double, 4> zl, zh;
+  for (std::size_t k = 0; k < 4; ++k) zl[k] = mr::upper(out[k]), zh[k] = mr::lower(out[k]);
+  return fast_instance_codes(zl, zh, x, y, st, px);
 }
 
 // The instance's (s, t) at (x, y) (each within its slop; the reference's rounded to float:
-// tex_varying), sampled (sample_point) and replaced (apply_texture_function_iv), then output and
-// converted as fast_instance_codes does.
-bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) const {
+// tex_varying), sampled at evaluate()'s lambda (sample_point) and replaced
+// (apply_texture_function_iv), then output and converted as fast_instance_codes does.
+bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) {
   const FastSetup& f = fast_[std::size_t(pi)];
   const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
   double w1, w2;
@@ -635,19 +638,40 @@ bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const s
     v[k] = {c, ph.slop[k]};
     if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
   }
-  std::array<Mr, 4> tex;
-  if (!sample_point(*tex_[std::size_t(prims_[std::size_t(pi)].draw)], v[0], v[1], p_, tex)) return false;
-  return fast_instance_codes(tex, x, y, st, px);
+  PointSamples tex;
+  const Iv lambda = tex_lod(pi, x, y);  // evaluate()'s own (memoised per quad)
+  const int n = sample_point(*tex_[std::size_t(prims_[std::size_t(pi)].draw)], v[0], v[1], lambda, p_, tex);
+  if (n == 0) return false;
+  std::array<double, 4> zl, zh;
+  if (tex.blend) {
+    // Every value between the candidates, channel by channel: from the least to the greatest.
+    zl.fill(INFINITY), zh.fill(-INFINITY);
+    for (int i = 0; i < n; ++i)
+      for (std::size_t k = 0; k < 4; ++k) {
+        const Mr& c = tex.value[std::size_t(i)][k];
+        zl[k] = std::min(zl[k], mr::upper(c)), zh[k] = std::max(zh[k], mr::lower(c));
+      }
+    return fast_instance_codes(zl, zh, x, y, st, px);
+  }
+  // Discrete texels: each a state of its own.
+  for (int i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < 4; ++k)
+      zl[k] = mr::upper(tex.value[std::size_t(i)][k]), zh[k] = mr::lower(tex.value[std::size_t(i)][k]);
+    if (fast_instance_codes(zl, zh, x, y, st, px)) return true;
+  }
+  return false;
 }
 
-// An instance's output colour `out` (the shader's output rounded to float: to nearest for the
-// reference, else either neighbour: lit_output, textured_output) converted to UNORM8 without
-// blending (fast_write): with C([a, b]) = [L(a), U(b)] monotone, C(z) contains [L(b), U(a)] for
-// every z in [a, b] = [v - r, v + r], so those codes lie inside what evaluate() converts (docs/
-// oracles.md "Speed"). Set on `px` where they hold the hint's value at (x, y), every written
-// channel; false otherwise (px untouched).
-bool SceneOracle::fast_instance_codes(const std::array<Mr, 4>& out, std::int32_t x, std::int32_t y,
-                                      const scene::State& st, FastPixel& px) const {
+// An instance's output colour, each channel admitted from its least value z_lo to its greatest
+// z_hi (one value: z_lo = z_hi), known by zl >= z_lo and zh <= z_hi (v + r and v - r of the
+// midpoint-radius values), converted as the shader's output (rounded to float: to nearest for
+// the reference, else either neighbour: lit_output, textured_output) and stored in UNORM8
+// without blending (fast_write). With C([a, b]) = [L(a), U(b)] monotone and contiguous,
+// [L(zl), U(zh)] lies inside [L(z_lo), U(z_hi)], what the values convert to, so inside what
+// evaluate() converts (docs/oracles.md "Speed"). Set on `px` where they hold the hint's value at
+// (x, y), every written channel; false otherwise (px untouched).
+bool SceneOracle::fast_instance_codes(const std::array<double, 4>& zl, const std::array<double, 4>& zh, std::int32_t x,
+                                      std::int32_t y, const scene::State& st, FastPixel& px) const {
   const bool reference = p_.attribute_rounds_to_float;
   const UnormRounding rr = reference ? UnormRounding::nearest : UnormRounding::either_neighbour;
   const auto code = [&](double z) { return to_unorm(to_float32(Iv(z), rr), 8, p_.unorm); };
@@ -656,13 +680,13 @@ bool SceneOracle::fast_instance_codes(const std::array<Mr, 4>& out, std::int32_t
   std::array<Iv, 4> codes;
   for (std::size_t k = 0; k < 4; ++k) {
     if (!mask[k]) continue;
-    if (!(std::isfinite(out[k].v) && std::isfinite(out[k].r))) return false;
-    const double a = mr::lower(out[k]), b = mr::upper(out[k]);
-    if (!quick_unorm(b, a, 255, true, p_.unorm, codes[k])) codes[k] = Iv(code(b).lo, code(a).hi);
+    if (!(std::isfinite(zl[k]) && std::isfinite(zh[k]))) return false;
+    if (!quick_unorm(zl[k], zh[k], 255, true, p_.unorm, codes[k])) codes[k] = Iv(code(zl[k]).lo, code(zh[k]).hi);
     if (!(codes[k].lo <= double(h[k]) && double(h[k]) <= codes[k].hi)) return false;
   }
   for (std::size_t k = 0; k < 4; ++k)
     if (mask[k]) px.set_color(int(k), codes[k]);
+  px.instance = true;
   return true;
 }
 

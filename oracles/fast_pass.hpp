@@ -19,7 +19,7 @@ namespace rasterproof::oracles {
 
 struct SceneOracle::FastSetup {
   // 0: not in the fast class, 1: affine colour, 2: perspective colour, 3: constant colour,
-  // 4: Phong-lit, 5: textured (one filter and level: sample_point; replace).
+  // 4: Phong-lit, 5: textured (replace; sample_point).
   // Modes 4 and 5 follow the varyings of varyings_fast_[varyings]; mode 5 only as the instance,
   // where the judge's hint holds it (fast_tex_point).
   std::uint8_t mode = 0;

@@ -43,12 +43,16 @@ void PixelJudge::judge(std::uint32_t x, std::uint32_t y, const FastPixel& fp, bo
   } else if (fast_inside) {
     ++v_.fast_pixels;
     int bucket = 0;
-    bool covered = false;
+    bool covered = false, instance = false;
     for (int h = 0; h < n_tried; ++h) {
       bucket = std::max(bucket, history_bucket(*tried[h]));
       covered |= !same_history(*tried[h], clear_history_);
+      instance |= tried[h]->instance;
     }
-    count_width(bucket, covered);
+    if (instance)
+      ++v_.unmeasured;
+    else
+      count_width(bucket, covered);
   } else {
     // 2. Else inside the envelope.
     count_envelope(x, y);
@@ -211,6 +215,7 @@ nlohmann::json to_json(const Verdict& v, std::size_t max_violations) {
   j["envelope"] = {{"family", std::string(family_name(v.family))},
                    {"covered_pixels", v.covered},
                    {"tight_pixels", v.tight},
+                   {"unmeasured_pixels", v.unmeasured},
                    {"tight_share", v.covered ? nlohmann::json(v.tight_share()) : nlohmann::json()},
                    {"widths", v.widths == EnvelopeWidths::full ? "full" : "recorded"},
                    {"quantisation_lsb", v.quantisation},

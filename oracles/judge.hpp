@@ -104,6 +104,10 @@ struct Verdict {
   // Covered pixels: those whose fast-pass history or envelope is not the clear state alone;
   // tight: those among them whose width (as in the histogram) is at most quantisation + 1 LSB.
   std::uint64_t covered = 0, tight = 0;
+  // Pixels the fast pass decided from an instance's own codes (FastPixel::instance) under
+  // EnvelopeWidths::recorded: their width is not recorded (neither in the histogram nor among
+  // the covered pixels); EnvelopeWidths::full measures them.
+  std::uint64_t unmeasured = 0;
   double quantisation = 0;  // quantisation_lsb of the profile and colour format, LSB
   EnvelopeWidths widths = EnvelopeWidths::recorded;
   Family family = Family::unlit;

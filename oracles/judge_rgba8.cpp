@@ -92,7 +92,7 @@ class Rgba8Row {
     const FastPixel& ch = pj_.clear_history();
     const bool any_value = !clear_.point;
     const std::uint32_t clear_rgba = clear_.rgba;
-    std::uint64_t n_exact = 0, packed = 0, n_clear = 0;
+    std::uint64_t n_exact = 0, packed = 0, n_clear = 0, n_instance = 0;
     bool other = false;
     std::uint32_t xx = x_start;
     for (; xx < x_end; ++xx) {
@@ -102,15 +102,20 @@ class Rgba8Row {
         other = true;
         break;
       }
+      n_exact += m.mark<kRef, kRefZ>(xx);
+      if (fp.instance) {  // an instance's codes: no width recorded (Verdict::unmeasured)
+        ++n_instance;
+        continue;
+      }
       packed += kBucketInc[std::size_t(width)];
       std::uint32_t rgba;
       std::memcpy(&rgba, tc + std::size_t(xx) * 4, 4);
       if (any_value || rgba == clear_rgba) n_clear += same_history(fp, ch);
-      n_exact += m.mark<kRef, kRefZ>(xx);
     }
     x = xx;
     const std::uint64_t n_fast = x - x_start;
-    count_widths(packed, n_fast, n_clear);
+    count_widths(packed, n_fast - n_instance, n_clear);
+    v_.unmeasured += n_instance;
     v_.fast_pixels += n_fast;
     v_.exact += n_exact;
     v_.permitted += n_fast - n_exact;

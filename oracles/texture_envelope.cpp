@@ -292,43 +292,6 @@ std::array<Iv, 4> level_envelope(const TextureDraw& td, std::size_t level, scene
 
 }  // namespace
 
-bool samples_one_filter_one_level(const TextureDraw& td, const PrecisionProfile& p) {
-  const scene::Sampler& sm = td.sampler;
-  return sm.anisotropy <= 1 && sm.mag == sm.min && (sm.mip == scene::MipMode::none || td.img.levels.size() == 1) &&
-         td.iv_levels.empty() && !td.img.levels.empty() && !p.defect_mirror_texel_centre;
-}
-
-bool sample_point(const TextureDraw& td, Mr s, Mr t, const PrecisionProfile& p, std::array<Mr, 4>& out) {
-  const scene::Sampler& sm = td.sampler;
-  if (!samples_one_filter_one_level(td, p)) return false;
-  const scene::MipLevel& l = td.img.levels[0];
-  const auto texel = [&](double i, double j) {
-    const auto v = fetch(td, l, std::int64_t(i), std::int64_t(j));
-    return std::array<Mr, 4>{Mr{v[0].lo, 0}, Mr{v[1].lo, 0}, Mr{v[2].lo, 0}, Mr{v[3].lo, 0}};
-  };
-  const bool linear = sm.mag == scene::Filter::linear;
-  Mr u = mr::mul(s, {double(l.width), 0}), v = mr::mul(t, {double(l.height), 0});
-  if (linear) u = mr::sub(u, {0.5, 0}), v = mr::sub(v, {0.5, 0});
-  double i0, j0;
-  if (!finite(u) || !finite(v) || std::abs(u.v) > kMaxIndex || std::abs(v.v) > kMaxIndex || !mr::floor_decided(u, i0) ||
-      !mr::floor_decided(v, j0))
-    return false;
-  if (!linear) {
-    out = texel(i0, j0);
-    return true;
-  }
-  // Weights a = u' - i0, b = v' - j0 in [0, 1] (exact subtractions of an integer but for the
-  // radii's growth), the blend (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
-  const Mr a = mr::clamp01(mr::sub(u, {i0, 0})), b = mr::clamp01(mr::sub(v, {j0, 0}));
-  const Mr a1 = mr::sub({1, 0}, a), b1 = mr::sub({1, 0}, b);
-  const Mr w00 = mr::mul(a1, b1), w10 = mr::mul(a, b1), w01 = mr::mul(a1, b), w11 = mr::mul(a, b);
-  const auto t00 = texel(i0, j0), t10 = texel(i0 + 1, j0), t01 = texel(i0, j0 + 1), t11 = texel(i0 + 1, j0 + 1);
-  for (std::size_t k = 0; k < 4; ++k)
-    out[k] = mr::add(mr::add(mr::mul(w00, t00[k]), mr::mul(w10, t10[k])),
-                     mr::add(mr::mul(w01, t01[k]), mr::mul(w11, t11[k])));
-  return true;
-}
-
 namespace {
 
 // [lo, hi] clamped to [a, b] (a <= b).
@@ -401,6 +364,102 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const PrecisionProfile&
     c.dhi = std::clamp(delta.hi, 0.0, 1.0);
   }
   return c;
+}
+
+bool samples_at_an_instance(const TextureDraw& td, const PrecisionProfile& p) {
+  return td.sampler.anisotropy <= 1 && td.iv_levels.empty() && !td.img.levels.empty() && !p.defect_mirror_texel_centre;
+}
+
+namespace {
+
+// u' = u - 1/2 of a linear filter as level_envelope's weight box holds it: exact where the box
+// takes either grid neighbour (it holds u' itself), else (weights rounded to nearest,
+// subtexel_nearest) u' rounded to the 2^-bits grid, floor(u' 2^bits + 1/2) / 2^bits: false where
+// that rounding is left open by the radius.
+bool weight_coordinate(Mr& up, const PrecisionProfile& p) {
+  if (!p.subtexel_nearest) return true;
+  const double N = std::ldexp(1.0, p.subtexel_bits);
+  double q;
+  if (!mr::floor_decided(mr::add(mr::mul(up, {N, 0}), {0.5, 0}), q)) return false;
+  up = {q / N, 0};
+  return true;
+}
+
+// One level's filter at the exact (s, t) (sample_point): nearest the texel floor(u), linear the
+// bilinear blend with the weights of weight_coordinate; false where a texel index is left open.
+bool filter_point(const TextureDraw& td, std::size_t level, scene::Filter f, Mr s, Mr t, const PrecisionProfile& p,
+                  std::array<Mr, 4>& out) {
+  const scene::MipLevel& l = td.img.levels[level];
+  const auto texel = [&](double i, double j) {
+    const auto v = fetch(td, l, std::int64_t(i), std::int64_t(j));
+    return std::array<Mr, 4>{Mr{v[0].lo, 0}, Mr{v[1].lo, 0}, Mr{v[2].lo, 0}, Mr{v[3].lo, 0}};
+  };
+  const bool linear = f == scene::Filter::linear;
+  Mr u = mr::mul(s, {double(l.width), 0}), v = mr::mul(t, {double(l.height), 0});
+  if (linear) {
+    u = mr::sub(u, {0.5, 0}), v = mr::sub(v, {0.5, 0});
+    if (!weight_coordinate(u, p) || !weight_coordinate(v, p)) return false;
+  }
+  double i0, j0;
+  if (!finite(u) || !finite(v) || std::abs(u.v) > kMaxIndex || std::abs(v.v) > kMaxIndex || !mr::floor_decided(u, i0) ||
+      !mr::floor_decided(v, j0))
+    return false;
+  if (!linear) {
+    out = texel(i0, j0);
+    return true;
+  }
+  // Weights a = u' - i0, b = v' - j0 in [0, 1] (exact subtractions of an integer but for the
+  // radii's growth), the blend (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
+  const Mr a = mr::clamp01(mr::sub(u, {i0, 0})), b = mr::clamp01(mr::sub(v, {j0, 0}));
+  const Mr a1 = mr::sub({1, 0}, a), b1 = mr::sub({1, 0}, b);
+  const Mr w00 = mr::mul(a1, b1), w10 = mr::mul(a, b1), w01 = mr::mul(a1, b), w11 = mr::mul(a, b);
+  const auto t00 = texel(i0, j0), t10 = texel(i0 + 1, j0), t01 = texel(i0, j0 + 1), t11 = texel(i0 + 1, j0 + 1);
+  for (std::size_t k = 0; k < 4; ++k)
+    out[k] = mr::add(mr::add(mr::mul(w00, t00[k]), mr::mul(w10, t10[k])),
+                     mr::add(mr::mul(w01, t01[k]), mr::mul(w11, t11[k])));
+  return true;
+}
+
+}  // namespace
+
+int sample_point(const TextureDraw& td, Mr s, Mr t, Iv lambda, const PrecisionProfile& p, PointSamples& out) {
+  const scene::Sampler& sm = td.sampler;
+  out.n = 0;
+  out.blend = false;
+  if (!samples_at_an_instance(td, p)) return 0;
+  // A choice whose texel index is left open is left out (the others are each still admitted).
+  const auto add = [&](std::size_t level, scene::Filter f) {
+    if (f == scene::Filter::linear) out.blend = true;
+    if (out.n < PointSamples::kMax && filter_point(td, level, f, s, t, p, out.value[std::size_t(out.n)])) ++out.n;
+  };
+  // sample_envelope's lambda, then its choices: magnification where lambda <= 0 may hold,
+  // minification where lambda > 0 may.
+  if (!(lambda.lo <= lambda.hi)) lambda = Iv::entire();
+  lambda = clamp_lambda(td, lambda);
+  if (lambda.lo <= 0) add(0, sm.mag);
+  if (!(lambda.hi > 0)) return out.n;
+  const int q = int(td.img.levels.size()) - 1;
+  if (sm.mip == scene::MipMode::none || q == 0) {
+    add(0, sm.min);
+    return out.n;
+  }
+  const LevelChoice c = lod_levels(td, Iv(std::max(lambda.lo, 0.0), lambda.hi), p);
+  if (sm.mip == scene::MipMode::linear) out.blend = true;  // levels blended (minified's lerp)
+  if (!c.blend) {
+    for (int l = c.lo; l <= c.hi; ++l) add(std::size_t(l), sm.min);
+    return out.n;
+  }
+  // minified's blend (1 - delta) A + delta B at both ends of delta's interval.
+  std::array<Mr, 4> A, B;
+  if (!filter_point(td, std::size_t(c.lo), sm.min, s, t, p, A) ||
+      !filter_point(td, std::size_t(c.hi), sm.min, s, t, p, B) || out.n + 2 > PointSamples::kMax)
+    return out.n;
+  for (const double dl : {c.dlo, c.dhi}) {
+    const Mr d{dl, 0}, d1 = mr::sub({1, 0}, d);
+    std::array<Mr, 4>& v = out.value[std::size_t(out.n++)];
+    for (std::size_t k = 0; k < 4; ++k) v[k] = mr::add(mr::mul(d1, A[k]), mr::mul(d, B[k]));
+  }
+  return out.n;
 }
 
 namespace {

@@ -114,18 +114,30 @@ struct TexelCandidates {
 std::array<Iv, 4> sample_envelope(const TextureDraw& td, Iv s, Iv t, const struct PrecisionProfile& p,
                                   Iv lambda = Iv::entire(), TexelCandidates* cands = nullptr);
 
-// The sampler's value at one instance (s, t) (the fast pass's textured pixels, docs/oracles.md
-// "Speed"), in midpoint-radius arithmetic (midrad.hpp): where the sampler has one filter for
-// magnification and minification, one level (mip none, or a chain of one) and no anisotropy, and
-// the texture is an image (not a pass's intervals), every lambda reads level 0 with that filter,
-// so the exact filter at the exact (s, t) (nearest: texel floor(u); linear: the bilinear blend
-// with exact weights) is one of sample_envelope's values: its u interval holds the exact s times
-// the size, its weight boxes the exact weights, and a blend lies in the hull of its texels.
-// False where the sampler is not of that kind, or a texel index is left open by the radii (u,
-// or u - 1/2 for linear, within them of an integer).
-bool sample_point(const TextureDraw& td, Mr s, Mr t, const struct PrecisionProfile& p, std::array<Mr, 4>& out);
-// Whether sample_point models the draw's sampler (the kind above).
-bool samples_one_filter_one_level(const TextureDraw& td, const struct PrecisionProfile& p);
+// The sampler's values at one instance (s, t) (the fast pass's textured pixels, docs/oracles.md
+// "Speed"), in midpoint-radius arithmetic (midrad.hpp): sample_envelope's choices at a sample
+// whose lambda lies in `lambda` (tex_lod's interval), each at the exact (s, t). Magnification at
+// level 0 where lambda <= 0 may hold; minification where lambda > 0 may: the min filter at level
+// 0 without mipmaps, at each of lod_levels' candidate levels, or minified's blend of its level
+// pair at both ends of delta's interval. Each level's filter at the exact (s, t) (nearest: texel
+// floor(u); linear: the bilinear blend with exact weights, or with u - 1/2 rounded to the nearest
+// 2^-subtexel_bits where the profile rounds weights so) is one of level_envelope's values: its u
+// interval holds the exact s times the size, its weight boxes those weights, and a blend lies in
+// the hull of the texels it reads. So each value is one sample_envelope admits; where
+// `blend` (a linear filter or a level blend may apply: sample_envelope's colour is their hull,
+// not discrete texels), so is every value between them, channel by channel. Returns how many (0:
+// samples_at_an_instance does not hold, or a texel index is left open by the radii: u, or u - 1/2
+// for linear, within them of an integer).
+struct PointSamples {
+  static constexpr int kMax = 6;
+  int n = 0;
+  bool blend = false;
+  std::array<std::array<Mr, 4>, kMax> value;
+};
+int sample_point(const TextureDraw& td, Mr s, Mr t, Iv lambda, const struct PrecisionProfile& p, PointSamples& out);
+// Whether sample_point models the draw's sampling: no anisotropy (its footprint is not bounded),
+// an image's texels (not a pass's intervals), no emulated defect.
+bool samples_at_an_instance(const TextureDraw& td, const struct PrecisionProfile& p);
 
 // Bounds on the implicit derivatives of (s, t) (the finite differences across the fragment's
 // 2x2 quad, fine or coarse: any of them).

@@ -117,10 +117,17 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
         const auto check = [&](const oracles::FastPixel& h, const char* which) {
           bool in = false;
           for (const auto& st : e.states) in = in || contained(h, st);
-          if (!in && n.outside++ == 0)
+          if (!in && n.outside++ == 0) {
+            std::ostringstream states;
+            for (const auto& st : e.states) {
+              states << " {";
+              for (std::size_t k = 0; k < 4; ++k)
+                states << "rgba"[k] << " [" << st.color[k].lo << ", " << st.color[k].hi << "] ";
+              states << "depth [" << st.depth.lo << ", " << st.depth.hi << "]}";
+            }
             ADD_FAILURE() << what << " profile " << p.name << ": pixel (" << x << "," << y << ") " << which << " "
-                          << describe(h) << " not inside the envelope (r [" << e.color[0].lo << ", " << e.color[0].hi
-                          << "], depth [" << e.depth.lo << ", " << e.depth.hi << "])";
+                          << describe(h) << " not inside any state of the envelope:" << states.str();
+          }
         };
         if (f.single) check(f, "fast history");
         for (int h = 0; h < nh; ++h)
@@ -277,8 +284,9 @@ TEST(FastPass, LitInstancesOfHardLightingLieInsideTheEnvelope) {
 
 // Every textured golden (demos, features, the hard corpus's texture coordinates at +-1e6 and on
 // texel and mirror boundaries) with the reference's colours as the hint, some moved: every
-// instance the pass samples (one filter, one level: sample_point) lies inside the envelope, and
-// the pass samples most pixels of the demos' magnified quads.
+// instance the pass samples (sample_point: magnified, minified, mipmapped, trilinear) lies inside
+// the envelope, and the pass samples most pixels of the demos' magnified quads and many of the
+// trilinear ground's.
 TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
   std::vector<std::string> names;
   for (const char* dir : {"demos", "features", "hard"})
@@ -288,7 +296,7 @@ TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
         names.push_back(std::string(dir) + "/" + stem);
     }
   ASSERT_GT(names.size(), 20u);
-  std::uint64_t sampled = 0, magnified = 0;
+  std::uint64_t sampled = 0, magnified = 0, trilinear = 0;
   for (const std::string& name : names) {
     scene::LoadResult lr = scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/" + name + ".json");
     ASSERT_TRUE(lr.ok()) << name;
@@ -302,12 +310,17 @@ TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
       sampled += n.tex_instances;
       if (name == "demos/texture-magnify-linear" || name == "demos/texture-magnify-nearest")
         magnified += n.tex_instances;
+      if (name == "demos/texture-trilinear") trilinear += n.tex_instances;
     }
   }
   std::cout << "[ fast pass ] " << names.size() << " textured goldens: " << sampled
             << " fragments sampled as the instance\n";
   // The magnified quads: 64 x 64 pixels, every fifth one's hint moved, two demos, two profiles.
   EXPECT_GT(magnified, 4u * 64 * 64 * 3 / 4);
+  // Of 128 x 96 pixels about 8000 are covered; the spec profile's two codes hold the reference's
+  // value at most of them (the reference profile's one code less often: its weights round to
+  // the 2^-8 grid from the reference's float u, the instance's from the exact one).
+  EXPECT_GT(trilinear, 3000u);
 }
 
 // A hint the instance's codes miss everywhere (every channel of the reference's colours moved by

@@ -217,10 +217,11 @@ Verdict by_every_envelope(const scene::Scene& s, const PrecisionProfile& p) {
 }
 
 // Demo scenes (depth, blending, perspective, lighting, texturing, stencil) on the reference's
-// image: both width modes count the covered pixels every envelope says; the full mode's tight
-// pixels are every envelope's, the recorded mode's (fast-pass histories: narrower) at least as
-// many. On the perspective demo under the spec the two differ (snapping latitude the fast
-// pass's box-centre histories leave out).
+// image: both width modes count the covered pixels every envelope says, the recorded mode less
+// those it decided from an instance's own codes (unmeasured: the magnified texture's, every
+// pixel); the full mode's tight pixels are every envelope's, the recorded mode's (fast-pass
+// histories: narrower) at least as many among the measured. On the perspective demo under the
+// spec the two differ (snapping latitude the fast pass's box-centre histories leave out).
 TEST(JudgeTightness, WidthModesAgainstEveryEnvelope) {
   bool differ = false;
   for (const char* name : {"pipeline-zbuffer", "pipeline-blend", "pipeline-perspective", "shading-sphere-gouraud",
@@ -238,8 +239,12 @@ TEST(JudgeTightness, WidthModesAgainstEveryEnvelope) {
       EXPECT_GT(want.covered, 0u);
       EXPECT_EQ(full.covered, want.covered);
       EXPECT_EQ(full.tight, want.tight);
-      EXPECT_EQ(rec.covered, want.covered);
-      EXPECT_GE(rec.tight, full.tight);
+      EXPECT_EQ(rec.covered + rec.unmeasured, want.covered);
+      EXPECT_EQ(full.unmeasured, 0u);
+      if (std::string(name) == "texture-magnify-nearest") {
+        EXPECT_EQ(rec.unmeasured, want.covered);
+      }
+      EXPECT_GE(rec.tight + rec.unmeasured, full.tight);
       EXPECT_EQ(full.exact, rec.exact);
       EXPECT_EQ(full.violation, 0u);
       EXPECT_EQ(to_json(full)["envelope"]["widths"], "full");
