@@ -639,8 +639,10 @@ bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const s
     if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
   }
   PointSamples tex;
-  const Iv lambda = tex_lod(pi, x, y);  // evaluate()'s own (memoised per quad)
-  const int n = sample_point(*tex_[std::size_t(prims_[std::size_t(pi)].draw)], v[0], v[1], lambda, p_, tex);
+  const TextureDraw& td = *tex_[std::size_t(prims_[std::size_t(pi)].draw)];
+  // evaluate()'s own lambda (memoised per quad), where the choice depends on it.
+  const Iv lambda = lambda_free(td) ? Iv(0) : tex_lod(pi, x, y);
+  const int n = sample_point(td, v[0], v[1], lambda, p_, tex);
   if (n == 0) return false;
   std::array<double, 4> zl, zh;
   if (tex.blend) {

@@ -65,6 +65,11 @@ inline Mr mul(Mr a, Mr b) {
   const double v = a.v * b.v;
   return {v, grow(std::abs(a.v) * b.r + a.r * std::abs(b.v) + a.r * b.r, v)};
 }
+// a times an exact double b.
+inline Mr scale(Mr a, double b) {
+  const double v = a.v * b;
+  return {v, grow(a.r * std::abs(b), v)};
+}
 // |a / b - av / bv| <= (ar + |av / bv| br) / (|bv| - br) where |bv| > br; else unbounded.
 inline Mr div(Mr a, Mr b) {
   const double v = a.v / b.v;

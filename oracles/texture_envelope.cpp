@@ -366,6 +366,11 @@ LevelChoice lod_levels(const TextureDraw& td, Iv lambda, const PrecisionProfile&
   return c;
 }
 
+bool lambda_free(const TextureDraw& td) {
+  const scene::Sampler& sm = td.sampler;
+  return sm.mag == sm.min && (sm.mip == scene::MipMode::none || td.img.levels.size() == 1);
+}
+
 bool samples_at_an_instance(const TextureDraw& td, const PrecisionProfile& p) {
   return td.sampler.anisotropy <= 1 && td.iv_levels.empty() && !td.img.levels.empty() && !p.defect_mirror_texel_centre;
 }
@@ -392,7 +397,7 @@ bool filter_point(const TextureDraw& td, std::size_t level, scene::Filter f, Mr 
   const scene::MipLevel& l = td.img.levels[level];
   const auto texel = [&](double i, double j) {
     const auto v = fetch(td, l, std::int64_t(i), std::int64_t(j));
-    return std::array<Mr, 4>{Mr{v[0].lo, 0}, Mr{v[1].lo, 0}, Mr{v[2].lo, 0}, Mr{v[3].lo, 0}};
+    return std::array<double, 4>{v[0].lo, v[1].lo, v[2].lo, v[3].lo};
   };
   const bool linear = f == scene::Filter::linear;
   Mr u = mr::mul(s, {double(l.width), 0}), v = mr::mul(t, {double(l.height), 0});
@@ -405,18 +410,19 @@ bool filter_point(const TextureDraw& td, std::size_t level, scene::Filter f, Mr 
       !mr::floor_decided(v, j0))
     return false;
   if (!linear) {
-    out = texel(i0, j0);
+    const auto t = texel(i0, j0);
+    for (std::size_t k = 0; k < 4; ++k) out[k] = {t[k], 0};
     return true;
   }
-  // Weights a = u' - i0, b = v' - j0 in [0, 1] (exact subtractions of an integer but for the
-  // radii's growth), the blend (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11.
-  const Mr a = mr::clamp01(mr::sub(u, {i0, 0})), b = mr::clamp01(mr::sub(v, {j0, 0}));
+  // Weights a = u' - i0, b = v' - j0 (exact a, b in [0, 1): floor(u') = i0), the blend
+  // (1 - a)(1 - b) t00 + a (1 - b) t10 + (1 - a) b t01 + a b t11 of the exact texels.
+  const Mr a = mr::sub(u, {i0, 0}), b = mr::sub(v, {j0, 0});
   const Mr a1 = mr::sub({1, 0}, a), b1 = mr::sub({1, 0}, b);
   const Mr w00 = mr::mul(a1, b1), w10 = mr::mul(a, b1), w01 = mr::mul(a1, b), w11 = mr::mul(a, b);
   const auto t00 = texel(i0, j0), t10 = texel(i0 + 1, j0), t01 = texel(i0, j0 + 1), t11 = texel(i0 + 1, j0 + 1);
   for (std::size_t k = 0; k < 4; ++k)
-    out[k] = mr::add(mr::add(mr::mul(w00, t00[k]), mr::mul(w10, t10[k])),
-                     mr::add(mr::mul(w01, t01[k]), mr::mul(w11, t11[k])));
+    out[k] = mr::add(mr::add(mr::scale(w00, t00[k]), mr::scale(w10, t10[k])),
+                     mr::add(mr::scale(w01, t01[k]), mr::scale(w11, t11[k])));
   return true;
 }
 
@@ -432,6 +438,11 @@ int sample_point(const TextureDraw& td, Mr s, Mr t, Iv lambda, const PrecisionPr
     if (f == scene::Filter::linear) out.blend = true;
     if (out.n < PointSamples::kMax && filter_point(td, level, f, s, t, p, out.value[std::size_t(out.n)])) ++out.n;
   };
+  // Every lambda reads level 0 with the one filter: that choice alone.
+  if (lambda_free(td)) {
+    add(0, sm.mag);
+    return out.n;
+  }
   // sample_envelope's lambda, then its choices: magnification where lambda <= 0 may hold,
   // minification where lambda > 0 may.
   if (!(lambda.lo <= lambda.hi)) lambda = Iv::entire();

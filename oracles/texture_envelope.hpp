@@ -135,6 +135,10 @@ struct PointSamples {
   std::array<std::array<Mr, 4>, kMax> value;
 };
 int sample_point(const TextureDraw& td, Mr s, Mr t, Iv lambda, const struct PrecisionProfile& p, PointSamples& out);
+// Whether every lambda gives the same choice: one filter for magnification and minification and
+// one level (mip none, or a chain of one): sample_point then takes level 0 with that filter,
+// whatever `lambda`.
+bool lambda_free(const TextureDraw& td);
 // Whether sample_point models the draw's sampling: no anisotropy (its footprint is not bounded),
 // an image's texels (not a pass's intervals), no emulated defect.
 bool samples_at_an_instance(const TextureDraw& td, const struct PrecisionProfile& p);

@@ -1,7 +1,7 @@
 // Judge time against reference render time, on typical scenes (the docs' perspective scene, a
-// Phong-lit sphere, a textured quad: goldens/demos) and on hard cases (a 256x256 mesh of thin triangles on the
-// quarter-pixel grid: many edges through pixel centres; a 1080p full-screen pair). Report the ratio of the two timings
-// of the same scene from one run: judge_bench --benchmark_format=console.
+// Phong-lit sphere, a textured quad, a trilinear ground: goldens/demos) and on hard cases (a 256x256 mesh of thin
+// triangles on the quarter-pixel grid: many edges through pixel centres; a 1080p full-screen pair). Report the ratio of
+// the two timings of the same scene from one run: judge_bench --benchmark_format=console.
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -26,6 +26,7 @@ scene::Scene demo(const char* name) {
 scene::Scene typical() { return demo("pipeline-perspective"); }
 scene::Scene lit() { return demo("shading-ambient-diffuse"); }
 scene::Scene textured() { return demo("texture-magnify-linear"); }
+scene::Scene mipmapped() { return demo("texture-trilinear"); }
 
 scene::Scene hard_mesh() {
   scene::Scene s;
@@ -102,6 +103,7 @@ void register_all() {
   add("typical", typical);
   add("lit", lit);
   add("textured", textured);
+  add("mipmapped", mipmapped);
   add("hard_mesh", hard_mesh);
   add("fullscreen_1080p", fullscreen_1080p);
 }
