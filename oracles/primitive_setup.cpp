@@ -752,7 +752,12 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
     if (n < 3) return;
   }
   const std::array<const VertexIn*, 3> v3{&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
-  const ClipError ce = clip_error(P_, v3, pl, p_, f_.lambda_err);  // the planes this pass cut by
+  // The planes this pass cut by: their error, before the clipped vertices that need it, else
+  // once the polygon is known to be drawn (a culled triangle needs none).
+  bool clipped = false;
+  for (int i = 0; i < n; ++i) clipped = clipped || cp[i].original < 0;
+  ClipError ce;
+  if (clipped) ce = clip_error(P_, v3, pl, p_, f_.lambda_err);
   std::array<bool, exact::kMaxClipVertices> on_far{};
   for (int i = 0; i < n; ++i) {
     if (cp[i].original >= 0) continue;  // an input vertex: its screen vertex comes from `screen_`
@@ -763,6 +768,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   const Facing fc = facing(n);
   if (fc.degenerate && fill_) return;
   if (fc.live == 0) return;
+  if (!clipped) ce = clip_error(P_, v3, pl, p_, f_.lambda_err);
   if (!fill_) return polygon_mode_prims(pi, a, pass, n, fc, poly_inside && pass == 0 && !ambiguous_z);
   clip_slack_ = p_.border_clip_snap ? view_volume_clip_slack(a, ce, n) : 0;
   ce_ = ce, cut_source_ = -1;
