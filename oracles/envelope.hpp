@@ -215,7 +215,8 @@ class SceneOracle {
   // The fast pass (docs/oracles.md "Speed"). For the pixels of rows [y0, y0 + kEnvelopeTile)
   // (out: width x kEnvelopeTile, row-major; rows past the framebuffer are left untouched), in
   // primitive order like a renderer: where every fragment at a pixel is a MUST of a triangle in
-  // the fast class (untextured, unlit / Gouraud / flat, no alpha or stencil test) and
+  // the fast class (unlit / Gouraud / flat, Phong-lit, textured as the instance: fast_pass.hpp;
+  // no alpha or stencil test) and
   // every depth test is decided, one history of the pixel with its state contained in a state
   // of evaluate()'s envelope (the same scenario, narrower intervals: attribute and depth values
   // of the box-centre instance in plain doubles, less their rounding bound, with the same error

@@ -34,7 +34,7 @@ bool light_factor(const LightIv& l, const Mr3& P, Mr3& L, Mr& f) {
   if (!normalize_point(d, L)) return false;
   if (l.attenuated) {
     const Mr dist = sqrt_mr(dot(d, d));
-    const Mr den = add(add(pick_mr(l.c1), mul(pick_mr(l.c2), dist)), mul(mul(pick_mr(l.c3), dist), dist));
+    const Mr den = add(add(pick_mr(l.c1), scale(dist, pick(l.c2))), mul(scale(dist, pick(l.c3)), dist));
     f = min1(div({1, 0}, den));
   }
   if (l.type == scene::LightType::spot) {
@@ -55,7 +55,7 @@ Mr specular(const LightingIv& m, const Mr3& N, const Mr3& L, const Mr3& V, Mr nd
   const double n = m.material.shininess;
   if (m.reflection == scene::Reflection::phong) {
     Mr3 R;
-    for (std::size_t k = 0; k < 3; ++k) R[k] = sub(mul(mul({2, 0}, N[k]), ndotl), L[k]);
+    for (std::size_t k = 0; k < 3; ++k) R[k] = sub(mul(scale(N[k], 2), ndotl), L[k]);
     return pow_mr(max0(dot(R, V)), n);
   }
   Mr3 h{add(L[0], V[0]), add(L[1], V[1]), add(L[2], V[2])}, H;
@@ -78,7 +78,7 @@ bool normalize_point(const Mr3& v, Mr3& out) {
 }
 
 bool shade_point(const LightingIv& m, const Mr3& P, const Mr3& N, const Mr3& ka, const Mr3& kd, Mr3& I) {
-  for (std::size_t c = 0; c < 3; ++c) I[c] = mul(ka[c], pick_mr(m.ambient_light[c]));
+  for (std::size_t c = 0; c < 3; ++c) I[c] = scale(ka[c], pick(m.ambient_light[c]));
   Mr3 V{Mr{0, 0}, Mr{0, 0}, Mr{1, 0}};
   if (m.local_viewer && !normalize_point(sub3(pick3(m.eye), P), V)) return false;
   for (const LightIv& l : m.lights) {
@@ -96,8 +96,8 @@ bool shade_point(const LightingIv& m, const Mr3& P, const Mr3& N, const Mr3& ka,
         return false;  // N.L's sign open: with or without the highlight
     }
     for (std::size_t c = 0; c < 3; ++c) {
-      const Mr term = add(mul(kd[c], diffuse), mul({m.material.specular[c], 0}, spec));
-      I[c] = add(I[c], mul(mul(f, pick_mr(l.color[c])), term));
+      const Mr term = add(mul(kd[c], diffuse), scale(spec, m.material.specular[c]));
+      I[c] = add(I[c], mul(scale(f, pick(l.color[c])), term));
     }
   }
   for (Mr& x : I) {

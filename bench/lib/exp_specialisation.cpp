@@ -2,7 +2,8 @@
 // judge that models every pixel's whole envelope.
 //
 // The specialised judge (oracles/judge.hpp, EnvelopeWidths::recorded) runs the fast pass: the
-// unlit, untextured primitives' single histories per block, the rgba8 loop on stored integers,
+// primitives' single histories per block (Phong-lit and textured ones as the instance where it
+// holds the target's value), the rgba8 loop on stored integers,
 // and the full envelope only where those cannot decide. The general judge
 // (EnvelopeWidths::full) evaluates every covered pixel's envelope over every feature the
 // scene's draws use (colour, depth, stencil, lighting, texturing) -- what a judge without the
@@ -63,8 +64,9 @@ Section specialisation(const Options& o) {
   }
   s.about =
       "The demo and feature goldens under the spec profile, each rendered by the reference pipeline and judged "
-      "twice: specialised (the fast pass for unlit, untextured primitives, the rgba8 loop, the full envelope only "
-      "where they cannot decide) and general (every covered pixel's whole envelope, every feature the scene's "
+      "twice: specialised (the fast pass's histories, Phong-lit and textured fragments as the instance where "
+      "it holds the target's value, the rgba8 loop, the full envelope only where they cannot decide) and general "
+      "(every covered pixel's whole envelope, every feature the scene's "
       "draws use). Both must give the same verdict. Times: the median of repeated runs; per feature family.";
   Table t;
   t.title = "Specialised and general judge, per feature family";
