@@ -576,25 +576,24 @@ bool SceneOracle::fast_phong_color(int pi, std::int32_t x, std::int32_t y, std::
   return true;
 }
 
-// FastVaryings's instance at (x, y): each varying the instance's value within its slop (the
-// reference's rounded to float, phong_lit), lit as phong_lit lights it (normal, k_a / k_d,
-// alpha) in doubles (shade_point), then lit_output's rounding and the UNORM8 conversion
-// (fast_write without blending) of every value within the result's error bound: with
-// C([a, b]) = [L(a), U(b)] monotone, C(z) contains [L(b), U(a)] for every z in [a, b], so this
-// set of codes lies inside what evaluate() converts (docs/oracles.md "Speed").
+bool SceneOracle::FastVaryings::instance(const FastSetup& f, double X, double Y, bool reference, Mr* out) const {
+  double w1, w2;
+  if (!weights(f, X, Y, w1, w2)) return false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double c = v0[k] + w1 * d1[k] + w2 * d2[k];
+    out[k] = {c, slop[k]};
+    if (reference) out[k] = mr::from_range(double(float(mr::lower(out[k]))), double(float(mr::upper(out[k]))));
+  }
+  return true;
+}
+
+// FastVaryings's instance at (x, y), lit as phong_lit lights it (normal, k_a / k_d, alpha) in
+// doubles (shade_point), then output and converted as fast_instance_codes does.
 bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st,
                                    FastPixel& px) const {
   const FastSetup& f = fast_[std::size_t(pi)];
-  const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
-  double w1, w2;
-  if (!ph.weights(f, x, y, w1, w2)) return false;
-  const bool reference = p_.attribute_rounds_to_float;
   std::array<Mr, 10> v;
-  for (std::size_t k = 0; k < 10; ++k) {
-    const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];
-    v[k] = {c, ph.slop[k]};
-    if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
-  }
+  if (!varyings_fast_[std::size_t(f.varyings)].instance(f, x, y, p_.attribute_rounds_to_float, v.data())) return false;
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const LightingIv& lm = lighting_[std::size_t(t.draw)];
@@ -623,21 +622,13 @@ bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const
   return fast_instance_codes(zl, zh, x, y, st, px);
 }
 
-// The instance's (s, t) at (x, y) (each within its slop; the reference's rounded to float:
-// tex_varying), sampled at evaluate()'s lambda (sample_point) and replaced
+// The instance's (s, t) at (x, y) (FastVaryings::instance; the reference's rounded to float as
+// tex_varying rounds them), sampled at evaluate()'s lambda (sample_point) and replaced
 // (apply_texture_function_iv), then output and converted as fast_instance_codes does.
 bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const scene::State& st, FastPixel& px) {
   const FastSetup& f = fast_[std::size_t(pi)];
-  const FastVaryings& ph = varyings_fast_[std::size_t(f.varyings)];
-  double w1, w2;
-  if (!ph.weights(f, x, y, w1, w2)) return false;
-  const bool reference = p_.attribute_rounds_to_float;
   std::array<Mr, 2> v;
-  for (std::size_t k = 0; k < 2; ++k) {
-    const double c = ph.v0[k] + w1 * ph.d1[k] + w2 * ph.d2[k];
-    v[k] = {c, ph.slop[k]};
-    if (reference) v[k] = mr::from_range(double(float(mr::lower(v[k]))), double(float(mr::upper(v[k]))));
-  }
+  if (!varyings_fast_[std::size_t(f.varyings)].instance(f, x, y, p_.attribute_rounds_to_float, v.data())) return false;
   PointSamples tex;
   const TextureDraw& td = *tex_[std::size_t(prims_[std::size_t(pi)].draw)];
   // evaluate()'s own lambda (memoised per quad), where the choice depends on it.

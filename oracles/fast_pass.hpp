@@ -128,6 +128,10 @@ struct SceneOracle::FastVaryings {
   // The instance's weights w1, w2 at pixel (x, y) (perspective or affine, as the draw
   // interpolates); false outside [0, 1] by more than a rounding.
   bool weights(const FastSetup& f, double X, double Y, double& w1, double& w2) const;
+  // The n varyings of the instance at (x, y) in `out`, each the value v_k within its slop;
+  // `reference`: rounded to float (an interval of the two floats it may round to), as phong_lit
+  // and tex_varying round the reference's. False where `weights` is.
+  bool instance(const FastSetup& f, double X, double Y, bool reference, Mr* out) const;
 };
 
 }  // namespace rasterproof::oracles
