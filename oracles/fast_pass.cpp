@@ -2,7 +2,9 @@
 // rows, in primitive order like a renderer, one admissible history per pixel where every
 // fragment is a MUST of a fast-class triangle and every test is decided; the set-up of its
 // per-triangle constants (fast_pass.hpp), the per-pixel step (fast_apply; Phong-lit triangles:
-// fast_phong_color; the blend and conversion every mode shares: fast_write), the block kernel
+// fast_phong_color; the blend and conversion every mode shares: fast_write; Phong-lit and
+// textured fragments as the instance's own codes where they hold the judge's hint:
+// fast_phong_point, fast_tex_point, fast_instance_codes), the block kernel
 // (fast_kernel.inc, compiled for the baseline and AVX2), and the pending-MAY fragments a pixel
 // may end with (resolve_pending, may_alternative, fast_histories).
 #include "oracles/fast_pass.hpp"
