@@ -193,11 +193,20 @@ inline Iv blend_factor(scene::BlendFactor f, int c, const std::array<Iv, 4>& s, 
   return Iv(0);
 }
 
+// A value times a blend factor; a factor of exactly one or zero (ONE, ZERO, and factors that
+// are 1 or 0 throughout) gives the value or zero exactly (no rounding to widen for).
+inline Iv blend_term(Iv v, Iv f) {
+  if (is_point(f) && v.lo <= v.hi && v.finite()) {
+    if (f.lo == 1) return v;
+    if (f.lo == 0) return Iv(0);
+  }
+  return v * f;
+}
 inline Iv blend_op(scene::BlendOp op, Iv s, Iv sf, Iv d, Iv df) {
   switch (op) {
-    case scene::BlendOp::add: return s * sf + d * df;
-    case scene::BlendOp::subtract: return s * sf - d * df;
-    case scene::BlendOp::reverse_subtract: return d * df - s * sf;
+    case scene::BlendOp::add: return blend_term(s, sf) + blend_term(d, df);
+    case scene::BlendOp::subtract: return blend_term(s, sf) - blend_term(d, df);
+    case scene::BlendOp::reverse_subtract: return blend_term(d, df) - blend_term(s, sf);
     case scene::BlendOp::min: return min(s, d);
     case scene::BlendOp::max: return max(s, d);
   }
