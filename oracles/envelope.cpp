@@ -439,11 +439,9 @@ std::array<Iv, 4> SceneOracle::phong_lit(int pi, std::array<Iv, 10> v, const std
       if (e.finite()) e = to_float32(e, UnormRounding::nearest);
   const ShaderPrecision& pr = shader_pr_;
   const LightingIv& lm = lighting_[std::size_t(t.draw)];
-  const bool has_normals =
-      d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
   const Iv3 P{v[0], v[1], v[2]};
   // No normals: the face normal of the primitive's world positions (lighting_setup).
-  Iv3 N = has_normals ? normalize_iv({v[3], v[4], v[5]}, pr) : setup_[std::size_t(pi)].face_normal;
+  Iv3 N = has_vertex_normals(d) ? normalize_iv({v[3], v[4], v[5]}, pr) : setup_[std::size_t(pi)].face_normal;
   if (bump) N = bumped_normal(t.draw, N, *bump);
   Iv3 ka, kd;
   Iv alpha(lm.material.alpha);

@@ -463,11 +463,6 @@ void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
 
 namespace {
 
-// Whether a lit draw's vertices carry normals (given or averaged).
-bool has_vertex_normals(const scene::Draw& d) {
-  return d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
-}
-
 // The unit normal of a triangle's world positions (its source vertices' inputs).
 Iv3 face_normal(const Prim& t, const std::vector<std::array<Iv, 6>>& inputs, const ShaderPrecision& pr) {
   const auto& a = inputs[t.src[0]];

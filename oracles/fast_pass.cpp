@@ -599,10 +599,8 @@ bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const
   const Prim& t = prims_[std::size_t(pi)];
   const scene::Draw& d = s_.draws[std::size_t(t.draw)];
   const LightingIv& lm = lighting_[std::size_t(t.draw)];
-  const bool has_normals =
-      d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
   Mr3 N;
-  if (has_normals) {
+  if (has_vertex_normals(d)) {
     if (!normalize_point({v[3], v[4], v[5]}, N)) return false;
   } else {
     const Iv3& fn = setup_[std::size_t(pi)].face_normal;
@@ -618,9 +616,8 @@ bool SceneOracle::fast_phong_point(int pi, std::int32_t x, std::int32_t y, const
   }
   Mr3 I;
   if (!shade_point(lm, {v[0], v[1], v[2]}, N, ka, kd, I)) return false;
-  const std::array<Mr, 4> out{I[0], I[1], I[2], alpha};
   std::array<double, 4> zl, zh;
-  for (std::size_t k = 0; k < 4; ++k) zl[k] = mr::upper(out[k]), zh[k] = mr::lower(out[k]);
+  mr::bounds(std::array<Mr, 4>{I[0], I[1], I[2], alpha}, zl, zh);
   return fast_instance_codes(zl, zh, x, y, st, px);
 }
 
@@ -650,8 +647,7 @@ bool SceneOracle::fast_tex_point(int pi, std::int32_t x, std::int32_t y, const s
   }
   // Discrete texels: each a state of its own.
   for (int i = 0; i < n; ++i) {
-    for (std::size_t k = 0; k < 4; ++k)
-      zl[k] = mr::upper(tex.value[std::size_t(i)][k]), zh[k] = mr::lower(tex.value[std::size_t(i)][k]);
+    mr::bounds(tex.value[std::size_t(i)], zl, zh);
     if (fast_instance_codes(zl, zh, x, y, st, px)) return true;
   }
   return false;

@@ -175,6 +175,10 @@ Iv shader_sub(Iv a, Iv b, const ShaderPrecision& pr) { return sub(a, b, pr); }
 Iv shader_mul(Iv a, Iv b, const ShaderPrecision& pr) { return mul(a, b, pr); }
 Iv shader_div(Iv a, Iv b, const ShaderPrecision& pr) { return div(a, b, pr); }
 
+bool has_vertex_normals(const scene::Draw& d) {
+  return d.vertices.normal.size() == d.vertices.position.size() || d.shading->normals == scene::NormalSource::average;
+}
+
 Iv float_varying(Iv v, bool reference) {
   if (!v.finite()) return v;
   float lo = float(v.lo), hi = float(v.hi);

@@ -94,6 +94,10 @@ Iv3 reflection_iv(const Iv3& P, const Iv3& n, bool local_viewer, const Iv3& eye,
 // heights at s + step, s - step, t + step, t - step), each operation with the shader's precision;
 Iv3 bump_normal_iv(const Iv3& N, const Iv3& T, const std::array<Iv, 4>& h, double scale, const ShaderPrecision& pr);
 
+// Whether a lit draw's vertices carry normals (given or averaged); else its primitives are lit
+// with their face normals.
+bool has_vertex_normals(const scene::Draw& d);
+
 // A per-vertex quantity as a float varying holds it: `v` and its rounding to float (to nearest
 // for the reference, either neighbour otherwise), hulled (non-finite values stay as they are).
 Iv float_varying(Iv v, bool reference);

@@ -109,6 +109,11 @@ inline Mr min1(Mr a) {
 }
 inline Mr clamp01(Mr a) { return min1(max0(a)); }
 
+// An upper bound of each exact value (upper) and a lower bound (lower), channel by channel.
+template <std::size_t N>
+inline void bounds(const std::array<Mr, N>& a, std::array<double, N>& up_bound, std::array<double, N>& lo_bound) {
+  for (std::size_t k = 0; k < N; ++k) up_bound[k] = upper(a[k]), lo_bound[k] = lower(a[k]);
+}
 // floor of every value within the radius, where it is one integer; false otherwise.
 inline bool floor_decided(const Mr& a, double& f) {
   f = std::floor(lower(a));
