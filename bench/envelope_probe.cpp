@@ -60,8 +60,8 @@ void print_pixel(oracles::SceneOracle& o, const image::Framebuffer& fb, std::int
                 p.draw, p.prim, p.piece, cover_name(f.cover), f.pair >= 0 ? " (paired)" : "", z.lo, z.hi,
                 p.polygon ? " polygon" : "", p.stable ? "" : " unstable", p.wild ? " wild" : "", p.clip_shift,
                 unsigned(p.edge_slack[0]), unsigned(p.edge_slack[1]), unsigned(p.edge_slack[2]));
-    std::printf("    triangulated %d guard_cut %d cut_index %d poly_shift %.3g px\n", int(p.triangulated),
-                int(p.guard_cut), int(p.cut_index), p.poly_shift);
+    std::printf("    triangulated %d guard_cut %d cut_index %d cut_shift %.3g px poly_shift %.3g px\n",
+                int(p.triangulated), int(p.guard_cut), int(p.cut_index), p.cut_shift, p.poly_shift);
     for (const oracles::ScreenVertex& v : p.v)
       std::printf("    vertex (%.4f, %.4f) +- (%.2g, %.2g) px, 1/w [%.6g, %.6g], colour [%.4f %.4f %.4f %.4f]\n",
                   v.wx.mid(), v.wy.mid(), v.wx.width() / 2, v.wy.width() / 2, v.inv_w.lo, v.inv_w.hi, v.color[0].mid(),

@@ -5,9 +5,11 @@
 // target's own), `spec` or `reference`. Each scene is rendered once and judged twice, with the
 // widths the judge records and with every pixel's envelope evaluated (oracles::EnvelopeWidths).
 // Prints a line per family and one for all, tab-separated: family, covered pixels, tight
-// pixels (recorded), tight pixels (full); then "# scenes N judged J skipped K". With `--scenes`
-// (a fifth argument) each judged scene's own line comes first: "scene", its name, its family and
-// the same three counts, so the scenes that keep a family wide can be found.
+// pixels (recorded), tight pixels (full), and the covered pixels the recorded widths measure
+// (the covered pixels less those decided from an instance's own codes, which are unmeasured:
+// docs/oracles.md); then "# scenes N judged J skipped K". With `--scenes` (a fifth argument)
+// each judged scene's own line comes first: "scene", its name, its family and the same four
+// counts, so the scenes that keep a family wide can be found.
 #include <cstdio>
 #include <exception>
 #include <map>
@@ -26,7 +28,7 @@ namespace {
 using namespace rasterproof;
 
 struct Count {
-  std::uint64_t covered = 0, tight_recorded = 0, tight_full = 0;
+  std::uint64_t covered = 0, tight_recorded = 0, tight_full = 0, measured = 0;
 };
 
 struct Tally {
@@ -52,11 +54,12 @@ struct Tally {
     for (const char* f : {"all", ""}) {
       Count& c = by_family[*f ? f : std::string(oracles::family_name(rec.family))];
       c.covered += full.covered, c.tight_recorded += rec.tight, c.tight_full += full.tight;
+      c.measured += rec.covered;
     }
     if (per_scene)
-      std::printf("scene\t%s\t%s\t%llu\t%llu\t%llu\n", s.name.c_str(),
+      std::printf("scene\t%s\t%s\t%llu\t%llu\t%llu\t%llu\n", s.name.c_str(),
                   std::string(oracles::family_name(rec.family)).c_str(), (unsigned long long)full.covered,
-                  (unsigned long long)rec.tight, (unsigned long long)full.tight);
+                  (unsigned long long)rec.tight, (unsigned long long)full.tight, (unsigned long long)rec.covered);
   }
 };
 
@@ -114,8 +117,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const auto& [family, c] : tally.by_family)
-    std::printf("%s\t%llu\t%llu\t%llu\n", family.c_str(), (unsigned long long)c.covered,
-                (unsigned long long)c.tight_recorded, (unsigned long long)c.tight_full);
+    std::printf("%s\t%llu\t%llu\t%llu\t%llu\n", family.c_str(), (unsigned long long)c.covered,
+                (unsigned long long)c.tight_recorded, (unsigned long long)c.tight_full, (unsigned long long)c.measured);
   std::printf("# scenes %zu judged %zu skipped %zu\n", tally.scenes, tally.judged, tally.skipped);
   return 0;
 }

@@ -6,7 +6,8 @@
 # lavapipe (the vulkan target) under its own profile (spec+binary32: the spec with binary32
 # arithmetic, the tightening the Vulkan targets take). Two widths per pixel: the one the judge
 # records (fast-pass pixels: their history's; what check, gate and fuzz report) and the full
-# envelope's (every pixel evaluated).
+# envelope's (every pixel evaluated). The recorded share is over the pixels the recorded widths
+# measure: those decided from an instance's own codes are unmeasured (docs/oracles.md).
 #
 #   bash bench/envelope_width.sh [BUILD_DIR (build/release)] [MIXTURE_CASES (300)] [SEED (1)]
 set -euo pipefail
@@ -29,7 +30,7 @@ for tp in "reference spec" "reference spec+binary32" "vulkan target"; do
     fi
     awk -F'\t' -v set="$name" -v tp="$target ($profile)" '
       /^#/ { note = $0; next }
-      { share = $2 ? sprintf("%.1f%%", 100 * $3 / $2) : "-"; full = $2 ? sprintf("%.1f%%", 100 * $4 / $2) : "-"
+      { share = $5 ? sprintf("%.1f%%", 100 * $3 / $5) : "-"; full = $2 ? sprintf("%.1f%%", 100 * $4 / $2) : "-"
         printf "%-9s %-22s %-9s %10d %10s %10s\n", set, tp, $1, $2, share, full }
       END { print "          " note }' <<<"$out"
   done

@@ -260,6 +260,17 @@ Iv polygon_value(const Prim& t, Iv f, Iv poly_widened, double vertex_err, double
   return Iv(std::max(w.lo, h.lo), std::min(w.hi, h.hi));
 }
 
+// A piece with Prim::cut_index: its primitive's own value `own` (SceneOracle::cut_value) widened
+// by the budget and by `err`, how far a device's cut vertex's value may lie off the primitive's
+// (DrawGeometry::CutSource); a piece of a polygon also within the polygon's hull (widened by the
+// budget): both bounds hold, so the value lies in their intersection.
+Iv cut_piece_value(const Prim& t, Iv own, Iv poly, double budget, double err) {
+  const Iv w = widen(own, budget + err);
+  if (!t.polygon) return w;
+  const Iv h = hull(widen(own, budget), widen(poly, budget));
+  return Iv(std::max(w.lo, h.lo), std::min(w.hi, h.hi));
+}
+
 }  // namespace
 
 // One attribute of triangle `pi` at weights r: the interpolation envelope (docs/tolerances.md:
@@ -338,8 +349,9 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   const double pos = std::abs(x + 0.5) + std::abs(y + 0.5);
   const double budget = attribute_budget(a.fmax, a.G, pos);
   Iv f;
-  if (a.slot >= 0 && t.cut_index >= 0 && cut_value(pi, a.slot, x, y, f))
-    return polygon_value(t, widen(f, budget), widen(a.poly, budget), a.poly_err, 0);
+  double cut_err = 0;
+  if (a.slot >= 0 && t.cut_index >= 0 && cut_value(pi, a.slot, x, y, f, cut_err))
+    return cut_piece_value(t, f, a.poly, budget, cut_err);
   f = a.v0 + r[1] * a.d1 + r[2] * a.d2;
   if (!t.stable) f = hull(f, a.hull);
   const bool persp = s_.draws[std::size_t(t.draw)].state.interpolation == scene::Interpolation::perspective;
@@ -349,15 +361,16 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
   return f;
 }
 
-// The value's range over the square of half side poly_shift around the pixel's centre P (where a
-// device's sample point lies: DrawSetup::cut_polygon_shift). E_j(Q) = (A_{j+1} x A_{j+2}) . Q,
+// The value's range over the square of half side cut_shift around the pixel's centre P (where a
+// device's sample point lies: DrawSetup::cut_polygon_shift), and in `err` how far a device's cut
+// vertex's value may lie off the primitive's (DrawGeometry::CutSource). E_j(Q) = (A_{j+1} x A_{j+2}) . Q,
 // the homogeneous edge functions of the original vertices' (x, y, w) at Q = (x_ndc, y_ndc, 1),
 // are proportional to the clip-space weights of the point of the primitive on Q's ray (defined
 // for vertices behind the eye too), so the value is sum E_j f_j / sum E_j: a ratio of affine
 // functions of Q, whose range over the square lies at its corners (its level sets are lines),
 // each evaluated as f_0 + sum_j E_j / sum E (f_j - f_0) (the weights once a pixel: cut_weights).
 // False where sum E may be 0 in the square.
-bool SceneOracle::cut_value(int pi, int slot, std::int32_t x, std::int32_t y, Iv& out) const {
+bool SceneOracle::cut_value(int pi, int slot, std::int32_t x, std::int32_t y, Iv& out, double& err) const {
   const Prim& t = prims_[std::size_t(pi)];
   const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
   CutWeights& m = cut_memo_;
@@ -369,6 +382,7 @@ bool SceneOracle::cut_value(int pi, int slot, std::int32_t x, std::int32_t y, Iv
   const auto value = [&](std::size_t j) {
     return slot >= kCutColourSlot ? c.color[j][std::size_t(slot - kCutColourSlot)] : c.extra[j][std::size_t(slot)];
   };
+  err = slot >= kCutColourSlot ? c.color_err[std::size_t(slot - kCutColourSlot)] : c.extra_err[std::size_t(slot)];
   const Iv f0 = value(0), d1 = value(1) - f0, d2 = value(2) - f0;
   for (std::size_t corner = 0; corner < 4; ++corner) {
     const Iv f = f0 + m.w[corner][0] * d1 + m.w[corner][1] * d2;
@@ -388,7 +402,7 @@ bool SceneOracle::cut_weights(const Prim& t, const DrawGeometry::CutSource& c, s
   std::array<Iv, 4> sum;
   for (std::size_t corner = 0; corner < 4; ++corner) {
     // The device's sample point, and with a latitude anywhere within the pixel around it.
-    const double half = t.poly_shift + latitude_;
+    const double half = t.cut_shift + latitude_;
     const double sx = corner & 1 ? half : -half, sy = corner & 2 ? half : -half;
     const Iv qx = (Iv(double(x) + 0.5 + sx) - vp.ox) / vp.sx, qy = (Iv(double(y) + 0.5 + sy) - vp.oy) / vp.sy;
     for (std::size_t j = 0; j < 3; ++j) e[corner][j] = edge[j][0] * qx + edge[j][1] * qy + edge[j][2];
@@ -696,7 +710,7 @@ bool SceneOracle::tex_input(int pi, std::int32_t x, std::int32_t y, bool quad, s
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t e = kTexSlot + k;
     Iv f = interpolate(pi, x, y, r, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
-                       t.poly_extra_err[e], int(e));
+                       t.poly_extra_err[e], cut_slot(quad, int(e)));
     if (!tex_varying(f, p_, quad)) return false;
     in[k] = f;
   }
@@ -715,7 +729,7 @@ bool SceneOracle::reflection_input(int pi, std::int32_t x, std::int32_t y, bool 
   std::array<Iv, kLitSlots> v;
   for (std::size_t e = 0; e < kLitSlots; ++e) {
     v[e] = interpolate(pi, x, y, r, t.v[0].extra[e], t.v[1].extra[e], t.v[2].extra[e], t.poly_extra[e],
-                       t.poly_extra_err[e], int(e));
+                       t.poly_extra_err[e], cut_slot(quad, int(e)));
     if (!tex_varying(v[e], p_, quad)) return false;
   }
   in = reflection_iv({v[0], v[1], v[2]}, {v[3], v[4], v[5]}, local_viewer_, eye_, shader_pr_);
@@ -857,10 +871,11 @@ std::array<Iv, 4> SceneOracle::base_color(int pi, std::int32_t x, std::int32_t y
                         d.state.interpolation == scene::Interpolation::perspective, p_.attribute_ulps);
       f = widen(f, err);
       Iv own;
-      if (t.cut_index >= 0 && cut_value(pi, kCutColourSlot + k, x, y, own)) {
+      double cut_err = 0;
+      if (t.cut_index >= 0 && cut_value(pi, kCutColourSlot + k, x, y, own, cut_err)) {
         // The primitive's own value (interpolate): the budget without the piece's clip move.
         const double budget = su.color_err0[k] + su.color_err_pos[k] * pos;
-        f = polygon_value(t, widen(own, budget), widen(t.poly_color[k], budget), t.poly_color_err[k], 0);
+        f = cut_piece_value(t, own, t.poly_color[k], budget, cut_err);
       } else if (t.polygon) {
         f = polygon_value(t, f, widen(t.poly_color[k], err), t.poly_color_err[k], su.color_grad[k]);
       }

@@ -378,10 +378,16 @@ class SceneOracle {
   double attribute_budget(double fmax, double G, double pos) const {
     return p_.attribute_ulps * 0x1p-24 * (fmax + 2 * G * pos) + p_.attribute_abs_error;
   }
-  // The primitive's own perspective-correct value `slot` within Prim::poly_shift of the centre of
-  // pixel (x, y), from the original vertices of a piece with Prim::cut_index; false where it is
-  // not bounded.
-  bool cut_value(int prim, int slot, std::int32_t x, std::int32_t y, Iv& out) const;
+  // The primitive's own perspective-correct value `slot` within Prim::cut_shift of the centre of
+  // pixel (x, y), from the original vertices of a piece with Prim::cut_index, and how far a
+  // device's cut vertex's value may lie off it (`err`); false where it is not bounded.
+  bool cut_value(int prim, int slot, std::int32_t x, std::int32_t y, Iv& out, double& err) const;
+  // The slot interpolate() takes cut_value for: none (-1) for a helper invocation (`quad`: the
+  // value at a pixel of the fragment's 2x2 quad, for derivatives). cut_value's bound holds where
+  // the device's triangle holds the sample (its point is a convex combination of the device
+  // vertices' errors); a helper may lie outside that triangle, whose extrapolation magnifies
+  // them, so it takes the piece's own interpolation.
+  static int cut_slot(bool quad, int slot) { return quad ? -1 : slot; }
   bool cut_weights(const Prim& t, const DrawGeometry::CutSource& c, std::int32_t x, std::int32_t y,
                    std::array<std::array<Iv, 2>, 4>& w) const;
   // cut_value's weights at the last pixel asked (memoized: every value of a piece at a pixel

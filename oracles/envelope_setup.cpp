@@ -424,7 +424,9 @@ bool sliver_piece(const std::array<ClipVertex, 3>& v, double own, Sliver& sl) {
 // vertices on one line make none.
 void SceneOracle::sliver_setup(std::size_t i, PrimSetup& su) {
   const Prim& t = prims_[i];
-  if (!p_.border_clip_snap || t.polygon || t.guard_cut || t.cut_index >= 0) return;
+  // A piece that takes its primitive's values (Prim::cut_index) keeps its slivers for the values
+  // it interpolates itself (depth).
+  if (!p_.border_clip_snap || t.polygon || t.guard_cut) return;
   const scene::Viewport vp = scene::effective_viewport(s_);
   const double x0 = std::min(vp.x, vp.x + vp.width), x1 = std::max(vp.x, vp.x + vp.width);
   const double y0 = std::min(vp.y, vp.y + vp.height), y1 = std::max(vp.y, vp.y + vp.height);

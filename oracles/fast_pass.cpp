@@ -50,11 +50,10 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
 // drawn: cap_cull_only), without alpha or stencil test, unlit, Gouraud, flat or Phong lit, or
 // textured (replace).
-// A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is not:
-// its interpolation is not evaluate()'s.
+// A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is
+// followed with those (FastSetup::cut) where its colour is a perspective one (2) or constant (3).
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
-  if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only) || t.cut_index >= 0)
-    return 0;
+  if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) return 0;
   const scene::State& st = d.state;
   if (st.alpha_test || (stencil_buffer && st.stencil)) return 0;
   // Textured: the replace function of a uv projector's (s, t), interpolated smoothly (5; the
@@ -70,6 +69,11 @@ std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer,
   if (shaded) return flat_lit ? 3 : 4;  // Phong: lit per sample (FastVaryings)
   if (st.interpolation == scene::Interpolation::flat) return 3;
   return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
+}
+
+std::uint8_t fast_mode_of_piece(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
+  const std::uint8_t m = fast_mode(t, d, stencil_buffer, flat_lit);
+  return t.cut_index < 0 || m == 2 || m == 3 ? m : 0;
 }
 
 }  // namespace
@@ -225,8 +229,105 @@ bool SceneOracle::FastVaryings::budget_exceeds_slop(const SceneOracle& o, const 
   return true;
 }
 
+// The instance: the primitive of the original vertices' centres (DrawGeometry::CutSource), at the
+// pixel's centre, through the viewport's midpoints; its exact value lies in cut_value's interval
+// (every input a point of that one's), which the set-up proves bounded at every MUST pixel.
+// E_k at pixel (x, y) is c_k . (qx, qy, 1) with qx = (x + 1/2 - ox) / sx (qy likewise) and
+// c_k = A_{k+1} x A_{k+2}: an affine function e0 + edx x + edy y, within eps_k of the exact
+// (kRel of the magnitudes of the cross products' terms and of the evaluation's). The exact sum
+// S = sum_k E_k is affine, so over the hull of the piece's vertices' candidate boxes grown by
+// `half` (which holds every MUST pixel's centre with cut_value's square around it) |S| is least
+// at a corner of one of them: at least Slo, the errors taken off.
+// - cut_weights' interval sum at a corner of any pixel's square holds the instance's S there and
+//   is at most W wide (the coefficients' and qx's widths times the other factor's magnitude,
+//   and its outward rounding), so where Slo > W it keeps S's strict sign: cut_value is bounded.
+// - Every exact weight is at most wmax in magnitude (its largest at the corners: a ratio of
+//   affine functions), so w_k = E_k / S errs by at most (1 + wmax) sum eps / Slo and its
+//   division's rounding.
+bool SceneOracle::FastSetup::set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c,
+                                            const setup::ViewportIv& vp, double S, double half) {
+  const double ox = vp.ox.mid(), oy = vp.oy.mid(), sx = vp.sx.mid(), sy = vp.sy.mid();
+  const double sxlo = std::min(std::abs(vp.sx.lo), std::abs(vp.sx.hi)),
+               sylo = std::min(std::abs(vp.sy.lo), std::abs(vp.sy.hi));
+  if (!(sxlo > 0) || !(sylo > 0) || !(vp.sx.lo > 0 || vp.sx.hi < 0) || !(vp.sy.lo > 0 || vp.sy.hi < 0)) return false;
+  // The corners, in pixel indices (a centre x + 1/2).
+  std::array<std::array<double, 2>, 12> at;
+  const double unit = 1 / S;
+  double xm = std::max(std::abs(double(t.bbox.x0)), std::abs(double(t.bbox.x1))) + 1 + half;
+  double ym = std::max(std::abs(double(t.bbox.y0)), std::abs(double(t.bbox.y1))) + 1 + half;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const ScreenVertex& v = t.v[k];
+    const double x0 = std::min(double(v.xlo) * unit, v.wx.lo) - half - 0.5,
+                 x1 = std::max(double(v.xhi) * unit, v.wx.hi) + half - 0.5;
+    const double y0 = std::min(double(v.ylo) * unit, v.wy.lo) - half - 0.5,
+                 y1 = std::max(double(v.yhi) * unit, v.wy.hi) + half - 0.5;
+    at[4 * k] = {x0, y0}, at[4 * k + 1] = {x1, y0}, at[4 * k + 2] = {x0, y1}, at[4 * k + 3] = {x1, y1};
+    xm = std::max({xm, std::abs(x0) + 1, std::abs(x1) + 1}), ym = std::max({ym, std::abs(y0) + 1, std::abs(y1) + 1});
+  }
+  const double qxm = (xm + vp.ox.mag()) / sxlo, qym = (ym + vp.oy.mag()) / sylo;
+  // A corner's qx interval's width: (x - ox)'s (ox's and a rounding) over sx, and qx times sx's.
+  const double qxw =
+      ((vp.ox.width() + 0x1p-50 * (xm + vp.ox.mag())) / sxlo + qxm * vp.sx.width() / sxlo) * (1 + 0x1p-20) +
+      0x1p-50 * qxm;
+  const double qyw =
+      ((vp.oy.width() + 0x1p-50 * (ym + vp.oy.mag())) / sylo + qym * vp.sy.width() / sylo) * (1 + 0x1p-20) +
+      0x1p-50 * qym;
+  double eps = 0, W = 0, mags = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& p = c.centre[(k + 1) % 3];
+    const auto& q = c.centre[(k + 2) % 3];
+    const double c0 = p[1] * q[2] - p[2] * q[1], c1 = p[2] * q[0] - p[0] * q[2], c2 = p[0] * q[1] - p[1] * q[0];
+    const double m0 = std::abs(p[1] * q[2]) + std::abs(p[2] * q[1]), m1 = std::abs(p[2] * q[0]) + std::abs(p[0] * q[2]),
+                 m2 = std::abs(p[0] * q[1]) + std::abs(p[1] * q[0]);
+    cut_edx[k] = c0 / sx, cut_edy[k] = c1 / sy;
+    cut_e0[k] = c2 + cut_edx[k] * (0.5 - ox) + cut_edy[k] * (0.5 - oy);
+    eps += kRel * (m0 * qxm + m1 * qym + m2);
+    const auto& e = c.edge[k];
+    W += e[0].width() * qxm + e[0].mag() * qxw + e[1].width() * qym + e[1].mag() * qyw + e[2].width();
+    mags += e[0].mag() * qxm + e[1].mag() * qym + e[2].mag();
+  }
+  W = (W + 0x1p-48 * mags) * (1 + 0x1p-20);
+  const auto sum_at = [&](double X, double Y) {
+    double S = 0;
+    for (std::size_t k = 0; k < 3; ++k) S += cut_e0[k] + cut_edx[k] * X + cut_edy[k] * Y;
+    return S;
+  };
+  double slo = INFINITY, wmax = 0;
+  const bool positive = sum_at(at[0][0], at[0][1]) > 0;
+  for (const auto& q : at) {
+    const double Sq = sum_at(q[0], q[1]);
+    if ((Sq > 0) != positive || !std::isfinite(Sq)) return false;
+    slo = std::min(slo, std::abs(Sq));
+    for (std::size_t k = 1; k < 3; ++k)
+      wmax = std::max(wmax, std::abs((cut_e0[k] + cut_edx[k] * q[0] + cut_edy[k] * q[1]) / Sq));
+  }
+  slo -= 2 * eps;
+  if (!(slo > W) || !(slo > 0) || !std::isfinite(eps) || !std::isfinite(W)) return false;
+  // w_k = E_k / S is a ratio of affine functions with S of one sign: over the hull of the corners
+  // |w_k| is largest at one of them (1 + 2^-20 for the rounding of the ratio and of eps's share).
+  wmax = wmax * (1 + 0x1p-20) + (1 + wmax) * eps / slo;
+  weight_error = (1 + wmax) * eps / slo * (1 + 0x1p-20) + 0x1p-50 * (1 + wmax);
+  if (!(weight_error < kTiny) || !std::isfinite(wmax)) return false;
+  cut = true;
+  cut_half = half;
+  for (std::size_t k = 0; k < 4; ++k) cut_poly[k] = t.polygon ? t.poly_color[k] : Iv::entire();
+  for (std::size_t k = 0; k < 4; ++k) cut_err[k] = c.color_err[k] * (1 - 0x1p-40);
+  for (int k = 0; k < 4; ++k) {
+    const double v0 = c.color[0][std::size_t(k)].mid(), d1 = c.color[1][std::size_t(k)].mid() - v0,
+                 d2 = c.color[2][std::size_t(k)].mid() - v0;
+    persp_color0[k] = v0, persp_d1[k] = d1, persp_d2[k] = d2;
+    color_slop[k] = (std::abs(d1) + std::abs(d2)) * weight_error * (1 + 0x1p-20) +
+                    kRel * (std::abs(v0) + (wmax + weight_error) * (std::abs(d1) + std::abs(d2)));
+    if (d1 == 0 && d2 == 0) color_slop[k] = 0;  // a constant channel is exact (v0 + 0 ...)
+    bool finite = std::isfinite(color_slop[k]) && std::isfinite(v0);
+    for (std::size_t j = 0; j < 3; ++j) finite = finite && c.color[j][std::size_t(k)].finite();
+    if (!finite) return false;
+  }
+  return true;
+}
+
 // Radii of the vertex values (rounded down: a lower bound of evaluate()'s spread) and the
-// barycentrics' error bounds.
+// barycentrics' error bounds; a cut piece's colour has none (cut_value).
 void SceneOracle::FastSetup::set_radii(const Prim& t, const Planes& pl) {
   constexpr double kDown = 1 - 0x1p-40;
   const auto rad = [](Iv v) { return std::isfinite(v.hi - v.lo) ? 0.5 * (v.hi - v.lo) * kDown : 0.0; };
@@ -239,6 +340,10 @@ void SceneOracle::FastSetup::set_radii(const Prim& t, const Planes& pl) {
   }
   for (int k = 0; k < 3; ++k) bary_error[k] = pl.delta[k];
   depth_spreads = depth_radius[1] > 0 || depth_radius[2] > 0;
+  if (cut) {
+    color_radius0 = color_radius1 = color_radius2 = {};
+    return;
+  }
   for (int k = 0; k < 4; ++k) color_spreads = color_spreads || color_radius1[k] > 0 || color_radius2[k] > 0;
 }
 
@@ -248,7 +353,7 @@ void SceneOracle::FastSetup::set_block(const scene::Framebuffer& fbd, const scen
                                        const PrecisionProfile& p, bool depth_used) {
   const bool unorm_depth = fbd.depth == scene::DepthFormat::d16 || fbd.depth == scene::DepthFormat::d24;
   depth_on = depth_used;
-  block = (mode == 1 || mode == 2) && fbd.color == scene::ColorFormat::rgba8 && !st.blend &&
+  block = (mode == 1 || mode == 2) && !cut && fbd.color == scene::ColorFormat::rgba8 && !st.blend &&
           (!depth_used || (unorm_depth && depth_bias == 0 && !st.depth->clamp));
   if (depth_used) {
     depth_op = st.depth->compare, depth_write = st.depth->write;
@@ -272,7 +377,7 @@ void SceneOracle::fast_setup() {
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const scene::State& st = d.state;
     const PrimSetup& su = setup_[i];
-    std::uint8_t mode = fast_mode(t, d, fbd.stencil, su.flat_lit);
+    std::uint8_t mode = fast_mode_of_piece(t, d, fbd.stencil, su.flat_lit);
     if (mode == 0) continue;
     FastSetup& f = fast_[i];
     FastSetup::Planes pl;
@@ -281,7 +386,7 @@ void SceneOracle::fast_setup() {
     // barycentrics themselves: b_k q / (q sum b) = b_k.
     const bool equal_w = t.v[0].inv_w.lo == t.v[1].inv_w.lo && t.v[0].inv_w.lo == t.v[2].inv_w.lo &&
                          is_point(t.v[0].inv_w) && is_point(t.v[1].inv_w) && is_point(t.v[2].inv_w);
-    if (mode == 2 && equal_w && !f.boxed) mode = 1;
+    if (mode == 2 && equal_w && !f.boxed && t.cut_index < 0) mode = 1;
     const bool depth_used = has_depth && st.depth && st.depth->test;
     f.set_depth_plane(t, st, s_, pl);
     if (depth_used && !f.depth_ok) continue;
@@ -313,6 +418,11 @@ void SceneOracle::fast_setup() {
         continue;
       f.varyings = int(varyings_fast_.size());
       varyings_fast_.push_back(ph);
+    } else if (mode == 2 && t.cut_index >= 0) {
+      // The primitive's own colour at the sample (cut_value, bounded at every pixel of the box).
+      if (!f.set_cut_colour(t, geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)], cut_viewport_, su.box.S,
+                            t.cut_shift + latitude_))
+        continue;
     } else if (!f.set_color_planes(t, mode, pl)) {
       continue;
     }
@@ -357,6 +467,36 @@ void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double
     m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
     if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
   }
+}
+
+// A cut piece's weights (set_cut_colour) at the corners of pixel (X, Y)'s square.
+void SceneOracle::FastSetup::cut_weights(double X, double Y, CutCorners& c) const {
+  for (int i = 0; i < 4; ++i) {
+    const double x = X + (i & 1 ? cut_half : -cut_half), y = Y + (i & 2 ? cut_half : -cut_half);
+    const double e0 = cut_e0[0] + cut_edx[0] * x + cut_edy[0] * y;
+    const double e1 = cut_e0[1] + cut_edx[1] * x + cut_edy[1] * y;
+    const double e2 = cut_e0[2] + cut_edx[2] * x + cut_edy[2] * y;
+    const double inv = 1 / (e0 + e1 + e2);
+    c.w1[i] = e1 * inv, c.w2[i] = e2 * inv;
+  }
+}
+
+// A cut piece's channel k: the hull of the instance's values at the square's corners (each within
+// slop of an exact value of the instance in the square, whose range cut_value's interval holds),
+// widened by base_color's budget and the cut vertices' error less the slop; for a piece of a
+// polygon no farther out than the hull of those values and the polygon's (less the slop),
+// widened by the budget alone (cut_piece_value's intersection).
+void SceneOracle::FastSetup::cut_channel(int k, const PrimSetup& su, double pos, const CutCorners& c, double& lo,
+                                         double& hi) const {
+  double vlo = INFINITY, vhi = -INFINITY;
+  for (int i = 0; i < 4; ++i) {
+    const double v = persp_color0[k] + c.w1[i] * persp_d1[k] + c.w2[i] * persp_d2[k];
+    vlo = std::min(vlo, v), vhi = std::max(vhi, v);
+  }
+  const double budget = su.color_err0[k] + su.color_err_pos[k] * pos;
+  const double s = color_slop[k];
+  lo = std::max(vlo - budget - cut_err[k] + s, std::min(vlo - s, cut_poly[k].lo) - budget);
+  hi = std::min(vhi + budget + cut_err[k] - s, std::max(vhi + s, cut_poly[k].hi) + budget);
 }
 
 // The vertex values' spread in evaluate()'s products r_k (v_k - v_0): over r_k in [w - m, w + m]
@@ -475,7 +615,11 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     return true;
   }
   double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
-  if (f.mode == 2) f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
+  FastSetup::CutCorners cc;
+  if (f.cut)
+    f.cut_weights(X, Y, cc);
+  else if (f.mode == 2)
+    f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
   f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
   const bool reference = p_.attribute_rounds_to_float;
   // base_color's rounding to float (reference), then step()'s conversion.
@@ -485,7 +629,10 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
   };
   const auto narrowed = [&](int k, double& lo, double& hi) {
-    f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
+    if (f.cut)
+      f.cut_channel(k, su, pos, cc, lo, hi);
+    else
+      f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
   };
   std::array<Iv, 4> out;
   if (st.blend) {

@@ -47,6 +47,19 @@ struct SceneOracle::FastSetup {
   // hy_j, per subpixel), shrunk by its rounding; the spread is the smaller of the two.
   // lin_slack[k]: the rounding of the sum (2^-40 of its terms' magnitudes), taken off it.
   double lin_w[3][3] = {}, lin_slack[3] = {};
+  // A piece that takes its primitive's values (Prim::cut_index), mode 2: its colour's weights
+  // w_k = E_k / sum_j E_j from the primitive's homogeneous edge functions at the pixel's centre,
+  // E_k = cut_e0[k] + cut_edx[k] x + cut_edy[k] y (the midpoints of DrawGeometry::CutSource's
+  // coefficients through the viewport's midpoints: one instance of cut_value's intervals), within
+  // weight_error of the exact ones; its colour planes are the original vertices' (persp_*), with
+  // no spread (cut_value has none of the piece's vertex boxes or radii).
+  // Its history holds the instance's values at the corners of cut_value's square (half side
+  // cut_half), widened by the budget and the cut vertices' value error (cut_err, rounded down),
+  // and for a piece of a polygon within the polygon's hull (cut_poly; else unbounded).
+  bool cut = false;
+  double cut_e0[3] = {}, cut_edx[3] = {}, cut_edy[3] = {}, cut_half = 0;
+  std::array<double, 4> cut_err{};
+  std::array<Iv, 4> cut_poly;
   std::array<Iv, 4> constant;    // mode 3: the fragment colour, stored units
   std::array<Iv, 4> constant_f;  // ... before conversion (blending)
   // fast_block's case (modes 1 and 2, UNORM8 colour without blending, UNORM depth without bias
@@ -82,6 +95,11 @@ struct SceneOracle::FastSetup {
   // n varyings' instance planes in `ph`; false where a weight or a value is not finite or tiny.
   bool set_varyings(const Prim& t, const AttrPlane* planes, std::size_t n, bool perspective, const Planes& pl,
                     FastVaryings& ph);
+  // A piece with Prim::cut_index: the cut weights' planes over the piece (its vertices' boxes) and the
+  // colour planes of the original vertices (S: subpixels a pixel); false where cut_value (its
+  // square of half side `half`) may not be bounded at some MUST pixel or a bound is not tiny.
+  bool set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c, const setup::ViewportIv& vp, double S,
+                      double half);
   void set_radii(const Prim& t, const Planes& pl);
   void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
                  bool depth_used);
@@ -92,6 +110,11 @@ struct SceneOracle::FastSetup {
   // narrowed ends.
   void box_spread(double S, double X, double Y, double& H1, double& H2) const;
   void persp_weights(double X, double Y, double H1, double H2, double& w1, double& w2, double& m1, double& m2) const;
+  struct CutCorners {
+    double w1[4], w2[4];
+  };
+  void cut_weights(double X, double Y, CutCorners& c) const;
+  void cut_channel(int k, const PrimSetup& su, double pos, const CutCorners& c, double& lo, double& hi) const;
   double depth_spread(double X, double Y, double H1, double H2) const;
   void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1, double& l2) const;
   void channel(int k, const PrimSetup& su, double X, double Y, double pos, double w1, double w2, double m1, double m2,

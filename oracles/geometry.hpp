@@ -141,9 +141,13 @@ struct Prim {
   // polygon may reach any point between our cut and the original vertex, so the largest |z_f|
   // of their vertices (the d32f bias unit r) lies between 0 and zmax_unclipped.
   bool guard_cut = false;
-  // A triangulated piece cut by the guard band or the w plane: its primitive's original vertices
-  // (DrawGeometry::cut_sources), whose values it takes at the sample itself; -1 otherwise.
+  // A piece that takes its perspective-correct values from its primitive's original vertices
+  // (DrawGeometry::cut_sources) at the sample itself, within cut_shift pixels of it
+  // (DrawSetup::cut_polygon_shift): a triangulated piece cut by the guard band or the w plane,
+  // or a piece cut by the near and far planes only that is a triangle or triangulated
+  // (primitive_setup.cpp, DrawSetup::fan_triangles); -1 otherwise.
   std::int32_t cut_index = -1;
+  double cut_shift = 0;
   double zmax_unclipped = 0;  // max |z_f| of the original vertices with w > 0 (widened)
   // lines / points: window end points, width or size (pixels): `extent` as a Bresenham line or
   // a point of at least one pixel (the MAY reach), `requested` the draw's lineWidth / PointSize
@@ -184,12 +188,17 @@ struct DrawGeometry {
   std::vector<Prim> prims;
   // A displacement map's object positions of the draw's vertices (displacement.hpp; empty: none).
   ObjectPositions moved;
-  // The original vertices of primitives whose pieces are triangulated and cut by the guard band
-  // or the w plane (Prim::cut_index): their edge functions' coefficients and their values.
+  // The original vertices of primitives whose pieces take their values (Prim::cut_index): their
+  // edge functions' coefficients and their values, and how far a device's cut vertex's value
+  // may lie off the primitive's (DrawSetup::cut_source: the inputs' widths and the clipping
+  // stages' rounding), per value.
   struct CutSource {
-    std::array<std::array<Iv, 3>, 3> edge;  // A_{j+1} x A_{j+2} over the clip (x, y, w): E_j's coefficients
+    std::array<std::array<Iv, 3>, 3> edge;        // A_{j+1} x A_{j+2} over the clip (x, y, w): E_j's coefficients
+    std::array<std::array<double, 3>, 3> centre;  // the vertices' clip (x, y, w) midpoints (the fast pass's instance)
     std::array<std::array<Iv, 4>, 3> color;
     std::array<Extra, 3> extra;
+    std::array<double, 4> color_err{};
+    std::array<double, kExtraSlots> extra_err{};
   };
   std::vector<CutSource> cut_sources;
 };

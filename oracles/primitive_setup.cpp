@@ -448,6 +448,8 @@ class DrawSetup {
   double cut_polygon_shift(const Assembled& a) const;
   double cut_polygon_least_w(const Assembled& a) const;
   std::int32_t cut_source(const Assembled& a);
+  template <class ValueOf>
+  double cut_vertex_value_error(const Assembled& a, ValueOf value_of) const;
   void border_slack(Prim& t) const;
   double view_volume_clip_slack(const Assembled& a, const ClipError& ce, int n) const;
   void view_volume_clip(Prim& t) const;
@@ -1031,13 +1033,25 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
                               const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp) {
   const bool is_convex = convex(n);
   const int fans = is_convex ? 1 : n;
-  bool guard_cut = false;
-  for (int i = 0; i < n; ++i) guard_cut = guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
+  bool guard_cut = false, cut = false;
+  for (int i = 0; i < n; ++i) {
+    guard_cut = guard_cut || cp[i].plane == 0 || cp[i].plane >= 3;
+    cut = cut || cp[i].original < 0;
+  }
   const double zmax = zmax_unclipped(a);
-  // Once a polygon: where any device's sample point lies (polygon_values' guard-cut pieces).
-  const bool cut_values =
-      n > 3 && guard_cut && !noperspective_ && p_.clipped_polygons == ClippedPolygonValues::triangulated;
+  // Once a polygon: whether its pieces take the primitive's own perspective-correct values, and
+  // where any device's sample point lies then (cut_polygon_shift). Every vertex a clip makes lies
+  // on the primitive, so a piece interpolated as a triangle of such vertices interpolates the
+  // primitive itself: cut by the guard band or the w plane, where devices make other vertices, a
+  // triangulated polygon (polygon_values); cut by the near and far planes only, where every
+  // device makes these vertices, a triangle (the spec's triangle rule), or a triangulated
+  // polygon. A cut vertex's position, 1/w and values slide together along its edge where a
+  // device's t errs, so the piece's own vertex intervals (each slid on its own) are far wider
+  // than the primitive's value (goldens/demos/pipeline-perspective's near-cut ground).
+  const bool triangulated = p_.clipped_polygons == ClippedPolygonValues::triangulated;
+  const bool cut_values = cut && !noperspective_ && (guard_cut ? n > 3 && triangulated : n == 3 || triangulated);
   const double cut_shift = cut_values ? cut_polygon_shift(a) : INFINITY;
+  const bool take_cut_values = cut_values && cut_shift < kMaxCutPolygonShiftPixels;
   int piece = 0;
   for (int f = 0; f < fans; ++f)
     for (int k = 1; k + 1 < n; ++k) {
@@ -1059,7 +1073,7 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
       t.guard_cut = guard_cut;
       t.zmax_unclipped = zmax;
       if (n > 3) polygon_values(t, a, n, guard_cut, cut_shift);
-      if (t.triangulated && t.guard_cut) t.cut_index = cut_source(a);
+      if (take_cut_values) t.cut_index = cut_source(a), t.cut_shift = cut_shift;
       if (clip_slack_ > 0) view_volume_clip(t);
       g_.prims.push_back(t);
     }
@@ -1108,23 +1122,29 @@ void DrawSetup::polygon_values(Prim& t, const Assembled& a, int n, bool guard_cu
       t.poly_extra_err[c] = std::max(t.poly_extra_err[c], v.extra[c].width());
   }
   if (!guard_cut) return;
-  // A device's cut vertex: the original values combined with the same t as its position
-  // (vertexpostproc.adoc §Clipping Shader Outputs: c = t c1 + (1 - t) c2 with the t of the cut),
-  // so a t that errs moves the vertex along the primitive and leaves its value the primitive's
-  // there (cut_polygon_shift holds the move); each stage's rounding (kClipStages of
-  // kViewVolumeClipOps operations) on top of the inputs' own error is all its value errs by.
-  const double ops = kClipStages * kViewVolumeClipOps * p_.float_op_error;
-  const auto device_err = [&](auto value_of) {
-    double sum = 0, width = 0;
-    for (int j = 0; j < 3; ++j) {
-      const Iv f = value_of(vin_[a.v[std::size_t(j)]]);
-      sum += f.mag(), width = std::max(width, f.width());
-    }
-    return width + ops * sum;
-  };
-  for (int c = 0; c < 4; ++c) t.poly_color_err[c] = device_err([&](const VertexIn& v) { return v.color[c]; });
+  // Any device's cut vertex errs by cut_vertex_value_error.
+  for (int c = 0; c < 4; ++c)
+    t.poly_color_err[c] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.color[c]; });
   for (std::size_t c = 0; c < kExtraSlots; ++c)
-    t.poly_extra_err[c] = device_err([&](const VertexIn& v) { return v.extra[c]; });
+    t.poly_extra_err[c] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.extra[c]; });
+}
+
+// How far a device's cut vertex's value lies off the primitive's value at its point: the
+// original values combined with the same t as its position (vertexpostproc.adoc §Clipping Shader
+// Outputs: c = t c1 + (1 - t) c2 with the t of the cut), so a t that errs moves the vertex along
+// the primitive and leaves its value the primitive's there (cut_polygon_shift holds the move);
+// each stage's rounding (kClipStages of kViewVolumeClipOps operations) on top of the inputs' own
+// error, and the value's storage as a float (clipped varyings are floats: the reference's
+// clip.cpp computes in double and stores them so; clipped_attribute), is all its value errs by.
+template <class ValueOf>
+double DrawSetup::cut_vertex_value_error(const Assembled& a, ValueOf value_of) const {
+  const double ops = kClipStages * kViewVolumeClipOps * p_.float_op_error;
+  double sum = 0, width = 0, mag = 0;
+  for (int j = 0; j < 3; ++j) {
+    const Iv f = value_of(vin_[a.v[std::size_t(j)]]);
+    sum += f.mag(), width = std::max(width, f.width()), mag = std::max(mag, f.mag());
+  }
+  return width + ops * sum + 0x1p-23 * mag;
 }
 
 // The current polygon's original vertices' edge functions and values in DrawGeometry::cut_sources,
@@ -1138,27 +1158,29 @@ std::int32_t DrawSetup::cut_source(const Assembled& a) {
     const auto& p = vin_[a.v[(j + 1) % 3]].pos;
     const auto& q = vin_[a.v[(j + 2) % 3]].pos;
     c.edge[j] = {p[1] * q[3] - p[3] * q[1], p[3] * q[0] - p[0] * q[3], p[0] * q[1] - p[1] * q[0]};
+    c.centre[j] = {v.pos[0].mid(), v.pos[1].mid(), v.pos[3].mid()};
   }
+  for (std::size_t k = 0; k < 4; ++k)
+    c.color_err[k] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.color[k]; });
+  for (std::size_t k = 0; k < kExtraSlots; ++k)
+    c.extra_err[k] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.extra[k]; });
   g_.cut_sources.push_back(c);
   return cut_source_ = std::int32_t(g_.cut_sources.size() - 1);
 }
 
 // How far (pixels, the larger axis) from a sample P the point lies whose primitive value a device
-// returns at P for a polygon cut by the guard band or the w plane, perspective-correct, drawn as
-// triangles of any vertices of its own (any band, any plane, any triangulation); INFINITY where
-// not bounded. Every device vertex lies on the primitive's clip-space triangle (clipping only
-// cuts it), and perspective-correct interpolation is linear interpolation in clip space
-// (primsrast.adoc §Basic Polygon Rasterization), so in exact arithmetic the value at P is the
-// primitive's own, whichever vertices were made. With errors: device vertex i lies D_i off its
-// exact point in clip space (each clipping stage's operations and the inputs' error, the viewport
-// transform's relative error taken back into clip space: eps (|x| + |o / s| w)) and sigma off its
-// snapped screen position (snapping, the transform's absolute error). The homogeneous point the
-// device interpolates to projects to P and lies within a convex combination of the D_i of the
-// primitive; its snapping terms weigh in by the screen barycentrics. So the device's point is
-// within max sigma + |s_a| (D_a + |P_ndc a| D_w) / w_lo of P on axis a, where w_lo bounds its w
-// at P from below (cut_polygon_least_w, less twice D_w) and |P_ndc| that of a pixel centre the
-// draw may cover. |x_j| <= sum of the original |x|: a point of the triangle is a convex
-// combination of its vertices.
+// returns at P for a clipped polygon, perspective-correct, drawn as triangles of any vertices of
+// its own (any band, any plane, any triangulation); INFINITY where not bounded. Every device vertex lies on the
+// primitive's clip-space triangle (clipping only cuts it), and perspective-correct interpolation is linear
+// interpolation in clip space (primsrast.adoc §Basic Polygon Rasterization), so in exact arithmetic the value at P is
+// the primitive's own, whichever vertices were made. With errors: device vertex i lies D_i off its exact point in clip
+// space (each clipping stage's operations and the inputs' error, the viewport transform's relative error taken back
+// into clip space: eps (|x| + |o / s| w)) and sigma off its snapped screen position (snapping, the transform's absolute
+// error). The homogeneous point the device interpolates to projects to P and lies within a convex combination of the
+// D_i of the primitive; its snapping terms weigh in by the screen barycentrics. So the device's point is within max
+// sigma + |s_a| (D_a + |P_ndc a| D_w) / w_lo of P on axis a, where w_lo bounds its w at P from below
+// (cut_polygon_least_w, less twice D_w) and |P_ndc| that of a pixel centre the draw may cover. |x_j| <= sum of the
+// original |x|: a point of the triangle is a convex combination of its vertices.
 double DrawSetup::cut_polygon_shift(const Assembled& a) const {
   double mag[4] = {};
   for (int j = 0; j < 3; ++j)
