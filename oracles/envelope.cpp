@@ -363,7 +363,8 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
 
 // The value's range over the square of half side cut_shift around the pixel's centre P (where a
 // device's sample point lies: DrawSetup::cut_polygon_shift), and in `err` how far a device's cut
-// vertex's value may lie off the primitive's (DrawGeometry::CutSource). E_j(Q) = (A_{j+1} x A_{j+2}) . Q,
+// vertex's value may lie off the primitive's (DrawGeometry::CutSource); not taken where inputs
+// may be interpolated anywhere within the pixel (a multisampled scene's latitude_). E_j(Q) = (A_{j+1} x A_{j+2}) . Q,
 // the homogeneous edge functions of the original vertices' (x, y, w) at Q = (x_ndc, y_ndc, 1),
 // are proportional to the clip-space weights of the point of the primitive on Q's ray (defined
 // for vertices behind the eye too), so the value is sum E_j f_j / sum E_j: a ratio of affine
@@ -371,6 +372,9 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
 // each evaluated as f_0 + sum_j E_j / sum E (f_j - f_0) (the weights once a pixel: cut_weights).
 // False where sum E may be 0 in the square.
 bool SceneOracle::cut_value(int pi, int slot, std::int32_t x, std::int32_t y, Iv& out, double& err) const {
+  // With inputs interpolated anywhere within the pixel (latitude_), a device's point may lie
+  // outside its triangle, as a helper's does (cut_slot): the piece's own interpolation.
+  if (latitude_ > 0) return false;
   const Prim& t = prims_[std::size_t(pi)];
   const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
   CutWeights& m = cut_memo_;
@@ -401,8 +405,8 @@ bool SceneOracle::cut_weights(const Prim& t, const DrawGeometry::CutSource& c, s
   std::array<std::array<Iv, 3>, 4> e;
   std::array<Iv, 4> sum;
   for (std::size_t corner = 0; corner < 4; ++corner) {
-    // The device's sample point, and with a latitude anywhere within the pixel around it.
-    const double half = t.cut_shift + latitude_;
+    // The device's sample point.
+    const double half = t.cut_shift;
     const double sx = corner & 1 ? half : -half, sy = corner & 2 ? half : -half;
     const Iv qx = (Iv(double(x) + 0.5 + sx) - vp.ox) / vp.sx, qy = (Iv(double(y) + 0.5 + sy) - vp.oy) / vp.sy;
     for (std::size_t j = 0; j < 3; ++j) e[corner][j] = edge[j][0] * qx + edge[j][1] * qy + edge[j][2];

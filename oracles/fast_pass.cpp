@@ -419,9 +419,10 @@ void SceneOracle::fast_setup() {
       f.varyings = int(varyings_fast_.size());
       varyings_fast_.push_back(ph);
     } else if (mode == 2 && t.cut_index >= 0) {
-      // The primitive's own colour at the sample (cut_value, bounded at every pixel of the box).
-      if (!f.set_cut_colour(t, geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)], cut_viewport_, su.box.S,
-                            t.cut_shift + latitude_))
+      // The primitive's own colour at the sample (cut_value, bounded at every pixel of the box;
+      // not taken with a latitude).
+      if (latitude_ > 0 || !f.set_cut_colour(t, geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)],
+                                             cut_viewport_, su.box.S, t.cut_shift))
         continue;
     } else if (!f.set_color_planes(t, mode, pl)) {
       continue;
