@@ -73,7 +73,7 @@ std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer,
 
 std::uint8_t fast_mode_of_piece(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   const std::uint8_t m = fast_mode(t, d, stencil_buffer, flat_lit);
-  return t.cut_index < 0 || m == 2 || m == 3 ? m : 0;
+  return t.cut_index < 0 || m == 2 || m == 3 || m == 5 ? m : 0;
 }
 
 }  // namespace
@@ -309,7 +309,7 @@ bool SceneOracle::FastSetup::set_cut_colour(const Prim& t, const DrawGeometry::C
   weight_error = (1 + wmax) * eps / slo * (1 + 0x1p-20) + 0x1p-50 * (1 + wmax);
   if (!(weight_error < kTiny) || !std::isfinite(wmax)) return false;
   cut = true;
-  cut_half = half;
+  cut_half = half, cut_wmax = wmax;
   for (std::size_t k = 0; k < 4; ++k) cut_poly[k] = t.polygon ? t.poly_color[k] : Iv::entire();
   for (std::size_t k = 0; k < 4; ++k) cut_err[k] = c.color_err[k] * (1 - 0x1p-40);
   for (int k = 0; k < 4; ++k) {
@@ -414,8 +414,16 @@ void SceneOracle::fast_setup() {
                                   t.poly_extra_err[e], int(e));
       }
       FastVaryings ph;
-      if (!f.set_varyings(t, st_planes.data(), 2, st.interpolation == scene::Interpolation::perspective, pl, ph))
+      if (t.cut_index >= 0) {
+        // A cut piece: the primitive's own (s, t) at the sample (cut_value; not with a latitude).
+        const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
+        if (latitude_ > 0 || !f.set_cut_colour(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
+            !f.set_cut_varyings(c, kTexSlot, 2, ph))
+          continue;
+      } else if (!f.set_varyings(t, st_planes.data(), 2, st.interpolation == scene::Interpolation::perspective, pl,
+                                 ph)) {
         continue;
+      }
       f.varyings = int(varyings_fast_.size());
       varyings_fast_.push_back(ph);
     } else if (mode == 2 && t.cut_index >= 0) {
@@ -468,6 +476,35 @@ void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double
     m2 = K2 * e2 * inv * (1 - e2) * (1 - 0x1p-40);
     if (!(m1 >= 0 && m1 <= 1) || !(m2 >= 0 && m2 <= 1)) m1 = m2 = 0;  // weights lie in [0, 1]
   }
+}
+
+// A cut piece's varyings slot0 .. slot0 + n - 1 (extra's) for FastVaryings::instance: the original
+// vertices' midpoints (one instance of cut_value's intervals) combined with the cut weights, each
+// within its slop of the instance's exact value at the sample (set_cut_colour's weight error).
+bool SceneOracle::FastSetup::set_cut_varyings(const DrawGeometry::CutSource& c, std::size_t slot0, std::size_t n,
+                                              FastVaryings& ph) const {
+  ph.perspective = true, ph.cut = true, ph.n = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v0 = c.extra[0][slot0 + k].mid(), d1 = c.extra[1][slot0 + k].mid() - v0,
+                 d2 = c.extra[2][slot0 + k].mid() - v0;
+    ph.v0[k] = v0, ph.d1[k] = d1, ph.d2[k] = d2;
+    ph.slop[k] = (std::abs(d1) + std::abs(d2)) * weight_error * (1 + 0x1p-20) +
+                 kRel * (std::abs(v0) + (cut_wmax + weight_error) * (std::abs(d1) + std::abs(d2)));
+    if (d1 == 0 && d2 == 0) ph.slop[k] = 0;
+    bool finite = std::isfinite(ph.slop[k]) && std::isfinite(v0);
+    for (std::size_t j = 0; j < 3; ++j) finite = finite && c.extra[j][slot0 + k].finite();
+    if (!finite) return false;
+  }
+  return true;
+}
+
+// A cut piece's weights at pixel (X, Y).
+void SceneOracle::FastSetup::cut_weights_at(double X, double Y, double& w1, double& w2) const {
+  const double e0 = cut_e0[0] + cut_edx[0] * X + cut_edy[0] * Y;
+  const double e1 = cut_e0[1] + cut_edx[1] * X + cut_edy[1] * Y;
+  const double e2 = cut_e0[2] + cut_edx[2] * X + cut_edy[2] * Y;
+  const double inv = 1 / (e0 + e1 + e2);
+  w1 = e1 * inv, w2 = e2 * inv;
 }
 
 // A cut piece's weights (set_cut_colour) at the corners of pixel (X, Y)'s square.
@@ -692,7 +729,9 @@ bool SceneOracle::fast_write(FastPixel& px, const scene::State& st, const std::a
 // varying is v_k +- (budget - slop), rounded inwards, with interpolate()'s budget computed as it
 // computes it and shrunk by 2^-50 of itself for the rounding of this copy.
 bool SceneOracle::FastVaryings::weights(const FastSetup& f, double X, double Y, double& w1, double& w2) const {
-  if (perspective) {
+  if (cut) {
+    f.cut_weights_at(X, Y, w1, w2);
+  } else if (perspective) {
     double m1, m2;
     f.persp_weights(X, Y, 0, 0, w1, w2, m1, m2);
   } else {

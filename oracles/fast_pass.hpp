@@ -57,7 +57,7 @@ struct SceneOracle::FastSetup {
   // cut_half), widened by the budget and the cut vertices' value error (cut_err, rounded down),
   // and for a piece of a polygon within the polygon's hull (cut_poly; else unbounded).
   bool cut = false;
-  double cut_e0[3] = {}, cut_edx[3] = {}, cut_edy[3] = {}, cut_half = 0;
+  double cut_e0[3] = {}, cut_edx[3] = {}, cut_edy[3] = {}, cut_half = 0, cut_wmax = 0;
   std::array<double, 4> cut_err{};
   std::array<Iv, 4> cut_poly;
   std::array<Iv, 4> constant;    // mode 3: the fragment colour, stored units
@@ -100,6 +100,9 @@ struct SceneOracle::FastSetup {
   // square of half side `half`) may not be bounded at some MUST pixel or a bound is not tiny.
   bool set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c, const setup::ViewportIv& vp, double S,
                       double half);
+  // Mode 5 (textured) on such a piece: its (s, t) from the original vertices (after
+  // set_cut_colour, whose weights they share).
+  bool set_cut_varyings(const DrawGeometry::CutSource& c, std::size_t slot0, std::size_t n, FastVaryings& ph) const;
   void set_radii(const Prim& t, const Planes& pl);
   void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
                  bool depth_used);
@@ -114,6 +117,7 @@ struct SceneOracle::FastSetup {
     double w1[4], w2[4];
   };
   void cut_weights(double X, double Y, CutCorners& c) const;
+  void cut_weights_at(double X, double Y, double& w1, double& w2) const;
   void cut_channel(int k, const PrimSetup& su, double pos, const CutCorners& c, double& lo, double& hi) const;
   double depth_spread(double X, double Y, double H1, double H2) const;
   void spread_weights(double X, double Y, double w1, double w2, double m1, double m2, double& l1, double& l2) const;
@@ -140,6 +144,7 @@ struct SceneOracle::FastSetup {
 // evaluate()'s (every step is inclusion-isotone).
 struct SceneOracle::FastVaryings {
   bool perspective = false;
+  bool cut = false;   // a cut piece's: the weights are FastSetup::cut_weights_at's
   std::size_t n = 0;  // varyings in use (10 or 2)
   std::array<double, 10> v0{}, d1{}, d2{}, slop{}, fmax{}, G{};
   // Whether some pixel of `box` may narrow every varying: the budget, largest at the box's
