@@ -103,6 +103,7 @@ struct EnvelopeStats {
   // ... of them, Phong-lit ones whose colour is the instance's own codes (fast_phong_point)
   std::uint64_t fast_lit_instances = 0;
   std::uint64_t fast_tex_instances = 0;  // ... textured ones sampled as the instance (fast_tex_point)
+  std::uint64_t fast_cut_fragments = 0;  // ... of pieces followed with their primitive's values (FastSetup::cut)
 };
 
 // One admissible history of a pixel from the fast pass (SceneOracle::fast_band), in stored

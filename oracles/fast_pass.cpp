@@ -630,6 +630,7 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   } else {
     ++envelope_stats.fast_fragments;
   }
+  if (f.cut) ++envelope_stats.fast_cut_fragments;
   if (f.mode == 4) {
     // The instance's own codes where they hold the target's value (the hint), else the
     // narrowed varyings lit in intervals.

@@ -36,6 +36,7 @@ struct Counts {
   std::uint64_t pixels = 0, single = 0, pending = 0, pending2 = 0, alternatives = 0, outside = 0, differ = 0;
   std::uint64_t lit_instances = 0;  // EnvelopeStats::fast_lit_instances of the first kernel's passes
   std::uint64_t tex_instances = 0;  // ... fast_tex_instances
+  std::uint64_t cut_fragments = 0;  // ... fast_cut_fragments
 };
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
@@ -84,10 +85,12 @@ void check_scene(const scene::Scene& s, const oracles::PrecisionProfile& p, Coun
   const std::vector<oracles::KernelIsa> isas = kernels();
   for (std::int32_t y0 = 0; y0 < H; y0 += oracles::kEnvelopeTile) {
     oracles::set_kernel_isa(isas[0]);
-    const std::uint64_t lit = o.envelope_stats.fast_lit_instances, tex = o.envelope_stats.fast_tex_instances;
+    const std::uint64_t lit = o.envelope_stats.fast_lit_instances, tex = o.envelope_stats.fast_tex_instances,
+                        cut = o.envelope_stats.fast_cut_fragments;
     o.fast_band(y0, band);
     n.lit_instances += o.envelope_stats.fast_lit_instances - lit;
     n.tex_instances += o.envelope_stats.fast_tex_instances - tex;
+    n.cut_fragments += o.envelope_stats.fast_cut_fragments - cut;
     for (std::size_t k = 1; k < isas.size(); ++k) {
       oracles::set_kernel_isa(isas[k]);
       o.fast_band(y0, other);
@@ -321,6 +324,35 @@ TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
   // value at most of them (the reference profile's one code less often: its weights round to
   // the 2^-8 grid from the reference's float u, the instance's from the exact one).
   EXPECT_GT(trilinear, 3000u);
+}
+
+// Pieces that take their primitive's values (Prim::cut_index: pipeline-perspective's ground cut
+// by the near plane, texture-trilinear's cut by the guard band and the near plane): the pass
+// follows them with the primitive's weights (FastSetup::cut), their histories lie inside the
+// envelope, and the judge decides nearly every pixel from them with a clean verdict, under the
+// reference profile and lavapipe's kind (binary32, triangulated polygons).
+TEST(FastPass, FollowsPiecesThatTakeTheirPrimitivesValues) {
+  const oracles::PrecisionProfile profiles[] = {
+      oracles::reference_profile(), oracles::with_triangulated(oracles::with_binary32(oracles::spec_profile()))};
+  for (const char* name : {"pipeline-perspective", "texture-trilinear"}) {
+    scene::LoadResult lr =
+        scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + name + ".json");
+    ASSERT_TRUE(lr.ok()) << name;
+    const image::Framebuffer fb = pipeline::render(*lr.scene);
+    const std::vector<std::uint8_t> hint = perturbed_render(*lr.scene);
+    ASSERT_FALSE(hint.empty()) << name;
+    for (const auto& p : profiles) {
+      const oracles::Verdict v = oracles::judge(*lr.scene, fb, &fb, p);
+      EXPECT_EQ(v.violation, 0u) << name << " " << p.name;
+      Counts n;
+      check_scene(*lr.scene, p, n, name, hint.data());
+      EXPECT_EQ(n.outside, 0u) << name << " " << p.name;
+      EXPECT_EQ(n.differ, 0u) << name << " " << p.name;
+      // The ground covers about half of the 64 x 64 (pipeline-perspective) or 128 x 96 pixels.
+      EXPECT_GT(n.cut_fragments, 1500u) << name << " " << p.name;
+      if (std::string(name) == "pipeline-perspective") EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
+    }
+  }
 }
 
 // A hint the instance's codes miss everywhere (every channel of the reference's colours moved by
