@@ -51,7 +51,8 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // drawn: cap_cull_only), without alpha or stencil test, unlit, Gouraud, flat or Phong lit, or
 // textured (replace).
 // A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is
-// followed with those (FastSetup::cut) where its colour is a perspective one (2) or constant (3).
+// followed with those (FastSetup::cut) where its values are perspective ones (2, 4, 5) or its
+// colour is constant (3).
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) return 0;
   const scene::State& st = d.state;
@@ -73,7 +74,7 @@ std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer,
 
 std::uint8_t fast_mode_of_piece(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   const std::uint8_t m = fast_mode(t, d, stencil_buffer, flat_lit);
-  return t.cut_index < 0 || m == 2 || m == 3 || m == 5 ? m : 0;
+  return t.cut_index < 0 || m >= 2 ? m : 0;
 }
 
 }  // namespace
@@ -396,10 +397,18 @@ void SceneOracle::fast_setup() {
       FastVaryings ph;
       // A bump-mapped draw's normal tilts per sample with its heights, a shadow-mapped draw's
       // light counts per sample by its compare: evaluate()'s.
-      if (i >= phong_planes_.size() || s_.draws[std::size_t(t.draw)].bump || s_.draws[std::size_t(t.draw)].shadow ||
-          !f.set_varyings(t, phong_planes_[i].data(), 10, st.interpolation == scene::Interpolation::perspective, pl,
-                          ph))
+      if (i >= phong_planes_.size() || s_.draws[std::size_t(t.draw)].bump || s_.draws[std::size_t(t.draw)].shadow)
         continue;
+      if (t.cut_index >= 0) {
+        // A cut piece: the primitive's own varyings at the sample (cut_value; not with a latitude).
+        const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
+        if (latitude_ > 0 || !f.set_cut_colour(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
+            !f.set_cut_varyings(c, phong_planes_[i].data(), 10, ph))
+          continue;
+      } else if (!f.set_varyings(t, phong_planes_[i].data(), 10, st.interpolation == scene::Interpolation::perspective,
+                                 pl, ph)) {
+        continue;
+      }
       ph.narrows = ph.budget_exceeds_slop(*this, t.bbox);
       f.varyings = int(varyings_fast_.size());
       varyings_fast_.push_back(ph);
@@ -418,7 +427,7 @@ void SceneOracle::fast_setup() {
         // A cut piece: the primitive's own (s, t) at the sample (cut_value; not with a latitude).
         const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
         if (latitude_ > 0 || !f.set_cut_colour(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
-            !f.set_cut_varyings(c, kTexSlot, 2, ph))
+            !f.set_cut_varyings(c, st_planes.data(), 2, ph))
           continue;
       } else if (!f.set_varyings(t, st_planes.data(), 2, st.interpolation == scene::Interpolation::perspective, pl,
                                  ph)) {
@@ -478,21 +487,28 @@ void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double
   }
 }
 
-// A cut piece's varyings slot0 .. slot0 + n - 1 (extra's) for FastVaryings::instance: the original
-// vertices' midpoints (one instance of cut_value's intervals) combined with the cut weights, each
-// within its slop of the instance's exact value at the sample (set_cut_colour's weight error).
-bool SceneOracle::FastSetup::set_cut_varyings(const DrawGeometry::CutSource& c, std::size_t slot0, std::size_t n,
+// A cut piece's n varyings (planes[k].slot: extra's slot, or the colour's from kCutColourSlot) for
+// FastVaryings::instance: the original vertices' midpoints (one instance of cut_value's
+// intervals) combined with the cut weights, each within its slop of the instance's exact value
+// at the sample (set_cut_colour's weight error); the budget's terms (fmax, G) are the piece's
+// planes', as interpolate() takes them.
+bool SceneOracle::FastSetup::set_cut_varyings(const DrawGeometry::CutSource& c, const AttrPlane* planes, std::size_t n,
                                               FastVaryings& ph) const {
   ph.perspective = true, ph.cut = true, ph.n = n;
   for (std::size_t k = 0; k < n; ++k) {
-    const double v0 = c.extra[0][slot0 + k].mid(), d1 = c.extra[1][slot0 + k].mid() - v0,
-                 d2 = c.extra[2][slot0 + k].mid() - v0;
+    const int slot = planes[k].slot;
+    if (slot < 0) return false;
+    const auto value = [&](std::size_t j) {
+      return slot >= kCutColourSlot ? c.color[j][std::size_t(slot - kCutColourSlot)] : c.extra[j][std::size_t(slot)];
+    };
+    const double v0 = value(0).mid(), d1 = value(1).mid() - v0, d2 = value(2).mid() - v0;
     ph.v0[k] = v0, ph.d1[k] = d1, ph.d2[k] = d2;
     ph.slop[k] = (std::abs(d1) + std::abs(d2)) * weight_error * (1 + 0x1p-20) +
                  kRel * (std::abs(v0) + (cut_wmax + weight_error) * (std::abs(d1) + std::abs(d2)));
     if (d1 == 0 && d2 == 0) ph.slop[k] = 0;
-    bool finite = std::isfinite(ph.slop[k]) && std::isfinite(v0);
-    for (std::size_t j = 0; j < 3; ++j) finite = finite && c.extra[j][slot0 + k].finite();
+    ph.fmax[k] = planes[k].fmax, ph.G[k] = planes[k].G;
+    bool finite = std::isfinite(ph.slop[k]) && std::isfinite(v0) && std::isfinite(ph.fmax[k]) && std::isfinite(ph.G[k]);
+    for (std::size_t j = 0; j < 3; ++j) finite = finite && value(j).finite();
     if (!finite) return false;
   }
   return true;

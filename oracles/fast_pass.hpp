@@ -100,9 +100,10 @@ struct SceneOracle::FastSetup {
   // square of half side `half`) may not be bounded at some MUST pixel or a bound is not tiny.
   bool set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c, const setup::ViewportIv& vp, double S,
                       double half);
-  // Mode 5 (textured) on such a piece: its (s, t) from the original vertices (after
-  // set_cut_colour, whose weights they share).
-  bool set_cut_varyings(const DrawGeometry::CutSource& c, std::size_t slot0, std::size_t n, FastVaryings& ph) const;
+  // Modes 4 and 5 on such a piece: its n varyings (the slots of `planes`) from the original
+  // vertices (after set_cut_colour, whose weights they share).
+  bool set_cut_varyings(const DrawGeometry::CutSource& c, const AttrPlane* planes, std::size_t n,
+                        FastVaryings& ph) const;
   void set_radii(const Prim& t, const Planes& pl);
   void set_block(const scene::Framebuffer& fbd, const scene::State& st, const PrimSetup& su, const PrecisionProfile& p,
                  bool depth_used);

@@ -331,13 +331,26 @@ TEST(FastPass, TexturedInstancesLieInsideTheEnvelope) {
 // follows them with the primitive's weights (FastSetup::cut), their histories lie inside the
 // envelope, and the judge decides nearly every pixel from them with a clean verdict, under the
 // reference profile and lavapipe's kind (binary32, triangulated polygons).
+// The third: pipeline-perspective's ground Phong-lit (shading-phong-n8's light and material, the
+// ground's normal up).
 TEST(FastPass, FollowsPiecesThatTakeTheirPrimitivesValues) {
   const oracles::PrecisionProfile profiles[] = {
       oracles::reference_profile(), oracles::with_triangulated(oracles::with_binary32(oracles::spec_profile()))};
-  for (const char* name : {"pipeline-perspective", "texture-trilinear"}) {
-    scene::LoadResult lr =
-        scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + name + ".json");
+  const auto demo = [](const std::string& n) {
+    return scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/" + n + ".json");
+  };
+  for (const std::string name : {"pipeline-perspective", "texture-trilinear", "lit ground"}) {
+    scene::LoadResult lr = demo(name == "lit ground" ? "pipeline-perspective" : name);
     ASSERT_TRUE(lr.ok()) << name;
+    if (name == "lit ground") {
+      const scene::LoadResult lit = demo("shading-phong-n8");
+      ASSERT_TRUE(lit.ok());
+      lr.scene->lights = lit.scene->lights, lr.scene->materials = lit.scene->materials;
+      for (scene::Draw& d : lr.scene->draws) {
+        d.shading = lit.scene->draws[0].shading;
+        d.vertices.normal.assign(d.vertices.position.size(), {0, 1, 0});
+      }
+    }
     const image::Framebuffer fb = pipeline::render(*lr.scene);
     const std::vector<std::uint8_t> hint = perturbed_render(*lr.scene);
     ASSERT_FALSE(hint.empty()) << name;
@@ -350,7 +363,8 @@ TEST(FastPass, FollowsPiecesThatTakeTheirPrimitivesValues) {
       EXPECT_EQ(n.differ, 0u) << name << " " << p.name;
       // The ground covers about half of the 64 x 64 (pipeline-perspective) or 128 x 96 pixels.
       EXPECT_GT(n.cut_fragments, 1500u) << name << " " << p.name;
-      if (std::string(name) == "pipeline-perspective") EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
+      if (name == "pipeline-perspective") EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
+      if (name == "lit ground") EXPECT_GT(n.lit_instances, 1500u) << p.name;
     }
   }
 }
