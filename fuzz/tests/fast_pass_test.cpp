@@ -363,8 +363,12 @@ TEST(FastPass, FollowsPiecesThatTakeTheirPrimitivesValues) {
       EXPECT_EQ(n.differ, 0u) << name << " " << p.name;
       // The ground covers about half of the 64 x 64 (pipeline-perspective) or 128 x 96 pixels.
       EXPECT_GT(n.cut_fragments, 1500u) << name << " " << p.name;
-      if (name == "pipeline-perspective") EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
-      if (name == "lit ground") EXPECT_GT(n.lit_instances, 1500u) << p.name;
+      if (name == "pipeline-perspective") {
+        EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
+      }
+      if (name == "lit ground") {
+        EXPECT_GT(n.lit_instances, 1500u) << p.name;
+      }
     }
   }
 }
