@@ -364,15 +364,21 @@ double clip_t_error(const std::array<std::array<double, 4>, 3>& P, const std::ar
   return dt;
 }
 
+// The inputs' absolute error alone (ClipError::input): all a polygon that no plane cut needs
+// (view_volume_clip_slack).
+ClipError clip_input_error(const std::array<const VertexIn*, 3>& v) {
+  ClipError ce;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 4; ++k) ce.input[k] = std::max(ce.input[k], v[i]->pos[k].width() / 2);
+  return ce;
+}
+
 ClipError clip_error(const std::array<std::array<double, 4>, 3>& P, const std::array<const VertexIn*, 3>& v,
                      const exact::ClipPlanes& planes, const PrecisionProfile& p, double lambda_err) {
-  ClipError ce;
+  ClipError ce = clip_input_error(v);
   bool inexact_input = false;
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 4; ++k) {
-      ce.input[k] = std::max(ce.input[k], v[i]->pos[k].width() / 2);
-      inexact_input = inexact_input || v[i]->pos[k].width() > 0;
-    }
+    for (int k = 0; k < 4; ++k) inexact_input = inexact_input || v[i]->pos[k].width() > 0;
   // A clipped vertex's weights as a device computes them: lambda_err, plus (inputs known only
   // within a relative error) the same relative error carried into t = d0/(d0-d1).
   ce.weight = lambda_err + (inexact_input ? 4 * p.transform_rel_error + 0x1p-22 : 0);
@@ -754,8 +760,9 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
     if (n < 3) return;
   }
   const std::array<const VertexIn*, 3> v3{&vin_[a.v[0]], &vin_[a.v[1]], &vin_[a.v[2]]};
-  // The planes this pass cut by: their error, before the clipped vertices that need it, else
-  // once the polygon is known to be drawn (a culled triangle needs none).
+  // The planes this pass cut by: their error, before the clipped vertices that need it; a
+  // polygon no plane cut needs only its inputs' error, once it is known to be drawn (a culled
+  // triangle needs none).
   bool clipped = false;
   for (int i = 0; i < n; ++i) clipped = clipped || cp[i].original < 0;
   ClipError ce;
@@ -770,7 +777,7 @@ void DrawSetup::clip_pass(int pi, const Assembled& a, int pass, bool ambiguous_z
   const Facing fc = facing(n);
   if (fc.degenerate && fill_) return;
   if (fc.live == 0) return;
-  if (!clipped) ce = clip_error(P_, v3, pl, p_, f_.lambda_err);
+  if (!clipped) ce = clip_input_error(v3);
   if (!fill_) return polygon_mode_prims(pi, a, pass, n, fc, poly_inside && pass == 0 && !ambiguous_z);
   clip_slack_ = p_.border_clip_snap ? view_volume_clip_slack(a, ce, n) : 0;
   ce_ = ce, cut_source_ = -1;
