@@ -536,10 +536,11 @@ void SceneOracle::FastSetup::cut_weights(double X, double Y, CutCorners& c) cons
 }
 
 // A cut piece's channel k: the hull of the instance's values at the square's corners (each within
-// slop of an exact value of the instance in the square, whose range cut_value's interval holds),
-// widened by base_color's budget and the cut vertices' error less the slop; for a piece of a
-// polygon no farther out than the hull of those values and the polygon's (less the slop),
-// widened by the budget alone (cut_piece_value's intersection).
+// slop s of an exact value of the instance in the square, whose range `own` cut_value's interval
+// holds: own.lo <= vlo + s, own.hi >= vhi - s), widened by base_color's budget and the cut
+// vertices' error, less the slop; for a piece of a polygon no farther out than the hull of
+// [vlo + s, vhi - s] and the polygon's values, widened by the budget alone (cut_piece_value's
+// intersection with the hull of own and the polygon's).
 void SceneOracle::FastSetup::cut_channel(int k, const PrimSetup& su, double pos, const CutCorners& c, double& lo,
                                          double& hi) const {
   double vlo = INFINITY, vhi = -INFINITY;
@@ -549,8 +550,8 @@ void SceneOracle::FastSetup::cut_channel(int k, const PrimSetup& su, double pos,
   }
   const double budget = su.color_err0[k] + su.color_err_pos[k] * pos;
   const double s = color_slop[k];
-  lo = std::max(vlo - budget - cut_err[k] + s, std::min(vlo - s, cut_poly[k].lo) - budget);
-  hi = std::min(vhi + budget + cut_err[k] - s, std::max(vhi + s, cut_poly[k].hi) + budget);
+  lo = std::max(vlo - budget - cut_err[k] + s, std::min(vlo + s, cut_poly[k].lo) - budget);
+  hi = std::min(vhi + budget + cut_err[k] - s, std::max(vhi - s, cut_poly[k].hi) + budget);
 }
 
 // The vertex values' spread in evaluate()'s products r_k (v_k - v_0): over r_k in [w - m, w + m]
