@@ -98,10 +98,7 @@ Iv stored_depth(Iv z, scene::DepthFormat df, const PrecisionProfile& p) {
 // The alpha test's possible outcomes (GL semantics, reference clamped to [0, 1]); ties MAY by
 // the intervals.
 void alpha_test(const scene::AlphaTest& at, Iv a, bool unorm8, const Relax& relax, bool& pass, bool& fail) {
-  if (unorm8) a = clamp(a, 0, 1);
-  if (!a.finite() && !(a.lo <= a.hi)) a = Iv::entire();
-  const double ref = std::clamp(double(at.reference), 0.0, 1.0);
-  compare_iv(at.compare, a, Iv(double(float(ref))), pass, fail);
+  alpha_test_outcomes(at, a, unorm8, pass, fail);
   if (relax.alpha_may) pass = fail = true;
 }
 

@@ -48,26 +48,26 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // The colour mode of a triangle in the fast class (FastSetup::mode), 0 for one outside it: a
 // triangle followed as drawn (a piece of a clipped polygon follows its own interpolation, inside
 // evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
-// drawn: cap_cull_only), without alpha or stencil test, unlit, Gouraud, flat or Phong lit, or
-// textured (replace).
+// drawn: cap_cull_only), without a stencil test, unlit, Gouraud, flat or Phong lit, or textured
+// (replace); an alpha test only on the colour modes 1, 2 and 3 (fast_apply decides it).
 // A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is
 // followed with those (FastSetup::cut) where its values are perspective ones (2, 4, 5) or its
 // colour is constant (3).
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) return 0;
   const scene::State& st = d.state;
-  if (st.alpha_test || (stencil_buffer && st.stencil)) return 0;
+  if (stencil_buffer && st.stencil) return 0;
   // Textured: the replace function of a uv projector's (s, t), interpolated smoothly (5; the
   // sampler's kind: fast_setup).
   if (d.texture)
     return d.texture->function == scene::TextureFunction::replace &&
                    d.texture->projector.type == scene::ProjectorType::uv &&
-                   st.interpolation != scene::Interpolation::flat && texture_inputs_complete(d)
+                   st.interpolation != scene::Interpolation::flat && texture_inputs_complete(d) && !st.alpha_test
                ? 5
                : 0;
   const bool shaded =
       d.shading && d.shading->model != scene::ShadingModel::unlit && d.shading->model != scene::ShadingModel::gouraud;
-  if (shaded) return flat_lit ? 3 : 4;  // Phong: lit per sample (FastVaryings)
+  if (shaded) return flat_lit ? 3 : st.alpha_test ? 0 : 4;  // Phong: lit per sample (FastVaryings)
   if (st.interpolation == scene::Interpolation::flat) return 3;
   return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
 }
@@ -354,7 +354,7 @@ void SceneOracle::FastSetup::set_block(const scene::Framebuffer& fbd, const scen
                                        const PrecisionProfile& p, bool depth_used) {
   const bool unorm_depth = fbd.depth == scene::DepthFormat::d16 || fbd.depth == scene::DepthFormat::d24;
   depth_on = depth_used;
-  block = (mode == 1 || mode == 2) && !cut && fbd.color == scene::ColorFormat::rgba8 && !st.blend &&
+  block = (mode == 1 || mode == 2) && !cut && fbd.color == scene::ColorFormat::rgba8 && !st.blend && !st.alpha_test &&
           (!depth_used || (unorm_depth && depth_bias == 0 && !st.depth->clamp));
   if (depth_used) {
     depth_op = st.depth->compare, depth_write = st.depth->write;
@@ -614,6 +614,50 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
   // The barycentrics' spread over the candidate positions (box term), edges 1 and 2.
   double H1 = 0, H2 = 0;
   if (f.boxed) f.box_spread(su.box.S, X, Y, H1, H2);
+  // The colour's weights (modes 1 and 2), once: for the alpha test or after the depth test.
+  double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1 = 0, l2 = 0;
+  FastSetup::CutCorners cc;
+  bool weighed = false;
+  const auto weigh = [&] {
+    if (weighed || f.mode == 3) return;
+    weighed = true;
+    if (f.cut)
+      f.cut_weights(X, Y, cc);
+    else if (f.mode == 2)
+      f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
+    f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
+  };
+  const auto narrowed = [&](int k, double& lo, double& hi) {
+    if (f.cut)
+      f.cut_channel(k, su, pos, cc, lo, hi);
+    else
+      f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
+  };
+  const bool reference = p_.attribute_rounds_to_float;
+  // The alpha test (fragment_operations' step 2, before the depth test) on the fragment's alpha
+  // (base_color's: the reference's rounded to float), decided or left to evaluate(). An outcome
+  // is admissible where evaluate()'s alpha interval holds a value that takes it. That interval
+  // holds [v' - err, v' + err] for the exact v' within slop of v, so it meets [lo, hi] (the
+  // narrowed alpha, or where err < slop the values within slop - err of v: [hi, lo]); an outcome
+  // every value of that takes is admissible.
+  if (st.alpha_test) {
+    Iv a = f.constant_f[3];
+    if (f.mode != 3) {
+      weigh();
+      double lo, hi;
+      narrowed(3, lo, hi);
+      if (!(lo == lo && hi == hi)) return false;
+      a = Iv(std::min(lo, hi), std::max(lo, hi));
+      if (reference) a = to_float32(a, UnormRounding::nearest);
+    }
+    bool pass = true, fail = false;
+    alpha_test_outcomes(*st.alpha_test, a, unorm8, pass, fail);
+    if (pass && fail) return false;
+    if (!pass) {
+      ++envelope_stats.fast_fragments;
+      return true;  // discarded: the pixel keeps its state
+    }
+  }
   if (depth_on) {
     const double z = f.depth0 + f.depth_dx * X + f.depth_dy * Y;
     // fragment_depth's budget with |z| of the instance (<= the interval's magnitude).
@@ -670,25 +714,12 @@ bool SceneOracle::fast_apply(int pi, std::int32_t x, std::int32_t y, FastPixel& 
       if (mask[k]) px.set_color(k, f.constant[k]);
     return true;
   }
-  double w1 = 0, w2 = 0, m1 = H1, m2 = H2, l1, l2;
-  FastSetup::CutCorners cc;
-  if (f.cut)
-    f.cut_weights(X, Y, cc);
-  else if (f.mode == 2)
-    f.persp_weights(X, Y, H1, H2, w1, w2, m1, m2);
-  f.spread_weights(X, Y, w1, w2, m1, m2, l1, l2);
-  const bool reference = p_.attribute_rounds_to_float;
+  weigh();
   // base_color's rounding to float (reference), then step()'s conversion.
   const auto stored = [&](double l, double h) {
     Iv c(l, h);
     if (reference) c = to_float32(c, UnormRounding::nearest);
     return unorm8 ? to_unorm(c, 8, p_.unorm) : to_float32(c, UnormRounding::either_neighbour);
-  };
-  const auto narrowed = [&](int k, double& lo, double& hi) {
-    if (f.cut)
-      f.cut_channel(k, su, pos, cc, lo, hi);
-    else
-      f.channel(k, su, X, Y, pos, w1, w2, m1, m2, l1, l2, lo, hi);
   };
   std::array<Iv, 4> out;
   if (st.blend) {

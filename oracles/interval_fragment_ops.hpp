@@ -45,6 +45,16 @@ inline void compare_iv(scene::CompareOp op, Iv a, Iv b, bool& can_pass, bool& ca
   compare_ends(op, a.lo, a.hi, b.lo, b.hi, can_pass, can_fail);
 }
 
+// The alpha test's possible outcomes on a fragment alpha in `a` (GL semantics, the reference
+// value clamped to [0, 1] and taken as a float; an rgba8 target's alpha clamped to [0, 1]); ties
+// MAY by the intervals. evaluate() (envelope.cpp alpha_test) and the fast pass share it.
+inline void alpha_test_outcomes(const scene::AlphaTest& at, Iv a, bool unorm8, bool& pass, bool& fail) {
+  if (unorm8) a = clamp(a, 0, 1);
+  if (!a.finite() && !(a.lo <= a.hi)) a = Iv::entire();
+  const double ref = std::clamp(double(at.reference), 0.0, 1.0);
+  compare_iv(at.compare, a, Iv(double(float(ref))), pass, fail);
+}
+
 inline bool compare_exact(scene::CompareOp op, unsigned a, unsigned b) {
   switch (op) {
     case scene::CompareOp::never: return false;

@@ -373,6 +373,25 @@ TEST(FastPass, FollowsPiecesThatTakeTheirPrimitivesValues) {
   }
 }
 
+// An alpha test (pipeline-alpha-test: alpha from 0 to 1 across the screen, "greater 0.5") is
+// decided in the pass for unlit colours: a fragment whose alpha surely fails keeps the pixel's
+// state, one whose alpha surely passes is written, the few at 0.5 go to evaluate().
+TEST(FastPass, DecidesTheAlphaTest) {
+  scene::LoadResult lr =
+      scene::load_scene_file(std::string(RASTERPROOF_SOURCE_DIR) + "/goldens/demos/pipeline-alpha-test.json");
+  ASSERT_TRUE(lr.ok());
+  const image::Framebuffer fb = pipeline::render(*lr.scene);
+  for (const auto& p : {oracles::reference_profile(), oracles::spec_profile()}) {
+    const oracles::Verdict v = oracles::judge(*lr.scene, fb, &fb, p);
+    EXPECT_EQ(v.violation, 0u) << p.name;
+    EXPECT_GT(v.fast_pixels, 64u * 64u * 9 / 10) << p.name;
+    Counts n;
+    check_scene(*lr.scene, p, n, "pipeline-alpha-test");
+    EXPECT_EQ(n.outside, 0u) << p.name;
+    EXPECT_GT(n.single, 64u * 64u * 9 / 10) << p.name;
+  }
+}
+
 // A hint the instance's codes miss everywhere (every channel of the reference's colours moved by
 // 3 steps, beyond any lit pixel's codes here) falls back to the interval lighting where it
 // narrows (the spec profile): the pass follows as many pixels as with no hint, inside the
