@@ -361,13 +361,12 @@ Iv SceneOracle::interpolate(int pi, const AttrPlane& a, const std::array<Iv, 3>&
 // The value's range over the square of half side cut_shift around the pixel's centre P (where a
 // device's sample point lies: DrawSetup::cut_polygon_shift), and in `err` how far a device's cut
 // vertex's value may lie off the primitive's (DrawGeometry::CutSource); not taken where inputs
-// may be interpolated anywhere within the pixel (a multisampled scene's latitude_). E_j(Q) = (A_{j+1} x A_{j+2}) . Q,
-// the homogeneous edge functions of the original vertices' (x, y, w) at Q = (x_ndc, y_ndc, 1),
-// are proportional to the clip-space weights of the point of the primitive on Q's ray (defined
-// for vertices behind the eye too), so the value is sum E_j f_j / sum E_j: a ratio of affine
-// functions of Q, whose range over the square lies at its corners (its level sets are lines),
-// each evaluated as f_0 + sum_j E_j / sum E (f_j - f_0) (the weights once a pixel: cut_weights).
-// False where sum E may be 0 in the square.
+// may be interpolated anywhere within the pixel (a multisampled scene's latitude_).
+// E_j(Q) = (A_{j+1} x A_{j+2}) . Q, the homogeneous edge functions of the original vertices' (x, y, w) at Q = (x_ndc,
+// y_ndc, 1), are proportional to the clip-space weights of the point of the primitive on Q's ray (defined for vertices
+// behind the eye too), so the value is sum E_j f_j / sum E_j: a ratio of affine functions of Q, whose range over the
+// square lies at its corners (its level sets are lines), each evaluated as f_0 + sum_j E_j / sum E (f_j - f_0) (the
+// weights once a pixel: cut_weights). False where sum E may be 0 in the square.
 bool SceneOracle::cut_value(int pi, int slot, std::int32_t x, std::int32_t y, Iv& out, double& err) const {
   // With inputs interpolated anywhere within the pixel (latitude_), a device's point may lie
   // outside its triangle, as a helper's does (cut_slot): the piece's own interpolation.

@@ -50,9 +50,8 @@ constexpr double kRel = 0x1p-47, kTiny = 0x1p-30;
 // evaluate()'s hull of the polygon's values; a triangle capped only for culling is followed as
 // drawn: cap_cull_only), without a stencil test, unlit, Gouraud, flat or Phong lit, or textured
 // (replace); an alpha test only on the colour modes 1, 2 and 3 (fast_apply decides it).
-// A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value) is
-// followed with those (FastSetup::cut) where its values are perspective ones (2, 4, 5) or its
-// colour is constant (3).
+// A piece that takes its primitive's own values (Prim::cut_index, SceneOracle::cut_value: only
+// perspective-correct ones, so modes 2-5) is followed with those (FastSetup::cut).
 std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
   if (t.kind != PrimKind::triangle || t.wild || !t.stable || (t.cap_may && !t.cap_cull_only)) return 0;
   const scene::State& st = d.state;
@@ -70,11 +69,6 @@ std::uint8_t fast_mode(const Prim& t, const scene::Draw& d, bool stencil_buffer,
   if (shaded) return flat_lit ? 3 : st.alpha_test ? 0 : 4;  // Phong: lit per sample (FastVaryings)
   if (st.interpolation == scene::Interpolation::flat) return 3;
   return st.interpolation == scene::Interpolation::perspective ? 2 : 1;
-}
-
-std::uint8_t fast_mode_of_piece(const Prim& t, const scene::Draw& d, bool stencil_buffer, bool flat_lit) {
-  const std::uint8_t m = fast_mode(t, d, stencil_buffer, flat_lit);
-  return t.cut_index < 0 || m >= 2 ? m : 0;
 }
 
 }  // namespace
@@ -245,8 +239,8 @@ bool SceneOracle::FastVaryings::budget_exceeds_slop(const SceneOracle& o, const 
 // - Every exact weight is at most wmax in magnitude (its largest at the corners: a ratio of
 //   affine functions), so w_k = E_k / S errs by at most (1 + wmax) sum eps / Slo and its
 //   division's rounding.
-bool SceneOracle::FastSetup::set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c,
-                                            const setup::ViewportIv& vp, double S, double half) {
+bool SceneOracle::FastSetup::set_cut_weights(const Prim& t, const DrawGeometry::CutSource& c,
+                                             const setup::ViewportIv& vp, double S, double half) {
   const double ox = vp.ox.mid(), oy = vp.oy.mid(), sx = vp.sx.mid(), sy = vp.sy.mid();
   const double sxlo = std::min(std::abs(vp.sx.lo), std::abs(vp.sx.hi)),
                sylo = std::min(std::abs(vp.sy.lo), std::abs(vp.sy.hi));
@@ -311,15 +305,28 @@ bool SceneOracle::FastSetup::set_cut_colour(const Prim& t, const DrawGeometry::C
   if (!(weight_error < kTiny) || !std::isfinite(wmax)) return false;
   cut = true;
   cut_half = half, cut_wmax = wmax;
+  return true;
+}
+
+// The rounding bound of v0 + w1 d1 + w2 d2 with the cut weights: their error times the
+// differences, and the products' and sums' rounding with |w_k| <= cut_wmax; a constant value is
+// exact (v0 + 0 ...).
+double SceneOracle::FastSetup::cut_slop(double v0, double d1, double d2) const {
+  if (d1 == 0 && d2 == 0) return 0;
+  const double d = std::abs(d1) + std::abs(d2);
+  return d * weight_error * (1 + 0x1p-20) + kRel * (std::abs(v0) + (cut_wmax + weight_error) * d);
+}
+
+// Mode 2 on a cut piece: the colour planes of the original vertices (after set_cut_weights), the
+// cut vertices' error and, for a piece of a polygon, the polygon's hull (cut_channel).
+bool SceneOracle::FastSetup::set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c) {
   for (std::size_t k = 0; k < 4; ++k) cut_poly[k] = t.polygon ? t.poly_color[k] : Iv::entire();
   for (std::size_t k = 0; k < 4; ++k) cut_err[k] = c.color_err[k] * (1 - 0x1p-40);
   for (int k = 0; k < 4; ++k) {
     const double v0 = c.color[0][std::size_t(k)].mid(), d1 = c.color[1][std::size_t(k)].mid() - v0,
                  d2 = c.color[2][std::size_t(k)].mid() - v0;
     persp_color0[k] = v0, persp_d1[k] = d1, persp_d2[k] = d2;
-    color_slop[k] = (std::abs(d1) + std::abs(d2)) * weight_error * (1 + 0x1p-20) +
-                    kRel * (std::abs(v0) + (wmax + weight_error) * (std::abs(d1) + std::abs(d2)));
-    if (d1 == 0 && d2 == 0) color_slop[k] = 0;  // a constant channel is exact (v0 + 0 ...)
+    color_slop[k] = cut_slop(v0, d1, d2);
     bool finite = std::isfinite(color_slop[k]) && std::isfinite(v0);
     for (std::size_t j = 0; j < 3; ++j) finite = finite && c.color[j][std::size_t(k)].finite();
     if (!finite) return false;
@@ -378,7 +385,7 @@ void SceneOracle::fast_setup() {
     const scene::Draw& d = s_.draws[std::size_t(t.draw)];
     const scene::State& st = d.state;
     const PrimSetup& su = setup_[i];
-    std::uint8_t mode = fast_mode_of_piece(t, d, fbd.stencil, su.flat_lit);
+    std::uint8_t mode = fast_mode(t, d, fbd.stencil, su.flat_lit);
     if (mode == 0) continue;
     FastSetup& f = fast_[i];
     FastSetup::Planes pl;
@@ -402,7 +409,7 @@ void SceneOracle::fast_setup() {
       if (t.cut_index >= 0) {
         // A cut piece: the primitive's own varyings at the sample (cut_value; not with a latitude).
         const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
-        if (latitude_ > 0 || !f.set_cut_colour(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
+        if (latitude_ > 0 || !f.set_cut_weights(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
             !f.set_cut_varyings(c, phong_planes_[i].data(), 10, ph))
           continue;
       } else if (!f.set_varyings(t, phong_planes_[i].data(), 10, st.interpolation == scene::Interpolation::perspective,
@@ -426,7 +433,7 @@ void SceneOracle::fast_setup() {
       if (t.cut_index >= 0) {
         // A cut piece: the primitive's own (s, t) at the sample (cut_value; not with a latitude).
         const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
-        if (latitude_ > 0 || !f.set_cut_colour(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
+        if (latitude_ > 0 || !f.set_cut_weights(t, c, cut_viewport_, su.box.S, t.cut_shift) ||
             !f.set_cut_varyings(c, st_planes.data(), 2, ph))
           continue;
       } else if (!f.set_varyings(t, st_planes.data(), 2, st.interpolation == scene::Interpolation::perspective, pl,
@@ -438,8 +445,8 @@ void SceneOracle::fast_setup() {
     } else if (mode == 2 && t.cut_index >= 0) {
       // The primitive's own colour at the sample (cut_value, bounded at every pixel of the box;
       // not taken with a latitude).
-      if (latitude_ > 0 || !f.set_cut_colour(t, geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)],
-                                             cut_viewport_, su.box.S, t.cut_shift))
+      const DrawGeometry::CutSource& c = geo_[std::size_t(t.draw)].cut_sources[std::size_t(t.cut_index)];
+      if (latitude_ > 0 || !f.set_cut_weights(t, c, cut_viewport_, su.box.S, t.cut_shift) || !f.set_cut_colour(t, c))
         continue;
     } else if (!f.set_color_planes(t, mode, pl)) {
       continue;
@@ -490,7 +497,7 @@ void SceneOracle::FastSetup::persp_weights(double X, double Y, double H1, double
 // A cut piece's n varyings (planes[k].slot: extra's slot, or the colour's from kCutColourSlot) for
 // FastVaryings::instance: the original vertices' midpoints (one instance of cut_value's
 // intervals) combined with the cut weights, each within its slop of the instance's exact value
-// at the sample (set_cut_colour's weight error); the budget's terms (fmax, G) are the piece's
+// at the sample (set_cut_weights' weight error); the budget's terms (fmax, G) are the piece's
 // planes', as interpolate() takes them.
 bool SceneOracle::FastSetup::set_cut_varyings(const DrawGeometry::CutSource& c, const AttrPlane* planes, std::size_t n,
                                               FastVaryings& ph) const {
@@ -503,9 +510,7 @@ bool SceneOracle::FastSetup::set_cut_varyings(const DrawGeometry::CutSource& c, 
     };
     const double v0 = value(0).mid(), d1 = value(1).mid() - v0, d2 = value(2).mid() - v0;
     ph.v0[k] = v0, ph.d1[k] = d1, ph.d2[k] = d2;
-    ph.slop[k] = (std::abs(d1) + std::abs(d2)) * weight_error * (1 + 0x1p-20) +
-                 kRel * (std::abs(v0) + (cut_wmax + weight_error) * (std::abs(d1) + std::abs(d2)));
-    if (d1 == 0 && d2 == 0) ph.slop[k] = 0;
+    ph.slop[k] = cut_slop(v0, d1, d2);
     ph.fmax[k] = planes[k].fmax, ph.G[k] = planes[k].G;
     bool finite = std::isfinite(ph.slop[k]) && std::isfinite(v0) && std::isfinite(ph.fmax[k]) && std::isfinite(ph.G[k]);
     for (std::size_t j = 0; j < 3; ++j) finite = finite && value(j).finite();
@@ -523,16 +528,10 @@ void SceneOracle::FastSetup::cut_weights_at(double X, double Y, double& w1, doub
   w1 = e1 * inv, w2 = e2 * inv;
 }
 
-// A cut piece's weights (set_cut_colour) at the corners of pixel (X, Y)'s square.
+// A cut piece's weights (set_cut_weights) at the corners of pixel (X, Y)'s square.
 void SceneOracle::FastSetup::cut_weights(double X, double Y, CutCorners& c) const {
-  for (int i = 0; i < 4; ++i) {
-    const double x = X + (i & 1 ? cut_half : -cut_half), y = Y + (i & 2 ? cut_half : -cut_half);
-    const double e0 = cut_e0[0] + cut_edx[0] * x + cut_edy[0] * y;
-    const double e1 = cut_e0[1] + cut_edx[1] * x + cut_edy[1] * y;
-    const double e2 = cut_e0[2] + cut_edx[2] * x + cut_edy[2] * y;
-    const double inv = 1 / (e0 + e1 + e2);
-    c.w1[i] = e1 * inv, c.w2[i] = e2 * inv;
-  }
+  for (int i = 0; i < 4; ++i)
+    cut_weights_at(X + (i & 1 ? cut_half : -cut_half), Y + (i & 2 ? cut_half : -cut_half), c.w1[i], c.w2[i]);
 }
 
 // A cut piece's channel k: the hull of the instance's values at the square's corners (each within

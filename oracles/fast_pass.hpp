@@ -95,13 +95,14 @@ struct SceneOracle::FastSetup {
   // n varyings' instance planes in `ph`; false where a weight or a value is not finite or tiny.
   bool set_varyings(const Prim& t, const AttrPlane* planes, std::size_t n, bool perspective, const Planes& pl,
                     FastVaryings& ph);
-  // A piece with Prim::cut_index: the cut weights' planes over the piece (its vertices' boxes) and the
-  // colour planes of the original vertices (S: subpixels a pixel); false where cut_value (its
-  // square of half side `half`) may not be bounded at some MUST pixel or a bound is not tiny.
-  bool set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c, const setup::ViewportIv& vp, double S,
-                      double half);
-  // Modes 4 and 5 on such a piece: its n varyings (the slots of `planes`) from the original
-  // vertices (after set_cut_colour, whose weights they share).
+  // A piece with Prim::cut_index: the cut weights' planes over the piece (its vertices' boxes; S:
+  // subpixels a pixel); false where cut_value (its square of half side `half`) may not be bounded
+  // at some pixel the pass visits or a bound is not tiny. Then mode 2's colour planes of the
+  // original vertices (set_cut_colour), or modes 4 and 5's n varyings (the slots of `planes`).
+  bool set_cut_weights(const Prim& t, const DrawGeometry::CutSource& c, const setup::ViewportIv& vp, double S,
+                       double half);
+  bool set_cut_colour(const Prim& t, const DrawGeometry::CutSource& c);
+  double cut_slop(double v0, double d1, double d2) const;
   bool set_cut_varyings(const DrawGeometry::CutSource& c, const AttrPlane* planes, std::size_t n,
                         FastVaryings& ph) const;
   void set_radii(const Prim& t, const Planes& pl);

@@ -450,7 +450,7 @@ class DrawSetup {
   bool convex(int n) const;
   void fan_triangles(int pi, const Assembled& a, int n, const Facing& fc, bool ambiguous_z,
                      const std::array<exact::ClippedPoint, exact::kMaxClipVertices>& cp);
-  void polygon_values(Prim& t, const Assembled& a, int n, bool guard_cut, double cut_shift) const;
+  void polygon_values(Prim& t, int n, bool guard_cut, double cut_shift) const;
   double cut_polygon_shift(const Assembled& a) const;
   double cut_polygon_least_w(const Assembled& a) const;
   std::int32_t cut_source(const Assembled& a);
@@ -1079,8 +1079,14 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
       t.cap_cull_only = t.cap_may && !fc.may_vanish && is_convex && !ambiguous_z;
       t.guard_cut = guard_cut;
       t.zmax_unclipped = zmax;
-      if (n > 3) polygon_values(t, a, n, guard_cut, cut_shift);
-      if (take_cut_values) t.cut_index = cut_source(a), t.cut_shift = cut_shift;
+      if (n > 3) polygon_values(t, n, guard_cut, cut_shift);
+      if (take_cut_values) {
+        t.cut_index = cut_source(a), t.cut_shift = cut_shift;
+        if (t.guard_cut) {
+          const DrawGeometry::CutSource& c = g_.cut_sources[std::size_t(t.cut_index)];
+          t.poly_color_err = c.color_err, t.poly_extra_err = c.extra_err;
+        }
+      }
       if (clip_slack_ > 0) view_volume_clip(t);
       g_.prims.push_back(t);
     }
@@ -1098,10 +1104,11 @@ void DrawSetup::fan_triangles(int pi, const Assembled& a, int n, const Facing& f
 // - Cut only by the near and far planes, every device makes the same vertices: poly_shift is the
 //   widest vertex latitude, poly_*_err the widest vertex interval.
 // - Cut by the guard band or the w plane, a device with another band makes other vertices, far
-//   off: perspective-correct values only, with cut_polygon_shift's bound (`cut_shift`) and the error of any
-//   device's cut vertex; depth and noperspective values (linear on the screen, where a far
-//   vertex's error is not damped) keep the hull.
-void DrawSetup::polygon_values(Prim& t, const Assembled& a, int n, bool guard_cut, double cut_shift) const {
+//   off: perspective-correct values only, with cut_polygon_shift's bound (`cut_shift`) and the
+//   error of any device's cut vertex (the cut source's, set by fan_triangles); depth and
+//   noperspective values (linear on the screen, where a far vertex's error is not damped) keep
+//   the hull.
+void DrawSetup::polygon_values(Prim& t, int n, bool guard_cut, double cut_shift) const {
   t.polygon = true;
   t.poly_z = sv_[0].z;
   t.poly_color = sv_[0].color;
@@ -1128,12 +1135,8 @@ void DrawSetup::polygon_values(Prim& t, const Assembled& a, int n, bool guard_cu
     for (std::size_t c = 0; c < kExtraSlots; ++c)
       t.poly_extra_err[c] = std::max(t.poly_extra_err[c], v.extra[c].width());
   }
-  if (!guard_cut) return;
-  // Any device's cut vertex errs by cut_vertex_value_error.
-  for (int c = 0; c < 4; ++c)
-    t.poly_color_err[c] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.color[c]; });
-  for (std::size_t c = 0; c < kExtraSlots; ++c)
-    t.poly_extra_err[c] = cut_vertex_value_error(a, [&](const VertexIn& v) { return v.extra[c]; });
+  // Cut by the guard band or the w plane, any device's cut vertex errs by its cut source's error
+  // instead (fan_triangles takes it from DrawGeometry::CutSource).
 }
 
 // How far a device's cut vertex's value lies off the primitive's value at its point: the
